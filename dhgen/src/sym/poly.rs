@@ -1,0 +1,490 @@
+//! Atoms and polynomials: the canonical, expanded form of every matrix entry.
+//!
+//! An entry is a polynomial with exact rational coefficients in *atoms*: parameters, prismatic
+//! joint variables, and `cos`/`sin` of [`Angle`]s. Atoms are interned in a [`Ctx`] (one arena per
+//! derivation, as in egg), so a monomial is a short sorted list of `(AtomId, exponent)`.
+
+use super::angle::{Angle, Var};
+use super::num::{self, Rat};
+use num_traits::{One, Zero};
+use std::collections::{BTreeMap, HashMap};
+
+/// An atom of a polynomial.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Atom {
+    /// A parameter or a prismatic joint variable, as a plain symbol.
+    Sym(Var),
+    /// `cos(angle)`, with the angle in canonical form (no multiple of π/2, leading sign +).
+    Cos(Angle),
+    /// `sin(angle)`, likewise.
+    Sin(Angle),
+}
+
+impl Atom {
+    /// The angle of a trigonometric atom.
+    pub fn angle(&self) -> Option<&Angle> {
+        match self {
+            Atom::Sym(_) => None,
+            Atom::Cos(a) | Atom::Sin(a) => Some(a),
+        }
+    }
+}
+
+/// The index of an atom in its [`Ctx`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct AtomId(u32);
+
+impl AtomId {
+    /// The index, for tables kept beside the context.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// The order in which atoms are written: parameters, then joint symbols, then `cos`/`sin` by
+/// angle (so `c1 c23 c4` and `a2 c1`, as the textbooks write them).
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum AtomKey {
+    /// A parameter.
+    Param(usize),
+    /// A joint variable.
+    Joint(usize),
+    /// A trigonometric atom: its angle, then 0 for `cos` and 1 for `sin`.
+    Trig(Angle, u8),
+}
+
+/// A trigonometric identity that the simplifier applied.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Identity {
+    /// `c_a c_b - s_a s_b = c_{a+b}` (or, with `+`, `c_{a-b}`); the third angle is the result.
+    Cos(Angle, Angle, Angle),
+    /// `s_a c_b ± c_a s_b = s_{a±b}`; the third angle is the result.
+    Sin(Angle, Angle, Angle),
+    /// `s_a² + c_a² = 1`.
+    Pythagoras(Angle),
+}
+
+/// The arena of atoms of one derivation.
+#[derive(Clone, Debug, Default)]
+pub struct Ctx {
+    atoms: Vec<Atom>,
+    ids: HashMap<Atom, AtomId>,
+    identities: Vec<Identity>,
+}
+
+/// A product of atoms with positive exponents, sorted by atom id.
+#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Monomial(Vec<(AtomId, u32)>);
+
+impl Monomial {
+    /// The empty product, 1.
+    pub fn one() -> Self {
+        Self(Vec::new())
+    }
+
+    /// A single atom.
+    pub fn atom(id: AtomId) -> Self {
+        Self(vec![(id, 1)])
+    }
+
+    /// The factors, sorted by atom id.
+    pub fn factors(&self) -> &[(AtomId, u32)] {
+        &self.0
+    }
+
+    /// The exponent of `id` (0 when absent).
+    pub fn exponent(&self, id: AtomId) -> u32 {
+        self.0.iter().find(|(a, _)| *a == id).map_or(0, |(_, e)| *e)
+    }
+
+    /// `self · other`.
+    pub fn mul(&self, other: &Monomial) -> Monomial {
+        let (mut i, mut j) = (0, 0);
+        let (a, b) = (&self.0, &other.0);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                std::cmp::Ordering::Less => {
+                    out.push(a[i]);
+                    i += 1;
+                }
+                std::cmp::Ordering::Greater => {
+                    out.push(b[j]);
+                    j += 1;
+                }
+                std::cmp::Ordering::Equal => {
+                    out.push((a[i].0, a[i].1 + b[j].1));
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend_from_slice(&b[j..]);
+        Monomial(out)
+    }
+
+    /// `self / id^e`, when `id^e` divides `self`.
+    pub fn div_atom(&self, id: AtomId, e: u32) -> Option<Monomial> {
+        let mut out = self.0.clone();
+        let pos = out.iter().position(|(a, _)| *a == id)?;
+        if out[pos].1 < e {
+            return None;
+        }
+        out[pos].1 -= e;
+        if out[pos].1 == 0 {
+            out.remove(pos);
+        }
+        Some(Monomial(out))
+    }
+
+    /// `self · id^e`.
+    pub fn mul_atom(&self, id: AtomId, e: u32) -> Monomial {
+        self.mul(&Monomial(vec![(id, e)]))
+    }
+
+    /// The total degree.
+    pub fn degree(&self) -> u32 {
+        self.0.iter().map(|(_, e)| e).sum()
+    }
+}
+
+/// A polynomial in atoms with exact rational coefficients; zero coefficients are never stored.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Poly {
+    terms: BTreeMap<Monomial, Rat>,
+}
+
+impl Poly {
+    /// Zero.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+
+    /// The constant `k`.
+    pub fn constant(k: Rat) -> Self {
+        let mut p = Self::zero();
+        p.add_term(Monomial::one(), k);
+        p
+    }
+
+    /// The constant 1.
+    pub fn one() -> Self {
+        Self::constant(num::one())
+    }
+
+    /// The atom `id`.
+    pub fn atom(id: AtomId) -> Self {
+        let mut p = Self::zero();
+        p.add_term(Monomial::atom(id), num::one());
+        p
+    }
+
+    /// Adds `k · m`.
+    pub fn add_term(&mut self, m: Monomial, k: Rat) {
+        if k.is_zero() {
+            return;
+        }
+        match self.terms.entry(m) {
+            std::collections::btree_map::Entry::Vacant(e) => {
+                e.insert(k);
+            }
+            std::collections::btree_map::Entry::Occupied(mut e) => {
+                *e.get_mut() += k;
+                if e.get().is_zero() {
+                    e.remove();
+                }
+            }
+        }
+    }
+
+    /// The terms, in monomial order.
+    pub fn terms(&self) -> impl Iterator<Item = (&Monomial, &Rat)> {
+        self.terms.iter()
+    }
+
+    /// The number of terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// Whether the polynomial is zero.
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The coefficient of `m`.
+    pub fn coeff(&self, m: &Monomial) -> Option<&Rat> {
+        self.terms.get(m)
+    }
+
+    /// The value, when the polynomial is a constant.
+    pub fn as_constant(&self) -> Option<Rat> {
+        match self.terms.len() {
+            0 => Some(num::zero()),
+            1 => self.terms.get(&Monomial::one()).cloned(),
+            _ => None,
+        }
+    }
+
+    /// Whether the polynomial is the constant 1.
+    pub fn is_one(&self) -> bool {
+        self.as_constant().is_some_and(|k| k.is_one())
+    }
+
+    /// `self + other`.
+    pub fn add(&self, other: &Poly) -> Poly {
+        let mut out = self.clone();
+        for (m, k) in &other.terms {
+            out.add_term(m.clone(), k.clone());
+        }
+        out
+    }
+
+    /// `self - other`.
+    pub fn sub(&self, other: &Poly) -> Poly {
+        let mut out = self.clone();
+        for (m, k) in &other.terms {
+            out.add_term(m.clone(), -k);
+        }
+        out
+    }
+
+    /// `-self`.
+    pub fn neg(&self) -> Poly {
+        self.scale(&-num::one())
+    }
+
+    /// `k · self`.
+    pub fn scale(&self, k: &Rat) -> Poly {
+        if k.is_zero() {
+            return Poly::zero();
+        }
+        Poly {
+            terms: self.terms.iter().map(|(m, c)| (m.clone(), c * k)).collect(),
+        }
+    }
+
+    /// `self · other`.
+    pub fn mul(&self, other: &Poly) -> Poly {
+        let mut out = Poly::zero();
+        for (ma, ka) in &self.terms {
+            for (mb, kb) in &other.terms {
+                out.add_term(ma.mul(mb), ka * kb);
+            }
+        }
+        out
+    }
+
+    /// `self · k · m`.
+    pub fn mul_term(&self, m: &Monomial, k: &Rat) -> Poly {
+        let mut out = Poly::zero();
+        for (ma, ka) in &self.terms {
+            out.add_term(ma.mul(m), ka * k);
+        }
+        out
+    }
+
+    /// `self^n`.
+    pub fn pow(&self, n: u32) -> Poly {
+        (0..n).fold(Poly::one(), |acc, _| acc.mul(self))
+    }
+
+    /// The atoms that occur, each once, in id order.
+    pub fn atoms(&self) -> Vec<AtomId> {
+        let mut ids: Vec<AtomId> = self
+            .terms
+            .keys()
+            .flat_map(|m| m.factors().iter().map(|(a, _)| *a))
+            .collect();
+        ids.sort();
+        ids.dedup();
+        ids
+    }
+}
+
+impl Ctx {
+    /// A new, empty context.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Interns `atom`.
+    pub fn intern(&mut self, atom: Atom) -> AtomId {
+        if let Some(id) = self.ids.get(&atom) {
+            return *id;
+        }
+        let id = AtomId(u32::try_from(self.atoms.len()).expect("fewer than 2^32 atoms"));
+        self.atoms.push(atom.clone());
+        self.ids.insert(atom, id);
+        id
+    }
+
+    /// The id of `atom`, if it was interned.
+    pub fn lookup(&self, atom: &Atom) -> Option<AtomId> {
+        self.ids.get(atom).copied()
+    }
+
+    /// The atom of `id`.
+    pub fn atom(&self, id: AtomId) -> &Atom {
+        &self.atoms[id.index()]
+    }
+
+    /// The writing order of `id` (see [`AtomKey`]).
+    pub fn key(&self, id: AtomId) -> AtomKey {
+        match self.atom(id) {
+            Atom::Sym(Var::Param(k)) => AtomKey::Param(*k),
+            Atom::Sym(Var::Joint(i)) => AtomKey::Joint(*i),
+            Atom::Cos(a) => AtomKey::Trig(a.clone(), 0),
+            Atom::Sin(a) => AtomKey::Trig(a.clone(), 1),
+        }
+    }
+
+    /// The identities applied so far, in the order first applied, each once.
+    pub fn identities(&self) -> &[Identity] {
+        &self.identities
+    }
+
+    pub(crate) fn record(&mut self, identity: Identity) {
+        if !self.identities.contains(&identity) {
+            self.identities.push(identity);
+        }
+    }
+
+    /// The symbol `v`.
+    pub fn var(&mut self, v: Var) -> Poly {
+        Poly::atom(self.intern(Atom::Sym(v)))
+    }
+
+    /// `cos(angle)`, exact: multiples of π/2 fold to 0 and ±1, and `cos(-x) = cos(x)`.
+    pub fn cos(&mut self, angle: &Angle) -> Poly {
+        let (quarter, rest) = angle.split_quarter_turns();
+        match quarter {
+            0 => self.cos_reduced(&rest),
+            1 => self.sin_reduced(&rest).neg(),
+            2 => self.cos_reduced(&rest).neg(),
+            _ => self.sin_reduced(&rest),
+        }
+    }
+
+    /// `sin(angle)`, exact: multiples of π/2 fold, and `sin(-x) = -sin(x)`.
+    pub fn sin(&mut self, angle: &Angle) -> Poly {
+        let (quarter, rest) = angle.split_quarter_turns();
+        match quarter {
+            0 => self.sin_reduced(&rest),
+            1 => self.cos_reduced(&rest),
+            2 => self.sin_reduced(&rest).neg(),
+            _ => self.cos_reduced(&rest).neg(),
+        }
+    }
+
+    fn cos_reduced(&mut self, x: &Angle) -> Poly {
+        if x.is_zero() {
+            return Poly::one();
+        }
+        let x = if x.leads_negative() { x.neg() } else { x.clone() };
+        Poly::atom(self.intern(Atom::Cos(x)))
+    }
+
+    fn sin_reduced(&mut self, x: &Angle) -> Poly {
+        if x.is_zero() {
+            return Poly::zero();
+        }
+        if x.leads_negative() {
+            Poly::atom(self.intern(Atom::Sin(x.neg()))).neg()
+        } else {
+            Poly::atom(self.intern(Atom::Sin(x.clone())))
+        }
+    }
+
+    /// The value of an atom.
+    pub fn eval_atom(&self, id: AtomId, env: &dyn Fn(Var) -> f64) -> f64 {
+        match self.atom(id) {
+            Atom::Sym(v) => env(*v),
+            Atom::Cos(a) => a.eval(env).cos(),
+            Atom::Sin(a) => a.eval(env).sin(),
+        }
+    }
+
+    /// The value of `p`, given the values of the variables.
+    pub fn eval(&self, p: &Poly, env: &dyn Fn(Var) -> f64) -> f64 {
+        let mut cache: HashMap<AtomId, f64> = HashMap::new();
+        p.terms()
+            .map(|(m, k)| {
+                m.factors().iter().fold(num::to_f64(k), |acc, (id, e)| {
+                    let x = *cache.entry(*id).or_insert_with(|| self.eval_atom(*id, env));
+                    acc * x.powi(i32::try_from(*e).unwrap_or(i32::MAX))
+                })
+            })
+            .sum()
+    }
+
+    /// Replaces the variable `v` in `p`: plain symbols by `value`, and `v` inside angles by
+    /// `angle` (which must then be given). Returns `None` if `v` occurs in an angle and no
+    /// angle value is given.
+    pub fn subst(&mut self, p: &Poly, v: Var, value: &Poly, angle: Option<&Angle>) -> Option<Poly> {
+        let mut memo: HashMap<AtomId, Poly> = HashMap::new();
+        let mut out = Poly::zero();
+        for (m, k) in p.terms() {
+            let mut term = Poly::constant(k.clone());
+            for (id, e) in m.factors() {
+                let replaced = match memo.get(id) {
+                    Some(r) => r.clone(),
+                    None => {
+                        let r = match self.atom(*id).clone() {
+                            Atom::Sym(w) if w == v => value.clone(),
+                            Atom::Cos(a) if a.contains(v) => {
+                                let a = a.subst(v, angle?);
+                                self.cos(&a)
+                            }
+                            Atom::Sin(a) if a.contains(v) => {
+                                let a = a.subst(v, angle?);
+                                self.sin(&a)
+                            }
+                            _ => Poly::atom(*id),
+                        };
+                        memo.insert(*id, r.clone());
+                        r
+                    }
+                };
+                term = term.mul(&replaced.pow(*e));
+            }
+            out = out.add(&term);
+        }
+        Some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_quarter_turns() {
+        let mut ctx = Ctx::new();
+        let half_pi = Angle::pi(num::ratio(1, 2));
+        assert!(ctx.cos(&half_pi).is_zero());
+        assert!(ctx.sin(&half_pi).is_one());
+        assert_eq!(ctx.cos(&half_pi.neg()), Poly::zero());
+        assert_eq!(ctx.sin(&half_pi.neg()), Poly::constant(-num::one()));
+        let q = Angle::joint(0);
+        let s = ctx.sin(&q);
+        assert_eq!(ctx.cos(&q.add(&half_pi)), s.neg());
+        let c = ctx.cos(&q);
+        assert_eq!(ctx.cos(&q.neg()), c);
+        assert_eq!(ctx.sin(&q.neg()), s.neg());
+    }
+
+    #[test]
+    fn substitution_folds_angles() {
+        let mut ctx = Ctx::new();
+        let q12 = Angle::joint(0).add(&Angle::joint(1));
+        let c12 = ctx.cos(&q12);
+        let half_pi = Angle::pi(num::ratio(1, 2));
+        let zero = Poly::zero();
+        let out = ctx.subst(&c12, Var::Joint(1), &zero, Some(&half_pi)).unwrap();
+        let s1 = ctx.sin(&Angle::joint(0));
+        assert_eq!(out, s1.neg());
+        assert!(ctx.subst(&c12, Var::Joint(1), &zero, None).is_none());
+    }
+}

@@ -1,0 +1,272 @@
+//! Trigonometric simplification of expanded polynomials, the seed's section 5 in general.
+//!
+//! Two terms that share a cofactor `R` and an opposite or equal coefficient merge into one:
+//!
+//! | terms                          | becomes            |
+//! |--------------------------------|--------------------|
+//! | `k R c_a c_b - k R s_a s_b`    | `k R c_{a+b}`      |
+//! | `k R c_a c_b + k R s_a s_b`    | `k R c_{a-b}`      |
+//! | `k R s_a c_b + k R c_a s_b`    | `k R s_{a+b}`      |
+//! | `k R s_a c_b - k R c_a s_b`    | `k R s_{a-b}`      |
+//! | `k R s_a² + k R c_a²`          | `k R`              |
+//! | `k R c_a² - k R s_a²`          | `k R c_{2a}`       |
+//!
+//! Angles are linear combinations, so `a` and `b` may themselves be sums: `c12 c4 - s12 s4`
+//! becomes `c124`. Every rewrite removes at least one term, so the loop ends; every rewrite is an
+//! identity, so the value never changes (property-tested against the raw product).
+
+use super::angle::Angle;
+use super::poly::{Atom, AtomId, Ctx, Identity, Monomial, Poly};
+use super::num::Rat;
+use std::collections::BTreeSet;
+
+/// Which pair of factors a candidate rewrite starts from.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Pair {
+    CosCos,
+    SinSin,
+    SinCos,
+    /// `c_a²` against `s_a²`, or `s_a²` against `c_a²`.
+    Square { sin: bool },
+}
+
+impl Ctx {
+    /// Simplifies `p` to a fixpoint of the rewrites above.
+    pub fn simplify(&mut self, p: &Poly) -> Poly {
+        let mut cur = p.clone();
+        while let Some(next) = self.merge_pass(&cur) {
+            cur = next;
+        }
+        cur
+    }
+
+    /// One pass: applies every rewrite whose two terms are still untouched. `None` if none
+    /// applies.
+    fn merge_pass(&mut self, p: &Poly) -> Option<Poly> {
+        let mut used: BTreeSet<Monomial> = BTreeSet::new();
+        let mut out = Poly::zero();
+        let mut changed = false;
+        let terms: Vec<(Monomial, Rat)> = p.terms().map(|(m, k)| (m.clone(), k.clone())).collect();
+        for (m, k) in &terms {
+            if used.contains(m) {
+                continue;
+            }
+            if let Some((partner, replacement)) = self.find_merge(p, m, k, &used) {
+                used.insert(m.clone());
+                used.insert(partner);
+                out = out.add(&replacement);
+                changed = true;
+            }
+        }
+        if !changed {
+            return None;
+        }
+        for (m, k) in terms {
+            if !used.contains(&m) {
+                out.add_term(m, k);
+            }
+        }
+        Some(out)
+    }
+
+    /// The first rewrite that pairs `k·m` with another untouched term of `p`.
+    fn find_merge(
+        &mut self,
+        p: &Poly,
+        m: &Monomial,
+        k: &Rat,
+        used: &BTreeSet<Monomial>,
+    ) -> Option<(Monomial, Poly)> {
+        let trig: Vec<(AtomId, u32)> = m
+            .factors()
+            .iter()
+            .copied()
+            .filter(|(id, _)| !matches!(self.atom(*id), Atom::Sym(_)))
+            .collect();
+        for (i, &(fa, ea)) in trig.iter().enumerate() {
+            // Squares of one angle.
+            if ea >= 2 {
+                let (sin, angle) = match self.atom(fa) {
+                    Atom::Cos(a) => (false, a.clone()),
+                    Atom::Sin(a) => (true, a.clone()),
+                    Atom::Sym(_) => unreachable!("filtered above"),
+                };
+                let other = if sin { Atom::Cos(angle.clone()) } else { Atom::Sin(angle.clone()) };
+                if let Some(ob) = self.lookup(&other) {
+                    let rest = m.div_atom(fa, 2).expect("exponent checked");
+                    let partner = rest.mul_atom(ob, 2);
+                    if let Some(r) =
+                        self.try_pair(p, used, &partner, k, &rest, Pair::Square { sin }, &angle, &angle)
+                    {
+                        return Some((partner, r));
+                    }
+                }
+            }
+            for &(fb, _) in &trig[i + 1..] {
+                let (a_atom, b_atom) = (self.atom(fa).clone(), self.atom(fb).clone());
+                let rest = m.div_atom(fa, 1).and_then(|r| r.div_atom(fb, 1)).expect("factors of m");
+                let (pair, a, b, pa, pb) = match (&a_atom, &b_atom) {
+                    (Atom::Cos(a), Atom::Cos(b)) => {
+                        (Pair::CosCos, a, b, Atom::Sin(a.clone()), Atom::Sin(b.clone()))
+                    }
+                    (Atom::Sin(a), Atom::Sin(b)) => {
+                        (Pair::SinSin, a, b, Atom::Cos(a.clone()), Atom::Cos(b.clone()))
+                    }
+                    // Orient so that `a` is the sine's angle: s_a c_b.
+                    (Atom::Sin(a), Atom::Cos(b)) | (Atom::Cos(b), Atom::Sin(a)) => {
+                        (Pair::SinCos, a, b, Atom::Cos(a.clone()), Atom::Sin(b.clone()))
+                    }
+                    _ => continue,
+                };
+                let (Some(ia), Some(ib)) = (self.lookup(&pa), self.lookup(&pb)) else {
+                    continue;
+                };
+                let partner = rest.mul_atom(ia, 1).mul_atom(ib, 1);
+                let (a, b) = (a.clone(), b.clone());
+                if let Some(r) = self.try_pair(p, used, &partner, k, &rest, pair, &a, &b) {
+                    return Some((partner, r));
+                }
+            }
+        }
+        None
+    }
+
+    /// If `partner` is an untouched term of `p` whose coefficient makes `pair` an identity,
+    /// the merged replacement.
+    #[allow(clippy::too_many_arguments)]
+    fn try_pair(
+        &mut self,
+        p: &Poly,
+        used: &BTreeSet<Monomial>,
+        partner: &Monomial,
+        k: &Rat,
+        rest: &Monomial,
+        pair: Pair,
+        a: &Angle,
+        b: &Angle,
+    ) -> Option<Poly> {
+        if used.contains(partner) {
+            return None;
+        }
+        let y = p.coeff(partner)?;
+        let same = y == k;
+        let opposite = *y == -k.clone();
+        if !same && !opposite {
+            return None;
+        }
+        let merged = match pair {
+            // k c_a c_b + y s_a s_b
+            Pair::CosCos => {
+                let c = if opposite { a.add(b) } else { a.sub(b) };
+                self.record(Identity::Cos(a.clone(), b.clone(), c.clone()));
+                self.cos(&c).scale(k)
+            }
+            // k s_a s_b + y c_a c_b: opposite gives -k c_{a+b}, same gives k c_{a-b}
+            Pair::SinSin => {
+                if opposite {
+                    let c = a.add(b);
+                    self.record(Identity::Cos(a.clone(), b.clone(), c.clone()));
+                    self.cos(&c).scale(&-k.clone())
+                } else {
+                    let c = a.sub(b);
+                    self.record(Identity::Cos(a.clone(), b.clone(), c.clone()));
+                    self.cos(&c).scale(k)
+                }
+            }
+            // k s_a c_b + y c_a s_b
+            Pair::SinCos => {
+                let c = if same { a.add(b) } else { a.sub(b) };
+                self.record(Identity::Sin(a.clone(), b.clone(), c.clone()));
+                self.sin(&c).scale(k)
+            }
+            // k s² + y c² (sin) or k c² + y s² (cos)
+            Pair::Square { sin } => {
+                if same {
+                    self.record(Identity::Pythagoras(a.clone()));
+                    Poly::constant(k.clone())
+                } else {
+                    let double = a.add(a);
+                    self.record(Identity::Cos(a.clone(), a.clone(), double.clone()));
+                    let c2 = self.cos(&double).scale(k);
+                    // k c² - k s² = k c_{2a}; k s² - k c² = -k c_{2a}
+                    if sin { c2.neg() } else { c2 }
+                }
+            }
+        };
+        Some(merged.mul_term(rest, &super::num::one()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::angle::Var;
+    use super::super::num;
+    use super::*;
+
+    fn joints(ctx: &mut Ctx, n: usize) -> Vec<(Poly, Poly)> {
+        (0..n)
+            .map(|i| (ctx.cos(&Angle::joint(i)), ctx.sin(&Angle::joint(i))))
+            .collect()
+    }
+
+    fn sum(ctx: &mut Ctx, idx: &[usize]) -> (Poly, Poly) {
+        let a = idx.iter().fold(Angle::zero(), |acc, i| acc.add(&Angle::joint(*i)));
+        (ctx.cos(&a), ctx.sin(&a))
+    }
+
+    #[test]
+    fn seed_t04_entry_becomes_c124() {
+        let mut ctx = Ctx::new();
+        let j = joints(&mut ctx, 4);
+        let (c1, s1) = &j[0];
+        let (c2, s2) = &j[1];
+        let (c4, s4) = &j[3];
+        // c1(c2c4 - s2s4) - s1(c2s4 + c4s2)
+        let e = c1
+            .mul(&c2.mul(c4).sub(&s2.mul(s4)))
+            .sub(&s1.mul(&c2.mul(s4).add(&c4.mul(s2))));
+        let (c124, s124) = sum(&mut ctx, &[0, 1, 3]);
+        assert_eq!(ctx.simplify(&e), c124);
+        // s1(c2c4 - s2s4) + c1(c2s4 + c4s2)
+        let e = s1
+            .mul(&c2.mul(c4).sub(&s2.mul(s4)))
+            .add(&c1.mul(&c2.mul(s4).add(&c4.mul(s2))));
+        assert_eq!(ctx.simplify(&e), s124);
+    }
+
+    #[test]
+    fn differences_squares_and_cofactors() {
+        let mut ctx = Ctx::new();
+        let j = joints(&mut ctx, 3);
+        let (c1, s1) = j[0].clone();
+        let (c2, s2) = j[1].clone();
+        let a = ctx.var(Var::Param(0));
+        let d = Angle::joint(0).sub(&Angle::joint(1));
+        let (c1m2, s1m2) = (ctx.cos(&d), ctx.sin(&d));
+        assert_eq!(ctx.simplify(&c1.mul(&c2).add(&s1.mul(&s2))), c1m2);
+        assert_eq!(ctx.simplify(&s1.mul(&c2).sub(&c1.mul(&s2))), s1m2);
+        // s2 c1 - c2 s1 = sin(q2 - q1) = -s(1-2)
+        assert_eq!(ctx.simplify(&s2.mul(&c1).sub(&c2.mul(&s1))), s1m2.neg());
+        let pyth = a.mul(&s1.mul(&s1)).add(&a.mul(&c1.mul(&c1)));
+        assert_eq!(ctx.simplify(&pyth), a);
+        let double = c1.mul(&c1).sub(&s1.mul(&s1));
+        assert_eq!(ctx.simplify(&double), ctx.cos(&Angle::joint(0).scale(&num::int(2))));
+        // a2 (c1 c2 - s1 s2) + a1 c1 keeps a1 c1 and merges the rest
+        let (c12, _) = sum(&mut ctx, &[0, 1]);
+        let e = a.mul(&c1.mul(&c2)).sub(&a.mul(&s1.mul(&s2))).add(&c1);
+        assert_eq!(ctx.simplify(&e), a.mul(&c12).add(&c1));
+        // unequal coefficients stay as they are
+        let e = c1.mul(&c2).sub(&s1.mul(&s2).scale(&num::int(2)));
+        assert_eq!(ctx.simplify(&e), e);
+    }
+
+    #[test]
+    fn angle_sums_cancel_back() {
+        // c12 c2 + s12 s2 = c1
+        let mut ctx = Ctx::new();
+        let j = joints(&mut ctx, 2);
+        let (c12, s12) = sum(&mut ctx, &[0, 1]);
+        let e = c12.mul(&j[1].0).add(&s12.mul(&j[1].1));
+        assert_eq!(ctx.simplify(&e), j[0].0);
+    }
+}

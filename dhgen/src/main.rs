@@ -1,1 +1,364 @@
-fn main(){}
+//! The `dhgen` command-line tool. Every command is a thin layer over the library.
+
+use clap::{Parser, Subcommand};
+use dhgen::emit::text;
+use dhgen::output::OutputFile;
+use dhgen::robot::Formula;
+use dhgen::{Error, Kinematics, Robot};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Exact symbolic kinematics from Denavit-Hartenberg tables, and fast generated Rust.
+///
+/// With no command, runs the main job on the embedded default robot (the seed's Mitsubishi
+/// RH-5AH55 SCARA): its DH table, every T(i-1,i), the simplified T04 and T04 at its seven
+/// configurations.
+#[derive(Parser)]
+#[command(name = "dhgen", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the DH table and every symbolic transform, simplified.
+    Show {
+        /// The robot file (TOML).
+        file: PathBuf,
+    },
+    /// Evaluate the simplified symbolic model at a joint vector.
+    Fk {
+        /// The robot file (TOML).
+        file: PathBuf,
+        /// The joint values, comma-separated (numbers or expressions such as pi/2).
+        #[arg(
+            long,
+            value_name = "V1,V2,...",
+            allow_hyphen_values = true,
+            conflicts_with = "config",
+            required_unless_present = "config"
+        )]
+        q: Option<String>,
+        /// A named configuration of the robot file, instead of --q.
+        #[arg(long, value_name = "NAME")]
+        config: Option<String>,
+        /// Override a parameter's default value (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+        params: Vec<String>,
+        /// The link frame to evaluate (0 = base, default: the last link).
+        #[arg(long, value_name = "FRAME")]
+        frame: Option<String>,
+        /// Print JSON: {"robot", "frame", "q", "matrix"}.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write one Rust module per robot into a directory.
+    Generate {
+        /// The robot files (TOML).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The directory that receives `<name>.rs` for each robot.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Also write a crate root listing the modules (e.g. generated/src/lib.rs).
+        #[arg(long, value_name = "FILE")]
+        index: Option<PathBuf>,
+        /// Write nothing; exit 1 if any file would change.
+        #[arg(long)]
+        check: bool,
+    },
+}
+
+/// Exit code of invalid input (as clap's usage errors).
+const INPUT_ERROR: u8 = 2;
+
+enum Failure {
+    /// Already printed, or a message to print; exit 2.
+    Input(String),
+    /// `generate --check` found stale files.
+    Stale,
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure::Input(e.to_string())
+    }
+}
+
+impl From<dhgen::Diagnostics> for Failure {
+    fn from(d: dhgen::Diagnostics) -> Self {
+        Failure::Input(d.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => main_job(),
+        Some(Command::Show { file }) => show(&file),
+        Some(Command::Fk {
+            file,
+            q,
+            config,
+            params,
+            frame,
+            json,
+        }) => fk(
+            &file,
+            q.as_deref(),
+            config.as_deref(),
+            &params,
+            frame.as_deref(),
+            json,
+        ),
+        Some(Command::Generate {
+            files,
+            out,
+            index,
+            check,
+        }) => generate(&files, &out, index.as_ref(), check),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Stale) => ExitCode::from(1),
+        Err(Failure::Input(msg)) => {
+            eprint!("{msg}");
+            if !msg.ends_with('\n') {
+                eprintln!();
+            }
+            ExitCode::from(INPUT_ERROR)
+        }
+    }
+}
+
+fn load(file: &PathBuf) -> Result<Kinematics, Failure> {
+    let robot = Robot::from_file(file)?;
+    Ok(Kinematics::derive(&robot)?)
+}
+
+fn main_job() -> Result<(), Failure> {
+    let robot = Robot::from_toml(dhgen::DEFAULT_ROBOT_TOML, "robots/rh5ah55.toml (embedded)")?;
+    let mut kin = Kinematics::derive(&robot)?;
+    print!("{}", text::main_job(&mut kin)?);
+    Ok(())
+}
+
+fn show(file: &PathBuf) -> Result<(), Failure> {
+    let mut kin = load(file)?;
+    print!("{}", text::show(&mut kin));
+    Ok(())
+}
+
+fn arg_error(msg: String, help: Option<String>) -> Failure {
+    let mut s = format!("error: {msg}\n");
+    if let Some(h) = help {
+        s.push_str(&format!("  = help: {h}\n"));
+    }
+    Failure::Input(s)
+}
+
+/// Reads a command-line value: a number or an expression in the robot's parameters.
+fn value(robot: &Robot, text: &str, params: &[f64], what: &str) -> Result<f64, Failure> {
+    let f = Formula::parse(text.trim(), 0)
+        .map_err(|d| arg_error(format!("{what}: {} in `{text}`", d.message), d.help))?;
+    robot
+        .scope()
+        .value(&f, params)
+        .map_err(|d| arg_error(format!("{what}: {} in `{text}`", d.message), d.help))
+}
+
+fn fk(
+    file: &PathBuf,
+    q: Option<&str>,
+    config: Option<&str>,
+    overrides: &[String],
+    frame: Option<&str>,
+    json: bool,
+) -> Result<(), Failure> {
+    let kin = load(file)?;
+    let robot = &kin.robot;
+    let mut params = robot.defaults();
+    for o in overrides {
+        let Some((name, v)) = o.split_once('=') else {
+            return Err(arg_error(
+                format!("--param `{o}`: expected NAME=VALUE"),
+                None,
+            ));
+        };
+        let name = name.trim();
+        let Some(k) = robot.param_index(name) else {
+            let known: Vec<&str> = robot.params.iter().map(|p| p.name.as_str()).collect();
+            let help = match dhgen::diag::suggest(name, known.iter().copied()) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None if known.is_empty() => format!("{} has no parameters", robot.name),
+                None => format!("the parameters are: {}", known.join(", ")),
+            };
+            return Err(arg_error(
+                format!("--param: unknown parameter `{name}`"),
+                Some(help),
+            ));
+        };
+        params[k] = value(robot, v, &[], &format!("--param {name}"))?;
+    }
+    let values: Vec<f64> = match (q, config) {
+        (Some(q), _) => {
+            let items: Vec<&str> = q.split(',').collect();
+            if items.len() != robot.dof() {
+                return Err(arg_error(
+                    format!(
+                        "--q has {} values, but {} has {} joints",
+                        items.len(),
+                        robot.name,
+                        robot.dof()
+                    ),
+                    Some(format!(
+                        "give one value per joint: {}",
+                        robot
+                            .joints
+                            .iter()
+                            .map(|j| j.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(",")
+                    )),
+                ));
+            }
+            items
+                .iter()
+                .enumerate()
+                .map(|(i, t)| value(robot, t, &params, &format!("--q, joint {}", i + 1)))
+                .collect::<Result<_, _>>()?
+        }
+        (None, Some(name)) => {
+            let Some(c) = robot.configuration(name) else {
+                let known: Vec<&str> = robot
+                    .configurations
+                    .iter()
+                    .map(|c| c.name.as_str())
+                    .collect();
+                let help = match dhgen::diag::suggest(name, known.iter().copied()) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None if known.is_empty() => format!("{} defines no configurations", robot.name),
+                    None => format!("the configurations are: {}", known.join(", ")),
+                };
+                return Err(arg_error(
+                    format!("--config: unknown configuration `{name}`"),
+                    Some(help),
+                ));
+            };
+            let scope = robot.scope();
+            c.values
+                .iter()
+                .map(|f| scope.value(f, &params))
+                .collect::<Result<_, _>>()
+                .map_err(|d| {
+                    Failure::Input(
+                        dhgen::Diagnostics {
+                            path: robot.path.clone(),
+                            source: robot.source.clone(),
+                            items: vec![d],
+                        }
+                        .to_string(),
+                    )
+                })?
+        }
+        (None, None) => return Err(arg_error("give --q or --config".into(), None)),
+    };
+    let index = match frame {
+        None => robot.dof(),
+        Some(f) => match f.trim().parse::<usize>() {
+            Ok(i) if i <= robot.dof() => i,
+            _ => {
+                return Err(arg_error(
+                    format!("--frame `{f}`: no such frame"),
+                    Some(format!("link frames are 0 (base) to {}", robot.dof())),
+                ));
+            }
+        },
+    };
+    let m = kin
+        .eval_frame(index, &values, &params)
+        .expect("lengths checked above");
+    if json {
+        let out = serde_json::json!({
+            "robot": robot.name,
+            "frame": index.to_string(),
+            "q": values,
+            "matrix": m,
+        });
+        println!("{out}");
+    } else {
+        println!(
+            "T0{index} of {} at q = [{}]:",
+            robot.name,
+            values
+                .iter()
+                .map(|x| text::format_number(*x))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        print!("{}", text::numeric_text(&m, "  "));
+    }
+    Ok(())
+}
+
+fn generate(
+    files: &[PathBuf],
+    out: &std::path::Path,
+    index: Option<&PathBuf>,
+    check: bool,
+) -> Result<(), Failure> {
+    let mut kins = Vec::new();
+    let mut errors = String::new();
+    for f in files {
+        match load(f) {
+            Ok(k) => kins.push((f, k)),
+            Err(Failure::Input(msg)) => errors.push_str(&msg),
+            Err(Failure::Stale) => {}
+        }
+    }
+    for (i, (f, k)) in kins.iter().enumerate() {
+        if let Some((g, _)) = kins[..i].iter().find(|(_, o)| o.robot.name == k.robot.name) {
+            errors.push_str(&format!(
+                "error: {} and {} both name their robot `{}`: the modules would overwrite each other\n",
+                g.display(),
+                f.display(),
+                k.robot.name
+            ));
+        }
+    }
+    if !errors.is_empty() {
+        return Err(Failure::Input(errors));
+    }
+    let mut outputs: Vec<OutputFile> = kins
+        .iter()
+        .map(|(_, k)| OutputFile::module(k, out))
+        .collect();
+    if let Some(index) = index {
+        let all: Vec<&Kinematics> = kins.iter().map(|(_, k)| k).collect();
+        outputs.push(OutputFile::index(&all, index));
+    }
+    if check {
+        let stale: Vec<&OutputFile> = outputs.iter().filter(|o| !o.is_fresh()).collect();
+        if stale.is_empty() {
+            println!("dhgen generate --check: {} files up to date", outputs.len());
+            return Ok(());
+        }
+        for o in &stale {
+            eprintln!(
+                "stale: {} (run `dhgen generate` without --check)",
+                o.path.display()
+            );
+        }
+        return Err(Failure::Stale);
+    }
+    let mut written = 0;
+    for o in &outputs {
+        if o.write_if_changed()? {
+            written += 1;
+            println!("wrote {}", o.path.display());
+        }
+    }
+    println!("dhgen generate: {} files, {written} changed", outputs.len());
+    Ok(())
+}

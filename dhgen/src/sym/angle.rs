@@ -60,7 +60,7 @@ impl Angle {
 
     /// Builds an angle from terms in any order, merging repeats and dropping zeros.
     pub fn from_terms(mut terms: Vec<(AngleTerm, Rat)>) -> Self {
-        terms.sort_by(|a, b| a.0.cmp(&b.0));
+        terms.sort_by_key(|t| t.0);
         let mut out: Vec<(AngleTerm, Rat)> = Vec::with_capacity(terms.len());
         for (t, k) in terms {
             match out.last_mut() {
@@ -112,7 +112,9 @@ impl Angle {
 
     /// Whether the angle holds no joint variable and no parameter.
     pub fn is_constant(&self) -> bool {
-        self.terms.iter().all(|(t, _)| !matches!(t, AngleTerm::Var(_)))
+        self.terms
+            .iter()
+            .all(|(t, _)| !matches!(t, AngleTerm::Var(_)))
     }
 
     /// Whether `v` occurs in the angle.

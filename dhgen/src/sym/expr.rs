@@ -23,19 +23,23 @@ pub enum Expr {
     Add(Vec<Expr>),
 }
 
-impl Expr {
-    /// Whether the expression is the constant 0.
-    pub fn is_zero(&self) -> bool {
-        matches!(self, Expr::Num(k) if k.is_zero())
-    }
+impl std::ops::Neg for Expr {
+    type Output = Expr;
 
     /// The expression with its sign flipped.
-    pub fn neg(self) -> Expr {
+    fn neg(self) -> Expr {
         match self {
             Expr::Num(k) => Expr::Num(-k),
             Expr::Mul(k, f) => Expr::Mul(-k, f),
             other => Expr::Mul(-num::one(), vec![other]),
         }
+    }
+}
+
+impl Expr {
+    /// Whether the expression is the constant 0.
+    pub fn is_zero(&self) -> bool {
+        matches!(self, Expr::Num(k) if k.is_zero())
     }
 
     /// Whether the expression carries a leading minus sign when written.
@@ -86,7 +90,10 @@ impl Ctx {
             .max_by(|(a, na), (b, nb)| na.cmp(nb).then_with(|| self.key(**b).cmp(&self.key(**a))))
             .map(|(id, _)| *id);
         let Some(best) = best else {
-            let mut items: Vec<Expr> = terms.into_iter().map(|(m, k)| self.monomial(&m, k)).collect();
+            let mut items: Vec<Expr> = terms
+                .into_iter()
+                .map(|(m, k)| self.monomial(&m, k))
+                .collect();
             self.sort_terms(&mut items);
             return self.sum(items);
         };
@@ -114,9 +121,11 @@ impl Ctx {
         let (k, mut factors) = match inner {
             Expr::Num(k) => (k, vec![]),
             Expr::Mul(k, f) => (k, f),
-            Expr::Add(t) if t.iter().all(Expr::is_negative) => {
-                (-num::one(), vec![Expr::Add(t.into_iter().map(Expr::neg).collect())])
-            }
+            // Pull the sign out of a sum that starts with a minus: `-c1*(c23*x - s23*y)`.
+            Expr::Add(t) if t.first().is_some_and(Expr::is_negative) => (
+                -num::one(),
+                vec![Expr::Add(t.into_iter().map(std::ops::Neg::neg).collect())],
+            ),
             other => (num::one(), vec![other]),
         };
         factors.push(atom);
@@ -137,14 +146,22 @@ impl Ctx {
             }
         }
         atoms.sort_by_key(|(id, _)| self.key(*id));
-        atoms.into_iter().map(|(id, e)| Expr::Pow(id, e)).chain(rest).collect()
+        atoms
+            .into_iter()
+            .map(|(id, e)| Expr::Pow(id, e))
+            .chain(rest)
+            .collect()
     }
 
     fn monomial(&self, m: &Monomial, k: Rat) -> Expr {
         if m.factors().is_empty() {
             return Expr::Num(k);
         }
-        let factors = m.factors().iter().map(|(id, e)| Expr::Pow(*id, *e)).collect();
+        let factors = m
+            .factors()
+            .iter()
+            .map(|(id, e)| Expr::Pow(*id, *e))
+            .collect();
         let factors = self.sort_factors(factors);
         if k.is_one() && factors.len() == 1 {
             return factors.into_iter().next().expect("one factor");
@@ -172,12 +189,15 @@ impl Ctx {
         }
     }
 
-    /// Sorts terms by the keys of their atoms, constants last.
+    /// Sorts terms by the keys of their variables' atoms, then of their parameters; constants last.
     fn sort_terms(&self, items: &mut [Expr]) {
         items.sort_by_cached_key(|e| {
             let mut keys = Vec::new();
             self.collect_keys(e, &mut keys);
-            (keys.is_empty(), keys)
+            let (params, vars): (Vec<AtomKey>, Vec<AtomKey>) = keys
+                .into_iter()
+                .partition(|k| matches!(k, AtomKey::Param(_)));
+            (vars.is_empty() && params.is_empty(), vars, params)
         });
     }
 
@@ -211,7 +231,11 @@ mod tests {
         let c: Vec<Poly> = (0..3).map(|i| ctx.cos(&Angle::joint(i))).collect();
         let s: Vec<Poly> = (0..3).map(|i| ctx.sin(&Angle::joint(i))).collect();
         let a = ctx.var(Var::Param(0));
-        let p = c[0].mul(&c[1]).mul(&a).add(&c[0].mul(&s[2])).sub(&s[1].mul(&a));
+        let p = c[0]
+            .mul(&c[1])
+            .mul(&a)
+            .add(&c[0].mul(&s[2]))
+            .sub(&s[1].mul(&a));
         let e = ctx.factor(&p);
         let env = |v: Var| match v {
             Var::Joint(i) => 0.3 + i as f64,

@@ -48,7 +48,9 @@ pub fn parse_decimal(text: &str) -> Option<Rat> {
     if int_part.is_empty() && frac_part.is_empty() {
         return None;
     }
-    if !int_part.bytes().all(|b| b.is_ascii_digit()) || !frac_part.bytes().all(|b| b.is_ascii_digit()) {
+    if !int_part.bytes().all(|b| b.is_ascii_digit())
+        || !frac_part.bytes().all(|b| b.is_ascii_digit())
+    {
         return None;
     }
     let digits = format!("{int_part}{frac_part}");
@@ -93,7 +95,11 @@ pub fn to_f64(r: &Rat) -> f64 {
         n.div_floor(&(d * num_traits::pow(ten, (-shift) as usize)))
     };
     let text = format!("{}{}e{}", if negative { "-" } else { "" }, scaled, -shift);
-    text.parse().unwrap_or(if negative { f64::NEG_INFINITY } else { f64::INFINITY })
+    text.parse().unwrap_or(if negative {
+        f64::NEG_INFINITY
+    } else {
+        f64::INFINITY
+    })
 }
 
 /// Whether `r` is an integer.
@@ -126,7 +132,8 @@ impl fmt::Display for Decimal<'_> {
             return write!(f, "{}/{}", r.numer(), r.denom());
         }
         let places = a.max(b);
-        let scaled = (r * Rat::from_integer(num_traits::pow(BigInt::from(10), places))).to_integer();
+        let scaled =
+            (r * Rat::from_integer(num_traits::pow(BigInt::from(10), places))).to_integer();
         let negative = scaled.is_negative();
         let digits = scaled.abs().to_string();
         let digits = if digits.len() <= places {
@@ -169,7 +176,15 @@ mod tests {
 
     #[test]
     fn conversion_is_correctly_rounded() {
-        for text in ["0.1", "0.4318", "0.15005", "1e-9", "123456789.123456789", "1e300", "-2.5e-310"] {
+        for text in [
+            "0.1",
+            "0.4318",
+            "0.15005",
+            "1e-9",
+            "123456789.123456789",
+            "1e300",
+            "-2.5e-310",
+        ] {
             let r = parse_decimal(text).unwrap();
             assert_eq!(to_f64(&r), text.parse::<f64>().unwrap(), "{text}");
         }

@@ -204,7 +204,7 @@ impl Poly {
     }
 
     /// The number of terms.
-    pub fn len(&self) -> usize {
+    pub fn term_count(&self) -> usize {
         self.terms.len()
     }
 
@@ -382,7 +382,11 @@ impl Ctx {
         if x.is_zero() {
             return Poly::one();
         }
-        let x = if x.leads_negative() { x.neg() } else { x.clone() };
+        let x = if x.leads_negative() {
+            x.neg()
+        } else {
+            x.clone()
+        };
         Poly::atom(self.intern(Atom::Cos(x)))
     }
 
@@ -482,7 +486,9 @@ mod tests {
         let c12 = ctx.cos(&q12);
         let half_pi = Angle::pi(num::ratio(1, 2));
         let zero = Poly::zero();
-        let out = ctx.subst(&c12, Var::Joint(1), &zero, Some(&half_pi)).unwrap();
+        let out = ctx
+            .subst(&c12, Var::Joint(1), &zero, Some(&half_pi))
+            .unwrap();
         let s1 = ctx.sin(&Angle::joint(0));
         assert_eq!(out, s1.neg());
         assert!(ctx.subst(&c12, Var::Joint(1), &zero, None).is_none());

@@ -16,8 +16,8 @@
 //! identity, so the value never changes (property-tested against the raw product).
 
 use super::angle::Angle;
-use super::poly::{Atom, AtomId, Ctx, Identity, Monomial, Poly};
 use super::num::Rat;
+use super::poly::{Atom, AtomId, Ctx, Identity, Monomial, Poly};
 use std::collections::BTreeSet;
 
 /// Which pair of factors a candidate rewrite starts from.
@@ -27,7 +27,9 @@ enum Pair {
     SinSin,
     SinCos,
     /// `c_a²` against `s_a²`, or `s_a²` against `c_a²`.
-    Square { sin: bool },
+    Square {
+        sin: bool,
+    },
 }
 
 impl Ctx {
@@ -91,31 +93,57 @@ impl Ctx {
                     Atom::Sin(a) => (true, a.clone()),
                     Atom::Sym(_) => unreachable!("filtered above"),
                 };
-                let other = if sin { Atom::Cos(angle.clone()) } else { Atom::Sin(angle.clone()) };
+                let other = if sin {
+                    Atom::Cos(angle.clone())
+                } else {
+                    Atom::Sin(angle.clone())
+                };
                 if let Some(ob) = self.lookup(&other) {
                     let rest = m.div_atom(fa, 2).expect("exponent checked");
                     let partner = rest.mul_atom(ob, 2);
-                    if let Some(r) =
-                        self.try_pair(p, used, &partner, k, &rest, Pair::Square { sin }, &angle, &angle)
-                    {
+                    if let Some(r) = self.try_pair(
+                        p,
+                        used,
+                        &partner,
+                        k,
+                        &rest,
+                        Pair::Square { sin },
+                        &angle,
+                        &angle,
+                    ) {
                         return Some((partner, r));
                     }
                 }
             }
             for &(fb, _) in &trig[i + 1..] {
                 let (a_atom, b_atom) = (self.atom(fa).clone(), self.atom(fb).clone());
-                let rest = m.div_atom(fa, 1).and_then(|r| r.div_atom(fb, 1)).expect("factors of m");
+                let rest = m
+                    .div_atom(fa, 1)
+                    .and_then(|r| r.div_atom(fb, 1))
+                    .expect("factors of m");
                 let (pair, a, b, pa, pb) = match (&a_atom, &b_atom) {
-                    (Atom::Cos(a), Atom::Cos(b)) => {
-                        (Pair::CosCos, a, b, Atom::Sin(a.clone()), Atom::Sin(b.clone()))
-                    }
-                    (Atom::Sin(a), Atom::Sin(b)) => {
-                        (Pair::SinSin, a, b, Atom::Cos(a.clone()), Atom::Cos(b.clone()))
-                    }
+                    (Atom::Cos(a), Atom::Cos(b)) => (
+                        Pair::CosCos,
+                        a,
+                        b,
+                        Atom::Sin(a.clone()),
+                        Atom::Sin(b.clone()),
+                    ),
+                    (Atom::Sin(a), Atom::Sin(b)) => (
+                        Pair::SinSin,
+                        a,
+                        b,
+                        Atom::Cos(a.clone()),
+                        Atom::Cos(b.clone()),
+                    ),
                     // Orient so that `a` is the sine's angle: s_a c_b.
-                    (Atom::Sin(a), Atom::Cos(b)) | (Atom::Cos(b), Atom::Sin(a)) => {
-                        (Pair::SinCos, a, b, Atom::Cos(a.clone()), Atom::Sin(b.clone()))
-                    }
+                    (Atom::Sin(a), Atom::Cos(b)) | (Atom::Cos(b), Atom::Sin(a)) => (
+                        Pair::SinCos,
+                        a,
+                        b,
+                        Atom::Cos(a.clone()),
+                        Atom::Sin(b.clone()),
+                    ),
                     _ => continue,
                 };
                 let (Some(ia), Some(ib)) = (self.lookup(&pa), self.lookup(&pb)) else {
@@ -210,7 +238,9 @@ mod tests {
     }
 
     fn sum(ctx: &mut Ctx, idx: &[usize]) -> (Poly, Poly) {
-        let a = idx.iter().fold(Angle::zero(), |acc, i| acc.add(&Angle::joint(*i)));
+        let a = idx
+            .iter()
+            .fold(Angle::zero(), |acc, i| acc.add(&Angle::joint(*i)));
         (ctx.cos(&a), ctx.sin(&a))
     }
 
@@ -250,7 +280,10 @@ mod tests {
         let pyth = a.mul(&s1.mul(&s1)).add(&a.mul(&c1.mul(&c1)));
         assert_eq!(ctx.simplify(&pyth), a);
         let double = c1.mul(&c1).sub(&s1.mul(&s1));
-        assert_eq!(ctx.simplify(&double), ctx.cos(&Angle::joint(0).scale(&num::int(2))));
+        assert_eq!(
+            ctx.simplify(&double),
+            ctx.cos(&Angle::joint(0).scale(&num::int(2)))
+        );
         // a2 (c1 c2 - s1 s2) + a1 c1 keeps a1 c1 and merges the rest
         let (c12, _) = sum(&mut ctx, &[0, 1]);
         let e = a.mul(&c1.mul(&c2)).sub(&a.mul(&s1.mul(&s2))).add(&c1);

@@ -1,0 +1,5 @@
+//! Emitters: what dhgen writes from a derived model. They know nothing of parsing.
+
+pub mod names;
+pub mod rust;
+pub mod text;

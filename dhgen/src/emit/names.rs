@@ -1,0 +1,218 @@
+//! The notation of atoms, shared by every emitter.
+//!
+//! | atom                        | written   | Rust identifier |
+//! |-----------------------------|-----------|-----------------|
+//! | cos(q1)                     | `c1`      | `c1`            |
+//! | sin(q1 + q2 + q4)           | `s124`    | `s124`          |
+//! | cos(q1 - q2)                | `c(1-2)`  | `c1m2`          |
+//! | cos(q1 + q10)               | `c(1+10)` | `c1_10`         |
+//! | anything else, e.g. cos(q2 + 0.1), cos(2 q1), cos(alpha) | `cos(q2 + 0.1)` | `c_1`, `s_1`, ... numbered |
+//!
+//! Parameters keep their names; prismatic joint variables are written with the joint's name
+//! (`q3`).
+
+use crate::robot::Robot;
+use crate::sym::num::{self, Decimal};
+use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Identity, Var};
+use num_traits::{One, Signed};
+
+/// How an angle of unit joint coefficients is named: `Some((written, ident))`.
+fn unit_angle(a: &Angle) -> Option<(String, String)> {
+    let joints = a.unit_joint_combination()?;
+    let wide = joints.iter().any(|(i, _)| *i >= 9);
+    let simple = !wide && joints.iter().all(|(_, plus)| *plus);
+    let mut written = String::new();
+    let mut ident = String::new();
+    for (n, (i, plus)) in joints.iter().enumerate() {
+        let idx = (i + 1).to_string();
+        if n > 0 {
+            if !simple {
+                written.push(if *plus { '+' } else { '-' });
+            }
+            if wide {
+                ident.push('_');
+            }
+        }
+        if !plus {
+            ident.push('m');
+        }
+        written.push_str(&idx);
+        ident.push_str(&idx);
+    }
+    if simple {
+        Some((written, ident))
+    } else {
+        Some((format!("({written})"), ident))
+    }
+}
+
+/// Writes a variable.
+pub fn var_name(robot: &Robot, v: Var) -> String {
+    match v {
+        Var::Joint(i) => robot
+            .joints
+            .get(i)
+            .map_or_else(|| format!("q{}", i + 1), |j| j.name.clone()),
+        Var::Param(k) => robot
+            .params
+            .get(k)
+            .map_or_else(|| format!("p{k}"), |p| p.name.clone()),
+    }
+}
+
+/// Writes an angle in full: `q1 + q2 - pi/2`, `2*q1`, `alpha + 0.1`.
+pub fn angle_text(robot: &Robot, a: &Angle) -> String {
+    if a.is_zero() {
+        return "0".into();
+    }
+    let mut out = String::new();
+    for (n, (t, k)) in a.terms().iter().enumerate() {
+        let negative = k.is_negative();
+        let mag = k.abs();
+        if n == 0 {
+            if negative {
+                out.push('-');
+            }
+        } else {
+            out.push_str(if negative { " - " } else { " + " });
+        }
+        match t {
+            AngleTerm::One => out.push_str(&Decimal(&mag).to_string()),
+            AngleTerm::Var(v) => {
+                if !mag.is_one() {
+                    out.push_str(&format!("{}*", Decimal(&mag)));
+                }
+                out.push_str(&var_name(robot, *v));
+            }
+            AngleTerm::Pi => {
+                let (n, d) = (mag.numer(), mag.denom());
+                if !n.is_one() {
+                    out.push_str(&format!("{n}*"));
+                }
+                out.push_str("pi");
+                if !d.is_one() {
+                    out.push_str(&format!("/{d}"));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Writes `cos` (`f = 'c'`) or `sin` (`f = 's'`) of an angle: `c124`, `s(1-2)`, `cos(q2 + 0.1)`.
+pub fn trig_text(robot: &Robot, f: char, a: &Angle) -> String {
+    match unit_angle(a) {
+        Some((w, _)) => format!("{f}{w}"),
+        None => format!(
+            "{}({})",
+            if f == 'c' { "cos" } else { "sin" },
+            angle_text(robot, a)
+        ),
+    }
+}
+
+/// Writes an atom: `a1`, `q3`, `c124`, `c(1-2)`, `cos(q2 + 0.1)`.
+pub fn atom_text(robot: &Robot, ctx: &Ctx, id: AtomId) -> String {
+    match ctx.atom(id) {
+        Atom::Sym(v) => var_name(robot, *v),
+        Atom::Cos(a) => trig_text(robot, 'c', a),
+        Atom::Sin(a) => trig_text(robot, 's', a),
+    }
+}
+
+/// Writes an identity the simplifier applied: `c1·c2 - s1·s2 = c12`.
+pub fn identity_text(robot: &Robot, identity: &Identity) -> String {
+    let t = |f: char, a: &Angle| trig_text(robot, f, a);
+    // The result angle as the engine stores it: leading sign positive.
+    let result = |f: char, c: &Angle| {
+        if c.leads_negative() {
+            let flipped = c.neg();
+            if f == 'c' {
+                t('c', &flipped)
+            } else {
+                format!("-{}", t('s', &flipped))
+            }
+        } else {
+            t(f, c)
+        }
+    };
+    match identity {
+        Identity::Cos(a, b, c) => {
+            let op = if *c == a.add(b) { '-' } else { '+' };
+            format!(
+                "{}·{} {op} {}·{} = {}",
+                t('c', a),
+                t('c', b),
+                t('s', a),
+                t('s', b),
+                result('c', c)
+            )
+        }
+        Identity::Sin(a, b, c) => {
+            let op = if *c == a.add(b) { '+' } else { '-' };
+            format!(
+                "{}·{} {op} {}·{} = {}",
+                t('s', a),
+                t('c', b),
+                t('c', a),
+                t('s', b),
+                result('s', c)
+            )
+        }
+        Identity::Pythagoras(a) => format!("{}² + {}² = 1", t('s', a), t('c', a)),
+    }
+}
+
+/// The Rust identifier of a trigonometric atom of unit joint coefficients (`c124`, `s1m2`);
+/// `None` for other atoms, which emitters number.
+pub fn trig_ident(ctx: &Ctx, id: AtomId) -> Option<String> {
+    match ctx.atom(id) {
+        Atom::Cos(a) => unit_angle(a).map(|(_, i)| format!("c{i}")),
+        Atom::Sin(a) => unit_angle(a).map(|(_, i)| format!("s{i}")),
+        Atom::Sym(_) => None,
+    }
+}
+
+/// The definitions of the trigonometric atoms used, as `c12 = cos(q1 + q2)` lines.
+pub fn legend(robot: &Robot, ctx: &Ctx, ids: &[AtomId]) -> Vec<String> {
+    let mut ids: Vec<AtomId> = ids
+        .iter()
+        .copied()
+        .filter(|id| !matches!(ctx.atom(*id), Atom::Sym(_)))
+        .collect();
+    ids.sort_by_key(|id| ctx.key(*id));
+    ids.dedup();
+    ids.iter()
+        .filter_map(|id| {
+            let written = atom_text(robot, ctx, *id);
+            let (f, a) = match ctx.atom(*id) {
+                Atom::Cos(a) => ("cos", a),
+                Atom::Sin(a) => ("sin", a),
+                Atom::Sym(_) => return None,
+            };
+            let full = format!("{f}({})", angle_text(robot, a));
+            (written != full).then(|| format!("{written} = {full}"))
+        })
+        .collect()
+}
+
+/// A rational written for people: `0.4318`, `1/3`.
+pub fn number_text(k: &num::Rat) -> String {
+    Decimal(k).to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seed_notation() {
+        let a = Angle::joint(0).add(&Angle::joint(1)).add(&Angle::joint(3));
+        assert_eq!(unit_angle(&a), Some(("124".into(), "124".into())));
+        let d = Angle::joint(0).sub(&Angle::joint(1));
+        assert_eq!(unit_angle(&d), Some(("(1-2)".into(), "1m2".into())));
+        let w = Angle::joint(0).add(&Angle::joint(9));
+        assert_eq!(unit_angle(&w), Some(("(1+10)".into(), "1_10".into())));
+        assert_eq!(unit_angle(&Angle::joint(0).scale(&num::int(2))), None);
+    }
+}

@@ -1,0 +1,650 @@
+//! Specialized Rust: one module per robot, with no dependency on dhgen and no allocation.
+//!
+//! Every entry is built from the simplified, factored expressions; equal subtrees across the
+//! twelve entries (and, in `fk_all`, across frames) are hash-consed into one DAG, and every node
+//! used twice becomes a `let`. Each distinct angle gets one `sin_cos` (or one `cos`/`sin` when
+//! only one of them is needed).
+
+use super::names;
+use crate::kinematics::{Kinematics, Transform};
+use crate::sym::{Angle, AngleTerm, Atom, AtomId, Expr, Var, num};
+use num_traits::{One, Signed};
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::{BTreeMap, HashMap};
+
+/// The version written in `@generated` headers.
+const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+enum Node {
+    /// A non-negative constant (its bits).
+    Num(u64),
+    Atom(AtomId),
+    Add(Vec<usize>),
+    Mul(Vec<usize>),
+    Neg(usize),
+}
+
+/// A hash-consed DAG of the expressions of one function.
+#[derive(Default)]
+struct Dag {
+    nodes: Vec<Node>,
+    index: HashMap<Node, usize>,
+}
+
+impl Dag {
+    fn add(&mut self, n: Node) -> usize {
+        if let Some(&i) = self.index.get(&n) {
+            return i;
+        }
+        self.nodes.push(n.clone());
+        self.index.insert(n, self.nodes.len() - 1);
+        self.nodes.len() - 1
+    }
+
+    fn num(&mut self, x: f64) -> usize {
+        if x < 0.0 {
+            let inner = self.num(-x);
+            return self.add(Node::Neg(inner));
+        }
+        self.add(Node::Num(x.to_bits()))
+    }
+
+    fn expr(&mut self, e: &Expr) -> usize {
+        match e {
+            Expr::Num(k) => self.num(num::to_f64(k)),
+            Expr::Pow(id, n) => {
+                let a = self.add(Node::Atom(*id));
+                if *n == 1 {
+                    a
+                } else {
+                    self.add(Node::Mul(vec![a; *n as usize]))
+                }
+            }
+            Expr::Mul(k, factors) => {
+                let mut ids = Vec::with_capacity(factors.len() + 1);
+                let mag = k.abs();
+                if !mag.is_one() {
+                    ids.push(self.num(num::to_f64(&mag)));
+                }
+                for f in factors {
+                    match f {
+                        Expr::Pow(id, n) => {
+                            let a = self.add(Node::Atom(*id));
+                            ids.extend(std::iter::repeat_n(a, *n as usize));
+                        }
+                        other => ids.push(self.expr(other)),
+                    }
+                }
+                let m = if ids.len() == 1 {
+                    ids[0]
+                } else {
+                    self.add(Node::Mul(ids))
+                };
+                if k.is_negative() {
+                    self.add(Node::Neg(m))
+                } else {
+                    m
+                }
+            }
+            Expr::Add(terms) => {
+                let ids = terms.iter().map(|t| self.expr(t)).collect();
+                self.add(Node::Add(ids))
+            }
+        }
+    }
+}
+
+/// Names and statements of one function body.
+struct Body<'a> {
+    kin: &'a Kinematics,
+    dag: Dag,
+    uses: Vec<usize>,
+    bound: HashMap<usize, Ident>,
+    stmts: Vec<TokenStream>,
+    temps: usize,
+    trig: &'a BTreeMap<AtomId, Ident>,
+}
+
+impl Body<'_> {
+    fn count_uses(&mut self, roots: &[usize]) {
+        self.uses = vec![0; self.dag.nodes.len()];
+        let mut seen = vec![false; self.dag.nodes.len()];
+        let mut stack: Vec<usize> = roots.to_vec();
+        for &r in roots {
+            self.uses[r] += 1;
+        }
+        while let Some(n) = stack.pop() {
+            if seen[n] {
+                continue;
+            }
+            seen[n] = true;
+            let children: Vec<usize> = match &self.dag.nodes[n] {
+                Node::Add(c) | Node::Mul(c) => c.clone(),
+                Node::Neg(c) => vec![*c],
+                _ => vec![],
+            };
+            for c in children {
+                self.uses[c] += 1;
+                stack.push(c);
+            }
+        }
+    }
+
+    /// The tokens of node `n`, binding shared subexpressions to `let`s first.
+    fn tokens(&mut self, n: usize) -> TokenStream {
+        if let Some(id) = self.bound.get(&n) {
+            return quote!(#id);
+        }
+        let node = self.dag.nodes[n].clone();
+        let ts = match node {
+            Node::Num(bits) => float(f64::from_bits(bits)),
+            Node::Atom(id) => self.atom(id),
+            Node::Neg(c) => {
+                let inner = self.tokens(c);
+                if matches!(self.dag.nodes[c], Node::Add(_)) && !self.bound.contains_key(&c) {
+                    quote!(-(#inner))
+                } else {
+                    quote!(-#inner)
+                }
+            }
+            Node::Mul(factors) => {
+                let parts: Vec<TokenStream> = factors
+                    .iter()
+                    .map(|&f| {
+                        let t = self.tokens(f);
+                        let needs_parens = !self.bound.contains_key(&f)
+                            && matches!(self.dag.nodes[f], Node::Add(_) | Node::Neg(_));
+                        if needs_parens { quote!((#t)) } else { t }
+                    })
+                    .collect();
+                join(&parts, quote!(*))
+            }
+            Node::Add(terms) => {
+                let mut out = TokenStream::new();
+                for (k, &t) in terms.iter().enumerate() {
+                    let negated = match self.dag.nodes[t] {
+                        Node::Neg(inner) if !self.bound.contains_key(&t) => Some(inner),
+                        _ => None,
+                    };
+                    match (k, negated) {
+                        (0, _) => out.extend(self.tokens(t)),
+                        (_, Some(inner)) => {
+                            let x = self.tokens(inner);
+                            let x = if matches!(self.dag.nodes[inner], Node::Add(_))
+                                && !self.bound.contains_key(&inner)
+                            {
+                                quote!((#x))
+                            } else {
+                                x
+                            };
+                            out.extend(quote!(- #x));
+                        }
+                        _ => {
+                            let x = self.tokens(t);
+                            out.extend(quote!(+ #x));
+                        }
+                    }
+                }
+                out
+            }
+        };
+        let shared = self.uses[n] >= 2 && matches!(self.dag.nodes[n], Node::Add(_) | Node::Mul(_));
+        if shared {
+            let id = format_ident!("t{}", self.temps);
+            self.temps += 1;
+            self.stmts.push(quote!(let #id = #ts;));
+            self.bound.insert(n, id.clone());
+            return quote!(#id);
+        }
+        ts
+    }
+
+    fn atom(&self, id: AtomId) -> TokenStream {
+        match self.kin.ctx.atom(id) {
+            Atom::Sym(Var::Joint(i)) => {
+                let q = format_ident!("q{}", i + 1);
+                quote!(#q)
+            }
+            Atom::Sym(Var::Param(k)) => {
+                let p = format_ident!("{}", self.kin.robot.params[*k].name);
+                quote!(p.#p)
+            }
+            Atom::Cos(a) | Atom::Sin(a) if a.is_constant() => {
+                let x = a.eval(&|_| 0.0);
+                let v = if matches!(self.kin.ctx.atom(id), Atom::Cos(_)) {
+                    x.cos()
+                } else {
+                    x.sin()
+                };
+                if v < 0.0 {
+                    let f = float(-v);
+                    quote!((-#f))
+                } else {
+                    float(v)
+                }
+            }
+            _ => {
+                let name = &self.trig[&id];
+                quote!(#name)
+            }
+        }
+    }
+}
+
+fn join(parts: &[TokenStream], sep: TokenStream) -> TokenStream {
+    let mut out = TokenStream::new();
+    for (i, p) in parts.iter().enumerate() {
+        if i > 0 {
+            out.extend(sep.clone());
+        }
+        out.extend(p.clone());
+    }
+    out
+}
+
+/// A float literal: shortest round-trip digits, always with a `.` or an exponent.
+fn float(x: f64) -> TokenStream {
+    let text = if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:?}")
+    };
+    let lit = syn::LitFloat::new(&text, Span::call_site());
+    quote!(#lit)
+}
+
+/// The tokens of an angle: `q1 + q2`, `q2 + 0.1`, `2.0 * q1 - p.beta`.
+fn angle_tokens(kin: &Kinematics, a: &Angle) -> TokenStream {
+    let mut out = TokenStream::new();
+    let mut constant = 0.0;
+    let mut first = true;
+    for (t, k) in a.terms() {
+        let var = match t {
+            AngleTerm::Var(Var::Joint(i)) => {
+                let q = format_ident!("q{}", i + 1);
+                quote!(#q)
+            }
+            AngleTerm::Var(Var::Param(p)) => {
+                let p = format_ident!("{}", kin.robot.params[*p].name);
+                quote!(p.#p)
+            }
+            AngleTerm::One => {
+                constant += num::to_f64(k);
+                continue;
+            }
+            AngleTerm::Pi => {
+                constant += num::to_f64(k) * std::f64::consts::PI;
+                continue;
+            }
+        };
+        let mag = k.abs();
+        let term = if mag.is_one() {
+            var
+        } else {
+            let c = float(num::to_f64(&mag));
+            quote!(#c * #var)
+        };
+        match (first, k.is_negative()) {
+            (true, false) => out.extend(term),
+            (true, true) => out.extend(quote!(-#term)),
+            (false, false) => out.extend(quote!(+ #term)),
+            (false, true) => out.extend(quote!(- #term)),
+        }
+        first = false;
+    }
+    if constant != 0.0 {
+        let c = float(constant.abs());
+        if constant < 0.0 {
+            out.extend(quote!(- #c))
+        } else {
+            out.extend(quote!(+ #c))
+        }
+    }
+    out
+}
+
+/// Statements that define every trigonometric atom used in `roots`, and their identifiers.
+fn trig_setup(
+    kin: &Kinematics,
+    dag: &Dag,
+    roots: &[usize],
+) -> (Vec<TokenStream>, BTreeMap<AtomId, Ident>) {
+    let ctx = &kin.ctx;
+    // Atoms reachable from the roots.
+    let mut used = vec![false; dag.nodes.len()];
+    let mut stack = roots.to_vec();
+    let mut atoms = Vec::new();
+    while let Some(n) = stack.pop() {
+        if std::mem::replace(&mut used[n], true) {
+            continue;
+        }
+        match &dag.nodes[n] {
+            Node::Atom(id) => atoms.push(*id),
+            Node::Add(c) | Node::Mul(c) => stack.extend(c),
+            Node::Neg(c) => stack.push(*c),
+            Node::Num(_) => {}
+        }
+    }
+    // Group by angle: one sin_cos per angle.
+    let mut angles: BTreeMap<Angle, (Option<AtomId>, Option<AtomId>)> = BTreeMap::new();
+    for id in atoms {
+        match ctx.atom(id) {
+            Atom::Cos(a) if !a.is_constant() => angles.entry(a.clone()).or_default().0 = Some(id),
+            Atom::Sin(a) if !a.is_constant() => angles.entry(a.clone()).or_default().1 = Some(id),
+            _ => {}
+        }
+    }
+    let mut names = BTreeMap::new();
+    let mut stmts = Vec::new();
+    let mut generic = 0usize;
+    for (angle, (c, s)) in &angles {
+        let (cname, sname) = match names::trig_ident(ctx, c.or(*s).expect("one of them")) {
+            Some(n) => {
+                let base = n[1..].to_string();
+                (format_ident!("c{}", base), format_ident!("s{}", base))
+            }
+            None => {
+                generic += 1;
+                (
+                    format_ident!("c_{}", generic),
+                    format_ident!("s_{}", generic),
+                )
+            }
+        };
+        let x = angle_tokens(kin, angle);
+        let x = if angle.terms().len() == 1 && angle.terms()[0].1.is_one() {
+            x
+        } else {
+            quote!((#x))
+        };
+        match (c, s) {
+            (Some(_), Some(_)) => stmts.push(quote!(let (#sname, #cname) = #x.sin_cos();)),
+            (Some(_), None) => stmts.push(quote!(let #cname = #x.cos();)),
+            (None, Some(_)) => stmts.push(quote!(let #sname = #x.sin();)),
+            (None, None) => {}
+        }
+        if let Some(c) = c {
+            names.insert(*c, cname);
+        }
+        if let Some(s) = s {
+            names.insert(*s, sname);
+        }
+    }
+    (stmts, names)
+}
+
+/// The body of a function returning the given transforms: statements and one matrix
+/// expression per transform.
+fn body(kin: &Kinematics, transforms: &[&Transform]) -> (TokenStream, Vec<TokenStream>, Vec<bool>) {
+    let mut dag = Dag::default();
+    let roots: Vec<Vec<usize>> = transforms
+        .iter()
+        .map(|t| t.entries().map(|p| dag.expr(&kin.ctx.factor(p))).collect())
+        .collect();
+    let flat: Vec<usize> = roots.iter().flatten().copied().collect();
+    let (trig_stmts, trig) = trig_setup(kin, &dag, &flat);
+    let mut b = Body {
+        kin,
+        dag,
+        uses: vec![],
+        bound: HashMap::new(),
+        stmts: vec![],
+        temps: 0,
+        trig: &trig,
+    };
+    b.count_uses(&flat);
+    let matrices: Vec<TokenStream> = roots
+        .iter()
+        .map(|r| {
+            let e: Vec<TokenStream> = r.iter().map(|&n| b.tokens(n)).collect();
+            let (r0, r1, r2) = (&e[0..4], &e[4..8], &e[8..12]);
+            quote!([[#(#r0),*], [#(#r1),*], [#(#r2),*], [0.0, 0.0, 0.0, 1.0]])
+        })
+        .collect();
+    // Which variables the body reads.
+    let mut vars = Vec::new();
+    for t in transforms {
+        for p in t.entries() {
+            kin.ctx.vars_of(&kin.ctx.factor(p), &mut vars);
+        }
+    }
+    let used: Vec<bool> = (0..kin.dof())
+        .map(|i| vars.contains(&Var::Joint(i)))
+        .collect();
+    let uses_params = vars.iter().any(|v| matches!(v, Var::Param(_)));
+    let stmts = b.stmts;
+    let mut used_flags = used;
+    used_flags.push(uses_params);
+    (quote!(#(#trig_stmts)* #(#stmts)*), matrices, used_flags)
+}
+
+/// `let [q1, _, q3] = *q;`, with `_` for joints the body does not read.
+fn destructure(dof: usize, used: &[bool]) -> TokenStream {
+    let pats: Vec<TokenStream> = (0..dof)
+        .map(|i| {
+            if used[i] {
+                let q = format_ident!("q{}", i + 1);
+                quote!(#q)
+            } else {
+                quote!(_)
+            }
+        })
+        .collect();
+    if used[..dof].iter().any(|u| *u) {
+        quote!(let [#(#pats),*] = *q;)
+    } else {
+        quote!(let _ = q;)
+    }
+}
+
+/// Removes control characters from user text placed in `//` comments.
+fn comment_text(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect()
+}
+
+/// The source file name of the robot (no directories, so output does not depend on where the
+/// command ran).
+fn file_name(path: &str) -> String {
+    std::path::Path::new(path)
+        .file_name()
+        .map_or_else(|| path.to_string(), |f| f.to_string_lossy().into_owned())
+}
+
+/// Generates the module of one robot: formatted Rust source.
+pub fn module(kin: &Kinematics) -> String {
+    let robot = &kin.robot;
+    let dof = kin.dof();
+    let n_params = robot.params.len();
+    let title = &robot.title;
+    let joint_names = robot.joints.iter().map(|j| j.name.as_str());
+    let fields: Vec<Ident> = robot
+        .params
+        .iter()
+        .map(|p| format_ident!("{}", p.name))
+        .collect();
+    let defaults: Vec<TokenStream> = robot
+        .params
+        .iter()
+        .map(|p| {
+            if p.default < 0.0 {
+                let f = float(-p.default);
+                quote!(-#f)
+            } else {
+                float(p.default)
+            }
+        })
+        .collect();
+    let field_docs: Vec<String> = robot
+        .params
+        .iter()
+        .map(|p| format!(" `{}` (default {}).", p.name, p.default))
+        .collect();
+    let param_names = robot.params.iter().map(|p| p.name.as_str());
+    let idx: Vec<proc_macro2::Literal> = (0..n_params)
+        .map(proc_macro2::Literal::usize_unsuffixed)
+        .collect();
+    let n_params_lit = proc_macro2::Literal::usize_unsuffixed(n_params);
+    let dof_lit = proc_macro2::Literal::usize_unsuffixed(dof);
+    let v = if n_params == 0 {
+        format_ident!("_v")
+    } else {
+        format_ident!("v")
+    };
+
+    let end = kin.end();
+    let (fk_stmts, fk_mats, fk_used) = body(kin, &[end]);
+    let fk_mat = &fk_mats[0];
+    let fk_q = destructure(dof, &fk_used);
+    let fk_p = if fk_used[dof] {
+        format_ident!("p")
+    } else {
+        format_ident!("_p")
+    };
+
+    let all: Vec<&Transform> = kin.frames.iter().collect();
+    let (all_stmts, all_mats, all_used) = body(kin, &all);
+    let all_q = destructure(dof, &all_used);
+    let all_p = if all_used[dof] {
+        format_ident!("p")
+    } else {
+        format_ident!("_p")
+    };
+
+    let convention = robot.convention.name();
+    let doc_module = format!(" {title}: {convention} DH convention, {dof} joints.");
+    let doc_fk = format!(
+        " `T0{dof}`: the pose of link frame {dof} in the base frame 0, at the default parameters."
+    );
+    let doc_fk_with = format!(" `T0{dof}` with the given parameters.");
+    let doc_all = format!(" `T01`, `T02`, ..., `T0{dof}`: every link frame in the base frame.");
+
+    let tokens = quote! {
+        #[doc = #doc_module]
+        pub const TITLE: &str = #title;
+        /// The number of joints.
+        pub const DOF: usize = #dof_lit;
+        /// The names of the joint variables, base to tip.
+        pub const JOINTS: [&str; DOF] = [#(#joint_names),*];
+
+        /// The symbolic parameters of the robot file; `Default` gives the file's values.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[allow(non_snake_case)]
+        pub struct Params {
+            #(#[doc = #field_docs] pub #fields: f64,)*
+        }
+
+        impl Params {
+            /// The robot file's values.
+            pub const DEFAULT: Self = Self { #(#fields: #defaults),* };
+            /// The parameter names, in the order of [`Params::to_array`].
+            pub const NAMES: [&'static str; #n_params_lit] = [#(#param_names),*];
+
+            /// The parameters from their values, in the order of [`Params::NAMES`].
+            pub const fn from_array(#v: [f64; #n_params_lit]) -> Self {
+                Self { #(#fields: #v[#idx]),* }
+            }
+
+            /// The values, in the order of [`Params::NAMES`].
+            pub const fn to_array(&self) -> [f64; #n_params_lit] {
+                [#(self.#fields),*]
+            }
+        }
+
+        impl Default for Params {
+            fn default() -> Self {
+                Self::DEFAULT
+            }
+        }
+
+        #[doc = #doc_fk]
+        ///
+        /// Row-major homogeneous matrix; `q` holds the joint variables (radians for revolute joints).
+        #[inline]
+        pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+            fk_with(q, &Params::DEFAULT)
+        }
+
+        #[doc = #doc_fk_with]
+        #[inline]
+        #[allow(clippy::approx_constant)]
+        pub fn fk_with(q: &[f64; DOF], #fk_p: &Params) -> [[f64; 4]; 4] {
+            #fk_q
+            #fk_stmts
+            #fk_mat
+        }
+
+        #[doc = #doc_all]
+        #[allow(clippy::approx_constant)]
+        pub fn fk_all(q: &[f64; DOF], #all_p: &Params) -> [[[f64; 4]; 4]; DOF] {
+            #all_q
+            #all_stmts
+            [#(#all_mats),*]
+        }
+    };
+    let file: syn::File = syn::parse2(tokens).expect("generated tokens parse as a file");
+    let header = format!(
+        "// @generated by dhgen {VERSION} from {}: do not edit; run `dhgen generate`.\n// {}\n\n",
+        comment_text(&file_name(&robot.path)),
+        comment_text(doc_module.trim())
+    );
+    header + &prettyplease::unparse(&file)
+}
+
+/// The `lib.rs` of a crate of generated modules: `pub mod` for each, and a table of entry points
+/// for generic callers (tests, benchmarks).
+pub fn index(kins: &[&Kinematics]) -> String {
+    let mut sorted: Vec<&&Kinematics> = kins.iter().collect();
+    sorted.sort_by(|a, b| a.robot.name.cmp(&b.robot.name));
+    let mods: Vec<Ident> = sorted
+        .iter()
+        .map(|k| format_ident!("{}", k.robot.name))
+        .collect();
+    let names: Vec<&str> = sorted.iter().map(|k| k.robot.name.as_str()).collect();
+    let tokens = quote! {
+        #(pub mod #mods;)*
+
+        /// A module's `fk_with` over slices (joint values, parameter values); `None` when a
+        /// slice has the wrong length.
+        pub type FkFn = fn(&[f64], &[f64]) -> Option<[[f64; 4]; 4]>;
+        /// A module's `fk_all` over slices; `None` when a slice has the wrong length.
+        pub type FkAllFn = fn(&[f64], &[f64]) -> Option<Vec<[[f64; 4]; 4]>>;
+
+        /// The entry points of one generated module, with slices for arguments.
+        #[derive(Clone, Copy, Debug)]
+        pub struct Robot {
+            /// The module name.
+            pub name: &'static str,
+            /// The number of joints.
+            pub dof: usize,
+            /// The parameter names.
+            pub params: &'static [&'static str],
+            /// The default parameter values.
+            pub defaults: fn() -> Vec<f64>,
+            /// `fk_with`.
+            pub fk: FkFn,
+            /// `fk_all`.
+            pub fk_all: FkAllFn,
+        }
+
+        /// Every generated module, by name.
+        pub static ROBOTS: &[Robot] = &[
+            #(Robot {
+                name: #names,
+                dof: #mods::DOF,
+                params: &#mods::Params::NAMES,
+                defaults: || #mods::Params::DEFAULT.to_array().to_vec(),
+                fk: |q, p| Some(#mods::fk_with(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?))),
+                fk_all: |q, p| Some(#mods::fk_all(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).to_vec()),
+            },)*
+        ];
+    };
+    let file: syn::File = syn::parse2(tokens).expect("generated tokens parse as a file");
+    format!(
+        "// @generated by dhgen {VERSION}: do not edit; run `dhgen generate`.\n//! The modules that `dhgen generate` writes for every robot of `robots/`.\n\n{}",
+        prettyplease::unparse(&file)
+    )
+}

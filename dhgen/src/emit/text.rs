@@ -1,0 +1,410 @@
+//! Plain-text output: what `dhgen show` and the main job print, in the seed's notation.
+
+use super::names;
+use crate::kinematics::{Kinematics, Transform};
+use crate::robot::{Convention, JointKind, Robot};
+use crate::sym::{Angle, Ctx, Expr, Poly};
+use num_traits::{One, Signed};
+use std::fmt::Write as _;
+
+/// Writes a factored expression: `a1*c1 + a2*c12`, `c1*(a2*c2 + a3*c23) - d3*s1`.
+pub fn expr_text(robot: &Robot, ctx: &Ctx, e: &Expr) -> String {
+    let mut out = String::new();
+    write_expr(robot, ctx, e, &mut out);
+    out
+}
+
+/// Writes a polynomial, factored.
+pub fn poly_text(robot: &Robot, ctx: &Ctx, p: &Poly) -> String {
+    expr_text(robot, ctx, &ctx.factor(p))
+}
+
+fn write_expr(robot: &Robot, ctx: &Ctx, e: &Expr, out: &mut String) {
+    match e {
+        Expr::Num(k) => out.push_str(&names::number_text(k)),
+        Expr::Pow(id, n) => {
+            out.push_str(&names::atom_text(robot, ctx, *id));
+            if *n > 1 {
+                let _ = write!(out, "^{n}");
+            }
+        }
+        Expr::Mul(k, factors) => {
+            if k.is_negative() {
+                out.push('-');
+            }
+            let mag = k.abs();
+            let mut first = true;
+            if !mag.is_one() {
+                out.push_str(&names::number_text(&mag));
+                first = false;
+            }
+            for f in factors {
+                if !first {
+                    out.push('*');
+                }
+                first = false;
+                if matches!(f, Expr::Add(_)) {
+                    out.push('(');
+                    write_expr(robot, ctx, f, out);
+                    out.push(')');
+                } else {
+                    write_expr(robot, ctx, f, out);
+                }
+            }
+        }
+        Expr::Add(terms) => {
+            for (n, t) in terms.iter().enumerate() {
+                if n > 0 {
+                    if t.is_negative() {
+                        out.push_str(" - ");
+                        write_expr(robot, ctx, &-t.clone(), out);
+                    } else {
+                        out.push_str(" + ");
+                        write_expr(robot, ctx, t, out);
+                    }
+                } else {
+                    write_expr(robot, ctx, t, out);
+                }
+            }
+        }
+    }
+}
+
+/// Widest matrix (in characters) printed as a grid; wider ones are listed entry by entry.
+const GRID_WIDTH: usize = 100;
+
+/// Writes a transform as an aligned 4×4 grid, or entry by entry when it is too wide.
+pub fn transform_text(robot: &Robot, ctx: &Ctx, t: &Transform, indent: &str) -> String {
+    let mut cells: Vec<Vec<String>> = (0..3)
+        .map(|i| {
+            (0..4)
+                .map(|j| poly_text(robot, ctx, t.entry(i, j)))
+                .collect()
+        })
+        .collect();
+    cells.push(vec!["0".into(), "0".into(), "0".into(), "1".into()]);
+    let widths: Vec<usize> = (0..4)
+        .map(|j| {
+            cells
+                .iter()
+                .map(|r| r[j].chars().count())
+                .max()
+                .unwrap_or(1)
+        })
+        .collect();
+    let total: usize = widths.iter().sum::<usize>() + 3 * 3 + 4 + indent.len();
+    let mut out = String::new();
+    if total <= GRID_WIDTH {
+        for row in &cells {
+            let padded: Vec<String> = row
+                .iter()
+                .zip(&widths)
+                .map(|(c, w)| format!("{c:<w$}"))
+                .collect();
+            let _ = writeln!(out, "{indent}[ {} ]", padded.join("   "));
+        }
+    } else {
+        const LABELS: [[&str; 4]; 3] = [
+            ["r11", "r12", "r13", "px"],
+            ["r21", "r22", "r23", "py"],
+            ["r31", "r32", "r33", "pz"],
+        ];
+        for (i, labels) in LABELS.iter().enumerate() {
+            for (j, label) in labels.iter().enumerate() {
+                let _ = writeln!(out, "{indent}{label:<3} = {}", cells[i][j]);
+            }
+        }
+    }
+    out
+}
+
+/// Writes a transform of numbers as a grid.
+pub fn numeric_text(m: &[[f64; 4]; 4], indent: &str) -> String {
+    let cells: Vec<Vec<String>> = m
+        .iter()
+        .map(|row| row.iter().map(|x| format_number(*x)).collect())
+        .collect();
+    let widths: Vec<usize> = (0..4)
+        .map(|j| cells.iter().map(|r| r[j].len()).max().unwrap_or(1))
+        .collect();
+    let mut out = String::new();
+    for row in &cells {
+        let padded: Vec<String> = row
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect();
+        let _ = writeln!(out, "{indent}[ {} ]", padded.join("  "));
+    }
+    out
+}
+
+/// A number rounded to 12 significant digits for people (`-0` written `0`).
+pub fn format_number(x: f64) -> String {
+    if x == 0.0 || x.abs() < 1e-15 {
+        return "0".into();
+    }
+    let s = format!("{:.12}", x);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.to_string() }
+}
+
+fn convention_text(c: Convention) -> &'static str {
+    match c {
+        Convention::Modified => "modified DH (Khalil-Kleinfinger / Craig)",
+        Convention::Standard => "standard DH (distal)",
+    }
+}
+
+/// The robot, its parameters and its DH table.
+pub fn table_text(kin: &mut Kinematics) -> String {
+    let robot = kin.robot.clone();
+    let mut out = String::new();
+    let types: String = robot
+        .joints
+        .iter()
+        .map(|j| {
+            if j.kind == JointKind::Revolute {
+                'R'
+            } else {
+                'P'
+            }
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "{} ({}, {} joints: {types})",
+        robot.title,
+        convention_text(robot.convention),
+        robot.dof()
+    );
+    if robot.params.is_empty() {
+        let _ = writeln!(out, "Parameters: none");
+    } else {
+        let list: Vec<String> = robot
+            .params
+            .iter()
+            .map(|p| format!("{} = {}", p.name, format_number(p.default)))
+            .collect();
+        let _ = writeln!(out, "Parameters (defaults): {}", list.join(", "));
+    }
+    let (a_head, alpha_head, d_head) = match robot.convention {
+        Convention::Modified => ("a(i-1)", "alpha(i-1)", "r(i)"),
+        Convention::Standard => ("a(i)", "alpha(i)", "d(i)"),
+    };
+    let scope = robot.scope();
+    let mut rows = vec![vec![
+        "i".to_string(),
+        "sigma".into(),
+        a_head.into(),
+        alpha_head.into(),
+        d_head.into(),
+        "theta(i)".into(),
+    ]];
+    for (i, j) in robot.joints.iter().enumerate() {
+        let ctx = &mut kin.ctx;
+        let a = scope
+            .poly(&j.a, ctx)
+            .map(|p| poly_text(&robot, ctx, &p))
+            .unwrap_or_default();
+        let alpha = scope
+            .angle(&j.alpha)
+            .map(|x| names::angle_text(&robot, &x))
+            .unwrap_or_default();
+        let mut d = scope.poly(&j.d, ctx).unwrap_or_default();
+        let mut theta = scope.angle(&j.theta).unwrap_or_default();
+        match j.kind {
+            JointKind::Revolute => theta = theta.add(&Angle::joint(i)),
+            JointKind::Prismatic => d = d.add(&ctx.var(crate::sym::Var::Joint(i))),
+        }
+        let d = poly_text(&robot, ctx, &d);
+        let theta = names::angle_text(&robot, &theta);
+        rows.push(vec![
+            (i + 1).to_string(),
+            j.kind.sigma().to_string(),
+            a,
+            alpha,
+            d,
+            theta,
+        ]);
+    }
+    let widths: Vec<usize> = (0..6)
+        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(1))
+        .collect();
+    let _ = writeln!(out, "\nDH table:");
+    for r in &rows {
+        let padded: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!("{c:<w$}"))
+            .collect();
+        let _ = writeln!(out, "  {}", padded.join("  ").trim_end());
+    }
+    out
+}
+
+/// The notation lines for every trigonometric atom in these transforms.
+pub fn legend_text(robot: &Robot, ctx: &Ctx, ts: &[&Transform]) -> String {
+    let ids: Vec<_> = ts
+        .iter()
+        .flat_map(|t| t.entries().flat_map(Poly::atoms))
+        .collect();
+    let lines = names::legend(robot, ctx, &ids);
+    if lines.is_empty() {
+        return String::new();
+    }
+    let mut out = String::from("where");
+    let mut width = out.len();
+    for (i, l) in lines.iter().enumerate() {
+        let sep = if i + 1 < lines.len() { "," } else { "" };
+        if width + l.len() + 2 > GRID_WIDTH {
+            out.push_str("\n     ");
+            width = 5;
+        }
+        out.push(' ');
+        out.push_str(l);
+        out.push_str(sep);
+        width += l.len() + 2;
+    }
+    out.push('\n');
+    out
+}
+
+/// What `dhgen show` prints: the table, every `T(i-1,i)` and every simplified `T0i`.
+pub fn show(kin: &mut Kinematics) -> String {
+    let mut out = table_text(kin);
+    let robot = &kin.robot;
+    let n = kin.dof();
+    for (i, t) in kin.links.iter().enumerate() {
+        let _ = writeln!(out, "\nT{}{} =", i, i + 1);
+        out.push_str(&transform_text(robot, &kin.ctx, t, "  "));
+    }
+    for (i, t) in kin.frames.iter().enumerate().skip(1) {
+        let product: Vec<String> = (0..=i).map(|k| format!("T{}{}", k, k + 1)).collect();
+        let _ = writeln!(out, "\nT0{} = {} =", i + 1, product.join("·"));
+        out.push_str(&transform_text(robot, &kin.ctx, t, "  "));
+    }
+    let all: Vec<&Transform> = kin.links.iter().chain(&kin.frames).collect();
+    out.push('\n');
+    out.push_str(&legend_text(robot, &kin.ctx, &all));
+    if n == 1 {
+        out.push_str("(one joint: T01 is the whole model)\n");
+    }
+    out
+}
+
+/// The elementary matrix of the convention, as the seed writes its `dhmatrix`.
+pub fn elementary_text(c: Convention) -> String {
+    match c {
+        Convention::Modified => "T(i-1,i) = Rx(alpha(i-1)) Tx(a(i-1)) Rz(theta(i)) Tz(r(i)) =\n  \
+             [ cos(theta)             -sin(theta)             0            a(i-1)             ]\n  \
+             [ sin(theta)*cos(alpha)  cos(theta)*cos(alpha)  -sin(alpha)  -r(i)*sin(alpha)  ]\n  \
+             [ sin(theta)*sin(alpha)  cos(theta)*sin(alpha)  cos(alpha)   r(i)*cos(alpha)   ]\n  \
+             [ 0                      0                      0            1                  ]\n  \
+             with alpha = alpha(i-1), theta = theta(i)\n"
+            .to_string(),
+        Convention::Standard => "A(i) = Rz(theta(i)) Tz(d(i)) Tx(a(i)) Rx(alpha(i)) =\n  \
+             [ cos(theta)  -sin(theta)*cos(alpha)  sin(theta)*sin(alpha)   a(i)*cos(theta) ]\n  \
+             [ sin(theta)  cos(theta)*cos(alpha)   -cos(theta)*sin(alpha)  a(i)*sin(theta) ]\n  \
+             [ 0           sin(alpha)              cos(alpha)              d(i)            ]\n  \
+             [ 0           0                       0                       1               ]\n"
+            .to_string(),
+    }
+}
+
+/// `T04`, or `T(0,12)` when an index has two digits.
+pub fn frame_pair(a: usize, b: usize) -> String {
+    if a < 10 && b < 10 {
+        format!("T{a}{b}")
+    } else {
+        format!("T({a},{b})")
+    }
+}
+
+/// The main job: the seed's sections 1, 2 and 5 for any robot, derived.
+///
+/// # Errors
+/// When a configuration cannot be read exactly (the loader has checked them already).
+pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics> {
+    let n = kin.dof();
+    let end = frame_pair(0, n);
+    let mut out = format!(
+        "dhgen: exact forward kinematics of the {}\n\n",
+        kin.robot.title
+    );
+    out.push_str(&table_text(kin));
+    out.push_str("\nElementary matrix of the convention:\n");
+    out.push_str(&elementary_text(kin.robot.convention));
+    let robot = kin.robot.clone();
+    for (i, t) in kin.links.iter().enumerate() {
+        let _ = writeln!(out, "\n{} =", frame_pair(i, i + 1));
+        out.push_str(&transform_text(&robot, &kin.ctx, t, "  "));
+    }
+    let raw = kin.raw_product();
+    let product: Vec<String> = (0..n).map(|k| frame_pair(k, k + 1)).collect();
+    let _ = writeln!(out, "\n{end} = {}, as multiplied:", product.join("·"));
+    out.push_str(&transform_text(&robot, &kin.ctx, &raw, "  "));
+    let identities: Vec<String> = kin
+        .ctx
+        .identities()
+        .iter()
+        .map(|i| names::identity_text(&robot, i))
+        .collect();
+    if identities.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nNo trigonometric identity applies: {end} is already in its simplest form."
+        );
+    } else {
+        let _ = writeln!(out, "\nSimplified with the identities:");
+        for line in identities {
+            let _ = writeln!(out, "  {line}");
+        }
+    }
+    let _ = writeln!(out, "\n{end} =");
+    out.push_str(&transform_text(&robot, &kin.ctx, kin.end(), "  "));
+    out.push_str(&legend_text(&robot, &kin.ctx, &[kin.end()]));
+    if !robot.configurations.is_empty() {
+        let defaults: Vec<String> = robot
+            .params
+            .iter()
+            .map(|p| format!("{} = {}", p.name, format_number(p.default)))
+            .collect();
+        let _ = writeln!(
+            out,
+            "\nForward model at the {} configurations (symbolic, then with {}):",
+            robot.configurations.len(),
+            if defaults.is_empty() {
+                "no parameters".to_string()
+            } else {
+                defaults.join(", ")
+            }
+        );
+        let scope = robot.scope();
+        let params = robot.defaults();
+        for c in &robot.configurations {
+            let values: Vec<String> = c
+                .values
+                .iter()
+                .map(|f| {
+                    scope
+                        .angle(f)
+                        .map_or_else(|_| "?".to_string(), |a| names::angle_text(&robot, &a))
+                })
+                .collect();
+            let _ = writeln!(out, "\n{}: q = [{}]", c.name, values.join(", "));
+            let t = kin.at(n, &c.values)?;
+            out.push_str(&transform_text(&robot, &kin.ctx, &t, "  "));
+            let q: Vec<f64> = c
+                .values
+                .iter()
+                .map(|f| scope.value(f, &params).unwrap_or(f64::NAN))
+                .collect();
+            if let Some(m) = kin.eval_frame(n, &q, &params) {
+                out.push_str("  =\n");
+                out.push_str(&numeric_text(&m, "  "));
+            }
+        }
+    }
+    Ok(out)
+}

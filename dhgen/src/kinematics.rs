@@ -1,0 +1,261 @@
+//! Symbolic forward kinematics: every `T(i-1,i)` of the table, and every product `T0i`,
+//! multiplied exactly and simplified after each product (so `c12` is formed in `T02` and
+//! carried into `c124`, as the seed does by hand).
+
+use crate::diag::Diagnostics;
+use crate::robot::{Convention, Formula, JointKind, Robot};
+use crate::sym::{Angle, Ctx, Poly, Var};
+
+/// A rigid transform `[R p; 0 1]` with symbolic entries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transform {
+    /// The rotation, row-major.
+    pub r: [[Poly; 3]; 3],
+    /// The translation.
+    pub p: [Poly; 3],
+}
+
+impl Transform {
+    /// The identity.
+    pub fn identity() -> Self {
+        let e = |i: usize, j: usize| if i == j { Poly::one() } else { Poly::zero() };
+        Self {
+            r: std::array::from_fn(|i| std::array::from_fn(|j| e(i, j))),
+            p: std::array::from_fn(|_| Poly::zero()),
+        }
+    }
+
+    /// `self · other`, expanded (not simplified).
+    pub fn mul(&self, other: &Transform) -> Transform {
+        let r = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                (0..3).fold(Poly::zero(), |acc, k| {
+                    acc.add(&self.r[i][k].mul(&other.r[k][j]))
+                })
+            })
+        });
+        let p = std::array::from_fn(|i| {
+            (0..3).fold(self.p[i].clone(), |acc, k| {
+                acc.add(&self.r[i][k].mul(&other.p[k]))
+            })
+        });
+        Transform { r, p }
+    }
+
+    /// The entry at row `i` (0..3), column `j` (0..4) of the 3×4 upper part.
+    pub fn entry(&self, i: usize, j: usize) -> &Poly {
+        if j < 3 { &self.r[i][j] } else { &self.p[i] }
+    }
+
+    /// The twelve entries of the 3×4 upper part, row-major.
+    pub fn entries(&self) -> impl Iterator<Item = &Poly> {
+        (0..3).flat_map(move |i| (0..4).map(move |j| self.entry(i, j)))
+    }
+
+    /// Applies `f` to every entry.
+    pub fn map(&self, mut f: impl FnMut(&Poly) -> Poly) -> Transform {
+        Transform {
+            r: std::array::from_fn(|i| std::array::from_fn(|j| f(&self.r[i][j]))),
+            p: std::array::from_fn(|i| f(&self.p[i])),
+        }
+    }
+
+    /// The numeric 4×4 homogeneous matrix, row-major.
+    pub fn eval(&self, ctx: &Ctx, env: &dyn Fn(Var) -> f64) -> [[f64; 4]; 4] {
+        let mut m = [
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0; 4],
+            [0.0; 4],
+            [0.0, 0.0, 0.0, 1.0],
+        ];
+        for (i, row) in m.iter_mut().take(3).enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = ctx.eval(self.entry(i, j), env);
+            }
+        }
+        m
+    }
+}
+
+/// The forward kinematics of a robot, derived symbolically.
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    /// The robot it was derived from.
+    pub robot: Robot,
+    /// The atoms of every expression below.
+    pub ctx: Ctx,
+    /// `T(i-1,i)` for `i = 1..=n` (index `i - 1`).
+    pub links: Vec<Transform>,
+    /// `T0i` for `i = 1..=n` (index `i - 1`), simplified.
+    pub frames: Vec<Transform>,
+}
+
+impl Kinematics {
+    /// Derives every `T(i-1,i)` and every simplified `T0i`.
+    ///
+    /// # Errors
+    /// When an expression of the table cannot be read exactly (the robot loader reports these
+    /// already, so a [`Robot`] from [`Robot::from_toml`] derives without error).
+    pub fn derive(robot: &Robot) -> Result<Kinematics, Diagnostics> {
+        let mut ctx = Ctx::new();
+        let scope = robot.scope();
+        let fail = |d: crate::diag::Diagnostic| Diagnostics {
+            path: robot.path.clone(),
+            source: robot.source.clone(),
+            items: vec![d],
+        };
+        let mut links = Vec::with_capacity(robot.dof());
+        for (i, j) in robot.joints.iter().enumerate() {
+            let a = scope.poly(&j.a, &mut ctx).map_err(fail)?;
+            let alpha = scope.angle(&j.alpha).map_err(fail)?;
+            let mut d = scope.poly(&j.d, &mut ctx).map_err(fail)?;
+            let mut theta = scope.angle(&j.theta).map_err(fail)?;
+            match j.kind {
+                JointKind::Revolute => theta = theta.add(&Angle::joint(i)),
+                JointKind::Prismatic => d = d.add(&ctx.var(Var::Joint(i))),
+            }
+            links.push(dh_transform(
+                &mut ctx,
+                robot.convention,
+                &a,
+                &alpha,
+                &d,
+                &theta,
+            ));
+        }
+        let mut frames: Vec<Transform> = Vec::with_capacity(links.len());
+        for link in &links {
+            let t = match frames.last() {
+                Some(prev) => prev.mul(link),
+                None => link.clone(),
+            };
+            let t = t.map(|e| ctx.simplify(e));
+            frames.push(t);
+        }
+        Ok(Kinematics {
+            robot: robot.clone(),
+            ctx,
+            links,
+            frames,
+        })
+    }
+
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    /// `T0n`, the end frame, simplified.
+    pub fn end(&self) -> &Transform {
+        self.frames.last().expect("a robot has at least one joint")
+    }
+
+    /// The plain product `T01 · T12 · ... · T(n-1,n)`, expanded but not simplified (what the seed
+    /// prints before section 5).
+    pub fn raw_product(&self) -> Transform {
+        self.links
+            .iter()
+            .fold(Transform::identity(), |acc, l| acc.mul(l))
+    }
+
+    /// The numeric value of the simplified `T0i` (`frame` = i, 1..=n; 0 is the base).
+    ///
+    /// Returns `None` when `frame > n`, `q` does not have one value per joint, or `params`
+    /// one value per parameter.
+    pub fn eval_frame(&self, frame: usize, q: &[f64], params: &[f64]) -> Option<[[f64; 4]; 4]> {
+        if frame > self.dof() || q.len() != self.dof() || params.len() != self.robot.params.len() {
+            return None;
+        }
+        if frame == 0 {
+            return Some(Transform::identity().eval(&self.ctx, &|_| 0.0));
+        }
+        let env = |v: Var| match v {
+            Var::Joint(i) => q[i],
+            Var::Param(k) => params[k],
+        };
+        Some(self.frames[frame - 1].eval(&self.ctx, &env))
+    }
+
+    /// `T0i` at a joint vector given exactly (a configuration), simplified: the parameters stay
+    /// symbolic, so the seed's `a2 + a1` appears at `c1`.
+    ///
+    /// # Errors
+    /// When a value cannot be read exactly, or `values` does not have one value per joint.
+    pub fn at(&mut self, frame: usize, values: &[Formula]) -> Result<Transform, Diagnostics> {
+        let fail = |d: crate::diag::Diagnostic| Diagnostics {
+            path: self.robot.path.clone(),
+            source: self.robot.source.clone(),
+            items: vec![d],
+        };
+        if values.len() != self.dof() || frame == 0 || frame > self.dof() {
+            return Err(fail(crate::diag::Diagnostic::unlocated(format!(
+                "expected {} joint values and a frame from 1 to {}",
+                self.dof(),
+                self.dof()
+            ))));
+        }
+        let robot = self.robot.clone();
+        let scope = robot.scope();
+        let mut t = self.frames[frame - 1].clone();
+        for (i, (f, joint)) in values.iter().zip(&robot.joints).enumerate() {
+            let (value, angle) = match joint.kind {
+                JointKind::Revolute => (Poly::zero(), Some(scope.angle(f).map_err(fail)?)),
+                JointKind::Prismatic => (scope.poly(f, &mut self.ctx).map_err(fail)?, None),
+            };
+            let ctx = &mut self.ctx;
+            let mut failed = false;
+            t = t.map(|e| {
+                ctx.subst(e, Var::Joint(i), &value, angle.as_ref())
+                    .unwrap_or_else(|| {
+                        failed = true;
+                        Poly::zero()
+                    })
+            });
+            if failed {
+                return Err(fail(crate::diag::Diagnostic::new(
+                    format!(
+                        "joint {} is prismatic but its variable occurs in an angle",
+                        i + 1
+                    ),
+                    f.span.clone(),
+                )));
+            }
+        }
+        let ctx = &mut self.ctx;
+        Ok(t.map(|e| ctx.simplify(e)))
+    }
+}
+
+/// The elementary transform of one row of the table.
+fn dh_transform(
+    ctx: &mut Ctx,
+    conv: Convention,
+    a: &Poly,
+    alpha: &Angle,
+    d: &Poly,
+    theta: &Angle,
+) -> Transform {
+    let (ct, st) = (ctx.cos(theta), ctx.sin(theta));
+    let (ca, sa) = (ctx.cos(alpha), ctx.sin(alpha));
+    let z = Poly::zero;
+    match conv {
+        // Rx(α) Tx(a) Rz(θ) Tz(r): the seed's dhmatrix.
+        Convention::Modified => Transform {
+            r: [
+                [ct.clone(), st.neg(), z()],
+                [st.mul(&ca), ct.mul(&ca), sa.neg()],
+                [st.mul(&sa), ct.mul(&sa), ca.clone()],
+            ],
+            p: [a.clone(), d.mul(&sa).neg(), d.mul(&ca)],
+        },
+        // Rz(θ) Tz(d) Tx(a) Rx(α).
+        Convention::Standard => Transform {
+            r: [
+                [ct.clone(), st.mul(&ca).neg(), st.mul(&sa)],
+                [st.clone(), ct.mul(&ca), ct.mul(&sa).neg()],
+                [z(), sa.clone(), ca.clone()],
+            ],
+            p: [a.mul(&ct), a.mul(&st), d.clone()],
+        },
+    }
+}

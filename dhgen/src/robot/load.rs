@@ -1,0 +1,798 @@
+//! Reading a robot file (TOML) into a validated [`Robot`], with every error of the file at once.
+
+use super::formula::Formula;
+use super::{Configuration, Convention, Joint, JointKind, Param, Robot};
+use crate::diag::{self, Diagnostic, Diagnostics};
+use crate::sym::Ctx;
+use crate::sym::num::{self, Rat};
+use num_bigint::BigInt;
+use std::ops::Range;
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+/// The keys of the top-level table.
+const TOP_KEYS: &[&str] = &[
+    "name",
+    "title",
+    "convention",
+    "parameters",
+    "joints",
+    "configurations",
+];
+/// The keys of a `[[joints]]` table.
+const JOINT_KEYS: &[&str] = &[
+    "type", "sigma", "a", "alpha", "d", "r", "theta", "name", "limits",
+];
+
+/// Rust's keywords (strict, reserved and weak ones that cannot name a module or a field).
+const KEYWORDS: &[&str] = &[
+    "as",
+    "async",
+    "await",
+    "break",
+    "const",
+    "continue",
+    "crate",
+    "dyn",
+    "else",
+    "enum",
+    "extern",
+    "false",
+    "fn",
+    "for",
+    "if",
+    "impl",
+    "in",
+    "let",
+    "loop",
+    "match",
+    "mod",
+    "move",
+    "mut",
+    "pub",
+    "ref",
+    "return",
+    "self",
+    "Self",
+    "static",
+    "struct",
+    "super",
+    "trait",
+    "true",
+    "type",
+    "unsafe",
+    "use",
+    "where",
+    "while",
+    "abstract",
+    "become",
+    "box",
+    "do",
+    "final",
+    "gen",
+    "macro",
+    "override",
+    "priv",
+    "try",
+    "typeof",
+    "unsized",
+    "virtual",
+    "yield",
+    "union",
+    "macro_rules",
+    "raw",
+    "safe",
+];
+
+/// Whether `s` is a Rust identifier that is not a keyword.
+pub(crate) fn is_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && s != "_"
+        && !KEYWORDS.contains(&s)
+}
+
+type Value<'i> = Spanned<DeValue<'i>>;
+
+struct Loader<'s> {
+    src: &'s str,
+    errors: Vec<Diagnostic>,
+}
+
+impl Robot {
+    /// Reads a robot file from its text; `path` names it in messages.
+    ///
+    /// # Errors
+    /// Every error of the file, each located (file:line:col) with what was expected.
+    pub fn from_toml(text: &str, path: &str) -> Result<Robot, Diagnostics> {
+        let fail = |items: Vec<Diagnostic>| Diagnostics {
+            path: path.to_string(),
+            source: text.to_string(),
+            items,
+        };
+        if text.trim().is_empty() {
+            return Err(fail(vec![Diagnostic::unlocated(
+                "the robot file is empty: it needs at least `name`, `convention` and `[[joints]]`",
+            )]));
+        }
+        let (table, syntax) = DeTable::parse_recoverable(text);
+        if !syntax.is_empty() {
+            let mut items: Vec<Diagnostic> = syntax
+                .iter()
+                .map(|e| {
+                    let msg = format!("TOML syntax: {}", e.message().trim());
+                    match e.span() {
+                        Some(s) => Diagnostic::new(msg, s),
+                        None => Diagnostic::unlocated(msg),
+                    }
+                })
+                .collect();
+            items.dedup();
+            return Err(fail(items));
+        }
+        let mut loader = Loader {
+            src: text,
+            errors: Vec::new(),
+        };
+        let robot = loader.robot(table.get_ref(), path);
+        let mut errors = loader.errors;
+        match robot {
+            Some(robot) if errors.is_empty() => Ok(robot),
+            _ => {
+                errors.sort_by_key(|d| d.span.as_ref().map_or(0, |s| s.start));
+                errors.dedup();
+                Err(fail(errors))
+            }
+        }
+    }
+
+    /// Reads a robot file from disk.
+    ///
+    /// # Errors
+    /// When the file cannot be read, is not UTF-8, or is not a valid robot file.
+    pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Robot, crate::Error> {
+        let path = path.as_ref();
+        let shown = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|source| crate::Error::Io {
+            path: shown.clone(),
+            source,
+        })?;
+        let text = match String::from_utf8(bytes) {
+            Ok(t) => t,
+            Err(e) => {
+                let at = e.utf8_error().valid_up_to();
+                let valid = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
+                let (line, col) = diag::line_col(&valid, at);
+                return Err(crate::Error::Input(Diagnostics {
+                    path: shown,
+                    source: valid,
+                    items: vec![Diagnostic::unlocated(format!(
+                        "the robot file is not UTF-8 text (invalid byte at line {line}, column {col})"
+                    ))],
+                }));
+            }
+        };
+        Robot::from_toml(&text, &shown).map_err(crate::Error::Input)
+    }
+}
+
+impl<'s> Loader<'s> {
+    fn err(&mut self, message: impl Into<String>, span: Range<usize>) {
+        self.errors.push(Diagnostic::new(message, span));
+    }
+
+    fn unknown_key(
+        &mut self,
+        context: &str,
+        key: &Spanned<std::borrow::Cow<'_, str>>,
+        allowed: &[&str],
+    ) {
+        let name = key.get_ref().as_ref();
+        let d = Diagnostic::new(format!("{context}unknown key `{name}`"), key.span());
+        self.errors
+            .push(match diag::suggest(name, allowed.iter().copied()) {
+                Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                None => d.with_help(format!("expected one of: {}", allowed.join(", "))),
+            });
+    }
+
+    fn string(&mut self, v: &Value<'_>, what: &str) -> Option<String> {
+        match v.get_ref() {
+            DeValue::String(s) => Some(s.to_string()),
+            other => {
+                self.err(
+                    format!("{what} must be a string, found {}", describe(other)),
+                    v.span(),
+                );
+                None
+            }
+        }
+    }
+
+    /// A number or an expression string.
+    fn formula(&mut self, v: &Value<'_>, what: &str) -> Option<Formula> {
+        let span = v.span();
+        match v.get_ref() {
+            DeValue::Integer(i) => {
+                let text: String = i.as_str().chars().filter(|&c| c != '_').collect();
+                match BigInt::parse_bytes(text.as_bytes(), i.radix()) {
+                    Some(n) => Some(Formula::num(Rat::from_integer(n), span)),
+                    None => {
+                        self.err(format!("{what}: `{}` is not an integer", i.as_str()), span);
+                        None
+                    }
+                }
+            }
+            DeValue::Float(x) => {
+                match num::parse_decimal(x.as_str()) {
+                    Some(k) => Some(Formula::num(k, span)),
+                    None => {
+                        self.errors.push(
+                        Diagnostic::new(format!("{what} must be a finite number, found `{}`", x.as_str()), span)
+                            .with_help("inf and nan are not lengths or angles; exponents are limited to ±400"),
+                    );
+                        None
+                    }
+                }
+            }
+            DeValue::String(s) => {
+                let raw = &self.src[span.start.min(self.src.len())..];
+                let quote = if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
+                    3
+                } else {
+                    1
+                };
+                match Formula::parse(s, span.start + quote) {
+                    Ok(f) => Some(f),
+                    Err(d) => {
+                        self.errors.push(d.context(what));
+                        None
+                    }
+                }
+            }
+            other => {
+                self.err(
+                    format!(
+                        "{what} must be a number or an expression string, found {}",
+                        describe(other)
+                    ),
+                    span,
+                );
+                None
+            }
+        }
+    }
+
+    fn robot(&mut self, top: &DeTable<'_>, path: &str) -> Option<Robot> {
+        let mut name = None;
+        let mut title = None;
+        let mut convention = None;
+        let mut params = Vec::new();
+        let mut joints_value = None;
+        let mut configs_value = None;
+        for (key, value) in top {
+            match key.get_ref().as_ref() {
+                "name" => name = self.string(value, "`name`").map(|n| (n, value.span())),
+                "title" => title = self.string(value, "`title`"),
+                "convention" => convention = self.convention(value),
+                "parameters" => params = self.parameters(value),
+                "joints" => joints_value = Some(value),
+                "configurations" => configs_value = Some(value),
+                _ => self.unknown_key("", key, TOP_KEYS),
+            }
+        }
+        let whole = 0..self.src.len().min(1);
+        if let Some((n, span)) = &name
+            && !(is_identifier(n)
+                && n.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_'))
+        {
+            self.errors.push(
+                Diagnostic::new(format!("`name` must be a Rust module name (lower snake case, not a keyword), found \"{n}\""), span.clone())
+                    .with_help("for example name = \"puma560\""),
+            );
+        }
+        if name.is_none() {
+            self.errors.push(
+                Diagnostic::new("missing `name`", whole.clone())
+                    .with_help("add name = \"my_robot\" (the Rust module name)"),
+            );
+        }
+        if convention.is_none() && !top.iter().any(|(k, _)| k.get_ref() == "convention") {
+            self.errors.push(
+                Diagnostic::new("missing `convention`", whole.clone())
+                    .with_help("add convention = \"modified\" (Khalil-Kleinfinger/Craig) or \"standard\" (distal)"),
+            );
+        }
+        let joints = match joints_value {
+            Some(v) => self.joints(v),
+            None => {
+                self.errors.push(
+                    Diagnostic::new("missing `joints`: the DH table", whole)
+                        .with_help("add one [[joints]] table per joint, base to tip"),
+                );
+                Vec::new()
+            }
+        };
+        self.check_names(&params, &joints);
+        self.check_table(&params, &joints);
+        let configurations = match configs_value {
+            Some(v) => self.configurations(v, &params, &joints),
+            None => Vec::new(),
+        };
+        let (name, _) = name?;
+        Some(Robot {
+            title: title.unwrap_or_else(|| name.clone()),
+            name,
+            convention: convention?,
+            params,
+            joints,
+            configurations,
+            path: path.to_string(),
+            source: self.src.to_string(),
+        })
+    }
+
+    fn convention(&mut self, v: &Value<'_>) -> Option<Convention> {
+        let s = self.string(v, "`convention`")?;
+        match s.as_str() {
+            "modified" | "khalil" | "craig" | "mdh" => Some(Convention::Modified),
+            "standard" | "distal" | "dh" => Some(Convention::Standard),
+            _ => {
+                self.errors.push(
+                    Diagnostic::new(format!("unknown convention \"{s}\""), v.span()).with_help(
+                        "expected \"modified\" (Khalil-Kleinfinger/Craig) or \"standard\" (distal)",
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    fn parameters(&mut self, v: &Value<'_>) -> Vec<Param> {
+        let DeValue::Table(t) = v.get_ref() else {
+            self.err(
+                format!(
+                    "`parameters` must be a table of name = value, found {}",
+                    describe(v.get_ref())
+                ),
+                v.span(),
+            );
+            return Vec::new();
+        };
+        let mut out: Vec<Param> = Vec::new();
+        for (key, value) in t {
+            let name = key.get_ref().to_string();
+            if !is_identifier(&name) {
+                self.errors.push(
+                    Diagnostic::new(format!("parameter `{name}`: a parameter name must be an identifier, not a Rust keyword"), key.span())
+                        .with_help("letters, digits and `_`, not starting with a digit"),
+                );
+                continue;
+            }
+            if name == "pi" {
+                self.err("parameter `pi`: `pi` is reserved for π", key.span());
+                continue;
+            }
+            let Some(f) = self.formula(value, &format!("parameter `{name}`")) else {
+                continue;
+            };
+            let scope = super::Scope::new(&[], &[]);
+            match scope.value(&f, &[]) {
+                Ok(x) => out.push(Param {
+                    name,
+                    default: x,
+                    span: key.span(),
+                }),
+                Err(d) => self
+                    .errors
+                    .push(d.context(&format!("parameter `{name}`: a default value is a number"))),
+            }
+        }
+        out
+    }
+
+    fn joints(&mut self, v: &Value<'_>) -> Vec<Joint> {
+        let DeValue::Array(items) = v.get_ref() else {
+            self.errors.push(
+                Diagnostic::new(
+                    format!(
+                        "`joints` must be an array of tables, found {}",
+                        describe(v.get_ref())
+                    ),
+                    v.span(),
+                )
+                .with_help("write one [[joints]] table per joint"),
+            );
+            return Vec::new();
+        };
+        if items.is_empty() {
+            self.err(
+                "`joints` is empty: a robot has at least one joint",
+                v.span(),
+            );
+        }
+        let mut out = Vec::new();
+        for (i, item) in items.iter().enumerate() {
+            if let Some(j) = self.joint(i, item) {
+                out.push(j);
+            }
+        }
+        out
+    }
+
+    fn joint(&mut self, i: usize, v: &Value<'_>) -> Option<Joint> {
+        let ctx = format!("joint {}", i + 1);
+        let DeValue::Table(t) = v.get_ref() else {
+            self.err(
+                format!("{ctx}: must be a table, found {}", describe(v.get_ref())),
+                v.span(),
+            );
+            return None;
+        };
+        let span = v.span();
+        let zero = || Formula::num(num::zero(), span.clone());
+        let (mut kind, mut sigma) = (None, None);
+        let (mut a, mut alpha, mut d, mut r, mut theta) = (None, None, None, None, None);
+        let (mut name, mut limits) = (None, None);
+        let mut ok = true;
+        for (key, value) in t {
+            let field = |k: &str| format!("{ctx}: `{k}`");
+            match key.get_ref().as_ref() {
+                "type" => {
+                    if let Some(s) = self.string(value, &field("type")) {
+                        kind = match s.as_str() {
+                            "revolute" | "R" | "rotoide" => {
+                                Some((JointKind::Revolute, value.span()))
+                            }
+                            "prismatic" | "P" | "prismatique" => {
+                                Some((JointKind::Prismatic, value.span()))
+                            }
+                            _ => {
+                                self.errors.push(
+                                    Diagnostic::new(
+                                        format!("{ctx}: unknown joint type \"{s}\""),
+                                        value.span(),
+                                    )
+                                    .with_help("expected \"revolute\" or \"prismatic\""),
+                                );
+                                ok = false;
+                                None
+                            }
+                        };
+                    } else {
+                        ok = false;
+                    }
+                }
+                "sigma" => match value.get_ref() {
+                    DeValue::Integer(n) if n.as_str() == "0" => {
+                        sigma = Some((JointKind::Revolute, value.span()))
+                    }
+                    DeValue::Integer(n) if n.as_str() == "1" => {
+                        sigma = Some((JointKind::Prismatic, value.span()))
+                    }
+                    other => {
+                        let found = match other {
+                            DeValue::Integer(n) => n.as_str().to_string(),
+                            DeValue::Float(x) => x.as_str().to_string(),
+                            o => describe(o).to_string(),
+                        };
+                        self.errors.push(
+                            Diagnostic::new(format!("{ctx}: `sigma` must be 0 (revolute) or 1 (prismatic), found {found}"), value.span()),
+                        );
+                        ok = false;
+                    }
+                },
+                "a" => {
+                    a = self.formula(value, &field("a")).or_else(|| {
+                        ok = false;
+                        None
+                    })
+                }
+                "alpha" => {
+                    alpha = self.formula(value, &field("alpha")).or_else(|| {
+                        ok = false;
+                        None
+                    })
+                }
+                "d" => {
+                    d = self
+                        .formula(value, &field("d"))
+                        .map(|f| (f, key.span()))
+                        .or_else(|| {
+                            ok = false;
+                            None
+                        })
+                }
+                "r" => {
+                    r = self
+                        .formula(value, &field("r"))
+                        .map(|f| (f, key.span()))
+                        .or_else(|| {
+                            ok = false;
+                            None
+                        })
+                }
+                "theta" => {
+                    theta = self.formula(value, &field("theta")).or_else(|| {
+                        ok = false;
+                        None
+                    })
+                }
+                "name" => {
+                    name = self
+                        .string(value, &field("name"))
+                        .map(|n| (n, value.span()));
+                    if let Some((n, s)) = &name
+                        && !is_identifier(n)
+                    {
+                        self.err(
+                            format!("{ctx}: `name` must be an identifier, found \"{n}\""),
+                            s.clone(),
+                        );
+                        ok = false;
+                    }
+                }
+                "limits" => {
+                    limits = self.limits(&ctx, value).or_else(|| {
+                        ok = false;
+                        None
+                    })
+                }
+                _ => {
+                    self.unknown_key(&format!("{ctx}: "), key, JOINT_KEYS);
+                    ok = false;
+                }
+            }
+        }
+        if let (Some((_, ds)), Some((_, rs))) = (&d, &r) {
+            self.errors.push(
+                Diagnostic::new(
+                    format!("{ctx}: both `d` and `r` are given; they are the same column"),
+                    rs.clone(),
+                )
+                .with_help(format!("keep one (the other is at byte {})", ds.start)),
+            );
+            ok = false;
+        }
+        let kind = match (kind, sigma) {
+            (Some((k, _)), Some((s, ss))) if k != s => {
+                self.err(
+                    format!(
+                        "{ctx}: `sigma` says {} but `type` says {}",
+                        s.name(),
+                        k.name()
+                    ),
+                    ss,
+                );
+                ok = false;
+                k
+            }
+            (Some((k, _)), _) | (None, Some((k, _))) => k,
+            (None, None) => {
+                if ok {
+                    self.errors.push(
+                        Diagnostic::new(
+                            format!("{ctx}: missing `type`"),
+                            span.start..span.start + 1,
+                        )
+                        .with_help("add type = \"revolute\" or \"prismatic\" (or sigma = 0 / 1)"),
+                    );
+                }
+                ok = false;
+                JointKind::Revolute
+            }
+        };
+        if !ok {
+            return None;
+        }
+        Some(Joint {
+            kind,
+            name: name.map_or_else(|| format!("q{}", i + 1), |(n, _)| n),
+            a: a.unwrap_or_else(zero),
+            alpha: alpha.unwrap_or_else(zero),
+            d: d.or(r).map_or_else(zero, |(f, _)| f),
+            theta: theta.unwrap_or_else(zero),
+            limits,
+            span,
+        })
+    }
+
+    fn limits(&mut self, ctx: &str, v: &Value<'_>) -> Option<[f64; 2]> {
+        let DeValue::Array(items) = v.get_ref() else {
+            self.err(
+                format!(
+                    "{ctx}: `limits` must be [lo, hi], found {}",
+                    describe(v.get_ref())
+                ),
+                v.span(),
+            );
+            return None;
+        };
+        if items.len() != 2 {
+            self.err(
+                format!(
+                    "{ctx}: `limits` must be [lo, hi], found {} values",
+                    items.len()
+                ),
+                v.span(),
+            );
+            return None;
+        }
+        let scope = super::Scope::new(&[], &[]);
+        let mut out = [0.0; 2];
+        for (k, item) in items.iter().enumerate() {
+            let f = self.formula(item, &format!("{ctx}: `limits`"))?;
+            match scope.value(&f, &[]) {
+                Ok(x) => out[k] = x,
+                Err(d) => {
+                    self.errors
+                        .push(d.context(&format!("{ctx}: `limits` are numbers")));
+                    return None;
+                }
+            }
+        }
+        if out[0] > out[1] {
+            self.errors.push(
+                Diagnostic::new(
+                    format!("{ctx}: `limits` [{}, {}] has lo > hi", out[0], out[1]),
+                    v.span(),
+                )
+                .with_help("write [lo, hi] with lo <= hi"),
+            );
+            return None;
+        }
+        Some(out)
+    }
+
+    fn check_names(&mut self, params: &[Param], joints: &[Joint]) {
+        for (i, j) in joints.iter().enumerate() {
+            if let Some(p) = params.iter().find(|p| p.name == j.name) {
+                self.errors.push(
+                    Diagnostic::new(
+                        format!(
+                            "parameter `{}` has the name of the variable of joint {}",
+                            p.name,
+                            i + 1
+                        ),
+                        p.span.clone(),
+                    )
+                    .with_help("rename the parameter, or give the joint another `name`"),
+                );
+            }
+            if j.name == "pi" {
+                self.err(
+                    format!("joint {}: `pi` is reserved for π", i + 1),
+                    j.span.clone(),
+                );
+            }
+            if let Some(k) = joints[..i].iter().position(|o| o.name == j.name) {
+                self.err(
+                    format!(
+                        "joint {}: the name `{}` is already used by joint {}",
+                        i + 1,
+                        j.name,
+                        k + 1
+                    ),
+                    j.span.clone(),
+                );
+            }
+        }
+    }
+
+    /// Lowers every cell of the table, to report unknown names, non-linear angles, divisions
+    /// by zero and values that overflow.
+    fn check_table(&mut self, params: &[Param], joints: &[Joint]) {
+        let scope = super::Scope::new(params, joints);
+        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
+        let mut ctx = Ctx::new();
+        for (i, j) in joints.iter().enumerate() {
+            let what = |k: &str| format!("joint {}: `{k}`", i + 1);
+            for (field, f, angle) in [
+                ("a", &j.a, false),
+                ("alpha", &j.alpha, true),
+                ("d", &j.d, false),
+                ("theta", &j.theta, true),
+            ] {
+                let lowered = if angle {
+                    scope.angle(f).map(|_| ())
+                } else {
+                    scope.poly(f, &mut ctx).map(|_| ())
+                };
+                let result = lowered.and_then(|()| scope.value(f, &defaults).map(|_| ()));
+                if let Err(d) = result {
+                    self.errors.push(d.context(&what(field)));
+                }
+            }
+        }
+    }
+
+    fn configurations(
+        &mut self,
+        v: &Value<'_>,
+        params: &[Param],
+        joints: &[Joint],
+    ) -> Vec<Configuration> {
+        let DeValue::Table(t) = v.get_ref() else {
+            self.err(
+                format!(
+                    "`configurations` must be a table of name = [values], found {}",
+                    describe(v.get_ref())
+                ),
+                v.span(),
+            );
+            return Vec::new();
+        };
+        let scope = super::Scope::new(params, joints);
+        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
+        let mut ctx = Ctx::new();
+        let mut out = Vec::new();
+        for (key, value) in t {
+            let name = key.get_ref().to_string();
+            let what = format!("configuration `{name}`");
+            let DeValue::Array(items) = value.get_ref() else {
+                self.err(
+                    format!(
+                        "{what} must be an array of joint values, found {}",
+                        describe(value.get_ref())
+                    ),
+                    value.span(),
+                );
+                continue;
+            };
+            if !joints.is_empty() && items.len() != joints.len() {
+                self.errors.push(
+                    Diagnostic::new(
+                        format!(
+                            "{what} has {} values, but the robot has {} joints",
+                            items.len(),
+                            joints.len()
+                        ),
+                        value.span(),
+                    )
+                    .with_help("give one value per joint, base to tip"),
+                );
+                continue;
+            }
+            let mut values = Vec::new();
+            for (k, item) in items.iter().enumerate() {
+                let Some(f) = self.formula(item, &format!("{what}, joint {}", k + 1)) else {
+                    continue;
+                };
+                let revolute = joints.get(k).is_some_and(|j| j.kind == JointKind::Revolute);
+                let lowered = if revolute {
+                    scope.angle(&f).map(|_| ())
+                } else {
+                    scope.poly(&f, &mut ctx).map(|_| ())
+                };
+                match lowered.and_then(|()| scope.value(&f, &defaults).map(|_| ())) {
+                    Ok(()) => values.push(f),
+                    Err(d) => self
+                        .errors
+                        .push(d.context(&format!("{what}, joint {}", k + 1))),
+                }
+            }
+            if values.len() == items.len() {
+                out.push(Configuration {
+                    name,
+                    values,
+                    span: key.span(),
+                });
+            }
+        }
+        out
+    }
+}
+
+fn describe(v: &DeValue<'_>) -> &'static str {
+    match v {
+        DeValue::String(_) => "a string",
+        DeValue::Integer(_) => "an integer",
+        DeValue::Float(_) => "a float",
+        DeValue::Boolean(_) => "a boolean",
+        DeValue::Datetime(_) => "a date",
+        DeValue::Array(_) => "an array",
+        DeValue::Table(_) => "a table",
+    }
+}

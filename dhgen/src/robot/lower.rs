@@ -1,0 +1,216 @@
+//! From the robot file's expressions to the engine's exact forms: angles (linear combinations)
+//! for α, θ and revolute joint values; polynomials for lengths and prismatic joint values.
+
+use super::formula::{Formula, FormulaKind, Op};
+use super::{Joint, Param};
+use crate::diag::{self, Diagnostic};
+use crate::sym::num::{self, Rat};
+use crate::sym::{Angle, AngleTerm, Ctx, Poly, Var};
+use num_traits::{ToPrimitive, Zero};
+
+/// The names an expression may use: `pi` and the parameters.
+#[derive(Clone, Copy, Debug)]
+pub struct Scope<'a> {
+    params: &'a [Param],
+    joints: &'a [Joint],
+}
+
+/// The largest exponent accepted in `x^n`.
+const MAX_EXPONENT: u32 = 64;
+
+enum Name {
+    Pi,
+    Param(usize),
+}
+
+impl<'a> Scope<'a> {
+    /// The scope of these parameters and joints.
+    pub fn new(params: &'a [Param], joints: &'a [Joint]) -> Self {
+        Self { params, joints }
+    }
+
+    fn resolve(&self, name: &str, f: &Formula) -> Result<Name, Diagnostic> {
+        if name == "pi" {
+            return Ok(Name::Pi);
+        }
+        if let Some(k) = self.params.iter().position(|p| p.name == name) {
+            return Ok(Name::Param(k));
+        }
+        if let Some(i) = self.joints.iter().position(|j| j.name == name) {
+            return Err(Diagnostic::new(
+                format!(
+                    "`{name}` is the variable of joint {}: it cannot appear in an expression",
+                    i + 1
+                ),
+                f.span.clone(),
+            )
+            .with_help(
+                "the joint variable is added to θ (revolute) or d (prismatic) automatically",
+            ));
+        }
+        let d = Diagnostic::new(format!("undefined name `{name}`"), f.span.clone());
+        let candidates = self.params.iter().map(|p| p.name.as_str()).chain(["pi"]);
+        Err(match diag::suggest(name, candidates) {
+            Some(s) => d.with_help(format!(
+                "did you mean `{s}`? (names are defined under [parameters])"
+            )),
+            None => d.with_help("define it under [parameters], with its default value"),
+        })
+    }
+
+    /// Reads an angle: a linear combination of parameters, π and numbers.
+    ///
+    /// # Errors
+    /// When the expression is not linear, divides by zero or by a parameter, or uses an unknown
+    /// name.
+    pub fn angle(&self, f: &Formula) -> Result<Angle, Diagnostic> {
+        Ok(match &f.kind {
+            FormulaKind::Num(k) => Angle::constant(k.clone()),
+            FormulaKind::Name(n) => match self.resolve(n, f)? {
+                Name::Pi => Angle::pi(num::one()),
+                Name::Param(k) => Angle::term(AngleTerm::Var(Var::Param(k)), num::one()),
+            },
+            FormulaKind::Neg(x) => self.angle(x)?.neg(),
+            FormulaKind::Bin(op, a, b) => {
+                let (x, y) = (self.angle(a)?, self.angle(b)?);
+                match op {
+                    Op::Add => x.add(&y),
+                    Op::Sub => x.sub(&y),
+                    Op::Mul => match (plain_number(&x), plain_number(&y)) {
+                        (Some(k), _) => y.scale(&k),
+                        (_, Some(k)) => x.scale(&k),
+                        _ => {
+                            return Err(Diagnostic::new(
+                                "an angle must be linear: this multiplies two non-numbers",
+                                f.span.clone(),
+                            ));
+                        }
+                    },
+                    Op::Div => x.scale(&inverse(&y, b)?),
+                    Op::Pow => Angle::constant(power(&x, &y, f)?),
+                }
+            }
+        })
+    }
+
+    /// Reads a length: a polynomial in the parameters.
+    ///
+    /// # Errors
+    /// When the expression divides by zero or by a parameter, uses `pi` or an unknown name.
+    pub fn poly(&self, f: &Formula, ctx: &mut Ctx) -> Result<Poly, Diagnostic> {
+        Ok(match &f.kind {
+            FormulaKind::Num(k) => Poly::constant(k.clone()),
+            FormulaKind::Name(n) => match self.resolve(n, f)? {
+                Name::Pi => {
+                    return Err(Diagnostic::new("`pi` can only be used in angles", f.span.clone())
+                        .with_help("lengths are polynomials in the parameters; write the number instead"));
+                }
+                Name::Param(k) => ctx.var(Var::Param(k)),
+            },
+            FormulaKind::Neg(x) => self.poly(x, ctx)?.neg(),
+            FormulaKind::Bin(op, a, b) => {
+                let x = self.poly(a, ctx)?;
+                match op {
+                    Op::Add => x.add(&self.poly(b, ctx)?),
+                    Op::Sub => x.sub(&self.poly(b, ctx)?),
+                    Op::Mul => x.mul(&self.poly(b, ctx)?),
+                    Op::Div => x.scale(&inverse(&self.angle(b)?, b)?),
+                    Op::Pow => {
+                        let e = self.angle(b)?;
+                        let Some(n) = plain_number(&e)
+                            .filter(num::is_integer)
+                            .and_then(|n| n.to_u32())
+                        else {
+                            return Err(Diagnostic::new(
+                                format!(
+                                    "the exponent must be a whole number from 0 to {MAX_EXPONENT}"
+                                ),
+                                b.span.clone(),
+                            ));
+                        };
+                        if n > MAX_EXPONENT {
+                            return Err(Diagnostic::new(
+                                format!(
+                                    "the exponent must be a whole number from 0 to {MAX_EXPONENT}"
+                                ),
+                                b.span.clone(),
+                            ));
+                        }
+                        x.pow(n)
+                    }
+                }
+            }
+        })
+    }
+
+    /// The numeric value, given the parameters' values.
+    ///
+    /// # Errors
+    /// When a name is unknown or the value is not finite.
+    pub fn value(&self, f: &Formula, params: &[f64]) -> Result<f64, Diagnostic> {
+        for (n, _) in f.names() {
+            self.resolve(n, f)?;
+        }
+        let v = f
+            .eval(&|n| {
+                self.params
+                    .iter()
+                    .position(|p| p.name == n)
+                    .map(|k| params[k])
+            })
+            .unwrap_or(f64::NAN);
+        if !v.is_finite() {
+            return Err(Diagnostic::new(
+                format!("this evaluates to {v}, not a finite number"),
+                f.span.clone(),
+            ));
+        }
+        Ok(v)
+    }
+}
+
+/// `k` when the angle is the plain number `k` (no π, no parameter).
+fn plain_number(a: &Angle) -> Option<Rat> {
+    match a.terms() {
+        [] => Some(num::zero()),
+        [(AngleTerm::One, k)] => Some(k.clone()),
+        _ => None,
+    }
+}
+
+fn inverse(divisor: &Angle, at: &Formula) -> Result<Rat, Diagnostic> {
+    match plain_number(divisor) {
+        Some(k) if k.is_zero() => Err(Diagnostic::new("division by zero", at.span.clone())),
+        Some(k) => Ok(k.recip()),
+        None => Err(
+            Diagnostic::new("only division by a number is supported", at.span.clone())
+                .with_help("dhgen keeps expressions polynomial in the parameters"),
+        ),
+    }
+}
+
+fn power(base: &Angle, exp: &Angle, at: &Formula) -> Result<Rat, Diagnostic> {
+    let (Some(b), Some(e)) = (plain_number(base), plain_number(exp)) else {
+        return Err(Diagnostic::new(
+            "in an angle, `^` needs numbers on both sides",
+            at.span.clone(),
+        ));
+    };
+    let n = e
+        .to_integer()
+        .to_i64()
+        .filter(|n| num::is_integer(&e) && n.unsigned_abs() <= u64::from(MAX_EXPONENT))
+        .ok_or_else(|| {
+            Diagnostic::new(
+                format!(
+                    "the exponent must be a whole number from -{MAX_EXPONENT} to {MAX_EXPONENT}"
+                ),
+                at.span.clone(),
+            )
+        })?;
+    if b.is_zero() && n < 0 {
+        return Err(Diagnostic::new("division by zero", at.span.clone()));
+    }
+    let p = num_traits::pow(b.clone(), usize::try_from(n.unsigned_abs()).unwrap_or(0));
+    Ok(if n.is_negative() { p.recip() } else { p })
+}

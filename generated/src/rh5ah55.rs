@@ -18,10 +18,7 @@ pub struct Params {
 }
 impl Params {
     /// The robot file's values.
-    pub const DEFAULT: Self = Self {
-        a1: 0.325,
-        a2: 0.225,
-    };
+    pub const DEFAULT: Self = Self { a1: 0.325, a2: 0.225 };
     /// The parameter names, in the order of [`Params::to_array`].
     pub const NAMES: [&'static str; 2] = ["a1", "a2"];
     /// The parameters from their values, in the order of [`Params::NAMES`].

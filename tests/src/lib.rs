@@ -1,1 +1,48 @@
+//! Shared helpers of the integration tests: the robots of `robots/`, loaded and derived, and
+//! comparisons against the numeric oracle.
 
+use dhgen::numeric::Chain;
+use dhgen::{Kinematics, Robot};
+use std::path::{Path, PathBuf};
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("tests/ is in the workspace")
+        .to_path_buf()
+}
+
+/// Every robot file of `robots/`, sorted by path.
+pub fn robot_files() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("robots"))
+        .expect("robots/ exists")
+        .map(|e| e.expect("readable entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "robots/ holds robot files");
+    files
+}
+
+/// Loads and derives a robot file, panicking with the rendered errors if it is invalid.
+pub fn derive(path: &Path) -> Kinematics {
+    let robot = Robot::from_file(path).unwrap_or_else(|e| panic!("{e}"));
+    Kinematics::derive(&robot).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The largest absolute difference between two 4×4 matrices.
+pub fn max_diff(a: &[[f64; 4]; 4], b: &nalgebra::Matrix4<f64>) -> f64 {
+    let mut m: f64 = 0.0;
+    for i in 0..4 {
+        for j in 0..4 {
+            m = m.max((a[i][j] - b[(i, j)]).abs());
+        }
+    }
+    m
+}
+
+/// The oracle for `robot` with these parameter values.
+pub fn oracle(robot: &Robot, params: &[f64]) -> Chain {
+    Chain::new(robot, params).unwrap_or_else(|e| panic!("{e}"))
+}

@@ -1,0 +1,225 @@
+//! Generated code and the symbolic model against the numeric oracle, on every robot of
+//! `robots/`.
+
+use dhgen::Kinematics;
+use dhgen::robot::JointKind;
+use dhgen_tests::{derive, max_diff, oracle, robot_files};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+
+/// Random joint vectors (revolute: several turns; prismatic: ±1.5) and parameter values
+/// (each within ±50% of its default, or ±1 when the default is 0).
+fn inputs(kin: &Kinematics) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
+    let q: Vec<BoxedStrategy<f64>> = kin
+        .robot
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Revolute => (-7.0..7.0f64).boxed(),
+            JointKind::Prismatic => (-1.5..1.5f64).boxed(),
+        })
+        .collect();
+    let p: Vec<BoxedStrategy<f64>> = kin
+        .robot
+        .params
+        .iter()
+        .map(|p| {
+            let d = p.default;
+            if d == 0.0 {
+                (-1.0..1.0f64).boxed()
+            } else {
+                (d.min(d * 0.5).min(d * 1.5)..d.max(d * 1.5)).boxed()
+            }
+        })
+        .collect();
+    (q, p)
+}
+
+fn tolerance(kin: &Kinematics, q: &[f64], params: &[f64]) -> f64 {
+    let chain = oracle(&kin.robot, params);
+    let stroke: f64 = kin
+        .robot
+        .joints
+        .iter()
+        .zip(q)
+        .filter(|(j, _)| j.kind == JointKind::Prismatic)
+        .map(|(_, x)| x.abs())
+        .sum();
+    1e-12 * (chain.scale() + stroke)
+}
+
+#[test]
+fn generated_code_and_symbolic_model_match_the_oracle() {
+    for path in robot_files() {
+        let kin = derive(&path);
+        let name = kin.robot.name.clone();
+        let entry = generated::ROBOTS
+            .iter()
+            .find(|r| r.name == name)
+            .unwrap_or_else(|| panic!("{name}: no generated module; run `dhgen generate`"));
+        assert_eq!(entry.dof, kin.dof(), "{name}: generated DOF");
+        assert_eq!(
+            (entry.defaults)(),
+            kin.robot.defaults(),
+            "{name}: generated defaults"
+        );
+        let raw = kin.raw_product();
+        let n = kin.dof();
+        let mut runner = TestRunner::new(Config {
+            cases: 1000,
+            failure_persistence: None,
+            ..Config::default()
+        });
+        runner
+            .run(&inputs(&kin), |(q, p)| {
+                let tol = tolerance(&kin, &q, &p);
+                let want = oracle(&kin.robot, &p).fk_all(&q);
+                let fk = (entry.fk)(&q, &p).expect("lengths match");
+                prop_assert!(
+                    max_diff(&fk, &want[n - 1]) <= tol,
+                    "fk: {fk:?} vs {}",
+                    want[n - 1]
+                );
+                let all = (entry.fk_all)(&q, &p).expect("lengths match");
+                for (i, (got, want)) in all.iter().zip(&want).enumerate() {
+                    prop_assert!(
+                        max_diff(got, want) <= tol,
+                        "fk_all frame {}: {got:?} vs {want}",
+                        i + 1
+                    );
+                    let sym = kin.eval_frame(i + 1, &q, &p).expect("lengths match");
+                    prop_assert!(
+                        max_diff(&sym, want) <= tol,
+                        "symbolic T0{}: {sym:?} vs {want}",
+                        i + 1
+                    );
+                }
+                // Simplification never changes a value: the raw product agrees too.
+                let env = |v: dhgen::sym::Var| match v {
+                    dhgen::sym::Var::Joint(i) => q[i],
+                    dhgen::sym::Var::Param(k) => p[k],
+                };
+                let raw = raw.eval(&kin.ctx, &env);
+                prop_assert!(
+                    max_diff(&raw, &want[n - 1]) <= tol,
+                    "raw product: {raw:?} vs {}",
+                    want[n - 1]
+                );
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+#[test]
+fn every_generated_module_is_for_a_robot_file() {
+    let names: Vec<String> = robot_files().iter().map(|p| derive(p).robot.name).collect();
+    for r in generated::ROBOTS {
+        assert!(
+            names.iter().any(|n| n == r.name),
+            "generated module {} has no robot file",
+            r.name
+        );
+    }
+}
+
+#[test]
+fn seed_configurations_match_the_oracle() {
+    let mut kin = derive(&dhgen_tests::root().join("robots/rh5ah55.toml"));
+    let robot = kin.robot.clone();
+    let params = robot.defaults();
+    let chain = oracle(&robot, &params);
+    let names: Vec<&str> = robot
+        .configurations
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(names, ["c1", "c2", "c3", "c4", "c5", "c6", "c7"]);
+    for c in &robot.configurations {
+        let q: Vec<f64> = c
+            .values
+            .iter()
+            .map(|f| robot.scope().value(f, &params).unwrap())
+            .collect();
+        let want = chain.fk(&q);
+        let got = generated::rh5ah55::fk(&q.clone().try_into().unwrap());
+        assert!(
+            max_diff(&got, &want) < 1e-12,
+            "{}: generated {got:?} vs {want}",
+            c.name
+        );
+        // The exact model at the configuration, parameters kept symbolic, then evaluated.
+        let exact = kin.at(4, &c.values).unwrap();
+        let env = |v: dhgen::sym::Var| match v {
+            dhgen::sym::Var::Param(k) => params[k],
+            dhgen::sym::Var::Joint(_) => f64::NAN,
+        };
+        let value = exact.eval(&kin.ctx, &env);
+        assert!(
+            max_diff(&value, &want) < 1e-12,
+            "{}: exact {value:?} vs {want}",
+            c.name
+        );
+    }
+    // The seed prints `a2 + a1` at c1: the exact model keeps the parameters.
+    let c1 = kin
+        .at(4, &robot.configuration("c1").unwrap().values.clone())
+        .unwrap();
+    let px = dhgen::emit::text::poly_text(&robot, &kin.ctx, &c1.p[0]);
+    assert_eq!(px, "a1 + a2");
+    let c7 = kin
+        .at(4, &robot.configuration("c7").unwrap().values.clone())
+        .unwrap();
+    let p: Vec<String> =
+        c7.p.iter()
+            .map(|e| dhgen::emit::text::poly_text(&robot, &kin.ctx, e))
+            .collect();
+    assert_eq!(p, ["a2", "-a1", "-0.5"]);
+}
+
+#[test]
+fn puma_published_vector() {
+    // SymPyBotics' test vector, values from Corke's toolbox.
+    let q = [
+        0.7504516826728697,
+        0.8395156106908136,
+        0.16851233582594916,
+        0.3849629637427072,
+        0.5252993946810777,
+        0.6701207256444748,
+    ];
+    let want = [
+        [
+            -0.655113870655343,
+            -0.474277925274361,
+            -0.588120962109346,
+            0.0540498757911011,
+        ],
+        [
+            0.524340309498464,
+            0.275038163391149,
+            -0.805866768463298,
+            -0.154761559833806,
+        ],
+        [
+            0.543960528264717,
+            -0.836310025215453,
+            0.0685017183295358,
+            0.568944734102513,
+        ],
+    ];
+    let got = generated::puma560::fk(&q);
+    for i in 0..3 {
+        for j in 0..4 {
+            assert!(
+                (got[i][j] - want[i][j]).abs() < 1e-12,
+                "T06[{i}][{j}] = {} vs {}",
+                got[i][j],
+                want[i][j]
+            );
+        }
+    }
+    let kin = derive(&dhgen_tests::root().join("robots/puma560.toml"));
+    let chain = oracle(&kin.robot, &kin.robot.defaults());
+    assert!(max_diff(&got, &chain.fk(&q)) < 1e-12);
+}

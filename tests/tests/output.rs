@@ -1,0 +1,127 @@
+//! What dhgen prints and writes: snapshots of `show` and of generated code, the simplification
+//! the seed does by hand, and the freshness of `generated/`.
+
+use dhgen::emit::{rust, text};
+use dhgen_tests::{derive, robot_files, root};
+
+#[test]
+fn show_snapshots() {
+    for path in robot_files() {
+        let mut kin = derive(&path);
+        let name = kin.robot.name.clone();
+        insta::assert_snapshot!(format!("show_{name}"), text::show(&mut kin));
+    }
+}
+
+#[test]
+fn generated_code_snapshots() {
+    for name in ["rh5ah55", "puma560"] {
+        let kin = derive(&root().join(format!("robots/{name}.toml")));
+        insta::assert_snapshot!(format!("module_{name}"), rust::module(&kin));
+    }
+}
+
+/// Whether `s` multiplies two trigonometric atoms (`c1*s2`, `s12*c4`).
+fn has_trig_product(s: &str) -> bool {
+    let is_trig = |t: &str| {
+        t.len() > 1
+            && (t.starts_with('c') || t.starts_with('s'))
+            && t[1..].bytes().all(|b| b.is_ascii_digit())
+    };
+    s.split(|c: char| !(c.is_ascii_alphanumeric() || c == '*'))
+        .any(|chunk| {
+            chunk
+                .split('*')
+                .collect::<Vec<_>>()
+                .windows(2)
+                .any(|w| is_trig(w[0]) && is_trig(w[1]))
+        })
+}
+
+#[test]
+fn trig_product_detector() {
+    assert!(has_trig_product("x = a2*c1*c2 - y"));
+    assert!(!has_trig_product("a1*c1 + a2*c12"));
+}
+
+#[test]
+fn scara_t04_is_the_seed_simplified_form() {
+    let mut kin = derive(&root().join("robots/rh5ah55.toml"));
+    let robot = kin.robot.clone();
+    let t = kin.end();
+    let cells: Vec<String> = t
+        .entries()
+        .map(|p| text::poly_text(&robot, &kin.ctx, p))
+        .collect();
+    assert_eq!(
+        cells,
+        [
+            "c124",
+            "-s124",
+            "0",
+            "a1*c1 + a2*c12",
+            "s124",
+            "c124",
+            "0",
+            "a1*s1 + a2*s12",
+            "0",
+            "0",
+            "1",
+            "q3"
+        ]
+    );
+    let out = text::show(&mut kin);
+    // All the SCARA's axes are parallel: no product of two trigonometric atoms remains.
+    assert!(
+        !has_trig_product(&out),
+        "a product of trig atoms in:\n{out}"
+    );
+    assert!(!out.contains("c1*c2") && !out.contains("s1*s2"));
+}
+
+#[test]
+fn puma_t06_is_in_c23_atoms() {
+    let mut kin = derive(&root().join("robots/puma560.toml"));
+    let out = text::show(&mut kin);
+    for bad in ["c2*c3", "s2*s3", "c2*s3", "s2*c3"] {
+        assert!(!out.contains(bad), "`{bad}` left in:\n{out}");
+    }
+    let robot = kin.robot.clone();
+    let r33 = text::poly_text(&robot, &kin.ctx, &kin.end().r[2][2]);
+    assert_eq!(r33, "c23*c5 - s23*c4*s5");
+    let pz = text::poly_text(&robot, &kin.ctx, &kin.end().p[2]);
+    assert_eq!(pz, "a2*s2 + d4*c23 + a3*s23");
+}
+
+#[test]
+fn generated_directory_is_fresh() {
+    let kins: Vec<_> = robot_files().iter().map(|p| derive(p)).collect();
+    let dir = root().join("generated/src");
+    for kin in &kins {
+        let file = dir.join(format!("{}.rs", kin.robot.name));
+        let on_disk = std::fs::read_to_string(&file).unwrap_or_default();
+        assert!(
+            on_disk == rust::module(kin),
+            "{} is stale: run `cargo run -- generate`",
+            file.display()
+        );
+    }
+    let refs: Vec<_> = kins.iter().collect();
+    let on_disk = std::fs::read_to_string(dir.join("index.rs")).unwrap_or_default();
+    assert!(
+        on_disk == rust::index(&refs),
+        "generated/src/index.rs is stale"
+    );
+}
+
+#[test]
+fn generation_is_deterministic() {
+    for path in robot_files() {
+        let a = rust::module(&derive(&path));
+        let b = rust::module(&derive(&path));
+        assert_eq!(a, b, "{}", path.display());
+        let mut ka = derive(&path);
+        let mut kb = derive(&path);
+        assert_eq!(text::show(&mut ka), text::show(&mut kb));
+    }
+}

@@ -393,6 +393,9 @@ impl<'s> Loader<'s> {
         out
     }
 
+    /// Every `[[joints]]` table; a joint with a wrong field is still returned (its errors are
+    /// recorded, and the robot is not built), so that its other fields and the configurations are
+    /// checked too.
     fn joints(&mut self, v: &Value<'_>) -> Vec<Joint> {
         let DeValue::Array(items) = v.get_ref() else {
             self.errors.push(
@@ -436,7 +439,9 @@ impl<'s> Loader<'s> {
         let (mut kind, mut sigma) = (None, None);
         let (mut a, mut alpha, mut d, mut r, mut theta) = (None, None, None, None, None);
         let (mut name, mut limits) = (None, None);
-        let mut ok = true;
+        let type_given = t
+            .iter()
+            .any(|(k, _)| matches!(k.get_ref().as_ref(), "type" | "sigma"));
         for (key, value) in t {
             let field = |k: &str| format!("{ctx}: `{k}`");
             match key.get_ref().as_ref() {
@@ -457,12 +462,9 @@ impl<'s> Loader<'s> {
                                     )
                                     .with_help("expected \"revolute\" or \"prismatic\""),
                                 );
-                                ok = false;
                                 None
                             }
                         };
-                    } else {
-                        ok = false;
                     }
                 }
                 "sigma" => match value.get_ref() {
@@ -481,45 +483,13 @@ impl<'s> Loader<'s> {
                         self.errors.push(
                             Diagnostic::new(format!("{ctx}: `sigma` must be 0 (revolute) or 1 (prismatic), found {found}"), value.span()),
                         );
-                        ok = false;
                     }
                 },
-                "a" => {
-                    a = self.formula(value, &field("a")).or_else(|| {
-                        ok = false;
-                        None
-                    })
-                }
-                "alpha" => {
-                    alpha = self.formula(value, &field("alpha")).or_else(|| {
-                        ok = false;
-                        None
-                    })
-                }
-                "d" => {
-                    d = self
-                        .formula(value, &field("d"))
-                        .map(|f| (f, key.span()))
-                        .or_else(|| {
-                            ok = false;
-                            None
-                        })
-                }
-                "r" => {
-                    r = self
-                        .formula(value, &field("r"))
-                        .map(|f| (f, key.span()))
-                        .or_else(|| {
-                            ok = false;
-                            None
-                        })
-                }
-                "theta" => {
-                    theta = self.formula(value, &field("theta")).or_else(|| {
-                        ok = false;
-                        None
-                    })
-                }
+                "a" => a = self.formula(value, &field("a")),
+                "alpha" => alpha = self.formula(value, &field("alpha")),
+                "d" => d = self.formula(value, &field("d")).map(|f| (f, key.span())),
+                "r" => r = self.formula(value, &field("r")).map(|f| (f, key.span())),
+                "theta" => theta = self.formula(value, &field("theta")),
                 "name" => {
                     name = self
                         .string(value, &field("name"))
@@ -531,18 +501,11 @@ impl<'s> Loader<'s> {
                             format!("{ctx}: `name` must be an identifier, found \"{n}\""),
                             s.clone(),
                         );
-                        ok = false;
                     }
                 }
-                "limits" => {
-                    limits = self.limits(&ctx, value).or_else(|| {
-                        ok = false;
-                        None
-                    })
-                }
+                "limits" => limits = self.limits(&ctx, value),
                 _ => {
                     self.unknown_key(&format!("{ctx}: "), key, JOINT_KEYS);
-                    ok = false;
                 }
             }
         }
@@ -554,7 +517,6 @@ impl<'s> Loader<'s> {
                 )
                 .with_help(format!("keep one (the other is at byte {})", ds.start)),
             );
-            ok = false;
         }
         let kind = match (kind, sigma) {
             (Some((k, _)), Some((s, ss))) if k != s => {
@@ -566,12 +528,11 @@ impl<'s> Loader<'s> {
                     ),
                     ss,
                 );
-                ok = false;
                 k
             }
             (Some((k, _)), _) | (None, Some((k, _))) => k,
             (None, None) => {
-                if ok {
+                if !type_given {
                     self.errors.push(
                         Diagnostic::new(
                             format!("{ctx}: missing `type`"),
@@ -580,13 +541,9 @@ impl<'s> Loader<'s> {
                         .with_help("add type = \"revolute\" or \"prismatic\" (or sigma = 0 / 1)"),
                     );
                 }
-                ok = false;
                 JointKind::Revolute
             }
         };
-        if !ok {
-            return None;
-        }
         Some(Joint {
             kind,
             name: name.map_or_else(|| format!("q{}", i + 1), |(n, _)| n),

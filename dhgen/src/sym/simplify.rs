@@ -150,6 +150,10 @@ impl Ctx {
                     continue;
                 };
                 let partner = rest.mul_atom(ia, 1).mul_atom(ib, 1);
+                // `s_a c_a` is its own partner: `2 s_a c_a = s_{2a}` removes no term.
+                if partner == *m {
+                    continue;
+                }
                 let (a, b) = (a.clone(), b.clone());
                 if let Some(r) = self.try_pair(p, used, &partner, k, &rest, pair, &a, &b) {
                     return Some((partner, r));
@@ -290,6 +294,18 @@ mod tests {
         assert_eq!(ctx.simplify(&e), a.mul(&c12).add(&c1));
         // unequal coefficients stay as they are
         let e = c1.mul(&c2).sub(&s1.mul(&s2).scale(&num::int(2)));
+        assert_eq!(ctx.simplify(&e), e);
+    }
+
+    #[test]
+    fn a_term_is_never_its_own_partner() {
+        // s_b c_b stays: merging it with itself would give s_{2b}, twice too much.
+        let mut ctx = Ctx::new();
+        let b = Angle::term(
+            super::super::angle::AngleTerm::Var(Var::Param(0)),
+            num::one(),
+        );
+        let e = ctx.sin(&b).mul(&ctx.cos(&b));
         assert_eq!(ctx.simplify(&e), e);
     }
 

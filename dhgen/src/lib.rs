@@ -1,4 +1,34 @@
-#![doc = include_str!("../README.md")]
+//! dhgen: exact symbolic kinematics from Denavit-Hartenberg tables, and fast generated Rust.
+//!
+//! The pipeline, one module a stage:
+//!
+//! 1. [`robot`] reads a robot file (TOML) into a validated [`Robot`], reporting every error of
+//!    the file at once, located ([`diag`]).
+//! 2. [`Kinematics::derive`] builds every `T(i-1,i)` and every simplified `T0i` with the
+//!    symbolic engine [`sym`] (exact rationals, angles as linear combinations, trigonometric
+//!    merges, factoring).
+//! 3. [`emit`] writes them: plain text ([`emit::text`]) and Rust modules ([`emit::rust`]).
+//! 4. [`numeric`] is the independent numeric oracle, a product of nalgebra DH matrices.
+//!
+//! The `dhgen` binary is a thin layer over these same functions.
+//!
+//! ```
+//! use dhgen::{Kinematics, Robot};
+//!
+//! let robot = Robot::from_toml(dhgen::DEFAULT_ROBOT_TOML, "rh5ah55.toml").unwrap();
+//! let kin = Kinematics::derive(&robot).unwrap();
+//! // T04 of the seed's SCARA, simplified as the seed does by hand:
+//! let px = dhgen::emit::text::poly_text(&robot, &kin.ctx, &kin.end().p[0]);
+//! assert_eq!(px, "a1*c1 + a2*c12");
+//! // The numbers agree with the plain product of DH matrices.
+//! let q = [0.3, -1.2, 0.05, 2.0];
+//! let symbolic = kin.eval_frame(4, &q, &robot.defaults()).unwrap();
+//! let oracle = dhgen::numeric::Chain::new(&robot, &robot.defaults()).unwrap().fk(&q);
+//! assert!((symbolic[0][3] - oracle[(0, 3)]).abs() < 1e-12);
+//! // And the generated module is plain Rust with no dependency.
+//! let code = dhgen::emit::rust::module(&kin);
+//! assert!(code.contains("pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4]"));
+//! ```
 #![warn(missing_docs)]
 
 pub mod diag;

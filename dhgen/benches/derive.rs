@@ -1,0 +1,41 @@
+//! Derivation time: parse, derive and simplify every T0i, and emit the Rust module, per robot.
+//!
+//! `cargo bench -p dhgen --bench derive`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dhgen::{Kinematics, Robot};
+use std::hint::black_box;
+use std::path::Path;
+
+fn derive(c: &mut Criterion) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    for path in files
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+    {
+        let text = std::fs::read_to_string(path).unwrap();
+        let robot = Robot::from_toml(&text, "bench").unwrap();
+        let mut g = c.benchmark_group(format!("derive/{}", robot.name));
+        g.bench_function("parse+fk", |b| {
+            b.iter(|| {
+                Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap()
+            })
+        });
+        g.bench_function("parse+fk+rust", |b| {
+            b.iter(|| {
+                let kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap())
+                    .unwrap();
+                dhgen::emit::rust::module(&kin)
+            })
+        });
+        g.finish();
+    }
+}
+
+criterion_group!(benches, derive);
+criterion_main!(benches);

@@ -6,6 +6,10 @@ use crate::diag::Diagnostics;
 use crate::robot::{Convention, Formula, JointKind, Robot};
 use crate::sym::{Angle, Ctx, Poly, Var};
 
+/// The most terms an entry of a `T0i` may have, expanded; longer chains are refused rather than
+/// left to swell without bound.
+pub const MAX_ENTRY_TERMS: usize = 4_000;
+
 /// A rigid transform `[R p; 0 1]` with symbolic entries.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Transform {
@@ -95,7 +99,7 @@ impl Kinematics {
     ///
     /// # Errors
     /// When an expression of the table cannot be read exactly (the robot loader reports these
-    /// already, so a [`Robot`] from [`Robot::from_toml`] derives without error).
+    /// already), or when an entry would exceed [`MAX_ENTRY_TERMS`] terms.
     pub fn derive(robot: &Robot) -> Result<Kinematics, Diagnostics> {
         let mut ctx = Ctx::new();
         let scope = robot.scope();
@@ -129,7 +133,23 @@ impl Kinematics {
                 Some(prev) => prev.mul(link),
                 None => link.clone(),
             };
+            // Checked before simplifying too: the simplifier's cost grows with the entry's size.
+            let too_large = |t: &Transform, limit: usize, i: usize| {
+                t.entries().find(|e| e.term_count() > limit).map(|e| {
+                    fail(crate::diag::Diagnostic::unlocated(format!(
+                        "T0{i} has an entry of {} terms once expanded (at most {MAX_ENTRY_TERMS}): this chain is too \
+                         long for fully expanded kinematics",
+                        e.term_count()
+                    )))
+                })
+            };
+            if let Some(e) = too_large(&t, 2 * MAX_ENTRY_TERMS, frames.len() + 1) {
+                return Err(e);
+            }
             let t = t.map(|e| ctx.simplify(e));
+            if let Some(e) = too_large(&t, MAX_ENTRY_TERMS, frames.len() + 1) {
+                return Err(e);
+            }
             frames.push(t);
         }
         Ok(Kinematics {

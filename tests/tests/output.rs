@@ -125,3 +125,15 @@ fn generation_is_deterministic() {
         assert_eq!(text::show(&mut ka), text::show(&mut kb));
     }
 }
+
+/// A generated module can be included with `include!` (it has no inner attributes).
+mod included {
+    include!("../../generated/src/puma560.rs");
+}
+
+#[test]
+fn a_module_can_be_included() {
+    let q = [0.1, -0.2, 0.3, -0.4, 0.5, -0.6];
+    assert_eq!(included::fk(&q), generated::puma560::fk(&q));
+    assert_eq!(included::Params::default(), included::Params::DEFAULT);
+}

@@ -17,6 +17,10 @@ pub struct Scope<'a> {
 
 /// The largest exponent accepted in `x^n`.
 const MAX_EXPONENT: u32 = 64;
+/// The most terms an expression of the robot file may expand to.
+const MAX_TERMS: usize = 4096;
+/// The most bits of a numerator or denominator an exact number may have (far beyond `f64`).
+const MAX_BITS: u64 = 4096;
 
 enum Name {
     Pi,
@@ -98,6 +102,26 @@ impl<'a> Scope<'a> {
     /// # Errors
     /// When the expression divides by zero or by a parameter, uses `pi` or an unknown name.
     pub fn poly(&self, f: &Formula, ctx: &mut Ctx) -> Result<Poly, Diagnostic> {
+        let p = self.poly_node(f, ctx)?;
+        if p.term_count() > MAX_TERMS {
+            return Err(Diagnostic::new(
+                format!(
+                    "this expression expands to {} terms (at most {MAX_TERMS})",
+                    p.term_count()
+                ),
+                f.span.clone(),
+            ));
+        }
+        if p.terms().any(|(_, k)| too_big(k)) {
+            return Err(Diagnostic::new(
+                "this number is too large to compute with",
+                f.span.clone(),
+            ));
+        }
+        Ok(p)
+    }
+
+    fn poly_node(&self, f: &Formula, ctx: &mut Ctx) -> Result<Poly, Diagnostic> {
         Ok(match &f.kind {
             FormulaKind::Num(k) => Poly::constant(k.clone()),
             FormulaKind::Name(n) => match self.resolve(n, f)? {
@@ -136,7 +160,21 @@ impl<'a> Scope<'a> {
                                 b.span.clone(),
                             ));
                         }
-                        x.pow(n)
+                        // Stop early rather than expand a huge power.
+                        let mut acc = Poly::one();
+                        for _ in 0..n {
+                            acc = acc.mul(&x);
+                            if acc.term_count() > MAX_TERMS || acc.terms().any(|(_, k)| too_big(k))
+                            {
+                                return Err(Diagnostic::new(
+                                    format!(
+                                        "this power is too large (more than {MAX_TERMS} terms or {MAX_BITS}-bit numbers)"
+                                    ),
+                                    f.span.clone(),
+                                ));
+                            }
+                        }
+                        acc
                     }
                 }
             }
@@ -167,6 +205,11 @@ impl<'a> Scope<'a> {
         }
         Ok(v)
     }
+}
+
+/// Whether an exact number has grown beyond what is worth computing with.
+fn too_big(k: &Rat) -> bool {
+    k.numer().bits() > MAX_BITS || k.denom().bits() > MAX_BITS
 }
 
 /// `k` when the angle is the plain number `k` (no π, no parameter).
@@ -210,6 +253,13 @@ fn power(base: &Angle, exp: &Angle, at: &Formula) -> Result<Rat, Diagnostic> {
         })?;
     if b.is_zero() && n < 0 {
         return Err(Diagnostic::new("division by zero", at.span.clone()));
+    }
+    let bits = b.numer().bits().max(b.denom().bits());
+    if bits.saturating_mul(n.unsigned_abs()) > MAX_BITS {
+        return Err(Diagnostic::new(
+            "this number is too large to compute with",
+            at.span.clone(),
+        ));
     }
     let p = num_traits::pow(b.clone(), usize::try_from(n.unsigned_abs()).unwrap_or(0));
     Ok(if n.is_negative() { p.recip() } else { p })

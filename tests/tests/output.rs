@@ -127,6 +127,7 @@ fn generation_is_deterministic() {
 }
 
 /// A generated module can be included with `include!` (it has no inner attributes).
+#[allow(dead_code)] // only `fk` and `Params` are used here
 mod included {
     include!("../../generated/src/puma560.rs");
 }

@@ -44,7 +44,7 @@ impl Params {
         }
     }
     /// The values, in the order of [`Params::NAMES`].
-    pub const fn to_array(&self) -> [f64; 5] {
+    pub const fn to_array(self) -> [f64; 5] {
         [self.d1, self.d3, self.a4, self.d5, self.a7]
     }
 }

@@ -40,7 +40,7 @@ impl Params {
         }
     }
     /// The values, in the order of [`Params::NAMES`].
-    pub const fn to_array(&self) -> [f64; 4] {
+    pub const fn to_array(self) -> [f64; 4] {
         [self.a2, self.a3, self.d3, self.d4]
     }
 }

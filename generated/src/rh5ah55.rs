@@ -26,7 +26,7 @@ impl Params {
         Self { a1: v[0], a2: v[1] }
     }
     /// The values, in the order of [`Params::NAMES`].
-    pub const fn to_array(&self) -> [f64; 2] {
+    pub const fn to_array(self) -> [f64; 2] {
         [self.a1, self.a2]
     }
 }

@@ -48,7 +48,7 @@ impl Params {
         }
     }
     /// The values, in the order of [`Params::NAMES`].
-    pub const fn to_array(&self) -> [f64; 6] {
+    pub const fn to_array(self) -> [f64; 6] {
         [self.d1, self.a2, self.a3, self.d4, self.d5, self.d6]
     }
 }

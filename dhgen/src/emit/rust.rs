@@ -549,7 +549,7 @@ pub fn module(kin: &Kinematics) -> String {
             }
 
             /// The values, in the order of [`Params::NAMES`].
-            pub const fn to_array(&self) -> [f64; #n_params_lit] {
+            pub const fn to_array(self) -> [f64; #n_params_lit] {
                 [#(self.#fields),*]
             }
         }

@@ -2,8 +2,11 @@
 //! multiplied exactly and simplified after each product (so `c12` is formed in `T02` and
 //! carried into `c124`, as the seed does by hand).
 
+use crate::diag::Diagnostic;
 use crate::diag::Diagnostics;
-use crate::robot::{Convention, Formula, JointKind, Robot};
+use crate::robot::{
+    Convention, FixedFrame, Formula, FrameRef, JointKind, Point, Pose, Robot, Scope,
+};
 use crate::sym::{Angle, Ctx, Poly, Var};
 
 /// The most terms an entry of a `T0i` may have, expanded; longer chains are refused rather than
@@ -64,6 +67,25 @@ impl Transform {
         }
     }
 
+    /// The rigid inverse `[Rᵀ, -Rᵀ p]`, expanded (not simplified).
+    pub fn inverse(&self) -> Transform {
+        let r: [[Poly; 3]; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|j| self.r[j][i].clone()));
+        let p = std::array::from_fn(|i| {
+            (0..3).fold(Poly::zero(), |acc, k| acc.sub(&r[i][k].mul(&self.p[k])))
+        });
+        Transform { r, p }
+    }
+
+    /// `R v + p` for a point `v`, expanded.
+    pub fn apply(&self, v: &[Poly; 3]) -> [Poly; 3] {
+        std::array::from_fn(|i| {
+            (0..3).fold(self.p[i].clone(), |acc, k| {
+                acc.add(&self.r[i][k].mul(&v[k]))
+            })
+        })
+    }
+
     /// The numeric 4×4 homogeneous matrix, row-major.
     pub fn eval(&self, ctx: &Ctx, env: &dyn Fn(Var) -> f64) -> [[f64; 4]; 4] {
         let mut m = [
@@ -92,6 +114,21 @@ pub struct Kinematics {
     pub links: Vec<Transform>,
     /// `T0i` for `i = 1..=n` (index `i - 1`), simplified.
     pub frames: Vec<Transform>,
+    /// The fixed frames, in the robot file's order.
+    pub fixed: Vec<NamedFrame>,
+}
+
+/// A fixed frame, derived.
+#[derive(Clone, Debug)]
+pub struct NamedFrame {
+    /// Its name.
+    pub name: String,
+    /// The link it is (ultimately) fixed to.
+    pub link: usize,
+    /// Its pose in its parent frame, as the file gives it (`T2C`).
+    pub local: Transform,
+    /// Its pose in the base frame (`T0C`), simplified.
+    pub t0: Transform,
 }
 
 impl Kinematics {
@@ -152,12 +189,57 @@ impl Kinematics {
             }
             frames.push(t);
         }
+        let fixed = derive_fixed(&mut ctx, robot, &frames).map_err(fail)?;
         Ok(Kinematics {
             robot: robot.clone(),
             ctx,
             links,
             frames,
+            fixed,
         })
+    }
+
+    /// `T0F` of any frame: link frames `0..=n` and fixed frames.
+    pub fn t0(&self, f: &FrameRef) -> Option<Transform> {
+        match f {
+            FrameRef::Link(0) => Some(Transform::identity()),
+            FrameRef::Link(i) => self.frames.get(i - 1).cloned(),
+            FrameRef::Named(n) => self
+                .fixed
+                .iter()
+                .find(|x| &x.name == n)
+                .map(|x| x.t0.clone()),
+        }
+    }
+
+    /// Simplifies every entry of `t`.
+    pub fn simplify(&mut self, t: &Transform) -> Transform {
+        let ctx = &mut self.ctx;
+        t.map(|e| ctx.simplify(e))
+    }
+
+    /// `T(a,b)`, the pose of frame `b` in frame `a`, simplified: `T0a⁻¹ · T0b` (`T40 · T0C = T4C`).
+    pub fn between(&mut self, a: &FrameRef, b: &FrameRef) -> Option<Transform> {
+        let tb = self.t0(b)?;
+        if *a == FrameRef::Link(0) {
+            return Some(tb);
+        }
+        let ta = self.t0(a)?;
+        Some(self.simplify(&ta.inverse().mul(&tb)))
+    }
+
+    /// The position of `point` in frame `f`, simplified.
+    pub fn point_in(&mut self, point: &Point, f: &FrameRef) -> Option<[Poly; 3]> {
+        let t = self.between(f, &point.frame)?;
+        let robot = self.robot.clone();
+        let scope = robot.scope();
+        let mut v = Vec::with_capacity(3);
+        for c in &point.position {
+            v.push(scope.poly(c, &mut self.ctx).ok()?);
+        }
+        let v: [Poly; 3] = v.try_into().ok()?;
+        let ctx = &mut self.ctx;
+        Some(t.apply(&v).map(|e| ctx.simplify(&e)))
     }
 
     /// The number of joints.
@@ -244,6 +326,111 @@ impl Kinematics {
         let ctx = &mut self.ctx;
         Ok(t.map(|e| ctx.simplify(e)))
     }
+}
+
+/// `T_parent,F` of a pose written in a robot file.
+fn pose_transform(ctx: &mut Ctx, scope: &Scope<'_>, pose: &Pose) -> Result<Transform, Diagnostic> {
+    match pose {
+        Pose::Matrix(m) => {
+            let mut t = Transform::identity();
+            for (i, row) in m.iter().enumerate() {
+                for (j, f) in row.iter().enumerate() {
+                    let e = scope.poly(f, ctx)?;
+                    if j < 3 { t.r[i][j] = e } else { t.p[i] = e }
+                }
+            }
+            Ok(t)
+        }
+        Pose::XyzRpy { xyz, rpy } => {
+            let [roll, pitch, yaw] = [
+                scope.angle(&rpy[0])?,
+                scope.angle(&rpy[1])?,
+                scope.angle(&rpy[2])?,
+            ];
+            let (cr, sr) = (ctx.cos(&roll), ctx.sin(&roll));
+            let (cp, sp) = (ctx.cos(&pitch), ctx.sin(&pitch));
+            let (cy, sy) = (ctx.cos(&yaw), ctx.sin(&yaw));
+            let (o, z) = (Poly::one, Poly::zero);
+            let rot = |r: [[Poly; 3]; 3]| Transform {
+                r,
+                p: std::array::from_fn(|_| Poly::zero()),
+            };
+            let rx = rot([[o(), z(), z()], [z(), cr.clone(), sr.neg()], [z(), sr, cr]]);
+            let ry = rot([
+                [cp.clone(), z(), sp.clone()],
+                [z(), o(), z()],
+                [sp.neg(), z(), cp],
+            ]);
+            let rz = rot([[cy.clone(), sy.neg(), z()], [sy, cy, z()], [z(), z(), o()]]);
+            let mut t = rz.mul(&ry).mul(&rx).map(|e| ctx.simplify(e));
+            for (k, f) in xyz.iter().enumerate() {
+                t.p[k] = scope.poly(f, ctx)?;
+            }
+            Ok(t)
+        }
+    }
+}
+
+/// Every fixed frame: its local pose and its simplified `T0F`, parents first.
+fn derive_fixed(
+    ctx: &mut Ctx,
+    robot: &Robot,
+    links: &[Transform],
+) -> Result<Vec<NamedFrame>, Diagnostic> {
+    let scope = robot.scope();
+    let mut done: Vec<Option<NamedFrame>> = vec![None; robot.frames.len()];
+    // Each pass resolves the frames whose parent is resolved; the loader has ruled out cycles.
+    for _ in 0..=robot.frames.len() {
+        for (i, f) in robot.frames.iter().enumerate() {
+            if done[i].is_some() {
+                continue;
+            }
+            let (link, parent_t0) = match &f.parent {
+                FrameRef::Link(0) => (0, Transform::identity()),
+                FrameRef::Link(k) => match links.get(k - 1) {
+                    Some(t) => (*k, t.clone()),
+                    None => return Err(unknown_parent(f)),
+                },
+                FrameRef::Named(p) => match robot.frames.iter().position(|o| &o.name == p) {
+                    Some(j) => match &done[j] {
+                        Some(nf) => (nf.link, nf.t0.clone()),
+                        None => continue,
+                    },
+                    None => return Err(unknown_parent(f)),
+                },
+            };
+            let local = pose_transform(ctx, &scope, &f.pose)?;
+            let t0 = parent_t0.mul(&local).map(|e| ctx.simplify(e));
+            done[i] = Some(NamedFrame {
+                name: f.name.clone(),
+                link,
+                local,
+                t0,
+            });
+        }
+    }
+    done.into_iter()
+        .zip(&robot.frames)
+        .map(|(d, f)| {
+            d.ok_or_else(|| {
+                Diagnostic::new(
+                    format!("frame `{}`: its parents form a cycle", f.name),
+                    f.span.clone(),
+                )
+            })
+        })
+        .collect()
+}
+
+fn unknown_parent(f: &FixedFrame) -> Diagnostic {
+    Diagnostic::new(
+        format!(
+            "frame `{}`: its parent `{}` does not exist",
+            f.name,
+            f.parent.name()
+        ),
+        f.span.clone(),
+    )
 }
 
 /// The elementary transform of one row of the table.

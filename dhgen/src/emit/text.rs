@@ -2,7 +2,7 @@
 
 use super::names;
 use crate::kinematics::{Kinematics, Transform};
-use crate::robot::{Convention, JointKind, Robot};
+use crate::robot::{Convention, FrameRef, JointKind, Robot};
 use crate::sym::{Angle, Ctx, Expr, Poly};
 use num_traits::{One, Signed};
 use std::fmt::Write as _;
@@ -284,7 +284,10 @@ pub fn show(kin: &mut Kinematics) -> String {
         let _ = writeln!(out, "\nT0{} = {} =", i + 1, product.join("·"));
         out.push_str(&transform_text(robot, &kin.ctx, t, "  "));
     }
-    let all: Vec<&Transform> = kin.links.iter().chain(&kin.frames).collect();
+    let mut all: Vec<Transform> = kin.links.iter().chain(&kin.frames).cloned().collect();
+    all.extend(fixed_text(kin, &mut out));
+    let all: Vec<&Transform> = all.iter().collect();
+    let robot = &kin.robot;
     out.push('\n');
     out.push_str(&legend_text(robot, &kin.ctx, &all));
     if n == 1 {
@@ -407,4 +410,83 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
         }
     }
     Ok(out)
+}
+
+/// Writes a 3-vector, one entry a line.
+pub fn vector_text(robot: &Robot, ctx: &Ctx, v: &[Poly; 3], indent: &str) -> String {
+    let mut out = String::new();
+    for (label, e) in ["x", "y", "z"].iter().zip(v) {
+        let _ = writeln!(out, "{indent}{label} = {}", poly_text(robot, ctx, e));
+    }
+    out
+}
+
+/// The name of a transform between two frames: `T2C`, `T0C`, `T4C`, `T(C,0)`.
+pub fn pair_name(a: &FrameRef, b: &FrameRef) -> String {
+    let (a, b) = (a.name(), b.name());
+    if a.chars().count() == 1 && b.chars().count() == 1 {
+        format!("T{a}{b}")
+    } else {
+        format!("T({a},{b})")
+    }
+}
+
+/// The fixed frames and points: each frame's local pose and `T0F`, each point in the frames it
+/// asks for. Returns the transforms written (for the legend).
+fn fixed_text(kin: &mut Kinematics, out: &mut String) -> Vec<Transform> {
+    let robot = kin.robot.clone();
+    let mut written = Vec::new();
+    for (f, nf) in robot.frames.iter().zip(kin.fixed.clone()) {
+        let me = FrameRef::Named(f.name.clone());
+        let _ = writeln!(
+            out,
+            "\n{} (frame {} fixed to {}) =",
+            pair_name(&f.parent, &me),
+            f.name,
+            parent_text(&f.parent)
+        );
+        out.push_str(&transform_text(&robot, &kin.ctx, &nf.local, "  "));
+        if f.parent != FrameRef::Link(0) {
+            let _ = writeln!(out, "\n{} =", pair_name(&FrameRef::Link(0), &me));
+            out.push_str(&transform_text(&robot, &kin.ctx, &nf.t0, "  "));
+        }
+        written.push(nf.local);
+        written.push(nf.t0);
+    }
+    for p in &robot.points {
+        let _ = writeln!(
+            out,
+            "\npoint {} = [{}] in frame {}",
+            p.name,
+            p.position
+                .iter()
+                .map(|c| robot
+                    .scope()
+                    .poly(c, &mut kin.ctx)
+                    .map(|e| poly_text(&robot, &kin.ctx, &e))
+                    .unwrap_or_default())
+                .collect::<Vec<_>>()
+                .join(", "),
+            p.frame.name()
+        );
+        for f in &p.express_in {
+            if let Some(v) = kin.point_in(p, f) {
+                let _ = writeln!(out, "  in frame {}:", f.name());
+                out.push_str(&vector_text(&robot, &kin.ctx, &v, "    "));
+                written.push(Transform {
+                    r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())),
+                    p: v,
+                });
+            }
+        }
+    }
+    written
+}
+
+fn parent_text(p: &FrameRef) -> String {
+    match p {
+        FrameRef::Link(0) => "the base".to_string(),
+        FrameRef::Link(i) => format!("link {i}"),
+        FrameRef::Named(n) => format!("frame {n}"),
+    }
 }

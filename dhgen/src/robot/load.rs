@@ -1,7 +1,9 @@
 //! Reading a robot file (TOML) into a validated [`Robot`], with every error of the file at once.
 
 use super::formula::Formula;
-use super::{Configuration, Convention, Joint, JointKind, Param, Robot};
+use super::{
+    Configuration, Convention, FixedFrame, FrameRef, Joint, JointKind, Param, Point, Pose, Robot,
+};
 use crate::diag::{self, Diagnostic, Diagnostics};
 use crate::sym::Ctx;
 use crate::sym::num::{self, Rat};
@@ -18,7 +20,13 @@ const TOP_KEYS: &[&str] = &[
     "parameters",
     "joints",
     "configurations",
+    "frames",
+    "points",
 ];
+/// The keys of a `[[frames]]` table.
+const FRAME_KEYS: &[&str] = &["name", "parent", "matrix", "xyz", "rpy"];
+/// The keys of a `[[points]]` table.
+const POINT_KEYS: &[&str] = &["name", "frame", "position", "in"];
 /// The keys of a `[[joints]]` table.
 const JOINT_KEYS: &[&str] = &[
     "type", "sigma", "a", "alpha", "d", "r", "theta", "name", "limits",
@@ -85,7 +93,7 @@ const KEYWORDS: &[&str] = &[
 ];
 
 /// Whether `s` is a Rust identifier that is not a keyword.
-pub(crate) fn is_identifier(s: &str) -> bool {
+pub fn is_identifier(s: &str) -> bool {
     let mut chars = s.chars();
     matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
@@ -271,6 +279,8 @@ impl<'s> Loader<'s> {
         let mut params = Vec::new();
         let mut joints_value = None;
         let mut configs_value = None;
+        let mut frames_value = None;
+        let mut points_value = None;
         for (key, value) in top {
             match key.get_ref().as_ref() {
                 "name" => name = self.string(value, "`name`").map(|n| (n, value.span())),
@@ -279,6 +289,8 @@ impl<'s> Loader<'s> {
                 "parameters" => params = self.parameters(value),
                 "joints" => joints_value = Some(value),
                 "configurations" => configs_value = Some(value),
+                "frames" => frames_value = Some(value),
+                "points" => points_value = Some(value),
                 _ => self.unknown_key("", key, TOP_KEYS),
             }
         }
@@ -321,6 +333,14 @@ impl<'s> Loader<'s> {
             Some(v) => self.configurations(v, &params, &joints),
             None => Vec::new(),
         };
+        let frames = match frames_value {
+            Some(v) => self.frames(v, &params, &joints),
+            None => Vec::new(),
+        };
+        let points = match points_value {
+            Some(v) => self.points(v, &params, &joints, &frames),
+            None => Vec::new(),
+        };
         let (name, _) = name?;
         Some(Robot {
             title: title.unwrap_or_else(|| name.clone()),
@@ -329,6 +349,8 @@ impl<'s> Loader<'s> {
             params,
             joints,
             configurations,
+            frames,
+            points,
             path: path.to_string(),
             source: self.src.to_string(),
         })
@@ -737,6 +759,515 @@ impl<'s> Loader<'s> {
                     span: key.span(),
                 });
             }
+        }
+        out
+    }
+}
+
+impl Loader<'_> {
+    fn array_of_tables<'v, 'i>(
+        &mut self,
+        v: &'v Value<'i>,
+        what: &str,
+    ) -> Vec<(usize, &'v DeTable<'i>, Range<usize>)> {
+        let DeValue::Array(items) = v.get_ref() else {
+            self.errors.push(
+                Diagnostic::new(
+                    format!(
+                        "`{what}` must be an array of tables, found {}",
+                        describe(v.get_ref())
+                    ),
+                    v.span(),
+                )
+                .with_help(format!("write one [[{what}]] table each")),
+            );
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for (i, item) in items.iter().enumerate() {
+            match item.get_ref() {
+                DeValue::Table(t) => out.push((i, t, item.span())),
+                other => self.err(
+                    format!(
+                        "{what} {}: must be a table, found {}",
+                        i + 1,
+                        describe(other)
+                    ),
+                    item.span(),
+                ),
+            }
+        }
+        out
+    }
+
+    fn frame_ref(&mut self, v: &Value<'_>, what: &str) -> Option<FrameRef> {
+        match v.get_ref() {
+            DeValue::Integer(i) => match i.as_str().parse::<usize>() {
+                Ok(k) => Some(FrameRef::Link(k)),
+                Err(_) => {
+                    self.err(
+                        format!("{what} must be a link index (0 = base) or a frame name"),
+                        v.span(),
+                    );
+                    None
+                }
+            },
+            DeValue::String(s) => Some(FrameRef::parse(s)),
+            other => {
+                self.err(
+                    format!(
+                        "{what} must be a link index or a frame name, found {}",
+                        describe(other)
+                    ),
+                    v.span(),
+                );
+                None
+            }
+        }
+    }
+
+    fn formulas<const N: usize>(&mut self, v: &Value<'_>, what: &str) -> Option<[Formula; N]> {
+        let DeValue::Array(items) = v.get_ref() else {
+            self.err(
+                format!(
+                    "{what} must be an array of {N} numbers or expressions, found {}",
+                    describe(v.get_ref())
+                ),
+                v.span(),
+            );
+            return None;
+        };
+        if items.len() != N {
+            self.err(
+                format!("{what} must have {N} entries, found {}", items.len()),
+                v.span(),
+            );
+            return None;
+        }
+        let mut out = Vec::with_capacity(N);
+        for item in items.iter() {
+            out.push(self.formula(item, what));
+        }
+        let out: Option<Vec<Formula>> = out.into_iter().collect();
+        out?.try_into().ok()
+    }
+
+    fn matrix(&mut self, v: &Value<'_>, what: &str) -> Option<Box<[[Formula; 4]; 3]>> {
+        let DeValue::Array(rows) = v.get_ref() else {
+            self.err(
+                format!(
+                    "{what} must be a 3x4 or 4x4 array of rows, found {}",
+                    describe(v.get_ref())
+                ),
+                v.span(),
+            );
+            return None;
+        };
+        if rows.len() != 3 && rows.len() != 4 {
+            self.err(
+                format!("{what} must have 3 or 4 rows, found {}", rows.len()),
+                v.span(),
+            );
+            return None;
+        }
+        let mut out: Vec<[Formula; 4]> = Vec::new();
+        for (i, row) in rows.iter().enumerate() {
+            let r: Option<[Formula; 4]> = self.formulas(row, &format!("{what}, row {}", i + 1));
+            if i < 3 {
+                out.push(r?);
+            } else if let Some(r) = r {
+                let want = ["0", "0", "0", "1"];
+                for (k, f) in r.iter().enumerate() {
+                    let ok =
+                        matches!(&f.kind, super::FormulaKind::Num(x) if x.to_string() == want[k]);
+                    if !ok {
+                        self.err(
+                            format!("{what}, row 4 must be [0, 0, 0, 1]"),
+                            f.span.clone(),
+                        );
+                        return None;
+                    }
+                }
+            }
+        }
+        out.try_into().ok().map(Box::new)
+    }
+
+    fn pose(&mut self, t: &DeTable<'_>, what: &str, span: Range<usize>) -> Option<Pose> {
+        let matrix = t.get("matrix");
+        let (xyz, rpy) = (t.get("xyz"), t.get("rpy"));
+        match (matrix, xyz, rpy) {
+            (Some(m), None, None) => self
+                .matrix(m, &format!("{what}: `matrix`"))
+                .map(Pose::Matrix),
+            (None, x, r) if x.is_some() || r.is_some() => {
+                let zero = || std::array::from_fn(|_| Formula::num(num::zero(), span.clone()));
+                let xyz = match x {
+                    Some(x) => self.formulas::<3>(x, &format!("{what}: `xyz`"))?,
+                    None => zero(),
+                };
+                let rpy = match r {
+                    Some(r) => self.formulas::<3>(r, &format!("{what}: `rpy`"))?,
+                    None => zero(),
+                };
+                Some(Pose::XyzRpy {
+                    xyz: Box::new(xyz),
+                    rpy: Box::new(rpy),
+                })
+            }
+            (None, None, None) => {
+                self.errors.push(
+                    Diagnostic::new(
+                        format!("{what}: missing its pose"),
+                        span.start..span.start + 1,
+                    )
+                    .with_help("give `matrix` (3x4 or 4x4), or `xyz` and/or `rpy`"),
+                );
+                None
+            }
+            _ => {
+                self.err(
+                    format!("{what}: give either `matrix` or `xyz`/`rpy`, not both"),
+                    span,
+                );
+                None
+            }
+        }
+    }
+
+    fn frames(&mut self, v: &Value<'_>, params: &[Param], joints: &[Joint]) -> Vec<FixedFrame> {
+        let mut out: Vec<FixedFrame> = Vec::new();
+        let mut parents: Vec<Range<usize>> = Vec::new();
+        for (i, t, span) in self.array_of_tables(v, "frames") {
+            let ctx = format!("frame {}", i + 1);
+            for (key, _) in t {
+                if !FRAME_KEYS.contains(&key.get_ref().as_ref()) {
+                    self.unknown_key(&format!("{ctx}: "), key, FRAME_KEYS);
+                }
+            }
+            let name = match t.get("name") {
+                Some(n) => self
+                    .string(n, &format!("{ctx}: `name`"))
+                    .map(|s| (s, n.span())),
+                None => {
+                    self.err(format!("{ctx}: missing `name`"), span.start..span.start + 1);
+                    None
+                }
+            };
+            let parent = match t.get("parent") {
+                Some(p) => self
+                    .frame_ref(p, &format!("{ctx}: `parent`"))
+                    .map(|r| (r, p.span())),
+                None => {
+                    self.errors.push(
+                        Diagnostic::new(format!("{ctx}: missing `parent`"), span.start..span.start + 1)
+                            .with_help("the link it is fixed to (0 = base, n = last link), or another frame's name"),
+                    );
+                    None
+                }
+            };
+            let pose = self.pose(t, &ctx, span.clone());
+            let (Some((name, name_span)), Some((parent, parent_span)), Some(pose)) =
+                (name, parent, pose)
+            else {
+                continue;
+            };
+            if !is_identifier(&name) || name.chars().all(|c| c.is_ascii_digit()) {
+                self.err(
+                    format!("{ctx}: a frame name must be an identifier, found \"{name}\""),
+                    name_span,
+                );
+                continue;
+            }
+            if let Some(k) = out.iter().position(|f| f.name.eq_ignore_ascii_case(&name)) {
+                self.err(
+                    format!(
+                        "{ctx}: the name `{name}` is already used by frame {}",
+                        k + 1
+                    ),
+                    name_span,
+                );
+                continue;
+            }
+            if matches!(name.as_str(), "base" | "world") {
+                self.err(
+                    format!("{ctx}: `{name}` is reserved for the base frame 0"),
+                    name_span,
+                );
+                continue;
+            }
+            out.push(FixedFrame {
+                name,
+                parent,
+                pose,
+                span,
+            });
+            parents.push(parent_span);
+        }
+        let scope = super::Scope::new(params, joints);
+        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
+        for (f, pspan) in out.iter().zip(&parents) {
+            if let FrameRef::Link(k) = &f.parent
+                && *k > joints.len()
+            {
+                self.errors.push(
+                    Diagnostic::new(
+                        format!("frame `{}`: its parent, link {k}, does not exist", f.name),
+                        pspan.clone(),
+                    )
+                    .with_help(format!("links are 0 (base) to {}", joints.len())),
+                );
+            }
+            if let FrameRef::Named(p) = &f.parent
+                && !out.iter().any(|o| &o.name == p)
+            {
+                let names: Vec<&str> = out.iter().map(|o| o.name.as_str()).collect();
+                let d = Diagnostic::new(
+                    format!("frame `{}`: its parent `{p}` is not a frame", f.name),
+                    pspan.clone(),
+                );
+                self.errors
+                    .push(match diag::suggest(p, names.iter().copied()) {
+                        Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                        None => d.with_help(format!(
+                            "a link index 0..{} or the name of another [[frames]] table",
+                            joints.len()
+                        )),
+                    });
+            }
+            self.check_pose(&f.pose, &format!("frame `{}`", f.name), &scope, &defaults);
+        }
+        // Cycles: follow parents from each frame.
+        for (i, f) in out.iter().enumerate() {
+            let mut seen = vec![i];
+            let mut cur = &f.parent;
+            while let FrameRef::Named(p) = cur {
+                let Some(k) = out.iter().position(|o| &o.name == p) else {
+                    break;
+                };
+                if seen.contains(&k) {
+                    if k == i {
+                        let chain: Vec<&str> = seen.iter().map(|&s| out[s].name.as_str()).collect();
+                        self.errors.push(
+                            Diagnostic::new(
+                                format!(
+                                    "frame `{}` is its own ancestor: {} -> {}",
+                                    f.name,
+                                    chain.join(" -> "),
+                                    f.name
+                                ),
+                                parents[i].clone(),
+                            )
+                            .with_help("every chain of parents must end at a link"),
+                        );
+                    }
+                    break;
+                }
+                seen.push(k);
+                cur = &out[k].parent;
+            }
+        }
+        out
+    }
+
+    fn check_pose(&mut self, pose: &Pose, what: &str, scope: &super::Scope<'_>, defaults: &[f64]) {
+        let mut ctx = Ctx::new();
+        match pose {
+            Pose::Matrix(m) => {
+                let mut values = [[0.0; 4]; 3];
+                let mut ok = true;
+                for (i, row) in m.iter().enumerate() {
+                    for (j, f) in row.iter().enumerate() {
+                        match scope
+                            .poly(f, &mut ctx)
+                            .and_then(|_| scope.value(f, defaults))
+                        {
+                            Ok(x) => values[i][j] = x,
+                            Err(d) => {
+                                self.errors.push(d.context(what));
+                                ok = false;
+                            }
+                        }
+                    }
+                }
+                if ok {
+                    let r = |i: usize, j: usize| values[i][j];
+                    let mut worst: f64 = 0.0;
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            let dot: f64 = (0..3).map(|k| r(a, k) * r(b, k)).sum();
+                            worst = worst.max((dot - if a == b { 1.0 } else { 0.0 }).abs());
+                        }
+                    }
+                    let det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1))
+                        - r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0))
+                        + r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
+                    let span = m[0][0].span.start..m[2][3].span.end;
+                    if worst > 1e-9 {
+                        self.errors.push(
+                            Diagnostic::new(format!("{what}: the rotation is not orthonormal (R·Rᵀ differs from I by {worst:.3e})"), span)
+                                .with_help("the first three columns must be orthonormal, within 1e-9"),
+                        );
+                    } else if det < 0.0 {
+                        self.errors.push(
+                            Diagnostic::new(
+                                format!(
+                                    "{what}: the rotation is a reflection (determinant {det:.3})"
+                                ),
+                                span,
+                            )
+                            .with_help("a frame must be right-handed: z = x × y"),
+                        );
+                    }
+                }
+            }
+            Pose::XyzRpy { xyz, rpy } => {
+                for f in xyz.iter() {
+                    if let Err(d) = scope
+                        .poly(f, &mut ctx)
+                        .and_then(|_| scope.value(f, defaults))
+                    {
+                        self.errors.push(d.context(what));
+                    }
+                }
+                for f in rpy.iter() {
+                    if let Err(d) = scope.angle(f).and_then(|_| scope.value(f, defaults)) {
+                        self.errors.push(d.context(what));
+                    }
+                }
+            }
+        }
+    }
+
+    fn points(
+        &mut self,
+        v: &Value<'_>,
+        params: &[Param],
+        joints: &[Joint],
+        frames: &[FixedFrame],
+    ) -> Vec<Point> {
+        let scope = super::Scope::new(params, joints);
+        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
+        let known = |r: &FrameRef| match r {
+            FrameRef::Link(i) => *i <= joints.len(),
+            FrameRef::Named(n) => frames.iter().any(|f| &f.name == n),
+        };
+        let frame_names: Vec<String> = (0..=joints.len())
+            .map(|i| i.to_string())
+            .chain(frames.iter().map(|f| f.name.clone()))
+            .collect();
+        let mut out: Vec<Point> = Vec::new();
+        for (i, t, span) in self.array_of_tables(v, "points") {
+            let ctx = format!("point {}", i + 1);
+            for (key, _) in t {
+                if !POINT_KEYS.contains(&key.get_ref().as_ref()) {
+                    self.unknown_key(&format!("{ctx}: "), key, POINT_KEYS);
+                }
+            }
+            let name = match t.get("name") {
+                Some(n) => self
+                    .string(n, &format!("{ctx}: `name`"))
+                    .map(|s| (s, n.span())),
+                None => {
+                    self.err(format!("{ctx}: missing `name`"), span.start..span.start + 1);
+                    None
+                }
+            };
+            let bad_frame = |this: &mut Self, r: &FrameRef, s: Range<usize>| {
+                let d = Diagnostic::new(format!("{ctx}: unknown frame `{}`", r.name()), s);
+                let help = match diag::suggest(&r.name(), frame_names.iter().map(String::as_str)) {
+                    Some(x) => format!("did you mean `{x}`?"),
+                    None => format!("the frames are: {}", frame_names.join(", ")),
+                };
+                this.errors.push(d.with_help(help));
+            };
+            let frame = match t.get("frame") {
+                Some(f) => match self.frame_ref(f, &format!("{ctx}: `frame`")) {
+                    Some(r) if known(&r) => Some(r),
+                    Some(r) => {
+                        bad_frame(self, &r, f.span());
+                        None
+                    }
+                    None => None,
+                },
+                None => {
+                    self.err(
+                        format!("{ctx}: missing `frame`"),
+                        span.start..span.start + 1,
+                    );
+                    None
+                }
+            };
+            let position = match t.get("position") {
+                Some(p) => self.formulas::<3>(p, &format!("{ctx}: `position`")),
+                None => {
+                    self.err(
+                        format!("{ctx}: missing `position` [x, y, z]"),
+                        span.start..span.start + 1,
+                    );
+                    None
+                }
+            };
+            let mut express_in = vec![FrameRef::Link(0), FrameRef::Link(joints.len())];
+            if let Some(list) = t.get("in") {
+                match list.get_ref() {
+                    DeValue::Array(items) => {
+                        express_in.clear();
+                        for item in items.iter() {
+                            if let Some(r) = self.frame_ref(item, &format!("{ctx}: `in`")) {
+                                if known(&r) {
+                                    if !express_in.contains(&r) {
+                                        express_in.push(r);
+                                    }
+                                } else {
+                                    bad_frame(self, &r, item.span());
+                                }
+                            }
+                        }
+                    }
+                    other => self.err(
+                        format!(
+                            "{ctx}: `in` must be an array of frames, found {}",
+                            describe(other)
+                        ),
+                        list.span(),
+                    ),
+                }
+            }
+            let (Some((name, name_span)), Some(frame), Some(position)) = (name, frame, position)
+            else {
+                continue;
+            };
+            if !is_identifier(&name) {
+                self.err(
+                    format!("{ctx}: a point name must be an identifier, found \"{name}\""),
+                    name_span,
+                );
+                continue;
+            }
+            if out.iter().any(|p| p.name.eq_ignore_ascii_case(&name)) {
+                self.err(
+                    format!("{ctx}: the name `{name}` is already used by another point"),
+                    name_span,
+                );
+                continue;
+            }
+            let mut cx = Ctx::new();
+            for f in &position {
+                if let Err(d) = scope
+                    .poly(f, &mut cx)
+                    .and_then(|_| scope.value(f, &defaults))
+                {
+                    self.errors.push(d.context(&format!("point `{name}`")));
+                }
+            }
+            out.push(Point {
+                name,
+                frame,
+                position,
+                express_in,
+                span,
+            });
         }
         out
     }

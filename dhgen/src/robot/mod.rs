@@ -8,6 +8,7 @@ mod load;
 mod lower;
 
 pub use formula::{Formula, FormulaKind, Op};
+pub use load::is_identifier;
 pub use lower::Scope;
 
 use std::ops::Range;
@@ -102,6 +103,77 @@ pub struct Configuration {
     pub span: Range<usize>,
 }
 
+/// Where a fixed frame or a point is attached: a link frame (`0` = base, `n` = last link) or
+/// another fixed frame.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum FrameRef {
+    /// Link frame `i` (0 = base).
+    Link(usize),
+    /// A named fixed frame.
+    Named(String),
+}
+
+impl FrameRef {
+    /// Reads `"2"` as link frame 2 and anything else as a frame name.
+    pub fn parse(s: &str) -> FrameRef {
+        match s.trim().parse::<usize>() {
+            Ok(i) => FrameRef::Link(i),
+            Err(_) => FrameRef::Named(s.trim().to_string()),
+        }
+    }
+
+    /// The name of the frame as written: `"2"`, `"C"`.
+    pub fn name(&self) -> String {
+        match self {
+            FrameRef::Link(i) => i.to_string(),
+            FrameRef::Named(n) => n.clone(),
+        }
+    }
+}
+
+/// A constant rigid transform, as a robot file writes it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pose {
+    /// The upper 3×4 part of the homogeneous matrix, row-major.
+    Matrix(Box<[[Formula; 4]; 3]>),
+    /// A translation and roll-pitch-yaw angles: `R = Rz(yaw) Ry(pitch) Rx(roll)` (fixed axes
+    /// x, y, z in that order, as URDF), then the translation.
+    XyzRpy {
+        /// The translation.
+        xyz: Box<[Formula; 3]>,
+        /// Roll, pitch and yaw.
+        rpy: Box<[Formula; 3]>,
+    },
+}
+
+/// A frame fixed to a link or to another fixed frame (a camera, a tool).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FixedFrame {
+    /// Its name: an identifier, used in generated function names (lowercased).
+    pub name: String,
+    /// What it is fixed to.
+    pub parent: FrameRef,
+    /// Its pose in the parent frame.
+    pub pose: Pose,
+    /// The `[[frames]]` table.
+    pub span: Range<usize>,
+}
+
+/// A point fixed in a frame (an object seen by a camera).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Its name: an identifier.
+    pub name: String,
+    /// The frame its position is given in.
+    pub frame: FrameRef,
+    /// Its position in that frame.
+    pub position: [Formula; 3],
+    /// The frames to express it in (by default the base frame and the last link frame).
+    pub express_in: Vec<FrameRef>,
+    /// The `[[points]]` table.
+    pub span: Range<usize>,
+}
+
 /// A validated robot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
@@ -117,6 +189,10 @@ pub struct Robot {
     pub joints: Vec<Joint>,
     /// The named configurations, in file order.
     pub configurations: Vec<Configuration>,
+    /// Fixed frames, in file order.
+    pub frames: Vec<FixedFrame>,
+    /// Points, in file order.
+    pub points: Vec<Point>,
     /// The file's path as given, for messages and `@generated` headers.
     pub path: String,
     /// The file's text.
@@ -142,6 +218,32 @@ impl Robot {
     /// The configuration `name`.
     pub fn configuration(&self, name: &str) -> Option<&Configuration> {
         self.configurations.iter().find(|c| c.name == name)
+    }
+
+    /// The fixed frame `name`.
+    pub fn frame(&self, name: &str) -> Option<&FixedFrame> {
+        self.frames.iter().find(|f| f.name == name)
+    }
+
+    /// The point `name`.
+    pub fn point(&self, name: &str) -> Option<&Point> {
+        self.points.iter().find(|p| p.name == name)
+    }
+
+    /// Whether `r` names a frame of this robot.
+    pub fn has_frame(&self, r: &FrameRef) -> bool {
+        match r {
+            FrameRef::Link(i) => *i <= self.dof(),
+            FrameRef::Named(n) => self.frame(n).is_some(),
+        }
+    }
+
+    /// The names of every frame: `0`..`n`, then the fixed frames.
+    pub fn frame_names(&self) -> Vec<String> {
+        (0..=self.dof())
+            .map(|i| i.to_string())
+            .chain(self.frames.iter().map(|f| f.name.clone()))
+            .collect()
     }
 
     /// The scope in which the robot's expressions are read.

@@ -5,8 +5,9 @@
 //! checked against it.
 
 use crate::diag::Diagnostics;
-use crate::robot::{Convention, JointKind, Robot};
+use crate::robot::{Convention, FrameRef, JointKind, Pose, Robot};
 use nalgebra::Matrix4;
+use nalgebra::Vector4;
 
 /// The DH matrix of one row: `Rx(α) Tx(a) Rz(θ) Tz(d)` (modified) or `Rz(θ) Tz(d) Tx(a) Rx(α)`
 /// (standard), built as a product of the four elementary matrices.
@@ -50,6 +51,22 @@ struct Row {
 pub struct Chain {
     convention: Convention,
     rows: Vec<Row>,
+    /// Fixed frames: name, parent, pose in the parent.
+    fixed: Vec<(String, FrameRef, Matrix4<f64>)>,
+    /// Points: name, frame, homogeneous position.
+    points: Vec<(String, FrameRef, Vector4<f64>)>,
+}
+
+/// `Rz(yaw) Ry(pitch) Rx(roll)`, then the translation.
+pub fn xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Matrix4<f64> {
+    let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), rpy[2])
+        * nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::y_axis(), rpy[1])
+        * nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), rpy[0]);
+    let mut m = rot.to_homogeneous();
+    m[(0, 3)] = xyz[0];
+    m[(1, 3)] = xyz[1];
+    m[(2, 3)] = xyz[2];
+    m
 }
 
 impl Chain {
@@ -85,9 +102,44 @@ impl Chain {
             })
             .collect::<Result<Vec<_>, _>>()
             .map_err(fail)?;
+        let value = |f: &crate::robot::Formula| scope.value(f, params);
+        let mut fixed = Vec::new();
+        for f in &robot.frames {
+            let m = match &f.pose {
+                Pose::Matrix(m) => {
+                    let mut out = Matrix4::identity();
+                    for (i, row) in m.iter().enumerate() {
+                        for (j, x) in row.iter().enumerate() {
+                            out[(i, j)] = value(x).map_err(fail)?;
+                        }
+                    }
+                    out
+                }
+                Pose::XyzRpy { xyz, rpy } => {
+                    let v = |a: &[crate::robot::Formula; 3]| -> Result<[f64; 3], crate::diag::Diagnostic> {
+                        Ok([value(&a[0])?, value(&a[1])?, value(&a[2])?])
+                    };
+                    xyz_rpy(v(xyz).map_err(fail)?, v(rpy).map_err(fail)?)
+                }
+            };
+            fixed.push((f.name.clone(), f.parent.clone(), m));
+        }
+        let mut points = Vec::new();
+        for p in &robot.points {
+            let [x, y, z] = &p.position;
+            let v = Vector4::new(
+                value(x).map_err(fail)?,
+                value(y).map_err(fail)?,
+                value(z).map_err(fail)?,
+                1.0,
+            );
+            points.push((p.name.clone(), p.frame.clone(), v));
+        }
         Ok(Chain {
             convention: robot.convention,
             rows,
+            fixed,
+            points,
         })
     }
 
@@ -129,8 +181,56 @@ impl Chain {
             .collect()
     }
 
+    /// `T0F` of any frame at `q`: link frames `0..=n` and fixed frames; `None` for an unknown
+    /// frame.
+    ///
+    /// # Panics
+    /// When `q` does not hold one value per joint.
+    pub fn frame(&self, q: &[f64], f: &FrameRef) -> Option<Matrix4<f64>> {
+        self.frame_at(q, f, 0)
+    }
+
+    fn frame_at(&self, q: &[f64], f: &FrameRef, depth: usize) -> Option<Matrix4<f64>> {
+        assert_eq!(q.len(), self.dof(), "one joint value per joint");
+        match f {
+            FrameRef::Link(k) if *k <= self.dof() => {
+                Some((0..*k).fold(Matrix4::identity(), |acc, i| acc * self.link(i, q[i])))
+            }
+            FrameRef::Link(_) => None,
+            FrameRef::Named(n) => {
+                let (_, parent, m) = self.fixed.iter().find(|(name, _, _)| name == n)?;
+                if depth > self.fixed.len() {
+                    return None;
+                }
+                Some(self.frame_at(q, parent, depth + 1)? * m)
+            }
+        }
+    }
+
+    /// `T(a,b)` at `q`: the pose of frame `b` in frame `a`.
+    pub fn between(&self, q: &[f64], a: &FrameRef, b: &FrameRef) -> Option<Matrix4<f64>> {
+        Some(self.frame(q, a)?.try_inverse()? * self.frame(q, b)?)
+    }
+
+    /// The position of the point `name` in frame `f` at `q`.
+    pub fn point(&self, q: &[f64], name: &str, f: &FrameRef) -> Option<[f64; 3]> {
+        let (_, frame, v) = self.points.iter().find(|(n, _, _)| n == name)?;
+        let w = self.between(q, f, frame)? * v;
+        Some([w[0], w[1], w[2]])
+    }
+
     /// A length scale of the arm (1 + the sum of |a| and |d|), for relative tolerances.
     pub fn scale(&self) -> f64 {
-        1.0 + self.rows.iter().map(|r| r.a.abs() + r.d.abs()).sum::<f64>()
+        let fixed: f64 = self
+            .fixed
+            .iter()
+            .map(|(_, _, m)| m[(0, 3)].abs() + m[(1, 3)].abs() + m[(2, 3)].abs())
+            .sum();
+        let points: f64 = self
+            .points
+            .iter()
+            .map(|(_, _, v)| v[0].abs() + v[1].abs() + v[2].abs())
+            .sum();
+        1.0 + self.rows.iter().map(|r| r.a.abs() + r.d.abs()).sum::<f64>() + fixed + points
     }
 }

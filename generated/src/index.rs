@@ -16,6 +16,8 @@ pub mod ur5;
 pub type FkFn = fn(&[f64], &[f64]) -> Option<[[f64; 4]; 4]>;
 /// A module's `fk_all` over slices; `None` when a slice has the wrong length.
 pub type FkAllFn = fn(&[f64], &[f64]) -> Option<Vec<[[f64; 4]; 4]>>;
+/// A point function over slices.
+pub type PointFn = fn(&[f64], &[f64]) -> Option<[f64; 3]>;
 /// The entry points of one generated module, with slices for arguments.
 #[derive(Clone, Copy, Debug)]
 pub struct Robot {
@@ -31,6 +33,10 @@ pub struct Robot {
     pub fk: FkFn,
     /// `fk_all`.
     pub fk_all: FkAllFn,
+    /// The fixed-frame transforms: `(from, to, T(from,to))`.
+    pub transforms: &'static [(&'static str, &'static str, FkFn)],
+    /// The points: `(point, frame, position in frame)`.
+    pub points: &'static [(&'static str, &'static str, PointFn)],
 }
 /// Every generated module, by name.
 pub static ROBOTS: &[Robot] = &[
@@ -52,6 +58,90 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .to_vec(),
         ),
+        transforms: &[
+            (
+                "0",
+                "flange",
+                |q, p| Some(
+                    panda::t0_flange(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "flange",
+                "0",
+                |q, p| Some(
+                    panda::t_flange_0(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "7",
+                "flange",
+                |q, p| Some(
+                    panda::t_7_flange(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "0",
+                "hand",
+                |q, p| Some(
+                    panda::t0_hand(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "hand",
+                "0",
+                |q, p| Some(
+                    panda::t_hand_0(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "7",
+                "hand",
+                |q, p| Some(
+                    panda::t_7_hand(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+        ],
+        points: &[
+            (
+                "tcp",
+                "0",
+                |q, p| Some(
+                    panda::tcp_in_0(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "tcp",
+                "7",
+                |q, p| Some(
+                    panda::tcp_in_7(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+        ],
     },
     Robot {
         name: "puma560",
@@ -71,6 +161,8 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .to_vec(),
         ),
+        transforms: &[],
+        points: &[],
     },
     Robot {
         name: "rh5ah55",
@@ -90,6 +182,60 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .to_vec(),
         ),
+        transforms: &[
+            (
+                "0",
+                "C",
+                |q, p| Some(
+                    rh5ah55::t0_c(
+                        q.try_into().ok()?,
+                        &rh5ah55::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "C",
+                "0",
+                |q, p| Some(
+                    rh5ah55::t_c_0(
+                        q.try_into().ok()?,
+                        &rh5ah55::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "4",
+                "C",
+                |q, p| Some(
+                    rh5ah55::t_4_c(
+                        q.try_into().ok()?,
+                        &rh5ah55::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+        ],
+        points: &[
+            (
+                "object",
+                "0",
+                |q, p| Some(
+                    rh5ah55::object_in_0(
+                        q.try_into().ok()?,
+                        &rh5ah55::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "object",
+                "4",
+                |q, p| Some(
+                    rh5ah55::object_in_4(
+                        q.try_into().ok()?,
+                        &rh5ah55::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+        ],
     },
     Robot {
         name: "stanford",
@@ -109,6 +255,8 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .to_vec(),
         ),
+        transforms: &[],
+        points: &[],
     },
     Robot {
         name: "ur5",
@@ -125,5 +273,7 @@ pub static ROBOTS: &[Robot] = &[
             ur5::fk_all(q.try_into().ok()?, &ur5::Params::from_array(p.try_into().ok()?))
                 .to_vec(),
         ),
+        transforms: &[],
+        points: &[],
     },
 ];

@@ -253,3 +253,275 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+/// `T(0,flange)`: the pose of frame flange in frame 0.
+#[allow(clippy::approx_constant)]
+pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3, q4, q5, q6, q7] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let (s7, c7) = q7.sin_cos();
+    let t0 = c5 * c6 * c7 + s5 * s7;
+    let t1 = c4 * t0 - s4 * s6 * c7;
+    let t2 = c5 * s7 - s5 * c6 * c7;
+    let t3 = c3 * t1 + s3 * t2;
+    let t4 = c4 * s6 * c7 + s4 * t0;
+    let t5 = c2 * t3 + s2 * t4;
+    let t6 = c3 * t2 - s3 * t1;
+    let t7 = c5 * c6 * s7 - s5 * c7;
+    let t8 = c4 * t7 - s4 * s6 * s7;
+    let t9 = c5 * c7 + s5 * c6 * s7;
+    let t10 = c3 * t8 - s3 * t9;
+    let t11 = c4 * s6 * s7 + s4 * t7;
+    let t12 = c2 * t10 + s2 * t11;
+    let t13 = c3 * t9 + s3 * t8;
+    let t14 = c4 * c5 * s6 + s4 * c6;
+    let t15 = c3 * t14 - s3 * s5 * s6;
+    let t16 = c4 * c6 - s4 * c5 * s6;
+    let t17 = c2 * t15 - s2 * t16;
+    let t18 = c3 * s5 * s6 + s3 * t14;
+    let t19 = p.a7 * c6 + 0.107 * s6;
+    let t20 = p.a4 - c5 * t19;
+    let t21 = p.d5 - 0.107 * c6 + p.a7 * s6;
+    let t22 = p.a4 - c4 * t20 - s4 * t21;
+    let t23 = c3 * t22 - s3 * s5 * t19;
+    let t24 = p.d3 + c4 * t21 - s4 * t20;
+    let t25 = c2 * t23 + s2 * t24;
+    let t26 = c3 * s5 * t19 + s3 * t22;
+    [
+        [
+            c1 * t5 + s1 * t6,
+            -c1 * t12 + s1 * t13,
+            c1 * t17 - s1 * t18,
+            c1 * t25 - s1 * t26,
+        ],
+        [
+            -c1 * t6 + s1 * t5,
+            -c1 * t13 - s1 * t12,
+            c1 * t18 + s1 * t17,
+            c1 * t26 + s1 * t25,
+        ],
+        [
+            c2 * t4 - s2 * t3,
+            -c2 * t11 + s2 * t10,
+            -c2 * t16 - s2 * t15,
+            p.d1 + c2 * t24 - s2 * t23,
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `T(flange,0)`: the pose of frame 0 in frame flange.
+#[allow(clippy::approx_constant)]
+pub fn t_flange_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3, q4, q5, q6, q7] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let (s7, c7) = q7.sin_cos();
+    let t0 = c5 * c6 * c7 + s5 * s7;
+    let t1 = c4 * t0 - s4 * s6 * c7;
+    let t2 = c5 * s7 - s5 * c6 * c7;
+    let t3 = c3 * t1 + s3 * t2;
+    let t4 = c4 * s6 * c7 + s4 * t0;
+    let t5 = c2 * t3 + s2 * t4;
+    let t6 = c3 * t2 - s3 * t1;
+    let t7 = p.d1 * (c2 * s4 - s2 * c3 * c4) + p.a4 * (c4 - 1.0) + p.d3 * s4;
+    let t8 = p.d1 * s2 * s3 * s5 + c5 * t7;
+    let t9 = p.d5 + p.d1 * (c2 * c4 + s2 * c3 * s4) + p.d3 * c4 - p.a4 * s4;
+    let t10 = p.a7 + c6 * t8 + s6 * t9;
+    let t11 = p.d1 * s2 * s3 * c5 - s5 * t7;
+    let t12 = c5 * c6 * s7 - s5 * c7;
+    let t13 = c4 * t12 - s4 * s6 * s7;
+    let t14 = c5 * c7 + s5 * c6 * s7;
+    let t15 = c3 * t13 - s3 * t14;
+    let t16 = c4 * s6 * s7 + s4 * t12;
+    let t17 = c2 * t15 + s2 * t16;
+    let t18 = c3 * t14 + s3 * t13;
+    let t19 = c4 * c5 * s6 + s4 * c6;
+    let t20 = c3 * t19 - s3 * s5 * s6;
+    let t21 = c4 * c6 - s4 * c5 * s6;
+    let t22 = c2 * t20 - s2 * t21;
+    let t23 = c3 * s5 * s6 + s3 * t19;
+    [
+        [c1 * t5 + s1 * t6, -c1 * t6 + s1 * t5, c2 * t4 - s2 * t3, -c7 * t10 + s7 * t11],
+        [
+            -c1 * t17 + s1 * t18,
+            -c1 * t18 - s1 * t17,
+            -c2 * t16 + s2 * t15,
+            c7 * t11 + s7 * t10,
+        ],
+        [
+            c1 * t22 - s1 * t23,
+            c1 * t23 + s1 * t22,
+            -c2 * t21 - s2 * t20,
+            c6 * t9 - s6 * t8 - 0.107,
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `T(7,flange)`: the pose of frame flange in frame 7.
+#[allow(clippy::approx_constant)]
+pub fn t_7_flange(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.107],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `T(0,hand)`: the pose of frame hand in frame 0.
+#[allow(clippy::approx_constant)]
+pub fn t0_hand(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3, q4, q5, q6, q7] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let (s_1, c_1) = (q7 + 0.7853981633974483).sin_cos();
+    let t0 = c5 * c6 * s_1 - s5 * c_1;
+    let t1 = c4 * t0 - s4 * s6 * s_1;
+    let t2 = c5 * c_1 + s5 * c6 * s_1;
+    let t3 = c3 * t1 - s3 * t2;
+    let t4 = c4 * s6 * s_1 + s4 * t0;
+    let t5 = c2 * t3 + s2 * t4;
+    let t6 = c3 * t2 + s3 * t1;
+    let t7 = c5 * c6 * c_1 + s5 * s_1;
+    let t8 = c4 * t7 - s4 * s6 * c_1;
+    let t9 = c5 * s_1 - s5 * c6 * c_1;
+    let t10 = c3 * t8 + s3 * t9;
+    let t11 = c4 * s6 * c_1 + s4 * t7;
+    let t12 = c2 * t10 + s2 * t11;
+    let t13 = c3 * t9 - s3 * t8;
+    let t14 = c4 * c5 * s6 + s4 * c6;
+    let t15 = c3 * t14 - s3 * s5 * s6;
+    let t16 = c4 * c6 - s4 * c5 * s6;
+    let t17 = c2 * t15 - s2 * t16;
+    let t18 = c3 * s5 * s6 + s3 * t14;
+    let t19 = p.a7 * c6 + 0.107 * s6;
+    let t20 = p.a4 - c5 * t19;
+    let t21 = p.d5 - 0.107 * c6 + p.a7 * s6;
+    let t22 = p.a4 - c4 * t20 - s4 * t21;
+    let t23 = c3 * t22 - s3 * s5 * t19;
+    let t24 = p.d3 + c4 * t21 - s4 * t20;
+    let t25 = c2 * t23 + s2 * t24;
+    let t26 = c3 * s5 * t19 + s3 * t22;
+    [
+        [
+            c1 * t5 - s1 * t6,
+            c1 * t12 + s1 * t13,
+            c1 * t17 - s1 * t18,
+            c1 * t25 - s1 * t26,
+        ],
+        [
+            c1 * t6 + s1 * t5,
+            -c1 * t13 + s1 * t12,
+            c1 * t18 + s1 * t17,
+            c1 * t26 + s1 * t25,
+        ],
+        [
+            c2 * t4 - s2 * t3,
+            c2 * t11 - s2 * t10,
+            -c2 * t16 - s2 * t15,
+            p.d1 + c2 * t24 - s2 * t23,
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `T(hand,0)`: the pose of frame 0 in frame hand.
+#[allow(clippy::approx_constant)]
+pub fn t_hand_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3, q4, q5, q6, q7] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let (s_1, c_1) = (q7 + 0.7853981633974483).sin_cos();
+    let t0 = c5 * c6 * s_1 - s5 * c_1;
+    let t1 = c4 * t0 - s4 * s6 * s_1;
+    let t2 = c5 * c_1 + s5 * c6 * s_1;
+    let t3 = c3 * t1 - s3 * t2;
+    let t4 = c4 * s6 * s_1 + s4 * t0;
+    let t5 = c2 * t3 + s2 * t4;
+    let t6 = c3 * t2 + s3 * t1;
+    let t7 = p.d1 * (c2 * s4 - s2 * c3 * c4) + p.a4 * (c4 - 1.0) + p.d3 * s4;
+    let t8 = p.d1 * s2 * s3 * c5 - s5 * t7;
+    let t9 = p.d1 * s2 * s3 * s5 + c5 * t7;
+    let t10 = p.d5 + p.d1 * (c2 * c4 + s2 * c3 * s4) + p.d3 * c4 - p.a4 * s4;
+    let t11 = p.a7 + c6 * t9 + s6 * t10;
+    let t12 = c5 * c6 * c_1 + s5 * s_1;
+    let t13 = c4 * t12 - s4 * s6 * c_1;
+    let t14 = c5 * s_1 - s5 * c6 * c_1;
+    let t15 = c3 * t13 + s3 * t14;
+    let t16 = c4 * s6 * c_1 + s4 * t12;
+    let t17 = c2 * t15 + s2 * t16;
+    let t18 = c3 * t14 - s3 * t13;
+    let t19 = c4 * c5 * s6 + s4 * c6;
+    let t20 = c3 * t19 - s3 * s5 * s6;
+    let t21 = c4 * c6 - s4 * c5 * s6;
+    let t22 = c2 * t20 - s2 * t21;
+    let t23 = c3 * s5 * s6 + s3 * t19;
+    [
+        [c1 * t5 - s1 * t6, c1 * t6 + s1 * t5, c2 * t4 - s2 * t3, -c_1 * t8 - s_1 * t11],
+        [
+            c1 * t17 + s1 * t18,
+            -c1 * t18 + s1 * t17,
+            c2 * t16 - s2 * t15,
+            -c_1 * t11 + s_1 * t8,
+        ],
+        [
+            c1 * t22 - s1 * t23,
+            c1 * t23 + s1 * t22,
+            -c2 * t21 - s2 * t20,
+            c6 * t10 - s6 * t9 - 0.107,
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `T(7,hand)`: the pose of frame hand in frame 7.
+#[allow(clippy::approx_constant)]
+pub fn t_7_hand(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    [
+        [0.7071067811865475, 0.7071067811865475, 0.0, 0.0],
+        [-0.7071067811865475, 0.7071067811865475, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.107],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// The position of point `tcp` in frame 0.
+#[allow(clippy::approx_constant)]
+pub fn tcp_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
+    let [q1, q2, q3, q4, q5, q6, _] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let t0 = p.a7 * c6 + 0.2104 * s6;
+    let t1 = p.a4 - c5 * t0;
+    let t2 = p.d5 - 0.2104 * c6 + p.a7 * s6;
+    let t3 = p.a4 - c4 * t1 - s4 * t2;
+    let t4 = c3 * t3 - s3 * s5 * t0;
+    let t5 = p.d3 + c4 * t2 - s4 * t1;
+    let t6 = c2 * t4 + s2 * t5;
+    let t7 = c3 * s5 * t0 + s3 * t3;
+    [c1 * t6 - s1 * t7, c1 * t7 + s1 * t6, p.d1 + c2 * t5 - s2 * t4]
+}
+/// The position of point `tcp` in frame 7.
+#[allow(clippy::approx_constant)]
+pub fn tcp_in_7(q: &[f64; DOF], _p: &Params) -> [f64; 3] {
+    let _ = q;
+    [0.0, 0.0, 0.2104]
+}

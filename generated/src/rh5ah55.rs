@@ -15,19 +15,33 @@ pub struct Params {
     pub a1: f64,
     /// `a2` (default 0.225).
     pub a2: f64,
+    /// `L3` (default 0.1).
+    pub L3: f64,
+    /// `h` (default 0.3).
+    pub h: f64,
 }
 impl Params {
     /// The robot file's values.
-    pub const DEFAULT: Self = Self { a1: 0.325, a2: 0.225 };
+    pub const DEFAULT: Self = Self {
+        a1: 0.325,
+        a2: 0.225,
+        L3: 0.1,
+        h: 0.3,
+    };
     /// The parameter names, in the order of [`Params::to_array`].
-    pub const NAMES: [&'static str; 2] = ["a1", "a2"];
+    pub const NAMES: [&'static str; 4] = ["a1", "a2", "L3", "h"];
     /// The parameters from their values, in the order of [`Params::NAMES`].
-    pub const fn from_array(v: [f64; 2]) -> Self {
-        Self { a1: v[0], a2: v[1] }
+    pub const fn from_array(v: [f64; 4]) -> Self {
+        Self {
+            a1: v[0],
+            a2: v[1],
+            L3: v[2],
+            h: v[3],
+        }
     }
     /// The values, in the order of [`Params::NAMES`].
-    pub const fn to_array(self) -> [f64; 2] {
-        [self.a1, self.a2]
+    pub const fn to_array(self) -> [f64; 4] {
+        [self.a1, self.a2, self.L3, self.h]
     }
 }
 impl Default for Params {
@@ -94,4 +108,60 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
             [0.0, 0.0, 0.0, 1.0],
         ],
     ]
+}
+/// `T(0,C)`: the pose of frame C in frame 0.
+#[allow(clippy::approx_constant)]
+pub fn t0_c(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, _, _] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s12, c12) = (q1 + q2).sin_cos();
+    let t0 = p.a2 + p.L3;
+    [
+        [-c12, -s12, 0.0, p.a1 * c1 + c12 * t0],
+        [-s12, c12, 0.0, p.a1 * s1 + s12 * t0],
+        [0.0, 0.0, -1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `T(C,0)`: the pose of frame 0 in frame C.
+#[allow(clippy::approx_constant)]
+pub fn t_c_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, _, _] = *q;
+    let (s12, c12) = (q1 + q2).sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    [
+        [-c12, -s12, 0.0, p.a2 + p.L3 + p.a1 * c2],
+        [-s12, c12, 0.0, p.a1 * s2],
+        [0.0, 0.0, -1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// `T(4,C)`: the pose of frame C in frame 4.
+#[allow(clippy::approx_constant)]
+pub fn t_4_c(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [_, _, q3, q4] = *q;
+    let (s4, c4) = q4.sin_cos();
+    [
+        [-c4, s4, 0.0, p.L3 * c4],
+        [s4, c4, 0.0, -p.L3 * s4],
+        [0.0, 0.0, -1.0, -q3],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+/// The position of point `object` in frame 0.
+#[allow(clippy::approx_constant)]
+pub fn object_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
+    let [q1, q2, _, _] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s12, c12) = (q1 + q2).sin_cos();
+    let t0 = p.a2 + p.L3 - 0.5;
+    [p.a1 * c1 + c12 * t0, p.a1 * s1 + s12 * t0, -p.h]
+}
+/// The position of point `object` in frame 4.
+#[allow(clippy::approx_constant)]
+pub fn object_in_4(q: &[f64; DOF], p: &Params) -> [f64; 3] {
+    let [_, _, q3, q4] = *q;
+    let (s4, c4) = q4.sin_cos();
+    let t0 = p.L3 - 0.5;
+    [c4 * t0, -s4 * t0, -p.h - q3]
 }

@@ -223,3 +223,182 @@ fn puma_published_vector() {
     let chain = oracle(&kin.robot, &kin.robot.defaults());
     assert!(max_diff(&got, &chain.fk(&q)) < 1e-12);
 }
+
+/// Every fixed frame (`T0F`, `TnF`, `TF0`) and every point (in each frame it asks for) of every
+/// robot, symbolic then evaluated, against the oracle at random joint and parameter values.
+#[test]
+fn frames_and_points_match_the_oracle() {
+    use dhgen::robot::FrameRef;
+    for path in robot_files() {
+        let mut kin = derive(&path);
+        let robot = kin.robot.clone();
+        let n = FrameRef::Link(robot.dof());
+        let mut transforms = Vec::new();
+        for f in &robot.frames {
+            let me = FrameRef::Named(f.name.clone());
+            for (a, b) in [
+                (FrameRef::Link(0), me.clone()),
+                (n.clone(), me.clone()),
+                (me.clone(), FrameRef::Link(0)),
+            ] {
+                let t = kin.between(&a, &b).expect("known frames");
+                transforms.push((a, b, t));
+            }
+        }
+        let mut points = Vec::new();
+        for p in &robot.points {
+            for f in p.express_in.iter().chain([&FrameRef::Link(0)]) {
+                points.push((
+                    p.name.clone(),
+                    f.clone(),
+                    kin.point_in(p, f).expect("known frame"),
+                ));
+            }
+        }
+        if transforms.is_empty() && points.is_empty() {
+            continue;
+        }
+        let entry = generated::ROBOTS
+            .iter()
+            .find(|r| r.name == robot.name)
+            .expect("generated module");
+        assert_eq!(
+            entry.transforms.len(),
+            3 * robot.frames.len(),
+            "{}: generated frame functions",
+            robot.name
+        );
+        let express: usize = robot.points.iter().map(|p| p.express_in.len()).sum();
+        assert_eq!(
+            entry.points.len(),
+            express,
+            "{}: generated point functions",
+            robot.name
+        );
+        let mut runner = TestRunner::new(Config {
+            cases: 300,
+            failure_persistence: None,
+            ..Config::default()
+        });
+        runner
+            .run(&inputs(&kin), |(q, p)| {
+                let chain = oracle(&robot, &p);
+                let tol = tolerance(&kin, &q, &p);
+                let env = |v: dhgen::sym::Var| match v {
+                    dhgen::sym::Var::Joint(i) => q[i],
+                    dhgen::sym::Var::Param(k) => p[k],
+                };
+                for (a, b, t) in &transforms {
+                    let got = t.eval(&kin.ctx, &env);
+                    let want = chain.between(&q, a, b).unwrap();
+                    prop_assert!(
+                        max_diff(&got, &want) <= tol,
+                        "T({},{}): {got:?} vs {want}",
+                        a.name(),
+                        b.name()
+                    );
+                }
+                for (a, b, f) in entry.transforms {
+                    let got = f(&q, &p).expect("lengths match");
+                    let want = chain
+                        .between(&q, &FrameRef::parse(a), &FrameRef::parse(b))
+                        .unwrap();
+                    prop_assert!(
+                        max_diff(&got, &want) <= tol,
+                        "generated T({a},{b}): {got:?} vs {want}"
+                    );
+                }
+                for (name, frame, f) in entry.points {
+                    let got = f(&q, &p).expect("lengths match");
+                    let want = chain.point(&q, name, &FrameRef::parse(frame)).unwrap();
+                    for k in 0..3 {
+                        prop_assert!(
+                            (got[k] - want[k]).abs() <= tol,
+                            "generated {name} in {frame}: {got:?} vs {want:?}"
+                        );
+                    }
+                }
+                for (name, f, v) in &points {
+                    let want = chain.point(&q, name, f).unwrap();
+                    for k in 0..3 {
+                        let got = kin.ctx.eval(&v[k], &env);
+                        prop_assert!(
+                            (got - want[k]).abs() <= tol,
+                            "{name} in {}: [{k}] {got} vs {}",
+                            f.name(),
+                            want[k]
+                        );
+                    }
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{}: {e}", robot.name));
+    }
+}
+
+/// The seed's vision stage: T0C in the expected form, the object in the tool frame as one short
+/// product an entry, and both at the seven configurations against the oracle.
+#[test]
+fn seed_vision_stage() {
+    use dhgen::emit::text::poly_text;
+    use dhgen::robot::FrameRef;
+    let mut kin = derive(&dhgen_tests::root().join("robots/rh5ah55.toml"));
+    let robot = kin.robot.clone();
+    let c = FrameRef::Named("C".into());
+    let t0c = kin.between(&FrameRef::Link(0), &c).unwrap();
+    let cells: Vec<String> = t0c
+        .entries()
+        .map(|e| poly_text(&robot, &kin.ctx, e))
+        .collect();
+    assert_eq!(
+        cells,
+        [
+            "-c12",
+            "-s12",
+            "0",
+            "a1*c1 + c12*(a2 + L3)",
+            "-s12",
+            "c12",
+            "0",
+            "a1*s1 + s12*(a2 + L3)",
+            "0",
+            "0",
+            "-1",
+            "0"
+        ]
+    );
+    let object = robot.point("object").unwrap().clone();
+    let pos4 = kin.point_in(&object, &FrameRef::Link(4)).unwrap();
+    let pos4: Vec<String> = pos4
+        .iter()
+        .map(|e| poly_text(&robot, &kin.ctx, e))
+        .collect();
+    assert_eq!(pos4, ["c4*(L3 - 0.5)", "-s4*(L3 - 0.5)", "-h - q3"]);
+    let params = robot.defaults();
+    let chain = oracle(&robot, &params);
+    for cfg in &robot.configurations {
+        let q: Vec<f64> = cfg
+            .values
+            .iter()
+            .map(|f| robot.scope().value(f, &params).unwrap())
+            .collect();
+        for f in [FrameRef::Link(0), FrameRef::Link(4)] {
+            let want = chain.point(&q, "object", &f).unwrap();
+            let got = kin.point_in(&object, &f).unwrap();
+            let env = |v: dhgen::sym::Var| match v {
+                dhgen::sym::Var::Joint(i) => q[i],
+                dhgen::sym::Var::Param(k) => params[k],
+            };
+            for k in 0..3 {
+                let x = kin.ctx.eval(&got[k], &env);
+                assert!(
+                    (x - want[k]).abs() < 1e-12,
+                    "{} in {}: {x} vs {}",
+                    cfg.name,
+                    f.name(),
+                    want[k]
+                );
+            }
+        }
+    }
+}

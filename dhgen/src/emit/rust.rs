@@ -378,10 +378,34 @@ fn trig_setup(
 /// The body of a function returning the given transforms: statements and one matrix
 /// expression per transform.
 fn body(kin: &Kinematics, transforms: &[&Transform]) -> (TokenStream, Vec<TokenStream>, Vec<bool>) {
-    let mut dag = Dag::default();
-    let roots: Vec<Vec<usize>> = transforms
+    let groups: Vec<Vec<&crate::sym::Poly>> =
+        transforms.iter().map(|t| t.entries().collect()).collect();
+    let (stmts, entries, used) = body_entries(kin, &groups);
+    let matrices = entries
         .iter()
-        .map(|t| t.entries().map(|p| dag.expr(&kin.ctx.factor(p))).collect())
+        .map(|e| {
+            let (r0, r1, r2) = (&e[0..4], &e[4..8], &e[8..12]);
+            quote!([[#(#r0),*], [#(#r1),*], [#(#r2),*], [0.0, 0.0, 0.0, 1.0]])
+        })
+        .collect();
+    (stmts, matrices, used)
+}
+
+/// The statements and the entry expressions of a function computing these groups of entries,
+/// with one DAG for all (shared subexpressions across groups), and which joints (then whether
+/// the parameters) it reads.
+fn body_entries(
+    kin: &Kinematics,
+    groups: &[Vec<&crate::sym::Poly>],
+) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>) {
+    let mut dag = Dag::default();
+    let factored: Vec<Vec<Expr>> = groups
+        .iter()
+        .map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect())
+        .collect();
+    let roots: Vec<Vec<usize>> = factored
+        .iter()
+        .map(|g| g.iter().map(|e| dag.expr(e)).collect())
         .collect();
     let flat: Vec<usize> = roots.iter().flatten().copied().collect();
     let (trig_stmts, trig) = trig_setup(kin, &dag, &flat);
@@ -395,29 +419,126 @@ fn body(kin: &Kinematics, transforms: &[&Transform]) -> (TokenStream, Vec<TokenS
         trig: &trig,
     };
     b.count_uses(&flat);
-    let matrices: Vec<TokenStream> = roots
+    let entries: Vec<Vec<TokenStream>> = roots
         .iter()
-        .map(|r| {
-            let e: Vec<TokenStream> = r.iter().map(|&n| b.tokens(n)).collect();
-            let (r0, r1, r2) = (&e[0..4], &e[4..8], &e[8..12]);
-            quote!([[#(#r0),*], [#(#r1),*], [#(#r2),*], [0.0, 0.0, 0.0, 1.0]])
-        })
+        .map(|r| r.iter().map(|&n| b.tokens(n)).collect())
         .collect();
-    // Which variables the body reads.
     let mut vars = Vec::new();
-    for t in transforms {
-        for p in t.entries() {
-            kin.ctx.vars_of(&kin.ctx.factor(p), &mut vars);
-        }
+    for e in factored.iter().flatten() {
+        kin.ctx.vars_of(e, &mut vars);
     }
-    let used: Vec<bool> = (0..kin.dof())
+    let mut used: Vec<bool> = (0..kin.dof())
         .map(|i| vars.contains(&Var::Joint(i)))
         .collect();
-    let uses_params = vars.iter().any(|v| matches!(v, Var::Param(_)));
+    used.push(vars.iter().any(|v| matches!(v, Var::Param(_))));
     let stmts = b.stmts;
-    let mut used_flags = used;
-    used_flags.push(uses_params);
-    (quote!(#(#trig_stmts)* #(#stmts)*), matrices, used_flags)
+    (quote!(#(#trig_stmts)* #(#stmts)*), entries, used)
+}
+
+/// A function of `(q, p)` returning one transform.
+fn transform_fn(kin: &Kinematics, name: &Ident, doc: &str, t: &Transform) -> TokenStream {
+    let dof = kin.dof();
+    let (stmts, mats, used) = body(kin, &[t]);
+    let q = destructure(dof, &used);
+    let p = if used[dof] {
+        format_ident!("p")
+    } else {
+        format_ident!("_p")
+    };
+    let m = &mats[0];
+    quote! {
+        #[doc = #doc]
+        #[allow(clippy::approx_constant)]
+        pub fn #name(q: &[f64; DOF], #p: &Params) -> [[f64; 4]; 4] {
+            #q
+            #stmts
+            #m
+        }
+    }
+}
+
+/// A function of `(q, p)` returning one point.
+fn point_fn(kin: &Kinematics, name: &Ident, doc: &str, v: &[crate::sym::Poly; 3]) -> TokenStream {
+    let dof = kin.dof();
+    let (stmts, entries, used) = body_entries(kin, &[v.iter().collect()]);
+    let q = destructure(dof, &used);
+    let p = if used[dof] {
+        format_ident!("p")
+    } else {
+        format_ident!("_p")
+    };
+    let e = &entries[0];
+    quote! {
+        #[doc = #doc]
+        #[allow(clippy::approx_constant)]
+        pub fn #name(q: &[f64; DOF], #p: &Params) -> [f64; 3] {
+            #q
+            #stmts
+            [#(#e),*]
+        }
+    }
+}
+
+/// The transform functions of the fixed frames (`t0_c`, `t_c_0`, `t_4_c`): `(from, to, name)`.
+fn frame_fn_names(
+    robot: &crate::robot::Robot,
+) -> Vec<(crate::robot::FrameRef, crate::robot::FrameRef, Ident)> {
+    use crate::robot::FrameRef;
+    let n = robot.dof();
+    let mut out = Vec::new();
+    for f in &robot.frames {
+        let me = FrameRef::Named(f.name.clone());
+        let lower = f.name.to_lowercase();
+        out.push((FrameRef::Link(0), me.clone(), format_ident!("t0_{}", lower)));
+        out.push((
+            me.clone(),
+            FrameRef::Link(0),
+            format_ident!("t_{}_0", lower),
+        ));
+        out.push((FrameRef::Link(n), me, format_ident!("t_{}_{}", n, lower)));
+    }
+    out
+}
+
+/// The point functions (`object_in_0`): `(point, frame, name)`.
+fn point_fn_names(robot: &crate::robot::Robot) -> Vec<(String, crate::robot::FrameRef, Ident)> {
+    let mut out = Vec::new();
+    for p in &robot.points {
+        for f in &p.express_in {
+            let name = format_ident!("{}_in_{}", p.name.to_lowercase(), f.name().to_lowercase());
+            out.push((p.name.clone(), f.clone(), name));
+        }
+    }
+    out
+}
+
+/// The functions of the fixed frames and points.
+fn frame_fns(kin: &Kinematics) -> TokenStream {
+    let mut kin = kin.clone();
+    let robot = kin.robot.clone();
+    let mut out = TokenStream::new();
+    for (a, b, name) in frame_fn_names(&robot) {
+        let Some(t) = kin.between(&a, &b) else {
+            continue;
+        };
+        let doc = format!(
+            " `T({},{})`: the pose of frame {} in frame {}.",
+            a.name(),
+            b.name(),
+            b.name(),
+            a.name()
+        );
+        out.extend(transform_fn(&kin, &name, &doc, &t));
+    }
+    for (point, f, name) in point_fn_names(&robot) {
+        let p = robot.point(&point).expect("listed from the robot").clone();
+        let Some(v) = kin.point_in(&p, &f) else {
+            continue;
+        };
+        let doc = format!(" The position of point `{point}` in frame {}.", f.name());
+        out.extend(point_fn(&kin, &name, &doc, &v));
+    }
+    out
 }
 
 /// `let [q1, _, q3] = *q;`, with `_` for joints the body does not read.
@@ -505,6 +626,7 @@ pub fn module(kin: &Kinematics) -> String {
         format_ident!("_p")
     };
 
+    let frames = frame_fns(kin);
     let all: Vec<&Transform> = kin.frames.iter().collect();
     let (all_stmts, all_mats, all_used) = body(kin, &all);
     let all_q = destructure(dof, &all_used);
@@ -584,6 +706,7 @@ pub fn module(kin: &Kinematics) -> String {
             #all_stmts
             [#(#all_mats),*]
         }
+        #frames
     };
     let file: syn::File = syn::parse2(tokens).expect("generated tokens parse as a file");
     let header = format!(
@@ -609,6 +732,28 @@ pub fn index(kins: &[&Kinematics]) -> String {
         .map(|k| format!("{}.rs", k.robot.name))
         .collect();
     let names: Vec<&str> = sorted.iter().map(|k| k.robot.name.as_str()).collect();
+    let transforms: Vec<TokenStream> = sorted
+        .iter()
+        .zip(&mods)
+        .map(|(k, m)| {
+            let items = frame_fn_names(&k.robot).into_iter().map(|(a, b, f)| {
+                let (a, b) = (a.name(), b.name());
+                quote!((#a, #b, |q, p| Some(#m::#f(q.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?)))))
+            });
+            quote!(&[#(#items),*])
+        })
+        .collect();
+    let points: Vec<TokenStream> = sorted
+        .iter()
+        .zip(&mods)
+        .map(|(k, m)| {
+            let items = point_fn_names(&k.robot).into_iter().map(|(pt, fr, f)| {
+                let fr = fr.name();
+                quote!((#pt, #fr, |q, p| Some(#m::#f(q.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?)))))
+            });
+            quote!(&[#(#items),*])
+        })
+        .collect();
     let tokens = quote! {
         #(#[path = #files] pub mod #mods;)*
 
@@ -617,6 +762,8 @@ pub fn index(kins: &[&Kinematics]) -> String {
         pub type FkFn = fn(&[f64], &[f64]) -> Option<[[f64; 4]; 4]>;
         /// A module's `fk_all` over slices; `None` when a slice has the wrong length.
         pub type FkAllFn = fn(&[f64], &[f64]) -> Option<Vec<[[f64; 4]; 4]>>;
+        /// A point function over slices.
+        pub type PointFn = fn(&[f64], &[f64]) -> Option<[f64; 3]>;
 
         /// The entry points of one generated module, with slices for arguments.
         #[derive(Clone, Copy, Debug)]
@@ -633,6 +780,10 @@ pub fn index(kins: &[&Kinematics]) -> String {
             pub fk: FkFn,
             /// `fk_all`.
             pub fk_all: FkAllFn,
+            /// The fixed-frame transforms: `(from, to, T(from,to))`.
+            pub transforms: &'static [(&'static str, &'static str, FkFn)],
+            /// The points: `(point, frame, position in frame)`.
+            pub points: &'static [(&'static str, &'static str, PointFn)],
         }
 
         /// Every generated module, by name.
@@ -644,6 +795,8 @@ pub fn index(kins: &[&Kinematics]) -> String {
                 defaults: || #mods::Params::DEFAULT.to_array().to_vec(),
                 fk: |q, p| Some(#mods::fk_with(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?))),
                 fk_all: |q, p| Some(#mods::fk_all(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).to_vec()),
+                transforms: #transforms,
+                points: #points,
             },)*
         ];
     };

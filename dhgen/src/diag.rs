@@ -136,7 +136,11 @@ impl std::error::Error for Diagnostics {}
 /// The candidate nearest to `word` (edit distance at most a third of its length, and at least
 /// 1 or 2), for `did you mean ...?` hints.
 pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    let limit = (word.chars().count() / 3).max(2);
+    let limit = match word.chars().count() {
+        0..=2 => 0,
+        3 => 1,
+        n => (n / 3).max(2),
+    };
     candidates
         .into_iter()
         .map(|c| (edit_distance(&word.to_lowercase(), &c.to_lowercase()), c))

@@ -296,9 +296,33 @@ impl Kinematics {
                 self.dof()
             ))));
         }
+        let t = self.frames[frame - 1].clone();
+        self.substitute(&t, values)
+    }
+
+    /// Any transform at joint values given exactly, simplified (parameters stay symbolic).
+    ///
+    /// # Errors
+    /// When a value cannot be read exactly, or `values` does not have one value per joint.
+    pub fn substitute(
+        &mut self,
+        t: &Transform,
+        values: &[Formula],
+    ) -> Result<Transform, Diagnostics> {
+        let fail = |d: crate::diag::Diagnostic| Diagnostics {
+            path: self.robot.path.clone(),
+            source: self.robot.source.clone(),
+            items: vec![d],
+        };
+        if values.len() != self.dof() {
+            return Err(fail(crate::diag::Diagnostic::unlocated(format!(
+                "expected {} joint values",
+                self.dof()
+            ))));
+        }
         let robot = self.robot.clone();
         let scope = robot.scope();
-        let mut t = self.frames[frame - 1].clone();
+        let mut t = t.clone();
         for (i, (f, joint)) in values.iter().zip(&robot.joints).enumerate() {
             let (value, angle) = match joint.kind {
                 JointKind::Revolute => (Poly::zero(), Some(scope.angle(f).map_err(fail)?)),

@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use dhgen::emit::text;
 use dhgen::output::OutputFile;
-use dhgen::robot::Formula;
+use dhgen::robot::{Formula, FrameRef};
 use dhgen::{Error, Kinematics, Robot};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -46,10 +46,40 @@ enum Command {
         /// Override a parameter's default value (repeatable).
         #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
         params: Vec<String>,
-        /// The link frame to evaluate (0 = base, default: the last link).
+        /// The frame to evaluate: a link index (0 = base; default: the last link) or a fixed
+        /// frame's name.
         #[arg(long, value_name = "FRAME")]
         frame: Option<String>,
         /// Print JSON: {"robot", "frame", "q", "matrix"}.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The position of a point of the robot file in a frame.
+    Point {
+        /// The robot file (TOML).
+        file: PathBuf,
+        /// The point's name.
+        #[arg(long = "point", value_name = "NAME")]
+        name: String,
+        /// The frame to express it in (a link index, or a fixed frame's name).
+        #[arg(long, value_name = "FRAME")]
+        frame: String,
+        /// The joint values, comma-separated.
+        #[arg(
+            long,
+            value_name = "V1,V2,...",
+            allow_hyphen_values = true,
+            conflicts_with = "config",
+            required_unless_present = "config"
+        )]
+        q: Option<String>,
+        /// A named configuration of the robot file, instead of --q.
+        #[arg(long, value_name = "NAME")]
+        config: Option<String>,
+        /// Override a parameter's default value (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+        params: Vec<String>,
+        /// Print JSON: {"point", "frame", "position"}.
         #[arg(long)]
         json: bool,
     },
@@ -112,6 +142,23 @@ fn main() -> ExitCode {
             frame.as_deref(),
             json,
         ),
+        Some(Command::Point {
+            file,
+            name,
+            frame,
+            q,
+            config,
+            params,
+            json,
+        }) => point(
+            &file,
+            &name,
+            &frame,
+            q.as_deref(),
+            config.as_deref(),
+            &params,
+            json,
+        ),
         Some(Command::Generate {
             files,
             out,
@@ -168,16 +215,14 @@ fn value(robot: &Robot, text: &str, params: &[f64], what: &str) -> Result<f64, F
         .map_err(|d| arg_error(format!("{what}: {} in `{text}`", d.message), d.help))
 }
 
-fn fk(
-    file: &PathBuf,
+/// The parameter values (defaults, then `--param` overrides) and the joint values (`--q` or
+/// `--config`) of a command.
+fn inputs(
+    robot: &Robot,
     q: Option<&str>,
     config: Option<&str>,
     overrides: &[String],
-    frame: Option<&str>,
-    json: bool,
-) -> Result<(), Failure> {
-    let kin = load(file)?;
-    let robot = &kin.robot;
+) -> Result<(Vec<f64>, Vec<f64>), Failure> {
     let mut params = robot.defaults();
     for o in overrides {
         let Some((name, v)) = o.split_once('=') else {
@@ -264,32 +309,44 @@ fn fk(
         }
         (None, None) => return Err(arg_error("give --q or --config".into(), None)),
     };
-    let index = match frame {
-        None => robot.dof(),
-        Some(f) => match f.trim().parse::<usize>() {
-            Ok(i) if i <= robot.dof() => i,
-            _ => {
-                return Err(arg_error(
-                    format!("--frame `{f}`: no such frame"),
-                    Some(format!("link frames are 0 (base) to {}", robot.dof())),
-                ));
+    Ok((values, params))
+}
+
+fn fk(
+    file: &PathBuf,
+    q: Option<&str>,
+    config: Option<&str>,
+    overrides: &[String],
+    frame: Option<&str>,
+    json: bool,
+) -> Result<(), Failure> {
+    let mut kin = load(file)?;
+    let robot = kin.robot.clone();
+    let robot = &robot;
+    let (values, params) = inputs(robot, q, config, overrides)?;
+    let target = match frame {
+        None => FrameRef::Link(robot.dof()),
+        Some(f) => {
+            let r = FrameRef::parse(f);
+            if !robot.has_frame(&r) {
+                return Err(unknown_frame(robot, f));
             }
-        },
+            r
+        }
     };
-    let m = kin
-        .eval_frame(index, &values, &params)
-        .expect("lengths checked above");
+    let m = numeric_transform(&mut kin, &target, &values, &params);
     if json {
         let out = serde_json::json!({
             "robot": robot.name,
-            "frame": index.to_string(),
+            "frame": target.name(),
             "q": values,
             "matrix": m,
         });
         println!("{out}");
     } else {
         println!(
-            "T0{index} of {} at q = [{}]:",
+            "{} of {} at q = [{}]:",
+            text::pair_name(&FrameRef::Link(0), &target),
             robot.name,
             values
                 .iter()
@@ -360,5 +417,78 @@ fn generate(
         }
     }
     println!("dhgen generate: {} files, {written} changed", outputs.len());
+    Ok(())
+}
+
+fn unknown_frame(robot: &Robot, f: &str) -> Failure {
+    let names = robot.frame_names();
+    let help = match dhgen::diag::suggest(f, names.iter().map(String::as_str)) {
+        Some(s) => format!("did you mean `{s}`?"),
+        None => format!("the frames are: {}", names.join(", ")),
+    };
+    arg_error(format!("--frame `{f}`: no such frame"), Some(help))
+}
+
+/// `T0F` of any frame, from the simplified symbolic model.
+fn numeric_transform(
+    kin: &mut Kinematics,
+    target: &FrameRef,
+    q: &[f64],
+    params: &[f64],
+) -> [[f64; 4]; 4] {
+    let t = kin
+        .between(&FrameRef::Link(0), target)
+        .expect("the frame was checked");
+    let env = |v: dhgen::sym::Var| match v {
+        dhgen::sym::Var::Joint(i) => q[i],
+        dhgen::sym::Var::Param(k) => params[k],
+    };
+    t.eval(&kin.ctx, &env)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn point(
+    file: &PathBuf,
+    name: &str,
+    frame: &str,
+    q: Option<&str>,
+    config: Option<&str>,
+    overrides: &[String],
+    json: bool,
+) -> Result<(), Failure> {
+    let mut kin = load(file)?;
+    let robot = kin.robot.clone();
+    let Some(p) = robot.point(name).cloned() else {
+        let names: Vec<&str> = robot.points.iter().map(|p| p.name.as_str()).collect();
+        let help = match dhgen::diag::suggest(name, names.iter().copied()) {
+            Some(s) => format!("did you mean `{s}`?"),
+            None if names.is_empty() => format!("{} defines no points", robot.name),
+            None => format!("the points are: {}", names.join(", ")),
+        };
+        return Err(arg_error(
+            format!("--point: unknown point `{name}`"),
+            Some(help),
+        ));
+    };
+    let target = FrameRef::parse(frame);
+    if !robot.has_frame(&target) {
+        return Err(unknown_frame(&robot, frame));
+    }
+    let (values, params) = inputs(&robot, q, config, overrides)?;
+    let v = kin.point_in(&p, &target).expect("the frame was checked");
+    let env = |x: dhgen::sym::Var| match x {
+        dhgen::sym::Var::Joint(i) => values[i],
+        dhgen::sym::Var::Param(k) => params[k],
+    };
+    let position: Vec<f64> = v.iter().map(|e| kin.ctx.eval(e, &env)).collect();
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"point": name, "frame": target.name(), "position": position})
+        );
+    } else {
+        let shown: Vec<String> = position.iter().map(|x| text::format_number(*x)).collect();
+        println!("{name} in frame {} = [{}]", target.name(), shown.join(", "));
+    }
     Ok(())
 }

@@ -234,3 +234,81 @@ fn generate_writes_then_checks() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("puma560.rs"), "{}", stderr(&o));
 }
+
+#[test]
+fn frames_and_points_from_the_command_line() {
+    let o = dhgen(&[
+        "fk",
+        "robots/rh5ah55.toml",
+        "--config",
+        "c1",
+        "--frame",
+        "C",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["frame"], "C");
+    let robot = dhgen::Robot::from_file(root().join("robots/rh5ah55.toml")).unwrap();
+    let chain = dhgen::numeric::Chain::new(&robot, &robot.defaults()).unwrap();
+    let q = [0.0; 4];
+    let want = chain
+        .frame(&q, &dhgen::robot::FrameRef::Named("C".into()))
+        .unwrap();
+    for i in 0..4 {
+        for j in 0..4 {
+            assert!((v["matrix"][i][j].as_f64().unwrap() - want[(i, j)]).abs() < 1e-12);
+        }
+    }
+    let o = dhgen(&[
+        "point",
+        "robots/rh5ah55.toml",
+        "--point",
+        "object",
+        "--frame",
+        "4",
+        "--q",
+        "0.3,-0.2,-0.1,0.7",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["point"], "object");
+    assert_eq!(v["frame"], "4");
+    let want = chain
+        .point(
+            &[0.3, -0.2, -0.1, 0.7],
+            "object",
+            &dhgen::robot::FrameRef::Link(4),
+        )
+        .unwrap();
+    for k in 0..3 {
+        assert!((v["position"][k].as_f64().unwrap() - want[k]).abs() < 1e-12);
+    }
+    let o = dhgen(&[
+        "point",
+        "robots/rh5ah55.toml",
+        "--point",
+        "objet",
+        "--frame",
+        "4",
+        "--config",
+        "c1",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("did you mean `object`?"),
+        "{}",
+        stderr(&o)
+    );
+    let o = dhgen(&[
+        "fk",
+        "robots/rh5ah55.toml",
+        "--config",
+        "c1",
+        "--frame",
+        "Camera",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no such frame"), "{}", stderr(&o));
+}

@@ -409,7 +409,82 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
             }
         }
     }
+    vision_stage(kin, &mut out)?;
     Ok(out)
+}
+
+/// The seed's sections 3 and 4 for any robot: each fixed frame and each point in general, then
+/// at every configuration.
+fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::diag::Diagnostics> {
+    let robot = kin.robot.clone();
+    if robot.frames.is_empty() && robot.points.is_empty() {
+        return Ok(());
+    }
+    let _ = writeln!(out, "\nFixed frames and points, in general:");
+    let written = fixed_text(kin, out);
+    let refs: Vec<&Transform> = written.iter().collect();
+    out.push_str(&legend_text(&robot, &kin.ctx, &refs));
+    let params = robot.defaults();
+    let scope = robot.scope();
+    for c in &robot.configurations {
+        let q: Vec<f64> = c
+            .values
+            .iter()
+            .map(|f| scope.value(f, &params).unwrap_or(f64::NAN))
+            .collect();
+        let env = |v: crate::sym::Var| match v {
+            crate::sym::Var::Joint(i) => q[i],
+            crate::sym::Var::Param(k) => params[k],
+        };
+        let _ = writeln!(out, "\nAt {}:", c.name);
+        for f in &robot.frames {
+            let me = FrameRef::Named(f.name.clone());
+            let t = kin
+                .between(&FrameRef::Link(0), &me)
+                .expect("a frame of the robot");
+            let exact = substitute(kin, &t, &c.values)?;
+            let _ = writeln!(out, "  {} =", pair_name(&FrameRef::Link(0), &me));
+            out.push_str(&transform_text(&robot, &kin.ctx, &exact, "    "));
+        }
+        for p in &robot.points {
+            for f in &p.express_in {
+                let v = kin.point_in(p, f).expect("a frame of the robot");
+                let as_t = Transform {
+                    r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())),
+                    p: v,
+                };
+                let exact = substitute(kin, &as_t, &c.values)?;
+                let cells: Vec<String> = exact
+                    .p
+                    .iter()
+                    .map(|e| poly_text(&robot, &kin.ctx, e))
+                    .collect();
+                let nums: Vec<String> = as_t
+                    .p
+                    .iter()
+                    .map(|e| format_number(kin.ctx.eval(e, &env)))
+                    .collect();
+                let _ = writeln!(
+                    out,
+                    "  {} in frame {} = [{}] = [{}]",
+                    p.name,
+                    f.name(),
+                    cells.join(", "),
+                    nums.join(", ")
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `t` at exact joint values, simplified.
+fn substitute(
+    kin: &mut Kinematics,
+    t: &Transform,
+    values: &[crate::robot::Formula],
+) -> Result<Transform, crate::diag::Diagnostics> {
+    kin.substitute(t, values)
 }
 
 /// Writes a 3-vector, one entry a line.

@@ -9,27 +9,18 @@ use std::path::Path;
 
 fn derive(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
     files.sort();
-    for path in files
-        .iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-    {
+    for path in files.iter().filter(|p| p.extension().is_some_and(|e| e == "toml")) {
         let text = std::fs::read_to_string(path).unwrap();
         let robot = Robot::from_toml(&text, "bench").unwrap();
         let mut g = c.benchmark_group(format!("derive/{}", robot.name));
         g.bench_function("parse+fk", |b| {
-            b.iter(|| {
-                Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap()
-            })
+            b.iter(|| Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap())
         });
         g.bench_function("parse+fk+rust", |b| {
             b.iter(|| {
-                let kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap())
-                    .unwrap();
+                let kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
                 dhgen::emit::rust::module(&kin)
             })
         });

@@ -25,20 +25,12 @@ pub struct Diagnostic {
 impl Diagnostic {
     /// An error at `span`.
     pub fn new(message: impl Into<String>, span: Range<usize>) -> Self {
-        Self {
-            message: message.into(),
-            span: Some(span),
-            help: None,
-        }
+        Self { message: message.into(), span: Some(span), help: None }
     }
 
     /// An error about the whole input.
     pub fn unlocated(message: impl Into<String>) -> Self {
-        Self {
-            message: message.into(),
-            span: None,
-            help: None,
-        }
+        Self { message: message.into(), span: None, help: None }
     }
 
     /// Adds a hint.
@@ -106,9 +98,7 @@ impl fmt::Display for Diagnostics {
             let (line, col) = self.line_col(span.start);
             let start = floor_char_boundary(&self.source, span.start.min(self.source.len()));
             let line_start = self.source[..start].rfind('\n').map_or(0, |i| i + 1);
-            let line_end = self.source[start..]
-                .find('\n')
-                .map_or(self.source.len(), |i| start + i);
+            let line_end = self.source[start..].find('\n').map_or(self.source.len(), |i| start + i);
             let text = self.source[line_start..line_end].trim_end_matches('\r');
             let end = floor_char_boundary(&self.source, span.end.clamp(start, line_end));
             let width = self.source[start..end].chars().count().max(1);
@@ -117,11 +107,7 @@ impl fmt::Display for Diagnostics {
             writeln!(f, "{pad}--> {}:{line}:{col}", self.path)?;
             writeln!(f, "{pad} |")?;
             writeln!(f, "{line} | {text}")?;
-            let lead: String = text
-                .chars()
-                .take(col - 1)
-                .map(|c| if c == '\t' { '\t' } else { ' ' })
-                .collect();
+            let lead: String = text.chars().take(col - 1).map(|c| if c == '\t' { '\t' } else { ' ' }).collect();
             writeln!(f, "{pad} | {lead}{}", "^".repeat(width))?;
             if let Some(help) = &d.help {
                 writeln!(f, "{pad} = help: {help}")?;

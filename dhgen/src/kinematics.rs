@@ -4,9 +4,7 @@
 
 use crate::diag::Diagnostic;
 use crate::diag::Diagnostics;
-use crate::robot::{
-    Convention, FixedFrame, Formula, FrameRef, JointKind, Point, Pose, Robot, Scope,
-};
+use crate::robot::{Convention, FixedFrame, Formula, FrameRef, JointKind, Point, Pose, Robot, Scope};
 use crate::sym::{Angle, Ctx, Poly, Var};
 
 /// The most terms an entry of a `T0i` may have, expanded; longer chains are refused rather than
@@ -26,26 +24,16 @@ impl Transform {
     /// The identity.
     pub fn identity() -> Self {
         let e = |i: usize, j: usize| if i == j { Poly::one() } else { Poly::zero() };
-        Self {
-            r: std::array::from_fn(|i| std::array::from_fn(|j| e(i, j))),
-            p: std::array::from_fn(|_| Poly::zero()),
-        }
+        Self { r: std::array::from_fn(|i| std::array::from_fn(|j| e(i, j))), p: std::array::from_fn(|_| Poly::zero()) }
     }
 
     /// `self · other`, expanded (not simplified).
     pub fn mul(&self, other: &Transform) -> Transform {
         let r = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                (0..3).fold(Poly::zero(), |acc, k| {
-                    acc.add(&self.r[i][k].mul(&other.r[k][j]))
-                })
-            })
+            std::array::from_fn(|j| (0..3).fold(Poly::zero(), |acc, k| acc.add(&self.r[i][k].mul(&other.r[k][j]))))
         });
-        let p = std::array::from_fn(|i| {
-            (0..3).fold(self.p[i].clone(), |acc, k| {
-                acc.add(&self.r[i][k].mul(&other.p[k]))
-            })
-        });
+        let p =
+            std::array::from_fn(|i| (0..3).fold(self.p[i].clone(), |acc, k| acc.add(&self.r[i][k].mul(&other.p[k]))));
         Transform { r, p }
     }
 
@@ -69,31 +57,19 @@ impl Transform {
 
     /// The rigid inverse `[Rᵀ, -Rᵀ p]`, expanded (not simplified).
     pub fn inverse(&self) -> Transform {
-        let r: [[Poly; 3]; 3] =
-            std::array::from_fn(|i| std::array::from_fn(|j| self.r[j][i].clone()));
-        let p = std::array::from_fn(|i| {
-            (0..3).fold(Poly::zero(), |acc, k| acc.sub(&r[i][k].mul(&self.p[k])))
-        });
+        let r: [[Poly; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| self.r[j][i].clone()));
+        let p = std::array::from_fn(|i| (0..3).fold(Poly::zero(), |acc, k| acc.sub(&r[i][k].mul(&self.p[k]))));
         Transform { r, p }
     }
 
     /// `R v + p` for a point `v`, expanded.
     pub fn apply(&self, v: &[Poly; 3]) -> [Poly; 3] {
-        std::array::from_fn(|i| {
-            (0..3).fold(self.p[i].clone(), |acc, k| {
-                acc.add(&self.r[i][k].mul(&v[k]))
-            })
-        })
+        std::array::from_fn(|i| (0..3).fold(self.p[i].clone(), |acc, k| acc.add(&self.r[i][k].mul(&v[k]))))
     }
 
     /// The numeric 4×4 homogeneous matrix, row-major.
     pub fn eval(&self, ctx: &Ctx, env: &dyn Fn(Var) -> f64) -> [[f64; 4]; 4] {
-        let mut m = [
-            [0.0, 0.0, 0.0, 0.0],
-            [0.0; 4],
-            [0.0; 4],
-            [0.0, 0.0, 0.0, 1.0],
-        ];
+        let mut m = [[0.0, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4], [0.0, 0.0, 0.0, 1.0]];
         for (i, row) in m.iter_mut().take(3).enumerate() {
             for (j, x) in row.iter_mut().enumerate() {
                 *x = ctx.eval(self.entry(i, j), env);
@@ -114,8 +90,10 @@ pub struct Kinematics {
     pub links: Vec<Transform>,
     /// `T0i` for `i = 1..=n` (index `i - 1`), simplified.
     pub frames: Vec<Transform>,
-    /// The fixed frames, in the robot file's order.
+    /// The fixed frames, in the robot file's order (the `[tool]` last).
     pub fixed: Vec<NamedFrame>,
+    /// The pose of frame 0 in the world (`[base]`).
+    pub base: Option<Transform>,
 }
 
 /// A fixed frame, derived.
@@ -155,14 +133,7 @@ impl Kinematics {
                 JointKind::Revolute => theta = theta.add(&Angle::joint(i)),
                 JointKind::Prismatic => d = d.add(&ctx.var(Var::Joint(i))),
             }
-            links.push(dh_transform(
-                &mut ctx,
-                robot.convention,
-                &a,
-                &alpha,
-                &d,
-                &theta,
-            ));
+            links.push(dh_transform(&mut ctx, robot.convention, &a, &alpha, &d, &theta));
         }
         let mut frames: Vec<Transform> = Vec::with_capacity(links.len());
         for link in &links {
@@ -190,13 +161,21 @@ impl Kinematics {
             frames.push(t);
         }
         let fixed = derive_fixed(&mut ctx, robot, &frames).map_err(fail)?;
-        Ok(Kinematics {
-            robot: robot.clone(),
-            ctx,
-            links,
-            frames,
-            fixed,
-        })
+        let base = match &robot.base {
+            Some(pose) => Some(pose_transform(&mut ctx, &scope, pose).map_err(fail)?),
+            None => None,
+        };
+        Ok(Kinematics { robot: robot.clone(), ctx, links, frames, fixed, base })
+    }
+
+    /// What `fk` computes: `base · T0n · tool` (each factor when the file gives it), simplified.
+    pub fn fk_end(&mut self) -> Transform {
+        let end = self.robot.end_frame();
+        let t = self.t0(&end).expect("the end frame exists");
+        match self.base.clone() {
+            Some(b) => self.simplify(&b.mul(&t)),
+            None => t,
+        }
     }
 
     /// `T0F` of any frame: link frames `0..=n` and fixed frames.
@@ -204,11 +183,7 @@ impl Kinematics {
         match f {
             FrameRef::Link(0) => Some(Transform::identity()),
             FrameRef::Link(i) => self.frames.get(i - 1).cloned(),
-            FrameRef::Named(n) => self
-                .fixed
-                .iter()
-                .find(|x| &x.name == n)
-                .map(|x| x.t0.clone()),
+            FrameRef::Named(n) => self.fixed.iter().find(|x| &x.name == n).map(|x| x.t0.clone()),
         }
     }
 
@@ -255,9 +230,7 @@ impl Kinematics {
     /// The plain product `T01 · T12 · ... · T(n-1,n)`, expanded but not simplified (what the seed
     /// prints before section 5).
     pub fn raw_product(&self) -> Transform {
-        self.links
-            .iter()
-            .fold(Transform::identity(), |acc, l| acc.mul(l))
+        self.links.iter().fold(Transform::identity(), |acc, l| acc.mul(l))
     }
 
     /// The numeric value of the simplified `T0i` (`frame` = i, 1..=n; 0 is the base).
@@ -304,21 +277,14 @@ impl Kinematics {
     ///
     /// # Errors
     /// When a value cannot be read exactly, or `values` does not have one value per joint.
-    pub fn substitute(
-        &mut self,
-        t: &Transform,
-        values: &[Formula],
-    ) -> Result<Transform, Diagnostics> {
+    pub fn substitute(&mut self, t: &Transform, values: &[Formula]) -> Result<Transform, Diagnostics> {
         let fail = |d: crate::diag::Diagnostic| Diagnostics {
             path: self.robot.path.clone(),
             source: self.robot.source.clone(),
             items: vec![d],
         };
         if values.len() != self.dof() {
-            return Err(fail(crate::diag::Diagnostic::unlocated(format!(
-                "expected {} joint values",
-                self.dof()
-            ))));
+            return Err(fail(crate::diag::Diagnostic::unlocated(format!("expected {} joint values", self.dof()))));
         }
         let robot = self.robot.clone();
         let scope = robot.scope();
@@ -331,18 +297,14 @@ impl Kinematics {
             let ctx = &mut self.ctx;
             let mut failed = false;
             t = t.map(|e| {
-                ctx.subst(e, Var::Joint(i), &value, angle.as_ref())
-                    .unwrap_or_else(|| {
-                        failed = true;
-                        Poly::zero()
-                    })
+                ctx.subst(e, Var::Joint(i), &value, angle.as_ref()).unwrap_or_else(|| {
+                    failed = true;
+                    Poly::zero()
+                })
             });
             if failed {
                 return Err(fail(crate::diag::Diagnostic::new(
-                    format!(
-                        "joint {} is prismatic but its variable occurs in an angle",
-                        i + 1
-                    ),
+                    format!("joint {} is prismatic but its variable occurs in an angle", i + 1),
                     f.span.clone(),
                 )));
             }
@@ -366,25 +328,14 @@ fn pose_transform(ctx: &mut Ctx, scope: &Scope<'_>, pose: &Pose) -> Result<Trans
             Ok(t)
         }
         Pose::XyzRpy { xyz, rpy } => {
-            let [roll, pitch, yaw] = [
-                scope.angle(&rpy[0])?,
-                scope.angle(&rpy[1])?,
-                scope.angle(&rpy[2])?,
-            ];
+            let [roll, pitch, yaw] = [scope.angle(&rpy[0])?, scope.angle(&rpy[1])?, scope.angle(&rpy[2])?];
             let (cr, sr) = (ctx.cos(&roll), ctx.sin(&roll));
             let (cp, sp) = (ctx.cos(&pitch), ctx.sin(&pitch));
             let (cy, sy) = (ctx.cos(&yaw), ctx.sin(&yaw));
             let (o, z) = (Poly::one, Poly::zero);
-            let rot = |r: [[Poly; 3]; 3]| Transform {
-                r,
-                p: std::array::from_fn(|_| Poly::zero()),
-            };
+            let rot = |r: [[Poly; 3]; 3]| Transform { r, p: std::array::from_fn(|_| Poly::zero()) };
             let rx = rot([[o(), z(), z()], [z(), cr.clone(), sr.neg()], [z(), sr, cr]]);
-            let ry = rot([
-                [cp.clone(), z(), sp.clone()],
-                [z(), o(), z()],
-                [sp.neg(), z(), cp],
-            ]);
+            let ry = rot([[cp.clone(), z(), sp.clone()], [z(), o(), z()], [sp.neg(), z(), cp]]);
             let rz = rot([[cy.clone(), sy.neg(), z()], [sy, cy, z()], [z(), z(), o()]]);
             let mut t = rz.mul(&ry).mul(&rx).map(|e| ctx.simplify(e));
             for (k, f) in xyz.iter().enumerate() {
@@ -396,11 +347,7 @@ fn pose_transform(ctx: &mut Ctx, scope: &Scope<'_>, pose: &Pose) -> Result<Trans
 }
 
 /// Every fixed frame: its local pose and its simplified `T0F`, parents first.
-fn derive_fixed(
-    ctx: &mut Ctx,
-    robot: &Robot,
-    links: &[Transform],
-) -> Result<Vec<NamedFrame>, Diagnostic> {
+fn derive_fixed(ctx: &mut Ctx, robot: &Robot, links: &[Transform]) -> Result<Vec<NamedFrame>, Diagnostic> {
     let scope = robot.scope();
     let mut done: Vec<Option<NamedFrame>> = vec![None; robot.frames.len()];
     // Each pass resolves the frames whose parent is resolved; the loader has ruled out cycles.
@@ -425,47 +372,23 @@ fn derive_fixed(
             };
             let local = pose_transform(ctx, &scope, &f.pose)?;
             let t0 = parent_t0.mul(&local).map(|e| ctx.simplify(e));
-            done[i] = Some(NamedFrame {
-                name: f.name.clone(),
-                link,
-                local,
-                t0,
-            });
+            done[i] = Some(NamedFrame { name: f.name.clone(), link, local, t0 });
         }
     }
     done.into_iter()
         .zip(&robot.frames)
         .map(|(d, f)| {
-            d.ok_or_else(|| {
-                Diagnostic::new(
-                    format!("frame `{}`: its parents form a cycle", f.name),
-                    f.span.clone(),
-                )
-            })
+            d.ok_or_else(|| Diagnostic::new(format!("frame `{}`: its parents form a cycle", f.name), f.span.clone()))
         })
         .collect()
 }
 
 fn unknown_parent(f: &FixedFrame) -> Diagnostic {
-    Diagnostic::new(
-        format!(
-            "frame `{}`: its parent `{}` does not exist",
-            f.name,
-            f.parent.name()
-        ),
-        f.span.clone(),
-    )
+    Diagnostic::new(format!("frame `{}`: its parent `{}` does not exist", f.name, f.parent.name()), f.span.clone())
 }
 
 /// The elementary transform of one row of the table.
-fn dh_transform(
-    ctx: &mut Ctx,
-    conv: Convention,
-    a: &Poly,
-    alpha: &Angle,
-    d: &Poly,
-    theta: &Angle,
-) -> Transform {
+fn dh_transform(ctx: &mut Ctx, conv: Convention, a: &Poly, alpha: &Angle, d: &Poly, theta: &Angle) -> Transform {
     let (ct, st) = (ctx.cos(theta), ctx.sin(theta));
     let (ca, sa) = (ctx.cos(alpha), ctx.sin(alpha));
     let z = Poly::zero;

@@ -127,44 +127,13 @@ fn main() -> ExitCode {
     let result = match cli.command {
         None => main_job(),
         Some(Command::Show { file }) => show(&file),
-        Some(Command::Fk {
-            file,
-            q,
-            config,
-            params,
-            frame,
-            json,
-        }) => fk(
-            &file,
-            q.as_deref(),
-            config.as_deref(),
-            &params,
-            frame.as_deref(),
-            json,
-        ),
-        Some(Command::Point {
-            file,
-            name,
-            frame,
-            q,
-            config,
-            params,
-            json,
-        }) => point(
-            &file,
-            &name,
-            &frame,
-            q.as_deref(),
-            config.as_deref(),
-            &params,
-            json,
-        ),
-        Some(Command::Generate {
-            files,
-            out,
-            index,
-            check,
-        }) => generate(&files, &out, index.as_ref(), check),
+        Some(Command::Fk { file, q, config, params, frame, json }) => {
+            fk(&file, q.as_deref(), config.as_deref(), &params, frame.as_deref(), json)
+        }
+        Some(Command::Point { file, name, frame, q, config, params, json }) => {
+            point(&file, &name, &frame, q.as_deref(), config.as_deref(), &params, json)
+        }
+        Some(Command::Generate { files, out, index, check }) => generate(&files, &out, index.as_ref(), check),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -207,12 +176,9 @@ fn arg_error(msg: String, help: Option<String>) -> Failure {
 
 /// Reads a command-line value: a number or an expression in the robot's parameters.
 fn value(robot: &Robot, text: &str, params: &[f64], what: &str) -> Result<f64, Failure> {
-    let f = Formula::parse(text.trim(), 0)
-        .map_err(|d| arg_error(format!("{what}: {} in `{text}`", d.message), d.help))?;
-    robot
-        .scope()
-        .value(&f, params)
-        .map_err(|d| arg_error(format!("{what}: {} in `{text}`", d.message), d.help))
+    let f =
+        Formula::parse(text.trim(), 0).map_err(|d| arg_error(format!("{what}: {} in `{text}`", d.message), d.help))?;
+    robot.scope().value(&f, params).map_err(|d| arg_error(format!("{what}: {} in `{text}`", d.message), d.help))
 }
 
 /// The parameter values (defaults, then `--param` overrides) and the joint values (`--q` or
@@ -226,10 +192,7 @@ fn inputs(
     let mut params = robot.defaults();
     for o in overrides {
         let Some((name, v)) = o.split_once('=') else {
-            return Err(arg_error(
-                format!("--param `{o}`: expected NAME=VALUE"),
-                None,
-            ));
+            return Err(arg_error(format!("--param `{o}`: expected NAME=VALUE"), None));
         };
         let name = name.trim();
         let Some(k) = robot.param_index(name) else {
@@ -239,10 +202,7 @@ fn inputs(
                 None if known.is_empty() => format!("{} has no parameters", robot.name),
                 None => format!("the parameters are: {}", known.join(", ")),
             };
-            return Err(arg_error(
-                format!("--param: unknown parameter `{name}`"),
-                Some(help),
-            ));
+            return Err(arg_error(format!("--param: unknown parameter `{name}`"), Some(help)));
         };
         params[k] = value(robot, v, &[], &format!("--param {name}"))?;
     }
@@ -251,20 +211,10 @@ fn inputs(
             let items: Vec<&str> = q.split(',').collect();
             if items.len() != robot.dof() {
                 return Err(arg_error(
-                    format!(
-                        "--q has {} values, but {} has {} joints",
-                        items.len(),
-                        robot.name,
-                        robot.dof()
-                    ),
+                    format!("--q has {} values, but {} has {} joints", items.len(), robot.name, robot.dof()),
                     Some(format!(
                         "give one value per joint: {}",
-                        robot
-                            .joints
-                            .iter()
-                            .map(|j| j.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(",")
+                        robot.joints.iter().map(|j| j.name.as_str()).collect::<Vec<_>>().join(",")
                     )),
                 ));
             }
@@ -276,36 +226,21 @@ fn inputs(
         }
         (None, Some(name)) => {
             let Some(c) = robot.configuration(name) else {
-                let known: Vec<&str> = robot
-                    .configurations
-                    .iter()
-                    .map(|c| c.name.as_str())
-                    .collect();
+                let known: Vec<&str> = robot.configurations.iter().map(|c| c.name.as_str()).collect();
                 let help = match dhgen::diag::suggest(name, known.iter().copied()) {
                     Some(s) => format!("did you mean `{s}`?"),
                     None if known.is_empty() => format!("{} defines no configurations", robot.name),
                     None => format!("the configurations are: {}", known.join(", ")),
                 };
-                return Err(arg_error(
-                    format!("--config: unknown configuration `{name}`"),
-                    Some(help),
-                ));
+                return Err(arg_error(format!("--config: unknown configuration `{name}`"), Some(help)));
             };
             let scope = robot.scope();
-            c.values
-                .iter()
-                .map(|f| scope.value(f, &params))
-                .collect::<Result<_, _>>()
-                .map_err(|d| {
-                    Failure::Input(
-                        dhgen::Diagnostics {
-                            path: robot.path.clone(),
-                            source: robot.source.clone(),
-                            items: vec![d],
-                        }
+            c.values.iter().map(|f| scope.value(f, &params)).collect::<Result<_, _>>().map_err(|d| {
+                Failure::Input(
+                    dhgen::Diagnostics { path: robot.path.clone(), source: robot.source.clone(), items: vec![d] }
                         .to_string(),
-                    )
-                })?
+                )
+            })?
         }
         (None, None) => return Err(arg_error("give --q or --config".into(), None)),
     };
@@ -324,17 +259,19 @@ fn fk(
     let robot = kin.robot.clone();
     let robot = &robot;
     let (values, params) = inputs(robot, q, config, overrides)?;
-    let target = match frame {
-        None => FrameRef::Link(robot.dof()),
+    // Without --frame: what the generated `fk` computes (base · T0n · tool).
+    let (target, t) = match frame {
+        None => (robot.end_frame(), kin.fk_end()),
         Some(f) => {
             let r = FrameRef::parse(f);
             if !robot.has_frame(&r) {
                 return Err(unknown_frame(robot, f));
             }
-            r
+            let t = kin.between(&FrameRef::Link(0), &r).expect("the frame was checked");
+            (r, t)
         }
     };
-    let m = numeric_transform(&mut kin, &target, &values, &params);
+    let m = numeric_transform(&kin, &t, &values, &params);
     if json {
         let out = serde_json::json!({
             "robot": robot.name,
@@ -344,27 +281,19 @@ fn fk(
         });
         println!("{out}");
     } else {
+        let from = if frame.is_none() && robot.base.is_some() { "world".into() } else { "0".to_string() };
         println!(
             "{} of {} at q = [{}]:",
-            text::pair_name(&FrameRef::Link(0), &target),
+            text::pair_name(&FrameRef::Named(from), &target),
             robot.name,
-            values
-                .iter()
-                .map(|x| text::format_number(*x))
-                .collect::<Vec<_>>()
-                .join(", ")
+            values.iter().map(|x| text::format_number(*x)).collect::<Vec<_>>().join(", ")
         );
         print!("{}", text::numeric_text(&m, "  "));
     }
     Ok(())
 }
 
-fn generate(
-    files: &[PathBuf],
-    out: &std::path::Path,
-    index: Option<&PathBuf>,
-    check: bool,
-) -> Result<(), Failure> {
+fn generate(files: &[PathBuf], out: &std::path::Path, index: Option<&PathBuf>, check: bool) -> Result<(), Failure> {
     let mut kins = Vec::new();
     let mut errors = String::new();
     for f in files {
@@ -387,10 +316,7 @@ fn generate(
     if !errors.is_empty() {
         return Err(Failure::Input(errors));
     }
-    let mut outputs: Vec<OutputFile> = kins
-        .iter()
-        .map(|(_, k)| OutputFile::module(k, out))
-        .collect();
+    let mut outputs: Vec<OutputFile> = kins.iter().map(|(_, k)| OutputFile::module(k, out)).collect();
     if let Some(index) = index {
         let all: Vec<&Kinematics> = kins.iter().map(|(_, k)| k).collect();
         outputs.push(OutputFile::index(&all, index));
@@ -402,10 +328,7 @@ fn generate(
             return Ok(());
         }
         for o in &stale {
-            eprintln!(
-                "stale: {} (run `dhgen generate` without --check)",
-                o.path.display()
-            );
+            eprintln!("stale: {} (run `dhgen generate` without --check)", o.path.display());
         }
         return Err(Failure::Stale);
     }
@@ -429,16 +352,8 @@ fn unknown_frame(robot: &Robot, f: &str) -> Failure {
     arg_error(format!("--frame `{f}`: no such frame"), Some(help))
 }
 
-/// `T0F` of any frame, from the simplified symbolic model.
-fn numeric_transform(
-    kin: &mut Kinematics,
-    target: &FrameRef,
-    q: &[f64],
-    params: &[f64],
-) -> [[f64; 4]; 4] {
-    let t = kin
-        .between(&FrameRef::Link(0), target)
-        .expect("the frame was checked");
+/// A symbolic transform evaluated at these joint and parameter values.
+fn numeric_transform(kin: &Kinematics, t: &dhgen::Transform, q: &[f64], params: &[f64]) -> [[f64; 4]; 4] {
     let env = |v: dhgen::sym::Var| match v {
         dhgen::sym::Var::Joint(i) => q[i],
         dhgen::sym::Var::Param(k) => params[k],
@@ -465,10 +380,7 @@ fn point(
             None if names.is_empty() => format!("{} defines no points", robot.name),
             None => format!("the points are: {}", names.join(", ")),
         };
-        return Err(arg_error(
-            format!("--point: unknown point `{name}`"),
-            Some(help),
-        ));
+        return Err(arg_error(format!("--point: unknown point `{name}`"), Some(help)));
     };
     let target = FrameRef::parse(frame);
     if !robot.has_frame(&target) {
@@ -482,10 +394,7 @@ fn point(
     };
     let position: Vec<f64> = v.iter().map(|e| kin.ctx.eval(e, &env)).collect();
     if json {
-        println!(
-            "{}",
-            serde_json::json!({"point": name, "frame": target.name(), "position": position})
-        );
+        println!("{}", serde_json::json!({"point": name, "frame": target.name(), "position": position}));
     } else {
         let shown: Vec<String> = position.iter().map(|x| text::format_number(*x)).collect();
         println!("{name} in frame {} = [{}]", target.name(), shown.join(", "));

@@ -55,6 +55,10 @@ pub struct Chain {
     fixed: Vec<(String, FrameRef, Matrix4<f64>)>,
     /// Points: name, frame, homogeneous position.
     points: Vec<(String, FrameRef, Vector4<f64>)>,
+    /// The pose of frame 0 in the world.
+    base: Option<Matrix4<f64>>,
+    /// Where `fk_end` ends: the tool frame, or the last link.
+    end: FrameRef,
 }
 
 /// `Rz(yaw) Ry(pitch) Rx(roll)`, then the translation.
@@ -75,11 +79,7 @@ impl Chain {
     /// # Errors
     /// When `params` does not hold one value per parameter, or a cell is not finite.
     pub fn new(robot: &Robot, params: &[f64]) -> Result<Chain, Diagnostics> {
-        let fail = |d| Diagnostics {
-            path: robot.path.clone(),
-            source: robot.source.clone(),
-            items: vec![d],
-        };
+        let fail = |d| Diagnostics { path: robot.path.clone(), source: robot.source.clone(), items: vec![d] };
         if params.len() != robot.params.len() {
             return Err(fail(crate::diag::Diagnostic::unlocated(format!(
                 "expected {} parameter values, found {}",
@@ -103,14 +103,13 @@ impl Chain {
             .collect::<Result<Vec<_>, _>>()
             .map_err(fail)?;
         let value = |f: &crate::robot::Formula| scope.value(f, params);
-        let mut fixed = Vec::new();
-        for f in &robot.frames {
-            let m = match &f.pose {
+        let pose = |p: &Pose| -> Result<Matrix4<f64>, crate::diag::Diagnostic> {
+            Ok(match p {
                 Pose::Matrix(m) => {
                     let mut out = Matrix4::identity();
                     for (i, row) in m.iter().enumerate() {
                         for (j, x) in row.iter().enumerate() {
-                            out[(i, j)] = value(x).map_err(fail)?;
+                            out[(i, j)] = value(x)?;
                         }
                     }
                     out
@@ -119,28 +118,22 @@ impl Chain {
                     let v = |a: &[crate::robot::Formula; 3]| -> Result<[f64; 3], crate::diag::Diagnostic> {
                         Ok([value(&a[0])?, value(&a[1])?, value(&a[2])?])
                     };
-                    xyz_rpy(v(xyz).map_err(fail)?, v(rpy).map_err(fail)?)
+                    xyz_rpy(v(xyz)?, v(rpy)?)
                 }
-            };
-            fixed.push((f.name.clone(), f.parent.clone(), m));
+            })
+        };
+        let mut fixed = Vec::new();
+        for f in &robot.frames {
+            fixed.push((f.name.clone(), f.parent.clone(), pose(&f.pose).map_err(fail)?));
         }
+        let base = robot.base.as_ref().map(pose).transpose().map_err(fail)?;
         let mut points = Vec::new();
         for p in &robot.points {
             let [x, y, z] = &p.position;
-            let v = Vector4::new(
-                value(x).map_err(fail)?,
-                value(y).map_err(fail)?,
-                value(z).map_err(fail)?,
-                1.0,
-            );
+            let v = Vector4::new(value(x).map_err(fail)?, value(y).map_err(fail)?, value(z).map_err(fail)?, 1.0);
             points.push((p.name.clone(), p.frame.clone(), v));
         }
-        Ok(Chain {
-            convention: robot.convention,
-            rows,
-            fixed,
-            points,
-        })
+        Ok(Chain { convention: robot.convention, rows, fixed, points, base, end: robot.end_frame() })
     }
 
     /// The number of joints.
@@ -179,6 +172,15 @@ impl Chain {
                 acc
             })
             .collect()
+    }
+
+    /// What `fk` computes: `base · T0n · tool` (each factor when the robot file gives it).
+    ///
+    /// # Panics
+    /// When `q` does not hold one value per joint.
+    pub fn fk_end(&self, q: &[f64]) -> Matrix4<f64> {
+        let t = self.frame(q, &self.end).expect("the end frame exists");
+        self.base.map_or(t, |b| b * t)
     }
 
     /// `T0F` of any frame at `q`: link frames `0..=n` and fixed frames; `None` for an unknown
@@ -221,16 +223,8 @@ impl Chain {
 
     /// A length scale of the arm (1 + the sum of |a| and |d|), for relative tolerances.
     pub fn scale(&self) -> f64 {
-        let fixed: f64 = self
-            .fixed
-            .iter()
-            .map(|(_, _, m)| m[(0, 3)].abs() + m[(1, 3)].abs() + m[(2, 3)].abs())
-            .sum();
-        let points: f64 = self
-            .points
-            .iter()
-            .map(|(_, _, v)| v[0].abs() + v[1].abs() + v[2].abs())
-            .sum();
+        let fixed: f64 = self.fixed.iter().map(|(_, _, m)| m[(0, 3)].abs() + m[(1, 3)].abs() + m[(2, 3)].abs()).sum();
+        let points: f64 = self.points.iter().map(|(_, _, v)| v[0].abs() + v[1].abs() + v[2].abs()).sum();
         1.0 + self.rows.iter().map(|r| r.a.abs() + r.d.abs()).sum::<f64>() + fixed + points
     }
 }

@@ -16,18 +16,12 @@ pub struct OutputFile {
 impl OutputFile {
     /// The generated module of a robot, `DIR/<name>.rs`.
     pub fn module(kin: &Kinematics, dir: &Path) -> OutputFile {
-        OutputFile {
-            path: dir.join(format!("{}.rs", kin.robot.name)),
-            contents: crate::emit::rust::module(kin),
-        }
+        OutputFile { path: dir.join(format!("{}.rs", kin.robot.name)), contents: crate::emit::rust::module(kin) }
     }
 
     /// The index (`lib.rs`) of a crate of generated modules.
     pub fn index(kins: &[&Kinematics], path: &Path) -> OutputFile {
-        OutputFile {
-            path: path.to_path_buf(),
-            contents: crate::emit::rust::index(kins),
-        }
+        OutputFile { path: path.to_path_buf(), contents: crate::emit::rust::index(kins) }
     }
 
     /// Whether the file on disk already holds exactly these contents.
@@ -44,10 +38,7 @@ impl OutputFile {
         if self.is_fresh() {
             return Ok(false);
         }
-        let io = |source| Error::Io {
-            path: self.path.display().to_string(),
-            source,
-        };
+        let io = |source| Error::Io { path: self.path.display().to_string(), source };
         if let Some(dir) = self.path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(io)?;
         }

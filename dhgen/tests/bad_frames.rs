@@ -6,9 +6,7 @@ const HEAD: &str = "name = \"x\"\nconvention = \"modified\"\n[parameters]\nL = 0
 
 fn errors(tail: &str) -> String {
     let text = format!("{HEAD}{tail}");
-    Robot::from_toml(&text, "x.toml")
-        .expect_err("an invalid file")
-        .to_string()
+    Robot::from_toml(&text, "x.toml").expect_err("an invalid file").to_string()
 }
 
 #[test]
@@ -16,15 +14,9 @@ fn unknown_parent_link_and_frame() {
     let e = errors(
         "[[frames]]\nname = \"Cam\"\nparent = 5\nxyz = [0, 0, 1]\n[[frames]]\nname = \"D\"\nparent = \"Camm\"\nxyz = [0, 0, 1]\n",
     );
-    assert!(
-        e.contains("frame `Cam`: its parent, link 5, does not exist"),
-        "{e}"
-    );
+    assert!(e.contains("frame `Cam`: its parent, link 5, does not exist"), "{e}");
     assert!(e.contains("x.toml:12:10"), "{e}");
-    assert!(
-        e.contains("frame `D`: its parent `Camm` is not a frame"),
-        "{e}"
-    );
+    assert!(e.contains("frame `D`: its parent `Camm` is not a frame"), "{e}");
     assert!(e.contains("did you mean `Cam`?"), "{e}");
 }
 
@@ -33,25 +25,15 @@ fn cycle_of_frames() {
     let e = errors(
         "[[frames]]\nname = \"A\"\nparent = \"B\"\nxyz = [0, 0, 1]\n[[frames]]\nname = \"B\"\nparent = \"A\"\nxyz = [0, 0, 1]\n",
     );
-    assert!(
-        e.contains("frame `A` is its own ancestor: A -> B -> A"),
-        "{e}"
-    );
+    assert!(e.contains("frame `A` is its own ancestor: A -> B -> A"), "{e}");
     assert!(e.contains("frame `B` is its own ancestor"), "{e}");
 }
 
 #[test]
 fn rotation_not_orthonormal_or_a_reflection() {
-    let e = errors(
-        "[[frames]]\nname = \"C\"\nparent = 2\nmatrix = [[1, 0.1, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]\n",
-    );
-    assert!(
-        e.contains("frame `C`: the rotation is not orthonormal"),
-        "{e}"
-    );
-    let e = errors(
-        "[[frames]]\nname = \"C\"\nparent = 2\nmatrix = [[-1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]\n",
-    );
+    let e = errors("[[frames]]\nname = \"C\"\nparent = 2\nmatrix = [[1, 0.1, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]\n");
+    assert!(e.contains("frame `C`: the rotation is not orthonormal"), "{e}");
+    let e = errors("[[frames]]\nname = \"C\"\nparent = 2\nmatrix = [[-1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]\n");
     assert!(e.contains("the rotation is a reflection"), "{e}");
     let e = errors(
         "[[frames]]\nname = \"C\"\nparent = 2\nmatrix = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 1, 1]]\n",
@@ -66,15 +48,9 @@ fn points_in_unknown_frames_and_duplicate_names() {
          [[points]]\nname = \"o\"\nframe = \"E\"\nposition = [0, 0, 0]\n\
          [[points]]\nname = \"p\"\nframe = \"C\"\nposition = [0, 0, 0]\n[[points]]\nname = \"p\"\nframe = 0\nposition = [1, 0, 0]\n",
     );
-    assert!(
-        e.contains("frame 2: the name `C` is already used by frame 1"),
-        "{e}"
-    );
+    assert!(e.contains("frame 2: the name `C` is already used by frame 1"), "{e}");
     assert!(e.contains("point 1: unknown frame `E`"), "{e}");
-    assert!(
-        e.contains("point 3: the name `p` is already used by another point"),
-        "{e}"
-    );
+    assert!(e.contains("point 3: the name `p` is already used by another point"), "{e}");
 }
 
 #[test]
@@ -87,4 +63,18 @@ fn good_frames_load() {
     let robot = Robot::from_toml(&text, "x.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(robot.frames.len(), 2);
     assert_eq!(robot.points[0].express_in.len(), 3);
+}
+
+#[test]
+fn base_and_tool_tables() {
+    let e = errors(
+        "[[frames]]\nname = \"tool\"\nparent = 2\nxyz = [0, 0, 1]\n[base]\nxyz = [0, 0]\n[tool]\nmatrix = [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]\n",
+    );
+    assert!(e.contains("frame 1: `tool` is reserved"), "{e}");
+    assert!(e.contains("`base`: `xyz` must have 3 entries, found 2"), "{e}");
+    assert!(e.contains("`tool`: the rotation is not orthonormal"), "{e}");
+    let text = format!("{HEAD}[base]\nrpy = [0, 0, \"pi\"]\n[tool]\nxyz = [\"L\", 0, 0]\n");
+    let robot = Robot::from_toml(&text, "x.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert!(robot.base.is_some());
+    assert_eq!(robot.end_frame(), dhgen::robot::FrameRef::Named("tool".into()));
 }

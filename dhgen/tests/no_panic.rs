@@ -56,7 +56,8 @@ fn huge_powers_and_long_chains_are_refused_quickly() {
     let power = "name = \"x\"\nconvention = \"standard\"\n[parameters]\na = 1\nb = 2\nc = 3\nd = 4\n[[joints]]\ntype = \"revolute\"\nd = \"(a + b + c + d)^64\"\n";
     let err = Robot::from_toml(power, "p.toml").unwrap_err().to_string();
     assert!(err.contains("too large"), "{err}");
-    let number = "name = \"x\"\nconvention = \"standard\"\n[[joints]]\ntype = \"revolute\"\nalpha = \"((10^64)^64)^64\"\n";
+    let number =
+        "name = \"x\"\nconvention = \"standard\"\n[[joints]]\ntype = \"revolute\"\nalpha = \"((10^64)^64)^64\"\n";
     let err = Robot::from_toml(number, "n.toml").unwrap_err().to_string();
     assert!(err.contains("too large"), "{err}");
     let mut long = String::from("name = \"long\"\nconvention = \"standard\"\n");
@@ -65,8 +66,5 @@ fn huge_powers_and_long_chains_are_refused_quickly() {
     }
     let robot = Robot::from_toml(&long, "long.toml").unwrap();
     let err = Kinematics::derive(&robot).unwrap_err().to_string();
-    assert!(
-        err.contains("too long for fully expanded kinematics"),
-        "{err}"
-    );
+    assert!(err.contains("too long for fully expanded kinematics"), "{err}");
 }

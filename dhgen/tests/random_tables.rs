@@ -37,15 +37,13 @@ fn angle() -> impl Strategy<Value = String> {
 }
 
 fn row() -> impl Strategy<Value = Row> {
-    (any::<bool>(), cell("l"), angle(), cell("h"), angle()).prop_map(
-        |(prismatic, a, alpha, d, theta)| Row {
-            prismatic,
-            a,
-            alpha,
-            d,
-            theta,
-        },
-    )
+    (any::<bool>(), cell("l"), angle(), cell("h"), angle()).prop_map(|(prismatic, a, alpha, d, theta)| Row {
+        prismatic,
+        a,
+        alpha,
+        d,
+        theta,
+    })
 }
 
 fn table() -> impl Strategy<Value = (bool, Vec<Row>)> {

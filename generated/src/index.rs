@@ -3,6 +3,8 @@
 
 #[path = "panda.rs"]
 pub mod panda;
+#[path = "planar3r.rs"]
+pub mod planar3r;
 #[path = "puma560.rs"]
 pub mod puma560;
 #[path = "rh5ah55.rs"]
@@ -142,6 +144,58 @@ pub static ROBOTS: &[Robot] = &[
                 ),
             ),
         ],
+    },
+    Robot {
+        name: "planar3r",
+        dof: planar3r::DOF,
+        params: &planar3r::Params::NAMES,
+        defaults: || planar3r::Params::DEFAULT.to_array().to_vec(),
+        fk: |q, p| Some(
+            planar3r::fk_with(
+                q.try_into().ok()?,
+                &planar3r::Params::from_array(p.try_into().ok()?),
+            ),
+        ),
+        fk_all: |q, p| Some(
+            planar3r::fk_all(
+                    q.try_into().ok()?,
+                    &planar3r::Params::from_array(p.try_into().ok()?),
+                )
+                .to_vec(),
+        ),
+        transforms: &[
+            (
+                "0",
+                "tool",
+                |q, p| Some(
+                    planar3r::t0_tool(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "tool",
+                "0",
+                |q, p| Some(
+                    planar3r::t_tool_0(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "3",
+                "tool",
+                |q, p| Some(
+                    planar3r::t_3_tool(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+        ],
+        points: &[],
     },
     Robot {
         name: "puma560",

@@ -60,7 +60,7 @@ impl Default for Params {
 pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     fk_with(q, &Params::DEFAULT)
 }
-/// `T07` with the given parameters.
+/// `T07`: the pose of link frame 7 in the base frame 0, with the given parameters.
 #[inline]
 #[allow(clippy::approx_constant)]
 pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {

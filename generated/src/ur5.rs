@@ -64,7 +64,7 @@ impl Default for Params {
 pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     fk_with(q, &Params::DEFAULT)
 }
-/// `T06` with the given parameters.
+/// `T06`: the pose of link frame 6 in the base frame 0, with the given parameters.
 #[inline]
 #[allow(clippy::approx_constant)]
 pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {

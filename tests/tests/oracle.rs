@@ -25,11 +25,7 @@ fn inputs(kin: &Kinematics) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
         .iter()
         .map(|p| {
             let d = p.default;
-            if d == 0.0 {
-                (-1.0..1.0f64).boxed()
-            } else {
-                (d.min(d * 0.5).min(d * 1.5)..d.max(d * 1.5)).boxed()
-            }
+            if d == 0.0 { (-1.0..1.0f64).boxed() } else { (d.min(d * 0.5).min(d * 1.5)..d.max(d * 1.5)).boxed() }
         })
         .collect();
     (q, p)
@@ -37,14 +33,8 @@ fn inputs(kin: &Kinematics) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
 
 fn tolerance(kin: &Kinematics, q: &[f64], params: &[f64]) -> f64 {
     let chain = oracle(&kin.robot, params);
-    let stroke: f64 = kin
-        .robot
-        .joints
-        .iter()
-        .zip(q)
-        .filter(|(j, _)| j.kind == JointKind::Prismatic)
-        .map(|(_, x)| x.abs())
-        .sum();
+    let stroke: f64 =
+        kin.robot.joints.iter().zip(q).filter(|(j, _)| j.kind == JointKind::Prismatic).map(|(_, x)| x.abs()).sum();
     1e-12 * (chain.scale() + stroke)
 }
 
@@ -58,41 +48,23 @@ fn generated_code_and_symbolic_model_match_the_oracle() {
             .find(|r| r.name == name)
             .unwrap_or_else(|| panic!("{name}: no generated module; run `dhgen generate`"));
         assert_eq!(entry.dof, kin.dof(), "{name}: generated DOF");
-        assert_eq!(
-            (entry.defaults)(),
-            kin.robot.defaults(),
-            "{name}: generated defaults"
-        );
+        assert_eq!((entry.defaults)(), kin.robot.defaults(), "{name}: generated defaults");
         let raw = kin.raw_product();
         let n = kin.dof();
-        let mut runner = TestRunner::new(Config {
-            cases: 1000,
-            failure_persistence: None,
-            ..Config::default()
-        });
+        let mut runner = TestRunner::new(Config { cases: 1000, failure_persistence: None, ..Config::default() });
         runner
             .run(&inputs(&kin), |(q, p)| {
                 let tol = tolerance(&kin, &q, &p);
                 let want = oracle(&kin.robot, &p).fk_all(&q);
+                let chain = oracle(&kin.robot, &p);
                 let fk = (entry.fk)(&q, &p).expect("lengths match");
-                prop_assert!(
-                    max_diff(&fk, &want[n - 1]) <= tol,
-                    "fk: {fk:?} vs {}",
-                    want[n - 1]
-                );
+                let end = chain.fk_end(&q);
+                prop_assert!(max_diff(&fk, &end) <= tol, "fk: {fk:?} vs {end}");
                 let all = (entry.fk_all)(&q, &p).expect("lengths match");
                 for (i, (got, want)) in all.iter().zip(&want).enumerate() {
-                    prop_assert!(
-                        max_diff(got, want) <= tol,
-                        "fk_all frame {}: {got:?} vs {want}",
-                        i + 1
-                    );
+                    prop_assert!(max_diff(got, want) <= tol, "fk_all frame {}: {got:?} vs {want}", i + 1);
                     let sym = kin.eval_frame(i + 1, &q, &p).expect("lengths match");
-                    prop_assert!(
-                        max_diff(&sym, want) <= tol,
-                        "symbolic T0{}: {sym:?} vs {want}",
-                        i + 1
-                    );
+                    prop_assert!(max_diff(&sym, want) <= tol, "symbolic T0{}: {sym:?} vs {want}", i + 1);
                 }
                 // Simplification never changes a value: the raw product agrees too.
                 let env = |v: dhgen::sym::Var| match v {
@@ -100,11 +72,7 @@ fn generated_code_and_symbolic_model_match_the_oracle() {
                     dhgen::sym::Var::Param(k) => p[k],
                 };
                 let raw = raw.eval(&kin.ctx, &env);
-                prop_assert!(
-                    max_diff(&raw, &want[n - 1]) <= tol,
-                    "raw product: {raw:?} vs {}",
-                    want[n - 1]
-                );
+                prop_assert!(max_diff(&raw, &want[n - 1]) <= tol, "raw product: {raw:?} vs {}", want[n - 1]);
                 Ok(())
             })
             .unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -115,11 +83,7 @@ fn generated_code_and_symbolic_model_match_the_oracle() {
 fn every_generated_module_is_for_a_robot_file() {
     let names: Vec<String> = robot_files().iter().map(|p| derive(p).robot.name).collect();
     for r in generated::ROBOTS {
-        assert!(
-            names.iter().any(|n| n == r.name),
-            "generated module {} has no robot file",
-            r.name
-        );
+        assert!(names.iter().any(|n| n == r.name), "generated module {} has no robot file", r.name);
     }
 }
 
@@ -129,25 +93,13 @@ fn seed_configurations_match_the_oracle() {
     let robot = kin.robot.clone();
     let params = robot.defaults();
     let chain = oracle(&robot, &params);
-    let names: Vec<&str> = robot
-        .configurations
-        .iter()
-        .map(|c| c.name.as_str())
-        .collect();
+    let names: Vec<&str> = robot.configurations.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(names, ["c1", "c2", "c3", "c4", "c5", "c6", "c7"]);
     for c in &robot.configurations {
-        let q: Vec<f64> = c
-            .values
-            .iter()
-            .map(|f| robot.scope().value(f, &params).unwrap())
-            .collect();
+        let q: Vec<f64> = c.values.iter().map(|f| robot.scope().value(f, &params).unwrap()).collect();
         let want = chain.fk(&q);
         let got = generated::rh5ah55::fk(&q.clone().try_into().unwrap());
-        assert!(
-            max_diff(&got, &want) < 1e-12,
-            "{}: generated {got:?} vs {want}",
-            c.name
-        );
+        assert!(max_diff(&got, &want) < 1e-12, "{}: generated {got:?} vs {want}", c.name);
         // The exact model at the configuration, parameters kept symbolic, then evaluated.
         let exact = kin.at(4, &c.values).unwrap();
         let env = |v: dhgen::sym::Var| match v {
@@ -155,25 +107,14 @@ fn seed_configurations_match_the_oracle() {
             dhgen::sym::Var::Joint(_) => f64::NAN,
         };
         let value = exact.eval(&kin.ctx, &env);
-        assert!(
-            max_diff(&value, &want) < 1e-12,
-            "{}: exact {value:?} vs {want}",
-            c.name
-        );
+        assert!(max_diff(&value, &want) < 1e-12, "{}: exact {value:?} vs {want}", c.name);
     }
     // The seed prints `a2 + a1` at c1: the exact model keeps the parameters.
-    let c1 = kin
-        .at(4, &robot.configuration("c1").unwrap().values.clone())
-        .unwrap();
+    let c1 = kin.at(4, &robot.configuration("c1").unwrap().values.clone()).unwrap();
     let px = dhgen::emit::text::poly_text(&robot, &kin.ctx, &c1.p[0]);
     assert_eq!(px, "a1 + a2");
-    let c7 = kin
-        .at(4, &robot.configuration("c7").unwrap().values.clone())
-        .unwrap();
-    let p: Vec<String> =
-        c7.p.iter()
-            .map(|e| dhgen::emit::text::poly_text(&robot, &kin.ctx, e))
-            .collect();
+    let c7 = kin.at(4, &robot.configuration("c7").unwrap().values.clone()).unwrap();
+    let p: Vec<String> = c7.p.iter().map(|e| dhgen::emit::text::poly_text(&robot, &kin.ctx, e)).collect();
     assert_eq!(p, ["a2", "-a1", "-0.5"]);
 }
 
@@ -189,34 +130,14 @@ fn puma_published_vector() {
         0.6701207256444748,
     ];
     let want = [
-        [
-            -0.655113870655343,
-            -0.474277925274361,
-            -0.588120962109346,
-            0.0540498757911011,
-        ],
-        [
-            0.524340309498464,
-            0.275038163391149,
-            -0.805866768463298,
-            -0.154761559833806,
-        ],
-        [
-            0.543960528264717,
-            -0.836310025215453,
-            0.0685017183295358,
-            0.568944734102513,
-        ],
+        [-0.655113870655343, -0.474277925274361, -0.588120962109346, 0.0540498757911011],
+        [0.524340309498464, 0.275038163391149, -0.805866768463298, -0.154761559833806],
+        [0.543960528264717, -0.836310025215453, 0.0685017183295358, 0.568944734102513],
     ];
     let got = generated::puma560::fk(&q);
     for i in 0..3 {
         for j in 0..4 {
-            assert!(
-                (got[i][j] - want[i][j]).abs() < 1e-12,
-                "T06[{i}][{j}] = {} vs {}",
-                got[i][j],
-                want[i][j]
-            );
+            assert!((got[i][j] - want[i][j]).abs() < 1e-12, "T06[{i}][{j}] = {} vs {}", got[i][j], want[i][j]);
         }
     }
     let kin = derive(&dhgen_tests::root().join("robots/puma560.toml"));
@@ -236,11 +157,7 @@ fn frames_and_points_match_the_oracle() {
         let mut transforms = Vec::new();
         for f in &robot.frames {
             let me = FrameRef::Named(f.name.clone());
-            for (a, b) in [
-                (FrameRef::Link(0), me.clone()),
-                (n.clone(), me.clone()),
-                (me.clone(), FrameRef::Link(0)),
-            ] {
+            for (a, b) in [(FrameRef::Link(0), me.clone()), (n.clone(), me.clone()), (me.clone(), FrameRef::Link(0))] {
                 let t = kin.between(&a, &b).expect("known frames");
                 transforms.push((a, b, t));
             }
@@ -248,38 +165,17 @@ fn frames_and_points_match_the_oracle() {
         let mut points = Vec::new();
         for p in &robot.points {
             for f in p.express_in.iter().chain([&FrameRef::Link(0)]) {
-                points.push((
-                    p.name.clone(),
-                    f.clone(),
-                    kin.point_in(p, f).expect("known frame"),
-                ));
+                points.push((p.name.clone(), f.clone(), kin.point_in(p, f).expect("known frame")));
             }
         }
         if transforms.is_empty() && points.is_empty() {
             continue;
         }
-        let entry = generated::ROBOTS
-            .iter()
-            .find(|r| r.name == robot.name)
-            .expect("generated module");
-        assert_eq!(
-            entry.transforms.len(),
-            3 * robot.frames.len(),
-            "{}: generated frame functions",
-            robot.name
-        );
+        let entry = generated::ROBOTS.iter().find(|r| r.name == robot.name).expect("generated module");
+        assert_eq!(entry.transforms.len(), 3 * robot.frames.len(), "{}: generated frame functions", robot.name);
         let express: usize = robot.points.iter().map(|p| p.express_in.len()).sum();
-        assert_eq!(
-            entry.points.len(),
-            express,
-            "{}: generated point functions",
-            robot.name
-        );
-        let mut runner = TestRunner::new(Config {
-            cases: 300,
-            failure_persistence: None,
-            ..Config::default()
-        });
+        assert_eq!(entry.points.len(), express, "{}: generated point functions", robot.name);
+        let mut runner = TestRunner::new(Config { cases: 300, failure_persistence: None, ..Config::default() });
         runner
             .run(&inputs(&kin), |(q, p)| {
                 let chain = oracle(&robot, &p);
@@ -291,22 +187,12 @@ fn frames_and_points_match_the_oracle() {
                 for (a, b, t) in &transforms {
                     let got = t.eval(&kin.ctx, &env);
                     let want = chain.between(&q, a, b).unwrap();
-                    prop_assert!(
-                        max_diff(&got, &want) <= tol,
-                        "T({},{}): {got:?} vs {want}",
-                        a.name(),
-                        b.name()
-                    );
+                    prop_assert!(max_diff(&got, &want) <= tol, "T({},{}): {got:?} vs {want}", a.name(), b.name());
                 }
                 for (a, b, f) in entry.transforms {
                     let got = f(&q, &p).expect("lengths match");
-                    let want = chain
-                        .between(&q, &FrameRef::parse(a), &FrameRef::parse(b))
-                        .unwrap();
-                    prop_assert!(
-                        max_diff(&got, &want) <= tol,
-                        "generated T({a},{b}): {got:?} vs {want}"
-                    );
+                    let want = chain.between(&q, &FrameRef::parse(a), &FrameRef::parse(b)).unwrap();
+                    prop_assert!(max_diff(&got, &want) <= tol, "generated T({a},{b}): {got:?} vs {want}");
                 }
                 for (name, frame, f) in entry.points {
                     let got = f(&q, &p).expect("lengths match");
@@ -346,10 +232,7 @@ fn seed_vision_stage() {
     let robot = kin.robot.clone();
     let c = FrameRef::Named("C".into());
     let t0c = kin.between(&FrameRef::Link(0), &c).unwrap();
-    let cells: Vec<String> = t0c
-        .entries()
-        .map(|e| poly_text(&robot, &kin.ctx, e))
-        .collect();
+    let cells: Vec<String> = t0c.entries().map(|e| poly_text(&robot, &kin.ctx, e)).collect();
     assert_eq!(
         cells,
         [
@@ -369,19 +252,12 @@ fn seed_vision_stage() {
     );
     let object = robot.point("object").unwrap().clone();
     let pos4 = kin.point_in(&object, &FrameRef::Link(4)).unwrap();
-    let pos4: Vec<String> = pos4
-        .iter()
-        .map(|e| poly_text(&robot, &kin.ctx, e))
-        .collect();
+    let pos4: Vec<String> = pos4.iter().map(|e| poly_text(&robot, &kin.ctx, e)).collect();
     assert_eq!(pos4, ["c4*(L3 - 0.5)", "-s4*(L3 - 0.5)", "-h - q3"]);
     let params = robot.defaults();
     let chain = oracle(&robot, &params);
     for cfg in &robot.configurations {
-        let q: Vec<f64> = cfg
-            .values
-            .iter()
-            .map(|f| robot.scope().value(f, &params).unwrap())
-            .collect();
+        let q: Vec<f64> = cfg.values.iter().map(|f| robot.scope().value(f, &params).unwrap()).collect();
         for f in [FrameRef::Link(0), FrameRef::Link(4)] {
             let want = chain.point(&q, "object", &f).unwrap();
             let got = kin.point_in(&object, &f).unwrap();
@@ -391,13 +267,7 @@ fn seed_vision_stage() {
             };
             for k in 0..3 {
                 let x = kin.ctx.eval(&got[k], &env);
-                assert!(
-                    (x - want[k]).abs() < 1e-12,
-                    "{} in {}: {x} vs {}",
-                    cfg.name,
-                    f.name(),
-                    want[k]
-                );
+                assert!((x - want[k]).abs() < 1e-12, "{} in {}: {x} vs {}", cfg.name, f.name(), want[k]);
             }
         }
     }

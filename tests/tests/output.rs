@@ -24,18 +24,10 @@ fn generated_code_snapshots() {
 /// Whether `s` multiplies two trigonometric atoms (`c1*s2`, `s12*c4`).
 fn has_trig_product(s: &str) -> bool {
     let is_trig = |t: &str| {
-        t.len() > 1
-            && (t.starts_with('c') || t.starts_with('s'))
-            && t[1..].bytes().all(|b| b.is_ascii_digit())
+        t.len() > 1 && (t.starts_with('c') || t.starts_with('s')) && t[1..].bytes().all(|b| b.is_ascii_digit())
     };
     s.split(|c: char| !(c.is_ascii_alphanumeric() || c == '*'))
-        .any(|chunk| {
-            chunk
-                .split('*')
-                .collect::<Vec<_>>()
-                .windows(2)
-                .any(|w| is_trig(w[0]) && is_trig(w[1]))
-        })
+        .any(|chunk| chunk.split('*').collect::<Vec<_>>().windows(2).any(|w| is_trig(w[0]) && is_trig(w[1])))
 }
 
 #[test]
@@ -49,33 +41,14 @@ fn scara_t04_is_the_seed_simplified_form() {
     let mut kin = derive(&root().join("robots/rh5ah55.toml"));
     let robot = kin.robot.clone();
     let t = kin.end();
-    let cells: Vec<String> = t
-        .entries()
-        .map(|p| text::poly_text(&robot, &kin.ctx, p))
-        .collect();
+    let cells: Vec<String> = t.entries().map(|p| text::poly_text(&robot, &kin.ctx, p)).collect();
     assert_eq!(
         cells,
-        [
-            "c124",
-            "-s124",
-            "0",
-            "a1*c1 + a2*c12",
-            "s124",
-            "c124",
-            "0",
-            "a1*s1 + a2*s12",
-            "0",
-            "0",
-            "1",
-            "q3"
-        ]
+        ["c124", "-s124", "0", "a1*c1 + a2*c12", "s124", "c124", "0", "a1*s1 + a2*s12", "0", "0", "1", "q3"]
     );
     let out = text::show(&mut kin);
     // All the SCARA's axes are parallel: no product of two trigonometric atoms remains.
-    assert!(
-        !has_trig_product(&out),
-        "a product of trig atoms in:\n{out}"
-    );
+    assert!(!has_trig_product(&out), "a product of trig atoms in:\n{out}");
     assert!(!out.contains("c1*c2") && !out.contains("s1*s2"));
 }
 
@@ -100,18 +73,11 @@ fn generated_directory_is_fresh() {
     for kin in &kins {
         let file = dir.join(format!("{}.rs", kin.robot.name));
         let on_disk = std::fs::read_to_string(&file).unwrap_or_default();
-        assert!(
-            on_disk == rust::module(kin),
-            "{} is stale: run `cargo run -- generate`",
-            file.display()
-        );
+        assert!(on_disk == rust::module(kin), "{} is stale: run `cargo run -- generate`", file.display());
     }
     let refs: Vec<_> = kins.iter().collect();
     let on_disk = std::fs::read_to_string(dir.join("index.rs")).unwrap_or_default();
-    assert!(
-        on_disk == rust::index(&refs),
-        "generated/src/index.rs is stale"
-    );
+    assert!(on_disk == rust::index(&refs), "generated/src/index.rs is stale");
 }
 
 #[test]

@@ -39,24 +39,14 @@ fn unit_angle(a: &Angle) -> Option<(String, String)> {
         written.push_str(&idx);
         ident.push_str(&idx);
     }
-    if simple {
-        Some((written, ident))
-    } else {
-        Some((format!("({written})"), ident))
-    }
+    if simple { Some((written, ident)) } else { Some((format!("({written})"), ident)) }
 }
 
 /// Writes a variable.
 pub fn var_name(robot: &Robot, v: Var) -> String {
     match v {
-        Var::Joint(i) => robot
-            .joints
-            .get(i)
-            .map_or_else(|| format!("q{}", i + 1), |j| j.name.clone()),
-        Var::Param(k) => robot
-            .params
-            .get(k)
-            .map_or_else(|| format!("p{k}"), |p| p.name.clone()),
+        Var::Joint(i) => robot.joints.get(i).map_or_else(|| format!("q{}", i + 1), |j| j.name.clone()),
+        Var::Param(k) => robot.params.get(k).map_or_else(|| format!("p{k}"), |p| p.name.clone()),
     }
 }
 
@@ -103,11 +93,7 @@ pub fn angle_text(robot: &Robot, a: &Angle) -> String {
 pub fn trig_text(robot: &Robot, f: char, a: &Angle) -> String {
     match unit_angle(a) {
         Some((w, _)) => format!("{f}{w}"),
-        None => format!(
-            "{}({})",
-            if f == 'c' { "cos" } else { "sin" },
-            angle_text(robot, a)
-        ),
+        None => format!("{}({})", if f == 'c' { "cos" } else { "sin" }, angle_text(robot, a)),
     }
 }
 
@@ -127,11 +113,7 @@ pub fn identity_text(robot: &Robot, identity: &Identity) -> String {
     let result = |f: char, c: &Angle| {
         if c.leads_negative() {
             let flipped = c.neg();
-            if f == 'c' {
-                t('c', &flipped)
-            } else {
-                format!("-{}", t('s', &flipped))
-            }
+            if f == 'c' { t('c', &flipped) } else { format!("-{}", t('s', &flipped)) }
         } else {
             t(f, c)
         }
@@ -139,25 +121,11 @@ pub fn identity_text(robot: &Robot, identity: &Identity) -> String {
     match identity {
         Identity::Cos(a, b, c) => {
             let op = if *c == a.add(b) { '-' } else { '+' };
-            format!(
-                "{}·{} {op} {}·{} = {}",
-                t('c', a),
-                t('c', b),
-                t('s', a),
-                t('s', b),
-                result('c', c)
-            )
+            format!("{}·{} {op} {}·{} = {}", t('c', a), t('c', b), t('s', a), t('s', b), result('c', c))
         }
         Identity::Sin(a, b, c) => {
             let op = if *c == a.add(b) { '+' } else { '-' };
-            format!(
-                "{}·{} {op} {}·{} = {}",
-                t('s', a),
-                t('c', b),
-                t('c', a),
-                t('s', b),
-                result('s', c)
-            )
+            format!("{}·{} {op} {}·{} = {}", t('s', a), t('c', b), t('c', a), t('s', b), result('s', c))
         }
         Identity::Pythagoras(a) => format!("{}² + {}² = 1", t('s', a), t('c', a)),
     }
@@ -175,11 +143,7 @@ pub fn trig_ident(ctx: &Ctx, id: AtomId) -> Option<String> {
 
 /// The definitions of the trigonometric atoms used, as `c12 = cos(q1 + q2)` lines.
 pub fn legend(robot: &Robot, ctx: &Ctx, ids: &[AtomId]) -> Vec<String> {
-    let mut ids: Vec<AtomId> = ids
-        .iter()
-        .copied()
-        .filter(|id| !matches!(ctx.atom(*id), Atom::Sym(_)))
-        .collect();
+    let mut ids: Vec<AtomId> = ids.iter().copied().filter(|id| !matches!(ctx.atom(*id), Atom::Sym(_))).collect();
     ids.sort_by_key(|id| ctx.key(*id));
     ids.dedup();
     ids.iter()

@@ -56,11 +56,7 @@ impl Dag {
             Expr::Num(k) => self.num(num::to_f64(k)),
             Expr::Pow(id, n) => {
                 let a = self.add(Node::Atom(*id));
-                if *n == 1 {
-                    a
-                } else {
-                    self.add(Node::Mul(vec![a; *n as usize]))
-                }
+                if *n == 1 { a } else { self.add(Node::Mul(vec![a; *n as usize])) }
             }
             Expr::Mul(k, factors) => {
                 let mut ids = Vec::with_capacity(factors.len() + 1);
@@ -77,16 +73,8 @@ impl Dag {
                         other => ids.push(self.expr(other)),
                     }
                 }
-                let m = if ids.len() == 1 {
-                    ids[0]
-                } else {
-                    self.add(Node::Mul(ids))
-                };
-                if k.is_negative() {
-                    self.add(Node::Neg(m))
-                } else {
-                    m
-                }
+                let m = if ids.len() == 1 { ids[0] } else { self.add(Node::Mul(ids)) };
+                if k.is_negative() { self.add(Node::Neg(m)) } else { m }
             }
             Expr::Add(terms) => {
                 let ids = terms.iter().map(|t| self.expr(t)).collect();
@@ -154,8 +142,8 @@ impl Body<'_> {
                     .iter()
                     .map(|&f| {
                         let t = self.tokens(f);
-                        let needs_parens = !self.bound.contains_key(&f)
-                            && matches!(self.dag.nodes[f], Node::Add(_) | Node::Neg(_));
+                        let needs_parens =
+                            !self.bound.contains_key(&f) && matches!(self.dag.nodes[f], Node::Add(_) | Node::Neg(_));
                         if needs_parens { quote!((#t)) } else { t }
                     })
                     .collect();
@@ -172,8 +160,7 @@ impl Body<'_> {
                         (0, _) => out.extend(self.tokens(t)),
                         (_, Some(inner)) => {
                             let x = self.tokens(inner);
-                            let x = if matches!(self.dag.nodes[inner], Node::Add(_))
-                                && !self.bound.contains_key(&inner)
+                            let x = if matches!(self.dag.nodes[inner], Node::Add(_)) && !self.bound.contains_key(&inner)
                             {
                                 quote!((#x))
                             } else {
@@ -213,11 +200,7 @@ impl Body<'_> {
             }
             Atom::Cos(a) | Atom::Sin(a) if a.is_constant() => {
                 let x = a.eval(&|_| 0.0);
-                let v = if matches!(self.kin.ctx.atom(id), Atom::Cos(_)) {
-                    x.cos()
-                } else {
-                    x.sin()
-                };
+                let v = if matches!(self.kin.ctx.atom(id), Atom::Cos(_)) { x.cos() } else { x.sin() };
                 if v < 0.0 {
                     let f = float(-v);
                     quote!((-#f))
@@ -246,11 +229,7 @@ fn join(parts: &[TokenStream], sep: TokenStream) -> TokenStream {
 
 /// A float literal: shortest round-trip digits, always with a `.` or an exponent.
 fn float(x: f64) -> TokenStream {
-    let text = if x.fract() == 0.0 && x.abs() < 1e15 {
-        format!("{x:.1}")
-    } else {
-        format!("{x:?}")
-    };
+    let text = if x.fract() == 0.0 && x.abs() < 1e15 { format!("{x:.1}") } else { format!("{x:?}") };
     let lit = syn::LitFloat::new(&text, Span::call_site());
     quote!(#lit)
 }
@@ -296,21 +275,13 @@ fn angle_tokens(kin: &Kinematics, a: &Angle) -> TokenStream {
     }
     if constant != 0.0 {
         let c = float(constant.abs());
-        if constant < 0.0 {
-            out.extend(quote!(- #c))
-        } else {
-            out.extend(quote!(+ #c))
-        }
+        if constant < 0.0 { out.extend(quote!(- #c)) } else { out.extend(quote!(+ #c)) }
     }
     out
 }
 
 /// Statements that define every trigonometric atom used in `roots`, and their identifiers.
-fn trig_setup(
-    kin: &Kinematics,
-    dag: &Dag,
-    roots: &[usize],
-) -> (Vec<TokenStream>, BTreeMap<AtomId, Ident>) {
+fn trig_setup(kin: &Kinematics, dag: &Dag, roots: &[usize]) -> (Vec<TokenStream>, BTreeMap<AtomId, Ident>) {
     let ctx = &kin.ctx;
     // Atoms reachable from the roots.
     let mut used = vec![false; dag.nodes.len()];
@@ -347,18 +318,11 @@ fn trig_setup(
             }
             None => {
                 generic += 1;
-                (
-                    format_ident!("c_{}", generic),
-                    format_ident!("s_{}", generic),
-                )
+                (format_ident!("c_{}", generic), format_ident!("s_{}", generic))
             }
         };
         let x = angle_tokens(kin, angle);
-        let x = if angle.terms().len() == 1 && angle.terms()[0].1.is_one() {
-            x
-        } else {
-            quote!((#x))
-        };
+        let x = if angle.terms().len() == 1 && angle.terms()[0].1.is_one() { x } else { quote!((#x)) };
         match (c, s) {
             (Some(_), Some(_)) => stmts.push(quote!(let (#sname, #cname) = #x.sin_cos();)),
             (Some(_), None) => stmts.push(quote!(let #cname = #x.cos();)),
@@ -378,8 +342,7 @@ fn trig_setup(
 /// The body of a function returning the given transforms: statements and one matrix
 /// expression per transform.
 fn body(kin: &Kinematics, transforms: &[&Transform]) -> (TokenStream, Vec<TokenStream>, Vec<bool>) {
-    let groups: Vec<Vec<&crate::sym::Poly>> =
-        transforms.iter().map(|t| t.entries().collect()).collect();
+    let groups: Vec<Vec<&crate::sym::Poly>> = transforms.iter().map(|t| t.entries().collect()).collect();
     let (stmts, entries, used) = body_entries(kin, &groups);
     let matrices = entries
         .iter()
@@ -399,37 +362,18 @@ fn body_entries(
     groups: &[Vec<&crate::sym::Poly>],
 ) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>) {
     let mut dag = Dag::default();
-    let factored: Vec<Vec<Expr>> = groups
-        .iter()
-        .map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect())
-        .collect();
-    let roots: Vec<Vec<usize>> = factored
-        .iter()
-        .map(|g| g.iter().map(|e| dag.expr(e)).collect())
-        .collect();
+    let factored: Vec<Vec<Expr>> = groups.iter().map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect()).collect();
+    let roots: Vec<Vec<usize>> = factored.iter().map(|g| g.iter().map(|e| dag.expr(e)).collect()).collect();
     let flat: Vec<usize> = roots.iter().flatten().copied().collect();
     let (trig_stmts, trig) = trig_setup(kin, &dag, &flat);
-    let mut b = Body {
-        kin,
-        dag,
-        uses: vec![],
-        bound: HashMap::new(),
-        stmts: vec![],
-        temps: 0,
-        trig: &trig,
-    };
+    let mut b = Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig };
     b.count_uses(&flat);
-    let entries: Vec<Vec<TokenStream>> = roots
-        .iter()
-        .map(|r| r.iter().map(|&n| b.tokens(n)).collect())
-        .collect();
+    let entries: Vec<Vec<TokenStream>> = roots.iter().map(|r| r.iter().map(|&n| b.tokens(n)).collect()).collect();
     let mut vars = Vec::new();
     for e in factored.iter().flatten() {
         kin.ctx.vars_of(e, &mut vars);
     }
-    let mut used: Vec<bool> = (0..kin.dof())
-        .map(|i| vars.contains(&Var::Joint(i)))
-        .collect();
+    let mut used: Vec<bool> = (0..kin.dof()).map(|i| vars.contains(&Var::Joint(i))).collect();
     used.push(vars.iter().any(|v| matches!(v, Var::Param(_))));
     let stmts = b.stmts;
     (quote!(#(#trig_stmts)* #(#stmts)*), entries, used)
@@ -440,11 +384,7 @@ fn transform_fn(kin: &Kinematics, name: &Ident, doc: &str, t: &Transform) -> Tok
     let dof = kin.dof();
     let (stmts, mats, used) = body(kin, &[t]);
     let q = destructure(dof, &used);
-    let p = if used[dof] {
-        format_ident!("p")
-    } else {
-        format_ident!("_p")
-    };
+    let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
     let m = &mats[0];
     quote! {
         #[doc = #doc]
@@ -462,11 +402,7 @@ fn point_fn(kin: &Kinematics, name: &Ident, doc: &str, v: &[crate::sym::Poly; 3]
     let dof = kin.dof();
     let (stmts, entries, used) = body_entries(kin, &[v.iter().collect()]);
     let q = destructure(dof, &used);
-    let p = if used[dof] {
-        format_ident!("p")
-    } else {
-        format_ident!("_p")
-    };
+    let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
     let e = &entries[0];
     quote! {
         #[doc = #doc]
@@ -480,9 +416,7 @@ fn point_fn(kin: &Kinematics, name: &Ident, doc: &str, v: &[crate::sym::Poly; 3]
 }
 
 /// The transform functions of the fixed frames (`t0_c`, `t_c_0`, `t_4_c`): `(from, to, name)`.
-fn frame_fn_names(
-    robot: &crate::robot::Robot,
-) -> Vec<(crate::robot::FrameRef, crate::robot::FrameRef, Ident)> {
+fn frame_fn_names(robot: &crate::robot::Robot) -> Vec<(crate::robot::FrameRef, crate::robot::FrameRef, Ident)> {
     use crate::robot::FrameRef;
     let n = robot.dof();
     let mut out = Vec::new();
@@ -490,11 +424,7 @@ fn frame_fn_names(
         let me = FrameRef::Named(f.name.clone());
         let lower = f.name.to_lowercase();
         out.push((FrameRef::Link(0), me.clone(), format_ident!("t0_{}", lower)));
-        out.push((
-            me.clone(),
-            FrameRef::Link(0),
-            format_ident!("t_{}_0", lower),
-        ));
+        out.push((me.clone(), FrameRef::Link(0), format_ident!("t_{}_0", lower)));
         out.push((FrameRef::Link(n), me, format_ident!("t_{}_{}", n, lower)));
     }
     out
@@ -521,13 +451,7 @@ fn frame_fns(kin: &Kinematics) -> TokenStream {
         let Some(t) = kin.between(&a, &b) else {
             continue;
         };
-        let doc = format!(
-            " `T({},{})`: the pose of frame {} in frame {}.",
-            a.name(),
-            b.name(),
-            b.name(),
-            a.name()
-        );
+        let doc = format!(" `T({},{})`: the pose of frame {} in frame {}.", a.name(), b.name(), b.name(), a.name());
         out.extend(transform_fn(&kin, &name, &doc, &t));
     }
     for (point, f, name) in point_fn_names(&robot) {
@@ -553,26 +477,18 @@ fn destructure(dof: usize, used: &[bool]) -> TokenStream {
             }
         })
         .collect();
-    if used[..dof].iter().any(|u| *u) {
-        quote!(let [#(#pats),*] = *q;)
-    } else {
-        quote!(let _ = q;)
-    }
+    if used[..dof].iter().any(|u| *u) { quote!(let [#(#pats),*] = *q;) } else { quote!(let _ = q;) }
 }
 
 /// Removes control characters from user text placed in `//` comments.
 fn comment_text(s: &str) -> String {
-    s.chars()
-        .map(|c| if c.is_control() { ' ' } else { c })
-        .collect()
+    s.chars().map(|c| if c.is_control() { ' ' } else { c }).collect()
 }
 
 /// The source file name of the robot (no directories, so output does not depend on where the
 /// command ran).
 fn file_name(path: &str) -> String {
-    std::path::Path::new(path)
-        .file_name()
-        .map_or_else(|| path.to_string(), |f| f.to_string_lossy().into_owned())
+    std::path::Path::new(path).file_name().map_or_else(|| path.to_string(), |f| f.to_string_lossy().into_owned())
 }
 
 /// Generates the module of one robot: formatted Rust source.
@@ -582,11 +498,7 @@ pub fn module(kin: &Kinematics) -> String {
     let n_params = robot.params.len();
     let title = &robot.title;
     let joint_names = robot.joints.iter().map(|j| j.name.as_str());
-    let fields: Vec<Ident> = robot
-        .params
-        .iter()
-        .map(|p| format_ident!("{}", p.name))
-        .collect();
+    let fields: Vec<Ident> = robot.params.iter().map(|p| format_ident!("{}", p.name)).collect();
     let defaults: Vec<TokenStream> = robot
         .params
         .iter()
@@ -599,49 +511,36 @@ pub fn module(kin: &Kinematics) -> String {
             }
         })
         .collect();
-    let field_docs: Vec<String> = robot
-        .params
-        .iter()
-        .map(|p| format!(" `{}` (default {}).", p.name, p.default))
-        .collect();
+    let field_docs: Vec<String> =
+        robot.params.iter().map(|p| format!(" `{}` (default {}).", p.name, p.default)).collect();
     let param_names = robot.params.iter().map(|p| p.name.as_str());
-    let idx: Vec<proc_macro2::Literal> = (0..n_params)
-        .map(proc_macro2::Literal::usize_unsuffixed)
-        .collect();
+    let idx: Vec<proc_macro2::Literal> = (0..n_params).map(proc_macro2::Literal::usize_unsuffixed).collect();
     let n_params_lit = proc_macro2::Literal::usize_unsuffixed(n_params);
     let dof_lit = proc_macro2::Literal::usize_unsuffixed(dof);
-    let v = if n_params == 0 {
-        format_ident!("_v")
-    } else {
-        format_ident!("v")
-    };
+    let v = if n_params == 0 { format_ident!("_v") } else { format_ident!("v") };
 
-    let end = kin.end();
+    let end = &kin.clone().fk_end();
     let (fk_stmts, fk_mats, fk_used) = body(kin, &[end]);
     let fk_mat = &fk_mats[0];
     let fk_q = destructure(dof, &fk_used);
-    let fk_p = if fk_used[dof] {
-        format_ident!("p")
-    } else {
-        format_ident!("_p")
-    };
+    let fk_p = if fk_used[dof] { format_ident!("p") } else { format_ident!("_p") };
 
     let frames = frame_fns(kin);
     let all: Vec<&Transform> = kin.frames.iter().collect();
     let (all_stmts, all_mats, all_used) = body(kin, &all);
     let all_q = destructure(dof, &all_used);
-    let all_p = if all_used[dof] {
-        format_ident!("p")
-    } else {
-        format_ident!("_p")
-    };
+    let all_p = if all_used[dof] { format_ident!("p") } else { format_ident!("_p") };
 
     let convention = robot.convention.name();
     let doc_module = format!(" {title}: {convention} DH convention, {dof} joints.");
-    let doc_fk = format!(
-        " `T0{dof}`: the pose of link frame {dof} in the base frame 0, at the default parameters."
-    );
-    let doc_fk_with = format!(" `T0{dof}` with the given parameters.");
+    let what = match (&robot.base, robot.frame("tool")) {
+        (None, None) => format!("`T0{dof}`: the pose of link frame {dof} in the base frame 0"),
+        (None, Some(_)) => "`T(0,tool)`: the pose of the tool (fixed to the last link) in the base frame 0".to_string(),
+        (Some(_), None) => format!("`base · T0{dof}`: the pose of link frame {dof} in the world"),
+        (Some(_), Some(_)) => format!("`base · T0{dof} · tool`: the pose of the tool in the world"),
+    };
+    let doc_fk = format!(" {what}, at the default parameters.");
+    let doc_fk_with = format!(" {what}, with the given parameters.");
     let doc_all = format!(" `T01`, `T02`, ..., `T0{dof}`: every link frame in the base frame.");
 
     let tokens = quote! {
@@ -723,14 +622,8 @@ pub fn module(kin: &Kinematics) -> String {
 pub fn index(kins: &[&Kinematics]) -> String {
     let mut sorted: Vec<&&Kinematics> = kins.iter().collect();
     sorted.sort_by(|a, b| a.robot.name.cmp(&b.robot.name));
-    let mods: Vec<Ident> = sorted
-        .iter()
-        .map(|k| format_ident!("{}", k.robot.name))
-        .collect();
-    let files: Vec<String> = sorted
-        .iter()
-        .map(|k| format!("{}.rs", k.robot.name))
-        .collect();
+    let mods: Vec<Ident> = sorted.iter().map(|k| format_ident!("{}", k.robot.name)).collect();
+    let files: Vec<String> = sorted.iter().map(|k| format!("{}.rs", k.robot.name)).collect();
     let names: Vec<&str> = sorted.iter().map(|k| k.robot.name.as_str()).collect();
     let transforms: Vec<TokenStream> = sorted
         .iter()

@@ -75,40 +75,20 @@ const GRID_WIDTH: usize = 100;
 
 /// Writes a transform as an aligned 4×4 grid, or entry by entry when it is too wide.
 pub fn transform_text(robot: &Robot, ctx: &Ctx, t: &Transform, indent: &str) -> String {
-    let mut cells: Vec<Vec<String>> = (0..3)
-        .map(|i| {
-            (0..4)
-                .map(|j| poly_text(robot, ctx, t.entry(i, j)))
-                .collect()
-        })
-        .collect();
+    let mut cells: Vec<Vec<String>> =
+        (0..3).map(|i| (0..4).map(|j| poly_text(robot, ctx, t.entry(i, j))).collect()).collect();
     cells.push(vec!["0".into(), "0".into(), "0".into(), "1".into()]);
-    let widths: Vec<usize> = (0..4)
-        .map(|j| {
-            cells
-                .iter()
-                .map(|r| r[j].chars().count())
-                .max()
-                .unwrap_or(1)
-        })
-        .collect();
+    let widths: Vec<usize> = (0..4).map(|j| cells.iter().map(|r| r[j].chars().count()).max().unwrap_or(1)).collect();
     let total: usize = widths.iter().sum::<usize>() + 3 * 3 + 4 + indent.len();
     let mut out = String::new();
     if total <= GRID_WIDTH {
         for row in &cells {
-            let padded: Vec<String> = row
-                .iter()
-                .zip(&widths)
-                .map(|(c, w)| format!("{c:<w$}"))
-                .collect();
+            let padded: Vec<String> = row.iter().zip(&widths).map(|(c, w)| format!("{c:<w$}")).collect();
             let _ = writeln!(out, "{indent}[ {} ]", padded.join("   "));
         }
     } else {
-        const LABELS: [[&str; 4]; 3] = [
-            ["r11", "r12", "r13", "px"],
-            ["r21", "r22", "r23", "py"],
-            ["r31", "r32", "r33", "pz"],
-        ];
+        const LABELS: [[&str; 4]; 3] =
+            [["r11", "r12", "r13", "px"], ["r21", "r22", "r23", "py"], ["r31", "r32", "r33", "pz"]];
         for (i, labels) in LABELS.iter().enumerate() {
             for (j, label) in labels.iter().enumerate() {
                 let _ = writeln!(out, "{indent}{label:<3} = {}", cells[i][j]);
@@ -120,20 +100,11 @@ pub fn transform_text(robot: &Robot, ctx: &Ctx, t: &Transform, indent: &str) -> 
 
 /// Writes a transform of numbers as a grid.
 pub fn numeric_text(m: &[[f64; 4]; 4], indent: &str) -> String {
-    let cells: Vec<Vec<String>> = m
-        .iter()
-        .map(|row| row.iter().map(|x| format_number(*x)).collect())
-        .collect();
-    let widths: Vec<usize> = (0..4)
-        .map(|j| cells.iter().map(|r| r[j].len()).max().unwrap_or(1))
-        .collect();
+    let cells: Vec<Vec<String>> = m.iter().map(|row| row.iter().map(|x| format_number(*x)).collect()).collect();
+    let widths: Vec<usize> = (0..4).map(|j| cells.iter().map(|r| r[j].len()).max().unwrap_or(1)).collect();
     let mut out = String::new();
     for row in &cells {
-        let padded: Vec<String> = row
-            .iter()
-            .zip(&widths)
-            .map(|(c, w)| format!("{c:>w$}"))
-            .collect();
+        let padded: Vec<String> = row.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect();
         let _ = writeln!(out, "{indent}[ {} ]", padded.join("  "));
     }
     out
@@ -160,32 +131,13 @@ fn convention_text(c: Convention) -> &'static str {
 pub fn table_text(kin: &mut Kinematics) -> String {
     let robot = kin.robot.clone();
     let mut out = String::new();
-    let types: String = robot
-        .joints
-        .iter()
-        .map(|j| {
-            if j.kind == JointKind::Revolute {
-                'R'
-            } else {
-                'P'
-            }
-        })
-        .collect();
-    let _ = writeln!(
-        out,
-        "{} ({}, {} joints: {types})",
-        robot.title,
-        convention_text(robot.convention),
-        robot.dof()
-    );
+    let types: String = robot.joints.iter().map(|j| if j.kind == JointKind::Revolute { 'R' } else { 'P' }).collect();
+    let _ = writeln!(out, "{} ({}, {} joints: {types})", robot.title, convention_text(robot.convention), robot.dof());
     if robot.params.is_empty() {
         let _ = writeln!(out, "Parameters: none");
     } else {
-        let list: Vec<String> = robot
-            .params
-            .iter()
-            .map(|p| format!("{} = {}", p.name, format_number(p.default)))
-            .collect();
+        let list: Vec<String> =
+            robot.params.iter().map(|p| format!("{} = {}", p.name, format_number(p.default))).collect();
         let _ = writeln!(out, "Parameters (defaults): {}", list.join(", "));
     }
     let (a_head, alpha_head, d_head) = match robot.convention {
@@ -193,24 +145,12 @@ pub fn table_text(kin: &mut Kinematics) -> String {
         Convention::Standard => ("a(i)", "alpha(i)", "d(i)"),
     };
     let scope = robot.scope();
-    let mut rows = vec![vec![
-        "i".to_string(),
-        "sigma".into(),
-        a_head.into(),
-        alpha_head.into(),
-        d_head.into(),
-        "theta(i)".into(),
-    ]];
+    let mut rows =
+        vec![vec!["i".to_string(), "sigma".into(), a_head.into(), alpha_head.into(), d_head.into(), "theta(i)".into()]];
     for (i, j) in robot.joints.iter().enumerate() {
         let ctx = &mut kin.ctx;
-        let a = scope
-            .poly(&j.a, ctx)
-            .map(|p| poly_text(&robot, ctx, &p))
-            .unwrap_or_default();
-        let alpha = scope
-            .angle(&j.alpha)
-            .map(|x| names::angle_text(&robot, &x))
-            .unwrap_or_default();
+        let a = scope.poly(&j.a, ctx).map(|p| poly_text(&robot, ctx, &p)).unwrap_or_default();
+        let alpha = scope.angle(&j.alpha).map(|x| names::angle_text(&robot, &x)).unwrap_or_default();
         let mut d = scope.poly(&j.d, ctx).unwrap_or_default();
         let mut theta = scope.angle(&j.theta).unwrap_or_default();
         match j.kind {
@@ -219,25 +159,12 @@ pub fn table_text(kin: &mut Kinematics) -> String {
         }
         let d = poly_text(&robot, ctx, &d);
         let theta = names::angle_text(&robot, &theta);
-        rows.push(vec![
-            (i + 1).to_string(),
-            j.kind.sigma().to_string(),
-            a,
-            alpha,
-            d,
-            theta,
-        ]);
+        rows.push(vec![(i + 1).to_string(), j.kind.sigma().to_string(), a, alpha, d, theta]);
     }
-    let widths: Vec<usize> = (0..6)
-        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(1))
-        .collect();
+    let widths: Vec<usize> = (0..6).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(1)).collect();
     let _ = writeln!(out, "\nDH table:");
     for r in &rows {
-        let padded: Vec<String> = r
-            .iter()
-            .zip(&widths)
-            .map(|(c, w)| format!("{c:<w$}"))
-            .collect();
+        let padded: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:<w$}")).collect();
         let _ = writeln!(out, "  {}", padded.join("  ").trim_end());
     }
     out
@@ -245,10 +172,7 @@ pub fn table_text(kin: &mut Kinematics) -> String {
 
 /// The notation lines for every trigonometric atom in these transforms.
 pub fn legend_text(robot: &Robot, ctx: &Ctx, ts: &[&Transform]) -> String {
-    let ids: Vec<_> = ts
-        .iter()
-        .flat_map(|t| t.entries().flat_map(Poly::atoms))
-        .collect();
+    let ids: Vec<_> = ts.iter().flat_map(|t| t.entries().flat_map(Poly::atoms)).collect();
     let lines = names::legend(robot, ctx, &ids);
     if lines.is_empty() {
         return String::new();
@@ -317,11 +241,7 @@ pub fn elementary_text(c: Convention) -> String {
 
 /// `T04`, or `T(0,12)` when an index has two digits.
 pub fn frame_pair(a: usize, b: usize) -> String {
-    if a < 10 && b < 10 {
-        format!("T{a}{b}")
-    } else {
-        format!("T({a},{b})")
-    }
+    if a < 10 && b < 10 { format!("T{a}{b}") } else { format!("T({a},{b})") }
 }
 
 /// The main job: the seed's sections 1, 2 and 5 for any robot, derived.
@@ -331,10 +251,7 @@ pub fn frame_pair(a: usize, b: usize) -> String {
 pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics> {
     let n = kin.dof();
     let end = frame_pair(0, n);
-    let mut out = format!(
-        "dhgen: exact forward kinematics of the {}\n\n",
-        kin.robot.title
-    );
+    let mut out = format!("dhgen: exact forward kinematics of the {}\n\n", kin.robot.title);
     out.push_str(&table_text(kin));
     out.push_str("\nElementary matrix of the convention:\n");
     out.push_str(&elementary_text(kin.robot.convention));
@@ -347,17 +264,9 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
     let product: Vec<String> = (0..n).map(|k| frame_pair(k, k + 1)).collect();
     let _ = writeln!(out, "\n{end} = {}, as multiplied:", product.join("·"));
     out.push_str(&transform_text(&robot, &kin.ctx, &raw, "  "));
-    let identities: Vec<String> = kin
-        .ctx
-        .identities()
-        .iter()
-        .map(|i| names::identity_text(&robot, i))
-        .collect();
+    let identities: Vec<String> = kin.ctx.identities().iter().map(|i| names::identity_text(&robot, i)).collect();
     if identities.is_empty() {
-        let _ = writeln!(
-            out,
-            "\nNo trigonometric identity applies: {end} is already in its simplest form."
-        );
+        let _ = writeln!(out, "\nNo trigonometric identity applies: {end} is already in its simplest form.");
     } else {
         let _ = writeln!(out, "\nSimplified with the identities:");
         for line in identities {
@@ -368,20 +277,13 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
     out.push_str(&transform_text(&robot, &kin.ctx, kin.end(), "  "));
     out.push_str(&legend_text(&robot, &kin.ctx, &[kin.end()]));
     if !robot.configurations.is_empty() {
-        let defaults: Vec<String> = robot
-            .params
-            .iter()
-            .map(|p| format!("{} = {}", p.name, format_number(p.default)))
-            .collect();
+        let defaults: Vec<String> =
+            robot.params.iter().map(|p| format!("{} = {}", p.name, format_number(p.default))).collect();
         let _ = writeln!(
             out,
             "\nForward model at the {} configurations (symbolic, then with {}):",
             robot.configurations.len(),
-            if defaults.is_empty() {
-                "no parameters".to_string()
-            } else {
-                defaults.join(", ")
-            }
+            if defaults.is_empty() { "no parameters".to_string() } else { defaults.join(", ") }
         );
         let scope = robot.scope();
         let params = robot.defaults();
@@ -389,20 +291,12 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
             let values: Vec<String> = c
                 .values
                 .iter()
-                .map(|f| {
-                    scope
-                        .angle(f)
-                        .map_or_else(|_| "?".to_string(), |a| names::angle_text(&robot, &a))
-                })
+                .map(|f| scope.angle(f).map_or_else(|_| "?".to_string(), |a| names::angle_text(&robot, &a)))
                 .collect();
             let _ = writeln!(out, "\n{}: q = [{}]", c.name, values.join(", "));
             let t = kin.at(n, &c.values)?;
             out.push_str(&transform_text(&robot, &kin.ctx, &t, "  "));
-            let q: Vec<f64> = c
-                .values
-                .iter()
-                .map(|f| scope.value(f, &params).unwrap_or(f64::NAN))
-                .collect();
+            let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
             if let Some(m) = kin.eval_frame(n, &q, &params) {
                 out.push_str("  =\n");
                 out.push_str(&numeric_text(&m, "  "));
@@ -417,7 +311,7 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
 /// at every configuration.
 fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::diag::Diagnostics> {
     let robot = kin.robot.clone();
-    if robot.frames.is_empty() && robot.points.is_empty() {
+    if robot.frames.is_empty() && robot.points.is_empty() && robot.base.is_none() {
         return Ok(());
     }
     let _ = writeln!(out, "\nFixed frames and points, in general:");
@@ -427,11 +321,7 @@ fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::dia
     let params = robot.defaults();
     let scope = robot.scope();
     for c in &robot.configurations {
-        let q: Vec<f64> = c
-            .values
-            .iter()
-            .map(|f| scope.value(f, &params).unwrap_or(f64::NAN))
-            .collect();
+        let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
         let env = |v: crate::sym::Var| match v {
             crate::sym::Var::Joint(i) => q[i],
             crate::sym::Var::Param(k) => params[k],
@@ -439,9 +329,7 @@ fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::dia
         let _ = writeln!(out, "\nAt {}:", c.name);
         for f in &robot.frames {
             let me = FrameRef::Named(f.name.clone());
-            let t = kin
-                .between(&FrameRef::Link(0), &me)
-                .expect("a frame of the robot");
+            let t = kin.between(&FrameRef::Link(0), &me).expect("a frame of the robot");
             let exact = substitute(kin, &t, &c.values)?;
             let _ = writeln!(out, "  {} =", pair_name(&FrameRef::Link(0), &me));
             out.push_str(&transform_text(&robot, &kin.ctx, &exact, "    "));
@@ -449,21 +337,10 @@ fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::dia
         for p in &robot.points {
             for f in &p.express_in {
                 let v = kin.point_in(p, f).expect("a frame of the robot");
-                let as_t = Transform {
-                    r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())),
-                    p: v,
-                };
+                let as_t = Transform { r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())), p: v };
                 let exact = substitute(kin, &as_t, &c.values)?;
-                let cells: Vec<String> = exact
-                    .p
-                    .iter()
-                    .map(|e| poly_text(&robot, &kin.ctx, e))
-                    .collect();
-                let nums: Vec<String> = as_t
-                    .p
-                    .iter()
-                    .map(|e| format_number(kin.ctx.eval(e, &env)))
-                    .collect();
+                let cells: Vec<String> = exact.p.iter().map(|e| poly_text(&robot, &kin.ctx, e)).collect();
+                let nums: Vec<String> = as_t.p.iter().map(|e| format_number(kin.ctx.eval(e, &env))).collect();
                 let _ = writeln!(
                     out,
                     "  {} in frame {} = [{}] = [{}]",
@@ -499,11 +376,7 @@ pub fn vector_text(robot: &Robot, ctx: &Ctx, v: &[Poly; 3], indent: &str) -> Str
 /// The name of a transform between two frames: `T2C`, `T0C`, `T4C`, `T(C,0)`.
 pub fn pair_name(a: &FrameRef, b: &FrameRef) -> String {
     let (a, b) = (a.name(), b.name());
-    if a.chars().count() == 1 && b.chars().count() == 1 {
-        format!("T{a}{b}")
-    } else {
-        format!("T({a},{b})")
-    }
+    if a.chars().count() == 1 && b.chars().count() == 1 { format!("T{a}{b}") } else { format!("T({a},{b})") }
 }
 
 /// The fixed frames and points: each frame's local pose and `T0F`, each point in the frames it
@@ -511,15 +384,19 @@ pub fn pair_name(a: &FrameRef, b: &FrameRef) -> String {
 fn fixed_text(kin: &mut Kinematics, out: &mut String) -> Vec<Transform> {
     let robot = kin.robot.clone();
     let mut written = Vec::new();
+    if let Some(b) = &kin.base {
+        let _ = writeln!(out, "\nbase (the pose of frame 0 in the world) =");
+        out.push_str(&transform_text(&robot, &kin.ctx, b, "  "));
+        written.push(b.clone());
+        let end = kin.fk_end();
+        let _ = writeln!(out, "\nfk = {} =", if robot.frame("tool").is_some() { "base·T(0,tool)" } else { "base·T0n" });
+        out.push_str(&transform_text(&robot, &kin.ctx, &end, "  "));
+        written.push(end);
+    }
     for (f, nf) in robot.frames.iter().zip(kin.fixed.clone()) {
         let me = FrameRef::Named(f.name.clone());
-        let _ = writeln!(
-            out,
-            "\n{} (frame {} fixed to {}) =",
-            pair_name(&f.parent, &me),
-            f.name,
-            parent_text(&f.parent)
-        );
+        let _ =
+            writeln!(out, "\n{} (frame {} fixed to {}) =", pair_name(&f.parent, &me), f.name, parent_text(&f.parent));
         out.push_str(&transform_text(&robot, &kin.ctx, &nf.local, "  "));
         if f.parent != FrameRef::Link(0) {
             let _ = writeln!(out, "\n{} =", pair_name(&FrameRef::Link(0), &me));
@@ -548,10 +425,7 @@ fn fixed_text(kin: &mut Kinematics, out: &mut String) -> Vec<Transform> {
             if let Some(v) = kin.point_in(p, f) {
                 let _ = writeln!(out, "  in frame {}:", f.name());
                 out.push_str(&vector_text(&robot, &kin.ctx, &v, "    "));
-                written.push(Transform {
-                    r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())),
-                    p: v,
-                });
+                written.push(Transform { r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())), p: v });
             }
         }
     }

@@ -53,10 +53,7 @@ const MAX_DEPTH: usize = 64;
 impl Formula {
     /// The number `k`, located at `span`.
     pub fn num(k: Rat, span: Range<usize>) -> Self {
-        Self {
-            kind: FormulaKind::Num(k),
-            span,
-        }
+        Self { kind: FormulaKind::Num(k), span }
     }
 
     /// Parses `text`, which starts at byte `base` of the robot file.
@@ -66,21 +63,13 @@ impl Formula {
     pub fn parse(text: &str, base: usize) -> Result<Formula, Diagnostic> {
         let tokens = lex(text, base)?;
         let end = base + text.len();
-        let mut p = Parser {
-            tokens,
-            pos: 0,
-            end,
-            depth: 0,
-        };
+        let mut p = Parser { tokens, pos: 0, end, depth: 0 };
         if p.tokens.is_empty() {
             return Err(Diagnostic::new("empty expression", base..end.max(base + 1)));
         }
         let f = p.sum()?;
         if let Some(t) = p.tokens.get(p.pos) {
-            return Err(Diagnostic::new(
-                format!("unexpected `{}` after the expression", t.text),
-                t.span.clone(),
-            ));
+            return Err(Diagnostic::new(format!("unexpected `{}` after the expression", t.text), t.span.clone()));
         }
         Ok(f)
     }
@@ -152,9 +141,7 @@ fn lex(text: &str, base: usize) -> Result<Vec<Token>, Diagnostic> {
             continue;
         }
         if c.is_ascii_digit() || c == b'.' {
-            while i < bytes.len()
-                && (bytes[i].is_ascii_digit() || bytes[i] == b'.' || bytes[i] == b'_')
-            {
+            while i < bytes.len() && (bytes[i].is_ascii_digit() || bytes[i] == b'.' || bytes[i] == b'_') {
                 i += 1;
             }
             if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
@@ -172,16 +159,9 @@ fn lex(text: &str, base: usize) -> Result<Vec<Token>, Diagnostic> {
             let lit = &text[start..i];
             let span = base + start..base + i;
             let value = num::parse_decimal(lit).ok_or_else(|| {
-                Diagnostic::new(
-                    format!("`{lit}` is not a number that can be represented"),
-                    span.clone(),
-                )
+                Diagnostic::new(format!("`{lit}` is not a number that can be represented"), span.clone())
             })?;
-            out.push(Token {
-                kind: Tok::Num(value),
-                text: lit.into(),
-                span,
-            });
+            out.push(Token { kind: Tok::Num(value), text: lit.into(), span });
             continue;
         }
         if c.is_ascii_alphabetic() || c == b'_' {
@@ -189,20 +169,12 @@ fn lex(text: &str, base: usize) -> Result<Vec<Token>, Diagnostic> {
                 i += 1;
             }
             let name = &text[start..i];
-            out.push(Token {
-                kind: Tok::Name(name.into()),
-                text: name.into(),
-                span: base + start..base + i,
-            });
+            out.push(Token { kind: Tok::Name(name.into()), text: name.into(), span: base + start..base + i });
             continue;
         }
         if b"+-*/^()".contains(&c) {
             i += 1;
-            out.push(Token {
-                kind: Tok::Sym(c as char),
-                text: (c as char).to_string(),
-                span: base + start..base + i,
-            });
+            out.push(Token { kind: Tok::Sym(c as char), text: (c as char).to_string(), span: base + start..base + i });
             continue;
         }
         let ch = text[start..].chars().next().unwrap_or('?');
@@ -230,18 +202,13 @@ impl Parser {
     fn enter(&mut self, span: Range<usize>) -> Result<(), Diagnostic> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            return Err(Diagnostic::new(
-                format!("expression nested more than {MAX_DEPTH} deep"),
-                span,
-            ));
+            return Err(Diagnostic::new(format!("expression nested more than {MAX_DEPTH} deep"), span));
         }
         Ok(())
     }
 
     fn here(&self) -> Range<usize> {
-        self.tokens
-            .get(self.pos)
-            .map_or(self.end..self.end + 1, |t| t.span.clone())
+        self.tokens.get(self.pos).map_or(self.end..self.end + 1, |t| t.span.clone())
     }
 
     fn sum(&mut self) -> Result<Formula, Diagnostic> {
@@ -289,14 +256,7 @@ impl Parser {
             let x = self.unary()?;
             self.depth -= 1;
             let span = here.start..x.span.end;
-            return Ok(if negative {
-                Formula {
-                    kind: FormulaKind::Neg(Box::new(x)),
-                    span,
-                }
-            } else {
-                x
-            });
+            return Ok(if negative { Formula { kind: FormulaKind::Neg(Box::new(x)), span } } else { x });
         }
         self.power()
     }
@@ -315,21 +275,12 @@ impl Parser {
 
     fn atom(&mut self) -> Result<Formula, Diagnostic> {
         let Some(t) = self.tokens.get(self.pos).cloned() else {
-            return Err(Diagnostic::new(
-                "the expression ends too early",
-                self.end.saturating_sub(1)..self.end,
-            ));
+            return Err(Diagnostic::new("the expression ends too early", self.end.saturating_sub(1)..self.end));
         };
         self.pos += 1;
         match t.kind {
-            Tok::Num(k) => Ok(Formula {
-                kind: FormulaKind::Num(k),
-                span: t.span,
-            }),
-            Tok::Name(n) => Ok(Formula {
-                kind: FormulaKind::Name(n),
-                span: t.span,
-            }),
+            Tok::Num(k) => Ok(Formula { kind: FormulaKind::Num(k), span: t.span }),
+            Tok::Name(n) => Ok(Formula { kind: FormulaKind::Name(n), span: t.span }),
             Tok::Sym('(') => {
                 let inner = self.sum()?;
                 if !self.peek_sym(')') {
@@ -338,25 +289,16 @@ impl Parser {
                 }
                 let close = self.tokens[self.pos].span.end;
                 self.pos += 1;
-                Ok(Formula {
-                    kind: inner.kind,
-                    span: t.span.start..close,
-                })
+                Ok(Formula { kind: inner.kind, span: t.span.start..close })
             }
-            Tok::Sym(c) => Err(Diagnostic::new(
-                format!("expected a number or a name, found `{c}`"),
-                t.span,
-            )),
+            Tok::Sym(c) => Err(Diagnostic::new(format!("expected a number or a name, found `{c}`"), t.span)),
         }
     }
 }
 
 fn bin(op: Op, a: Formula, b: Formula) -> Formula {
     let span = a.span.start..b.span.end;
-    Formula {
-        kind: FormulaKind::Bin(op, Box::new(a), Box::new(b)),
-        span,
-    }
+    Formula { kind: FormulaKind::Bin(op, Box::new(a), Box::new(b)), span }
 }
 
 #[cfg(test)]

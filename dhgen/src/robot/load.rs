@@ -1,9 +1,7 @@
 //! Reading a robot file (TOML) into a validated [`Robot`], with every error of the file at once.
 
 use super::formula::Formula;
-use super::{
-    Configuration, Convention, FixedFrame, FrameRef, Joint, JointKind, Param, Point, Pose, Robot,
-};
+use super::{Configuration, Convention, FixedFrame, FrameRef, Joint, JointKind, Param, Point, Pose, Robot};
 use crate::diag::{self, Diagnostic, Diagnostics};
 use crate::sym::Ctx;
 use crate::sym::num::{self, Rat};
@@ -13,24 +11,14 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 /// The keys of the top-level table.
-const TOP_KEYS: &[&str] = &[
-    "name",
-    "title",
-    "convention",
-    "parameters",
-    "joints",
-    "configurations",
-    "frames",
-    "points",
-];
+const TOP_KEYS: &[&str] =
+    &["name", "title", "convention", "parameters", "joints", "configurations", "frames", "points", "base", "tool"];
 /// The keys of a `[[frames]]` table.
 const FRAME_KEYS: &[&str] = &["name", "parent", "matrix", "xyz", "rpy"];
 /// The keys of a `[[points]]` table.
 const POINT_KEYS: &[&str] = &["name", "frame", "position", "in"];
 /// The keys of a `[[joints]]` table.
-const JOINT_KEYS: &[&str] = &[
-    "type", "sigma", "a", "alpha", "d", "r", "theta", "name", "limits",
-];
+const JOINT_KEYS: &[&str] = &["type", "sigma", "a", "alpha", "d", "r", "theta", "name", "limits"];
 
 /// Rust's keywords (strict, reserved and weak ones that cannot name a module or a field).
 const KEYWORDS: &[&str] = &[
@@ -114,11 +102,7 @@ impl Robot {
     /// # Errors
     /// Every error of the file, each located (file:line:col) with what was expected.
     pub fn from_toml(text: &str, path: &str) -> Result<Robot, Diagnostics> {
-        let fail = |items: Vec<Diagnostic>| Diagnostics {
-            path: path.to_string(),
-            source: text.to_string(),
-            items,
-        };
+        let fail = |items: Vec<Diagnostic>| Diagnostics { path: path.to_string(), source: text.to_string(), items };
         if text.trim().is_empty() {
             return Err(fail(vec![Diagnostic::unlocated(
                 "the robot file is empty: it needs at least `name`, `convention` and `[[joints]]`",
@@ -139,10 +123,7 @@ impl Robot {
             items.dedup();
             return Err(fail(items));
         }
-        let mut loader = Loader {
-            src: text,
-            errors: Vec::new(),
-        };
+        let mut loader = Loader { src: text, errors: Vec::new() };
         let robot = loader.robot(table.get_ref(), path);
         let mut errors = loader.errors;
         match robot {
@@ -162,10 +143,7 @@ impl Robot {
     pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Robot, crate::Error> {
         let path = path.as_ref();
         let shown = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|source| crate::Error::Io {
-            path: shown.clone(),
-            source,
-        })?;
+        let bytes = std::fs::read(path).map_err(|source| crate::Error::Io { path: shown.clone(), source })?;
         let text = match String::from_utf8(bytes) {
             Ok(t) => t,
             Err(e) => {
@@ -190,29 +168,20 @@ impl<'s> Loader<'s> {
         self.errors.push(Diagnostic::new(message, span));
     }
 
-    fn unknown_key(
-        &mut self,
-        context: &str,
-        key: &Spanned<std::borrow::Cow<'_, str>>,
-        allowed: &[&str],
-    ) {
+    fn unknown_key(&mut self, context: &str, key: &Spanned<std::borrow::Cow<'_, str>>, allowed: &[&str]) {
         let name = key.get_ref().as_ref();
         let d = Diagnostic::new(format!("{context}unknown key `{name}`"), key.span());
-        self.errors
-            .push(match diag::suggest(name, allowed.iter().copied()) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help(format!("expected one of: {}", allowed.join(", "))),
-            });
+        self.errors.push(match diag::suggest(name, allowed.iter().copied()) {
+            Some(s) => d.with_help(format!("did you mean `{s}`?")),
+            None => d.with_help(format!("expected one of: {}", allowed.join(", "))),
+        });
     }
 
     fn string(&mut self, v: &Value<'_>, what: &str) -> Option<String> {
         match v.get_ref() {
             DeValue::String(s) => Some(s.to_string()),
             other => {
-                self.err(
-                    format!("{what} must be a string, found {}", describe(other)),
-                    v.span(),
-                );
+                self.err(format!("{what} must be a string, found {}", describe(other)), v.span());
                 None
             }
         }
@@ -232,25 +201,19 @@ impl<'s> Loader<'s> {
                     }
                 }
             }
-            DeValue::Float(x) => {
-                match num::parse_decimal(x.as_str()) {
-                    Some(k) => Some(Formula::num(k, span)),
-                    None => {
-                        self.errors.push(
+            DeValue::Float(x) => match num::parse_decimal(x.as_str()) {
+                Some(k) => Some(Formula::num(k, span)),
+                None => {
+                    self.errors.push(
                         Diagnostic::new(format!("{what} must be a finite number, found `{}`", x.as_str()), span)
                             .with_help("inf and nan are not lengths or angles; exponents are limited to ±400"),
                     );
-                        None
-                    }
+                    None
                 }
-            }
+            },
             DeValue::String(s) => {
                 let raw = &self.src[span.start.min(self.src.len())..];
-                let quote = if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
-                    3
-                } else {
-                    1
-                };
+                let quote = if raw.starts_with("\"\"\"") || raw.starts_with("'''") { 3 } else { 1 };
                 match Formula::parse(s, span.start + quote) {
                     Ok(f) => Some(f),
                     Err(d) => {
@@ -260,13 +223,7 @@ impl<'s> Loader<'s> {
                 }
             }
             other => {
-                self.err(
-                    format!(
-                        "{what} must be a number or an expression string, found {}",
-                        describe(other)
-                    ),
-                    span,
-                );
+                self.err(format!("{what} must be a number or an expression string, found {}", describe(other)), span);
                 None
             }
         }
@@ -280,6 +237,8 @@ impl<'s> Loader<'s> {
         let mut joints_value = None;
         let mut configs_value = None;
         let mut frames_value = None;
+        let mut base_value = None;
+        let mut tool_value = None;
         let mut points_value = None;
         for (key, value) in top {
             match key.get_ref().as_ref() {
@@ -290,19 +249,22 @@ impl<'s> Loader<'s> {
                 "joints" => joints_value = Some(value),
                 "configurations" => configs_value = Some(value),
                 "frames" => frames_value = Some(value),
+                "base" => base_value = Some(value),
+                "tool" => tool_value = Some(value),
                 "points" => points_value = Some(value),
                 _ => self.unknown_key("", key, TOP_KEYS),
             }
         }
         let whole = 0..self.src.len().min(1);
         if let Some((n, span)) = &name
-            && !(is_identifier(n)
-                && n.chars()
-                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_'))
+            && !(is_identifier(n) && n.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_'))
         {
             self.errors.push(
-                Diagnostic::new(format!("`name` must be a Rust module name (lower snake case, not a keyword), found \"{n}\""), span.clone())
-                    .with_help("for example name = \"puma560\""),
+                Diagnostic::new(
+                    format!("`name` must be a Rust module name (lower snake case, not a keyword), found \"{n}\""),
+                    span.clone(),
+                )
+                .with_help("for example name = \"puma560\""),
             );
         }
         if name.is_none() {
@@ -333,10 +295,16 @@ impl<'s> Loader<'s> {
             Some(v) => self.configurations(v, &params, &joints),
             None => Vec::new(),
         };
-        let frames = match frames_value {
+        let mut frames = match frames_value {
             Some(v) => self.frames(v, &params, &joints),
             None => Vec::new(),
         };
+        let base = base_value.and_then(|v| self.fixed_pose(v, "`base`", &params, &joints));
+        if let Some(v) = tool_value
+            && let Some(pose) = self.fixed_pose(v, "`tool`", &params, &joints)
+        {
+            frames.push(FixedFrame { name: "tool".into(), parent: FrameRef::Link(joints.len()), pose, span: v.span() });
+        }
         let points = match points_value {
             Some(v) => self.points(v, &params, &joints, &frames),
             None => Vec::new(),
@@ -351,6 +319,7 @@ impl<'s> Loader<'s> {
             configurations,
             frames,
             points,
+            base,
             path: path.to_string(),
             source: self.src.to_string(),
         })
@@ -363,9 +332,8 @@ impl<'s> Loader<'s> {
             "standard" | "distal" | "dh" => Some(Convention::Standard),
             _ => {
                 self.errors.push(
-                    Diagnostic::new(format!("unknown convention \"{s}\""), v.span()).with_help(
-                        "expected \"modified\" (Khalil-Kleinfinger/Craig) or \"standard\" (distal)",
-                    ),
+                    Diagnostic::new(format!("unknown convention \"{s}\""), v.span())
+                        .with_help("expected \"modified\" (Khalil-Kleinfinger/Craig) or \"standard\" (distal)"),
                 );
                 None
             }
@@ -375,10 +343,7 @@ impl<'s> Loader<'s> {
     fn parameters(&mut self, v: &Value<'_>) -> Vec<Param> {
         let DeValue::Table(t) = v.get_ref() else {
             self.err(
-                format!(
-                    "`parameters` must be a table of name = value, found {}",
-                    describe(v.get_ref())
-                ),
+                format!("`parameters` must be a table of name = value, found {}", describe(v.get_ref())),
                 v.span(),
             );
             return Vec::new();
@@ -388,8 +353,11 @@ impl<'s> Loader<'s> {
             let name = key.get_ref().to_string();
             if !is_identifier(&name) {
                 self.errors.push(
-                    Diagnostic::new(format!("parameter `{name}`: a parameter name must be an identifier, not a Rust keyword"), key.span())
-                        .with_help("letters, digits and `_`, not starting with a digit"),
+                    Diagnostic::new(
+                        format!("parameter `{name}`: a parameter name must be an identifier, not a Rust keyword"),
+                        key.span(),
+                    )
+                    .with_help("letters, digits and `_`, not starting with a digit"),
                 );
                 continue;
             }
@@ -402,14 +370,8 @@ impl<'s> Loader<'s> {
             };
             let scope = super::Scope::new(&[], &[]);
             match scope.value(&f, &[]) {
-                Ok(x) => out.push(Param {
-                    name,
-                    default: x,
-                    span: key.span(),
-                }),
-                Err(d) => self
-                    .errors
-                    .push(d.context(&format!("parameter `{name}`: a default value is a number"))),
+                Ok(x) => out.push(Param { name, default: x, span: key.span() }),
+                Err(d) => self.errors.push(d.context(&format!("parameter `{name}`: a default value is a number"))),
             }
         }
         out
@@ -422,10 +384,7 @@ impl<'s> Loader<'s> {
         let DeValue::Array(items) = v.get_ref() else {
             self.errors.push(
                 Diagnostic::new(
-                    format!(
-                        "`joints` must be an array of tables, found {}",
-                        describe(v.get_ref())
-                    ),
+                    format!("`joints` must be an array of tables, found {}", describe(v.get_ref())),
                     v.span(),
                 )
                 .with_help("write one [[joints]] table per joint"),
@@ -433,10 +392,7 @@ impl<'s> Loader<'s> {
             return Vec::new();
         };
         if items.is_empty() {
-            self.err(
-                "`joints` is empty: a robot has at least one joint",
-                v.span(),
-            );
+            self.err("`joints` is empty: a robot has at least one joint", v.span());
         }
         let mut out = Vec::new();
         for (i, item) in items.iter().enumerate() {
@@ -450,10 +406,7 @@ impl<'s> Loader<'s> {
     fn joint(&mut self, i: usize, v: &Value<'_>) -> Option<Joint> {
         let ctx = format!("joint {}", i + 1);
         let DeValue::Table(t) = v.get_ref() else {
-            self.err(
-                format!("{ctx}: must be a table, found {}", describe(v.get_ref())),
-                v.span(),
-            );
+            self.err(format!("{ctx}: must be a table, found {}", describe(v.get_ref())), v.span());
             return None;
         };
         let span = v.span();
@@ -461,28 +414,19 @@ impl<'s> Loader<'s> {
         let (mut kind, mut sigma) = (None, None);
         let (mut a, mut alpha, mut d, mut r, mut theta) = (None, None, None, None, None);
         let (mut name, mut limits) = (None, None);
-        let type_given = t
-            .iter()
-            .any(|(k, _)| matches!(k.get_ref().as_ref(), "type" | "sigma"));
+        let type_given = t.iter().any(|(k, _)| matches!(k.get_ref().as_ref(), "type" | "sigma"));
         for (key, value) in t {
             let field = |k: &str| format!("{ctx}: `{k}`");
             match key.get_ref().as_ref() {
                 "type" => {
                     if let Some(s) = self.string(value, &field("type")) {
                         kind = match s.as_str() {
-                            "revolute" | "R" | "rotoide" => {
-                                Some((JointKind::Revolute, value.span()))
-                            }
-                            "prismatic" | "P" | "prismatique" => {
-                                Some((JointKind::Prismatic, value.span()))
-                            }
+                            "revolute" | "R" | "rotoide" => Some((JointKind::Revolute, value.span())),
+                            "prismatic" | "P" | "prismatique" => Some((JointKind::Prismatic, value.span())),
                             _ => {
                                 self.errors.push(
-                                    Diagnostic::new(
-                                        format!("{ctx}: unknown joint type \"{s}\""),
-                                        value.span(),
-                                    )
-                                    .with_help("expected \"revolute\" or \"prismatic\""),
+                                    Diagnostic::new(format!("{ctx}: unknown joint type \"{s}\""), value.span())
+                                        .with_help("expected \"revolute\" or \"prismatic\""),
                                 );
                                 None
                             }
@@ -490,21 +434,18 @@ impl<'s> Loader<'s> {
                     }
                 }
                 "sigma" => match value.get_ref() {
-                    DeValue::Integer(n) if n.as_str() == "0" => {
-                        sigma = Some((JointKind::Revolute, value.span()))
-                    }
-                    DeValue::Integer(n) if n.as_str() == "1" => {
-                        sigma = Some((JointKind::Prismatic, value.span()))
-                    }
+                    DeValue::Integer(n) if n.as_str() == "0" => sigma = Some((JointKind::Revolute, value.span())),
+                    DeValue::Integer(n) if n.as_str() == "1" => sigma = Some((JointKind::Prismatic, value.span())),
                     other => {
                         let found = match other {
                             DeValue::Integer(n) => n.as_str().to_string(),
                             DeValue::Float(x) => x.as_str().to_string(),
                             o => describe(o).to_string(),
                         };
-                        self.errors.push(
-                            Diagnostic::new(format!("{ctx}: `sigma` must be 0 (revolute) or 1 (prismatic), found {found}"), value.span()),
-                        );
+                        self.errors.push(Diagnostic::new(
+                            format!("{ctx}: `sigma` must be 0 (revolute) or 1 (prismatic), found {found}"),
+                            value.span(),
+                        ));
                     }
                 },
                 "a" => a = self.formula(value, &field("a")),
@@ -513,16 +454,11 @@ impl<'s> Loader<'s> {
                 "r" => r = self.formula(value, &field("r")).map(|f| (f, key.span())),
                 "theta" => theta = self.formula(value, &field("theta")),
                 "name" => {
-                    name = self
-                        .string(value, &field("name"))
-                        .map(|n| (n, value.span()));
+                    name = self.string(value, &field("name")).map(|n| (n, value.span()));
                     if let Some((n, s)) = &name
                         && !is_identifier(n)
                     {
-                        self.err(
-                            format!("{ctx}: `name` must be an identifier, found \"{n}\""),
-                            s.clone(),
-                        );
+                        self.err(format!("{ctx}: `name` must be an identifier, found \"{n}\""), s.clone());
                     }
                 }
                 "limits" => limits = self.limits(&ctx, value),
@@ -533,34 +469,21 @@ impl<'s> Loader<'s> {
         }
         if let (Some((_, ds)), Some((_, rs))) = (&d, &r) {
             self.errors.push(
-                Diagnostic::new(
-                    format!("{ctx}: both `d` and `r` are given; they are the same column"),
-                    rs.clone(),
-                )
-                .with_help(format!("keep one (the other is at byte {})", ds.start)),
+                Diagnostic::new(format!("{ctx}: both `d` and `r` are given; they are the same column"), rs.clone())
+                    .with_help(format!("keep one (the other is at byte {})", ds.start)),
             );
         }
         let kind = match (kind, sigma) {
             (Some((k, _)), Some((s, ss))) if k != s => {
-                self.err(
-                    format!(
-                        "{ctx}: `sigma` says {} but `type` says {}",
-                        s.name(),
-                        k.name()
-                    ),
-                    ss,
-                );
+                self.err(format!("{ctx}: `sigma` says {} but `type` says {}", s.name(), k.name()), ss);
                 k
             }
             (Some((k, _)), _) | (None, Some((k, _))) => k,
             (None, None) => {
                 if !type_given {
                     self.errors.push(
-                        Diagnostic::new(
-                            format!("{ctx}: missing `type`"),
-                            span.start..span.start + 1,
-                        )
-                        .with_help("add type = \"revolute\" or \"prismatic\" (or sigma = 0 / 1)"),
+                        Diagnostic::new(format!("{ctx}: missing `type`"), span.start..span.start + 1)
+                            .with_help("add type = \"revolute\" or \"prismatic\" (or sigma = 0 / 1)"),
                     );
                 }
                 JointKind::Revolute
@@ -580,23 +503,11 @@ impl<'s> Loader<'s> {
 
     fn limits(&mut self, ctx: &str, v: &Value<'_>) -> Option<[f64; 2]> {
         let DeValue::Array(items) = v.get_ref() else {
-            self.err(
-                format!(
-                    "{ctx}: `limits` must be [lo, hi], found {}",
-                    describe(v.get_ref())
-                ),
-                v.span(),
-            );
+            self.err(format!("{ctx}: `limits` must be [lo, hi], found {}", describe(v.get_ref())), v.span());
             return None;
         };
         if items.len() != 2 {
-            self.err(
-                format!(
-                    "{ctx}: `limits` must be [lo, hi], found {} values",
-                    items.len()
-                ),
-                v.span(),
-            );
+            self.err(format!("{ctx}: `limits` must be [lo, hi], found {} values", items.len()), v.span());
             return None;
         }
         let scope = super::Scope::new(&[], &[]);
@@ -606,19 +517,15 @@ impl<'s> Loader<'s> {
             match scope.value(&f, &[]) {
                 Ok(x) => out[k] = x,
                 Err(d) => {
-                    self.errors
-                        .push(d.context(&format!("{ctx}: `limits` are numbers")));
+                    self.errors.push(d.context(&format!("{ctx}: `limits` are numbers")));
                     return None;
                 }
             }
         }
         if out[0] > out[1] {
             self.errors.push(
-                Diagnostic::new(
-                    format!("{ctx}: `limits` [{}, {}] has lo > hi", out[0], out[1]),
-                    v.span(),
-                )
-                .with_help("write [lo, hi] with lo <= hi"),
+                Diagnostic::new(format!("{ctx}: `limits` [{}, {}] has lo > hi", out[0], out[1]), v.span())
+                    .with_help("write [lo, hi] with lo <= hi"),
             );
             return None;
         }
@@ -630,30 +537,18 @@ impl<'s> Loader<'s> {
             if let Some(p) = params.iter().find(|p| p.name == j.name) {
                 self.errors.push(
                     Diagnostic::new(
-                        format!(
-                            "parameter `{}` has the name of the variable of joint {}",
-                            p.name,
-                            i + 1
-                        ),
+                        format!("parameter `{}` has the name of the variable of joint {}", p.name, i + 1),
                         p.span.clone(),
                     )
                     .with_help("rename the parameter, or give the joint another `name`"),
                 );
             }
             if j.name == "pi" {
-                self.err(
-                    format!("joint {}: `pi` is reserved for π", i + 1),
-                    j.span.clone(),
-                );
+                self.err(format!("joint {}: `pi` is reserved for π", i + 1), j.span.clone());
             }
             if let Some(k) = joints[..i].iter().position(|o| o.name == j.name) {
                 self.err(
-                    format!(
-                        "joint {}: the name `{}` is already used by joint {}",
-                        i + 1,
-                        j.name,
-                        k + 1
-                    ),
+                    format!("joint {}: the name `{}` is already used by joint {}", i + 1, j.name, k + 1),
                     j.span.clone(),
                 );
             }
@@ -668,17 +563,10 @@ impl<'s> Loader<'s> {
         let mut ctx = Ctx::new();
         for (i, j) in joints.iter().enumerate() {
             let what = |k: &str| format!("joint {}: `{k}`", i + 1);
-            for (field, f, angle) in [
-                ("a", &j.a, false),
-                ("alpha", &j.alpha, true),
-                ("d", &j.d, false),
-                ("theta", &j.theta, true),
-            ] {
-                let lowered = if angle {
-                    scope.angle(f).map(|_| ())
-                } else {
-                    scope.poly(f, &mut ctx).map(|_| ())
-                };
+            for (field, f, angle) in
+                [("a", &j.a, false), ("alpha", &j.alpha, true), ("d", &j.d, false), ("theta", &j.theta, true)]
+            {
+                let lowered = if angle { scope.angle(f).map(|_| ()) } else { scope.poly(f, &mut ctx).map(|_| ()) };
                 let result = lowered.and_then(|()| scope.value(f, &defaults).map(|_| ()));
                 if let Err(d) = result {
                     self.errors.push(d.context(&what(field)));
@@ -687,18 +575,10 @@ impl<'s> Loader<'s> {
         }
     }
 
-    fn configurations(
-        &mut self,
-        v: &Value<'_>,
-        params: &[Param],
-        joints: &[Joint],
-    ) -> Vec<Configuration> {
+    fn configurations(&mut self, v: &Value<'_>, params: &[Param], joints: &[Joint]) -> Vec<Configuration> {
         let DeValue::Table(t) = v.get_ref() else {
             self.err(
-                format!(
-                    "`configurations` must be a table of name = [values], found {}",
-                    describe(v.get_ref())
-                ),
+                format!("`configurations` must be a table of name = [values], found {}", describe(v.get_ref())),
                 v.span(),
             );
             return Vec::new();
@@ -712,10 +592,7 @@ impl<'s> Loader<'s> {
             let what = format!("configuration `{name}`");
             let DeValue::Array(items) = value.get_ref() else {
                 self.err(
-                    format!(
-                        "{what} must be an array of joint values, found {}",
-                        describe(value.get_ref())
-                    ),
+                    format!("{what} must be an array of joint values, found {}", describe(value.get_ref())),
                     value.span(),
                 );
                 continue;
@@ -723,11 +600,7 @@ impl<'s> Loader<'s> {
             if !joints.is_empty() && items.len() != joints.len() {
                 self.errors.push(
                     Diagnostic::new(
-                        format!(
-                            "{what} has {} values, but the robot has {} joints",
-                            items.len(),
-                            joints.len()
-                        ),
+                        format!("{what} has {} values, but the robot has {} joints", items.len(), joints.len()),
                         value.span(),
                     )
                     .with_help("give one value per joint, base to tip"),
@@ -740,24 +613,14 @@ impl<'s> Loader<'s> {
                     continue;
                 };
                 let revolute = joints.get(k).is_some_and(|j| j.kind == JointKind::Revolute);
-                let lowered = if revolute {
-                    scope.angle(&f).map(|_| ())
-                } else {
-                    scope.poly(&f, &mut ctx).map(|_| ())
-                };
+                let lowered = if revolute { scope.angle(&f).map(|_| ()) } else { scope.poly(&f, &mut ctx).map(|_| ()) };
                 match lowered.and_then(|()| scope.value(&f, &defaults).map(|_| ())) {
                     Ok(()) => values.push(f),
-                    Err(d) => self
-                        .errors
-                        .push(d.context(&format!("{what}, joint {}", k + 1))),
+                    Err(d) => self.errors.push(d.context(&format!("{what}, joint {}", k + 1))),
                 }
             }
             if values.len() == items.len() {
-                out.push(Configuration {
-                    name,
-                    values,
-                    span: key.span(),
-                });
+                out.push(Configuration { name, values, span: key.span() });
             }
         }
         out
@@ -765,18 +628,11 @@ impl<'s> Loader<'s> {
 }
 
 impl Loader<'_> {
-    fn array_of_tables<'v, 'i>(
-        &mut self,
-        v: &'v Value<'i>,
-        what: &str,
-    ) -> Vec<(usize, &'v DeTable<'i>, Range<usize>)> {
+    fn array_of_tables<'v, 'i>(&mut self, v: &'v Value<'i>, what: &str) -> Vec<(usize, &'v DeTable<'i>, Range<usize>)> {
         let DeValue::Array(items) = v.get_ref() else {
             self.errors.push(
                 Diagnostic::new(
-                    format!(
-                        "`{what}` must be an array of tables, found {}",
-                        describe(v.get_ref())
-                    ),
+                    format!("`{what}` must be an array of tables, found {}", describe(v.get_ref())),
                     v.span(),
                 )
                 .with_help(format!("write one [[{what}]] table each")),
@@ -787,14 +643,7 @@ impl Loader<'_> {
         for (i, item) in items.iter().enumerate() {
             match item.get_ref() {
                 DeValue::Table(t) => out.push((i, t, item.span())),
-                other => self.err(
-                    format!(
-                        "{what} {}: must be a table, found {}",
-                        i + 1,
-                        describe(other)
-                    ),
-                    item.span(),
-                ),
+                other => self.err(format!("{what} {}: must be a table, found {}", i + 1, describe(other)), item.span()),
             }
         }
         out
@@ -805,22 +654,13 @@ impl Loader<'_> {
             DeValue::Integer(i) => match i.as_str().parse::<usize>() {
                 Ok(k) => Some(FrameRef::Link(k)),
                 Err(_) => {
-                    self.err(
-                        format!("{what} must be a link index (0 = base) or a frame name"),
-                        v.span(),
-                    );
+                    self.err(format!("{what} must be a link index (0 = base) or a frame name"), v.span());
                     None
                 }
             },
             DeValue::String(s) => Some(FrameRef::parse(s)),
             other => {
-                self.err(
-                    format!(
-                        "{what} must be a link index or a frame name, found {}",
-                        describe(other)
-                    ),
-                    v.span(),
-                );
+                self.err(format!("{what} must be a link index or a frame name, found {}", describe(other)), v.span());
                 None
             }
         }
@@ -829,19 +669,13 @@ impl Loader<'_> {
     fn formulas<const N: usize>(&mut self, v: &Value<'_>, what: &str) -> Option<[Formula; N]> {
         let DeValue::Array(items) = v.get_ref() else {
             self.err(
-                format!(
-                    "{what} must be an array of {N} numbers or expressions, found {}",
-                    describe(v.get_ref())
-                ),
+                format!("{what} must be an array of {N} numbers or expressions, found {}", describe(v.get_ref())),
                 v.span(),
             );
             return None;
         };
         if items.len() != N {
-            self.err(
-                format!("{what} must have {N} entries, found {}", items.len()),
-                v.span(),
-            );
+            self.err(format!("{what} must have {N} entries, found {}", items.len()), v.span());
             return None;
         }
         let mut out = Vec::with_capacity(N);
@@ -854,20 +688,11 @@ impl Loader<'_> {
 
     fn matrix(&mut self, v: &Value<'_>, what: &str) -> Option<Box<[[Formula; 4]; 3]>> {
         let DeValue::Array(rows) = v.get_ref() else {
-            self.err(
-                format!(
-                    "{what} must be a 3x4 or 4x4 array of rows, found {}",
-                    describe(v.get_ref())
-                ),
-                v.span(),
-            );
+            self.err(format!("{what} must be a 3x4 or 4x4 array of rows, found {}", describe(v.get_ref())), v.span());
             return None;
         };
         if rows.len() != 3 && rows.len() != 4 {
-            self.err(
-                format!("{what} must have 3 or 4 rows, found {}", rows.len()),
-                v.span(),
-            );
+            self.err(format!("{what} must have 3 or 4 rows, found {}", rows.len()), v.span());
             return None;
         }
         let mut out: Vec<[Formula; 4]> = Vec::new();
@@ -878,13 +703,9 @@ impl Loader<'_> {
             } else if let Some(r) = r {
                 let want = ["0", "0", "0", "1"];
                 for (k, f) in r.iter().enumerate() {
-                    let ok =
-                        matches!(&f.kind, super::FormulaKind::Num(x) if x.to_string() == want[k]);
+                    let ok = matches!(&f.kind, super::FormulaKind::Num(x) if x.to_string() == want[k]);
                     if !ok {
-                        self.err(
-                            format!("{what}, row 4 must be [0, 0, 0, 1]"),
-                            f.span.clone(),
-                        );
+                        self.err(format!("{what}, row 4 must be [0, 0, 0, 1]"), f.span.clone());
                         return None;
                     }
                 }
@@ -897,9 +718,7 @@ impl Loader<'_> {
         let matrix = t.get("matrix");
         let (xyz, rpy) = (t.get("xyz"), t.get("rpy"));
         match (matrix, xyz, rpy) {
-            (Some(m), None, None) => self
-                .matrix(m, &format!("{what}: `matrix`"))
-                .map(Pose::Matrix),
+            (Some(m), None, None) => self.matrix(m, &format!("{what}: `matrix`")).map(Pose::Matrix),
             (None, x, r) if x.is_some() || r.is_some() => {
                 let zero = || std::array::from_fn(|_| Formula::num(num::zero(), span.clone()));
                 let xyz = match x {
@@ -910,29 +729,42 @@ impl Loader<'_> {
                     Some(r) => self.formulas::<3>(r, &format!("{what}: `rpy`"))?,
                     None => zero(),
                 };
-                Some(Pose::XyzRpy {
-                    xyz: Box::new(xyz),
-                    rpy: Box::new(rpy),
-                })
+                Some(Pose::XyzRpy { xyz: Box::new(xyz), rpy: Box::new(rpy) })
             }
             (None, None, None) => {
                 self.errors.push(
-                    Diagnostic::new(
-                        format!("{what}: missing its pose"),
-                        span.start..span.start + 1,
-                    )
-                    .with_help("give `matrix` (3x4 or 4x4), or `xyz` and/or `rpy`"),
+                    Diagnostic::new(format!("{what}: missing its pose"), span.start..span.start + 1)
+                        .with_help("give `matrix` (3x4 or 4x4), or `xyz` and/or `rpy`"),
                 );
                 None
             }
             _ => {
-                self.err(
-                    format!("{what}: give either `matrix` or `xyz`/`rpy`, not both"),
-                    span,
-                );
+                self.err(format!("{what}: give either `matrix` or `xyz`/`rpy`, not both"), span);
                 None
             }
         }
+    }
+
+    /// A `[base]` or `[tool]` table: a pose (`matrix`, or `xyz`/`rpy`), checked.
+    fn fixed_pose(&mut self, v: &Value<'_>, what: &str, params: &[Param], joints: &[Joint]) -> Option<Pose> {
+        let DeValue::Table(t) = v.get_ref() else {
+            self.err(
+                format!("{what} must be a table with `matrix` or `xyz`/`rpy`, found {}", describe(v.get_ref())),
+                v.span(),
+            );
+            return None;
+        };
+        for (key, _) in t {
+            if !["matrix", "xyz", "rpy"].contains(&key.get_ref().as_ref()) {
+                self.unknown_key(&format!("{what}: "), key, &["matrix", "xyz", "rpy"]);
+            }
+        }
+        let pose = self.pose(t, what, v.span())?;
+        let scope = super::Scope::new(params, joints);
+        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
+        let before = self.errors.len();
+        self.check_pose(&pose, what, &scope, &defaults);
+        (self.errors.len() == before).then_some(pose)
     }
 
     fn frames(&mut self, v: &Value<'_>, params: &[Param], joints: &[Joint]) -> Vec<FixedFrame> {
@@ -946,18 +778,14 @@ impl Loader<'_> {
                 }
             }
             let name = match t.get("name") {
-                Some(n) => self
-                    .string(n, &format!("{ctx}: `name`"))
-                    .map(|s| (s, n.span())),
+                Some(n) => self.string(n, &format!("{ctx}: `name`")).map(|s| (s, n.span())),
                 None => {
                     self.err(format!("{ctx}: missing `name`"), span.start..span.start + 1);
                     None
                 }
             };
             let parent = match t.get("parent") {
-                Some(p) => self
-                    .frame_ref(p, &format!("{ctx}: `parent`"))
-                    .map(|r| (r, p.span())),
+                Some(p) => self.frame_ref(p, &format!("{ctx}: `parent`")).map(|r| (r, p.span())),
                 None => {
                     self.errors.push(
                         Diagnostic::new(format!("{ctx}: missing `parent`"), span.start..span.start + 1)
@@ -967,41 +795,28 @@ impl Loader<'_> {
                 }
             };
             let pose = self.pose(t, &ctx, span.clone());
-            let (Some((name, name_span)), Some((parent, parent_span)), Some(pose)) =
-                (name, parent, pose)
-            else {
+            let (Some((name, name_span)), Some((parent, parent_span)), Some(pose)) = (name, parent, pose) else {
                 continue;
             };
             if !is_identifier(&name) || name.chars().all(|c| c.is_ascii_digit()) {
-                self.err(
-                    format!("{ctx}: a frame name must be an identifier, found \"{name}\""),
-                    name_span,
-                );
+                self.err(format!("{ctx}: a frame name must be an identifier, found \"{name}\""), name_span);
                 continue;
             }
             if let Some(k) = out.iter().position(|f| f.name.eq_ignore_ascii_case(&name)) {
-                self.err(
-                    format!(
-                        "{ctx}: the name `{name}` is already used by frame {}",
-                        k + 1
-                    ),
-                    name_span,
-                );
+                self.err(format!("{ctx}: the name `{name}` is already used by frame {}", k + 1), name_span);
+                continue;
+            }
+            if name == "tool" {
+                self.errors.push(Diagnostic::new(format!("{ctx}: `tool` is reserved"), name_span).with_help(
+                    "give the tool's pose in a [tool] table: it is fixed to the last link and `fk` ends there",
+                ));
                 continue;
             }
             if matches!(name.as_str(), "base" | "world") {
-                self.err(
-                    format!("{ctx}: `{name}` is reserved for the base frame 0"),
-                    name_span,
-                );
+                self.err(format!("{ctx}: `{name}` is reserved for the base frame 0"), name_span);
                 continue;
             }
-            out.push(FixedFrame {
-                name,
-                parent,
-                pose,
-                span,
-            });
+            out.push(FixedFrame { name, parent, pose, span });
             parents.push(parent_span);
         }
         let scope = super::Scope::new(params, joints);
@@ -1011,29 +826,21 @@ impl Loader<'_> {
                 && *k > joints.len()
             {
                 self.errors.push(
-                    Diagnostic::new(
-                        format!("frame `{}`: its parent, link {k}, does not exist", f.name),
-                        pspan.clone(),
-                    )
-                    .with_help(format!("links are 0 (base) to {}", joints.len())),
+                    Diagnostic::new(format!("frame `{}`: its parent, link {k}, does not exist", f.name), pspan.clone())
+                        .with_help(format!("links are 0 (base) to {}", joints.len())),
                 );
             }
             if let FrameRef::Named(p) = &f.parent
                 && !out.iter().any(|o| &o.name == p)
             {
                 let names: Vec<&str> = out.iter().map(|o| o.name.as_str()).collect();
-                let d = Diagnostic::new(
-                    format!("frame `{}`: its parent `{p}` is not a frame", f.name),
-                    pspan.clone(),
-                );
-                self.errors
-                    .push(match diag::suggest(p, names.iter().copied()) {
-                        Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                        None => d.with_help(format!(
-                            "a link index 0..{} or the name of another [[frames]] table",
-                            joints.len()
-                        )),
-                    });
+                let d = Diagnostic::new(format!("frame `{}`: its parent `{p}` is not a frame", f.name), pspan.clone());
+                self.errors.push(match diag::suggest(p, names.iter().copied()) {
+                    Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                    None => {
+                        d.with_help(format!("a link index 0..{} or the name of another [[frames]] table", joints.len()))
+                    }
+                });
             }
             self.check_pose(&f.pose, &format!("frame `{}`", f.name), &scope, &defaults);
         }
@@ -1050,12 +857,7 @@ impl Loader<'_> {
                         let chain: Vec<&str> = seen.iter().map(|&s| out[s].name.as_str()).collect();
                         self.errors.push(
                             Diagnostic::new(
-                                format!(
-                                    "frame `{}` is its own ancestor: {} -> {}",
-                                    f.name,
-                                    chain.join(" -> "),
-                                    f.name
-                                ),
+                                format!("frame `{}` is its own ancestor: {} -> {}", f.name, chain.join(" -> "), f.name),
                                 parents[i].clone(),
                             )
                             .with_help("every chain of parents must end at a link"),
@@ -1078,10 +880,7 @@ impl Loader<'_> {
                 let mut ok = true;
                 for (i, row) in m.iter().enumerate() {
                     for (j, f) in row.iter().enumerate() {
-                        match scope
-                            .poly(f, &mut ctx)
-                            .and_then(|_| scope.value(f, defaults))
-                        {
+                        match scope.poly(f, &mut ctx).and_then(|_| scope.value(f, defaults)) {
                             Ok(x) => values[i][j] = x,
                             Err(d) => {
                                 self.errors.push(d.context(what));
@@ -1105,15 +904,16 @@ impl Loader<'_> {
                     let span = m[0][0].span.start..m[2][3].span.end;
                     if worst > 1e-9 {
                         self.errors.push(
-                            Diagnostic::new(format!("{what}: the rotation is not orthonormal (R·Rᵀ differs from I by {worst:.3e})"), span)
-                                .with_help("the first three columns must be orthonormal, within 1e-9"),
+                            Diagnostic::new(
+                                format!("{what}: the rotation is not orthonormal (R·Rᵀ differs from I by {worst:.3e})"),
+                                span,
+                            )
+                            .with_help("the first three columns must be orthonormal, within 1e-9"),
                         );
                     } else if det < 0.0 {
                         self.errors.push(
                             Diagnostic::new(
-                                format!(
-                                    "{what}: the rotation is a reflection (determinant {det:.3})"
-                                ),
+                                format!("{what}: the rotation is a reflection (determinant {det:.3})"),
                                 span,
                             )
                             .with_help("a frame must be right-handed: z = x × y"),
@@ -1123,10 +923,7 @@ impl Loader<'_> {
             }
             Pose::XyzRpy { xyz, rpy } => {
                 for f in xyz.iter() {
-                    if let Err(d) = scope
-                        .poly(f, &mut ctx)
-                        .and_then(|_| scope.value(f, defaults))
-                    {
+                    if let Err(d) = scope.poly(f, &mut ctx).and_then(|_| scope.value(f, defaults)) {
                         self.errors.push(d.context(what));
                     }
                 }
@@ -1139,23 +936,15 @@ impl Loader<'_> {
         }
     }
 
-    fn points(
-        &mut self,
-        v: &Value<'_>,
-        params: &[Param],
-        joints: &[Joint],
-        frames: &[FixedFrame],
-    ) -> Vec<Point> {
+    fn points(&mut self, v: &Value<'_>, params: &[Param], joints: &[Joint], frames: &[FixedFrame]) -> Vec<Point> {
         let scope = super::Scope::new(params, joints);
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
         let known = |r: &FrameRef| match r {
             FrameRef::Link(i) => *i <= joints.len(),
             FrameRef::Named(n) => frames.iter().any(|f| &f.name == n),
         };
-        let frame_names: Vec<String> = (0..=joints.len())
-            .map(|i| i.to_string())
-            .chain(frames.iter().map(|f| f.name.clone()))
-            .collect();
+        let frame_names: Vec<String> =
+            (0..=joints.len()).map(|i| i.to_string()).chain(frames.iter().map(|f| f.name.clone())).collect();
         let mut out: Vec<Point> = Vec::new();
         for (i, t, span) in self.array_of_tables(v, "points") {
             let ctx = format!("point {}", i + 1);
@@ -1165,9 +954,7 @@ impl Loader<'_> {
                 }
             }
             let name = match t.get("name") {
-                Some(n) => self
-                    .string(n, &format!("{ctx}: `name`"))
-                    .map(|s| (s, n.span())),
+                Some(n) => self.string(n, &format!("{ctx}: `name`")).map(|s| (s, n.span())),
                 None => {
                     self.err(format!("{ctx}: missing `name`"), span.start..span.start + 1);
                     None
@@ -1191,20 +978,14 @@ impl Loader<'_> {
                     None => None,
                 },
                 None => {
-                    self.err(
-                        format!("{ctx}: missing `frame`"),
-                        span.start..span.start + 1,
-                    );
+                    self.err(format!("{ctx}: missing `frame`"), span.start..span.start + 1);
                     None
                 }
             };
             let position = match t.get("position") {
                 Some(p) => self.formulas::<3>(p, &format!("{ctx}: `position`")),
                 None => {
-                    self.err(
-                        format!("{ctx}: missing `position` [x, y, z]"),
-                        span.start..span.start + 1,
-                    );
+                    self.err(format!("{ctx}: missing `position` [x, y, z]"), span.start..span.start + 1);
                     None
                 }
             };
@@ -1225,49 +1006,28 @@ impl Loader<'_> {
                             }
                         }
                     }
-                    other => self.err(
-                        format!(
-                            "{ctx}: `in` must be an array of frames, found {}",
-                            describe(other)
-                        ),
-                        list.span(),
-                    ),
+                    other => self
+                        .err(format!("{ctx}: `in` must be an array of frames, found {}", describe(other)), list.span()),
                 }
             }
-            let (Some((name, name_span)), Some(frame), Some(position)) = (name, frame, position)
-            else {
+            let (Some((name, name_span)), Some(frame), Some(position)) = (name, frame, position) else {
                 continue;
             };
             if !is_identifier(&name) {
-                self.err(
-                    format!("{ctx}: a point name must be an identifier, found \"{name}\""),
-                    name_span,
-                );
+                self.err(format!("{ctx}: a point name must be an identifier, found \"{name}\""), name_span);
                 continue;
             }
             if out.iter().any(|p| p.name.eq_ignore_ascii_case(&name)) {
-                self.err(
-                    format!("{ctx}: the name `{name}` is already used by another point"),
-                    name_span,
-                );
+                self.err(format!("{ctx}: the name `{name}` is already used by another point"), name_span);
                 continue;
             }
             let mut cx = Ctx::new();
             for f in &position {
-                if let Err(d) = scope
-                    .poly(f, &mut cx)
-                    .and_then(|_| scope.value(f, &defaults))
-                {
+                if let Err(d) = scope.poly(f, &mut cx).and_then(|_| scope.value(f, &defaults)) {
                     self.errors.push(d.context(&format!("point `{name}`")));
                 }
             }
-            out.push(Point {
-                name,
-                frame,
-                position,
-                express_in,
-                span,
-            });
+            out.push(Point { name, frame, position, express_in, span });
         }
         out
     }

@@ -42,22 +42,15 @@ impl<'a> Scope<'a> {
         }
         if let Some(i) = self.joints.iter().position(|j| j.name == name) {
             return Err(Diagnostic::new(
-                format!(
-                    "`{name}` is the variable of joint {}: it cannot appear in an expression",
-                    i + 1
-                ),
+                format!("`{name}` is the variable of joint {}: it cannot appear in an expression", i + 1),
                 f.span.clone(),
             )
-            .with_help(
-                "the joint variable is added to θ (revolute) or d (prismatic) automatically",
-            ));
+            .with_help("the joint variable is added to θ (revolute) or d (prismatic) automatically"));
         }
         let d = Diagnostic::new(format!("undefined name `{name}`"), f.span.clone());
         let candidates = self.params.iter().map(|p| p.name.as_str()).chain(["pi"]);
         Err(match diag::suggest(name, candidates) {
-            Some(s) => d.with_help(format!(
-                "did you mean `{s}`? (names are defined under [parameters])"
-            )),
+            Some(s) => d.with_help(format!("did you mean `{s}`? (names are defined under [parameters])")),
             None => d.with_help("define it under [parameters], with its default value"),
         })
     }
@@ -105,18 +98,12 @@ impl<'a> Scope<'a> {
         let p = self.poly_node(f, ctx)?;
         if p.term_count() > MAX_TERMS {
             return Err(Diagnostic::new(
-                format!(
-                    "this expression expands to {} terms (at most {MAX_TERMS})",
-                    p.term_count()
-                ),
+                format!("this expression expands to {} terms (at most {MAX_TERMS})", p.term_count()),
                 f.span.clone(),
             ));
         }
         if p.terms().any(|(_, k)| too_big(k)) {
-            return Err(Diagnostic::new(
-                "this number is too large to compute with",
-                f.span.clone(),
-            ));
+            return Err(Diagnostic::new("this number is too large to compute with", f.span.clone()));
         }
         Ok(p)
     }
@@ -141,22 +128,15 @@ impl<'a> Scope<'a> {
                     Op::Div => x.scale(&inverse(&self.angle(b)?, b)?),
                     Op::Pow => {
                         let e = self.angle(b)?;
-                        let Some(n) = plain_number(&e)
-                            .filter(num::is_integer)
-                            .and_then(|n| n.to_u32())
-                        else {
+                        let Some(n) = plain_number(&e).filter(num::is_integer).and_then(|n| n.to_u32()) else {
                             return Err(Diagnostic::new(
-                                format!(
-                                    "the exponent must be a whole number from 0 to {MAX_EXPONENT}"
-                                ),
+                                format!("the exponent must be a whole number from 0 to {MAX_EXPONENT}"),
                                 b.span.clone(),
                             ));
                         };
                         if n > MAX_EXPONENT {
                             return Err(Diagnostic::new(
-                                format!(
-                                    "the exponent must be a whole number from 0 to {MAX_EXPONENT}"
-                                ),
+                                format!("the exponent must be a whole number from 0 to {MAX_EXPONENT}"),
                                 b.span.clone(),
                             ));
                         }
@@ -164,8 +144,7 @@ impl<'a> Scope<'a> {
                         let mut acc = Poly::one();
                         for _ in 0..n {
                             acc = acc.mul(&x);
-                            if acc.term_count() > MAX_TERMS || acc.terms().any(|(_, k)| too_big(k))
-                            {
+                            if acc.term_count() > MAX_TERMS || acc.terms().any(|(_, k)| too_big(k)) {
                                 return Err(Diagnostic::new(
                                     format!(
                                         "this power is too large (more than {MAX_TERMS} terms or {MAX_BITS}-bit numbers)"
@@ -189,19 +168,9 @@ impl<'a> Scope<'a> {
         for (n, _) in f.names() {
             self.resolve(n, f)?;
         }
-        let v = f
-            .eval(&|n| {
-                self.params
-                    .iter()
-                    .position(|p| p.name == n)
-                    .map(|k| params[k])
-            })
-            .unwrap_or(f64::NAN);
+        let v = f.eval(&|n| self.params.iter().position(|p| p.name == n).map(|k| params[k])).unwrap_or(f64::NAN);
         if !v.is_finite() {
-            return Err(Diagnostic::new(
-                format!("this evaluates to {v}, not a finite number"),
-                f.span.clone(),
-            ));
+            return Err(Diagnostic::new(format!("this evaluates to {v}, not a finite number"), f.span.clone()));
         }
         Ok(v)
     }
@@ -225,19 +194,14 @@ fn inverse(divisor: &Angle, at: &Formula) -> Result<Rat, Diagnostic> {
     match plain_number(divisor) {
         Some(k) if k.is_zero() => Err(Diagnostic::new("division by zero", at.span.clone())),
         Some(k) => Ok(k.recip()),
-        None => Err(
-            Diagnostic::new("only division by a number is supported", at.span.clone())
-                .with_help("dhgen keeps expressions polynomial in the parameters"),
-        ),
+        None => Err(Diagnostic::new("only division by a number is supported", at.span.clone())
+            .with_help("dhgen keeps expressions polynomial in the parameters")),
     }
 }
 
 fn power(base: &Angle, exp: &Angle, at: &Formula) -> Result<Rat, Diagnostic> {
     let (Some(b), Some(e)) = (plain_number(base), plain_number(exp)) else {
-        return Err(Diagnostic::new(
-            "in an angle, `^` needs numbers on both sides",
-            at.span.clone(),
-        ));
+        return Err(Diagnostic::new("in an angle, `^` needs numbers on both sides", at.span.clone()));
     };
     let n = e
         .to_integer()
@@ -245,9 +209,7 @@ fn power(base: &Angle, exp: &Angle, at: &Formula) -> Result<Rat, Diagnostic> {
         .filter(|n| num::is_integer(&e) && n.unsigned_abs() <= u64::from(MAX_EXPONENT))
         .ok_or_else(|| {
             Diagnostic::new(
-                format!(
-                    "the exponent must be a whole number from -{MAX_EXPONENT} to {MAX_EXPONENT}"
-                ),
+                format!("the exponent must be a whole number from -{MAX_EXPONENT} to {MAX_EXPONENT}"),
                 at.span.clone(),
             )
         })?;
@@ -256,10 +218,7 @@ fn power(base: &Angle, exp: &Angle, at: &Formula) -> Result<Rat, Diagnostic> {
     }
     let bits = b.numer().bits().max(b.denom().bits());
     if bits.saturating_mul(n.unsigned_abs()) > MAX_BITS {
-        return Err(Diagnostic::new(
-            "this number is too large to compute with",
-            at.span.clone(),
-        ));
+        return Err(Diagnostic::new("this number is too large to compute with", at.span.clone()));
     }
     let p = num_traits::pow(b.clone(), usize::try_from(n.unsigned_abs()).unwrap_or(0));
     Ok(if n.is_negative() { p.recip() } else { p })

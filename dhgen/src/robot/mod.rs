@@ -193,6 +193,8 @@ pub struct Robot {
     pub frames: Vec<FixedFrame>,
     /// Points, in file order.
     pub points: Vec<Point>,
+    /// The pose of the base frame 0 in the world (`[base]`), applied by `fk`.
+    pub base: Option<Pose>,
     /// The file's path as given, for messages and `@generated` headers.
     pub path: String,
     /// The file's text.
@@ -220,6 +222,14 @@ impl Robot {
         self.configurations.iter().find(|c| c.name == name)
     }
 
+    /// The frame `fk` ends at: the `[tool]` frame when the file gives one, else the last link.
+    pub fn end_frame(&self) -> FrameRef {
+        match self.frame("tool") {
+            Some(_) => FrameRef::Named("tool".into()),
+            None => FrameRef::Link(self.dof()),
+        }
+    }
+
     /// The fixed frame `name`.
     pub fn frame(&self, name: &str) -> Option<&FixedFrame> {
         self.frames.iter().find(|f| f.name == name)
@@ -240,10 +250,7 @@ impl Robot {
 
     /// The names of every frame: `0`..`n`, then the fixed frames.
     pub fn frame_names(&self) -> Vec<String> {
-        (0..=self.dof())
-            .map(|i| i.to_string())
-            .chain(self.frames.iter().map(|f| f.name.clone()))
-            .collect()
+        (0..=self.dof()).map(|i| i.to_string()).chain(self.frames.iter().map(|f| f.name.clone())).collect()
     }
 
     /// The scope in which the robot's expressions are read.

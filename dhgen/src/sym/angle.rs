@@ -84,10 +84,7 @@ impl Angle {
 
     /// The coefficient of `t`.
     pub fn coeff(&self, t: AngleTerm) -> Rat {
-        self.terms
-            .iter()
-            .find(|(u, _)| *u == t)
-            .map_or_else(num::zero, |(_, k)| k.clone())
+        self.terms.iter().find(|(u, _)| *u == t).map_or_else(num::zero, |(_, k)| k.clone())
     }
 
     /// `self + other`.
@@ -112,9 +109,7 @@ impl Angle {
 
     /// Whether the angle holds no joint variable and no parameter.
     pub fn is_constant(&self) -> bool {
-        self.terms
-            .iter()
-            .all(|(t, _)| !matches!(t, AngleTerm::Var(_)))
+        self.terms.iter().all(|(t, _)| !matches!(t, AngleTerm::Var(_)))
     }
 
     /// Whether `v` occurs in the angle.
@@ -125,12 +120,7 @@ impl Angle {
     /// Replaces `v` by the angle `value`.
     pub fn subst(&self, v: Var, value: &Angle) -> Angle {
         let k = self.coeff(AngleTerm::Var(v));
-        let rest: Vec<_> = self
-            .terms
-            .iter()
-            .filter(|(t, _)| *t != AngleTerm::Var(v))
-            .cloned()
-            .collect();
+        let rest: Vec<_> = self.terms.iter().filter(|(t, _)| *t != AngleTerm::Var(v)).cloned().collect();
         Self::from_terms(rest).add(&value.scale(&k))
     }
 

@@ -90,19 +90,13 @@ impl Ctx {
             .max_by(|(a, na), (b, nb)| na.cmp(nb).then_with(|| self.key(**b).cmp(&self.key(**a))))
             .map(|(id, _)| *id);
         let Some(best) = best else {
-            let mut items: Vec<Expr> = terms
-                .into_iter()
-                .map(|(m, k)| self.monomial(&m, k))
-                .collect();
+            let mut items: Vec<Expr> = terms.into_iter().map(|(m, k)| self.monomial(&m, k)).collect();
             self.sort_terms(&mut items);
             return self.sum(items);
         };
-        let (with, without): (Vec<_>, Vec<_>) =
-            terms.into_iter().partition(|(m, _)| m.exponent(best) > 0);
-        let inner: Vec<(Monomial, Rat)> = with
-            .into_iter()
-            .map(|(m, k)| (m.div_atom(best, 1).expect("contains best"), k))
-            .collect();
+        let (with, without): (Vec<_>, Vec<_>) = terms.into_iter().partition(|(m, _)| m.exponent(best) > 0);
+        let inner: Vec<(Monomial, Rat)> =
+            with.into_iter().map(|(m, k)| (m.div_atom(best, 1).expect("contains best"), k)).collect();
         let head = self.product(Expr::Pow(best, 1), self.factor_terms(inner));
         if without.is_empty() {
             return head;
@@ -122,10 +116,9 @@ impl Ctx {
             Expr::Num(k) => (k, vec![]),
             Expr::Mul(k, f) => (k, f),
             // Pull the sign out of a sum that starts with a minus: `-c1*(c23*x - s23*y)`.
-            Expr::Add(t) if t.first().is_some_and(Expr::is_negative) => (
-                -num::one(),
-                vec![Expr::Add(t.into_iter().map(std::ops::Neg::neg).collect())],
-            ),
+            Expr::Add(t) if t.first().is_some_and(Expr::is_negative) => {
+                (-num::one(), vec![Expr::Add(t.into_iter().map(std::ops::Neg::neg).collect())])
+            }
             other => (num::one(), vec![other]),
         };
         factors.push(atom);
@@ -146,22 +139,14 @@ impl Ctx {
             }
         }
         atoms.sort_by_key(|(id, _)| self.key(*id));
-        atoms
-            .into_iter()
-            .map(|(id, e)| Expr::Pow(id, e))
-            .chain(rest)
-            .collect()
+        atoms.into_iter().map(|(id, e)| Expr::Pow(id, e)).chain(rest).collect()
     }
 
     fn monomial(&self, m: &Monomial, k: Rat) -> Expr {
         if m.factors().is_empty() {
             return Expr::Num(k);
         }
-        let factors = m
-            .factors()
-            .iter()
-            .map(|(id, e)| Expr::Pow(*id, *e))
-            .collect();
+        let factors = m.factors().iter().map(|(id, e)| Expr::Pow(*id, *e)).collect();
         let factors = self.sort_factors(factors);
         if k.is_one() && factors.len() == 1 {
             return factors.into_iter().next().expect("one factor");
@@ -194,9 +179,8 @@ impl Ctx {
         items.sort_by_cached_key(|e| {
             let mut keys = Vec::new();
             self.collect_keys(e, &mut keys);
-            let (params, vars): (Vec<AtomKey>, Vec<AtomKey>) = keys
-                .into_iter()
-                .partition(|k| matches!(k, AtomKey::Param(_)));
+            let (params, vars): (Vec<AtomKey>, Vec<AtomKey>) =
+                keys.into_iter().partition(|k| matches!(k, AtomKey::Param(_)));
             (vars.is_empty() && params.is_empty(), vars, params)
         });
     }
@@ -231,11 +215,7 @@ mod tests {
         let c: Vec<Poly> = (0..3).map(|i| ctx.cos(&Angle::joint(i))).collect();
         let s: Vec<Poly> = (0..3).map(|i| ctx.sin(&Angle::joint(i))).collect();
         let a = ctx.var(Var::Param(0));
-        let p = c[0]
-            .mul(&c[1])
-            .mul(&a)
-            .add(&c[0].mul(&s[2]))
-            .sub(&s[1].mul(&a));
+        let p = c[0].mul(&c[1]).mul(&a).add(&c[0].mul(&s[2])).sub(&s[1].mul(&a));
         let e = ctx.factor(&p);
         let env = |v: Var| match v {
             Var::Joint(i) => 0.3 + i as f64,

@@ -48,9 +48,7 @@ pub fn parse_decimal(text: &str) -> Option<Rat> {
     if int_part.is_empty() && frac_part.is_empty() {
         return None;
     }
-    if !int_part.bytes().all(|b| b.is_ascii_digit())
-        || !frac_part.bytes().all(|b| b.is_ascii_digit())
-    {
+    if !int_part.bytes().all(|b| b.is_ascii_digit()) || !frac_part.bytes().all(|b| b.is_ascii_digit()) {
         return None;
     }
     let digits = format!("{int_part}{frac_part}");
@@ -64,11 +62,7 @@ pub fn parse_decimal(text: &str) -> Option<Rat> {
     }
     let ten = BigInt::from(10);
     let scale = num_traits::pow(ten, usize::try_from(exp.unsigned_abs()).ok()?);
-    Some(if exp >= 0 {
-        Rat::from_integer(value * scale)
-    } else {
-        Rat::new(value, scale)
-    })
+    Some(if exp >= 0 { Rat::from_integer(value * scale) } else { Rat::new(value, scale) })
 }
 
 /// The `f64` nearest to `r` (correctly rounded), or an infinity when `r` is out of range.
@@ -95,11 +89,7 @@ pub fn to_f64(r: &Rat) -> f64 {
         n.div_floor(&(d * num_traits::pow(ten, (-shift) as usize)))
     };
     let text = format!("{}{}e{}", if negative { "-" } else { "" }, scaled, -shift);
-    text.parse().unwrap_or(if negative {
-        f64::NEG_INFINITY
-    } else {
-        f64::INFINITY
-    })
+    text.parse().unwrap_or(if negative { f64::NEG_INFINITY } else { f64::INFINITY })
 }
 
 /// Whether `r` is an integer.
@@ -132,8 +122,7 @@ impl fmt::Display for Decimal<'_> {
             return write!(f, "{}/{}", r.numer(), r.denom());
         }
         let places = a.max(b);
-        let scaled =
-            (r * Rat::from_integer(num_traits::pow(BigInt::from(10), places))).to_integer();
+        let scaled = (r * Rat::from_integer(num_traits::pow(BigInt::from(10), places))).to_integer();
         let negative = scaled.is_negative();
         let digits = scaled.abs().to_string();
         let digits = if digits.len() <= places {
@@ -176,15 +165,7 @@ mod tests {
 
     #[test]
     fn conversion_is_correctly_rounded() {
-        for text in [
-            "0.1",
-            "0.4318",
-            "0.15005",
-            "1e-9",
-            "123456789.123456789",
-            "1e300",
-            "-2.5e-310",
-        ] {
+        for text in ["0.1", "0.4318", "0.15005", "1e-9", "123456789.123456789", "1e300", "-2.5e-310"] {
             let r = parse_decimal(text).unwrap();
             assert_eq!(to_f64(&r), text.parse::<f64>().unwrap(), "{text}");
         }

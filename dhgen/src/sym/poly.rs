@@ -260,9 +260,7 @@ impl Poly {
         if k.is_zero() {
             return Poly::zero();
         }
-        Poly {
-            terms: self.terms.iter().map(|(m, c)| (m.clone(), c * k)).collect(),
-        }
+        Poly { terms: self.terms.iter().map(|(m, c)| (m.clone(), c * k)).collect() }
     }
 
     /// `self · other`.
@@ -292,11 +290,7 @@ impl Poly {
 
     /// The atoms that occur, each once, in id order.
     pub fn atoms(&self) -> Vec<AtomId> {
-        let mut ids: Vec<AtomId> = self
-            .terms
-            .keys()
-            .flat_map(|m| m.factors().iter().map(|(a, _)| *a))
-            .collect();
+        let mut ids: Vec<AtomId> = self.terms.keys().flat_map(|m| m.factors().iter().map(|(a, _)| *a)).collect();
         ids.sort();
         ids.dedup();
         ids
@@ -382,11 +376,7 @@ impl Ctx {
         if x.is_zero() {
             return Poly::one();
         }
-        let x = if x.leads_negative() {
-            x.neg()
-        } else {
-            x.clone()
-        };
+        let x = if x.leads_negative() { x.neg() } else { x.clone() };
         Poly::atom(self.intern(Atom::Cos(x)))
     }
 
@@ -486,9 +476,7 @@ mod tests {
         let c12 = ctx.cos(&q12);
         let half_pi = Angle::pi(num::ratio(1, 2));
         let zero = Poly::zero();
-        let out = ctx
-            .subst(&c12, Var::Joint(1), &zero, Some(&half_pi))
-            .unwrap();
+        let out = ctx.subst(&c12, Var::Joint(1), &zero, Some(&half_pi)).unwrap();
         let s1 = ctx.sin(&Angle::joint(0));
         assert_eq!(out, s1.neg());
         assert!(ctx.subst(&c12, Var::Joint(1), &zero, None).is_none());

@@ -72,19 +72,9 @@ impl Ctx {
     }
 
     /// The first rewrite that pairs `k·m` with another untouched term of `p`.
-    fn find_merge(
-        &mut self,
-        p: &Poly,
-        m: &Monomial,
-        k: &Rat,
-        used: &BTreeSet<Monomial>,
-    ) -> Option<(Monomial, Poly)> {
-        let trig: Vec<(AtomId, u32)> = m
-            .factors()
-            .iter()
-            .copied()
-            .filter(|(id, _)| !matches!(self.atom(*id), Atom::Sym(_)))
-            .collect();
+    fn find_merge(&mut self, p: &Poly, m: &Monomial, k: &Rat, used: &BTreeSet<Monomial>) -> Option<(Monomial, Poly)> {
+        let trig: Vec<(AtomId, u32)> =
+            m.factors().iter().copied().filter(|(id, _)| !matches!(self.atom(*id), Atom::Sym(_))).collect();
         for (i, &(fa, ea)) in trig.iter().enumerate() {
             // Squares of one angle.
             if ea >= 2 {
@@ -93,57 +83,25 @@ impl Ctx {
                     Atom::Sin(a) => (true, a.clone()),
                     Atom::Sym(_) => unreachable!("filtered above"),
                 };
-                let other = if sin {
-                    Atom::Cos(angle.clone())
-                } else {
-                    Atom::Sin(angle.clone())
-                };
+                let other = if sin { Atom::Cos(angle.clone()) } else { Atom::Sin(angle.clone()) };
                 if let Some(ob) = self.lookup(&other) {
                     let rest = m.div_atom(fa, 2).expect("exponent checked");
                     let partner = rest.mul_atom(ob, 2);
-                    if let Some(r) = self.try_pair(
-                        p,
-                        used,
-                        &partner,
-                        k,
-                        &rest,
-                        Pair::Square { sin },
-                        &angle,
-                        &angle,
-                    ) {
+                    if let Some(r) = self.try_pair(p, used, &partner, k, &rest, Pair::Square { sin }, &angle, &angle) {
                         return Some((partner, r));
                     }
                 }
             }
             for &(fb, _) in &trig[i + 1..] {
                 let (a_atom, b_atom) = (self.atom(fa).clone(), self.atom(fb).clone());
-                let rest = m
-                    .div_atom(fa, 1)
-                    .and_then(|r| r.div_atom(fb, 1))
-                    .expect("factors of m");
+                let rest = m.div_atom(fa, 1).and_then(|r| r.div_atom(fb, 1)).expect("factors of m");
                 let (pair, a, b, pa, pb) = match (&a_atom, &b_atom) {
-                    (Atom::Cos(a), Atom::Cos(b)) => (
-                        Pair::CosCos,
-                        a,
-                        b,
-                        Atom::Sin(a.clone()),
-                        Atom::Sin(b.clone()),
-                    ),
-                    (Atom::Sin(a), Atom::Sin(b)) => (
-                        Pair::SinSin,
-                        a,
-                        b,
-                        Atom::Cos(a.clone()),
-                        Atom::Cos(b.clone()),
-                    ),
+                    (Atom::Cos(a), Atom::Cos(b)) => (Pair::CosCos, a, b, Atom::Sin(a.clone()), Atom::Sin(b.clone())),
+                    (Atom::Sin(a), Atom::Sin(b)) => (Pair::SinSin, a, b, Atom::Cos(a.clone()), Atom::Cos(b.clone())),
                     // Orient so that `a` is the sine's angle: s_a c_b.
-                    (Atom::Sin(a), Atom::Cos(b)) | (Atom::Cos(b), Atom::Sin(a)) => (
-                        Pair::SinCos,
-                        a,
-                        b,
-                        Atom::Cos(a.clone()),
-                        Atom::Sin(b.clone()),
-                    ),
+                    (Atom::Sin(a), Atom::Cos(b)) | (Atom::Cos(b), Atom::Sin(a)) => {
+                        (Pair::SinCos, a, b, Atom::Cos(a.clone()), Atom::Sin(b.clone()))
+                    }
                     _ => continue,
                 };
                 let (Some(ia), Some(ib)) = (self.lookup(&pa), self.lookup(&pb)) else {
@@ -236,15 +194,11 @@ mod tests {
     use super::*;
 
     fn joints(ctx: &mut Ctx, n: usize) -> Vec<(Poly, Poly)> {
-        (0..n)
-            .map(|i| (ctx.cos(&Angle::joint(i)), ctx.sin(&Angle::joint(i))))
-            .collect()
+        (0..n).map(|i| (ctx.cos(&Angle::joint(i)), ctx.sin(&Angle::joint(i)))).collect()
     }
 
     fn sum(ctx: &mut Ctx, idx: &[usize]) -> (Poly, Poly) {
-        let a = idx
-            .iter()
-            .fold(Angle::zero(), |acc, i| acc.add(&Angle::joint(*i)));
+        let a = idx.iter().fold(Angle::zero(), |acc, i| acc.add(&Angle::joint(*i)));
         (ctx.cos(&a), ctx.sin(&a))
     }
 
@@ -256,15 +210,11 @@ mod tests {
         let (c2, s2) = &j[1];
         let (c4, s4) = &j[3];
         // c1(c2c4 - s2s4) - s1(c2s4 + c4s2)
-        let e = c1
-            .mul(&c2.mul(c4).sub(&s2.mul(s4)))
-            .sub(&s1.mul(&c2.mul(s4).add(&c4.mul(s2))));
+        let e = c1.mul(&c2.mul(c4).sub(&s2.mul(s4))).sub(&s1.mul(&c2.mul(s4).add(&c4.mul(s2))));
         let (c124, s124) = sum(&mut ctx, &[0, 1, 3]);
         assert_eq!(ctx.simplify(&e), c124);
         // s1(c2c4 - s2s4) + c1(c2s4 + c4s2)
-        let e = s1
-            .mul(&c2.mul(c4).sub(&s2.mul(s4)))
-            .add(&c1.mul(&c2.mul(s4).add(&c4.mul(s2))));
+        let e = s1.mul(&c2.mul(c4).sub(&s2.mul(s4))).add(&c1.mul(&c2.mul(s4).add(&c4.mul(s2))));
         assert_eq!(ctx.simplify(&e), s124);
     }
 
@@ -284,10 +234,7 @@ mod tests {
         let pyth = a.mul(&s1.mul(&s1)).add(&a.mul(&c1.mul(&c1)));
         assert_eq!(ctx.simplify(&pyth), a);
         let double = c1.mul(&c1).sub(&s1.mul(&s1));
-        assert_eq!(
-            ctx.simplify(&double),
-            ctx.cos(&Angle::joint(0).scale(&num::int(2)))
-        );
+        assert_eq!(ctx.simplify(&double), ctx.cos(&Angle::joint(0).scale(&num::int(2))));
         // a2 (c1 c2 - s1 s2) + a1 c1 keeps a1 c1 and merges the rest
         let (c12, _) = sum(&mut ctx, &[0, 1]);
         let e = a.mul(&c1.mul(&c2)).sub(&a.mul(&s1.mul(&s2))).add(&c1);
@@ -301,10 +248,7 @@ mod tests {
     fn a_term_is_never_its_own_partner() {
         // s_b c_b stays: merging it with itself would give s_{2b}, twice too much.
         let mut ctx = Ctx::new();
-        let b = Angle::term(
-            super::super::angle::AngleTerm::Var(Var::Param(0)),
-            num::one(),
-        );
+        let b = Angle::term(super::super::angle::AngleTerm::Var(Var::Param(0)), num::one());
         let e = ctx.sin(&b).mul(&ctx.cos(&b));
         assert_eq!(ctx.simplify(&e), e);
     }

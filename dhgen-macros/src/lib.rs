@@ -1,4 +1,449 @@
-//! The `dh_robot!` procedural macro of dhgen.
+//! `dh_robot!`: the kinematics module of a robot, generated at compile time by the same library
+//! functions as the `dhgen` CLI and the `build.rs` builder.
 //!
-//! This crate is a placeholder until the macro lands: the macro will call the same
-//! library functions as the `dhgen` CLI and the `build.rs` builder.
+//! From a robot file (the path is relative to the crate's `CARGO_MANIFEST_DIR`):
+//!
+//! ```ignore
+//! dhgen_macros::dh_robot!("robots/rh5ah55.toml");   // expands to `pub mod rh5ah55 { ... }`
+//! let t = rh5ah55::fk(&[0.1, 0.2, -0.05, 0.3]);
+//! ```
+//!
+//! Or with the table written inline, with the robot file's keys:
+//!
+//! ```ignore
+//! dhgen_macros::dh_robot! {
+//!     name = "scara";
+//!     convention = modified;
+//!     parameters { a1 = 0.325, a2 = 0.225 }
+//!     joint revolute {}
+//!     joint revolute { a = a1 }
+//!     joint prismatic { a = a2, limits = [-0.2, 0] }
+//!     joint revolute {}
+//!     configuration home = [0, pi / 2, 0, 0];
+//! }
+//! ```
+//!
+//! Values are numbers, string literals or expressions (`pi / 2`, `-L3 + 0.1`, `2 * L`). Errors
+//! never panic: a bad robot file gives `compile_error!` with `file:line:col`, a bad inline table
+//! points at the offending tokens, every error is reported at once, and a stub module follows so
+//! that one mistake does not cascade.
+
+use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
+use quote::{format_ident, quote, quote_spanned};
+use std::ops::Range;
+use std::path::PathBuf;
+
+/// Expands to `pub mod <name> { ... }`, the generated module of a robot (see the crate docs).
+#[proc_macro]
+pub fn dh_robot(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
+    expand(input.into()).into()
+}
+
+/// The expansion, on `proc_macro2` tokens (testable outside the compiler).
+fn expand(input: TokenStream) -> TokenStream {
+    let mut tokens = input.clone().into_iter();
+    match (tokens.next(), tokens.next()) {
+        (Some(TokenTree::Literal(lit)), None) if lit.to_string().starts_with('"') => from_file(&lit),
+        _ => inline(input),
+    }
+}
+
+/// A module that compiles whatever the user calls, after an error.
+fn stub(name: &str) -> TokenStream {
+    let Some(name) = dhgen::robot::is_identifier(name).then(|| format_ident!("{}", name)) else {
+        return TokenStream::new();
+    };
+    quote! {
+        #[allow(dead_code, unused_variables, clippy::all)]
+        pub mod #name {
+            pub const DOF: usize = 0;
+            #[derive(Clone, Copy, Debug, Default, PartialEq)]
+            pub struct Params;
+            pub fn fk(q: &[f64]) -> [[f64; 4]; 4] { unreachable!("dh_robot! failed") }
+            pub fn fk_with(q: &[f64], p: &Params) -> [[f64; 4]; 4] { unreachable!("dh_robot! failed") }
+            pub fn fk_all(q: &[f64], p: &Params) -> [[[f64; 4]; 4]; 0] { unreachable!("dh_robot! failed") }
+        }
+    }
+}
+
+fn compile_error(span: Span, message: &str) -> TokenStream {
+    quote_spanned!(span=> ::core::compile_error!(#message);)
+}
+
+/// The module, from the robot's text; `locate` turns a diagnostic into a span and a message.
+fn module(
+    text: &str,
+    path: &str,
+    fallback_name: &str,
+    extra: TokenStream,
+    locate: impl Fn(&dhgen::Diagnostic, &dhgen::Diagnostics) -> (Span, String),
+) -> TokenStream {
+    let derived = dhgen::Robot::from_toml(text, path).and_then(|r| dhgen::Kinematics::derive(&r));
+    match derived {
+        Ok(kin) => {
+            let name = format_ident!("{}", kin.robot.name);
+            let items = dhgen::emit::rust::module_tokens(&kin, &dhgen::emit::rust::RustOptions::default());
+            quote! {
+                pub mod #name {
+                    #extra
+                    #items
+                }
+            }
+        }
+        Err(diags) => {
+            let mut out = TokenStream::new();
+            for d in &diags.items {
+                let (span, message) = locate(d, &diags);
+                out.extend(compile_error(span, &message));
+            }
+            out.extend(stub(fallback_name));
+            out
+        }
+    }
+}
+
+fn from_file(lit: &proc_macro2::Literal) -> TokenStream {
+    let span = lit.span();
+    let rel = match syn::parse_str::<syn::LitStr>(&lit.to_string()) {
+        Ok(s) => s.value(),
+        Err(_) => return compile_error(span, "dh_robot!: expected a string literal: the robot file's path"),
+    };
+    let root = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from).unwrap_or_default();
+    let full = root.join(&rel);
+    let stem = std::path::Path::new(&rel).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let text = match std::fs::read_to_string(&full) {
+        Ok(t) => t,
+        Err(e) => {
+            let mut out =
+                compile_error(span, &format!("dh_robot!: cannot read `{rel}` (relative to CARGO_MANIFEST_DIR): {e}"));
+            out.extend(stub(&stem));
+            return out;
+        }
+    };
+    let full_str = full.display().to_string();
+    // Cargo rebuilds the crate when the robot file changes.
+    let track = quote!(
+        const _: &[u8] = include_bytes!(#full_str);
+    );
+    module(&text, &rel, &stem, track, |d, all| {
+        let one = dhgen::Diagnostics { path: all.path.clone(), source: all.source.clone(), items: vec![d.clone()] };
+        (span, one.to_string().trim_end().trim_start_matches("error: ").to_string())
+    })
+}
+
+/// The inline form, turned into the robot file it stands for, with the tokens of each value so
+/// that errors point at them.
+struct Inline {
+    toml: String,
+    places: Vec<(Range<usize>, TokenStream)>,
+    name: String,
+}
+
+impl Inline {
+    fn place(&mut self, text: &str, tokens: TokenStream) {
+        let start = self.toml.len();
+        self.toml.push_str(text);
+        self.places.push((start..self.toml.len(), tokens));
+    }
+
+    fn raw(&mut self, text: &str) {
+        self.toml.push_str(text);
+    }
+
+    /// The span of the tokens that produced byte `at` of the TOML text.
+    fn span_of(&self, at: usize) -> Option<&TokenStream> {
+        self.places.iter().filter(|(r, _)| r.start <= at && at <= r.end).min_by_key(|(r, _)| r.len()).map(|(_, t)| t)
+    }
+}
+
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if c.is_control() => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// Splits a token stream at top-level punctuation `sep`.
+fn split(tokens: TokenStream, sep: char) -> Vec<TokenStream> {
+    let mut out = vec![TokenStream::new()];
+    for t in tokens {
+        match &t {
+            TokenTree::Punct(p) if p.as_char() == sep => out.push(TokenStream::new()),
+            _ => out.last_mut().expect("one part").extend([t]),
+        }
+    }
+    if out.last().is_some_and(|t| t.is_empty()) {
+        out.pop();
+    }
+    out
+}
+
+fn is_whole(s: &str) -> bool {
+    !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit() || b == b'_') && s.as_bytes()[0].is_ascii_digit()
+}
+
+/// Writes a value: a string literal as is, a bracketed list as an array, anything else as an
+/// expression string.
+fn value(inl: &mut Inline, tokens: TokenStream) -> Result<(), syn::Error> {
+    let items: Vec<TokenTree> = tokens.clone().into_iter().collect();
+    match items.as_slice() {
+        [] => Err(syn::Error::new(Span::call_site(), "expected a value")),
+        [TokenTree::Literal(l)] if l.to_string().starts_with('"') => {
+            let s: syn::LitStr = syn::parse2(tokens.clone())?;
+            inl.place(&toml_string(&s.value()), tokens);
+            Ok(())
+        }
+        [TokenTree::Group(g)] if g.delimiter() == Delimiter::Bracket => {
+            let start = inl.toml.len();
+            inl.raw("[");
+            for (i, part) in split(g.stream(), ',').into_iter().enumerate() {
+                if i > 0 {
+                    inl.raw(", ");
+                }
+                value(inl, part)?;
+            }
+            inl.raw("]");
+            // The whole array, for errors about it (its length); its items keep their own places.
+            inl.places.push((start..inl.toml.len(), tokens));
+            Ok(())
+        }
+        // Whole numbers stay numbers (`sigma = 1`); anything else is read as an expression.
+        [TokenTree::Literal(l)] if is_whole(&l.to_string()) => {
+            inl.place(&l.to_string().replace('_', ""), tokens);
+            Ok(())
+        }
+        _ => {
+            inl.place(&toml_string(&tokens.to_string()), tokens);
+            Ok(())
+        }
+    }
+}
+
+/// `key = value, key = value` inside braces.
+fn pairs(inl: &mut Inline, body: TokenStream) -> Result<(), syn::Error> {
+    for part in split(body, ',') {
+        let mut it = part.clone().into_iter();
+        let (Some(TokenTree::Ident(key)), Some(TokenTree::Punct(eq))) = (it.next(), it.next()) else {
+            return Err(syn::Error::new_spanned(part, "expected `key = value`"));
+        };
+        if eq.as_char() != '=' {
+            return Err(syn::Error::new(eq.span(), "expected `=`"));
+        }
+        let key_text = key.to_string();
+        inl.place(&key_text, quote!(#key));
+        inl.raw(" = ");
+        value(inl, it.collect())?;
+        inl.raw("\n");
+    }
+    Ok(())
+}
+
+fn parse_inline(input: TokenStream) -> Result<Inline, syn::Error> {
+    let mut inl = Inline { toml: String::new(), places: Vec::new(), name: String::new() };
+    let mut tables = String::new();
+    let mut configurations: Vec<(proc_macro2::Ident, TokenStream)> = Vec::new();
+    let items: Vec<TokenTree> = input.into_iter().collect();
+    let mut i = 0;
+    let expected = "expected `name = ...;`, `title = ...;`, `convention = ...;`, `parameters { ... }`, \
+                    `joint <type> { ... }` or `configuration <name> = [...];`";
+    // First the top-level `key = value;` items, then the tables (TOML needs that order).
+    let mut parameters: Option<TokenStream> = None;
+    let mut joints: Vec<(proc_macro2::Ident, TokenStream)> = Vec::new();
+    while i < items.len() {
+        let TokenTree::Ident(word) = &items[i] else {
+            return Err(syn::Error::new(items[i].span(), expected));
+        };
+        match word.to_string().as_str() {
+            "name" | "title" | "convention" => {
+                if !matches!(items.get(i + 1), Some(TokenTree::Punct(p)) if p.as_char() == '=') {
+                    return Err(syn::Error::new(word.span(), format!("expected `{word} = ...;`")));
+                }
+                let mut j = i + 2;
+                let mut v = TokenStream::new();
+                while j < items.len() && !matches!(&items[j], TokenTree::Punct(p) if p.as_char() == ';') {
+                    v.extend([items[j].clone()]);
+                    j += 1;
+                }
+                let key = word.to_string();
+                inl.place(&key, quote!(#word));
+                inl.raw(" = ");
+                if key == "convention" {
+                    if let [TokenTree::Ident(c)] = v.clone().into_iter().collect::<Vec<_>>().as_slice() {
+                        inl.place(&toml_string(&c.to_string()), v.clone());
+                    } else {
+                        value(&mut inl, v.clone())?;
+                    }
+                } else {
+                    if key == "name"
+                        && let Ok(s) = syn::parse2::<syn::LitStr>(v.clone())
+                    {
+                        inl.name = s.value();
+                    }
+                    value(&mut inl, v)?;
+                }
+                inl.raw("\n");
+                i = j + 1;
+            }
+            "parameters" => {
+                let Some(TokenTree::Group(g)) = items.get(i + 1) else {
+                    return Err(syn::Error::new(word.span(), "expected `parameters { name = value, ... }`"));
+                };
+                parameters = Some(g.stream());
+                i += 2;
+            }
+            "joint" => {
+                let (Some(TokenTree::Ident(kind)), Some(TokenTree::Group(g))) = (items.get(i + 1), items.get(i + 2))
+                else {
+                    return Err(syn::Error::new(
+                        word.span(),
+                        "expected `joint revolute { ... }` or `joint prismatic { ... }`",
+                    ));
+                };
+                joints.push((kind.clone(), g.stream()));
+                i += 3;
+            }
+            "configuration" => {
+                let (Some(TokenTree::Ident(name)), Some(TokenTree::Punct(eq)), Some(v)) =
+                    (items.get(i + 1), items.get(i + 2), items.get(i + 3))
+                else {
+                    return Err(syn::Error::new(word.span(), "expected `configuration <name> = [values];`"));
+                };
+                if eq.as_char() != '=' {
+                    return Err(syn::Error::new(eq.span(), "expected `=`"));
+                }
+                configurations.push((name.clone(), quote!(#v)));
+                i += 4;
+                if matches!(items.get(i), Some(TokenTree::Punct(p)) if p.as_char() == ';') {
+                    i += 1;
+                }
+            }
+            _ => return Err(syn::Error::new(word.span(), expected)),
+        }
+    }
+    if let Some(p) = parameters {
+        inl.raw("[parameters]\n");
+        pairs(&mut inl, p)?;
+    }
+    for (kind, body) in joints {
+        inl.raw("[[joints]]\n");
+        inl.place("type", quote!(#kind));
+        inl.raw(" = ");
+        inl.place(&toml_string(&kind.to_string()), quote!(#kind));
+        inl.raw("\n");
+        pairs(&mut inl, body)?;
+    }
+    if !configurations.is_empty() {
+        inl.raw("[configurations]\n");
+        for (name, v) in configurations {
+            inl.place(&name.to_string(), quote!(#name));
+            inl.raw(" = ");
+            value(&mut inl, v)?;
+            inl.raw("\n");
+        }
+    }
+    tables.clear();
+    Ok(inl)
+}
+
+fn inline(input: TokenStream) -> TokenStream {
+    let inl = match parse_inline(input) {
+        Ok(i) => i,
+        Err(e) => return e.to_compile_error(),
+    };
+    let text = inl.toml.clone();
+    let name = inl.name.clone();
+    let derived = dhgen::Robot::from_toml(&text, "dh_robot!").and_then(|r| dhgen::Kinematics::derive(&r));
+    match derived {
+        Ok(kin) => {
+            let ident = format_ident!("{}", kin.robot.name);
+            let items = dhgen::emit::rust::module_tokens(&kin, &dhgen::emit::rust::RustOptions::default());
+            quote!(pub mod #ident { #items })
+        }
+        Err(diags) => {
+            let mut errors: Option<syn::Error> = None;
+            for d in &diags.items {
+                let message = match &d.help {
+                    Some(h) => format!("{}\n= help: {h}", d.message),
+                    None => d.message.clone(),
+                };
+                let e = match d.span.as_ref().and_then(|s| inl.span_of(s.start)) {
+                    Some(tokens) => syn::Error::new_spanned(tokens, message),
+                    None => syn::Error::new(Span::call_site(), message),
+                };
+                match &mut errors {
+                    Some(all) => all.combine(e),
+                    None => errors = Some(e),
+                }
+            }
+            let mut out = errors.map(|e| e.to_compile_error()).unwrap_or_default();
+            out.extend(stub(&name));
+            out
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn workspace() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    }
+
+    /// The macro emits the same items as `dhgen generate` for the same robot.
+    #[test]
+    fn same_tokens_as_generate() {
+        for name in ["rh5ah55", "puma560"] {
+            let rel = format!("../robots/{name}.toml");
+            let out = expand(quote!(#rel));
+            let file: syn::File = syn::parse2(out).expect("the expansion parses");
+            let syn::Item::Mod(m) = &file.items[0] else { panic!("a module") };
+            let (_, items) = m.content.as_ref().expect("an inline module");
+            // Drop the `include_bytes!` that makes Cargo track the robot file.
+            let rest = &items[1..];
+            let from_macro = dhgen::emit::rust::format_tokens(quote!(#(#rest)*));
+            let generated = std::fs::read_to_string(workspace().join(format!("generated/src/{name}.rs"))).unwrap();
+            // Drop the `@generated` header: two comment lines and a blank line.
+            let generated = generated.split_once("\n\n").expect("a header").1;
+            assert_eq!(from_macro.trim(), generated.trim(), "{name}");
+        }
+    }
+
+    #[test]
+    fn inline_matches_the_file_form() {
+        let out = expand(quote! {
+            name = "rh5ah55";
+            title = "Mitsubishi RH-5AH55 SCARA (RRPR)";
+            convention = modified;
+            parameters { a1 = 0.325, a2 = 0.225, L3 = 0.1, h = 0.3 }
+            joint revolute {}
+            joint revolute { a = a1 }
+            joint prismatic { a = a2, limits = [-0.2, 0] }
+            joint revolute {}
+        });
+        let text = out.to_string();
+        assert!(text.contains("pub mod rh5ah55"), "{text}");
+        assert!(text.contains("fn fk_with"), "{text}");
+    }
+
+    #[test]
+    fn inline_errors_are_located_and_all_reported() {
+        let out = expand(quote! {
+            name = "bad";
+            convention = modified;
+            joint revolute { alpha = ninety }
+            joint telescopic {}
+        });
+        let text = out.to_string();
+        assert!(text.contains("undefined name `ninety`"), "{text}");
+        assert!(text.contains("unknown joint type"), "{text}");
+        assert!(text.contains("pub mod bad"), "a stub follows: {text}");
+    }
+}

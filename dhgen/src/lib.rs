@@ -31,6 +31,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod builder;
 pub mod diag;
 pub mod emit;
 pub mod kinematics;
@@ -39,12 +40,14 @@ pub mod output;
 pub mod robot;
 pub mod sym;
 
+pub use builder::Builder;
 pub use diag::{Diagnostic, Diagnostics};
 pub use kinematics::{Kinematics, Transform};
 pub use robot::Robot;
 
-/// The errors of dhgen's library functions.
-#[derive(Debug, thiserror::Error)]
+/// The errors of dhgen's library functions. `Debug` prints the rendered message too, so that
+/// `build.rs` users who `unwrap()` see the located errors.
+#[derive(thiserror::Error)]
 pub enum Error {
     /// An input (robot file, argument) is invalid; every error of it, located.
     #[error("{0}")]
@@ -58,6 +61,12 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+}
+
+impl std::fmt::Debug for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "\n{self}")
+    }
 }
 
 impl From<Diagnostics> for Error {

@@ -13,6 +13,82 @@ use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::{BTreeMap, HashMap};
 
+/// The floating-point type of generated code.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Scalar {
+    /// `f64` (the default).
+    #[default]
+    F64,
+    /// `f32`, for embedded targets.
+    F32,
+}
+
+/// What the generated module holds and how it computes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RustOptions {
+    /// `f64` or `f32`.
+    pub scalar: Scalar,
+    /// Fold the parameters to their default values: functions take only `q` and there is no
+    /// `Params` (the default keeps them symbolic, as a `Params` argument).
+    pub fold_params: bool,
+    /// Compute `sin` and `cos` through the `libm` crate, so that the module builds with `no_std`.
+    pub no_std: bool,
+    /// Also emit `*_matrix` functions returning `nalgebra::Matrix4`.
+    pub nalgebra: bool,
+    /// Emit `fk_all` (every link frame).
+    pub fk_all: bool,
+    /// Emit the functions of the fixed frames and points.
+    pub frames: bool,
+}
+
+impl Default for RustOptions {
+    fn default() -> Self {
+        Self { scalar: Scalar::F64, fold_params: false, no_std: false, nalgebra: false, fk_all: true, frames: true }
+    }
+}
+
+impl RustOptions {
+    /// The scalar type's tokens.
+    fn ty(&self) -> TokenStream {
+        match self.scalar {
+            Scalar::F64 => quote!(f64),
+            Scalar::F32 => quote!(f32),
+        }
+    }
+
+    /// A float literal of the scalar type: shortest round-trip digits, always with a `.` or an
+    /// exponent.
+    fn float(&self, x: f64) -> TokenStream {
+        let text = match self.scalar {
+            Scalar::F64 if x.fract() == 0.0 && x.abs() < 1e15 => format!("{x:.1}"),
+            Scalar::F64 => format!("{x:?}"),
+            Scalar::F32 => {
+                let y = x as f32;
+                if y.fract() == 0.0 && y.abs() < 1e7 { format!("{y:.1}") } else { format!("{y:?}") }
+            }
+        };
+        let lit = syn::LitFloat::new(&text, Span::call_site());
+        quote!(#lit)
+    }
+
+    /// `let (s, c) = x.sin_cos();` and its one-sided forms, through `libm` for `no_std`.
+    fn trig(&self, s: Option<&Ident>, c: Option<&Ident>, x: &TokenStream) -> TokenStream {
+        let f32 = self.scalar == Scalar::F32;
+        match (s, c, self.no_std) {
+            (Some(s), Some(c), false) => quote!(let (#s, #c) = #x.sin_cos();),
+            (None, Some(c), false) => quote!(let #c = #x.cos();),
+            (Some(s), None, false) => quote!(let #s = #x.sin();),
+            (Some(s), Some(c), true) if f32 => quote!(let (#s, #c) = libm::sincosf(#x);),
+            (Some(s), Some(c), true) => quote!(let (#s, #c) = libm::sincos(#x);),
+            (None, Some(c), true) if f32 => quote!(let #c = libm::cosf(#x);),
+            (None, Some(c), true) => quote!(let #c = libm::cos(#x);),
+            (Some(s), None, true) if f32 => quote!(let #s = libm::sinf(#x);),
+            (Some(s), None, true) => quote!(let #s = libm::sin(#x);),
+            (None, None, _) => TokenStream::new(),
+        }
+    }
+}
+
 /// The version written in `@generated` headers.
 const VERSION: &str = env!("CARGO_PKG_VERSION");
 
@@ -93,6 +169,7 @@ struct Body<'a> {
     stmts: Vec<TokenStream>,
     temps: usize,
     trig: &'a BTreeMap<AtomId, Ident>,
+    opts: &'a RustOptions,
 }
 
 impl Body<'_> {
@@ -127,7 +204,7 @@ impl Body<'_> {
         }
         let node = self.dag.nodes[n].clone();
         let ts = match node {
-            Node::Num(bits) => float(f64::from_bits(bits)),
+            Node::Num(bits) => self.opts.float(f64::from_bits(bits)),
             Node::Atom(id) => self.atom(id),
             Node::Neg(c) => {
                 let inner = self.tokens(c);
@@ -194,18 +271,31 @@ impl Body<'_> {
                 let q = format_ident!("q{}", i + 1);
                 quote!(#q)
             }
+            Atom::Sym(Var::Param(k)) if self.opts.fold_params => {
+                let v = self.kin.robot.params[*k].default;
+                if v < 0.0 {
+                    let f = self.opts.float(-v);
+                    quote!((-#f))
+                } else {
+                    self.opts.float(v)
+                }
+            }
             Atom::Sym(Var::Param(k)) => {
                 let p = format_ident!("{}", self.kin.robot.params[*k].name);
                 quote!(p.#p)
             }
-            Atom::Cos(a) | Atom::Sin(a) if a.is_constant() => {
-                let x = a.eval(&|_| 0.0);
+            Atom::Cos(a) | Atom::Sin(a) if a.is_constant() || (self.opts.fold_params && a.is_joint_free()) => {
+                let defaults = self.kin.robot.defaults();
+                let x = a.eval(&|v| match v {
+                    Var::Param(k) => defaults[k],
+                    Var::Joint(_) => 0.0,
+                });
                 let v = if matches!(self.kin.ctx.atom(id), Atom::Cos(_)) { x.cos() } else { x.sin() };
                 if v < 0.0 {
-                    let f = float(-v);
+                    let f = self.opts.float(-v);
                     quote!((-#f))
                 } else {
-                    float(v)
+                    self.opts.float(v)
                 }
             }
             _ => {
@@ -227,15 +317,8 @@ fn join(parts: &[TokenStream], sep: TokenStream) -> TokenStream {
     out
 }
 
-/// A float literal: shortest round-trip digits, always with a `.` or an exponent.
-fn float(x: f64) -> TokenStream {
-    let text = if x.fract() == 0.0 && x.abs() < 1e15 { format!("{x:.1}") } else { format!("{x:?}") };
-    let lit = syn::LitFloat::new(&text, Span::call_site());
-    quote!(#lit)
-}
-
 /// The tokens of an angle: `q1 + q2`, `q2 + 0.1`, `2.0 * q1 - p.beta`.
-fn angle_tokens(kin: &Kinematics, a: &Angle) -> TokenStream {
+fn angle_tokens(kin: &Kinematics, opts: &RustOptions, a: &Angle) -> TokenStream {
     let mut out = TokenStream::new();
     let mut constant = 0.0;
     let mut first = true;
@@ -244,6 +327,10 @@ fn angle_tokens(kin: &Kinematics, a: &Angle) -> TokenStream {
             AngleTerm::Var(Var::Joint(i)) => {
                 let q = format_ident!("q{}", i + 1);
                 quote!(#q)
+            }
+            AngleTerm::Var(Var::Param(p)) if opts.fold_params => {
+                constant += num::to_f64(k) * kin.robot.params[*p].default;
+                continue;
             }
             AngleTerm::Var(Var::Param(p)) => {
                 let p = format_ident!("{}", kin.robot.params[*p].name);
@@ -262,7 +349,7 @@ fn angle_tokens(kin: &Kinematics, a: &Angle) -> TokenStream {
         let term = if mag.is_one() {
             var
         } else {
-            let c = float(num::to_f64(&mag));
+            let c = opts.float(num::to_f64(&mag));
             quote!(#c * #var)
         };
         match (first, k.is_negative()) {
@@ -274,14 +361,19 @@ fn angle_tokens(kin: &Kinematics, a: &Angle) -> TokenStream {
         first = false;
     }
     if constant != 0.0 {
-        let c = float(constant.abs());
+        let c = opts.float(constant.abs());
         if constant < 0.0 { out.extend(quote!(- #c)) } else { out.extend(quote!(+ #c)) }
     }
     out
 }
 
 /// Statements that define every trigonometric atom used in `roots`, and their identifiers.
-fn trig_setup(kin: &Kinematics, dag: &Dag, roots: &[usize]) -> (Vec<TokenStream>, BTreeMap<AtomId, Ident>) {
+fn trig_setup(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    dag: &Dag,
+    roots: &[usize],
+) -> (Vec<TokenStream>, BTreeMap<AtomId, Ident>) {
     let ctx = &kin.ctx;
     // Atoms reachable from the roots.
     let mut used = vec![false; dag.nodes.len()];
@@ -302,8 +394,12 @@ fn trig_setup(kin: &Kinematics, dag: &Dag, roots: &[usize]) -> (Vec<TokenStream>
     let mut angles: BTreeMap<Angle, (Option<AtomId>, Option<AtomId>)> = BTreeMap::new();
     for id in atoms {
         match ctx.atom(id) {
-            Atom::Cos(a) if !a.is_constant() => angles.entry(a.clone()).or_default().0 = Some(id),
-            Atom::Sin(a) if !a.is_constant() => angles.entry(a.clone()).or_default().1 = Some(id),
+            Atom::Cos(a) if !(a.is_constant() || (opts.fold_params && a.is_joint_free())) => {
+                angles.entry(a.clone()).or_default().0 = Some(id)
+            }
+            Atom::Sin(a) if !(a.is_constant() || (opts.fold_params && a.is_joint_free())) => {
+                angles.entry(a.clone()).or_default().1 = Some(id)
+            }
             _ => {}
         }
     }
@@ -321,14 +417,9 @@ fn trig_setup(kin: &Kinematics, dag: &Dag, roots: &[usize]) -> (Vec<TokenStream>
                 (format_ident!("c_{}", generic), format_ident!("s_{}", generic))
             }
         };
-        let x = angle_tokens(kin, angle);
+        let x = angle_tokens(kin, opts, angle);
         let x = if angle.terms().len() == 1 && angle.terms()[0].1.is_one() { x } else { quote!((#x)) };
-        match (c, s) {
-            (Some(_), Some(_)) => stmts.push(quote!(let (#sname, #cname) = #x.sin_cos();)),
-            (Some(_), None) => stmts.push(quote!(let #cname = #x.cos();)),
-            (None, Some(_)) => stmts.push(quote!(let #sname = #x.sin();)),
-            (None, None) => {}
-        }
+        stmts.push(opts.trig(s.map(|_| &sname), c.map(|_| &cname), &x));
         if let Some(c) = c {
             names.insert(*c, cname);
         }
@@ -339,34 +430,20 @@ fn trig_setup(kin: &Kinematics, dag: &Dag, roots: &[usize]) -> (Vec<TokenStream>
     (stmts, names)
 }
 
-/// The body of a function returning the given transforms: statements and one matrix
-/// expression per transform.
-fn body(kin: &Kinematics, transforms: &[&Transform]) -> (TokenStream, Vec<TokenStream>, Vec<bool>) {
-    let groups: Vec<Vec<&crate::sym::Poly>> = transforms.iter().map(|t| t.entries().collect()).collect();
-    let (stmts, entries, used) = body_entries(kin, &groups);
-    let matrices = entries
-        .iter()
-        .map(|e| {
-            let (r0, r1, r2) = (&e[0..4], &e[4..8], &e[8..12]);
-            quote!([[#(#r0),*], [#(#r1),*], [#(#r2),*], [0.0, 0.0, 0.0, 1.0]])
-        })
-        .collect();
-    (stmts, matrices, used)
-}
-
 /// The statements and the entry expressions of a function computing these groups of entries,
 /// with one DAG for all (shared subexpressions across groups), and which joints (then whether
 /// the parameters) it reads.
 fn body_entries(
     kin: &Kinematics,
+    opts: &RustOptions,
     groups: &[Vec<&crate::sym::Poly>],
 ) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>) {
     let mut dag = Dag::default();
     let factored: Vec<Vec<Expr>> = groups.iter().map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect()).collect();
     let roots: Vec<Vec<usize>> = factored.iter().map(|g| g.iter().map(|e| dag.expr(e)).collect()).collect();
     let flat: Vec<usize> = roots.iter().flatten().copied().collect();
-    let (trig_stmts, trig) = trig_setup(kin, &dag, &flat);
-    let mut b = Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig };
+    let (trig_stmts, trig) = trig_setup(kin, opts, &dag, &flat);
+    let mut b = Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig, opts };
     b.count_uses(&flat);
     let entries: Vec<Vec<TokenStream>> = roots.iter().map(|r| r.iter().map(|&n| b.tokens(n)).collect()).collect();
     let mut vars = Vec::new();
@@ -374,43 +451,76 @@ fn body_entries(
         kin.ctx.vars_of(e, &mut vars);
     }
     let mut used: Vec<bool> = (0..kin.dof()).map(|i| vars.contains(&Var::Joint(i))).collect();
-    used.push(vars.iter().any(|v| matches!(v, Var::Param(_))));
+    used.push(!opts.fold_params && vars.iter().any(|v| matches!(v, Var::Param(_))));
     let stmts = b.stmts;
     (quote!(#(#trig_stmts)* #(#stmts)*), entries, used)
 }
 
-/// A function of `(q, p)` returning one transform.
-fn transform_fn(kin: &Kinematics, name: &Ident, doc: &str, t: &Transform) -> TokenStream {
-    let dof = kin.dof();
-    let (stmts, mats, used) = body(kin, &[t]);
-    let q = destructure(dof, &used);
-    let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
-    let m = &mats[0];
-    quote! {
-        #[doc = #doc]
-        #[allow(clippy::approx_constant)]
-        pub fn #name(q: &[f64; DOF], #p: &Params) -> [[f64; 4]; 4] {
-            #q
-            #stmts
-            #m
-        }
-    }
+/// A homogeneous matrix from its 12 upper entries.
+fn matrix_tokens(e: &[TokenStream], opts: &RustOptions) -> TokenStream {
+    let (r0, r1, r2) = (&e[0..4], &e[4..8], &e[8..12]);
+    let (z, o) = (opts.float(0.0), opts.float(1.0));
+    quote!([[#(#r0),*], [#(#r1),*], [#(#r2),*], [#z, #z, #z, #o]])
 }
 
-/// A function of `(q, p)` returning one point.
-fn point_fn(kin: &Kinematics, name: &Ident, doc: &str, v: &[crate::sym::Poly; 3]) -> TokenStream {
+/// What a function of the module returns.
+enum Output<'t> {
+    /// One homogeneous matrix.
+    Matrix(&'t Transform),
+    /// One matrix per transform.
+    Matrices(Vec<&'t Transform>),
+    /// One point.
+    Point(&'t [crate::sym::Poly; 3]),
+}
+
+/// One function of `(q[, p])`: its doc, its name, what it returns.
+fn function(kin: &Kinematics, opts: &RustOptions, name: &Ident, doc: &str, out: Output<'_>) -> TokenStream {
+    function_with(kin, opts, name, doc, TokenStream::new(), out)
+}
+
+/// [`function`] with extra attributes after the doc.
+fn function_with(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    name: &Ident,
+    doc: &str,
+    attrs: TokenStream,
+    out: Output<'_>,
+) -> TokenStream {
     let dof = kin.dof();
-    let (stmts, entries, used) = body_entries(kin, &[v.iter().collect()]);
+    let ty = opts.ty();
+    let groups: Vec<Vec<&crate::sym::Poly>> = match &out {
+        Output::Matrix(t) => vec![t.entries().collect()],
+        Output::Matrices(ts) => ts.iter().map(|t| t.entries().collect()).collect(),
+        Output::Point(v) => vec![v.iter().collect()],
+    };
+    let (stmts, entries, used) = body_entries(kin, opts, &groups);
     let q = destructure(dof, &used);
-    let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
-    let e = &entries[0];
+    let (ret, value) = match &out {
+        Output::Matrix(_) => (quote!([[#ty; 4]; 4]), matrix_tokens(&entries[0], opts)),
+        Output::Matrices(_) => {
+            let ms = entries.iter().map(|e| matrix_tokens(e, opts));
+            (quote!([[[#ty; 4]; 4]; DOF]), quote!([#(#ms),*]))
+        }
+        Output::Point(_) => {
+            let e = &entries[0];
+            (quote!([#ty; 3]), quote!([#(#e),*]))
+        }
+    };
+    let args = if opts.fold_params {
+        quote!(q: &[#ty; DOF])
+    } else {
+        let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
+        quote!(q: &[#ty; DOF], #p: &Params)
+    };
     quote! {
         #[doc = #doc]
+        #attrs
         #[allow(clippy::approx_constant)]
-        pub fn #name(q: &[f64; DOF], #p: &Params) -> [f64; 3] {
+        pub fn #name(#args) -> #ret {
             #q
             #stmts
-            [#(#e),*]
+            #value
         }
     }
 }
@@ -443,24 +553,20 @@ fn point_fn_names(robot: &crate::robot::Robot) -> Vec<(String, crate::robot::Fra
 }
 
 /// The functions of the fixed frames and points.
-fn frame_fns(kin: &Kinematics) -> TokenStream {
+fn frame_fns(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
     let mut kin = kin.clone();
     let robot = kin.robot.clone();
     let mut out = TokenStream::new();
     for (a, b, name) in frame_fn_names(&robot) {
-        let Some(t) = kin.between(&a, &b) else {
-            continue;
-        };
+        let Some(t) = kin.between(&a, &b) else { continue };
         let doc = format!(" `T({},{})`: the pose of frame {} in frame {}.", a.name(), b.name(), b.name(), a.name());
-        out.extend(transform_fn(&kin, &name, &doc, &t));
+        out.extend(function(&kin, opts, &name, &doc, Output::Matrix(&t)));
     }
     for (point, f, name) in point_fn_names(&robot) {
         let p = robot.point(&point).expect("listed from the robot").clone();
-        let Some(v) = kin.point_in(&p, &f) else {
-            continue;
-        };
+        let Some(v) = kin.point_in(&p, &f) else { continue };
         let doc = format!(" The position of point `{point}` in frame {}.", f.name());
-        out.extend(point_fn(&kin, &name, &doc, &v));
+        out.extend(function(&kin, opts, &name, &doc, Output::Point(&v)));
     }
     out
 }
@@ -491,23 +597,21 @@ fn file_name(path: &str) -> String {
     std::path::Path::new(path).file_name().map_or_else(|| path.to_string(), |f| f.to_string_lossy().into_owned())
 }
 
-/// Generates the module of one robot: formatted Rust source.
-pub fn module(kin: &Kinematics) -> String {
+/// The `Params` struct and its impls.
+fn params_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
     let robot = &kin.robot;
-    let dof = kin.dof();
+    let ty = opts.ty();
     let n_params = robot.params.len();
-    let title = &robot.title;
-    let joint_names = robot.joints.iter().map(|j| j.name.as_str());
     let fields: Vec<Ident> = robot.params.iter().map(|p| format_ident!("{}", p.name)).collect();
     let defaults: Vec<TokenStream> = robot
         .params
         .iter()
         .map(|p| {
             if p.default < 0.0 {
-                let f = float(-p.default);
+                let f = opts.float(-p.default);
                 quote!(-#f)
             } else {
-                float(p.default)
+                opts.float(p.default)
             }
         })
         .collect();
@@ -515,62 +619,29 @@ pub fn module(kin: &Kinematics) -> String {
         robot.params.iter().map(|p| format!(" `{}` (default {}).", p.name, p.default)).collect();
     let param_names = robot.params.iter().map(|p| p.name.as_str());
     let idx: Vec<proc_macro2::Literal> = (0..n_params).map(proc_macro2::Literal::usize_unsuffixed).collect();
-    let n_params_lit = proc_macro2::Literal::usize_unsuffixed(n_params);
-    let dof_lit = proc_macro2::Literal::usize_unsuffixed(dof);
+    let n_lit = proc_macro2::Literal::usize_unsuffixed(n_params);
     let v = if n_params == 0 { format_ident!("_v") } else { format_ident!("v") };
-
-    let end = &kin.clone().fk_end();
-    let (fk_stmts, fk_mats, fk_used) = body(kin, &[end]);
-    let fk_mat = &fk_mats[0];
-    let fk_q = destructure(dof, &fk_used);
-    let fk_p = if fk_used[dof] { format_ident!("p") } else { format_ident!("_p") };
-
-    let frames = frame_fns(kin);
-    let all: Vec<&Transform> = kin.frames.iter().collect();
-    let (all_stmts, all_mats, all_used) = body(kin, &all);
-    let all_q = destructure(dof, &all_used);
-    let all_p = if all_used[dof] { format_ident!("p") } else { format_ident!("_p") };
-
-    let convention = robot.convention.name();
-    let doc_module = format!(" {title}: {convention} DH convention, {dof} joints.");
-    let what = match (&robot.base, robot.frame("tool")) {
-        (None, None) => format!("`T0{dof}`: the pose of link frame {dof} in the base frame 0"),
-        (None, Some(_)) => "`T(0,tool)`: the pose of the tool (fixed to the last link) in the base frame 0".to_string(),
-        (Some(_), None) => format!("`base · T0{dof}`: the pose of link frame {dof} in the world"),
-        (Some(_), Some(_)) => format!("`base · T0{dof} · tool`: the pose of the tool in the world"),
-    };
-    let doc_fk = format!(" {what}, at the default parameters.");
-    let doc_fk_with = format!(" {what}, with the given parameters.");
-    let doc_all = format!(" `T01`, `T02`, ..., `T0{dof}`: every link frame in the base frame.");
-
-    let tokens = quote! {
-        #[doc = #doc_module]
-        pub const TITLE: &str = #title;
-        /// The number of joints.
-        pub const DOF: usize = #dof_lit;
-        /// The names of the joint variables, base to tip.
-        pub const JOINTS: [&str; DOF] = [#(#joint_names),*];
-
+    quote! {
         /// The symbolic parameters of the robot file; `Default` gives the file's values.
         #[derive(Clone, Copy, Debug, PartialEq)]
         #[allow(non_snake_case)]
         pub struct Params {
-            #(#[doc = #field_docs] pub #fields: f64,)*
+            #(#[doc = #field_docs] pub #fields: #ty,)*
         }
 
         impl Params {
             /// The robot file's values.
             pub const DEFAULT: Self = Self { #(#fields: #defaults),* };
             /// The parameter names, in the order of [`Params::to_array`].
-            pub const NAMES: [&'static str; #n_params_lit] = [#(#param_names),*];
+            pub const NAMES: [&'static str; #n_lit] = [#(#param_names),*];
 
             /// The parameters from their values, in the order of [`Params::NAMES`].
-            pub const fn from_array(#v: [f64; #n_params_lit]) -> Self {
+            pub const fn from_array(#v: [#ty; #n_lit]) -> Self {
                 Self { #(#fields: #v[#idx]),* }
             }
 
             /// The values, in the order of [`Params::NAMES`].
-            pub const fn to_array(self) -> [f64; #n_params_lit] {
+            pub const fn to_array(self) -> [#ty; #n_lit] {
                 [#(self.#fields),*]
             }
         }
@@ -580,40 +651,116 @@ pub fn module(kin: &Kinematics) -> String {
                 Self::DEFAULT
             }
         }
+    }
+}
 
-        #[doc = #doc_fk]
-        ///
-        /// Row-major homogeneous matrix; `q` holds the joint variables (radians for revolute joints).
-        #[inline]
-        pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
-            fk_with(q, &Params::DEFAULT)
-        }
-
-        #[doc = #doc_fk_with]
-        #[inline]
-        #[allow(clippy::approx_constant)]
-        pub fn fk_with(q: &[f64; DOF], #fk_p: &Params) -> [[f64; 4]; 4] {
-            #fk_q
-            #fk_stmts
-            #fk_mat
-        }
-
-        #[doc = #doc_all]
-        #[allow(clippy::approx_constant)]
-        pub fn fk_all(q: &[f64; DOF], #all_p: &Params) -> [[[f64; 4]; 4]; DOF] {
-            #all_q
-            #all_stmts
-            [#(#all_mats),*]
-        }
-        #frames
+/// The tokens of the module of one robot (its items, without the `mod` around them). The CLI,
+/// the builder and the `dh_robot!` macro all emit these.
+pub fn module_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
+    let robot = &kin.robot;
+    let dof = kin.dof();
+    let ty = opts.ty();
+    let title = &robot.title;
+    let joint_names = robot.joints.iter().map(|j| j.name.as_str());
+    let dof_lit = proc_macro2::Literal::usize_unsuffixed(dof);
+    let convention = robot.convention.name();
+    let doc_module = format!(" {title}: {convention} DH convention, {dof} joints.");
+    let what = match (&robot.base, robot.frame("tool")) {
+        (None, None) => format!("`T0{dof}`: the pose of link frame {dof} in the base frame 0"),
+        (None, Some(_)) => "`T(0,tool)`: the pose of the tool (fixed to the last link) in the base frame 0".to_string(),
+        (Some(_), None) => format!("`base · T0{dof}`: the pose of link frame {dof} in the world"),
+        (Some(_), Some(_)) => format!("`base · T0{dof} · tool`: the pose of the tool in the world"),
     };
-    let file: syn::File = syn::parse2(tokens).expect("generated tokens parse as a file");
-    let header = format!(
-        "// @generated by dhgen {VERSION} from {}: do not edit; run `dhgen generate`.\n// {}\n\n",
+    let end = kin.clone().fk_end();
+    let mut items = quote! {
+        #[doc = #doc_module]
+        pub const TITLE: &str = #title;
+        /// The number of joints.
+        pub const DOF: usize = #dof_lit;
+        /// The names of the joint variables, base to tip.
+        pub const JOINTS: [&str; DOF] = [#(#joint_names),*];
+    };
+    let all: Vec<&Transform> = kin.frames.iter().collect();
+    let doc_all = format!(" `T01`, `T02`, ..., `T0{dof}`: every link frame in the base frame.");
+    if opts.fold_params {
+        let doc = format!(" {what}, with the robot file's parameter values folded in.");
+        items.extend(function(kin, opts, &format_ident!("fk"), &doc, Output::Matrix(&end)));
+        if opts.fk_all {
+            items.extend(function(kin, opts, &format_ident!("fk_all"), &doc_all, Output::Matrices(all)));
+        }
+    } else {
+        items.extend(params_tokens(kin, opts));
+        let doc_fk = format!(" {what}, at the default parameters.");
+        items.extend(quote! {
+            #[doc = #doc_fk]
+            ///
+            /// Row-major homogeneous matrix; `q` holds the joint variables (radians for revolute joints).
+            #[inline]
+            pub fn fk(q: &[#ty; DOF]) -> [[#ty; 4]; 4] {
+                fk_with(q, &Params::DEFAULT)
+            }
+        });
+        let doc = format!(" {what}, with the given parameters.");
+        items.extend(function_with(
+            kin,
+            opts,
+            &format_ident!("fk_with"),
+            &doc,
+            quote!(#[inline]),
+            Output::Matrix(&end),
+        ));
+        if opts.fk_all {
+            items.extend(function(kin, opts, &format_ident!("fk_all"), &doc_all, Output::Matrices(all)));
+        }
+    }
+    if opts.frames {
+        items.extend(frame_fns(kin, opts));
+    }
+    if opts.nalgebra {
+        let args = if opts.fold_params { quote!(q) } else { quote!(q, &Params::DEFAULT) };
+        let call = if opts.fold_params { quote!(fk) } else { quote!(fk_with) };
+        items.extend(quote! {
+            /// [`fk`] as a `nalgebra::Matrix4`.
+            pub fn fk_matrix(q: &[#ty; DOF]) -> nalgebra::Matrix4<#ty> {
+                let m = #call(#args);
+                nalgebra::Matrix4::new(
+                    m[0][0], m[0][1], m[0][2], m[0][3],
+                    m[1][0], m[1][1], m[1][2], m[1][3],
+                    m[2][0], m[2][1], m[2][2], m[2][3],
+                    m[3][0], m[3][1], m[3][2], m[3][3],
+                )
+            }
+        });
+    }
+    items
+}
+
+/// The `@generated` header of a module file.
+pub fn header(kin: &Kinematics) -> String {
+    let robot = &kin.robot;
+    format!(
+        "// @generated by dhgen {VERSION} from {}: do not edit; run `dhgen generate`.\n// {}: {} DH convention, {} joints.\n\n",
         comment_text(&file_name(&robot.path)),
-        comment_text(doc_module.trim())
-    );
-    header + &prettyplease::unparse(&file)
+        comment_text(&robot.title),
+        robot.convention.name(),
+        kin.dof()
+    )
+}
+
+/// Generates the module of one robot with the default options: formatted Rust source.
+pub fn module(kin: &Kinematics) -> String {
+    module_with(kin, &RustOptions::default())
+}
+
+/// Generates the module of one robot: formatted Rust source with an `@generated` header.
+pub fn module_with(kin: &Kinematics, opts: &RustOptions) -> String {
+    header(kin) + &format_tokens(module_tokens(kin, opts))
+}
+
+/// Formats items with prettyplease.
+pub fn format_tokens(tokens: TokenStream) -> String {
+    let file: syn::File = syn::parse2(tokens).expect("generated tokens parse as a file");
+    prettyplease::unparse(&file)
 }
 
 /// The index of a directory of generated modules: `pub mod` for each (by `#[path]`, so it can be

@@ -112,6 +112,11 @@ impl Angle {
         self.terms.iter().all(|(t, _)| !matches!(t, AngleTerm::Var(_)))
     }
 
+    /// Whether the angle holds no joint variable (it may hold parameters).
+    pub fn is_joint_free(&self) -> bool {
+        self.terms.iter().all(|(t, _)| !matches!(t, AngleTerm::Var(Var::Joint(_))))
+    }
+
     /// Whether `v` occurs in the angle.
     pub fn contains(&self, v: Var) -> bool {
         self.terms.iter().any(|(t, _)| *t == AngleTerm::Var(v))

@@ -1,10 +1,8 @@
 //! Generating modules from `build.rs`, in the shape of `prost-build`.
 //!
 //! ```no_run
-//! // build.rs of a user crate, with dhgen as a build-dependency
-//! fn main() {
-//!     dhgen::Builder::new().robot("robots/rh5ah55.toml").compile().unwrap();
-//! }
+//! // build.rs of a user crate, with dhgen as a build-dependency, in `fn main`:
+//! dhgen::Builder::new().robot("robots/rh5ah55.toml").compile().unwrap();
 //! ```
 //! ```ignore
 //! // src/main.rs

@@ -84,6 +84,7 @@ fn module(
             let name = format_ident!("{}", kin.robot.name);
             let items = dhgen::emit::rust::module_tokens(&kin, &dhgen::emit::rust::RustOptions::default());
             quote! {
+                #[allow(dead_code)]
                 pub mod #name {
                     #extra
                     #items
@@ -364,7 +365,7 @@ fn inline(input: TokenStream) -> TokenStream {
         Ok(kin) => {
             let ident = format_ident!("{}", kin.robot.name);
             let items = dhgen::emit::rust::module_tokens(&kin, &dhgen::emit::rust::RustOptions::default());
-            quote!(pub mod #ident { #items })
+            quote!(#[allow(dead_code)] pub mod #ident { #items })
         }
         Err(diags) => {
             let mut errors: Option<syn::Error> = None;

@@ -71,9 +71,12 @@ impl RustOptions {
         quote!(#lit)
     }
 
-    /// `let (s, c) = x.sin_cos();` and its one-sided forms, through `libm` for `no_std`.
-    fn trig(&self, s: Option<&Ident>, c: Option<&Ident>, x: &TokenStream) -> TokenStream {
+    /// `let (s, c) = x.sin_cos();` and its one-sided forms, through `libm` for `no_std`; `simple`
+    /// when `x` is a single variable (no parentheses needed to call a method on it).
+    fn trig(&self, s: Option<&Ident>, c: Option<&Ident>, x: &TokenStream, simple: bool) -> TokenStream {
         let f32 = self.scalar == Scalar::F32;
+        let recv = if simple || self.no_std { x.clone() } else { quote!((#x)) };
+        let x = &recv;
         match (s, c, self.no_std) {
             (Some(s), Some(c), false) => quote!(let (#s, #c) = #x.sin_cos();),
             (None, Some(c), false) => quote!(let #c = #x.cos();),
@@ -418,8 +421,8 @@ fn trig_setup(
             }
         };
         let x = angle_tokens(kin, opts, angle);
-        let x = if angle.terms().len() == 1 && angle.terms()[0].1.is_one() { x } else { quote!((#x)) };
-        stmts.push(opts.trig(s.map(|_| &sname), c.map(|_| &cname), &x));
+        let simple = angle.terms().len() == 1 && angle.terms()[0].1.is_one();
+        stmts.push(opts.trig(s.map(|_| &sname), c.map(|_| &cname), &x, simple));
         if let Some(c) = c {
             names.insert(*c, cname);
         }

@@ -10,7 +10,40 @@
 //! 3. [`emit`] writes them: plain text ([`emit::text`]) and Rust modules ([`emit::rust`]).
 //! 4. [`numeric`] is the independent numeric oracle, a product of nalgebra DH matrices.
 //!
-//! The `dhgen` binary is a thin layer over these same functions.
+//! ## Three ways in, one code path
+//!
+//! The CLI, `build.rs` and the `dh_robot!` macro all call [`Robot::from_toml`],
+//! [`Kinematics::derive`] and [`emit::rust::module_tokens`], so they write the same module.
+//!
+//! **The CLI** regenerates committed modules (and checks them in CI with `--check`):
+//!
+//! ```text
+//! cargo run -- generate robots/*.toml --out generated/src --index generated/src/index.rs
+//! ```
+//!
+//! **`build.rs`**, with dhgen as a build-dependency ([`Builder`], shaped like `prost-build`):
+//!
+//! ```no_run
+//! dhgen::Builder::new().robot("robots/rh5ah55.toml").compile().unwrap();
+//! // and in the crate: mod rh5ah55 { include!(concat!(env!("OUT_DIR"), "/rh5ah55.rs")); }
+//! ```
+//!
+//! **The macro**, from a robot file (`dh_robot!("robots/rh5ah55.toml")`, relative to the crate's
+//! manifest) or with the table inline:
+//!
+//! ```
+//! dhgen_macros::dh_robot! {
+//!     name = "arm";
+//!     convention = standard;
+//!     parameters { l1 = 0.5, l2 = 0.25 }
+//!     joint revolute { a = l1 }
+//!     joint revolute { a = l2 }
+//! }
+//! let t = arm::fk(&[0.0, std::f64::consts::FRAC_PI_2]);
+//! assert!((t[0][3] - 0.5).abs() < 1e-15 && (t[1][3] - 0.25).abs() < 1e-15);
+//! ```
+//!
+//! ## The library
 //!
 //! ```
 //! use dhgen::{Kinematics, Robot};

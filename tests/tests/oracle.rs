@@ -272,3 +272,57 @@ fn seed_vision_stage() {
         }
     }
 }
+
+/// Extreme inputs: joint values up to 1e6 rad and lengths scaled to 1e-9 and 1e6 stay finite and
+/// within 1e-9 (relative to the arm's size) of the oracle.
+#[test]
+fn extreme_inputs_stay_accurate() {
+    for path in robot_files() {
+        let kin = derive(&path);
+        let name = kin.robot.name.clone();
+        let entry = generated::ROBOTS.iter().find(|r| r.name == name).unwrap();
+        for scale in [1e-9, 1.0, 1e6] {
+            let p: Vec<f64> = kin.robot.defaults().iter().map(|x| x * scale).collect();
+            let chain = oracle(&kin.robot, &p);
+            for k in 0..50 {
+                let q: Vec<f64> = kin
+                    .robot
+                    .joints
+                    .iter()
+                    .enumerate()
+                    .map(|(i, j)| {
+                        let x = ((k * 7 + i * 13) % 17) as f64 / 17.0 - 0.5;
+                        match j.kind {
+                            JointKind::Revolute => x * 2e6,
+                            JointKind::Prismatic => x * scale,
+                        }
+                    })
+                    .collect();
+                let got = (entry.fk)(&q, &p).unwrap();
+                let want = chain.fk_end(&q);
+                // The arm's size: its lengths (scaled) and its prismatic strokes.
+                let stroke: f64 = kin
+                    .robot
+                    .joints
+                    .iter()
+                    .zip(&q)
+                    .filter(|(j, _)| j.kind == JointKind::Prismatic)
+                    .map(|(_, x)| x.abs())
+                    .sum();
+                let size = chain.scale() - 1.0 + stroke;
+                for i in 0..4 {
+                    for j in 0..4 {
+                        assert!(got[i][j].is_finite(), "{name}: non-finite at scale {scale}");
+                        let tol = 1e-9 * if j == 3 { size } else { 1.0 };
+                        assert!(
+                            (got[i][j] - want[(i, j)]).abs() <= tol,
+                            "{name} scale {scale}: [{i}][{j}] {} vs {}",
+                            got[i][j],
+                            want[(i, j)]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

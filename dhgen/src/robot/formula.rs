@@ -284,8 +284,8 @@ impl Parser {
             Tok::Sym('(') => {
                 let inner = self.sum()?;
                 if !self.peek_sym(')') {
-                    return Err(Diagnostic::new("expected `)`", self.here())
-                        .with_help(format!("the `(` at byte {} is not closed", t.span.start)));
+                    return Err(Diagnostic::new("this `(` is not closed", t.span.clone())
+                        .with_help("add the `)` that closes it"));
                 }
                 let close = self.tokens[self.pos].span.end;
                 self.pos += 1;
@@ -336,7 +336,8 @@ mod tests {
         let e = Formula::parse("1 + ", 0).unwrap_err();
         assert!(e.message.contains("ends too early"), "{e:?}");
         let e = Formula::parse("(1 + 2", 0).unwrap_err();
-        assert!(e.message.contains("expected `)`"), "{e:?}");
+        assert!(e.message.contains("this `(` is not closed"), "{e:?}");
+        assert_eq!(e.span, Some(0..1));
         let e = Formula::parse("2 $ 3", 0).unwrap_err();
         assert_eq!(e.span, Some(2..3));
         let deep = format!("{}1{}", "(".repeat(500), ")".repeat(500));

@@ -470,7 +470,7 @@ impl<'s> Loader<'s> {
         if let (Some((_, ds)), Some((_, rs))) = (&d, &r) {
             self.errors.push(
                 Diagnostic::new(format!("{ctx}: both `d` and `r` are given; they are the same column"), rs.clone())
-                    .with_help(format!("keep one (the other is at byte {})", ds.start)),
+                    .with_help(format!("keep one (the other is on line {})", diag::line_col(self.src, ds.start).0)),
             );
         }
         let kind = match (kind, sigma) {
@@ -600,7 +600,13 @@ impl<'s> Loader<'s> {
             if !joints.is_empty() && items.len() != joints.len() {
                 self.errors.push(
                     Diagnostic::new(
-                        format!("{what} has {} values, but the robot has {} joints", items.len(), joints.len()),
+                        format!(
+                            "{what} has {} value{}, but the robot has {} joint{}",
+                            items.len(),
+                            if items.len() == 1 { "" } else { "s" },
+                            joints.len(),
+                            if joints.len() == 1 { "" } else { "s" }
+                        ),
                         value.span(),
                     )
                     .with_help("give one value per joint, base to tip"),

@@ -1,0 +1,110 @@
+//! Random robot files through the whole pipeline, generated code included: parse, derive,
+//! simplify, emit, compile the batch once with rustc, run, and compare with the numeric oracle.
+//! (The symbolic part is property-tested with shrinking in `dhgen/tests/random_tables.rs`; here
+//! the emitted Rust itself is checked, on tables nobody wrote by hand.)
+
+use dhgen::numeric::Chain;
+use dhgen::{Kinematics, Robot};
+use proptest::prelude::*;
+use proptest::strategy::ValueTree;
+use proptest::test_runner::TestRunner;
+use std::fmt::Write as _;
+use std::process::Command;
+
+/// One random robot file: 1–12 joints, both conventions, mixed types, α in {0, ±π/2, π} or an
+/// arbitrary real, symbolic and numeric lengths and offsets.
+fn robot_file(index: usize) -> impl Strategy<Value = String> {
+    let angle = prop_oneof![
+        Just("0".to_string()),
+        Just("pi/2".to_string()),
+        Just("-pi/2".to_string()),
+        Just("pi".to_string()),
+        (-3.0..3.0f64).prop_map(|x| format!("{x:.3}")),
+    ];
+    let length = prop_oneof![
+        Just("0".to_string()),
+        Just("l".to_string()),
+        Just("-h".to_string()),
+        (-1.0..1.0f64).prop_map(|x| format!("{x:.3}")),
+        Just("l + 0.05".to_string()),
+    ];
+    let joint = (any::<bool>(), length.clone(), angle.clone(), length, angle);
+    (any::<bool>(), prop::collection::vec(joint, 1..=12)).prop_map(move |(standard, joints)| {
+        let mut s = format!(
+            "name = \"r{index}\"\nconvention = \"{}\"\n[parameters]\nl = 0.3\nh = 0.2\n",
+            if standard { "standard" } else { "modified" }
+        );
+        for (prismatic, a, alpha, d, theta) in joints {
+            let kind = if prismatic { "prismatic" } else { "revolute" };
+            let _ = write!(
+                s,
+                "[[joints]]\ntype = \"{kind}\"\na = \"{a}\"\nalpha = \"{alpha}\"\nd = \"{d}\"\ntheta = \"{theta}\"\n"
+            );
+        }
+        s
+    })
+}
+
+#[test]
+fn random_robots_compile_and_match_the_oracle() {
+    let mut runner = TestRunner::deterministic();
+    let dir = std::env::temp_dir().join(format!("dhgen-random-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut main = String::from("#![allow(dead_code, clippy::all)]\n");
+    let mut cases = Vec::new();
+    let mut i = 0;
+    while cases.len() < 24 {
+        let text = robot_file(i).new_tree(&mut runner).unwrap().current();
+        i += 1;
+        let robot = Robot::from_toml(&text, "random.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+        let kin = match Kinematics::derive(&robot) {
+            Ok(k) => k,
+            // A chain too long for expanded kinematics is refused with a message: skip it.
+            Err(e) if e.to_string().contains("too long") => continue,
+            Err(e) => panic!("{e}\n{text}"),
+        };
+        let name = robot.name.clone();
+        std::fs::write(dir.join(format!("{name}.rs")), dhgen::emit::rust::module(&kin)).unwrap();
+        let q: Vec<f64> = (0..robot.dof()).map(|j| ((j * 37 + cases.len() * 11) % 23) as f64 / 7.0 - 1.6).collect();
+        let _ = writeln!(main, "mod {name} {{ include!(\"{name}.rs\"); }}");
+        cases.push((text, robot, q));
+    }
+    main.push_str("fn main() {\n");
+    for (_, robot, q) in &cases {
+        let name = &robot.name;
+        let q: Vec<String> = q.iter().map(|x| format!("{x:?}")).collect();
+        let _ = writeln!(main, "    let m = {name}::fk(&[{}]);\n    println!(\"{{:?}}\", m);", q.join(", "));
+    }
+    main.push_str("}\n");
+    std::fs::write(dir.join("main.rs"), &main).unwrap();
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let out = Command::new(rustc)
+        .args(["--edition", "2024", "-D", "warnings", "main.rs", "-o", "main"])
+        .current_dir(&dir)
+        .output()
+        .expect("rustc runs");
+    assert!(out.status.success(), "the generated modules compile:\n{}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(dir.join("main")).output().expect("the batch runs");
+    assert!(run.status.success());
+    let lines: Vec<String> = String::from_utf8(run.stdout).unwrap().lines().map(String::from).collect();
+    assert_eq!(lines.len(), cases.len());
+    for ((text, robot, q), line) in cases.iter().zip(&lines) {
+        let numbers: Vec<f64> = line
+            .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+            .filter(|t| !t.is_empty())
+            .map(|t| t.parse().unwrap())
+            .collect();
+        assert_eq!(numbers.len(), 16, "{line}");
+        let chain = Chain::new(robot, &robot.defaults()).unwrap();
+        let want = chain.fk_end(q);
+        let tol = 1e-12 * (chain.scale() + q.iter().map(|x| x.abs()).sum::<f64>());
+        for r in 0..4 {
+            for c in 0..4 {
+                let got = numbers[r * 4 + c];
+                assert!((got - want[(r, c)]).abs() <= tol, "[{r}][{c}] {got} vs {}\n{text}", want[(r, c)]);
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

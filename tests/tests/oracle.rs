@@ -258,6 +258,13 @@ fn seed_vision_stage() {
     let chain = oracle(&robot, &params);
     for cfg in &robot.configurations {
         let q: Vec<f64> = cfg.values.iter().map(|f| robot.scope().value(f, &params).unwrap()).collect();
+        let env = |v: dhgen::sym::Var| match v {
+            dhgen::sym::Var::Joint(i) => q[i],
+            dhgen::sym::Var::Param(k) => params[k],
+        };
+        let got = t0c.eval(&kin.ctx, &env);
+        let want = chain.frame(&q, &c).unwrap();
+        assert!(max_diff(&got, &want) < 1e-12, "{}: T0C {got:?} vs {want}", cfg.name);
         for f in [FrameRef::Link(0), FrameRef::Link(4)] {
             let want = chain.point(&q, "object", &f).unwrap();
             let got = kin.point_in(&object, &f).unwrap();

@@ -18,7 +18,7 @@
 //! **The CLI** regenerates committed modules (and checks them in CI with `--check`):
 //!
 //! ```text
-//! cargo run -- generate robots/*.toml --out generated/src --index generated/src/index.rs
+//! cargo run -- generate robots/*.toml --out generated/src --index generated/src/index.rs --reports generated
 //! ```
 //!
 //! **`build.rs`**, with dhgen as a build-dependency ([`Builder`], shaped like `prost-build`):

@@ -83,6 +83,20 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write the LaTeX derivation report of a robot.
+    Report {
+        /// The robot file (TOML).
+        file: PathBuf,
+        /// Where to write the report (default: standard output).
+        #[arg(short = 'o', long = "output", value_name = "OUT.tex")]
+        output: Option<PathBuf>,
+        /// Also compile it with pdflatex (needs -o).
+        #[arg(long)]
+        pdf: bool,
+        /// The language of the prose: en or fr (the seed's vocabulary: MGD, matrice de passage).
+        #[arg(long, value_name = "LANG", default_value = "en")]
+        lang: String,
+    },
     /// Write one Rust module per robot into a directory.
     Generate {
         /// The robot files (TOML).
@@ -94,6 +108,9 @@ enum Command {
         /// Also write a crate root listing the modules (e.g. generated/src/lib.rs).
         #[arg(long, value_name = "FILE")]
         index: Option<PathBuf>,
+        /// Also write the LaTeX report of each robot, `<DIR>/<name>.tex`.
+        #[arg(long, value_name = "DIR")]
+        reports: Option<PathBuf>,
         /// Write nothing; exit 1 if any file would change.
         #[arg(long)]
         check: bool,
@@ -133,7 +150,10 @@ fn main() -> ExitCode {
         Some(Command::Point { file, name, frame, q, config, params, json }) => {
             point(&file, &name, &frame, q.as_deref(), config.as_deref(), &params, json)
         }
-        Some(Command::Generate { files, out, index, check }) => generate(&files, &out, index.as_ref(), check),
+        Some(Command::Report { file, output, pdf, lang }) => report(&file, output.as_ref(), pdf, &lang),
+        Some(Command::Generate { files, out, index, reports, check }) => {
+            generate(&files, &out, index.as_ref(), reports.as_ref(), check)
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -293,7 +313,13 @@ fn fk(
     Ok(())
 }
 
-fn generate(files: &[PathBuf], out: &std::path::Path, index: Option<&PathBuf>, check: bool) -> Result<(), Failure> {
+fn generate(
+    files: &[PathBuf],
+    out: &std::path::Path,
+    index: Option<&PathBuf>,
+    reports: Option<&PathBuf>,
+    check: bool,
+) -> Result<(), Failure> {
     let mut kins = Vec::new();
     let mut errors = String::new();
     for f in files {
@@ -320,6 +346,11 @@ fn generate(files: &[PathBuf], out: &std::path::Path, index: Option<&PathBuf>, c
     if let Some(index) = index {
         let all: Vec<&Kinematics> = kins.iter().map(|(_, k)| k).collect();
         outputs.push(OutputFile::index(&all, index));
+    }
+    if let Some(dir) = reports {
+        for (_, k) in &mut kins {
+            outputs.push(OutputFile::report(k, dir)?);
+        }
     }
     if check {
         let stale: Vec<&OutputFile> = outputs.iter().filter(|o| !o.is_fresh()).collect();
@@ -398,6 +429,54 @@ fn point(
     } else {
         let shown: Vec<String> = position.iter().map(|x| text::format_number(*x)).collect();
         println!("{name} in frame {} = [{}]", target.name(), shown.join(", "));
+    }
+    Ok(())
+}
+
+fn report(file: &PathBuf, output: Option<&PathBuf>, pdf: bool, lang: &str) -> Result<(), Failure> {
+    let lang = match lang {
+        "en" => dhgen::emit::latex::Lang::En,
+        "fr" => dhgen::emit::latex::Lang::Fr,
+        other => return Err(arg_error(format!("--lang `{other}`: unknown language"), Some("use en or fr".into()))),
+    };
+    if pdf && output.is_none() {
+        return Err(arg_error("--pdf needs -o OUT.tex (the PDF is written beside it)".into(), None));
+    }
+    let mut kin = load(file)?;
+    let tex = dhgen::emit::latex::report(&mut kin, lang)?;
+    let Some(out) = output else {
+        print!("{tex}");
+        return Ok(());
+    };
+    let written = OutputFile { path: out.clone(), contents: tex }.write_if_changed()?;
+    println!("{} {}", if written { "wrote" } else { "unchanged:" }, out.display());
+    if pdf {
+        let dir = out.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+        let status = std::process::Command::new("pdflatex")
+            .args(["-interaction=nonstopmode", "-halt-on-error", "-output-directory"])
+            .arg(dir)
+            .arg(out)
+            .stdout(std::process::Stdio::null())
+            .status();
+        match status {
+            Ok(s) if s.success() => println!("wrote {}", out.with_extension("pdf").display()),
+            Ok(_) => {
+                return Err(Failure::Input(format!(
+                    "error: pdflatex failed on {}: see {}\n",
+                    out.display(),
+                    out.with_extension("log").display()
+                )));
+            }
+            Err(_) => {
+                return Err(arg_error(
+                    "--pdf: pdflatex is not on the PATH".into(),
+                    Some(format!(
+                        "install TeX Live (apt-get install texlive-latex-base texlive-latex-recommended texlive-pictures), or compile {} yourself",
+                        out.display()
+                    )),
+                ));
+            }
+        }
     }
     Ok(())
 }

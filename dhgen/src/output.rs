@@ -24,6 +24,15 @@ impl OutputFile {
         OutputFile { path: path.to_path_buf(), contents: crate::emit::rust::index(kins) }
     }
 
+    /// The LaTeX report of a robot, `DIR/<name>.tex` (in English).
+    ///
+    /// # Errors
+    /// When a configuration cannot be read exactly.
+    pub fn report(kin: &mut Kinematics, dir: &Path) -> Result<OutputFile, Error> {
+        let contents = crate::emit::latex::report(kin, crate::emit::latex::Lang::En)?;
+        Ok(OutputFile { path: dir.join(format!("{}.tex", kin.robot.name)), contents })
+    }
+
     /// Whether the file on disk already holds exactly these contents.
     pub fn is_fresh(&self) -> bool {
         std::fs::read(&self.path).is_ok_and(|old| old == self.contents.as_bytes())

@@ -104,3 +104,31 @@ fn a_module_can_be_included() {
     assert_eq!(included::fk(&q), generated::puma560::fk(&q));
     assert_eq!(included::Params::default(), included::Params::DEFAULT);
 }
+
+#[test]
+fn reports_are_fresh_and_french_is_pinned() {
+    use dhgen::emit::latex::{Lang, report};
+    for path in robot_files() {
+        let mut kin = derive(&path);
+        let file = root().join(format!("generated/{}.tex", kin.robot.name));
+        let on_disk = std::fs::read_to_string(&file).unwrap_or_default();
+        assert!(
+            on_disk == report(&mut kin, Lang::En).unwrap(),
+            "{} is stale: run `cargo run -- generate`",
+            file.display()
+        );
+    }
+    let mut kin = derive(&root().join("robots/rh5ah55.toml"));
+    let fr = report(&mut kin, Lang::Fr).unwrap();
+    assert!(fr.contains("Le MGD aux configurations") && fr.contains("matrices de passage"));
+    insta::assert_snapshot!("report_rh5ah55_fr", fr);
+}
+
+#[test]
+fn report_escapes_user_text() {
+    let text = "name = \"x\"\ntitle = \"R&D arm #1 (50% _faster_) {$}\"\nconvention = \"standard\"\n[[joints]]\ntype = \"revolute\"\na = 1\n";
+    let robot = dhgen::Robot::from_toml(text, "x.toml").unwrap();
+    let mut kin = dhgen::Kinematics::derive(&robot).unwrap();
+    let tex = dhgen::emit::latex::report(&mut kin, dhgen::emit::latex::Lang::En).unwrap();
+    assert!(tex.contains("R\\&D arm \\#1 (50\\% \\_faster\\_) \\{\\$\\}"), "{tex}");
+}

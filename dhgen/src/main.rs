@@ -20,6 +20,26 @@ struct Cli {
     command: Option<Command>,
 }
 
+/// Where to evaluate: the joint values and the parameters.
+#[derive(clap::Args)]
+struct At {
+    /// The joint values, comma-separated (numbers or expressions such as pi/2).
+    #[arg(
+        long,
+        value_name = "V1,V2,...",
+        allow_hyphen_values = true,
+        conflicts_with = "config",
+        required_unless_present = "config"
+    )]
+    q: Option<String>,
+    /// A named configuration of the robot file, instead of --q.
+    #[arg(long, value_name = "NAME")]
+    config: Option<String>,
+    /// Override a parameter's default value (repeatable).
+    #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    params: Vec<String>,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Print the DH table and every symbolic transform, simplified.
@@ -31,21 +51,8 @@ enum Command {
     Fk {
         /// The robot file (TOML).
         file: PathBuf,
-        /// The joint values, comma-separated (numbers or expressions such as pi/2).
-        #[arg(
-            long,
-            value_name = "V1,V2,...",
-            allow_hyphen_values = true,
-            conflicts_with = "config",
-            required_unless_present = "config"
-        )]
-        q: Option<String>,
-        /// A named configuration of the robot file, instead of --q.
-        #[arg(long, value_name = "NAME")]
-        config: Option<String>,
-        /// Override a parameter's default value (repeatable).
-        #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
-        params: Vec<String>,
+        #[command(flatten)]
+        at: At,
         /// The frame to evaluate: a link index (0 = base; default: the last link) or a fixed
         /// frame's name.
         #[arg(long, value_name = "FRAME")]
@@ -64,21 +71,8 @@ enum Command {
         /// The frame to express it in (a link index, or a fixed frame's name).
         #[arg(long, value_name = "FRAME")]
         frame: String,
-        /// The joint values, comma-separated.
-        #[arg(
-            long,
-            value_name = "V1,V2,...",
-            allow_hyphen_values = true,
-            conflicts_with = "config",
-            required_unless_present = "config"
-        )]
-        q: Option<String>,
-        /// A named configuration of the robot file, instead of --q.
-        #[arg(long, value_name = "NAME")]
-        config: Option<String>,
-        /// Override a parameter's default value (repeatable).
-        #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
-        params: Vec<String>,
+        #[command(flatten)]
+        at: At,
         /// Print JSON: {"point", "frame", "position"}.
         #[arg(long)]
         json: bool,
@@ -144,12 +138,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         None => main_job(),
         Some(Command::Show { file }) => show(&file),
-        Some(Command::Fk { file, q, config, params, frame, json }) => {
-            fk(&file, q.as_deref(), config.as_deref(), &params, frame.as_deref(), json)
-        }
-        Some(Command::Point { file, name, frame, q, config, params, json }) => {
-            point(&file, &name, &frame, q.as_deref(), config.as_deref(), &params, json)
-        }
+        Some(Command::Fk { file, at, frame, json }) => fk(&file, &at, frame.as_deref(), json),
+        Some(Command::Point { file, name, frame, at, json }) => point(&file, &name, &frame, &at, json),
         Some(Command::Report { file, output, pdf, lang }) => report(&file, output.as_ref(), pdf, &lang),
         Some(Command::Generate { files, out, index, reports, check }) => {
             generate(&files, &out, index.as_ref(), reports.as_ref(), check)
@@ -203,14 +193,10 @@ fn value(robot: &Robot, text: &str, params: &[f64], what: &str) -> Result<f64, F
 
 /// The parameter values (defaults, then `--param` overrides) and the joint values (`--q` or
 /// `--config`) of a command.
-fn inputs(
-    robot: &Robot,
-    q: Option<&str>,
-    config: Option<&str>,
-    overrides: &[String],
-) -> Result<(Vec<f64>, Vec<f64>), Failure> {
+fn inputs(robot: &Robot, at: &At) -> Result<(Vec<f64>, Vec<f64>), Failure> {
+    let (q, config) = (at.q.as_deref(), at.config.as_deref());
     let mut params = robot.defaults();
-    for o in overrides {
+    for o in &at.params {
         let Some((name, v)) = o.split_once('=') else {
             return Err(arg_error(format!("--param `{o}`: expected NAME=VALUE"), None));
         };
@@ -267,18 +253,11 @@ fn inputs(
     Ok((values, params))
 }
 
-fn fk(
-    file: &PathBuf,
-    q: Option<&str>,
-    config: Option<&str>,
-    overrides: &[String],
-    frame: Option<&str>,
-    json: bool,
-) -> Result<(), Failure> {
+fn fk(file: &PathBuf, at: &At, frame: Option<&str>, json: bool) -> Result<(), Failure> {
     let mut kin = load(file)?;
     let robot = kin.robot.clone();
     let robot = &robot;
-    let (values, params) = inputs(robot, q, config, overrides)?;
+    let (values, params) = inputs(robot, at)?;
     // Without --frame: what the generated `fk` computes (base · T0n · tool).
     let (target, t) = match frame {
         None => (robot.end_frame(), kin.fk_end()),
@@ -392,16 +371,7 @@ fn numeric_transform(kin: &Kinematics, t: &dhgen::Transform, q: &[f64], params: 
     t.eval(&kin.ctx, &env)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn point(
-    file: &PathBuf,
-    name: &str,
-    frame: &str,
-    q: Option<&str>,
-    config: Option<&str>,
-    overrides: &[String],
-    json: bool,
-) -> Result<(), Failure> {
+fn point(file: &PathBuf, name: &str, frame: &str, at: &At, json: bool) -> Result<(), Failure> {
     let mut kin = load(file)?;
     let robot = kin.robot.clone();
     let Some(p) = robot.point(name).cloned() else {
@@ -417,7 +387,7 @@ fn point(
     if !robot.has_frame(&target) {
         return Err(unknown_frame(&robot, frame));
     }
-    let (values, params) = inputs(&robot, q, config, overrides)?;
+    let (values, params) = inputs(&robot, at)?;
     let v = kin.point_in(&p, &target).expect("the frame was checked");
     let env = |x: dhgen::sym::Var| match x {
         dhgen::sym::Var::Joint(i) => values[i],

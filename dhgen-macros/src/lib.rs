@@ -83,8 +83,9 @@ fn module(
         Ok(kin) => {
             let name = format_ident!("{}", kin.robot.name);
             let items = dhgen::emit::rust::module_tokens(&kin, &dhgen::emit::rust::RustOptions::default());
+            // Every token carries the macro call's span, which misleads clippy's layout lints.
             quote! {
-                #[allow(dead_code)]
+                #[allow(dead_code, clippy::possible_missing_comma)]
                 pub mod #name {
                     #extra
                     #items
@@ -365,7 +366,7 @@ fn inline(input: TokenStream) -> TokenStream {
         Ok(kin) => {
             let ident = format_ident!("{}", kin.robot.name);
             let items = dhgen::emit::rust::module_tokens(&kin, &dhgen::emit::rust::RustOptions::default());
-            quote!(#[allow(dead_code)] pub mod #ident { #items })
+            quote!(#[allow(dead_code, clippy::possible_missing_comma)] pub mod #ident { #items })
         }
         Err(diags) => {
             let mut errors: Option<syn::Error> = None;

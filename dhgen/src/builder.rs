@@ -81,6 +81,12 @@ impl Builder {
         self
     }
 
+    /// Emit `jacobian` and `jacobian_end` (default: yes).
+    pub fn jacobian(&mut self, yes: bool) -> &mut Self {
+        self.options.jacobian = yes;
+        self
+    }
+
     /// Replaces every option at once.
     pub fn options(&mut self, options: RustOptions) -> &mut Self {
         self.options = options;

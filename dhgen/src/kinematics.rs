@@ -178,6 +178,61 @@ impl Kinematics {
         }
     }
 
+    /// The geometric Jacobian of the frame `fk` ends at (the tool, else the last link), in the
+    /// base frame 0: one column a joint, `[vx, vy, vz, wx, wy, wz]`, simplified. Joint `i` moves
+    /// about (or along) `z_i` through `O_i` in the modified convention, `z_{i-1}` through
+    /// `O_{i-1}` in the standard one; a revolute column is `[z × (p_e - O), z]`, a prismatic one
+    /// `[z, 0]`.
+    pub fn jacobian(&mut self) -> Vec<[Poly; 6]> {
+        let end = self.robot.end_frame();
+        let pe = self.t0(&end).expect("the end frame exists").p;
+        let n = self.dof();
+        let mut cols = Vec::with_capacity(n);
+        for i in 0..n {
+            let axis_frame = match self.robot.convention {
+                Convention::Modified => FrameRef::Link(i + 1),
+                Convention::Standard => FrameRef::Link(i),
+            };
+            let t = self.t0(&axis_frame).expect("a link frame");
+            let z = [t.r[0][2].clone(), t.r[1][2].clone(), t.r[2][2].clone()];
+            let col: [Poly; 6] = match self.robot.joints[i].kind {
+                JointKind::Revolute => {
+                    let d: [Poly; 3] = std::array::from_fn(|k| pe[k].sub(&t.p[k]));
+                    let v = [
+                        z[1].mul(&d[2]).sub(&z[2].mul(&d[1])),
+                        z[2].mul(&d[0]).sub(&z[0].mul(&d[2])),
+                        z[0].mul(&d[1]).sub(&z[1].mul(&d[0])),
+                    ];
+                    let [v0, v1, v2] = v;
+                    let [z0, z1, z2] = z;
+                    [v0, v1, v2, z0, z1, z2]
+                }
+                JointKind::Prismatic => {
+                    let [z0, z1, z2] = z;
+                    [z0, z1, z2, Poly::zero(), Poly::zero(), Poly::zero()]
+                }
+            };
+            let ctx = &mut self.ctx;
+            cols.push(col.map(|e| ctx.simplify(&e)));
+        }
+        cols
+    }
+
+    /// The Jacobian in the end frame: `[Rᵀ v, Rᵀ w]` with `R` the end frame's rotation.
+    pub fn jacobian_in_end(&mut self) -> Vec<[Poly; 6]> {
+        let end = self.robot.end_frame();
+        let r = self.t0(&end).expect("the end frame exists").r;
+        let cols = self.jacobian();
+        cols.iter()
+            .map(|c| {
+                let rot = |off: usize, k: usize| (0..3).fold(Poly::zero(), |acc, m| acc.add(&r[m][k].mul(&c[off + m])));
+                let out: [Poly; 6] = std::array::from_fn(|k| if k < 3 { rot(0, k) } else { rot(3, k - 3) });
+                let ctx = &mut self.ctx;
+                out.map(|e| ctx.simplify(&e))
+            })
+            .collect()
+    }
+
     /// `T0F` of any frame: link frames `0..=n` and fixed frames.
     pub fn t0(&self, f: &FrameRef) -> Option<Transform> {
         match f {

@@ -221,6 +221,35 @@ impl Chain {
         Some([w[0], w[1], w[2]])
     }
 
+    /// The geometric Jacobian of the end frame (`T0n · tool`, without `base`) in frame 0, from
+    /// numeric frames: row-major 6×n, rows `vx, vy, vz, wx, wy, wz`.
+    ///
+    /// # Panics
+    /// When `q` does not hold one value per joint.
+    pub fn jacobian(&self, q: &[f64]) -> Vec<[f64; 6]> {
+        let n = self.dof();
+        let end = self.frame(q, &self.end).expect("the end frame exists");
+        let pe = nalgebra::Vector3::new(end[(0, 3)], end[(1, 3)], end[(2, 3)]);
+        (0..n)
+            .map(|i| {
+                let k = match self.convention {
+                    Convention::Modified => i + 1,
+                    Convention::Standard => i,
+                };
+                let t = self.frame(q, &FrameRef::Link(k)).expect("a link frame");
+                let z = nalgebra::Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]);
+                let o = nalgebra::Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]);
+                match self.rows[i].kind {
+                    JointKind::Revolute => {
+                        let v = z.cross(&(pe - o));
+                        [v[0], v[1], v[2], z[0], z[1], z[2]]
+                    }
+                    JointKind::Prismatic => [z[0], z[1], z[2], 0.0, 0.0, 0.0],
+                }
+            })
+            .collect()
+    }
+
     /// A length scale of the arm (1 + the sum of |a| and |d|), for relative tolerances.
     pub fn scale(&self) -> f64 {
         let fixed: f64 = self.fixed.iter().map(|(_, _, m)| m[(0, 3)].abs() + m[(1, 3)].abs() + m[(2, 3)].abs()).sum();

@@ -20,6 +20,8 @@ pub type FkFn = fn(&[f64], &[f64]) -> Option<[[f64; 4]; 4]>;
 pub type FkAllFn = fn(&[f64], &[f64]) -> Option<Vec<[[f64; 4]; 4]>>;
 /// A point function over slices.
 pub type PointFn = fn(&[f64], &[f64]) -> Option<[f64; 3]>;
+/// A Jacobian over slices, row-major (6 rows, one column a joint).
+pub type JacobianFn = fn(&[f64], &[f64]) -> Option<Vec<f64>>;
 /// The entry points of one generated module, with slices for arguments.
 #[derive(Clone, Copy, Debug)]
 pub struct Robot {
@@ -39,6 +41,10 @@ pub struct Robot {
     pub transforms: &'static [(&'static str, &'static str, FkFn)],
     /// The points: `(point, frame, position in frame)`.
     pub points: &'static [(&'static str, &'static str, PointFn)],
+    /// `jacobian` (base frame).
+    pub jacobian: JacobianFn,
+    /// `jacobian_end` (end frame).
+    pub jacobian_end: JacobianFn,
 }
 /// Every generated module, by name.
 pub static ROBOTS: &[Robot] = &[
@@ -144,6 +150,20 @@ pub static ROBOTS: &[Robot] = &[
                 ),
             ),
         ],
+        jacobian: |q, p| Some(
+            panda::jacobian(
+                    q.try_into().ok()?,
+                    &panda::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
+        jacobian_end: |q, p| Some(
+            panda::jacobian_end(
+                    q.try_into().ok()?,
+                    &panda::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
     },
     Robot {
         name: "planar3r",
@@ -196,6 +216,20 @@ pub static ROBOTS: &[Robot] = &[
             ),
         ],
         points: &[],
+        jacobian: |q, p| Some(
+            planar3r::jacobian(
+                    q.try_into().ok()?,
+                    &planar3r::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
+        jacobian_end: |q, p| Some(
+            planar3r::jacobian_end(
+                    q.try_into().ok()?,
+                    &planar3r::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
     },
     Robot {
         name: "puma560",
@@ -217,6 +251,20 @@ pub static ROBOTS: &[Robot] = &[
         ),
         transforms: &[],
         points: &[],
+        jacobian: |q, p| Some(
+            puma560::jacobian(
+                    q.try_into().ok()?,
+                    &puma560::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
+        jacobian_end: |q, p| Some(
+            puma560::jacobian_end(
+                    q.try_into().ok()?,
+                    &puma560::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
     },
     Robot {
         name: "rh5ah55",
@@ -290,6 +338,20 @@ pub static ROBOTS: &[Robot] = &[
                 ),
             ),
         ],
+        jacobian: |q, p| Some(
+            rh5ah55::jacobian(
+                    q.try_into().ok()?,
+                    &rh5ah55::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
+        jacobian_end: |q, p| Some(
+            rh5ah55::jacobian_end(
+                    q.try_into().ok()?,
+                    &rh5ah55::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
     },
     Robot {
         name: "stanford",
@@ -311,6 +373,20 @@ pub static ROBOTS: &[Robot] = &[
         ),
         transforms: &[],
         points: &[],
+        jacobian: |q, p| Some(
+            stanford::jacobian(
+                    q.try_into().ok()?,
+                    &stanford::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
+        jacobian_end: |q, p| Some(
+            stanford::jacobian_end(
+                    q.try_into().ok()?,
+                    &stanford::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
     },
     Robot {
         name: "ur5",
@@ -329,5 +405,19 @@ pub static ROBOTS: &[Robot] = &[
         ),
         transforms: &[],
         points: &[],
+        jacobian: |q, p| Some(
+            ur5::jacobian(
+                    q.try_into().ok()?,
+                    &ur5::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
+        jacobian_end: |q, p| Some(
+            ur5::jacobian_end(
+                    q.try_into().ok()?,
+                    &ur5::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
     },
 ];

@@ -253,6 +253,195 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+/// The geometric Jacobian of frame 7 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
+#[allow(clippy::approx_constant)]
+pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [q1, q2, q3, q4, q5, q6, _] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let t0 = c4 - 1.0;
+    let t1 = c4 * c5 * c6 - s4 * s6;
+    let t2 = p.a4 * t0 - p.a7 * t1 + p.d5 * s4;
+    let t3 = p.a7 * c3 * s5 * c6 - s3 * t2;
+    let t4 = c3 * t2 + p.a7 * s3 * s5 * c6;
+    let t5 = p.d5 * c4;
+    let t6 = c4 * s6 + s4 * c5 * c6;
+    let t7 = p.a7 * t6;
+    let t8 = p.d3 + t5 + t7 - p.a4 * s4;
+    let t9 = c2 * t4 - s2 * t8;
+    let t10 = c2 * t8 + s2 * t4;
+    let t11 = c1 * c2 * s3 + s1 * c3;
+    let t12 = c3 * s5 + s3 * c4 * c5;
+    let t13 = c3 * c4 * c5 - s3 * s5;
+    let t14 = c2 * c3 * s4 - s2 * c4;
+    let t15 = p.d5 * (c2 * c3 * c4 + s2 * s4) + p.a7 * (c2 * c3 * t6 - s2 * t1)
+        - p.a4 * t14;
+    let t16 = t5 + t7 - p.a4 * s4;
+    let t17 = c3 * c4 * s5 + s3 * c5;
+    let t18 = c2 * t17 + s2 * s4 * s5;
+    let t19 = c3 * c5 - s3 * c4 * s5;
+    let t20 = c1 * t18 + s1 * t19;
+    let t21 = c4 * c5 * s6 + s4 * c6;
+    let t22 = c3 * t21 - s3 * s5 * s6;
+    let t23 = c4 * c6 - s4 * c5 * s6;
+    let t24 = c2 * t22 - s2 * t23;
+    let t25 = c3 * s5 * s6 + s3 * t21;
+    let t26 = c1 * t24 - s1 * t25;
+    let t27 = c1 * c3;
+    let t28 = s1 * c2 * s3;
+    let t29 = t27 - t28;
+    let t30 = c1 * t19;
+    let t31 = s1 * t18;
+    let t32 = c1 * t25 + s1 * t24;
+    let t33 = c2 * c4 + s2 * c3 * s4;
+    let t34 = c2 * s4 * s5 - s2 * t17;
+    let t35 = c2 * t23;
+    let t36 = s2 * t22;
+    [
+        [
+            -c1 * t3 + s1 * t9,
+            c1 * t10,
+            p.a4 * (c1 * c2 * s3 * t0 + s1 * c3 * t0) + p.d5 * s4 * t11
+                + p.a7 * (s4 * s6 * t11 - c6 * (c1 * c2 * t12 + s1 * t13)),
+            -c1 * t15 + s1 * s3 * t16,
+            -p.a7 * c6 * t20,
+            -p.a7 * t26,
+            0.0,
+        ],
+        [
+            -c1 * t9 - s1 * t3,
+            s1 * t10,
+            -p.a4 * (c1 * c3 * t0 - s1 * c2 * s3 * t0) - p.d5 * s4 * t29
+                - p.a7 * (s4 * s6 * t29 - c6 * (c1 * t13 - s1 * c2 * t12)),
+            -c1 * s3 * t16 - s1 * t15,
+            p.a7 * c6 * (t30 - t31),
+            -p.a7 * t32,
+            0.0,
+        ],
+        [
+            0.0,
+            t9,
+            s2 * t3,
+            -p.a4 * t33 + p.a7 * (c2 * t1 + s2 * c3 * t6)
+                - p.d5 * (c2 * s4 - s2 * c3 * c4),
+            -p.a7 * c6 * t34,
+            p.a7 * (t35 + t36),
+            0.0,
+        ],
+        [0.0, -s1, c1 * s2, t11, -c1 * t14 + s1 * s3 * s4, t20, t26],
+        [0.0, c1, s1 * s2, -t27 + t28, -c1 * s3 * s4 - s1 * t14, -t30 + t31, t32],
+        [1.0, 0.0, c2, -s2 * s3, t33, t34, -t35 - t36],
+    ]
+}
+/// The geometric Jacobian of frame 7, expressed in frame 7.
+#[allow(clippy::approx_constant)]
+pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [_, q2, q3, q4, q5, q6, q7] = *q;
+    let (s2, c2) = q2.sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let (s35, c35) = (q3 + q5).sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let (s7, c7) = q7.sin_cos();
+    let t0 = p.a4 * (c4 - 1.0);
+    let t1 = t0 + p.d5 * s4;
+    let t2 = s5 * c6 * c7 * t1;
+    let t3 = p.a7 * s6;
+    let t4 = p.d5 + t3;
+    let t5 = p.a7 * c4 * c6 - c5 * (t0 + s4 * t4);
+    let t6 = s7 * t5;
+    let t7 = p.d3 + p.d5 * c4;
+    let t8 = p.a7 * s4 * c6 + c5 * (p.d3 + c4 * t4);
+    let t9 = s5 * c6 * c7 * t7 - s7 * t8;
+    let t10 = p.d3 * c4;
+    let t11 = p.d5 + t10 + t3;
+    let t12 = p.d5 + t10;
+    let t13 = t0 + p.d3 * s4;
+    let t14 = c5 * c6 * t12 - s6 * t13;
+    let t15 = s5 * s7 * t11 + c7 * t14;
+    let t16 = c5 * c6 * c7 + s5 * s7;
+    let t17 = s5 * c6 * s7 * t1 - c7 * t5;
+    let t18 = s5 * c6 * s7 * t7 + c7 * t8;
+    let t19 = s5 * c7 * t11 - s7 * t14;
+    let t20 = c5 * c6 * s7 - s5 * c7;
+    let t21 = p.a7 * s4 + s6 * t1;
+    let t22 = p.a7 + p.d5 * s6;
+    let t23 = c4 * t22 + p.d3 * s6;
+    let t24 = c5 * (p.a7 + s6 * t12) + c6 * t13;
+    let t25 = c4 * s6 * c7 + s4 * t16;
+    let t26 = c4 * t16 - s4 * s6 * c7;
+    let t27 = c5 * s7 - s5 * c6 * c7;
+    let t28 = c4 * s6 * s7;
+    let t29 = s4 * t20;
+    let t30 = c4 * t20 - s4 * s6 * s7;
+    let t31 = c5 * c7 + s5 * c6 * s7;
+    let t32 = c4 * c6;
+    let t33 = s4 * c5 * s6;
+    let t34 = c4 * c5 * s6 + s4 * c6;
+    [
+        [
+            -c2 * (t2 + t6)
+                + s2 * (c3 * t9 + s3 * t15 + p.a4 * s4 * (c35 * s7 - s35 * c6 * c7)),
+            c3 * t15 - s3 * t9 - p.a4 * s4 * (c35 * c6 * c7 + s35 * s7),
+            -t2 - t6,
+            -p.d5 * t16 - s6 * (p.a7 * s5 * s7 + p.a4 * c7),
+            -p.a7 * c6 * s7,
+            0.0,
+            0.0,
+        ],
+        [
+            c2 * t17
+                - s2 * (c3 * t18 - s3 * t19 - p.a4 * s4 * (c35 * c7 + s35 * c6 * s7)),
+            c3 * t19 + s3 * t18 + p.a4 * s4 * (c35 * c6 * s7 - s35 * c7),
+            t17,
+            p.d5 * t20 - s6 * (p.a7 * s5 * c7 - p.a4 * s7),
+            -p.a7 * c6 * c7,
+            0.0,
+            0.0,
+        ],
+        [
+            -c2 * s5 * t21 + s2 * (c3 * s5 * t23 + s3 * t24 - p.a4 * s35 * s4 * s6),
+            c3 * t24 - s3 * s5 * t23 - p.a4 * c35 * s4 * s6,
+            -s5 * t21,
+            -c5 * t22 + p.a4 * c6,
+            0.0,
+            -p.a7,
+            0.0,
+        ],
+        [
+            c2 * t25 - s2 * (c3 * t26 + s3 * t27),
+            -c3 * t27 + s3 * t26,
+            t25,
+            t27,
+            s6 * c7,
+            s7,
+            0.0,
+        ],
+        [
+            -c2 * (t28 + t29) + s2 * (c3 * t30 - s3 * t31),
+            -c3 * t31 - s3 * t30,
+            -t28 - t29,
+            t31,
+            -s6 * s7,
+            c7,
+            0.0,
+        ],
+        [
+            -c2 * (t32 - t33) - s2 * (c3 * t34 - s3 * s5 * s6),
+            c3 * s5 * s6 + s3 * t34,
+            -t32 + t33,
+            -s5 * s6,
+            -c6,
+            0.0,
+            1.0,
+        ],
+    ]
+}
 /// `T(0,flange)`: the pose of frame flange in frame 0.
 #[allow(clippy::approx_constant)]
 pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {

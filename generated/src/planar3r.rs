@@ -104,6 +104,42 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+/// The geometric Jacobian of frame tool in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
+#[allow(clippy::approx_constant)]
+pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [q1, q2, q3] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s12, c12) = (q1 + q2).sin_cos();
+    let (s123, c123) = (q1 + q2 + q3).sin_cos();
+    let t0 = p.l3 + p.lt;
+    let t1 = p.l2 * c12;
+    let t2 = c123 * t0;
+    [
+        [-p.l1 * s1 - p.l2 * s12 - s123 * t0, -p.l2 * s12 - s123 * t0, -s123 * t0],
+        [p.l1 * c1 + t1 + t2, t1 + t2, t2],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [1.0, 1.0, 1.0],
+    ]
+}
+/// The geometric Jacobian of frame tool, expressed in frame tool.
+#[allow(clippy::approx_constant)]
+pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [_, q2, q3] = *q;
+    let (s23, c23) = (q2 + q3).sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let t0 = p.l2 * s3;
+    let t1 = p.l2 * c3;
+    [
+        [p.l1 * s23 + t0, t0, 0.0],
+        [p.l3 + p.lt + p.l1 * c23 + t1, p.l3 + p.lt + t1, p.l3 + p.lt],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [1.0, 1.0, 1.0],
+    ]
+}
 /// `T(0,tool)`: the pose of frame tool in frame 0.
 #[allow(clippy::approx_constant)]
 pub fn t0_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {

@@ -172,3 +172,81 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+/// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
+#[allow(clippy::approx_constant)]
+pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [q1, q2, q3, q4, q5, _] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s23, c23) = (q2 + q3).sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let t0 = p.a3 * c23;
+    let t1 = p.a2 * c2 + t0 - p.d4 * s23;
+    let t2 = p.d4 * c23;
+    let t3 = p.a3 * s23;
+    let t4 = p.a2 * s2 + t2 + t3;
+    let t5 = t2 + t3;
+    let t6 = c23 * c4 * s5 + s23 * c5;
+    [
+        [p.d3 * c1 - s1 * t1, -c1 * t4, -c1 * t5, 0.0, 0.0, 0.0],
+        [c1 * t1 + p.d3 * s1, -s1 * t4, -s1 * t5, 0.0, 0.0, 0.0],
+        [0.0, t1, t0 - p.d4 * s23, 0.0, 0.0, 0.0],
+        [0.0, s1, s1, -c1 * s23, c1 * c23 * s4 + s1 * c4, -c1 * t6 + s1 * s4 * s5],
+        [0.0, -c1, -c1, -s1 * s23, -c1 * c4 + s1 * c23 * s4, -c1 * s4 * s5 - s1 * t6],
+        [1.0, 0.0, 0.0, c23, s23 * s4, c23 * c5 - s23 * c4 * s5],
+    ]
+}
+/// The geometric Jacobian of frame 6, expressed in frame 6.
+#[allow(clippy::approx_constant)]
+pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [_, q2, q3, q4, q5, q6] = *q;
+    let c2 = q2.cos();
+    let (s23, c23) = (q2 + q3).sin_cos();
+    let (s3, c3) = q3.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let t0 = p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
+    let t1 = p.d3 * c23 * c4 + s4 * t0;
+    let t2 = p.d3 * s23 * s5 - c5 * t1;
+    let t3 = p.d3 * c23 * s4 - c4 * t0;
+    let t4 = p.d4 - p.a2 * s3;
+    let t5 = p.a2 * (c3 * s5 + s3 * c4 * c5) - p.d4 * c4 * c5 + p.a3 * s5;
+    let t6 = c4 * c5 * c6 - s4 * s6;
+    let t7 = c4 * c5 * s6 + s4 * c6;
+    let t8 = p.d4 * c4 * s5;
+    let t9 = p.a3 * c5;
+    let t10 = -c4 * s6 - s4 * c5 * c6;
+    let t11 = -c4 * c6 + s4 * c5 * s6;
+    let t12 = s4 * s5;
+    [
+        [
+            -c6 * t2 - s6 * t3,
+            s4 * s6 * t4 + c6 * t5,
+            -p.d4 * t6 + p.a3 * s5 * c6,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            -c6 * t3 + s6 * t2,
+            s4 * c6 * t4 - s6 * t5,
+            p.d4 * t7 - p.a3 * s5 * s6,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            -p.d3 * s23 * c5 - s5 * t1,
+            p.a2 * (c3 * c5 - s3 * c4 * s5) + t8 + t9,
+            t8 + t9,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [c23 * s5 * c6 + s23 * t6, t10, t10, s5 * c6, -s6, 0.0],
+        [-c23 * s5 * s6 - s23 * t7, t11, t11, -s5 * s6, -c6, 0.0],
+        [c23 * c5 - s23 * c4 * s5, t12, t12, c5, 0.0, 1.0],
+    ]
+}

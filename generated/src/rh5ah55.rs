@@ -109,6 +109,39 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+/// The geometric Jacobian of frame 4 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
+#[allow(clippy::approx_constant)]
+pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [q1, q2, _, _] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s12, c12) = (q1 + q2).sin_cos();
+    let t0 = p.a2 * c12;
+    [
+        [-p.a1 * s1 - p.a2 * s12, -p.a2 * s12, 0.0, 0.0],
+        [p.a1 * c1 + t0, t0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0, 1.0],
+    ]
+}
+/// The geometric Jacobian of frame 4, expressed in frame 4.
+#[allow(clippy::approx_constant)]
+pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [_, q2, _, q4] = *q;
+    let (s24, c24) = (q2 + q4).sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let t0 = p.a2 * s4;
+    let t1 = p.a2 * c4;
+    [
+        [p.a1 * s24 + t0, t0, 0.0, 0.0],
+        [p.a1 * c24 + t1, t1, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0, 1.0],
+    ]
+}
 /// `T(0,C)`: the pose of frame C in frame 0.
 #[allow(clippy::approx_constant)]
 pub fn t0_c(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {

@@ -175,3 +175,101 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+/// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
+#[allow(clippy::approx_constant)]
+pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [q1, q2, q3, q4, q5, _] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let t0 = p.d2 - p.a3;
+    let t1 = c1 * c4 * s5;
+    let t2 = c2 * s4 * s5 + s2 * c5;
+    let t3 = s1 * t2;
+    let t4 = c2 * c5 - s2 * s4 * s5;
+    let t5 = q3 * c2 + p.d6 * t4;
+    let t6 = c1 * s2;
+    let t7 = c1 * c2 * c4 - s1 * s4;
+    let t8 = c2 * s4 * c5 - s2 * s5;
+    let t9 = c1 * t2 + s1 * c4 * s5;
+    let t10 = s1 * s2;
+    let t11 = c1 * s4 + s1 * c2 * c4;
+    [
+        [
+            -q3 * s1 * s2 - c1 * t0 + p.d6 * (t1 - t3),
+            c1 * t5,
+            t6,
+            p.d6 * s5 * t7,
+            p.d6 * (c1 * t8 + s1 * c4 * c5),
+            0.0,
+        ],
+        [
+            q3 * c1 * s2 + p.d6 * t9 - s1 * t0,
+            s1 * t5,
+            t10,
+            p.d6 * s5 * t11,
+            -p.d6 * (c1 * c4 * c5 - s1 * t8),
+            0.0,
+        ],
+        [
+            0.0,
+            -q3 * s2 - p.d6 * t2,
+            c2,
+            -p.d6 * s2 * c4 * s5,
+            -p.d6 * (c2 * s5 + s2 * s4 * c5),
+            0.0,
+        ],
+        [0.0, -s1, 0.0, t6, t7, t9],
+        [0.0, c1, 0.0, t10, t11, -t1 + t3],
+        [1.0, 0.0, 0.0, c2, -s2 * c4, t4],
+    ]
+}
+/// The geometric Jacobian of frame 6, expressed in frame 6.
+#[allow(clippy::approx_constant)]
+pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [_, q2, q3, q4, q5, q6] = *q;
+    let (s2, c2) = q2.sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let t0 = p.d2 - p.a3;
+    let t1 = c4 * t0 - p.d6 * s5;
+    let t2 = q3 + p.d6 * c5;
+    let t3 = c4 * (p.d6 + q3 * c5) - s5 * t0;
+    let t4 = c4 * s6 + s4 * c5 * c6;
+    let t5 = c4 * c5 * s6 + s4 * c6;
+    let t6 = c4 * c6 - s4 * c5 * s6;
+    let t7 = c4 * c5 * c6;
+    let t8 = s4 * s6;
+    let t9 = s5 * s6;
+    [
+        [
+            -c2 * (s4 * c5 * c6 * t0 + s6 * t1) + s2 * (s4 * s6 * t2 - c6 * t3),
+            q3 * t4 + p.d6 * t5,
+            -s5 * c6,
+            p.d6 * s5 * s6,
+            p.d6 * c6,
+            0.0,
+        ],
+        [
+            c2 * (s4 * c5 * s6 * t0 - c6 * t1) + s2 * (s4 * c6 * t2 + s6 * t3),
+            q3 * t6 + p.d6 * (t7 - t8),
+            t9,
+            p.d6 * s5 * c6,
+            -p.d6 * s6,
+            0.0,
+        ],
+        [
+            -c2 * s4 * s5 * t0 - s2 * (q3 * c4 * s5 + c5 * t0),
+            q3 * s4 * s5,
+            c5,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [-c2 * s5 * c6 - s2 * t4, -t7 + t8, 0.0, -s5 * c6, s6, 0.0],
+        [c2 * s5 * s6 - s2 * t6, t5, 0.0, t9, c6, 0.0],
+        [c2 * c5 - s2 * s4 * s5, -c4 * s5, 0.0, c5, 0.0, 1.0],
+    ]
+}

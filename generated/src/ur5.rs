@@ -184,3 +184,94 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+/// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
+#[allow(clippy::approx_constant)]
+pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [q1, q2, q3, q4, q5, _] = *q;
+    let (s1, c1) = q1.sin_cos();
+    let (s2, c2) = q2.sin_cos();
+    let (s23, c23) = (q2 + q3).sin_cos();
+    let (s234, c234) = (q2 + q3 + q4).sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let t0 = p.d4 + p.d6 * c5;
+    let t1 = p.a3 * c23;
+    let t2 = p.d5 * s234;
+    let t3 = p.a2 * c2 + t1 - p.d6 * c234 * s5 + t2;
+    let t4 = p.a3 * s23;
+    let t5 = p.d5 * c234;
+    let t6 = p.d6 * s234 * s5;
+    let t7 = p.a2 * s2 + t4 - t5 - t6;
+    let t8 = t4 - t5 - t6;
+    let t9 = t5 + t6;
+    [
+        [
+            c1 * t0 - s1 * t3,
+            -c1 * t7,
+            -c1 * t8,
+            c1 * t9,
+            -p.d6 * (c1 * c234 * c5 + s1 * s5),
+            0.0,
+        ],
+        [
+            c1 * t3 + s1 * t0,
+            -s1 * t7,
+            -s1 * t8,
+            s1 * t9,
+            p.d6 * (c1 * s5 - s1 * c234 * c5),
+            0.0,
+        ],
+        [
+            0.0,
+            t3,
+            t1 - p.d6 * c234 * s5 + t2,
+            -p.d6 * c234 * s5 + t2,
+            -p.d6 * s234 * c5,
+            0.0,
+        ],
+        [0.0, s1, s1, s1, c1 * s234, -c1 * c234 * s5 + s1 * c5],
+        [0.0, -c1, -c1, -c1, s1 * s234, -c1 * c5 - s1 * c234 * s5],
+        [1.0, 0.0, 0.0, 0.0, -c234, -s234 * s5],
+    ]
+}
+/// The geometric Jacobian of frame 6, expressed in frame 6.
+#[allow(clippy::approx_constant)]
+pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    let [_, q2, q3, q4, q5, q6] = *q;
+    let c2 = q2.cos();
+    let c23 = (q2 + q3).cos();
+    let (s234, c234) = (q2 + q3 + q4).sin_cos();
+    let (s34, c34) = (q3 + q4).sin_cos();
+    let (s4, c4) = q4.sin_cos();
+    let (s5, c5) = q5.sin_cos();
+    let (s6, c6) = q6.sin_cos();
+    let t0 = p.d4 + p.d6 * c5;
+    let t1 = p.a2 * c2 + p.a3 * c23 + p.d5 * s234;
+    let t2 = c234 * (p.d6 + p.d4 * c5) - s5 * t1;
+    let t3 = p.a3 * s4;
+    let t4 = p.d5 + p.a2 * s34 + t3;
+    let t5 = p.a2 * c34 + p.a3 * c4 - p.d6 * s5;
+    let t6 = p.d5 * c5 * c6;
+    let t7 = s5 * c6;
+    [
+        [
+            -s234 * s6 * t0 + c6 * t2,
+            c5 * c6 * t4 + s6 * t5,
+            p.a3 * (c4 * s6 + s4 * c5 * c6) + t6 - p.d6 * s5 * s6,
+            t6 - p.d6 * s5 * s6,
+            -p.d6 * c6,
+            0.0,
+        ],
+        [
+            -s234 * c6 * t0 - s6 * t2,
+            -c5 * s6 * t4 + c6 * t5,
+            p.a3 * (c4 * c6 - s4 * c5 * s6) - p.d5 * c5 * s6 - p.d6 * s5 * c6,
+            -p.d5 * c5 * s6 - p.d6 * s5 * c6,
+            p.d6 * s6,
+            0.0,
+        ],
+        [-p.d4 * c234 * s5 - c5 * t1, -s5 * t4, -s5 * (p.d5 + t3), -p.d5 * s5, 0.0, 0.0],
+        [c234 * s6 + s234 * c5 * c6, t7, t7, t7, -s6, 0.0],
+        [c234 * c6 - s234 * c5 * s6, -s5 * s6, -s5 * s6, -s5 * s6, -c6, 0.0],
+        [-s234 * s5, c5, c5, c5, 0.0, 1.0],
+    ]
+}

@@ -333,3 +333,68 @@ fn extreme_inputs_stay_accurate() {
         }
     }
 }
+
+/// The generated Jacobians against the numeric geometric Jacobian and against finite differences
+/// of the end frame (`dp/dq` for the linear part, `(dR/dq) Rᵀ` for the angular part).
+#[test]
+fn jacobians_match_the_oracle_and_finite_differences() {
+    for path in robot_files() {
+        let kin = derive(&path);
+        let name = kin.robot.name.clone();
+        let n = kin.dof();
+        let entry = generated::ROBOTS.iter().find(|r| r.name == name).unwrap();
+        let mut runner = TestRunner::new(Config { cases: 200, failure_persistence: None, ..Config::default() });
+        runner
+            .run(&inputs(&kin), |(q, p)| {
+                let chain = oracle(&kin.robot, &p);
+                let tol = tolerance(&kin, &q, &p);
+                let got = (entry.jacobian)(&q, &p).expect("lengths match");
+                let want = chain.jacobian(&q);
+                for (col, w) in want.iter().enumerate() {
+                    for row in 0..6 {
+                        let g = got[row * n + col];
+                        prop_assert!((g - w[row]).abs() <= tol, "J[{row}][{col}] {g} vs {}", w[row]);
+                    }
+                }
+                // Finite differences of T0,end (without base): central, step 1e-6.
+                let base_free = |q: &[f64]| {
+                    let end = kin.robot.end_frame();
+                    chain.frame(q, &end).unwrap()
+                };
+                let t = base_free(&q);
+                let h = 1e-6;
+                // Central differences are exact to O(h²): far below this, far above rounding.
+                let fd_tol = 1e-6 * chain.scale();
+                for col in 0..n {
+                    let (mut qp, mut qm) = (q.clone(), q.clone());
+                    qp[col] += h;
+                    qm[col] -= h;
+                    let d = (base_free(&qp) - base_free(&qm)) / (2.0 * h);
+                    let w = d.fixed_view::<3, 3>(0, 0) * t.fixed_view::<3, 3>(0, 0).transpose();
+                    let fd = [d[(0, 3)], d[(1, 3)], d[(2, 3)], w[(2, 1)], w[(0, 2)], w[(1, 0)]];
+                    for row in 0..6 {
+                        let g = got[row * n + col];
+                        prop_assert!(
+                            (g - fd[row]).abs() <= fd_tol,
+                            "J[{row}][{col}] {g} vs finite difference {}",
+                            fd[row]
+                        );
+                    }
+                }
+                // In the end frame: [Rᵀ v, Rᵀ w].
+                let ge = (entry.jacobian_end)(&q, &p).expect("lengths match");
+                let r = t.fixed_view::<3, 3>(0, 0);
+                for col in 0..n {
+                    let v = nalgebra::Vector3::new(got[col], got[n + col], got[2 * n + col]);
+                    let w = nalgebra::Vector3::new(got[3 * n + col], got[4 * n + col], got[5 * n + col]);
+                    let (ve, we) = (r.transpose() * v, r.transpose() * w);
+                    for k in 0..3 {
+                        prop_assert!((ge[k * n + col] - ve[k]).abs() <= tol);
+                        prop_assert!((ge[(k + 3) * n + col] - we[k]).abs() <= tol);
+                    }
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}

@@ -39,11 +39,21 @@ pub struct RustOptions {
     pub fk_all: bool,
     /// Emit the functions of the fixed frames and points.
     pub frames: bool,
+    /// Emit `jacobian` and `jacobian_end` (the geometric Jacobian in the base and end frames).
+    pub jacobian: bool,
 }
 
 impl Default for RustOptions {
     fn default() -> Self {
-        Self { scalar: Scalar::F64, fold_params: false, no_std: false, nalgebra: false, fk_all: true, frames: true }
+        Self {
+            scalar: Scalar::F64,
+            fold_params: false,
+            no_std: false,
+            nalgebra: false,
+            fk_all: true,
+            frames: true,
+            jacobian: true,
+        }
     }
 }
 
@@ -474,6 +484,8 @@ enum Output<'t> {
     Matrices(Vec<&'t Transform>),
     /// One point.
     Point(&'t [crate::sym::Poly; 3]),
+    /// A 6×n matrix given by its columns, returned row-major.
+    Jacobian(&'t [[crate::sym::Poly; 6]]),
 }
 
 /// One function of `(q[, p])`: its doc, its name, what it returns.
@@ -496,6 +508,7 @@ fn function_with(
         Output::Matrix(t) => vec![t.entries().collect()],
         Output::Matrices(ts) => ts.iter().map(|t| t.entries().collect()).collect(),
         Output::Point(v) => vec![v.iter().collect()],
+        Output::Jacobian(cols) => vec![(0..6).flat_map(|r| cols.iter().map(move |c| &c[r])).collect()],
     };
     let (stmts, entries, used) = body_entries(kin, opts, &groups);
     let q = destructure(dof, &used);
@@ -508,6 +521,10 @@ fn function_with(
         Output::Point(_) => {
             let e = &entries[0];
             (quote!([#ty; 3]), quote!([#(#e),*]))
+        }
+        Output::Jacobian(_) => {
+            let rows = entries[0].chunks(dof).map(|r| quote!([#(#r),*]));
+            (quote!([[#ty; DOF]; 6]), quote!([#(#rows),*]))
         }
     };
     let args = if opts.fold_params {
@@ -716,6 +733,17 @@ pub fn module_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
             items.extend(function(kin, opts, &format_ident!("fk_all"), &doc_all, Output::Matrices(all)));
         }
     }
+    if opts.jacobian {
+        let mut k = kin.clone();
+        let (j0, je) = (k.jacobian(), k.jacobian_in_end());
+        let end = robot.end_frame().name();
+        let doc0 = format!(
+            " The geometric Jacobian of frame {end} in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint."
+        );
+        let doce = format!(" The geometric Jacobian of frame {end}, expressed in frame {end}.");
+        items.extend(function(&k, opts, &format_ident!("jacobian"), &doc0, Output::Jacobian(&j0)));
+        items.extend(function(&k, opts, &format_ident!("jacobian_end"), &doce, Output::Jacobian(&je)));
+    }
     if opts.frames {
         items.extend(frame_fns(kin, opts));
     }
@@ -807,6 +835,8 @@ pub fn index(kins: &[&Kinematics]) -> String {
         pub type FkAllFn = fn(&[f64], &[f64]) -> Option<Vec<[[f64; 4]; 4]>>;
         /// A point function over slices.
         pub type PointFn = fn(&[f64], &[f64]) -> Option<[f64; 3]>;
+        /// A Jacobian over slices, row-major (6 rows, one column a joint).
+        pub type JacobianFn = fn(&[f64], &[f64]) -> Option<Vec<f64>>;
 
         /// The entry points of one generated module, with slices for arguments.
         #[derive(Clone, Copy, Debug)]
@@ -827,6 +857,10 @@ pub fn index(kins: &[&Kinematics]) -> String {
             pub transforms: &'static [(&'static str, &'static str, FkFn)],
             /// The points: `(point, frame, position in frame)`.
             pub points: &'static [(&'static str, &'static str, PointFn)],
+            /// `jacobian` (base frame).
+            pub jacobian: JacobianFn,
+            /// `jacobian_end` (end frame).
+            pub jacobian_end: JacobianFn,
         }
 
         /// Every generated module, by name.
@@ -840,6 +874,8 @@ pub fn index(kins: &[&Kinematics]) -> String {
                 fk_all: |q, p| Some(#mods::fk_all(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).to_vec()),
                 transforms: #transforms,
                 points: #points,
+                jacobian: |q, p| Some(#mods::jacobian(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).concat()),
+                jacobian_end: |q, p| Some(#mods::jacobian_end(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).concat()),
             },)*
         ];
     };

@@ -249,7 +249,6 @@ fn pairs(inl: &mut Inline, body: TokenStream) -> Result<(), syn::Error> {
 
 fn parse_inline(input: TokenStream) -> Result<Inline, syn::Error> {
     let mut inl = Inline { toml: String::new(), places: Vec::new(), name: String::new() };
-    let mut tables = String::new();
     let mut configurations: Vec<(proc_macro2::Ident, TokenStream)> = Vec::new();
     let items: Vec<TokenTree> = input.into_iter().collect();
     let mut i = 0;
@@ -350,7 +349,6 @@ fn parse_inline(input: TokenStream) -> Result<Inline, syn::Error> {
             inl.raw("\n");
         }
     }
-    tables.clear();
     Ok(inl)
 }
 

@@ -736,7 +736,6 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     if !robot.frames.is_empty() || !robot.points.is_empty() {
         let _ = writeln!(frames, "\\section{{{}}}", w.frames);
         for f in &robot.frames {
-            let me = FrameRef::Named(f.name.clone());
             let nf = kin.fixed.iter().find(|x| x.name == f.name).expect("derived").clone();
             let _ = writeln!(
                 frames,
@@ -749,7 +748,6 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
             if f.parent != FrameRef::Link(0) {
                 frames.push_str(&transform(&robot, &kin.ctx, &pair("0", &f.name), &nf.t0));
             }
-            let _ = me;
         }
         for p in &robot.points {
             for f in &p.express_in {

@@ -241,7 +241,7 @@ pub fn elementary_text(c: Convention) -> String {
 
 /// `T04`, or `T(0,12)` when an index has two digits.
 pub fn frame_pair(a: usize, b: usize) -> String {
-    if a < 10 && b < 10 { format!("T{a}{b}") } else { format!("T({a},{b})") }
+    pair_name(&FrameRef::Link(a), &FrameRef::Link(b))
 }
 
 /// The main job: the seed's sections 1, 2 and 5 for any robot, derived.
@@ -330,7 +330,7 @@ fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::dia
         for f in &robot.frames {
             let me = FrameRef::Named(f.name.clone());
             let t = kin.between(&FrameRef::Link(0), &me).expect("a frame of the robot");
-            let exact = substitute(kin, &t, &c.values)?;
+            let exact = kin.substitute(&t, &c.values)?;
             let _ = writeln!(out, "  {} =", pair_name(&FrameRef::Link(0), &me));
             out.push_str(&transform_text(&robot, &kin.ctx, &exact, "    "));
         }
@@ -338,7 +338,7 @@ fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::dia
             for f in &p.express_in {
                 let v = kin.point_in(p, f).expect("a frame of the robot");
                 let as_t = Transform { r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())), p: v };
-                let exact = substitute(kin, &as_t, &c.values)?;
+                let exact = kin.substitute(&as_t, &c.values)?;
                 let cells: Vec<String> = exact.p.iter().map(|e| poly_text(&robot, &kin.ctx, e)).collect();
                 let nums: Vec<String> = as_t.p.iter().map(|e| format_number(kin.ctx.eval(e, &env))).collect();
                 let _ = writeln!(
@@ -353,15 +353,6 @@ fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::dia
         }
     }
     Ok(())
-}
-
-/// `t` at exact joint values, simplified.
-fn substitute(
-    kin: &mut Kinematics,
-    t: &Transform,
-    values: &[crate::robot::Formula],
-) -> Result<Transform, crate::diag::Diagnostics> {
-    kin.substitute(t, values)
 }
 
 /// Writes a 3-vector, one entry a line.

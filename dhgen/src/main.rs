@@ -184,6 +184,16 @@ fn arg_error(msg: String, help: Option<String>) -> Failure {
     Failure::Input(s)
 }
 
+/// An unknown name given to an option: the message, and a hint (the nearest name, or the list).
+fn unknown(option: &str, what: &str, name: &str, known: &[&str], when_none: String) -> Failure {
+    let help = match dhgen::diag::suggest(name, known.iter().copied()) {
+        Some(s) => format!("did you mean `{s}`?"),
+        None if known.is_empty() => when_none,
+        None => format!("the {what}s are: {}", known.join(", ")),
+    };
+    arg_error(format!("{option}: unknown {what} `{name}`"), Some(help))
+}
+
 /// Reads a command-line value: a number or an expression in the robot's parameters.
 fn value(robot: &Robot, text: &str, params: &[f64], what: &str) -> Result<f64, Failure> {
     let f =
@@ -203,12 +213,7 @@ fn inputs(robot: &Robot, at: &At) -> Result<(Vec<f64>, Vec<f64>), Failure> {
         let name = name.trim();
         let Some(k) = robot.param_index(name) else {
             let known: Vec<&str> = robot.params.iter().map(|p| p.name.as_str()).collect();
-            let help = match dhgen::diag::suggest(name, known.iter().copied()) {
-                Some(s) => format!("did you mean `{s}`?"),
-                None if known.is_empty() => format!("{} has no parameters", robot.name),
-                None => format!("the parameters are: {}", known.join(", ")),
-            };
-            return Err(arg_error(format!("--param: unknown parameter `{name}`"), Some(help)));
+            return Err(unknown("--param", "parameter", name, &known, format!("{} has no parameters", robot.name)));
         };
         params[k] = value(robot, v, &[], &format!("--param {name}"))?;
     }
@@ -233,12 +238,8 @@ fn inputs(robot: &Robot, at: &At) -> Result<(Vec<f64>, Vec<f64>), Failure> {
         (None, Some(name)) => {
             let Some(c) = robot.configuration(name) else {
                 let known: Vec<&str> = robot.configurations.iter().map(|c| c.name.as_str()).collect();
-                let help = match dhgen::diag::suggest(name, known.iter().copied()) {
-                    Some(s) => format!("did you mean `{s}`?"),
-                    None if known.is_empty() => format!("{} defines no configurations", robot.name),
-                    None => format!("the configurations are: {}", known.join(", ")),
-                };
-                return Err(arg_error(format!("--config: unknown configuration `{name}`"), Some(help)));
+                let none = format!("{} defines no configurations", robot.name);
+                return Err(unknown("--config", "configuration", name, &known, none));
             };
             let scope = robot.scope();
             c.values.iter().map(|f| scope.value(f, &params)).collect::<Result<_, _>>().map_err(|d| {
@@ -376,12 +377,7 @@ fn point(file: &PathBuf, name: &str, frame: &str, at: &At, json: bool) -> Result
     let robot = kin.robot.clone();
     let Some(p) = robot.point(name).cloned() else {
         let names: Vec<&str> = robot.points.iter().map(|p| p.name.as_str()).collect();
-        let help = match dhgen::diag::suggest(name, names.iter().copied()) {
-            Some(s) => format!("did you mean `{s}`?"),
-            None if names.is_empty() => format!("{} defines no points", robot.name),
-            None => format!("the points are: {}", names.join(", ")),
-        };
-        return Err(arg_error(format!("--point: unknown point `{name}`"), Some(help)));
+        return Err(unknown("--point", "point", name, &names, format!("{} defines no points", robot.name)));
     };
     let target = FrameRef::parse(frame);
     if !robot.has_frame(&target) {

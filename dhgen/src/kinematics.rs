@@ -118,11 +118,7 @@ impl Kinematics {
     pub fn derive(robot: &Robot) -> Result<Kinematics, Diagnostics> {
         let mut ctx = Ctx::new();
         let scope = robot.scope();
-        let fail = |d: crate::diag::Diagnostic| Diagnostics {
-            path: robot.path.clone(),
-            source: robot.source.clone(),
-            items: vec![d],
-        };
+        let fail = |d| robot.error(d);
         let mut links = Vec::with_capacity(robot.dof());
         for (i, j) in robot.joints.iter().enumerate() {
             let a = scope.poly(&j.a, &mut ctx).map_err(fail)?;
@@ -312,11 +308,7 @@ impl Kinematics {
     /// # Errors
     /// When a value cannot be read exactly, or `values` does not have one value per joint.
     pub fn at(&mut self, frame: usize, values: &[Formula]) -> Result<Transform, Diagnostics> {
-        let fail = |d: crate::diag::Diagnostic| Diagnostics {
-            path: self.robot.path.clone(),
-            source: self.robot.source.clone(),
-            items: vec![d],
-        };
+        let fail = |d| self.robot.error(d);
         if values.len() != self.dof() || frame == 0 || frame > self.dof() {
             return Err(fail(crate::diag::Diagnostic::unlocated(format!(
                 "expected {} joint values and a frame from 1 to {}",
@@ -333,11 +325,7 @@ impl Kinematics {
     /// # Errors
     /// When a value cannot be read exactly, or `values` does not have one value per joint.
     pub fn substitute(&mut self, t: &Transform, values: &[Formula]) -> Result<Transform, Diagnostics> {
-        let fail = |d: crate::diag::Diagnostic| Diagnostics {
-            path: self.robot.path.clone(),
-            source: self.robot.source.clone(),
-            items: vec![d],
-        };
+        let fail = |d| self.robot.error(d);
         if values.len() != self.dof() {
             return Err(fail(crate::diag::Diagnostic::unlocated(format!("expected {} joint values", self.dof()))));
         }

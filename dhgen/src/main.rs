@@ -242,12 +242,7 @@ fn inputs(robot: &Robot, at: &At) -> Result<(Vec<f64>, Vec<f64>), Failure> {
                 return Err(unknown("--config", "configuration", name, &known, none));
             };
             let scope = robot.scope();
-            c.values.iter().map(|f| scope.value(f, &params)).collect::<Result<_, _>>().map_err(|d| {
-                Failure::Input(
-                    dhgen::Diagnostics { path: robot.path.clone(), source: robot.source.clone(), items: vec![d] }
-                        .to_string(),
-                )
-            })?
+            c.values.iter().map(|f| scope.value(f, &params)).collect::<Result<_, _>>().map_err(|d| robot.error(d))?
         }
         (None, None) => return Err(arg_error("give --q or --config".into(), None)),
     };

@@ -79,7 +79,7 @@ impl Chain {
     /// # Errors
     /// When `params` does not hold one value per parameter, or a cell is not finite.
     pub fn new(robot: &Robot, params: &[f64]) -> Result<Chain, Diagnostics> {
-        let fail = |d| Diagnostics { path: robot.path.clone(), source: robot.source.clone(), items: vec![d] };
+        let fail = |d| robot.error(d);
         if params.len() != robot.params.len() {
             return Err(fail(crate::diag::Diagnostic::unlocated(format!(
                 "expected {} parameter values, found {}",

@@ -253,6 +253,11 @@ impl Robot {
         (0..=self.dof()).map(|i| i.to_string()).chain(self.frames.iter().map(|f| f.name.clone())).collect()
     }
 
+    /// `d`, as an error of this robot's file (rendered with its path and source line).
+    pub fn error(&self, d: crate::diag::Diagnostic) -> crate::diag::Diagnostics {
+        crate::diag::Diagnostics { path: self.path.clone(), source: self.source.clone(), items: vec![d] }
+    }
+
     /// The scope in which the robot's expressions are read.
     pub fn scope(&self) -> Scope<'_> {
         Scope::new(&self.params, &self.joints)

@@ -295,10 +295,7 @@ impl Kinematics {
         if frame == 0 {
             return Some(Transform::identity().eval(&self.ctx, &|_| 0.0));
         }
-        let env = |v: Var| match v {
-            Var::Joint(i) => q[i],
-            Var::Param(k) => params[k],
-        };
+        let env = crate::sym::values(&q, &params);
         Some(self.frames[frame - 1].eval(&self.ctx, &env))
     }
 

@@ -360,10 +360,7 @@ fn unknown_frame(robot: &Robot, f: &str) -> Failure {
 
 /// A symbolic transform evaluated at these joint and parameter values.
 fn numeric_transform(kin: &Kinematics, t: &dhgen::Transform, q: &[f64], params: &[f64]) -> [[f64; 4]; 4] {
-    let env = |v: dhgen::sym::Var| match v {
-        dhgen::sym::Var::Joint(i) => q[i],
-        dhgen::sym::Var::Param(k) => params[k],
-    };
+    let env = dhgen::sym::values(&q, &params);
     t.eval(&kin.ctx, &env)
 }
 
@@ -380,10 +377,7 @@ fn point(file: &PathBuf, name: &str, frame: &str, at: &At, json: bool) -> Result
     }
     let (values, params) = inputs(&robot, at)?;
     let v = kin.point_in(&p, &target).expect("the frame was checked");
-    let env = |x: dhgen::sym::Var| match x {
-        dhgen::sym::Var::Joint(i) => values[i],
-        dhgen::sym::Var::Param(k) => params[k],
-    };
+    let env = dhgen::sym::values(&values, &params);
     let position: Vec<f64> = v.iter().map(|e| kin.ctx.eval(e, &env)).collect();
     if json {
         println!("{}", serde_json::json!({"point": name, "frame": target.name(), "position": position}));

@@ -537,10 +537,7 @@ fn table(kin: &mut Kinematics, w: &Words) -> String {
 fn picture(kin: &mut Kinematics, q: &[f64], w: &Words, config: &str) -> String {
     let robot = kin.robot.clone();
     let params = robot.defaults();
-    let env = |v: Var| match v {
-        Var::Joint(i) => q[i],
-        Var::Param(k) => params[k],
-    };
+    let env = crate::sym::values(&q, &params);
     let mut frames: Vec<(String, [[f64; 4]; 4])> = vec![("0".into(), Transform::identity().eval(&kin.ctx, &env))];
     for (i, t) in kin.frames.iter().enumerate() {
         frames.push(((i + 1).to_string(), t.eval(&kin.ctx, &env)));
@@ -759,10 +756,7 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
         }
         for c in &robot.configurations {
             let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
-            let env = |v: Var| match v {
-                Var::Joint(i) => q[i],
-                Var::Param(k) => params[k],
-            };
+            let env = crate::sym::values(&q, &params);
             let mut cells = Vec::new();
             for p in &robot.points {
                 for f in &p.express_in {

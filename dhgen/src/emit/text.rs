@@ -322,10 +322,7 @@ fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::dia
     let scope = robot.scope();
     for c in &robot.configurations {
         let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
-        let env = |v: crate::sym::Var| match v {
-            crate::sym::Var::Joint(i) => q[i],
-            crate::sym::Var::Param(k) => params[k],
-        };
+        let env = crate::sym::values(&q, &params);
         let _ = writeln!(out, "\nAt {}:", c.name);
         for f in &robot.frames {
             let me = FrameRef::Named(f.name.clone());

@@ -14,6 +14,15 @@ pub enum Var {
     Param(usize),
 }
 
+/// The values of the variables, for evaluation: `q[i]` for joint `i`, `params[k]` for
+/// parameter `k`.
+pub fn values<'a>(q: &'a [f64], params: &'a [f64]) -> impl Fn(Var) -> f64 + 'a {
+    move |v| match v {
+        Var::Joint(i) => q[i],
+        Var::Param(k) => params[k],
+    }
+}
+
 /// What an angle is a combination of. The order puts joints first, so that the sign of an angle
 /// is fixed by its first joint (`c(q2 - q1)` is written `c(q1 - q2)`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

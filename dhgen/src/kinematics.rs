@@ -295,7 +295,7 @@ impl Kinematics {
         if frame == 0 {
             return Some(Transform::identity().eval(&self.ctx, &|_| 0.0));
         }
-        let env = crate::sym::values(&q, &params);
+        let env = crate::sym::values(q, params);
         Some(self.frames[frame - 1].eval(&self.ctx, &env))
     }
 

@@ -360,7 +360,7 @@ fn unknown_frame(robot: &Robot, f: &str) -> Failure {
 
 /// A symbolic transform evaluated at these joint and parameter values.
 fn numeric_transform(kin: &Kinematics, t: &dhgen::Transform, q: &[f64], params: &[f64]) -> [[f64; 4]; 4] {
-    let env = dhgen::sym::values(&q, &params);
+    let env = dhgen::sym::values(q, params);
     t.eval(&kin.ctx, &env)
 }
 

@@ -537,7 +537,7 @@ fn table(kin: &mut Kinematics, w: &Words) -> String {
 fn picture(kin: &mut Kinematics, q: &[f64], w: &Words, config: &str) -> String {
     let robot = kin.robot.clone();
     let params = robot.defaults();
-    let env = crate::sym::values(&q, &params);
+    let env = crate::sym::values(q, &params);
     let mut frames: Vec<(String, [[f64; 4]; 4])> = vec![("0".into(), Transform::identity().eval(&kin.ctx, &env))];
     for (i, t) in kin.frames.iter().enumerate() {
         frames.push(((i + 1).to_string(), t.eval(&kin.ctx, &env)));

@@ -176,57 +176,101 @@ impl Kinematics {
 
     /// The geometric Jacobian of the frame `fk` ends at (the tool, else the last link), in the
     /// base frame 0: one column a joint, `[vx, vy, vz, wx, wy, wz]`, simplified. Joint `i` moves
-    /// about (or along) `z_i` through `O_i` in the modified convention, `z_{i-1}` through
-    /// `O_{i-1}` in the standard one; a revolute column is `[z × (p_e - O), z]`, a prismatic one
-    /// `[z, 0]`.
+    /// about (or along) `z_i` in the modified convention, `z_{i-1}` in the standard one. The
+    /// linear part is `∂p_e/∂q_i`, differentiated exactly (linear in the size of `p_e`, where the
+    /// cross product `z × (p_e - O)` of two expanded vectors is quadratic); the angular part is
+    /// the axis `z`, read off the simplified frames (zero for a prismatic joint).
     pub fn jacobian(&mut self) -> Vec<[Poly; 6]> {
         let end = self.robot.end_frame();
         let pe = self.t0(&end).expect("the end frame exists").p;
-        let n = self.dof();
-        let mut cols = Vec::with_capacity(n);
-        for i in 0..n {
-            let axis_frame = match self.robot.convention {
-                Convention::Modified => FrameRef::Link(i + 1),
-                Convention::Standard => FrameRef::Link(i),
-            };
-            let t = self.t0(&axis_frame).expect("a link frame");
-            let z = [t.r[0][2].clone(), t.r[1][2].clone(), t.r[2][2].clone()];
-            let col: [Poly; 6] = match self.robot.joints[i].kind {
-                JointKind::Revolute => {
-                    let d: [Poly; 3] = std::array::from_fn(|k| pe[k].sub(&t.p[k]));
-                    let v = [
-                        z[1].mul(&d[2]).sub(&z[2].mul(&d[1])),
-                        z[2].mul(&d[0]).sub(&z[0].mul(&d[2])),
-                        z[0].mul(&d[1]).sub(&z[1].mul(&d[0])),
-                    ];
-                    let [v0, v1, v2] = v;
-                    let [z0, z1, z2] = z;
-                    [v0, v1, v2, z0, z1, z2]
+        let link = self.from_link(&end).0;
+        (0..self.dof())
+            .map(|i| {
+                if i >= link {
+                    // A joint past the link the end frame is fixed to does not move it.
+                    return std::array::from_fn(|_| Poly::zero());
                 }
-                JointKind::Prismatic => {
-                    let [z0, z1, z2] = z;
-                    [z0, z1, z2, Poly::zero(), Poly::zero(), Poly::zero()]
-                }
-            };
-            let ctx = &mut self.ctx;
-            cols.push(col.map(|e| ctx.simplify(&e)));
-        }
-        cols
-    }
-
-    /// The Jacobian in the end frame: `[Rᵀ v, Rᵀ w]` with `R` the end frame's rotation.
-    pub fn jacobian_in_end(&mut self) -> Vec<[Poly; 6]> {
-        let end = self.robot.end_frame();
-        let r = self.t0(&end).expect("the end frame exists").r;
-        let cols = self.jacobian();
-        cols.iter()
-            .map(|c| {
-                let rot = |off: usize, k: usize| (0..3).fold(Poly::zero(), |acc, m| acc.add(&r[m][k].mul(&c[off + m])));
-                let out: [Poly; 6] = std::array::from_fn(|k| if k < 3 { rot(0, k) } else { rot(3, k - 3) });
+                let t = self.t0(&self.axis_frame(i)).expect("a link frame");
                 let ctx = &mut self.ctx;
-                out.map(|e| ctx.simplify(&e))
+                let v = pe.clone().map(|e| {
+                    let d = ctx.diff(&e, Var::Joint(i));
+                    ctx.simplify(&d)
+                });
+                let w = match self.robot.joints[i].kind {
+                    JointKind::Revolute => [t.r[0][2].clone(), t.r[1][2].clone(), t.r[2][2].clone()],
+                    JointKind::Prismatic => [Poly::zero(), Poly::zero(), Poly::zero()],
+                };
+                let [v0, v1, v2] = v;
+                let [w0, w1, w2] = w;
+                [v0, v1, v2, w0, w1, w2]
             })
             .collect()
+    }
+
+    /// The Jacobian in the end frame `e`: the columns of [`Kinematics::jacobian`] expressed in `e`.
+    /// Each is read off `T(a,e)`, the end frame seen from the joint's axis frame `a` (accumulated
+    /// backwards from the end, so no product involves `T0e`): in `a` the joint turns `p = p(a,e)`
+    /// about `z`, giving `z × p = (-p_y, p_x, 0)`, and `Rᵀ` takes it into `e`.
+    pub fn jacobian_in_end(&mut self) -> Vec<[Poly; 6]> {
+        let end = self.robot.end_frame();
+        let (link, tail) = self.from_link(&end);
+        let n = self.dof();
+        // to_end[k] = T(k, e) for k = 0..=link, built backwards from T(link, e).
+        let mut to_end = vec![self.simplify(&tail)];
+        for k in (0..link).rev() {
+            let next = self.links[k].mul(to_end.last().expect("non-empty"));
+            to_end.push(self.simplify(&next));
+        }
+        to_end.reverse();
+        (0..n)
+            .map(|i| {
+                if i >= link {
+                    // A joint past the link the end frame is fixed to does not move it.
+                    return std::array::from_fn(|_| Poly::zero());
+                }
+                let a = match self.axis_frame(i) {
+                    FrameRef::Link(a) => a,
+                    FrameRef::Named(_) => unreachable!("axis frames are link frames"),
+                };
+                let t = &to_end[a];
+                let r = &t.r;
+                let ctx = &mut self.ctx;
+                let row = |k: usize| r[2][k].clone();
+                let col: [Poly; 6] = match self.robot.joints[i].kind {
+                    JointKind::Revolute => std::array::from_fn(|k| {
+                        if k < 3 {
+                            let v = r[1][k].mul(&t.p[0]).sub(&r[0][k].mul(&t.p[1]));
+                            ctx.simplify(&v)
+                        } else {
+                            row(k - 3)
+                        }
+                    }),
+                    JointKind::Prismatic => std::array::from_fn(|k| if k < 3 { row(k) } else { Poly::zero() }),
+                };
+                col
+            })
+            .collect()
+    }
+
+    /// The frame whose `z` axis joint `i` (0-based) moves about or along.
+    fn axis_frame(&self, i: usize) -> FrameRef {
+        match self.robot.convention {
+            Convention::Modified => FrameRef::Link(i + 1),
+            Convention::Standard => FrameRef::Link(i),
+        }
+    }
+
+    /// The link a frame is fixed to and its constant pose in that link's frame (`T(k,F)`).
+    pub fn from_link(&self, f: &FrameRef) -> (usize, Transform) {
+        match f {
+            FrameRef::Link(k) => (*k, Transform::identity()),
+            FrameRef::Named(name) => {
+                let nf = self.fixed.iter().find(|x| &x.name == name).expect("a known frame");
+                let parent = &self.robot.frames.iter().find(|x| &x.name == name).expect("a known frame").parent;
+                let (link, up) = self.from_link(parent);
+                (link, up.mul(&nf.local))
+            }
+        }
     }
 
     /// `T0F` of any frame: link frames `0..=n` and fixed frames.

@@ -413,6 +413,50 @@ impl Ctx {
             .sum()
     }
 
+    /// The partial derivative `∂p/∂v`, exact: `∂cos(A) = -k sin(A)` and `∂sin(A) = k cos(A)`
+    /// with `k` the coefficient of `v` in `A`, and `∂v = 1` for a plain symbol. Linear in the
+    /// size of `p`, where a product rule over expanded factors would not be.
+    pub fn diff(&mut self, p: &Poly, v: Var) -> Poly {
+        let mut memo: HashMap<AtomId, Poly> = HashMap::new();
+        let mut out = Poly::zero();
+        for (m, k) in p.terms() {
+            for (idx, (id, e)) in m.factors().iter().enumerate() {
+                let d = match memo.get(id) {
+                    Some(d) => d.clone(),
+                    None => {
+                        let d = match self.atom(*id).clone() {
+                            Atom::Sym(w) if w == v => Poly::one(),
+                            Atom::Sym(_) => Poly::zero(),
+                            Atom::Cos(a) => {
+                                let c = a.coeff(super::angle::AngleTerm::Var(v));
+                                self.sin(&a).scale(&-c)
+                            }
+                            Atom::Sin(a) => {
+                                let c = a.coeff(super::angle::AngleTerm::Var(v));
+                                self.cos(&a).scale(&c)
+                            }
+                        };
+                        memo.insert(*id, d.clone());
+                        d
+                    }
+                };
+                if d.is_zero() {
+                    continue;
+                }
+                // k · e · id^(e-1) · (the other factors) · d
+                let mut rest: Vec<(AtomId, u32)> = m.factors().to_vec();
+                if *e == 1 {
+                    rest.remove(idx);
+                } else {
+                    rest[idx].1 -= 1;
+                }
+                let coef = k * num::int(i64::from(*e));
+                out = out.add(&d.mul_term(&Monomial(rest), &coef));
+            }
+        }
+        out
+    }
+
     /// Replaces the variable `v` in `p`: plain symbols by `value`, and `v` inside angles by
     /// `angle` (which must then be given). Returns `None` if `v` occurs in an angle and no
     /// angle value is given.
@@ -467,6 +511,32 @@ mod tests {
         let c = ctx.cos(&q);
         assert_eq!(ctx.cos(&q.neg()), c);
         assert_eq!(ctx.sin(&q.neg()), s.neg());
+    }
+
+    #[test]
+    fn derivatives_of_trig_atoms() {
+        let mut ctx = Ctx::new();
+        let q12 = Angle::joint(0).add(&Angle::joint(1).scale(&num::int(2)));
+        let c = ctx.cos(&q12);
+        let p = c.mul(&ctx.sin(&Angle::joint(0)));
+        let env = |v: Var| match v {
+            Var::Joint(0) => 0.3,
+            Var::Joint(_) => -1.1,
+            Var::Param(_) => 0.0,
+        };
+        for j in 0..2 {
+            let d = ctx.diff(&p, Var::Joint(j));
+            let h = 1e-6;
+            let at = |dq: f64| {
+                let env2 = |v: Var| if v == Var::Joint(j) { env(v) + dq } else { env(v) };
+                ctx.eval(&p, &env2)
+            };
+            let fd = (at(h) - at(-h)) / (2.0 * h);
+            assert!((ctx.eval(&d, &env) - fd).abs() < 1e-8, "joint {j}");
+        }
+        let r = ctx.var(Var::Joint(2));
+        let r2 = r.mul(&r);
+        assert_eq!(ctx.diff(&r2, Var::Joint(2)), r.scale(&num::int(2)));
     }
 
     #[test]

@@ -67,6 +67,7 @@
 pub mod builder;
 pub mod diag;
 pub mod emit;
+pub mod ik;
 pub mod kinematics;
 pub mod numeric;
 pub mod output;

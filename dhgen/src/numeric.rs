@@ -222,32 +222,64 @@ impl Chain {
     }
 
     /// The geometric Jacobian of the end frame (`T0n · tool`, without `base`) in frame 0, from
-    /// numeric frames: row-major 6×n, rows `vx, vy, vz, wx, wy, wz`.
+    /// numeric frames: one `[vx, vy, vz, wx, wy, wz]` a joint.
     ///
     /// # Panics
     /// When `q` does not hold one value per joint.
     pub fn jacobian(&self, q: &[f64]) -> Vec<[f64; 6]> {
+        self.jacobian_of(q, &self.end).expect("the end frame exists")
+    }
+
+    /// The pose of frame 0 in the world (`[base]`), when the file gives one.
+    pub fn base(&self) -> Option<Matrix4<f64>> {
+        self.base
+    }
+
+    /// The link a frame is fixed to, or `None` for an unknown frame.
+    pub fn link_of(&self, f: &FrameRef) -> Option<usize> {
+        let mut f = f.clone();
+        for _ in 0..=self.fixed.len() {
+            match f {
+                FrameRef::Link(k) => return (k <= self.dof()).then_some(k),
+                FrameRef::Named(n) => f = self.fixed.iter().find(|(name, _, _)| *name == n)?.1.clone(),
+            }
+        }
+        None
+    }
+
+    /// The geometric Jacobian of any frame in frame 0 (zero columns for the joints past the link
+    /// it is fixed to), or `None` for an unknown frame.
+    ///
+    /// # Panics
+    /// When `q` does not hold one value per joint.
+    pub fn jacobian_of(&self, q: &[f64], f: &FrameRef) -> Option<Vec<[f64; 6]>> {
         let n = self.dof();
-        let end = self.frame(q, &self.end).expect("the end frame exists");
+        let link = self.link_of(f)?;
+        let end = self.frame(q, f)?;
         let pe = nalgebra::Vector3::new(end[(0, 3)], end[(1, 3)], end[(2, 3)]);
-        (0..n)
-            .map(|i| {
-                let k = match self.convention {
-                    Convention::Modified => i + 1,
-                    Convention::Standard => i,
-                };
-                let t = self.frame(q, &FrameRef::Link(k)).expect("a link frame");
-                let z = nalgebra::Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]);
-                let o = nalgebra::Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]);
-                match self.rows[i].kind {
-                    JointKind::Revolute => {
-                        let v = z.cross(&(pe - o));
-                        [v[0], v[1], v[2], z[0], z[1], z[2]]
+        Some(
+            (0..n)
+                .map(|i| {
+                    if i >= link {
+                        return [0.0; 6];
                     }
-                    JointKind::Prismatic => [z[0], z[1], z[2], 0.0, 0.0, 0.0],
-                }
-            })
-            .collect()
+                    let k = match self.convention {
+                        Convention::Modified => i + 1,
+                        Convention::Standard => i,
+                    };
+                    let t = self.frame(q, &FrameRef::Link(k)).expect("a link frame");
+                    let z = nalgebra::Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]);
+                    let o = nalgebra::Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]);
+                    match self.rows[i].kind {
+                        JointKind::Revolute => {
+                            let v = z.cross(&(pe - o));
+                            [v[0], v[1], v[2], z[0], z[1], z[2]]
+                        }
+                        JointKind::Prismatic => [z[0], z[1], z[2], 0.0, 0.0, 0.0],
+                    }
+                })
+                .collect(),
+        )
     }
 
     /// A length scale of the arm (1 + the sum of |a| and |d|), for relative tolerances.

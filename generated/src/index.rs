@@ -22,6 +22,9 @@ pub type FkAllFn = fn(&[f64], &[f64]) -> Option<Vec<[[f64; 4]; 4]>>;
 pub type PointFn = fn(&[f64], &[f64]) -> Option<[f64; 3]>;
 /// A Jacobian over slices, row-major (6 rows, one column a joint).
 pub type JacobianFn = fn(&[f64], &[f64]) -> Option<Vec<f64>>;
+/// A module's `ik_with` over slices (the target's 16 entries row-major, the seed, the
+/// parameter values): the solutions with their branches.
+pub type IkFn = fn(&[f64], &[f64], &[f64]) -> Option<Vec<(Vec<f64>, u8)>>;
 /// The entry points of one generated module, with slices for arguments.
 #[derive(Clone, Copy, Debug)]
 pub struct Robot {
@@ -45,6 +48,10 @@ pub struct Robot {
     pub jacobian: JacobianFn,
     /// `jacobian_end` (end frame).
     pub jacobian_end: JacobianFn,
+    /// `ik_with`.
+    pub ik: IkFn,
+    /// `IK_METHOD`: `"analytic"` or `"numeric"`.
+    pub ik_method: &'static str,
 }
 /// Every generated module, by name.
 pub static ROBOTS: &[Robot] = &[
@@ -164,6 +171,22 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .concat(),
         ),
+        ik: |t, q0, p| {
+            let t: [f64; 16] = t.try_into().ok()?;
+            let t = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+                [t[12], t[13], t[14], t[15]],
+            ];
+            let s = panda::ik_with(
+                &t,
+                q0.try_into().ok()?,
+                &panda::Params::from_array(p.try_into().ok()?),
+            );
+            Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+        },
+        ik_method: panda::IK_METHOD,
     },
     Robot {
         name: "planar3r",
@@ -230,6 +253,22 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .concat(),
         ),
+        ik: |t, q0, p| {
+            let t: [f64; 16] = t.try_into().ok()?;
+            let t = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+                [t[12], t[13], t[14], t[15]],
+            ];
+            let s = planar3r::ik_with(
+                &t,
+                q0.try_into().ok()?,
+                &planar3r::Params::from_array(p.try_into().ok()?),
+            );
+            Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+        },
+        ik_method: planar3r::IK_METHOD,
     },
     Robot {
         name: "puma560",
@@ -265,6 +304,22 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .concat(),
         ),
+        ik: |t, q0, p| {
+            let t: [f64; 16] = t.try_into().ok()?;
+            let t = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+                [t[12], t[13], t[14], t[15]],
+            ];
+            let s = puma560::ik_with(
+                &t,
+                q0.try_into().ok()?,
+                &puma560::Params::from_array(p.try_into().ok()?),
+            );
+            Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+        },
+        ik_method: puma560::IK_METHOD,
     },
     Robot {
         name: "rh5ah55",
@@ -352,6 +407,22 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .concat(),
         ),
+        ik: |t, q0, p| {
+            let t: [f64; 16] = t.try_into().ok()?;
+            let t = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+                [t[12], t[13], t[14], t[15]],
+            ];
+            let s = rh5ah55::ik_with(
+                &t,
+                q0.try_into().ok()?,
+                &rh5ah55::Params::from_array(p.try_into().ok()?),
+            );
+            Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+        },
+        ik_method: rh5ah55::IK_METHOD,
     },
     Robot {
         name: "stanford",
@@ -387,6 +458,22 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .concat(),
         ),
+        ik: |t, q0, p| {
+            let t: [f64; 16] = t.try_into().ok()?;
+            let t = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+                [t[12], t[13], t[14], t[15]],
+            ];
+            let s = stanford::ik_with(
+                &t,
+                q0.try_into().ok()?,
+                &stanford::Params::from_array(p.try_into().ok()?),
+            );
+            Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+        },
+        ik_method: stanford::IK_METHOD,
     },
     Robot {
         name: "ur5",
@@ -419,5 +506,21 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .concat(),
         ),
+        ik: |t, q0, p| {
+            let t: [f64; 16] = t.try_into().ok()?;
+            let t = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+                [t[12], t[13], t[14], t[15]],
+            ];
+            let s = ur5::ik_with(
+                &t,
+                q0.try_into().ok()?,
+                &ur5::Params::from_array(p.try_into().ok()?),
+            );
+            Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+        },
+        ik_method: ur5::IK_METHOD,
     },
 ];

@@ -273,3 +273,367 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         [c2 * c5 - s2 * s4 * s5, -c4 * s5, 0.0, c5, 0.0, 1.0],
     ]
 }
+/// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 8 solutions.
+pub const IK_METHOD: &str = "analytic";
+/// The most solutions [`ik`] returns.
+pub const IK_MAX: usize = 8;
+/// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
+/// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
+pub const IK_BRANCHES: [&str; 3] = ["q1", "q2", "q5"];
+/// How closely a solution reproduces the pose.
+pub const IK_TOLERANCE: f64 = 1e-9;
+const IK_CONVERGED: f64 = 1e-12;
+const IK_SCALE: f64 = 1.8493;
+const IK_LIMITS: [(f64, f64); DOF] = [
+    (f64::NEG_INFINITY, f64::INFINITY),
+    (f64::NEG_INFINITY, f64::INFINITY),
+    (0.3048, 1.27),
+    (f64::NEG_INFINITY, f64::INFINITY),
+    (f64::NEG_INFINITY, f64::INFINITY),
+    (f64::NEG_INFINITY, f64::INFINITY),
+];
+const IK_REVOLUTE: [bool; DOF] = [true, true, false, true, true, true];
+/// The solutions of [`ik`]: a fixed-capacity array and a count.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IkSolutions {
+    /// The joint vectors; the first `len` are solutions.
+    pub q: [[f64; DOF]; IK_MAX],
+    /// The branch of each (see [`IK_BRANCHES`]).
+    pub branch: [u8; IK_MAX],
+    /// How many there are.
+    pub len: usize,
+}
+impl IkSolutions {
+    /// No solution.
+    pub const EMPTY: Self = Self {
+        q: [[0.0; DOF]; IK_MAX],
+        branch: [0; IK_MAX],
+        len: 0,
+    };
+    /// The number of solutions.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    /// Whether there is none (the pose is out of reach).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// The solutions with their branches.
+    pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
+        self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
+    }
+}
+/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 0.000000001 (rotation entries; position relative to the arm's size 1.8493).
+///
+/// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
+/// numeric solver. No allocation. At the default parameters; see [`ik_with`].
+#[inline]
+pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
+    ik_with(target, q0, &Params::DEFAULT)
+}
+/// [`ik`] with the given parameters.
+pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
+    let [[r11, r12, r13, px], [_, _, r23, py], [r31, r32, r33, pz], _] = *target;
+    let [_, _, q3, q4, _, q6] = *q0;
+    let mut out = IkSolutions::EMPTY;
+    let x1 = p.d6 * r13 - px;
+    let y1 = -p.d6 * r23 + py;
+    let w1 = p.d2 - p.a3;
+    if let Some(roots) = ik_sincos_roots(x1, y1, w1) {
+        for (c1, u1) in roots.into_iter().enumerate() {
+            let br1 = c1 as u8;
+            let (s_u1, c_u1) = u1.sin_cos();
+            let x2 = p.d1 + p.d6 * r33 - pz;
+            let y2 = -p.d6 * (c_u1 * r13 + s_u1 * r23) + c_u1 * px + s_u1 * py;
+            let w2 = 0.0;
+            if let Some(roots) = ik_sincos_roots(x2, y2, w2) {
+                for (c2, u2) in roots.into_iter().enumerate() {
+                    let br2 = br1 | (c2 as u8) << 1u32;
+                    let c_u2 = u2.cos();
+                    let x3 = -c_u2;
+                    let w3 = p.d1 + p.d6 * r33 - pz;
+                    let u3 = if ik_abs(x3) > 1e-12 { w3 / x3 } else { q3 };
+                    let s_u2 = u2.sin();
+                    let x4 = 0.0;
+                    let y4 = -1.0;
+                    let w4 = -c_u2 * r33 - s_u2 * (c_u1 * r13 + s_u1 * r23);
+                    if let Some(roots) = ik_sincos_roots(x4, y4, w4) {
+                        for (c4, u4) in roots.into_iter().enumerate() {
+                            let br4 = br2 | (c4 as u8) << 2u32;
+                            let (s_u4, c_u4) = u4.sin_cos();
+                            let x5 = s_u2 * s_u4;
+                            let y5 = 0.0;
+                            let w5 = c_u2 * c_u4 - r33;
+                            let xx5 = 0.0;
+                            let yy5 = s_u4;
+                            let ww5 = -c_u1 * r23 + s_u1 * r13;
+                            let u5 = ik_sincos_pair(x5, y5, w5, xx5, yy5, ww5)
+                                .unwrap_or(q4);
+                            let c_u5 = u5.cos();
+                            let x6 = r31;
+                            let y6 = r32;
+                            let w6 = -s_u2 * c_u5;
+                            let xx6 = s_u4 * r12;
+                            let yy6 = -s_u4 * r11;
+                            let ww6 = c_u1 * s_u2 - c_u4 * r13;
+                            let u6 = ik_sincos_pair(x6, y6, w6, xx6, yy6, ww6)
+                                .unwrap_or(q6);
+                            ik_accept(
+                                &mut out,
+                                [u1, u2, u3, u5, u4, u6],
+                                br4,
+                                target,
+                                p,
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+/// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
+/// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
+/// threshold, else `None`.
+pub fn ik_numeric(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> Option<[f64; DOF]> {
+    ik_refine(target, q0, &Params::DEFAULT, 200)
+}
+/// [`ik_numeric`] with the given parameters.
+pub fn ik_numeric_with(
+    target: &[[f64; 4]; 4],
+    q0: &[f64; DOF],
+    p: &Params,
+) -> Option<[f64; DOF]> {
+    ik_refine(target, q0, p, 200)
+}
+/// Adds `q` if it reproduces `target` (after polishing, if rounding left it short), fits
+/// the joint limits (revolute joints by whole turns) and is new.
+#[allow(clippy::needless_range_loop)]
+fn ik_accept(
+    out: &mut IkSolutions,
+    q: [f64; DOF],
+    branch: u8,
+    target: &[[f64; 4]; 4],
+    p: &Params,
+) {
+    let mut q = q;
+    let m = fk_with(&q, p);
+    if ik_error(&m, target) > IK_TOLERANCE {
+        match ik_refine(target, &q, p, 30) {
+            Some(r) => q = r,
+            None => return,
+        }
+    }
+    let tau: f64 = 2.0 * core::f64::consts::PI;
+    for k in 0..DOF {
+        let (lo, hi) = IK_LIMITS[k];
+        if IK_REVOLUTE[k] {
+            while q[k] < lo - IK_TOLERANCE {
+                q[k] += tau;
+            }
+            while q[k] > hi + IK_TOLERANCE {
+                q[k] -= tau;
+            }
+        }
+        if q[k] < lo - IK_TOLERANCE || q[k] > hi + IK_TOLERANCE {
+            return;
+        }
+    }
+    for s in 0..out.len {
+        let mut same = true;
+        for k in 0..DOF {
+            let d = if IK_REVOLUTE[k] {
+                ik_wrap(q[k] - out.q[s][k])
+            } else {
+                q[k] - out.q[s][k]
+            };
+            if ik_abs(d) > 1e-6 {
+                same = false;
+            }
+        }
+        if same {
+            return;
+        }
+    }
+    if out.len < IK_MAX {
+        out.q[out.len] = q;
+        out.branch[out.len] = branch;
+        out.len += 1;
+    }
+}
+/// The pose error: the largest rotation-entry difference, and position difference over
+/// the arm's size.
+#[allow(clippy::needless_range_loop)]
+fn ik_error(m: &[[f64; 4]; 4], t: &[[f64; 4]; 4]) -> f64 {
+    let mut e: f64 = 0.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            e = e.max(ik_abs(m[i][j] - t[i][j]));
+        }
+        e = e.max(ik_abs(m[i][3] - t[i][3]) / IK_SCALE);
+    }
+    e
+}
+/// The error from `m` to `t` in the frame of `m`: position over the arm's size, then the
+/// small-angle rotation vector `½ Σ m_k × t_k`.
+#[allow(clippy::needless_range_loop)]
+fn ik_twist(m: &[[f64; 4]; 4], t: &[[f64; 4]; 4]) -> [f64; 6] {
+    let mut w = [0.0; 3];
+    for k in 0..3 {
+        let (a, b) = ([m[0][k], m[1][k], m[2][k]], [t[0][k], t[1][k], t[2][k]]);
+        w[0] += 0.5 * (a[1] * b[2] - a[2] * b[1]);
+        w[1] += 0.5 * (a[2] * b[0] - a[0] * b[2]);
+        w[2] += 0.5 * (a[0] * b[1] - a[1] * b[0]);
+    }
+    let mut e = [0.0; 6];
+    for i in 0..3 {
+        for r in 0..3 {
+            e[i] += m[r][i] * (t[r][3] - m[r][3]) / IK_SCALE;
+            e[i + 3] += m[r][i] * w[r];
+        }
+    }
+    e
+}
+/// Levenberg-Marquardt from `q0` on the end-frame Jacobian.
+#[allow(clippy::needless_range_loop)]
+fn ik_refine(
+    target: &[[f64; 4]; 4],
+    q0: &[f64; DOF],
+    p: &Params,
+    iterations: usize,
+) -> Option<[f64; DOF]> {
+    let mut q = *q0;
+    let mut m = fk_with(&q, p);
+    let mut e = ik_twist(&m, target);
+    let mut cost: f64 = e.iter().map(|x| x * x).sum();
+    let mut lambda: f64 = 1e-3;
+    for _ in 0..iterations {
+        if ik_error(&m, target) <= IK_CONVERGED {
+            return Some(q);
+        }
+        let j = jacobian_end(&q, p);
+        let mut jtj = [[0.0; DOF]; DOF];
+        let mut g = [0.0; DOF];
+        for r in 0..6 {
+            let wr = if r < 3 { 1.0 / IK_SCALE } else { 1.0 };
+            for a in 0..DOF {
+                let ja = j[r][a] * wr;
+                g[a] += ja * e[r];
+                for b in 0..DOF {
+                    jtj[a][b] += ja * j[r][b] * wr;
+                }
+            }
+        }
+        let mut improved = false;
+        for _ in 0..12 {
+            let mut a = jtj;
+            let mut dq = g;
+            for k in 0..DOF {
+                a[k][k] += lambda * (1.0 + jtj[k][k]);
+            }
+            if !ik_solve(&mut a, &mut dq) {
+                lambda *= 10.0;
+                continue;
+            }
+            let mut trial = q;
+            for k in 0..DOF {
+                trial[k] = (trial[k] + dq[k]).clamp(IK_LIMITS[k].0, IK_LIMITS[k].1);
+            }
+            let mt = {
+                let q = trial;
+                fk_with(&q, p)
+            };
+            let et = ik_twist(&mt, target);
+            let ct: f64 = et.iter().map(|x| x * x).sum();
+            if ct < cost {
+                q = trial;
+                m = mt;
+                e = et;
+                cost = ct;
+                lambda = (lambda * 0.2).max(1e-12);
+                improved = true;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    if ik_error(&m, target) <= IK_CONVERGED { Some(q) } else { None }
+}
+/// Solves `a x = b` in place (Gaussian elimination with partial pivoting); `false` when
+/// `a` is singular.
+#[allow(clippy::needless_range_loop)]
+fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
+    for c in 0..DOF {
+        let mut p = c;
+        for r in c + 1..DOF {
+            if ik_abs(a[r][c]) > ik_abs(a[p][c]) {
+                p = r;
+            }
+        }
+        if ik_abs(a[p][c]) < 1e-300 {
+            return false;
+        }
+        a.swap(c, p);
+        b.swap(c, p);
+        for r in c + 1..DOF {
+            let f = a[r][c] / a[c][c];
+            for k in c..DOF {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    for c in (0..DOF).rev() {
+        let mut s = b[c];
+        for k in c + 1..DOF {
+            s -= a[c][k] * b[k];
+        }
+        b[c] = s / a[c][c];
+    }
+    true
+}
+fn ik_abs(x: f64) -> f64 {
+    if x < 0.0 { -x } else { x }
+}
+fn ik_atan2(y: f64, x: f64) -> f64 {
+    y.atan2(x)
+}
+fn ik_sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+/// `x` in `(-π, π]`.
+fn ik_wrap(x: f64) -> f64 {
+    let (s, c) = ik_sin_cos(x);
+    ik_atan2(s, c)
+}
+/// The two roots of `x sin u + y cos u = w`, or `None` beyond reach.
+fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[f64; 2]> {
+    let rho2 = x * x + y * y;
+    if rho2 <= 1e-24 {
+        return None;
+    }
+    let d = rho2 - w * w;
+    if d < -1e-10 * rho2 {
+        return None;
+    }
+    let r = ik_sqrt(d.max(0.0));
+    let base = ik_atan2(y, x);
+    Some([ik_wrap(ik_atan2(w, r) - base), ik_wrap(ik_atan2(w, -r) - base)])
+}
+/// The root of the pair `x_i sin u + y_i cos u = w_i`, or `None` when it is singular.
+fn ik_sincos_pair(x1: f64, y1: f64, w1: f64, x2: f64, y2: f64, w2: f64) -> Option<f64> {
+    let det = x1 * y2 - x2 * y1;
+    let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
+    if size == 0.0 || ik_abs(det) <= 1e-12 * size {
+        return None;
+    }
+    let sign = if det < 0.0 { -1.0 } else { 1.0 };
+    Some(ik_atan2((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign))
+}
+fn ik_sqrt(x: f64) -> f64 {
+    x.sqrt()
+}

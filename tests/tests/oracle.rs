@@ -67,10 +67,7 @@ fn generated_code_and_symbolic_model_match_the_oracle() {
                     prop_assert!(max_diff(&sym, want) <= tol, "symbolic T0{}: {sym:?} vs {want}", i + 1);
                 }
                 // Simplification never changes a value: the raw product agrees too.
-                let env = |v: dhgen::sym::Var| match v {
-                    dhgen::sym::Var::Joint(i) => q[i],
-                    dhgen::sym::Var::Param(k) => p[k],
-                };
+                let env = dhgen::sym::values(&q, &p);
                 let raw = raw.eval(&kin.ctx, &env);
                 prop_assert!(max_diff(&raw, &want[n - 1]) <= tol, "raw product: {raw:?} vs {}", want[n - 1]);
                 Ok(())
@@ -104,7 +101,7 @@ fn seed_configurations_match_the_oracle() {
         let exact = kin.at(4, &c.values).unwrap();
         let env = |v: dhgen::sym::Var| match v {
             dhgen::sym::Var::Param(k) => params[k],
-            dhgen::sym::Var::Joint(_) => f64::NAN,
+            _ => f64::NAN,
         };
         let value = exact.eval(&kin.ctx, &env);
         assert!(max_diff(&value, &want) < 1e-12, "{}: exact {value:?} vs {want}", c.name);
@@ -180,10 +177,7 @@ fn frames_and_points_match_the_oracle() {
             .run(&inputs(&kin), |(q, p)| {
                 let chain = oracle(&robot, &p);
                 let tol = tolerance(&kin, &q, &p);
-                let env = |v: dhgen::sym::Var| match v {
-                    dhgen::sym::Var::Joint(i) => q[i],
-                    dhgen::sym::Var::Param(k) => p[k],
-                };
+                let env = dhgen::sym::values(&q, &p);
                 for (a, b, t) in &transforms {
                     let got = t.eval(&kin.ctx, &env);
                     let want = chain.between(&q, a, b).unwrap();
@@ -258,20 +252,14 @@ fn seed_vision_stage() {
     let chain = oracle(&robot, &params);
     for cfg in &robot.configurations {
         let q: Vec<f64> = cfg.values.iter().map(|f| robot.scope().value(f, &params).unwrap()).collect();
-        let env = |v: dhgen::sym::Var| match v {
-            dhgen::sym::Var::Joint(i) => q[i],
-            dhgen::sym::Var::Param(k) => params[k],
-        };
+        let env = dhgen::sym::values(&q, &params);
         let got = t0c.eval(&kin.ctx, &env);
         let want = chain.frame(&q, &c).unwrap();
         assert!(max_diff(&got, &want) < 1e-12, "{}: T0C {got:?} vs {want}", cfg.name);
         for f in [FrameRef::Link(0), FrameRef::Link(4)] {
             let want = chain.point(&q, "object", &f).unwrap();
             let got = kin.point_in(&object, &f).unwrap();
-            let env = |v: dhgen::sym::Var| match v {
-                dhgen::sym::Var::Joint(i) => q[i],
-                dhgen::sym::Var::Param(k) => params[k],
-            };
+            let env = dhgen::sym::values(&q, &params);
             for k in 0..3 {
                 let x = kin.ctx.eval(&got[k], &env);
                 assert!((x - want[k]).abs() < 1e-12, "{} in {}: {x} vs {}", cfg.name, f.name(), want[k]);

@@ -47,8 +47,13 @@ pub fn var_name(robot: &Robot, v: Var) -> String {
     match v {
         Var::Joint(i) => robot.joints.get(i).map_or_else(|| format!("q{}", i + 1), |j| j.name.clone()),
         Var::Param(k) => robot.params.get(k).map_or_else(|| format!("p{k}"), |p| p.name.clone()),
+        Var::Pose(k) => POSE_NAMES.get(k).map_or_else(|| format!("pose{k}"), |n| (*n).to_string()),
+        Var::Solved(m) => format!("u{}", m + 1),
     }
 }
+
+/// The names of the entries of a target pose, row-major (`Var::Pose(k)`).
+pub const POSE_NAMES: [&str; 12] = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"];
 
 /// Writes an angle in full: `q1 + q2 - pi/2`, `2*q1`, `alpha + 0.1`.
 pub fn angle_text(robot: &Robot, a: &Angle) -> String {

@@ -5,6 +5,8 @@
 //! used twice becomes a `let`. Each distinct angle gets one `sin_cos` (or one `cos`/`sin` when
 //! only one of them is needed).
 
+mod ik;
+
 use super::names;
 use crate::kinematics::{Kinematics, Transform};
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Expr, Var, num};
@@ -41,6 +43,10 @@ pub struct RustOptions {
     pub frames: bool,
     /// Emit `jacobian` and `jacobian_end` (the geometric Jacobian in the base and end frames).
     pub jacobian: bool,
+    /// Emit `ik` and `ik_numeric` (inverse kinematics of the frame `fk` returns: closed form
+    /// where dhgen derives one, else numeric); they need `jacobian_end`, which is then emitted
+    /// whatever `jacobian` says.
+    pub ik: bool,
 }
 
 impl Default for RustOptions {
@@ -53,6 +59,7 @@ impl Default for RustOptions {
             fk_all: true,
             frames: true,
             jacobian: true,
+            ik: true,
         }
     }
 }
@@ -284,6 +291,14 @@ impl Body<'_> {
                 let q = format_ident!("q{}", i + 1);
                 quote!(#q)
             }
+            Atom::Sym(Var::Solved(m)) => {
+                let u = format_ident!("u{}", m + 1);
+                quote!(#u)
+            }
+            Atom::Sym(Var::Pose(k)) => {
+                let r = format_ident!("{}", names::POSE_NAMES[*k]);
+                quote!(#r)
+            }
             Atom::Sym(Var::Param(k)) if self.opts.fold_params => {
                 let v = self.kin.robot.params[*k].default;
                 if v < 0.0 {
@@ -297,11 +312,11 @@ impl Body<'_> {
                 let p = format_ident!("{}", self.kin.robot.params[*k].name);
                 quote!(p.#p)
             }
-            Atom::Cos(a) | Atom::Sin(a) if a.is_constant() || (self.opts.fold_params && a.is_joint_free()) => {
+            Atom::Cos(a) | Atom::Sin(a) if a.is_constant() || (self.opts.fold_params && a.is_param_only()) => {
                 let defaults = self.kin.robot.defaults();
                 let x = a.eval(&|v| match v {
                     Var::Param(k) => defaults[k],
-                    Var::Joint(_) => 0.0,
+                    Var::Joint(_) | Var::Pose(_) | Var::Solved(_) => 0.0,
                 });
                 let v = if matches!(self.kin.ctx.atom(id), Atom::Cos(_)) { x.cos() } else { x.sin() };
                 if v < 0.0 {
@@ -340,6 +355,14 @@ fn angle_tokens(kin: &Kinematics, opts: &RustOptions, a: &Angle) -> TokenStream 
             AngleTerm::Var(Var::Joint(i)) => {
                 let q = format_ident!("q{}", i + 1);
                 quote!(#q)
+            }
+            AngleTerm::Var(Var::Solved(m)) => {
+                let u = format_ident!("u{}", m + 1);
+                quote!(#u)
+            }
+            AngleTerm::Var(Var::Pose(k)) => {
+                let r = format_ident!("{}", names::POSE_NAMES[*k]);
+                quote!(#r)
             }
             AngleTerm::Var(Var::Param(p)) if opts.fold_params => {
                 constant += num::to_f64(k) * kin.robot.params[*p].default;
@@ -407,10 +430,10 @@ fn trig_setup(
     let mut angles: BTreeMap<Angle, (Option<AtomId>, Option<AtomId>)> = BTreeMap::new();
     for id in atoms {
         match ctx.atom(id) {
-            Atom::Cos(a) if !(a.is_constant() || (opts.fold_params && a.is_joint_free())) => {
+            Atom::Cos(a) if !(a.is_constant() || (opts.fold_params && a.is_param_only())) => {
                 angles.entry(a.clone()).or_default().0 = Some(id)
             }
-            Atom::Sin(a) if !(a.is_constant() || (opts.fold_params && a.is_joint_free())) => {
+            Atom::Sin(a) if !(a.is_constant() || (opts.fold_params && a.is_param_only())) => {
                 angles.entry(a.clone()).or_default().1 = Some(id)
             }
             _ => {}
@@ -733,7 +756,7 @@ pub fn module_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
             items.extend(function(kin, opts, &format_ident!("fk_all"), &doc_all, Output::Matrices(all)));
         }
     }
-    if opts.jacobian {
+    if opts.jacobian || opts.ik {
         let mut k = kin.clone();
         let (j0, je) = (k.jacobian(), k.jacobian_in_end());
         let end = robot.end_frame().name();
@@ -743,6 +766,11 @@ pub fn module_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
         let doce = format!(" The geometric Jacobian of frame {end}, expressed in frame {end}.");
         items.extend(function(&k, opts, &format_ident!("jacobian"), &doc0, Output::Jacobian(&j0)));
         items.extend(function(&k, opts, &format_ident!("jacobian_end"), &doce, Output::Jacobian(&je)));
+    }
+    if opts.ik {
+        let mut k = kin.clone();
+        let solver = crate::ik::Ik::derive(&mut k);
+        items.extend(ik::ik_tokens(&k, &solver, opts));
     }
     if opts.frames {
         items.extend(frame_fns(kin, opts));
@@ -837,6 +865,9 @@ pub fn index(kins: &[&Kinematics]) -> String {
         pub type PointFn = fn(&[f64], &[f64]) -> Option<[f64; 3]>;
         /// A Jacobian over slices, row-major (6 rows, one column a joint).
         pub type JacobianFn = fn(&[f64], &[f64]) -> Option<Vec<f64>>;
+        /// A module's `ik_with` over slices (the target's 16 entries row-major, the seed, the
+        /// parameter values): the solutions with their branches.
+        pub type IkFn = fn(&[f64], &[f64], &[f64]) -> Option<Vec<(Vec<f64>, u8)>>;
 
         /// The entry points of one generated module, with slices for arguments.
         #[derive(Clone, Copy, Debug)]
@@ -861,6 +892,10 @@ pub fn index(kins: &[&Kinematics]) -> String {
             pub jacobian: JacobianFn,
             /// `jacobian_end` (end frame).
             pub jacobian_end: JacobianFn,
+            /// `ik_with`.
+            pub ik: IkFn,
+            /// `IK_METHOD`: `"analytic"` or `"numeric"`.
+            pub ik_method: &'static str,
         }
 
         /// Every generated module, by name.
@@ -876,6 +911,13 @@ pub fn index(kins: &[&Kinematics]) -> String {
                 points: #points,
                 jacobian: |q, p| Some(#mods::jacobian(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).concat()),
                 jacobian_end: |q, p| Some(#mods::jacobian_end(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).concat()),
+                ik: |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [[t[0], t[1], t[2], t[3]], [t[4], t[5], t[6], t[7]], [t[8], t[9], t[10], t[11]], [t[12], t[13], t[14], t[15]]];
+                    let s = #mods::ik_with(&t, q0.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?));
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                },
+                ik_method: #mods::IK_METHOD,
             },)*
         ];
     };

@@ -12,14 +12,21 @@ pub enum Var {
     Joint(usize),
     /// The robot parameter of index `k`, in the robot file's order.
     Param(usize),
+    /// Entry `k` (row-major, `0..12`) of the 3×4 upper part of a target pose, for inverse
+    /// kinematics: `r11 r12 r13 px r21 ... pz`.
+    Pose(usize),
+    /// The value of the `m`-th unknown solved by an inverse-kinematics derivation (a joint
+    /// variable, or a combination of joint angles such as `q2 + q3 + q4`).
+    Solved(usize),
 }
 
 /// The values of the variables, for evaluation: `q[i]` for joint `i`, `params[k]` for
-/// parameter `k`.
+/// parameter `k` (the inverse-kinematics variables are 0 here).
 pub fn values<'a>(q: &'a [f64], params: &'a [f64]) -> impl Fn(Var) -> f64 + 'a {
     move |v| match v {
         Var::Joint(i) => q[i],
         Var::Param(k) => params[k],
+        Var::Pose(_) | Var::Solved(_) => 0.0,
     }
 }
 
@@ -124,6 +131,12 @@ impl Angle {
     /// Whether the angle holds no joint variable (it may hold parameters).
     pub fn is_joint_free(&self) -> bool {
         self.terms.iter().all(|(t, _)| !matches!(t, AngleTerm::Var(Var::Joint(_))))
+    }
+
+    /// Whether the angle holds no variable but parameters (no joint, no inverse-kinematics
+    /// unknown).
+    pub fn is_param_only(&self) -> bool {
+        self.terms.iter().all(|(t, _)| matches!(t, AngleTerm::Var(Var::Param(_)) | AngleTerm::One | AngleTerm::Pi))
     }
 
     /// Whether `v` occurs in the angle.

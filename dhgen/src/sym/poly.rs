@@ -51,6 +51,11 @@ pub enum AtomKey {
     Joint(usize),
     /// A trigonometric atom: its angle, then 0 for `cos` and 1 for `sin`.
     Trig(Angle, u8),
+    /// An entry of a target pose (inverse kinematics), written after the trigonometric factors
+    /// as in `c1 px + s1 py`.
+    Pose(usize),
+    /// A solved unknown (inverse kinematics).
+    Solved(usize),
 }
 
 /// A trigonometric identity that the simplifier applied.
@@ -329,6 +334,8 @@ impl Ctx {
         match self.atom(id) {
             Atom::Sym(Var::Param(k)) => AtomKey::Param(*k),
             Atom::Sym(Var::Joint(i)) => AtomKey::Joint(*i),
+            Atom::Sym(Var::Pose(k)) => AtomKey::Pose(*k),
+            Atom::Sym(Var::Solved(m)) => AtomKey::Solved(*m),
             Atom::Cos(a) => AtomKey::Trig(a.clone(), 0),
             Atom::Sin(a) => AtomKey::Trig(a.clone(), 1),
         }
@@ -522,7 +529,7 @@ mod tests {
         let env = |v: Var| match v {
             Var::Joint(0) => 0.3,
             Var::Joint(_) => -1.1,
-            Var::Param(_) => 0.0,
+            Var::Param(_) | Var::Pose(_) | Var::Solved(_) => 0.0,
         };
         for j in 0..2 {
             let d = ctx.diff(&p, Var::Joint(j));

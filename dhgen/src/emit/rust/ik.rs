@@ -1,0 +1,719 @@
+//! The generated inverse kinematics: the derivation's steps as straight-line code, one nested
+//! loop a branching step, every candidate checked against `fk` (and polished by
+//! Levenberg-Marquardt when rounding left it short), into a fixed-capacity array.
+
+use super::{Body, Dag, RustOptions, Scalar, angle_tokens, names};
+use crate::ik::{Analytic, Ik, JointValue, Method, Solve};
+use crate::kinematics::Kinematics;
+use crate::robot::JointKind;
+use crate::sym::{Atom, AtomId, Poly, Var};
+use proc_macro2::{Ident, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+
+/// What the generation of the steps has used so far.
+struct Scope {
+    /// The trigonometric atoms already bound, and their names.
+    trig: BTreeMap<AtomId, Ident>,
+    /// Pose entries read.
+    pose: BTreeSet<usize>,
+    /// Joints of `q0` read.
+    q0: BTreeSet<usize>,
+    /// Temporaries so far (names stay unique across steps).
+    temps: usize,
+    /// Generic trigonometric names so far.
+    generic: usize,
+    /// The root-finding helpers called.
+    used: BTreeSet<&'static str>,
+}
+
+/// The items of `ik` and its helpers.
+pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenStream {
+    let ty = opts.ty();
+    let robot = &kin.robot;
+    let mut used = BTreeSet::new();
+    let (method, max, branch_names, body) = match &ik.method {
+        Method::Analytic(a) => {
+            let names: Vec<String> = a.branching_steps().iter().map(|s| names::angle_text(robot, &s.form)).collect();
+            ("analytic", a.max_solutions(), names, analytic_body(kin, a, opts, &mut used))
+        }
+        Method::Numeric(_) => {
+            let pass = if opts.fold_params { quote!() } else { quote!(, p) };
+            let body = quote! {
+                let mut out = IkSolutions::EMPTY;
+                if let Some(q) = ik_refine(target, q0 #pass, 200) {
+                    ik_accept(&mut out, q, 0, target #pass);
+                }
+                out
+            };
+            ("numeric", 1, Vec::new(), body)
+        }
+    };
+    let max_lit = proc_macro2::Literal::usize_unsuffixed(max.max(1));
+    let n_branch = proc_macro2::Literal::usize_unsuffixed(branch_names.len());
+    let why = match &ik.method {
+        Method::Analytic(_) => format!(
+            " `\"analytic\"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most {max} solutions."
+        ),
+        Method::Numeric(why) => {
+            format!(" `\"numeric\"`: Levenberg-Marquardt from `q0` on `fk` and `jacobian_end` (no closed form: {why}).")
+        }
+    };
+    let (tol, conv) = match opts.scalar {
+        Scalar::F64 => (opts.float(crate::ik::TOLERANCE), opts.float(1e-12)),
+        Scalar::F32 => (opts.float(1e-4), opts.float(2e-5)),
+    };
+    let chain = crate::numeric::Chain::new(robot, &robot.defaults()).ok();
+    let scale = opts.float(chain.map_or(1.0, |c| c.scale()));
+    let limits: Vec<TokenStream> = robot
+        .joints
+        .iter()
+        .map(|j| match j.limits {
+            Some([lo, hi]) => {
+                let (lo, hi) = (signed(opts, lo), signed(opts, hi));
+                quote!((#lo, #hi))
+            }
+            None => quote!((#ty::NEG_INFINITY, #ty::INFINITY)),
+        })
+        .collect();
+    let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
+    let (pdecl, pass, fk_call, jac_call) = if opts.fold_params {
+        (quote!(), quote!(), quote!(fk(&q)), quote!(jacobian_end(&q)))
+    } else {
+        (quote!(, p: &Params), quote!(, p), quote!(fk_with(&q, p)), quote!(jacobian_end(&q, p)))
+    };
+    let helpers = helpers(opts, &used);
+    let doc_frame = format!(
+        " Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within {} (rotation entries; position relative to the arm's size {}).",
+        crate::ik::TOLERANCE,
+        chain_scale_text(kin)
+    );
+    let entry = if opts.fold_params {
+        quote! {
+            #[doc = #doc_frame]
+            ///
+            /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
+            /// numeric solver. No allocation.
+            pub fn ik(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> IkSolutions {
+                #body
+            }
+        }
+    } else {
+        quote! {
+            #[doc = #doc_frame]
+            ///
+            /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
+            /// numeric solver. No allocation. At the default parameters; see [`ik_with`].
+            #[inline]
+            pub fn ik(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> IkSolutions {
+                ik_with(target, q0, &Params::DEFAULT)
+            }
+
+            /// [`ik`] with the given parameters.
+            pub fn ik_with(target: &[[#ty; 4]; 4], q0: &[#ty; DOF], p: &Params) -> IkSolutions {
+                #body
+            }
+        }
+    };
+    let numeric_entry = if opts.fold_params {
+        quote! {
+            /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk`] and
+            /// [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
+            /// threshold, else `None`.
+            pub fn ik_numeric(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> Option<[#ty; DOF]> {
+                ik_refine(target, q0, 200)
+            }
+        }
+    } else {
+        quote! {
+            /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
+            /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
+            /// threshold, else `None`.
+            pub fn ik_numeric(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> Option<[#ty; DOF]> {
+                ik_refine(target, q0, &Params::DEFAULT, 200)
+            }
+
+            /// [`ik_numeric`] with the given parameters.
+            pub fn ik_numeric_with(target: &[[#ty; 4]; 4], q0: &[#ty; DOF], p: &Params) -> Option<[#ty; DOF]> {
+                ik_refine(target, q0, p, 200)
+            }
+        }
+    };
+    quote! {
+        #[doc = #why]
+        pub const IK_METHOD: &str = #method;
+        /// The most solutions [`ik`] returns.
+        pub const IK_MAX: usize = #max_lit;
+        /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
+        /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
+        pub const IK_BRANCHES: [&str; #n_branch] = [#(#branch_names),*];
+        /// How closely a solution reproduces the pose.
+        pub const IK_TOLERANCE: #ty = #tol;
+        const IK_CONVERGED: #ty = #conv;
+        const IK_SCALE: #ty = #scale;
+        const IK_LIMITS: [(#ty, #ty); DOF] = [#(#limits),*];
+        const IK_REVOLUTE: [bool; DOF] = [#(#revolute),*];
+
+        /// The solutions of [`ik`]: a fixed-capacity array and a count.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct IkSolutions {
+            /// The joint vectors; the first `len` are solutions.
+            pub q: [[#ty; DOF]; IK_MAX],
+            /// The branch of each (see [`IK_BRANCHES`]).
+            pub branch: [u8; IK_MAX],
+            /// How many there are.
+            pub len: usize,
+        }
+
+        impl IkSolutions {
+            /// No solution.
+            pub const EMPTY: Self = Self { q: [[0.0; DOF]; IK_MAX], branch: [0; IK_MAX], len: 0 };
+
+            /// The number of solutions.
+            pub fn len(&self) -> usize {
+                self.len
+            }
+
+            /// Whether there is none (the pose is out of reach).
+            pub fn is_empty(&self) -> bool {
+                self.len == 0
+            }
+
+            /// The solutions with their branches.
+            pub fn iter(&self) -> impl Iterator<Item = (&[#ty; DOF], u8)> + '_ {
+                self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
+            }
+        }
+
+        #entry
+        #numeric_entry
+
+        /// Adds `q` if it reproduces `target` (after polishing, if rounding left it short), fits
+        /// the joint limits (revolute joints by whole turns) and is new.
+        #[allow(clippy::needless_range_loop)]
+        fn ik_accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, target: &[[#ty; 4]; 4] #pdecl) {
+            let mut q = q;
+            let m = #fk_call;
+            if ik_error(&m, target) > IK_TOLERANCE {
+                match ik_refine(target, &q #pass, 30) {
+                    Some(r) => q = r,
+                    None => return,
+                }
+            }
+            let tau: #ty = 2.0 * core::#ty::consts::PI;
+            for k in 0..DOF {
+                let (lo, hi) = IK_LIMITS[k];
+                if IK_REVOLUTE[k] {
+                    while q[k] < lo - IK_TOLERANCE {
+                        q[k] += tau;
+                    }
+                    while q[k] > hi + IK_TOLERANCE {
+                        q[k] -= tau;
+                    }
+                }
+                if q[k] < lo - IK_TOLERANCE || q[k] > hi + IK_TOLERANCE {
+                    return;
+                }
+            }
+            for s in 0..out.len {
+                let mut same = true;
+                for k in 0..DOF {
+                    let d = if IK_REVOLUTE[k] { ik_wrap(q[k] - out.q[s][k]) } else { q[k] - out.q[s][k] };
+                    if ik_abs(d) > 1e-6 {
+                        same = false;
+                    }
+                }
+                if same {
+                    return;
+                }
+            }
+            if out.len < IK_MAX {
+                out.q[out.len] = q;
+                out.branch[out.len] = branch;
+                out.len += 1;
+            }
+        }
+
+        /// The pose error: the largest rotation-entry difference, and position difference over
+        /// the arm's size.
+        #[allow(clippy::needless_range_loop)]
+        fn ik_error(m: &[[#ty; 4]; 4], t: &[[#ty; 4]; 4]) -> #ty {
+            let mut e: #ty = 0.0;
+            for i in 0..3 {
+                for j in 0..3 {
+                    e = e.max(ik_abs(m[i][j] - t[i][j]));
+                }
+                e = e.max(ik_abs(m[i][3] - t[i][3]) / IK_SCALE);
+            }
+            e
+        }
+
+        /// The error from `m` to `t` in the frame of `m`: position over the arm's size, then the
+        /// small-angle rotation vector `½ Σ m_k × t_k`.
+        #[allow(clippy::needless_range_loop)]
+        fn ik_twist(m: &[[#ty; 4]; 4], t: &[[#ty; 4]; 4]) -> [#ty; 6] {
+            let mut w = [0.0; 3];
+            for k in 0..3 {
+                let (a, b) = ([m[0][k], m[1][k], m[2][k]], [t[0][k], t[1][k], t[2][k]]);
+                w[0] += 0.5 * (a[1] * b[2] - a[2] * b[1]);
+                w[1] += 0.5 * (a[2] * b[0] - a[0] * b[2]);
+                w[2] += 0.5 * (a[0] * b[1] - a[1] * b[0]);
+            }
+            let mut e = [0.0; 6];
+            for i in 0..3 {
+                for r in 0..3 {
+                    e[i] += m[r][i] * (t[r][3] - m[r][3]) / IK_SCALE;
+                    e[i + 3] += m[r][i] * w[r];
+                }
+            }
+            e
+        }
+
+        /// Levenberg-Marquardt from `q0` on the end-frame Jacobian.
+        #[allow(clippy::needless_range_loop)]
+        fn ik_refine(target: &[[#ty; 4]; 4], q0: &[#ty; DOF] #pdecl, iterations: usize) -> Option<[#ty; DOF]> {
+            let mut q = *q0;
+            let mut m = #fk_call;
+            let mut e = ik_twist(&m, target);
+            let mut cost: #ty = e.iter().map(|x| x * x).sum();
+            let mut lambda: #ty = 1e-3;
+            for _ in 0..iterations {
+                if ik_error(&m, target) <= IK_CONVERGED {
+                    return Some(q);
+                }
+                let j = #jac_call;
+                let mut jtj = [[0.0; DOF]; DOF];
+                let mut g = [0.0; DOF];
+                for r in 0..6 {
+                    let wr = if r < 3 { 1.0 / IK_SCALE } else { 1.0 };
+                    for a in 0..DOF {
+                        let ja = j[r][a] * wr;
+                        g[a] += ja * e[r];
+                        for b in 0..DOF {
+                            jtj[a][b] += ja * j[r][b] * wr;
+                        }
+                    }
+                }
+                let mut improved = false;
+                for _ in 0..12 {
+                    let mut a = jtj;
+                    let mut dq = g;
+                    for k in 0..DOF {
+                        a[k][k] += lambda * (1.0 + jtj[k][k]);
+                    }
+                    if !ik_solve(&mut a, &mut dq) {
+                        lambda *= 10.0;
+                        continue;
+                    }
+                    let mut trial = q;
+                    for k in 0..DOF {
+                        trial[k] = (trial[k] + dq[k]).clamp(IK_LIMITS[k].0, IK_LIMITS[k].1);
+                    }
+                    let mt = {
+                        let q = trial;
+                        #fk_call
+                    };
+                    let et = ik_twist(&mt, target);
+                    let ct: #ty = et.iter().map(|x| x * x).sum();
+                    if ct < cost {
+                        q = trial;
+                        m = mt;
+                        e = et;
+                        cost = ct;
+                        lambda = (lambda * 0.2).max(1e-12);
+                        improved = true;
+                        break;
+                    }
+                    lambda *= 10.0;
+                }
+                if !improved {
+                    break;
+                }
+            }
+            if ik_error(&m, target) <= IK_CONVERGED { Some(q) } else { None }
+        }
+
+        /// Solves `a x = b` in place (Gaussian elimination with partial pivoting); `false` when
+        /// `a` is singular.
+        #[allow(clippy::needless_range_loop)]
+        fn ik_solve(a: &mut [[#ty; DOF]; DOF], b: &mut [#ty; DOF]) -> bool {
+            for c in 0..DOF {
+                let mut p = c;
+                for r in c + 1..DOF {
+                    if ik_abs(a[r][c]) > ik_abs(a[p][c]) {
+                        p = r;
+                    }
+                }
+                if ik_abs(a[p][c]) < 1e-300 {
+                    return false;
+                }
+                a.swap(c, p);
+                b.swap(c, p);
+                for r in c + 1..DOF {
+                    let f = a[r][c] / a[c][c];
+                    for k in c..DOF {
+                        a[r][k] -= f * a[c][k];
+                    }
+                    b[r] -= f * b[c];
+                }
+            }
+            for c in (0..DOF).rev() {
+                let mut s = b[c];
+                for k in c + 1..DOF {
+                    s -= a[c][k] * b[k];
+                }
+                b[c] = s / a[c][c];
+            }
+            true
+        }
+
+        #helpers
+    }
+}
+
+fn chain_scale_text(kin: &Kinematics) -> String {
+    crate::numeric::Chain::new(&kin.robot, &kin.robot.defaults())
+        .map_or_else(|_| "1".into(), |c| format!("{}", c.scale()))
+}
+
+fn signed(opts: &RustOptions, x: f64) -> TokenStream {
+    if x < 0.0 {
+        let f = opts.float(-x);
+        quote!(-#f)
+    } else {
+        opts.float(x)
+    }
+}
+
+/// The math helpers, through `libm` for `no_std`.
+fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
+    let ty = opts.ty();
+    let f32 = opts.scalar == Scalar::F32;
+    let (sqrt, atan2, sincos) = match (opts.no_std, f32) {
+        (false, _) => (quote!(x.sqrt()), quote!(y.atan2(x)), quote!(x.sin_cos())),
+        (true, false) => (quote!(libm::sqrt(x)), quote!(libm::atan2(y, x)), quote!(libm::sincos(x))),
+        (true, true) => (quote!(libm::sqrtf(x)), quote!(libm::atan2f(y, x)), quote!(libm::sincosf(x))),
+    };
+    let (tiny, rel) = match opts.scalar {
+        Scalar::F64 => (opts.float(1e-24), opts.float(1e-10)),
+        Scalar::F32 => (opts.float(1e-12), opts.float(1e-5)),
+    };
+    let base = quote! {
+        fn ik_abs(x: #ty) -> #ty {
+            if x < 0.0 { -x } else { x }
+        }
+
+        fn ik_atan2(y: #ty, x: #ty) -> #ty {
+            #atan2
+        }
+
+        fn ik_sin_cos(x: #ty) -> (#ty, #ty) {
+            #sincos
+        }
+
+        /// `x` in `(-π, π]`.
+        fn ik_wrap(x: #ty) -> #ty {
+            let (s, c) = ik_sin_cos(x);
+            ik_atan2(s, c)
+        }
+
+    };
+    let roots = quote! {
+        /// The two roots of `x sin u + y cos u = w`, or `None` beyond reach.
+        fn ik_sincos_roots(x: #ty, y: #ty, w: #ty) -> Option<[#ty; 2]> {
+            let rho2 = x * x + y * y;
+            if rho2 <= #tiny {
+                return None;
+            }
+            let d = rho2 - w * w;
+            if d < -#rel * rho2 {
+                return None;
+            }
+            let r = ik_sqrt(d.max(0.0));
+            let base = ik_atan2(y, x);
+            Some([ik_wrap(ik_atan2(w, r) - base), ik_wrap(ik_atan2(w, -r) - base)])
+        }
+
+    };
+    let pair = quote! {
+        /// The root of the pair `x_i sin u + y_i cos u = w_i`, or `None` when it is singular.
+        fn ik_sincos_pair(x1: #ty, y1: #ty, w1: #ty, x2: #ty, y2: #ty, w2: #ty) -> Option<#ty> {
+            let det = x1 * y2 - x2 * y1;
+            let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
+            if size == 0.0 || ik_abs(det) <= 1e-12 * size {
+                return None;
+            }
+            let sign = if det < 0.0 { -1.0 } else { 1.0 };
+            Some(ik_atan2((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign))
+        }
+
+    };
+    let quadratic = quote! {
+        /// The real roots of `a u² + b u + c = 0`.
+        fn ik_quadratic_roots(a: #ty, b: #ty, c: #ty) -> Option<[#ty; 2]> {
+            let size = ik_abs(a) + ik_abs(b) + ik_abs(c);
+            if ik_abs(a) <= 1e-12 * size {
+                return if ik_abs(b) > 1e-12 * size { Some([-c / b, -c / b]) } else { None };
+            }
+            let d = b * b - 4.0 * a * c;
+            if d < -#rel * (b * b + ik_abs(4.0 * a * c)) {
+                return None;
+            }
+            let r = ik_sqrt(d.max(0.0));
+            let t = -0.5 * (b + if b < 0.0 { -r } else { r });
+            if t == 0.0 {
+                return Some([0.0, 0.0]);
+            }
+            Some([t / a, c / t])
+        }
+    };
+    let sqrt_fn = quote! {
+        fn ik_sqrt(x: #ty) -> #ty {
+            #sqrt
+        }
+    };
+    let mut out = base;
+    if used.contains("roots") {
+        out.extend(roots);
+    }
+    if used.contains("pair") {
+        out.extend(pair);
+    }
+    if used.contains("quadratic") {
+        out.extend(quadratic);
+    }
+    if used.contains("roots") || used.contains("quadratic") {
+        out.extend(sqrt_fn);
+    }
+    out
+}
+
+/// The body of `ik_with` for a closed form.
+fn analytic_body(kin: &Kinematics, a: &Analytic, opts: &RustOptions, used: &mut BTreeSet<&'static str>) -> TokenStream {
+    let mut scope = Scope {
+        trig: BTreeMap::new(),
+        pose: BTreeSet::new(),
+        q0: BTreeSet::new(),
+        temps: 0,
+        generic: 0,
+        used: BTreeSet::new(),
+    };
+    let inner = steps(kin, a, opts, 0, 0, None, &mut scope);
+    let pose_pats: Vec<TokenStream> = (0..12)
+        .map(|k| {
+            if scope.pose.contains(&k) {
+                let n = format_ident!("{}", names::POSE_NAMES[k]);
+                quote!(#n)
+            } else {
+                quote!(_)
+            }
+        })
+        .collect();
+    let (r0, r1, r2) = (&pose_pats[0..4], &pose_pats[4..8], &pose_pats[8..12]);
+    let destructure_pose =
+        if scope.pose.is_empty() { quote!() } else { quote!(let [[#(#r0),*], [#(#r1),*], [#(#r2),*], _] = *target;) };
+    let q0_pats: Vec<TokenStream> = (0..kin.dof())
+        .map(|i| {
+            if scope.q0.contains(&i) {
+                let q = format_ident!("q{}", i + 1);
+                quote!(#q)
+            } else {
+                quote!(_)
+            }
+        })
+        .collect();
+    used.extend(scope.used.iter().copied());
+    let destructure_q0 = if scope.q0.is_empty() { quote!() } else { quote!(let [#(#q0_pats),*] = *q0;) };
+    quote! {
+        #destructure_pose
+        #destructure_q0
+        let mut out = IkSolutions::EMPTY;
+        #inner
+        out
+    }
+}
+
+/// The code of steps `k..`: each step's coefficients, then its root(s), then the next steps.
+fn steps(
+    kin: &Kinematics,
+    a: &Analytic,
+    opts: &RustOptions,
+    k: usize,
+    bit: u32,
+    branch: Option<Ident>,
+    scope: &mut Scope,
+) -> TokenStream {
+    let pass = if opts.fold_params { quote!() } else { quote!(, p) };
+    if k == a.steps.len() {
+        let q: Vec<TokenStream> = a
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| match j {
+                JointValue::Angle(x) => {
+                    let simple = x.terms().len() == 1 && num_traits::One::is_one(&x.terms()[0].1);
+                    let t = angle_tokens(kin, opts, x);
+                    if simple { t } else { quote!(ik_wrap(#t)) }
+                }
+                JointValue::Prismatic(m) => {
+                    let u = format_ident!("u{}", m + 1);
+                    quote!(#u)
+                }
+                JointValue::Free => {
+                    scope.q0.insert(i);
+                    let q = format_ident!("q{}", i + 1);
+                    quote!(#q)
+                }
+            })
+            .collect();
+        let b = branch.map_or_else(|| quote!(0), |b| quote!(#b));
+        return quote!(ik_accept(&mut out, [#(#q),*], #b, target #pass););
+    }
+    let s = &a.steps[k];
+    let u = format_ident!("u{}", s.unknown + 1);
+    let n = k + 1;
+    let polys: Vec<&Poly> = match &s.solve {
+        Solve::SinCos { x, y, w, .. } => vec![x, y, w],
+        Solve::SinCosPair { x, y, w, .. } => vec![&x[0], &y[0], &w[0], &x[1], &y[1], &w[1]],
+        Solve::Linear { x, w, .. } => vec![x, w],
+        Solve::Quadratic { a, b, c, .. } => vec![a, b, c],
+    };
+    let (stmts, exprs) = expressions(kin, opts, &polys, scope);
+    let names: Vec<Ident> = match &s.solve {
+        Solve::SinCos { .. } => vec![format_ident!("x{n}"), format_ident!("y{n}"), format_ident!("w{n}")],
+        Solve::SinCosPair { .. } => ["x", "y", "w", "xx", "yy", "ww"].iter().map(|p| format_ident!("{p}{n}")).collect(),
+        Solve::Linear { .. } => vec![format_ident!("x{n}"), format_ident!("w{n}")],
+        Solve::Quadratic { .. } => vec![format_ident!("a{n}"), format_ident!("b{n}"), format_ident!("c{n}")],
+    };
+    let lets = names.iter().zip(&exprs).map(|(n, e)| quote!(let #n = #e;));
+    match &s.solve {
+        Solve::SinCos { .. } | Solve::Quadratic { .. } => {
+            let c = format_ident!("c{n}");
+            let br = format_ident!("br{n}");
+            let this = if bit == 0 { quote!(#c as u8) } else { quote!((#c as u8) << #bit) };
+            let value = match &branch {
+                Some(prev) => quote!(#prev | #this),
+                None => this,
+            };
+            let inner = steps(kin, a, opts, k + 1, bit + 1, Some(br.clone()), scope);
+            scope.used.insert(if matches!(s.solve, Solve::SinCos { .. }) { "roots" } else { "quadratic" });
+            let call = match &s.solve {
+                Solve::SinCos { .. } => {
+                    let [x, y, w] = [&names[0], &names[1], &names[2]];
+                    quote!(ik_sincos_roots(#x, #y, #w))
+                }
+                _ => {
+                    let [a2, b2, c2] = [&names[0], &names[1], &names[2]];
+                    quote!(ik_quadratic_roots(#a2, #b2, #c2))
+                }
+            };
+            quote! {
+                #stmts
+                #(#lets)*
+                if let Some(roots) = #call {
+                    for (#c, #u) in roots.into_iter().enumerate() {
+                        let #br = #value;
+                        #inner
+                    }
+                }
+            }
+        }
+        Solve::SinCosPair { .. } | Solve::Linear { .. } => {
+            for (t, _) in s.form.terms() {
+                if let crate::sym::AngleTerm::Var(Var::Joint(i)) = t {
+                    scope.q0.insert(*i);
+                }
+            }
+            let fallback = angle_tokens(kin, opts, &s.form);
+            let value = match &s.solve {
+                Solve::SinCosPair { .. } => {
+                    scope.used.insert("pair");
+                    let args = &names;
+                    quote!(ik_sincos_pair(#(#args),*).unwrap_or(#fallback))
+                }
+                _ => {
+                    let (x, w) = (&names[0], &names[1]);
+                    quote!(if ik_abs(#x) > 1e-12 { #w / #x } else { #fallback })
+                }
+            };
+            let inner = steps(kin, a, opts, k + 1, bit, branch, scope);
+            quote! {
+                #stmts
+                #(#lets)*
+                let #u = #value;
+                #inner
+            }
+        }
+    }
+}
+
+/// The statements binding the new trigonometric atoms and shared subexpressions of `polys`,
+/// and their expressions.
+fn expressions(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    polys: &[&Poly],
+    scope: &mut Scope,
+) -> (TokenStream, Vec<TokenStream>) {
+    let ctx = &kin.ctx;
+    let mut dag = Dag::default();
+    let factored: Vec<crate::sym::Expr> = polys.iter().map(|p| ctx.factor(p)).collect();
+    let roots: Vec<usize> = factored.iter().map(|e| dag.expr(e)).collect();
+    let mut vars = Vec::new();
+    for e in &factored {
+        ctx.vars_of(e, &mut vars);
+    }
+    for v in vars {
+        if let Var::Pose(k) = v {
+            scope.pose.insert(k);
+        }
+    }
+    // New trigonometric atoms, grouped by angle.
+    let mut atoms: BTreeSet<AtomId> = BTreeSet::new();
+    for p in polys {
+        atoms.extend(p.atoms());
+    }
+    let mut angles: BTreeMap<crate::sym::Angle, (Option<AtomId>, Option<AtomId>)> = BTreeMap::new();
+    for id in atoms {
+        if scope.trig.contains_key(&id) {
+            continue;
+        }
+        match ctx.atom(id) {
+            Atom::Cos(x) if !(x.is_constant() || (opts.fold_params && x.is_param_only())) => {
+                angles.entry(x.clone()).or_default().0 = Some(id);
+            }
+            Atom::Sin(x) if !(x.is_constant() || (opts.fold_params && x.is_param_only())) => {
+                angles.entry(x.clone()).or_default().1 = Some(id);
+            }
+            _ => {}
+        }
+    }
+    let mut stmts = Vec::new();
+    for (angle, (c, s)) in &angles {
+        let base = match angle.terms() {
+            [(crate::sym::AngleTerm::Var(Var::Solved(m)), k)] if num_traits::One::is_one(k) => format!("u{}", m + 1),
+            _ => {
+                scope.generic += 1;
+                format!("k{}", scope.generic)
+            }
+        };
+        let (cn, sn) = (format_ident!("c_{}", base), format_ident!("s_{}", base));
+        let x = angle_tokens(kin, opts, angle);
+        let simple = angle.terms().len() == 1 && num_traits::One::is_one(&angle.terms()[0].1);
+        stmts.push(opts.trig(s.map(|_| &sn), c.map(|_| &cn), &x, simple));
+        if let Some(c) = c {
+            scope.trig.insert(*c, cn);
+        }
+        if let Some(s) = s {
+            scope.trig.insert(*s, sn);
+        }
+    }
+    let trig = scope.trig.clone();
+    let mut b =
+        Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: scope.temps, trig: &trig, opts };
+    b.count_uses(&roots);
+    let exprs: Vec<TokenStream> = roots.iter().map(|&r| b.tokens(r)).collect();
+    scope.temps = b.temps;
+    let body = b.stmts;
+    (quote!(#(#stmts)* #(#body)*), exprs)
+}

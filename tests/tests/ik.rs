@@ -1,0 +1,206 @@
+//! Inverse kinematics, generated and interpreted, against the numeric oracle on every robot of
+//! `robots/`: random q → pose → every solution reproduces the pose, the closed forms find q
+//! again, unreachable poses give nothing and singular poses a valid solution.
+
+use dhgen::ik::{Ik, Method, pose_error};
+use dhgen::numeric::Chain;
+use dhgen::robot::{JointKind, Robot};
+use dhgen_tests::{derive, oracle, robot_files};
+use nalgebra::Matrix4;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+
+/// The robots that have a closed form, and how many solutions a generic pose has at most.
+const ANALYTIC: &[(&str, usize)] = &[("planar3r", 2), ("puma560", 8), ("rh5ah55", 2), ("stanford", 8), ("ur5", 8)];
+
+/// Random joint vectors within the limits (revolute: a turn; prismatic: ±0.5).
+fn joints(robot: &Robot) -> impl Strategy<Value = Vec<f64>> + use<> {
+    let q: Vec<BoxedStrategy<f64>> = robot
+        .joints
+        .iter()
+        .map(|j| match (j.limits, j.kind) {
+            (Some([lo, hi]), _) => (lo..hi).boxed(),
+            (None, JointKind::Revolute) => (-3.1..3.1f64).boxed(),
+            (None, JointKind::Prismatic) => (-0.5..0.5f64).boxed(),
+        })
+        .collect();
+    q
+}
+
+fn flat(m: &Matrix4<f64>) -> Vec<f64> {
+    (0..16).map(|k| m[(k / 4, k % 4)]).collect()
+}
+
+fn wrap(x: f64) -> f64 {
+    x.sin().atan2(x.cos())
+}
+
+fn same(robot: &Robot, a: &[f64], b: &[f64]) -> bool {
+    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
+        JointKind::Revolute => wrap(x - y).abs() < 1e-6,
+        JointKind::Prismatic => (x - y).abs() < 1e-6,
+    })
+}
+
+fn generated(name: &str) -> &'static generated::Robot {
+    generated::ROBOTS.iter().find(|r| r.name == name).expect("a generated module")
+}
+
+#[test]
+fn closed_forms_where_expected() {
+    for path in robot_files() {
+        let mut kin = derive(&path);
+        let name = kin.robot.name.clone();
+        let ik = Ik::derive(&mut kin);
+        let expected = ANALYTIC.iter().find(|(n, _)| *n == name);
+        match (&ik.method, expected) {
+            (Method::Analytic(a), Some((_, max))) => assert_eq!(a.max_solutions(), *max, "{name}"),
+            (Method::Numeric(_), None) => {}
+            (m, e) => panic!("{name}: {m:?}, expected {e:?}"),
+        }
+        assert_eq!(generated(&name).ik_method, if ik.is_analytic() { "analytic" } else { "numeric" }, "{name}");
+    }
+}
+
+#[test]
+fn every_solution_reproduces_the_pose_and_q_is_among_them() {
+    for path in robot_files() {
+        let mut kin = derive(&path);
+        let robot = kin.robot.clone();
+        let ik = Ik::derive(&mut kin);
+        let params = robot.defaults();
+        let chain = oracle(&robot, &params);
+        let g = generated(&robot.name);
+        let cases = if ik.is_analytic() { 300 } else { 60 };
+        let mut runner = TestRunner::new(Config { cases, failure_persistence: None, ..Config::default() });
+        runner
+            .run(&joints(&robot), |q| {
+                let target = chain.fk_end(&q);
+                // The numeric solver starts near q; the closed form ignores the seed.
+                let seed: Vec<f64> = q.iter().map(|x| x + 0.05).collect();
+                let gen_solutions = (g.ik)(&flat(&target), &seed, &params).expect("slices of the right size");
+                let lib = ik.solve(&kin, &target, &params, &seed);
+                for (s, _) in &gen_solutions {
+                    prop_assert!(pose_error(&chain.fk_end(s), &target, chain.scale()) <= 1e-9, "generated {s:?}");
+                }
+                for s in &lib.solutions {
+                    prop_assert!(pose_error(&chain.fk_end(&s.q), &target, chain.scale()) <= 1e-9, "library {s:?}");
+                }
+                if ik.is_analytic() {
+                    prop_assert!(gen_solutions.iter().any(|(s, _)| same(&robot, s, &q)), "generated lost q = {q:?}");
+                    prop_assert!(lib.solutions.iter().any(|s| same(&robot, &s.q, &q)), "library lost q = {q:?}");
+                    prop_assert_eq!(gen_solutions.len(), lib.solutions.len());
+                } else {
+                    prop_assert_eq!(gen_solutions.len(), 1, "numeric IK from a nearby seed");
+                    prop_assert_eq!(lib.solutions.len(), 1);
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{}: {e}", robot.name));
+    }
+}
+
+#[test]
+fn the_closed_forms_give_every_branch_of_a_generic_pose() {
+    for &(name, max) in ANALYTIC {
+        let path = dhgen_tests::root().join(format!("robots/{name}.toml"));
+        let kin = derive(&path);
+        let robot = &kin.robot;
+        let params = robot.defaults();
+        let chain = oracle(robot, &params);
+        let g = generated(name);
+        // A pose in the middle of the workspace, without limits in the way: count the branches.
+        let q: Vec<f64> = robot
+            .joints
+            .iter()
+            .map(|j| match (j.limits, j.kind) {
+                (Some([lo, hi]), _) => 0.5 * (lo + hi),
+                (None, JointKind::Revolute) => 0.4,
+                (None, JointKind::Prismatic) => 0.2,
+            })
+            .collect();
+        let target = chain.fk_end(&q);
+        let s = (g.ik)(&flat(&target), &q, &params).expect("slices");
+        let limited = robot.joints.iter().any(|j| j.limits.is_some() && j.kind == JointKind::Prismatic);
+        if limited {
+            assert!(s.len() >= max / 2 && s.len() <= max, "{name}: {} solutions", s.len());
+        } else {
+            assert_eq!(s.len(), max, "{name}: {s:?}");
+        }
+        let mut branches: Vec<u8> = s.iter().map(|(_, b)| *b).collect();
+        branches.sort_unstable();
+        branches.dedup();
+        assert_eq!(branches.len(), s.len(), "{name}: one solution a branch");
+    }
+}
+
+#[test]
+fn unreachable_poses_give_no_solution() {
+    for &(name, _) in ANALYTIC {
+        let path = dhgen_tests::root().join(format!("robots/{name}.toml"));
+        let mut kin = derive(&path);
+        let robot = kin.robot.clone();
+        let ik = Ik::derive(&mut kin);
+        let params = robot.defaults();
+        let chain = oracle(&robot, &params);
+        let q = vec![0.3; robot.dof()];
+        let mut target = chain.fk_end(&q);
+        for i in 0..3 {
+            target[(i, 3)] += 10.0 * chain.scale();
+        }
+        let s = (generated(name).ik)(&flat(&target), &q, &params).expect("slices");
+        assert!(s.is_empty(), "{name}: {s:?}");
+        assert!(ik.solve(&kin, &target, &params, &q).solutions.is_empty(), "{name}");
+        assert!(s.iter().all(|(q, _)| q.iter().all(|x| x.is_finite())));
+    }
+    // A SCARA cannot tilt its tool: a pose turned about x is out of reach, never NaN.
+    let kin = derive(&dhgen_tests::root().join("robots/rh5ah55.toml"));
+    let chain = oracle(&kin.robot, &kin.robot.defaults());
+    let q = [0.3, 0.5, -0.1, 0.2];
+    let tilt = Matrix4::new_rotation(nalgebra::Vector3::new(0.3, 0.0, 0.0));
+    let target = chain.fk_end(&q) * tilt;
+    let s = (generated("rh5ah55").ik)(&flat(&target), &q, &kin.robot.defaults()).expect("slices");
+    assert!(s.is_empty(), "{s:?}");
+}
+
+#[test]
+fn singular_poses_give_a_valid_solution() {
+    // (robot, joint vector at a singularity): a wrist with q5 = 0, an arm stretched out, a
+    // SCARA with its elbow straight.
+    let cases: &[(&str, &[f64])] = &[
+        ("puma560", &[0.3, -0.4, 0.6, 0.7, 0.0, -0.2]),
+        ("ur5", &[0.3, -0.4, 0.6, 0.7, 0.0, -0.2]),
+        ("stanford", &[0.3, -0.4, 0.6, 0.7, 0.0, -0.2]),
+        ("rh5ah55", &[0.3, 0.0, -0.1, 0.5]),
+        ("planar3r", &[0.3, 0.0, 0.5]),
+    ];
+    for (name, q) in cases {
+        let path = dhgen_tests::root().join(format!("robots/{name}.toml"));
+        let mut kin = derive(&path);
+        let robot = kin.robot.clone();
+        let ik = Ik::derive(&mut kin);
+        let params = robot.defaults();
+        let chain: Chain = oracle(&robot, &params);
+        let target = chain.fk_end(q);
+        let s = (generated(name).ik)(&flat(&target), q, &params).expect("slices");
+        assert!(!s.is_empty(), "{name}: no solution at a singular pose");
+        for (x, _) in &s {
+            assert!(pose_error(&chain.fk_end(x), &target, chain.scale()) <= 1e-9, "{name}: {x:?}");
+        }
+        let lib = ik.solve(&kin, &target, &params, q);
+        assert!(!lib.solutions.is_empty(), "{name}: library");
+    }
+}
+
+#[test]
+fn numeric_ik_of_the_panda_converges_from_a_nearby_seed() {
+    let kin = derive(&dhgen_tests::root().join("robots/panda.toml"));
+    let params = kin.robot.defaults();
+    let chain = oracle(&kin.robot, &params);
+    let q = [0.2, -0.3, 0.1, -1.5, 0.3, 1.2, 0.4];
+    let target = chain.fk_end(&q);
+    let seed: Vec<f64> = q.iter().map(|x| x + 0.2).collect();
+    let s = (generated("panda").ik)(&flat(&target), &seed, &params).expect("slices");
+    assert_eq!(s.len(), 1);
+    assert!(pose_error(&chain.fk_end(&s[0].0), &target, chain.scale()) <= 1e-12);
+}

@@ -298,6 +298,29 @@ impl Ik {
         Ik { frame: frame.clone(), world, link, target, method }
     }
 
+    /// A solution's branch in words: the root taken at each branching step (`q1+ q3- q5+`), or
+    /// `numeric`.
+    pub fn branch_label(&self, robot: &Robot, branch: u32) -> String {
+        match &self.method {
+            Method::Analytic(a) => {
+                let steps = a.branching_steps();
+                if steps.is_empty() {
+                    return "unique".into();
+                }
+                steps
+                    .iter()
+                    .enumerate()
+                    .map(|(b, s)| {
+                        let sign = if branch >> b & 1 == 0 { '+' } else { '-' };
+                        format!("{}{sign}", crate::emit::names::angle_text(robot, &s.form).replace(' ', ""))
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            }
+            Method::Numeric(_) => "numeric".into(),
+        }
+    }
+
     /// Whether the closed form is available.
     pub fn is_analytic(&self) -> bool {
         matches!(self.method, Method::Analytic(_))

@@ -77,6 +77,38 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Inverse kinematics: every joint vector that puts a frame at a pose (closed form where
+    /// dhgen derives one, else numeric from --q0).
+    Ik {
+        /// The robot file (TOML).
+        file: PathBuf,
+        /// The target pose: 12 or 16 numbers, row-major (r11,r12,r13,px,r21,...,pz[,0,0,0,1]).
+        #[arg(
+            long,
+            value_name = "R11,R12,R13,PX,...",
+            allow_hyphen_values = true,
+            conflicts_with = "config",
+            required_unless_present = "config"
+        )]
+        pose: Option<String>,
+        /// The pose of the frame at a named configuration, instead of --pose.
+        #[arg(long, value_name = "NAME")]
+        config: Option<String>,
+        /// The frame whose pose is given, in frame 0 (default: the frame `fk` returns, in the
+        /// world when the file has a [base]).
+        #[arg(long, value_name = "FRAME")]
+        frame: Option<String>,
+        /// The seed of the numeric solver and the value of joints the pose leaves free
+        /// (default: zeros).
+        #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
+        q0: Option<String>,
+        /// Override a parameter's default value (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+        params: Vec<String>,
+        /// Print JSON: {"robot", "frame", "method", "solutions", "branches"}.
+        #[arg(long)]
+        json: bool,
+    },
     /// Write the LaTeX derivation report of a robot.
     Report {
         /// The robot file (TOML).
@@ -140,6 +172,9 @@ fn main() -> ExitCode {
         Some(Command::Show { file }) => show(&file),
         Some(Command::Fk { file, at, frame, json }) => fk(&file, &at, frame.as_deref(), json),
         Some(Command::Point { file, name, frame, at, json }) => point(&file, &name, &frame, &at, json),
+        Some(Command::Ik { file, pose, config, frame, q0, params, json }) => {
+            ik(&file, pose.as_deref(), config.as_deref(), frame.as_deref(), q0.as_deref(), &params, json)
+        }
         Some(Command::Report { file, output, pdf, lang }) => report(&file, output.as_ref(), pdf, &lang),
         Some(Command::Generate { files, out, index, reports, check }) => {
             generate(&files, &out, index.as_ref(), reports.as_ref(), check)
@@ -204,9 +239,15 @@ fn value(robot: &Robot, text: &str, params: &[f64], what: &str) -> Result<f64, F
 /// The parameter values (defaults, then `--param` overrides) and the joint values (`--q` or
 /// `--config`) of a command.
 fn inputs(robot: &Robot, at: &At) -> Result<(Vec<f64>, Vec<f64>), Failure> {
-    let (q, config) = (at.q.as_deref(), at.config.as_deref());
+    let params = parameters(robot, &at.params)?;
+    let values = joint_values(robot, at.q.as_deref(), at.config.as_deref(), &params, "--q")?;
+    Ok((values, params))
+}
+
+/// The parameter values: the defaults, then the `--param NAME=VALUE` overrides.
+fn parameters(robot: &Robot, overrides: &[String]) -> Result<Vec<f64>, Failure> {
     let mut params = robot.defaults();
-    for o in &at.params {
+    for o in overrides {
         let Some((name, v)) = o.split_once('=') else {
             return Err(arg_error(format!("--param `{o}`: expected NAME=VALUE"), None));
         };
@@ -217,12 +258,23 @@ fn inputs(robot: &Robot, at: &At) -> Result<(Vec<f64>, Vec<f64>), Failure> {
         };
         params[k] = value(robot, v, &[], &format!("--param {name}"))?;
     }
+    Ok(params)
+}
+
+/// The joint values of `--q` (or of the option named `what`) or of `--config`.
+fn joint_values(
+    robot: &Robot,
+    q: Option<&str>,
+    config: Option<&str>,
+    params: &[f64],
+    what: &str,
+) -> Result<Vec<f64>, Failure> {
     let values: Vec<f64> = match (q, config) {
         (Some(q), _) => {
             let items: Vec<&str> = q.split(',').collect();
             if items.len() != robot.dof() {
                 return Err(arg_error(
-                    format!("--q has {} values, but {} has {} joints", items.len(), robot.name, robot.dof()),
+                    format!("{what} has {} values, but {} has {} joints", items.len(), robot.name, robot.dof()),
                     Some(format!(
                         "give one value per joint: {}",
                         robot.joints.iter().map(|j| j.name.as_str()).collect::<Vec<_>>().join(",")
@@ -232,7 +284,7 @@ fn inputs(robot: &Robot, at: &At) -> Result<(Vec<f64>, Vec<f64>), Failure> {
             items
                 .iter()
                 .enumerate()
-                .map(|(i, t)| value(robot, t, &params, &format!("--q, joint {}", i + 1)))
+                .map(|(i, t)| value(robot, t, params, &format!("{what}, joint {}", i + 1)))
                 .collect::<Result<_, _>>()?
         }
         (None, Some(name)) => {
@@ -242,11 +294,106 @@ fn inputs(robot: &Robot, at: &At) -> Result<(Vec<f64>, Vec<f64>), Failure> {
                 return Err(unknown("--config", "configuration", name, &known, none));
             };
             let scope = robot.scope();
-            c.values.iter().map(|f| scope.value(f, &params)).collect::<Result<_, _>>().map_err(|d| robot.error(d))?
+            c.values.iter().map(|f| scope.value(f, params)).collect::<Result<_, _>>().map_err(|d| robot.error(d))?
         }
-        (None, None) => return Err(arg_error("give --q or --config".into(), None)),
+        (None, None) => return Err(arg_error(format!("give {what} or --config"), None)),
     };
-    Ok((values, params))
+    Ok(values)
+}
+
+/// Reads `--pose`: 12 or 16 numbers, row-major, with an orthonormal rotation.
+fn pose(robot: &Robot, text: &str, params: &[f64]) -> Result<nalgebra::Matrix4<f64>, Failure> {
+    let items: Vec<&str> = text.split(',').collect();
+    if items.len() != 12 && items.len() != 16 {
+        return Err(arg_error(
+            format!("--pose has {} values", items.len()),
+            Some("give 12 or 16 numbers, row-major: r11,r12,r13,px,r21,r22,r23,py,r31,r32,r33,pz[,0,0,0,1]".into()),
+        ));
+    }
+    let mut m = nalgebra::Matrix4::identity();
+    for (k, t) in items.iter().enumerate() {
+        m[(k / 4, k % 4)] = value(robot, t, params, &format!("--pose, entry {}", k + 1))?;
+    }
+    let r = m.fixed_view::<3, 3>(0, 0).into_owned();
+    let off = (r.transpose() * r - nalgebra::Matrix3::identity()).abs().max();
+    if off > 1e-6 || r.determinant() < 0.0 {
+        return Err(arg_error(
+            "--pose: the rotation part is not a rotation (orthonormal, determinant 1)".into(),
+            Some(format!("its columns are off orthonormal by {off:.2e}")),
+        ));
+    }
+    if items.len() == 16 && (m.row(3) - nalgebra::RowVector4::new(0.0, 0.0, 0.0, 1.0)).abs().max() > 1e-9 {
+        return Err(arg_error("--pose: the last row of a 4x4 pose must be 0,0,0,1".into(), None));
+    }
+    Ok(m)
+}
+
+fn ik(
+    file: &PathBuf,
+    pose_text: Option<&str>,
+    config: Option<&str>,
+    frame: Option<&str>,
+    q0: Option<&str>,
+    overrides: &[String],
+    json: bool,
+) -> Result<(), Failure> {
+    let mut kin = load(file)?;
+    let robot = kin.robot.clone();
+    let params = parameters(&robot, overrides)?;
+    let target_frame = match frame {
+        None => robot.end_frame(),
+        Some(f) => {
+            let r = FrameRef::parse(f);
+            if !robot.has_frame(&r) {
+                return Err(unknown_frame(&robot, f));
+            }
+            r
+        }
+    };
+    let solver = dhgen::ik::Ik::derive_for(&mut kin, &target_frame, frame.is_none());
+    let chain = dhgen::numeric::Chain::new(&robot, &params)?;
+    let target = match pose_text {
+        Some(t) => pose(&robot, t, &params)?,
+        None => {
+            let q = joint_values(&robot, None, config, &params, "--pose")?;
+            solver.pose_of(&chain, &q)
+        }
+    };
+    let q0 = match q0 {
+        Some(t) => joint_values(&robot, Some(t), None, &params, "--q0")?,
+        None => vec![0.0; robot.dof()],
+    };
+    let found = solver.solve(&kin, &target, &params, &q0);
+    let labels: Vec<String> = found.solutions.iter().map(|s| solver.branch_label(&robot, s.branch)).collect();
+    if json {
+        let sols: Vec<&Vec<f64>> = found.solutions.iter().map(|s| &s.q).collect();
+        let out = serde_json::json!({
+            "robot": robot.name,
+            "frame": target_frame.name(),
+            "method": found.method,
+            "solutions": sols,
+            "branches": labels,
+        });
+        println!("{out}");
+    } else {
+        let n = found.solutions.len();
+        println!(
+            "ik of {} for frame {} ({}): {} solution{}",
+            robot.name,
+            target_frame.name(),
+            found.method,
+            n,
+            if n == 1 { "" } else { "s" }
+        );
+        for (s, l) in found.solutions.iter().zip(&labels) {
+            let q: Vec<String> = s.q.iter().map(|x| text::format_number(*x)).collect();
+            println!("  q = [{}]  ({l})", q.join(", "));
+        }
+        if n == 0 {
+            println!("  the pose is out of reach");
+        }
+    }
+    Ok(())
 }
 
 fn fk(file: &PathBuf, at: &At, frame: Option<&str>, json: bool) -> Result<(), Failure> {

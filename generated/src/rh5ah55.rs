@@ -156,7 +156,7 @@ const IK_SCALE: f64 = 2.675;
 const IK_LIMITS: [(f64, f64); DOF] = [
     (f64::NEG_INFINITY, f64::INFINITY),
     (f64::NEG_INFINITY, f64::INFINITY),
-    (-0.2, 0.0),
+    (-0.5, 0.0),
     (f64::NEG_INFINITY, f64::INFINITY),
 ];
 const IK_REVOLUTE: [bool; DOF] = [true, true, false, true];

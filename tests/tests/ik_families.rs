@@ -53,7 +53,9 @@ type Row = (&'static str, String, String, String, String);
 fn toml(name: &str, convention: &str, rows: &[Row]) -> String {
     let mut s = format!("name = \"{name}\"\nconvention = \"{convention}\"\n");
     for (t, a, alpha, d, theta) in rows {
-        s += &format!("\n[[joints]]\ntype = \"{t}\"\na = \"{a}\"\nalpha = \"{alpha}\"\nd = \"{d}\"\ntheta = \"{theta}\"\n");
+        s += &format!(
+            "\n[[joints]]\ntype = \"{t}\"\na = \"{a}\"\nalpha = \"{alpha}\"\nd = \"{d}\"\ntheta = \"{theta}\"\n"
+        );
     }
     s
 }
@@ -65,7 +67,8 @@ fn num(x: f64) -> String {
 /// A random arm of family `f` (0..7).
 fn family(f: usize, rng: &mut Rng) -> (String, String) {
     let z = || "0".to_string();
-    let r = |t: &'static str, a: String, alpha: &str, d: String, theta: String| -> Row { (t, a, alpha.into(), d, theta) };
+    let r =
+        |t: &'static str, a: String, alpha: &str, d: String, theta: String| -> Row { (t, a, alpha.into(), d, theta) };
     match f {
         // 6R with a spherical wrist, modified DH (PUMA/ABB/KUKA/Fanuc-type).
         0 => {

@@ -73,8 +73,15 @@ fn random_robots_compile_and_match_the_oracle() {
     main.push_str("fn main() {\n");
     for (_, robot, q) in &cases {
         let name = &robot.name;
+        let seed: Vec<String> = q.iter().map(|x| format!("{:?}", x + 0.02)).collect();
         let q: Vec<String> = q.iter().map(|x| format!("{x:?}")).collect();
         let _ = writeln!(main, "    let m = {name}::fk(&[{}]);\n    println!(\"{{:?}}\", m);", q.join(", "));
+        // IK of that pose from a nearby seed: every solution, one a line.
+        let _ = writeln!(
+            main,
+            "    let s = {name}::ik(&m, &[{}]);\n    println!(\"{{}}\", s.len());\n    for (q, _) in s.iter() {{ println!(\"{{:?}}\", q); }}",
+            seed.join(", ")
+        );
     }
     main.push_str("}\n");
     std::fs::write(dir.join("main.rs"), &main).unwrap();
@@ -88,13 +95,16 @@ fn random_robots_compile_and_match_the_oracle() {
     let run = Command::new(dir.join("main")).output().expect("the batch runs");
     assert!(run.status.success());
     let lines: Vec<String> = String::from_utf8(run.stdout).unwrap().lines().map(String::from).collect();
-    assert_eq!(lines.len(), cases.len());
-    for ((text, robot, q), line) in cases.iter().zip(&lines) {
-        let numbers: Vec<f64> = line
-            .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+    let numbers_of = |line: &str| -> Vec<f64> {
+        line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
             .filter(|t| !t.is_empty())
             .map(|t| t.parse().unwrap())
-            .collect();
+            .collect()
+    };
+    let mut lines = lines.iter();
+    for (text, robot, q) in &cases {
+        let line = lines.next().expect("one fk line a robot");
+        let numbers = numbers_of(line);
         assert_eq!(numbers.len(), 16, "{line}");
         let chain = Chain::new(robot, &robot.defaults()).unwrap();
         let want = chain.fk_end(q);
@@ -104,6 +114,13 @@ fn random_robots_compile_and_match_the_oracle() {
                 let got = numbers[r * 4 + c];
                 assert!((got - want[(r, c)]).abs() <= tol, "[{r}][{c}] {got} vs {}\n{text}", want[(r, c)]);
             }
+        }
+        let count: usize = lines.next().expect("an ik count").parse().expect("a count");
+        assert!(count >= 1, "no IK solution near q = {q:?}\n{text}");
+        for _ in 0..count {
+            let s = numbers_of(lines.next().expect("a solution"));
+            let err = dhgen::ik::pose_error(&chain.fk_end(&s), &want, chain.scale());
+            assert!(err <= 1e-9, "IK solution {s:?} misses the pose by {err}\n{text}");
         }
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -304,7 +304,156 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
         }
     }
     vision_stage(kin, &mut out)?;
+    let ik = crate::ik::Ik::derive(kin);
+    out.push('\n');
+    out.push_str(&ik_text(&robot, &kin.ctx, &ik));
+    grasp(kin, &ik, &mut out);
     Ok(out)
+}
+
+/// Where an equation of the inverse model comes from, in words.
+pub fn source_text(src: &crate::ik::Source) -> String {
+    match src {
+        crate::ik::Source::Entry { j, k, row, col } => {
+            format!("{}[{},{}]", frame_pair(*j, *k), row + 1, col + 1)
+        }
+        crate::ik::Source::Distance { j, k } => format!("|O{j}O{k}|^2"),
+    }
+}
+
+/// The inverse model, step by step: each unknown, the equation(s) it comes from, their type and
+/// coefficients, then each joint from the unknowns.
+pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
+    use crate::ik::{JointValue, Method, Solve};
+    let mut out = String::new();
+    let given = if ik.world { "in the world" } else { "in frame 0" };
+    let frame = ik.frame.name();
+    match &ik.method {
+        Method::Numeric(why) => {
+            let _ = writeln!(
+                out,
+                "Inverse model of frame {frame} (pose given {given}): numeric, Levenberg-Marquardt from a seed \
+                 ({why})."
+            );
+        }
+        Method::Analytic(a) => {
+            let _ = writeln!(
+                out,
+                "Inverse model of frame {frame} (pose given {given}: r11 ... pz), by Paul's method: {} steps, at most \
+                 {} solutions.",
+                a.steps.len(),
+                a.max_solutions()
+            );
+            let p = |x: &Poly| poly_text(robot, ctx, x);
+            for s in &a.steps {
+                let u = format!("u{}", s.unknown + 1);
+                let _ = writeln!(out, "\n  {u} = {}:", names::angle_text(robot, &s.form));
+                for e in s.solve.equations() {
+                    let eq = &a.equations[e];
+                    let _ = writeln!(out, "    {}: {} = {}", source_text(&eq.source), p(&eq.lhs), p(&eq.rhs));
+                }
+                match &s.solve {
+                    Solve::SinCos { x, y, w, .. } => {
+                        let _ = writeln!(
+                            out,
+                            "    X sin {u} + Y cos {u} = W with X = {}, Y = {}, W = {}",
+                            p(x),
+                            p(y),
+                            p(w)
+                        );
+                        let _ = writeln!(out, "    {u} = atan2(W, ±sqrt(X^2 + Y^2 - W^2)) - atan2(Y, X)  (two roots)");
+                    }
+                    Solve::SinCosPair { x, y, w, .. } => {
+                        for i in 0..2 {
+                            let _ = writeln!(
+                                out,
+                                "    X{n} sin {u} + Y{n} cos {u} = W{n} with X{n} = {}, Y{n} = {}, W{n} = {}",
+                                p(&x[i]),
+                                p(&y[i]),
+                                p(&w[i]),
+                                n = i + 1
+                            );
+                        }
+                        let _ = writeln!(out, "    {u} = atan2(W1 Y2 - W2 Y1, X1 W2 - X2 W1)  (one root)");
+                    }
+                    Solve::Linear { x, w, .. } => {
+                        let _ = writeln!(out, "    X {u} = W with X = {}, W = {}: {u} = W / X", p(x), p(w));
+                    }
+                    Solve::Quadratic { a: qa, b, c, .. } => {
+                        let _ = writeln!(
+                            out,
+                            "    A {u}^2 + B {u} + C = 0 with A = {}, B = {}, C = {}  (two roots)",
+                            p(qa),
+                            p(b),
+                            p(c)
+                        );
+                    }
+                }
+            }
+            let joints: Vec<String> = a
+                .joints
+                .iter()
+                .zip(&robot.joints)
+                .map(|(v, j)| match v {
+                    JointValue::Angle(x) => format!("{} = {}", j.name, names::angle_text(robot, x)),
+                    JointValue::Prismatic(m) => format!("{} = u{}", j.name, m + 1),
+                    JointValue::Free => format!("{} free", j.name),
+                })
+                .collect();
+            let _ = writeln!(out, "\n  {}", joints.join(", "));
+        }
+    }
+    out
+}
+
+/// The seed's end: at every configuration, each point of the file (the object the camera sees)
+/// is reached by the end frame, keeping its orientation at that configuration.
+fn grasp(kin: &Kinematics, ik: &crate::ik::Ik, out: &mut String) {
+    let robot = &kin.robot;
+    if robot.points.is_empty() || robot.configurations.is_empty() {
+        return;
+    }
+    let params = robot.defaults();
+    let Ok(chain) = crate::numeric::Chain::new(robot, &params) else { return };
+    let scope = robot.scope();
+    let end = ik.frame.name();
+    for p in &robot.points {
+        let _ = writeln!(
+            out,
+            "\nGrasping {}: frame {end} brought onto it at each configuration, keeping its orientation:",
+            p.name
+        );
+        for c in &robot.configurations {
+            let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
+            let Some(pos) = chain.point(&q, &p.name, &FrameRef::Link(0)) else { continue };
+            let mut target = ik.pose_of(&chain, &q);
+            let world = match (ik.world, chain.base()) {
+                (true, Some(b)) => b * nalgebra::Vector4::new(pos[0], pos[1], pos[2], 1.0),
+                _ => nalgebra::Vector4::new(pos[0], pos[1], pos[2], 1.0),
+            };
+            for i in 0..3 {
+                target[(i, 3)] = world[i];
+            }
+            let found = ik.solve(kin, &target, &params, &q);
+            let at: Vec<String> = (0..3).map(|i| format_number(world[i])).collect();
+            let _ = writeln!(out, "  {}: {} at [{}]:", c.name, p.name, at.join(", "));
+            if found.solutions.is_empty() {
+                let _ = writeln!(out, "    out of reach (or beyond the joint limits)");
+            }
+            for s in &found.solutions {
+                let qs: Vec<String> = s.q.iter().map(|x| format_number(*x)).collect();
+                let reached = ik.pose_of(&chain, &s.q);
+                let err = (0..3).map(|i| (reached[(i, 3)] - world[i]).abs()).fold(0.0, f64::max);
+                let _ = writeln!(
+                    out,
+                    "    q = [{}]  ({}; position error {:.1e})",
+                    qs.join(", "),
+                    ik.branch_label(robot, s.branch),
+                    err
+                );
+            }
+        }
+    }
 }
 
 /// The seed's sections 3 and 4 for any robot: each fixed frame and each point in general, then

@@ -585,7 +585,10 @@ fn steps(
         Solve::Linear { .. } => vec![format_ident!("x{n}"), format_ident!("w{n}")],
         Solve::Quadratic { .. } => vec![format_ident!("a{n}"), format_ident!("b{n}"), format_ident!("c{n}")],
     };
-    let lets = names.iter().zip(&exprs).map(|(n, e)| quote!(let #n = #e;));
+    let lets = names.iter().zip(&exprs).map(|(n, e)| {
+        let e = strip_parens(e);
+        quote!(let #n = #e;)
+    });
     match &s.solve {
         Solve::SinCos { .. } | Solve::Quadratic { .. } => {
             let c = format_ident!("c{n}");
@@ -716,4 +719,15 @@ fn expressions(
     scope.temps = b.temps;
     let body = b.stmts;
     (quote!(#(#stmts)* #(#body)*), exprs)
+}
+
+/// `(x)` as `x`: a negative constant stands alone on the right of a `let`.
+fn strip_parens(ts: &TokenStream) -> TokenStream {
+    let mut it = ts.clone().into_iter();
+    match (it.next(), it.next()) {
+        (Some(proc_macro2::TokenTree::Group(g)), None) if g.delimiter() == proc_macro2::Delimiter::Parenthesis => {
+            g.stream()
+        }
+        _ => ts.clone(),
+    }
 }

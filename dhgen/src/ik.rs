@@ -881,11 +881,16 @@ impl<'k> Deriver<'k> {
                         });
                     }
                 }
-                // |O_k - O_j|², in frame 0 on the pose's side.
+                // |O_k - O_j|², in frame 0 on the pose's side: with O_k = p + R t and R a
+                // rotation, |p - O_j|² + 2 (p - O_j)·(R t) + |t|², which keeps r11² + r21² + r31²
+                // (= 1) out of the equation.
                 let oj: [Poly; 3] = if j == 0 { std::array::from_fn(|_| Poly::zero()) } else { t(0, j).p.clone() };
-                let d: [Poly; 3] = std::array::from_fn(|i| wk[i].sub(&oj[i]));
-                let lhs = d.iter().fold(Poly::zero(), |acc, x| acc.add(&x.mul(x)));
-                let rhs2 = rhs.p.iter().fold(Poly::zero(), |acc, x| acc.add(&x.mul(x)));
+                let d0: [Poly; 3] = std::array::from_fn(|i| target.p[i].sub(&oj[i]));
+                let rt: [Poly; 3] =
+                    std::array::from_fn(|i| (0..3).fold(Poly::zero(), |acc, m| acc.add(&target.r[i][m].mul(&tk[m]))));
+                let dot = |a: &[Poly; 3], b: &[Poly; 3]| (0..3).fold(Poly::zero(), |acc, i| acc.add(&a[i].mul(&b[i])));
+                let lhs = dot(&d0, &d0).add(&dot(&d0, &rt).scale(&num::int(2))).add(&dot(&tk, &tk));
+                let rhs2 = dot(&rhs.p, &rhs.p);
                 let (lhs, rhs2) = (kin.ctx.simplify(&lhs), kin.ctx.simplify(&rhs2));
                 equations.push(Equation { source: Source::Distance { j, k }, lhs, rhs: rhs2 });
             }

@@ -209,14 +209,12 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let u1 = ik_sincos_pair(x1, y1, w1, xx1, yy1, ww1).unwrap_or(q1 + q2 + q3);
     let t0 = 2.0 * px;
     let t1 = 2.0 * py;
-    let t2 = p.l3 + 2.0 * p.lt;
+    let t2 = 2.0 * p.l3 + p.lt;
     let x2 = 0.0;
     let y2 = -2.0 * p.l1 * p.l2;
     let w2 = p.l1 * p.l1 + p.l2 * p.l2
+        - p.l3 * (p.l3 - r11 * (t0 - 2.0) - r21 * (t1 - 1.0) - 2.0 * r31 * pz)
         - p.lt
-            * (p.lt * (r11 * r11 + r21 * r21 + r31 * r31) - r11 * (t0 - 2.0)
-                - r21 * (t1 - 1.0) - 2.0 * r31 * pz)
-        - p.l3
             * (r11 * (r11 * t2 - t0 + 2.0) + r21 * (r21 * t2 - t1 + 1.0)
                 + r31 * (r31 * t2 - 2.0 * pz)) - px * (px - 2.0) - py * (py - 1.0)
         - pz * pz - 1.25;

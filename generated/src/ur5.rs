@@ -369,40 +369,26 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     let ww4 = c_u1 * s_u3;
                     let u4 = ik_sincos_pair(x4, y4, w4, xx4, yy4, ww4).unwrap_or(q6);
                     let (s_u4, c_u4) = u4.sin_cos();
-                    let t0 = 2.0 * p.d1;
-                    let t1 = t0 - 2.0 * pz;
+                    let t0 = 2.0 * p.d1 - 2.0 * pz;
                     let x5 = 0.0;
                     let y5 = -2.0 * p.a2 * p.a3;
                     let w5 = -p.d1 * (p.d1 - 2.0 * pz) + p.a2 * p.a2 + p.a3 * p.a3
                         + p.d4 * p.d4
                         - p.d5
-                            * (c_u4
-                                * (p.d5
-                                    * (c_u4 * (r12 * r12 + r22 * r22 + r32 * r32)
-                                        + s_u4
-                                            * (2.0 * r11 * r12 + 2.0 * r21 * r22 + 2.0 * r31 * r32))
-                                    - p.d6
-                                        * (2.0 * r12 * r13 + 2.0 * r22 * r23 + 2.0 * r32 * r33)
-                                    + 2.0 * r12 * px + 2.0 * r22 * py - r32 * t1)
-                                + s_u4
-                                    * (r11 * (p.d5 * s_u4 * r11 - 2.0 * p.d6 * r13 + 2.0 * px)
-                                        + r21 * (p.d5 * s_u4 * r21 - 2.0 * p.d6 * r23 + 2.0 * py)
-                                        - r31
-                                            * (t0 - p.d5 * s_u4 * r31 + 2.0 * p.d6 * r33 - 2.0 * pz)))
-                        - p.d6
-                            * (p.d6 * (r13 * r13 + r23 * r23 + r33 * r33)
-                                - 2.0 * r13 * px - 2.0 * r23 * py + r33 * t1) - px * px
-                        - py * py - pz * pz;
+                            * (p.d5 + c_u4 * (2.0 * r12 * px + 2.0 * r22 * py - r32 * t0)
+                                + s_u4 * (2.0 * r11 * px + 2.0 * r21 * py - r31 * t0))
+                        - p.d6 * (p.d6 - 2.0 * r13 * px - 2.0 * r23 * py + r33 * t0)
+                        - px * px - py * py - pz * pz;
                     if let Some(roots) = ik_sincos_roots(x5, y5, w5) {
                         for (c5, u5) in roots.into_iter().enumerate() {
                             let br5 = br2 | (c5 as u8) << 2u32;
                             let c_u3 = u3.cos();
                             let (s_u5, c_u5) = u5.sin_cos();
-                            let t2 = p.a3 * c_u5;
+                            let t1 = p.a3 * c_u5;
                             let x6 = p.a3 * c_u1 * s_u5;
-                            let y6 = -c_u1 * (p.a2 + t2);
+                            let y6 = -c_u1 * (p.a2 + t1);
                             let w6 = p.d5 * c_u1 * s_u3 + p.d4 * s_u1 + p.d6 * r13 - px;
-                            let xx6 = -p.a2 - t2;
+                            let xx6 = -p.a2 - t1;
                             let yy6 = -p.a3 * s_u5;
                             let ww6 = p.d1 - p.d5 * c_u3 + p.d6 * r33 - pz;
                             let u6 = ik_sincos_pair(x6, y6, w6, xx6, yy6, ww6)

@@ -63,6 +63,15 @@ struct Words {
     jacobian: &'static str,
     jacobian_intro: &'static str,
     jacobian_in: &'static str,
+    ik: &'static str,
+    ik_intro: &'static str,
+    ik_numeric: &'static str,
+    ik_at_most: &'static str,
+    ik_solutions: &'static str,
+    ik_one_root: &'static str,
+    ik_two_roots: &'static str,
+    ik_joints: &'static str,
+    ik_free: &'static str,
 }
 
 const EN: Words = Words {
@@ -102,6 +111,15 @@ const EN: Words = Words {
     jacobian: "The Jacobian",
     jacobian_intro: "The geometric Jacobian of frame",
     jacobian_in: "in the base frame, column by column: the linear velocity $v_i$ and the angular velocity $\\omega_i$ that joint $i$ gives it at unit speed",
+    ik: "The inverse model",
+    ik_intro: "The target pose $U$ has the entries $r_{ij}$ and $p_x, p_y, p_z$. Paul's method identifies $T_{0j}^{-1}\\,U\\,T_{kL}^{-1}$ with $T_{jk}$ (and the squared distances $|O_jO_k|^2$ on both sides), then solves, one at a time, the equations with a single unknown $u_m$: a joint variable, or a sum of joint angles where parallel axes merge them. The pose is that of frame",
+    ik_numeric: "No closed form is derived, so the inverse model is solved numerically (Levenberg--Marquardt on the forward model and the Jacobian, from a seed):",
+    ik_at_most: "at most",
+    ik_solutions: "solutions",
+    ik_one_root: "one root",
+    ik_two_roots: "two roots",
+    ik_joints: "Hence the joints",
+    ik_free: "free",
 };
 
 const FR: Words = Words {
@@ -141,6 +159,15 @@ const FR: Words = Words {
     jacobian: "La jacobienne",
     jacobian_intro: "La jacobienne géométrique du repère",
     jacobian_in: "dans le repère de base, colonne par colonne : la vitesse linéaire $v_i$ et la vitesse angulaire $\\omega_i$ que l'articulation $i$ lui donne à vitesse unité",
+    ik: "Le modèle géométrique inverse (MGI)",
+    ik_intro: "La situation visée $U$ a pour termes $r_{ij}$ et $p_x, p_y, p_z$. La méthode de Paul identifie $T_{0j}^{-1}\\,U\\,T_{kL}^{-1}$ à $T_{jk}$ (ainsi que les distances $|O_jO_k|^2$ des deux membres), puis résout une à une les équations à une seule inconnue $u_m$ : une variable articulaire, ou une somme d'angles quand des axes parallèles les réunissent. La situation est celle du repère",
+    ik_numeric: "Aucune forme explicite n'est obtenue : le MGI est résolu numériquement (Levenberg--Marquardt sur le MGD et la jacobienne, depuis une estimée) :",
+    ik_at_most: "au plus",
+    ik_solutions: "solutions",
+    ik_one_root: "une racine",
+    ik_two_roots: "deux racines",
+    ik_joints: "D'où les articulations",
+    ik_free: "libre",
 };
 
 /// Escapes user text for LaTeX.
@@ -184,8 +211,19 @@ fn number(k: &Rat) -> String {
 }
 
 fn var(robot: &Robot, v: Var) -> String {
-    math_name(&names::var_name(robot, v))
+    match v {
+        Var::Pose(k) => POSE_LABELS[k / 4][k % 4].to_string(),
+        Var::Solved(m) => format!("u_{{{}}}", m + 1),
+        _ => math_name(&names::var_name(robot, v)),
+    }
 }
+
+/// The entries of a pose, in math.
+const POSE_LABELS: [[&str; 4]; 3] = [
+    ["r_{11}", "r_{12}", "r_{13}", "p_x"],
+    ["r_{21}", "r_{22}", "r_{23}", "p_y"],
+    ["r_{31}", "r_{32}", "r_{33}", "p_z"],
+];
 
 /// An angle in math: `q_{1} + q_{2} - \frac{\pi}{2}`.
 fn angle(robot: &Robot, a: &Angle) -> String {
@@ -351,11 +389,7 @@ fn transform(robot: &Robot, ctx: &Ctx, name: &str, t: &Transform) -> String {
         out.push_str("0 & 0 & 0 & 1\n\\end{bmatrix}\n\\]\n");
         return out;
     }
-    const LABELS: [[&str; 4]; 3] = [
-        ["r_{11}", "r_{12}", "r_{13}", "p_x"],
-        ["r_{21}", "r_{22}", "r_{23}", "p_y"],
-        ["r_{31}", "r_{32}", "r_{33}", "p_z"],
-    ];
+    const LABELS: [[&str; 4]; 3] = POSE_LABELS;
     let mut out = format!("\\noindent ${name}$:\n\\begin{{align*}}\n");
     let mut rows = Vec::new();
     for (i, labels) in LABELS.iter().enumerate() {
@@ -808,10 +842,140 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
         jac.push_str(&vector(&robot, &kin.ctx, &format!("$\\omega_{{{}}}$", i + 1), &ang));
     }
     ctx.insert("jacobian", &jac);
+    // 8. The inverse model.
+    let solver = crate::ik::Ik::derive(kin);
+    ctx.insert("ik", &inverse_model(&robot, &kin.ctx, &solver, w));
     // 9. The picture.
     let (config_name, q) = picture_configuration(kin);
     ctx.insert("picture", &format!("\\section{{{}}}\n{}", w.picture, picture(kin, &q, w, &config_name)));
     Ok(tera::Tera::one_off(TEMPLATE, &ctx, false).expect("the report template renders"))
+}
+
+/// An equation `lhs = rhs` of the inverse model as rows of an `align*`, long sides broken.
+fn equation(robot: &Robot, ctx: &Ctx, label: &str, lhs: &Poly, rhs: &Poly) -> String {
+    let (l, r) = (lines(robot, ctx, lhs, 12), lines(robot, ctx, rhs, 12));
+    let mut rows = vec![format!("&{label}: & {}", l[0])];
+    rows.extend(l[1..].iter().map(|x| format!("&& \\quad {x}")));
+    let short = l.len() == 1 && r.len() == 1 && width(robot, ctx, lhs) + width(robot, ctx, rhs) < LINE - 8;
+    if short {
+        let last = rows.last_mut().expect("a row");
+        let _ = write!(last, " = {}", r[0]);
+    } else {
+        rows.push(format!("&& = {}", r[0]));
+        rows.extend(r[1..].iter().map(|x| format!("&& \\quad {x}")));
+    }
+    rows.join(" \\\\\n")
+}
+
+/// Where an equation comes from, in math: `(T_{13})_{24}`, `|O_0O_3|^2`.
+fn source(src: &crate::ik::Source) -> String {
+    match src {
+        crate::ik::Source::Entry { j, k, row, col } => format!("(T_{{{j}{k}}})_{{{}{}}}", row + 1, col + 1),
+        crate::ik::Source::Distance { j, k } => format!("|O_{{{j}}}O_{{{k}}}|^2"),
+    }
+}
+
+/// The inverse model section: each step's equations, type, coefficients and root formula.
+fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> String {
+    use crate::ik::{JointValue, Method, Solve};
+    let mut out = format!("\\section{{{}}}\n", w.ik);
+    let a = match &ik.method {
+        Method::Numeric(why) => {
+            let _ = writeln!(out, "{} {}.", w.ik_numeric, escape(why));
+            return out;
+        }
+        Method::Analytic(a) => a,
+    };
+    let _ = writeln!(
+        out,
+        "{} ${}$ ({} {} {}).\n",
+        w.ik_intro,
+        pair_label(&ik.frame.name()),
+        w.ik_at_most,
+        a.max_solutions(),
+        w.ik_solutions
+    );
+    for s in &a.steps {
+        let u = format!("u_{{{}}}", s.unknown + 1);
+        let _ = writeln!(out, "\\paragraph{{${u} = {}$}}", angle(robot, &s.form));
+        out.push_str("\\begin{align*}\n");
+        let rows: Vec<String> = s
+            .solve
+            .equations()
+            .iter()
+            .map(|&e| {
+                let eq = &a.equations[e];
+                equation(robot, ctx, &source(&eq.source), &eq.lhs, &eq.rhs)
+            })
+            .collect();
+        out.push_str(&rows.join(" \\\\\n"));
+        out.push_str("\n\\end{align*}\n");
+        // The coefficients, one a row (long ones broken), then the root formula.
+        let coefficients = |names: &[&str], polys: &[&Poly]| -> String {
+            let rows: Vec<String> = names
+                .iter()
+                .zip(polys)
+                .map(|(n, p)| {
+                    let ls = lines(robot, ctx, p, 8);
+                    let mut row = format!("{n} &= {}", ls[0]);
+                    for l in &ls[1..] {
+                        let _ = write!(row, " \\\\\n  &\\quad {l}");
+                    }
+                    row
+                })
+                .collect();
+            format!("\\begin{{align*}}\n{}\n\\end{{align*}}\n", rows.join(" \\\\\n"))
+        };
+        match &s.solve {
+            Solve::SinCos { x, y, w: rhs, .. } => {
+                let _ = writeln!(out, "$X \\sin {u} + Y \\cos {u} = W$ with");
+                out.push_str(&coefficients(&["X", "Y", "W"], &[x, y, rhs]));
+                let _ = writeln!(
+                    out,
+                    "\\[ {u} = \\operatorname{{atan2}}\\big(W, \\pm\\sqrt{{X^2 + Y^2 - W^2}}\\big) - \\operatorname{{atan2}}(Y, X) \\quad \\text{{({})}} \\]\n",
+                    w.ik_two_roots
+                );
+            }
+            Solve::SinCosPair { x, y, w: rhs, .. } => {
+                let _ = writeln!(out, "$X_i \\sin {u} + Y_i \\cos {u} = W_i$ with");
+                out.push_str(&coefficients(
+                    &["X_1", "Y_1", "W_1", "X_2", "Y_2", "W_2"],
+                    &[&x[0], &y[0], &rhs[0], &x[1], &y[1], &rhs[1]],
+                ));
+                let _ = writeln!(
+                    out,
+                    "\\[ {u} = \\operatorname{{atan2}}(W_1 Y_2 - W_2 Y_1,\\ X_1 W_2 - X_2 W_1) \\quad \\text{{({})}} \\]\n",
+                    w.ik_one_root
+                );
+            }
+            Solve::Linear { x, w: rhs, .. } => {
+                let _ = writeln!(out, "$X {u} = W$ with");
+                out.push_str(&coefficients(&["X", "W"], &[x, rhs]));
+                let _ = writeln!(out, "\\[ {u} = W / X \\quad \\text{{({})}} \\]\n", w.ik_one_root);
+            }
+            Solve::Quadratic { a: qa, b, c, .. } => {
+                let _ = writeln!(out, "$A {u}^2 + B {u} + C = 0$ with");
+                out.push_str(&coefficients(&["A", "B", "C"], &[qa, b, c]));
+                let _ = writeln!(
+                    out,
+                    "\\[ {u} = \\frac{{-B \\pm \\sqrt{{B^2 - 4AC}}}}{{2A}} \\quad \\text{{({})}} \\]\n",
+                    w.ik_two_roots
+                );
+            }
+        }
+    }
+    let joints: Vec<String> = a
+        .joints
+        .iter()
+        .zip(&robot.joints)
+        .map(|(v, j)| match v {
+            JointValue::Angle(x) => format!("${} = {}$", math_name(&j.name), angle(robot, x)),
+            JointValue::Prismatic(mm) => format!("${} = u_{{{}}}$", math_name(&j.name), mm + 1),
+            JointValue::Free => format!("${}$ {}", math_name(&j.name), w.ik_free),
+        })
+        .collect();
+    let _ = writeln!(out, "\\paragraph{{{}}} {}.\n", w.ik_joints, joints.join(", "));
+    out
 }
 
 fn file_name(path: &str) -> String {

@@ -87,6 +87,13 @@ impl Builder {
         self
     }
 
+    /// Emit `ik` and `ik_numeric` (default: yes): closed-form inverse kinematics where dhgen
+    /// derives one, numeric otherwise. They need `jacobian_end`, which is emitted with them.
+    pub fn ik(&mut self, yes: bool) -> &mut Self {
+        self.options.ik = yes;
+        self
+    }
+
     /// Replaces every option at once.
     pub fn options(&mut self, options: RustOptions) -> &mut Self {
         self.options = options;

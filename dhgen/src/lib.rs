@@ -8,7 +8,9 @@
 //!    symbolic engine [`sym`] (exact rationals, angles as linear combinations, trigonometric
 //!    merges, factoring).
 //! 3. [`emit`] writes them: plain text ([`emit::text`]) and Rust modules ([`emit::rust`]).
-//! 4. [`numeric`] is the independent numeric oracle, a product of nalgebra DH matrices.
+//! 4. [`ik`] derives the inverse kinematics in closed form (Paul's method) where it can, as
+//!    data that the CLI interprets, the Rust emitter writes and the report prints.
+//! 5. [`numeric`] is the independent numeric oracle, a product of nalgebra DH matrices.
 //!
 //! ## Three ways in, one code path
 //!
@@ -41,6 +43,11 @@
 //! }
 //! let t = arm::fk(&[0.0, std::f64::consts::FRAC_PI_2]);
 //! assert!((t[0][3] - 0.5).abs() < 1e-15 && (t[1][3] - 0.25).abs() < 1e-15);
+//! // Inverse kinematics in closed form (a planar 2R's pose fixes q1 + q2: one solution).
+//! let solutions = arm::ik(&t, &[0.0; 2]);
+//! assert_eq!(arm::IK_METHOD, "analytic");
+//! assert_eq!(solutions.len(), 1);
+//! assert!(solutions.iter().all(|(q, _)| (arm::fk(q)[1][3] - 0.25).abs() < 1e-12));
 //! ```
 //!
 //! ## The library
@@ -54,10 +61,17 @@
 //! let px = dhgen::emit::text::poly_text(&robot, &kin.ctx, &kin.end().p[0]);
 //! assert_eq!(px, "a1*c1 + a2*c12");
 //! // The numbers agree with the plain product of DH matrices.
-//! let q = [0.3, -1.2, 0.05, 2.0];
+//! let q = [0.3, -1.2, -0.05, 2.0];
 //! let symbolic = kin.eval_frame(4, &q, &robot.defaults()).unwrap();
 //! let oracle = dhgen::numeric::Chain::new(&robot, &robot.defaults()).unwrap().fk(&q);
 //! assert!((symbolic[0][3] - oracle[(0, 3)]).abs() < 1e-12);
+//! // The inverse model: the seed's q3 = Z, q1 + q2 + q4 from the orientation, the elbow...
+//! let mut k = kin.clone();
+//! let ik = dhgen::ik::Ik::derive(&mut k);
+//! let pose = dhgen::numeric::Chain::new(&robot, &robot.defaults()).unwrap().fk(&q);
+//! let found = ik.solve(&k, &pose, &robot.defaults(), &[0.0; 4]);
+//! assert_eq!(found.method, "analytic");
+//! assert!(found.solutions.iter().any(|s| (s.q[2] + 0.05).abs() < 1e-12));
 //! // And the generated module is plain Rust with no dependency.
 //! let code = dhgen::emit::rust::module(&kin);
 //! assert!(code.contains("pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4]"));

@@ -11,7 +11,8 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
 /// The robots that have a closed form, and how many solutions a generic pose has at most.
-const ANALYTIC: &[(&str, usize)] = &[("planar3r", 2), ("puma560", 8), ("rh5ah55", 2), ("stanford", 8), ("ur5", 8)];
+const ANALYTIC: &[(&str, usize)] =
+    &[("irb2400", 8), ("planar3r", 2), ("puma560", 8), ("rh5ah55", 2), ("stanford", 8), ("ur5", 8)];
 
 /// Random joint vectors within the limits (revolute: a turn; prismatic: ±0.5).
 fn joints(robot: &Robot) -> impl Strategy<Value = Vec<f64>> + use<> {
@@ -56,7 +57,10 @@ fn closed_forms_where_expected() {
         match (&ik.method, expected) {
             (Method::Analytic(a), Some((_, max))) => assert_eq!(a.max_solutions(), *max, "{name}"),
             (Method::Numeric(_), None) => {}
-            (m, e) => panic!("{name}: {m:?}, expected {e:?}"),
+            (Method::Analytic(a), None) => {
+                panic!("{name}: analytic ({} solutions), expected numeric", a.max_solutions())
+            }
+            (Method::Numeric(why), Some(_)) => panic!("{name}: numeric ({why}), expected analytic"),
         }
         assert_eq!(generated(&name).ik_method, if ik.is_analytic() { "analytic" } else { "numeric" }, "{name}");
     }
@@ -203,4 +207,28 @@ fn numeric_ik_of_the_panda_converges_from_a_nearby_seed() {
     let s = (generated("panda").ik)(&flat(&target), &seed, &params).expect("slices");
     assert_eq!(s.len(), 1);
     assert!(pose_error(&chain.fk_end(&s[0].0), &target, chain.scale()) <= 1e-12);
+}
+
+/// The benchmark's peer: `rs-opw-kinematics` and the generated `ik` both find the 8 solutions of
+/// the IRB 2400 (each on the pose its own forward model gives), and each reproduces its pose.
+#[test]
+fn opw_and_dhgen_solve_the_irb2400_alike() {
+    use rs_opw_kinematics::kinematic_traits::Kinematics;
+    let opw = rs_opw_kinematics::kinematics_impl::OPWKinematics::new(
+        rs_opw_kinematics::parameters::opw_kinematics::Parameters::irb2400_10(),
+    );
+    let q = [0.3, 0.5, -0.4, 0.2, 0.7, -0.1];
+    let theirs = opw.inverse(&opw.forward(&q));
+    assert_eq!(theirs.len(), 8);
+    let pose = generated::irb2400::fk(&q);
+    let ours = generated::irb2400::ik(&pose, &[0.0; 6]);
+    assert_eq!(ours.len(), 8);
+    for (s, _) in ours.iter() {
+        let m = generated::irb2400::fk(s);
+        for i in 0..3 {
+            for j in 0..4 {
+                assert!((m[i][j] - pose[i][j]).abs() < 1e-9);
+            }
+        }
+    }
 }

@@ -1,0 +1,38 @@
+//! Generated inverse kinematics, every branch, against `rs-opw-kinematics` on an arm both solve
+//! (the ABB IRB 2400, an OPW arm), and the numeric solver of the Panda from a nearby seed.
+//!
+//! `cargo bench -p dhgen-tests --bench ik`. Each solver is given the pose its own forward model
+//! computes at the same joint vector (the two libraries place the zero configuration and the
+//! flange differently; the geometry is the same), and returns its 8 solutions; the test
+//! `opw_and_dhgen_solve_the_irb2400_alike` in `tests/ik.rs` checks both do.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rs_opw_kinematics::kinematic_traits::Kinematics;
+use rs_opw_kinematics::kinematics_impl::OPWKinematics;
+use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
+use std::hint::black_box;
+
+fn ik(c: &mut Criterion) {
+    let q = [0.3, 0.5, -0.4, 0.2, 0.7, -0.1];
+    let mut g = c.benchmark_group("ik/all_branches");
+    let pose = generated::puma560::fk(&q);
+    g.bench_function("puma560_generated", |b| b.iter(|| generated::puma560::ik(black_box(&pose), &[0.0; 6])));
+    let pose = generated::ur5::fk(&q);
+    g.bench_function("ur5_generated", |b| b.iter(|| generated::ur5::ik(black_box(&pose), &[0.0; 6])));
+    let pose = generated::irb2400::fk(&q);
+    g.bench_function("irb2400_generated", |b| b.iter(|| generated::irb2400::ik(black_box(&pose), &[0.0; 6])));
+    let opw = OPWKinematics::new(Parameters::irb2400_10());
+    let pose = opw.forward(&q);
+    g.bench_function("irb2400_rs_opw_kinematics", |b| b.iter(|| opw.inverse(black_box(&pose))));
+    g.finish();
+
+    let mut g = c.benchmark_group("ik/numeric");
+    let q = [0.2, -0.3, 0.1, -1.5, 0.3, 1.2, 0.4];
+    let pose = generated::panda::fk(&q);
+    let seed: [f64; 7] = std::array::from_fn(|i| q[i] + 0.1);
+    g.bench_function("panda_from_a_seed_0.1_away", |b| b.iter(|| generated::panda::ik(black_box(&pose), &seed)));
+    g.finish();
+}
+
+criterion_group!(benches, ik);
+criterion_main!(benches);

@@ -189,6 +189,10 @@ pub struct Analytic {
     pub steps: Vec<Step>,
     /// One value a joint.
     pub joints: Vec<JointValue>,
+    /// Whether every branch's candidate reproduces a reachable pose without being checked: six
+    /// joints move the frame, and at random poses every candidate of every branch did (a root
+    /// taken where the equations were singular still gets checked).
+    pub exact: bool,
 }
 
 impl Analytic {
@@ -285,10 +289,15 @@ impl Ik {
         } else {
             match Deriver::new(kin, link, &target).run() {
                 Ok(a) => {
-                    let ik =
+                    let mut ik =
                         Ik { frame: frame.clone(), world, link, target: target.clone(), method: Method::Analytic(a) };
                     match ik.validate(kin) {
-                        Ok(()) => return ik,
+                        Ok(exact) => {
+                            if let Method::Analytic(a) = &mut ik.method {
+                                a.exact = exact;
+                            }
+                            return ik;
+                        }
                         Err(why) => Method::Numeric(why),
                     }
                 }
@@ -327,31 +336,34 @@ impl Ik {
     }
 
     /// Solves every random pose of a few random `q` and checks `q` is among the solutions.
-    fn validate(&self, kin: &Kinematics) -> Result<(), String> {
+    /// Solves the poses of a few random `q` and checks `q` is among the solutions; returns
+    /// whether every candidate of every branch reproduced its pose (see [`Analytic::exact`]).
+    fn validate(&self, kin: &Kinematics) -> Result<bool, String> {
         let robot = &kin.robot;
         let params = robot.defaults();
         let chain = Chain::new(robot, &params).map_err(|e| e.to_string())?;
+        let Method::Analytic(a) = &self.method else { return Ok(false) };
         let mut rng = Rng(0x5eed_1234_abcd_0042);
         let mut misses = 0;
+        let mut all_exact = self.link == 6;
+        let scale = chain.scale();
         for _ in 0..8 {
             let q = random_q(robot, &mut rng);
             let pose = self.pose_of(&chain, &q);
-            let Method::Analytic(a) = &self.method else { return Ok(()) };
             let flat: [f64; 12] = std::array::from_fn(|k| pose[(k / 4, k % 4)]);
-            let scale = chain.scale();
-            let hit = a
-                .candidates(&kin.ctx, &flat, &params, &q)
-                .iter()
-                .any(|(s, _)| same_q(robot, &s[..self.link], &q[..self.link], scale));
+            let candidates = a.candidates(&kin.ctx, &flat, &params, &q);
+            let hit = candidates.iter().any(|(s, _)| same_q(robot, &s[..self.link], &q[..self.link], scale));
             if !hit {
                 misses += 1;
             }
+            all_exact &= candidates.len() == a.max_solutions()
+                && candidates.iter().all(|(s, _)| pose_error(&self.pose_of(&chain, s), &pose, scale) <= 1e-10);
         }
         // A random q near a singularity may be missed by rounding; two misses are not chance.
         if misses > 1 {
             return Err(format!("the closed form missed the original joint values in {misses} of 8 random poses"));
         }
-        Ok(())
+        Ok(all_exact && misses == 0)
     }
 
     /// The pose of the target frame at `q`, as given to [`Ik::solve`].
@@ -973,7 +985,7 @@ impl<'k> Deriver<'k> {
                 }
             })
             .collect();
-        Ok(Analytic { equations: self.equations, steps: self.steps, joints })
+        Ok(Analytic { equations: self.equations, steps: self.steps, joints, exact: false })
     }
 
     fn joint_known(&self, i: usize) -> bool {

@@ -505,7 +505,7 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let mut out = IkSolutions::EMPTY;
     if let Some(q) = ik_refine(target, q0, p, 200) {
-        ik_accept(&mut out, q, 0, target, p);
+        ik_accept(&mut out, q, 0, true, target, p);
     }
     out
 }
@@ -523,19 +523,19 @@ pub fn ik_numeric_with(
 ) -> Option<[f64; DOF]> {
     ik_refine(target, q0, p, 200)
 }
-/// Adds `q` if it reproduces `target` (after polishing, if rounding left it short), fits
-/// the joint limits (revolute joints by whole turns) and is new.
+/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
+/// it short), fits the joint limits (revolute joints by whole turns) and is new.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
     branch: u8,
+    check: bool,
     target: &[[f64; 4]; 4],
     p: &Params,
 ) {
     let mut q = q;
-    let m = fk_with(&q, p);
-    if ik_error(&m, target) > IK_TOLERANCE {
+    if check && ik_error(&fk_with(&q, p), target) > IK_TOLERANCE {
         match ik_refine(target, &q, p, 30) {
             Some(r) => q = r,
             None => return,
@@ -559,13 +559,15 @@ fn ik_accept(
     for s in 0..out.len {
         let mut same = true;
         for k in 0..DOF {
-            let d = if IK_REVOLUTE[k] {
-                ik_wrap(q[k] - out.q[s][k])
+            let d = ik_abs(q[k] - out.q[s][k]);
+            let near = if IK_REVOLUTE[k] {
+                d < 1e-6 || ik_abs(d - tau) < 1e-6 || ik_abs(d - 2.0 * tau) < 1e-6
             } else {
-                q[k] - out.q[s][k]
+                d < 1e-6
             };
-            if ik_abs(d) > 1e-6 {
+            if !near {
                 same = false;
+                break;
             }
         }
         if same {
@@ -714,17 +716,6 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
 }
 fn ik_abs(x: f64) -> f64 {
     if x < 0.0 { -x } else { x }
-}
-fn ik_atan2(y: f64, x: f64) -> f64 {
-    y.atan2(x)
-}
-fn ik_sin_cos(x: f64) -> (f64, f64) {
-    x.sin_cos()
-}
-/// `x` in `(-π, π]`.
-fn ik_wrap(x: f64) -> f64 {
-    let (s, c) = ik_sin_cos(x);
-    ik_atan2(s, c)
 }
 /// `T(0,flange)`: the pose of frame flange in frame 0.
 #[allow(clippy::approx_constant)]

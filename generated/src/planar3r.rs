@@ -206,7 +206,13 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let xx1 = 1.0;
     let yy1 = 0.0;
     let ww1 = -r22;
-    let u1 = ik_sincos_pair(x1, y1, w1, xx1, yy1, ww1).unwrap_or(q1 + q2 + q3);
+    let (u1, _, _, _) = match ik_sincos_pair(x1, y1, w1, xx1, yy1, ww1) {
+        Some((u, s, c)) => (u, s, c, false),
+        None => {
+            let (u, s, c) = ik_angle(q1 + q2 + q3);
+            (u, s, c, true)
+        }
+    };
     let t0 = 2.0 * px;
     let t1 = 2.0 * py;
     let t2 = 2.0 * p.l3 + p.lt;
@@ -219,9 +225,8 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                 + r31 * (r31 * t2 - 2.0 * pz)) - px * (px - 2.0) - py * (py - 1.0)
         - pz * pz - 1.25;
     if let Some(roots) = ik_sincos_roots(x2, y2, w2) {
-        for (c2, u2) in roots.into_iter().enumerate() {
+        for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
             let br2 = c2 as u8;
-            let (s_u2, c_u2) = u2.sin_cos();
             let t3 = p.l2 * s_u2;
             let t4 = -p.l1 - p.l2 * c_u2;
             let t5 = p.l3 + p.lt;
@@ -231,8 +236,14 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             let xx3 = t4;
             let yy3 = -t3;
             let ww3 = -r11 * t5 + px - 1.0;
-            let u3 = ik_sincos_pair(x3, y3, w3, xx3, yy3, ww3).unwrap_or(q1);
-            ik_accept(&mut out, [u3, u2, ik_wrap(u1 - u2 - u3)], br2, target, p);
+            let (u3, _, _, _) = match ik_sincos_pair(x3, y3, w3, xx3, yy3, ww3) {
+                Some((u, s, c)) => (u, s, c, false),
+                None => {
+                    let (u, s, c) = ik_angle(q1);
+                    (u, s, c, true)
+                }
+            };
+            ik_accept(&mut out, [u3, u2, ik_wrap(u1 - u2 - u3)], br2, true, target, p);
         }
     }
     out
@@ -251,19 +262,19 @@ pub fn ik_numeric_with(
 ) -> Option<[f64; DOF]> {
     ik_refine(target, q0, p, 200)
 }
-/// Adds `q` if it reproduces `target` (after polishing, if rounding left it short), fits
-/// the joint limits (revolute joints by whole turns) and is new.
+/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
+/// it short), fits the joint limits (revolute joints by whole turns) and is new.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
     branch: u8,
+    check: bool,
     target: &[[f64; 4]; 4],
     p: &Params,
 ) {
     let mut q = q;
-    let m = fk_with(&q, p);
-    if ik_error(&m, target) > IK_TOLERANCE {
+    if check && ik_error(&fk_with(&q, p), target) > IK_TOLERANCE {
         match ik_refine(target, &q, p, 30) {
             Some(r) => q = r,
             None => return,
@@ -287,13 +298,15 @@ fn ik_accept(
     for s in 0..out.len {
         let mut same = true;
         for k in 0..DOF {
-            let d = if IK_REVOLUTE[k] {
-                ik_wrap(q[k] - out.q[s][k])
+            let d = ik_abs(q[k] - out.q[s][k]);
+            let near = if IK_REVOLUTE[k] {
+                d < 1e-6 || ik_abs(d - tau) < 1e-6 || ik_abs(d - 2.0 * tau) < 1e-6
             } else {
-                q[k] - out.q[s][k]
+                d < 1e-6
             };
-            if ik_abs(d) > 1e-6 {
+            if !near {
                 same = false;
+                break;
             }
         }
         if same {
@@ -443,19 +456,9 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
 fn ik_abs(x: f64) -> f64 {
     if x < 0.0 { -x } else { x }
 }
-fn ik_atan2(y: f64, x: f64) -> f64 {
-    y.atan2(x)
-}
-fn ik_sin_cos(x: f64) -> (f64, f64) {
-    x.sin_cos()
-}
-/// `x` in `(-π, π]`.
-fn ik_wrap(x: f64) -> f64 {
-    let (s, c) = ik_sin_cos(x);
-    ik_atan2(s, c)
-}
-/// The two roots of `x sin u + y cos u = w`, or `None` beyond reach.
-fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[f64; 2]> {
+/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
+/// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
+fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
     let rho2 = x * x + y * y;
     if rho2 <= 1e-24 {
         return None;
@@ -465,21 +468,58 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[f64; 2]> {
         return None;
     }
     let r = ik_sqrt(d.max(0.0));
-    let base = ik_atan2(y, x);
-    Some([ik_wrap(ik_atan2(w, r) - base), ik_wrap(ik_atan2(w, -r) - base)])
+    let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
+    let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
+    Some([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)])
 }
-/// The root of the pair `x_i sin u + y_i cos u = w_i`, or `None` when it is singular.
-fn ik_sincos_pair(x1: f64, y1: f64, w1: f64, x2: f64, y2: f64, w2: f64) -> Option<f64> {
+/// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
+/// it is singular.
+fn ik_sincos_pair(
+    x1: f64,
+    y1: f64,
+    w1: f64,
+    x2: f64,
+    y2: f64,
+    w2: f64,
+) -> Option<(f64, f64, f64)> {
     let det = x1 * y2 - x2 * y1;
     let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
     if size == 0.0 || ik_abs(det) <= 1e-12 * size {
         return None;
     }
     let sign = if det < 0.0 { -1.0 } else { 1.0 };
-    Some(ik_atan2((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign))
+    let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+    let n = ik_sqrt(s * s + c * c);
+    if n == 0.0 {
+        return None;
+    }
+    Some((ik_atan2(s, c), s / n, c / n))
+}
+fn ik_sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+/// `(u, sin u, cos u)`.
+fn ik_angle(u: f64) -> (f64, f64, f64) {
+    let (s, c) = ik_sin_cos(u);
+    (u, s, c)
+}
+/// `x` in `(-π, π]` (for the few turns that sums of roots span).
+fn ik_wrap(x: f64) -> f64 {
+    let pi = core::f64::consts::PI;
+    let mut y = x;
+    while y > pi {
+        y -= 2.0 * pi;
+    }
+    while y <= -pi {
+        y += 2.0 * pi;
+    }
+    y
 }
 fn ik_sqrt(x: f64) -> f64 {
     x.sqrt()
+}
+fn ik_atan2(y: f64, x: f64) -> f64 {
+    y.atan2(x)
 }
 /// `T(0,tool)`: the pose of frame tool in frame 0.
 #[allow(clippy::approx_constant)]

@@ -317,17 +317,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let y1 = -py;
     let w1 = p.d3;
     if let Some(roots) = ik_sincos_roots(x1, y1, w1) {
-        for (c1, u1) in roots.into_iter().enumerate() {
+        for (c1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
             let br1 = c1 as u8;
             let x2 = 2.0 * p.a2 * p.d4;
             let y2 = -2.0 * p.a2 * p.a3;
             let w2 = p.a2 * p.a2 + p.a3 * p.a3 + p.d3 * p.d3 + p.d4 * p.d4 - px * px
                 - py * py - pz * pz;
             if let Some(roots) = ik_sincos_roots(x2, y2, w2) {
-                for (c2, u2) in roots.into_iter().enumerate() {
+                for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
                     let br2 = br1 | (c2 as u8) << 1u32;
-                    let (s_u1, c_u1) = u1.sin_cos();
-                    let (s_u2, c_u2) = u2.sin_cos();
                     let t0 = c_u1 * px;
                     let t1 = s_u1 * py;
                     let x3 = -t0 - t1;
@@ -336,36 +334,72 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     let xx3 = pz;
                     let yy3 = t0 + t1;
                     let ww3 = p.a2 + p.a3 * c_u2 - p.d4 * s_u2;
-                    let u3 = ik_sincos_pair(x3, y3, w3, xx3, yy3, ww3).unwrap_or(q2);
+                    let (u3, _, _, singular3) = match ik_sincos_pair(
+                        x3,
+                        y3,
+                        w3,
+                        xx3,
+                        yy3,
+                        ww3,
+                    ) {
+                        Some((u, s, c)) => (u, s, c, false),
+                        None => {
+                            let (u, s, c) = ik_angle(q2);
+                            (u, s, c, true)
+                        }
+                    };
                     let (s_k1, c_k1) = (u2 + u3).sin_cos();
                     let x4 = 0.0;
                     let y4 = -1.0;
                     let w4 = -c_k1 * r33 + s_k1 * (c_u1 * r13 + s_u1 * r23);
                     if let Some(roots) = ik_sincos_roots(x4, y4, w4) {
-                        for (c4, u4) in roots.into_iter().enumerate() {
+                        for (c4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
                             let br4 = br2 | (c4 as u8) << 2u32;
-                            let (s_u4, c_u4) = u4.sin_cos();
                             let x5 = 0.0;
                             let y5 = s_k1 * s_u4;
                             let w5 = c_k1 * c_u4 - r33;
                             let xx5 = -s_u4;
                             let yy5 = 0.0;
                             let ww5 = c_u1 * r23 - s_u1 * r13;
-                            let u5 = ik_sincos_pair(x5, y5, w5, xx5, yy5, ww5)
-                                .unwrap_or(q4);
-                            let s_u5 = u5.sin();
+                            let (u5, s_u5, _, singular5) = match ik_sincos_pair(
+                                x5,
+                                y5,
+                                w5,
+                                xx5,
+                                yy5,
+                                ww5,
+                            ) {
+                                Some((u, s, c)) => (u, s, c, false),
+                                None => {
+                                    let (u, s, c) = ik_angle(q4);
+                                    (u, s, c, true)
+                                }
+                            };
                             let x6 = -r31;
                             let y6 = -r32;
                             let w6 = s_k1 * s_u5;
                             let xx6 = -s_u4 * r12;
                             let yy6 = s_u4 * r11;
                             let ww6 = -c_u1 * s_k1 - c_u4 * r13;
-                            let u6 = ik_sincos_pair(x6, y6, w6, xx6, yy6, ww6)
-                                .unwrap_or(q6);
+                            let (u6, _, _, singular6) = match ik_sincos_pair(
+                                x6,
+                                y6,
+                                w6,
+                                xx6,
+                                yy6,
+                                ww6,
+                            ) {
+                                Some((u, s, c)) => (u, s, c, false),
+                                None => {
+                                    let (u, s, c) = ik_angle(q6);
+                                    (u, s, c, true)
+                                }
+                            };
                             ik_accept(
                                 &mut out,
                                 [u1, u3, u2, u5, u4, u6],
                                 br4,
+                                singular3 || singular5 || singular6,
                                 target,
                                 p,
                             );
@@ -391,19 +425,19 @@ pub fn ik_numeric_with(
 ) -> Option<[f64; DOF]> {
     ik_refine(target, q0, p, 200)
 }
-/// Adds `q` if it reproduces `target` (after polishing, if rounding left it short), fits
-/// the joint limits (revolute joints by whole turns) and is new.
+/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
+/// it short), fits the joint limits (revolute joints by whole turns) and is new.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
     branch: u8,
+    check: bool,
     target: &[[f64; 4]; 4],
     p: &Params,
 ) {
     let mut q = q;
-    let m = fk_with(&q, p);
-    if ik_error(&m, target) > IK_TOLERANCE {
+    if check && ik_error(&fk_with(&q, p), target) > IK_TOLERANCE {
         match ik_refine(target, &q, p, 30) {
             Some(r) => q = r,
             None => return,
@@ -427,13 +461,15 @@ fn ik_accept(
     for s in 0..out.len {
         let mut same = true;
         for k in 0..DOF {
-            let d = if IK_REVOLUTE[k] {
-                ik_wrap(q[k] - out.q[s][k])
+            let d = ik_abs(q[k] - out.q[s][k]);
+            let near = if IK_REVOLUTE[k] {
+                d < 1e-6 || ik_abs(d - tau) < 1e-6 || ik_abs(d - 2.0 * tau) < 1e-6
             } else {
-                q[k] - out.q[s][k]
+                d < 1e-6
             };
-            if ik_abs(d) > 1e-6 {
+            if !near {
                 same = false;
+                break;
             }
         }
         if same {
@@ -583,19 +619,9 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
 fn ik_abs(x: f64) -> f64 {
     if x < 0.0 { -x } else { x }
 }
-fn ik_atan2(y: f64, x: f64) -> f64 {
-    y.atan2(x)
-}
-fn ik_sin_cos(x: f64) -> (f64, f64) {
-    x.sin_cos()
-}
-/// `x` in `(-π, π]`.
-fn ik_wrap(x: f64) -> f64 {
-    let (s, c) = ik_sin_cos(x);
-    ik_atan2(s, c)
-}
-/// The two roots of `x sin u + y cos u = w`, or `None` beyond reach.
-fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[f64; 2]> {
+/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
+/// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
+fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
     let rho2 = x * x + y * y;
     if rho2 <= 1e-24 {
         return None;
@@ -605,19 +631,44 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[f64; 2]> {
         return None;
     }
     let r = ik_sqrt(d.max(0.0));
-    let base = ik_atan2(y, x);
-    Some([ik_wrap(ik_atan2(w, r) - base), ik_wrap(ik_atan2(w, -r) - base)])
+    let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
+    let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
+    Some([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)])
 }
-/// The root of the pair `x_i sin u + y_i cos u = w_i`, or `None` when it is singular.
-fn ik_sincos_pair(x1: f64, y1: f64, w1: f64, x2: f64, y2: f64, w2: f64) -> Option<f64> {
+/// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
+/// it is singular.
+fn ik_sincos_pair(
+    x1: f64,
+    y1: f64,
+    w1: f64,
+    x2: f64,
+    y2: f64,
+    w2: f64,
+) -> Option<(f64, f64, f64)> {
     let det = x1 * y2 - x2 * y1;
     let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
     if size == 0.0 || ik_abs(det) <= 1e-12 * size {
         return None;
     }
     let sign = if det < 0.0 { -1.0 } else { 1.0 };
-    Some(ik_atan2((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign))
+    let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+    let n = ik_sqrt(s * s + c * c);
+    if n == 0.0 {
+        return None;
+    }
+    Some((ik_atan2(s, c), s / n, c / n))
+}
+fn ik_sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+/// `(u, sin u, cos u)`.
+fn ik_angle(u: f64) -> (f64, f64, f64) {
+    let (s, c) = ik_sin_cos(u);
+    (u, s, c)
 }
 fn ik_sqrt(x: f64) -> f64 {
     x.sqrt()
+}
+fn ik_atan2(y: f64, x: f64) -> f64 {
+    y.atan2(x)
 }

@@ -205,29 +205,47 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let mut out = IkSolutions::EMPTY;
     let x1 = -1.0;
     let w1 = -pz;
-    let u1 = if ik_abs(x1) > 1e-12 { w1 / x1 } else { q3 };
+    let (u1, _) = if ik_abs(x1) > 1e-12 { (w1 / x1, false) } else { (q3, true) };
     let x2 = 0.0;
     let y2 = -1.0;
     let w2 = -r11;
     let xx2 = 1.0;
     let yy2 = 0.0;
     let ww2 = -r12;
-    let u2 = ik_sincos_pair(x2, y2, w2, xx2, yy2, ww2).unwrap_or(q1 + q2 + q4);
+    let (u2, _, _, _) = match ik_sincos_pair(x2, y2, w2, xx2, yy2, ww2) {
+        Some((u, s, c)) => (u, s, c, false),
+        None => {
+            let (u, s, c) = ik_angle(q1 + q2 + q4);
+            (u, s, c, true)
+        }
+    };
     let x3 = 0.0;
     let y3 = -2.0 * p.a1 * p.a2;
     let w3 = p.a1 * p.a1 + p.a2 * p.a2 - px * px - py * py - pz * pz + u1 * u1;
     if let Some(roots) = ik_sincos_roots(x3, y3, w3) {
-        for (c3, u3) in roots.into_iter().enumerate() {
+        for (c3, (u3, s_u3, c_u3)) in roots.into_iter().enumerate() {
             let br3 = c3 as u8;
-            let (s_u3, c_u3) = u3.sin_cos();
             let x4 = -px;
             let y4 = py;
             let w4 = p.a2 * s_u3;
             let xx4 = py;
             let yy4 = px;
             let ww4 = p.a1 + p.a2 * c_u3;
-            let u4 = ik_sincos_pair(x4, y4, w4, xx4, yy4, ww4).unwrap_or(q1);
-            ik_accept(&mut out, [u4, u3, u1, ik_wrap(u2 - u3 - u4)], br3, target, p);
+            let (u4, _, _, _) = match ik_sincos_pair(x4, y4, w4, xx4, yy4, ww4) {
+                Some((u, s, c)) => (u, s, c, false),
+                None => {
+                    let (u, s, c) = ik_angle(q1);
+                    (u, s, c, true)
+                }
+            };
+            ik_accept(
+                &mut out,
+                [u4, u3, u1, ik_wrap(u2 - u3 - u4)],
+                br3,
+                true,
+                target,
+                p,
+            );
         }
     }
     out
@@ -246,19 +264,19 @@ pub fn ik_numeric_with(
 ) -> Option<[f64; DOF]> {
     ik_refine(target, q0, p, 200)
 }
-/// Adds `q` if it reproduces `target` (after polishing, if rounding left it short), fits
-/// the joint limits (revolute joints by whole turns) and is new.
+/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
+/// it short), fits the joint limits (revolute joints by whole turns) and is new.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
     branch: u8,
+    check: bool,
     target: &[[f64; 4]; 4],
     p: &Params,
 ) {
     let mut q = q;
-    let m = fk_with(&q, p);
-    if ik_error(&m, target) > IK_TOLERANCE {
+    if check && ik_error(&fk_with(&q, p), target) > IK_TOLERANCE {
         match ik_refine(target, &q, p, 30) {
             Some(r) => q = r,
             None => return,
@@ -282,13 +300,15 @@ fn ik_accept(
     for s in 0..out.len {
         let mut same = true;
         for k in 0..DOF {
-            let d = if IK_REVOLUTE[k] {
-                ik_wrap(q[k] - out.q[s][k])
+            let d = ik_abs(q[k] - out.q[s][k]);
+            let near = if IK_REVOLUTE[k] {
+                d < 1e-6 || ik_abs(d - tau) < 1e-6 || ik_abs(d - 2.0 * tau) < 1e-6
             } else {
-                q[k] - out.q[s][k]
+                d < 1e-6
             };
-            if ik_abs(d) > 1e-6 {
+            if !near {
                 same = false;
+                break;
             }
         }
         if same {
@@ -438,19 +458,9 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
 fn ik_abs(x: f64) -> f64 {
     if x < 0.0 { -x } else { x }
 }
-fn ik_atan2(y: f64, x: f64) -> f64 {
-    y.atan2(x)
-}
-fn ik_sin_cos(x: f64) -> (f64, f64) {
-    x.sin_cos()
-}
-/// `x` in `(-π, π]`.
-fn ik_wrap(x: f64) -> f64 {
-    let (s, c) = ik_sin_cos(x);
-    ik_atan2(s, c)
-}
-/// The two roots of `x sin u + y cos u = w`, or `None` beyond reach.
-fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[f64; 2]> {
+/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
+/// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
+fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
     let rho2 = x * x + y * y;
     if rho2 <= 1e-24 {
         return None;
@@ -460,21 +470,58 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[f64; 2]> {
         return None;
     }
     let r = ik_sqrt(d.max(0.0));
-    let base = ik_atan2(y, x);
-    Some([ik_wrap(ik_atan2(w, r) - base), ik_wrap(ik_atan2(w, -r) - base)])
+    let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
+    let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
+    Some([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)])
 }
-/// The root of the pair `x_i sin u + y_i cos u = w_i`, or `None` when it is singular.
-fn ik_sincos_pair(x1: f64, y1: f64, w1: f64, x2: f64, y2: f64, w2: f64) -> Option<f64> {
+/// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
+/// it is singular.
+fn ik_sincos_pair(
+    x1: f64,
+    y1: f64,
+    w1: f64,
+    x2: f64,
+    y2: f64,
+    w2: f64,
+) -> Option<(f64, f64, f64)> {
     let det = x1 * y2 - x2 * y1;
     let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
     if size == 0.0 || ik_abs(det) <= 1e-12 * size {
         return None;
     }
     let sign = if det < 0.0 { -1.0 } else { 1.0 };
-    Some(ik_atan2((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign))
+    let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+    let n = ik_sqrt(s * s + c * c);
+    if n == 0.0 {
+        return None;
+    }
+    Some((ik_atan2(s, c), s / n, c / n))
+}
+fn ik_sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+/// `(u, sin u, cos u)`.
+fn ik_angle(u: f64) -> (f64, f64, f64) {
+    let (s, c) = ik_sin_cos(u);
+    (u, s, c)
+}
+/// `x` in `(-π, π]` (for the few turns that sums of roots span).
+fn ik_wrap(x: f64) -> f64 {
+    let pi = core::f64::consts::PI;
+    let mut y = x;
+    while y > pi {
+        y -= 2.0 * pi;
+    }
+    while y <= -pi {
+        y += 2.0 * pi;
+    }
+    y
 }
 fn ik_sqrt(x: f64) -> f64 {
     x.sqrt()
+}
+fn ik_atan2(y: f64, x: f64) -> f64 {
+    y.atan2(x)
 }
 /// `T(0,C)`: the pose of frame C in frame 0.
 #[allow(clippy::approx_constant)]

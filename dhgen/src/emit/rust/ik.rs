@@ -6,7 +6,7 @@ use super::{Body, Dag, RustOptions, Scalar, angle_tokens, names};
 use crate::ik::{Analytic, Ik, JointValue, Method, Solve};
 use crate::kinematics::Kinematics;
 use crate::robot::JointKind;
-use crate::sym::{Atom, AtomId, Poly, Var};
+use crate::sym::{Atom, AtomId, Poly, Var, num};
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -25,6 +25,10 @@ struct Scope {
     generic: usize,
     /// The root-finding helpers called.
     used: BTreeSet<&'static str>,
+    /// The trigonometric atoms read by some expression.
+    read: BTreeSet<AtomId>,
+    /// The steps (numbered from 1) that flag a root taken at a singularity.
+    singular: Vec<usize>,
 }
 
 /// The items of `ik` and its helpers.
@@ -42,7 +46,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
             let body = quote! {
                 let mut out = IkSolutions::EMPTY;
                 if let Some(q) = ik_refine(target, q0 #pass, 200) {
-                    ik_accept(&mut out, q, 0, target #pass);
+                    ik_accept(&mut out, q, 0, true, target #pass);
                 }
                 out
             };
@@ -188,13 +192,12 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
         #entry
         #numeric_entry
 
-        /// Adds `q` if it reproduces `target` (after polishing, if rounding left it short), fits
-        /// the joint limits (revolute joints by whole turns) and is new.
+        /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
+        /// it short), fits the joint limits (revolute joints by whole turns) and is new.
         #[allow(clippy::needless_range_loop)]
-        fn ik_accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, target: &[[#ty; 4]; 4] #pdecl) {
+        fn ik_accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, check: bool, target: &[[#ty; 4]; 4] #pdecl) {
             let mut q = q;
-            let m = #fk_call;
-            if ik_error(&m, target) > IK_TOLERANCE {
+            if check && ik_error(&#fk_call, target) > IK_TOLERANCE {
                 match ik_refine(target, &q #pass, 30) {
                     Some(r) => q = r,
                     None => return,
@@ -215,12 +218,20 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
                     return;
                 }
             }
+            // A solution already found (revolute joints modulo 2π: the values are within a turn
+            // or two of each other, so no division is needed).
             for s in 0..out.len {
                 let mut same = true;
                 for k in 0..DOF {
-                    let d = if IK_REVOLUTE[k] { ik_wrap(q[k] - out.q[s][k]) } else { q[k] - out.q[s][k] };
-                    if ik_abs(d) > 1e-6 {
+                    let d = ik_abs(q[k] - out.q[s][k]);
+                    let near = if IK_REVOLUTE[k] {
+                        d < 1e-6 || ik_abs(d - tau) < 1e-6 || ik_abs(d - 2.0 * tau) < 1e-6
+                    } else {
+                        d < 1e-6
+                    };
+                    if !near {
                         same = false;
+                        break;
                     }
                 }
                 if same {
@@ -403,24 +414,11 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
             if x < 0.0 { -x } else { x }
         }
 
-        fn ik_atan2(y: #ty, x: #ty) -> #ty {
-            #atan2
-        }
-
-        fn ik_sin_cos(x: #ty) -> (#ty, #ty) {
-            #sincos
-        }
-
-        /// `x` in `(-π, π]`.
-        fn ik_wrap(x: #ty) -> #ty {
-            let (s, c) = ik_sin_cos(x);
-            ik_atan2(s, c)
-        }
-
     };
     let roots = quote! {
-        /// The two roots of `x sin u + y cos u = w`, or `None` beyond reach.
-        fn ik_sincos_roots(x: #ty, y: #ty, w: #ty) -> Option<[#ty; 2]> {
+        /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
+        /// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
+        fn ik_sincos_roots(x: #ty, y: #ty, w: #ty) -> Option<[(#ty, #ty, #ty); 2]> {
             let rho2 = x * x + y * y;
             if rho2 <= #tiny {
                 return None;
@@ -430,21 +428,38 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
                 return None;
             }
             let r = ik_sqrt(d.max(0.0));
-            let base = ik_atan2(y, x);
-            Some([ik_wrap(ik_atan2(w, r) - base), ik_wrap(ik_atan2(w, -r) - base)])
+            let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
+            let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
+            Some([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)])
         }
 
     };
     let pair = quote! {
-        /// The root of the pair `x_i sin u + y_i cos u = w_i`, or `None` when it is singular.
-        fn ik_sincos_pair(x1: #ty, y1: #ty, w1: #ty, x2: #ty, y2: #ty, w2: #ty) -> Option<#ty> {
+        /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
+        /// it is singular.
+        fn ik_sincos_pair(x1: #ty, y1: #ty, w1: #ty, x2: #ty, y2: #ty, w2: #ty) -> Option<(#ty, #ty, #ty)> {
             let det = x1 * y2 - x2 * y1;
             let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
             if size == 0.0 || ik_abs(det) <= 1e-12 * size {
                 return None;
             }
             let sign = if det < 0.0 { -1.0 } else { 1.0 };
-            Some(ik_atan2((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign))
+            let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+            let n = ik_sqrt(s * s + c * c);
+            if n == 0.0 {
+                return None;
+            }
+            Some((ik_atan2(s, c), s / n, c / n))
+        }
+
+        fn ik_sin_cos(x: #ty) -> (#ty, #ty) {
+            #sincos
+        }
+
+        /// `(u, sin u, cos u)`.
+        fn ik_angle(u: #ty) -> (#ty, #ty, #ty) {
+            let (s, c) = ik_sin_cos(u);
+            (u, s, c)
         }
 
     };
@@ -467,9 +482,28 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
             Some([t / a, c / t])
         }
     };
+    let wrap_fn = quote! {
+        /// `x` in `(-π, π]` (for the few turns that sums of roots span).
+        fn ik_wrap(x: #ty) -> #ty {
+            let pi = core::#ty::consts::PI;
+            let mut y = x;
+            while y > pi {
+                y -= 2.0 * pi;
+            }
+            while y <= -pi {
+                y += 2.0 * pi;
+            }
+            y
+        }
+
+    };
     let sqrt_fn = quote! {
         fn ik_sqrt(x: #ty) -> #ty {
             #sqrt
+        }
+
+        fn ik_atan2(y: #ty, x: #ty) -> #ty {
+            #atan2
         }
     };
     let mut out = base;
@@ -482,7 +516,10 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     if used.contains("quadratic") {
         out.extend(quadratic);
     }
-    if used.contains("roots") || used.contains("quadratic") {
+    if used.contains("wrap") {
+        out.extend(wrap_fn);
+    }
+    if used.iter().any(|u| *u != "wrap") {
         out.extend(sqrt_fn);
     }
     out
@@ -497,6 +534,8 @@ fn analytic_body(kin: &Kinematics, a: &Analytic, opts: &RustOptions, used: &mut 
         temps: 0,
         generic: 0,
         used: BTreeSet::new(),
+        read: BTreeSet::new(),
+        singular: Vec::new(),
     };
     let inner = steps(kin, a, opts, 0, 0, None, &mut scope);
     let pose_pats: Vec<TokenStream> = (0..12)
@@ -553,7 +592,12 @@ fn steps(
                 JointValue::Angle(x) => {
                     let simple = x.terms().len() == 1 && num_traits::One::is_one(&x.terms()[0].1);
                     let t = angle_tokens(kin, opts, x);
-                    if simple { t } else { quote!(ik_wrap(#t)) }
+                    if simple {
+                        t
+                    } else {
+                        scope.used.insert("wrap");
+                        quote!(ik_wrap(#t))
+                    }
                 }
                 JointValue::Prismatic(m) => {
                     let u = format_ident!("u{}", m + 1);
@@ -567,7 +611,15 @@ fn steps(
             })
             .collect();
         let b = branch.map_or_else(|| quote!(0), |b| quote!(#b));
-        return quote!(ik_accept(&mut out, [#(#q),*], #b, target #pass););
+        // A closed form whose every branch reproduces its pose skips the check, unless a root was
+        // taken at a singularity on the way.
+        let check = if a.exact {
+            let flags: Vec<Ident> = scope.singular.iter().map(|n| format_ident!("singular{n}")).collect();
+            if flags.is_empty() { quote!(false) } else { quote!(#(#flags)||*) }
+        } else {
+            quote!(true)
+        };
+        return quote!(ik_accept(&mut out, [#(#q),*], #b, #check, target #pass););
     }
     let s = &a.steps[k];
     let u = format_ident!("u{}", s.unknown + 1);
@@ -589,6 +641,21 @@ fn steps(
         let e = strip_parens(e);
         quote!(let #n = #e;)
     });
+    // The roots come with their sine and cosine: later steps read them as `s_u3`, `c_u3`
+    // instead of calling `sin_cos` again.
+    let unknown_angle = crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Solved(s.unknown)), num::one());
+    let (su, cu) = (format_ident!("s_{}", u), format_ident!("c_{}", u));
+    let ids = [kin.ctx.lookup(&Atom::Sin(unknown_angle.clone())), kin.ctx.lookup(&Atom::Cos(unknown_angle))];
+    if !s.prismatic {
+        for (id, name) in ids.iter().zip([&su, &cu]) {
+            if let Some(id) = id {
+                scope.trig.insert(*id, name.clone());
+            }
+        }
+    }
+    let bound = |scope: &Scope, k: usize, name: &Ident| -> TokenStream {
+        if ids[k].is_some_and(|id| scope.read.contains(&id)) { quote!(#name) } else { quote!(_) }
+    };
     match &s.solve {
         Solve::SinCos { .. } | Solve::Quadratic { .. } => {
             let c = format_ident!("c{n}");
@@ -610,11 +677,17 @@ fn steps(
                     quote!(ik_quadratic_roots(#a2, #b2, #c2))
                 }
             };
+            let pattern = if s.prismatic {
+                quote!(#u)
+            } else {
+                let (bs, bc) = (bound(scope, 0, &su), bound(scope, 1, &cu));
+                quote!((#u, #bs, #bc))
+            };
             quote! {
                 #stmts
                 #(#lets)*
                 if let Some(roots) = #call {
-                    for (#c, #u) in roots.into_iter().enumerate() {
+                    for (#c, #pattern) in roots.into_iter().enumerate() {
                         let #br = #value;
                         #inner
                     }
@@ -628,22 +701,40 @@ fn steps(
                 }
             }
             let fallback = angle_tokens(kin, opts, &s.form);
-            let value = match &s.solve {
+            let flag = format_ident!("singular{n}");
+            if a.exact {
+                scope.singular.push(n);
+            }
+            let inner = steps(kin, a, opts, k + 1, bit, branch, scope);
+            if a.exact {
+                scope.singular.pop();
+            }
+            let f = if a.exact { quote!(#flag) } else { quote!(_) };
+            let (pattern, value) = match &s.solve {
                 Solve::SinCosPair { .. } => {
                     scope.used.insert("pair");
                     let args = &names;
-                    quote!(ik_sincos_pair(#(#args),*).unwrap_or(#fallback))
+                    let (bs, bc) = (bound(scope, 0, &su), bound(scope, 1, &cu));
+                    (
+                        quote!((#u, #bs, #bc, #f)),
+                        quote!(match ik_sincos_pair(#(#args),*) {
+                            Some((u, s, c)) => (u, s, c, false),
+                            None => {
+                                let (u, s, c) = ik_angle(#fallback);
+                                (u, s, c, true)
+                            }
+                        }),
+                    )
                 }
                 _ => {
                     let (x, w) = (&names[0], &names[1]);
-                    quote!(if ik_abs(#x) > 1e-12 { #w / #x } else { #fallback })
+                    (quote!((#u, #f)), quote!(if ik_abs(#x) > 1e-12 { (#w / #x, false) } else { (#fallback, true) }))
                 }
             };
-            let inner = steps(kin, a, opts, k + 1, bit, branch, scope);
             quote! {
                 #stmts
                 #(#lets)*
-                let #u = #value;
+                let #pattern = #value;
                 #inner
             }
         }
@@ -679,6 +770,7 @@ fn expressions(
     let mut angles: BTreeMap<crate::sym::Angle, (Option<AtomId>, Option<AtomId>)> = BTreeMap::new();
     for id in atoms {
         if scope.trig.contains_key(&id) {
+            scope.read.insert(id);
             continue;
         }
         match ctx.atom(id) {

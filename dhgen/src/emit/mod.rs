@@ -3,4 +3,5 @@
 pub mod latex;
 pub mod names;
 pub mod rust;
+pub mod stats;
 pub mod text;

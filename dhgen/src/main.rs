@@ -91,6 +91,16 @@ enum Command {
         #[arg(long, value_name = "LANG", default_value = "en")]
         lang: String,
     },
+    /// Count the operations of every function of the robot's generated module (as `dhgen
+    /// generate` writes it): add, sub, neg, mul, div, sqrt, each trigonometric call, mul_add and
+    /// let temporaries.
+    Stats {
+        /// The robot file (TOML).
+        file: PathBuf,
+        /// Print JSON: {"robot", "functions": [{"name", counts..., "calls"}]}.
+        #[arg(long)]
+        json: bool,
+    },
     /// Write one Rust module per robot into a directory.
     Generate {
         /// The robot files (TOML).
@@ -141,6 +151,7 @@ fn main() -> ExitCode {
         Some(Command::Fk { file, at, frame, json }) => fk(&file, &at, frame.as_deref(), json),
         Some(Command::Point { file, name, frame, at, json }) => point(&file, &name, &frame, &at, json),
         Some(Command::Report { file, output, pdf, lang }) => report(&file, output.as_ref(), pdf, &lang),
+        Some(Command::Stats { file, json }) => stats(&file, json),
         Some(Command::Generate { files, out, index, reports, check }) => {
             generate(&files, &out, index.as_ref(), reports.as_ref(), check)
         }
@@ -284,6 +295,34 @@ fn fk(file: &PathBuf, at: &At, frame: Option<&str>, json: bool) -> Result<(), Fa
             values.iter().map(|x| text::format_number(*x)).collect::<Vec<_>>().join(", ")
         );
         print!("{}", text::numeric_text(&m, "  "));
+    }
+    Ok(())
+}
+
+fn stats(file: &PathBuf, json: bool) -> Result<(), Failure> {
+    let kin = load(file)?;
+    let stats = dhgen::emit::stats::module_stats(&kin);
+    if json {
+        let functions: Vec<serde_json::Value> = stats
+            .iter()
+            .map(|s| {
+                let mut o = serde_json::Map::new();
+                o.insert("name".into(), s.name.clone().into());
+                for (name, n) in s.counts() {
+                    o.insert(name.into(), n.into());
+                }
+                o.insert("calls".into(), s.calls.clone().into());
+                o.into()
+            })
+            .collect();
+        println!("{}", serde_json::json!({"robot": kin.robot.name, "functions": functions}));
+    } else {
+        println!("Operations of the generated module of {} (dhgen generate, default options):", kin.robot.name);
+        print!("{}", dhgen::emit::stats::table(&stats));
+        println!(
+            "add/sub: binary + and -; neg: unary minus of a value; sin_cos counts as one call; trig: every \
+             trigonometric call; temps: let temporaries; ops: every operation and call counted"
+        );
     }
     Ok(())
 }

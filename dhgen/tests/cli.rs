@@ -176,3 +176,26 @@ fn frames_and_points_from_the_command_line() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("no such frame"), "{}", stderr(&o));
 }
+
+#[test]
+fn stats_counts_the_generated_functions() {
+    let o = dhgen(&["stats", "robots/puma560.toml", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(v["robot"], "puma560");
+    let functions = v["functions"].as_array().unwrap();
+    let names: Vec<&str> = functions.iter().map(|f| f["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["fk", "fk_with", "fk_all", "jacobian", "jacobian_end"]);
+    assert_eq!(functions[0]["calls"], serde_json::json!(["fk_with"]));
+    let fk = &functions[1];
+    assert_eq!(fk["sin_cos"], 6);
+    let n = |k: &str| fk[k].as_u64().unwrap();
+    let arithmetic = n("add") + n("sub") + n("neg") + n("mul") + n("div");
+    assert_eq!(n("ops"), arithmetic + n("sqrt") + n("mul_add") + n("trig"));
+    let o = dhgen(&["stats", "robots/rh5ah55.toml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("object_in_4") && out.contains("calls fk_with"), "{out}");
+    let o = dhgen(&["stats", "robots/missing.toml"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}

@@ -21,6 +21,15 @@ fn generated_code_snapshots() {
     }
 }
 
+#[test]
+fn stats_snapshots() {
+    use dhgen::emit::stats;
+    for name in ["rh5ah55", "puma560"] {
+        let kin = derive(&root().join(format!("robots/{name}.toml")));
+        insta::assert_snapshot!(format!("stats_{name}"), stats::table(&stats::module_stats(&kin)));
+    }
+}
+
 /// Whether `s` multiplies two trigonometric atoms (`c1*s2`, `s12*c4`).
 fn has_trig_product(s: &str) -> bool {
     let is_trig = |t: &str| {

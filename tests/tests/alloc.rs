@@ -1,0 +1,120 @@
+//! The generated functions do not allocate: a counting global allocator (its own test binary,
+//! since a global allocator is per binary) sees no allocation during any call of `fk`,
+//! `fk_with`, `fk_all`, `jacobian`, `jacobian_end` or of a frame or point function, on every
+//! generated robot.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+
+/// `System`, counting the allocations (and reallocations) of each thread, so that tests running
+/// in parallel do not see each other's.
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: the counter may already be gone while a thread exits.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+// SAFETY: every method forwards to `System` with the same arguments; counting does not allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: the caller's contract is `System::alloc`'s.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: as `alloc`.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        // SAFETY: as `alloc`.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: as `alloc`.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// The allocations of this thread while `f` runs (its result is kept, then dropped after).
+fn allocations<R>(f: impl FnOnce() -> R) -> (R, usize) {
+    let before = ALLOCATIONS.with(Cell::get);
+    let r = black_box(f());
+    let after = ALLOCATIONS.with(Cell::get);
+    (r, after - before)
+}
+
+#[test]
+fn the_counter_counts() {
+    let (v, n) = allocations(|| vec![1.0f64; 8]);
+    assert_eq!(v.len(), 8);
+    assert_eq!(n, 1, "a Vec is one allocation");
+    let (b, n) = allocations(|| Box::new([0.5f64; 3]));
+    assert_eq!(b[2], 0.5);
+    assert_eq!(n, 1, "a Box is one allocation");
+    let (_, n) = allocations(|| black_box(2.0f64).sin_cos());
+    assert_eq!(n, 0, "arithmetic does not allocate");
+}
+
+/// Asserts that `call` allocates nothing.
+macro_rules! no_alloc {
+    ($robot:expr, $what:expr, $call:expr) => {{
+        let (_, n) = allocations(|| $call);
+        assert_eq!(n, 0, "{}::{} allocated {} times", $robot, $what, n);
+    }};
+}
+
+macro_rules! robots {
+    ($checked:ident: $($name:ident),*) => {$(
+        {
+            use generated::$name as m;
+            let name = stringify!($name);
+            let q: [f64; m::DOF] = std::array::from_fn(|i| 0.3 - 0.21 * i as f64);
+            let p = m::Params::DEFAULT;
+            no_alloc!(name, "fk", m::fk(black_box(&q)));
+            no_alloc!(name, "fk_with", m::fk_with(black_box(&q), black_box(&p)));
+            no_alloc!(name, "fk_all", m::fk_all(black_box(&q), black_box(&p)));
+            no_alloc!(name, "jacobian", m::jacobian(black_box(&q), black_box(&p)));
+            no_alloc!(name, "jacobian_end", m::jacobian_end(black_box(&q), black_box(&p)));
+            $checked.push(name);
+        }
+    )*};
+}
+
+#[test]
+fn generated_functions_do_not_allocate() {
+    let mut checked = Vec::new();
+    robots!(checked: panda, planar3r, puma560, rh5ah55, stanford, ur5);
+    let mut names: Vec<&str> = generated::ROBOTS.iter().map(|r| r.name).collect();
+    names.sort_unstable();
+    assert_eq!(checked, names, "every generated robot is checked");
+    // The frame and point functions, every one of every robot, through the index's entries:
+    // they take slices, convert them to arrays and return the generated function's value.
+    for r in generated::ROBOTS {
+        let q: Vec<f64> = (0..r.dof).map(|i| 0.3 - 0.21 * i as f64).collect();
+        let p = (r.defaults)();
+        for (from, to, f) in r.transforms {
+            no_alloc!(r.name, format!("T({from},{to})"), f(black_box(&q), black_box(&p)).expect("lengths match"));
+        }
+        for (point, frame, f) in r.points {
+            no_alloc!(r.name, format!("{point} in {frame}"), f(black_box(&q), black_box(&p)).expect("lengths match"));
+        }
+        no_alloc!(r.name, "fk (slices)", (r.fk)(black_box(&q), black_box(&p)).expect("lengths match"));
+    }
+    let frames: usize = generated::ROBOTS.iter().map(|r| r.transforms.len() + r.points.len()).sum();
+    // panda: 6 transforms and 2 points; planar3r: 3 transforms; rh5ah55: 3 transforms, 2 points.
+    assert_eq!(frames, 8 + 3 + 5, "every frame and point function is checked");
+}

@@ -1,0 +1,233 @@
+//! The peers that the benchmarks compare the generated code with, besides the numeric oracle
+//! (`dhgen::numeric::Chain`, a product of nalgebra matrices): a plain DH loop on arrays, and a
+//! chain of the `k` crate built from the same DH table.
+//!
+//! `k` is a dev-dependency, so this file is not part of the `dhgen-tests` library: `benches/fk.rs`
+//! and `tests/peers.rs` (which checks both peers against the oracle) include it by path.
+
+#![allow(dead_code)] // each includer uses part of it
+
+use dhgen::robot::{Convention, FrameRef, JointKind, Pose, Robot};
+use k::nalgebra as kna;
+
+/// A row-major homogeneous matrix.
+pub type M4 = [[f64; 4]; 4];
+
+const IDENTITY: M4 = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+
+/// One row of the DH table, evaluated; `sin α` and `cos α` are constants, so they are computed
+/// once, as any hand-written loop would.
+#[derive(Clone, Copy, Debug)]
+struct Row {
+    kind: JointKind,
+    a: f64,
+    sa: f64,
+    ca: f64,
+    d: f64,
+    theta: f64,
+}
+
+/// The constants of a robot file, evaluated at some parameter values: the rows, `[base]` and
+/// `[tool]`.
+struct Table {
+    convention: Convention,
+    rows: Vec<(Row, f64)>,
+    base: Option<M4>,
+    tool: Option<M4>,
+}
+
+/// A constant pose of the robot file, evaluated.
+fn pose(robot: &Robot, p: &Pose, params: &[f64]) -> M4 {
+    let scope = robot.scope();
+    let v = |f| scope.value(f, params).unwrap_or_else(|d| panic!("{}", robot.error(d)));
+    match p {
+        Pose::Matrix(m) => {
+            let mut out = IDENTITY;
+            for (i, row) in m.iter().enumerate() {
+                for (j, x) in row.iter().enumerate() {
+                    out[i][j] = v(x);
+                }
+            }
+            out
+        }
+        Pose::XyzRpy { xyz, rpy } => {
+            let m = dhgen::numeric::xyz_rpy([v(&xyz[0]), v(&xyz[1]), v(&xyz[2])], [v(&rpy[0]), v(&rpy[1]), v(&rpy[2])]);
+            std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+        }
+    }
+}
+
+impl Table {
+    fn new(robot: &Robot, params: &[f64]) -> Table {
+        let scope = robot.scope();
+        let v = |f| scope.value(f, params).unwrap_or_else(|d| panic!("{}", robot.error(d)));
+        let rows = robot
+            .joints
+            .iter()
+            .map(|j| {
+                let alpha = v(&j.alpha);
+                let (sa, ca) = alpha.sin_cos();
+                (Row { kind: j.kind, a: v(&j.a), sa, ca, d: v(&j.d), theta: v(&j.theta) }, alpha)
+            })
+            .collect();
+        let tool = robot.frame("tool").map(|f| {
+            assert_eq!(f.parent, FrameRef::Link(robot.dof()), "the tool is fixed to the last link");
+            pose(robot, &f.pose, params)
+        });
+        let base = robot.base.as_ref().map(|b| pose(robot, b, params));
+        Table { convention: robot.convention, rows, base, tool }
+    }
+}
+
+/// `a · b`, the plain triple loop.
+#[inline]
+fn mul(a: &M4, b: &M4) -> M4 {
+    let mut out = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            let mut s = 0.0;
+            for k in 0..4 {
+                s += a[i][k] * b[k][j];
+            }
+            out[i][j] = s;
+        }
+    }
+    out
+}
+
+/// A plain DH loop on `[[f64; 4]; 4]` arrays, without nalgebra: per joint, the DH matrix of the
+/// robot's convention in closed form, then a full 4×4 product. `fk` computes what the generated
+/// `fk` does: `base · T0n · tool`.
+pub struct ArrayChain {
+    convention: Convention,
+    rows: Vec<Row>,
+    base: Option<M4>,
+    tool: Option<M4>,
+}
+
+impl ArrayChain {
+    /// The chain of `robot` at these parameter values (in the file's order).
+    pub fn new(robot: &Robot, params: &[f64]) -> ArrayChain {
+        let t = Table::new(robot, params);
+        ArrayChain {
+            convention: t.convention,
+            rows: t.rows.into_iter().map(|(r, _)| r).collect(),
+            base: t.base,
+            tool: t.tool,
+        }
+    }
+
+    /// The DH matrix of `r` at joint value `q`: modified `Rx(α) Tx(a) Rz(θ) Tz(d)`, standard
+    /// `Rz(θ) Tz(d) Tx(a) Rx(α)`, multiplied out by hand.
+    #[inline]
+    fn link(&self, r: &Row, q: f64) -> M4 {
+        let (theta, d) = match r.kind {
+            JointKind::Revolute => (r.theta + q, r.d),
+            JointKind::Prismatic => (r.theta, r.d + q),
+        };
+        let (st, ct) = theta.sin_cos();
+        let (sa, ca, a) = (r.sa, r.ca, r.a);
+        match self.convention {
+            Convention::Modified => [
+                [ct, -st, 0.0, a],
+                [st * ca, ct * ca, -sa, -sa * d],
+                [st * sa, ct * sa, ca, ca * d],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+            Convention::Standard => [
+                [ct, -st * ca, st * sa, a * ct],
+                [st, ct * ca, -ct * sa, a * st],
+                [0.0, sa, ca, d],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+        }
+    }
+
+    /// `base · T0n · tool` at `q`.
+    ///
+    /// # Panics
+    /// When `q` does not hold one value per joint.
+    pub fn fk(&self, q: &[f64]) -> M4 {
+        assert_eq!(q.len(), self.rows.len(), "one joint value per joint");
+        let mut acc = self.base.unwrap_or(IDENTITY);
+        for (r, &x) in self.rows.iter().zip(q) {
+            acc = mul(&acc, &self.link(r, x));
+        }
+        match &self.tool {
+            Some(t) => mul(&acc, t),
+            None => acc,
+        }
+    }
+}
+
+fn rot(axis: kna::Unit<kna::Vector3<f64>>, angle: f64) -> kna::Isometry3<f64> {
+    kna::Isometry3::from_parts(kna::Translation3::identity(), kna::UnitQuaternion::from_axis_angle(&axis, angle))
+}
+
+fn trans(x: f64, y: f64, z: f64) -> kna::Isometry3<f64> {
+    kna::Isometry3::translation(x, y, z)
+}
+
+fn isometry(m: &M4) -> kna::Isometry3<f64> {
+    let r = kna::Matrix3::new(m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]);
+    let q = kna::UnitQuaternion::from_rotation_matrix(&kna::Rotation3::from_matrix_unchecked(r));
+    kna::Isometry3::from_parts(kna::Translation3::new(m[0][3], m[1][3], m[2][3]), q)
+}
+
+/// A homogeneous matrix from a `k` isometry.
+pub fn matrix(t: &kna::Isometry3<f64>) -> M4 {
+    let h = t.to_homogeneous();
+    std::array::from_fn(|i| std::array::from_fn(|j| h[(i, j)]))
+}
+
+/// The DH table of `robot` as a `k::SerialChain`: one node a joint, each a fixed origin then a
+/// rotation about (or translation along) its z axis, and a last fixed node.
+///
+/// - modified: `Rx(α) Tx(a) Rz(θ0) Tz(d0)` is the origin of joint i, whose motion `Rz(q)` (or
+///   `Tz(q)`) comes after it (it commutes with `Rz(θ0) Tz(d0)`), so that node i's world
+///   transform is `T0i`, and the last fixed node carries the tool;
+/// - standard: the motion `Rz(q)` (or `Tz(q)`) comes first in `A_i`, so joint i's origin is the
+///   fixed part `Rz(θ0) Tz(d0) Tx(a) Rx(α)` of row i-1 (nothing for i = 1), node i's world
+///   transform is `T0(i-1) Rz(q)`, and the last fixed node carries row n's fixed part and the
+///   tool.
+///
+/// In both, the joints' world z axes and origins are those that `dhgen::numeric::Chain::jacobian`
+/// uses. With `with_base`, `[base]` is folded into the first origin (then the end transform is
+/// what the generated `fk` computes, and `k::jacobian` is in the world frame); without it, the
+/// chain starts at frame 0, as `Chain::jacobian` and the generated `jacobian` do.
+pub fn k_chain(robot: &Robot, params: &[f64], with_base: bool) -> k::SerialChain<f64> {
+    let t = Table::new(robot, params);
+    let z = kna::Vector3::z_axis();
+    let mut pending = match (&t.base, with_base) {
+        (Some(b), true) => isometry(b),
+        _ => kna::Isometry3::identity(),
+    };
+    let mut nodes: Vec<k::Node<f64>> = Vec::new();
+    for (i, (r, alpha)) in t.rows.iter().enumerate() {
+        let joint_type = match r.kind {
+            JointKind::Revolute => k::JointType::Rotational { axis: z },
+            JointKind::Prismatic => k::JointType::Linear { axis: z },
+        };
+        let fixed_before = rot(kna::Vector3::x_axis(), *alpha) * trans(r.a, 0.0, 0.0);
+        let fixed_after = rot(z, r.theta) * trans(0.0, 0.0, r.d);
+        let origin = match t.convention {
+            Convention::Modified => pending * fixed_before * fixed_after,
+            Convention::Standard => pending,
+        };
+        pending = match t.convention {
+            Convention::Modified => kna::Isometry3::identity(),
+            Convention::Standard => fixed_after * trans(r.a, 0.0, 0.0) * rot(kna::Vector3::x_axis(), *alpha),
+        };
+        let node = k::NodeBuilder::new().name(&format!("j{}", i + 1)).joint_type(joint_type).origin(origin).into_node();
+        if let Some(parent) = nodes.last() {
+            node.set_parent(parent);
+        }
+        nodes.push(node);
+    }
+    if let Some(tool) = &t.tool {
+        pending *= isometry(tool);
+    }
+    let end = k::NodeBuilder::new().name("end").joint_type(k::JointType::Fixed).origin(pending).into_node();
+    end.set_parent(nodes.last().expect("a robot has joints"));
+    k::SerialChain::from_end(&end)
+}

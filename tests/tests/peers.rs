@@ -1,0 +1,104 @@
+//! The peers of the benchmarks compute what the generated code computes: the plain array DH loop
+//! and the `k` chain agree with the numeric oracle, on every robot of `robots/`, so that
+//! `benches/fk.rs` compares like with like.
+
+#[path = "../peers/mod.rs"]
+mod peers;
+
+use dhgen::robot::JointKind;
+use dhgen_tests::{derive, max_diff, oracle, robot_files};
+use peers::{ArrayChain, k_chain, matrix};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+
+/// The agreement asked of the peers, absolute (every robot's lengths are below 2 m).
+const TOL: f64 = 1e-12;
+
+/// Random joint vectors (revolute: several turns; prismatic: ±1.5) and parameter values
+/// (within ±50% of the defaults).
+fn inputs(robot: &dhgen::Robot) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
+    let q: Vec<BoxedStrategy<f64>> = robot
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Revolute => (-7.0..7.0f64).boxed(),
+            JointKind::Prismatic => (-1.5..1.5f64).boxed(),
+        })
+        .collect();
+    let p: Vec<BoxedStrategy<f64>> = robot
+        .params
+        .iter()
+        .map(|p| {
+            let d = p.default;
+            let (lo, hi) = (0.5 * d, 1.5 * d);
+            if d == 0.0 { (-1.0..1.0f64).boxed() } else { (lo.min(hi)..lo.max(hi)).boxed() }
+        })
+        .collect();
+    (q, p)
+}
+
+#[test]
+fn array_loop_and_k_chain_match_the_oracle_fk() {
+    for path in robot_files() {
+        let kin = derive(&path);
+        let robot = &kin.robot;
+        let mut runner = TestRunner::new(Config { cases: 300, failure_persistence: None, ..Config::default() });
+        runner
+            .run(&inputs(robot), |(q, p)| {
+                let want = oracle(robot, &p).fk_end(&q);
+                let array = ArrayChain::new(robot, &p).fk(&q);
+                prop_assert!(max_diff(&array, &want) <= TOL, "array loop: {array:?} vs {want}");
+                let chain = k_chain(robot, &p, true);
+                chain.set_joint_positions(&q).expect("no limits are set");
+                let k = matrix(&chain.end_transform());
+                prop_assert!(max_diff(&k, &want) <= TOL, "k: {k:?} vs {want}");
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{}: {e}", robot.name));
+    }
+}
+
+/// `k::jacobian` is the geometric Jacobian of the end in the chain's root frame, columns
+/// `(z_i × (p_n − o_i), z_i)` for revolute joints and `(z_i, 0)` for prismatic ones, as the
+/// oracle's `Chain::jacobian` and the generated `jacobian` (the chain is built without `[base]`
+/// for it, since theirs is in frame 0).
+#[test]
+fn k_jacobian_matches_the_oracle_and_the_generated_jacobian() {
+    for path in robot_files() {
+        let kin = derive(&path);
+        let robot = &kin.robot;
+        let entry = generated::ROBOTS.iter().find(|r| r.name == robot.name).expect("a generated module");
+        let n = robot.dof();
+        let mut runner = TestRunner::new(Config { cases: 300, failure_persistence: None, ..Config::default() });
+        runner
+            .run(&inputs(robot), |(q, p)| {
+                let want = oracle(robot, &p).jacobian(&q);
+                let chain = k_chain(robot, &p, false);
+                chain.set_joint_positions(&q).expect("no limits are set");
+                let k = k::jacobian(&chain);
+                let generated = (entry.jacobian)(&q, &p).expect("lengths match");
+                prop_assert_eq!(k.shape(), (6, n));
+                for (c, column) in want.iter().enumerate() {
+                    for (r, &w) in column.iter().enumerate() {
+                        prop_assert!((k[(r, c)] - w).abs() <= TOL, "k J[{r}][{c}] = {} vs {w}", k[(r, c)]);
+                        let g = generated[r * n + c];
+                        prop_assert!((g - w).abs() <= TOL, "generated J[{r}][{c}] = {g} vs {w}");
+                    }
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{}: {e}", robot.name));
+    }
+}
+
+/// The PUMA's trig floor in `benches/fk.rs` makes as many `sin_cos` calls as the generated `fk`:
+/// one each for q1, q2, q2 + q3, q4, q5 and q6, and no other trigonometry.
+#[test]
+fn the_puma_trig_floor_makes_the_generated_fk_calls() {
+    let kin = derive(&dhgen_tests::root().join("robots/puma560.toml"));
+    let stats = dhgen::emit::stats::module_stats(&kin);
+    let fk = stats.iter().find(|s| s.name == "fk_with").expect("fk_with is emitted");
+    assert_eq!(fk.sin_cos, 6, "{fk:?}");
+    assert_eq!(fk.trig_calls(), 6, "{fk:?}");
+    assert!(fk.trig_args.iter().map(String::as_str).eq(["q1", "q2", "(q2 + q3)", "q4", "q5", "q6"]), "{fk:?}");
+}

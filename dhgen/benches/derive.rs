@@ -1,4 +1,5 @@
-//! Derivation time: parse, derive and simplify every T0i, and emit the Rust module, per robot.
+//! Derivation time per robot: parse, derive and simplify every T0i; the inverse kinematics; the
+//! Rust module (FK, frames, Jacobians, IK); and everything, the LaTeX report included.
 //!
 //! `cargo bench -p dhgen --bench derive`.
 
@@ -18,10 +19,24 @@ fn derive(c: &mut Criterion) {
         g.bench_function("parse+fk", |b| {
             b.iter(|| Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap())
         });
+        g.bench_function("parse+fk+ik", |b| {
+            b.iter(|| {
+                let mut kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
+                dhgen::ik::Ik::derive(&mut kin)
+            })
+        });
         g.bench_function("parse+fk+rust", |b| {
             b.iter(|| {
                 let kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
                 dhgen::emit::rust::module(&kin)
+            })
+        });
+        g.bench_function("everything", |b| {
+            b.iter(|| {
+                let mut kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
+                let rust = dhgen::emit::rust::module(&kin);
+                let report = dhgen::emit::latex::report(&mut kin, dhgen::emit::latex::Lang::En).unwrap();
+                (rust, report)
             })
         });
         g.finish();

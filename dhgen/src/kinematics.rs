@@ -288,14 +288,32 @@ impl Kinematics {
         t.map(|e| ctx.simplify(e))
     }
 
-    /// `T(a,b)`, the pose of frame `b` in frame `a`, simplified: `T0a⁻¹ · T0b` (`T40 · T0C = T4C`).
+    /// `T(a,b)`, the pose of frame `b` in frame `a`, simplified (`T40 · T0C = T4C`). It is
+    /// multiplied along the chain between the two frames, `T(a,k)⁻¹ · T(k,l) · T(l,b)` with `k`
+    /// and `l` the links they are fixed to, rather than as `T0a⁻¹ · T0b`, whose expanded product
+    /// would have to cancel back down.
     pub fn between(&mut self, a: &FrameRef, b: &FrameRef) -> Option<Transform> {
-        let tb = self.t0(b)?;
-        if *a == FrameRef::Link(0) {
-            return Some(tb);
+        if !self.robot.has_frame(a) || !self.robot.has_frame(b) {
+            return None;
         }
-        let ta = self.t0(a)?;
-        Some(self.simplify(&ta.inverse().mul(&tb)))
+        if *a == FrameRef::Link(0) {
+            return self.t0(b);
+        }
+        let (la, ta) = self.from_link(a);
+        let (lb, tb) = self.from_link(b);
+        let mut t = self.simplify(&ta.inverse());
+        if la <= lb {
+            for k in la..lb {
+                t = self.simplify(&t.mul(&self.links[k]));
+            }
+        } else {
+            // Down the chain, one link inverse at a time: T(k,k-1) = T(k-1,k)⁻¹.
+            for k in (lb..la).rev() {
+                let back = self.links[k].inverse();
+                t = self.simplify(&t.mul(&back));
+            }
+        }
+        Some(self.simplify(&t.mul(&tb)))
     }
 
     /// The position of `point` in frame `f`, simplified.

@@ -66,7 +66,7 @@ fn measure(n: usize, general: bool) -> Point {
                 .map_or(0, |f| f.ops());
             Ok((derive, emit, terms, ops))
         }
-        Err(e) => Err(format!("refused after {:.1} s", t.elapsed().as_secs_f64())),
+        Err(_) => Err(format!("refused after {:.1} s", t.elapsed().as_secs_f64())),
     };
     Point { n, general, result }
 }
@@ -108,7 +108,11 @@ fn svg(points: &[Point]) -> String {
             .filter(|p| p.general == general)
             .filter_map(|p| p.result.as_ref().ok().map(|r| format!("{:.1},{:.1}", x(p.n), y(r.0.as_secs_f64() * 1e3))))
             .collect();
-        let _ = writeln!(s, "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>", pts.join(" "));
+        let _ = writeln!(
+            s,
+            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>",
+            pts.join(" ")
+        );
         for p in points.iter().filter(|p| p.general == general) {
             if let Ok(r) = &p.result {
                 let _ = writeln!(

@@ -356,8 +356,9 @@ impl Ik {
             if !hit {
                 misses += 1;
             }
-            all_exact &= candidates.len() == a.max_solutions()
-                && candidates.iter().all(|(s, _)| pose_error(&self.pose_of(&chain, s), &pose, scale) <= 1e-10);
+            // (A branch may have no root at a pose, beyond reach: that is not a wrong candidate.)
+            all_exact &=
+                candidates.iter().all(|(s, _)| pose_error(&self.pose_of(&chain, s), &pose, scale) <= TOLERANCE);
         }
         // A random q near a singularity may be missed by rounding; two misses are not chance.
         if misses > 1 {

@@ -377,7 +377,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let x1 = p.d6 * r13 - px;
     let y1 = -p.d6 * r23 + py;
     let w1 = 0.0;
-    if let Some(roots) = ik_sincos_roots(x1, y1, w1) {
+    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
         for (c1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
             let br1 = c1 as u8;
             let x2 = 2.0 * p.a2 * p.d4;
@@ -389,7 +389,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     * (p.d6 + p.a1 * (2.0 * c_u1 * r13 + 2.0 * s_u1 * r23)
                         - 2.0 * r13 * px - 2.0 * r23 * py
                         + r33 * (2.0 * p.d1 - 2.0 * pz)) - px * px - py * py - pz * pz;
-            if let Some(roots) = ik_sincos_roots(x2, y2, w2) {
+            if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
                 for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
                     let br2 = br1 | (c2 as u8) << 1u32;
                     let t0 = p.a3 * c_u2;
@@ -401,8 +401,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     let xx3 = t2;
                     let yy3 = -p.a2 - t0 + t1;
                     let ww3 = p.d1 + p.d6 * r33 - pz;
-                    let (u3, _, _, _) = match ik_sincos_pair(x3, y3, w3, xx3, yy3, ww3) {
-                        Some((u, s, c)) => (u, s, c, false),
+                    let (u3, _, _, singular3) = match ik_sincos_pair(
+                        x3,
+                        y3,
+                        w3,
+                        xx3,
+                        yy3,
+                        ww3,
+                    ) {
+                        Some(((u, s, c), weak)) => (u, s, c, weak),
                         None => {
                             let (u, s, c) = ik_angle(q2);
                             (u, s, c, true)
@@ -412,7 +419,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     let x4 = 0.0;
                     let y4 = -1.0;
                     let w4 = -c_k1 * (c_u1 * r13 + s_u1 * r23) + s_k1 * r33;
-                    if let Some(roots) = ik_sincos_roots(x4, y4, w4) {
+                    if let Some((roots, singular4)) = ik_sincos_roots(x4, y4, w4) {
                         for (c4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
                             let br4 = br2 | (c4 as u8) << 2u32;
                             let x5 = 0.0;
@@ -421,7 +428,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             let xx5 = -s_u4;
                             let yy5 = 0.0;
                             let ww5 = -c_u1 * r23 + s_u1 * r13;
-                            let (u5, s_u5, _, _) = match ik_sincos_pair(
+                            let (u5, s_u5, _, singular5) = match ik_sincos_pair(
                                 x5,
                                 y5,
                                 w5,
@@ -429,7 +436,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                 yy5,
                                 ww5,
                             ) {
-                                Some((u, s, c)) => (u, s, c, false),
+                                Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
                                     let (u, s, c) = ik_angle(q4);
                                     (u, s, c, true)
@@ -441,7 +448,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             let xx6 = -s_u4 * r12;
                             let yy6 = s_u4 * r11;
                             let ww6 = c_u1 * c_k1 - c_u4 * r13;
-                            let (u6, _, _, _) = match ik_sincos_pair(
+                            let (u6, _, _, singular6) = match ik_sincos_pair(
                                 x6,
                                 y6,
                                 w6,
@@ -449,7 +456,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                 yy6,
                                 ww6,
                             ) {
-                                Some((u, s, c)) => (u, s, c, false),
+                                Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
                                     let (u, s, c) = ik_angle(q6);
                                     (u, s, c, true)
@@ -459,7 +466,8 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                 &mut out,
                                 [u1, u3, u2, u5, u4, u6],
                                 br4,
-                                true,
+                                singular1 || singular2 || singular3 || singular4
+                                    || singular5 || singular6,
                                 target,
                                 p,
                             );
@@ -681,7 +689,8 @@ fn ik_abs(x: f64) -> f64 {
 }
 /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
 /// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
-fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
+/// The flag says the roots are nearly double (a stretched arm), where rounding matters.
+fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let rho2 = x * x + y * y;
     if rho2 <= 1e-24 {
         return None;
@@ -693,10 +702,11 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
     let r = ik_sqrt(d.max(0.0));
     let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)])
+    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 1e-6 * rho2))
 }
 /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular.
+/// it is singular. The flag says the pair is ill-conditioned, or inconsistent (the
+/// solution of the linear system is not on the unit circle): then the root is checked.
 fn ik_sincos_pair(
     x1: f64,
     y1: f64,
@@ -704,7 +714,7 @@ fn ik_sincos_pair(
     x2: f64,
     y2: f64,
     w2: f64,
-) -> Option<(f64, f64, f64)> {
+) -> Option<(IkRoot, bool)> {
     let det = x1 * y2 - x2 * y1;
     let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
     if size == 0.0 || ik_abs(det) <= 1e-12 * size {
@@ -716,16 +726,19 @@ fn ik_sincos_pair(
     if n == 0.0 {
         return None;
     }
-    Some((ik_atan2(s, c), s / n, c / n))
+    let weak = ik_abs(det) < 1e-6 * size || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
 /// `(u, sin u, cos u)`.
-fn ik_angle(u: f64) -> (f64, f64, f64) {
+fn ik_angle(u: f64) -> IkRoot {
     let (s, c) = ik_sin_cos(u);
     (u, s, c)
 }
+/// A root with its sine and cosine: `(u, sin u, cos u)`.
+type IkRoot = (f64, f64, f64);
 fn ik_sqrt(x: f64) -> f64 {
     x.sqrt()
 }

@@ -207,7 +207,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let yy1 = 0.0;
     let ww1 = -r22;
     let (u1, _, _, _) = match ik_sincos_pair(x1, y1, w1, xx1, yy1, ww1) {
-        Some((u, s, c)) => (u, s, c, false),
+        Some(((u, s, c), weak)) => (u, s, c, weak),
         None => {
             let (u, s, c) = ik_angle(q1 + q2 + q3);
             (u, s, c, true)
@@ -224,7 +224,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             * (r11 * (r11 * t2 - t0 + 2.0) + r21 * (r21 * t2 - t1 + 1.0)
                 + r31 * (r31 * t2 - 2.0 * pz)) - px * (px - 2.0) - py * (py - 1.0)
         - pz * pz - 1.25;
-    if let Some(roots) = ik_sincos_roots(x2, y2, w2) {
+    if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2) {
         for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
             let br2 = c2 as u8;
             let t3 = p.l2 * s_u2;
@@ -237,7 +237,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             let yy3 = -t3;
             let ww3 = -r11 * t5 + px - 1.0;
             let (u3, _, _, _) = match ik_sincos_pair(x3, y3, w3, xx3, yy3, ww3) {
-                Some((u, s, c)) => (u, s, c, false),
+                Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {
                     let (u, s, c) = ik_angle(q1);
                     (u, s, c, true)
@@ -458,7 +458,8 @@ fn ik_abs(x: f64) -> f64 {
 }
 /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
 /// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
-fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
+/// The flag says the roots are nearly double (a stretched arm), where rounding matters.
+fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let rho2 = x * x + y * y;
     if rho2 <= 1e-24 {
         return None;
@@ -470,10 +471,11 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
     let r = ik_sqrt(d.max(0.0));
     let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)])
+    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 1e-6 * rho2))
 }
 /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular.
+/// it is singular. The flag says the pair is ill-conditioned, or inconsistent (the
+/// solution of the linear system is not on the unit circle): then the root is checked.
 fn ik_sincos_pair(
     x1: f64,
     y1: f64,
@@ -481,7 +483,7 @@ fn ik_sincos_pair(
     x2: f64,
     y2: f64,
     w2: f64,
-) -> Option<(f64, f64, f64)> {
+) -> Option<(IkRoot, bool)> {
     let det = x1 * y2 - x2 * y1;
     let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
     if size == 0.0 || ik_abs(det) <= 1e-12 * size {
@@ -493,13 +495,14 @@ fn ik_sincos_pair(
     if n == 0.0 {
         return None;
     }
-    Some((ik_atan2(s, c), s / n, c / n))
+    let weak = ik_abs(det) < 1e-6 * size || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
 /// `(u, sin u, cos u)`.
-fn ik_angle(u: f64) -> (f64, f64, f64) {
+fn ik_angle(u: f64) -> IkRoot {
     let (s, c) = ik_sin_cos(u);
     (u, s, c)
 }
@@ -515,6 +518,8 @@ fn ik_wrap(x: f64) -> f64 {
     }
     y
 }
+/// A root with its sine and cosine: `(u, sin u, cos u)`.
+type IkRoot = (f64, f64, f64);
 fn ik_sqrt(x: f64) -> f64 {
     x.sqrt()
 }

@@ -213,7 +213,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let yy2 = 0.0;
     let ww2 = -r12;
     let (u2, _, _, _) = match ik_sincos_pair(x2, y2, w2, xx2, yy2, ww2) {
-        Some((u, s, c)) => (u, s, c, false),
+        Some(((u, s, c), weak)) => (u, s, c, weak),
         None => {
             let (u, s, c) = ik_angle(q1 + q2 + q4);
             (u, s, c, true)
@@ -222,7 +222,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let x3 = 0.0;
     let y3 = -2.0 * p.a1 * p.a2;
     let w3 = p.a1 * p.a1 + p.a2 * p.a2 - px * px - py * py - pz * pz + u1 * u1;
-    if let Some(roots) = ik_sincos_roots(x3, y3, w3) {
+    if let Some((roots, _)) = ik_sincos_roots(x3, y3, w3) {
         for (c3, (u3, s_u3, c_u3)) in roots.into_iter().enumerate() {
             let br3 = c3 as u8;
             let x4 = -px;
@@ -232,7 +232,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             let yy4 = px;
             let ww4 = p.a1 + p.a2 * c_u3;
             let (u4, _, _, _) = match ik_sincos_pair(x4, y4, w4, xx4, yy4, ww4) {
-                Some((u, s, c)) => (u, s, c, false),
+                Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {
                     let (u, s, c) = ik_angle(q1);
                     (u, s, c, true)
@@ -460,7 +460,8 @@ fn ik_abs(x: f64) -> f64 {
 }
 /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
 /// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
-fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
+/// The flag says the roots are nearly double (a stretched arm), where rounding matters.
+fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let rho2 = x * x + y * y;
     if rho2 <= 1e-24 {
         return None;
@@ -472,10 +473,11 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<[(f64, f64, f64); 2]> {
     let r = ik_sqrt(d.max(0.0));
     let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)])
+    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 1e-6 * rho2))
 }
 /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular.
+/// it is singular. The flag says the pair is ill-conditioned, or inconsistent (the
+/// solution of the linear system is not on the unit circle): then the root is checked.
 fn ik_sincos_pair(
     x1: f64,
     y1: f64,
@@ -483,7 +485,7 @@ fn ik_sincos_pair(
     x2: f64,
     y2: f64,
     w2: f64,
-) -> Option<(f64, f64, f64)> {
+) -> Option<(IkRoot, bool)> {
     let det = x1 * y2 - x2 * y1;
     let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
     if size == 0.0 || ik_abs(det) <= 1e-12 * size {
@@ -495,13 +497,14 @@ fn ik_sincos_pair(
     if n == 0.0 {
         return None;
     }
-    Some((ik_atan2(s, c), s / n, c / n))
+    let weak = ik_abs(det) < 1e-6 * size || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
 /// `(u, sin u, cos u)`.
-fn ik_angle(u: f64) -> (f64, f64, f64) {
+fn ik_angle(u: f64) -> IkRoot {
     let (s, c) = ik_sin_cos(u);
     (u, s, c)
 }
@@ -517,6 +520,8 @@ fn ik_wrap(x: f64) -> f64 {
     }
     y
 }
+/// A root with its sine and cosine: `(u, sin u, cos u)`.
+type IkRoot = (f64, f64, f64);
 fn ik_sqrt(x: f64) -> f64 {
     x.sqrt()
 }

@@ -14,13 +14,14 @@ use proptest::test_runner::{Config, TestRunner};
 const ANALYTIC: &[(&str, usize)] =
     &[("irb2400", 8), ("planar3r", 2), ("puma560", 8), ("rh5ah55", 2), ("stanford", 8), ("ur5", 8)];
 
-/// Random joint vectors within the limits (revolute: a turn; prismatic: ±0.5).
+/// Random joint vectors within the limits, 5% away from them (revolute: a turn; prismatic:
+/// ±0.5): a seed beside a limit would start the numeric solver against its bound.
 fn joints(robot: &Robot) -> impl Strategy<Value = Vec<f64>> + use<> {
     let q: Vec<BoxedStrategy<f64>> = robot
         .joints
         .iter()
         .map(|j| match (j.limits, j.kind) {
-            (Some([lo, hi]), _) => (lo..hi).boxed(),
+            (Some([lo, hi]), _) => (lo + 0.05 * (hi - lo)..hi - 0.05 * (hi - lo)).boxed(),
             (None, JointKind::Revolute) => (-3.1..3.1f64).boxed(),
             (None, JointKind::Prismatic) => (-0.5..0.5f64).boxed(),
         })
@@ -76,7 +77,10 @@ fn every_solution_reproduces_the_pose_and_q_is_among_them() {
         let chain = oracle(&robot, &params);
         let g = generated(&robot.name);
         let cases = if ik.is_analytic() { 300 } else { 60 };
-        let mut runner = TestRunner::new(Config { cases, failure_persistence: None, ..Config::default() });
+        // Deterministic, so that a failure names a reproducible case.
+        let config = Config { cases, failure_persistence: None, ..Config::default() };
+        let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
+        let mut runner = TestRunner::new_with_rng(config, rng);
         runner
             .run(&joints(&robot), |q| {
                 let target = chain.fk_end(&q);
@@ -174,6 +178,12 @@ fn singular_poses_give_a_valid_solution() {
     let cases: &[(&str, &[f64])] = &[
         ("puma560", &[0.3, -0.4, 0.6, 0.7, 0.0, -0.2]),
         ("ur5", &[0.3, -0.4, 0.6, 0.7, 0.0, -0.2]),
+        // The UR5 with its elbow straight (q3 = 0): the other branches' candidates must be
+        // checked, not trusted.
+        ("ur5", &[-1.5, 2.0, 0.0, -2.0, 1.5, -0.5]),
+        ("ur5", &[2.5, 0.5, -1.5, 2.0, 0.0, -2.0]),
+        ("puma560", &[0.3, 0.5, -std::f64::consts::FRAC_PI_2, 0.2, 0.7, -0.1]),
+        ("irb2400", &[0.3, 0.5, 0.0, 0.2, 0.0, -0.1]),
         ("stanford", &[0.3, -0.4, 0.6, 0.7, 0.0, -0.2]),
         ("rh5ah55", &[0.3, 0.0, -0.1, 0.5]),
         ("planar3r", &[0.3, 0.0, 0.5]),

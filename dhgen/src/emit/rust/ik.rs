@@ -405,9 +405,9 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         (true, false) => (quote!(libm::sqrt(x)), quote!(libm::atan2(y, x)), quote!(libm::sincos(x))),
         (true, true) => (quote!(libm::sqrtf(x)), quote!(libm::atan2f(y, x)), quote!(libm::sincosf(x))),
     };
-    let (tiny, rel) = match opts.scalar {
-        Scalar::F64 => (opts.float(1e-24), opts.float(1e-10)),
-        Scalar::F32 => (opts.float(1e-12), opts.float(1e-5)),
+    let (tiny, rel, weak) = match opts.scalar {
+        Scalar::F64 => (opts.float(1e-24), opts.float(1e-10), opts.float(1e-6)),
+        Scalar::F32 => (opts.float(1e-12), opts.float(1e-5), opts.float(1e-3)),
     };
     let base = quote! {
         fn ik_abs(x: #ty) -> #ty {
@@ -418,7 +418,8 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     let roots = quote! {
         /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
         /// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
-        fn ik_sincos_roots(x: #ty, y: #ty, w: #ty) -> Option<[(#ty, #ty, #ty); 2]> {
+        /// The flag says the roots are nearly double (a stretched arm), where rounding matters.
+        fn ik_sincos_roots(x: #ty, y: #ty, w: #ty) -> Option<([IkRoot; 2], bool)> {
             let rho2 = x * x + y * y;
             if rho2 <= #tiny {
                 return None;
@@ -430,14 +431,15 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
             let r = ik_sqrt(d.max(0.0));
             let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
             let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-            Some([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)])
+            Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < #weak * rho2))
         }
 
     };
     let pair = quote! {
         /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-        /// it is singular.
-        fn ik_sincos_pair(x1: #ty, y1: #ty, w1: #ty, x2: #ty, y2: #ty, w2: #ty) -> Option<(#ty, #ty, #ty)> {
+        /// it is singular. The flag says the pair is ill-conditioned, or inconsistent (the
+        /// solution of the linear system is not on the unit circle): then the root is checked.
+        fn ik_sincos_pair(x1: #ty, y1: #ty, w1: #ty, x2: #ty, y2: #ty, w2: #ty) -> Option<(IkRoot, bool)> {
             let det = x1 * y2 - x2 * y1;
             let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
             if size == 0.0 || ik_abs(det) <= 1e-12 * size {
@@ -449,7 +451,8 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
             if n == 0.0 {
                 return None;
             }
-            Some((ik_atan2(s, c), s / n, c / n))
+            let weak = ik_abs(det) < #weak * size || ik_abs(n - ik_abs(det)) > #weak * ik_abs(det);
+            Some(((ik_atan2(s, c), s / n, c / n), weak))
         }
 
         fn ik_sin_cos(x: #ty) -> (#ty, #ty) {
@@ -457,29 +460,30 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         }
 
         /// `(u, sin u, cos u)`.
-        fn ik_angle(u: #ty) -> (#ty, #ty, #ty) {
+        fn ik_angle(u: #ty) -> IkRoot {
             let (s, c) = ik_sin_cos(u);
             (u, s, c)
         }
 
     };
     let quadratic = quote! {
-        /// The real roots of `a u² + b u + c = 0`.
-        fn ik_quadratic_roots(a: #ty, b: #ty, c: #ty) -> Option<[#ty; 2]> {
+        /// The real roots of `a u² + b u + c = 0`, flagged when nearly double.
+        fn ik_quadratic_roots(a: #ty, b: #ty, c: #ty) -> Option<([#ty; 2], bool)> {
             let size = ik_abs(a) + ik_abs(b) + ik_abs(c);
             if ik_abs(a) <= 1e-12 * size {
-                return if ik_abs(b) > 1e-12 * size { Some([-c / b, -c / b]) } else { None };
+                return if ik_abs(b) > 1e-12 * size { Some(([-c / b, -c / b], true)) } else { None };
             }
             let d = b * b - 4.0 * a * c;
             if d < -#rel * (b * b + ik_abs(4.0 * a * c)) {
                 return None;
             }
+            let weak = d < #weak * (b * b + ik_abs(4.0 * a * c));
             let r = ik_sqrt(d.max(0.0));
             let t = -0.5 * (b + if b < 0.0 { -r } else { r });
             if t == 0.0 {
-                return Some([0.0, 0.0]);
+                return Some(([0.0, 0.0], weak));
             }
-            Some([t / a, c / t])
+            Some(([t / a, c / t], weak))
         }
     };
     let wrap_fn = quote! {
@@ -498,6 +502,9 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
 
     };
     let sqrt_fn = quote! {
+        /// A root with its sine and cosine: `(u, sin u, cos u)`.
+        type IkRoot = (#ty, #ty, #ty);
+
         fn ik_sqrt(x: #ty) -> #ty {
             #sqrt
         }
@@ -665,7 +672,15 @@ fn steps(
                 Some(prev) => quote!(#prev | #this),
                 None => this,
             };
+            let flag = format_ident!("singular{n}");
+            if a.exact {
+                scope.singular.push(n);
+            }
             let inner = steps(kin, a, opts, k + 1, bit + 1, Some(br.clone()), scope);
+            if a.exact {
+                scope.singular.pop();
+            }
+            let f = if a.exact { quote!(#flag) } else { quote!(_) };
             scope.used.insert(if matches!(s.solve, Solve::SinCos { .. }) { "roots" } else { "quadratic" });
             let call = match &s.solve {
                 Solve::SinCos { .. } => {
@@ -686,7 +701,7 @@ fn steps(
             quote! {
                 #stmts
                 #(#lets)*
-                if let Some(roots) = #call {
+                if let Some((roots, #f)) = #call {
                     for (#c, #pattern) in roots.into_iter().enumerate() {
                         let #br = #value;
                         #inner
@@ -718,7 +733,7 @@ fn steps(
                     (
                         quote!((#u, #bs, #bc, #f)),
                         quote!(match ik_sincos_pair(#(#args),*) {
-                            Some((u, s, c)) => (u, s, c, false),
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
                             None => {
                                 let (u, s, c) = ik_angle(#fallback);
                                 (u, s, c, true)

@@ -1021,60 +1021,8 @@ impl<'k> Deriver<'k> {
     /// `cos r`, `sin r` (revolute) or the joint symbol (prismatic). `None` if another unknown
     /// occurs.
     fn rewrite(&mut self, p: &Poly, sig: &Sig) -> Option<Poly> {
-        let mut memo: HashMap<AtomId, Poly> = HashMap::new();
-        let mut out = Poly::zero();
-        for (m, k) in p.terms() {
-            let mut term = Poly::constant(k.clone());
-            for (id, e) in m.factors() {
-                let r = match memo.get(id) {
-                    Some(r) => r.clone(),
-                    None => {
-                        let r = self.rewrite_atom(*id, sig)?;
-                        memo.insert(*id, r.clone());
-                        r
-                    }
-                };
-                term = term.mul(&r.pow(*e));
-            }
-            out = out.add(&term);
-        }
-        Some(out)
-    }
-
-    fn rewrite_atom(&mut self, id: AtomId, sig: &Sig) -> Option<Poly> {
-        let ctx = &mut self.kin.ctx;
-        match ctx.atom(id).clone() {
-            Atom::Sym(Var::Joint(i)) => match self.prismatic.get(&i) {
-                Some(m) => Some(ctx.var(Var::Solved(*m))),
-                None if *sig == Sig::Pris(i) => Some(Poly::atom(id)),
-                None => None,
-            },
-            Atom::Sym(_) => Some(Poly::atom(id)),
-            atom @ (Atom::Cos(_) | Atom::Sin(_)) => {
-                let is_cos = matches!(atom, Atom::Cos(_));
-                let a = atom.angle().expect("trig").clone();
-                let (res, known) = self.basis.reduce(&a);
-                if res.is_zero() {
-                    return Some(if is_cos { ctx.cos(&known) } else { ctx.sin(&known) });
-                }
-                let (k, r) = canonical(&res);
-                match sig {
-                    Sig::Rev(r0) if *r0 == r && k.abs().is_one() => {
-                        let c = ctx.cos(&r);
-                        let s = ctx.sin(&r);
-                        let (ck, sk) = (ctx.cos(&known), ctx.sin(&known));
-                        let sign = if k.is_negative() { -num::one() } else { num::one() };
-                        // cos(±r + K) = c cK ∓ s sK; sin(±r + K) = ±s cK + c sK.
-                        Some(if is_cos {
-                            c.mul(&ck).sub(&s.mul(&sk).scale(&sign))
-                        } else {
-                            s.mul(&ck).scale(&sign).add(&c.mul(&sk))
-                        })
-                    }
-                    _ => None,
-                }
-            }
-        }
+        let (basis, prismatic) = (&self.basis, &self.prismatic);
+        self.kin.ctx.map_atoms(p, &mut |ctx, id| rewrite_atom(ctx, basis, prismatic, id, sig))
     }
 
     fn best_candidate(&mut self) -> Option<Candidate> {
@@ -1296,6 +1244,48 @@ impl<'k> Deriver<'k> {
         };
         self.solved.push(form.clone());
         self.steps.push(Step { unknown: m, form, prismatic, solve: c.solve });
+    }
+}
+
+/// The image of atom `id` under [`Deriver::rewrite`].
+fn rewrite_atom(
+    ctx: &mut Ctx,
+    basis: &Basis,
+    prismatic: &BTreeMap<usize, usize>,
+    id: AtomId,
+    sig: &Sig,
+) -> Option<Poly> {
+    match ctx.atom(id).clone() {
+        Atom::Sym(Var::Joint(i)) => match prismatic.get(&i) {
+            Some(m) => Some(ctx.var(Var::Solved(*m))),
+            None if *sig == Sig::Pris(i) => Some(Poly::atom(id)),
+            None => None,
+        },
+        Atom::Sym(_) => Some(Poly::atom(id)),
+        atom @ (Atom::Cos(_) | Atom::Sin(_)) => {
+            let is_cos = matches!(atom, Atom::Cos(_));
+            let a = atom.angle().expect("trig").clone();
+            let (res, known) = basis.reduce(&a);
+            if res.is_zero() {
+                return Some(if is_cos { ctx.cos(&known) } else { ctx.sin(&known) });
+            }
+            let (k, r) = canonical(&res);
+            match sig {
+                Sig::Rev(r0) if *r0 == r && k.abs().is_one() => {
+                    let c = ctx.cos(&r);
+                    let s = ctx.sin(&r);
+                    let (ck, sk) = (ctx.cos(&known), ctx.sin(&known));
+                    let sign = if k.is_negative() { -num::one() } else { num::one() };
+                    // cos(±r + K) = c cK ∓ s sK; sin(±r + K) = ±s cK + c sK.
+                    Some(if is_cos {
+                        c.mul(&ck).sub(&s.mul(&sk).scale(&sign))
+                    } else {
+                        s.mul(&ck).scale(&sign).add(&c.mul(&sk))
+                    })
+                }
+                _ => None,
+            }
+        }
     }
 }
 

@@ -468,31 +468,39 @@ impl Ctx {
     /// `angle` (which must then be given). Returns `None` if `v` occurs in an angle and no
     /// angle value is given.
     pub fn subst(&mut self, p: &Poly, v: Var, value: &Poly, angle: Option<&Angle>) -> Option<Poly> {
+        self.map_atoms(p, &mut |ctx, id| {
+            Some(match ctx.atom(id).clone() {
+                Atom::Sym(w) if w == v => value.clone(),
+                Atom::Cos(a) if a.contains(v) => {
+                    let a = a.subst(v, angle?);
+                    ctx.cos(&a)
+                }
+                Atom::Sin(a) if a.contains(v) => {
+                    let a = a.subst(v, angle?);
+                    ctx.sin(&a)
+                }
+                _ => Poly::atom(id),
+            })
+        })
+    }
+
+    /// `p` with every atom replaced by `f(atom)` (each atom's image computed once), expanded;
+    /// `None` as soon as `f` gives `None`.
+    pub fn map_atoms(&mut self, p: &Poly, f: &mut dyn FnMut(&mut Ctx, AtomId) -> Option<Poly>) -> Option<Poly> {
         let mut memo: HashMap<AtomId, Poly> = HashMap::new();
         let mut out = Poly::zero();
         for (m, k) in p.terms() {
             let mut term = Poly::constant(k.clone());
             for (id, e) in m.factors() {
-                let replaced = match memo.get(id) {
+                let image = match memo.get(id) {
                     Some(r) => r.clone(),
                     None => {
-                        let r = match self.atom(*id).clone() {
-                            Atom::Sym(w) if w == v => value.clone(),
-                            Atom::Cos(a) if a.contains(v) => {
-                                let a = a.subst(v, angle?);
-                                self.cos(&a)
-                            }
-                            Atom::Sin(a) if a.contains(v) => {
-                                let a = a.subst(v, angle?);
-                                self.sin(&a)
-                            }
-                            _ => Poly::atom(*id),
-                        };
+                        let r = f(self, *id)?;
                         memo.insert(*id, r.clone());
                         r
                     }
                 };
-                term = term.mul(&replaced.pow(*e));
+                term = term.mul(&image.pow(*e));
             }
             out = out.add(&term);
         }

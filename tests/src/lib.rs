@@ -2,7 +2,9 @@
 //! comparisons against the numeric oracle.
 
 use dhgen::numeric::Chain;
+use dhgen::robot::JointKind;
 use dhgen::{Kinematics, Robot};
+use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// The workspace root.
@@ -42,4 +44,27 @@ pub fn max_diff(a: &[[f64; 4]; 4], b: &nalgebra::Matrix4<f64>) -> f64 {
 /// The oracle for `robot` with these parameter values.
 pub fn oracle(robot: &Robot, params: &[f64]) -> Chain {
     Chain::new(robot, params).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Random joint vectors (revolute: several turns; prismatic: ±1.5) and parameter values (each
+/// within ±50% of its default, or ±1 when the default is 0), for the property tests.
+pub fn inputs(robot: &Robot) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> + use<> {
+    let q: Vec<BoxedStrategy<f64>> = robot
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Revolute => (-7.0..7.0f64).boxed(),
+            JointKind::Prismatic => (-1.5..1.5f64).boxed(),
+        })
+        .collect();
+    let p: Vec<BoxedStrategy<f64>> = robot
+        .params
+        .iter()
+        .map(|p| {
+            let d = p.default;
+            let (lo, hi) = (0.5 * d, 1.5 * d);
+            if d == 0.0 { (-1.0..1.0f64).boxed() } else { (lo.min(hi)..lo.max(hi)).boxed() }
+        })
+        .collect();
+    (q, p)
 }

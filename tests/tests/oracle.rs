@@ -3,33 +3,9 @@
 
 use dhgen::Kinematics;
 use dhgen::robot::JointKind;
-use dhgen_tests::{derive, max_diff, oracle, robot_files};
+use dhgen_tests::{derive, inputs, max_diff, oracle, robot_files};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
-
-/// Random joint vectors (revolute: several turns; prismatic: ±1.5) and parameter values
-/// (each within ±50% of its default, or ±1 when the default is 0).
-fn inputs(kin: &Kinematics) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
-    let q: Vec<BoxedStrategy<f64>> = kin
-        .robot
-        .joints
-        .iter()
-        .map(|j| match j.kind {
-            JointKind::Revolute => (-7.0..7.0f64).boxed(),
-            JointKind::Prismatic => (-1.5..1.5f64).boxed(),
-        })
-        .collect();
-    let p: Vec<BoxedStrategy<f64>> = kin
-        .robot
-        .params
-        .iter()
-        .map(|p| {
-            let d = p.default;
-            if d == 0.0 { (-1.0..1.0f64).boxed() } else { (d.min(d * 0.5).min(d * 1.5)..d.max(d * 1.5)).boxed() }
-        })
-        .collect();
-    (q, p)
-}
 
 fn tolerance(kin: &Kinematics, q: &[f64], params: &[f64]) -> f64 {
     let chain = oracle(&kin.robot, params);
@@ -53,7 +29,7 @@ fn generated_code_and_symbolic_model_match_the_oracle() {
         let n = kin.dof();
         let mut runner = TestRunner::new(Config { cases: 1000, failure_persistence: None, ..Config::default() });
         runner
-            .run(&inputs(&kin), |(q, p)| {
+            .run(&inputs(&kin.robot), |(q, p)| {
                 let tol = tolerance(&kin, &q, &p);
                 let want = oracle(&kin.robot, &p).fk_all(&q);
                 let chain = oracle(&kin.robot, &p);
@@ -174,7 +150,7 @@ fn frames_and_points_match_the_oracle() {
         assert_eq!(entry.points.len(), express, "{}: generated point functions", robot.name);
         let mut runner = TestRunner::new(Config { cases: 300, failure_persistence: None, ..Config::default() });
         runner
-            .run(&inputs(&kin), |(q, p)| {
+            .run(&inputs(&kin.robot), |(q, p)| {
                 let chain = oracle(&robot, &p);
                 let tol = tolerance(&kin, &q, &p);
                 let env = dhgen::sym::values(&q, &p);
@@ -333,7 +309,7 @@ fn jacobians_match_the_oracle_and_finite_differences() {
         let entry = generated::ROBOTS.iter().find(|r| r.name == name).unwrap();
         let mut runner = TestRunner::new(Config { cases: 200, failure_persistence: None, ..Config::default() });
         runner
-            .run(&inputs(&kin), |(q, p)| {
+            .run(&inputs(&kin.robot), |(q, p)| {
                 let chain = oracle(&kin.robot, &p);
                 let tol = tolerance(&kin, &q, &p);
                 let got = (entry.jacobian)(&q, &p).expect("lengths match");

@@ -5,37 +5,13 @@
 #[path = "../peers/mod.rs"]
 mod peers;
 
-use dhgen::robot::JointKind;
-use dhgen_tests::{derive, max_diff, oracle, robot_files};
+use dhgen_tests::{derive, inputs, max_diff, oracle, robot_files};
 use peers::{ArrayChain, k_chain, matrix};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
 /// The agreement asked of the peers, absolute (every robot's lengths are below 2 m).
 const TOL: f64 = 1e-12;
-
-/// Random joint vectors (revolute: several turns; prismatic: ±1.5) and parameter values
-/// (within ±50% of the defaults).
-fn inputs(robot: &dhgen::Robot) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
-    let q: Vec<BoxedStrategy<f64>> = robot
-        .joints
-        .iter()
-        .map(|j| match j.kind {
-            JointKind::Revolute => (-7.0..7.0f64).boxed(),
-            JointKind::Prismatic => (-1.5..1.5f64).boxed(),
-        })
-        .collect();
-    let p: Vec<BoxedStrategy<f64>> = robot
-        .params
-        .iter()
-        .map(|p| {
-            let d = p.default;
-            let (lo, hi) = (0.5 * d, 1.5 * d);
-            if d == 0.0 { (-1.0..1.0f64).boxed() } else { (lo.min(hi)..lo.max(hi)).boxed() }
-        })
-        .collect();
-    (q, p)
-}
 
 #[test]
 fn array_loop_and_k_chain_match_the_oracle_fk() {

@@ -844,10 +844,9 @@ impl<'k> Deriver<'k> {
             seg.push(row);
         }
         let t = |j: usize, k: usize| &seg[j][k - j - 1];
-        let inv0: Vec<Option<Transform>> = (0..n).map(|j| if j == 0 { None } else { Some(t(0, j).clone()) }).collect();
-        let inv0: Vec<Option<Transform>> = inv0.into_iter().map(|o| o.map(|x| kin.simplify(&x.inverse()))).collect();
-        let invk: Vec<Option<Transform>> = (0..=n).map(|k| if k == n { None } else { Some(t(k, n).clone()) }).collect();
-        let invk: Vec<Option<Transform>> = invk.into_iter().map(|o| o.map(|x| kin.simplify(&x.inverse()))).collect();
+        // T(0,j)⁻¹ and T(k,L)⁻¹ (None for the identity).
+        let inv0: Vec<Option<Transform>> = (0..n).map(|j| (j > 0).then(|| kin.simplify(&t(0, j).inverse()))).collect();
+        let invk: Vec<Option<Transform>> = (0..=n).map(|k| (k < n).then(|| kin.simplify(&t(k, n).inverse()))).collect();
         let mut equations = Vec::new();
         for j in 0..n {
             for k in j + 1..=n {
@@ -1328,14 +1327,6 @@ fn pose_for(ctx: &Ctx, target: &Transform, m: &Matrix4<f64>, params: &[f64]) -> 
     let rhs = DVector::from_fn(12, |r, _| m[(r / 4, r % 4)] - zero[(r / 4, r % 4)]);
     let sol = cols.lu().solve(&rhs).unwrap_or_else(|| DVector::zeros(12));
     std::array::from_fn(|k| sol[k])
-}
-
-impl Kinematics {
-    /// Simplifies each coordinate of a vector.
-    pub fn simplify_vec(&mut self, v: &[Poly; 3]) -> [Poly; 3] {
-        let ctx = &mut self.ctx;
-        v.clone().map(|e| ctx.simplify(&e))
-    }
 }
 
 #[cfg(test)]

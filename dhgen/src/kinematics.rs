@@ -326,8 +326,13 @@ impl Kinematics {
             v.push(scope.poly(c, &mut self.ctx).ok()?);
         }
         let v: [Poly; 3] = v.try_into().ok()?;
+        Some(self.simplify_vec(&t.apply(&v)))
+    }
+
+    /// Simplifies each coordinate of a vector.
+    pub fn simplify_vec(&mut self, v: &[Poly; 3]) -> [Poly; 3] {
         let ctx = &mut self.ctx;
-        Some(t.apply(&v).map(|e| ctx.simplify(&e)))
+        v.clone().map(|e| ctx.simplify(&e))
     }
 
     /// The number of joints.

@@ -68,7 +68,8 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
         Scalar::F32 => (opts.float(1e-4), opts.float(2e-5)),
     };
     let chain = crate::numeric::Chain::new(robot, &robot.defaults()).ok();
-    let scale = opts.float(chain.map_or(1.0, |c| c.scale()));
+    let arm_scale = chain.map_or(1.0, |c| c.scale());
+    let scale = opts.float(arm_scale);
     let limits: Vec<TokenStream> = robot
         .joints
         .iter()
@@ -90,7 +91,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
     let doc_frame = format!(
         " Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within {} (rotation entries; position relative to the arm's size {}).",
         crate::ik::TOLERANCE,
-        chain_scale_text(kin)
+        arm_scale
     );
     let entry = if opts.fold_params {
         quote! {
@@ -380,11 +381,6 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
 
         #helpers
     }
-}
-
-fn chain_scale_text(kin: &Kinematics) -> String {
-    crate::numeric::Chain::new(&kin.robot, &kin.robot.defaults())
-        .map_or_else(|_| "1".into(), |c| format!("{}", c.scale()))
 }
 
 fn signed(opts: &RustOptions, x: f64) -> TokenStream {

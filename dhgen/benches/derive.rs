@@ -34,6 +34,8 @@ fn derive(c: &mut Criterion) {
         g.bench_function("everything", |b| {
             b.iter(|| {
                 let mut kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
+                // Derived once for both, as `dhgen generate` does.
+                kin.ik();
                 let rust = dhgen::emit::rust::module(&kin);
                 let report = dhgen::emit::latex::report(&mut kin, dhgen::emit::latex::Lang::En).unwrap();
                 (rust, report)

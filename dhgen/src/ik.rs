@@ -509,7 +509,7 @@ fn env<'a>(pose: &'a [f64; 12], params: &'a [f64], solved: &'a [f64]) -> impl Fn
         Var::Pose(k) => pose[k],
         Var::Param(k) => params[k],
         Var::Solved(m) => solved[m],
-        Var::Joint(_) => f64::NAN,
+        Var::Joint(_) | Var::Entry(..) => f64::NAN,
     }
 }
 
@@ -795,6 +795,7 @@ impl Point {
             Var::Param(k) => self.params[k],
             Var::Pose(k) => self.pose[k],
             Var::Solved(m) => solved[m].eval(&crate::sym::values(&self.q, &self.params)),
+            Var::Entry(..) => f64::NAN,
         }
     }
 }
@@ -838,7 +839,12 @@ impl<'k> Deriver<'k> {
             let mut acc = kin.links[j].clone();
             row.push(acc.clone());
             for k in j + 2..=n {
-                acc = if j == 0 { kin.frames[k - 1].clone() } else { kin.simplify(&acc.mul(&kin.links[k - 1])) };
+                // T0k is reused unless its frames are named: the equations need expanded entries.
+                acc = if j == 0 && !kin.is_named() {
+                    kin.frames[k - 1].clone()
+                } else {
+                    kin.simplify(&acc.mul(&kin.links[k - 1]))
+                };
                 row.push(acc.clone());
             }
             seg.push(row);

@@ -5,11 +5,20 @@
 use crate::diag::Diagnostic;
 use crate::diag::Diagnostics;
 use crate::robot::{Convention, FixedFrame, Formula, FrameRef, JointKind, Point, Pose, Robot, Scope};
-use crate::sym::{Angle, Ctx, Poly, Var};
+use crate::sym::{Angle, Atom, AtomId, Ctx, Poly, Var};
+use std::collections::HashMap;
 
 /// The most terms an entry of a `T0i` may have, expanded; longer chains are refused rather than
 /// left to swell without bound.
 pub const MAX_ENTRY_TERMS: usize = 4_000;
+
+/// Past this many terms in an entry of a `T0i` (simplified), the frame's entries are *named*:
+/// the next frames are multiplied from the symbols `sx_i … Pz_i` ([`Var::Entry`]), each defined
+/// once as its expression, instead of from the expanded entries (SYMORO's customized symbols).
+/// The expanded entries of an `n`-joint chain grow geometrically with `n` (three terms a joint
+/// for a general α); the named ones stay bounded, so derivation time and generated code grow
+/// linearly. The arms of practice (six or seven joints) never reach it.
+pub const NAME_TERMS: usize = 48;
 
 /// A rigid transform `[R p; 0 1]` with symbolic entries.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,6 +103,10 @@ pub struct Kinematics {
     pub fixed: Vec<NamedFrame>,
     /// The pose of frame 0 in the world (`[base]`).
     pub base: Option<Transform>,
+    /// The inverse kinematics of the frame `fk` returns, once derived ([`Kinematics::ik`]).
+    end_ik: Option<Box<crate::ik::Ik>>,
+    /// How many of the context's identities the derivation of the frames applied.
+    fk_identities: usize,
 }
 
 /// A fixed frame, derived.
@@ -132,8 +145,10 @@ impl Kinematics {
             links.push(dh_transform(&mut ctx, robot.convention, &a, &alpha, &d, &theta));
         }
         let mut frames: Vec<Transform> = Vec::with_capacity(links.len());
+        // The previous frame as the next product uses it: expanded, or named once it is large.
+        let mut carried: Option<Transform> = None;
         for link in &links {
-            let t = match frames.last() {
+            let t = match &carried {
                 Some(prev) => prev.mul(link),
                 None => link.clone(),
             };
@@ -154,6 +169,8 @@ impl Kinematics {
             if let Some(e) = too_large(&t, MAX_ENTRY_TERMS, frames.len() + 1) {
                 return Err(e);
             }
+            let large = t.entries().any(|e| e.term_count() > NAME_TERMS);
+            carried = Some(if large { name_entries(&mut ctx, frames.len() + 1, &t) } else { t.clone() });
             frames.push(t);
         }
         let fixed = derive_fixed(&mut ctx, robot, &frames).map_err(fail)?;
@@ -161,7 +178,26 @@ impl Kinematics {
             Some(pose) => Some(pose_transform(&mut ctx, &scope, pose).map_err(fail)?),
             None => None,
         };
-        Ok(Kinematics { robot: robot.clone(), ctx, links, frames, fixed, base })
+        let fk_identities = ctx.identities().len();
+        Ok(Kinematics { robot: robot.clone(), ctx, links, frames, fixed, base, end_ik: None, fk_identities })
+    }
+
+    /// The trigonometric identities that simplified the frames `T0i` (fixed frames included), in
+    /// the order first applied; later work (Jacobians, inverse kinematics) may apply more.
+    pub fn fk_identities(&self) -> &[crate::sym::Identity] {
+        &self.ctx.identities()[..self.fk_identities]
+    }
+
+    /// The inverse kinematics of the frame `fk` returns, in the world ([`crate::ik::Ik::derive`]),
+    /// derived on the first call and kept: the Rust module and the report, which both need it,
+    /// derive it once when it is asked for before either (a clone taken after keeps it too).
+    pub fn ik(&mut self) -> crate::ik::Ik {
+        if let Some(ik) = &self.end_ik {
+            return (**ik).clone();
+        }
+        let ik = crate::ik::Ik::derive(self);
+        self.end_ik = Some(Box::new(ik.clone()));
+        ik
     }
 
     /// What `fk` computes: `base · T0n · tool` (each factor when the file gives it), simplified.
@@ -180,7 +216,14 @@ impl Kinematics {
     /// linear part is `∂p_e/∂q_i`, differentiated exactly (linear in the size of `p_e`, where the
     /// cross product `z × (p_e - O)` of two expanded vectors is quadratic); the angular part is
     /// the axis `z`, read off the simplified frames (zero for a prismatic joint).
+    ///
+    /// When the chain's frames are [named](NAME_TERMS), the linear part is `z × (p_e - O)` of the
+    /// named entries instead (`z` for a prismatic joint): four products an entry, where the
+    /// derivative would expand every definition.
     pub fn jacobian(&mut self) -> Vec<[Poly; 6]> {
+        if self.is_named() {
+            return self.jacobian_named();
+        }
         let end = self.robot.end_frame();
         let pe = self.t0(&end).expect("the end frame exists").p;
         let link = self.from_link(&end).0;
@@ -211,7 +254,27 @@ impl Kinematics {
     /// Each is read off `T(a,e)`, the end frame seen from the joint's axis frame `a` (accumulated
     /// backwards from the end, so no product involves `T0e`): in `a` the joint turns `p = p(a,e)`
     /// about `z`, giving `z × p = (-p_y, p_x, 0)`, and `Rᵀ` takes it into `e`.
+    ///
+    /// When the chain's frames are [named](NAME_TERMS), each column is `R0eᵀ` times the base
+    /// frame's, of the named entries (a backward product would swell as the forward one does).
     pub fn jacobian_in_end(&mut self) -> Vec<[Poly; 6]> {
+        if self.is_named() {
+            let end = self.robot.end_frame();
+            let te = self.t0(&end).expect("the end frame exists");
+            let r = self.name(&end, &te).r;
+            let cols = self.jacobian_named();
+            let ctx = &mut self.ctx;
+            return cols
+                .iter()
+                .map(|c| {
+                    std::array::from_fn(|k| {
+                        let (base, j) = (3 * (k / 3), k % 3);
+                        let v = (0..3).fold(Poly::zero(), |acc, m| acc.add(&r[m][j].mul(&c[base + m])));
+                        ctx.simplify(&v)
+                    })
+                })
+                .collect();
+        }
         let end = self.robot.end_frame();
         let (link, tail) = self.from_link(&end);
         let n = self.dof();
@@ -250,6 +313,83 @@ impl Kinematics {
                 col
             })
             .collect()
+    }
+
+    /// [`Kinematics::jacobian`] from the named entries: `z × (p_e - O)` and `z`.
+    fn jacobian_named(&mut self) -> Vec<[Poly; 6]> {
+        let end = self.robot.end_frame();
+        let te = self.t0(&end).expect("the end frame exists");
+        let pe = self.name(&end, &te).p;
+        let link = self.from_link(&end).0;
+        (0..self.dof())
+            .map(|i| {
+                if i >= link {
+                    return std::array::from_fn(|_| Poly::zero());
+                }
+                let a = self.axis_frame(i);
+                let ta = self.t0(&a).expect("a link frame");
+                let ta = self.name(&a, &ta);
+                let z = [ta.r[0][2].clone(), ta.r[1][2].clone(), ta.r[2][2].clone()];
+                let ctx = &mut self.ctx;
+                match self.robot.joints[i].kind {
+                    JointKind::Revolute => {
+                        let d: [Poly; 3] = std::array::from_fn(|k| pe[k].sub(&ta.p[k]));
+                        let v: [Poly; 3] = std::array::from_fn(|k| {
+                            let (b, c) = ((k + 1) % 3, (k + 2) % 3);
+                            ctx.simplify(&z[b].mul(&d[c]).sub(&z[c].mul(&d[b])))
+                        });
+                        let [v0, v1, v2] = v;
+                        let [w0, w1, w2] = z;
+                        [v0, v1, v2, w0, w1, w2]
+                    }
+                    JointKind::Prismatic => {
+                        let [z0, z1, z2] = z;
+                        [z0, z1, z2, Poly::zero(), Poly::zero(), Poly::zero()]
+                    }
+                }
+            })
+            .collect()
+    }
+
+    /// Whether the chain's frames are named ([`NAME_TERMS`]): some frame was large enough that
+    /// the later ones are products of named entries.
+    pub fn is_named(&self) -> bool {
+        !self.ctx.definitions().is_empty()
+    }
+
+    /// The link frames whose entries are named ([`NAME_TERMS`]), in order: each later frame is
+    /// a product of the last one's named entries.
+    pub fn named_frames(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = Vec::new();
+        for (v, _) in self.ctx.definitions() {
+            if let Var::Entry(f, _) = v
+                && *f >= 1
+                && *f <= self.dof()
+                && !out.contains(f)
+            {
+                out.push(*f);
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// The number of frame `f` in [`Var::Entry`] (as `Robot::frame_names`: links, then the
+    /// fixed frames).
+    pub fn frame_number(&self, f: &FrameRef) -> usize {
+        match f {
+            FrameRef::Link(k) => *k,
+            FrameRef::Named(n) => {
+                self.dof() + 1 + self.robot.frames.iter().position(|x| &x.name == n).expect("a known frame")
+            }
+        }
+    }
+
+    /// `t`, the pose of frame `f` in frame 0, with each entry of more than one term replaced by
+    /// its named symbol (defined once, on first use).
+    pub fn name(&mut self, f: &FrameRef, t: &Transform) -> Transform {
+        let number = self.frame_number(f);
+        name_entries(&mut self.ctx, number, t)
     }
 
     /// The frame whose `z` axis joint `i` (0-based) moves about or along.
@@ -299,6 +439,12 @@ impl Kinematics {
         if *a == FrameRef::Link(0) {
             return self.t0(b);
         }
+        if self.is_named() {
+            // A long chain: from the named entries, T0a⁻¹ · T0b (3 products an entry).
+            let (ta, tb) = (self.t0(a)?, self.t0(b)?);
+            let (ta, tb) = (self.name(a, &ta), self.name(b, &tb));
+            return Some(self.simplify(&ta.inverse().mul(&tb)));
+        }
         let (la, ta) = self.from_link(a);
         let (lb, tb) = self.from_link(b);
         let mut t = self.simplify(&ta.inverse());
@@ -347,8 +493,17 @@ impl Kinematics {
 
     /// The plain product `T01 · T12 · ... · T(n-1,n)`, expanded but not simplified (what the seed
     /// prints before section 5).
-    pub fn raw_product(&self) -> Transform {
-        self.links.iter().fold(Transform::identity(), |acc, l| acc.mul(l))
+    ///
+    /// `None` when an entry would pass [`MAX_ENTRY_TERMS`] terms (a long chain).
+    pub fn raw_product(&self) -> Option<Transform> {
+        let mut acc = Transform::identity();
+        for l in &self.links {
+            acc = acc.mul(l);
+            if acc.entries().any(|e| e.term_count() > MAX_ENTRY_TERMS) {
+                return None;
+            }
+        }
+        Some(acc)
     }
 
     /// The numeric value of the simplified `T0i` (`frame` = i, 1..=n; 0 is the base).
@@ -395,30 +550,94 @@ impl Kinematics {
         }
         let robot = self.robot.clone();
         let scope = robot.scope();
-        let mut t = t.clone();
+        // Each joint's value: a polynomial (prismatic) or an angle (revolute).
+        let mut prismatic: HashMap<usize, Poly> = HashMap::new();
+        let mut revolute: Vec<(Var, Angle)> = Vec::new();
         for (i, (f, joint)) in values.iter().zip(&robot.joints).enumerate() {
-            let (value, angle) = match joint.kind {
-                JointKind::Revolute => (Poly::zero(), Some(scope.angle(f).map_err(fail)?)),
-                JointKind::Prismatic => (scope.poly(f, &mut self.ctx).map_err(fail)?, None),
-            };
-            let ctx = &mut self.ctx;
-            let mut failed = false;
-            t = t.map(|e| {
-                ctx.subst(e, Var::Joint(i), &value, angle.as_ref()).unwrap_or_else(|| {
-                    failed = true;
-                    Poly::zero()
-                })
-            });
-            if failed {
-                return Err(fail(crate::diag::Diagnostic::new(
-                    format!("joint {} is prismatic but its variable occurs in an angle", i + 1),
-                    f.span.clone(),
-                )));
+            match joint.kind {
+                JointKind::Revolute => revolute.push((Var::Joint(i), scope.angle(f).map_err(fail)?)),
+                JointKind::Prismatic => {
+                    prismatic.insert(i, scope.poly(f, &mut self.ctx).map_err(fail)?);
+                }
             }
         }
-        let ctx = &mut self.ctx;
-        Ok(t.map(|e| ctx.simplify(e)))
+        // A named entry's value is its definition's, substituted and simplified, in order.
+        let mut images: HashMap<AtomId, Poly> = HashMap::new();
+        let rule = |ctx: &mut Ctx, images: &HashMap<AtomId, Poly>, id: AtomId| -> Result<Poly, usize> {
+            Ok(match ctx.atom(id).clone() {
+                Atom::Sym(Var::Joint(i)) => prismatic.get(&i).cloned().unwrap_or_else(|| Poly::atom(id)),
+                Atom::Sym(v) if ctx.definition(v).is_some() => images[&id].clone(),
+                Atom::Cos(a) | Atom::Sin(a) => {
+                    if let Some(i) = prismatic.keys().find(|i| a.contains(Var::Joint(**i))) {
+                        return Err(*i);
+                    }
+                    let x = revolute.iter().fold(a.clone(), |x, (v, value)| x.subst(*v, value));
+                    if matches!(ctx.atom(id), Atom::Cos(_)) { ctx.cos(&x) } else { ctx.sin(&x) }
+                }
+                Atom::Sym(_) => Poly::atom(id),
+            })
+        };
+        let apply = |ctx: &mut Ctx, images: &HashMap<AtomId, Poly>, p: &Poly| -> Result<Poly, Diagnostics> {
+            let mut bad = None;
+            let out = ctx.map_atoms(p, &mut |ctx, id| rule(ctx, images, id).map_err(|i| bad = Some(i)).ok());
+            match out {
+                Some(x) => {
+                    let x = ctx.simplify(&x);
+                    if x.term_count() > MAX_ENTRY_TERMS {
+                        return Err(fail(crate::diag::Diagnostic::unlocated(format!(
+                            "an entry at these joint values has {} terms (at most {MAX_ENTRY_TERMS}): this chain is too long \
+                             to expand at a configuration",
+                            x.term_count()
+                        ))));
+                    }
+                    Ok(x)
+                }
+                None => {
+                    let i = bad.expect("the rule failed");
+                    Err(fail(crate::diag::Diagnostic::new(
+                        format!("joint {} is prismatic but its variable occurs in an angle", i + 1),
+                        values[i].span.clone(),
+                    )))
+                }
+            }
+        };
+        let needed: Vec<AtomId> = t.entries().flat_map(|e| e.atoms()).collect();
+        if needed.iter().any(|id| matches!(self.ctx.atom(*id), Atom::Sym(v) if self.ctx.definition(*v).is_some())) {
+            for (v, def) in self.ctx.definitions().to_vec() {
+                let image = apply(&mut self.ctx, &images, &def)?;
+                let id = self.ctx.intern(Atom::Sym(v));
+                images.insert(id, image);
+            }
+        }
+        let mut failed = None;
+        let t = t.map(|e| {
+            apply(&mut self.ctx, &images, e).unwrap_or_else(|d| {
+                failed.get_or_insert(d);
+                Poly::zero()
+            })
+        });
+        if let Some(d) = failed {
+            return Err(d);
+        }
+        Ok(t)
     }
+}
+
+/// `t`, the pose of frame number `f` in frame 0, with each entry of more than one term replaced
+/// by the named symbol [`Var::Entry`]`(f, k)`, defined (once) as the entry.
+fn name_entries(ctx: &mut Ctx, f: usize, t: &Transform) -> Transform {
+    let mut k = 0;
+    t.map(|e| {
+        let v = Var::Entry(f, k);
+        k += 1;
+        if e.term_count() <= 1 {
+            e.clone()
+        } else if ctx.definition(v).is_some() {
+            ctx.var(v)
+        } else {
+            ctx.define(v, e.clone())
+        }
+    })
 }
 
 /// `T_parent,F` of a pose written in a robot file.

@@ -503,6 +503,10 @@ fn generate(
     if !errors.is_empty() {
         return Err(Failure::Input(errors));
     }
+    // The module and the report both need the inverse kinematics: derived once, here.
+    for (_, k) in &mut kins {
+        k.ik();
+    }
     let mut outputs: Vec<OutputFile> = kins.iter().map(|(_, k)| OutputFile::module(k, out)).collect();
     if let Some(index) = index {
         let all: Vec<&Kinematics> = kins.iter().map(|(_, k)| k).collect();

@@ -52,7 +52,7 @@ proptest! {
 }
 
 #[test]
-fn huge_powers_and_long_chains_are_refused_quickly() {
+fn huge_powers_are_refused_and_long_chains_named() {
     let power = "name = \"x\"\nconvention = \"standard\"\n[parameters]\na = 1\nb = 2\nc = 3\nd = 4\n[[joints]]\ntype = \"revolute\"\nd = \"(a + b + c + d)^64\"\n";
     let err = Robot::from_toml(power, "p.toml").unwrap_err().to_string();
     assert!(err.contains("too large"), "{err}");
@@ -64,7 +64,10 @@ fn huge_powers_and_long_chains_are_refused_quickly() {
     for _ in 0..12 {
         long.push_str("[[joints]]\ntype = \"revolute\"\na = 0.1\nalpha = 0.3\nd = 0.2\n");
     }
+    // A long chain of general α, which would swell if expanded in full, is derived with its
+    // frames named.
     let robot = Robot::from_toml(&long, "long.toml").unwrap();
-    let err = Kinematics::derive(&robot).unwrap_err().to_string();
-    assert!(err.contains("too long for fully expanded kinematics"), "{err}");
+    let kin = Kinematics::derive(&robot).unwrap();
+    assert!(kin.is_named(), "the frames of a long chain are named");
+    assert!(kin.end().entries().all(|e| e.term_count() <= 12 * dhgen::kinematics::NAME_TERMS));
 }

@@ -7,6 +7,14 @@ use dhgen::{Kinematics, Robot};
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
+include!("chains.rs");
+
+/// The generated modules of the random chains ([`CHAINS`]), by the build script, with their
+/// index (`chains::ROBOTS`).
+pub mod generated {
+    include!(concat!(env!("OUT_DIR"), "/chains_mod.rs"));
+}
+
 /// The workspace root.
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ is in the workspace").to_path_buf()

@@ -25,7 +25,7 @@ fn generated_code_and_symbolic_model_match_the_oracle() {
             .unwrap_or_else(|| panic!("{name}: no generated module; run `dhgen generate`"));
         assert_eq!(entry.dof, kin.dof(), "{name}: generated DOF");
         assert_eq!((entry.defaults)(), kin.robot.defaults(), "{name}: generated defaults");
-        let raw = kin.raw_product();
+        let raw = kin.raw_product().expect("the arms of robots/ expand in full");
         let n = kin.dof();
         let mut runner = TestRunner::new(Config { cases: 1000, failure_persistence: None, ..Config::default() });
         runner

@@ -46,6 +46,9 @@ struct Words {
     transforms: &'static str,
     product: &'static str,
     as_multiplied: &'static str,
+    too_long: &'static str,
+    named: &'static str,
+    symbolic_too_long: &'static str,
     simplified: &'static str,
     identities: &'static str,
     no_identity: &'static str,
@@ -94,6 +97,9 @@ const EN: Words = Words {
     transforms: "hence the transforms of the table",
     product: "The product",
     as_multiplied: "As multiplied, entry by entry:",
+    too_long: "Expanded in full, this product would be too long: once an entry of a frame passes {} terms, its entries are named, and each later frame is multiplied from the names, computed once.",
+    named: "whose entries are named",
+    symbolic_too_long: "Too long to expand symbolically at this configuration.",
     simplified: "Simplified",
     identities: "The sum and difference formulas used:",
     no_identity: "No trigonometric identity applies: the product is already in its simplest form.",
@@ -142,6 +148,9 @@ const FR: Words = Words {
     transforms: "d'où les matrices de passage",
     product: "Le produit",
     as_multiplied: "Tel que multiplié, terme à terme :",
+    too_long: "Développé en entier, ce produit serait trop long : dès qu'un terme d'un repère dépasse {} monômes, ses termes sont nommés, et chaque repère suivant est calculé à partir de ces noms, évalués une fois.",
+    named: "dont les termes sont nommés",
+    symbolic_too_long: "Trop long pour être développé symboliquement à cette configuration.",
     simplified: "Simplifié",
     identities: "Les formules d'addition utilisées :",
     no_identity: "Aucune identité trigonométrique ne s'applique : le produit est déjà sous sa forme la plus simple.",
@@ -214,6 +223,10 @@ fn var(robot: &Robot, v: Var) -> String {
     match v {
         Var::Pose(k) => POSE_LABELS[k / 4][k % 4].to_string(),
         Var::Solved(m) => format!("u_{{{}}}", m + 1),
+        Var::Entry(f, k) => {
+            let (col, row) = names::entry_letters(k);
+            format!("{col}_{{{row},{}}}", escape(&names::frame_label(robot, f)))
+        }
         _ => math_name(&names::var_name(robot, v)),
     }
 }
@@ -724,15 +737,29 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     // 4. The product.
     let end = pair("0", &n.to_string());
     let factors: Vec<String> = (0..n).map(|i| pair(&i.to_string(), &(i + 1).to_string())).collect();
-    let mut product = format!("\\section{{{} ${end} = {}$}}\n{}\n", w.product, factors.join("\\,"), w.as_multiplied);
-    product.push_str(&transform(&robot, &kin.ctx, &end, &kin.raw_product()));
-    let ids: Vec<String> = kin.ctx.identities().iter().map(|i| format!("\\[{}\\]", identity(&robot, i))).collect();
+    let mut product = format!("\\section{{{} ${end} = {}$}}\n", w.product, factors.join("\\,"));
+    match kin.raw_product().filter(|_| !kin.is_named()) {
+        Some(raw) => {
+            let _ = writeln!(product, "{}", w.as_multiplied);
+            product.push_str(&transform(&robot, &kin.ctx, &end, &raw));
+        }
+        None => {
+            let _ = writeln!(product, "{}\n", w.too_long.replace("{}", &crate::kinematics::NAME_TERMS.to_string()));
+        }
+    }
+    let ids: Vec<String> = kin.fk_identities().iter().map(|i| format!("\\[{}\\]", identity(&robot, i))).collect();
     if ids.is_empty() {
         let _ = writeln!(product, "{}\n", w.no_identity);
     } else {
         let _ = writeln!(product, "{}\n{}", w.identities, ids.join("\n"));
     }
     let _ = writeln!(product, "\\subsection*{{{}}}", w.simplified);
+    for f in kin.named_frames() {
+        let (first, last) = (var(&robot, Var::Entry(f, 0)), var(&robot, Var::Entry(f, 11)));
+        let _ =
+            writeln!(product, "\\noindent ${}$, {} ${first}, \\ldots, {last}$:", pair("0", &f.to_string()), w.named);
+        product.push_str(&transform(&robot, &kin.ctx, &pair("0", &f.to_string()), &kin.frames[f - 1]));
+    }
     product.push_str(&transform(&robot, &kin.ctx, &end, kin.end()));
     product.push_str(&legend(&robot, &kin.ctx, &[kin.end()]));
     ctx.insert("product", &product);
@@ -752,8 +779,14 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
                 escape(&c.name),
                 values.join(",\\ ")
             );
-            let t = kin.at(n, &c.values)?;
-            configs.push_str(&transform(&robot, &kin.ctx, &end, &t));
+            match kin.at(n, &c.values) {
+                Ok(t) => configs.push_str(&transform(&robot, &kin.ctx, &end, &t)),
+                // A long chain's entries can be too long to expand at a configuration.
+                Err(_) if kin.is_named() => {
+                    let _ = writeln!(configs, "{}\n", w.symbolic_too_long);
+                }
+                Err(e) => return Err(e),
+            }
             let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
             if let Some(m) = kin.eval_frame(n, &q, &params) {
                 let _ = writeln!(configs, "{}:", w.numerically);
@@ -843,7 +876,7 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     }
     ctx.insert("jacobian", &jac);
     // 8. The inverse model.
-    let solver = crate::ik::Ik::derive(kin);
+    let solver = kin.ik();
     ctx.insert("ik", &inverse_model(&robot, &kin.ctx, &solver, w));
     // 9. The picture.
     let (config_name, q) = picture_configuration(kin);

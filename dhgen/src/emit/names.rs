@@ -49,7 +49,27 @@ pub fn var_name(robot: &Robot, v: Var) -> String {
         Var::Param(k) => robot.params.get(k).map_or_else(|| format!("p{k}"), |p| p.name.clone()),
         Var::Pose(k) => POSE_NAMES.get(k).map_or_else(|| format!("pose{k}"), |n| (*n).to_string()),
         Var::Solved(m) => format!("u{}", m + 1),
+        Var::Entry(f, k) => {
+            let (col, row) = entry_letters(k);
+            let frame = frame_label(robot, f);
+            if frame.starts_with(|c: char| c.is_ascii_digit()) {
+                format!("{col}{row}{frame}")
+            } else {
+                format!("{col}{row}_{frame}")
+            }
+        }
     }
+}
+
+/// Khalil's letters for entry `k` (row-major, `0..12`) of a frame `[s n a P]`: the column's
+/// (`s`, `n`, `a`, `P`) and the row's (`x`, `y`, `z`).
+pub fn entry_letters(k: usize) -> (char, char) {
+    (['s', 'n', 'a', 'P'][k % 4], ['x', 'y', 'z'][(k / 4).min(2)])
+}
+
+/// The name of frame `f` as `Robot::frame_names` numbers them.
+pub fn frame_label(robot: &Robot, f: usize) -> String {
+    robot.frame_names().get(f).cloned().unwrap_or_else(|| f.to_string())
 }
 
 /// The names of the entries of a target pose, row-major (`Var::Pose(k)`).

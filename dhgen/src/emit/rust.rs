@@ -127,6 +127,9 @@ enum Node {
 struct Dag {
     nodes: Vec<Node>,
     index: HashMap<Node, usize>,
+    /// The node of each defined symbol met (a named entry of a long chain's frame): its
+    /// definition, built into the DAG once and shared like any subexpression.
+    defined: HashMap<AtomId, usize>,
 }
 
 impl Dag {
@@ -147,11 +150,27 @@ impl Dag {
         self.add(Node::Num(x.to_bits()))
     }
 
-    fn expr(&mut self, e: &Expr) -> usize {
+    /// The node of an atom: a leaf, or a defined symbol's definition.
+    fn atom(&mut self, ctx: &crate::sym::Ctx, id: AtomId) -> usize {
+        if let Some(&n) = self.defined.get(&id) {
+            return n;
+        }
+        match ctx.atom(id) {
+            Atom::Sym(v) if ctx.definition(*v).is_some() => {
+                let def = ctx.definition(*v).expect("checked");
+                let n = self.expr(ctx, &ctx.factor(def));
+                self.defined.insert(id, n);
+                n
+            }
+            _ => self.add(Node::Atom(id)),
+        }
+    }
+
+    fn expr(&mut self, ctx: &crate::sym::Ctx, e: &Expr) -> usize {
         match e {
             Expr::Num(k) => self.num(num::to_f64(k)),
             Expr::Pow(id, n) => {
-                let a = self.add(Node::Atom(*id));
+                let a = self.atom(ctx, *id);
                 if *n == 1 { a } else { self.add(Node::Mul(vec![a; *n as usize])) }
             }
             Expr::Mul(k, factors) => {
@@ -163,17 +182,17 @@ impl Dag {
                 for f in factors {
                     match f {
                         Expr::Pow(id, n) => {
-                            let a = self.add(Node::Atom(*id));
+                            let a = self.atom(ctx, *id);
                             ids.extend(std::iter::repeat_n(a, *n as usize));
                         }
-                        other => ids.push(self.expr(other)),
+                        other => ids.push(self.expr(ctx, other)),
                     }
                 }
                 let m = if ids.len() == 1 { ids[0] } else { self.add(Node::Mul(ids)) };
                 if k.is_negative() { self.add(Node::Neg(m)) } else { m }
             }
             Expr::Add(terms) => {
-                let ids = terms.iter().map(|t| self.expr(t)).collect();
+                let ids = terms.iter().map(|t| self.expr(ctx, t)).collect();
                 self.add(Node::Add(ids))
             }
         }
@@ -316,7 +335,7 @@ impl Body<'_> {
                 let defaults = self.kin.robot.defaults();
                 let x = a.eval(&|v| match v {
                     Var::Param(k) => defaults[k],
-                    Var::Joint(_) | Var::Pose(_) | Var::Solved(_) => 0.0,
+                    Var::Joint(_) | Var::Pose(_) | Var::Solved(_) | Var::Entry(..) => 0.0,
                 });
                 let v = if matches!(self.kin.ctx.atom(id), Atom::Cos(_)) { x.cos() } else { x.sin() };
                 if v < 0.0 {
@@ -326,6 +345,7 @@ impl Body<'_> {
                     self.opts.float(v)
                 }
             }
+            Atom::Sym(Var::Entry(..)) => unreachable!("a named entry is built from its definition"),
             _ => {
                 let name = &self.trig[&id];
                 quote!(#name)
@@ -364,6 +384,7 @@ fn angle_tokens(kin: &Kinematics, opts: &RustOptions, a: &Angle) -> TokenStream 
                 let r = format_ident!("{}", names::POSE_NAMES[*k]);
                 quote!(#r)
             }
+            AngleTerm::Var(Var::Entry(..)) => unreachable!("an angle is a combination of joints and parameters"),
             AngleTerm::Var(Var::Param(p)) if opts.fold_params => {
                 constant += num::to_f64(k) * kin.robot.params[*p].default;
                 continue;
@@ -476,7 +497,7 @@ fn body_entries(
 ) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>) {
     let mut dag = Dag::default();
     let factored: Vec<Vec<Expr>> = groups.iter().map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect()).collect();
-    let roots: Vec<Vec<usize>> = factored.iter().map(|g| g.iter().map(|e| dag.expr(e)).collect()).collect();
+    let roots: Vec<Vec<usize>> = factored.iter().map(|g| g.iter().map(|e| dag.expr(&kin.ctx, e)).collect()).collect();
     let flat: Vec<usize> = roots.iter().flatten().copied().collect();
     let (trig_stmts, trig) = trig_setup(kin, opts, &dag, &flat);
     let mut b = Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig, opts };
@@ -769,7 +790,7 @@ pub fn module_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
     }
     if opts.ik {
         let mut k = kin.clone();
-        let solver = crate::ik::Ik::derive(&mut k);
+        let solver = k.ik();
         items.extend(ik::ik_tokens(&k, &solver, opts));
     }
     if opts.frames {

@@ -260,11 +260,22 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
         let _ = writeln!(out, "\n{} =", frame_pair(i, i + 1));
         out.push_str(&transform_text(&robot, &kin.ctx, t, "  "));
     }
-    let raw = kin.raw_product();
     let product: Vec<String> = (0..n).map(|k| frame_pair(k, k + 1)).collect();
-    let _ = writeln!(out, "\n{end} = {}, as multiplied:", product.join("·"));
-    out.push_str(&transform_text(&robot, &kin.ctx, &raw, "  "));
-    let identities: Vec<String> = kin.ctx.identities().iter().map(|i| names::identity_text(&robot, i)).collect();
+    match kin.raw_product().filter(|_| !kin.is_named()) {
+        Some(raw) => {
+            let _ = writeln!(out, "\n{end} = {}, as multiplied:", product.join("·"));
+            out.push_str(&transform_text(&robot, &kin.ctx, &raw, "  "));
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "\n{end} = {}: too long to expand in full (an entry passed {} terms).",
+                product.join("·"),
+                crate::kinematics::NAME_TERMS
+            );
+        }
+    }
+    let identities: Vec<String> = kin.fk_identities().iter().map(|i| names::identity_text(&robot, i)).collect();
     if identities.is_empty() {
         let _ = writeln!(out, "\nNo trigonometric identity applies: {end} is already in its simplest form.");
     } else {
@@ -272,6 +283,14 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
         for line in identities {
             let _ = writeln!(out, "  {line}");
         }
+    }
+    for f in kin.named_frames() {
+        let (first, last) = (
+            names::var_name(&robot, crate::sym::Var::Entry(f, 0)),
+            names::var_name(&robot, crate::sym::Var::Entry(f, 11)),
+        );
+        let _ = writeln!(out, "\n{} =   (its entries named {first} ... {last}, computed once)", frame_pair(0, f));
+        out.push_str(&transform_text(&robot, &kin.ctx, &kin.frames[f - 1], "  "));
     }
     let _ = writeln!(out, "\n{end} =");
     out.push_str(&transform_text(&robot, &kin.ctx, kin.end(), "  "));
@@ -294,8 +313,12 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
                 .map(|f| scope.angle(f).map_or_else(|_| "?".to_string(), |a| names::angle_text(&robot, &a)))
                 .collect();
             let _ = writeln!(out, "\n{}: q = [{}]", c.name, values.join(", "));
-            let t = kin.at(n, &c.values)?;
-            out.push_str(&transform_text(&robot, &kin.ctx, &t, "  "));
+            match kin.at(n, &c.values) {
+                Ok(t) => out.push_str(&transform_text(&robot, &kin.ctx, &t, "  ")),
+                // A long chain's entries can be too long to expand at a configuration.
+                Err(_) if kin.is_named() => out.push_str("  (too long to expand symbolically)\n"),
+                Err(e) => return Err(e),
+            }
             let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
             if let Some(m) = kin.eval_frame(n, &q, &params) {
                 out.push_str("  =\n");
@@ -304,7 +327,7 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
         }
     }
     vision_stage(kin, &mut out)?;
-    let ik = crate::ik::Ik::derive(kin);
+    let ik = kin.ik();
     out.push('\n');
     out.push_str(&ik_text(&robot, &kin.ctx, &ik));
     grasp(kin, &ik, &mut out);

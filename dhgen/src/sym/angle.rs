@@ -18,15 +18,21 @@ pub enum Var {
     /// The value of the `m`-th unknown solved by an inverse-kinematics derivation (a joint
     /// variable, or a combination of joint angles such as `q2 + q3 + q4`).
     Solved(usize),
+    /// Entry `k` (row-major, `0..12`) of the pose in frame 0 of frame `f` (numbered as
+    /// `Robot::frame_names`: links `0..=n`, then the fixed frames), computed once and named, so
+    /// that a long chain's later frames are products of named entries rather than expanded ones
+    /// (SYMORO's customized symbols). Its [definition](super::Ctx::definition) is in the context.
+    Entry(usize, usize),
 }
 
 /// The values of the variables, for evaluation: `q[i]` for joint `i`, `params[k]` for
-/// parameter `k` (the inverse-kinematics variables are 0 here).
+/// parameter `k` (the inverse-kinematics variables are 0 here; a named entry is never asked for,
+/// as [`Ctx::eval`](super::Ctx::eval) evaluates it through its definition).
 pub fn values<'a>(q: &'a [f64], params: &'a [f64]) -> impl Fn(Var) -> f64 + 'a {
     move |v| match v {
         Var::Joint(i) => q[i],
         Var::Param(k) => params[k],
-        Var::Pose(_) | Var::Solved(_) => 0.0,
+        Var::Pose(_) | Var::Solved(_) | Var::Entry(..) => 0.0,
     }
 }
 

@@ -189,17 +189,31 @@ impl Ctx {
     pub fn vars_of(&self, e: &Expr, out: &mut Vec<Var>) {
         match e {
             Expr::Num(_) => {}
-            Expr::Pow(id, _) => match self.atom(*id) {
-                super::poly::Atom::Sym(v) => out.push(*v),
-                super::poly::Atom::Cos(a) | super::poly::Atom::Sin(a) => {
-                    for (t, _) in a.terms() {
-                        if let super::angle::AngleTerm::Var(v) = t {
-                            out.push(*v);
-                        }
+            Expr::Pow(id, _) => self.atom_vars(*id, out),
+            Expr::Mul(_, f) | Expr::Add(f) => f.iter().for_each(|x| self.vars_of(x, out)),
+        }
+    }
+
+    /// The variables of one atom, pushed onto `out`; a defined symbol's definition is searched
+    /// too (once: the symbol is pushed first).
+    fn atom_vars(&self, id: super::poly::AtomId, out: &mut Vec<Var>) {
+        match self.atom(id) {
+            super::poly::Atom::Sym(v) if out.contains(v) => {}
+            super::poly::Atom::Sym(v) => {
+                out.push(*v);
+                if let Some(def) = self.definition(*v) {
+                    for a in def.atoms() {
+                        self.atom_vars(a, out);
                     }
                 }
-            },
-            Expr::Mul(_, f) | Expr::Add(f) => f.iter().for_each(|x| self.vars_of(x, out)),
+            }
+            super::poly::Atom::Cos(a) | super::poly::Atom::Sin(a) => {
+                for (t, _) in a.terms() {
+                    if let super::angle::AngleTerm::Var(v) = t {
+                        out.push(*v);
+                    }
+                }
+            }
         }
     }
 }
@@ -219,7 +233,7 @@ mod tests {
         let e = ctx.factor(&p);
         let env = |v: Var| match v {
             Var::Joint(i) => 0.3 + i as f64,
-            Var::Param(_) | Var::Pose(_) | Var::Solved(_) => 0.7,
+            Var::Param(_) | Var::Pose(_) | Var::Solved(_) | Var::Entry(..) => 0.7,
         };
         let x = e.eval(&|id| ctx.eval_atom(id, &env));
         assert!((x - ctx.eval(&p, &env)).abs() < 1e-14);

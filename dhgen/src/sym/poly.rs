@@ -47,6 +47,8 @@ impl AtomId {
 pub enum AtomKey {
     /// A parameter.
     Param(usize),
+    /// A named entry of a frame (frame, entry), written like a parameter: `sx8 c9`.
+    Entry(usize, usize),
     /// A joint variable.
     Joint(usize),
     /// A trigonometric atom: its angle, then 0 for `cos` and 1 for `sin`.
@@ -75,6 +77,9 @@ pub struct Ctx {
     atoms: Vec<Atom>,
     ids: HashMap<Atom, AtomId>,
     identities: Vec<Identity>,
+    /// The defined symbols, in the order defined (a definition uses only earlier ones).
+    defs: Vec<(Var, Poly)>,
+    def_index: HashMap<Var, usize>,
 }
 
 /// A product of atoms with positive exponents, sorted by atom id.
@@ -336,6 +341,7 @@ impl Ctx {
             Atom::Sym(Var::Joint(i)) => AtomKey::Joint(*i),
             Atom::Sym(Var::Pose(k)) => AtomKey::Pose(*k),
             Atom::Sym(Var::Solved(m)) => AtomKey::Solved(*m),
+            Atom::Sym(Var::Entry(f, k)) => AtomKey::Entry(*f, *k),
             Atom::Cos(a) => AtomKey::Trig(a.clone(), 0),
             Atom::Sin(a) => AtomKey::Trig(a.clone(), 1),
         }
@@ -355,6 +361,81 @@ impl Ctx {
     /// The symbol `v`.
     pub fn var(&mut self, v: Var) -> Poly {
         Poly::atom(self.intern(Atom::Sym(v)))
+    }
+
+    /// Defines the symbol `v` as `value` (which may use symbols defined before, not later ones),
+    /// and returns the symbol. [`Ctx::eval`], [`Ctx::diff`] and [`Ctx::subst`] see through it;
+    /// the simplifier treats it as a plain symbol.
+    ///
+    /// # Panics
+    /// When `v` is already defined.
+    pub fn define(&mut self, v: Var, value: Poly) -> Poly {
+        assert!(!self.def_index.contains_key(&v), "{v:?} is defined once");
+        self.def_index.insert(v, self.defs.len());
+        self.defs.push((v, value));
+        self.var(v)
+    }
+
+    /// The definition of `v`, if it is a defined symbol.
+    pub fn definition(&self, v: Var) -> Option<&Poly> {
+        self.def_index.get(&v).map(|&i| &self.defs[i].1)
+    }
+
+    /// The defined symbols and their definitions, in the order defined.
+    pub fn definitions(&self) -> &[(Var, Poly)] {
+        &self.defs
+    }
+
+    /// Rewrites `p` with `f`, which is given each atom (a defined symbol's value being its
+    /// definition already rewritten, each definition once, in order) and returns its image, or
+    /// `None` to give up.
+    fn through_definitions(
+        &mut self,
+        p: &Poly,
+        f: &mut dyn FnMut(&mut Ctx, AtomId, &Poly) -> Option<Poly>,
+    ) -> Option<Poly> {
+        let used = self.defined_in(p);
+        let mut images: HashMap<AtomId, Poly> = HashMap::new();
+        for i in used {
+            let (v, def) = self.defs[i].clone();
+            let image = self.map_atoms(&def, &mut |ctx, id| match images.get(&id) {
+                Some(x) => Some(x.clone()),
+                None => f(ctx, id, &Poly::atom(id)),
+            })?;
+            let id = self.intern(Atom::Sym(v));
+            let image = f(self, id, &image)?;
+            images.insert(id, image);
+        }
+        self.map_atoms(p, &mut |ctx, id| match images.get(&id) {
+            Some(x) => Some(x.clone()),
+            None => f(ctx, id, &Poly::atom(id)),
+        })
+    }
+
+    /// The indices in `defs` of the definitions `p` depends on, directly or not, in order.
+    fn defined_in(&self, p: &Poly) -> Vec<usize> {
+        if self.defs.is_empty() {
+            return Vec::new();
+        }
+        let mut seen = vec![false; self.defs.len()];
+        let mut stack: Vec<usize> = Vec::new();
+        let push = |ids: Vec<AtomId>, stack: &mut Vec<usize>| {
+            for id in ids {
+                if let Atom::Sym(v) = self.atom(id)
+                    && let Some(&i) = self.def_index.get(v)
+                {
+                    stack.push(i);
+                }
+            }
+        };
+        push(p.atoms(), &mut stack);
+        while let Some(i) = stack.pop() {
+            if std::mem::replace(&mut seen[i], true) {
+                continue;
+            }
+            push(self.defs[i].1.atoms(), &mut stack);
+        }
+        (0..self.defs.len()).filter(|&i| seen[i]).collect()
     }
 
     /// `cos(angle)`, exact: multiples of π/2 fold to 0 and ±1, and `cos(-x) = cos(x)`.
@@ -400,20 +481,46 @@ impl Ctx {
 
     /// The value of an atom.
     pub fn eval_atom(&self, id: AtomId, env: &dyn Fn(Var) -> f64) -> f64 {
+        self.eval_atom_with(id, env, &mut HashMap::new())
+    }
+
+    fn eval_atom_with(&self, id: AtomId, env: &dyn Fn(Var) -> f64, defined: &mut HashMap<AtomId, f64>) -> f64 {
         match self.atom(id) {
-            Atom::Sym(v) => env(*v),
+            Atom::Sym(v) => match self.def_index.get(v) {
+                Some(&i) => match defined.get(&id) {
+                    Some(x) => *x,
+                    None => {
+                        let x = self.eval_with(&self.defs[i].1, env, defined);
+                        defined.insert(id, x);
+                        x
+                    }
+                },
+                None => env(*v),
+            },
             Atom::Cos(a) => a.eval(env).cos(),
             Atom::Sin(a) => a.eval(env).sin(),
         }
     }
 
-    /// The value of `p`, given the values of the variables.
+    /// The value of `p`, given the values of the variables (a defined symbol is evaluated
+    /// through its definition, once).
     pub fn eval(&self, p: &Poly, env: &dyn Fn(Var) -> f64) -> f64 {
+        self.eval_with(p, env, &mut HashMap::new())
+    }
+
+    fn eval_with(&self, p: &Poly, env: &dyn Fn(Var) -> f64, defined: &mut HashMap<AtomId, f64>) -> f64 {
         let mut cache: HashMap<AtomId, f64> = HashMap::new();
         p.terms()
             .map(|(m, k)| {
                 m.factors().iter().fold(num::to_f64(k), |acc, (id, e)| {
-                    let x = *cache.entry(*id).or_insert_with(|| self.eval_atom(*id, env));
+                    let x = match cache.get(id) {
+                        Some(x) => *x,
+                        None => {
+                            let x = self.eval_atom_with(*id, env, defined);
+                            cache.insert(*id, x);
+                            x
+                        }
+                    };
                     acc * x.powi(i32::try_from(*e).unwrap_or(i32::MAX))
                 })
             })
@@ -423,8 +530,23 @@ impl Ctx {
     /// The partial derivative `∂p/∂v`, exact: `∂cos(A) = -k sin(A)` and `∂sin(A) = k cos(A)`
     /// with `k` the coefficient of `v` in `A`, and `∂v = 1` for a plain symbol. Linear in the
     /// size of `p`, where a product rule over expanded factors would not be.
+    ///
+    /// A defined symbol's derivative is its definition's (each computed once, by the chain rule
+    /// through the earlier definitions); the result may use defined symbols.
     pub fn diff(&mut self, p: &Poly, v: Var) -> Poly {
-        let mut memo: HashMap<AtomId, Poly> = HashMap::new();
+        let mut known: HashMap<AtomId, Poly> = HashMap::new();
+        for i in self.defined_in(p) {
+            let (w, def) = self.defs[i].clone();
+            let d = self.diff_with(&def, v, &known);
+            let id = self.intern(Atom::Sym(w));
+            known.insert(id, d);
+        }
+        self.diff_with(p, v, &known)
+    }
+
+    /// [`Ctx::diff`], with the derivatives of the defined symbols `p` uses given.
+    fn diff_with(&mut self, p: &Poly, v: Var, known: &HashMap<AtomId, Poly>) -> Poly {
+        let mut memo: HashMap<AtomId, Poly> = known.clone();
         let mut out = Poly::zero();
         for (m, k) in p.terms() {
             for (idx, (id, e)) in m.factors().iter().enumerate() {
@@ -468,8 +590,9 @@ impl Ctx {
     /// `angle` (which must then be given). Returns `None` if `v` occurs in an angle and no
     /// angle value is given.
     pub fn subst(&mut self, p: &Poly, v: Var, value: &Poly, angle: Option<&Angle>) -> Option<Poly> {
-        self.map_atoms(p, &mut |ctx, id| {
+        self.through_definitions(p, &mut |ctx, id, image| {
             Some(match ctx.atom(id).clone() {
+                Atom::Sym(w) if ctx.def_index.contains_key(&w) => image.clone(),
                 Atom::Sym(w) if w == v => value.clone(),
                 Atom::Cos(a) if a.contains(v) => {
                     let a = a.subst(v, angle?);
@@ -537,7 +660,7 @@ mod tests {
         let env = |v: Var| match v {
             Var::Joint(0) => 0.3,
             Var::Joint(_) => -1.1,
-            Var::Param(_) | Var::Pose(_) | Var::Solved(_) => 0.0,
+            Var::Param(_) | Var::Pose(_) | Var::Solved(_) | Var::Entry(..) => 0.0,
         };
         for j in 0..2 {
             let d = ctx.diff(&p, Var::Joint(j));
@@ -565,5 +688,32 @@ mod tests {
         let s1 = ctx.sin(&Angle::joint(0));
         assert_eq!(out, s1.neg());
         assert!(ctx.subst(&c12, Var::Joint(1), &zero, None).is_none());
+    }
+
+    #[test]
+    fn defined_symbols_are_seen_through() {
+        // d1 = c1 + s2, d2 = d1² - c1 (defined from d1), p = d2 · s2.
+        let mut ctx = Ctx::new();
+        let (c1, s2) = (ctx.cos(&Angle::joint(0)), ctx.sin(&Angle::joint(1)));
+        let d1 = ctx.define(Var::Entry(1, 0), c1.add(&s2));
+        let d2 = ctx.define(Var::Entry(2, 0), d1.mul(&d1).sub(&c1));
+        let p = d2.mul(&s2);
+        let env = |v: Var| match v {
+            Var::Joint(0) => 0.4,
+            Var::Joint(1) => -1.3,
+            _ => f64::NAN,
+        };
+        let (x, y) = (0.4f64, -1.3f64);
+        let want = ((x.cos() + y.sin()).powi(2) - x.cos()) * y.sin();
+        assert!((ctx.eval(&p, &env) - want).abs() < 1e-12);
+        // ∂p/∂q2 by the chain rule through both definitions, against a central difference.
+        let d = ctx.diff(&p, Var::Joint(1));
+        let h = 1e-6;
+        let f = |y: f64| ((x.cos() + y.sin()).powi(2) - x.cos()) * y.sin();
+        assert!((ctx.eval(&d, &env) - (f(y + h) - f(y - h)) / (2.0 * h)).abs() < 1e-8);
+        // Substituting q1 = 0 reaches inside the definitions: (1 + s2)² - 1, times s2.
+        let out = ctx.subst(&p, Var::Joint(0), &Poly::zero(), Some(&Angle::zero())).unwrap();
+        assert!((ctx.eval(&out, &env) - ((1.0 + y.sin()).powi(2) - 1.0) * y.sin()).abs() < 1e-12);
+        assert!(out.atoms().iter().all(|id| !matches!(ctx.atom(*id), Atom::Sym(_))), "no defined symbol is left");
     }
 }

@@ -1,5 +1,34 @@
 //! The `dhgen` command-line tool. Every command is a thin layer over the library.
 
+// `print!` and `println!` to stdout, where a closed pipe (`dhgen show robot.toml | head`) ends
+// the program quietly rather than panicking as the standard macros do.
+macro_rules! print {
+    ($($t:tt)*) => {
+        $crate::write_stdout(format_args!($($t)*))
+    };
+}
+macro_rules! println {
+    () => {
+        print!("\n")
+    };
+    ($($t:tt)*) => {{
+        print!($($t)*);
+        print!("\n");
+    }};
+}
+
+/// Writes to stdout: a closed pipe exits with success, any other error with failure.
+fn write_stdout(args: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    if let Err(e) = std::io::stdout().lock().write_fmt(args) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
 use clap::{Parser, Subcommand};
 use dhgen::emit::text;
 use dhgen::output::OutputFile;
@@ -400,7 +429,9 @@ fn ik(
             let q: Vec<String> = s.q.iter().map(|x| text::format_number(*x)).collect();
             println!("  q = [{}]  ({l})", q.join(", "));
         }
-        if n == 0 {
+        if n == 0 && found.method == "numeric" {
+            println!("  no solution from this seed: the pose may be out of reach, or another --q0 may find it");
+        } else if n == 0 {
             println!("  the pose is out of reach");
         }
     }

@@ -200,3 +200,34 @@ fn stats_counts_the_generated_functions() {
     let o = dhgen(&["stats", "robots/missing.toml"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+/// A reader that stops early (`dhgen show robot.toml | head`) closes the pipe: dhgen ends
+/// quietly with success, where the standard `println!` would panic.
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    use std::io::Read as _;
+    // A long chain, whose `show` (about 200 KB) is more than a pipe holds.
+    let mut long = String::from("name = \"long\"\nconvention = \"standard\"\n");
+    for _ in 0..32 {
+        long.push_str("[[joints]]\ntype = \"revolute\"\na = 0.1\nalpha = 0.3\nd = 0.2\n");
+    }
+    let dir = std::env::temp_dir().join(format!("dhgen-pipe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("long.toml");
+    std::fs::write(&file, long).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dhgen"))
+        .arg("show")
+        .arg(&file)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("dhgen runs");
+    let mut first = [0u8; 16];
+    child.stdout.take().expect("piped").read_exact(&mut first).expect("some output");
+    // The read end is dropped here, before dhgen has written its whole output.
+    let out = child.wait_with_output().expect("dhgen ends");
+    std::fs::remove_dir_all(&dir).ok();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "status {:?}, stderr: {stderr}", out.status);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

@@ -48,6 +48,7 @@ struct Words {
     as_multiplied: &'static str,
     too_long: &'static str,
     named: &'static str,
+    entries_of: &'static str,
     symbolic_too_long: &'static str,
     simplified: &'static str,
     identities: &'static str,
@@ -98,7 +99,8 @@ const EN: Words = Words {
     product: "The product",
     as_multiplied: "As multiplied, entry by entry:",
     too_long: "Expanded in full, this product would be too long: once an entry of a frame passes {} terms, its entries are named, and each later frame is multiplied from the names, computed once.",
-    named: "whose entries are named",
+    named: "are computed once and named",
+    entries_of: "The entries of",
     symbolic_too_long: "Too long to expand symbolically at this configuration.",
     simplified: "Simplified",
     identities: "The sum and difference formulas used:",
@@ -149,7 +151,8 @@ const FR: Words = Words {
     product: "Le produit",
     as_multiplied: "Tel que multiplié, terme à terme :",
     too_long: "Développé en entier, ce produit serait trop long : dès qu'un terme d'un repère dépasse {} monômes, ses termes sont nommés, et chaque repère suivant est calculé à partir de ces noms, évalués une fois.",
-    named: "dont les termes sont nommés",
+    named: "sont calculés une fois et nommés",
+    entries_of: "Les termes de",
     symbolic_too_long: "Trop long pour être développé symboliquement à cette configuration.",
     simplified: "Simplifié",
     identities: "Les formules d'addition utilisées :",
@@ -539,6 +542,10 @@ fn definitions(c: Convention, w: &Words) -> String {
     format!("{} {}, \\begin{{align*}}\n{}\n\\end{{align*}}\n", w.with, w.sigma_def, rows.join(" \\\\\n"))
 }
 
+/// Past this many joints, the DH table has one row a joint (the seed's layout, one column a
+/// joint, would overflow the page), and the product is written with an ellipsis.
+const WIDE_TABLE: usize = 8;
+
 fn table(kin: &mut Kinematics, w: &Words) -> String {
     let robot = kin.robot.clone();
     let scope = robot.scope();
@@ -547,11 +554,6 @@ fn table(kin: &mut Kinematics, w: &Words) -> String {
         Convention::Standard => ("a_i", "\\alpha_i", "d_i"),
     };
     let n = robot.dof();
-    let mut out = format!("\\begin{{center}}\n\\begin{{tabular}}{{c|{}}}\n$i$", "c".repeat(n));
-    for i in 1..=n {
-        let _ = write!(out, " & {i}");
-    }
-    out.push_str(" \\\\\n\\hline\n");
     let mut rows: Vec<Vec<String>> = vec![vec![], vec![], vec![], vec![], vec![]];
     for (i, j) in robot.joints.iter().enumerate() {
         let ctx = &mut kin.ctx;
@@ -569,9 +571,30 @@ fn table(kin: &mut Kinematics, w: &Words) -> String {
         rows[3].push(lines(&robot, ctx, &d, 0).join(" "));
         rows[4].push(angle(&robot, &theta));
     }
-    for (head, row) in ["\\sigma_i", ha, hal, hd, "\\theta_i"].iter().zip(rows) {
-        let cells: Vec<String> = row.iter().map(|c| format!("${c}$")).collect();
-        let _ = writeln!(out, "${head}$ & {} \\\\", cells.join(" & "));
+    let heads = ["\\sigma_i", ha, hal, hd, "\\theta_i"];
+    let mut out;
+    if n > WIDE_TABLE {
+        // A long chain: one row a joint, as the page is not wide enough for one column each.
+        out = "\\begin{center}\n\\begin{tabular}{c|ccccc}\n$i$".to_string();
+        for h in heads {
+            let _ = write!(out, " & ${h}$");
+        }
+        out.push_str(" \\\\\n\\hline\n");
+        for i in 0..n {
+            let cells: Vec<String> = rows.iter().map(|r| format!("${}$", r[i])).collect();
+            let _ = writeln!(out, "{} & {} \\\\", i + 1, cells.join(" & "));
+        }
+    } else {
+        // The seed's layout: one column a joint.
+        out = format!("\\begin{{center}}\n\\begin{{tabular}}{{c|{}}}\n$i$", "c".repeat(n));
+        for i in 1..=n {
+            let _ = write!(out, " & {i}");
+        }
+        out.push_str(" \\\\\n\\hline\n");
+        for (head, row) in heads.iter().zip(rows) {
+            let cells: Vec<String> = row.iter().map(|c| format!("${c}$")).collect();
+            let _ = writeln!(out, "${head}$ & {} \\\\", cells.join(" & "));
+        }
     }
     out.push_str("\\end{tabular}\n\\end{center}\n");
     out.push_str(&definitions(robot.convention, w));
@@ -736,7 +759,12 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     ctx.insert("links", &links);
     // 4. The product.
     let end = pair("0", &n.to_string());
-    let factors: Vec<String> = (0..n).map(|i| pair(&i.to_string(), &(i + 1).to_string())).collect();
+    let factors: Vec<String> = if n > WIDE_TABLE {
+        let f = |i: usize| pair(&i.to_string(), &(i + 1).to_string());
+        vec![f(0), f(1), "\\cdots".to_string(), f(n - 1)]
+    } else {
+        (0..n).map(|i| pair(&i.to_string(), &(i + 1).to_string())).collect()
+    };
     let mut product = format!("\\section{{{} ${end} = {}$}}\n", w.product, factors.join("\\,"));
     match kin.raw_product().filter(|_| !kin.is_named()) {
         Some(raw) => {
@@ -756,8 +784,8 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     let _ = writeln!(product, "\\subsection*{{{}}}", w.simplified);
     for f in kin.named_frames() {
         let (first, last) = (var(&robot, Var::Entry(f, 0)), var(&robot, Var::Entry(f, 11)));
-        let _ =
-            writeln!(product, "\\noindent ${}$, {} ${first}, \\ldots, {last}$:", pair("0", &f.to_string()), w.named);
+        let frame = pair("0", &f.to_string());
+        let _ = writeln!(product, "{} ${frame}$ {} ${first}, \\ldots, {last}$.\n", w.entries_of, w.named);
         product.push_str(&transform(&robot, &kin.ctx, &pair("0", &f.to_string()), &kin.frames[f - 1]));
     }
     product.push_str(&transform(&robot, &kin.ctx, &end, kin.end()));

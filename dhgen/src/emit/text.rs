@@ -3,7 +3,7 @@
 use super::names;
 use crate::kinematics::{Kinematics, Transform};
 use crate::robot::{Convention, FrameRef, JointKind, Robot};
-use crate::sym::{Angle, Ctx, Expr, Poly};
+use crate::sym::{Angle, Ctx, Expr, Poly, Var};
 use num_traits::{One, Signed};
 use std::fmt::Write as _;
 
@@ -197,6 +197,7 @@ pub fn legend_text(robot: &Robot, ctx: &Ctx, ts: &[&Transform]) -> String {
 /// What `dhgen show` prints: the table, every `T(i-1,i)` and every simplified `T0i`.
 pub fn show(kin: &mut Kinematics) -> String {
     let mut out = table_text(kin);
+    let named = kin.named_frames();
     let robot = &kin.robot;
     let n = kin.dof();
     for (i, t) in kin.links.iter().enumerate() {
@@ -207,6 +208,11 @@ pub fn show(kin: &mut Kinematics) -> String {
         let product: Vec<String> = (0..=i).map(|k| format!("T{}{}", k, k + 1)).collect();
         let _ = writeln!(out, "\nT0{} = {} =", i + 1, product.join("·"));
         out.push_str(&transform_text(robot, &kin.ctx, t, "  "));
+        if named.contains(&(i + 1)) {
+            let (first, last) =
+                (names::var_name(robot, Var::Entry(i + 1, 0)), names::var_name(robot, Var::Entry(i + 1, 11)));
+            let _ = writeln!(out, "  (its entries are computed once and named {first} ... {last})");
+        }
     }
     let mut all: Vec<Transform> = kin.links.iter().chain(&kin.frames).cloned().collect();
     all.extend(fixed_text(kin, &mut out));

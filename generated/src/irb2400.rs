@@ -75,34 +75,33 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = c4 * c5 * c6 - s4 * s6;
-    let t1 = c23 * s5 * c6 + s23 * t0;
-    let t2 = c4 * s6 + s4 * c5 * c6;
-    let t3 = c4 * c5 * s6 + s4 * c6;
-    let t4 = c23 * s5 * s6 + s23 * t3;
-    let t5 = c4 * c6 - s4 * c5 * s6;
-    let t6 = c23 * c5 - s23 * c4 * s5;
-    let t7 = p.a1 + p.a2 * s2 + p.d4 * c23 + p.d6 * t6 + p.a3 * s23;
-    let t8 = c23 * c4 * s5;
-    let t9 = s23 * c5;
+    let t0 = c23 * s5;
+    let t1 = c4 * c6;
+    let t2 = s4 * s6;
+    let t3 = t1 * c5 - t2;
+    let t4 = t0 * c6 + s23 * t3;
+    let t5 = c4 * s6;
+    let t6 = s4 * c6;
+    let t7 = t5 + t6 * c5;
+    let t8 = t5 * c5 + t6;
+    let t9 = t0 * s6 + s23 * t8;
+    let t10 = t1 - t2 * c5;
+    let t11 = s23 * s5;
+    let t12 = c23 * c5 - t11 * c4;
+    let t13 = s4 * s5;
+    let t14 = s1 * t13;
+    let t15 = p.a1 + p.a2 * s2 + p.d4 * c23 + p.d6 * t12 + p.a3 * s23;
+    let t16 = c1 * t13;
+    let t17 = t0 * c4;
+    let t18 = s23 * c5;
     [
+        [c1 * t4 + s1 * t7, -c1 * t9 + s1 * t10, c1 * t12 - t14, c1 * t15 - p.d6 * t14],
+        [-c1 * t7 + s1 * t4, -c1 * t10 - s1 * t9, t16 + s1 * t12, p.d6 * t16 + s1 * t15],
         [
-            c1 * t1 + s1 * t2,
-            -c1 * t4 + s1 * t5,
-            c1 * t6 - s1 * s4 * s5,
-            c1 * t7 - p.d6 * s1 * s4 * s5,
-        ],
-        [
-            -c1 * t2 + s1 * t1,
-            -c1 * t5 - s1 * t4,
-            c1 * s4 * s5 + s1 * t6,
-            p.d6 * c1 * s4 * s5 + s1 * t7,
-        ],
-        [
-            c23 * t0 - s23 * s5 * c6,
-            -c23 * t3 + s23 * s5 * s6,
-            -t8 - t9,
-            p.d1 + p.a2 * c2 + p.a3 * c23 - p.d6 * (t8 + t9) - p.d4 * s23,
+            c23 * t3 - t11 * c6,
+            -c23 * t8 + t11 * s6,
+            -t17 - t18,
+            p.d1 + p.a2 * c2 + p.a3 * c23 - p.d6 * (t17 + t18) - p.d4 * s23,
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -125,30 +124,39 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let t5 = p.a1 + t0 + t4;
     let t6 = s1 * c23;
     let t7 = p.a3 * c23;
-    let t8 = c1 * s23 * s4;
-    let t9 = s1 * c4;
-    let t10 = p.d4 * c23;
-    let t11 = p.a1 + t0 + t10 + t4;
-    let t12 = c1 * t11;
-    let t13 = c1 * c4;
-    let t14 = s1 * s23 * s4;
-    let t15 = s1 * t11;
-    let t16 = c23 * s4;
-    let t17 = p.d1 + t2 + t7 - p.d4 * s23;
-    let t18 = c23 * s5 + s23 * c4 * c5;
-    let t19 = c23 * c5 - s23 * c4 * s5;
-    let t20 = c1 * t19 - s1 * s4 * s5;
-    let t21 = c1 * s4 * s5 + s1 * t19;
-    let t22 = c23 * c4 * s5;
-    let t23 = s23 * c5;
-    let t24 = -t22 - t23;
-    let t25 = c4 * c5 * c6 - s4 * s6;
-    let t26 = c23 * s5 * c6 + s23 * t25;
-    let t27 = c4 * s6 + s4 * c5 * c6;
-    let t28 = c4 * c5 * s6 + s4 * c6;
-    let t29 = c23 * s5 * s6 + s23 * t28;
-    let t30 = c4 * c6 - s4 * c5 * s6;
-    let t31 = p.a1 + t0 + t10 + p.d6 * t19 + t4;
+    let t8 = s23 * c4;
+    let t9 = s1 * s4;
+    let t10 = c1 * s4;
+    let t11 = t10 * s23;
+    let t12 = s1 * c4;
+    let t13 = p.d4 * c23;
+    let t14 = p.a1 + t0 + t13 + t4;
+    let t15 = c1 * t14;
+    let t16 = c1 * c4;
+    let t17 = t9 * s23;
+    let t18 = s1 * t14;
+    let t19 = c23 * s4;
+    let t20 = p.d1 + t2 + t7 - p.d4 * s23;
+    let t21 = c23 * s5;
+    let t22 = t21 + t8 * c5;
+    let t23 = c23 * c5 - t8 * s5;
+    let t24 = t9 * s5;
+    let t25 = c1 * t23 - t24;
+    let t26 = t10 * s5;
+    let t27 = t26 + s1 * t23;
+    let t28 = c4 * c5;
+    let t29 = s23 * s5;
+    let t30 = t21 * c4;
+    let t31 = s23 * c5;
+    let t32 = -t30 - t31;
+    let t33 = t28 * c6 - s4 * s6;
+    let t34 = t21 * c6 + s23 * t33;
+    let t35 = s4 * c5;
+    let t36 = c4 * s6 + t35 * c6;
+    let t37 = t28 * s6 + s4 * c6;
+    let t38 = t21 * s6 + s23 * t37;
+    let t39 = c4 * c6 - t35 * s6;
+    let t40 = p.a1 + t0 + t13 + p.d6 * t23 + t4;
     [
         [
             [c1, 0.0, -s1, p.a1 * c1],
@@ -169,35 +177,25 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * s23 * c4 + s1 * s4, t3, t8 - t9, t12],
-            [-c1 * s4 + s1 * s23 * c4, t6, t13 + t14, t15],
-            [c23 * c4, -s23, t16, t17],
+            [c1 * t8 + t9, t3, t11 - t12, t15],
+            [-t10 + s1 * t8, t6, t16 + t17, t18],
+            [c23 * c4, -s23, t19, t20],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t18 + s1 * s4 * c5, -t8 + t9, t20, t12],
-            [-c1 * s4 * c5 + s1 * t18, -t13 - t14, t21, t15],
-            [c23 * c4 * c5 - s23 * s5, -t16, t24, t17],
+            [c1 * t22 + t9 * c5, -t11 + t12, t25, t15],
+            [-t10 * c5 + s1 * t22, -t16 - t17, t27, t18],
+            [c23 * t28 - t29, -t19, t32, t20],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
+            [c1 * t34 + s1 * t36, -c1 * t38 + s1 * t39, t25, c1 * t40 - p.d6 * t24],
+            [-c1 * t36 + s1 * t34, -c1 * t39 - s1 * t38, t27, p.d6 * t26 + s1 * t40],
             [
-                c1 * t26 + s1 * t27,
-                -c1 * t29 + s1 * t30,
-                t20,
-                c1 * t31 - p.d6 * s1 * s4 * s5,
-            ],
-            [
-                -c1 * t27 + s1 * t26,
-                -c1 * t30 - s1 * t29,
-                t21,
-                p.d6 * c1 * s4 * s5 + s1 * t31,
-            ],
-            [
-                c23 * t25 - s23 * s5 * c6,
-                -c23 * t28 + s23 * s5 * s6,
-                t24,
-                p.d1 + t2 + t7 - p.d6 * (t22 + t23) - p.d4 * s23,
+                c23 * t33 - t29 * c6,
+                -c23 * t37 + t29 * s6,
+                t32,
+                p.d1 + t2 + t7 - p.d6 * (t30 + t31) - p.d4 * s23,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ],
@@ -212,48 +210,48 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s23, c23) = (q2 + q3).sin_cos();
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
-    let t0 = p.a2 * s2;
-    let t1 = p.d4 * c23;
-    let t2 = c23 * c5 - s23 * c4 * s5;
-    let t3 = p.d6 * t2;
-    let t4 = p.a3 * s23;
-    let t5 = p.a1 + t0 + t1 + t3 + t4;
-    let t6 = p.a3 * c23;
-    let t7 = c23 * c4 * s5;
-    let t8 = s23 * c5;
-    let t9 = p.a2 * c2 + t6 - p.d6 * (t7 + t8) - p.d4 * s23;
-    let t10 = t6 - p.d6 * (t7 + t8) - p.d4 * s23;
-    let t11 = c1 * s23 * s4 - s1 * c4;
-    let t12 = c23 * s5 + s23 * c4 * c5;
-    let t13 = c1 * c4 + s1 * s23 * s4;
+    let t0 = p.d6 * s5;
+    let t1 = c1 * s4;
+    let t2 = p.a2 * s2;
+    let t3 = p.d4 * c23;
+    let t4 = c23 * c5;
+    let t5 = s23 * s5;
+    let t6 = t4 - t5 * c4;
+    let t7 = p.d6 * t6;
+    let t8 = p.a3 * s23;
+    let t9 = p.a1 + t2 + t3 + t7 + t8;
+    let t10 = p.a3 * c23;
+    let t11 = c23 * s5;
+    let t12 = t11 * c4;
+    let t13 = s23 * c5;
+    let t14 = p.a2 * c2 + t10 - p.d6 * (t12 + t13) - p.d4 * s23;
+    let t15 = t10 - p.d6 * (t12 + t13) - p.d4 * s23;
+    let t16 = t1 * s23 - s1 * c4;
+    let t17 = t11 + t13 * c4;
+    let t18 = s1 * s4;
+    let t19 = c1 * c4 + t18 * s23;
+    let t20 = c23 * s4;
     [
         [
-            -p.d6 * c1 * s4 * s5 - s1 * t5,
-            c1 * t9,
-            c1 * t10,
-            p.d6 * s5 * t11,
-            -p.d6 * (c1 * t12 + s1 * s4 * c5),
+            -t0 * t1 - s1 * t9,
+            c1 * t14,
+            c1 * t15,
+            t0 * t16,
+            -p.d6 * (c1 * t17 + t18 * c5),
             0.0,
         ],
         [
-            c1 * t5 - p.d6 * s1 * s4 * s5,
-            s1 * t9,
-            s1 * t10,
-            p.d6 * s5 * t13,
-            p.d6 * (c1 * s4 * c5 - s1 * t12),
+            c1 * t9 - t0 * t18,
+            s1 * t14,
+            s1 * t15,
+            t0 * t19,
+            p.d6 * (t1 * c5 - s1 * t17),
             0.0,
         ],
-        [
-            0.0,
-            -t0 - t1 - t3 - t4,
-            -t1 - t3 - t4,
-            p.d6 * c23 * s4 * s5,
-            -p.d6 * (c23 * c4 * c5 - s23 * s5),
-            0.0,
-        ],
-        [0.0, -s1, -s1, c1 * c23, t11, c1 * t2 - s1 * s4 * s5],
-        [0.0, c1, c1, s1 * c23, t13, c1 * s4 * s5 + s1 * t2],
-        [1.0, 0.0, 0.0, -s23, c23 * s4, -t7 - t8],
+        [0.0, -t2 - t3 - t7 - t8, -t3 - t7 - t8, t0 * t20, -p.d6 * (t4 * c4 - t5), 0.0],
+        [0.0, -s1, -s1, c1 * c23, t16, c1 * t6 - t18 * s5],
+        [0.0, c1, c1, s1 * c23, t19, t1 * s5 + s1 * t6],
+        [1.0, 0.0, 0.0, -s23, t20, -t12 - t13],
     ]
 }
 /// The geometric Jacobian of frame 6, expressed in frame 6.
@@ -266,49 +264,49 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = p.a2 * s2;
-    let t1 = p.a3 * s23;
-    let t2 = p.a1 + t0 + p.d4 * c23 + t1;
-    let t3 = p.d6 * c23 + c5 * t2;
-    let t4 = p.d6 * c5;
-    let t5 = p.d4 + t4;
-    let t6 = p.d6 * s23 * s5 - c4 * (p.a1 + t0 + c23 * t5 + t1);
-    let t7 = p.d4 - p.a2 * s3 + t4;
-    let t8 = c4 * (p.d6 + c5 * (p.d4 - p.a2 * s3)) - s5 * (p.a3 + p.a2 * c3);
-    let t9 = c4 * (p.d6 + p.d4 * c5) - p.a3 * s5;
-    let t10 = p.d4 * c4 * s5;
-    let t11 = p.a3 * c5;
-    let t12 = -c4 * s6 - s4 * c5 * c6;
-    let t13 = -c4 * c6 + s4 * c5 * s6;
+    let t0 = s4 * c6;
+    let t1 = p.a2 * s2;
+    let t2 = p.a3 * s23;
+    let t3 = p.a1 + t1 + p.d4 * c23 + t2;
+    let t4 = p.d6 * c23 + c5 * t3;
+    let t5 = p.d6 * c5;
+    let t6 = p.d4 + t5;
+    let t7 = p.d6 * s23 * s5 - c4 * (p.a1 + t1 + c23 * t6 + t2);
+    let t8 = s4 * s6;
+    let t9 = p.d4 - p.a2 * s3 + t5;
+    let t10 = c4 * (p.d6 + c5 * (p.d4 - p.a2 * s3)) - s5 * (p.a3 + p.a2 * c3);
+    let t11 = c4 * (p.d6 + p.d4 * c5) - p.a3 * s5;
+    let t12 = s5 * s6;
+    let t13 = s5 * c6;
     let t14 = s4 * s5;
+    let t15 = c4 * s5;
+    let t16 = p.d4 * t15;
+    let t17 = p.a3 * c5;
+    let t18 = c4 * c6;
+    let t19 = c4 * s6;
+    let t20 = -t19 - t0 * c5;
+    let t21 = -t18 + t8 * c5;
     [
         [
-            -s4 * c6 * t3 + s6 * t6,
-            s4 * s6 * t7 - c6 * t8,
-            s4 * s6 * t5 - c6 * t9,
-            -p.d6 * s5 * s6,
+            -t0 * t4 + s6 * t7,
+            t8 * t9 - c6 * t10,
+            t8 * t6 - c6 * t11,
+            -p.d6 * t12,
             -p.d6 * c6,
             0.0,
         ],
         [
-            s4 * s6 * t3 + c6 * t6,
-            s4 * c6 * t7 + s6 * t8,
-            s4 * c6 * t5 + s6 * t9,
-            -p.d6 * s5 * c6,
+            t8 * t4 + c6 * t7,
+            t0 * t9 + s6 * t10,
+            t0 * t6 + s6 * t11,
+            -p.d6 * t13,
             p.d6 * s6,
             0.0,
         ],
-        [
-            s4 * s5 * t2,
-            p.a2 * (c3 * c5 - s3 * c4 * s5) + t10 + t11,
-            t10 + t11,
-            0.0,
-            0.0,
-            0.0,
-        ],
-        [c23 * (c4 * c5 * c6 - s4 * s6) - s23 * s5 * c6, t12, t12, s5 * c6, -s6, 0.0],
-        [-c23 * (c4 * c5 * s6 + s4 * c6) + s23 * s5 * s6, t13, t13, -s5 * s6, -c6, 0.0],
-        [-c23 * c4 * s5 - s23 * c5, t14, t14, c5, 0.0, 1.0],
+        [t14 * t3, p.a2 * (c3 * c5 - s3 * t15) + t16 + t17, t16 + t17, 0.0, 0.0, 0.0],
+        [c23 * (t18 * c5 - t8) - s23 * t13, t20, t20, t13, -s6, 0.0],
+        [-c23 * (t19 * c5 + t0) + s23 * t12, t21, t21, -t12, -c6, 0.0],
+        [-c23 * t15 - s23 * c5, t14, t14, c5, 0.0, 1.0],
     ]
 }
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 8 solutions.
@@ -380,26 +378,28 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
         for (c1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
             let br1 = c1 as u8;
-            let x2 = 2.0 * p.a2 * p.d4;
-            let y2 = -2.0 * p.a2 * p.a3;
-            let w2 = -p.d1 * (p.d1 - 2.0 * pz)
-                - p.a1 * (p.a1 - 2.0 * c_u1 * px - 2.0 * s_u1 * py) + p.a2 * p.a2
-                + p.a3 * p.a3 + p.d4 * p.d4
+            let t0 = 2.0 * p.a2;
+            let t1 = 2.0 * c_u1;
+            let t2 = 2.0 * s_u1;
+            let x2 = t0 * p.d4;
+            let y2 = -t0 * p.a3;
+            let w2 = -p.d1 * (p.d1 - 2.0 * pz) - p.a1 * (p.a1 - t1 * px - t2 * py)
+                + p.a2 * p.a2 + p.a3 * p.a3 + p.d4 * p.d4
                 - p.d6
-                    * (p.d6 + p.a1 * (2.0 * c_u1 * r13 + 2.0 * s_u1 * r23)
-                        - 2.0 * r13 * px - 2.0 * r23 * py
-                        + r33 * (2.0 * p.d1 - 2.0 * pz)) - px * px - py * py - pz * pz;
+                    * (p.d6 + p.a1 * (t1 * r13 + t2 * r23) - 2.0 * r13 * px
+                        - 2.0 * r23 * py + r33 * (2.0 * p.d1 - 2.0 * pz)) - px * px
+                - py * py - pz * pz;
             if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
                 for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
                     let br2 = br1 | (c2 as u8) << 1u32;
-                    let t0 = p.a3 * c_u2;
-                    let t1 = p.d4 * s_u2;
-                    let t2 = p.d4 * c_u2 + p.a3 * s_u2;
-                    let x3 = -c_u1 * (p.a2 + t0 - t1);
-                    let y3 = -c_u1 * t2;
+                    let t3 = p.a3 * c_u2;
+                    let t4 = p.d4 * s_u2;
+                    let t5 = p.d4 * c_u2 + p.a3 * s_u2;
+                    let x3 = -c_u1 * (p.a2 + t3 - t4);
+                    let y3 = -c_u1 * t5;
                     let w3 = p.a1 * c_u1 + p.d6 * r13 - px;
-                    let xx3 = t2;
-                    let yy3 = -p.a2 - t0 + t1;
+                    let xx3 = t5;
+                    let yy3 = -p.a2 - t3 + t4;
                     let ww3 = p.d1 + p.d6 * r33 - pz;
                     let (u3, _, _, singular3) = match ik_sincos_pair(
                         x3,

@@ -72,48 +72,54 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
     let (s7, c7) = q7.sin_cos();
-    let t0 = c5 * c6 * c7 + s5 * s7;
-    let t1 = c4 * t0 - s4 * s6 * c7;
-    let t2 = c5 * s7 - s5 * c6 * c7;
-    let t3 = c3 * t1 + s3 * t2;
-    let t4 = c4 * s6 * c7 + s4 * t0;
-    let t5 = c2 * t3 + s2 * t4;
-    let t6 = c3 * t2 - s3 * t1;
-    let t7 = c5 * c6 * s7 - s5 * c7;
-    let t8 = c4 * t7 - s4 * s6 * s7;
-    let t9 = c5 * c7 + s5 * c6 * s7;
-    let t10 = c3 * t8 - s3 * t9;
-    let t11 = c4 * s6 * s7 + s4 * t7;
-    let t12 = c2 * t10 + s2 * t11;
-    let t13 = c3 * t9 + s3 * t8;
-    let t14 = c4 * c5 * s6 + s4 * c6;
-    let t15 = c3 * t14 - s3 * s5 * s6;
-    let t16 = c4 * c6 - s4 * c5 * s6;
-    let t17 = c2 * t15 - s2 * t16;
-    let t18 = c3 * s5 * s6 + s3 * t14;
-    let t19 = p.a4 * (c4 - 1.0) - p.a7 * (c4 * c5 * c6 - s4 * s6) + p.d5 * s4;
-    let t20 = c3 * t19 + p.a7 * s3 * s5 * c6;
-    let t21 = p.d3 + p.d5 * c4 + p.a7 * (c4 * s6 + s4 * c5 * c6) - p.a4 * s4;
+    let t0 = c5 * c6;
+    let t1 = t0 * c7 + s5 * s7;
+    let t2 = s4 * s6;
+    let t3 = c4 * t1 - t2 * c7;
+    let t4 = s5 * c6;
+    let t5 = c5 * s7 - t4 * c7;
+    let t6 = c3 * t3 + s3 * t5;
+    let t7 = c4 * s6;
+    let t8 = t7 * c7 + s4 * t1;
+    let t9 = c2 * t6 + s2 * t8;
+    let t10 = c3 * t5 - s3 * t3;
+    let t11 = t0 * s7 - s5 * c7;
+    let t12 = c4 * t11 - t2 * s7;
+    let t13 = c5 * c7 + t4 * s7;
+    let t14 = c3 * t12 - s3 * t13;
+    let t15 = t7 * s7 + s4 * t11;
+    let t16 = c2 * t14 + s2 * t15;
+    let t17 = c3 * t13 + s3 * t12;
+    let t18 = t7 * c5 + s4 * c6;
+    let t19 = s5 * s6;
+    let t20 = c3 * t18 - s3 * t19;
+    let t21 = c4 * c6 - t2 * c5;
     let t22 = c2 * t20 - s2 * t21;
-    let t23 = p.a7 * c3 * s5 * c6 - s3 * t19;
+    let t23 = c3 * t19 + s3 * t18;
+    let t24 = p.a4 * (c4 - 1.0) - p.a7 * (c4 * t0 - t2) + p.d5 * s4;
+    let t25 = p.a7 * t4;
+    let t26 = c3 * t24 + t25 * s3;
+    let t27 = p.d3 + p.d5 * c4 + p.a7 * (t7 + s4 * t0) - p.a4 * s4;
+    let t28 = c2 * t26 - s2 * t27;
+    let t29 = t25 * c3 - s3 * t24;
     [
         [
-            c1 * t5 + s1 * t6,
-            -c1 * t12 + s1 * t13,
-            c1 * t17 - s1 * t18,
-            -c1 * t22 - s1 * t23,
+            c1 * t9 + s1 * t10,
+            -c1 * t16 + s1 * t17,
+            c1 * t22 - s1 * t23,
+            -c1 * t28 - s1 * t29,
         ],
         [
-            -c1 * t6 + s1 * t5,
-            -c1 * t13 - s1 * t12,
-            c1 * t18 + s1 * t17,
-            c1 * t23 - s1 * t22,
+            -c1 * t10 + s1 * t9,
+            -c1 * t17 - s1 * t16,
+            c1 * t23 + s1 * t22,
+            c1 * t29 - s1 * t28,
         ],
         [
-            c2 * t4 - s2 * t3,
-            -c2 * t11 + s2 * t10,
-            -c2 * t16 - s2 * t15,
-            p.d1 + c2 * t21 + s2 * t20,
+            c2 * t8 - s2 * t6,
+            -c2 * t15 + s2 * t14,
+            -c2 * t21 - s2 * t20,
+            p.d1 + c2 * t27 + s2 * t26,
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -131,78 +137,93 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let (s7, c7) = q7.sin_cos();
     let t0 = c1 * s2;
     let t1 = s1 * s2;
-    let t2 = c1 * c2 * c3 - s1 * s3;
-    let t3 = c1 * c2 * s3;
-    let t4 = s1 * c3;
-    let t5 = p.d3 * c1 * s2;
-    let t6 = c1 * s3 + s1 * c2 * c3;
-    let t7 = c1 * c3;
-    let t8 = s1 * c2 * s3;
-    let t9 = p.d3 * s1 * s2;
-    let t10 = s2 * s3;
-    let t11 = p.d3 * c2;
-    let t12 = s2 * s4;
-    let t13 = c2 * c3 * c4 + t12;
-    let t14 = c2 * c3 * s4 - s2 * c4;
-    let t15 = -c1 * t14 + s1 * s3 * s4;
-    let t16 = -c1 * s3 * s4 - s1 * t14;
-    let t17 = c2 * s4;
-    let t18 = c2 * c4 + s2 * c3 * s4;
-    let t19 = c3 * c4 * c5 - s3 * s5;
-    let t20 = c2 * t19 + s2 * s4 * c5;
-    let t21 = c3 * s5 + s3 * c4 * c5;
-    let t22 = c3 * c4 * s5 + s3 * c5;
-    let t23 = c2 * t22 + s2 * s4 * s5;
-    let t24 = c1 * t23;
-    let t25 = c3 * c5 - s3 * c4 * s5;
-    let t26 = s1 * t25;
-    let t27 = c4 - 1.0;
-    let t28 = p.a4 * (c2 * c3 * t27 + t12) + p.d5 * t14 - p.d3 * s2;
-    let t29 = p.a4 * t27;
-    let t30 = p.d5 * s4;
-    let t31 = t29 + t30;
-    let t32 = -c1 * t28 + s1 * s3 * t31;
-    let t33 = c1 * t25;
-    let t34 = s1 * t23;
-    let t35 = -c1 * s3 * t31 - s1 * t28;
-    let t36 = c2 * s4 * s5;
-    let t37 = s2 * t22;
-    let t38 = p.d1 + t11 + p.d5 * t18 - p.a4 * (t17 - s2 * c3 * t27);
-    let t39 = c4 * c5 * c6 - s4 * s6;
-    let t40 = c3 * t39 - s3 * s5 * c6;
-    let t41 = c4 * s6 + s4 * c5 * c6;
-    let t42 = c2 * t40 + s2 * t41;
-    let t43 = c3 * s5 * c6 + s3 * t39;
-    let t44 = c4 * c5 * s6 + s4 * c6;
-    let t45 = c3 * t44 - s3 * s5 * s6;
-    let t46 = c4 * c6 - s4 * c5 * s6;
-    let t47 = c2 * t45 - s2 * t46;
-    let t48 = c1 * t47;
-    let t49 = c3 * s5 * s6 + s3 * t44;
-    let t50 = s1 * t49;
-    let t51 = c1 * t49;
-    let t52 = s1 * t47;
-    let t53 = c2 * t46;
-    let t54 = s2 * t45;
-    let t55 = c5 * c6 * c7 + s5 * s7;
-    let t56 = c4 * t55 - s4 * s6 * c7;
-    let t57 = c5 * s7 - s5 * c6 * c7;
-    let t58 = c3 * t56 + s3 * t57;
-    let t59 = c4 * s6 * c7 + s4 * t55;
-    let t60 = c2 * t58 + s2 * t59;
-    let t61 = c3 * t57 - s3 * t56;
-    let t62 = c5 * c6 * s7 - s5 * c7;
-    let t63 = c4 * t62 - s4 * s6 * s7;
-    let t64 = c5 * c7 + s5 * c6 * s7;
-    let t65 = c3 * t63 - s3 * t64;
-    let t66 = c4 * s6 * s7 + s4 * t62;
-    let t67 = c2 * t65 + s2 * t66;
-    let t68 = c3 * t64 + s3 * t63;
-    let t69 = t29 - p.a7 * t39 + t30;
-    let t70 = c3 * t69 + p.a7 * s3 * s5 * c6;
-    let t71 = p.d3 + p.d5 * c4 + p.a7 * t41 - p.a4 * s4;
-    let t72 = c2 * t70 - s2 * t71;
-    let t73 = p.a7 * c3 * s5 * c6 - s3 * t69;
+    let t2 = c2 * c3;
+    let t3 = s1 * s3;
+    let t4 = c1 * t2 - t3;
+    let t5 = c1 * s3;
+    let t6 = t5 * c2;
+    let t7 = s1 * c3;
+    let t8 = p.d3 * s2;
+    let t9 = t8 * c1;
+    let t10 = t5 + s1 * t2;
+    let t11 = c1 * c3;
+    let t12 = t3 * c2;
+    let t13 = t8 * s1;
+    let t14 = s2 * c3;
+    let t15 = s2 * s3;
+    let t16 = p.d3 * c2;
+    let t17 = s2 * s4;
+    let t18 = t2 * c4 + t17;
+    let t19 = t2 * s4 - s2 * c4;
+    let t20 = -c1 * t19 + t3 * s4;
+    let t21 = -t5 * s4 - s1 * t19;
+    let t22 = c2 * s4;
+    let t23 = c2 * c4 + t14 * s4;
+    let t24 = c4 * c5;
+    let t25 = s3 * s5;
+    let t26 = c3 * t24 - t25;
+    let t27 = s4 * c5;
+    let t28 = c2 * t26 + s2 * t27;
+    let t29 = c3 * s5;
+    let t30 = t29 + s3 * t24;
+    let t31 = t29 * c4 + s3 * c5;
+    let t32 = c2 * t31 + t17 * s5;
+    let t33 = c1 * t32;
+    let t34 = c3 * c5 - t25 * c4;
+    let t35 = s1 * t34;
+    let t36 = c4 - 1.0;
+    let t37 = p.a4 * (t2 * t36 + t17) + p.d5 * t19 - t8;
+    let t38 = p.a4 * t36;
+    let t39 = p.d5 * s4;
+    let t40 = t38 + t39;
+    let t41 = -c1 * t37 + t3 * t40;
+    let t42 = c1 * t34;
+    let t43 = s1 * t32;
+    let t44 = -t5 * t40 - s1 * t37;
+    let t45 = t22 * s5;
+    let t46 = s2 * t31;
+    let t47 = p.d1 + t16 + p.d5 * t23 - p.a4 * (t22 - t14 * t36);
+    let t48 = s4 * s6;
+    let t49 = t24 * c6 - t48;
+    let t50 = s5 * c6;
+    let t51 = s3 * t50;
+    let t52 = c3 * t49 - t51;
+    let t53 = c4 * s6;
+    let t54 = t53 + t27 * c6;
+    let t55 = c2 * t52 + s2 * t54;
+    let t56 = c3 * t50;
+    let t57 = t56 + s3 * t49;
+    let t58 = t24 * s6 + s4 * c6;
+    let t59 = c3 * t58 - t25 * s6;
+    let t60 = c4 * c6 - t27 * s6;
+    let t61 = c2 * t59 - s2 * t60;
+    let t62 = c1 * t61;
+    let t63 = t29 * s6 + s3 * t58;
+    let t64 = s1 * t63;
+    let t65 = c1 * t63;
+    let t66 = s1 * t61;
+    let t67 = c2 * t60;
+    let t68 = s2 * t59;
+    let t69 = c5 * c6;
+    let t70 = t69 * c7 + s5 * s7;
+    let t71 = c4 * t70 - t48 * c7;
+    let t72 = c5 * s7 - t50 * c7;
+    let t73 = c3 * t71 + s3 * t72;
+    let t74 = t53 * c7 + s4 * t70;
+    let t75 = c2 * t73 + s2 * t74;
+    let t76 = c3 * t72 - s3 * t71;
+    let t77 = t69 * s7 - s5 * c7;
+    let t78 = c4 * t77 - t48 * s7;
+    let t79 = c5 * c7 + t50 * s7;
+    let t80 = c3 * t78 - s3 * t79;
+    let t81 = t53 * s7 + s4 * t77;
+    let t82 = c2 * t80 + s2 * t81;
+    let t83 = c3 * t79 + s3 * t78;
+    let t84 = t38 - p.a7 * t49 + t39;
+    let t85 = c3 * t84 + p.a7 * t51;
+    let t86 = p.d3 + p.d5 * c4 + p.a7 * t54 - p.a4 * s4;
+    let t87 = c2 * t85 - s2 * t86;
+    let t88 = p.a7 * t56 - s3 * t84;
     [
         [
             [c1, -s1, 0.0, 0.0],
@@ -217,37 +238,37 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [t2, -t3 - t4, t0, t5],
-            [t6, t7 - t8, t1, t9],
-            [-s2 * c3, t10, c2, p.d1 + t11],
+            [t4, -t6 - t7, t0, t9],
+            [t10, t11 - t12, t1, t13],
+            [-t14, t15, c2, p.d1 + t16],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t13 - s1 * s3 * c4, t15, t3 + t4, p.a4 * t2 + t5],
-            [c1 * s3 * c4 + s1 * t13, t16, -t7 + t8, p.a4 * t6 + t9],
-            [t17 - s2 * c3 * c4, t18, -t10, p.d1 + t11 - p.a4 * s2 * c3],
+            [c1 * t18 - t3 * c4, t20, t6 + t7, p.a4 * t4 + t9],
+            [t5 * c4 + s1 * t18, t21, -t11 + t12, p.a4 * t10 + t13],
+            [t22 - t14 * c4, t23, -t15, p.d1 + t16 - p.a4 * t14],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t20 - s1 * t21, -t24 - t26, t15, t32],
-            [c1 * t21 + s1 * t20, t33 - t34, t16, t35],
-            [c2 * s4 * c5 - s2 * t19, -t36 + t37, t18, t38],
+            [c1 * t28 - s1 * t30, -t33 - t35, t20, t41],
+            [c1 * t30 + s1 * t28, t42 - t43, t21, t44],
+            [c2 * t27 - s2 * t26, -t45 + t46, t23, t47],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t42 - s1 * t43, -t48 + t50, t24 + t26, t32],
-            [c1 * t43 + s1 * t42, -t51 - t52, -t33 + t34, t35],
-            [c2 * t41 - s2 * t40, t53 + t54, t36 - t37, t38],
+            [c1 * t55 - s1 * t57, -t62 + t64, t33 + t35, t41],
+            [c1 * t57 + s1 * t55, -t65 - t66, -t42 + t43, t44],
+            [c2 * t54 - s2 * t52, t67 + t68, t45 - t46, t47],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t60 + s1 * t61, -c1 * t67 + s1 * t68, t48 - t50, -c1 * t72 - s1 * t73],
-            [-c1 * t61 + s1 * t60, -c1 * t68 - s1 * t67, t51 + t52, c1 * t73 - s1 * t72],
+            [c1 * t75 + s1 * t76, -c1 * t82 + s1 * t83, t62 - t64, -c1 * t87 - s1 * t88],
+            [-c1 * t76 + s1 * t75, -c1 * t83 - s1 * t82, t65 + t66, c1 * t88 - s1 * t87],
             [
-                c2 * t59 - s2 * t58,
-                -c2 * t66 + s2 * t65,
-                -t53 - t54,
-                p.d1 + c2 * t71 + s2 * t70,
+                c2 * t74 - s2 * t73,
+                -c2 * t81 + s2 * t80,
+                -t67 - t68,
+                p.d1 + c2 * t86 + s2 * t85,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ],
@@ -263,78 +284,90 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = c4 - 1.0;
-    let t1 = c4 * c5 * c6 - s4 * s6;
-    let t2 = p.a4 * t0 - p.a7 * t1 + p.d5 * s4;
-    let t3 = p.a7 * c3 * s5 * c6 - s3 * t2;
-    let t4 = c3 * t2 + p.a7 * s3 * s5 * c6;
-    let t5 = p.d5 * c4;
-    let t6 = c4 * s6 + s4 * c5 * c6;
-    let t7 = p.a7 * t6;
-    let t8 = p.d3 + t5 + t7 - p.a4 * s4;
-    let t9 = c2 * t4 - s2 * t8;
-    let t10 = c2 * t8 + s2 * t4;
-    let t11 = c1 * c2 * s3 + s1 * c3;
-    let t12 = c3 * s5 + s3 * c4 * c5;
-    let t13 = c3 * c4 * c5 - s3 * s5;
-    let t14 = c2 * c3 * s4 - s2 * c4;
-    let t15 = p.d5 * (c2 * c3 * c4 + s2 * s4) + p.a7 * (c2 * c3 * t6 - s2 * t1)
-        - p.a4 * t14;
-    let t16 = t5 + t7 - p.a4 * s4;
-    let t17 = c3 * c4 * s5 + s3 * c5;
-    let t18 = c2 * t17 + s2 * s4 * s5;
-    let t19 = c3 * c5 - s3 * c4 * s5;
-    let t20 = c1 * t18 + s1 * t19;
-    let t21 = c4 * c5 * s6 + s4 * c6;
-    let t22 = c3 * t21 - s3 * s5 * s6;
-    let t23 = c4 * c6 - s4 * c5 * s6;
-    let t24 = c2 * t22 - s2 * t23;
-    let t25 = c3 * s5 * s6 + s3 * t21;
-    let t26 = c1 * t24 - s1 * t25;
-    let t27 = c1 * c3;
-    let t28 = s1 * c2 * s3;
-    let t29 = t27 - t28;
-    let t30 = c1 * t19;
-    let t31 = s1 * t18;
-    let t32 = c1 * t25 + s1 * t24;
-    let t33 = c2 * c4 + s2 * c3 * s4;
-    let t34 = c2 * s4 * s5 - s2 * t17;
-    let t35 = c2 * t23;
-    let t36 = s2 * t22;
+    let t0 = p.a7 * c6;
+    let t1 = c3 * s5;
+    let t2 = c4 - 1.0;
+    let t3 = c4 * c5;
+    let t4 = s4 * s6;
+    let t5 = t3 * c6 - t4;
+    let t6 = p.d5 * s4;
+    let t7 = p.a4 * t2 - p.a7 * t5 + t6;
+    let t8 = t0 * t1 - s3 * t7;
+    let t9 = s3 * s5;
+    let t10 = c3 * t7 + t0 * t9;
+    let t11 = p.d5 * c4;
+    let t12 = s4 * c6;
+    let t13 = c4 * s6 + t12 * c5;
+    let t14 = p.a7 * t13;
+    let t15 = p.d3 + t11 + t14 - p.a4 * s4;
+    let t16 = c2 * t10 - s2 * t15;
+    let t17 = c2 * t15 + s2 * t10;
+    let t18 = c1 * s3;
+    let t19 = c2 * t2;
+    let t20 = s1 * c3;
+    let t21 = t18 * c2 + t20;
+    let t22 = c2 * (t1 + s3 * t3);
+    let t23 = c3 * t3 - t9;
+    let t24 = c2 * c3;
+    let t25 = t24 * s4 - s2 * c4;
+    let t26 = p.d5 * (t24 * c4 + s2 * s4) + p.a7 * (t24 * t13 - s2 * t5) - p.a4 * t25;
+    let t27 = s1 * s3;
+    let t28 = t11 + t14 - p.a4 * s4;
+    let t29 = t1 * c4 + s3 * c5;
+    let t30 = s4 * s5;
+    let t31 = c2 * t29 + s2 * t30;
+    let t32 = c3 * c5 - t9 * c4;
+    let t33 = c1 * t31 + s1 * t32;
+    let t34 = t3 * s6 + t12;
+    let t35 = c3 * t34 - t9 * s6;
+    let t36 = c4 * c6 - t4 * c5;
+    let t37 = c2 * t35 - s2 * t36;
+    let t38 = t1 * s6 + s3 * t34;
+    let t39 = c1 * t37 - s1 * t38;
+    let t40 = c1 * c3;
+    let t41 = t27 * c2;
+    let t42 = t40 - t41;
+    let t43 = c1 * t32;
+    let t44 = s1 * t31;
+    let t45 = c1 * t38 + s1 * t37;
+    let t46 = s2 * c3;
+    let t47 = c2 * c4 + t46 * s4;
+    let t48 = c2 * t30 - s2 * t29;
+    let t49 = c2 * t36;
+    let t50 = s2 * t35;
     [
         [
-            -c1 * t3 + s1 * t9,
-            c1 * t10,
-            p.a4 * (c1 * c2 * s3 * t0 + s1 * c3 * t0) + p.d5 * s4 * t11
-                + p.a7 * (s4 * s6 * t11 - c6 * (c1 * c2 * t12 + s1 * t13)),
-            -c1 * t15 + s1 * s3 * t16,
-            -p.a7 * c6 * t20,
-            -p.a7 * t26,
+            -c1 * t8 + s1 * t16,
+            c1 * t17,
+            p.a4 * (t18 * t19 + t20 * t2) + t6 * t21
+                + p.a7 * (t4 * t21 - c6 * (c1 * t22 + s1 * t23)),
+            -c1 * t26 + t27 * t28,
+            -t0 * t33,
+            -p.a7 * t39,
             0.0,
         ],
         [
-            -c1 * t9 - s1 * t3,
-            s1 * t10,
-            -p.a4 * (c1 * c3 * t0 - s1 * c2 * s3 * t0) - p.d5 * s4 * t29
-                - p.a7 * (s4 * s6 * t29 - c6 * (c1 * t13 - s1 * c2 * t12)),
-            -c1 * s3 * t16 - s1 * t15,
-            p.a7 * c6 * (t30 - t31),
-            -p.a7 * t32,
+            -c1 * t16 - s1 * t8,
+            s1 * t17,
+            -p.a4 * (t40 * t2 - t27 * t19) - t6 * t42
+                - p.a7 * (t4 * t42 - c6 * (c1 * t23 - s1 * t22)),
+            -t18 * t28 - s1 * t26,
+            t0 * (t43 - t44),
+            -p.a7 * t45,
             0.0,
         ],
         [
             0.0,
-            t9,
-            s2 * t3,
-            -p.a4 * t33 + p.a7 * (c2 * t1 + s2 * c3 * t6)
-                - p.d5 * (c2 * s4 - s2 * c3 * c4),
-            -p.a7 * c6 * t34,
-            p.a7 * (t35 + t36),
+            t16,
+            s2 * t8,
+            -p.a4 * t47 + p.a7 * (c2 * t5 + t46 * t13) - p.d5 * (c2 * s4 - t46 * c4),
+            -t0 * t48,
+            p.a7 * (t49 + t50),
             0.0,
         ],
-        [0.0, -s1, c1 * s2, t11, -c1 * t14 + s1 * s3 * s4, t20, t26],
-        [0.0, c1, s1 * s2, -t27 + t28, -c1 * s3 * s4 - s1 * t14, -t30 + t31, t32],
-        [1.0, 0.0, c2, -s2 * s3, t33, t34, -t35 - t36],
+        [0.0, -s1, c1 * s2, t21, -c1 * t25 + t27 * s4, t33, t39],
+        [0.0, c1, s1 * s2, -t40 + t41, -t18 * s4 - s1 * t25, -t43 + t44, t45],
+        [1.0, 0.0, c2, -s2 * s3, t47, t48, -t49 - t50],
     ]
 }
 /// The geometric Jacobian of frame 7, expressed in frame 7.
@@ -348,94 +381,105 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
     let (s7, c7) = q7.sin_cos();
-    let t0 = p.a4 * (c4 - 1.0);
-    let t1 = t0 + p.d5 * s4;
-    let t2 = s5 * c6 * c7 * t1;
-    let t3 = p.a7 * s6;
-    let t4 = p.d5 + t3;
-    let t5 = p.a7 * c4 * c6 - c5 * (t0 + s4 * t4);
-    let t6 = s7 * t5;
-    let t7 = p.d3 + p.d5 * c4;
-    let t8 = p.a7 * s4 * c6 + c5 * (p.d3 + c4 * t4);
-    let t9 = s5 * c6 * c7 * t7 - s7 * t8;
-    let t10 = p.d3 * c4;
-    let t11 = p.d5 + t10 + t3;
-    let t12 = p.d5 + t10;
-    let t13 = t0 + p.d3 * s4;
-    let t14 = c5 * c6 * t12 - s6 * t13;
-    let t15 = s5 * s7 * t11 + c7 * t14;
-    let t16 = c5 * c6 * c7 + s5 * s7;
-    let t17 = s5 * c6 * s7 * t1 - c7 * t5;
-    let t18 = s5 * c6 * s7 * t7 + c7 * t8;
-    let t19 = s5 * c7 * t11 - s7 * t14;
-    let t20 = c5 * c6 * s7 - s5 * c7;
-    let t21 = p.a7 * s4 + s6 * t1;
-    let t22 = p.a7 + p.d5 * s6;
-    let t23 = c4 * t22 + p.d3 * s6;
-    let t24 = c5 * (p.a7 + s6 * t12) + c6 * t13;
-    let t25 = c4 * s6 * c7 + s4 * t16;
-    let t26 = c4 * t16 - s4 * s6 * c7;
-    let t27 = c5 * s7 - s5 * c6 * c7;
-    let t28 = c4 * s6 * s7;
-    let t29 = s4 * t20;
-    let t30 = c4 * t20 - s4 * s6 * s7;
-    let t31 = c5 * c7 + s5 * c6 * s7;
-    let t32 = c4 * c6;
-    let t33 = s4 * c5 * s6;
-    let t34 = c4 * c5 * s6 + s4 * c6;
+    let t0 = c6 * c7;
+    let t1 = s5 * t0;
+    let t2 = p.a4 * (c4 - 1.0);
+    let t3 = t2 + p.d5 * s4;
+    let t4 = t1 * t3;
+    let t5 = c4 * c6;
+    let t6 = p.a7 * s6;
+    let t7 = p.d5 + t6;
+    let t8 = p.a7 * t5 - c5 * (t2 + s4 * t7);
+    let t9 = s7 * t8;
+    let t10 = p.d3 + p.d5 * c4;
+    let t11 = s4 * c6;
+    let t12 = p.a7 * t11 + c5 * (p.d3 + c4 * t7);
+    let t13 = t1 * t10 - s7 * t12;
+    let t14 = s5 * s7;
+    let t15 = p.d3 * c4;
+    let t16 = p.d5 + t15 + t6;
+    let t17 = p.d5 + t15;
+    let t18 = t2 + p.d3 * s4;
+    let t19 = c5 * c6 * t17 - s6 * t18;
+    let t20 = t14 * t16 + c7 * t19;
+    let t21 = p.a4 * s4;
+    let t22 = c5 * t0 + t14;
+    let t23 = c6 * s7;
+    let t24 = s5 * t23;
+    let t25 = t24 * t3 - c7 * t8;
+    let t26 = t24 * t10 + c7 * t12;
+    let t27 = s5 * c7;
+    let t28 = t27 * t16 - s7 * t19;
+    let t29 = c5 * t23 - t27;
+    let t30 = s5 * (p.a7 * s4 + s6 * t3);
+    let t31 = p.a7 + p.d5 * s6;
+    let t32 = s5 * (c4 * t31 + p.d3 * s6);
+    let t33 = c5 * (p.a7 + s6 * t17) + c6 * t18;
+    let t34 = t21 * s6;
+    let t35 = s6 * c7;
+    let t36 = c4 * t35 + s4 * t22;
+    let t37 = c4 * t22 - s4 * t35;
+    let t38 = c5 * s7 - t1;
+    let t39 = s6 * s7;
+    let t40 = c4 * t39;
+    let t41 = s4 * t29;
+    let t42 = c4 * t29 - s4 * t39;
+    let t43 = c5 * c7 + t24;
+    let t44 = c5 * s6;
+    let t45 = s4 * t44;
+    let t46 = c4 * t44 + t11;
+    let t47 = s5 * s6;
     [
         [
-            -c2 * (t2 + t6)
-                + s2 * (c3 * t9 + s3 * t15 + p.a4 * s4 * (c35 * s7 - s35 * c6 * c7)),
-            c3 * t15 - s3 * t9 - p.a4 * s4 * (c35 * c6 * c7 + s35 * s7),
-            -t2 - t6,
-            -p.d5 * t16 - s6 * (p.a7 * s5 * s7 + p.a4 * c7),
-            -p.a7 * c6 * s7,
+            -c2 * (t4 + t9) + s2 * (c3 * t13 + s3 * t20 + t21 * (c35 * s7 - s35 * t0)),
+            c3 * t20 - s3 * t13 - t21 * (c35 * t0 + s35 * s7),
+            -t4 - t9,
+            -p.d5 * t22 - s6 * (p.a7 * t14 + p.a4 * c7),
+            -p.a7 * t23,
             0.0,
             0.0,
         ],
         [
-            c2 * t17
-                - s2 * (c3 * t18 - s3 * t19 - p.a4 * s4 * (c35 * c7 + s35 * c6 * s7)),
-            c3 * t19 + s3 * t18 + p.a4 * s4 * (c35 * c6 * s7 - s35 * c7),
-            t17,
-            p.d5 * t20 - s6 * (p.a7 * s5 * c7 - p.a4 * s7),
-            -p.a7 * c6 * c7,
+            c2 * t25 - s2 * (c3 * t26 - s3 * t28 - t21 * (c35 * c7 + s35 * t23)),
+            c3 * t28 + s3 * t26 + t21 * (c35 * t23 - s35 * c7),
+            t25,
+            p.d5 * t29 - s6 * (p.a7 * t27 - p.a4 * s7),
+            -p.a7 * t0,
             0.0,
             0.0,
         ],
         [
-            -c2 * s5 * t21 + s2 * (c3 * s5 * t23 + s3 * t24 - p.a4 * s35 * s4 * s6),
-            c3 * t24 - s3 * s5 * t23 - p.a4 * c35 * s4 * s6,
-            -s5 * t21,
-            -c5 * t22 + p.a4 * c6,
+            -c2 * t30 + s2 * (c3 * t32 + s3 * t33 - t34 * s35),
+            c3 * t33 - s3 * t32 - t34 * c35,
+            -t30,
+            -c5 * t31 + p.a4 * c6,
             0.0,
             -p.a7,
             0.0,
         ],
         [
-            c2 * t25 - s2 * (c3 * t26 + s3 * t27),
-            -c3 * t27 + s3 * t26,
-            t25,
-            t27,
-            s6 * c7,
+            c2 * t36 - s2 * (c3 * t37 + s3 * t38),
+            -c3 * t38 + s3 * t37,
+            t36,
+            t38,
+            t35,
             s7,
             0.0,
         ],
         [
-            -c2 * (t28 + t29) + s2 * (c3 * t30 - s3 * t31),
-            -c3 * t31 - s3 * t30,
-            -t28 - t29,
-            t31,
-            -s6 * s7,
+            -c2 * (t40 + t41) + s2 * (c3 * t42 - s3 * t43),
+            -c3 * t43 - s3 * t42,
+            -t40 - t41,
+            t43,
+            -t39,
             c7,
             0.0,
         ],
         [
-            -c2 * (t32 - t33) - s2 * (c3 * t34 - s3 * s5 * s6),
-            c3 * s5 * s6 + s3 * t34,
-            -t32 + t33,
-            -s5 * s6,
+            -c2 * (t5 - t45) - s2 * (c3 * t46 - s3 * t47),
+            c3 * t47 + s3 * t46,
+            -t5 + t45,
+            -t47,
             -c6,
             0.0,
             1.0,
@@ -728,51 +772,57 @@ pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
     let (s7, c7) = q7.sin_cos();
-    let t0 = c5 * c6 * c7 + s5 * s7;
-    let t1 = c4 * t0 - s4 * s6 * c7;
-    let t2 = c5 * s7 - s5 * c6 * c7;
-    let t3 = c3 * t1 + s3 * t2;
-    let t4 = c4 * s6 * c7 + s4 * t0;
-    let t5 = c2 * t3 + s2 * t4;
-    let t6 = c3 * t2 - s3 * t1;
-    let t7 = c5 * c6 * s7 - s5 * c7;
-    let t8 = c4 * t7 - s4 * s6 * s7;
-    let t9 = c5 * c7 + s5 * c6 * s7;
-    let t10 = c3 * t8 - s3 * t9;
-    let t11 = c4 * s6 * s7 + s4 * t7;
-    let t12 = c2 * t10 + s2 * t11;
-    let t13 = c3 * t9 + s3 * t8;
-    let t14 = c4 * c5 * s6 + s4 * c6;
-    let t15 = c3 * t14 - s3 * s5 * s6;
-    let t16 = c4 * c6 - s4 * c5 * s6;
-    let t17 = c2 * t15 - s2 * t16;
-    let t18 = c3 * s5 * s6 + s3 * t14;
-    let t19 = p.a7 * c6 + 0.107 * s6;
-    let t20 = p.a4 - c5 * t19;
-    let t21 = p.d5 - 0.107 * c6 + p.a7 * s6;
-    let t22 = p.a4 - c4 * t20 - s4 * t21;
-    let t23 = c3 * t22 - s3 * s5 * t19;
-    let t24 = p.d3 + c4 * t21 - s4 * t20;
-    let t25 = c2 * t23 + s2 * t24;
-    let t26 = c3 * s5 * t19 + s3 * t22;
+    let t0 = c5 * c6;
+    let t1 = t0 * c7 + s5 * s7;
+    let t2 = s4 * s6;
+    let t3 = c4 * t1 - t2 * c7;
+    let t4 = s5 * c6;
+    let t5 = c5 * s7 - t4 * c7;
+    let t6 = c3 * t3 + s3 * t5;
+    let t7 = c4 * s6;
+    let t8 = t7 * c7 + s4 * t1;
+    let t9 = c2 * t6 + s2 * t8;
+    let t10 = c3 * t5 - s3 * t3;
+    let t11 = t0 * s7 - s5 * c7;
+    let t12 = c4 * t11 - t2 * s7;
+    let t13 = c5 * c7 + t4 * s7;
+    let t14 = c3 * t12 - s3 * t13;
+    let t15 = t7 * s7 + s4 * t11;
+    let t16 = c2 * t14 + s2 * t15;
+    let t17 = c3 * t13 + s3 * t12;
+    let t18 = t7 * c5 + s4 * c6;
+    let t19 = s3 * s5;
+    let t20 = c3 * t18 - t19 * s6;
+    let t21 = c4 * c6 - t2 * c5;
+    let t22 = c2 * t20 - s2 * t21;
+    let t23 = c3 * s5;
+    let t24 = t23 * s6 + s3 * t18;
+    let t25 = p.a7 * c6 + 0.107 * s6;
+    let t26 = p.a4 - c5 * t25;
+    let t27 = p.d5 - 0.107 * c6 + p.a7 * s6;
+    let t28 = p.a4 - c4 * t26 - s4 * t27;
+    let t29 = c3 * t28 - t19 * t25;
+    let t30 = p.d3 + c4 * t27 - s4 * t26;
+    let t31 = c2 * t29 + s2 * t30;
+    let t32 = t23 * t25 + s3 * t28;
     [
         [
-            c1 * t5 + s1 * t6,
-            -c1 * t12 + s1 * t13,
-            c1 * t17 - s1 * t18,
-            c1 * t25 - s1 * t26,
+            c1 * t9 + s1 * t10,
+            -c1 * t16 + s1 * t17,
+            c1 * t22 - s1 * t24,
+            c1 * t31 - s1 * t32,
         ],
         [
-            -c1 * t6 + s1 * t5,
-            -c1 * t13 - s1 * t12,
-            c1 * t18 + s1 * t17,
-            c1 * t26 + s1 * t25,
+            -c1 * t10 + s1 * t9,
+            -c1 * t17 - s1 * t16,
+            c1 * t24 + s1 * t22,
+            c1 * t32 + s1 * t31,
         ],
         [
-            c2 * t4 - s2 * t3,
-            -c2 * t11 + s2 * t10,
-            -c2 * t16 - s2 * t15,
-            p.d1 + c2 * t24 - s2 * t23,
+            c2 * t8 - s2 * t6,
+            -c2 * t15 + s2 * t14,
+            -c2 * t21 - s2 * t20,
+            p.d1 + c2 * t30 - s2 * t29,
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -788,43 +838,55 @@ pub fn t_flange_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
     let (s7, c7) = q7.sin_cos();
-    let t0 = c5 * c6 * c7 + s5 * s7;
-    let t1 = c4 * t0 - s4 * s6 * c7;
-    let t2 = c5 * s7 - s5 * c6 * c7;
-    let t3 = c3 * t1 + s3 * t2;
-    let t4 = c4 * s6 * c7 + s4 * t0;
-    let t5 = c2 * t3 + s2 * t4;
-    let t6 = c3 * t2 - s3 * t1;
-    let t7 = p.d1 * (c2 * s4 - s2 * c3 * c4) + p.a4 * (c4 - 1.0) + p.d3 * s4;
-    let t8 = p.d1 * s2 * s3 * s5 + c5 * t7;
-    let t9 = p.d5 + p.d1 * (c2 * c4 + s2 * c3 * s4) + p.d3 * c4 - p.a4 * s4;
-    let t10 = p.a7 + c6 * t8 + s6 * t9;
-    let t11 = p.d1 * s2 * s3 * c5 - s5 * t7;
-    let t12 = c5 * c6 * s7 - s5 * c7;
-    let t13 = c4 * t12 - s4 * s6 * s7;
-    let t14 = c5 * c7 + s5 * c6 * s7;
-    let t15 = c3 * t13 - s3 * t14;
-    let t16 = c4 * s6 * s7 + s4 * t12;
-    let t17 = c2 * t15 + s2 * t16;
-    let t18 = c3 * t14 + s3 * t13;
-    let t19 = c4 * c5 * s6 + s4 * c6;
-    let t20 = c3 * t19 - s3 * s5 * s6;
-    let t21 = c4 * c6 - s4 * c5 * s6;
-    let t22 = c2 * t20 - s2 * t21;
-    let t23 = c3 * s5 * s6 + s3 * t19;
+    let t0 = c5 * c6;
+    let t1 = t0 * c7 + s5 * s7;
+    let t2 = s4 * s6;
+    let t3 = c4 * t1 - t2 * c7;
+    let t4 = s5 * c6;
+    let t5 = c5 * s7 - t4 * c7;
+    let t6 = c3 * t3 + s3 * t5;
+    let t7 = c4 * s6;
+    let t8 = t7 * c7 + s4 * t1;
+    let t9 = c2 * t6 + s2 * t8;
+    let t10 = c3 * t5 - s3 * t3;
+    let t11 = p.d1 * s2 * s3;
+    let t12 = s2 * c3;
+    let t13 = p.d1 * (c2 * s4 - t12 * c4) + p.a4 * (c4 - 1.0) + p.d3 * s4;
+    let t14 = t11 * s5 + c5 * t13;
+    let t15 = p.d5 + p.d1 * (c2 * c4 + t12 * s4) + p.d3 * c4 - p.a4 * s4;
+    let t16 = p.a7 + c6 * t14 + s6 * t15;
+    let t17 = t11 * c5 - s5 * t13;
+    let t18 = t0 * s7 - s5 * c7;
+    let t19 = c4 * t18 - t2 * s7;
+    let t20 = c5 * c7 + t4 * s7;
+    let t21 = c3 * t19 - s3 * t20;
+    let t22 = t7 * s7 + s4 * t18;
+    let t23 = c2 * t21 + s2 * t22;
+    let t24 = c3 * t20 + s3 * t19;
+    let t25 = t7 * c5 + s4 * c6;
+    let t26 = s5 * s6;
+    let t27 = c3 * t25 - s3 * t26;
+    let t28 = c4 * c6 - t2 * c5;
+    let t29 = c2 * t27 - s2 * t28;
+    let t30 = c3 * t26 + s3 * t25;
     [
-        [c1 * t5 + s1 * t6, -c1 * t6 + s1 * t5, c2 * t4 - s2 * t3, -c7 * t10 + s7 * t11],
         [
-            -c1 * t17 + s1 * t18,
-            -c1 * t18 - s1 * t17,
-            -c2 * t16 + s2 * t15,
-            c7 * t11 + s7 * t10,
+            c1 * t9 + s1 * t10,
+            -c1 * t10 + s1 * t9,
+            c2 * t8 - s2 * t6,
+            -c7 * t16 + s7 * t17,
         ],
         [
-            c1 * t22 - s1 * t23,
-            c1 * t23 + s1 * t22,
-            -c2 * t21 - s2 * t20,
-            c6 * t9 - s6 * t8 - 0.107,
+            -c1 * t23 + s1 * t24,
+            -c1 * t24 - s1 * t23,
+            -c2 * t22 + s2 * t21,
+            c7 * t17 + s7 * t16,
+        ],
+        [
+            c1 * t29 - s1 * t30,
+            c1 * t30 + s1 * t29,
+            -c2 * t28 - s2 * t27,
+            c6 * t15 - s6 * t14 - 0.107,
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -851,51 +913,57 @@ pub fn t0_hand(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
     let (s_1, c_1) = (q7 + 0.7853981633974483).sin_cos();
-    let t0 = c5 * c6 * s_1 - s5 * c_1;
-    let t1 = c4 * t0 - s4 * s6 * s_1;
-    let t2 = c5 * c_1 + s5 * c6 * s_1;
-    let t3 = c3 * t1 - s3 * t2;
-    let t4 = c4 * s6 * s_1 + s4 * t0;
-    let t5 = c2 * t3 + s2 * t4;
-    let t6 = c3 * t2 + s3 * t1;
-    let t7 = c5 * c6 * c_1 + s5 * s_1;
-    let t8 = c4 * t7 - s4 * s6 * c_1;
-    let t9 = c5 * s_1 - s5 * c6 * c_1;
-    let t10 = c3 * t8 + s3 * t9;
-    let t11 = c4 * s6 * c_1 + s4 * t7;
-    let t12 = c2 * t10 + s2 * t11;
-    let t13 = c3 * t9 - s3 * t8;
-    let t14 = c4 * c5 * s6 + s4 * c6;
-    let t15 = c3 * t14 - s3 * s5 * s6;
-    let t16 = c4 * c6 - s4 * c5 * s6;
-    let t17 = c2 * t15 - s2 * t16;
-    let t18 = c3 * s5 * s6 + s3 * t14;
-    let t19 = p.a7 * c6 + 0.107 * s6;
-    let t20 = p.a4 - c5 * t19;
-    let t21 = p.d5 - 0.107 * c6 + p.a7 * s6;
-    let t22 = p.a4 - c4 * t20 - s4 * t21;
-    let t23 = c3 * t22 - s3 * s5 * t19;
-    let t24 = p.d3 + c4 * t21 - s4 * t20;
-    let t25 = c2 * t23 + s2 * t24;
-    let t26 = c3 * s5 * t19 + s3 * t22;
+    let t0 = c5 * c6;
+    let t1 = t0 * s_1 - s5 * c_1;
+    let t2 = s4 * s6;
+    let t3 = c4 * t1 - t2 * s_1;
+    let t4 = s5 * c6;
+    let t5 = c5 * c_1 + t4 * s_1;
+    let t6 = c3 * t3 - s3 * t5;
+    let t7 = c4 * s6;
+    let t8 = t7 * s_1 + s4 * t1;
+    let t9 = c2 * t6 + s2 * t8;
+    let t10 = c3 * t5 + s3 * t3;
+    let t11 = t0 * c_1 + s5 * s_1;
+    let t12 = c4 * t11 - t2 * c_1;
+    let t13 = c5 * s_1 - t4 * c_1;
+    let t14 = c3 * t12 + s3 * t13;
+    let t15 = t7 * c_1 + s4 * t11;
+    let t16 = c2 * t14 + s2 * t15;
+    let t17 = c3 * t13 - s3 * t12;
+    let t18 = t7 * c5 + s4 * c6;
+    let t19 = s3 * s5;
+    let t20 = c3 * t18 - t19 * s6;
+    let t21 = c4 * c6 - t2 * c5;
+    let t22 = c2 * t20 - s2 * t21;
+    let t23 = c3 * s5;
+    let t24 = t23 * s6 + s3 * t18;
+    let t25 = p.a7 * c6 + 0.107 * s6;
+    let t26 = p.a4 - c5 * t25;
+    let t27 = p.d5 - 0.107 * c6 + p.a7 * s6;
+    let t28 = p.a4 - c4 * t26 - s4 * t27;
+    let t29 = c3 * t28 - t19 * t25;
+    let t30 = p.d3 + c4 * t27 - s4 * t26;
+    let t31 = c2 * t29 + s2 * t30;
+    let t32 = t23 * t25 + s3 * t28;
     [
         [
-            c1 * t5 - s1 * t6,
-            c1 * t12 + s1 * t13,
-            c1 * t17 - s1 * t18,
-            c1 * t25 - s1 * t26,
+            c1 * t9 - s1 * t10,
+            c1 * t16 + s1 * t17,
+            c1 * t22 - s1 * t24,
+            c1 * t31 - s1 * t32,
         ],
         [
-            c1 * t6 + s1 * t5,
-            -c1 * t13 + s1 * t12,
-            c1 * t18 + s1 * t17,
-            c1 * t26 + s1 * t25,
+            c1 * t10 + s1 * t9,
+            -c1 * t17 + s1 * t16,
+            c1 * t24 + s1 * t22,
+            c1 * t32 + s1 * t31,
         ],
         [
-            c2 * t4 - s2 * t3,
-            c2 * t11 - s2 * t10,
-            -c2 * t16 - s2 * t15,
-            p.d1 + c2 * t24 - s2 * t23,
+            c2 * t8 - s2 * t6,
+            c2 * t15 - s2 * t14,
+            -c2 * t21 - s2 * t20,
+            p.d1 + c2 * t30 - s2 * t29,
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -911,43 +979,55 @@ pub fn t_hand_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
     let (s_1, c_1) = (q7 + 0.7853981633974483).sin_cos();
-    let t0 = c5 * c6 * s_1 - s5 * c_1;
-    let t1 = c4 * t0 - s4 * s6 * s_1;
-    let t2 = c5 * c_1 + s5 * c6 * s_1;
-    let t3 = c3 * t1 - s3 * t2;
-    let t4 = c4 * s6 * s_1 + s4 * t0;
-    let t5 = c2 * t3 + s2 * t4;
-    let t6 = c3 * t2 + s3 * t1;
-    let t7 = p.d1 * (c2 * s4 - s2 * c3 * c4) + p.a4 * (c4 - 1.0) + p.d3 * s4;
-    let t8 = p.d1 * s2 * s3 * c5 - s5 * t7;
-    let t9 = p.d1 * s2 * s3 * s5 + c5 * t7;
-    let t10 = p.d5 + p.d1 * (c2 * c4 + s2 * c3 * s4) + p.d3 * c4 - p.a4 * s4;
-    let t11 = p.a7 + c6 * t9 + s6 * t10;
-    let t12 = c5 * c6 * c_1 + s5 * s_1;
-    let t13 = c4 * t12 - s4 * s6 * c_1;
-    let t14 = c5 * s_1 - s5 * c6 * c_1;
-    let t15 = c3 * t13 + s3 * t14;
-    let t16 = c4 * s6 * c_1 + s4 * t12;
-    let t17 = c2 * t15 + s2 * t16;
-    let t18 = c3 * t14 - s3 * t13;
-    let t19 = c4 * c5 * s6 + s4 * c6;
-    let t20 = c3 * t19 - s3 * s5 * s6;
-    let t21 = c4 * c6 - s4 * c5 * s6;
-    let t22 = c2 * t20 - s2 * t21;
-    let t23 = c3 * s5 * s6 + s3 * t19;
+    let t0 = c5 * c6;
+    let t1 = t0 * s_1 - s5 * c_1;
+    let t2 = s4 * s6;
+    let t3 = c4 * t1 - t2 * s_1;
+    let t4 = s5 * c6;
+    let t5 = c5 * c_1 + t4 * s_1;
+    let t6 = c3 * t3 - s3 * t5;
+    let t7 = c4 * s6;
+    let t8 = t7 * s_1 + s4 * t1;
+    let t9 = c2 * t6 + s2 * t8;
+    let t10 = c3 * t5 + s3 * t3;
+    let t11 = p.d1 * s2 * s3;
+    let t12 = s2 * c3;
+    let t13 = p.d1 * (c2 * s4 - t12 * c4) + p.a4 * (c4 - 1.0) + p.d3 * s4;
+    let t14 = t11 * c5 - s5 * t13;
+    let t15 = t11 * s5 + c5 * t13;
+    let t16 = p.d5 + p.d1 * (c2 * c4 + t12 * s4) + p.d3 * c4 - p.a4 * s4;
+    let t17 = p.a7 + c6 * t15 + s6 * t16;
+    let t18 = t0 * c_1 + s5 * s_1;
+    let t19 = c4 * t18 - t2 * c_1;
+    let t20 = c5 * s_1 - t4 * c_1;
+    let t21 = c3 * t19 + s3 * t20;
+    let t22 = t7 * c_1 + s4 * t18;
+    let t23 = c2 * t21 + s2 * t22;
+    let t24 = c3 * t20 - s3 * t19;
+    let t25 = t7 * c5 + s4 * c6;
+    let t26 = s5 * s6;
+    let t27 = c3 * t25 - s3 * t26;
+    let t28 = c4 * c6 - t2 * c5;
+    let t29 = c2 * t27 - s2 * t28;
+    let t30 = c3 * t26 + s3 * t25;
     [
-        [c1 * t5 - s1 * t6, c1 * t6 + s1 * t5, c2 * t4 - s2 * t3, -c_1 * t8 - s_1 * t11],
         [
-            c1 * t17 + s1 * t18,
-            -c1 * t18 + s1 * t17,
-            c2 * t16 - s2 * t15,
-            -c_1 * t11 + s_1 * t8,
+            c1 * t9 - s1 * t10,
+            c1 * t10 + s1 * t9,
+            c2 * t8 - s2 * t6,
+            -c_1 * t14 - s_1 * t17,
         ],
         [
-            c1 * t22 - s1 * t23,
-            c1 * t23 + s1 * t22,
-            -c2 * t21 - s2 * t20,
-            c6 * t10 - s6 * t9 - 0.107,
+            c1 * t23 + s1 * t24,
+            -c1 * t24 + s1 * t23,
+            c2 * t22 - s2 * t21,
+            -c_1 * t17 + s_1 * t14,
+        ],
+        [
+            c1 * t29 - s1 * t30,
+            c1 * t30 + s1 * t29,
+            -c2 * t28 - s2 * t27,
+            c6 * t16 - s6 * t15 - 0.107,
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -977,11 +1057,12 @@ pub fn tcp_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
     let t1 = p.a4 - c5 * t0;
     let t2 = p.d5 - 0.2104 * c6 + p.a7 * s6;
     let t3 = p.a4 - c4 * t1 - s4 * t2;
-    let t4 = c3 * t3 - s3 * s5 * t0;
-    let t5 = p.d3 + c4 * t2 - s4 * t1;
-    let t6 = c2 * t4 + s2 * t5;
-    let t7 = c3 * s5 * t0 + s3 * t3;
-    [c1 * t6 - s1 * t7, c1 * t7 + s1 * t6, p.d1 + c2 * t5 - s2 * t4]
+    let t4 = s5 * t0;
+    let t5 = c3 * t3 - s3 * t4;
+    let t6 = p.d3 + c4 * t2 - s4 * t1;
+    let t7 = c2 * t5 + s2 * t6;
+    let t8 = c3 * t4 + s3 * t3;
+    [c1 * t7 - s1 * t8, c1 * t8 + s1 * t7, p.d1 + c2 * t6 - s2 * t5]
 }
 /// The position of point `tcp` in frame 7.
 #[allow(clippy::approx_constant)]

@@ -215,27 +215,28 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     };
     let t0 = 2.0 * px;
     let t1 = 2.0 * py;
-    let t2 = 2.0 * p.l3 + p.lt;
+    let t2 = 2.0 * pz;
+    let t3 = 2.0 * p.l3 + p.lt;
     let x2 = 0.0;
     let y2 = -2.0 * p.l1 * p.l2;
     let w2 = p.l1 * p.l1 + p.l2 * p.l2
-        - p.l3 * (p.l3 - r11 * (t0 - 2.0) - r21 * (t1 - 1.0) - 2.0 * r31 * pz)
+        - p.l3 * (p.l3 - r11 * (t0 - 2.0) - r21 * (t1 - 1.0) - t2 * r31)
         - p.lt
-            * (r11 * (r11 * t2 - t0 + 2.0) + r21 * (r21 * t2 - t1 + 1.0)
-                + r31 * (r31 * t2 - 2.0 * pz)) - px * (px - 2.0) - py * (py - 1.0)
-        - pz * pz - 1.25;
+            * (r11 * (r11 * t3 - t0 + 2.0) + r21 * (r21 * t3 - t1 + 1.0)
+                + r31 * (r31 * t3 - t2)) - px * (px - 2.0) - py * (py - 1.0) - pz * pz
+        - 1.25;
     if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2) {
         for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
             let br2 = c2 as u8;
-            let t3 = p.l2 * s_u2;
-            let t4 = -p.l1 - p.l2 * c_u2;
-            let t5 = p.l3 + p.lt;
-            let x3 = t3;
-            let y3 = t4;
-            let w3 = r21 * t5 - py + 0.5;
-            let xx3 = t4;
-            let yy3 = -t3;
-            let ww3 = -r11 * t5 + px - 1.0;
+            let t4 = p.l2 * s_u2;
+            let t5 = -p.l1 - p.l2 * c_u2;
+            let t6 = p.l3 + p.lt;
+            let x3 = t4;
+            let y3 = t5;
+            let w3 = r21 * t6 - py + 0.5;
+            let xx3 = t5;
+            let yy3 = -t4;
+            let ww3 = -r11 * t6 + px - 1.0;
             let (u3, _, _, _) = match ik_sincos_pair(x3, y3, w3, xx3, yy3, ww3) {
                 Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {

@@ -67,31 +67,36 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = c4 * c5 * c6 - s4 * s6;
-    let t1 = c23 * t0 - s23 * s5 * c6;
-    let t2 = c4 * s6 + s4 * c5 * c6;
-    let t3 = c4 * c5 * s6 + s4 * c6;
-    let t4 = c23 * t3 - s23 * s5 * s6;
-    let t5 = c4 * c6 - s4 * c5 * s6;
-    let t6 = c23 * c4 * s5 + s23 * c5;
-    let t7 = p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
+    let t0 = c4 * c5;
+    let t1 = t0 * c6 - s4 * s6;
+    let t2 = s23 * s5;
+    let t3 = c23 * t1 - t2 * c6;
+    let t4 = s4 * c5;
+    let t5 = c4 * s6 + t4 * c6;
+    let t6 = t0 * s6 + s4 * c6;
+    let t7 = c23 * t6 - t2 * s6;
+    let t8 = c4 * c6 - t4 * s6;
+    let t9 = c23 * s5;
+    let t10 = t9 * c4 + s23 * c5;
+    let t11 = s4 * s5;
+    let t12 = p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
     [
         [
-            c1 * t1 - s1 * t2,
-            -c1 * t4 - s1 * t5,
-            -c1 * t6 + s1 * s4 * s5,
-            c1 * t7 + p.d3 * s1,
+            c1 * t3 - s1 * t5,
+            -c1 * t7 - s1 * t8,
+            -c1 * t10 + s1 * t11,
+            c1 * t12 + p.d3 * s1,
         ],
         [
-            c1 * t2 + s1 * t1,
-            c1 * t5 - s1 * t4,
-            -c1 * s4 * s5 - s1 * t6,
-            -p.d3 * c1 + s1 * t7,
+            c1 * t5 + s1 * t3,
+            c1 * t8 - s1 * t7,
+            -c1 * t11 - s1 * t10,
+            -p.d3 * c1 + s1 * t12,
         ],
         [
-            c23 * s5 * c6 + s23 * t0,
-            -c23 * s5 * s6 - s23 * t3,
-            c23 * c5 - s23 * c4 * s5,
+            t9 * c6 + s23 * t1,
+            -t9 * s6 - s23 * t6,
+            c23 * c5 - t2 * c4,
             p.a2 * s2 + p.d4 * c23 + p.a3 * s23,
         ],
         [0.0, 0.0, 0.0, 1.0],
@@ -107,32 +112,39 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = p.a2 * s2;
-    let t1 = p.a2 * c2;
+    let t0 = p.a2 * c2;
+    let t1 = p.a2 * s2;
     let t2 = p.a3 * c23;
-    let t3 = t1 + t2;
+    let t3 = t0 + t2;
     let t4 = p.d3 * s1;
     let t5 = p.a3 * s23;
-    let t6 = c1 * c23 * s4;
-    let t7 = s1 * c4;
-    let t8 = t1 + t2 - p.d4 * s23;
-    let t9 = c1 * t8 + t4;
-    let t10 = c1 * c4;
-    let t11 = s1 * c23 * s4;
-    let t12 = -p.d3 * c1 + s1 * t8;
-    let t13 = s23 * s4;
-    let t14 = t0 + p.d4 * c23 + t5;
-    let t15 = c23 * c4 * c5 - s23 * s5;
-    let t16 = c23 * c4 * s5 + s23 * c5;
-    let t17 = -c1 * t16 + s1 * s4 * s5;
-    let t18 = -c1 * s4 * s5 - s1 * t16;
-    let t19 = c23 * c5 - s23 * c4 * s5;
-    let t20 = c4 * c5 * c6 - s4 * s6;
-    let t21 = c23 * t20 - s23 * s5 * c6;
-    let t22 = c4 * s6 + s4 * c5 * c6;
-    let t23 = c4 * c5 * s6 + s4 * c6;
-    let t24 = c23 * t23 - s23 * s5 * s6;
-    let t25 = c4 * c6 - s4 * c5 * s6;
+    let t6 = c23 * c4;
+    let t7 = s1 * s4;
+    let t8 = c1 * s4;
+    let t9 = t8 * c23;
+    let t10 = s1 * c4;
+    let t11 = t0 + t2 - p.d4 * s23;
+    let t12 = c1 * t11 + t4;
+    let t13 = c1 * c4;
+    let t14 = t7 * c23;
+    let t15 = -p.d3 * c1 + s1 * t11;
+    let t16 = s23 * s4;
+    let t17 = t1 + p.d4 * c23 + t5;
+    let t18 = s23 * s5;
+    let t19 = t6 * c5 - t18;
+    let t20 = t6 * s5 + s23 * c5;
+    let t21 = -c1 * t20 + t7 * s5;
+    let t22 = -t8 * s5 - s1 * t20;
+    let t23 = c23 * s5;
+    let t24 = c4 * c5;
+    let t25 = c23 * c5 - t18 * c4;
+    let t26 = t24 * c6 - s4 * s6;
+    let t27 = c23 * t26 - t18 * c6;
+    let t28 = s4 * c5;
+    let t29 = c4 * s6 + t28 * c6;
+    let t30 = t24 * s6 + s4 * c6;
+    let t31 = c23 * t30 - t18 * s6;
+    let t32 = c4 * c6 - t28 * s6;
     [
         [
             [c1, 0.0, s1, 0.0],
@@ -141,33 +153,33 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * c2, -c1 * s2, s1, p.a2 * c1 * c2],
-            [s1 * c2, -s1 * s2, -c1, p.a2 * s1 * c2],
-            [s2, c2, 0.0, t0],
+            [c1 * c2, -c1 * s2, s1, t0 * c1],
+            [s1 * c2, -s1 * s2, -c1, t0 * s1],
+            [s2, c2, 0.0, t1],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
             [c1 * c23, -s1, -c1 * s23, c1 * t3 + t4],
             [s1 * c23, c1, -s1 * s23, -p.d3 * c1 + s1 * t3],
-            [s23, 0.0, c23, t0 + t5],
+            [s23, 0.0, c23, t1 + t5],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * c23 * c4 - s1 * s4, -c1 * s23, t6 + t7, t9],
-            [c1 * s4 + s1 * c23 * c4, -s1 * s23, -t10 + t11, t12],
-            [s23 * c4, c23, t13, t14],
+            [c1 * t6 - t7, -c1 * s23, t9 + t10, t12],
+            [t8 + s1 * t6, -s1 * s23, -t13 + t14, t15],
+            [s23 * c4, c23, t16, t17],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t15 - s1 * s4 * c5, -t6 - t7, t17, t9],
-            [c1 * s4 * c5 + s1 * t15, t10 - t11, t18, t12],
-            [c23 * s5 + s23 * c4 * c5, -t13, t19, t14],
+            [c1 * t19 - t7 * c5, -t9 - t10, t21, t12],
+            [t8 * c5 + s1 * t19, t13 - t14, t22, t15],
+            [t23 + s23 * t24, -t16, t25, t17],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t21 - s1 * t22, -c1 * t24 - s1 * t25, t17, t9],
-            [c1 * t22 + s1 * t21, c1 * t25 - s1 * t24, t18, t12],
-            [c23 * s5 * c6 + s23 * t20, -c23 * s5 * s6 - s23 * t23, t19, t14],
+            [c1 * t27 - s1 * t29, -c1 * t31 - s1 * t32, t21, t12],
+            [c1 * t29 + s1 * t27, c1 * t32 - s1 * t31, t22, t15],
+            [t23 * c6 + s23 * t26, -t23 * s6 - s23 * t30, t25, t17],
             [0.0, 0.0, 0.0, 1.0],
         ],
     ]
@@ -187,14 +199,17 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let t3 = p.a3 * s23;
     let t4 = p.a2 * s2 + t2 + t3;
     let t5 = t2 + t3;
-    let t6 = c23 * c4 * s5 + s23 * c5;
+    let t6 = c1 * s4;
+    let t7 = c4 * s5;
+    let t8 = c23 * t7 + s23 * c5;
+    let t9 = s1 * s4;
     [
         [p.d3 * c1 - s1 * t1, -c1 * t4, -c1 * t5, 0.0, 0.0, 0.0],
         [c1 * t1 + p.d3 * s1, -s1 * t4, -s1 * t5, 0.0, 0.0, 0.0],
         [0.0, t1, t0 - p.d4 * s23, 0.0, 0.0, 0.0],
-        [0.0, s1, s1, -c1 * s23, c1 * c23 * s4 + s1 * c4, -c1 * t6 + s1 * s4 * s5],
-        [0.0, -c1, -c1, -s1 * s23, -c1 * c4 + s1 * c23 * s4, -c1 * s4 * s5 - s1 * t6],
-        [1.0, 0.0, 0.0, c23, s23 * s4, c23 * c5 - s23 * c4 * s5],
+        [0.0, s1, s1, -c1 * s23, t6 * c23 + s1 * c4, -c1 * t8 + t9 * s5],
+        [0.0, -c1, -c1, -s1 * s23, -c1 * c4 + t9 * c23, -t6 * s5 - s1 * t8],
+        [1.0, 0.0, 0.0, c23, s23 * s4, c23 * c5 - s23 * t7],
     ]
 }
 /// The geometric Jacobian of frame 6, expressed in frame 6.
@@ -207,47 +222,41 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
-    let t1 = p.d3 * c23 * c4 + s4 * t0;
-    let t2 = p.d3 * s23 * s5 - c5 * t1;
-    let t3 = p.d3 * c23 * s4 - c4 * t0;
-    let t4 = p.d4 - p.a2 * s3;
-    let t5 = p.a2 * (c3 * s5 + s3 * c4 * c5) - p.d4 * c4 * c5 + p.a3 * s5;
-    let t6 = c4 * c5 * c6 - s4 * s6;
-    let t7 = c4 * c5 * s6 + s4 * c6;
-    let t8 = p.d4 * c4 * s5;
-    let t9 = p.a3 * c5;
-    let t10 = -c4 * s6 - s4 * c5 * c6;
-    let t11 = -c4 * c6 + s4 * c5 * s6;
-    let t12 = s4 * s5;
+    let t0 = p.d3 * s23;
+    let t1 = p.d3 * c23;
+    let t2 = p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
+    let t3 = t1 * c4 + s4 * t2;
+    let t4 = t0 * s5 - c5 * t3;
+    let t5 = t1 * s4 - c4 * t2;
+    let t6 = s4 * s6;
+    let t7 = p.d4 - p.a2 * s3;
+    let t8 = c4 * c5;
+    let t9 = p.a2 * (c3 * s5 + s3 * t8) - p.d4 * t8 + p.a3 * s5;
+    let t10 = t8 * c6 - t6;
+    let t11 = s5 * c6;
+    let t12 = s4 * c6;
+    let t13 = t8 * s6 + t12;
+    let t14 = s5 * s6;
+    let t15 = c4 * s5;
+    let t16 = p.d4 * t15;
+    let t17 = p.a3 * c5;
+    let t18 = -c4 * s6 - t12 * c5;
+    let t19 = -c4 * c6 + t6 * c5;
+    let t20 = s4 * s5;
     [
+        [-c6 * t4 - s6 * t5, t6 * t7 + c6 * t9, -p.d4 * t10 + p.a3 * t11, 0.0, 0.0, 0.0],
+        [-c6 * t5 + s6 * t4, t12 * t7 - s6 * t9, p.d4 * t13 - p.a3 * t14, 0.0, 0.0, 0.0],
         [
-            -c6 * t2 - s6 * t3,
-            s4 * s6 * t4 + c6 * t5,
-            -p.d4 * t6 + p.a3 * s5 * c6,
+            -t0 * c5 - s5 * t3,
+            p.a2 * (c3 * c5 - s3 * t15) + t16 + t17,
+            t16 + t17,
             0.0,
             0.0,
             0.0,
         ],
-        [
-            -c6 * t3 + s6 * t2,
-            s4 * c6 * t4 - s6 * t5,
-            p.d4 * t7 - p.a3 * s5 * s6,
-            0.0,
-            0.0,
-            0.0,
-        ],
-        [
-            -p.d3 * s23 * c5 - s5 * t1,
-            p.a2 * (c3 * c5 - s3 * c4 * s5) + t8 + t9,
-            t8 + t9,
-            0.0,
-            0.0,
-            0.0,
-        ],
-        [c23 * s5 * c6 + s23 * t6, t10, t10, s5 * c6, -s6, 0.0],
-        [-c23 * s5 * s6 - s23 * t7, t11, t11, -s5 * s6, -c6, 0.0],
-        [c23 * c5 - s23 * c4 * s5, t12, t12, c5, 0.0, 1.0],
+        [c23 * t11 + s23 * t10, t18, t18, t11, -s6, 0.0],
+        [-c23 * t14 - s23 * t13, t19, t19, -t14, -c6, 0.0],
+        [c23 * c5 - s23 * t15, t20, t20, c5, 0.0, 1.0],
     ]
 }
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 8 solutions.
@@ -319,20 +328,21 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
         for (c1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
             let br1 = c1 as u8;
-            let x2 = 2.0 * p.a2 * p.d4;
-            let y2 = -2.0 * p.a2 * p.a3;
+            let t0 = 2.0 * p.a2;
+            let x2 = t0 * p.d4;
+            let y2 = -t0 * p.a3;
             let w2 = p.a2 * p.a2 + p.a3 * p.a3 + p.d3 * p.d3 + p.d4 * p.d4 - px * px
                 - py * py - pz * pz;
             if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
                 for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
                     let br2 = br1 | (c2 as u8) << 1u32;
-                    let t0 = c_u1 * px;
-                    let t1 = s_u1 * py;
-                    let x3 = -t0 - t1;
+                    let t1 = c_u1 * px;
+                    let t2 = s_u1 * py;
+                    let x3 = -t1 - t2;
                     let y3 = pz;
                     let w3 = p.d4 * c_u2 + p.a3 * s_u2;
                     let xx3 = pz;
-                    let yy3 = t0 + t1;
+                    let yy3 = t1 + t2;
                     let ww3 = p.a2 + p.a3 * c_u2 - p.d4 * s_u2;
                     let (u3, _, _, singular3) = match ik_sincos_pair(
                         x3,

@@ -66,32 +66,35 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = c4 * s6 + s4 * c5 * c6;
-    let t1 = c2 * t0 - s2 * s5 * c6;
-    let t2 = c4 * c5 * c6 - s4 * s6;
-    let t3 = c4 * c6 - s4 * c5 * s6;
-    let t4 = c2 * t3 + s2 * s5 * s6;
-    let t5 = c4 * c5 * s6 + s4 * c6;
-    let t6 = c2 * s4 * s5 + s2 * c5;
-    let t7 = c1 * t6 + s1 * c4 * s5;
-    let t8 = p.d2 - p.a3;
-    let t9 = c1 * c4 * s5;
-    let t10 = s1 * t6;
-    let t11 = c2 * c5 - s2 * s4 * s5;
+    let t0 = c4 * s6;
+    let t1 = s4 * c6;
+    let t2 = t0 + t1 * c5;
+    let t3 = s2 * s5;
+    let t4 = c2 * t2 - t3 * c6;
+    let t5 = c4 * c6;
+    let t6 = s4 * s6;
+    let t7 = t5 * c5 - t6;
+    let t8 = t5 - t6 * c5;
+    let t9 = c2 * t8 + t3 * s6;
+    let t10 = t0 * c5 + t1;
+    let t11 = c2 * s5;
+    let t12 = t11 * s4 + s2 * c5;
+    let t13 = c4 * s5;
+    let t14 = c1 * t12 + s1 * t13;
+    let t15 = q3 * s2;
+    let t16 = p.d2 - p.a3;
+    let t17 = c1 * t13;
+    let t18 = s1 * t12;
+    let t19 = c2 * c5 - t3 * s4;
     [
-        [c1 * t1 + s1 * t2, c1 * t4 - s1 * t5, t7, q3 * c1 * s2 + p.d6 * t7 - s1 * t8],
+        [c1 * t4 + s1 * t7, c1 * t9 - s1 * t10, t14, t15 * c1 + p.d6 * t14 - s1 * t16],
         [
-            -c1 * t2 + s1 * t1,
-            c1 * t5 + s1 * t4,
-            -t9 + t10,
-            q3 * s1 * s2 + c1 * t8 - p.d6 * (t9 - t10),
+            -c1 * t7 + s1 * t4,
+            c1 * t10 + s1 * t9,
+            -t17 + t18,
+            t15 * s1 + c1 * t16 - p.d6 * (t17 - t18),
         ],
-        [
-            -c2 * s5 * c6 - s2 * t0,
-            c2 * s5 * s6 - s2 * t3,
-            t11,
-            p.d1 + q3 * c2 + p.d6 * t11,
-        ],
+        [-t11 * c6 - s2 * t2, t11 * s6 - s2 * t8, t19, p.d1 + q3 * c2 + p.d6 * t19],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -108,29 +111,36 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let t1 = c1 * s2;
     let t2 = s1 * c2;
     let t3 = s1 * s2;
-    let t4 = q3 * c1 * s2;
+    let t4 = q3 * t1;
     let t5 = p.d2 - p.a3;
     let t6 = t4 - s1 * t5;
-    let t7 = q3 * s1 * s2;
+    let t7 = q3 * t3;
     let t8 = c1 * t5;
     let t9 = t7 + t8;
     let t10 = q3 * c2;
     let t11 = p.d1 + t10;
-    let t12 = c1 * c2 * c4 - s1 * s4;
-    let t13 = c1 * s4 + s1 * c2 * c4;
-    let t14 = c2 * s4 * c5 - s2 * s5;
-    let t15 = c2 * s4 * s5 + s2 * c5;
-    let t16 = c1 * t15 + s1 * c4 * s5;
-    let t17 = c1 * c4 * s5;
-    let t18 = s1 * t15;
-    let t19 = -t17 + t18;
-    let t20 = c2 * c5 - s2 * s4 * s5;
-    let t21 = c4 * s6 + s4 * c5 * c6;
-    let t22 = c2 * t21 - s2 * s5 * c6;
-    let t23 = c4 * c5 * c6 - s4 * s6;
-    let t24 = c4 * c6 - s4 * c5 * s6;
-    let t25 = c2 * t24 + s2 * s5 * s6;
-    let t26 = c4 * c5 * s6 + s4 * c6;
+    let t12 = c2 * s4;
+    let t13 = s1 * c4;
+    let t14 = c1 * c4;
+    let t15 = t14 * c2 - s1 * s4;
+    let t16 = c1 * s4 + t13 * c2;
+    let t17 = s2 * s5;
+    let t18 = t12 * c5 - t17;
+    let t19 = t12 * s5 + s2 * c5;
+    let t20 = c1 * t19 + t13 * s5;
+    let t21 = t14 * s5;
+    let t22 = s1 * t19;
+    let t23 = -t21 + t22;
+    let t24 = c2 * s5;
+    let t25 = s4 * c5;
+    let t26 = c2 * c5 - t17 * s4;
+    let t27 = c4 * s6 + t25 * c6;
+    let t28 = c2 * t27 - t17 * c6;
+    let t29 = c4 * c5;
+    let t30 = t29 * c6 - s4 * s6;
+    let t31 = c4 * c6 - t25 * s6;
+    let t32 = c2 * t31 + t17 * s6;
+    let t33 = t29 * s6 + s4 * c6;
     [
         [
             [c1, 0.0, -s1, 0.0],
@@ -146,31 +156,26 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
         [[s1, t0, t1, t6], [-c1, t2, t3, t9], [0.0, -s2, c2, t11], [0.0, 0.0, 0.0, 1.0]],
         [
-            [c1 * c2 * s4 + s1 * c4, -t1, t12, t6],
-            [-c1 * c4 + s1 * c2 * s4, -t3, t13, t9],
+            [c1 * t12 + t13, -t1, t15, t6],
+            [-t14 + s1 * t12, -t3, t16, t9],
             [-s2 * s4, -c2, -s2 * c4, t11],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t14 + s1 * c4 * c5, t12, t16, t6],
-            [-c1 * c4 * c5 + s1 * t14, t13, t19, t9],
-            [-c2 * s5 - s2 * s4 * c5, -s2 * c4, t20, t11],
+            [c1 * t18 + t13 * c5, t15, t20, t6],
+            [-t14 * c5 + s1 * t18, t16, t23, t9],
+            [-t24 - s2 * t25, -s2 * c4, t26, t11],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t22 + s1 * t23, c1 * t25 - s1 * t26, t16, t4 + p.d6 * t16 - s1 * t5],
+            [c1 * t28 + s1 * t30, c1 * t32 - s1 * t33, t20, t4 + p.d6 * t20 - s1 * t5],
             [
-                -c1 * t23 + s1 * t22,
-                c1 * t26 + s1 * t25,
-                t19,
-                t7 + t8 - p.d6 * (t17 - t18),
+                -c1 * t30 + s1 * t28,
+                c1 * t33 + s1 * t32,
+                t23,
+                t7 + t8 - p.d6 * (t21 - t22),
             ],
-            [
-                -c2 * s5 * c6 - s2 * t21,
-                c2 * s5 * s6 - s2 * t24,
-                t20,
-                p.d1 + t10 + p.d6 * t20,
-            ],
+            [-t24 * c6 - s2 * t27, t24 * s6 - s2 * t31, t26, p.d1 + t10 + p.d6 * t26],
             [0.0, 0.0, 0.0, 1.0],
         ],
     ]
@@ -183,46 +188,47 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s2, c2) = q2.sin_cos();
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
-    let t0 = p.d2 - p.a3;
-    let t1 = c1 * c4 * s5;
-    let t2 = c2 * s4 * s5 + s2 * c5;
-    let t3 = s1 * t2;
-    let t4 = c2 * c5 - s2 * s4 * s5;
-    let t5 = q3 * c2 + p.d6 * t4;
-    let t6 = c1 * s2;
-    let t7 = c1 * c2 * c4 - s1 * s4;
-    let t8 = c2 * s4 * c5 - s2 * s5;
-    let t9 = c1 * t2 + s1 * c4 * s5;
-    let t10 = s1 * s2;
-    let t11 = c1 * s4 + s1 * c2 * c4;
+    let t0 = q3 * s2;
+    let t1 = p.d2 - p.a3;
+    let t2 = c1 * c4;
+    let t3 = t2 * s5;
+    let t4 = c2 * s5;
+    let t5 = s2 * c5;
+    let t6 = t4 * s4 + t5;
+    let t7 = s1 * t6;
+    let t8 = c2 * c5;
+    let t9 = s2 * s5;
+    let t10 = t8 - t9 * s4;
+    let t11 = q3 * c2 + p.d6 * t10;
+    let t12 = c1 * s2;
+    let t13 = p.d6 * s5;
+    let t14 = t2 * c2 - s1 * s4;
+    let t15 = t8 * s4 - t9;
+    let t16 = s1 * c4;
+    let t17 = c1 * t6 + t16 * s5;
+    let t18 = s1 * s2;
+    let t19 = c1 * s4 + t16 * c2;
     [
         [
-            -q3 * s1 * s2 - c1 * t0 + p.d6 * (t1 - t3),
-            c1 * t5,
-            t6,
-            p.d6 * s5 * t7,
-            p.d6 * (c1 * t8 + s1 * c4 * c5),
+            -t0 * s1 - c1 * t1 + p.d6 * (t3 - t7),
+            c1 * t11,
+            t12,
+            t13 * t14,
+            p.d6 * (c1 * t15 + t16 * c5),
             0.0,
         ],
         [
-            q3 * c1 * s2 + p.d6 * t9 - s1 * t0,
-            s1 * t5,
-            t10,
-            p.d6 * s5 * t11,
-            -p.d6 * (c1 * c4 * c5 - s1 * t8),
+            t0 * c1 + p.d6 * t17 - s1 * t1,
+            s1 * t11,
+            t18,
+            t13 * t19,
+            -p.d6 * (t2 * c5 - s1 * t15),
             0.0,
         ],
-        [
-            0.0,
-            -q3 * s2 - p.d6 * t2,
-            c2,
-            -p.d6 * s2 * c4 * s5,
-            -p.d6 * (c2 * s5 + s2 * s4 * c5),
-            0.0,
-        ],
-        [0.0, -s1, 0.0, t6, t7, t9],
-        [0.0, c1, 0.0, t10, t11, -t1 + t3],
-        [1.0, 0.0, 0.0, c2, -s2 * c4, t4],
+        [0.0, -t0 - p.d6 * t6, c2, -p.d6 * t9 * c4, -p.d6 * (t4 + t5 * s4), 0.0],
+        [0.0, -s1, 0.0, t12, t14, t17],
+        [0.0, c1, 0.0, t18, t19, -t3 + t7],
+        [1.0, 0.0, 0.0, c2, -s2 * c4, t10],
     ]
 }
 /// The geometric Jacobian of frame 6, expressed in frame 6.
@@ -233,44 +239,46 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = p.d2 - p.a3;
-    let t1 = c4 * t0 - p.d6 * s5;
-    let t2 = q3 + p.d6 * c5;
-    let t3 = c4 * (p.d6 + q3 * c5) - s5 * t0;
-    let t4 = c4 * s6 + s4 * c5 * c6;
-    let t5 = c4 * c5 * s6 + s4 * c6;
-    let t6 = c4 * c6 - s4 * c5 * s6;
-    let t7 = c4 * c5 * c6;
-    let t8 = s4 * s6;
-    let t9 = s5 * s6;
+    let t0 = s4 * c5;
+    let t1 = t0 * c6;
+    let t2 = p.d2 - p.a3;
+    let t3 = p.d6 * s5;
+    let t4 = c4 * t2 - t3;
+    let t5 = s4 * s6;
+    let t6 = q3 + p.d6 * c5;
+    let t7 = c4 * (p.d6 + q3 * c5) - s5 * t2;
+    let t8 = c4 * s6 + t1;
+    let t9 = c4 * c5;
+    let t10 = s4 * c6;
+    let t11 = t9 * s6 + t10;
+    let t12 = t0 * s6;
+    let t13 = c4 * c6 - t12;
+    let t14 = t9 * c6;
+    let t15 = s5 * s6;
+    let t16 = c2 * s5;
+    let t17 = c4 * s5;
+    let t18 = s4 * s5;
     [
         [
-            -c2 * (s4 * c5 * c6 * t0 + s6 * t1) + s2 * (s4 * s6 * t2 - c6 * t3),
-            q3 * t4 + p.d6 * t5,
+            -c2 * (t1 * t2 + s6 * t4) + s2 * (t5 * t6 - c6 * t7),
+            q3 * t8 + p.d6 * t11,
             -s5 * c6,
-            p.d6 * s5 * s6,
+            t3 * s6,
             p.d6 * c6,
             0.0,
         ],
         [
-            c2 * (s4 * c5 * s6 * t0 - c6 * t1) + s2 * (s4 * c6 * t2 + s6 * t3),
-            q3 * t6 + p.d6 * (t7 - t8),
-            t9,
-            p.d6 * s5 * c6,
+            c2 * (t12 * t2 - c6 * t4) + s2 * (t10 * t6 + s6 * t7),
+            q3 * t13 + p.d6 * (t14 - t5),
+            t15,
+            t3 * c6,
             -p.d6 * s6,
             0.0,
         ],
-        [
-            -c2 * s4 * s5 * t0 - s2 * (q3 * c4 * s5 + c5 * t0),
-            q3 * s4 * s5,
-            c5,
-            0.0,
-            0.0,
-            0.0,
-        ],
-        [-c2 * s5 * c6 - s2 * t4, -t7 + t8, 0.0, -s5 * c6, s6, 0.0],
-        [c2 * s5 * s6 - s2 * t6, t5, 0.0, t9, c6, 0.0],
-        [c2 * c5 - s2 * s4 * s5, -c4 * s5, 0.0, c5, 0.0, 1.0],
+        [-t16 * s4 * t2 - s2 * (q3 * t17 + c5 * t2), q3 * t18, c5, 0.0, 0.0, 0.0],
+        [-t16 * c6 - s2 * t8, -t14 + t5, 0.0, -s5 * c6, s6, 0.0],
+        [t16 * s6 - s2 * t13, t11, 0.0, t15, c6, 0.0],
+        [c2 * c5 - s2 * t18, -t17, 0.0, c5, 0.0, 1.0],
     ]
 }
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 8 solutions.

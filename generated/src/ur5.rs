@@ -75,28 +75,28 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let (s234, c234) = (q2 + q3 + q4).sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = c234 * c5 * c6 - s234 * s6;
-    let t1 = c234 * c5 * s6 + s234 * c6;
-    let t2 = p.a2 * c2 + p.a3 * c23 - p.d6 * c234 * s5 + p.d5 * s234;
-    let t3 = p.d4 + p.d6 * c5;
+    let t0 = c234 * c5;
+    let t1 = t0 * c6 - s234 * s6;
+    let t2 = s1 * s5;
+    let t3 = t0 * s6 + s234 * c6;
+    let t4 = c1 * s5;
+    let t5 = p.a2 * c2 + p.a3 * c23 - p.d6 * c234 * s5 + p.d5 * s234;
+    let t6 = p.d4 + p.d6 * c5;
+    let t7 = s234 * c5;
+    let t8 = s234 * s5;
     [
+        [c1 * t1 + t2 * c6, -c1 * t3 - t2 * s6, -t4 * c234 + s1 * c5, c1 * t5 + s1 * t6],
         [
-            c1 * t0 + s1 * s5 * c6,
-            -c1 * t1 - s1 * s5 * s6,
-            -c1 * c234 * s5 + s1 * c5,
-            c1 * t2 + s1 * t3,
+            -t4 * c6 + s1 * t1,
+            t4 * s6 - s1 * t3,
+            -c1 * c5 - t2 * c234,
+            -c1 * t6 + s1 * t5,
         ],
         [
-            -c1 * s5 * c6 + s1 * t0,
-            c1 * s5 * s6 - s1 * t1,
-            -c1 * c5 - s1 * c234 * s5,
-            -c1 * t3 + s1 * t2,
-        ],
-        [
-            c234 * s6 + s234 * c5 * c6,
-            c234 * c6 - s234 * c5 * s6,
-            -s234 * s5,
-            p.d1 + p.a2 * s2 + p.a3 * s23 - p.d5 * c234 - p.d6 * s234 * s5,
+            c234 * s6 + t7 * c6,
+            c234 * c6 - t7 * s6,
+            -t8,
+            p.d1 + p.a2 * s2 + p.a3 * s23 - p.d5 * c234 - p.d6 * t8,
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -111,25 +111,30 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let (s234, c234) = (q2 + q3 + q4).sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = p.a2 * s2;
-    let t1 = p.a2 * c2;
+    let t0 = p.a2 * c2;
+    let t1 = p.a2 * s2;
     let t2 = p.a3 * c23;
-    let t3 = t1 + t2;
+    let t3 = t0 + t2;
     let t4 = c1 * t3;
     let t5 = s1 * t3;
     let t6 = p.a3 * s23;
-    let t7 = p.d1 + t0 + t6;
+    let t7 = p.d1 + t1 + t6;
     let t8 = c1 * s234;
     let t9 = p.d4 * s1;
     let t10 = s1 * s234;
-    let t11 = -c1 * c234 * s5 + s1 * c5;
-    let t12 = p.d5 * s234;
-    let t13 = t1 + t2 + t12;
-    let t14 = -c1 * c5 - s1 * c234 * s5;
-    let t15 = c234 * c5 * c6 - s234 * s6;
-    let t16 = c234 * c5 * s6 + s234 * c6;
-    let t17 = t1 + t2 - p.d6 * c234 * s5 + t12;
-    let t18 = p.d4 + p.d6 * c5;
+    let t11 = c234 * c5;
+    let t12 = s1 * s5;
+    let t13 = c1 * s5;
+    let t14 = -t13 * c234 + s1 * c5;
+    let t15 = p.d5 * s234;
+    let t16 = t0 + t2 + t15;
+    let t17 = -c1 * c5 - t12 * c234;
+    let t18 = s234 * c5;
+    let t19 = s234 * s5;
+    let t20 = t11 * c6 - s234 * s6;
+    let t21 = t11 * s6 + s234 * c6;
+    let t22 = t0 + t2 - p.d6 * c234 * s5 + t15;
+    let t23 = p.d4 + p.d6 * c5;
     [
         [
             [c1, 0.0, s1, 0.0],
@@ -138,9 +143,9 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * c2, -c1 * s2, s1, p.a2 * c1 * c2],
-            [s1 * c2, -s1 * s2, -c1, p.a2 * s1 * c2],
-            [s2, c2, 0.0, p.d1 + t0],
+            [c1 * c2, -c1 * s2, s1, t0 * c1],
+            [s1 * c2, -s1 * s2, -c1, t0 * s1],
+            [s2, c2, 0.0, p.d1 + t1],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
@@ -156,29 +161,19 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * c234 * c5 + s1 * s5, -t8, t11, c1 * t13 + t9],
-            [-c1 * s5 + s1 * c234 * c5, -t10, t14, -p.d4 * c1 + s1 * t13],
-            [s234 * c5, c234, -s234 * s5, p.d1 + t0 + t6 - p.d5 * c234],
+            [c1 * t11 + t12, -t8, t14, c1 * t16 + t9],
+            [-t13 + s1 * t11, -t10, t17, -p.d4 * c1 + s1 * t16],
+            [t18, c234, -t19, p.d1 + t1 + t6 - p.d5 * c234],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
+            [c1 * t20 + t12 * c6, -c1 * t21 - t12 * s6, t14, c1 * t22 + s1 * t23],
+            [-t13 * c6 + s1 * t20, t13 * s6 - s1 * t21, t17, -c1 * t23 + s1 * t22],
             [
-                c1 * t15 + s1 * s5 * c6,
-                -c1 * t16 - s1 * s5 * s6,
-                t11,
-                c1 * t17 + s1 * t18,
-            ],
-            [
-                -c1 * s5 * c6 + s1 * t15,
-                c1 * s5 * s6 - s1 * t16,
-                t14,
-                -c1 * t18 + s1 * t17,
-            ],
-            [
-                c234 * s6 + s234 * c5 * c6,
-                c234 * c6 - s234 * c5 * s6,
-                -s234 * s5,
-                p.d1 + t0 + t6 - p.d5 * c234 - p.d6 * s234 * s5,
+                c234 * s6 + t18 * c6,
+                c234 * c6 - t18 * s6,
+                -t19,
+                p.d1 + t1 + t6 - p.d5 * c234 - p.d6 * t19,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ],
@@ -193,44 +188,42 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s23, c23) = (q2 + q3).sin_cos();
     let (s234, c234) = (q2 + q3 + q4).sin_cos();
     let (s5, c5) = q5.sin_cos();
-    let t0 = p.d4 + p.d6 * c5;
-    let t1 = p.a3 * c23;
-    let t2 = p.d5 * s234;
-    let t3 = p.a2 * c2 + t1 - p.d6 * c234 * s5 + t2;
-    let t4 = p.a3 * s23;
-    let t5 = p.d5 * c234;
-    let t6 = p.d6 * s234 * s5;
-    let t7 = p.a2 * s2 + t4 - t5 - t6;
-    let t8 = t4 - t5 - t6;
-    let t9 = t5 + t6;
+    let t0 = p.d6 * c5;
+    let t1 = p.d4 + t0;
+    let t2 = p.a3 * c23;
+    let t3 = c234 * s5;
+    let t4 = p.d5 * s234;
+    let t5 = p.a2 * c2 + t2 - p.d6 * t3 + t4;
+    let t6 = p.a3 * s23;
+    let t7 = p.d5 * c234;
+    let t8 = s234 * s5;
+    let t9 = p.d6 * t8;
+    let t10 = p.a2 * s2 + t6 - t7 - t9;
+    let t11 = t6 - t7 - t9;
+    let t12 = t7 + t9;
+    let t13 = c1 * c5;
+    let t14 = s1 * c5;
     [
         [
-            c1 * t0 - s1 * t3,
-            -c1 * t7,
-            -c1 * t8,
-            c1 * t9,
-            -p.d6 * (c1 * c234 * c5 + s1 * s5),
+            c1 * t1 - s1 * t5,
+            -c1 * t10,
+            -c1 * t11,
+            c1 * t12,
+            -p.d6 * (t13 * c234 + s1 * s5),
             0.0,
         ],
         [
-            c1 * t3 + s1 * t0,
-            -s1 * t7,
-            -s1 * t8,
-            s1 * t9,
-            p.d6 * (c1 * s5 - s1 * c234 * c5),
+            c1 * t5 + s1 * t1,
+            -s1 * t10,
+            -s1 * t11,
+            s1 * t12,
+            p.d6 * (c1 * s5 - t14 * c234),
             0.0,
         ],
-        [
-            0.0,
-            t3,
-            t1 - p.d6 * c234 * s5 + t2,
-            -p.d6 * c234 * s5 + t2,
-            -p.d6 * s234 * c5,
-            0.0,
-        ],
-        [0.0, s1, s1, s1, c1 * s234, -c1 * c234 * s5 + s1 * c5],
-        [0.0, -c1, -c1, -c1, s1 * s234, -c1 * c5 - s1 * c234 * s5],
-        [1.0, 0.0, 0.0, 0.0, -c234, -s234 * s5],
+        [0.0, t5, t2 - p.d6 * t3 + t4, -p.d6 * t3 + t4, -t0 * s234, 0.0],
+        [0.0, s1, s1, s1, c1 * s234, -c1 * t3 + t14],
+        [0.0, -c1, -c1, -c1, s1 * s234, -t13 - s1 * t3],
+        [1.0, 0.0, 0.0, 0.0, -c234, -t8],
     ]
 }
 /// The geometric Jacobian of frame 6, expressed in frame 6.
@@ -244,34 +237,37 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let (s4, c4) = q4.sin_cos();
     let (s5, c5) = q5.sin_cos();
     let (s6, c6) = q6.sin_cos();
-    let t0 = p.d4 + p.d6 * c5;
+    let t0 = s234 * (p.d4 + p.d6 * c5);
     let t1 = p.a2 * c2 + p.a3 * c23 + p.d5 * s234;
     let t2 = c234 * (p.d6 + p.d4 * c5) - s5 * t1;
-    let t3 = p.a3 * s4;
-    let t4 = p.d5 + p.a2 * s34 + t3;
-    let t5 = p.a2 * c34 + p.a3 * c4 - p.d6 * s5;
-    let t6 = p.d5 * c5 * c6;
-    let t7 = s5 * c6;
+    let t3 = c5 * c6;
+    let t4 = p.a3 * s4;
+    let t5 = p.d5 + p.a2 * s34 + t4;
+    let t6 = p.d6 * s5;
+    let t7 = p.a2 * c34 + p.a3 * c4 - t6;
+    let t8 = p.d5 * t3;
+    let t9 = c5 * s6;
+    let t10 = s5 * c6;
     [
         [
-            -s234 * s6 * t0 + c6 * t2,
-            c5 * c6 * t4 + s6 * t5,
-            p.a3 * (c4 * s6 + s4 * c5 * c6) + t6 - p.d6 * s5 * s6,
-            t6 - p.d6 * s5 * s6,
+            -t0 * s6 + c6 * t2,
+            t3 * t5 + s6 * t7,
+            p.a3 * (c4 * s6 + s4 * t3) + t8 - t6 * s6,
+            t8 - t6 * s6,
             -p.d6 * c6,
             0.0,
         ],
         [
-            -s234 * c6 * t0 - s6 * t2,
-            -c5 * s6 * t4 + c6 * t5,
-            p.a3 * (c4 * c6 - s4 * c5 * s6) - p.d5 * c5 * s6 - p.d6 * s5 * c6,
-            -p.d5 * c5 * s6 - p.d6 * s5 * c6,
+            -t0 * c6 - s6 * t2,
+            -t9 * t5 + c6 * t7,
+            p.a3 * (c4 * c6 - s4 * t9) - p.d5 * t9 - t6 * c6,
+            -p.d5 * t9 - t6 * c6,
             p.d6 * s6,
             0.0,
         ],
-        [-p.d4 * c234 * s5 - c5 * t1, -s5 * t4, -s5 * (p.d5 + t3), -p.d5 * s5, 0.0, 0.0],
-        [c234 * s6 + s234 * c5 * c6, t7, t7, t7, -s6, 0.0],
-        [c234 * c6 - s234 * c5 * s6, -s5 * s6, -s5 * s6, -s5 * s6, -c6, 0.0],
+        [-p.d4 * c234 * s5 - c5 * t1, -s5 * t5, -s5 * (p.d5 + t4), -p.d5 * s5, 0.0, 0.0],
+        [c234 * s6 + s234 * t3, t10, t10, t10, -s6, 0.0],
+        [c234 * c6 - s234 * t9, -s5 * s6, -s5 * s6, -s5 * s6, -c6, 0.0],
         [-s234 * s5, c5, c5, c5, 0.0, 1.0],
     ]
 }
@@ -390,25 +386,28 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             (u, s, c, true)
                         }
                     };
-                    let t0 = 2.0 * p.d1 - 2.0 * pz;
+                    let t0 = 2.0 * px;
+                    let t1 = 2.0 * py;
+                    let t2 = 2.0 * p.d1 - 2.0 * pz;
                     let x5 = 0.0;
                     let y5 = -2.0 * p.a2 * p.a3;
                     let w5 = -p.d1 * (p.d1 - 2.0 * pz) + p.a2 * p.a2 + p.a3 * p.a3
                         + p.d4 * p.d4
                         - p.d5
-                            * (p.d5 + c_u4 * (2.0 * r12 * px + 2.0 * r22 * py - r32 * t0)
-                                + s_u4 * (2.0 * r11 * px + 2.0 * r21 * py - r31 * t0))
-                        - p.d6 * (p.d6 - 2.0 * r13 * px - 2.0 * r23 * py + r33 * t0)
-                        - px * px - py * py - pz * pz;
+                            * (p.d5 + c_u4 * (t0 * r12 + t1 * r22 - r32 * t2)
+                                + s_u4 * (t0 * r11 + t1 * r21 - r31 * t2))
+                        - p.d6 * (p.d6 - t0 * r13 - t1 * r23 + r33 * t2) - px * px
+                        - py * py - pz * pz;
                     if let Some((roots, singular5)) = ik_sincos_roots(x5, y5, w5) {
                         for (c5, (u5, s_u5, c_u5)) in roots.into_iter().enumerate() {
                             let br5 = br2 | (c5 as u8) << 2u32;
-                            let t1 = p.a3 * c_u5;
-                            let x6 = p.a3 * c_u1 * s_u5;
-                            let y6 = -c_u1 * (p.a2 + t1);
+                            let t3 = p.a3 * s_u5;
+                            let t4 = p.a3 * c_u5;
+                            let x6 = t3 * c_u1;
+                            let y6 = -c_u1 * (p.a2 + t4);
                             let w6 = p.d5 * c_u1 * s_u3 + p.d4 * s_u1 + p.d6 * r13 - px;
-                            let xx6 = -p.a2 - t1;
-                            let yy6 = -p.a3 * s_u5;
+                            let xx6 = -p.a2 - t4;
+                            let yy6 = -t3;
                             let ww6 = p.d1 - p.d5 * c_u3 + p.d6 * r33 - pz;
                             let (u6, _, _, singular6) = match ik_sincos_pair(
                                 x6,

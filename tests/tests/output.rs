@@ -30,6 +30,19 @@ fn stats_snapshots() {
     }
 }
 
+/// The forward kinematics costs no more operations than SymPy's `trigsimp` + `cse` reach on the
+/// same tables (the figures of issue #7, one `sin_cos` counted as one call).
+#[test]
+fn fk_operation_counts_stay_at_or_below_sympy() {
+    use dhgen::emit::stats;
+    for (name, sympy) in [("puma560", 92), ("ur5", 84), ("rh5ah55", 15), ("panda", 139)] {
+        let kin = derive(&root().join(format!("robots/{name}.toml")));
+        let all = stats::module_stats(&kin);
+        let fk = all.iter().find(|f| f.name == "fk_with").expect("fk_with is generated");
+        assert!(fk.ops() <= sympy, "{name}: fk_with has {} operations, SymPy {sympy}", fk.ops());
+    }
+}
+
 /// Whether `s` multiplies two trigonometric atoms (`c1*s2`, `s12*c4`).
 fn has_trig_product(s: &str) -> bool {
     let is_trig = |t: &str| {

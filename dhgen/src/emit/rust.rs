@@ -142,6 +142,80 @@ impl Dag {
         self.nodes.len() - 1
     }
 
+    /// Shares sub-products: while two factors occur together in more than one product
+    /// reachable from `roots` (`c5 c6 c7` and `c5 c6 s7`), the most frequent such pair becomes
+    /// one product node (`c5 c6`) that replaces them in each (ties go to the pair of the lowest
+    /// node ids, so the output is deterministic). Each replacement saves a multiplication; the
+    /// shared node is used twice or more, so it becomes a `let`.
+    fn share_products(&mut self, roots: &[usize]) {
+        loop {
+            let muls = self.reachable_products(roots);
+            let mut count: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+            for &n in &muls {
+                let Node::Mul(f) = &self.nodes[n] else { continue };
+                let mut distinct: Vec<usize> = f.clone();
+                distinct.sort_unstable();
+                distinct.dedup();
+                for (i, &a) in distinct.iter().enumerate() {
+                    for &b in &distinct[i + 1..] {
+                        *count.entry((a, b)).or_default() += 1;
+                    }
+                }
+            }
+            // The most frequent pair, the first in key order among equals.
+            let Some((&(a, b), &c)) = count.iter().rev().max_by_key(|(_, c)| **c) else { return };
+            if c < 2 {
+                return;
+            }
+            // In the order the first product containing them writes them (`s4 c5`).
+            let first_order = muls.iter().find_map(|&n| match &self.nodes[n] {
+                Node::Mul(f) => Some((f.iter().position(|&x| x == a)?, f.iter().position(|&x| x == b)?)),
+                _ => None,
+            });
+            let factors = match first_order {
+                Some((i, j)) if j < i => vec![b, a],
+                _ => vec![a, b],
+            };
+            let pair = self.add(Node::Mul(factors));
+            for &n in &muls {
+                if n == pair {
+                    continue;
+                }
+                let Node::Mul(f) = &self.nodes[n] else { continue };
+                let (Some(i), Some(j)) = (f.iter().position(|&x| x == a), f.iter().position(|&x| x == b)) else {
+                    continue;
+                };
+                let mut f = f.clone();
+                let first = i.min(j);
+                f.remove(i.max(j));
+                f[first] = pair;
+                // Keep the hash-consing index true to the nodes' new contents.
+                let old = std::mem::replace(&mut self.nodes[n], Node::Mul(f));
+                if self.index.get(&old) == Some(&n) {
+                    self.index.remove(&old);
+                }
+                self.index.entry(self.nodes[n].clone()).or_insert(n);
+            }
+        }
+    }
+
+    /// The product nodes reachable from `roots`, in id order.
+    fn reachable_products(&self, roots: &[usize]) -> Vec<usize> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack = roots.to_vec();
+        while let Some(n) = stack.pop() {
+            if std::mem::replace(&mut seen[n], true) {
+                continue;
+            }
+            match &self.nodes[n] {
+                Node::Add(c) | Node::Mul(c) => stack.extend(c),
+                Node::Neg(c) => stack.push(*c),
+                Node::Num(_) | Node::Atom(_) => {}
+            }
+        }
+        (0..self.nodes.len()).filter(|&n| seen[n] && matches!(self.nodes[n], Node::Mul(_))).collect()
+    }
+
     fn num(&mut self, x: f64) -> usize {
         if x < 0.0 {
             let inner = self.num(-x);
@@ -499,6 +573,7 @@ fn body_entries(
     let factored: Vec<Vec<Expr>> = groups.iter().map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect()).collect();
     let roots: Vec<Vec<usize>> = factored.iter().map(|g| g.iter().map(|e| dag.expr(&kin.ctx, e)).collect()).collect();
     let flat: Vec<usize> = roots.iter().flatten().copied().collect();
+    dag.share_products(&flat);
     let (trig_stmts, trig) = trig_setup(kin, opts, &dag, &flat);
     let mut b = Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig, opts };
     b.count_uses(&flat);

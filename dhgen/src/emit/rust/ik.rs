@@ -764,6 +764,7 @@ fn expressions(
     let mut dag = Dag::default();
     let factored: Vec<crate::sym::Expr> = polys.iter().map(|p| ctx.factor(p)).collect();
     let roots: Vec<usize> = factored.iter().map(|e| dag.expr(ctx, e)).collect();
+    dag.share_products(&roots);
     let mut vars = Vec::new();
     for e in &factored {
         ctx.vars_of(e, &mut vars);

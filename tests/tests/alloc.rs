@@ -130,3 +130,30 @@ fn generated_functions_do_not_allocate() {
     // panda: 6 transforms and 2 points; planar3r: 3 transforms; rh5ah55: 3 transforms, 2 points.
     assert_eq!(frames, 8 + 3 + 5, "every frame and point function is checked");
 }
+
+/// The long chains' modules (named frames: each named entry a `let`) allocate nothing either:
+/// `fk`, `fk_with`, `fk_all`, both Jacobians and the numeric IK, on the 16- and 32-joint chains.
+#[test]
+fn long_chains_do_not_allocate() {
+    macro_rules! chains {
+        ($($name:ident),*) => {$(
+            {
+                use dhgen_tests::generated::chains::$name as m;
+                let name = stringify!($name);
+                let q: [f64; m::DOF] = std::array::from_fn(|i| 0.3 - 0.05 * i as f64);
+                let p = m::Params::DEFAULT;
+                no_alloc!(name, "fk", m::fk(black_box(&q)));
+                no_alloc!(name, "fk_with", m::fk_with(black_box(&q), black_box(&p)));
+                no_alloc!(name, "fk_all", m::fk_all(black_box(&q), black_box(&p)));
+                no_alloc!(name, "jacobian", m::jacobian(black_box(&q), black_box(&p)));
+                no_alloc!(name, "jacobian_end", m::jacobian_end(black_box(&q), black_box(&p)));
+                let pose = m::fk(&q);
+                let seed: [f64; m::DOF] = std::array::from_fn(|i| q[i] + 0.01);
+                let (s, n) = allocations(|| m::ik_numeric_with(black_box(&pose), black_box(&seed), black_box(&p)));
+                assert_eq!(n, 0, "{}::ik_numeric_with allocated {} times", name, n);
+                assert!(s.is_some(), "{name}: the numeric IK converges from a nearby seed");
+            }
+        )*};
+    }
+    chains!(chain16, chain16g, chain32, chain32g);
+}

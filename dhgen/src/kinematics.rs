@@ -5,7 +5,7 @@
 use crate::diag::Diagnostic;
 use crate::diag::Diagnostics;
 use crate::robot::{Convention, FixedFrame, Formula, FrameRef, JointKind, Point, Pose, Robot, Scope};
-use crate::sym::{Angle, Atom, AtomId, Ctx, Poly, Var};
+use crate::sym::{Angle, Atom, Ctx, Poly, Var};
 use std::collections::HashMap;
 
 /// The most terms an entry of a `T0i` may have, expanded; longer chains are refused rather than
@@ -44,6 +44,19 @@ impl Transform {
         let p =
             std::array::from_fn(|i| (0..3).fold(self.p[i].clone(), |acc, k| acc.add(&self.r[i][k].mul(&other.p[k]))));
         Transform { r, p }
+    }
+
+    /// The transform of the twelve entries of the 3×4 upper part, row-major (as
+    /// [`Transform::entries`] gives them).
+    ///
+    /// # Panics
+    /// When there are not twelve.
+    pub fn from_entries(e: &[Poly]) -> Transform {
+        assert_eq!(e.len(), 12, "a 3×4 transform has twelve entries");
+        Transform {
+            r: std::array::from_fn(|i| std::array::from_fn(|j| e[4 * i + j].clone())),
+            p: std::array::from_fn(|i| e[4 * i + 3].clone()),
+        }
     }
 
     /// The entry at row `i` (0..3), column `j` (0..4) of the 3×4 upper part.
@@ -561,65 +574,44 @@ impl Kinematics {
                 }
             }
         }
-        // A named entry's value is its definition's, substituted and simplified, in order.
-        let mut images: HashMap<AtomId, Poly> = HashMap::new();
-        let rule = |ctx: &mut Ctx, images: &HashMap<AtomId, Poly>, id: AtomId| -> Result<Poly, usize> {
-            Ok(match ctx.atom(id).clone() {
-                Atom::Sym(Var::Joint(i)) => prismatic.get(&i).cloned().unwrap_or_else(|| Poly::atom(id)),
-                Atom::Sym(v) if ctx.definition(v).is_some() => images[&id].clone(),
-                Atom::Cos(a) | Atom::Sin(a) => {
-                    if let Some(i) = prismatic.keys().find(|i| a.contains(Var::Joint(**i))) {
-                        return Err(*i);
-                    }
-                    let x = revolute.iter().fold(a.clone(), |x, (v, value)| x.subst(*v, value));
-                    if matches!(ctx.atom(id), Atom::Cos(_)) { ctx.cos(&x) } else { ctx.sin(&x) }
-                }
-                Atom::Sym(_) => Poly::atom(id),
-            })
+        // Simplified, and bounded: a long chain's entries may be too long at a configuration.
+        let bounded = |ctx: &mut Ctx, p: &Poly| -> Result<Poly, Diagnostics> {
+            let x = ctx.simplify(p);
+            if x.term_count() > MAX_ENTRY_TERMS {
+                return Err(fail(crate::diag::Diagnostic::unlocated(format!(
+                    "an entry at these joint values has {} terms (at most {MAX_ENTRY_TERMS}): this chain is too long to \
+                     expand at a configuration",
+                    x.term_count()
+                ))));
+            }
+            Ok(x)
         };
-        let apply = |ctx: &mut Ctx, images: &HashMap<AtomId, Poly>, p: &Poly| -> Result<Poly, Diagnostics> {
-            let mut bad = None;
-            let out = ctx.map_atoms(p, &mut |ctx, id| rule(ctx, images, id).map_err(|i| bad = Some(i)).ok());
-            match out {
-                Some(x) => {
-                    let x = ctx.simplify(&x);
-                    if x.term_count() > MAX_ENTRY_TERMS {
-                        return Err(fail(crate::diag::Diagnostic::unlocated(format!(
-                            "an entry at these joint values has {} terms (at most {MAX_ENTRY_TERMS}): this chain is too long \
-                             to expand at a configuration",
-                            x.term_count()
-                        ))));
-                    }
-                    Ok(x)
-                }
-                None => {
-                    let i = bad.expect("the rule failed");
-                    Err(fail(crate::diag::Diagnostic::new(
+        // A named entry's value is its definition's, substituted and simplified.
+        let mut failure: Option<Diagnostics> = None;
+        let entries: Vec<&Poly> = t.entries().collect();
+        let out = self.ctx.rewrite(&entries, &mut |ctx, id, value| {
+            let image = match ctx.atom(id).clone() {
+                Atom::Sym(Var::Joint(i)) => Ok(prismatic.get(&i).cloned().unwrap_or_else(|| value.clone())),
+                Atom::Sym(v) if ctx.definition(v).is_some() => bounded(ctx, value),
+                Atom::Cos(a) | Atom::Sin(a) => match prismatic.keys().find(|i| a.contains(Var::Joint(**i))) {
+                    Some(&i) => Err(fail(crate::diag::Diagnostic::new(
                         format!("joint {} is prismatic but its variable occurs in an angle", i + 1),
                         values[i].span.clone(),
-                    )))
-                }
-            }
-        };
-        let needed: Vec<AtomId> = t.entries().flat_map(|e| e.atoms()).collect();
-        if needed.iter().any(|id| matches!(self.ctx.atom(*id), Atom::Sym(v) if self.ctx.definition(*v).is_some())) {
-            for (v, def) in self.ctx.definitions().to_vec() {
-                let image = apply(&mut self.ctx, &images, &def)?;
-                let id = self.ctx.intern(Atom::Sym(v));
-                images.insert(id, image);
-            }
-        }
-        let mut failed = None;
-        let t = t.map(|e| {
-            apply(&mut self.ctx, &images, e).unwrap_or_else(|d| {
-                failed.get_or_insert(d);
-                Poly::zero()
-            })
+                    ))),
+                    None => {
+                        let x = revolute.iter().fold(a.clone(), |x, (v, angle)| x.subst(*v, angle));
+                        Ok(if matches!(ctx.atom(id), Atom::Cos(_)) { ctx.cos(&x) } else { ctx.sin(&x) })
+                    }
+                },
+                Atom::Sym(_) => Ok(value.clone()),
+            };
+            image.map_err(|d| failure = Some(d)).ok()
         });
-        if let Some(d) = failed {
-            return Err(d);
-        }
-        Ok(t)
+        let Some(out) = out else {
+            return Err(failure.expect("a rule failed"));
+        };
+        let out: Vec<Poly> = out.iter().map(|e| bounded(&mut self.ctx, e)).collect::<Result<_, _>>()?;
+        Ok(Transform::from_entries(&out))
     }
 }
 

@@ -54,6 +54,12 @@ pub fn oracle(robot: &Robot, params: &[f64]) -> Chain {
     Chain::new(robot, params).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The total stroke of the prismatic joints at `q`: added to the arm's size, it scales the
+/// position tolerances.
+pub fn stroke(robot: &Robot, q: &[f64]) -> f64 {
+    robot.joints.iter().zip(q).filter(|(j, _)| j.kind == JointKind::Prismatic).map(|(_, x)| x.abs()).sum()
+}
+
 /// Random joint vectors (revolute: several turns; prismatic: ±1.5) and parameter values (each
 /// within ±50% of its default, or ±1 when the default is 0), for the property tests.
 pub fn inputs(robot: &Robot) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> + use<> {

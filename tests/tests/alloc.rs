@@ -77,6 +77,17 @@ macro_rules! no_alloc {
     }};
 }
 
+/// Asserts that the forward kinematics and the Jacobians of module `m` allocate nothing.
+macro_rules! kinematics_no_alloc {
+    ($name:expr, $m:ident, $q:expr, $p:expr) => {{
+        no_alloc!($name, "fk", $m::fk(black_box($q)));
+        no_alloc!($name, "fk_with", $m::fk_with(black_box($q), black_box($p)));
+        no_alloc!($name, "fk_all", $m::fk_all(black_box($q), black_box($p)));
+        no_alloc!($name, "jacobian", $m::jacobian(black_box($q), black_box($p)));
+        no_alloc!($name, "jacobian_end", $m::jacobian_end(black_box($q), black_box($p)));
+    }};
+}
+
 macro_rules! robots {
     ($checked:ident: $($name:ident),*) => {$(
         {
@@ -84,11 +95,7 @@ macro_rules! robots {
             let name = stringify!($name);
             let q: [f64; m::DOF] = std::array::from_fn(|i| 0.3 - 0.21 * i as f64);
             let p = m::Params::DEFAULT;
-            no_alloc!(name, "fk", m::fk(black_box(&q)));
-            no_alloc!(name, "fk_with", m::fk_with(black_box(&q), black_box(&p)));
-            no_alloc!(name, "fk_all", m::fk_all(black_box(&q), black_box(&p)));
-            no_alloc!(name, "jacobian", m::jacobian(black_box(&q), black_box(&p)));
-            no_alloc!(name, "jacobian_end", m::jacobian_end(black_box(&q), black_box(&p)));
+            kinematics_no_alloc!(name, m, &q, &p);
             // IK at a joint vector within the limits, so that there is a solution to find.
             let robot = dhgen_tests::derive(&dhgen_tests::root().join(format!("robots/{name}.toml"))).robot;
             let q: [f64; m::DOF] = std::array::from_fn(|i| match robot.joints[i].limits {
@@ -142,11 +149,7 @@ fn long_chains_do_not_allocate() {
                 let name = stringify!($name);
                 let q: [f64; m::DOF] = std::array::from_fn(|i| 0.3 - 0.05 * i as f64);
                 let p = m::Params::DEFAULT;
-                no_alloc!(name, "fk", m::fk(black_box(&q)));
-                no_alloc!(name, "fk_with", m::fk_with(black_box(&q), black_box(&p)));
-                no_alloc!(name, "fk_all", m::fk_all(black_box(&q), black_box(&p)));
-                no_alloc!(name, "jacobian", m::jacobian(black_box(&q), black_box(&p)));
-                no_alloc!(name, "jacobian_end", m::jacobian_end(black_box(&q), black_box(&p)));
+                kinematics_no_alloc!(name, m, &q, &p);
                 let pose = m::fk(&q);
                 let seed: [f64; m::DOF] = std::array::from_fn(|i| q[i] + 0.01);
                 let (s, n) = allocations(|| m::ik_numeric_with(black_box(&pose), black_box(&seed), black_box(&p)));

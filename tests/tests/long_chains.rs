@@ -5,10 +5,9 @@
 //! named and still exact.
 
 use dhgen::robot::FrameRef;
-use dhgen::robot::JointKind;
 use dhgen::{Kinematics, Robot};
 use dhgen_tests::generated::chains::ROBOTS;
-use dhgen_tests::{CHAINS, chain, chain_name, inputs, max_diff, oracle};
+use dhgen_tests::{CHAINS, chain, chain_name, inputs, max_diff, oracle, stroke};
 use proptest::prop_assert;
 use proptest::test_runner::{Config, TestRunner};
 
@@ -49,15 +48,7 @@ fn generated_chains_match_the_oracle() {
         runner
             .run(&inputs(&kin.robot), |(q, p)| {
                 let chain = oracle(&kin.robot, &p);
-                let stroke: f64 = kin
-                    .robot
-                    .joints
-                    .iter()
-                    .zip(&q)
-                    .filter(|(j, _)| j.kind == JointKind::Prismatic)
-                    .map(|(_, x)| x.abs())
-                    .sum();
-                let tol = 1e-11 * (chain.scale() + stroke);
+                let tol = 1e-11 * (chain.scale() + stroke(&kin.robot, &q));
                 let want = chain.fk_all(&q);
                 let all = (entry.fk_all)(&q, &p).expect("lengths match");
                 for (i, (got, want)) in all.iter().zip(&want).enumerate() {

@@ -3,15 +3,13 @@
 
 use dhgen::Kinematics;
 use dhgen::robot::JointKind;
-use dhgen_tests::{derive, inputs, max_diff, oracle, robot_files};
+use dhgen_tests::{derive, inputs, max_diff, oracle, robot_files, stroke};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
 fn tolerance(kin: &Kinematics, q: &[f64], params: &[f64]) -> f64 {
     let chain = oracle(&kin.robot, params);
-    let stroke: f64 =
-        kin.robot.joints.iter().zip(q).filter(|(j, _)| j.kind == JointKind::Prismatic).map(|(_, x)| x.abs()).sum();
-    1e-12 * (chain.scale() + stroke)
+    1e-12 * (chain.scale() + stroke(&kin.robot, q))
 }
 
 #[test]
@@ -272,15 +270,7 @@ fn extreme_inputs_stay_accurate() {
                 let got = (entry.fk)(&q, &p).unwrap();
                 let want = chain.fk_end(&q);
                 // The arm's size: its lengths (scaled) and its prismatic strokes.
-                let stroke: f64 = kin
-                    .robot
-                    .joints
-                    .iter()
-                    .zip(&q)
-                    .filter(|(j, _)| j.kind == JointKind::Prismatic)
-                    .map(|(_, x)| x.abs())
-                    .sum();
-                let size = chain.scale() - 1.0 + stroke;
+                let size = chain.scale() - 1.0 + stroke(&kin.robot, &q);
                 for i in 0..4 {
                     for j in 0..4 {
                         assert!(got[i][j].is_finite(), "{name}: non-finite at scale {scale}");

@@ -786,7 +786,7 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
         let (first, last) = (var(&robot, Var::Entry(f, 0)), var(&robot, Var::Entry(f, 11)));
         let frame = pair("0", &f.to_string());
         let _ = writeln!(product, "{} ${frame}$ {} ${first}, \\ldots, {last}$.\n", w.entries_of, w.named);
-        product.push_str(&transform(&robot, &kin.ctx, &pair("0", &f.to_string()), &kin.frames[f - 1]));
+        product.push_str(&transform(&robot, &kin.ctx, &frame, &kin.frames[f - 1]));
     }
     product.push_str(&transform(&robot, &kin.ctx, &end, kin.end()));
     product.push_str(&legend(&robot, &kin.ctx, &[kin.end()]));

@@ -229,15 +229,14 @@ impl Dag {
         if let Some(&n) = self.defined.get(&id) {
             return n;
         }
-        match ctx.atom(id) {
-            Atom::Sym(v) if ctx.definition(*v).is_some() => {
-                let def = ctx.definition(*v).expect("checked");
-                let n = self.expr(ctx, &ctx.factor(def));
-                self.defined.insert(id, n);
-                n
-            }
-            _ => self.add(Node::Atom(id)),
+        if let Atom::Sym(v) = ctx.atom(id)
+            && let Some(def) = ctx.definition(*v)
+        {
+            let n = self.expr(ctx, &ctx.factor(def));
+            self.defined.insert(id, n);
+            return n;
         }
+        self.add(Node::Atom(id))
     }
 
     fn expr(&mut self, ctx: &crate::sym::Ctx, e: &Expr) -> usize {

@@ -291,10 +291,7 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
         }
     }
     for f in kin.named_frames() {
-        let (first, last) = (
-            names::var_name(&robot, crate::sym::Var::Entry(f, 0)),
-            names::var_name(&robot, crate::sym::Var::Entry(f, 11)),
-        );
+        let (first, last) = (names::var_name(&robot, Var::Entry(f, 0)), names::var_name(&robot, Var::Entry(f, 11)));
         let _ = writeln!(out, "\n{} =   (its entries named {first} ... {last}, computed once)", frame_pair(0, f));
         out.push_str(&transform_text(&robot, &kin.ctx, &kin.frames[f - 1], "  "));
     }

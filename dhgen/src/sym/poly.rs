@@ -386,17 +386,17 @@ impl Ctx {
         &self.defs
     }
 
-    /// Rewrites `p` with `f`, which is given each atom (a defined symbol's value being its
-    /// definition already rewritten, each definition once, in order) and returns its image, or
-    /// `None` to give up.
-    fn through_definitions(
+    /// Rewrites `ps` atom by atom with `f` (expanded), seeing through the defined symbols: `f`
+    /// is given each atom and its value, which for a defined symbol is its definition already
+    /// rewritten (each definition `ps` depends on once, in order; others not at all), and
+    /// returns its image, or `None` to give up.
+    pub fn rewrite(
         &mut self,
-        p: &Poly,
+        ps: &[&Poly],
         f: &mut dyn FnMut(&mut Ctx, AtomId, &Poly) -> Option<Poly>,
-    ) -> Option<Poly> {
-        let used = self.defined_in(p);
+    ) -> Option<Vec<Poly>> {
         let mut images: HashMap<AtomId, Poly> = HashMap::new();
-        for i in used {
+        for i in self.defined_in(ps) {
             let (v, def) = self.defs[i].clone();
             let image = self.map_atoms(&def, &mut |ctx, id| match images.get(&id) {
                 Some(x) => Some(x.clone()),
@@ -406,14 +406,18 @@ impl Ctx {
             let image = f(self, id, &image)?;
             images.insert(id, image);
         }
-        self.map_atoms(p, &mut |ctx, id| match images.get(&id) {
-            Some(x) => Some(x.clone()),
-            None => f(ctx, id, &Poly::atom(id)),
-        })
+        ps.iter()
+            .map(|p| {
+                self.map_atoms(p, &mut |ctx, id| match images.get(&id) {
+                    Some(x) => Some(x.clone()),
+                    None => f(ctx, id, &Poly::atom(id)),
+                })
+            })
+            .collect()
     }
 
-    /// The indices in `defs` of the definitions `p` depends on, directly or not, in order.
-    fn defined_in(&self, p: &Poly) -> Vec<usize> {
+    /// The indices in `defs` of the definitions `ps` depend on, directly or not, in order.
+    fn defined_in(&self, ps: &[&Poly]) -> Vec<usize> {
         if self.defs.is_empty() {
             return Vec::new();
         }
@@ -428,7 +432,9 @@ impl Ctx {
                 }
             }
         };
-        push(p.atoms(), &mut stack);
+        for p in ps {
+            push(p.atoms(), &mut stack);
+        }
         while let Some(i) = stack.pop() {
             if std::mem::replace(&mut seen[i], true) {
                 continue;
@@ -535,7 +541,7 @@ impl Ctx {
     /// through the earlier definitions); the result may use defined symbols.
     pub fn diff(&mut self, p: &Poly, v: Var) -> Poly {
         let mut known: HashMap<AtomId, Poly> = HashMap::new();
-        for i in self.defined_in(p) {
+        for i in self.defined_in(&[p]) {
             let (w, def) = self.defs[i].clone();
             let d = self.diff_with(&def, v, &known);
             let id = self.intern(Atom::Sym(w));
@@ -590,7 +596,7 @@ impl Ctx {
     /// `angle` (which must then be given). Returns `None` if `v` occurs in an angle and no
     /// angle value is given.
     pub fn subst(&mut self, p: &Poly, v: Var, value: &Poly, angle: Option<&Angle>) -> Option<Poly> {
-        self.through_definitions(p, &mut |ctx, id, image| {
+        let out = self.rewrite(&[p], &mut |ctx, id, image| {
             Some(match ctx.atom(id).clone() {
                 Atom::Sym(w) if ctx.def_index.contains_key(&w) => image.clone(),
                 Atom::Sym(w) if w == v => value.clone(),
@@ -604,7 +610,8 @@ impl Ctx {
                 }
                 _ => Poly::atom(id),
             })
-        })
+        })?;
+        out.into_iter().next()
     }
 
     /// `p` with every atom replaced by `f(atom)` (each atom's image computed once), expanded;

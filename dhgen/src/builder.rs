@@ -11,7 +11,7 @@
 //! }
 //! ```
 
-use crate::emit::rust::{RustOptions, Scalar};
+use crate::emit::rust::{RustOptions, Scalar, Trig};
 use crate::output::OutputFile;
 use crate::{Error, Kinematics, Robot};
 use std::path::{Path, PathBuf};
@@ -59,6 +59,14 @@ impl Builder {
     /// `no_std` output: trigonometry through the `libm` crate (add it to your dependencies).
     pub fn no_std(&mut self, yes: bool) -> &mut Self {
         self.options.no_std = yes;
+        self
+    }
+
+    /// How the generated functions compute sines and cosines: [`Trig::Inline`], the module's
+    /// own vectorizable `sin_cos` (the default, for `f64`), or [`Trig::Library`], one call of
+    /// the standard library (or `libm`) an angle.
+    pub fn trig(&mut self, trig: Trig) -> &mut Self {
+        self.options.trig = trig;
         self
     }
 

@@ -65,13 +65,15 @@ pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
-    let (s7, c7) = q7.sin_cos();
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = sin_cos([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c5 * c6;
     let t1 = t0 * c7 + s5 * s7;
     let t2 = s4 * s6;
@@ -128,13 +130,15 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
-    let (s7, c7) = q7.sin_cos();
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = sin_cos([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c1 * s2;
     let t1 = s1 * s2;
     let t2 = c2 * c3;
@@ -278,12 +282,14 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 #[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, q6, _] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = sin_cos([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let t0 = p.a7 * c6;
     let t1 = c3 * s5;
     let t2 = c4 - 1.0;
@@ -374,13 +380,15 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 #[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6, q7] = *q;
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s35, c35) = (q3 + q5).sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
-    let (s7, c7) = q7.sin_cos();
+    let ([s2, s3, s35, s4, s5, s6, s7], [c2, c3, c35, c4, c5, c6, c7]) = sin_cos([
+        q2,
+        q3,
+        q3 + q5,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c6 * c7;
     let t1 = s5 * t0;
     let t2 = p.a4 * (c4 - 1.0);
@@ -765,13 +773,15 @@ fn ik_abs(x: f64) -> f64 {
 #[allow(clippy::approx_constant)]
 pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
-    let (s7, c7) = q7.sin_cos();
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = sin_cos([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c5 * c6;
     let t1 = t0 * c7 + s5 * s7;
     let t2 = s4 * s6;
@@ -831,13 +841,15 @@ pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn t_flange_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
-    let (s7, c7) = q7.sin_cos();
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = sin_cos([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
     let t0 = c5 * c6;
     let t1 = t0 * c7 + s5 * s7;
     let t2 = s4 * s6;
@@ -906,13 +918,15 @@ pub fn t_7_flange(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn t0_hand(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
-    let (s_1, c_1) = (q7 + 0.7853981633974483).sin_cos();
+    let ([s1, s2, s3, s4, s5, s6, s_1], [c1, c2, c3, c4, c5, c6, c_1]) = sin_cos([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7 + 0.7853981633974483,
+    ]);
     let t0 = c5 * c6;
     let t1 = t0 * s_1 - s5 * c_1;
     let t2 = s4 * s6;
@@ -972,13 +986,15 @@ pub fn t0_hand(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn t_hand_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
-    let (s_1, c_1) = (q7 + 0.7853981633974483).sin_cos();
+    let ([s1, s2, s3, s4, s5, s6, s_1], [c1, c2, c3, c4, c5, c6, c_1]) = sin_cos([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7 + 0.7853981633974483,
+    ]);
     let t0 = c5 * c6;
     let t1 = t0 * s_1 - s5 * c_1;
     let t2 = s4 * s6;
@@ -1047,12 +1063,14 @@ pub fn t_7_hand(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn tcp_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
     let [q1, q2, q3, q4, q5, q6, _] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = sin_cos([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let t0 = p.a7 * c6 + 0.2104 * s6;
     let t1 = p.a4 - c5 * t0;
     let t2 = p.d5 - 0.2104 * c6 + p.a7 * s6;
@@ -1069,4 +1087,42 @@ pub fn tcp_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
 pub fn tcp_in_7(q: &[f64; DOF], _p: &Params) -> [f64; 3] {
     let _ = q;
     [0.0, 0.0, 0.2104]
+}
+/// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
+///
+/// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
+/// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+#[inline]
+pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    if !x.iter().all(|v| v.abs() < 100000.0) {
+        return (x.map(f64::sin), x.map(f64::cos));
+    }
+    let mut s = [0.0; N];
+    let mut c = [0.0; N];
+    for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+        let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
+        let k = shifted - 6755399441055744.0;
+        let quadrant = shifted.to_bits();
+        let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
+            - k * 2.0222662487959506e-21;
+        let z = r * r;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
+            + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
+                + (0.008333333333330948 * z - 0.16666666666666666));
+        let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
+            + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
+                + (-0.0013888888888887398 * z + 0.041666666666666664));
+        let (rs, rc) = (
+            (r + r * z * ps).to_bits(),
+            ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
+        );
+        let odd = (quadrant & 1).wrapping_neg();
+        *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
+        *c = f64::from_bits(
+            ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
+        );
+    }
+    (s, c)
 }

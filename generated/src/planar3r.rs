@@ -61,9 +61,7 @@ pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s12, c12) = (q1 + q2).sin_cos();
-    let (s123, c123) = (q1 + q2 + q3).sin_cos();
+    let ([s1, s12, s123], [c1, c12, c123]) = sin_cos([q1, q1 + q2, q1 + q2 + q3]);
     let t0 = p.l3 + p.lt;
     [
         [-s123, -c123, 0.0, -p.l1 * s1 - p.l2 * s12 - s123 * t0 + 1.0],
@@ -76,9 +74,7 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let [q1, q2, q3] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s12, c12) = (q1 + q2).sin_cos();
-    let (s123, c123) = (q1 + q2 + q3).sin_cos();
+    let ([s1, s12, s123], [c1, c12, c123]) = sin_cos([q1, q1 + q2, q1 + q2 + q3]);
     let t0 = p.l1 * c1;
     let t1 = p.l1 * s1;
     let t2 = p.l2 * c12;
@@ -108,9 +104,7 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 #[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s12, c12) = (q1 + q2).sin_cos();
-    let (s123, c123) = (q1 + q2 + q3).sin_cos();
+    let ([s1, s12, s123], [c1, c12, c123]) = sin_cos([q1, q1 + q2, q1 + q2 + q3]);
     let t0 = p.l3 + p.lt;
     let t1 = p.l2 * c12;
     let t2 = c123 * t0;
@@ -127,8 +121,7 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 #[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3] = *q;
-    let (s23, c23) = (q2 + q3).sin_cos();
-    let (s3, c3) = q3.sin_cos();
+    let ([s23, s3], [c23, c3]) = sin_cos([q2 + q3, q3]);
     let t0 = p.l2 * s3;
     let t1 = p.l2 * c3;
     [
@@ -472,11 +465,12 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let r = ik_sqrt(d.max(0.0));
     let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 1e-6 * rho2))
+    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 0.01 * rho2))
 }
 /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular. The flag says the pair is ill-conditioned, or inconsistent (the
-/// solution of the linear system is not on the unit circle): then the root is checked.
+/// it is singular. The flag says the pair is ill-conditioned (nearly singular, or one
+/// equation nearly empty beside the other), or inconsistent (the solution of the linear
+/// system is not on the unit circle): then the root is checked.
 fn ik_sincos_pair(
     x1: f64,
     y1: f64,
@@ -486,7 +480,8 @@ fn ik_sincos_pair(
     w2: f64,
 ) -> Option<(IkRoot, bool)> {
     let det = x1 * y2 - x2 * y1;
-    let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
+    let (n1, n2) = (ik_abs(x1) + ik_abs(y1), ik_abs(x2) + ik_abs(y2));
+    let size = n1 * n2;
     if size == 0.0 || ik_abs(det) <= 1e-12 * size {
         return None;
     }
@@ -496,11 +491,13 @@ fn ik_sincos_pair(
     if n == 0.0 {
         return None;
     }
-    let weak = ik_abs(det) < 1e-6 * size || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    let weak = ik_abs(det) < 0.01 * size || n1.min(n2) < 0.0001 * n1.max(n2)
+        || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
     Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {
-    x.sin_cos()
+    let ([s], [c]) = sin_cos([x]);
+    (s, c)
 }
 /// `(u, sin u, cos u)`.
 fn ik_angle(u: f64) -> IkRoot {
@@ -531,9 +528,7 @@ fn ik_atan2(y: f64, x: f64) -> f64 {
 #[allow(clippy::approx_constant)]
 pub fn t0_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s12, c12) = (q1 + q2).sin_cos();
-    let (s123, c123) = (q1 + q2 + q3).sin_cos();
+    let ([s1, s12, s123], [c1, c12, c123]) = sin_cos([q1, q1 + q2, q1 + q2 + q3]);
     let t0 = p.l3 + p.lt;
     [
         [c123, -s123, 0.0, p.l1 * c1 + p.l2 * c12 + c123 * t0],
@@ -546,9 +541,7 @@ pub fn t0_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn t_tool_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3] = *q;
-    let (s123, c123) = (q1 + q2 + q3).sin_cos();
-    let (s23, c23) = (q2 + q3).sin_cos();
-    let (s3, c3) = q3.sin_cos();
+    let ([s123, s23, s3], [c123, c23, c3]) = sin_cos([q1 + q2 + q3, q2 + q3, q3]);
     [
         [c123, s123, 0.0, -p.l3 - p.lt - p.l1 * c23 - p.l2 * c3],
         [-s123, c123, 0.0, p.l1 * s23 + p.l2 * s3],
@@ -566,4 +559,42 @@ pub fn t_3_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 1.0, 0.0],
         [0.0, 0.0, 0.0, 1.0],
     ]
+}
+/// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
+///
+/// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
+/// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+#[inline]
+pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    if !x.iter().all(|v| v.abs() < 100000.0) {
+        return (x.map(f64::sin), x.map(f64::cos));
+    }
+    let mut s = [0.0; N];
+    let mut c = [0.0; N];
+    for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+        let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
+        let k = shifted - 6755399441055744.0;
+        let quadrant = shifted.to_bits();
+        let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
+            - k * 2.0222662487959506e-21;
+        let z = r * r;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
+            + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
+                + (0.008333333333330948 * z - 0.16666666666666666));
+        let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
+            + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
+                + (-0.0013888888888887398 * z + 0.041666666666666664));
+        let (rs, rc) = (
+            (r + r * z * ps).to_bits(),
+            ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
+        );
+        let odd = (quadrant & 1).wrapping_neg();
+        *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
+        *c = f64::from_bits(
+            ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
+        );
+    }
+    (s, c)
 }

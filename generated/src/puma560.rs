@@ -61,12 +61,14 @@ pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s23, c23) = (q2 + q3).sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
+    let ([s1, s2, s23, s4, s5, s6], [c1, c2, c23, c4, c5, c6]) = sin_cos([
+        q1,
+        q2,
+        q2 + q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let t0 = c4 * c5;
     let t1 = t0 * c6 - s4 * s6;
     let t2 = s23 * s5;
@@ -106,12 +108,14 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
 #[allow(clippy::approx_constant)]
 pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let [q1, q2, q3, q4, q5, q6] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s23, c23) = (q2 + q3).sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
+    let ([s1, s2, s23, s4, s5, s6], [c1, c2, c23, c4, c5, c6]) = sin_cos([
+        q1,
+        q2,
+        q2 + q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let t0 = p.a2 * c2;
     let t1 = p.a2 * s2;
     let t2 = p.a3 * c23;
@@ -188,11 +192,13 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 #[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, _] = *q;
-    let (s1, c1) = q1.sin_cos();
-    let (s2, c2) = q2.sin_cos();
-    let (s23, c23) = (q2 + q3).sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
+    let ([s1, s2, s23, s4, s5], [c1, c2, c23, c4, c5]) = sin_cos([
+        q1,
+        q2,
+        q2 + q3,
+        q4,
+        q5,
+    ]);
     let t0 = p.a3 * c23;
     let t1 = p.a2 * c2 + t0 - p.d4 * s23;
     let t2 = p.d4 * c23;
@@ -216,12 +222,14 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 #[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6] = *q;
-    let c2 = q2.cos();
-    let (s23, c23) = (q2 + q3).sin_cos();
-    let (s3, c3) = q3.sin_cos();
-    let (s4, c4) = q4.sin_cos();
-    let (s5, c5) = q5.sin_cos();
-    let (s6, c6) = q6.sin_cos();
+    let ([_, s23, s3, s4, s5, s6], [c2, c23, c3, c4, c5, c6]) = sin_cos([
+        q2,
+        q2 + q3,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let t0 = p.d3 * s23;
     let t1 = p.d3 * c23;
     let t2 = p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
@@ -358,7 +366,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             (u, s, c, true)
                         }
                     };
-                    let (s_k1, c_k1) = (u2 + u3).sin_cos();
+                    let ([s_k1], [c_k1]) = sin_cos([u2 + u3]);
                     let x4 = 0.0;
                     let y4 = -1.0;
                     let w4 = -c_k1 * r33 + s_k1 * (c_u1 * r13 + s_u1 * r23);
@@ -645,11 +653,12 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let r = ik_sqrt(d.max(0.0));
     let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 1e-6 * rho2))
+    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 0.01 * rho2))
 }
 /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular. The flag says the pair is ill-conditioned, or inconsistent (the
-/// solution of the linear system is not on the unit circle): then the root is checked.
+/// it is singular. The flag says the pair is ill-conditioned (nearly singular, or one
+/// equation nearly empty beside the other), or inconsistent (the solution of the linear
+/// system is not on the unit circle): then the root is checked.
 fn ik_sincos_pair(
     x1: f64,
     y1: f64,
@@ -659,7 +668,8 @@ fn ik_sincos_pair(
     w2: f64,
 ) -> Option<(IkRoot, bool)> {
     let det = x1 * y2 - x2 * y1;
-    let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
+    let (n1, n2) = (ik_abs(x1) + ik_abs(y1), ik_abs(x2) + ik_abs(y2));
+    let size = n1 * n2;
     if size == 0.0 || ik_abs(det) <= 1e-12 * size {
         return None;
     }
@@ -669,11 +679,13 @@ fn ik_sincos_pair(
     if n == 0.0 {
         return None;
     }
-    let weak = ik_abs(det) < 1e-6 * size || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    let weak = ik_abs(det) < 0.01 * size || n1.min(n2) < 0.0001 * n1.max(n2)
+        || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
     Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {
-    x.sin_cos()
+    let ([s], [c]) = sin_cos([x]);
+    (s, c)
 }
 /// `(u, sin u, cos u)`.
 fn ik_angle(u: f64) -> IkRoot {
@@ -687,4 +699,42 @@ fn ik_sqrt(x: f64) -> f64 {
 }
 fn ik_atan2(y: f64, x: f64) -> f64 {
     y.atan2(x)
+}
+/// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
+///
+/// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
+/// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+#[inline]
+pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    if !x.iter().all(|v| v.abs() < 100000.0) {
+        return (x.map(f64::sin), x.map(f64::cos));
+    }
+    let mut s = [0.0; N];
+    let mut c = [0.0; N];
+    for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+        let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
+        let k = shifted - 6755399441055744.0;
+        let quadrant = shifted.to_bits();
+        let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
+            - k * 2.0222662487959506e-21;
+        let z = r * r;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
+            + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
+                + (0.008333333333330948 * z - 0.16666666666666666));
+        let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
+            + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
+                + (-0.0013888888888887398 * z + 0.041666666666666664));
+        let (rs, rc) = (
+            (r + r * z * ps).to_bits(),
+            ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
+        );
+        let odd = (quadrant & 1).wrapping_neg();
+        *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
+        *c = f64::from_bits(
+            ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
+        );
+    }
+    (s, c)
 }

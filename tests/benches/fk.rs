@@ -3,11 +3,13 @@
 //! `cargo bench -p dhgen-tests --bench fk`; the README's Performance section gives the medians
 //! and the ratios.
 //!
-//! - `fk/<robot>`: the generated `fk` (`base · T0n · tool`), the numeric oracle
+//! - `fk/<robot>`: the generated `fk` (`base · T0n · tool`), the same built with the library's
+//!   trigonometry (`Trig::Library`: one standard `sin_cos` an angle), the numeric oracle
 //!   (`dhgen::numeric::Chain::fk_end`, a product of nalgebra DH matrices), a plain DH loop on
 //!   `[[f64; 4]; 4]` arrays and a `k::SerialChain` built from the same table (setting the joint
 //!   positions, then `end_transform`). For the PUMA 560, `trig_floor` is the time of the
-//!   `sin_cos` calls alone that the generated `fk` makes, on the same inputs.
+//!   generated `fk`'s trigonometry alone (its one call of the module's `sin_cos` on six angles),
+//!   and `library_trig` that of six standard `sin_cos` calls, on the same inputs.
 //! - `jacobian/<robot>`: the generated `jacobian`, the oracle's `Chain::jacobian` and
 //!   `k::jacobian` (the same geometric Jacobian in frame 0).
 //!
@@ -20,6 +22,7 @@
 mod peers;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dhgen_tests::generated::library;
 use dhgen_tests::{derive, oracle, root};
 use peers::{ArrayChain, k_chain};
 use std::hint::black_box;
@@ -36,9 +39,11 @@ macro_rules! robots {
             let q: [f64; generated::$name::DOF] = std::array::from_fn(|i| 0.3 + 0.17 * i as f64);
             let mut g = $c.benchmark_group(concat!("fk/", stringify!($name)));
             g.bench_function("generated", |b| b.iter(|| generated::$name::fk(black_box(&q))));
+            g.bench_function("generated_library_trig", |b| b.iter(|| library::$name::fk(black_box(&q))));
             if stringify!($name) == "puma560" {
                 let q6: [f64; 6] = q[..].try_into().expect("six joints");
                 g.bench_function("trig_floor", |b| b.iter(|| puma_trig(black_box(&q6))));
+                g.bench_function("library_trig", |b| b.iter(|| puma_library_trig(black_box(&q6))));
             }
             g.bench_function("nalgebra_product", |b| b.iter(|| chain.fk_end(black_box(&q))));
             g.bench_function("array_loop", |b| b.iter(|| array.fk(black_box(&q))));
@@ -67,11 +72,19 @@ macro_rules! robots {
     )*};
 }
 
-/// The trigonometry of the PUMA 560's generated `fk`, alone: one `sin_cos` each of q1, q2,
-/// q2 + q3, q4, q5 and q6 (`tests/peers.rs` checks that these are its calls), on inputs the
-/// optimizer cannot see, every result kept.
+/// The trigonometry of the PUMA 560's generated `fk`, alone: its one call of the module's
+/// `sin_cos` on q1, q2, q2 + q3, q4, q5 and q6 (`tests/peers.rs` checks that these are its
+/// angles), on inputs the optimizer cannot see, every result kept.
 #[inline]
-fn puma_trig(q: &[f64; 6]) -> [(f64, f64); 6] {
+fn puma_trig(q: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
+    let [q1, q2, q3, q4, q5, q6] = *q;
+    generated::puma560::sin_cos([q1, q2, q2 + q3, q4, q5, q6])
+}
+
+/// The same six angles through the standard library's `sin_cos`, one call each: the
+/// trigonometry of the module built with `Trig::Library`, and of the array loop.
+#[inline]
+fn puma_library_trig(q: &[f64; 6]) -> [(f64, f64); 6] {
     let [q1, q2, q3, q4, q5, q6] = *q;
     [q1.sin_cos(), q2.sin_cos(), (q2 + q3).sin_cos(), q4.sin_cos(), q5.sin_cos(), q6.sin_cos()]
 }

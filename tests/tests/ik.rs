@@ -242,3 +242,46 @@ fn opw_and_dhgen_solve_the_irb2400_alike() {
         }
     }
 }
+
+/// Near a singularity, the closed forms lose digits, and the generated `ik` must check those
+/// roots (unchecked, a UR5 wrist at `q5 = 1e-3` came out 1.7e-8 off its pose, and the UR5 at
+/// `q1 = π/2 + 1e-7` 3.5e-9): every generated solution reproduces the pose within 1e-9. For
+/// every robot, each revolute joint in turn at small offsets from 0, ±π/2 and π, the others
+/// random.
+#[test]
+fn generated_solutions_near_singular_joint_values_reproduce_the_pose() {
+    for path in robot_files() {
+        let kin = derive(&path);
+        let robot = &kin.robot;
+        let params = robot.defaults();
+        let chain = oracle(robot, &params);
+        let g = generated(&robot.name);
+        let config = Config { cases: 40, failure_persistence: None, ..Config::default() };
+        let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
+        let mut runner = TestRunner::new_with_rng(config, rng);
+        let revolute: Vec<usize> =
+            (0..robot.joints.len()).filter(|&i| robot.joints[i].kind == JointKind::Revolute).collect();
+        runner
+            .run(&joints(robot), |q| {
+                for &j in &revolute {
+                    for base in [0.0, std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2, std::f64::consts::PI] {
+                        for eps in [3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-7] {
+                            let mut q = q.clone();
+                            q[j] = base + eps;
+                            if robot.joints[j].limits.is_some_and(|[lo, hi]| q[j] < lo || q[j] > hi) {
+                                continue;
+                            }
+                            let target = chain.fk_end(&q);
+                            let seed: Vec<f64> = q.iter().map(|x| x + 0.05).collect();
+                            for (s, _) in (g.ik)(&flat(&target), &seed, &params).expect("slices of the right size") {
+                                let e = pose_error(&chain.fk_end(&s), &target, chain.scale());
+                                prop_assert!(e <= 1e-9, "q{} = {} + {eps:e} in {q:?}: {s:?} off by {e:e}", j + 1, base);
+                            }
+                        }
+                    }
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{}: {e}", robot.name));
+    }
+}

@@ -6,6 +6,9 @@
 //! only one of them is needed).
 
 mod ik;
+mod trig;
+
+pub use trig::Trig;
 
 use super::names;
 use crate::kinematics::{Kinematics, Transform};
@@ -35,6 +38,8 @@ pub struct RustOptions {
     pub fold_params: bool,
     /// Compute `sin` and `cos` through the `libm` crate, so that the module builds with `no_std`.
     pub no_std: bool,
+    /// The module's own vectorizable `sin_cos` (the default, for `f64`), or the library's.
+    pub trig: Trig,
     /// Also emit `*_matrix` functions returning `nalgebra::Matrix4`.
     pub nalgebra: bool,
     /// Emit `fk_all` (every link frame).
@@ -55,6 +60,7 @@ impl Default for RustOptions {
             scalar: Scalar::F64,
             fold_params: false,
             no_std: false,
+            trig: Trig::Inline,
             nalgebra: false,
             fk_all: true,
             frames: true,
@@ -86,26 +92,6 @@ impl RustOptions {
         };
         let lit = syn::LitFloat::new(&text, Span::call_site());
         quote!(#lit)
-    }
-
-    /// `let (s, c) = x.sin_cos();` and its one-sided forms, through `libm` for `no_std`; `simple`
-    /// when `x` is a single variable (no parentheses needed to call a method on it).
-    fn trig(&self, s: Option<&Ident>, c: Option<&Ident>, x: &TokenStream, simple: bool) -> TokenStream {
-        let f32 = self.scalar == Scalar::F32;
-        let recv = if simple || self.no_std { x.clone() } else { quote!((#x)) };
-        let x = &recv;
-        match (s, c, self.no_std) {
-            (Some(s), Some(c), false) => quote!(let (#s, #c) = #x.sin_cos();),
-            (None, Some(c), false) => quote!(let #c = #x.cos();),
-            (Some(s), None, false) => quote!(let #s = #x.sin();),
-            (Some(s), Some(c), true) if f32 => quote!(let (#s, #c) = libm::sincosf(#x);),
-            (Some(s), Some(c), true) => quote!(let (#s, #c) = libm::sincos(#x);),
-            (None, Some(c), true) if f32 => quote!(let #c = libm::cosf(#x);),
-            (None, Some(c), true) => quote!(let #c = libm::cos(#x);),
-            (Some(s), None, true) if f32 => quote!(let #s = libm::sinf(#x);),
-            (Some(s), None, true) => quote!(let #s = libm::sin(#x);),
-            (None, None, _) => TokenStream::new(),
-        }
     }
 }
 
@@ -503,7 +489,7 @@ fn trig_setup(
     opts: &RustOptions,
     dag: &Dag,
     roots: &[usize],
-) -> (Vec<TokenStream>, BTreeMap<AtomId, Ident>) {
+) -> (TokenStream, BTreeMap<AtomId, Ident>) {
     let ctx = &kin.ctx;
     // Atoms reachable from the roots.
     let mut used = vec![false; dag.nodes.len()];
@@ -534,7 +520,7 @@ fn trig_setup(
         }
     }
     let mut names = BTreeMap::new();
-    let mut stmts = Vec::new();
+    let mut bound = Vec::new();
     let mut generic = 0usize;
     for (angle, (c, s)) in &angles {
         let (cname, sname) = match names::trig_ident(ctx, c.or(*s).expect("one of them")) {
@@ -547,17 +533,21 @@ fn trig_setup(
                 (format_ident!("c_{}", generic), format_ident!("s_{}", generic))
             }
         };
-        let x = angle_tokens(kin, opts, angle);
-        let simple = angle.terms().len() == 1 && angle.terms()[0].1.is_one();
-        stmts.push(opts.trig(s.map(|_| &sname), c.map(|_| &cname), &x, simple));
-        if let Some(c) = c {
-            names.insert(*c, cname);
+        let (sin, cos) = (s.map(|_| sname), c.map(|_| cname));
+        if let (Some(id), Some(n)) = (c, &cos) {
+            names.insert(*id, n.clone());
         }
-        if let Some(s) = s {
-            names.insert(*s, sname);
+        if let (Some(id), Some(n)) = (s, &sin) {
+            names.insert(*id, n.clone());
         }
+        bound.push(trig::Binding { x: angle_tokens(kin, opts, angle), simple: is_simple(angle), sin, cos });
     }
-    (stmts, names)
+    (trig::bind(opts, &bound), names)
+}
+
+/// Whether an angle is a single variable (a method can be called on it without parentheses).
+fn is_simple(angle: &Angle) -> bool {
+    angle.terms().len() == 1 && angle.terms()[0].1.is_one()
 }
 
 /// The statements and the entry expressions of a function computing these groups of entries,
@@ -584,7 +574,7 @@ fn body_entries(
     let mut used: Vec<bool> = (0..kin.dof()).map(|i| vars.contains(&Var::Joint(i))).collect();
     used.push(!opts.fold_params && vars.iter().any(|v| matches!(v, Var::Param(_))));
     let stmts = b.stmts;
-    (quote!(#(#trig_stmts)* #(#stmts)*), entries, used)
+    (quote!(#trig_stmts #(#stmts)*), entries, used)
 }
 
 /// A homogeneous matrix from its 12 upper entries.
@@ -870,6 +860,7 @@ pub fn module_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
     if opts.frames {
         items.extend(frame_fns(kin, opts));
     }
+    items.extend(trig::kernel(opts));
     if opts.nalgebra {
         let args = if opts.fold_params { quote!(q) } else { quote!(q, &Params::DEFAULT) };
         let call = if opts.fold_params { quote!(fk) } else { quote!(fk_with) };

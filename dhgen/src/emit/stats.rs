@@ -10,7 +10,9 @@
 //! - `mul`, `div`: binary `*` and `/` (and `*=`, `/=`), by constants too;
 //! - `sqrt`, `mul_add` and the trigonometric calls `sin`, `cos`, `sin_cos`, `atan2`, `acos`,
 //!   `asin`, as methods (`x.sin_cos()`) or functions (`libm::sincos(x)`, `f64::sin(x)`); one
-//!   `sin_cos` is one call;
+//!   `sin_cos` is one call, and one call of the module's own kernel on an array of angles
+//!   (`sin_cos([q1, q2 + q3])`) counts one `sin_cos` an angle (its own work is counted in the
+//!   kernel's row, `sin_cos`);
 //! - `temps`: the `let`s that name an intermediate result (`let t0 = ...;`); the destructuring
 //!   of the joint vector (`let [q1, q2] = *q;`) and the `let`s that bind the results of a
 //!   trigonometric call are not temporaries (the trigonometric counts show those).
@@ -167,6 +169,14 @@ impl Counter {
     /// Counts a call to `name` whose first operand is `arg`.
     fn call(&mut self, name: String, arg: Option<&Expr>) {
         match Self::kind(&name) {
+            // The module's kernel, `sin_cos([x, y, ...])`: one `sin_cos` an angle.
+            Some(Kind::Trig(field)) if matches!(arg, Some(Expr::Array(_))) => {
+                let Some(Expr::Array(xs)) = arg else { unreachable!() };
+                for x in &xs.elems {
+                    *field(&mut self.stats) += 1;
+                    self.stats.trig_args.push(x.to_token_stream().to_string());
+                }
+            }
             Some(Kind::Trig(field)) => {
                 *field(&mut self.stats) += 1;
                 self.stats.trig_args.push(arg.map(|a| a.to_token_stream().to_string()).unwrap_or_default());

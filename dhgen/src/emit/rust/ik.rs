@@ -2,7 +2,7 @@
 //! loop a branching step, every candidate checked against `fk` (and polished by
 //! Levenberg-Marquardt when rounding left it short), into a fixed-capacity array.
 
-use super::{Body, Dag, RustOptions, Scalar, angle_tokens, names};
+use super::{Body, Dag, RustOptions, Scalar, angle_tokens, is_simple, names, trig};
 use crate::ik::{Analytic, Ik, JointValue, Method, Solve};
 use crate::kinematics::Kinematics;
 use crate::robot::JointKind;
@@ -392,7 +392,8 @@ fn signed(opts: &RustOptions, x: f64) -> TokenStream {
     }
 }
 
-/// The math helpers, through `libm` for `no_std`.
+/// The math helpers, through `libm` for `no_std` (and the module's `sin_cos` kernel where it
+/// applies).
 fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     let ty = opts.ty();
     let f32 = opts.scalar == Scalar::F32;
@@ -401,9 +402,15 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         (true, false) => (quote!(libm::sqrt(x)), quote!(libm::atan2(y, x)), quote!(libm::sincos(x))),
         (true, true) => (quote!(libm::sqrtf(x)), quote!(libm::atan2f(y, x)), quote!(libm::sincosf(x))),
     };
-    let (tiny, rel, weak) = match opts.scalar {
-        Scalar::F64 => (opts.float(1e-24), opts.float(1e-10), opts.float(1e-6)),
-        Scalar::F32 => (opts.float(1e-12), opts.float(1e-5), opts.float(1e-3)),
+    let sincos = if opts.inline_trig() { quote!(let ([s], [c]) = sin_cos([x]); (s, c)) } else { sincos };
+    // `near`: how close to a double root, or to a singular pair, a root is checked (rounding
+    // there is amplified: 1e-6 let a UR5 wrist at q5 = 1e-3 through 1.7e-8 off its pose);
+    // `lopsided`: a pair whose one equation's coefficients are this small beside the other's
+    // (the UR5's at q1 = π/2) has a rounding residual for its right side, and is checked too;
+    // `weak`: how far off the unit circle a pair's solution may be before it is checked.
+    let (tiny, rel, near, lopsided, weak) = match opts.scalar {
+        Scalar::F64 => (opts.float(1e-24), opts.float(1e-10), opts.float(1e-2), opts.float(1e-4), opts.float(1e-6)),
+        Scalar::F32 => (opts.float(1e-12), opts.float(1e-5), opts.float(1e-2), opts.float(1e-2), opts.float(1e-3)),
     };
     let base = quote! {
         fn ik_abs(x: #ty) -> #ty {
@@ -427,17 +434,19 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
             let r = ik_sqrt(d.max(0.0));
             let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
             let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-            Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < #weak * rho2))
+            Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < #near * rho2))
         }
 
     };
     let pair = quote! {
         /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-        /// it is singular. The flag says the pair is ill-conditioned, or inconsistent (the
-        /// solution of the linear system is not on the unit circle): then the root is checked.
+        /// it is singular. The flag says the pair is ill-conditioned (nearly singular, or one
+        /// equation nearly empty beside the other), or inconsistent (the solution of the linear
+        /// system is not on the unit circle): then the root is checked.
         fn ik_sincos_pair(x1: #ty, y1: #ty, w1: #ty, x2: #ty, y2: #ty, w2: #ty) -> Option<(IkRoot, bool)> {
             let det = x1 * y2 - x2 * y1;
-            let size = (ik_abs(x1) + ik_abs(y1)) * (ik_abs(x2) + ik_abs(y2));
+            let (n1, n2) = (ik_abs(x1) + ik_abs(y1), ik_abs(x2) + ik_abs(y2));
+            let size = n1 * n2;
             if size == 0.0 || ik_abs(det) <= 1e-12 * size {
                 return None;
             }
@@ -447,7 +456,9 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
             if n == 0.0 {
                 return None;
             }
-            let weak = ik_abs(det) < #weak * size || ik_abs(n - ik_abs(det)) > #weak * ik_abs(det);
+            let weak = ik_abs(det) < #near * size
+                || n1.min(n2) < #lopsided * n1.max(n2)
+                || ik_abs(n - ik_abs(det)) > #weak * ik_abs(det);
             Some(((ik_atan2(s, c), s / n, c / n), weak))
         }
 
@@ -795,7 +806,7 @@ fn expressions(
             _ => {}
         }
     }
-    let mut stmts = Vec::new();
+    let mut bound = Vec::new();
     for (angle, (c, s)) in &angles {
         let base = match angle.terms() {
             [(crate::sym::AngleTerm::Var(Var::Solved(m)), k)] if num_traits::One::is_one(k) => format!("u{}", m + 1),
@@ -804,17 +815,16 @@ fn expressions(
                 format!("k{}", scope.generic)
             }
         };
-        let (cn, sn) = (format_ident!("c_{}", base), format_ident!("s_{}", base));
-        let x = angle_tokens(kin, opts, angle);
-        let simple = angle.terms().len() == 1 && num_traits::One::is_one(&angle.terms()[0].1);
-        stmts.push(opts.trig(s.map(|_| &sn), c.map(|_| &cn), &x, simple));
-        if let Some(c) = c {
-            scope.trig.insert(*c, cn);
+        let (sin, cos) = (s.map(|_| format_ident!("s_{}", base)), c.map(|_| format_ident!("c_{}", base)));
+        if let (Some(id), Some(n)) = (c, &cos) {
+            scope.trig.insert(*id, n.clone());
         }
-        if let Some(s) = s {
-            scope.trig.insert(*s, sn);
+        if let (Some(id), Some(n)) = (s, &sin) {
+            scope.trig.insert(*id, n.clone());
         }
+        bound.push(trig::Binding { x: angle_tokens(kin, opts, angle), simple: is_simple(angle), sin, cos });
     }
+    let stmts = trig::bind(opts, &bound);
     let trig = scope.trig.clone();
     let mut b =
         Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: scope.temps, trig: &trig, opts };
@@ -822,7 +832,7 @@ fn expressions(
     let exprs: Vec<TokenStream> = roots.iter().map(|&r| b.tokens(r)).collect();
     scope.temps = b.temps;
     let body = b.stmts;
-    (quote!(#(#stmts)* #(#body)*), exprs)
+    (quote!(#stmts #(#body)*), exprs)
 }
 
 /// `(x)` as `x`: a negative constant stands alone on the right of a `let`.

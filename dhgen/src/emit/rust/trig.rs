@@ -1,0 +1,179 @@
+//! The trigonometry of generated code: the statements that bind the sines and cosines a function
+//! reads, and the module's own `sin_cos` kernel.
+//!
+//! With [`Trig::Inline`] (the default for `f64`), every angle a function needs goes through one
+//! call of the module's `sin_cos`, which takes them all as an array: range reduction and two
+//! polynomials, branch-free, so that the compiler evaluates the angles side by side in vector
+//! registers. The PUMA 560's six angles then cost about 70% of six calls of the standard
+//! library's `sin_cos`, which is most of the generated `fk`'s time. With [`Trig::Library`] (and
+//! for `f32`, whose targets often lack a double-precision unit), each angle is one call of the
+//! standard library, or of `libm` under `no_std`.
+//!
+//! The kernel, for each `x` of magnitude below [`LIMIT`]:
+//! - `k` = `x·2/π` rounded to the nearest integer (adding and subtracting 1.5·2⁵², whose low
+//!   mantissa bits are then `k`'s), and `r = x − k·π/2` in about `[−π/4, π/4]`, with `π/2` in
+//!   the three parts of [`PIO2`] (Cody and Waite: the first two have 33 significant bits, so
+//!   `k·PIO2[0]` and `k·PIO2[1]` are exact while `|k| < 2²⁰`);
+//! - `sin r = r + r³·S(r²)` and `cos r = 1 − r²/2 + r⁴·C(r²)`, with the degree-5 polynomials
+//!   [`SIN`] and [`COS`] evaluated by Estrin's scheme (a shallow tree rather than Horner's chain);
+//! - the quadrant `k mod 4` swaps and negates the two by bit operations.
+//!
+//! The coefficients are Chebyshev fits (mpmath's `chebyfit`, 200-bit arithmetic) of
+//! `(sin √z / √z − 1)/z` and `(cos √z − 1 + z/2)/z²` on `[0, (π/4)²]`; the fits' errors, 1e-17
+//! and 5e-19 at `r = π/4`, are below the rounding of the result. Measured against the standard
+//! library, the results are within 2.3e-16 (absolute), and within 2 units in the last place of
+//! `|x| ≤ π/4`; `tests/tests/trig.rs` checks that on a million angles and at the edges.
+//! Larger angles, infinities and NaN go to the standard library (or `libm`) unchanged.
+
+use super::{RustOptions, Scalar};
+use proc_macro2::{Ident, TokenStream};
+use quote::quote;
+
+/// How generated code computes sines and cosines.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Trig {
+    /// The module's own vectorizable kernel, `sin_cos`, for `f64`: every angle of a function in
+    /// one call (the default). `f32` modules use [`Trig::Library`] whatever this says.
+    #[default]
+    Inline,
+    /// One call of `sin_cos` (or `sin`, `cos`) of the standard library, or of `libm` under
+    /// `no_std`, for each angle.
+    Library,
+}
+
+/// Angles of magnitude at least this go to the library's `sin` and `cos`.
+pub const LIMIT: f64 = 1.0e5;
+
+/// `π/2 = PIO2[0] + PIO2[1] + PIO2[2]` (to 2⁻¹²²); the first two have 33 significant bits.
+pub const PIO2: [f64; 3] = [1.5707963267341256, 6.077100506303966e-11, 2.0222662487959506e-21];
+
+/// `S(z)`, highest degree first: `sin r = r + r³·S(r²)` on `[−π/4, π/4]`.
+pub const SIN: [f64; 6] = [
+    1.5918115263265974e-10,
+    -2.505113165023518e-08,
+    2.7557316101617874e-06,
+    -0.00019841269836756774,
+    0.008333333333330948,
+    -0.16666666666666666,
+];
+
+/// `C(z)`, highest degree first: `cos r = 1 − r²/2 + r⁴·C(r²)` on `[−π/4, π/4]`.
+pub const COS: [f64; 6] = [
+    -1.1382623647474604e-11,
+    2.087614614655861e-09,
+    -2.7557317271145144e-07,
+    2.480158729876456e-05,
+    -0.0013888888888887398,
+    0.041666666666666664,
+];
+
+/// `1.5·2⁵²`: adding then subtracting it rounds to an integer, left in the low mantissa bits.
+const SHIFT: f64 = 6755399441055744.0;
+
+impl RustOptions {
+    /// Whether functions call the module's own `sin_cos` kernel.
+    pub(super) fn inline_trig(&self) -> bool {
+        self.trig == Trig::Inline && self.scalar == Scalar::F64
+    }
+}
+
+/// One angle a function reads: its expression, whether it is a single variable, and the names
+/// to bind its sine and cosine to (only those read).
+pub(super) struct Binding {
+    pub x: TokenStream,
+    pub simple: bool,
+    pub sin: Option<Ident>,
+    pub cos: Option<Ident>,
+}
+
+/// The statements binding the sines and cosines of `angles`: one call of the kernel for all,
+/// or one library call each.
+pub(super) fn bind(opts: &RustOptions, angles: &[Binding]) -> TokenStream {
+    if angles.is_empty() {
+        return TokenStream::new();
+    }
+    if opts.inline_trig() {
+        let pat = |name: &Option<Ident>| name.as_ref().map_or(quote!(_), |n| quote!(#n));
+        let sins = angles.iter().map(|a| pat(&a.sin));
+        let coss = angles.iter().map(|a| pat(&a.cos));
+        let xs = angles.iter().map(|a| &a.x);
+        return quote!(let ([#(#sins),*], [#(#coss),*]) = sin_cos([#(#xs),*]););
+    }
+    let calls = angles.iter().map(|a| library(opts, a));
+    quote!(#(#calls)*)
+}
+
+/// `let (s, c) = x.sin_cos();` and its one-sided forms, through `libm` for `no_std`.
+fn library(opts: &RustOptions, a: &Binding) -> TokenStream {
+    let f32 = opts.scalar == Scalar::F32;
+    let x = &a.x;
+    let recv = if a.simple || opts.no_std { x.clone() } else { quote!((#x)) };
+    let x = &recv;
+    match (&a.sin, &a.cos, opts.no_std) {
+        (Some(s), Some(c), false) => quote!(let (#s, #c) = #x.sin_cos();),
+        (None, Some(c), false) => quote!(let #c = #x.cos();),
+        (Some(s), None, false) => quote!(let #s = #x.sin();),
+        (Some(s), Some(c), true) if f32 => quote!(let (#s, #c) = libm::sincosf(#x);),
+        (Some(s), Some(c), true) => quote!(let (#s, #c) = libm::sincos(#x);),
+        (None, Some(c), true) if f32 => quote!(let #c = libm::cosf(#x);),
+        (None, Some(c), true) => quote!(let #c = libm::cos(#x);),
+        (Some(s), None, true) if f32 => quote!(let #s = libm::sinf(#x);),
+        (Some(s), None, true) => quote!(let #s = libm::sin(#x);),
+        (None, None, _) => TokenStream::new(),
+    }
+}
+
+/// The module's `sin_cos` kernel (nothing unless [`Trig::Inline`] applies).
+pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
+    if !opts.inline_trig() {
+        return TokenStream::new();
+    }
+    let f = |x: f64| opts.float(x);
+    let (limit, shift) = (f(LIMIT), f(SHIFT));
+    let [p0, p1, p2] = PIO2.map(f);
+    // `a·z + b`, for the coefficient pairs of Estrin's scheme, signs outside the literals.
+    let pair = |a: f64, b: f64| {
+        let (fa, fb) = (f(a.abs()), f(b.abs()));
+        let lead = if a < 0.0 { quote!(-#fa * z) } else { quote!(#fa * z) };
+        if b < 0.0 { quote!(#lead - #fb) } else { quote!(#lead + #fb) }
+    };
+    let [s01, s23, s45] = [0, 2, 4].map(|i| pair(SIN[i], SIN[i + 1]));
+    let [c01, c23, c45] = [0, 2, 4].map(|i| pair(COS[i], COS[i + 1]));
+    let (sin, cos) =
+        if opts.no_std { (quote!(libm::sin), quote!(libm::cos)) } else { (quote!(f64::sin), quote!(f64::cos)) };
+    let doc = format!(
+        " The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude {LIMIT:e} and more, infinities and NaN go to `{sin}` and `{cos}`.",
+        sin = sin.to_string().replace(' ', ""),
+        cos = cos.to_string().replace(' ', "")
+    );
+    quote! {
+        #[doc = #doc]
+        ///
+        /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
+        /// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+        #[inline]
+        pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+            if !x.iter().all(|v| v.abs() < #limit) {
+                return (x.map(#sin), x.map(#cos));
+            }
+            let mut s = [0.0; N];
+            let mut c = [0.0; N];
+            for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+                let shifted = x * core::f64::consts::FRAC_2_PI + #shift;
+                let k = shifted - #shift;
+                let quadrant = shifted.to_bits();
+                let r = ((x - k * #p0) - k * #p1) - k * #p2;
+                let z = r * r;
+                let z2 = z * z;
+                let z4 = z2 * z2;
+                let ps = (#s01) * z4 + ((#s23) * z2 + (#s45));
+                let pc = (#c01) * z4 + ((#c23) * z2 + (#c45));
+                let (rs, rc) = ((r + r * z * ps).to_bits(), ((1.0 - 0.5 * z) + z2 * pc).to_bits());
+                let odd = (quadrant & 1).wrapping_neg();
+                *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
+                *c = f64::from_bits(((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62));
+            }
+            (s, c)
+        }
+    }
+}

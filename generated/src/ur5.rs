@@ -734,7 +734,7 @@ fn ik_atan2(y: f64, x: f64) -> f64 {
 ///
 /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
 /// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
-#[inline]
+#[inline(always)]
 pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     if !x.iter().all(|v| v.abs() < 100000.0) {
         return (x.map(f64::sin), x.map(f64::cos));

@@ -4,8 +4,8 @@
 //! With [`Trig::Inline`] (the default for `f64`), every angle a function needs goes through one
 //! call of the module's `sin_cos`, which takes them all as an array: range reduction and two
 //! polynomials, branch-free, so that the compiler evaluates the angles side by side in vector
-//! registers. The PUMA 560's six angles then cost about 70% of six calls of the standard
-//! library's `sin_cos`, which is most of the generated `fk`'s time. With [`Trig::Library`] (and
+//! registers. The PUMA 560's six angles then cost about two thirds of six calls of the
+//! standard library's `sin_cos`, which were most of the generated `fk`'s time. With [`Trig::Library`] (and
 //! for `f32`, whose targets often lack a double-precision unit), each angle is one call of the
 //! standard library, or of `libm` under `no_std`.
 //!
@@ -151,7 +151,7 @@ pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
         ///
         /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
         /// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
-        #[inline]
+        #[inline(always)]
         pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
             if !x.iter().all(|v| v.abs() < #limit) {
                 return (x.map(#sin), x.map(#cos));

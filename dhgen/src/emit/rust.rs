@@ -2,8 +2,8 @@
 //!
 //! Every entry is built from the simplified, factored expressions; equal subtrees across the
 //! twelve entries (and, in `fk_all`, across frames) are hash-consed into one DAG, and every node
-//! used twice becomes a `let`. Each distinct angle gets one `sin_cos` (or one `cos`/`sin` when
-//! only one of them is needed).
+//! used twice becomes a `let`. The distinct angles of a function go through one call of the
+//! module's own `sin_cos` kernel, or one library call each (see [`Trig`]).
 
 mod ik;
 mod trig;

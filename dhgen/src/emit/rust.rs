@@ -506,24 +506,11 @@ fn trig_setup(
             Node::Num(_) => {}
         }
     }
-    // Group by angle: one sin_cos per angle.
-    let mut angles: BTreeMap<Angle, (Option<AtomId>, Option<AtomId>)> = BTreeMap::new();
-    for id in atoms {
-        match ctx.atom(id) {
-            Atom::Cos(a) if !(a.is_constant() || (opts.fold_params && a.is_param_only())) => {
-                angles.entry(a.clone()).or_default().0 = Some(id)
-            }
-            Atom::Sin(a) if !(a.is_constant() || (opts.fold_params && a.is_param_only())) => {
-                angles.entry(a.clone()).or_default().1 = Some(id)
-            }
-            _ => {}
-        }
-    }
     let mut names = BTreeMap::new();
     let mut bound = Vec::new();
     let mut generic = 0usize;
-    for (angle, (c, s)) in &angles {
-        let (cname, sname) = match names::trig_ident(ctx, c.or(*s).expect("one of them")) {
+    for (angle, (c, s)) in angles_of(kin, opts, atoms) {
+        let (cname, sname) = match names::trig_ident(ctx, c.or(s).expect("one of them")) {
             Some(n) => {
                 let base = n[1..].to_string();
                 (format_ident!("c{}", base), format_ident!("s{}", base))
@@ -533,16 +520,49 @@ fn trig_setup(
                 (format_ident!("c_{}", generic), format_ident!("s_{}", generic))
             }
         };
-        let (sin, cos) = (s.map(|_| sname), c.map(|_| cname));
-        if let (Some(id), Some(n)) = (c, &cos) {
-            names.insert(*id, n.clone());
-        }
-        if let (Some(id), Some(n)) = (s, &sin) {
-            names.insert(*id, n.clone());
-        }
-        bound.push(trig::Binding { x: angle_tokens(kin, opts, angle), simple: is_simple(angle), sin, cos });
+        bound.push(bind_angle(kin, opts, &angle, (c, s), (cname, sname), &mut names));
     }
     (trig::bind(opts, &bound), names)
+}
+
+/// The angles computed at run time of the cosine and sine atoms among `atoms` (not constants,
+/// nor, with the parameters folded, parameter-only angles), each with its cosine's and sine's
+/// atom: one `sin_cos` an angle.
+fn angles_of(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    atoms: impl IntoIterator<Item = AtomId>,
+) -> BTreeMap<Angle, (Option<AtomId>, Option<AtomId>)> {
+    let mut angles: BTreeMap<Angle, (Option<AtomId>, Option<AtomId>)> = BTreeMap::new();
+    let runtime = |a: &Angle| !(a.is_constant() || (opts.fold_params && a.is_param_only()));
+    for id in atoms {
+        match kin.ctx.atom(id) {
+            Atom::Cos(a) if runtime(a) => angles.entry(a.clone()).or_default().0 = Some(id),
+            Atom::Sin(a) if runtime(a) => angles.entry(a.clone()).or_default().1 = Some(id),
+            _ => {}
+        }
+    }
+    angles
+}
+
+/// The binding of `angle`'s cosine and sine atoms `(c, s)` to `(cname, sname)`, for those
+/// present; their names go into `names`.
+fn bind_angle(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    angle: &Angle,
+    (c, s): (Option<AtomId>, Option<AtomId>),
+    (cname, sname): (Ident, Ident),
+    names: &mut BTreeMap<AtomId, Ident>,
+) -> trig::Binding {
+    let (sin, cos) = (s.map(|_| sname), c.map(|_| cname));
+    if let (Some(id), Some(n)) = (c, &cos) {
+        names.insert(id, n.clone());
+    }
+    if let (Some(id), Some(n)) = (s, &sin) {
+        names.insert(id, n.clone());
+    }
+    trig::Binding { x: angle_tokens(kin, opts, angle), simple: is_simple(angle), sin, cos }
 }
 
 /// Whether an angle is a single variable (a method can be called on it without parentheses).

@@ -169,17 +169,15 @@ impl Counter {
     /// Counts a call to `name` whose first operand is `arg`.
     fn call(&mut self, name: String, arg: Option<&Expr>) {
         match Self::kind(&name) {
-            // The module's kernel, `sin_cos([x, y, ...])`: one `sin_cos` an angle.
-            Some(Kind::Trig(field)) if matches!(arg, Some(Expr::Array(_))) => {
-                let Some(Expr::Array(xs)) = arg else { unreachable!() };
-                for x in &xs.elems {
-                    *field(&mut self.stats) += 1;
-                    self.stats.trig_args.push(x.to_token_stream().to_string());
-                }
-            }
             Some(Kind::Trig(field)) => {
-                *field(&mut self.stats) += 1;
-                self.stats.trig_args.push(arg.map(|a| a.to_token_stream().to_string()).unwrap_or_default());
+                let text = |e: &Expr| e.to_token_stream().to_string();
+                // The module's kernel, `sin_cos([x, y, ...])`, computes one `sin_cos` an angle.
+                let angles: Vec<String> = match arg {
+                    Some(Expr::Array(xs)) => xs.elems.iter().map(text).collect(),
+                    _ => vec![arg.map(text).unwrap_or_default()],
+                };
+                *field(&mut self.stats) += angles.len();
+                self.stats.trig_args.extend(angles);
             }
             Some(Kind::Other(field)) => *field(&mut self.stats) += 1,
             None => self.stats.calls.push(name),

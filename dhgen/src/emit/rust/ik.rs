@@ -2,7 +2,7 @@
 //! loop a branching step, every candidate checked against `fk` (and polished by
 //! Levenberg-Marquardt when rounding left it short), into a fixed-capacity array.
 
-use super::{Body, Dag, RustOptions, Scalar, angle_tokens, is_simple, names, trig};
+use super::{Body, Dag, RustOptions, Scalar, angle_tokens, angles_of, bind_angle, names, trig};
 use crate::ik::{Analytic, Ik, JointValue, Method, Solve};
 use crate::kinematics::Kinematics;
 use crate::robot::JointKind;
@@ -790,24 +790,18 @@ fn expressions(
     for p in polys {
         atoms.extend(p.atoms());
     }
-    let mut angles: BTreeMap<crate::sym::Angle, (Option<AtomId>, Option<AtomId>)> = BTreeMap::new();
-    for id in atoms {
-        if scope.trig.contains_key(&id) {
-            scope.read.insert(id);
-            continue;
-        }
-        match ctx.atom(id) {
-            Atom::Cos(x) if !(x.is_constant() || (opts.fold_params && x.is_param_only())) => {
-                angles.entry(x.clone()).or_default().0 = Some(id);
+    let fresh: Vec<AtomId> = atoms
+        .into_iter()
+        .filter(|id| {
+            let bound = scope.trig.contains_key(id);
+            if bound {
+                scope.read.insert(*id);
             }
-            Atom::Sin(x) if !(x.is_constant() || (opts.fold_params && x.is_param_only())) => {
-                angles.entry(x.clone()).or_default().1 = Some(id);
-            }
-            _ => {}
-        }
-    }
+            !bound
+        })
+        .collect();
     let mut bound = Vec::new();
-    for (angle, (c, s)) in &angles {
+    for (angle, (c, s)) in angles_of(kin, opts, fresh) {
         let base = match angle.terms() {
             [(crate::sym::AngleTerm::Var(Var::Solved(m)), k)] if num_traits::One::is_one(k) => format!("u{}", m + 1),
             _ => {
@@ -815,14 +809,8 @@ fn expressions(
                 format!("k{}", scope.generic)
             }
         };
-        let (sin, cos) = (s.map(|_| format_ident!("s_{}", base)), c.map(|_| format_ident!("c_{}", base)));
-        if let (Some(id), Some(n)) = (c, &cos) {
-            scope.trig.insert(*id, n.clone());
-        }
-        if let (Some(id), Some(n)) = (s, &sin) {
-            scope.trig.insert(*id, n.clone());
-        }
-        bound.push(trig::Binding { x: angle_tokens(kin, opts, angle), simple: is_simple(angle), sin, cos });
+        let names = (format_ident!("c_{}", base), format_ident!("s_{}", base));
+        bound.push(bind_angle(kin, opts, &angle, (c, s), names, &mut scope.trig));
     }
     let stmts = trig::bind(opts, &bound);
     let trig = scope.trig.clone();

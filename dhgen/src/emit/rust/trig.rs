@@ -27,7 +27,7 @@
 
 use super::{RustOptions, Scalar};
 use proc_macro2::{Ident, TokenStream};
-use quote::quote;
+use quote::{format_ident, quote};
 
 /// How generated code computes sines and cosines.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -139,13 +139,12 @@ pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
     };
     let [s01, s23, s45] = [0, 2, 4].map(|i| pair(SIN[i], SIN[i + 1]));
     let [c01, c23, c45] = [0, 2, 4].map(|i| pair(COS[i], COS[i + 1]));
-    let (sin, cos) =
-        if opts.no_std { (quote!(libm::sin), quote!(libm::cos)) } else { (quote!(f64::sin), quote!(f64::cos)) };
+    let lib = if opts.no_std { "libm" } else { "f64" };
     let doc = format!(
-        " The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude {LIMIT:e} and more, infinities and NaN go to `{sin}` and `{cos}`.",
-        sin = sin.to_string().replace(' ', ""),
-        cos = cos.to_string().replace(' ', "")
+        " The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude {LIMIT:e} and more, infinities and NaN go to `{lib}::sin` and `{lib}::cos`."
     );
+    let lib = format_ident!("{lib}");
+    let (sin, cos) = (quote!(#lib::sin), quote!(#lib::cos));
     quote! {
         #[doc = #doc]
         ///

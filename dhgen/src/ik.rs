@@ -39,6 +39,9 @@ use nalgebra::{DMatrix, DVector, Matrix4, Vector3};
 use num_traits::{One, Signed, Zero};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
+/// At most this many equations solve an unknown of a [`Solve::SinCosSystem`].
+const SYSTEM_EQUATIONS: usize = 8;
+
 /// At most this many joints sit on the known side of an equation with rotation entries (the
 /// equations of the pairs further apart are only computed for their position part, when that is
 /// cheap).
@@ -94,17 +97,14 @@ pub enum Solve {
         /// Right-hand side.
         w: Poly,
     },
-    /// Two equations `x_i sin u + y_i cos u = w_i`, solved for `sin u` and `cos u`:
-    /// `u = atan2(w1 y2 - w2 y1, x1 w2 - x2 w1)` (signs by the determinant), one solution.
-    SinCosPair {
-        /// The equations.
-        eqs: [usize; 2],
-        /// Coefficients of `sin u`.
-        x: [Poly; 2],
-        /// Coefficients of `cos u`.
-        y: [Poly; 2],
-        /// Right-hand sides.
-        w: [Poly; 2],
+    /// Equations `x_i sin u + y_i cos u = w_i`, solved together for `sin u` and `cos u` (in
+    /// least squares, each weighted by its length dimension), one solution: the first two are
+    /// a pair whose determinant is generically non-zero (Khalil's type 3), the others keep the
+    /// root where that pair degenerates at a pose that is not singular (a tool pointing down
+    /// zeroes `r31` and `r32`).
+    SinCosSystem {
+        /// The equations, the pair first.
+        eqs: Vec<SinCosEq>,
     },
     /// `x u = w` (prismatic): `u = w / x`.
     Linear {
@@ -133,7 +133,7 @@ impl Solve {
     pub fn branches(&self) -> usize {
         match self {
             Solve::SinCos { .. } | Solve::Quadratic { .. } => 2,
-            Solve::SinCosPair { .. } | Solve::Linear { .. } => 1,
+            Solve::SinCosSystem { .. } | Solve::Linear { .. } => 1,
         }
     }
 
@@ -141,7 +141,7 @@ impl Solve {
     pub fn kind(&self) -> &'static str {
         match self {
             Solve::SinCos { .. } => "X sin u + Y cos u = W",
-            Solve::SinCosPair { .. } => "X1 sin u + Y1 cos u = W1, X2 sin u + Y2 cos u = W2",
+            Solve::SinCosSystem { .. } => "X1 sin u + Y1 cos u = W1, X2 sin u + Y2 cos u = W2",
             Solve::Linear { .. } => "X u = W",
             Solve::Quadratic { .. } => "A u^2 + B u + C = 0",
         }
@@ -151,9 +151,26 @@ impl Solve {
     pub fn equations(&self) -> Vec<usize> {
         match self {
             Solve::SinCos { eq, .. } | Solve::Linear { eq, .. } | Solve::Quadratic { eq, .. } => vec![*eq],
-            Solve::SinCosPair { eqs, .. } => eqs.to_vec(),
+            Solve::SinCosSystem { eqs } => eqs.iter().map(|e| e.eq).collect(),
         }
     }
+}
+
+/// One equation `x sin u + y cos u = w` of a [`Solve::SinCosSystem`].
+#[derive(Clone, Debug)]
+pub struct SinCosEq {
+    /// The equation, by index in [`Analytic::equations`].
+    pub eq: usize,
+    /// Coefficient of `sin u`.
+    pub x: Poly,
+    /// Coefficient of `cos u`.
+    pub y: Poly,
+    /// Right-hand side.
+    pub w: Poly,
+    /// Its length dimension: 0 for a rotation entry, 1 for a position entry, 2 for a squared
+    /// distance. The solver divides it by the arm's size to this power, so that every
+    /// equation weighs alike.
+    pub dim: i32,
 }
 
 /// One step of the derivation: the unknown `u_m` (`Var::Solved(m)`) and how it is solved.
@@ -246,10 +263,24 @@ pub struct Solution {
 /// What [`Ik::solve`] found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Solutions {
-    /// Every solution that reproduces the pose, within the joint limits.
+    /// Every solution that reproduces the pose, within the joint limits: a revolute joint
+    /// whose limits span more than a turn gives one solution a turn inside them (`q6` and
+    /// `q6 + 2π`).
     pub solutions: Vec<Solution>,
+    /// The solutions that reproduce the pose but break the joint limits at every turn (empty
+    /// with [`Limits::Ignore`]).
+    pub outside_limits: Vec<Solution>,
     /// `"analytic"` or `"numeric"`.
     pub method: &'static str,
+}
+
+/// Whether [`Ik::solve_with`] keeps the solutions to the joint limits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limits {
+    /// Only the solutions within the limits (the others are counted apart).
+    Keep,
+    /// Every solution, each revolute joint in `(-π, π]`.
+    Ignore,
 }
 
 /// Accepts a solution when it reproduces the pose this closely (rotation entries; position
@@ -351,7 +382,7 @@ impl Ik {
             let q = random_q(robot, &mut rng);
             let pose = self.pose_of(&chain, &q);
             let flat: [f64; 12] = std::array::from_fn(|k| pose[(k / 4, k % 4)]);
-            let candidates = a.candidates(&kin.ctx, &flat, &params, &q);
+            let candidates = a.candidates(&kin.ctx, &flat, &params, &q, scale);
             let hit = candidates.iter().any(|(s, _)| same_q(robot, &s[..self.link], &q[..self.link], scale));
             if !hit {
                 misses += 1;
@@ -383,39 +414,71 @@ impl Ik {
     /// # Panics
     /// When `params` or `q0` do not have one value per parameter and per joint.
     pub fn solve(&self, kin: &Kinematics, target: &Matrix4<f64>, params: &[f64], q0: &[f64]) -> Solutions {
+        self.solve_with(kin, target, params, q0, Limits::Keep)
+    }
+
+    /// [`Ik::solve`], keeping to the joint limits or not.
+    ///
+    /// # Panics
+    /// When `params` or `q0` do not have one value per parameter and per joint.
+    pub fn solve_with(
+        &self,
+        kin: &Kinematics,
+        target: &Matrix4<f64>,
+        params: &[f64],
+        q0: &[f64],
+        limits: Limits,
+    ) -> Solutions {
         let robot = &kin.robot;
         assert_eq!(q0.len(), robot.dof(), "one seed value per joint");
         let chain = Chain::new(robot, params).expect("the parameters were checked");
         let scale = chain.scale();
         let fk = |q: &[f64]| self.pose_of(&chain, q);
         let jac = |q: &[f64]| self.jacobian(&chain, q);
-        let limits: Vec<Option<[f64; 2]>> = robot.joints.iter().map(|j| j.limits).collect();
-        let mut out: Vec<Solution> = Vec::new();
-        let push = |q: Vec<f64>, branch: u32, out: &mut Vec<Solution>| {
-            let Some(q) = within_limits(robot, q) else { return };
-            if !out.iter().any(|s| same_q(robot, &s.q, &q, scale)) {
-                out.push(Solution { q, branch });
+        let bounds: Vec<Option<[f64; 2]>> = match limits {
+            Limits::Keep => robot.joints.iter().map(|j| j.limits).collect(),
+            Limits::Ignore => vec![None; robot.dof()],
+        };
+        // Every pose-reproducing solution, once.
+        let mut found: Vec<Solution> = Vec::new();
+        let mut push = |q: Vec<f64>, branch: u32| {
+            if !found.iter().any(|s| same_q(robot, &s.q, &q, scale)) {
+                found.push(Solution { q, branch });
             }
         };
-        match &self.method {
+        let method = match &self.method {
             Method::Analytic(a) => {
                 let pose: [f64; 12] = std::array::from_fn(|k| target[(k / 4, k % 4)]);
-                for (q, branch) in a.candidates(&kin.ctx, &pose, params, q0) {
+                let free = vec![None; robot.dof()];
+                for (q, branch) in a.candidates(&kin.ctx, &pose, params, q0, scale) {
                     if pose_error(&fk(&q), target, scale) <= TOLERANCE {
-                        push(q, branch, &mut out);
-                    } else if let Some(q) = levenberg_marquardt(&fk, &jac, target, &q, &limits, scale, 30) {
-                        push(q, branch, &mut out);
+                        push(q, branch);
+                    } else if let Some(q) = levenberg_marquardt(&fk, &jac, target, &q, &free, scale, 30) {
+                        push(q, branch);
                     }
                 }
-                Solutions { solutions: out, method: "analytic" }
+                "analytic"
             }
             Method::Numeric(_) => {
-                if let Some(q) = levenberg_marquardt(&fk, &jac, target, q0, &limits, scale, 200) {
-                    push(q, 0, &mut out);
+                if let Some(q) = levenberg_marquardt(&fk, &jac, target, q0, &bounds, scale, 200) {
+                    push(q, 0);
                 }
-                Solutions { solutions: out, method: "numeric" }
+                "numeric"
+            }
+        };
+        let mut out = Solutions { solutions: Vec::new(), outside_limits: Vec::new(), method };
+        for s in found {
+            let turns = turns_within(robot, &s.q, &bounds);
+            for q in &turns {
+                if !out.solutions.iter().any(|t| same_turn(robot, &t.q, q, scale)) {
+                    out.solutions.push(Solution { q: q.clone(), branch: s.branch });
+                }
+            }
+            if turns.is_empty() {
+                out.outside_limits.push(s);
             }
         }
+        out
     }
 
     /// The geometric Jacobian of the target frame, in the frame its pose is given in.
@@ -440,26 +503,26 @@ impl Ik {
 impl Analytic {
     /// The joint vectors of every branch, before they are checked against the pose: `pose` is
     /// the target's 3×4 upper part, row-major.
-    pub fn candidates(&self, ctx: &Ctx, pose: &[f64; 12], params: &[f64], q0: &[f64]) -> Vec<(Vec<f64>, u32)> {
-        let mut out = Vec::new();
-        let mut solved = vec![0.0; self.steps.len()];
-        self.branch(ctx, 0, 0, 0, &mut solved, pose, params, q0, &mut out);
-        out
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn branch(
+    ///
+    /// `scale` is the arm's size, by which the equations of a [`Solve::SinCosSystem`] are
+    /// weighted.
+    pub fn candidates(
         &self,
         ctx: &Ctx,
-        step: usize,
-        bit: u32,
-        bits: u32,
-        solved: &mut Vec<f64>,
         pose: &[f64; 12],
         params: &[f64],
         q0: &[f64],
-        out: &mut Vec<(Vec<f64>, u32)>,
-    ) {
+        scale: f64,
+    ) -> Vec<(Vec<f64>, u32)> {
+        let mut out = Vec::new();
+        let mut solved = vec![0.0; self.steps.len()];
+        let at = At { ctx, pose, params, q0, scale };
+        self.branch(&at, 0, 0, 0, &mut solved, &mut out);
+        out
+    }
+
+    fn branch(&self, at: &At, step: usize, bit: u32, bits: u32, solved: &mut Vec<f64>, out: &mut Vec<(Vec<f64>, u32)>) {
+        let At { ctx, pose, params, q0, scale } = *at;
         if step == self.steps.len() {
             let env = env(pose, params, solved);
             let q = self
@@ -482,9 +545,16 @@ impl Analytic {
             let free = || s.form.eval(&crate::sym::values(q0, params));
             match &s.solve {
                 Solve::SinCos { x, y, w, .. } => sin_cos_roots(ev(x), ev(y), ev(w)).map(|r| r.to_vec()),
-                Solve::SinCosPair { x, y, w, .. } => Some(vec![
-                    sin_cos_pair(ev(&x[0]), ev(&y[0]), ev(&w[0]), ev(&x[1]), ev(&y[1]), ev(&w[1])).unwrap_or_else(free),
-                ]),
+                Solve::SinCosSystem { eqs } => {
+                    let rows: Vec<[f64; 3]> = eqs
+                        .iter()
+                        .map(|e| {
+                            let k = scale.powi(-e.dim);
+                            [k * ev(&e.x), k * ev(&e.y), k * ev(&e.w)]
+                        })
+                        .collect();
+                    Some(vec![sin_cos_system(&rows).map_or_else(free, |r| r.0)])
+                }
                 Solve::Linear { x, w, .. } => {
                     let (x, w) = (ev(x), ev(w));
                     Some(vec![if x.abs() > 1e-12 { w / x } else { free() }])
@@ -498,9 +568,19 @@ impl Analytic {
             solved[step] = v;
             let bits = if branching { bits | (u32::try_from(choice).unwrap_or(0) << bit) } else { bits };
             let next_bit = if branching { bit + 1 } else { bit };
-            self.branch(ctx, step + 1, next_bit, bits, solved, pose, params, q0, out);
+            self.branch(at, step + 1, next_bit, bits, solved, out);
         }
     }
+}
+
+/// What [`Analytic::candidates`] solves for.
+#[derive(Clone, Copy)]
+struct At<'a> {
+    ctx: &'a Ctx,
+    pose: &'a [f64; 12],
+    params: &'a [f64],
+    q0: &'a [f64],
+    scale: f64,
 }
 
 /// The environment of an evaluation inside the derivation.
@@ -530,17 +610,40 @@ pub fn sin_cos_roots(x: f64, y: f64, w: f64) -> Option<[f64; 2]> {
     Some([wrap(w.atan2(r) - base), wrap(w.atan2(-r) - base)])
 }
 
-/// The solution of the pair `x_i sin u + y_i cos u = w_i`, or `None` when it is singular.
-pub fn sin_cos_pair(x1: f64, y1: f64, w1: f64, x2: f64, y2: f64, w2: f64) -> Option<f64> {
-    let det = x1 * y2 - x2 * y1;
-    let size = (x1.abs() + y1.abs()) * (x2.abs() + y2.abs());
-    if det.abs() <= 1e-12 * size.max(1e-300) || size == 0.0 {
+/// The solution `u` of the equations `x_i sin u + y_i cos u = w_i` (rows `[x_i, y_i, w_i]`), in
+/// least squares for `(sin u, cos u)`, and whether it is weak: the system is ill-conditioned
+/// (its smallest singular value under [`WEAK_SYSTEM`] of its largest: nearly parallel
+/// equations, or one nearly empty beside the others), or inconsistent (the least-squares
+/// `(sin u, cos u)` off the unit circle by more than 1e-6). `None` when the system is singular
+/// (all the equations parallel, or empty).
+pub fn sin_cos_system(rows: &[[f64; 3]]) -> Option<(f64, bool)> {
+    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for [x, y, w] in rows {
+        a11 += x * x;
+        a12 += x * y;
+        a22 += y * y;
+        b1 += x * w;
+        b2 += y * w;
+    }
+    let trace = a11 + a22;
+    let det = a11 * a22 - a12 * a12;
+    if det.is_nan() || det <= 1e-24 * trace * trace {
         return None;
     }
-    let s = (w1 * y2 - w2 * y1) * det.signum();
-    let c = (x1 * w2 - x2 * w1) * det.signum();
-    Some(s.atan2(c))
+    let s = (a22 * b1 - a12 * b2) / det;
+    let c = (a11 * b2 - a12 * b1) / det;
+    let n = s.hypot(c);
+    if n == 0.0 {
+        return None;
+    }
+    // λmin/λmax of the normal matrix is σmin²/σmax²; det/trace² is about λmin/λmax when small.
+    let weak = det < WEAK_SYSTEM * WEAK_SYSTEM * trace * trace || (n - 1.0).abs() > 1e-6;
+    Some((s.atan2(c), weak))
 }
+
+/// A system of [`sin_cos_system`] whose smallest singular value is under this fraction of its
+/// largest is checked against the forward model: rounding there is amplified.
+pub const WEAK_SYSTEM: f64 = 5e-3;
 
 /// The real roots of `a u² + b u + c = 0` (one root twice when `a` vanishes).
 pub fn quadratic_roots(a: f64, b: f64, c: f64) -> Option<[f64; 2]> {
@@ -576,25 +679,54 @@ fn same_q(robot: &Robot, a: &[f64], b: &[f64], scale: f64) -> bool {
     })
 }
 
-/// `q` moved into the joint limits by whole turns, or `None` if it cannot be.
-fn within_limits(robot: &Robot, mut q: Vec<f64>) -> Option<Vec<f64>> {
+/// Every copy of `q` within `limits` by whole turns of its revolute joints (in `(-π, π]` where a
+/// joint has none), in increasing order of the turns; empty when no turn of some joint fits.
+fn turns_within(robot: &Robot, q: &[f64], limits: &[Option<[f64; 2]>]) -> Vec<Vec<f64>> {
     let tau = 2.0 * std::f64::consts::PI;
-    for (x, j) in q.iter_mut().zip(&robot.joints) {
-        let Some([lo, hi]) = j.limits else { continue };
-        let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
-        if j.kind == JointKind::Revolute {
-            while *x < lo - slack {
-                *x += tau;
+    let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(q.len())];
+    for ((x, j), l) in q.iter().zip(&robot.joints).zip(limits) {
+        let values: Vec<f64> = match (j.kind, l) {
+            (JointKind::Prismatic, None) => vec![*x],
+            (JointKind::Prismatic, Some([lo, hi])) => {
+                let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+                if (lo - slack..=hi + slack).contains(x) { vec![*x] } else { vec![] }
             }
-            while *x > hi + slack {
-                *x -= tau;
+            (JointKind::Revolute, None) => vec![wrap(*x)],
+            (JointKind::Revolute, Some([lo, hi])) => {
+                let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+                // The first turn at or above lo, then every turn up to hi.
+                let mut v = x + tau * ((lo - slack - x) / tau).ceil();
+                let mut vs = Vec::new();
+                while v <= hi + slack {
+                    vs.push(v);
+                    v += tau;
+                }
+                vs
             }
-        }
-        if *x < lo - slack || *x > hi + slack {
-            return None;
+        };
+        out = out
+            .into_iter()
+            .flat_map(|prefix| {
+                values.iter().map(move |v| {
+                    let mut p = prefix.clone();
+                    p.push(*v);
+                    p
+                })
+            })
+            .collect();
+        if out.is_empty() {
+            break;
         }
     }
-    Some(q)
+    out
+}
+
+/// Whether two joint vectors are the same, turn for turn.
+fn same_turn(robot: &Robot, a: &[f64], b: &[f64], scale: f64) -> bool {
+    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
+        JointKind::Revolute => (x - y).abs() < 1e-6,
+        JointKind::Prismatic => (x - y).abs() < 1e-6 * scale,
+    })
 }
 
 /// The pose error: the largest of the rotation entries' differences and the position
@@ -1129,18 +1261,34 @@ impl<'k> Deriver<'k> {
                     }
                 }
                 if let Some((a, b, score)) = pair {
-                    let (la, lb) = (&lin[a], &lin[b]);
-                    out.push(Candidate {
-                        priority: 0,
-                        score,
-                        sig: sig.clone(),
-                        solve: Solve::SinCosPair {
-                            eqs: [la.0, lb.0],
-                            x: [la.1.clone(), lb.1.clone()],
-                            y: [la.2.clone(), lb.2.clone()],
-                            w: [la.3.clone(), lb.3.clone()],
-                        },
-                    });
+                    // The pair, then the other equations of the unknown, simplest first: where the
+                    // pair degenerates at a pose that is not singular, they keep the root.
+                    let order = [a, b].into_iter().chain((0..lin.len()).filter(|&i| i != a && i != b));
+                    // An equation the same as one taken (up to sign) adds nothing.
+                    let mut taken: Vec<usize> = Vec::new();
+                    for i in order {
+                        let same = |j: &usize| {
+                            let (p, q) = (&lin[i], &lin[*j]);
+                            (p.1 == q.1 && p.2 == q.2 && p.3 == q.3)
+                                || (p.1 == q.1.neg() && p.2 == q.2.neg() && p.3 == q.3.neg())
+                        };
+                        if taken.len() < SYSTEM_EQUATIONS && !taken.iter().any(same) {
+                            taken.push(i);
+                        }
+                    }
+                    let eqs = taken
+                        .into_iter()
+                        .map(|i| {
+                            let l = &lin[i];
+                            let dim = match self.equations[l.0].source {
+                                Source::Entry { col: 3, .. } => 1,
+                                Source::Entry { .. } => 0,
+                                Source::Distance { .. } => 2,
+                            };
+                            SinCosEq { eq: l.0, x: l.1.clone(), y: l.2.clone(), w: l.3.clone(), dim }
+                        })
+                        .collect();
+                    out.push(Candidate { priority: 0, score, sig: sig.clone(), solve: Solve::SinCosSystem { eqs } });
                 }
                 // Two solutions: one equation with x² + y² generically non-zero.
                 if let Some(l) = lin.first() {
@@ -1340,6 +1488,43 @@ mod tests {
     use super::*;
 
     #[test]
+    fn every_turn_within_wide_limits() {
+        let text = "name = \"r\"\nconvention = \"modified\"\n[[joints]]\ntype = \"revolute\"\nlimits = [-6.3, 6.3]\n\
+                    [[joints]]\ntype = \"revolute\"\nlimits = [0.5, 2.0]\n[[joints]]\ntype = \"prismatic\"\nlimits = [0, 1]\n";
+        let robot = Robot::from_toml(text, "r.toml").expect("a robot");
+        let limits: Vec<_> = robot.joints.iter().map(|j| j.limits).collect();
+        let tau = std::f64::consts::TAU;
+        // q1 = 1 fits at 1 - 2π and 1; q2 = 1 + 2π only at 1.
+        let t = turns_within(&robot, &[1.0, 1.0 + tau, 0.5], &limits);
+        assert_eq!(t.len(), 2);
+        assert!((t[0][0] - (1.0 - tau)).abs() < 1e-12 && (t[1][0] - 1.0).abs() < 1e-12, "{t:?}");
+        assert!(t.iter().all(|q| (q[1] - 1.0).abs() < 1e-12 && q[2] == 0.5));
+        // Outside: q2 = 3 has no turn in [0.5, 2]; the stroke 1.5 none in [0, 1].
+        assert!(turns_within(&robot, &[1.0, 3.0, 0.5], &limits).is_empty());
+        assert!(turns_within(&robot, &[1.0, 1.0, 1.5], &limits).is_empty());
+        // No limits: revolute joints wrapped into (-π, π].
+        let t = turns_within(&robot, &[1.0 + tau, 3.0, 7.0], &[None, None, None]);
+        assert_eq!(t.len(), 1);
+        assert!((t[0][0] - 1.0).abs() < 1e-12 && (t[0][1] - 3.0).abs() < 1e-12 && t[0][2] == 7.0);
+    }
+
+    #[test]
+    fn a_system_keeps_its_root_where_its_pair_degenerates() {
+        // The pair alone (the PUMA's q6 with the tool pointing down: both rows vanish) says
+        // nothing; a third row determines the root.
+        let u: f64 = 0.7;
+        let (s, c) = u.sin_cos();
+        assert!(sin_cos_system(&[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]).is_none());
+        let (r, weak) = sin_cos_system(&[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [c, -s, 0.0], [s, c, 1.0]]).expect("a root");
+        assert!((r - u).abs() < 1e-15 && !weak);
+        // Nearly parallel rows, or a row tiny beside the other: weak.
+        assert!(sin_cos_system(&[[1.0, 0.0, c], [1.0, 1e-4, c + 1e-4 * s]]).expect("a root").1);
+        assert!(sin_cos_system(&[[1.0, 0.0, s], [0.0, 1e-4, 1e-4 * c]]).expect("a root").1);
+        // Inconsistent rows (no angle satisfies both): weak.
+        assert!(sin_cos_system(&[[1.0, 0.0, 0.9], [0.0, 1.0, 0.9]]).expect("a root").1);
+    }
+
+    #[test]
     fn roots_of_the_equation_types() {
         // 2 sin u + 0 cos u = 1 → u = π/6, 5π/6.
         let [a, b] = sin_cos_roots(2.0, 0.0, 1.0).unwrap();
@@ -1350,7 +1535,7 @@ mod tests {
         let (x1, y1, x2, y2) = (1.5, -0.3, 0.2, 2.0);
         let w1 = x1 * u.sin() + y1 * u.cos();
         let w2 = x2 * u.sin() + y2 * u.cos();
-        assert!((sin_cos_pair(x1, y1, w1, x2, y2, w2).unwrap() - u).abs() < 1e-12);
+        assert!((sin_cos_system(&[[x1, y1, w1], [x2, y2, w2]]).unwrap().0 - u).abs() < 1e-12);
         let [r1, r2] = quadratic_roots(1.0, -3.0, 2.0).unwrap();
         assert!((r1 - 2.0).abs() < 1e-12 && (r2 - 1.0).abs() < 1e-12);
         assert!(quadratic_roots(1.0, 0.0, 1.0).is_none());

@@ -134,7 +134,10 @@ enum Command {
         /// Override a parameter's default value (repeatable).
         #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
         params: Vec<String>,
-        /// Print JSON: {"robot", "frame", "method", "solutions", "branches"}.
+        /// List the solutions that break the joint limits too.
+        #[arg(long)]
+        ignore_limits: bool,
+        /// Print JSON: {"robot", "frame", "method", "solutions", "branches", "outside_limits"}.
         #[arg(long)]
         json: bool,
     },
@@ -211,8 +214,9 @@ fn main() -> ExitCode {
         Some(Command::Show { file }) => show(&file),
         Some(Command::Fk { file, at, frame, json }) => fk(&file, &at, frame.as_deref(), json),
         Some(Command::Point { file, name, frame, at, json }) => point(&file, &name, &frame, &at, json),
-        Some(Command::Ik { file, pose, config, frame, q0, params, json }) => {
-            ik(&file, pose.as_deref(), config.as_deref(), frame.as_deref(), q0.as_deref(), &params, json)
+        Some(Command::Ik { file, pose, config, frame, q0, params, ignore_limits, json }) => {
+            let limits = if ignore_limits { dhgen::ik::Limits::Ignore } else { dhgen::ik::Limits::Keep };
+            ik(&file, pose.as_deref(), config.as_deref(), frame.as_deref(), q0.as_deref(), &params, limits, json)
         }
         Some(Command::Report { file, output, pdf, lang }) => report(&file, output.as_ref(), pdf, &lang),
         Some(Command::Stats { file, json }) => stats(&file, json),
@@ -375,6 +379,7 @@ fn ik(
     frame: Option<&str>,
     q0: Option<&str>,
     overrides: &[String],
+    limits: dhgen::ik::Limits,
     json: bool,
 ) -> Result<(), Failure> {
     let mut kin = load(file)?;
@@ -403,7 +408,7 @@ fn ik(
         Some(t) => joint_values(&robot, Some(t), None, &params, "--q0")?,
         None => vec![0.0; robot.dof()],
     };
-    let found = solver.solve(&kin, &target, &params, &q0);
+    let found = solver.solve_with(&kin, &target, &params, &q0, limits);
     let labels: Vec<String> = found.solutions.iter().map(|s| solver.branch_label(&robot, s.branch)).collect();
     if json {
         let sols: Vec<&Vec<f64>> = found.solutions.iter().map(|s| &s.q).collect();
@@ -413,25 +418,32 @@ fn ik(
             "method": found.method,
             "solutions": sols,
             "branches": labels,
+            "outside_limits": found.outside_limits.len(),
         });
         println!("{out}");
     } else {
         let n = found.solutions.len();
-        println!(
-            "ik of {} for frame {} ({}): {} solution{}",
-            robot.name,
-            target_frame.name(),
-            found.method,
-            n,
-            if n == 1 { "" } else { "s" }
-        );
+        let outside = found.outside_limits.len();
+        let plural = |n: usize| if n == 1 { "" } else { "s" };
+        let head = format!("ik of {} for frame {} ({})", robot.name, target_frame.name(), found.method);
+        if n == 0 && outside > 0 {
+            let all = if outside == 1 { "outside" } else { "all outside" };
+            println!(
+                "{head}: {outside} solution{}, {all} the joint limits (--ignore-limits lists them)",
+                plural(outside)
+            );
+        } else {
+            println!("{head}: {n} solution{}", plural(n));
+        }
         for (s, l) in found.solutions.iter().zip(&labels) {
             let q: Vec<String> = s.q.iter().map(|x| text::format_number(*x)).collect();
             println!("  q = [{}]  ({l})", q.join(", "));
         }
-        if n == 0 && found.method == "numeric" {
+        if n > 0 && outside > 0 {
+            println!("  and {outside} more outside the joint limits (--ignore-limits lists them)");
+        } else if n == 0 && outside == 0 && found.method == "numeric" {
             println!("  no solution from this seed: the pose may be out of reach, or another --q0 may find it");
-        } else if n == 0 {
+        } else if n == 0 && outside == 0 {
             println!("  the pose is out of reach");
         }
     }

@@ -576,7 +576,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new.
+/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
+/// every other turn of it inside the limits.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,

@@ -190,16 +190,16 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 }
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
-    let [[r11, _, _, px], [r21, r22, _, py], [r31, _, _, pz], _] = *target;
+    let [[r11, r12, _, px], [r21, r22, _, py], [r31, _, _, pz], _] = *target;
     let [q1, q2, q3] = *q0;
     let mut out = IkSolutions::EMPTY;
-    let x1 = 0.0;
-    let y1 = -1.0;
-    let w1 = -r21;
-    let xx1 = 1.0;
-    let yy1 = 0.0;
-    let ww1 = -r22;
-    let (u1, _, _, _) = match ik_sincos_pair(x1, y1, w1, xx1, yy1, ww1) {
+    let rows1 = [
+        [0.0, -1.0, -r21],
+        [1.0, 0.0, -r22],
+        [-1.0, 0.0, r11],
+        [0.0, -1.0, r12],
+    ];
+    let (u1, s_u1, c_u1, _) = match ik_sincos_system(rows1, [0, 0, 0, 0]) {
         Some(((u, s, c), weak)) => (u, s, c, weak),
         None => {
             let (u, s, c) = ik_angle(q1 + q2 + q3);
@@ -221,16 +221,35 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2) {
         for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
             let br2 = c2 as u8;
+            let ([s_k1], [c_k1]) = sin_cos([u1 - u2]);
             let t4 = p.l2 * s_u2;
             let t5 = -p.l1 - p.l2 * c_u2;
             let t6 = p.l3 + p.lt;
-            let x3 = t4;
-            let y3 = t5;
-            let w3 = r21 * t6 - py + 0.5;
-            let xx3 = t5;
-            let yy3 = -t4;
-            let ww3 = -r11 * t6 + px - 1.0;
-            let (u3, _, _, _) = match ik_sincos_pair(x3, y3, w3, xx3, yy3, ww3) {
+            let t7 = r21 * t6 - py + 0.5;
+            let t8 = r11 * t6;
+            let t9 = -t8 + px - 1.0;
+            let t10 = p.l3 * c_u1 + p.lt * r21 - py + 0.5;
+            let t11 = p.l3 * s_u1;
+            let t12 = p.lt * r11;
+            let rows3 = [
+                [t4, t5, t7],
+                [t5, -t4, t9],
+                [t4, t5, t10],
+                [t5, -t4, t11 - t12 + px - 1.0],
+                [
+                    -p.l2 * (c_k1 * r22 + s_k1 * r21),
+                    -p.l1 - p.l2 * (c_k1 * r21 - s_k1 * r22),
+                    t7,
+                ],
+                [
+                    -p.l1 + p.l2 * (c_k1 * r12 + s_k1 * r11),
+                    p.l2 * (c_k1 * r11 - s_k1 * r12),
+                    t9,
+                ],
+                [t7, t8 - px + 1.0, t4],
+                [t10, -t11 + t12 - px + 1.0, t4],
+            ];
+            let (u3, _, _, _) = match ik_sincos_system(rows3, [1, 1, 1, 1, 1, 1, 1, 1]) {
                 Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {
                     let (u, s, c) = ik_angle(q1);
@@ -257,7 +276,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new.
+/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
+/// every other turn of it inside the limits.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,
@@ -467,32 +487,43 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
     Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 0.01 * rho2))
 }
-/// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular. The flag says the pair is ill-conditioned (nearly singular, or one
-/// equation nearly empty beside the other), or inconsistent (the solution of the linear
-/// system is not on the unit circle): then the root is checked.
-fn ik_sincos_pair(
-    x1: f64,
-    y1: f64,
-    w1: f64,
-    x2: f64,
-    y2: f64,
-    w2: f64,
+/// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
+/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size to that
+/// power), in least squares for `(sin u, cos u)`; `None` when the rows are all parallel.
+/// The flag says the system is ill-conditioned (its smallest singular value small beside
+/// its largest: nearly parallel rows, or one nearly empty beside the others), or
+/// inconsistent (the solution off the unit circle): then the root is checked.
+#[allow(clippy::needless_range_loop)]
+fn ik_sincos_system<const K: usize>(
+    rows: [[f64; 3]; K],
+    dims: [u8; K],
 ) -> Option<(IkRoot, bool)> {
-    let det = x1 * y2 - x2 * y1;
-    let (n1, n2) = (ik_abs(x1) + ik_abs(y1), ik_abs(x2) + ik_abs(y2));
-    let size = n1 * n2;
-    if size == 0.0 || ik_abs(det) <= 1e-12 * size {
+    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..K {
+        let k = match dims[i] {
+            0 => 1.0,
+            1 => 1.0 / IK_SCALE,
+            _ => 1.0 / (IK_SCALE * IK_SCALE),
+        };
+        let [x, y, w] = rows[i];
+        let (x, y, w) = (k * x, k * y, k * w);
+        a11 += x * x;
+        a12 += x * y;
+        a22 += y * y;
+        b1 += x * w;
+        b2 += y * w;
+    }
+    let trace = a11 + a22;
+    let det = a11 * a22 - a12 * a12;
+    if det.is_nan() || det <= 1e-24 * trace * trace {
         return None;
     }
-    let sign = if det < 0.0 { -1.0 } else { 1.0 };
-    let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+    let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
     let n = ik_sqrt(s * s + c * c);
     if n == 0.0 {
         return None;
     }
-    let weak = ik_abs(det) < 0.01 * size || n1.min(n2) < 0.0001 * n1.max(n2)
-        || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    let weak = det < 2.5e-5 * trace * trace || ik_abs(n - 1.0) > 1e-6;
     Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {

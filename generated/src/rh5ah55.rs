@@ -194,19 +194,19 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 }
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
-    let [[r11, r12, _, px], [_, _, _, py], [_, _, _, pz], _] = *target;
+    let [[r11, r12, r13, px], [r21, r22, r23, py], [_, _, _, pz], _] = *target;
     let [q1, q2, q3, q4] = *q0;
     let mut out = IkSolutions::EMPTY;
     let x1 = -1.0;
     let w1 = -pz;
     let (u1, _) = if ik_abs(x1) > 1e-12 { (w1 / x1, false) } else { (q3, true) };
-    let x2 = 0.0;
-    let y2 = -1.0;
-    let w2 = -r11;
-    let xx2 = 1.0;
-    let yy2 = 0.0;
-    let ww2 = -r12;
-    let (u2, _, _, _) = match ik_sincos_pair(x2, y2, w2, xx2, yy2, ww2) {
+    let rows2 = [
+        [0.0, -1.0, -r11],
+        [1.0, 0.0, -r12],
+        [-1.0, 0.0, -r21],
+        [0.0, -1.0, -r22],
+    ];
+    let (u2, _, _, _) = match ik_sincos_system(rows2, [0, 0, 0, 0]) {
         Some(((u, s, c), weak)) => (u, s, c, weak),
         None => {
             let (u, s, c) = ik_angle(q1 + q2 + q4);
@@ -219,13 +219,32 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     if let Some((roots, _)) = ik_sincos_roots(x3, y3, w3) {
         for (c3, (u3, s_u3, c_u3)) in roots.into_iter().enumerate() {
             let br3 = c3 as u8;
-            let x4 = -px;
-            let y4 = py;
-            let w4 = p.a2 * s_u3;
-            let xx4 = py;
-            let yy4 = px;
-            let ww4 = p.a1 + p.a2 * c_u3;
-            let (u4, _, _, _) = match ik_sincos_pair(x4, y4, w4, xx4, yy4, ww4) {
+            let ([s_k1], [c_k1]) = sin_cos([u2 - u3]);
+            let t0 = p.a2 * s_u3;
+            let t1 = p.a2 * c_u3;
+            let t2 = -p.a1 - t1;
+            let t3 = c_u3 * px;
+            let t4 = s_u3 * py;
+            let t5 = c_u3 * py - s_u3 * px;
+            let rows4 = [
+                [-px, py, t0],
+                [py, px, p.a1 + t1],
+                [t0, t2, -px],
+                [t2, -t0, -py],
+                [-t3 - t4, t5, -p.a1 * s_u3],
+                [t5, t3 + t4, p.a2 + p.a1 * c_u3],
+                [
+                    -p.a2 * (c_k1 * r12 + s_k1 * r11),
+                    -p.a1 - p.a2 * (c_k1 * r11 - s_k1 * r12),
+                    r13 * u1 - px,
+                ],
+                [
+                    -p.a1 - p.a2 * (c_k1 * r22 + s_k1 * r21),
+                    -p.a2 * (c_k1 * r21 - s_k1 * r22),
+                    r23 * u1 - py,
+                ],
+            ];
+            let (u4, _, _, _) = match ik_sincos_system(rows4, [1, 1, 1, 1, 1, 1, 1, 1]) {
                 Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {
                     let (u, s, c) = ik_angle(q1);
@@ -259,7 +278,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new.
+/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
+/// every other turn of it inside the limits.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,
@@ -469,32 +489,43 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
     Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 0.01 * rho2))
 }
-/// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular. The flag says the pair is ill-conditioned (nearly singular, or one
-/// equation nearly empty beside the other), or inconsistent (the solution of the linear
-/// system is not on the unit circle): then the root is checked.
-fn ik_sincos_pair(
-    x1: f64,
-    y1: f64,
-    w1: f64,
-    x2: f64,
-    y2: f64,
-    w2: f64,
+/// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
+/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size to that
+/// power), in least squares for `(sin u, cos u)`; `None` when the rows are all parallel.
+/// The flag says the system is ill-conditioned (its smallest singular value small beside
+/// its largest: nearly parallel rows, or one nearly empty beside the others), or
+/// inconsistent (the solution off the unit circle): then the root is checked.
+#[allow(clippy::needless_range_loop)]
+fn ik_sincos_system<const K: usize>(
+    rows: [[f64; 3]; K],
+    dims: [u8; K],
 ) -> Option<(IkRoot, bool)> {
-    let det = x1 * y2 - x2 * y1;
-    let (n1, n2) = (ik_abs(x1) + ik_abs(y1), ik_abs(x2) + ik_abs(y2));
-    let size = n1 * n2;
-    if size == 0.0 || ik_abs(det) <= 1e-12 * size {
+    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..K {
+        let k = match dims[i] {
+            0 => 1.0,
+            1 => 1.0 / IK_SCALE,
+            _ => 1.0 / (IK_SCALE * IK_SCALE),
+        };
+        let [x, y, w] = rows[i];
+        let (x, y, w) = (k * x, k * y, k * w);
+        a11 += x * x;
+        a12 += x * y;
+        a22 += y * y;
+        b1 += x * w;
+        b2 += y * w;
+    }
+    let trace = a11 + a22;
+    let det = a11 * a22 - a12 * a12;
+    if det.is_nan() || det <= 1e-24 * trace * trace {
         return None;
     }
-    let sign = if det < 0.0 { -1.0 } else { 1.0 };
-    let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+    let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
     let n = ik_sqrt(s * s + c * c);
     if n == 0.0 {
         return None;
     }
-    let weak = ik_abs(det) < 0.01 * size || n1.min(n2) < 0.0001 * n1.max(n2)
-        || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    let weak = det < 2.5e-5 * trace * trace || ik_abs(n - 1.0) > 1e-6;
     Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {

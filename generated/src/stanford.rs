@@ -327,7 +327,7 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 }
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
-    let [[r11, r12, r13, px], [_, _, r23, py], [r31, r32, r33, pz], _] = *target;
+    let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
     let [_, _, q3, q4, _, q6] = *q0;
     let mut out = IkSolutions::EMPTY;
     let x1 = p.d6 * r13 - px;
@@ -355,19 +355,21 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     if let Some((roots, singular4)) = ik_sincos_roots(x4, y4, w4) {
                         for (c4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
                             let br4 = br2 | (c4 as u8) << 2u32;
-                            let x5 = s_u2 * s_u4;
-                            let y5 = 0.0;
-                            let w5 = c_u2 * c_u4 - r33;
-                            let xx5 = 0.0;
-                            let yy5 = s_u4;
-                            let ww5 = -c_u1 * r23 + s_u1 * r13;
-                            let (u5, _, c_u5, singular5) = match ik_sincos_pair(
-                                x5,
-                                y5,
-                                w5,
-                                xx5,
-                                yy5,
-                                ww5,
+                            let t0 = c_u2 * s_u4;
+                            let t1 = s_u2 * c_u4;
+                            let t2 = c_u1 * r13;
+                            let t3 = s_u1 * r23;
+                            let rows5 = [
+                                [s_u2 * s_u4, 0.0, c_u2 * c_u4 - r33],
+                                [0.0, s_u4, -c_u1 * r23 + s_u1 * r13],
+                                [-c_u1 * t0, -s_u1 * s_u4, c_u1 * t1 - r13],
+                                [-s_u1 * t0, c_u1 * s_u4, s_u1 * t1 - r23],
+                                [-t0, 0.0, -t2 - t3 + t1],
+                                [-s_u4, 0.0, -c_u2 * (t2 + t3) + s_u2 * r33],
+                            ];
+                            let (u5, s_u5, c_u5, singular5) = match ik_sincos_system(
+                                rows5,
+                                [0, 0, 0, 0, 0, 0],
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
@@ -375,19 +377,21 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                     (u, s, c, true)
                                 }
                             };
-                            let x6 = r31;
-                            let y6 = r32;
-                            let w6 = -s_u2 * c_u5;
-                            let xx6 = s_u4 * r12;
-                            let yy6 = -s_u4 * r11;
-                            let ww6 = c_u1 * s_u2 - c_u4 * r13;
-                            let (u6, _, _, singular6) = match ik_sincos_pair(
-                                x6,
-                                y6,
-                                w6,
-                                xx6,
-                                yy6,
-                                ww6,
+                            let t4 = c_u2 * c_u5;
+                            let t5 = s_u2 * s_u5;
+                            let rows6 = [
+                                [r31, r32, -s_u2 * c_u5],
+                                [s_u4 * r12, -s_u4 * r11, c_u1 * s_u2 - c_u4 * r13],
+                                [s_u4 * r22, -s_u4 * r21, s_u1 * s_u2 - c_u4 * r23],
+                                [s_u4 * r32, -s_u4 * r31, c_u2 - c_u4 * r33],
+                                [r11, r12, c_u1 * t4 - s_u1 * s_u5],
+                                [r21, r22, c_u1 * s_u5 + s_u1 * t4],
+                                [-c_u4 * r32, c_u4 * r31, -t5 - s_u4 * r33],
+                                [-r32, r31, -c_u2 * s_u4 - t5 * c_u4],
+                            ];
+                            let (u6, _, _, singular6) = match ik_sincos_system(
+                                rows6,
+                                [0, 0, 0, 0, 0, 0, 0, 0],
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
@@ -427,7 +431,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new.
+/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
+/// every other turn of it inside the limits.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,
@@ -637,32 +642,43 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
     Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 0.01 * rho2))
 }
-/// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular. The flag says the pair is ill-conditioned (nearly singular, or one
-/// equation nearly empty beside the other), or inconsistent (the solution of the linear
-/// system is not on the unit circle): then the root is checked.
-fn ik_sincos_pair(
-    x1: f64,
-    y1: f64,
-    w1: f64,
-    x2: f64,
-    y2: f64,
-    w2: f64,
+/// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
+/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size to that
+/// power), in least squares for `(sin u, cos u)`; `None` when the rows are all parallel.
+/// The flag says the system is ill-conditioned (its smallest singular value small beside
+/// its largest: nearly parallel rows, or one nearly empty beside the others), or
+/// inconsistent (the solution off the unit circle): then the root is checked.
+#[allow(clippy::needless_range_loop)]
+fn ik_sincos_system<const K: usize>(
+    rows: [[f64; 3]; K],
+    dims: [u8; K],
 ) -> Option<(IkRoot, bool)> {
-    let det = x1 * y2 - x2 * y1;
-    let (n1, n2) = (ik_abs(x1) + ik_abs(y1), ik_abs(x2) + ik_abs(y2));
-    let size = n1 * n2;
-    if size == 0.0 || ik_abs(det) <= 1e-12 * size {
+    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..K {
+        let k = match dims[i] {
+            0 => 1.0,
+            1 => 1.0 / IK_SCALE,
+            _ => 1.0 / (IK_SCALE * IK_SCALE),
+        };
+        let [x, y, w] = rows[i];
+        let (x, y, w) = (k * x, k * y, k * w);
+        a11 += x * x;
+        a12 += x * y;
+        a22 += y * y;
+        b1 += x * w;
+        b2 += y * w;
+    }
+    let trace = a11 + a22;
+    let det = a11 * a22 - a12 * a12;
+    if det.is_nan() || det <= 1e-24 * trace * trace {
         return None;
     }
-    let sign = if det < 0.0 { -1.0 } else { 1.0 };
-    let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+    let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
     let n = ik_sqrt(s * s + c * c);
     if n == 0.0 {
         return None;
     }
-    let weak = ik_abs(det) < 0.01 * size || n1.min(n2) < 0.0001 * n1.max(n2)
-        || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    let weak = det < 2.5e-5 * trace * trace || ik_abs(n - 1.0) > 1e-6;
     Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {

@@ -354,19 +354,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
                 for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
                     let br2 = br1 | (c2 as u8) << 1u32;
-                    let x3 = s_u2;
-                    let y3 = 0.0;
-                    let w3 = -r33;
-                    let xx3 = 0.0;
-                    let yy3 = c_u1 * s_u2;
-                    let ww3 = s_u1 * c_u2 - r13;
-                    let (u3, s_u3, c_u3, singular3) = match ik_sincos_pair(
-                        x3,
-                        y3,
-                        w3,
-                        xx3,
-                        yy3,
-                        ww3,
+                    let rows3 = [
+                        [s_u2, 0.0, -r33],
+                        [0.0, c_u1 * s_u2, s_u1 * c_u2 - r13],
+                        [0.0, s_u1 * s_u2, -c_u1 * c_u2 - r23],
+                        [0.0, s_u2, -c_u1 * r13 - s_u1 * r23],
+                    ];
+                    let (u3, s_u3, c_u3, singular3) = match ik_sincos_system(
+                        rows3,
+                        [0, 0, 0, 0],
                     ) {
                         Some(((u, s, c), weak)) => (u, s, c, weak),
                         None => {
@@ -374,19 +370,19 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             (u, s, c, true)
                         }
                     };
-                    let x4 = -s_u2 * r32;
-                    let y4 = s_u2 * r31;
-                    let w4 = -c_u2 * r33;
-                    let xx4 = -r11;
-                    let yy4 = -r12;
-                    let ww4 = c_u1 * s_u3;
-                    let (u4, s_u4, c_u4, singular4) = match ik_sincos_pair(
-                        x4,
-                        y4,
-                        w4,
-                        xx4,
-                        yy4,
-                        ww4,
+                    let t0 = c_u2 * s_u3;
+                    let rows4 = [
+                        [-s_u2 * r32, s_u2 * r31, -c_u2 * r33],
+                        [-r11, -r12, c_u1 * s_u3],
+                        [-r21, -r22, s_u1 * s_u3],
+                        [-r31, -r32, -c_u3],
+                        [-r32, r31, t0],
+                        [-c_u3, -t0, -r31],
+                        [t0, -c_u3, -r32],
+                    ];
+                    let (u4, s_u4, c_u4, singular4) = match ik_sincos_system(
+                        rows4,
+                        [0, 0, 0, 0, 0, 0, 0],
                     ) {
                         Some(((u, s, c), weak)) => (u, s, c, weak),
                         None => {
@@ -394,36 +390,58 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             (u, s, c, true)
                         }
                     };
-                    let t0 = 2.0 * px;
-                    let t1 = 2.0 * py;
-                    let t2 = 2.0 * p.d1 - 2.0 * pz;
+                    let t1 = 2.0 * px;
+                    let t2 = 2.0 * py;
+                    let t3 = 2.0 * p.d1 - 2.0 * pz;
                     let x5 = 0.0;
                     let y5 = -2.0 * p.a2 * p.a3;
                     let w5 = -p.d1 * (p.d1 - 2.0 * pz) + p.a2 * p.a2 + p.a3 * p.a3
                         + p.d4 * p.d4
                         - p.d5
-                            * (p.d5 + c_u4 * (t0 * r12 + t1 * r22 - r32 * t2)
-                                + s_u4 * (t0 * r11 + t1 * r21 - r31 * t2))
-                        - p.d6 * (p.d6 - t0 * r13 - t1 * r23 + r33 * t2) - px * px
+                            * (p.d5 + c_u4 * (t1 * r12 + t2 * r22 - r32 * t3)
+                                + s_u4 * (t1 * r11 + t2 * r21 - r31 * t3))
+                        - p.d6 * (p.d6 - t1 * r13 - t2 * r23 + r33 * t3) - px * px
                         - py * py - pz * pz;
                     if let Some((roots, singular5)) = ik_sincos_roots(x5, y5, w5) {
                         for (c5, (u5, s_u5, c_u5)) in roots.into_iter().enumerate() {
                             let br5 = br2 | (c5 as u8) << 2u32;
-                            let t3 = p.a3 * s_u5;
-                            let t4 = p.a3 * c_u5;
-                            let x6 = t3 * c_u1;
-                            let y6 = -c_u1 * (p.a2 + t4);
-                            let w6 = p.d5 * c_u1 * s_u3 + p.d4 * s_u1 + p.d6 * r13 - px;
-                            let xx6 = -p.a2 - t4;
-                            let yy6 = -t3;
-                            let ww6 = p.d1 - p.d5 * c_u3 + p.d6 * r33 - pz;
-                            let (u6, _, _, singular6) = match ik_sincos_pair(
-                                x6,
-                                y6,
-                                w6,
-                                xx6,
-                                yy6,
-                                ww6,
+                            let t4 = p.a3 * s_u5;
+                            let t5 = t4 * c_u1;
+                            let t6 = p.a3 * c_u5;
+                            let t7 = p.a2 + t6;
+                            let t8 = p.d5 * s_u3;
+                            let t9 = p.d4 * s_u1;
+                            let t10 = p.d6 * r13;
+                            let t11 = -p.a2 - t6;
+                            let t12 = p.d6 * r33;
+                            let t13 = t4 * s_u1;
+                            let t14 = p.d6 * r23;
+                            let t15 = p.d6 * s_u2;
+                            let rows6 = [
+                                [t5, -c_u1 * t7, t8 * c_u1 + t9 + t10 - px],
+                                [t11, -t4, p.d1 - p.d5 * c_u3 + t12 - pz],
+                                [t13, -s_u1 * t7, -p.d4 * c_u1 + t8 * s_u1 + t14 - py],
+                                [t11, -t4, p.d1 - t15 * s_u3 - p.d5 * c_u3 - pz],
+                                [t4, t11, -c_u1 * px - s_u1 * py - t15 * c_u3 + t8],
+                                [
+                                    t5,
+                                    -c_u1 * t7,
+                                    t9 - p.d5 * (c_u4 * r12 + s_u4 * r11) + t10 - px,
+                                ],
+                                [
+                                    t13,
+                                    -s_u1 * t7,
+                                    -p.d4 * c_u1 - p.d5 * (c_u4 * r22 + s_u4 * r21) + t14 - py,
+                                ],
+                                [
+                                    t11,
+                                    -t4,
+                                    p.d1 - p.d5 * (c_u4 * r32 + s_u4 * r31) + t12 - pz,
+                                ],
+                            ];
+                            let (u6, _, _, singular6) = match ik_sincos_system(
+                                rows6,
+                                [1, 1, 1, 1, 1, 1, 1, 1],
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
@@ -463,7 +481,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new.
+/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
+/// every other turn of it inside the limits.
 #[allow(clippy::needless_range_loop)]
 fn ik_accept(
     out: &mut IkSolutions,
@@ -673,32 +692,43 @@ fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
     Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 0.01 * rho2))
 }
-/// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-/// it is singular. The flag says the pair is ill-conditioned (nearly singular, or one
-/// equation nearly empty beside the other), or inconsistent (the solution of the linear
-/// system is not on the unit circle): then the root is checked.
-fn ik_sincos_pair(
-    x1: f64,
-    y1: f64,
-    w1: f64,
-    x2: f64,
-    y2: f64,
-    w2: f64,
+/// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
+/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size to that
+/// power), in least squares for `(sin u, cos u)`; `None` when the rows are all parallel.
+/// The flag says the system is ill-conditioned (its smallest singular value small beside
+/// its largest: nearly parallel rows, or one nearly empty beside the others), or
+/// inconsistent (the solution off the unit circle): then the root is checked.
+#[allow(clippy::needless_range_loop)]
+fn ik_sincos_system<const K: usize>(
+    rows: [[f64; 3]; K],
+    dims: [u8; K],
 ) -> Option<(IkRoot, bool)> {
-    let det = x1 * y2 - x2 * y1;
-    let (n1, n2) = (ik_abs(x1) + ik_abs(y1), ik_abs(x2) + ik_abs(y2));
-    let size = n1 * n2;
-    if size == 0.0 || ik_abs(det) <= 1e-12 * size {
+    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..K {
+        let k = match dims[i] {
+            0 => 1.0,
+            1 => 1.0 / IK_SCALE,
+            _ => 1.0 / (IK_SCALE * IK_SCALE),
+        };
+        let [x, y, w] = rows[i];
+        let (x, y, w) = (k * x, k * y, k * w);
+        a11 += x * x;
+        a12 += x * y;
+        a22 += y * y;
+        b1 += x * w;
+        b2 += y * w;
+    }
+    let trace = a11 + a22;
+    let det = a11 * a22 - a12 * a12;
+    if det.is_nan() || det <= 1e-24 * trace * trace {
         return None;
     }
-    let sign = if det < 0.0 { -1.0 } else { 1.0 };
-    let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+    let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
     let n = ik_sqrt(s * s + c * c);
     if n == 0.0 {
         return None;
     }
-    let weak = ik_abs(det) < 0.01 * size || n1.min(n2) < 0.0001 * n1.max(n2)
-        || ik_abs(n - ik_abs(det)) > 1e-6 * ik_abs(det);
+    let weak = det < 2.5e-5 * trace * trace || ik_abs(n - 1.0) > 1e-6;
     Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
 fn ik_sin_cos(x: f64) -> (f64, f64) {

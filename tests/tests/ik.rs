@@ -5,6 +5,7 @@
 use dhgen::ik::{Ik, Method, pose_error};
 use dhgen::numeric::Chain;
 use dhgen::robot::{JointKind, Robot};
+use dhgen_tests::plain::Plain;
 use dhgen_tests::{derive, oracle, robot_files};
 use nalgebra::Matrix4;
 use proptest::prelude::*;
@@ -13,6 +14,19 @@ use proptest::test_runner::{Config, TestRunner};
 /// The robots that have a closed form, and how many solutions a generic pose has at most.
 const ANALYTIC: &[(&str, usize)] =
     &[("irb2400", 8), ("planar3r", 2), ("puma560", 8), ("rh5ah55", 2), ("stanford", 8), ("ur5", 8)];
+
+/// How many of those fit the joint limits at the pose of
+/// `the_closed_forms_give_every_branch_of_a_generic_pose`: the Stanford arm's stroke
+/// (`0.3048 ≤ d3 ≤ 1.27`) keeps the four branches with `d3 > 0`.
+const WITHIN_LIMITS: &[(&str, usize)] =
+    &[("irb2400", 8), ("planar3r", 2), ("puma560", 8), ("rh5ah55", 2), ("stanford", 4), ("ur5", 8)];
+
+/// The pose error of `q` under the plain DH product (which no solver uses), checking `q` is finite.
+fn plain_error(plain: &Plain, q: &[f64], target: &Matrix4<f64>) -> f64 {
+    assert!(q.iter().all(|x| x.is_finite()), "a solution is not finite: {q:?}");
+    let t: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| target[(i, j)]));
+    plain.error(&plain.fk(q), &t)
+}
 
 /// Random joint vectors within the limits, 5% away from them (revolute: a turn; prismatic:
 /// ±0.5): a seed beside a limit would start the numeric solver against its bound.
@@ -75,6 +89,7 @@ fn every_solution_reproduces_the_pose_and_q_is_among_them() {
         let ik = Ik::derive(&mut kin);
         let params = robot.defaults();
         let chain = oracle(&robot, &params);
+        let plain = Plain::new(&robot, &params);
         let g = generated(&robot.name);
         let cases = if ik.is_analytic() { 300 } else { 60 };
         // Deterministic, so that a failure names a reproducible case.
@@ -89,10 +104,10 @@ fn every_solution_reproduces_the_pose_and_q_is_among_them() {
                 let gen_solutions = (g.ik)(&flat(&target), &seed, &params).expect("slices of the right size");
                 let lib = ik.solve(&kin, &target, &params, &seed);
                 for (s, _) in &gen_solutions {
-                    prop_assert!(pose_error(&chain.fk_end(s), &target, chain.scale()) <= 1e-9, "generated {s:?}");
+                    prop_assert!(plain_error(&plain, s, &target) <= 1e-9, "generated {s:?}");
                 }
                 for s in &lib.solutions {
-                    prop_assert!(pose_error(&chain.fk_end(&s.q), &target, chain.scale()) <= 1e-9, "library {s:?}");
+                    prop_assert!(plain_error(&plain, &s.q, &target) <= 1e-9, "library {s:?}");
                 }
                 if ik.is_analytic() {
                     prop_assert!(gen_solutions.iter().any(|(s, _)| same(&robot, s, &q)), "generated lost q = {q:?}");
@@ -113,7 +128,7 @@ fn the_closed_forms_give_every_branch_of_a_generic_pose() {
     for &(name, max) in ANALYTIC {
         let path = dhgen_tests::root().join(format!("robots/{name}.toml"));
         let kin = derive(&path);
-        let robot = &kin.robot;
+        let robot = &kin.robot.clone();
         let params = robot.defaults();
         let chain = oracle(robot, &params);
         let g = generated(name);
@@ -129,11 +144,19 @@ fn the_closed_forms_give_every_branch_of_a_generic_pose() {
             .collect();
         let target = chain.fk_end(&q);
         let s = (g.ik)(&flat(&target), &q, &params).expect("slices");
-        let limited = robot.joints.iter().any(|j| j.limits.is_some() && j.kind == JointKind::Prismatic);
-        if limited {
-            assert!(s.len() >= max / 2 && s.len() <= max, "{name}: {} solutions", s.len());
-        } else {
-            assert_eq!(s.len(), max, "{name}: {s:?}");
+        let within = WITHIN_LIMITS.iter().find(|(n, _)| *n == name).expect("a count").1;
+        assert_eq!(s.len(), within, "{name}: {s:?}");
+        // The interpreter finds the same, and tells the branches the limits leave out.
+        let mut kin = kin;
+        let ik = Ik::derive(&mut kin);
+        let lib = ik.solve(&kin, &target, &params, &q);
+        assert_eq!(lib.solutions.len(), within, "{name}");
+        assert_eq!(lib.outside_limits.len(), max - within, "{name}");
+        let all = ik.solve_with(&kin, &target, &params, &q, dhgen::ik::Limits::Ignore);
+        assert_eq!(all.solutions.len(), max, "{name}");
+        let plain = Plain::new(&kin.robot, &params);
+        for x in s.iter().map(|x| &x.0).chain(all.solutions.iter().map(|x| &x.q)) {
+            assert!(plain_error(&plain, x, &target) <= 1e-9, "{name}: {x:?}");
         }
         let mut branches: Vec<u8> = s.iter().map(|(_, b)| *b).collect();
         branches.sort_unstable();
@@ -158,8 +181,12 @@ fn unreachable_poses_give_no_solution() {
         }
         let s = (generated(name).ik)(&flat(&target), &q, &params).expect("slices");
         assert!(s.is_empty(), "{name}: {s:?}");
-        assert!(ik.solve(&kin, &target, &params, &q).solutions.is_empty(), "{name}");
-        assert!(s.iter().all(|(q, _)| q.iter().all(|x| x.is_finite())));
+        let lib = ik.solve(&kin, &target, &params, &q);
+        assert!(lib.solutions.is_empty(), "{name}");
+        // The Stanford arm's prismatic joint reaches that far, beyond its stroke: those are
+        // solutions outside the limits, not out of reach.
+        let far = name == "stanford";
+        assert_eq!(lib.outside_limits.is_empty(), !far, "{name}: {:?}", lib.outside_limits);
     }
     // A SCARA cannot tilt its tool: a pose turned about x is out of reach, never NaN.
     let kin = derive(&dhgen_tests::root().join("robots/rh5ah55.toml"));
@@ -196,13 +223,15 @@ fn singular_poses_give_a_valid_solution() {
         let params = robot.defaults();
         let chain: Chain = oracle(&robot, &params);
         let target = chain.fk_end(q);
+        let plain = Plain::new(&robot, &params);
         let s = (generated(name).ik)(&flat(&target), q, &params).expect("slices");
         assert!(!s.is_empty(), "{name}: no solution at a singular pose");
-        for (x, _) in &s {
-            assert!(pose_error(&chain.fk_end(x), &target, chain.scale()) <= 1e-9, "{name}: {x:?}");
-        }
         let lib = ik.solve(&kin, &target, &params, q);
         assert!(!lib.solutions.is_empty(), "{name}: library");
+        // Every solution, generated and interpreted, is finite and reproduces the pose.
+        for x in s.iter().map(|x| &x.0).chain(lib.solutions.iter().map(|x| &x.q)) {
+            assert!(plain_error(&plain, x, &target) <= 1e-9, "{name}: {x:?}");
+        }
     }
 }
 
@@ -245,9 +274,13 @@ fn opw_and_dhgen_solve_the_irb2400_alike() {
 
 /// Near a singularity, the closed forms lose digits, and the generated `ik` must check those
 /// roots (unchecked, a UR5 wrist at `q5 = 1e-3` came out 1.7e-8 off its pose, and the UR5 at
-/// `q1 = π/2 + 1e-7` 3.5e-9): every generated solution reproduces the pose within 1e-9. For
-/// every robot, each revolute joint in turn at small offsets from 0, ±π/2 and π, the others
-/// random.
+/// `q1 = π/2 + 1e-7` 3.5e-9): every generated solution reproduces the pose within 1e-9 (under
+/// the plain DH product), there is one, and the original `q` is among them. For every robot,
+/// each revolute joint in turn at small offsets from 0, ±π/2 and π, the others random. Where
+/// the offset leaves the pose within 1e-5 of a singularity, the joints the singularity couples
+/// (`q4` and `q6` about `q5 = 0`) are found only up to what the pose tells: there `q` itself is
+/// required only when the pose is regular (the Jacobian's singular values within 1e-3 of each
+/// other's scale), and some solution always.
 #[test]
 fn generated_solutions_near_singular_joint_values_reproduce_the_pose() {
     for path in robot_files() {
@@ -255,12 +288,15 @@ fn generated_solutions_near_singular_joint_values_reproduce_the_pose() {
         let robot = &kin.robot;
         let params = robot.defaults();
         let chain = oracle(robot, &params);
+        let plain = Plain::new(robot, &params);
         let g = generated(&robot.name);
+        let analytic = g.ik_method == "analytic";
         let config = Config { cases: 40, failure_persistence: None, ..Config::default() };
         let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
         let mut runner = TestRunner::new_with_rng(config, rng);
         let revolute: Vec<usize> =
             (0..robot.joints.len()).filter(|&i| robot.joints[i].kind == JointKind::Revolute).collect();
+        let found_q = std::cell::Cell::new(0);
         runner
             .run(&joints(robot), |q| {
                 for &j in &revolute {
@@ -273,9 +309,18 @@ fn generated_solutions_near_singular_joint_values_reproduce_the_pose() {
                             }
                             let target = chain.fk_end(&q);
                             let seed: Vec<f64> = q.iter().map(|x| x + 0.05).collect();
-                            for (s, _) in (g.ik)(&flat(&target), &seed, &params).expect("slices of the right size") {
-                                let e = pose_error(&chain.fk_end(&s), &target, chain.scale());
-                                prop_assert!(e <= 1e-9, "q{} = {} + {eps:e} in {q:?}: {s:?} off by {e:e}", j + 1, base);
+                            let s = (g.ik)(&flat(&target), &seed, &params).expect("slices of the right size");
+                            let at = format!("q{} = {} + {eps:e} in {q:?}", j + 1, base);
+                            // (The numeric solver, from a seed 0.05 away, is held to it at regular poses.)
+                            let regular = plain.conditioning(&q) > 1e-3;
+                            prop_assert!(!s.is_empty() || !(analytic || regular), "{at}: no solution");
+                            for (x, _) in &s {
+                                let e = plain_error(&plain, x, &target);
+                                prop_assert!(e <= 1e-9, "{at}: {x:?} off by {e:e}");
+                            }
+                            if analytic && regular {
+                                prop_assert!(s.iter().any(|(x, _)| same(robot, x, &q)), "{at}: q is not among {s:?}");
+                                found_q.set(found_q.get() + 1);
                             }
                         }
                     }
@@ -283,5 +328,8 @@ fn generated_solutions_near_singular_joint_values_reproduce_the_pose() {
                 Ok(())
             })
             .unwrap_or_else(|e| panic!("{}: {e}", robot.name));
+        if analytic {
+            assert!(found_q.get() > 100, "{}: q looked for at {} regular poses only", robot.name, found_q.get());
+        }
     }
 }

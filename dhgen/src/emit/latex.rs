@@ -74,6 +74,8 @@ struct Words {
     ik_solutions: &'static str,
     ik_one_root: &'static str,
     ik_two_roots: &'static str,
+    /// "with `n` more equations of `u` (`sources`), solved together …".
+    ik_more_equations: fn(usize, &str, &str) -> String,
     ik_joints: &'static str,
     ik_free: &'static str,
 }
@@ -126,6 +128,11 @@ const EN: Words = Words {
     ik_solutions: "solutions",
     ik_one_root: "one root",
     ik_two_roots: "two roots",
+    ik_more_equations: |n, u, sources| {
+        format!(
+            "With these, {n} more equations of ${u}$ ({sources}) are solved together for $\\sin {u}$ and $\\cos {u}$ in least squares, so that a pose where the pair degenerates (a tool pointing down, say) keeps its root."
+        )
+    },
     ik_joints: "Hence the joints",
     ik_free: "free",
 };
@@ -178,6 +185,11 @@ const FR: Words = Words {
     ik_solutions: "solutions",
     ik_one_root: "une racine",
     ik_two_roots: "deux racines",
+    ik_more_equations: |n, u, sources| {
+        format!(
+            "Avec elles, {n} autres équations en ${u}$ ({sources}) sont résolues ensemble en $\\sin {u}$ et $\\cos {u}$ au sens des moindres carrés, pour qu'une situation où la paire dégénère (un outil pointé vers le bas, par exemple) garde sa racine."
+        )
+    },
     ik_joints: "D'où les articulations",
     ik_free: "libre",
 };
@@ -960,10 +972,15 @@ fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> Str
         let u = format!("u_{{{}}}", s.unknown + 1);
         let _ = writeln!(out, "\\paragraph{{${u} = {}$}}", angle(robot, &s.form));
         out.push_str("\\begin{align*}\n");
+        let shown = match &s.solve {
+            Solve::SinCosSystem { eqs } => eqs.len().min(2),
+            _ => usize::MAX,
+        };
         let rows: Vec<String> = s
             .solve
             .equations()
             .iter()
+            .take(shown)
             .map(|&e| {
                 let eq = &a.equations[e];
                 equation(robot, ctx, &source(&eq.source), &eq.lhs, &eq.rhs)
@@ -997,17 +1014,23 @@ fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> Str
                     w.ik_two_roots
                 );
             }
-            Solve::SinCosPair { x, y, w: rhs, .. } => {
+            Solve::SinCosSystem { eqs } => {
                 let _ = writeln!(out, "$X_i \\sin {u} + Y_i \\cos {u} = W_i$ with");
+                let (e1, e2) = (&eqs[0], &eqs[1]);
                 out.push_str(&coefficients(
                     &["X_1", "Y_1", "W_1", "X_2", "Y_2", "W_2"],
-                    &[&x[0], &y[0], &rhs[0], &x[1], &y[1], &rhs[1]],
+                    &[&e1.x, &e1.y, &e1.w, &e2.x, &e2.y, &e2.w],
                 ));
                 let _ = writeln!(
                     out,
                     "\\[ {u} = \\operatorname{{atan2}}(W_1 Y_2 - W_2 Y_1,\\ X_1 W_2 - X_2 W_1) \\quad \\text{{({})}} \\]\n",
                     w.ik_one_root
                 );
+                if eqs.len() > 2 {
+                    let more: Vec<String> =
+                        eqs[2..].iter().map(|e| format!("${}$", source(&a.equations[e.eq].source))).collect();
+                    let _ = writeln!(out, "{}\n", (w.ik_more_equations)(more.len(), &u, &more.join(", ")));
+                }
             }
             Solve::Linear { x, w: rhs, .. } => {
                 let _ = writeln!(out, "$X {u} = W$ with");

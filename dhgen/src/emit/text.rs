@@ -374,7 +374,11 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
             for s in &a.steps {
                 let u = format!("u{}", s.unknown + 1);
                 let _ = writeln!(out, "\n  {u} = {}:", names::angle_text(robot, &s.form));
-                for e in s.solve.equations() {
+                let shown = match &s.solve {
+                    Solve::SinCosSystem { eqs } => eqs.len().min(2),
+                    _ => usize::MAX,
+                };
+                for &e in s.solve.equations().iter().take(shown) {
                     let eq = &a.equations[e];
                     let _ = writeln!(out, "    {}: {} = {}", source_text(&eq.source), p(&eq.lhs), p(&eq.rhs));
                 }
@@ -389,18 +393,29 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
                         );
                         let _ = writeln!(out, "    {u} = atan2(W, ±sqrt(X^2 + Y^2 - W^2)) - atan2(Y, X)  (two roots)");
                     }
-                    Solve::SinCosPair { x, y, w, .. } => {
-                        for i in 0..2 {
+                    Solve::SinCosSystem { eqs } => {
+                        for (i, e) in eqs.iter().take(2).enumerate() {
                             let _ = writeln!(
                                 out,
                                 "    X{n} sin {u} + Y{n} cos {u} = W{n} with X{n} = {}, Y{n} = {}, W{n} = {}",
-                                p(&x[i]),
-                                p(&y[i]),
-                                p(&w[i]),
+                                p(&e.x),
+                                p(&e.y),
+                                p(&e.w),
                                 n = i + 1
                             );
                         }
                         let _ = writeln!(out, "    {u} = atan2(W1 Y2 - W2 Y1, X1 W2 - X2 W1)  (one root)");
+                        if eqs.len() > 2 {
+                            let more: Vec<String> =
+                                eqs[2..].iter().map(|e| source_text(&a.equations[e.eq].source)).collect();
+                            let _ = writeln!(
+                                out,
+                                "    with {} more equations of {u}, all solved together for sin {u} and cos {u} in least\n      \
+                                 squares, so that a pose where the pair degenerates keeps its root:\n      {}",
+                                more.len(),
+                                more.join(", ")
+                            );
+                        }
                     }
                     Solve::Linear { x, w, .. } => {
                         let _ = writeln!(out, "    X {u} = W with X = {}, W = {}: {u} = W / X", p(x), p(w));

@@ -53,7 +53,17 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
             ("numeric", 1, Vec::new(), body)
         }
     };
-    let max_lit = proc_macro2::Literal::usize_unsuffixed(max.max(1));
+    // A revolute joint whose limits span more than a turn gives a solution a turn inside them.
+    let turns: Vec<usize> = robot
+        .joints
+        .iter()
+        .map(|j| match (j.kind, j.limits) {
+            (JointKind::Revolute, Some([lo, hi])) => ((hi - lo) / std::f64::consts::TAU).floor() as usize + 1,
+            _ => 1,
+        })
+        .collect();
+    let copies: usize = turns.iter().product();
+    let max_lit = proc_macro2::Literal::usize_unsuffixed(max.max(1) * copies);
     let n_branch = proc_macro2::Literal::usize_unsuffixed(branch_names.len());
     let why = match &ik.method {
         Method::Analytic(_) => format!(
@@ -86,6 +96,43 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
         (quote!(), quote!(), quote!(fk(&q)), quote!(jacobian_end(&q)))
     } else {
         (quote!(, p: &Params), quote!(, p), quote!(fk_with(&q, p)), quote!(jacobian_end(&q, p)))
+    };
+    let push = if copies == 1 {
+        quote! {
+            if out.len < IK_MAX {
+                out.q[out.len] = q;
+                out.branch[out.len] = branch;
+                out.len += 1;
+            }
+        }
+    } else {
+        quote! {
+            // q, then each further turn of the joints whose limits span more than one, in
+            // every combination.
+            let first = out.len;
+            if out.len < IK_MAX {
+                out.q[out.len] = q;
+                out.branch[out.len] = branch;
+                out.len += 1;
+            }
+            for k in 0..DOF {
+                if !IK_REVOLUTE[k] {
+                    continue;
+                }
+                let (end, mut v) = (out.len, q[k] + tau);
+                while v <= IK_LIMITS[k].1 + IK_TOLERANCE {
+                    for c in first..end {
+                        if out.len < IK_MAX {
+                            out.q[out.len] = out.q[c];
+                            out.q[out.len][k] = v;
+                            out.branch[out.len] = branch;
+                            out.len += 1;
+                        }
+                    }
+                    v += tau;
+                }
+            }
+        }
     };
     let helpers = helpers(opts, &used);
     let doc_frame = format!(
@@ -194,7 +241,8 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
         #numeric_entry
 
         /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-        /// it short), fits the joint limits (revolute joints by whole turns) and is new.
+        /// it short), fits the joint limits (revolute joints by whole turns) and is new; with
+        /// every other turn of it inside the limits.
         #[allow(clippy::needless_range_loop)]
         fn ik_accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, check: bool, target: &[[#ty; 4]; 4] #pdecl) {
             let mut q = q;
@@ -239,11 +287,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
                     return;
                 }
             }
-            if out.len < IK_MAX {
-                out.q[out.len] = q;
-                out.branch[out.len] = branch;
-                out.len += 1;
-            }
+            #push
         }
 
         /// The pose error: the largest rotation-entry difference, and position difference over
@@ -403,14 +447,15 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         (true, true) => (quote!(libm::sqrtf(x)), quote!(libm::atan2f(y, x)), quote!(libm::sincosf(x))),
     };
     let sincos = if opts.inline_trig() { quote!(let ([s], [c]) = sin_cos([x]); (s, c)) } else { sincos };
-    // `near`: how close to a double root, or to a singular pair, a root is checked (rounding
-    // there is amplified: 1e-6 let a UR5 wrist at q5 = 1e-3 through 1.7e-8 off its pose);
-    // `lopsided`: a pair whose one equation's coefficients are this small beside the other's
-    // (the UR5's at q1 = π/2) has a rounding residual for its right side, and is checked too;
-    // `weak`: how far off the unit circle a pair's solution may be before it is checked.
-    let (tiny, rel, near, lopsided, weak) = match opts.scalar {
-        Scalar::F64 => (opts.float(1e-24), opts.float(1e-10), opts.float(1e-2), opts.float(1e-4), opts.float(1e-6)),
-        Scalar::F32 => (opts.float(1e-12), opts.float(1e-5), opts.float(1e-2), opts.float(1e-2), opts.float(1e-3)),
+    // `near`: how close to a double root a root is checked (rounding there is amplified: 1e-6
+    // let a UR5 wrist at q5 = 1e-3 through 1.7e-8 off its pose); `weak`: how far off the unit
+    // circle a system's solution may be before it is checked.
+    // `singular`: det/trace² of a system's normal matrix under which it says nothing of its
+    // unknown; `cond`: under which it is checked (σmin/σmax below `ik::WEAK_SYSTEM`).
+    let cond = opts.float(crate::ik::WEAK_SYSTEM * crate::ik::WEAK_SYSTEM);
+    let (tiny, rel, near, weak, singular) = match opts.scalar {
+        Scalar::F64 => (opts.float(1e-24), opts.float(1e-10), opts.float(1e-2), opts.float(1e-6), opts.float(1e-24)),
+        Scalar::F32 => (opts.float(1e-12), opts.float(1e-5), opts.float(1e-2), opts.float(1e-3), opts.float(1e-12)),
     };
     let base = quote! {
         fn ik_abs(x: #ty) -> #ty {
@@ -439,26 +484,40 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
 
     };
     let pair = quote! {
-        /// The root `(u, sin u, cos u)` of the pair `x_i sin u + y_i cos u = w_i`, or `None` when
-        /// it is singular. The flag says the pair is ill-conditioned (nearly singular, or one
-        /// equation nearly empty beside the other), or inconsistent (the solution of the linear
-        /// system is not on the unit circle): then the root is checked.
-        fn ik_sincos_pair(x1: #ty, y1: #ty, w1: #ty, x2: #ty, y2: #ty, w2: #ty) -> Option<(IkRoot, bool)> {
-            let det = x1 * y2 - x2 * y1;
-            let (n1, n2) = (ik_abs(x1) + ik_abs(y1), ik_abs(x2) + ik_abs(y2));
-            let size = n1 * n2;
-            if size == 0.0 || ik_abs(det) <= 1e-12 * size {
+        /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
+        /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size to that
+        /// power), in least squares for `(sin u, cos u)`; `None` when the rows are all parallel.
+        /// The flag says the system is ill-conditioned (its smallest singular value small beside
+        /// its largest: nearly parallel rows, or one nearly empty beside the others), or
+        /// inconsistent (the solution off the unit circle): then the root is checked.
+        #[allow(clippy::needless_range_loop)]
+        fn ik_sincos_system<const K: usize>(rows: [[#ty; 3]; K], dims: [u8; K]) -> Option<(IkRoot, bool)> {
+            let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            for i in 0..K {
+                let k = match dims[i] {
+                    0 => 1.0,
+                    1 => 1.0 / IK_SCALE,
+                    _ => 1.0 / (IK_SCALE * IK_SCALE),
+                };
+                let [x, y, w] = rows[i];
+                let (x, y, w) = (k * x, k * y, k * w);
+                a11 += x * x;
+                a12 += x * y;
+                a22 += y * y;
+                b1 += x * w;
+                b2 += y * w;
+            }
+            let trace = a11 + a22;
+            let det = a11 * a22 - a12 * a12;
+            if det.is_nan() || det <= #singular * trace * trace {
                 return None;
             }
-            let sign = if det < 0.0 { -1.0 } else { 1.0 };
-            let (s, c) = ((w1 * y2 - w2 * y1) * sign, (x1 * w2 - x2 * w1) * sign);
+            let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
             let n = ik_sqrt(s * s + c * c);
             if n == 0.0 {
                 return None;
             }
-            let weak = ik_abs(det) < #near * size
-                || n1.min(n2) < #lopsided * n1.max(n2)
-                || ik_abs(n - ik_abs(det)) > #weak * ik_abs(det);
+            let weak = det < #cond * trace * trace || ik_abs(n - 1.0) > #weak;
             Some(((ik_atan2(s, c), s / n, c / n), weak))
         }
 
@@ -640,21 +699,35 @@ fn steps(
     let n = k + 1;
     let polys: Vec<&Poly> = match &s.solve {
         Solve::SinCos { x, y, w, .. } => vec![x, y, w],
-        Solve::SinCosPair { x, y, w, .. } => vec![&x[0], &y[0], &w[0], &x[1], &y[1], &w[1]],
+        Solve::SinCosSystem { eqs } => eqs.iter().flat_map(|e| [&e.x, &e.y, &e.w]).collect(),
         Solve::Linear { x, w, .. } => vec![x, w],
         Solve::Quadratic { a, b, c, .. } => vec![a, b, c],
     };
     let (stmts, exprs) = expressions(kin, opts, &polys, scope);
     let names: Vec<Ident> = match &s.solve {
         Solve::SinCos { .. } => vec![format_ident!("x{n}"), format_ident!("y{n}"), format_ident!("w{n}")],
-        Solve::SinCosPair { .. } => ["x", "y", "w", "xx", "yy", "ww"].iter().map(|p| format_ident!("{p}{n}")).collect(),
+        Solve::SinCosSystem { .. } => vec![format_ident!("rows{n}")],
         Solve::Linear { .. } => vec![format_ident!("x{n}"), format_ident!("w{n}")],
         Solve::Quadratic { .. } => vec![format_ident!("a{n}"), format_ident!("b{n}"), format_ident!("c{n}")],
     };
-    let lets = names.iter().zip(&exprs).map(|(n, e)| {
-        let e = strip_parens(e);
-        quote!(let #n = #e;)
-    });
+    let lets: Vec<TokenStream> = match &s.solve {
+        Solve::SinCosSystem { .. } => {
+            let rows = exprs.chunks(3).map(|r| {
+                let r = r.iter().map(strip_parens);
+                quote!([#(#r),*])
+            });
+            let name = &names[0];
+            vec![quote!(let #name = [#(#rows),*];)]
+        }
+        _ => names
+            .iter()
+            .zip(&exprs)
+            .map(|(n, e)| {
+                let e = strip_parens(e);
+                quote!(let #n = #e;)
+            })
+            .collect(),
+    };
     // The roots come with their sine and cosine: later steps read them as `s_u3`, `c_u3`
     // instead of calling `sin_cos` again.
     let unknown_angle = crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Solved(s.unknown)), num::one());
@@ -716,7 +789,7 @@ fn steps(
                 }
             }
         }
-        Solve::SinCosPair { .. } | Solve::Linear { .. } => {
+        Solve::SinCosSystem { .. } | Solve::Linear { .. } => {
             for (t, _) in s.form.terms() {
                 if let crate::sym::AngleTerm::Var(Var::Joint(i)) = t {
                     scope.q0.insert(*i);
@@ -733,13 +806,18 @@ fn steps(
             }
             let f = if a.exact { quote!(#flag) } else { quote!(_) };
             let (pattern, value) = match &s.solve {
-                Solve::SinCosPair { .. } => {
+                Solve::SinCosSystem { eqs } => {
                     scope.used.insert("pair");
-                    let args = &names;
+                    let rows = &names[0];
+                    let dims = eqs.iter().map(|e| {
+                        let d =
+                            proc_macro2::Literal::u8_unsuffixed(u8::try_from(e.dim).expect("a dimension of 0 to 2"));
+                        quote!(#d)
+                    });
                     let (bs, bc) = (bound(scope, 0, &su), bound(scope, 1, &cu));
                     (
                         quote!((#u, #bs, #bc, #f)),
-                        quote!(match ik_sincos_pair(#(#args),*) {
+                        quote!(match ik_sincos_system(#rows, [#(#dims),*]) {
                             Some(((u, s, c), weak)) => (u, s, c, weak),
                             None => {
                                 let (u, s, c) = ik_angle(#fallback);

@@ -231,3 +231,486 @@ fn a_closed_pipe_ends_quietly() {
     assert!(out.status.success(), "status {:?}, stderr: {stderr}", out.status);
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+// What follows checks the binary against plain products of DH tables typed here, not against
+// dhgen's library: a file dhgen misread, or an oracle sharing its mistake, would show.
+
+type M4 = [[f64; 4]; 4];
+
+const ID: M4 = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+
+fn mul(a: &M4, b: &M4) -> M4 {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..4).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+/// Standard DH, `Rz(θ) Tz(d) Tx(a) Rx(α)`, in closed form.
+fn dh_standard(a: f64, alpha: f64, d: f64, theta: f64) -> M4 {
+    let ((st, ct), (sa, ca)) = (theta.sin_cos(), alpha.sin_cos());
+    [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0.0, sa, ca, d], [0.0, 0.0, 0.0, 1.0]]
+}
+
+/// Modified DH, `Rx(α) Tx(a) Rz(θ) Tz(d)`, in closed form.
+fn dh_modified(a: f64, alpha: f64, d: f64, theta: f64) -> M4 {
+    let ((st, ct), (sa, ca)) = (theta.sin_cos(), alpha.sin_cos());
+    [[ct, -st, 0.0, a], [st * ca, ct * ca, -sa, -d * sa], [st * sa, ct * sa, ca, d * ca], [0.0, 0.0, 0.0, 1.0]]
+}
+
+/// `T` of `[xyz]` and `[rpy]`: `Rz(yaw) Ry(pitch) Rx(roll)`, then the translation.
+fn xyz_rpy(xyz: [f64; 3], [roll, pitch, yaw]: [f64; 3]) -> M4 {
+    let ((sr, cr), (sp, cp), (sy, cy)) = (roll.sin_cos(), pitch.sin_cos(), yaw.sin_cos());
+    let rz = [[cy, -sy, 0.0, 0.0], [sy, cy, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    let ry = [[cp, 0.0, sp, 0.0], [0.0, 1.0, 0.0, 0.0], [-sp, 0.0, cp, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    let rx = [[1.0, 0.0, 0.0, 0.0], [0.0, cr, -sr, 0.0], [0.0, sr, cr, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    let mut m = mul(&mul(&rz, &ry), &rx);
+    for (i, x) in xyz.into_iter().enumerate() {
+        m[i][3] = x;
+    }
+    m
+}
+
+/// The RH-5AH55 of `robots/rh5ah55.toml`, typed from the seed's table (modified DH; arms
+/// 0.325 and 0.225, joint 3 prismatic): `T0k` at `q`.
+fn scara(q: &[f64], k: usize) -> M4 {
+    let rows = [
+        dh_modified(0.0, 0.0, 0.0, q[0]),
+        dh_modified(0.325, 0.0, 0.0, q[1]),
+        dh_modified(0.225, 0.0, q[2], 0.0),
+        dh_modified(0.0, 0.0, 0.0, q[3]),
+    ];
+    rows[..k].iter().fold(ID, |acc, m| mul(&acc, m))
+}
+
+/// The RH-5AH55's camera frame C, on link 2: x and z reversed, L3 + a2 = 0.325 along x2.
+fn scara_camera(q: &[f64]) -> M4 {
+    let c = [[-1.0, 0.0, 0.0, 0.325], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    mul(&scara(q, 2), &c)
+}
+
+/// The PUMA 560 of `robots/puma560.toml`, typed from Corke's `mdl_puma560` (standard DH).
+fn puma(q: &[f64]) -> M4 {
+    use std::f64::consts::FRAC_PI_2;
+    let rows = [
+        dh_standard(0.0, FRAC_PI_2, 0.0, q[0]),
+        dh_standard(0.4318, 0.0, 0.0, q[1]),
+        dh_standard(0.0203, -FRAC_PI_2, 0.15005, q[2]),
+        dh_standard(0.0, FRAC_PI_2, 0.4318, q[3]),
+        dh_standard(0.0, -FRAC_PI_2, 0.0, q[4]),
+        dh_standard(0.0, 0.0, 0.0, q[5]),
+    ];
+    rows.iter().fold(ID, |acc, m| mul(&acc, m))
+}
+
+fn max_diff(a: &M4, b: &M4) -> f64 {
+    (0..16).map(|k| (a[k / 4][k % 4] - b[k / 4][k % 4]).abs()).fold(0.0, f64::max)
+}
+
+/// `--pose` text: the first 12 (or all 16) entries, row-major, at full precision.
+fn pose_arg(m: &M4, n: usize) -> String {
+    m.concat()[..n].iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
+}
+
+/// The JSON matrix of `dhgen fk --json`.
+fn json_matrix(v: &serde_json::Value) -> M4 {
+    std::array::from_fn(|i| std::array::from_fn(|j| v["matrix"][i][j].as_f64().expect("a number")))
+}
+
+/// The solutions of `dhgen ik --json`, checked to be joint vectors of `dof` numbers.
+fn json_solutions(v: &serde_json::Value, dof: usize) -> Vec<Vec<f64>> {
+    let sols: Vec<Vec<f64>> = v["solutions"]
+        .as_array()
+        .expect("solutions")
+        .iter()
+        .map(|s| s.as_array().expect("a joint vector").iter().map(|x| x.as_f64().expect("a number")).collect())
+        .collect();
+    for s in &sols {
+        assert_eq!(s.len(), dof, "{s:?}");
+    }
+    let branches = v["branches"].as_array().expect("branches");
+    assert_eq!(branches.len(), sols.len(), "one branch label a solution: {v}");
+    sols
+}
+
+/// `a` and `b` are the same angle (modulo 2π).
+fn same_angle(a: f64, b: f64) -> bool {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    d.min(std::f64::consts::TAU - d) < 1e-9
+}
+
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let o = dhgen(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).unwrap_or_else(|e| panic!("{args:?}: {e} in {}", stdout(&o)))
+}
+
+/// A generic configuration of the SCARA, inside its joint limits.
+const SCARA_Q: [f64; 4] = [0.4, 1.1, -0.2, -0.7];
+
+#[test]
+fn ik_json_solutions_reproduce_a_generic_pose() {
+    let target = scara(&SCARA_Q, 4);
+    for n in [12, 16] {
+        let pose = pose_arg(&target, n);
+        let v = run_json(&["ik", "robots/rh5ah55.toml", "--pose", &pose, "--json"]);
+        assert_eq!(v["robot"], "rh5ah55");
+        assert_eq!(v["frame"], "4");
+        assert_eq!(v["method"], "analytic");
+        let sols = json_solutions(&v, 4);
+        // Both elbows: q2 and -q2 about the line from the shoulder to the wrist.
+        assert_eq!(sols.len(), 2, "{n} numbers: {v}");
+        assert_ne!(v["branches"][0], v["branches"][1], "{v}");
+        for s in &sols {
+            let d = max_diff(&scara(s, 4), &target);
+            assert!(d < 1e-9, "{n} numbers: solution {s:?} is {d:e} off the pose");
+        }
+        let found = sols.iter().any(|s| s.iter().zip(&SCARA_Q).all(|(a, b)| same_angle(*a, *b)));
+        assert!(found, "{n} numbers: q = {SCARA_Q:?} is not among {sols:?}");
+    }
+    // The PUMA 560, standard DH: the 8 branches at a generic pose, each one on the pose.
+    let q = [0.3, -0.4, 0.5, 0.9, -0.7, 1.3];
+    let target = puma(&q);
+    let v = run_json(&["ik", "robots/puma560.toml", "--pose", &pose_arg(&target, 12), "--json"]);
+    let sols = json_solutions(&v, 6);
+    assert_eq!(sols.len(), 8, "{v}");
+    for s in &sols {
+        let d = max_diff(&puma(s), &target);
+        assert!(d < 1e-9, "PUMA solution {s:?} is {d:e} off the pose");
+    }
+    assert!(sols.iter().any(|s| s.iter().zip(&q).all(|(a, b)| same_angle(*a, *b))), "{q:?} not among {sols:?}");
+    // `--config`: the pose of a named configuration; every solution puts the arm there.
+    let nominal = [0.0, std::f64::consts::FRAC_PI_4, -std::f64::consts::PI, 0.0, std::f64::consts::FRAC_PI_4, 0.0];
+    let v = run_json(&["ik", "robots/puma560.toml", "--config", "nominal", "--json"]);
+    let sols = json_solutions(&v, 6);
+    assert!(!sols.is_empty(), "{v}");
+    for s in &sols {
+        let d = max_diff(&puma(s), &puma(&nominal));
+        assert!(d < 1e-9, "solution {s:?} is {d:e} off the pose of `nominal`");
+    }
+}
+
+#[test]
+fn ik_text_output_lists_the_json_solutions() {
+    let pose = pose_arg(&scara(&SCARA_Q, 4), 12);
+    let v = run_json(&["ik", "robots/rh5ah55.toml", "--pose", &pose, "--json"]);
+    let sols = json_solutions(&v, 4);
+    let o = dhgen(&["ik", "robots/rh5ah55.toml", "--pose", &pose]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some("ik of rh5ah55 for frame 4 (analytic): 2 solutions"), "{out}");
+    let listed: Vec<&str> = lines.filter(|l| l.starts_with("  q = [")).collect();
+    assert_eq!(listed.len(), sols.len(), "{out}");
+    for ((line, s), branch) in listed.iter().zip(&sols).zip(v["branches"].as_array().unwrap()) {
+        // `  q = [v1, v2, v3, v4]  (label)`
+        let (values, label) = line["  q = [".len()..].split_once("]  (").expect("values, then the branch");
+        assert_eq!(Some(label.trim_end_matches(')')), branch.as_str(), "{line}");
+        let values: Vec<f64> = values.split(", ").map(|x| x.parse().expect("a number")).collect();
+        assert_eq!(values.len(), 4, "{line}");
+        for (a, b) in values.iter().zip(s) {
+            assert!((a - b).abs() < 1e-11, "{line}: {a} against the JSON's {b}");
+        }
+    }
+}
+
+#[test]
+fn ik_of_the_camera_frame_solves_the_joints_that_move_it() {
+    // Frame C hangs on link 2: q1 and q2 place it (uniquely: the orientation gives q1 + q2,
+    // then the position q1); q3 and q4 keep the values of --q0.
+    let target = scara_camera(&SCARA_Q);
+    let pose = pose_arg(&target, 12);
+    let v = run_json(&["ik", "robots/rh5ah55.toml", "--pose", &pose, "--frame", "C", "--q0", "0,0,-0.3,0.9", "--json"]);
+    assert_eq!(v["frame"], "C");
+    let sols = json_solutions(&v, 4);
+    assert_eq!(sols.len(), 1, "{v}");
+    let s = &sols[0];
+    assert!(same_angle(s[0], SCARA_Q[0]) && same_angle(s[1], SCARA_Q[1]), "{s:?}");
+    assert_eq!(s[2..], [-0.3, 0.9], "the joints that do not move C keep --q0");
+    let d = max_diff(&scara_camera(s), &target);
+    assert!(d < 1e-9, "{s:?} is {d:e} off the camera's pose");
+    // The pose of a configuration, for frame C: every solution puts the camera there.
+    let v = run_json(&["ik", "robots/rh5ah55.toml", "--config", "c3", "--frame", "C", "--json"]);
+    let c3 = [0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0];
+    let sols = json_solutions(&v, 4);
+    assert!(!sols.is_empty(), "{v}");
+    for s in &sols {
+        let d = max_diff(&scara_camera(s), &scara_camera(&c3));
+        assert!(d < 1e-9, "{s:?} is {d:e} off the camera's pose at c3");
+    }
+}
+
+#[test]
+fn ik_argument_errors_exit_2_with_a_located_message() {
+    let pose = pose_arg(&scara(&SCARA_Q, 4), 12);
+    let eleven = pose_arg(&scara(&SCARA_Q, 4), 11);
+    let letter = pose.replacen("-0.2", "zz", 1);
+    assert!(letter.contains("zz"), "{pose}");
+    let scaled = pose_arg(&[[2.0, 0.0, 0.0, 0.1], [0.0, 1.0, 0.0, 0.2], [0.0, 0.0, 1.0, 0.0], ID[3]], 12);
+    let mirror = pose_arg(&[[1.0, 0.0, 0.0, 0.1], [0.0, 1.0, 0.0, 0.2], [0.0, 0.0, -1.0, 0.0], ID[3]], 12);
+    let last_row = format!("{pose},0,0,0,2");
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["--pose", &eleven], &["--pose has 11 values", "give 12 or 16 numbers"]),
+        (&["--pose", &letter], &["--pose, entry 12: undefined name `zz`"]),
+        (&["--pose", "1,0,0,0.3,0,1,0,0.2,0,0,1,(2"], &["--pose, entry 12", "is not closed"]),
+        (&["--pose", &scaled], &["--pose: the rotation part is not a rotation", "off orthonormal by 3.00e0"]),
+        (&["--pose", &mirror], &["--pose: the rotation part is not a rotation"]),
+        (&["--pose", &last_row], &["--pose: the last row of a 4x4 pose must be 0,0,0,1"]),
+        (&["--pose", &pose, "--frame", "Z"], &["--frame `Z`: no such frame", "the frames are: 0, 1, 2, 3, 4, C"]),
+        (&["--pose", &pose, "--q0", "1,2,3"], &["--q0 has 3 values, but rh5ah55 has 4 joints"]),
+        (
+            &["--config", "c9"],
+            &["--config: unknown configuration `c9`", "the configurations are: c1, c2, c3, c4, c5, c6, c7"],
+        ),
+        (&["--config", "c1", "--pose", &pose], &["cannot be used with"]),
+        (&[], &["required", "--pose"]),
+    ];
+    for (args, msgs) in cases {
+        let all: Vec<&str> = ["ik", "robots/rh5ah55.toml"].into_iter().chain(args.iter().copied()).collect();
+        let o = dhgen(&all);
+        assert_eq!(o.status.code(), Some(2), "{all:?}: {}", stderr(&o));
+        assert!(stdout(&o).is_empty(), "{all:?}: prints nothing on stdout, got {}", stdout(&o));
+        for m in *msgs {
+            assert!(stderr(&o).contains(m), "{all:?}: expected `{m}` in {}", stderr(&o));
+        }
+    }
+}
+
+#[test]
+fn report_writes_latex_in_both_languages() {
+    let common = [
+        "\\documentclass",
+        "\\begin{document}",
+        "Mitsubishi RH-5AH55 SCARA (RRPR)",
+        "$a_{1}$ & 0.325",
+        "T_{0,4} = T_{0,1}\\,T_{1,2}\\,T_{2,3}\\,T_{3,4}",
+        "c_{124} & -s_{124} & 0 & a_{1}\\,c_{1} + a_{2}\\,c_{12}",
+        "Configuration \\texttt{c7}",
+    ];
+    let en = ["[english]{babel}", "\\section{The inverse model}", "modified Denavit--Hartenberg convention"];
+    let fr = ["[french]{babel}", "\\section{Matrices de passage}", "Le modèle géométrique inverse (MGI)", "rotoïde"];
+    for (lang, words) in [(None, &en[..]), (Some("en"), &en[..]), (Some("fr"), &fr[..])] {
+        let mut args = vec!["report", "robots/rh5ah55.toml"];
+        args.extend(lang.map(|l| ["--lang", l]).into_iter().flatten());
+        let o = dhgen(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let tex = stdout(&o);
+        for w in common.iter().chain(words) {
+            assert!(tex.contains(w), "{args:?}: missing `{w}`");
+        }
+        assert!(tex.trim_end().ends_with("\\end{document}"), "{args:?}: the document is not closed");
+        let other = if lang == Some("fr") { en[1] } else { fr[2] };
+        assert!(!tex.contains(other), "{args:?}: `{other}` is the other language's");
+    }
+    // A standard-convention arm of six joints.
+    let o = dhgen(&["report", "robots/puma560.toml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let tex = stdout(&o);
+    assert!(tex.contains("Unimation PUMA 560") && tex.contains("standard Denavit--Hartenberg"), "PUMA report");
+    assert!(tex.contains("T_{0,6} = T_{0,1}\\,T_{1,2}\\,T_{2,3}\\,T_{3,4}\\,T_{4,5}\\,T_{5,6}"), "PUMA report");
+    // -o writes the file (what standard output would have shown), then leaves it alone.
+    let dir = temp_dir("report");
+    let out = dir.join("scara.tex");
+    let out_s = out.to_str().unwrap();
+    let o = dhgen(&["report", "robots/rh5ah55.toml", "-o", out_s]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).trim(), format!("wrote {out_s}"));
+    let en_tex = stdout(&dhgen(&["report", "robots/rh5ah55.toml"]));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), en_tex, "-o writes what standard output shows");
+    let o = dhgen(&["report", "robots/rh5ah55.toml", "-o", out_s]);
+    assert_eq!(stdout(&o).trim(), format!("unchanged: {out_s}"));
+    // Errors.
+    let cases: &[(&[&str], &str)] = &[
+        (&["report", "robots/rh5ah55.toml", "--lang", "de"], "--lang `de`: unknown language"),
+        (&["report", "robots/rh5ah55.toml", "--pdf"], "--pdf needs -o OUT.tex"),
+        (&["report", "robots/none.toml"], "cannot access robots/none.toml"),
+    ];
+    for (args, msg) in cases {
+        let o = dhgen(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(msg), "{args:?}: expected `{msg}` in {}", stderr(&o));
+    }
+}
+
+/// `dhgen fk FILE` without `--frame` is `base · T0n · tool`: checked on two small arms written
+/// here, one a convention, each with a `[base]` and a `[tool]` (one as xyz/rpy, one as a
+/// matrix), against the plain product of the numbers written in the file.
+#[test]
+fn fk_default_path_is_base_times_t0n_times_tool() {
+    use std::f64::consts::FRAC_PI_2;
+    let dir = temp_dir("fk-base-tool");
+    let standard = dir.join("standard.toml");
+    std::fs::write(
+        &standard,
+        r#"name = "standard_arm"
+convention = "standard"
+[parameters]
+l = 0.3
+[[joints]]
+type = "revolute"
+d = 0.2
+a = 0.1
+alpha = "pi/2"
+[[joints]]
+type = "revolute"
+a = "l"
+theta = 0.25
+[[joints]]
+type = "prismatic"
+a = 0.05
+alpha = "-pi/2"
+theta = "pi/2"
+[base]
+xyz = [1, -0.5, 0.25]
+rpy = [0.1, -0.2, 0.3]
+[tool]
+matrix = [[0, 0, 1, 0.02], [0, 1, 0, 0], [-1, 0, 0, 0.15]]
+"#,
+    )
+    .unwrap();
+    let modified = dir.join("modified.toml");
+    std::fs::write(
+        &modified,
+        r#"name = "modified_arm"
+convention = "modified"
+[[joints]]
+type = "revolute"
+d = 0.4
+[[joints]]
+type = "prismatic"
+alpha = "-pi/2"
+a = 0.07
+theta = 0.3
+[[joints]]
+type = "revolute"
+alpha = "pi/2"
+a = 0.12
+d = -0.03
+[base]
+matrix = [[0, -1, 0, 0.5], [1, 0, 0, 0], [0, 0, 1, 0.8]]
+[tool]
+xyz = [0, 0.01, 0.2]
+rpy = [0.5, 0, -0.4]
+"#,
+    )
+    .unwrap();
+    let q = [0.7, -1.2, 0.35];
+    let tool_s = [[0.0, 0.0, 1.0, 0.02], [0.0, 1.0, 0.0, 0.0], [-1.0, 0.0, 0.0, 0.15], ID[3]];
+    let t03_s = [
+        dh_standard(0.1, FRAC_PI_2, 0.2, q[0]),
+        dh_standard(0.3, 0.0, 0.0, 0.25 + q[1]),
+        dh_standard(0.05, -FRAC_PI_2, q[2], FRAC_PI_2),
+    ]
+    .iter()
+    .fold(ID, |acc, m| mul(&acc, m));
+    let base_s = xyz_rpy([1.0, -0.5, 0.25], [0.1, -0.2, 0.3]);
+    let base_m = [[0.0, -1.0, 0.0, 0.5], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.8], ID[3]];
+    let t03_m = [
+        dh_modified(0.0, 0.0, 0.4, q[0]),
+        dh_modified(0.07, -FRAC_PI_2, q[1], 0.3),
+        dh_modified(0.12, FRAC_PI_2, -0.03, q[2]),
+    ]
+    .iter()
+    .fold(ID, |acc, m| mul(&acc, m));
+    let tool_m = xyz_rpy([0.0, 0.01, 0.2], [0.5, 0.0, -0.4]);
+    let qs = "0.7,-1.2,0.35";
+    for (file, name, base, t03, tool) in
+        [(&standard, "standard_arm", base_s, t03_s, tool_s), (&modified, "modified_arm", base_m, t03_m, tool_m)]
+    {
+        let file = file.to_str().unwrap();
+        let v = run_json(&["fk", file, "--q", qs, "--json"]);
+        assert_eq!(v["robot"], name);
+        assert_eq!(v["frame"], "tool");
+        let want = mul(&mul(&base, &t03), &tool);
+        let d = max_diff(&json_matrix(&v), &want);
+        assert!(d < 1e-12, "{name}: fk is {d:e} off base · T03 · tool");
+        // `--frame` gives T0F, in frame 0: neither the base nor (for link frames) the tool.
+        let v = run_json(&["fk", file, "--q", qs, "--frame", "3", "--json"]);
+        let d = max_diff(&json_matrix(&v), &t03);
+        assert!(d < 1e-12, "{name}: --frame 3 is {d:e} off T03");
+        let v = run_json(&["fk", file, "--q", qs, "--frame", "tool", "--json"]);
+        let d = max_diff(&json_matrix(&v), &mul(&t03, &tool));
+        assert!(d < 1e-12, "{name}: --frame tool is {d:e} off T03 · tool");
+        // The text output names the world frame.
+        let o = dhgen(&["fk", file, "--q", qs]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            stdout(&o).starts_with(&format!("T(world,tool) of {name} at q = [0.7, -1.2, 0.35]:")),
+            "{}",
+            stdout(&o)
+        );
+    }
+}
+
+/// A pose whose solutions all break the joint limits is said to be so, never "out of reach";
+/// `--ignore-limits` lists them, and a pose whose solutions fit lists how many more do not.
+#[test]
+fn ik_tells_solutions_outside_the_limits_from_an_unreachable_pose() {
+    // The SCARA's stroke is -0.5 <= q3 <= 0: q3 = 0.2 reaches the pose only outside it.
+    let q = [0.4, 1.1, 0.2, -0.7];
+    let pose = pose_arg(&scara(&q, 4), 12);
+    let o = dhgen(&["ik", "robots/rh5ah55.toml", "--pose", &pose]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.starts_with("ik of rh5ah55 for frame 4 (analytic): 2 solutions, all outside the joint limits (--ignore-limits lists them)"),
+        "{text}"
+    );
+    assert!(!text.contains("out of reach") && !text.contains("q = ["), "{text}");
+    let v = run_json(&["ik", "robots/rh5ah55.toml", "--pose", &pose, "--json"]);
+    assert_eq!(v["outside_limits"], 2, "{v}");
+    assert!(json_solutions(&v, 4).is_empty(), "{v}");
+    // --ignore-limits: both, each reproducing the pose, q among them.
+    let v = run_json(&["ik", "robots/rh5ah55.toml", "--pose", &pose, "--json", "--ignore-limits"]);
+    let s = json_solutions(&v, 4);
+    assert_eq!(s.len(), 2, "{v}");
+    assert_eq!(v["outside_limits"], 0, "{v}");
+    for x in &s {
+        assert!(max_diff(&scara(x, 4), &scara(&q, 4)) < 1e-9, "{x:?}");
+    }
+    assert!(s.iter().any(|x| x.iter().zip(&q).all(|(a, b)| same_angle(*a, *b))), "{s:?}");
+    // Out of reach is still said so.
+    let mut m = scara(&[0.4, 1.1, -0.2, -0.7], 4);
+    m[0][3] += 5.0;
+    let o = dhgen(&["ik", "robots/rh5ah55.toml", "--pose", &pose_arg(&m, 12)]);
+    assert!(stdout(&o).contains("0 solutions\n  the pose is out of reach"), "{}", stdout(&o));
+}
+
+/// The Stanford arm's stroke (0.3048 <= d3 <= 1.27) keeps 4 of the 8 branches of a generic pose:
+/// the text says how many more there are, and --ignore-limits lists all 8.
+#[test]
+fn ik_counts_the_branches_the_limits_leave_out() {
+    let o = dhgen(&["ik", "robots/stanford.toml", "--config", "bent"]);
+    let text = stdout(&o);
+    assert!(text.starts_with("ik of stanford for frame 6 (analytic): 4 solutions\n"), "{text}");
+    assert!(text.contains("\n  and 4 more outside the joint limits (--ignore-limits lists them)\n"), "{text}");
+    let v = run_json(&["ik", "robots/stanford.toml", "--config", "bent", "--json", "--ignore-limits"]);
+    assert_eq!(json_solutions(&v, 6).len(), 8, "{v}");
+}
+
+/// A revolute joint whose limits span more than a turn gives a solution a turn inside them.
+#[test]
+fn ik_lists_every_turn_inside_wide_limits() {
+    let dir = temp_dir("turns");
+    let file = dir.join("wide.toml");
+    std::fs::write(
+        &file,
+        "name = \"wide\"\nconvention = \"standard\"\n\
+         [[joints]]\ntype = \"revolute\"\na = 0.4\nlimits = [-7, 7]\n\
+         [[joints]]\ntype = \"revolute\"\na = 0.3\n",
+    )
+    .expect("write");
+    let f = file.to_str().expect("utf-8");
+    let pose = pose_arg(&planar(&[0.5, 0.8]), 12);
+    let v = run_json(&["ik", f, "--pose", &pose, "--json"]);
+    let s = json_solutions(&v, 2);
+    // The orientation fixes q1 + q2, so one branch reaches the pose; its q1 fits in [-7, 7] at
+    // three turns: 0.5 - 2π, 0.5 and 0.5 + 2π.
+    let tau = std::f64::consts::TAU;
+    for want in [0.5, 0.5 + tau, 0.5 - tau] {
+        assert!(s.iter().any(|x| (x[0] - want).abs() < 1e-9 && (x[1] - 0.8).abs() < 1e-9), "{want}: {s:?}");
+    }
+    assert_eq!(s.len(), 3, "{s:?}");
+}
+
+/// The planar 2R arm of `ik_lists_every_turn_inside_wide_limits`: links 0.4 and 0.3.
+fn planar(q: &[f64]) -> M4 {
+    mul(&dh_standard(0.4, 0.0, 0.0, q[0]), &dh_standard(0.3, 0.0, 0.0, q[1]))
+}

@@ -73,16 +73,85 @@ fn the_kernel_is_within_its_bound_of_the_standard_library() {
     assert!(worst_ulps <= 2.0, "{worst_ulps} ulps on [-π/4, π/4]");
 }
 
+/// Angles of magnitude at least this go to the standard library (the kernel's `LIMIT`).
+const LIMIT: f64 = 1e5;
+
+/// Uniform draws where the kernel computes, so that every draw reaches it: the joint ranges,
+/// `[-4π, 4π]`, then the whole range of the kernel, `[-1e5, 1e5]` (where `k = x·2/π` reaches
+/// 63662, and the reduction's parts `k·PIO2[i]` are largest).
 #[test]
-fn every_finite_angle_is_within_the_bound() {
-    let mut runner = TestRunner::new(Config { cases: 20_000, failure_persistence: None, ..Config::default() });
-    runner
-        .run(&(prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO), |x| {
+fn uniform_angles_where_the_kernel_computes_are_within_the_bound() {
+    let four_pi = 4.0 * std::f64::consts::PI;
+    for (lo, hi) in [(-four_pi, four_pi), (-LIMIT, LIMIT)] {
+        let mut runner = TestRunner::new(Config { cases: 20_000, failure_persistence: None, ..Config::default() });
+        runner
+            .run(&(lo..hi), |x| {
+                prop_assert!(x.abs() < LIMIT, "{x} would go to the standard library");
+                let (es, ec) = errors(x);
+                prop_assert!(es <= ABS && ec <= ABS, "{x}: {es:e} {ec:e}");
+                Ok(())
+            })
+            .unwrap();
+    }
+}
+
+/// The `f64` nearest `k·π/4`: `k·π/4` in two parts (`FRAC_PI_4` and the rest of π/4), the
+/// product's rounding error recovered by `mul_add`, then rounded once.
+fn nearest_multiple_of_pi_4(k: i64) -> f64 {
+    const PI_4_LO: f64 = 3.061_616_997_868_383e-17; // π/4 − FRAC_PI_4
+    let k = k as f64;
+    let hi = k * std::f64::consts::FRAC_PI_4;
+    let err = k.mul_add(std::f64::consts::FRAC_PI_4, -hi);
+    hi + (err + k * PI_4_LO)
+}
+
+/// Every `k` with `|k·π/4| ≤ 4π`, then a spread up to the limit (`|k·π/4| < 1e5`, so
+/// `|k| ≤ 127323`): 2000 geometric steps from 17 and 1000 even ones, both signs.
+fn multiples() -> Vec<i64> {
+    const K_MAX: i64 = 127_323;
+    let mut ks: Vec<i64> = (-16..=16).collect();
+    for i in 0..=2000 {
+        let k = (17.0 * (K_MAX as f64 / 17.0).powf(f64::from(i) / 2000.0)).round() as i64;
+        ks.extend([k, -k]);
+    }
+    for i in 1..=1000 {
+        ks.extend([K_MAX * i / 1000, -K_MAX * i / 1000]);
+    }
+    ks.sort_unstable();
+    ks.dedup();
+    ks
+}
+
+/// The `f64` nearest each multiple of π/4 and the 8 either side. At odd multiples the quadrant
+/// changes and `|r|` is π/4, the end of the polynomials' range; at even ones the sine or the
+/// cosine is nearly 0, so only the reduction `x − k·π/2` decides the result: there the small one
+/// must also be within 4 units in the last place of the standard library's. The reduction keeps
+/// π/2 to 2⁻¹²², so it keeps `r`'s relative precision, though `r` is as small as 1e-17 (the
+/// absolute bound alone would let a reduction 1e-16 off pass).
+#[test]
+fn ulp_neighbourhoods_of_the_multiples_of_pi_over_4() {
+    let ks = multiples();
+    assert!(ks.len() > 5000 && ks.contains(&127_323) && ks.contains(&-16), "{} multiples", ks.len());
+    for k in ks {
+        let x0 = nearest_multiple_of_pi_4(k);
+        let (mut up, mut down) = (x0, x0);
+        let mut xs = vec![x0];
+        for _ in 0..8 {
+            (up, down) = (up.next_up(), down.next_down());
+            xs.extend([up, down]);
+        }
+        for x in xs {
+            assert!(x.abs() < LIMIT, "k = {k}: {x} would go to the standard library");
             let (es, ec) = errors(x);
-            prop_assert!(es <= ABS && ec <= ABS, "{x}: {es:e} {ec:e}");
-            Ok(())
-        })
-        .unwrap();
+            assert!(es <= ABS && ec <= ABS, "k = {k}, {x}: {es:e} {ec:e}");
+            if k % 2 == 0 && x != 0.0 {
+                let ((s, c), (s0, c0)) = (one(x), x.sin_cos());
+                let (v, v0, what) = if k % 4 == 0 { (s, s0, "sin") } else { (c, c0, "cos") };
+                let u = ulps(v, v0);
+                assert!(u <= 4.0, "k = {k}, {what} {x}: {v:e} against {v0:e}, {u} ulps");
+            }
+        }
+    }
 }
 
 #[test]

@@ -3,11 +3,16 @@
 //! `cargo bench -p dhgen-tests --bench fk`; the README's Performance section gives the medians
 //! and the ratios.
 //!
-//! - `fk/<robot>`: the generated `fk` (`base · T0n · tool`), the same built with the library's
-//!   trigonometry (`Trig::Library`: one standard `sin_cos` an angle), the numeric oracle
-//!   (`dhgen::numeric::Chain::fk_end`, a product of nalgebra DH matrices), a plain DH loop on
-//!   `[[f64; 4]; 4]` arrays and a `k::SerialChain` built from the same table (setting the joint
-//!   positions, then `end_transform`). For the PUMA 560, `trig_floor` is the time of the
+//! - `fk/<robot>`: the generated `fk` (`base · T0n · tool`, its parameters folded in as
+//!   constants), the generated `fk_with` with the default `Params` black-boxed (read at run time,
+//!   as the peers read their tables), the same `fk` built with the library's trigonometry
+//!   (`Trig::Library`: one standard `sin_cos` an angle), the numeric oracle
+//!   (`dhgen::numeric::Chain::fk_end`: four elementary nalgebra matrices a link, and a string
+//!   lookup of the tool frame, every call; written to be right, not fast), a plain DH loop on
+//!   `[[f64; 4]; 4]` arrays over a table read at run time, the same loop over a `const` table
+//!   known at compile time (`peers::fk_const`: unrolled, its constants folded in), and a
+//!   `k::SerialChain` built from the same table (setting the joint positions, then
+//!   `end_transform`). For the PUMA 560, `trig_floor` is the time of the
 //!   generated `fk`'s trigonometry alone (its one call of the module's `sin_cos` on six angles),
 //!   and `library_trig` that of six standard `sin_cos` calls, on the same inputs.
 //! - `jacobian/<robot>`: the generated `jacobian`, the oracle's `Chain::jacobian` and
@@ -24,7 +29,7 @@ mod peers;
 use criterion::{Criterion, criterion_group, criterion_main};
 use dhgen_tests::generated::library;
 use dhgen_tests::{derive, oracle, root};
-use peers::{ArrayChain, k_chain};
+use peers::{ArrayChain, fk_const, k_chain, tables};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -38,7 +43,11 @@ macro_rules! robots {
             let kc = k_chain(&kin.robot, &params, true);
             let q: [f64; generated::$name::DOF] = std::array::from_fn(|i| 0.3 + 0.17 * i as f64);
             let mut g = $c.benchmark_group(concat!("fk/", stringify!($name)));
+            let p = generated::$name::Params::DEFAULT;
             g.bench_function("generated", |b| b.iter(|| generated::$name::fk(black_box(&q))));
+            g.bench_function("generated_fk_with_params", |b| {
+                b.iter(|| generated::$name::fk_with(black_box(&q), black_box(&p)))
+            });
             g.bench_function("generated_library_trig", |b| b.iter(|| library::$name::fk(black_box(&q))));
             if stringify!($name) == "puma560" {
                 let q6: [f64; 6] = q[..].try_into().expect("six joints");
@@ -47,6 +56,7 @@ macro_rules! robots {
             }
             g.bench_function("nalgebra_product", |b| b.iter(|| chain.fk_end(black_box(&q))));
             g.bench_function("array_loop", |b| b.iter(|| array.fk(black_box(&q))));
+            g.bench_function("const_table_loop", |b| b.iter(|| fk_const(&tables::$name::TABLE, black_box(&q))));
             g.bench_function("k", |b| {
                 b.iter(|| {
                     kc.set_joint_positions_unchecked(black_box(&q));
@@ -57,7 +67,6 @@ macro_rules! robots {
 
             // Without `[base]`: `k::jacobian` is then in frame 0, as the others.
             let kj = k_chain(&kin.robot, &params, false);
-            let p = generated::$name::Params::DEFAULT;
             let mut g = $c.benchmark_group(concat!("jacobian/", stringify!($name)));
             g.bench_function("generated", |b| b.iter(|| generated::$name::jacobian(black_box(&q), black_box(&p))));
             g.bench_function("nalgebra_oracle", |b| b.iter(|| chain.jacobian(black_box(&q))));

@@ -5,6 +5,10 @@
 //! computes at the same joint vector (the two libraries place the zero configuration and the
 //! flange differently; the geometry is the same), and returns its 8 solutions; the test
 //! `opw_and_dhgen_solve_the_irb2400_alike` in `tests/ik.rs` checks both do.
+//!
+//! `<robot>_generated` calls `ik`, whose parameters are folded in as constants;
+//! `<robot>_generated_ik_with_params` calls `ik_with` with the default `Params` black-boxed, read
+//! at run time as `rs-opw-kinematics` reads its `Parameters`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rs_opw_kinematics::kinematic_traits::Kinematics;
@@ -17,10 +21,22 @@ fn ik(c: &mut Criterion) {
     let mut g = c.benchmark_group("ik/all_branches");
     let pose = generated::puma560::fk(&q);
     g.bench_function("puma560_generated", |b| b.iter(|| generated::puma560::ik(black_box(&pose), &[0.0; 6])));
+    let p = generated::puma560::Params::DEFAULT;
+    g.bench_function("puma560_generated_ik_with_params", |b| {
+        b.iter(|| generated::puma560::ik_with(black_box(&pose), &[0.0; 6], black_box(&p)))
+    });
     let pose = generated::ur5::fk(&q);
     g.bench_function("ur5_generated", |b| b.iter(|| generated::ur5::ik(black_box(&pose), &[0.0; 6])));
+    let p = generated::ur5::Params::DEFAULT;
+    g.bench_function("ur5_generated_ik_with_params", |b| {
+        b.iter(|| generated::ur5::ik_with(black_box(&pose), &[0.0; 6], black_box(&p)))
+    });
     let pose = generated::irb2400::fk(&q);
     g.bench_function("irb2400_generated", |b| b.iter(|| generated::irb2400::ik(black_box(&pose), &[0.0; 6])));
+    let p = generated::irb2400::Params::DEFAULT;
+    g.bench_function("irb2400_generated_ik_with_params", |b| {
+        b.iter(|| generated::irb2400::ik_with(black_box(&pose), &[0.0; 6], black_box(&p)))
+    });
     let opw = OPWKinematics::new(Parameters::irb2400_10());
     let pose = opw.forward(&q);
     g.bench_function("irb2400_rs_opw_kinematics", |b| b.iter(|| opw.inverse(black_box(&pose))));

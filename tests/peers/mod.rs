@@ -1,9 +1,10 @@
 //! The peers that the benchmarks compare the generated code with, besides the numeric oracle
-//! (`dhgen::numeric::Chain`, a product of nalgebra matrices): a plain DH loop on arrays, and a
-//! chain of the `k` crate built from the same DH table.
+//! (`dhgen::numeric::Chain`, a product of nalgebra matrices): a plain DH loop on arrays over a
+//! table read at run time, the same loop over a `const` table known at compile time, and a chain
+//! of the `k` crate built from the same DH table.
 //!
 //! `k` is a dev-dependency, so this file is not part of the `dhgen-tests` library: `benches/fk.rs`
-//! and `tests/peers.rs` (which checks both peers against the oracle) include it by path.
+//! and `tests/peers.rs` (which checks every peer against the oracle) include it by path.
 
 #![allow(dead_code)] // each includer uses part of it
 
@@ -80,7 +81,7 @@ impl Table {
 }
 
 /// `a · b`, the plain triple loop.
-#[inline]
+#[inline(always)]
 fn mul(a: &M4, b: &M4) -> M4 {
     let mut out = [[0.0; 4]; 4];
     for i in 0..4 {
@@ -95,9 +96,37 @@ fn mul(a: &M4, b: &M4) -> M4 {
     out
 }
 
-/// A plain DH loop on `[[f64; 4]; 4]` arrays, without nalgebra: per joint, the DH matrix of the
-/// robot's convention in closed form, then a full 4×4 product. `fk` computes what the generated
-/// `fk` does: `base · T0n · tool`.
+/// The DH matrix of `r` at joint value `q`: modified `Rx(α) Tx(a) Rz(θ) Tz(d)`, standard
+/// `Rz(θ) Tz(d) Tx(a) Rx(α)`, multiplied out by hand. One standard `sin_cos` a joint.
+#[inline(always)]
+#[rustfmt::skip]
+fn link(convention: Convention, r: &Row, q: f64) -> M4 {
+    let (theta, d) = match r.kind {
+        JointKind::Revolute => (r.theta + q, r.d),
+        JointKind::Prismatic => (r.theta, r.d + q),
+    };
+    let (st, ct) = theta.sin_cos();
+    let (sa, ca, a) = (r.sa, r.ca, r.a);
+    match convention {
+        Convention::Modified => [
+            [ct, -st, 0.0, a],
+            [st * ca, ct * ca, -sa, -sa * d],
+            [st * sa, ct * sa, ca, ca * d],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+        Convention::Standard => [
+            [ct, -st * ca, st * sa, a * ct],
+            [st, ct * ca, -ct * sa, a * st],
+            [0.0, sa, ca, d],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+    }
+}
+
+/// A plain DH loop on `[[f64; 4]; 4]` arrays, without nalgebra, over a table read at run time:
+/// per joint, the DH matrix of the robot's convention in closed form, then a full 4×4 product.
+/// `fk` computes what the generated `fk` does: `base · T0n · tool`, where an absent `[base]` or
+/// `[tool]` costs no product (one branch on each).
 pub struct ArrayChain {
     convention: Convention,
     rows: Vec<Row>,
@@ -117,47 +146,85 @@ impl ArrayChain {
         }
     }
 
-    /// The DH matrix of `r` at joint value `q`: modified `Rx(α) Tx(a) Rz(θ) Tz(d)`, standard
-    /// `Rz(θ) Tz(d) Tx(a) Rx(α)`, multiplied out by hand.
-    #[inline]
-    fn link(&self, r: &Row, q: f64) -> M4 {
-        let (theta, d) = match r.kind {
-            JointKind::Revolute => (r.theta + q, r.d),
-            JointKind::Prismatic => (r.theta, r.d + q),
-        };
-        let (st, ct) = theta.sin_cos();
-        let (sa, ca, a) = (r.sa, r.ca, r.a);
-        match self.convention {
-            Convention::Modified => [
-                [ct, -st, 0.0, a],
-                [st * ca, ct * ca, -sa, -sa * d],
-                [st * sa, ct * sa, ca, ca * d],
-                [0.0, 0.0, 0.0, 1.0],
-            ],
-            Convention::Standard => [
-                [ct, -st * ca, st * sa, a * ct],
-                [st, ct * ca, -ct * sa, a * st],
-                [0.0, sa, ca, d],
-                [0.0, 0.0, 0.0, 1.0],
-            ],
-        }
-    }
-
-    /// `base · T0n · tool` at `q`.
+    /// `base · T0n · tool` at `q`: the loop starts from the first link's matrix (times `[base]`,
+    /// if there is one), not from an identity.
     ///
     /// # Panics
     /// When `q` does not hold one value per joint.
     pub fn fk(&self, q: &[f64]) -> M4 {
         assert_eq!(q.len(), self.rows.len(), "one joint value per joint");
-        let mut acc = self.base.unwrap_or(IDENTITY);
-        for (r, &x) in self.rows.iter().zip(q) {
-            acc = mul(&acc, &self.link(r, x));
+        let (first, rest) = self.rows.split_first().expect("a robot has joints");
+        let a1 = link(self.convention, first, q[0]);
+        let mut acc = match &self.base {
+            Some(b) => mul(b, &a1),
+            None => a1,
+        };
+        for (r, &x) in rest.iter().zip(&q[1..]) {
+            acc = mul(&acc, &link(self.convention, r, x));
         }
         match &self.tool {
             Some(t) => mul(&acc, t),
             None => acc,
         }
     }
+}
+
+/// A robot's DH table at its default parameters, known at compile time: the test crate's
+/// `build.rs` writes one a robot of `robots/` (`tables::<robot>::TABLE`, from the same evaluation
+/// as [`ArrayChain`]'s table) into `$OUT_DIR/const_tables.rs`.
+pub struct ConstTable<const N: usize> {
+    convention: Convention,
+    rows: [Row; N],
+    base: Option<M4>,
+    tool: Option<M4>,
+}
+
+/// [`fk_const`] on one robot's table, over a slice (which it converts, panicking on a wrong
+/// length).
+pub type FkConst = fn(&[f64]) -> M4;
+
+/// `acc = acc · A_i` for each listed `i` below `n`, one step each: the loop over the rows,
+/// unrolled in the source. Each step's condition is known at compile time, so the steps past `N`
+/// vanish; LLVM leaves a loop of six or seven such bodies rolled (they pass its unroll
+/// threshold), and a rolled loop would read the table at run time.
+macro_rules! unrolled {
+    ($n:ident, $acc:ident, $t:ident, $q:ident; $($i:literal)*) => {$(
+        if $i < $n {
+            $acc = mul(&$acc, &link($t.convention, &$t.rows[$i], $q[$i]));
+        }
+    )*};
+}
+
+/// The loop of [`ArrayChain::fk`] (the same closed-form link matrices, the same full 4×4
+/// products, one standard `sin_cos` a joint) over a `const` table: inlined at a call on a
+/// `const` [`ConstTable`], the number of joints, the convention, the joint kinds, every constant
+/// of the rows and whether there is a `[base]` or a `[tool]` are known to the compiler, which
+/// folds them in. The first 32 rows are unrolled in the source (`unrolled!`); a longer table
+/// loops over the rest.
+#[inline(always)]
+pub fn fk_const<const N: usize>(t: &ConstTable<N>, q: &[f64; N]) -> M4 {
+    const { assert!(N > 0, "a robot has joints") };
+    let a1 = link(t.convention, &t.rows[0], q[0]);
+    let mut acc = match &t.base {
+        Some(b) => mul(b, &a1),
+        None => a1,
+    };
+    unrolled!(N, acc, t, q; 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31);
+    for (r, &x) in t.rows.iter().zip(q).skip(32) {
+        acc = mul(&acc, &link(t.convention, r, x));
+    }
+    match &t.tool {
+        Some(tool) => mul(&acc, tool),
+        None => acc,
+    }
+}
+
+/// The `const` tables of every robot of `robots/` at its default parameters, written by the test
+/// crate's `build.rs`: a module a robot with its `TABLE`, and `ALL`, each robot's name with
+/// [`fk_const`] on its table over a slice.
+#[allow(clippy::approx_constant)] // the evaluated constants are what they are (-π/2 is an offset)
+pub mod tables {
+    include!(concat!(env!("OUT_DIR"), "/const_tables.rs"));
 }
 
 fn rot(axis: kna::Unit<kna::Vector3<f64>>, angle: f64) -> kna::Isometry3<f64> {

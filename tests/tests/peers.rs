@@ -1,12 +1,12 @@
-//! The peers of the benchmarks compute what the generated code computes: the plain array DH loop
-//! and the `k` chain agree with the numeric oracle, on every robot of `robots/`, so that
-//! `benches/fk.rs` compares like with like.
+//! The peers of the benchmarks compute what the generated code computes: the plain array DH loop,
+//! the same loop over each robot's `const` table and the `k` chain agree with the numeric oracle,
+//! on every robot of `robots/`, so that `benches/fk.rs` compares like with like.
 
 #[path = "../peers/mod.rs"]
 mod peers;
 
 use dhgen_tests::{derive, inputs, max_diff, oracle, robot_files};
-use peers::{ArrayChain, k_chain, matrix};
+use peers::{ArrayChain, k_chain, matrix, tables};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
@@ -28,6 +28,30 @@ fn array_loop_and_k_chain_match_the_oracle_fk() {
                 chain.set_joint_positions(&q).expect("no limits are set");
                 let k = matrix(&chain.end_transform());
                 prop_assert!(max_diff(&k, &want) <= TOL, "k: {k:?} vs {want}");
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{}: {e}", robot.name));
+    }
+}
+
+/// The const-table loop (`peers::fk_const` on the table `build.rs` writes for each robot, at its
+/// default parameters) agrees with the oracle at random joint values, on every robot, and there
+/// is a table for every robot file.
+#[test]
+fn const_table_loop_matches_the_oracle_fk() {
+    let files = robot_files();
+    assert_eq!(tables::ALL.len(), files.len(), "one const table a robot file");
+    for path in files {
+        let kin = derive(&path);
+        let robot = &kin.robot;
+        let (_, fk) = tables::ALL.iter().find(|(name, _)| *name == robot.name).expect("a const table");
+        let chain = oracle(robot, &robot.defaults());
+        let mut runner = TestRunner::new(Config { cases: 300, failure_persistence: None, ..Config::default() });
+        runner
+            .run(&inputs(robot).prop_map(|(q, _)| q), |q| {
+                let want = chain.fk_end(&q);
+                let got = fk(&q);
+                prop_assert!(max_diff(&got, &want) <= TOL, "const-table loop: {got:?} vs {want}");
                 Ok(())
             })
             .unwrap_or_else(|e| panic!("{}: {e}", robot.name));

@@ -6,8 +6,8 @@
 
 use crate::diag::Diagnostics;
 use crate::robot::{Convention, FrameRef, JointKind, Pose, Robot};
-use nalgebra::Matrix4;
 use nalgebra::Vector4;
+use nalgebra::{DMatrix, DVector, Matrix4, Vector3};
 
 /// The DH matrix of one row: `Rx(α) Tx(a) Rz(θ) Tz(d)` (modified) or `Rz(θ) Tz(d) Tx(a) Rx(α)`
 /// (standard), built as a product of the four elementary matrices.
@@ -288,4 +288,96 @@ impl Chain {
         let points: f64 = self.points.iter().map(|(_, _, v)| v[0].abs() + v[1].abs() + v[2].abs()).sum();
         1.0 + self.rows.iter().map(|r| r.a.abs() + r.d.abs()).sum::<f64>() + fixed + points
     }
+}
+
+/// The pose error: the largest of the rotation entries' differences and the position
+/// difference relative to the arm's length scale.
+pub fn pose_error(a: &Matrix4<f64>, b: &Matrix4<f64>, scale: f64) -> f64 {
+    let mut e: f64 = 0.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            e = e.max((a[(i, j)] - b[(i, j)]).abs());
+        }
+        e = e.max((a[(i, 3)] - b[(i, 3)]).abs() / scale);
+    }
+    e
+}
+/// The 6-vector from pose `a` to pose `b`: the position difference and the rotation vector
+/// `½ Σ a_k × b_k` of the columns (small-angle), in the frame both are given in.
+fn twist_error(a: &Matrix4<f64>, b: &Matrix4<f64>) -> [f64; 6] {
+    let col = |m: &Matrix4<f64>, k: usize| Vector3::new(m[(0, k)], m[(1, k)], m[(2, k)]);
+    let w = (0..3).fold(Vector3::zeros(), |acc, k| acc + col(a, k).cross(&col(b, k))) * 0.5;
+    let p = col(b, 3) - col(a, 3);
+    [p[0], p[1], p[2], w[0], w[1], w[2]]
+}
+
+/// Levenberg-Marquardt from `q0` towards `target`, with the geometric Jacobian `jac` (columns
+/// `[v; ω]`), each step kept within the joint `limits`; `Some(q)` once the pose error is below
+/// `1e-12`, `None` if it does not get there within `iterations`.
+pub fn levenberg_marquardt(
+    fk: &dyn Fn(&[f64]) -> Matrix4<f64>,
+    jac: &dyn Fn(&[f64]) -> Vec<[f64; 6]>,
+    target: &Matrix4<f64>,
+    q0: &[f64],
+    limits: &[Option<[f64; 2]>],
+    scale: f64,
+    iterations: usize,
+) -> Option<Vec<f64>> {
+    let n = q0.len();
+    let mut q = q0.to_vec();
+    let cost = |e: &[f64; 6]| {
+        e[..3].iter().map(|x| (x / scale).powi(2)).sum::<f64>() + e[3..].iter().map(|x| x * x).sum::<f64>()
+    };
+    let mut t = fk(&q);
+    let mut e = twist_error(&t, target);
+    let mut c = cost(&e);
+    let mut lambda = 1e-3;
+    for _ in 0..iterations {
+        if pose_error(&t, target, scale) <= 1e-12 {
+            return Some(q);
+        }
+        let j = jac(&q);
+        // Rows weighted like the cost: position by 1/scale.
+        let jm = DMatrix::from_fn(6, n, |r, k| if r < 3 { j[k][r] / scale } else { j[k][r] });
+        let ev = DVector::from_fn(6, |r, _| if r < 3 { e[r] / scale } else { e[r] });
+        let jtj = jm.transpose() * &jm;
+        let g = jm.transpose() * ev;
+        let mut improved = false;
+        for _ in 0..12 {
+            let mut a = jtj.clone();
+            for k in 0..n {
+                a[(k, k)] += lambda * (1.0 + jtj[(k, k)]);
+            }
+            let Some(dq) = a.lu().solve(&g) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial: Vec<f64> = q
+                .iter()
+                .zip(dq.iter())
+                .zip(limits)
+                .map(|((x, d), l)| match l {
+                    Some([lo, hi]) => (x + d).clamp(*lo, *hi),
+                    None => x + d,
+                })
+                .collect();
+            let tt = fk(&trial);
+            let et = twist_error(&tt, target);
+            let ct = cost(&et);
+            if ct < c {
+                q = trial;
+                t = tt;
+                e = et;
+                c = ct;
+                lambda = (lambda * 0.2).max(1e-12);
+                improved = true;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    (pose_error(&t, target, scale) <= 1e-12).then_some(q)
 }

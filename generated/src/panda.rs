@@ -767,7 +767,8 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
     }
     true
 }
-fn ik_abs(x: f64) -> f64 {
+type IkFloat = f64;
+fn ik_abs(x: IkFloat) -> IkFloat {
     if x < 0.0 { -x } else { x }
 }
 /// `T(0,flange)`: the pose of frame flange in frame 0.

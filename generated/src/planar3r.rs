@@ -199,7 +199,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
         [-1.0, 0.0, r11],
         [0.0, -1.0, r12],
     ];
-    let (u1, s_u1, c_u1, _) = match ik_sincos_system(rows1, [0, 0, 0, 0]) {
+    let (u1, s_u1, c_u1, _) = match ik_sincos_system(&rows1, &[0, 0, 0, 0], IK_SCALE) {
         Some(((u, s, c), weak)) => (u, s, c, weak),
         None => {
             let (u, s, c) = ik_angle(q1 + q2 + q3);
@@ -249,7 +249,11 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                 [t7, t8 - px + 1.0, t4],
                 [t10, -t11 + t12 - px + 1.0, t4],
             ];
-            let (u3, _, _, _) = match ik_sincos_system(rows3, [1, 1, 1, 1, 1, 1, 1, 1]) {
+            let (u3, _, _, _) = match ik_sincos_system(
+                &rows3,
+                &[1, 1, 1, 1, 1, 1, 1, 1],
+                IK_SCALE,
+            ) {
                 Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {
                     let (u, s, c) = ik_angle(q1);
@@ -467,46 +471,72 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
     }
     true
 }
-fn ik_abs(x: f64) -> f64 {
+type IkFloat = f64;
+const IK_TINY: IkFloat = 1e-24;
+const IK_REL: IkFloat = 1e-10;
+const IK_NEAR: IkFloat = 0.01;
+const IK_WEAK: IkFloat = 1e-6;
+const IK_SINGULAR: IkFloat = 1e-24;
+const IK_COND: IkFloat = 2.5e-5;
+const IK_PI: IkFloat = core::f64::consts::PI;
+fn ik_abs(x: IkFloat) -> IkFloat {
     if x < 0.0 { -x } else { x }
 }
-/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
-/// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
-/// The flag says the roots are nearly double (a stretched arm), where rounding matters.
-fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
+fn ik_sqrt(x: IkFloat) -> IkFloat {
+    x.sqrt()
+}
+fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
+    y.atan2(x)
+}
+fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
+    let ([s], [c]) = sin_cos([x]);
+    (s, c)
+}
+/// `(u, sin u, cos u)`.
+fn ik_angle(u: IkFloat) -> IkRoot {
+    let (s, c) = ik_sin_cos(u);
+    (u, s, c)
+}
+/// A root with its sine and cosine: `(u, sin u, cos u)`.
+type IkRoot = (IkFloat, IkFloat, IkFloat);
+/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
+/// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
+/// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
+/// where rounding matters.
+fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2], bool)> {
     let rho2 = x * x + y * y;
-    if rho2 <= 1e-24 {
+    if rho2 <= IK_TINY {
         return None;
     }
     let d = rho2 - w * w;
-    if d < -1e-10 * rho2 {
+    if d < -IK_REL * rho2 {
         return None;
     }
     let r = ik_sqrt(d.max(0.0));
     let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 0.01 * rho2))
+    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < IK_NEAR * rho2))
 }
 /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
-/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size to that
-/// power), in least squares for `(sin u, cos u)`; `None` when the rows are all parallel.
-/// The flag says the system is ill-conditioned (its smallest singular value small beside
-/// its largest: nearly parallel rows, or one nearly empty beside the others), or
-/// inconsistent (the solution off the unit circle): then the root is checked.
-#[allow(clippy::needless_range_loop)]
-fn ik_sincos_system<const K: usize>(
-    rows: [[f64; 3]; K],
-    dims: [u8; K],
+/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
+/// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
+/// the rows are all parallel (or empty). The flag says the system is ill-conditioned (its
+/// smallest singular value small beside its largest: nearly parallel rows, or one nearly empty
+/// beside the others) or inconsistent (the solution off the unit circle): then the root is
+/// checked.
+fn ik_sincos_system(
+    rows: &[[IkFloat; 3]],
+    dims: &[u8],
+    scale: IkFloat,
 ) -> Option<(IkRoot, bool)> {
     let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for i in 0..K {
-        let k = match dims[i] {
+    for (row, dim) in rows.iter().zip(dims) {
+        let k = match dim {
             0 => 1.0,
-            1 => 1.0 / IK_SCALE,
-            _ => 1.0 / (IK_SCALE * IK_SCALE),
+            1 => 1.0 / scale,
+            _ => 1.0 / (scale * scale),
         };
-        let [x, y, w] = rows[i];
-        let (x, y, w) = (k * x, k * y, k * w);
+        let (x, y, w) = (k * row[0], k * row[1], k * row[2]);
         a11 += x * x;
         a12 += x * y;
         a22 += y * y;
@@ -515,7 +545,7 @@ fn ik_sincos_system<const K: usize>(
     }
     let trace = a11 + a22;
     let det = a11 * a22 - a12 * a12;
-    if det.is_nan() || det <= 1e-24 * trace * trace {
+    if det.is_nan() || det <= IK_SINGULAR * trace * trace {
         return None;
     }
     let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
@@ -523,21 +553,15 @@ fn ik_sincos_system<const K: usize>(
     if n == 0.0 {
         return None;
     }
-    let weak = det < 2.5e-5 * trace * trace || ik_abs(n - 1.0) > 1e-6;
+    let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
     Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
-fn ik_sin_cos(x: f64) -> (f64, f64) {
-    let ([s], [c]) = sin_cos([x]);
-    (s, c)
-}
-/// `(u, sin u, cos u)`.
-fn ik_angle(u: f64) -> IkRoot {
-    let (s, c) = ik_sin_cos(u);
-    (u, s, c)
-}
-/// `x` in `(-π, π]` (for the few turns that sums of roots span).
-fn ik_wrap(x: f64) -> f64 {
-    let pi = core::f64::consts::PI;
+/// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.
+fn ik_wrap(x: IkFloat) -> IkFloat {
+    if !x.is_finite() {
+        return x;
+    }
+    let pi = IK_PI;
     let mut y = x;
     while y > pi {
         y -= 2.0 * pi;
@@ -546,14 +570,6 @@ fn ik_wrap(x: f64) -> f64 {
         y += 2.0 * pi;
     }
     y
-}
-/// A root with its sine and cosine: `(u, sin u, cos u)`.
-type IkRoot = (f64, f64, f64);
-fn ik_sqrt(x: f64) -> f64 {
-    x.sqrt()
-}
-fn ik_atan2(y: f64, x: f64) -> f64 {
-    y.atan2(x)
 }
 /// `T(0,tool)`: the pose of frame tool in frame 0.
 #[allow(clippy::approx_constant)]

@@ -368,8 +368,9 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                 [-s_u4, 0.0, -c_u2 * (t2 + t3) + s_u2 * r33],
                             ];
                             let (u5, s_u5, c_u5, singular5) = match ik_sincos_system(
-                                rows5,
-                                [0, 0, 0, 0, 0, 0],
+                                &rows5,
+                                &[0, 0, 0, 0, 0, 0],
+                                IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
@@ -390,8 +391,9 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                 [-r32, r31, -c_u2 * s_u4 - t5 * c_u4],
                             ];
                             let (u6, _, _, singular6) = match ik_sincos_system(
-                                rows6,
-                                [0, 0, 0, 0, 0, 0, 0, 0],
+                                &rows6,
+                                &[0, 0, 0, 0, 0, 0, 0, 0],
+                                IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
@@ -622,46 +624,71 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
     }
     true
 }
-fn ik_abs(x: f64) -> f64 {
+type IkFloat = f64;
+const IK_TINY: IkFloat = 1e-24;
+const IK_REL: IkFloat = 1e-10;
+const IK_NEAR: IkFloat = 0.01;
+const IK_WEAK: IkFloat = 1e-6;
+const IK_SINGULAR: IkFloat = 1e-24;
+const IK_COND: IkFloat = 2.5e-5;
+fn ik_abs(x: IkFloat) -> IkFloat {
     if x < 0.0 { -x } else { x }
 }
-/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
-/// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
-/// The flag says the roots are nearly double (a stretched arm), where rounding matters.
-fn ik_sincos_roots(x: f64, y: f64, w: f64) -> Option<([IkRoot; 2], bool)> {
+fn ik_sqrt(x: IkFloat) -> IkFloat {
+    x.sqrt()
+}
+fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
+    y.atan2(x)
+}
+fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
+    let ([s], [c]) = sin_cos([x]);
+    (s, c)
+}
+/// `(u, sin u, cos u)`.
+fn ik_angle(u: IkFloat) -> IkRoot {
+    let (s, c) = ik_sin_cos(u);
+    (u, s, c)
+}
+/// A root with its sine and cosine: `(u, sin u, cos u)`.
+type IkRoot = (IkFloat, IkFloat, IkFloat);
+/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
+/// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
+/// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
+/// where rounding matters.
+fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2], bool)> {
     let rho2 = x * x + y * y;
-    if rho2 <= 1e-24 {
+    if rho2 <= IK_TINY {
         return None;
     }
     let d = rho2 - w * w;
-    if d < -1e-10 * rho2 {
+    if d < -IK_REL * rho2 {
         return None;
     }
     let r = ik_sqrt(d.max(0.0));
     let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < 0.01 * rho2))
+    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < IK_NEAR * rho2))
 }
 /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
-/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size to that
-/// power), in least squares for `(sin u, cos u)`; `None` when the rows are all parallel.
-/// The flag says the system is ill-conditioned (its smallest singular value small beside
-/// its largest: nearly parallel rows, or one nearly empty beside the others), or
-/// inconsistent (the solution off the unit circle): then the root is checked.
-#[allow(clippy::needless_range_loop)]
-fn ik_sincos_system<const K: usize>(
-    rows: [[f64; 3]; K],
-    dims: [u8; K],
+/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
+/// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
+/// the rows are all parallel (or empty). The flag says the system is ill-conditioned (its
+/// smallest singular value small beside its largest: nearly parallel rows, or one nearly empty
+/// beside the others) or inconsistent (the solution off the unit circle): then the root is
+/// checked.
+fn ik_sincos_system(
+    rows: &[[IkFloat; 3]],
+    dims: &[u8],
+    scale: IkFloat,
 ) -> Option<(IkRoot, bool)> {
     let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for i in 0..K {
-        let k = match dims[i] {
+    for (row, dim) in rows.iter().zip(dims) {
+        let k = match dim {
             0 => 1.0,
-            1 => 1.0 / IK_SCALE,
-            _ => 1.0 / (IK_SCALE * IK_SCALE),
+            1 => 1.0 / scale,
+            _ => 1.0 / (scale * scale),
         };
-        let [x, y, w] = rows[i];
-        let (x, y, w) = (k * x, k * y, k * w);
+        let (x, y, w) = (k * row[0], k * row[1], k * row[2]);
         a11 += x * x;
         a12 += x * y;
         a22 += y * y;
@@ -670,7 +697,7 @@ fn ik_sincos_system<const K: usize>(
     }
     let trace = a11 + a22;
     let det = a11 * a22 - a12 * a12;
-    if det.is_nan() || det <= 1e-24 * trace * trace {
+    if det.is_nan() || det <= IK_SINGULAR * trace * trace {
         return None;
     }
     let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
@@ -678,25 +705,8 @@ fn ik_sincos_system<const K: usize>(
     if n == 0.0 {
         return None;
     }
-    let weak = det < 2.5e-5 * trace * trace || ik_abs(n - 1.0) > 1e-6;
+    let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
     Some(((ik_atan2(s, c), s / n, c / n), weak))
-}
-fn ik_sin_cos(x: f64) -> (f64, f64) {
-    let ([s], [c]) = sin_cos([x]);
-    (s, c)
-}
-/// `(u, sin u, cos u)`.
-fn ik_angle(u: f64) -> IkRoot {
-    let (s, c) = ik_sin_cos(u);
-    (u, s, c)
-}
-/// A root with its sine and cosine: `(u, sin u, cos u)`.
-type IkRoot = (f64, f64, f64);
-fn ik_sqrt(x: f64) -> f64 {
-    x.sqrt()
-}
-fn ik_atan2(y: f64, x: f64) -> f64 {
-    y.atan2(x)
 }
 /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
 ///

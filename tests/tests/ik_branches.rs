@@ -37,12 +37,15 @@ fn about(z: [f64; 3], psi: f64) -> [[f64; 3]; 3] {
     std::array::from_fn(|i| [x2[i], y2[i], z[i]])
 }
 
+/// A solver: the solutions of a pose.
+type Solver<'a> = Box<dyn Fn(&M4) -> Vec<Vec<f64>> + 'a>;
+
 /// Something that solves the inverse kinematics of an arm: the solutions of a pose.
 struct Arm<'a> {
     what: String,
     robot: &'a Robot,
     plain: Plain,
-    solve: Box<dyn Fn(&M4) -> Vec<Vec<f64>> + 'a>,
+    solve: Solver<'a>,
 }
 
 fn random_q(robot: &Robot, rng: &mut Rng) -> Vec<f64> {
@@ -76,7 +79,7 @@ impl Arm<'_> {
         let s = (self.solve)(pose);
         for q in &s {
             let e = self.plain.error(&self.plain.fk(q), pose);
-            if !(e <= 1e-9) || q.iter().any(|x| !x.is_finite()) {
+            if e.is_nan() || e > 1e-9 || q.iter().any(|x| !x.is_finite()) {
                 tally.failures.push(format!("{}: {q:?} is off the pose by {e:e}", self.what));
             }
         }
@@ -92,7 +95,11 @@ impl Arm<'_> {
         for k in 0..poses {
             let q = random_q(self.robot, rng);
             let mut pose = self.plain.fk(&q);
-            let psi = if k % 2 == 0 { std::f64::consts::FRAC_PI_2 * (k / 2 % 4) as f64 } else { 6.28 * rng.uniform() };
+            let psi = if k % 2 == 0 {
+                std::f64::consts::FRAC_PI_2 * (k / 2 % 4) as f64
+            } else {
+                std::f64::consts::TAU * rng.uniform()
+            };
             let r = about(AXES[k % AXES.len()], psi);
             for i in 0..3 {
                 pose[i][..3].copy_from_slice(&r[i]);
@@ -312,7 +319,7 @@ fn no_solution_is_left_out_on_unseen_arms() {
 #[test]
 fn generic_poses_give_the_family_count() {
     for (name, limits, count) in [("puma560", None, 8), ("stanford", Some([-1.5, 1.5]), 8), ("rh5ah55", None, 2)] {
-        let mut robot = Robot::from_file(&root().join(format!("robots/{name}.toml"))).expect("a robot file");
+        let mut robot = Robot::from_file(root().join(format!("robots/{name}.toml"))).expect("a robot file");
         if let Some(l) = limits {
             for j in &mut robot.joints {
                 if j.kind == JointKind::Prismatic {

@@ -436,8 +436,13 @@ fn signed(opts: &RustOptions, x: f64) -> TokenStream {
     }
 }
 
-/// The math helpers, through `libm` for `no_std` (and the module's `sin_cos` kernel where it
-/// applies).
+/// The source of the root solvers, shared with the interpreter: the items after its marker are
+/// emitted into every module.
+const RUNTIME: &str = include_str!("../../ik/runtime.rs");
+
+/// The math helpers: a prelude that sets the scalar, the thresholds for it and the elementary
+/// functions (through `libm` for `no_std`, and the module's `sin_cos` kernel where it applies),
+/// then the root solvers the body uses, from [`crate::ik::runtime`] as written there.
 fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     let ty = opts.ty();
     let f32 = opts.scalar == Scalar::F32;
@@ -447,155 +452,87 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         (true, true) => (quote!(libm::sqrtf(x)), quote!(libm::atan2f(y, x)), quote!(libm::sincosf(x))),
     };
     let sincos = if opts.inline_trig() { quote!(let ([s], [c]) = sin_cos([x]); (s, c)) } else { sincos };
-    // `near`: how close to a double root a root is checked (rounding there is amplified: 1e-6
-    // let a UR5 wrist at q5 = 1e-3 through 1.7e-8 off its pose); `weak`: how far off the unit
-    // circle a system's solution may be before it is checked.
-    // `singular`: det/trace² of a system's normal matrix under which it says nothing of its
-    // unknown; `cond`: under which it is checked (σmin/σmax below `ik::WEAK_SYSTEM`).
-    let cond = opts.float(crate::ik::WEAK_SYSTEM * crate::ik::WEAK_SYSTEM);
-    let (tiny, rel, near, weak, singular) = match opts.scalar {
-        Scalar::F64 => (opts.float(1e-24), opts.float(1e-10), opts.float(1e-2), opts.float(1e-6), opts.float(1e-24)),
-        Scalar::F32 => (opts.float(1e-12), opts.float(1e-5), opts.float(1e-2), opts.float(1e-3), opts.float(1e-12)),
-    };
-    let base = quote! {
-        fn ik_abs(x: #ty) -> #ty {
+    // The thresholds of `ik::runtime` (for f64 as there; looser for f32).
+    let consts: [(&str, f64, f64); 6] = [
+        ("IK_TINY", crate::ik::runtime::IK_TINY, 1e-12),
+        ("IK_REL", crate::ik::runtime::IK_REL, 1e-5),
+        ("IK_NEAR", crate::ik::runtime::IK_NEAR, 1e-2),
+        ("IK_WEAK", crate::ik::runtime::IK_WEAK, 1e-3),
+        ("IK_SINGULAR", crate::ik::runtime::IK_SINGULAR, 1e-12),
+        ("IK_COND", crate::ik::runtime::IK_COND, crate::ik::runtime::IK_COND),
+    ];
+    let wanted: Vec<&str> = [
+        ("roots", "ik_sincos_roots"),
+        ("pair", "ik_sincos_system"),
+        ("quadratic", "ik_quadratic_roots"),
+        ("wrap", "ik_wrap"),
+    ]
+    .iter()
+    .filter(|(u, _)| used.contains(u))
+    .map(|(_, f)| *f)
+    .collect();
+    let (_, emitted) = RUNTIME.split_once("\n// Emitted:\n").expect("the runtime has its marker");
+    let file = syn::parse_file(emitted).expect("the runtime parses");
+    let items: Vec<syn::Item> = file
+        .items
+        .into_iter()
+        .filter_map(|mut item| {
+            let keep = match &mut item {
+                syn::Item::Fn(f) => {
+                    f.vis = syn::Visibility::Inherited;
+                    wanted.contains(&f.sig.ident.to_string().as_str())
+                }
+                // `IkRoot`, unless only `ik_wrap` is emitted.
+                syn::Item::Type(t) => {
+                    t.vis = syn::Visibility::Inherited;
+                    wanted.iter().any(|f| *f != "ik_wrap")
+                }
+                // The runtime's own tests.
+                _ => false,
+            };
+            keep.then_some(item)
+        })
+        .collect();
+    let solvers = quote!(#(#items)*);
+    // The prelude items the solvers name.
+    let text = solvers.to_string();
+    let names = |n: &str| text.split(|c: char| !(c.is_alphanumeric() || c == '_')).any(|w| w == n);
+    let mut prelude = quote!(type IkFloat = #ty;);
+    for (name, f64_value, f32_value) in consts {
+        if names(name) {
+            let n = format_ident!("{name}");
+            let v = opts.float(if f32 { f32_value } else { f64_value });
+            prelude.extend(quote!(const #n: IkFloat = #v;));
+        }
+    }
+    if names("IK_PI") {
+        prelude.extend(quote!(const IK_PI: IkFloat = core::#ty::consts::PI;));
+    }
+    prelude.extend(quote! {
+        fn ik_abs(x: IkFloat) -> IkFloat {
             if x < 0.0 { -x } else { x }
         }
-
-    };
-    let roots = quote! {
-        /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach:
-        /// with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and `cos(u + β) = ±√(ρ² - w²) / ρ`.
-        /// The flag says the roots are nearly double (a stretched arm), where rounding matters.
-        fn ik_sincos_roots(x: #ty, y: #ty, w: #ty) -> Option<([IkRoot; 2], bool)> {
-            let rho2 = x * x + y * y;
-            if rho2 <= #tiny {
-                return None;
-            }
-            let d = rho2 - w * w;
-            if d < -#rel * rho2 {
-                return None;
-            }
-            let r = ik_sqrt(d.max(0.0));
-            let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-            let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-            Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < #near * rho2))
-        }
-
-    };
-    let pair = quote! {
-        /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
-        /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size to that
-        /// power), in least squares for `(sin u, cos u)`; `None` when the rows are all parallel.
-        /// The flag says the system is ill-conditioned (its smallest singular value small beside
-        /// its largest: nearly parallel rows, or one nearly empty beside the others), or
-        /// inconsistent (the solution off the unit circle): then the root is checked.
-        #[allow(clippy::needless_range_loop)]
-        fn ik_sincos_system<const K: usize>(rows: [[#ty; 3]; K], dims: [u8; K]) -> Option<(IkRoot, bool)> {
-            let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-            for i in 0..K {
-                let k = match dims[i] {
-                    0 => 1.0,
-                    1 => 1.0 / IK_SCALE,
-                    _ => 1.0 / (IK_SCALE * IK_SCALE),
-                };
-                let [x, y, w] = rows[i];
-                let (x, y, w) = (k * x, k * y, k * w);
-                a11 += x * x;
-                a12 += x * y;
-                a22 += y * y;
-                b1 += x * w;
-                b2 += y * w;
-            }
-            let trace = a11 + a22;
-            let det = a11 * a22 - a12 * a12;
-            if det.is_nan() || det <= #singular * trace * trace {
-                return None;
-            }
-            let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
-            let n = ik_sqrt(s * s + c * c);
-            if n == 0.0 {
-                return None;
-            }
-            let weak = det < #cond * trace * trace || ik_abs(n - 1.0) > #weak;
-            Some(((ik_atan2(s, c), s / n, c / n), weak))
-        }
-
-        fn ik_sin_cos(x: #ty) -> (#ty, #ty) {
-            #sincos
-        }
-
-        /// `(u, sin u, cos u)`.
-        fn ik_angle(u: #ty) -> IkRoot {
-            let (s, c) = ik_sin_cos(u);
-            (u, s, c)
-        }
-
-    };
-    let quadratic = quote! {
-        /// The real roots of `a u² + b u + c = 0`, flagged when nearly double.
-        fn ik_quadratic_roots(a: #ty, b: #ty, c: #ty) -> Option<([#ty; 2], bool)> {
-            let size = ik_abs(a) + ik_abs(b) + ik_abs(c);
-            if ik_abs(a) <= 1e-12 * size {
-                return if ik_abs(b) > 1e-12 * size { Some(([-c / b, -c / b], true)) } else { None };
-            }
-            let d = b * b - 4.0 * a * c;
-            if d < -#rel * (b * b + ik_abs(4.0 * a * c)) {
-                return None;
-            }
-            let weak = d < #weak * (b * b + ik_abs(4.0 * a * c));
-            let r = ik_sqrt(d.max(0.0));
-            let t = -0.5 * (b + if b < 0.0 { -r } else { r });
-            if t == 0.0 {
-                return Some(([0.0, 0.0], weak));
-            }
-            Some(([t / a, c / t], weak))
-        }
-    };
-    let wrap_fn = quote! {
-        /// `x` in `(-π, π]` (for the few turns that sums of roots span).
-        fn ik_wrap(x: #ty) -> #ty {
-            let pi = core::#ty::consts::PI;
-            let mut y = x;
-            while y > pi {
-                y -= 2.0 * pi;
-            }
-            while y <= -pi {
-                y += 2.0 * pi;
-            }
-            y
-        }
-
-    };
-    let sqrt_fn = quote! {
-        /// A root with its sine and cosine: `(u, sin u, cos u)`.
-        type IkRoot = (#ty, #ty, #ty);
-
-        fn ik_sqrt(x: #ty) -> #ty {
-            #sqrt
-        }
-
-        fn ik_atan2(y: #ty, x: #ty) -> #ty {
-            #atan2
-        }
-    };
-    let mut out = base;
-    if used.contains("roots") {
-        out.extend(roots);
+    });
+    if names("ik_sqrt") {
+        prelude.extend(quote!(fn ik_sqrt(x: IkFloat) -> IkFloat { #sqrt }));
+    }
+    if names("ik_atan2") {
+        prelude.extend(quote!(fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat { #atan2 }));
     }
     if used.contains("pair") {
-        out.extend(pair);
+        prelude.extend(quote! {
+            fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
+                #sincos
+            }
+
+            /// `(u, sin u, cos u)`.
+            fn ik_angle(u: IkFloat) -> IkRoot {
+                let (s, c) = ik_sin_cos(u);
+                (u, s, c)
+            }
+        });
     }
-    if used.contains("quadratic") {
-        out.extend(quadratic);
-    }
-    if used.contains("wrap") {
-        out.extend(wrap_fn);
-    }
-    if used.iter().any(|u| *u != "wrap") {
-        out.extend(sqrt_fn);
-    }
-    out
+    quote!(#prelude #solvers)
 }
 
 /// The body of `ik_with` for a closed form.
@@ -810,14 +747,13 @@ fn steps(
                     scope.used.insert("pair");
                     let rows = &names[0];
                     let dims = eqs.iter().map(|e| {
-                        let d =
-                            proc_macro2::Literal::u8_unsuffixed(u8::try_from(e.dim).expect("a dimension of 0 to 2"));
+                        let d = proc_macro2::Literal::u8_unsuffixed(e.dim);
                         quote!(#d)
                     });
                     let (bs, bc) = (bound(scope, 0, &su), bound(scope, 1, &cu));
                     (
                         quote!((#u, #bs, #bc, #f)),
-                        quote!(match ik_sincos_system(#rows, [#(#dims),*]) {
+                        quote!(match ik_sincos_system(&#rows, &[#(#dims),*], IK_SCALE) {
                             Some(((u, s, c), weak)) => (u, s, c, weak),
                             None => {
                                 let (u, s, c) = ik_angle(#fallback);

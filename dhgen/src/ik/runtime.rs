@@ -1,0 +1,200 @@
+//! The root solvers of the closed-form inverse kinematics, written once. The interpreter
+//! behind `dhgen ik` calls them from here, and every generated module carries the items below
+//! the marker `// Emitted:` verbatim (made private), after a prelude that sets the scalar
+//! [`IkFloat`], the thresholds for it, and `ik_abs`, `ik_sqrt` and `ik_atan2` (through `libm`
+//! under `no_std`). So the two can never drift apart.
+//!
+//! A root comes with its sine and cosine ([`IkRoot`]): later steps read them instead of calling
+//! `sin_cos` again. Each solver also returns a flag that says the root was taken where rounding
+//! is amplified (a nearly double root, an ill-conditioned or inconsistent system): the caller
+//! then checks the candidate against the forward model.
+
+/// The scalar: `f64` here; a generated module sets its own (`f64` or `f32`).
+pub type IkFloat = f64;
+
+/// `x sin u + y cos u = w` with `x² + y²` under this says nothing of `u`.
+pub const IK_TINY: IkFloat = 1e-24;
+/// How far below zero (relative) a discriminant may be and still count as zero.
+pub const IK_REL: IkFloat = 1e-10;
+/// How close to a double root (relative) a root is flagged: rounding there is amplified (1e-6
+/// let a UR5 wrist at `q5 = 1e-3` through 1.7e-8 off its pose).
+pub const IK_NEAR: IkFloat = 1e-2;
+/// How far off the unit circle a system's solution, or how close to zero a quadratic's
+/// discriminant (relative), may be before it is flagged.
+pub const IK_WEAK: IkFloat = 1e-6;
+/// A system whose normal matrix has `det / trace²` under this is singular (its rows parallel).
+pub const IK_SINGULAR: IkFloat = 1e-24;
+/// A system whose normal matrix has `det / trace²` under this is flagged: its smallest singular
+/// value is under 0.5% of its largest.
+pub const IK_COND: IkFloat = 2.5e-5;
+
+/// π.
+pub const IK_PI: IkFloat = core::f64::consts::PI;
+
+/// `|x|`.
+pub fn ik_abs(x: IkFloat) -> IkFloat {
+    x.abs()
+}
+
+/// `√x`.
+pub fn ik_sqrt(x: IkFloat) -> IkFloat {
+    x.sqrt()
+}
+
+/// `atan2(y, x)`.
+pub fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
+    y.atan2(x)
+}
+
+// Emitted:
+
+/// A root with its sine and cosine: `(u, sin u, cos u)`.
+pub type IkRoot = (IkFloat, IkFloat, IkFloat);
+
+/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
+/// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
+/// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
+/// where rounding matters.
+pub fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2], bool)> {
+    let rho2 = x * x + y * y;
+    if rho2 <= IK_TINY {
+        return None;
+    }
+    let d = rho2 - w * w;
+    if d < -IK_REL * rho2 {
+        return None;
+    }
+    let r = ik_sqrt(d.max(0.0));
+    let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
+    let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
+    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < IK_NEAR * rho2))
+}
+
+/// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
+/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
+/// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
+/// the rows are all parallel (or empty). The flag says the system is ill-conditioned (its
+/// smallest singular value small beside its largest: nearly parallel rows, or one nearly empty
+/// beside the others) or inconsistent (the solution off the unit circle): then the root is
+/// checked.
+pub fn ik_sincos_system(rows: &[[IkFloat; 3]], dims: &[u8], scale: IkFloat) -> Option<(IkRoot, bool)> {
+    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (row, dim) in rows.iter().zip(dims) {
+        let k = match dim {
+            0 => 1.0,
+            1 => 1.0 / scale,
+            _ => 1.0 / (scale * scale),
+        };
+        let (x, y, w) = (k * row[0], k * row[1], k * row[2]);
+        a11 += x * x;
+        a12 += x * y;
+        a22 += y * y;
+        b1 += x * w;
+        b2 += y * w;
+    }
+    let trace = a11 + a22;
+    let det = a11 * a22 - a12 * a12;
+    if det.is_nan() || det <= IK_SINGULAR * trace * trace {
+        return None;
+    }
+    let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+    let n = ik_sqrt(s * s + c * c);
+    if n == 0.0 {
+        return None;
+    }
+    let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
+    Some(((ik_atan2(s, c), s / n, c / n), weak))
+}
+
+/// The real roots of `a u² + b u + c = 0` (one root twice when `a` vanishes), or `None`; the
+/// flag says they are nearly double.
+pub fn ik_quadratic_roots(a: IkFloat, b: IkFloat, c: IkFloat) -> Option<([IkFloat; 2], bool)> {
+    let size = ik_abs(a) + ik_abs(b) + ik_abs(c);
+    if ik_abs(a) <= 1e-12 * size {
+        return if ik_abs(b) > 1e-12 * size { Some(([-c / b, -c / b], true)) } else { None };
+    }
+    let d = b * b - 4.0 * a * c;
+    if d < -IK_REL * (b * b + ik_abs(4.0 * a * c)) {
+        return None;
+    }
+    let weak = d < IK_WEAK * (b * b + ik_abs(4.0 * a * c));
+    let r = ik_sqrt(d.max(0.0));
+    // The numerically stable pair of roots.
+    let t = -0.5 * (b + if b < 0.0 { -r } else { r });
+    if t == 0.0 {
+        return Some(([0.0, 0.0], weak));
+    }
+    Some(([t / a, c / t], weak))
+}
+
+/// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.
+pub fn ik_wrap(x: IkFloat) -> IkFloat {
+    if !x.is_finite() {
+        return x;
+    }
+    let pi = IK_PI;
+    let mut y = x;
+    while y > pi {
+        y -= 2.0 * pi;
+    }
+    while y <= -pi {
+        y += 2.0 * pi;
+    }
+    y
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system(rows: &[[f64; 3]]) -> Option<(f64, bool)> {
+        ik_sincos_system(rows, &vec![0; rows.len()], 1.0).map(|(r, weak)| (r.0, weak))
+    }
+
+    #[test]
+    fn a_system_keeps_its_root_where_its_pair_degenerates() {
+        // The pair alone (the PUMA's q6 with the tool pointing down: both rows vanish) says
+        // nothing; a third row determines the root.
+        let u: f64 = 0.7;
+        let (s, c) = u.sin_cos();
+        assert!(system(&[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]).is_none());
+        let (r, weak) = system(&[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [c, -s, 0.0], [s, c, 1.0]]).expect("a root");
+        assert!((r - u).abs() < 1e-15 && !weak);
+        // Nearly parallel rows, or a row tiny beside the other: weak.
+        assert!(system(&[[1.0, 0.0, c], [1.0, 1e-4, c + 1e-4 * s]]).expect("a root").1);
+        assert!(system(&[[1.0, 0.0, s], [0.0, 1e-4, 1e-4 * c]]).expect("a root").1);
+        // Inconsistent rows (no angle satisfies both): weak.
+        assert!(system(&[[1.0, 0.0, 0.9], [0.0, 1.0, 0.9]]).expect("a root").1);
+        // The dimensions weigh the rows: a position row of a 1000-unit arm beside a rotation
+        // row is not lopsided once divided by the arm's size.
+        let (_, weak) =
+            ik_sincos_system(&[[1000.0 * c, -1000.0 * s, 0.0], [s, c, 1.0]], &[1, 0], 1000.0).expect("a root");
+        assert!(!weak);
+        let (_, weak) =
+            ik_sincos_system(&[[1000.0 * c, -1000.0 * s, 0.0], [s, c, 1.0]], &[0, 0], 1000.0).expect("a root");
+        assert!(weak);
+    }
+
+    #[test]
+    fn roots_of_the_equation_types() {
+        // 2 sin u + 0 cos u = 1 → u = π/6, 5π/6, with their sines and cosines.
+        let ([a, b], near) = ik_sincos_roots(2.0, 0.0, 1.0).unwrap();
+        assert!((a.0 - std::f64::consts::FRAC_PI_6).abs() < 1e-12 && !near);
+        assert!((b.0 - 5.0 * std::f64::consts::FRAC_PI_6).abs() < 1e-12);
+        assert!((a.1 - 0.5).abs() < 1e-15 && (b.2 + 0.75f64.sqrt()).abs() < 1e-15);
+        assert!(ik_sincos_roots(1.0, 1.0, 2.0).is_none());
+        assert!(ik_sincos_roots(0.0, 0.0, 0.0).is_none());
+        // A stretched arm: the roots nearly double, flagged.
+        assert!(ik_sincos_roots(1.0, 0.0, 0.999).unwrap().1);
+        let u = 0.7f64;
+        let (x1, y1, x2, y2) = (1.5, -0.3, 0.2, 2.0);
+        let w1 = x1 * u.sin() + y1 * u.cos();
+        let w2 = x2 * u.sin() + y2 * u.cos();
+        assert!((system(&[[x1, y1, w1], [x2, y2, w2]]).unwrap().0 - u).abs() < 1e-12);
+        let ([r1, r2], _) = ik_quadratic_roots(1.0, -3.0, 2.0).unwrap();
+        assert!((r1 - 2.0).abs() < 1e-12 && (r2 - 1.0).abs() < 1e-12);
+        assert!(ik_quadratic_roots(1.0, 0.0, 1.0).is_none());
+        assert!((ik_wrap(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
+        assert!(ik_wrap(f64::INFINITY).is_infinite());
+    }
+}

@@ -1,0 +1,279 @@
+//! The interpreter behind `dhgen ik`: every branch of a closed form evaluated at a pose, with
+//! the root solvers of [`super::runtime`] (the same source the generated modules carry), each
+//! candidate checked against the numeric chain and polished where rounding left it short; or
+//! the numeric solver. Then the joint limits.
+
+use super::runtime::{ik_quadratic_roots, ik_sincos_roots, ik_sincos_system, ik_wrap};
+use super::{Analytic, Ik, JointValue, Limits, Method, Solution, Solutions, Solve, TOLERANCE};
+use crate::kinematics::Kinematics;
+use crate::numeric::{Chain, levenberg_marquardt, pose_error};
+use crate::robot::{JointKind, Robot};
+use crate::sym::{Ctx, Poly, Var};
+use nalgebra::{Matrix4, Vector3};
+
+impl Ik {
+    /// Every solution for the pose `target` (row-major 4×4), with the parameters `params` (in
+    /// the file's order); `q0` seeds the numeric solver and gives the joints the pose leaves
+    /// free (at a singularity, or past the frame's link).
+    ///
+    /// # Panics
+    /// When `params` or `q0` do not have one value per parameter and per joint.
+    pub fn solve(&self, kin: &Kinematics, target: &Matrix4<f64>, params: &[f64], q0: &[f64]) -> Solutions {
+        self.solve_with(kin, target, params, q0, Limits::Keep)
+    }
+
+    /// [`Ik::solve`], keeping to the joint limits or not.
+    ///
+    /// # Panics
+    /// When `params` or `q0` do not have one value per parameter and per joint.
+    pub fn solve_with(
+        &self,
+        kin: &Kinematics,
+        target: &Matrix4<f64>,
+        params: &[f64],
+        q0: &[f64],
+        limits: Limits,
+    ) -> Solutions {
+        let robot = &kin.robot;
+        assert_eq!(q0.len(), robot.dof(), "one seed value per joint");
+        let chain = Chain::new(robot, params).expect("the parameters were checked");
+        let scale = chain.scale();
+        let fk = |q: &[f64]| self.pose_of(&chain, q);
+        let jac = |q: &[f64]| self.jacobian(&chain, q);
+        let bounds: Vec<Option<[f64; 2]>> = match limits {
+            Limits::Keep => robot.joints.iter().map(|j| j.limits).collect(),
+            Limits::Ignore => vec![None; robot.dof()],
+        };
+        // Every pose-reproducing solution, once.
+        let mut found: Vec<Solution> = Vec::new();
+        let mut push = |q: Vec<f64>, branch: u32| {
+            if !found.iter().any(|s| same_q(robot, &s.q, &q, scale)) {
+                found.push(Solution { q, branch });
+            }
+        };
+        let method = match &self.method {
+            Method::Analytic(a) => {
+                let pose: [f64; 12] = std::array::from_fn(|k| target[(k / 4, k % 4)]);
+                let free = vec![None; robot.dof()];
+                for (q, branch) in a.candidates(&kin.ctx, &pose, params, q0, scale) {
+                    if pose_error(&fk(&q), target, scale) <= TOLERANCE {
+                        push(q, branch);
+                    } else if let Some(q) = levenberg_marquardt(&fk, &jac, target, &q, &free, scale, 30) {
+                        push(q, branch);
+                    }
+                }
+                "analytic"
+            }
+            Method::Numeric(_) => {
+                if let Some(q) = levenberg_marquardt(&fk, &jac, target, q0, &bounds, scale, 200) {
+                    push(q, 0);
+                }
+                "numeric"
+            }
+        };
+        let mut out = Solutions { solutions: Vec::new(), outside_limits: Vec::new(), method };
+        for s in found {
+            let turns = turns_within(robot, &s.q, &bounds);
+            for q in &turns {
+                if !out.solutions.iter().any(|t| same_turn(robot, &t.q, q, scale)) {
+                    out.solutions.push(Solution { q: q.clone(), branch: s.branch });
+                }
+            }
+            if turns.is_empty() {
+                out.outside_limits.push(s);
+            }
+        }
+        out
+    }
+
+    /// The geometric Jacobian of the target frame, in the frame its pose is given in.
+    fn jacobian(&self, chain: &Chain, q: &[f64]) -> Vec<[f64; 6]> {
+        let j = chain.jacobian_of(q, &self.frame).expect("the frame exists");
+        match (self.world, chain.base()) {
+            (true, Some(b)) => {
+                let r = b.fixed_view::<3, 3>(0, 0).into_owned();
+                j.iter()
+                    .map(|c| {
+                        let v = r * Vector3::new(c[0], c[1], c[2]);
+                        let w = r * Vector3::new(c[3], c[4], c[5]);
+                        [v[0], v[1], v[2], w[0], w[1], w[2]]
+                    })
+                    .collect()
+            }
+            _ => j,
+        }
+    }
+}
+
+impl Analytic {
+    /// The joint vectors of every branch, before they are checked against the pose: `pose` is
+    /// the target's 3×4 upper part, row-major.
+    ///
+    /// `scale` is the arm's size, by which the equations of a [`Solve::SinCosSystem`] are
+    /// weighted.
+    pub fn candidates(
+        &self,
+        ctx: &Ctx,
+        pose: &[f64; 12],
+        params: &[f64],
+        q0: &[f64],
+        scale: f64,
+    ) -> Vec<(Vec<f64>, u32)> {
+        let mut out = Vec::new();
+        let mut solved = vec![0.0; self.steps.len()];
+        let at = At { ctx, pose, params, q0, scale };
+        self.branch(&at, 0, 0, 0, &mut solved, &mut out);
+        out
+    }
+
+    fn branch(&self, at: &At, step: usize, bit: u32, bits: u32, solved: &mut Vec<f64>, out: &mut Vec<(Vec<f64>, u32)>) {
+        let At { ctx, pose, params, q0, scale } = *at;
+        if step == self.steps.len() {
+            let env = env(pose, params, solved);
+            let q = self
+                .joints
+                .iter()
+                .enumerate()
+                .map(|(i, j)| match j {
+                    JointValue::Angle(a) => ik_wrap(a.eval(&env)),
+                    JointValue::Prismatic(m) => solved[*m],
+                    JointValue::Free => q0[i],
+                })
+                .collect();
+            out.push((q, bits));
+            return;
+        }
+        let s = &self.steps[step];
+        let values = {
+            let env = env(pose, params, solved);
+            let ev = |p: &Poly| ctx.eval(p, &env);
+            let free = || s.form.eval(&crate::sym::values(q0, params));
+            match &s.solve {
+                Solve::SinCos { x, y, w, .. } => {
+                    ik_sincos_roots(ev(x), ev(y), ev(w)).map(|(r, _)| r.iter().map(|root| root.0).collect())
+                }
+                Solve::SinCosSystem { eqs } => {
+                    let rows: Vec<[f64; 3]> = eqs.iter().map(|e| [ev(&e.x), ev(&e.y), ev(&e.w)]).collect();
+                    let dims: Vec<u8> = eqs.iter().map(|e| e.dim).collect();
+                    Some(vec![ik_sincos_system(&rows, &dims, scale).map_or_else(free, |(root, _)| root.0)])
+                }
+                Solve::Linear { x, w, .. } => {
+                    let (x, w) = (ev(x), ev(w));
+                    Some(vec![if x.abs() > 1e-12 { w / x } else { free() }])
+                }
+                Solve::Quadratic { a, b, c, .. } => ik_quadratic_roots(ev(a), ev(b), ev(c)).map(|(r, _)| r.to_vec()),
+            }
+        };
+        let Some(values) = values else { return };
+        let branching = s.solve.branches() == 2;
+        for (choice, v) in values.into_iter().enumerate() {
+            solved[step] = v;
+            let bits = if branching { bits | (u32::try_from(choice).unwrap_or(0) << bit) } else { bits };
+            let next_bit = if branching { bit + 1 } else { bit };
+            self.branch(at, step + 1, next_bit, bits, solved, out);
+        }
+    }
+}
+
+/// What [`Analytic::candidates`] solves for.
+#[derive(Clone, Copy)]
+struct At<'a> {
+    ctx: &'a Ctx,
+    pose: &'a [f64; 12],
+    params: &'a [f64],
+    q0: &'a [f64],
+    scale: f64,
+}
+
+/// The environment of an evaluation inside the derivation.
+fn env<'a>(pose: &'a [f64; 12], params: &'a [f64], solved: &'a [f64]) -> impl Fn(Var) -> f64 + 'a {
+    move |v| match v {
+        Var::Pose(k) => pose[k],
+        Var::Param(k) => params[k],
+        Var::Solved(m) => solved[m],
+        Var::Joint(_) | Var::Entry(..) => f64::NAN,
+    }
+}
+/// Whether two joint vectors are the same configuration (revolute joints modulo 2π).
+pub(super) fn same_q(robot: &Robot, a: &[f64], b: &[f64], scale: f64) -> bool {
+    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
+        JointKind::Revolute => ik_wrap(x - y).abs() < 1e-6,
+        JointKind::Prismatic => (x - y).abs() < 1e-6 * scale,
+    })
+}
+
+/// Every copy of `q` within `limits` by whole turns of its revolute joints (in `(-π, π]` where a
+/// joint has none), in increasing order of the turns; empty when no turn of some joint fits.
+fn turns_within(robot: &Robot, q: &[f64], limits: &[Option<[f64; 2]>]) -> Vec<Vec<f64>> {
+    let tau = 2.0 * std::f64::consts::PI;
+    let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(q.len())];
+    for ((x, j), l) in q.iter().zip(&robot.joints).zip(limits) {
+        let values: Vec<f64> = match (j.kind, l) {
+            (JointKind::Prismatic, None) => vec![*x],
+            (JointKind::Prismatic, Some([lo, hi])) => {
+                let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+                if (lo - slack..=hi + slack).contains(x) { vec![*x] } else { vec![] }
+            }
+            (JointKind::Revolute, None) => vec![ik_wrap(*x)],
+            (JointKind::Revolute, Some([lo, hi])) => {
+                let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
+                // The first turn at or above lo, then every turn up to hi.
+                let mut v = x + tau * ((lo - slack - x) / tau).ceil();
+                let mut vs = Vec::new();
+                while v <= hi + slack {
+                    vs.push(v);
+                    v += tau;
+                }
+                vs
+            }
+        };
+        out = out
+            .into_iter()
+            .flat_map(|prefix| {
+                values.iter().map(move |v| {
+                    let mut p = prefix.clone();
+                    p.push(*v);
+                    p
+                })
+            })
+            .collect();
+        if out.is_empty() {
+            break;
+        }
+    }
+    out
+}
+
+/// Whether two joint vectors are the same, turn for turn.
+fn same_turn(robot: &Robot, a: &[f64], b: &[f64], scale: f64) -> bool {
+    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
+        JointKind::Revolute => (x - y).abs() < 1e-6,
+        JointKind::Prismatic => (x - y).abs() < 1e-6 * scale,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_turn_within_wide_limits() {
+        let text = "name = \"r\"\nconvention = \"modified\"\n[[joints]]\ntype = \"revolute\"\nlimits = [-6.3, 6.3]\n\
+                    [[joints]]\ntype = \"revolute\"\nlimits = [0.5, 2.0]\n[[joints]]\ntype = \"prismatic\"\nlimits = [0, 1]\n";
+        let robot = Robot::from_toml(text, "r.toml").expect("a robot");
+        let limits: Vec<_> = robot.joints.iter().map(|j| j.limits).collect();
+        let tau = std::f64::consts::TAU;
+        // q1 = 1 fits at 1 - 2π and 1; q2 = 1 + 2π only at 1.
+        let t = turns_within(&robot, &[1.0, 1.0 + tau, 0.5], &limits);
+        assert_eq!(t.len(), 2);
+        assert!((t[0][0] - (1.0 - tau)).abs() < 1e-12 && (t[1][0] - 1.0).abs() < 1e-12, "{t:?}");
+        assert!(t.iter().all(|q| (q[1] - 1.0).abs() < 1e-12 && q[2] == 0.5));
+        // Outside: q2 = 3 has no turn in [0.5, 2]; the stroke 1.5 none in [0, 1].
+        assert!(turns_within(&robot, &[1.0, 3.0, 0.5], &limits).is_empty());
+        assert!(turns_within(&robot, &[1.0, 1.0, 1.5], &limits).is_empty());
+        // No limits: revolute joints wrapped into (-π, π].
+        let t = turns_within(&robot, &[1.0 + tau, 3.0, 7.0], &[None, None, None]);
+        assert_eq!(t.len(), 1);
+        assert!((t[0][0] - 1.0).abs() < 1e-12 && (t[0][1] - 3.0).abs() < 1e-12 && t[0][2] == 7.0);
+    }
+}

@@ -1,6 +1,8 @@
 //! Generates, through `dhgen::Builder`, each set with its index:
 //! - the modules of the random chains (`src/chains.rs`) into `$OUT_DIR/chains`: the long-chain
 //!   tests and the scaling curve use them;
+//! - the PUMA 560 with `q6` in `[-6.5, 6.5]` into `$OUT_DIR/wide`: the generated `ik` lists
+//!   every turn of a joint inside its limits;
 //! - the modules of every robot of `robots/` with the library's trigonometry
 //!   (`Trig::Library`) into `$OUT_DIR/library`: `tests/trig.rs` checks them against the default
 //!   modules of `generated/` (the module's own `sin_cos`) and the oracle;
@@ -39,6 +41,21 @@ fn main() {
         println!("cargo:rerun-if-changed={}", path.display());
     }
     compile_set(dhgen::Builder::new().trig(dhgen::emit::rust::Trig::Library), &out, "library", &robots);
+
+    // The PUMA 560 with a wrist that turns more than once (q6 in [-6.5, 6.5]): `tests/ik.rs`
+    // checks that the generated `ik` lists every turn inside the limits.
+    let dir = out.join("wide");
+    std::fs::create_dir_all(&dir).expect("OUT_DIR is writable");
+    let puma = std::fs::read_to_string("../robots/puma560.toml").expect("robots/puma560.toml");
+    let last = puma.rfind("[[joints]]\n").expect("joints") + "[[joints]]\n".len();
+    let wide = format!("{}limits = [-6.5, 6.5]\n{}", &puma[..last], &puma[last..]).replacen(
+        "name = \"puma560\"",
+        "name = \"puma560_wide\"",
+        1,
+    );
+    let path = dir.join("puma560_wide.toml");
+    write(&path, &wide);
+    compile_set(&mut dhgen::Builder::new(), &out, "wide", &[path]);
     write(&out.join("const_tables.rs"), &const_tables(&robots));
 }
 

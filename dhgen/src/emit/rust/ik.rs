@@ -97,6 +97,18 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
     } else {
         (quote!(, p: &Params), quote!(, p), quote!(fk_with(&q, p)), quote!(jacobian_end(&q, p)))
     };
+    // With copies, each joint starts at its lowest turn inside the limits, and the others follow.
+    let lowest = if copies == 1 {
+        quote!()
+    } else {
+        quote! {
+            if (hi - lo).is_finite() {
+                while q[k] - tau >= lo - IK_TOLERANCE {
+                    q[k] -= tau;
+                }
+            }
+        }
+    };
     let push = if copies == 1 {
         quote! {
             if out.len < IK_MAX {
@@ -116,7 +128,9 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
                 out.len += 1;
             }
             for k in 0..DOF {
-                if !IK_REVOLUTE[k] {
+                let (lo, hi) = IK_LIMITS[k];
+                // Only the revolute joints with finite limits more than a turn apart.
+                if !IK_REVOLUTE[k] || !(hi - lo).is_finite() || hi - lo < tau {
                     continue;
                 }
                 let (end, mut v) = (out.len, q[k] + tau);
@@ -262,6 +276,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
                     while q[k] > hi + IK_TOLERANCE {
                         q[k] -= tau;
                     }
+                    #lowest
                 }
                 if q[k] < lo - IK_TOLERANCE || q[k] > hi + IK_TOLERANCE {
                     return;

@@ -23,10 +23,41 @@
 //! }
 //! ```
 //!
-//! Values are numbers, string literals or expressions (`pi / 2`, `-L3 + 0.1`, `2 * L`). Errors
-//! never panic: a bad robot file gives `compile_error!` with `file:line:col`, a bad inline table
-//! points at the offending tokens, every error is reported at once, and a stub module follows so
-//! that one mistake does not cascade.
+//! Values are numbers, string literals or expressions (`pi / 2`, `-L3 + 0.1`, `2 * L`).
+//!
+//! ## Settings
+//!
+//! The module's settings are `dhgen::Settings`, under the same names as `dhgen generate`'s flags
+//! (with `_` for `-`): `f32`, `fold_params`, `no_std`, `trig = inline | library`, `nalgebra`,
+//! `fk_all`, `frames`, `jacobian` and `ik`. A setting alone means `true`; `name = true` and
+//! `name = false` set it either way. After a robot file's path, they follow it, separated by
+//! commas:
+//!
+//! ```ignore
+//! dhgen_macros::dh_robot!("robots/rh5ah55.toml", f32, no_std, fold_params);
+//! dhgen_macros::dh_robot!("robots/puma560.toml", trig = library, ik = false);
+//! ```
+//!
+//! In the inline form, a `settings { ... }` item holds them:
+//!
+//! ```ignore
+//! dhgen_macros::dh_robot! {
+//!     name = "arm";
+//!     convention = standard;
+//!     settings { f32, fold_params }
+//!     parameters { l1 = 0.5 }
+//!     joint revolute { a = l1 }
+//! }
+//! ```
+//!
+//! Without settings, the macro emits exactly what `dhgen generate` writes by default.
+//!
+//! ## Errors
+//!
+//! Errors never panic: a bad robot file gives `compile_error!` with `file:line:col`, a bad inline
+//! table points at the offending tokens, an unknown setting or a bad value points at its name or
+//! value, every error is reported at once, and a stub module follows so that one mistake does not
+//! cascade.
 
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote, quote_spanned};
@@ -42,9 +73,84 @@ pub fn dh_robot(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 /// The expansion, on `proc_macro2` tokens (testable outside the compiler).
 fn expand(input: TokenStream) -> TokenStream {
     let mut tokens = input.clone().into_iter();
-    match (tokens.next(), tokens.next()) {
-        (Some(TokenTree::Literal(lit)), None) if lit.to_string().starts_with('"') => from_file(&lit),
+    match tokens.next() {
+        Some(TokenTree::Literal(lit)) if lit.to_string().starts_with('"') => {
+            let settings = match tokens.next() {
+                None => Ok(dhgen::Settings::default()),
+                Some(TokenTree::Punct(p)) if p.as_char() == ',' => settings(tokens.collect()),
+                Some(t) => Err(syn::Error::new(
+                    t.span(),
+                    "expected `,` and settings after the robot file's path (`\"robots/x.toml\", f32, no_std`)",
+                )),
+            };
+            from_file(&lit, settings)
+        }
         _ => inline(input),
+    }
+}
+
+/// The settings of the macro's arguments: `name` (true) or `name = value`, comma-separated,
+/// every error of them at once.
+fn settings(tokens: TokenStream) -> Result<dhgen::Settings, syn::Error> {
+    let mut out = dhgen::Settings::default();
+    let mut errors: Option<syn::Error> = None;
+    let mut push = |e: syn::Error| match &mut errors {
+        Some(all) => all.combine(e),
+        None => errors = Some(e),
+    };
+    let mut seen: Vec<String> = Vec::new();
+    for part in split(tokens, ',') {
+        let items: Vec<TokenTree> = part.clone().into_iter().collect();
+        let (name, value) = match items.as_slice() {
+            [TokenTree::Ident(name)] => (name, None),
+            [TokenTree::Ident(name), TokenTree::Punct(eq), value] if eq.as_char() == '=' => (name, Some(value)),
+            [TokenTree::Ident(name), TokenTree::Punct(eq), rest @ ..] if eq.as_char() == '=' => {
+                let message = format!("expected one value for `{name}`: `true`, `false`, or a name");
+                push(match rest {
+                    [] => syn::Error::new(eq.span(), message),
+                    _ => syn::Error::new_spanned(rest.iter().cloned().collect::<TokenStream>(), message),
+                });
+                continue;
+            }
+            _ => {
+                push(syn::Error::new_spanned(part, "expected a setting: `name` or `name = value`"));
+                continue;
+            }
+        };
+        let key = name.to_string();
+        if seen.contains(&key) {
+            push(syn::Error::new(name.span(), format!("setting `{key}` given twice")));
+            continue;
+        }
+        let text = match value {
+            None => "true".to_string(),
+            Some(TokenTree::Literal(l)) => match syn::parse_str::<syn::LitStr>(&l.to_string()) {
+                Ok(s) => s.value(),
+                Err(_) => l.to_string(),
+            },
+            Some(v) => v.to_string(),
+        };
+        match out.clone().with_named(&key, &text) {
+            Ok(s) => {
+                out = s;
+                seen.push(key);
+            }
+            Err(e) => {
+                let span = match (&e, value) {
+                    (dhgen::SettingError::BadValue { .. }, Some(v)) => v.span(),
+                    _ => name.span(),
+                };
+                let message = match e.help() {
+                    Some(h) => format!("{e}\n= help: {h}"),
+                    None => e.to_string(),
+                };
+                push(syn::Error::new(span, message));
+            }
+        }
+    }
+    match errors {
+        Some(e) => Err(e),
+        None => Ok(out),
     }
 }
 
@@ -70,19 +176,21 @@ fn compile_error(span: Span, message: &str) -> TokenStream {
     quote_spanned!(span=> ::core::compile_error!(#message);)
 }
 
-/// The module, from the robot's text; `locate` turns a diagnostic into a span and a message.
+/// The module, from the robot's text and the settings; `locate` turns a diagnostic into a span
+/// and a message.
 fn module(
     text: &str,
     path: &str,
     fallback_name: &str,
     extra: TokenStream,
+    settings: Result<dhgen::Settings, syn::Error>,
     locate: impl Fn(&dhgen::Diagnostic, &dhgen::Diagnostics) -> (Span, String),
 ) -> TokenStream {
     let derived = dhgen::Robot::from_toml(text, path).and_then(|r| dhgen::Kinematics::derive(&r));
-    match derived {
-        Ok(kin) => {
+    match (derived, settings) {
+        (Ok(kin), Ok(settings)) => {
             let name = format_ident!("{}", kin.robot.name);
-            let items = dhgen::emit::rust::module_tokens(&kin, &dhgen::emit::rust::RustOptions::default());
+            let items = dhgen::emit::rust::module_tokens(&kin, &settings);
             // Every token carries the macro call's span, which misleads clippy's layout lints.
             quote! {
                 #[allow(dead_code, clippy::possible_missing_comma)]
@@ -92,11 +200,13 @@ fn module(
                 }
             }
         }
-        Err(diags) => {
-            let mut out = TokenStream::new();
-            for d in &diags.items {
-                let (span, message) = locate(d, &diags);
-                out.extend(compile_error(span, &message));
+        (derived, settings) => {
+            let mut out = settings.err().map(|e| e.to_compile_error()).unwrap_or_default();
+            if let Err(diags) = derived {
+                for d in &diags.items {
+                    let (span, message) = locate(d, &diags);
+                    out.extend(compile_error(span, &message));
+                }
             }
             out.extend(stub(fallback_name));
             out
@@ -104,7 +214,7 @@ fn module(
     }
 }
 
-fn from_file(lit: &proc_macro2::Literal) -> TokenStream {
+fn from_file(lit: &proc_macro2::Literal, settings: Result<dhgen::Settings, syn::Error>) -> TokenStream {
     let span = lit.span();
     let rel = match syn::parse_str::<syn::LitStr>(&lit.to_string()) {
         Ok(s) => s.value(),
@@ -116,8 +226,11 @@ fn from_file(lit: &proc_macro2::Literal) -> TokenStream {
     let text = match std::fs::read_to_string(&full) {
         Ok(t) => t,
         Err(e) => {
-            let mut out =
-                compile_error(span, &format!("dh_robot!: cannot read `{rel}` (relative to CARGO_MANIFEST_DIR): {e}"));
+            let mut out = settings.err().map(|e| e.to_compile_error()).unwrap_or_default();
+            out.extend(compile_error(
+                span,
+                &format!("dh_robot!: cannot read `{rel}` (relative to CARGO_MANIFEST_DIR): {e}"),
+            ));
             out.extend(stub(&stem));
             return out;
         }
@@ -127,7 +240,7 @@ fn from_file(lit: &proc_macro2::Literal) -> TokenStream {
     let track = quote!(
         const _: &[u8] = include_bytes!(#full_str);
     );
-    module(&text, &rel, &stem, track, |d, all| {
+    module(&text, &rel, &stem, track, settings, |d, all| {
         let one = dhgen::Diagnostics { path: all.path.clone(), source: all.source.clone(), items: vec![d.clone()] };
         (span, one.to_string().trim_end().trim_start_matches("error: ").to_string())
     })
@@ -139,6 +252,8 @@ struct Inline {
     toml: String,
     places: Vec<(Range<usize>, TokenStream)>,
     name: String,
+    /// The contents of the `settings { ... }` item.
+    settings: TokenStream,
 }
 
 impl Inline {
@@ -248,12 +363,13 @@ fn pairs(inl: &mut Inline, body: TokenStream) -> Result<(), syn::Error> {
 }
 
 fn parse_inline(input: TokenStream) -> Result<Inline, syn::Error> {
-    let mut inl = Inline { toml: String::new(), places: Vec::new(), name: String::new() };
+    let mut inl = Inline { toml: String::new(), places: Vec::new(), name: String::new(), settings: TokenStream::new() };
+    let mut have_settings = false;
     let mut configurations: Vec<(proc_macro2::Ident, TokenStream)> = Vec::new();
     let items: Vec<TokenTree> = input.into_iter().collect();
     let mut i = 0;
-    let expected = "expected `name = ...;`, `title = ...;`, `convention = ...;`, `parameters { ... }`, \
-                    `joint <type> { ... }` or `configuration <name> = [...];`";
+    let expected = "expected `name = ...;`, `title = ...;`, `convention = ...;`, `settings { ... }`, \
+                    `parameters { ... }`, `joint <type> { ... }` or `configuration <name> = [...];`";
     // First the top-level `key = value;` items, then the tables (TOML needs that order).
     let mut parameters: Option<TokenStream> = None;
     let mut joints: Vec<(proc_macro2::Ident, TokenStream)> = Vec::new();
@@ -291,6 +407,18 @@ fn parse_inline(input: TokenStream) -> Result<Inline, syn::Error> {
                 }
                 inl.raw("\n");
                 i = j + 1;
+            }
+            "settings" => {
+                let Some(TokenTree::Group(g)) =
+                    items.get(i + 1).filter(|t| matches!(t, TokenTree::Group(g) if g.delimiter() == Delimiter::Brace))
+                else {
+                    return Err(syn::Error::new(word.span(), "expected `settings { f32, no_std, ... }`"));
+                };
+                if std::mem::replace(&mut have_settings, true) {
+                    return Err(syn::Error::new(word.span(), "`settings { ... }` given twice"));
+                }
+                inl.settings = g.stream();
+                i += 2;
             }
             "parameters" => {
                 let Some(TokenTree::Group(g)) = items.get(i + 1) else {
@@ -360,15 +488,16 @@ fn inline(input: TokenStream) -> TokenStream {
     let text = inl.toml.clone();
     let name = inl.name.clone();
     let derived = dhgen::Robot::from_toml(&text, "dh_robot!").and_then(|r| dhgen::Kinematics::derive(&r));
-    match derived {
-        Ok(kin) => {
+    match (derived, settings(inl.settings.clone())) {
+        (Ok(kin), Ok(settings)) => {
             let ident = format_ident!("{}", kin.robot.name);
-            let items = dhgen::emit::rust::module_tokens(&kin, &dhgen::emit::rust::RustOptions::default());
+            let items = dhgen::emit::rust::module_tokens(&kin, &settings);
             quote!(#[allow(dead_code, clippy::possible_missing_comma)] pub mod #ident { #items })
         }
-        Err(diags) => {
-            let mut errors: Option<syn::Error> = None;
-            for d in &diags.items {
+        (derived, settings) => {
+            let mut errors: Option<syn::Error> = settings.err();
+            let diags = derived.err().map(|d| d.items).unwrap_or_default();
+            for d in &diags {
                 let message = match &d.help {
                     Some(h) => format!("{}\n= help: {h}", d.message),
                     None => d.message.clone(),
@@ -414,6 +543,51 @@ mod tests {
             let generated = generated.split_once("\n\n").expect("a header").1;
             assert_eq!(from_macro.trim(), generated.trim(), "{name}");
         }
+    }
+
+    /// With settings, the macro emits the same items as the library with those settings.
+    #[test]
+    fn settings_reach_the_module() {
+        let rel = "../robots/rh5ah55.toml";
+        let out = expand(quote!(#rel, f32, fold_params = true, no_std, trig = library, ik = false));
+        let file: syn::File = syn::parse2(out).expect("the expansion parses");
+        let syn::Item::Mod(m) = &file.items[0] else { panic!("a module") };
+        let (_, items) = m.content.as_ref().expect("an inline module");
+        let rest = &items[1..];
+        let from_macro = dhgen::emit::rust::format_tokens(quote!(#(#rest)*));
+        let robot = dhgen::Robot::from_file(workspace().join("robots/rh5ah55.toml")).unwrap();
+        let kin = dhgen::Kinematics::derive(&robot).unwrap();
+        let settings = dhgen::Settings::new()
+            .with_f32(true)
+            .with_fold_params(true)
+            .with_no_std(true)
+            .with_trig(dhgen::Trig::Library)
+            .with_ik(false);
+        let want = dhgen::emit::rust::module_with(&kin, &settings);
+        assert_eq!(from_macro.trim(), want.split_once("\n\n").expect("a header").1.trim());
+        // And in the inline form.
+        let out = expand(quote! {
+            name = "arm";
+            convention = standard;
+            settings { f32, fold_params }
+            parameters { l1 = 0.5 }
+            joint revolute { a = l1 }
+        });
+        let text = out.to_string();
+        assert!(text.contains("pub fn fk (q : & [f32 ; DOF])"), "{text}");
+        assert!(!text.contains("Params"), "{text}");
+    }
+
+    #[test]
+    fn settings_errors_are_located_and_all_reported() {
+        let rel = "../robots/rh5ah55.toml";
+        let text = expand(quote!(#rel, nostd, trig = fast, f32, f32)).to_string();
+        assert!(text.contains("unknown setting `nostd`") && text.contains("did you mean `no_std`?"), "{text}");
+        assert!(text.contains("`trig` takes `inline` or `library`, not `fast`"), "{text}");
+        assert!(text.contains("setting `f32` given twice"), "{text}");
+        assert!(text.contains("pub mod rh5ah55"), "a stub follows: {text}");
+        let text = expand(quote!(#rel f32)).to_string();
+        assert!(text.contains("expected `,` and settings"), "{text}");
     }
 
     #[test]

@@ -10,23 +10,47 @@
 //!     include!(concat!(env!("OUT_DIR"), "/rh5ah55.rs"));
 //! }
 //! ```
+//!
+//! With [`Settings`], an index of the modules (like prost-build's `include_file`) and the
+//! LaTeX reports:
+//!
+//! ```no_run
+//! use dhgen::{Builder, Settings};
+//!
+//! Builder::new()
+//!     .robot("robots/rh5ah55.toml")
+//!     .robot("robots/puma560.toml")
+//!     .settings(Settings::new().with_f32(true).with_no_std(true))
+//!     .include_file("robots.rs") // in OUT_DIR: `pub mod rh5ah55; pub mod puma560;` by #[path]
+//!     .reports("target/reports") // rh5ah55.tex, puma560.tex
+//!     .compile()
+//!     .unwrap();
+//! // src/lib.rs: mod robots { include!(concat!(env!("OUT_DIR"), "/robots.rs")); }
+//! ```
+//!
+//! `dhgen generate` is a thin layer over this builder: its flags are these settings, `--index`
+//! is [`Builder::include_file`] and `--reports` is [`Builder::reports`].
 
-use crate::emit::rust::{RustOptions, Scalar, Trig};
+use crate::emit::rust::Trig;
 use crate::output::OutputFile;
-use crate::{Error, Kinematics, Robot};
+use crate::{Error, Kinematics, Robot, Settings};
 use std::path::{Path, PathBuf};
 
-/// Settings for generating robot modules, then [`Builder::generate`] (pure) or
-/// [`Builder::compile`] (writes the files).
+/// The robot files, where their modules go, the [`Settings`] of the modules, and what else to
+/// write (an index, reports); then [`Builder::generate`] (pure) or [`Builder::compile`] (writes
+/// the files).
 #[derive(Clone, Debug, Default)]
 pub struct Builder {
     robots: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
-    options: RustOptions,
+    settings: Settings,
+    include_file: Option<PathBuf>,
+    reports: Option<PathBuf>,
 }
 
 impl Builder {
-    /// A builder with the default options: `f64`, symbolic `Params`, `std`, every function.
+    /// A builder with the default settings ([`Settings::new`]): `f64`, symbolic `Params`, `std`,
+    /// every function; no index, no reports.
     pub fn new() -> Self {
         Self::default()
     }
@@ -38,129 +62,170 @@ impl Builder {
         self
     }
 
-    /// Where [`Builder::compile`] writes (default: `$OUT_DIR`).
+    /// Where the modules go (default: `$OUT_DIR` for [`Builder::compile`], `.` for
+    /// [`Builder::generate`]).
     pub fn out_dir(&mut self, dir: impl AsRef<Path>) -> &mut Self {
         self.out_dir = Some(dir.as_ref().to_path_buf());
         self
     }
 
-    /// `f32` instead of `f64`.
+    /// Replaces every setting of the modules at once.
+    pub fn settings(&mut self, settings: Settings) -> &mut Self {
+        self.settings = settings;
+        self
+    }
+
+    /// The settings in force.
+    pub fn current_settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Also writes an index that declares every module, as prost-build's `include_file` does:
+    /// `#[path = "<name>.rs"] pub mod <name>;` for each robot, and, when the settings allow it,
+    /// a table of entry points (`ROBOTS`, see [`crate::emit::rust::index_with`]). A relative
+    /// path is relative to the output directory (an absolute one is taken as is); the index
+    /// must sit beside the modules. `dhgen generate --index` writes the same file.
+    pub fn include_file(&mut self, path: impl AsRef<Path>) -> &mut Self {
+        self.include_file = Some(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Also writes the LaTeX report of each robot, `<dir>/<name>.tex`, in English, as `dhgen
+    /// generate --reports` does (a relative `dir` is relative to the current directory, like
+    /// the robot files).
+    pub fn reports(&mut self, dir: impl AsRef<Path>) -> &mut Self {
+        self.reports = Some(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// `f32` instead of `f64` ([`Settings::with_f32`]).
     pub fn f32(&mut self, yes: bool) -> &mut Self {
-        self.options.scalar = if yes { Scalar::F32 } else { Scalar::F64 };
-        self
+        self.update(|s| s.with_f32(yes))
     }
 
-    /// Fold the parameters to the robot file's values: functions take only `q`.
+    /// Fold the parameters to the robot file's values: functions take only `q`
+    /// ([`Settings::with_fold_params`]).
     pub fn fold_params(&mut self, yes: bool) -> &mut Self {
-        self.options.fold_params = yes;
-        self
+        self.update(|s| s.with_fold_params(yes))
     }
 
-    /// `no_std` output: trigonometry through the `libm` crate (add it to your dependencies).
+    /// `no_std` output: trigonometry through the `libm` crate (add it to your dependencies;
+    /// [`Settings::with_no_std`]).
     pub fn no_std(&mut self, yes: bool) -> &mut Self {
-        self.options.no_std = yes;
-        self
+        self.update(|s| s.with_no_std(yes))
     }
 
     /// How the generated functions compute sines and cosines: [`Trig::Inline`], the module's
     /// own vectorizable `sin_cos` (the default, for `f64`), or [`Trig::Library`], one call of
-    /// the standard library (or `libm`) an angle.
+    /// the standard library (or `libm`) an angle ([`Settings::with_trig`]).
     pub fn trig(&mut self, trig: Trig) -> &mut Self {
-        self.options.trig = trig;
-        self
+        self.update(|s| s.with_trig(trig))
     }
 
     /// Also emit `fk_matrix`, returning a `nalgebra::Matrix4` (add nalgebra to your
-    /// dependencies).
+    /// dependencies; [`Settings::with_nalgebra`]).
     pub fn nalgebra(&mut self, yes: bool) -> &mut Self {
-        self.options.nalgebra = yes;
-        self
+        self.update(|s| s.with_nalgebra(yes))
     }
 
-    /// Emit `fk_all` (default: yes).
+    /// Emit `fk_all` (default: yes; [`Settings::with_fk_all`]).
     pub fn fk_all(&mut self, yes: bool) -> &mut Self {
-        self.options.fk_all = yes;
-        self
+        self.update(|s| s.with_fk_all(yes))
     }
 
-    /// Emit the functions of fixed frames and points (default: yes).
+    /// Emit the functions of fixed frames and points (default: yes; [`Settings::with_frames`]).
     pub fn frames(&mut self, yes: bool) -> &mut Self {
-        self.options.frames = yes;
-        self
+        self.update(|s| s.with_frames(yes))
     }
 
-    /// Emit `jacobian` and `jacobian_end` (default: yes).
+    /// Emit `jacobian` and `jacobian_end` (default: yes; [`Settings::with_jacobian`]).
     pub fn jacobian(&mut self, yes: bool) -> &mut Self {
-        self.options.jacobian = yes;
-        self
+        self.update(|s| s.with_jacobian(yes))
     }
 
     /// Emit `ik` and `ik_numeric` (default: yes): closed-form inverse kinematics where dhgen
-    /// derives one, numeric otherwise. They need `jacobian_end`, which is emitted with them.
+    /// derives one, numeric otherwise. They need `jacobian_end`, which is emitted with them
+    /// ([`Settings::with_ik`]).
     pub fn ik(&mut self, yes: bool) -> &mut Self {
-        self.options.ik = yes;
+        self.update(|s| s.with_ik(yes))
+    }
+
+    fn update(&mut self, f: impl FnOnce(Settings) -> Settings) -> &mut Self {
+        self.settings = f(std::mem::take(&mut self.settings));
         self
     }
 
-    /// Replaces every option at once.
-    pub fn options(&mut self, options: RustOptions) -> &mut Self {
-        self.options = options;
-        self
-    }
-
-    /// The options in force.
-    pub fn current_options(&self) -> &RustOptions {
-        &self.options
-    }
-
-    /// Reads every robot file and returns the modules it would write, `<dir>/<name>.rs`, where
-    /// `<dir>` is the output directory (or `.` when none is set). Writes nothing.
+    /// Reads every robot file and returns the files it would write, in this order: the modules,
+    /// `<dir>/<name>.rs`, where `<dir>` is the output directory (or `.` when none is set); the
+    /// index ([`Builder::include_file`]); the reports ([`Builder::reports`]). Writes nothing.
     ///
     /// # Errors
-    /// The first robot file that cannot be read or is invalid (with every error of that file),
-    /// or two robots with the same name.
+    /// Every robot file that cannot be read or is invalid (with every error of each), then
+    /// every robot named twice ([`Error::DuplicateRobot`]): the one error, or
+    /// [`Error::Several`]. A report whose configuration cannot be read exactly.
     pub fn generate(&self) -> Result<Vec<OutputFile>, Error> {
         let dir = self.out_dir.clone().unwrap_or_else(|| PathBuf::from("."));
-        let mut out: Vec<OutputFile> = Vec::new();
-        let mut names: Vec<(String, &Path)> = Vec::new();
+        let mut kins: Vec<(&Path, Kinematics)> = Vec::new();
+        let mut errors: Vec<Error> = Vec::new();
         for path in &self.robots {
-            let robot = Robot::from_file(path)?;
-            if let Some((_, other)) = names.iter().find(|(n, _)| *n == robot.name) {
-                return Err(Error::Io {
-                    path: path.display().to_string(),
-                    source: std::io::Error::other(format!(
-                        "the robot `{}` is also defined by {}: the modules would overwrite each other",
-                        robot.name,
-                        other.display()
-                    )),
+            match Robot::from_file(path).and_then(|robot| Ok(Kinematics::derive(&robot)?)) {
+                Ok(kin) => kins.push((path, kin)),
+                Err(e) => errors.push(e),
+            }
+        }
+        for (i, (second, kin)) in kins.iter().enumerate() {
+            if let Some((first, _)) = kins[..i].iter().find(|(_, k)| k.robot.name == kin.robot.name) {
+                errors.push(Error::DuplicateRobot {
+                    name: kin.robot.name.clone(),
+                    first: first.to_path_buf(),
+                    second: second.to_path_buf(),
                 });
             }
-            names.push((robot.name.clone(), path));
-            let kin = Kinematics::derive(&robot)?;
+        }
+        match errors.len() {
+            0 => {}
+            1 => return Err(errors.remove(0)),
+            _ => return Err(Error::Several(errors)),
+        }
+        // The module and the report both need the inverse kinematics: derived once, here.
+        if self.settings.ik || self.reports.is_some() {
+            for (_, kin) in &mut kins {
+                kin.ik();
+            }
+        }
+        let mut out: Vec<OutputFile> = kins
+            .iter()
+            .map(|(_, kin)| OutputFile {
+                path: dir.join(format!("{}.rs", kin.robot.name)),
+                contents: crate::emit::rust::module_with(kin, &self.settings),
+            })
+            .collect();
+        if let Some(index) = &self.include_file {
+            let all: Vec<&Kinematics> = kins.iter().map(|(_, kin)| kin).collect();
             out.push(OutputFile {
-                path: dir.join(format!("{}.rs", robot.name)),
-                contents: crate::emit::rust::module_with(&kin, &self.options),
+                path: dir.join(index),
+                contents: crate::emit::rust::index_with(&all, &self.settings),
             });
+        }
+        if let Some(reports) = &self.reports {
+            for (_, kin) in &mut kins {
+                out.push(OutputFile::report(kin, reports)?);
+            }
         }
         Ok(out)
     }
 
-    /// Generates every module and writes those that changed into the output directory
-    /// (default: `$OUT_DIR`), printing `cargo:rerun-if-changed` for each robot file.
+    /// Generates every file and writes those that changed (the modules into the output
+    /// directory, default `$OUT_DIR`), printing `cargo:rerun-if-changed` for each robot file.
     ///
     /// # Errors
-    /// As [`Builder::generate`], when no output directory is set and `OUT_DIR` is not, or when a
-    /// file cannot be written.
+    /// As [`Builder::generate`]; [`Error::NoOutDir`] when no output directory is set and
+    /// `OUT_DIR` is not; [`Error::Io`] when a file cannot be written.
     pub fn compile(&self) -> Result<(), Error> {
         let dir = match (&self.out_dir, std::env::var_os("OUT_DIR")) {
             (Some(d), _) => d.clone(),
             (None, Some(d)) => PathBuf::from(d),
-            (None, None) => {
-                return Err(Error::Io {
-                    path: "OUT_DIR".into(),
-                    source: std::io::Error::other("not set: call out_dir(), or run from a build script"),
-                });
-            }
+            (None, None) => return Err(Error::NoOutDir),
         };
         for path in &self.robots {
             println!("cargo:rerun-if-changed={}", path.display());
@@ -171,5 +236,85 @@ impl Builder {
             file.write_if_changed()?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Trig;
+
+    fn robot(name: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots").join(format!("{name}.toml"))
+    }
+
+    fn derive(name: &str) -> Kinematics {
+        Kinematics::derive(&Robot::from_file(robot(name)).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn a_robot_named_twice_is_its_own_error() {
+        let (a, b) = (robot("rh5ah55"), robot("puma560"));
+        let e = Builder::new().robot(&a).robot(&b).robot(&a).generate().unwrap_err();
+        let Error::DuplicateRobot { name, first, second } = &e else { panic!("{e}") };
+        assert_eq!((name.as_str(), first, second), ("rh5ah55", &a, &a));
+        assert!(e.to_string().contains("both name their robot `rh5ah55`"), "{e}");
+    }
+
+    #[test]
+    fn every_bad_file_is_reported_at_once() {
+        let e = Builder::new().robot("no/such/a.toml").robot(robot("rh5ah55")).robot("no/such/b.toml").generate();
+        let Err(Error::Several(all)) = &e else { panic!("{e:?}") };
+        assert_eq!(all.len(), 2);
+        assert!(all.iter().all(|e| matches!(e, Error::Io { .. })));
+        let text = e.unwrap_err().to_string();
+        assert!(text.contains("no/such/a.toml") && text.contains("no/such/b.toml"), "{text}");
+        assert_eq!(text.lines().count(), 2, "one line each: {text}");
+    }
+
+    #[test]
+    fn modules_then_the_index_then_the_reports() {
+        let files = Builder::new()
+            .robot(robot("rh5ah55"))
+            .robot(robot("puma560"))
+            .out_dir("out")
+            .include_file("index.rs")
+            .reports("reports")
+            .generate()
+            .unwrap();
+        let paths: Vec<&Path> = files.iter().map(|f| f.path.as_path()).collect();
+        let want = ["out/rh5ah55.rs", "out/puma560.rs", "out/index.rs", "reports/rh5ah55.tex", "reports/puma560.tex"];
+        assert_eq!(paths, want.map(Path::new));
+        let (scara, puma) = (derive("rh5ah55"), derive("puma560"));
+        assert_eq!(files[0].contents, crate::emit::rust::module(&scara));
+        assert_eq!(files[2].contents, crate::emit::rust::index(&[&scara, &puma]));
+        let mut k = scara.clone();
+        assert_eq!(files[3].contents, crate::emit::latex::report(&mut k, crate::emit::latex::Lang::En).unwrap());
+    }
+
+    #[test]
+    fn the_settings_reach_the_modules_and_the_index() {
+        let settings = Settings::new().with_f32(true).with_fold_params(true).with_trig(Trig::Library);
+        let mut b = Builder::new();
+        b.robot(robot("rh5ah55")).include_file("index.rs").settings(settings.clone());
+        assert_eq!(b.current_settings(), &settings);
+        let files = b.generate().unwrap();
+        let scara = derive("rh5ah55");
+        assert_eq!(files[0].contents, crate::emit::rust::module_with(&scara, &settings));
+        assert!(files[0].contents.contains("pub fn fk(q: &[f32; DOF])"));
+        // Without `Params`, the index has no table of entry points: only the module.
+        assert!(files[1].contents.ends_with("#[path = \"rh5ah55.rs\"]\npub mod rh5ah55;\n"), "{}", files[1].contents);
+        assert!(!files[1].contents.contains("ROBOTS"));
+        // The builder's setters of one setting each agree with `Settings`.
+        let mut one = Builder::new();
+        one.f32(true).fold_params(true).trig(Trig::Library);
+        assert_eq!(one.current_settings(), &settings);
+    }
+
+    #[test]
+    fn compile_needs_somewhere_to_write() {
+        if std::env::var_os("OUT_DIR").is_none() {
+            assert!(matches!(Builder::new().compile(), Err(Error::NoOutDir)));
+        }
     }
 }

@@ -15,15 +15,19 @@
 //! ## Three ways in, one code path
 //!
 //! The CLI, `build.rs` and the `dh_robot!` macro all call [`Robot::from_toml`],
-//! [`Kinematics::derive`] and [`emit::rust::module_tokens`], so they write the same module.
+//! [`Kinematics::derive`] and [`emit::rust::module_tokens`] with one [`Settings`] object (`f32`,
+//! `fold_params`, `no_std`, `trig`, `nalgebra` and which functions to emit; see [`settings`]),
+//! so they write the same module from the same settings.
 //!
-//! **The CLI** regenerates committed modules (and checks them in CI with `--check`):
+//! **The CLI** regenerates committed modules (and checks them in CI with `--check`); it is a thin
+//! layer over [`Builder`], with the settings as flags (`--f32`, `--no-std`, `--trig library`...):
 //!
 //! ```text
 //! cargo run -- generate robots/*.toml --out generated/src --index generated/src/index.rs --reports generated
 //! ```
 //!
-//! **`build.rs`**, with dhgen as a build-dependency ([`Builder`], shaped like `prost-build`):
+//! **`build.rs`**, with dhgen as a build-dependency ([`Builder`], shaped like `prost-build`, with
+//! [`Builder::settings`], an index with [`Builder::include_file`] and [`Builder::reports`]):
 //!
 //! ```no_run
 //! dhgen::Builder::new().robot("robots/rh5ah55.toml").compile().unwrap();
@@ -31,7 +35,8 @@
 //! ```
 //!
 //! **The macro**, from a robot file (`dh_robot!("robots/rh5ah55.toml")`, relative to the crate's
-//! manifest) or with the table inline:
+//! manifest, with settings after it: `dh_robot!("robots/rh5ah55.toml", f32, no_std)`) or with
+//! the table inline (settings in a `settings { ... }` item):
 //!
 //! ```
 //! dhgen_macros::dh_robot! {
@@ -86,16 +91,20 @@ pub mod kinematics;
 pub mod numeric;
 pub mod output;
 pub mod robot;
+pub mod settings;
 pub mod sym;
 
 pub use builder::Builder;
 pub use diag::{Diagnostic, Diagnostics};
+pub use emit::rust::{Scalar, Trig};
 pub use kinematics::{Kinematics, Transform};
 pub use robot::Robot;
+pub use settings::{SettingError, Settings};
 
 /// The errors of dhgen's library functions. `Debug` prints the rendered message too, so that
 /// `build.rs` users who `unwrap()` see the located errors.
 #[derive(thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// An input (robot file, argument) is invalid; every error of it, located.
     #[error("{0}")]
@@ -109,6 +118,42 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// Two robot files given to [`Builder`] name their robot alike: their modules would
+    /// overwrite each other.
+    #[error(
+        "error: {} and {} both name their robot `{name}`: the modules would overwrite each other",
+        first.display(),
+        second.display()
+    )]
+    DuplicateRobot {
+        /// The robot's name.
+        name: String,
+        /// The first file that names it.
+        first: std::path::PathBuf,
+        /// The later file that names it again.
+        second: std::path::PathBuf,
+    },
+    /// [`Builder::compile`] has nowhere to write: no [`Builder::out_dir`], and `OUT_DIR` is not
+    /// set (it is set for build scripts).
+    #[error("error: no output directory: call out_dir(), or run from a build script (OUT_DIR is not set)")]
+    NoOutDir,
+    /// Several errors, of several robot files, in the order of the files: [`Builder::generate`]
+    /// reports every one at once.
+    #[error("{}", several(.0))]
+    Several(Vec<Error>),
+}
+
+/// The messages of several errors, each ending its line.
+fn several(errors: &[Error]) -> String {
+    let mut out = String::new();
+    for e in errors {
+        let msg = e.to_string();
+        out.push_str(&msg);
+        if !msg.ends_with('\n') {
+            out.push('\n');
+        }
+    }
+    out
 }
 
 impl std::fmt::Debug for Error {

@@ -33,7 +33,7 @@ use clap::{Parser, Subcommand};
 use dhgen::emit::text;
 use dhgen::output::OutputFile;
 use dhgen::robot::{Formula, FrameRef};
-use dhgen::{Error, Kinematics, Robot};
+use dhgen::{Builder, Error, Kinematics, Robot, Settings, Trig};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -165,7 +165,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Write one Rust module per robot into a directory.
+    /// Write one Rust module per robot into a directory (as `dhgen::Builder` does, with the same
+    /// settings).
     Generate {
         /// The robot files (TOML).
         #[arg(required = true)]
@@ -173,7 +174,7 @@ enum Command {
         /// The directory that receives `<name>.rs` for each robot.
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// Also write a crate root listing the modules (e.g. generated/src/lib.rs).
+        /// Also write an index declaring the modules, beside them (e.g. generated/src/index.rs).
         #[arg(long, value_name = "FILE")]
         index: Option<PathBuf>,
         /// Also write the LaTeX report of each robot, `<DIR>/<name>.tex`.
@@ -182,7 +183,71 @@ enum Command {
         /// Write nothing; exit 1 if any file would change.
         #[arg(long)]
         check: bool,
+        #[command(flatten)]
+        settings: SettingsArgs,
     },
+}
+
+/// The settings of the generated modules (`dhgen::Settings`), one flag each. A flag alone means
+/// `true` (`--f32` is `--f32=true`).
+#[derive(clap::Args)]
+struct SettingsArgs {
+    /// f32 instead of f64.
+    #[arg(long = "f32", value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = false, action = clap::ArgAction::Set)]
+    f32: bool,
+    /// Fold the parameters to the robot file's values: functions take only q, no Params.
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = false, action = clap::ArgAction::Set)]
+    fold_params: bool,
+    /// no_std modules: the trigonometry that is not the module's own goes through the libm crate.
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = false, action = clap::ArgAction::Set)]
+    no_std: bool,
+    /// How sines and cosines are computed: the module's own sin_cos (inline), or one call of the
+    /// standard library (or libm) an angle (library).
+    #[arg(long, value_name = "TRIG", value_enum, default_value_t = TrigArg::Inline)]
+    trig: TrigArg,
+    /// Also emit fk_matrix, returning a nalgebra::Matrix4.
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = false, action = clap::ArgAction::Set)]
+    nalgebra: bool,
+    /// Emit fk_all (every link frame).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = true, action = clap::ArgAction::Set)]
+    fk_all: bool,
+    /// Emit the functions of the fixed frames and points.
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = true, action = clap::ArgAction::Set)]
+    frames: bool,
+    /// Emit jacobian and jacobian_end.
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = true, action = clap::ArgAction::Set)]
+    jacobian: bool,
+    /// Emit ik and ik_numeric (with jacobian_end, which they need).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = true, action = clap::ArgAction::Set)]
+    ik: bool,
+}
+
+/// `--trig`: `dhgen::Trig`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum TrigArg {
+    /// The module's own vectorizable sin_cos (f64).
+    Inline,
+    /// One call of the standard library's (or libm's) sin_cos an angle.
+    Library,
+}
+
+impl SettingsArgs {
+    fn settings(&self) -> Settings {
+        let trig = match self.trig {
+            TrigArg::Inline => Trig::Inline,
+            TrigArg::Library => Trig::Library,
+        };
+        Settings::new()
+            .with_f32(self.f32)
+            .with_fold_params(self.fold_params)
+            .with_no_std(self.no_std)
+            .with_trig(trig)
+            .with_nalgebra(self.nalgebra)
+            .with_fk_all(self.fk_all)
+            .with_frames(self.frames)
+            .with_jacobian(self.jacobian)
+            .with_ik(self.ik)
+    }
 }
 
 /// Exit code of invalid input (as clap's usage errors).
@@ -216,12 +281,13 @@ fn main() -> ExitCode {
         Some(Command::Point { file, name, frame, at, json }) => point(&file, &name, &frame, &at, json),
         Some(Command::Ik { file, pose, config, frame, q0, params, ignore_limits, json }) => {
             let limits = if ignore_limits { dhgen::ik::Limits::Ignore } else { dhgen::ik::Limits::Keep };
-            ik(&file, pose.as_deref(), config.as_deref(), frame.as_deref(), q0.as_deref(), &params, limits, json)
+            let target = IkTarget { pose: pose.as_deref(), config: config.as_deref(), frame: frame.as_deref() };
+            ik(&file, target, q0.as_deref(), &params, limits, json)
         }
         Some(Command::Report { file, output, pdf, lang }) => report(&file, output.as_ref(), pdf, &lang),
         Some(Command::Stats { file, json }) => stats(&file, json),
-        Some(Command::Generate { files, out, index, reports, check }) => {
-            generate(&files, &out, index.as_ref(), reports.as_ref(), check)
+        Some(Command::Generate { files, out, index, reports, check, settings }) => {
+            generate(&files, &out, index.as_ref(), reports.as_ref(), check, settings.settings())
         }
     };
     match result {
@@ -372,11 +438,16 @@ fn pose(robot: &Robot, text: &str, params: &[f64]) -> Result<nalgebra::Matrix4<f
     Ok(m)
 }
 
+/// What `dhgen ik` is asked to reach: `--pose` or `--config`, of `--frame`.
+struct IkTarget<'a> {
+    pose: Option<&'a str>,
+    config: Option<&'a str>,
+    frame: Option<&'a str>,
+}
+
 fn ik(
     file: &PathBuf,
-    pose_text: Option<&str>,
-    config: Option<&str>,
-    frame: Option<&str>,
+    IkTarget { pose: pose_text, config, frame }: IkTarget<'_>,
     q0: Option<&str>,
     overrides: &[String],
     limits: dhgen::ik::Limits,
@@ -517,49 +588,34 @@ fn stats(file: &PathBuf, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
+/// `dhgen generate`: a [`Builder`] with the flags' settings, whose files are checked or written.
 fn generate(
     files: &[PathBuf],
     out: &std::path::Path,
     index: Option<&PathBuf>,
     reports: Option<&PathBuf>,
     check: bool,
+    settings: Settings,
 ) -> Result<(), Failure> {
-    let mut kins = Vec::new();
-    let mut errors = String::new();
+    let mut builder = Builder::new();
     for f in files {
-        match load(f) {
-            Ok(k) => kins.push((f, k)),
-            Err(Failure::Input(msg)) => errors.push_str(&msg),
-            Err(Failure::Stale) => {}
-        }
+        builder.robot(f);
     }
-    for (i, (f, k)) in kins.iter().enumerate() {
-        if let Some((g, _)) = kins[..i].iter().find(|(_, o)| o.robot.name == k.robot.name) {
-            errors.push_str(&format!(
-                "error: {} and {} both name their robot `{}`: the modules would overwrite each other\n",
-                g.display(),
-                f.display(),
-                k.robot.name
-            ));
-        }
-    }
-    if !errors.is_empty() {
-        return Err(Failure::Input(errors));
-    }
-    // The module and the report both need the inverse kinematics: derived once, here.
-    for (_, k) in &mut kins {
-        k.ik();
-    }
-    let mut outputs: Vec<OutputFile> = kins.iter().map(|(_, k)| OutputFile::module(k, out)).collect();
+    builder.out_dir(out).settings(settings);
     if let Some(index) = index {
-        let all: Vec<&Kinematics> = kins.iter().map(|(_, k)| k).collect();
-        outputs.push(OutputFile::index(&all, index));
+        // The builder takes the index relative to the output directory; `--index` is relative
+        // to the current one.
+        let index = match index.strip_prefix(out) {
+            Ok(rel) => rel.to_path_buf(),
+            Err(_) if index.is_absolute() => index.clone(),
+            Err(_) => std::env::current_dir().map(|d| d.join(index)).unwrap_or_else(|_| index.clone()),
+        };
+        builder.include_file(index);
     }
     if let Some(dir) = reports {
-        for (_, k) in &mut kins {
-            outputs.push(OutputFile::report(k, dir)?);
-        }
+        builder.reports(dir);
     }
+    let outputs = builder.generate()?;
     if check {
         let stale: Vec<&OutputFile> = outputs.iter().filter(|o| !o.is_fresh()).collect();
         if stale.is_empty() {

@@ -136,6 +136,53 @@ fn generate_writes_then_checks() {
 }
 
 #[test]
+fn generate_takes_the_settings_as_flags() {
+    let dir = temp_dir("gen-settings");
+    let out = dir.join("src");
+    let index = out.join("index.rs");
+    let (out_s, index_s) = (out.to_str().unwrap(), index.to_str().unwrap());
+    let args = ["generate", "robots/rh5ah55.toml", "--out", out_s, "--index", index_s, "--f32", "--fold-params"];
+    let more = ["--no-std=true", "--trig", "library", "--nalgebra", "--ik=false", "--frames=false"];
+    let o = dhgen(&args.iter().chain(&more).copied().collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let robot = dhgen::Robot::from_file(root().join("robots/rh5ah55.toml")).unwrap();
+    let kin = dhgen::Kinematics::derive(&robot).unwrap();
+    let settings = dhgen::Settings::new()
+        .with_f32(true)
+        .with_fold_params(true)
+        .with_no_std(true)
+        .with_trig(dhgen::Trig::Library)
+        .with_nalgebra(true)
+        .with_ik(false)
+        .with_frames(false);
+    let written = std::fs::read_to_string(out.join("rh5ah55.rs")).unwrap();
+    assert_eq!(written, dhgen::emit::rust::module_with(&kin, &settings));
+    assert!(written.contains("pub fn fk_matrix(q: &[f32; DOF])") && !written.contains("fn ik"), "{written}");
+    // These modules have no `Params`: the index only declares them.
+    assert_eq!(std::fs::read_to_string(&index).unwrap(), dhgen::emit::rust::index_with(&[&kin], &settings));
+    let o = dhgen(&["generate", "robots/rh5ah55.toml", "--out", out_s, "--trig", "fast"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("inline, library"), "{}", stderr(&o));
+}
+
+#[test]
+fn generate_reports_every_bad_file_and_every_name_used_twice() {
+    let dir = temp_dir("gen-dup");
+    let copy = dir.join("copy.toml");
+    std::fs::copy(root().join("robots/rh5ah55.toml"), &copy).unwrap();
+    let out = dir.join("src");
+    let args =
+        ["generate", "robots/rh5ah55.toml", "robots/none.toml", copy.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    let o = dhgen(&args);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("error: cannot access robots/none.toml"), "{err}");
+    let dup = format!("error: robots/rh5ah55.toml and {} both name their robot `rh5ah55`", copy.display());
+    assert!(err.contains(&dup), "{err}");
+    assert!(!out.exists(), "nothing is written");
+}
+
+#[test]
 fn frames_and_points_from_the_command_line() {
     let o = dhgen(&["fk", "robots/rh5ah55.toml", "--config", "c1", "--frame", "C", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -72,13 +72,7 @@ fn measure(n: usize, general: bool) -> Point {
     }
     let result = best.expect("derived").and_then(|(derive, kin)| {
         let terms: usize = kin.end().entries().map(|e| e.term_count()).sum();
-        let opts = dhgen::emit::rust::RustOptions {
-            fk_all: false,
-            frames: false,
-            jacobian: false,
-            ik: false,
-            ..Default::default()
-        };
+        let opts = dhgen::Settings::new().with_fk_all(false).with_frames(false).with_jacobian(false).with_ik(false);
         let t = Instant::now();
         let source = dhgen::emit::rust::module_with(&kin, &opts);
         let emit = t.elapsed();

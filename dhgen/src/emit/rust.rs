@@ -11,6 +11,7 @@ mod trig;
 pub use trig::Trig;
 
 use super::names;
+use crate::Settings;
 use crate::kinematics::{Kinematics, Transform};
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Expr, Var, num};
 use num_traits::{One, Signed};
@@ -28,47 +29,8 @@ pub enum Scalar {
     F32,
 }
 
-/// What the generated module holds and how it computes.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct RustOptions {
-    /// `f64` or `f32`.
-    pub scalar: Scalar,
-    /// Fold the parameters to their default values: functions take only `q` and there is no
-    /// `Params` (the default keeps them symbolic, as a `Params` argument).
-    pub fold_params: bool,
-    /// Compute `sin` and `cos` through the `libm` crate, so that the module builds with `no_std`.
-    pub no_std: bool,
-    /// The module's own vectorizable `sin_cos` (the default, for `f64`), or the library's.
-    pub trig: Trig,
-    /// Also emit `*_matrix` functions returning `nalgebra::Matrix4`.
-    pub nalgebra: bool,
-    /// Emit `fk_all` (every link frame).
-    pub fk_all: bool,
-    /// Emit the functions of the fixed frames and points.
-    pub frames: bool,
-    /// Emit `jacobian` and `jacobian_end` (the geometric Jacobian in the base and end frames).
-    pub jacobian: bool,
-    /// Emit `ik` and `ik_numeric` (inverse kinematics of the frame `fk` returns: closed form
-    /// where dhgen derives one, else numeric); they need `jacobian_end`, which is then emitted
-    /// whatever `jacobian` says.
-    pub ik: bool,
-}
-
-impl Default for RustOptions {
-    fn default() -> Self {
-        Self {
-            scalar: Scalar::F64,
-            fold_params: false,
-            no_std: false,
-            trig: Trig::Inline,
-            nalgebra: false,
-            fk_all: true,
-            frames: true,
-            jacobian: true,
-            ik: true,
-        }
-    }
-}
+/// The emitters' name for [`Settings`]: what the generated module holds and how it computes.
+pub(crate) type RustOptions = Settings;
 
 impl RustOptions {
     /// The scalar type's tokens.
@@ -803,8 +765,8 @@ fn params_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
 }
 
 /// The tokens of the module of one robot (its items, without the `mod` around them). The CLI,
-/// the builder and the `dh_robot!` macro all emit these.
-pub fn module_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
+/// the builder and the `dh_robot!` macro all emit these, with the same [`Settings`].
+pub fn module_tokens(kin: &Kinematics, opts: &Settings) -> TokenStream {
     let robot = &kin.robot;
     let dof = kin.dof();
     let ty = opts.ty();
@@ -912,13 +874,13 @@ pub fn header(kin: &Kinematics) -> String {
     )
 }
 
-/// Generates the module of one robot with the default options: formatted Rust source.
+/// Generates the module of one robot with the default settings: formatted Rust source.
 pub fn module(kin: &Kinematics) -> String {
-    module_with(kin, &RustOptions::default())
+    module_with(kin, &Settings::default())
 }
 
 /// Generates the module of one robot: formatted Rust source with an `@generated` header.
-pub fn module_with(kin: &Kinematics, opts: &RustOptions) -> String {
+pub fn module_with(kin: &Kinematics, opts: &Settings) -> String {
     header(kin) + &format_tokens(module_tokens(kin, opts))
 }
 
@@ -930,12 +892,9 @@ pub fn format_tokens(tokens: TokenStream) -> String {
 
 /// The index of a directory of generated modules: `pub mod` for each (by `#[path]`, so it can be
 /// declared from any file beside them), and a table of entry points for generic callers (tests,
-/// benchmarks).
+/// benchmarks). It is [`index_with`] for the default settings.
 pub fn index(kins: &[&Kinematics]) -> String {
-    let mut sorted: Vec<&&Kinematics> = kins.iter().collect();
-    sorted.sort_by(|a, b| a.robot.name.cmp(&b.robot.name));
-    let mods: Vec<Ident> = sorted.iter().map(|k| format_ident!("{}", k.robot.name)).collect();
-    let files: Vec<String> = sorted.iter().map(|k| format!("{}.rs", k.robot.name)).collect();
+    let (sorted, mods, files) = index_modules(kins);
     let names: Vec<&str> = sorted.iter().map(|k| k.robot.name.as_str()).collect();
     let transforms: Vec<TokenStream> = sorted
         .iter()
@@ -1027,6 +986,32 @@ pub fn index(kins: &[&Kinematics]) -> String {
             },)*
         ];
     };
+    index_file(tokens)
+}
+
+/// The index of a directory of modules generated with `settings` (what `dhgen generate --index`
+/// and [`Builder::include_file`](crate::Builder::include_file) write): [`index`] when the
+/// modules have what its table of entry points calls (`f64`, symbolic parameters, `std`,
+/// `fk_all`, the frame and point functions and `ik`), else only the `pub mod` of each module.
+pub fn index_with(kins: &[&Kinematics], settings: &Settings) -> String {
+    if settings.index_table() {
+        return index(kins);
+    }
+    let (_, mods, files) = index_modules(kins);
+    index_file(quote!(#(#[path = #files] pub mod #mods;)*))
+}
+
+/// The robots of an index by name, with their module names and file names.
+fn index_modules<'a>(kins: &'a [&'a Kinematics]) -> (Vec<&'a &'a Kinematics>, Vec<Ident>, Vec<String>) {
+    let mut sorted: Vec<&&Kinematics> = kins.iter().collect();
+    sorted.sort_by(|a, b| a.robot.name.cmp(&b.robot.name));
+    let mods: Vec<Ident> = sorted.iter().map(|k| format_ident!("{}", k.robot.name)).collect();
+    let files: Vec<String> = sorted.iter().map(|k| format!("{}.rs", k.robot.name)).collect();
+    (sorted, mods, files)
+}
+
+/// An index's items, formatted, with its `@generated` header.
+fn index_file(tokens: TokenStream) -> String {
     let file: syn::File = syn::parse2(tokens).expect("generated tokens parse as a file");
     format!(
         "// @generated by dhgen {VERSION}: do not edit; run `dhgen generate`.\n// The index of the generated modules, beside them in one directory.\n\n{}",

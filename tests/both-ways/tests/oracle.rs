@@ -30,6 +30,14 @@ fn build_rs_writes_exactly_what_generate_commits() {
     }
 }
 
+#[test]
+fn build_rs_writes_what_the_settings_say() {
+    let built = std::fs::read_to_string(Path::new(OUT_DIR).join("f32/rh5ah55.rs")).unwrap();
+    let robot = Robot::from_file(root().join("robots/rh5ah55.toml")).unwrap();
+    let settings = dhgen::Settings::new().with_f32(true).with_fold_params(true);
+    assert_eq!(built, dhgen::emit::rust::module_with(&Kinematics::derive(&robot).unwrap(), &settings));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 500, failure_persistence: None, ..ProptestConfig::default() })]
 
@@ -39,6 +47,14 @@ proptest! {
         prop_assert!(close(&via_build::rh5ah55::fk(&q), &want));
         prop_assert!(close(&via_macro::rh5ah55::fk(&q), &want));
         prop_assert_eq!(via_build::rh5ah55::object_in_4(&q, &Default::default()), via_macro::rh5ah55::object_in_4(&q, &Default::default()));
+    }
+
+    #[test]
+    fn scara_f32_both_ways(q in prop::array::uniform4(-4.0..4.0f32)) {
+        let want = chain("rh5ah55").fk(&q.map(f64::from));
+        let (built, expanded) = (via_build::f32::rh5ah55::fk(&q), via_macro::f32::rh5ah55::fk(&q));
+        prop_assert_eq!(built, expanded);
+        prop_assert!((0..4).all(|i| (0..4).all(|j| (f64::from(built[i][j]) - want[(i, j)]).abs() < 1e-5)));
     }
 
     #[test]

@@ -407,29 +407,20 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     let t7 = p.a3 * s_u2;
                     let t8 = t6 + t7;
                     let t9 = -p.a2 - t3 + t4;
-                    let t10 = p.d6 * r33;
-                    let t11 = p.d1 + t10 - pz;
-                    let t12 = p.d6 * (c_u1 * r13 + s_u1 * r23);
-                    let t13 = c_u1 * px;
-                    let t14 = s_u1 * py;
-                    let t15 = p.a1 + t12 - t13 - t14;
-                    let t16 = -p.a1 - t12 + t13 + t14;
-                    let t17 = -c_u2 * t15 + s_u2 * t11;
-                    let t18 = c_u2 * t11;
-                    let t19 = s_u2 * t15;
                     let rows3 = [
                         [-c_u1 * t5, -c_u1 * t8, p.a1 * c_u1 + p.d6 * r13 - px],
-                        [t8, t9, t11],
+                        [t8, t9, p.d1 + p.d6 * r33 - pz],
                         [-s_u1 * t5, -s_u1 * t8, p.a1 * s_u1 + p.d6 * r23 - py],
-                        [t9, -t6 - t7, t15],
-                        [t11, t16, t8],
-                        [t16, -p.d1 - t10 + pz, t5],
-                        [t17, -t18 - t19, p.a3 + p.a2 * c_u2],
-                        [t18 + t19, t17, p.d4 - p.a2 * s_u2],
+                        [
+                            t9,
+                            -t6 - t7,
+                            p.a1 + p.d6 * (c_u1 * r13 + s_u1 * r23) - c_u1 * px
+                                - s_u1 * py,
+                        ],
                     ];
                     let (u3, _, _, singular3) = match ik_sincos_system(
                         &rows3,
-                        &[1, 1, 1, 1, 1, 1, 1, 1],
+                        &[1, 1, 1, 1],
                         IK_SCALE,
                     ) {
                         Some(((u, s, c), weak)) => (u, s, c, weak),
@@ -445,18 +436,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     if let Some((roots, singular4)) = ik_sincos_roots(x4, y4, w4) {
                         for (c4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
                             let br4 = br2 | (c4 as u8) << 2u32;
-                            let t20 = s_k1 * s_u4;
-                            let t21 = c_k1 * c_u4;
                             let rows5 = [
                                 [0.0, c_k1 * s_u4, -s_k1 * c_u4 - r33],
                                 [-s_u4, 0.0, -c_u1 * r23 + s_u1 * r13],
                                 [-p.d6 * s_u4, 0.0, -c_u1 * py + s_u1 * px],
-                                [s_u1 * s_u4, c_u1 * t20, c_u1 * t21 - r13],
-                                [-c_u1 * s_u4, s_u1 * t20, s_u1 * t21 - r23],
+                                [s_u1 * s_u4, c_u1 * s_k1 * s_u4, c_u1 * c_k1 * c_u4 - r13],
                             ];
-                            let (u5, s_u5, c_u5, singular5) = match ik_sincos_system(
+                            let (u5, s_u5, _, singular5) = match ik_sincos_system(
                                 &rows5,
-                                &[0, 0, 1, 0, 0],
+                                &[0, 0, 1, 0],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
@@ -465,21 +453,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                     (u, s, c, true)
                                 }
                             };
-                            let t22 = s_k1 * s_u5;
-                            let t23 = c_k1 * c_u5;
                             let rows6 = [
                                 [-r31, -r32, c_k1 * s_u5],
                                 [-s_u4 * r12, s_u4 * r11, c_u1 * c_k1 - c_u4 * r13],
                                 [-s_u4 * r22, s_u4 * r21, s_u1 * c_k1 - c_u4 * r23],
                                 [-s_u4 * r32, s_u4 * r31, -s_k1 - c_u4 * r33],
-                                [-r11, -r12, c_u1 * t22 - s_u1 * c_u5],
-                                [-r21, -r22, c_u1 * c_u5 + s_u1 * t22],
-                                [-c_u4 * r32, c_u4 * r31, t23 + s_u4 * r33],
-                                [-r32, r31, t23 * c_u4 - s_k1 * s_u4],
                             ];
                             let (u6, _, _, singular6) = match ik_sincos_system(
                                 &rows6,
-                                &[0, 0, 0, 0, 0, 0, 0, 0],
+                                &[0, 0, 0, 0],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),

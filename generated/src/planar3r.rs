@@ -221,39 +221,16 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2) {
         for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
             let br2 = c2 as u8;
-            let ([s_k1], [c_k1]) = sin_cos([u1 - u2]);
             let t4 = p.l2 * s_u2;
             let t5 = -p.l1 - p.l2 * c_u2;
             let t6 = p.l3 + p.lt;
-            let t7 = r21 * t6 - py + 0.5;
-            let t8 = r11 * t6;
-            let t9 = -t8 + px - 1.0;
-            let t10 = p.l3 * c_u1 + p.lt * r21 - py + 0.5;
-            let t11 = p.l3 * s_u1;
-            let t12 = p.lt * r11;
             let rows3 = [
-                [t4, t5, t7],
-                [t5, -t4, t9],
-                [t4, t5, t10],
-                [t5, -t4, t11 - t12 + px - 1.0],
-                [
-                    -p.l2 * (c_k1 * r22 + s_k1 * r21),
-                    -p.l1 - p.l2 * (c_k1 * r21 - s_k1 * r22),
-                    t7,
-                ],
-                [
-                    -p.l1 + p.l2 * (c_k1 * r12 + s_k1 * r11),
-                    p.l2 * (c_k1 * r11 - s_k1 * r12),
-                    t9,
-                ],
-                [t7, t8 - px + 1.0, t4],
-                [t10, -t11 + t12 - px + 1.0, t4],
+                [t4, t5, r21 * t6 - py + 0.5],
+                [t5, -t4, -r11 * t6 + px - 1.0],
+                [t4, t5, p.l3 * c_u1 + p.lt * r21 - py + 0.5],
+                [t5, -t4, p.l3 * s_u1 - p.lt * r11 + px - 1.0],
             ];
-            let (u3, _, _, _) = match ik_sincos_system(
-                &rows3,
-                &[1, 1, 1, 1, 1, 1, 1, 1],
-                IK_SCALE,
-            ) {
+            let (u3, _, _, _) = match ik_sincos_system(&rows3, &[1, 1, 1, 1], IK_SCALE) {
                 Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {
                     let (u, s, c) = ik_angle(q1);

@@ -357,11 +357,10 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                         [pz, t1 + t2, t8],
                         [-p.a2 - t6 + t7, -t3 - t4, -pz],
                         [c_u1 * t5, -c_u1 * t8, p.d3 * s_u1 - px],
-                        [s_u1 * t5, -s_u1 * t8, -p.d3 * c_u1 - py],
                     ];
                     let (u3, _, _, singular3) = match ik_sincos_system(
                         &rows3,
-                        &[1, 1, 1, 1, 1],
+                        &[1, 1, 1, 1],
                         IK_SCALE,
                     ) {
                         Some(((u, s, c), weak)) => (u, s, c, weak),
@@ -379,19 +378,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             let br4 = br2 | (c4 as u8) << 2u32;
                             let t9 = c_k1 * s_u4;
                             let t10 = s_k1 * c_u4;
-                            let t11 = c_u1 * r13;
-                            let t12 = s_u1 * r23;
                             let rows5 = [
                                 [0.0, s_k1 * s_u4, c_k1 * c_u4 - r33],
                                 [-s_u4, 0.0, c_u1 * r23 - s_u1 * r13],
                                 [-s_u1 * s_u4, c_u1 * t9, -c_u1 * t10 - r13],
                                 [c_u1 * s_u4, s_u1 * t9, -s_u1 * t10 - r23],
-                                [0.0, t9, -t11 - t12 - t10],
-                                [0.0, s_u4, -c_k1 * (t11 + t12) - s_k1 * r33],
                             ];
-                            let (u5, s_u5, c_u5, singular5) = match ik_sincos_system(
+                            let (u5, s_u5, _, singular5) = match ik_sincos_system(
                                 &rows5,
-                                &[0, 0, 0, 0, 0, 0],
+                                &[0, 0, 0, 0],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
@@ -400,21 +395,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                     (u, s, c, true)
                                 }
                             };
-                            let t13 = c_k1 * s_u5;
-                            let t14 = s_k1 * c_u5;
                             let rows6 = [
                                 [-r31, -r32, s_k1 * s_u5],
                                 [-s_u4 * r12, s_u4 * r11, -c_u1 * s_k1 - c_u4 * r13],
                                 [-s_u4 * r22, s_u4 * r21, -s_u1 * s_k1 - c_u4 * r23],
                                 [-s_u4 * r32, s_u4 * r31, c_k1 - c_u4 * r33],
-                                [-r11, -r12, c_u1 * t13 + s_u1 * c_u5],
-                                [-r21, -r22, -c_u1 * c_u5 + s_u1 * t13],
-                                [-c_u4 * r32, c_u4 * r31, t14 + s_u4 * r33],
-                                [-r32, r31, c_k1 * s_u4 + t14 * c_u4],
                             ];
                             let (u6, _, _, singular6) = match ik_sincos_system(
                                 &rows6,
-                                &[0, 0, 0, 0, 0, 0, 0, 0],
+                                &[0, 0, 0, 0],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),

@@ -194,7 +194,7 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 }
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
-    let [[r11, r12, r13, px], [r21, r22, r23, py], [_, _, _, pz], _] = *target;
+    let [[r11, r12, _, px], [r21, r22, _, py], [_, _, _, pz], _] = *target;
     let [q1, q2, q3, q4] = *q0;
     let mut out = IkSolutions::EMPTY;
     let x1 = -1.0;
@@ -219,36 +219,16 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     if let Some((roots, _)) = ik_sincos_roots(x3, y3, w3) {
         for (c3, (u3, s_u3, c_u3)) in roots.into_iter().enumerate() {
             let br3 = c3 as u8;
-            let ([s_k1], [c_k1]) = sin_cos([u2 - u3]);
             let t0 = p.a2 * s_u3;
             let t1 = p.a2 * c_u3;
             let t2 = -p.a1 - t1;
-            let t3 = c_u3 * px;
-            let t4 = s_u3 * py;
-            let t5 = c_u3 * py - s_u3 * px;
             let rows4 = [
                 [-px, py, t0],
                 [py, px, p.a1 + t1],
                 [t0, t2, -px],
                 [t2, -t0, -py],
-                [-t3 - t4, t5, -p.a1 * s_u3],
-                [t5, t3 + t4, p.a2 + p.a1 * c_u3],
-                [
-                    -p.a2 * (c_k1 * r12 + s_k1 * r11),
-                    -p.a1 - p.a2 * (c_k1 * r11 - s_k1 * r12),
-                    r13 * u1 - px,
-                ],
-                [
-                    -p.a1 - p.a2 * (c_k1 * r22 + s_k1 * r21),
-                    -p.a2 * (c_k1 * r21 - s_k1 * r22),
-                    r23 * u1 - py,
-                ],
             ];
-            let (u4, _, _, _) = match ik_sincos_system(
-                &rows4,
-                &[1, 1, 1, 1, 1, 1, 1, 1],
-                IK_SCALE,
-            ) {
+            let (u4, _, _, _) = match ik_sincos_system(&rows4, &[1, 1, 1, 1], IK_SCALE) {
                 Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {
                     let (u, s, c) = ik_angle(q1);

@@ -357,19 +357,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             let br4 = br2 | (c4 as u8) << 2u32;
                             let t0 = c_u2 * s_u4;
                             let t1 = s_u2 * c_u4;
-                            let t2 = c_u1 * r13;
-                            let t3 = s_u1 * r23;
                             let rows5 = [
                                 [s_u2 * s_u4, 0.0, c_u2 * c_u4 - r33],
                                 [0.0, s_u4, -c_u1 * r23 + s_u1 * r13],
                                 [-c_u1 * t0, -s_u1 * s_u4, c_u1 * t1 - r13],
                                 [-s_u1 * t0, c_u1 * s_u4, s_u1 * t1 - r23],
-                                [-t0, 0.0, -t2 - t3 + t1],
-                                [-s_u4, 0.0, -c_u2 * (t2 + t3) + s_u2 * r33],
                             ];
-                            let (u5, s_u5, c_u5, singular5) = match ik_sincos_system(
+                            let (u5, _, c_u5, singular5) = match ik_sincos_system(
                                 &rows5,
-                                &[0, 0, 0, 0, 0, 0],
+                                &[0, 0, 0, 0],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
@@ -378,21 +374,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                     (u, s, c, true)
                                 }
                             };
-                            let t4 = c_u2 * c_u5;
-                            let t5 = s_u2 * s_u5;
                             let rows6 = [
                                 [r31, r32, -s_u2 * c_u5],
                                 [s_u4 * r12, -s_u4 * r11, c_u1 * s_u2 - c_u4 * r13],
                                 [s_u4 * r22, -s_u4 * r21, s_u1 * s_u2 - c_u4 * r23],
                                 [s_u4 * r32, -s_u4 * r31, c_u2 - c_u4 * r33],
-                                [r11, r12, c_u1 * t4 - s_u1 * s_u5],
-                                [r21, r22, c_u1 * s_u5 + s_u1 * t4],
-                                [-c_u4 * r32, c_u4 * r31, -t5 - s_u4 * r33],
-                                [-r32, r31, -c_u2 * s_u4 - t5 * c_u4],
                             ];
                             let (u6, _, _, singular6) = match ik_sincos_system(
                                 &rows6,
-                                &[0, 0, 0, 0, 0, 0, 0, 0],
+                                &[0, 0, 0, 0],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),

@@ -371,19 +371,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             (u, s, c, true)
                         }
                     };
-                    let t0 = c_u2 * s_u3;
                     let rows4 = [
                         [-s_u2 * r32, s_u2 * r31, -c_u2 * r33],
                         [-r11, -r12, c_u1 * s_u3],
                         [-r21, -r22, s_u1 * s_u3],
                         [-r31, -r32, -c_u3],
-                        [-r32, r31, t0],
-                        [-c_u3, -t0, -r31],
-                        [t0, -c_u3, -r32],
                     ];
                     let (u4, s_u4, c_u4, singular4) = match ik_sincos_system(
                         &rows4,
-                        &[0, 0, 0, 0, 0, 0, 0],
+                        &[0, 0, 0, 0],
                         IK_SCALE,
                     ) {
                         Some(((u, s, c), weak)) => (u, s, c, weak),
@@ -392,58 +388,43 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             (u, s, c, true)
                         }
                     };
-                    let t1 = 2.0 * px;
-                    let t2 = 2.0 * py;
-                    let t3 = 2.0 * p.d1 - 2.0 * pz;
+                    let t0 = 2.0 * px;
+                    let t1 = 2.0 * py;
+                    let t2 = 2.0 * p.d1 - 2.0 * pz;
                     let x5 = 0.0;
                     let y5 = -2.0 * p.a2 * p.a3;
                     let w5 = -p.d1 * (p.d1 - 2.0 * pz) + p.a2 * p.a2 + p.a3 * p.a3
                         + p.d4 * p.d4
                         - p.d5
-                            * (p.d5 + c_u4 * (t1 * r12 + t2 * r22 - r32 * t3)
-                                + s_u4 * (t1 * r11 + t2 * r21 - r31 * t3))
-                        - p.d6 * (p.d6 - t1 * r13 - t2 * r23 + r33 * t3) - px * px
+                            * (p.d5 + c_u4 * (t0 * r12 + t1 * r22 - r32 * t2)
+                                + s_u4 * (t0 * r11 + t1 * r21 - r31 * t2))
+                        - p.d6 * (p.d6 - t0 * r13 - t1 * r23 + r33 * t2) - px * px
                         - py * py - pz * pz;
                     if let Some((roots, singular5)) = ik_sincos_roots(x5, y5, w5) {
                         for (c5, (u5, s_u5, c_u5)) in roots.into_iter().enumerate() {
                             let br5 = br2 | (c5 as u8) << 2u32;
-                            let t4 = p.a3 * s_u5;
-                            let t5 = t4 * c_u1;
-                            let t6 = p.a3 * c_u5;
-                            let t7 = p.a2 + t6;
-                            let t8 = p.d5 * s_u3;
-                            let t9 = p.d4 * s_u1;
-                            let t10 = p.d6 * r13;
-                            let t11 = -p.a2 - t6;
-                            let t12 = p.d6 * r33;
-                            let t13 = t4 * s_u1;
-                            let t14 = p.d6 * r23;
-                            let t15 = p.d6 * s_u2;
+                            let t3 = p.a3 * s_u5;
+                            let t4 = p.a3 * c_u5;
+                            let t5 = p.a2 + t4;
+                            let t6 = p.d5 * s_u3;
+                            let t7 = -p.a2 - t4;
                             let rows6 = [
-                                [t5, -c_u1 * t7, t8 * c_u1 + t9 + t10 - px],
-                                [t11, -t4, p.d1 - p.d5 * c_u3 + t12 - pz],
-                                [t13, -s_u1 * t7, -p.d4 * c_u1 + t8 * s_u1 + t14 - py],
-                                [t11, -t4, p.d1 - t15 * s_u3 - p.d5 * c_u3 - pz],
-                                [t4, t11, -c_u1 * px - s_u1 * py - t15 * c_u3 + t8],
                                 [
-                                    t5,
-                                    -c_u1 * t7,
-                                    t9 - p.d5 * (c_u4 * r12 + s_u4 * r11) + t10 - px,
+                                    t3 * c_u1,
+                                    -c_u1 * t5,
+                                    t6 * c_u1 + p.d4 * s_u1 + p.d6 * r13 - px,
                                 ],
+                                [t7, -t3, p.d1 - p.d5 * c_u3 + p.d6 * r33 - pz],
                                 [
-                                    t13,
-                                    -s_u1 * t7,
-                                    -p.d4 * c_u1 - p.d5 * (c_u4 * r22 + s_u4 * r21) + t14 - py,
+                                    t3 * s_u1,
+                                    -s_u1 * t5,
+                                    -p.d4 * c_u1 + t6 * s_u1 + p.d6 * r23 - py,
                                 ],
-                                [
-                                    t11,
-                                    -t4,
-                                    p.d1 - p.d5 * (c_u4 * r32 + s_u4 * r31) + t12 - pz,
-                                ],
+                                [t7, -t3, p.d1 - p.d6 * s_u2 * s_u3 - p.d5 * c_u3 - pz],
                             ];
                             let (u6, _, _, singular6) = match ik_sincos_system(
                                 &rows6,
-                                &[1, 1, 1, 1, 1, 1, 1, 1],
+                                &[1, 1, 1, 1],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),

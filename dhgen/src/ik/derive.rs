@@ -12,7 +12,7 @@ use num_traits::{One, Signed, Zero};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 /// At most this many equations solve an unknown of a [`Solve::SinCosSystem`].
-const SYSTEM_EQUATIONS: usize = 8;
+const SYSTEM_EQUATIONS: usize = 4;
 
 /// At most this many joints sit on the known side of an equation with rotation entries (the
 /// equations of the pairs further apart are only computed for their position part, when that is

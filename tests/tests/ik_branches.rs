@@ -352,6 +352,38 @@ fn generic_poses_give_the_family_count() {
     }
 }
 
+/// A UR-type arm with its wrist limited to `0 < q5 < π` (a wrist that does not flip): where the
+/// arm without limits has all 8 solutions, it has exactly the 4 with `q5 > 0`, and the
+/// interpreter counts the other 4 as outside the limits.
+#[test]
+fn a_ur_type_with_a_limited_wrist_keeps_half_its_branches() {
+    let free = Robot::from_file(root().join("robots/ur5.toml")).expect("a robot file");
+    let mut limited = free.clone();
+    limited.joints[4].limits = Some([1e-3, std::f64::consts::PI - 1e-3]);
+    let (mut kf, mut kl) =
+        (Kinematics::derive(&free).expect("derives"), Kinematics::derive(&limited).expect("derives"));
+    let (ikf, ikl) = (Ik::derive(&mut kf), Ik::derive(&mut kl));
+    let (af, al) = (interpreter("ur5".into(), &kf, &ikf), interpreter("ur5, 0 < q5 < π".into(), &kl, &ikl));
+    let mut rng = Rng(0x0055);
+    let (mut tally, mut counted) = (Tally::default(), 0);
+    for _ in 0..60 {
+        let q = random_q(&free, &mut rng);
+        let pose = af.plain.fk(&q);
+        let all = af.solutions(&pose, &mut tally);
+        if all.len() != 8 || !af.regular(&all) || all.iter().any(|x| x[4].abs() < 0.05 || x[4].abs() > 3.09) {
+            continue;
+        }
+        counted += 1;
+        let kept = al.solutions(&pose, &mut tally);
+        assert_eq!(kept.len(), 4, "at the pose of {q:?}: {kept:?}");
+        assert!(kept.iter().all(|x| x[4] > 0.0), "{kept:?}");
+        let found = ikl.solve(&kl, &to_matrix(&pose), &limited.defaults(), &[0.0; 6]);
+        assert_eq!(found.outside_limits.len(), 4, "{found:?}");
+    }
+    assert!(tally.failures.is_empty(), "{:?}", tally.failures);
+    assert!(counted >= 20, "{counted} poses with 8 regular solutions");
+}
+
 /// The numeric product the solvers check against reads the same parsed file as the plain one
 /// here: a sanity check that the two agree, so that a disagreement above is the solver's.
 #[test]

@@ -367,7 +367,7 @@ impl IkSolutions {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
     }
 }
-/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 0.000000001 (rotation entries; position relative to the arm's size 3.395).
+/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 3.395: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
 /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
 /// numeric solver. No allocation. At the default parameters; see [`ik_with`].

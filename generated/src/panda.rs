@@ -504,7 +504,7 @@ pub const IK_BRANCHES: [&str; 0] = [];
 /// How closely a solution reproduces the pose.
 pub const IK_TOLERANCE: f64 = 1e-9;
 const IK_CONVERGED: f64 = 1e-12;
-const IK_SCALE: f64 = 2.4964000000000004;
+const IK_SCALE: f64 = 2.4964;
 const IK_LIMITS: [(f64, f64); DOF] = [
     (-2.8973, 2.8973),
     (-1.7628, 1.7628),
@@ -545,7 +545,7 @@ impl IkSolutions {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
     }
 }
-/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 0.000000001 (rotation entries; position relative to the arm's size 2.4964000000000004).
+/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.4964: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
 /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
 /// numeric solver. No allocation. At the default parameters; see [`ik_with`].

@@ -78,7 +78,11 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
         Scalar::F32 => (opts.float(1e-4), opts.float(2e-5)),
     };
     let chain = crate::numeric::Chain::new(robot, &robot.defaults()).ok();
+    // The arm's size, a scale for tolerances and weights: 1 + the sum of |a| and |d| (and of the
+    // fixed frames' and points' offsets) at the default parameters, to 12 significant digits
+    // (a sum of lengths in floating point ends in rounding noise: 2.1925090000000003).
     let arm_scale = chain.map_or(1.0, |c| c.scale());
+    let arm_scale: f64 = format!("{arm_scale:.11e}").parse().expect("a number");
     let scale = opts.float(arm_scale);
     let limits: Vec<TokenStream> = robot
         .joints
@@ -150,9 +154,8 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
     };
     let helpers = helpers(opts, &used);
     let doc_frame = format!(
-        " Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within {} (rotation entries; position relative to the arm's size {}).",
-        crate::ik::TOLERANCE,
-        arm_scale
+        " Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within {:e} (rotation entries; position relative to the arm's size, {arm_scale}: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).",
+        crate::ik::TOLERANCE
     );
     let entry = if opts.fold_params {
         quote! {

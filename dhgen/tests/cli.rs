@@ -761,3 +761,15 @@ fn ik_lists_every_turn_inside_wide_limits() {
 fn planar(q: &[f64]) -> M4 {
     mul(&dh_standard(0.4, 0.0, 0.0, q[0]), &dh_standard(0.3, 0.0, 0.0, q[1]))
 }
+
+/// The French report says in French why an arm has no closed form (the Panda: seven joints).
+#[test]
+fn the_french_report_gives_its_reasons_in_french() {
+    let o = dhgen(&["report", "robots/panda.toml", "--lang", "fr"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let tex = stdout(&o);
+    assert!(tex.contains("7 articulations déplacent ce repère"), "{tex}");
+    assert!(!tex.contains("joints move this frame"), "{tex}");
+    let o = dhgen(&["report", "robots/panda.toml"]);
+    assert!(stdout(&o).contains("7 joints move this frame: a redundant arm"));
+}

@@ -74,6 +74,10 @@ struct Words {
     ik_solutions: &'static str,
     ik_one_root: &'static str,
     ik_two_roots: &'static str,
+    /// "with" (the coefficients follow).
+    ik_with: &'static str,
+    /// Why there is no closed form.
+    ik_why: fn(&crate::ik::NoClosedForm) -> String,
     /// "with `n` more equations of `u` (`sources`), solved together …".
     ik_more_equations: fn(usize, &str, &str) -> String,
     ik_joints: &'static str,
@@ -128,6 +132,8 @@ const EN: Words = Words {
     ik_solutions: "solutions",
     ik_one_root: "one root",
     ik_two_roots: "two roots",
+    ik_with: "with",
+    ik_why: |why| why.to_string(),
     ik_more_equations: |n, u, sources| {
         format!(
             "With these, {n} more equations of ${u}$ ({sources}) are solved together for $\\sin {u}$ and $\\cos {u}$ in least squares, so that a pose where the pair degenerates (a tool pointing down, say) keeps its root."
@@ -185,6 +191,28 @@ const FR: Words = Words {
     ik_solutions: "solutions",
     ik_one_root: "une racine",
     ik_two_roots: "deux racines",
+    ik_with: "avec",
+    ik_why: |why| {
+        use crate::ik::NoClosedForm as N;
+        match why {
+            N::NoJoint => "aucune articulation ne déplace ce repère".into(),
+            N::Redundant { joints } => {
+                format!(
+                    "{joints} articulations déplacent ce repère : un bras redondant n'a pas un ensemble fini de solutions"
+                )
+            }
+            N::NoSingleUnknown { joints } => format!(
+                "il ne reste aucune équation à une seule inconnue pour {} (ce n'est pas une famille que la méthode de Paul résout)",
+                joints.join(", ")
+            ),
+            N::Missed { misses, of } => {
+                format!(
+                    "la forme explicite n'a pas retrouvé les valeurs articulaires de {misses} situations aléatoires sur {of}"
+                )
+            }
+            N::Unevaluable => "les paramètres ne s'évaluent pas".into(),
+        }
+    },
     ik_more_equations: |n, u, sources| {
         format!(
             "Avec elles, {n} autres équations en ${u}$ ({sources}) sont résolues ensemble en $\\sin {u}$ et $\\cos {u}$ au sens des moindres carrés, pour qu'une situation où la paire dégénère (un outil pointé vers le bas, par exemple) garde sa racine."
@@ -954,7 +982,7 @@ fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> Str
     let mut out = format!("\\section{{{}}}\n", w.ik);
     let a = match &ik.method {
         Method::Numeric(why) => {
-            let _ = writeln!(out, "{} {}.", w.ik_numeric, escape(why));
+            let _ = writeln!(out, "{} {}.", w.ik_numeric, escape(&(w.ik_why)(why)));
             return out;
         }
         Method::Analytic(a) => a,
@@ -1006,7 +1034,7 @@ fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> Str
         };
         match &s.solve {
             Solve::SinCos { x, y, w: rhs, .. } => {
-                let _ = writeln!(out, "$X \\sin {u} + Y \\cos {u} = W$ with");
+                let _ = writeln!(out, "$X \\sin {u} + Y \\cos {u} = W$ {}", w.ik_with);
                 out.push_str(&coefficients(&["X", "Y", "W"], &[x, y, rhs]));
                 let _ = writeln!(
                     out,
@@ -1015,7 +1043,7 @@ fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> Str
                 );
             }
             Solve::SinCosSystem { eqs } => {
-                let _ = writeln!(out, "$X_i \\sin {u} + Y_i \\cos {u} = W_i$ with");
+                let _ = writeln!(out, "$X_i \\sin {u} + Y_i \\cos {u} = W_i$ {}", w.ik_with);
                 let (e1, e2) = (&eqs[0], &eqs[1]);
                 out.push_str(&coefficients(
                     &["X_1", "Y_1", "W_1", "X_2", "Y_2", "W_2"],
@@ -1033,12 +1061,12 @@ fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> Str
                 }
             }
             Solve::Linear { x, w: rhs, .. } => {
-                let _ = writeln!(out, "$X {u} = W$ with");
+                let _ = writeln!(out, "$X {u} = W$ {}", w.ik_with);
                 out.push_str(&coefficients(&["X", "W"], &[x, rhs]));
                 let _ = writeln!(out, "\\[ {u} = W / X \\quad \\text{{({})}} \\]\n", w.ik_one_root);
             }
             Solve::Quadratic { a: qa, b, c, .. } => {
-                let _ = writeln!(out, "$A {u}^2 + B {u} + C = 0$ with");
+                let _ = writeln!(out, "$A {u}^2 + B {u} + C = 0$ {}", w.ik_with);
                 out.push_str(&coefficients(&["A", "B", "C"], &[qa, b, c]));
                 let _ = writeln!(
                     out,

@@ -2,7 +2,9 @@
 //! one unknown at a time, and the validation of the finished plan at random poses.
 
 use super::solve::same_q;
-use super::{Analytic, Equation, Ik, JointValue, Method, SinCosEq, Solve, Source, Step, TOLERANCE, pose_error};
+use super::{
+    Analytic, Equation, Ik, JointValue, Method, NoClosedForm, SinCosEq, Solve, Source, Step, TOLERANCE, pose_error,
+};
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, JointKind, Robot};
@@ -23,10 +25,10 @@ impl Ik {
     /// Solves every random pose of a few random `q` and checks `q` is among the solutions.
     /// Solves the poses of a few random `q` and checks `q` is among the solutions; returns
     /// whether every candidate of every branch reproduced its pose (see [`Analytic::exact`]).
-    pub(super) fn validate(&self, kin: &Kinematics) -> Result<bool, String> {
+    pub(super) fn validate(&self, kin: &Kinematics) -> Result<bool, NoClosedForm> {
         let robot = &kin.robot;
         let params = robot.defaults();
-        let chain = Chain::new(robot, &params).map_err(|e| e.to_string())?;
+        let chain = Chain::new(robot, &params).map_err(|_| NoClosedForm::Unevaluable)?;
         let Method::Analytic(a) = &self.method else { return Ok(false) };
         let mut rng = Rng(0x5eed_1234_abcd_0042);
         let mut misses = 0;
@@ -47,7 +49,7 @@ impl Ik {
         }
         // A random q near a singularity may be missed by rounding; two misses are not chance.
         if misses > 1 {
-            return Err(format!("the closed form missed the original joint values in {misses} of 8 random poses"));
+            return Err(NoClosedForm::Missed { misses, of: 8 });
         }
         Ok(all_exact && misses == 0)
     }
@@ -304,9 +306,9 @@ impl<'k> Deriver<'k> {
         }
     }
 
-    pub(super) fn run(mut self) -> Result<Analytic, String> {
+    pub(super) fn run(mut self) -> Result<Analytic, NoClosedForm> {
         if self.points.is_empty() {
-            return Err("the parameters do not evaluate".into());
+            return Err(NoClosedForm::Unevaluable);
         }
         // Drop equations that do not hold at the test points (none should).
         let ok: Vec<bool> = self
@@ -331,10 +333,7 @@ impl<'k> Deriver<'k> {
                     .filter(|&i| !self.joint_known(i))
                     .map(|i| self.kin.robot.joints[i].name.clone())
                     .collect();
-                return Err(format!(
-                    "no equation with a single unknown is left for {} (not a family Paul's method solves)",
-                    missing.join(", ")
-                ));
+                return Err(NoClosedForm::NoSingleUnknown { joints: missing });
             };
             self.apply(c);
         }

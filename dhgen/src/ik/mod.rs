@@ -228,7 +228,55 @@ pub enum Method {
     /// In closed form, every branch.
     Analytic(Analytic),
     /// Numerically from a seed, with the reason the closed form is not available.
-    Numeric(String),
+    Numeric(NoClosedForm),
+}
+
+/// Why a frame gets the numeric solver instead of a closed form. `Display` says it in English;
+/// the report words it in its own language.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum NoClosedForm {
+    /// No joint moves the frame.
+    NoJoint,
+    /// More than six joints move the frame: a redundant arm has no finite set of solutions.
+    Redundant {
+        /// How many joints move the frame.
+        joints: usize,
+    },
+    /// Paul's method found no equation with a single unknown for these joints.
+    NoSingleUnknown {
+        /// The joints left unsolved, by name.
+        joints: Vec<String>,
+    },
+    /// The plan did not find the joint values of random poses again.
+    Missed {
+        /// In how many of the poses.
+        misses: usize,
+        /// Of how many.
+        of: usize,
+    },
+    /// The parameters do not evaluate to a numeric table.
+    Unevaluable,
+}
+
+impl std::fmt::Display for NoClosedForm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoClosedForm::NoJoint => write!(f, "no joint moves this frame"),
+            NoClosedForm::Redundant { joints } => {
+                write!(f, "{joints} joints move this frame: a redundant arm has no finite set of solutions")
+            }
+            NoClosedForm::NoSingleUnknown { joints } => write!(
+                f,
+                "no equation with a single unknown is left for {} (not a family Paul's method solves)",
+                joints.join(", ")
+            ),
+            NoClosedForm::Missed { misses, of } => {
+                write!(f, "the closed form missed the original joint values in {misses} of {of} random poses")
+            }
+            NoClosedForm::Unevaluable => write!(f, "the parameters do not evaluate"),
+        }
+    }
 }
 
 /// The inverse kinematics of one frame of a robot.
@@ -311,9 +359,9 @@ impl Ik {
         }
         let target = kin.simplify(&u);
         let method = if link == 0 {
-            Method::Numeric("no joint moves this frame".into())
+            Method::Numeric(NoClosedForm::NoJoint)
         } else if link > 6 {
-            Method::Numeric(format!("{link} joints move this frame: a redundant arm has no finite set of solutions"))
+            Method::Numeric(NoClosedForm::Redundant { joints: link })
         } else {
             match Deriver::new(kin, link, &target).run() {
                 Ok(a) => {

@@ -146,15 +146,10 @@ fn const_tables(paths: &[PathBuf]) -> String {
 fn compile_set(builder: &mut dhgen::Builder, out: &std::path::Path, set: &str, paths: &[PathBuf]) {
     let dir = out.join(set);
     std::fs::create_dir_all(&dir).expect("OUT_DIR is writable");
-    let mut kins = Vec::new();
     for path in paths {
-        let robot = dhgen::Robot::from_file(path).unwrap_or_else(|e| panic!("{e}"));
-        kins.push(dhgen::Kinematics::derive(&robot).unwrap_or_else(|e| panic!("{e}")));
         builder.robot(path);
     }
-    builder.out_dir(&dir).compile().unwrap_or_else(|e| panic!("{e}"));
-    let refs: Vec<&dhgen::Kinematics> = kins.iter().collect();
-    write(&dir.join("index.rs"), &dhgen::emit::rust::index(&refs));
+    builder.out_dir(&dir).include_file("index.rs").compile().unwrap_or_else(|e| panic!("{e}"));
     write(&out.join(format!("{set}_mod.rs")), &format!("#[path = {:?}]\npub mod {set};\n", dir.join("index.rs")));
 }
 

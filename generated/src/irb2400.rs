@@ -341,11 +341,11 @@ const IK_REVOLUTE: [bool; DOF] = [true, true, true, true, true, true];
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkSolutions {
     /// The joint vectors; the first `len` are solutions.
-    pub q: [[f64; DOF]; IK_MAX],
+    q: [[f64; DOF]; IK_MAX],
     /// The branch of each (see [`IK_BRANCHES`]).
-    pub branch: [u8; IK_MAX],
+    branch: [u8; IK_MAX],
     /// How many there are.
-    pub len: usize,
+    len: usize,
 }
 impl IkSolutions {
     /// No solution.
@@ -366,6 +366,18 @@ impl IkSolutions {
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
     }
+    /// The joint vectors, one a solution.
+    pub fn solutions(&self) -> &[[f64; DOF]] {
+        &self.q[..self.len]
+    }
+    /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
+    pub fn branches(&self) -> &[u8] {
+        &self.branch[..self.len]
+    }
+    /// Solution `i` with its branch.
+    pub fn get(&self, i: usize) -> Option<(&[f64; DOF], u8)> {
+        (i < self.len).then(|| (&self.q[i], self.branch[i]))
+    }
 }
 /// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 3.395: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
@@ -382,10 +394,9 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let mut out = IkSolutions::EMPTY;
     let x1 = p.d6 * r13 - px;
     let y1 = -p.d6 * r23 + py;
-    let w1 = 0.0;
-    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
-        for (c1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
-            let br1 = c1 as u8;
+    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, 0.0) {
+        for (root1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
+            let br1 = root1 as u8;
             let t0 = 2.0 * p.a2;
             let t1 = 2.0 * c_u1;
             let t2 = 2.0 * s_u1;
@@ -398,8 +409,8 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                         - 2.0 * r23 * py + r33 * (2.0 * p.d1 - 2.0 * pz)) - px * px
                 - py * py - pz * pz;
             if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
-                for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
-                    let br2 = br1 | (c2 as u8) << 1u32;
+                for (root2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
+                    let br2 = br1 | (root2 as u8) << 1u32;
                     let t3 = p.a3 * c_u2;
                     let t4 = p.d4 * s_u2;
                     let t5 = p.a2 + t3 - t4;
@@ -430,12 +441,10 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                         }
                     };
                     let ([s_k1], [c_k1]) = sin_cos([u2 + u3]);
-                    let x4 = 0.0;
-                    let y4 = -1.0;
                     let w4 = -c_k1 * (c_u1 * r13 + s_u1 * r23) + s_k1 * r33;
-                    if let Some((roots, singular4)) = ik_sincos_roots(x4, y4, w4) {
-                        for (c4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
-                            let br4 = br2 | (c4 as u8) << 2u32;
+                    if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
+                        for (root4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
+                            let br4 = br2 | (root4 as u8) << 2u32;
                             let rows5 = [
                                 [0.0, c_k1 * s_u4, -s_k1 * c_u4 - r33],
                                 [-s_u4, 0.0, -c_u1 * r23 + s_u1 * r13],

@@ -519,11 +519,11 @@ const IK_REVOLUTE: [bool; DOF] = [true, true, true, true, true, true, true];
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkSolutions {
     /// The joint vectors; the first `len` are solutions.
-    pub q: [[f64; DOF]; IK_MAX],
+    q: [[f64; DOF]; IK_MAX],
     /// The branch of each (see [`IK_BRANCHES`]).
-    pub branch: [u8; IK_MAX],
+    branch: [u8; IK_MAX],
     /// How many there are.
-    pub len: usize,
+    len: usize,
 }
 impl IkSolutions {
     /// No solution.
@@ -543,6 +543,18 @@ impl IkSolutions {
     /// The solutions with their branches.
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
+    }
+    /// The joint vectors, one a solution.
+    pub fn solutions(&self) -> &[[f64; DOF]] {
+        &self.q[..self.len]
+    }
+    /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
+    pub fn branches(&self) -> &[u8] {
+        &self.branch[..self.len]
+    }
+    /// Solution `i` with its branch.
+    pub fn get(&self, i: usize) -> Option<(&[f64; DOF], u8)> {
+        (i < self.len).then(|| (&self.q[i], self.branch[i]))
     }
 }
 /// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.4964: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).

@@ -154,11 +154,11 @@ const IK_REVOLUTE: [bool; DOF] = [true, true, true];
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkSolutions {
     /// The joint vectors; the first `len` are solutions.
-    pub q: [[f64; DOF]; IK_MAX],
+    q: [[f64; DOF]; IK_MAX],
     /// The branch of each (see [`IK_BRANCHES`]).
-    pub branch: [u8; IK_MAX],
+    branch: [u8; IK_MAX],
     /// How many there are.
-    pub len: usize,
+    len: usize,
 }
 impl IkSolutions {
     /// No solution.
@@ -178,6 +178,18 @@ impl IkSolutions {
     /// The solutions with their branches.
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
+    }
+    /// The joint vectors, one a solution.
+    pub fn solutions(&self) -> &[[f64; DOF]] {
+        &self.q[..self.len]
+    }
+    /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
+    pub fn branches(&self) -> &[u8] {
+        &self.branch[..self.len]
+    }
+    /// Solution `i` with its branch.
+    pub fn get(&self, i: usize) -> Option<(&[f64; DOF], u8)> {
+        (i < self.len).then(|| (&self.q[i], self.branch[i]))
     }
 }
 /// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 1.95: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
@@ -210,7 +222,6 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let t1 = 2.0 * py;
     let t2 = 2.0 * pz;
     let t3 = 2.0 * p.l3 + p.lt;
-    let x2 = 0.0;
     let y2 = -2.0 * p.l1 * p.l2;
     let w2 = p.l1 * p.l1 + p.l2 * p.l2
         - p.l3 * (p.l3 - r11 * (t0 - 2.0) - r21 * (t1 - 1.0) - t2 * r31)
@@ -218,9 +229,9 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             * (r11 * (r11 * t3 - t0 + 2.0) + r21 * (r21 * t3 - t1 + 1.0)
                 + r31 * (r31 * t3 - t2)) - px * (px - 2.0) - py * (py - 1.0) - pz * pz
         - 1.25;
-    if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2) {
-        for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
-            let br2 = c2 as u8;
+    if let Some((roots, _)) = ik_sincos_roots(0.0, y2, w2) {
+        for (root2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
+            let br2 = root2 as u8;
             let t4 = p.l2 * s_u2;
             let t5 = -p.l1 - p.l2 * c_u2;
             let t6 = p.l3 + p.lt;

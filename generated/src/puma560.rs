@@ -291,11 +291,11 @@ const IK_REVOLUTE: [bool; DOF] = [true, true, true, true, true, true];
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkSolutions {
     /// The joint vectors; the first `len` are solutions.
-    pub q: [[f64; DOF]; IK_MAX],
+    q: [[f64; DOF]; IK_MAX],
     /// The branch of each (see [`IK_BRANCHES`]).
-    pub branch: [u8; IK_MAX],
+    branch: [u8; IK_MAX],
     /// How many there are.
-    pub len: usize,
+    len: usize,
 }
 impl IkSolutions {
     /// No solution.
@@ -316,6 +316,18 @@ impl IkSolutions {
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
     }
+    /// The joint vectors, one a solution.
+    pub fn solutions(&self) -> &[[f64; DOF]] {
+        &self.q[..self.len]
+    }
+    /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
+    pub fn branches(&self) -> &[u8] {
+        &self.branch[..self.len]
+    }
+    /// Solution `i` with its branch.
+    pub fn get(&self, i: usize) -> Option<(&[f64; DOF], u8)> {
+        (i < self.len).then(|| (&self.q[i], self.branch[i]))
+    }
 }
 /// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.03395: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
@@ -334,16 +346,16 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let y1 = -py;
     let w1 = p.d3;
     if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
-        for (c1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
-            let br1 = c1 as u8;
+        for (root1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
+            let br1 = root1 as u8;
             let t0 = 2.0 * p.a2;
             let x2 = t0 * p.d4;
             let y2 = -t0 * p.a3;
             let w2 = p.a2 * p.a2 + p.a3 * p.a3 + p.d3 * p.d3 + p.d4 * p.d4 - px * px
                 - py * py - pz * pz;
             if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
-                for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
-                    let br2 = br1 | (c2 as u8) << 1u32;
+                for (root2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
+                    let br2 = br1 | (root2 as u8) << 1u32;
                     let t1 = c_u1 * px;
                     let t2 = s_u1 * py;
                     let t3 = p.d4 * c_u2;
@@ -370,12 +382,10 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                         }
                     };
                     let ([s_k1], [c_k1]) = sin_cos([u2 + u3]);
-                    let x4 = 0.0;
-                    let y4 = -1.0;
                     let w4 = -c_k1 * r33 + s_k1 * (c_u1 * r13 + s_u1 * r23);
-                    if let Some((roots, singular4)) = ik_sincos_roots(x4, y4, w4) {
-                        for (c4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
-                            let br4 = br2 | (c4 as u8) << 2u32;
+                    if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
+                        for (root4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
+                            let br4 = br2 | (root4 as u8) << 2u32;
                             let t9 = c_k1 * s_u4;
                             let t10 = s_k1 * c_u4;
                             let rows5 = [

@@ -158,11 +158,11 @@ const IK_REVOLUTE: [bool; DOF] = [true, true, false, true];
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkSolutions {
     /// The joint vectors; the first `len` are solutions.
-    pub q: [[f64; DOF]; IK_MAX],
+    q: [[f64; DOF]; IK_MAX],
     /// The branch of each (see [`IK_BRANCHES`]).
-    pub branch: [u8; IK_MAX],
+    branch: [u8; IK_MAX],
     /// How many there are.
-    pub len: usize,
+    len: usize,
 }
 impl IkSolutions {
     /// No solution.
@@ -183,6 +183,18 @@ impl IkSolutions {
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
     }
+    /// The joint vectors, one a solution.
+    pub fn solutions(&self) -> &[[f64; DOF]] {
+        &self.q[..self.len]
+    }
+    /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
+    pub fn branches(&self) -> &[u8] {
+        &self.branch[..self.len]
+    }
+    /// Solution `i` with its branch.
+    pub fn get(&self, i: usize) -> Option<(&[f64; DOF], u8)> {
+        (i < self.len).then(|| (&self.q[i], self.branch[i]))
+    }
 }
 /// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.675: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
@@ -195,11 +207,10 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let [[r11, r12, _, px], [r21, r22, _, py], [_, _, _, pz], _] = *target;
-    let [q1, q2, q3, q4] = *q0;
+    let [q1, q2, _, q4] = *q0;
     let mut out = IkSolutions::EMPTY;
-    let x1 = -1.0;
     let w1 = -pz;
-    let (u1, _) = if ik_abs(x1) > 1e-12 { (w1 / x1, false) } else { (q3, true) };
+    let u1 = -w1;
     let rows2 = [
         [0.0, -1.0, -r11],
         [1.0, 0.0, -r12],
@@ -213,12 +224,11 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             (u, s, c, true)
         }
     };
-    let x3 = 0.0;
     let y3 = -2.0 * p.a1 * p.a2;
     let w3 = p.a1 * p.a1 + p.a2 * p.a2 - px * px - py * py - pz * pz + u1 * u1;
-    if let Some((roots, _)) = ik_sincos_roots(x3, y3, w3) {
-        for (c3, (u3, s_u3, c_u3)) in roots.into_iter().enumerate() {
-            let br3 = c3 as u8;
+    if let Some((roots, _)) = ik_sincos_roots(0.0, y3, w3) {
+        for (root3, (u3, s_u3, c_u3)) in roots.into_iter().enumerate() {
+            let br3 = root3 as u8;
             let t0 = p.a2 * s_u3;
             let t1 = p.a2 * c_u3;
             let t2 = -p.a1 - t1;

@@ -303,11 +303,11 @@ const IK_REVOLUTE: [bool; DOF] = [true, true, true, true, true, true];
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkSolutions {
     /// The joint vectors; the first `len` are solutions.
-    pub q: [[f64; DOF]; IK_MAX],
+    q: [[f64; DOF]; IK_MAX],
     /// The branch of each (see [`IK_BRANCHES`]).
-    pub branch: [u8; IK_MAX],
+    branch: [u8; IK_MAX],
     /// How many there are.
-    pub len: usize,
+    len: usize,
 }
 impl IkSolutions {
     /// No solution.
@@ -328,6 +328,18 @@ impl IkSolutions {
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
     }
+    /// The joint vectors, one a solution.
+    pub fn solutions(&self) -> &[[f64; DOF]] {
+        &self.q[..self.len]
+    }
+    /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
+    pub fn branches(&self) -> &[u8] {
+        &self.branch[..self.len]
+    }
+    /// Solution `i` with its branch.
+    pub fn get(&self, i: usize) -> Option<(&[f64; DOF], u8)> {
+        (i < self.len).then(|| (&self.q[i], self.branch[i]))
+    }
 }
 /// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.192509: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
@@ -346,14 +358,12 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     let y1 = p.d6 * r23 - py;
     let w1 = p.d4;
     if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
-        for (c1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
-            let br1 = c1 as u8;
-            let x2 = 0.0;
-            let y2 = -1.0;
+        for (root1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
+            let br1 = root1 as u8;
             let w2 = c_u1 * r23 - s_u1 * r13;
-            if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
-                for (c2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
-                    let br2 = br1 | (c2 as u8) << 1u32;
+            if let Some((roots, singular2)) = ik_sincos_roots(0.0, -1.0, w2) {
+                for (root2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
+                    let br2 = br1 | (root2 as u8) << 1u32;
                     let rows3 = [
                         [s_u2, 0.0, -r33],
                         [0.0, c_u1 * s_u2, s_u1 * c_u2 - r13],
@@ -391,7 +401,6 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     let t0 = 2.0 * px;
                     let t1 = 2.0 * py;
                     let t2 = 2.0 * p.d1 - 2.0 * pz;
-                    let x5 = 0.0;
                     let y5 = -2.0 * p.a2 * p.a3;
                     let w5 = -p.d1 * (p.d1 - 2.0 * pz) + p.a2 * p.a2 + p.a3 * p.a3
                         + p.d4 * p.d4
@@ -400,9 +409,9 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                 + s_u4 * (t0 * r11 + t1 * r21 - r31 * t2))
                         - p.d6 * (p.d6 - t0 * r13 - t1 * r23 + r33 * t2) - px * px
                         - py * py - pz * pz;
-                    if let Some((roots, singular5)) = ik_sincos_roots(x5, y5, w5) {
-                        for (c5, (u5, s_u5, c_u5)) in roots.into_iter().enumerate() {
-                            let br5 = br2 | (c5 as u8) << 2u32;
+                    if let Some((roots, singular5)) = ik_sincos_roots(0.0, y5, w5) {
+                        for (root5, (u5, s_u5, c_u5)) in roots.into_iter().enumerate() {
+                            let br5 = br2 | (root5 as u8) << 2u32;
                             let t3 = p.a3 * s_u5;
                             let t4 = p.a3 * c_u5;
                             let t5 = p.a2 + t4;

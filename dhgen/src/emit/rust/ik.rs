@@ -227,11 +227,11 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct IkSolutions {
             /// The joint vectors; the first `len` are solutions.
-            pub q: [[#ty; DOF]; IK_MAX],
+            q: [[#ty; DOF]; IK_MAX],
             /// The branch of each (see [`IK_BRANCHES`]).
-            pub branch: [u8; IK_MAX],
+            branch: [u8; IK_MAX],
             /// How many there are.
-            pub len: usize,
+            len: usize,
         }
 
         impl IkSolutions {
@@ -251,6 +251,21 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
             /// The solutions with their branches.
             pub fn iter(&self) -> impl Iterator<Item = (&[#ty; DOF], u8)> + '_ {
                 self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
+            }
+
+            /// The joint vectors, one a solution.
+            pub fn solutions(&self) -> &[[#ty; DOF]] {
+                &self.q[..self.len]
+            }
+
+            /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
+            pub fn branches(&self) -> &[u8] {
+                &self.branch[..self.len]
+            }
+
+            /// Solution `i` with its branch.
+            pub fn get(&self, i: usize) -> Option<(&[#ty; DOF], u8)> {
+                (i < self.len).then(|| (&self.q[i], self.branch[i]))
             }
         }
 
@@ -674,15 +689,24 @@ fn steps(
             let name = &names[0];
             vec![quote!(let #name = [#(#rows),*];)]
         }
+        // A constant coefficient is written where it is used, not bound (no `let x4 = 0.0;`).
         _ => names
             .iter()
             .zip(&exprs)
-            .map(|(n, e)| {
+            .zip(&polys)
+            .filter(|(_, p)| p.as_constant().is_none())
+            .map(|((n, e), _)| {
                 let e = strip_parens(e);
                 quote!(let #n = #e;)
             })
             .collect(),
     };
+    let args: Vec<TokenStream> = names
+        .iter()
+        .zip(&exprs)
+        .zip(&polys)
+        .map(|((n, e), p)| if p.as_constant().is_some() { strip_parens(e) } else { quote!(#n) })
+        .collect();
     // The roots come with their sine and cosine: later steps read them as `s_u3`, `c_u3`
     // instead of calling `sin_cos` again.
     let unknown_angle = crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Solved(s.unknown)), num::one());
@@ -700,7 +724,8 @@ fn steps(
     };
     match &s.solve {
         Solve::SinCos { .. } | Solve::Quadratic { .. } => {
-            let c = format_ident!("c{n}");
+            // The index of the root taken (0: `+√`, 1: `-√`), not named like a cosine.
+            let c = format_ident!("root{n}");
             let br = format_ident!("br{n}");
             let this = if bit == 0 { quote!(#c as u8) } else { quote!((#c as u8) << #bit) };
             let value = match &branch {
@@ -719,11 +744,11 @@ fn steps(
             scope.used.insert(if matches!(s.solve, Solve::SinCos { .. }) { "roots" } else { "quadratic" });
             let call = match &s.solve {
                 Solve::SinCos { .. } => {
-                    let [x, y, w] = [&names[0], &names[1], &names[2]];
+                    let [x, y, w] = [&args[0], &args[1], &args[2]];
                     quote!(ik_sincos_roots(#x, #y, #w))
                 }
                 _ => {
-                    let [a2, b2, c2] = [&names[0], &names[1], &names[2]];
+                    let [a2, b2, c2] = [&args[0], &args[1], &args[2]];
                     quote!(ik_quadratic_roots(#a2, #b2, #c2))
                 }
             };
@@ -745,9 +770,17 @@ fn steps(
             }
         }
         Solve::SinCosSystem { .. } | Solve::Linear { .. } => {
-            for (t, _) in s.form.terms() {
-                if let crate::sym::AngleTerm::Var(Var::Joint(i)) = t {
-                    scope.q0.insert(*i);
+            // `X u = W` with a constant, non-zero X never falls back to q0.
+            let divisor = match &s.solve {
+                Solve::Linear { .. } => polys[0].as_constant().map(|c| crate::sym::num::to_f64(&c)),
+                _ => None,
+            };
+            let constant = divisor.is_some_and(|c| c.abs() > 1e-12);
+            if !constant {
+                for (t, _) in s.form.terms() {
+                    if let crate::sym::AngleTerm::Var(Var::Joint(i)) = t {
+                        scope.q0.insert(*i);
+                    }
                 }
             }
             let fallback = angle_tokens(kin, opts, &s.form);
@@ -781,8 +814,24 @@ fn steps(
                     )
                 }
                 _ => {
-                    let (x, w) = (&names[0], &names[1]);
-                    (quote!((#u, #f)), quote!(if ik_abs(#x) > 1e-12 { (#w / #x, false) } else { (#fallback, true) }))
+                    let (x, w) = (&args[0], &args[1]);
+                    match divisor {
+                        // A constant, non-zero coefficient: a plain division (by ±1, a sign).
+                        Some(c) if constant => {
+                            let v = if c == 1.0 {
+                                quote!(#w)
+                            } else if c == -1.0 {
+                                quote!(-#w)
+                            } else {
+                                quote!(#w / #x)
+                            };
+                            if a.exact { (quote!((#u, #f)), quote!((#v, false))) } else { (quote!(#u), v) }
+                        }
+                        _ => (
+                            quote!((#u, #f)),
+                            quote!(if ik_abs(#x) > 1e-12 { (#w / #x, false) } else { (#fallback, true) }),
+                        ),
+                    }
                 }
             };
             quote! {

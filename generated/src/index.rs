@@ -3,30 +3,42 @@
 
 #[path = "irb2400.rs"]
 pub mod irb2400;
+
 #[path = "panda.rs"]
 pub mod panda;
+
 #[path = "planar3r.rs"]
 pub mod planar3r;
+
 #[path = "puma560.rs"]
 pub mod puma560;
+
 #[path = "rh5ah55.rs"]
 pub mod rh5ah55;
+
 #[path = "stanford.rs"]
 pub mod stanford;
+
 #[path = "ur5.rs"]
 pub mod ur5;
+
 /// A module's `fk_with` over slices (joint values, parameter values); `None` when a
 /// slice has the wrong length.
 pub type FkFn = fn(&[f64], &[f64]) -> Option<[[f64; 4]; 4]>;
+
 /// A module's `fk_all` over slices; `None` when a slice has the wrong length.
 pub type FkAllFn = fn(&[f64], &[f64]) -> Option<Vec<[[f64; 4]; 4]>>;
+
 /// A point function over slices.
 pub type PointFn = fn(&[f64], &[f64]) -> Option<[f64; 3]>;
+
 /// A Jacobian over slices, row-major (6 rows, one column a joint).
 pub type JacobianFn = fn(&[f64], &[f64]) -> Option<Vec<f64>>;
+
 /// A module's `ik_with` over slices (the target's 16 entries row-major, the seed, the
 /// parameter values): the solutions with their branches.
 pub type IkFn = fn(&[f64], &[f64], &[f64]) -> Option<Vec<(Vec<f64>, u8)>>;
+
 /// The entry points of one generated module, with slices for arguments.
 #[derive(Clone, Copy, Debug)]
 pub struct Robot {
@@ -55,6 +67,7 @@ pub struct Robot {
     /// `IK_METHOD`: `"analytic"` or `"numeric"`.
     pub ik_method: &'static str,
 }
+
 /// Every generated module, by name.
 pub static ROBOTS: &[Robot] = &[
     Robot {

@@ -3,10 +3,13 @@
 
 /// Franka Emika Panda: modified DH convention, 7 joints.
 pub const TITLE: &str = "Franka Emika Panda";
+
 /// The number of joints.
 pub const DOF: usize = 7;
+
 /// The names of the joint variables, base to tip.
 pub const JOINTS: [&str; DOF] = ["q1", "q2", "q3", "q4", "q5", "q6", "q7"];
+
 /// The symbolic parameters of the robot file; `Default` gives the file's values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
@@ -22,6 +25,7 @@ pub struct Params {
     /// `a7` (default 0.088).
     pub a7: f64,
 }
+
 impl Params {
     /// The robot file's values.
     pub const DEFAULT: Self = Self {
@@ -31,8 +35,10 @@ impl Params {
         d5: 0.384,
         a7: 0.088,
     };
+
     /// The parameter names, in the order of [`Params::to_array`].
     pub const NAMES: [&'static str; 5] = ["d1", "d3", "a4", "d5", "a7"];
+
     /// The parameters from their values, in the order of [`Params::NAMES`].
     pub const fn from_array(v: [f64; 5]) -> Self {
         Self {
@@ -43,16 +49,19 @@ impl Params {
             a7: v[4],
         }
     }
+
     /// The values, in the order of [`Params::NAMES`].
     pub const fn to_array(self) -> [f64; 5] {
         [self.d1, self.d3, self.a4, self.d5, self.a7]
     }
 }
+
 impl Default for Params {
     fn default() -> Self {
         Self::DEFAULT
     }
 }
+
 /// `T07`: the pose of link frame 7 in the base frame 0, at the default parameters.
 ///
 /// Row-major homogeneous matrix; `q` holds the joint variables (radians for revolute joints).
@@ -60,6 +69,7 @@ impl Default for Params {
 pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     fk_with(q, &Params::DEFAULT)
 }
+
 /// `T07`: the pose of link frame 7 in the base frame 0, with the given parameters.
 #[inline]
 #[allow(clippy::approx_constant)]
@@ -126,6 +136,7 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
+
 /// `T01`, `T02`, ..., `T07`: every link frame in the base frame.
 #[allow(clippy::approx_constant)]
 pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
@@ -278,6 +289,7 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+
 /// The geometric Jacobian of frame 7 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
 #[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
@@ -376,6 +388,7 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         [1.0, 0.0, c2, -s2 * s3, t47, t48, -t49 - t50],
     ]
 }
+
 /// The geometric Jacobian of frame 7, expressed in frame 7.
 #[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
@@ -494,17 +507,24 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         ],
     ]
 }
+
 /// `"numeric"`: Levenberg-Marquardt from `q0` on `fk` and `jacobian_end` (no closed form: 7 joints move this frame: a redundant arm has no finite set of solutions).
 pub const IK_METHOD: &str = "numeric";
+
 /// The most solutions [`ik`] returns.
 pub const IK_MAX: usize = 1;
+
 /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
 /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
 pub const IK_BRANCHES: [&str; 0] = [];
+
 /// How closely a solution reproduces the pose.
 pub const IK_TOLERANCE: f64 = 1e-9;
+
 const IK_CONVERGED: f64 = 1e-12;
+
 const IK_SCALE: f64 = 2.4964;
+
 const IK_LIMITS: [(f64, f64); DOF] = [
     (-2.8973, 2.8973),
     (-1.7628, 1.7628),
@@ -514,7 +534,9 @@ const IK_LIMITS: [(f64, f64); DOF] = [
     (-0.0175, 3.7525),
     (-2.8973, 2.8973),
 ];
+
 const IK_REVOLUTE: [bool; DOF] = [true, true, true, true, true, true, true];
+
 /// The solutions of [`ik`]: a fixed-capacity array and a count.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkSolutions {
@@ -525,6 +547,7 @@ pub struct IkSolutions {
     /// How many there are.
     len: usize,
 }
+
 impl IkSolutions {
     /// No solution.
     pub const EMPTY: Self = Self {
@@ -532,31 +555,38 @@ impl IkSolutions {
         branch: [0; IK_MAX],
         len: 0,
     };
+
     /// The number of solutions.
     pub fn len(&self) -> usize {
         self.len
     }
+
     /// Whether there is none (the pose is out of reach).
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
+
     /// The solutions with their branches.
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
     }
+
     /// The joint vectors, one a solution.
     pub fn solutions(&self) -> &[[f64; DOF]] {
         &self.q[..self.len]
     }
+
     /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
     pub fn branches(&self) -> &[u8] {
         &self.branch[..self.len]
     }
+
     /// Solution `i` with its branch.
     pub fn get(&self, i: usize) -> Option<(&[f64; DOF], u8)> {
         (i < self.len).then(|| (&self.q[i], self.branch[i]))
     }
 }
+
 /// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.4964: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
 /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
@@ -565,6 +595,7 @@ impl IkSolutions {
 pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
     ik_with(target, q0, &Params::DEFAULT)
 }
+
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let mut out = IkSolutions::EMPTY;
@@ -573,12 +604,14 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     }
     out
 }
+
 /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
 /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
 /// threshold, else `None`.
 pub fn ik_numeric(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> Option<[f64; DOF]> {
     ik_refine(target, q0, &Params::DEFAULT, 200)
 }
+
 /// [`ik_numeric`] with the given parameters.
 pub fn ik_numeric_with(
     target: &[[f64; 4]; 4],
@@ -587,6 +620,7 @@ pub fn ik_numeric_with(
 ) -> Option<[f64; DOF]> {
     ik_refine(target, q0, p, 200)
 }
+
 /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
 /// it short), fits the joint limits (revolute joints by whole turns) and is new; with
 /// every other turn of it inside the limits.
@@ -645,6 +679,7 @@ fn ik_accept(
         out.len += 1;
     }
 }
+
 /// The pose error: the largest rotation-entry difference, and position difference over
 /// the arm's size.
 #[allow(clippy::needless_range_loop)]
@@ -658,6 +693,7 @@ fn ik_error(m: &[[f64; 4]; 4], t: &[[f64; 4]; 4]) -> f64 {
     }
     e
 }
+
 /// The error from `m` to `t` in the frame of `m`: position over the arm's size, then the
 /// small-angle rotation vector `½ Σ m_k × t_k`.
 #[allow(clippy::needless_range_loop)]
@@ -678,6 +714,7 @@ fn ik_twist(m: &[[f64; 4]; 4], t: &[[f64; 4]; 4]) -> [f64; 6] {
     }
     e
 }
+
 /// Levenberg-Marquardt from `q0` on the end-frame Jacobian.
 #[allow(clippy::needless_range_loop)]
 fn ik_refine(
@@ -746,6 +783,7 @@ fn ik_refine(
     }
     if ik_error(&m, target) <= IK_CONVERGED { Some(q) } else { None }
 }
+
 /// Solves `a x = b` in place (Gaussian elimination with partial pivoting); `false` when
 /// `a` is singular.
 #[allow(clippy::needless_range_loop)]
@@ -779,10 +817,13 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
     }
     true
 }
+
 type IkFloat = f64;
+
 fn ik_abs(x: IkFloat) -> IkFloat {
     if x < 0.0 { -x } else { x }
 }
+
 /// `T(0,flange)`: the pose of frame flange in frame 0.
 #[allow(clippy::approx_constant)]
 pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
@@ -851,6 +892,7 @@ pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
+
 /// `T(flange,0)`: the pose of frame 0 in frame flange.
 #[allow(clippy::approx_constant)]
 pub fn t_flange_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
@@ -917,6 +959,7 @@ pub fn t_flange_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
+
 /// `T(7,flange)`: the pose of frame flange in frame 7.
 #[allow(clippy::approx_constant)]
 pub fn t_7_flange(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
@@ -928,6 +971,7 @@ pub fn t_7_flange(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
+
 /// `T(0,hand)`: the pose of frame hand in frame 0.
 #[allow(clippy::approx_constant)]
 pub fn t0_hand(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
@@ -996,6 +1040,7 @@ pub fn t0_hand(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
+
 /// `T(hand,0)`: the pose of frame 0 in frame hand.
 #[allow(clippy::approx_constant)]
 pub fn t_hand_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
@@ -1062,6 +1107,7 @@ pub fn t_hand_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
+
 /// `T(7,hand)`: the pose of frame hand in frame 7.
 #[allow(clippy::approx_constant)]
 pub fn t_7_hand(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
@@ -1073,6 +1119,7 @@ pub fn t_7_hand(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
+
 /// The position of point `tcp` in frame 0.
 #[allow(clippy::approx_constant)]
 pub fn tcp_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
@@ -1096,12 +1143,14 @@ pub fn tcp_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
     let t8 = c3 * t4 + s3 * t3;
     [c1 * t7 - s1 * t8, c1 * t8 + s1 * t7, p.d1 + c2 * t6 - s2 * t5]
 }
+
 /// The position of point `tcp` in frame 7.
 #[allow(clippy::approx_constant)]
 pub fn tcp_in_7(q: &[f64; DOF], _p: &Params) -> [f64; 3] {
     let _ = q;
     [0.0, 0.0, 0.2104]
 }
+
 /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
 ///
 /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14

@@ -3,10 +3,13 @@
 
 /// Universal Robots UR5: standard DH convention, 6 joints.
 pub const TITLE: &str = "Universal Robots UR5";
+
 /// The number of joints.
 pub const DOF: usize = 6;
+
 /// The names of the joint variables, base to tip.
 pub const JOINTS: [&str; DOF] = ["q1", "q2", "q3", "q4", "q5", "q6"];
+
 /// The symbolic parameters of the robot file; `Default` gives the file's values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
@@ -24,6 +27,7 @@ pub struct Params {
     /// `d6` (default 0.0823).
     pub d6: f64,
 }
+
 impl Params {
     /// The robot file's values.
     pub const DEFAULT: Self = Self {
@@ -34,8 +38,10 @@ impl Params {
         d5: 0.09465,
         d6: 0.0823,
     };
+
     /// The parameter names, in the order of [`Params::to_array`].
     pub const NAMES: [&'static str; 6] = ["d1", "a2", "a3", "d4", "d5", "d6"];
+
     /// The parameters from their values, in the order of [`Params::NAMES`].
     pub const fn from_array(v: [f64; 6]) -> Self {
         Self {
@@ -47,16 +53,19 @@ impl Params {
             d6: v[5],
         }
     }
+
     /// The values, in the order of [`Params::NAMES`].
     pub const fn to_array(self) -> [f64; 6] {
         [self.d1, self.a2, self.a3, self.d4, self.d5, self.d6]
     }
 }
+
 impl Default for Params {
     fn default() -> Self {
         Self::DEFAULT
     }
 }
+
 /// `T06`: the pose of link frame 6 in the base frame 0, at the default parameters.
 ///
 /// Row-major homogeneous matrix; `q` holds the joint variables (radians for revolute joints).
@@ -64,6 +73,7 @@ impl Default for Params {
 pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     fk_with(q, &Params::DEFAULT)
 }
+
 /// `T06`: the pose of link frame 6 in the base frame 0, with the given parameters.
 #[inline]
 #[allow(clippy::approx_constant)]
@@ -103,6 +113,7 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
+
 /// `T01`, `T02`, ..., `T06`: every link frame in the base frame.
 #[allow(clippy::approx_constant)]
 pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
@@ -183,6 +194,7 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
         ],
     ]
 }
+
 /// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
 #[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
@@ -232,6 +244,7 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         [1.0, 0.0, 0.0, 0.0, -c234, -t8],
     ]
 }
+
 /// The geometric Jacobian of frame 6, expressed in frame 6.
 #[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
@@ -279,17 +292,24 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         [-s234 * s5, c5, c5, c5, 0.0, 1.0],
     ]
 }
+
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 8 solutions.
 pub const IK_METHOD: &str = "analytic";
+
 /// The most solutions [`ik`] returns.
 pub const IK_MAX: usize = 8;
+
 /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
 /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
 pub const IK_BRANCHES: [&str; 3] = ["q1", "q5", "q3"];
+
 /// How closely a solution reproduces the pose.
 pub const IK_TOLERANCE: f64 = 1e-9;
+
 const IK_CONVERGED: f64 = 1e-12;
+
 const IK_SCALE: f64 = 2.192509;
+
 const IK_LIMITS: [(f64, f64); DOF] = [
     (f64::NEG_INFINITY, f64::INFINITY),
     (f64::NEG_INFINITY, f64::INFINITY),
@@ -298,7 +318,9 @@ const IK_LIMITS: [(f64, f64); DOF] = [
     (f64::NEG_INFINITY, f64::INFINITY),
     (f64::NEG_INFINITY, f64::INFINITY),
 ];
+
 const IK_REVOLUTE: [bool; DOF] = [true, true, true, true, true, true];
+
 /// The solutions of [`ik`]: a fixed-capacity array and a count.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkSolutions {
@@ -309,6 +331,7 @@ pub struct IkSolutions {
     /// How many there are.
     len: usize,
 }
+
 impl IkSolutions {
     /// No solution.
     pub const EMPTY: Self = Self {
@@ -316,31 +339,38 @@ impl IkSolutions {
         branch: [0; IK_MAX],
         len: 0,
     };
+
     /// The number of solutions.
     pub fn len(&self) -> usize {
         self.len
     }
+
     /// Whether there is none (the pose is out of reach).
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
+
     /// The solutions with their branches.
     pub fn iter(&self) -> impl Iterator<Item = (&[f64; DOF], u8)> + '_ {
         self.q[..self.len].iter().zip(self.branch[..self.len].iter().copied())
     }
+
     /// The joint vectors, one a solution.
     pub fn solutions(&self) -> &[[f64; DOF]] {
         &self.q[..self.len]
     }
+
     /// The branch of each solution (bit `b`: the root taken for `IK_BRANCHES[b]`).
     pub fn branches(&self) -> &[u8] {
         &self.branch[..self.len]
     }
+
     /// Solution `i` with its branch.
     pub fn get(&self, i: usize) -> Option<(&[f64; DOF], u8)> {
         (i < self.len).then(|| (&self.q[i], self.branch[i]))
     }
 }
+
 /// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.192509: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
 /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
@@ -349,6 +379,7 @@ impl IkSolutions {
 pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
     ik_with(target, q0, &Params::DEFAULT)
 }
+
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
@@ -459,12 +490,14 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     }
     out
 }
+
 /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
 /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
 /// threshold, else `None`.
 pub fn ik_numeric(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> Option<[f64; DOF]> {
     ik_refine(target, q0, &Params::DEFAULT, 200)
 }
+
 /// [`ik_numeric`] with the given parameters.
 pub fn ik_numeric_with(
     target: &[[f64; 4]; 4],
@@ -473,6 +506,7 @@ pub fn ik_numeric_with(
 ) -> Option<[f64; DOF]> {
     ik_refine(target, q0, p, 200)
 }
+
 /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
 /// it short), fits the joint limits (revolute joints by whole turns) and is new; with
 /// every other turn of it inside the limits.
@@ -531,6 +565,7 @@ fn ik_accept(
         out.len += 1;
     }
 }
+
 /// The pose error: the largest rotation-entry difference, and position difference over
 /// the arm's size.
 #[allow(clippy::needless_range_loop)]
@@ -544,6 +579,7 @@ fn ik_error(m: &[[f64; 4]; 4], t: &[[f64; 4]; 4]) -> f64 {
     }
     e
 }
+
 /// The error from `m` to `t` in the frame of `m`: position over the arm's size, then the
 /// small-angle rotation vector `½ Σ m_k × t_k`.
 #[allow(clippy::needless_range_loop)]
@@ -564,6 +600,7 @@ fn ik_twist(m: &[[f64; 4]; 4], t: &[[f64; 4]; 4]) -> [f64; 6] {
     }
     e
 }
+
 /// Levenberg-Marquardt from `q0` on the end-frame Jacobian.
 #[allow(clippy::needless_range_loop)]
 fn ik_refine(
@@ -632,6 +669,7 @@ fn ik_refine(
     }
     if ik_error(&m, target) <= IK_CONVERGED { Some(q) } else { None }
 }
+
 /// Solves `a x = b` in place (Gaussian elimination with partial pivoting); `false` when
 /// `a` is singular.
 #[allow(clippy::needless_range_loop)]
@@ -665,34 +703,49 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
     }
     true
 }
+
 type IkFloat = f64;
+
 const IK_TINY: IkFloat = 1e-24;
+
 const IK_REL: IkFloat = 1e-10;
+
 const IK_NEAR: IkFloat = 0.01;
+
 const IK_WEAK: IkFloat = 1e-6;
+
 const IK_SINGULAR: IkFloat = 1e-24;
+
 const IK_COND: IkFloat = 2.5e-5;
+
 const IK_PI: IkFloat = core::f64::consts::PI;
+
 fn ik_abs(x: IkFloat) -> IkFloat {
     if x < 0.0 { -x } else { x }
 }
+
 fn ik_sqrt(x: IkFloat) -> IkFloat {
     x.sqrt()
 }
+
 fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
     y.atan2(x)
 }
+
 fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
     let ([s], [c]) = sin_cos([x]);
     (s, c)
 }
+
 /// `(u, sin u, cos u)`.
 fn ik_angle(u: IkFloat) -> IkRoot {
     let (s, c) = ik_sin_cos(u);
     (u, s, c)
 }
+
 /// A root with its sine and cosine: `(u, sin u, cos u)`.
 type IkRoot = (IkFloat, IkFloat, IkFloat);
+
 /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
 /// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
 /// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
@@ -711,6 +764,7 @@ fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2], b
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
     Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < IK_NEAR * rho2))
 }
+
 /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
 /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
 /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
@@ -750,6 +804,7 @@ fn ik_sincos_system(
     let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
     Some(((ik_atan2(s, c), s / n, c / n), weak))
 }
+
 /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.
 fn ik_wrap(x: IkFloat) -> IkFloat {
     if !x.is_finite() {
@@ -765,6 +820,7 @@ fn ik_wrap(x: IkFloat) -> IkFloat {
     }
     y
 }
+
 /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
 ///
 /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14

@@ -904,7 +904,9 @@ fn space_items(source: &str) -> String {
     for line in source.lines() {
         if let Some(prev) = previous {
             for indent in ["", "    "] {
-                let (Some(body), Some(before)) = (line.strip_prefix(indent), prev.strip_prefix(indent)) else { continue };
+                let (Some(body), Some(before)) = (line.strip_prefix(indent), prev.strip_prefix(indent)) else {
+                    continue;
+                };
                 let ended = before == "}" || (!before.starts_with(' ') && before.ends_with(';'));
                 if !body.starts_with(' ') && starts_item(body) && ended && !before.starts_with("//") {
                     out.push('\n');

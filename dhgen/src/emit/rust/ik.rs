@@ -605,7 +605,9 @@ fn analytic_body(kin: &Kinematics, a: &Analytic, opts: &RustOptions, used: &mut 
         })
         .collect();
     used.extend(scope.used.iter().copied());
-    let destructure_q0 = if scope.q0.is_empty() { quote!() } else { quote!(let [#(#q0_pats),*] = *q0;) };
+    // A closed form that never falls back to `q0` (every step a division by a constant) does
+    // not read it.
+    let destructure_q0 = if scope.q0.is_empty() { quote!(let _ = q0;) } else { quote!(let [#(#q0_pats),*] = *q0;) };
     quote! {
         #destructure_pose
         #destructure_q0

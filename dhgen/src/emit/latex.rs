@@ -1000,16 +1000,11 @@ fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> Str
         let u = format!("u_{{{}}}", s.unknown + 1);
         let _ = writeln!(out, "\\paragraph{{${u} = {}$}}", angle(robot, &s.form));
         out.push_str("\\begin{align*}\n");
-        let shown = match &s.solve {
-            Solve::SinCosSystem { eqs } => eqs.len().min(2),
-            _ => usize::MAX,
-        };
         let rows: Vec<String> = s
             .solve
-            .equations()
-            .iter()
-            .take(shown)
-            .map(|&e| {
+            .shown_equations()
+            .into_iter()
+            .map(|e| {
                 let eq = &a.equations[e];
                 equation(robot, ctx, &source(&eq.source), &eq.lhs, &eq.rhs)
             })

@@ -374,11 +374,7 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
             for s in &a.steps {
                 let u = format!("u{}", s.unknown + 1);
                 let _ = writeln!(out, "\n  {u} = {}:", names::angle_text(robot, &s.form));
-                let shown = match &s.solve {
-                    Solve::SinCosSystem { eqs } => eqs.len().min(2),
-                    _ => usize::MAX,
-                };
-                for &e in s.solve.equations().iter().take(shown) {
+                for e in s.solve.shown_equations() {
                     let eq = &a.equations[e];
                     let _ = writeln!(out, "    {}: {} = {}", source_text(&eq.source), p(&eq.lhs), p(&eq.rhs));
                 }

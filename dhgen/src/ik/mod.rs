@@ -144,6 +144,16 @@ impl Solve {
         }
     }
 
+    /// The equations a derivation shows in full: all of them, but only the pair of a
+    /// [`Solve::SinCosSystem`] (its other equations are listed by source).
+    pub fn shown_equations(&self) -> Vec<usize> {
+        let mut eqs = self.equations();
+        if matches!(self, Solve::SinCosSystem { .. }) {
+            eqs.truncate(2);
+        }
+        eqs
+    }
+
     /// The equations used.
     pub fn equations(&self) -> Vec<usize> {
         match self {

@@ -75,7 +75,7 @@ impl Ik {
         for s in found {
             let turns = turns_within(robot, &s.q, &bounds);
             for q in &turns {
-                if !out.solutions.iter().any(|t| same_turn(robot, &t.q, q, scale)) {
+                if !out.solutions.iter().any(|t| close(robot, &t.q, q, scale, false)) {
                     out.solutions.push(Solution { q: q.clone(), branch: s.branch });
                 }
             }
@@ -194,10 +194,18 @@ fn env<'a>(pose: &'a [f64; 12], params: &'a [f64], solved: &'a [f64]) -> impl Fn
         Var::Joint(_) | Var::Entry(..) => f64::NAN,
     }
 }
+
 /// Whether two joint vectors are the same configuration (revolute joints modulo 2π).
 pub(super) fn same_q(robot: &Robot, a: &[f64], b: &[f64], scale: f64) -> bool {
+    close(robot, a, b, scale, true)
+}
+
+/// Whether two joint vectors agree within 1e-6 (prismatic joints relative to the arm's size
+/// `scale`), revolute joints modulo 2π when `modulo_turns`, else turn for turn.
+fn close(robot: &Robot, a: &[f64], b: &[f64], scale: f64, modulo_turns: bool) -> bool {
     a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
-        JointKind::Revolute => ik_wrap(x - y).abs() < 1e-6,
+        JointKind::Revolute if modulo_turns => ik_wrap(x - y).abs() < 1e-6,
+        JointKind::Revolute => (x - y).abs() < 1e-6,
         JointKind::Prismatic => (x - y).abs() < 1e-6 * scale,
     })
 }
@@ -242,14 +250,6 @@ fn turns_within(robot: &Robot, q: &[f64], limits: &[Option<[f64; 2]>]) -> Vec<Ve
         }
     }
     out
-}
-
-/// Whether two joint vectors are the same, turn for turn.
-fn same_turn(robot: &Robot, a: &[f64], b: &[f64], scale: f64) -> bool {
-    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
-        JointKind::Revolute => (x - y).abs() < 1e-6,
-        JointKind::Prismatic => (x - y).abs() < 1e-6 * scale,
-    })
 }
 
 #[cfg(test)]

@@ -89,3 +89,12 @@ pub fn inputs(robot: &Robot) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> + us
         .collect();
     (q, p)
 }
+
+/// Whether two joint vectors agree within `tol`, revolute joints modulo 2π: the same solution
+/// of an inverse kinematics.
+pub fn same_q(robot: &Robot, a: &[f64], b: &[f64], tol: f64) -> bool {
+    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
+        JointKind::Revolute => (x - y).sin().atan2((x - y).cos()).abs() < tol,
+        JointKind::Prismatic => (x - y).abs() < tol,
+    })
+}

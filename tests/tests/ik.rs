@@ -47,15 +47,8 @@ fn flat(m: &Matrix4<f64>) -> Vec<f64> {
     (0..16).map(|k| m[(k / 4, k % 4)]).collect()
 }
 
-fn wrap(x: f64) -> f64 {
-    x.sin().atan2(x.cos())
-}
-
 fn same(robot: &Robot, a: &[f64], b: &[f64]) -> bool {
-    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
-        JointKind::Revolute => wrap(x - y).abs() < 1e-6,
-        JointKind::Prismatic => (x - y).abs() < 1e-6,
-    })
+    dhgen_tests::same_q(robot, a, b, 1e-6)
 }
 
 fn generated(name: &str) -> &'static generated::Robot {

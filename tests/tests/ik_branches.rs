@@ -181,10 +181,7 @@ impl Arm<'_> {
 }
 
 fn same(robot: &Robot, a: &[f64], b: &[f64]) -> bool {
-    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
-        JointKind::Revolute => (x - y).sin().atan2((x - y).cos()).abs() < 1e-5,
-        JointKind::Prismatic => (x - y).abs() < 1e-5,
-    })
+    dhgen_tests::same_q(robot, a, b, 1e-5)
 }
 
 fn flat(m: &M4) -> Vec<f64> {

@@ -12,10 +12,7 @@ use dhgen_tests::families::{FAMILIES, Rng, family};
 use dhgen_tests::plain::Plain;
 
 fn same(robot: &Robot, a: &[f64], b: &[f64]) -> bool {
-    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
-        JointKind::Revolute => (x - y).sin().atan2((x - y).cos()).abs() < 1e-6,
-        JointKind::Prismatic => (x - y).abs() < 1e-6,
-    })
+    dhgen_tests::same_q(robot, a, b, 1e-6)
 }
 
 #[test]

@@ -8,13 +8,11 @@
 
 #![allow(dead_code)] // each includer uses part of it
 
-use dhgen::robot::{Convention, FrameRef, JointKind, Pose, Robot};
+use dhgen::robot::{Convention, JointKind, Robot};
 use k::nalgebra as kna;
 
 /// A row-major homogeneous matrix.
 pub type M4 = [[f64; 4]; 4];
-
-const IDENTITY: M4 = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
 
 /// One row of the DH table, evaluated; `sin α` and `cos α` are constants, so they are computed
 /// once, as any hand-written loop would.
@@ -37,46 +35,19 @@ struct Table {
     tool: Option<M4>,
 }
 
-/// A constant pose of the robot file, evaluated.
-fn pose(robot: &Robot, p: &Pose, params: &[f64]) -> M4 {
-    let scope = robot.scope();
-    let v = |f| scope.value(f, params).unwrap_or_else(|d| panic!("{}", robot.error(d)));
-    match p {
-        Pose::Matrix(m) => {
-            let mut out = IDENTITY;
-            for (i, row) in m.iter().enumerate() {
-                for (j, x) in row.iter().enumerate() {
-                    out[i][j] = v(x);
-                }
-            }
-            out
-        }
-        Pose::XyzRpy { xyz, rpy } => {
-            let m = dhgen::numeric::xyz_rpy([v(&xyz[0]), v(&xyz[1]), v(&xyz[2])], [v(&rpy[0]), v(&rpy[1]), v(&rpy[2])]);
-            std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
-        }
-    }
-}
-
 impl Table {
     fn new(robot: &Robot, params: &[f64]) -> Table {
-        let scope = robot.scope();
-        let v = |f| scope.value(f, params).unwrap_or_else(|d| panic!("{}", robot.error(d)));
-        let rows = robot
-            .joints
+        // The numbers of the file, as the tests' plain product reads them.
+        let plain = dhgen_tests::plain::Plain::new(robot, params);
+        let rows = plain
+            .rows
             .iter()
-            .map(|j| {
-                let alpha = v(&j.alpha);
+            .map(|&(kind, a, alpha, d, theta)| {
                 let (sa, ca) = alpha.sin_cos();
-                (Row { kind: j.kind, a: v(&j.a), sa, ca, d: v(&j.d), theta: v(&j.theta) }, alpha)
+                (Row { kind, a, sa, ca, d, theta }, alpha)
             })
             .collect();
-        let tool = robot.frame("tool").map(|f| {
-            assert_eq!(f.parent, FrameRef::Link(robot.dof()), "the tool is fixed to the last link");
-            pose(robot, &f.pose, params)
-        });
-        let base = robot.base.as_ref().map(|b| pose(robot, b, params));
-        Table { convention: robot.convention, rows, base, tool }
+        Table { convention: plain.convention, rows, base: plain.base, tool: plain.tool }
     }
 }
 

@@ -186,11 +186,11 @@ fn module(
     settings: Result<dhgen::Settings, syn::Error>,
     locate: impl Fn(&dhgen::Diagnostic, &dhgen::Diagnostics) -> (Span, String),
 ) -> TokenStream {
-    let derived = dhgen::Robot::from_toml(text, path).and_then(|r| dhgen::Kinematics::derive(&r));
+    let derived = dhgen::Robot::from_toml(text, path).and_then(|r| dhgen::Model::derive(&r));
     match (derived, settings) {
-        (Ok(kin), Ok(settings)) => {
-            let name = format_ident!("{}", kin.robot.name);
-            let items = dhgen::emit::rust::module_tokens(&kin, &settings);
+        (Ok(model), Ok(settings)) => {
+            let name = format_ident!("{}", model.robot().name);
+            let items = dhgen::emit::rust::module_tokens(&model, &settings);
             // Every token carries the macro call's span, which misleads clippy's layout lints.
             quote! {
                 #[allow(dead_code, clippy::possible_missing_comma)]
@@ -487,11 +487,11 @@ fn inline(input: TokenStream) -> TokenStream {
     };
     let text = inl.toml.clone();
     let name = inl.name.clone();
-    let derived = dhgen::Robot::from_toml(&text, "dh_robot!").and_then(|r| dhgen::Kinematics::derive(&r));
+    let derived = dhgen::Robot::from_toml(&text, "dh_robot!").and_then(|r| dhgen::Model::derive(&r));
     match (derived, settings(inl.settings.clone())) {
-        (Ok(kin), Ok(settings)) => {
-            let ident = format_ident!("{}", kin.robot.name);
-            let items = dhgen::emit::rust::module_tokens(&kin, &settings);
+        (Ok(model), Ok(settings)) => {
+            let ident = format_ident!("{}", model.robot().name);
+            let items = dhgen::emit::rust::module_tokens(&model, &settings);
             quote!(#[allow(dead_code, clippy::possible_missing_comma)] pub mod #ident { #items })
         }
         (derived, settings) => {
@@ -556,14 +556,14 @@ mod tests {
         let rest = &items[1..];
         let from_macro = dhgen::emit::rust::format_tokens(quote!(#(#rest)*));
         let robot = dhgen::Robot::from_file(workspace().join("robots/rh5ah55.toml")).unwrap();
-        let kin = dhgen::Kinematics::derive(&robot).unwrap();
+        let model = dhgen::Model::derive(&robot).unwrap();
         let settings = dhgen::Settings::new()
             .with_f32(true)
             .with_fold_params(true)
             .with_no_std(true)
             .with_trig(dhgen::Trig::Library)
             .with_ik(false);
-        let want = dhgen::emit::rust::module_with(&kin, &settings);
+        let want = dhgen::emit::rust::module_with(&model, &settings);
         assert_eq!(from_macro.trim(), want.split_once("\n\n").expect("a header").1.trim());
         // And in the inline form.
         let out = expand(quote! {

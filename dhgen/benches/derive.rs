@@ -1,10 +1,11 @@
 //! Derivation time per robot: parse, derive and simplify every T0i; the inverse kinematics; the
-//! Rust module (FK, frames, Jacobians, IK); and everything, the LaTeX report included.
+//! whole model; the model and its Rust module (FK, frames, Jacobians, IK); and everything, the
+//! LaTeX report included.
 //!
 //! `cargo bench -p dhgen --bench derive`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dhgen::{Kinematics, Robot};
+use dhgen::{Kinematics, Model, Robot};
 use std::hint::black_box;
 use std::path::Path;
 
@@ -25,19 +26,21 @@ fn derive(c: &mut Criterion) {
                 dhgen::ik::Ik::derive(&mut kin)
             })
         });
-        g.bench_function("parse+fk+rust", |b| {
+        g.bench_function("parse+model", |b| {
+            b.iter(|| Model::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap())
+        });
+        g.bench_function("parse+model+rust", |b| {
             b.iter(|| {
-                let kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
-                dhgen::emit::rust::module(&kin)
+                let model = Model::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
+                dhgen::emit::rust::module(&model)
             })
         });
         g.bench_function("everything", |b| {
             b.iter(|| {
-                let mut kin = Kinematics::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
                 // Derived once for both, as `dhgen generate` does.
-                kin.ik();
-                let rust = dhgen::emit::rust::module(&kin);
-                let report = dhgen::emit::latex::report(&mut kin, dhgen::emit::latex::Lang::En).unwrap();
+                let model = Model::derive(&Robot::from_toml(black_box(&text), "bench").unwrap()).unwrap();
+                let rust = dhgen::emit::rust::module(&model);
+                let report = dhgen::emit::latex::report(&model, dhgen::emit::latex::Lang::En);
                 (rust, report)
             })
         });

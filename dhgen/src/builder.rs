@@ -33,7 +33,7 @@
 
 use crate::emit::rust::Trig;
 use crate::output::OutputFile;
-use crate::{Error, Kinematics, Robot, Settings};
+use crate::{Error, Model, Robot, Settings};
 use std::path::{Path, PathBuf};
 
 /// The robot files, where their modules go, the [`Settings`] of the modules, and what else to
@@ -162,21 +162,22 @@ impl Builder {
     /// # Errors
     /// Every robot file that cannot be read or is invalid (with every error of each), then
     /// every robot named twice ([`Error::DuplicateRobot`]): the one error, or
-    /// [`Error::Several`]. A report whose configuration cannot be read exactly.
+    /// [`Error::Several`].
     pub fn generate(&self) -> Result<Vec<OutputFile>, Error> {
         let dir = self.out_dir.clone().unwrap_or_else(|| PathBuf::from("."));
-        let mut kins: Vec<(&Path, Kinematics)> = Vec::new();
+        let mut models: Vec<(&Path, Model)> = Vec::new();
         let mut errors: Vec<Error> = Vec::new();
         for path in &self.robots {
-            match Robot::from_file(path).and_then(|robot| Ok(Kinematics::derive(&robot)?)) {
-                Ok(kin) => kins.push((path, kin)),
+            match Robot::from_file(path).and_then(|robot| Ok(Model::derive(&robot)?)) {
+                Ok(model) => models.push((path, model)),
                 Err(e) => errors.push(e),
             }
         }
-        for (i, (second, kin)) in kins.iter().enumerate() {
-            if let Some((first, _)) = kins[..i].iter().find(|(_, k)| k.robot.name == kin.robot.name) {
+        for (i, (second, model)) in models.iter().enumerate() {
+            let name = &model.robot().name;
+            if let Some((first, _)) = models[..i].iter().find(|(_, m)| &m.robot().name == name) {
                 errors.push(Error::DuplicateRobot {
-                    name: kin.robot.name.clone(),
+                    name: name.clone(),
                     first: first.to_path_buf(),
                     second: second.to_path_buf(),
                 });
@@ -187,30 +188,22 @@ impl Builder {
             1 => return Err(errors.remove(0)),
             _ => return Err(Error::Several(errors)),
         }
-        // The module and the report both need the inverse kinematics: derived once, here.
-        if self.settings.ik || self.reports.is_some() {
-            for (_, kin) in &mut kins {
-                kin.ik();
-            }
-        }
-        let mut out: Vec<OutputFile> = kins
+        let mut out: Vec<OutputFile> = models
             .iter()
-            .map(|(_, kin)| OutputFile {
-                path: dir.join(format!("{}.rs", kin.robot.name)),
-                contents: crate::emit::rust::module_with(kin, &self.settings),
+            .map(|(_, model)| OutputFile {
+                path: dir.join(format!("{}.rs", model.robot().name)),
+                contents: crate::emit::rust::module_with(model, &self.settings),
             })
             .collect();
         if let Some(index) = &self.include_file {
-            let all: Vec<&Kinematics> = kins.iter().map(|(_, kin)| kin).collect();
+            let all: Vec<&Model> = models.iter().map(|(_, model)| model).collect();
             out.push(OutputFile {
                 path: dir.join(index),
                 contents: crate::emit::rust::index_with(&all, &self.settings),
             });
         }
         if let Some(reports) = &self.reports {
-            for (_, kin) in &mut kins {
-                out.push(OutputFile::report(kin, reports)?);
-            }
+            out.extend(models.iter().map(|(_, model)| OutputFile::report(model, reports)));
         }
         Ok(out)
     }
@@ -248,8 +241,8 @@ mod tests {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots").join(format!("{name}.toml"))
     }
 
-    fn derive(name: &str) -> Kinematics {
-        Kinematics::derive(&Robot::from_file(robot(name)).unwrap()).unwrap()
+    fn derive(name: &str) -> Model {
+        Model::derive(&Robot::from_file(robot(name)).unwrap()).unwrap()
     }
 
     #[test]
@@ -288,8 +281,7 @@ mod tests {
         let (scara, puma) = (derive("rh5ah55"), derive("puma560"));
         assert_eq!(files[0].contents, crate::emit::rust::module(&scara));
         assert_eq!(files[2].contents, crate::emit::rust::index(&[&scara, &puma]));
-        let mut k = scara.clone();
-        assert_eq!(files[3].contents, crate::emit::latex::report(&mut k, crate::emit::latex::Lang::En).unwrap());
+        assert_eq!(files[3].contents, crate::emit::latex::report(&scara, crate::emit::latex::Lang::En));
     }
 
     #[test]

@@ -116,10 +116,6 @@ pub struct Kinematics {
     pub fixed: Vec<NamedFrame>,
     /// The pose of frame 0 in the world (`[base]`).
     pub base: Option<Transform>,
-    /// The inverse kinematics of the frame `fk` returns, once derived ([`Kinematics::ik`]).
-    end_ik: Option<Box<crate::ik::Ik>>,
-    /// How many of the context's identities the derivation of the frames applied.
-    fk_identities: usize,
 }
 
 /// A fixed frame, derived.
@@ -191,26 +187,7 @@ impl Kinematics {
             Some(pose) => Some(pose_transform(&mut ctx, &scope, pose).map_err(fail)?),
             None => None,
         };
-        let fk_identities = ctx.identities().len();
-        Ok(Kinematics { robot: robot.clone(), ctx, links, frames, fixed, base, end_ik: None, fk_identities })
-    }
-
-    /// The trigonometric identities that simplified the frames `T0i` (fixed frames included), in
-    /// the order first applied; later work (Jacobians, inverse kinematics) may apply more.
-    pub fn fk_identities(&self) -> &[crate::sym::Identity] {
-        &self.ctx.identities()[..self.fk_identities]
-    }
-
-    /// The inverse kinematics of the frame `fk` returns, in the world ([`crate::ik::Ik::derive`]),
-    /// derived on the first call and kept: the Rust module and the report, which both need it,
-    /// derive it once when it is asked for before either (a clone taken after keeps it too).
-    pub fn ik(&mut self) -> crate::ik::Ik {
-        if let Some(ik) = &self.end_ik {
-            return (**ik).clone();
-        }
-        let ik = crate::ik::Ik::derive(self);
-        self.end_ik = Some(Box::new(ik.clone()));
-        ik
+        Ok(Kinematics { robot: robot.clone(), ctx, links, frames, fixed, base })
     }
 
     /// What `fk` computes: `base · T0n · tool` (each factor when the file gives it), simplified.

@@ -4,18 +4,22 @@
 //!
 //! 1. [`robot`] reads a robot file (TOML) into a validated [`Robot`], reporting every error of
 //!    the file at once, located ([`diag`]).
-//! 2. [`Kinematics::derive`] builds every `T(i-1,i)` and every simplified `T0i` with the
+//! 2. [`Model::derive`] runs the passes once, in one symbolic context, and freezes their results:
+//!    [`Kinematics::derive`] builds every `T(i-1,i)` and every simplified `T0i` with the
 //!    symbolic engine [`sym`] (exact rationals, angles as linear combinations, trigonometric
-//!    merges, factoring).
-//! 3. [`emit`] writes them: plain text ([`emit::text`]) and Rust modules ([`emit::rust`]).
-//! 4. [`ik`] derives the inverse kinematics in closed form (Paul's method) where it can, as
-//!    data that the CLI interprets, the Rust emitter writes and the report prints.
-//! 5. [`numeric`] is the independent numeric oracle, a product of nalgebra DH matrices.
+//!    merges, factoring); then `fk`, both Jacobians, the inverse kinematics ([`ik`]: Paul's
+//!    method where it applies, as data), the fixed frames, points and configurations.
+//! 3. [`emit`] reads a finished [`Model`] and derives nothing: plain text ([`emit::text`]), Rust
+//!    modules ([`emit::rust`]), the LaTeX report ([`emit::latex`]) and operation counts
+//!    ([`emit::stats`]). The interpreter behind `dhgen ik` and the generated `ik` run one IK
+//!    runtime, written once ([`ik`]).
+//! 4. [`numeric`] is the independent numeric oracle, a product of nalgebra DH matrices, and the
+//!    Levenberg–Marquardt refinement.
 //!
 //! ## Three ways in, one code path
 //!
 //! The CLI, `build.rs` and the `dh_robot!` macro all call [`Robot::from_toml`],
-//! [`Kinematics::derive`] and [`emit::rust::module_tokens`] with one [`Settings`] object (`f32`,
+//! [`Model::derive`] and [`emit::rust::module_tokens`] with one [`Settings`] object (`f32`,
 //! `fold_params`, `no_std`, `trig`, `nalgebra` and which functions to emit; see [`settings`]),
 //! so they write the same module from the same settings.
 //!
@@ -58,10 +62,11 @@
 //! ## The library
 //!
 //! ```
-//! use dhgen::{Kinematics, Robot};
+//! use dhgen::{Model, Robot};
 //!
 //! let robot = Robot::from_toml(dhgen::DEFAULT_ROBOT_TOML, "rh5ah55.toml").unwrap();
-//! let kin = Kinematics::derive(&robot).unwrap();
+//! let model = Model::derive(&robot).unwrap();
+//! let kin = model.kinematics();
 //! // T04 of the seed's SCARA, simplified as the seed does by hand:
 //! let px = dhgen::emit::text::poly_text(&robot, &kin.ctx, &kin.end().p[0]);
 //! assert_eq!(px, "a1*c1 + a2*c12");
@@ -71,14 +76,12 @@
 //! let oracle = dhgen::numeric::Chain::new(&robot, &robot.defaults()).unwrap().fk(&q);
 //! assert!((symbolic[0][3] - oracle[(0, 3)]).abs() < 1e-12);
 //! // The inverse model: the seed's q3 = Z, q1 + q2 + q4 from the orientation, the elbow...
-//! let mut k = kin.clone();
-//! let ik = dhgen::ik::Ik::derive(&mut k);
 //! let pose = dhgen::numeric::Chain::new(&robot, &robot.defaults()).unwrap().fk(&q);
-//! let found = ik.solve(&k, &pose, &robot.defaults(), &[0.0; 4]);
+//! let found = model.ik().solve(kin, &pose, &robot.defaults(), &[0.0; 4]);
 //! assert_eq!(found.method, "analytic");
 //! assert!(found.solutions.iter().any(|s| (s.q[2] + 0.05).abs() < 1e-12));
 //! // And the generated module is plain Rust with no dependency.
-//! let code = dhgen::emit::rust::module(&kin);
+//! let code = dhgen::emit::rust::module(&model);
 //! assert!(code.contains("pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4]"));
 //! ```
 #![warn(missing_docs)]
@@ -88,6 +91,7 @@ pub mod diag;
 pub mod emit;
 pub mod ik;
 pub mod kinematics;
+pub mod model;
 pub mod numeric;
 pub mod output;
 pub mod robot;
@@ -98,6 +102,7 @@ pub use builder::Builder;
 pub use diag::{Diagnostic, Diagnostics};
 pub use emit::rust::{Scalar, Trig};
 pub use kinematics::{Kinematics, Transform};
+pub use model::Model;
 pub use robot::Robot;
 pub use settings::{SettingError, Settings};
 

@@ -33,7 +33,7 @@ use clap::{Parser, Subcommand};
 use dhgen::emit::text;
 use dhgen::output::OutputFile;
 use dhgen::robot::{Formula, FrameRef};
-use dhgen::{Builder, Error, Kinematics, Robot, Settings, Trig};
+use dhgen::{Builder, Error, Model, Robot, Settings, Trig};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -303,21 +303,19 @@ fn main() -> ExitCode {
     }
 }
 
-fn load(file: &PathBuf) -> Result<Kinematics, Failure> {
+fn load(file: &PathBuf) -> Result<Model, Failure> {
     let robot = Robot::from_file(file)?;
-    Ok(Kinematics::derive(&robot)?)
+    Ok(Model::derive(&robot)?)
 }
 
 fn main_job() -> Result<(), Failure> {
     let robot = Robot::from_toml(dhgen::DEFAULT_ROBOT_TOML, "robots/rh5ah55.toml (embedded)")?;
-    let mut kin = Kinematics::derive(&robot)?;
-    print!("{}", text::main_job(&mut kin)?);
+    print!("{}", text::main_job(&Model::derive(&robot)?));
     Ok(())
 }
 
 fn show(file: &PathBuf) -> Result<(), Failure> {
-    let mut kin = load(file)?;
-    print!("{}", text::show(&mut kin));
+    print!("{}", text::show(&load(file)?));
     Ok(())
 }
 
@@ -453,34 +451,44 @@ fn ik(
     limits: dhgen::ik::Limits,
     json: bool,
 ) -> Result<(), Failure> {
-    let mut kin = load(file)?;
-    let robot = kin.robot.clone();
-    let params = parameters(&robot, overrides)?;
+    let model = load(file)?;
+    let robot = model.robot();
+    let params = parameters(robot, overrides)?;
     let target_frame = match frame {
         None => robot.end_frame(),
         Some(f) => {
             let r = FrameRef::parse(f);
             if !robot.has_frame(&r) {
-                return Err(unknown_frame(&robot, f));
+                return Err(unknown_frame(robot, f));
             }
             r
         }
     };
-    let solver = dhgen::ik::Ik::derive_for(&mut kin, &target_frame, frame.is_none());
-    let chain = dhgen::numeric::Chain::new(&robot, &params)?;
+    // The model's inverse kinematics is of the end frame in the world; another frame's is
+    // derived here, on a copy of the forward kinematics (whose context its expressions use).
+    let mut other = None;
+    let (kin, solver) = if frame.is_none() {
+        (model.kinematics(), model.ik())
+    } else {
+        let mut kin = model.kinematics().clone();
+        let ik = dhgen::ik::Ik::derive_for(&mut kin, &target_frame, false);
+        let (kin, ik) = other.insert((kin, ik));
+        (&*kin, &*ik)
+    };
+    let chain = dhgen::numeric::Chain::new(robot, &params)?;
     let target = match pose_text {
-        Some(t) => pose(&robot, t, &params)?,
+        Some(t) => pose(robot, t, &params)?,
         None => {
-            let q = joint_values(&robot, None, config, &params, "--pose")?;
+            let q = joint_values(robot, None, config, &params, "--pose")?;
             solver.pose_of(&chain, &q)
         }
     };
     let q0 = match q0 {
-        Some(t) => joint_values(&robot, Some(t), None, &params, "--q0")?,
+        Some(t) => joint_values(robot, Some(t), None, &params, "--q0")?,
         None => vec![0.0; robot.dof()],
     };
-    let found = solver.solve_with(&kin, &target, &params, &q0, limits);
-    let labels: Vec<String> = found.solutions.iter().map(|s| solver.branch_label(&robot, s.branch)).collect();
+    let found = solver.solve_with(kin, &target, &params, &q0, limits);
+    let labels: Vec<String> = found.solutions.iter().map(|s| solver.branch_label(robot, s.branch)).collect();
     if json {
         let sols: Vec<&Vec<f64>> = found.solutions.iter().map(|s| &s.q).collect();
         let out = serde_json::json!({
@@ -522,23 +530,23 @@ fn ik(
 }
 
 fn fk(file: &PathBuf, at: &At, frame: Option<&str>, json: bool) -> Result<(), Failure> {
-    let mut kin = load(file)?;
-    let robot = kin.robot.clone();
-    let robot = &robot;
+    let model = load(file)?;
+    let kin = model.kinematics();
+    let robot = model.robot();
     let (values, params) = inputs(robot, at)?;
     // Without --frame: what the generated `fk` computes (base · T0n · tool).
     let (target, t) = match frame {
-        None => (robot.end_frame(), kin.fk_end()),
+        None => (robot.end_frame(), model.fk().clone()),
         Some(f) => {
             let r = FrameRef::parse(f);
             if !robot.has_frame(&r) {
                 return Err(unknown_frame(robot, f));
             }
-            let t = kin.between(&FrameRef::Link(0), &r).expect("the frame was checked");
+            let t = kin.t0(&r).expect("the frame was checked");
             (r, t)
         }
     };
-    let m = numeric_transform(&kin, &t, &values, &params);
+    let m = numeric_transform(kin, &t, &values, &params);
     if json {
         let out = serde_json::json!({
             "robot": robot.name,
@@ -561,8 +569,8 @@ fn fk(file: &PathBuf, at: &At, frame: Option<&str>, json: bool) -> Result<(), Fa
 }
 
 fn stats(file: &PathBuf, json: bool) -> Result<(), Failure> {
-    let kin = load(file)?;
-    let stats = dhgen::emit::stats::module_stats(&kin);
+    let model = load(file)?;
+    let stats = dhgen::emit::stats::module_stats(&model);
     if json {
         let functions: Vec<serde_json::Value> = stats
             .iter()
@@ -576,9 +584,9 @@ fn stats(file: &PathBuf, json: bool) -> Result<(), Failure> {
                 o.into()
             })
             .collect();
-        println!("{}", serde_json::json!({"robot": kin.robot.name, "functions": functions}));
+        println!("{}", serde_json::json!({"robot": model.robot().name, "functions": functions}));
     } else {
-        println!("Operations of the generated module of {} (dhgen generate, default options):", kin.robot.name);
+        println!("Operations of the generated module of {} (dhgen generate, default options):", model.robot().name);
         print!("{}", dhgen::emit::stats::table(&stats));
         println!(
             "add/sub: binary + and -; neg: unary minus of a value; sin_cos counts as one call; trig: every \
@@ -648,24 +656,34 @@ fn unknown_frame(robot: &Robot, f: &str) -> Failure {
 }
 
 /// A symbolic transform evaluated at these joint and parameter values.
-fn numeric_transform(kin: &Kinematics, t: &dhgen::Transform, q: &[f64], params: &[f64]) -> [[f64; 4]; 4] {
+fn numeric_transform(kin: &dhgen::Kinematics, t: &dhgen::Transform, q: &[f64], params: &[f64]) -> [[f64; 4]; 4] {
     let env = dhgen::sym::values(q, params);
     t.eval(&kin.ctx, &env)
 }
 
 fn point(file: &PathBuf, name: &str, frame: &str, at: &At, json: bool) -> Result<(), Failure> {
-    let mut kin = load(file)?;
-    let robot = kin.robot.clone();
+    let model = load(file)?;
+    let robot = model.robot();
     let Some(p) = robot.point(name).cloned() else {
         let names: Vec<&str> = robot.points.iter().map(|p| p.name.as_str()).collect();
         return Err(unknown("--point", "point", name, &names, format!("{} defines no points", robot.name)));
     };
     let target = FrameRef::parse(frame);
     if !robot.has_frame(&target) {
-        return Err(unknown_frame(&robot, frame));
+        return Err(unknown_frame(robot, frame));
     }
-    let (values, params) = inputs(&robot, at)?;
-    let v = kin.point_in(&p, &target).expect("the frame was checked");
+    let (values, params) = inputs(robot, at)?;
+    // A frame the point asks for is in the model; another is derived on a copy of it.
+    let mut kin = model.kinematics().clone();
+    let v = match model
+        .points()
+        .iter()
+        .find(|m| m.name == p.name)
+        .and_then(|m| m.in_frames.iter().find(|(f, _)| *f == target))
+    {
+        Some((_, v)) => v.clone(),
+        None => kin.point_in(&p, &target).expect("the frame was checked"),
+    };
     let env = dhgen::sym::values(&values, &params);
     let position: Vec<f64> = v.iter().map(|e| kin.ctx.eval(e, &env)).collect();
     if json {
@@ -686,8 +704,7 @@ fn report(file: &PathBuf, output: Option<&PathBuf>, pdf: bool, lang: &str) -> Re
     if pdf && output.is_none() {
         return Err(arg_error("--pdf needs -o OUT.tex (the PDF is written beside it)".into(), None));
     }
-    let mut kin = load(file)?;
-    let tex = dhgen::emit::latex::report(&mut kin, lang)?;
+    let tex = dhgen::emit::latex::report(&load(file)?, lang);
     let Some(out) = output else {
         print!("{tex}");
         return Ok(());

@@ -1,7 +1,7 @@
 //! Files that dhgen writes, written only when their contents change.
 
 use crate::Error;
-use crate::kinematics::Kinematics;
+use crate::model::Model;
 use std::path::{Path, PathBuf};
 
 /// A file to write, with its whole contents.
@@ -15,22 +15,19 @@ pub struct OutputFile {
 
 impl OutputFile {
     /// The generated module of a robot, `DIR/<name>.rs`.
-    pub fn module(kin: &Kinematics, dir: &Path) -> OutputFile {
-        OutputFile { path: dir.join(format!("{}.rs", kin.robot.name)), contents: crate::emit::rust::module(kin) }
+    pub fn module(model: &Model, dir: &Path) -> OutputFile {
+        OutputFile { path: dir.join(format!("{}.rs", model.robot().name)), contents: crate::emit::rust::module(model) }
     }
 
     /// The index (`lib.rs`) of a crate of generated modules.
-    pub fn index(kins: &[&Kinematics], path: &Path) -> OutputFile {
-        OutputFile { path: path.to_path_buf(), contents: crate::emit::rust::index(kins) }
+    pub fn index(models: &[&Model], path: &Path) -> OutputFile {
+        OutputFile { path: path.to_path_buf(), contents: crate::emit::rust::index(models) }
     }
 
     /// The LaTeX report of a robot, `DIR/<name>.tex` (in English).
-    ///
-    /// # Errors
-    /// When a configuration cannot be read exactly.
-    pub fn report(kin: &mut Kinematics, dir: &Path) -> Result<OutputFile, Error> {
-        let contents = crate::emit::latex::report(kin, crate::emit::latex::Lang::En)?;
-        Ok(OutputFile { path: dir.join(format!("{}.tex", kin.robot.name)), contents })
+    pub fn report(model: &Model, dir: &Path) -> OutputFile {
+        let contents = crate::emit::latex::report(model, crate::emit::latex::Lang::En);
+        OutputFile { path: dir.join(format!("{}.tex", model.robot().name)), contents }
     }
 
     /// Whether the file on disk already holds exactly these contents.

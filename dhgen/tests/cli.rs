@@ -146,7 +146,7 @@ fn generate_takes_the_settings_as_flags() {
     let o = dhgen(&args.iter().chain(&more).copied().collect::<Vec<_>>());
     assert!(o.status.success(), "{}", stderr(&o));
     let robot = dhgen::Robot::from_file(root().join("robots/rh5ah55.toml")).unwrap();
-    let kin = dhgen::Kinematics::derive(&robot).unwrap();
+    let model = dhgen::Model::derive(&robot).unwrap();
     let settings = dhgen::Settings::new()
         .with_f32(true)
         .with_fold_params(true)
@@ -156,10 +156,10 @@ fn generate_takes_the_settings_as_flags() {
         .with_ik(false)
         .with_frames(false);
     let written = std::fs::read_to_string(out.join("rh5ah55.rs")).unwrap();
-    assert_eq!(written, dhgen::emit::rust::module_with(&kin, &settings));
+    assert_eq!(written, dhgen::emit::rust::module_with(&model, &settings));
     assert!(written.contains("pub fn fk_matrix(q: &[f32; DOF])") && !written.contains("fn ik"), "{written}");
     // These modules have no `Params`: the index only declares them.
-    assert_eq!(std::fs::read_to_string(&index).unwrap(), dhgen::emit::rust::index_with(&[&kin], &settings));
+    assert_eq!(std::fs::read_to_string(&index).unwrap(), dhgen::emit::rust::index_with(&[&model], &settings));
     let o = dhgen(&["generate", "robots/rh5ah55.toml", "--out", out_s, "--trig", "fast"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("inline, library"), "{}", stderr(&o));

@@ -2,7 +2,7 @@
 //! would do at length).
 
 use dhgen::robot::Formula;
-use dhgen::{Kinematics, Robot};
+use dhgen::{Kinematics, Model, Robot};
 use proptest::prelude::*;
 
 const SEED: &str = dhgen::DEFAULT_ROBOT_TOML;
@@ -11,9 +11,9 @@ const SEED: &str = dhgen::DEFAULT_ROBOT_TOML;
 fn pipeline(text: &str) {
     match Robot::from_toml(text, "fuzz.toml") {
         Ok(robot) => {
-            if let Ok(mut kin) = Kinematics::derive(&robot) {
-                let _ = dhgen::emit::rust::module(&kin);
-                let _ = dhgen::emit::text::show(&mut kin);
+            if let Ok(model) = Model::derive(&robot) {
+                let _ = dhgen::emit::rust::module(&model);
+                let _ = dhgen::emit::text::show(&model);
             }
         }
         Err(d) => {

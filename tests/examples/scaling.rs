@@ -73,8 +73,10 @@ fn measure(n: usize, general: bool) -> Point {
     let result = best.expect("derived").and_then(|(derive, kin)| {
         let terms: usize = kin.end().entries().map(|e| e.term_count()).sum();
         let opts = dhgen::Settings::new().with_fk_all(false).with_frames(false).with_jacobian(false).with_ik(false);
+        // The emitter reads the whole model (Jacobians and IK too), derived once, untimed.
+        let model = dhgen::Model::derive(&robot).map_err(|e| e.to_string())?;
         let t = Instant::now();
-        let source = dhgen::emit::rust::module_with(&kin, &opts);
+        let source = dhgen::emit::rust::module_with(&model, &opts);
         let emit = t.elapsed();
         let ops = dhgen::emit::stats::source_stats(&source)
             .map_err(|e| e.to_string())?

@@ -3,7 +3,7 @@
 
 use dhgen::numeric::Chain;
 use dhgen::robot::JointKind;
-use dhgen::{Kinematics, Robot};
+use dhgen::{Kinematics, Model, Robot};
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -43,6 +43,13 @@ pub fn robot_files() -> Vec<PathBuf> {
 pub fn derive(path: &Path) -> Kinematics {
     let robot = Robot::from_file(path).unwrap_or_else(|e| panic!("{e}"));
     Kinematics::derive(&robot).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Loads a robot file and derives its whole model, panicking with the rendered errors if it is
+/// invalid.
+pub fn model(path: &Path) -> Model {
+    let robot = Robot::from_file(path).unwrap_or_else(|e| panic!("{e}"));
+    Model::derive(&robot).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The largest absolute difference between two 4×4 matrices.

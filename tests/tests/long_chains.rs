@@ -125,10 +125,11 @@ fn named_chains_give_exact_relative_frames_and_configurations() {
 /// report's DH table has one row a joint.
 #[test]
 fn reports_of_named_chains_print_the_named_frames() {
-    let mut kin = derive(24, true);
-    let named = kin.named_frames();
+    let robot = Robot::from_toml(&chain(24, true), "chain.toml").unwrap_or_else(|e| panic!("{e}"));
+    let model = dhgen::Model::derive(&robot).unwrap_or_else(|e| panic!("{e}"));
+    let named = model.kinematics().named_frames();
     assert!(!named.is_empty());
-    let tex = dhgen::emit::latex::report(&mut kin, dhgen::emit::latex::Lang::En).unwrap();
+    let tex = dhgen::emit::latex::report(&model, dhgen::emit::latex::Lang::En);
     assert!(tex.contains("\\begin{tabular}{c|ccccc}"), "one row a joint");
     assert!(tex.contains("too long"), "the expanded product is not printed");
     for f in &named {
@@ -136,7 +137,7 @@ fn reports_of_named_chains_print_the_named_frames() {
             format!("The entries of $T_{{0,{f}}}$ are computed once and named $s_{{x,{f}}}, \\ldots, P_{{z,{f}}}$.");
         assert!(tex.contains(&sentence), "T0{f} is introduced");
     }
-    let show = dhgen::emit::text::show(&mut kin);
+    let show = dhgen::emit::text::show(&model);
     for f in &named {
         assert!(show.contains(&format!("named sx{f} ... Pz{f}")), "show names T0{f}");
     }

@@ -2,22 +2,22 @@
 //! the seed does by hand, and the freshness of `generated/`.
 
 use dhgen::emit::{rust, text};
-use dhgen_tests::{derive, robot_files, root};
+use dhgen_tests::{model, robot_files, root};
 
 #[test]
 fn show_snapshots() {
     for path in robot_files() {
-        let mut kin = derive(&path);
-        let name = kin.robot.name.clone();
-        insta::assert_snapshot!(format!("show_{name}"), text::show(&mut kin));
+        let model = model(&path);
+        let name = &model.robot().name;
+        insta::assert_snapshot!(format!("show_{name}"), text::show(&model));
     }
 }
 
 #[test]
 fn generated_code_snapshots() {
     for name in ["rh5ah55", "puma560"] {
-        let kin = derive(&root().join(format!("robots/{name}.toml")));
-        insta::assert_snapshot!(format!("module_{name}"), rust::module(&kin));
+        let model = model(&root().join(format!("robots/{name}.toml")));
+        insta::assert_snapshot!(format!("module_{name}"), rust::module(&model));
     }
 }
 
@@ -25,8 +25,8 @@ fn generated_code_snapshots() {
 fn stats_snapshots() {
     use dhgen::emit::stats;
     for name in ["rh5ah55", "puma560"] {
-        let kin = derive(&root().join(format!("robots/{name}.toml")));
-        insta::assert_snapshot!(format!("stats_{name}"), stats::table(&stats::module_stats(&kin)));
+        let model = model(&root().join(format!("robots/{name}.toml")));
+        insta::assert_snapshot!(format!("stats_{name}"), stats::table(&stats::module_stats(&model)));
     }
 }
 
@@ -36,8 +36,7 @@ fn stats_snapshots() {
 fn fk_operation_counts_stay_at_or_below_sympy() {
     use dhgen::emit::stats;
     for (name, sympy) in [("puma560", 92), ("ur5", 84), ("rh5ah55", 15), ("panda", 139)] {
-        let kin = derive(&root().join(format!("robots/{name}.toml")));
-        let all = stats::module_stats(&kin);
+        let all = stats::module_stats(&model(&root().join(format!("robots/{name}.toml"))));
         let fk = all.iter().find(|f| f.name == "fk_with").expect("fk_with is generated");
         assert!(fk.ops() <= sympy, "{name}: fk_with has {} operations, SymPy {sympy}", fk.ops());
     }
@@ -60,15 +59,15 @@ fn trig_product_detector() {
 
 #[test]
 fn scara_t04_is_the_seed_simplified_form() {
-    let mut kin = derive(&root().join("robots/rh5ah55.toml"));
-    let robot = kin.robot.clone();
+    let model = model(&root().join("robots/rh5ah55.toml"));
+    let (robot, kin) = (model.robot(), model.kinematics());
     let t = kin.end();
-    let cells: Vec<String> = t.entries().map(|p| text::poly_text(&robot, &kin.ctx, p)).collect();
+    let cells: Vec<String> = t.entries().map(|p| text::poly_text(robot, &kin.ctx, p)).collect();
     assert_eq!(
         cells,
         ["c124", "-s124", "0", "a1*c1 + a2*c12", "s124", "c124", "0", "a1*s1 + a2*s12", "0", "0", "1", "q3"]
     );
-    let out = text::show(&mut kin);
+    let out = text::show(&model);
     // All the SCARA's axes are parallel: no product of two trigonometric atoms remains.
     assert!(!has_trig_product(&out), "a product of trig atoms in:\n{out}");
     assert!(!out.contains("c1*c2") && !out.contains("s1*s2"));
@@ -76,28 +75,28 @@ fn scara_t04_is_the_seed_simplified_form() {
 
 #[test]
 fn puma_t06_is_in_c23_atoms() {
-    let mut kin = derive(&root().join("robots/puma560.toml"));
-    let out = text::show(&mut kin);
+    let model = model(&root().join("robots/puma560.toml"));
+    let out = text::show(&model);
     for bad in ["c2*c3", "s2*s3", "c2*s3", "s2*c3"] {
         assert!(!out.contains(bad), "`{bad}` left in:\n{out}");
     }
-    let robot = kin.robot.clone();
-    let r33 = text::poly_text(&robot, &kin.ctx, &kin.end().r[2][2]);
+    let (robot, kin) = (model.robot(), model.kinematics());
+    let r33 = text::poly_text(robot, &kin.ctx, &kin.end().r[2][2]);
     assert_eq!(r33, "c23*c5 - s23*c4*s5");
-    let pz = text::poly_text(&robot, &kin.ctx, &kin.end().p[2]);
+    let pz = text::poly_text(robot, &kin.ctx, &kin.end().p[2]);
     assert_eq!(pz, "a2*s2 + d4*c23 + a3*s23");
 }
 
 #[test]
 fn generated_directory_is_fresh() {
-    let kins: Vec<_> = robot_files().iter().map(|p| derive(p)).collect();
+    let models: Vec<_> = robot_files().iter().map(|p| model(p)).collect();
     let dir = root().join("generated/src");
-    for kin in &kins {
-        let file = dir.join(format!("{}.rs", kin.robot.name));
+    for m in &models {
+        let file = dir.join(format!("{}.rs", m.robot().name));
         let on_disk = std::fs::read_to_string(&file).unwrap_or_default();
-        assert!(on_disk == rust::module(kin), "{} is stale: run `cargo run -- generate`", file.display());
+        assert!(on_disk == rust::module(m), "{} is stale: run `cargo run -- generate`", file.display());
     }
-    let refs: Vec<_> = kins.iter().collect();
+    let refs: Vec<_> = models.iter().collect();
     let on_disk = std::fs::read_to_string(dir.join("index.rs")).unwrap_or_default();
     assert!(on_disk == rust::index(&refs), "generated/src/index.rs is stale");
 }
@@ -105,12 +104,10 @@ fn generated_directory_is_fresh() {
 #[test]
 fn generation_is_deterministic() {
     for path in robot_files() {
-        let a = rust::module(&derive(&path));
-        let b = rust::module(&derive(&path));
-        assert_eq!(a, b, "{}", path.display());
-        let mut ka = derive(&path);
-        let mut kb = derive(&path);
-        assert_eq!(text::show(&mut ka), text::show(&mut kb));
+        let (ma, mb) = (model(&path), model(&path));
+        assert_eq!(rust::module(&ma), rust::module(&mb), "{}", path.display());
+        assert_eq!(text::show(&ma), text::show(&mb));
+        assert_eq!(text::main_job(&ma), text::main_job(&mb));
     }
 }
 
@@ -131,17 +128,12 @@ fn a_module_can_be_included() {
 fn reports_are_fresh_and_french_is_pinned() {
     use dhgen::emit::latex::{Lang, report};
     for path in robot_files() {
-        let mut kin = derive(&path);
-        let file = root().join(format!("generated/{}.tex", kin.robot.name));
+        let model = model(&path);
+        let file = root().join(format!("generated/{}.tex", model.robot().name));
         let on_disk = std::fs::read_to_string(&file).unwrap_or_default();
-        assert!(
-            on_disk == report(&mut kin, Lang::En).unwrap(),
-            "{} is stale: run `cargo run -- generate`",
-            file.display()
-        );
+        assert!(on_disk == report(&model, Lang::En), "{} is stale: run `cargo run -- generate`", file.display());
     }
-    let mut kin = derive(&root().join("robots/rh5ah55.toml"));
-    let fr = report(&mut kin, Lang::Fr).unwrap();
+    let fr = report(&model(&root().join("robots/rh5ah55.toml")), Lang::Fr);
     assert!(fr.contains("Le MGD aux configurations") && fr.contains("matrices de passage"));
     insta::assert_snapshot!("report_rh5ah55_fr", fr);
 }
@@ -150,7 +142,7 @@ fn reports_are_fresh_and_french_is_pinned() {
 fn report_escapes_user_text() {
     let text = "name = \"x\"\ntitle = \"R&D arm #1 (50% _faster_) {$}\"\nconvention = \"standard\"\n[[joints]]\ntype = \"revolute\"\na = 1\n";
     let robot = dhgen::Robot::from_toml(text, "x.toml").unwrap();
-    let mut kin = dhgen::Kinematics::derive(&robot).unwrap();
-    let tex = dhgen::emit::latex::report(&mut kin, dhgen::emit::latex::Lang::En).unwrap();
+    let model = dhgen::Model::derive(&robot).unwrap();
+    let tex = dhgen::emit::latex::report(&model, dhgen::emit::latex::Lang::En);
     assert!(tex.contains("R\\&D arm \\#1 (50\\% \\_faster\\_) \\{\\$\\}"), "{tex}");
 }

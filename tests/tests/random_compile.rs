@@ -4,7 +4,7 @@
 //! the emitted Rust itself is checked, on tables nobody wrote by hand.)
 
 use dhgen::numeric::Chain;
-use dhgen::{Kinematics, Robot};
+use dhgen::{Model, Robot};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::TestRunner;
@@ -58,14 +58,14 @@ fn random_robots_compile_and_match_the_oracle() {
         let text = robot_file(i).new_tree(&mut runner).unwrap().current();
         i += 1;
         let robot = Robot::from_toml(&text, "random.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
-        let kin = match Kinematics::derive(&robot) {
+        let model = match Model::derive(&robot) {
             Ok(k) => k,
             // A chain too long for expanded kinematics is refused with a message: skip it.
             Err(e) if e.to_string().contains("too long") => continue,
             Err(e) => panic!("{e}\n{text}"),
         };
         let name = robot.name.clone();
-        std::fs::write(dir.join(format!("{name}.rs")), dhgen::emit::rust::module(&kin)).unwrap();
+        std::fs::write(dir.join(format!("{name}.rs")), dhgen::emit::rust::module(&model)).unwrap();
         let q: Vec<f64> = (0..robot.dof()).map(|j| ((j * 37 + cases.len() * 11) % 23) as f64 / 7.0 - 1.6).collect();
         let _ = writeln!(main, "mod {name} {{ include!(\"{name}.rs\"); }}");
         cases.push((text, robot, q));

@@ -7,6 +7,7 @@
 
 use super::names;
 use crate::kinematics::{Kinematics, Transform};
+use crate::model::Model;
 use crate::robot::{Convention, FrameRef, JointKind, Robot};
 use crate::sym::num::Rat;
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Expr, Identity, Poly, Var};
@@ -586,30 +587,21 @@ fn definitions(c: Convention, w: &Words) -> String {
 /// joint, would overflow the page), and the product is written with an ellipsis.
 const WIDE_TABLE: usize = 8;
 
-fn table(kin: &mut Kinematics, w: &Words) -> String {
-    let robot = kin.robot.clone();
-    let scope = robot.scope();
+fn table(model: &Model, w: &Words) -> String {
+    let robot = model.robot();
+    let ctx = &model.kinematics().ctx;
     let (ha, hal, hd) = match robot.convention {
         Convention::Modified => ("a_{i-1}", "\\alpha_{i-1}", "r_i"),
         Convention::Standard => ("a_i", "\\alpha_i", "d_i"),
     };
     let n = robot.dof();
     let mut rows: Vec<Vec<String>> = vec![vec![], vec![], vec![], vec![], vec![]];
-    for (i, j) in robot.joints.iter().enumerate() {
-        let ctx = &mut kin.ctx;
-        let a = scope.poly(&j.a, ctx).unwrap_or_default();
-        let mut d = scope.poly(&j.d, ctx).unwrap_or_default();
-        let alpha = scope.angle(&j.alpha).unwrap_or_default();
-        let mut theta = scope.angle(&j.theta).unwrap_or_default();
-        match j.kind {
-            JointKind::Revolute => theta = theta.add(&Angle::joint(i)),
-            JointKind::Prismatic => d = d.add(&ctx.var(Var::Joint(i))),
-        }
+    for (j, row) in robot.joints.iter().zip(model.table()) {
         rows[0].push(j.kind.sigma().to_string());
-        rows[1].push(lines(&robot, ctx, &a, 0).join(" "));
-        rows[2].push(angle(&robot, &alpha));
-        rows[3].push(lines(&robot, ctx, &d, 0).join(" "));
-        rows[4].push(angle(&robot, &theta));
+        rows[1].push(lines(robot, ctx, &row.a, 0).join(" "));
+        rows[2].push(angle(robot, &row.alpha));
+        rows[3].push(lines(robot, ctx, &row.d, 0).join(" "));
+        rows[4].push(angle(robot, &row.theta));
     }
     let heads = ["\\sigma_i", ha, hal, hd, "\\theta_i"];
     let mut out;
@@ -644,8 +636,8 @@ fn table(kin: &mut Kinematics, w: &Words) -> String {
 /// The arm drawn with TikZ at `q`: links between the frame origins, each link frame's axes, and the
 /// fixed frames' axes. A top view when every joint axis is parallel to `z0`, else an oblique
 /// projection.
-fn picture(kin: &mut Kinematics, q: &[f64], w: &Words, config: &str) -> String {
-    let robot = kin.robot.clone();
+fn picture(kin: &Kinematics, q: &[f64], w: &Words, config: &str) -> String {
+    let robot = &kin.robot;
     let params = robot.defaults();
     let env = crate::sym::values(q, &params);
     let mut frames: Vec<(String, [[f64; 4]; 4])> = vec![("0".into(), Transform::identity().eval(&kin.ctx, &env))];
@@ -656,7 +648,7 @@ fn picture(kin: &mut Kinematics, q: &[f64], w: &Words, config: &str) -> String {
         .frames
         .iter()
         .filter_map(|f| {
-            let t = kin.between(&FrameRef::Link(0), &FrameRef::Named(f.name.clone()))?;
+            let t = kin.t0(&FrameRef::Named(f.name.clone()))?;
             Some((f.name.clone(), t.eval(&kin.ctx, &env)))
         })
         .collect();
@@ -749,9 +741,10 @@ fn pair_label(name: &str) -> String {
 ///
 /// # Errors
 /// When a configuration cannot be read exactly (the loader has checked them already).
-pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::Diagnostics> {
+pub fn report(model: &Model, lang: Lang) -> String {
     let w = if lang == Lang::Fr { &FR } else { &EN };
-    let robot = kin.robot.clone();
+    let kin = model.kinematics();
+    let robot = model.robot();
     let n = robot.dof();
     let mut ctx = tera::Context::new();
     ctx.insert("babel", w.lang);
@@ -784,7 +777,7 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     }
     ctx.insert("intro", &intro);
     // 2. The DH table.
-    ctx.insert("table", &format!("\\section{{{}}}\n{}", w.dh_table, table(kin, w)));
+    ctx.insert("table", &format!("\\section{{{}}}\n{}", w.dh_table, table(model, w)));
     // 3. Elementary transforms.
     let mut links = format!(
         "\\section{{{}}}\n{}\n{}{}:\n",
@@ -794,7 +787,7 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
         w.transforms
     );
     for (i, t) in kin.links.iter().enumerate() {
-        links.push_str(&transform(&robot, &kin.ctx, &pair(&i.to_string(), &(i + 1).to_string()), t));
+        links.push_str(&transform(robot, &kin.ctx, &pair(&i.to_string(), &(i + 1).to_string()), t));
     }
     ctx.insert("links", &links);
     // 4. The product.
@@ -806,16 +799,16 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
         (0..n).map(|i| pair(&i.to_string(), &(i + 1).to_string())).collect()
     };
     let mut product = format!("\\section{{{} ${end} = {}$}}\n", w.product, factors.join("\\,"));
-    match kin.raw_product().filter(|_| !kin.is_named()) {
+    match model.raw_product() {
         Some(raw) => {
             let _ = writeln!(product, "{}", w.as_multiplied);
-            product.push_str(&transform(&robot, &kin.ctx, &end, &raw));
+            product.push_str(&transform(robot, &kin.ctx, &end, raw));
         }
         None => {
             let _ = writeln!(product, "{}\n", w.too_long.replace("{}", &crate::kinematics::NAME_TERMS.to_string()));
         }
     }
-    let ids: Vec<String> = kin.fk_identities().iter().map(|i| format!("\\[{}\\]", identity(&robot, i))).collect();
+    let ids: Vec<String> = model.fk_identities().iter().map(|i| format!("\\[{}\\]", identity(robot, i))).collect();
     if ids.is_empty() {
         let _ = writeln!(product, "{}\n", w.no_identity);
     } else {
@@ -823,23 +816,22 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     }
     let _ = writeln!(product, "\\subsection*{{{}}}", w.simplified);
     for f in kin.named_frames() {
-        let (first, last) = (var(&robot, Var::Entry(f, 0)), var(&robot, Var::Entry(f, 11)));
+        let (first, last) = (var(robot, Var::Entry(f, 0)), var(robot, Var::Entry(f, 11)));
         let frame = pair("0", &f.to_string());
         let _ = writeln!(product, "{} ${frame}$ {} ${first}, \\ldots, {last}$.\n", w.entries_of, w.named);
-        product.push_str(&transform(&robot, &kin.ctx, &frame, &kin.frames[f - 1]));
+        product.push_str(&transform(robot, &kin.ctx, &frame, &kin.frames[f - 1]));
     }
-    product.push_str(&transform(&robot, &kin.ctx, &end, kin.end()));
-    product.push_str(&legend(&robot, &kin.ctx, &[kin.end()]));
+    product.push_str(&transform(robot, &kin.ctx, &end, kin.end()));
+    product.push_str(&legend(robot, &kin.ctx, &[kin.end()]));
     ctx.insert("product", &product);
     // 5. Configurations.
     let mut configs = String::new();
     let params = robot.defaults();
-    let scope = robot.scope();
     if !robot.configurations.is_empty() {
         let _ = writeln!(configs, "\\section{{{}}}\n{}\n", w.fk, w.fk_intro);
-        for c in &robot.configurations {
+        for c in model.configurations() {
             let values: Vec<String> =
-                c.values.iter().map(|f| scope.angle(f).map(|a| angle(&robot, &a)).unwrap_or_default()).collect();
+                c.angles.iter().map(|a| a.as_ref().map(|a| angle(robot, a)).unwrap_or_default()).collect();
             let _ = writeln!(
                 configs,
                 "\\subsection*{{{} \\texttt{{{}}}: $q = ({})$}}",
@@ -847,16 +839,14 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
                 escape(&c.name),
                 values.join(",\\ ")
             );
-            match kin.at(n, &c.values) {
-                Ok(t) => configs.push_str(&transform(&robot, &kin.ctx, &end, &t)),
+            match &c.end {
+                Some(t) => configs.push_str(&transform(robot, &kin.ctx, &end, t)),
                 // A long chain's entries can be too long to expand at a configuration.
-                Err(_) if kin.is_named() => {
+                None => {
                     let _ = writeln!(configs, "{}\n", w.symbolic_too_long);
                 }
-                Err(e) => return Err(e),
             }
-            let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
-            if let Some(m) = kin.eval_frame(n, &q, &params) {
+            if let Some(m) = kin.eval_frame(n, &c.q, &params) {
                 let _ = writeln!(configs, "{}:", w.numerically);
                 configs.push_str(&numeric(&m));
             }
@@ -868,7 +858,7 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     if !robot.frames.is_empty() || !robot.points.is_empty() {
         let _ = writeln!(frames, "\\section{{{}}}", w.frames);
         for f in &robot.frames {
-            let nf = kin.fixed.iter().find(|x| x.name == f.name).expect("derived").clone();
+            let nf = kin.fixed.iter().find(|x| x.name == f.name).expect("derived");
             let _ = writeln!(
                 frames,
                 "\\noindent ${}$ ({} {}):",
@@ -876,36 +866,31 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
                 w.frame_fixed,
                 escape(&f.parent.name())
             );
-            frames.push_str(&transform(&robot, &kin.ctx, &pair(&f.parent.name(), &f.name), &nf.local));
+            frames.push_str(&transform(robot, &kin.ctx, &pair(&f.parent.name(), &f.name), &nf.local));
             if f.parent != FrameRef::Link(0) {
-                frames.push_str(&transform(&robot, &kin.ctx, &pair("0", &f.name), &nf.t0));
+                frames.push_str(&transform(robot, &kin.ctx, &pair("0", &f.name), &nf.t0));
             }
         }
-        for p in &robot.points {
-            for f in &p.express_in {
-                if let Some(v) = kin.point_in(p, f) {
-                    let label = format!("\\texttt{{{}}} {} ${}$", escape(&p.name), w.point_in, pair_label(&f.name()));
-                    frames.push_str(&vector(&robot, &kin.ctx, &label, &v));
-                }
+        for p in model.points() {
+            for (f, v) in &p.in_frames {
+                let label = format!("\\texttt{{{}}} {} ${}$", escape(&p.name), w.point_in, pair_label(&f.name()));
+                frames.push_str(&vector(robot, &kin.ctx, &label, v));
             }
         }
-        for c in &robot.configurations {
-            let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
-            let env = crate::sym::values(&q, &params);
+        for c in model.configurations() {
+            let env = crate::sym::values(&c.q, &params);
             let mut cells = Vec::new();
-            for p in &robot.points {
-                for f in &p.express_in {
-                    if let Some(v) = kin.point_in(p, f) {
-                        let nums: Vec<String> =
-                            v.iter().map(|e| super::text::format_number(kin.ctx.eval(e, &env))).collect();
-                        cells.push(format!(
-                            "\\texttt{{{}}} {} ${}$: $({})$",
-                            escape(&p.name),
-                            w.point_in,
-                            pair_label(&f.name()),
-                            nums.join(",\\ ")
-                        ));
-                    }
+            for p in model.points() {
+                for (f, v) in &p.in_frames {
+                    let nums: Vec<String> =
+                        v.iter().map(|e| super::text::format_number(kin.ctx.eval(e, &env))).collect();
+                    cells.push(format!(
+                        "\\texttt{{{}}} {} ${}$: $({})$",
+                        escape(&p.name),
+                        w.point_in,
+                        pair_label(&f.name()),
+                        nums.join(",\\ ")
+                    ));
                 }
             }
             if !cells.is_empty() {
@@ -921,17 +906,17 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     }
     ctx.insert("frames", &frames);
     // 7. The Jacobian.
-    let cols = kin.jacobian();
+    let cols = model.jacobian();
     let end_name = robot.end_frame().name();
     let mut jac =
         format!("\\section{{{}}}\n{} ${}$ {}.\n", w.jacobian, w.jacobian_intro, pair_label(&end_name), w.jacobian_in);
     let col_widths: Vec<usize> =
-        cols.iter().map(|c| c.iter().map(|e| width(&robot, &kin.ctx, e)).max().unwrap_or(1)).collect();
+        cols.iter().map(|c| c.iter().map(|e| width(robot, &kin.ctx, e)).max().unwrap_or(1)).collect();
     let fits = col_widths.iter().sum::<usize>() + 3 * cols.len() <= LINE + 8;
     if fits {
         jac.push_str("\\[\nJ = \\begin{bmatrix}\n");
         for r in 0..6 {
-            let cells: Vec<String> = cols.iter().map(|c| lines(&robot, &kin.ctx, &c[r], 0).join(" ")).collect();
+            let cells: Vec<String> = cols.iter().map(|c| lines(robot, &kin.ctx, &c[r], 0).join(" ")).collect();
             let _ = writeln!(jac, "{} \\\\", cells.join(" & "));
         }
         jac.push_str("\\end{bmatrix}\n\\]\n");
@@ -939,17 +924,16 @@ pub fn report(kin: &mut Kinematics, lang: Lang) -> Result<String, crate::diag::D
     for (i, c) in cols.iter().enumerate().filter(|_| !fits) {
         let rows: [Poly; 3] = [c[0].clone(), c[1].clone(), c[2].clone()];
         let ang: [Poly; 3] = [c[3].clone(), c[4].clone(), c[5].clone()];
-        jac.push_str(&vector(&robot, &kin.ctx, &format!("$v_{{{}}}$", i + 1), &rows));
-        jac.push_str(&vector(&robot, &kin.ctx, &format!("$\\omega_{{{}}}$", i + 1), &ang));
+        jac.push_str(&vector(robot, &kin.ctx, &format!("$v_{{{}}}$", i + 1), &rows));
+        jac.push_str(&vector(robot, &kin.ctx, &format!("$\\omega_{{{}}}$", i + 1), &ang));
     }
     ctx.insert("jacobian", &jac);
     // 8. The inverse model.
-    let solver = kin.ik();
-    ctx.insert("ik", &inverse_model(&robot, &kin.ctx, &solver, w));
+    ctx.insert("ik", &inverse_model(robot, &kin.ctx, model.ik(), w));
     // 9. The picture.
     let (config_name, q) = picture_configuration(kin);
     ctx.insert("picture", &format!("\\section{{{}}}\n{}", w.picture, picture(kin, &q, w, &config_name)));
-    Ok(tera::Tera::one_off(TEMPLATE, &ctx, false).expect("the report template renders"))
+    tera::Tera::one_off(TEMPLATE, &ctx, false).expect("the report template renders")
 }
 
 /// An equation `lhs = rhs` of the inverse model as rows of an `align*`, long sides broken.

@@ -13,6 +13,7 @@ pub use trig::Trig;
 use super::names;
 use crate::Settings;
 use crate::kinematics::{Kinematics, Transform};
+use crate::model::Model;
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Expr, Var, num};
 use num_traits::{One, Signed};
 use proc_macro2::{Ident, Span, TokenStream};
@@ -663,20 +664,19 @@ fn point_fn_names(robot: &crate::robot::Robot) -> Vec<(String, crate::robot::Fra
 }
 
 /// The functions of the fixed frames and points.
-fn frame_fns(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
-    let mut kin = kin.clone();
-    let robot = kin.robot.clone();
+fn frame_fns(model: &Model, opts: &RustOptions) -> TokenStream {
+    let kin = model.kinematics();
     let mut out = TokenStream::new();
-    for (a, b, name) in frame_fn_names(&robot) {
-        let Some(t) = kin.between(&a, &b) else { continue };
+    for (a, b, name) in frame_fn_names(model.robot()) {
+        let Some(t) = model.between(&a, &b) else { continue };
         let doc = format!(" `T({},{})`: the pose of frame {} in frame {}.", a.name(), b.name(), b.name(), a.name());
-        out.extend(function(&kin, opts, &name, &doc, Output::Matrix(&t)));
+        out.extend(function(kin, opts, &name, &doc, Output::Matrix(t)));
     }
-    for (point, f, name) in point_fn_names(&robot) {
-        let p = robot.point(&point).expect("listed from the robot").clone();
-        let Some(v) = kin.point_in(&p, &f) else { continue };
+    for (point, f, name) in point_fn_names(model.robot()) {
+        let p = model.points().iter().find(|p| p.name == point).expect("listed from the robot");
+        let Some((_, v)) = p.in_frames.iter().find(|(g, _)| *g == f) else { continue };
         let doc = format!(" The position of point `{point}` in frame {}.", f.name());
-        out.extend(function(&kin, opts, &name, &doc, Output::Point(&v)));
+        out.extend(function(kin, opts, &name, &doc, Output::Point(v)));
     }
     out
 }
@@ -766,7 +766,8 @@ fn params_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
 
 /// The tokens of the module of one robot (its items, without the `mod` around them). The CLI,
 /// the builder and the `dh_robot!` macro all emit these, with the same [`Settings`].
-pub fn module_tokens(kin: &Kinematics, opts: &Settings) -> TokenStream {
+pub fn module_tokens(model: &Model, opts: &Settings) -> TokenStream {
+    let kin = model.kinematics();
     let robot = &kin.robot;
     let dof = kin.dof();
     let ty = opts.ty();
@@ -781,7 +782,7 @@ pub fn module_tokens(kin: &Kinematics, opts: &Settings) -> TokenStream {
         (Some(_), None) => format!("`base · T0{dof}`: the pose of link frame {dof} in the world"),
         (Some(_), Some(_)) => format!("`base · T0{dof} · tool`: the pose of the tool in the world"),
     };
-    let end = kin.clone().fk_end();
+    let end = model.fk();
     let mut items = quote! {
         #[doc = #doc_module]
         pub const TITLE: &str = #title;
@@ -794,7 +795,7 @@ pub fn module_tokens(kin: &Kinematics, opts: &Settings) -> TokenStream {
     let doc_all = format!(" `T01`, `T02`, ..., `T0{dof}`: every link frame in the base frame.");
     if opts.fold_params {
         let doc = format!(" {what}, with the robot file's parameter values folded in.");
-        items.extend(function(kin, opts, &format_ident!("fk"), &doc, Output::Matrix(&end)));
+        items.extend(function(kin, opts, &format_ident!("fk"), &doc, Output::Matrix(end)));
         if opts.fk_all {
             items.extend(function(kin, opts, &format_ident!("fk_all"), &doc_all, Output::Matrices(all)));
         }
@@ -811,36 +812,26 @@ pub fn module_tokens(kin: &Kinematics, opts: &Settings) -> TokenStream {
             }
         });
         let doc = format!(" {what}, with the given parameters.");
-        items.extend(function_with(
-            kin,
-            opts,
-            &format_ident!("fk_with"),
-            &doc,
-            quote!(#[inline]),
-            Output::Matrix(&end),
-        ));
+        items.extend(function_with(kin, opts, &format_ident!("fk_with"), &doc, quote!(#[inline]), Output::Matrix(end)));
         if opts.fk_all {
             items.extend(function(kin, opts, &format_ident!("fk_all"), &doc_all, Output::Matrices(all)));
         }
     }
     if opts.jacobian || opts.ik {
-        let mut k = kin.clone();
-        let (j0, je) = (k.jacobian(), k.jacobian_in_end());
+        let (j0, je) = (model.jacobian(), model.jacobian_end());
         let end = robot.end_frame().name();
         let doc0 = format!(
             " The geometric Jacobian of frame {end} in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint."
         );
         let doce = format!(" The geometric Jacobian of frame {end}, expressed in frame {end}.");
-        items.extend(function(&k, opts, &format_ident!("jacobian"), &doc0, Output::Jacobian(&j0)));
-        items.extend(function(&k, opts, &format_ident!("jacobian_end"), &doce, Output::Jacobian(&je)));
+        items.extend(function(kin, opts, &format_ident!("jacobian"), &doc0, Output::Jacobian(j0)));
+        items.extend(function(kin, opts, &format_ident!("jacobian_end"), &doce, Output::Jacobian(je)));
     }
     if opts.ik {
-        let mut k = kin.clone();
-        let solver = k.ik();
-        items.extend(ik::ik_tokens(&k, &solver, opts));
+        items.extend(ik::ik_tokens(kin, model.ik(), opts));
     }
     if opts.frames {
-        items.extend(frame_fns(kin, opts));
+        items.extend(frame_fns(model, opts));
     }
     items.extend(trig::kernel(opts));
     if opts.nalgebra {
@@ -863,25 +854,25 @@ pub fn module_tokens(kin: &Kinematics, opts: &Settings) -> TokenStream {
 }
 
 /// The `@generated` header of a module file.
-pub fn header(kin: &Kinematics) -> String {
-    let robot = &kin.robot;
+pub fn header(model: &Model) -> String {
+    let robot = model.robot();
     format!(
         "// @generated by dhgen {VERSION} from {}: do not edit; run `dhgen generate`.\n// {}: {} DH convention, {} joints.\n\n",
         comment_text(&file_name(&robot.path)),
         comment_text(&robot.title),
         robot.convention.name(),
-        kin.dof()
+        model.dof()
     )
 }
 
 /// Generates the module of one robot with the default settings: formatted Rust source.
-pub fn module(kin: &Kinematics) -> String {
-    module_with(kin, &Settings::default())
+pub fn module(model: &Model) -> String {
+    module_with(model, &Settings::default())
 }
 
 /// Generates the module of one robot: formatted Rust source with an `@generated` header.
-pub fn module_with(kin: &Kinematics, opts: &Settings) -> String {
-    header(kin) + &format_tokens(module_tokens(kin, opts))
+pub fn module_with(model: &Model, opts: &Settings) -> String {
+    header(model) + &format_tokens(module_tokens(model, opts))
 }
 
 /// Formats items with prettyplease, with a blank line between items (of the file, and of its
@@ -924,14 +915,14 @@ fn space_items(source: &str) -> String {
 /// The index of a directory of generated modules: `pub mod` for each (by `#[path]`, so it can be
 /// declared from any file beside them), and a table of entry points for generic callers (tests,
 /// benchmarks). It is [`index_with`] for the default settings.
-pub fn index(kins: &[&Kinematics]) -> String {
-    let (sorted, mods, files) = index_modules(kins);
-    let names: Vec<&str> = sorted.iter().map(|k| k.robot.name.as_str()).collect();
+pub fn index(models: &[&Model]) -> String {
+    let (sorted, mods, files) = index_modules(models);
+    let names: Vec<&str> = sorted.iter().map(|k| k.robot().name.as_str()).collect();
     let transforms: Vec<TokenStream> = sorted
         .iter()
         .zip(&mods)
         .map(|(k, m)| {
-            let items = frame_fn_names(&k.robot).into_iter().map(|(a, b, f)| {
+            let items = frame_fn_names(k.robot()).into_iter().map(|(a, b, f)| {
                 let (a, b) = (a.name(), b.name());
                 quote!((#a, #b, |q, p| Some(#m::#f(q.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?)))))
             });
@@ -942,7 +933,7 @@ pub fn index(kins: &[&Kinematics]) -> String {
         .iter()
         .zip(&mods)
         .map(|(k, m)| {
-            let items = point_fn_names(&k.robot).into_iter().map(|(pt, fr, f)| {
+            let items = point_fn_names(k.robot()).into_iter().map(|(pt, fr, f)| {
                 let fr = fr.name();
                 quote!((#pt, #fr, |q, p| Some(#m::#f(q.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?)))))
             });
@@ -1024,20 +1015,20 @@ pub fn index(kins: &[&Kinematics]) -> String {
 /// and [`Builder::include_file`](crate::Builder::include_file) write): [`index`] when the
 /// modules have what its table of entry points calls (`f64`, symbolic parameters, `std`,
 /// `fk_all`, the frame and point functions and `ik`), else only the `pub mod` of each module.
-pub fn index_with(kins: &[&Kinematics], settings: &Settings) -> String {
+pub fn index_with(models: &[&Model], settings: &Settings) -> String {
     if settings.index_table() {
-        return index(kins);
+        return index(models);
     }
-    let (_, mods, files) = index_modules(kins);
+    let (_, mods, files) = index_modules(models);
     index_file(quote!(#(#[path = #files] pub mod #mods;)*))
 }
 
 /// The robots of an index by name, with their module names and file names.
-fn index_modules<'a>(kins: &'a [&'a Kinematics]) -> (Vec<&'a &'a Kinematics>, Vec<Ident>, Vec<String>) {
-    let mut sorted: Vec<&&Kinematics> = kins.iter().collect();
-    sorted.sort_by(|a, b| a.robot.name.cmp(&b.robot.name));
-    let mods: Vec<Ident> = sorted.iter().map(|k| format_ident!("{}", k.robot.name)).collect();
-    let files: Vec<String> = sorted.iter().map(|k| format!("{}.rs", k.robot.name)).collect();
+fn index_modules<'a>(models: &'a [&'a Model]) -> (Vec<&'a Model>, Vec<Ident>, Vec<String>) {
+    let mut sorted: Vec<&Model> = models.to_vec();
+    sorted.sort_by(|a, b| a.robot().name.cmp(&b.robot().name));
+    let mods: Vec<Ident> = sorted.iter().map(|k| format_ident!("{}", k.robot().name)).collect();
+    let files: Vec<String> = sorted.iter().map(|k| format!("{}.rs", k.robot().name)).collect();
     (sorted, mods, files)
 }
 

@@ -26,7 +26,7 @@
 //! assert_eq!(f.ops(), 7);
 //! ```
 
-use crate::kinematics::Kinematics;
+use crate::model::Model;
 use quote::ToTokens;
 use syn::visit::{self, Visit};
 use syn::{BinOp, Expr, Pat, UnOp};
@@ -251,8 +251,8 @@ pub fn source_stats(source: &str) -> syn::Result<Vec<FnStats>> {
 
 /// The counts of every function of the module that `dhgen generate` writes for `kin` (with the
 /// default options).
-pub fn module_stats(kin: &Kinematics) -> Vec<FnStats> {
-    source_stats(&super::rust::module(kin)).expect("the generated module parses")
+pub fn module_stats(model: &Model) -> Vec<FnStats> {
+    source_stats(&super::rust::module(model)).expect("the generated module parses")
 }
 
 /// A plain-text table of `stats`: one row a function, one column a count (as

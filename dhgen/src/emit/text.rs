@@ -1,9 +1,10 @@
 //! Plain-text output: what `dhgen show` and the main job print, in the seed's notation.
 
 use super::names;
-use crate::kinematics::{Kinematics, Transform};
+use crate::kinematics::Transform;
+use crate::model::Model;
 use crate::robot::{Convention, FrameRef, JointKind, Robot};
-use crate::sym::{Angle, Ctx, Expr, Poly, Var};
+use crate::sym::{Ctx, Expr, Poly, Var};
 use num_traits::{One, Signed};
 use std::fmt::Write as _;
 
@@ -128,8 +129,9 @@ fn convention_text(c: Convention) -> &'static str {
 }
 
 /// The robot, its parameters and its DH table.
-pub fn table_text(kin: &mut Kinematics) -> String {
-    let robot = kin.robot.clone();
+pub fn table_text(model: &Model) -> String {
+    let robot = model.robot();
+    let ctx = &model.kinematics().ctx;
     let mut out = String::new();
     let types: String = robot.joints.iter().map(|j| if j.kind == JointKind::Revolute { 'R' } else { 'P' }).collect();
     let _ = writeln!(out, "{} ({}, {} joints: {types})", robot.title, convention_text(robot.convention), robot.dof());
@@ -144,22 +146,17 @@ pub fn table_text(kin: &mut Kinematics) -> String {
         Convention::Modified => ("a(i-1)", "alpha(i-1)", "r(i)"),
         Convention::Standard => ("a(i)", "alpha(i)", "d(i)"),
     };
-    let scope = robot.scope();
     let mut rows =
         vec![vec!["i".to_string(), "sigma".into(), a_head.into(), alpha_head.into(), d_head.into(), "theta(i)".into()]];
-    for (i, j) in robot.joints.iter().enumerate() {
-        let ctx = &mut kin.ctx;
-        let a = scope.poly(&j.a, ctx).map(|p| poly_text(&robot, ctx, &p)).unwrap_or_default();
-        let alpha = scope.angle(&j.alpha).map(|x| names::angle_text(&robot, &x)).unwrap_or_default();
-        let mut d = scope.poly(&j.d, ctx).unwrap_or_default();
-        let mut theta = scope.angle(&j.theta).unwrap_or_default();
-        match j.kind {
-            JointKind::Revolute => theta = theta.add(&Angle::joint(i)),
-            JointKind::Prismatic => d = d.add(&ctx.var(crate::sym::Var::Joint(i))),
-        }
-        let d = poly_text(&robot, ctx, &d);
-        let theta = names::angle_text(&robot, &theta);
-        rows.push(vec![(i + 1).to_string(), j.kind.sigma().to_string(), a, alpha, d, theta]);
+    for (i, (j, row)) in robot.joints.iter().zip(model.table()).enumerate() {
+        rows.push(vec![
+            (i + 1).to_string(),
+            j.kind.sigma().to_string(),
+            poly_text(robot, ctx, &row.a),
+            names::angle_text(robot, &row.alpha),
+            poly_text(robot, ctx, &row.d),
+            names::angle_text(robot, &row.theta),
+        ]);
     }
     let widths: Vec<usize> = (0..6).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(1)).collect();
     let _ = writeln!(out, "\nDH table:");
@@ -195,8 +192,9 @@ pub fn legend_text(robot: &Robot, ctx: &Ctx, ts: &[&Transform]) -> String {
 }
 
 /// What `dhgen show` prints: the table, every `T(i-1,i)` and every simplified `T0i`.
-pub fn show(kin: &mut Kinematics) -> String {
-    let mut out = table_text(kin);
+pub fn show(model: &Model) -> String {
+    let mut out = table_text(model);
+    let kin = model.kinematics();
     let named = kin.named_frames();
     let robot = &kin.robot;
     let n = kin.dof();
@@ -215,9 +213,8 @@ pub fn show(kin: &mut Kinematics) -> String {
         }
     }
     let mut all: Vec<Transform> = kin.links.iter().chain(&kin.frames).cloned().collect();
-    all.extend(fixed_text(kin, &mut out));
+    all.extend(fixed_text(model, &mut out));
     let all: Vec<&Transform> = all.iter().collect();
-    let robot = &kin.robot;
     out.push('\n');
     out.push_str(&legend_text(robot, &kin.ctx, &all));
     if n == 1 {
@@ -254,23 +251,24 @@ pub fn frame_pair(a: usize, b: usize) -> String {
 ///
 /// # Errors
 /// When a configuration cannot be read exactly (the loader has checked them already).
-pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics> {
+pub fn main_job(model: &Model) -> String {
+    let kin = model.kinematics();
+    let robot = model.robot();
     let n = kin.dof();
     let end = frame_pair(0, n);
-    let mut out = format!("dhgen: exact forward kinematics of the {}\n\n", kin.robot.title);
-    out.push_str(&table_text(kin));
+    let mut out = format!("dhgen: exact forward kinematics of the {}\n\n", robot.title);
+    out.push_str(&table_text(model));
     out.push_str("\nElementary matrix of the convention:\n");
-    out.push_str(&elementary_text(kin.robot.convention));
-    let robot = kin.robot.clone();
+    out.push_str(&elementary_text(robot.convention));
     for (i, t) in kin.links.iter().enumerate() {
         let _ = writeln!(out, "\n{} =", frame_pair(i, i + 1));
-        out.push_str(&transform_text(&robot, &kin.ctx, t, "  "));
+        out.push_str(&transform_text(robot, &kin.ctx, t, "  "));
     }
     let product: Vec<String> = (0..n).map(|k| frame_pair(k, k + 1)).collect();
-    match kin.raw_product().filter(|_| !kin.is_named()) {
+    match model.raw_product() {
         Some(raw) => {
             let _ = writeln!(out, "\n{end} = {}, as multiplied:", product.join("·"));
-            out.push_str(&transform_text(&robot, &kin.ctx, &raw, "  "));
+            out.push_str(&transform_text(robot, &kin.ctx, raw, "  "));
         }
         None => {
             let _ = writeln!(
@@ -281,7 +279,7 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
             );
         }
     }
-    let identities: Vec<String> = kin.fk_identities().iter().map(|i| names::identity_text(&robot, i)).collect();
+    let identities: Vec<String> = model.fk_identities().iter().map(|i| names::identity_text(robot, i)).collect();
     if identities.is_empty() {
         let _ = writeln!(out, "\nNo trigonometric identity applies: {end} is already in its simplest form.");
     } else {
@@ -291,13 +289,13 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
         }
     }
     for f in kin.named_frames() {
-        let (first, last) = (names::var_name(&robot, Var::Entry(f, 0)), names::var_name(&robot, Var::Entry(f, 11)));
+        let (first, last) = (names::var_name(robot, Var::Entry(f, 0)), names::var_name(robot, Var::Entry(f, 11)));
         let _ = writeln!(out, "\n{} =   (its entries named {first} ... {last}, computed once)", frame_pair(0, f));
-        out.push_str(&transform_text(&robot, &kin.ctx, &kin.frames[f - 1], "  "));
+        out.push_str(&transform_text(robot, &kin.ctx, &kin.frames[f - 1], "  "));
     }
     let _ = writeln!(out, "\n{end} =");
-    out.push_str(&transform_text(&robot, &kin.ctx, kin.end(), "  "));
-    out.push_str(&legend_text(&robot, &kin.ctx, &[kin.end()]));
+    out.push_str(&transform_text(robot, &kin.ctx, kin.end(), "  "));
+    out.push_str(&legend_text(robot, &kin.ctx, &[kin.end()]));
     if !robot.configurations.is_empty() {
         let defaults: Vec<String> =
             robot.params.iter().map(|p| format!("{} = {}", p.name, format_number(p.default))).collect();
@@ -307,35 +305,33 @@ pub fn main_job(kin: &mut Kinematics) -> Result<String, crate::diag::Diagnostics
             robot.configurations.len(),
             if defaults.is_empty() { "no parameters".to_string() } else { defaults.join(", ") }
         );
-        let scope = robot.scope();
         let params = robot.defaults();
-        for c in &robot.configurations {
+        for c in model.configurations() {
             let values: Vec<String> = c
-                .values
+                .angles
                 .iter()
-                .map(|f| scope.angle(f).map_or_else(|_| "?".to_string(), |a| names::angle_text(&robot, &a)))
+                .map(|a| a.as_ref().map_or_else(|| "?".to_string(), |a| names::angle_text(robot, a)))
                 .collect();
             let _ = writeln!(out, "\n{}: q = [{}]", c.name, values.join(", "));
-            match kin.at(n, &c.values) {
-                Ok(t) => out.push_str(&transform_text(&robot, &kin.ctx, &t, "  ")),
-                // A long chain's entries can be too long to expand at a configuration.
-                Err(_) if kin.is_named() => out.push_str("  (too long to expand symbolically)\n"),
-                Err(e) => return Err(e),
+            match &c.end {
+                Some(t) => out.push_str(&transform_text(robot, &kin.ctx, t, "  ")),
+                None => out.push_str(TOO_LONG),
             }
-            let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
-            if let Some(m) = kin.eval_frame(n, &q, &params) {
+            if let Some(m) = kin.eval_frame(n, &c.q, &params) {
                 out.push_str("  =\n");
                 out.push_str(&numeric_text(&m, "  "));
             }
         }
     }
-    vision_stage(kin, &mut out)?;
-    let ik = kin.ik();
+    vision_stage(model, &mut out);
     out.push('\n');
-    out.push_str(&ik_text(&robot, &kin.ctx, &ik));
-    grasp(kin, &ik, &mut out);
-    Ok(out)
+    out.push_str(&ik_text(robot, &kin.ctx, model.ik()));
+    grasp(model, &mut out);
+    out
 }
+
+/// In place of an expression too long to expand at a configuration (a long chain's).
+const TOO_LONG: &str = "  (too long to expand symbolically)\n";
 
 /// Where an equation of the inverse model comes from, in words.
 pub fn source_text(src: &crate::ik::Source) -> String {
@@ -445,7 +441,8 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
 
 /// The seed's end: at every configuration, each point of the file (the object the camera sees)
 /// is reached by the end frame, keeping its orientation at that configuration.
-fn grasp(kin: &Kinematics, ik: &crate::ik::Ik, out: &mut String) {
+fn grasp(model: &Model, out: &mut String) {
+    let (kin, ik) = (model.kinematics(), model.ik());
     let robot = &kin.robot;
     if robot.points.is_empty() || robot.configurations.is_empty() {
         return;
@@ -495,35 +492,35 @@ fn grasp(kin: &Kinematics, ik: &crate::ik::Ik, out: &mut String) {
 
 /// The seed's sections 3 and 4 for any robot: each fixed frame and each point in general, then
 /// at every configuration.
-fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::diag::Diagnostics> {
-    let robot = kin.robot.clone();
+fn vision_stage(model: &Model, out: &mut String) {
+    let kin = model.kinematics();
+    let robot = model.robot();
     if robot.frames.is_empty() && robot.points.is_empty() && robot.base.is_none() {
-        return Ok(());
+        return;
     }
     let _ = writeln!(out, "\nFixed frames and points, in general:");
-    let written = fixed_text(kin, out);
+    let written = fixed_text(model, out);
     let refs: Vec<&Transform> = written.iter().collect();
-    out.push_str(&legend_text(&robot, &kin.ctx, &refs));
+    out.push_str(&legend_text(robot, &kin.ctx, &refs));
     let params = robot.defaults();
-    let scope = robot.scope();
-    for c in &robot.configurations {
-        let q: Vec<f64> = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
-        let env = crate::sym::values(&q, &params);
+    for c in model.configurations() {
+        let env = crate::sym::values(&c.q, &params);
         let _ = writeln!(out, "\nAt {}:", c.name);
-        for f in &robot.frames {
+        for (f, exact) in robot.frames.iter().zip(&c.fixed) {
             let me = FrameRef::Named(f.name.clone());
-            let t = kin.between(&FrameRef::Link(0), &me).expect("a frame of the robot");
-            let exact = kin.substitute(&t, &c.values)?;
             let _ = writeln!(out, "  {} =", pair_name(&FrameRef::Link(0), &me));
-            out.push_str(&transform_text(&robot, &kin.ctx, &exact, "    "));
+            match exact {
+                Some(t) => out.push_str(&transform_text(robot, &kin.ctx, t, "    ")),
+                None => out.push_str(TOO_LONG),
+            }
         }
-        for p in &robot.points {
-            for f in &p.express_in {
-                let v = kin.point_in(p, f).expect("a frame of the robot");
-                let as_t = Transform { r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())), p: v };
-                let exact = kin.substitute(&as_t, &c.values)?;
-                let cells: Vec<String> = exact.p.iter().map(|e| poly_text(&robot, &kin.ctx, e)).collect();
-                let nums: Vec<String> = as_t.p.iter().map(|e| format_number(kin.ctx.eval(e, &env))).collect();
+        for (p, at) in model.points().iter().zip(&c.points) {
+            for ((f, v), exact) in p.in_frames.iter().zip(at) {
+                let cells: Vec<String> = match exact {
+                    Some(e) => e.iter().map(|e| poly_text(robot, &kin.ctx, e)).collect(),
+                    None => vec!["...".to_string()],
+                };
+                let nums: Vec<String> = v.iter().map(|e| format_number(kin.ctx.eval(e, &env))).collect();
                 let _ = writeln!(
                     out,
                     "  {} in frame {} = [{}] = [{}]",
@@ -535,7 +532,6 @@ fn vision_stage(kin: &mut Kinematics, out: &mut String) -> Result<(), crate::dia
             }
         }
     }
-    Ok(())
 }
 
 /// Writes a 3-vector, one entry a line.
@@ -555,52 +551,38 @@ pub fn pair_name(a: &FrameRef, b: &FrameRef) -> String {
 
 /// The fixed frames and points: each frame's local pose and `T0F`, each point in the frames it
 /// asks for. Returns the transforms written (for the legend).
-fn fixed_text(kin: &mut Kinematics, out: &mut String) -> Vec<Transform> {
-    let robot = kin.robot.clone();
+fn fixed_text(model: &Model, out: &mut String) -> Vec<Transform> {
+    let kin = model.kinematics();
+    let robot = model.robot();
     let mut written = Vec::new();
     if let Some(b) = &kin.base {
         let _ = writeln!(out, "\nbase (the pose of frame 0 in the world) =");
-        out.push_str(&transform_text(&robot, &kin.ctx, b, "  "));
+        out.push_str(&transform_text(robot, &kin.ctx, b, "  "));
         written.push(b.clone());
-        let end = kin.fk_end();
+        let end = model.fk().clone();
         let _ = writeln!(out, "\nfk = {} =", if robot.frame("tool").is_some() { "base·T(0,tool)" } else { "base·T0n" });
-        out.push_str(&transform_text(&robot, &kin.ctx, &end, "  "));
+        out.push_str(&transform_text(robot, &kin.ctx, &end, "  "));
         written.push(end);
     }
     for (f, nf) in robot.frames.iter().zip(kin.fixed.clone()) {
         let me = FrameRef::Named(f.name.clone());
         let _ =
             writeln!(out, "\n{} (frame {} fixed to {}) =", pair_name(&f.parent, &me), f.name, parent_text(&f.parent));
-        out.push_str(&transform_text(&robot, &kin.ctx, &nf.local, "  "));
+        out.push_str(&transform_text(robot, &kin.ctx, &nf.local, "  "));
         if f.parent != FrameRef::Link(0) {
             let _ = writeln!(out, "\n{} =", pair_name(&FrameRef::Link(0), &me));
-            out.push_str(&transform_text(&robot, &kin.ctx, &nf.t0, "  "));
+            out.push_str(&transform_text(robot, &kin.ctx, &nf.t0, "  "));
         }
         written.push(nf.local);
         written.push(nf.t0);
     }
-    for p in &robot.points {
-        let _ = writeln!(
-            out,
-            "\npoint {} = [{}] in frame {}",
-            p.name,
-            p.position
-                .iter()
-                .map(|c| robot
-                    .scope()
-                    .poly(c, &mut kin.ctx)
-                    .map(|e| poly_text(&robot, &kin.ctx, &e))
-                    .unwrap_or_default())
-                .collect::<Vec<_>>()
-                .join(", "),
-            p.frame.name()
-        );
-        for f in &p.express_in {
-            if let Some(v) = kin.point_in(p, f) {
-                let _ = writeln!(out, "  in frame {}:", f.name());
-                out.push_str(&vector_text(&robot, &kin.ctx, &v, "    "));
-                written.push(Transform { r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())), p: v });
-            }
+    for (p, pm) in robot.points.iter().zip(model.points()) {
+        let local: Vec<String> = pm.local.iter().map(|e| poly_text(robot, &kin.ctx, e)).collect();
+        let _ = writeln!(out, "\npoint {} = [{}] in frame {}", p.name, local.join(", "), p.frame.name());
+        for (f, v) in &pm.in_frames {
+            let _ = writeln!(out, "  in frame {}:", f.name());
+            out.push_str(&vector_text(robot, &kin.ctx, v, "    "));
+            written.push(Transform { r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())), p: v.clone() });
         }
     }
     written

@@ -1,7 +1,7 @@
 //! Both ways in, against the numeric oracle and against the committed `generated/`.
 
+use dhgen::Robot;
 use dhgen::numeric::Chain;
-use dhgen::{Kinematics, Robot};
 use dhgen_both_ways::{OUT_DIR, via_build, via_macro};
 use proptest::prelude::*;
 use std::path::Path;
@@ -26,7 +26,7 @@ fn build_rs_writes_exactly_what_generate_commits() {
         let committed = std::fs::read_to_string(root().join(format!("generated/src/{name}.rs"))).unwrap();
         assert_eq!(built, committed, "{name}");
         let robot = Robot::from_file(root().join(format!("robots/{name}.toml"))).unwrap();
-        assert_eq!(dhgen::emit::rust::module(&Kinematics::derive(&robot).unwrap()), committed);
+        assert_eq!(dhgen::emit::rust::module(&dhgen::Model::derive(&robot).unwrap()), committed);
     }
 }
 
@@ -35,7 +35,7 @@ fn build_rs_writes_what_the_settings_say() {
     let built = std::fs::read_to_string(Path::new(OUT_DIR).join("f32/rh5ah55.rs")).unwrap();
     let robot = Robot::from_file(root().join("robots/rh5ah55.toml")).unwrap();
     let settings = dhgen::Settings::new().with_f32(true).with_fold_params(true);
-    assert_eq!(built, dhgen::emit::rust::module_with(&Kinematics::derive(&robot).unwrap(), &settings));
+    assert_eq!(built, dhgen::emit::rust::module_with(&dhgen::Model::derive(&robot).unwrap(), &settings));
 }
 
 proptest! {

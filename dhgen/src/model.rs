@@ -1,0 +1,286 @@
+//! The derived model of a robot: everything an output reads, derived once and then frozen.
+//!
+//! The passes run in one order, in one symbolic context: the forward kinematics
+//! ([`Kinematics::derive`]), the table as the derivation read it, `fk`, both Jacobians, the
+//! inverse kinematics ([`Ik::derive`]), the fixed frames and points the outputs show, and the
+//! configurations. [`Model`] keeps their results and offers only `&` access, so every emitter
+//! (Rust, text, LaTeX, stats) reads one finished model and derives nothing; the order of the
+//! passes is written here, once, instead of being implied by which emitter runs first.
+
+use crate::diag::Diagnostics;
+use crate::ik::Ik;
+use crate::kinematics::{Kinematics, Transform};
+use crate::robot::{FrameRef, JointKind, Robot};
+use crate::sym::{Angle, Identity, Poly, Var};
+
+/// A robot's derived model: its forward kinematics, Jacobians, inverse kinematics, fixed frames,
+/// points and configurations, derived once ([`Model::derive`]) and immutable afterwards.
+#[derive(Clone, Debug)]
+pub struct Model {
+    kin: Kinematics,
+    fk_identities: Vec<Identity>,
+    raw_product: Option<Transform>,
+    table: Vec<DhRow>,
+    fk: Transform,
+    jacobian: Vec<[Poly; 6]>,
+    jacobian_end: Vec<[Poly; 6]>,
+    ik: Ik,
+    relative: Vec<Relative>,
+    points: Vec<PointModel>,
+    configurations: Vec<ConfigurationModel>,
+}
+
+/// One row of the DH table, as the derivation read it: the joint variable is in `theta`
+/// (revolute) or `d` (prismatic).
+#[derive(Clone, Debug)]
+pub struct DhRow {
+    /// `a(i-1)` (modified) or `a(i)` (standard).
+    pub a: Poly,
+    /// `α(i-1)` or `α(i)`.
+    pub alpha: Angle,
+    /// `r(i)` or `d(i)`, with the joint variable for a prismatic joint.
+    pub d: Poly,
+    /// `θ(i)`, with the joint variable for a revolute joint.
+    pub theta: Angle,
+}
+
+/// The pose of one frame in another, `T(from,to)`, simplified.
+#[derive(Clone, Debug)]
+pub struct Relative {
+    /// The frame it is expressed in.
+    pub from: FrameRef,
+    /// The frame whose pose it is.
+    pub to: FrameRef,
+    /// `T(from,to)`.
+    pub t: Transform,
+}
+
+/// A point of the robot file, and its position in each frame it asks to be expressed in.
+#[derive(Clone, Debug)]
+pub struct PointModel {
+    /// Its name.
+    pub name: String,
+    /// Its position in the frame the file gives it in.
+    pub local: [Poly; 3],
+    /// `(frame, position in that frame)`, in the file's `express_in` order, simplified.
+    pub in_frames: Vec<(FrameRef, [Poly; 3])>,
+}
+
+/// A configuration of the robot file, and the model at it.
+#[derive(Clone, Debug)]
+pub struct ConfigurationModel {
+    /// Its name.
+    pub name: String,
+    /// Each joint's value exactly, as an angle (`None` when a value is not one, e.g. a length
+    /// that names a parameter).
+    pub angles: Vec<Option<Angle>>,
+    /// Each joint's value at the default parameters.
+    pub q: Vec<f64>,
+    /// `T0n` at this configuration, exact (parameters symbolic); `None` when a long chain's
+    /// entries are too long to expand there.
+    pub end: Option<Transform>,
+    /// `T0F` of each fixed frame at this configuration, in the file's order (`None` as above).
+    pub fixed: Vec<Option<Transform>>,
+    /// Each point in each of its frames at this configuration, in [`Model::points`]' order
+    /// (`None` as above).
+    pub points: Vec<Vec<Option<[Poly; 3]>>>,
+}
+
+impl Model {
+    /// Derives the whole model of `robot`.
+    ///
+    /// # Errors
+    /// When the forward kinematics cannot be derived ([`Kinematics::derive`]), or a configuration
+    /// cannot be read exactly (the robot loader checks them already).
+    pub fn derive(robot: &Robot) -> Result<Model, Diagnostics> {
+        let mut kin = Kinematics::derive(robot)?;
+        let fk_identities = kin.ctx.identities().to_vec();
+        let raw_product = kin.raw_product().filter(|_| !kin.is_named());
+        let table = dh_rows(&mut kin)?;
+        let fk = kin.fk_end();
+        let jacobian = kin.jacobian();
+        let jacobian_end = kin.jacobian_in_end();
+        let ik = Ik::derive(&mut kin);
+        let relative = relative_frames(&mut kin);
+        let points = points(&mut kin)?;
+        let configurations = configurations(&mut kin, &points)?;
+        Ok(Model {
+            kin,
+            fk_identities,
+            raw_product,
+            table,
+            fk,
+            jacobian,
+            jacobian_end,
+            ik,
+            relative,
+            points,
+            configurations,
+        })
+    }
+
+    /// The robot it was derived from.
+    pub fn robot(&self) -> &Robot {
+        &self.kin.robot
+    }
+
+    /// The forward kinematics: the symbolic context of every expression of the model, each
+    /// `T(i-1,i)`, each simplified `T0i`, the fixed frames and the base.
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kin
+    }
+
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.kin.dof()
+    }
+
+    /// The trigonometric identities that simplified the frames `T0i` (fixed frames included), in
+    /// the order first applied (the later passes may apply more).
+    pub fn fk_identities(&self) -> &[Identity] {
+        &self.fk_identities
+    }
+
+    /// The plain product `T01 · T12 · ... · T(n-1,n)`, expanded but not simplified; `None` for a
+    /// chain too long to expand ([`crate::kinematics::NAME_TERMS`]).
+    pub fn raw_product(&self) -> Option<&Transform> {
+        self.raw_product.as_ref()
+    }
+
+    /// The DH table as the derivation read it, one row a joint.
+    pub fn table(&self) -> &[DhRow] {
+        &self.table
+    }
+
+    /// What `fk` computes: `base · T0n · tool` (each factor when the file gives it), simplified.
+    pub fn fk(&self) -> &Transform {
+        &self.fk
+    }
+
+    /// The geometric Jacobian of the frame `fk` ends at, in the base frame 0, one column a joint
+    /// ([`Kinematics::jacobian`]).
+    pub fn jacobian(&self) -> &[[Poly; 6]] {
+        &self.jacobian
+    }
+
+    /// The same Jacobian expressed in the end frame ([`Kinematics::jacobian_in_end`]).
+    pub fn jacobian_end(&self) -> &[[Poly; 6]] {
+        &self.jacobian_end
+    }
+
+    /// The inverse kinematics of the frame `fk` returns, in the world.
+    pub fn ik(&self) -> &Ik {
+        &self.ik
+    }
+
+    /// The poses between frames that the outputs show: for each fixed frame `F`, `T(0,F)`,
+    /// `T(F,0)` and `T(n,F)`.
+    pub fn relative(&self) -> &[Relative] {
+        &self.relative
+    }
+
+    /// `T(from,to)`, when it is one of [`Model::relative`].
+    pub fn between(&self, from: &FrameRef, to: &FrameRef) -> Option<&Transform> {
+        self.relative.iter().find(|r| &r.from == from && &r.to == to).map(|r| &r.t)
+    }
+
+    /// The points of the robot file, each in the frames it asks for.
+    pub fn points(&self) -> &[PointModel] {
+        &self.points
+    }
+
+    /// The configurations of the robot file, and the model at each.
+    pub fn configurations(&self) -> &[ConfigurationModel] {
+        &self.configurations
+    }
+}
+
+/// The table's rows, lowered once.
+fn dh_rows(kin: &mut Kinematics) -> Result<Vec<DhRow>, Diagnostics> {
+    let robot = kin.robot.clone();
+    let scope = robot.scope();
+    let fail = |d| robot.error(d);
+    let mut rows = Vec::with_capacity(robot.dof());
+    for (i, j) in robot.joints.iter().enumerate() {
+        let ctx = &mut kin.ctx;
+        let a = scope.poly(&j.a, ctx).map_err(fail)?;
+        let alpha = scope.angle(&j.alpha).map_err(fail)?;
+        let mut d = scope.poly(&j.d, ctx).map_err(fail)?;
+        let mut theta = scope.angle(&j.theta).map_err(fail)?;
+        match j.kind {
+            JointKind::Revolute => theta = theta.add(&Angle::joint(i)),
+            JointKind::Prismatic => d = d.add(&ctx.var(Var::Joint(i))),
+        }
+        rows.push(DhRow { a, alpha, d, theta });
+    }
+    Ok(rows)
+}
+
+/// `T(0,F)`, `T(F,0)` and `T(n,F)` of each fixed frame `F`.
+fn relative_frames(kin: &mut Kinematics) -> Vec<Relative> {
+    let n = kin.dof();
+    let mut out = Vec::new();
+    for f in kin.robot.frames.clone() {
+        let me = FrameRef::Named(f.name.clone());
+        for (from, to) in [(FrameRef::Link(0), me.clone()), (me.clone(), FrameRef::Link(0)), (FrameRef::Link(n), me)] {
+            if let Some(t) = kin.between(&from, &to) {
+                out.push(Relative { from, to, t });
+            }
+        }
+    }
+    out
+}
+
+/// Each point, lowered, and in each of its frames.
+fn points(kin: &mut Kinematics) -> Result<Vec<PointModel>, Diagnostics> {
+    let robot = kin.robot.clone();
+    let scope = robot.scope();
+    let mut out = Vec::with_capacity(robot.points.len());
+    for p in &robot.points {
+        let mut local = Vec::with_capacity(3);
+        for c in &p.position {
+            local.push(scope.poly(c, &mut kin.ctx).map_err(|d| robot.error(d))?);
+        }
+        let local: [Poly; 3] = local.try_into().expect("three coordinates");
+        let in_frames = p.express_in.iter().filter_map(|f| Some((f.clone(), kin.point_in(p, f)?))).collect();
+        out.push(PointModel { name: p.name.clone(), local, in_frames });
+    }
+    Ok(out)
+}
+
+/// The model at each configuration.
+fn configurations(kin: &mut Kinematics, points: &[PointModel]) -> Result<Vec<ConfigurationModel>, Diagnostics> {
+    let robot = kin.robot.clone();
+    let scope = robot.scope();
+    let params = robot.defaults();
+    let n = kin.dof();
+    let named = kin.is_named();
+    // A long chain's entries can be too long to expand at a configuration: `None` there.
+    let tolerate = |r: Result<Transform, Diagnostics>| match r {
+        Ok(t) => Ok(Some(t)),
+        Err(_) if named => Ok(None),
+        Err(e) => Err(e),
+    };
+    let mut out = Vec::with_capacity(robot.configurations.len());
+    for c in &robot.configurations {
+        let angles = c.values.iter().map(|f| scope.angle(f).ok()).collect();
+        let q = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
+        let end = tolerate(kin.at(n, &c.values))?;
+        let mut fixed = Vec::with_capacity(kin.fixed.len());
+        for f in kin.fixed.clone() {
+            fixed.push(tolerate(kin.substitute(&f.t0, &c.values))?);
+        }
+        let mut at_points = Vec::with_capacity(points.len());
+        for p in points {
+            let mut each = Vec::with_capacity(p.in_frames.len());
+            for (_, v) in &p.in_frames {
+                let as_t =
+                    Transform { r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())), p: v.clone() };
+                each.push(tolerate(kin.substitute(&as_t, &c.values))?.map(|t| t.p));
+            }
+            at_points.push(each);
+        }
+        out.push(ConfigurationModel { name: c.name.clone(), angles, q, end, fixed, points: at_points });
+    }
+    Ok(out)
+}

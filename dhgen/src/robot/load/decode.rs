@@ -1,8 +1,12 @@
-//! Reading a robot file (TOML) into a validated [`Robot`], with every error of the file at once.
+//! Decoding: each table of a robot file (TOML) read into the model's structures, with a located
+//! diagnostic for whatever is missing, mistyped or unknown.
 
-use super::formula::Formula;
-use super::{Configuration, Convention, FixedFrame, FrameRef, Joint, JointKind, Param, Point, Pose, Robot};
-use crate::diag::{self, Diagnostic, Diagnostics};
+use super::{Loader, is_identifier};
+use crate::diag::{self, Diagnostic};
+use crate::robot::{
+    Configuration, Convention, FixedFrame, Formula, FormulaKind, FrameRef, Joint, JointKind, Param, Point, Pose, Robot,
+    Scope,
+};
 use crate::sym::Ctx;
 use crate::sym::num::{self, Rat};
 use num_bigint::BigInt;
@@ -20,216 +24,11 @@ const POINT_KEYS: &[&str] = &["name", "frame", "position", "in"];
 /// The keys of a `[[joints]]` table.
 const JOINT_KEYS: &[&str] = &["type", "sigma", "a", "alpha", "d", "r", "theta", "name", "limits"];
 
-/// Rust's keywords (strict, reserved and weak ones that cannot name a module or a field).
-const KEYWORDS: &[&str] = &[
-    "as",
-    "async",
-    "await",
-    "break",
-    "const",
-    "continue",
-    "crate",
-    "dyn",
-    "else",
-    "enum",
-    "extern",
-    "false",
-    "fn",
-    "for",
-    "if",
-    "impl",
-    "in",
-    "let",
-    "loop",
-    "match",
-    "mod",
-    "move",
-    "mut",
-    "pub",
-    "ref",
-    "return",
-    "self",
-    "Self",
-    "static",
-    "struct",
-    "super",
-    "trait",
-    "true",
-    "type",
-    "unsafe",
-    "use",
-    "where",
-    "while",
-    "abstract",
-    "become",
-    "box",
-    "do",
-    "final",
-    "gen",
-    "macro",
-    "override",
-    "priv",
-    "try",
-    "typeof",
-    "unsized",
-    "virtual",
-    "yield",
-    "union",
-    "macro_rules",
-    "raw",
-    "safe",
-];
-
-/// Whether `s` is a Rust identifier that is not a keyword.
-pub fn is_identifier(s: &str) -> bool {
-    let mut chars = s.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && s != "_"
-        && !KEYWORDS.contains(&s)
-}
-
 type Value<'i> = Spanned<DeValue<'i>>;
 
-struct Loader<'s> {
-    src: &'s str,
-    errors: Vec<Diagnostic>,
-}
-
-impl Robot {
-    /// Reads a robot file from its text; `path` names it in messages.
-    ///
-    /// # Errors
-    /// Every error of the file, each located (file:line:col) with what was expected.
-    pub fn from_toml(text: &str, path: &str) -> Result<Robot, Diagnostics> {
-        let fail = |items: Vec<Diagnostic>| Diagnostics { path: path.to_string(), source: text.to_string(), items };
-        if text.trim().is_empty() {
-            return Err(fail(vec![Diagnostic::unlocated(
-                "the robot file is empty: it needs at least `name`, `convention` and `[[joints]]`",
-            )]));
-        }
-        let (table, syntax) = DeTable::parse_recoverable(text);
-        if !syntax.is_empty() {
-            let mut items: Vec<Diagnostic> = syntax
-                .iter()
-                .map(|e| {
-                    let msg = format!("TOML syntax: {}", e.message().trim());
-                    match e.span() {
-                        Some(s) => Diagnostic::new(msg, s),
-                        None => Diagnostic::unlocated(msg),
-                    }
-                })
-                .collect();
-            items.dedup();
-            return Err(fail(items));
-        }
-        let mut loader = Loader { src: text, errors: Vec::new() };
-        let robot = loader.robot(table.get_ref(), path);
-        let mut errors = loader.errors;
-        match robot {
-            Some(robot) if errors.is_empty() => Ok(robot),
-            _ => {
-                errors.sort_by_key(|d| d.span.as_ref().map_or(0, |s| s.start));
-                errors.dedup();
-                Err(fail(errors))
-            }
-        }
-    }
-
-    /// Reads a robot file from disk.
-    ///
-    /// # Errors
-    /// When the file cannot be read, is not UTF-8, or is not a valid robot file.
-    pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Robot, crate::Error> {
-        let path = path.as_ref();
-        let shown = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|source| crate::Error::Io { path: shown.clone(), source })?;
-        let text = match String::from_utf8(bytes) {
-            Ok(t) => t,
-            Err(e) => {
-                let at = e.utf8_error().valid_up_to();
-                let valid = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
-                let (line, col) = diag::line_col(&valid, at);
-                return Err(crate::Error::Input(Diagnostics {
-                    path: shown,
-                    source: valid,
-                    items: vec![Diagnostic::unlocated(format!(
-                        "the robot file is not UTF-8 text (invalid byte at line {line}, column {col})"
-                    ))],
-                }));
-            }
-        };
-        Robot::from_toml(&text, &shown).map_err(crate::Error::Input)
-    }
-}
-
 impl<'s> Loader<'s> {
-    fn err(&mut self, message: impl Into<String>, span: Range<usize>) {
-        self.errors.push(Diagnostic::new(message, span));
-    }
-
-    fn unknown_key(&mut self, context: &str, key: &Spanned<std::borrow::Cow<'_, str>>, allowed: &[&str]) {
-        let name = key.get_ref().as_ref();
-        let d = Diagnostic::new(format!("{context}unknown key `{name}`"), key.span());
-        self.errors.push(match diag::suggest(name, allowed.iter().copied()) {
-            Some(s) => d.with_help(format!("did you mean `{s}`?")),
-            None => d.with_help(format!("expected one of: {}", allowed.join(", "))),
-        });
-    }
-
-    fn string(&mut self, v: &Value<'_>, what: &str) -> Option<String> {
-        match v.get_ref() {
-            DeValue::String(s) => Some(s.to_string()),
-            other => {
-                self.err(format!("{what} must be a string, found {}", describe(other)), v.span());
-                None
-            }
-        }
-    }
-
-    /// A number or an expression string.
-    fn formula(&mut self, v: &Value<'_>, what: &str) -> Option<Formula> {
-        let span = v.span();
-        match v.get_ref() {
-            DeValue::Integer(i) => {
-                let text: String = i.as_str().chars().filter(|&c| c != '_').collect();
-                match BigInt::parse_bytes(text.as_bytes(), i.radix()) {
-                    Some(n) => Some(Formula::num(Rat::from_integer(n), span)),
-                    None => {
-                        self.err(format!("{what}: `{}` is not an integer", i.as_str()), span);
-                        None
-                    }
-                }
-            }
-            DeValue::Float(x) => match num::parse_decimal(x.as_str()) {
-                Some(k) => Some(Formula::num(k, span)),
-                None => {
-                    self.errors.push(
-                        Diagnostic::new(format!("{what} must be a finite number, found `{}`", x.as_str()), span)
-                            .with_help("inf and nan are not lengths or angles; exponents are limited to ±400"),
-                    );
-                    None
-                }
-            },
-            DeValue::String(s) => {
-                let raw = &self.src[span.start.min(self.src.len())..];
-                let quote = if raw.starts_with("\"\"\"") || raw.starts_with("'''") { 3 } else { 1 };
-                match Formula::parse(s, span.start + quote) {
-                    Ok(f) => Some(f),
-                    Err(d) => {
-                        self.errors.push(d.context(what));
-                        None
-                    }
-                }
-            }
-            other => {
-                self.err(format!("{what} must be a number or an expression string, found {}", describe(other)), span);
-                None
-            }
-        }
-    }
-
-    fn robot(&mut self, top: &DeTable<'_>, path: &str) -> Option<Robot> {
+    /// The whole file: the top-level keys read, then each section decoded and checked.
+    pub(super) fn robot(&mut self, top: &DeTable<'_>, path: &str) -> Option<Robot> {
         let mut name = None;
         let mut title = None;
         let mut convention = None;
@@ -325,6 +124,67 @@ impl<'s> Loader<'s> {
         })
     }
 
+    fn unknown_key(&mut self, context: &str, key: &Spanned<std::borrow::Cow<'_, str>>, allowed: &[&str]) {
+        let name = key.get_ref().as_ref();
+        let d = Diagnostic::new(format!("{context}unknown key `{name}`"), key.span());
+        self.errors.push(match diag::suggest(name, allowed.iter().copied()) {
+            Some(s) => d.with_help(format!("did you mean `{s}`?")),
+            None => d.with_help(format!("expected one of: {}", allowed.join(", "))),
+        });
+    }
+
+    fn string(&mut self, v: &Value<'_>, what: &str) -> Option<String> {
+        match v.get_ref() {
+            DeValue::String(s) => Some(s.to_string()),
+            other => {
+                self.err(format!("{what} must be a string, found {}", describe(other)), v.span());
+                None
+            }
+        }
+    }
+
+    /// A number or an expression string.
+    fn formula(&mut self, v: &Value<'_>, what: &str) -> Option<Formula> {
+        let span = v.span();
+        match v.get_ref() {
+            DeValue::Integer(i) => {
+                let text: String = i.as_str().chars().filter(|&c| c != '_').collect();
+                match BigInt::parse_bytes(text.as_bytes(), i.radix()) {
+                    Some(n) => Some(Formula::num(Rat::from_integer(n), span)),
+                    None => {
+                        self.err(format!("{what}: `{}` is not an integer", i.as_str()), span);
+                        None
+                    }
+                }
+            }
+            DeValue::Float(x) => match num::parse_decimal(x.as_str()) {
+                Some(k) => Some(Formula::num(k, span)),
+                None => {
+                    self.errors.push(
+                        Diagnostic::new(format!("{what} must be a finite number, found `{}`", x.as_str()), span)
+                            .with_help("inf and nan are not lengths or angles; exponents are limited to ±400"),
+                    );
+                    None
+                }
+            },
+            DeValue::String(s) => {
+                let raw = &self.src[span.start.min(self.src.len())..];
+                let quote = if raw.starts_with("\"\"\"") || raw.starts_with("'''") { 3 } else { 1 };
+                match Formula::parse(s, span.start + quote) {
+                    Ok(f) => Some(f),
+                    Err(d) => {
+                        self.errors.push(d.context(what));
+                        None
+                    }
+                }
+            }
+            other => {
+                self.err(format!("{what} must be a number or an expression string, found {}", describe(other)), span);
+                None
+            }
+        }
+    }
+
     fn convention(&mut self, v: &Value<'_>) -> Option<Convention> {
         let s = self.string(v, "`convention`")?;
         match s.as_str() {
@@ -368,7 +228,7 @@ impl<'s> Loader<'s> {
             let Some(f) = self.formula(value, &format!("parameter `{name}`")) else {
                 continue;
             };
-            let scope = super::Scope::new(&[], &[]);
+            let scope = Scope::new(&[], &[]);
             match scope.value(&f, &[]) {
                 Ok(x) => out.push(Param { name, default: x, span: key.span() }),
                 Err(d) => self.errors.push(d.context(&format!("parameter `{name}`: a default value is a number"))),
@@ -510,7 +370,7 @@ impl<'s> Loader<'s> {
             self.err(format!("{ctx}: `limits` must be [lo, hi], found {} values", items.len()), v.span());
             return None;
         }
-        let scope = super::Scope::new(&[], &[]);
+        let scope = Scope::new(&[], &[]);
         let mut out = [0.0; 2];
         for (k, item) in items.iter().enumerate() {
             let f = self.formula(item, &format!("{ctx}: `limits`"))?;
@@ -532,49 +392,6 @@ impl<'s> Loader<'s> {
         Some(out)
     }
 
-    fn check_names(&mut self, params: &[Param], joints: &[Joint]) {
-        for (i, j) in joints.iter().enumerate() {
-            if let Some(p) = params.iter().find(|p| p.name == j.name) {
-                self.errors.push(
-                    Diagnostic::new(
-                        format!("parameter `{}` has the name of the variable of joint {}", p.name, i + 1),
-                        p.span.clone(),
-                    )
-                    .with_help("rename the parameter, or give the joint another `name`"),
-                );
-            }
-            if j.name == "pi" {
-                self.err(format!("joint {}: `pi` is reserved for π", i + 1), j.span.clone());
-            }
-            if let Some(k) = joints[..i].iter().position(|o| o.name == j.name) {
-                self.err(
-                    format!("joint {}: the name `{}` is already used by joint {}", i + 1, j.name, k + 1),
-                    j.span.clone(),
-                );
-            }
-        }
-    }
-
-    /// Lowers every cell of the table, to report unknown names, non-linear angles, divisions
-    /// by zero and values that overflow.
-    fn check_table(&mut self, params: &[Param], joints: &[Joint]) {
-        let scope = super::Scope::new(params, joints);
-        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
-        let mut ctx = Ctx::new();
-        for (i, j) in joints.iter().enumerate() {
-            let what = |k: &str| format!("joint {}: `{k}`", i + 1);
-            for (field, f, angle) in
-                [("a", &j.a, false), ("alpha", &j.alpha, true), ("d", &j.d, false), ("theta", &j.theta, true)]
-            {
-                let lowered = if angle { scope.angle(f).map(|_| ()) } else { scope.poly(f, &mut ctx).map(|_| ()) };
-                let result = lowered.and_then(|()| scope.value(f, &defaults).map(|_| ()));
-                if let Err(d) = result {
-                    self.errors.push(d.context(&what(field)));
-                }
-            }
-        }
-    }
-
     fn configurations(&mut self, v: &Value<'_>, params: &[Param], joints: &[Joint]) -> Vec<Configuration> {
         let DeValue::Table(t) = v.get_ref() else {
             self.err(
@@ -583,7 +400,7 @@ impl<'s> Loader<'s> {
             );
             return Vec::new();
         };
-        let scope = super::Scope::new(params, joints);
+        let scope = Scope::new(params, joints);
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
         let mut ctx = Ctx::new();
         let mut out = Vec::new();
@@ -709,7 +526,7 @@ impl Loader<'_> {
             } else if let Some(r) = r {
                 let want = ["0", "0", "0", "1"];
                 for (k, f) in r.iter().enumerate() {
-                    let ok = matches!(&f.kind, super::FormulaKind::Num(x) if x.to_string() == want[k]);
+                    let ok = matches!(&f.kind, FormulaKind::Num(x) if x.to_string() == want[k]);
                     if !ok {
                         self.err(format!("{what}, row 4 must be [0, 0, 0, 1]"), f.span.clone());
                         return None;
@@ -766,7 +583,7 @@ impl Loader<'_> {
             }
         }
         let pose = self.pose(t, what, v.span())?;
-        let scope = super::Scope::new(params, joints);
+        let scope = Scope::new(params, joints);
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
         let before = self.errors.len();
         self.check_pose(&pose, what, &scope, &defaults);
@@ -825,125 +642,12 @@ impl Loader<'_> {
             out.push(FixedFrame { name, parent, pose, span });
             parents.push(parent_span);
         }
-        let scope = super::Scope::new(params, joints);
-        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
-        for (f, pspan) in out.iter().zip(&parents) {
-            if let FrameRef::Link(k) = &f.parent
-                && *k > joints.len()
-            {
-                self.errors.push(
-                    Diagnostic::new(format!("frame `{}`: its parent, link {k}, does not exist", f.name), pspan.clone())
-                        .with_help(format!("links are 0 (base) to {}", joints.len())),
-                );
-            }
-            if let FrameRef::Named(p) = &f.parent
-                && !out.iter().any(|o| &o.name == p)
-            {
-                let names: Vec<&str> = out.iter().map(|o| o.name.as_str()).collect();
-                let d = Diagnostic::new(format!("frame `{}`: its parent `{p}` is not a frame", f.name), pspan.clone());
-                self.errors.push(match diag::suggest(p, names.iter().copied()) {
-                    Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                    None => {
-                        d.with_help(format!("a link index 0..{} or the name of another [[frames]] table", joints.len()))
-                    }
-                });
-            }
-            self.check_pose(&f.pose, &format!("frame `{}`", f.name), &scope, &defaults);
-        }
-        // Cycles: follow parents from each frame.
-        for (i, f) in out.iter().enumerate() {
-            let mut seen = vec![i];
-            let mut cur = &f.parent;
-            while let FrameRef::Named(p) = cur {
-                let Some(k) = out.iter().position(|o| &o.name == p) else {
-                    break;
-                };
-                if seen.contains(&k) {
-                    if k == i {
-                        let chain: Vec<&str> = seen.iter().map(|&s| out[s].name.as_str()).collect();
-                        self.errors.push(
-                            Diagnostic::new(
-                                format!("frame `{}` is its own ancestor: {} -> {}", f.name, chain.join(" -> "), f.name),
-                                parents[i].clone(),
-                            )
-                            .with_help("every chain of parents must end at a link"),
-                        );
-                    }
-                    break;
-                }
-                seen.push(k);
-                cur = &out[k].parent;
-            }
-        }
+        self.check_frames(&out, &parents, params, joints);
         out
     }
 
-    fn check_pose(&mut self, pose: &Pose, what: &str, scope: &super::Scope<'_>, defaults: &[f64]) {
-        let mut ctx = Ctx::new();
-        match pose {
-            Pose::Matrix(m) => {
-                let mut values = [[0.0; 4]; 3];
-                let mut ok = true;
-                for (i, row) in m.iter().enumerate() {
-                    for (j, f) in row.iter().enumerate() {
-                        match scope.poly(f, &mut ctx).and_then(|_| scope.value(f, defaults)) {
-                            Ok(x) => values[i][j] = x,
-                            Err(d) => {
-                                self.errors.push(d.context(what));
-                                ok = false;
-                            }
-                        }
-                    }
-                }
-                if ok {
-                    let r = |i: usize, j: usize| values[i][j];
-                    let mut worst: f64 = 0.0;
-                    for a in 0..3 {
-                        for b in 0..3 {
-                            let dot: f64 = (0..3).map(|k| r(a, k) * r(b, k)).sum();
-                            worst = worst.max((dot - if a == b { 1.0 } else { 0.0 }).abs());
-                        }
-                    }
-                    let det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1))
-                        - r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0))
-                        + r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
-                    let span = m[0][0].span.start..m[2][3].span.end;
-                    if worst > 1e-9 {
-                        self.errors.push(
-                            Diagnostic::new(
-                                format!("{what}: the rotation is not orthonormal (R·Rᵀ differs from I by {worst:.3e})"),
-                                span,
-                            )
-                            .with_help("the first three columns must be orthonormal, within 1e-9"),
-                        );
-                    } else if det < 0.0 {
-                        self.errors.push(
-                            Diagnostic::new(
-                                format!("{what}: the rotation is a reflection (determinant {det:.3})"),
-                                span,
-                            )
-                            .with_help("a frame must be right-handed: z = x × y"),
-                        );
-                    }
-                }
-            }
-            Pose::XyzRpy { xyz, rpy } => {
-                for f in xyz.iter() {
-                    if let Err(d) = scope.poly(f, &mut ctx).and_then(|_| scope.value(f, defaults)) {
-                        self.errors.push(d.context(what));
-                    }
-                }
-                for f in rpy.iter() {
-                    if let Err(d) = scope.angle(f).and_then(|_| scope.value(f, defaults)) {
-                        self.errors.push(d.context(what));
-                    }
-                }
-            }
-        }
-    }
-
     fn points(&mut self, v: &Value<'_>, params: &[Param], joints: &[Joint], frames: &[FixedFrame]) -> Vec<Point> {
-        let scope = super::Scope::new(params, joints);
+        let scope = Scope::new(params, joints);
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
         let known = |r: &FrameRef| match r {
             FrameRef::Link(i) => *i <= joints.len(),

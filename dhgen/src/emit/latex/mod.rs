@@ -1,0 +1,242 @@
+//! The LaTeX derivation report: the seed's document, regenerated for any robot file.
+//!
+//! Tera lays out the document ([`TEMPLATE`]); every formula is rendered here, in Rust, so the
+//! template stays structural (Tera's `{#` opens a comment, which LaTeX would trip on). User text
+//! (titles, names) is escaped. Long entries are broken over lines at their `+` and `-` signs, and a
+//! matrix too wide for the page is listed entry by entry.
+//!
+//! The stages, one file each: `words` holds the prose of each language, `math` renders
+//! expressions, transforms and identities into LaTeX mathematics (breaking long lines),
+//! `sections` builds the sections that [`report`] assembles, and `picture` draws the arm.
+
+mod math;
+mod picture;
+mod sections;
+mod words;
+
+pub use math::escape;
+
+use crate::model::Model;
+use crate::robot::{Convention, FrameRef, JointKind};
+use crate::sym::{Poly, Var};
+use math::{LINE, angle, identity, legend, lines, math_name, numeric, pair, pair_label, transform, var, vector, width};
+use picture::{picture, picture_configuration};
+use sections::{WIDE_TABLE, elementary, inverse_model, table};
+use std::fmt::Write as _;
+use words::{EN, FR};
+
+/// The document's structure. Only `{{ name }}` substitutions: every value is LaTeX already.
+pub const TEMPLATE: &str = include_str!("report.tex.tera");
+
+/// The language of the report's prose.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Lang {
+    /// English (the default).
+    #[default]
+    En,
+    /// French, with the seed's vocabulary (MGD, MGI, matrice de passage).
+    Fr,
+}
+
+/// The whole report, as LaTeX source.
+///
+/// # Errors
+/// When a configuration cannot be read exactly (the loader has checked them already).
+pub fn report(model: &Model, lang: Lang) -> String {
+    let w = if lang == Lang::Fr { &FR } else { &EN };
+    let kin = model.kinematics();
+    let robot = model.robot();
+    let n = robot.dof();
+    let mut ctx = tera::Context::new();
+    ctx.insert("babel", w.lang);
+    ctx.insert("title", &escape(&robot.title));
+    ctx.insert("source", &escape(&format!("{} {}", w.generated_by, file_name(&robot.path))));
+    // 1. The robot.
+    let types: Vec<&str> =
+        robot.joints.iter().map(|j| if j.kind == JointKind::Revolute { w.revolute } else { w.prismatic }).collect();
+    let mut intro = format!(
+        "\\section{{{}}}\n{} ({} {}: {}), {}.\n\n",
+        w.robot,
+        escape(&robot.title),
+        n,
+        w.joints,
+        types.join(", "),
+        if robot.convention == Convention::Modified { w.convention_modified } else { w.convention_standard }
+    );
+    if robot.params.is_empty() {
+        let _ = writeln!(intro, "{}\n", w.no_parameters);
+    } else {
+        let _ = writeln!(
+            intro,
+            "{}:\n\\begin{{center}}\n\\begin{{tabular}}{{cc}}\n{} & {} \\\\\n\\hline",
+            w.parameters, w.parameter, w.default_value
+        );
+        for p in &robot.params {
+            let _ = writeln!(intro, "${}$ & {} \\\\", math_name(&p.name), super::text::format_number(p.default));
+        }
+        intro.push_str("\\end{tabular}\n\\end{center}\n");
+    }
+    ctx.insert("intro", &intro);
+    // 2. The DH table.
+    ctx.insert("table", &format!("\\section{{{}}}\n{}", w.dh_table, table(model, w)));
+    // 3. Elementary transforms.
+    let mut links = format!(
+        "\\section{{{}}}\n{}\n{}{}:\n",
+        w.elementary,
+        w.elementary_intro,
+        elementary(robot.convention),
+        w.transforms
+    );
+    for (i, t) in kin.links.iter().enumerate() {
+        links.push_str(&transform(robot, &kin.ctx, &pair(&i.to_string(), &(i + 1).to_string()), t));
+    }
+    ctx.insert("links", &links);
+    // 4. The product.
+    let end = pair("0", &n.to_string());
+    let factors: Vec<String> = if n > WIDE_TABLE {
+        let f = |i: usize| pair(&i.to_string(), &(i + 1).to_string());
+        vec![f(0), f(1), "\\cdots".to_string(), f(n - 1)]
+    } else {
+        (0..n).map(|i| pair(&i.to_string(), &(i + 1).to_string())).collect()
+    };
+    let mut product = format!("\\section{{{} ${end} = {}$}}\n", w.product, factors.join("\\,"));
+    match model.raw_product() {
+        Some(raw) => {
+            let _ = writeln!(product, "{}", w.as_multiplied);
+            product.push_str(&transform(robot, &kin.ctx, &end, raw));
+        }
+        None => {
+            let _ = writeln!(product, "{}\n", w.too_long.replace("{}", &crate::kinematics::NAME_TERMS.to_string()));
+        }
+    }
+    let ids: Vec<String> = model.fk_identities().iter().map(|i| format!("\\[{}\\]", identity(robot, i))).collect();
+    if ids.is_empty() {
+        let _ = writeln!(product, "{}\n", w.no_identity);
+    } else {
+        let _ = writeln!(product, "{}\n{}", w.identities, ids.join("\n"));
+    }
+    let _ = writeln!(product, "\\subsection*{{{}}}", w.simplified);
+    for f in kin.named_frames() {
+        let (first, last) = (var(robot, Var::Entry(f, 0)), var(robot, Var::Entry(f, 11)));
+        let frame = pair("0", &f.to_string());
+        let _ = writeln!(product, "{} ${frame}$ {} ${first}, \\ldots, {last}$.\n", w.entries_of, w.named);
+        product.push_str(&transform(robot, &kin.ctx, &frame, &kin.frames[f - 1]));
+    }
+    product.push_str(&transform(robot, &kin.ctx, &end, kin.end()));
+    product.push_str(&legend(robot, &kin.ctx, &[kin.end()]));
+    ctx.insert("product", &product);
+    // 5. Configurations.
+    let mut configs = String::new();
+    let params = robot.defaults();
+    if !robot.configurations.is_empty() {
+        let _ = writeln!(configs, "\\section{{{}}}\n{}\n", w.fk, w.fk_intro);
+        for c in model.configurations() {
+            let values: Vec<String> =
+                c.angles.iter().map(|a| a.as_ref().map(|a| angle(robot, a)).unwrap_or_default()).collect();
+            let _ = writeln!(
+                configs,
+                "\\subsection*{{{} \\texttt{{{}}}: $q = ({})$}}",
+                w.configuration,
+                escape(&c.name),
+                values.join(",\\ ")
+            );
+            match &c.end {
+                Some(t) => configs.push_str(&transform(robot, &kin.ctx, &end, t)),
+                // A long chain's entries can be too long to expand at a configuration.
+                None => {
+                    let _ = writeln!(configs, "{}\n", w.symbolic_too_long);
+                }
+            }
+            if let Some(m) = kin.eval_frame(n, &c.q, &params) {
+                let _ = writeln!(configs, "{}:", w.numerically);
+                configs.push_str(&numeric(&m));
+            }
+        }
+    }
+    ctx.insert("configurations", &configs);
+    // 6. Fixed frames and points.
+    let mut frames = String::new();
+    if !robot.frames.is_empty() || !robot.points.is_empty() {
+        let _ = writeln!(frames, "\\section{{{}}}", w.frames);
+        for f in &robot.frames {
+            let nf = kin.fixed.iter().find(|x| x.name == f.name).expect("derived");
+            let _ = writeln!(
+                frames,
+                "\\noindent ${}$ ({} {}):",
+                pair_label(&f.name),
+                w.frame_fixed,
+                escape(&f.parent.name())
+            );
+            frames.push_str(&transform(robot, &kin.ctx, &pair(&f.parent.name(), &f.name), &nf.local));
+            if f.parent != FrameRef::Link(0) {
+                frames.push_str(&transform(robot, &kin.ctx, &pair("0", &f.name), &nf.t0));
+            }
+        }
+        for p in model.points() {
+            for (f, v) in &p.in_frames {
+                let label = format!("\\texttt{{{}}} {} ${}$", escape(&p.name), w.point_in, pair_label(&f.name()));
+                frames.push_str(&vector(robot, &kin.ctx, &label, v));
+            }
+        }
+        for c in model.configurations() {
+            let env = crate::sym::values(&c.q, &params);
+            let mut cells = Vec::new();
+            for p in model.points() {
+                for (f, v) in &p.in_frames {
+                    let nums: Vec<String> =
+                        v.iter().map(|e| super::text::format_number(kin.ctx.eval(e, &env))).collect();
+                    cells.push(format!(
+                        "\\texttt{{{}}} {} ${}$: $({})$",
+                        escape(&p.name),
+                        w.point_in,
+                        pair_label(&f.name()),
+                        nums.join(",\\ ")
+                    ));
+                }
+            }
+            if !cells.is_empty() {
+                let _ = writeln!(
+                    frames,
+                    "\\paragraph{{{} \\texttt{{{}}}}} {}.\n",
+                    w.configuration,
+                    escape(&c.name),
+                    cells.join("; ")
+                );
+            }
+        }
+    }
+    ctx.insert("frames", &frames);
+    // 7. The Jacobian.
+    let cols = model.jacobian();
+    let end_name = robot.end_frame().name();
+    let mut jac =
+        format!("\\section{{{}}}\n{} ${}$ {}.\n", w.jacobian, w.jacobian_intro, pair_label(&end_name), w.jacobian_in);
+    let col_widths: Vec<usize> =
+        cols.iter().map(|c| c.iter().map(|e| width(robot, &kin.ctx, e)).max().unwrap_or(1)).collect();
+    let fits = col_widths.iter().sum::<usize>() + 3 * cols.len() <= LINE + 8;
+    if fits {
+        jac.push_str("\\[\nJ = \\begin{bmatrix}\n");
+        for r in 0..6 {
+            let cells: Vec<String> = cols.iter().map(|c| lines(robot, &kin.ctx, &c[r], 0).join(" ")).collect();
+            let _ = writeln!(jac, "{} \\\\", cells.join(" & "));
+        }
+        jac.push_str("\\end{bmatrix}\n\\]\n");
+    }
+    for (i, c) in cols.iter().enumerate().filter(|_| !fits) {
+        let rows: [Poly; 3] = [c[0].clone(), c[1].clone(), c[2].clone()];
+        let ang: [Poly; 3] = [c[3].clone(), c[4].clone(), c[5].clone()];
+        jac.push_str(&vector(robot, &kin.ctx, &format!("$v_{{{}}}$", i + 1), &rows));
+        jac.push_str(&vector(robot, &kin.ctx, &format!("$\\omega_{{{}}}$", i + 1), &ang));
+    }
+    ctx.insert("jacobian", &jac);
+    // 8. The inverse model.
+    ctx.insert("ik", &inverse_model(robot, &kin.ctx, model.ik(), w));
+    // 9. The picture.
+    let (config_name, q) = picture_configuration(kin);
+    ctx.insert("picture", &format!("\\section{{{}}}\n{}", w.picture, picture(kin, &q, w, &config_name)));
+    tera::Tera::one_off(TEMPLATE, &ctx, false).expect("the report template renders")
+}
+
+fn file_name(path: &str) -> String {
+    std::path::Path::new(path).file_name().map_or_else(|| path.to_string(), |f| f.to_string_lossy().into_owned())
+}

@@ -1,0 +1,237 @@
+//! The sections that [`report`](super::report) assembles: the DH table and its definitions,
+//! the elementary transform of the convention, and the inverse model with its equations.
+
+use super::math::{LINE, angle, escape, lines, math_name, pair_label, width};
+use super::words::Words;
+use crate::model::Model;
+use crate::robot::{Convention, Robot};
+use crate::sym::{Ctx, Poly};
+use std::fmt::Write as _;
+
+/// The elementary matrix of the convention, as the seed's `dhmatrix`.
+pub(super) fn elementary(c: Convention) -> &'static str {
+    match c {
+        Convention::Modified => {
+            "\\[\nT_{i-1,i} = R_x(\\alpha_{i-1})\\,T_x(a_{i-1})\\,R_z(\\theta_i)\\,T_z(r_i) = \\begin{bmatrix}\n\
+             \\cos\\theta_i & -\\sin\\theta_i & 0 & a_{i-1} \\\\\n\
+             \\sin\\theta_i\\cos\\alpha_{i-1} & \\cos\\theta_i\\cos\\alpha_{i-1} & -\\sin\\alpha_{i-1} & -r_i\\sin\\alpha_{i-1} \\\\\n\
+             \\sin\\theta_i\\sin\\alpha_{i-1} & \\cos\\theta_i\\sin\\alpha_{i-1} & \\cos\\alpha_{i-1} & r_i\\cos\\alpha_{i-1} \\\\\n\
+             0 & 0 & 0 & 1\n\\end{bmatrix}\n\\]\n"
+        }
+        Convention::Standard => {
+            "\\[\nA_i = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i) = \\begin{bmatrix}\n\
+             \\cos\\theta_i & -\\sin\\theta_i\\cos\\alpha_i & \\sin\\theta_i\\sin\\alpha_i & a_i\\cos\\theta_i \\\\\n\
+             \\sin\\theta_i & \\cos\\theta_i\\cos\\alpha_i & -\\cos\\theta_i\\sin\\alpha_i & a_i\\sin\\theta_i \\\\\n\
+             0 & \\sin\\alpha_i & \\cos\\alpha_i & d_i \\\\\n\
+             0 & 0 & 0 & 1\n\\end{bmatrix}\n\\]\n"
+        }
+    }
+}
+
+fn definitions(c: Convention, w: &Words) -> String {
+    let rows = match c {
+        Convention::Modified => [
+            "a_{i-1} = \\overrightarrow{O_{i-1}O_i} \\cdot \\vec{x}_{i-1}",
+            "\\alpha_{i-1} = (\\vec{z}_{i-1}, \\vec{z}_i) \\text{ about } \\vec{x}_{i-1}",
+            "r_i = \\overrightarrow{O_{i-1}O_i} \\cdot \\vec{z}_i",
+            "\\theta_i = (\\vec{x}_{i-1}, \\vec{x}_i) \\text{ about } \\vec{z}_i",
+        ],
+        Convention::Standard => [
+            "a_i = \\text{distance from } \\vec{z}_{i-1} \\text{ to } \\vec{z}_i \\text{ along } \\vec{x}_i",
+            "\\alpha_i = (\\vec{z}_{i-1}, \\vec{z}_i) \\text{ about } \\vec{x}_i",
+            "d_i = \\text{offset along } \\vec{z}_{i-1}",
+            "\\theta_i = (\\vec{x}_{i-1}, \\vec{x}_i) \\text{ about } \\vec{z}_{i-1}",
+        ],
+    };
+    let rows = if w.lang == "french" {
+        rows.map(|r| {
+            r.replace("\\text{ about }", "\\text{ autour de }").replace("\\text{ along }", "\\text{ le long de }")
+        })
+    } else {
+        rows.map(str::to_string)
+    };
+    format!("{} {}, \\begin{{align*}}\n{}\n\\end{{align*}}\n", w.with, w.sigma_def, rows.join(" \\\\\n"))
+}
+
+/// Past this many joints, the DH table has one row a joint (the seed's layout, one column a
+/// joint, would overflow the page), and the product is written with an ellipsis.
+pub(super) const WIDE_TABLE: usize = 8;
+
+pub(super) fn table(model: &Model, w: &Words) -> String {
+    let robot = model.robot();
+    let ctx = &model.kinematics().ctx;
+    let (ha, hal, hd) = match robot.convention {
+        Convention::Modified => ("a_{i-1}", "\\alpha_{i-1}", "r_i"),
+        Convention::Standard => ("a_i", "\\alpha_i", "d_i"),
+    };
+    let n = robot.dof();
+    let mut rows: Vec<Vec<String>> = vec![vec![], vec![], vec![], vec![], vec![]];
+    for (j, row) in robot.joints.iter().zip(model.table()) {
+        rows[0].push(j.kind.sigma().to_string());
+        rows[1].push(lines(robot, ctx, &row.a, 0).join(" "));
+        rows[2].push(angle(robot, &row.alpha));
+        rows[3].push(lines(robot, ctx, &row.d, 0).join(" "));
+        rows[4].push(angle(robot, &row.theta));
+    }
+    let heads = ["\\sigma_i", ha, hal, hd, "\\theta_i"];
+    let mut out;
+    if n > WIDE_TABLE {
+        // A long chain: one row a joint, as the page is not wide enough for one column each.
+        out = "\\begin{center}\n\\begin{tabular}{c|ccccc}\n$i$".to_string();
+        for h in heads {
+            let _ = write!(out, " & ${h}$");
+        }
+        out.push_str(" \\\\\n\\hline\n");
+        for i in 0..n {
+            let cells: Vec<String> = rows.iter().map(|r| format!("${}$", r[i])).collect();
+            let _ = writeln!(out, "{} & {} \\\\", i + 1, cells.join(" & "));
+        }
+    } else {
+        // The seed's layout: one column a joint.
+        out = format!("\\begin{{center}}\n\\begin{{tabular}}{{c|{}}}\n$i$", "c".repeat(n));
+        for i in 1..=n {
+            let _ = write!(out, " & {i}");
+        }
+        out.push_str(" \\\\\n\\hline\n");
+        for (head, row) in heads.iter().zip(rows) {
+            let cells: Vec<String> = row.iter().map(|c| format!("${c}$")).collect();
+            let _ = writeln!(out, "${head}$ & {} \\\\", cells.join(" & "));
+        }
+    }
+    out.push_str("\\end{tabular}\n\\end{center}\n");
+    out.push_str(&definitions(robot.convention, w));
+    out
+}
+
+/// An equation `lhs = rhs` of the inverse model as rows of an `align*`, long sides broken.
+fn equation(robot: &Robot, ctx: &Ctx, label: &str, lhs: &Poly, rhs: &Poly) -> String {
+    let (l, r) = (lines(robot, ctx, lhs, 12), lines(robot, ctx, rhs, 12));
+    let mut rows = vec![format!("&{label}: & {}", l[0])];
+    rows.extend(l[1..].iter().map(|x| format!("&& \\quad {x}")));
+    let short = l.len() == 1 && r.len() == 1 && width(robot, ctx, lhs) + width(robot, ctx, rhs) < LINE - 8;
+    if short {
+        let last = rows.last_mut().expect("a row");
+        let _ = write!(last, " = {}", r[0]);
+    } else {
+        rows.push(format!("&& = {}", r[0]));
+        rows.extend(r[1..].iter().map(|x| format!("&& \\quad {x}")));
+    }
+    rows.join(" \\\\\n")
+}
+
+/// Where an equation comes from, in math: `(T_{13})_{24}`, `|O_0O_3|^2`.
+fn source(src: &crate::ik::Source) -> String {
+    match src {
+        crate::ik::Source::Entry { j, k, row, col } => format!("(T_{{{j}{k}}})_{{{}{}}}", row + 1, col + 1),
+        crate::ik::Source::Distance { j, k } => format!("|O_{{{j}}}O_{{{k}}}|^2"),
+    }
+}
+
+/// The inverse model section: each step's equations, type, coefficients and root formula.
+pub(super) fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> String {
+    use crate::ik::{JointValue, Method, Solve};
+    let mut out = format!("\\section{{{}}}\n", w.ik);
+    let a = match &ik.method {
+        Method::Numeric(why) => {
+            let _ = writeln!(out, "{} {}.", w.ik_numeric, escape(&(w.ik_why)(why)));
+            return out;
+        }
+        Method::Analytic(a) => a,
+    };
+    let _ = writeln!(
+        out,
+        "{} ${}$ ({} {} {}).\n",
+        w.ik_intro,
+        pair_label(&ik.frame.name()),
+        w.ik_at_most,
+        a.max_solutions(),
+        w.ik_solutions
+    );
+    for s in &a.steps {
+        let u = format!("u_{{{}}}", s.unknown + 1);
+        let _ = writeln!(out, "\\paragraph{{${u} = {}$}}", angle(robot, &s.form));
+        out.push_str("\\begin{align*}\n");
+        let rows: Vec<String> = s
+            .solve
+            .shown_equations()
+            .into_iter()
+            .map(|e| {
+                let eq = &a.equations[e];
+                equation(robot, ctx, &source(&eq.source), &eq.lhs, &eq.rhs)
+            })
+            .collect();
+        out.push_str(&rows.join(" \\\\\n"));
+        out.push_str("\n\\end{align*}\n");
+        // The coefficients, one a row (long ones broken), then the root formula.
+        let coefficients = |names: &[&str], polys: &[&Poly]| -> String {
+            let rows: Vec<String> = names
+                .iter()
+                .zip(polys)
+                .map(|(n, p)| {
+                    let ls = lines(robot, ctx, p, 8);
+                    let mut row = format!("{n} &= {}", ls[0]);
+                    for l in &ls[1..] {
+                        let _ = write!(row, " \\\\\n  &\\quad {l}");
+                    }
+                    row
+                })
+                .collect();
+            format!("\\begin{{align*}}\n{}\n\\end{{align*}}\n", rows.join(" \\\\\n"))
+        };
+        match &s.solve {
+            Solve::SinCos { x, y, w: rhs, .. } => {
+                let _ = writeln!(out, "$X \\sin {u} + Y \\cos {u} = W$ {}", w.ik_with);
+                out.push_str(&coefficients(&["X", "Y", "W"], &[x, y, rhs]));
+                let _ = writeln!(
+                    out,
+                    "\\[ {u} = \\operatorname{{atan2}}\\big(W, \\pm\\sqrt{{X^2 + Y^2 - W^2}}\\big) - \\operatorname{{atan2}}(Y, X) \\quad \\text{{({})}} \\]\n",
+                    w.ik_two_roots
+                );
+            }
+            Solve::SinCosSystem { eqs } => {
+                let _ = writeln!(out, "$X_i \\sin {u} + Y_i \\cos {u} = W_i$ {}", w.ik_with);
+                let (e1, e2) = (&eqs[0], &eqs[1]);
+                out.push_str(&coefficients(
+                    &["X_1", "Y_1", "W_1", "X_2", "Y_2", "W_2"],
+                    &[&e1.x, &e1.y, &e1.w, &e2.x, &e2.y, &e2.w],
+                ));
+                let _ = writeln!(
+                    out,
+                    "\\[ {u} = \\operatorname{{atan2}}(W_1 Y_2 - W_2 Y_1,\\ X_1 W_2 - X_2 W_1) \\quad \\text{{({})}} \\]\n",
+                    w.ik_one_root
+                );
+                if eqs.len() > 2 {
+                    let more: Vec<String> =
+                        eqs[2..].iter().map(|e| format!("${}$", source(&a.equations[e.eq].source))).collect();
+                    let _ = writeln!(out, "{}\n", (w.ik_more_equations)(more.len(), &u, &more.join(", ")));
+                }
+            }
+            Solve::Linear { x, w: rhs, .. } => {
+                let _ = writeln!(out, "$X {u} = W$ {}", w.ik_with);
+                out.push_str(&coefficients(&["X", "W"], &[x, rhs]));
+                let _ = writeln!(out, "\\[ {u} = W / X \\quad \\text{{({})}} \\]\n", w.ik_one_root);
+            }
+            Solve::Quadratic { a: qa, b, c, .. } => {
+                let _ = writeln!(out, "$A {u}^2 + B {u} + C = 0$ {}", w.ik_with);
+                out.push_str(&coefficients(&["A", "B", "C"], &[qa, b, c]));
+                let _ = writeln!(
+                    out,
+                    "\\[ {u} = \\frac{{-B \\pm \\sqrt{{B^2 - 4AC}}}}{{2A}} \\quad \\text{{({})}} \\]\n",
+                    w.ik_two_roots
+                );
+            }
+        }
+    }
+    let joints: Vec<String> = a
+        .joints
+        .iter()
+        .zip(&robot.joints)
+        .map(|(v, j)| match v {
+            JointValue::Angle(x) => format!("${} = {}$", math_name(&j.name), angle(robot, x)),
+            JointValue::Prismatic(mm) => format!("${} = u_{{{}}}$", math_name(&j.name), mm + 1),
+            JointValue::Free => format!("${}$ {}", math_name(&j.name), w.ik_free),
+        })
+        .collect();
+    let _ = writeln!(out, "\\paragraph{{{}}} {}.\n", w.ik_joints, joints.join(", "));
+    out
+}

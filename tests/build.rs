@@ -1,6 +1,7 @@
 //! Generates, through `dhgen::Builder`, each set with its index:
-//! - the modules of the random chains (`src/chains.rs`) into `$OUT_DIR/chains`: the long-chain
-//!   tests and the scaling curve use them;
+//! - the modules of the random chains (`src/chains.rs`) into `$OUT_DIR/chains`, with their
+//!   helpers in one shared `support.rs` (`Builder::shared_support`): the long-chain tests and
+//!   the scaling curve use them;
 //! - the PUMA 560 with `q6` in `[-6.5, 6.5]` into `$OUT_DIR/wide`: the generated `ik` lists
 //!   every turn of a joint inside its limits;
 //! - the modules of every robot of `robots/` with the library's trigonometry
@@ -29,7 +30,7 @@ fn main() {
             path
         })
         .collect();
-    compile_set(&mut dhgen::Builder::new(), &out, "chains", &chains);
+    compile_set(dhgen::Builder::new().shared_support(true), &out, "chains", &chains);
 
     let mut robots: Vec<PathBuf> = std::fs::read_dir("../robots")
         .expect("robots/ exists")

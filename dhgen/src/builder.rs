@@ -69,15 +69,26 @@ impl Builder {
         self
     }
 
-    /// Replaces every setting of the modules at once.
+    /// Replaces every setting of the modules at once (but not the layout of the files,
+    /// [`Builder::shared_support`]).
     pub fn settings(&mut self, settings: Settings) -> &mut Self {
-        self.settings = settings;
+        self.settings = Settings { shared_support: self.settings.shared_support, ..settings };
         self
     }
 
     /// The settings in force.
     pub fn current_settings(&self) -> &Settings {
         &self.settings
+    }
+
+    /// Writes the helpers every module would otherwise hold (the trigonometric kernel and the
+    /// inverse kinematics' root solvers) once, to `support.rs` beside the modules, and has each
+    /// module import them from its parent (`super::support`): declare `mod support` beside the
+    /// modules, as the index ([`Builder::include_file`]) does (default: no, each module stands
+    /// alone). `dhgen generate --shared-support`.
+    pub fn shared_support(&mut self, yes: bool) -> &mut Self {
+        self.settings.shared_support = yes;
+        self
     }
 
     /// Also writes an index that declares every module, as prost-build's `include_file` does:
@@ -157,7 +168,8 @@ impl Builder {
 
     /// Reads every robot file and returns the files it would write, in this order: the modules,
     /// `<dir>/<name>.rs`, where `<dir>` is the output directory (or `.` when none is set); the
-    /// index ([`Builder::include_file`]); the reports ([`Builder::reports`]). Writes nothing.
+    /// shared helpers, `<dir>/support.rs` ([`Builder::shared_support`]); the index
+    /// ([`Builder::include_file`]); the reports ([`Builder::reports`]). Writes nothing.
     ///
     /// # Errors
     /// Every robot file that cannot be read or is invalid (with every error of each), then
@@ -195,6 +207,12 @@ impl Builder {
                 contents: crate::emit::rust::module_with(model, &self.settings),
             })
             .collect();
+        if self.settings.shared_support {
+            out.push(OutputFile {
+                path: dir.join("support.rs"),
+                contents: crate::emit::rust::support_file(&self.settings),
+            });
+        }
         if let Some(index) = &self.include_file {
             let all: Vec<&Model> = models.iter().map(|(_, model)| model).collect();
             out.push(OutputFile {
@@ -301,6 +319,29 @@ mod tests {
         let mut one = Builder::new();
         one.f32(true).fold_params(true).trig(Trig::Library);
         assert_eq!(one.current_settings(), &settings);
+    }
+
+    #[test]
+    fn shared_support_is_one_file_that_the_index_declares() {
+        let mut b = Builder::new();
+        b.robot(robot("rh5ah55")).robot(robot("puma560")).include_file("index.rs").shared_support(true);
+        // Setting the settings keeps the layout.
+        b.settings(Settings::new());
+        let files = b.generate().unwrap();
+        let paths: Vec<&Path> = files.iter().map(|f| f.path.as_path()).collect();
+        assert_eq!(paths, ["./rh5ah55.rs", "./puma560.rs", "./support.rs", "./index.rs"].map(Path::new));
+        for module in &files[..2] {
+            assert!(module.contents.contains("use super::support::*;"), "{}", module.contents);
+            assert!(!module.contents.contains("mod support") && !module.contents.contains("fn ik_sincos_roots"));
+        }
+        let support = &files[2].contents;
+        for helper in ["pub fn sin_cos<", "pub fn ik_sincos_roots(", "pub fn ik_sincos_system(", "pub fn ik_wrap("] {
+            assert!(support.contains(helper), "{helper} in {support}");
+        }
+        assert!(files[3].contents.contains("#[path = \"support.rs\"]\npub mod support;"), "{}", files[3].contents);
+        // Without it, each module holds the helpers it calls.
+        let alone = Builder::new().robot(robot("puma560")).generate().unwrap();
+        assert!(alone[0].contents.contains("pub mod support {") && alone[0].contents.contains("fn ik_sincos_roots("));
     }
 
     #[test]

@@ -180,6 +180,11 @@ enum Command {
         /// Also write the LaTeX report of each robot, `<DIR>/<name>.tex`.
         #[arg(long, value_name = "DIR")]
         reports: Option<PathBuf>,
+        /// Write the helpers every module would hold (the trigonometric kernel, the IK's root
+        /// solvers) once, to support.rs beside the modules, which import it from their parent
+        /// (the index declares it).
+        #[arg(long)]
+        shared_support: bool,
         /// Write nothing; exit 1 if any file would change.
         #[arg(long)]
         check: bool,
@@ -286,8 +291,9 @@ fn main() -> ExitCode {
         }
         Some(Command::Report { file, output, pdf, lang }) => report(&file, output.as_ref(), pdf, &lang),
         Some(Command::Stats { file, json }) => stats(&file, json),
-        Some(Command::Generate { files, out, index, reports, check, settings }) => {
-            generate(&files, &out, index.as_ref(), reports.as_ref(), check, settings.settings())
+        Some(Command::Generate { files, out, index, reports, shared_support, check, settings }) => {
+            let outputs = Outputs { index: index.as_ref(), reports: reports.as_ref(), shared_support };
+            generate(&files, &out, outputs, check, settings.settings())
         }
     };
     match result {
@@ -597,11 +603,17 @@ fn stats(file: &PathBuf, json: bool) -> Result<(), Failure> {
 }
 
 /// `dhgen generate`: a [`Builder`] with the flags' settings, whose files are checked or written.
+/// What `dhgen generate` writes besides the modules.
+struct Outputs<'a> {
+    index: Option<&'a PathBuf>,
+    reports: Option<&'a PathBuf>,
+    shared_support: bool,
+}
+
 fn generate(
     files: &[PathBuf],
     out: &std::path::Path,
-    index: Option<&PathBuf>,
-    reports: Option<&PathBuf>,
+    Outputs { index, reports, shared_support }: Outputs<'_>,
     check: bool,
     settings: Settings,
 ) -> Result<(), Failure> {
@@ -609,7 +621,7 @@ fn generate(
     for f in files {
         builder.robot(f);
     }
-    builder.out_dir(out).settings(settings);
+    builder.out_dir(out).settings(settings).shared_support(shared_support);
     if let Some(index) = index {
         // The builder takes the index relative to the output directory; `--index` is relative
         // to the current one.

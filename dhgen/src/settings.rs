@@ -62,6 +62,10 @@ pub struct Settings {
     /// Emit `ik` and `ik_numeric`; they need `jacobian_end`, which is then emitted whatever
     /// `jacobian` says.
     pub(crate) ik: bool,
+    /// The shared helpers are in one file beside the modules (`super::support`), not in each
+    /// ([`Builder::shared_support`](crate::Builder::shared_support): a layout of files, which
+    /// the macro, writing no file, does not have).
+    pub(crate) shared_support: bool,
 }
 
 impl Default for Settings {
@@ -76,6 +80,7 @@ impl Default for Settings {
             frames: true,
             jacobian: true,
             ik: true,
+            shared_support: false,
         }
     }
 }

@@ -818,12 +818,6 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
     true
 }
 
-type IkFloat = f64;
-
-fn ik_abs(x: IkFloat) -> IkFloat {
-    if x < 0.0 { -x } else { x }
-}
-
 /// `T(0,flange)`: the pose of frame flange in frame 0.
 #[allow(clippy::approx_constant)]
 pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
@@ -1151,41 +1145,60 @@ pub fn tcp_in_7(q: &[f64; DOF], _p: &Params) -> [f64; 3] {
     [0.0, 0.0, 0.2104]
 }
 
-/// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
-///
-/// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
-/// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
-#[inline(always)]
-pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    if !x.iter().all(|v| v.abs() < 100000.0) {
-        return (x.map(f64::sin), x.map(f64::cos));
+#[allow(unused_imports)]
+pub use self::support::sin_cos;
+
+#[allow(unused_imports)]
+use self::support::*;
+
+/// The helpers every generated module has alike: the trigonometric kernel and the root
+/// solvers of the inverse kinematics (the same source as dhgen's own `ik::runtime`).
+#[doc(hidden)]
+pub mod support {
+    /// The scalar of the root solvers.
+    pub type IkFloat = f64;
+
+    /// `|x|`.
+    pub fn ik_abs(x: IkFloat) -> IkFloat {
+        if x < 0.0 { -x } else { x }
     }
-    let mut s = [0.0; N];
-    let mut c = [0.0; N];
-    for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-        let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
-        let k = shifted - 6755399441055744.0;
-        let quadrant = shifted.to_bits();
-        let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
-            - k * 2.0222662487959506e-21;
-        let z = r * r;
-        let z2 = z * z;
-        let z4 = z2 * z2;
-        let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
-            + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
-                + (0.008333333333330948 * z - 0.16666666666666666));
-        let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
-            + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
-                + (-0.0013888888888887398 * z + 0.041666666666666664));
-        let (rs, rc) = (
-            (r + r * z * ps).to_bits(),
-            ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
-        );
-        let odd = (quadrant & 1).wrapping_neg();
-        *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
-        *c = f64::from_bits(
-            ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
-        );
+
+    /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
+    ///
+    /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
+    /// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+    #[inline(always)]
+    pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        if !x.iter().all(|v| v.abs() < 100000.0) {
+            return (x.map(f64::sin), x.map(f64::cos));
+        }
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
+        for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+            let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
+            let k = shifted - 6755399441055744.0;
+            let quadrant = shifted.to_bits();
+            let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
+                - k * 2.0222662487959506e-21;
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
+                + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
+                    + (0.008333333333330948 * z - 0.16666666666666666));
+            let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
+                + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
+                    + (-0.0013888888888887398 * z + 0.041666666666666664));
+            let (rs, rc) = (
+                (r + r * z * ps).to_bits(),
+                ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
+            );
+            let odd = (quadrant & 1).wrapping_neg();
+            *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
+            *c = f64::from_bits(
+                ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
+            );
+        }
+        (s, c)
     }
-    (s, c)
 }

@@ -234,7 +234,7 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let [[r11, r12, _, px], [r21, r22, _, py], [r31, _, _, pz], _] = *target;
-    let [q1, q2, q3] = *q0;
+    let [seed1, seed2, seed3] = *q0;
     let mut out = IkSolutions::EMPTY;
     let rows1 = [
         [0.0, -1.0, -r21],
@@ -242,10 +242,10 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
         [-1.0, 0.0, r11],
         [0.0, -1.0, r12],
     ];
-    let (u1, s_u1, c_u1, _) = match ik_sincos_system(&rows1, &[0, 0, 0, 0], IK_SCALE) {
+    let (q123, s123, c123, _) = match ik_sincos_system(&rows1, &[0, 0, 0, 0], IK_SCALE) {
         Some(((u, s, c), weak)) => (u, s, c, weak),
         None => {
-            let (u, s, c) = ik_angle(q1 + q2 + q3);
+            let (u, s, c) = ik_angle(seed1 + seed2 + seed3);
             (u, s, c, true)
         }
     };
@@ -261,25 +261,25 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                 + r31 * (r31 * t3 - t2)) - px * (px - 2.0) - py * (py - 1.0) - pz * pz
         - 1.25;
     if let Some((roots, _)) = ik_sincos_roots(0.0, y2, w2) {
-        for (root2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
+        for (root2, (q2, s2, c2)) in roots.into_iter().enumerate() {
             let br2 = root2 as u8;
-            let t4 = p.l2 * s_u2;
-            let t5 = -p.l1 - p.l2 * c_u2;
+            let t4 = p.l2 * s2;
+            let t5 = -p.l1 - p.l2 * c2;
             let t6 = p.l3 + p.lt;
             let rows3 = [
                 [t4, t5, r21 * t6 - py + 0.5],
                 [t5, -t4, -r11 * t6 + px - 1.0],
-                [t4, t5, p.l3 * c_u1 + p.lt * r21 - py + 0.5],
-                [t5, -t4, p.l3 * s_u1 - p.lt * r11 + px - 1.0],
+                [t4, t5, p.l3 * c123 + p.lt * r21 - py + 0.5],
+                [t5, -t4, p.l3 * s123 - p.lt * r11 + px - 1.0],
             ];
-            let (u3, _, _, _) = match ik_sincos_system(&rows3, &[1, 1, 1, 1], IK_SCALE) {
+            let (q1, _, _, _) = match ik_sincos_system(&rows3, &[1, 1, 1, 1], IK_SCALE) {
                 Some(((u, s, c), weak)) => (u, s, c, weak),
                 None => {
-                    let (u, s, c) = ik_angle(q1);
+                    let (u, s, c) = ik_angle(seed1);
                     (u, s, c, true)
                 }
             };
-            ik_accept(&mut out, [u3, u2, ik_wrap(u1 - u2 - u3)], br2, true, target, p);
+            ik_accept(&mut out, [q1, q2, ik_wrap(q123 - q2 - q1)], br2, true, target, p);
         }
     }
     out
@@ -498,123 +498,6 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
     true
 }
 
-type IkFloat = f64;
-
-const IK_TINY: IkFloat = 1e-24;
-
-const IK_REL: IkFloat = 1e-10;
-
-const IK_NEAR: IkFloat = 0.01;
-
-const IK_WEAK: IkFloat = 1e-6;
-
-const IK_SINGULAR: IkFloat = 1e-24;
-
-const IK_COND: IkFloat = 2.5e-5;
-
-const IK_PI: IkFloat = core::f64::consts::PI;
-
-fn ik_abs(x: IkFloat) -> IkFloat {
-    if x < 0.0 { -x } else { x }
-}
-
-fn ik_sqrt(x: IkFloat) -> IkFloat {
-    x.sqrt()
-}
-
-fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
-    y.atan2(x)
-}
-
-fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
-    let ([s], [c]) = sin_cos([x]);
-    (s, c)
-}
-
-/// `(u, sin u, cos u)`.
-fn ik_angle(u: IkFloat) -> IkRoot {
-    let (s, c) = ik_sin_cos(u);
-    (u, s, c)
-}
-
-/// A root with its sine and cosine: `(u, sin u, cos u)`.
-type IkRoot = (IkFloat, IkFloat, IkFloat);
-
-/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
-/// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
-/// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
-/// where rounding matters.
-fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2], bool)> {
-    let rho2 = x * x + y * y;
-    if rho2 <= IK_TINY {
-        return None;
-    }
-    let d = rho2 - w * w;
-    if d < -IK_REL * rho2 {
-        return None;
-    }
-    let r = ik_sqrt(d.max(0.0));
-    let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-    let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < IK_NEAR * rho2))
-}
-
-/// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
-/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
-/// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
-/// the rows are all parallel (or empty). The flag says the system is ill-conditioned (its
-/// smallest singular value small beside its largest: nearly parallel rows, or one nearly empty
-/// beside the others) or inconsistent (the solution off the unit circle): then the root is
-/// checked.
-fn ik_sincos_system(
-    rows: &[[IkFloat; 3]],
-    dims: &[u8],
-    scale: IkFloat,
-) -> Option<(IkRoot, bool)> {
-    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (row, dim) in rows.iter().zip(dims) {
-        let k = match dim {
-            0 => 1.0,
-            1 => 1.0 / scale,
-            _ => 1.0 / (scale * scale),
-        };
-        let (x, y, w) = (k * row[0], k * row[1], k * row[2]);
-        a11 += x * x;
-        a12 += x * y;
-        a22 += y * y;
-        b1 += x * w;
-        b2 += y * w;
-    }
-    let trace = a11 + a22;
-    let det = a11 * a22 - a12 * a12;
-    if det.is_nan() || det <= IK_SINGULAR * trace * trace {
-        return None;
-    }
-    let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
-    let n = ik_sqrt(s * s + c * c);
-    if n == 0.0 {
-        return None;
-    }
-    let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
-    Some(((ik_atan2(s, c), s / n, c / n), weak))
-}
-
-/// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.
-fn ik_wrap(x: IkFloat) -> IkFloat {
-    if !x.is_finite() {
-        return x;
-    }
-    let pi = IK_PI;
-    let mut y = x;
-    while y > pi {
-        y -= 2.0 * pi;
-    }
-    while y <= -pi {
-        y += 2.0 * pi;
-    }
-    y
-}
-
 /// `T(0,tool)`: the pose of frame tool in frame 0.
 #[allow(clippy::approx_constant)]
 pub fn t0_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
@@ -654,41 +537,188 @@ pub fn t_3_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
-///
-/// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
-/// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
-#[inline(always)]
-pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    if !x.iter().all(|v| v.abs() < 100000.0) {
-        return (x.map(f64::sin), x.map(f64::cos));
+#[allow(unused_imports)]
+pub use self::support::sin_cos;
+
+#[allow(unused_imports)]
+use self::support::*;
+
+/// The helpers every generated module has alike: the trigonometric kernel and the root
+/// solvers of the inverse kinematics (the same source as dhgen's own `ik::runtime`).
+#[doc(hidden)]
+pub mod support {
+    /// The scalar of the root solvers.
+    pub type IkFloat = f64;
+
+    /// The threshold `IK_TINY` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_TINY: IkFloat = 1e-24;
+
+    /// The threshold `IK_REL` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_REL: IkFloat = 1e-10;
+
+    /// The threshold `IK_NEAR` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_NEAR: IkFloat = 0.01;
+
+    /// The threshold `IK_WEAK` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_WEAK: IkFloat = 1e-6;
+
+    /// The threshold `IK_SINGULAR` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_SINGULAR: IkFloat = 1e-24;
+
+    /// The threshold `IK_COND` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_COND: IkFloat = 2.5e-5;
+
+    /// π.
+    pub const IK_PI: IkFloat = core::f64::consts::PI;
+
+    /// `|x|`.
+    pub fn ik_abs(x: IkFloat) -> IkFloat {
+        if x < 0.0 { -x } else { x }
     }
-    let mut s = [0.0; N];
-    let mut c = [0.0; N];
-    for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-        let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
-        let k = shifted - 6755399441055744.0;
-        let quadrant = shifted.to_bits();
-        let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
-            - k * 2.0222662487959506e-21;
-        let z = r * r;
-        let z2 = z * z;
-        let z4 = z2 * z2;
-        let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
-            + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
-                + (0.008333333333330948 * z - 0.16666666666666666));
-        let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
-            + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
-                + (-0.0013888888888887398 * z + 0.041666666666666664));
-        let (rs, rc) = (
-            (r + r * z * ps).to_bits(),
-            ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
-        );
-        let odd = (quadrant & 1).wrapping_neg();
-        *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
-        *c = f64::from_bits(
-            ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
-        );
+
+    /// `√x`.
+    pub fn ik_sqrt(x: IkFloat) -> IkFloat {
+        x.sqrt()
     }
-    (s, c)
+
+    /// `atan2(y, x)`.
+    pub fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
+        y.atan2(x)
+    }
+
+    /// `(sin x, cos x)`.
+    pub fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
+        let ([s], [c]) = sin_cos([x]);
+        (s, c)
+    }
+
+    /// `(u, sin u, cos u)`.
+    pub fn ik_angle(u: IkFloat) -> IkRoot {
+        let (s, c) = ik_sin_cos(u);
+        (u, s, c)
+    }
+
+    /// A root with its sine and cosine: `(u, sin u, cos u)`.
+    pub type IkRoot = (IkFloat, IkFloat, IkFloat);
+
+    /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
+    /// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
+    /// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
+    /// where rounding matters.
+    pub fn ik_sincos_roots(
+        x: IkFloat,
+        y: IkFloat,
+        w: IkFloat,
+    ) -> Option<([IkRoot; 2], bool)> {
+        let rho2 = x * x + y * y;
+        if rho2 <= IK_TINY {
+            return None;
+        }
+        let d = rho2 - w * w;
+        if d < -IK_REL * rho2 {
+            return None;
+        }
+        let r = ik_sqrt(d.max(0.0));
+        let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
+        let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
+        Some((
+            [(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)],
+            d < IK_NEAR * rho2,
+        ))
+    }
+
+    /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
+    /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
+    /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
+    /// the rows are all parallel (or empty). The flag says the system is ill-conditioned (its
+    /// smallest singular value small beside its largest: nearly parallel rows, or one nearly empty
+    /// beside the others) or inconsistent (the solution off the unit circle): then the root is
+    /// checked.
+    pub fn ik_sincos_system(
+        rows: &[[IkFloat; 3]],
+        dims: &[u8],
+        scale: IkFloat,
+    ) -> Option<(IkRoot, bool)> {
+        let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (row, dim) in rows.iter().zip(dims) {
+            let k = match dim {
+                0 => 1.0,
+                1 => 1.0 / scale,
+                _ => 1.0 / (scale * scale),
+            };
+            let (x, y, w) = (k * row[0], k * row[1], k * row[2]);
+            a11 += x * x;
+            a12 += x * y;
+            a22 += y * y;
+            b1 += x * w;
+            b2 += y * w;
+        }
+        let trace = a11 + a22;
+        let det = a11 * a22 - a12 * a12;
+        if det.is_nan() || det <= IK_SINGULAR * trace * trace {
+            return None;
+        }
+        let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+        let n = ik_sqrt(s * s + c * c);
+        if n == 0.0 {
+            return None;
+        }
+        let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
+        Some(((ik_atan2(s, c), s / n, c / n), weak))
+    }
+
+    /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.
+    pub fn ik_wrap(x: IkFloat) -> IkFloat {
+        if !x.is_finite() {
+            return x;
+        }
+        let pi = IK_PI;
+        let mut y = x;
+        while y > pi {
+            y -= 2.0 * pi;
+        }
+        while y <= -pi {
+            y += 2.0 * pi;
+        }
+        y
+    }
+
+    /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
+    ///
+    /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
+    /// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+    #[inline(always)]
+    pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        if !x.iter().all(|v| v.abs() < 100000.0) {
+            return (x.map(f64::sin), x.map(f64::cos));
+        }
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
+        for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+            let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
+            let k = shifted - 6755399441055744.0;
+            let quadrant = shifted.to_bits();
+            let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
+                - k * 2.0222662487959506e-21;
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
+                + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
+                    + (0.008333333333330948 * z - 0.16666666666666666));
+            let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
+                + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
+                    + (-0.0013888888888887398 * z + 0.041666666666666664));
+            let (rs, rc) = (
+                (r + r * z * ps).to_bits(),
+                ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
+            );
+            let odd = (quadrant & 1).wrapping_neg();
+            *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
+            *c = f64::from_bits(
+                ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
+            );
+        }
+        (s, c)
+    }
 }

@@ -371,69 +371,69 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
-    let [_, _, q3, q4, _, q6] = *q0;
+    let [_, _, seed3, seed4, _, seed6] = *q0;
     let mut out = IkSolutions::EMPTY;
     let x1 = p.d6 * r13 - px;
     let y1 = -p.d6 * r23 + py;
     let w1 = p.d2 - p.a3;
     if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
-        for (root1, (u1, s_u1, c_u1)) in roots.into_iter().enumerate() {
+        for (root1, (q1, s1, c1)) in roots.into_iter().enumerate() {
             let br1 = root1 as u8;
             let x2 = p.d1 + p.d6 * r33 - pz;
-            let y2 = -p.d6 * (c_u1 * r13 + s_u1 * r23) + c_u1 * px + s_u1 * py;
+            let y2 = -p.d6 * (c1 * r13 + s1 * r23) + c1 * px + s1 * py;
             if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, 0.0) {
-                for (root2, (u2, s_u2, c_u2)) in roots.into_iter().enumerate() {
+                for (root2, (q2, s2, c2)) in roots.into_iter().enumerate() {
                     let br2 = br1 | (root2 as u8) << 1u32;
-                    let x3 = -c_u2;
+                    let x3 = -c2;
                     let w3 = p.d1 + p.d6 * r33 - pz;
-                    let (u3, singular3) = if ik_abs(x3) > 1e-12 {
+                    let (q3, singular3) = if ik_abs(x3) > 1e-12 {
                         (w3 / x3, false)
                     } else {
-                        (q3, true)
+                        (seed3, true)
                     };
-                    let w4 = -c_u2 * r33 - s_u2 * (c_u1 * r13 + s_u1 * r23);
+                    let w4 = -c2 * r33 - s2 * (c1 * r13 + s1 * r23);
                     if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
-                        for (root4, (u4, s_u4, c_u4)) in roots.into_iter().enumerate() {
+                        for (root4, (q5, s5, c5)) in roots.into_iter().enumerate() {
                             let br4 = br2 | (root4 as u8) << 2u32;
-                            let t0 = c_u2 * s_u4;
-                            let t1 = s_u2 * c_u4;
+                            let t0 = c2 * s5;
+                            let t1 = s2 * c5;
                             let rows5 = [
-                                [s_u2 * s_u4, 0.0, c_u2 * c_u4 - r33],
-                                [0.0, s_u4, -c_u1 * r23 + s_u1 * r13],
-                                [-c_u1 * t0, -s_u1 * s_u4, c_u1 * t1 - r13],
-                                [-s_u1 * t0, c_u1 * s_u4, s_u1 * t1 - r23],
+                                [s2 * s5, 0.0, c2 * c5 - r33],
+                                [0.0, s5, -c1 * r23 + s1 * r13],
+                                [-c1 * t0, -s1 * s5, c1 * t1 - r13],
+                                [-s1 * t0, c1 * s5, s1 * t1 - r23],
                             ];
-                            let (u5, _, c_u5, singular5) = match ik_sincos_system(
+                            let (q4, _, c4, singular5) = match ik_sincos_system(
                                 &rows5,
                                 &[0, 0, 0, 0],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
-                                    let (u, s, c) = ik_angle(q4);
+                                    let (u, s, c) = ik_angle(seed4);
                                     (u, s, c, true)
                                 }
                             };
                             let rows6 = [
-                                [r31, r32, -s_u2 * c_u5],
-                                [s_u4 * r12, -s_u4 * r11, c_u1 * s_u2 - c_u4 * r13],
-                                [s_u4 * r22, -s_u4 * r21, s_u1 * s_u2 - c_u4 * r23],
-                                [s_u4 * r32, -s_u4 * r31, c_u2 - c_u4 * r33],
+                                [r31, r32, -s2 * c4],
+                                [s5 * r12, -s5 * r11, c1 * s2 - c5 * r13],
+                                [s5 * r22, -s5 * r21, s1 * s2 - c5 * r23],
+                                [s5 * r32, -s5 * r31, c2 - c5 * r33],
                             ];
-                            let (u6, _, _, singular6) = match ik_sincos_system(
+                            let (q6, _, _, singular6) = match ik_sincos_system(
                                 &rows6,
                                 &[0, 0, 0, 0],
                                 IK_SCALE,
                             ) {
                                 Some(((u, s, c), weak)) => (u, s, c, weak),
                                 None => {
-                                    let (u, s, c) = ik_angle(q6);
+                                    let (u, s, c) = ik_angle(seed6);
                                     (u, s, c, true)
                                 }
                             };
                             ik_accept(
                                 &mut out,
-                                [u1, u2, u3, u5, u4, u6],
+                                [q1, q2, q3, q4, q5, q6],
                                 br4,
                                 singular1 || singular2 || singular3 || singular4
                                     || singular5 || singular6,
@@ -662,140 +662,169 @@ fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
     true
 }
 
-type IkFloat = f64;
+#[allow(unused_imports)]
+pub use self::support::sin_cos;
 
-const IK_TINY: IkFloat = 1e-24;
+#[allow(unused_imports)]
+use self::support::*;
 
-const IK_REL: IkFloat = 1e-10;
+/// The helpers every generated module has alike: the trigonometric kernel and the root
+/// solvers of the inverse kinematics (the same source as dhgen's own `ik::runtime`).
+#[doc(hidden)]
+pub mod support {
+    /// The scalar of the root solvers.
+    pub type IkFloat = f64;
 
-const IK_NEAR: IkFloat = 0.01;
+    /// The threshold `IK_TINY` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_TINY: IkFloat = 1e-24;
 
-const IK_WEAK: IkFloat = 1e-6;
+    /// The threshold `IK_REL` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_REL: IkFloat = 1e-10;
 
-const IK_SINGULAR: IkFloat = 1e-24;
+    /// The threshold `IK_NEAR` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_NEAR: IkFloat = 0.01;
 
-const IK_COND: IkFloat = 2.5e-5;
+    /// The threshold `IK_WEAK` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_WEAK: IkFloat = 1e-6;
 
-fn ik_abs(x: IkFloat) -> IkFloat {
-    if x < 0.0 { -x } else { x }
-}
+    /// The threshold `IK_SINGULAR` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_SINGULAR: IkFloat = 1e-24;
 
-fn ik_sqrt(x: IkFloat) -> IkFloat {
-    x.sqrt()
-}
+    /// The threshold `IK_COND` of the root solvers (see dhgen's `ik::runtime`).
+    pub const IK_COND: IkFloat = 2.5e-5;
 
-fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
-    y.atan2(x)
-}
-
-fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
-    let ([s], [c]) = sin_cos([x]);
-    (s, c)
-}
-
-/// `(u, sin u, cos u)`.
-fn ik_angle(u: IkFloat) -> IkRoot {
-    let (s, c) = ik_sin_cos(u);
-    (u, s, c)
-}
-
-/// A root with its sine and cosine: `(u, sin u, cos u)`.
-type IkRoot = (IkFloat, IkFloat, IkFloat);
-
-/// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
-/// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
-/// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
-/// where rounding matters.
-fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2], bool)> {
-    let rho2 = x * x + y * y;
-    if rho2 <= IK_TINY {
-        return None;
+    /// `|x|`.
+    pub fn ik_abs(x: IkFloat) -> IkFloat {
+        if x < 0.0 { -x } else { x }
     }
-    let d = rho2 - w * w;
-    if d < -IK_REL * rho2 {
-        return None;
-    }
-    let r = ik_sqrt(d.max(0.0));
-    let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-    let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < IK_NEAR * rho2))
-}
 
-/// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
-/// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
-/// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
-/// the rows are all parallel (or empty). The flag says the system is ill-conditioned (its
-/// smallest singular value small beside its largest: nearly parallel rows, or one nearly empty
-/// beside the others) or inconsistent (the solution off the unit circle): then the root is
-/// checked.
-fn ik_sincos_system(
-    rows: &[[IkFloat; 3]],
-    dims: &[u8],
-    scale: IkFloat,
-) -> Option<(IkRoot, bool)> {
-    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (row, dim) in rows.iter().zip(dims) {
-        let k = match dim {
-            0 => 1.0,
-            1 => 1.0 / scale,
-            _ => 1.0 / (scale * scale),
-        };
-        let (x, y, w) = (k * row[0], k * row[1], k * row[2]);
-        a11 += x * x;
-        a12 += x * y;
-        a22 += y * y;
-        b1 += x * w;
-        b2 += y * w;
+    /// `√x`.
+    pub fn ik_sqrt(x: IkFloat) -> IkFloat {
+        x.sqrt()
     }
-    let trace = a11 + a22;
-    let det = a11 * a22 - a12 * a12;
-    if det.is_nan() || det <= IK_SINGULAR * trace * trace {
-        return None;
-    }
-    let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
-    let n = ik_sqrt(s * s + c * c);
-    if n == 0.0 {
-        return None;
-    }
-    let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
-    Some(((ik_atan2(s, c), s / n, c / n), weak))
-}
 
-/// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
-///
-/// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
-/// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
-#[inline(always)]
-pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    if !x.iter().all(|v| v.abs() < 100000.0) {
-        return (x.map(f64::sin), x.map(f64::cos));
+    /// `atan2(y, x)`.
+    pub fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
+        y.atan2(x)
     }
-    let mut s = [0.0; N];
-    let mut c = [0.0; N];
-    for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-        let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
-        let k = shifted - 6755399441055744.0;
-        let quadrant = shifted.to_bits();
-        let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
-            - k * 2.0222662487959506e-21;
-        let z = r * r;
-        let z2 = z * z;
-        let z4 = z2 * z2;
-        let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
-            + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
-                + (0.008333333333330948 * z - 0.16666666666666666));
-        let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
-            + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
-                + (-0.0013888888888887398 * z + 0.041666666666666664));
-        let (rs, rc) = (
-            (r + r * z * ps).to_bits(),
-            ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
-        );
-        let odd = (quadrant & 1).wrapping_neg();
-        *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
-        *c = f64::from_bits(
-            ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
-        );
+
+    /// `(sin x, cos x)`.
+    pub fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
+        let ([s], [c]) = sin_cos([x]);
+        (s, c)
     }
-    (s, c)
+
+    /// `(u, sin u, cos u)`.
+    pub fn ik_angle(u: IkFloat) -> IkRoot {
+        let (s, c) = ik_sin_cos(u);
+        (u, s, c)
+    }
+
+    /// A root with its sine and cosine: `(u, sin u, cos u)`.
+    pub type IkRoot = (IkFloat, IkFloat, IkFloat);
+
+    /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
+    /// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
+    /// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
+    /// where rounding matters.
+    pub fn ik_sincos_roots(
+        x: IkFloat,
+        y: IkFloat,
+        w: IkFloat,
+    ) -> Option<([IkRoot; 2], bool)> {
+        let rho2 = x * x + y * y;
+        if rho2 <= IK_TINY {
+            return None;
+        }
+        let d = rho2 - w * w;
+        if d < -IK_REL * rho2 {
+            return None;
+        }
+        let r = ik_sqrt(d.max(0.0));
+        let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
+        let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
+        Some((
+            [(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)],
+            d < IK_NEAR * rho2,
+        ))
+    }
+
+    /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
+    /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
+    /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
+    /// the rows are all parallel (or empty). The flag says the system is ill-conditioned (its
+    /// smallest singular value small beside its largest: nearly parallel rows, or one nearly empty
+    /// beside the others) or inconsistent (the solution off the unit circle): then the root is
+    /// checked.
+    pub fn ik_sincos_system(
+        rows: &[[IkFloat; 3]],
+        dims: &[u8],
+        scale: IkFloat,
+    ) -> Option<(IkRoot, bool)> {
+        let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (row, dim) in rows.iter().zip(dims) {
+            let k = match dim {
+                0 => 1.0,
+                1 => 1.0 / scale,
+                _ => 1.0 / (scale * scale),
+            };
+            let (x, y, w) = (k * row[0], k * row[1], k * row[2]);
+            a11 += x * x;
+            a12 += x * y;
+            a22 += y * y;
+            b1 += x * w;
+            b2 += y * w;
+        }
+        let trace = a11 + a22;
+        let det = a11 * a22 - a12 * a12;
+        if det.is_nan() || det <= IK_SINGULAR * trace * trace {
+            return None;
+        }
+        let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+        let n = ik_sqrt(s * s + c * c);
+        if n == 0.0 {
+            return None;
+        }
+        let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
+        Some(((ik_atan2(s, c), s / n, c / n), weak))
+    }
+
+    /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
+    ///
+    /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
+    /// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+    #[inline(always)]
+    pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        if !x.iter().all(|v| v.abs() < 100000.0) {
+            return (x.map(f64::sin), x.map(f64::cos));
+        }
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
+        for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+            let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
+            let k = shifted - 6755399441055744.0;
+            let quadrant = shifted.to_bits();
+            let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
+                - k * 2.0222662487959506e-21;
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
+                + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
+                    + (0.008333333333330948 * z - 0.16666666666666666));
+            let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
+                + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
+                    + (-0.0013888888888887398 * z + 0.041666666666666664));
+            let (rs, rc) = (
+                (r + r * z * ps).to_bits(),
+                ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
+            );
+            let odd = (quadrant & 1).wrapping_neg();
+            *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
+            *c = f64::from_bits(
+                ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
+            );
+        }
+        (s, c)
+    }
 }

@@ -221,9 +221,38 @@ impl Dag {
     }
 }
 
+/// How a function body spells the variables: the joints (`q1`, or `seed1` in the inverse
+/// kinematics, where `q0` gives them), and the unknowns the inverse kinematics solves for.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Spelling {
+    /// Whether the joints are the seed's.
+    seeds: bool,
+    /// The name of each unknown (`Var::Solved`), by index.
+    solved: Vec<String>,
+}
+
+impl Spelling {
+    /// The spelling of the forward functions: joints `q1`, `q2`...
+    const FORWARD: Spelling = Spelling { seeds: false, solved: Vec::new() };
+
+    /// The joint variable `i` (0-based).
+    fn joint(&self, i: usize) -> Ident {
+        if self.seeds { format_ident!("seed{}", i + 1) } else { format_ident!("q{}", i + 1) }
+    }
+
+    /// The unknown `m` (0-based).
+    fn solved(&self, m: usize) -> Ident {
+        match self.solved.get(m) {
+            Some(name) => format_ident!("{name}"),
+            None => format_ident!("u{}", m + 1),
+        }
+    }
+}
+
 /// Names and statements of one function body.
 struct Body<'a> {
     kin: &'a Kinematics,
+    spelling: &'a Spelling,
     dag: Dag,
     uses: Vec<usize>,
     bound: HashMap<usize, Ident>,
@@ -329,11 +358,11 @@ impl Body<'_> {
     fn atom(&self, id: AtomId) -> TokenStream {
         match self.kin.ctx.atom(id) {
             Atom::Sym(Var::Joint(i)) => {
-                let q = format_ident!("q{}", i + 1);
+                let q = self.spelling.joint(*i);
                 quote!(#q)
             }
             Atom::Sym(Var::Solved(m)) => {
-                let u = format_ident!("u{}", m + 1);
+                let u = self.spelling.solved(*m);
                 quote!(#u)
             }
             Atom::Sym(Var::Pose(k)) => {
@@ -388,18 +417,18 @@ fn join(parts: &[TokenStream], sep: TokenStream) -> TokenStream {
 }
 
 /// The tokens of an angle: `q1 + q2`, `q2 + 0.1`, `2.0 * q1 - p.beta`.
-fn angle_tokens(kin: &Kinematics, opts: &RustOptions, a: &Angle) -> TokenStream {
+fn angle_tokens(kin: &Kinematics, opts: &RustOptions, spelling: &Spelling, a: &Angle) -> TokenStream {
     let mut out = TokenStream::new();
     let mut constant = 0.0;
     let mut first = true;
     for (t, k) in a.terms() {
         let var = match t {
             AngleTerm::Var(Var::Joint(i)) => {
-                let q = format_ident!("q{}", i + 1);
+                let q = spelling.joint(*i);
                 quote!(#q)
             }
             AngleTerm::Var(Var::Solved(m)) => {
-                let u = format_ident!("u{}", m + 1);
+                let u = spelling.solved(*m);
                 quote!(#u)
             }
             AngleTerm::Var(Var::Pose(k)) => {
@@ -483,7 +512,7 @@ fn trig_setup(
                 (format_ident!("c_{}", generic), format_ident!("s_{}", generic))
             }
         };
-        bound.push(bind_angle(kin, opts, &angle, (c, s), (cname, sname), &mut names));
+        bound.push(bind_angle(kin, opts, &Spelling::FORWARD, &angle, (c, s), (cname, sname), &mut names));
     }
     (trig::bind(opts, &bound), names)
 }
@@ -513,6 +542,7 @@ fn angles_of(
 fn bind_angle(
     kin: &Kinematics,
     opts: &RustOptions,
+    spelling: &Spelling,
     angle: &Angle,
     (c, s): (Option<AtomId>, Option<AtomId>),
     (cname, sname): (Ident, Ident),
@@ -525,7 +555,7 @@ fn bind_angle(
     if let (Some(id), Some(n)) = (s, &sin) {
         names.insert(id, n.clone());
     }
-    trig::Binding { x: angle_tokens(kin, opts, angle), simple: is_simple(angle), sin, cos }
+    trig::Binding { x: angle_tokens(kin, opts, spelling, angle), simple: is_simple(angle), sin, cos }
 }
 
 /// Whether an angle is a single variable (a method can be called on it without parentheses).
@@ -547,7 +577,9 @@ fn body_entries(
     let flat: Vec<usize> = roots.iter().flatten().copied().collect();
     dag.share_products(&flat);
     let (trig_stmts, trig) = trig_setup(kin, opts, &dag, &flat);
-    let mut b = Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig, opts };
+    let spelling = &Spelling::FORWARD;
+    let mut b =
+        Body { kin, spelling, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig, opts };
     b.count_uses(&flat);
     let entries: Vec<Vec<TokenStream>> = roots.iter().map(|r| r.iter().map(|&n| b.tokens(n)).collect()).collect();
     let mut vars = Vec::new();
@@ -827,13 +859,16 @@ pub fn module_tokens(model: &Model, opts: &Settings) -> TokenStream {
         items.extend(function(kin, opts, &format_ident!("jacobian"), &doc0, Output::Jacobian(j0)));
         items.extend(function(kin, opts, &format_ident!("jacobian_end"), &doce, Output::Jacobian(je)));
     }
+    let mut support = TokenStream::new();
     if opts.ik {
-        items.extend(ik::ik_tokens(kin, model.ik(), opts));
+        let (ik_items, ik_support) = ik::ik_tokens(kin, model.ik(), opts);
+        items.extend(ik_items);
+        support.extend(ik_support);
     }
     if opts.frames {
         items.extend(frame_fns(model, opts));
     }
-    items.extend(trig::kernel(opts));
+    support.extend(trig::kernel(opts));
     if opts.nalgebra {
         let args = if opts.fold_params { quote!(q) } else { quote!(q, &Params::DEFAULT) };
         let call = if opts.fold_params { quote!(fk) } else { quote!(fk_with) };
@@ -850,7 +885,68 @@ pub fn module_tokens(model: &Model, opts: &Settings) -> TokenStream {
             }
         });
     }
+    items.extend(support_tokens(opts, support));
     items
+}
+
+/// The helpers that are the same in every generated module (the trigonometric kernel, the root
+/// solvers of the inverse kinematics), after the robot's own functions, in one `#[doc(hidden)]`
+/// module that the robot's functions import.
+fn support_tokens(opts: &RustOptions, support: TokenStream) -> TokenStream {
+    if support.is_empty() {
+        return support;
+    }
+    if opts.shared_support {
+        // One file beside the modules holds them (`support.rs`, declared by the index).
+        let sin_cos = if opts.inline_trig() {
+            quote!(
+                #[allow(unused_imports)]
+                pub use super::support::sin_cos;
+            )
+        } else {
+            quote!()
+        };
+        return quote! {
+            #sin_cos
+
+            #[allow(unused_imports)]
+            use super::support::*;
+        };
+    }
+    let sin_cos = if opts.inline_trig() {
+        quote!(
+            #[allow(unused_imports)]
+            pub use self::support::sin_cos;
+        )
+    } else {
+        quote!()
+    };
+    quote! {
+        #sin_cos
+
+        #[allow(unused_imports)]
+        use self::support::*;
+
+        /// The helpers every generated module has alike: the trigonometric kernel and the root
+        /// solvers of the inverse kinematics (the same source as dhgen's own `ik::runtime`).
+        #[doc(hidden)]
+        pub mod support {
+            #support
+        }
+    }
+}
+
+/// The file of helpers that modules generated with
+/// [`Builder::shared_support`](crate::Builder::shared_support) share (`support.rs`, beside
+/// them): every root solver of the inverse kinematics and the trigonometric kernel, for these
+/// settings.
+pub fn support_file(settings: &Settings) -> String {
+    let mut items = if settings.ik { ik::all_helpers(settings) } else { TokenStream::new() };
+    items.extend(trig::kernel(settings));
+    format!(
+        "// @generated by dhgen {VERSION}: do not edit; run `dhgen generate`.\n// The helpers the generated modules beside it share (`super::support`).\n\n{}",
+        format_tokens(items)
+    )
 }
 
 /// The `@generated` header of a module file.
@@ -916,6 +1012,12 @@ fn space_items(source: &str) -> String {
 /// declared from any file beside them), and a table of entry points for generic callers (tests,
 /// benchmarks). It is [`index_with`] for the default settings.
 pub fn index(models: &[&Model]) -> String {
+    index_table(models, &Settings::default())
+}
+
+/// [`index`], declaring `support` too when the modules share it.
+fn index_table(models: &[&Model], settings: &Settings) -> String {
+    let support = support_decl(settings);
     let (sorted, mods, files) = index_modules(models);
     let names: Vec<&str> = sorted.iter().map(|k| k.robot().name.as_str()).collect();
     let transforms: Vec<TokenStream> = sorted
@@ -941,6 +1043,7 @@ pub fn index(models: &[&Model]) -> String {
         })
         .collect();
     let tokens = quote! {
+        #support
         #(#[path = #files] pub mod #mods;)*
 
         /// A module's `fk_with` over slices (joint values, parameter values); `None` when a
@@ -1017,10 +1120,25 @@ pub fn index(models: &[&Model]) -> String {
 /// `fk_all`, the frame and point functions and `ik`), else only the `pub mod` of each module.
 pub fn index_with(models: &[&Model], settings: &Settings) -> String {
     if settings.index_table() {
-        return index(models);
+        return index_table(models, settings);
     }
+    let support = support_decl(settings);
     let (_, mods, files) = index_modules(models);
-    index_file(quote!(#(#[path = #files] pub mod #mods;)*))
+    index_file(quote!(#support #(#[path = #files] pub mod #mods;)*))
+}
+
+/// `mod support` in an index, when the modules share their helpers.
+fn support_decl(settings: &Settings) -> TokenStream {
+    if settings.shared_support {
+        quote! {
+            /// The helpers the modules share.
+            #[doc(hidden)]
+            #[path = "support.rs"]
+            pub mod support;
+        }
+    } else {
+        quote!()
+    }
 }
 
 /// The robots of an index by name, with their module names and file names.

@@ -229,24 +229,30 @@ impl<'ast> Visit<'ast> for Counter {
     fn visit_item(&mut self, _: &'ast syn::Item) {}
 }
 
-/// The counts of every top-level function of a Rust source file, in order.
+/// The counts of every function of a Rust source file, in order: the top-level ones, then those
+/// of its inline modules (a generated module's `support`), by their plain names.
 ///
 /// # Errors
 /// When `source` does not parse as a Rust file.
 pub fn source_stats(source: &str) -> syn::Result<Vec<FnStats>> {
-    let file = syn::parse_file(source)?;
-    Ok(file
-        .items
-        .iter()
-        .filter_map(|item| match item {
-            syn::Item::Fn(f) => {
+    fn functions(items: &[syn::Item], out: &mut Vec<FnStats>) {
+        for item in items {
+            if let syn::Item::Fn(f) = item {
                 let mut c = Counter { stats: FnStats { name: f.sig.ident.to_string(), ..FnStats::default() } };
                 c.visit_block(&f.block);
-                Some(c.stats)
+                out.push(c.stats);
             }
-            _ => None,
-        })
-        .collect())
+        }
+        for item in items {
+            if let syn::Item::Mod(syn::ItemMod { content: Some((_, inner)), .. }) = item {
+                functions(inner, out);
+            }
+        }
+    }
+    let file = syn::parse_file(source)?;
+    let mut out = Vec::new();
+    functions(&file.items, &mut out);
+    Ok(out)
 }
 
 /// The counts of every function of the module that `dhgen generate` writes for `kin` (with the

@@ -2,7 +2,7 @@
 //! loop a branching step, every candidate checked against `fk` (and polished by
 //! Levenberg-Marquardt when rounding left it short), into a fixed-capacity array.
 
-use super::{Body, Dag, RustOptions, Scalar, angle_tokens, angles_of, bind_angle, names, trig};
+use super::{Body, Dag, RustOptions, Scalar, Spelling, angle_tokens, angles_of, bind_angle, names, trig};
 use crate::ik::{Analytic, Ik, JointValue, Method, Solve};
 use crate::kinematics::Kinematics;
 use crate::robot::JointKind;
@@ -29,10 +29,12 @@ struct Scope {
     read: BTreeSet<AtomId>,
     /// The steps (numbered from 1) that flag a root taken at a singularity.
     singular: Vec<usize>,
+    /// The names of the seed's joints and of the unknowns.
+    spelling: Spelling,
 }
 
-/// The items of `ik` and its helpers.
-pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenStream {
+/// The items of `ik`, and the robot-independent helpers it calls (for the module's `support`).
+pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> (TokenStream, TokenStream) {
     let ty = opts.ty();
     let robot = &kin.robot;
     let mut used = BTreeSet::new();
@@ -152,7 +154,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
             }
         }
     };
-    let helpers = helpers(opts, &used);
+    let support = helpers(opts, &used);
     let doc_frame = format!(
         " Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within {:e} (rotation entries; position relative to the arm's size, {arm_scale}: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).",
         crate::ik::TOLERANCE
@@ -208,7 +210,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
             }
         }
     };
-    quote! {
+    let items = quote! {
         #[doc = #why]
         pub const IK_METHOD: &str = #method;
         /// The most solutions [`ik`] returns.
@@ -455,9 +457,8 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> TokenS
             }
             true
         }
-
-        #helpers
-    }
+    };
+    (items, support)
 }
 
 fn signed(opts: &RustOptions, x: f64) -> TokenStream {
@@ -467,6 +468,11 @@ fn signed(opts: &RustOptions, x: f64) -> TokenStream {
     } else {
         opts.float(x)
     }
+}
+
+/// Every root solver and its prelude, for a file of helpers that modules share.
+pub(super) fn all_helpers(opts: &RustOptions) -> TokenStream {
+    helpers(opts, &["roots", "pair", "quadratic", "wrap"].into_iter().collect())
 }
 
 /// The source of the root solvers, shared with the interpreter: the items after its marker are
@@ -511,15 +517,9 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         .into_iter()
         .filter_map(|mut item| {
             let keep = match &mut item {
-                syn::Item::Fn(f) => {
-                    f.vis = syn::Visibility::Inherited;
-                    wanted.contains(&f.sig.ident.to_string().as_str())
-                }
+                syn::Item::Fn(f) => wanted.contains(&f.sig.ident.to_string().as_str()),
                 // `IkRoot`, unless only `ik_wrap` is emitted.
-                syn::Item::Type(t) => {
-                    t.vis = syn::Visibility::Inherited;
-                    wanted.iter().any(|f| *f != "ik_wrap")
-                }
+                syn::Item::Type(_) => wanted.iter().any(|f| *f != "ik_wrap"),
                 // The runtime's own tests.
                 _ => false,
             };
@@ -530,36 +530,45 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     // The prelude items the solvers name.
     let text = solvers.to_string();
     let names = |n: &str| text.split(|c: char| !(c.is_alphanumeric() || c == '_')).any(|w| w == n);
-    let mut prelude = quote!(type IkFloat = #ty;);
+    let mut prelude = quote! {
+        /// The scalar of the root solvers.
+        pub type IkFloat = #ty;
+    };
     for (name, f64_value, f32_value) in consts {
         if names(name) {
             let n = format_ident!("{name}");
             let v = opts.float(if f32 { f32_value } else { f64_value });
-            prelude.extend(quote!(const #n: IkFloat = #v;));
+            let doc = format!(" The threshold `{name}` of the root solvers (see dhgen's `ik::runtime`).");
+            prelude.extend(quote!(#[doc = #doc] pub const #n: IkFloat = #v;));
         }
     }
     if names("IK_PI") {
-        prelude.extend(quote!(const IK_PI: IkFloat = core::#ty::consts::PI;));
+        prelude.extend(quote!(/// π. 
+            pub const IK_PI: IkFloat = core::#ty::consts::PI;));
     }
     prelude.extend(quote! {
-        fn ik_abs(x: IkFloat) -> IkFloat {
+        /// `|x|`.
+        pub fn ik_abs(x: IkFloat) -> IkFloat {
             if x < 0.0 { -x } else { x }
         }
     });
     if names("ik_sqrt") {
-        prelude.extend(quote!(fn ik_sqrt(x: IkFloat) -> IkFloat { #sqrt }));
+        prelude.extend(quote!(/// `√x`.
+            pub fn ik_sqrt(x: IkFloat) -> IkFloat { #sqrt }));
     }
     if names("ik_atan2") {
-        prelude.extend(quote!(fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat { #atan2 }));
+        prelude.extend(quote!(/// `atan2(y, x)`.
+            pub fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat { #atan2 }));
     }
     if used.contains("pair") {
         prelude.extend(quote! {
-            fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
+            /// `(sin x, cos x)`.
+            pub fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
                 #sincos
             }
 
             /// `(u, sin u, cos u)`.
-            fn ik_angle(u: IkFloat) -> IkRoot {
+            pub fn ik_angle(u: IkFloat) -> IkRoot {
                 let (s, c) = ik_sin_cos(u);
                 (u, s, c)
             }
@@ -579,6 +588,7 @@ fn analytic_body(kin: &Kinematics, a: &Analytic, opts: &RustOptions, used: &mut 
         used: BTreeSet::new(),
         read: BTreeSet::new(),
         singular: Vec::new(),
+        spelling: Spelling { seeds: true, solved: unknown_names(a) },
     };
     let inner = steps(kin, a, opts, 0, 0, None, &mut scope);
     let pose_pats: Vec<TokenStream> = (0..12)
@@ -597,7 +607,7 @@ fn analytic_body(kin: &Kinematics, a: &Analytic, opts: &RustOptions, used: &mut 
     let q0_pats: Vec<TokenStream> = (0..kin.dof())
         .map(|i| {
             if scope.q0.contains(&i) {
-                let q = format_ident!("q{}", i + 1);
+                let q = scope.spelling.joint(i);
                 quote!(#q)
             } else {
                 quote!(_)
@@ -636,7 +646,7 @@ fn steps(
             .map(|(i, j)| match j {
                 JointValue::Angle(x) => {
                     let simple = x.terms().len() == 1 && num_traits::One::is_one(&x.terms()[0].1);
-                    let t = angle_tokens(kin, opts, x);
+                    let t = angle_tokens(kin, opts, &scope.spelling, x);
                     if simple {
                         t
                     } else {
@@ -645,12 +655,12 @@ fn steps(
                     }
                 }
                 JointValue::Prismatic(m) => {
-                    let u = format_ident!("u{}", m + 1);
+                    let u = scope.spelling.solved(*m);
                     quote!(#u)
                 }
                 JointValue::Free => {
                     scope.q0.insert(i);
-                    let q = format_ident!("q{}", i + 1);
+                    let q = scope.spelling.joint(i);
                     quote!(#q)
                 }
             })
@@ -667,7 +677,7 @@ fn steps(
         return quote!(ik_accept(&mut out, [#(#q),*], #b, #check, target #pass););
     }
     let s = &a.steps[k];
-    let u = format_ident!("u{}", s.unknown + 1);
+    let u = scope.spelling.solved(s.unknown);
     let n = k + 1;
     let polys: Vec<&Poly> = match &s.solve {
         Solve::SinCos { x, y, w, .. } => vec![x, y, w],
@@ -680,7 +690,7 @@ fn steps(
         Solve::SinCos { .. } => vec![format_ident!("x{n}"), format_ident!("y{n}"), format_ident!("w{n}")],
         Solve::SinCosSystem { .. } => vec![format_ident!("rows{n}")],
         Solve::Linear { .. } => vec![format_ident!("x{n}"), format_ident!("w{n}")],
-        Solve::Quadratic { .. } => vec![format_ident!("a{n}"), format_ident!("b{n}"), format_ident!("c{n}")],
+        Solve::Quadratic { .. } => vec![format_ident!("qa{n}"), format_ident!("qb{n}"), format_ident!("qc{n}")],
     };
     let lets: Vec<TokenStream> = match &s.solve {
         Solve::SinCosSystem { .. } => {
@@ -712,7 +722,7 @@ fn steps(
     // The roots come with their sine and cosine: later steps read them as `s_u3`, `c_u3`
     // instead of calling `sin_cos` again.
     let unknown_angle = crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Solved(s.unknown)), num::one());
-    let (su, cu) = (format_ident!("s_{}", u), format_ident!("c_{}", u));
+    let (su, cu) = trig_names(&u.to_string());
     let ids = [kin.ctx.lookup(&Atom::Sin(unknown_angle.clone())), kin.ctx.lookup(&Atom::Cos(unknown_angle))];
     if !s.prismatic {
         for (id, name) in ids.iter().zip([&su, &cu]) {
@@ -785,7 +795,7 @@ fn steps(
                     }
                 }
             }
-            let fallback = angle_tokens(kin, opts, &s.form);
+            let fallback = angle_tokens(kin, opts, &scope.spelling, &s.form);
             let flag = format_ident!("singular{n}");
             if a.exact {
                 scope.singular.push(n);
@@ -886,24 +896,96 @@ fn expressions(
     let mut bound = Vec::new();
     for (angle, (c, s)) in angles_of(kin, opts, fresh) {
         let base = match angle.terms() {
-            [(crate::sym::AngleTerm::Var(Var::Solved(m)), k)] if num_traits::One::is_one(k) => format!("u{}", m + 1),
-            _ => {
-                scope.generic += 1;
-                format!("k{}", scope.generic)
+            [(crate::sym::AngleTerm::Var(Var::Solved(m)), k)] if num_traits::One::is_one(k) => {
+                scope.spelling.solved(*m).to_string()
             }
+            terms => match joint_sum(&scope.spelling, terms) {
+                // `q2 + q3` of the unknowns `q2` and `q3`: `s23`, `c23`.
+                Some(name) => name,
+                None => {
+                    scope.generic += 1;
+                    format!("k{}", scope.generic)
+                }
+            },
         };
-        let names = (format_ident!("c_{}", base), format_ident!("s_{}", base));
-        bound.push(bind_angle(kin, opts, &angle, (c, s), names, &mut scope.trig));
+        let (sname, cname) = trig_names(&base);
+        bound.push(bind_angle(kin, opts, &scope.spelling, &angle, (c, s), (cname, sname), &mut scope.trig));
     }
     let stmts = trig::bind(opts, &bound);
     let trig = scope.trig.clone();
-    let mut b =
-        Body { kin, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: scope.temps, trig: &trig, opts };
+    let spelling = &scope.spelling;
+    let mut b = Body {
+        kin,
+        spelling,
+        dag,
+        uses: vec![],
+        bound: HashMap::new(),
+        stmts: vec![],
+        temps: scope.temps,
+        trig: &trig,
+        opts,
+    };
     b.count_uses(&roots);
     let exprs: Vec<TokenStream> = roots.iter().map(|&r| b.tokens(r)).collect();
     scope.temps = b.temps;
     let body = b.stmts;
     (quote!(#stmts #(#body)*), exprs)
+}
+
+/// The name of each unknown, after the joints it stands for: `q1` for `q1`, `q23` for `q2 + q3`
+/// (the seed's notation, joints 1 to 9); `u1`, `u2`... when some form has no such name.
+fn unknown_names(a: &Analytic) -> Vec<String> {
+    let n = a.steps.iter().map(|s| s.unknown + 1).max().unwrap_or(0);
+    let mut names: Vec<Option<String>> = vec![None; n];
+    for s in &a.steps {
+        let terms = s.form.terms();
+        let joints: Option<Vec<usize>> = terms
+            .iter()
+            .map(|(t, k)| match t {
+                crate::sym::AngleTerm::Var(Var::Joint(i)) if num_traits::One::is_one(k) => Some(i + 1),
+                _ => None,
+            })
+            .collect();
+        names[s.unknown] = match joints.as_deref() {
+            Some([j]) => Some(format!("q{j}")),
+            Some(js) if js.len() > 1 && js.iter().all(|j| *j <= 9) => {
+                let mut js = js.to_vec();
+                js.sort_unstable();
+                Some(js.iter().fold("q".to_string(), |acc, j| format!("{acc}{j}")))
+            }
+            _ => None,
+        };
+    }
+    let distinct = names.iter().flatten().collect::<BTreeSet<_>>().len() == names.iter().flatten().count();
+    if names.iter().all(Option::is_some) && distinct {
+        names.into_iter().flatten().collect()
+    } else {
+        (1..=n).map(|m| format!("u{m}")).collect()
+    }
+}
+
+/// `q23` for a sum of unknowns named after single joints 1 to 9 (`q2 + q3`), each once.
+fn joint_sum(spelling: &Spelling, terms: &[(crate::sym::AngleTerm, crate::sym::num::Rat)]) -> Option<String> {
+    let mut digits: Vec<u8> = Vec::new();
+    for (t, k) in terms {
+        let crate::sym::AngleTerm::Var(Var::Solved(m)) = t else { return None };
+        let name = spelling.solved(*m).to_string();
+        let d = name.strip_prefix('q').filter(|d| d.len() == 1 && num_traits::One::is_one(k))?;
+        digits.push(d.as_bytes()[0]);
+    }
+    digits.sort_unstable();
+    let before = digits.len();
+    digits.dedup();
+    (before > 1 && digits.len() == before).then(|| format!("q{}", String::from_utf8(digits).expect("digits")))
+}
+
+/// The names of the sine and cosine of a named angle: `s1`, `c1` for `q1` and `s23`, `c23` for
+/// `q23` (the seed's notation), else `s_u1`, `c_u1`, `s_k1`...
+fn trig_names(angle: &str) -> (Ident, Ident) {
+    match angle.strip_prefix('q').filter(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit())) {
+        Some(d) => (format_ident!("s{d}"), format_ident!("c{d}")),
+        None => (format_ident!("s_{angle}"), format_ident!("c_{angle}")),
+    }
 }
 
 /// `(x)` as `x`: a negative constant stands alone on the right of a `let`.

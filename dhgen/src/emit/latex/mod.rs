@@ -1,8 +1,8 @@
 //! The LaTeX derivation report: the seed's document, regenerated for any robot file.
 //!
-//! Tera lays out the document ([`TEMPLATE`]); every formula is rendered here, in Rust, so the
-//! template stays structural (Tera's `{#` opens a comment, which LaTeX would trip on). User text
-//! (titles, names) is escaped. Long entries are broken over lines at their `+` and `-` signs, and a
+//! A template lays out the document ([`TEMPLATE`], with `{{ name }}` slots that [`fill`]
+//! replaces, once each: no template engine, whose own syntax, `{#` or `{%`, LaTeX would trip
+//! on); every formula is rendered here, in Rust. User text (titles, names) is escaped. Long entries are broken over lines at their `+` and `-` signs, and a
 //! matrix too wide for the page is listed entry by entry.
 //!
 //! The stages, one file each: `words` holds the prose of each language, `math` renders
@@ -25,8 +25,34 @@ use sections::{WIDE_TABLE, elementary, inverse_model, table};
 use std::fmt::Write as _;
 use words::{EN, FR};
 
-/// The document's structure. Only `{{ name }}` substitutions: every value is LaTeX already.
-pub const TEMPLATE: &str = include_str!("report.tex.tera");
+/// The document's structure. Only `{{ name }}` slots ([`fill`]): every value is LaTeX already.
+pub const TEMPLATE: &str = include_str!("report.tex");
+
+/// `template` with each slot `{{ name }}` replaced by its value, in one pass (a value is never
+/// read as a template).
+///
+/// # Panics
+/// When a slot has no value, or a value no slot: the template and the report are written
+/// together, so either is a bug (the tests fill [`TEMPLATE`]).
+pub fn fill(template: &str, values: &[(&str, String)]) -> String {
+    let mut out = String::with_capacity(template.len() + values.iter().map(|(_, v)| v.len()).sum::<usize>());
+    let mut used = vec![false; values.len()];
+    let mut rest = template;
+    while let Some(start) = rest.find("{{") {
+        let end = rest[start..].find("}}").map(|e| start + e).expect("a slot is closed by }}");
+        let name = rest[start + 2..end].trim();
+        let k = values.iter().position(|(n, _)| *n == name).unwrap_or_else(|| panic!("no value for {{{{ {name} }}}}"));
+        used[k] = true;
+        out.push_str(&rest[..start]);
+        out.push_str(&values[k].1);
+        rest = &rest[end + 2..];
+    }
+    out.push_str(rest);
+    if let Some(k) = used.iter().position(|u| !u) {
+        panic!("no slot for `{}`", values[k].0);
+    }
+    out
+}
 
 /// The language of the report's prose.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -47,10 +73,10 @@ pub fn report(model: &Model, lang: Lang) -> String {
     let kin = model.kinematics();
     let robot = model.robot();
     let n = robot.dof();
-    let mut ctx = tera::Context::new();
-    ctx.insert("babel", w.lang);
-    ctx.insert("title", &escape(&robot.title));
-    ctx.insert("source", &escape(&format!("{} {}", w.generated_by, file_name(&robot.path))));
+    let mut ctx: Vec<(&str, String)> = Vec::new();
+    ctx.push(("babel", w.lang.into()));
+    ctx.push(("title", escape(&robot.title).into()));
+    ctx.push(("source", escape(&format!("{} {}", w.generated_by, file_name(&robot.path))).into()));
     // 1. The robot.
     let types: Vec<&str> =
         robot.joints.iter().map(|j| if j.kind == JointKind::Revolute { w.revolute } else { w.prismatic }).collect();
@@ -76,9 +102,9 @@ pub fn report(model: &Model, lang: Lang) -> String {
         }
         intro.push_str("\\end{tabular}\n\\end{center}\n");
     }
-    ctx.insert("intro", &intro);
+    ctx.push(("intro", intro.into()));
     // 2. The DH table.
-    ctx.insert("table", &format!("\\section{{{}}}\n{}", w.dh_table, table(model, w)));
+    ctx.push(("table", format!("\\section{{{}}}\n{}", w.dh_table, table(model, w)).into()));
     // 3. Elementary transforms.
     let mut links = format!(
         "\\section{{{}}}\n{}\n{}{}:\n",
@@ -90,7 +116,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
     for (i, t) in kin.links.iter().enumerate() {
         links.push_str(&transform(robot, &kin.ctx, &pair(&i.to_string(), &(i + 1).to_string()), t));
     }
-    ctx.insert("links", &links);
+    ctx.push(("links", links.into()));
     // 4. The product.
     let end = pair("0", &n.to_string());
     let factors: Vec<String> = if n > WIDE_TABLE {
@@ -124,7 +150,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
     }
     product.push_str(&transform(robot, &kin.ctx, &end, kin.end()));
     product.push_str(&legend(robot, &kin.ctx, &[kin.end()]));
-    ctx.insert("product", &product);
+    ctx.push(("product", product.into()));
     // 5. Configurations.
     let mut configs = String::new();
     let params = robot.defaults();
@@ -153,7 +179,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
             }
         }
     }
-    ctx.insert("configurations", &configs);
+    ctx.push(("configurations", configs.into()));
     // 6. Fixed frames and points.
     let mut frames = String::new();
     if !robot.frames.is_empty() || !robot.points.is_empty() {
@@ -205,7 +231,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
             }
         }
     }
-    ctx.insert("frames", &frames);
+    ctx.push(("frames", frames.into()));
     // 7. The Jacobian.
     let cols = model.jacobian();
     let end_name = robot.end_frame().name();
@@ -228,15 +254,38 @@ pub fn report(model: &Model, lang: Lang) -> String {
         jac.push_str(&vector(robot, &kin.ctx, &format!("$v_{{{}}}$", i + 1), &rows));
         jac.push_str(&vector(robot, &kin.ctx, &format!("$\\omega_{{{}}}$", i + 1), &ang));
     }
-    ctx.insert("jacobian", &jac);
+    ctx.push(("jacobian", jac.into()));
     // 8. The inverse model.
-    ctx.insert("ik", &inverse_model(robot, &kin.ctx, model.ik(), w));
+    ctx.push(("ik", inverse_model(robot, &kin.ctx, model.ik(), w).into()));
     // 9. The picture.
     let (config_name, q) = picture_configuration(kin);
-    ctx.insert("picture", &format!("\\section{{{}}}\n{}", w.picture, picture(kin, &q, w, &config_name)));
-    tera::Tera::one_off(TEMPLATE, &ctx, false).expect("the report template renders")
+    ctx.push(("picture", format!("\\section{{{}}}\n{}", w.picture, picture(kin, &q, w, &config_name)).into()));
+    fill(TEMPLATE, &ctx)
 }
 
 fn file_name(path: &str) -> String {
     std::path::Path::new(path).file_name().map_or_else(|| path.to_string(), |f| f.to_string_lossy().into_owned())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fill;
+
+    #[test]
+    fn fill_replaces_each_slot_once_and_reads_no_value_as_a_template() {
+        let out = fill("a {{ x }} b {{y}} c", &[("x", "{{ y }}".into()), ("y", "$\\{#\\}$".into())]);
+        assert_eq!(out, "a {{ y }} b $\\{#\\}$ c");
+    }
+
+    #[test]
+    #[should_panic(expected = "no value for {{ z }}")]
+    fn a_slot_without_a_value_is_a_bug() {
+        fill("{{ z }}", &[]);
+    }
+
+    #[test]
+    #[should_panic(expected = "no slot for `x`")]
+    fn a_value_without_a_slot_is_a_bug() {
+        fill("text", &[("x", String::new())]);
+    }
 }

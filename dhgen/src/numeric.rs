@@ -6,8 +6,8 @@
 
 use crate::diag::Diagnostics;
 use crate::robot::{Convention, FrameRef, JointKind, Pose, Robot};
+use nalgebra::Matrix4;
 use nalgebra::Vector4;
-use nalgebra::{DMatrix, DVector, Matrix4, Vector3};
 
 /// The DH matrix of one row: `Rx(α) Tx(a) Rz(θ) Tz(d)` (modified) or `Rz(θ) Tz(d) Tx(a) Rx(α)`
 /// (standard), built as a product of the four elementary matrices.
@@ -293,27 +293,20 @@ impl Chain {
 /// The pose error: the largest of the rotation entries' differences and the position
 /// difference relative to the arm's length scale.
 pub fn pose_error(a: &Matrix4<f64>, b: &Matrix4<f64>, scale: f64) -> f64 {
-    let mut e: f64 = 0.0;
-    for i in 0..3 {
-        for j in 0..3 {
-            e = e.max((a[(i, j)] - b[(i, j)]).abs());
-        }
-        e = e.max((a[(i, 3)] - b[(i, 3)]).abs() / scale);
-    }
-    e
-}
-/// The 6-vector from pose `a` to pose `b`: the position difference and the rotation vector
-/// `½ Σ a_k × b_k` of the columns (small-angle), in the frame both are given in.
-fn twist_error(a: &Matrix4<f64>, b: &Matrix4<f64>) -> [f64; 6] {
-    let col = |m: &Matrix4<f64>, k: usize| Vector3::new(m[(0, k)], m[(1, k)], m[(2, k)]);
-    let w = (0..3).fold(Vector3::zeros(), |acc, k| acc + col(a, k).cross(&col(b, k))) * 0.5;
-    let p = col(b, 3) - col(a, 3);
-    [p[0], p[1], p[2], w[0], w[1], w[2]]
+    crate::ik::runtime::ik_pose_error(&array(a), &array(b), scale)
 }
 
-/// Levenberg-Marquardt from `q0` towards `target`, with the geometric Jacobian `jac` (columns
-/// `[v; ω]`), each step kept within the joint `limits`; `Some(q)` once the pose error is below
-/// `1e-12`, `None` if it does not get there within `iterations`.
+/// A matrix as the rows the IK runtime reads.
+fn array(m: &Matrix4<f64>) -> [[f64; 4]; 4] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+}
+/// Levenberg-Marquardt from `q0` towards `target`, with the geometric Jacobian `jac` in the base
+/// frame (columns `[v; ω]`), each step kept within the joint `limits`; `Some(q)` once the pose
+/// error is below `1e-12`, `None` if it does not get there within `iterations`.
+///
+/// It runs [`ik_levenberg_marquardt`](crate::ik::runtime::ik_levenberg_marquardt), the solver
+/// that the generated modules' `ik_numeric` run too (from the same source), on the Jacobian
+/// expressed in the end frame.
 pub fn levenberg_marquardt(
     fk: &dyn Fn(&[f64]) -> Matrix4<f64>,
     jac: &dyn Fn(&[f64]) -> Vec<[f64; 6]>,
@@ -323,61 +316,30 @@ pub fn levenberg_marquardt(
     scale: f64,
     iterations: usize,
 ) -> Option<Vec<f64>> {
+    use crate::ik::runtime::{ik_levenberg_marquardt, ik_work};
     let n = q0.len();
-    let mut q = q0.to_vec();
-    let cost = |e: &[f64; 6]| {
-        e[..3].iter().map(|x| (x / scale).powi(2)).sum::<f64>() + e[3..].iter().map(|x| x * x).sum::<f64>()
+    let bounds: Vec<(f64, f64)> =
+        limits.iter().map(|l| l.map_or((f64::NEG_INFINITY, f64::INFINITY), |[lo, hi]| (lo, hi))).collect();
+    // `Rᵀ` of the end frame takes each column into it.
+    let jacobian_end = |q: &[f64], out: &mut [f64]| {
+        let m = fk(q);
+        for (k, c) in jac(q).iter().enumerate() {
+            for r in 0..3 {
+                out[r * n + k] = (0..3).map(|i| m[(i, r)] * c[i]).sum();
+                out[(r + 3) * n + k] = (0..3).map(|i| m[(i, r)] * c[3 + i]).sum();
+            }
+        }
     };
-    let mut t = fk(&q);
-    let mut e = twist_error(&t, target);
-    let mut c = cost(&e);
-    let mut lambda = 1e-3;
-    for _ in 0..iterations {
-        if pose_error(&t, target, scale) <= 1e-12 {
-            return Some(q);
-        }
-        let j = jac(&q);
-        // Rows weighted like the cost: position by 1/scale.
-        let jm = DMatrix::from_fn(6, n, |r, k| if r < 3 { j[k][r] / scale } else { j[k][r] });
-        let ev = DVector::from_fn(6, |r, _| if r < 3 { e[r] / scale } else { e[r] });
-        let jtj = jm.transpose() * &jm;
-        let g = jm.transpose() * ev;
-        let mut improved = false;
-        for _ in 0..12 {
-            let mut a = jtj.clone();
-            for k in 0..n {
-                a[(k, k)] += lambda * (1.0 + jtj[(k, k)]);
-            }
-            let Some(dq) = a.lu().solve(&g) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let trial: Vec<f64> = q
-                .iter()
-                .zip(dq.iter())
-                .zip(limits)
-                .map(|((x, d), l)| match l {
-                    Some([lo, hi]) => (x + d).clamp(*lo, *hi),
-                    None => x + d,
-                })
-                .collect();
-            let tt = fk(&trial);
-            let et = twist_error(&tt, target);
-            let ct = cost(&et);
-            if ct < c {
-                q = trial;
-                t = tt;
-                e = et;
-                c = ct;
-                lambda = (lambda * 0.2).max(1e-12);
-                improved = true;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !improved {
-            break;
-        }
-    }
-    (pose_error(&t, target, scale) <= 1e-12).then_some(q)
+    let mut q = q0.to_vec();
+    let mut work = vec![0.0; ik_work(n)];
+    let found = ik_levenberg_marquardt(
+        &array(target),
+        &mut q,
+        |q| array(&fk(q)),
+        jacobian_end,
+        &bounds,
+        (scale, 1e-12, iterations),
+        &mut work,
+    );
+    found.then_some(q)
 }

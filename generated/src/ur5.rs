@@ -512,7 +512,7 @@ fn ik_accept(
     p: &Params,
 ) {
     let mut q = q;
-    if check && ik_error(&fk_with(&q, p), target) > IK_TOLERANCE {
+    if check && ik_pose_error(&fk_with(&q, p), target, IK_SCALE) > IK_TOLERANCE {
         match ik_refine(target, &q, p, 30) {
             Some(r) => q = r,
             None => return,
@@ -558,142 +558,37 @@ fn ik_accept(
     }
 }
 
-/// The pose error: the largest rotation-entry difference, and position difference over
-/// the arm's size.
-#[allow(clippy::needless_range_loop)]
-fn ik_error(m: &[[f64; 4]; 4], t: &[[f64; 4]; 4]) -> f64 {
-    let mut e: f64 = 0.0;
-    for i in 0..3 {
-        for j in 0..3 {
-            e = e.max(ik_abs(m[i][j] - t[i][j]));
-        }
-        e = e.max(ik_abs(m[i][3] - t[i][3]) / IK_SCALE);
-    }
-    e
-}
-
-/// The error from `m` to `t` in the frame of `m`: position over the arm's size, then the
-/// small-angle rotation vector `½ Σ m_k × t_k`.
-#[allow(clippy::needless_range_loop)]
-fn ik_twist(m: &[[f64; 4]; 4], t: &[[f64; 4]; 4]) -> [f64; 6] {
-    let mut w = [0.0; 3];
-    for k in 0..3 {
-        let (a, b) = ([m[0][k], m[1][k], m[2][k]], [t[0][k], t[1][k], t[2][k]]);
-        w[0] += 0.5 * (a[1] * b[2] - a[2] * b[1]);
-        w[1] += 0.5 * (a[2] * b[0] - a[0] * b[2]);
-        w[2] += 0.5 * (a[0] * b[1] - a[1] * b[0]);
-    }
-    let mut e = [0.0; 6];
-    for i in 0..3 {
-        for r in 0..3 {
-            e[i] += m[r][i] * (t[r][3] - m[r][3]) / IK_SCALE;
-            e[i + 3] += m[r][i] * w[r];
-        }
-    }
-    e
-}
-
-/// Levenberg-Marquardt from `q0` on the end-frame Jacobian.
-#[allow(clippy::needless_range_loop)]
+/// Levenberg-Marquardt from `q0` on the end-frame Jacobian (the runtime's
+/// `ik_levenberg_marquardt`, as `dhgen ik` runs it).
 fn ik_refine(
     target: &[[f64; 4]; 4],
     q0: &[f64; DOF],
     p: &Params,
     iterations: usize,
 ) -> Option<[f64; DOF]> {
-    let mut q = *q0;
-    let mut m = fk_with(&q, p);
-    let mut e = ik_twist(&m, target);
-    let mut cost: f64 = e.iter().map(|x| x * x).sum();
-    let mut lambda: f64 = 1e-3;
-    for _ in 0..iterations {
-        if ik_error(&m, target) <= IK_CONVERGED {
-            return Some(q);
+    let mut found = *q0;
+    let mut work = [0.0; ik_work(DOF)];
+    let fk = |q: &[f64]| {
+        let q: [f64; DOF] = q.try_into().expect("DOF joints");
+        fk_with(&q, p)
+    };
+    let jacobian = |q: &[f64], out: &mut [f64]| {
+        let q: [f64; DOF] = q.try_into().expect("DOF joints");
+        for (row, j) in out.chunks_exact_mut(DOF).zip(jacobian_end(&q, p)) {
+            row.copy_from_slice(&j);
         }
-        let j = jacobian_end(&q, p);
-        let mut jtj = [[0.0; DOF]; DOF];
-        let mut g = [0.0; DOF];
-        for r in 0..6 {
-            let wr = if r < 3 { 1.0 / IK_SCALE } else { 1.0 };
-            for a in 0..DOF {
-                let ja = j[r][a] * wr;
-                g[a] += ja * e[r];
-                for b in 0..DOF {
-                    jtj[a][b] += ja * j[r][b] * wr;
-                }
-            }
-        }
-        let mut improved = false;
-        for _ in 0..12 {
-            let mut a = jtj;
-            let mut dq = g;
-            for k in 0..DOF {
-                a[k][k] += lambda * (1.0 + jtj[k][k]);
-            }
-            if !ik_solve(&mut a, &mut dq) {
-                lambda *= 10.0;
-                continue;
-            }
-            let mut trial = q;
-            for k in 0..DOF {
-                trial[k] = (trial[k] + dq[k]).clamp(IK_LIMITS[k].0, IK_LIMITS[k].1);
-            }
-            let mt = {
-                let q = trial;
-                fk_with(&q, p)
-            };
-            let et = ik_twist(&mt, target);
-            let ct: f64 = et.iter().map(|x| x * x).sum();
-            if ct < cost {
-                q = trial;
-                m = mt;
-                e = et;
-                cost = ct;
-                lambda = (lambda * 0.2).max(1e-12);
-                improved = true;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !improved {
-            break;
-        }
-    }
-    if ik_error(&m, target) <= IK_CONVERGED { Some(q) } else { None }
-}
-
-/// Solves `a x = b` in place (Gaussian elimination with partial pivoting); `false` when
-/// `a` is singular.
-#[allow(clippy::needless_range_loop)]
-fn ik_solve(a: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF]) -> bool {
-    for c in 0..DOF {
-        let mut p = c;
-        for r in c + 1..DOF {
-            if ik_abs(a[r][c]) > ik_abs(a[p][c]) {
-                p = r;
-            }
-        }
-        if ik_abs(a[p][c]) < 1e-300 {
-            return false;
-        }
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..DOF {
-            let f = a[r][c] / a[c][c];
-            for k in c..DOF {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    for c in (0..DOF).rev() {
-        let mut s = b[c];
-        for k in c + 1..DOF {
-            s -= a[c][k] * b[k];
-        }
-        b[c] = s / a[c][c];
-    }
-    true
+    };
+    let settings = (IK_SCALE, IK_CONVERGED, iterations);
+    let converged = ik_levenberg_marquardt(
+        target,
+        &mut found,
+        fk,
+        jacobian,
+        &IK_LIMITS,
+        settings,
+        &mut work,
+    );
+    converged.then_some(found)
 }
 
 #[allow(unused_imports)]
@@ -840,6 +735,167 @@ pub mod support {
             y += 2.0 * pi;
         }
         y
+    }
+
+    /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a
+    /// position coordinate over the arm's size `scale`.
+    pub fn ik_pose_error(
+        m: &[[IkFloat; 4]; 4],
+        t: &[[IkFloat; 4]; 4],
+        scale: IkFloat,
+    ) -> IkFloat {
+        let mut e: IkFloat = 0.0;
+        for (mr, tr) in m.iter().zip(t).take(3) {
+            for j in 0..3 {
+                e = e.max(ik_abs(mr[j] - tr[j]));
+            }
+            e = e.max(ik_abs(mr[3] - tr[3]) / scale);
+        }
+        e
+    }
+
+    /// The error from `m` to `t` in the frame of `m`: the position over the arm's size `scale`, then
+    /// the small-angle rotation vector `½ Σ m_k × t_k`.
+    pub fn ik_twist(
+        m: &[[IkFloat; 4]; 4],
+        t: &[[IkFloat; 4]; 4],
+        scale: IkFloat,
+    ) -> [IkFloat; 6] {
+        let mut w = [0.0; 3];
+        for k in 0..3 {
+            let (a, b) = ([m[0][k], m[1][k], m[2][k]], [t[0][k], t[1][k], t[2][k]]);
+            w[0] += 0.5 * (a[1] * b[2] - a[2] * b[1]);
+            w[1] += 0.5 * (a[2] * b[0] - a[0] * b[2]);
+            w[2] += 0.5 * (a[0] * b[1] - a[1] * b[0]);
+        }
+        let mut e = [0.0; 6];
+        for i in 0..3 {
+            for r in 0..3 {
+                e[i] += m[r][i] * (t[r][3] - m[r][3]) / scale;
+                e[i + 3] += m[r][i] * w[r];
+            }
+        }
+        e
+    }
+
+    /// Solves `a x = b` in place (`a` row-major, `n × n` for `n = b.len()`), by Gaussian
+    /// elimination with partial pivoting; `false` when `a` is singular.
+    pub fn ik_solve(a: &mut [IkFloat], b: &mut [IkFloat]) -> bool {
+        let n = b.len();
+        for c in 0..n {
+            let mut p = c;
+            for r in c + 1..n {
+                if ik_abs(a[r * n + c]) > ik_abs(a[p * n + c]) {
+                    p = r;
+                }
+            }
+            if ik_abs(a[p * n + c]) < 1e-300 {
+                return false;
+            }
+            for k in 0..n {
+                a.swap(c * n + k, p * n + k);
+            }
+            b.swap(c, p);
+            for r in c + 1..n {
+                let f = a[r * n + c] / a[c * n + c];
+                for k in c..n {
+                    a[r * n + k] -= f * a[c * n + k];
+                }
+                b[r] -= f * b[c];
+            }
+        }
+        for c in (0..n).rev() {
+            let mut s = b[c];
+            for k in c + 1..n {
+                s -= a[c * n + k] * b[k];
+            }
+            b[c] = s / a[c * n + c];
+        }
+        true
+    }
+
+    /// The length of the scratch space [`ik_levenberg_marquardt`] needs for `n` joints.
+    pub const fn ik_work(n: usize) -> usize {
+        6 * n + 2 * n * n + 3 * n
+    }
+
+    /// Levenberg-Marquardt from the seed in `q` towards `target`: `fk` gives a joint vector's pose,
+    /// `jacobian_end` writes its geometric Jacobian in the end frame (6 rows `vx vy vz wx wy wz`,
+    /// row-major, one column a joint); each step is kept within `limits`. `true` once the pose error
+    /// ([`ik_pose_error`]) is at most `converged`, with the solution in `q`; `false` if it does not
+    /// get there within `iterations`. `work` is scratch of [`ik_work`]`(q.len())` values at least,
+    /// so that the generated modules do not allocate.
+    #[allow(clippy::too_many_arguments)]
+    pub fn ik_levenberg_marquardt(
+        target: &[[IkFloat; 4]; 4],
+        q: &mut [IkFloat],
+        fk: impl Fn(&[IkFloat]) -> [[IkFloat; 4]; 4],
+        jacobian_end: impl Fn(&[IkFloat], &mut [IkFloat]),
+        limits: &[(IkFloat, IkFloat)],
+        (scale, converged, iterations): (IkFloat, IkFloat, usize),
+        work: &mut [IkFloat],
+    ) -> bool {
+        let n = q.len();
+        let (j, rest) = work.split_at_mut(6 * n);
+        let (jtj, rest) = rest.split_at_mut(n * n);
+        let (a, rest) = rest.split_at_mut(n * n);
+        let (g, rest) = rest.split_at_mut(n);
+        let (dq, trial) = rest.split_at_mut(n);
+        let trial = &mut trial[..n];
+        let mut m = fk(q);
+        let mut e = ik_twist(&m, target, scale);
+        let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
+        let mut lambda: IkFloat = 1e-3;
+        for _ in 0..iterations {
+            if ik_pose_error(&m, target, scale) <= converged {
+                return true;
+            }
+            jacobian_end(q, j);
+            jtj.fill(0.0);
+            g.fill(0.0);
+            for r in 0..6 {
+                let wr = if r < 3 { 1.0 / scale } else { 1.0 };
+                for c in 0..n {
+                    let jc = j[r * n + c] * wr;
+                    g[c] += jc * e[r];
+                    for d in 0..n {
+                        jtj[c * n + d] += jc * j[r * n + d] * wr;
+                    }
+                }
+            }
+            let mut improved = false;
+            for _ in 0..12 {
+                a.copy_from_slice(jtj);
+                dq.copy_from_slice(g);
+                for k in 0..n {
+                    a[k * n + k] += lambda * (1.0 + jtj[k * n + k]);
+                }
+                if !ik_solve(a, dq) {
+                    lambda *= 10.0;
+                    continue;
+                }
+                for k in 0..n {
+                    trial[k] = (q[k] + dq[k]).clamp(limits[k].0, limits[k].1);
+                }
+                let mt = fk(trial);
+                let et = ik_twist(&mt, target, scale);
+                let ct: IkFloat = et.iter().map(|x| x * x).sum();
+                if ct < cost {
+                    q.copy_from_slice(trial);
+                    m = mt;
+                    e = et;
+                    cost = ct;
+                    lambda = (lambda * 0.2).max(1e-12);
+                    improved = true;
+                    break;
+                }
+                lambda *= 10.0;
+            }
+            if !improved {
+                break;
+            }
+        }
+        ik_pose_error(&m, target, scale) <= converged
     }
 
     /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.

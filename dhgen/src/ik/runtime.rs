@@ -143,9 +143,196 @@ pub fn ik_wrap(x: IkFloat) -> IkFloat {
     y
 }
 
+/// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a
+/// position coordinate over the arm's size `scale`.
+pub fn ik_pose_error(m: &[[IkFloat; 4]; 4], t: &[[IkFloat; 4]; 4], scale: IkFloat) -> IkFloat {
+    let mut e: IkFloat = 0.0;
+    for (mr, tr) in m.iter().zip(t).take(3) {
+        for j in 0..3 {
+            e = e.max(ik_abs(mr[j] - tr[j]));
+        }
+        e = e.max(ik_abs(mr[3] - tr[3]) / scale);
+    }
+    e
+}
+
+/// The error from `m` to `t` in the frame of `m`: the position over the arm's size `scale`, then
+/// the small-angle rotation vector `½ Σ m_k × t_k`.
+pub fn ik_twist(m: &[[IkFloat; 4]; 4], t: &[[IkFloat; 4]; 4], scale: IkFloat) -> [IkFloat; 6] {
+    let mut w = [0.0; 3];
+    for k in 0..3 {
+        let (a, b) = ([m[0][k], m[1][k], m[2][k]], [t[0][k], t[1][k], t[2][k]]);
+        w[0] += 0.5 * (a[1] * b[2] - a[2] * b[1]);
+        w[1] += 0.5 * (a[2] * b[0] - a[0] * b[2]);
+        w[2] += 0.5 * (a[0] * b[1] - a[1] * b[0]);
+    }
+    let mut e = [0.0; 6];
+    for i in 0..3 {
+        for r in 0..3 {
+            e[i] += m[r][i] * (t[r][3] - m[r][3]) / scale;
+            e[i + 3] += m[r][i] * w[r];
+        }
+    }
+    e
+}
+
+/// Solves `a x = b` in place (`a` row-major, `n × n` for `n = b.len()`), by Gaussian
+/// elimination with partial pivoting; `false` when `a` is singular.
+pub fn ik_solve(a: &mut [IkFloat], b: &mut [IkFloat]) -> bool {
+    let n = b.len();
+    for c in 0..n {
+        let mut p = c;
+        for r in c + 1..n {
+            if ik_abs(a[r * n + c]) > ik_abs(a[p * n + c]) {
+                p = r;
+            }
+        }
+        if ik_abs(a[p * n + c]) < 1e-300 {
+            return false;
+        }
+        for k in 0..n {
+            a.swap(c * n + k, p * n + k);
+        }
+        b.swap(c, p);
+        for r in c + 1..n {
+            let f = a[r * n + c] / a[c * n + c];
+            for k in c..n {
+                a[r * n + k] -= f * a[c * n + k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    for c in (0..n).rev() {
+        let mut s = b[c];
+        for k in c + 1..n {
+            s -= a[c * n + k] * b[k];
+        }
+        b[c] = s / a[c * n + c];
+    }
+    true
+}
+
+/// The length of the scratch space [`ik_levenberg_marquardt`] needs for `n` joints.
+pub const fn ik_work(n: usize) -> usize {
+    6 * n + 2 * n * n + 3 * n
+}
+
+/// Levenberg-Marquardt from the seed in `q` towards `target`: `fk` gives a joint vector's pose,
+/// `jacobian_end` writes its geometric Jacobian in the end frame (6 rows `vx vy vz wx wy wz`,
+/// row-major, one column a joint); each step is kept within `limits`. `true` once the pose error
+/// ([`ik_pose_error`]) is at most `converged`, with the solution in `q`; `false` if it does not
+/// get there within `iterations`. `work` is scratch of [`ik_work`]`(q.len())` values at least,
+/// so that the generated modules do not allocate.
+#[allow(clippy::too_many_arguments)]
+pub fn ik_levenberg_marquardt(
+    target: &[[IkFloat; 4]; 4],
+    q: &mut [IkFloat],
+    fk: impl Fn(&[IkFloat]) -> [[IkFloat; 4]; 4],
+    jacobian_end: impl Fn(&[IkFloat], &mut [IkFloat]),
+    limits: &[(IkFloat, IkFloat)],
+    (scale, converged, iterations): (IkFloat, IkFloat, usize),
+    work: &mut [IkFloat],
+) -> bool {
+    let n = q.len();
+    let (j, rest) = work.split_at_mut(6 * n);
+    let (jtj, rest) = rest.split_at_mut(n * n);
+    let (a, rest) = rest.split_at_mut(n * n);
+    let (g, rest) = rest.split_at_mut(n);
+    let (dq, trial) = rest.split_at_mut(n);
+    let trial = &mut trial[..n];
+    let mut m = fk(q);
+    let mut e = ik_twist(&m, target, scale);
+    let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
+    let mut lambda: IkFloat = 1e-3;
+    for _ in 0..iterations {
+        if ik_pose_error(&m, target, scale) <= converged {
+            return true;
+        }
+        jacobian_end(q, j);
+        jtj.fill(0.0);
+        g.fill(0.0);
+        for r in 0..6 {
+            let wr = if r < 3 { 1.0 / scale } else { 1.0 };
+            for c in 0..n {
+                let jc = j[r * n + c] * wr;
+                g[c] += jc * e[r];
+                for d in 0..n {
+                    jtj[c * n + d] += jc * j[r * n + d] * wr;
+                }
+            }
+        }
+        let mut improved = false;
+        for _ in 0..12 {
+            a.copy_from_slice(jtj);
+            dq.copy_from_slice(g);
+            for k in 0..n {
+                a[k * n + k] += lambda * (1.0 + jtj[k * n + k]);
+            }
+            if !ik_solve(a, dq) {
+                lambda *= 10.0;
+                continue;
+            }
+            for k in 0..n {
+                trial[k] = (q[k] + dq[k]).clamp(limits[k].0, limits[k].1);
+            }
+            let mt = fk(trial);
+            let et = ik_twist(&mt, target, scale);
+            let ct: IkFloat = et.iter().map(|x| x * x).sum();
+            if ct < cost {
+                q.copy_from_slice(trial);
+                m = mt;
+                e = et;
+                cost = ct;
+                lambda = (lambda * 0.2).max(1e-12);
+                improved = true;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    ik_pose_error(&m, target, scale) <= converged
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn levenberg_marquardt_reaches_a_planar_2r_pose() {
+        // Links of 1 and 0.5: fk and its Jacobian in the end frame, by hand.
+        let fk = |q: &[f64]| {
+            let (s1, c1) = q[0].sin_cos();
+            let (s12, c12) = (q[0] + q[1]).sin_cos();
+            [
+                [c12, -s12, 0.0, c1 + 0.5 * c12],
+                [s12, c12, 0.0, s1 + 0.5 * s12],
+                [0.0, 0.0, 1.0, 0.0],
+                [0.0, 0.0, 0.0, 1.0],
+            ]
+        };
+        let jac = |q: &[f64], j: &mut [f64]| {
+            let (s2, c2) = q[1].sin_cos();
+            // Joint 1 moves the end by z × p (p: the end from the base, in the end frame).
+            let rows = [[s2, 0.0], [c2 + 0.5, 0.5], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [1.0, 1.0]];
+            for (r, row) in rows.iter().enumerate() {
+                j[2 * r..2 * r + 2].copy_from_slice(row);
+            }
+        };
+        let target = fk(&[0.4, 1.1]);
+        let mut q = [0.0, 0.5];
+        let mut work = [0.0; ik_work(2)];
+        let limits = [(f64::NEG_INFINITY, f64::INFINITY); 2];
+        assert!(ik_levenberg_marquardt(&target, &mut q, fk, jac, &limits, (1.5, 1e-12, 100), &mut work));
+        assert!(ik_pose_error(&fk(&q), &target, 1.5) <= 1e-12, "{q:?}");
+        // Out of reach: no convergence.
+        let mut far = target;
+        far[0][3] = 3.0;
+        let mut q = [0.0, 0.5];
+        assert!(!ik_levenberg_marquardt(&far, &mut q, fk, jac, &limits, (1.5, 1e-12, 100), &mut work));
+    }
 
     fn system(rows: &[[f64; 3]]) -> Option<(f64, bool)> {
         ik_sincos_system(rows, &vec![0; rows.len()], 1.0).map(|(r, weak)| (r.0, weak))

@@ -75,8 +75,8 @@ pub fn report(model: &Model, lang: Lang) -> String {
     let n = robot.dof();
     let mut ctx: Vec<(&str, String)> = Vec::new();
     ctx.push(("babel", w.lang.into()));
-    ctx.push(("title", escape(&robot.title).into()));
-    ctx.push(("source", escape(&format!("{} {}", w.generated_by, file_name(&robot.path))).into()));
+    ctx.push(("title", escape(&robot.title)));
+    ctx.push(("source", escape(&format!("{} {}", w.generated_by, file_name(&robot.path)))));
     // 1. The robot.
     let types: Vec<&str> =
         robot.joints.iter().map(|j| if j.kind == JointKind::Revolute { w.revolute } else { w.prismatic }).collect();
@@ -102,9 +102,9 @@ pub fn report(model: &Model, lang: Lang) -> String {
         }
         intro.push_str("\\end{tabular}\n\\end{center}\n");
     }
-    ctx.push(("intro", intro.into()));
+    ctx.push(("intro", intro));
     // 2. The DH table.
-    ctx.push(("table", format!("\\section{{{}}}\n{}", w.dh_table, table(model, w)).into()));
+    ctx.push(("table", format!("\\section{{{}}}\n{}", w.dh_table, table(model, w))));
     // 3. Elementary transforms.
     let mut links = format!(
         "\\section{{{}}}\n{}\n{}{}:\n",
@@ -116,7 +116,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
     for (i, t) in kin.links.iter().enumerate() {
         links.push_str(&transform(robot, &kin.ctx, &pair(&i.to_string(), &(i + 1).to_string()), t));
     }
-    ctx.push(("links", links.into()));
+    ctx.push(("links", links));
     // 4. The product.
     let end = pair("0", &n.to_string());
     let factors: Vec<String> = if n > WIDE_TABLE {
@@ -150,7 +150,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
     }
     product.push_str(&transform(robot, &kin.ctx, &end, kin.end()));
     product.push_str(&legend(robot, &kin.ctx, &[kin.end()]));
-    ctx.push(("product", product.into()));
+    ctx.push(("product", product));
     // 5. Configurations.
     let mut configs = String::new();
     let params = robot.defaults();
@@ -179,7 +179,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
             }
         }
     }
-    ctx.push(("configurations", configs.into()));
+    ctx.push(("configurations", configs));
     // 6. Fixed frames and points.
     let mut frames = String::new();
     if !robot.frames.is_empty() || !robot.points.is_empty() {
@@ -231,7 +231,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
             }
         }
     }
-    ctx.push(("frames", frames.into()));
+    ctx.push(("frames", frames));
     // 7. The Jacobian.
     let cols = model.jacobian();
     let end_name = robot.end_frame().name();
@@ -254,12 +254,12 @@ pub fn report(model: &Model, lang: Lang) -> String {
         jac.push_str(&vector(robot, &kin.ctx, &format!("$v_{{{}}}$", i + 1), &rows));
         jac.push_str(&vector(robot, &kin.ctx, &format!("$\\omega_{{{}}}$", i + 1), &ang));
     }
-    ctx.push(("jacobian", jac.into()));
+    ctx.push(("jacobian", jac));
     // 8. The inverse model.
-    ctx.push(("ik", inverse_model(robot, &kin.ctx, model.ik(), w).into()));
+    ctx.push(("ik", inverse_model(robot, &kin.ctx, model.ik(), w)));
     // 9. The picture.
     let (config_name, q) = picture_configuration(kin);
-    ctx.push(("picture", format!("\\section{{{}}}\n{}", w.picture, picture(kin, &q, w, &config_name)).into()));
+    ctx.push(("picture", format!("\\section{{{}}}\n{}", w.picture, picture(kin, &q, w, &config_name))));
     fill(TEMPLATE, &ctx)
 }
 

@@ -2,7 +2,10 @@
 //! loop a branching step, every candidate checked against `fk` (and polished by
 //! Levenberg-Marquardt when rounding left it short), into a fixed-capacity array.
 
-use super::{Body, Dag, RustOptions, Scalar, Spelling, angle_tokens, angles_of, bind_angle, names, trig};
+use super::dag::Dag;
+use super::lower::{Body, angle_tokens, angles_of, bind_angle};
+use super::{RustOptions, Scalar, Spelling, trig};
+use crate::emit::names;
 use crate::ik::{Analytic, Ik, JointValue, Method, Solve};
 use crate::kinematics::Kinematics;
 use crate::robot::JointKind;
@@ -280,7 +283,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> (Token
         #[allow(clippy::needless_range_loop)]
         fn ik_accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, check: bool, target: &[[#ty; 4]; 4] #pdecl) {
             let mut q = q;
-            if check && ik_error(&#fk_call, target) > IK_TOLERANCE {
+            if check && ik_pose_error(&#fk_call, target, IK_SCALE) > IK_TOLERANCE {
                 match ik_refine(target, &q #pass, 30) {
                     Some(r) => q = r,
                     None => return,
@@ -325,137 +328,24 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> (Token
             #push
         }
 
-        /// The pose error: the largest rotation-entry difference, and position difference over
-        /// the arm's size.
-        #[allow(clippy::needless_range_loop)]
-        fn ik_error(m: &[[#ty; 4]; 4], t: &[[#ty; 4]; 4]) -> #ty {
-            let mut e: #ty = 0.0;
-            for i in 0..3 {
-                for j in 0..3 {
-                    e = e.max(ik_abs(m[i][j] - t[i][j]));
-                }
-                e = e.max(ik_abs(m[i][3] - t[i][3]) / IK_SCALE);
-            }
-            e
-        }
-
-        /// The error from `m` to `t` in the frame of `m`: position over the arm's size, then the
-        /// small-angle rotation vector `½ Σ m_k × t_k`.
-        #[allow(clippy::needless_range_loop)]
-        fn ik_twist(m: &[[#ty; 4]; 4], t: &[[#ty; 4]; 4]) -> [#ty; 6] {
-            let mut w = [0.0; 3];
-            for k in 0..3 {
-                let (a, b) = ([m[0][k], m[1][k], m[2][k]], [t[0][k], t[1][k], t[2][k]]);
-                w[0] += 0.5 * (a[1] * b[2] - a[2] * b[1]);
-                w[1] += 0.5 * (a[2] * b[0] - a[0] * b[2]);
-                w[2] += 0.5 * (a[0] * b[1] - a[1] * b[0]);
-            }
-            let mut e = [0.0; 6];
-            for i in 0..3 {
-                for r in 0..3 {
-                    e[i] += m[r][i] * (t[r][3] - m[r][3]) / IK_SCALE;
-                    e[i + 3] += m[r][i] * w[r];
-                }
-            }
-            e
-        }
-
-        /// Levenberg-Marquardt from `q0` on the end-frame Jacobian.
-        #[allow(clippy::needless_range_loop)]
+        /// Levenberg-Marquardt from `q0` on the end-frame Jacobian (the runtime's
+        /// `ik_levenberg_marquardt`, as `dhgen ik` runs it).
         fn ik_refine(target: &[[#ty; 4]; 4], q0: &[#ty; DOF] #pdecl, iterations: usize) -> Option<[#ty; DOF]> {
-            let mut q = *q0;
-            let mut m = #fk_call;
-            let mut e = ik_twist(&m, target);
-            let mut cost: #ty = e.iter().map(|x| x * x).sum();
-            let mut lambda: #ty = 1e-3;
-            for _ in 0..iterations {
-                if ik_error(&m, target) <= IK_CONVERGED {
-                    return Some(q);
+            let mut found = *q0;
+            let mut work = [0.0; ik_work(DOF)];
+            let fk = |q: &[#ty]| {
+                let q: [#ty; DOF] = q.try_into().expect("DOF joints");
+                #fk_call
+            };
+            let jacobian = |q: &[#ty], out: &mut [#ty]| {
+                let q: [#ty; DOF] = q.try_into().expect("DOF joints");
+                for (row, j) in out.chunks_exact_mut(DOF).zip(#jac_call) {
+                    row.copy_from_slice(&j);
                 }
-                let j = #jac_call;
-                let mut jtj = [[0.0; DOF]; DOF];
-                let mut g = [0.0; DOF];
-                for r in 0..6 {
-                    let wr = if r < 3 { 1.0 / IK_SCALE } else { 1.0 };
-                    for a in 0..DOF {
-                        let ja = j[r][a] * wr;
-                        g[a] += ja * e[r];
-                        for b in 0..DOF {
-                            jtj[a][b] += ja * j[r][b] * wr;
-                        }
-                    }
-                }
-                let mut improved = false;
-                for _ in 0..12 {
-                    let mut a = jtj;
-                    let mut dq = g;
-                    for k in 0..DOF {
-                        a[k][k] += lambda * (1.0 + jtj[k][k]);
-                    }
-                    if !ik_solve(&mut a, &mut dq) {
-                        lambda *= 10.0;
-                        continue;
-                    }
-                    let mut trial = q;
-                    for k in 0..DOF {
-                        trial[k] = (trial[k] + dq[k]).clamp(IK_LIMITS[k].0, IK_LIMITS[k].1);
-                    }
-                    let mt = {
-                        let q = trial;
-                        #fk_call
-                    };
-                    let et = ik_twist(&mt, target);
-                    let ct: #ty = et.iter().map(|x| x * x).sum();
-                    if ct < cost {
-                        q = trial;
-                        m = mt;
-                        e = et;
-                        cost = ct;
-                        lambda = (lambda * 0.2).max(1e-12);
-                        improved = true;
-                        break;
-                    }
-                    lambda *= 10.0;
-                }
-                if !improved {
-                    break;
-                }
-            }
-            if ik_error(&m, target) <= IK_CONVERGED { Some(q) } else { None }
-        }
-
-        /// Solves `a x = b` in place (Gaussian elimination with partial pivoting); `false` when
-        /// `a` is singular.
-        #[allow(clippy::needless_range_loop)]
-        fn ik_solve(a: &mut [[#ty; DOF]; DOF], b: &mut [#ty; DOF]) -> bool {
-            for c in 0..DOF {
-                let mut p = c;
-                for r in c + 1..DOF {
-                    if ik_abs(a[r][c]) > ik_abs(a[p][c]) {
-                        p = r;
-                    }
-                }
-                if ik_abs(a[p][c]) < 1e-300 {
-                    return false;
-                }
-                a.swap(c, p);
-                b.swap(c, p);
-                for r in c + 1..DOF {
-                    let f = a[r][c] / a[c][c];
-                    for k in c..DOF {
-                        a[r][k] -= f * a[c][k];
-                    }
-                    b[r] -= f * b[c];
-                }
-            }
-            for c in (0..DOF).rev() {
-                let mut s = b[c];
-                for k in c + 1..DOF {
-                    s -= a[c][k] * b[k];
-                }
-                b[c] = s / a[c][c];
-            }
-            true
+            };
+            let settings = (IK_SCALE, IK_CONVERGED, iterations);
+            let converged = ik_levenberg_marquardt(target, &mut found, fk, jacobian, &IK_LIMITS, settings, &mut work);
+            converged.then_some(found)
         }
     };
     (items, support)
@@ -510,6 +400,9 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     .filter(|(u, _)| used.contains(u))
     .map(|(_, f)| *f)
     .collect();
+    // Levenberg-Marquardt, which every `ik` may call.
+    let numeric = ["ik_pose_error", "ik_twist", "ik_solve", "ik_work", "ik_levenberg_marquardt"];
+    let roots = wanted.iter().any(|f| *f != "ik_wrap");
     let (_, emitted) = RUNTIME.split_once("\n// Emitted:\n").expect("the runtime has its marker");
     let file = syn::parse_file(emitted).expect("the runtime parses");
     let items: Vec<syn::Item> = file
@@ -517,9 +410,12 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         .into_iter()
         .filter_map(|mut item| {
             let keep = match &mut item {
-                syn::Item::Fn(f) => wanted.contains(&f.sig.ident.to_string().as_str()),
-                // `IkRoot`, unless only `ik_wrap` is emitted.
-                syn::Item::Type(_) => wanted.iter().any(|f| *f != "ik_wrap"),
+                syn::Item::Fn(f) => {
+                    let name = f.sig.ident.to_string();
+                    wanted.contains(&name.as_str()) || numeric.contains(&name.as_str())
+                }
+                // `IkRoot`, for the root solvers.
+                syn::Item::Type(_) => roots,
                 // The runtime's own tests.
                 _ => false,
             };

@@ -1,0 +1,262 @@
+//! The robot's items: its functions (forward kinematics, Jacobians, fixed frames and points),
+//! its `Params`, and the support module that holds the helpers.
+
+use super::RustOptions;
+use super::lower::body_entries;
+use crate::kinematics::{Kinematics, Transform};
+use crate::model::Model;
+use proc_macro2::{Ident, TokenStream};
+use quote::{format_ident, quote};
+
+/// A homogeneous matrix from its 12 upper entries.
+fn matrix_tokens(e: &[TokenStream], opts: &RustOptions) -> TokenStream {
+    let (r0, r1, r2) = (&e[0..4], &e[4..8], &e[8..12]);
+    let (z, o) = (opts.float(0.0), opts.float(1.0));
+    quote!([[#(#r0),*], [#(#r1),*], [#(#r2),*], [#z, #z, #z, #o]])
+}
+
+/// What a function of the module returns.
+pub(super) enum Output<'t> {
+    /// One homogeneous matrix.
+    Matrix(&'t Transform),
+    /// One matrix per transform.
+    Matrices(Vec<&'t Transform>),
+    /// One point.
+    Point(&'t [crate::sym::Poly; 3]),
+    /// A 6×n matrix given by its columns, returned row-major.
+    Jacobian(&'t [[crate::sym::Poly; 6]]),
+}
+
+/// One function of `(q[, p])`: its doc, its name, what it returns.
+pub(super) fn function(kin: &Kinematics, opts: &RustOptions, name: &Ident, doc: &str, out: Output<'_>) -> TokenStream {
+    function_with(kin, opts, name, doc, TokenStream::new(), out)
+}
+
+/// [`function`] with extra attributes after the doc.
+pub(super) fn function_with(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    name: &Ident,
+    doc: &str,
+    attrs: TokenStream,
+    out: Output<'_>,
+) -> TokenStream {
+    let dof = kin.dof();
+    let ty = opts.ty();
+    let groups: Vec<Vec<&crate::sym::Poly>> = match &out {
+        Output::Matrix(t) => vec![t.entries().collect()],
+        Output::Matrices(ts) => ts.iter().map(|t| t.entries().collect()).collect(),
+        Output::Point(v) => vec![v.iter().collect()],
+        Output::Jacobian(cols) => vec![(0..6).flat_map(|r| cols.iter().map(move |c| &c[r])).collect()],
+    };
+    let (stmts, entries, used) = body_entries(kin, opts, &groups);
+    let q = destructure(dof, &used);
+    let (ret, value) = match &out {
+        Output::Matrix(_) => (quote!([[#ty; 4]; 4]), matrix_tokens(&entries[0], opts)),
+        Output::Matrices(_) => {
+            let ms = entries.iter().map(|e| matrix_tokens(e, opts));
+            (quote!([[[#ty; 4]; 4]; DOF]), quote!([#(#ms),*]))
+        }
+        Output::Point(_) => {
+            let e = &entries[0];
+            (quote!([#ty; 3]), quote!([#(#e),*]))
+        }
+        Output::Jacobian(_) => {
+            let rows = entries[0].chunks(dof).map(|r| quote!([#(#r),*]));
+            (quote!([[#ty; DOF]; 6]), quote!([#(#rows),*]))
+        }
+    };
+    let args = if opts.fold_params {
+        quote!(q: &[#ty; DOF])
+    } else {
+        let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
+        quote!(q: &[#ty; DOF], #p: &Params)
+    };
+    quote! {
+        #[doc = #doc]
+        #attrs
+        #[allow(clippy::approx_constant)]
+        pub fn #name(#args) -> #ret {
+            #q
+            #stmts
+            #value
+        }
+    }
+}
+
+/// The transform functions of the fixed frames (`t0_c`, `t_c_0`, `t_4_c`): `(from, to, name)`.
+pub(super) fn frame_fn_names(
+    robot: &crate::robot::Robot,
+) -> Vec<(crate::robot::FrameRef, crate::robot::FrameRef, Ident)> {
+    use crate::robot::FrameRef;
+    let n = robot.dof();
+    let mut out = Vec::new();
+    for f in &robot.frames {
+        let me = FrameRef::Named(f.name.clone());
+        let lower = f.name.to_lowercase();
+        out.push((FrameRef::Link(0), me.clone(), format_ident!("t0_{}", lower)));
+        out.push((me.clone(), FrameRef::Link(0), format_ident!("t_{}_0", lower)));
+        out.push((FrameRef::Link(n), me, format_ident!("t_{}_{}", n, lower)));
+    }
+    out
+}
+
+/// The point functions (`object_in_0`): `(point, frame, name)`.
+pub(super) fn point_fn_names(robot: &crate::robot::Robot) -> Vec<(String, crate::robot::FrameRef, Ident)> {
+    let mut out = Vec::new();
+    for p in &robot.points {
+        for f in &p.express_in {
+            let name = format_ident!("{}_in_{}", p.name.to_lowercase(), f.name().to_lowercase());
+            out.push((p.name.clone(), f.clone(), name));
+        }
+    }
+    out
+}
+
+/// The functions of the fixed frames and points.
+pub(super) fn frame_fns(model: &Model, opts: &RustOptions) -> TokenStream {
+    let kin = model.kinematics();
+    let mut out = TokenStream::new();
+    for (a, b, name) in frame_fn_names(model.robot()) {
+        let Some(t) = model.between(&a, &b) else { continue };
+        let doc = format!(" `T({},{})`: the pose of frame {} in frame {}.", a.name(), b.name(), b.name(), a.name());
+        out.extend(function(kin, opts, &name, &doc, Output::Matrix(t)));
+    }
+    for (point, f, name) in point_fn_names(model.robot()) {
+        let p = model.points().iter().find(|p| p.name == point).expect("listed from the robot");
+        let Some((_, v)) = p.in_frames.iter().find(|(g, _)| *g == f) else { continue };
+        let doc = format!(" The position of point `{point}` in frame {}.", f.name());
+        out.extend(function(kin, opts, &name, &doc, Output::Point(v)));
+    }
+    out
+}
+
+/// `let [q1, _, q3] = *q;`, with `_` for joints the body does not read.
+fn destructure(dof: usize, used: &[bool]) -> TokenStream {
+    let pats: Vec<TokenStream> = (0..dof)
+        .map(|i| {
+            if used[i] {
+                let q = format_ident!("q{}", i + 1);
+                quote!(#q)
+            } else {
+                quote!(_)
+            }
+        })
+        .collect();
+    if used[..dof].iter().any(|u| *u) { quote!(let [#(#pats),*] = *q;) } else { quote!(let _ = q;) }
+}
+
+/// Removes control characters from user text placed in `//` comments.
+pub(super) fn comment_text(s: &str) -> String {
+    s.chars().map(|c| if c.is_control() { ' ' } else { c }).collect()
+}
+
+/// The source file name of the robot (no directories, so output does not depend on where the
+/// command ran).
+pub(super) fn file_name(path: &str) -> String {
+    std::path::Path::new(path).file_name().map_or_else(|| path.to_string(), |f| f.to_string_lossy().into_owned())
+}
+
+/// The `Params` struct and its impls.
+pub(super) fn params_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream {
+    let robot = &kin.robot;
+    let ty = opts.ty();
+    let n_params = robot.params.len();
+    let fields: Vec<Ident> = robot.params.iter().map(|p| format_ident!("{}", p.name)).collect();
+    let defaults: Vec<TokenStream> = robot
+        .params
+        .iter()
+        .map(|p| {
+            if p.default < 0.0 {
+                let f = opts.float(-p.default);
+                quote!(-#f)
+            } else {
+                opts.float(p.default)
+            }
+        })
+        .collect();
+    let field_docs: Vec<String> =
+        robot.params.iter().map(|p| format!(" `{}` (default {}).", p.name, p.default)).collect();
+    let param_names = robot.params.iter().map(|p| p.name.as_str());
+    let idx: Vec<proc_macro2::Literal> = (0..n_params).map(proc_macro2::Literal::usize_unsuffixed).collect();
+    let n_lit = proc_macro2::Literal::usize_unsuffixed(n_params);
+    let v = if n_params == 0 { format_ident!("_v") } else { format_ident!("v") };
+    quote! {
+        /// The symbolic parameters of the robot file; `Default` gives the file's values.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[allow(non_snake_case)]
+        pub struct Params {
+            #(#[doc = #field_docs] pub #fields: #ty,)*
+        }
+
+        impl Params {
+            /// The robot file's values.
+            pub const DEFAULT: Self = Self { #(#fields: #defaults),* };
+            /// The parameter names, in the order of [`Params::to_array`].
+            pub const NAMES: [&'static str; #n_lit] = [#(#param_names),*];
+
+            /// The parameters from their values, in the order of [`Params::NAMES`].
+            pub const fn from_array(#v: [#ty; #n_lit]) -> Self {
+                Self { #(#fields: #v[#idx]),* }
+            }
+
+            /// The values, in the order of [`Params::NAMES`].
+            pub const fn to_array(self) -> [#ty; #n_lit] {
+                [#(self.#fields),*]
+            }
+        }
+
+        impl Default for Params {
+            fn default() -> Self {
+                Self::DEFAULT
+            }
+        }
+    }
+}
+
+/// The helpers that are the same in every generated module (the trigonometric kernel, the root
+/// solvers of the inverse kinematics), after the robot's own functions, in one `#[doc(hidden)]`
+/// module that the robot's functions import.
+pub(super) fn support_tokens(opts: &RustOptions, support: TokenStream) -> TokenStream {
+    if support.is_empty() {
+        return support;
+    }
+    if opts.shared_support {
+        // One file beside the modules holds them (`support.rs`, declared by the index).
+        let sin_cos = if opts.inline_trig() {
+            quote!(
+                #[allow(unused_imports)]
+                pub use super::support::sin_cos;
+            )
+        } else {
+            quote!()
+        };
+        return quote! {
+            #sin_cos
+
+            #[allow(unused_imports)]
+            use super::support::*;
+        };
+    }
+    let sin_cos = if opts.inline_trig() {
+        quote!(
+            #[allow(unused_imports)]
+            pub use self::support::sin_cos;
+        )
+    } else {
+        quote!()
+    };
+    quote! {
+        #sin_cos
+
+        #[allow(unused_imports)]
+        use self::support::*;
+
+        /// The helpers every generated module has alike: the trigonometric kernel and the root
+        /// solvers of the inverse kinematics (the same source as dhgen's own `ik::runtime`).
+        #[doc(hidden)]
+        pub mod support {
+            #support
+        }
+    }
+}

@@ -335,7 +335,13 @@ mod tests {
             assert!(!module.contents.contains("mod support") && !module.contents.contains("fn ik_sincos_roots"));
         }
         let support = &files[2].contents;
-        for helper in ["pub fn sin_cos<", "pub fn ik_sincos_roots(", "pub fn ik_sincos_system(", "pub fn ik_wrap("] {
+        for helper in [
+            "pub fn sin_cos<",
+            "fn ik_sincos_roots(",
+            "fn ik_sincos_system(",
+            "fn ik_wrap(",
+            "fn ik_levenberg_marquardt(",
+        ] {
             assert!(support.contains(helper), "{helper} in {support}");
         }
         assert!(files[3].contents.contains("#[path = \"support.rs\"]\npub mod support;"), "{}", files[3].contents);

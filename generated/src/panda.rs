@@ -681,7 +681,9 @@ fn ik_accept(
 }
 
 /// Levenberg-Marquardt from `q0` on the end-frame Jacobian (the runtime's
-/// `ik_levenberg_marquardt`, as `dhgen ik` runs it).
+/// `ik_levenberg_marquardt`, as `dhgen ik` runs it). Kept out of line: it is the rare
+/// path of `ik`, whose closed form it would otherwise swell.
+#[inline(never)]
 fn ik_refine(
     target: &[[f64; 4]; 4],
     q0: &[f64; DOF],
@@ -1051,16 +1053,18 @@ use self::support::*;
 #[doc(hidden)]
 pub mod support {
     /// The scalar of the root solvers.
-    pub type IkFloat = f64;
+    pub(super) type IkFloat = f64;
 
     /// `|x|`.
-    pub fn ik_abs(x: IkFloat) -> IkFloat {
+    #[inline]
+    pub(super) fn ik_abs(x: IkFloat) -> IkFloat {
         if x < 0.0 { -x } else { x }
     }
 
     /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a
     /// position coordinate over the arm's size `scale`.
-    pub fn ik_pose_error(
+    #[inline]
+    pub(super) fn ik_pose_error(
         m: &[[IkFloat; 4]; 4],
         t: &[[IkFloat; 4]; 4],
         scale: IkFloat,
@@ -1077,7 +1081,8 @@ pub mod support {
 
     /// The error from `m` to `t` in the frame of `m`: the position over the arm's size `scale`, then
     /// the small-angle rotation vector `½ Σ m_k × t_k`.
-    pub fn ik_twist(
+    #[inline]
+    pub(super) fn ik_twist(
         m: &[[IkFloat; 4]; 4],
         t: &[[IkFloat; 4]; 4],
         scale: IkFloat,
@@ -1101,7 +1106,8 @@ pub mod support {
 
     /// Solves `a x = b` in place (`a` row-major, `n × n` for `n = b.len()`), by Gaussian
     /// elimination with partial pivoting; `false` when `a` is singular.
-    pub fn ik_solve(a: &mut [IkFloat], b: &mut [IkFloat]) -> bool {
+    #[inline]
+    pub(super) fn ik_solve(a: &mut [IkFloat], b: &mut [IkFloat]) -> bool {
         let n = b.len();
         for c in 0..n {
             let mut p = c;
@@ -1136,7 +1142,8 @@ pub mod support {
     }
 
     /// The length of the scratch space [`ik_levenberg_marquardt`] needs for `n` joints.
-    pub const fn ik_work(n: usize) -> usize {
+    #[inline]
+    pub(super) const fn ik_work(n: usize) -> usize {
         6 * n + 2 * n * n + 3 * n
     }
 
@@ -1147,7 +1154,8 @@ pub mod support {
     /// get there within `iterations`. `work` is scratch of [`ik_work`]`(q.len())` values at least,
     /// so that the generated modules do not allocate.
     #[allow(clippy::too_many_arguments)]
-    pub fn ik_levenberg_marquardt(
+    #[inline]
+    pub(super) fn ik_levenberg_marquardt(
         target: &[[IkFloat; 4]; 4],
         q: &mut [IkFloat],
         fk: impl Fn(&[IkFloat]) -> [[IkFloat; 4]; 4],

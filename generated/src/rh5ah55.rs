@@ -365,7 +365,9 @@ fn ik_accept(
 }
 
 /// Levenberg-Marquardt from `q0` on the end-frame Jacobian (the runtime's
-/// `ik_levenberg_marquardt`, as `dhgen ik` runs it).
+/// `ik_levenberg_marquardt`, as `dhgen ik` runs it). Kept out of line: it is the rare
+/// path of `ik`, whose closed form it would otherwise swell.
+#[inline(never)]
 fn ik_refine(
     target: &[[f64; 4]; 4],
     q0: &[f64; DOF],
@@ -466,64 +468,70 @@ use self::support::*;
 #[doc(hidden)]
 pub mod support {
     /// The scalar of the root solvers.
-    pub type IkFloat = f64;
+    pub(super) type IkFloat = f64;
 
     /// The threshold `IK_TINY` of the root solvers (see dhgen's `ik::runtime`).
-    pub const IK_TINY: IkFloat = 1e-24;
+    pub(super) const IK_TINY: IkFloat = 1e-24;
 
     /// The threshold `IK_REL` of the root solvers (see dhgen's `ik::runtime`).
-    pub const IK_REL: IkFloat = 1e-10;
+    pub(super) const IK_REL: IkFloat = 1e-10;
 
     /// The threshold `IK_NEAR` of the root solvers (see dhgen's `ik::runtime`).
-    pub const IK_NEAR: IkFloat = 0.01;
+    pub(super) const IK_NEAR: IkFloat = 0.01;
 
     /// The threshold `IK_WEAK` of the root solvers (see dhgen's `ik::runtime`).
-    pub const IK_WEAK: IkFloat = 1e-6;
+    pub(super) const IK_WEAK: IkFloat = 1e-6;
 
     /// The threshold `IK_SINGULAR` of the root solvers (see dhgen's `ik::runtime`).
-    pub const IK_SINGULAR: IkFloat = 1e-24;
+    pub(super) const IK_SINGULAR: IkFloat = 1e-24;
 
     /// The threshold `IK_COND` of the root solvers (see dhgen's `ik::runtime`).
-    pub const IK_COND: IkFloat = 2.5e-5;
+    pub(super) const IK_COND: IkFloat = 2.5e-5;
 
     /// π.
-    pub const IK_PI: IkFloat = core::f64::consts::PI;
+    pub(super) const IK_PI: IkFloat = core::f64::consts::PI;
 
     /// `|x|`.
-    pub fn ik_abs(x: IkFloat) -> IkFloat {
+    #[inline]
+    pub(super) fn ik_abs(x: IkFloat) -> IkFloat {
         if x < 0.0 { -x } else { x }
     }
 
     /// `√x`.
-    pub fn ik_sqrt(x: IkFloat) -> IkFloat {
+    #[inline]
+    pub(super) fn ik_sqrt(x: IkFloat) -> IkFloat {
         x.sqrt()
     }
 
     /// `atan2(y, x)`.
-    pub fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
+    #[inline]
+    pub(super) fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
         y.atan2(x)
     }
 
     /// `(sin x, cos x)`.
-    pub fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
+    #[inline]
+    pub(super) fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
         let ([s], [c]) = sin_cos([x]);
         (s, c)
     }
 
     /// `(u, sin u, cos u)`.
-    pub fn ik_angle(u: IkFloat) -> IkRoot {
+    #[inline]
+    pub(super) fn ik_angle(u: IkFloat) -> IkRoot {
         let (s, c) = ik_sin_cos(u);
         (u, s, c)
     }
 
     /// A root with its sine and cosine: `(u, sin u, cos u)`.
-    pub type IkRoot = (IkFloat, IkFloat, IkFloat);
+    pub(super) type IkRoot = (IkFloat, IkFloat, IkFloat);
 
     /// The two roots `(u, sin u, cos u)` of `x sin u + y cos u = w`, or `None` beyond reach (or when
     /// `x` and `y` vanish): with `x = ρ cos β`, `y = ρ sin β`, `sin(u + β) = w / ρ` and
     /// `cos(u + β) = ±√(ρ² - w²) / ρ`. The flag says the roots are nearly double (a stretched arm),
     /// where rounding matters.
-    pub fn ik_sincos_roots(
+    #[inline]
+    pub(super) fn ik_sincos_roots(
         x: IkFloat,
         y: IkFloat,
         w: IkFloat,
@@ -552,7 +560,8 @@ pub mod support {
     /// smallest singular value small beside its largest: nearly parallel rows, or one nearly empty
     /// beside the others) or inconsistent (the solution off the unit circle): then the root is
     /// checked.
-    pub fn ik_sincos_system(
+    #[inline]
+    pub(super) fn ik_sincos_system(
         rows: &[[IkFloat; 3]],
         dims: &[u8],
         scale: IkFloat,
@@ -586,7 +595,8 @@ pub mod support {
     }
 
     /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.
-    pub fn ik_wrap(x: IkFloat) -> IkFloat {
+    #[inline]
+    pub(super) fn ik_wrap(x: IkFloat) -> IkFloat {
         if !x.is_finite() {
             return x;
         }
@@ -603,7 +613,8 @@ pub mod support {
 
     /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a
     /// position coordinate over the arm's size `scale`.
-    pub fn ik_pose_error(
+    #[inline]
+    pub(super) fn ik_pose_error(
         m: &[[IkFloat; 4]; 4],
         t: &[[IkFloat; 4]; 4],
         scale: IkFloat,
@@ -620,7 +631,8 @@ pub mod support {
 
     /// The error from `m` to `t` in the frame of `m`: the position over the arm's size `scale`, then
     /// the small-angle rotation vector `½ Σ m_k × t_k`.
-    pub fn ik_twist(
+    #[inline]
+    pub(super) fn ik_twist(
         m: &[[IkFloat; 4]; 4],
         t: &[[IkFloat; 4]; 4],
         scale: IkFloat,
@@ -644,7 +656,8 @@ pub mod support {
 
     /// Solves `a x = b` in place (`a` row-major, `n × n` for `n = b.len()`), by Gaussian
     /// elimination with partial pivoting; `false` when `a` is singular.
-    pub fn ik_solve(a: &mut [IkFloat], b: &mut [IkFloat]) -> bool {
+    #[inline]
+    pub(super) fn ik_solve(a: &mut [IkFloat], b: &mut [IkFloat]) -> bool {
         let n = b.len();
         for c in 0..n {
             let mut p = c;
@@ -679,7 +692,8 @@ pub mod support {
     }
 
     /// The length of the scratch space [`ik_levenberg_marquardt`] needs for `n` joints.
-    pub const fn ik_work(n: usize) -> usize {
+    #[inline]
+    pub(super) const fn ik_work(n: usize) -> usize {
         6 * n + 2 * n * n + 3 * n
     }
 
@@ -690,7 +704,8 @@ pub mod support {
     /// get there within `iterations`. `work` is scratch of [`ik_work`]`(q.len())` values at least,
     /// so that the generated modules do not allocate.
     #[allow(clippy::too_many_arguments)]
-    pub fn ik_levenberg_marquardt(
+    #[inline]
+    pub(super) fn ik_levenberg_marquardt(
         target: &[[IkFloat; 4]; 4],
         q: &mut [IkFloat],
         fk: impl Fn(&[IkFloat]) -> [[IkFloat; 4]; 4],

@@ -329,7 +329,9 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> (Token
         }
 
         /// Levenberg-Marquardt from `q0` on the end-frame Jacobian (the runtime's
-        /// `ik_levenberg_marquardt`, as `dhgen ik` runs it).
+        /// `ik_levenberg_marquardt`, as `dhgen ik` runs it). Kept out of line: it is the rare
+        /// path of `ik`, whose closed form it would otherwise swell.
+        #[inline(never)]
         fn ik_refine(target: &[[#ty; 4]; 4], q0: &[#ty; DOF] #pdecl, iterations: usize) -> Option<[#ty; DOF]> {
             let mut found = *q0;
             let mut work = [0.0; ik_work(DOF)];
@@ -375,6 +377,8 @@ const RUNTIME: &str = include_str!("../../ik/runtime.rs");
 fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     let ty = opts.ty();
     let f32 = opts.scalar == Scalar::F32;
+    // In a file that every module shares, a module need not use every helper.
+    let allow = if opts.shared_support { quote!(#[allow(dead_code)]) } else { quote!() };
     let (sqrt, atan2, sincos) = match (opts.no_std, f32) {
         (false, _) => (quote!(x.sqrt()), quote!(y.atan2(x)), quote!(x.sin_cos())),
         (true, false) => (quote!(libm::sqrt(x)), quote!(libm::atan2(y, x)), quote!(libm::sincos(x))),
@@ -409,6 +413,25 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         .items
         .into_iter()
         .filter_map(|mut item| {
+            // Visible to the module that uses them (and, shared, to its siblings), but not
+            // exported: LLVM inlines a helper called once only if it is not exported.
+            let restrict = |vis: &mut syn::Visibility, attrs: &mut Vec<syn::Attribute>| {
+                *vis = syn::parse_quote!(pub(super));
+
+                if opts.shared_support {
+                    attrs.push(syn::parse_quote!(#[allow(dead_code)]));
+                }
+            };
+            match &mut item {
+                syn::Item::Fn(f) => {
+                    restrict(&mut f.vis, &mut f.attrs);
+                    // The module is a codegen unit of its own: without `#[inline]`, the robot's
+                    // `ik` could not inline them (50% slower, measured).
+                    f.attrs.push(syn::parse_quote!(#[inline]));
+                }
+                syn::Item::Type(t) => restrict(&mut t.vis, &mut t.attrs),
+                _ => {}
+            }
             let keep = match &mut item {
                 syn::Item::Fn(f) => {
                     let name = f.sig.ident.to_string();
@@ -428,43 +451,43 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     let names = |n: &str| text.split(|c: char| !(c.is_alphanumeric() || c == '_')).any(|w| w == n);
     let mut prelude = quote! {
         /// The scalar of the root solvers.
-        pub type IkFloat = #ty;
+        #allow pub(super) type IkFloat = #ty;
     };
     for (name, f64_value, f32_value) in consts {
         if names(name) {
             let n = format_ident!("{name}");
             let v = opts.float(if f32 { f32_value } else { f64_value });
             let doc = format!(" The threshold `{name}` of the root solvers (see dhgen's `ik::runtime`).");
-            prelude.extend(quote!(#[doc = #doc] pub const #n: IkFloat = #v;));
+            prelude.extend(quote!(#[doc = #doc] #allow pub(super) const #n: IkFloat = #v;));
         }
     }
     if names("IK_PI") {
         prelude.extend(quote!(/// π. 
-            pub const IK_PI: IkFloat = core::#ty::consts::PI;));
+            #allow pub(super) const IK_PI: IkFloat = core::#ty::consts::PI;));
     }
     prelude.extend(quote! {
         /// `|x|`.
-        pub fn ik_abs(x: IkFloat) -> IkFloat {
+        #allow #[inline] pub(super) fn ik_abs(x: IkFloat) -> IkFloat {
             if x < 0.0 { -x } else { x }
         }
     });
     if names("ik_sqrt") {
         prelude.extend(quote!(/// `√x`.
-            pub fn ik_sqrt(x: IkFloat) -> IkFloat { #sqrt }));
+            #allow #[inline] pub(super) fn ik_sqrt(x: IkFloat) -> IkFloat { #sqrt }));
     }
     if names("ik_atan2") {
         prelude.extend(quote!(/// `atan2(y, x)`.
-            pub fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat { #atan2 }));
+            #allow #[inline] pub(super) fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat { #atan2 }));
     }
     if used.contains("pair") {
         prelude.extend(quote! {
             /// `(sin x, cos x)`.
-            pub fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
+            #allow #[inline] pub(super) fn ik_sin_cos(x: IkFloat) -> (IkFloat, IkFloat) {
                 #sincos
             }
 
             /// `(u, sin u, cos u)`.
-            pub fn ik_angle(u: IkFloat) -> IkRoot {
+            #allow #[inline] pub(super) fn ik_angle(u: IkFloat) -> IkRoot {
                 let (s, c) = ik_sin_cos(u);
                 (u, s, c)
             }

@@ -25,6 +25,7 @@ pub struct Model {
     jacobian: Vec<[Poly; 6]>,
     jacobian_end: Vec<[Poly; 6]>,
     ik: Ik,
+    arm_scale: f64,
     relative: Vec<Relative>,
     points: Vec<PointModel>,
     configurations: Vec<ConfigurationModel>,
@@ -101,6 +102,11 @@ impl Model {
         let jacobian = kin.jacobian();
         let jacobian_end = kin.jacobian_in_end();
         let ik = Ik::derive(&mut kin);
+        // 1 + the sum of |a| and |d| (and of the fixed frames' and points' offsets) at the default
+        // parameters, to 12 significant digits (a sum of lengths in floating point ends in
+        // rounding noise: 2.1925090000000003).
+        let scale = crate::numeric::Chain::new(robot, &robot.defaults()).map_or(1.0, |c| c.scale());
+        let arm_scale: f64 = format!("{scale:.11e}").parse().expect("a number");
         let relative = relative_frames(&mut kin);
         let points = points(&mut kin)?;
         let configurations = configurations(&mut kin, &points)?;
@@ -113,6 +119,7 @@ impl Model {
             jacobian,
             jacobian_end,
             ik,
+            arm_scale,
             relative,
             points,
             configurations,
@@ -171,6 +178,13 @@ impl Model {
     /// The inverse kinematics of the frame `fk` returns, in the world.
     pub fn ik(&self) -> &Ik {
         &self.ik
+    }
+
+    /// The arm's size, the scale of the inverse kinematics' tolerances and weights: 1 plus the
+    /// sum of the table's |a| and |d| and of the fixed offsets, at the default parameters, to 12
+    /// significant digits.
+    pub fn arm_scale(&self) -> f64 {
+        self.arm_scale
     }
 
     /// The poses between frames that the outputs show: for each fixed frame `F`, `T(0,F)`,

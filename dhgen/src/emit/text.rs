@@ -248,9 +248,6 @@ pub fn frame_pair(a: usize, b: usize) -> String {
 }
 
 /// The main job: the seed's sections 1, 2 and 5 for any robot, derived.
-///
-/// # Errors
-/// When a configuration cannot be read exactly (the loader has checked them already).
 pub fn main_job(model: &Model) -> String {
     let kin = model.kinematics();
     let robot = model.robot();

@@ -65,9 +65,6 @@ pub enum Lang {
 }
 
 /// The whole report, as LaTeX source.
-///
-/// # Errors
-/// When a configuration cannot be read exactly (the loader has checked them already).
 pub fn report(model: &Model, lang: Lang) -> String {
     let w = if lang == Lang::Fr { &FR } else { &EN };
     let kin = model.kinematics();

@@ -37,7 +37,7 @@ struct Scope {
 }
 
 /// The items of `ik`, and the robot-independent helpers it calls (for the module's `support`).
-pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> (TokenStream, TokenStream) {
+pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOptions) -> (TokenStream, TokenStream) {
     let ty = opts.ty();
     let robot = &kin.robot;
     let mut used = BTreeSet::new();
@@ -82,12 +82,6 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, opts: &RustOptions) -> (Token
         Scalar::F64 => (opts.float(crate::ik::TOLERANCE), opts.float(1e-12)),
         Scalar::F32 => (opts.float(1e-4), opts.float(2e-5)),
     };
-    let chain = crate::numeric::Chain::new(robot, &robot.defaults()).ok();
-    // The arm's size, a scale for tolerances and weights: 1 + the sum of |a| and |d| (and of the
-    // fixed frames' and points' offsets) at the default parameters, to 12 significant digits
-    // (a sum of lengths in floating point ends in rounding noise: 2.1925090000000003).
-    let arm_scale = chain.map_or(1.0, |c| c.scale());
-    let arm_scale: f64 = format!("{arm_scale:.11e}").parse().expect("a number");
     let scale = opts.float(arm_scale);
     let limits: Vec<TokenStream> = robot
         .joints

@@ -116,6 +116,22 @@ pub struct Kinematics {
     pub fixed: Vec<NamedFrame>,
     /// The pose of frame 0 in the world (`[base]`).
     pub base: Option<Transform>,
+    /// The table's rows, as lowered for the `T(i-1,i)`.
+    pub rows: Vec<DhRow>,
+}
+
+/// One row of the DH table, as the derivation read it: the joint variable is in `theta`
+/// (revolute) or `d` (prismatic).
+#[derive(Clone, Debug)]
+pub struct DhRow {
+    /// `a(i-1)` (modified) or `a(i)` (standard).
+    pub a: Poly,
+    /// `α(i-1)` or `α(i)`.
+    pub alpha: Angle,
+    /// `r(i)` or `d(i)`, with the joint variable for a prismatic joint.
+    pub d: Poly,
+    /// `θ(i)`, with the joint variable for a revolute joint.
+    pub theta: Angle,
 }
 
 /// A fixed frame, derived.
@@ -142,6 +158,7 @@ impl Kinematics {
         let scope = robot.scope();
         let fail = |d| robot.error(d);
         let mut links = Vec::with_capacity(robot.dof());
+        let mut rows = Vec::with_capacity(robot.dof());
         for (i, j) in robot.joints.iter().enumerate() {
             let a = scope.poly(&j.a, &mut ctx).map_err(fail)?;
             let alpha = scope.angle(&j.alpha).map_err(fail)?;
@@ -152,6 +169,7 @@ impl Kinematics {
                 JointKind::Prismatic => d = d.add(&ctx.var(Var::Joint(i))),
             }
             links.push(dh_transform(&mut ctx, robot.convention, &a, &alpha, &d, &theta));
+            rows.push(DhRow { a, alpha, d, theta });
         }
         let mut frames: Vec<Transform> = Vec::with_capacity(links.len());
         // The previous frame as the next product uses it: expanded, or named once it is large.
@@ -187,7 +205,7 @@ impl Kinematics {
             Some(pose) => Some(pose_transform(&mut ctx, &scope, pose).map_err(fail)?),
             None => None,
         };
-        Ok(Kinematics { robot: robot.clone(), ctx, links, frames, fixed, base })
+        Ok(Kinematics { robot: robot.clone(), ctx, links, frames, fixed, base, rows })
     }
 
     /// What `fk` computes: `base · T0n · tool` (each factor when the file gives it), simplified.
@@ -454,7 +472,6 @@ impl Kinematics {
 
     /// The position of `point` in frame `f`, simplified.
     pub fn point_in(&mut self, point: &Point, f: &FrameRef) -> Option<[Poly; 3]> {
-        let t = self.between(f, &point.frame)?;
         let robot = self.robot.clone();
         let scope = robot.scope();
         let mut v = Vec::with_capacity(3);
@@ -462,7 +479,13 @@ impl Kinematics {
             v.push(scope.poly(c, &mut self.ctx).ok()?);
         }
         let v: [Poly; 3] = v.try_into().ok()?;
-        Some(self.simplify_vec(&t.apply(&v)))
+        self.position_in(&v, &point.frame, f)
+    }
+
+    /// The position `v`, given in frame `of`, in frame `f`, simplified.
+    pub fn position_in(&mut self, v: &[Poly; 3], of: &FrameRef, f: &FrameRef) -> Option<[Poly; 3]> {
+        let t = self.between(f, of)?;
+        Some(self.simplify_vec(&t.apply(v)))
     }
 
     /// Simplifies each coordinate of a vector.

@@ -472,14 +472,14 @@ fn ik(
     };
     // The model's inverse kinematics is of the end frame in the world; another frame's is
     // derived here, on a copy of the forward kinematics (whose context its expressions use).
-    let mut other = None;
+    let other;
     let (kin, solver) = if frame.is_none() {
         (model.kinematics(), model.ik())
     } else {
         let mut kin = model.kinematics().clone();
         let ik = dhgen::ik::Ik::derive_for(&mut kin, &target_frame, false);
-        let (kin, ik) = other.insert((kin, ik));
-        (&*kin, &*ik)
+        other = (kin, ik);
+        (&other.0, &other.1)
     };
     let chain = dhgen::numeric::Chain::new(robot, &params)?;
     let target = match pose_text {
@@ -602,7 +602,6 @@ fn stats(file: &PathBuf, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `dhgen generate`: a [`Builder`] with the flags' settings, whose files are checked or written.
 /// What `dhgen generate` writes besides the modules.
 struct Outputs<'a> {
     index: Option<&'a PathBuf>,
@@ -610,6 +609,7 @@ struct Outputs<'a> {
     shared_support: bool,
 }
 
+/// `dhgen generate`: a [`Builder`] with the flags' settings, whose files are checked or written.
 fn generate(
     files: &[PathBuf],
     out: &std::path::Path,
@@ -686,15 +686,20 @@ fn point(file: &PathBuf, name: &str, frame: &str, at: &At, json: bool) -> Result
     }
     let (values, params) = inputs(robot, at)?;
     // A frame the point asks for is in the model; another is derived on a copy of it.
-    let mut kin = model.kinematics().clone();
-    let v = match model
+    let other;
+    let (kin, v) = match model
         .points()
         .iter()
         .find(|m| m.name == p.name)
         .and_then(|m| m.in_frames.iter().find(|(f, _)| *f == target))
     {
-        Some((_, v)) => v.clone(),
-        None => kin.point_in(&p, &target).expect("the frame was checked"),
+        Some((_, v)) => (model.kinematics(), v.clone()),
+        None => {
+            let mut kin = model.kinematics().clone();
+            let v = kin.point_in(&p, &target).expect("the frame was checked");
+            other = kin;
+            (&other, v)
+        }
     };
     let env = dhgen::sym::values(&values, &params);
     let position: Vec<f64> = v.iter().map(|e| kin.ctx.eval(e, &env)).collect();

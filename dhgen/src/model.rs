@@ -9,9 +9,10 @@
 
 use crate::diag::Diagnostics;
 use crate::ik::Ik;
+pub use crate::kinematics::DhRow;
 use crate::kinematics::{Kinematics, Transform};
-use crate::robot::{FrameRef, JointKind, Robot};
-use crate::sym::{Angle, Identity, Poly, Var};
+use crate::robot::{FrameRef, Robot};
+use crate::sym::{Angle, Identity, Poly};
 
 /// A robot's derived model: its forward kinematics, Jacobians, inverse kinematics, fixed frames,
 /// points and configurations, derived once ([`Model::derive`]) and immutable afterwards.
@@ -20,7 +21,6 @@ pub struct Model {
     kin: Kinematics,
     fk_identities: Vec<Identity>,
     raw_product: Option<Transform>,
-    table: Vec<DhRow>,
     fk: Transform,
     jacobian: Vec<[Poly; 6]>,
     jacobian_end: Vec<[Poly; 6]>,
@@ -29,20 +29,6 @@ pub struct Model {
     relative: Vec<Relative>,
     points: Vec<PointModel>,
     configurations: Vec<ConfigurationModel>,
-}
-
-/// One row of the DH table, as the derivation read it: the joint variable is in `theta`
-/// (revolute) or `d` (prismatic).
-#[derive(Clone, Debug)]
-pub struct DhRow {
-    /// `a(i-1)` (modified) or `a(i)` (standard).
-    pub a: Poly,
-    /// `α(i-1)` or `α(i)`.
-    pub alpha: Angle,
-    /// `r(i)` or `d(i)`, with the joint variable for a prismatic joint.
-    pub d: Poly,
-    /// `θ(i)`, with the joint variable for a revolute joint.
-    pub theta: Angle,
 }
 
 /// The pose of one frame in another, `T(from,to)`, simplified.
@@ -96,8 +82,8 @@ impl Model {
     pub fn derive(robot: &Robot) -> Result<Model, Diagnostics> {
         let mut kin = Kinematics::derive(robot)?;
         let fk_identities = kin.ctx.identities().to_vec();
-        let raw_product = kin.raw_product().filter(|_| !kin.is_named());
-        let table = dh_rows(&mut kin)?;
+        // A named chain is too long to show its product expanded: not multiplied.
+        let raw_product = if kin.is_named() { None } else { kin.raw_product() };
         let fk = kin.fk_end();
         let jacobian = kin.jacobian();
         let jacobian_end = kin.jacobian_in_end();
@@ -114,7 +100,6 @@ impl Model {
             kin,
             fk_identities,
             raw_product,
-            table,
             fk,
             jacobian,
             jacobian_end,
@@ -156,7 +141,7 @@ impl Model {
 
     /// The DH table as the derivation read it, one row a joint.
     pub fn table(&self) -> &[DhRow] {
-        &self.table
+        &self.kin.rows
     }
 
     /// What `fk` computes: `base · T0n · tool` (each factor when the file gives it), simplified.
@@ -209,27 +194,6 @@ impl Model {
     }
 }
 
-/// The table's rows, lowered once.
-fn dh_rows(kin: &mut Kinematics) -> Result<Vec<DhRow>, Diagnostics> {
-    let robot = kin.robot.clone();
-    let scope = robot.scope();
-    let fail = |d| robot.error(d);
-    let mut rows = Vec::with_capacity(robot.dof());
-    for (i, j) in robot.joints.iter().enumerate() {
-        let ctx = &mut kin.ctx;
-        let a = scope.poly(&j.a, ctx).map_err(fail)?;
-        let alpha = scope.angle(&j.alpha).map_err(fail)?;
-        let mut d = scope.poly(&j.d, ctx).map_err(fail)?;
-        let mut theta = scope.angle(&j.theta).map_err(fail)?;
-        match j.kind {
-            JointKind::Revolute => theta = theta.add(&Angle::joint(i)),
-            JointKind::Prismatic => d = d.add(&ctx.var(Var::Joint(i))),
-        }
-        rows.push(DhRow { a, alpha, d, theta });
-    }
-    Ok(rows)
-}
-
 /// `T(0,F)`, `T(F,0)` and `T(n,F)` of each fixed frame `F`.
 fn relative_frames(kin: &mut Kinematics) -> Vec<Relative> {
     let n = kin.dof();
@@ -256,7 +220,8 @@ fn points(kin: &mut Kinematics) -> Result<Vec<PointModel>, Diagnostics> {
             local.push(scope.poly(c, &mut kin.ctx).map_err(|d| robot.error(d))?);
         }
         let local: [Poly; 3] = local.try_into().expect("three coordinates");
-        let in_frames = p.express_in.iter().filter_map(|f| Some((f.clone(), kin.point_in(p, f)?))).collect();
+        let in_frames =
+            p.express_in.iter().filter_map(|f| Some((f.clone(), kin.position_in(&local, &p.frame, f)?))).collect();
         out.push(PointModel { name: p.name.clone(), local, in_frames });
     }
     Ok(out)

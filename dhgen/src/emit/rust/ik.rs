@@ -409,34 +409,27 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         .filter_map(|mut item| {
             // Visible to the module that uses them (and, shared, to its siblings), but not
             // exported: LLVM inlines a helper called once only if it is not exported.
-            let restrict = |vis: &mut syn::Visibility, attrs: &mut Vec<syn::Attribute>| {
-                *vis = syn::parse_quote!(pub(super));
-
-                if opts.shared_support {
-                    attrs.push(syn::parse_quote!(#[allow(dead_code)]));
-                }
-            };
-            match &mut item {
+            let (vis, attrs) = match &mut item {
                 syn::Item::Fn(f) => {
-                    restrict(&mut f.vis, &mut f.attrs);
+                    let name = f.sig.ident.to_string();
+                    if !(wanted.contains(&name.as_str()) || numeric.contains(&name.as_str())) {
+                        return None;
+                    }
                     // The module is a codegen unit of its own: without `#[inline]`, the robot's
                     // `ik` could not inline them (50% slower, measured).
                     f.attrs.push(syn::parse_quote!(#[inline]));
-                }
-                syn::Item::Type(t) => restrict(&mut t.vis, &mut t.attrs),
-                _ => {}
-            }
-            let keep = match &mut item {
-                syn::Item::Fn(f) => {
-                    let name = f.sig.ident.to_string();
-                    wanted.contains(&name.as_str()) || numeric.contains(&name.as_str())
+                    (&mut f.vis, &mut f.attrs)
                 }
                 // `IkRoot`, for the root solvers.
-                syn::Item::Type(_) => roots,
+                syn::Item::Type(t) if roots => (&mut t.vis, &mut t.attrs),
                 // The runtime's own tests.
-                _ => false,
+                _ => return None,
             };
-            keep.then_some(item)
+            *vis = syn::parse_quote!(pub(super));
+            if opts.shared_support {
+                attrs.push(syn::parse_quote!(#[allow(dead_code)]));
+            }
+            Some(item)
         })
         .collect();
     let solvers = quote!(#(#items)*);
@@ -859,15 +852,7 @@ fn unknown_names(a: &Analytic) -> Vec<String> {
                 _ => None,
             })
             .collect();
-        names[s.unknown] = match joints.as_deref() {
-            Some([j]) => Some(format!("q{j}")),
-            Some(js) if js.len() > 1 && js.iter().all(|j| *j <= 9) => {
-                let mut js = js.to_vec();
-                js.sort_unstable();
-                Some(js.iter().fold("q".to_string(), |acc, j| format!("{acc}{j}")))
-            }
-            _ => None,
-        };
+        names[s.unknown] = joints.and_then(|js| joints_name(&js));
     }
     let distinct = names.iter().flatten().collect::<BTreeSet<_>>().len() == names.iter().flatten().count();
     if names.iter().all(Option::is_some) && distinct {
@@ -877,19 +862,30 @@ fn unknown_names(a: &Analytic) -> Vec<String> {
     }
 }
 
+/// `q1` for joint 1; `q23` for joints 2 and 3, each once, of 1 to 9 (the seed's `c23`).
+fn joints_name(joints: &[usize]) -> Option<String> {
+    match joints {
+        [j] => Some(format!("q{j}")),
+        _ if joints.len() > 1 && joints.iter().all(|j| (1..=9).contains(j)) => {
+            let mut js = joints.to_vec();
+            js.sort_unstable();
+            js.dedup();
+            (js.len() == joints.len()).then(|| js.iter().fold("q".to_string(), |acc, j| format!("{acc}{j}")))
+        }
+        _ => None,
+    }
+}
+
 /// `q23` for a sum of unknowns named after single joints 1 to 9 (`q2 + q3`), each once.
 fn joint_sum(spelling: &Spelling, terms: &[(crate::sym::AngleTerm, crate::sym::num::Rat)]) -> Option<String> {
-    let mut digits: Vec<u8> = Vec::new();
+    let mut joints = Vec::with_capacity(terms.len());
     for (t, k) in terms {
         let crate::sym::AngleTerm::Var(Var::Solved(m)) = t else { return None };
         let name = spelling.solved(*m).to_string();
-        let d = name.strip_prefix('q').filter(|d| d.len() == 1 && num_traits::One::is_one(k))?;
-        digits.push(d.as_bytes()[0]);
+        let j: usize = name.strip_prefix('q').filter(|d| d.len() == 1 && num_traits::One::is_one(k))?.parse().ok()?;
+        joints.push(j);
     }
-    digits.sort_unstable();
-    let before = digits.len();
-    digits.dedup();
-    (before > 1 && digits.len() == before).then(|| format!("q{}", String::from_utf8(digits).expect("digits")))
+    if joints.len() > 1 { joints_name(&joints) } else { None }
 }
 
 /// The names of the sine and cosine of a named angle: `s1`, `c1` for `q1` and `s23`, `c23` for

@@ -221,42 +221,33 @@ pub(super) fn support_tokens(opts: &RustOptions, support: TokenStream) -> TokenS
     if support.is_empty() {
         return support;
     }
-    if opts.shared_support {
-        // One file beside the modules holds them (`support.rs`, declared by the index).
-        let sin_cos = if opts.inline_trig() {
-            quote!(
-                #[allow(unused_imports)]
-                pub use super::support::sin_cos;
-            )
-        } else {
-            quote!()
-        };
-        return quote! {
-            #sin_cos
-
-            #[allow(unused_imports)]
-            use super::support::*;
-        };
-    }
+    // Shared, one file beside the modules holds them (`support.rs`, declared by the index);
+    // else the module's own `support`, after its functions.
+    let (path, own) = if opts.shared_support { (quote!(super), false) } else { (quote!(self), true) };
     let sin_cos = if opts.inline_trig() {
         quote!(
             #[allow(unused_imports)]
-            pub use self::support::sin_cos;
+            pub use #path::support::sin_cos;
         )
     } else {
         quote!()
     };
+    let module = own.then(|| {
+        quote! {
+            /// The helpers every generated module has alike: the trigonometric kernel and the root
+            /// solvers of the inverse kinematics (the same source as dhgen's own `ik::runtime`).
+            #[doc(hidden)]
+            pub mod support {
+                #support
+            }
+        }
+    });
     quote! {
         #sin_cos
 
         #[allow(unused_imports)]
-        use self::support::*;
+        use #path::support::*;
 
-        /// The helpers every generated module has alike: the trigonometric kernel and the root
-        /// solvers of the inverse kinematics (the same source as dhgen's own `ik::runtime`).
-        #[doc(hidden)]
-        pub mod support {
-            #support
-        }
+        #module
     }
 }

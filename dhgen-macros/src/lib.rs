@@ -76,7 +76,7 @@ fn expand(input: TokenStream) -> TokenStream {
     match tokens.next() {
         Some(TokenTree::Literal(lit)) if lit.to_string().starts_with('"') => {
             let settings = match tokens.next() {
-                None => Ok(dhgen::Settings::default()),
+                None => Ok((dhgen::Settings::default(), dhgen::urdf::UrdfOptions::default())),
                 Some(TokenTree::Punct(p)) if p.as_char() == ',' => settings(tokens.collect()),
                 Some(t) => Err(syn::Error::new(
                     t.span(),
@@ -91,8 +91,9 @@ fn expand(input: TokenStream) -> TokenStream {
 
 /// The settings of the macro's arguments: `name` (true) or `name = value`, comma-separated,
 /// every error of them at once.
-fn settings(tokens: TokenStream) -> Result<dhgen::Settings, syn::Error> {
+fn settings(tokens: TokenStream) -> Result<(dhgen::Settings, dhgen::urdf::UrdfOptions), syn::Error> {
     let mut out = dhgen::Settings::default();
+    let mut urdf = dhgen::urdf::UrdfOptions::default();
     let mut errors: Option<syn::Error> = None;
     let mut push = |e: syn::Error| match &mut errors {
         Some(all) => all.combine(e),
@@ -130,11 +131,13 @@ fn settings(tokens: TokenStream) -> Result<dhgen::Settings, syn::Error> {
             },
             Some(v) => v.to_string(),
         };
-        match out.clone().with_named(&key, &text) {
-            Ok(s) => {
-                out = s;
-                seen.push(key);
-            }
+        let set = if dhgen::urdf::UrdfOptions::NAMES.contains(&key.as_str()) {
+            urdf.clone().with_named(&key, &text).map(|u| urdf = u)
+        } else {
+            out.clone().with_named(&key, &text).map(|s| out = s)
+        };
+        match set {
+            Ok(()) => seen.push(key),
             Err(e) => {
                 let span = match (&e, value) {
                     (dhgen::SettingError::BadValue { .. }, Some(v)) => v.span(),
@@ -150,7 +153,7 @@ fn settings(tokens: TokenStream) -> Result<dhgen::Settings, syn::Error> {
     }
     match errors {
         Some(e) => Err(e),
-        None => Ok(out),
+        None => Ok((out, urdf)),
     }
 }
 
@@ -179,14 +182,13 @@ fn compile_error(span: Span, message: &str) -> TokenStream {
 /// The module, from the robot's text and the settings; `locate` turns a diagnostic into a span
 /// and a message.
 fn module(
-    text: &str,
-    path: &str,
+    robot: Result<dhgen::Robot, dhgen::Diagnostics>,
     fallback_name: &str,
     extra: TokenStream,
     settings: Result<dhgen::Settings, syn::Error>,
     locate: impl Fn(&dhgen::Diagnostic, &dhgen::Diagnostics) -> (Span, String),
 ) -> TokenStream {
-    let derived = dhgen::Robot::from_toml(text, path).and_then(|r| dhgen::Model::derive(&r));
+    let derived = robot.and_then(|r| dhgen::Model::derive(&r));
     match (derived, settings) {
         (Ok(model), Ok(settings)) => {
             let name = format_ident!("{}", model.robot().name);
@@ -214,7 +216,12 @@ fn module(
     }
 }
 
-fn from_file(lit: &proc_macro2::Literal, settings: Result<dhgen::Settings, syn::Error>) -> TokenStream {
+fn from_file(
+    lit: &proc_macro2::Literal,
+    settings: Result<(dhgen::Settings, dhgen::urdf::UrdfOptions), syn::Error>,
+) -> TokenStream {
+    let urdf = settings.as_ref().map(|(_, u)| u.clone()).unwrap_or_default();
+    let settings = settings.map(|(s, _)| s);
     let span = lit.span();
     let rel = match syn::parse_str::<syn::LitStr>(&lit.to_string()) {
         Ok(s) => s.value(),
@@ -240,7 +247,12 @@ fn from_file(lit: &proc_macro2::Literal, settings: Result<dhgen::Settings, syn::
     let track = quote!(
         const _: &[u8] = include_bytes!(#full_str);
     );
-    module(&text, &rel, &stem, track, settings, |d, all| {
+    let robot = if dhgen::Robot::is_urdf_path(&rel) {
+        dhgen::Robot::from_urdf(&text, &rel, &urdf)
+    } else {
+        dhgen::Robot::from_toml(&text, &rel)
+    };
+    module(robot, &stem, track, settings, |d, all| {
         let one = dhgen::Diagnostics { path: all.path.clone(), source: all.source.clone(), items: vec![d.clone()] };
         (span, one.to_string().trim_end().trim_start_matches("error: ").to_string())
     })
@@ -488,7 +500,14 @@ fn inline(input: TokenStream) -> TokenStream {
     let text = inl.toml.clone();
     let name = inl.name.clone();
     let derived = dhgen::Robot::from_toml(&text, "dh_robot!").and_then(|r| dhgen::Model::derive(&r));
-    match (derived, settings(inl.settings.clone())) {
+    let settings = settings(inl.settings.clone()).and_then(|(s, urdf)| match urdf == Default::default() {
+        true => Ok(s),
+        false => Err(syn::Error::new(
+            Span::call_site(),
+            "`base`, `tip`, `snap` and `convention` read a URDF file; the inline form is a DH table",
+        )),
+    });
+    match (derived, settings) {
         (Ok(model), Ok(settings)) => {
             let ident = format_ident!("{}", model.robot().name);
             let items = dhgen::emit::rust::module_tokens(&model, &settings);

@@ -46,6 +46,7 @@ pub struct Builder {
     settings: Settings,
     include_file: Option<PathBuf>,
     reports: Option<PathBuf>,
+    urdf: crate::urdf::UrdfOptions,
 }
 
 impl Builder {
@@ -55,8 +56,16 @@ impl Builder {
         Self::default()
     }
 
-    /// Adds a robot file (relative paths are relative to the current directory, which Cargo
-    /// sets to the crate's root for build scripts).
+    /// How the URDF files among the robots are read: the chain's base and tip, the snapping,
+    /// the convention of the table (default: [`UrdfOptions::new`](crate::urdf::UrdfOptions::new)).
+    /// TOML robot files ignore it.
+    pub fn urdf(&mut self, options: crate::urdf::UrdfOptions) -> &mut Self {
+        self.urdf = options;
+        self
+    }
+
+    /// Adds a robot file, TOML or URDF (relative paths are relative to the current directory,
+    /// which Cargo sets to the crate's root for build scripts).
     pub fn robot(&mut self, path: impl AsRef<Path>) -> &mut Self {
         self.robots.push(path.as_ref().to_path_buf());
         self
@@ -180,7 +189,7 @@ impl Builder {
         let mut models: Vec<(&Path, Model)> = Vec::new();
         let mut errors: Vec<Error> = Vec::new();
         for path in &self.robots {
-            match Robot::from_file(path).and_then(|robot| Ok(Model::derive(&robot)?)) {
+            match Robot::open(path, &self.urdf).and_then(|robot| Ok(Model::derive(&robot)?)) {
                 Ok(model) => models.push((path, model)),
                 Err(e) => errors.push(e),
             }

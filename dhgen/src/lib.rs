@@ -97,6 +97,7 @@ pub mod output;
 pub mod robot;
 pub mod settings;
 pub mod sym;
+pub mod urdf;
 
 pub use builder::Builder;
 pub use diag::{Diagnostic, Diagnostics};

@@ -33,6 +33,7 @@ use clap::{Parser, Subcommand};
 use dhgen::emit::text;
 use dhgen::output::OutputFile;
 use dhgen::robot::{Formula, FrameRef};
+use dhgen::urdf::UrdfOptions;
 use dhgen::{Builder, Error, Model, Robot, Settings, Trig};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -47,6 +48,63 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    #[command(flatten)]
+    urdf: UrdfArgs,
+}
+
+/// How a URDF robot file is read (`dhgen::urdf::UrdfOptions`); a TOML robot file takes none.
+#[derive(clap::Args)]
+struct UrdfArgs {
+    /// URDF input: the chain's base link (default: the root link).
+    #[arg(long, global = true, value_name = "LINK")]
+    base: Option<String>,
+    /// URDF input: the chain's tip link (default: the only leaf under the base).
+    #[arg(long, global = true, value_name = "LINK")]
+    tip: Option<String>,
+    /// URDF input: rpy angles and axis components within TOL of a multiple of pi/4 (of 0,
+    /// +-1, +-sqrt(2)/2) are taken as exactly that [default: 1e-6; 0: keep every value].
+    #[arg(long, global = true, value_name = "TOL")]
+    snap: Option<String>,
+    /// URDF input: the convention of the DH table dhgen derives from it [default: modified].
+    #[arg(long, global = true, value_name = "CONVENTION", value_parser = ["modified", "standard"])]
+    convention: Option<String>,
+}
+
+impl UrdfArgs {
+    /// The options, and whether any was given.
+    fn options(&self) -> Result<(UrdfOptions, bool), Failure> {
+        let mut o = UrdfOptions::new();
+        let given = [("base", &self.base), ("tip", &self.tip), ("snap", &self.snap), ("convention", &self.convention)];
+        for (name, value) in given {
+            if let Some(v) = value {
+                o = o.with_named(name, v).map_err(|e| arg_error(format!("--{name}: {e}"), e.help()))?;
+            }
+        }
+        Ok((o, given.iter().any(|(_, v)| v.is_some())))
+    }
+}
+
+/// A robot file as the command line names it, and how to read it when it is a URDF.
+struct RobotInput {
+    path: PathBuf,
+    urdf: UrdfOptions,
+    /// Whether a URDF option was given (refused for a TOML file, where it means nothing).
+    urdf_given: bool,
+}
+
+impl RobotInput {
+    fn robot(&self) -> Result<Robot, Failure> {
+        if self.urdf_given && !Robot::is_urdf_path(&self.path) {
+            return Err(arg_error(
+                format!(
+                    "--base, --tip, --snap and --convention read URDF files; {} is a robot file",
+                    self.path.display()
+                ),
+                Some("a TOML robot file gives its chain and convention itself".into()),
+            ));
+        }
+        Ok(Robot::open(&self.path, &self.urdf)?)
+    }
 }
 
 /// Where to evaluate: the joint values and the parameters.
@@ -165,6 +223,16 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write the DH robot file (TOML) equivalent to a URDF's chain: the table on the common
+    /// normals of the joint axes, [base] and [tool] so that fk is the tip link in the base link,
+    /// one [[frames]] entry per link, and the values it took as exact.
+    Dh {
+        /// The URDF file.
+        file: PathBuf,
+        /// Where to write it (default: standard output).
+        #[arg(short = 'o', long = "output", value_name = "OUT.toml")]
+        output: Option<PathBuf>,
+    },
     /// Write one Rust module per robot into a directory (as `dhgen::Builder` does, with the same
     /// settings).
     Generate {
@@ -279,23 +347,7 @@ impl From<dhgen::Diagnostics> for Failure {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
-        None => main_job(),
-        Some(Command::Show { file }) => show(&file),
-        Some(Command::Fk { file, at, frame, json }) => fk(&file, &at, frame.as_deref(), json),
-        Some(Command::Point { file, name, frame, at, json }) => point(&file, &name, &frame, &at, json),
-        Some(Command::Ik { file, pose, config, frame, q0, params, ignore_limits, json }) => {
-            let limits = if ignore_limits { dhgen::ik::Limits::Ignore } else { dhgen::ik::Limits::Keep };
-            let target = IkTarget { pose: pose.as_deref(), config: config.as_deref(), frame: frame.as_deref() };
-            ik(&file, target, q0.as_deref(), &params, limits, json)
-        }
-        Some(Command::Report { file, output, pdf, lang }) => report(&file, output.as_ref(), pdf, &lang),
-        Some(Command::Stats { file, json }) => stats(&file, json),
-        Some(Command::Generate { files, out, index, reports, shared_support, check, settings }) => {
-            let outputs = Outputs { index: index.as_ref(), reports: reports.as_ref(), shared_support };
-            generate(&files, &out, outputs, check, settings.settings())
-        }
-    };
+    let result = cli.urdf.options().and_then(|(urdf, urdf_given)| run(cli.command, urdf, urdf_given));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Stale) => ExitCode::from(1),
@@ -309,8 +361,30 @@ fn main() -> ExitCode {
     }
 }
 
-fn load(file: &PathBuf) -> Result<Model, Failure> {
-    let robot = Robot::from_file(file)?;
+fn run(command: Option<Command>, urdf: UrdfOptions, urdf_given: bool) -> Result<(), Failure> {
+    let input = |path: PathBuf| RobotInput { path, urdf: urdf.clone(), urdf_given };
+    match command {
+        None => main_job(),
+        Some(Command::Show { file }) => show(&input(file)),
+        Some(Command::Fk { file, at, frame, json }) => fk(&input(file), &at, frame.as_deref(), json),
+        Some(Command::Point { file, name, frame, at, json }) => point(&input(file), &name, &frame, &at, json),
+        Some(Command::Ik { file, pose, config, frame, q0, params, ignore_limits, json }) => {
+            let limits = if ignore_limits { dhgen::ik::Limits::Ignore } else { dhgen::ik::Limits::Keep };
+            let target = IkTarget { pose: pose.as_deref(), config: config.as_deref(), frame: frame.as_deref() };
+            ik(&input(file), target, q0.as_deref(), &params, limits, json)
+        }
+        Some(Command::Report { file, output, pdf, lang }) => report(&input(file), output.as_ref(), pdf, &lang),
+        Some(Command::Stats { file, json }) => stats(&input(file), json),
+        Some(Command::Dh { file, output }) => dh(&file, output.as_ref(), &urdf),
+        Some(Command::Generate { files, out, index, reports, shared_support, check, settings }) => {
+            let outputs = Outputs { index: index.as_ref(), reports: reports.as_ref(), shared_support };
+            generate(&files, &out, outputs, check, settings.settings(), &urdf)
+        }
+    }
+}
+
+fn load(file: &RobotInput) -> Result<Model, Failure> {
+    let robot = file.robot()?;
     Ok(Model::derive(&robot)?)
 }
 
@@ -320,7 +394,7 @@ fn main_job() -> Result<(), Failure> {
     Ok(())
 }
 
-fn show(file: &PathBuf) -> Result<(), Failure> {
+fn show(file: &RobotInput) -> Result<(), Failure> {
     print!("{}", text::show(&load(file)?));
     Ok(())
 }
@@ -450,7 +524,7 @@ struct IkTarget<'a> {
 }
 
 fn ik(
-    file: &PathBuf,
+    file: &RobotInput,
     IkTarget { pose: pose_text, config, frame }: IkTarget<'_>,
     q0: Option<&str>,
     overrides: &[String],
@@ -535,7 +609,7 @@ fn ik(
     Ok(())
 }
 
-fn fk(file: &PathBuf, at: &At, frame: Option<&str>, json: bool) -> Result<(), Failure> {
+fn fk(file: &RobotInput, at: &At, frame: Option<&str>, json: bool) -> Result<(), Failure> {
     let model = load(file)?;
     let kin = model.kinematics();
     let robot = model.robot();
@@ -574,7 +648,7 @@ fn fk(file: &PathBuf, at: &At, frame: Option<&str>, json: bool) -> Result<(), Fa
     Ok(())
 }
 
-fn stats(file: &PathBuf, json: bool) -> Result<(), Failure> {
+fn stats(file: &RobotInput, json: bool) -> Result<(), Failure> {
     let model = load(file)?;
     let stats = dhgen::emit::stats::module_stats(&model);
     if json {
@@ -616,8 +690,10 @@ fn generate(
     Outputs { index, reports, shared_support }: Outputs<'_>,
     check: bool,
     settings: Settings,
+    urdf: &UrdfOptions,
 ) -> Result<(), Failure> {
     let mut builder = Builder::new();
+    builder.urdf(urdf.clone());
     for f in files {
         builder.robot(f);
     }
@@ -673,7 +749,7 @@ fn numeric_transform(kin: &dhgen::Kinematics, t: &dhgen::Transform, q: &[f64], p
     t.eval(&kin.ctx, &env)
 }
 
-fn point(file: &PathBuf, name: &str, frame: &str, at: &At, json: bool) -> Result<(), Failure> {
+fn point(file: &RobotInput, name: &str, frame: &str, at: &At, json: bool) -> Result<(), Failure> {
     let model = load(file)?;
     let robot = model.robot();
     let Some(p) = robot.point(name).cloned() else {
@@ -712,7 +788,29 @@ fn point(file: &PathBuf, name: &str, frame: &str, at: &At, json: bool) -> Result
     Ok(())
 }
 
-fn report(file: &PathBuf, output: Option<&PathBuf>, pdf: bool, lang: &str) -> Result<(), Failure> {
+/// `dhgen dh`: the robot file equivalent to a URDF's chain.
+fn dh(file: &PathBuf, output: Option<&PathBuf>, urdf: &UrdfOptions) -> Result<(), Failure> {
+    let shown = file.display().to_string();
+    if !Robot::is_urdf_path(file) {
+        return Err(arg_error(
+            format!("dhgen dh reads a URDF file (.urdf), not {shown}"),
+            Some("a TOML robot file already has its DH table: `dhgen show` prints it".into()),
+        ));
+    }
+    let text = std::fs::read_to_string(file).map_err(|source| Error::Io { path: shown.clone(), source })?;
+    let converted = dhgen::urdf::to_robot_file(&text, &shown, urdf)?;
+    match output {
+        Some(out) => {
+            std::fs::write(out, &converted.robot_file)
+                .map_err(|source| Error::Io { path: out.display().to_string(), source })?;
+            eprintln!("wrote {} ({} snaps)", out.display(), converted.snaps.len());
+        }
+        None => print!("{}", converted.robot_file),
+    }
+    Ok(())
+}
+
+fn report(file: &RobotInput, output: Option<&PathBuf>, pdf: bool, lang: &str) -> Result<(), Failure> {
     let lang = match lang {
         "en" => dhgen::emit::latex::Lang::En,
         "fr" => dhgen::emit::latex::Lang::Fr,

@@ -191,9 +191,36 @@ pub fn legend_text(robot: &Robot, ctx: &Ctx, ts: &[&Transform]) -> String {
     out
 }
 
-/// What `dhgen show` prints: the table, every `T(i-1,i)` and every simplified `T0i`.
+/// Where a robot read from a URDF came from: the chain, and every value taken as exact.
+fn urdf_text(model: &Model) -> String {
+    let mut out = String::new();
+    let Some(u) = &model.robot().urdf else { return out };
+    let moving = u.joints.iter().filter(|(_, k)| k.moves()).count();
+    let _ = writeln!(
+        out,
+        "From the URDF {}: the chain {} -> {} ({} joints, {moving} moving), its DH table on the common normals.",
+        u.path,
+        u.base,
+        u.tip,
+        u.joints.len()
+    );
+    if u.snaps.is_empty() {
+        let _ = writeln!(out, "No value was taken as exact.");
+    } else {
+        let _ = writeln!(out, "Taken as exact:");
+        for s in &u.snaps {
+            let _ = writeln!(out, "  {} = {} -> {} (deviation {:.1e})", s.element, s.value, s.exact, s.deviation);
+        }
+    }
+    out.push('\n');
+    out
+}
+
+/// What `dhgen show` prints: for a URDF, the chain and its snaps; then the table, every
+/// `T(i-1,i)` and every simplified `T0i`.
 pub fn show(model: &Model) -> String {
-    let mut out = table_text(model);
+    let mut out = urdf_text(model);
+    out.push_str(&table_text(model));
     let kin = model.kinematics();
     let named = kin.named_frames();
     let robot = &kin.robot;

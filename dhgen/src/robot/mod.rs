@@ -197,8 +197,11 @@ pub struct Robot {
     pub base: Option<Pose>,
     /// The file's path as given, for messages and `@generated` headers.
     pub path: String,
-    /// The file's text.
+    /// The file's text (for a URDF, the equivalent robot file).
     pub source: String,
+    /// When the robot was read from a URDF: the chain, the snaps, the links and their
+    /// inertial data ([`Robot::from_urdf`]).
+    pub urdf: Option<Box<crate::urdf::UrdfSource>>,
 }
 
 impl Robot {

@@ -121,6 +121,7 @@ impl<'s> Loader<'s> {
             base,
             path: path.to_string(),
             source: self.src.to_string(),
+            urdf: None,
         })
     }
 

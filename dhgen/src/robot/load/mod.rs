@@ -60,11 +60,28 @@ impl Robot {
         }
     }
 
-    /// Reads a robot file from disk.
+    /// Reads a robot file from disk: a TOML robot file, or a URDF (`.urdf`, `.xml`) read with
+    /// the default [`UrdfOptions`](crate::urdf::UrdfOptions).
     ///
     /// # Errors
     /// When the file cannot be read, is not UTF-8, or is not a valid robot file.
     pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Robot, crate::Error> {
+        Robot::open(path, &crate::urdf::UrdfOptions::default())
+    }
+
+    /// Whether `path` names a URDF file (`.urdf`, `.xml`, `.xacro`) rather than a TOML robot
+    /// file.
+    pub fn is_urdf_path(path: impl AsRef<std::path::Path>) -> bool {
+        let ext = path.as_ref().extension().map(|e| e.to_string_lossy().to_lowercase());
+        matches!(ext.as_deref(), Some("urdf" | "xml" | "xacro"))
+    }
+
+    /// Reads a robot file from disk, a URDF with `urdf`'s chain, snapping and convention (a TOML
+    /// robot file ignores them).
+    ///
+    /// # Errors
+    /// When the file cannot be read, is not UTF-8, or is not a valid robot file.
+    pub fn open(path: impl AsRef<std::path::Path>, urdf: &crate::urdf::UrdfOptions) -> Result<Robot, crate::Error> {
         let path = path.as_ref();
         let shown = path.display().to_string();
         let bytes = std::fs::read(path).map_err(|source| crate::Error::Io { path: shown.clone(), source })?;
@@ -83,6 +100,9 @@ impl Robot {
                 }));
             }
         };
+        if Robot::is_urdf_path(path) {
+            return Robot::from_urdf(&text, &shown, urdf).map_err(crate::Error::Input);
+        }
         Robot::from_toml(&text, &shown).map_err(crate::Error::Input)
     }
 }

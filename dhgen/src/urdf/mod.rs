@@ -1,0 +1,484 @@
+//! URDF input: the serial chain of a URDF file, as an exact DH robot file.
+//!
+//! A URDF describes a tree of links joined by joints, each joint a rigid `<origin>` then a
+//! motion about (or along) its `<axis>`. For a serial chain of revolute and prismatic joints a
+//! DH table always exists, once the URDF's own link frames are kept beside the DH frames as
+//! fixed frames: [`to_robot_file`] places the DH frames on the common normals of the joint
+//! axes (the rules are in [`dh`]), reads the table off them, and writes a robot file whose `fk`
+//! is the pose of the tip link in the base link, with one `[[frames]]` entry per link of the
+//! chain. [`Robot::from_urdf`] reads that file, so a URDF goes through the same derivation as a
+//! TOML robot (the PUMA's URDF gives `c23`).
+//!
+//! **Exact where the file means exact.** `rpy` angles within [`UrdfOptions::snap`] of a multiple
+//! of π/4, and axis components within it of 0, ±1 or ±√2/2, are taken as exactly that: URDF
+//! files write π/2 as `1.5707963267948966`, `1.570796327` or `1.570796325`. Every snap is
+//! recorded ([`Snap`]) and shown by `dhgen show` and `dhgen dh`. The table's angles are then
+//! written as exact multiples of π/4 where they are one, and its lengths as the shortest
+//! decimal within 1e-13 of the arm's size.
+//!
+//! Every error is located in the URDF (`file:line:col`, naming the element) and rendered as the
+//! TOML errors are.
+
+mod chain;
+pub mod dh;
+mod parse;
+
+pub use parse::{Inertial, Origin, UrdfJointKind};
+
+use crate::diag::{Diagnostic, Diagnostics};
+use crate::robot::{Convention, Robot};
+use nalgebra::{Matrix4, Vector3};
+use std::fmt::Write as _;
+use std::ops::Range;
+
+/// How a URDF file is read: the chain, the snapping, the convention of the table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfOptions {
+    /// The chain's base link (default: the root of the tree).
+    pub base: Option<String>,
+    /// The chain's tip link (default: the only leaf under the base).
+    pub tip: Option<String>,
+    /// The tolerance, in radians (and for unit-axis components), within which a value is taken
+    /// as exact; 0 keeps every value as written. Default `1e-6`.
+    pub snap: f64,
+    /// The convention of the DH table (default: modified, as the link frames of URDF: frame
+    /// `i` on joint `i`'s axis).
+    pub convention: Convention,
+}
+
+impl Default for UrdfOptions {
+    fn default() -> Self {
+        Self { base: None, tip: None, snap: 1e-6, convention: Convention::Modified }
+    }
+}
+
+impl UrdfOptions {
+    /// The name of every option, as [`UrdfOptions::with_named`] and the `dh_robot!` macro read
+    /// them (and as the CLI spells its flags: `--base`, `--tip`, `--snap`, `--convention`).
+    pub const NAMES: &'static [&'static str] = &["base", "tip", "snap", "convention"];
+
+    /// The defaults (as [`Default`]).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The chain's base link.
+    pub fn with_base(mut self, link: impl Into<String>) -> Self {
+        self.base = Some(link.into());
+        self
+    }
+
+    /// The chain's tip link.
+    pub fn with_tip(mut self, link: impl Into<String>) -> Self {
+        self.tip = Some(link.into());
+        self
+    }
+
+    /// The snapping tolerance (0: none).
+    pub fn with_snap(mut self, tolerance: f64) -> Self {
+        self.snap = tolerance;
+        self
+    }
+
+    /// The convention of the DH table.
+    pub fn with_convention(mut self, convention: Convention) -> Self {
+        self.convention = convention;
+        self
+    }
+
+    /// Sets one option by its name (one of [`UrdfOptions::NAMES`]) from text: `base` and `tip`
+    /// take a link's name, `snap` a non-negative number, `convention` `modified` or `standard`.
+    ///
+    /// # Errors
+    /// An unknown name (with the nearest one), or a value the option does not take.
+    pub fn with_named(self, name: &str, value: &str) -> Result<Self, crate::SettingError> {
+        use crate::SettingError;
+        Ok(match name {
+            "base" => self.with_base(value),
+            "tip" => self.with_tip(value),
+            "snap" => match value.parse::<f64>() {
+                Ok(x) if x >= 0.0 && x.is_finite() => self.with_snap(x),
+                _ => {
+                    return Err(SettingError::BadValue {
+                        name: "snap",
+                        value: value.to_string(),
+                        expected: "a tolerance in radians, a number >= 0 (0: no snapping)",
+                    });
+                }
+            },
+            "convention" => match value {
+                "modified" => self.with_convention(Convention::Modified),
+                "standard" => self.with_convention(Convention::Standard),
+                _ => {
+                    return Err(SettingError::BadValue {
+                        name: "convention",
+                        value: value.to_string(),
+                        expected: "`modified` or `standard`",
+                    });
+                }
+            },
+            _ => {
+                let suggestion = crate::diag::suggest(name, Self::NAMES.iter().copied());
+                return Err(SettingError::Unknown { name: name.to_string(), suggestion });
+            }
+        })
+    }
+}
+
+/// A value of the URDF taken as exact.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snap {
+    /// What it is: ``joint `elbow` origin rpy roll``.
+    pub element: String,
+    /// Where, in the URDF.
+    pub span: Range<usize>,
+    /// The value as written.
+    pub value: f64,
+    /// The exact value it was taken as (`pi/2`, `sqrt(2)/2`).
+    pub exact: String,
+    /// `value - exact`.
+    pub deviation: f64,
+}
+
+/// A URDF link of the chain, and where the robot file puts it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChainLink {
+    /// Its name in the URDF.
+    pub name: String,
+    /// The name of its `[[frames]]` entry in the robot file (the link's name, made an
+    /// identifier and kept clear of `base`, `world` and `tool`).
+    pub frame: String,
+    /// The DH link it moves with (0 = the base).
+    pub link: usize,
+    /// Its `<inertial>`, as written (in the URDF link's frame).
+    pub inertial: Option<Inertial>,
+    /// The same `<inertial>` with its origin in DH frame [`link`](Self::link) (`[0; 3]` rpy
+    /// when the frames are aligned), for the dynamic model.
+    pub inertial_in_dh: Option<Inertial>,
+}
+
+/// What reading a URDF made: the robot file, and what it did to get there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfSource {
+    /// The URDF's path, as given.
+    pub path: String,
+    /// The chain's base link.
+    pub base: String,
+    /// The chain's tip link.
+    pub tip: String,
+    /// The joints of the chain, base to tip, with their kinds (fixed ones included).
+    pub joints: Vec<(String, UrdfJointKind)>,
+    /// Every value taken as exact, in file order.
+    pub snaps: Vec<Snap>,
+    /// Every link of the chain, base to tip.
+    pub links: Vec<ChainLink>,
+    /// The equivalent robot file (what `dhgen dh` writes).
+    pub robot_file: String,
+}
+
+impl Robot {
+    /// Reads a URDF file's chain from its text, through its equivalent DH robot file
+    /// ([`to_robot_file`]); [`Robot::urdf`] keeps what the conversion did.
+    ///
+    /// # Errors
+    /// Every error of the URDF, located.
+    pub fn from_urdf(text: &str, path: &str, options: &UrdfOptions) -> Result<Robot, Diagnostics> {
+        let source = to_robot_file(text, path, options)?;
+        let shown = format!("{path} (as DH)");
+        let mut robot = Robot::from_toml(&source.robot_file, &shown)?;
+        robot.path = path.to_string();
+        robot.urdf = Some(Box::new(source));
+        Ok(robot)
+    }
+}
+
+/// Converts a URDF file's chain to an equivalent robot file (TOML), exactly where the file
+/// means exact.
+///
+/// # Errors
+/// Every error of the URDF, located: not XML, no `<robot>`, a joint naming a link that does not
+/// exist, a link with two parents, an axis of zero length, an unknown joint type, a number that
+/// does not parse, reversed limits, a `floating`, `planar` or `mimic` joint on the chain, a base
+/// or tip that does not exist or a base that is not an ancestor of the tip.
+pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<UrdfSource, Diagnostics> {
+    let fail = |items: Vec<Diagnostic>| Diagnostics { path: path.to_string(), source: text.to_string(), items };
+    if path.ends_with(".xacro") || text.contains("xmlns:xacro") {
+        return Err(fail(vec![
+            Diagnostic::unlocated("this is a xacro file: dhgen reads plain URDF")
+                .with_help("expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS), then give dhgen the .urdf"),
+        ]));
+    }
+    if text.trim().is_empty() {
+        return Err(fail(vec![Diagnostic::unlocated("the URDF file is empty: it needs a <robot> element")]));
+    }
+    let mut snaps = Vec::new();
+    let urdf = parse::parse(text, options, &mut snaps).map_err(fail)?;
+    let chain = chain::choose(&urdf, options).map_err(fail)?;
+    // The zero configuration: each link's pose in the base link, and the moving joints' axes.
+    let mut pose: Vec<Option<Matrix4<f64>>> = vec![None; urdf.links.len()];
+    pose[chain.base] = Some(Matrix4::identity());
+    let mut link_of = vec![0usize; urdf.links.len()];
+    let mut axes = Vec::new();
+    let mut moving = Vec::new();
+    let mut scale = 0.0;
+    for &k in &chain.joints {
+        let j = &urdf.joints[k];
+        let parent = pose[j.parent].expect("the chain runs from the base");
+        let at = parent * dh::xyz_rpy(j.origin.xyz, j.origin.rpy);
+        scale += Vector3::from(j.origin.xyz).norm();
+        link_of[j.child] = link_of[j.parent];
+        if j.kind.moves() {
+            let rot = at.fixed_view::<3, 3>(0, 0).into_owned();
+            axes.push(dh::Axis {
+                point: at.fixed_view::<3, 1>(0, 3).into_owned(),
+                dir: (rot * Vector3::from(j.axis)).normalize(),
+                prismatic: j.kind == parse::UrdfJointKind::Prismatic,
+            });
+            moving.push(k);
+            link_of[j.child] = moving.len();
+        }
+        pose[j.child] = Some(at);
+    }
+    if axes.is_empty() {
+        return Err(fail(vec![
+            Diagnostic::unlocated(format!(
+                "no moving joint between the base `{}` and the tip `{}`",
+                urdf.links[chain.base].name, urdf.links[chain.tip].name
+            ))
+            .with_help("choose a chain with revolute, continuous or prismatic joints (--base, --tip)"),
+        ]));
+    }
+    let scale = scale.max(1e-3);
+    let frames = dh::frames(&axes, options.convention, scale);
+    let w = Writer { exact: options.snap > 0.0, len_tol: 1e-13 * scale.max(1.0) };
+
+    // Names: the robot, the joints, the link frames.
+    let robot_name = identifier(&urdf.name.to_lowercase(), "robot");
+    let mut used: Vec<String> = Vec::new();
+    let joint_names: Vec<String> = moving
+        .iter()
+        .map(|&k| {
+            let name = unique(identifier(&urdf.joints[k].name, "joint"), &used);
+            used.push(name.clone());
+            name
+        })
+        .collect();
+    let chain_links: Vec<usize> =
+        std::iter::once(chain.base).chain(chain.joints.iter().map(|&k| urdf.joints[k].child)).collect();
+    let mut frame_names = Vec::new();
+    for &l in &chain_links {
+        let mut name = identifier(&urdf.links[l].name, "link");
+        if matches!(name.as_str(), "base" | "world" | "tool" | "pi") {
+            name.push_str("_link");
+        }
+        let name = unique(name, &used);
+        used.push(name.clone());
+        frame_names.push(name);
+    }
+
+    let n = axes.len();
+    let mut out = String::new();
+    let conv = options.convention;
+    let _ = writeln!(
+        out,
+        "# {} from {path} by `dhgen dh`: the chain {} -> {} ({n} moving joints), {} DH.",
+        urdf.name,
+        urdf.links[chain.base].name,
+        urdf.links[chain.tip].name,
+        conv.name()
+    );
+    let _ = writeln!(
+        out,
+        "# The DH frames lie on the common normals of the joint axes; every link of the chain is a\n# fixed frame named after it, and `fk` is the pose of `{}` in `{}`.",
+        urdf.links[chain.tip].name, urdf.links[chain.base].name
+    );
+    if !snaps.is_empty() {
+        let _ = writeln!(out, "# Taken as exact (within {:e}):", options.snap);
+        for s in &snaps {
+            let _ = writeln!(out, "#   {} = {} -> {} (deviation {:.1e})", s.element, s.value, s.exact, s.deviation);
+        }
+    }
+    let _ = writeln!(out, "name = {}", toml_str(&robot_name));
+    let _ = writeln!(out, "title = {}", toml_str(&format!("{} (URDF)", urdf.name)));
+    let _ = writeln!(out, "convention = \"{}\"", conv.name());
+
+    // Lengths become parameters named after their row, as the textbooks write them.
+    let mut params: Vec<(String, String)> = Vec::new();
+    let mut cells = Vec::new();
+    for (i, r) in frames.rows.iter().enumerate() {
+        let prismatic = axes[i].prismatic;
+        let a_name = match conv {
+            Convention::Standard => format!("a{}", i + 1),
+            Convention::Modified => format!("a{i}"),
+        };
+        let d_name = format!("d{}", i + 1);
+        let mut length = |value: f64, name: String| -> Option<String> {
+            let text = w.length(value)?;
+            if used.contains(&name) || params.iter().any(|(p, _)| *p == name) {
+                return Some(text);
+            }
+            params.push((name.clone(), text));
+            Some(toml_str(&name))
+        };
+        let a = length(r.a, a_name);
+        let d = length(r.d, d_name);
+        cells.push((a, w.angle(r.alpha), d, w.angle(r.theta), prismatic));
+    }
+    if !params.is_empty() {
+        let _ = writeln!(out, "\n[parameters]");
+        for (name, value) in &params {
+            let _ = writeln!(out, "{name} = {value}");
+        }
+    }
+    for (i, (a, alpha, d, theta, prismatic)) in cells.iter().enumerate() {
+        let j = &urdf.joints[moving[i]];
+        let _ = writeln!(out, "\n[[joints]]");
+        let _ =
+            writeln!(out, "# URDF joint `{}` ({}), child link `{}`", j.name, j.kind.name(), urdf.links[j.child].name);
+        let _ = writeln!(out, "name = {}", toml_str(&joint_names[i]));
+        let _ = writeln!(out, "type = \"{}\"", if *prismatic { "prismatic" } else { "revolute" });
+        for (key, v) in [("a", a), ("alpha", alpha), ("d", d), ("theta", theta)] {
+            if let Some(v) = v {
+                let _ = writeln!(out, "{key} = {v}");
+            }
+        }
+        if let Some([lo, hi]) = j.limits {
+            let _ = writeln!(out, "limits = [{}, {}]", shortest(lo), shortest(hi));
+        }
+    }
+    let f0 = frames.frames[0];
+    let fnn = frames.frames[n];
+    let tip_pose = pose[chain.tip].expect("the chain reaches the tip");
+    if let Some(text) = w.pose(&f0) {
+        let _ = writeln!(out, "\n# DH frame 0 in `{}`.\n[base]\n{text}", urdf.links[chain.base].name);
+    }
+    if let Some(text) = w.pose(&(inverse(&fnn) * tip_pose)) {
+        let _ = writeln!(out, "\n# `{}` in DH frame {n}.\n[tool]\n{text}", urdf.links[chain.tip].name);
+    }
+    let mut links = Vec::new();
+    for (&l, name) in chain_links.iter().zip(&frame_names) {
+        let k = link_of[l];
+        let local = inverse(&frames.frames[k]) * pose[l].expect("a link of the chain");
+        let _ = writeln!(
+            out,
+            "\n# URDF link `{}`.\n[[frames]]\nname = {}\nparent = {k}",
+            urdf.links[l].name,
+            toml_str(name)
+        );
+        let _ = writeln!(out, "{}", w.pose(&local).unwrap_or_else(|| "xyz = [0, 0, 0]".into()));
+        let inertial = urdf.links[l].inertial;
+        let inertial_in_dh = inertial.map(|i| {
+            let m = local * dh::xyz_rpy(i.origin.xyz, i.origin.rpy);
+            let xyz = [m[(0, 3)], m[(1, 3)], m[(2, 3)]];
+            Inertial { origin: Origin { xyz, rpy: dh::rpy_of(&m) }, ..i }
+        });
+        links.push(ChainLink {
+            name: urdf.links[l].name.clone(),
+            frame: name.clone(),
+            link: k,
+            inertial,
+            inertial_in_dh,
+        });
+    }
+    Ok(UrdfSource {
+        path: path.to_string(),
+        base: urdf.links[chain.base].name.clone(),
+        tip: urdf.links[chain.tip].name.clone(),
+        joints: chain.joints.iter().map(|&k| (urdf.joints[k].name.clone(), urdf.joints[k].kind)).collect(),
+        snaps,
+        links,
+        robot_file: out,
+    })
+}
+
+fn inverse(m: &Matrix4<f64>) -> Matrix4<f64> {
+    let r = m.fixed_view::<3, 3>(0, 0).transpose();
+    let p = -(r * m.fixed_view::<3, 1>(0, 3));
+    let mut out = Matrix4::identity();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
+    out
+}
+
+/// How the robot file writes numbers: angles exact where they are a multiple of π/4, lengths
+/// as the shortest decimal within the tolerance.
+struct Writer {
+    exact: bool,
+    len_tol: f64,
+}
+
+impl Writer {
+    /// A length, `None` when it is zero.
+    fn length(&self, x: f64) -> Option<String> {
+        (x.abs() > self.len_tol).then(|| decimal(x, self.len_tol))
+    }
+
+    /// An angle, `None` when it is zero: `"pi/2"` when exact, else a decimal.
+    fn angle(&self, x: f64) -> Option<String> {
+        if self.exact
+            && let Some((_, text)) = parse::snap_angle(x, 1e-9)
+        {
+            return (text != "0").then(|| toml_str(&text));
+        }
+        (x.abs() > 1e-15).then(|| decimal(x, 1e-15))
+    }
+
+    /// `xyz = [...]` and `rpy = [...]` lines, `None` for the identity.
+    fn pose(&self, m: &Matrix4<f64>) -> Option<String> {
+        let xyz: Vec<String> = (0..3).map(|i| self.length(m[(i, 3)]).unwrap_or_else(|| "0".into())).collect();
+        let rpy: Vec<String> = dh::rpy_of(m).iter().map(|&x| self.angle(x).unwrap_or_else(|| "0".into())).collect();
+        let mut lines = Vec::new();
+        if xyz.iter().any(|s| s != "0") {
+            lines.push(format!("xyz = [{}]", xyz.join(", ")));
+        }
+        if rpy.iter().any(|s| s != "0") {
+            lines.push(format!("rpy = [{}]", rpy.join(", ")));
+        }
+        (!lines.is_empty()).then(|| lines.join("\n"))
+    }
+}
+
+/// The shortest decimal within `tol` of `x`.
+fn decimal(x: f64, tol: f64) -> String {
+    for digits in 1..17 {
+        let s = format!("{x:.digits$e}");
+        if let Ok(y) = s.parse::<f64>()
+            && (y - x).abs() <= tol
+        {
+            return shortest(y);
+        }
+    }
+    shortest(x)
+}
+
+/// `x` as Rust prints it (the shortest text that reads back the same), always with a point.
+fn shortest(x: f64) -> String {
+    let s = format!("{x}");
+    if s.contains(['.', 'e', 'i', 'N']) { s } else { format!("{s}.0") }
+}
+
+fn toml_str(s: &str) -> String {
+    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
+}
+
+/// `s` made a Rust identifier: other characters become `_`; `fallback` when nothing is left.
+fn identifier(s: &str, fallback: &str) -> String {
+    let mut out: String = s.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if out.chars().all(|c| c == '_') {
+        out = fallback.to_string();
+    }
+    if out.starts_with(|c: char| c.is_ascii_digit()) {
+        out = format!("{fallback}_{out}");
+    }
+    if !crate::robot::is_identifier(&out) {
+        out.push('_');
+    }
+    out
+}
+
+fn unique(name: String, used: &[String]) -> String {
+    if !used.contains(&name) {
+        return name;
+    }
+    (2..).map(|k| format!("{name}_{k}")).find(|c| !used.contains(c)).expect("a free name")
+}

@@ -1,0 +1,60 @@
+<?xml version="1.0"?>
+<!-- Stanford arm (RRPRRR): written by dhgen's test fixtures from robots/stanford.toml
+     (link frames on the joint axes, turned; pi/2 spelt as vendors spell it). -->
+<robot name="stanford_urdf">
+  <link name="base_link"/>
+  <link name="link1"/>
+  <link name="link2"/>
+  <link name="link3"/>
+  <link name="link4"/>
+  <link name="link5"/>
+  <link name="link6"/>
+  <link name="tool0"/>
+  <joint name="joint1" type="revolute">
+    <parent link="base_link"/>
+    <child link="link1"/>
+    <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+    <axis xyz="0 1.0 0"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="10" velocity="1"/>
+  </joint>
+  <joint name="joint2" type="revolute">
+    <parent link="link1"/>
+    <child link="link2"/>
+    <origin xyz="0 0.412 0" rpy="-3.141592653589793 0 1.570796327"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="10" velocity="1"/>
+  </joint>
+  <joint name="joint3" type="prismatic">
+    <parent link="link2"/>
+    <child link="link3"/>
+    <origin xyz="0 0 0.154" rpy="1.57079632679 0 -1.570796325"/>
+    <axis xyz="0 0 -1.0"/>
+    <limit lower="0.3048" upper="1.27" effort="10" velocity="1"/>
+  </joint>
+  <joint name="joint4" type="revolute">
+    <parent link="link3"/>
+    <child link="link4"/>
+    <origin xyz="0 -0.0203 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="-1.0 0 0"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="10" velocity="1"/>
+  </joint>
+  <joint name="joint5" type="revolute">
+    <parent link="link4"/>
+    <child link="link5"/>
+    <origin xyz="0 0 0" rpy="0 0 1.570796327"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="10" velocity="1"/>
+  </joint>
+  <joint name="joint6" type="revolute">
+    <parent link="link5"/>
+    <child link="link6"/>
+    <origin xyz="0 0 0" rpy="-1.57079632679 0 -1.570796325"/>
+    <axis xyz="-1.0 0 0"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="10" velocity="1"/>
+  </joint>
+  <joint name="tool0_joint" type="fixed">
+    <parent link="link6"/>
+    <child link="tool0"/>
+    <origin xyz="-0.263 0 0" rpy="0 1.5707963267948966 -3.141592653589793"/>
+  </joint>
+</robot>

@@ -14,7 +14,8 @@
 //! files write π/2 as `1.5707963267948966`, `1.570796327` or `1.570796325`. Every snap is
 //! recorded ([`Snap`]) and shown by `dhgen show` and `dhgen dh`. The table's angles are then
 //! written as exact multiples of π/4 where they are one, and its lengths as the shortest
-//! decimal within 1e-13 of the arm's size.
+//! decimal within 1e-13 of the arm's size. Consecutive axes within [`PARALLEL`] (1e-6 rad) of
+//! parallel are taken as parallel, and listed with the snaps.
 //!
 //! Every error is located in the URDF (`file:line:col`, naming the element) and rendered as the
 //! TOML errors are.
@@ -30,6 +31,9 @@ use crate::robot::{Convention, Robot};
 use nalgebra::{Matrix4, Vector3};
 use std::fmt::Write as _;
 use std::ops::Range;
+
+/// The angle (radians) below which two consecutive joint axes are taken as parallel.
+pub const PARALLEL: f64 = 1e-6;
 
 /// How a URDF file is read: the chain, the snapping, the convention of the table.
 #[derive(Clone, Debug, PartialEq)]
@@ -247,6 +251,24 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
             ))
             .with_help("choose a chain with revolute, continuous or prismatic joints (--base, --tip)"),
         ]));
+    }
+    // Axes within PARALLEL of parallel are made parallel: the common normal of two axes a
+    // hair from parallel is kilometres away (a `1.570796325` left as written puts it 2e8 m off),
+    // and no DH table of it is worth having. Each is listed as a snap.
+    for i in 1..axes.len() {
+        let (prev, dir) = (axes[i - 1].dir, axes[i].dir);
+        let angle = prev.cross(&dir).norm().asin();
+        if angle > 1e-15 && angle < PARALLEL {
+            axes[i].dir = if prev.dot(&dir) < 0.0 { -prev } else { prev };
+            let (a, b) = (&urdf.joints[moving[i - 1]], &urdf.joints[moving[i]]);
+            snaps.push(Snap {
+                element: format!("joint `{}` axis, at {angle:.1e} rad from joint `{}`'s", b.name, a.name),
+                span: b.span.start + 1..b.span.start + 6,
+                value: angle,
+                exact: "parallel".into(),
+                deviation: angle,
+            });
+        }
     }
     let scale = scale.max(1e-3);
     let frames = dh::frames(&axes, options.convention, scale);

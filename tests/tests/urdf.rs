@@ -1,0 +1,284 @@
+//! URDF input against an independent library: the `k` crate reads the same URDF files (through
+//! `urdf-rs`) and computes the pose of the tip link in the base link from the URDF's own
+//! transforms (origin, then the joint's motion about its axis). dhgen reads them through its DH
+//! table; the two must agree at random joint values, on the fixtures of `robots/urdf/` (the
+//! robots of `robots/` as URDF) and the awkward tree of `tests/urdf/`.
+
+use dhgen::Robot;
+use dhgen::numeric::Chain;
+use dhgen::robot::{Convention, JointKind};
+use dhgen::urdf::UrdfOptions;
+use dhgen_tests::root;
+use nalgebra::Matrix4;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRng, TestRunner};
+use std::path::PathBuf;
+
+/// Every fixture, with the chain to read from it.
+fn cases() -> Vec<(PathBuf, UrdfOptions)> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(root().join("robots/urdf")).expect("robots/urdf") {
+        let path = entry.expect("an entry").path();
+        // The fixtures from robots/ end at `tool0`, where the Panda's and the SCARA's frames
+        // branch off; the PUMA's is a single chain to its flange.
+        let text = std::fs::read_to_string(&path).expect("a fixture");
+        let options =
+            if text.contains("\"tool0\"") { UrdfOptions::new().with_tip("tool0") } else { UrdfOptions::new() };
+        out.push((path, options));
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    let tree = root().join("tests/urdf/tree.urdf");
+    for (base, tip) in [(None, "left_tcp"), (None, "right_tool"), (Some("torso"), "right_tool"), (None, "left_finger")]
+    {
+        let mut o = UrdfOptions::new().with_tip(tip);
+        if let Some(b) = base {
+            o = o.with_base(b);
+        }
+        out.push((tree.clone(), o));
+    }
+    out
+}
+
+/// The pose of `tip` in `base` by the `k` crate, with the chain's joints at `q`.
+fn k_fk(path: &PathBuf, robot: &Robot, q: &[f64]) -> Matrix4<f64> {
+    let urdf = robot.urdf.as_ref().expect("read from a URDF");
+    let chain = k::Chain::<f64>::from_urdf_file(path).expect("k reads the fixture");
+    let moving = urdf.joints.iter().filter(|(_, kind)| kind.moves()).map(|(n, _)| n);
+    for (name, &v) in moving.zip(q) {
+        chain.find(name).expect("the joint, in k").set_joint_position_unchecked(v);
+    }
+    chain.update_transforms();
+    let pose =
+        |link: &str| chain.find_link(link).and_then(|n| n.world_transform()).expect("the link, in k").to_homogeneous();
+    // k has its own nalgebra: cross by the entries.
+    let m = pose(&urdf.base).try_inverse().expect("a rigid transform") * pose(&urdf.tip);
+    Matrix4::from_fn(|i, j| m[(i, j)])
+}
+
+fn joints(robot: &Robot) -> impl Strategy<Value = Vec<f64>> + use<> {
+    let q: Vec<BoxedStrategy<f64>> = robot
+        .joints
+        .iter()
+        .map(|j| match (j.limits, j.kind) {
+            (Some([lo, hi]), _) => (lo..hi).boxed(),
+            (None, JointKind::Revolute) => (-3.2..3.2f64).boxed(),
+            (None, JointKind::Prismatic) => (-0.5..0.5f64).boxed(),
+        })
+        .collect();
+    q
+}
+
+fn runner(cases: u32) -> TestRunner {
+    let config = Config { cases, failure_persistence: None, ..Config::default() };
+    let rng = TestRng::deterministic_rng(config.rng_algorithm);
+    TestRunner::new_with_rng(config, rng)
+}
+
+/// dhgen's FK of the URDF (the plain DH product of its table, with `[base]` and `[tool]`)
+/// against k's, within the bound the snaps set: 1e-12 of the arm's size, plus each snapped
+/// angle's deviation times the arm's size.
+fn agrees_with_k(path: &PathBuf, options: &UrdfOptions) {
+    let robot = Robot::open(path, options).unwrap_or_else(|e| panic!("{e}"));
+    let chain = Chain::new(&robot, &robot.defaults()).unwrap_or_else(|e| panic!("{e}"));
+    let scale = chain.scale().max(1.0);
+    let deviation: f64 = robot.urdf.as_ref().expect("a URDF").snaps.iter().map(|s| s.deviation.abs()).sum();
+    let bound = 1e-12 * scale + 2.0 * deviation * scale;
+    let what = format!("{} ({options:?})", path.display());
+    runner(64)
+        .run(&joints(&robot), |q| {
+            let ours = chain.fk_end(&q);
+            let theirs = k_fk(path, &robot, &q);
+            let err = (ours - theirs).abs().max();
+            prop_assert!(err <= bound, "{what}: error {err:e} > {bound:e} at q = {q:?}");
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn fk_of_every_fixture_agrees_with_k() {
+    for (path, options) in cases() {
+        agrees_with_k(&path, &options);
+    }
+}
+
+#[test]
+fn without_snapping_and_in_the_standard_convention_too() {
+    for (path, options) in cases() {
+        agrees_with_k(&path, &options.clone().with_snap(0.0));
+        agrees_with_k(&path, &options.with_convention(Convention::Standard));
+    }
+}
+
+#[test]
+fn snapping_makes_the_angles_exact() {
+    let robot = Robot::open(root().join("robots/urdf/puma560.urdf"), &UrdfOptions::new()).expect("the PUMA");
+    let snaps = &robot.urdf.as_ref().expect("a URDF").snaps;
+    // pi/2 written four ways, each taken as exactly pi/2.
+    let values: Vec<f64> = snaps.iter().filter(|s| s.exact.contains("pi")).map(|s| s.value.abs()).collect();
+    assert_eq!(values, [1.5707963267948966, 1.570796325, 1.57079632679, 1.570796327]);
+    let max = snaps.iter().map(|s| s.deviation.abs()).fold(0.0, f64::max);
+    assert!((1.7e-9..1.8e-9).contains(&max), "{max:e}");
+    // Without snapping, the table keeps the literal angles.
+    let literal =
+        Robot::open(root().join("robots/urdf/puma560.urdf"), &UrdfOptions::new().with_snap(0.0)).expect("the PUMA");
+    assert!(literal.source.contains("alpha = -1.570796325"), "{}", literal.source);
+    assert!(robot.source.contains("alpha = \"-pi/2\""), "{}", robot.source);
+}
+
+/// Each fixture written from a robot of `robots/` has the FK of that robot file.
+#[test]
+fn the_fixtures_have_the_fk_of_their_robot_files() {
+    for entry in std::fs::read_dir(root().join("robots/urdf")).expect("robots/urdf") {
+        let path = entry.expect("an entry").path();
+        let stem = path.file_stem().expect("a name").to_string_lossy().into_owned();
+        let toml = Robot::from_file(root().join(format!("robots/{stem}.toml"))).expect("its robot file");
+        if stem == "puma560" {
+            continue; // written by hand, with a base below the shoulder
+        }
+        let urdf = Robot::open(&path, &UrdfOptions::new().with_tip("tool0")).expect("the URDF");
+        let (a, b) = (Chain::new(&toml, &toml.defaults()).unwrap(), Chain::new(&urdf, &urdf.defaults()).unwrap());
+        let bound = 1e-9 * a.scale().max(1.0);
+        runner(32)
+            .run(&joints(&toml), |q| {
+                let err = (a.fk_end(&q) - b.fk_end(&q)).abs().max();
+                prop_assert!(err <= bound, "{stem}: error {err:e} at q = {q:?}");
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+/// The spherical-wrist arms and the SCARA, read from URDF, get their closed forms; every branch
+/// reproduces the pose and q is among them.
+#[test]
+fn closed_form_ik_straight_from_a_urdf() {
+    for (name, branches) in [("puma560", 8), ("ur5", 8), ("irb2400", 8), ("stanford", 8), ("rh5ah55", 2)] {
+        let path = root().join(format!("robots/urdf/{name}.urdf"));
+        let options = if name == "puma560" { UrdfOptions::new() } else { UrdfOptions::new().with_tip("tool0") };
+        let robot = Robot::open(&path, &options).unwrap_or_else(|e| panic!("{e}"));
+        let model = dhgen::Model::derive(&robot).unwrap_or_else(|e| panic!("{e}"));
+        let ik = model.ik();
+        assert!(ik.is_analytic(), "{name}: {:?}", ik.method);
+        if let dhgen::ik::Method::Analytic(a) = &ik.method {
+            assert_eq!(a.max_solutions(), branches, "{name}");
+        }
+        let params = robot.defaults();
+        let chain = Chain::new(&robot, &params).unwrap();
+        runner(40)
+            .run(&joints(&robot), |q| {
+                let target = chain.fk_end(&q);
+                let s = ik.solve_with(model.kinematics(), &target, &params, &q, dhgen::ik::Limits::Ignore);
+                for sol in &s.solutions {
+                    let err = (chain.fk_end(&sol.q) - target).abs().max();
+                    prop_assert!(err <= 1e-9 * chain.scale().max(1.0), "{name}: {sol:?} misses by {err:e}");
+                }
+                prop_assert!(
+                    s.solutions.iter().any(|sol| dhgen_tests::same_q(&robot, &sol.q, &q, 1e-6)),
+                    "{name}: lost {q:?}"
+                );
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn the_puma_urdf_derives_the_textbook_forms() {
+    let robot = Robot::open(root().join("robots/urdf/puma560.urdf"), &UrdfOptions::new()).unwrap();
+    let show = dhgen::emit::text::show(&dhgen::Model::derive(&robot).unwrap());
+    assert!(show.contains("c1*c23"), "{show}");
+    assert!(show.contains("d1 + a2*s2 + d4*c23 + a3*s23"), "{show}");
+}
+
+#[test]
+fn inertial_data_is_kept_in_the_dh_link_frames() {
+    let robot =
+        Robot::open(root().join("tests/urdf/tree.urdf"), &UrdfOptions::new().with_tip("left_tcp")).expect("the tree");
+    let urdf = robot.urdf.as_ref().expect("a URDF");
+    let upper = urdf.links.iter().find(|l| l.name == "left_upper").expect("left_upper");
+    let inertial = upper.inertial.expect("its inertial");
+    assert_eq!(inertial.mass, 2.1);
+    assert_eq!(upper.link, 1);
+    // The centre of mass, placed in the DH frame and back through dhgen's fixed frame of the
+    // link, is where the URDF puts it.
+    let chain = Chain::new(&robot, &robot.defaults()).unwrap();
+    let q = [0.3, -0.2, 0.1, 0.05];
+    let dh = chain.frame(&q, &dhgen::robot::FrameRef::Link(upper.link)).expect("its DH frame");
+    let link = chain.frame(&q, &dhgen::robot::FrameRef::Named(upper.frame.clone())).expect("its frame");
+    let com_dh = upper.inertial_in_dh.expect("in DH").origin.xyz;
+    let com_link = inertial.origin.xyz;
+    let a = dh * nalgebra::Vector4::new(com_dh[0], com_dh[1], com_dh[2], 1.0);
+    let b = link * nalgebra::Vector4::new(com_link[0], com_link[1], com_link[2], 1.0);
+    assert!((a - b).abs().max() < 1e-12, "{a} vs {b}");
+}
+
+/// A two-link URDF with `joint` as its joint element.
+fn one_joint(joint: &str) -> String {
+    format!("<robot name=\"r\">\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n  {joint}\n</robot>\n")
+}
+
+/// Every bad input gets a located message, never a panic; each is snapshotted.
+#[test]
+fn bad_urdf_inputs_get_located_messages() {
+    let ok = "<parent link=\"a\"/><child link=\"b\"/>";
+    let cases: Vec<(&str, String, UrdfOptions)> = vec![
+        ("not_xml", "<robot name=\"r\"><link name=\"a\"></robot>".into(), UrdfOptions::new()),
+        ("no_robot", "<?xml version=\"1.0\"?>\n<model name=\"r\"/>\n".into(), UrdfOptions::new()),
+        ("empty", "  \n".into(), UrdfOptions::new()),
+        ("unknown_parent", one_joint("<joint name=\"j\" type=\"revolute\"><parent link=\"aa\"/><child link=\"b\"/></joint>"), UrdfOptions::new()),
+        ("unknown_type", one_joint(&format!("<joint name=\"j\" type=\"revolut\">{ok}</joint>")), UrdfOptions::new()),
+        ("zero_axis", one_joint(&format!("<joint name=\"j\" type=\"revolute\">{ok}<axis xyz=\"0 0 0\"/></joint>")), UrdfOptions::new()),
+        ("bad_number", one_joint(&format!("<joint name=\"j\" type=\"revolute\">{ok}<origin xyz=\"0 0.1O 0\"/></joint>")), UrdfOptions::new()),
+        ("short_xyz", one_joint(&format!("<joint name=\"j\" type=\"revolute\">{ok}<origin xyz=\"0 0.1\"/></joint>")), UrdfOptions::new()),
+        ("reversed_limits", one_joint(&format!("<joint name=\"j\" type=\"revolute\">{ok}<limit lower=\"1\" upper=\"-1\"/></joint>")), UrdfOptions::new()),
+        ("floating", one_joint(&format!("<joint name=\"j\" type=\"floating\">{ok}</joint>")), UrdfOptions::new()),
+        ("only_fixed", one_joint(&format!("<joint name=\"j\" type=\"fixed\">{ok}</joint>")), UrdfOptions::new()),
+        (
+            "two_parents",
+            "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n<joint name=\"j1\" type=\"revolute\"><parent link=\"a\"/><child link=\"c\"/></joint>\n<joint name=\"j2\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/></joint></robot>".into(),
+            UrdfOptions::new(),
+        ),
+        (
+            "mimic",
+            "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n<joint name=\"j1\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n<joint name=\"j2\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/><mimic joint=\"j1\" multiplier=\"2\"/></joint></robot>".into(),
+            UrdfOptions::new(),
+        ),
+        ("several_leaves", std::fs::read_to_string(root().join("tests/urdf/tree.urdf")).unwrap(), UrdfOptions::new()),
+        ("unknown_tip", std::fs::read_to_string(root().join("tests/urdf/tree.urdf")).unwrap(), UrdfOptions::new().with_tip("left_tpc")),
+        (
+            "base_not_an_ancestor",
+            std::fs::read_to_string(root().join("tests/urdf/tree.urdf")).unwrap(),
+            UrdfOptions::new().with_base("left_upper").with_tip("right_tool"),
+        ),
+        ("xacro", "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"r\"/>".into(), UrdfOptions::new()),
+    ];
+    let mut all = String::new();
+    for (name, text, options) in &cases {
+        let path = format!("{name}.urdf");
+        let message = match Robot::from_urdf(text, &path, options) {
+            Ok(_) => panic!("{name} is accepted"),
+            Err(e) => e.to_string(),
+        };
+        assert!(!message.trim().is_empty(), "{name}: an empty message");
+        all.push_str(&format!("=== {name}\n{message}\n"));
+    }
+    insta::assert_snapshot!("bad_urdf_inputs", all);
+}
+
+#[test]
+fn dh_output_of_the_puma_and_the_tree() {
+    for (name, path, options) in [
+        ("puma560", "robots/urdf/puma560.urdf", UrdfOptions::new()),
+        ("tree_left_tcp", "tests/urdf/tree.urdf", UrdfOptions::new().with_tip("left_tcp")),
+        (
+            "tree_standard",
+            "tests/urdf/tree.urdf",
+            UrdfOptions::new().with_tip("right_tool").with_convention(Convention::Standard),
+        ),
+    ] {
+        let text = std::fs::read_to_string(root().join(path)).unwrap();
+        let out = dhgen::urdf::to_robot_file(&text, path, &options).unwrap_or_else(|e| panic!("{e}"));
+        insta::assert_snapshot!(format!("dh_{name}"), out.robot_file);
+    }
+}

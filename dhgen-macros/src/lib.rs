@@ -564,6 +564,26 @@ mod tests {
         }
     }
 
+    /// A URDF file, with its chain's tip chosen by a setting, gives the module of the robot the
+    /// library reads from it; a setting of URDF input on the inline form is an error.
+    #[test]
+    fn a_urdf_with_its_tip() {
+        let rel = "../tests/urdf/tree.urdf";
+        let out = expand(quote!(#rel, tip = "left_tcp", convention = standard));
+        let text = out.to_string();
+        assert!(text.contains("pub mod two_arms"), "{text}");
+        assert!(!text.contains("compile_error"), "{text}");
+        let options =
+            dhgen::urdf::UrdfOptions::new().with_tip("left_tcp").with_convention(dhgen::robot::Convention::Standard);
+        let robot = dhgen::Robot::open(workspace().join("tests/urdf/tree.urdf"), &options).unwrap();
+        assert_eq!(robot.dof(), 4);
+        assert!(text.contains("pub const DOF : usize = 4"), "{text}");
+        let out = expand(quote!(#rel)).to_string();
+        assert!(out.contains("compile_error") && out.contains("4 leaves"), "{out}");
+        let out = expand(quote! { name = "arm"; convention = standard; settings { tip = "x" } joint revolute {} });
+        assert!(out.to_string().contains("read a URDF file"), "{out}");
+    }
+
     /// With settings, the macro emits the same items as the library with those settings.
     #[test]
     fn settings_reach_the_module() {

@@ -773,3 +773,38 @@ fn the_french_report_gives_its_reasons_in_french() {
     let o = dhgen(&["report", "robots/panda.toml"]);
     assert!(stdout(&o).contains("7 joints move this frame: a redundant arm"));
 }
+
+#[test]
+fn dh_writes_a_robot_file_with_the_fk_of_the_urdf() {
+    let dir = temp_dir("dh-round-trip");
+    for (urdf, tip) in [("robots/urdf/puma560.urdf", None), ("tests/urdf/tree.urdf", Some("left_tcp"))] {
+        let out = dir.join("out.toml");
+        let mut args = vec!["dh", urdf, "-o", out.to_str().unwrap()];
+        if let Some(t) = tip {
+            args.extend(["--tip", t]);
+        }
+        let o = dhgen(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let written = std::fs::read_to_string(&out).unwrap();
+        assert!(written.contains("# Taken as exact"), "the snaps are listed:\n{written}");
+        let q = if tip.is_some() { "0.3,-0.7,1.1,0.05" } else { "0.1,-0.4,0.9,1.3,-0.2,2.1" };
+        let mut from_urdf = vec!["fk", urdf, "--q", q, "--json"];
+        if let Some(t) = tip {
+            from_urdf.extend(["--tip", t]);
+        }
+        let a = dhgen(&from_urdf);
+        let b = dhgen(&["fk", out.to_str().unwrap(), "--q", q, "--json"]);
+        assert!(a.status.success() && b.status.success(), "{}{}", stderr(&a), stderr(&b));
+        let matrix = |o: &Output| serde_json::from_str::<serde_json::Value>(&stdout(o)).unwrap()["matrix"].clone();
+        assert_eq!(matrix(&a), matrix(&b), "{urdf}");
+    }
+    // `show` lists the snaps; URDF options are refused for a TOML robot file.
+    let show = dhgen(&["show", "robots/urdf/puma560.urdf"]);
+    assert!(stdout(&show).contains("joint `joint4` origin rpy roll = -1.570796325 -> -pi/2"), "{}", stdout(&show));
+    let o = dhgen(&["fk", "robots/puma560.toml", "--q", "0,0,0,0,0,0", "--tip", "flange"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("read URDF files"), "{}", stderr(&o));
+    let o = dhgen(&["show", "tests/urdf/tree.urdf"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("4 leaves"), "{}", stderr(&o));
+}

@@ -115,8 +115,9 @@ fn snapping_makes_the_angles_exact() {
     let robot = Robot::open(root().join("robots/urdf/puma560.urdf"), &UrdfOptions::new()).expect("the PUMA");
     let snaps = &robot.urdf.as_ref().expect("a URDF").snaps;
     // pi/2 written four ways, each taken as exactly pi/2.
-    let values: Vec<f64> = snaps.iter().filter(|s| s.exact.contains("pi")).map(|s| s.value.abs()).collect();
-    assert_eq!(values, [1.5707963267948966, 1.570796325, 1.57079632679, 1.570796327]);
+    let values: Vec<String> =
+        snaps.iter().filter(|s| s.exact.contains("pi")).map(|s| s.value.abs().to_string()).collect();
+    assert_eq!(values, ["1.5707963267948966", "1.570796325", "1.57079632679", "1.570796327"]);
     let max = snaps.iter().map(|s| s.deviation.abs()).fold(0.0, f64::max);
     assert!((1.7e-9..1.8e-9).contains(&max), "{max:e}");
     // Without snapping, the table keeps the literal angles.

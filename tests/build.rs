@@ -8,6 +8,9 @@
 //!   (`Trig::Library`) into `$OUT_DIR/library`: `tests/trig.rs` checks them against the default
 //!   modules of `generated/` (the module's own `sin_cos`) and the oracle;
 //!
+//! - the URDF fixtures of `robots/urdf/` and `tests/urdf/kr6r900.urdf`, from `base_link` to
+//!   `tool0`, into `$OUT_DIR/urdf`: `tests/urdf.rs` checks them against the `k` crate;
+//!
 //! and, for the const-table peer of `peers/mod.rs` (`benches/fk.rs`, checked by `tests/peers.rs`),
 //! `$OUT_DIR/const_tables.rs`: every robot's DH table evaluated at its default parameters, as a
 //! `const` (kind, `a`, `sin α`, `cos α`, `d`, θ offset a row, `[base]` and `[tool]` as matrices).
@@ -58,6 +61,18 @@ fn main() {
     write(&path, &wide);
     compile_set(&mut dhgen::Builder::new(), &out, "wide", &[path]);
     write(&out.join("const_tables.rs"), &const_tables(&robots));
+
+    // The URDF fixtures, each read from base_link to tool0: `tests/urdf.rs` checks the
+    // generated modules against the `k` crate's reading of the same files.
+    println!("cargo:rerun-if-changed=urdf");
+    let mut urdfs: Vec<PathBuf> = std::fs::read_dir("../robots/urdf")
+        .expect("robots/urdf exists")
+        .map(|e| e.expect("readable entry").path())
+        .chain([PathBuf::from("urdf/kr6r900.urdf")])
+        .collect();
+    urdfs.sort();
+    let tool0 = dhgen::urdf::UrdfOptions::new().with_tip("tool0");
+    compile_set(dhgen::Builder::new().urdf(tool0), &out, "urdf", &urdfs);
 }
 
 /// The `const` tables of the robot files `paths` at their default parameters, in the types of

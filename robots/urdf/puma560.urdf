@@ -2,7 +2,7 @@
 <!-- Unimation PUMA 560 as a URDF, written from its published DH dimensions (standard DH, Corke's
      classic values: a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318 m), laid out as a ROS
      description package lays it out: a base link 0.6604 m below the shoulder, six links whose
-     frames sit on the joints, and a fixed flange. Pi/2 is written the ways vendors write it. -->
+     frames sit on the joints, and a fixed flange, tool0. Pi/2 is written the ways vendors write it. -->
 <robot name="puma560">
   <link name="base_link"/>
   <link name="link1"/>
@@ -11,7 +11,7 @@
   <link name="link4"/>
   <link name="link5"/>
   <link name="link6"/>
-  <link name="flange"/>
+  <link name="tool0"/>
   <joint name="joint1" type="revolute">
     <parent link="base_link"/>
     <child link="link1"/>
@@ -56,7 +56,7 @@
   </joint>
   <joint name="flange_joint" type="fixed">
     <parent link="link6"/>
-    <child link="flange"/>
+    <child link="tool0"/>
     <origin xyz="0 0 0.05625" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -36,6 +36,7 @@ fn cases() -> Vec<(PathBuf, UrdfOptions)> {
         }
         out.push((tree.clone(), o));
     }
+    out.push((root().join("tests/urdf/kr6r900.urdf"), UrdfOptions::new().with_tip("tool0")));
     out
 }
 
@@ -154,10 +155,11 @@ fn the_fixtures_have_the_fk_of_their_robot_files() {
 /// reproduces the pose and q is among them.
 #[test]
 fn closed_form_ik_straight_from_a_urdf() {
-    for (name, branches) in [("puma560", 8), ("ur5", 8), ("irb2400", 8), ("stanford", 8), ("rh5ah55", 2)] {
-        let path = root().join(format!("robots/urdf/{name}.urdf"));
-        let options = if name == "puma560" { UrdfOptions::new() } else { UrdfOptions::new().with_tip("tool0") };
-        let robot = Robot::open(&path, &options).unwrap_or_else(|e| panic!("{e}"));
+    let arms = [("puma560", 8), ("ur5", 8), ("irb2400", 8), ("stanford", 8), ("rh5ah55", 2), ("kr6r900", 8)];
+    for (name, branches) in arms {
+        let dir = if name == "kr6r900" { "tests/urdf" } else { "robots/urdf" };
+        let path = root().join(format!("{dir}/{name}.urdf"));
+        let robot = Robot::open(&path, &UrdfOptions::new().with_tip("tool0")).unwrap_or_else(|e| panic!("{e}"));
         let model = dhgen::Model::derive(&robot).unwrap_or_else(|e| panic!("{e}"));
         let ik = model.ik();
         assert!(ik.is_analytic(), "{name}: {:?}", ik.method);
@@ -178,6 +180,32 @@ fn closed_form_ik_straight_from_a_urdf() {
                     s.solutions.iter().any(|sol| dhgen_tests::same_q(&robot, &sol.q, &q, 1e-6)),
                     "{name}: lost {q:?}"
                 );
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+/// The modules generated from the fixtures (`tests/build.rs`, through `Builder::urdf`) compute
+/// k's FK too.
+#[test]
+fn generated_modules_of_the_fixtures_agree_with_k() {
+    let generated = dhgen_tests::generated::urdf::ROBOTS;
+    let mut files: Vec<PathBuf> = cases().into_iter().map(|(p, _)| p).filter(|p| !p.ends_with("tree.urdf")).collect();
+    files.dedup();
+    assert_eq!(generated.len(), files.len(), "one module a fixture");
+    for path in files {
+        let robot = Robot::open(&path, &UrdfOptions::new().with_tip("tool0")).unwrap_or_else(|e| panic!("{e}"));
+        let g = generated.iter().find(|g| g.name == robot.name).expect("its module");
+        let scale = Chain::new(&robot, &robot.defaults()).unwrap().scale().max(1.0);
+        let deviation: f64 = robot.urdf.as_ref().unwrap().snaps.iter().map(|s| s.deviation.abs()).sum();
+        let bound = 1e-12 * scale + 2.0 * deviation * scale;
+        runner(32)
+            .run(&joints(&robot), |q| {
+                let ours = (g.fk)(&q, &(g.defaults)()).expect("slices of the right size");
+                let theirs = k_fk(&path, &robot, &q);
+                let err = (0..16).map(|k| (ours[k / 4][k % 4] - theirs[(k / 4, k % 4)]).abs()).fold(0.0, f64::max);
+                prop_assert!(err <= bound, "{}: error {err:e} at q = {q:?}", robot.name);
                 Ok(())
             })
             .unwrap_or_else(|e| panic!("{e}"));

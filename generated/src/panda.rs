@@ -26,6 +26,7 @@ pub struct Params {
     pub a7: f64,
 }
 
+#[allow(clippy::approx_constant)]
 impl Params {
     /// The robot file's values.
     pub const DEFAULT: Self = Self {
@@ -525,6 +526,7 @@ const IK_CONVERGED: f64 = 1e-12;
 
 const IK_SCALE: f64 = 2.4964;
 
+#[allow(clippy::approx_constant)]
 const IK_LIMITS: [(f64, f64); DOF] = [
     (-2.8973, 2.8973),
     (-1.7628, 1.7628),

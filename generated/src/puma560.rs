@@ -24,6 +24,7 @@ pub struct Params {
     pub d4: f64,
 }
 
+#[allow(clippy::approx_constant)]
 impl Params {
     /// The robot file's values.
     pub const DEFAULT: Self = Self {
@@ -298,6 +299,7 @@ const IK_CONVERGED: f64 = 1e-12;
 
 const IK_SCALE: f64 = 2.03395;
 
+#[allow(clippy::approx_constant)]
 const IK_LIMITS: [(f64, f64); DOF] = [
     (f64::NEG_INFINITY, f64::INFINITY),
     (f64::NEG_INFINITY, f64::INFINITY),

@@ -28,6 +28,7 @@ pub struct Params {
     pub d6: f64,
 }
 
+#[allow(clippy::approx_constant)]
 impl Params {
     /// The robot file's values.
     pub const DEFAULT: Self = Self {
@@ -310,6 +311,7 @@ const IK_CONVERGED: f64 = 1e-12;
 
 const IK_SCALE: f64 = 2.192509;
 
+#[allow(clippy::approx_constant)]
 const IK_LIMITS: [(f64, f64); DOF] = [
     (f64::NEG_INFINITY, f64::INFINITY),
     (f64::NEG_INFINITY, f64::INFINITY),

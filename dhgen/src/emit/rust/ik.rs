@@ -219,6 +219,8 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
         pub const IK_TOLERANCE: #ty = #tol;
         const IK_CONVERGED: #ty = #conv;
         const IK_SCALE: #ty = #scale;
+        // Limits are the file's numbers: `3.14` is a limit, not an approximation of π.
+        #[allow(clippy::approx_constant)]
         const IK_LIMITS: [(#ty, #ty); DOF] = [#(#limits),*];
         const IK_REVOLUTE: [bool; DOF] = [#(#revolute),*];
 

@@ -189,6 +189,7 @@ pub(super) fn params_tokens(kin: &Kinematics, opts: &RustOptions) -> TokenStream
             #(#[doc = #field_docs] pub #fields: #ty,)*
         }
 
+        #[allow(clippy::approx_constant)]
         impl Params {
             /// The robot file's values.
             pub const DEFAULT: Self = Self { #(#fields: #defaults),* };

@@ -9,7 +9,8 @@
 //! | anything else, e.g. cos(q2 + 0.1), cos(2 q1), cos(alpha) | `cos(q2 + 0.1)` | `c_1`, `s_1`, ... numbered |
 //!
 //! Parameters keep their names; prismatic joint variables are written with the joint's name
-//! (`q3`).
+//! (`q3`). The number `√2` (of `cos(pi/4)`) is written `sqrt(2)`, beside its coefficient:
+//! `sqrt(2)/2` when the coefficient is `1/n`, else `0.3*sqrt(2)`.
 
 use crate::robot::Robot;
 use crate::sym::num::{self, Decimal};
@@ -128,6 +129,18 @@ pub fn atom_text(robot: &Robot, ctx: &Ctx, id: AtomId) -> String {
         Atom::Sym(v) => var_name(robot, *v),
         Atom::Cos(a) => trig_text(robot, 'c', a),
         Atom::Sin(a) => trig_text(robot, 's', a),
+        Atom::Sqrt2 => "sqrt(2)".into(),
+    }
+}
+
+/// Writes `k √2` for `k > 0`: `sqrt(2)`, `sqrt(2)/2`, `0.3*sqrt(2)`.
+pub fn sqrt2_text(k: &num::Rat) -> String {
+    if k.is_one() {
+        "sqrt(2)".into()
+    } else if k.numer().is_one() {
+        format!("sqrt(2)/{}", k.denom())
+    } else {
+        format!("{}*sqrt(2)", number_text(k))
     }
 }
 
@@ -162,13 +175,13 @@ pub fn trig_ident(ctx: &Ctx, id: AtomId) -> Option<String> {
     match ctx.atom(id) {
         Atom::Cos(a) => unit_angle(a).map(|(_, i)| format!("c{i}")),
         Atom::Sin(a) => unit_angle(a).map(|(_, i)| format!("s{i}")),
-        Atom::Sym(_) => None,
+        Atom::Sym(_) | Atom::Sqrt2 => None,
     }
 }
 
 /// The definitions of the trigonometric atoms used, as `c12 = cos(q1 + q2)` lines.
 pub fn legend(robot: &Robot, ctx: &Ctx, ids: &[AtomId]) -> Vec<String> {
-    let mut ids: Vec<AtomId> = ids.iter().copied().filter(|id| !matches!(ctx.atom(*id), Atom::Sym(_))).collect();
+    let mut ids: Vec<AtomId> = ids.iter().copied().filter(|id| ctx.atom(*id).angle().is_some()).collect();
     ids.sort_by_key(|id| ctx.key(*id));
     ids.dedup();
     ids.iter()
@@ -177,7 +190,7 @@ pub fn legend(robot: &Robot, ctx: &Ctx, ids: &[AtomId]) -> Vec<String> {
             let (f, a) = match ctx.atom(*id) {
                 Atom::Cos(a) => ("cos", a),
                 Atom::Sin(a) => ("sin", a),
-                Atom::Sym(_) => return None,
+                Atom::Sym(_) | Atom::Sqrt2 => return None,
             };
             let full = format!("{f}({})", angle_text(robot, a));
             (written != full).then(|| format!("{written} = {full}"))

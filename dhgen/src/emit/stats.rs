@@ -6,7 +6,8 @@
 //! - `add` and `sub`: binary `+` and `-` (and `+=`, `-=`), including the sums of joint values
 //!   that trigonometric calls take (`(q1 + q2).sin_cos()`);
 //! - `neg`: unary `-` of a value (`-s1`), counted apart from `add`/`sub`; the minus of a
-//!   negative literal (`-1.0`) is a constant, not an operation, and is not counted;
+//!   negative literal (`-1.0`) or named constant (`-core::f64::consts::FRAC_1_SQRT_2`) is a
+//!   constant, not an operation, and is not counted;
 //! - `mul`, `div`: binary `*` and `/` (and `*=`, `/=`), by constants too;
 //! - `sqrt`, `mul_add` and the trigonometric calls `sin`, `cos`, `sin_cos`, `atan2`, `acos`,
 //!   `asin`, as methods (`x.sin_cos()`) or functions (`libm::sincos(x)`, `f64::sin(x)`); one
@@ -122,10 +123,12 @@ fn callee(e: &Expr) -> Option<String> {
     }
 }
 
-/// Whether `e` is a literal (possibly parenthesized).
+/// Whether `e` is a literal or a named constant (`core::f64::consts::FRAC_1_SQRT_2`), possibly
+/// parenthesized.
 fn is_literal(e: &Expr) -> bool {
     match e {
         Expr::Lit(_) => true,
+        Expr::Path(p) => p.path.segments.iter().any(|s| s.ident == "consts"),
         Expr::Paren(p) => is_literal(&p.expr),
         _ => false,
     }

@@ -4,7 +4,7 @@ use super::names;
 use crate::kinematics::Transform;
 use crate::model::Model;
 use crate::robot::{Convention, FrameRef, JointKind, Robot};
-use crate::sym::{Ctx, Expr, Poly, Var};
+use crate::sym::{AtomId, Ctx, Expr, Poly, Var};
 use num_traits::{One, Signed};
 use std::fmt::Write as _;
 
@@ -35,10 +35,21 @@ fn write_expr(robot: &Robot, ctx: &Ctx, e: &Expr, out: &mut String) {
             }
             let mag = k.abs();
             let mut first = true;
-            if !mag.is_one() {
-                out.push_str(&names::number_text(&mag));
-                first = false;
-            }
+            // `√2` is written first (see `AtomKey`), with the coefficient: `sqrt(2)/2*c1`.
+            let factors = match factors.split_first() {
+                Some((Expr::Pow(AtomId::SQRT2, 1), rest)) => {
+                    out.push_str(&names::sqrt2_text(&mag));
+                    first = false;
+                    rest
+                }
+                _ => {
+                    if !mag.is_one() {
+                        out.push_str(&names::number_text(&mag));
+                        first = false;
+                    }
+                    &factors[..]
+                }
+            };
             for f in factors {
                 if !first {
                     out.push('*');

@@ -372,7 +372,7 @@ impl<'k> Deriver<'k> {
         match self.kin.ctx.atom(id) {
             Atom::Sym(Var::Joint(i)) if self.prismatic.contains_key(i) => Sig::Known,
             Atom::Sym(Var::Joint(i)) => Sig::Pris(*i),
-            Atom::Sym(_) => Sig::Known,
+            Atom::Sym(_) | Atom::Sqrt2 => Sig::Known,
             Atom::Cos(a) | Atom::Sin(a) => {
                 let (res, _) = self.basis.reduce(a);
                 if res.is_zero() {
@@ -644,7 +644,7 @@ fn rewrite_atom(
             None if *sig == Sig::Pris(i) => Some(Poly::atom(id)),
             None => None,
         },
-        Atom::Sym(_) => Some(Poly::atom(id)),
+        Atom::Sym(_) | Atom::Sqrt2 => Some(Poly::atom(id)),
         atom @ (Atom::Cos(_) | Atom::Sin(_)) => {
             let is_cos = matches!(atom, Atom::Cos(_));
             let a = atom.angle().expect("trig").clone();
@@ -677,6 +677,7 @@ fn mentions_joint(ctx: &Ctx, p: &Poly) -> bool {
     p.atoms().into_iter().any(|id| match ctx.atom(id) {
         Atom::Sym(v) => matches!(v, Var::Joint(_)),
         Atom::Cos(a) | Atom::Sin(a) => !a.is_joint_free(),
+        Atom::Sqrt2 => false,
     })
 }
 

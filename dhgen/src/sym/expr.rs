@@ -77,7 +77,9 @@ impl Ctx {
             }
             _ => {}
         }
-        // The atom in most terms; ties to the atom written first.
+        // The atom in most terms; ties to the atom written first. `√2` is a number, part of the
+        // coefficients: it is pulled out only when no other atom can be
+        // (`c1*(sqrt(2)/2*c2 - s2)`, not `sqrt(2)/2*c1*c2 - c1*s2` grouped around it).
         let mut count: HashMap<AtomId, usize> = HashMap::new();
         for (m, _) in &terms {
             for (id, _) in m.factors() {
@@ -87,7 +89,12 @@ impl Ctx {
         let best = count
             .iter()
             .filter(|(_, n)| **n >= 2)
-            .max_by(|(a, na), (b, nb)| na.cmp(nb).then_with(|| self.key(**b).cmp(&self.key(**a))))
+            .max_by(|(a, na), (b, nb)| {
+                (**a != AtomId::SQRT2)
+                    .cmp(&(**b != AtomId::SQRT2))
+                    .then_with(|| na.cmp(nb))
+                    .then_with(|| self.key(**b).cmp(&self.key(**a)))
+            })
             .map(|(id, _)| *id);
         let Some(best) = best else {
             let mut items: Vec<Expr> = terms.into_iter().map(|(m, k)| self.monomial(&m, k)).collect();
@@ -97,7 +104,8 @@ impl Ctx {
         let (with, without): (Vec<_>, Vec<_>) = terms.into_iter().partition(|(m, _)| m.exponent(best) > 0);
         let inner: Vec<(Monomial, Rat)> =
             with.into_iter().map(|(m, k)| (m.div_atom(best, 1).expect("contains best"), k)).collect();
-        let head = self.product(Expr::Pow(best, 1), self.factor_terms(inner));
+        let inner = if best == AtomId::SQRT2 { self.factor_common(inner) } else { self.factor_terms(inner) };
+        let head = self.product(Expr::Pow(best, 1), inner);
         if without.is_empty() {
             return head;
         }
@@ -108,6 +116,23 @@ impl Ctx {
         }
         self.sort_terms(&mut items);
         self.sum(items)
+    }
+
+    /// [`Ctx::factor_terms`], with a coefficient common to every term (up to sign) pulled out:
+    /// what `√2` multiplies reads `sqrt(2)/2*(a2 - a3)`, not `sqrt(2)*(0.5*a2 - 0.5*a3)`.
+    fn factor_common(&self, terms: Vec<(Monomial, Rat)>) -> Expr {
+        let mag = terms.first().map_or_else(num::one, |(_, k)| k.abs());
+        if terms.len() < 2 || mag.is_one() || terms.iter().any(|(_, k)| k.abs() != mag) {
+            return self.factor_terms(terms);
+        }
+        let unit = terms.into_iter().map(|(m, k)| (m, k / &mag)).collect();
+        match self.factor_terms(unit) {
+            Expr::Add(t) if t.first().is_some_and(Expr::is_negative) => {
+                Expr::Mul(-mag, vec![Expr::Add(t.into_iter().map(std::ops::Neg::neg).collect())])
+            }
+            Expr::Mul(k, f) => Expr::Mul(k * mag, f),
+            other => Expr::Mul(mag, vec![other]),
+        }
     }
 
     /// `atom · inner`, flattened and with the sign of an all-negative sum pulled out.
@@ -161,9 +186,11 @@ impl Ctx {
         Expr::Add(items)
     }
 
+    /// The keys of the atoms `e` is written with, but `√2`'s (a number, sorted as one).
     fn collect_keys(&self, e: &Expr, out: &mut Vec<AtomKey>) {
         match e {
             Expr::Num(_) => {}
+            Expr::Pow(id, _) if *id == AtomId::SQRT2 => {}
             Expr::Pow(id, _) => out.push(self.key(*id)),
             Expr::Mul(_, f) => f.iter().for_each(|x| self.collect_keys(x, out)),
             Expr::Add(t) => {
@@ -214,6 +241,7 @@ impl Ctx {
                     }
                 }
             }
+            super::poly::Atom::Sqrt2 => {}
         }
     }
 }

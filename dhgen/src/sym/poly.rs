@@ -1,8 +1,14 @@
 //! Atoms and polynomials: the canonical, expanded form of every matrix entry.
 //!
 //! An entry is a polynomial with exact rational coefficients in *atoms*: parameters, prismatic
-//! joint variables, and `cos`/`sin` of [`Angle`]s. Atoms are interned in a [`Ctx`] (one arena per
-//! derivation, as in egg), so a monomial is a short sorted list of `(AtomId, exponent)`.
+//! joint variables, `cos`/`sin` of [`Angle`]s, and the one algebraic number `√2`. Atoms are
+//! interned in a [`Ctx`] (one arena per derivation, as in egg), so a monomial is a short sorted
+//! list of `(AtomId, exponent)`.
+//!
+//! `√2` is the value of `cos` and `sin` at the odd multiples of π/4 (`cos(π/4) = √2/2`). It is
+//! the atom [`AtomId::SQRT2`], the first of every context, and [`Poly`] keeps its exponent below
+//! 2 (`√2² = 2` moves into the coefficient), so that the canonical form of a polynomial in it is
+//! `a + b√2` with `a`, `b` free of it, and `(√2/2)² = 1/2` is exact.
 
 use super::angle::{Angle, Var};
 use super::num::{self, Rat};
@@ -18,13 +24,15 @@ pub enum Atom {
     Cos(Angle),
     /// `sin(angle)`, likewise.
     Sin(Angle),
+    /// The number `√2`, always [`AtomId::SQRT2`]; a [`Poly`] never holds its square.
+    Sqrt2,
 }
 
 impl Atom {
     /// The angle of a trigonometric atom.
     pub fn angle(&self) -> Option<&Angle> {
         match self {
-            Atom::Sym(_) => None,
+            Atom::Sym(_) | Atom::Sqrt2 => None,
             Atom::Cos(a) | Atom::Sin(a) => Some(a),
         }
     }
@@ -35,16 +43,22 @@ impl Atom {
 pub struct AtomId(u32);
 
 impl AtomId {
+    /// The atom [`Atom::Sqrt2`], interned first in every [`Ctx`], so that [`Poly`] knows it
+    /// without a context.
+    pub const SQRT2: AtomId = AtomId(0);
+
     /// The index, for tables kept beside the context.
     pub fn index(self) -> usize {
         self.0 as usize
     }
 }
 
-/// The order in which atoms are written: parameters, then joint symbols, then `cos`/`sin` by
-/// angle (so `c1 c23 c4` and `a2 c1`, as the textbooks write them).
+/// The order in which atoms are written: `√2` (with the coefficient), parameters, then joint
+/// symbols, then `cos`/`sin` by angle (so `c1 c23 c4` and `a2 c1`, as the textbooks write them).
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum AtomKey {
+    /// `√2`, a number: written next to the coefficient, `sqrt(2)/2*c1`.
+    Sqrt2,
     /// A parameter.
     Param(usize),
     /// A named entry of a frame (frame, entry), written like a parameter: `sx8 c9`.
@@ -72,7 +86,7 @@ pub enum Identity {
 }
 
 /// The arena of atoms of one derivation.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Ctx {
     atoms: Vec<Atom>,
     ids: HashMap<Atom, AtomId>,
@@ -107,7 +121,8 @@ impl Monomial {
         self.0.iter().find(|(a, _)| *a == id).map_or(0, |(_, e)| *e)
     }
 
-    /// `self · other`.
+    /// `self · other`, as a product of free atoms: `√2 · √2` is `√2²` here, which [`Poly`]
+    /// reduces when the monomial becomes one of its terms.
     pub fn mul(&self, other: &Monomial) -> Monomial {
         let (mut i, mut j) = (0, 0);
         let (a, b) = (&self.0, &other.0);
@@ -190,11 +205,26 @@ impl Poly {
         p
     }
 
-    /// Adds `k · m`.
+    /// Adds `k · m`, with `√2²` in `m` reduced to 2 (every term enters through here, so no
+    /// term holds `√2` to a power above 1).
     pub fn add_term(&mut self, m: Monomial, k: Rat) {
         if k.is_zero() {
             return;
         }
+        let (m, k) = match m.0.first() {
+            // `√2` has the lowest id, so it is the first factor when present.
+            Some(&(AtomId::SQRT2, e)) if e >= 2 => {
+                let mut factors = m.0;
+                let k = k * num::int(2).pow(i32::try_from(e / 2).expect("a small exponent"));
+                if e % 2 == 0 {
+                    factors.remove(0);
+                } else {
+                    factors[0].1 = 1;
+                }
+                (Monomial(factors), k)
+            }
+            _ => (m, k),
+        };
         match self.terms.entry(m) {
             std::collections::btree_map::Entry::Vacant(e) => {
                 e.insert(k);
@@ -307,8 +337,24 @@ impl Poly {
     }
 }
 
+impl Default for Ctx {
+    /// A context that holds only `√2`, as [`AtomId::SQRT2`].
+    fn default() -> Self {
+        let mut ctx = Ctx {
+            atoms: Vec::new(),
+            ids: HashMap::new(),
+            identities: Vec::new(),
+            defs: Vec::new(),
+            def_index: HashMap::new(),
+        };
+        let id = ctx.intern(Atom::Sqrt2);
+        debug_assert_eq!(id, AtomId::SQRT2);
+        ctx
+    }
+}
+
 impl Ctx {
-    /// A new, empty context.
+    /// A new context, holding only `√2`.
     pub fn new() -> Self {
         Self::default()
     }
@@ -344,6 +390,7 @@ impl Ctx {
             Atom::Sym(Var::Entry(f, k)) => AtomKey::Entry(*f, *k),
             Atom::Cos(a) => AtomKey::Trig(a.clone(), 0),
             Atom::Sin(a) => AtomKey::Trig(a.clone(), 1),
+            Atom::Sqrt2 => AtomKey::Sqrt2,
         }
     }
 
@@ -444,7 +491,17 @@ impl Ctx {
         (0..self.defs.len()).filter(|&i| seen[i]).collect()
     }
 
-    /// `cos(angle)`, exact: multiples of π/2 fold to 0 and ±1, and `cos(-x) = cos(x)`.
+    /// `√2`.
+    pub fn sqrt2(&self) -> Poly {
+        Poly::atom(AtomId::SQRT2)
+    }
+
+    /// `cos(angle)`, exact: multiples of π/2 fold to 0 and ±1, odd multiples of π/4 to ±√2/2,
+    /// and `cos(-x) = cos(x)`.
+    ///
+    /// Only constant angles fold: `cos(q1 + π/4)` stays one atom (expanded, it would be
+    /// `√2/2 (c1 - s1)`, two terms where the textbooks write one, and the simplifier would not
+    /// merge them back).
     pub fn cos(&mut self, angle: &Angle) -> Poly {
         let (quarter, rest) = angle.split_quarter_turns();
         match quarter {
@@ -455,7 +512,8 @@ impl Ctx {
         }
     }
 
-    /// `sin(angle)`, exact: multiples of π/2 fold, and `sin(-x) = -sin(x)`.
+    /// `sin(angle)`, exact: multiples of π/2 and odd multiples of π/4 fold (as in [`Ctx::cos`]),
+    /// and `sin(-x) = -sin(x)`.
     pub fn sin(&mut self, angle: &Angle) -> Poly {
         let (quarter, rest) = angle.split_quarter_turns();
         match quarter {
@@ -466,9 +524,17 @@ impl Ctx {
         }
     }
 
+    /// Whether a reduced angle (π part in `[0, π/2)`) is π/4 exactly, where `cos = sin = √2/2`.
+    fn is_eighth_turn(x: &Angle) -> bool {
+        *x == Angle::pi(num::ratio(1, 4))
+    }
+
     fn cos_reduced(&mut self, x: &Angle) -> Poly {
         if x.is_zero() {
             return Poly::one();
+        }
+        if Self::is_eighth_turn(x) {
+            return self.sqrt2().scale(&num::ratio(1, 2));
         }
         let x = if x.leads_negative() { x.neg() } else { x.clone() };
         Poly::atom(self.intern(Atom::Cos(x)))
@@ -477,6 +543,9 @@ impl Ctx {
     fn sin_reduced(&mut self, x: &Angle) -> Poly {
         if x.is_zero() {
             return Poly::zero();
+        }
+        if Self::is_eighth_turn(x) {
+            return self.sqrt2().scale(&num::ratio(1, 2));
         }
         if x.leads_negative() {
             Poly::atom(self.intern(Atom::Sin(x.neg()))).neg()
@@ -505,6 +574,7 @@ impl Ctx {
             },
             Atom::Cos(a) => a.eval(env).cos(),
             Atom::Sin(a) => a.eval(env).sin(),
+            Atom::Sqrt2 => std::f64::consts::SQRT_2,
         }
     }
 
@@ -561,7 +631,7 @@ impl Ctx {
                     None => {
                         let d = match self.atom(*id).clone() {
                             Atom::Sym(w) if w == v => Poly::one(),
-                            Atom::Sym(_) => Poly::zero(),
+                            Atom::Sym(_) | Atom::Sqrt2 => Poly::zero(),
                             Atom::Cos(a) => {
                                 let c = a.coeff(super::angle::AngleTerm::Var(v));
                                 self.sin(&a).scale(&-c)
@@ -656,6 +726,55 @@ mod tests {
         let c = ctx.cos(&q);
         assert_eq!(ctx.cos(&q.neg()), c);
         assert_eq!(ctx.sin(&q.neg()), s.neg());
+    }
+
+    #[test]
+    fn eighth_turns_are_exact() {
+        let mut ctx = Ctx::new();
+        let pi = |n, d| Angle::pi(num::ratio(n, d));
+        let half_sqrt2 = ctx.sqrt2().scale(&num::ratio(1, 2));
+        let (c, s) = (ctx.cos(&pi(1, 4)), ctx.sin(&pi(1, 4)));
+        assert_eq!(c, half_sqrt2);
+        assert_eq!(s, half_sqrt2);
+        // (√2/2)² + (√2/2)² = 1, and cos(π/4) sin(π/4) = 1/2: √2 never squared.
+        assert!(c.mul(&c).add(&s.mul(&s)).is_one());
+        assert_eq!(c.mul(&s), Poly::constant(num::ratio(1, 2)));
+        assert_eq!(ctx.sqrt2().pow(3), ctx.sqrt2().scale(&num::int(2)));
+        assert_eq!(ctx.sqrt2().pow(4), Poly::constant(num::int(4)));
+        // Every odd multiple of π/4, modulo 2π, with its sign.
+        let neg = half_sqrt2.neg();
+        for (n, cos, sin) in [(3, &neg, &half_sqrt2), (5, &neg, &neg), (7, &half_sqrt2, &neg), (-1, &half_sqrt2, &neg)]
+        {
+            assert_eq!(ctx.cos(&pi(n, 4)), *cos, "cos({n}π/4)");
+            assert_eq!(ctx.sin(&pi(n, 4)), *sin, "sin({n}π/4)");
+        }
+        assert_eq!(ctx.sin(&pi(9, 4)), half_sqrt2);
+        // A value of √2 against its float.
+        let env = |_: Var| 0.0;
+        let c3 = ctx.cos(&pi(3, 4));
+        assert_eq!(ctx.eval(&c3, &env), -std::f64::consts::FRAC_1_SQRT_2);
+        // Only constant angles fold: cos(q1 + π/4) is an atom, as is sin(π/8).
+        let q = Angle::joint(0).add(&pi(1, 4));
+        let (cq, s8) = (ctx.cos(&q), ctx.sin(&pi(1, 8)));
+        assert!(matches!(ctx.atom(cq.atoms()[0]), Atom::Cos(_)));
+        assert!(matches!(ctx.atom(s8.atoms()[0]), Atom::Sin(_)));
+        // √2 is a constant: its derivative is 0.
+        let p = ctx.sqrt2().mul(&ctx.cos(&Angle::joint(0)));
+        assert_eq!(ctx.diff(&p, Var::Joint(0)), ctx.sqrt2().mul(&ctx.sin(&Angle::joint(0))).neg());
+    }
+
+    #[test]
+    fn a_quarter_turn_rotation_squared_simplifies() {
+        // Rotating by π/4 about z twice is the quarter turn: the 2×2 block of R(π/4)² is exact.
+        let mut ctx = Ctx::new();
+        let a = Angle::pi(num::ratio(1, 4));
+        let (c, s) = (ctx.cos(&a), ctx.sin(&a));
+        assert!(c.mul(&c).sub(&s.mul(&s)).is_zero());
+        assert!(s.mul(&c).add(&c.mul(&s)).is_one());
+        // c2 sin²(π/4) - cos²(π/4) = (c2 - 1)/2
+        let c2 = ctx.cos(&Angle::joint(1));
+        let e = c2.mul(&s.mul(&s)).sub(&c.mul(&c));
+        assert_eq!(e, c2.sub(&Poly::one()).scale(&num::ratio(1, 2)));
     }
 
     #[test]

@@ -10,6 +10,12 @@
 //! | `k R s_a c_b - k R c_a s_b`    | `k R s_{a-b}`      |
 //! | `k R s_a² + k R c_a²`          | `k R`              |
 //! | `k R c_a² - k R s_a²`          | `k R c_{2a}`       |
+//! | `k √2 R c_a + k √2 R s_a`      | `2k R s_{a+π/4}`   |
+//! | `k √2 R c_a - k √2 R s_a`      | `2k R c_{a+π/4}`   |
+//!
+//! The last two are the sums above with `b = π/4`, where `c_b = s_b = √2/2` is a number (a hand
+//! turned by π/4 about the last axis gives `s(7+π/4)`, not `√2/2 (c7 + s7)`); without `√2` in
+//! the cofactor, `c_a + s_a` stays as it is (it would gain a `√2` and lose no term).
 //!
 //! Angles are linear combinations, so `a` and `b` may themselves be sums: `c12 c4 - s12 s4`
 //! becomes `c124`. Every rewrite removes at least one term, so the loop ends; every rewrite is an
@@ -28,6 +34,10 @@ enum Pair {
     SinCos,
     /// `c_a²` against `s_a²`, or `s_a²` against `c_a²`.
     Square {
+        sin: bool,
+    },
+    /// `√2 c_a` against `√2 s_a`, or `√2 s_a` against `√2 c_a`.
+    EighthTurn {
         sin: bool,
     },
 }
@@ -74,14 +84,14 @@ impl Ctx {
     /// The first rewrite that pairs `k·m` with another untouched term of `p`.
     fn find_merge(&mut self, p: &Poly, m: &Monomial, k: &Rat, used: &BTreeSet<Monomial>) -> Option<(Monomial, Poly)> {
         let trig: Vec<(AtomId, u32)> =
-            m.factors().iter().copied().filter(|(id, _)| !matches!(self.atom(*id), Atom::Sym(_))).collect();
+            m.factors().iter().copied().filter(|(id, _)| self.atom(*id).angle().is_some()).collect();
         for (i, &(fa, ea)) in trig.iter().enumerate() {
             // Squares of one angle.
             if ea >= 2 {
                 let (sin, angle) = match self.atom(fa) {
                     Atom::Cos(a) => (false, a.clone()),
                     Atom::Sin(a) => (true, a.clone()),
-                    Atom::Sym(_) => unreachable!("filtered above"),
+                    Atom::Sym(_) | Atom::Sqrt2 => unreachable!("filtered above"),
                 };
                 let other = if sin { Atom::Cos(angle.clone()) } else { Atom::Sin(angle.clone()) };
                 if let Some(ob) = self.lookup(&other) {
@@ -115,6 +125,23 @@ impl Ctx {
                 let (a, b) = (a.clone(), b.clone());
                 if let Some(r) = self.try_pair(p, used, &partner, k, &rest, pair, &a, &b) {
                     return Some((partner, r));
+                }
+            }
+            // A sum with the angle π/4, whose cosine and sine are the `√2/2` of the cofactor.
+            if m.exponent(AtomId::SQRT2) == 1 {
+                let (sin, angle) = match self.atom(fa) {
+                    Atom::Cos(a) => (false, a.clone()),
+                    Atom::Sin(a) => (true, a.clone()),
+                    Atom::Sym(_) | Atom::Sqrt2 => unreachable!("filtered above"),
+                };
+                let other = if sin { Atom::Cos(angle.clone()) } else { Atom::Sin(angle.clone()) };
+                if let Some(ob) = self.lookup(&other) {
+                    let rest = m.div_atom(fa, 1).and_then(|r| r.div_atom(AtomId::SQRT2, 1)).expect("factors of m");
+                    let partner = rest.mul_atom(ob, 1).mul_atom(AtomId::SQRT2, 1);
+                    let pair = Pair::EighthTurn { sin };
+                    if let Some(r) = self.try_pair(p, used, &partner, k, &rest, pair, &angle, &angle) {
+                        return Some((partner, r));
+                    }
                 }
             }
         }
@@ -180,6 +207,22 @@ impl Ctx {
                     let c2 = self.cos(&double).scale(k);
                     // k c² - k s² = k c_{2a}; k s² - k c² = -k c_{2a}
                     if sin { c2.neg() } else { c2 }
+                }
+            }
+            // k √2 c_a + y √2 s_a (cos) or k √2 s_a + y √2 c_a (sin), with √2 = 2 c_{π/4} = 2 s_{π/4}
+            Pair::EighthTurn { sin } => {
+                let eighth = Angle::pi(super::num::ratio(1, 4));
+                let c = a.add(&eighth);
+                let twice = k * super::num::int(2);
+                if same {
+                    // k √2 (c_a + s_a) = 2k s_{a+π/4}
+                    self.record(Identity::Sin(a.clone(), eighth, c.clone()));
+                    self.sin(&c).scale(&twice)
+                } else {
+                    // k √2 (c_a - s_a) = 2k c_{a+π/4}; k √2 (s_a - c_a) = -2k c_{a+π/4}
+                    self.record(Identity::Cos(a.clone(), eighth, c.clone()));
+                    let c = self.cos(&c).scale(&twice);
+                    if sin { c.neg() } else { c }
                 }
             }
         };
@@ -251,6 +294,40 @@ mod tests {
         let b = Angle::term(super::super::angle::AngleTerm::Var(Var::Param(0)), num::one());
         let e = ctx.sin(&b).mul(&ctx.cos(&b));
         assert_eq!(ctx.simplify(&e), e);
+    }
+
+    #[test]
+    fn eighth_turns_join_the_angle() {
+        // R_z(q1) R_z(π/4): √2/2 (c1 - s1) = c(q1 + π/4), √2/2 (c1 + s1) = s(q1 + π/4).
+        let mut ctx = Ctx::new();
+        let j = joints(&mut ctx, 2);
+        let (c1, s1) = j[0].clone();
+        let eighth = Angle::pi(num::ratio(1, 4));
+        let (ce, se) = (ctx.cos(&eighth), ctx.sin(&eighth));
+        let a = ctx.var(Var::Param(0));
+        let sum = Angle::joint(0).add(&eighth);
+        let (cs, ss) = (ctx.cos(&sum), ctx.sin(&sum));
+        let e = c1.mul(&ce).sub(&s1.mul(&se)).mul(&a);
+        assert_eq!(ctx.simplify(&e), cs.mul(&a));
+        let e = s1.mul(&ce).add(&c1.mul(&se)).scale(&num::int(3));
+        assert_eq!(ctx.simplify(&e), ss.scale(&num::int(3)));
+        // s1 - c1 is -√2 c(q1 + π/4) times √2/2.
+        let e = s1.sub(&c1).mul(&ce);
+        assert_eq!(ctx.simplify(&e), cs.neg());
+        // Without √2, c1 + s1 stays: nothing would be saved.
+        let e = c1.add(&s1);
+        assert_eq!(ctx.simplify(&e), e);
+        // Unequal coefficients stay.
+        let e = c1.mul(&ce).add(&s1.mul(&ce).scale(&num::int(2)));
+        assert_eq!(ctx.simplify(&e), e);
+        // The values agree.
+        let env = |v: Var| match v {
+            Var::Joint(i) => 0.3 + i as f64,
+            _ => 0.7,
+        };
+        let e = c1.mul(&ce).sub(&s1.mul(&se)).add(&j[1].0.mul(&se));
+        let s = ctx.simplify(&e);
+        assert!((ctx.eval(&s, &env) - ctx.eval(&e, &env)).abs() < 1e-15);
     }
 
     #[test]

@@ -130,6 +130,19 @@ fn atom(robot: &Robot, ctx: &Ctx, id: AtomId) -> String {
         Atom::Sym(v) => var(robot, *v),
         Atom::Cos(a) => trig(robot, true, a),
         Atom::Sin(a) => trig(robot, false, a),
+        Atom::Sqrt2 => "\\sqrt{2}".into(),
+    }
+}
+
+/// `k √2` for `k > 0`, as [`names::sqrt2_text`] writes it: `\sqrt{2}`, `\frac{\sqrt{2}}{2}`,
+/// `0.3 \,\sqrt{2}`.
+fn sqrt2(k: &Rat) -> String {
+    if k.is_one() {
+        "\\sqrt{2}".into()
+    } else if k.numer().is_one() {
+        format!("\\frac{{\\sqrt{{2}}}}{{{}}}", k.denom())
+    } else {
+        format!("{} \\,\\sqrt{{2}}", number(k))
     }
 }
 
@@ -162,11 +175,21 @@ fn pieces(robot: &Robot, ctx: &Ctx, e: &Expr, out: &mut Vec<Piece>) {
                 push(out, "-", 1, false);
             }
             let mag = k.abs();
-            if !mag.is_one() {
-                push(out, format!("{} \\,", number(&mag)), names::number_text(&mag).len(), false);
-            }
+            // `√2` is written first (see `AtomKey`), with the coefficient: `\frac{\sqrt{2}}{2} \, c_{1}`.
+            let (factors, lead) = match factors.split_first() {
+                Some((Expr::Pow(AtomId::SQRT2, 1), rest)) => {
+                    push(out, sqrt2(&mag), names::sqrt2_text(&mag).len(), false);
+                    (rest, true)
+                }
+                _ => {
+                    if !mag.is_one() {
+                        push(out, format!("{} \\,", number(&mag)), names::number_text(&mag).len(), false);
+                    }
+                    (&factors[..], false)
+                }
+            };
             for (i, f) in factors.iter().enumerate() {
-                if i > 0 {
+                if i > 0 || lead {
                     push(out, "\\,", 0, false);
                 }
                 if matches!(f, Expr::Add(_)) {
@@ -306,7 +329,7 @@ pub(super) fn identity(robot: &Robot, i: &Identity) -> String {
 /// The definitions of the trigonometric atoms used.
 pub(super) fn legend(robot: &Robot, ctx: &Ctx, ts: &[&Transform]) -> String {
     let mut ids: Vec<AtomId> = ts.iter().flat_map(|t| t.entries().flat_map(Poly::atoms)).collect();
-    ids.retain(|id| !matches!(ctx.atom(*id), Atom::Sym(_)));
+    ids.retain(|id| ctx.atom(*id).angle().is_some());
     ids.sort_by_key(|id| ctx.key(*id));
     ids.dedup();
     let defs: Vec<String> = ids
@@ -315,7 +338,7 @@ pub(super) fn legend(robot: &Robot, ctx: &Ctx, ts: &[&Transform]) -> String {
             let (cos, a) = match ctx.atom(*id) {
                 Atom::Cos(a) => (true, a),
                 Atom::Sin(a) => (false, a),
-                Atom::Sym(_) => return None,
+                Atom::Sym(_) | Atom::Sqrt2 => return None,
             };
             a.unit_joint_combination()?;
             Some(format!("${} = \\{}({})$", trig(robot, cos, a), if cos { "cos" } else { "sin" }, angle(robot, a)))

@@ -132,9 +132,12 @@ impl Dag {
         self.add(Node::Atom(id))
     }
 
+    /// The node of `e`. `√2` is a number, not a value to compute: its factor joins the
+    /// coefficient into one constant (`0.5 √2 c1` is `FRAC_1_SQRT_2 * c1`).
     pub(super) fn expr(&mut self, ctx: &crate::sym::Ctx, e: &Expr) -> usize {
         match e {
             Expr::Num(k) => self.num(num::to_f64(k)),
+            Expr::Pow(AtomId::SQRT2, n) => self.num(sqrt2_pow(*n)),
             Expr::Pow(id, n) => {
                 let a = self.atom(ctx, *id);
                 if *n == 1 { a } else { self.add(Node::Mul(vec![a; *n as usize])) }
@@ -142,11 +145,21 @@ impl Dag {
             Expr::Mul(k, factors) => {
                 let mut ids = Vec::with_capacity(factors.len() + 1);
                 let mag = k.abs();
-                if !mag.is_one() {
+                let roots: u32 = factors
+                    .iter()
+                    .map(|f| match f {
+                        Expr::Pow(AtomId::SQRT2, n) => *n,
+                        _ => 0,
+                    })
+                    .sum();
+                if roots > 0 {
+                    ids.push(self.num(num::to_f64(&mag) * sqrt2_pow(roots)));
+                } else if !mag.is_one() {
                     ids.push(self.num(num::to_f64(&mag)));
                 }
                 for f in factors {
                     match f {
+                        Expr::Pow(AtomId::SQRT2, _) => {}
                         Expr::Pow(id, n) => {
                             let a = self.atom(ctx, *id);
                             ids.extend(std::iter::repeat_n(a, *n as usize));
@@ -163,4 +176,10 @@ impl Dag {
             }
         }
     }
+}
+
+/// `√2ⁿ`.
+fn sqrt2_pow(n: u32) -> f64 {
+    let even = (0..n / 2).fold(1.0, |x, _| 2.0 * x);
+    if n % 2 == 1 { even * std::f64::consts::SQRT_2 } else { even }
 }

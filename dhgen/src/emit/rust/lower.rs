@@ -55,7 +55,7 @@ impl Body<'_> {
         }
         let node = self.dag.nodes[n].clone();
         let ts = match node {
-            Node::Num(bits) => self.opts.float(f64::from_bits(bits)),
+            Node::Num(bits) => self.opts.constant(f64::from_bits(bits)),
             Node::Atom(id) => self.atom(id),
             Node::Neg(c) => {
                 let inner = self.tokens(c);
@@ -158,6 +158,7 @@ impl Body<'_> {
                 }
             }
             Atom::Sym(Var::Entry(..)) => unreachable!("a named entry is built from its definition"),
+            Atom::Sqrt2 => self.opts.constant(std::f64::consts::SQRT_2),
             _ => {
                 let name = &self.trig[&id];
                 quote!(#name)

@@ -63,6 +63,21 @@ impl RustOptions {
         let lit = syn::LitFloat::new(&text, Span::call_site());
         quote!(#lit)
     }
+
+    /// A constant of an expression: `√2` and `√2/2` (from `cos(pi/4)`) by their names in
+    /// `core` (`core::f64::consts::FRAC_1_SQRT_2`), any other number as a [literal](Self::float).
+    fn constant(&self, x: f64) -> TokenStream {
+        use std::f64::consts::{FRAC_1_SQRT_2, SQRT_2};
+        let name = if x == SQRT_2 {
+            format_ident!("SQRT_2")
+        } else if x == FRAC_1_SQRT_2 {
+            format_ident!("FRAC_1_SQRT_2")
+        } else {
+            return self.float(x);
+        };
+        let ty = self.ty();
+        quote!(core::#ty::consts::#name)
+    }
 }
 
 /// The version written in `@generated` headers.

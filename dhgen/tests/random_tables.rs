@@ -31,6 +31,8 @@ fn angle() -> impl Strategy<Value = String> {
         Just("-pi/2".to_string()),
         Just("pi".to_string()),
         Just("pi/3".to_string()),
+        Just("pi/4".to_string()),
+        Just("-3*pi/4".to_string()),
         Just("beta".to_string()),
         (-3.0..3.0f64).prop_map(|x| format!("{x:.4}")),
     ]

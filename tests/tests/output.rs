@@ -87,6 +87,47 @@ fn puma_t06_is_in_c23_atoms() {
     assert_eq!(pz, "a2*s2 + d4*c23 + a3*s23");
 }
 
+/// `cos(pi/4)` and `sin(pi/4)` are one exact number, `√2/2`, whose square is `1/2`: after two
+/// twists of ∓π/4, `cos(pi/4)*sin(pi/4)*(c2 + 1)` is `(c2 + 1)/2` and
+/// `c2*sin(pi/4)^2 - cos(pi/4)^2` is `(c2 - 1)/2`.
+#[test]
+fn eighth_turn_twists_are_exact() {
+    let toml = r#"
+name = "p4"
+convention = "modified"
+[[joints]]
+type = "revolute"
+[[joints]]
+type = "revolute"
+alpha = "-pi/4"
+a = 0.1
+[[joints]]
+type = "revolute"
+alpha = "pi/4"
+"#;
+    let robot = dhgen::Robot::from_toml(toml, "p4.toml").unwrap_or_else(|e| panic!("{e}"));
+    let p4 = dhgen::Model::derive(&robot).unwrap_or_else(|e| panic!("{e}"));
+    let (robot, kin) = (p4.robot(), p4.kinematics());
+    let t03 = kin.end();
+    let cell = |p| text::poly_text(robot, &kin.ctx, p);
+    assert_eq!(cell(&t03.r[2][2]), "0.5*c2 + 0.5");
+    assert_eq!(cell(&t03.r[0][2]), "sqrt(2)/2*c1*s2 + s1*(0.5*c2 - 0.5)");
+    assert_eq!(cell(&t03.r[2][0]), "-sqrt(2)/2*s2*c3 - s3*(0.5*c2 - 0.5)");
+    let out = text::show(&p4);
+    assert!(!out.contains("pi/4)"), "a trigonometric atom of pi/4 is left in:\n{out}");
+    // The generated module names the constant (no_std: from `core`).
+    let code = rust::module(&p4);
+    assert!(code.contains("core::f64::consts::FRAC_1_SQRT_2 * c1"), "{code}");
+    // The Panda's hand, turned -pi/4 about the flange: √2/2 there, and in frame 0 the turn
+    // joins q7's (√2/2 (c7 + s7) = sin(q7 + pi/4)), as one angle.
+    let out = text::show(&model(&root().join("robots/panda.toml")));
+    let hand = out.split_once("T(flange,hand)").expect("the hand is shown").1;
+    let (hand, in_0) = hand.split_once("T(0,hand)").expect("the hand in frame 0 is shown");
+    assert!(hand.contains("[ sqrt(2)/2    sqrt(2)/2   0   0 ]\n  [ -sqrt(2)/2   sqrt(2)/2   0   0 ]"), "{hand}");
+    let in_0 = in_0.split_once("point").expect("then the points").0;
+    assert!(!in_0.contains("sqrt(2)") && in_0.contains("c5*c6*sin(q7 + pi/4)"), "{in_0}");
+}
+
 #[test]
 fn generated_directory_is_fresh() {
     let models: Vec<_> = robot_files().iter().map(|p| model(p)).collect();

@@ -11,13 +11,15 @@ use proptest::test_runner::TestRunner;
 use std::fmt::Write as _;
 use std::process::Command;
 
-/// One random robot file: 1–12 joints, both conventions, mixed types, α in {0, ±π/2, π} or an
-/// arbitrary real, symbolic and numeric lengths and offsets.
+/// One random robot file: 1–12 joints, both conventions, mixed types, α in {0, ±π/4, ±π/2, π}
+/// or an arbitrary real, symbolic and numeric lengths and offsets.
 fn robot_file(index: usize) -> impl Strategy<Value = String> {
     let angle = prop_oneof![
         Just("0".to_string()),
         Just("pi/2".to_string()),
         Just("-pi/2".to_string()),
+        Just("pi/4".to_string()),
+        Just("-pi/4".to_string()),
         Just("pi".to_string()),
         (-3.0..3.0f64).prop_map(|x| format!("{x:.3}")),
     ];

@@ -311,3 +311,14 @@ fn dh_output_of_the_puma_and_the_tree() {
         insta::assert_snapshot!(format!("dh_{name}"), out.robot_file);
     }
 }
+
+/// The Panda's hand, turned by −π/4 about the flange (`-0.7853981633974483` in the URDF), is
+/// exact: its entries are ±√2/2, one number, not `cos(pi/4)` and `sin(pi/4)`.
+#[test]
+fn the_pandas_hand_is_exact() {
+    let robot = Robot::open(root().join("robots/urdf/panda.urdf"), &UrdfOptions::new().with_tip("hand")).unwrap();
+    assert!(robot.source.contains("rpy = [0, 0, \"-pi/4\"]"), "{}", robot.source);
+    let show = dhgen::emit::text::show(&dhgen::Model::derive(&robot).unwrap());
+    assert!(show.contains("sqrt(2)/2"), "{show}");
+    assert!(!show.contains("cos(pi/4)") && !show.contains("sin(pi/4)"), "{show}");
+}

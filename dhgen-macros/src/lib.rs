@@ -58,6 +58,12 @@
 //! table points at the offending tokens, an unknown setting or a bad value points at its name or
 //! value, every error is reported at once, and a stub module follows so that one mistake does not
 //! cascade.
+//!
+//! The robot file's warnings (an angle that looks like degrees, a parameter used nowhere) are
+//! compiler warnings at the value they are about. Stable Rust gives proc macros no warning of
+//! their own, so each is the use of a `#[deprecated]` constant whose note is the warning
+//! ("use of deprecated constant ...: parameter `d4` is not used"); `#![deny(deprecated)]` makes
+//! them errors.
 
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote, quote_spanned};
@@ -176,23 +182,38 @@ fn compile_error(span: Span, message: &str) -> TokenStream {
     quote_spanned!(span=> ::core::compile_error!(#message);)
 }
 
-/// The module, from the robot's text and the settings; `locate` turns a diagnostic into a span
-/// and a message.
+/// A compiler warning at `span`, on stable Rust: the use of a `#[deprecated]` constant whose note
+/// is `message` (proc macros have no warning API of their own on stable).
+fn compile_warning(span: Span, message: &str) -> TokenStream {
+    quote_spanned! {span=>
+        const _: () = {
+            #[deprecated(note = #message)]
+            #[allow(dead_code)]
+            const ROBOT_FILE_WARNING: () = ();
+            ROBOT_FILE_WARNING
+        };
+    }
+}
+
+/// The module, from the robot's text and the settings; `locate` turns a diagnostic (an error,
+/// or a warning of the robot file) into a span and a message.
 fn module(
     text: &str,
     path: &str,
     fallback_name: &str,
     extra: TokenStream,
     settings: Result<dhgen::Settings, syn::Error>,
-    locate: impl Fn(&dhgen::Diagnostic, &dhgen::Diagnostics) -> (Span, String),
+    locate: impl Fn(&dhgen::Diagnostic, &dhgen::Diagnostics, dhgen::diag::Severity) -> (Span, String),
 ) -> TokenStream {
     let derived = dhgen::Robot::from_toml(text, path).and_then(|r| dhgen::Model::derive(&r));
     match (derived, settings) {
         (Ok(model), Ok(settings)) => {
             let name = format_ident!("{}", model.robot().name);
             let items = dhgen::emit::rust::module_tokens(&model, &settings);
+            let warnings = warnings(model.robot(), &locate);
             // Every token carries the macro call's span, which misleads clippy's layout lints.
             quote! {
+                #warnings
                 #[allow(dead_code, clippy::possible_missing_comma)]
                 pub mod #name {
                     #extra
@@ -204,7 +225,7 @@ fn module(
             let mut out = settings.err().map(|e| e.to_compile_error()).unwrap_or_default();
             if let Err(diags) = derived {
                 for d in &diags.items {
-                    let (span, message) = locate(d, &diags);
+                    let (span, message) = locate(d, &diags, dhgen::diag::Severity::Error);
                     out.extend(compile_error(span, &message));
                 }
             }
@@ -212,6 +233,22 @@ fn module(
             out
         }
     }
+}
+
+/// A compiler warning for each warning of the robot file.
+fn warnings(
+    robot: &dhgen::Robot,
+    locate: &impl Fn(&dhgen::Diagnostic, &dhgen::Diagnostics, dhgen::diag::Severity) -> (Span, String),
+) -> TokenStream {
+    let all = dhgen::Diagnostics { path: robot.path.clone(), source: robot.source.clone(), items: Vec::new() };
+    robot
+        .warnings()
+        .iter()
+        .map(|d| {
+            let (span, message) = locate(d, &all, dhgen::diag::Severity::Warning);
+            compile_warning(span, &message)
+        })
+        .collect()
 }
 
 fn from_file(lit: &proc_macro2::Literal, settings: Result<dhgen::Settings, syn::Error>) -> TokenStream {
@@ -240,9 +277,11 @@ fn from_file(lit: &proc_macro2::Literal, settings: Result<dhgen::Settings, syn::
     let track = quote!(
         const _: &[u8] = include_bytes!(#full_str);
     );
-    module(&text, &rel, &stem, track, settings, |d, all| {
+    module(&text, &rel, &stem, track, settings, |d, all, severity| {
         let one = dhgen::Diagnostics { path: all.path.clone(), source: all.source.clone(), items: vec![d.clone()] };
-        (span, one.to_string().trim_end().trim_start_matches("error: ").to_string())
+        let text = one.render(severity);
+        let text = text.trim_end().trim_start_matches("error: ").trim_start_matches("warning: ");
+        (span, text.to_string())
     })
 }
 
@@ -488,23 +527,32 @@ fn inline(input: TokenStream) -> TokenStream {
     let text = inl.toml.clone();
     let name = inl.name.clone();
     let derived = dhgen::Robot::from_toml(&text, "dh_robot!").and_then(|r| dhgen::Model::derive(&r));
+    // The message of a diagnostic, and the span of the tokens it is about.
+    let locate = |d: &dhgen::Diagnostic| {
+        let message = match &d.help {
+            Some(h) => format!("{}\n= help: {h}", d.message),
+            None => d.message.clone(),
+        };
+        (d.span.as_ref().and_then(|s| inl.span_of(s.start)), message)
+    };
     match (derived, settings(inl.settings.clone())) {
         (Ok(model), Ok(settings)) => {
             let ident = format_ident!("{}", model.robot().name);
             let items = dhgen::emit::rust::module_tokens(&model, &settings);
-            quote!(#[allow(dead_code, clippy::possible_missing_comma)] pub mod #ident { #items })
+            let warnings = warnings(model.robot(), &|d, _, _| {
+                let (tokens, message) = locate(d);
+                let span = tokens.and_then(|t| t.clone().into_iter().next()).map_or_else(Span::call_site, |t| t.span());
+                (span, message)
+            });
+            quote!(#warnings #[allow(dead_code, clippy::possible_missing_comma)] pub mod #ident { #items })
         }
         (derived, settings) => {
             let mut errors: Option<syn::Error> = settings.err();
             let diags = derived.err().map(|d| d.items).unwrap_or_default();
             for d in &diags {
-                let message = match &d.help {
-                    Some(h) => format!("{}\n= help: {h}", d.message),
-                    None => d.message.clone(),
-                };
-                let e = match d.span.as_ref().and_then(|s| inl.span_of(s.start)) {
-                    Some(tokens) => syn::Error::new_spanned(tokens, message),
-                    None => syn::Error::new(Span::call_site(), message),
+                let e = match locate(d) {
+                    (Some(tokens), message) => syn::Error::new_spanned(tokens, message),
+                    (None, message) => syn::Error::new(Span::call_site(), message),
                 };
                 match &mut errors {
                     Some(all) => all.combine(e),
@@ -605,6 +653,20 @@ mod tests {
         let text = out.to_string();
         assert!(text.contains("pub mod rh5ah55"), "{text}");
         assert!(text.contains("fn fk_with"), "{text}");
+    }
+
+    /// The robot file's warnings become uses of `#[deprecated]` items, one each, whose notes are
+    /// the rendered warnings (`tests/ui/warnings.rs` shows the compiler's output).
+    #[test]
+    fn warnings_are_deprecation_notes() {
+        let rel = "../tests/warnings/degrees.toml";
+        let text = expand(quote!(#rel)).to_string();
+        assert_eq!(text.matches("deprecated").count(), 7, "{text}");
+        assert!(text.contains("parameter `d4` is not used"), "{text}");
+        assert!(text.contains("did you mean \\\"-90 deg\\\"?"), "{text}");
+        assert!(text.contains("degrees.toml:14:9"), "located in the file: {text}");
+        let text = expand(quote!("../robots/rh5ah55.toml")).to_string();
+        assert!(!text.contains("deprecated"), "{text}");
     }
 
     #[test]

@@ -176,6 +176,17 @@ impl Builder {
     /// every robot named twice ([`Error::DuplicateRobot`]): the one error, or
     /// [`Error::Several`].
     pub fn generate(&self) -> Result<Vec<OutputFile>, Error> {
+        self.generate_with_warnings().map(|(files, _)| files)
+    }
+
+    /// [`Builder::generate`], with the warnings of the robot files (an angle that looks like
+    /// degrees, a parameter used nowhere): one [`Diagnostics`](crate::Diagnostics) for each file
+    /// that has some, in the order of the files, to render with
+    /// [`Severity::Warning`](crate::diag::Severity::Warning).
+    ///
+    /// # Errors
+    /// As [`Builder::generate`].
+    pub fn generate_with_warnings(&self) -> Result<(Vec<OutputFile>, Vec<crate::Diagnostics>), Error> {
         let dir = self.out_dir.clone().unwrap_or_else(|| PathBuf::from("."));
         let mut models: Vec<(&Path, Model)> = Vec::new();
         let mut errors: Vec<Error> = Vec::new();
@@ -195,6 +206,16 @@ impl Builder {
                 });
             }
         }
+        let warnings: Vec<crate::Diagnostics> = models
+            .iter()
+            .map(|(_, model)| model.robot())
+            .filter(|robot| !robot.warnings().is_empty())
+            .map(|robot| crate::Diagnostics {
+                path: robot.path.clone(),
+                source: robot.source.clone(),
+                items: robot.warnings().to_vec(),
+            })
+            .collect();
         match errors.len() {
             0 => {}
             1 => return Err(errors.remove(0)),
@@ -223,11 +244,12 @@ impl Builder {
         if let Some(reports) = &self.reports {
             out.extend(models.iter().map(|(_, model)| OutputFile::report(model, reports)));
         }
-        Ok(out)
+        Ok((out, warnings))
     }
 
     /// Generates every file and writes those that changed (the modules into the output
-    /// directory, default `$OUT_DIR`), printing `cargo:rerun-if-changed` for each robot file.
+    /// directory, default `$OUT_DIR`), printing `cargo:rerun-if-changed` for each robot file
+    /// and `cargo:warning=` for each line of the robot files' warnings (Cargo shows them).
     ///
     /// # Errors
     /// As [`Builder::generate`]; [`Error::NoOutDir`] when no output directory is set and
@@ -243,11 +265,25 @@ impl Builder {
         }
         let mut with_dir = self.clone();
         with_dir.out_dir = Some(dir);
-        for file in with_dir.generate()? {
+        let (files, warnings) = with_dir.generate_with_warnings()?;
+        for line in warnings.iter().flat_map(cargo_warnings) {
+            println!("{line}");
+        }
+        for file in files {
             file.write_if_changed()?;
         }
         Ok(())
     }
+}
+
+/// The `cargo:warning=` lines that show the warnings of one robot file in Cargo's output: one
+/// a line of the rendering (Cargo adds its own `warning:`), blank lines left out.
+pub fn cargo_warnings(warnings: &crate::Diagnostics) -> Vec<String> {
+    let text = warnings.render(crate::diag::Severity::Warning);
+    text.lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| format!("cargo:warning={}", l.strip_prefix("warning: ").unwrap_or(l)))
+        .collect()
 }
 
 #[cfg(test)]
@@ -270,6 +306,21 @@ mod tests {
         let Error::DuplicateRobot { name, first, second } = &e else { panic!("{e}") };
         assert_eq!((name.as_str(), first, second), ("rh5ah55", &a, &a));
         assert!(e.to_string().contains("both name their robot `rh5ah55`"), "{e}");
+    }
+
+    #[test]
+    fn warnings_become_cargo_warning_lines() {
+        let warned = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/warnings/degrees.toml");
+        let (files, warnings) = Builder::new().robot(robot("rh5ah55")).robot(&warned).generate_with_warnings().unwrap();
+        assert_eq!(files.len(), 2);
+        assert_eq!(warnings.len(), 1, "only the second file has warnings");
+        assert_eq!(warnings[0].items.len(), 7);
+        let lines = cargo_warnings(&warnings[0]);
+        assert_eq!(lines[0], "cargo:warning=parameter `d4` is not used");
+        assert!(lines[1].starts_with("cargo:warning= --> ") && lines[1].ends_with("degrees.toml:8:1"), "{lines:?}");
+        assert_eq!(lines[3], "cargo:warning=8 | d4 = 0.42");
+        assert!(lines.iter().all(|l| l.starts_with("cargo:warning=") && !l.contains('\n')), "{lines:?}");
+        assert_eq!(lines.iter().filter(|l| l.contains("did you mean \"90 deg\"?")).count(), 2, "{lines:?}");
     }
 
     #[test]

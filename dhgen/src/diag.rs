@@ -11,7 +11,7 @@
 use std::fmt;
 use std::ops::Range;
 
-/// One error about one place of an input.
+/// One error (or warning) about one place of an input.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {
     /// What is wrong, and what was expected.
@@ -81,30 +81,60 @@ fn floor_char_boundary(s: &str, mut i: usize) -> usize {
     i
 }
 
+/// How a diagnostic is rendered: `error:`, or `warning:` for what is accepted but likely a
+/// mistake (an angle in degrees, a parameter used nowhere).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    /// The input is refused.
+    Error,
+    /// The input is accepted.
+    Warning,
+}
+
+impl Diagnostics {
+    /// The items rendered as rustc renders them, each headed `error:` or `warning:`.
+    pub fn render(&self, severity: Severity) -> String {
+        Rendered(self, severity).to_string()
+    }
+}
+
+struct Rendered<'a>(&'a Diagnostics, Severity);
+
 impl fmt::Display for Diagnostics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (n, d) in self.items.iter().enumerate() {
+        Rendered(self, Severity::Error).fmt(f)
+    }
+}
+
+impl fmt::Display for Rendered<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Rendered(this, severity) = *self;
+        let level = match severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        };
+        for (n, d) in this.items.iter().enumerate() {
             if n > 0 {
                 writeln!(f)?;
             }
-            writeln!(f, "error: {}", d.message)?;
+            writeln!(f, "{level}: {}", d.message)?;
             let Some(span) = &d.span else {
-                writeln!(f, "  --> {}", self.path)?;
+                writeln!(f, "  --> {}", this.path)?;
                 if let Some(help) = &d.help {
                     writeln!(f, "  = help: {help}")?;
                 }
                 continue;
             };
-            let (line, col) = self.line_col(span.start);
-            let start = floor_char_boundary(&self.source, span.start.min(self.source.len()));
-            let line_start = self.source[..start].rfind('\n').map_or(0, |i| i + 1);
-            let line_end = self.source[start..].find('\n').map_or(self.source.len(), |i| start + i);
-            let text = self.source[line_start..line_end].trim_end_matches('\r');
-            let end = floor_char_boundary(&self.source, span.end.clamp(start, line_end));
-            let width = self.source[start..end].chars().count().max(1);
+            let (line, col) = this.line_col(span.start);
+            let start = floor_char_boundary(&this.source, span.start.min(this.source.len()));
+            let line_start = this.source[..start].rfind('\n').map_or(0, |i| i + 1);
+            let line_end = this.source[start..].find('\n').map_or(this.source.len(), |i| start + i);
+            let text = this.source[line_start..line_end].trim_end_matches('\r');
+            let end = floor_char_boundary(&this.source, span.end.clamp(start, line_end));
+            let width = this.source[start..end].chars().count().max(1);
             let gutter = line.to_string().len();
             let pad = " ".repeat(gutter);
-            writeln!(f, "{pad}--> {}:{line}:{col}", self.path)?;
+            writeln!(f, "{pad}--> {}:{line}:{col}", this.path)?;
             writeln!(f, "{pad} |")?;
             writeln!(f, "{line} | {text}")?;
             let lead: String = text.chars().take(col - 1).map(|c| if c == '\t' { '\t' } else { ' ' }).collect();
@@ -167,6 +197,8 @@ mod tests {
             text,
             "error: joint 1: bad\n --> robots/x.toml:3:9\n  |\n3 | alpha = \"ninety\"\n  |         ^^^^^^^^\n  = help: write pi/2\n"
         );
+        let warning = d.render(Severity::Warning);
+        assert_eq!(warning.strip_prefix("warning: "), text.strip_prefix("error: "));
     }
 
     #[test]

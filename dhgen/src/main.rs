@@ -309,13 +309,24 @@ fn main() -> ExitCode {
     }
 }
 
+/// Reads a robot file, prints its warnings to stderr, and derives its model.
 fn load(file: &PathBuf) -> Result<Model, Failure> {
     let robot = Robot::from_file(file)?;
+    warn(&robot);
     Ok(Model::derive(&robot)?)
+}
+
+/// Prints the robot file's warnings to stderr, before any output.
+fn warn(robot: &Robot) {
+    let warnings = robot.render_warnings();
+    if !warnings.is_empty() {
+        eprintln!("{warnings}");
+    }
 }
 
 fn main_job() -> Result<(), Failure> {
     let robot = Robot::from_toml(dhgen::DEFAULT_ROBOT_TOML, "robots/rh5ah55.toml (embedded)")?;
+    warn(&robot);
     print!("{}", text::main_job(&Model::derive(&robot)?));
     Ok(())
 }
@@ -635,7 +646,10 @@ fn generate(
     if let Some(dir) = reports {
         builder.reports(dir);
     }
-    let outputs = builder.generate()?;
+    let (outputs, warnings) = builder.generate_with_warnings()?;
+    for w in &warnings {
+        eprintln!("{}", w.render(dhgen::diag::Severity::Warning));
+    }
     if check {
         let stale: Vec<&OutputFile> = outputs.iter().filter(|o| !o.is_fresh()).collect();
         if stale.is_empty() {

@@ -38,6 +38,38 @@ fn main_job_walks_the_seed() {
         assert!(out.contains(&format!("\nc{c}: q = [")), "configuration c{c} missing");
     }
     insta::assert_snapshot!("main_job", out);
+    assert_eq!(stderr(&o), "", "the embedded robot has no warnings");
+}
+
+/// Angles written as whole numbers of degrees and a parameter used nowhere: the file is
+/// accepted, and every command prints located warnings on stderr before its output.
+#[test]
+fn warnings_are_located_and_printed_first() {
+    let file = "tests/warnings/degrees.toml";
+    let o = dhgen(&["show", file]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(!err.contains("error"), "{err}");
+    insta::assert_snapshot!("warnings", err);
+    // `deg` and `°` are exact: 90 deg is π/2, folded away.
+    assert!(stdout(&o).contains("  2  0      0.455  pi/2      0     q2 - pi/2\n"), "{}", stdout(&o));
+    for args in [
+        &["fk", file, "--q", "0,0,0"][..],
+        &["ik", file, "--config", "home"],
+        &["stats", file],
+        &["report", file, "-o", "/dev/null"],
+    ] {
+        let o = dhgen(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o), err, "{args:?}");
+    }
+    let dir = temp_dir("warnings");
+    let o = dhgen(&["generate", file, "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o), err);
+    // A file without warnings prints none.
+    let o = dhgen(&["show", "robots/puma560.toml"]);
+    assert_eq!(stderr(&o), "");
 }
 
 #[test]

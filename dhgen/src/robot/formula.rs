@@ -3,8 +3,9 @@
 //!
 //! Grammar (usual precedence, `^` binds tightest and to the right):
 //! `sum := product (("+" | "-") product)*`, `product := unary (("*" | "/") unary)*`,
-//! `unary := ("-" | "+") unary | power`, `power := atom ("^" unary)?`,
-//! `atom := number | name | "(" sum ")"`. Numbers are decimal (`0.4318`, `1e-3`) and exact.
+//! `unary := ("-" | "+") unary | power`, `power := degrees ("^" unary)?`,
+//! `degrees := atom ("deg" | "°")?`, `atom := number | name | "(" sum ")"`. Numbers are decimal
+//! (`0.4318`, `1e-3`) and exact. `x deg` (or `x°`) is `x·π/180`: `"90 deg"` is exactly π/2.
 
 use crate::diag::Diagnostic;
 use crate::sym::num::{self, Rat};
@@ -30,6 +31,8 @@ pub enum FormulaKind {
     Neg(Box<Formula>),
     /// `x op y`.
     Bin(Op, Box<Formula>, Box<Formula>),
+    /// `x deg` or `x°`: `x` degrees, `x·π/180`.
+    Deg(Box<Formula>),
 }
 
 /// A binary operator.
@@ -82,6 +85,7 @@ impl Formula {
             FormulaKind::Name(n) if n == "pi" => std::f64::consts::PI,
             FormulaKind::Name(n) => lookup(n)?,
             FormulaKind::Neg(x) => -x.eval(lookup)?,
+            FormulaKind::Deg(x) => x.eval(lookup)?.to_radians(),
             FormulaKind::Bin(op, a, b) => {
                 let (a, b) = (a.eval(lookup)?, b.eval(lookup)?);
                 match op {
@@ -106,7 +110,7 @@ impl Formula {
         match &self.kind {
             FormulaKind::Num(_) => {}
             FormulaKind::Name(n) => out.push((n, self.span.clone())),
-            FormulaKind::Neg(x) => x.collect_names(out),
+            FormulaKind::Neg(x) | FormulaKind::Deg(x) => x.collect_names(out),
             FormulaKind::Bin(_, a, b) => {
                 a.collect_names(out);
                 b.collect_names(out);
@@ -172,6 +176,11 @@ fn lex(text: &str, base: usize) -> Result<Vec<Token>, Diagnostic> {
             out.push(Token { kind: Tok::Name(name.into()), text: name.into(), span: base + start..base + i });
             continue;
         }
+        if text[start..].starts_with('°') {
+            i += '°'.len_utf8();
+            out.push(Token { kind: Tok::Sym('°'), text: "°".into(), span: base + start..base + i });
+            continue;
+        }
         if b"+-*/^()".contains(&c) {
             i += 1;
             out.push(Token { kind: Tok::Sym(c as char), text: (c as char).to_string(), span: base + start..base + i });
@@ -182,7 +191,7 @@ fn lex(text: &str, base: usize) -> Result<Vec<Token>, Diagnostic> {
             format!("unexpected character `{ch}` in an expression"),
             base + start..base + start + ch.len_utf8(),
         )
-        .with_help("expressions use numbers, parameter names, `pi`, `+ - * / ^` and parentheses"));
+        .with_help("expressions use numbers, parameter names, `pi`, `+ - * / ^`, parentheses and `deg`"));
     }
     Ok(out)
 }
@@ -262,7 +271,7 @@ impl Parser {
     }
 
     fn power(&mut self) -> Result<Formula, Diagnostic> {
-        let base = self.atom()?;
+        let base = self.degrees()?;
         if self.peek_sym('^') {
             self.pos += 1;
             self.enter(self.here())?;
@@ -271,6 +280,19 @@ impl Parser {
             return Ok(bin(Op::Pow, base, exp));
         }
         Ok(base)
+    }
+
+    /// An atom, in degrees when `deg` or `°` follows it.
+    fn degrees(&mut self) -> Result<Formula, Diagnostic> {
+        let x = self.atom()?;
+        let unit = match self.tokens.get(self.pos) {
+            Some(Token { kind: Tok::Name(n), span, .. }) if n == "deg" => span.clone(),
+            Some(Token { kind: Tok::Sym('°'), span, .. }) => span.clone(),
+            _ => return Ok(x),
+        };
+        self.pos += 1;
+        let span = x.span.start..unit.end;
+        Ok(Formula { kind: FormulaKind::Deg(Box::new(x)), span })
     }
 
     fn atom(&mut self) -> Result<Formula, Diagnostic> {
@@ -327,6 +349,20 @@ mod tests {
         assert_eq!(value("pi/2"), std::f64::consts::FRAC_PI_2);
         assert_eq!(value("-a1 + 0.1"), -0.3 + 0.1);
         assert_eq!(value("1e-3"), 0.001);
+    }
+
+    #[test]
+    fn degrees() {
+        assert_eq!(value("90 deg"), std::f64::consts::FRAC_PI_2);
+        assert_eq!(value("90°"), std::f64::consts::FRAC_PI_2);
+        assert_eq!(value("-170 deg"), -170f64.to_radians());
+        assert_eq!(value("45 deg + 45°"), std::f64::consts::FRAC_PI_2);
+        assert_eq!(value("(L + 1) deg"), 3f64.to_radians());
+        let f = Formula::parse("30°", 4).unwrap();
+        assert!(matches!(f.kind, FormulaKind::Deg(_)), "{f:?}");
+        assert_eq!(f.span, 4..4 + "30°".len());
+        // A unit alone is not an expression.
+        assert!(Formula::parse("°", 0).is_err());
     }
 
     #[test]

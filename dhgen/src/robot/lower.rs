@@ -68,6 +68,14 @@ impl<'a> Scope<'a> {
                 Name::Param(k) => Angle::term(AngleTerm::Var(Var::Param(k)), num::one()),
             },
             FormulaKind::Neg(x) => self.angle(x)?.neg(),
+            FormulaKind::Deg(x) => match plain_number(&self.angle(x)?) {
+                Some(k) => Angle::pi(k / Rat::from_integer(180.into())),
+                None => {
+                    return Err(Diagnostic::new("only a number can be in degrees", f.span.clone()).with_help(
+                        "write the degrees as a number (`90 deg`), or the angle in radians (`pi/2 - beta`)",
+                    ));
+                }
+            },
             FormulaKind::Bin(op, a, b) => {
                 let (x, y) = (self.angle(a)?, self.angle(b)?);
                 match op {
@@ -119,6 +127,10 @@ impl<'a> Scope<'a> {
                 Name::Param(k) => ctx.var(Var::Param(k)),
             },
             FormulaKind::Neg(x) => self.poly(x, ctx)?.neg(),
+            FormulaKind::Deg(_) => {
+                return Err(Diagnostic::new("`deg` is for angles, not lengths", f.span.clone())
+                    .with_help("a length is a polynomial in the parameters"));
+            }
             FormulaKind::Bin(op, a, b) => {
                 let x = self.poly(a, ctx)?;
                 match op {

@@ -199,6 +199,8 @@ pub struct Robot {
     pub path: String,
     /// The file's text.
     pub source: String,
+    /// What the file says that is accepted but likely a mistake, in source order.
+    warnings: Vec<crate::diag::Diagnostic>,
 }
 
 impl Robot {
@@ -256,6 +258,46 @@ impl Robot {
     /// `d`, as an error of this robot's file (rendered with its path and source line).
     pub fn error(&self, d: crate::diag::Diagnostic) -> crate::diag::Diagnostics {
         crate::diag::Diagnostics { path: self.path.clone(), source: self.source.clone(), items: vec![d] }
+    }
+
+    /// What the file says that is accepted but likely a mistake (an angle that looks like
+    /// degrees, a parameter used nowhere), each located, in source order.
+    pub fn warnings(&self) -> &[crate::diag::Diagnostic] {
+        &self.warnings
+    }
+
+    /// The warnings rendered as rustc renders them (`warning: ...`, with the file's line), or
+    /// an empty string when there are none.
+    pub fn render_warnings(&self) -> String {
+        let all = crate::diag::Diagnostics {
+            path: self.path.clone(),
+            source: self.source.clone(),
+            items: self.warnings.clone(),
+        };
+        all.render(crate::diag::Severity::Warning)
+    }
+
+    /// Calls `f` on every expression of the robot: the DH table, the configurations, the poses
+    /// of the fixed frames, the tool and the base, and the positions of the points.
+    pub fn for_each_formula<'a>(&'a self, f: &mut dyn FnMut(&'a Formula)) {
+        for j in &self.joints {
+            for x in [&j.a, &j.alpha, &j.d, &j.theta] {
+                f(x);
+            }
+        }
+        for c in &self.configurations {
+            c.values.iter().for_each(&mut *f);
+        }
+        let poses = self.frames.iter().map(|fr| &fr.pose).chain(&self.base);
+        for pose in poses {
+            match pose {
+                Pose::Matrix(m) => m.iter().flatten().for_each(&mut *f),
+                Pose::XyzRpy { xyz, rpy } => xyz.iter().chain(rpy.iter()).for_each(&mut *f),
+            }
+        }
+        for p in &self.points {
+            p.position.iter().for_each(&mut *f);
+        }
     }
 
     /// The scope in which the robot's expressions are read.

@@ -121,6 +121,7 @@ impl<'s> Loader<'s> {
             base,
             path: path.to_string(),
             source: self.src.to_string(),
+            warnings: Vec::new(),
         })
     }
 
@@ -274,6 +275,7 @@ impl<'s> Loader<'s> {
         let (mut kind, mut sigma) = (None, None);
         let (mut a, mut alpha, mut d, mut r, mut theta) = (None, None, None, None, None);
         let (mut name, mut limits) = (None, None);
+        let mut limit_formulas = Vec::new();
         let type_given = t.iter().any(|(k, _)| matches!(k.get_ref().as_ref(), "type" | "sigma"));
         for (key, value) in t {
             let field = |k: &str| format!("{ctx}: `{k}`");
@@ -321,7 +323,7 @@ impl<'s> Loader<'s> {
                         self.err(format!("{ctx}: `name` must be an identifier, found \"{n}\""), s.clone());
                     }
                 }
-                "limits" => limits = self.limits(&ctx, value),
+                "limits" => limits = self.limits(&ctx, value, &mut limit_formulas),
                 _ => {
                     self.unknown_key(&format!("{ctx}: "), key, JOINT_KEYS);
                 }
@@ -349,6 +351,11 @@ impl<'s> Loader<'s> {
                 JointKind::Revolute
             }
         };
+        if kind == JointKind::Revolute {
+            for f in &limit_formulas {
+                self.check_degrees(f, &format!("{ctx}: `limits`"));
+            }
+        }
         Some(Joint {
             kind,
             name: name.map_or_else(|| format!("q{}", i + 1), |(n, _)| n),
@@ -361,7 +368,8 @@ impl<'s> Loader<'s> {
         })
     }
 
-    fn limits(&mut self, ctx: &str, v: &Value<'_>) -> Option<[f64; 2]> {
+    /// `[lo, hi]`; the formulas they were read from are pushed to `formulas`.
+    fn limits(&mut self, ctx: &str, v: &Value<'_>, formulas: &mut Vec<Formula>) -> Option<[f64; 2]> {
         let DeValue::Array(items) = v.get_ref() else {
             self.err(format!("{ctx}: `limits` must be [lo, hi], found {}", describe(v.get_ref())), v.span());
             return None;
@@ -375,7 +383,10 @@ impl<'s> Loader<'s> {
         for (k, item) in items.iter().enumerate() {
             let f = self.formula(item, &format!("{ctx}: `limits`"))?;
             match scope.value(&f, &[]) {
-                Ok(x) => out[k] = x,
+                Ok(x) => {
+                    out[k] = x;
+                    formulas.push(f);
+                }
                 Err(d) => {
                     self.errors.push(d.context(&format!("{ctx}: `limits` are numbers")));
                     return None;
@@ -438,7 +449,12 @@ impl<'s> Loader<'s> {
                 let revolute = joints.get(k).is_some_and(|j| j.kind == JointKind::Revolute);
                 let lowered = if revolute { scope.angle(&f).map(|_| ()) } else { scope.poly(&f, &mut ctx).map(|_| ()) };
                 match lowered.and_then(|()| scope.value(&f, &defaults).map(|_| ())) {
-                    Ok(()) => values.push(f),
+                    Ok(()) => {
+                        if revolute {
+                            self.check_degrees(&f, &format!("{what}, joint {}", k + 1));
+                        }
+                        values.push(f);
+                    }
                     Err(d) => self.errors.push(d.context(&format!("{what}, joint {}", k + 1))),
                 }
             }

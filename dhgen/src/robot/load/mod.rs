@@ -10,18 +10,24 @@ mod validate;
 
 pub use validate::is_identifier;
 
-use super::Robot;
+use super::{Formula, FormulaKind, Robot};
 use crate::diag::{self, Diagnostic, Diagnostics};
+use crate::sym::num;
 use std::ops::Range;
 use toml::de::DeTable;
 
 struct Loader<'s> {
     src: &'s str,
     errors: Vec<Diagnostic>,
+    /// What is accepted but likely a mistake; kept in the robot ([`Robot::warnings`]).
+    warnings: Vec<Diagnostic>,
 }
 
 impl Robot {
     /// Reads a robot file from its text; `path` names it in messages.
+    ///
+    /// What is accepted but likely a mistake (an angle in degrees, a parameter used nowhere) is
+    /// kept in [`Robot::warnings`].
     ///
     /// # Errors
     /// Every error of the file, each located (file:line:col) with what was expected.
@@ -47,11 +53,18 @@ impl Robot {
             items.dedup();
             return Err(fail(items));
         }
-        let mut loader = Loader { src: text, errors: Vec::new() };
+        let mut loader = Loader { src: text, errors: Vec::new(), warnings: Vec::new() };
         let robot = loader.robot(table.get_ref(), path);
         let mut errors = loader.errors;
         match robot {
-            Some(robot) if errors.is_empty() => Ok(robot),
+            Some(mut robot) if errors.is_empty() => {
+                let mut warnings = loader.warnings;
+                warnings.extend(unused_parameters(&robot));
+                warnings.sort_by_key(|d| d.span.as_ref().map_or(0, |s| s.start));
+                warnings.dedup();
+                robot.warnings = warnings;
+                Ok(robot)
+            }
             _ => {
                 errors.sort_by_key(|d| d.span.as_ref().map_or(0, |s| s.start));
                 errors.dedup();
@@ -87,8 +100,58 @@ impl Robot {
     }
 }
 
+/// A warning for each parameter that no expression of the robot uses.
+fn unused_parameters(robot: &Robot) -> Vec<Diagnostic> {
+    let mut used: Vec<&str> = Vec::new();
+    robot.for_each_formula(&mut |f| used.extend(f.names().into_iter().map(|(n, _)| n)));
+    robot
+        .params
+        .iter()
+        .filter(|p| !used.contains(&p.name.as_str()))
+        .map(|p| {
+            let d = Diagnostic::new(format!("parameter `{}` is not used", p.name), p.span.clone());
+            // `d4`, `a2`, `alpha3`, `theta1`: the name of a column, very likely left out of a joint.
+            let column = ["alpha", "theta", "a", "d", "r"].into_iter().find(|c| {
+                p.name.strip_prefix(c).is_some_and(|rest| !rest.is_empty() && rest.bytes().all(|b| b.is_ascii_digit()))
+            });
+            match column {
+                Some(c) => d.with_help(format!(
+                    "a field left out of a joint is 0: did you forget `{c} = \"{}\"` in a joint? Else remove it",
+                    p.name
+                )),
+                None => d.with_help("use it in an expression, or remove it"),
+            }
+        })
+        .collect()
+}
+
 impl Loader<'_> {
     fn err(&mut self, message: impl Into<String>, span: Range<usize>) {
         self.errors.push(Diagnostic::new(message, span));
+    }
+
+    /// A warning when the angle `f` is a whole number from 2 to 360 (in magnitude): radians
+    /// that were very likely meant as degrees (`alpha = 90`).
+    fn check_degrees(&mut self, f: &Formula, what: &str) {
+        let k = match &f.kind {
+            FormulaKind::Num(k) => k.clone(),
+            FormulaKind::Neg(x) => match &x.kind {
+                FormulaKind::Num(k) => -k.clone(),
+                _ => return,
+            },
+            _ => return,
+        };
+        if !num::is_integer(&k) {
+            return;
+        }
+        let whole = k.to_integer();
+        let magnitude = whole.magnitude();
+        if *magnitude < 2u32.into() || *magnitude > 360u32.into() {
+            return;
+        }
+        self.warnings.push(
+            Diagnostic::new(format!("{what}: `{whole}` is read as {whole} radians"), f.span.clone())
+                .with_help(format!("angles are in radians: did you mean \"{whole} deg\"?")),
+        );
     }
 }

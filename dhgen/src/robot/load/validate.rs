@@ -115,6 +115,8 @@ impl Loader<'_> {
                 let result = lowered.and_then(|()| scope.value(f, &defaults).map(|_| ()));
                 if let Err(d) = result {
                     self.errors.push(d.context(&what(field)));
+                } else if angle {
+                    self.check_degrees(f, &what(field));
                 }
             }
         }
@@ -236,8 +238,9 @@ impl Loader<'_> {
                     }
                 }
                 for f in rpy.iter() {
-                    if let Err(d) = scope.angle(f).and_then(|_| scope.value(f, defaults)) {
-                        self.errors.push(d.context(what));
+                    match scope.angle(f).and_then(|_| scope.value(f, defaults)) {
+                        Ok(_) => self.check_degrees(f, &format!("{what}: `rpy`")),
+                        Err(d) => self.errors.push(d.context(what)),
                     }
                 }
             }

@@ -48,7 +48,7 @@ fn points_in_unknown_frames_and_duplicate_names() {
          [[points]]\nname = \"o\"\nframe = \"E\"\nposition = [0, 0, 0]\n\
          [[points]]\nname = \"p\"\nframe = \"C\"\nposition = [0, 0, 0]\n[[points]]\nname = \"p\"\nframe = 0\nposition = [1, 0, 0]\n",
     );
-    assert!(e.contains("frame 2: the name `C` is already used by frame 1"), "{e}");
+    assert!(e.contains("frame `C`: the name is already used by the frame on line 10"), "{e}");
     assert!(e.contains("point 1: unknown frame `E`"), "{e}");
     assert!(e.contains("point 3: the name `p` is already used by another point"), "{e}");
 }
@@ -70,11 +70,34 @@ fn base_and_tool_tables() {
     let e = errors(
         "[[frames]]\nname = \"tool\"\nparent = 2\nxyz = [0, 0, 1]\n[base]\nxyz = [0, 0]\n[tool]\nmatrix = [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]\n",
     );
-    assert!(e.contains("frame 1: `tool` is reserved"), "{e}");
+    assert!(e.contains("frame `tool`: the name `tool` is reserved"), "{e}");
     assert!(e.contains("`base`: `xyz` must have 3 entries, found 2"), "{e}");
     assert!(e.contains("`tool`: the rotation is not orthonormal"), "{e}");
     let text = format!("{HEAD}[base]\nrpy = [0, 0, \"pi\"]\n[tool]\nxyz = [\"L\", 0, 0]\n");
     let robot = Robot::from_toml(&text, "x.toml").unwrap_or_else(|e| panic!("{e}"));
     assert!(robot.base.is_some());
     assert_eq!(robot.end_frame(), dhgen::robot::FrameRef::Named("tool".into()));
+}
+
+/// A frame with a name and a parent only is its parent frame (a flange at the last link), and
+/// the errors of a named frame name it, not its index.
+#[test]
+fn a_frame_without_a_pose_is_its_parent() {
+    let text = format!("{HEAD}[[frames]]\nname = \"flange\"\nparent = 2\n");
+    let robot = Robot::from_toml(&text, "x.toml").unwrap_or_else(|e| panic!("{e}"));
+    let model = dhgen::Model::derive(&robot).unwrap();
+    let kin = model.kinematics();
+    let defaults = robot.defaults();
+    let env = dhgen::sym::values(&[0.3, -0.7], &defaults);
+    let flange = robot.frame("flange").unwrap();
+    let t02 = kin.t0(&dhgen::robot::FrameRef::Link(2)).unwrap().eval(&kin.ctx, &env);
+    let t0f = kin.t0(&dhgen::robot::FrameRef::Named(flange.name.clone())).unwrap().eval(&kin.ctx, &env);
+    assert_eq!(t02, t0f);
+    let e = errors("[[frames]]\nname = \"flange\"\nxyz = [0, 0]\nsize = 1\n");
+    assert!(e.contains("frame `flange`: missing `parent`"), "{e}");
+    assert!(e.contains("frame `flange`: `xyz` must have 3 entries, found 2"), "{e}");
+    assert!(e.contains("frame `flange`: unknown key `size`"), "{e}");
+    assert!(!e.contains("frame 1"), "{e}");
+    let e = errors("[[frames]]\nparent = 2\n");
+    assert!(e.contains("frame 1: missing `name`"), "without a name, its index: {e}");
 }

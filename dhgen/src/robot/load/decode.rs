@@ -611,11 +611,6 @@ impl Loader<'_> {
         let mut parents: Vec<Range<usize>> = Vec::new();
         for (i, t, span) in self.array_of_tables(v, "frames") {
             let ctx = format!("frame {}", i + 1);
-            for (key, _) in t {
-                if !FRAME_KEYS.contains(&key.get_ref().as_ref()) {
-                    self.unknown_key(&format!("{ctx}: "), key, FRAME_KEYS);
-                }
-            }
             let name = match t.get("name") {
                 Some(n) => self.string(n, &format!("{ctx}: `name`")).map(|s| (s, n.span())),
                 None => {
@@ -623,6 +618,16 @@ impl Loader<'_> {
                     None
                 }
             };
+            // Once it has a name, the frame is called by it (`frame `flange``).
+            let ctx = match &name {
+                Some((n, _)) => format!("frame `{n}`"),
+                None => ctx,
+            };
+            for (key, _) in t {
+                if !FRAME_KEYS.contains(&key.get_ref().as_ref()) {
+                    self.unknown_key(&format!("{ctx}: "), key, FRAME_KEYS);
+                }
+            }
             let parent = match t.get("parent") {
                 Some(p) => self.frame_ref(p, &format!("{ctx}: `parent`")).map(|r| (r, p.span())),
                 None => {
@@ -633,7 +638,13 @@ impl Loader<'_> {
                     None
                 }
             };
-            let pose = self.pose(t, &ctx, span.clone());
+            // A frame without a pose is its parent frame (a flange at the last link).
+            let pose = if ["matrix", "xyz", "rpy"].iter().any(|k| t.get(*k).is_some()) {
+                self.pose(t, &ctx, span.clone())
+            } else {
+                let zero = || std::array::from_fn(|_| Formula::num(num::zero(), span.clone()));
+                Some(Pose::XyzRpy { xyz: Box::new(zero()), rpy: Box::new(zero()) })
+            };
             let (Some((name, name_span)), Some((parent, parent_span)), Some(pose)) = (name, parent, pose) else {
                 continue;
             };
@@ -642,17 +653,18 @@ impl Loader<'_> {
                 continue;
             }
             if let Some(k) = out.iter().position(|f| f.name.eq_ignore_ascii_case(&name)) {
-                self.err(format!("{ctx}: the name `{name}` is already used by frame {}", k + 1), name_span);
+                let line = diag::line_col(self.src, out[k].span.start).0;
+                self.err(format!("{ctx}: the name is already used by the frame on line {line}"), name_span);
                 continue;
             }
             if name == "tool" {
-                self.errors.push(Diagnostic::new(format!("{ctx}: `tool` is reserved"), name_span).with_help(
+                self.errors.push(Diagnostic::new(format!("{ctx}: the name `tool` is reserved"), name_span).with_help(
                     "give the tool's pose in a [tool] table: it is fixed to the last link and `fk` ends there",
                 ));
                 continue;
             }
             if matches!(name.as_str(), "base" | "world") {
-                self.err(format!("{ctx}: `{name}` is reserved for the base frame 0"), name_span);
+                self.err(format!("{ctx}: the name `{name}` is reserved for the base frame 0"), name_span);
                 continue;
             }
             out.push(FixedFrame { name, parent, pose, span });

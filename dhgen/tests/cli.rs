@@ -52,7 +52,9 @@ fn warnings_are_located_and_printed_first() {
     assert!(!err.contains("error"), "{err}");
     insta::assert_snapshot!("warnings", err);
     // `deg` and `°` are exact: 90 deg is π/2, folded away.
-    assert!(stdout(&o).contains("  2  0      0.455  pi/2      0     q2 - pi/2\n"), "{}", stdout(&o));
+    // The limits column shows what the file meant: -170 radians is -9740.28°.
+    assert!(stdout(&o).contains("  1  0      a1     -90       d1    q1         [-9740.28°, 170°]\n"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("  2  0      0.455  pi/2      0     q2 - pi/2  -\n"), "{}", stdout(&o));
     for args in [
         &["fk", file, "--q", "0,0,0"][..],
         &["ik", file, "--config", "home"],

@@ -146,3 +146,32 @@ fn report_escapes_user_text() {
     let tex = dhgen::emit::latex::report(&model, dhgen::emit::latex::Lang::En);
     assert!(tex.contains("R\\&D arm \\#1 (50\\% \\_faster\\_) \\{\\$\\}"), "{tex}");
 }
+
+/// The joint limits are printed in the DH table, by `show` (a column) and by the report (two
+/// rows, in both languages): revolute limits in degrees, prismatic ones as lengths.
+#[test]
+fn dh_tables_show_the_joint_limits() {
+    use dhgen::emit::latex::{Lang, report};
+    let text = "name = \"x\"\nconvention = \"standard\"\n[[joints]]\ntype = \"revolute\"\nlimits = [\"-170 deg\", \"170 deg\"]\n\
+                [[joints]]\ntype = \"prismatic\"\nlimits = [0, 0.25]\n[[joints]]\ntype = \"revolute\"\n";
+    let robot = dhgen::Robot::from_toml(text, "x.toml").unwrap();
+    let model = dhgen::Model::derive(&robot).unwrap();
+    let shown = text::show(&model);
+    assert!(shown.contains("  i  sigma  a(i)  alpha(i)  d(i)  theta(i)  limits\n"), "{shown}");
+    assert!(shown.contains("  1  0      0     0         0     q1        [-170°, 170°]\n"), "{shown}");
+    assert!(shown.contains("  2  1      0     0         q2    0         [0, 0.25]\n"), "{shown}");
+    assert!(shown.contains("  3  0      0     0         0     q3        -\n"), "{shown}");
+    for (lang, words) in [(Lang::En, "The joint limits are"), (Lang::Fr, "Les butées articulaires sont")] {
+        let tex = report(&model, lang);
+        assert!(tex.contains("$q_i^{\\min}$ & $-170^\\circ$ & $0$ & $\\text{--}$ \\\\\n"), "{tex}");
+        assert!(tex.contains("$q_i^{\\max}$ & $170^\\circ$ & $0.25$ & $\\text{--}$ \\\\\n"), "{tex}");
+        assert!(tex.contains(words), "{tex}");
+    }
+    // Without limits, no column.
+    let puma = text::show(&model_of("robots/puma560.toml"));
+    assert!(!puma.contains("limits"), "{puma}");
+}
+
+fn model_of(rel: &str) -> dhgen::Model {
+    model(&root().join(rel))
+}

@@ -190,6 +190,24 @@ pub fn number_text(k: &num::Rat) -> String {
     Decimal(k).to_string()
 }
 
+/// A joint's limits for people, `lo` and `hi` without their unit, and whether they are degrees:
+/// a revolute joint's in degrees (rounded to 0.01°, the way a data sheet gives them), a
+/// prismatic joint's as lengths. `None` without limits. The text and LaTeX tables add the unit.
+pub fn limits_text(joint: &crate::robot::Joint) -> Option<([String; 2], bool)> {
+    let [lo, hi] = joint.limits?;
+    let degrees = joint.kind == crate::robot::JointKind::Revolute;
+    let show = |x: f64| {
+        if degrees {
+            let s = format!("{:.2}", x.to_degrees());
+            let s = s.trim_end_matches('0').trim_end_matches('.');
+            if s == "-0" { "0".to_string() } else { s.to_string() }
+        } else {
+            super::text::format_number(x)
+        }
+    };
+    Some(([show(lo), show(hi)], degrees))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

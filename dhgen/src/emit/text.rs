@@ -148,6 +148,11 @@ pub fn table_text(model: &Model) -> String {
     };
     let mut rows =
         vec![vec!["i".to_string(), "sigma".into(), a_head.into(), alpha_head.into(), d_head.into(), "theta(i)".into()]];
+    // The joint limits, a column when any joint has them.
+    let limits = robot.joints.iter().any(|j| j.limits.is_some());
+    if limits {
+        rows[0].push("limits".into());
+    }
     for (i, (j, row)) in robot.joints.iter().zip(model.table()).enumerate() {
         rows.push(vec![
             (i + 1).to_string(),
@@ -157,8 +162,17 @@ pub fn table_text(model: &Model) -> String {
             poly_text(robot, ctx, &row.d),
             names::angle_text(robot, &row.theta),
         ]);
+        if limits {
+            let cell = match names::limits_text(j) {
+                Some(([lo, hi], true)) => format!("[{lo}°, {hi}°]"),
+                Some(([lo, hi], false)) => format!("[{lo}, {hi}]"),
+                None => "-".into(),
+            };
+            rows.last_mut().expect("a row").push(cell);
+        }
     }
-    let widths: Vec<usize> = (0..6).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(1)).collect();
+    let widths: Vec<usize> =
+        (0..rows[0].len()).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(1)).collect();
     let _ = writeln!(out, "\nDH table:");
     for r in &rows {
         let padded: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:<w$}")).collect();

@@ -73,12 +73,30 @@ pub(super) fn table(model: &Model, w: &Words) -> String {
         rows[3].push(lines(robot, ctx, &row.d, 0).join(" "));
         rows[4].push(angle(robot, &row.theta));
     }
-    let heads = ["\\sigma_i", ha, hal, hd, "\\theta_i"];
+    let mut heads = vec!["\\sigma_i", ha, hal, hd, "\\theta_i"];
+    // The joint limits, two rows (or columns) when any joint has them.
+    let limits = robot.joints.iter().any(|j| j.limits.is_some());
+    if limits {
+        heads.extend(["q_i^{\\min}", "q_i^{\\max}"]);
+        for k in 0..2 {
+            rows.push(
+                robot
+                    .joints
+                    .iter()
+                    .map(|j| match crate::emit::names::limits_text(j) {
+                        Some((both, true)) => format!("{}^\\circ", both[k]),
+                        Some((both, false)) => both[k].clone(),
+                        None => "\\text{--}".into(),
+                    })
+                    .collect(),
+            );
+        }
+    }
     let mut out;
     if n > WIDE_TABLE {
         // A long chain: one row a joint, as the page is not wide enough for one column each.
-        out = "\\begin{center}\n\\begin{tabular}{c|ccccc}\n$i$".to_string();
-        for h in heads {
+        out = format!("\\begin{{center}}\n\\begin{{tabular}}{{c|{}}}\n$i$", "c".repeat(heads.len()));
+        for h in &heads {
             let _ = write!(out, " & ${h}$");
         }
         out.push_str(" \\\\\n\\hline\n");
@@ -100,6 +118,10 @@ pub(super) fn table(model: &Model, w: &Words) -> String {
     }
     out.push_str("\\end{tabular}\n\\end{center}\n");
     out.push_str(&definitions(robot.convention, w));
+    if limits {
+        out.push_str(w.limits_def);
+        out.push('\n');
+    }
     out
 }
 

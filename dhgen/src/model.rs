@@ -173,7 +173,7 @@ impl Model {
     }
 
     /// The poses between frames that the outputs show: for each fixed frame `F`, `T(0,F)`,
-    /// `T(F,0)` and `T(n,F)`.
+    /// `T(F,0)`, `T(n,F)` and `T(F,n)`.
     pub fn relative(&self) -> &[Relative] {
         &self.relative
     }
@@ -194,13 +194,19 @@ impl Model {
     }
 }
 
-/// `T(0,F)`, `T(F,0)` and `T(n,F)` of each fixed frame `F`.
+/// `T(0,F)`, `T(F,0)`, `T(n,F)` and `T(F,n)` of each fixed frame `F`.
 fn relative_frames(kin: &mut Kinematics) -> Vec<Relative> {
     let n = kin.dof();
     let mut out = Vec::new();
     for f in kin.robot.frames.clone() {
         let me = FrameRef::Named(f.name.clone());
-        for (from, to) in [(FrameRef::Link(0), me.clone()), (me.clone(), FrameRef::Link(0)), (FrameRef::Link(n), me)] {
+        let pairs = [
+            (FrameRef::Link(0), me.clone()),
+            (me.clone(), FrameRef::Link(0)),
+            (FrameRef::Link(n), me.clone()),
+            (me, FrameRef::Link(n)),
+        ];
+        for (from, to) in pairs {
             if let Some(t) = kin.between(&from, &to) {
                 out.push(Relative { from, to, t });
             }

@@ -144,7 +144,7 @@ pub static ROBOTS: &[Robot] = &[
                 "0",
                 "flange",
                 |q, p| Some(
-                    panda::t0_flange(
+                    panda::t0_flange_with(
                         q.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     ),
@@ -154,7 +154,7 @@ pub static ROBOTS: &[Robot] = &[
                 "flange",
                 "0",
                 |q, p| Some(
-                    panda::t_flange_0(
+                    panda::t_flange_0_with(
                         q.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     ),
@@ -164,7 +164,17 @@ pub static ROBOTS: &[Robot] = &[
                 "7",
                 "flange",
                 |q, p| Some(
-                    panda::t_7_flange(
+                    panda::t_7_flange_with(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "flange",
+                "7",
+                |q, p| Some(
+                    panda::t_flange_7_with(
                         q.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     ),
@@ -174,7 +184,7 @@ pub static ROBOTS: &[Robot] = &[
                 "0",
                 "hand",
                 |q, p| Some(
-                    panda::t0_hand(
+                    panda::t0_hand_with(
                         q.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     ),
@@ -184,7 +194,7 @@ pub static ROBOTS: &[Robot] = &[
                 "hand",
                 "0",
                 |q, p| Some(
-                    panda::t_hand_0(
+                    panda::t_hand_0_with(
                         q.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     ),
@@ -194,7 +204,17 @@ pub static ROBOTS: &[Robot] = &[
                 "7",
                 "hand",
                 |q, p| Some(
-                    panda::t_7_hand(
+                    panda::t_7_hand_with(
+                        q.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "hand",
+                "7",
+                |q, p| Some(
+                    panda::t_hand_7_with(
                         q.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     ),
@@ -206,7 +226,7 @@ pub static ROBOTS: &[Robot] = &[
                 "tcp",
                 "0",
                 |q, p| Some(
-                    panda::tcp_in_0(
+                    panda::tcp_in_0_with(
                         q.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     ),
@@ -216,7 +236,7 @@ pub static ROBOTS: &[Robot] = &[
                 "tcp",
                 "7",
                 |q, p| Some(
-                    panda::tcp_in_7(
+                    panda::tcp_in_7_with(
                         q.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     ),
@@ -277,7 +297,7 @@ pub static ROBOTS: &[Robot] = &[
                 "0",
                 "tool",
                 |q, p| Some(
-                    planar3r::t0_tool(
+                    planar3r::t0_tool_with(
                         q.try_into().ok()?,
                         &planar3r::Params::from_array(p.try_into().ok()?),
                     ),
@@ -287,7 +307,7 @@ pub static ROBOTS: &[Robot] = &[
                 "tool",
                 "0",
                 |q, p| Some(
-                    planar3r::t_tool_0(
+                    planar3r::t_tool_0_with(
                         q.try_into().ok()?,
                         &planar3r::Params::from_array(p.try_into().ok()?),
                     ),
@@ -297,7 +317,17 @@ pub static ROBOTS: &[Robot] = &[
                 "3",
                 "tool",
                 |q, p| Some(
-                    planar3r::t_3_tool(
+                    planar3r::t_3_tool_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "tool",
+                "3",
+                |q, p| Some(
+                    planar3r::t_tool_3_with(
                         q.try_into().ok()?,
                         &planar3r::Params::from_array(p.try_into().ok()?),
                     ),
@@ -410,7 +440,7 @@ pub static ROBOTS: &[Robot] = &[
                 "0",
                 "C",
                 |q, p| Some(
-                    rh5ah55::t0_c(
+                    rh5ah55::t0_c_with(
                         q.try_into().ok()?,
                         &rh5ah55::Params::from_array(p.try_into().ok()?),
                     ),
@@ -420,7 +450,7 @@ pub static ROBOTS: &[Robot] = &[
                 "C",
                 "0",
                 |q, p| Some(
-                    rh5ah55::t_c_0(
+                    rh5ah55::t_c_0_with(
                         q.try_into().ok()?,
                         &rh5ah55::Params::from_array(p.try_into().ok()?),
                     ),
@@ -430,7 +460,17 @@ pub static ROBOTS: &[Robot] = &[
                 "4",
                 "C",
                 |q, p| Some(
-                    rh5ah55::t_4_c(
+                    rh5ah55::t_4_c_with(
+                        q.try_into().ok()?,
+                        &rh5ah55::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "C",
+                "4",
+                |q, p| Some(
+                    rh5ah55::t_c_4_with(
                         q.try_into().ok()?,
                         &rh5ah55::Params::from_array(p.try_into().ok()?),
                     ),
@@ -442,7 +482,7 @@ pub static ROBOTS: &[Robot] = &[
                 "object",
                 "0",
                 |q, p| Some(
-                    rh5ah55::object_in_0(
+                    rh5ah55::object_in_0_with(
                         q.try_into().ok()?,
                         &rh5ah55::Params::from_array(p.try_into().ok()?),
                     ),
@@ -452,7 +492,7 @@ pub static ROBOTS: &[Robot] = &[
                 "object",
                 "4",
                 |q, p| Some(
-                    rh5ah55::object_in_4(
+                    rh5ah55::object_in_4_with(
                         q.try_into().ok()?,
                         &rh5ah55::Params::from_array(p.try_into().ok()?),
                     ),

@@ -341,6 +341,30 @@ pub const IK_MAX: usize = 8;
 /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
 pub const IK_BRANCHES: [&str; 3] = ["q1", "q3", "q5"];
 
+/// A branch of [`ik`] in words, as `dhgen ik` labels it: the root taken for each of [`IK_BRANCHES`] (`q1+ q3- q5+` is branch `0b010`).
+///
+/// It writes into any formatter without allocating: `write!(out, "{}", branch_label(b))`.
+pub fn branch_label(branch: u8) -> BranchLabel {
+    BranchLabel(branch)
+}
+
+/// A branch of [`ik`], displayed as [`branch_label`] says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BranchLabel(pub u8);
+
+impl core::fmt::Display for BranchLabel {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        for (b, unknown) in IK_BRANCHES.iter().enumerate() {
+            if b > 0 {
+                f.write_str(" ")?;
+            }
+            f.write_str(unknown)?;
+            f.write_str(if self.0 >> b & 1 == 0 { "+" } else { "-" })?;
+        }
+        Ok(())
+    }
+}
+
 /// How closely a solution reproduces the pose.
 pub const IK_TOLERANCE: f64 = 1e-9;
 

@@ -518,6 +518,23 @@ pub const IK_MAX: usize = 1;
 /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
 pub const IK_BRANCHES: [&str; 0] = [];
 
+/// A branch of [`ik`] in words, as `dhgen ik` labels it: `numeric` (there is no choice of root).
+///
+/// It writes into any formatter without allocating: `write!(out, "{}", branch_label(b))`.
+pub fn branch_label(branch: u8) -> BranchLabel {
+    BranchLabel(branch)
+}
+
+/// A branch of [`ik`], displayed as [`branch_label`] says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BranchLabel(pub u8);
+
+impl core::fmt::Display for BranchLabel {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("numeric")
+    }
+}
+
 /// How closely a solution reproduces the pose.
 pub const IK_TOLERANCE: f64 = 1e-9;
 
@@ -715,9 +732,15 @@ fn ik_refine(
     converged.then_some(found)
 }
 
-/// `T(0,flange)`: the pose of frame flange in frame 0.
+/// `T(0,flange)`: the pose of frame flange in frame 0. At the default parameters.
+#[inline]
+pub fn t0_flange(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t0_flange_with(q, &Params::DEFAULT)
+}
+
+/// `T(0,flange)`: the pose of frame flange in frame 0. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t0_flange_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
     let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = sin_cos([
         q1,
@@ -784,9 +807,15 @@ pub fn t0_flange(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(flange,0)`: the pose of frame 0 in frame flange.
+/// `T(flange,0)`: the pose of frame 0 in frame flange. At the default parameters.
+#[inline]
+pub fn t_flange_0(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_flange_0_with(q, &Params::DEFAULT)
+}
+
+/// `T(flange,0)`: the pose of frame 0 in frame flange. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t_flange_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t_flange_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
     let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = sin_cos([
         q1,
@@ -851,9 +880,15 @@ pub fn t_flange_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(7,flange)`: the pose of frame flange in frame 7.
+/// `T(7,flange)`: the pose of frame flange in frame 7. At the default parameters.
+#[inline]
+pub fn t_7_flange(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_7_flange_with(q, &Params::DEFAULT)
+}
+
+/// `T(7,flange)`: the pose of frame flange in frame 7. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t_7_flange(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
+pub fn t_7_flange_with(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
     let _ = q;
     [
         [1.0, 0.0, 0.0, 0.0],
@@ -863,9 +898,33 @@ pub fn t_7_flange(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(0,hand)`: the pose of frame hand in frame 0.
+/// `T(flange,7)`: the pose of frame 7 in frame flange. At the default parameters.
+#[inline]
+pub fn t_flange_7(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_flange_7_with(q, &Params::DEFAULT)
+}
+
+/// `T(flange,7)`: the pose of frame 7 in frame flange. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t0_hand(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t_flange_7_with(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, -0.107],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(0,hand)`: the pose of frame hand in frame 0. At the default parameters.
+#[inline]
+pub fn t0_hand(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t0_hand_with(q, &Params::DEFAULT)
+}
+
+/// `T(0,hand)`: the pose of frame hand in frame 0. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t0_hand_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
     let ([s1, s2, s3, s4, s5, s6, s_1], [c1, c2, c3, c4, c5, c6, c_1]) = sin_cos([
         q1,
@@ -932,9 +991,15 @@ pub fn t0_hand(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(hand,0)`: the pose of frame 0 in frame hand.
+/// `T(hand,0)`: the pose of frame 0 in frame hand. At the default parameters.
+#[inline]
+pub fn t_hand_0(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_hand_0_with(q, &Params::DEFAULT)
+}
+
+/// `T(hand,0)`: the pose of frame 0 in frame hand. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t_hand_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t_hand_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6, q7] = *q;
     let ([s1, s2, s3, s4, s5, s6, s_1], [c1, c2, c3, c4, c5, c6, c_1]) = sin_cos([
         q1,
@@ -999,9 +1064,15 @@ pub fn t_hand_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(7,hand)`: the pose of frame hand in frame 7.
+/// `T(7,hand)`: the pose of frame hand in frame 7. At the default parameters.
+#[inline]
+pub fn t_7_hand(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_7_hand_with(q, &Params::DEFAULT)
+}
+
+/// `T(7,hand)`: the pose of frame hand in frame 7. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t_7_hand(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
+pub fn t_7_hand_with(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
     let _ = q;
     [
         [0.7071067811865475, 0.7071067811865476, 0.0, 0.0],
@@ -1011,9 +1082,33 @@ pub fn t_7_hand(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// The position of point `tcp` in frame 0.
+/// `T(hand,7)`: the pose of frame 7 in frame hand. At the default parameters.
+#[inline]
+pub fn t_hand_7(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_hand_7_with(q, &Params::DEFAULT)
+}
+
+/// `T(hand,7)`: the pose of frame 7 in frame hand. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn tcp_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
+pub fn t_hand_7_with(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    [
+        [0.7071067811865475, -0.7071067811865476, 0.0, 0.0],
+        [0.7071067811865476, 0.7071067811865475, 0.0, 0.0],
+        [0.0, 0.0, 1.0, -0.107],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// The position of point `tcp` in frame 0. At the default parameters.
+#[inline]
+pub fn tcp_in_0(q: &[f64; DOF]) -> [f64; 3] {
+    tcp_in_0_with(q, &Params::DEFAULT)
+}
+
+/// The position of point `tcp` in frame 0. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn tcp_in_0_with(q: &[f64; DOF], p: &Params) -> [f64; 3] {
     let [q1, q2, q3, q4, q5, q6, _] = *q;
     let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = sin_cos([
         q1,
@@ -1035,9 +1130,15 @@ pub fn tcp_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
     [c1 * t7 - s1 * t8, c1 * t8 + s1 * t7, p.d1 + c2 * t6 - s2 * t5]
 }
 
-/// The position of point `tcp` in frame 7.
+/// The position of point `tcp` in frame 7. At the default parameters.
+#[inline]
+pub fn tcp_in_7(q: &[f64; DOF]) -> [f64; 3] {
+    tcp_in_7_with(q, &Params::DEFAULT)
+}
+
+/// The position of point `tcp` in frame 7. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn tcp_in_7(q: &[f64; DOF], _p: &Params) -> [f64; 3] {
+pub fn tcp_in_7_with(q: &[f64; DOF], _p: &Params) -> [f64; 3] {
     let _ = q;
     [0.0, 0.0, 0.2104]
 }

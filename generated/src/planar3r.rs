@@ -157,6 +157,30 @@ pub const IK_MAX: usize = 2;
 /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
 pub const IK_BRANCHES: [&str; 1] = ["q2"];
 
+/// A branch of [`ik`] in words, as `dhgen ik` labels it: the root taken for each of [`IK_BRANCHES`] (`q2+` is branch `0b0`).
+///
+/// It writes into any formatter without allocating: `write!(out, "{}", branch_label(b))`.
+pub fn branch_label(branch: u8) -> BranchLabel {
+    BranchLabel(branch)
+}
+
+/// A branch of [`ik`], displayed as [`branch_label`] says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BranchLabel(pub u8);
+
+impl core::fmt::Display for BranchLabel {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        for (b, unknown) in IK_BRANCHES.iter().enumerate() {
+            if b > 0 {
+                f.write_str(" ")?;
+            }
+            f.write_str(unknown)?;
+            f.write_str(if self.0 >> b & 1 == 0 { "+" } else { "-" })?;
+        }
+        Ok(())
+    }
+}
+
 /// How closely a solution reproduces the pose.
 pub const IK_TOLERANCE: f64 = 1e-9;
 
@@ -395,9 +419,15 @@ fn ik_refine(
     converged.then_some(found)
 }
 
-/// `T(0,tool)`: the pose of frame tool in frame 0.
+/// `T(0,tool)`: the pose of frame tool in frame 0. At the default parameters.
+#[inline]
+pub fn t0_tool(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t0_tool_with(q, &Params::DEFAULT)
+}
+
+/// `T(0,tool)`: the pose of frame tool in frame 0. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t0_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t0_tool_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3] = *q;
     let ([s1, s12, s123], [c1, c12, c123]) = sin_cos([q1, q1 + q2, q1 + q2 + q3]);
     let t0 = p.l3 + p.lt;
@@ -409,9 +439,15 @@ pub fn t0_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(tool,0)`: the pose of frame 0 in frame tool.
+/// `T(tool,0)`: the pose of frame 0 in frame tool. At the default parameters.
+#[inline]
+pub fn t_tool_0(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_tool_0_with(q, &Params::DEFAULT)
+}
+
+/// `T(tool,0)`: the pose of frame 0 in frame tool. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t_tool_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t_tool_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3] = *q;
     let ([s123, s23, s3], [c123, c23, c3]) = sin_cos([q1 + q2 + q3, q2 + q3, q3]);
     [
@@ -422,12 +458,36 @@ pub fn t_tool_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(3,tool)`: the pose of frame tool in frame 3.
+/// `T(3,tool)`: the pose of frame tool in frame 3. At the default parameters.
+#[inline]
+pub fn t_3_tool(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_3_tool_with(q, &Params::DEFAULT)
+}
+
+/// `T(3,tool)`: the pose of frame tool in frame 3. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t_3_tool(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t_3_tool_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let _ = q;
     [
         [1.0, 0.0, 0.0, p.lt],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(tool,3)`: the pose of frame 3 in frame tool. At the default parameters.
+#[inline]
+pub fn t_tool_3(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_tool_3_with(q, &Params::DEFAULT)
+}
+
+/// `T(tool,3)`: the pose of frame 3 in frame tool. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_tool_3_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    [
+        [1.0, 0.0, 0.0, -p.lt],
         [0.0, 1.0, 0.0, 0.0],
         [0.0, 0.0, 1.0, 0.0],
         [0.0, 0.0, 0.0, 1.0],

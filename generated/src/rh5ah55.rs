@@ -160,6 +160,30 @@ pub const IK_MAX: usize = 2;
 /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
 pub const IK_BRANCHES: [&str; 1] = ["q2"];
 
+/// A branch of [`ik`] in words, as `dhgen ik` labels it: the root taken for each of [`IK_BRANCHES`] (`q2+` is branch `0b0`).
+///
+/// It writes into any formatter without allocating: `write!(out, "{}", branch_label(b))`.
+pub fn branch_label(branch: u8) -> BranchLabel {
+    BranchLabel(branch)
+}
+
+/// A branch of [`ik`], displayed as [`branch_label`] says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BranchLabel(pub u8);
+
+impl core::fmt::Display for BranchLabel {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        for (b, unknown) in IK_BRANCHES.iter().enumerate() {
+            if b > 0 {
+                f.write_str(" ")?;
+            }
+            f.write_str(unknown)?;
+            f.write_str(if self.0 >> b & 1 == 0 { "+" } else { "-" })?;
+        }
+        Ok(())
+    }
+}
+
 /// How closely a solution reproduces the pose.
 pub const IK_TOLERANCE: f64 = 1e-9;
 
@@ -399,9 +423,15 @@ fn ik_refine(
     converged.then_some(found)
 }
 
-/// `T(0,C)`: the pose of frame C in frame 0.
+/// `T(0,C)`: the pose of frame C in frame 0. At the default parameters.
+#[inline]
+pub fn t0_c(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t0_c_with(q, &Params::DEFAULT)
+}
+
+/// `T(0,C)`: the pose of frame C in frame 0. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t0_c(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t0_c_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, _, _] = *q;
     let ([s1, s12], [c1, c12]) = sin_cos([q1, q1 + q2]);
     let t0 = p.a2 + p.L3;
@@ -413,9 +443,15 @@ pub fn t0_c(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(C,0)`: the pose of frame 0 in frame C.
+/// `T(C,0)`: the pose of frame 0 in frame C. At the default parameters.
+#[inline]
+pub fn t_c_0(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_c_0_with(q, &Params::DEFAULT)
+}
+
+/// `T(C,0)`: the pose of frame 0 in frame C. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t_c_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t_c_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, _, _] = *q;
     let ([s12, s2], [c12, c2]) = sin_cos([q1 + q2, q2]);
     [
@@ -426,9 +462,15 @@ pub fn t_c_0(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// `T(4,C)`: the pose of frame C in frame 4.
+/// `T(4,C)`: the pose of frame C in frame 4. At the default parameters.
+#[inline]
+pub fn t_4_c(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_4_c_with(q, &Params::DEFAULT)
+}
+
+/// `T(4,C)`: the pose of frame C in frame 4. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn t_4_c(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+pub fn t_4_c_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [_, _, q3, q4] = *q;
     let ([s4], [c4]) = sin_cos([q4]);
     [
@@ -439,18 +481,49 @@ pub fn t_4_c(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     ]
 }
 
-/// The position of point `object` in frame 0.
+/// `T(C,4)`: the pose of frame 4 in frame C. At the default parameters.
+#[inline]
+pub fn t_c_4(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_c_4_with(q, &Params::DEFAULT)
+}
+
+/// `T(C,4)`: the pose of frame 4 in frame C. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn object_in_0(q: &[f64; DOF], p: &Params) -> [f64; 3] {
+pub fn t_c_4_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [_, _, q3, q4] = *q;
+    let ([s4], [c4]) = sin_cos([q4]);
+    [
+        [-c4, s4, 0.0, p.L3],
+        [s4, c4, 0.0, 0.0],
+        [0.0, 0.0, -1.0, -q3],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// The position of point `object` in frame 0. At the default parameters.
+#[inline]
+pub fn object_in_0(q: &[f64; DOF]) -> [f64; 3] {
+    object_in_0_with(q, &Params::DEFAULT)
+}
+
+/// The position of point `object` in frame 0. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn object_in_0_with(q: &[f64; DOF], p: &Params) -> [f64; 3] {
     let [q1, q2, _, _] = *q;
     let ([s1, s12], [c1, c12]) = sin_cos([q1, q1 + q2]);
     let t0 = p.a2 + p.L3 - 0.5;
     [p.a1 * c1 + c12 * t0, p.a1 * s1 + s12 * t0, -p.h]
 }
 
-/// The position of point `object` in frame 4.
+/// The position of point `object` in frame 4. At the default parameters.
+#[inline]
+pub fn object_in_4(q: &[f64; DOF]) -> [f64; 3] {
+    object_in_4_with(q, &Params::DEFAULT)
+}
+
+/// The position of point `object` in frame 4. With the given parameters.
 #[allow(clippy::approx_constant)]
-pub fn object_in_4(q: &[f64; DOF], p: &Params) -> [f64; 3] {
+pub fn object_in_4_with(q: &[f64; DOF], p: &Params) -> [f64; 3] {
     let [_, _, q3, q4] = *q;
     let ([s4], [c4]) = sin_cos([q4]);
     let t0 = p.L3 - 0.5;

@@ -394,25 +394,40 @@ impl Ik {
     }
 
     /// A solution's branch in words: the root taken at each branching step (`q1+ q3- q5+`), or
-    /// `numeric`.
+    /// `unique` or `numeric` ([`Ik::unbranched_label`]). Made of [`Ik::branch_unknowns`], as the
+    /// generated `branch_label` is.
     pub fn branch_label(&self, robot: &Robot, branch: u32) -> String {
+        let unknowns = self.branch_unknowns(robot);
+        if unknowns.is_empty() {
+            return self.unbranched_label().into();
+        }
+        unknowns
+            .iter()
+            .enumerate()
+            .map(|(b, u)| format!("{u}{}", if branch >> b & 1 == 0 { '+' } else { '-' }))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// The unknown of each branching step, as branch labels write it (`q1`, `q2+q3`): bit `b` of
+    /// a branch is the root taken for the `b`-th (0: `+√`, 1: `-√`). Empty for a numeric solver.
+    pub fn branch_unknowns(&self, robot: &Robot) -> Vec<String> {
         match &self.method {
-            Method::Analytic(a) => {
-                let steps = a.branching_steps();
-                if steps.is_empty() {
-                    return "unique".into();
-                }
-                steps
-                    .iter()
-                    .enumerate()
-                    .map(|(b, s)| {
-                        let sign = if branch >> b & 1 == 0 { '+' } else { '-' };
-                        format!("{}{sign}", crate::emit::names::angle_text(robot, &s.form).replace(' ', ""))
-                    })
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            }
-            Method::Numeric(_) => "numeric".into(),
+            Method::Analytic(a) => a
+                .branching_steps()
+                .iter()
+                .map(|s| crate::emit::names::angle_text(robot, &s.form).replace(' ', ""))
+                .collect(),
+            Method::Numeric(_) => Vec::new(),
+        }
+    }
+
+    /// The label of every branch when there is no branching step: `unique` (closed form) or
+    /// `numeric`.
+    pub fn unbranched_label(&self) -> &'static str {
+        match &self.method {
+            Method::Analytic(_) => "unique",
+            Method::Numeric(_) => "numeric",
         }
     }
 

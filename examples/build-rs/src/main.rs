@@ -12,12 +12,12 @@ fn main() {
     for (name, q) in [("c1", [0.0, 0.0, 0.0, 0.0]), ("c4", [0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2])] {
         let t = rh5ah55::fk(&q);
         println!("{name}: T04 position = [{:.4}, {:.4}, {:.4}]", t[0][3], t[1][3], t[2][3]);
-        let [x, y, z] = rh5ah55::object_in_0(&q, &p);
+        let [x, y, z] = rh5ah55::object_in_0(&q);
         println!("    object in the base frame = [{x:.4}, {y:.4}, {z:.4}]");
-        let [x, y, z] = rh5ah55::object_in_4(&q, &p);
+        let [x, y, z] = rh5ah55::object_in_4(&q);
         println!("    object in the tool frame = [{x:.4}, {y:.4}, {z:.4}]");
         // Grasp: the tool's orientation kept, its origin on the object.
-        let [ox, oy, oz] = rh5ah55::object_in_0(&q, &p);
+        let [ox, oy, oz] = rh5ah55::object_in_0(&q);
         let mut target = t;
         target[0][3] = ox;
         target[1][3] = oy;

@@ -46,7 +46,7 @@ proptest! {
         let want = chain("rh5ah55").fk(&q);
         prop_assert!(close(&via_build::rh5ah55::fk(&q), &want));
         prop_assert!(close(&via_macro::rh5ah55::fk(&q), &want));
-        prop_assert_eq!(via_build::rh5ah55::object_in_4(&q, &Default::default()), via_macro::rh5ah55::object_in_4(&q, &Default::default()));
+        prop_assert_eq!(via_build::rh5ah55::object_in_4(&q), via_macro::rh5ah55::object_in_4(&q));
     }
 
     #[test]

@@ -37,14 +37,61 @@ struct Scope {
 }
 
 /// The items of `ik`, and the robot-independent helpers it calls (for the module's `support`).
+/// `branch_label` and its `Display` type: a branch in words, as `dhgen ik` labels it, from the
+/// same parts ([`Ik::branch_unknowns`], [`Ik::unbranched_label`]); no allocation.
+fn branch_label_tokens(unknowns: &[String], unbranched: &str) -> TokenStream {
+    let body = if unknowns.is_empty() {
+        quote!(f.write_str(#unbranched))
+    } else {
+        quote! {
+            for (b, unknown) in IK_BRANCHES.iter().enumerate() {
+                if b > 0 {
+                    f.write_str(" ")?;
+                }
+                f.write_str(unknown)?;
+                f.write_str(if self.0 >> b & 1 == 0 { "+" } else { "-" })?;
+            }
+            Ok(())
+        }
+    };
+    let doc = if unknowns.is_empty() {
+        format!(" A branch of [`ik`] in words, as `dhgen ik` labels it: `{unbranched}` (there is no choice of root).")
+    } else {
+        let example: Vec<String> =
+            unknowns.iter().enumerate().map(|(b, u)| format!("{u}{}", if b % 2 == 0 { '+' } else { '-' })).collect();
+        format!(
+            " A branch of [`ik`] in words, as `dhgen ik` labels it: the root taken for each of [`IK_BRANCHES`] (`{}` is branch `0b{}`).",
+            example.join(" "),
+            (0..unknowns.len()).rev().map(|b| if b % 2 == 0 { '0' } else { '1' }).collect::<String>()
+        )
+    };
+    quote! {
+        #[doc = #doc]
+        ///
+        /// It writes into any formatter without allocating: `write!(out, "{}", branch_label(b))`.
+        pub fn branch_label(branch: u8) -> BranchLabel {
+            BranchLabel(branch)
+        }
+
+        /// A branch of [`ik`], displayed as [`branch_label`] says.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub struct BranchLabel(pub u8);
+
+        impl core::fmt::Display for BranchLabel {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                #body
+            }
+        }
+    }
+}
+
 pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOptions) -> (TokenStream, TokenStream) {
     let ty = opts.ty();
     let robot = &kin.robot;
     let mut used = BTreeSet::new();
     let (method, max, branch_names, body) = match &ik.method {
         Method::Analytic(a) => {
-            let names: Vec<String> = a.branching_steps().iter().map(|s| names::angle_text(robot, &s.form)).collect();
-            ("analytic", a.max_solutions(), names, analytic_body(kin, a, opts, &mut used))
+            ("analytic", a.max_solutions(), ik.branch_unknowns(robot), analytic_body(kin, a, opts, &mut used))
         }
         Method::Numeric(_) => {
             let pass = if opts.fold_params { quote!() } else { quote!(, p) };
@@ -70,6 +117,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
     let copies: usize = turns.iter().product();
     let max_lit = proc_macro2::Literal::usize_unsuffixed(max.max(1) * copies);
     let n_branch = proc_macro2::Literal::usize_unsuffixed(branch_names.len());
+    let branch_label = branch_label_tokens(&branch_names, ik.unbranched_label());
     let why = match &ik.method {
         Method::Analytic(_) => format!(
             " `\"analytic\"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most {max} solutions."
@@ -215,6 +263,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
         /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
         /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
         pub const IK_BRANCHES: [&str; #n_branch] = [#(#branch_names),*];
+        #branch_label
         /// How closely a solution reproduces the pose.
         pub const IK_TOLERANCE: #ty = #tol;
         const IK_CONVERGED: #ty = #conv;

@@ -1,6 +1,6 @@
 //! The index of a directory of generated modules: their `pub mod`s and a table of entry points.
 
-use super::items::{frame_fn_names, point_fn_names};
+use super::items::{frame_fn_names, point_fn_names, with_params};
 use super::{VERSION, space_items};
 use crate::Settings;
 use crate::model::Model;
@@ -17,7 +17,7 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
         .zip(&mods)
         .map(|(k, m)| {
             let items = frame_fn_names(k.robot()).into_iter().map(|(a, b, f)| {
-                let (a, b) = (a.name(), b.name());
+                let (a, b, f) = (a.name(), b.name(), with_params(&f));
                 quote!((#a, #b, |q, p| Some(#m::#f(q.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?)))))
             });
             quote!(&[#(#items),*])
@@ -28,7 +28,7 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
         .zip(&mods)
         .map(|(k, m)| {
             let items = point_fn_names(k.robot()).into_iter().map(|(pt, fr, f)| {
-                let fr = fr.name();
+                let (fr, f) = (fr.name(), with_params(&f));
                 quote!((#pt, #fr, |q, p| Some(#m::#f(q.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?)))))
             });
             quote!(&[#(#items),*])

@@ -84,7 +84,9 @@ pub(super) fn function_with(
     }
 }
 
-/// The transform functions of the fixed frames (`t0_c`, `t_c_0`, `t_4_c`): `(from, to, name)`.
+/// The transform functions of the fixed frames (`t0_c`, `t_c_0`, `t_4_c`, `t_c_4`):
+/// `(from, to, name)`. With the parameters kept symbolic, `name` takes the default parameters
+/// and [`with_params`]`(name)` takes them as an argument, as `fk` and `fk_with`.
 pub(super) fn frame_fn_names(
     robot: &crate::robot::Robot,
 ) -> Vec<(crate::robot::FrameRef, crate::robot::FrameRef, Ident)> {
@@ -96,12 +98,20 @@ pub(super) fn frame_fn_names(
         let lower = f.name.to_lowercase();
         out.push((FrameRef::Link(0), me.clone(), format_ident!("t0_{}", lower)));
         out.push((me.clone(), FrameRef::Link(0), format_ident!("t_{}_0", lower)));
-        out.push((FrameRef::Link(n), me, format_ident!("t_{}_{}", n, lower)));
+        out.push((FrameRef::Link(n), me.clone(), format_ident!("t_{}_{}", n, lower)));
+        out.push((me, FrameRef::Link(n), format_ident!("t_{}_{}", lower, n)));
     }
     out
 }
 
-/// The point functions (`object_in_0`): `(point, frame, name)`.
+/// The variant of a frame or point function that takes the parameters (`t0_c_with`), as
+/// `fk_with` is `fk`'s.
+pub(super) fn with_params(name: &Ident) -> Ident {
+    format_ident!("{name}_with")
+}
+
+/// The point functions (`object_in_0`): `(point, frame, name)`; as for [`frame_fn_names`],
+/// [`with_params`]`(name)` takes the parameters.
 pub(super) fn point_fn_names(robot: &crate::robot::Robot) -> Vec<(String, crate::robot::FrameRef, Ident)> {
     let mut out = Vec::new();
     for p in &robot.points {
@@ -117,16 +127,34 @@ pub(super) fn point_fn_names(robot: &crate::robot::Robot) -> Vec<(String, crate:
 pub(super) fn frame_fns(model: &Model, opts: &RustOptions) -> TokenStream {
     let kin = model.kinematics();
     let mut out = TokenStream::new();
+    let ty = opts.ty();
+    // With symbolic parameters, `name(q)` at the default parameters and `name_with(q, p)`.
+    let mut both = |name: &Ident, doc: &str, ret: TokenStream, body: Output<'_>| {
+        if opts.fold_params {
+            out.extend(function(kin, opts, name, doc, body));
+            return;
+        }
+        let with = with_params(name);
+        let doc_default = format!("{doc} At the default parameters.");
+        out.extend(quote! {
+            #[doc = #doc_default]
+            #[inline]
+            pub fn #name(q: &[#ty; DOF]) -> #ret {
+                #with(q, &Params::DEFAULT)
+            }
+        });
+        out.extend(function(kin, opts, &with, &format!("{doc} With the given parameters."), body));
+    };
     for (a, b, name) in frame_fn_names(model.robot()) {
         let Some(t) = model.between(&a, &b) else { continue };
         let doc = format!(" `T({},{})`: the pose of frame {} in frame {}.", a.name(), b.name(), b.name(), a.name());
-        out.extend(function(kin, opts, &name, &doc, Output::Matrix(t)));
+        both(&name, &doc, quote!([[#ty; 4]; 4]), Output::Matrix(t));
     }
     for (point, f, name) in point_fn_names(model.robot()) {
         let p = model.points().iter().find(|p| p.name == point).expect("listed from the robot");
         let Some((_, v)) = p.in_frames.iter().find(|(g, _)| *g == f) else { continue };
         let doc = format!(" The position of point `{point}` in frame {}.", f.name());
-        out.extend(function(kin, opts, &name, &doc, Output::Point(v)));
+        both(&name, &doc, quote!([#ty; 3]), Output::Point(v));
     }
     out
 }

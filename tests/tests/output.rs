@@ -112,8 +112,8 @@ fn generation_is_deterministic() {
 }
 
 /// A generated module can be included with `include!` (it has no inner attributes).
-#[allow(dead_code)] // only `fk` and `Params` are used here
-mod included {
+// `pub`, as the README's user crate has it: the items not used here do not warn.
+pub mod included {
     include!("../../generated/src/puma560.rs");
 }
 

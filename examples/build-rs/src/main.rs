@@ -2,13 +2,12 @@
 //! configuration, where the object seen by the camera is, in the base and tool frames, and the
 //! joint values (both elbow branches) that bring the tool onto it.
 
-#[allow(dead_code)] // the module has more functions than this example calls
-mod rh5ah55 {
+// `pub`: the functions this example does not call do not warn.
+pub mod rh5ah55 {
     include!(concat!(env!("OUT_DIR"), "/rh5ah55.rs"));
 }
 
 fn main() {
-    let p = rh5ah55::Params::default();
     for (name, q) in [("c1", [0.0, 0.0, 0.0, 0.0]), ("c4", [0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2])] {
         let t = rh5ah55::fk(&q);
         println!("{name}: T04 position = [{:.4}, {:.4}, {:.4}]", t[0][3], t[1][3], t[2][3]);
@@ -25,9 +24,8 @@ fn main() {
         for (q, branch) in rh5ah55::ik(&target, &q).iter() {
             let reached = rh5ah55::fk(q);
             println!(
-                "    grasp ({} {}): q = [{:.4}, {:.4}, {:.4}, {:.4}], tool at [{:.4}, {:.4}, {:.4}]",
-                rh5ah55::IK_BRANCHES[0],
-                if branch & 1 == 0 { '+' } else { '-' },
+                "    grasp ({}): q = [{:.4}, {:.4}, {:.4}, {:.4}], tool at [{:.4}, {:.4}, {:.4}]",
+                rh5ah55::branch_label(branch),
                 q[0],
                 q[1],
                 q[2],

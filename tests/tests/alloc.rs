@@ -134,8 +134,9 @@ fn generated_functions_do_not_allocate() {
         no_alloc!(r.name, "fk (slices)", (r.fk)(black_box(&q), black_box(&p)).expect("lengths match"));
     }
     let frames: usize = generated::ROBOTS.iter().map(|r| r.transforms.len() + r.points.len()).sum();
-    // panda: 6 transforms and 2 points; planar3r: 3 transforms; rh5ah55: 3 transforms, 2 points.
-    assert_eq!(frames, 8 + 3 + 5, "every frame and point function is checked");
+    // Four transforms a fixed frame (T0F, TF0, TnF, TFn). panda: 8 transforms and 2 points;
+    // planar3r: 4 transforms; rh5ah55: 4 transforms, 2 points.
+    assert_eq!(frames, 10 + 4 + 6, "every frame and point function is checked");
 }
 
 /// The long chains' modules (named frames: each named entry a `let`) allocate nothing either:

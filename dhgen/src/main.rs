@@ -385,11 +385,21 @@ fn run(command: Option<Command>, urdf: UrdfOptions, urdf_given: bool) -> Result<
 
 fn load(file: &RobotInput) -> Result<Model, Failure> {
     let robot = file.robot()?;
+    warn(&robot);
     Ok(Model::derive(&robot)?)
+}
+
+/// Prints the robot file's warnings to stderr, before any output.
+fn warn(robot: &Robot) {
+    let warnings = robot.render_warnings();
+    if !warnings.is_empty() {
+        eprintln!("{warnings}");
+    }
 }
 
 fn main_job() -> Result<(), Failure> {
     let robot = Robot::from_toml(dhgen::DEFAULT_ROBOT_TOML, "robots/rh5ah55.toml (embedded)")?;
+    warn(&robot);
     print!("{}", text::main_job(&Model::derive(&robot)?));
     Ok(())
 }
@@ -711,7 +721,10 @@ fn generate(
     if let Some(dir) = reports {
         builder.reports(dir);
     }
-    let outputs = builder.generate()?;
+    let (outputs, warnings) = builder.generate_with_warnings()?;
+    for w in &warnings {
+        eprintln!("{}", w.render(dhgen::diag::Severity::Warning));
+    }
     if check {
         let stale: Vec<&OutputFile> = outputs.iter().filter(|o| !o.is_fresh()).collect();
         if stale.is_empty() {

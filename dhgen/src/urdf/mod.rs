@@ -191,6 +191,9 @@ impl Robot {
         let shown = format!("{path} (as DH)");
         let mut robot = Robot::from_toml(&source.robot_file, &shown)?;
         robot.path = path.to_string();
+        // The warnings are about what a person types in a robot file (degrees for radians, a
+        // parameter left unused); URDF angles are radians, and the file is dhgen's own.
+        robot.clear_warnings();
         robot.urdf = Some(Box::new(source));
         Ok(robot)
     }

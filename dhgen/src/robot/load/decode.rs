@@ -122,6 +122,7 @@ impl<'s> Loader<'s> {
             path: path.to_string(),
             source: self.src.to_string(),
             urdf: None,
+            warnings: Vec::new(),
         })
     }
 
@@ -275,6 +276,7 @@ impl<'s> Loader<'s> {
         let (mut kind, mut sigma) = (None, None);
         let (mut a, mut alpha, mut d, mut r, mut theta) = (None, None, None, None, None);
         let (mut name, mut limits) = (None, None);
+        let mut limit_formulas = Vec::new();
         let type_given = t.iter().any(|(k, _)| matches!(k.get_ref().as_ref(), "type" | "sigma"));
         for (key, value) in t {
             let field = |k: &str| format!("{ctx}: `{k}`");
@@ -322,7 +324,7 @@ impl<'s> Loader<'s> {
                         self.err(format!("{ctx}: `name` must be an identifier, found \"{n}\""), s.clone());
                     }
                 }
-                "limits" => limits = self.limits(&ctx, value),
+                "limits" => limits = self.limits(&ctx, value, &mut limit_formulas),
                 _ => {
                     self.unknown_key(&format!("{ctx}: "), key, JOINT_KEYS);
                 }
@@ -350,6 +352,11 @@ impl<'s> Loader<'s> {
                 JointKind::Revolute
             }
         };
+        if kind == JointKind::Revolute {
+            for f in &limit_formulas {
+                self.check_degrees(f, &format!("{ctx}: `limits`"));
+            }
+        }
         Some(Joint {
             kind,
             name: name.map_or_else(|| format!("q{}", i + 1), |(n, _)| n),
@@ -362,7 +369,8 @@ impl<'s> Loader<'s> {
         })
     }
 
-    fn limits(&mut self, ctx: &str, v: &Value<'_>) -> Option<[f64; 2]> {
+    /// `[lo, hi]`; the formulas they were read from are pushed to `formulas`.
+    fn limits(&mut self, ctx: &str, v: &Value<'_>, formulas: &mut Vec<Formula>) -> Option<[f64; 2]> {
         let DeValue::Array(items) = v.get_ref() else {
             self.err(format!("{ctx}: `limits` must be [lo, hi], found {}", describe(v.get_ref())), v.span());
             return None;
@@ -376,7 +384,10 @@ impl<'s> Loader<'s> {
         for (k, item) in items.iter().enumerate() {
             let f = self.formula(item, &format!("{ctx}: `limits`"))?;
             match scope.value(&f, &[]) {
-                Ok(x) => out[k] = x,
+                Ok(x) => {
+                    out[k] = x;
+                    formulas.push(f);
+                }
                 Err(d) => {
                     self.errors.push(d.context(&format!("{ctx}: `limits` are numbers")));
                     return None;
@@ -439,7 +450,12 @@ impl<'s> Loader<'s> {
                 let revolute = joints.get(k).is_some_and(|j| j.kind == JointKind::Revolute);
                 let lowered = if revolute { scope.angle(&f).map(|_| ()) } else { scope.poly(&f, &mut ctx).map(|_| ()) };
                 match lowered.and_then(|()| scope.value(&f, &defaults).map(|_| ())) {
-                    Ok(()) => values.push(f),
+                    Ok(()) => {
+                        if revolute {
+                            self.check_degrees(&f, &format!("{what}, joint {}", k + 1));
+                        }
+                        values.push(f);
+                    }
                     Err(d) => self.errors.push(d.context(&format!("{what}, joint {}", k + 1))),
                 }
             }
@@ -596,11 +612,6 @@ impl Loader<'_> {
         let mut parents: Vec<Range<usize>> = Vec::new();
         for (i, t, span) in self.array_of_tables(v, "frames") {
             let ctx = format!("frame {}", i + 1);
-            for (key, _) in t {
-                if !FRAME_KEYS.contains(&key.get_ref().as_ref()) {
-                    self.unknown_key(&format!("{ctx}: "), key, FRAME_KEYS);
-                }
-            }
             let name = match t.get("name") {
                 Some(n) => self.string(n, &format!("{ctx}: `name`")).map(|s| (s, n.span())),
                 None => {
@@ -608,6 +619,16 @@ impl Loader<'_> {
                     None
                 }
             };
+            // Once it has a name, the frame is called by it (`frame `flange``).
+            let ctx = match &name {
+                Some((n, _)) => format!("frame `{n}`"),
+                None => ctx,
+            };
+            for (key, _) in t {
+                if !FRAME_KEYS.contains(&key.get_ref().as_ref()) {
+                    self.unknown_key(&format!("{ctx}: "), key, FRAME_KEYS);
+                }
+            }
             let parent = match t.get("parent") {
                 Some(p) => self.frame_ref(p, &format!("{ctx}: `parent`")).map(|r| (r, p.span())),
                 None => {
@@ -618,7 +639,13 @@ impl Loader<'_> {
                     None
                 }
             };
-            let pose = self.pose(t, &ctx, span.clone());
+            // A frame without a pose is its parent frame (a flange at the last link).
+            let pose = if ["matrix", "xyz", "rpy"].iter().any(|k| t.get(*k).is_some()) {
+                self.pose(t, &ctx, span.clone())
+            } else {
+                let zero = || std::array::from_fn(|_| Formula::num(num::zero(), span.clone()));
+                Some(Pose::XyzRpy { xyz: Box::new(zero()), rpy: Box::new(zero()) })
+            };
             let (Some((name, name_span)), Some((parent, parent_span)), Some(pose)) = (name, parent, pose) else {
                 continue;
             };
@@ -627,17 +654,18 @@ impl Loader<'_> {
                 continue;
             }
             if let Some(k) = out.iter().position(|f| f.name.eq_ignore_ascii_case(&name)) {
-                self.err(format!("{ctx}: the name `{name}` is already used by frame {}", k + 1), name_span);
+                let line = diag::line_col(self.src, out[k].span.start).0;
+                self.err(format!("{ctx}: the name is already used by the frame on line {line}"), name_span);
                 continue;
             }
             if name == "tool" {
-                self.errors.push(Diagnostic::new(format!("{ctx}: `tool` is reserved"), name_span).with_help(
+                self.errors.push(Diagnostic::new(format!("{ctx}: the name `tool` is reserved"), name_span).with_help(
                     "give the tool's pose in a [tool] table: it is fixed to the last link and `fk` ends there",
                 ));
                 continue;
             }
             if matches!(name.as_str(), "base" | "world") {
-                self.err(format!("{ctx}: `{name}` is reserved for the base frame 0"), name_span);
+                self.err(format!("{ctx}: the name `{name}` is reserved for the base frame 0"), name_span);
                 continue;
             }
             out.push(FixedFrame { name, parent, pose, span });

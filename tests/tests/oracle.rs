@@ -128,7 +128,13 @@ fn frames_and_points_match_the_oracle() {
         let mut transforms = Vec::new();
         for f in &robot.frames {
             let me = FrameRef::Named(f.name.clone());
-            for (a, b) in [(FrameRef::Link(0), me.clone()), (n.clone(), me.clone()), (me.clone(), FrameRef::Link(0))] {
+            let pairs = [
+                (FrameRef::Link(0), me.clone()),
+                (n.clone(), me.clone()),
+                (me.clone(), n.clone()),
+                (me.clone(), FrameRef::Link(0)),
+            ];
+            for (a, b) in pairs {
                 let t = kin.between(&a, &b).expect("known frames");
                 transforms.push((a, b, t));
             }
@@ -143,7 +149,7 @@ fn frames_and_points_match_the_oracle() {
             continue;
         }
         let entry = generated::ROBOTS.iter().find(|r| r.name == robot.name).expect("generated module");
-        assert_eq!(entry.transforms.len(), 3 * robot.frames.len(), "{}: generated frame functions", robot.name);
+        assert_eq!(entry.transforms.len(), 4 * robot.frames.len(), "{}: generated frame functions", robot.name);
         let express: usize = robot.points.iter().map(|p| p.express_in.len()).sum();
         assert_eq!(entry.points.len(), express, "{}: generated point functions", robot.name);
         let mut runner = TestRunner::new(Config { cases: 300, failure_persistence: None, ..Config::default() });

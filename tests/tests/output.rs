@@ -216,3 +216,21 @@ fn dh_tables_show_the_joint_limits() {
 fn model_of(rel: &str) -> dhgen::Model {
     model(&root().join(rel))
 }
+
+/// A robot file with inertial data: read, kept (parameters included) and shown.
+#[test]
+fn inertial_data_is_read_and_shown() {
+    let path = dhgen_tests::root().join("tests/robots_extra/inertial_arm.toml");
+    let robot = dhgen::Robot::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let b = robot.joints[1].inertial.as_ref().expect("link 2 has a mass");
+    let scope = robot.scope();
+    assert_eq!(scope.value(&b.mass, &robot.defaults()).unwrap(), 17.4);
+    assert_eq!(scope.value(&robot.gravity[2], &robot.defaults()).unwrap(), -9.81);
+    assert!(robot.joints[0].inertial.as_ref().unwrap().friction.is_some());
+    assert!(robot.warnings().is_empty(), "the parameters are used: {:?}", robot.warnings());
+    let show = dhgen::emit::text::show(&dhgen::Model::derive(&robot).unwrap());
+    assert!(
+        show.contains("2  mass = 17.4, com = [-0.3638, 0.006, 0.2275], inertia = [0.13, 0.524, 0.539, 0, 0, 0]"),
+        "{show}"
+    );
+}

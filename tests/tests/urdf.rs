@@ -322,3 +322,76 @@ fn the_pandas_hand_is_exact() {
     assert!(show.contains("sqrt(2)/2"), "{show}");
     assert!(!show.contains("cos(pi/4)") && !show.contains("sin(pi/4)"), "{show}");
 }
+
+/// The mass, first moment and inertia about the base link's origin of every moving link, in the
+/// base link: from the URDF's own `<inertial>`s placed by k, or from the robot file's
+/// `mass`/`com`/`inertia` (the links each joint moves, lumped in its DH frame) placed by dhgen.
+fn bodies(
+    parts: impl Iterator<Item = (f64, Matrix4<f64>, [f64; 6])>,
+) -> (f64, nalgebra::Vector3<f64>, nalgebra::Matrix3<f64>) {
+    let (mut m, mut first, mut inertia) = (0.0, nalgebra::Vector3::zeros(), nalgebra::Matrix3::zeros());
+    for (mass, pose, [xx, yy, zz, xy, xz, yz]) in parts {
+        let r = pose.fixed_view::<3, 3>(0, 0).into_owned();
+        let p = pose.fixed_view::<3, 1>(0, 3).into_owned();
+        let i = nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+        m += mass;
+        first += p * mass;
+        inertia +=
+            r * i * r.transpose() + (nalgebra::Matrix3::identity() * p.norm_squared() - p * p.transpose()) * mass;
+    }
+    (m, first, inertia)
+}
+
+#[test]
+fn the_robot_files_inertial_data_is_the_urdfs() {
+    let path = root().join("tests/urdf/tree.urdf");
+    for options in [
+        UrdfOptions::new().with_tip("left_tcp"),
+        UrdfOptions::new().with_tip("left_finger").with_convention(Convention::Standard),
+    ] {
+        let robot = Robot::open(&path, &options).unwrap_or_else(|e| panic!("{e}"));
+        let urdf = robot.urdf.as_ref().unwrap();
+        let chain = Chain::new(&robot, &robot.defaults()).unwrap();
+        let scope = robot.scope();
+        let v = |f| scope.value(f, &robot.defaults()).unwrap();
+        let base = chain.base().unwrap_or_else(Matrix4::identity);
+        let xyz_rpy = |xyz: [f64; 3], rpy: [f64; 3]| {
+            let r = nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+            nalgebra::Isometry3::from_parts(nalgebra::Translation3::from(nalgebra::Vector3::from(xyz)), r.into())
+                .to_homogeneous()
+        };
+        runner(16)
+            .run(&joints(&robot), |q| {
+                let k = k::Chain::<f64>::from_urdf_file(&path).unwrap();
+                let moving = urdf.joints.iter().filter(|(_, kind)| kind.moves()).map(|(n, _)| n);
+                for (name, &x) in moving.zip(&q) {
+                    k.find(name).unwrap().set_joint_position_unchecked(x);
+                }
+                k.update_transforms();
+                let world = |link: &str| {
+                    let m = k.find_link(link).and_then(|n| n.world_transform()).unwrap().to_homogeneous();
+                    Matrix4::from_fn(|i, j| m[(i, j)])
+                };
+                let base_link = world(&urdf.base).try_inverse().unwrap();
+                let theirs = bodies(urdf.links.iter().filter(|l| l.link > 0).filter_map(|l| {
+                    let b = l.inertial?;
+                    Some((b.mass, base_link * world(&l.name) * xyz_rpy(b.origin.xyz, b.origin.rpy), b.inertia))
+                }));
+                let ours = bodies(robot.joints.iter().enumerate().filter_map(|(i, j)| {
+                    let b = j.inertial.as_ref()?;
+                    let frame = base * chain.frame(&q, &dhgen::robot::FrameRef::Link(i + 1)).unwrap();
+                    let com = xyz_rpy([v(&b.com[0]), v(&b.com[1]), v(&b.com[2])], [0.0; 3]);
+                    Some((v(&b.mass), frame * com, std::array::from_fn(|k| v(&b.inertia[k]))))
+                }));
+                // The snapped angles (k reads 1.570796325 as written) set the bound, as for the FK.
+                let deviation: f64 = urdf.snaps.iter().map(|s| s.deviation.abs()).sum();
+                let scale = chain.scale().max(1.0);
+                let tol = (1e-12 + 2.0 * deviation) * theirs.0 * scale * scale;
+                prop_assert!((ours.0 - theirs.0).abs() < 1e-12, "mass {} vs {}", ours.0, theirs.0);
+                prop_assert!((ours.1 - theirs.1).abs().max() <= tol, "first moment {} vs {}", ours.1, theirs.1);
+                prop_assert!((ours.2 - theirs.2).abs().max() <= tol, "inertia {} vs {}", ours.2, theirs.2);
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}

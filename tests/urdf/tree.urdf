@@ -18,11 +18,28 @@
       <inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
-  <link name="left_mount"/>
+  <link name="left_mount">
+    <inertial>
+      <origin xyz="0.02 0.01 0.05" rpy="0.3 -0.2 0.1"/>
+      <mass value="0.7"/>
+      <inertia ixx="0.003" iyy="0.002" izz="0.004" ixy="0.0002" ixz="-0.0001" iyz="0.0003"/>
+    </inertial>
+  </link>
   <link name="left_fore"/>
   <link name="left_hand"/>
-  <link name="gripper_base"/>
-  <link name="left_finger"/>
+  <link name="gripper_base">
+    <inertial>
+      <origin xyz="0.04 0 0" rpy="0 0 0.7853981633974483"/>
+      <mass value="0.45"/>
+      <inertia ixx="0.0004" iyy="0.0006" izz="0.0007" ixy="0" ixz="0" iyz="0"/>
+    </inertial>
+  </link>
+  <link name="left_finger">
+    <inertial>
+      <mass value="0.02"/>
+      <inertia ixx="0.000001" iyy="0.000001" izz="0.000001" ixy="0" ixz="0" iyz="0"/>
+    </inertial>
+  </link>
   <link name="right_finger"/>
   <link name="left_tcp"/>
   <link name="right_upper"/>

@@ -241,11 +241,46 @@ fn urdf_text(model: &Model) -> String {
     out
 }
 
+/// The inertial data of the joints that carry some, at the default parameters, and gravity.
+fn inertia_text(model: &Model) -> String {
+    let robot = model.robot();
+    let mut out = String::new();
+    if robot.joints.iter().all(|j| j.inertial.is_none()) {
+        return out;
+    }
+    let scope = robot.scope();
+    let defaults = robot.defaults();
+    let v = |f: &crate::robot::Formula| scope.value(f, &defaults).map_or_else(|_| "?".into(), format_number);
+    let list = |fs: &[crate::robot::Formula]| fs.iter().map(v).collect::<Vec<_>>().join(", ");
+    let g: Vec<crate::robot::Formula> = robot.gravity.to_vec();
+    let _ = writeln!(out, "\nInertial data (in each link's frame, at the defaults); gravity = [{}]:", list(&g));
+    for (i, j) in robot.joints.iter().enumerate() {
+        let Some(b) = &j.inertial else { continue };
+        let _ = write!(
+            out,
+            "  {}  mass = {}, com = [{}], inertia = [{}]",
+            i + 1,
+            v(&b.mass),
+            list(&b.com),
+            list(&b.inertia)
+        );
+        if let Some(m) = &b.motor_inertia {
+            let _ = write!(out, ", motor_inertia = {}", v(m));
+        }
+        if let Some(f) = &b.friction {
+            let _ = write!(out, ", friction = {{ viscous = {}, coulomb = {} }}", v(&f.viscous), v(&f.coulomb));
+        }
+        out.push('\n');
+    }
+    out
+}
+
 /// What `dhgen show` prints: for a URDF, the chain and its snaps; then the table, every
 /// `T(i-1,i)` and every simplified `T0i`.
 pub fn show(model: &Model) -> String {
     let mut out = urdf_text(model);
     out.push_str(&table_text(model));
+    out.push_str(&inertia_text(model));
     let kin = model.kinematics();
     let named = kin.named_frames();
     let robot = &kin.robot;

@@ -88,8 +88,48 @@ pub struct Joint {
     pub theta: Formula,
     /// Joint limits `[lo, hi]`, when given.
     pub limits: Option<[f64; 2]>,
+    /// The inertial data of the link it moves (`mass`, `com`, `inertia`, ...), when given: a
+    /// joint without them moves no mass.
+    pub inertial: Option<LinkInertia>,
     /// The `[[joints]]` table.
     pub span: Range<usize>,
+}
+
+/// The inertial data of a link, in its link frame: frame `i` of the convention (for standard
+/// DH the distal frame, as the Robotics Toolbox's `r` and `I`; for modified DH frame `i`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkInertia {
+    /// `mass`, in kg (0 when only the motor or the friction is given).
+    pub mass: Formula,
+    /// `com`: the centre of mass, in the link frame.
+    pub com: [Formula; 3],
+    /// `inertia`: `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`, the entries of the inertia tensor about the
+    /// centre of mass, in the link frame's axes (as URDF's `<inertia>`).
+    pub inertia: [Formula; 6],
+    /// `motor_inertia`: the reflected rotor inertia (Khalil's `Ia`), when given.
+    pub motor_inertia: Option<Formula>,
+    /// `friction`: viscous and Coulomb coefficients, when given.
+    pub friction: Option<Friction>,
+}
+
+/// A joint's friction: `τ_f = viscous · q̇ + coulomb · sign(q̇)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Friction {
+    /// The viscous coefficient.
+    pub viscous: Formula,
+    /// The Coulomb coefficient.
+    pub coulomb: Formula,
+}
+
+impl LinkInertia {
+    /// Every expression of it.
+    pub fn formulas(&self) -> impl Iterator<Item = &Formula> {
+        std::iter::once(&self.mass)
+            .chain(&self.com)
+            .chain(&self.inertia)
+            .chain(&self.motor_inertia)
+            .chain(self.friction.iter().flat_map(|f| [&f.viscous, &f.coulomb]))
+    }
 }
 
 /// A named joint vector.
@@ -195,6 +235,8 @@ pub struct Robot {
     pub points: Vec<Point>,
     /// The pose of the base frame 0 in the world (`[base]`), applied by `fk`.
     pub base: Option<Pose>,
+    /// `gravity`: the acceleration of gravity in frame 0 (default `[0, 0, -9.81]`).
+    pub gravity: [Formula; 3],
     /// The file's path as given, for messages and `@generated` headers.
     pub path: String,
     /// The file's text (for a URDF, the equivalent robot file).
@@ -292,7 +334,9 @@ impl Robot {
             for x in [&j.a, &j.alpha, &j.d, &j.theta] {
                 f(x);
             }
+            j.inertial.iter().flat_map(LinkInertia::formulas).for_each(&mut *f);
         }
+        self.gravity.iter().for_each(&mut *f);
         for c in &self.configurations {
             c.values.iter().for_each(&mut *f);
         }

@@ -154,7 +154,9 @@ pub struct ChainLink {
     pub frame: String,
     /// The DH link it moves with (0 = the base).
     pub link: usize,
-    /// Its `<inertial>`, as written (in the URDF link's frame).
+    /// Its `<inertial>`, as written (in the URDF link's frame). The robot file's joints carry
+    /// the inertial data of the links each moves, lumped in its DH frame
+    /// ([`LinkInertia`](crate::robot::LinkInertia)).
     pub inertial: Option<Inertial>,
     /// The same `<inertial>` with its origin in DH frame [`link`](Self::link) (`[0; 3]` rpy
     /// when the frames are aligned), for the dynamic model.
@@ -355,6 +357,17 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
             let _ = writeln!(out, "{name} = {value}");
         }
     }
+    // Each link's <inertial> with its origin in the DH frame of the link it moves with.
+    let in_dh: Vec<Option<Inertial>> = chain_links
+        .iter()
+        .map(|&l| {
+            let local = inverse(&frames.frames[link_of[l]]) * pose[l].expect("a link of the chain");
+            urdf.links[l].inertial.map(|i| {
+                let m = local * dh::xyz_rpy(i.origin.xyz, i.origin.rpy);
+                Inertial { origin: Origin { xyz: [m[(0, 3)], m[(1, 3)], m[(2, 3)]], rpy: dh::rpy_of(&m) }, ..i }
+            })
+        })
+        .collect();
     for (i, (a, alpha, d, theta, prismatic)) in cells.iter().enumerate() {
         let j = &urdf.joints[moving[i]];
         let _ = writeln!(out, "\n[[joints]]");
@@ -369,6 +382,14 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
         }
         if let Some([lo, hi]) = j.limits {
             let _ = writeln!(out, "limits = [{}, {}]", shortest(lo), shortest(hi));
+        }
+        let bodies = chain_links.iter().zip(&in_dh).filter(|(l, _)| link_of[**l] == i + 1).filter_map(|(_, b)| *b);
+        if let Some(body) = lump(bodies) {
+            let list = |v: &[f64]| v.iter().map(|&x| inertial_number(x)).collect::<Vec<_>>().join(", ");
+            let _ = writeln!(out, "# The inertial data of the links it moves, in DH frame {}.", i + 1);
+            let _ = writeln!(out, "mass = {}", inertial_number(body.mass));
+            let _ = writeln!(out, "com = [{}]", list(&body.origin.xyz));
+            let _ = writeln!(out, "inertia = [{}]", list(&body.inertia));
         }
     }
     let f0 = frames.frames[0];
@@ -392,11 +413,7 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
         );
         let _ = writeln!(out, "{}", w.pose(&local).unwrap_or_else(|| "xyz = [0, 0, 0]".into()));
         let inertial = urdf.links[l].inertial;
-        let inertial_in_dh = inertial.map(|i| {
-            let m = local * dh::xyz_rpy(i.origin.xyz, i.origin.rpy);
-            let xyz = [m[(0, 3)], m[(1, 3)], m[(2, 3)]];
-            Inertial { origin: Origin { xyz, rpy: dh::rpy_of(&m) }, ..i }
-        });
+        let inertial_in_dh = in_dh[links.len()];
         links.push(ChainLink {
             name: urdf.links[l].name.clone(),
             frame: name.clone(),
@@ -414,6 +431,38 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
         links,
         robot_file: out,
     })
+}
+
+/// The bodies as one: the total mass, the centre of mass, and the inertia about it in the
+/// frame's axes (each body's tensor turned into them, moved by the parallel-axis theorem); the
+/// origin's rotation is the identity. `None` when there is no mass.
+fn lump(bodies: impl Iterator<Item = Inertial>) -> Option<Inertial> {
+    let bodies: Vec<Inertial> = bodies.collect();
+    let mass: f64 = bodies.iter().map(|b| b.mass).sum();
+    if mass <= 0.0 {
+        return None;
+    }
+    let com: Vector3<f64> = bodies.iter().map(|b| Vector3::from(b.origin.xyz) * b.mass).sum::<Vector3<f64>>() / mass;
+    let mut total = nalgebra::Matrix3::zeros();
+    for b in &bodies {
+        let [xx, yy, zz, xy, xz, yz] = b.inertia;
+        let i = nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+        let r = dh::xyz_rpy([0.0; 3], b.origin.rpy).fixed_view::<3, 3>(0, 0).into_owned();
+        let d = Vector3::from(b.origin.xyz) - com;
+        total +=
+            r * i * r.transpose() + (nalgebra::Matrix3::identity() * d.norm_squared() - d * d.transpose()) * b.mass;
+    }
+    let t = |i: usize, j: usize| total[(i, j)];
+    Some(Inertial {
+        mass,
+        origin: Origin { xyz: [com.x, com.y, com.z], rpy: [0.0; 3] },
+        inertia: [t(0, 0), t(1, 1), t(2, 2), t(0, 1), t(0, 2), t(1, 2)],
+    })
+}
+
+/// An inertial number: the shortest decimal within a relative 1e-13, 0 below 1e-15.
+fn inertial_number(x: f64) -> String {
+    if x.abs() < 1e-15 { "0".into() } else { decimal(x, 1e-13 * x.abs()) }
 }
 
 fn inverse(m: &Matrix4<f64>) -> Matrix4<f64> {

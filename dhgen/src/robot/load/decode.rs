@@ -4,8 +4,8 @@
 use super::{Loader, is_identifier};
 use crate::diag::{self, Diagnostic};
 use crate::robot::{
-    Configuration, Convention, FixedFrame, Formula, FormulaKind, FrameRef, Joint, JointKind, Param, Point, Pose, Robot,
-    Scope,
+    Configuration, Convention, FixedFrame, Formula, FormulaKind, FrameRef, Friction, Joint, JointKind, LinkInertia,
+    Param, Point, Pose, Robot, Scope,
 };
 use crate::sym::Ctx;
 use crate::sym::num::{self, Rat};
@@ -15,14 +15,40 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 /// The keys of the top-level table.
-const TOP_KEYS: &[&str] =
-    &["name", "title", "convention", "parameters", "joints", "configurations", "frames", "points", "base", "tool"];
+const TOP_KEYS: &[&str] = &[
+    "name",
+    "title",
+    "convention",
+    "parameters",
+    "joints",
+    "configurations",
+    "frames",
+    "points",
+    "base",
+    "tool",
+    "gravity",
+];
 /// The keys of a `[[frames]]` table.
 const FRAME_KEYS: &[&str] = &["name", "parent", "matrix", "xyz", "rpy"];
 /// The keys of a `[[points]]` table.
 const POINT_KEYS: &[&str] = &["name", "frame", "position", "in"];
 /// The keys of a `[[joints]]` table.
-const JOINT_KEYS: &[&str] = &["type", "sigma", "a", "alpha", "d", "r", "theta", "name", "limits"];
+const JOINT_KEYS: &[&str] = &[
+    "type",
+    "sigma",
+    "a",
+    "alpha",
+    "d",
+    "r",
+    "theta",
+    "name",
+    "limits",
+    "mass",
+    "com",
+    "inertia",
+    "motor_inertia",
+    "friction",
+];
 
 type Value<'i> = Spanned<DeValue<'i>>;
 
@@ -39,6 +65,7 @@ impl<'s> Loader<'s> {
         let mut base_value = None;
         let mut tool_value = None;
         let mut points_value = None;
+        let mut gravity = None;
         for (key, value) in top {
             match key.get_ref().as_ref() {
                 "name" => name = self.string(value, "`name`").map(|n| (n, value.span())),
@@ -51,6 +78,7 @@ impl<'s> Loader<'s> {
                 "base" => base_value = Some(value),
                 "tool" => tool_value = Some(value),
                 "points" => points_value = Some(value),
+                "gravity" => gravity = self.formulas::<3>(value, "`gravity`"),
                 _ => self.unknown_key("", key, TOP_KEYS),
             }
         }
@@ -82,7 +110,7 @@ impl<'s> Loader<'s> {
             Some(v) => self.joints(v),
             None => {
                 self.errors.push(
-                    Diagnostic::new("missing `joints`: the DH table", whole)
+                    Diagnostic::new("missing `joints`: the DH table", whole.clone())
                         .with_help("add one [[joints]] table per joint, base to tip"),
                 );
                 Vec::new()
@@ -90,6 +118,11 @@ impl<'s> Loader<'s> {
         };
         self.check_names(&params, &joints);
         self.check_table(&params, &joints);
+        self.check_inertia(&params, &joints);
+        let gravity = gravity.unwrap_or_else(|| {
+            let g = |k: Rat| Formula::num(k, whole.clone());
+            [g(num::zero()), g(num::zero()), g(num::ratio(-981, 100))]
+        });
         let configurations = match configs_value {
             Some(v) => self.configurations(v, &params, &joints),
             None => Vec::new(),
@@ -121,6 +154,7 @@ impl<'s> Loader<'s> {
             base,
             path: path.to_string(),
             source: self.src.to_string(),
+            gravity,
             urdf: None,
             warnings: Vec::new(),
         })
@@ -277,6 +311,7 @@ impl<'s> Loader<'s> {
         let (mut a, mut alpha, mut d, mut r, mut theta) = (None, None, None, None, None);
         let (mut name, mut limits) = (None, None);
         let mut limit_formulas = Vec::new();
+        let (mut mass, mut com, mut inertia, mut motor, mut friction) = (None, None, None, None, None);
         let type_given = t.iter().any(|(k, _)| matches!(k.get_ref().as_ref(), "type" | "sigma"));
         for (key, value) in t {
             let field = |k: &str| format!("{ctx}: `{k}`");
@@ -325,6 +360,11 @@ impl<'s> Loader<'s> {
                     }
                 }
                 "limits" => limits = self.limits(&ctx, value, &mut limit_formulas),
+                "mass" => mass = self.formula(value, &field("mass")),
+                "com" => com = self.formulas::<3>(value, &field("com")).map(|f| (f, key.span())),
+                "inertia" => inertia = self.formulas::<6>(value, &field("inertia")).map(|f| (f, key.span())),
+                "motor_inertia" => motor = self.formula(value, &field("motor_inertia")),
+                "friction" => friction = self.friction(value, &field("friction")),
                 _ => {
                     self.unknown_key(&format!("{ctx}: "), key, JOINT_KEYS);
                 }
@@ -357,8 +397,27 @@ impl<'s> Loader<'s> {
                 self.check_degrees(f, &format!("{ctx}: `limits`"));
             }
         }
+        if mass.is_none() {
+            for (what, s) in [("com", com.as_ref().map(|c| &c.1)), ("inertia", inertia.as_ref().map(|c| &c.1))] {
+                if let Some(s) = s {
+                    self.errors.push(
+                        Diagnostic::new(format!("{ctx}: `{what}` without `mass`"), s.clone())
+                            .with_help("give the link's `mass` (kg) beside its `com` and `inertia`"),
+                    );
+                }
+            }
+        }
+        let any = mass.is_some() || com.is_some() || inertia.is_some() || motor.is_some() || friction.is_some();
+        let inertial = any.then(|| LinkInertia {
+            mass: mass.unwrap_or_else(zero),
+            com: com.map_or_else(|| [zero(), zero(), zero()], |(c, _)| c),
+            inertia: inertia.map_or_else(|| std::array::from_fn(|_| zero()), |(i, _)| i),
+            motor_inertia: motor,
+            friction,
+        });
         Some(Joint {
             kind,
+            inertial,
             name: name.map_or_else(|| format!("q{}", i + 1), |(n, _)| n),
             a: a.unwrap_or_else(zero),
             alpha: alpha.unwrap_or_else(zero),
@@ -504,6 +563,27 @@ impl Loader<'_> {
                 None
             }
         }
+    }
+
+    /// `friction = { viscous = ..., coulomb = ... }` (each 0 when left out).
+    fn friction(&mut self, v: &Value<'_>, what: &str) -> Option<Friction> {
+        let DeValue::Table(t) = v.get_ref() else {
+            self.err(
+                format!("{what} must be a table {{ viscous = ..., coulomb = ... }}, found {}", describe(v.get_ref())),
+                v.span(),
+            );
+            return None;
+        };
+        let zero = || Formula::num(num::zero(), v.span());
+        let (mut viscous, mut coulomb) = (None, None);
+        for (key, value) in t {
+            match key.get_ref().as_ref() {
+                "viscous" => viscous = self.formula(value, &format!("{what}: `viscous`")),
+                "coulomb" => coulomb = self.formula(value, &format!("{what}: `coulomb`")),
+                _ => self.unknown_key(&format!("{what}: "), key, &["viscous", "coulomb"]),
+            }
+        }
+        Some(Friction { viscous: viscous.unwrap_or_else(zero), coulomb: coulomb.unwrap_or_else(zero) })
     }
 
     fn formulas<const N: usize>(&mut self, v: &Value<'_>, what: &str) -> Option<[Formula; N]> {

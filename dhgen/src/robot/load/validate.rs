@@ -122,6 +122,70 @@ impl Loader<'_> {
         }
     }
 
+    /// Every inertial expression lowers and, at the default parameters, describes a body: a
+    /// mass, motor inertia and friction that are not negative, and an inertia tensor that is
+    /// positive semi-definite with principal moments that satisfy the triangle inequality.
+    pub(super) fn check_inertia(&mut self, params: &[Param], joints: &[Joint]) {
+        let scope = Scope::new(params, joints);
+        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
+        let mut ctx = Ctx::new();
+        for (i, j) in joints.iter().enumerate() {
+            let Some(b) = &j.inertial else { continue };
+            let ctx_name = format!("joint {}", i + 1);
+            let mut value = |f: &crate::robot::Formula, what: &str, errors: &mut Vec<Diagnostic>| match scope
+                .poly(f, &mut ctx)
+                .and_then(|_| scope.value(f, &defaults))
+            {
+                Ok(x) => Some(x),
+                Err(d) => {
+                    errors.push(d.context(&format!("{ctx_name}: `{what}`")));
+                    None
+                }
+            };
+            let mut errors = Vec::new();
+            let mass = value(&b.mass, "mass", &mut errors);
+            for f in &b.com {
+                value(f, "com", &mut errors);
+            }
+            let inertia: Vec<Option<f64>> = b.inertia.iter().map(|f| value(f, "inertia", &mut errors)).collect();
+            let motor = b.motor_inertia.as_ref().map(|f| (f, value(f, "motor_inertia", &mut errors)));
+            let friction = b.friction.as_ref().map(|fr| {
+                [
+                    (&fr.viscous, value(&fr.viscous, "friction.viscous", &mut errors), "viscous friction"),
+                    (&fr.coulomb, value(&fr.coulomb, "friction.coulomb", &mut errors), "Coulomb friction"),
+                ]
+            });
+            self.errors.extend(errors);
+            let negative = |x: Option<f64>| x.is_some_and(|x| x < 0.0);
+            if negative(mass) {
+                self.err(
+                    format!("{ctx_name}: the mass is negative ({})", mass.unwrap_or_default()),
+                    b.mass.span.clone(),
+                );
+            }
+            if let Some((f, x)) = motor
+                && negative(x)
+            {
+                self.err(format!("{ctx_name}: the motor inertia is negative"), f.span.clone());
+            }
+            for (f, x, what) in friction.into_iter().flatten() {
+                if negative(x) {
+                    self.err(format!("{ctx_name}: the {what} is negative"), f.span.clone());
+                }
+            }
+            let inertia: Option<Vec<f64>> = inertia.into_iter().collect();
+            if let Some(i) = inertia {
+                let span = b.inertia[0].span.start..b.inertia[5].span.end;
+                if let Some(message) = inertia_problem([i[0], i[1], i[2], i[3], i[4], i[5]]) {
+                    self.errors
+                        .push(Diagnostic::new(format!("{ctx_name}: the inertia {message}"), span).with_help(
+                            "[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]: the tensor's entries about the centre of mass",
+                        ));
+                }
+            }
+        }
+    }
+
     /// The frames' parents exist and no frame is its own ancestor; every pose is checked.
     pub(super) fn check_frames(
         &mut self,
@@ -245,5 +309,41 @@ impl Loader<'_> {
                 }
             }
         }
+    }
+}
+
+/// Why `[ixx, iyy, izz, ixy, ixz, iyz]` is not the inertia tensor of a body, if it is not: its
+/// eigenvalues (the principal moments) must be non-negative and each at most the sum of the
+/// other two, within a relative 1e-9.
+pub(crate) fn inertia_problem(i: [f64; 6]) -> Option<String> {
+    let [xx, yy, zz, xy, xz, yz] = i;
+    let m = nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+    let tol = 1e-9 * m.abs().max().max(f64::MIN_POSITIVE);
+    let mut l: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
+    l.sort_by(f64::total_cmp);
+    if l[0] < -tol {
+        return Some(format!("is not positive semi-definite (a principal moment is {:.4e})", l[0]));
+    }
+    if l[0] + l[1] < l[2] - tol {
+        return Some(format!(
+            "breaks the triangle inequality: its principal moments {:.4e}, {:.4e}, {:.4e} (the largest exceeds the sum of the others)",
+            l[0], l[1], l[2]
+        ));
+    }
+    None
+}
+
+#[cfg(test)]
+mod inertia_tests {
+    use super::inertia_problem;
+
+    #[test]
+    fn bodies_and_not_bodies() {
+        assert_eq!(inertia_problem([0.13, 0.524, 0.539, 0.0, 0.0, 0.0]), None);
+        assert_eq!(inertia_problem([0.0; 6]), None, "a point mass");
+        assert_eq!(inertia_problem([1.0, 1.0, 0.0, 0.0, 0.0, 0.0]), None, "a thin disc about its axis: 1 + 0 >= 1");
+        assert!(inertia_problem([1.0, 1.0, 3.0, 0.0, 0.0, 0.0]).unwrap().contains("triangle"));
+        assert!(inertia_problem([1.0, 1.0, 1.0, 2.0, 0.0, 0.0]).unwrap().contains("semi-definite"));
+        assert!(inertia_problem([-1.0, 1.0, 1.0, 0.0, 0.0, 0.0]).unwrap().contains("semi-definite"));
     }
 }

@@ -611,7 +611,10 @@ fn ik(
         if n > 0 && outside > 0 {
             println!("  and {outside} more outside the joint limits (--ignore-limits lists them)");
         } else if n == 0 && outside == 0 && found.method == "numeric" {
-            println!("  no solution from this seed: the pose may be out of reach, or another --q0 may find it");
+            println!(
+                "  no solution from --q0 nor from {} seeds spread over the joint limits: the pose is likely out of reach",
+                dhgen::ik::RESTARTS
+            );
         } else if n == 0 && outside == 0 {
             println!("  the pose is out of reach");
         }

@@ -509,7 +509,7 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     ]
 }
 
-/// `"numeric"`: Levenberg-Marquardt from `q0` on `fk` and `jacobian_end` (no closed form: 7 joints move this frame: a redundant arm has no finite set of solutions).
+/// `"numeric"`: Levenberg-Marquardt on `fk` and `jacobian_end` from `q0`, then from up to 48 seeds spread over the joint limits, until one converges (no closed form: 7 joints move this frame: a redundant arm has no finite set of solutions).
 pub const IK_METHOD: &str = "numeric";
 
 /// The most solutions [`ik`] returns.
@@ -618,8 +618,15 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 /// [`ik`] with the given parameters.
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let mut out = IkSolutions::EMPTY;
-    if let Some(q) = ik_refine(target, q0, p, 200) {
-        ik_accept(&mut out, q, 0, true, target, p);
+    let mut seed = *q0;
+    for k in 0..=48 {
+        ik_seed(k, q0, &IK_LIMITS, &IK_REVOLUTE, IK_SCALE, &mut seed);
+        if let Some(q) = ik_refine(target, &seed, p, if k == 0 { 200 } else { 60 }) {
+            ik_accept(&mut out, q, 0, true, target, p);
+            if out.len > 0 {
+                break;
+            }
+        }
     }
     out
 }
@@ -1158,6 +1165,9 @@ pub mod support {
     /// The scalar of the root solvers.
     pub(super) type IkFloat = f64;
 
+    /// π.
+    pub(super) const IK_PI: IkFloat = core::f64::consts::PI;
+
     /// `|x|`.
     #[inline]
     pub(super) fn ik_abs(x: IkFloat) -> IkFloat {
@@ -1328,6 +1338,68 @@ pub mod support {
             }
         }
         ik_pose_error(&m, target, scale) <= converged
+    }
+
+    /// The `k`-th prime (`k = 0` gives 2), by trial division: the bases of [`ik_seed`]'s Halton
+    /// sequence, one a joint.
+    #[inline]
+    pub(super) fn ik_prime(k: usize) -> u32 {
+        let mut found = 0;
+        let mut p: u32 = 1;
+        while found <= k {
+            p += 1;
+            let mut d = 2;
+            while d * d <= p && !p.is_multiple_of(d) {
+                d += 1;
+            }
+            if d * d > p {
+                found += 1;
+            }
+        }
+        p
+    }
+
+    /// The radical inverse of `i` in `base`, in `[0, 1)`: the Halton sequence's `i`-th term.
+    #[inline]
+    pub(super) fn ik_halton(i: usize, base: u32) -> IkFloat {
+        let b = base as usize;
+        let (mut i, mut f, mut r): (usize, IkFloat, IkFloat) = (i, 1.0, 0.0);
+        while i > 0 {
+            f /= base as IkFloat;
+            r += f * (i % b) as IkFloat;
+            i /= b;
+        }
+        r
+    }
+
+    /// Seed `k` of the numeric solver's restarts, into `out`: `q0` itself for `k = 0`, then the
+    /// `k`-th point of a Halton sequence (a prime base a joint) spread over the limits (a revolute
+    /// joint without limits over `[-π, π)`, a prismatic one over `[-scale, scale)`). Deterministic,
+    /// and it fills the joint space evenly, so that a reachable pose is found from one of them.
+    #[inline]
+    pub(super) fn ik_seed(
+        k: usize,
+        q0: &[IkFloat],
+        limits: &[(IkFloat, IkFloat)],
+        revolute: &[bool],
+        scale: IkFloat,
+        out: &mut [IkFloat],
+    ) {
+        for j in 0..out.len() {
+            out[j] = if k == 0 {
+                q0[j]
+            } else {
+                let h = ik_halton(k, ik_prime(j));
+                let (lo, hi) = limits[j];
+                if lo > IkFloat::NEG_INFINITY && hi < IkFloat::INFINITY {
+                    lo + h * (hi - lo)
+                } else if revolute[j] {
+                    (2.0 * h - 1.0) * IK_PI
+                } else {
+                    (2.0 * h - 1.0) * scale
+                }
+            };
+        }
     }
 
     /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.

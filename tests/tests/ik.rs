@@ -372,3 +372,33 @@ fn wide_limits_list_every_turn() {
     }
     assert!(three >= 5, "three turns fitted at {three} poses only");
 }
+
+/// The numeric solver finds every reachable pose of the 7-joint Panda from the default seed
+/// (zeros): q0 first, then its restarts. Before them, one run from zeros failed most poses.
+#[test]
+fn numeric_ik_reaches_every_reachable_pose_from_the_default_seed() {
+    let path = dhgen_tests::root().join("robots/panda.toml");
+    let mut kin = derive(&path);
+    let robot = kin.robot.clone();
+    let ik = Ik::derive(&mut kin);
+    assert!(!ik.is_analytic());
+    let params = robot.defaults();
+    let chain = oracle(&robot, &params);
+    let plain = Plain::new(&robot, &params);
+    let g = generated("panda");
+    let zeros = vec![0.0; robot.dof()];
+    let config = Config { cases: 40, failure_persistence: None, ..Config::default() };
+    let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
+    TestRunner::new_with_rng(config, rng)
+        .run(&joints(&robot), |q| {
+            let target = chain.fk_end(&q);
+            let lib = ik.solve(&kin, &target, &params, &zeros);
+            prop_assert_eq!(lib.solutions.len(), 1, "library, from zeros, for q = {:?}", q);
+            prop_assert!(plain_error(&plain, &lib.solutions[0].q, &target) <= 1e-9);
+            let gen_solutions = (g.ik)(&flat(&target), &zeros, &params).expect("slices of the right size");
+            prop_assert_eq!(gen_solutions.len(), 1, "generated, from zeros, for q = {:?}", q);
+            prop_assert!(plain_error(&plain, &gen_solutions[0].0, &target) <= 1e-9);
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+}

@@ -342,6 +342,13 @@ pub enum Limits {
 /// relative to the arm's length scale).
 pub const TOLERANCE: f64 = 1e-9;
 
+/// The numeric solver's budget: Levenberg-Marquardt from `q0`, then from up to this many more
+/// seeds ([`runtime::ik_seed`]: a Halton sequence over the joint limits), until one converges.
+pub const RESTARTS: usize = 48;
+
+/// The iterations of each run of the numeric solver (the first, from `q0`, has 200).
+pub const RESTART_ITERATIONS: usize = 60;
+
 impl Ik {
     /// Derives the inverse kinematics of the frame `fk` returns (the tool, else the last link,
     /// in the world when the file has a `[base]`).

@@ -296,8 +296,84 @@ pub fn ik_levenberg_marquardt(
     ik_pose_error(&m, target, scale) <= converged
 }
 
+/// The `k`-th prime (`k = 0` gives 2), by trial division: the bases of [`ik_seed`]'s Halton
+/// sequence, one a joint.
+pub fn ik_prime(k: usize) -> u32 {
+    let mut found = 0;
+    let mut p: u32 = 1;
+    while found <= k {
+        p += 1;
+        let mut d = 2;
+        while d * d <= p && !p.is_multiple_of(d) {
+            d += 1;
+        }
+        if d * d > p {
+            found += 1;
+        }
+    }
+    p
+}
+
+/// The radical inverse of `i` in `base`, in `[0, 1)`: the Halton sequence's `i`-th term.
+pub fn ik_halton(i: usize, base: u32) -> IkFloat {
+    let b = base as usize;
+    let (mut i, mut f, mut r): (usize, IkFloat, IkFloat) = (i, 1.0, 0.0);
+    while i > 0 {
+        f /= base as IkFloat;
+        r += f * (i % b) as IkFloat;
+        i /= b;
+    }
+    r
+}
+
+/// Seed `k` of the numeric solver's restarts, into `out`: `q0` itself for `k = 0`, then the
+/// `k`-th point of a Halton sequence (a prime base a joint) spread over the limits (a revolute
+/// joint without limits over `[-π, π)`, a prismatic one over `[-scale, scale)`). Deterministic,
+/// and it fills the joint space evenly, so that a reachable pose is found from one of them.
+pub fn ik_seed(
+    k: usize,
+    q0: &[IkFloat],
+    limits: &[(IkFloat, IkFloat)],
+    revolute: &[bool],
+    scale: IkFloat,
+    out: &mut [IkFloat],
+) {
+    for j in 0..out.len() {
+        out[j] = if k == 0 {
+            q0[j]
+        } else {
+            let h = ik_halton(k, ik_prime(j));
+            let (lo, hi) = limits[j];
+            if lo > IkFloat::NEG_INFINITY && hi < IkFloat::INFINITY {
+                lo + h * (hi - lo)
+            } else if revolute[j] {
+                (2.0 * h - 1.0) * IK_PI
+            } else {
+                (2.0 * h - 1.0) * scale
+            }
+        };
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn restart_seeds_fill_the_limits() {
+        assert_eq!((0..6).map(super::ik_prime).collect::<Vec<_>>(), [2, 3, 5, 7, 11, 13]);
+        assert_eq!(super::ik_halton(1, 2), 0.5);
+        assert_eq!(super::ik_halton(3, 2), 0.75);
+        assert!((super::ik_halton(2, 3) - 2.0 / 3.0).abs() < 1e-15);
+        let q0 = [0.1, 0.2];
+        let limits = [(-1.0, 1.0), (f64::NEG_INFINITY, f64::INFINITY)];
+        let mut out = [0.0; 2];
+        super::ik_seed(0, &q0, &limits, &[true, true], 1.0, &mut out);
+        assert_eq!(out, q0);
+        for k in 1..100 {
+            super::ik_seed(k, &q0, &limits, &[true, true], 1.0, &mut out);
+            assert!((-1.0..1.0).contains(&out[0]) && (-super::IK_PI..super::IK_PI).contains(&out[1]), "{out:?}");
+        }
+    }
+
     use super::*;
 
     #[test]

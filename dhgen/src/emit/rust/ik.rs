@@ -95,10 +95,22 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
         }
         Method::Numeric(_) => {
             let pass = if opts.fold_params { quote!() } else { quote!(, p) };
+            let restarts = proc_macro2::Literal::usize_unsuffixed(crate::ik::RESTARTS);
+            let iterations = proc_macro2::Literal::usize_unsuffixed(crate::ik::RESTART_ITERATIONS);
+            used.insert("restarts");
             let body = quote! {
+                // q0 first, then the restarts' seeds (a Halton sequence over the limits), until
+                // one converges.
                 let mut out = IkSolutions::EMPTY;
-                if let Some(q) = ik_refine(target, q0 #pass, 200) {
-                    ik_accept(&mut out, q, 0, true, target #pass);
+                let mut seed = *q0;
+                for k in 0..=#restarts {
+                    ik_seed(k, q0, &IK_LIMITS, &IK_REVOLUTE, IK_SCALE, &mut seed);
+                    if let Some(q) = ik_refine(target, &seed #pass, if k == 0 { 200 } else { #iterations }) {
+                        ik_accept(&mut out, q, 0, true, target #pass);
+                        if out.len > 0 {
+                            break;
+                        }
+                    }
                 }
                 out
             };
@@ -122,9 +134,10 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
         Method::Analytic(_) => format!(
             " `\"analytic\"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most {max} solutions."
         ),
-        Method::Numeric(why) => {
-            format!(" `\"numeric\"`: Levenberg-Marquardt from `q0` on `fk` and `jacobian_end` (no closed form: {why}).")
-        }
+        Method::Numeric(why) => format!(
+            " `\"numeric\"`: Levenberg-Marquardt on `fk` and `jacobian_end` from `q0`, then from up to {} seeds spread over the joint limits, until one converges (no closed form: {why}).",
+            crate::ik::RESTARTS
+        ),
     };
     let (tol, conv) = match opts.scalar {
         Scalar::F64 => (opts.float(crate::ik::TOLERANCE), opts.float(1e-12)),
@@ -409,7 +422,7 @@ fn signed(opts: &RustOptions, x: f64) -> TokenStream {
 
 /// Every root solver and its prelude, for a file of helpers that modules share.
 pub(super) fn all_helpers(opts: &RustOptions) -> TokenStream {
-    helpers(opts, &["roots", "pair", "quadratic", "wrap"].into_iter().collect())
+    helpers(opts, &["roots", "pair", "quadratic", "wrap", "restarts"].into_iter().collect())
 }
 
 /// The source of the root solvers, shared with the interpreter: the items after its marker are
@@ -444,6 +457,9 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         ("pair", "ik_sincos_system"),
         ("quadratic", "ik_quadratic_roots"),
         ("wrap", "ik_wrap"),
+        ("restarts", "ik_seed"),
+        ("restarts", "ik_halton"),
+        ("restarts", "ik_prime"),
     ]
     .iter()
     .filter(|(u, _)| used.contains(u))
@@ -451,7 +467,7 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     .collect();
     // Levenberg-Marquardt, which every `ik` may call.
     let numeric = ["ik_pose_error", "ik_twist", "ik_solve", "ik_work", "ik_levenberg_marquardt"];
-    let roots = wanted.iter().any(|f| *f != "ik_wrap");
+    let roots = wanted.iter().any(|f| ["ik_sincos_roots", "ik_sincos_system", "ik_quadratic_roots"].contains(f));
     let (_, emitted) = RUNTIME.split_once("\n// Emitted:\n").expect("the runtime has its marker");
     let file = syn::parse_file(emitted).expect("the runtime parses");
     let items: Vec<syn::Item> = file

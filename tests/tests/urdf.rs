@@ -395,3 +395,15 @@ fn the_robot_files_inertial_data_is_the_urdfs() {
             .unwrap_or_else(|e| panic!("{e}"));
     }
 }
+
+/// The report of a URDF says where its table came from and lists the snaps, in both languages.
+#[test]
+fn the_report_tells_the_urdf_and_its_snaps() {
+    let robot = Robot::open(root().join("robots/urdf/puma560.urdf"), &UrdfOptions::new()).unwrap();
+    let model = dhgen::Model::derive(&robot).unwrap();
+    let en = dhgen::emit::latex::report(&model, dhgen::emit::latex::Lang::En);
+    assert!(en.contains("Read from the URDF file \\texttt{puma560.urdf}: base\\_link $\\to$ tool0"), "{en}");
+    assert!(en.contains("joint \\texttt{joint4} origin rpy roll & -1.570796325 & \\texttt{-pi/2} & 1.8e-9"), "{en}");
+    let fr = dhgen::emit::latex::report(&model, dhgen::emit::latex::Lang::Fr);
+    assert!(fr.contains("Lu dans le fichier URDF") && fr.contains("prises comme exactes"), "{fr}");
+}

@@ -86,6 +86,38 @@ pub fn report(model: &Model, lang: Lang) -> String {
         types.join(", "),
         if robot.convention == Convention::Modified { w.convention_modified } else { w.convention_standard }
     );
+    if let Some(u) = &robot.urdf {
+        let _ = writeln!(
+            intro,
+            "{} \\texttt{{{}}}: {} $\\to$ {} ({} {}); {}\n",
+            w.from_urdf,
+            escape(&file_name(&u.path)),
+            escape(&u.base),
+            escape(&u.tip),
+            u.joints.len(),
+            w.joints,
+            w.urdf_table
+        );
+        if !u.snaps.is_empty() {
+            let [a, b, c, d] = w.snap_header;
+            let _ = writeln!(
+                intro,
+                "{}:\n\\begin{{center}}\n\\begin{{tabular}}{{llll}}\n{a} & {b} & {c} & {d} \\\\\n\\hline",
+                w.taken_as_exact
+            );
+            for s in &u.snaps {
+                let _ = writeln!(
+                    intro,
+                    "{} & {} & \\texttt{{{}}} & {:.1e} \\\\",
+                    code_spans(&s.element),
+                    s.value,
+                    escape(&s.exact),
+                    s.deviation
+                );
+            }
+            intro.push_str("\\end{tabular}\n\\end{center}\n\n");
+        }
+    }
     if robot.params.is_empty() {
         let _ = writeln!(intro, "{}\n", w.no_parameters);
     } else {
@@ -258,6 +290,14 @@ pub fn report(model: &Model, lang: Lang) -> String {
     let (config_name, q) = picture_configuration(kin);
     ctx.push(("picture", format!("\\section{{{}}}\n{}", w.picture, picture(kin, &q, w, &config_name))));
     fill(TEMPLATE, &ctx)
+}
+
+/// `s` escaped, with its `` `name` `` spans set in `\texttt`.
+fn code_spans(s: &str) -> String {
+    s.split('`')
+        .enumerate()
+        .map(|(i, part)| if i % 2 == 1 { format!("\\texttt{{{}}}", escape(part)) } else { escape(part) })
+        .collect()
 }
 
 fn file_name(path: &str) -> String {

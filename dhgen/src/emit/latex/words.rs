@@ -10,6 +10,14 @@ pub(super) struct Words {
     pub(super) prismatic: &'static str,
     pub(super) parameters: &'static str,
     pub(super) no_parameters: &'static str,
+    /// Before the URDF's name and its chain: "Read from the URDF file".
+    pub(super) from_urdf: &'static str,
+    /// After the chain: how the table was obtained.
+    pub(super) urdf_table: &'static str,
+    /// Before the list of the values taken as exact.
+    pub(super) taken_as_exact: &'static str,
+    /// The header of that list: element, value as written, exact value, deviation.
+    pub(super) snap_header: [&'static str; 4],
     pub(super) parameter: &'static str,
     pub(super) default_value: &'static str,
     pub(super) dh_table: &'static str,
@@ -70,6 +78,10 @@ pub(super) const EN: Words = Words {
     prismatic: "prismatic",
     parameters: "Symbolic parameters and their default values",
     no_parameters: "The table has no symbolic parameter.",
+    from_urdf: "Read from the URDF file",
+    urdf_table: "its DH table lies on the common normals of the joint axes, and each link of the chain is a fixed frame named after it.",
+    taken_as_exact: "Values of the file taken as exact",
+    snap_header: ["element", "written", "taken as", "deviation"],
     parameter: "Parameter",
     default_value: "Default value",
     dh_table: "Denavit--Hartenberg table",
@@ -130,6 +142,10 @@ pub(super) const FR: Words = Words {
     prismatic: "prismatique",
     parameters: "Paramètres symboliques et leurs valeurs par défaut",
     no_parameters: "La table n'a pas de paramètre symbolique.",
+    from_urdf: "Lu dans le fichier URDF",
+    urdf_table: "sa table DH est placée sur les perpendiculaires communes des axes des articulations, et chaque corps de la chaîne est un repère fixe qui porte son nom.",
+    taken_as_exact: "Valeurs du fichier prises comme exactes",
+    snap_header: ["élément", "écrit", "pris pour", "écart"],
     parameter: "Paramètre",
     default_value: "Valeur par défaut",
     dh_table: "Table de Denavit--Hartenberg",

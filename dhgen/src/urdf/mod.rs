@@ -174,7 +174,7 @@ pub struct UrdfSource {
     pub tip: String,
     /// The joints of the chain, base to tip, with their kinds (fixed ones included).
     pub joints: Vec<(String, UrdfJointKind)>,
-    /// Every value taken as exact, in file order.
+    /// Every value of the chain's joints and links taken as exact, in file order.
     pub snaps: Vec<Snap>,
     /// Every link of the chain, base to tip.
     pub links: Vec<ChainLink>,
@@ -223,6 +223,14 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
     let mut snaps = Vec::new();
     let urdf = parse::parse(text, options, &mut snaps).map_err(fail)?;
     let chain = chain::choose(&urdf, options).map_err(fail)?;
+    // The snaps of the chain's joints and links only (each names its element between backticks).
+    let on_chain: Vec<&str> = chain
+        .joints
+        .iter()
+        .flat_map(|&k| [urdf.joints[k].name.as_str(), urdf.links[urdf.joints[k].child].name.as_str()])
+        .chain([urdf.links[chain.base].name.as_str()])
+        .collect();
+    snaps.retain(|s| s.element.split('`').nth(1).is_some_and(|owner| on_chain.contains(&owner)));
     // The zero configuration: each link's pose in the base link, and the moving joints' axes.
     let mut pose: Vec<Option<Matrix4<f64>>> = vec![None; urdf.links.len()];
     pose[chain.base] = Some(Matrix4::identity());

@@ -420,10 +420,14 @@ fn parse_inline(input: TokenStream) -> Result<Inline, syn::Error> {
     let items: Vec<TokenTree> = input.into_iter().collect();
     let mut i = 0;
     let expected = "expected `name = ...;`, `title = ...;`, `convention = ...;`, `settings { ... }`, \
-                    `parameters { ... }`, `joint <type> { ... }` or `configuration <name> = [...];`";
+                    `parameters { ... }`, `joint <type> { ... }`, `configuration <name> = [...];`, \
+                    `frame <name> { ... }`, `point <name> { ... }`, `base { ... }` or `tool { ... }`";
     // First the top-level `key = value;` items, then the tables (TOML needs that order).
     let mut parameters: Option<TokenStream> = None;
     let mut joints: Vec<(proc_macro2::Ident, TokenStream)> = Vec::new();
+    // `frame` and `point` items (the table, the name), then `base` and `tool`.
+    let mut named: Vec<(&str, proc_macro2::Ident, TokenStream)> = Vec::new();
+    let mut poses: Vec<(proc_macro2::Ident, TokenStream)> = Vec::new();
     while i < items.len() {
         let TokenTree::Ident(word) = &items[i] else {
             return Err(syn::Error::new(items[i].span(), expected));
@@ -504,6 +508,25 @@ fn parse_inline(input: TokenStream) -> Result<Inline, syn::Error> {
                     i += 1;
                 }
             }
+            "frame" | "point" => {
+                let (Some(TokenTree::Ident(name)), Some(TokenTree::Group(g))) = (items.get(i + 1), items.get(i + 2))
+                else {
+                    return Err(syn::Error::new(word.span(), format!("expected `{word} <name> {{ ... }}`")));
+                };
+                let table = if word == "frame" { "frames" } else { "points" };
+                named.push((table, name.clone(), g.stream()));
+                i += 3;
+            }
+            "base" | "tool" => {
+                let Some(TokenTree::Group(g)) = items.get(i + 1) else {
+                    return Err(syn::Error::new(
+                        word.span(),
+                        format!("expected `{word} {{ xyz = [...], rpy = [...] }}`"),
+                    ));
+                };
+                poses.push((word.clone(), g.stream()));
+                i += 2;
+            }
             _ => return Err(syn::Error::new(word.span(), expected)),
         }
     }
@@ -527,6 +550,19 @@ fn parse_inline(input: TokenStream) -> Result<Inline, syn::Error> {
             value(&mut inl, v)?;
             inl.raw("\n");
         }
+    }
+    for (table, name, body) in named {
+        inl.raw(&format!("[[{table}]]\n"));
+        inl.place("name", quote!(#name));
+        inl.raw(" = ");
+        inl.place(&toml_string(&name.to_string()), quote!(#name));
+        inl.raw("\n");
+        pairs(&mut inl, body)?;
+    }
+    for (word, body) in poses {
+        inl.place(&format!("[{word}]"), quote!(#word));
+        inl.raw("\n");
+        pairs(&mut inl, body)?;
     }
     Ok(inl)
 }
@@ -610,6 +646,30 @@ mod tests {
             let generated = generated.split_once("\n\n").expect("a header").1;
             assert_eq!(from_macro.trim(), generated.trim(), "{name}");
         }
+    }
+
+    /// The inline form takes every section of the robot file: frames, points, base and tool.
+    #[test]
+    fn inline_frames_points_base_and_tool() {
+        let out = expand(quote! {
+            name = "cam_arm";
+            convention = modified;
+            parameters { l1 = 0.3, h = 0.2 }
+            joint revolute {}
+            joint revolute { a = l1 }
+            frame camera { parent = 2, xyz = [0.1, 0, 0], rpy = [0, "pi", 0] }
+            frame lens { parent = camera }
+            point object { frame = camera, position = [0, 0, h], in = [0, 2] }
+            base { xyz = [0, 0, 0.5] }
+            tool { xyz = [0.05, 0, 0] }
+        });
+        let text = out.to_string();
+        assert!(!text.contains("compile_error"), "{text}");
+        for f in ["pub fn t0_camera", "pub fn t0_lens", "pub fn object_in_2", "pub fn t0_tool"] {
+            assert!(text.contains(f), "{f}: {text}");
+        }
+        let out = expand(quote! { name = "x"; convention = modified; joint revolute {} frame { parent = 1 } });
+        assert!(out.to_string().contains("expected `frame <name> { ... }`"), "{out}");
     }
 
     /// A URDF file, with its chain's tip chosen by a setting, gives the module of the robot the

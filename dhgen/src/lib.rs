@@ -88,6 +88,7 @@
 
 pub mod builder;
 pub mod diag;
+pub mod dynamics;
 pub mod emit;
 pub mod ik;
 pub mod kinematics;

@@ -223,6 +223,24 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The inverse dynamics at a state, from the robot file's inertial data (a plain numeric
+    /// Newton-Euler, the oracle of the dynamic model): tau, the gravity torques g(q) and the
+    /// mass matrix M(q).
+    Dynamics {
+        /// The robot file (TOML or URDF).
+        file: PathBuf,
+        #[command(flatten)]
+        at: At,
+        /// The joint velocities (default: zeros).
+        #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
+        qd: Option<String>,
+        /// The joint accelerations (default: zeros).
+        #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
+        qdd: Option<String>,
+        /// Print JSON: {"robot", "q", "tau", "gravity", "mass_matrix"}.
+        #[arg(long)]
+        json: bool,
+    },
     /// Write the DH robot file (TOML) equivalent to a URDF's chain: the table on the common
     /// normals of the joint axes, [base] and [tool] so that fk is the tip link in the base link,
     /// one [[frames]] entry per link, and the values it took as exact.
@@ -376,6 +394,9 @@ fn run(command: Option<Command>, urdf: UrdfOptions, urdf_given: bool) -> Result<
         Some(Command::Report { file, output, pdf, lang }) => report(&input(file), output.as_ref(), pdf, &lang),
         Some(Command::Stats { file, json }) => stats(&input(file), json),
         Some(Command::Dh { file, output }) => dh(&file, output.as_ref(), &urdf),
+        Some(Command::Dynamics { file, at, qd, qdd, json }) => {
+            dynamics(&input(file), &at, qd.as_deref(), qdd.as_deref(), json)
+        }
         Some(Command::Generate { files, out, index, reports, shared_support, check, settings }) => {
             let outputs = Outputs { index: index.as_ref(), reports: reports.as_ref(), shared_support };
             generate(&files, &out, outputs, check, settings.settings(), &urdf)
@@ -800,6 +821,44 @@ fn point(file: &RobotInput, name: &str, frame: &str, at: &At, json: bool) -> Res
     } else {
         let shown: Vec<String> = position.iter().map(|x| text::format_number(*x)).collect();
         println!("{name} in frame {} = [{}]", target.name(), shown.join(", "));
+    }
+    Ok(())
+}
+
+/// `dhgen dynamics`: τ, g(q) and M(q) at a state, by the numeric Newton-Euler.
+fn dynamics(file: &RobotInput, at: &At, qd: Option<&str>, qdd: Option<&str>, json: bool) -> Result<(), Failure> {
+    let model = load(file)?;
+    let robot = model.robot();
+    if robot.joints.iter().all(|j| j.inertial.is_none()) {
+        return Err(arg_error(
+            format!("{} has no inertial data: every link is massless", robot.name),
+            Some("give joints a `mass`, `com` and `inertia` (see the README's robot file)".into()),
+        ));
+    }
+    let (q, params) = inputs(robot, at)?;
+    let zeros = || vec![0.0; robot.dof()];
+    let qd = match qd {
+        Some(v) => joint_values(robot, Some(v), None, &params, "--qd")?,
+        None => zeros(),
+    };
+    let qdd = match qdd {
+        Some(v) => joint_values(robot, Some(v), None, &params, "--qdd")?,
+        None => zeros(),
+    };
+    let d = dhgen::dynamics::Dynamics::new(robot, &params)?;
+    let (tau, g, m) = (d.inverse_dynamics(&q, &qd, &qdd), d.gravity_torques(&q), d.mass_matrix(&q));
+    if json {
+        let out = serde_json::json!({ "robot": robot.name, "q": q, "qd": qd, "qdd": qdd, "tau": tau, "gravity": g, "mass_matrix": m });
+        println!("{out}");
+        return Ok(());
+    }
+    let list = |v: &[f64]| v.iter().map(|x| text::format_number(*x)).collect::<Vec<_>>().join(", ");
+    println!("dynamics of {} at q = [{}], qd = [{}], qdd = [{}]:", robot.name, list(&q), list(&qd), list(&qdd));
+    println!("  tau     = [{}]", list(&tau));
+    println!("  g(q)    = [{}]", list(&g));
+    println!("  M(q)    =");
+    for row in &m {
+        println!("    [{}]", list(row));
     }
     Ok(())
 }

@@ -842,3 +842,19 @@ fn dh_writes_a_robot_file_with_the_fk_of_the_urdf() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("4 leaves"), "{}", stderr(&o));
 }
+
+#[test]
+fn dynamics_prints_tau_g_and_m() {
+    let o = dhgen(&["dynamics", "tests/robots_extra/inertial_arm.toml", "--q", "0.3,0.5", "--qd", "1,0", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let robot = dhgen::Robot::from_file(root().join("tests/robots_extra/inertial_arm.toml")).unwrap();
+    let d = dhgen::dynamics::Dynamics::new(&robot, &robot.defaults()).unwrap();
+    let tau = d.inverse_dynamics(&[0.3, 0.5], &[1.0, 0.0], &[0.0, 0.0]);
+    let got: Vec<f64> = v["tau"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!(got.iter().zip(&tau).all(|(a, b)| (a - b).abs() < 1e-12), "{got:?} vs {tau:?}");
+    assert_eq!(v["mass_matrix"].as_array().unwrap().len(), 2);
+    let o = dhgen(&["dynamics", "robots/puma560.toml", "--q", "0,0,0,0,0,0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no inertial data"), "{}", stderr(&o));
+}

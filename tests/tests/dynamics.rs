@@ -1,0 +1,244 @@
+//! The numeric inverse dynamics (`dhgen::dynamics`, the oracle of the dynamic model) against
+//! what it must equal and is computed otherwise: the gradient of the potential energy (finite
+//! differences), the kinetic energy from finite differences of the link poses, a pendulum's
+//! closed form, and a symmetric mass matrix.
+
+// Index loops read as the sums they compute.
+#![allow(clippy::needless_range_loop)]
+
+use dhgen::Robot;
+use dhgen::dynamics::Dynamics;
+use dhgen::robot::{FrameRef, JointKind};
+use dhgen::urdf::UrdfOptions;
+use dhgen_tests::root;
+use nalgebra::{Matrix3, Vector3};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRng, TestRunner};
+
+fn robots() -> Vec<Robot> {
+    let tree = root().join("tests/urdf/tree.urdf");
+    vec![
+        Robot::from_file(root().join("tests/robots_extra/inertial_arm.toml")).unwrap(),
+        Robot::open(&tree, &UrdfOptions::new().with_tip("left_finger")).unwrap(),
+        Robot::open(
+            &tree,
+            &UrdfOptions::new().with_tip("left_finger").with_convention(dhgen::robot::Convention::Standard),
+        )
+        .unwrap(),
+    ]
+}
+
+/// A body placed in frame 0: its mass, centre of mass, rotation and inertia about the centre
+/// (in its link frame's axes).
+type Placed = (f64, Vector3<f64>, Matrix3<f64>, Matrix3<f64>);
+
+/// Each link's body in frame 0, at `q`.
+fn bodies(robot: &Robot, d: &Dynamics, q: &[f64]) -> Vec<Placed> {
+    let scope = robot.scope();
+    let v = |f| scope.value(f, &robot.defaults()).unwrap();
+    robot
+        .joints
+        .iter()
+        .enumerate()
+        .filter_map(|(i, j)| {
+            let b = j.inertial.as_ref()?;
+            let t = d.chain().frame(q, &FrameRef::Link(i + 1)).unwrap();
+            let r = t.fixed_view::<3, 3>(0, 0).into_owned();
+            let c =
+                t.fixed_view::<3, 1>(0, 3).into_owned() + r * Vector3::new(v(&b.com[0]), v(&b.com[1]), v(&b.com[2]));
+            let k: Vec<f64> = b.inertia.iter().map(v).collect();
+            let ic = Matrix3::new(k[0], k[3], k[4], k[3], k[1], k[5], k[4], k[5], k[2]);
+            Some((v(&b.mass), c, r, ic))
+        })
+        .collect()
+}
+
+fn states(robot: &Robot) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> + use<> {
+    let n = robot.dof();
+    let q: Vec<BoxedStrategy<f64>> = robot
+        .joints
+        .iter()
+        .map(|j| if j.kind == JointKind::Revolute { (-3.0..3.0f64).boxed() } else { (-0.05..0.05f64).boxed() })
+        .collect();
+    (q, proptest::collection::vec(-2.0..2.0f64, n))
+}
+
+fn runner() -> TestRunner {
+    let config = Config { cases: 40, failure_persistence: None, ..Config::default() };
+    TestRunner::new_with_rng(config.clone(), TestRng::deterministic_rng(config.rng_algorithm))
+}
+
+#[test]
+fn gravity_torques_are_the_gradient_of_the_potential_energy() {
+    for robot in robots() {
+        let d = Dynamics::new(&robot, &robot.defaults()).unwrap();
+        let g = {
+            let s = robot.scope();
+            let v = |f| s.value(f, &robot.defaults()).unwrap();
+            Vector3::new(v(&robot.gravity[0]), v(&robot.gravity[1]), v(&robot.gravity[2]))
+        };
+        let potential = |q: &[f64]| -> f64 { bodies(&robot, &d, q).iter().map(|(m, c, _, _)| -m * g.dot(c)).sum() };
+        runner()
+            .run(&states(&robot), |(q, _)| {
+                let tau = d.gravity_torques(&q);
+                for k in 0..q.len() {
+                    let h = 1e-6;
+                    let (mut a, mut b) = (q.clone(), q.clone());
+                    a[k] += h;
+                    b[k] -= h;
+                    let grad = (potential(&a) - potential(&b)) / (2.0 * h);
+                    prop_assert!(
+                        (tau[k] - grad).abs() <= 1e-6 * (1.0 + grad.abs()),
+                        "{}: τ{} = {} vs {grad}",
+                        robot.name,
+                        k + 1,
+                        tau[k]
+                    );
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn the_mass_matrix_is_symmetric_and_gives_the_kinetic_energy() {
+    for robot in robots() {
+        let d = Dynamics::new(&robot, &robot.defaults()).unwrap();
+        runner()
+            .run(&states(&robot), |(q, qd)| {
+                let m = d.mass_matrix(&q);
+                let n = q.len();
+                for i in 0..n {
+                    for j in 0..n {
+                        prop_assert!(
+                            (m[i][j] - m[j][i]).abs() <= 1e-12 * (1.0 + m[i][j].abs()),
+                            "{}: M not symmetric",
+                            robot.name
+                        );
+                    }
+                }
+                let quad: f64 = (0..n).map(|i| (0..n).map(|j| qd[i] * m[i][j] * qd[j]).sum::<f64>()).sum();
+                // The kinetic energy from the motion of the bodies along q + t q̇.
+                let h = 1e-6;
+                let at = |t: f64| -> Vec<f64> { q.iter().zip(&qd).map(|(a, b)| a + t * b).collect() };
+                let (plus, minus) = (bodies(&robot, &d, &at(h)), bodies(&robot, &d, &at(-h)));
+                let now = bodies(&robot, &d, &q);
+                let mut kinetic = 0.0;
+                for ((p, mi), (mass, _, r, ic)) in plus.iter().zip(&minus).zip(&now) {
+                    let vc = (p.1 - mi.1) / (2.0 * h);
+                    let rdot = (p.2 - mi.2) / (2.0 * h);
+                    let s = rdot * r.transpose();
+                    let w = Vector3::new(s[(2, 1)] - s[(1, 2)], s[(0, 2)] - s[(2, 0)], s[(1, 0)] - s[(0, 1)]) / 2.0;
+                    let i_world = r * ic * r.transpose();
+                    kinetic += 0.5 * mass * vc.norm_squared() + 0.5 * w.dot(&(i_world * w));
+                }
+                let motors: f64 = robot
+                    .joints
+                    .iter()
+                    .zip(&qd)
+                    .filter_map(|(j, v)| j.inertial.as_ref()?.motor_inertia.as_ref().map(|f| (f, v)))
+                    .map(|(f, v)| 0.5 * robot.scope().value(f, &robot.defaults()).unwrap() * v * v)
+                    .sum();
+                prop_assert!(
+                    (0.5 * quad - kinetic - motors).abs() <= 1e-6 * (1.0 + kinetic),
+                    "{}: ½q̇ᵀMq̇ = {} vs {}",
+                    robot.name,
+                    0.5 * quad,
+                    kinetic + motors
+                );
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+/// One revolute link (a pendulum about z, gravity along -y): τ = (Izz + m l²) q̈ + m g l cos q.
+#[test]
+fn a_pendulum_has_its_closed_form() {
+    let text = r#"
+name = "pendulum"
+convention = "modified"
+gravity = [0, -9.81, 0]
+[[joints]]
+type = "revolute"
+mass = 2.0
+com = [0.5, 0, 0]
+inertia = [0.01, 0.02, 0.03, 0, 0, 0]
+friction = { viscous = 0.1, coulomb = 0.2 }
+motor_inertia = 0.004
+"#;
+    let robot = Robot::from_toml(text, "pendulum.toml").unwrap();
+    let d = Dynamics::new(&robot, &[]).unwrap();
+    for (q, qd, qdd) in [(0.3, 0.0, 0.0), (-1.2, 0.7, 2.5), (2.0, -1.0, -0.3)] {
+        let tau = d.inverse_dynamics(&[q], &[qd], &[qdd])[0];
+        let sign = if qd > 0.0 {
+            1.0
+        } else if qd < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let want = (0.03 + 2.0 * 0.25 + 0.004) * qdd + 2.0 * 9.81 * 0.5 * f64::cos(q) + 0.1 * qd + 0.2 * sign;
+        assert!((tau - want).abs() < 1e-12, "q = {q}: {tau} vs {want}");
+    }
+}
+
+/// The whole τ(q, q̇, q̈) against Lagrange's equations on the mass matrix (itself checked against
+/// the kinetic energy above): τᵢ = (M q̈)ᵢ + Σⱼₖ ∂Mᵢⱼ/∂qₖ q̇ⱼ q̇ₖ − ½ Σⱼₖ ∂Mⱼₖ/∂qᵢ q̇ⱼ q̇ₖ + gᵢ
+/// + friction, the derivatives by central differences.
+#[test]
+fn inverse_dynamics_follows_lagranges_equations() {
+    for robot in robots() {
+        let d = Dynamics::new(&robot, &robot.defaults()).unwrap();
+        let n = robot.dof();
+        let s = robot.scope();
+        let friction: Vec<(f64, f64)> = robot
+            .joints
+            .iter()
+            .map(|j| match j.inertial.as_ref().and_then(|b| b.friction.as_ref()) {
+                Some(f) => {
+                    (s.value(&f.viscous, &robot.defaults()).unwrap(), s.value(&f.coulomb, &robot.defaults()).unwrap())
+                }
+                None => (0.0, 0.0),
+            })
+            .collect();
+        let strategy = (states(&robot), proptest::collection::vec(-2.0..2.0f64, n));
+        runner()
+            .run(&strategy, |((q, qd), qdd)| {
+                let tau = d.inverse_dynamics(&q, &qd, &qdd);
+                let m = d.mass_matrix(&q);
+                let g = d.gravity_torques(&q);
+                let h = 1e-6;
+                let dm: Vec<Vec<Vec<f64>>> = (0..n)
+                    .map(|k| {
+                        let (mut a, mut b) = (q.clone(), q.clone());
+                        a[k] += h;
+                        b[k] -= h;
+                        let (ma, mb) = (d.mass_matrix(&a), d.mass_matrix(&b));
+                        (0..n).map(|i| (0..n).map(|j| (ma[i][j] - mb[i][j]) / (2.0 * h)).collect()).collect()
+                    })
+                    .collect();
+                for i in 0..n {
+                    let mut want = g[i];
+                    for j in 0..n {
+                        want += m[i][j] * qdd[j];
+                        for k in 0..n {
+                            want += dm[k][i][j] * qd[j] * qd[k] - 0.5 * dm[i][j][k] * qd[j] * qd[k];
+                        }
+                    }
+                    let (viscous, coulomb) = friction[i];
+                    want += viscous * qd[i] + coulomb * qd[i].signum() * f64::from(u8::from(qd[i] != 0.0));
+                    prop_assert!(
+                        (tau[i] - want).abs() <= 1e-5 * (1.0 + want.abs()),
+                        "{}: τ{} = {} vs {want}",
+                        robot.name,
+                        i + 1,
+                        tau[i]
+                    );
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}

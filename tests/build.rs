@@ -71,8 +71,7 @@ fn main() {
         .chain([PathBuf::from("urdf/kr6r900.urdf")])
         .collect();
     urdfs.sort();
-    let tool0 = dhgen::urdf::UrdfOptions::new().with_tip("tool0");
-    compile_set(dhgen::Builder::new().urdf(tool0), &out, "urdf", &urdfs);
+    compile_set(dhgen::Builder::new().tip("tool0"), &out, "urdf", &urdfs);
 }
 
 /// The `const` tables of the robot files `paths` at their default parameters, in the types of

@@ -64,6 +64,20 @@ impl Builder {
         self
     }
 
+    /// A URDF's chain starts at this link ([`UrdfOptions::with_base`](crate::urdf::UrdfOptions::with_base);
+    /// `--base` on the command line, `base = "..."` in the macro).
+    pub fn base(&mut self, link: impl Into<String>) -> &mut Self {
+        self.urdf = self.urdf.clone().with_base(link);
+        self
+    }
+
+    /// A URDF's chain ends at this link ([`UrdfOptions::with_tip`](crate::urdf::UrdfOptions::with_tip);
+    /// `--tip` on the command line, `tip = "..."` in the macro).
+    pub fn tip(&mut self, link: impl Into<String>) -> &mut Self {
+        self.urdf = self.urdf.clone().with_tip(link);
+        self
+    }
+
     /// Adds a robot file, TOML or URDF (relative paths are relative to the current directory,
     /// which Cargo sets to the crate's root for build scripts).
     pub fn robot(&mut self, path: impl AsRef<Path>) -> &mut Self {

@@ -10,7 +10,7 @@
 
 use crate::diag::{Diagnostic, Diagnostics};
 use crate::numeric::Chain;
-use crate::robot::{Convention, FrameRef, JointKind, Robot};
+use crate::robot::{Convention, JointKind, LinkInertia, Robot};
 use nalgebra::{Matrix3, Vector3};
 
 /// A link's inertial data at the parameters' values: in the link frame.
@@ -50,7 +50,10 @@ impl Dynamics {
                 bodies.push(Body::default());
                 continue;
             };
-            let i: Vec<f64> = b.inertia.iter().map(v).collect::<Result<_, _>>()?;
+            let mut i = [0.0; 6];
+            for (x, f) in i.iter_mut().zip(&b.inertia) {
+                *x = v(f)?;
+            }
             let friction = match &b.friction {
                 Some(f) => (v(&f.viscous)?, v(&f.coulomb)?),
                 None => (0.0, 0.0),
@@ -58,7 +61,7 @@ impl Dynamics {
             bodies.push(Body {
                 mass: v(&b.mass)?,
                 com: Vector3::new(v(&b.com[0])?, v(&b.com[1])?, v(&b.com[2])?),
-                inertia: Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]),
+                inertia: LinkInertia::tensor(i),
                 motor: b.motor_inertia.as_ref().map(v).transpose()?.unwrap_or(0.0),
                 viscous: friction.0,
                 coulomb: friction.1,
@@ -83,7 +86,10 @@ impl Dynamics {
     pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
         let n = self.chain.dof();
         assert!(q.len() == n && qd.len() == n && qdd.len() == n, "one value per joint");
-        let frame = |k: usize| self.chain.frame(q, &FrameRef::Link(k)).expect("a link frame");
+        // T00 = I, then T01 ... T0n, multiplied once.
+        let frames: Vec<nalgebra::Matrix4<f64>> =
+            std::iter::once(nalgebra::Matrix4::identity()).chain(self.chain.fk_all(q)).collect();
+        let frame = |k: usize| frames[k];
         let col = |m: &nalgebra::Matrix4<f64>, j: usize| Vector3::new(m[(0, j)], m[(1, j)], m[(2, j)]);
         // Forward: the twist (w, v) and the spatial acceleration (dw, dv) of each link.
         let (mut w, mut v) = (Vector3::zeros(), Vector3::zeros());

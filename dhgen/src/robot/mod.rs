@@ -122,6 +122,13 @@ pub struct Friction {
 }
 
 impl LinkInertia {
+    /// The symmetric tensor of `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` (the order of `inertia`, and of
+    /// URDF's `<inertia>`).
+    pub fn tensor(entries: [f64; 6]) -> nalgebra::Matrix3<f64> {
+        let [xx, yy, zz, xy, xz, yz] = entries;
+        nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+    }
+
     /// Every expression of it.
     pub fn formulas(&self) -> impl Iterator<Item = &Formula> {
         std::iter::once(&self.mass)
@@ -316,15 +323,16 @@ impl Robot {
         &self.warnings
     }
 
+    /// The warnings with the file they are about, to render with
+    /// [`Severity::Warning`](crate::diag::Severity::Warning).
+    pub fn warning_diagnostics(&self) -> crate::diag::Diagnostics {
+        crate::diag::Diagnostics { path: self.path.clone(), source: self.source.clone(), items: self.warnings.clone() }
+    }
+
     /// The warnings rendered as rustc renders them (`warning: ...`, with the file's line), or
     /// an empty string when there are none.
     pub fn render_warnings(&self) -> String {
-        let all = crate::diag::Diagnostics {
-            path: self.path.clone(),
-            source: self.source.clone(),
-            items: self.warnings.clone(),
-        };
-        all.render(crate::diag::Severity::Warning)
+        self.warning_diagnostics().render(crate::diag::Severity::Warning)
     }
 
     /// Calls `f` on every expression of the robot: the DH table, the configurations, the poses

@@ -126,7 +126,7 @@ pub fn frames(axes: &[Axis], convention: Convention, scale: f64) -> Frames {
     out.push(frame(last_e, axes[n - 1].dir, last_x));
     let rows = (1..=n)
         .map(|i| {
-            let m = out[i - 1].try_inverse().expect("a rigid transform") * out[i];
+            let m = rigid_inverse(&out[i - 1]) * out[i];
             row(&m, convention)
         })
         .collect();
@@ -155,58 +155,14 @@ fn row(m: &Matrix4<f64>, convention: Convention) -> Row {
     }
 }
 
-/// The DH transform of a row at joint value `q`.
-pub fn row_matrix(r: &Row, prismatic: bool, q: f64, convention: Convention) -> Matrix4<f64> {
-    let (theta, d) = if prismatic { (r.theta, r.d + q) } else { (r.theta + q, r.d) };
-    let (st, ct) = theta.sin_cos();
-    let (sa, ca) = r.alpha.sin_cos();
-    match convention {
-        Convention::Standard => Matrix4::new(
-            ct,
-            -st * ca,
-            st * sa,
-            r.a * ct, //
-            st,
-            ct * ca,
-            -ct * sa,
-            r.a * st, //
-            0.0,
-            sa,
-            ca,
-            d, //
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-        ),
-        Convention::Modified => Matrix4::new(
-            ct,
-            -st,
-            0.0,
-            r.a, //
-            st * ca,
-            ct * ca,
-            -sa,
-            -d * sa, //
-            st * sa,
-            ct * sa,
-            ca,
-            d * ca, //
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-        ),
-    }
-}
-
-/// `R = Rz(yaw) Ry(pitch) Rx(roll)` and the translation, as URDF's `<origin>`.
-pub fn xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Matrix4<f64> {
-    let r = nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
-    let mut m = Matrix4::identity();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(r.matrix());
-    m.fixed_view_mut::<3, 1>(0, 3).copy_from(&Vector3::from(xyz));
-    m
+/// The inverse of a rigid transform: `[Rᵀ, -Rᵀp]`.
+pub fn rigid_inverse(m: &Matrix4<f64>) -> Matrix4<f64> {
+    let r = m.fixed_view::<3, 3>(0, 0).transpose();
+    let p = -(r * m.fixed_view::<3, 1>(0, 3));
+    let mut out = Matrix4::identity();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
+    out
 }
 
 /// Roll, pitch and yaw of a rotation (`Rz(y) Ry(p) Rx(r)`); at gimbal lock, roll is 0.
@@ -223,6 +179,7 @@ pub fn rpy_of(m: &Matrix4<f64>) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numeric::{dh_matrix, xyz_rpy};
 
     #[test]
     fn rows_rebuild_the_frames() {
@@ -242,7 +199,7 @@ mod tests {
         for conv in [Convention::Standard, Convention::Modified] {
             let f = frames(&axes, conv, 1.0);
             for (i, r) in f.rows.iter().enumerate() {
-                let m = f.frames[i] * row_matrix(r, axes[i].prismatic, 0.0, conv);
+                let m = f.frames[i] * dh_matrix(conv, r.a, r.alpha, r.d, r.theta);
                 assert!((m - f.frames[i + 1]).abs().max() < 1e-12, "{conv:?} row {}", i + 1);
             }
             // Parallel axes 2 and 3 give α = 0 between them.

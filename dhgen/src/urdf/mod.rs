@@ -27,6 +27,7 @@ mod parse;
 pub use parse::{Inertial, Origin, UrdfJointKind};
 
 use crate::diag::{Diagnostic, Diagnostics};
+use crate::numeric::xyz_rpy;
 use crate::robot::{Convention, Robot};
 use nalgebra::{Matrix4, Vector3};
 use std::fmt::Write as _;
@@ -241,7 +242,7 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
     for &k in &chain.joints {
         let j = &urdf.joints[k];
         let parent = pose[j.parent].expect("the chain runs from the base");
-        let at = parent * dh::xyz_rpy(j.origin.xyz, j.origin.rpy);
+        let at = parent * xyz_rpy(j.origin.xyz, j.origin.rpy);
         scale += Vector3::from(j.origin.xyz).norm();
         link_of[j.child] = link_of[j.parent];
         if j.kind.moves() {
@@ -365,13 +366,18 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
             let _ = writeln!(out, "{name} = {value}");
         }
     }
-    // Each link's <inertial> with its origin in the DH frame of the link it moves with.
+    // Each link of the chain in the DH frame of the link it moves with, and its <inertial>
+    // with its origin there.
+    let locals: Vec<Matrix4<f64>> = chain_links
+        .iter()
+        .map(|&l| dh::rigid_inverse(&frames.frames[link_of[l]]) * pose[l].expect("a link of the chain"))
+        .collect();
     let in_dh: Vec<Option<Inertial>> = chain_links
         .iter()
-        .map(|&l| {
-            let local = inverse(&frames.frames[link_of[l]]) * pose[l].expect("a link of the chain");
+        .zip(&locals)
+        .map(|(&l, local)| {
             urdf.links[l].inertial.map(|i| {
-                let m = local * dh::xyz_rpy(i.origin.xyz, i.origin.rpy);
+                let m = local * xyz_rpy(i.origin.xyz, i.origin.rpy);
                 Inertial { origin: Origin { xyz: [m[(0, 3)], m[(1, 3)], m[(2, 3)]], rpy: dh::rpy_of(&m) }, ..i }
             })
         })
@@ -406,28 +412,25 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
     if let Some(text) = w.pose(&f0) {
         let _ = writeln!(out, "\n# DH frame 0 in `{}`.\n[base]\n{text}", urdf.links[chain.base].name);
     }
-    if let Some(text) = w.pose(&(inverse(&fnn) * tip_pose)) {
+    if let Some(text) = w.pose(&(dh::rigid_inverse(&fnn) * tip_pose)) {
         let _ = writeln!(out, "\n# `{}` in DH frame {n}.\n[tool]\n{text}", urdf.links[chain.tip].name);
     }
     let mut links = Vec::new();
-    for (&l, name) in chain_links.iter().zip(&frame_names) {
+    for (((&l, name), local), inertial_in_dh) in chain_links.iter().zip(&frame_names).zip(&locals).zip(&in_dh) {
         let k = link_of[l];
-        let local = inverse(&frames.frames[k]) * pose[l].expect("a link of the chain");
         let _ = writeln!(
             out,
             "\n# URDF link `{}`.\n[[frames]]\nname = {}\nparent = {k}",
             urdf.links[l].name,
             toml_str(name)
         );
-        let _ = writeln!(out, "{}", w.pose(&local).unwrap_or_else(|| "xyz = [0, 0, 0]".into()));
-        let inertial = urdf.links[l].inertial;
-        let inertial_in_dh = in_dh[links.len()];
+        let _ = writeln!(out, "{}", w.pose(local).unwrap_or_else(|| "xyz = [0, 0, 0]".into()));
         links.push(ChainLink {
             name: urdf.links[l].name.clone(),
             frame: name.clone(),
             link: k,
-            inertial,
-            inertial_in_dh,
+            inertial: urdf.links[l].inertial,
+            inertial_in_dh: *inertial_in_dh,
         });
     }
     Ok(UrdfSource {
@@ -453,9 +456,8 @@ fn lump(bodies: impl Iterator<Item = Inertial>) -> Option<Inertial> {
     let com: Vector3<f64> = bodies.iter().map(|b| Vector3::from(b.origin.xyz) * b.mass).sum::<Vector3<f64>>() / mass;
     let mut total = nalgebra::Matrix3::zeros();
     for b in &bodies {
-        let [xx, yy, zz, xy, xz, yz] = b.inertia;
-        let i = nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
-        let r = dh::xyz_rpy([0.0; 3], b.origin.rpy).fixed_view::<3, 3>(0, 0).into_owned();
+        let i = crate::robot::LinkInertia::tensor(b.inertia);
+        let r = xyz_rpy([0.0; 3], b.origin.rpy).fixed_view::<3, 3>(0, 0).into_owned();
         let d = Vector3::from(b.origin.xyz) - com;
         total +=
             r * i * r.transpose() + (nalgebra::Matrix3::identity() * d.norm_squared() - d * d.transpose()) * b.mass;
@@ -471,15 +473,6 @@ fn lump(bodies: impl Iterator<Item = Inertial>) -> Option<Inertial> {
 /// An inertial number: the shortest decimal within a relative 1e-13, 0 below 1e-15.
 fn inertial_number(x: f64) -> String {
     if x.abs() < 1e-15 { "0".into() } else { decimal(x, 1e-13 * x.abs()) }
-}
-
-fn inverse(m: &Matrix4<f64>) -> Matrix4<f64> {
-    let r = m.fixed_view::<3, 3>(0, 0).transpose();
-    let p = -(r * m.fixed_view::<3, 1>(0, 3));
-    let mut out = Matrix4::identity();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
-    out
 }
 
 /// How the robot file writes numbers: angles exact where they are a multiple of π/4, lengths

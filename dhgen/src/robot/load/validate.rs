@@ -316,8 +316,7 @@ impl Loader<'_> {
 /// eigenvalues (the principal moments) must be non-negative and each at most the sum of the
 /// other two, within a relative 1e-9.
 pub(crate) fn inertia_problem(i: [f64; 6]) -> Option<String> {
-    let [xx, yy, zz, xy, xz, yz] = i;
-    let m = nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+    let m = crate::robot::LinkInertia::tensor(i);
     let tol = 1e-9 * m.abs().max().max(f64::MIN_POSITIVE);
     let mut l: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
     l.sort_by(f64::total_cmp);

@@ -300,6 +300,12 @@ pub fn pose_error(a: &Matrix4<f64>, b: &Matrix4<f64>, scale: f64) -> f64 {
 fn array(m: &Matrix4<f64>) -> [[f64; 4]; 4] {
     std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
 }
+
+/// Joint limits as the IK runtime takes them: `(lo, hi)`, infinite where there is none.
+pub fn bounds(limits: &[Option<[f64; 2]>]) -> Vec<(f64, f64)> {
+    limits.iter().map(|l| l.map_or((f64::NEG_INFINITY, f64::INFINITY), |[lo, hi]| (lo, hi))).collect()
+}
+
 /// Levenberg-Marquardt from `q0` towards `target`, with the geometric Jacobian `jac` in the base
 /// frame (columns `[v; ω]`), each step kept within the joint `limits`; `Some(q)` once the pose
 /// error is below `1e-12`, `None` if it does not get there within `iterations`.
@@ -318,8 +324,7 @@ pub fn levenberg_marquardt(
 ) -> Option<Vec<f64>> {
     use crate::ik::runtime::{ik_levenberg_marquardt, ik_work};
     let n = q0.len();
-    let bounds: Vec<(f64, f64)> =
-        limits.iter().map(|l| l.map_or((f64::NEG_INFINITY, f64::INFINITY), |[lo, hi]| (lo, hi))).collect();
+    let bounds = bounds(limits);
     // `Rᵀ` of the end frame takes each column into it.
     let jacobian_end = |q: &[f64], out: &mut [f64]| {
         let m = fk(q);

@@ -619,15 +619,23 @@ pub fn ik(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
 pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let mut out = IkSolutions::EMPTY;
     let mut seed = *q0;
-    for k in 0..=48 {
-        ik_seed(k, q0, &IK_LIMITS, &IK_REVOLUTE, IK_SCALE, &mut seed);
-        if let Some(q) = ik_refine(target, &seed, p, if k == 0 { 200 } else { 60 }) {
-            ik_accept(&mut out, q, 0, true, target, p);
-            if out.len > 0 {
-                break;
+    let budget = (48, 200, 60);
+    ik_search(
+        q0,
+        (&IK_LIMITS, &IK_REVOLUTE, IK_SCALE),
+        budget,
+        &mut seed,
+        |s, iterations| {
+            let s: &[f64; DOF] = s.try_into().expect("DOF joints");
+            match ik_refine(target, s, p, iterations) {
+                Some(q) => {
+                    ik_accept(&mut out, q, 0, true, target, p);
+                    out.len > 0
+                }
+                None => false,
             }
-        }
-    }
+        },
+    );
     out
 }
 
@@ -1399,6 +1407,26 @@ pub mod support {
                     (2.0 * h - 1.0) * scale
                 }
             };
+        }
+    }
+
+    /// The numeric solver's search, the same in `dhgen ik` and the generated modules: `solve` (one
+    /// run from a seed, for some iterations; `true` once it gave a solution) from `q0` itself with
+    /// `first` iterations, then from seeds `1..=restarts` of [`ik_seed`] with `iterations` each,
+    /// until one succeeds. `seed` is scratch of one value a joint.
+    #[inline]
+    pub(super) fn ik_search(
+        q0: &[IkFloat],
+        (limits, revolute, scale): (&[(IkFloat, IkFloat)], &[bool], IkFloat),
+        (restarts, first, iterations): (usize, usize, usize),
+        seed: &mut [IkFloat],
+        mut solve: impl FnMut(&[IkFloat], usize) -> bool,
+    ) {
+        for k in 0..=restarts {
+            ik_seed(k, q0, limits, revolute, scale, seed);
+            if solve(seed, if k == 0 { first } else { iterations }) {
+                return;
+            }
         }
     }
 

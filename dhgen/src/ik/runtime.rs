@@ -355,6 +355,25 @@ pub fn ik_seed(
     }
 }
 
+/// The numeric solver's search, the same in `dhgen ik` and the generated modules: `solve` (one
+/// run from a seed, for some iterations; `true` once it gave a solution) from `q0` itself with
+/// `first` iterations, then from seeds `1..=restarts` of [`ik_seed`] with `iterations` each,
+/// until one succeeds. `seed` is scratch of one value a joint.
+pub fn ik_search(
+    q0: &[IkFloat],
+    (limits, revolute, scale): (&[(IkFloat, IkFloat)], &[bool], IkFloat),
+    (restarts, first, iterations): (usize, usize, usize),
+    seed: &mut [IkFloat],
+    mut solve: impl FnMut(&[IkFloat], usize) -> bool,
+) {
+    for k in 0..=restarts {
+        ik_seed(k, q0, limits, revolute, scale, seed);
+        if solve(seed, if k == 0 { first } else { iterations }) {
+            return;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[test]

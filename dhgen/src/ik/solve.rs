@@ -66,18 +66,19 @@ impl Ik {
             }
             Method::Numeric(_) => {
                 // q0 first, then the restarts' seeds, until one converges.
-                let flat: Vec<(f64, f64)> =
-                    bounds.iter().map(|l| l.map_or((f64::NEG_INFINITY, f64::INFINITY), |[lo, hi]| (lo, hi))).collect();
+                let flat = crate::numeric::bounds(&bounds);
                 let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
+                let budget = (super::RESTARTS, 200, super::RESTART_ITERATIONS);
                 let mut seed = q0.to_vec();
-                for k in 0..=super::RESTARTS {
-                    super::runtime::ik_seed(k, q0, &flat, &revolute, scale, &mut seed);
-                    let iterations = if k == 0 { 200 } else { super::RESTART_ITERATIONS };
-                    if let Some(q) = levenberg_marquardt(&fk, &jac, target, &seed, &bounds, scale, iterations) {
-                        push(q, 0);
-                        break;
+                super::runtime::ik_search(q0, (&flat, &revolute, scale), budget, &mut seed, |s, iterations| {
+                    match levenberg_marquardt(&fk, &jac, target, s, &bounds, scale, iterations) {
+                        Some(q) => {
+                            push(q, 0);
+                            true
+                        }
+                        None => false,
                     }
-                }
+                });
                 "numeric"
             }
         };

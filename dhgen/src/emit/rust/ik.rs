@@ -103,15 +103,17 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
                 // one converges.
                 let mut out = IkSolutions::EMPTY;
                 let mut seed = *q0;
-                for k in 0..=#restarts {
-                    ik_seed(k, q0, &IK_LIMITS, &IK_REVOLUTE, IK_SCALE, &mut seed);
-                    if let Some(q) = ik_refine(target, &seed #pass, if k == 0 { 200 } else { #iterations }) {
-                        ik_accept(&mut out, q, 0, true, target #pass);
-                        if out.len > 0 {
-                            break;
+                let budget = (#restarts, 200, #iterations);
+                ik_search(q0, (&IK_LIMITS, &IK_REVOLUTE, IK_SCALE), budget, &mut seed, |s, iterations| {
+                    let s: &[#ty; DOF] = s.try_into().expect("DOF joints");
+                    match ik_refine(target, s #pass, iterations) {
+                        Some(q) => {
+                            ik_accept(&mut out, q, 0, true, target #pass);
+                            out.len > 0
                         }
+                        None => false,
                     }
-                }
+                });
                 out
             };
             ("numeric", 1, Vec::new(), body)
@@ -457,6 +459,7 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         ("pair", "ik_sincos_system"),
         ("quadratic", "ik_quadratic_roots"),
         ("wrap", "ik_wrap"),
+        ("restarts", "ik_search"),
         ("restarts", "ik_seed"),
         ("restarts", "ik_halton"),
         ("restarts", "ik_prime"),

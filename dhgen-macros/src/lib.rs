@@ -284,12 +284,7 @@ fn from_file(
     let track = quote!(
         const _: &[u8] = include_bytes!(#full_str);
     );
-    let robot = if dhgen::Robot::is_urdf_path(&rel) {
-        dhgen::Robot::from_urdf(&text, &rel, &urdf)
-    } else {
-        dhgen::Robot::from_toml(&text, &rel)
-    };
-    module(robot, &stem, track, settings, |d, all, severity| {
+    module(dhgen::Robot::from_text(&text, &rel, &urdf), &stem, track, settings, |d, all, severity| {
         let one = dhgen::Diagnostics { path: all.path.clone(), source: all.source.clone(), items: vec![d.clone()] };
         let text = one.render(severity);
         let text = text.trim_end().trim_start_matches("error: ").trim_start_matches("warning: ");

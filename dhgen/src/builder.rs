@@ -233,11 +233,7 @@ impl Builder {
             .iter()
             .map(|(_, model)| model.robot())
             .filter(|robot| !robot.warnings().is_empty())
-            .map(|robot| crate::Diagnostics {
-                path: robot.path.clone(),
-                source: robot.source.clone(),
-                items: robot.warnings().to_vec(),
-            })
+            .map(|robot| robot.warning_diagnostics())
             .collect();
         match errors.len() {
             0 => {}

@@ -113,10 +113,16 @@ impl Robot {
                 }));
             }
         };
-        if Robot::is_urdf_path(path) {
-            return Robot::from_urdf(&text, &shown, urdf).map_err(crate::Error::Input);
-        }
-        Robot::from_toml(&text, &shown).map_err(crate::Error::Input)
+        Robot::from_text(&text, &shown, urdf).map_err(crate::Error::Input)
+    }
+
+    /// Reads a robot file from its text, as its path says: a URDF ([`Robot::is_urdf_path`]) with
+    /// `urdf`'s options, else a TOML robot file.
+    ///
+    /// # Errors
+    /// Every error of the file, located.
+    pub fn from_text(text: &str, path: &str, urdf: &crate::urdf::UrdfOptions) -> Result<Robot, Diagnostics> {
+        if Robot::is_urdf_path(path) { Robot::from_urdf(text, path, urdf) } else { Robot::from_toml(text, path) }
     }
 }
 

@@ -40,20 +40,32 @@ fn cases() -> Vec<(PathBuf, UrdfOptions)> {
     out
 }
 
-/// The pose of `tip` in `base` by the `k` crate, with the chain's joints at `q`.
-fn k_fk(path: &PathBuf, robot: &Robot, q: &[f64]) -> Matrix4<f64> {
+/// The `k` crate's reading of a URDF file, read once a fixture.
+fn k_chain(path: &PathBuf) -> k::Chain<f64> {
+    k::Chain::<f64>::from_urdf_file(path).expect("k reads the fixture")
+}
+
+/// Sets k's joints of the robot's chain to `q` (the others stay at 0) and updates its transforms.
+fn k_set(chain: &k::Chain<f64>, robot: &Robot, q: &[f64]) {
     let urdf = robot.urdf.as_ref().expect("read from a URDF");
-    let chain = k::Chain::<f64>::from_urdf_file(path).expect("k reads the fixture");
     let moving = urdf.joints.iter().filter(|(_, kind)| kind.moves()).map(|(n, _)| n);
     for (name, &v) in moving.zip(q) {
         chain.find(name).expect("the joint, in k").set_joint_position_unchecked(v);
     }
     chain.update_transforms();
-    let pose =
-        |link: &str| chain.find_link(link).and_then(|n| n.world_transform()).expect("the link, in k").to_homogeneous();
-    // k has its own nalgebra: cross by the entries.
-    let m = pose(&urdf.base).try_inverse().expect("a rigid transform") * pose(&urdf.tip);
+}
+
+/// A link's pose in k's world, after [`k_set`] (k has its own nalgebra: crossed by the entries).
+fn k_world(chain: &k::Chain<f64>, link: &str) -> Matrix4<f64> {
+    let m = chain.find_link(link).and_then(|n| n.world_transform()).expect("the link, in k").to_homogeneous();
     Matrix4::from_fn(|i, j| m[(i, j)])
+}
+
+/// The pose of `tip` in `base` by the `k` crate, with the chain's joints at `q`.
+fn k_fk(chain: &k::Chain<f64>, robot: &Robot, q: &[f64]) -> Matrix4<f64> {
+    let urdf = robot.urdf.as_ref().expect("read from a URDF");
+    k_set(chain, robot, q);
+    k_world(chain, &urdf.base).try_inverse().expect("a rigid transform") * k_world(chain, &urdf.tip)
 }
 
 fn joints(robot: &Robot) -> impl Strategy<Value = Vec<f64>> + use<> {
@@ -85,10 +97,11 @@ fn agrees_with_k(path: &PathBuf, options: &UrdfOptions) {
     let deviation: f64 = robot.urdf.as_ref().expect("a URDF").snaps.iter().map(|s| s.deviation.abs()).sum();
     let bound = 1e-12 * scale + 2.0 * deviation * scale;
     let what = format!("{} ({options:?})", path.display());
+    let k = k_chain(path);
     runner(64)
         .run(&joints(&robot), |q| {
             let ours = chain.fk_end(&q);
-            let theirs = k_fk(path, &robot, &q);
+            let theirs = k_fk(&k, &robot, &q);
             let err = (ours - theirs).abs().max();
             prop_assert!(err <= bound, "{what}: error {err:e} > {bound:e} at q = {q:?}");
             Ok(())
@@ -200,10 +213,11 @@ fn generated_modules_of_the_fixtures_agree_with_k() {
         let scale = Chain::new(&robot, &robot.defaults()).unwrap().scale().max(1.0);
         let deviation: f64 = robot.urdf.as_ref().unwrap().snaps.iter().map(|s| s.deviation.abs()).sum();
         let bound = 1e-12 * scale + 2.0 * deviation * scale;
+        let k = k_chain(&path);
         runner(32)
             .run(&joints(&robot), |q| {
                 let ours = (g.fk)(&q, &(g.defaults)()).expect("slices of the right size");
-                let theirs = k_fk(&path, &robot, &q);
+                let theirs = k_fk(&k, &robot, &q);
                 let err = (0..16).map(|k| (ours[k / 4][k % 4] - theirs[(k / 4, k % 4)]).abs()).fold(0.0, f64::max);
                 prop_assert!(err <= bound, "{}: error {err:e} at q = {q:?}", robot.name);
                 Ok(())
@@ -360,18 +374,11 @@ fn the_robot_files_inertial_data_is_the_urdfs() {
             nalgebra::Isometry3::from_parts(nalgebra::Translation3::from(nalgebra::Vector3::from(xyz)), r.into())
                 .to_homogeneous()
         };
+        let k = k_chain(&path);
         runner(16)
             .run(&joints(&robot), |q| {
-                let k = k::Chain::<f64>::from_urdf_file(&path).unwrap();
-                let moving = urdf.joints.iter().filter(|(_, kind)| kind.moves()).map(|(n, _)| n);
-                for (name, &x) in moving.zip(&q) {
-                    k.find(name).unwrap().set_joint_position_unchecked(x);
-                }
-                k.update_transforms();
-                let world = |link: &str| {
-                    let m = k.find_link(link).and_then(|n| n.world_transform()).unwrap().to_homogeneous();
-                    Matrix4::from_fn(|i, j| m[(i, j)])
-                };
+                k_set(&k, &robot, &q);
+                let world = |link: &str| k_world(&k, link);
                 let base_link = world(&urdf.base).try_inverse().unwrap();
                 let theirs = bodies(urdf.links.iter().filter(|l| l.link > 0).filter_map(|l| {
                     let b = l.inertial?;

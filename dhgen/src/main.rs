@@ -583,23 +583,33 @@ fn ik(
             r
         }
     };
-    // The model's inverse kinematics is of the end frame in the world; another frame's is
+    // The model's inverse kinematics is of the end frame in the world, and of each fixed frame
+    // in frame 0 (through the end frame's when it is on the last link); a link frame's is
     // derived here, on a copy of the forward kinematics (whose context its expressions use).
-    let other;
-    let (kin, solver) = if frame.is_none() {
-        (model.kinematics(), model.ik())
-    } else {
-        let mut kin = model.kinematics().clone();
-        let ik = dhgen::ik::Ik::derive_for(&mut kin, &target_frame, false);
-        other = (kin, ik);
-        (&other.0, &other.1)
-    };
     let chain = dhgen::numeric::Chain::new(robot, &params)?;
-    let target = match pose_text {
+    let frame_pose = match pose_text {
         Some(t) => pose(robot, t, &params)?,
         None => {
             let q = joint_values(robot, None, config, &params, "--pose")?;
-            solver.pose_of(&chain, &q)
+            let t = chain.frame(&q, &target_frame).expect("the frame exists");
+            match (frame, chain.base()) {
+                (None, Some(b)) => b * t,
+                _ => t,
+            }
+        }
+    };
+    let other;
+    let (kin, solver, target) = match frame.map(|f| (f, model.frame_ik(f))) {
+        None => (model.kinematics(), model.ik(), frame_pose),
+        Some((_, Some(fik))) => {
+            let (solver, target) = fik.solver(model.ik(), &model.kinematics().ctx, &frame_pose, &params);
+            (model.kinematics(), solver, target)
+        }
+        Some((_, None)) => {
+            let mut kin = model.kinematics().clone();
+            let ik = dhgen::ik::Ik::derive_for(&mut kin, &target_frame, false);
+            other = (kin, ik);
+            (&other.0, &other.1, frame_pose)
         }
     };
     let mut q0 = match q0 {

@@ -2,14 +2,15 @@
 //!
 //! The passes run in one order, in one symbolic context: the forward kinematics
 //! ([`Kinematics::derive`]), the table as the derivation read it, `fk`, both Jacobians, the
-//! inverse kinematics ([`Ik::derive`]), the fixed frames and points the outputs show, and the
-//! configurations. [`Model`] keeps their results and offers only `&` access, so every emitter
-//! (Rust, text, LaTeX, stats) reads one finished model and derives nothing; the order of the
-//! passes is written here, once, instead of being implied by which emitter runs first.
+//! inverse kinematics ([`Ik::derive`]) and each fixed frame's ([`FrameIk::derive`]), the fixed
+//! frames and points the outputs show, and the configurations. [`Model`] keeps their results
+//! and offers only `&` access, so every emitter (Rust, text, LaTeX, stats) reads one finished
+//! model and derives nothing; the order of the passes is written here, once, instead of being
+//! implied by which emitter runs first.
 
 use crate::diag::Diagnostics;
 use crate::dynamics::DynamicModel;
-use crate::ik::Ik;
+use crate::ik::{FrameIk, Ik};
 pub use crate::kinematics::DhRow;
 use crate::kinematics::{Kinematics, Transform};
 use crate::robot::{FrameRef, Robot};
@@ -26,6 +27,7 @@ pub struct Model {
     jacobian: Vec<[Poly; 6]>,
     jacobian_end: Vec<[Poly; 6]>,
     ik: Ik,
+    frame_iks: Vec<(String, FrameIk)>,
     arm_scale: f64,
     relative: Vec<Relative>,
     points: Vec<PointModel>,
@@ -90,6 +92,12 @@ impl Model {
         let jacobian = kin.jacobian();
         let jacobian_end = kin.jacobian_in_end();
         let ik = Ik::derive(&mut kin);
+        let mut frame_iks = Vec::new();
+        for f in &robot.frames {
+            if let Some(fik) = FrameIk::derive(&mut kin, &FrameRef::Named(f.name.clone())) {
+                frame_iks.push((f.name.clone(), fik));
+            }
+        }
         // 1 + the sum of |a| and |d| (and of the fixed frames' and points' offsets) at the default
         // parameters, to 12 significant digits (a sum of lengths in floating point ends in
         // rounding noise: 2.1925090000000003).
@@ -107,12 +115,24 @@ impl Model {
             jacobian,
             jacobian_end,
             ik,
+            frame_iks,
             arm_scale,
             relative,
             points,
             configurations,
             dynamics,
         })
+    }
+
+    /// The inverse kinematics of each fixed frame a joint moves, other than the end frame (whose
+    /// is [`Model::ik`]): `(frame, how its pose in frame 0 gives the joints)`, in the file's order.
+    pub fn frame_iks(&self) -> &[(String, FrameIk)] {
+        &self.frame_iks
+    }
+
+    /// The inverse kinematics of the fixed frame `name` ([`Model::frame_iks`]).
+    pub fn frame_ik(&self, name: &str) -> Option<&FrameIk> {
+        self.frame_iks.iter().find(|(n, _)| n == name).map(|(_, f)| f)
     }
 
     /// The dynamic model, when a joint has inertial data.

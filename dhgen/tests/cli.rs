@@ -269,6 +269,9 @@ fn stats_counts_the_generated_functions() {
     assert_eq!(names[..5], ["fk", "fk_with", "fk_all", "jacobian", "jacobian_end"]);
     assert!(names.contains(&"ik_with") && names.contains(&"ik_sincos_roots"), "{names:?}");
     assert_eq!(functions[0]["calls"], serde_json::json!(["fk_with"]));
+    // Only the module's own functions, each once: no `iter`, `zip` or `Some`.
+    let refine = functions.iter().find(|f| f["name"] == "ik_refine").expect("ik_refine");
+    assert_eq!(refine["calls"], serde_json::json!(["ik_work", "fk_with", "jacobian_end", "ik_levenberg_marquardt"]));
     let fk = &functions[1];
     assert_eq!(fk["sin_cos"], 6);
     let n = |k: &str| fk[k].as_u64().unwrap();

@@ -806,10 +806,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 
-/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
-/// every other turn of it inside the limits.
-#[allow(clippy::needless_range_loop)]
+/// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
+/// rounding left it short).
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -825,6 +823,14 @@ fn ik_accept(
             None => return,
         }
     }
+    ik_keep(out, q, branch);
+}
+
+/// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
+/// is new; with every other turn of it inside the limits.
+#[allow(clippy::needless_range_loop)]
+fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
+    let mut q = q;
     let tau: f64 = 2.0 * core::f64::consts::PI;
     for k in 0..DOF {
         let (lo, hi) = IK_LIMITS[k];

@@ -99,6 +99,8 @@ pub struct Robot {
     pub ik: IkFn,
     /// `IK_METHOD`: `"analytic"` or `"numeric"`.
     pub ik_method: &'static str,
+    /// Each fixed frame's `ik_<frame>_with`, its pose in frame 0: `(frame, ik)`.
+    pub frame_iks: &'static [(&'static str, IkFn)],
     /// The dynamic model, for a robot with inertial data.
     pub dynamics: Option<Dynamics>,
 }
@@ -155,6 +157,7 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: iiwa::IK_METHOD,
+        frame_iks: &[],
         dynamics: None,
     },
     Robot {
@@ -207,6 +210,7 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: irb2400::IK_METHOD,
+        frame_iks: &[],
         dynamics: None,
     },
     Robot {
@@ -361,6 +365,44 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: panda::IK_METHOD,
+        frame_iks: &[
+            (
+                "flange",
+                |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [
+                        [t[0], t[1], t[2], t[3]],
+                        [t[4], t[5], t[6], t[7]],
+                        [t[8], t[9], t[10], t[11]],
+                        [t[12], t[13], t[14], t[15]],
+                    ];
+                    let s = panda::ik_flange_with(
+                        &t,
+                        q0.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    );
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                },
+            ),
+            (
+                "hand",
+                |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [
+                        [t[0], t[1], t[2], t[3]],
+                        [t[4], t[5], t[6], t[7]],
+                        [t[8], t[9], t[10], t[11]],
+                        [t[12], t[13], t[14], t[15]],
+                    ];
+                    let s = panda::ik_hand_with(
+                        &t,
+                        q0.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    );
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                },
+            ),
+        ],
         dynamics: Some(Dynamics {
             inverse_dynamics: |q, qd, qdd, p| Some(
                 panda::inverse_dynamics_with(
@@ -436,6 +478,86 @@ pub static ROBOTS: &[Robot] = &[
         transforms: &[
             (
                 "0",
+                "elbow",
+                |q, p| Some(
+                    planar3r::t0_elbow_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "elbow",
+                "0",
+                |q, p| Some(
+                    planar3r::t_elbow_0_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "3",
+                "elbow",
+                |q, p| Some(
+                    planar3r::t_3_elbow_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "elbow",
+                "3",
+                |q, p| Some(
+                    planar3r::t_elbow_3_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "0",
+                "pen",
+                |q, p| Some(
+                    planar3r::t0_pen_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "pen",
+                "0",
+                |q, p| Some(
+                    planar3r::t_pen_0_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "3",
+                "pen",
+                |q, p| Some(
+                    planar3r::t_3_pen_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "pen",
+                "3",
+                |q, p| Some(
+                    planar3r::t_pen_3_with(
+                        q.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "0",
                 "tool",
                 |q, p| Some(
                     planar3r::t0_tool_with(
@@ -506,6 +628,44 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: planar3r::IK_METHOD,
+        frame_iks: &[
+            (
+                "elbow",
+                |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [
+                        [t[0], t[1], t[2], t[3]],
+                        [t[4], t[5], t[6], t[7]],
+                        [t[8], t[9], t[10], t[11]],
+                        [t[12], t[13], t[14], t[15]],
+                    ];
+                    let s = planar3r::ik_elbow_with(
+                        &t,
+                        q0.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    );
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                },
+            ),
+            (
+                "pen",
+                |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [
+                        [t[0], t[1], t[2], t[3]],
+                        [t[4], t[5], t[6], t[7]],
+                        [t[8], t[9], t[10], t[11]],
+                        [t[12], t[13], t[14], t[15]],
+                    ];
+                    let s = planar3r::ik_pen_with(
+                        &t,
+                        q0.try_into().ok()?,
+                        &planar3r::Params::from_array(p.try_into().ok()?),
+                    );
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                },
+            ),
+        ],
         dynamics: None,
     },
     Robot {
@@ -558,6 +718,7 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: puma560::IK_METHOD,
+        frame_iks: &[],
         dynamics: Some(Dynamics {
             inverse_dynamics: |q, qd, qdd, p| Some(
                 puma560::inverse_dynamics_with(
@@ -724,6 +885,26 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: rh5ah55::IK_METHOD,
+        frame_iks: &[
+            (
+                "C",
+                |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [
+                        [t[0], t[1], t[2], t[3]],
+                        [t[4], t[5], t[6], t[7]],
+                        [t[8], t[9], t[10], t[11]],
+                        [t[12], t[13], t[14], t[15]],
+                    ];
+                    let s = rh5ah55::ik_c_with(
+                        &t,
+                        q0.try_into().ok()?,
+                        &rh5ah55::Params::from_array(p.try_into().ok()?),
+                    );
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                },
+            ),
+        ],
         dynamics: Some(Dynamics {
             inverse_dynamics: |q, qd, qdd, p| Some(
                 rh5ah55::inverse_dynamics_with(
@@ -796,7 +977,48 @@ pub static ROBOTS: &[Robot] = &[
                 )
                 .to_vec(),
         ),
-        transforms: &[],
+        transforms: &[
+            (
+                "0",
+                "boom",
+                |q, p| Some(
+                    stanford::t0_boom_with(
+                        q.try_into().ok()?,
+                        &stanford::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "boom",
+                "0",
+                |q, p| Some(
+                    stanford::t_boom_0_with(
+                        q.try_into().ok()?,
+                        &stanford::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "6",
+                "boom",
+                |q, p| Some(
+                    stanford::t_6_boom_with(
+                        q.try_into().ok()?,
+                        &stanford::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "boom",
+                "6",
+                |q, p| Some(
+                    stanford::t_boom_6_with(
+                        q.try_into().ok()?,
+                        &stanford::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+        ],
         points: &[],
         jacobian: |q, p| Some(
             stanford::jacobian(
@@ -828,6 +1050,26 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: stanford::IK_METHOD,
+        frame_iks: &[
+            (
+                "boom",
+                |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [
+                        [t[0], t[1], t[2], t[3]],
+                        [t[4], t[5], t[6], t[7]],
+                        [t[8], t[9], t[10], t[11]],
+                        [t[12], t[13], t[14], t[15]],
+                    ];
+                    let s = stanford::ik_boom_with(
+                        &t,
+                        q0.try_into().ok()?,
+                        &stanford::Params::from_array(p.try_into().ok()?),
+                    );
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                },
+            ),
+        ],
         dynamics: None,
     },
     Robot {
@@ -845,7 +1087,48 @@ pub static ROBOTS: &[Robot] = &[
             ur5::fk_all(q.try_into().ok()?, &ur5::Params::from_array(p.try_into().ok()?))
                 .to_vec(),
         ),
-        transforms: &[],
+        transforms: &[
+            (
+                "0",
+                "camera",
+                |q, p| Some(
+                    ur5::t0_camera_with(
+                        q.try_into().ok()?,
+                        &ur5::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "camera",
+                "0",
+                |q, p| Some(
+                    ur5::t_camera_0_with(
+                        q.try_into().ok()?,
+                        &ur5::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "6",
+                "camera",
+                |q, p| Some(
+                    ur5::t_6_camera_with(
+                        q.try_into().ok()?,
+                        &ur5::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+            (
+                "camera",
+                "6",
+                |q, p| Some(
+                    ur5::t_camera_6_with(
+                        q.try_into().ok()?,
+                        &ur5::Params::from_array(p.try_into().ok()?),
+                    ),
+                ),
+            ),
+        ],
         points: &[],
         jacobian: |q, p| Some(
             ur5::jacobian(
@@ -877,6 +1160,26 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: ur5::IK_METHOD,
+        frame_iks: &[
+            (
+                "camera",
+                |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [
+                        [t[0], t[1], t[2], t[3]],
+                        [t[4], t[5], t[6], t[7]],
+                        [t[8], t[9], t[10], t[11]],
+                        [t[12], t[13], t[14], t[15]],
+                    ];
+                    let s = ur5::ik_camera_with(
+                        &t,
+                        q0.try_into().ok()?,
+                        &ur5::Params::from_array(p.try_into().ok()?),
+                    );
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                },
+            ),
+        ],
         dynamics: Some(Dynamics {
             inverse_dynamics: |q, qd, qdd, p| Some(
                 ur5::inverse_dynamics_with(

@@ -512,7 +512,7 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 8 solutions.
 pub const IK_METHOD: &str = "analytic";
 
-/// The most solutions [`ik`] returns.
+/// The most solutions [`ik`] (or a frame's `ik_<frame>`) returns.
 pub const IK_MAX: usize = 8;
 
 /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
@@ -807,6 +807,65 @@ pub fn ik_free_with(
     out
 }
 
+/// Inverse kinematics of frame `flange`: every joint vector whose [`t0_flange`] is `target` (the frame's pose in frame 0), within [`IK_TOLERANCE`]. Fixed to the last link, its pose gives the pose of the frame [`fk`] returns, which [`ik`] solves, its free joints searched.
+///
+/// `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`ik_flange_with`].
+#[inline]
+pub fn ik_flange(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
+    ik_flange_with(target, q0, &Params::DEFAULT)
+}
+
+/// [`ik_flange`] with the given parameters.
+pub fn ik_flange_with(
+    target: &[[f64; 4]; 4],
+    q0: &[f64; DOF],
+    p: &Params,
+) -> IkSolutions {
+    let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
+    let end = [
+        [r11, r12, r13, px - 0.107 * r13],
+        [r21, r22, r23, py - 0.107 * r23],
+        [r31, r32, r33, pz - 0.107 * r33],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    ik_with(&end, q0, p)
+}
+
+/// Inverse kinematics of frame `hand`: every joint vector whose [`t0_hand`] is `target` (the frame's pose in frame 0), within [`IK_TOLERANCE`]. Fixed to the last link, its pose gives the pose of the frame [`fk`] returns, which [`ik`] solves, its free joints searched.
+///
+/// `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`ik_hand_with`].
+#[inline]
+pub fn ik_hand(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
+    ik_hand_with(target, q0, &Params::DEFAULT)
+}
+
+/// [`ik_hand`] with the given parameters.
+pub fn ik_hand_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
+    let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
+    let end = [
+        [
+            core::f64::consts::FRAC_1_SQRT_2 * (r11 + r12),
+            -core::f64::consts::FRAC_1_SQRT_2 * (r11 - r12),
+            r13,
+            px - 0.107 * r13,
+        ],
+        [
+            core::f64::consts::FRAC_1_SQRT_2 * (r21 + r22),
+            -core::f64::consts::FRAC_1_SQRT_2 * (r21 - r22),
+            r23,
+            py - 0.107 * r23,
+        ],
+        [
+            core::f64::consts::FRAC_1_SQRT_2 * (r31 + r32),
+            -core::f64::consts::FRAC_1_SQRT_2 * (r31 - r32),
+            r33,
+            pz - 0.107 * r33,
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    ik_with(&end, q0, p)
+}
+
 /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
 /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
 /// threshold, else `None`.
@@ -823,10 +882,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 
-/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
-/// every other turn of it inside the limits.
-#[allow(clippy::needless_range_loop)]
+/// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
+/// rounding left it short).
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -842,6 +899,14 @@ fn ik_accept(
             None => return,
         }
     }
+    ik_keep(out, q, branch);
+}
+
+/// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
+/// is new; with every other turn of it inside the limits.
+#[allow(clippy::needless_range_loop)]
+fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
+    let mut q = q;
     let tau: f64 = 2.0 * core::f64::consts::PI;
     for k in 0..DOF {
         let (lo, hi) = IK_LIMITS[k];

@@ -151,7 +151,7 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 2 solutions.
 pub const IK_METHOD: &str = "analytic";
 
-/// The most solutions [`ik`] returns.
+/// The most solutions [`ik`] (or a frame's `ik_<frame>`) returns.
 pub const IK_MAX: usize = 2;
 
 /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
@@ -187,7 +187,7 @@ pub const IK_TOLERANCE: f64 = 1e-9;
 
 const IK_CONVERGED: f64 = 1e-12;
 
-const IK_SCALE: f64 = 1.95;
+const IK_SCALE: f64 = 2.15;
 
 #[allow(clippy::approx_constant)]
 const IK_LIMITS: [(f64, f64); DOF] = [
@@ -248,7 +248,7 @@ impl IkSolutions {
     }
 }
 
-/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 1.95: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
+/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.15: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
 /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
 /// numeric solver. No allocation. At the default parameters; see [`ik_with`].
@@ -311,6 +311,108 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     out
 }
 
+/// [`ik_keep`]s `q` if (when `check`ed) [`t0_elbow`] at `q` is `target` (frame `elbow`'s closed form).
+fn ik_accept_elbow(
+    out: &mut IkSolutions,
+    q: [f64; DOF],
+    branch: u8,
+    check: bool,
+    target: &[[f64; 4]; 4],
+    p: &Params,
+) {
+    if !check || ik_pose_error(&t0_elbow_with(&q, p), target, IK_SCALE) <= IK_TOLERANCE {
+        ik_keep(out, q, branch);
+    }
+}
+
+/// Inverse kinematics of frame `elbow`: every joint vector whose [`t0_elbow`] is `target` (the frame's pose in frame 0), within [`IK_TOLERANCE`]. Fixed to link 2, its pose gives `q1`, `q2` in closed form (Paul's method; at most 1 solution); the joints past link 2 keep `q0`'s values.
+///
+/// `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`ik_elbow_with`].
+#[inline]
+pub fn ik_elbow(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
+    ik_elbow_with(target, q0, &Params::DEFAULT)
+}
+
+/// [`ik_elbow`] with the given parameters.
+pub fn ik_elbow_with(
+    target: &[[f64; 4]; 4],
+    q0: &[f64; DOF],
+    p: &Params,
+) -> IkSolutions {
+    let [[r11, r12, _, px], [r21, r22, _, py], [_, _, _, _], _] = *target;
+    let [seed1, seed2, seed3] = *q0;
+    let mut out = IkSolutions::EMPTY;
+    let rows1 = [
+        [0.0, -1.0, -r11],
+        [1.0, 0.0, -r12],
+        [-1.0, 0.0, -r21],
+        [0.0, -1.0, -r22],
+    ];
+    let (q12, s12, c12, _) = match ik_sincos_system(&rows1, &[0, 0, 0, 0], IK_SCALE) {
+        Some(((u, s, c), weak)) => (u, s, c, weak),
+        None => {
+            let (u, s, c) = ik_angle(seed1 + seed2);
+            (u, s, c, true)
+        }
+    };
+    let t0 = p.l2 - 0.1;
+    let t1 = 0.02 * r12;
+    let t2 = 0.02 * r22;
+    let rows2 = [
+        [0.0, -p.l1, r11 * t0 + t1 - px],
+        [-p.l1, 0.0, r21 * t0 + t2 - py],
+        [0.0, -p.l1, p.l2 * c12 - 0.1 * r11 + t1 - px],
+        [-p.l1, 0.0, p.l2 * s12 - 0.1 * r21 + t2 - py],
+    ];
+    let (q1, _, _, _) = match ik_sincos_system(&rows2, &[1, 1, 1, 1], IK_SCALE) {
+        Some(((u, s, c), weak)) => (u, s, c, weak),
+        None => {
+            let (u, s, c) = ik_angle(seed1);
+            (u, s, c, true)
+        }
+    };
+    ik_accept_elbow(&mut out, [q1, ik_wrap(q12 - q1), seed3], 0, true, target, p);
+    out
+}
+
+/// Inverse kinematics of frame `pen`: every joint vector whose [`t0_pen`] is `target` (the frame's pose in frame 0), within [`IK_TOLERANCE`]. Fixed to the last link, its pose gives the pose of the frame [`fk`] returns, which [`ik`] solves.
+///
+/// `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`ik_pen_with`].
+#[inline]
+pub fn ik_pen(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
+    ik_pen_with(target, q0, &Params::DEFAULT)
+}
+
+/// [`ik_pen`] with the given parameters.
+pub fn ik_pen_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
+    let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
+    let end = [
+        [
+            0.29552020666133955 * r22 - 0.955336489125606 * r21,
+            -0.955336489125606 * r22 - 0.29552020666133955 * r21,
+            -r23,
+            0.955336489125606 * (0.02 * r21 + 0.01 * r22)
+                + 0.29552020666133955 * (0.01 * r21 - 0.02 * r22) - py + 1.0,
+        ],
+        [
+            0.955336489125606 * r11 - 0.29552020666133955 * r12,
+            0.955336489125606 * r12 + 0.29552020666133955 * r11,
+            r13,
+            px - 0.955336489125606 * (0.02 * r11 + 0.01 * r12)
+                - 0.29552020666133955 * (0.01 * r11 - 0.02 * r12) + 0.5,
+        ],
+        [
+            0.955336489125606 * r31 - 0.29552020666133955 * r32,
+            0.955336489125606 * r32 + 0.29552020666133955 * r31,
+            r33,
+            pz - 0.955336489125606 * (0.02 * r31 + 0.01 * r32)
+                - 0.29552020666133955 * (0.01 * r31 - 0.02 * r32),
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    ik_with(&end, q0, p)
+}
+
 /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
 /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
 /// threshold, else `None`.
@@ -327,10 +429,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 
-/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
-/// every other turn of it inside the limits.
-#[allow(clippy::needless_range_loop)]
+/// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
+/// rounding left it short).
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -346,6 +446,14 @@ fn ik_accept(
             None => return,
         }
     }
+    ik_keep(out, q, branch);
+}
+
+/// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
+/// is new; with every other turn of it inside the limits.
+#[allow(clippy::needless_range_loop)]
+fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
+    let mut q = q;
     let tau: f64 = 2.0 * core::f64::consts::PI;
     for k in 0..DOF {
         let (lo, hi) = IK_LIMITS[k];
@@ -419,6 +527,190 @@ fn ik_refine(
         &mut work,
     );
     converged.then_some(found)
+}
+
+/// `T(0,elbow)`: the pose of frame elbow in frame 0. At the default parameters.
+#[inline]
+pub fn t0_elbow(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t0_elbow_with(q, &Params::DEFAULT)
+}
+
+/// `T(0,elbow)`: the pose of frame elbow in frame 0. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t0_elbow_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, _] = *q;
+    let ([s1, s12], [c1, c12]) = sin_cos([q1, q1 + q2]);
+    let t0 = p.l2 - 0.1;
+    [
+        [c12, -s12, 0.0, p.l1 * c1 + c12 * t0 - 0.02 * s12],
+        [s12, c12, 0.0, p.l1 * s1 + 0.02 * c12 + s12 * t0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(elbow,0)`: the pose of frame 0 in frame elbow. At the default parameters.
+#[inline]
+pub fn t_elbow_0(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_elbow_0_with(q, &Params::DEFAULT)
+}
+
+/// `T(elbow,0)`: the pose of frame 0 in frame elbow. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_elbow_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, _] = *q;
+    let ([s12, s2], [c12, c2]) = sin_cos([q1 + q2, q2]);
+    [
+        [c12, s12, 0.0, 0.1 - p.l2 - p.l1 * c2],
+        [-s12, c12, 0.0, p.l1 * s2 - 0.02],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(3,elbow)`: the pose of frame elbow in frame 3. At the default parameters.
+#[inline]
+pub fn t_3_elbow(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_3_elbow_with(q, &Params::DEFAULT)
+}
+
+/// `T(3,elbow)`: the pose of frame elbow in frame 3. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_3_elbow_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [_, _, q3] = *q;
+    let ([s3], [c3]) = sin_cos([q3]);
+    [
+        [c3, s3, 0.0, 0.02 * s3 - p.l3 - 0.1 * c3],
+        [-s3, c3, 0.0, 0.02 * c3 + 0.1 * s3],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(elbow,3)`: the pose of frame 3 in frame elbow. At the default parameters.
+#[inline]
+pub fn t_elbow_3(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_elbow_3_with(q, &Params::DEFAULT)
+}
+
+/// `T(elbow,3)`: the pose of frame 3 in frame elbow. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_elbow_3_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [_, _, q3] = *q;
+    let ([s3], [c3]) = sin_cos([q3]);
+    [
+        [c3, -s3, 0.0, p.l3 * c3 + 0.1],
+        [s3, c3, 0.0, p.l3 * s3 - 0.02],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(0,pen)`: the pose of frame pen in frame 0. At the default parameters.
+#[inline]
+pub fn t0_pen(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t0_pen_with(q, &Params::DEFAULT)
+}
+
+/// `T(0,pen)`: the pose of frame pen in frame 0. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t0_pen_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3] = *q;
+    let ([s1, s12, s123, s_1], [c1, c12, c123, c_1]) = sin_cos([
+        q1,
+        q1 + q2,
+        q1 + q2 + q3,
+        q1 + q2 + q3 + 0.3,
+    ]);
+    let t0 = p.l3 + p.lt + 0.02;
+    [
+        [c_1, -s_1, 0.0, p.l1 * c1 + p.l2 * c12 + c123 * t0 - 0.01 * s123],
+        [s_1, c_1, 0.0, p.l1 * s1 + p.l2 * s12 + 0.01 * c123 + s123 * t0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(pen,0)`: the pose of frame 0 in frame pen. At the default parameters.
+#[inline]
+pub fn t_pen_0(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_pen_0_with(q, &Params::DEFAULT)
+}
+
+/// `T(pen,0)`: the pose of frame 0 in frame pen. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_pen_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3] = *q;
+    let ([s_1, s_2, s_3], [c_1, c_2, c_3]) = sin_cos([
+        q1 + q2 + q3 + 0.3,
+        q2 + q3 + 0.3,
+        q3 + 0.3,
+    ]);
+    let t0 = p.l3 + p.lt + 0.02;
+    [
+        [
+            c_1,
+            s_1,
+            0.0,
+            -p.l1 * c_2 - p.l2 * c_3 - 0.955336489125606 * t0
+                - 0.01 * 0.29552020666133955,
+        ],
+        [
+            -s_1,
+            c_1,
+            0.0,
+            p.l1 * s_2 + p.l2 * s_3 - 0.01 * 0.955336489125606 + 0.29552020666133955 * t0,
+        ],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(3,pen)`: the pose of frame pen in frame 3. At the default parameters.
+#[inline]
+pub fn t_3_pen(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_3_pen_with(q, &Params::DEFAULT)
+}
+
+/// `T(3,pen)`: the pose of frame pen in frame 3. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_3_pen_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    [
+        [0.955336489125606, -0.29552020666133955, 0.0, p.lt + 0.02],
+        [0.29552020666133955, 0.955336489125606, 0.0, 0.01],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(pen,3)`: the pose of frame 3 in frame pen. At the default parameters.
+#[inline]
+pub fn t_pen_3(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_pen_3_with(q, &Params::DEFAULT)
+}
+
+/// `T(pen,3)`: the pose of frame 3 in frame pen. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_pen_3_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    let t0 = p.lt + 0.02;
+    [
+        [
+            0.955336489125606,
+            0.29552020666133955,
+            0.0,
+            -0.955336489125606 * t0 - 0.01 * 0.29552020666133955,
+        ],
+        [
+            -0.29552020666133955,
+            0.955336489125606,
+            0.0,
+            0.29552020666133955 * t0 - 0.01 * 0.955336489125606,
+        ],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
 }
 
 /// `T(0,tool)`: the pose of frame tool in frame 0. At the default parameters.

@@ -154,7 +154,7 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 2 solutions.
 pub const IK_METHOD: &str = "analytic";
 
-/// The most solutions [`ik`] returns.
+/// The most solutions [`ik`] (or a frame's `ik_<frame>`) returns.
 pub const IK_MAX: usize = 2;
 
 /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
@@ -315,6 +315,66 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     out
 }
 
+/// [`ik_keep`]s `q` if (when `check`ed) [`t0_c`] at `q` is `target` (frame `C`'s closed form).
+fn ik_accept_c(
+    out: &mut IkSolutions,
+    q: [f64; DOF],
+    branch: u8,
+    check: bool,
+    target: &[[f64; 4]; 4],
+    p: &Params,
+) {
+    if !check || ik_pose_error(&t0_c_with(&q, p), target, IK_SCALE) <= IK_TOLERANCE {
+        ik_keep(out, q, branch);
+    }
+}
+
+/// Inverse kinematics of frame `C`: every joint vector whose [`t0_c`] is `target` (the frame's pose in frame 0), within [`IK_TOLERANCE`]. Fixed to link 2, its pose gives `q1`, `q2` in closed form (Paul's method; at most 1 solution); the joints past link 2 keep `q0`'s values.
+///
+/// `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`ik_c_with`].
+#[inline]
+pub fn ik_c(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
+    ik_c_with(target, q0, &Params::DEFAULT)
+}
+
+/// [`ik_c`] with the given parameters.
+pub fn ik_c_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
+    let [[r11, r12, _, px], [r21, r22, _, py], [_, _, _, _], _] = *target;
+    let [seed1, seed2, seed3, seed4] = *q0;
+    let mut out = IkSolutions::EMPTY;
+    let rows1 = [
+        [0.0, -1.0, r11],
+        [1.0, 0.0, -r12],
+        [-1.0, 0.0, r21],
+        [0.0, -1.0, -r22],
+    ];
+    let (q12, s12, c12, _) = match ik_sincos_system(&rows1, &[0, 0, 0, 0], IK_SCALE) {
+        Some(((u, s, c), weak)) => (u, s, c, weak),
+        None => {
+            let (u, s, c) = ik_angle(seed1 + seed2);
+            (u, s, c, true)
+        }
+    };
+    let t0 = p.a2 + p.L3;
+    let t1 = -r11 * t0 - px;
+    let t2 = r21 * t0;
+    let rows2 = [
+        [0.0, -p.a1, t1],
+        [-p.a1, 0.0, -t2 - py],
+        [t1, t2 + py, 0.0],
+        [-p.a1 * (c12 * r12 - s12 * r11), p.a1 * (c12 * r11 + s12 * r12), t1],
+    ];
+    let (q1, _, _, _) = match ik_sincos_system(&rows2, &[1, 1, 1, 1], IK_SCALE) {
+        Some(((u, s, c), weak)) => (u, s, c, weak),
+        None => {
+            let (u, s, c) = ik_angle(seed1);
+            (u, s, c, true)
+        }
+    };
+    ik_accept_c(&mut out, [q1, ik_wrap(q12 - q1), seed3, seed4], 0, true, target, p);
+    out
+}
+
 /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
 /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
 /// threshold, else `None`.
@@ -331,10 +391,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 
-/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
-/// every other turn of it inside the limits.
-#[allow(clippy::needless_range_loop)]
+/// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
+/// rounding left it short).
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -350,6 +408,14 @@ fn ik_accept(
             None => return,
         }
     }
+    ik_keep(out, q, branch);
+}
+
+/// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
+/// is new; with every other turn of it inside the limits.
+#[allow(clippy::needless_range_loop)]
+fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
+    let mut q = q;
     let tau: f64 = 2.0 * core::f64::consts::PI;
     for k in 0..DOF {
         let (lo, hi) = IK_LIMITS[k];

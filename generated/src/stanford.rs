@@ -285,7 +285,7 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 8 solutions.
 pub const IK_METHOD: &str = "analytic";
 
-/// The most solutions [`ik`] returns.
+/// The most solutions [`ik`] (or a frame's `ik_<frame>`) returns.
 pub const IK_MAX: usize = 8;
 
 /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
@@ -321,7 +321,7 @@ pub const IK_TOLERANCE: f64 = 1e-9;
 
 const IK_CONVERGED: f64 = 1e-12;
 
-const IK_SCALE: f64 = 1.8493;
+const IK_SCALE: f64 = 1.9993;
 
 #[allow(clippy::approx_constant)]
 const IK_LIMITS: [(f64, f64); DOF] = [
@@ -385,7 +385,7 @@ impl IkSolutions {
     }
 }
 
-/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 1.8493: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
+/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 1.9993: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
 /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
 /// numeric solver. No allocation. At the default parameters; see [`ik_with`].
@@ -475,6 +475,61 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     out
 }
 
+/// [`ik_keep`]s `q` if (when `check`ed) [`t0_boom`] at `q` is `target` (frame `boom`'s closed form).
+fn ik_accept_boom(
+    out: &mut IkSolutions,
+    q: [f64; DOF],
+    branch: u8,
+    check: bool,
+    target: &[[f64; 4]; 4],
+    p: &Params,
+) {
+    if !check || ik_pose_error(&t0_boom_with(&q, p), target, IK_SCALE) <= IK_TOLERANCE {
+        ik_keep(out, q, branch);
+    }
+}
+
+/// Inverse kinematics of frame `boom`: every joint vector whose [`t0_boom`] is `target` (the frame's pose in frame 0), within [`IK_TOLERANCE`]. Fixed to link 3, its pose gives `q1`, `q2`, `q3` in closed form (Paul's method; at most 1 solution); the joints past link 3 keep `q0`'s values.
+///
+/// `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`ik_boom_with`].
+#[inline]
+pub fn ik_boom(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
+    ik_boom_with(target, q0, &Params::DEFAULT)
+}
+
+/// [`ik_boom`] with the given parameters.
+pub fn ik_boom_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutions {
+    let [[r11, r12, r13, _], [r21, r22, r23, _], [_, r32, r33, pz], _] = *target;
+    let [seed1, seed2, seed3, seed4, seed5, seed6] = *q0;
+    let mut out = IkSolutions::EMPTY;
+    let rows1 = [[1.0, 0.0, r11], [0.0, -1.0, r21], [-r21, -r11, 0.0], [-r12, r22, 0.0]];
+    let (q1, _, _, _) = match ik_sincos_system(&rows1, &[0, 0, 0, 0], IK_SCALE) {
+        Some(((u, s, c), weak)) => (u, s, c, weak),
+        None => {
+            let (u, s, c) = ik_angle(seed1);
+            (u, s, c, true)
+        }
+    };
+    let rows2 = [
+        [1.0, 0.0, -r32],
+        [0.0, -1.0, -r33],
+        [r12, -r13, 0.0],
+        [r22, -r23, 0.0],
+    ];
+    let (q2, _, c2, _) = match ik_sincos_system(&rows2, &[0, 0, 0, 0], IK_SCALE) {
+        Some(((u, s, c), weak)) => (u, s, c, weak),
+        None => {
+            let (u, s, c) = ik_angle(seed2);
+            (u, s, c, true)
+        }
+    };
+    let x3 = -c2;
+    let w3 = p.d1 + 0.05 * r32 - 0.1 * r33 - pz;
+    let (q3, _) = if ik_abs(x3) > 1e-12 { (w3 / x3, false) } else { (seed3, true) };
+    ik_accept_boom(&mut out, [q1, q2, q3, seed4, seed5, seed6], 0, true, target, p);
+    out
+}
+
 /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
 /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
 /// threshold, else `None`.
@@ -491,10 +546,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 
-/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
-/// every other turn of it inside the limits.
-#[allow(clippy::needless_range_loop)]
+/// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
+/// rounding left it short).
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -510,6 +563,14 @@ fn ik_accept(
             None => return,
         }
     }
+    ik_keep(out, q, branch);
+}
+
+/// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
+/// is new; with every other turn of it inside the limits.
+#[allow(clippy::needless_range_loop)]
+fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
+    let mut q = q;
     let tau: f64 = 2.0 * core::f64::consts::PI;
     for k in 0..DOF {
         let (lo, hi) = IK_LIMITS[k];
@@ -583,6 +644,94 @@ fn ik_refine(
         &mut work,
     );
     converged.then_some(found)
+}
+
+/// `T(0,boom)`: the pose of frame boom in frame 0. At the default parameters.
+#[inline]
+pub fn t0_boom(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t0_boom_with(q, &Params::DEFAULT)
+}
+
+/// `T(0,boom)`: the pose of frame boom in frame 0. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t0_boom_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3, _, _, _] = *q;
+    let ([s1, s2], [c1, c2]) = sin_cos([q1, q2]);
+    let t0 = q3 - 0.1;
+    let t1 = 0.05 * c2 + s2 * t0;
+    let t2 = p.d2 - p.a3;
+    [
+        [s1, c1 * c2, c1 * s2, c1 * t1 - s1 * t2],
+        [-c1, s1 * c2, s1 * s2, c1 * t2 + s1 * t1],
+        [0.0, -s2, c2, p.d1 + c2 * t0 - 0.05 * s2],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(boom,0)`: the pose of frame 0 in frame boom. At the default parameters.
+#[inline]
+pub fn t_boom_0(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_boom_0_with(q, &Params::DEFAULT)
+}
+
+/// `T(boom,0)`: the pose of frame 0 in frame boom. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_boom_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3, _, _, _] = *q;
+    let ([s1, s2], [c1, c2]) = sin_cos([q1, q2]);
+    [
+        [s1, -c1, 0.0, p.d2 - p.a3],
+        [c1 * c2, s1 * c2, -s2, p.d1 * s2 - 0.05],
+        [c1 * s2, s1 * s2, c2, 0.1 - q3 - p.d1 * c2],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(6,boom)`: the pose of frame boom in frame 6. At the default parameters.
+#[inline]
+pub fn t_6_boom(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_6_boom_with(q, &Params::DEFAULT)
+}
+
+/// `T(6,boom)`: the pose of frame boom in frame 6. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_6_boom_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [_, _, _, q4, q5, q6] = *q;
+    let ([s4, s5, s6], [c4, c5, c6]) = sin_cos([q4, q5, q6]);
+    let t0 = c4 * c6;
+    let t1 = c4 * s6;
+    let t2 = s4 * c5;
+    let t3 = 0.05 * t2 + 0.1 * s5;
+    let t4 = s4 * s5;
+    [
+        [t0 * c5 - s4 * s6, t1 + t2 * c6, -s5 * c6, 0.05 * t1 + c6 * t3],
+        [-t1 * c5 - s4 * c6, t0 - t2 * s6, s5 * s6, 0.05 * t0 - s6 * t3],
+        [c4 * s5, t4, c5, 0.05 * t4 - p.d6 - 0.1 * c5],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(boom,6)`: the pose of frame 6 in frame boom. At the default parameters.
+#[inline]
+pub fn t_boom_6(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_boom_6_with(q, &Params::DEFAULT)
+}
+
+/// `T(boom,6)`: the pose of frame 6 in frame boom. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_boom_6_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [_, _, _, q4, q5, q6] = *q;
+    let ([s4, s5, s6], [c4, c5, c6]) = sin_cos([q4, q5, q6]);
+    let t0 = c4 * c5;
+    let t1 = c4 * s5;
+    let t2 = s4 * c5;
+    let t3 = s4 * s5;
+    [
+        [t0 * c6 - s4 * s6, -t0 * s6 - s4 * c6, t1, p.d6 * t1],
+        [c4 * s6 + t2 * c6, c4 * c6 - t2 * s6, t3, p.d6 * t3 - 0.05],
+        [-s5 * c6, s5 * s6, c5, p.d6 * c5 + 0.1],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
 }
 
 #[allow(unused_imports)]

@@ -292,7 +292,7 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 /// `"analytic"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most 8 solutions.
 pub const IK_METHOD: &str = "analytic";
 
-/// The most solutions [`ik`] returns.
+/// The most solutions [`ik`] (or a frame's `ik_<frame>`) returns.
 pub const IK_MAX: usize = 8;
 
 /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
@@ -328,7 +328,7 @@ pub const IK_TOLERANCE: f64 = 1e-9;
 
 const IK_CONVERGED: f64 = 1e-12;
 
-const IK_SCALE: f64 = 2.192509;
+const IK_SCALE: f64 = 2.292509;
 
 #[allow(clippy::approx_constant)]
 const IK_LIMITS: [(f64, f64); DOF] = [
@@ -392,7 +392,7 @@ impl IkSolutions {
     }
 }
 
-/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.192509: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
+/// Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within 1e-9 (rotation entries; position relative to the arm's size, 2.292509: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).
 ///
 /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
 /// numeric solver. No allocation. At the default parameters; see [`ik_with`].
@@ -504,6 +504,30 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     out
 }
 
+/// Inverse kinematics of frame `camera`: every joint vector whose [`t0_camera`] is `target` (the frame's pose in frame 0), within [`IK_TOLERANCE`]. Fixed to the last link, its pose gives the pose of the frame [`fk`] returns, which [`ik`] solves.
+///
+/// `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`ik_camera_with`].
+#[inline]
+pub fn ik_camera(target: &[[f64; 4]; 4], q0: &[f64; DOF]) -> IkSolutions {
+    ik_camera_with(target, q0, &Params::DEFAULT)
+}
+
+/// [`ik_camera`] with the given parameters.
+pub fn ik_camera_with(
+    target: &[[f64; 4]; 4],
+    q0: &[f64; DOF],
+    p: &Params,
+) -> IkSolutions {
+    let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
+    let end = [
+        [-r12, r11, r13, 0.06 * r11 - 0.04 * r13 + px],
+        [-r22, r21, r23, 0.06 * r21 - 0.04 * r23 + py],
+        [-r32, r31, r33, 0.06 * r31 - 0.04 * r33 + pz],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    ik_with(&end, q0, p)
+}
+
 /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
 /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
 /// threshold, else `None`.
@@ -520,10 +544,8 @@ pub fn ik_numeric_with(
     ik_refine(target, q0, p, 200)
 }
 
-/// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-/// it short), fits the joint limits (revolute joints by whole turns) and is new; with
-/// every other turn of it inside the limits.
-#[allow(clippy::needless_range_loop)]
+/// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
+/// rounding left it short).
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -539,6 +561,14 @@ fn ik_accept(
             None => return,
         }
     }
+    ik_keep(out, q, branch);
+}
+
+/// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
+/// is new; with every other turn of it inside the limits.
+#[allow(clippy::needless_range_loop)]
+fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
+    let mut q = q;
     let tau: f64 = 2.0 * core::f64::consts::PI;
     for k in 0..DOF {
         let (lo, hi) = IK_LIMITS[k];
@@ -612,6 +642,140 @@ fn ik_refine(
         &mut work,
     );
     converged.then_some(found)
+}
+
+/// `T(0,camera)`: the pose of frame camera in frame 0. At the default parameters.
+#[inline]
+pub fn t0_camera(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t0_camera_with(q, &Params::DEFAULT)
+}
+
+/// `T(0,camera)`: the pose of frame camera in frame 0. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t0_camera_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3, q4, q5, q6] = *q;
+    let ([s1, s2, s23, s234, s5, s6], [c1, c2, c23, c234, c5, c6]) = sin_cos([
+        q1,
+        q2,
+        q2 + q3,
+        q2 + q3 + q4,
+        q5,
+        q6,
+    ]);
+    let t0 = c5 * s6;
+    let t1 = s234 * c6;
+    let t2 = c234 * t0 + t1;
+    let t3 = s1 * s5;
+    let t4 = c234 * c6;
+    let t5 = t4 * c5 - s234 * s6;
+    let t6 = c1 * s5;
+    let t7 = p.d6 + 0.04;
+    let t8 = 0.06 * t0 - s5 * t7;
+    let t9 = p.d5 + 0.06 * c6;
+    let t10 = p.a2 * c2 + p.a3 * c23 + c234 * t8 + s234 * t9;
+    let t11 = p.d4 + c5 * t7 + 0.06 * s5 * s6;
+    [
+        [
+            -c1 * t2 - t3 * s6,
+            -c1 * t5 - t3 * c6,
+            s1 * c5 - t6 * c234,
+            c1 * t10 + s1 * t11,
+        ],
+        [
+            t6 * s6 - s1 * t2,
+            t6 * c6 - s1 * t5,
+            -c1 * c5 - t3 * c234,
+            s1 * t10 - c1 * t11,
+        ],
+        [
+            t4 - s234 * t0,
+            -c234 * s6 - t1 * c5,
+            -s234 * s5,
+            p.d1 + p.a2 * s2 + p.a3 * s23 - c234 * t9 + s234 * t8,
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(camera,0)`: the pose of frame 0 in frame camera. At the default parameters.
+#[inline]
+pub fn t_camera_0(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_camera_0_with(q, &Params::DEFAULT)
+}
+
+/// `T(camera,0)`: the pose of frame 0 in frame camera. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_camera_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    let [q1, q2, q3, q4, q5, q6] = *q;
+    let ([s1, s234, s34, s4, s5, s6], [c1, c234, c34, c4, c5, c6]) = sin_cos([
+        q1,
+        q2 + q3 + q4,
+        q3 + q4,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = c234 * c5;
+    let t1 = t0 * s6 + s234 * c6;
+    let t2 = s1 * s5;
+    let t3 = c1 * s5;
+    let t4 = s234 * c5;
+    let t5 = p.d5 - p.d1 * c234 + p.a2 * s34 + p.a3 * s4;
+    let t6 = p.d1 * s234 + p.a2 * c34 + p.a3 * c4;
+    let t7 = c5 * t6 + p.d4 * s5;
+    let t8 = t0 * c6 - s234 * s6;
+    [
+        [
+            -c1 * t1 - t2 * s6,
+            t3 * s6 - s1 * t1,
+            c234 * c6 - t4 * s6,
+            c6 * t5 + s6 * t7 + 0.06,
+        ],
+        [-c1 * t8 - t2 * c6, t3 * c6 - s1 * t8, -c234 * s6 - t4 * c6, c6 * t7 - s6 * t5],
+        [
+            s1 * c5 - t3 * c234,
+            -c1 * c5 - t2 * c234,
+            -s234 * s5,
+            s5 * t6 - p.d6 - p.d4 * c5 - 0.04,
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(6,camera)`: the pose of frame camera in frame 6. At the default parameters.
+#[inline]
+pub fn t_6_camera(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_6_camera_with(q, &Params::DEFAULT)
+}
+
+/// `T(6,camera)`: the pose of frame camera in frame 6. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_6_camera_with(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    [
+        [0.0, -1.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0, -0.06],
+        [0.0, 0.0, 1.0, 0.04],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `T(camera,6)`: the pose of frame 6 in frame camera. At the default parameters.
+#[inline]
+pub fn t_camera_6(q: &[f64; DOF]) -> [[f64; 4]; 4] {
+    t_camera_6_with(q, &Params::DEFAULT)
+}
+
+/// `T(camera,6)`: the pose of frame 6 in frame camera. With the given parameters.
+#[allow(clippy::approx_constant)]
+pub fn t_camera_6_with(q: &[f64; DOF], _p: &Params) -> [[f64; 4]; 4] {
+    let _ = q;
+    [
+        [0.0, 1.0, 0.0, 0.06],
+        [-1.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, -0.04],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
 }
 
 /// The standard inertial parameters, thirteen a link, in Khalil's names: the inertia about

@@ -446,3 +446,53 @@ fn numeric_ik_reaches_every_reachable_pose_from_the_default_seed() {
         })
         .unwrap_or_else(|e| panic!("{e}"));
 }
+
+/// `ik_<frame>` of every fixed frame a joint moves (a frame on the last link through `ik`, one
+/// on an earlier link by its own closed form): from the frame's pose in frame 0 (the numeric
+/// chain's), the generated function and `dhgen ik --frame`'s solver find q again, agree on the
+/// count, and every solution gives the frame that pose.
+#[test]
+fn every_frame_ik_finds_q_again() {
+    let mut frames = Vec::new();
+    for path in robot_files() {
+        let model = dhgen_tests::model(&path);
+        let robot = model.robot().clone();
+        let params = robot.defaults();
+        let chain = oracle(&robot, &params);
+        let g = generated(&robot.name);
+        let config = Config { cases: 60, failure_persistence: None, ..Config::default() };
+        for (frame, ik) in g.frame_iks {
+            frames.push(format!("{}.{frame}", robot.name));
+            let fr = dhgen::robot::FrameRef::Named((*frame).to_string());
+            let how = model.frame_ik(frame).expect("the model has the frame's inverse kinematics");
+            let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
+            let mut runner = TestRunner::new_with_rng(config.clone(), rng);
+            runner
+                .run(&joints(&robot), |q| {
+                    let target = chain.frame(&q, &fr).expect("a frame");
+                    // q0 = q: the joints past the frame's link, and a redundant arm's free
+                    // joints, at q's values.
+                    let gen_solutions = ik(&flat(&target), &q, &params).expect("slices of the right size");
+                    let error = |s: &[f64]| pose_error(&chain.frame(s, &fr).expect("a frame"), &target, chain.scale());
+                    for (s, _) in &gen_solutions {
+                        prop_assert!(error(s) <= 1e-9, "generated {s:?}: error {}", error(s));
+                    }
+                    prop_assert!(gen_solutions.iter().any(|(s, _)| same(&robot, s, &q)), "generated lost q = {q:?}");
+                    let (solver, end) = how.solver(model.ik(), &model.kinematics().ctx, &target, &params);
+                    let lib = solver.solve(model.kinematics(), &end, &params, &q);
+                    for s in &lib.solutions {
+                        prop_assert!(error(&s.q) <= 1e-9, "library {s:?}");
+                    }
+                    prop_assert!(lib.solutions.iter().any(|s| same(&robot, &s.q, &q)), "library lost q = {q:?}");
+                    prop_assert_eq!(gen_solutions.len(), lib.solutions.len());
+                    Ok(())
+                })
+                .unwrap_or_else(|e| panic!("{}, frame {frame}: {e}", robot.name));
+        }
+    }
+    // A frame on the last link (with and without a base and tool, on a redundant arm) and one
+    // on an earlier link (revolute and prismatic joints).
+    let expected =
+        ["panda.flange", "panda.hand", "planar3r.elbow", "planar3r.pen", "rh5ah55.C", "stanford.boom", "ur5.camera"];
+    assert_eq!(frames, expected);
+}

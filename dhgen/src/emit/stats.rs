@@ -67,7 +67,8 @@ pub struct FnStats {
     pub temps: usize,
     /// The arguments of the trigonometric calls, as written, in order.
     pub trig_args: Vec<String>,
-    /// Calls to other functions and methods, in order (`fk_with` from `fk`).
+    /// The functions of the same source it calls (`fk_with` from `fk`), each once, in the order
+    /// of their first call; not the standard library's (`iter`, `zip`).
     pub calls: Vec<String>,
 }
 
@@ -255,6 +256,11 @@ pub fn source_stats(source: &str) -> syn::Result<Vec<FnStats>> {
     let file = syn::parse_file(source)?;
     let mut out = Vec::new();
     functions(&file.items, &mut out);
+    let own: std::collections::HashSet<String> = out.iter().map(|s| s.name.clone()).collect();
+    for s in &mut out {
+        let mut seen = std::collections::HashSet::new();
+        s.calls.retain(|c| own.contains(c) && seen.insert(c.clone()));
+    }
     Ok(out)
 }
 

@@ -40,7 +40,7 @@ pub use crate::numeric::pose_error;
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, Robot};
-use crate::sym::{Angle, Poly, Var};
+use crate::sym::{Angle, Ctx, Poly, Var};
 use derive::Deriver;
 use nalgebra::Matrix4;
 
@@ -327,6 +327,89 @@ pub struct Ik {
     pub method: Method,
 }
 
+/// The target pose as symbols, one an entry of its 3×4 upper part (`r11 ... pz`, [`Var::Pose`]).
+fn pose_symbols(kin: &mut Kinematics) -> Transform {
+    Transform {
+        r: std::array::from_fn(|i| std::array::from_fn(|j| kin.ctx.var(Var::Pose(4 * i + j)))),
+        p: std::array::from_fn(|i| kin.ctx.var(Var::Pose(4 * i + 3))),
+    }
+}
+
+/// How the pose of a fixed frame in frame 0 gives the joints, for a frame other than the one
+/// [`Ik::derive`] solves ([`FrameIk::derive`]).
+#[derive(Clone, Debug)]
+pub enum FrameIk {
+    /// The frame is fixed to the last link, as the end frame is: its pose gives the end frame's,
+    /// which the model's [`Ik`] solves. This is the end frame's pose as that solver takes it (in
+    /// the world when the file has a `[base]`, `base · X · T(F,n) · T(n,end)`) in terms of the
+    /// frame's pose `X` in frame 0 ([`Var::Pose`] and the parameters).
+    End(Transform),
+    /// The frame is fixed to an earlier link: its own inverse kinematics, the pose in frame 0
+    /// ([`Ik::derive_for`]). The joints past its link keep `q0`'s values.
+    Own(Ik),
+}
+
+impl FrameIk {
+    /// The inverse kinematics of the fixed frame `frame` from its pose in frame 0; `None` for the
+    /// end frame itself (the model's [`Ik`]) and for a frame no joint moves.
+    ///
+    /// # Panics
+    /// When `frame` is not a frame of the robot.
+    pub fn derive(kin: &mut Kinematics, frame: &FrameRef) -> Option<FrameIk> {
+        let end = kin.robot.end_frame();
+        let (link, local) = kin.from_link(frame);
+        if *frame == end || link == 0 {
+            return None;
+        }
+        if link < kin.dof() {
+            return Some(FrameIk::Own(Ik::derive_for(kin, frame, false)));
+        }
+        let (_, to_end) = kin.from_link(&end);
+        let mut u = pose_symbols(kin).mul(&local.inverse()).mul(&to_end);
+        if let Some(b) = kin.base.clone() {
+            u = b.mul(&u);
+        }
+        Some(FrameIk::End(kin.simplify(&u)))
+    }
+
+    /// The solver of this frame's pose `target` (in frame 0) and the pose to give it: `end` (the
+    /// model's [`Ik`]) with the end frame's pose for [`FrameIk::End`], the frame's own solver
+    /// and `target` for [`FrameIk::Own`]. `params` holds the parameters in the file's order.
+    pub fn solver<'a>(
+        &'a self,
+        end: &'a Ik,
+        ctx: &Ctx,
+        target: &Matrix4<f64>,
+        params: &[f64],
+    ) -> (&'a Ik, Matrix4<f64>) {
+        match self {
+            FrameIk::End(t) => {
+                let env = |v: Var| match v {
+                    Var::Pose(k) => target[(k / 4, k % 4)],
+                    Var::Param(k) => params[k],
+                    _ => f64::NAN,
+                };
+                let m = Matrix4::from_fn(|i, j| match (i, j) {
+                    (3, 3) => 1.0,
+                    (3, _) => 0.0,
+                    (_, 3) => ctx.eval(&t.p[i], &env),
+                    _ => ctx.eval(&t.r[i][j], &env),
+                });
+                (end, m)
+            }
+            FrameIk::Own(ik) => (ik, *target),
+        }
+    }
+
+    /// Whether the frame's joints come in closed form (`end`: the model's [`Ik`]).
+    pub fn is_analytic(&self, end: &Ik) -> bool {
+        match self {
+            FrameIk::End(_) => end.is_analytic(),
+            FrameIk::Own(ik) => ik.is_analytic(),
+        }
+    }
+}
+
 /// The sets of free joints dhgen tries on a redundant arm of `link` joints when the file names
 /// none, in order: one free joint, nearest the tip first (`q7`, then `q6`, ... `q1`), for
 /// seven joints. The first whose other joints have a closed form is taken. A longer arm gets
@@ -481,11 +564,7 @@ impl Ik {
     fn derive_free(kin: &mut Kinematics, frame: &FrameRef, world: bool, free: &[usize]) -> Ik {
         let (link, local) = kin.from_link(frame);
         let world = world && kin.base.is_some();
-        let pose = Transform {
-            r: std::array::from_fn(|i| std::array::from_fn(|j| kin.ctx.var(Var::Pose(4 * i + j)))),
-            p: std::array::from_fn(|i| kin.ctx.var(Var::Pose(4 * i + 3))),
-        };
-        let mut u = pose.mul(&local.inverse());
+        let mut u = pose_symbols(kin).mul(&local.inverse());
         if world {
             let b = kin.base.clone().expect("checked");
             u = b.inverse().mul(&u);

@@ -6,8 +6,9 @@ use super::dag::Dag;
 use super::lower::{Body, angle_tokens, angles_of, bind_angle};
 use super::{RustOptions, Scalar, Spelling, trig};
 use crate::emit::names;
-use crate::ik::{Analytic, Ik, JointValue, Method, Solve};
+use crate::ik::{Analytic, FrameIk, Ik, JointValue, Method, Solve};
 use crate::kinematics::Kinematics;
+use crate::model::Model;
 use crate::robot::JointKind;
 use crate::sym::{Atom, AtomId, Poly, Var, num};
 use proc_macro2::{Ident, TokenStream};
@@ -34,6 +35,25 @@ struct Scope {
     singular: Vec<usize>,
     /// The names of the seed's joints and of the unknowns.
     spelling: Spelling,
+    /// The function each candidate goes to (`ik_accept`, or a frame's `ik_accept_camera`).
+    accept: Ident,
+}
+
+impl Scope {
+    fn new(spelling: Spelling, accept: Ident) -> Scope {
+        Scope {
+            trig: BTreeMap::new(),
+            pose: BTreeSet::new(),
+            q0: BTreeSet::new(),
+            temps: 0,
+            generic: 0,
+            used: BTreeSet::new(),
+            read: BTreeSet::new(),
+            singular: Vec::new(),
+            spelling,
+            accept,
+        }
+    }
 }
 
 /// The items of `ik`, and the robot-independent helpers it calls (for the module's `support`).
@@ -85,13 +105,15 @@ fn branch_label_tokens(unknowns: &[String], unbranched: &str) -> TokenStream {
     }
 }
 
-pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOptions) -> (TokenStream, TokenStream) {
+pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, TokenStream) {
+    let (kin, ik, arm_scale) = (model.kinematics(), model.ik(), model.arm_scale());
     let ty = opts.ty();
     let robot = &kin.robot;
     let mut used = BTreeSet::new();
     let (method, max, branch_names, body) = match &ik.method {
         Method::Analytic(a) => {
-            ("analytic", a.max_solutions(), ik.branch_unknowns(robot), analytic_body(kin, a, opts, &mut used))
+            let body = analytic_body(kin, a, opts, &mut used, &format_ident!("ik_accept"));
+            ("analytic", a.max_solutions(), ik.branch_unknowns(robot), body)
         }
         Method::Numeric(_) => {
             let pass = if opts.fold_params { quote!() } else { quote!(, p) };
@@ -129,6 +151,18 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
         })
         .collect();
     let copies: usize = turns.iter().product();
+    // The fixed frames' `ik_<frame>` (with the frame functions they check against).
+    let frames = if opts.frames { frame_ik_fns(model) } else { Vec::new() };
+    let max = frames.iter().fold(max, |m, (_, _, f)| match f {
+        FrameIk::Own(Ik { method: Method::Analytic(a), .. }) => m.max(a.max_solutions()),
+        _ => m,
+    });
+    let frame_entries = frame_entries(model, &frames, opts, &mut used);
+    let doc_max = if frames.is_empty() {
+        " The most solutions [`ik`] returns."
+    } else {
+        " The most solutions [`ik`] (or a frame's `ik_<frame>`) returns."
+    };
     let max_lit = proc_macro2::Literal::usize_unsuffixed(max.max(1) * copies);
     let n_branch = proc_macro2::Literal::usize_unsuffixed(branch_names.len());
     let branch_label = branch_label_tokens(&branch_names, ik.unbranched_label());
@@ -280,7 +314,7 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
     let items = quote! {
         #[doc = #why]
         pub const IK_METHOD: &str = #method;
-        /// The most solutions [`ik`] returns.
+        #[doc = #doc_max]
         pub const IK_MAX: usize = #max_lit;
         /// The unknowns whose root is chosen: bit `b` of a solution's branch is the root taken for
         /// `IK_BRANCHES[b]` (0: `+√`, 1: `-√`).
@@ -342,12 +376,11 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
         }
 
         #entry
+        #frame_entries
         #numeric_entry
 
-        /// Adds `q` if it reproduces `target` (when `check`ed; after polishing, if rounding left
-        /// it short), fits the joint limits (revolute joints by whole turns) and is new; with
-        /// every other turn of it inside the limits.
-        #[allow(clippy::needless_range_loop)]
+        /// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
+        /// rounding left it short).
         fn ik_accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, check: bool, target: &[[#ty; 4]; 4] #pdecl) {
             let mut q = q;
             if check && ik_pose_error(&#fk_call, target, IK_SCALE) > IK_TOLERANCE {
@@ -356,6 +389,14 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
                     None => return,
                 }
             }
+            ik_keep(out, q, branch);
+        }
+
+        /// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
+        /// is new; with every other turn of it inside the limits.
+        #[allow(clippy::needless_range_loop)]
+        fn ik_keep(out: &mut IkSolutions, q: [#ty; DOF], branch: u8) {
+            let mut q = q;
             let tau: #ty = 2.0 * core::#ty::consts::PI;
             for k in 0..DOF {
                 let (lo, hi) = IK_LIMITS[k];
@@ -418,6 +459,147 @@ pub(super) fn ik_tokens(kin: &Kinematics, ik: &Ik, arm_scale: f64, opts: &RustOp
         }
     };
     (items, support)
+}
+
+/// The fixed frames that get an `ik_<frame>`: every one a joint moves but the end frame, through
+/// [`ik`](crate::ik::Ik) when it is on the last link, else by its own closed form when that
+/// determines every joint that moves it (no free joints): `(frame, function, how)`.
+pub(super) fn frame_ik_fns(model: &Model) -> Vec<(&str, Ident, &FrameIk)> {
+    model
+        .frame_iks()
+        .iter()
+        .filter(|(_, f)| match f {
+            FrameIk::End(_) => true,
+            FrameIk::Own(ik) => matches!(&ik.method, Method::Analytic(a) if a.free.is_empty()),
+        })
+        .map(|(n, f)| (n.as_str(), format_ident!("ik_{}", n.to_lowercase()), f))
+        .collect()
+}
+
+/// `let [[r11, _, ...], ..., _] = *target;` for the pose entries a body reads.
+fn destructure_pose(pose: &BTreeSet<usize>) -> TokenStream {
+    if pose.is_empty() {
+        return quote!();
+    }
+    let pats: Vec<TokenStream> = (0..12)
+        .map(|k| {
+            if pose.contains(&k) {
+                let n = format_ident!("{}", names::POSE_NAMES[k]);
+                quote!(#n)
+            } else {
+                quote!(_)
+            }
+        })
+        .collect();
+    let (r0, r1, r2) = (&pats[0..4], &pats[4..8], &pats[8..12]);
+    quote!(let [[#(#r0),*], [#(#r1),*], [#(#r2),*], _] = *target;)
+}
+
+/// `ik_<frame>` (and `ik_<frame>_with`) of each of `frames` ([`frame_ik_fns`]): on the last
+/// link, the end frame's pose its pose gives, then `ik`; on an earlier link, its own closed form,
+/// each candidate checked against `t0_<frame>`.
+fn frame_entries(
+    model: &Model,
+    frames: &[(&str, Ident, &FrameIk)],
+    opts: &RustOptions,
+    used: &mut BTreeSet<&'static str>,
+) -> TokenStream {
+    let kin = model.kinematics();
+    let ty = opts.ty();
+    let (pdecl, pass) = if opts.fold_params { (quote!(), quote!()) } else { (quote!(, p: &Params), quote!(, p)) };
+    let mut out = TokenStream::new();
+    for (frame, name, how) in frames {
+        let t0 = super::items::t0_name(frame);
+        let t0_call = if opts.fold_params {
+            quote!(#t0(&q))
+        } else {
+            let t0w = super::items::with_params(&t0);
+            quote!(#t0w(&q, p))
+        };
+        let (what, body) = match how {
+            FrameIk::End(t) => {
+                let polys: Vec<&Poly> = (0..3).flat_map(|i| t.r[i].iter().chain([&t.p[i]])).collect();
+                let spelling = Spelling { seeds: true, ..Spelling::default() };
+                let mut scope = Scope::new(spelling, format_ident!("ik_accept"));
+                let (stmts, exprs) = expressions(kin, opts, &polys, &mut scope);
+                let exprs: Vec<TokenStream> = exprs.iter().map(strip_parens).collect();
+                let (e0, e1, e2) = (&exprs[0..4], &exprs[4..8], &exprs[8..12]);
+                let destructure = destructure_pose(&scope.pose);
+                let ik = if opts.fold_params { quote!(ik) } else { quote!(ik_with) };
+                let body = quote! {
+                    #destructure
+                    #stmts
+                    let end = [[#(#e0),*], [#(#e1),*], [#(#e2),*], [0.0, 0.0, 0.0, 1.0]];
+                    #ik(&end, q0 #pass)
+                };
+                let search = if model.ik().free_joints().is_empty() { "" } else { ", its free joints searched" };
+                (
+                    format!(
+                        "Fixed to the last link, its pose gives the pose of the frame [`fk`] returns, which [`ik`] solves{search}."
+                    ),
+                    body,
+                )
+            }
+            FrameIk::Own(Ik { method: Method::Analytic(a), link, .. }) => {
+                let accept = format_ident!("ik_accept_{}", frame.to_lowercase());
+                let body = analytic_body(kin, a, opts, used, &accept);
+                let doc = format!(
+                    " [`ik_keep`]s `q` if (when `check`ed) [`{t0}`] at `q` is `target` (frame `{frame}`'s closed form)."
+                );
+                out.extend(quote! {
+                    #[doc = #doc]
+                    fn #accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, check: bool, target: &[[#ty; 4]; 4] #pdecl) {
+                        if !check || ik_pose_error(&#t0_call, target, IK_SCALE) <= IK_TOLERANCE {
+                            ik_keep(out, q, branch);
+                        }
+                    }
+                });
+                let moving: Vec<&str> = kin.robot.joints[..*link].iter().map(|j| j.name.as_str()).collect();
+                let max = a.max_solutions();
+                let what = format!(
+                    "Fixed to link {link}, its pose gives {} in closed form (Paul's method; at most {max} solution{}); the joints past link {link} keep `q0`'s values.",
+                    moving.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "),
+                    if max == 1 { "" } else { "s" }
+                );
+                (what, body)
+            }
+            FrameIk::Own(_) => continue,
+        };
+        let doc = format!(
+            " Inverse kinematics of frame `{frame}`: every joint vector whose [`{t0}`] is `target` (the frame's pose in frame 0), within [`IK_TOLERANCE`]. {what}"
+        );
+        if opts.fold_params {
+            out.extend(quote! {
+                #[doc = #doc]
+                ///
+                /// `q0` gives the joints the pose leaves free (at a singularity). No allocation.
+                pub fn #name(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> IkSolutions {
+                    #body
+                }
+            });
+        } else {
+            let with = super::items::with_params(name);
+            let doc_with = format!(" [`{name}`] with the given parameters.");
+            let doc_defaults = format!(
+                " `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`{with}`]."
+            );
+            out.extend(quote! {
+                #[doc = #doc]
+                ///
+                #[doc = #doc_defaults]
+                #[inline]
+                pub fn #name(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> IkSolutions {
+                    #with(target, q0, &Params::DEFAULT)
+                }
+
+                #[doc = #doc_with]
+                pub fn #with(target: &[[#ty; 4]; 4], q0: &[#ty; DOF], p: &Params) -> IkSolutions {
+                    #body
+                }
+            });
+        }
+    }
+    out
 }
 
 /// The entry points of a redundant arm's closed form: `ik_free` (every branch at given values
@@ -659,19 +841,16 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     quote!(#prelude #solvers)
 }
 
-/// The body of `ik_with` for a closed form.
-fn analytic_body(kin: &Kinematics, a: &Analytic, opts: &RustOptions, used: &mut BTreeSet<&'static str>) -> TokenStream {
-    let mut scope = Scope {
-        trig: BTreeMap::new(),
-        pose: BTreeSet::new(),
-        q0: BTreeSet::new(),
-        temps: 0,
-        generic: 0,
-        used: BTreeSet::new(),
-        read: BTreeSet::new(),
-        singular: Vec::new(),
-        spelling: Spelling { seeds: true, solved: unknown_names(a), free: a.free.clone() },
-    };
+/// The body of `ik_with` for a closed form, each candidate given to `accept`.
+fn analytic_body(
+    kin: &Kinematics,
+    a: &Analytic,
+    opts: &RustOptions,
+    used: &mut BTreeSet<&'static str>,
+    accept: &Ident,
+) -> TokenStream {
+    let spelling = Spelling { seeds: true, solved: unknown_names(a), free: a.free.clone() };
+    let mut scope = Scope::new(spelling, accept.clone());
     // The sines and cosines of the free joints, bound once before the steps (those read).
     let mut free_trig = Vec::new();
     for &i in &a.free {
@@ -699,19 +878,7 @@ fn analytic_body(kin: &Kinematics, a: &Analytic, opts: &RustOptions, used: &mut 
         .filter(|b| b.sin.is_some() || b.cos.is_some())
         .collect();
     let free_trig = trig::bind(opts, &free_trig);
-    let pose_pats: Vec<TokenStream> = (0..12)
-        .map(|k| {
-            if scope.pose.contains(&k) {
-                let n = format_ident!("{}", names::POSE_NAMES[k]);
-                quote!(#n)
-            } else {
-                quote!(_)
-            }
-        })
-        .collect();
-    let (r0, r1, r2) = (&pose_pats[0..4], &pose_pats[4..8], &pose_pats[8..12]);
-    let destructure_pose =
-        if scope.pose.is_empty() { quote!() } else { quote!(let [[#(#r0),*], [#(#r1),*], [#(#r2),*], _] = *target;) };
+    let destructure_pose = destructure_pose(&scope.pose);
     let q0_pats: Vec<TokenStream> = (0..kin.dof())
         .map(|i| {
             if scope.q0.contains(&i) {
@@ -790,7 +957,8 @@ fn steps(
         } else {
             quote!(true)
         };
-        return quote!(ik_accept(&mut out, [#(#q),*], #b, #check, target #pass););
+        let accept = &scope.accept;
+        return quote!(#accept(&mut out, [#(#q),*], #b, #check, target #pass););
     }
     let s = &a.steps[k];
     let u = scope.spelling.solved(s.unknown);

@@ -34,6 +34,22 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
             quote!(&[#(#items),*])
         })
         .collect();
+    let frame_iks: Vec<TokenStream> = sorted
+        .iter()
+        .zip(&mods)
+        .map(|(k, m)| {
+            let items = super::ik::frame_ik_fns(k).into_iter().map(|(frame, f, _)| {
+                let f = with_params(&f);
+                quote!((#frame, |t, q0, p| {
+                    let t: [f64; 16] = t.try_into().ok()?;
+                    let t = [[t[0], t[1], t[2], t[3]], [t[4], t[5], t[6], t[7]], [t[8], t[9], t[10], t[11]], [t[12], t[13], t[14], t[15]]];
+                    let s = #m::#f(&t, q0.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?));
+                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+                }))
+            });
+            quote!(&[#(#items),*])
+        })
+        .collect();
     let dynamics: Vec<TokenStream> = sorted
         .iter()
         .zip(&mods)
@@ -125,6 +141,8 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
             pub ik: IkFn,
             /// `IK_METHOD`: `"analytic"` or `"numeric"`.
             pub ik_method: &'static str,
+            /// Each fixed frame's `ik_<frame>_with`, its pose in frame 0: `(frame, ik)`.
+            pub frame_iks: &'static [(&'static str, IkFn)],
             /// The dynamic model, for a robot with inertial data.
             pub dynamics: Option<Dynamics>,
         }
@@ -149,6 +167,7 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
                     Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
                 },
                 ik_method: #mods::IK_METHOD,
+                frame_iks: #frame_iks,
                 dynamics: #dynamics,
             },)*
         ];

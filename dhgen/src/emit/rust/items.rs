@@ -96,12 +96,17 @@ pub(super) fn frame_fn_names(
     for f in &robot.frames {
         let me = FrameRef::Named(f.name.clone());
         let lower = f.name.to_lowercase();
-        out.push((FrameRef::Link(0), me.clone(), format_ident!("t0_{}", lower)));
+        out.push((FrameRef::Link(0), me.clone(), t0_name(&f.name)));
         out.push((me.clone(), FrameRef::Link(0), format_ident!("t_{}_0", lower)));
         out.push((FrameRef::Link(n), me.clone(), format_ident!("t_{}_{}", n, lower)));
         out.push((me, FrameRef::Link(n), format_ident!("t_{}_{}", lower, n)));
     }
     out
+}
+
+/// The function of `T(0,F)` of the fixed frame `frame` (`t0_camera`).
+pub(super) fn t0_name(frame: &str) -> Ident {
+    format_ident!("t0_{}", frame.to_lowercase())
 }
 
 /// The variant of a frame or point function that takes the parameters (`t0_c_with`), as

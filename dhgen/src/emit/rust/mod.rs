@@ -179,7 +179,7 @@ pub fn module_tokens(model: &Model, opts: &Settings) -> TokenStream {
     }
     let mut support = TokenStream::new();
     if opts.ik {
-        let (ik_items, ik_support) = ik::ik_tokens(kin, model.ik(), model.arm_scale(), opts);
+        let (ik_items, ik_support) = ik::ik_tokens(model, opts);
         items.extend(ik_items);
         support.extend(ik_support);
     }

@@ -837,6 +837,16 @@ impl Loader<'_> {
                 self.err(format!("{ctx}: the name `{name}` is reserved for the base frame 0"), name_span);
                 continue;
             }
+            // `ik_<frame>` would be another function of the generated module.
+            if ["free", "numeric", "with"].iter().any(|r| name.eq_ignore_ascii_case(r)) {
+                self.errors.push(
+                    Diagnostic::new(format!("{ctx}: the name `{name}` is reserved"), name_span).with_help(format!(
+                        "the frame's inverse kinematics `ik_{}` would be another generated function",
+                        name.to_lowercase()
+                    )),
+                );
+                continue;
+            }
             out.push(FixedFrame { name, parent, pose, span });
             parents.push(parent_span);
         }

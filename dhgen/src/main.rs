@@ -943,6 +943,47 @@ fn dh(file: &PathBuf, output: Option<&PathBuf>, urdf: &UrdfOptions) -> Result<()
     Ok(())
 }
 
+/// Compiles the report `tex` with pdflatex in a directory of its own, then moves the PDF beside
+/// it: no `.aux` or `.log` is left there (the log only when pdflatex fails, to read).
+fn pdf_beside(tex: &std::path::Path) -> Result<(), Failure> {
+    let build = std::env::temp_dir().join(format!("dhgen-report-{}", std::process::id()));
+    std::fs::create_dir_all(&build)
+        .map_err(|e| Failure::Input(format!("error: cannot create {}: {e}\n", build.display())))?;
+    let status = std::process::Command::new("pdflatex")
+        .args(["-interaction=nonstopmode", "-halt-on-error", "-output-directory"])
+        .arg(&build)
+        .arg(tex)
+        .stdout(std::process::Stdio::null())
+        .status();
+    let stem = tex.file_stem().map(std::path::PathBuf::from).unwrap_or_default();
+    let built = |ext: &str| build.join(stem.with_extension(ext));
+    let result = match status {
+        Ok(s) if s.success() => {
+            let pdf = tex.with_extension("pdf");
+            // A rename fails across file systems: copy then.
+            std::fs::rename(built("pdf"), &pdf)
+                .or_else(|_| std::fs::copy(built("pdf"), &pdf).map(|_| ()))
+                .map_err(|e| Failure::Input(format!("error: cannot write {}: {e}\n", pdf.display())))
+                .map(|()| println!("wrote {}", pdf.display()))
+        }
+        Ok(_) => {
+            let log = tex.with_extension("log");
+            let kept = std::fs::copy(built("log"), &log).is_ok();
+            let see = if kept { format!(": see {}", log.display()) } else { String::new() };
+            Err(Failure::Input(format!("error: pdflatex failed on {}{see}\n", tex.display())))
+        }
+        Err(_) => Err(arg_error(
+            "--pdf: pdflatex is not on the PATH".into(),
+            Some(format!(
+                "install TeX Live (apt-get install texlive-latex-base texlive-latex-recommended texlive-pictures), or compile {} yourself",
+                tex.display()
+            )),
+        )),
+    };
+    let _ = std::fs::remove_dir_all(&build);
+    result
+}
+
 fn report(file: &RobotInput, output: Option<&PathBuf>, pdf: bool, lang: &str) -> Result<(), Failure> {
     let lang = match lang {
         "en" => dhgen::emit::latex::Lang::En,
@@ -960,32 +1001,7 @@ fn report(file: &RobotInput, output: Option<&PathBuf>, pdf: bool, lang: &str) ->
     let written = OutputFile { path: out.clone(), contents: tex }.write_if_changed()?;
     println!("{} {}", if written { "wrote" } else { "unchanged:" }, out.display());
     if pdf {
-        let dir = out.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
-        let status = std::process::Command::new("pdflatex")
-            .args(["-interaction=nonstopmode", "-halt-on-error", "-output-directory"])
-            .arg(dir)
-            .arg(out)
-            .stdout(std::process::Stdio::null())
-            .status();
-        match status {
-            Ok(s) if s.success() => println!("wrote {}", out.with_extension("pdf").display()),
-            Ok(_) => {
-                return Err(Failure::Input(format!(
-                    "error: pdflatex failed on {}: see {}\n",
-                    out.display(),
-                    out.with_extension("log").display()
-                )));
-            }
-            Err(_) => {
-                return Err(arg_error(
-                    "--pdf: pdflatex is not on the PATH".into(),
-                    Some(format!(
-                        "install TeX Live (apt-get install texlive-latex-base texlive-latex-recommended texlive-pictures), or compile {} yourself",
-                        out.display()
-                    )),
-                ));
-            }
-        }
+        pdf_beside(out)?;
     }
     Ok(())
 }

@@ -909,3 +909,29 @@ fn dynamics_prints_tau_g_and_m() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("no inertial data"), "{}", stderr(&o));
 }
+
+/// `report --pdf` builds in a directory of its own: beside the `.tex` only the PDF appears (no
+/// `.aux`, no `.log`). Without pdflatex on the PATH, it says how to install it.
+#[test]
+fn report_pdf_leaves_only_the_pdf() {
+    let dir = temp_dir("pdf");
+    let robot = root().join("robots/rh5ah55.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_dhgen"))
+        .args(["report", robot.to_str().unwrap(), "-o", "r.tex", "--pdf"])
+        .current_dir(&dir)
+        .output()
+        .expect("dhgen runs");
+    let mut files: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    files.sort();
+    let has_pdflatex = Command::new("pdflatex").arg("--version").output().is_ok_and(|o| o.status.success());
+    if has_pdflatex {
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert_eq!(files, ["r.pdf", "r.tex"]);
+    } else {
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("pdflatex is not on the PATH"), "{}", stderr(&o));
+        assert_eq!(files, ["r.tex"]);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -287,7 +287,8 @@ pub(super) fn vector(robot: &Robot, ctx: &Ctx, name: &str, v: &[Poly; 3]) -> Str
         }
         rows.push(entry);
     }
-    format!("\\noindent {name}:\n\\begin{{align*}}\n{}\n\\end{{align*}}\n", rows.join(" \\\\\n"))
+    // A paragraph of its own: the label starts a line, not the end of the prose before it.
+    format!("\n\\noindent {name}:\n\\begin{{align*}}\n{}\n\\end{{align*}}\n", rows.join(" \\\\\n"))
 }
 
 pub(super) fn numeric(m: &[[f64; 4]; 4]) -> String {

@@ -7,7 +7,7 @@ use crate::robot::{FrameRef, JointKind};
 use std::fmt::Write as _;
 
 /// The arm drawn with TikZ at `q`: links between the frame origins, each link frame's axes, and the
-/// fixed frames' axes. A top view when every joint axis is parallel to `z0`, else an oblique
+/// fixed frames' axes, one label an origin (frames at the same origin share it). A top view when every joint axis is parallel to `z0`, else an oblique
 /// projection.
 pub(super) fn picture(kin: &Kinematics, q: &[f64], w: &Words, config: &str) -> String {
     let robot = &kin.robot;
@@ -47,7 +47,7 @@ pub(super) fn picture(kin: &Kinematics, q: &[f64], w: &Words, config: &str) -> S
         let (a, b) = (project(origin(&pair[0].1)), project(origin(&pair[1].1)));
         let _ = writeln!(out, "\\draw[line width=2pt, gray!70] {} -- {};", pt(a), pt(b));
     }
-    let draw_axes = |out: &mut String, name: &str, m: &[[f64; 4]; 4], style: &str| {
+    let draw_axes = |out: &mut String, m: &[[f64; 4]; 4], style: &str| {
         let o = origin(m);
         let po = project(o);
         for (k, color) in [(0usize, "red"), (1, "green!60!black"), (2, "blue")] {
@@ -57,14 +57,26 @@ pub(super) fn picture(kin: &Kinematics, q: &[f64], w: &Words, config: &str) -> S
             let tip = [o[0] + axis * m[0][k], o[1] + axis * m[1][k], o[2] + axis * m[2][k]];
             let _ = writeln!(out, "\\draw[->, {color}, {style}] {} -- {};", pt(po), pt(project(tip)));
         }
-        let _ =
-            writeln!(out, "\\fill {} circle (1.5pt) node[above left] {{\\scriptsize ${}$}};", pt(po), pair_label(name));
     };
-    for (name, m) in &frames {
-        draw_axes(&mut out, name, m, "thick");
+    for (_, m) in &frames {
+        draw_axes(&mut out, m, "thick");
     }
-    for (name, m) in &fixed {
-        draw_axes(&mut out, name, m, "dashed");
+    for (_, m) in &fixed {
+        draw_axes(&mut out, m, "dashed");
+    }
+    // One label a drawn origin: frames whose origins coincide there share it (`R_4, R_5`).
+    let mut labels: Vec<((f64, f64), Vec<String>)> = Vec::new();
+    for (name, m) in frames.iter().chain(&fixed) {
+        let p = project(origin(m));
+        let near = |q: &(f64, f64)| (q.0 - p.0).abs() <= 1e-3 * span && (q.1 - p.1).abs() <= 1e-3 * span;
+        match labels.iter_mut().find(|(q, _)| near(q)) {
+            Some((_, names)) => names.push(pair_label(name)),
+            None => labels.push((p, vec![pair_label(name)])),
+        }
+    }
+    for (p, names) in &labels {
+        let _ =
+            writeln!(out, "\\fill {} circle (1.5pt) node[above left] {{\\scriptsize ${}$}};", pt(*p), names.join(", "));
     }
     out.push_str("\\end{tikzpicture}\n\\end{center}\n");
     let caption = if top { w.picture_top } else { w.picture_3d };

@@ -533,43 +533,15 @@ fn ik_accept(
     ik_keep(out, q, branch);
 }
 
-/// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
-/// is new; with every other turn of it inside the limits.
-#[allow(clippy::needless_range_loop)]
+/// Adds the solution `q` if it is new (revolute joints modulo whole turns) and fits the
+/// joint limits by whole turns of its revolute joints, at every turn that fits (the
+/// runtime's `ik_same`, `ik_into_limits` and `ik_next_turn`, as `dhgen ik` runs them).
 fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
     let mut q = q;
-    let tau: f64 = 2.0 * core::f64::consts::PI;
-    for k in 0..DOF {
-        let (lo, hi) = IK_LIMITS[k];
-        if IK_REVOLUTE[k] {
-            while q[k] < lo - IK_TOLERANCE {
-                q[k] += tau;
-            }
-            while q[k] > hi + IK_TOLERANCE {
-                q[k] -= tau;
-            }
-        }
-        if q[k] < lo - IK_TOLERANCE || q[k] > hi + IK_TOLERANCE {
-            return;
-        }
-    }
-    for s in 0..out.len {
-        let mut same = true;
-        for k in 0..DOF {
-            let d = ik_abs(q[k] - out.q[s][k]);
-            let near = if IK_REVOLUTE[k] {
-                d < 1e-6 || ik_abs(d - tau) < 1e-6 || ik_abs(d - 2.0 * tau) < 1e-6
-            } else {
-                d < 1e-6
-            };
-            if !near {
-                same = false;
-                break;
-            }
-        }
-        if same {
-            return;
-        }
+    if out.q[..out.len].iter().any(|s| ik_same(s, &q, &IK_REVOLUTE, IK_SCALE))
+        || !ik_into_limits(&mut q, &IK_LIMITS, &IK_REVOLUTE)
+    {
+        return;
     }
     if out.len < IK_MAX {
         out.q[out.len] = q;
@@ -2186,6 +2158,12 @@ pub mod support {
     /// The scalar of the root solvers.
     pub(super) type IkFloat = f64;
 
+    /// The threshold `IK_SLACK` of the root solvers (see dhgen's `ik::runtime`).
+    pub(super) const IK_SLACK: IkFloat = 1e-9;
+
+    /// The threshold `IK_SAME` of the root solvers (see dhgen's `ik::runtime`).
+    pub(super) const IK_SAME: IkFloat = 1e-6;
+
     /// The threshold `IK_TINY` of the root solvers (see dhgen's `ik::runtime`).
     pub(super) const IK_TINY: IkFloat = 1e-24;
 
@@ -2203,6 +2181,9 @@ pub mod support {
 
     /// The threshold `IK_COND` of the root solvers (see dhgen's `ik::runtime`).
     pub(super) const IK_COND: IkFloat = 2.5e-5;
+
+    /// π.
+    pub(super) const IK_PI: IkFloat = core::f64::consts::PI;
 
     /// `|x|`.
     #[inline]
@@ -2305,6 +2286,81 @@ pub mod support {
         }
         let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
         Some(((ik_atan2(s, c), s / n, c / n), weak))
+    }
+
+    /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.
+    #[inline]
+    pub(super) fn ik_wrap(x: IkFloat) -> IkFloat {
+        if !x.is_finite() {
+            return x;
+        }
+        let pi = IK_PI;
+        let mut y = x;
+        while y > pi {
+            y -= 2.0 * pi;
+        }
+        while y <= -pi {
+            y += 2.0 * pi;
+        }
+        y
+    }
+
+    /// Whether `a` and `b` are one configuration: every joint within [`IK_SAME`] (a prismatic one
+    /// relative to the arm's size `scale`), a revolute one modulo whole turns.
+    #[inline]
+    pub(super) fn ik_same(
+        a: &[IkFloat],
+        b: &[IkFloat],
+        revolute: &[bool],
+        scale: IkFloat,
+    ) -> bool {
+        for k in 0..a.len() {
+            let d = if revolute[k] {
+                ik_wrap(a[k] - b[k])
+            } else {
+                (a[k] - b[k]) / scale
+            };
+            if ik_abs(d) >= IK_SAME || d.is_nan() {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Moves `q` into the joint `limits` (`(lo, hi)`, infinite for a joint without) by whole turns
+    /// of its revolute joints: each to its lowest turn inside them, or into `(-π, π]` without limits.
+    /// `false` when some joint fits no turn (or is not finite). [`ik_next_turn`] then gives the
+    /// other turns that fit.
+    #[inline]
+    pub(super) fn ik_into_limits(
+        q: &mut [IkFloat],
+        limits: &[(IkFloat, IkFloat)],
+        revolute: &[bool],
+    ) -> bool {
+        let tau = 2.0 * IK_PI;
+        for k in 0..q.len() {
+            let (lo, hi) = limits[k];
+            if !q[k].is_finite() {
+                return false;
+            }
+            if revolute[k] && !(hi - lo).is_finite() {
+                q[k] = ik_wrap(q[k]);
+                continue;
+            }
+            let slack = IK_SLACK * (1.0 + ik_abs(lo).max(ik_abs(hi)));
+            if revolute[k] {
+                while q[k] < lo - slack {
+                    q[k] += tau;
+                }
+                while q[k] - tau >= lo - slack {
+                    q[k] -= tau;
+                }
+            }
+            if q[k] < lo - slack || q[k] > hi + slack {
+                return false;
+            }
+        }
+        true
     }
 
     /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a

@@ -141,8 +141,32 @@ fn generated_functions_do_not_allocate() {
     }
     let frames: usize = generated::ROBOTS.iter().map(|r| r.transforms.len() + r.points.len()).sum();
     // Four transforms a fixed frame (T0F, TF0, TnF, TFn). panda: 8 transforms and 2 points;
-    // planar3r: 4 transforms; rh5ah55: 4 transforms, 2 points.
-    assert_eq!(frames, 10 + 4 + 6, "every frame and point function is checked");
+    // planar3r: 12 transforms; rh5ah55: 4 transforms, 2 points; stanford and ur5: 4 transforms.
+    assert_eq!(frames, 10 + 12 + 6 + 4 + 4, "every frame and point function is checked");
+    // The frames' inverse kinematics, typed (the index's entries return vectors): through `ik`
+    // (a frame on the last link) and by a closed form of their own (an earlier link).
+    macro_rules! frame_ik {
+        ($m:ident, $ik:ident, $t0:ident, $q:expr) => {{
+            use generated::$m as m;
+            let q: [f64; m::DOF] = $q;
+            let (s, n) = allocations(|| m::$ik(black_box(&m::$t0(&q)), &q));
+            assert!(n == 0 && !s.is_empty(), "{}: {n} allocations, {} solutions", stringify!($ik), s.len());
+            stringify!($ik)
+        }};
+    }
+    // Joint values inside the limits (the SCARA's stroke is [-0.5, 0], the Stanford arm's
+    // [0.3048, 1.27]).
+    let checked = [
+        frame_ik!(panda, ik_flange, t0_flange, [0.3, 0.3, 0.3, -1.0, 0.3, 1.0, 0.3]),
+        frame_ik!(panda, ik_hand, t0_hand, [0.3, 0.3, 0.3, -1.0, 0.3, 1.0, 0.3]),
+        frame_ik!(planar3r, ik_elbow, t0_elbow, [0.3, 0.2, 0.1]),
+        frame_ik!(planar3r, ik_pen, t0_pen, [0.3, 0.2, 0.1]),
+        frame_ik!(rh5ah55, ik_c, t0_c, [0.3, 0.2, -0.1, 0.4]),
+        frame_ik!(stanford, ik_boom, t0_boom, [0.3, 0.2, 0.5, 0.1, 0.2, 0.3]),
+        frame_ik!(ur5, ik_camera, t0_camera, [0.3, 0.2, 0.1, 0.4, 0.5, 0.6]),
+    ];
+    let every: usize = generated::ROBOTS.iter().map(|r| r.frame_iks.len()).sum();
+    assert_eq!(checked.len(), every, "every ik_<frame> is checked");
 }
 
 /// The long chains' modules (named frames: each named entry a `let`) allocate nothing either:

@@ -178,7 +178,9 @@ fn tables() -> Vec<Table> {
         // a3 = 0.0203 from the Python toolbox's `Stanford()` (MATLAB's `mdl_stanford` has a3 = 0)
         // and d6 = 0.263 from MATLAB's (the Python one has d6 = 0): typed here as the file has
         // them, a mix of the two published versions.
+        // A sensor on the boom, 0.05 along y3 and 0.1 back along z3.
         Table {
+            frames: vec![("boom", Parent::Link(3), translation(0.0, 0.05, -0.1))],
             configurations: vec![
                 ("zero", vec![0.0, 0.0, 0.5, 0.0, 0.0, 0.0]),
                 ("bent", vec![FRAC_PI_2, FRAC_PI_4, 0.8, 0.0, -FRAC_PI_2, 0.0]),
@@ -199,7 +201,13 @@ fn tables() -> Vec<Table> {
         // Universal Robots UR5, standard DH: the vendor's "DH parameters for calculations of
         // kinematics and dynamics" (d1 = 0.089159, a2 = -0.425, a3 = -0.39225, d4 = 0.10915,
         // d5 = 0.09465, d6 = 0.0823; alpha = pi/2, 0, 0, pi/2, -pi/2, 0).
+        // A wrist camera at (0, -0.06, 0.04) in frame 6, turned a quarter turn about z6.
         Table {
+            frames: vec![(
+                "camera",
+                Parent::Link(6),
+                [[0.0, -1.0, 0.0, 0.0], [1.0, 0.0, 0.0, -0.06], [0.0, 0.0, 1.0, 0.04], [0.0, 0.0, 0.0, 1.0]],
+            )],
             configurations: vec![
                 ("zero", vec![0.0; 6]),
                 ("up", vec![0.0, -FRAC_PI_2, 0.0, -FRAC_PI_2, 0.0, 0.0]),
@@ -274,8 +282,22 @@ fn tables() -> Vec<Table> {
         },
         // The planar 3R arm has no published source: it is this repository's example of
         // `[base]` and `[tool]` (links 0.4, 0.3, 0.2; the base at (1, 0.5, 0) turned a quarter
-        // turn about z; the tool 0.05 beyond the last link), typed from its design.
+        // turn about z; the tool 0.05 beyond the last link), typed from its design; a marker on
+        // link 2 (-0.1, 0.02) and a pen 0.02 beyond the tool and 0.01 aside, turned 0.3 about z.
         Table {
+            frames: vec![
+                ("elbow", Parent::Link(2), translation(-0.1, 0.02, 0.0)),
+                (
+                    "pen",
+                    Parent::Link(3),
+                    [
+                        [0.3f64.cos(), -0.3f64.sin(), 0.0, 0.07],
+                        [0.3f64.sin(), 0.3f64.cos(), 0.0, 0.01],
+                        [0.0, 0.0, 1.0, 0.0],
+                        [0.0, 0.0, 0.0, 1.0],
+                    ],
+                ),
+            ],
             base: Some([[0.0, -1.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.5], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]),
             tool: Some(translation(0.05, 0.0, 0.0)),
             configurations: vec![("zero", vec![0.0; 3]), ("folded", vec![FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2])],

@@ -28,6 +28,13 @@ pub const IK_SINGULAR: IkFloat = 1e-24;
 /// value is under 0.5% of its largest.
 pub const IK_COND: IkFloat = 2.5e-5;
 
+/// How far past a joint limit a value may be and still be inside it, relative to the limit's
+/// size (`1 + |limit|`): rounding.
+pub const IK_SLACK: IkFloat = 1e-9;
+/// Two solutions closer than this in every joint (a prismatic one relative to the arm's size)
+/// are one.
+pub const IK_SAME: IkFloat = 1e-6;
+
 /// π.
 pub const IK_PI: IkFloat = core::f64::consts::PI;
 
@@ -141,6 +148,72 @@ pub fn ik_wrap(x: IkFloat) -> IkFloat {
         y += 2.0 * pi;
     }
     y
+}
+
+/// Whether `a` and `b` are one configuration: every joint within [`IK_SAME`] (a prismatic one
+/// relative to the arm's size `scale`), a revolute one modulo whole turns.
+pub fn ik_same(a: &[IkFloat], b: &[IkFloat], revolute: &[bool], scale: IkFloat) -> bool {
+    for k in 0..a.len() {
+        let d = if revolute[k] { ik_wrap(a[k] - b[k]) } else { (a[k] - b[k]) / scale };
+        if ik_abs(d) >= IK_SAME || d.is_nan() {
+            return false;
+        }
+    }
+    true
+}
+
+/// Moves `q` into the joint `limits` (`(lo, hi)`, infinite for a joint without) by whole turns
+/// of its revolute joints: each to its lowest turn inside them, or into `(-π, π]` without limits.
+/// `false` when some joint fits no turn (or is not finite). [`ik_next_turn`] then gives the
+/// other turns that fit.
+pub fn ik_into_limits(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)], revolute: &[bool]) -> bool {
+    let tau = 2.0 * IK_PI;
+    for k in 0..q.len() {
+        let (lo, hi) = limits[k];
+        if !q[k].is_finite() {
+            return false;
+        }
+        if revolute[k] && !(hi - lo).is_finite() {
+            q[k] = ik_wrap(q[k]);
+            continue;
+        }
+        let slack = IK_SLACK * (1.0 + ik_abs(lo).max(ik_abs(hi)));
+        if revolute[k] {
+            while q[k] < lo - slack {
+                q[k] += tau;
+            }
+            while q[k] - tau >= lo - slack {
+                q[k] -= tau;
+            }
+        }
+        if q[k] < lo - slack || q[k] > hi + slack {
+            return false;
+        }
+    }
+    true
+}
+
+/// The next copy of `q` (from [`ik_into_limits`]) by whole turns inside the limits, counting
+/// like an odometer over the revolute joints whose limits span more than a turn: the first
+/// that can turn once more does, the ones before it go back to their lowest turn. `false` after
+/// the last copy (`q` is then back at the first).
+pub fn ik_next_turn(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)], revolute: &[bool]) -> bool {
+    let tau = 2.0 * IK_PI;
+    for k in 0..q.len() {
+        let (lo, hi) = limits[k];
+        if !revolute[k] || !(hi - lo).is_finite() || hi - lo < tau {
+            continue;
+        }
+        let slack = IK_SLACK * (1.0 + ik_abs(lo).max(ik_abs(hi)));
+        if q[k] + tau <= hi + slack {
+            q[k] += tau;
+            return true;
+        }
+        while q[k] - tau >= lo - slack {
+            q[k] -= tau;
+        }
+    }
+    false
 }
 
 /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a
@@ -421,6 +494,48 @@ pub fn ik_free_search(
 
 #[cfg(test)]
 mod tests {
+    /// Every turn of a joint inside wide limits, and none for a joint outside them.
+    #[test]
+    fn every_turn_within_wide_limits() {
+        use super::{ik_into_limits, ik_next_turn, ik_same};
+        let tau = std::f64::consts::TAU;
+        let limits = [(-6.3, 6.3), (0.5, 2.0), (0.0, 1.0)];
+        let revolute = [true, true, false];
+        let turns = |q: [f64; 3], limits: &[(f64, f64)]| {
+            let mut q = q;
+            let mut out = Vec::new();
+            if ik_into_limits(&mut q, limits, &revolute) {
+                out.push(q);
+                while ik_next_turn(&mut q, limits, &revolute) {
+                    out.push(q);
+                }
+            }
+            out
+        };
+        // q1 = 1 fits at 1 - 2π and 1; q2 = 1 + 2π only at 1.
+        let t = turns([1.0, 1.0 + tau, 0.5], &limits);
+        assert_eq!(t.len(), 2);
+        assert!((t[0][0] - (1.0 - tau)).abs() < 1e-12 && (t[1][0] - 1.0).abs() < 1e-12, "{t:?}");
+        assert!(t.iter().all(|q| (q[1] - 1.0).abs() < 1e-12 && q[2] == 0.5));
+        // Outside: q2 = 3 has no turn in [0.5, 2]; the stroke 1.5 none in [0, 1].
+        assert!(turns([1.0, 3.0, 0.5], &limits).is_empty());
+        assert!(turns([1.0, 1.0, 1.5], &limits).is_empty());
+        // Just past a limit by rounding: inside.
+        assert_eq!(turns([1.0, 2.0 + 1e-12, 1.0 + 1e-12], &limits).len(), 2);
+        // No limits: revolute joints wrapped into (-π, π].
+        let free = [(f64::NEG_INFINITY, f64::INFINITY); 3];
+        let t = turns([1.0 + tau, 3.0, 7.0], &free);
+        assert_eq!(t.len(), 1);
+        assert!((t[0][0] - 1.0).abs() < 1e-12 && (t[0][1] - 3.0).abs() < 1e-12 && t[0][2] == 7.0);
+        // Two wide joints: every combination, 2 × 2.
+        let wide = [(-6.3, 6.3), (-6.3, 6.3), (0.0, 1.0)];
+        assert_eq!(turns([1.0, -1.0, 0.5], &wide).len(), 4);
+        assert!(turns([f64::NAN, 0.0, 0.5], &wide).is_empty());
+        // Modulo turns for revolute joints; a stroke relative to the arm's size.
+        assert!(ik_same(&[1.0, 1.0 + tau, 0.5], &[1.0 + 1e-9, 1.0, 0.5 + 1e-7], &revolute, 1.0));
+        assert!(!ik_same(&[1.0, 1.0, 0.5], &[1.0, 1.0, 0.5 + 1e-5], &revolute, 1.0));
+    }
+
     #[test]
     fn the_free_search_goes_outward_within_the_limits() {
         let mut seen = Vec::new();

@@ -45,10 +45,12 @@ impl Ik {
             Limits::Keep => robot.joints.iter().map(|j| j.limits).collect(),
             Limits::Ignore => vec![None; robot.dof()],
         };
-        // Every pose-reproducing solution, once.
+        let flat = crate::numeric::bounds(&bounds);
+        let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
+        // Every pose-reproducing solution, once (modulo whole turns).
         let mut found: Vec<Solution> = Vec::new();
         let mut push = |q: Vec<f64>, branch: u32| {
-            if !found.iter().any(|s| same_q(robot, &s.q, &q, scale)) {
+            if !found.iter().any(|s| super::runtime::ik_same(&s.q, &q, &revolute, scale)) {
                 found.push(Solution { q, branch });
             }
         };
@@ -67,8 +69,6 @@ impl Ik {
             }
             Method::Numeric(_) => {
                 // q0 first, then the restarts' seeds, until one converges.
-                let flat = crate::numeric::bounds(&bounds);
-                let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
                 let budget = (super::RESTARTS, 200, super::RESTART_ITERATIONS);
                 let mut seed = q0.to_vec();
                 super::runtime::ik_search(q0, (&flat, &revolute, scale), budget, &mut seed, |s, iterations| {
@@ -84,16 +84,15 @@ impl Ik {
             }
         };
         let mut out = Solutions { solutions: Vec::new(), outside_limits: Vec::new(), method };
+        // Each within the limits at every turn that fits (the copies are distinct by
+        // construction), or outside them.
         for s in found {
-            let turns = turns_within(robot, &s.q, &bounds);
-            for q in &turns {
-                if !out.solutions.iter().any(|t| close(robot, &t.q, q, scale, false)) {
-                    out.solutions.push(Solution { q: q.clone(), branch: s.branch });
-                }
-            }
+            let turns = turns_within(&revolute, &s.q, &flat);
+            let branch = s.branch;
             if turns.is_empty() {
                 out.outside_limits.push(s);
             }
+            out.solutions.extend(turns.into_iter().map(|q| Solution { q, branch }));
         }
         out
     }
@@ -269,85 +268,25 @@ fn env<'a>(pose: &'a [f64; 12], params: &'a [f64], solved: &'a [f64], q0: &'a [f
     }
 }
 
-/// Whether two joint vectors are the same configuration (revolute joints modulo 2π).
+/// Whether two joint vectors are the same configuration (revolute joints modulo 2π):
+/// [`ik_same`](super::runtime::ik_same), as the generated modules test it.
 pub(super) fn same_q(robot: &Robot, a: &[f64], b: &[f64], scale: f64) -> bool {
-    close(robot, a, b, scale, true)
-}
-
-/// Whether two joint vectors agree within 1e-6 (prismatic joints relative to the arm's size
-/// `scale`), revolute joints modulo 2π when `modulo_turns`, else turn for turn.
-fn close(robot: &Robot, a: &[f64], b: &[f64], scale: f64, modulo_turns: bool) -> bool {
-    a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
-        JointKind::Revolute if modulo_turns => ik_wrap(x - y).abs() < 1e-6,
-        JointKind::Revolute => (x - y).abs() < 1e-6,
-        JointKind::Prismatic => (x - y).abs() < 1e-6 * scale,
-    })
+    let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
+    super::runtime::ik_same(a, b, &revolute, scale)
 }
 
 /// Every copy of `q` within `limits` by whole turns of its revolute joints (in `(-π, π]` where a
-/// joint has none), in increasing order of the turns; empty when no turn of some joint fits.
-fn turns_within(robot: &Robot, q: &[f64], limits: &[Option<[f64; 2]>]) -> Vec<Vec<f64>> {
-    let tau = 2.0 * std::f64::consts::PI;
-    let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(q.len())];
-    for ((x, j), l) in q.iter().zip(&robot.joints).zip(limits) {
-        let values: Vec<f64> = match (j.kind, l) {
-            (JointKind::Prismatic, None) => vec![*x],
-            (JointKind::Prismatic, Some([lo, hi])) => {
-                let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
-                if (lo - slack..=hi + slack).contains(x) { vec![*x] } else { vec![] }
-            }
-            (JointKind::Revolute, None) => vec![ik_wrap(*x)],
-            (JointKind::Revolute, Some([lo, hi])) => {
-                let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
-                // The first turn at or above lo, then every turn up to hi.
-                let mut v = x + tau * ((lo - slack - x) / tau).ceil();
-                let mut vs = Vec::new();
-                while v <= hi + slack {
-                    vs.push(v);
-                    v += tau;
-                }
-                vs
-            }
-        };
-        out = out
-            .into_iter()
-            .flat_map(|prefix| {
-                values.iter().map(move |v| {
-                    let mut p = prefix.clone();
-                    p.push(*v);
-                    p
-                })
-            })
-            .collect();
-        if out.is_empty() {
-            break;
-        }
+/// joint has none), from the lowest turns up; empty when no turn of some joint fits: the
+/// runtime's [`ik_into_limits`](super::runtime::ik_into_limits) and
+/// [`ik_next_turn`](super::runtime::ik_next_turn), as the generated modules run them.
+fn turns_within(revolute: &[bool], q: &[f64], limits: &[(f64, f64)]) -> Vec<Vec<f64>> {
+    let mut q = q.to_vec();
+    if !super::runtime::ik_into_limits(&mut q, limits, revolute) {
+        return Vec::new();
+    }
+    let mut out = vec![q.clone()];
+    while super::runtime::ik_next_turn(&mut q, limits, revolute) {
+        out.push(q.clone());
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_turn_within_wide_limits() {
-        let text = "name = \"r\"\nconvention = \"modified\"\n[[joints]]\ntype = \"revolute\"\nlimits = [-6.3, 6.3]\n\
-                    [[joints]]\ntype = \"revolute\"\nlimits = [0.5, 2.0]\n[[joints]]\ntype = \"prismatic\"\nlimits = [0, 1]\n";
-        let robot = Robot::from_toml(text, "r.toml").expect("a robot");
-        let limits: Vec<_> = robot.joints.iter().map(|j| j.limits).collect();
-        let tau = std::f64::consts::TAU;
-        // q1 = 1 fits at 1 - 2π and 1; q2 = 1 + 2π only at 1.
-        let t = turns_within(&robot, &[1.0, 1.0 + tau, 0.5], &limits);
-        assert_eq!(t.len(), 2);
-        assert!((t[0][0] - (1.0 - tau)).abs() < 1e-12 && (t[1][0] - 1.0).abs() < 1e-12, "{t:?}");
-        assert!(t.iter().all(|q| (q[1] - 1.0).abs() < 1e-12 && q[2] == 0.5));
-        // Outside: q2 = 3 has no turn in [0.5, 2]; the stroke 1.5 none in [0, 1].
-        assert!(turns_within(&robot, &[1.0, 3.0, 0.5], &limits).is_empty());
-        assert!(turns_within(&robot, &[1.0, 1.0, 1.5], &limits).is_empty());
-        // No limits: revolute joints wrapped into (-π, π].
-        let t = turns_within(&robot, &[1.0 + tau, 3.0, 7.0], &[None, None, None]);
-        assert_eq!(t.len(), 1);
-        assert!((t[0][0] - 1.0).abs() < 1e-12 && (t[0][1] - 3.0).abs() < 1e-12 && t[0][2] == 7.0);
-    }
 }

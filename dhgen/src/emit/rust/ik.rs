@@ -197,53 +197,17 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
     } else {
         (quote!(, p: &Params), quote!(, p), quote!(fk_with(&q, p)), quote!(jacobian_end(&q, p)))
     };
-    // With copies, each joint starts at its lowest turn inside the limits, and the others follow.
-    let lowest = if copies == 1 {
+    // With copies, every turn inside the limits, one after the other.
+    let turns = if copies == 1 {
         quote!()
     } else {
+        used.insert("turns");
         quote! {
-            if (hi - lo).is_finite() {
-                while q[k] - tau >= lo - IK_TOLERANCE {
-                    q[k] -= tau;
-                }
-            }
-        }
-    };
-    let push = if copies == 1 {
-        quote! {
-            if out.len < IK_MAX {
-                out.q[out.len] = q;
-                out.branch[out.len] = branch;
-                out.len += 1;
-            }
-        }
-    } else {
-        quote! {
-            // q, then each further turn of the joints whose limits span more than one, in
-            // every combination.
-            let first = out.len;
-            if out.len < IK_MAX {
-                out.q[out.len] = q;
-                out.branch[out.len] = branch;
-                out.len += 1;
-            }
-            for k in 0..DOF {
-                let (lo, hi) = IK_LIMITS[k];
-                // Only the revolute joints with finite limits more than a turn apart.
-                if !IK_REVOLUTE[k] || !(hi - lo).is_finite() || hi - lo < tau {
-                    continue;
-                }
-                let (end, mut v) = (out.len, q[k] + tau);
-                while v <= IK_LIMITS[k].1 + IK_TOLERANCE {
-                    for c in first..end {
-                        if out.len < IK_MAX {
-                            out.q[out.len] = out.q[c];
-                            out.q[out.len][k] = v;
-                            out.branch[out.len] = branch;
-                            out.len += 1;
-                        }
-                    }
-                    v += tau;
+            while ik_next_turn(&mut q, &IK_LIMITS, &IK_REVOLUTE) {
+                if out.len < IK_MAX {
+                    out.q[out.len] = q;
+                    out.branch[out.len] = branch;
+                    out.len += 1;
                 }
             }
         }
@@ -392,48 +356,22 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
             ik_keep(out, q, branch);
         }
 
-        /// Adds the solution `q` if it fits the joint limits (revolute joints by whole turns) and
-        /// is new; with every other turn of it inside the limits.
-        #[allow(clippy::needless_range_loop)]
+        /// Adds the solution `q` if it is new (revolute joints modulo whole turns) and fits the
+        /// joint limits by whole turns of its revolute joints, at every turn that fits (the
+        /// runtime's `ik_same`, `ik_into_limits` and `ik_next_turn`, as `dhgen ik` runs them).
         fn ik_keep(out: &mut IkSolutions, q: [#ty; DOF], branch: u8) {
             let mut q = q;
-            let tau: #ty = 2.0 * core::#ty::consts::PI;
-            for k in 0..DOF {
-                let (lo, hi) = IK_LIMITS[k];
-                if IK_REVOLUTE[k] {
-                    while q[k] < lo - IK_TOLERANCE {
-                        q[k] += tau;
-                    }
-                    while q[k] > hi + IK_TOLERANCE {
-                        q[k] -= tau;
-                    }
-                    #lowest
-                }
-                if q[k] < lo - IK_TOLERANCE || q[k] > hi + IK_TOLERANCE {
-                    return;
-                }
+            if out.q[..out.len].iter().any(|s| ik_same(s, &q, &IK_REVOLUTE, IK_SCALE))
+                || !ik_into_limits(&mut q, &IK_LIMITS, &IK_REVOLUTE)
+            {
+                return;
             }
-            // A solution already found (revolute joints modulo 2π: the values are within a turn
-            // or two of each other, so no division is needed).
-            for s in 0..out.len {
-                let mut same = true;
-                for k in 0..DOF {
-                    let d = ik_abs(q[k] - out.q[s][k]);
-                    let near = if IK_REVOLUTE[k] {
-                        d < 1e-6 || ik_abs(d - tau) < 1e-6 || ik_abs(d - 2.0 * tau) < 1e-6
-                    } else {
-                        d < 1e-6
-                    };
-                    if !near {
-                        same = false;
-                        break;
-                    }
-                }
-                if same {
-                    return;
-                }
+            if out.len < IK_MAX {
+                out.q[out.len] = q;
+                out.branch[out.len] = branch;
+                out.len += 1;
             }
-            #push
+            #turns
         }
 
         /// Levenberg-Marquardt from `q0` on the end-frame Jacobian (the runtime's
@@ -711,7 +649,7 @@ fn signed(opts: &RustOptions, x: f64) -> TokenStream {
 
 /// Every root solver and its prelude, for a file of helpers that modules share.
 pub(super) fn all_helpers(opts: &RustOptions) -> TokenStream {
-    helpers(opts, &["roots", "pair", "quadratic", "wrap", "restarts", "free"].into_iter().collect())
+    helpers(opts, &["roots", "pair", "quadratic", "wrap", "restarts", "free", "turns"].into_iter().collect())
 }
 
 /// The source of the root solvers, shared with the interpreter: the items after its marker are
@@ -733,7 +671,9 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     };
     let sincos = if opts.inline_trig() { quote!(let ([s], [c]) = sin_cos([x]); (s, c)) } else { sincos };
     // The thresholds of `ik::runtime` (for f64 as there; looser for f32).
-    let consts: [(&str, f64, f64); 6] = [
+    let consts: [(&str, f64, f64); 8] = [
+        ("IK_SLACK", crate::ik::runtime::IK_SLACK, 1e-5),
+        ("IK_SAME", crate::ik::runtime::IK_SAME, 1e-4),
         ("IK_TINY", crate::ik::runtime::IK_TINY, 1e-12),
         ("IK_REL", crate::ik::runtime::IK_REL, 1e-5),
         ("IK_NEAR", crate::ik::runtime::IK_NEAR, 1e-2),
@@ -751,13 +691,24 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         ("restarts", "ik_halton"),
         ("restarts", "ik_prime"),
         ("free", "ik_free_search"),
+        ("turns", "ik_next_turn"),
     ]
     .iter()
     .filter(|(u, _)| used.contains(u))
     .map(|(_, f)| *f)
     .collect();
     // Levenberg-Marquardt, which every `ik` may call.
-    let numeric = ["ik_pose_error", "ik_twist", "ik_solve", "ik_work", "ik_levenberg_marquardt"];
+    // and the acceptance of its candidates.
+    let numeric = [
+        "ik_pose_error",
+        "ik_twist",
+        "ik_solve",
+        "ik_work",
+        "ik_levenberg_marquardt",
+        "ik_same",
+        "ik_into_limits",
+        "ik_wrap",
+    ];
     let roots = wanted.iter().any(|f| ["ik_sincos_roots", "ik_sincos_system", "ik_quadratic_roots"].contains(f));
     let (_, emitted) = RUNTIME.split_once("\n// Emitted:\n").expect("the runtime has its marker");
     let file = syn::parse_file(emitted).expect("the runtime parses");

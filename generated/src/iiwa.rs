@@ -641,17 +641,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             !out.is_empty()
         },
     );
-    let d = |q: &[f64; DOF]| {
-        q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()
-    };
-    for i in 1..out.len {
-        let mut j = i;
-        while j > 0 && d(&out.q[j]) < d(&out.q[j - 1]) {
-            out.q.swap(j, j - 1);
-            out.branch.swap(j, j - 1);
-            j -= 1;
-        }
-    }
+    ik_nearest_first(&mut out, q0);
     out
 }
 
@@ -840,6 +830,23 @@ fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
         out.q[out.len] = q;
         out.branch[out.len] = branch;
         out.len += 1;
+    }
+}
+
+/// Sorts the solutions by their squared distance to `q0` in joint space, nearest first
+/// (an insertion sort, stable, as `dhgen ik` sorts them: a few solutions, no
+/// allocation).
+fn ik_nearest_first(out: &mut IkSolutions, q0: &[f64; DOF]) {
+    let d = |q: &[f64; DOF]| {
+        q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()
+    };
+    for i in 1..out.len {
+        let mut j = i;
+        while j > 0 && d(&out.q[j]) < d(&out.q[j - 1]) {
+            out.q.swap(j, j - 1);
+            out.branch.swap(j, j - 1);
+            j -= 1;
+        }
     }
 }
 

@@ -131,8 +131,9 @@ fn every_solution_reproduces_the_pose_and_q_is_among_them() {
                     prop_assert!(lib.solutions.iter().any(|s| same(&robot, &s.q, &q)), "library lost q = {q:?}");
                     prop_assert_eq!(gen_solutions.len(), lib.solutions.len());
                 } else {
-                    prop_assert_eq!(gen_solutions.len(), 1, "numeric IK from a nearby seed");
-                    prop_assert_eq!(lib.solutions.len(), 1);
+                    // From a nearby seed, q itself comes first (nearest to the seed).
+                    prop_assert!(gen_solutions.first().is_some_and(|(s, _)| same(&robot, s, &q)), "generated");
+                    prop_assert!(lib.solutions.first().is_some_and(|s| same(&robot, &s.q, &q)), "library");
                 }
                 Ok(())
             })
@@ -435,8 +436,16 @@ fn numeric_ik_reaches_every_reachable_pose_from_the_default_seed() {
         .run(&joints(&robot), |q| {
             let target = chain.fk_end(&q);
             let lib = ik.solve(&kin, &target, &params, &zeros);
-            prop_assert_eq!(lib.solutions.len(), 1, "library, from zeros, for q = {:?}", q);
-            prop_assert!(plain_error(&plain, &lib.solutions[0].q, &target) <= 1e-9);
+            prop_assert!(!lib.solutions.is_empty(), "library, from zeros, for q = {:?}", q);
+            // Every distinct solution the restarts found (a redundant arm has a continuum), at
+            // most NUMERIC_MAX, distinct, nearest to the seed first.
+            prop_assert!(lib.solutions.len() <= dhgen::ik::NUMERIC_MAX);
+            let d = |s: &[f64]| s.iter().map(|x| x * x).sum::<f64>();
+            for (i, s) in lib.solutions.iter().enumerate() {
+                prop_assert!(plain_error(&plain, &s.q, &target) <= 1e-9);
+                prop_assert!(lib.solutions[..i].iter().all(|t| !same(&robot, &t.q, &s.q)), "twice: {:?}", s.q);
+                prop_assert!(i == 0 || d(&lib.solutions[i - 1].q) <= d(&s.q), "not nearest first");
+            }
             let gen_solutions = (g.ik)(&flat(&target), &zeros, &params).expect("slices of the right size");
             prop_assert!(!gen_solutions.is_empty(), "generated, from zeros, for q = {:?}", q);
             for (s, _) in &gen_solutions {
@@ -495,4 +504,38 @@ fn every_frame_ik_finds_q_again() {
     let expected =
         ["panda.flange", "panda.hand", "planar3r.elbow", "planar3r.pen", "rh5ah55.C", "stanford.boom", "ur5.camera"];
     assert_eq!(frames, expected);
+}
+
+/// The numeric solver keeps every distinct solution its restarts find: on the PUMA 560 (its
+/// closed form set aside), each is one of the closed form's branches, and every pose gives
+/// several of the eight.
+#[test]
+fn numeric_ik_finds_several_branches_each_a_closed_form_one() {
+    let mut kin = derive(&dhgen_tests::root().join("robots/puma560.toml"));
+    let robot = kin.robot.clone();
+    let closed = Ik::derive(&mut kin);
+    let numeric =
+        Ik { method: Method::Numeric(dhgen::ik::NoClosedForm::Missed { misses: 0, of: 0 }), ..closed.clone() };
+    let params = robot.defaults();
+    let chain = oracle(&robot, &params);
+    let zeros = vec![0.0; robot.dof()];
+    let config = Config { cases: 20, failure_persistence: None, ..Config::default() };
+    let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
+    let found = std::cell::RefCell::new(Vec::new());
+    TestRunner::new_with_rng(config, rng)
+        .run(&joints(&robot), |q| {
+            let target = chain.fk_end(&q);
+            let all = closed.solve(&kin, &target, &params, &zeros);
+            let some = numeric.solve(&kin, &target, &params, &zeros);
+            for s in &some.solutions {
+                prop_assert!(all.solutions.iter().any(|t| same(&robot, &t.q, &s.q)), "{:?} is no branch", s.q);
+            }
+            found.borrow_mut().push(some.solutions.len());
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    let found = found.into_inner();
+    // Measured: 3 to 8 of the 8 (7 at most poses).
+    assert!(found.iter().all(|&n| n >= 2), "{found:?}");
+    assert!(found.iter().sum::<usize>() >= 5 * found.len(), "{found:?}");
 }

@@ -493,9 +493,14 @@ pub enum Limits {
 /// relative to the arm's length scale).
 pub const TOLERANCE: f64 = 1e-9;
 
-/// The numeric solver's budget: Levenberg-Marquardt from `q0`, then from up to this many more
-/// seeds ([`runtime::ik_seed`]: a Halton sequence over the joint limits), until one converges.
+/// The numeric solver's budget: Levenberg-Marquardt from `q0`, then from this many more seeds
+/// ([`runtime::ik_seed`]: a Halton sequence over the joint limits). Every distinct solution
+/// found is kept (up to [`NUMERIC_MAX`]), nearest to `q0` first.
 pub const RESTARTS: usize = 48;
+
+/// The most distinct solutions the numeric solver keeps (before the copies by whole turns inside
+/// wide limits): a general 6R arm has up to 16; a redundant arm, a continuum.
+pub const NUMERIC_MAX: usize = 16;
 
 /// The free joints' search of a redundant arm without given free values
 /// ([`runtime::ik_free_search`]): steps of the limits' span divided by this, outward from `q0`'s

@@ -49,7 +49,7 @@ impl Ik {
         let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
         // Every pose-reproducing solution, once (modulo whole turns).
         let mut found: Vec<Solution> = Vec::new();
-        let mut push = |q: Vec<f64>, branch: u32| {
+        let push = |found: &mut Vec<Solution>, q: Vec<f64>, branch: u32| {
             if !found.iter().any(|s| super::runtime::ik_same(&s.q, &q, &revolute, scale)) {
                 found.push(Solution { q, branch });
             }
@@ -60,25 +60,23 @@ impl Ik {
                 let free = vec![None; robot.dof()];
                 for (q, branch) in a.candidates(&kin.ctx, &pose, params, q0, scale) {
                     if pose_error(&fk(&q), target, scale) <= TOLERANCE {
-                        push(q, branch);
+                        push(&mut found, q, branch);
                     } else if let Some(q) = levenberg_marquardt(&fk, &jac, target, &q, &free, scale, 30) {
-                        push(q, branch);
+                        push(&mut found, q, branch);
                     }
                 }
                 "analytic"
             }
             Method::Numeric(_) => {
-                // q0 first, then the restarts' seeds, until one converges.
+                // q0 first, then every restart's seed: each distinct solution, until there are
+                // NUMERIC_MAX.
                 let budget = (super::RESTARTS, 200, super::RESTART_ITERATIONS);
                 let mut seed = q0.to_vec();
                 super::runtime::ik_search(q0, (&flat, &revolute, scale), budget, &mut seed, |s, iterations| {
-                    match levenberg_marquardt(&fk, &jac, target, s, &bounds, scale, iterations) {
-                        Some(q) => {
-                            push(q, 0);
-                            true
-                        }
-                        None => false,
+                    if let Some(q) = levenberg_marquardt(&fk, &jac, target, s, &bounds, scale, iterations) {
+                        push(&mut found, q, 0);
                     }
+                    found.len() >= super::NUMERIC_MAX
                 });
                 "numeric"
             }
@@ -93,6 +91,9 @@ impl Ik {
                 out.outside_limits.push(s);
             }
             out.solutions.extend(turns.into_iter().map(|q| Solution { q, branch }));
+        }
+        if method == "numeric" {
+            nearest_first(&mut out.solutions, q0);
         }
         out
     }
@@ -152,8 +153,7 @@ impl Ik {
             let empty = Solutions { solutions: Vec::new(), outside_limits: Vec::new(), method: "analytic" };
             return first_outside.unwrap_or((empty, Vec::new()));
         };
-        let d = |q: &[f64]| q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
-        found.solutions.sort_by(|a, b| d(&a.q).total_cmp(&d(&b.q)));
+        nearest_first(&mut found.solutions, q0);
         (found, v)
     }
 
@@ -266,6 +266,13 @@ fn env<'a>(pose: &'a [f64; 12], params: &'a [f64], solved: &'a [f64], q0: &'a [f
         Var::Joint(i) => q0[i],
         _ => f64::NAN,
     }
+}
+
+/// Sorts solutions by their squared distance to `q0` in joint space, nearest first (stable, as
+/// the generated `ik_nearest_first`).
+fn nearest_first(solutions: &mut [Solution], q0: &[f64]) {
+    let d = |q: &[f64]| q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+    solutions.sort_by(|a, b| d(&a.q).total_cmp(&d(&b.q)));
 }
 
 /// Whether two joint vectors are the same configuration (revolute joints modulo 2π):

@@ -121,24 +121,22 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
             let iterations = proc_macro2::Literal::usize_unsuffixed(crate::ik::RESTART_ITERATIONS);
             used.insert("restarts");
             let body = quote! {
-                // q0 first, then the restarts' seeds (a Halton sequence over the limits), until
-                // one converges.
+                // q0 first, then every restart's seed (a Halton sequence over the limits): each
+                // distinct solution, until there is no room for more; nearest to q0 first.
                 let mut out = IkSolutions::EMPTY;
                 let mut seed = *q0;
                 let budget = (#restarts, 200, #iterations);
                 ik_search(q0, (&IK_LIMITS, &IK_REVOLUTE, IK_SCALE), budget, &mut seed, |s, iterations| {
                     let s: &[#ty; DOF] = s.try_into().expect("DOF joints");
-                    match ik_refine(target, s #pass, iterations) {
-                        Some(q) => {
-                            ik_accept(&mut out, q, 0, true, target #pass);
-                            out.len > 0
-                        }
-                        None => false,
+                    if let Some(q) = ik_refine(target, s #pass, iterations) {
+                        ik_accept(&mut out, q, 0, true, target #pass);
                     }
+                    out.len >= IK_MAX
                 });
+                ik_nearest_first(&mut out, q0);
                 out
             };
-            ("numeric", 1, Vec::new(), body)
+            ("numeric", crate::ik::NUMERIC_MAX, Vec::new(), body)
         }
     };
     // A revolute joint whose limits span more than a turn gives a solution a turn inside them.
@@ -171,8 +169,9 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
             " `\"analytic\"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most {max} solutions."
         ),
         Method::Numeric(why) => format!(
-            " `\"numeric\"`: Levenberg-Marquardt on `fk` and `jacobian_end` from `q0`, then from up to {} seeds spread over the joint limits, until one converges (no closed form: {why}).",
-            crate::ik::RESTARTS
+            " `\"numeric\"`: Levenberg-Marquardt on `fk` and `jacobian_end` from `q0`, then from {} seeds spread over the joint limits, every distinct solution found (up to {}), nearest to `q0` first (no closed form: {why}).",
+            crate::ik::RESTARTS,
+            crate::ik::NUMERIC_MAX
         ),
     };
     let (tol, conv) = match opts.scalar {
@@ -211,6 +210,27 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
                 }
             }
         }
+    };
+    // The numeric solver's solutions and the free joints' search's, nearest to q0 first.
+    let nearest = if matches!(ik.method, Method::Numeric(_)) || !ik.free_joints().is_empty() {
+        quote! {
+            /// Sorts the solutions by their squared distance to `q0` in joint space, nearest first
+            /// (an insertion sort, stable, as `dhgen ik` sorts them: a few solutions, no
+            /// allocation).
+            fn ik_nearest_first(out: &mut IkSolutions, q0: &[#ty; DOF]) {
+                let d = |q: &[#ty; DOF]| q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum::<#ty>();
+                for i in 1..out.len {
+                    let mut j = i;
+                    while j > 0 && d(&out.q[j]) < d(&out.q[j - 1]) {
+                        out.q.swap(j, j - 1);
+                        out.branch.swap(j, j - 1);
+                        j -= 1;
+                    }
+                }
+            }
+        }
+    } else {
+        quote!()
     };
     let doc_frame = format!(
         " Inverse kinematics of the frame [`fk`] returns: every joint vector whose `fk` is `target`, within {:e} (rotation entries; position relative to the arm's size, {arm_scale}: 1 plus the sum of the table's |a| and |d| and of the fixed offsets, at the default parameters).",
@@ -373,6 +393,8 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
             }
             #turns
         }
+
+        #nearest
 
         /// Levenberg-Marquardt from `q0` on the end-frame Jacobian (the runtime's
         /// `ik_levenberg_marquardt`, as `dhgen ik` runs it). Kept out of line: it is the rare
@@ -618,16 +640,7 @@ fn free_entries(
                 out = #free_fn(target, v, q0 #pass);
                 !out.is_empty()
             });
-            // Nearest to q0 first (an insertion sort: a few solutions, no allocation).
-            let d = |q: &[#ty; DOF]| q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum::<#ty>();
-            for i in 1..out.len {
-                let mut j = i;
-                while j > 0 && d(&out.q[j]) < d(&out.q[j - 1]) {
-                    out.q.swap(j, j - 1);
-                    out.branch.swap(j, j - 1);
-                    j -= 1;
-                }
-            }
+            ik_nearest_first(&mut out, q0);
             out
         }
 

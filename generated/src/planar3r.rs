@@ -454,8 +454,8 @@ fn ik_accept(
 /// runtime's `ik_same`, `ik_into_limits` and `ik_next_turn`, as `dhgen ik` runs them).
 fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
     let mut q = q;
-    if out.q[..out.len].iter().any(|s| ik_same(s, &q, &IK_REVOLUTE, IK_SCALE))
-        || !ik_into_limits(&mut q, &IK_LIMITS, &IK_REVOLUTE)
+    if !ik_into_limits(&mut q, &IK_LIMITS, &IK_REVOLUTE)
+        || out.q[..out.len].iter().any(|s| ik_same(s, &q, &IK_REVOLUTE, IK_SCALE))
     {
         return;
     }
@@ -921,7 +921,9 @@ pub mod support {
     }
 
     /// Whether `a` and `b` are one configuration: every joint within [`IK_SAME`] (a prismatic one
-    /// relative to the arm's size `scale`), a revolute one modulo whole turns.
+    /// relative to the arm's size `scale`), a revolute one modulo one or two whole turns (the
+    /// solvers' values are within two turns of each other: roots in `(-π, π]`, limits a few turns
+    /// wide).
     #[inline]
     pub(super) fn ik_same(
         a: &[IkFloat],
@@ -929,13 +931,16 @@ pub mod support {
         revolute: &[bool],
         scale: IkFloat,
     ) -> bool {
+        let tau = 2.0 * IK_PI;
         for k in 0..a.len() {
-            let d = if revolute[k] {
-                ik_wrap(a[k] - b[k])
+            let d = ik_abs(a[k] - b[k]);
+            let same = if revolute[k] {
+                d < IK_SAME || ik_abs(d - tau) < IK_SAME
+                    || ik_abs(d - 2.0 * tau) < IK_SAME
             } else {
-                (a[k] - b[k]) / scale
+                d < IK_SAME * scale
             };
-            if ik_abs(d) >= IK_SAME || d.is_nan() {
+            if !same {
                 return false;
             }
         }

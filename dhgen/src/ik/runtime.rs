@@ -151,11 +151,19 @@ pub fn ik_wrap(x: IkFloat) -> IkFloat {
 }
 
 /// Whether `a` and `b` are one configuration: every joint within [`IK_SAME`] (a prismatic one
-/// relative to the arm's size `scale`), a revolute one modulo whole turns.
+/// relative to the arm's size `scale`), a revolute one modulo one or two whole turns (the
+/// solvers' values are within two turns of each other: roots in `(-π, π]`, limits a few turns
+/// wide).
 pub fn ik_same(a: &[IkFloat], b: &[IkFloat], revolute: &[bool], scale: IkFloat) -> bool {
+    let tau = 2.0 * IK_PI;
     for k in 0..a.len() {
-        let d = if revolute[k] { ik_wrap(a[k] - b[k]) } else { (a[k] - b[k]) / scale };
-        if ik_abs(d) >= IK_SAME || d.is_nan() {
+        let d = ik_abs(a[k] - b[k]);
+        let same = if revolute[k] {
+            d < IK_SAME || ik_abs(d - tau) < IK_SAME || ik_abs(d - 2.0 * tau) < IK_SAME
+        } else {
+            d < IK_SAME * scale
+        };
+        if !same {
             return false;
         }
     }

@@ -381,8 +381,8 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
         /// runtime's `ik_same`, `ik_into_limits` and `ik_next_turn`, as `dhgen ik` runs them).
         fn ik_keep(out: &mut IkSolutions, q: [#ty; DOF], branch: u8) {
             let mut q = q;
-            if out.q[..out.len].iter().any(|s| ik_same(s, &q, &IK_REVOLUTE, IK_SCALE))
-                || !ik_into_limits(&mut q, &IK_LIMITS, &IK_REVOLUTE)
+            if !ik_into_limits(&mut q, &IK_LIMITS, &IK_REVOLUTE)
+                || out.q[..out.len].iter().any(|s| ik_same(s, &q, &IK_REVOLUTE, IK_SCALE))
             {
                 return;
             }

@@ -37,6 +37,14 @@ fn main_job_walks_the_seed() {
     for c in 1..=7 {
         assert!(out.contains(&format!("\nc{c}: q = [")), "configuration c{c} missing");
     }
+    // The inverse model in the textbook's forms, where the coefficients are constants or vanish.
+    for needle in [
+        "u1 = W / X = pz\n",
+        "u2 = atan2(W1 Y2 - W2 Y1, X1 W2 - X2 W1) = atan2(-r12, r11)  (one root)",
+        "X = 0: cos u3 = W / Y = (-a1^2 - a2^2 + px^2 + py^2 + pz^2 - u1^2) / (2*a1*a2), u3 = ±acos(W / Y)",
+    ] {
+        assert!(out.contains(needle), "missing `{needle}` in:\n{out}");
+    }
     insta::assert_snapshot!("main_job", out);
     assert_eq!(stderr(&o), "", "the embedded robot has no warnings");
 }

@@ -15,6 +15,18 @@ pub fn expr_text(robot: &Robot, ctx: &Ctx, e: &Expr) -> String {
     out
 }
 
+/// `num / den` as text: `num` alone when `den` is 1, parentheses around a sum and around a
+/// denominator that is not a number.
+fn fraction(p: &dyn Fn(&Poly) -> String, num: &Poly, den: &Poly) -> String {
+    let group = |q: &Poly| if q.terms().count() > 1 { format!("({})", p(q)) } else { p(q) };
+    if den.as_constant().is_some_and(|k| k.is_one()) {
+        return p(num);
+    }
+    // A product in the denominator too: `/ (2*a1*a2)`, not `/ 2*a1*a2`.
+    let den_text = if den.as_constant().is_some() { p(den) } else { format!("({})", p(den)) };
+    format!("{} / {den_text}", group(num))
+}
+
 /// Writes a polynomial, factored.
 pub fn poly_text(robot: &Robot, ctx: &Ctx, p: &Poly) -> String {
     expr_text(robot, ctx, &ctx.factor(p))
@@ -531,7 +543,7 @@ pub fn source_text(src: &crate::ik::Source) -> String {
 /// The inverse model, step by step: each unknown, the equation(s) it comes from, their type and
 /// coefficients, then each joint from the unknowns.
 pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
-    use crate::ik::{JointValue, Method, Solve};
+    use crate::ik::{JointValue, Method, Solve, Textbook};
     let mut out = String::new();
     let given = if ik.world { "in the world" } else { "in frame 0" };
     let frame = ik.frame.name();
@@ -571,7 +583,19 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
                             p(y),
                             p(w)
                         );
-                        let _ = writeln!(out, "    {u} = atan2(W, ±sqrt(X^2 + Y^2 - W^2)) - atan2(Y, X)  (two roots)");
+                        let _ = match s.solve.textbook() {
+                            Some(Textbook::Cos { num, den }) => writeln!(
+                                out,
+                                "    X = 0: cos {u} = W / Y = {}, {u} = ±acos(W / Y)  (two roots)",
+                                fraction(&p, &num, &den)
+                            ),
+                            Some(Textbook::Sin { num, den }) => writeln!(
+                                out,
+                                "    Y = 0: sin {u} = W / X = {}, {u} = asin(W / X) or pi - asin(W / X)  (two roots)",
+                                fraction(&p, &num, &den)
+                            ),
+                            _ => writeln!(out, "    {u} = atan2(W, ±sqrt(X^2 + Y^2 - W^2)) - atan2(Y, X)  (two roots)"),
+                        };
                     }
                     Solve::SinCosSystem { eqs } => {
                         for (i, e) in eqs.iter().take(2).enumerate() {
@@ -584,7 +608,16 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
                                 n = i + 1
                             );
                         }
-                        let _ = writeln!(out, "    {u} = atan2(W1 Y2 - W2 Y1, X1 W2 - X2 W1)  (one root)");
+                        let _ = match s.solve.textbook() {
+                            // Constant X and Y: sin u and cos u solved out.
+                            Some(Textbook::Atan2 { s, c }) => writeln!(
+                                out,
+                                "    {u} = atan2(W1 Y2 - W2 Y1, X1 W2 - X2 W1) = atan2({}, {})  (one root)",
+                                p(&s),
+                                p(&c)
+                            ),
+                            _ => writeln!(out, "    {u} = atan2(W1 Y2 - W2 Y1, X1 W2 - X2 W1)  (one root)"),
+                        };
                         if eqs.len() > 2 {
                             let more: Vec<String> =
                                 eqs[2..].iter().map(|e| source_text(&a.equations[e.eq].source)).collect();
@@ -598,7 +631,11 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
                         }
                     }
                     Solve::Linear { x, w, .. } => {
-                        let _ = writeln!(out, "    X {u} = W with X = {}, W = {}: {u} = W / X", p(x), p(w));
+                        let value = match s.solve.textbook() {
+                            Some(Textbook::Value { num, den }) => format!(" = {}", fraction(&p, &num, &den)),
+                            _ => String::new(),
+                        };
+                        let _ = writeln!(out, "    X {u} = W with X = {}, W = {}: {u} = W / X{value}", p(x), p(w));
                     }
                     Solve::Quadratic { a: qa, b, c, .. } => {
                         let _ = writeln!(

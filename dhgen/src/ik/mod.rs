@@ -40,7 +40,7 @@ pub use crate::numeric::pose_error;
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, Robot};
-use crate::sym::{Angle, Ctx, Poly, Var};
+use crate::sym::{Angle, Ctx, Poly, Rat, Var, num};
 use derive::Deriver;
 use nalgebra::Matrix4;
 
@@ -125,7 +125,88 @@ pub enum Solve {
     },
 }
 
+/// A step's root in the form a textbook prints it, where its coefficients allow
+/// ([`Solve::textbook`]). Each ratio is `num / den`, `den` a positive constant `1` when the
+/// division comes out, else with a positive leading coefficient.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Textbook {
+    /// `u = num / den`: a prismatic unknown (`X u = W`).
+    Value {
+        /// The numerator.
+        num: Poly,
+        /// The denominator.
+        den: Poly,
+    },
+    /// `cos u = num / den` (`X = 0` in `X sin u + Y cos u = W`): `u = ±acos(num / den)`.
+    Cos {
+        /// The numerator.
+        num: Poly,
+        /// The denominator.
+        den: Poly,
+    },
+    /// `sin u = num / den` (`Y = 0`): `u = asin(num / den)` or `π - asin(num / den)`.
+    Sin {
+        /// The numerator.
+        num: Poly,
+        /// The denominator.
+        den: Poly,
+    },
+    /// `u = atan2(s, c)`: a pair whose coefficients `X`, `Y` are constants (`s` and `c` are
+    /// `sin u` and `cos u`).
+    Atan2 {
+        /// `sin u`.
+        s: Poly,
+        /// `cos u`.
+        c: Poly,
+    },
+}
+
+/// `num / den` with the division done when `den` is a constant, else `den`'s leading
+/// coefficient made positive.
+fn ratio(top: &Poly, den: &Poly) -> (Poly, Poly) {
+    if let Some(k) = den.as_constant() {
+        return (top.scale(&(num::one() / k)), Poly::constant(num::one()));
+    }
+    let negative = den.terms().next().is_some_and(|(_, k)| *k < num::zero());
+    if negative { (top.neg(), den.neg()) } else { (top.clone(), den.clone()) }
+}
+
 impl Solve {
+    /// The root in the form a textbook prints it, when the coefficients allow: `u = W / X` of
+    /// a prismatic unknown; `cos u = W / Y` when `X` vanishes (`sin u = W / X` when `Y` does);
+    /// `u = atan2(s, c)` for a pair with constant `X` and `Y`, `s` and `c` solved out
+    /// (Cramer's rule). `None` for the general forms.
+    pub fn textbook(&self) -> Option<Textbook> {
+        match self {
+            Solve::Linear { x, w, .. } => {
+                let (num, den) = ratio(w, x);
+                Some(Textbook::Value { num, den })
+            }
+            Solve::SinCos { x, y, w, .. } if x.is_zero() && !y.is_zero() => {
+                let (num, den) = ratio(w, y);
+                Some(Textbook::Cos { num, den })
+            }
+            Solve::SinCos { x, y, w, .. } if y.is_zero() && !x.is_zero() => {
+                let (num, den) = ratio(w, x);
+                Some(Textbook::Sin { num, den })
+            }
+            Solve::SinCosSystem { eqs } => {
+                let (e1, e2) = (&eqs[0], &eqs[1]);
+                let k = |p: &Poly| p.as_constant();
+                let (x1, y1, x2, y2) = (k(&e1.x)?, k(&e1.y)?, k(&e2.x)?, k(&e2.y)?);
+                let det = x1.clone() * &y2 - x2.clone() * &y1;
+                if det == num::zero() {
+                    return None;
+                }
+                let inv: Rat = num::one() / det;
+                let s = e1.w.scale(&y2).sub(&e2.w.scale(&y1)).scale(&inv);
+                let c = e2.w.scale(&x1).sub(&e1.w.scale(&x2)).scale(&inv);
+                Some(Textbook::Atan2 { s, c })
+            }
+            _ => None,
+        }
+    }
+
     /// How many solutions the step gives.
     pub fn branches(&self) -> usize {
         match self {

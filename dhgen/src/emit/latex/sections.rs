@@ -151,7 +151,7 @@ fn source(src: &crate::ik::Source) -> String {
 
 /// The inverse model section: each step's equations, type, coefficients and root formula.
 pub(super) fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> String {
-    use crate::ik::{JointValue, Method, Solve};
+    use crate::ik::{JointValue, Method, Solve, Textbook};
     let mut out = format!("\\section{{{}}}\n", w.ik);
     let a = match &ik.method {
         Method::Numeric(why) => {
@@ -208,11 +208,25 @@ pub(super) fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Wo
             Solve::SinCos { x, y, w: rhs, .. } => {
                 let _ = writeln!(out, "$X \\sin {u} + Y \\cos {u} = W$ {}", w.ik_with);
                 out.push_str(&coefficients(&["X", "Y", "W"], &[x, y, rhs]));
-                let _ = writeln!(
-                    out,
-                    "\\[ {u} = \\operatorname{{atan2}}\\big(W, \\pm\\sqrt{{X^2 + Y^2 - W^2}}\\big) - \\operatorname{{atan2}}(Y, X) \\quad \\text{{({})}} \\]\n",
-                    w.ik_two_roots
-                );
+                let _ = match s.solve.textbook() {
+                    Some(Textbook::Cos { num, den }) => writeln!(
+                        out,
+                        "\\[ X = 0: \\quad \\cos {u} = \\frac{{W}}{{Y}}{}, \\qquad {u} = \\pm\\arccos \\frac{{W}}{{Y}} \\quad \\text{{({})}} \\]\n",
+                        fraction(robot, ctx, &num, &den),
+                        w.ik_two_roots
+                    ),
+                    Some(Textbook::Sin { num, den }) => writeln!(
+                        out,
+                        "\\[ Y = 0: \\quad \\sin {u} = \\frac{{W}}{{X}}{}, \\qquad {u} = \\arcsin \\frac{{W}}{{X}} \\ \\text{{or}}\\ \\pi - \\arcsin \\frac{{W}}{{X}} \\quad \\text{{({})}} \\]\n",
+                        fraction(robot, ctx, &num, &den),
+                        w.ik_two_roots
+                    ),
+                    _ => writeln!(
+                        out,
+                        "\\[ {u} = \\operatorname{{atan2}}\\big(W, \\pm\\sqrt{{X^2 + Y^2 - W^2}}\\big) - \\operatorname{{atan2}}(Y, X) \\quad \\text{{({})}} \\]\n",
+                        w.ik_two_roots
+                    ),
+                };
             }
             Solve::SinCosSystem { eqs } => {
                 let _ = writeln!(out, "$X_i \\sin {u} + Y_i \\cos {u} = W_i$ {}", w.ik_with);
@@ -221,11 +235,20 @@ pub(super) fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Wo
                     &["X_1", "Y_1", "W_1", "X_2", "Y_2", "W_2"],
                     &[&e1.x, &e1.y, &e1.w, &e2.x, &e2.y, &e2.w],
                 ));
-                let _ = writeln!(
-                    out,
-                    "\\[ {u} = \\operatorname{{atan2}}(W_1 Y_2 - W_2 Y_1,\\ X_1 W_2 - X_2 W_1) \\quad \\text{{({})}} \\]\n",
-                    w.ik_one_root
-                );
+                let _ = match s.solve.textbook() {
+                    // Constant X and Y: sin u and cos u solved out.
+                    Some(Textbook::Atan2 { s, c }) => writeln!(
+                        out,
+                        "\\[ {u} = \\operatorname{{atan2}}(W_1 Y_2 - W_2 Y_1,\\ X_1 W_2 - X_2 W_1){} \\quad \\text{{({})}} \\]\n",
+                        atan2(robot, ctx, &s, &c),
+                        w.ik_one_root
+                    ),
+                    _ => writeln!(
+                        out,
+                        "\\[ {u} = \\operatorname{{atan2}}(W_1 Y_2 - W_2 Y_1,\\ X_1 W_2 - X_2 W_1) \\quad \\text{{({})}} \\]\n",
+                        w.ik_one_root
+                    ),
+                };
                 if eqs.len() > 2 {
                     let more: Vec<String> =
                         eqs[2..].iter().map(|e| format!("${}$", source(&a.equations[e.eq].source))).collect();
@@ -235,7 +258,11 @@ pub(super) fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Wo
             Solve::Linear { x, w: rhs, .. } => {
                 let _ = writeln!(out, "$X {u} = W$ {}", w.ik_with);
                 out.push_str(&coefficients(&["X", "W"], &[x, rhs]));
-                let _ = writeln!(out, "\\[ {u} = W / X \\quad \\text{{({})}} \\]\n", w.ik_one_root);
+                let value = match s.solve.textbook() {
+                    Some(Textbook::Value { num, den }) => fraction(robot, ctx, &num, &den),
+                    None | Some(_) => String::new(),
+                };
+                let _ = writeln!(out, "\\[ {u} = W / X{value} \\quad \\text{{({})}} \\]\n", w.ik_one_root);
             }
             Solve::Quadratic { a: qa, b, c, .. } => {
                 let _ = writeln!(out, "$A {u}^2 + B {u} + C = 0$ {}", w.ik_with);
@@ -298,4 +325,29 @@ pub(super) fn dynamics(robot: &Robot, ctx: &Ctx, dm: &crate::dynamics::DynamicMo
     out.push_str(&rows.join(" \\\\\n"));
     out.push_str("\n\\end{align*}\n");
     out
+}
+
+/// A polynomial on one line of LaTeX.
+fn inline(robot: &Robot, ctx: &Ctx, p: &Poly) -> String {
+    lines(robot, ctx, p, 0).join(" ")
+}
+
+/// ` = num / den` in LaTeX (`num` alone when `den` is 1, else `\frac{num}{den}`), or nothing
+/// when it would not fit on a line beside the formula (its coefficients are printed above it).
+fn fraction(robot: &Robot, ctx: &Ctx, num: &Poly, den: &Poly) -> String {
+    if width(robot, ctx, num).max(width(robot, ctx, den)) > LINE / 2 {
+        return String::new();
+    }
+    if den.as_constant().is_some_and(|k| num_traits::One::is_one(&k)) {
+        return format!(" = {}", inline(robot, ctx, num));
+    }
+    format!(" = \\frac{{{}}}{{{}}}", inline(robot, ctx, num), inline(robot, ctx, den))
+}
+
+/// ` = \operatorname{atan2}(s, c)` in LaTeX, or nothing when it would not fit on a line.
+fn atan2(robot: &Robot, ctx: &Ctx, s: &Poly, c: &Poly) -> String {
+    if width(robot, ctx, s) + width(robot, ctx, c) > LINE / 2 {
+        return String::new();
+    }
+    format!(" = \\operatorname{{atan2}}\\big({},\\ {}\\big)", inline(robot, ctx, s), inline(robot, ctx, c))
 }

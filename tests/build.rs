@@ -7,6 +7,8 @@
 //! - the modules of every robot of `robots/` with the library's trigonometry
 //!   (`Trig::Library`) into `$OUT_DIR/library`: `tests/trig.rs` checks them against the default
 //!   modules of `generated/` (the module's own `sin_cos`) and the oracle;
+//! - the same robots in `f32` into `$OUT_DIR/single`: `tests/batch.rs` checks their batch
+//!   functions (eight lanes of `f32`) against the oracle, and `benches/batch.rs` times them;
 //!
 //! - the URDF fixtures of `robots/urdf/` and `tests/urdf/kr6r900.urdf`, from `base_link` to
 //!   `tool0`, into `$OUT_DIR/urdf`: `tests/urdf.rs` checks them against the `k` crate;
@@ -45,6 +47,7 @@ fn main() {
         println!("cargo:rerun-if-changed={}", path.display());
     }
     compile_set(dhgen::Builder::new().trig(dhgen::emit::rust::Trig::Library), &out, "library", &robots);
+    compile_set(dhgen::Builder::new().f32(true), &out, "single", &robots);
 
     // The PUMA 560 with a wrist that turns more than once (q6 in [-6.5, 6.5]): `tests/ik.rs`
     // checks that the generated `ik` lists every turn inside the limits.

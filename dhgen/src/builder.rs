@@ -184,6 +184,12 @@ impl Builder {
         self.update(|s| s.with_ik(yes))
     }
 
+    /// Emit the batch functions (default: yes; [`Settings::with_batch`]): `fk_many` and the
+    /// others, many configurations at a time in SIMD lanes.
+    pub fn batch(&mut self, yes: bool) -> &mut Self {
+        self.update(|s| s.with_batch(yes))
+    }
+
     fn update(&mut self, f: impl FnOnce(Settings) -> Settings) -> &mut Self {
         self.settings = f(std::mem::take(&mut self.settings));
         self

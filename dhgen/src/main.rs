@@ -311,6 +311,9 @@ struct SettingsArgs {
     /// Emit ik and ik_numeric (with jacobian_end, which they need).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = true, action = clap::ArgAction::Set)]
     ik: bool,
+    /// Emit the batch functions (fk_many, fk_with_many, jacobian_many, points_many).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = true, action = clap::ArgAction::Set)]
+    batch: bool,
 }
 
 /// `--trig`: `dhgen::Trig`.
@@ -338,6 +341,7 @@ impl SettingsArgs {
             .with_frames(self.frames)
             .with_jacobian(self.jacobian)
             .with_ik(self.ik)
+            .with_batch(self.batch)
     }
 }
 

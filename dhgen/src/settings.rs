@@ -14,6 +14,7 @@
 //! | the functions of fixed frames and points | [`with_frames`](Settings::with_frames) | `--frames=false` | `frames = false` | `true` |
 //! | `jacobian` and `jacobian_end` | [`with_jacobian`](Settings::with_jacobian) | `--jacobian=false` | `jacobian = false` | `true` |
 //! | `ik` and `ik_numeric` | [`with_ik`](Settings::with_ik) | `--ik=false` | `ik = false` | `true` |
+//! | the batch functions (`fk_many`, ...) | [`with_batch`](Settings::with_batch) | `--batch=false` | `batch = false` | `true` |
 //!
 //! In `build.rs`, [`Builder::settings`](crate::Builder::settings) takes them all at once (and
 //! the builder's setters of the same names set one each). On the command line a flag alone means
@@ -62,6 +63,9 @@ pub struct Settings {
     /// Emit `ik` and `ik_numeric`; they need `jacobian_end`, which is then emitted whatever
     /// `jacobian` says.
     pub(crate) ik: bool,
+    /// Emit the batch functions (`fk_many`, `fk_with_many`, `jacobian_many`, `points_many`):
+    /// many configurations at a time, in SIMD lanes.
+    pub(crate) batch: bool,
     /// The shared helpers are in one file beside the modules (`super::support`), not in each
     /// ([`Builder::shared_support`](crate::Builder::shared_support): a layout of files, which
     /// the macro, writing no file, does not have).
@@ -80,6 +84,7 @@ impl Default for Settings {
             frames: true,
             jacobian: true,
             ik: true,
+            batch: true,
             shared_support: false,
         }
     }
@@ -127,7 +132,7 @@ impl Settings {
     /// The name of every setting, as [`Settings::with_named`] and the `dh_robot!` macro read
     /// them (and as `dhgen generate` spells its flags, with `-` for `_`).
     pub const NAMES: &'static [&'static str] =
-        &["f32", "fold_params", "no_std", "trig", "nalgebra", "fk_all", "frames", "jacobian", "ik"];
+        &["f32", "fold_params", "no_std", "trig", "nalgebra", "fk_all", "frames", "jacobian", "ik", "batch"];
 
     /// The default settings (as [`Default`]).
     pub fn new() -> Self {
@@ -209,6 +214,16 @@ impl Settings {
         self
     }
 
+    /// Emit the batch functions (default: `true`): `fk_many`, `fk_with_many`, `jacobian_many`
+    /// and, for a robot with points, `points_many`, which evaluate many configurations at a
+    /// time, a group of `LANES` side by side in SIMD lanes (with an AVX2 and FMA body chosen at
+    /// run time on x86-64, for `std` modules).
+    #[must_use]
+    pub fn with_batch(mut self, yes: bool) -> Self {
+        self.batch = yes;
+        self
+    }
+
     /// Sets one setting by its name (one of [`Settings::NAMES`]) from text, as the `dh_robot!`
     /// macro reads its arguments: `trig` takes `inline` or `library`, every other setting `true`
     /// or `false`.
@@ -230,6 +245,7 @@ impl Settings {
             "frames" => self.with_frames(flag("frames")?),
             "jacobian" => self.with_jacobian(flag("jacobian")?),
             "ik" => self.with_ik(flag("ik")?),
+            "batch" => self.with_batch(flag("batch")?),
             "trig" => self.with_trig(match value {
                 "inline" => Trig::Inline,
                 "library" => Trig::Library,
@@ -299,6 +315,11 @@ impl Settings {
         self.ik
     }
 
+    /// Whether the batch functions are emitted.
+    pub fn batch(&self) -> bool {
+        self.batch
+    }
+
     /// Whether the index of a directory of modules ([`crate::emit::rust::index_with`]) can hold
     /// its table of entry points (`ROBOTS`), which calls `fk_with`, `fk_all`, the frame and point
     /// functions, the Jacobians and `ik_with` on `f64` slices into `Vec`s: `f64`, symbolic
@@ -318,7 +339,7 @@ mod tests {
         for name in Settings::NAMES {
             let value = match *name {
                 "trig" => "library",
-                "fk_all" | "frames" | "jacobian" | "ik" => "false",
+                "fk_all" | "frames" | "jacobian" | "ik" | "batch" => "false",
                 _ => "true",
             };
             let s = Settings::new().with_named(name, value).unwrap();

@@ -607,6 +607,215 @@ fn ik_refine(
     converged.then_some(found)
 }
 
+/// The configurations a batch function (`fk_many`, ...) computes side by side, one a
+/// SIMD lane: a group of `LANES` at a time.
+pub const LANES: usize = 4;
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out a configuration at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn fk_lanes(q: &[[f64; DOF]; LANES], p: &Params, out: &mut [[[f64; 4]; 4]; LANES]) {
+    let [q1, q2, q3, q4, q5, q6] = transpose(q);
+    let ([s1, s2, s23, s4, s5, s6], [c1, c2, c23, c4, c5, c6]) = sin_cos_lanes([
+        q1,
+        q2,
+        q2 + q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = c4 * c5;
+    let t1 = t0 * c6 - s4 * s6;
+    let t2 = s23 * s5;
+    let t3 = c23 * t1 - t2 * c6;
+    let t4 = s4 * c5;
+    let t5 = c4 * s6 + t4 * c6;
+    let t6 = t0 * s6 + s4 * c6;
+    let t7 = c23 * t6 - t2 * s6;
+    let t8 = c4 * c6 - t4 * s6;
+    let t9 = c23 * s5;
+    let t10 = t9 * c4 + s23 * c5;
+    let t11 = s4 * s5;
+    let t12 = p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
+    let e = [
+        c1 * t3 - s1 * t5,
+        -c1 * t7 - s1 * t8,
+        -c1 * t10 + s1 * t11,
+        c1 * t12 + p.d3 * s1,
+        c1 * t5 + s1 * t3,
+        c1 * t8 - s1 * t7,
+        -c1 * t11 - s1 * t10,
+        -p.d3 * c1 + s1 * t12,
+        t9 * c6 + s23 * t1,
+        -t9 * s6 - s23 * t6,
+        c23 * c5 - t2 * c4,
+        p.a2 * s2 + p.d4 * c23 + p.a3 * s23,
+    ];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = [
+            [e[0][l], e[1][l], e[2][l], e[3][l]],
+            [e[4][l], e[5][l], e[6][l], e[7][l]],
+            [e[8][l], e[9][l], e[10][l], e[11][l]],
+            [0.0, 0.0, 0.0, 1.0],
+        ];
+    }
+}
+
+/// `T06`: the pose of link frame 6 in the base frame 0 (as [`fk`]), for each configuration of `q`, into `out`.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn fk_many(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { fk_many_avx2(q, out) };
+    }
+    fk_many_portable(q, out)
+}
+
+/// [`fk_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn fk_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes(q, &Params::DEFAULT, o));
+}
+
+/// [`fk_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn fk_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes(q, &Params::DEFAULT, o));
+}
+
+/// `T06`: the pose of link frame 6 in the base frame 0 (as [`fk_with`]), for each configuration of `q`, into `out`.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn fk_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { fk_with_many_avx2(q, p, out) };
+    }
+    fk_with_many_portable(q, p, out)
+}
+
+/// [`fk_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn fk_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes(q, p, o));
+}
+
+/// [`fk_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn fk_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes(q, p, o));
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out a configuration at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_lanes(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; DOF]; 6]; LANES],
+) {
+    let [q1, q2, q3, q4, q5, _] = transpose(q);
+    let ([s1, s2, s23, s4, s5], [c1, c2, c23, c4, c5]) = sin_cos_lanes([
+        q1,
+        q2,
+        q2 + q3,
+        q4,
+        q5,
+    ]);
+    let t0 = p.a3 * c23;
+    let t1 = p.a2 * c2 + t0 - p.d4 * s23;
+    let t2 = p.d4 * c23;
+    let t3 = p.a3 * s23;
+    let t4 = p.a2 * s2 + t2 + t3;
+    let t5 = t2 + t3;
+    let t6 = c1 * s4;
+    let t7 = c4 * s5;
+    let t8 = c23 * t7 + s23 * c5;
+    let t9 = s1 * s4;
+    let e = [
+        p.d3 * c1 - s1 * t1,
+        -c1 * t4,
+        -c1 * t5,
+        c1 * t1 + p.d3 * s1,
+        -s1 * t4,
+        -s1 * t5,
+        t1,
+        t0 - p.d4 * s23,
+        s1,
+        s1,
+        -c1 * s23,
+        t6 * c23 + s1 * c4,
+        -c1 * t8 + t9 * s5,
+        -c1,
+        -c1,
+        -s1 * s23,
+        -c1 * c4 + t9 * c23,
+        -t6 * s5 - s1 * t8,
+        c23,
+        s23 * s4,
+        c23 * c5 - s23 * t7,
+    ];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = [
+            [e[0][l], e[1][l], e[2][l], 0.0, 0.0, 0.0],
+            [e[3][l], e[4][l], e[5][l], 0.0, 0.0, 0.0],
+            [0.0, e[6][l], e[7][l], 0.0, 0.0, 0.0],
+            [0.0, e[8][l], e[9][l], e[10][l], e[11][l], e[12][l]],
+            [0.0, e[13][l], e[14][l], e[15][l], e[16][l], e[17][l]],
+            [1.0, 0.0, 0.0, e[18][l], e[19][l], e[20][l]],
+        ];
+    }
+}
+
+/// The geometric Jacobian of frame 6 in the base frame 0 (as [`jacobian`]), for each configuration of `q`, into `out`.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn jacobian_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { jacobian_many_avx2(q, p, out) };
+    }
+    jacobian_many_portable(q, p, out)
+}
+
+/// [`jacobian_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn jacobian_many_portable(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; 6]],
+) {
+    batch(q, out, |q, o| jacobian_lanes(q, p, o));
+}
+
+/// [`jacobian_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
+    batch(q, out, |q, o| jacobian_lanes(q, p, o));
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -907,6 +1116,38 @@ pub mod support {
         ik_pose_error(&m, target, scale) <= converged
     }
 
+    /// The sine and cosine of one angle of magnitude below 1e5: `x mod π/2` by Cody and
+    /// Waite's three-part reduction, degree-13 and degree-14 polynomials on `[-π/4, π/4]` by
+    /// Estrin's scheme, and the quadrant by bit operations (no branch).
+    #[inline(always)]
+    pub fn sin_cos_one(x: f64) -> (f64, f64) {
+        let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
+        let k = shifted - 6755399441055744.0;
+        let quadrant = shifted.to_bits();
+        let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
+            - k * 2.0222662487959506e-21;
+        let z = r * r;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
+            + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
+                + (0.008333333333330948 * z - 0.16666666666666666));
+        let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
+            + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
+                + (-0.0013888888888887398 * z + 0.041666666666666664));
+        let (rs, rc) = (
+            (r + r * z * ps).to_bits(),
+            ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
+        );
+        let odd = (quadrant & 1).wrapping_neg();
+        (
+            f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62)),
+            f64::from_bits(
+                ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
+            ),
+        )
+    }
+
     /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
     ///
     /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
@@ -919,30 +1160,260 @@ pub mod support {
         let mut s = [0.0; N];
         let mut c = [0.0; N];
         for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-            let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
-            let k = shifted - 6755399441055744.0;
-            let quadrant = shifted.to_bits();
-            let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
-                - k * 2.0222662487959506e-21;
-            let z = r * r;
-            let z2 = z * z;
-            let z4 = z2 * z2;
-            let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
-                + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
-                    + (0.008333333333330948 * z - 0.16666666666666666));
-            let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
-                + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
-                    + (-0.0013888888888887398 * z + 0.041666666666666664));
-            let (rs, rc) = (
-                (r + r * z * ps).to_bits(),
-                ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
-            );
-            let odd = (quadrant & 1).wrapping_neg();
-            *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
-            *c = f64::from_bits(
-                ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
-            );
+            (*s, *c) = sin_cos_one(x);
         }
         (s, c)
+    }
+
+    /// [`sin_cos`]'s kernel on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of 1e5 or more, is infinite or NaN, every angle goes to `f64::sin` and `f64::cos`.
+    #[inline(always)]
+    pub fn sin_cos_lanes<const N: usize, const L: usize>(
+        x: [Lanes<L>; N],
+    ) -> ([Lanes<L>; N], [Lanes<L>; N]) {
+        let mut small = true;
+        for v in &x {
+            for v in &v.0 {
+                small &= v.abs() < 100000.0;
+            }
+        }
+        if !small {
+            return (
+                x.map(|v| Lanes(v.0.map(f64::sin))),
+                x.map(|v| Lanes(v.0.map(f64::cos))),
+            );
+        }
+        let mut s = [Lanes([0.0; L]); N];
+        let mut c = [Lanes([0.0; L]); N];
+        for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+            for l in 0..L {
+                (s.0[l], c.0[l]) = sin_cos_one(x.0[l]);
+            }
+        }
+        (s, c)
+    }
+
+    /// `L` values, one a configuration of a group of a batch function (structure of arrays):
+    /// its arithmetic is the scalar one lane by lane, in loops the compiler turns into
+    /// vector instructions.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Lanes<const L: usize>(pub [f64; L]);
+
+    impl<const L: usize> Lanes<L> {
+        /// The same value in every lane.
+        #[inline(always)]
+        pub fn splat(x: f64) -> Self {
+            Self([x; L])
+        }
+    }
+
+    impl<const L: usize> core::ops::Index<usize> for Lanes<L> {
+        type Output = f64;
+        #[inline(always)]
+        fn index(&self, l: usize) -> &f64 {
+            &self.0[l]
+        }
+    }
+
+    impl<const L: usize> core::ops::Neg for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn neg(mut self) -> Self {
+            for l in 0..L {
+                self.0[l] = -self.0[l];
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Add for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn add(mut self, rhs: Self) -> Self {
+            for l in 0..L {
+                self.0[l] += rhs.0[l];
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Add<f64> for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn add(mut self, rhs: f64) -> Self {
+            for l in 0..L {
+                self.0[l] += rhs;
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Add<Lanes<L>> for f64 {
+        type Output = Lanes<L>;
+        #[inline(always)]
+        fn add(self, mut rhs: Lanes<L>) -> Lanes<L> {
+            for l in 0..L {
+                rhs.0[l] += self;
+            }
+            rhs
+        }
+    }
+
+    impl<const L: usize> core::ops::Sub for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn sub(mut self, rhs: Self) -> Self {
+            for l in 0..L {
+                self.0[l] -= rhs.0[l];
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Sub<f64> for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn sub(mut self, rhs: f64) -> Self {
+            for l in 0..L {
+                self.0[l] -= rhs;
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Sub<Lanes<L>> for f64 {
+        type Output = Lanes<L>;
+        #[inline(always)]
+        fn sub(self, mut rhs: Lanes<L>) -> Lanes<L> {
+            for l in 0..L {
+                rhs.0[l] = self - rhs.0[l];
+            }
+            rhs
+        }
+    }
+
+    impl<const L: usize> core::ops::Mul for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn mul(mut self, rhs: Self) -> Self {
+            for l in 0..L {
+                self.0[l] *= rhs.0[l];
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Mul<f64> for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn mul(mut self, rhs: f64) -> Self {
+            for l in 0..L {
+                self.0[l] *= rhs;
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Mul<Lanes<L>> for f64 {
+        type Output = Lanes<L>;
+        #[inline(always)]
+        fn mul(self, mut rhs: Lanes<L>) -> Lanes<L> {
+            for l in 0..L {
+                rhs.0[l] *= self;
+            }
+            rhs
+        }
+    }
+
+    impl<const L: usize> core::ops::Div for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn div(mut self, rhs: Self) -> Self {
+            for l in 0..L {
+                self.0[l] /= rhs.0[l];
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Div<f64> for Lanes<L> {
+        type Output = Self;
+        #[inline(always)]
+        fn div(mut self, rhs: f64) -> Self {
+            for l in 0..L {
+                self.0[l] /= rhs;
+            }
+            self
+        }
+    }
+
+    impl<const L: usize> core::ops::Div<Lanes<L>> for f64 {
+        type Output = Lanes<L>;
+        #[inline(always)]
+        fn div(self, mut rhs: Lanes<L>) -> Lanes<L> {
+            for l in 0..L {
+                rhs.0[l] = self / rhs.0[l];
+            }
+            rhs
+        }
+    }
+
+    /// A group of `L` configurations of `D` joints as `D` lanes (one a joint).
+    #[inline(always)]
+    pub fn transpose<const D: usize, const L: usize>(
+        q: &[[f64; D]; L],
+    ) -> [Lanes<L>; D] {
+        let mut out = [Lanes([0.0; L]); D];
+        for (l, q) in q.iter().enumerate() {
+            for (o, x) in out.iter_mut().zip(q) {
+                o.0[l] = *x;
+            }
+        }
+        out
+    }
+
+    /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills.
+    /// The last group, if shorter, is padded with copies of its last configuration, and only
+    /// its own outputs are kept.
+    ///
+    /// # Panics
+    /// If `q` and `out` differ in length.
+    #[inline(always)]
+    pub fn batch<I: Copy, O: Copy, const L: usize>(
+        q: &[I],
+        out: &mut [O],
+        f: impl Fn(&[I; L], &mut [O; L]),
+    ) {
+        assert_eq!(
+            q.len(), out.len(), "a batch function takes one output a configuration"
+        );
+        let (groups, rest) = q.as_chunks::<L>();
+        let (outs, rest_out) = out.as_chunks_mut::<L>();
+        for (q, o) in groups.iter().zip(outs) {
+            f(q, o);
+        }
+        if let (Some(&last), Some(&filler)) = (rest.last(), rest_out.first()) {
+            let mut group = [last; L];
+            group[..rest.len()].copy_from_slice(rest);
+            let mut o = [filler; L];
+            f(&group, &mut o);
+            rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// Whether the CPU has AVX2 and FMA, detected on the first call and remembered.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    pub fn avx2_fma() -> bool {
+        use core::sync::atomic::{AtomicU8, Ordering};
+        static DETECTED: AtomicU8 = AtomicU8::new(0);
+        match DETECTED.load(Ordering::Relaxed) {
+            0 => {
+                let yes = std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma");
+                DETECTED.store(if yes { 2 } else { 1 }, Ordering::Relaxed);
+                yes
+            }
+            state => state == 2,
+        }
     }
 }

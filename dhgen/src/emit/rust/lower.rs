@@ -237,12 +237,14 @@ pub(super) fn angle_tokens(kin: &Kinematics, opts: &RustOptions, spelling: &Spel
     out
 }
 
-/// Statements that define every trigonometric atom used in `roots`, and their identifiers.
+/// Statements that define every trigonometric atom used in `roots`, and their identifiers; in
+/// [`Mode::Lanes`], one call of `sin_cos_lanes` on lanes of angles.
 fn trig_setup(
     kin: &Kinematics,
     opts: &RustOptions,
     dag: &Dag,
     roots: &[usize],
+    mode: Mode,
 ) -> (TokenStream, BTreeMap<AtomId, Ident>) {
     let ctx = &kin.ctx;
     // Atoms reachable from the roots.
@@ -274,9 +276,24 @@ fn trig_setup(
                 (format_ident!("c_{}", generic), format_ident!("s_{}", generic))
             }
         };
-        bound.push(bind_angle(kin, opts, &Spelling::FORWARD, &angle, (c, s), (cname, sname), &mut names));
+        let mut binding = bind_angle(kin, opts, &Spelling::FORWARD, &angle, (c, s), (cname, sname), &mut names);
+        if mode == Mode::Lanes && !reads_joint(&angle) {
+            // The same angle in every lane (of the parameters alone).
+            let x = &binding.x;
+            binding.x = quote!(Lanes::splat(#x));
+        }
+        bound.push(binding);
     }
-    (trig::bind(opts, &bound), names)
+    let stmts = match mode {
+        Mode::Scalar => trig::bind(opts, &bound),
+        Mode::Lanes => trig::bind_lanes(&bound),
+    };
+    (stmts, names)
+}
+
+/// Whether an angle has a joint variable in it (else it is the same in every lane).
+fn reads_joint(angle: &Angle) -> bool {
+    angle.terms().iter().any(|(t, _)| matches!(t, AngleTerm::Var(Var::Joint(_))))
 }
 
 /// The angles computed at run time of the cosine and sine atoms among `atoms` (not constants,
@@ -325,6 +342,17 @@ fn is_simple(angle: &Angle) -> bool {
     angle.terms().len() == 1 && angle.terms()[0].1.is_one()
 }
 
+/// How a body computes: on scalars, or on lanes of configurations (`Lanes<L>`, whose arithmetic
+/// is the scalar one lane by lane: the same tokens, with the trigonometry through
+/// `sin_cos_lanes`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Mode {
+    /// One configuration.
+    Scalar,
+    /// A group of configurations, one a lane.
+    Lanes,
+}
+
 /// The statements and the entry expressions of a function computing these groups of entries,
 /// with one DAG for all (shared subexpressions across groups), and which joints (then whether
 /// the parameters) it reads.
@@ -333,23 +361,52 @@ pub(super) fn body_entries(
     opts: &RustOptions,
     groups: &[Vec<&crate::sym::Poly>],
 ) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>) {
+    let (stmts, entries, used, _) = body(kin, opts, groups, Mode::Scalar);
+    (stmts, entries, used)
+}
+
+/// [`body_entries`] in [`Mode::Lanes`], with whether each entry reads a joint (is lanes of
+/// values; the others are one scalar for every lane).
+pub(super) fn body_lanes(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    groups: &[Vec<&crate::sym::Poly>],
+) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<bool>>) {
+    body(kin, opts, groups, Mode::Lanes)
+}
+
+/// [`body_entries`] in either mode, with whether each entry reads a joint.
+fn body(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    groups: &[Vec<&crate::sym::Poly>],
+    mode: Mode,
+) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<bool>>) {
     let mut dag = Dag::default();
     let factored: Vec<Vec<Expr>> = groups.iter().map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect()).collect();
     let roots: Vec<Vec<usize>> = factored.iter().map(|g| g.iter().map(|e| dag.expr(&kin.ctx, e)).collect()).collect();
     let flat: Vec<usize> = roots.iter().flatten().copied().collect();
     dag.share_products(&flat);
-    let (trig_stmts, trig) = trig_setup(kin, opts, &dag, &flat);
+    let (trig_stmts, trig) = trig_setup(kin, opts, &dag, &flat, mode);
     let spelling = &Spelling::FORWARD;
     let mut b =
         Body { kin, spelling, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig, opts };
     b.count_uses(&flat);
     let entries: Vec<Vec<TokenStream>> = roots.iter().map(|r| r.iter().map(|&n| b.tokens(n)).collect()).collect();
     let mut vars = Vec::new();
-    for e in factored.iter().flatten() {
-        kin.ctx.vars_of(e, &mut vars);
+    let mut per_entry = Vec::new();
+    for g in &factored {
+        let mut flags = Vec::new();
+        for e in g {
+            let mut mine = Vec::new();
+            kin.ctx.vars_of(e, &mut mine);
+            flags.push(mine.iter().any(|v| matches!(v, Var::Joint(_))));
+            vars.extend(mine);
+        }
+        per_entry.push(flags);
     }
     let mut used: Vec<bool> = (0..kin.dof()).map(|i| vars.contains(&Var::Joint(i))).collect();
     used.push(!opts.fold_params && vars.iter().any(|v| matches!(v, Var::Param(_))));
     let stmts = b.stmts;
-    (quote!(#trig_stmts #(#stmts)*), entries, used)
+    (quote!(#trig_stmts #(#stmts)*), entries, used, per_entry)
 }

@@ -103,6 +103,19 @@ pub(super) fn bind(opts: &RustOptions, angles: &[Binding]) -> TokenStream {
     quote!(#(#calls)*)
 }
 
+/// The statement binding the sines and cosines of `angles`, each lanes of angles: one call of
+/// the kernel on lanes, whatever the settings' trigonometry (the library has no lanes).
+pub(super) fn bind_lanes(angles: &[Binding]) -> TokenStream {
+    if angles.is_empty() {
+        return TokenStream::new();
+    }
+    let pat = |name: &Option<Ident>| name.as_ref().map_or(quote!(_), |n| quote!(#n));
+    let sins = angles.iter().map(|a| pat(&a.sin));
+    let coss = angles.iter().map(|a| pat(&a.cos));
+    let xs = angles.iter().map(|a| &a.x);
+    quote!(let ([#(#sins),*], [#(#coss),*]) = sin_cos_lanes([#(#xs),*]);)
+}
+
 /// `let (s, c) = x.sin_cos();` and its one-sided forms, through `libm` for `no_std`.
 fn library(opts: &RustOptions, a: &Binding) -> TokenStream {
     let f32 = opts.scalar == Scalar::F32;
@@ -123,13 +136,106 @@ fn library(opts: &RustOptions, a: &Binding) -> TokenStream {
     }
 }
 
-/// The module's `sin_cos` kernel (nothing unless [`Trig::Inline`] applies).
+/// `π/2 = PIO2_F32[0] + PIO2_F32[1] + PIO2_F32[2]`, Cephes' `sinf` split (of `π/4`, doubled):
+/// the first has 8 significant bits, so `k·PIO2_F32[0]` is exact while `|k| < 2¹⁶`.
+pub const PIO2_F32: [f64; 3] = [1.5703125, 4.837512969970703125e-4, 7.54978995489188216e-8];
+
+/// `sin r = r + r³·S(r²)` in `f32` (Cephes' `sinf`), highest degree first.
+pub const SIN_F32: [f64; 3] = [-1.9515295891e-4, 8.3321608736e-3, -1.6666654611e-1];
+
+/// `cos r = 1 − r²/2 + r⁴·C(r²)` in `f32` (Cephes' `cosf`), highest degree first.
+pub const COS_F32: [f64; 3] = [2.443315711809948e-5, -1.388731625493765e-3, 4.166664568298827e-2];
+
+/// Angles of magnitude at least this go to the library in `f32` (Cephes' `sinf` bound).
+pub const LIMIT_F32: f64 = 8192.0;
+
+/// The module's trigonometric kernel: the one-angle core `sin_cos_one`, and over it `sin_cos`
+/// (arrays of angles, when [`Trig::Inline`] applies) and, for the batch functions, `sin_cos_lanes`
+/// (arrays of `Lanes` of angles). Nothing when neither is emitted.
 pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
-    if !opts.inline_trig() {
+    let scalar = opts.inline_trig();
+    let batch = opts.batch;
+    if !scalar && !batch {
         return TokenStream::new();
     }
+    let f32 = opts.scalar == Scalar::F32;
     let f = |x: f64| opts.float(x);
-    let (limit, shift) = (f(LIMIT), f(SHIFT));
+    let lib = match (opts.no_std, f32) {
+        (true, _) => "libm",
+        (false, true) => "f32",
+        (false, false) => "f64",
+    };
+    let (sin, cos) = match (opts.no_std, f32) {
+        (true, true) => (quote!(libm::sinf), quote!(libm::cosf)),
+        (true, false) => (quote!(libm::sin), quote!(libm::cos)),
+        (false, _) => {
+            let lib = format_ident!("{lib}");
+            (quote!(#lib::sin), quote!(#lib::cos))
+        }
+    };
+    let limit_value = if f32 { LIMIT_F32 } else { LIMIT };
+    let limit = f(limit_value);
+    let one = if f32 { one_f32(opts) } else { one_f64(opts) };
+    let lanes_doc = format!(
+        " [`sin_cos`]'s kernel on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of {limit_value:e} or more, is infinite or NaN, every angle goes to `{lib}::sin` and `{lib}::cos`."
+    );
+    let mut out = one;
+    if scalar {
+        let doc = format!(
+            " The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude {LIMIT:e} and more, infinities and NaN go to `{lib}::sin` and `{lib}::cos`."
+        );
+        out.extend(quote! {
+            #[doc = #doc]
+            ///
+            /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
+            /// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+            #[inline(always)]
+            pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+                if !x.iter().all(|v| v.abs() < #limit) {
+                    return (x.map(#sin), x.map(#cos));
+                }
+                let mut s = [0.0; N];
+                let mut c = [0.0; N];
+                for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+                    (*s, *c) = sin_cos_one(x);
+                }
+                (s, c)
+            }
+        });
+    }
+    if batch {
+        let zero = f(0.0);
+        out.extend(quote! {
+            #[doc = #lanes_doc]
+            #[inline(always)]
+            pub fn sin_cos_lanes<const N: usize, const L: usize>(x: [Lanes<L>; N]) -> ([Lanes<L>; N], [Lanes<L>; N]) {
+                let mut small = true;
+                for v in &x {
+                    for v in &v.0 {
+                        small &= v.abs() < #limit;
+                    }
+                }
+                if !small {
+                    return (x.map(|v| Lanes(v.0.map(#sin))), x.map(|v| Lanes(v.0.map(#cos))));
+                }
+                let mut s = [Lanes([#zero; L]); N];
+                let mut c = [Lanes([#zero; L]); N];
+                for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+                    for l in 0..L {
+                        (s.0[l], c.0[l]) = sin_cos_one(x.0[l]);
+                    }
+                }
+                (s, c)
+            }
+        });
+    }
+    out
+}
+
+/// `sin_cos_one` in `f64`: the kernel of [`LIMIT`], [`PIO2`], [`SIN`] and [`COS`].
+fn one_f64(opts: &RustOptions) -> TokenStream {
+    let f = |x: f64| opts.float(x);
+    let shift = f(SHIFT);
     let [p0, p1, p2] = PIO2.map(f);
     // `a·z + b`, for the coefficient pairs of Estrin's scheme, signs outside the literals.
     let pair = |a: f64, b: f64| {
@@ -139,40 +245,66 @@ pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
     };
     let [s01, s23, s45] = [0, 2, 4].map(|i| pair(SIN[i], SIN[i + 1]));
     let [c01, c23, c45] = [0, 2, 4].map(|i| pair(COS[i], COS[i + 1]));
-    let lib = if opts.no_std { "libm" } else { "f64" };
-    let doc = format!(
-        " The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude {LIMIT:e} and more, infinities and NaN go to `{lib}::sin` and `{lib}::cos`."
-    );
-    let lib = format_ident!("{lib}");
-    let (sin, cos) = (quote!(#lib::sin), quote!(#lib::cos));
     quote! {
-        #[doc = #doc]
-        ///
-        /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
-        /// polynomials on `[-π/4, π/4]`, and the quadrant by bit operations.
+        /// The sine and cosine of one angle of magnitude below 1e5: `x mod π/2` by Cody and
+        /// Waite's three-part reduction, degree-13 and degree-14 polynomials on `[-π/4, π/4]` by
+        /// Estrin's scheme, and the quadrant by bit operations (no branch).
         #[inline(always)]
-        pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-            if !x.iter().all(|v| v.abs() < #limit) {
-                return (x.map(#sin), x.map(#cos));
-            }
-            let mut s = [0.0; N];
-            let mut c = [0.0; N];
-            for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-                let shifted = x * core::f64::consts::FRAC_2_PI + #shift;
-                let k = shifted - #shift;
-                let quadrant = shifted.to_bits();
-                let r = ((x - k * #p0) - k * #p1) - k * #p2;
-                let z = r * r;
-                let z2 = z * z;
-                let z4 = z2 * z2;
-                let ps = (#s01) * z4 + ((#s23) * z2 + (#s45));
-                let pc = (#c01) * z4 + ((#c23) * z2 + (#c45));
-                let (rs, rc) = ((r + r * z * ps).to_bits(), ((1.0 - 0.5 * z) + z2 * pc).to_bits());
-                let odd = (quadrant & 1).wrapping_neg();
-                *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
-                *c = f64::from_bits(((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62));
-            }
-            (s, c)
+        pub fn sin_cos_one(x: f64) -> (f64, f64) {
+            let shifted = x * core::f64::consts::FRAC_2_PI + #shift;
+            let k = shifted - #shift;
+            let quadrant = shifted.to_bits();
+            let r = ((x - k * #p0) - k * #p1) - k * #p2;
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let ps = (#s01) * z4 + ((#s23) * z2 + (#s45));
+            let pc = (#c01) * z4 + ((#c23) * z2 + (#c45));
+            let (rs, rc) = ((r + r * z * ps).to_bits(), ((1.0 - 0.5 * z) + z2 * pc).to_bits());
+            let odd = (quadrant & 1).wrapping_neg();
+            (
+                f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62)),
+                f64::from_bits(((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62)),
+            )
+        }
+    }
+}
+
+/// `sin_cos_one` in `f32`: Cephes' `sinf` and `cosf` on `[-π/4, π/4]`, branch-free as the `f64`
+/// kernel ([`PIO2_F32`], [`SIN_F32`], [`COS_F32`]).
+fn one_f32(opts: &RustOptions) -> TokenStream {
+    let f = |x: f64| opts.float(x);
+    let shift = f(12582912.0);
+    let [p0, p1, p2] = PIO2_F32.map(f);
+    let signed = |x: f64| {
+        let v = f(x.abs());
+        if x < 0.0 { quote!(- #v) } else { quote!(+ #v) }
+    };
+    let s0 = f(SIN_F32[0].abs());
+    let s0 = if SIN_F32[0] < 0.0 { quote!(-#s0) } else { quote!(#s0) };
+    let (s1, s2) = (signed(SIN_F32[1]), signed(SIN_F32[2]));
+    let c0 = f(COS_F32[0].abs());
+    let c0 = if COS_F32[0] < 0.0 { quote!(-#c0) } else { quote!(#c0) };
+    let (c1, c2) = (signed(COS_F32[1]), signed(COS_F32[2]));
+    quote! {
+        /// The sine and cosine of one angle of magnitude below 8192: `x mod π/2` by a three-part
+        /// reduction, Cephes' degree-7 and degree-8 polynomials on `[-π/4, π/4]`, and the
+        /// quadrant by bit operations (no branch).
+        #[inline(always)]
+        pub fn sin_cos_one(x: f32) -> (f32, f32) {
+            let shifted = x * core::f32::consts::FRAC_2_PI + #shift;
+            let k = shifted - #shift;
+            let quadrant = shifted.to_bits();
+            let r = ((x - k * #p0) - k * #p1) - k * #p2;
+            let z = r * r;
+            let ps = (#s0 * z #s1) * z #s2;
+            let pc = (#c0 * z #c1) * z #c2;
+            let (rs, rc) = ((r + r * z * ps).to_bits(), ((1.0 - 0.5 * z) + z * z * pc).to_bits());
+            let odd = (quadrant & 1).wrapping_neg();
+            (
+                f32::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 30)),
+                f32::from_bits(((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 30)),
+            )
         }
     }
 }

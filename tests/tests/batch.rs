@@ -1,0 +1,205 @@
+//! The batch functions (`fk_many`, `fk_with_many`, `jacobian_many`, `points_many`,
+//! `points_with_many`) of every robot of `robots/`, in `f64` (`generated/`) and `f32` (the test
+//! crate's `single` set), against the numeric oracle and against the scalar functions, at random
+//! configurations and parameters. Each body runs explicitly: the portable one, and the AVX2 and
+//! FMA one where the CPU has them, as well as the dispatched function. Batches of 0, 1, `LANES
+//! − 1`, `LANES + 1` and 1000 configurations (with a tail shorter than a group), and a length
+//! mismatch panics.
+
+use dhgen::robot::FrameRef;
+use dhgen_tests::generated::single;
+use dhgen_tests::{derive, inputs, oracle, root, stroke};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+
+/// Whether the bodies compiled for AVX2 and FMA can run here.
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The batch lengths checked for a lane width.
+fn lengths(lanes: usize) -> [usize; 6] {
+    [0, 1, lanes - 1, lanes + 1, 2 * lanes + 3, 1000]
+}
+
+/// The entries of a matrix given by its rows, one after the other.
+fn flat<R: AsRef<[f64]>>(rows: &[R]) -> Vec<f64> {
+    rows.iter().flat_map(|r| r.as_ref().iter().copied()).collect()
+}
+
+/// `a` and `b` agree within `tol + 4 ulp` entry by entry.
+fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol + 4.0 * f64::EPSILON * x.abs().max(y.abs()))
+}
+
+macro_rules! robot_test {
+    ($test:ident, $name:ident $(, $points:ident)?) => {
+        #[test]
+        fn $test() {
+            use generated::$name as g;
+            use single::$name as s;
+            const DOF: usize = g::DOF;
+            let kin = derive(&root().join(concat!("robots/", stringify!($name), ".toml")));
+            let robot = kin.robot.clone();
+            let configs = proptest::collection::vec(inputs(&robot), 1000);
+            let mut runner = TestRunner::new(Config { cases: 4, failure_persistence: None, ..Config::default() });
+            runner
+                .run(&configs, |inputs| {
+                    let p: Vec<f64> = inputs[0].1.clone();
+                    let q: Vec<[f64; DOF]> = inputs.iter().map(|(q, _)| q.clone().try_into().unwrap()).collect();
+                    let chain = oracle(&robot, &p);
+                    let params = g::Params::from_array(p.clone().try_into().unwrap());
+                    let tols: Vec<f64> = q.iter().map(|q| chain.scale() + stroke(&robot, q)).collect();
+
+                    // f64: every body, every length, against the oracle and the scalar functions.
+                    let mut bodies: Vec<(&str, fn(&[[f64; DOF]], &g::Params, &mut [[[f64; 4]; 4]]))> =
+                        vec![("dispatched", g::fk_with_many), ("portable", g::fk_with_many_portable)];
+                    let mut jacobians: Vec<(&str, fn(&[[f64; DOF]], &g::Params, &mut [[[f64; DOF]; 6]]))> =
+                        vec![("dispatched", g::jacobian_many), ("portable", g::jacobian_many_portable)];
+                    #[cfg(target_arch = "x86_64")]
+                    if avx2() {
+                        // SAFETY: the CPU has AVX2 and FMA.
+                        bodies.push(("avx2", |q, p, o| unsafe { g::fk_with_many_avx2(q, p, o) }));
+                        // SAFETY: as above.
+                        jacobians.push(("avx2", |q, p, o| unsafe { g::jacobian_many_avx2(q, p, o) }));
+                    }
+                    for n in lengths(g::LANES) {
+                        let q = &q[..n];
+                        for (body, f) in &bodies {
+                            let mut out = vec![[[f64::NAN; 4]; 4]; n];
+                            f(q, &params, &mut out);
+                            for (i, (qi, got)) in q.iter().zip(&out).enumerate() {
+                                let want = chain.fk_end(qi);
+                                let want: Vec<f64> = want.transpose().iter().copied().collect();
+                                let got = flat(got.as_slice());
+                                prop_assert!(close(&got, &want, 1e-12 * tols[i]), "fk {body} n={n} #{i}: {got:?} vs {want:?}");
+                                let scalar = flat(&g::fk_with(qi, &params));
+                                prop_assert!(close(&got, &scalar, 1e-15 * tols[i]), "fk {body} n={n} #{i} vs fk_with");
+                            }
+                        }
+                        for (body, f) in &jacobians {
+                            let mut out = vec![[[f64::NAN; DOF]; 6]; n];
+                            f(q, &params, &mut out);
+                            for (i, (qi, got)) in q.iter().zip(&out).enumerate() {
+                                let want = chain.jacobian(qi);
+                                for (col, w) in want.iter().enumerate() {
+                                    for row in 0..6 {
+                                        let x = got[row][col];
+                                        prop_assert!((x - w[row]).abs() <= 1e-12 * tols[i], "jacobian {body} n={n} #{i} [{row}][{col}] {x} vs {}", w[row]);
+                                    }
+                                }
+                                let scalar = flat(&g::jacobian(qi, &params));
+                                prop_assert!(close(&flat(got.as_slice()), &scalar, 1e-15 * tols[i]), "jacobian {body} n={n} #{i} vs jacobian");
+                            }
+                        }
+                        // At the default parameters.
+                        let mut out = vec![[[0.0; 4]; 4]; n];
+                        g::fk_many(q, &mut out);
+                        for (qi, got) in q.iter().zip(&out) {
+                            prop_assert!(close(&flat(got.as_slice()), &flat(&g::fk(qi)), 1e-15 * (chain.scale() + stroke(&robot, qi)) * 2.0), "fk_many n={n}");
+                        }
+                        $(
+                            let _ = stringify!($points);
+                            let mut out = vec![[[f64::NAN; 3]; g::POINTS.len()]; n];
+                            g::points_with_many(q, &params, &mut out);
+                            let mut portable = out.clone();
+                            g::points_with_many_portable(q, &params, &mut portable);
+                            prop_assert_eq!(&out, &portable);
+                            for (i, (qi, got)) in q.iter().zip(&out).enumerate() {
+                                for (k, name) in g::POINTS.iter().enumerate() {
+                                    let want = chain.point(qi, name, &FrameRef::Link(0)).unwrap();
+                                    prop_assert!(close(&got[k], &want, 1e-12 * tols[i]), "points n={n} #{i} {name}: {:?} vs {want:?}", got[k]);
+                                }
+                            }
+                            let mut defaults = vec![[[0.0; 3]; g::POINTS.len()]; n];
+                            g::points_many(q, &mut defaults);
+                        )?
+                    }
+
+                    // f32: eight lanes, against the oracle at the rounded inputs and the scalar `fk_with`.
+                    let p32: Vec<f32> = p.iter().map(|x| *x as f32).collect();
+                    let params32 = s::Params::from_array(p32.clone().try_into().unwrap());
+                    let p_rounded: Vec<f64> = p32.iter().map(|x| f64::from(*x)).collect();
+                    let chain32 = oracle(&robot, &p_rounded);
+                    let q32: Vec<[f32; DOF]> = q.iter().map(|q| q.map(|x| x as f32)).collect();
+                    let mut bodies32: Vec<(&str, fn(&[[f32; DOF]], &s::Params, &mut [[[f32; 4]; 4]]))> =
+                        vec![("dispatched", s::fk_with_many), ("portable", s::fk_with_many_portable)];
+                    #[cfg(target_arch = "x86_64")]
+                    if avx2() {
+                        // SAFETY: the CPU has AVX2 and FMA.
+                        bodies32.push(("avx2", |q, p, o| unsafe { s::fk_with_many_avx2(q, p, o) }));
+                    }
+                    assert_eq!(s::LANES, 8);
+                    for n in lengths(s::LANES) {
+                        let q32 = &q32[..n];
+                        for (body, f) in &bodies32 {
+                            let mut out = vec![[[f32::NAN; 4]; 4]; n];
+                            f(q32, &params32, &mut out);
+                            let mut jac = vec![[[f32::NAN; DOF]; 6]; n];
+                            s::jacobian_many(q32, &params32, &mut jac);
+                            for (i, (qi, got)) in q32.iter().zip(&out).enumerate() {
+                                let qd: Vec<f64> = qi.iter().map(|x| f64::from(*x)).collect();
+                                let tol = 1e-5 * (chain32.scale() + stroke(&robot, &qd));
+                                let want = chain32.fk_end(&qd);
+                                let scalar = s::fk_with(qi, &params32);
+                                for r in 0..4 {
+                                    for c in 0..4 {
+                                        let x = f64::from(got[r][c]);
+                                        prop_assert!((x - want[(r, c)]).abs() <= tol, "f32 fk {body} n={n} #{i} [{r}][{c}] {x} vs {}", want[(r, c)]);
+                                        prop_assert!((x - f64::from(scalar[r][c])).abs() <= tol, "f32 fk {body} n={n} #{i} vs fk_with");
+                                    }
+                                }
+                                for (col, w) in chain32.jacobian(&qd).iter().enumerate() {
+                                    for row in 0..6 {
+                                        let x = f64::from(jac[i][row][col]);
+                                        prop_assert!((x - w[row]).abs() <= tol, "f32 jacobian n={n} #{i} [{row}][{col}] {x} vs {}", w[row]);
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    Ok(())
+                })
+                .unwrap_or_else(|e| panic!("{}: {e}", stringify!($name)));
+        }
+    };
+}
+
+robot_test!(rh5ah55_batches_match_the_oracle, rh5ah55, points);
+robot_test!(puma560_batches_match_the_oracle, puma560);
+robot_test!(stanford_batches_match_the_oracle, stanford);
+robot_test!(ur5_batches_match_the_oracle, ur5);
+robot_test!(panda_batches_match_the_oracle, panda, points);
+robot_test!(planar3r_batches_match_the_oracle, planar3r);
+robot_test!(irb2400_batches_match_the_oracle, irb2400);
+
+#[test]
+#[should_panic(expected = "a batch function takes one output a configuration")]
+fn lengths_that_differ_panic() {
+    let q = [[0.0; 6]; 3];
+    let mut out = [[[0.0; 4]; 4]; 2];
+    generated::puma560::fk_many(&q, &mut out);
+}
+
+#[test]
+fn angles_past_the_kernel_go_to_the_library() {
+    // One lane of 1e6 rad sends its whole group to the library; the others are still right.
+    use generated::puma560 as g;
+    let mut q = [[0.3, -0.2, 0.1, 0.5, -0.7, 1.1]; 5];
+    q[2][5] = 1e6;
+    q[4][0] = f64::NAN;
+    let mut out = [[[0.0; 4]; 4]; 5];
+    g::fk_many(&q, &mut out);
+    for (qi, got) in q.iter().zip(&out).take(4) {
+        let want = g::fk(qi);
+        assert!(close(&flat(got.as_slice()), &flat(&want), 1e-15), "{got:?} vs {want:?}");
+    }
+    assert!(out[4][0][0].is_nan());
+}

@@ -1,7 +1,8 @@
 //! The generated functions do not allocate: a counting global allocator (its own test binary,
 //! since a global allocator is per binary) sees no allocation during any call of `fk`,
 //! `fk_with`, `fk_all`, `jacobian`, `jacobian_end` or of a frame or point function, on every
-//! generated robot.
+//! generated robot, and the batch functions (`fk_many`, `fk_with_many`, `jacobian_many`,
+//! `points_many`, `points_with_many`, each body, in `f64` and `f32`).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -85,6 +86,27 @@ macro_rules! kinematics_no_alloc {
         no_alloc!($name, "fk_all", $m::fk_all(black_box($q), black_box($p)));
         no_alloc!($name, "jacobian", $m::jacobian(black_box($q), black_box($p)));
         no_alloc!($name, "jacobian_end", $m::jacobian_end(black_box($q), black_box($p)));
+        // The batch functions, dispatched and each body, with a tail shorter than a group.
+        let qs = [*$q; 2 * $m::LANES + 3];
+        let mut out = [[[0.0; 4]; 4]; 2 * $m::LANES + 3];
+        let mut jac = [[[0.0; $m::DOF]; 6]; 2 * $m::LANES + 3];
+        no_alloc!($name, "fk_many", $m::fk_many(black_box(&qs), &mut out));
+        no_alloc!($name, "fk_with_many", $m::fk_with_many(black_box(&qs), black_box($p), &mut out));
+        no_alloc!($name, "fk_with_many_portable", $m::fk_with_many_portable(black_box(&qs), black_box($p), &mut out));
+        no_alloc!($name, "jacobian_many", $m::jacobian_many(black_box(&qs), black_box($p), &mut jac));
+        no_alloc!($name, "jacobian_many_portable", $m::jacobian_many_portable(black_box(&qs), black_box($p), &mut jac));
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA.
+            no_alloc!($name, "fk_with_many_avx2", unsafe {
+                $m::fk_with_many_avx2(black_box(&qs), black_box($p), &mut out)
+            });
+            // SAFETY: as above.
+            no_alloc!($name, "jacobian_many_avx2", unsafe {
+                $m::jacobian_many_avx2(black_box(&qs), black_box($p), &mut jac)
+            });
+        }
+        black_box((&out, &jac));
     }};
 }
 
@@ -137,6 +159,32 @@ fn generated_functions_do_not_allocate() {
     // Four transforms a fixed frame (T0F, TF0, TnF, TFn). panda: 8 transforms and 2 points;
     // planar3r: 4 transforms; rh5ah55: 4 transforms, 2 points.
     assert_eq!(frames, 10 + 4 + 6, "every frame and point function is checked");
+    // The batch points of the two robots with points, and every robot's batches in `f32`.
+    macro_rules! points {
+        ($($name:ident),*) => {$(
+            {
+                use generated::$name as m;
+                let qs = [[0.2; m::DOF]; 2 * m::LANES + 3];
+                let mut out = [[[0.0; 3]; m::POINTS.len()]; 2 * m::LANES + 3];
+                no_alloc!(stringify!($name), "points_many", m::points_many(black_box(&qs), &mut out));
+                no_alloc!(stringify!($name), "points_with_many", m::points_with_many(black_box(&qs), black_box(&m::Params::DEFAULT), &mut out));
+            }
+        )*};
+    }
+    points!(panda, rh5ah55);
+    macro_rules! single {
+        ($($name:ident),*) => {$(
+            {
+                use dhgen_tests::generated::single::$name as m;
+                let qs = [[0.2f32; m::DOF]; 2 * m::LANES + 3];
+                let mut out = [[[0.0f32; 4]; 4]; 2 * m::LANES + 3];
+                let mut jac = [[[0.0f32; m::DOF]; 6]; 2 * m::LANES + 3];
+                no_alloc!(stringify!($name), "fk_many (f32)", m::fk_many(black_box(&qs), &mut out));
+                no_alloc!(stringify!($name), "jacobian_many (f32)", m::jacobian_many(black_box(&qs), black_box(&m::Params::DEFAULT), &mut jac));
+            }
+        )*};
+    }
+    single!(irb2400, panda, planar3r, puma560, rh5ah55, stanford, ur5);
 }
 
 /// The long chains' modules (named frames: each named entry a `let`) allocate nothing either:

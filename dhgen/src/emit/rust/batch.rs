@@ -180,12 +180,12 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
     let name = format_ident!("{name}");
     let body = format_ident!("{body}");
     let (args, pass, call) = match (opts.fold_params, with_params) {
-        (true, _) => (quote!(q: &[[#ty; DOF]], out: &mut [#out]), quote!(q, out), quote!(#body(q, o))),
+        (true, _) => (quote!(q: &[[#ty; DOF]], out: &mut [#out]), quote!(q, out), quote!(#body)),
         (false, true) => {
-            (quote!(q: &[[#ty; DOF]], p: &Params, out: &mut [#out]), quote!(q, p, out), quote!(#body(q, p, o)))
+            (quote!(q: &[[#ty; DOF]], p: &Params, out: &mut [#out]), quote!(q, p, out), quote!(|q, o| #body(q, p, o)))
         }
         (false, false) => {
-            (quote!(q: &[[#ty; DOF]], out: &mut [#out]), quote!(q, out), quote!(#body(q, &Params::DEFAULT, o)))
+            (quote!(q: &[[#ty; DOF]], out: &mut [#out]), quote!(q, out), quote!(|q, o| #body(q, &Params::DEFAULT, o)))
         }
     };
     let docs = quote! {
@@ -201,7 +201,7 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         return quote! {
             #docs
             pub fn #name(#args) {
-                batch(q, out, |q, o| #call);
+                batch(q, out, #call);
             }
         };
     }
@@ -225,7 +225,7 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         #[doc = #doc_portable]
         #[doc(hidden)]
         pub fn #portable(#args) {
-            batch(q, out, |q, o| #call);
+            batch(q, out, #call);
         }
 
         #[doc = #doc_avx2]
@@ -233,7 +233,7 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2,fma")]
         pub fn #avx2(#args) {
-            batch(q, out, |q, o| #call);
+            batch(q, out, #call);
         }
     }
 }

@@ -365,23 +365,18 @@ pub(super) fn body_entries(
     (stmts, entries, used)
 }
 
+/// A body's statements, its entries (in groups), which joints (then whether the parameters) it
+/// reads, and whether each entry reads a joint.
+pub(super) type LaneBody = (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<bool>>);
+
 /// [`body_entries`] in [`Mode::Lanes`], with whether each entry reads a joint (is lanes of
 /// values; the others are one scalar for every lane).
-pub(super) fn body_lanes(
-    kin: &Kinematics,
-    opts: &RustOptions,
-    groups: &[Vec<&crate::sym::Poly>],
-) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<bool>>) {
+pub(super) fn body_lanes(kin: &Kinematics, opts: &RustOptions, groups: &[Vec<&crate::sym::Poly>]) -> LaneBody {
     body(kin, opts, groups, Mode::Lanes)
 }
 
 /// [`body_entries`] in either mode, with whether each entry reads a joint.
-fn body(
-    kin: &Kinematics,
-    opts: &RustOptions,
-    groups: &[Vec<&crate::sym::Poly>],
-    mode: Mode,
-) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<bool>>) {
+fn body(kin: &Kinematics, opts: &RustOptions, groups: &[Vec<&crate::sym::Poly>], mode: Mode) -> LaneBody {
     let mut dag = Dag::default();
     let factored: Vec<Vec<Expr>> = groups.iter().map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect()).collect();
     let roots: Vec<Vec<usize>> = factored.iter().map(|g| g.iter().map(|e| dag.expr(&kin.ctx, e)).collect()).collect();

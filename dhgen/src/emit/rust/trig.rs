@@ -138,7 +138,7 @@ fn library(opts: &RustOptions, a: &Binding) -> TokenStream {
 
 /// `π/2 = PIO2_F32[0] + PIO2_F32[1] + PIO2_F32[2]`, Cephes' `sinf` split (of `π/4`, doubled):
 /// the first has 8 significant bits, so `k·PIO2_F32[0]` is exact while `|k| < 2¹⁶`.
-pub const PIO2_F32: [f64; 3] = [1.5703125, 4.837512969970703125e-4, 7.54978995489188216e-8];
+pub const PIO2_F32: [f64; 3] = [1.5703125, 4.837512969970703e-4, 7.549789954891882e-8];
 
 /// `sin r = r + r³·S(r²)` in `f32` (Cephes' `sinf`), highest degree first.
 pub const SIN_F32: [f64; 3] = [-1.9515295891e-4, 8.3321608736e-3, -1.6666654611e-1];

@@ -1157,7 +1157,7 @@ pub mod support {
         (s, c)
     }
 
-    /// [`sin_cos`]'s kernel on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of 1e5 or more, is infinite or NaN, every angle goes to `f64::sin` and `f64::cos`.
+    /// The kernel of `sin_cos_one` on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of 1e5 or more, is infinite or NaN, every angle goes to `f64::sin` and `f64::cos`.
     #[inline(always)]
     pub fn sin_cos_lanes<const N: usize, const L: usize>(
         x: [Lanes<L>; N],

@@ -177,7 +177,7 @@ pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
     let limit = f(limit_value);
     let one = if f32 { one_f32(opts) } else { one_f64(opts) };
     let lanes_doc = format!(
-        " [`sin_cos`]'s kernel on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of {limit_value:e} or more, is infinite or NaN, every angle goes to `{lib}::sin` and `{lib}::cos`."
+        " The kernel of `sin_cos_one` on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of {limit_value:e} or more, is infinite or NaN, every angle goes to `{lib}::sin` and `{lib}::cos`."
     );
     let mut out = one;
     if scalar {

@@ -7,6 +7,9 @@
 //! - the modules of every robot of `robots/` with the library's trigonometry
 //!   (`Trig::Library`) into `$OUT_DIR/library`: `tests/trig.rs` checks them against the default
 //!   modules of `generated/` (the module's own `sin_cos`) and the oracle;
+//! - the Panda with 59 points over its links into `$OUT_DIR/spheres` (and in `f32` into
+//!   `$OUT_DIR/spheres_single`): `benches/batch.rs` times its `points_many`, `tests/batch.rs`
+//!   checks it;
 //! - the same robots in `f32` into `$OUT_DIR/single`: `tests/batch.rs` checks their batch
 //!   functions (eight lanes of `f32`) against the oracle, and `benches/batch.rs` times them;
 //!
@@ -23,6 +26,8 @@
 use std::path::PathBuf;
 
 include!("src/chains.rs");
+
+use std::fmt::Write as _;
 
 fn main() {
     println!("cargo:rerun-if-changed=src/chains.rs");
@@ -88,6 +93,27 @@ fn main() {
         PathBuf::from("urdf/tree.urdf"),
     ];
     compile_set(dhgen::Builder::new().tip("left_finger"), &out, "dynamics", &extra);
+
+    // The Panda with 59 points (VAMP's count of collision spheres): its `tcp` and 58 spread over
+    // its seven links. `benches/batch.rs` times its `points_many`, `tests/batch.rs` checks it.
+    let dir = out.join("spheres");
+    std::fs::create_dir_all(&dir).expect("OUT_DIR is writable");
+    let panda = std::fs::read_to_string("../robots/panda.toml").expect("robots/panda.toml");
+    let mut spheres = panda.replacen("name = \"panda\"", "name = \"panda_spheres\"", 1);
+    for k in 0..58 {
+        let (link, j) = (1 + k * 7 / 58, k % 9);
+        let xyz = [0.01 * j as f64 - 0.04, 0.02 * ((3 * j) % 5) as f64 - 0.04, 0.03 * j as f64 - 0.12];
+        write!(
+            spheres,
+            "\n[[points]]\nname = \"s{k}\"\nframe = {link}\nposition = [{:?}, {:?}, {:?}]\nin = [0]\n",
+            xyz[0], xyz[1], xyz[2]
+        )
+        .expect("a String takes text");
+    }
+    let path = dir.join("panda_spheres.toml");
+    write(&path, &spheres);
+    compile_set(dhgen::Builder::new().ik(false).dynamics(false), &out, "spheres", std::slice::from_ref(&path));
+    compile_set(dhgen::Builder::new().ik(false).dynamics(false).f32(true), &out, "spheres_single", &[path]);
 }
 
 /// The `const` tables of the robot files `paths` at their default parameters, in the types of

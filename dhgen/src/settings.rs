@@ -136,8 +136,19 @@ impl SettingError {
 impl Settings {
     /// The name of every setting, as [`Settings::with_named`] and the `dh_robot!` macro read
     /// them (and as `dhgen generate` spells its flags, with `-` for `_`).
-    pub const NAMES: &'static [&'static str] =
-        &["f32", "fold_params", "no_std", "trig", "nalgebra", "fk_all", "frames", "jacobian", "ik", "dynamics", "batch"];
+    pub const NAMES: &'static [&'static str] = &[
+        "f32",
+        "fold_params",
+        "no_std",
+        "trig",
+        "nalgebra",
+        "fk_all",
+        "frames",
+        "jacobian",
+        "ik",
+        "dynamics",
+        "batch",
+    ];
 
     /// The default settings (as [`Default`]).
     pub fn new() -> Self {

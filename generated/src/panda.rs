@@ -3613,12 +3613,22 @@ fn sign(x: f64) -> f64 {
 /// SIMD lane: a group of `LANES` at a time.
 pub const LANES: usize = 4;
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out a configuration at a time.
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn fk_lanes(q: &[[f64; DOF]; LANES], p: &Params, out: &mut [[[f64; 4]; 4]; LANES]) {
-    let [q1, q2, q3, q4, q5, q6, q7] = transpose(q);
-    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = sin_cos_lanes([
+fn fk_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; 4]; 4]; LANES],
+) {
+    let q1: V = column(q, 0);
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let q7: V = column(q, 6);
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = V::sin_cos_all([
         q1,
         q2,
         q3,
@@ -3628,56 +3638,87 @@ fn fk_lanes(q: &[[f64; DOF]; LANES], p: &Params, out: &mut [[[f64; 4]; 4]; LANES
         q7,
     ]);
     let t0 = c5 * c6;
-    let t1 = t0 * c7 + s5 * s7;
+    let t1 = V::mul_add(s5, s7, t0 * c7);
     let t2 = s4 * s6;
-    let t3 = c4 * t1 - t2 * c7;
+    let t3 = V::neg_mul_add(t2, c7, c4 * t1);
     let t4 = s5 * c6;
-    let t5 = c5 * s7 - t4 * c7;
-    let t6 = c3 * t3 + s3 * t5;
+    let t5 = V::neg_mul_add(t4, c7, c5 * s7);
+    let t6 = V::mul_add(s3, t5, c3 * t3);
     let t7 = c4 * s6;
-    let t8 = t7 * c7 + s4 * t1;
-    let t9 = c2 * t6 + s2 * t8;
-    let t10 = c3 * t5 - s3 * t3;
-    let t11 = c5 * c7 + t4 * s7;
-    let t12 = t0 * s7 - s5 * c7;
-    let t13 = c4 * t12 - t2 * s7;
-    let t14 = c3 * t11 + s3 * t13;
-    let t15 = c3 * t13 - s3 * t11;
-    let t16 = t7 * s7 + s4 * t12;
-    let t17 = c2 * t15 + s2 * t16;
-    let t18 = t7 * c5 + s4 * c6;
+    let t8 = V::mul_add(s4, t1, t7 * c7);
+    let t9 = V::mul_add(s2, t8, c2 * t6);
+    let t10 = V::neg_mul_add(s3, t3, c3 * t5);
+    let t11 = V::mul_add(t4, s7, c5 * c7);
+    let t12 = V::neg_mul_add(s5, c7, t0 * s7);
+    let t13 = V::neg_mul_add(t2, s7, c4 * t12);
+    let t14 = V::mul_add(s3, t13, c3 * t11);
+    let t15 = V::neg_mul_add(s3, t11, c3 * t13);
+    let t16 = V::mul_add(s4, t12, t7 * s7);
+    let t17 = V::mul_add(s2, t16, c2 * t15);
+    let t18 = V::mul_add(s4, c6, t7 * c5);
     let t19 = s5 * s6;
-    let t20 = c3 * t18 - s3 * t19;
-    let t21 = c4 * c6 - t2 * c5;
-    let t22 = c2 * t20 - s2 * t21;
-    let t23 = c3 * t19 + s3 * t18;
-    let t24 = p.a4 * (c4 - 1.0) - p.a7 * (c4 * t0 - t2) + p.d5 * s4;
-    let t25 = p.a7 * t4;
-    let t26 = c3 * t24 + t25 * s3;
-    let t27 = p.d3 + p.d5 * c4 + p.a7 * (t7 + s4 * t0) - p.a4 * s4;
-    let t28 = c2 * t26 - s2 * t27;
-    let t29 = t25 * c3 - s3 * t24;
-    let e = [
-        c1 * t9 + s1 * t10,
-        s1 * t14 - c1 * t17,
-        c1 * t22 - s1 * t23,
-        -c1 * t28 - s1 * t29,
-        s1 * t9 - c1 * t10,
-        -c1 * t14 - s1 * t17,
-        c1 * t23 + s1 * t22,
-        c1 * t29 - s1 * t28,
-        c2 * t8 - s2 * t6,
-        s2 * t15 - c2 * t16,
-        -c2 * t21 - s2 * t20,
-        p.d1 + c2 * t27 + s2 * t26,
-    ];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = [
-            [e[0][l], e[1][l], e[2][l], e[3][l]],
-            [e[4][l], e[5][l], e[6][l], e[7][l]],
-            [e[8][l], e[9][l], e[10][l], e[11][l]],
-            [0.0, 0.0, 0.0, 1.0],
-        ];
+    let t20 = V::neg_mul_add(s3, t19, c3 * t18);
+    let t21 = V::neg_mul_add(t2, c5, c4 * c6);
+    let t22 = V::neg_mul_add(s2, t21, c2 * t20);
+    let t23 = V::mul_add(s3, t18, c3 * t19);
+    let t24 = V::mul_add(
+        V::splat(p.d5),
+        s4,
+        V::neg_mul_add(
+            V::splat(p.a7),
+            V::mul_add(c4, t0, -t2),
+            V::splat(p.a4) * (c4 - V::splat(1.0)),
+        ),
+    );
+    let t25 = V::splat(p.a7) * t4;
+    let t26 = V::mul_add(t25, s3, c3 * t24);
+    let t27 = V::neg_mul_add(
+        V::splat(p.a4),
+        s4,
+        V::mul_add(
+            V::splat(p.a7),
+            V::mul_add(s4, t0, t7),
+            V::mul_add(V::splat(p.d5), c4, V::splat(p.d3)),
+        ),
+    );
+    let t28 = V::neg_mul_add(s2, t27, c2 * t26);
+    let t29 = V::neg_mul_add(s3, t24, t25 * c3);
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::mul_add(s1, t10, c1 * t9),
+            V::neg_mul_add(c1, t17, s1 * t14),
+            V::neg_mul_add(s1, t23, c1 * t22),
+            V::neg_mul_add(s1, t29, -c1 * t28),
+        ],
+        o,
+        16,
+        0,
+    );
+    V::write4(
+        [
+            V::neg_mul_add(c1, t10, s1 * t9),
+            V::neg_mul_add(s1, t17, -c1 * t14),
+            V::mul_add(s1, t22, c1 * t23),
+            V::neg_mul_add(s1, t28, c1 * t29),
+        ],
+        o,
+        16,
+        4,
+    );
+    V::write4(
+        [
+            V::neg_mul_add(s2, t6, c2 * t8),
+            V::neg_mul_add(c2, t16, s2 * t15),
+            V::neg_mul_add(s2, t20, -c2 * t21),
+            V::mul_add(s2, t26, V::mul_add(c2, t27, V::splat(p.d1))),
+        ],
+        o,
+        16,
+        8,
+    );
+    for l in 0..LANES {
+        o[l * 16 + 12..][..4].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
     }
 }
 
@@ -3700,7 +3741,7 @@ pub fn fk_many(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
 /// [`fk_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn fk_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| fk_lanes::<Portable>(q, &Params::DEFAULT, o));
 }
 
 /// [`fk_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -3708,7 +3749,7 @@ pub fn fk_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn fk_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| fk_lanes::<Avx>(q, &Params::DEFAULT, o));
 }
 
 /// `T07`: the pose of link frame 7 in the base frame 0 (as [`fk_with`]), for each configuration of `q`, into `out`.
@@ -3730,7 +3771,7 @@ pub fn fk_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
 /// [`fk_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn fk_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes(q, p, o));
+    batch(q, out, |q, o| fk_lanes::<Portable>(q, p, o));
 }
 
 /// [`fk_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -3738,19 +3779,24 @@ pub fn fk_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4];
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn fk_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes(q, p, o));
+    batch(q, out, |q, o| fk_lanes::<Avx>(q, p, o));
 }
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out a configuration at a time.
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn jacobian_lanes(
+fn jacobian_lanes<V: Lane>(
     q: &[[f64; DOF]; LANES],
     p: &Params,
     out: &mut [[[f64; DOF]; 6]; LANES],
 ) {
-    let [q1, q2, q3, q4, q5, q6, _] = transpose(q);
-    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = sin_cos_lanes([
+    let q1: V = column(q, 0);
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = V::sin_cos_all([
         q1,
         q2,
         q3,
@@ -3758,104 +3804,154 @@ fn jacobian_lanes(
         q5,
         q6,
     ]);
-    let t0 = c4 - 1.0;
+    let t0 = c4 - V::splat(1.0);
     let t1 = c4 * c5;
-    let t2 = s4 * s6;
-    let t3 = t1 * c6 - t2;
-    let t4 = p.d5 * s4;
-    let t5 = p.a4 * t0 - p.a7 * t3 + t4;
-    let t6 = p.a7 * c6;
-    let t7 = s3 * s5;
-    let t8 = c3 * t5 + t6 * t7;
-    let t9 = p.d5 * c4;
-    let t10 = s4 * c6;
-    let t11 = c4 * s6 + t10 * c5;
-    let t12 = p.a7 * t11;
-    let t13 = p.d3 + t9 + t12 - p.a4 * s4;
-    let t14 = c2 * t8 - s2 * t13;
-    let t15 = c3 * s5;
-    let t16 = t6 * t15 - s3 * t5;
-    let t17 = c2 * t13 + s2 * t8;
-    let t18 = c1 * s3;
-    let t19 = c2 * t0;
-    let t20 = s1 * c3;
-    let t21 = t18 * c2 + t20;
-    let t22 = c2 * (t15 + s3 * t1);
-    let t23 = c3 * t1 - t7;
-    let t24 = s1 * s3;
-    let t25 = t9 + t12 - p.a4 * s4;
-    let t26 = c2 * c3;
-    let t27 = t26 * s4 - s2 * c4;
-    let t28 = p.d5 * (t26 * c4 + s2 * s4) + p.a7 * (t26 * t11 - s2 * t3) - p.a4 * t27;
-    let t29 = t15 * c4 + s3 * c5;
-    let t30 = s4 * s5;
-    let t31 = c2 * t29 + s2 * t30;
-    let t32 = c3 * c5 - t7 * c4;
-    let t33 = c1 * t31 + s1 * t32;
-    let t34 = t1 * s6 + t10;
-    let t35 = c3 * t34 - t7 * s6;
-    let t36 = c4 * c6 - t2 * c5;
-    let t37 = c2 * t35 - s2 * t36;
-    let t38 = t15 * s6 + s3 * t34;
-    let t39 = c1 * t37 - s1 * t38;
-    let t40 = c1 * c3;
-    let t41 = t24 * c2;
-    let t42 = t40 - t41;
-    let t43 = c1 * t32;
-    let t44 = s1 * t31;
-    let t45 = c1 * t38 + s1 * t37;
-    let t46 = s2 * c3;
-    let t47 = c2 * c4 + t46 * s4;
-    let t48 = c2 * t30 - s2 * t29;
-    let t49 = c2 * t36;
-    let t50 = s2 * t35;
-    let e = [
-        s1 * t14 - c1 * t16,
-        c1 * t17,
-        p.a4 * (t18 * t19 + t20 * t0) + t4 * t21
-            + p.a7 * (t2 * t21 - c6 * (c1 * t22 + s1 * t23)),
-        t24 * t25 - c1 * t28,
-        -t6 * t33,
-        -p.a7 * t39,
-        -c1 * t14 - s1 * t16,
-        s1 * t17,
-        -p.a4 * (t40 * t0 - t24 * t19) - t4 * t42
-            - p.a7 * (t2 * t42 - c6 * (c1 * t23 - s1 * t22)),
-        -t18 * t25 - s1 * t28,
-        t6 * (t43 - t44),
-        -p.a7 * t45,
-        t14,
-        s2 * t16,
-        p.a7 * (c2 * t3 + t46 * t11) - p.a4 * t47 - p.d5 * (c2 * s4 - t46 * c4),
-        -t6 * t48,
-        p.a7 * (t49 + t50),
-        -s1,
-        c1 * s2,
-        t21,
-        t24 * s4 - c1 * t27,
-        t33,
-        t39,
-        c1,
-        s1 * s2,
-        t41 - t40,
-        -t18 * s4 - s1 * t27,
-        t44 - t43,
-        t45,
-        c2,
-        -s2 * s3,
-        t47,
-        t48,
-        -t49 - t50,
-    ];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = [
-            [e[0][l], e[1][l], e[2][l], e[3][l], e[4][l], e[5][l], 0.0],
-            [e[6][l], e[7][l], e[8][l], e[9][l], e[10][l], e[11][l], 0.0],
-            [0.0, e[12][l], e[13][l], e[14][l], e[15][l], e[16][l], 0.0],
-            [0.0, e[17][l], e[18][l], e[19][l], e[20][l], e[21][l], e[22][l]],
-            [0.0, e[23][l], e[24][l], e[25][l], e[26][l], e[27][l], e[28][l]],
-            [1.0, 0.0, e[29][l], e[30][l], e[31][l], e[32][l], e[33][l]],
-        ];
+    let t2 = V::neg_mul_add(s4, s6, t1 * c6);
+    let t3 = V::mul_add(
+        V::splat(p.d5),
+        s4,
+        V::neg_mul_add(V::splat(p.a7), t2, V::splat(p.a4) * t0),
+    );
+    let t4 = V::splat(p.a7) * c6;
+    let t5 = s3 * s5;
+    let t6 = V::mul_add(t4, t5, c3 * t3);
+    let t7 = s4 * c6;
+    let t8 = V::mul_add(t7, c5, c4 * s6);
+    let t9 = V::neg_mul_add(
+        V::splat(p.a4),
+        s4,
+        V::mul_add(V::splat(p.a7), t8, V::mul_add(V::splat(p.d5), c4, V::splat(p.d3))),
+    );
+    let t10 = V::neg_mul_add(s2, t9, c2 * t6);
+    let t11 = c3 * s5;
+    let t12 = V::neg_mul_add(s3, t3, t4 * t11);
+    let t13 = V::mul_add(s2, t6, c2 * t9);
+    let t14 = c1 * s3;
+    let t15 = c2 * t0;
+    let t16 = s1 * c3;
+    let t17 = V::splat(p.d5) * s4;
+    let t18 = V::mul_add(t14, c2, t16);
+    let t19 = s4 * s6;
+    let t20 = c2 * V::mul_add(s3, t1, t11);
+    let t21 = V::mul_add(c3, t1, -t5);
+    let t22 = s1 * s3;
+    let t23 = V::splat(p.d5) * c4;
+    let t24 = V::neg_mul_add(V::splat(p.a4), s4, V::mul_add(V::splat(p.a7), t8, t23));
+    let t25 = c2 * c3;
+    let t26 = V::neg_mul_add(s2, c4, t25 * s4);
+    let t27 = V::neg_mul_add(
+        V::splat(p.a4),
+        t26,
+        V::mul_add(
+            V::splat(p.a7),
+            V::neg_mul_add(s2, t2, t25 * t8),
+            V::splat(p.d5) * V::mul_add(s2, s4, t25 * c4),
+        ),
+    );
+    let t28 = V::mul_add(s3, c5, t11 * c4);
+    let t29 = s4 * s5;
+    let t30 = V::mul_add(s2, t29, c2 * t28);
+    let t31 = V::neg_mul_add(t5, c4, c3 * c5);
+    let t32 = V::mul_add(s1, t31, c1 * t30);
+    let t33 = V::mul_add(t1, s6, t7);
+    let t34 = V::neg_mul_add(t5, s6, c3 * t33);
+    let t35 = V::neg_mul_add(t19, c5, c4 * c6);
+    let t36 = V::neg_mul_add(s2, t35, c2 * t34);
+    let t37 = V::mul_add(s3, t33, t11 * s6);
+    let t38 = V::neg_mul_add(s1, t37, c1 * t36);
+    let t39 = c1 * c3;
+    let t40 = V::neg_mul_add(t22, c2, t39);
+    let t41 = c1 * t31;
+    let t42 = V::mul_add(s1, t36, c1 * t37);
+    let t43 = s2 * c3;
+    let t44 = V::mul_add(t43, s4, c2 * c4);
+    let t45 = V::neg_mul_add(s2, t28, c2 * t29);
+    let t46 = c2 * t35;
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(c1, t12, s1 * t10),
+            c1 * t13,
+            V::mul_add(
+                V::splat(p.a7),
+                V::neg_mul_add(c6, V::mul_add(s1, t21, c1 * t20), t19 * t18),
+                V::mul_add(t17, t18, V::splat(p.a4) * V::mul_add(t16, t0, t14 * t15)),
+            ),
+            V::neg_mul_add(c1, t27, t22 * t24),
+        ],
+        o,
+        42,
+        0,
+    );
+    V::write4(
+        [
+            -t4 * t32,
+            -V::splat(p.a7) * t38,
+            V::splat(0.0),
+            V::neg_mul_add(s1, t12, -c1 * t10),
+        ],
+        o,
+        42,
+        4,
+    );
+    V::write4(
+        [
+            s1 * t13,
+            V::neg_mul_add(
+                V::splat(p.a7),
+                V::neg_mul_add(c6, V::neg_mul_add(s1, t20, c1 * t21), t19 * t40),
+                V::neg_mul_add(
+                    t17,
+                    t40,
+                    -V::splat(p.a4) * V::neg_mul_add(t22, t15, t39 * t0),
+                ),
+            ),
+            V::neg_mul_add(s1, t27, -t14 * t24),
+            t4 * V::neg_mul_add(s1, t30, t41),
+        ],
+        o,
+        42,
+        8,
+    );
+    V::write4([-V::splat(p.a7) * t42, V::splat(0.0), V::splat(0.0), t10], o, 42, 12);
+    V::write4(
+        [
+            s2 * t12,
+            V::neg_mul_add(
+                V::splat(p.d5),
+                V::neg_mul_add(t43, c4, c2 * s4),
+                V::neg_mul_add(
+                    V::splat(p.a4),
+                    t44,
+                    V::splat(p.a7) * V::mul_add(t43, t8, c2 * t2),
+                ),
+            ),
+            -t4 * t45,
+            V::splat(p.a7) * V::mul_add(s2, t34, t46),
+        ],
+        o,
+        42,
+        16,
+    );
+    V::write4([V::splat(0.0), V::splat(0.0), -s1, c1 * s2], o, 42, 20);
+    V::write4([t18, V::neg_mul_add(c1, t26, t22 * s4), t32, t38], o, 42, 24);
+    V::write4([V::splat(0.0), c1, s1 * s2, V::mul_add(t22, c2, -t39)], o, 42, 28);
+    V::write4(
+        [
+            V::neg_mul_add(s1, t26, -t14 * s4),
+            V::mul_add(s1, t30, -t41),
+            t42,
+            V::splat(1.0),
+        ],
+        o,
+        42,
+        32,
+    );
+    V::write4([V::splat(0.0), c2, -s2 * s3, t44], o, 42, 36);
+    let e = [V::store(t45), V::store(V::neg_mul_add(s2, t34, -t46))];
+    for l in 0..LANES {
+        o[l * 42 + 40] = e[0][l];
+        o[l * 42 + 41] = e[1][l];
     }
 }
 
@@ -3882,7 +3978,7 @@ pub fn jacobian_many_portable(
     p: &Params,
     out: &mut [[[f64; DOF]; 6]],
 ) {
-    batch(q, out, |q, o| jacobian_lanes(q, p, o));
+    batch(q, out, |q, o| jacobian_lanes::<Portable>(q, p, o));
 }
 
 /// [`jacobian_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -3890,18 +3986,27 @@ pub fn jacobian_many_portable(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn jacobian_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
-    batch(q, out, |q, o| jacobian_lanes(q, p, o));
+    batch(q, out, |q, o| jacobian_lanes::<Avx>(q, p, o));
 }
 
 /// The points of `points_many`, in its order: each one's position in frame 0.
 pub const POINTS: [&str; 1] = ["tcp"];
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out a configuration at a time.
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn points_lanes(q: &[[f64; DOF]; LANES], p: &Params, out: &mut [[[f64; 3]; 1]; LANES]) {
-    let [q1, q2, q3, q4, q5, q6, _] = transpose(q);
-    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = sin_cos_lanes([
+fn points_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; 3]; 1]; LANES],
+) {
+    let q1: V = column(q, 0);
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = V::sin_cos_all([
         q1,
         q2,
         q3,
@@ -3909,18 +4014,106 @@ fn points_lanes(q: &[[f64; DOF]; LANES], p: &Params, out: &mut [[[f64; 3]; 1]; L
         q5,
         q6,
     ]);
-    let t0 = p.a7 * c6 + 0.2104 * s6;
-    let t1 = p.a4 - c5 * t0;
-    let t2 = p.d5 - 0.2104 * c6 + p.a7 * s6;
-    let t3 = p.a4 - c4 * t1 - s4 * t2;
-    let t4 = s5 * t0;
-    let t5 = c3 * t3 - s3 * t4;
-    let t6 = p.d3 + c4 * t2 - s4 * t1;
-    let t7 = c2 * t5 + s2 * t6;
-    let t8 = c3 * t4 + s3 * t3;
-    let e = [c1 * t7 - s1 * t8, c1 * t8 + s1 * t7, p.d1 + c2 * t6 - s2 * t5];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = [[e[0][l], e[1][l], e[2][l]]];
+    let l1_0 = c1;
+    let l1_1 = -s1;
+    let l1_4 = s1;
+    let l1_5 = c1;
+    let l1_11 = V::splat(p.d1);
+    let l2_0 = c2;
+    let l2_1 = -s2;
+    let l2_8 = -s2;
+    let l2_9 = -c2;
+    let l3_0 = c3;
+    let l3_1 = -s3;
+    let l3_7 = -V::splat(p.d3);
+    let l3_8 = s3;
+    let l3_9 = c3;
+    let l4_0 = c4;
+    let l4_1 = -s4;
+    let l4_3 = V::splat(p.a4);
+    let l4_8 = s4;
+    let l4_9 = c4;
+    let l5_0 = c5;
+    let l5_3 = -V::splat(p.a4);
+    let l5_7 = V::splat(p.d5);
+    let l5_8 = -s5;
+    let l6_0 = c6;
+    let l6_1 = -s6;
+    let l6_8 = s6;
+    let l6_9 = c6;
+    let l7_3 = V::splat(p.a7);
+    let o = out.as_flattened_mut().as_flattened_mut();
+    let f1_00 = l1_0;
+    let f1_01 = l1_1;
+    let f1_10 = l1_4;
+    let f1_11 = l1_5;
+    let f1_23 = l1_11;
+    let f2_00 = f1_00 * l2_0;
+    let f2_01 = f1_00 * l2_1;
+    let f2_02 = f1_01;
+    let f2_10 = f1_10 * l2_0;
+    let f2_11 = f1_10 * l2_1;
+    let f2_12 = f1_11;
+    let f2_20 = l2_8;
+    let f2_21 = l2_9;
+    let f2_23 = f1_23;
+    let f3_00 = V::mul_add(f2_02, l3_8, f2_00 * l3_0);
+    let f3_01 = V::mul_add(f2_02, l3_9, f2_00 * l3_1);
+    let f3_02 = -f2_01;
+    let f3_03 = f2_01 * l3_7;
+    let f3_10 = V::mul_add(f2_12, l3_8, f2_10 * l3_0);
+    let f3_11 = V::mul_add(f2_12, l3_9, f2_10 * l3_1);
+    let f3_12 = -f2_11;
+    let f3_13 = f2_11 * l3_7;
+    let f3_20 = f2_20 * l3_0;
+    let f3_21 = f2_20 * l3_1;
+    let f3_22 = -f2_21;
+    let f3_23 = V::mul_add(f2_21, l3_7, f2_23);
+    let f4_00 = V::mul_add(f3_02, l4_8, f3_00 * l4_0);
+    let f4_01 = V::mul_add(f3_02, l4_9, f3_00 * l4_1);
+    let f4_02 = -f3_01;
+    let f4_03 = V::mul_add(f3_00, l4_3, f3_03);
+    let f4_10 = V::mul_add(f3_12, l4_8, f3_10 * l4_0);
+    let f4_11 = V::mul_add(f3_12, l4_9, f3_10 * l4_1);
+    let f4_12 = -f3_11;
+    let f4_13 = V::mul_add(f3_10, l4_3, f3_13);
+    let f4_20 = V::mul_add(f3_22, l4_8, f3_20 * l4_0);
+    let f4_21 = V::mul_add(f3_22, l4_9, f3_20 * l4_1);
+    let f4_22 = -f3_21;
+    let f4_23 = V::mul_add(f3_20, l4_3, f3_23);
+    let f5_00 = V::mul_add(f4_02, l5_8, f4_00 * l5_0);
+    let f5_02 = f4_01;
+    let f5_03 = V::mul_add(f4_01, l5_7, V::mul_add(f4_00, l5_3, f4_03));
+    let f5_10 = V::mul_add(f4_12, l5_8, f4_10 * l5_0);
+    let f5_12 = f4_11;
+    let f5_13 = V::mul_add(f4_11, l5_7, V::mul_add(f4_10, l5_3, f4_13));
+    let f5_20 = V::mul_add(f4_22, l5_8, f4_20 * l5_0);
+    let f5_22 = f4_21;
+    let f5_23 = V::mul_add(f4_21, l5_7, V::mul_add(f4_20, l5_3, f4_23));
+    let f6_00 = V::mul_add(f5_02, l6_8, f5_00 * l6_0);
+    let f6_01 = V::mul_add(f5_02, l6_9, f5_00 * l6_1);
+    let f6_03 = f5_03;
+    let f6_10 = V::mul_add(f5_12, l6_8, f5_10 * l6_0);
+    let f6_11 = V::mul_add(f5_12, l6_9, f5_10 * l6_1);
+    let f6_13 = f5_13;
+    let f6_20 = V::mul_add(f5_22, l6_8, f5_20 * l6_0);
+    let f6_21 = V::mul_add(f5_22, l6_9, f5_20 * l6_1);
+    let f6_23 = f5_23;
+    let f7_02 = -f6_01;
+    let f7_03 = V::mul_add(f6_00, l7_3, f6_03);
+    let f7_12 = -f6_11;
+    let f7_13 = V::mul_add(f6_10, l7_3, f6_13);
+    let f7_22 = -f6_21;
+    let f7_23 = V::mul_add(f6_20, l7_3, f6_23);
+    let e = [
+        V::store(V::mul_add(V::splat(0.2104), f7_02, f7_03)),
+        V::store(V::mul_add(V::splat(0.2104), f7_12, f7_13)),
+        V::store(V::mul_add(V::splat(0.2104), f7_22, f7_23)),
+    ];
+    for l in 0..LANES {
+        o[l * 3] = e[0][l];
+        o[l * 3 + 1] = e[1][l];
+        o[l * 3 + 2] = e[2][l];
     }
 }
 
@@ -3943,7 +4136,7 @@ pub fn points_many(q: &[[f64; DOF]], out: &mut [[[f64; 3]; 1]]) {
 /// [`points_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn points_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 3]; 1]]) {
-    batch(q, out, |q, o| points_lanes(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| points_lanes::<Portable>(q, &Params::DEFAULT, o));
 }
 
 /// [`points_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -3951,7 +4144,7 @@ pub fn points_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 3]; 1]]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn points_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; 3]; 1]]) {
-    batch(q, out, |q, o| points_lanes(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| points_lanes::<Avx>(q, &Params::DEFAULT, o));
 }
 
 /// The position of every point of [`POINTS`] in frame 0, for each configuration of `q`, into `out`, with the given parameters.
@@ -3977,7 +4170,7 @@ pub fn points_with_many_portable(
     p: &Params,
     out: &mut [[[f64; 3]; 1]],
 ) {
-    batch(q, out, |q, o| points_lanes(q, p, o));
+    batch(q, out, |q, o| points_lanes::<Portable>(q, p, o));
 }
 
 /// [`points_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -3985,7 +4178,7 @@ pub fn points_with_many_portable(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn points_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 3]; 1]]) {
-    batch(q, out, |q, o| points_lanes(q, p, o));
+    batch(q, out, |q, o| points_lanes::<Avx>(q, p, o));
 }
 
 #[allow(unused_imports)]
@@ -4384,210 +4577,146 @@ pub mod support {
         (s, c)
     }
 
-    /// The kernel of `sin_cos_one` on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of 1e5 or more, is infinite or NaN, every angle goes to `f64::sin` and `f64::cos`.
-    #[inline(always)]
-    pub fn sin_cos_lanes<const N: usize, const L: usize>(
-        x: [Lanes<L>; N],
-    ) -> ([Lanes<L>; N], [Lanes<L>; N]) {
-        let mut small = true;
-        for v in &x {
-            for v in &v.0 {
-                small &= v.abs() < 100000.0;
-            }
-        }
-        if !small {
-            return (
-                x.map(|v| Lanes(v.0.map(f64::sin))),
-                x.map(|v| Lanes(v.0.map(f64::cos))),
-            );
-        }
-        let mut s = [Lanes([0.0; L]); N];
-        let mut c = [Lanes([0.0; L]); N];
-        for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-            for l in 0..L {
-                (s.0[l], c.0[l]) = sin_cos_one(x.0[l]);
-            }
-        }
-        (s, c)
-    }
-
-    /// `L` values, one a configuration of a group of a batch function (structure of arrays):
-    /// its arithmetic is the scalar one lane by lane, in loops the compiler turns into
-    /// vector instructions.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct Lanes<const L: usize>(pub [f64; L]);
-
-    impl<const L: usize> Lanes<L> {
+    /// A group of configurations side by side, one value a configuration (a lane): the
+    /// arithmetic of the batch functions' lanes bodies.
+    pub trait Lane: Copy + core::ops::Add<
+            Output = Self,
+        > + core::ops::Sub<
+            Output = Self,
+        > + core::ops::Mul<Output = Self> + core::ops::Neg<Output = Self> {
         /// The same value in every lane.
+        fn splat(x: f64) -> Self;
+        /// The lanes of an array.
+        fn load(x: [f64; 4]) -> Self;
+        /// The lanes as an array.
+        fn store(self) -> [f64; 4];
+        /// `a·b + c`, fused where the lanes are vector registers (FMA).
+        fn mul_add(a: Self, b: Self, c: Self) -> Self;
+        /// `c − a·b`, fused where the lanes are vector registers (FMA).
+        fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
+        /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
+        fn small(self) -> bool;
+        /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
+        /// its rounding), for lanes that are [`Lane::small`].
+        fn sin_cos(self) -> (Self, Self);
+        /// The sine and cosine of every lane by the library.
+        fn sin_cos_library(self) -> (Self, Self);
+        /// The sine and cosine of every lane of every angle, by the kernel; if a lane is of magnitude 1e5 or more, infinite or NaN, every angle goes to the library's `sin` and `cos` (one test for all, outside the arithmetic).
         #[inline(always)]
-        pub fn splat(x: f64) -> Self {
-            Self([x; L])
+        fn sin_cos_all<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+            let (mut s, mut c) = (x, x);
+            if x.iter().all(|v| v.small()) {
+                for k in 0..N {
+                    (s[k], c[k]) = x[k].sin_cos();
+                }
+            } else {
+                for k in 0..N {
+                    (s[k], c[k]) = x[k].sin_cos_library();
+                }
+            }
+            (s, c)
+        }
+        /// Writes four entries of every lane, `[x[0][l], x[1][l], x[2][l], x[3][l]]`, at
+        /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
+        /// `stride` entries from `l * stride`).
+        fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize);
+    }
+
+    /// Lanes as an array, whose arithmetic is the scalar one lane by lane (any target).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Portable(pub [f64; 4]);
+
+    impl Lane for Portable {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            Self([x; 4])
+        }
+        #[inline(always)]
+        fn load(x: [f64; 4]) -> Self {
+            Self(x)
+        }
+        #[inline(always)]
+        fn store(self) -> [f64; 4] {
+            self.0
+        }
+        #[inline(always)]
+        fn mul_add(a: Self, b: Self, c: Self) -> Self {
+            a * b + c
+        }
+        #[inline(always)]
+        fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+            c - a * b
+        }
+        #[inline(always)]
+        fn small(self) -> bool {
+            self.0.iter().all(|x| x.abs() < 100000.0)
+        }
+        #[inline(always)]
+        fn sin_cos(self) -> (Self, Self) {
+            let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+            for l in 0..4 {
+                (s[l], c[l]) = sin_cos_one(self.0[l]);
+            }
+            (Self(s), Self(c))
+        }
+        #[inline(always)]
+        fn sin_cos_library(self) -> (Self, Self) {
+            (Self(self.0.map(f64::sin)), Self(self.0.map(f64::cos)))
+        }
+        #[inline(always)]
+        fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+            for l in 0..4 {
+                out[l * stride + at..][..4]
+                    .copy_from_slice(&[x[0].0[l], x[1].0[l], x[2].0[l], x[3].0[l]]);
+            }
         }
     }
 
-    impl<const L: usize> core::ops::Index<usize> for Lanes<L> {
-        type Output = f64;
-        #[inline(always)]
-        fn index(&self, l: usize) -> &f64 {
-            &self.0[l]
-        }
-    }
-
-    impl<const L: usize> core::ops::Neg for Lanes<L> {
+    impl core::ops::Neg for Portable {
         type Output = Self;
         #[inline(always)]
-        fn neg(mut self) -> Self {
-            for l in 0..L {
-                self.0[l] = -self.0[l];
-            }
-            self
+        fn neg(self) -> Self {
+            Self(self.0.map(|x| -x))
         }
     }
 
-    impl<const L: usize> core::ops::Add for Lanes<L> {
+    impl core::ops::Add for Portable {
         type Output = Self;
         #[inline(always)]
         fn add(mut self, rhs: Self) -> Self {
-            for l in 0..L {
-                self.0[l] += rhs.0[l];
+            for l in 0..4 {
+                self.0[l] = core::ops::Add::add(self.0[l], rhs.0[l]);
             }
             self
         }
     }
 
-    impl<const L: usize> core::ops::Add<f64> for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn add(mut self, rhs: f64) -> Self {
-            for l in 0..L {
-                self.0[l] += rhs;
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Add<Lanes<L>> for f64 {
-        type Output = Lanes<L>;
-        #[inline(always)]
-        fn add(self, mut rhs: Lanes<L>) -> Lanes<L> {
-            for l in 0..L {
-                rhs.0[l] += self;
-            }
-            rhs
-        }
-    }
-
-    impl<const L: usize> core::ops::Sub for Lanes<L> {
+    impl core::ops::Sub for Portable {
         type Output = Self;
         #[inline(always)]
         fn sub(mut self, rhs: Self) -> Self {
-            for l in 0..L {
-                self.0[l] -= rhs.0[l];
+            for l in 0..4 {
+                self.0[l] = core::ops::Sub::sub(self.0[l], rhs.0[l]);
             }
             self
         }
     }
 
-    impl<const L: usize> core::ops::Sub<f64> for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn sub(mut self, rhs: f64) -> Self {
-            for l in 0..L {
-                self.0[l] -= rhs;
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Sub<Lanes<L>> for f64 {
-        type Output = Lanes<L>;
-        #[inline(always)]
-        fn sub(self, mut rhs: Lanes<L>) -> Lanes<L> {
-            for l in 0..L {
-                rhs.0[l] = self - rhs.0[l];
-            }
-            rhs
-        }
-    }
-
-    impl<const L: usize> core::ops::Mul for Lanes<L> {
+    impl core::ops::Mul for Portable {
         type Output = Self;
         #[inline(always)]
         fn mul(mut self, rhs: Self) -> Self {
-            for l in 0..L {
-                self.0[l] *= rhs.0[l];
+            for l in 0..4 {
+                self.0[l] = core::ops::Mul::mul(self.0[l], rhs.0[l]);
             }
             self
         }
     }
 
-    impl<const L: usize> core::ops::Mul<f64> for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn mul(mut self, rhs: f64) -> Self {
-            for l in 0..L {
-                self.0[l] *= rhs;
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Mul<Lanes<L>> for f64 {
-        type Output = Lanes<L>;
-        #[inline(always)]
-        fn mul(self, mut rhs: Lanes<L>) -> Lanes<L> {
-            for l in 0..L {
-                rhs.0[l] *= self;
-            }
-            rhs
-        }
-    }
-
-    impl<const L: usize> core::ops::Div for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn div(mut self, rhs: Self) -> Self {
-            for l in 0..L {
-                self.0[l] /= rhs.0[l];
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Div<f64> for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn div(mut self, rhs: f64) -> Self {
-            for l in 0..L {
-                self.0[l] /= rhs;
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Div<Lanes<L>> for f64 {
-        type Output = Lanes<L>;
-        #[inline(always)]
-        fn div(self, mut rhs: Lanes<L>) -> Lanes<L> {
-            for l in 0..L {
-                rhs.0[l] = self / rhs.0[l];
-            }
-            rhs
-        }
-    }
-
-    /// A group of `L` configurations of `D` joints as `D` lanes (one a joint).
+    /// Joint `j` of a group of configurations, as lanes.
     #[inline(always)]
-    pub fn transpose<const D: usize, const L: usize>(
-        q: &[[f64; D]; L],
-    ) -> [Lanes<L>; D] {
-        let mut out = [Lanes([0.0; L]); D];
-        for (l, q) in q.iter().enumerate() {
-            for (o, x) in out.iter_mut().zip(q) {
-                o.0[l] = *x;
-            }
-        }
-        out
+    pub fn column<V: Lane, const D: usize>(q: &[[f64; D]; 4], j: usize) -> V {
+        V::load(core::array::from_fn(|l| q[l][j]))
     }
 
     /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills.
@@ -4616,6 +4745,209 @@ pub mod support {
             let mut o = [filler; L];
             f(&group, &mut o);
             rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// The lane type of the bodies compiled for AVX2 and FMA (x86-64): one AVX register.
+    #[cfg(target_arch = "x86_64")]
+    pub use avx::Avx;
+
+    /// The `Avx` lanes: their arithmetic by `core::arch` intrinsics.
+    #[cfg(target_arch = "x86_64")]
+    mod avx {
+        use super::Lane;
+        use core::arch::x86_64::*;
+        /// Lanes in one AVX register. Its methods run AVX2 and FMA instructions: make one
+        /// only in a function compiled for them, on a CPU that has them (the `_avx2` bodies).
+        #[derive(Clone, Copy, Debug)]
+        pub struct Avx(__m256d);
+        impl core::ops::Add for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_add_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Sub for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_sub_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Mul for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Neg for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                unsafe { Self(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
+            }
+        }
+        impl Lane for Avx {
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                unsafe { Self(_mm256_set1_pd(x)) }
+            }
+            #[inline(always)]
+            fn load(x: [f64; 4]) -> Self {
+                unsafe { Self(_mm256_loadu_pd(x.as_ptr())) }
+            }
+            #[inline(always)]
+            fn store(self) -> [f64; 4] {
+                let mut out = [0.0; 4];
+                unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+                out
+            }
+            #[inline(always)]
+            fn mul_add(a: Self, b: Self, c: Self) -> Self {
+                unsafe { Self(_mm256_fmadd_pd(a.0, b.0, c.0)) }
+            }
+            #[inline(always)]
+            fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+                unsafe { Self(_mm256_fnmadd_pd(a.0, b.0, c.0)) }
+            }
+            #[inline(always)]
+            fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+                unsafe {
+                    let (t0, t1) = (
+                        _mm256_unpacklo_pd(x[0].0, x[1].0),
+                        _mm256_unpackhi_pd(x[0].0, x[1].0),
+                    );
+                    let (t2, t3) = (
+                        _mm256_unpacklo_pd(x[2].0, x[3].0),
+                        _mm256_unpackhi_pd(x[2].0, x[3].0),
+                    );
+                    _mm256_storeu_pd(
+                        out[at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x20>(t0, t2),
+                    );
+                    _mm256_storeu_pd(
+                        out[stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x20>(t1, t3),
+                    );
+                    _mm256_storeu_pd(
+                        out[2 * stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x31>(t0, t2),
+                    );
+                    _mm256_storeu_pd(
+                        out[3 * stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x31>(t1, t3),
+                    );
+                }
+            }
+            #[inline(always)]
+            fn small(self) -> bool {
+                unsafe {
+                    _mm256_movemask_pd(
+                        _mm256_cmp_pd::<
+                            _CMP_LT_OQ,
+                        >(
+                            _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0),
+                            _mm256_set1_pd(100000.0),
+                        ),
+                    ) == 15
+                }
+            }
+            #[inline(always)]
+            fn sin_cos_library(self) -> (Self, Self) {
+                let x = self.store();
+                (Self::load(x.map(f64::sin)), Self::load(x.map(f64::cos)))
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                unsafe {
+                    let x = self.0;
+                    let shifted = _mm256_fmadd_pd(
+                        x,
+                        _mm256_set1_pd(core::f64::consts::FRAC_2_PI),
+                        _mm256_set1_pd(6755399441055744.0),
+                    );
+                    let k = _mm256_sub_pd(shifted, _mm256_set1_pd(6755399441055744.0));
+                    let r = _mm256_fnmadd_pd(
+                        k,
+                        _mm256_set1_pd(2.0222662487959506e-21),
+                        _mm256_fnmadd_pd(
+                            k,
+                            _mm256_set1_pd(6.077100506303966e-11),
+                            _mm256_fnmadd_pd(k, _mm256_set1_pd(1.5707963267341256), x),
+                        ),
+                    );
+                    let z = _mm256_mul_pd(r, r);
+                    let z2 = _mm256_mul_pd(z, z);
+                    let z4 = _mm256_mul_pd(z2, z2);
+                    let ps = _mm256_fmadd_pd(
+                        _mm256_fmadd_pd(
+                            _mm256_set1_pd(1.5918115263265974e-10),
+                            z,
+                            _mm256_set1_pd(-2.505113165023518e-8),
+                        ),
+                        z4,
+                        _mm256_fmadd_pd(
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(2.7557316101617874e-6),
+                                z,
+                                _mm256_set1_pd(-0.00019841269836756774),
+                            ),
+                            z2,
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(0.008333333333330948),
+                                z,
+                                _mm256_set1_pd(-0.16666666666666666),
+                            ),
+                        ),
+                    );
+                    let pc = _mm256_fmadd_pd(
+                        _mm256_fmadd_pd(
+                            _mm256_set1_pd(-1.1382623647474604e-11),
+                            z,
+                            _mm256_set1_pd(2.087614614655861e-9),
+                        ),
+                        z4,
+                        _mm256_fmadd_pd(
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(-2.7557317271145144e-7),
+                                z,
+                                _mm256_set1_pd(2.480158729876456e-5),
+                            ),
+                            z2,
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(-0.0013888888888887398),
+                                z,
+                                _mm256_set1_pd(0.041666666666666664),
+                            ),
+                        ),
+                    );
+                    let rs = _mm256_fmadd_pd(_mm256_mul_pd(r, z), ps, r);
+                    let rc = _mm256_fmadd_pd(
+                        z2,
+                        pc,
+                        _mm256_fnmadd_pd(_mm256_set1_pd(0.5), z, _mm256_set1_pd(1.0)),
+                    );
+                    let quadrant = _mm256_castpd_si256(shifted);
+                    let (bit0, bit1) = (_mm256_set1_epi64x(1), _mm256_set1_epi64x(2));
+                    let odd = _mm256_castsi256_pd(
+                        _mm256_cmpeq_epi64(_mm256_and_si256(quadrant, bit0), bit0),
+                    );
+                    let sin_sign = _mm256_castsi256_pd(
+                        _mm256_slli_epi64::<62>(_mm256_and_si256(quadrant, bit1)),
+                    );
+                    let cos_sign = _mm256_castsi256_pd(
+                        _mm256_slli_epi64::<
+                            62,
+                        >(_mm256_and_si256(_mm256_add_epi64(quadrant, bit0), bit1)),
+                    );
+                    (
+                        Self(_mm256_xor_pd(_mm256_blendv_pd(rs, rc, odd), sin_sign)),
+                        Self(_mm256_xor_pd(_mm256_blendv_pd(rc, rs, odd), cos_sign)),
+                    )
+                }
+            }
         }
     }
 

@@ -500,28 +500,61 @@ pub fn t_tool_3_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
 /// SIMD lane: a group of `LANES` at a time.
 pub const LANES: usize = 4;
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out a configuration at a time.
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn fk_lanes(q: &[[f64; DOF]; LANES], p: &Params, out: &mut [[[f64; 4]; 4]; LANES]) {
-    let [q1, q2, q3] = transpose(q);
-    let ([s1, s12, s123], [c1, c12, c123]) = sin_cos_lanes([q1, q1 + q2, q1 + q2 + q3]);
-    let t0 = p.l3 + p.lt;
-    let e = [
-        -s123,
-        -c123,
-        1.0 - p.l1 * s1 - p.l2 * s12 - s123 * t0,
-        c123,
-        -s123,
-        p.l1 * c1 + p.l2 * c12 + c123 * t0 + 0.5,
-    ];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = [
-            [e[0][l], e[1][l], 0.0, e[2][l]],
-            [e[3][l], e[4][l], 0.0, e[5][l]],
-            [0.0, 0.0, 1.0, 0.0],
-            [0.0, 0.0, 0.0, 1.0],
-        ];
+fn fk_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; 4]; 4]; LANES],
+) {
+    let q1: V = column(q, 0);
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let ([s1, s12, s123], [c1, c12, c123]) = V::sin_cos_all([q1, q1 + q2, q1 + q2 + q3]);
+    let t0 = V::splat(p.l3) + V::splat(p.lt);
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            -s123,
+            -c123,
+            V::splat(0.0),
+            V::neg_mul_add(
+                s123,
+                t0,
+                V::neg_mul_add(
+                    V::splat(p.l2),
+                    s12,
+                    V::neg_mul_add(V::splat(p.l1), s1, V::splat(1.0)),
+                ),
+            ),
+        ],
+        o,
+        16,
+        0,
+    );
+    V::write4(
+        [
+            c123,
+            -s123,
+            V::splat(0.0),
+            V::mul_add(
+                c123,
+                t0,
+                V::mul_add(
+                    V::splat(p.l2),
+                    c12,
+                    V::mul_add(V::splat(p.l1), c1, V::splat(0.5)),
+                ),
+            ),
+        ],
+        o,
+        16,
+        4,
+    );
+    for l in 0..LANES {
+        o[l * 16 + 8..][..4].copy_from_slice(&[0.0, 0.0, 1.0, 0.0]);
+        o[l * 16 + 12..][..4].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
     }
 }
 
@@ -544,7 +577,7 @@ pub fn fk_many(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
 /// [`fk_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn fk_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| fk_lanes::<Portable>(q, &Params::DEFAULT, o));
 }
 
 /// [`fk_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -552,7 +585,7 @@ pub fn fk_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn fk_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| fk_lanes::<Avx>(q, &Params::DEFAULT, o));
 }
 
 /// `base · T03 · tool`: the pose of the tool in the world (as [`fk_with`]), for each configuration of `q`, into `out`.
@@ -574,7 +607,7 @@ pub fn fk_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
 /// [`fk_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn fk_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes(q, p, o));
+    batch(q, out, |q, o| fk_lanes::<Portable>(q, p, o));
 }
 
 /// [`fk_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -582,39 +615,45 @@ pub fn fk_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4];
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn fk_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes(q, p, o));
+    batch(q, out, |q, o| fk_lanes::<Avx>(q, p, o));
 }
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out a configuration at a time.
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn jacobian_lanes(
+fn jacobian_lanes<V: Lane>(
     q: &[[f64; DOF]; LANES],
     p: &Params,
     out: &mut [[[f64; DOF]; 6]; LANES],
 ) {
-    let [q1, q2, q3] = transpose(q);
-    let ([s1, s12, s123], [c1, c12, c123]) = sin_cos_lanes([q1, q1 + q2, q1 + q2 + q3]);
-    let t0 = p.l3 + p.lt;
-    let t1 = p.l2 * c12;
+    let q1: V = column(q, 0);
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let ([s1, s12, s123], [c1, c12, c123]) = V::sin_cos_all([q1, q1 + q2, q1 + q2 + q3]);
+    let t0 = V::splat(p.l3) + V::splat(p.lt);
+    let t1 = V::splat(p.l2) * c12;
     let t2 = c123 * t0;
-    let e = [
-        -p.l1 * s1 - p.l2 * s12 - s123 * t0,
-        -p.l2 * s12 - s123 * t0,
-        -s123 * t0,
-        p.l1 * c1 + t1 + t2,
-        t1 + t2,
-        t2,
-    ];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = [
-            [e[0][l], e[1][l], e[2][l]],
-            [e[3][l], e[4][l], e[5][l]],
-            [0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0],
-            [1.0, 1.0, 1.0],
-        ];
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(
+                s123,
+                t0,
+                V::neg_mul_add(V::splat(p.l2), s12, -V::splat(p.l1) * s1),
+            ),
+            V::neg_mul_add(s123, t0, -V::splat(p.l2) * s12),
+            -s123 * t0,
+            V::mul_add(c123, t0, V::mul_add(V::splat(p.l2), c12, V::splat(p.l1) * c1)),
+        ],
+        o,
+        18,
+        0,
+    );
+    V::write4([V::mul_add(c123, t0, t1), t2, V::splat(0.0), V::splat(0.0)], o, 18, 4);
+    for l in 0..LANES {
+        o[l * 18 + 8..][..4].copy_from_slice(&[0.0, 0.0, 0.0, 0.0]);
+        o[l * 18 + 12..][..4].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+        o[l * 18 + 16..][..2].copy_from_slice(&[1.0, 1.0]);
     }
 }
 
@@ -641,7 +680,7 @@ pub fn jacobian_many_portable(
     p: &Params,
     out: &mut [[[f64; DOF]; 6]],
 ) {
-    batch(q, out, |q, o| jacobian_lanes(q, p, o));
+    batch(q, out, |q, o| jacobian_lanes::<Portable>(q, p, o));
 }
 
 /// [`jacobian_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -649,7 +688,7 @@ pub fn jacobian_many_portable(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn jacobian_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
-    batch(q, out, |q, o| jacobian_lanes(q, p, o));
+    batch(q, out, |q, o| jacobian_lanes::<Avx>(q, p, o));
 }
 
 #[allow(unused_imports)]
@@ -1021,210 +1060,146 @@ pub mod support {
         (s, c)
     }
 
-    /// The kernel of `sin_cos_one` on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of 1e5 or more, is infinite or NaN, every angle goes to `f64::sin` and `f64::cos`.
-    #[inline(always)]
-    pub fn sin_cos_lanes<const N: usize, const L: usize>(
-        x: [Lanes<L>; N],
-    ) -> ([Lanes<L>; N], [Lanes<L>; N]) {
-        let mut small = true;
-        for v in &x {
-            for v in &v.0 {
-                small &= v.abs() < 100000.0;
-            }
-        }
-        if !small {
-            return (
-                x.map(|v| Lanes(v.0.map(f64::sin))),
-                x.map(|v| Lanes(v.0.map(f64::cos))),
-            );
-        }
-        let mut s = [Lanes([0.0; L]); N];
-        let mut c = [Lanes([0.0; L]); N];
-        for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-            for l in 0..L {
-                (s.0[l], c.0[l]) = sin_cos_one(x.0[l]);
-            }
-        }
-        (s, c)
-    }
-
-    /// `L` values, one a configuration of a group of a batch function (structure of arrays):
-    /// its arithmetic is the scalar one lane by lane, in loops the compiler turns into
-    /// vector instructions.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct Lanes<const L: usize>(pub [f64; L]);
-
-    impl<const L: usize> Lanes<L> {
+    /// A group of configurations side by side, one value a configuration (a lane): the
+    /// arithmetic of the batch functions' lanes bodies.
+    pub trait Lane: Copy + core::ops::Add<
+            Output = Self,
+        > + core::ops::Sub<
+            Output = Self,
+        > + core::ops::Mul<Output = Self> + core::ops::Neg<Output = Self> {
         /// The same value in every lane.
+        fn splat(x: f64) -> Self;
+        /// The lanes of an array.
+        fn load(x: [f64; 4]) -> Self;
+        /// The lanes as an array.
+        fn store(self) -> [f64; 4];
+        /// `a·b + c`, fused where the lanes are vector registers (FMA).
+        fn mul_add(a: Self, b: Self, c: Self) -> Self;
+        /// `c − a·b`, fused where the lanes are vector registers (FMA).
+        fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
+        /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
+        fn small(self) -> bool;
+        /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
+        /// its rounding), for lanes that are [`Lane::small`].
+        fn sin_cos(self) -> (Self, Self);
+        /// The sine and cosine of every lane by the library.
+        fn sin_cos_library(self) -> (Self, Self);
+        /// The sine and cosine of every lane of every angle, by the kernel; if a lane is of magnitude 1e5 or more, infinite or NaN, every angle goes to the library's `sin` and `cos` (one test for all, outside the arithmetic).
         #[inline(always)]
-        pub fn splat(x: f64) -> Self {
-            Self([x; L])
+        fn sin_cos_all<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+            let (mut s, mut c) = (x, x);
+            if x.iter().all(|v| v.small()) {
+                for k in 0..N {
+                    (s[k], c[k]) = x[k].sin_cos();
+                }
+            } else {
+                for k in 0..N {
+                    (s[k], c[k]) = x[k].sin_cos_library();
+                }
+            }
+            (s, c)
+        }
+        /// Writes four entries of every lane, `[x[0][l], x[1][l], x[2][l], x[3][l]]`, at
+        /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
+        /// `stride` entries from `l * stride`).
+        fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize);
+    }
+
+    /// Lanes as an array, whose arithmetic is the scalar one lane by lane (any target).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Portable(pub [f64; 4]);
+
+    impl Lane for Portable {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            Self([x; 4])
+        }
+        #[inline(always)]
+        fn load(x: [f64; 4]) -> Self {
+            Self(x)
+        }
+        #[inline(always)]
+        fn store(self) -> [f64; 4] {
+            self.0
+        }
+        #[inline(always)]
+        fn mul_add(a: Self, b: Self, c: Self) -> Self {
+            a * b + c
+        }
+        #[inline(always)]
+        fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+            c - a * b
+        }
+        #[inline(always)]
+        fn small(self) -> bool {
+            self.0.iter().all(|x| x.abs() < 100000.0)
+        }
+        #[inline(always)]
+        fn sin_cos(self) -> (Self, Self) {
+            let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+            for l in 0..4 {
+                (s[l], c[l]) = sin_cos_one(self.0[l]);
+            }
+            (Self(s), Self(c))
+        }
+        #[inline(always)]
+        fn sin_cos_library(self) -> (Self, Self) {
+            (Self(self.0.map(f64::sin)), Self(self.0.map(f64::cos)))
+        }
+        #[inline(always)]
+        fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+            for l in 0..4 {
+                out[l * stride + at..][..4]
+                    .copy_from_slice(&[x[0].0[l], x[1].0[l], x[2].0[l], x[3].0[l]]);
+            }
         }
     }
 
-    impl<const L: usize> core::ops::Index<usize> for Lanes<L> {
-        type Output = f64;
-        #[inline(always)]
-        fn index(&self, l: usize) -> &f64 {
-            &self.0[l]
-        }
-    }
-
-    impl<const L: usize> core::ops::Neg for Lanes<L> {
+    impl core::ops::Neg for Portable {
         type Output = Self;
         #[inline(always)]
-        fn neg(mut self) -> Self {
-            for l in 0..L {
-                self.0[l] = -self.0[l];
-            }
-            self
+        fn neg(self) -> Self {
+            Self(self.0.map(|x| -x))
         }
     }
 
-    impl<const L: usize> core::ops::Add for Lanes<L> {
+    impl core::ops::Add for Portable {
         type Output = Self;
         #[inline(always)]
         fn add(mut self, rhs: Self) -> Self {
-            for l in 0..L {
-                self.0[l] += rhs.0[l];
+            for l in 0..4 {
+                self.0[l] = core::ops::Add::add(self.0[l], rhs.0[l]);
             }
             self
         }
     }
 
-    impl<const L: usize> core::ops::Add<f64> for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn add(mut self, rhs: f64) -> Self {
-            for l in 0..L {
-                self.0[l] += rhs;
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Add<Lanes<L>> for f64 {
-        type Output = Lanes<L>;
-        #[inline(always)]
-        fn add(self, mut rhs: Lanes<L>) -> Lanes<L> {
-            for l in 0..L {
-                rhs.0[l] += self;
-            }
-            rhs
-        }
-    }
-
-    impl<const L: usize> core::ops::Sub for Lanes<L> {
+    impl core::ops::Sub for Portable {
         type Output = Self;
         #[inline(always)]
         fn sub(mut self, rhs: Self) -> Self {
-            for l in 0..L {
-                self.0[l] -= rhs.0[l];
+            for l in 0..4 {
+                self.0[l] = core::ops::Sub::sub(self.0[l], rhs.0[l]);
             }
             self
         }
     }
 
-    impl<const L: usize> core::ops::Sub<f64> for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn sub(mut self, rhs: f64) -> Self {
-            for l in 0..L {
-                self.0[l] -= rhs;
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Sub<Lanes<L>> for f64 {
-        type Output = Lanes<L>;
-        #[inline(always)]
-        fn sub(self, mut rhs: Lanes<L>) -> Lanes<L> {
-            for l in 0..L {
-                rhs.0[l] = self - rhs.0[l];
-            }
-            rhs
-        }
-    }
-
-    impl<const L: usize> core::ops::Mul for Lanes<L> {
+    impl core::ops::Mul for Portable {
         type Output = Self;
         #[inline(always)]
         fn mul(mut self, rhs: Self) -> Self {
-            for l in 0..L {
-                self.0[l] *= rhs.0[l];
+            for l in 0..4 {
+                self.0[l] = core::ops::Mul::mul(self.0[l], rhs.0[l]);
             }
             self
         }
     }
 
-    impl<const L: usize> core::ops::Mul<f64> for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn mul(mut self, rhs: f64) -> Self {
-            for l in 0..L {
-                self.0[l] *= rhs;
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Mul<Lanes<L>> for f64 {
-        type Output = Lanes<L>;
-        #[inline(always)]
-        fn mul(self, mut rhs: Lanes<L>) -> Lanes<L> {
-            for l in 0..L {
-                rhs.0[l] *= self;
-            }
-            rhs
-        }
-    }
-
-    impl<const L: usize> core::ops::Div for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn div(mut self, rhs: Self) -> Self {
-            for l in 0..L {
-                self.0[l] /= rhs.0[l];
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Div<f64> for Lanes<L> {
-        type Output = Self;
-        #[inline(always)]
-        fn div(mut self, rhs: f64) -> Self {
-            for l in 0..L {
-                self.0[l] /= rhs;
-            }
-            self
-        }
-    }
-
-    impl<const L: usize> core::ops::Div<Lanes<L>> for f64 {
-        type Output = Lanes<L>;
-        #[inline(always)]
-        fn div(self, mut rhs: Lanes<L>) -> Lanes<L> {
-            for l in 0..L {
-                rhs.0[l] = self / rhs.0[l];
-            }
-            rhs
-        }
-    }
-
-    /// A group of `L` configurations of `D` joints as `D` lanes (one a joint).
+    /// Joint `j` of a group of configurations, as lanes.
     #[inline(always)]
-    pub fn transpose<const D: usize, const L: usize>(
-        q: &[[f64; D]; L],
-    ) -> [Lanes<L>; D] {
-        let mut out = [Lanes([0.0; L]); D];
-        for (l, q) in q.iter().enumerate() {
-            for (o, x) in out.iter_mut().zip(q) {
-                o.0[l] = *x;
-            }
-        }
-        out
+    pub fn column<V: Lane, const D: usize>(q: &[[f64; D]; 4], j: usize) -> V {
+        V::load(core::array::from_fn(|l| q[l][j]))
     }
 
     /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills.
@@ -1253,6 +1228,209 @@ pub mod support {
             let mut o = [filler; L];
             f(&group, &mut o);
             rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// The lane type of the bodies compiled for AVX2 and FMA (x86-64): one AVX register.
+    #[cfg(target_arch = "x86_64")]
+    pub use avx::Avx;
+
+    /// The `Avx` lanes: their arithmetic by `core::arch` intrinsics.
+    #[cfg(target_arch = "x86_64")]
+    mod avx {
+        use super::Lane;
+        use core::arch::x86_64::*;
+        /// Lanes in one AVX register. Its methods run AVX2 and FMA instructions: make one
+        /// only in a function compiled for them, on a CPU that has them (the `_avx2` bodies).
+        #[derive(Clone, Copy, Debug)]
+        pub struct Avx(__m256d);
+        impl core::ops::Add for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_add_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Sub for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_sub_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Mul for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Neg for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                unsafe { Self(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
+            }
+        }
+        impl Lane for Avx {
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                unsafe { Self(_mm256_set1_pd(x)) }
+            }
+            #[inline(always)]
+            fn load(x: [f64; 4]) -> Self {
+                unsafe { Self(_mm256_loadu_pd(x.as_ptr())) }
+            }
+            #[inline(always)]
+            fn store(self) -> [f64; 4] {
+                let mut out = [0.0; 4];
+                unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+                out
+            }
+            #[inline(always)]
+            fn mul_add(a: Self, b: Self, c: Self) -> Self {
+                unsafe { Self(_mm256_fmadd_pd(a.0, b.0, c.0)) }
+            }
+            #[inline(always)]
+            fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+                unsafe { Self(_mm256_fnmadd_pd(a.0, b.0, c.0)) }
+            }
+            #[inline(always)]
+            fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+                unsafe {
+                    let (t0, t1) = (
+                        _mm256_unpacklo_pd(x[0].0, x[1].0),
+                        _mm256_unpackhi_pd(x[0].0, x[1].0),
+                    );
+                    let (t2, t3) = (
+                        _mm256_unpacklo_pd(x[2].0, x[3].0),
+                        _mm256_unpackhi_pd(x[2].0, x[3].0),
+                    );
+                    _mm256_storeu_pd(
+                        out[at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x20>(t0, t2),
+                    );
+                    _mm256_storeu_pd(
+                        out[stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x20>(t1, t3),
+                    );
+                    _mm256_storeu_pd(
+                        out[2 * stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x31>(t0, t2),
+                    );
+                    _mm256_storeu_pd(
+                        out[3 * stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x31>(t1, t3),
+                    );
+                }
+            }
+            #[inline(always)]
+            fn small(self) -> bool {
+                unsafe {
+                    _mm256_movemask_pd(
+                        _mm256_cmp_pd::<
+                            _CMP_LT_OQ,
+                        >(
+                            _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0),
+                            _mm256_set1_pd(100000.0),
+                        ),
+                    ) == 15
+                }
+            }
+            #[inline(always)]
+            fn sin_cos_library(self) -> (Self, Self) {
+                let x = self.store();
+                (Self::load(x.map(f64::sin)), Self::load(x.map(f64::cos)))
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                unsafe {
+                    let x = self.0;
+                    let shifted = _mm256_fmadd_pd(
+                        x,
+                        _mm256_set1_pd(core::f64::consts::FRAC_2_PI),
+                        _mm256_set1_pd(6755399441055744.0),
+                    );
+                    let k = _mm256_sub_pd(shifted, _mm256_set1_pd(6755399441055744.0));
+                    let r = _mm256_fnmadd_pd(
+                        k,
+                        _mm256_set1_pd(2.0222662487959506e-21),
+                        _mm256_fnmadd_pd(
+                            k,
+                            _mm256_set1_pd(6.077100506303966e-11),
+                            _mm256_fnmadd_pd(k, _mm256_set1_pd(1.5707963267341256), x),
+                        ),
+                    );
+                    let z = _mm256_mul_pd(r, r);
+                    let z2 = _mm256_mul_pd(z, z);
+                    let z4 = _mm256_mul_pd(z2, z2);
+                    let ps = _mm256_fmadd_pd(
+                        _mm256_fmadd_pd(
+                            _mm256_set1_pd(1.5918115263265974e-10),
+                            z,
+                            _mm256_set1_pd(-2.505113165023518e-8),
+                        ),
+                        z4,
+                        _mm256_fmadd_pd(
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(2.7557316101617874e-6),
+                                z,
+                                _mm256_set1_pd(-0.00019841269836756774),
+                            ),
+                            z2,
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(0.008333333333330948),
+                                z,
+                                _mm256_set1_pd(-0.16666666666666666),
+                            ),
+                        ),
+                    );
+                    let pc = _mm256_fmadd_pd(
+                        _mm256_fmadd_pd(
+                            _mm256_set1_pd(-1.1382623647474604e-11),
+                            z,
+                            _mm256_set1_pd(2.087614614655861e-9),
+                        ),
+                        z4,
+                        _mm256_fmadd_pd(
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(-2.7557317271145144e-7),
+                                z,
+                                _mm256_set1_pd(2.480158729876456e-5),
+                            ),
+                            z2,
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(-0.0013888888888887398),
+                                z,
+                                _mm256_set1_pd(0.041666666666666664),
+                            ),
+                        ),
+                    );
+                    let rs = _mm256_fmadd_pd(_mm256_mul_pd(r, z), ps, r);
+                    let rc = _mm256_fmadd_pd(
+                        z2,
+                        pc,
+                        _mm256_fnmadd_pd(_mm256_set1_pd(0.5), z, _mm256_set1_pd(1.0)),
+                    );
+                    let quadrant = _mm256_castpd_si256(shifted);
+                    let (bit0, bit1) = (_mm256_set1_epi64x(1), _mm256_set1_epi64x(2));
+                    let odd = _mm256_castsi256_pd(
+                        _mm256_cmpeq_epi64(_mm256_and_si256(quadrant, bit0), bit0),
+                    );
+                    let sin_sign = _mm256_castsi256_pd(
+                        _mm256_slli_epi64::<62>(_mm256_and_si256(quadrant, bit1)),
+                    );
+                    let cos_sign = _mm256_castsi256_pd(
+                        _mm256_slli_epi64::<
+                            62,
+                        >(_mm256_and_si256(_mm256_add_epi64(quadrant, bit0), bit1)),
+                    );
+                    (
+                        Self(_mm256_xor_pd(_mm256_blendv_pd(rs, rc, odd), sin_sign)),
+                        Self(_mm256_xor_pd(_mm256_blendv_pd(rc, rs, odd), cos_sign)),
+                    )
+                }
+            }
         }
     }
 

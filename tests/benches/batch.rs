@@ -12,7 +12,9 @@
 //! - `fk_many_f32`, `fk_many_f32_portable`: the same in `f32` (eight lanes), from the test
 //!   crate's `build.rs`;
 //! - `const_table_loop`: `peers::fk_const`, the DH loop over a `const` table, one a call;
-//! - `k`: a `k::SerialChain`, setting the joints and taking `end_transform`, one a call.
+//! - `k`: a `k::SerialChain`, setting the joints and taking `end_transform`, one a call;
+//! - `batch/panda_spheres`: the Panda with 59 points (the test crate's `spheres` sets),
+//!   `points_many` in `f64` and `f32`.
 
 #[path = "../peers/mod.rs"]
 mod peers;
@@ -85,8 +87,27 @@ macro_rules! robots {
     )*};
 }
 
+/// The Panda with 59 points (VAMP's count of collision spheres): `points_many` in `f64` (as
+/// dispatched, and its AVX2 body) and in `f32`, per configuration.
+fn spheres(c: &mut Criterion) {
+    use dhgen_tests::generated::{spheres::panda_spheres as g, spheres_single::panda_spheres as s};
+    let q: Vec<[f64; 7]> =
+        (0..N).map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1)).collect();
+    let q32: Vec<[f32; 7]> = q.iter().map(|q| q.map(|x| x as f32)).collect();
+    let mut out = vec![[[0.0; 3]; 59]; N];
+    let mut out32 = vec![[[0.0f32; 3]; 59]; N];
+    let mut group = c.benchmark_group("batch/panda_spheres");
+    group.throughput(Throughput::Elements(N as u64));
+    group.bench_function("points_many_f64", |b| b.iter(|| g::points_many(black_box(&q), &mut out)));
+    group.bench_function("points_many_f32", |b| b.iter(|| s::points_many(black_box(&q32), &mut out32)));
+    group.bench_function("points_many_f64_portable", |b| b.iter(|| g::points_many_portable(black_box(&q), &mut out)));
+    group.finish();
+    black_box((&out, &out32));
+}
+
 fn batch(c: &mut Criterion) {
     robots!(c, puma560, ur5, panda);
+    spheres(c);
 }
 
 criterion_group! {

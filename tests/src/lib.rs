@@ -17,7 +17,8 @@ pub mod plain;
 /// (`library::ROBOTS`), and the PUMA 560 with a wrist that turns more than once
 /// (`wide::ROBOTS`), and the URDF fixtures (`urdf::ROBOTS`), and robots with inertial data
 /// beyond `robots/` (`dynamics::ROBOTS`), and the robots of `robots/` in `f32` (`single`,
-/// modules only).
+/// modules only), and the Panda with 59 points (`spheres::ROBOTS`, and in `f32`
+/// `spheres_single`).
 pub mod generated {
     include!(concat!(env!("OUT_DIR"), "/chains_mod.rs"));
     include!(concat!(env!("OUT_DIR"), "/library_mod.rs"));
@@ -25,6 +26,8 @@ pub mod generated {
     include!(concat!(env!("OUT_DIR"), "/wide_mod.rs"));
     include!(concat!(env!("OUT_DIR"), "/urdf_mod.rs"));
     include!(concat!(env!("OUT_DIR"), "/dynamics_mod.rs"));
+    include!(concat!(env!("OUT_DIR"), "/spheres_mod.rs"));
+    include!(concat!(env!("OUT_DIR"), "/spheres_single_mod.rs"));
 }
 
 /// The workspace root.

@@ -107,15 +107,25 @@ macro_rules! robot_test {
                         }
                         $(
                             let _ = stringify!($points);
-                            let mut out = vec![[[f64::NAN; 3]; g::POINTS.len()]; n];
-                            g::points_with_many(q, &params, &mut out);
-                            let mut portable = out.clone();
+                            type PointsMany = fn(&[[f64; DOF]], &g::Params, &mut [[[f64; 3]; g::POINTS.len()]]);
+                            let mut points: Vec<(&str, PointsMany)> =
+                                vec![("dispatched", g::points_with_many), ("portable", g::points_with_many_portable)];
+                            #[cfg(target_arch = "x86_64")]
+                            if avx2() {
+                                // SAFETY: the CPU has AVX2 and FMA.
+                                points.push(("avx2", |q, p, o| unsafe { g::points_with_many_avx2(q, p, o) }));
+                            }
+                            let mut portable = vec![[[f64::NAN; 3]; g::POINTS.len()]; n];
                             g::points_with_many_portable(q, &params, &mut portable);
-                            prop_assert_eq!(&out, &portable);
-                            for (i, (qi, got)) in q.iter().zip(&out).enumerate() {
-                                for (k, name) in g::POINTS.iter().enumerate() {
-                                    let want = chain.point(qi, name, &FrameRef::Link(0)).unwrap();
-                                    prop_assert!(close(&got[k], &want, 1e-12 * tols[i]), "points n={n} #{i} {name}: {:?} vs {want:?}", got[k]);
+                            for (body, f) in &points {
+                                let mut out = vec![[[f64::NAN; 3]; g::POINTS.len()]; n];
+                                f(q, &params, &mut out);
+                                for (i, (qi, got)) in q.iter().zip(&out).enumerate() {
+                                    for (k, name) in g::POINTS.iter().enumerate() {
+                                        let want = chain.point(qi, name, &FrameRef::Link(0)).unwrap();
+                                        prop_assert!(close(&got[k], &want, 1e-12 * tols[i]), "points {body} n={n} #{i} {name}: {:?} vs {want:?}", got[k]);
+                                        prop_assert!(close(&got[k], &portable[i][k], 1e-15 * tols[i]), "points {body} n={n} #{i} {name} vs portable");
+                                    }
                                 }
                             }
                             let mut defaults = vec![[[0.0; 3]; g::POINTS.len()]; n];
@@ -179,6 +189,51 @@ robot_test!(ur5_batches_match_the_oracle, ur5);
 robot_test!(panda_batches_match_the_oracle, panda, points);
 robot_test!(planar3r_batches_match_the_oracle, planar3r);
 robot_test!(irb2400_batches_match_the_oracle, irb2400);
+
+/// The Panda with 59 points (the test crate's `spheres` set): `points_many`, each body, against
+/// the scalar functions (`tcp_in_0`, and `fk_all`'s link frame applied to each sphere's
+/// position, as `build.rs` places them) within 1e-15 of the arm's size, at every batch length.
+#[test]
+fn fifty_nine_points_match_the_scalar_functions() {
+    use dhgen_tests::generated::spheres::panda_spheres as g;
+    assert_eq!(g::POINTS.len(), 59);
+    type PointsMany = fn(&[[f64; 7]], &mut [[[f64; 3]; 59]]);
+    let mut bodies: Vec<(&str, PointsMany)> =
+        vec![("dispatched", g::points_many), ("portable", g::points_many_portable)];
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        // SAFETY: the CPU has AVX2 and FMA.
+        bodies.push(("avx2", |q, o| unsafe { g::points_many_avx2(q, o) }));
+    }
+    let q: Vec<[f64; 7]> =
+        (0..1000).map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1)).collect();
+    // The sphere `s{k}`: on link `1 + 7k/58`, at the position `build.rs` gives it.
+    let sphere = |k: usize| {
+        let j = k % 9;
+        (1 + k * 7 / 58, [0.01 * j as f64 - 0.04, 0.02 * ((3 * j) % 5) as f64 - 0.04, 0.03 * j as f64 - 0.12])
+    };
+    let scale = 1.0 + 0.333 + 0.316 + 0.384 + 0.0825 * 2.0 + 0.088 + 0.107 + 0.1034;
+    for n in lengths(g::LANES) {
+        for (body, f) in &bodies {
+            let mut out = vec![[[f64::NAN; 3]; 59]; n];
+            f(&q[..n], &mut out);
+            for (i, got) in out.iter().enumerate() {
+                let frames = g::fk_all(&q[i], &g::Params::DEFAULT);
+                for (k, name) in g::POINTS.iter().enumerate() {
+                    let want = match name.strip_prefix('s') {
+                        Some(s) => {
+                            let (link, p) = sphere(s.parse().expect("s and a number"));
+                            let t = frames[link - 1];
+                            std::array::from_fn(|r| t[r][0] * p[0] + t[r][1] * p[1] + t[r][2] * p[2] + t[r][3])
+                        }
+                        None => g::tcp_in_0(&q[i]),
+                    };
+                    assert!(close(&got[k], &want, 1e-15 * scale), "{body} n={n} #{i} {name}: {:?} vs {want:?}", got[k]);
+                }
+            }
+        }
+    }
+}
 
 #[test]
 #[should_panic(expected = "a batch function takes one output a configuration")]

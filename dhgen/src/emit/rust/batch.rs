@@ -1,21 +1,28 @@
 //! The batch functions (`fk_many`, `fk_with_many`, `jacobian_many`, `points_many`): many
 //! configurations a call, a group of `LANES` at a time in structure-of-arrays form.
 //!
-//! Each batch function has one lanes body (`fk_lanes`): the group's configurations transposed
-//! into lanes (`Lanes<LANES>`, one value a configuration), the function's own expression DAG
-//! lowered once in [`Mode::Lanes`] (the same statements as the scalar function, on lanes, with
-//! the trigonometry through the kernel's `sin_cos_lanes`), and the entries transposed back
-//! out. The support module's `batch` runs it on every group, padding the last one with copies
-//! of its last configuration. On x86-64, `std` modules carry that body twice: compiled for
-//! AVX2 and FMA, chosen at run time when the CPU has them (detected once), and portable (SSE2)
-//! otherwise; `no_std` modules and other targets have the portable body only.
+//! Each batch function has one lanes body (`fk_lanes::<V>`), generic over the lane type `V`
+//! (the support's `Lane`): the group's configurations transposed into lanes (one value a
+//! configuration), the function's own expression DAG lowered once in [`Mode::Lanes`] (the
+//! statements of the scalar function on lanes, each product added to a sum fused into it by
+//! `Lane::mul_add`, the trigonometry by `Lane::sin_cos`), and the entries transposed back out.
+//! The support module's `batch` runs it on every group, padding the last one with copies of
+//! its last configuration. Two lane types implement `Lane`: `Portable`, an array whose
+//! arithmetic is the scalar one lane by lane, and, on x86-64 `std` modules, `Avx`, one AVX
+//! register (`__m256d`, or `__m256` in `f32`) whose arithmetic, fused multiply-adds and
+//! branch-free `sin_cos` are written with `core::arch` intrinsics. The body over `Avx` is
+//! compiled for AVX2 and FMA and chosen at run time when the CPU has them (detected once);
+//! `no_std` modules and other targets have the portable body only.
+//!
+//! [`Mode::Lanes`]: super::lower::Mode::Lanes
 
 use super::RustOptions;
 use super::Scalar;
-use super::items::Output;
 use super::lower::body_lanes;
+use super::trig;
 use crate::kinematics::Kinematics;
 use crate::model::Model;
+use crate::sym::Poly;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
@@ -41,7 +48,7 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
     };
     let doc_fk = format!(" {what} (as [`fk`]), for each configuration of `q`, into `out`.");
     let doc_fk_with = format!(" {what} (as [`fk_with`]), for each configuration of `q`, into `out`.");
-    items.extend(lanes_fn(kin, opts, &format_ident!("fk_lanes"), Output::Matrix(model.fk())));
+    items.extend(lanes_fn(kin, opts, &format_ident!("fk_lanes"), Shape::Matrix(model.fk())));
     let matrix = quote!([[#ty; 4]; 4]);
     items.extend(entry(opts, "fk_many", &doc_fk, &matrix, "fk_lanes", false));
     if !opts.fold_params {
@@ -52,7 +59,7 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
         let doc = format!(
             " The geometric Jacobian of frame {end} in the base frame 0 (as [`jacobian`]), for each configuration of `q`, into `out`."
         );
-        items.extend(lanes_fn(kin, opts, &format_ident!("jacobian_lanes"), Output::Jacobian(model.jacobian())));
+        items.extend(lanes_fn(kin, opts, &format_ident!("jacobian_lanes"), Shape::Jacobian(model.jacobian())));
         items.extend(entry(opts, "jacobian_many", &doc, &quote!([[#ty; DOF]; 6]), "jacobian_lanes", !opts.fold_params));
     }
     let points: Vec<(&str, &[crate::sym::Poly; 3])> = model
@@ -70,8 +77,20 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
             /// The points of `points_many`, in its order: each one's position in frame 0.
             pub const POINTS: [&str; #n] = [#(#names),*];
         });
-        let vs: Vec<&[crate::sym::Poly; 3]> = points.iter().map(|(_, v)| *v).collect();
-        items.extend(lanes_fn(kin, opts, &format_ident!("points_lanes"), Output::Points(vs)));
+        // Each point from the link its frame is fixed to and its position in that link's frame.
+        let srcs: Vec<(usize, [Poly; 3])> = points
+            .iter()
+            .map(|(name, _)| {
+                let pm = model.points().iter().find(|p| p.name == *name).expect("a point of the model");
+                let frame = &model.robot().points.iter().find(|p| p.name == *name).expect("a point of the robot").frame;
+                let (link, up) = kin.from_link(frame);
+                let local = std::array::from_fn(|j| {
+                    (0..3).fold(up.p[j].clone(), |acc, m| acc.add(&up.r[j][m].mul(&pm.local[m])))
+                });
+                (link, local)
+            })
+            .collect();
+        items.extend(lanes_fn(kin, opts, &format_ident!("points_lanes"), Shape::Points(srcs)));
         let out = quote!([[#ty; 3]; #n]);
         let doc = " The position of every point of [`POINTS`] in frame 0, for each configuration of `q`, into `out`";
         let doc_default = format!("{doc}, at the default parameters.");
@@ -84,89 +103,351 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
     items
 }
 
-/// The lanes body of a batch function: a group of `LANES` configurations in, their outputs out.
-fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, out: Output<'_>) -> TokenStream {
+/// What a lanes body computes.
+enum Shape<'m> {
+    /// `fk`'s matrix.
+    Matrix(&'m crate::kinematics::Transform),
+    /// The Jacobian, given by its columns, written row-major.
+    Jacobian(&'m [[Poly; 6]]),
+    /// Points in frame 0, each given by a link and its position in that link's frame: the link
+    /// frames multiplied out on lanes, `T0i = T0(i-1)·T(i-1,i)` (each once for all its points),
+    /// then `T0i·p`.
+    Points(Vec<(usize, [Poly; 3])>),
+}
+
+/// One output entry of a lanes body: a constant, or lanes.
+enum Cell {
+    Constant(TokenStream),
+    Lanes(TokenStream),
+}
+
+/// A value of the points' arithmetic: a number known when generating, or lanes.
+#[derive(Clone)]
+enum Value {
+    Num(f64),
+    Lanes(TokenStream),
+}
+
+/// `Σ a·b (+ plus)` on lanes, products with a zero left out, products of numbers folded into one
+/// number, `±1·x` as `±x`, the others fused (`V::mul_add`).
+fn dot(opts: &RustOptions, terms: &[(&Value, &Value)], plus: Option<&Value>) -> Value {
+    let mut num = 0.0;
+    let mut acc: Option<TokenStream> = None;
+    let lanes = |x: TokenStream, negated: bool, acc: &mut Option<TokenStream>| {
+        *acc = Some(match (acc.take(), negated) {
+            (None, false) => x,
+            (None, true) => quote!(-#x),
+            (Some(a), false) => quote!(#a + #x),
+            (Some(a), true) => quote!(#a - #x),
+        });
+    };
+    if let Some(p) = plus {
+        match p {
+            Value::Num(x) => num += x,
+            Value::Lanes(x) => lanes(x.clone(), false, &mut acc),
+        }
+    }
+    for (a, b) in terms {
+        match (a, b) {
+            (Value::Num(x), Value::Num(y)) => num += x * y,
+            (Value::Num(x), _) | (_, Value::Num(x)) if *x == 0.0 => {}
+            (Value::Num(x), Value::Lanes(y)) | (Value::Lanes(y), Value::Num(x)) if x.abs() == 1.0 => {
+                lanes(y.clone(), *x < 0.0, &mut acc)
+            }
+            (Value::Num(x), Value::Lanes(y)) | (Value::Lanes(y), Value::Num(x)) => {
+                let x = opts.float(*x);
+                acc = Some(match acc.take() {
+                    None => quote!(V::splat(#x) * #y),
+                    Some(a) => quote!(V::mul_add(V::splat(#x), #y, #a)),
+                });
+            }
+            (Value::Lanes(x), Value::Lanes(y)) => {
+                acc = Some(match acc.take() {
+                    None => quote!(#x * #y),
+                    Some(a) => quote!(V::mul_add(#x, #y, #a)),
+                });
+            }
+        }
+    }
+    match acc {
+        None => Value::Num(num),
+        Some(a) if num == 0.0 => Value::Lanes(a),
+        Some(a) => {
+            let n = opts.float(num);
+            Value::Lanes(quote!(#a + V::splat(#n)))
+        }
+    }
+}
+
+/// Which entries of the link frames the points read, directly or through later frames: the
+/// zeros of the link transforms propagated down the chain `T0i = T0(i-1)·T(i-1,i)`.
+struct Plan {
+    /// The last link a point is on.
+    last: usize,
+    /// For each `T(i-1,i)`, `i = 1..=last`, the entries read.
+    link: Vec<[bool; 12]>,
+    /// For each `T0i`, `i = 0..=last`, the entries read.
+    frame: Vec<[bool; 12]>,
+}
+
+impl Plan {
+    fn of(kin: &Kinematics, points: &[(usize, [Poly; 3])]) -> Plan {
+        let last = points.iter().map(|(k, _)| *k).max().unwrap_or(0);
+        let links: Vec<[bool; 12]> = kin.links[..last]
+            .iter()
+            .map(|t| {
+                let nz: Vec<bool> = t.entries().map(|e| !e.is_zero()).collect();
+                std::array::from_fn(|k| nz[k])
+            })
+            .collect();
+        // Which entries of each T0i are not zero.
+        let mut nonzero: Vec<[bool; 12]> = vec![std::array::from_fn(|k| k % 5 == 0)];
+        for l in &links {
+            let t = nonzero[nonzero.len() - 1];
+            nonzero.push(std::array::from_fn(|e| {
+                let (r, c) = (e / 4, e % 4);
+                (0..3).any(|k| t[4 * r + k] && l[4 * k + c]) || (c == 3 && t[4 * r + 3])
+            }));
+        }
+        let mut frame = vec![[false; 12]; last + 1];
+        for (k, p) in points {
+            for j in 0..3 {
+                frame[*k][4 * j + 3] = true;
+                for m in 0..3 {
+                    frame[*k][4 * j + m] |= !p[m].is_zero();
+                }
+            }
+        }
+        let mut link = vec![[false; 12]; last];
+        for i in (1..=last).rev() {
+            let t = nonzero[i - 1];
+            for e in 0..12 {
+                let (r, c) = (e / 4, e % 4);
+                if !frame[i][e] || !nonzero[i][e] {
+                    frame[i][e] = false;
+                    continue;
+                }
+                for k in 0..3 {
+                    if t[4 * r + k] && links[i - 1][4 * k + c] {
+                        frame[i - 1][4 * r + k] = true;
+                        link[i - 1][4 * k + c] = true;
+                    }
+                }
+                if c == 3 && t[4 * r + 3] {
+                    frame[i - 1][4 * r + 3] = true;
+                }
+            }
+        }
+        Plan { last, link, frame }
+    }
+}
+
+/// A value bound to a `let` when it is lanes (a number stays a number).
+fn bind(lets: &mut Vec<TokenStream>, v: Value, id: &Ident) -> Value {
+    match v {
+        Value::Num(_) => v,
+        Value::Lanes(x) => {
+            lets.push(quote!(let #id = #x;));
+            Value::Lanes(quote!(#id))
+        }
+    }
+}
+
+/// The lanes body of a batch function: a group of `LANES` configurations in, their outputs out,
+/// four entries at a time through `Lane::write4` (each configuration's output is a flat run
+/// of entries).
+fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>) -> TokenStream {
     let dof = kin.dof();
     let ty = opts.ty();
-    let groups: Vec<Vec<&crate::sym::Poly>> = match &out {
-        Output::Matrix(t) => vec![t.entries().collect()],
-        Output::Jacobian(cols) => vec![(0..6).flat_map(|r| cols.iter().map(move |c| &c[r])).collect()],
-        Output::Points(vs) => vs.iter().map(|v| v.iter().collect()).collect(),
-        Output::Matrices(_) | Output::Point(_) => unreachable!("no batch function returns these"),
-    };
-    let (stmts, entries, used, lanes) = body_lanes(kin, opts, &groups);
-    // The entries that are lanes go into `e`, read lane by lane; the others (constants and
-    // parameters) are one value for every lane.
-    let mut in_e = Vec::new();
-    let mut k = 0usize;
-    let cells: Vec<Vec<TokenStream>> = entries
-        .iter()
-        .zip(&lanes)
-        .map(|(g, flags)| {
-            g.iter()
-                .zip(flags)
-                .map(|(t, &lane)| {
-                    if lane {
-                        in_e.push(t.clone());
-                        let i = proc_macro2::Literal::usize_unsuffixed(k);
-                        k += 1;
-                        quote!(e[#i][l])
-                    } else {
-                        t.clone()
-                    }
-                })
-                .collect()
-        })
-        .collect();
     let (z, o) = (opts.float(0.0), opts.float(1.0));
-    let (ret, value) = match &out {
-        Output::Matrix(_) => {
-            let e = &cells[0];
-            let (r0, r1, r2) = (&e[0..4], &e[4..8], &e[8..12]);
-            (quote!([[#ty; 4]; 4]), quote!([[#(#r0),*], [#(#r1),*], [#(#r2),*], [#z, #z, #z, #o]]))
+    let groups: Vec<Vec<&Poly>> = match &shape {
+        Shape::Matrix(t) => vec![t.entries().collect()],
+        Shape::Jacobian(cols) => vec![(0..6).flat_map(|r| cols.iter().map(move |c| &c[r])).collect()],
+        Shape::Points(points) => {
+            // The entries of the links' transforms that the points need and that are not
+            // constants, then the points' positions that are not.
+            let plan = Plan::of(kin, points);
+            let links = kin.links[..plan.last]
+                .iter()
+                .enumerate()
+                .flat_map(|(i, t)| t.entries().zip(plan.link[i]).filter_map(|(e, n)| n.then_some(e)));
+            vec![links.chain(points.iter().flat_map(|(_, l)| l.iter())).filter(|e| e.as_constant().is_none()).collect()]
         }
-        Output::Jacobian(_) => {
-            let rows = cells[0].chunks(dof).map(|r| quote!([#(#r),*]));
-            (quote!([[#ty; DOF]; 6]), quote!([#(#rows),*]))
-        }
-        Output::Points(_) => {
-            let n = proc_macro2::Literal::usize_unsuffixed(cells.len());
-            let ps = cells.iter().map(|c| quote!([#(#c),*]));
-            (quote!([[#ty; 3]; #n]), quote!([#(#ps),*]))
-        }
-        Output::Matrices(_) | Output::Point(_) => unreachable!("no batch function returns these"),
     };
-    let pats: Vec<TokenStream> = (0..dof)
-        .map(|i| {
-            if used[i] {
-                let q = format_ident!("q{}", i + 1);
-                quote!(#q)
-            } else {
-                quote!(_)
+    let (stmts, entries, used, constants) = body_lanes(kin, opts, &groups);
+    let cell = |g: usize, k: usize| match &constants[g][k] {
+        Some(c) => Cell::Constant(c.clone()),
+        None => Cell::Lanes(entries[g][k].clone()),
+    };
+    let mut lets = Vec::new();
+    // The `let`s of each link frame `T0i` (for the points), each emitted before the first
+    // entries that read it, and the frame each entry reads.
+    let mut frame_lets: Vec<Vec<TokenStream>> = Vec::new();
+    let mut reads_frame: Vec<usize> = Vec::new();
+    let (ret, cells): (TokenStream, Vec<Cell>) = match &shape {
+        Shape::Matrix(_) => {
+            let mut cells: Vec<Cell> = (0..12).map(|k| cell(0, k)).collect();
+            cells.extend([z.clone(), z.clone(), z.clone(), o.clone()].map(Cell::Constant));
+            (quote!([[#ty; 4]; 4]), cells)
+        }
+        Shape::Jacobian(_) => (quote!([[#ty; DOF]; 6]), (0..6 * dof).map(|k| cell(0, k)).collect()),
+        Shape::Points(points) => {
+            // Each entry that is not a constant is the next root of the one group, bound once.
+            let plan = Plan::of(kin, points);
+            let last = plan.last;
+            let mut next = 0usize;
+            let mut value = |e: &Poly, lets: &mut Vec<TokenStream>, id: Ident| match e.as_constant() {
+                Some(c) => Value::Num(crate::sym::num::to_f64(&c)),
+                None => {
+                    next += 1;
+                    bind(lets, Value::Lanes(entries[0][next - 1].clone()), &id)
+                }
+            };
+            // The entries a point does not need stand as zeros (nothing needed reads them).
+            let link_values: Vec<Vec<Value>> =
+                kin.links[..last]
+                    .iter()
+                    .enumerate()
+                    .map(|(i, t)| {
+                        t.entries()
+                            .zip(plan.link[i])
+                            .enumerate()
+                            .map(|(k, (e, n))| {
+                                if n { value(e, &mut lets, format_ident!("l{}_{}", i + 1, k)) } else { Value::Num(0.0) }
+                            })
+                            .collect()
+                    })
+                    .collect();
+            let locals: Vec<[Value; 3]> = points
+                .iter()
+                .enumerate()
+                .map(|(n, (_, l))| std::array::from_fn(|m| value(&l[m], &mut lets, format_ident!("p{}_{}", n, m))))
+                .collect();
+            // T0i, row-major 3×4, for i = 0..=last: the entries the points need.
+            let mut frames: Vec<Vec<Value>> =
+                vec![(0..12).map(|k| Value::Num(if k % 5 == 0 { 1.0 } else { 0.0 })).collect()];
+            for (i, l) in link_values.iter().enumerate() {
+                let t = &frames[i];
+                let mut next = Vec::new();
+                let mut mine = Vec::new();
+                for r in 0..3 {
+                    for c in 0..4 {
+                        if !plan.frame[i + 1][4 * r + c] {
+                            next.push(Value::Num(0.0));
+                            continue;
+                        }
+                        let terms: Vec<(&Value, &Value)> = (0..3).map(|k| (&t[4 * r + k], &l[4 * k + c])).collect();
+                        let plus = if c == 3 { Some(&t[4 * r + 3]) } else { None };
+                        let v = dot(opts, &terms, plus);
+                        next.push(bind(&mut mine, v, &format_ident!("f{}_{}{}", i + 1, r, c)));
+                    }
+                }
+                frames.push(next);
+                frame_lets.push(mine);
             }
+            let mut cells = Vec::new();
+            for ((k, _), l) in points.iter().zip(&locals) {
+                let t = &frames[*k];
+                reads_frame.extend([*k; 3]);
+                for j in 0..3 {
+                    let terms: Vec<(&Value, &Value)> = (0..3).map(|m| (&t[4 * j + m], &l[m])).collect();
+                    cells.push(match dot(opts, &terms, Some(&t[4 * j + 3])) {
+                        Value::Num(x) => Cell::Constant(opts.float(x)),
+                        Value::Lanes(x) => Cell::Lanes(x),
+                    });
+                }
+            }
+            let n = proc_macro2::Literal::usize_unsuffixed(cells.len() / 3);
+            (quote!([[#ty; 3]; #n]), cells)
+        }
+    };
+    // Four entries at a time: transposed into each configuration's run (a block of constants
+    // written as it is); the last entries, fewer than four, lane by lane.
+    let mut blocks = Vec::new();
+    let mut writes = Vec::new();
+    let stride = proc_macro2::Literal::usize_unsuffixed(cells.len());
+    // Entry `k` of lane `l`'s run.
+    let index = |k: usize| {
+        let k = proc_macro2::Literal::usize_unsuffixed(k);
+        if k.to_string() == "0" { quote!(l * #stride) } else { quote!(l * #stride + #k) }
+    };
+    let mut tail = Vec::new();
+    // The blocks in the order of the frames they read (the points of a link after its frame).
+    let needs = |b: usize| reads_frame.iter().skip(4 * b).take(4).max().copied().unwrap_or(0);
+    let mut order: Vec<usize> = (0..cells.len().div_ceil(4)).collect();
+    order.sort_by_key(|&b| needs(b));
+    let mut frames_done = 0usize;
+    for b in order {
+        let chunk = &cells[4 * b..(4 * b + 4).min(cells.len())];
+        let a = proc_macro2::Literal::usize_unsuffixed(4 * b);
+        let needs = needs(b);
+        while frames_done < needs {
+            blocks.append(&mut frame_lets[frames_done]);
+            frames_done += 1;
+        }
+        let n = proc_macro2::Literal::usize_unsuffixed(chunk.len());
+        if chunk.iter().all(|c| matches!(c, Cell::Constant(_))) {
+            let cs = chunk.iter().map(|c| match c {
+                Cell::Constant(c) | Cell::Lanes(c) => c,
+            });
+            let at = index(4 * b);
+            writes.push(quote!(o[#at..][..#n].copy_from_slice(&[#(#cs),*]);));
+        } else if chunk.len() == 4 {
+            let xs = chunk.iter().map(|c| match c {
+                Cell::Constant(c) => quote!(V::splat(#c)),
+                Cell::Lanes(x) => x.clone(),
+            });
+            blocks.push(quote!(V::write4([#(#xs),*], o, #stride, #a);));
+        } else {
+            for (m, c) in chunk.iter().enumerate() {
+                let at = index(4 * b + m);
+                match c {
+                    Cell::Constant(c) => writes.push(quote!(o[#at] = #c;)),
+                    Cell::Lanes(x) => {
+                        let i = proc_macro2::Literal::usize_unsuffixed(tail.len());
+                        tail.push(quote!(V::store(#x)));
+                        writes.push(quote!(o[#at] = e[#i][l];));
+                    }
+                }
+            }
+        }
+    }
+    let e = if tail.is_empty() { quote!() } else { quote!(let e = [#(#tail),*];) };
+    let fill = if writes.is_empty() {
+        quote!()
+    } else {
+        quote! {
+            for l in 0..LANES {
+                #(#writes)*
+            }
+        }
+    };
+    let loads: Vec<TokenStream> = (0..dof)
+        .filter(|&i| used[i])
+        .map(|i| {
+            let q = format_ident!("q{}", i + 1);
+            let j = proc_macro2::Literal::usize_unsuffixed(i);
+            quote!(let #q: V = column(q, #j);)
         })
         .collect();
-    let q_in =
-        if used[..dof].iter().any(|u| *u) { quote!(let [#(#pats),*] = transpose(q);) } else { quote!(let _ = q;) };
+    let q_in = if loads.is_empty() { quote!(let _ = q;) } else { quote!(#(#loads)*) };
     let args = if opts.fold_params {
         quote!(q: &[[#ty; DOF]; LANES], out: &mut [#ret; LANES])
     } else {
         let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
         quote!(q: &[[#ty; DOF]; LANES], #p: &Params, out: &mut [#ret; LANES])
     };
-    let (e, fill) = if in_e.is_empty() {
-        (quote!(), quote!(for o in out.iter_mut() { *o = #value; }))
-    } else {
-        (quote!(let e = [#(#in_e),*];), quote!(for (l, o) in out.iter_mut().enumerate() { *o = #value; }))
-    };
-    let doc = " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out a configuration at a time.";
+    let doc = " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.";
     quote! {
         #[doc = #doc]
         #[inline(always)]
         #[allow(clippy::approx_constant)]
-        fn #name(#args) {
+        fn #name<V: Lane>(#args) {
             #q_in
             #stmts
+            #(#lets)*
+            let o = out.as_flattened_mut().as_flattened_mut();
+            #(#blocks)*
             #e
             #fill
         }
@@ -179,15 +460,16 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
     let ty = opts.ty();
     let name = format_ident!("{name}");
     let body = format_ident!("{body}");
-    let (args, pass, call) = match (opts.fold_params, with_params) {
-        (true, _) => (quote!(q: &[[#ty; DOF]], out: &mut [#out]), quote!(q, out), quote!(#body)),
-        (false, true) => {
-            (quote!(q: &[[#ty; DOF]], p: &Params, out: &mut [#out]), quote!(q, p, out), quote!(|q, o| #body(q, p, o)))
-        }
-        (false, false) => {
-            (quote!(q: &[[#ty; DOF]], out: &mut [#out]), quote!(q, out), quote!(|q, o| #body(q, &Params::DEFAULT, o)))
-        }
+    let (args, pass) = match (opts.fold_params, with_params) {
+        (false, true) => (quote!(q: &[[#ty; DOF]], p: &Params, out: &mut [#out]), quote!(q, p, out)),
+        _ => (quote!(q: &[[#ty; DOF]], out: &mut [#out]), quote!(q, out)),
     };
+    let call = |lane: TokenStream| match (opts.fold_params, with_params) {
+        (true, _) => quote!(#body::<#lane>),
+        (false, true) => quote!(|q, o| #body::<#lane>(q, p, o)),
+        (false, false) => quote!(|q, o| #body::<#lane>(q, &Params::DEFAULT, o)),
+    };
+    let (portable_call, avx_call) = (call(quote!(Portable)), call(quote!(Avx)));
     let docs = quote! {
         #[doc = #doc]
         ///
@@ -201,7 +483,7 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         return quote! {
             #docs
             pub fn #name(#args) {
-                batch(q, out, #call);
+                batch(q, out, #portable_call);
             }
         };
     }
@@ -225,7 +507,7 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         #[doc = #doc_portable]
         #[doc(hidden)]
         pub fn #portable(#args) {
-            batch(q, out, #call);
+            batch(q, out, #portable_call);
         }
 
         #[doc = #doc_avx2]
@@ -233,117 +515,170 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2,fma")]
         pub fn #avx2(#args) {
-            batch(q, out, #call);
+            batch(q, out, #avx_call);
         }
     }
 }
 
-/// The support of the batch functions: `Lanes` and its arithmetic, `transpose`, the `batch`
-/// driver and, for `std`, the detection of AVX2 and FMA (nothing unless the batch functions are
-/// emitted). The kernel's `sin_cos_lanes` is the trigonometry's.
+/// The support of the batch functions: the `Lane` trait, its `Portable` and (x86-64, `std`)
+/// `Avx` lane types, `column`, the `batch` driver and the detection of AVX2 and FMA (nothing
+/// unless the batch functions are emitted). The portable lanes' `sin_cos` is the kernel's
+/// `sin_cos_one`, lane by lane.
 pub(super) fn support(opts: &RustOptions) -> TokenStream {
     if !opts.batch {
         return TokenStream::new();
     }
     let ty = opts.ty();
+    let f32 = opts.scalar == Scalar::F32;
+    let width = lanes(opts);
+    let w = proc_macro2::Literal::usize_unsuffixed(width);
     let zero = opts.float(0.0);
+    let limit_value = if f32 { trig::LIMIT_F32 } else { trig::LIMIT };
+    let limit = opts.float(limit_value);
+    let lane_doc = format!(
+        " The sine and cosine of every lane of every angle, by the kernel; if a lane is of magnitude {limit_value:e} or more, infinite or NaN, every angle goes to the library's `sin` and `cos` (one test for all, outside the arithmetic)."
+    );
+    let (sin, cos) = match (opts.no_std, f32) {
+        (true, true) => (quote!(libm::sinf), quote!(libm::cosf)),
+        (true, false) => (quote!(libm::sin), quote!(libm::cos)),
+        (false, _) => (quote!(#ty::sin), quote!(#ty::cos)),
+    };
     let mut out = quote! {
-        /// `L` values, one a configuration of a group of a batch function (structure of arrays):
-        /// its arithmetic is the scalar one lane by lane, in loops the compiler turns into
-        /// vector instructions.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Lanes<const L: usize>(pub [#ty; L]);
-
-        impl<const L: usize> Lanes<L> {
+        /// A group of configurations side by side, one value a configuration (a lane): the
+        /// arithmetic of the batch functions' lanes bodies.
+        pub trait Lane:
+            Copy
+            + core::ops::Add<Output = Self>
+            + core::ops::Sub<Output = Self>
+            + core::ops::Mul<Output = Self>
+            + core::ops::Neg<Output = Self>
+        {
             /// The same value in every lane.
+            fn splat(x: #ty) -> Self;
+            /// The lanes of an array.
+            fn load(x: [#ty; #w]) -> Self;
+            /// The lanes as an array.
+            fn store(self) -> [#ty; #w];
+            /// `a·b + c`, fused where the lanes are vector registers (FMA).
+            fn mul_add(a: Self, b: Self, c: Self) -> Self;
+            /// `c − a·b`, fused where the lanes are vector registers (FMA).
+            fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
+            /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
+            fn small(self) -> bool;
+            /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
+            /// its rounding), for lanes that are [`Lane::small`].
+            fn sin_cos(self) -> (Self, Self);
+            /// The sine and cosine of every lane by the library.
+            fn sin_cos_library(self) -> (Self, Self);
+            #[doc = #lane_doc]
             #[inline(always)]
-            pub fn splat(x: #ty) -> Self {
-                Self([x; L])
+            fn sin_cos_all<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+                let (mut s, mut c) = (x, x);
+                if x.iter().all(|v| v.small()) {
+                    for k in 0..N {
+                        (s[k], c[k]) = x[k].sin_cos();
+                    }
+                } else {
+                    for k in 0..N {
+                        (s[k], c[k]) = x[k].sin_cos_library();
+                    }
+                }
+                (s, c)
+            }
+            /// Writes four entries of every lane, `[x[0][l], x[1][l], x[2][l], x[3][l]]`, at
+            /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
+            /// `stride` entries from `l * stride`).
+            fn write4(x: [Self; 4], out: &mut [#ty], stride: usize, at: usize);
+        }
+
+        /// Lanes as an array, whose arithmetic is the scalar one lane by lane (any target).
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Portable(pub [#ty; #w]);
+
+        impl Lane for Portable {
+            #[inline(always)]
+            fn splat(x: #ty) -> Self {
+                Self([x; #w])
+            }
+
+            #[inline(always)]
+            fn load(x: [#ty; #w]) -> Self {
+                Self(x)
+            }
+
+            #[inline(always)]
+            fn store(self) -> [#ty; #w] {
+                self.0
+            }
+
+            #[inline(always)]
+            fn mul_add(a: Self, b: Self, c: Self) -> Self {
+                a * b + c
+            }
+
+            #[inline(always)]
+            fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+                c - a * b
+            }
+
+            #[inline(always)]
+            fn small(self) -> bool {
+                self.0.iter().all(|x| x.abs() < #limit)
+            }
+
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                let (mut s, mut c) = ([#zero; #w], [#zero; #w]);
+                for l in 0..#w {
+                    (s[l], c[l]) = sin_cos_one(self.0[l]);
+                }
+                (Self(s), Self(c))
+            }
+
+            #[inline(always)]
+            fn sin_cos_library(self) -> (Self, Self) {
+                (Self(self.0.map(#sin)), Self(self.0.map(#cos)))
+            }
+
+            #[inline(always)]
+            fn write4(x: [Self; 4], out: &mut [#ty], stride: usize, at: usize) {
+                for l in 0..#w {
+                    out[l * stride + at..][..4].copy_from_slice(&[x[0].0[l], x[1].0[l], x[2].0[l], x[3].0[l]]);
+                }
             }
         }
 
-        impl<const L: usize> core::ops::Index<usize> for Lanes<L> {
-            type Output = #ty;
-
-            #[inline(always)]
-            fn index(&self, l: usize) -> &#ty {
-                &self.0[l]
-            }
-        }
-
-        impl<const L: usize> core::ops::Neg for Lanes<L> {
+        impl core::ops::Neg for Portable {
             type Output = Self;
 
             #[inline(always)]
-            fn neg(mut self) -> Self {
-                for l in 0..L {
-                    self.0[l] = -self.0[l];
-                }
-                self
+            fn neg(self) -> Self {
+                Self(self.0.map(|x| -x))
             }
         }
     };
-    for (tr, method, assign) in [("Add", "add", "+="), ("Sub", "sub", "-="), ("Mul", "mul", "*="), ("Div", "div", "/=")]
-    {
+    for (tr, method) in [("Add", "add"), ("Sub", "sub"), ("Mul", "mul")] {
         let tr = format_ident!("{tr}");
         let method = format_ident!("{method}");
-        let assign: TokenStream = assign.parse().expect("an operator");
-        let op: TokenStream = assign.to_string()[..1].parse().expect("an operator");
-        // `x op lanes`, in place in the lanes: `+` and `*` commute (exactly, in IEEE arithmetic).
-        let scalar_first = if matches!(method.to_string().as_str(), "add" | "mul") {
-            quote!(rhs.0[l] #assign self;)
-        } else {
-            quote!(rhs.0[l] = self #op rhs.0[l];)
-        };
         out.extend(quote! {
-            impl<const L: usize> core::ops::#tr for Lanes<L> {
+            impl core::ops::#tr for Portable {
                 type Output = Self;
 
                 #[inline(always)]
                 fn #method(mut self, rhs: Self) -> Self {
-                    for l in 0..L {
-                        self.0[l] #assign rhs.0[l];
+                    for l in 0..#w {
+                        self.0[l] = core::ops::#tr::#method(self.0[l], rhs.0[l]);
                     }
                     self
-                }
-            }
-
-            impl<const L: usize> core::ops::#tr<#ty> for Lanes<L> {
-                type Output = Self;
-
-                #[inline(always)]
-                fn #method(mut self, rhs: #ty) -> Self {
-                    for l in 0..L {
-                        self.0[l] #assign rhs;
-                    }
-                    self
-                }
-            }
-
-            impl<const L: usize> core::ops::#tr<Lanes<L>> for #ty {
-                type Output = Lanes<L>;
-
-                #[inline(always)]
-                fn #method(self, mut rhs: Lanes<L>) -> Lanes<L> {
-                    for l in 0..L {
-                        #scalar_first
-                    }
-                    rhs
                 }
             }
         });
     }
     out.extend(quote! {
-        /// A group of `L` configurations of `D` joints as `D` lanes (one a joint).
+        /// Joint `j` of a group of configurations, as lanes.
         #[inline(always)]
-        pub fn transpose<const D: usize, const L: usize>(q: &[[#ty; D]; L]) -> [Lanes<L>; D] {
-            let mut out = [Lanes([#zero; L]); D];
-            for (l, q) in q.iter().enumerate() {
-                for (o, x) in out.iter_mut().zip(q) {
-                    o.0[l] = *x;
-                }
-            }
-            out
+        pub fn column<V: Lane, const D: usize>(q: &[[#ty; D]; #w], j: usize) -> V {
+            V::load(core::array::from_fn(|l| q[l][j]))
         }
 
         /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills.
@@ -370,6 +705,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
         }
     });
     if !opts.no_std {
+        out.extend(avx(opts));
         out.extend(quote! {
             /// Whether the CPU has AVX2 and FMA, detected on the first call and remembered.
             #[cfg(target_arch = "x86_64")]
@@ -392,3 +728,222 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     }
     out
 }
+
+/// The `Avx` lane type: one AVX register of lanes (`__m256d`, or `__m256` in `f32`), its
+/// arithmetic by intrinsics, and a branch-free `sin_cos`: the kernel's reduction with rounding
+/// by the shift constant, its polynomials by fused multiply-adds, the quadrant's swap by a
+/// blend on a mask and its signs by an exclusive or.
+fn avx(opts: &RustOptions) -> TokenStream {
+    let ty = opts.ty();
+    let f32 = opts.scalar == Scalar::F32;
+    let f = |x: f64| opts.float(x);
+    let (vt, sx, ix) = if f32 { ("__m256", "ps", "epi32") } else { ("__m256d", "pd", "epi64") };
+    let vt = format_ident!("{vt}");
+    let op = |name: &str| format_ident!("_mm256_{name}_{sx}");
+    let iop = |name: &str| format_ident!("_mm256_{name}_{ix}");
+    let (add, sub, mul, xor, set1, loadu, storeu) =
+        (op("add"), op("sub"), op("mul"), op("xor"), op("set1"), op("loadu"), op("storeu"));
+    let (fmadd, fnmadd, blendv, andnot, cmp, movemask) =
+        (op("fmadd"), op("fnmadd"), op("blendv"), op("andnot"), op("cmp"), op("movemask"));
+    let (cast_i, cast_f) = if f32 {
+        (format_ident!("_mm256_castps_si256"), format_ident!("_mm256_castsi256_ps"))
+    } else {
+        (format_ident!("_mm256_castpd_si256"), format_ident!("_mm256_castsi256_pd"))
+    };
+    let (cmpeq, slli, addi) = (iop("cmpeq"), iop("slli"), iop("add"));
+    let set1i = if f32 { format_ident!("_mm256_set1_epi32") } else { format_ident!("_mm256_set1_epi64x") };
+    let width = lanes(opts);
+    let w = proc_macro2::Literal::usize_unsuffixed(width);
+    let all = proc_macro2::Literal::i32_unsuffixed((1 << width) - 1);
+    let sign_shift = proc_macro2::Literal::i32_unsuffixed(if f32 { 30 } else { 62 });
+    let zero = f(0.0);
+    let limit = f(if f32 { trig::LIMIT_F32 } else { trig::LIMIT });
+    let c = |x: f64| {
+        let v = f(x.abs());
+        if x < 0.0 { quote!(#set1(-#v)) } else { quote!(#set1(#v)) }
+    };
+    let frac_2_pi = if f32 { quote!(core::f32::consts::FRAC_2_PI) } else { quote!(core::f64::consts::FRAC_2_PI) };
+    let (shift, pio2) = if f32 { (12582912.0, trig::PIO2_F32) } else { (trig::SHIFT, trig::PIO2) };
+    let shift = c(shift);
+    let [p0, p1, p2] = pio2.map(c);
+    let polys = if f32 {
+        let [s0, s1, s2] = trig::SIN_F32.map(c);
+        let [c0, c1, c2] = trig::COS_F32.map(c);
+        quote! {
+            let z2 = #mul(z, z);
+            let ps = #fmadd(#fmadd(#s0, z, #s1), z, #s2);
+            let pc = #fmadd(#fmadd(#c0, z, #c1), z, #c2);
+        }
+    } else {
+        let [s0, s1, s2, s3, s4, s5] = trig::SIN.map(c);
+        let [c0, c1, c2, c3, c4, c5] = trig::COS.map(c);
+        quote! {
+            let z2 = #mul(z, z);
+            let z4 = #mul(z2, z2);
+            let ps = #fmadd(#fmadd(#s0, z, #s1), z4, #fmadd(#fmadd(#s2, z, #s3), z2, #fmadd(#s4, z, #s5)));
+            let pc = #fmadd(#fmadd(#c0, z, #c1), z4, #fmadd(#fmadd(#c2, z, #c3), z2, #fmadd(#c4, z, #c5)));
+        }
+    };
+    let (half, one, minus_zero) = (c(0.5), c(1.0), quote!(#set1(-#zero)));
+    let transpose: TokenStream = if f32 { F32_TRANSPOSE } else { F64_TRANSPOSE }.parse().expect("Rust tokens");
+    let mut impls = TokenStream::new();
+    for (tr, method, intr) in [("Add", "add", &add), ("Sub", "sub", &sub), ("Mul", "mul", &mul)] {
+        let tr = format_ident!("{tr}");
+        let method = format_ident!("{method}");
+        impls.extend(quote! {
+            impl core::ops::#tr for Avx {
+                type Output = Self;
+
+                #[inline(always)]
+                fn #method(self, rhs: Self) -> Self {
+                    // SAFETY: an `Avx` is made only where the CPU has AVX2 and FMA.
+                    unsafe { Self(#intr(self.0, rhs.0)) }
+                }
+            }
+        });
+    }
+    quote! {
+        /// The lane type of the bodies compiled for AVX2 and FMA (x86-64): one AVX register.
+        #[cfg(target_arch = "x86_64")]
+        pub use avx::Avx;
+
+        /// The `Avx` lanes: their arithmetic by `core::arch` intrinsics.
+        #[cfg(target_arch = "x86_64")]
+        mod avx {
+            use super::Lane;
+            use core::arch::x86_64::*;
+
+            /// Lanes in one AVX register. Its methods run AVX2 and FMA instructions: make one
+            /// only in a function compiled for them, on a CPU that has them (the `_avx2` bodies).
+            #[derive(Clone, Copy, Debug)]
+            pub struct Avx(#vt);
+
+            #impls
+
+            impl core::ops::Neg for Avx {
+                type Output = Self;
+
+                #[inline(always)]
+                fn neg(self) -> Self {
+                    // SAFETY: as for the arithmetic.
+                    unsafe { Self(#xor(self.0, #minus_zero)) }
+                }
+            }
+
+            impl Lane for Avx {
+                #[inline(always)]
+                fn splat(x: #ty) -> Self {
+                    // SAFETY: as for the arithmetic.
+                    unsafe { Self(#set1(x)) }
+                }
+
+                #[inline(always)]
+                fn load(x: [#ty; #w]) -> Self {
+                    // SAFETY: as for the arithmetic; `x` holds a register's lanes.
+                    unsafe { Self(#loadu(x.as_ptr())) }
+                }
+
+                #[inline(always)]
+                fn store(self) -> [#ty; #w] {
+                    let mut out = [#zero; #w];
+                    // SAFETY: as for the arithmetic; `out` holds a register's lanes.
+                    unsafe { #storeu(out.as_mut_ptr(), self.0) };
+                    out
+                }
+
+                #[inline(always)]
+                fn mul_add(a: Self, b: Self, c: Self) -> Self {
+                    // SAFETY: as for the arithmetic.
+                    unsafe { Self(#fmadd(a.0, b.0, c.0)) }
+                }
+
+                #[inline(always)]
+                fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+                    // SAFETY: as for the arithmetic.
+                    unsafe { Self(#fnmadd(a.0, b.0, c.0)) }
+                }
+
+                #transpose
+
+                #[inline(always)]
+                fn small(self) -> bool {
+                    // SAFETY: as for the arithmetic.
+                    unsafe { #movemask(#cmp::<_CMP_LT_OQ>(#andnot(#minus_zero, self.0), #set1(#limit))) == #all }
+                }
+
+                #[inline(always)]
+                fn sin_cos_library(self) -> (Self, Self) {
+                    let x = self.store();
+                    (Self::load(x.map(#ty::sin)), Self::load(x.map(#ty::cos)))
+                }
+
+                #[inline(always)]
+                fn sin_cos(self) -> (Self, Self) {
+                    // SAFETY: as for the arithmetic.
+                    unsafe {
+                        let x = self.0;
+                        // `k` = `x·2/π` rounded (the quadrant in the low bits of `shifted`),
+                        // `r = x − k·π/2` in three parts.
+                        let shifted = #fmadd(x, #set1(#frac_2_pi), #shift);
+                        let k = #sub(shifted, #shift);
+                        let r = #fnmadd(k, #p2, #fnmadd(k, #p1, #fnmadd(k, #p0, x)));
+                        let z = #mul(r, r);
+                        #polys
+                        let rs = #fmadd(#mul(r, z), ps, r);
+                        let rc = #fmadd(z2, pc, #fnmadd(#half, z, #one));
+                        // Odd quadrants swap the two; quadrants 2, 3 negate the sine and 1, 2 the
+                        // cosine.
+                        let quadrant = #cast_i(shifted);
+                        let (bit0, bit1) = (#set1i(1), #set1i(2));
+                        let odd = #cast_f(#cmpeq(_mm256_and_si256(quadrant, bit0), bit0));
+                        let sin_sign = #cast_f(#slli::<#sign_shift>(_mm256_and_si256(quadrant, bit1)));
+                        let cos_sign =
+                            #cast_f(#slli::<#sign_shift>(_mm256_and_si256(#addi(quadrant, bit0), bit1)));
+                        (
+                            Self(#xor(#blendv(rs, rc, odd), sin_sign)),
+                            Self(#xor(#blendv(rc, rs, odd), cos_sign)),
+                        )
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// `Avx::write4` in `f64`: two unpacks and a swap of halves, a store a lane.
+const F64_TRANSPOSE: &str = r#"
+                #[inline(always)]
+                fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+                    // SAFETY: as for the arithmetic; each store writes the four entries of a slice.
+                    unsafe {
+                        let (t0, t1) = (_mm256_unpacklo_pd(x[0].0, x[1].0), _mm256_unpackhi_pd(x[0].0, x[1].0));
+                        let (t2, t3) = (_mm256_unpacklo_pd(x[2].0, x[3].0), _mm256_unpackhi_pd(x[2].0, x[3].0));
+                        _mm256_storeu_pd(out[at..][..4].as_mut_ptr(), _mm256_permute2f128_pd::<0x20>(t0, t2));
+                        _mm256_storeu_pd(out[stride + at..][..4].as_mut_ptr(), _mm256_permute2f128_pd::<0x20>(t1, t3));
+                        _mm256_storeu_pd(out[2 * stride + at..][..4].as_mut_ptr(), _mm256_permute2f128_pd::<0x31>(t0, t2));
+                        _mm256_storeu_pd(out[3 * stride + at..][..4].as_mut_ptr(), _mm256_permute2f128_pd::<0x31>(t1, t3));
+                    }
+                }
+"#;
+
+/// `Avx::write4` in `f32`: two unpacks and a shuffle, each lane's four in half a register.
+const F32_TRANSPOSE: &str = r#"
+                #[inline(always)]
+                fn write4(x: [Self; 4], out: &mut [f32], stride: usize, at: usize) {
+                    // SAFETY: as for the arithmetic; each store writes the four entries of a slice.
+                    unsafe {
+                        let (t0, t1) = (_mm256_unpacklo_ps(x[0].0, x[1].0), _mm256_unpackhi_ps(x[0].0, x[1].0));
+                        let (t2, t3) = (_mm256_unpacklo_ps(x[2].0, x[3].0), _mm256_unpackhi_ps(x[2].0, x[3].0));
+                        let rows = [
+                            _mm256_shuffle_ps::<0x44>(t0, t2),
+                            _mm256_shuffle_ps::<0xEE>(t0, t2),
+                            _mm256_shuffle_ps::<0x44>(t1, t3),
+                            _mm256_shuffle_ps::<0xEE>(t1, t3),
+                        ];
+                        for (l, r) in rows.into_iter().enumerate() {
+                            _mm_storeu_ps(out[l * stride + at..][..4].as_mut_ptr(), _mm256_castps256_ps128(r));
+                            _mm_storeu_ps(out[(l + 4) * stride + at..][..4].as_mut_ptr(), _mm256_extractf128_ps::<1>(r));
+                        }
+                    }
+                }
+"#;

@@ -1042,6 +1042,7 @@ fn expressions(
         temps: scope.temps,
         trig: &trig,
         opts,
+        mode: super::lower::Mode::Scalar,
     };
     b.count_uses(&roots);
     let exprs: Vec<TokenStream> = roots.iter().map(|&r| b.tokens(r)).collect();

@@ -23,8 +23,6 @@ pub(super) enum Output<'t> {
     Matrices(Vec<&'t Transform>),
     /// One point.
     Point(&'t [crate::sym::Poly; 3]),
-    /// Several points, one after the other.
-    Points(Vec<&'t [crate::sym::Poly; 3]>),
     /// A 6×n matrix given by its columns, returned row-major.
     Jacobian(&'t [[crate::sym::Poly; 6]]),
 }
@@ -49,7 +47,6 @@ pub(super) fn function_with(
         Output::Matrix(t) => vec![t.entries().collect()],
         Output::Matrices(ts) => ts.iter().map(|t| t.entries().collect()).collect(),
         Output::Point(v) => vec![v.iter().collect()],
-        Output::Points(vs) => vs.iter().map(|v| v.iter().collect()).collect(),
         Output::Jacobian(cols) => vec![(0..6).flat_map(|r| cols.iter().map(move |c| &c[r])).collect()],
     };
     let (stmts, entries, used) = body_entries(kin, opts, &groups);
@@ -63,11 +60,6 @@ pub(super) fn function_with(
         Output::Point(_) => {
             let e = &entries[0];
             (quote!([#ty; 3]), quote!([#(#e),*]))
-        }
-        Output::Points(_) => {
-            let n = proc_macro2::Literal::usize_unsuffixed(entries.len());
-            let ps = entries.iter().map(|e| quote!([#(#e),*]));
-            (quote!([[#ty; 3]; #n]), quote!([#(#ps),*]))
         }
         Output::Jacobian(_) => {
             let rows = entries[0].chunks(dof).map(|r| quote!([#(#r),*]));

@@ -21,6 +21,8 @@ pub(super) struct Body<'a> {
     pub(super) temps: usize,
     pub(super) trig: &'a BTreeMap<AtomId, Ident>,
     pub(super) opts: &'a RustOptions,
+    /// How the body computes ([`Mode::Lanes`]: every value lanes of type `V`).
+    pub(super) mode: Mode,
 }
 
 impl Body<'_> {
@@ -55,7 +57,7 @@ impl Body<'_> {
         }
         let node = self.dag.nodes[n].clone();
         let ts = match node {
-            Node::Num(bits) => self.opts.constant(f64::from_bits(bits)),
+            Node::Num(bits) => self.splat(self.opts.constant(f64::from_bits(bits))),
             Node::Atom(id) => self.atom(id),
             Node::Neg(c) => {
                 let inner = self.tokens(c);
@@ -65,6 +67,7 @@ impl Body<'_> {
                     quote!(-#inner)
                 }
             }
+            Node::Mul(factors) if self.mode == Mode::Lanes => self.tokens_of_product(&factors),
             Node::Mul(factors) => {
                 let parts: Vec<TokenStream> = factors
                     .iter()
@@ -77,6 +80,7 @@ impl Body<'_> {
                     .collect();
                 join(&parts, quote!(*))
             }
+            Node::Add(terms) if self.mode == Mode::Lanes => self.fused_sum(terms),
             Node::Add(mut terms) => {
                 // A term that is not negated first: `c - a b`, not `-a b + c` (one negation
                 // fewer).
@@ -122,7 +126,99 @@ impl Body<'_> {
         ts
     }
 
+    /// A sum on lanes: each product term fused into the sum of the terms before it
+    /// (`V::mul_add(a, b, acc)`, `V::neg_mul_add(a, b, acc)` for `acc - a b`), starting from a
+    /// term that is not a product where there is one.
+    fn fused_sum(&mut self, mut terms: Vec<usize>) -> TokenStream {
+        let unbound_mul = |b: &Self, t: usize| !b.bound.contains_key(&t) && matches!(b.dag.nodes[t], Node::Mul(_));
+        let product = |b: &Self, t: usize| match b.dag.nodes[t] {
+            Node::Neg(inner) if !b.bound.contains_key(&t) && unbound_mul(b, inner) => Some((inner, true)),
+            _ if unbound_mul(b, t) => Some((t, false)),
+            _ => None,
+        };
+        let start = terms
+            .iter()
+            .position(|&t| product(self, t).is_none() && !matches!(self.dag.nodes[t], Node::Neg(_)))
+            .or_else(|| terms.iter().position(|&t| product(self, t).is_none()))
+            .or_else(|| terms.iter().position(|&t| !matches!(self.dag.nodes[t], Node::Neg(_))))
+            .unwrap_or(0);
+        let first = terms.remove(start);
+        // A function argument, or the left operand of `+` and `-`: no parentheses.
+        let mut acc = self.tokens(first);
+        for t in terms {
+            match product(self, t) {
+                Some((m, negated)) => {
+                    let Node::Mul(factors) = self.dag.nodes[m].clone() else { unreachable!("a product") };
+                    let (last, head) = factors.split_last().expect("a product has factors");
+                    // Function arguments: a single factor needs no parentheses.
+                    let head = match head {
+                        [one] => self.tokens(*one),
+                        _ => self.tokens_of_product(head),
+                    };
+                    let last = self.tokens(*last);
+                    acc = if negated {
+                        quote!(V::neg_mul_add(#head, #last, #acc))
+                    } else {
+                        quote!(V::mul_add(#head, #last, #acc))
+                    };
+                }
+                None => {
+                    let (negated, inner) = match self.dag.nodes[t] {
+                        Node::Neg(inner) if !self.bound.contains_key(&t) => (true, inner),
+                        _ => (false, t),
+                    };
+                    let mut x = self.tokens(inner);
+                    if infix(&x) {
+                        x = quote!((#x));
+                    }
+                    acc = if negated { quote!(#acc - #x) } else { quote!(#acc + #x) };
+                }
+            }
+        }
+        acc
+    }
+
+    /// The product of these factors on lanes, each factor that is an infix expression in
+    /// parentheses.
+    fn tokens_of_product(&mut self, factors: &[usize]) -> TokenStream {
+        let parts: Vec<TokenStream> = factors
+            .iter()
+            .map(|&f| {
+                let t = self.tokens(f);
+                if infix(&t) { quote!((#t)) } else { t }
+            })
+            .collect();
+        join(&parts, quote!(*))
+    }
+
+    /// A value that is the same in every lane (a constant, a parameter): `V::splat(x)` on lanes.
+    fn splat(&self, x: TokenStream) -> TokenStream {
+        match self.mode {
+            Mode::Scalar => x,
+            Mode::Lanes => {
+                // `(-0.5)` is an argument: no parentheses.
+                let mut trees = x.clone().into_iter();
+                let x = match (trees.next(), trees.next()) {
+                    (Some(proc_macro2::TokenTree::Group(g)), None)
+                        if g.delimiter() == proc_macro2::Delimiter::Parenthesis =>
+                    {
+                        g.stream()
+                    }
+                    _ => x,
+                };
+                quote!(V::splat(#x))
+            }
+        }
+    }
+
     fn atom(&self, id: AtomId) -> TokenStream {
+        match self.kin.ctx.atom(id) {
+            Atom::Sym(Var::Joint(_)) | Atom::Cos(_) | Atom::Sin(_) => self.atom_scalar(id),
+            _ => self.splat(self.atom_scalar(id)),
+        }
+    }
+
+    fn atom_scalar(&self, id: AtomId) -> TokenStream {
         match self.kin.ctx.atom(id) {
             Atom::Sym(Var::Joint(i)) => {
                 let q = self.spelling.joint(*i);
@@ -156,12 +252,13 @@ impl Body<'_> {
                     _ => 0.0,
                 });
                 let v = if matches!(self.kin.ctx.atom(id), Atom::Cos(_)) { x.cos() } else { x.sin() };
-                if v < 0.0 {
+                let v = if v < 0.0 {
                     let f = self.opts.float(-v);
                     quote!((-#f))
                 } else {
                     self.opts.float(v)
-                }
+                };
+                self.splat(v)
             }
             Atom::Sym(Var::Velocity(i)) => {
                 let v = format_ident!("qd{}", i + 1);
@@ -187,6 +284,14 @@ impl Body<'_> {
             }
         }
     }
+}
+
+/// Whether tokens are an operation written with an operator at their top level (`a + b`, `-a`),
+/// not one name, literal or call.
+fn infix(ts: &TokenStream) -> bool {
+    ts.clone()
+        .into_iter()
+        .any(|t| matches!(t, proc_macro2::TokenTree::Punct(p) if matches!(p.as_char(), '+' | '-' | '*')))
 }
 
 fn join(parts: &[TokenStream], sep: TokenStream) -> TokenStream {
@@ -267,7 +372,7 @@ pub(super) fn angle_tokens(kin: &Kinematics, opts: &RustOptions, spelling: &Spel
 }
 
 /// Statements that define every trigonometric atom used in `roots`, and their identifiers; in
-/// [`Mode::Lanes`], one call of `sin_cos_lanes` on lanes of angles.
+/// [`Mode::Lanes`], one call of the lane type's `sin_cos_all` on lanes of angles.
 fn trig_setup(
     kin: &Kinematics,
     opts: &RustOptions,
@@ -306,10 +411,8 @@ fn trig_setup(
             }
         };
         let mut binding = bind_angle(kin, opts, &Spelling::FORWARD, &angle, (c, s), (cname, sname), &mut names);
-        if mode == Mode::Lanes && !reads_joint(&angle) {
-            // The same angle in every lane (of the parameters alone).
-            let x = &binding.x;
-            binding.x = quote!(Lanes::splat(#x));
+        if mode == Mode::Lanes {
+            binding.x = angle_lanes(kin, opts, &angle);
         }
         bound.push(binding);
     }
@@ -320,9 +423,45 @@ fn trig_setup(
     (stmts, names)
 }
 
-/// Whether an angle has a joint variable in it (else it is the same in every lane).
-fn reads_joint(angle: &Angle) -> bool {
-    angle.terms().iter().any(|(t, _)| matches!(t, AngleTerm::Var(Var::Joint(_))))
+/// The tokens of an angle on lanes: its joints' lanes (times their coefficients), plus the
+/// rest (parameters, constants) the same in every lane: `q2 + q3`, `q1 + V::splat(p.beta)`.
+fn angle_lanes(kin: &Kinematics, opts: &RustOptions, angle: &Angle) -> TokenStream {
+    let mut joints = TokenStream::new();
+    let mut rest: Vec<(AngleTerm, crate::sym::Rat)> = Vec::new();
+    for (t, k) in angle.terms() {
+        let AngleTerm::Var(Var::Joint(i)) = t else {
+            rest.push((*t, k.clone()));
+            continue;
+        };
+        let q = Spelling::FORWARD.joint(*i);
+        let mag = k.abs();
+        let term = if mag.is_one() {
+            quote!(#q)
+        } else {
+            let c = opts.float(num::to_f64(&mag));
+            quote!(V::splat(#c) * #q)
+        };
+        match (joints.is_empty(), k.is_negative()) {
+            (true, false) => joints.extend(term),
+            (true, true) => joints.extend(quote!(-#term)),
+            (false, false) => joints.extend(quote!(+ #term)),
+            (false, true) => joints.extend(quote!(- #term)),
+        }
+    }
+    if rest.is_empty() {
+        return joints;
+    }
+    let rest = angle_tokens(kin, opts, &Spelling::FORWARD, &Angle::from_terms(rest));
+    // A constant alone comes out as `+ c` (it follows the terms): its sign is dropped.
+    let mut tokens = rest.into_iter().peekable();
+    if matches!(tokens.peek(), Some(proc_macro2::TokenTree::Punct(p)) if p.as_char() == '+') {
+        tokens.next();
+    }
+    let rest: TokenStream = tokens.collect();
+    if rest.is_empty() {
+        return joints;
+    }
+    if joints.is_empty() { quote!(V::splat(#rest)) } else { quote!(#joints + V::splat(#rest)) }
 }
 
 /// The angles computed at run time of the cosine and sine atoms among `atoms` (not constants,
@@ -371,9 +510,10 @@ fn is_simple(angle: &Angle) -> bool {
     angle.terms().len() == 1 && angle.terms()[0].1.is_one()
 }
 
-/// How a body computes: on scalars, or on lanes of configurations (`Lanes<L>`, whose arithmetic
-/// is the scalar one lane by lane: the same tokens, with the trigonometry through
-/// `sin_cos_lanes`).
+/// How a body computes: on scalars, or on lanes of configurations (values of a type `V` of the
+/// support's `Lane` trait: constants and parameters as `V::splat(x)`, each product added to a
+/// sum fused into it by `V::mul_add` or `V::neg_mul_add`, the trigonometry by
+/// `V::sin_cos_all`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Mode {
     /// One configuration.
@@ -412,20 +552,21 @@ pub(super) fn body_entries_vars(
 }
 
 /// A body's statements, its entries (in groups), which joints (then whether the parameters) it
-/// reads, and whether each entry reads a joint.
-pub(super) type LaneBody = (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<bool>>);
+/// reads, and each entry that is a constant, as a scalar.
+pub(super) type LaneBody = (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<Option<TokenStream>>>);
 
-/// [`body_entries`] in [`Mode::Lanes`], with whether each entry reads a joint (is lanes of
-/// values; the others are one scalar for every lane).
+/// [`body_entries`] in [`Mode::Lanes`] (every value lanes of type `V`, the constants too), with
+/// the entries that are constants as scalars.
 pub(super) fn body_lanes(kin: &Kinematics, opts: &RustOptions, groups: &[Vec<&crate::sym::Poly>]) -> LaneBody {
     let (stmts, entries, vars, per_entry) = body(kin, opts, groups, Mode::Lanes);
     (stmts, entries, used_of(kin, opts, &vars), per_entry)
 }
 
-/// A body's statements, entries, variables and whether each entry reads a joint, in either mode.
-type Body4 = (TokenStream, Vec<Vec<TokenStream>>, Vec<Var>, Vec<Vec<bool>>);
+/// A body's statements, entries, variables and constant entries, in either mode.
+type Body4 = (TokenStream, Vec<Vec<TokenStream>>, Vec<Var>, Vec<Vec<Option<TokenStream>>>);
 
-/// [`body_entries`] in either mode, with every variable read and whether each entry reads a joint.
+/// [`body_entries`] in either mode, with every variable read and the entries that are
+/// constants, as scalars.
 fn body(kin: &Kinematics, opts: &RustOptions, groups: &[Vec<&crate::sym::Poly>], mode: Mode) -> Body4 {
     let mut dag = Dag::default();
     let factored: Vec<Vec<Expr>> = groups.iter().map(|g| g.iter().map(|p| kin.ctx.factor(p)).collect()).collect();
@@ -434,22 +575,36 @@ fn body(kin: &Kinematics, opts: &RustOptions, groups: &[Vec<&crate::sym::Poly>],
     dag.share_products(&flat);
     let (trig_stmts, trig) = trig_setup(kin, opts, &dag, &flat, mode);
     let spelling = &Spelling::FORWARD;
-    let mut b =
-        Body { kin, spelling, dag, uses: vec![], bound: HashMap::new(), stmts: vec![], temps: 0, trig: &trig, opts };
+    let mut b = Body {
+        kin,
+        spelling,
+        dag,
+        uses: vec![],
+        bound: HashMap::new(),
+        stmts: vec![],
+        temps: 0,
+        trig: &trig,
+        opts,
+        mode,
+    };
     b.count_uses(&flat);
     let entries: Vec<Vec<TokenStream>> = roots.iter().map(|r| r.iter().map(|&n| b.tokens(n)).collect()).collect();
     let mut vars = Vec::new();
-    let mut per_entry = Vec::new();
-    for g in &factored {
-        let mut flags = Vec::new();
-        for e in g {
-            let mut mine = Vec::new();
-            kin.ctx.vars_of(e, &mut mine);
-            flags.push(mine.iter().any(|v| matches!(v, Var::Joint(_))));
-            vars.extend(mine);
-        }
-        per_entry.push(flags);
+    for e in factored.iter().flatten() {
+        kin.ctx.vars_of(e, &mut vars);
     }
+    let constant = |n: usize| match b.dag.nodes[n] {
+        Node::Num(bits) => Some(opts.constant(f64::from_bits(bits))),
+        Node::Neg(c) => match b.dag.nodes[c] {
+            Node::Num(bits) => {
+                let x = opts.constant(f64::from_bits(bits));
+                Some(quote!(-#x))
+            }
+            _ => None,
+        },
+        _ => None,
+    };
+    let per_entry = roots.iter().map(|r| r.iter().map(|&n| constant(n)).collect()).collect();
     let stmts = b.stmts;
     (quote!(#trig_stmts #(#stmts)*), entries, vars, per_entry)
 }

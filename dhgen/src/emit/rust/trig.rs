@@ -68,7 +68,7 @@ pub const COS: [f64; 6] = [
 ];
 
 /// `1.5·2⁵²`: adding then subtracting it rounds to an integer, left in the low mantissa bits.
-const SHIFT: f64 = 6755399441055744.0;
+pub(super) const SHIFT: f64 = 6755399441055744.0;
 
 impl RustOptions {
     /// Whether functions call the module's own `sin_cos` kernel.
@@ -104,7 +104,7 @@ pub(super) fn bind(opts: &RustOptions, angles: &[Binding]) -> TokenStream {
 }
 
 /// The statement binding the sines and cosines of `angles`, each lanes of angles: one call of
-/// the kernel on lanes, whatever the settings' trigonometry (the library has no lanes).
+/// the lane type's kernel on all (`Lane::sin_cos_all`), whatever the settings' trigonometry.
 pub(super) fn bind_lanes(angles: &[Binding]) -> TokenStream {
     if angles.is_empty() {
         return TokenStream::new();
@@ -113,7 +113,7 @@ pub(super) fn bind_lanes(angles: &[Binding]) -> TokenStream {
     let sins = angles.iter().map(|a| pat(&a.sin));
     let coss = angles.iter().map(|a| pat(&a.cos));
     let xs = angles.iter().map(|a| &a.x);
-    quote!(let ([#(#sins),*], [#(#coss),*]) = sin_cos_lanes([#(#xs),*]);)
+    quote!(let ([#(#sins),*], [#(#coss),*]) = V::sin_cos_all([#(#xs),*]);)
 }
 
 /// `let (s, c) = x.sin_cos();` and its one-sided forms, through `libm` for `no_std`.
@@ -150,8 +150,8 @@ pub const COS_F32: [f64; 3] = [2.443315711809948e-5, -1.388731625493765e-3, 4.16
 pub const LIMIT_F32: f64 = 8192.0;
 
 /// The module's trigonometric kernel: the one-angle core `sin_cos_one`, and over it `sin_cos`
-/// (arrays of angles, when [`Trig::Inline`] applies) and, for the batch functions, `sin_cos_lanes`
-/// (arrays of `Lanes` of angles). Nothing when neither is emitted.
+/// (arrays of angles, when [`Trig::Inline`] applies); the batch functions' portable lanes run
+/// `sin_cos_one` lane by lane. Nothing when neither is emitted.
 pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
     let scalar = opts.inline_trig();
     let batch = opts.batch;
@@ -176,9 +176,6 @@ pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
     let limit_value = if f32 { LIMIT_F32 } else { LIMIT };
     let limit = f(limit_value);
     let one = if f32 { one_f32(opts) } else { one_f64(opts) };
-    let lanes_doc = format!(
-        " The kernel of `sin_cos_one` on lanes: the sine and cosine of every lane of every angle, branch-free over them (the compiler computes the lanes of an angle side by side in vector registers); if any lane has a magnitude of {limit_value:e} or more, is infinite or NaN, every angle goes to `{lib}::sin` and `{lib}::cos`."
-    );
     let mut out = one;
     if scalar {
         let doc = format!(
@@ -198,32 +195,6 @@ pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
                 let mut c = [0.0; N];
                 for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
                     (*s, *c) = sin_cos_one(x);
-                }
-                (s, c)
-            }
-        });
-    }
-    if batch {
-        let zero = f(0.0);
-        out.extend(quote! {
-            #[doc = #lanes_doc]
-            #[inline(always)]
-            pub fn sin_cos_lanes<const N: usize, const L: usize>(x: [Lanes<L>; N]) -> ([Lanes<L>; N], [Lanes<L>; N]) {
-                let mut small = true;
-                for v in &x {
-                    for v in &v.0 {
-                        small &= v.abs() < #limit;
-                    }
-                }
-                if !small {
-                    return (x.map(|v| Lanes(v.0.map(#sin))), x.map(|v| Lanes(v.0.map(#cos))));
-                }
-                let mut s = [Lanes([#zero; L]); N];
-                let mut c = [Lanes([#zero; L]); N];
-                for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-                    for l in 0..L {
-                        (s.0[l], c.0[l]) = sin_cos_one(x.0[l]);
-                    }
                 }
                 (s, c)
             }

@@ -318,6 +318,9 @@ struct SettingsArgs {
     /// Emit inverse_dynamics, gravity, coriolis and mass_matrix (robots with inertial data).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = true, action = clap::ArgAction::Set)]
     dynamics: bool,
+    /// Emit the batch functions (fk_many, fk_with_many, jacobian_many, points_many).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, require_equals = true, default_missing_value = "true", default_value_t = true, action = clap::ArgAction::Set)]
+    batch: bool,
 }
 
 /// `--trig`: `dhgen::Trig`.
@@ -346,6 +349,7 @@ impl SettingsArgs {
             .with_jacobian(self.jacobian)
             .with_ik(self.ik)
             .with_dynamics(self.dynamics)
+            .with_batch(self.batch)
     }
 }
 

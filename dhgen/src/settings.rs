@@ -15,6 +15,7 @@
 //! | `jacobian` and `jacobian_end` | [`with_jacobian`](Settings::with_jacobian) | `--jacobian=false` | `jacobian = false` | `true` |
 //! | `ik` and `ik_numeric` | [`with_ik`](Settings::with_ik) | `--ik=false` | `ik = false` | `true` |
 //! | `inverse_dynamics`, `gravity`, `coriolis`, `mass_matrix` (robots with inertial data) | [`with_dynamics`](Settings::with_dynamics) | `--dynamics=false` | `dynamics = false` | `true` |
+//! | the batch functions (`fk_many`, ...) | [`with_batch`](Settings::with_batch) | `--batch=false` | `batch = false` | `true` |
 //!
 //! In `build.rs`, [`Builder::settings`](crate::Builder::settings) takes them all at once (and
 //! the builder's setters of the same names set one each). On the command line a flag alone means
@@ -66,6 +67,9 @@ pub struct Settings {
     /// Emit the dynamic model (`inverse_dynamics`, `gravity`, `coriolis`, `mass_matrix`) of a
     /// robot with inertial data.
     pub(crate) dynamics: bool,
+    /// Emit the batch functions (`fk_many`, `fk_with_many`, `jacobian_many`, `points_many`):
+    /// many configurations at a time, in SIMD lanes.
+    pub(crate) batch: bool,
     /// The shared helpers are in one file beside the modules (`super::support`), not in each
     /// ([`Builder::shared_support`](crate::Builder::shared_support): a layout of files, which
     /// the macro, writing no file, does not have).
@@ -85,6 +89,7 @@ impl Default for Settings {
             jacobian: true,
             ik: true,
             dynamics: true,
+            batch: true,
             shared_support: false,
         }
     }
@@ -131,8 +136,19 @@ impl SettingError {
 impl Settings {
     /// The name of every setting, as [`Settings::with_named`] and the `dh_robot!` macro read
     /// them (and as `dhgen generate` spells its flags, with `-` for `_`).
-    pub const NAMES: &'static [&'static str] =
-        &["f32", "fold_params", "no_std", "trig", "nalgebra", "fk_all", "frames", "jacobian", "ik", "dynamics"];
+    pub const NAMES: &'static [&'static str] = &[
+        "f32",
+        "fold_params",
+        "no_std",
+        "trig",
+        "nalgebra",
+        "fk_all",
+        "frames",
+        "jacobian",
+        "ik",
+        "dynamics",
+        "batch",
+    ];
 
     /// The default settings (as [`Default`]).
     pub fn new() -> Self {
@@ -223,6 +239,16 @@ impl Settings {
         self
     }
 
+    /// Emit the batch functions (default: `true`): `fk_many`, `fk_with_many`, `jacobian_many`
+    /// and, for a robot with points, `points_many`, which evaluate many configurations at a
+    /// time, a group of `LANES` side by side in SIMD lanes (with an AVX2 and FMA body chosen at
+    /// run time on x86-64, for `std` modules).
+    #[must_use]
+    pub fn with_batch(mut self, yes: bool) -> Self {
+        self.batch = yes;
+        self
+    }
+
     /// Sets one setting by its name (one of [`Settings::NAMES`]) from text, as the `dh_robot!`
     /// macro reads its arguments: `trig` takes `inline` or `library`, every other setting `true`
     /// or `false`.
@@ -245,6 +271,7 @@ impl Settings {
             "jacobian" => self.with_jacobian(flag("jacobian")?),
             "ik" => self.with_ik(flag("ik")?),
             "dynamics" => self.with_dynamics(flag("dynamics")?),
+            "batch" => self.with_batch(flag("batch")?),
             "trig" => self.with_trig(match value {
                 "inline" => Trig::Inline,
                 "library" => Trig::Library,
@@ -319,6 +346,11 @@ impl Settings {
         self.dynamics
     }
 
+    /// Whether the batch functions are emitted.
+    pub fn batch(&self) -> bool {
+        self.batch
+    }
+
     /// Whether the index of a directory of modules ([`crate::emit::rust::index_with`]) can hold
     /// its table of entry points (`ROBOTS`), which calls `fk_with`, `fk_all`, the frame and point
     /// functions, the Jacobians and `ik_with` on `f64` slices into `Vec`s: `f64`, symbolic
@@ -338,7 +370,7 @@ mod tests {
         for name in Settings::NAMES {
             let value = match *name {
                 "trig" => "library",
-                "fk_all" | "frames" | "jacobian" | "ik" | "dynamics" => "false",
+                "fk_all" | "frames" | "jacobian" | "ik" | "dynamics" | "batch" => "false",
                 _ => "true",
             };
             let s = Settings::new().with_named(name, value).unwrap();

@@ -885,6 +885,401 @@ fn ik_refine(
     converged.then_some(found)
 }
 
+/// The configurations a batch function (`fk_many`, ...) computes side by side, one a
+/// SIMD lane: a group of `LANES` at a time.
+pub const LANES: usize = 4;
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn fk_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; 4]; 4]; LANES],
+) {
+    let q1: V = column(q, 0);
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let q7: V = column(q, 6);
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = V::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = c5 * c6;
+    let t1 = V::neg_mul_add(s5, s7, t0 * c7);
+    let t2 = s4 * s6;
+    let t3 = V::mul_add(t2, c7, c4 * t1);
+    let t4 = s5 * c6;
+    let t5 = V::mul_add(t4, c7, c5 * s7);
+    let t6 = V::neg_mul_add(s3, t5, c3 * t3);
+    let t7 = c4 * s6;
+    let t8 = V::neg_mul_add(s4, t1, t7 * c7);
+    let t9 = V::neg_mul_add(s2, t8, c2 * t6);
+    let t10 = V::mul_add(s3, t3, c3 * t5);
+    let t11 = V::mul_add(s5, c7, t0 * s7);
+    let t12 = V::mul_add(t2, s7, c4 * t11);
+    let t13 = V::neg_mul_add(t4, s7, c5 * c7);
+    let t14 = V::mul_add(s3, t13, c3 * t12);
+    let t15 = V::neg_mul_add(s4, t11, t7 * s7);
+    let t16 = V::neg_mul_add(s2, t15, c2 * t14);
+    let t17 = V::neg_mul_add(s3, t12, c3 * t13);
+    let t18 = V::neg_mul_add(s4, c6, t7 * c5);
+    let t19 = s5 * s6;
+    let t20 = V::neg_mul_add(s3, t19, c3 * t18);
+    let t21 = V::mul_add(t2, c5, c4 * c6);
+    let t22 = V::mul_add(s2, t21, c2 * t20);
+    let t23 = V::mul_add(s3, t18, c3 * t19);
+    let t24 = V::neg_mul_add(s1, t23, c1 * t22);
+    let t25 = c3 * s4;
+    let t26 = V::neg_mul_add(s2, c4, c2 * t25);
+    let t27 = s3 * s4;
+    let t28 = V::splat(p.d3) * s2;
+    let t29 = V::mul_add(s1, t22, c1 * t23);
+    let t30 = V::neg_mul_add(s2, t20, c2 * t21);
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(s1, t10, c1 * t9),
+            V::neg_mul_add(s1, t17, -c1 * t16),
+            t24,
+            V::mul_add(
+                t28,
+                c1,
+                V::neg_mul_add(
+                    V::splat(p.d5),
+                    V::neg_mul_add(s1, t27, c1 * t26),
+                    V::splat(p.d7) * t24,
+                ),
+            ),
+        ],
+        o,
+        16,
+        0,
+    );
+    V::write4(
+        [
+            V::mul_add(s1, t9, c1 * t10),
+            V::neg_mul_add(s1, t16, c1 * t17),
+            t29,
+            V::mul_add(
+                t28,
+                s1,
+                V::neg_mul_add(
+                    V::splat(p.d5),
+                    V::mul_add(s1, t26, c1 * t27),
+                    V::splat(p.d7) * t29,
+                ),
+            ),
+        ],
+        o,
+        16,
+        4,
+    );
+    V::write4(
+        [
+            V::neg_mul_add(s2, t6, -c2 * t8),
+            V::mul_add(s2, t14, c2 * t15),
+            t30,
+            V::mul_add(
+                V::splat(p.d7),
+                t30,
+                V::mul_add(
+                    V::splat(p.d5),
+                    V::mul_add(s2, t25, c2 * c4),
+                    V::mul_add(V::splat(p.d3), c2, V::splat(p.d1)),
+                ),
+            ),
+        ],
+        o,
+        16,
+        8,
+    );
+    for l in 0..LANES {
+        o[l * 16 + 12..][..4].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+    }
+}
+
+/// `T07`: the pose of link frame 7 in the base frame 0 (as [`fk`]), for each configuration of `q`, into `out`.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn fk_many(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { fk_many_avx2(q, out) };
+    }
+    fk_many_portable(q, out)
+}
+
+/// [`fk_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn fk_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`fk_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn fk_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// `T07`: the pose of link frame 7 in the base frame 0 (as [`fk_with`]), for each configuration of `q`, into `out`.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn fk_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { fk_with_many_avx2(q, p, out) };
+    }
+    fk_with_many_portable(q, p, out)
+}
+
+/// [`fk_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn fk_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes::<Portable>(q, p, o));
+}
+
+/// [`fk_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn fk_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes::<Avx>(q, p, o));
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; DOF]; 6]; LANES],
+) {
+    let q1: V = column(q, 0);
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = c1 * s3;
+    let t1 = t0 * s4;
+    let t2 = c2 * c3;
+    let t3 = V::neg_mul_add(s2, c4, t2 * s4);
+    let t4 = c3 * s5;
+    let t5 = c4 * c5;
+    let t6 = V::neg_mul_add(s4, c6, t5 * s6);
+    let t7 = V::mul_add(s3, t6, t4 * s6);
+    let t8 = s3 * s5;
+    let t9 = V::neg_mul_add(t8, s6, c3 * t6);
+    let t10 = s4 * s6;
+    let t11 = V::mul_add(t10, c5, c4 * c6);
+    let t12 = V::mul_add(s2, t11, c2 * t9);
+    let t13 = V::mul_add(s1, t12, c1 * t7);
+    let t14 = V::splat(p.d3) * s2;
+    let t15 = s2 * c3;
+    let t16 = V::mul_add(t15, s4, c2 * c4);
+    let t17 = V::neg_mul_add(s2, t9, c2 * t11);
+    let t18 = V::mul_add(
+        V::splat(p.d7),
+        t17,
+        V::mul_add(V::splat(p.d5), t16, V::splat(p.d3) * c2),
+    );
+    let t19 = V::splat(p.d5) * s4;
+    let t20 = V::mul_add(s1, c3, t0 * c2);
+    let t21 = s4 * c6;
+    let t22 = c2 * V::mul_add(s3, t5, t4);
+    let t23 = V::mul_add(c3, t5, -t8);
+    let t24 = V::mul_add(s2, s4, t2 * c4);
+    let t25 = s1 * s3;
+    let t26 = V::neg_mul_add(s2, t6, t2 * t11);
+    let t27 = V::splat(p.d7) * s6;
+    let t28 = V::mul_add(s3, c5, t4 * c4);
+    let t29 = s4 * s5;
+    let t30 = V::mul_add(s2, t29, c2 * t28);
+    let t31 = c1 * t30;
+    let t32 = V::neg_mul_add(t8, c4, c3 * c5);
+    let t33 = V::mul_add(t5, c6, t10);
+    let t34 = V::neg_mul_add(t8, c6, c3 * t33);
+    let t35 = V::neg_mul_add(t21, c5, c4 * s6);
+    let t36 = V::neg_mul_add(s2, t35, c2 * t34);
+    let t37 = V::mul_add(s3, t33, t4 * c6);
+    let t38 = V::neg_mul_add(s1, t7, c1 * t12);
+    let t39 = c1 * t3;
+    let t40 = c1 * c3;
+    let t41 = V::neg_mul_add(t25, c2, t40);
+    let t42 = V::neg_mul_add(s1, t30, c1 * t32);
+    let t43 = c2 * t29;
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(
+                t14,
+                s1,
+                V::neg_mul_add(
+                    V::splat(p.d7),
+                    t13,
+                    V::splat(p.d5) * V::mul_add(s1, t3, t1),
+                ),
+            ),
+            c1 * t18,
+            V::mul_add(
+                V::splat(p.d7),
+                V::neg_mul_add(s6, V::mul_add(s1, t23, c1 * t22), t21 * t20),
+                t19 * t20,
+            ),
+            V::neg_mul_add(
+                V::splat(p.d7),
+                V::neg_mul_add(t25, t11, c1 * t26),
+                -V::splat(p.d5) * V::neg_mul_add(t25, c4, c1 * t24),
+            ),
+        ],
+        o,
+        42,
+        0,
+    );
+    V::write4(
+        [
+            -t27 * V::mul_add(s1, t32, t31),
+            V::splat(p.d7) * V::neg_mul_add(s1, t37, c1 * t36),
+            V::splat(0.0),
+            V::mul_add(
+                t14,
+                c1,
+                V::neg_mul_add(
+                    V::splat(p.d5),
+                    V::neg_mul_add(t25, s4, t39),
+                    V::splat(p.d7) * t38,
+                ),
+            ),
+        ],
+        o,
+        42,
+        4,
+    );
+    V::write4(
+        [
+            s1 * t18,
+            V::neg_mul_add(
+                V::splat(p.d7),
+                V::neg_mul_add(s6, V::neg_mul_add(s1, t22, c1 * t23), t21 * t41),
+                -t19 * t41,
+            ),
+            V::neg_mul_add(
+                V::splat(p.d7),
+                V::mul_add(s1, t26, t0 * t11),
+                -V::splat(p.d5) * V::mul_add(s1, t24, t0 * c4),
+            ),
+            t27 * t42,
+        ],
+        o,
+        42,
+        8,
+    );
+    V::write4(
+        [
+            V::splat(p.d7) * V::mul_add(s1, t36, c1 * t37),
+            V::splat(0.0),
+            V::splat(0.0),
+            V::mul_add(V::splat(p.d5), t3, V::neg_mul_add(V::splat(p.d7), t12, -t14)),
+        ],
+        o,
+        42,
+        12,
+    );
+    V::write4(
+        [
+            s2 * V::neg_mul_add(t19, s3, V::splat(p.d7) * t7),
+            V::neg_mul_add(
+                V::splat(p.d5),
+                V::neg_mul_add(t15, c4, c2 * s4),
+                V::splat(p.d7) * V::mul_add(t15, t11, c2 * t6),
+            ),
+            -t27 * V::neg_mul_add(s2, t28, t43),
+            -V::splat(p.d7) * V::mul_add(s2, t34, c2 * t35),
+        ],
+        o,
+        42,
+        16,
+    );
+    V::write4([V::splat(0.0), V::splat(0.0), -s1, c1 * s2], o, 42, 20);
+    V::write4(
+        [t20, V::mul_add(t25, s4, -t39), V::neg_mul_add(s1, t32, -t31), t38],
+        o,
+        42,
+        24,
+    );
+    V::write4([V::splat(0.0), c1, s1 * s2, V::mul_add(t25, c2, -t40)], o, 42, 28);
+    V::write4([V::neg_mul_add(s1, t3, -t1), t42, t13, V::splat(1.0)], o, 42, 32);
+    V::write4([V::splat(0.0), c2, -s2 * s3, t16], o, 42, 36);
+    let e = [V::store(V::mul_add(s2, t28, -t43)), V::store(t17)];
+    for l in 0..LANES {
+        o[l * 42 + 40] = e[0][l];
+        o[l * 42 + 41] = e[1][l];
+    }
+}
+
+/// The geometric Jacobian of frame 7 in the base frame 0 (as [`jacobian`]), for each configuration of `q`, into `out`.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn jacobian_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { jacobian_many_avx2(q, p, out) };
+    }
+    jacobian_many_portable(q, p, out)
+}
+
+/// [`jacobian_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn jacobian_many_portable(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; 6]],
+) {
+    batch(q, out, |q, o| jacobian_lanes::<Portable>(q, p, o));
+}
+
+/// [`jacobian_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
+    batch(q, out, |q, o| jacobian_lanes::<Avx>(q, p, o));
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -1318,6 +1713,38 @@ pub mod support {
         }
     }
 
+    /// The sine and cosine of one angle of magnitude below 1e5: `x mod π/2` by Cody and
+    /// Waite's three-part reduction, degree-13 and degree-14 polynomials on `[-π/4, π/4]` by
+    /// Estrin's scheme, and the quadrant by bit operations (no branch).
+    #[inline(always)]
+    pub fn sin_cos_one(x: f64) -> (f64, f64) {
+        let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
+        let k = shifted - 6755399441055744.0;
+        let quadrant = shifted.to_bits();
+        let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
+            - k * 2.0222662487959506e-21;
+        let z = r * r;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
+            + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
+                + (0.008333333333330948 * z - 0.16666666666666666));
+        let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
+            + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
+                + (-0.0013888888888887398 * z + 0.041666666666666664));
+        let (rs, rc) = (
+            (r + r * z * ps).to_bits(),
+            ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
+        );
+        let odd = (quadrant & 1).wrapping_neg();
+        (
+            f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62)),
+            f64::from_bits(
+                ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
+            ),
+        )
+    }
+
     /// The sine and cosine of each angle, as this module's functions compute them: within 2.3e-16 of the standard library's, branch-free over the angles (the compiler computes them side by side in vector registers); angles of magnitude 1e5 and more, infinities and NaN go to `f64::sin` and `f64::cos`.
     ///
     /// `x mod π/2` by Cody and Waite's three-part reduction, then degree-13 and degree-14
@@ -1330,30 +1757,399 @@ pub mod support {
         let mut s = [0.0; N];
         let mut c = [0.0; N];
         for ((s, c), x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
-            let shifted = x * core::f64::consts::FRAC_2_PI + 6755399441055744.0;
-            let k = shifted - 6755399441055744.0;
-            let quadrant = shifted.to_bits();
-            let r = ((x - k * 1.5707963267341256) - k * 6.077100506303966e-11)
-                - k * 2.0222662487959506e-21;
-            let z = r * r;
-            let z2 = z * z;
-            let z4 = z2 * z2;
-            let ps = (1.5918115263265974e-10 * z - 2.505113165023518e-8) * z4
-                + ((2.7557316101617874e-6 * z - 0.00019841269836756774) * z2
-                    + (0.008333333333330948 * z - 0.16666666666666666));
-            let pc = (-1.1382623647474604e-11 * z + 2.087614614655861e-9) * z4
-                + ((-2.7557317271145144e-7 * z + 2.480158729876456e-5) * z2
-                    + (-0.0013888888888887398 * z + 0.041666666666666664));
-            let (rs, rc) = (
-                (r + r * z * ps).to_bits(),
-                ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
-            );
-            let odd = (quadrant & 1).wrapping_neg();
-            *s = f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62));
-            *c = f64::from_bits(
-                ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
-            );
+            (*s, *c) = sin_cos_one(x);
         }
         (s, c)
+    }
+
+    /// A group of configurations side by side, one value a configuration (a lane): the
+    /// arithmetic of the batch functions' lanes bodies.
+    pub trait Lane: Copy + core::ops::Add<
+            Output = Self,
+        > + core::ops::Sub<
+            Output = Self,
+        > + core::ops::Mul<Output = Self> + core::ops::Neg<Output = Self> {
+        /// The same value in every lane.
+        fn splat(x: f64) -> Self;
+        /// The lanes of an array.
+        fn load(x: [f64; 4]) -> Self;
+        /// The lanes as an array.
+        fn store(self) -> [f64; 4];
+        /// `a·b + c`, fused where the lanes are vector registers (FMA).
+        fn mul_add(a: Self, b: Self, c: Self) -> Self;
+        /// `c − a·b`, fused where the lanes are vector registers (FMA).
+        fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
+        /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
+        fn small(self) -> bool;
+        /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
+        /// its rounding), for lanes that are [`Lane::small`].
+        fn sin_cos(self) -> (Self, Self);
+        /// The sine and cosine of every lane by the library.
+        fn sin_cos_library(self) -> (Self, Self);
+        /// The sine and cosine of every lane of every angle, by the kernel; if a lane is of magnitude 1e5 or more, infinite or NaN, every angle goes to the library's `sin` and `cos` (one test for all, outside the arithmetic).
+        #[inline(always)]
+        fn sin_cos_all<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+            let (mut s, mut c) = (x, x);
+            if x.iter().all(|v| v.small()) {
+                for k in 0..N {
+                    (s[k], c[k]) = x[k].sin_cos();
+                }
+            } else {
+                for k in 0..N {
+                    (s[k], c[k]) = x[k].sin_cos_library();
+                }
+            }
+            (s, c)
+        }
+        /// Writes four entries of every lane, `[x[0][l], x[1][l], x[2][l], x[3][l]]`, at
+        /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
+        /// `stride` entries from `l * stride`).
+        fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize);
+    }
+
+    /// Lanes as an array, whose arithmetic is the scalar one lane by lane (any target).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Portable(pub [f64; 4]);
+
+    impl Lane for Portable {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            Self([x; 4])
+        }
+        #[inline(always)]
+        fn load(x: [f64; 4]) -> Self {
+            Self(x)
+        }
+        #[inline(always)]
+        fn store(self) -> [f64; 4] {
+            self.0
+        }
+        #[inline(always)]
+        fn mul_add(a: Self, b: Self, c: Self) -> Self {
+            a * b + c
+        }
+        #[inline(always)]
+        fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+            c - a * b
+        }
+        #[inline(always)]
+        fn small(self) -> bool {
+            self.0.iter().all(|x| x.abs() < 100000.0)
+        }
+        #[inline(always)]
+        fn sin_cos(self) -> (Self, Self) {
+            let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+            for l in 0..4 {
+                (s[l], c[l]) = sin_cos_one(self.0[l]);
+            }
+            (Self(s), Self(c))
+        }
+        #[inline(always)]
+        fn sin_cos_library(self) -> (Self, Self) {
+            (Self(self.0.map(f64::sin)), Self(self.0.map(f64::cos)))
+        }
+        #[inline(always)]
+        fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+            for l in 0..4 {
+                out[l * stride + at..][..4]
+                    .copy_from_slice(&[x[0].0[l], x[1].0[l], x[2].0[l], x[3].0[l]]);
+            }
+        }
+    }
+
+    impl core::ops::Neg for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn neg(self) -> Self {
+            Self(self.0.map(|x| -x))
+        }
+    }
+
+    impl core::ops::Add for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn add(mut self, rhs: Self) -> Self {
+            for l in 0..4 {
+                self.0[l] = core::ops::Add::add(self.0[l], rhs.0[l]);
+            }
+            self
+        }
+    }
+
+    impl core::ops::Sub for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn sub(mut self, rhs: Self) -> Self {
+            for l in 0..4 {
+                self.0[l] = core::ops::Sub::sub(self.0[l], rhs.0[l]);
+            }
+            self
+        }
+    }
+
+    impl core::ops::Mul for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn mul(mut self, rhs: Self) -> Self {
+            for l in 0..4 {
+                self.0[l] = core::ops::Mul::mul(self.0[l], rhs.0[l]);
+            }
+            self
+        }
+    }
+
+    /// Joint `j` of a group of configurations, as lanes.
+    #[inline(always)]
+    pub fn column<V: Lane, const D: usize>(q: &[[f64; D]; 4], j: usize) -> V {
+        V::load(core::array::from_fn(|l| q[l][j]))
+    }
+
+    /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills.
+    /// The last group, if shorter, is padded with copies of its last configuration, and only
+    /// its own outputs are kept.
+    ///
+    /// # Panics
+    /// If `q` and `out` differ in length.
+    #[inline(always)]
+    pub fn batch<I: Copy, O: Copy, const L: usize>(
+        q: &[I],
+        out: &mut [O],
+        f: impl Fn(&[I; L], &mut [O; L]),
+    ) {
+        assert_eq!(
+            q.len(), out.len(), "a batch function takes one output a configuration"
+        );
+        let (groups, rest) = q.as_chunks::<L>();
+        let (outs, rest_out) = out.as_chunks_mut::<L>();
+        for (q, o) in groups.iter().zip(outs) {
+            f(q, o);
+        }
+        if let (Some(&last), Some(&filler)) = (rest.last(), rest_out.first()) {
+            let mut group = [last; L];
+            group[..rest.len()].copy_from_slice(rest);
+            let mut o = [filler; L];
+            f(&group, &mut o);
+            rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// The lane type of the bodies compiled for AVX2 and FMA (x86-64): one AVX register.
+    #[cfg(target_arch = "x86_64")]
+    pub use avx::Avx;
+
+    /// The `Avx` lanes: their arithmetic by `core::arch` intrinsics.
+    #[cfg(target_arch = "x86_64")]
+    mod avx {
+        use super::Lane;
+        use core::arch::x86_64::*;
+        /// Lanes in one AVX register. Its methods run AVX2 and FMA instructions: make one
+        /// only in a function compiled for them, on a CPU that has them (the `_avx2` bodies).
+        #[derive(Clone, Copy, Debug)]
+        pub struct Avx(__m256d);
+        impl core::ops::Add for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_add_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Sub for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_sub_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Mul for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Neg for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                unsafe { Self(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
+            }
+        }
+        impl Lane for Avx {
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                unsafe { Self(_mm256_set1_pd(x)) }
+            }
+            #[inline(always)]
+            fn load(x: [f64; 4]) -> Self {
+                unsafe { Self(_mm256_loadu_pd(x.as_ptr())) }
+            }
+            #[inline(always)]
+            fn store(self) -> [f64; 4] {
+                let mut out = [0.0; 4];
+                unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+                out
+            }
+            #[inline(always)]
+            fn mul_add(a: Self, b: Self, c: Self) -> Self {
+                unsafe { Self(_mm256_fmadd_pd(a.0, b.0, c.0)) }
+            }
+            #[inline(always)]
+            fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+                unsafe { Self(_mm256_fnmadd_pd(a.0, b.0, c.0)) }
+            }
+            #[inline(always)]
+            fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+                unsafe {
+                    let (t0, t1) = (
+                        _mm256_unpacklo_pd(x[0].0, x[1].0),
+                        _mm256_unpackhi_pd(x[0].0, x[1].0),
+                    );
+                    let (t2, t3) = (
+                        _mm256_unpacklo_pd(x[2].0, x[3].0),
+                        _mm256_unpackhi_pd(x[2].0, x[3].0),
+                    );
+                    _mm256_storeu_pd(
+                        out[at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x20>(t0, t2),
+                    );
+                    _mm256_storeu_pd(
+                        out[stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x20>(t1, t3),
+                    );
+                    _mm256_storeu_pd(
+                        out[2 * stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x31>(t0, t2),
+                    );
+                    _mm256_storeu_pd(
+                        out[3 * stride + at..][..4].as_mut_ptr(),
+                        _mm256_permute2f128_pd::<0x31>(t1, t3),
+                    );
+                }
+            }
+            #[inline(always)]
+            fn small(self) -> bool {
+                unsafe {
+                    _mm256_movemask_pd(
+                        _mm256_cmp_pd::<
+                            _CMP_LT_OQ,
+                        >(
+                            _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0),
+                            _mm256_set1_pd(100000.0),
+                        ),
+                    ) == 15
+                }
+            }
+            #[inline(always)]
+            fn sin_cos_library(self) -> (Self, Self) {
+                let x = self.store();
+                (Self::load(x.map(f64::sin)), Self::load(x.map(f64::cos)))
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                unsafe {
+                    let x = self.0;
+                    let shifted = _mm256_fmadd_pd(
+                        x,
+                        _mm256_set1_pd(core::f64::consts::FRAC_2_PI),
+                        _mm256_set1_pd(6755399441055744.0),
+                    );
+                    let k = _mm256_sub_pd(shifted, _mm256_set1_pd(6755399441055744.0));
+                    let r = _mm256_fnmadd_pd(
+                        k,
+                        _mm256_set1_pd(2.0222662487959506e-21),
+                        _mm256_fnmadd_pd(
+                            k,
+                            _mm256_set1_pd(6.077100506303966e-11),
+                            _mm256_fnmadd_pd(k, _mm256_set1_pd(1.5707963267341256), x),
+                        ),
+                    );
+                    let z = _mm256_mul_pd(r, r);
+                    let z2 = _mm256_mul_pd(z, z);
+                    let z4 = _mm256_mul_pd(z2, z2);
+                    let ps = _mm256_fmadd_pd(
+                        _mm256_fmadd_pd(
+                            _mm256_set1_pd(1.5918115263265974e-10),
+                            z,
+                            _mm256_set1_pd(-2.505113165023518e-8),
+                        ),
+                        z4,
+                        _mm256_fmadd_pd(
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(2.7557316101617874e-6),
+                                z,
+                                _mm256_set1_pd(-0.00019841269836756774),
+                            ),
+                            z2,
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(0.008333333333330948),
+                                z,
+                                _mm256_set1_pd(-0.16666666666666666),
+                            ),
+                        ),
+                    );
+                    let pc = _mm256_fmadd_pd(
+                        _mm256_fmadd_pd(
+                            _mm256_set1_pd(-1.1382623647474604e-11),
+                            z,
+                            _mm256_set1_pd(2.087614614655861e-9),
+                        ),
+                        z4,
+                        _mm256_fmadd_pd(
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(-2.7557317271145144e-7),
+                                z,
+                                _mm256_set1_pd(2.480158729876456e-5),
+                            ),
+                            z2,
+                            _mm256_fmadd_pd(
+                                _mm256_set1_pd(-0.0013888888888887398),
+                                z,
+                                _mm256_set1_pd(0.041666666666666664),
+                            ),
+                        ),
+                    );
+                    let rs = _mm256_fmadd_pd(_mm256_mul_pd(r, z), ps, r);
+                    let rc = _mm256_fmadd_pd(
+                        z2,
+                        pc,
+                        _mm256_fnmadd_pd(_mm256_set1_pd(0.5), z, _mm256_set1_pd(1.0)),
+                    );
+                    let quadrant = _mm256_castpd_si256(shifted);
+                    let (bit0, bit1) = (_mm256_set1_epi64x(1), _mm256_set1_epi64x(2));
+                    let odd = _mm256_castsi256_pd(
+                        _mm256_cmpeq_epi64(_mm256_and_si256(quadrant, bit0), bit0),
+                    );
+                    let sin_sign = _mm256_castsi256_pd(
+                        _mm256_slli_epi64::<62>(_mm256_and_si256(quadrant, bit1)),
+                    );
+                    let cos_sign = _mm256_castsi256_pd(
+                        _mm256_slli_epi64::<
+                            62,
+                        >(_mm256_and_si256(_mm256_add_epi64(quadrant, bit0), bit1)),
+                    );
+                    (
+                        Self(_mm256_xor_pd(_mm256_blendv_pd(rs, rc, odd), sin_sign)),
+                        Self(_mm256_xor_pd(_mm256_blendv_pd(rc, rs, odd), cos_sign)),
+                    )
+                }
+            }
+        }
+    }
+
+    /// Whether the CPU has AVX2 and FMA, detected on the first call and remembered.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    pub fn avx2_fma() -> bool {
+        use core::sync::atomic::{AtomicU8, Ordering};
+        static DETECTED: AtomicU8 = AtomicU8::new(0);
+        match DETECTED.load(Ordering::Relaxed) {
+            0 => {
+                let yes = std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma");
+                DETECTED.store(if yes { 2 } else { 1 }, Ordering::Relaxed);
+                yes
+            }
+            state => state == 2,
+        }
     }
 }

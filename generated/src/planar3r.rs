@@ -1144,7 +1144,7 @@ pub mod support {
 
     /// Moves `q` into the joint `limits` (`(lo, hi)`, infinite for a joint without) by whole turns
     /// of its revolute joints: each to its lowest turn inside them, or into `(-π, π]` without limits.
-    /// `false` when some joint fits no turn (or is not finite). [`ik_next_turn`] then gives the
+    /// `false` when some joint fits no turn (or is not finite). `ik_next_turn` then gives the
     /// other turns that fit.
     #[inline]
     pub(super) fn ik_into_limits(

@@ -172,7 +172,7 @@ pub fn ik_same(a: &[IkFloat], b: &[IkFloat], revolute: &[bool], scale: IkFloat) 
 
 /// Moves `q` into the joint `limits` (`(lo, hi)`, infinite for a joint without) by whole turns
 /// of its revolute joints: each to its lowest turn inside them, or into `(-π, π]` without limits.
-/// `false` when some joint fits no turn (or is not finite). [`ik_next_turn`] then gives the
+/// `false` when some joint fits no turn (or is not finite). `ik_next_turn` then gives the
 /// other turns that fit.
 pub fn ik_into_limits(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)], revolute: &[bool]) -> bool {
     let tau = 2.0 * IK_PI;

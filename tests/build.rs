@@ -22,6 +22,9 @@
 //! and, for the const-table peer of `peers/mod.rs` (`benches/fk.rs`, checked by `tests/peers.rs`),
 //! `$OUT_DIR/const_tables.rs`: every robot's DH table evaluated at its default parameters, as a
 //! `const` (kind, `a`, `sin α`, `cos α`, `d`, θ offset a row, `[base]` and `[tool]` as matrices).
+//!
+//! The sets that test no batch function leave the batch functions out (`batch(false)`): they are
+//! most of each module's code, and of the build's time.
 
 use std::path::PathBuf;
 
@@ -54,7 +57,7 @@ fn main() {
     for path in &robots {
         println!("cargo:rerun-if-changed={}", path.display());
     }
-    compile_set(dhgen::Builder::new().trig(dhgen::emit::rust::Trig::Library), &out, "library", &robots);
+    compile_set(dhgen::Builder::new().trig(dhgen::emit::rust::Trig::Library).batch(false), &out, "library", &robots);
     compile_set(dhgen::Builder::new().f32(true), &out, "single", &robots);
 
     // The PUMA 560 with a wrist that turns more than once (q6 in [-6.5, 6.5]): `tests/ik.rs`
@@ -70,7 +73,7 @@ fn main() {
     );
     let path = dir.join("puma560_wide.toml");
     write(&path, &wide);
-    compile_set(&mut dhgen::Builder::new(), &out, "wide", &[path]);
+    compile_set(dhgen::Builder::new().batch(false), &out, "wide", &[path]);
     write(&out.join("const_tables.rs"), &const_tables(&robots));
 
     // The URDF fixtures, each read from base_link to tool0: `tests/urdf.rs` checks the
@@ -82,7 +85,7 @@ fn main() {
         .chain([PathBuf::from("urdf/kr6r900.urdf")])
         .collect();
     urdfs.sort();
-    compile_set(dhgen::Builder::new().tip("tool0"), &out, "urdf", &urdfs);
+    compile_set(dhgen::Builder::new().tip("tool0").batch(false), &out, "urdf", &urdfs);
 
     // Robots with inertial data beyond robots/ (a prismatic joint, friction, a URDF's
     // <inertial>s): `tests/dynamics.rs` checks their generated dynamics against the oracle.
@@ -92,7 +95,7 @@ fn main() {
         PathBuf::from("robots_extra/rx90.toml"),
         PathBuf::from("urdf/tree.urdf"),
     ];
-    compile_set(dhgen::Builder::new().tip("left_finger"), &out, "dynamics", &extra);
+    compile_set(dhgen::Builder::new().tip("left_finger").batch(false), &out, "dynamics", &extra);
 
     // The Panda with 59 points (VAMP's count of collision spheres): its `tcp` and 58 spread over
     // its seven links. `benches/batch.rs` times its `points_many`, `tests/batch.rs` checks it.

@@ -595,21 +595,21 @@ fn ik(
         Some(t) => pose(robot, t, &params)?,
         None => {
             let q = joint_values(robot, None, config, &params, "--pose")?;
-            let t = chain.frame(&q, &target_frame).expect("the frame exists");
-            match (frame, chain.base()) {
-                (None, Some(b)) => b * t,
-                _ => t,
+            // Without --frame, what `fk` returns (in the world); else T0F.
+            match frame {
+                None => model.ik().pose_of(&chain, &q),
+                Some(_) => chain.frame(&q, &target_frame).expect("the frame exists"),
             }
         }
     };
     let other;
-    let (kin, solver, target) = match frame.map(|f| (f, model.frame_ik(f))) {
+    let (kin, solver, target) = match frame.map(|f| model.frame_ik(f)) {
         None => (model.kinematics(), model.ik(), frame_pose),
-        Some((_, Some(fik))) => {
+        Some(Some(fik)) => {
             let (solver, target) = fik.solver(model.ik(), &model.kinematics().ctx, &frame_pose, &params);
             (model.kinematics(), solver, target)
         }
-        Some((_, None)) => {
+        Some(None) => {
             let mut kin = model.kinematics().clone();
             let ik = dhgen::ik::Ik::derive_for(&mut kin, &target_frame, false);
             other = (kin, ik);

@@ -363,7 +363,7 @@ fn base_parameters(ctx: &Ctx, robot: &crate::robot::Robot, regressor: &[Vec<Poly
     let params = robot.defaults();
     let samples = (3 * p).div_ceil(n).max(8);
     let limits = crate::numeric::bounds(&robot.joints.iter().map(|j| j.limits).collect::<Vec<_>>());
-    let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
+    let revolute: Vec<bool> = robot.revolute_mask();
     let (origin, mut q) = (vec![0.0; n], vec![0.0; n]);
     let entries: Vec<&Poly> = regressor.iter().flatten().collect();
     // Columns of W, the regressor stacked over the samples.

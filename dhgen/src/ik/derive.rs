@@ -1,7 +1,7 @@
 //! The derivation of a closed form: the equations of Paul's method, the steps that solve them
 //! one unknown at a time, and the validation of the finished plan at random poses.
 
-use super::solve::same_q;
+use super::runtime::ik_same;
 use super::{
     Analytic, Equation, Ik, JointValue, Method, NoClosedForm, SinCosEq, Solve, Source, Step, TOLERANCE, pose_error,
 };
@@ -34,12 +34,13 @@ impl Ik {
         let mut misses = 0;
         let mut all_exact = self.link - a.free.len() == 6;
         let scale = chain.scale();
+        let revolute = robot.revolute_mask();
         for _ in 0..8 {
             let q = random_q(robot, &mut rng);
             let pose = self.pose_of(&chain, &q);
             let flat: [f64; 12] = std::array::from_fn(|k| pose[(k / 4, k % 4)]);
             let candidates = a.candidates(&kin.ctx, &flat, &params, &q, scale);
-            let hit = candidates.iter().any(|(s, _)| same_q(robot, &s[..self.link], &q[..self.link], scale));
+            let hit = candidates.iter().any(|(s, _)| ik_same(&s[..self.link], &q[..self.link], &revolute, scale));
             if !hit {
                 misses += 1;
             }

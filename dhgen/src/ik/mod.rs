@@ -482,11 +482,13 @@ impl FrameIk {
         }
     }
 
-    /// Whether the frame's joints come in closed form (`end`: the model's [`Ik`]).
-    pub fn is_analytic(&self, end: &Ik) -> bool {
+    /// The closed form of a frame on an earlier link, when it gives every joint that moves the
+    /// frame (no free joints); `None` for a frame on the last link ([`FrameIk::End`]) and for one
+    /// without such a closed form.
+    pub fn own_closed_form(&self) -> Option<&Analytic> {
         match self {
-            FrameIk::End(_) => end.is_analytic(),
-            FrameIk::Own(ik) => ik.is_analytic(),
+            FrameIk::Own(Ik { method: Method::Analytic(a), .. }) if a.free.is_empty() => Some(a),
+            _ => None,
         }
     }
 }

@@ -7,7 +7,6 @@ use super::runtime::{ik_quadratic_roots, ik_sincos_roots, ik_sincos_system, ik_w
 use super::{Analytic, Ik, JointValue, Limits, Method, Solution, Solutions, Solve, TOLERANCE};
 use crate::kinematics::Kinematics;
 use crate::numeric::{Chain, levenberg_marquardt, pose_error};
-use crate::robot::{JointKind, Robot};
 use crate::sym::{Ctx, Poly, Var};
 use nalgebra::{Matrix4, Vector3};
 
@@ -46,7 +45,7 @@ impl Ik {
             Limits::Ignore => vec![None; robot.dof()],
         };
         let flat = crate::numeric::bounds(&bounds);
-        let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
+        let revolute: Vec<bool> = robot.revolute_mask();
         // Every pose-reproducing solution, once (modulo whole turns).
         let mut found: Vec<Solution> = Vec::new();
         let push = |found: &mut Vec<Solution>, q: Vec<f64>, branch: u32| {
@@ -130,7 +129,7 @@ impl Ik {
         let chain = Chain::new(robot, params).expect("the parameters were checked");
         let bounds: Vec<Option<[f64; 2]>> = robot.joints.iter().map(|j| j.limits).collect();
         let flat = crate::numeric::bounds(&bounds);
-        let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
+        let revolute: Vec<bool> = robot.revolute_mask();
         let mut values = vec![0.0; free.len()];
         let mut best: Option<(Solutions, Vec<f64>)> = None;
         let mut first_outside: Option<(Solutions, Vec<f64>)> = None;
@@ -273,13 +272,6 @@ fn env<'a>(pose: &'a [f64; 12], params: &'a [f64], solved: &'a [f64], q0: &'a [f
 fn nearest_first(solutions: &mut [Solution], q0: &[f64]) {
     let d = |q: &[f64]| q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
     solutions.sort_by(|a, b| d(&a.q).total_cmp(&d(&b.q)));
-}
-
-/// Whether two joint vectors are the same configuration (revolute joints modulo 2π):
-/// [`ik_same`](super::runtime::ik_same), as the generated modules test it.
-pub(super) fn same_q(robot: &Robot, a: &[f64], b: &[f64], scale: f64) -> bool {
-    let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
-    super::runtime::ik_same(a, b, &revolute, scale)
 }
 
 /// Every copy of `q` within `limits` by whole turns of its revolute joints (in `(-π, π]` where a

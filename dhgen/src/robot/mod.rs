@@ -287,6 +287,11 @@ impl Robot {
         }
     }
 
+    /// Whether each joint is revolute, base to tip (the mask the IK runtime takes).
+    pub fn revolute_mask(&self) -> Vec<bool> {
+        self.joints.iter().map(|j| j.kind == JointKind::Revolute).collect()
+    }
+
     /// The fixed frame `name`.
     pub fn frame(&self, name: &str) -> Option<&FixedFrame> {
         self.frames.iter().find(|f| f.name == name)

@@ -179,7 +179,7 @@ fn function(kin: &Kinematics, opts: &RustOptions, f: &Function<'_>) -> TokenStre
     }
     let with = with_params(&name);
     let p = if vars.iter().any(|v| matches!(v, Var::Param(_))) { format_ident!("p") } else { format_ident!("_p") };
-    let defaults = at_defaults(&name, &format!("{doc} At the default parameters."), &args, &names, &ret);
+    let defaults = at_defaults(&name, &[&format!("{doc} At the default parameters.")], &args, &names, &ret);
     let doc_with = format!("{doc} With the given parameters.");
     quote! {
         #defaults

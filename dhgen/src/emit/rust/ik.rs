@@ -3,6 +3,7 @@
 //! Levenberg-Marquardt when rounding left it short), into a fixed-capacity array.
 
 use super::dag::Dag;
+use super::items::at_defaults;
 use super::lower::{Body, angle_tokens, angles_of, bind_angle};
 use super::{RustOptions, Scalar, Spelling, trig};
 use crate::emit::names;
@@ -151,10 +152,7 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
     let copies: usize = turns.iter().product();
     // The fixed frames' `ik_<frame>` (with the frame functions they check against).
     let frames = if opts.frames { frame_ik_fns(model) } else { Vec::new() };
-    let max = frames.iter().fold(max, |m, (_, _, f)| match f {
-        FrameIk::Own(Ik { method: Method::Analytic(a), .. }) => m.max(a.max_solutions()),
-        _ => m,
-    });
+    let max = frames.iter().filter_map(|(_, _, f)| f.own_closed_form()).fold(max, |m, a| m.max(a.max_solutions()));
     let frame_entries = frame_entries(model, &frames, opts, &mut used);
     let doc_max = if frames.is_empty() {
         " The most solutions [`ik`] returns."
@@ -190,7 +188,7 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
             None => quote!((#ty::NEG_INFINITY, #ty::INFINITY)),
         })
         .collect();
-    let revolute: Vec<bool> = robot.joints.iter().map(|j| j.kind == JointKind::Revolute).collect();
+    let revolute: Vec<bool> = robot.revolute_mask();
     let (pdecl, pass, fk_call, jac_call) = if opts.fold_params {
         (quote!(), quote!(), quote!(fk(&q)), quote!(jacobian_end(&q)))
     } else {
@@ -254,15 +252,16 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
             }
         }
     } else {
+        let doc = [
+            doc_frame.as_str(),
+            "",
+            " `q0` gives the joints the pose leaves free (at a singularity) and seeds the",
+            " numeric solver. No allocation. At the default parameters; see [`ik_with`].",
+        ];
+        let (args, names) = ik_signature(opts, false);
+        let defaults = at_defaults(&format_ident!("ik"), &doc, &args, &names, &quote!(IkSolutions));
         quote! {
-            #[doc = #doc_frame]
-            ///
-            /// `q0` gives the joints the pose leaves free (at a singularity) and seeds the
-            /// numeric solver. No allocation. At the default parameters; see [`ik_with`].
-            #[inline]
-            pub fn ik(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> IkSolutions {
-                ik_with(target, q0, &Params::DEFAULT)
-            }
+            #defaults
 
             /// [`ik`] with the given parameters.
             pub fn ik_with(target: &[[#ty; 4]; 4], q0: &[#ty; DOF], p: &Params) -> IkSolutions {
@@ -428,12 +427,24 @@ pub(super) fn frame_ik_fns(model: &Model) -> Vec<(&str, Ident, &FrameIk)> {
     model
         .frame_iks()
         .iter()
-        .filter(|(_, f)| match f {
-            FrameIk::End(_) => true,
-            FrameIk::Own(ik) => matches!(&ik.method, Method::Analytic(a) if a.free.is_empty()),
-        })
+        .filter(|(_, f)| matches!(f, FrameIk::End(_)) || f.own_closed_form().is_some())
         .map(|(n, f)| (n.as_str(), format_ident!("ik_{}", n.to_lowercase()), f))
         .collect()
+}
+
+/// The arguments of `ik` (`target`, `q0`) or of `ik_free` (`target`, `free`, `q0`) at the default
+/// parameters, and their names, for [`at_defaults`].
+fn ik_signature(opts: &RustOptions, free: bool) -> (Vec<TokenStream>, Vec<Ident>) {
+    let ty = opts.ty();
+    let mut args = vec![quote!(target: &[[#ty; 4]; 4])];
+    let mut names = vec![format_ident!("target")];
+    if free {
+        args.push(quote!(free: &[#ty; NFREE]));
+        names.push(format_ident!("free"));
+    }
+    args.push(quote!(q0: &[#ty; DOF]));
+    names.push(format_ident!("q0"));
+    (args, names)
 }
 
 /// `let [[r11, _, ...], ..., _] = *target;` for the pose entries a body reads.
@@ -543,15 +554,9 @@ fn frame_entries(
             let doc_defaults = format!(
                 " `q0` gives the joints the pose leaves free (at a singularity). No allocation. At the default parameters; see [`{with}`]."
             );
+            let (args, names) = ik_signature(opts, false);
+            out.extend(at_defaults(name, &[&doc, "", &doc_defaults], &args, &names, &quote!(IkSolutions)));
             out.extend(quote! {
-                #[doc = #doc]
-                ///
-                #[doc = #doc_defaults]
-                #[inline]
-                pub fn #name(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> IkSolutions {
-                    #with(target, q0, &Params::DEFAULT)
-                }
-
                 #[doc = #doc_with]
                 pub fn #with(target: &[[#ty; 4]; 4], q0: &[#ty; DOF], p: &Params) -> IkSolutions {
                     #body
@@ -592,23 +597,14 @@ fn free_entries(
     let defaults = if opts.fold_params {
         quote!()
     } else {
-        quote! {
-            #[doc = #doc_frame]
-            ///
-            #[doc = #doc_search]
-            /// At the default parameters; see [`ik_with`].
-            #[inline]
-            pub fn ik(target: &[[#ty; 4]; 4], q0: &[#ty; DOF]) -> IkSolutions {
-                ik_with(target, q0, &Params::DEFAULT)
-            }
-
-            #[doc = #doc_free]
-            /// At the default parameters; see [`ik_free_with`].
-            #[inline]
-            pub fn ik_free(target: &[[#ty; 4]; 4], free: &[#ty; NFREE], q0: &[#ty; DOF]) -> IkSolutions {
-                ik_free_with(target, free, q0, &Params::DEFAULT)
-            }
-        }
+        let (ik_args, ik_names) = ik_signature(opts, false);
+        let (free_args, free_names) = ik_signature(opts, true);
+        let ret = quote!(IkSolutions);
+        let search = [doc_frame, "", doc_search.as_str(), " At the default parameters; see [`ik_with`]."];
+        let free = [doc_free.as_str(), " At the default parameters; see [`ik_free_with`]."];
+        let ik = at_defaults(&format_ident!("ik"), &search, &ik_args, &ik_names, &ret);
+        let ik_free = at_defaults(&format_ident!("ik_free"), &free, &free_args, &free_names, &ret);
+        quote!(#ik #ik_free)
     };
     let search_doc = if opts.fold_params {
         quote!(#[doc = #doc_frame] #[doc = ""] #[doc = #doc_search])

@@ -39,17 +39,13 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
         .zip(&mods)
         .map(|(k, m)| {
             let items = super::ik::frame_ik_fns(k).into_iter().map(|(frame, f, _)| {
-                let f = with_params(&f);
-                quote!((#frame, |t, q0, p| {
-                    let t: [f64; 16] = t.try_into().ok()?;
-                    let t = [[t[0], t[1], t[2], t[3]], [t[4], t[5], t[6], t[7]], [t[8], t[9], t[10], t[11]], [t[12], t[13], t[14], t[15]]];
-                    let s = #m::#f(&t, q0.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?));
-                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
-                }))
+                let ik = ik_over_slices(m, &with_params(&f));
+                quote!((#frame, #ik))
             });
             quote!(&[#(#items),*])
         })
         .collect();
+    let iks: Vec<TokenStream> = mods.iter().map(|m| ik_over_slices(m, &format_ident!("ik_with"))).collect();
     let dynamics: Vec<TokenStream> = sorted
         .iter()
         .zip(&mods)
@@ -160,12 +156,7 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
                 points: #points,
                 jacobian: |q, p| Some(#mods::jacobian(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).concat()),
                 jacobian_end: |q, p| Some(#mods::jacobian_end(q.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?)).concat()),
-                ik: |t, q0, p| {
-                    let t: [f64; 16] = t.try_into().ok()?;
-                    let t = [[t[0], t[1], t[2], t[3]], [t[4], t[5], t[6], t[7]], [t[8], t[9], t[10], t[11]], [t[12], t[13], t[14], t[15]]];
-                    let s = #mods::ik_with(&t, q0.try_into().ok()?, &#mods::Params::from_array(p.try_into().ok()?));
-                    Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
-                },
+                ik: #iks,
                 ik_method: #mods::IK_METHOD,
                 frame_iks: #frame_iks,
                 dynamics: #dynamics,
@@ -173,6 +164,16 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
         ];
     };
     index_file(tokens)
+}
+
+/// An `IkFn` of module `m`: its inverse kinematics `f` (`ik_with`, `ik_camera_with`) over slices.
+fn ik_over_slices(m: &Ident, f: &Ident) -> TokenStream {
+    quote!(|t, q0, p| {
+        let t: [f64; 16] = t.try_into().ok()?;
+        let t = [[t[0], t[1], t[2], t[3]], [t[4], t[5], t[6], t[7]], [t[8], t[9], t[10], t[11]], [t[12], t[13], t[14], t[15]]];
+        let s = #m::#f(&t, q0.try_into().ok()?, &#m::Params::from_array(p.try_into().ok()?));
+        Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+    })
 }
 
 /// `mod support` in an index, when the modules share their helpers.

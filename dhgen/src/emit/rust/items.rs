@@ -140,7 +140,7 @@ pub(super) fn frame_fns(model: &Model, opts: &RustOptions) -> TokenStream {
             return;
         }
         let doc_default = format!("{doc} At the default parameters.");
-        out.extend(at_defaults(name, &doc_default, &[quote!(q: &[#ty; DOF])], &[format_ident!("q")], &ret));
+        out.extend(at_defaults(name, &[&doc_default], &[quote!(q: &[#ty; DOF])], &[format_ident!("q")], &ret));
         out.extend(function(kin, opts, &with_params(name), &format!("{doc} With the given parameters."), body));
     };
     for (a, b, name) in frame_fn_names(model.robot()) {
@@ -176,17 +176,18 @@ pub(super) fn destructure(dof: usize, name: &str, used: &dyn Fn(usize) -> bool) 
 }
 
 /// `name(args)` at the default parameters: a call of [`with_params`]`(name)` with the same
-/// arguments and `&Params::DEFAULT`.
+/// arguments and `&Params::DEFAULT`. `doc` holds its documentation, one attribute a line (`""`
+/// for a blank one).
 pub(super) fn at_defaults(
     name: &Ident,
-    doc: &str,
+    doc: &[&str],
     args: &[TokenStream],
     names: &[Ident],
     ret: &TokenStream,
 ) -> TokenStream {
     let with = with_params(name);
     quote! {
-        #[doc = #doc]
+        #(#[doc = #doc])*
         #[inline]
         pub fn #name(#(#args),*) -> #ret {
             #with(#(#names,)* &Params::DEFAULT)

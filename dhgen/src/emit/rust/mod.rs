@@ -154,15 +154,19 @@ pub fn module_tokens(model: &Model, opts: &Settings) -> TokenStream {
     } else {
         items.extend(params_tokens(kin, opts));
         let doc_fk = format!(" {what}, at the default parameters.");
-        items.extend(quote! {
-            #[doc = #doc_fk]
-            ///
-            /// Row-major homogeneous matrix; `q` holds the joint variables (radians for revolute joints).
-            #[inline]
-            pub fn fk(q: &[#ty; DOF]) -> [[#ty; 4]; 4] {
-                fk_with(q, &Params::DEFAULT)
-            }
-        });
+        let doc = [
+            doc_fk.as_str(),
+            "",
+            " Row-major homogeneous matrix; `q` holds the joint variables (radians for revolute joints).",
+        ];
+        let ret = quote!([[#ty; 4]; 4]);
+        items.extend(items::at_defaults(
+            &format_ident!("fk"),
+            &doc,
+            &[quote!(q: &[#ty; DOF])],
+            &[format_ident!("q")],
+            &ret,
+        ));
         let doc = format!(" {what}, with the given parameters.");
         items.extend(function_with(kin, opts, &format_ident!("fk_with"), &doc, quote!(#[inline]), Output::Matrix(end)));
         if opts.fk_all {

@@ -4,7 +4,7 @@
 
 use crate::diag::Diagnostic;
 use crate::diag::Diagnostics;
-use crate::robot::{Convention, FixedFrame, Formula, FrameRef, JointKind, Point, Pose, Robot, Scope};
+use crate::robot::{Convention, ExactPose, ExactRow, FixedFrame, Formula, FrameRef, JointKind, JointValue, Robot};
 use crate::sym::{Angle, Atom, Ctx, Poly, Var};
 use std::collections::HashMap;
 
@@ -148,22 +148,19 @@ pub struct NamedFrame {
 }
 
 impl Kinematics {
-    /// Derives every `T(i-1,i)` and every simplified `T0i`.
+    /// Derives every `T(i-1,i)` and every simplified `T0i`, from the exact forms the loader
+    /// read ([`Robot::exact`]).
     ///
     /// # Errors
-    /// When an expression of the table cannot be read exactly (the robot loader reports these
-    /// already), or when an entry would exceed [`MAX_ENTRY_TERMS`] terms.
+    /// When an entry would exceed [`MAX_ENTRY_TERMS`] terms.
     pub fn derive(robot: &Robot) -> Result<Kinematics, Diagnostics> {
-        let mut ctx = Ctx::new();
-        let scope = robot.scope();
+        let exact = robot.exact();
+        let mut ctx = exact.ctx().clone();
         let fail = |d| robot.error(d);
         let mut links = Vec::with_capacity(robot.dof());
         let mut rows = Vec::with_capacity(robot.dof());
-        for (i, j) in robot.joints.iter().enumerate() {
-            let a = scope.poly(&j.a, &mut ctx).map_err(fail)?;
-            let alpha = scope.angle(&j.alpha).map_err(fail)?;
-            let mut d = scope.poly(&j.d, &mut ctx).map_err(fail)?;
-            let mut theta = scope.angle(&j.theta).map_err(fail)?;
+        for (i, (j, row)) in robot.joints.iter().zip(exact.rows()).enumerate() {
+            let ExactRow { a, alpha, mut d, mut theta } = row.clone();
             match j.kind {
                 JointKind::Revolute => theta = theta.add(&Angle::joint(i)),
                 JointKind::Prismatic => d = d.add(&ctx.var(Var::Joint(i))),
@@ -201,10 +198,7 @@ impl Kinematics {
             frames.push(t);
         }
         let fixed = derive_fixed(&mut ctx, robot, &frames).map_err(fail)?;
-        let base = match &robot.base {
-            Some(pose) => Some(pose_transform(&mut ctx, &scope, pose).map_err(fail)?),
-            None => None,
-        };
+        let base = exact.base().map(|pose| pose_transform(&mut ctx, pose));
         Ok(Kinematics { robot: robot.clone(), ctx, links, frames, fixed, base, rows })
     }
 
@@ -470,16 +464,13 @@ impl Kinematics {
         Some(self.simplify(&t.mul(&tb)))
     }
 
-    /// The position of `point` in frame `f`, simplified.
-    pub fn point_in(&mut self, point: &Point, f: &FrameRef) -> Option<[Poly; 3]> {
-        let robot = self.robot.clone();
-        let scope = robot.scope();
-        let mut v = Vec::with_capacity(3);
-        for c in &point.position {
-            v.push(scope.poly(c, &mut self.ctx).ok()?);
-        }
-        let v: [Poly; 3] = v.try_into().ok()?;
-        self.position_in(&v, &point.frame, f)
+    /// The position of the robot's point `name` in frame `f`, simplified; `None` when there is
+    /// no such point or frame.
+    pub fn point_in(&mut self, name: &str, f: &FrameRef) -> Option<[Poly; 3]> {
+        let k = self.robot.points.iter().position(|p| p.name == name)?;
+        let v = self.robot.exact().points()[k].clone();
+        let of = self.robot.points[k].frame.clone();
+        self.position_in(&v, &of, f)
     }
 
     /// The position `v`, given in frame `of`, in frame `f`, simplified.
@@ -534,12 +525,41 @@ impl Kinematics {
         Some(self.frames[frame - 1].eval(&self.ctx, &env))
     }
 
-    /// `T0i` at a joint vector given exactly (a configuration), simplified: the parameters stay
-    /// symbolic, so the seed's `a2 + a1` appears at `c1`.
+    /// `T0i` at a joint vector given as expressions (a command line's values), simplified:
+    /// [`Kinematics::at_values`] once they are read in the robot's scope.
     ///
     /// # Errors
     /// When a value cannot be read exactly, or `values` does not have one value per joint.
     pub fn at(&mut self, frame: usize, values: &[Formula]) -> Result<Transform, Diagnostics> {
+        let values = self.lower_values(values)?;
+        self.at_values(frame, &values)
+    }
+
+    /// Joint values given as expressions, read exactly in the robot's scope: an angle for a
+    /// revolute joint, a length for a prismatic one.
+    ///
+    /// # Errors
+    /// When a value cannot be read exactly.
+    pub fn lower_values(&mut self, values: &[Formula]) -> Result<Vec<JointValue>, Diagnostics> {
+        let robot = self.robot.clone();
+        let scope = robot.scope();
+        values
+            .iter()
+            .zip(&robot.joints)
+            .map(|(f, joint)| match joint.kind {
+                JointKind::Revolute => scope.angle(f).map(JointValue::Angle),
+                JointKind::Prismatic => scope.poly(f, &mut self.ctx).map(JointValue::Length),
+            })
+            .collect::<Result<_, _>>()
+            .map_err(|d| robot.error(d))
+    }
+
+    /// `T0i` at a joint vector given exactly (a configuration), simplified: the parameters stay
+    /// symbolic, so the seed's `a2 + a1` appears at `c1`.
+    ///
+    /// # Errors
+    /// When `values` does not have one value per joint, or an entry grows too long.
+    pub fn at_values(&mut self, frame: usize, values: &[JointValue]) -> Result<Transform, Diagnostics> {
         let fail = |d| self.robot.error(d);
         if values.len() != self.dof() || frame == 0 || frame > self.dof() {
             return Err(fail(crate::diag::Diagnostic::unlocated(format!(
@@ -555,22 +575,29 @@ impl Kinematics {
     /// Any transform at joint values given exactly, simplified (parameters stay symbolic).
     ///
     /// # Errors
-    /// When a value cannot be read exactly, or `values` does not have one value per joint.
-    pub fn substitute(&mut self, t: &Transform, values: &[Formula]) -> Result<Transform, Diagnostics> {
+    /// When `values` does not have one value per joint, a revolute joint is given a length or a
+    /// prismatic one an angle, or an entry grows too long.
+    pub fn substitute(&mut self, t: &Transform, values: &[JointValue]) -> Result<Transform, Diagnostics> {
         let fail = |d| self.robot.error(d);
         if values.len() != self.dof() {
             return Err(fail(crate::diag::Diagnostic::unlocated(format!("expected {} joint values", self.dof()))));
         }
-        let robot = self.robot.clone();
-        let scope = robot.scope();
         // Each joint's value: a polynomial (prismatic) or an angle (revolute).
         let mut prismatic: HashMap<usize, Poly> = HashMap::new();
         let mut revolute: Vec<(Var, Angle)> = Vec::new();
-        for (i, (f, joint)) in values.iter().zip(&robot.joints).enumerate() {
-            match joint.kind {
-                JointKind::Revolute => revolute.push((Var::Joint(i), scope.angle(f).map_err(fail)?)),
-                JointKind::Prismatic => {
-                    prismatic.insert(i, scope.poly(f, &mut self.ctx).map_err(fail)?);
+        for (i, (v, joint)) in values.iter().zip(&self.robot.joints).enumerate() {
+            match (joint.kind, v) {
+                (JointKind::Revolute, JointValue::Angle(a)) => revolute.push((Var::Joint(i), a.clone())),
+                (JointKind::Prismatic, JointValue::Length(p)) => {
+                    prismatic.insert(i, p.clone());
+                }
+                (kind, _) => {
+                    return Err(fail(crate::diag::Diagnostic::unlocated(format!(
+                        "joint {} is {}: its value must be {}",
+                        i + 1,
+                        kind.name(),
+                        if kind == JointKind::Revolute { "an angle" } else { "a length" }
+                    ))));
                 }
             }
         }
@@ -594,10 +621,10 @@ impl Kinematics {
                 Atom::Sym(Var::Joint(i)) => Ok(prismatic.get(&i).cloned().unwrap_or_else(|| value.clone())),
                 Atom::Sym(v) if ctx.definition(v).is_some() => bounded(ctx, value),
                 Atom::Cos(a) | Atom::Sin(a) => match prismatic.keys().find(|i| a.contains(Var::Joint(**i))) {
-                    Some(&i) => Err(fail(crate::diag::Diagnostic::new(
-                        format!("joint {} is prismatic but its variable occurs in an angle", i + 1),
-                        values[i].span.clone(),
-                    ))),
+                    Some(&i) => Err(fail(crate::diag::Diagnostic::unlocated(format!(
+                        "joint {} is prismatic but its variable occurs in an angle",
+                        i + 1
+                    )))),
                     None => {
                         let x = revolute.iter().fold(a.clone(), |x, (v, angle)| x.subst(*v, angle));
                         Ok(if matches!(ctx.atom(id), Atom::Cos(_)) { ctx.cos(&x) } else { ctx.sin(&x) })
@@ -633,40 +660,36 @@ fn name_entries(ctx: &mut Ctx, f: usize, t: &Transform) -> Transform {
 }
 
 /// `T_parent,F` of a pose written in a robot file.
-fn pose_transform(ctx: &mut Ctx, scope: &Scope<'_>, pose: &Pose) -> Result<Transform, Diagnostic> {
+fn pose_transform(ctx: &mut Ctx, pose: &ExactPose) -> Transform {
     match pose {
-        Pose::Matrix(m) => {
+        ExactPose::Matrix(m) => {
             let mut t = Transform::identity();
             for (i, row) in m.iter().enumerate() {
-                for (j, f) in row.iter().enumerate() {
-                    let e = scope.poly(f, ctx)?;
-                    if j < 3 { t.r[i][j] = e } else { t.p[i] = e }
+                for (j, e) in row.iter().enumerate() {
+                    if j < 3 { t.r[i][j] = e.clone() } else { t.p[i] = e.clone() }
                 }
             }
-            Ok(t)
+            t
         }
-        Pose::XyzRpy { xyz, rpy } => {
-            let [roll, pitch, yaw] = [scope.angle(&rpy[0])?, scope.angle(&rpy[1])?, scope.angle(&rpy[2])?];
-            let (cr, sr) = (ctx.cos(&roll), ctx.sin(&roll));
-            let (cp, sp) = (ctx.cos(&pitch), ctx.sin(&pitch));
-            let (cy, sy) = (ctx.cos(&yaw), ctx.sin(&yaw));
+        ExactPose::XyzRpy { xyz, rpy } => {
+            let [roll, pitch, yaw] = &**rpy;
+            let (cr, sr) = (ctx.cos(roll), ctx.sin(roll));
+            let (cp, sp) = (ctx.cos(pitch), ctx.sin(pitch));
+            let (cy, sy) = (ctx.cos(yaw), ctx.sin(yaw));
             let (o, z) = (Poly::one, Poly::zero);
             let rot = |r: [[Poly; 3]; 3]| Transform { r, p: std::array::from_fn(|_| Poly::zero()) };
             let rx = rot([[o(), z(), z()], [z(), cr.clone(), sr.neg()], [z(), sr, cr]]);
             let ry = rot([[cp.clone(), z(), sp.clone()], [z(), o(), z()], [sp.neg(), z(), cp]]);
             let rz = rot([[cy.clone(), sy.neg(), z()], [sy, cy, z()], [z(), z(), o()]]);
             let mut t = rz.mul(&ry).mul(&rx).map(|e| ctx.simplify(e));
-            for (k, f) in xyz.iter().enumerate() {
-                t.p[k] = scope.poly(f, ctx)?;
-            }
-            Ok(t)
+            t.p = (**xyz).clone();
+            t
         }
     }
 }
 
 /// Every fixed frame: its local pose and its simplified `T0F`, parents first.
 fn derive_fixed(ctx: &mut Ctx, robot: &Robot, links: &[Transform]) -> Result<Vec<NamedFrame>, Diagnostic> {
-    let scope = robot.scope();
     let mut done: Vec<Option<NamedFrame>> = vec![None; robot.frames.len()];
     // Each pass resolves the frames whose parent is resolved; the loader has ruled out cycles.
     for _ in 0..=robot.frames.len() {
@@ -688,7 +711,7 @@ fn derive_fixed(ctx: &mut Ctx, robot: &Robot, links: &[Transform]) -> Result<Vec
                     None => return Err(unknown_parent(f)),
                 },
             };
-            let local = pose_transform(ctx, &scope, &f.pose)?;
+            let local = pose_transform(ctx, &robot.exact().frames()[i]);
             let t0 = parent_t0.mul(&local).map(|e| ctx.simplify(e));
             done[i] = Some(NamedFrame { name: f.name.clone(), link, local, t0 });
         }

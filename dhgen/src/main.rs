@@ -871,7 +871,7 @@ fn point(file: &RobotInput, name: &str, frame: &str, at: &At, json: bool) -> Res
         Some((_, v)) => (model.kinematics(), v.clone()),
         None => {
             let mut kin = model.kinematics().clone();
-            let v = kin.point_in(&p, &target).expect("the frame was checked");
+            let v = kin.point_in(&p.name, &target).expect("the frame was checked");
             other = kin;
             (&other, v)
         }

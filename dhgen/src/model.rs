@@ -13,8 +13,8 @@ use crate::dynamics::DynamicModel;
 use crate::ik::{FrameIk, Ik};
 pub use crate::kinematics::DhRow;
 use crate::kinematics::{Kinematics, Transform};
-use crate::robot::{FrameRef, Robot};
-use crate::sym::{Angle, Identity, Poly};
+use crate::robot::{FrameRef, JointValue, Robot};
+use crate::sym::{Angle, AngleTerm, Atom, Ctx, Identity, Poly};
 
 /// A robot's derived model: its forward kinematics, Jacobians, inverse kinematics, fixed frames,
 /// points and configurations, derived once ([`Model::derive`]) and immutable afterwards.
@@ -106,7 +106,7 @@ impl Model {
         let relative = relative_frames(&mut kin);
         let points = points(&mut kin)?;
         let configurations = configurations(&mut kin, &points)?;
-        let dynamics = crate::dynamics::newton_euler::derive(&mut kin)?;
+        let dynamics = crate::dynamics::newton_euler::derive(&mut kin);
         Ok(Model {
             kin,
             fk_identities,
@@ -247,14 +247,9 @@ fn relative_frames(kin: &mut Kinematics) -> Vec<Relative> {
 /// Each point, lowered, and in each of its frames.
 fn points(kin: &mut Kinematics) -> Result<Vec<PointModel>, Diagnostics> {
     let robot = kin.robot.clone();
-    let scope = robot.scope();
     let mut out = Vec::with_capacity(robot.points.len());
-    for p in &robot.points {
-        let mut local = Vec::with_capacity(3);
-        for c in &p.position {
-            local.push(scope.poly(c, &mut kin.ctx).map_err(|d| robot.error(d))?);
-        }
-        let local: [Poly; 3] = local.try_into().expect("three coordinates");
+    for (p, local) in robot.points.iter().zip(robot.exact().points()) {
+        let local = local.clone();
         let in_frames =
             p.express_in.iter().filter_map(|f| Some((f.clone(), kin.position_in(&local, &p.frame, f)?))).collect();
         out.push(PointModel { name: p.name.clone(), local, in_frames });
@@ -267,6 +262,7 @@ fn configurations(kin: &mut Kinematics, points: &[PointModel]) -> Result<Vec<Con
     let robot = kin.robot.clone();
     let scope = robot.scope();
     let params = robot.defaults();
+    let exact = robot.exact().configurations();
     let n = kin.dof();
     let named = kin.is_named();
     // A long chain's entries can be too long to expand at a configuration: `None` there.
@@ -276,13 +272,19 @@ fn configurations(kin: &mut Kinematics, points: &[PointModel]) -> Result<Vec<Con
         Err(e) => Err(e),
     };
     let mut out = Vec::with_capacity(robot.configurations.len());
-    for c in &robot.configurations {
-        let angles = c.values.iter().map(|f| scope.angle(f).ok()).collect();
+    for (c, values) in robot.configurations.iter().zip(exact) {
+        let angles = values
+            .iter()
+            .map(|v| match v {
+                JointValue::Angle(a) => Some(a.clone()),
+                JointValue::Length(p) => linear(robot.exact().ctx(), p),
+            })
+            .collect();
         let q = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
-        let end = tolerate(kin.at(n, &c.values))?;
+        let end = tolerate(kin.at_values(n, values))?;
         let mut fixed = Vec::with_capacity(kin.fixed.len());
         for f in kin.fixed.clone() {
-            fixed.push(tolerate(kin.substitute(&f.t0, &c.values))?);
+            fixed.push(tolerate(kin.substitute(&f.t0, values))?);
         }
         let mut at_points = Vec::with_capacity(points.len());
         for p in points {
@@ -290,11 +292,29 @@ fn configurations(kin: &mut Kinematics, points: &[PointModel]) -> Result<Vec<Con
             for (_, v) in &p.in_frames {
                 let as_t =
                     Transform { r: std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero())), p: v.clone() };
-                each.push(tolerate(kin.substitute(&as_t, &c.values))?.map(|t| t.p));
+                each.push(tolerate(kin.substitute(&as_t, values))?.map(|t| t.p));
             }
             at_points.push(each);
         }
         out.push(ConfigurationModel { name: c.name.clone(), angles, q, end, fixed, points: at_points });
     }
     Ok(out)
+}
+
+/// A length of degree at most one in its symbols, as the linear combination an angle is (to
+/// print a prismatic joint's value as the file gives it); `None` otherwise.
+fn linear(ctx: &Ctx, p: &Poly) -> Option<Angle> {
+    let mut out = Angle::zero();
+    for (m, k) in p.terms() {
+        let term = match m.factors() {
+            [] => Angle::constant(k.clone()),
+            [(id, 1)] => match ctx.atom(*id) {
+                Atom::Sym(v) => Angle::term(AngleTerm::Var(*v), k.clone()),
+                _ => return None,
+            },
+            _ => return None,
+        };
+        out = out.add(&term);
+    }
+    Some(out)
 }

@@ -142,7 +142,7 @@ fn frames_and_points_match_the_oracle() {
         let mut points = Vec::new();
         for p in &robot.points {
             for f in p.express_in.iter().chain([&FrameRef::Link(0)]) {
-                points.push((p.name.clone(), f.clone(), kin.point_in(p, f).expect("known frame")));
+                points.push((p.name.clone(), f.clone(), kin.point_in(&p.name, f).expect("known frame")));
             }
         }
         if transforms.is_empty() && points.is_empty() {
@@ -224,8 +224,7 @@ fn seed_vision_stage() {
             "0"
         ]
     );
-    let object = robot.point("object").unwrap().clone();
-    let pos4 = kin.point_in(&object, &FrameRef::Link(4)).unwrap();
+    let pos4 = kin.point_in("object", &FrameRef::Link(4)).unwrap();
     let pos4: Vec<String> = pos4.iter().map(|e| poly_text(&robot, &kin.ctx, e)).collect();
     assert_eq!(pos4, ["c4*(L3 - 0.5)", "-s4*(L3 - 0.5)", "-h - q3"]);
     let params = robot.defaults();
@@ -238,7 +237,7 @@ fn seed_vision_stage() {
         assert!(max_diff(&got, &want) < 1e-12, "{}: T0C {got:?} vs {want}", cfg.name);
         for f in [FrameRef::Link(0), FrameRef::Link(4)] {
             let want = chain.point(&q, "object", &f).unwrap();
-            let got = kin.point_in(&object, &f).unwrap();
+            let got = kin.point_in("object", &f).unwrap();
             let env = dhgen::sym::values(&q, &params);
             for k in 0..3 {
                 let x = kin.ctx.eval(&got[k], &env);

@@ -25,7 +25,6 @@
 //! a zero component costs nothing), and every quantity that is not a single factor is named
 //! once ([`Var::Temp`]), so nothing is expanded twice.
 
-use crate::diag::Diagnostics;
 use crate::kinematics::Kinematics;
 use crate::robot::{Convention, JointKind};
 use crate::sym::{Ctx, Poly, Var, num};
@@ -231,20 +230,13 @@ impl Ne<'_> {
 
 /// Derives the dynamic model of `kin`'s robot, when a joint has inertial data (`None` when
 /// none has).
-///
-/// # Errors
-/// When an inertial expression cannot be read exactly (the robot loader reports these already).
-pub fn derive(kin: &mut Kinematics) -> Result<Option<DynamicModel>, Diagnostics> {
+pub fn derive(kin: &mut Kinematics) -> Option<DynamicModel> {
     let Kinematics { robot, ctx, links, rows, .. } = kin;
     if robot.joints.iter().all(|j| j.inertial.is_none()) {
-        return Ok(None);
+        return None;
     }
-    let bodies = bodies(robot, ctx)?;
-    let scope = robot.scope();
-    let mut gravity = zero3();
-    for (g, f) in gravity.iter_mut().zip(&robot.gravity) {
-        *g = scope.poly(f, ctx).map_err(|d| robot.error(d))?;
-    }
+    let bodies = bodies(robot);
+    let gravity = robot.exact().gravity().clone();
     let n = robot.dof();
     let next = ctx.definitions().iter().filter(|(v, _)| matches!(v, Var::Temp(_))).count();
     let mut ne = Ne { ctx, next, record: true, steps: Vec::new(), named: Default::default() };
@@ -290,7 +282,7 @@ pub fn derive(kin: &mut Kinematics) -> Result<Option<DynamicModel>, Diagnostics>
     let standard_values = standard_values(ctx, &bodies, &robot.defaults());
     let base = base_parameters(ctx, robot, &regressor, &standard_values);
     let expanded = expand(ctx, &mass, &coriolis, &gravity_torques);
-    Ok(Some(DynamicModel {
+    Some(DynamicModel {
         tau,
         gravity: gravity_torques,
         coriolis,
@@ -301,7 +293,7 @@ pub fn derive(kin: &mut Kinematics) -> Result<Option<DynamicModel>, Diagnostics>
         standard_values,
         regressor,
         base,
-    }))
+    })
 }
 
 impl Body {
@@ -468,26 +460,15 @@ fn expand(ctx: &mut Ctx, mass: &[Vec<Poly>], coriolis: &[Poly], gravity: &[Poly]
 
 /// Each link's standard inertial parameters, from the robot file's `mass`, `com` and `inertia`
 /// (about the centre of mass): `MS = M c`, `J = I_c + M (|c|² 1 − c cᵀ)`.
-fn bodies(robot: &crate::robot::Robot, ctx: &mut Ctx) -> Result<Vec<Body>, Diagnostics> {
-    let scope = robot.scope();
+fn bodies(robot: &crate::robot::Robot) -> Vec<Body> {
     let mut out = Vec::with_capacity(robot.dof());
-    for j in &robot.joints {
-        let Some(b) = &j.inertial else {
+    for b in robot.exact().bodies() {
+        let Some(b) = b else {
             out.push(Body::from_standard(|_| Poly::zero()));
             continue;
         };
-        let mut lower = |f: &crate::robot::Formula| scope.poly(f, ctx).map_err(|d| robot.error(d));
-        let mass = lower(&b.mass)?;
-        let c = [lower(&b.com[0])?, lower(&b.com[1])?, lower(&b.com[2])?];
-        let mut i6 = Vec::with_capacity(6);
-        for f in &b.inertia {
-            i6.push(lower(f)?);
-        }
-        let (motor, viscous, coulomb) = (
-            b.motor_inertia.as_ref().map(&mut lower).transpose()?.unwrap_or_else(Poly::zero),
-            b.friction.as_ref().map(|f| lower(&f.viscous)).transpose()?.unwrap_or_else(Poly::zero),
-            b.friction.as_ref().map(|f| lower(&f.coulomb)).transpose()?.unwrap_or_else(Poly::zero),
-        );
+        let crate::robot::ExactBody { mass, com: c, inertia: i6, motor_inertia: motor, friction } = b.clone();
+        let [viscous, coulomb] = friction;
         // [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] as a matrix.
         let ic = [[&i6[0], &i6[3], &i6[4]], [&i6[3], &i6[1], &i6[5]], [&i6[4], &i6[5], &i6[2]]];
         let sq = dot(&c, &c);
@@ -500,7 +481,7 @@ fn bodies(robot: &crate::robot::Robot, ctx: &mut Ctx) -> Result<Vec<Body>, Diagn
         let ms = std::array::from_fn(|k| mass.mul(&c[k]));
         out.push(Body { mass, ms, j, motor, viscous, coulomb });
     }
-    Ok(out)
+    out
 }
 
 /// A link's motion, in its frame: `ω`, `ω̇`, its origin's acceleration `a`, `U`, and (standard

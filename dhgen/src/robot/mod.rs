@@ -3,10 +3,12 @@
 //! [`Robot::from_toml`] reads the TOML file format (documented in the README) and reports every
 //! error of a file at once, each located at its place in the file.
 
+mod exact;
 mod formula;
 mod load;
 mod lower;
 
+pub use exact::{Exact, ExactBody, ExactPose, ExactRow, JointValue};
 pub use formula::{Formula, FormulaKind, Op};
 pub use load::is_identifier;
 pub use lower::Scope;
@@ -222,7 +224,7 @@ pub struct Point {
 }
 
 /// A validated robot.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Robot {
     /// The Rust module name: lower snake case, not a keyword.
     pub name: String,
@@ -256,6 +258,8 @@ pub struct Robot {
     /// `[ik] free`: the joints (0-based, increasing) a redundant arm's closed form takes as
     /// given; `None` lets dhgen choose them.
     pub ik_free: Option<Vec<usize>>,
+    /// Every expression above, lowered once by the loader.
+    exact: Exact,
 }
 
 impl Robot {
@@ -366,6 +370,11 @@ impl Robot {
         for p in &self.points {
             p.position.iter().for_each(&mut *f);
         }
+    }
+
+    /// Every expression of the robot in the engine's exact forms, as the loader read them.
+    pub fn exact(&self) -> &Exact {
+        &self.exact
     }
 
     /// The scope in which the robot's expressions are read.

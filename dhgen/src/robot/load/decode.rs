@@ -3,11 +3,12 @@
 
 use super::{Loader, is_identifier};
 use crate::diag::{self, Diagnostic};
+use crate::robot::exact::{Exact, ExactPose, JointValue};
 use crate::robot::{
     Configuration, Convention, FixedFrame, Formula, FormulaKind, FrameRef, Friction, Joint, JointKind, LinkInertia,
     Param, Point, Pose, Robot, Scope,
 };
-use crate::sym::Ctx;
+use crate::sym::Poly;
 use crate::sym::num::{self, Rat};
 use num_bigint::BigInt;
 use std::ops::Range;
@@ -128,6 +129,15 @@ impl<'s> Loader<'s> {
             let g = |k: Rat| Formula::num(k, whole.clone());
             [g(num::zero()), g(num::zero()), g(num::ratio(-981, 100))]
         });
+        {
+            let (scope, defaults) =
+                (Scope::new(&params, &joints), params.iter().map(|p| p.default).collect::<Vec<f64>>());
+            for (k, f) in gravity.iter().enumerate() {
+                if let Some(g) = self.exact_length(&scope, f, &defaults, "`gravity`") {
+                    self.exact.gravity[k] = g;
+                }
+            }
+        }
         let configurations = match configs_value {
             Some(v) => self.configurations(v, &params, &joints),
             None => Vec::new(),
@@ -136,11 +146,15 @@ impl<'s> Loader<'s> {
             Some(v) => self.frames(v, &params, &joints),
             None => Vec::new(),
         };
-        let base = base_value.and_then(|v| self.fixed_pose(v, "`base`", &params, &joints));
+        let base = base_value.and_then(|v| self.fixed_pose(v, "`base`", &params, &joints)).map(|(pose, exact)| {
+            self.exact.base = Some(exact);
+            pose
+        });
         if let Some(v) = tool_value
-            && let Some(pose) = self.fixed_pose(v, "`tool`", &params, &joints)
+            && let Some((pose, exact)) = self.fixed_pose(v, "`tool`", &params, &joints)
         {
             frames.push(FixedFrame { name: "tool".into(), parent: FrameRef::Link(joints.len()), pose, span: v.span() });
+            self.exact.frames.push(exact);
         }
         let points = match points_value {
             Some(v) => self.points(v, &params, &joints, &frames),
@@ -164,6 +178,7 @@ impl<'s> Loader<'s> {
             urdf: None,
             warnings: Vec::new(),
             ik_free,
+            exact: std::mem::replace(&mut self.exact, Exact::new()),
         })
     }
 
@@ -562,7 +577,6 @@ impl<'s> Loader<'s> {
         };
         let scope = Scope::new(params, joints);
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
-        let mut ctx = Ctx::new();
         let mut out = Vec::new();
         for (key, value) in t {
             let name = key.get_ref().to_string();
@@ -591,24 +605,29 @@ impl<'s> Loader<'s> {
                 continue;
             }
             let mut values = Vec::new();
+            let mut exact = Vec::new();
             for (k, item) in items.iter().enumerate() {
-                let Some(f) = self.formula(item, &format!("{what}, joint {}", k + 1)) else {
+                let at = format!("{what}, joint {}", k + 1);
+                let Some(f) = self.formula(item, &at) else {
                     continue;
                 };
-                let revolute = joints.get(k).is_some_and(|j| j.kind == JointKind::Revolute);
-                let lowered = if revolute { scope.angle(&f).map(|_| ()) } else { scope.poly(&f, &mut ctx).map(|_| ()) };
-                match lowered.and_then(|()| scope.value(&f, &defaults).map(|_| ())) {
-                    Ok(()) => {
-                        if revolute {
-                            self.check_degrees(&f, &format!("{what}, joint {}", k + 1));
-                        }
-                        values.push(f);
+                let lowered = if joints.get(k).is_some_and(|j| j.kind == JointKind::Revolute) {
+                    let angle = self.exact_angle(&scope, &f, &defaults, &at);
+                    if angle.is_some() {
+                        self.check_degrees(&f, &at);
                     }
-                    Err(d) => self.errors.push(d.context(&format!("{what}, joint {}", k + 1))),
+                    angle.map(JointValue::Angle)
+                } else {
+                    self.exact_length(&scope, &f, &defaults, &at).map(JointValue::Length)
+                };
+                if let Some(v) = lowered {
+                    values.push(f);
+                    exact.push(v);
                 }
             }
             if values.len() == items.len() {
                 out.push(Configuration { name, values, span: key.span() });
+                self.exact.configurations.push(exact);
             }
         }
         out
@@ -755,7 +774,13 @@ impl Loader<'_> {
     }
 
     /// A `[base]` or `[tool]` table: a pose (`matrix`, or `xyz`/`rpy`), checked.
-    fn fixed_pose(&mut self, v: &Value<'_>, what: &str, params: &[Param], joints: &[Joint]) -> Option<Pose> {
+    fn fixed_pose(
+        &mut self,
+        v: &Value<'_>,
+        what: &str,
+        params: &[Param],
+        joints: &[Joint],
+    ) -> Option<(Pose, ExactPose)> {
         let DeValue::Table(t) = v.get_ref() else {
             self.err(
                 format!("{what} must be a table with `matrix` or `xyz`/`rpy`, found {}", describe(v.get_ref())),
@@ -771,9 +796,8 @@ impl Loader<'_> {
         let pose = self.pose(t, what, v.span())?;
         let scope = Scope::new(params, joints);
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
-        let before = self.errors.len();
-        self.check_pose(&pose, what, &scope, &defaults);
-        (self.errors.len() == before).then_some(pose)
+        let exact = self.check_pose(&pose, what, &scope, &defaults)?;
+        Some((pose, exact))
     }
 
     fn frames(&mut self, v: &Value<'_>, params: &[Param], joints: &[Joint]) -> Vec<FixedFrame> {
@@ -939,11 +963,11 @@ impl Loader<'_> {
                 self.err(format!("{ctx}: the name `{name}` is already used by another point"), name_span);
                 continue;
             }
-            let mut cx = Ctx::new();
-            for f in &position {
-                if let Err(d) = scope.poly(f, &mut cx).and_then(|_| scope.value(f, &defaults)) {
-                    self.errors.push(d.context(&format!("point `{name}`")));
-                }
+            let at = format!("point `{name}`");
+            let exact: Vec<Poly> =
+                position.iter().filter_map(|f| self.exact_length(&scope, f, &defaults, &at)).collect();
+            if let Ok(exact) = <[Poly; 3]>::try_from(exact) {
+                self.exact.points.push(exact);
             }
             out.push(Point { name, frame, position, express_in, span });
         }

@@ -18,6 +18,8 @@ use toml::de::DeTable;
 
 struct Loader<'s> {
     src: &'s str,
+    /// What the checks lowered, kept for the robot ([`Robot::exact`]).
+    exact: super::exact::Exact,
     errors: Vec<Diagnostic>,
     /// What is accepted but likely a mistake; kept in the robot ([`Robot::warnings`]).
     warnings: Vec<Diagnostic>,
@@ -53,7 +55,8 @@ impl Robot {
             items.dedup();
             return Err(fail(items));
         }
-        let mut loader = Loader { src: text, errors: Vec::new(), warnings: Vec::new() };
+        let mut loader =
+            Loader { src: text, exact: super::exact::Exact::new(), errors: Vec::new(), warnings: Vec::new() };
         let robot = loader.robot(table.get_ref(), path);
         let mut errors = loader.errors;
         match robot {

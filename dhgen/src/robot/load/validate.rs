@@ -3,8 +3,10 @@
 
 use super::Loader;
 use crate::diag::{self, Diagnostic};
+use crate::robot::Formula;
+use crate::robot::exact::{ExactBody, ExactPose, ExactRow};
 use crate::robot::{FixedFrame, FrameRef, Joint, Param, Pose, Scope};
-use crate::sym::Ctx;
+use crate::sym::{Angle, Poly};
 use std::ops::Range;
 
 /// Rust's keywords (strict, reserved and weak ones that cannot name a module or a field).
@@ -105,19 +107,53 @@ impl Loader<'_> {
     pub(super) fn check_table(&mut self, params: &[Param], joints: &[Joint]) {
         let scope = Scope::new(params, joints);
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
-        let mut ctx = Ctx::new();
         for (i, j) in joints.iter().enumerate() {
             let what = |k: &str| format!("joint {}: `{k}`", i + 1);
-            for (field, f, angle) in
-                [("a", &j.a, false), ("alpha", &j.alpha, true), ("d", &j.d, false), ("theta", &j.theta, true)]
-            {
-                let lowered = if angle { scope.angle(f).map(|_| ()) } else { scope.poly(f, &mut ctx).map(|_| ()) };
-                let result = lowered.and_then(|()| scope.value(f, &defaults).map(|_| ()));
-                if let Err(d) = result {
-                    self.errors.push(d.context(&what(field)));
-                } else if angle {
+            let a = self.exact_length(&scope, &j.a, &defaults, &what("a"));
+            let d = self.exact_length(&scope, &j.d, &defaults, &what("d"));
+            let [alpha, theta] = [("alpha", &j.alpha), ("theta", &j.theta)].map(|(field, f)| {
+                let angle = self.exact_angle(&scope, f, &defaults, &what(field));
+                if angle.is_some() {
                     self.check_degrees(f, &what(field));
                 }
+                angle
+            });
+            if let (Some(a), Some(alpha), Some(d), Some(theta)) = (a, alpha, d, theta) {
+                self.exact.rows.push(ExactRow { a, alpha, d, theta });
+            }
+        }
+    }
+
+    /// Lowers an angle and checks its value at the defaults; `what` names it in the messages.
+    pub(super) fn exact_angle(
+        &mut self,
+        scope: &Scope<'_>,
+        f: &Formula,
+        defaults: &[f64],
+        what: &str,
+    ) -> Option<Angle> {
+        match scope.angle(f).and_then(|a| scope.value(f, defaults).map(|_| a)) {
+            Ok(a) => Some(a),
+            Err(d) => {
+                self.errors.push(d.context(what));
+                None
+            }
+        }
+    }
+
+    /// Lowers a length and checks its value at the defaults; `what` names it in the messages.
+    pub(super) fn exact_length(
+        &mut self,
+        scope: &Scope<'_>,
+        f: &Formula,
+        defaults: &[f64],
+        what: &str,
+    ) -> Option<Poly> {
+        match scope.poly(f, self.exact.ctx_mut()).and_then(|p| scope.value(f, defaults).map(|_| p)) {
+            Ok(p) => Some(p),
+            Err(d) => {
+                self.errors.push(d.context(what));
+                None
             }
         }
     }
@@ -128,34 +164,55 @@ impl Loader<'_> {
     pub(super) fn check_inertia(&mut self, params: &[Param], joints: &[Joint]) {
         let scope = Scope::new(params, joints);
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
-        let mut ctx = Ctx::new();
         for (i, j) in joints.iter().enumerate() {
-            let Some(b) = &j.inertial else { continue };
+            let Some(b) = &j.inertial else {
+                self.exact.bodies.push(None);
+                continue;
+            };
             let ctx_name = format!("joint {}", i + 1);
-            let mut value = |f: &crate::robot::Formula, what: &str, errors: &mut Vec<Diagnostic>| match scope
-                .poly(f, &mut ctx)
-                .and_then(|_| scope.value(f, &defaults))
-            {
-                Ok(x) => Some(x),
-                Err(d) => {
-                    errors.push(d.context(&format!("{ctx_name}: `{what}`")));
-                    None
+            let value = |this: &mut Self, f: &Formula, what: &str| {
+                let lowered = scope.poly(f, this.exact.ctx_mut());
+                match lowered.and_then(|p| scope.value(f, &defaults).map(|x| (p, x))) {
+                    Ok(v) => Some(v),
+                    Err(d) => {
+                        this.errors.push(d.context(&format!("{ctx_name}: `{what}`")));
+                        None
+                    }
                 }
             };
-            let mut errors = Vec::new();
-            let mass = value(&b.mass, "mass", &mut errors);
-            for f in &b.com {
-                value(f, "com", &mut errors);
-            }
-            let inertia: Vec<Option<f64>> = b.inertia.iter().map(|f| value(f, "inertia", &mut errors)).collect();
-            let motor = b.motor_inertia.as_ref().map(|f| (f, value(f, "motor_inertia", &mut errors)));
+            let mass = value(self, &b.mass, "mass");
+            let com: Vec<_> = b.com.iter().map(|f| value(self, f, "com")).collect();
+            let inertia: Vec<_> = b.inertia.iter().map(|f| value(self, f, "inertia")).collect();
+            let motor = b.motor_inertia.as_ref().map(|f| (f, value(self, f, "motor_inertia")));
             let friction = b.friction.as_ref().map(|fr| {
                 [
-                    (&fr.viscous, value(&fr.viscous, "friction.viscous", &mut errors), "viscous friction"),
-                    (&fr.coulomb, value(&fr.coulomb, "friction.coulomb", &mut errors), "Coulomb friction"),
+                    (&fr.viscous, value(self, &fr.viscous, "friction.viscous"), "viscous friction"),
+                    (&fr.coulomb, value(self, &fr.coulomb, "friction.coulomb"), "Coulomb friction"),
                 ]
             });
-            self.errors.extend(errors);
+            let exact = || {
+                let poly = |v: &Option<(Poly, f64)>| v.as_ref().map(|(p, _)| p.clone());
+                Some(ExactBody {
+                    mass: poly(&mass)?,
+                    com: com.iter().map(poly).collect::<Option<Vec<_>>>()?.try_into().ok()?,
+                    inertia: inertia.iter().map(poly).collect::<Option<Vec<_>>>()?.try_into().ok()?,
+                    motor_inertia: match &motor {
+                        Some((_, v)) => poly(v)?,
+                        None => Poly::zero(),
+                    },
+                    friction: match &friction {
+                        Some([(_, v, _), (_, c, _)]) => [poly(v)?, poly(c)?],
+                        None => [Poly::zero(), Poly::zero()],
+                    },
+                })
+            };
+            let exact = exact();
+            self.exact.bodies.push(exact);
+            let number = |v: Option<(Poly, f64)>| v.map(|(_, x)| x);
+            let mass = number(mass);
+            let inertia: Vec<Option<f64>> = inertia.into_iter().map(number).collect();
+            let motor = motor.map(|(f, v)| (f, number(v)));
+            let friction = friction.map(|fs| fs.map(|(f, v, what)| (f, number(v), what)));
             let negative = |x: Option<f64>| x.is_some_and(|x| x < 0.0);
             if negative(mass) {
                 self.err(
@@ -217,7 +274,9 @@ impl Loader<'_> {
                     }
                 });
             }
-            self.check_pose(&f.pose, &format!("frame `{}`", f.name), &scope, &defaults);
+            if let Some(exact) = self.check_pose(&f.pose, &format!("frame `{}`", f.name), &scope, &defaults) {
+                self.exact.frames.push(exact);
+            }
         }
         // Cycles: follow parents from each frame.
         for (i, f) in frames.iter().enumerate() {
@@ -246,16 +305,25 @@ impl Loader<'_> {
         }
     }
 
-    pub(super) fn check_pose(&mut self, pose: &Pose, what: &str, scope: &Scope<'_>, defaults: &[f64]) {
-        let mut ctx = Ctx::new();
+    /// Lowers a pose and checks it (an orthonormal, right-handed rotation; finite values at the
+    /// defaults): its exact form, or `None` after recording what is wrong.
+    pub(super) fn check_pose(
+        &mut self,
+        pose: &Pose,
+        what: &str,
+        scope: &Scope<'_>,
+        defaults: &[f64],
+    ) -> Option<ExactPose> {
         match pose {
             Pose::Matrix(m) => {
                 let mut values = [[0.0; 4]; 3];
+                let mut exact: [[Poly; 4]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| Poly::zero()));
                 let mut ok = true;
                 for (i, row) in m.iter().enumerate() {
                     for (j, f) in row.iter().enumerate() {
-                        match scope.poly(f, &mut ctx).and_then(|_| scope.value(f, defaults)) {
-                            Ok(x) => values[i][j] = x,
+                        let lowered = scope.poly(f, self.exact.ctx_mut());
+                        match lowered.and_then(|p| scope.value(f, defaults).map(|x| (p, x))) {
+                            Ok((p, x)) => (exact[i][j], values[i][j]) = (p, x),
                             Err(d) => {
                                 self.errors.push(d.context(what));
                                 ok = false;
@@ -263,7 +331,10 @@ impl Loader<'_> {
                         }
                     }
                 }
-                if ok {
+                if !ok {
+                    return None;
+                }
+                {
                     let r = |i: usize, j: usize| values[i][j];
                     let mut worst: f64 = 0.0;
                     for a in 0..3 {
@@ -276,6 +347,7 @@ impl Loader<'_> {
                         - r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0))
                         + r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
                     let span = m[0][0].span.start..m[2][3].span.end;
+                    let before = self.errors.len();
                     if worst > 1e-9 {
                         self.errors.push(
                             Diagnostic::new(
@@ -293,20 +365,22 @@ impl Loader<'_> {
                             .with_help("a frame must be right-handed: z = x × y"),
                         );
                     }
+                    (self.errors.len() == before).then(|| ExactPose::Matrix(Box::new(exact)))
                 }
             }
             Pose::XyzRpy { xyz, rpy } => {
-                for f in xyz.iter() {
-                    if let Err(d) = scope.poly(f, &mut ctx).and_then(|_| scope.value(f, defaults)) {
-                        self.errors.push(d.context(what));
-                    }
-                }
-                for f in rpy.iter() {
-                    match scope.angle(f).and_then(|_| scope.value(f, defaults)) {
-                        Ok(_) => self.check_degrees(f, &format!("{what}: `rpy`")),
-                        Err(d) => self.errors.push(d.context(what)),
-                    }
-                }
+                let xyz: Vec<Option<Poly>> = xyz.iter().map(|f| self.exact_length(scope, f, defaults, what)).collect();
+                let rpy: Vec<Option<Angle>> = rpy
+                    .iter()
+                    .map(|f| {
+                        let a = self.exact_angle(scope, f, defaults, what)?;
+                        self.check_degrees(f, &format!("{what}: `rpy`"));
+                        Some(a)
+                    })
+                    .collect();
+                let xyz: Vec<Poly> = xyz.into_iter().collect::<Option<_>>()?;
+                let rpy: Vec<Angle> = rpy.into_iter().collect::<Option<_>>()?;
+                Some(ExactPose::XyzRpy { xyz: Box::new(xyz.try_into().ok()?), rpy: Box::new(rpy.try_into().ok()?) })
             }
         }
     }

@@ -340,6 +340,10 @@ const IK_LIMITS: [(f64, f64); DOF] = [
     (f64::NEG_INFINITY, f64::INFINITY),
 ];
 
+/// The limits as `ik_keep` tests them (the runtime's `ik_bounds`: widened by a slack
+/// relative to their size), computed by the compiler.
+const IK_BOUNDS: [(f64, f64); DOF] = ik_bounds(IK_LIMITS);
+
 const IK_REVOLUTE: [bool; DOF] = [true, true, true, true, true, true];
 
 /// The solutions of [`ik`]: a fixed-capacity array and a count.
@@ -569,7 +573,7 @@ fn ik_accept(
 /// runtime's `ik_same`, `ik_into_limits` and `ik_next_turn`, as `dhgen ik` runs them).
 fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8) {
     let mut q = q;
-    if !ik_into_limits(&mut q, &IK_LIMITS, &IK_REVOLUTE)
+    if !ik_into_limits(&mut q, &IK_BOUNDS, &IK_REVOLUTE)
         || out.q[..out.len].iter().any(|s| ik_same(s, &q, &IK_REVOLUTE, IK_SCALE))
     {
         return;
@@ -2848,36 +2852,65 @@ pub mod support {
         true
     }
 
-    /// Moves `q` into the joint `limits` (`(lo, hi)`, infinite for a joint without) by whole turns
-    /// of its revolute joints: each to its lowest turn inside them, or into `(-π, π]` without limits.
-    /// `false` when some joint fits no turn (or is not finite). `ik_next_turn` then gives the
-    /// other turns that fit.
+    /// A joint's limits `(lo, hi)` as [`ik_into_limits`] and `ik_next_turn` test them: widened by
+    /// the slack [`IK_SLACK`], relative to their size, so that a value rounded just past a limit
+    /// stays inside; `(-∞, ∞)` for a joint without limits. Computed once a robot, not a candidate
+    /// (the generated modules' `IK_BOUNDS` is [`ik_bounds`] of their limits, computed by the
+    /// compiler).
+    #[inline]
+    pub(super) const fn ik_bound(limit: (IkFloat, IkFloat)) -> (IkFloat, IkFloat) {
+        let (lo, hi) = limit;
+        if !(hi - lo).is_finite() {
+            return (IkFloat::NEG_INFINITY, IkFloat::INFINITY);
+        }
+        let size = if lo.abs() > hi.abs() { lo.abs() } else { hi.abs() };
+        let slack = IK_SLACK * (1.0 + size);
+        (lo - slack, hi + slack)
+    }
+
+    /// [`ik_bound`] of every joint's limits.
+    #[inline]
+    pub(super) const fn ik_bounds<const N: usize>(
+        limits: [(IkFloat, IkFloat); N],
+    ) -> [(IkFloat, IkFloat); N] {
+        let mut out = limits;
+        let mut k = 0;
+        while k < N {
+            out[k] = ik_bound(limits[k]);
+            k += 1;
+        }
+        out
+    }
+
+    /// Moves `q` into the joint `bounds` (each [`ik_bound`] of the joint's limits) by whole turns of
+    /// its revolute joints: each to its lowest turn inside them, or into `(-π, π]` without limits.
+    /// `false` when some joint fits no turn (or is not finite). `ik_next_turn` then gives the other
+    /// turns that fit.
     #[inline]
     pub(super) fn ik_into_limits(
         q: &mut [IkFloat],
-        limits: &[(IkFloat, IkFloat)],
+        bounds: &[(IkFloat, IkFloat)],
         revolute: &[bool],
     ) -> bool {
         let tau = 2.0 * IK_PI;
         for k in 0..q.len() {
-            let (lo, hi) = limits[k];
+            let (lo, hi) = bounds[k];
             if !q[k].is_finite() {
                 return false;
             }
-            if revolute[k] && !(hi - lo).is_finite() {
-                q[k] = ik_wrap(q[k]);
-                continue;
-            }
-            let slack = IK_SLACK * (1.0 + ik_abs(lo).max(ik_abs(hi)));
             if revolute[k] {
-                while q[k] < lo - slack {
+                if lo == IkFloat::NEG_INFINITY {
+                    q[k] = ik_wrap(q[k]);
+                    continue;
+                }
+                while q[k] < lo {
                     q[k] += tau;
                 }
-                while q[k] - tau >= lo - slack {
+                while q[k] - tau >= lo {
                     q[k] -= tau;
                 }
             }
-            if q[k] < lo - slack || q[k] > hi + slack {
+            if q[k] < lo || q[k] > hi {
                 return false;
             }
         }

@@ -170,54 +170,78 @@ pub fn ik_same(a: &[IkFloat], b: &[IkFloat], revolute: &[bool], scale: IkFloat) 
     true
 }
 
-/// Moves `q` into the joint `limits` (`(lo, hi)`, infinite for a joint without) by whole turns
-/// of its revolute joints: each to its lowest turn inside them, or into `(-π, π]` without limits.
-/// `false` when some joint fits no turn (or is not finite). `ik_next_turn` then gives the
-/// other turns that fit.
-pub fn ik_into_limits(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)], revolute: &[bool]) -> bool {
+/// A joint's limits `(lo, hi)` as [`ik_into_limits`] and `ik_next_turn` test them: widened by
+/// the slack [`IK_SLACK`], relative to their size, so that a value rounded just past a limit
+/// stays inside; `(-∞, ∞)` for a joint without limits. Computed once a robot, not a candidate
+/// (the generated modules' `IK_BOUNDS` is [`ik_bounds`] of their limits, computed by the
+/// compiler).
+pub const fn ik_bound(limit: (IkFloat, IkFloat)) -> (IkFloat, IkFloat) {
+    let (lo, hi) = limit;
+    if !(hi - lo).is_finite() {
+        return (IkFloat::NEG_INFINITY, IkFloat::INFINITY);
+    }
+    let size = if lo.abs() > hi.abs() { lo.abs() } else { hi.abs() };
+    let slack = IK_SLACK * (1.0 + size);
+    (lo - slack, hi + slack)
+}
+
+/// [`ik_bound`] of every joint's limits.
+pub const fn ik_bounds<const N: usize>(limits: [(IkFloat, IkFloat); N]) -> [(IkFloat, IkFloat); N] {
+    let mut out = limits;
+    let mut k = 0;
+    while k < N {
+        out[k] = ik_bound(limits[k]);
+        k += 1;
+    }
+    out
+}
+
+/// Moves `q` into the joint `bounds` (each [`ik_bound`] of the joint's limits) by whole turns of
+/// its revolute joints: each to its lowest turn inside them, or into `(-π, π]` without limits.
+/// `false` when some joint fits no turn (or is not finite). `ik_next_turn` then gives the other
+/// turns that fit.
+pub fn ik_into_limits(q: &mut [IkFloat], bounds: &[(IkFloat, IkFloat)], revolute: &[bool]) -> bool {
     let tau = 2.0 * IK_PI;
     for k in 0..q.len() {
-        let (lo, hi) = limits[k];
+        let (lo, hi) = bounds[k];
         if !q[k].is_finite() {
             return false;
         }
-        if revolute[k] && !(hi - lo).is_finite() {
-            q[k] = ik_wrap(q[k]);
-            continue;
-        }
-        let slack = IK_SLACK * (1.0 + ik_abs(lo).max(ik_abs(hi)));
         if revolute[k] {
-            while q[k] < lo - slack {
+            if lo == IkFloat::NEG_INFINITY {
+                q[k] = ik_wrap(q[k]);
+                continue;
+            }
+            while q[k] < lo {
                 q[k] += tau;
             }
-            while q[k] - tau >= lo - slack {
+            while q[k] - tau >= lo {
                 q[k] -= tau;
             }
         }
-        if q[k] < lo - slack || q[k] > hi + slack {
+        if q[k] < lo || q[k] > hi {
             return false;
         }
     }
     true
 }
 
-/// The next copy of `q` (from [`ik_into_limits`]) by whole turns inside the limits, counting
-/// like an odometer over the revolute joints whose limits span more than a turn: the first
+/// The next copy of `q` (from [`ik_into_limits`]) by whole turns inside the `bounds`, counting
+/// like an odometer over the revolute joints whose bounds span more than a turn: the first
 /// that can turn once more does, the ones before it go back to their lowest turn. `false` after
 /// the last copy (`q` is then back at the first).
-pub fn ik_next_turn(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)], revolute: &[bool]) -> bool {
+pub fn ik_next_turn(q: &mut [IkFloat], bounds: &[(IkFloat, IkFloat)], revolute: &[bool]) -> bool {
     let tau = 2.0 * IK_PI;
     for k in 0..q.len() {
-        let (lo, hi) = limits[k];
+        let (lo, hi) = bounds[k];
         if !revolute[k] || !(hi - lo).is_finite() || hi - lo < tau {
             continue;
         }
-        let slack = IK_SLACK * (1.0 + ik_abs(lo).max(ik_abs(hi)));
-        if q[k] + tau <= hi + slack {
+        if q[k] + tau <= hi {
             q[k] += tau;
             return true;
         }
-        while q[k] - tau >= lo - slack {
+        while q[k] - tau >= lo {
             q[k] -= tau;
         }
     }
@@ -505,16 +529,17 @@ mod tests {
     /// Every turn of a joint inside wide limits, and none for a joint outside them.
     #[test]
     fn every_turn_within_wide_limits() {
-        use super::{ik_into_limits, ik_next_turn, ik_same};
+        use super::{ik_bounds, ik_into_limits, ik_next_turn, ik_same};
         let tau = std::f64::consts::TAU;
         let limits = [(-6.3, 6.3), (0.5, 2.0), (0.0, 1.0)];
         let revolute = [true, true, false];
-        let turns = |q: [f64; 3], limits: &[(f64, f64)]| {
+        let turns = |q: [f64; 3], limits: &[(f64, f64); 3]| {
+            let bounds = ik_bounds(*limits);
             let mut q = q;
             let mut out = Vec::new();
-            if ik_into_limits(&mut q, limits, &revolute) {
+            if ik_into_limits(&mut q, &bounds, &revolute) {
                 out.push(q);
-                while ik_next_turn(&mut q, limits, &revolute) {
+                while ik_next_turn(&mut q, &bounds, &revolute) {
                     out.push(q);
                 }
             }

@@ -279,12 +279,13 @@ fn nearest_first(solutions: &mut [Solution], q0: &[f64]) {
 /// runtime's [`ik_into_limits`](super::runtime::ik_into_limits) and
 /// [`ik_next_turn`](super::runtime::ik_next_turn), as the generated modules run them.
 fn turns_within(revolute: &[bool], q: &[f64], limits: &[(f64, f64)]) -> Vec<Vec<f64>> {
+    let bounds: Vec<(f64, f64)> = limits.iter().map(|&l| super::runtime::ik_bound(l)).collect();
     let mut q = q.to_vec();
-    if !super::runtime::ik_into_limits(&mut q, limits, revolute) {
+    if !super::runtime::ik_into_limits(&mut q, &bounds, revolute) {
         return Vec::new();
     }
     let mut out = vec![q.clone()];
-    while super::runtime::ik_next_turn(&mut q, limits, revolute) {
+    while super::runtime::ik_next_turn(&mut q, &bounds, revolute) {
         out.push(q.clone());
     }
     out

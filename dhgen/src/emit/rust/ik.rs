@@ -200,7 +200,7 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
     } else {
         used.insert("turns");
         quote! {
-            while ik_next_turn(&mut q, &IK_LIMITS, &IK_REVOLUTE) {
+            while ik_next_turn(&mut q, &IK_BOUNDS, &IK_REVOLUTE) {
                 if out.len < IK_MAX {
                     out.q[out.len] = q;
                     out.branch[out.len] = branch;
@@ -310,6 +310,9 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
         // Limits are the file's numbers: `3.14` is a limit, not an approximation of π.
         #[allow(clippy::approx_constant)]
         const IK_LIMITS: [(#ty, #ty); DOF] = [#(#limits),*];
+        /// The limits as `ik_keep` tests them (the runtime's `ik_bounds`: widened by a slack
+        /// relative to their size), computed by the compiler.
+        const IK_BOUNDS: [(#ty, #ty); DOF] = ik_bounds(IK_LIMITS);
         const IK_REVOLUTE: [bool; DOF] = [#(#revolute),*];
 
         /// The solutions of [`ik`]: a fixed-capacity array and a count.
@@ -380,7 +383,7 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
         /// runtime's `ik_same`, `ik_into_limits` and `ik_next_turn`, as `dhgen ik` runs them).
         fn ik_keep(out: &mut IkSolutions, q: [#ty; DOF], branch: u8) {
             let mut q = q;
-            if !ik_into_limits(&mut q, &IK_LIMITS, &IK_REVOLUTE)
+            if !ik_into_limits(&mut q, &IK_BOUNDS, &IK_REVOLUTE)
                 || out.q[..out.len].iter().any(|s| ik_same(s, &q, &IK_REVOLUTE, IK_SCALE))
             {
                 return;
@@ -715,6 +718,8 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         "ik_work",
         "ik_levenberg_marquardt",
         "ik_same",
+        "ik_bound",
+        "ik_bounds",
         "ik_into_limits",
         "ik_wrap",
     ];

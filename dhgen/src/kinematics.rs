@@ -5,6 +5,7 @@
 use crate::diag::Diagnostic;
 use crate::diag::Diagnostics;
 use crate::robot::{Convention, ExactPose, ExactRow, FixedFrame, Formula, FrameRef, JointKind, JointValue, Robot};
+use crate::sym::Family;
 use crate::sym::{Angle, Atom, Ctx, Poly, Var};
 use std::collections::HashMap;
 
@@ -13,7 +14,7 @@ use std::collections::HashMap;
 pub const MAX_ENTRY_TERMS: usize = 4_000;
 
 /// Past this many terms in an entry of a `T0i` (simplified), the frame's entries are *named*:
-/// the next frames are multiplied from the symbols `sx_i … Pz_i` ([`Var::Entry`]), each defined
+/// the next frames are multiplied from the symbols `sx_i … Pz_i` ([`Family::ENTRY`]), each defined
 /// once as its expression, instead of from the expanded entries (SYMORO's customized symbols).
 /// The expanded entries of an `n`-joint chain grow geometrically with `n` (three terms a joint
 /// for a general α); the named ones stay bounded, so derivation time and generated code grow
@@ -364,7 +365,7 @@ impl Kinematics {
     pub fn named_frames(&self) -> Vec<usize> {
         let mut out: Vec<usize> = Vec::new();
         for (v, _) in self.ctx.definitions() {
-            if let Var::Entry(f, _) = v
+            if let Var::Of(Family::ENTRY, f, _) = v
                 && *f >= 1
                 && *f <= self.dof()
                 && !out.contains(f)
@@ -376,7 +377,7 @@ impl Kinematics {
         out
     }
 
-    /// The number of frame `f` in [`Var::Entry`] (as `Robot::frame_names`: links, then the
+    /// The number of frame `f` in [`Family::ENTRY`] (as `Robot::frame_names`: links, then the
     /// fixed frames).
     pub fn frame_number(&self, f: &FrameRef) -> usize {
         match f {
@@ -643,11 +644,11 @@ impl Kinematics {
 }
 
 /// `t`, the pose of frame number `f` in frame 0, with each entry of more than one term replaced
-/// by the named symbol [`Var::Entry`]`(f, k)`, defined (once) as the entry.
+/// by the named symbol [`Family::ENTRY`]`(f, k)`, defined (once) as the entry.
 fn name_entries(ctx: &mut Ctx, f: usize, t: &Transform) -> Transform {
     let mut k = 0;
     t.map(|e| {
-        let v = Var::Entry(f, k);
+        let v = Var::Of(Family::ENTRY, f, k);
         k += 1;
         if e.term_count() <= 1 {
             e.clone()

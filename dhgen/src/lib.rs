@@ -98,6 +98,7 @@ pub mod output;
 pub mod robot;
 pub mod settings;
 pub mod sym;
+pub mod symbols;
 pub mod urdf;
 
 pub use builder::Builder;

@@ -9,6 +9,7 @@
 use dhgen::Robot;
 use dhgen::dynamics::Dynamics;
 use dhgen::robot::{FrameRef, JointKind};
+use dhgen::sym::Family;
 use dhgen::urdf::UrdfOptions;
 use dhgen_tests::root;
 use nalgebra::{Matrix3, Vector3};
@@ -81,10 +82,10 @@ fn state<'a>(
     move |v| match v {
         Var::Joint(i) => q[i],
         Var::Param(k) => params[k],
-        Var::Velocity(i) => qd[i],
-        Var::Acceleration(i) => qdd[i],
-        Var::Direction(i) => sign(qd[i]),
-        Var::Standard(k) if k < standard.len() => standard[k],
+        Var::Of(Family::VELOCITY, i, 0) => qd[i],
+        Var::Of(Family::ACCELERATION, i, 0) => qdd[i],
+        Var::Of(Family::DIRECTION, i, 0) => sign(qd[i]),
+        Var::Of(Family::STANDARD, k, 0) if k < standard.len() => standard[k],
         other => panic!("{other:?} in the dynamic model"),
     }
 }

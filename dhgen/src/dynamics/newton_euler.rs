@@ -23,16 +23,17 @@
 //!
 //! Products and sums are expanded exactly, so a term that is zero is never formed (a `ω` with
 //! a zero component costs nothing), and every quantity that is not a single factor is named
-//! once ([`Var::Temp`]), so nothing is expanded twice.
+//! once ([`Family::TEMP`]), so nothing is expanded twice.
 
 use crate::kinematics::Kinematics;
 use crate::robot::{Convention, JointKind};
+use crate::sym::Family;
 use crate::sym::{Ctx, Poly, Var, num};
 
 /// The dynamic model: `τ = M(q) q̈ + c(q, q̇) + g(q)`, each entry an exact expression of the
-/// joint variables, their velocities and accelerations ([`Var::Velocity`],
-/// [`Var::Acceleration`], [`Var::Direction`] for the Coulomb friction) and the parameters,
-/// through named intermediate symbols ([`Var::Temp`], defined in the kinematics' context).
+/// joint variables, their velocities and accelerations ([`Family::VELOCITY`],
+/// [`Family::ACCELERATION`], [`Family::DIRECTION`] for the Coulomb friction) and the parameters,
+/// through named intermediate symbols ([`Family::TEMP`], defined in the kinematics' context).
 #[derive(Clone, Debug)]
 pub struct DynamicModel {
     /// `τ(q, q̇, q̈)`, one a joint: the inverse dynamics, with the rotors and the friction.
@@ -49,7 +50,7 @@ pub struct DynamicModel {
     /// `M`, `c` and `g` expanded and simplified, as a textbook prints them, when every entry
     /// stays within [`EXPANDED_TERMS`] terms (the seed's SCARA; not a 6R arm's).
     pub expanded: Option<Expanded>,
-    /// `τ` with every standard inertial parameter a symbol ([`Var::Standard`], named by
+    /// `τ` with every standard inertial parameter a symbol ([`Family::STANDARD`], named by
     /// [`standard_name`]): the same recursion, for any inertial data.
     pub tau_standard: Vec<Poly>,
     /// The standard parameters' values, from the robot file's inertial data at the default
@@ -187,7 +188,7 @@ impl Ne<'_> {
         if let Some(s) = self.named.get(&p.neg()) {
             return s.neg();
         }
-        let v = Var::Temp(self.next);
+        let v = Var::Of(Family::TEMP, self.next, 0);
         self.next += 1;
         if self.record {
             self.steps.push((v, label()));
@@ -238,10 +239,10 @@ pub fn derive(kin: &mut Kinematics) -> Option<DynamicModel> {
     let bodies = bodies(robot);
     let gravity = robot.exact().gravity().clone();
     let n = robot.dof();
-    let next = ctx.definitions().iter().filter(|(v, _)| matches!(v, Var::Temp(_))).count();
+    let next = ctx.definitions().iter().filter(|(v, _)| matches!(v, Var::Of(Family::TEMP, _, 0))).count();
     let mut ne = Ne { ctx, next, record: true, steps: Vec::new(), named: Default::default() };
     let symbols = |ne: &mut Ne<'_>, f: fn(usize) -> Var| (0..n).map(|i| ne.ctx.var(f(i))).collect::<Vec<_>>();
-    let (qd, qdd) = (symbols(&mut ne, Var::Velocity), symbols(&mut ne, Var::Acceleration));
+    let (qd, qdd) = (symbols(&mut ne, crate::symbols::velocity), symbols(&mut ne, crate::symbols::acceleration));
     let zeros = vec![Poly::zero(); n];
     // τ, from the motion at (q, q̇, q̈) with gravity: the standard model and the regressor's
     // columns are computed from the same motion below.
@@ -267,7 +268,8 @@ pub fn derive(kin: &mut Kinematics) -> Option<DynamicModel> {
     }
     // Every standard parameter a symbol: τ, and the regressor's columns (τ with one parameter
     // 1 and the others 0: τ is linear in them).
-    let symbolic: Vec<Body> = (0..n).map(|j| Body::from_standard(|m| ne.ctx.var(Var::Standard(13 * j + m)))).collect();
+    let symbolic: Vec<Body> =
+        (0..n).map(|j| Body::from_standard(|m| ne.ctx.var(Var::Of(Family::STANDARD, 13 * j + m, 0)))).collect();
     let tau_standard = backward(&mut ne, robot, links, &motion, &symbolic, &full);
     let mut regressor = vec![Vec::with_capacity(13 * n); n];
     for k in 0..13 * n {
@@ -370,9 +372,9 @@ fn base_parameters(ctx: &Ctx, robot: &crate::robot::Robot, regressor: &[Vec<Poly
         let env = |v: Var| match v {
             Var::Joint(i) => q[i],
             Var::Param(k) => params[k],
-            Var::Velocity(i) => qd[i],
-            Var::Acceleration(i) => qdd[i],
-            Var::Direction(i) => qd[i].signum(),
+            Var::Of(Family::VELOCITY, i, 0) => qd[i],
+            Var::Of(Family::ACCELERATION, i, 0) => qdd[i],
+            Var::Of(Family::DIRECTION, i, 0) => qd[i].signum(),
             _ => 0.0,
         };
         let y = ctx.eval_many(&entries, &env);
@@ -611,7 +613,7 @@ fn backward(
         let (qd, qdd) = (&inputs.qd[i], &inputs.qdd[i]);
         t = t.add(&b.motor.mul(qdd)).add(&b.viscous.mul(qd));
         if !qd.is_zero() && !b.coulomb.is_zero() {
-            let sign = ne.ctx.var(Var::Direction(i));
+            let sign = ne.ctx.var(Var::Of(Family::DIRECTION, i, 0));
             t = t.add(&b.coulomb.mul(&sign));
         }
         tau[i] = t;

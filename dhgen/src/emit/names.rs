@@ -13,6 +13,7 @@
 //! `sqrt(2)/2` when the coefficient is `1/n`, else `0.3*sqrt(2)`.
 
 use crate::robot::Robot;
+use crate::sym::Family;
 use crate::sym::num::{self, Decimal};
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Identity, Var};
 use num_traits::{One, Signed};
@@ -48,9 +49,9 @@ pub fn var_name(robot: &Robot, v: Var) -> String {
     match v {
         Var::Joint(i) => robot.joints.get(i).map_or_else(|| format!("q{}", i + 1), |j| j.name.clone()),
         Var::Param(k) => robot.params.get(k).map_or_else(|| format!("p{k}"), |p| p.name.clone()),
-        Var::Pose(k) => POSE_NAMES.get(k).map_or_else(|| format!("pose{k}"), |n| (*n).to_string()),
-        Var::Solved(m) => format!("u{}", m + 1),
-        Var::Entry(f, k) => {
+        Var::Of(Family::POSE, k, 0) => POSE_NAMES.get(k).map_or_else(|| format!("pose{k}"), |n| (*n).to_string()),
+        Var::Of(Family::SOLVED, m, 0) => format!("u{}", m + 1),
+        Var::Of(Family::ENTRY, f, k) => {
             let (col, row) = entry_letters(k);
             let frame = frame_label(robot, f);
             if frame.starts_with(|c: char| c.is_ascii_digit()) {
@@ -59,11 +60,13 @@ pub fn var_name(robot: &Robot, v: Var) -> String {
                 format!("{col}{row}_{frame}")
             }
         }
-        Var::Velocity(i) => format!("qd{}", i + 1),
-        Var::Acceleration(i) => format!("qdd{}", i + 1),
-        Var::Direction(i) => format!("sign(qd{})", i + 1),
-        Var::Temp(k) => format!("T{}", k + 1),
-        Var::Standard(k) => crate::dynamics::newton_euler::standard_name(k),
+        Var::Of(Family::VELOCITY, i, 0) => format!("qd{}", i + 1),
+        Var::Of(Family::ACCELERATION, i, 0) => format!("qdd{}", i + 1),
+        Var::Of(Family::DIRECTION, i, 0) => format!("sign(qd{})", i + 1),
+        Var::Of(Family::TEMP, k, 0) => format!("T{}", k + 1),
+        Var::Of(Family::STANDARD, k, 0) => crate::dynamics::newton_euler::standard_name(k),
+        // No derivation makes another.
+        Var::Of(f, a, b) => format!("sym{}_{a}_{b}", f.rank()),
     }
 }
 
@@ -78,7 +81,7 @@ pub fn frame_label(robot: &Robot, f: usize) -> String {
     robot.frame_names().get(f).cloned().unwrap_or_else(|| f.to_string())
 }
 
-/// The names of the entries of a target pose, row-major (`Var::Pose(k)`).
+/// The names of the entries of a target pose, row-major (`Var::Of(Family::POSE, k, 0)`).
 pub const POSE_NAMES: [&str; 12] = ["r11", "r12", "r13", "px", "r21", "r22", "r23", "py", "r31", "r32", "r33", "pz"];
 
 /// Writes an angle in full: `q1 + q2 - pi/2`, `2*q1`, `alpha + 0.1`.

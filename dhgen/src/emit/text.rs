@@ -4,6 +4,7 @@ use super::names;
 use crate::kinematics::Transform;
 use crate::model::Model;
 use crate::robot::{Convention, FrameRef, JointKind, Robot};
+use crate::sym::Family;
 use crate::sym::{AtomId, Ctx, Expr, Poly, Var};
 use num_traits::{One, Signed};
 use std::fmt::Write as _;
@@ -381,8 +382,10 @@ pub fn show(model: &Model) -> String {
         let _ = writeln!(out, "\nT0{} = {} =", i + 1, product.join("·"));
         out.push_str(&transform_text(robot, &kin.ctx, t, "  "));
         if named.contains(&(i + 1)) {
-            let (first, last) =
-                (names::var_name(robot, Var::Entry(i + 1, 0)), names::var_name(robot, Var::Entry(i + 1, 11)));
+            let (first, last) = (
+                names::var_name(robot, Var::Of(Family::ENTRY, i + 1, 0)),
+                names::var_name(robot, Var::Of(Family::ENTRY, i + 1, 11)),
+            );
             let _ = writeln!(out, "  (its entries are computed once and named {first} ... {last})");
         }
     }
@@ -485,7 +488,10 @@ pub fn main_job(model: &Model) -> String {
         }
     }
     for f in kin.named_frames() {
-        let (first, last) = (names::var_name(robot, Var::Entry(f, 0)), names::var_name(robot, Var::Entry(f, 11)));
+        let (first, last) = (
+            names::var_name(robot, Var::Of(Family::ENTRY, f, 0)),
+            names::var_name(robot, Var::Of(Family::ENTRY, f, 11)),
+        );
         let _ = writeln!(out, "\n{} =   (its entries named {first} ... {last}, computed once)", frame_pair(0, f));
         out.push_str(&transform_text(robot, &kin.ctx, &kin.frames[f - 1], "  "));
     }

@@ -8,6 +8,7 @@ use super::{
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, JointKind, Robot};
+use crate::sym::Family;
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Poly, Var, num};
 use nalgebra::{DMatrix, DVector, Matrix4};
 use num_traits::{One, Signed, Zero};
@@ -164,8 +165,8 @@ impl Point {
         move |v| match v {
             Var::Joint(i) => self.q[i],
             Var::Param(k) => self.params[k],
-            Var::Pose(k) => self.pose[k],
-            Var::Solved(m) => solved[m].eval(&crate::sym::values(&self.q, &self.params)),
+            Var::Of(Family::POSE, k, 0) => self.pose[k],
+            Var::Of(Family::SOLVED, m, 0) => solved[m].eval(&crate::sym::values(&self.q, &self.params)),
             _ => f64::NAN,
         }
     }
@@ -665,7 +666,7 @@ impl<'k> Deriver<'k> {
         let m = self.solved.len();
         let (form, prismatic) = match &c.sig {
             Sig::Rev(r) => {
-                self.basis.add(r, &Angle::term(AngleTerm::Var(Var::Solved(m)), num::one()));
+                self.basis.add(r, &Angle::term(AngleTerm::Var(Var::Of(Family::SOLVED, m, 0)), num::one()));
                 (r.clone(), false)
             }
             Sig::Pris(i) => {
@@ -689,7 +690,7 @@ fn rewrite_atom(
 ) -> Option<Poly> {
     match ctx.atom(id).clone() {
         Atom::Sym(Var::Joint(i)) => match prismatic.get(&i) {
-            Some(m) => Some(ctx.var(Var::Solved(*m))),
+            Some(m) => Some(ctx.var(Var::Of(Family::SOLVED, *m, 0))),
             None if *sig == Sig::Pris(i) || basis.free.contains(&i) => Some(Poly::atom(id)),
             None => None,
         },
@@ -737,7 +738,7 @@ fn pose_for(ctx: &Ctx, target: &Transform, m: &Matrix4<f64>, params: &[f64]) -> 
     // target = A · P · B with constant A, B (base⁻¹ and T(L,F)⁻¹).
     let eval = |pose: &[f64; 12]| -> Matrix4<f64> {
         let env = |v: Var| match v {
-            Var::Pose(k) => pose[k],
+            Var::Of(Family::POSE, k, 0) => pose[k],
             Var::Param(k) => params[k],
             _ => 0.0,
         };

@@ -40,6 +40,7 @@ pub use crate::numeric::pose_error;
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, Robot};
+use crate::sym::Family;
 use crate::sym::{Angle, Ctx, Poly, Rat, Var, num};
 use derive::Deriver;
 use nalgebra::Matrix4;
@@ -261,10 +262,10 @@ pub struct SinCosEq {
     pub dim: u8,
 }
 
-/// One step of the derivation: the unknown `u_m` (`Var::Solved(m)`) and how it is solved.
+/// One step of the derivation: the unknown `u_m` (`Var::Of(Family::SOLVED, m, 0)`) and how it is solved.
 #[derive(Clone, Debug)]
 pub struct Step {
-    /// `m`: the unknown is `Var::Solved(m)`.
+    /// `m`: the unknown is `Var::Of(Family::SOLVED, m, 0)`.
     pub unknown: usize,
     /// What it stands for, in joint variables (`q1`, `q2 + q3 + q4`).
     pub form: Angle,
@@ -408,11 +409,11 @@ pub struct Ik {
     pub method: Method,
 }
 
-/// The target pose as symbols, one an entry of its 3×4 upper part (`r11 ... pz`, [`Var::Pose`]).
+/// The target pose as symbols, one an entry of its 3×4 upper part (`r11 ... pz`, [`Family::POSE`]).
 fn pose_symbols(kin: &mut Kinematics) -> Transform {
     Transform {
-        r: std::array::from_fn(|i| std::array::from_fn(|j| kin.ctx.var(Var::Pose(4 * i + j)))),
-        p: std::array::from_fn(|i| kin.ctx.var(Var::Pose(4 * i + 3))),
+        r: std::array::from_fn(|i| std::array::from_fn(|j| kin.ctx.var(Var::Of(Family::POSE, 4 * i + j, 0)))),
+        p: std::array::from_fn(|i| kin.ctx.var(Var::Of(Family::POSE, 4 * i + 3, 0))),
     }
 }
 
@@ -423,7 +424,7 @@ pub enum FrameIk {
     /// The frame is fixed to the last link, as the end frame is: its pose gives the end frame's,
     /// which the model's [`Ik`] solves. This is the end frame's pose as that solver takes it (in
     /// the world when the file has a `[base]`, `base · X · T(F,n) · T(n,end)`) in terms of the
-    /// frame's pose `X` in frame 0 ([`Var::Pose`] and the parameters).
+    /// frame's pose `X` in frame 0 ([`Family::POSE`] and the parameters).
     End(Transform),
     /// The frame is fixed to an earlier link: its own inverse kinematics, the pose in frame 0
     /// ([`Ik::derive_for`]). The joints past its link keep `q0`'s values.
@@ -466,7 +467,7 @@ impl FrameIk {
         match self {
             FrameIk::End(t) => {
                 let env = |v: Var| match v {
-                    Var::Pose(k) => target[(k / 4, k % 4)],
+                    Var::Of(Family::POSE, k, 0) => target[(k / 4, k % 4)],
                     Var::Param(k) => params[k],
                     _ => f64::NAN,
                 };

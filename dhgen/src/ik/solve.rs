@@ -7,6 +7,7 @@ use super::runtime::{ik_quadratic_roots, ik_sincos_roots, ik_sincos_system, ik_w
 use super::{Analytic, Ik, JointValue, Limits, Method, Solution, Solutions, Solve, TOLERANCE};
 use crate::kinematics::Kinematics;
 use crate::numeric::{Chain, levenberg_marquardt, pose_error};
+use crate::sym::Family;
 use crate::sym::{Ctx, Poly, Var};
 use nalgebra::{Matrix4, Vector3};
 
@@ -259,9 +260,9 @@ struct At<'a> {
 /// given in `q0`.
 fn env<'a>(pose: &'a [f64; 12], params: &'a [f64], solved: &'a [f64], q0: &'a [f64]) -> impl Fn(Var) -> f64 + 'a {
     move |v| match v {
-        Var::Pose(k) => pose[k],
+        Var::Of(Family::POSE, k, 0) => pose[k],
         Var::Param(k) => params[k],
-        Var::Solved(m) => solved[m],
+        Var::Of(Family::SOLVED, m, 0) => solved[m],
         Var::Joint(i) => q0[i],
         _ => f64::NAN,
     }

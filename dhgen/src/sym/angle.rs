@@ -5,43 +5,58 @@
 use super::num::{self, Rat};
 use num_traits::{Signed, Zero};
 
-/// A symbolic variable: a joint variable `q_i` (0-based index) or a robot parameter.
+/// A symbolic variable: a joint variable `q_i` (0-based index), a parameter, or a symbol of one
+/// of the caller's families.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Var {
-    /// The variable of joint `i` (0-based).
+    /// The variable of joint `i` (0-based): angles are linear combinations of them.
     Joint(usize),
-    /// The robot parameter of index `k`, in the robot file's order.
+    /// The parameter of index `k`: a constant, which an angle may contain too.
     Param(usize),
-    /// Entry `k` (row-major, `0..12`) of the 3×4 upper part of a target pose, for inverse
-    /// kinematics: `r11 r12 r13 px r21 ... pz`.
-    Pose(usize),
-    /// The value of the `m`-th unknown solved by an inverse-kinematics derivation (a joint
-    /// variable, or a combination of joint angles such as `q2 + q3 + q4`).
-    Solved(usize),
-    /// Entry `k` (row-major, `0..12`) of the pose in frame 0 of frame `f` (numbered as
-    /// `Robot::frame_names`: links `0..=n`, then the fixed frames), computed once and named, so
-    /// that a long chain's later frames are products of named entries rather than expanded ones
-    /// (SYMORO's customized symbols). Its [definition](super::Ctx::definition) is in the context.
-    Entry(usize, usize),
-    /// The velocity `q̇_i` of joint `i`, for the dynamic model.
-    Velocity(usize),
-    /// The acceleration `q̈_i` of joint `i`.
-    Acceleration(usize),
-    /// `sign(q̇_i)`, the direction of joint `i`'s Coulomb friction.
-    Direction(usize),
-    /// The `k`-th standard inertial parameter of the dynamic model (Khalil's `XX1 ... FS1`,
-    /// thirteen a link), for the regressor and the model with every inertial parameter a
-    /// symbol.
-    Standard(usize),
-    /// The `k`-th intermediate symbol of a recursion (the dynamic model's `W1_3`, `F2_1`...):
-    /// always [defined](super::Ctx::define), so that each quantity is computed once and named,
-    /// as SYMORO's customized symbols.
-    Temp(usize),
+    /// A symbol of the family `f` with two indices (the second 0 when it has one). The engine
+    /// only orders it ([`Family`]) and, when it is [defined](super::Ctx::define), expands it
+    /// through its definition: what the family means is its user's.
+    Of(Family, usize, usize),
+}
+
+/// A family of symbols beside the joints and the parameters, and where its symbols are written
+/// in a product: with the parameters (before the joint variables), or after the trigonometric
+/// factors; by `rank` among the families of its place, then by index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Family {
+    place: Place,
+    rank: u8,
+}
+
+/// Where the symbols of a [`Family`] are written in a product.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Place {
+    /// With the parameters, before the joint variables: `ZZ2 qdd2`, `W2_3 c3`.
+    WithParams,
+    /// After the trigonometric factors: `c1 px + s1 py`, `c2 qd1 qd2`.
+    AfterTrig,
+}
+
+impl Family {
+    /// The family of rank `rank` at `place`.
+    pub const fn new(place: Place, rank: u8) -> Family {
+        Family { place, rank }
+    }
+
+    /// Where its symbols are written.
+    pub fn place(self) -> Place {
+        self.place
+    }
+
+    /// Its rank among the families of its place.
+    pub fn rank(self) -> u8 {
+        self.rank
+    }
 }
 
 /// The values of the variables, for evaluation: `q[i]` for joint `i`, `params[k]` for
-/// parameter `k` (the inverse-kinematics variables are 0 here; a named entry is never asked for,
-/// as [`Ctx::eval`](super::Ctx::eval) evaluates it through its definition).
+/// parameter `k`, 0 for the symbols of a family (a defined one is never asked for, as
+/// [`Ctx::eval`](super::Ctx::eval) evaluates it through its definition).
 pub fn values<'a>(q: &'a [f64], params: &'a [f64]) -> impl Fn(Var) -> f64 + 'a {
     move |v| match v {
         Var::Joint(i) => q[i],

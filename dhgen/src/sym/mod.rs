@@ -7,7 +7,7 @@ pub mod num;
 pub mod poly;
 mod simplify;
 
-pub use angle::{Angle, AngleTerm, Var, values};
+pub use angle::{Angle, AngleTerm, Family, Place, Var, values};
 pub use expr::Expr;
 pub use num::Rat;
 pub use poly::{Atom, AtomId, AtomKey, Ctx, Identity, Monomial, Poly};

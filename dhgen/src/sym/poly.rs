@@ -10,7 +10,7 @@
 //! 2 (`√2² = 2` moves into the coefficient), so that the canonical form of a polynomial in it is
 //! `a + b√2` with `a`, `b` free of it, and `(√2/2)² = 1/2` is exact.
 
-use super::angle::{Angle, Var};
+use super::angle::{Angle, Place, Var};
 use super::num::{self, Rat};
 use num_traits::{One, Zero};
 use std::collections::{BTreeMap, HashMap};
@@ -61,24 +61,16 @@ pub enum AtomKey {
     Sqrt2,
     /// A parameter.
     Param(usize),
-    /// A standard inertial parameter, written like a parameter: `ZZ2 qdd2`.
-    Standard(usize),
-    /// A named entry of a frame (frame, entry), written like a parameter: `sx8 c9`.
-    Entry(usize, usize),
-    /// An intermediate symbol of a recursion, written like a parameter: `W2_3 c3`.
-    Temp(usize),
+    /// A symbol of a family written with the parameters ([`Place::WithParams`]): its family's
+    /// rank, then its indices (`ZZ2 qdd2`, `sx8 c9`, `W2_3 c3`).
+    Named(u8, usize, usize),
     /// A joint variable.
     Joint(usize),
     /// A trigonometric atom: its angle, then 0 for `cos` and 1 for `sin`.
     Trig(Angle, u8),
-    /// A joint's velocity (0), acceleration (1) or friction direction (2), after the
-    /// trigonometric factors: `c2 qd1 qd2`.
-    Rate(u8, usize),
-    /// An entry of a target pose (inverse kinematics), written after the trigonometric factors
-    /// as in `c1 px + s1 py`.
-    Pose(usize),
-    /// A solved unknown (inverse kinematics).
-    Solved(usize),
+    /// A symbol of a family written after the trigonometric factors ([`Place::AfterTrig`]): its
+    /// family's rank, then its indices (`c2 qd1 qd2`, `c1 px + s1 py`).
+    After(u8, usize, usize),
 }
 
 /// A trigonometric identity that the simplifier applied.
@@ -392,14 +384,10 @@ impl Ctx {
         match self.atom(id) {
             Atom::Sym(Var::Param(k)) => AtomKey::Param(*k),
             Atom::Sym(Var::Joint(i)) => AtomKey::Joint(*i),
-            Atom::Sym(Var::Pose(k)) => AtomKey::Pose(*k),
-            Atom::Sym(Var::Solved(m)) => AtomKey::Solved(*m),
-            Atom::Sym(Var::Entry(f, k)) => AtomKey::Entry(*f, *k),
-            Atom::Sym(Var::Temp(k)) => AtomKey::Temp(*k),
-            Atom::Sym(Var::Standard(k)) => AtomKey::Standard(*k),
-            Atom::Sym(Var::Velocity(i)) => AtomKey::Rate(0, *i),
-            Atom::Sym(Var::Acceleration(i)) => AtomKey::Rate(1, *i),
-            Atom::Sym(Var::Direction(i)) => AtomKey::Rate(2, *i),
+            Atom::Sym(Var::Of(f, a, b)) => match f.place() {
+                Place::WithParams => AtomKey::Named(f.rank(), *a, *b),
+                Place::AfterTrig => AtomKey::After(f.rank(), *a, *b),
+            },
             Atom::Cos(a) => AtomKey::Trig(a.clone(), 0),
             Atom::Sin(a) => AtomKey::Trig(a.clone(), 1),
             Atom::Sqrt2 => AtomKey::Sqrt2,
@@ -840,8 +828,9 @@ mod tests {
         // d1 = c1 + s2, d2 = d1² - c1 (defined from d1), p = d2 · s2.
         let mut ctx = Ctx::new();
         let (c1, s2) = (ctx.cos(&Angle::joint(0)), ctx.sin(&Angle::joint(1)));
-        let d1 = ctx.define(Var::Entry(1, 0), c1.add(&s2));
-        let d2 = ctx.define(Var::Entry(2, 0), d1.mul(&d1).sub(&c1));
+        let named = super::super::angle::Family::new(Place::WithParams, 0);
+        let d1 = ctx.define(Var::Of(named, 1, 0), c1.add(&s2));
+        let d2 = ctx.define(Var::Of(named, 2, 0), d1.mul(&d1).sub(&c1));
         let p = d2.mul(&s2);
         let env = |v: Var| match v {
             Var::Joint(0) => 0.4,

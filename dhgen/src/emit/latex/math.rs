@@ -4,6 +4,7 @@
 use crate::emit::names;
 use crate::kinematics::Transform;
 use crate::robot::Robot;
+use crate::sym::Family;
 use crate::sym::num::Rat;
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Expr, Identity, Poly, Var};
 use num_traits::{One, Signed};
@@ -51,13 +52,13 @@ fn number(k: &Rat) -> String {
 
 pub(super) fn var(robot: &Robot, v: Var) -> String {
     match v {
-        Var::Pose(k) => POSE_LABELS[k / 4][k % 4].to_string(),
-        Var::Solved(m) => format!("u_{{{}}}", m + 1),
-        Var::Velocity(i) => format!("\\dot{{q}}_{{{}}}", i + 1),
-        Var::Acceleration(i) => format!("\\ddot{{q}}_{{{}}}", i + 1),
-        Var::Direction(i) => format!("\\operatorname{{sign}}(\\dot{{q}}_{{{}}})", i + 1),
-        Var::Temp(k) => format!("T_{{{}}}", k + 1),
-        Var::Entry(f, k) => {
+        Var::Of(Family::POSE, k, 0) => POSE_LABELS[k / 4][k % 4].to_string(),
+        Var::Of(Family::SOLVED, m, 0) => format!("u_{{{}}}", m + 1),
+        Var::Of(Family::VELOCITY, i, 0) => format!("\\dot{{q}}_{{{}}}", i + 1),
+        Var::Of(Family::ACCELERATION, i, 0) => format!("\\ddot{{q}}_{{{}}}", i + 1),
+        Var::Of(Family::DIRECTION, i, 0) => format!("\\operatorname{{sign}}(\\dot{{q}}_{{{}}})", i + 1),
+        Var::Of(Family::TEMP, k, 0) => format!("T_{{{}}}", k + 1),
+        Var::Of(Family::ENTRY, f, k) => {
             let (col, row) = names::entry_letters(k);
             format!("{col}_{{{row},{}}}", escape(&names::frame_label(robot, f)))
         }

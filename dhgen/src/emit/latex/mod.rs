@@ -18,6 +18,7 @@ pub use math::escape;
 
 use crate::model::Model;
 use crate::robot::{Convention, FrameRef, JointKind};
+use crate::sym::Family;
 use crate::sym::{Poly, Var};
 use math::{LINE, angle, identity, legend, lines, math_name, numeric, pair, pair_label, transform, var, vector, width};
 use picture::{picture, picture_configuration};
@@ -172,7 +173,7 @@ pub fn report(model: &Model, lang: Lang) -> String {
     }
     let _ = writeln!(product, "\\subsection*{{{}}}", w.simplified);
     for f in kin.named_frames() {
-        let (first, last) = (var(robot, Var::Entry(f, 0)), var(robot, Var::Entry(f, 11)));
+        let (first, last) = (var(robot, Var::Of(Family::ENTRY, f, 0)), var(robot, Var::Of(Family::ENTRY, f, 11)));
         let frame = pair("0", &f.to_string());
         let _ = writeln!(product, "{} ${frame}$ {} ${first}, \\ldots, {last}$.\n", w.entries_of, w.named);
         product.push_str(&transform(robot, &kin.ctx, &frame, &kin.frames[f - 1]));

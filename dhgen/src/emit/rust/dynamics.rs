@@ -149,9 +149,10 @@ fn function(kin: &Kinematics, opts: &RustOptions, f: &Function<'_>) -> TokenStre
     let mut args = vec![quote!(q: &[#ty; DOF])];
     let mut names = vec![format_ident!("q")];
     let mut lets = vec![read(Var::Joint, "q")];
-    for (takes, name, v) in
-        [(f.rates.0, "qd", Var::Velocity as fn(usize) -> Var), (f.rates.1, "qdd", Var::Acceleration)]
-    {
+    for (takes, name, v) in [
+        (f.rates.0, "qd", crate::symbols::velocity as fn(usize) -> Var),
+        (f.rates.1, "qdd", crate::symbols::acceleration),
+    ] {
         if takes {
             let id = format_ident!("{name}");
             args.push(quote!(#id: &[#ty; DOF]));

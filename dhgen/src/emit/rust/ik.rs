@@ -11,6 +11,7 @@ use crate::ik::{Analytic, FrameIk, Ik, JointValue, Method, Solve};
 use crate::kinematics::Kinematics;
 use crate::model::Model;
 use crate::robot::JointKind;
+use crate::sym::Family;
 use crate::sym::{Atom, AtomId, Poly, Var, num};
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
@@ -970,7 +971,8 @@ fn steps(
         .collect();
     // The roots come with their sine and cosine: later steps read them as `s_u3`, `c_u3`
     // instead of calling `sin_cos` again.
-    let unknown_angle = crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Solved(s.unknown)), num::one());
+    let unknown_angle =
+        crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Of(Family::SOLVED, s.unknown, 0)), num::one());
     let (su, cu) = trig_names(&u.to_string());
     let ids = [kin.ctx.lookup(&Atom::Sin(unknown_angle.clone())), kin.ctx.lookup(&Atom::Cos(unknown_angle))];
     if !s.prismatic {
@@ -1123,7 +1125,7 @@ fn expressions(
         ctx.vars_of(e, &mut vars);
     }
     for v in vars {
-        if let Var::Pose(k) = v {
+        if let Var::Of(Family::POSE, k, 0) = v {
             scope.pose.insert(k);
         }
     }
@@ -1145,7 +1147,7 @@ fn expressions(
     let mut bound = Vec::new();
     for (angle, (c, s)) in angles_of(kin, opts, fresh) {
         let base = match angle.terms() {
-            [(crate::sym::AngleTerm::Var(Var::Solved(m)), k)] if num_traits::One::is_one(k) => {
+            [(crate::sym::AngleTerm::Var(Var::Of(Family::SOLVED, m, 0)), k)] if num_traits::One::is_one(k) => {
                 scope.spelling.solved(*m).to_string()
             }
             // A free joint: `s7`, `c7`.
@@ -1226,7 +1228,7 @@ fn joints_name(joints: &[usize]) -> Option<String> {
 fn joint_sum(spelling: &Spelling, terms: &[(crate::sym::AngleTerm, crate::sym::num::Rat)]) -> Option<String> {
     let mut joints = Vec::with_capacity(terms.len());
     for (t, k) in terms {
-        let crate::sym::AngleTerm::Var(Var::Solved(m)) = t else { return None };
+        let crate::sym::AngleTerm::Var(Var::Of(Family::SOLVED, m, 0)) = t else { return None };
         let name = spelling.solved(*m).to_string();
         let j: usize = name.strip_prefix('q').filter(|d| d.len() == 1 && num_traits::One::is_one(k))?.parse().ok()?;
         joints.push(j);

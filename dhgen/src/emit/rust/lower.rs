@@ -4,6 +4,7 @@ use super::dag::{Dag, Node};
 use super::{RustOptions, Spelling, trig};
 use crate::emit::names;
 use crate::kinematics::Kinematics;
+use crate::sym::Family;
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Expr, Var, num};
 use num_traits::{One, Signed};
 use proc_macro2::{Ident, TokenStream};
@@ -224,11 +225,11 @@ impl Body<'_> {
                 let q = self.spelling.joint(*i);
                 quote!(#q)
             }
-            Atom::Sym(Var::Solved(m)) => {
+            Atom::Sym(Var::Of(Family::SOLVED, m, 0)) => {
                 let u = self.spelling.solved(*m);
                 quote!(#u)
             }
-            Atom::Sym(Var::Pose(k)) => {
+            Atom::Sym(Var::Of(Family::POSE, k, 0)) => {
                 let r = format_ident!("{}", names::POSE_NAMES[*k]);
                 quote!(#r)
             }
@@ -260,23 +261,25 @@ impl Body<'_> {
                 };
                 self.splat(v)
             }
-            Atom::Sym(Var::Velocity(i)) => {
+            Atom::Sym(Var::Of(Family::VELOCITY, i, 0)) => {
                 let v = format_ident!("qd{}", i + 1);
                 quote!(#v)
             }
-            Atom::Sym(Var::Acceleration(i)) => {
+            Atom::Sym(Var::Of(Family::ACCELERATION, i, 0)) => {
                 let v = format_ident!("qdd{}", i + 1);
                 quote!(#v)
             }
-            Atom::Sym(Var::Direction(i)) => {
+            Atom::Sym(Var::Of(Family::DIRECTION, i, 0)) => {
                 let v = format_ident!("qd{}", i + 1);
                 quote!(sign(#v))
             }
-            Atom::Sym(Var::Standard(k)) => {
+            Atom::Sym(Var::Of(Family::STANDARD, k, 0)) => {
                 let k = proc_macro2::Literal::usize_unsuffixed(*k);
                 quote!(beta[#k])
             }
-            Atom::Sym(Var::Entry(..) | Var::Temp(_)) => unreachable!("a named symbol is built from its definition"),
+            Atom::Sym(Var::Of(Family::ENTRY, ..) | Var::Of(Family::TEMP, _, 0)) => {
+                unreachable!("a named symbol is built from its definition")
+            }
             Atom::Sqrt2 => self.opts.constant(std::f64::consts::SQRT_2),
             _ => {
                 let name = &self.trig[&id];
@@ -316,22 +319,17 @@ pub(super) fn angle_tokens(kin: &Kinematics, opts: &RustOptions, spelling: &Spel
                 let q = spelling.joint(*i);
                 quote!(#q)
             }
-            AngleTerm::Var(Var::Solved(m)) => {
+            AngleTerm::Var(Var::Of(Family::SOLVED, m, 0)) => {
                 let u = spelling.solved(*m);
                 quote!(#u)
             }
-            AngleTerm::Var(Var::Pose(k)) => {
+            AngleTerm::Var(Var::Of(Family::POSE, k, 0)) => {
                 let r = format_ident!("{}", names::POSE_NAMES[*k]);
                 quote!(#r)
             }
-            AngleTerm::Var(
-                Var::Entry(..)
-                | Var::Velocity(_)
-                | Var::Acceleration(_)
-                | Var::Direction(_)
-                | Var::Standard(_)
-                | Var::Temp(_),
-            ) => unreachable!("an angle is a combination of joints and parameters"),
+            AngleTerm::Var(Var::Of(..)) => {
+                unreachable!("an angle is a combination of joints, parameters and solved unknowns")
+            }
             AngleTerm::Var(Var::Param(p)) if opts.fold_params => {
                 constant += num::to_f64(k) * kin.robot.params[*p].default;
                 continue;

@@ -92,7 +92,7 @@ const VERSION: &str = env!("CARGO_PKG_VERSION");
 pub(super) struct Spelling {
     /// Whether the joints are the seed's.
     seeds: bool,
-    /// The name of each unknown (`Var::Solved`), by index.
+    /// The name of each unknown (`Family::SOLVED`), by index.
     solved: Vec<String>,
     /// The free joints of a redundant arm's closed form: given (`q7`), not the seed's.
     free: Vec<usize>,

@@ -278,6 +278,28 @@ pub(super) fn transform(robot: &Robot, ctx: &Ctx, name: &str, t: &Transform) -> 
     out
 }
 
+/// `name = [t] = U = [r11 ... pz]` in one display, the forward model identified with the target
+/// pose as the seed writes it before solving; `None` when the two matrices do not fit a line.
+pub(super) fn identification(robot: &Robot, ctx: &Ctx, name: &str, t: &Transform) -> Option<String> {
+    let widths: Vec<Vec<usize>> = (0..3).map(|i| (0..4).map(|j| width(robot, ctx, t.entry(i, j))).collect()).collect();
+    // The target's matrix takes about four entries of three characters, and `= U =`.
+    let total: usize = (0..4).map(|j| widths.iter().map(|r| r[j]).max().unwrap_or(1)).sum::<usize>() + 12 + 22;
+    if total > LINE + 8 {
+        return None;
+    }
+    let mut out = format!("\\[\n{name} = \\begin{{bmatrix}}\n");
+    for i in 0..3 {
+        let row: Vec<String> = (0..4).map(|j| lines(robot, ctx, t.entry(i, j), 0).join(" ")).collect();
+        let _ = writeln!(out, "{} \\\\", row.join(" & "));
+    }
+    out.push_str("0 & 0 & 0 & 1\n\\end{bmatrix} = U = \\begin{bmatrix}\n");
+    for labels in POSE_LABELS {
+        let _ = writeln!(out, "{} \\\\", labels.join(" & "));
+    }
+    out.push_str("0 & 0 & 0 & 1\n\\end{bmatrix}\n\\]\n");
+    Some(out)
+}
+
 pub(super) fn vector(robot: &Robot, ctx: &Ctx, name: &str, v: &[Poly; 3]) -> String {
     let mut rows = Vec::new();
     for (label, e) in ["x", "y", "z"].iter().zip(v) {

@@ -246,7 +246,8 @@ pub fn report(model: &Model, lang: Lang) -> String {
                         escape(&p.name),
                         w.point_in,
                         pair_label(&f.name()),
-                        nums.join(",\\ ")
+                        // A line may break between the coordinates.
+                        nums.join(",\\allowbreak\\ ")
                     ));
                 }
             }
@@ -286,7 +287,10 @@ pub fn report(model: &Model, lang: Lang) -> String {
     }
     ctx.push(("jacobian", jac));
     // 8. The inverse model.
-    ctx.push(("ik", inverse_model(robot, &kin.ctx, model.ik(), w)));
+    // The frame's pose in frame 0, to identify with the target, when the target is given there.
+    let ik = model.ik();
+    let t0 = if ik.world && robot.base.is_some() { None } else { kin.t0(&ik.frame) };
+    ctx.push(("ik", inverse_model(robot, &kin.ctx, ik, t0.as_ref(), w)));
     // 9. The dynamic model.
     ctx.push(("dynamics", model.dynamics().map_or_else(String::new, |dm| dynamics(robot, &kin.ctx, dm, w))));
     // 10. The picture.

@@ -1,7 +1,7 @@
 //! The sections that [`report`](super::report) assembles: the DH table and its definitions,
 //! the elementary transform of the convention, and the inverse model with its equations.
 
-use super::math::{LINE, angle, escape, lines, math_name, pair_label, width};
+use super::math::{LINE, angle, escape, identification, lines, math_name, pair, pair_label, width};
 use super::words::Words;
 use crate::model::Model;
 use crate::robot::{Convention, Robot};
@@ -150,7 +150,16 @@ fn source(src: &crate::ik::Source) -> String {
 }
 
 /// The inverse model section: each step's equations, type, coefficients and root formula.
-pub(super) fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Words) -> String {
+///
+/// `t0`, the frame's pose in frame 0 when the target is given there, is identified with the
+/// target first, as the seed does.
+pub(super) fn inverse_model(
+    robot: &Robot,
+    ctx: &Ctx,
+    ik: &crate::ik::Ik,
+    t0: Option<&crate::kinematics::Transform>,
+    w: &Words,
+) -> String {
     use crate::ik::{JointValue, Method, Solve, Textbook};
     let mut out = format!("\\section{{{}}}\n", w.ik);
     let a = match &ik.method {
@@ -169,6 +178,9 @@ pub(super) fn inverse_model(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik, w: &Wo
         a.max_solutions(),
         w.ik_solutions
     );
+    if let Some(shown) = t0.and_then(|t| identification(robot, ctx, &pair("0", &ik.frame.name()), t)) {
+        let _ = writeln!(out, "{}\n{shown}", w.ik_identify);
+    }
     if !a.free.is_empty() {
         let names: Vec<String> = a.free.iter().map(|&i| format!("${}$", math_name(&robot.joints[i].name))).collect();
         let _ = writeln!(out, "{}\n", (w.ik_free_joints)(&names.join(", "), a.chosen));

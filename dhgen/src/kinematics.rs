@@ -5,8 +5,7 @@
 use crate::diag::Diagnostic;
 use crate::diag::Diagnostics;
 use crate::robot::{Convention, ExactPose, ExactRow, FixedFrame, Formula, FrameRef, JointKind, JointValue, Robot};
-use crate::sym::Family;
-use crate::sym::{Angle, Atom, Ctx, Poly, Var};
+use crate::sym::{Angle, Atom, Ctx, Family, Poly, Var};
 use std::collections::HashMap;
 
 /// The most terms an entry of a `T0i` may have, expanded; longer chains are refused rather than
@@ -547,10 +546,7 @@ impl Kinematics {
         values
             .iter()
             .zip(&robot.joints)
-            .map(|(f, joint)| match joint.kind {
-                JointKind::Revolute => scope.angle(f).map(JointValue::Angle),
-                JointKind::Prismatic => scope.poly(f, &mut self.ctx).map(JointValue::Length),
-            })
+            .map(|(f, joint)| scope.joint_value(f, joint.kind, &mut self.ctx))
             .collect::<Result<_, _>>()
             .map_err(|d| robot.error(d))
     }

@@ -14,7 +14,7 @@ use crate::ik::{FrameIk, Ik};
 pub use crate::kinematics::DhRow;
 use crate::kinematics::{Kinematics, Transform};
 use crate::robot::{FrameRef, JointValue, Robot};
-use crate::sym::{Angle, AngleTerm, Atom, Ctx, Identity, Poly};
+use crate::sym::{Angle, Identity, Poly};
 
 /// A robot's derived model: its forward kinematics, Jacobians, inverse kinematics, fixed frames,
 /// points and configurations, derived once ([`Model::derive`]) and immutable afterwards.
@@ -104,7 +104,7 @@ impl Model {
         let scale = crate::numeric::Chain::new(robot, &robot.defaults()).map_or(1.0, |c| c.scale());
         let arm_scale: f64 = format!("{scale:.11e}").parse().expect("a number");
         let relative = relative_frames(&mut kin);
-        let points = points(&mut kin)?;
+        let points = points(&mut kin);
         let configurations = configurations(&mut kin, &points)?;
         let dynamics = crate::dynamics::newton_euler::derive(&mut kin);
         Ok(Model {
@@ -244,8 +244,8 @@ fn relative_frames(kin: &mut Kinematics) -> Vec<Relative> {
     out
 }
 
-/// Each point, lowered, and in each of its frames.
-fn points(kin: &mut Kinematics) -> Result<Vec<PointModel>, Diagnostics> {
+/// Each point, and its position in each of its frames.
+fn points(kin: &mut Kinematics) -> Vec<PointModel> {
     let robot = kin.robot.clone();
     let mut out = Vec::with_capacity(robot.points.len());
     for (p, local) in robot.points.iter().zip(robot.exact().points()) {
@@ -254,7 +254,7 @@ fn points(kin: &mut Kinematics) -> Result<Vec<PointModel>, Diagnostics> {
             p.express_in.iter().filter_map(|f| Some((f.clone(), kin.position_in(&local, &p.frame, f)?))).collect();
         out.push(PointModel { name: p.name.clone(), local, in_frames });
     }
-    Ok(out)
+    out
 }
 
 /// The model at each configuration.
@@ -277,7 +277,7 @@ fn configurations(kin: &mut Kinematics, points: &[PointModel]) -> Result<Vec<Con
             .iter()
             .map(|v| match v {
                 JointValue::Angle(a) => Some(a.clone()),
-                JointValue::Length(p) => linear(robot.exact().ctx(), p),
+                JointValue::Length(p) => robot.exact().ctx().linear(p),
             })
             .collect();
         let q = c.values.iter().map(|f| scope.value(f, &params).unwrap_or(f64::NAN)).collect();
@@ -299,22 +299,4 @@ fn configurations(kin: &mut Kinematics, points: &[PointModel]) -> Result<Vec<Con
         out.push(ConfigurationModel { name: c.name.clone(), angles, q, end, fixed, points: at_points });
     }
     Ok(out)
-}
-
-/// A length of degree at most one in its symbols, as the linear combination an angle is (to
-/// print a prismatic joint's value as the file gives it); `None` otherwise.
-fn linear(ctx: &Ctx, p: &Poly) -> Option<Angle> {
-    let mut out = Angle::zero();
-    for (m, k) in p.terms() {
-        let term = match m.factors() {
-            [] => Angle::constant(k.clone()),
-            [(id, 1)] => match ctx.atom(*id) {
-                Atom::Sym(v) => Angle::term(AngleTerm::Var(*v), k.clone()),
-                _ => return None,
-            },
-            _ => return None,
-        };
-        out = out.add(&term);
-    }
-    Some(out)
 }

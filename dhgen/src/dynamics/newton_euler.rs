@@ -27,8 +27,7 @@
 
 use crate::kinematics::Kinematics;
 use crate::robot::{Convention, JointKind};
-use crate::sym::Family;
-use crate::sym::{Ctx, Poly, Var, num};
+use crate::sym::{Ctx, Family, Poly, Var, num};
 
 /// The dynamic model: `τ = M(q) q̈ + c(q, q̇) + g(q)`, each entry an exact expression of the
 /// joint variables, their velocities and accelerations ([`Family::VELOCITY`],

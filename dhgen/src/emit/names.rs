@@ -13,9 +13,8 @@
 //! `sqrt(2)/2` when the coefficient is `1/n`, else `0.3*sqrt(2)`.
 
 use crate::robot::Robot;
-use crate::sym::Family;
 use crate::sym::num::{self, Decimal};
-use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Identity, Var};
+use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Family, Identity, Var};
 use num_traits::{One, Signed};
 
 /// How an angle of unit joint coefficients is named: `Some((written, ident))`.

@@ -4,8 +4,7 @@ use super::names;
 use crate::kinematics::Transform;
 use crate::model::Model;
 use crate::robot::{Convention, FrameRef, JointKind, Robot};
-use crate::sym::Family;
-use crate::sym::{AtomId, Ctx, Expr, Poly, Var};
+use crate::sym::{AtomId, Ctx, Expr, Family, Poly, Var};
 use num_traits::{One, Signed};
 use std::fmt::Write as _;
 

@@ -8,8 +8,7 @@ use super::{
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, JointKind, Robot};
-use crate::sym::Family;
-use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Poly, Var, num};
+use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Family, Poly, Var, num};
 use nalgebra::{DMatrix, DVector, Matrix4};
 use num_traits::{One, Signed, Zero};
 use std::collections::{BTreeMap, BTreeSet, HashMap};

@@ -40,8 +40,7 @@ pub use crate::numeric::pose_error;
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, Robot};
-use crate::sym::Family;
-use crate::sym::{Angle, Ctx, Poly, Rat, Var, num};
+use crate::sym::{Angle, Ctx, Family, Poly, Rat, Var, num};
 use derive::Deriver;
 use nalgebra::Matrix4;
 

@@ -7,8 +7,7 @@ use super::runtime::{ik_quadratic_roots, ik_sincos_roots, ik_sincos_system, ik_w
 use super::{Analytic, Ik, JointValue, Limits, Method, Solution, Solutions, Solve, TOLERANCE};
 use crate::kinematics::Kinematics;
 use crate::numeric::{Chain, levenberg_marquardt, pose_error};
-use crate::sym::Family;
-use crate::sym::{Ctx, Poly, Var};
+use crate::sym::{Ctx, Family, Poly, Var};
 use nalgebra::{Matrix4, Vector3};
 
 impl Ik {

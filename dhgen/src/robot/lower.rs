@@ -2,7 +2,7 @@
 //! for α, θ and revolute joint values; polynomials for lengths and prismatic joint values.
 
 use super::formula::{Formula, FormulaKind, Op};
-use super::{Joint, Param};
+use super::{Joint, JointKind, JointValue, Param};
 use crate::diag::{self, Diagnostic};
 use crate::sym::num::{self, Rat};
 use crate::sym::{Angle, AngleTerm, Ctx, Poly, Var};
@@ -96,6 +96,17 @@ impl<'a> Scope<'a> {
                 }
             }
         })
+    }
+
+    /// Reads a joint's value: an angle for a revolute joint, a length for a prismatic one.
+    ///
+    /// # Errors
+    /// As [`Scope::angle`] and [`Scope::poly`].
+    pub fn joint_value(&self, f: &Formula, kind: JointKind, ctx: &mut Ctx) -> Result<JointValue, Diagnostic> {
+        match kind {
+            JointKind::Revolute => self.angle(f).map(JointValue::Angle),
+            JointKind::Prismatic => self.poly(f, ctx).map(JointValue::Length),
+        }
     }
 
     /// Reads a length: a polynomial in the parameters.

@@ -491,6 +491,24 @@ impl Ctx {
         (0..self.defs.len()).filter(|&i| seen[i]).collect()
     }
 
+    /// `p` as an angle, when it is of degree at most one in plain symbols (`d3 + 0.1`): the
+    /// linear combination an angle is; `None` otherwise.
+    pub fn linear(&self, p: &Poly) -> Option<Angle> {
+        let mut out = Angle::zero();
+        for (m, k) in p.terms() {
+            let term = match m.factors() {
+                [] => Angle::constant(k.clone()),
+                [(id, 1)] => match self.atom(*id) {
+                    Atom::Sym(v) => Angle::term(super::angle::AngleTerm::Var(*v), k.clone()),
+                    _ => return None,
+                },
+                _ => return None,
+            };
+            out = out.add(&term);
+        }
+        Some(out)
+    }
+
     /// `√2`.
     pub fn sqrt2(&self) -> Poly {
         Poly::atom(AtomId::SQRT2)

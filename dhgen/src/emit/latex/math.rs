@@ -4,9 +4,8 @@
 use crate::emit::names;
 use crate::kinematics::Transform;
 use crate::robot::Robot;
-use crate::sym::Family;
 use crate::sym::num::Rat;
-use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Expr, Identity, Poly, Var};
+use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Expr, Family, Identity, Poly, Var};
 use num_traits::{One, Signed};
 use std::fmt::Write as _;
 
@@ -248,17 +247,27 @@ pub(super) fn width(robot: &Robot, ctx: &Ctx, p: &Poly) -> usize {
 }
 
 /// A transform: a `bmatrix` when it fits, otherwise its entries one by one, long ones broken.
-pub(super) fn transform(robot: &Robot, ctx: &Ctx, name: &str, t: &Transform) -> String {
+/// The width of `t` written as a matrix, in characters: its widest entry of each column, and
+/// the separators.
+fn matrix_width(robot: &Robot, ctx: &Ctx, t: &Transform) -> usize {
     let widths: Vec<Vec<usize>> = (0..3).map(|i| (0..4).map(|j| width(robot, ctx, t.entry(i, j))).collect()).collect();
-    let total: usize = (0..4).map(|j| widths.iter().map(|r| r[j]).max().unwrap_or(1)).sum::<usize>() + 12;
-    if total <= LINE + 8 {
-        let mut out = format!("\\[\n{name} = \\begin{{bmatrix}}\n");
-        for i in 0..3 {
-            let row: Vec<String> = (0..4).map(|j| lines(robot, ctx, t.entry(i, j), 0).join(" ")).collect();
-            let _ = writeln!(out, "{} \\\\", row.join(" & "));
-        }
-        out.push_str("0 & 0 & 0 & 1\n\\end{bmatrix}\n\\]\n");
-        return out;
+    (0..4).map(|j| widths.iter().map(|r| r[j]).max().unwrap_or(1)).sum::<usize>() + 12
+}
+
+/// `t` as a `bmatrix`, its last row `0 0 0 1`.
+fn bmatrix(robot: &Robot, ctx: &Ctx, t: &Transform) -> String {
+    let mut out = "\\begin{bmatrix}\n".to_string();
+    for i in 0..3 {
+        let row: Vec<String> = (0..4).map(|j| lines(robot, ctx, t.entry(i, j), 0).join(" ")).collect();
+        let _ = writeln!(out, "{} \\\\", row.join(" & "));
+    }
+    out.push_str("0 & 0 & 0 & 1\n\\end{bmatrix}");
+    out
+}
+
+pub(super) fn transform(robot: &Robot, ctx: &Ctx, name: &str, t: &Transform) -> String {
+    if matrix_width(robot, ctx, t) <= LINE + 8 {
+        return format!("\\[\n{name} = {}\n\\]\n", bmatrix(robot, ctx, t));
     }
     const LABELS: [[&str; 4]; 3] = POSE_LABELS;
     let mut out = format!("\\noindent ${name}$:\n\\begin{{align*}}\n");
@@ -281,23 +290,16 @@ pub(super) fn transform(robot: &Robot, ctx: &Ctx, name: &str, t: &Transform) -> 
 /// `name = [t] = U = [r11 ... pz]` in one display, the forward model identified with the target
 /// pose as the seed writes it before solving; `None` when the two matrices do not fit a line.
 pub(super) fn identification(robot: &Robot, ctx: &Ctx, name: &str, t: &Transform) -> Option<String> {
-    let widths: Vec<Vec<usize>> = (0..3).map(|i| (0..4).map(|j| width(robot, ctx, t.entry(i, j))).collect()).collect();
     // The target's matrix takes about four entries of three characters, and `= U =`.
-    let total: usize = (0..4).map(|j| widths.iter().map(|r| r[j]).max().unwrap_or(1)).sum::<usize>() + 12 + 22;
-    if total > LINE + 8 {
+    if matrix_width(robot, ctx, t) + 22 > LINE + 8 {
         return None;
     }
-    let mut out = format!("\\[\n{name} = \\begin{{bmatrix}}\n");
-    for i in 0..3 {
-        let row: Vec<String> = (0..4).map(|j| lines(robot, ctx, t.entry(i, j), 0).join(" ")).collect();
-        let _ = writeln!(out, "{} \\\\", row.join(" & "));
-    }
-    out.push_str("0 & 0 & 0 & 1\n\\end{bmatrix} = U = \\begin{bmatrix}\n");
+    let mut target = "\\begin{bmatrix}\n".to_string();
     for labels in POSE_LABELS {
-        let _ = writeln!(out, "{} \\\\", labels.join(" & "));
+        let _ = writeln!(target, "{} \\\\", labels.join(" & "));
     }
-    out.push_str("0 & 0 & 0 & 1\n\\end{bmatrix}\n\\]\n");
-    Some(out)
+    target.push_str("0 & 0 & 0 & 1\n\\end{bmatrix}");
+    Some(format!("\\[\n{name} = {} = U = {target}\n\\]\n", bmatrix(robot, ctx, t)))
 }
 
 pub(super) fn vector(robot: &Robot, ctx: &Ctx, name: &str, v: &[Poly; 3]) -> String {

@@ -18,8 +18,7 @@ pub use math::escape;
 
 use crate::model::Model;
 use crate::robot::{Convention, FrameRef, JointKind};
-use crate::sym::Family;
-use crate::sym::{Poly, Var};
+use crate::sym::{Family, Poly, Var};
 use math::{LINE, angle, identity, legend, lines, math_name, numeric, pair, pair_label, transform, var, vector, width};
 use picture::{picture, picture_configuration};
 use sections::{WIDE_TABLE, dynamics, elementary, inverse_model, table};

@@ -1,14 +1,14 @@
 //! Decoding: each table of a robot file (TOML) read into the model's structures, with a located
 //! diagnostic for whatever is missing, mistyped or unknown.
 
+use super::validate::all;
 use super::{Loader, is_identifier};
 use crate::diag::{self, Diagnostic};
-use crate::robot::exact::{Exact, ExactPose, JointValue};
+use crate::robot::exact::{Exact, ExactPose};
 use crate::robot::{
     Configuration, Convention, FixedFrame, Formula, FormulaKind, FrameRef, Friction, Joint, JointKind, LinkInertia,
     Param, Point, Pose, Robot, Scope,
 };
-use crate::sym::Poly;
 use crate::sym::num::{self, Rat};
 use num_bigint::BigInt;
 use std::ops::Range;
@@ -129,15 +129,7 @@ impl<'s> Loader<'s> {
             let g = |k: Rat| Formula::num(k, whole.clone());
             [g(num::zero()), g(num::zero()), g(num::ratio(-981, 100))]
         });
-        {
-            let (scope, defaults) =
-                (Scope::new(&params, &joints), params.iter().map(|p| p.default).collect::<Vec<f64>>());
-            for (k, f) in gravity.iter().enumerate() {
-                if let Some(g) = self.exact_length(&scope, f, &defaults, "`gravity`") {
-                    self.exact.gravity[k] = g;
-                }
-            }
-        }
+        self.check_gravity(&gravity, &params, &joints);
         let configurations = match configs_value {
             Some(v) => self.configurations(v, &params, &joints),
             None => Vec::new(),
@@ -611,18 +603,19 @@ impl<'s> Loader<'s> {
                 let Some(f) = self.formula(item, &at) else {
                     continue;
                 };
-                let lowered = if joints.get(k).is_some_and(|j| j.kind == JointKind::Revolute) {
-                    let angle = self.exact_angle(&scope, &f, &defaults, &at);
-                    if angle.is_some() {
-                        self.check_degrees(&f, &at);
+                let kind = joints.get(k).map_or(JointKind::Prismatic, |j| j.kind);
+                let lowered = scope
+                    .joint_value(&f, kind, self.exact.ctx_mut())
+                    .and_then(|v| scope.value(&f, &defaults).map(|_| v));
+                match lowered {
+                    Ok(v) => {
+                        if kind == JointKind::Revolute {
+                            self.check_degrees(&f, &at);
+                        }
+                        values.push(f);
+                        exact.push(v);
                     }
-                    angle.map(JointValue::Angle)
-                } else {
-                    self.exact_length(&scope, &f, &defaults, &at).map(JointValue::Length)
-                };
-                if let Some(v) = lowered {
-                    values.push(f);
-                    exact.push(v);
+                    Err(d) => self.errors.push(d.context(&at)),
                 }
             }
             if values.len() == items.len() {
@@ -964,10 +957,8 @@ impl Loader<'_> {
                 continue;
             }
             let at = format!("point `{name}`");
-            let exact: Vec<Poly> =
-                position.iter().filter_map(|f| self.exact_length(&scope, f, &defaults, &at)).collect();
-            if let Ok(exact) = <[Poly; 3]>::try_from(exact) {
-                self.exact.points.push(exact);
+            if let Some(exact) = all(position.each_ref().map(|f| self.exact_length(&scope, f, &defaults, &at))) {
+                self.exact.points.push(exact.map(|(p, _)| p));
             }
             out.push(Point { name, frame, position, express_in, span });
         }

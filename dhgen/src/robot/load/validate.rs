@@ -109,8 +109,8 @@ impl Loader<'_> {
         let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
         for (i, j) in joints.iter().enumerate() {
             let what = |k: &str| format!("joint {}: `{k}`", i + 1);
-            let a = self.exact_length(&scope, &j.a, &defaults, &what("a"));
-            let d = self.exact_length(&scope, &j.d, &defaults, &what("d"));
+            let a = self.exact_length(&scope, &j.a, &defaults, &what("a")).map(|(p, _)| p);
+            let d = self.exact_length(&scope, &j.d, &defaults, &what("d")).map(|(p, _)| p);
             let [alpha, theta] = [("alpha", &j.alpha), ("theta", &j.theta)].map(|(field, f)| {
                 let angle = self.exact_angle(&scope, f, &defaults, &what(field));
                 if angle.is_some() {
@@ -141,16 +141,17 @@ impl Loader<'_> {
         }
     }
 
-    /// Lowers a length and checks its value at the defaults; `what` names it in the messages.
+    /// Lowers a length and checks its value at the defaults, which it gives too; `what` names it
+    /// in the messages.
     pub(super) fn exact_length(
         &mut self,
         scope: &Scope<'_>,
         f: &Formula,
         defaults: &[f64],
         what: &str,
-    ) -> Option<Poly> {
-        match scope.poly(f, self.exact.ctx_mut()).and_then(|p| scope.value(f, defaults).map(|_| p)) {
-            Ok(p) => Some(p),
+    ) -> Option<(Poly, f64)> {
+        match scope.poly(f, self.exact.ctx_mut()).and_then(|p| scope.value(f, defaults).map(|x| (p, x))) {
+            Ok(v) => Some(v),
             Err(d) => {
                 self.errors.push(d.context(what));
                 None
@@ -171,18 +172,11 @@ impl Loader<'_> {
             };
             let ctx_name = format!("joint {}", i + 1);
             let value = |this: &mut Self, f: &Formula, what: &str| {
-                let lowered = scope.poly(f, this.exact.ctx_mut());
-                match lowered.and_then(|p| scope.value(f, &defaults).map(|x| (p, x))) {
-                    Ok(v) => Some(v),
-                    Err(d) => {
-                        this.errors.push(d.context(&format!("{ctx_name}: `{what}`")));
-                        None
-                    }
-                }
+                this.exact_length(&scope, f, &defaults, &format!("{ctx_name}: `{what}`"))
             };
             let mass = value(self, &b.mass, "mass");
-            let com: Vec<_> = b.com.iter().map(|f| value(self, f, "com")).collect();
-            let inertia: Vec<_> = b.inertia.iter().map(|f| value(self, f, "inertia")).collect();
+            let com = b.com.each_ref().map(|f| value(self, f, "com"));
+            let inertia = b.inertia.each_ref().map(|f| value(self, f, "inertia"));
             let motor = b.motor_inertia.as_ref().map(|f| (f, value(self, f, "motor_inertia")));
             let friction = b.friction.as_ref().map(|fr| {
                 [
@@ -190,12 +184,13 @@ impl Loader<'_> {
                     (&fr.coulomb, value(self, &fr.coulomb, "friction.coulomb"), "Coulomb friction"),
                 ]
             });
-            let exact = || {
-                let poly = |v: &Option<(Poly, f64)>| v.as_ref().map(|(p, _)| p.clone());
+            let poly = |v: &Option<(Poly, f64)>| v.as_ref().map(|(p, _)| p.clone());
+            let number = |v: &Option<(Poly, f64)>| v.as_ref().map(|&(_, x)| x);
+            let body = || {
                 Some(ExactBody {
                     mass: poly(&mass)?,
-                    com: com.iter().map(poly).collect::<Option<Vec<_>>>()?.try_into().ok()?,
-                    inertia: inertia.iter().map(poly).collect::<Option<Vec<_>>>()?.try_into().ok()?,
+                    com: all(com.each_ref().map(poly))?,
+                    inertia: all(inertia.each_ref().map(poly))?,
                     motor_inertia: match &motor {
                         Some((_, v)) => poly(v)?,
                         None => Poly::zero(),
@@ -206,13 +201,10 @@ impl Loader<'_> {
                     },
                 })
             };
-            let exact = exact();
-            self.exact.bodies.push(exact);
-            let number = |v: Option<(Poly, f64)>| v.map(|(_, x)| x);
-            let mass = number(mass);
-            let inertia: Vec<Option<f64>> = inertia.into_iter().map(number).collect();
-            let motor = motor.map(|(f, v)| (f, number(v)));
-            let friction = friction.map(|fs| fs.map(|(f, v, what)| (f, number(v), what)));
+            self.exact.bodies.push(body());
+            let mass = number(&mass);
+            let motor = motor.map(|(f, v)| (f, number(&v)));
+            let friction = friction.map(|fs| fs.map(|(f, v, what)| (f, number(&v), what)));
             let negative = |x: Option<f64>| x.is_some_and(|x| x < 0.0);
             if negative(mass) {
                 self.err(
@@ -230,15 +222,25 @@ impl Loader<'_> {
                     self.err(format!("{ctx_name}: the {what} is negative"), f.span.clone());
                 }
             }
-            let inertia: Option<Vec<f64>> = inertia.into_iter().collect();
-            if let Some(i) = inertia {
+            if let Some(i) = all(inertia.each_ref().map(number)) {
                 let span = b.inertia[0].span.start..b.inertia[5].span.end;
-                if let Some(message) = inertia_problem([i[0], i[1], i[2], i[3], i[4], i[5]]) {
+                if let Some(message) = inertia_problem(i) {
                     self.errors
                         .push(Diagnostic::new(format!("{ctx_name}: the inertia {message}"), span).with_help(
                             "[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]: the tensor's entries about the centre of mass",
                         ));
                 }
+            }
+        }
+    }
+
+    /// Lowers `gravity`, a length a component, and checks it at the defaults.
+    pub(super) fn check_gravity(&mut self, gravity: &[Formula; 3], params: &[Param], joints: &[Joint]) {
+        let scope = Scope::new(params, joints);
+        let defaults: Vec<f64> = params.iter().map(|p| p.default).collect();
+        for (k, f) in gravity.iter().enumerate() {
+            if let Some((g, _)) = self.exact_length(&scope, f, &defaults, "`gravity`") {
+                self.exact.gravity[k] = g;
             }
         }
     }
@@ -321,69 +323,65 @@ impl Loader<'_> {
                 let mut ok = true;
                 for (i, row) in m.iter().enumerate() {
                     for (j, f) in row.iter().enumerate() {
-                        let lowered = scope.poly(f, self.exact.ctx_mut());
-                        match lowered.and_then(|p| scope.value(f, defaults).map(|x| (p, x))) {
-                            Ok((p, x)) => (exact[i][j], values[i][j]) = (p, x),
-                            Err(d) => {
-                                self.errors.push(d.context(what));
-                                ok = false;
-                            }
+                        match self.exact_length(scope, f, defaults, what) {
+                            Some((p, x)) => (exact[i][j], values[i][j]) = (p, x),
+                            None => ok = false,
                         }
                     }
                 }
                 if !ok {
                     return None;
                 }
-                {
-                    let r = |i: usize, j: usize| values[i][j];
-                    let mut worst: f64 = 0.0;
-                    for a in 0..3 {
-                        for b in 0..3 {
-                            let dot: f64 = (0..3).map(|k| r(a, k) * r(b, k)).sum();
-                            worst = worst.max((dot - if a == b { 1.0 } else { 0.0 }).abs());
-                        }
+                let r = |i: usize, j: usize| values[i][j];
+                let mut worst: f64 = 0.0;
+                for a in 0..3 {
+                    for b in 0..3 {
+                        let dot: f64 = (0..3).map(|k| r(a, k) * r(b, k)).sum();
+                        worst = worst.max((dot - if a == b { 1.0 } else { 0.0 }).abs());
                     }
-                    let det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1))
-                        - r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0))
-                        + r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
-                    let span = m[0][0].span.start..m[2][3].span.end;
-                    let before = self.errors.len();
-                    if worst > 1e-9 {
-                        self.errors.push(
-                            Diagnostic::new(
-                                format!("{what}: the rotation is not orthonormal (R·Rᵀ differs from I by {worst:.3e})"),
-                                span,
-                            )
-                            .with_help("the first three columns must be orthonormal, within 1e-9"),
-                        );
-                    } else if det < 0.0 {
-                        self.errors.push(
-                            Diagnostic::new(
-                                format!("{what}: the rotation is a reflection (determinant {det:.3})"),
-                                span,
-                            )
-                            .with_help("a frame must be right-handed: z = x × y"),
-                        );
-                    }
-                    (self.errors.len() == before).then(|| ExactPose::Matrix(Box::new(exact)))
                 }
+                let det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1))
+                    - r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0))
+                    + r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
+                let span = m[0][0].span.start..m[2][3].span.end;
+                if worst > 1e-9 {
+                    self.errors.push(
+                        Diagnostic::new(
+                            format!("{what}: the rotation is not orthonormal (R·Rᵀ differs from I by {worst:.3e})"),
+                            span,
+                        )
+                        .with_help("the first three columns must be orthonormal, within 1e-9"),
+                    );
+                    return None;
+                }
+                if det < 0.0 {
+                    self.errors.push(
+                        Diagnostic::new(format!("{what}: the rotation is a reflection (determinant {det:.3})"), span)
+                            .with_help("a frame must be right-handed: z = x × y"),
+                    );
+                    return None;
+                }
+                Some(ExactPose::Matrix(Box::new(exact)))
             }
             Pose::XyzRpy { xyz, rpy } => {
-                let xyz: Vec<Option<Poly>> = xyz.iter().map(|f| self.exact_length(scope, f, defaults, what)).collect();
-                let rpy: Vec<Option<Angle>> = rpy
-                    .iter()
-                    .map(|f| {
-                        let a = self.exact_angle(scope, f, defaults, what)?;
-                        self.check_degrees(f, &format!("{what}: `rpy`"));
-                        Some(a)
-                    })
-                    .collect();
-                let xyz: Vec<Poly> = xyz.into_iter().collect::<Option<_>>()?;
-                let rpy: Vec<Angle> = rpy.into_iter().collect::<Option<_>>()?;
-                Some(ExactPose::XyzRpy { xyz: Box::new(xyz.try_into().ok()?), rpy: Box::new(rpy.try_into().ok()?) })
+                let xyz = xyz.each_ref().map(|f| self.exact_length(scope, f, defaults, what).map(|(p, _)| p));
+                let rpy = rpy.each_ref().map(|f| {
+                    let a = self.exact_angle(scope, f, defaults, what)?;
+                    self.check_degrees(f, &format!("{what}: `rpy`"));
+                    Some(a)
+                });
+                Some(ExactPose::XyzRpy { xyz: Box::new(all(xyz)?), rpy: Box::new(all(rpy)?) })
             }
         }
     }
+}
+
+/// Every value, when none is missing.
+pub(super) fn all<T, const N: usize>(values: [Option<T>; N]) -> Option<[T; N]> {
+    if values.iter().any(Option::is_none) {
+        return None;
+    }
+    Some(values.map(|v| v.expect("checked above")))
 }
 
 /// Why `[ixx, iyy, izz, ixy, ixz, iyz]` is not the inertia tensor of a body, if it is not: its

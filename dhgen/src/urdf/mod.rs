@@ -337,6 +337,16 @@ pub fn to_robot_file(text: &str, path: &str, options: &UrdfOptions) -> Result<Ur
     let _ = writeln!(out, "name = {}", toml_str(&robot_name));
     let _ = writeln!(out, "title = {}", toml_str(&format!("{} (URDF)", urdf.name)));
     let _ = writeln!(out, "convention = \"{}\"", conv.name());
+    // Gravity is along -z of the URDF's root link (ROS's convention); the robot file gives it in
+    // DH frame 0.
+    let (root, above) = in_root(&urdf, chain.base);
+    let to_frame0 = (above * frames.frames[0]).fixed_view::<3, 3>(0, 0).transpose();
+    let gravity = to_frame0 * Vector3::new(0.0, 0.0, -GRAVITY);
+    if (gravity - Vector3::new(0.0, 0.0, -GRAVITY)).amax() > 1e-12 {
+        let g = |x: f64| if x.abs() < 1e-12 { "0".to_string() } else { inertial_number(x) };
+        let _ = writeln!(out, "# Gravity: -z of the URDF's root link `{}`, in DH frame 0.", urdf.links[root].name);
+        let _ = writeln!(out, "gravity = [{}, {}, {}]", g(gravity.x), g(gravity.y), g(gravity.z));
+    }
 
     // Lengths become parameters named after their row, as the textbooks write them.
     let mut params: Vec<(String, String)> = Vec::new();
@@ -468,6 +478,23 @@ fn lump(bodies: impl Iterator<Item = Inertial>) -> Option<Inertial> {
         origin: Origin { xyz: [com.x, com.y, com.z], rpy: [0.0; 3] },
         inertia: [t(0, 0), t(1, 1), t(2, 2), t(0, 1), t(0, 2), t(1, 2)],
     })
+}
+
+/// The standard acceleration of gravity, as robot files write it by default.
+const GRAVITY: f64 = 9.81;
+
+/// The URDF's root link above `link`, and `link`'s pose in it (through the joints between them,
+/// the moving ones at zero).
+fn in_root(urdf: &parse::Urdf, link: usize) -> (usize, Matrix4<f64>) {
+    let mut pose = Matrix4::identity();
+    let mut at = link;
+    // A link has one parent at most (the parser checks it), and the tree has no cycle.
+    for _ in 0..urdf.links.len() {
+        let Some(j) = urdf.joints.iter().find(|j| j.child == at) else { break };
+        pose = xyz_rpy(j.origin.xyz, j.origin.rpy) * pose;
+        at = j.parent;
+    }
+    (at, pose)
 }
 
 /// An inertial number: the shortest decimal within a relative 1e-13, 0 below 1e-15.

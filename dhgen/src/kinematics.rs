@@ -726,7 +726,14 @@ fn unknown_parent(f: &FixedFrame) -> Diagnostic {
 }
 
 /// The elementary transform of one row of the table.
-fn dh_transform(ctx: &mut Ctx, conv: Convention, a: &Poly, alpha: &Angle, d: &Poly, theta: &Angle) -> Transform {
+pub(crate) fn dh_transform(
+    ctx: &mut Ctx,
+    conv: Convention,
+    a: &Poly,
+    alpha: &Angle,
+    d: &Poly,
+    theta: &Angle,
+) -> Transform {
     let (ct, st) = (ctx.cos(theta), ctx.sin(theta));
     let (ca, sa) = (ctx.cos(alpha), ctx.sin(alpha));
     let z = Poly::zero;

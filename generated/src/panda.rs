@@ -1471,7 +1471,31 @@ pub const STANDARD_PARAMETERS: [&str; 13 * DOF] = [
 /// The number of base inertial parameters.
 pub const BASE: usize = 62;
 
-/// The base inertial parameters (62 of the 91 standard ones): each standard parameter kept, with `R` when it absorbs others (what it absorbs is in the report and `dhgen show`).
+/// The base inertial parameters (62 of the 91 standard ones): each standard parameter kept, with `R` when it absorbs others, regrouped by Khalil's rules:
+///
+/// - `ZZ1R = ZZ1 + IA1 + YY2`
+/// - `XX2R = XX2 - YY2 + YY3 + d3*(2*MZ3 + d3*(M3 + M4 + M5 + M6 + M7)) + a4^2*(M4 + M5 + M6 + M7)`
+/// - `ZZ2R = ZZ2 + IA2 + YY3 + d3*(2*MZ3 + d3*(M3 + M4 + M5 + M6 + M7)) + a4^2*(M4 + M5 + M6 + M7)`
+/// - `MY2R = MY2 - MZ3 - d3*(M3 + M4 + M5 + M6 + M7)`
+/// - `XX3R = XX3 - YY3 + YY4 - a4^2*M4`
+/// - `XY3R = XY3 + a4*MZ4`
+/// - `ZZ3R = ZZ3 + YY4 + a4^2*(M4 + 2*M5 + 2*M6 + 2*M7)`
+/// - `MX3R = MX3 + a4*(M4 + M5 + M6 + M7)`
+/// - `MY3R = MY3 - MZ4`
+/// - `XX4R = XX4 - YY4 + YY5 + d5*(2*MZ5 + d5*(M5 + M6 + M7)) - a4^2*(M5 + M6 + M7)`
+/// - `XY4R = XY4 + a4*(MZ5 + d5*(M5 + M6 + M7))`
+/// - `ZZ4R = ZZ4 + YY5 + d5*(2*MZ5 + d5*(M5 + M6 + M7)) + a4^2*(M5 + M6 + M7)`
+/// - `MX4R = MX4 - a4*(M5 + M6 + M7)`
+/// - `MY4R = MY4 + MZ5 + d5*(M5 + M6 + M7)`
+/// - `XX5R = XX5 - YY5 + YY6 + a7^2*M7`
+/// - `ZZ5R = ZZ5 + YY6 + a7^2*M7`
+/// - `MY5R = MY5 - MZ6`
+/// - `XX6R = XX6 - YY6 + YY7 - a7^2*M7`
+/// - `XY6R = XY6 + a7*MZ7`
+/// - `ZZ6R = ZZ6 + YY7 + a7^2*M7`
+/// - `MX6R = MX6 + a7*M7`
+/// - `MY6R = MY6 - MZ7`
+/// - `XX7R = XX7 - YY7`
 pub const BASE_PARAMETERS: [&str; BASE] = [
     "ZZ1R",
     "FV1",

@@ -635,7 +635,13 @@ pub const STANDARD_PARAMETERS: [&str; 13 * DOF] = [
 /// The number of base inertial parameters.
 pub const BASE: usize = 19;
 
-/// The base inertial parameters (19 of the 52 standard ones): each standard parameter kept, with `R` when it absorbs others (what it absorbs is in the report and `dhgen show`).
+/// The base inertial parameters (19 of the 52 standard ones): each standard parameter kept, with `R` when it absorbs others, regrouped by Khalil's rules:
+///
+/// - `ZZ1R = ZZ1 + IA1 + a1^2*M2`
+/// - `ZZ2R = ZZ2 + ZZ3 + 2*a2*MX3`
+/// - `MX2R = MX2 + MX3`
+/// - `MY2R = MY2 + MY3`
+/// - `M3R = M3 + M4`
 pub const BASE_PARAMETERS: [&str; BASE] = [
     "ZZ1R",
     "FV1",

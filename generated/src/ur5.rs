@@ -841,7 +841,24 @@ pub const STANDARD_PARAMETERS: [&str; 13 * DOF] = [
 /// The number of base inertial parameters.
 pub const BASE: usize = 52;
 
-/// The base inertial parameters (52 of the 78 standard ones): each standard parameter kept, with `R` when it absorbs others (what it absorbs is in the report and `dhgen show`).
+/// The base inertial parameters (52 of the 78 standard ones): each standard parameter kept, with `R` when it absorbs others, regrouped by Khalil's rules:
+///
+/// - `YY1R = YY1 + IA1 + YY2 - a2^2*(M2 + M3 + M4 + M5 + M6) + YY3 - a3^2*(M3 + M4 + M5 + M6) + ZZ4 + d4*(2*MY4 + d4*(M4 + M5 + M6))`
+/// - `XX2R = XX2 - YY2 + a2^2*(M2 + M3 + M4 + M5 + M6)`
+/// - `XZ2R = XZ2 - a2*(MZ2 + MZ3 + MY4 + d4*(M4 + M5 + M6))`
+/// - `ZZ2R = ZZ2 - a2^2*(M2 + M3 + M4 + M5 + M6) + IA2`
+/// - `MX2R = MX2 + a2*(M2 + M3 + M4 + M5 + M6)`
+/// - `XX3R = XX3 - YY3 + a3^2*(M3 + M4 + M5 + M6)`
+/// - `XZ3R = XZ3 - a3*(MZ3 + MY4 + d4*(M4 + M5 + M6))`
+/// - `ZZ3R = ZZ3 - a3^2*(M3 + M4 + M5 + M6)`
+/// - `MX3R = MX3 + a3*(M3 + M4 + M5 + M6)`
+/// - `XX4R = XX4 - ZZ4 + ZZ5 - d5*(2*MY5 - d5*(M5 + M6))`
+/// - `YY4R = YY4 + ZZ5 - d5*(2*MY5 - d5*(M5 + M6))`
+/// - `MZ4R = MZ4 - MY5 + d5*(M5 + M6)`
+/// - `XX5R = XX5 - ZZ5 + YY6 + d6*(2*MZ6 + d6*M6)`
+/// - `YY5R = YY5 + YY6 + d6*(2*MZ6 + d6*M6)`
+/// - `MZ5R = MZ5 + MZ6 + d6*M6`
+/// - `XX6R = XX6 - YY6`
 pub const BASE_PARAMETERS: [&str; BASE] = [
     "YY1R",
     "FV1",

@@ -480,6 +480,98 @@ fn the_rx90_has_symoros_base_parameters() {
     assert!(zz1.iter().skip(3).all(|(_, c)| (c - 0.2025).abs() < 1e-9), "{zz1:?}");
     // MX2R = MX2 + D3 (M3 + M4 + M5 + M6).
     assert!(base.absorbed[find("MX2R")].iter().all(|(_, c)| (c - 0.45).abs() < 1e-9));
+    // In the lengths, as Khalil and Dombre's table prints them.
+    let robot = model.robot();
+    let ctx = &model.kinematics().ctx;
+    let text = |name: &str| {
+        let p = base.symbolic[find(name)].as_ref().unwrap_or_else(|| panic!("{name} in the lengths"));
+        dhgen::emit::text::poly_text(robot, ctx, p)
+    };
+    for (name, form) in [
+        ("ZZ1R", "ZZ1 + IA1 + YY2 + YY3 + D3^2*(M3 + M4 + M5 + M6)"),
+        ("XX2R", "XX2 - YY2 - D3^2*(M3 + M4 + M5 + M6)"),
+        ("XZ2R", "XZ2 - D3*MZ3"),
+        ("MX2R", "MX2 + D3*(M3 + M4 + M5 + M6)"),
+        ("XX3R", "XX3 - YY3 + YY4 + RL4*(2*MZ4 + RL4*(M4 + M5 + M6))"),
+        ("MY3R", "MY3 - MZ4 - RL4*(M4 + M5 + M6)"),
+        ("ZZ4R", "ZZ4 + YY5"),
+        ("MY5R", "MY5 - MZ6"),
+        ("XX6R", "XX6 - YY6"),
+    ] {
+        assert_eq!(text(name), form, "{name}");
+    }
+}
+
+/// Khalil's grouping rules, derived for each robot from the bodies a joint's motion leaves
+/// unchanged or its link's motion does not see, are relations between the regressor's columns
+/// (`Σ c Y_k = 0`, and once reduced `Y_k = Σ c Y_i`, at random states: the rules are derived
+/// without the regressor); with right-angle twists they give the whole minimal set; and every
+/// base parameter of the numeric regrouping has its form in the lengths, which equals it at the
+/// default parameters.
+#[test]
+fn khalils_rules_hold_and_agree_with_the_numeric_regrouping() {
+    let mut robots = robots();
+    robots.extend(["puma560", "ur5", "panda", "rh5ah55", "rx90"].map(source));
+    for robot in robots {
+        let model = dhgen::Model::derive(&robot).unwrap();
+        let dm = model.dynamics().unwrap();
+        let mut ctx = model.kinematics().ctx.clone();
+        let relations = dhgen::dynamics::grouping::relations(&mut ctx, &robot);
+        let n = robot.dof();
+        let rules = dhgen::dynamics::grouping::reduce(&relations, 13 * n);
+        // Three a revolute joint at least (the transfers), six a prismatic one, when the twists
+        // are right angles (others can leave a coefficient that is not a number: `cos(0.3)`).
+        let scope = robot.scope();
+        let square = robot.joints.iter().all(|j| {
+            let k = scope.value(&j.alpha, &robot.defaults()).unwrap() / std::f64::consts::FRAC_PI_2;
+            (k - k.round()).abs() < 1e-12
+        });
+        let least: usize = robot.joints.iter().map(|j| if j.kind == JointKind::Revolute { 3 } else { 6 }).sum();
+        assert!(
+            !square || rules.len() >= least,
+            "{}: {} rules of {} relations",
+            robot.name,
+            rules.len(),
+            relations.len()
+        );
+        let params = robot.defaults();
+        let strategy = (states(&robot), proptest::collection::vec(-2.0..2.0f64, n));
+        runner()
+            .run(&strategy, |((q, qd), qdd)| {
+                let env = state(&q, &qd, &qdd, &params, &[]);
+                let y: Vec<Vec<f64>> =
+                    dm.regressor.iter().map(|row| row.iter().map(|e| ctx.eval(e, &env)).collect()).collect();
+                for (i, row) in y.iter().enumerate() {
+                    let scale = 1.0 + row.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                    for relation in &relations {
+                        let sum: f64 = relation.iter().map(|(k, c)| ctx.eval(c, &env) * row[*k]).sum();
+                        prop_assert!(sum.abs() <= 1e-9 * scale, "{}: {relation:?} on τ{}: {sum}", robot.name, i + 1);
+                    }
+                }
+                for rule in &rules {
+                    for (i, row) in y.iter().enumerate() {
+                        let combination: f64 = rule.into.iter().map(|(k, c)| ctx.eval(c, &env) * row[*k]).sum();
+                        let scale = 1.0 + row.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                        prop_assert!(
+                            (row[rule.eliminated] - combination).abs() <= 1e-9 * scale,
+                            "{}: the rule for {} fails on τ{}: {} vs {combination}",
+                            robot.name,
+                            dhgen::dynamics::newton_euler::standard_name(rule.eliminated),
+                            i + 1,
+                            row[rule.eliminated]
+                        );
+                    }
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+        // With right-angle twists the rules alone give the minimal set: the numeric regrouping
+        // drops no parameter they keep.
+        assert!(!square || dm.base.by_rules, "{}: the numeric regrouping goes past the rules", robot.name);
+        for (name, symbolic) in dm.base.names.iter().zip(&dm.base.symbolic) {
+            assert!(symbolic.is_some(), "{}: {name} has no form in the lengths", robot.name);
+        }
+    }
 }
 
 /// The generated functions agree with each other and with physics, on every robot of

@@ -7,6 +7,7 @@
 //! - [`Dynamics`] is the numeric oracle: a plain RNEA in frame 0, written to be plainly right,
 //!   separate from the symbolic path.
 
+pub mod grouping;
 pub mod newton_euler;
 mod numeric;
 

@@ -87,6 +87,15 @@ pub struct BaseParameters {
     pub absorbed: Vec<Vec<(usize, f64)>>,
     /// Each base parameter's value, from the robot file's inertial data.
     pub values: Vec<f64>,
+    /// Each base parameter in the lengths: a combination of the standard parameters (symbols
+    /// of [`Family::STANDARD`]) whose coefficients are the robot's parameters, from Khalil's
+    /// grouping rules ([`super::grouping`]) and the numeric regrouping of what they leave;
+    /// `None` where the two disagree at the default parameters (never seen: a test holds it on
+    /// every robot with inertial data).
+    pub symbolic: Vec<Option<Poly>>,
+    /// Whether Khalil's rules alone give the minimal set (the numeric regrouping drops no
+    /// parameter they keep): so with right-angle twists.
+    pub by_rules: bool,
 }
 
 /// The most terms an entry of [`Expanded`] may have.
@@ -279,9 +288,12 @@ pub fn derive(kin: &mut Kinematics) -> Option<DynamicModel> {
             row.push(x);
         }
     }
+    let standard_values = standard_values(ne.ctx, &bodies, &robot.defaults());
+    let relations = super::grouping::relations(ne.ctx, robot);
+    let rules = super::grouping::reduce(&relations, 13 * n);
+    let grouped = super::grouping::grouped(ne.ctx, &rules, 13 * n);
+    let base = base_parameters(ne.ctx, robot, &regressor, &standard_values, &grouped);
     let steps = ne.steps;
-    let standard_values = standard_values(ctx, &bodies, &robot.defaults());
-    let base = base_parameters(ctx, robot, &regressor, &standard_values);
     let expanded = expand(ctx, &mass, &coriolis, &gravity_torques);
     Some(DynamicModel {
         tau,
@@ -344,13 +356,22 @@ pub fn is_friction(k: usize) -> bool {
     matches!(STANDARD[k % 13], "FV" | "FS")
 }
 
+/// How small a regressor column may be, relative to the largest, and still act on `τ`.
+const NO_EFFECT: f64 = 1e-12;
+
 /// How far from dependent a regressor column must be to be kept: its part orthogonal to the
 /// columns kept before it, relative to its norm.
 const INDEPENDENT: f64 = 1e-7;
 
 /// The base parameters, from the regressor sampled at deterministic states spread over the
 /// joints' ranges (a Halton sequence), at the default parameters.
-fn base_parameters(ctx: &Ctx, robot: &crate::robot::Robot, regressor: &[Vec<Poly>], values: &[f64]) -> BaseParameters {
+fn base_parameters(
+    ctx: &mut Ctx,
+    robot: &crate::robot::Robot,
+    regressor: &[Vec<Poly>],
+    values: &[f64],
+    grouped: &[Option<Poly>],
+) -> BaseParameters {
     let n = regressor.len();
     let p = 13 * n;
     let params = robot.defaults();
@@ -386,9 +407,12 @@ fn base_parameters(ctx: &Ctx, robot: &crate::robot::Robot, regressor: &[Vec<Poly
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let mut basis: Vec<Vec<f64>> = Vec::new();
     let mut columns = Vec::new();
+    // A column this small beside the largest is rounding: a parameter with no effect (the
+    // products of inertia of a link turning about a fixed axis, which is not one of its own).
+    let largest = w.iter().map(|col| dot(col, col).sqrt()).fold(0.0, f64::max);
     for (k, col) in w.iter().enumerate() {
         let norm = dot(col, col).sqrt();
-        if norm == 0.0 {
+        if norm <= NO_EFFECT * largest {
             continue;
         }
         let mut r = col.clone();
@@ -411,7 +435,7 @@ fn base_parameters(ctx: &Ctx, robot: &crate::robot::Robot, regressor: &[Vec<Poly
     let svd = kept.svd(true, true);
     let mut absorbed = vec![Vec::new(); columns.len()];
     for k in (0..p).filter(|k| !columns.contains(k)) {
-        if w[k].iter().all(|x| *x == 0.0) {
+        if dot(&w[k], &w[k]).sqrt() <= NO_EFFECT * largest {
             continue;
         }
         let rhs = nalgebra::DVector::from_column_slice(&w[k]);
@@ -432,7 +456,46 @@ fn base_parameters(ctx: &Ctx, robot: &crate::robot::Robot, regressor: &[Vec<Poly
         .zip(&absorbed)
         .map(|(&k, a)| values[k] + a.iter().map(|(d, c)| c * values[*d]).sum::<f64>())
         .collect();
-    BaseParameters { columns, names, absorbed, values }
+    let symbolic = columns
+        .iter()
+        .zip(&absorbed)
+        .map(|(&k, a)| {
+            let p = in_lengths(ctx, &params, grouped, k, a)?;
+            Some(ctx.simplify(&p))
+        })
+        .collect();
+    let by_rules = absorbed.iter().flatten().all(|(k, _)| grouped[*k].is_none());
+    BaseParameters { columns, names, absorbed, values, symbolic, by_rules }
+}
+
+/// A base parameter in the lengths: its standard parameter as Khalil's rules group it, plus
+/// the grouped parameters the numeric regrouping adds to it (with their numeric coefficients,
+/// read as decimals). `None` unless it equals the numeric combination `absorbed` at the
+/// default parameters, coefficient by coefficient: the two methods checked against each other.
+fn in_lengths(
+    ctx: &Ctx,
+    params: &[f64],
+    grouped: &[Option<Poly>],
+    k: usize,
+    absorbed: &[(usize, f64)],
+) -> Option<Poly> {
+    let mut total = grouped[k].clone()?;
+    for &(d, c) in absorbed {
+        if let Some(g) = &grouped[d] {
+            total = total.add(&g.scale(&crate::sym::num::parse_decimal(&format!("{c:e}"))?));
+        }
+    }
+    let numeric = |i: usize| if i == k { 1.0 } else { absorbed.iter().find(|(d, _)| *d == i).map_or(0.0, |(_, c)| *c) };
+    let agrees = (0..grouped.len()).all(|i| {
+        let env = |v: Var| match v {
+            Var::Param(p) => params[p],
+            Var::Of(Family::STANDARD, s, 0) => f64::from(u8::from(s == i)),
+            _ => f64::NAN,
+        };
+        let (ours, theirs) = (ctx.eval(&total, &env), numeric(i));
+        (ours - theirs).abs() <= 1e-9 * (1.0 + theirs.abs())
+    });
+    agrees.then_some(total)
 }
 
 /// A coefficient to 12 significant digits (the least squares leave rounding noise).

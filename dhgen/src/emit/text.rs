@@ -298,7 +298,7 @@ pub fn dynamics_text(model: &Model) -> String {
          through {} named quantities.\n",
         dm.steps.len()
     );
-    out.push_str(&base_text(dm));
+    out.push_str(&base_text(robot, ctx, dm));
     let Some(e) = &dm.expanded else {
         let _ = writeln!(
             out,
@@ -327,20 +327,31 @@ pub fn dynamics_text(model: &Model) -> String {
 }
 
 /// The base inertial parameters: how many, and what each regroups.
-pub fn base_text(dm: &crate::dynamics::DynamicModel) -> String {
+pub fn base_text(robot: &Robot, ctx: &Ctx, dm: &crate::dynamics::DynamicModel) -> String {
     use crate::dynamics::newton_euler::{is_friction, standard_name};
     let b = &dm.base;
     let total = dm.standard_values.len();
     let friction = b.columns.iter().filter(|&&k| is_friction(k)).count();
+    let how = if b.by_rules {
+        "by Khalil's rules"
+    } else {
+        "by Khalil's rules, then numerically at the default parameters where they do not reach"
+    };
     let mut out = format!(
-        "Base inertial parameters: {} of the {} standard ones ({} of {} without the friction), regrouped at the default parameters:\n",
+        "Base inertial parameters: {} of the {} standard ones ({} of {} without the friction), regrouped {how}:\n",
         b.columns.len(),
         total,
         b.columns.len() - friction,
         (0..total).filter(|&k| !is_friction(k)).count()
     );
-    for (((name, absorbed), value), &k) in b.names.iter().zip(&b.absorbed).zip(&b.values).zip(&b.columns) {
+    for ((((name, absorbed), value), &k), symbolic) in
+        b.names.iter().zip(&b.absorbed).zip(&b.values).zip(&b.columns).zip(&b.symbolic)
+    {
         if absorbed.is_empty() {
+            continue;
+        }
+        if let Some(p) = symbolic {
+            let _ = writeln!(out, "  {name} = {}   (= {})", poly_text(robot, ctx, p), format_number(*value));
             continue;
         }
         let terms: Vec<String> = absorbed

@@ -310,6 +310,7 @@ pub(super) fn dynamics(robot: &Robot, ctx: &Ctx, dm: &crate::dynamics::DynamicMo
     let Some(e) = &dm.expanded else {
         out.push_str(w.dynamics_too_long);
         out.push('\n');
+        out.push_str(&base_parameters(robot, ctx, dm, w));
         return out;
     };
     let _ = writeln!(out, "{}\n\\begin{{align*}}", w.dynamics_written);
@@ -336,6 +337,60 @@ pub(super) fn dynamics(robot: &Robot, ctx: &Ctx, dm: &crate::dynamics::DynamicMo
     }
     out.push_str(&rows.join(" \\\\\n"));
     out.push_str("\n\\end{align*}\n");
+    out.push_str(&base_parameters(robot, ctx, dm, w));
+    out
+}
+
+/// The base inertial parameters: how many, and each that regroups others, in the lengths.
+fn base_parameters(robot: &Robot, ctx: &Ctx, dm: &crate::dynamics::DynamicModel, w: &Words) -> String {
+    use crate::dynamics::newton_euler::standard_name;
+    let b = &dm.base;
+    // `ZZ1R` as Khalil writes it, `ZZ_{1R}`; a standard name as the formulas write it.
+    let label = |k: usize, regrouped: bool| {
+        let name = standard_name(k);
+        let split = name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+        let (stem, link) = name.split_at(split);
+        let stem = if stem.len() > 1 { format!("\\mathit{{{stem}}}") } else { stem.to_string() };
+        format!("{stem}_{{{link}{}}}", if regrouped { "R" } else { "" })
+    };
+    let mut out = format!(
+        "\n\\paragraph{{{}}} {} {} {} {} {} {}\n",
+        w.base_title,
+        w.base_count[0],
+        dm.standard_values.len(),
+        w.base_count[1],
+        b.columns.len(),
+        w.base_count[2],
+        w.base_how[usize::from(!b.by_rules)]
+    );
+    let rows: Vec<String> = b
+        .columns
+        .iter()
+        .zip(&b.absorbed)
+        .zip(&b.symbolic)
+        .filter(|((_, a), _)| !a.is_empty())
+        .filter_map(|((&k, _), p)| {
+            let ls = lines(robot, ctx, p.as_ref()?, 12);
+            let mut r = format!("{} &= {}", label(k, true), ls[0]);
+            for l in &ls[1..] {
+                let _ = write!(r, " \\\\\n  &\\quad {l}");
+            }
+            Some(r)
+        })
+        .collect();
+    if !rows.is_empty() {
+        let _ = writeln!(out, "\\begin{{align*}}\n{}\n\\end{{align*}}", rows.join(" \\\\\n"));
+    }
+    let plain: Vec<String> = b
+        .columns
+        .iter()
+        .zip(&b.absorbed)
+        .filter(|(_, a)| a.is_empty())
+        .map(|(&k, _)| format!("${}$", label(k, false)))
+        .collect();
+    if !plain.is_empty() {
+        let _ = writeln!(out, "{} {}.", w.base_plain, plain.join(", "));
+    }
     out
 }
 

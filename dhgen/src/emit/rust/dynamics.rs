@@ -91,12 +91,22 @@ pub(super) fn dynamics_tokens(kin: &Kinematics, dm: &DynamicModel, opts: &RustOp
     let base = &dm.base.names;
     let base_len = proc_macro2::Literal::usize_unsuffixed(base.len());
     let base_values = dm.base.values.iter().map(|x| opts.float(*x));
-    let doc_base = format!(
-        " The base inertial parameters ({} of the {} standard ones): each standard parameter kept, \
-         with `R` when it absorbs others (what it absorbs is in the report and `dhgen show`).",
-        base.len(),
-        standard.len()
-    );
+    let how =
+        if dm.base.by_rules { "" } else { ", then numerically at the default parameters where they do not reach" };
+    let mut doc_base = vec![
+        format!(
+            " The base inertial parameters ({} of the {} standard ones): each standard parameter kept, \
+             with `R` when it absorbs others, regrouped by Khalil's rules{how}:",
+            base.len(),
+            standard.len()
+        ),
+        String::new(),
+    ];
+    for ((name, absorbed), symbolic) in base.iter().zip(&dm.base.absorbed).zip(&dm.base.symbolic) {
+        if let (false, Some(p)) = (absorbed.is_empty(), symbolic) {
+            doc_base.push(format!(" - `{name} = {}`", crate::emit::text::poly_text(&kin.robot, &kin.ctx, p)));
+        }
+    }
     let mut items = quote! {
         /// The standard inertial parameters, thirteen a link, in Khalil's names: the inertia about
         /// the link frame's origin `XX XY XZ YY YZ ZZ`, the first moments `MX MY MZ`, the mass `M`,
@@ -106,7 +116,7 @@ pub(super) fn dynamics_tokens(kin: &Kinematics, dm: &DynamicModel, opts: &RustOp
         /// The number of base inertial parameters.
         pub const BASE: usize = #base_len;
 
-        #[doc = #doc_base]
+        #(#[doc = #doc_base])*
         pub const BASE_PARAMETERS: [&str; BASE] = [#(#base),*];
 
         /// The base parameters' values, from the robot file's inertial data.

@@ -10,8 +10,10 @@
 //! - the Panda with 59 points over its links into `$OUT_DIR/spheres` (and in `f32` into
 //!   `$OUT_DIR/spheres_single`): `benches/batch.rs` times its `points_many`, `tests/batch.rs`
 //!   checks it;
-//! - the same robots in `f32` into `$OUT_DIR/single`: `tests/batch.rs` checks their batch
-//!   functions (eight lanes of `f32`) against the oracle, and `benches/batch.rs` times them;
+//! - the same robots in `f32` into `$OUT_DIR/single`, without their dynamic model:
+//!   `tests/batch.rs` checks their batch functions (eight lanes of `f32`) against the oracle,
+//!   and `benches/batch.rs` times them; the PUMA 560 and the SCARA in `f32` with their dynamic
+//!   model into `$OUT_DIR/single_dynamics`, for `tests/batch.rs`'s dynamics batches;
 //!
 //! - the URDF fixtures of `robots/urdf/` and `tests/urdf/kr6r900.urdf`, from `base_link` to
 //!   `tool0`, into `$OUT_DIR/urdf`: `tests/urdf.rs` checks them against the `k` crate;
@@ -58,7 +60,12 @@ fn main() {
         println!("cargo:rerun-if-changed={}", path.display());
     }
     compile_set(dhgen::Builder::new().trig(dhgen::emit::rust::Trig::Library).batch(false), &out, "library", &robots);
-    compile_set(dhgen::Builder::new().f32(true), &out, "single", &robots);
+    // In `f32` the dynamic model (most of a module with inertial data, and of the build's time)
+    // of two robots only: the 6R arm and the SCARA.
+    compile_set(dhgen::Builder::new().f32(true).dynamics(false), &out, "single", &robots);
+    let two: Vec<PathBuf> =
+        ["puma560", "rh5ah55"].iter().map(|n| PathBuf::from(format!("../robots/{n}.toml"))).collect();
+    compile_set(dhgen::Builder::new().f32(true).ik(false), &out, "single_dynamics", &two);
 
     // The PUMA 560 with a wrist that turns more than once (q6 in [-6.5, 6.5]): `tests/ik.rs`
     // checks that the generated `ik` lists every turn inside the limits.

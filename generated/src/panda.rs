@@ -4253,6 +4253,3300 @@ pub fn points_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 3];
     batch(q, out, |q, o| points_lanes::<Avx>(q, p, o));
 }
 
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn inverse_dynamics_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    qd: &[[f64; DOF]; LANES],
+    qdd: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[f64; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let q7: V = column(q, 6);
+    let qd1: V = column(qd, 0);
+    let qd2: V = column(qd, 1);
+    let qd3: V = column(qd, 2);
+    let qd4: V = column(qd, 3);
+    let qd5: V = column(qd, 4);
+    let qd6: V = column(qd, 5);
+    let qd7: V = column(qd, 6);
+    let qdd1: V = column(qdd, 0);
+    let qdd2: V = column(qdd, 1);
+    let qdd3: V = column(qdd, 2);
+    let qdd4: V = column(qdd, 3);
+    let qdd5: V = column(qdd, 4);
+    let qdd6: V = column(qdd, 5);
+    let qdd7: V = column(qdd, 6);
+    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = c2 * qd1;
+    let t1 = V::neg_mul_add(s2, qdd1, -t0 * qd2);
+    let t2 = s2 * qd1;
+    let t3 = V::neg_mul_add(
+        V::splat(0.0007689361029464),
+        t0,
+        V::neg_mul_add(
+            V::splat(0.01026110182100817),
+            t2,
+            V::splat(0.026534991901690206) * qd2,
+        ),
+    );
+    let t4 = V::neg_mul_add(c2, qdd1, t2 * qd2);
+    let t5 = V::mul_add(
+        V::splat(0.0007689361029464),
+        qd2,
+        V::neg_mul_add(
+            V::splat(0.028124284712194955),
+            t0,
+            V::splat(0.00398335888393552) * t2,
+        ),
+    );
+    let t6 = V::mul_add(c3, qd2, t2 * s3);
+    let t7 = t0 + qd3;
+    let t8 = V::neg_mul_add(t2, c3, s3 * qd2);
+    let t9 = V::neg_mul_add(
+        V::splat(0.004377257121839584),
+        t6,
+        V::neg_mul_add(
+            V::splat(0.005487648106562256),
+            t8,
+            V::splat(0.01824920229252011) * t7,
+        ),
+    );
+    let t10 = V::neg_mul_add(
+        V::splat(0.004377257121839584),
+        t7,
+        V::neg_mul_add(
+            V::splat(0.008248333140675744),
+            t8,
+            V::splat(0.052878381999606115) * t6,
+        ),
+    );
+    let t11 = V::mul_add(s3, qdd2, V::mul_add(t6, qd3, t1 * c3));
+    let t12 = V::neg_mul_add(t8, qd3, V::neg_mul_add(t1, s3, c3 * qdd2));
+    let t13 = qdd3 - t4;
+    let t14 = V::neg_mul_add(
+        V::splat(9.81),
+        c2,
+        -V::splat(p.d3) * V::neg_mul_add(qd2, qd2, -t2 * t2),
+    );
+    let t15 = V::neg_mul_add(
+        V::splat(9.81),
+        s2,
+        -V::splat(p.d3) * V::mul_add(t2, t0, -qdd2),
+    );
+    let t16 = V::splat(p.d3) * V::neg_mul_add(t0, qd2, t1);
+    let t17 = V::neg_mul_add(t16, c3, -t15 * s3);
+    let t18 = V::neg_mul_add(t8, s4, t7 * c4);
+    let t19 = V::mul_add(t7, s4, t8 * c4);
+    let t20 = qd4 - t6;
+    let t21 = V::mul_add(
+        V::splat(0.07758614905253959),
+        t20,
+        V::neg_mul_add(
+            V::splat(0.00164448757736927),
+            t18,
+            V::splat(0.0039053550262761) * t19,
+        ),
+    );
+    let t22 = V::neg_mul_add(
+        V::splat(0.00164448757736927),
+        t20,
+        V::mul_add(
+            V::splat(0.03239943042445132),
+            t18,
+            V::splat(0.02771584317362585) * t19,
+        ),
+    );
+    let t23 = V::mul_add(t18, qd4, V::mul_add(t13, s4, t11 * c4));
+    let t24 = V::neg_mul_add(t19, qd4, V::neg_mul_add(t11, s4, t13 * c4));
+    let t25 = qdd4 - t12;
+    let t26 = V::mul_add(t8, t6, t13);
+    let t27 = V::mul_add(V::splat(p.a4), t26, t17);
+    let t28 = V::mul_add(V::splat(p.a4), V::mul_add(t8, t7, -t12), -t14);
+    let t29 = V::neg_mul_add(t16, s3, t15 * c3);
+    let t30 = V::neg_mul_add(t7, t7, -t6 * t6);
+    let t31 = V::mul_add(V::splat(p.a4), t30, t29);
+    let t32 = V::neg_mul_add(t31, s4, t28 * c4);
+    let t33 = V::neg_mul_add(t20, c5, -t19 * s5);
+    let t34 = V::neg_mul_add(t20, s5, t19 * c5);
+    let t35 = t18 + qd5;
+    let t36 = V::mul_add(
+        V::splat(0.010869510762828565),
+        t35,
+        V::neg_mul_add(
+            V::splat(0.004600245517563106),
+            t34,
+            V::splat(0.00216405205209813) * t33,
+        ),
+    );
+    let t37 = V::mul_add(
+        V::splat(0.00216405205209813),
+        t35,
+        V::neg_mul_add(
+            V::splat(0.00151524447332703),
+            t34,
+            V::splat(0.03146037232526039) * t33,
+        ),
+    );
+    let t38 = V::mul_add(t33, qd5, V::neg_mul_add(t25, s5, t23 * c5));
+    let t39 = V::neg_mul_add(t34, qd5, V::neg_mul_add(t25, c5, -t23 * s5));
+    let t40 = t24 + qdd5;
+    let t41 = V::mul_add(t19, t18, t25);
+    let t42 = V::neg_mul_add(t20, t20, -t19 * t19);
+    let t43 = V::mul_add(V::splat(p.d5), t42, V::neg_mul_add(V::splat(p.a4), t41, t32));
+    let t44 = V::mul_add(t28, s4, t31 * c4);
+    let t45 = V::neg_mul_add(t20, t20, -t18 * t18);
+    let t46 = V::mul_add(t19, t18, -t25);
+    let t47 = V::mul_add(V::splat(p.d5), t46, V::neg_mul_add(V::splat(p.a4), t45, t44));
+    let t48 = V::mul_add(t19, t20, -t24);
+    let t49 = V::mul_add(t18, t20, t23);
+    let t50 = V::mul_add(V::splat(p.d5), t49, V::neg_mul_add(V::splat(p.a4), t48, -t27));
+    let t51 = V::neg_mul_add(t50, c5, -t47 * s5);
+    let t52 = V::neg_mul_add(t34, s6, t35 * c6);
+    let t53 = V::mul_add(t35, s6, t34 * c6);
+    let t54 = qd6 - t33;
+    let t55 = V::mul_add(
+        V::splat(0.01179456023023895),
+        t54,
+        V::neg_mul_add(
+            V::splat(0.000103758917218685),
+            t53,
+            V::splat(9.3569097314605e-5) * t52,
+        ),
+    );
+    let t56 = V::mul_add(
+        V::splat(9.3569097314605e-5),
+        t54,
+        V::mul_add(
+            V::splat(0.01056776613310695),
+            t52,
+            V::splat(0.001524110902883315) * t53,
+        ),
+    );
+    let t57 = V::mul_add(t52, qd6, V::mul_add(t40, s6, t38 * c6));
+    let t58 = V::neg_mul_add(t53, qd6, V::neg_mul_add(t38, s6, t40 * c6));
+    let t59 = qdd6 - t39;
+    let t60 = V::neg_mul_add(t50, s5, t47 * c5);
+    let t61 = V::neg_mul_add(t60, s6, t43 * c6);
+    let t62 = V::neg_mul_add(t53, s7, t54 * c7);
+    let t63 = qd7 - t52;
+    let t64 = V::mul_add(t54, s7, t53 * c7);
+    let t65 = V::neg_mul_add(
+        V::splat(0.000548359106408232),
+        t62,
+        V::neg_mul_add(
+            V::splat(0.001672482661783778),
+            t64,
+            V::splat(0.004909651967360946) * t63,
+        ),
+    );
+    let t66 = V::neg_mul_add(
+        V::splat(0.000548359106408232),
+        t63,
+        V::neg_mul_add(
+            V::splat(0.000395108718315752),
+            t64,
+            V::splat(0.012899064612428356) * t62,
+        ),
+    );
+    let t67 = V::mul_add(t62, qd7, V::mul_add(t59, s7, t57 * c7));
+    let t68 = V::neg_mul_add(t64, qd7, V::neg_mul_add(t57, s7, t59 * c7));
+    let t69 = qdd7 - t58;
+    let t70 = V::mul_add(t53, t52, t59);
+    let t71 = V::mul_add(V::splat(p.a7), t70, t61);
+    let t72 = V::mul_add(t53, t54, -t58);
+    let t73 = V::mul_add(V::splat(p.a7), t72, -t51);
+    let t74 = V::mul_add(t60, c6, t43 * s6);
+    let t75 = V::neg_mul_add(t54, t54, -t52 * t52);
+    let t76 = V::mul_add(V::splat(p.a7), t75, t74);
+    let t77 = V::neg_mul_add(t76, s7, t73 * c7);
+    let t78 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t77,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t71,
+            V::neg_mul_add(
+                V::splat(0.001672482661783778),
+                t69,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t68,
+                    V::mul_add(
+                        V::splat(0.015320008390949586),
+                        t67,
+                        V::neg_mul_add(t63, t66, t62 * t65),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t79 = V::neg_mul_add(
+        V::splat(0.001672482661783778),
+        t63,
+        V::neg_mul_add(
+            V::splat(0.000395108718315752),
+            t62,
+            V::splat(0.015320008390949586) * t64,
+        ),
+    );
+    let t80 = V::mul_add(t73, s7, t76 * c7);
+    let t81 = V::mul_add(
+        V::splat(0.045305948634),
+        t80,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t71,
+            V::neg_mul_add(
+                V::splat(0.000548359106408232),
+                t69,
+                V::mul_add(
+                    V::splat(0.012899064612428356),
+                    t68,
+                    V::neg_mul_add(
+                        V::splat(0.000395108718315752),
+                        t67,
+                        V::neg_mul_add(t64, t65, t63 * t79),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t82 = V::neg_mul_add(
+        t81,
+        s7,
+        V::mul_add(
+            t78,
+            c7,
+            V::mul_add(
+                V::splat(0.017527158935),
+                t61,
+                V::neg_mul_add(
+                    V::splat(0.000103758917218685),
+                    t59,
+                    V::mul_add(
+                        V::splat(0.001524110902883315),
+                        t58,
+                        V::mul_add(
+                            V::splat(0.00248046035817079),
+                            t57,
+                            V::neg_mul_add(
+                                t54,
+                                t56,
+                                V::mul_add(t52, t55, V::splat(0.023526756935) * t51),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t83 = V::neg_mul_add(
+        V::splat(0.000103758917218685),
+        t54,
+        V::mul_add(
+            V::splat(0.001524110902883315),
+            t52,
+            V::splat(0.00248046035817079) * t53,
+        ),
+    );
+    let t84 = V::mul_add(
+        V::splat(0.007735484874),
+        t77,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t80,
+            V::mul_add(
+                V::splat(0.004909651967360946),
+                t69,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t68,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t67,
+                        V::neg_mul_add(t62, t79, t64 * t66),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t85 = V::mul_add(
+        V::splat(0.045305948634),
+        V::mul_add(t64, t63, t68),
+        V::neg_mul_add(
+            V::splat(0.003127439544),
+            V::mul_add(t64, t62, -t69),
+            V::mul_add(
+                V::splat(0.007735484874),
+                V::neg_mul_add(t63, t63, -t62 * t62),
+                V::splat(0.735522) * t80,
+            ),
+        ),
+    );
+    let t86 = V::mul_add(
+        V::splat(0.045305948634),
+        V::mul_add(t62, t63, -t67),
+        V::neg_mul_add(
+            V::splat(0.003127439544),
+            V::neg_mul_add(t63, t63, -t64 * t64),
+            V::mul_add(
+                V::splat(0.007735484874),
+                V::mul_add(t64, t62, t69),
+                V::splat(0.735522) * t77,
+            ),
+        ),
+    );
+    let t87 = V::mul_add(t86, c7, t85 * s7);
+    let t88 = V::neg_mul_add(
+        V::splat(p.a7),
+        t87,
+        V::neg_mul_add(
+            V::splat(0.017527158935),
+            t74,
+            V::mul_add(
+                V::splat(9.3569097314605e-5),
+                t59,
+                V::mul_add(
+                    V::splat(0.01056776613310695),
+                    t58,
+                    V::mul_add(
+                        V::splat(0.001524110902883315),
+                        t57,
+                        V::mul_add(
+                            t54,
+                            t83,
+                            V::neg_mul_add(t53, t55, V::splat(0.100241616695) * t51),
+                        ),
+                    ),
+                ),
+            ),
+        ) - t84,
+    );
+    let t89 = V::neg_mul_add(
+        t88,
+        s6,
+        V::mul_add(
+            t82,
+            c6,
+            V::mul_add(
+                V::splat(0.047121686402),
+                t51,
+                V::mul_add(
+                    V::splat(0.05034347249),
+                    t43,
+                    V::neg_mul_add(
+                        V::splat(0.004600245517563106),
+                        t40,
+                        V::neg_mul_add(
+                            V::splat(0.00151524447332703),
+                            t39,
+                            V::mul_add(
+                                V::splat(0.03942757095803552),
+                                t38,
+                                V::neg_mul_add(t35, t37, t33 * t36),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t90 = V::neg_mul_add(
+        V::splat(0.004600245517563106),
+        t35,
+        V::neg_mul_add(
+            V::splat(0.00151524447332703),
+            t33,
+            V::splat(0.03942757095803552) * t34,
+        ),
+    );
+    let t91 = V::mul_add(
+        V::splat(0.045305948634),
+        V::neg_mul_add(t62, t62, -t64 * t64),
+        V::neg_mul_add(
+            V::splat(0.003127439544),
+            V::mul_add(t62, t63, t67),
+            V::neg_mul_add(
+                V::splat(0.735522),
+                t71,
+                V::splat(0.007735484874) * V::mul_add(t64, t63, -t68),
+            ),
+        ),
+    );
+    let t92 = V::mul_add(
+        t81,
+        c7,
+        V::mul_add(
+            t78,
+            s7,
+            V::neg_mul_add(
+                V::splat(p.a7),
+                t91,
+                V::mul_add(
+                    V::splat(0.100241616695),
+                    t61,
+                    V::mul_add(
+                        V::splat(0.023526756935),
+                        t74,
+                        V::mul_add(
+                            V::splat(0.01179456023023895),
+                            t59,
+                            V::mul_add(
+                                V::splat(9.3569097314605e-5),
+                                t58,
+                                V::neg_mul_add(
+                                    V::splat(0.000103758917218685),
+                                    t57,
+                                    V::neg_mul_add(t52, t83, t53 * t56),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t93 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        t60,
+        V::mul_add(
+            V::splat(0.014653732538),
+            t43,
+            V::mul_add(
+                V::splat(0.00216405205209813),
+                t40,
+                V::mul_add(
+                    V::splat(0.03146037232526039),
+                    t39,
+                    V::neg_mul_add(
+                        V::splat(0.00151524447332703),
+                        t38,
+                        V::neg_mul_add(t34, t36, t35 * t90),
+                    ),
+                ),
+            ),
+        ),
+    ) - t92;
+    let t94 = V::neg_mul_add(
+        V::splat(0.017527158935),
+        V::mul_add(t53, t54, t58),
+        V::neg_mul_add(
+            V::splat(0.023526756935),
+            V::mul_add(t53, t52, -t59),
+            V::mul_add(V::splat(0.100241616695), t75, V::splat(1.666555) * t74),
+        ),
+    ) + V::neg_mul_add(t86, s7, t85 * c7);
+    let t95 = V::neg_mul_add(
+        V::splat(0.017527158935),
+        V::mul_add(t52, t54, -t57),
+        V::neg_mul_add(
+            V::splat(0.023526756935),
+            V::neg_mul_add(t54, t54, -t53 * t53),
+            V::mul_add(V::splat(0.100241616695), t70, V::splat(1.666555) * t61),
+        ),
+    ) - t91;
+    let t96 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        V::mul_add(t34, t35, t39),
+        V::mul_add(
+            V::splat(0.05034347249),
+            V::mul_add(t34, t33, -t40),
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                V::neg_mul_add(t35, t35, -t33 * t33),
+                V::splat(1.225946) * t60,
+            ),
+        ),
+    ) + V::neg_mul_add(t95, s6, t94 * c6);
+    let t97 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        V::mul_add(t33, t35, -t38),
+        V::mul_add(
+            V::splat(0.05034347249),
+            V::neg_mul_add(t35, t35, -t34 * t34),
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                V::mul_add(t34, t33, t40),
+                V::splat(1.225946) * t51,
+            ),
+        ),
+    )
+        - (V::neg_mul_add(
+            V::splat(0.017527158935),
+            V::neg_mul_add(t52, t52, -t53 * t53),
+            V::neg_mul_add(
+                V::splat(0.023526756935),
+                V::mul_add(t52, t54, t57),
+                V::neg_mul_add(V::splat(1.666555), t51, V::splat(0.100241616695) * t72),
+            ),
+        ) + t87);
+    let t98 = V::neg_mul_add(t97, c5, -t96 * s5);
+    let t99 = V::mul_add(
+        V::splat(p.d5),
+        t98,
+        V::neg_mul_add(
+            t93,
+            s5,
+            V::mul_add(
+                t89,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.09850206933),
+                    t32,
+                    V::neg_mul_add(
+                        V::splat(0.374644408005),
+                        t27,
+                        V::mul_add(
+                            V::splat(0.0039053550262761),
+                            t25,
+                            V::mul_add(
+                                V::splat(0.02771584317362585),
+                                t24,
+                                V::mul_add(
+                                    V::splat(0.06767727025085991),
+                                    t23,
+                                    V::neg_mul_add(t20, t22, t18 * t21),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t100 = V::mul_add(
+        V::splat(0.0039053550262761),
+        t20,
+        V::mul_add(
+            V::splat(0.02771584317362585),
+            t18,
+            V::splat(0.06767727025085991) * t19,
+        ),
+    );
+    let t101 = V::mul_add(
+        t88,
+        c6,
+        V::mul_add(
+            t82,
+            s6,
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                t51,
+                V::neg_mul_add(
+                    V::splat(0.05034347249),
+                    t60,
+                    V::mul_add(
+                        V::splat(0.010869510762828565),
+                        t40,
+                        V::mul_add(
+                            V::splat(0.00216405205209813),
+                            t39,
+                            V::neg_mul_add(
+                                V::splat(0.004600245517563106),
+                                t38,
+                                V::neg_mul_add(t33, t90, t34 * t37),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t102 = V::mul_add(
+        V::splat(p.a4),
+        t98,
+        V::mul_add(
+            V::splat(0.09850206933),
+            t44,
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                t27,
+                V::neg_mul_add(
+                    V::splat(0.00164448757736927),
+                    t25,
+                    V::mul_add(
+                        V::splat(0.03239943042445132),
+                        t24,
+                        V::mul_add(
+                            V::splat(0.02771584317362585),
+                            t23,
+                            V::neg_mul_add(t19, t21, t20 * t100),
+                        ),
+                    ),
+                ),
+            ),
+        ) + t101,
+    );
+    let t103 = V::neg_mul_add(
+        t102,
+        s4,
+        V::mul_add(
+            t99,
+            c4,
+            V::mul_add(
+                V::splat(0.214708623208),
+                t17,
+                V::neg_mul_add(
+                    V::splat(0.126729164208),
+                    t14,
+                    V::neg_mul_add(
+                        V::splat(0.005487648106562256),
+                        t13,
+                        V::neg_mul_add(
+                            V::splat(0.008248333140675744),
+                            t12,
+                            V::mul_add(
+                                V::splat(0.05649492601407083),
+                                t11,
+                                V::neg_mul_add(t7, t10, t6 * t9),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t104 = V::neg_mul_add(
+        V::splat(0.005487648106562256),
+        t7,
+        V::neg_mul_add(
+            V::splat(0.008248333140675744),
+            t6,
+            V::splat(0.05649492601407083) * t8,
+        ),
+    );
+    let t105 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        V::neg_mul_add(t33, t33, -t34 * t34),
+        V::mul_add(
+            V::splat(0.05034347249),
+            V::mul_add(t33, t35, t38),
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                V::mul_add(t34, t35, -t39),
+                V::splat(1.225946) * t43,
+            ),
+        ),
+    ) + V::mul_add(t95, c6, t94 * s6);
+    let t106 = V::neg_mul_add(t97, s5, t96 * c5);
+    let t107 = V::neg_mul_add(
+        V::splat(p.d5),
+        t106,
+        V::neg_mul_add(
+            t93,
+            c5,
+            V::neg_mul_add(
+                t89,
+                s5,
+                V::neg_mul_add(
+                    V::splat(p.a4),
+                    t105,
+                    V::neg_mul_add(
+                        V::splat(0.19076837715),
+                        t32,
+                        V::neg_mul_add(
+                            V::splat(0.374644408005),
+                            t44,
+                            V::mul_add(
+                                V::splat(0.07758614905253959),
+                                t25,
+                                V::neg_mul_add(
+                                    V::splat(0.00164448757736927),
+                                    t24,
+                                    V::mul_add(
+                                        V::splat(0.0039053550262761),
+                                        t23,
+                                        V::neg_mul_add(t18, t100, t19 * t22),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t108 = V::mul_add(
+        V::splat(0.09850206933),
+        V::mul_add(t19, t20, t24),
+        V::mul_add(
+            V::splat(0.374644408005),
+            t46,
+            V::neg_mul_add(V::splat(0.19076837715), t45, V::splat(3.587895) * t44),
+        ),
+    ) + t106;
+    let t109 = V::mul_add(
+        V::splat(0.09850206933),
+        V::mul_add(t18, t20, -t23),
+        V::mul_add(
+            V::splat(0.374644408005),
+            t42,
+            V::neg_mul_add(V::splat(0.19076837715), t41, V::splat(3.587895) * t32),
+        ),
+    ) + t105;
+    let t110 = V::neg_mul_add(
+        V::splat(p.a4),
+        V::mul_add(t109, c4, t108 * s4),
+        V::neg_mul_add(
+            V::splat(0.214708623208),
+            t29,
+            V::mul_add(
+                V::splat(0.088844724872),
+                t14,
+                V::neg_mul_add(
+                    V::splat(0.004377257121839584),
+                    t13,
+                    V::mul_add(
+                        V::splat(0.052878381999606115),
+                        t12,
+                        V::neg_mul_add(
+                            V::splat(0.008248333140675744),
+                            t11,
+                            V::neg_mul_add(t8, t9, t7 * t104),
+                        ),
+                    ),
+                ),
+            ),
+        ) - t107,
+    );
+    let t111 = V::neg_mul_add(
+        V::splat(0.214708623208),
+        V::mul_add(t8, t7, t12),
+        V::mul_add(
+            V::splat(0.126729164208),
+            V::mul_add(t8, t6, -t13),
+            V::mul_add(V::splat(0.088844724872), t30, V::splat(3.228604) * t29),
+        ),
+    ) + V::neg_mul_add(t109, s4, t108 * c4);
+    let t112 = V::mul_add(
+        V::splat(0.09850206933),
+        V::neg_mul_add(t18, t18, -t19 * t19),
+        V::neg_mul_add(
+            V::splat(0.19076837715),
+            t48,
+            V::neg_mul_add(V::splat(3.587895), t27, V::splat(0.374644408005) * t49),
+        ),
+    ) + t98;
+    let t113 = V::neg_mul_add(
+        V::splat(0.214708623208),
+        V::mul_add(t6, t7, -t11),
+        V::mul_add(
+            V::splat(0.126729164208),
+            V::neg_mul_add(t7, t7, -t8 * t8),
+            V::mul_add(V::splat(0.088844724872), t26, V::splat(3.228604) * t17),
+        ),
+    ) - t112;
+    let t114 = V::mul_add(
+        V::splat(0.01026110182100817),
+        qd2,
+        V::neg_mul_add(
+            V::splat(0.00850351162402155),
+            t2,
+            V::splat(0.00398335888393552) * t0,
+        ),
+    );
+    let t115 = V::mul_add(
+        t102,
+        c4,
+        V::mul_add(
+            t99,
+            s4,
+            V::neg_mul_add(
+                V::splat(p.a4),
+                t112,
+                V::mul_add(
+                    V::splat(0.088844724872),
+                    t17,
+                    V::neg_mul_add(
+                        V::splat(0.126729164208),
+                        t29,
+                        V::mul_add(
+                            V::splat(0.01824920229252011),
+                            t13,
+                            V::neg_mul_add(
+                                V::splat(0.004377257121839584),
+                                t12,
+                                V::neg_mul_add(
+                                    V::splat(0.005487648106562256),
+                                    t11,
+                                    V::neg_mul_add(t6, t104, t8 * t10),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let o = out.as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(
+                V::mul_add(
+                    V::splat(0.0007689361029464),
+                    qdd2,
+                    V::neg_mul_add(
+                        V::splat(0.0221804724897),
+                        s2,
+                        V::mul_add(
+                            t114,
+                            qd2,
+                            V::mul_add(
+                                V::splat(0.028124284712194955),
+                                t4,
+                                V::neg_mul_add(V::splat(0.00398335888393552), t1, t2 * t3),
+                            ),
+                        ),
+                    ),
+                ) - t115,
+                c2,
+                V::neg_mul_add(
+                    V::neg_mul_add(
+                        V::splat(p.d3),
+                        V::mul_add(t113, c3, t111 * s3),
+                        V::neg_mul_add(
+                            t110,
+                            s3,
+                            V::mul_add(
+                                t103,
+                                c3,
+                                V::mul_add(
+                                    V::splat(0.01026110182100817),
+                                    qdd2,
+                                    V::mul_add(
+                                        V::splat(0.0221804724897),
+                                        c2,
+                                        V::neg_mul_add(
+                                            t5,
+                                            qd2,
+                                            V::neg_mul_add(
+                                                V::splat(0.00398335888393552),
+                                                t4,
+                                                V::neg_mul_add(t0, t3, V::splat(0.00850351162402155) * t1),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                    s2,
+                    V::splat(0.009213163777211224) * qdd1,
+                ),
+            ),
+            V::mul_add(
+                V::splat(p.d3),
+                V::neg_mul_add(t113, s3, t111 * c3),
+                V::mul_add(
+                    t110,
+                    c3,
+                    V::mul_add(
+                        t103,
+                        s3,
+                        V::mul_add(
+                            V::splat(0.026534991901690206),
+                            qdd2,
+                            V::neg_mul_add(
+                                V::splat(0.1822670014032),
+                                s2,
+                                V::mul_add(
+                                    V::splat(0.01993386669246),
+                                    c2,
+                                    V::mul_add(
+                                        V::splat(0.0007689361029464),
+                                        t4,
+                                        V::mul_add(
+                                            V::splat(0.01026110182100817),
+                                            t1,
+                                            V::neg_mul_add(t2, t5, t0 * t114),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+            t115,
+            t107,
+        ],
+        o,
+        7,
+        0,
+    );
+    let e = [V::store(t101), V::store(t92), V::store(t84)];
+    for l in 0..LANES {
+        o[l * 7 + 4] = e[0][l];
+        o[l * 7 + 5] = e[1][l];
+        o[l * 7 + 6] = e[2][l];
+    }
+}
+
+/// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` and `out` differ in length.
+#[inline]
+pub fn inverse_dynamics_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { inverse_dynamics_many_avx2(q, qd, qdd, out) };
+    }
+    inverse_dynamics_many_portable(q, qd, qdd, out)
+}
+
+/// [`inverse_dynamics_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn inverse_dynamics_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<
+            Portable,
+        >(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// [`inverse_dynamics_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn inverse_dynamics_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` and `out` differ in length.
+#[inline]
+pub fn inverse_dynamics_with_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { inverse_dynamics_with_many_avx2(q, qd, qdd, p, out) };
+    }
+    inverse_dynamics_with_many_portable(q, qd, qdd, p, out)
+}
+
+/// [`inverse_dynamics_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn inverse_dynamics_with_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Portable>(q, qd, qdd, p, o),
+    );
+}
+
+/// [`inverse_dynamics_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn inverse_dynamics_with_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, p, o),
+    );
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn gravity_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[f64; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let q7: V = column(q, 6);
+    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = V::splat(9.81) * s2;
+    let t1 = t0 * s3;
+    let t2 = t0 * c3;
+    let t3 = V::splat(9.81) * c2;
+    let t4 = V::mul_add(t3, c4, t2 * s4);
+    let t5 = V::neg_mul_add(t2, c4, t3 * s4);
+    let t6 = V::neg_mul_add(t5, s5, t1 * c5);
+    let t7 = V::mul_add(t5, c5, t1 * s5);
+    let t8 = V::neg_mul_add(t7, s6, t4 * c6);
+    let t9 = V::mul_add(t7, c6, t4 * s6);
+    let t10 = V::neg_mul_add(t9, s7, -t6 * c7);
+    let t11 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t10,
+        V::splat(0.003127439544) * t8,
+    );
+    let t12 = V::neg_mul_add(t6, s7, t9 * c7);
+    let t13 = V::mul_add(V::splat(0.045305948634), t12, V::splat(0.007735484874) * t8);
+    let t14 = V::neg_mul_add(
+        t13,
+        s7,
+        V::mul_add(
+            t11,
+            c7,
+            V::mul_add(V::splat(0.017527158935), t8, V::splat(0.023526756935) * t6),
+        ),
+    );
+    let t15 = V::mul_add(V::splat(0.007735484874), t10, V::splat(0.003127439544) * t12);
+    let t16 = V::splat(0.735522) * s7;
+    let t17 = V::splat(0.735522) * c7;
+    let t18 = V::mul_add(t17, t10, t16 * t12);
+    let t19 = V::neg_mul_add(
+        V::splat(p.a7),
+        t18,
+        V::neg_mul_add(V::splat(0.017527158935), t9, V::splat(0.100241616695) * t6) - t15,
+    );
+    let t20 = V::neg_mul_add(
+        t19,
+        s6,
+        V::mul_add(
+            t14,
+            c6,
+            V::mul_add(V::splat(0.047121686402), t6, V::splat(0.05034347249) * t4),
+        ),
+    );
+    let t21 = V::mul_add(
+        t13,
+        c7,
+        V::mul_add(
+            t11,
+            s7,
+            V::mul_add(
+                V::splat(0.735522) * V::splat(p.a7),
+                t8,
+                V::mul_add(V::splat(0.100241616695), t8, V::splat(0.023526756935) * t9),
+            ),
+        ),
+    );
+    let t22 = V::neg_mul_add(V::splat(0.047121686402), t7, V::splat(0.014653732538) * t4)
+        - t21;
+    let t23 = V::mul_add(V::splat(1.666555), t9, V::neg_mul_add(t16, t10, t17 * t12));
+    let t24 = V::splat(2.402077) * t8;
+    let t25 = V::mul_add(V::splat(1.225946), t7, V::neg_mul_add(t24, s6, t23 * c6));
+    let t26 = V::mul_add(
+        V::splat(1.225946),
+        t6,
+        -(V::neg_mul_add(V::splat(1.666555), t6, t18)),
+    );
+    let t27 = V::neg_mul_add(t26, c5, -t25 * s5);
+    let t28 = V::mul_add(
+        V::splat(p.d5),
+        t27,
+        V::neg_mul_add(
+            t22,
+            s5,
+            V::mul_add(
+                t20,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.09850206933),
+                    t4,
+                    -V::splat(0.374644408005) * t1,
+                ),
+            ),
+        ),
+    );
+    let t29 = V::mul_add(
+        t19,
+        c6,
+        V::mul_add(
+            t14,
+            s6,
+            V::neg_mul_add(V::splat(0.014653732538), t6, -V::splat(0.05034347249) * t7),
+        ),
+    );
+    let t30 = V::mul_add(
+        V::splat(p.a4),
+        t27,
+        V::neg_mul_add(V::splat(0.19076837715), t1, V::splat(0.09850206933) * t5) + t29,
+    );
+    let t31 = V::neg_mul_add(
+        t30,
+        s4,
+        V::mul_add(
+            t28,
+            c4,
+            V::mul_add(V::splat(1.24321310088048), c2, V::splat(0.214708623208) * t1),
+        ),
+    );
+    let t32 = V::mul_add(V::splat(1.225946), t4, V::mul_add(t23, s6, t24 * c6));
+    let t33 = V::neg_mul_add(t26, s5, t25 * c5);
+    let t34 = V::neg_mul_add(
+        V::splat(p.d5),
+        t33,
+        V::neg_mul_add(
+            t22,
+            c5,
+            V::neg_mul_add(
+                t20,
+                s5,
+                V::neg_mul_add(
+                    V::splat(p.a4),
+                    t32,
+                    V::neg_mul_add(
+                        V::splat(0.19076837715),
+                        t4,
+                        -V::splat(0.374644408005) * t5,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t35 = V::mul_add(V::splat(3.587895), t5, t33);
+    let t36 = V::mul_add(V::splat(3.587895), t4, t32);
+    let t37 = V::neg_mul_add(
+        V::splat(p.a4),
+        V::mul_add(t36, c4, t35 * s4),
+        V::neg_mul_add(V::splat(0.87156675099432), c2, V::splat(0.214708623208) * t2)
+            - t34,
+    );
+    let t38 = V::neg_mul_add(V::splat(3.228604), t2, V::neg_mul_add(t36, s4, t35 * c4));
+    let t39 = V::neg_mul_add(V::splat(3.587895), t1, t27);
+    let t40 = V::mul_add(V::splat(3.228604), t1, -t39);
+    let t41 = V::mul_add(
+        t30,
+        c4,
+        V::mul_add(
+            t28,
+            s4,
+            V::neg_mul_add(
+                V::splat(p.a4),
+                t39,
+                V::mul_add(V::splat(0.088844724872), t1, V::splat(0.126729164208) * t2),
+            ),
+        ),
+    );
+    let o = out.as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(
+                V::neg_mul_add(V::splat(0.0221804724897), s2, -t41),
+                c2,
+                -V::mul_add(
+                    V::splat(0.0221804724897),
+                    c2,
+                    V::neg_mul_add(
+                        V::splat(p.d3),
+                        V::mul_add(t40, c3, t38 * s3),
+                        V::neg_mul_add(t37, s3, t31 * c3),
+                    ),
+                ) * s2,
+            ),
+            V::mul_add(
+                V::splat(p.d3),
+                V::neg_mul_add(t40, s3, t38 * c3),
+                V::mul_add(
+                    t37,
+                    c3,
+                    V::mul_add(
+                        t31,
+                        s3,
+                        V::neg_mul_add(
+                            V::splat(0.1822670014032),
+                            s2,
+                            V::splat(0.01993386669246) * c2,
+                        ),
+                    ),
+                ),
+            ),
+            t41,
+            t34,
+        ],
+        o,
+        7,
+        0,
+    );
+    let e = [V::store(t29), V::store(t21), V::store(t15)];
+    for l in 0..LANES {
+        o[l * 7 + 4] = e[0][l];
+        o[l * 7 + 5] = e[1][l];
+        o[l * 7 + 6] = e[2][l];
+    }
+}
+
+/// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn gravity_many(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { gravity_many_avx2(q, out) };
+    }
+    gravity_many_portable(q, out)
+}
+
+/// [`gravity_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn gravity_many_portable(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`gravity_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn gravity_many_avx2(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn gravity_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { gravity_with_many_avx2(q, p, out) };
+    }
+    gravity_with_many_portable(q, p, out)
+}
+
+/// [`gravity_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn gravity_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Portable>(q, p, o));
+}
+
+/// [`gravity_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn gravity_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx>(q, p, o));
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn mass_matrix_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let q7: V = column(q, 6);
+    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = V::splat(p.d3) * s2;
+    let t1 = t0 * c3;
+    let t2 = s2 * c3;
+    let t3 = s2 * s3;
+    let t4 = V::neg_mul_add(t2, c4, c2 * s4);
+    let t5 = V::mul_add(c2, c4, t2 * s4);
+    let t6 = V::mul_add(V::splat(p.a4), c2, t1);
+    let t7 = t0 * s3;
+    let t8 = V::splat(p.a4) * t3;
+    let t9 = V::neg_mul_add(t8, c4, -t7 * s4);
+    let t10 = V::mul_add(t4, c5, t3 * s5);
+    let t11 = V::neg_mul_add(t4, s5, t3 * c5);
+    let t12 = t8 + t9;
+    let t13 = V::neg_mul_add(t8, s4, t7 * c4);
+    let t14 = V::mul_add(V::splat(p.d5), t3, t13);
+    let t15 = V::mul_add(V::splat(p.a4), t5, V::mul_add(V::splat(p.d5), t4, -t6));
+    let t16 = V::neg_mul_add(t15, c5, -t14 * s5);
+    let t17 = V::mul_add(t10, c6, t5 * s6);
+    let t18 = V::neg_mul_add(t10, s6, t5 * c6);
+    let t19 = V::neg_mul_add(t15, s5, t14 * c5);
+    let t20 = V::neg_mul_add(t19, s6, t12 * c6);
+    let t21 = V::neg_mul_add(t11, s7, t17 * c7);
+    let t22 = V::neg_mul_add(t17, s7, -t11 * c7);
+    let t23 = V::neg_mul_add(V::splat(p.a7), t11, t20);
+    let t24 = V::neg_mul_add(V::splat(p.a7), t18, -t16);
+    let t25 = V::mul_add(t19, c6, t12 * s6);
+    let t26 = V::neg_mul_add(t25, s7, t24 * c7);
+    let t27 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t26,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t23,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t22,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t21,
+                    V::splat(0.001672482661783778) * t18,
+                ),
+            ),
+        ),
+    );
+    let t28 = V::mul_add(t24, s7, t25 * c7);
+    let t29 = V::mul_add(
+        V::splat(0.045305948634),
+        t28,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t23,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t22,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t21,
+                    V::splat(0.000548359106408232) * t18,
+                ),
+            ),
+        ),
+    );
+    let t30 = V::neg_mul_add(
+        t29,
+        s7,
+        V::mul_add(
+            t27,
+            c7,
+            V::mul_add(
+                V::splat(0.017527158935),
+                t20,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t18,
+                    V::mul_add(
+                        V::splat(0.00248046035817079),
+                        t17,
+                        V::mul_add(
+                            V::splat(0.023526756935),
+                            t16,
+                            V::splat(0.000103758917218685) * t11,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t31 = V::mul_add(
+        V::splat(0.735522),
+        t28,
+        V::neg_mul_add(V::splat(0.003127439544), t18, V::splat(0.045305948634) * t22),
+    );
+    let t32 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t21,
+        V::neg_mul_add(V::splat(0.007735484874), t18, V::splat(0.735522) * t26),
+    );
+    let t33 = V::mul_add(t32, c7, t31 * s7);
+    let t34 = V::neg_mul_add(
+        V::splat(p.a7),
+        t33,
+        V::neg_mul_add(
+            V::splat(0.017527158935),
+            t25,
+            V::mul_add(
+                V::splat(0.01056776613310695),
+                t18,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t17,
+                    V::neg_mul_add(
+                        V::splat(9.3569097314605e-5),
+                        t11,
+                        V::splat(0.100241616695) * t16,
+                    ),
+                ),
+            ),
+        )
+            - V::mul_add(
+                V::splat(0.007735484874),
+                t26,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t22,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t21,
+                        V::neg_mul_add(
+                            V::splat(0.004909651967360946),
+                            t18,
+                            V::splat(0.003127439544) * t28,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t35 = V::neg_mul_add(
+        t34,
+        s6,
+        V::mul_add(
+            t30,
+            c6,
+            V::mul_add(
+                V::splat(0.047121686402),
+                t16,
+                V::mul_add(
+                    V::splat(0.05034347249),
+                    t12,
+                    V::neg_mul_add(
+                        V::splat(0.00151524447332703),
+                        t11,
+                        V::neg_mul_add(
+                            V::splat(0.004600245517563106),
+                            t5,
+                            V::splat(0.03942757095803552) * t10,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t36 = V::neg_mul_add(
+        V::splat(0.735522),
+        t23,
+        V::neg_mul_add(V::splat(0.007735484874), t22, -V::splat(0.003127439544) * t21),
+    );
+    let t37 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        t19,
+        V::mul_add(
+            V::splat(0.014653732538),
+            t12,
+            V::mul_add(
+                V::splat(0.03146037232526039),
+                t11,
+                V::neg_mul_add(
+                    V::splat(0.00151524447332703),
+                    t10,
+                    V::splat(0.00216405205209813) * t5,
+                ),
+            ),
+        ),
+    )
+        - V::mul_add(
+            t29,
+            c7,
+            V::mul_add(
+                t27,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t36,
+                    V::mul_add(
+                        V::splat(0.100241616695),
+                        t20,
+                        V::mul_add(
+                            V::splat(0.023526756935),
+                            t25,
+                            V::neg_mul_add(
+                                V::splat(0.000103758917218685),
+                                t17,
+                                V::neg_mul_add(
+                                    V::splat(0.01179456023023895),
+                                    t11,
+                                    V::splat(9.3569097314605e-5) * t18,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t38 = V::neg_mul_add(
+        V::splat(0.017527158935),
+        t18,
+        V::neg_mul_add(V::splat(0.023526756935), t11, V::splat(1.666555) * t25),
+    ) + V::neg_mul_add(t32, s7, t31 * c7);
+    let t39 = V::mul_add(
+        V::splat(1.666555),
+        t20,
+        V::neg_mul_add(V::splat(0.100241616695), t11, V::splat(0.017527158935) * t17),
+    ) - t36;
+    let t40 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        t11,
+        V::neg_mul_add(V::splat(0.05034347249), t5, V::splat(1.225946) * t19),
+    ) + V::neg_mul_add(t39, s6, t38 * c6);
+    let t41 = V::mul_add(
+        V::splat(1.225946),
+        t16,
+        V::neg_mul_add(V::splat(0.014653732538), t5, V::splat(0.047121686402) * t10),
+    )
+        - (V::neg_mul_add(
+            V::splat(0.100241616695),
+            t18,
+            V::neg_mul_add(V::splat(0.023526756935), t17, -V::splat(1.666555) * t16),
+        ) + t33);
+    let t42 = V::neg_mul_add(t41, c5, -t40 * s5);
+    let t43 = V::mul_add(
+        V::splat(p.d5),
+        t42,
+        V::neg_mul_add(
+            t37,
+            s5,
+            V::mul_add(
+                t35,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.09850206933),
+                    t9,
+                    V::neg_mul_add(
+                        V::splat(0.374644408005),
+                        t6,
+                        V::mul_add(
+                            V::splat(0.02771584317362585),
+                            t5,
+                            V::neg_mul_add(
+                                V::splat(0.0039053550262761),
+                                t3,
+                                V::splat(0.06767727025085991) * t4,
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t44 = V::mul_add(
+        V::splat(p.a4),
+        t42,
+        V::mul_add(
+            V::splat(0.09850206933),
+            t13,
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                t6,
+                V::mul_add(
+                    V::splat(0.03239943042445132),
+                    t5,
+                    V::mul_add(
+                        V::splat(0.02771584317362585),
+                        t4,
+                        V::splat(0.00164448757736927) * t3,
+                    ),
+                ),
+            ),
+        )
+            + V::mul_add(
+                t34,
+                c6,
+                V::mul_add(
+                    t30,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(0.014653732538),
+                        t16,
+                        V::neg_mul_add(
+                            V::splat(0.05034347249),
+                            t19,
+                            V::mul_add(
+                                V::splat(0.00216405205209813),
+                                t11,
+                                V::neg_mul_add(
+                                    V::splat(0.004600245517563106),
+                                    t10,
+                                    V::splat(0.010869510762828565) * t5,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t45 = V::mul_add(
+        V::splat(1.225946),
+        t12,
+        V::mul_add(V::splat(0.014653732538), t11, V::splat(0.05034347249) * t10),
+    ) + V::mul_add(t39, c6, t38 * s6);
+    let t46 = V::neg_mul_add(t41, s5, t40 * c5);
+    let t47 = V::mul_add(
+        V::splat(3.587895),
+        t13,
+        V::mul_add(V::splat(0.09850206933), t5, V::splat(0.374644408005) * t3),
+    ) + t46;
+    let t48 = V::mul_add(
+        V::splat(3.587895),
+        t9,
+        V::neg_mul_add(V::splat(0.09850206933), t4, V::splat(0.19076837715) * t3),
+    ) + t45;
+    let t49 = V::neg_mul_add(
+        V::splat(3.587895),
+        t6,
+        V::mul_add(V::splat(0.19076837715), t5, V::splat(0.374644408005) * t4),
+    ) + t42;
+    let t50 = V::splat(p.d3) * s3;
+    let t51 = s3 * c4;
+    let t52 = s3 * s4;
+    let t53 = V::splat(p.d3) * c3;
+    let t54 = V::splat(p.a4) * c3;
+    let t55 = V::neg_mul_add(t54, c4, -t53 * s4);
+    let t56 = V::mul_add(c3, s5, t51 * c5);
+    let t57 = V::neg_mul_add(t51, s5, c3 * c5);
+    let t58 = t55 + t54;
+    let t59 = V::neg_mul_add(t54, s4, t53 * c4);
+    let t60 = V::mul_add(V::splat(p.d5), c3, t59);
+    let t61 = V::neg_mul_add(V::splat(p.a4), t52, V::mul_add(V::splat(p.d5), t51, t50));
+    let t62 = V::neg_mul_add(t61, c5, -t60 * s5);
+    let t63 = V::neg_mul_add(t52, s6, t56 * c6);
+    let t64 = V::neg_mul_add(t56, s6, -t52 * c6);
+    let t65 = V::neg_mul_add(t61, s5, t60 * c5);
+    let t66 = V::neg_mul_add(t65, s6, t58 * c6);
+    let t67 = V::neg_mul_add(t57, s7, t63 * c7);
+    let t68 = V::neg_mul_add(t63, s7, -t57 * c7);
+    let t69 = V::neg_mul_add(V::splat(p.a7), t57, t66);
+    let t70 = V::neg_mul_add(V::splat(p.a7), t64, -t62);
+    let t71 = V::mul_add(t65, c6, t58 * s6);
+    let t72 = V::neg_mul_add(t71, s7, t70 * c7);
+    let t73 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t72,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t69,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t68,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t67,
+                    V::splat(0.001672482661783778) * t64,
+                ),
+            ),
+        ),
+    );
+    let t74 = V::mul_add(t70, s7, t71 * c7);
+    let t75 = V::mul_add(
+        V::splat(0.045305948634),
+        t74,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t69,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t68,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t67,
+                    V::splat(0.000548359106408232) * t64,
+                ),
+            ),
+        ),
+    );
+    let t76 = V::neg_mul_add(
+        t75,
+        s7,
+        V::mul_add(
+            t73,
+            c7,
+            V::mul_add(
+                V::splat(0.017527158935),
+                t66,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t64,
+                    V::mul_add(
+                        V::splat(0.00248046035817079),
+                        t63,
+                        V::mul_add(
+                            V::splat(0.023526756935),
+                            t62,
+                            V::splat(0.000103758917218685) * t57,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t77 = V::mul_add(
+        V::splat(0.735522),
+        t74,
+        V::neg_mul_add(V::splat(0.003127439544), t64, V::splat(0.045305948634) * t68),
+    );
+    let t78 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t67,
+        V::neg_mul_add(V::splat(0.007735484874), t64, V::splat(0.735522) * t72),
+    );
+    let t79 = V::mul_add(t78, c7, t77 * s7);
+    let t80 = V::neg_mul_add(
+        V::splat(p.a7),
+        t79,
+        V::neg_mul_add(
+            V::splat(0.017527158935),
+            t71,
+            V::mul_add(
+                V::splat(0.01056776613310695),
+                t64,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t63,
+                    V::neg_mul_add(
+                        V::splat(9.3569097314605e-5),
+                        t57,
+                        V::splat(0.100241616695) * t62,
+                    ),
+                ),
+            ),
+        )
+            - V::mul_add(
+                V::splat(0.007735484874),
+                t72,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t68,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t67,
+                        V::neg_mul_add(
+                            V::splat(0.004909651967360946),
+                            t64,
+                            V::splat(0.003127439544) * t74,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t81 = V::neg_mul_add(
+        t80,
+        s6,
+        V::mul_add(
+            t76,
+            c6,
+            V::mul_add(
+                V::splat(0.047121686402),
+                t62,
+                V::mul_add(
+                    V::splat(0.05034347249),
+                    t58,
+                    V::neg_mul_add(
+                        V::splat(0.00151524447332703),
+                        t57,
+                        V::mul_add(
+                            V::splat(0.03942757095803552),
+                            t56,
+                            V::splat(0.004600245517563106) * t52,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t82 = V::neg_mul_add(
+        V::splat(0.735522),
+        t69,
+        V::neg_mul_add(V::splat(0.007735484874), t68, -V::splat(0.003127439544) * t67),
+    );
+    let t83 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        t65,
+        V::mul_add(
+            V::splat(0.014653732538),
+            t58,
+            V::neg_mul_add(
+                V::splat(0.00151524447332703),
+                t56,
+                V::neg_mul_add(
+                    V::splat(0.00216405205209813),
+                    t52,
+                    V::splat(0.03146037232526039) * t57,
+                ),
+            ),
+        ),
+    )
+        - V::mul_add(
+            t75,
+            c7,
+            V::mul_add(
+                t73,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t82,
+                    V::mul_add(
+                        V::splat(0.100241616695),
+                        t66,
+                        V::mul_add(
+                            V::splat(0.023526756935),
+                            t71,
+                            V::neg_mul_add(
+                                V::splat(0.000103758917218685),
+                                t63,
+                                V::neg_mul_add(
+                                    V::splat(0.01179456023023895),
+                                    t57,
+                                    V::splat(9.3569097314605e-5) * t64,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t84 = V::neg_mul_add(
+        V::splat(0.017527158935),
+        t64,
+        V::neg_mul_add(V::splat(0.023526756935), t57, V::splat(1.666555) * t71),
+    ) + V::neg_mul_add(t78, s7, t77 * c7);
+    let t85 = V::mul_add(
+        V::splat(1.666555),
+        t66,
+        V::neg_mul_add(V::splat(0.100241616695), t57, V::splat(0.017527158935) * t63),
+    ) - t82;
+    let t86 = V::mul_add(
+        V::splat(1.225946),
+        t65,
+        V::neg_mul_add(V::splat(0.047121686402), t57, V::splat(0.05034347249) * t52),
+    ) + V::neg_mul_add(t85, s6, t84 * c6);
+    let t87 = V::mul_add(
+        V::splat(1.225946),
+        t62,
+        V::mul_add(V::splat(0.047121686402), t56, V::splat(0.014653732538) * t52),
+    )
+        - (V::neg_mul_add(
+            V::splat(0.100241616695),
+            t64,
+            V::neg_mul_add(V::splat(0.023526756935), t63, -V::splat(1.666555) * t62),
+        ) + t79);
+    let t88 = V::neg_mul_add(t87, c5, -t86 * s5);
+    let t89 = V::mul_add(
+        V::splat(p.d5),
+        t88,
+        V::neg_mul_add(
+            t83,
+            s5,
+            V::mul_add(
+                t81,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.0039053550262761),
+                    c3,
+                    V::neg_mul_add(
+                        V::splat(0.09850206933),
+                        t55,
+                        V::neg_mul_add(
+                            V::splat(0.02771584317362585),
+                            t52,
+                            V::mul_add(
+                                V::splat(0.06767727025085991),
+                                t51,
+                                V::splat(0.374644408005) * t50,
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t90 = V::mul_add(
+        V::splat(p.a4),
+        t88,
+        V::mul_add(
+            V::splat(0.00164448757736927),
+            c3,
+            V::mul_add(
+                V::splat(0.09850206933),
+                t59,
+                V::neg_mul_add(
+                    V::splat(0.03239943042445132),
+                    t52,
+                    V::mul_add(
+                        V::splat(0.02771584317362585),
+                        t51,
+                        V::splat(0.19076837715) * t50,
+                    ),
+                ),
+            ),
+        )
+            + V::mul_add(
+                t80,
+                c6,
+                V::mul_add(
+                    t76,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(0.014653732538),
+                        t62,
+                        V::neg_mul_add(
+                            V::splat(0.05034347249),
+                            t65,
+                            V::neg_mul_add(
+                                V::splat(0.004600245517563106),
+                                t56,
+                                V::neg_mul_add(
+                                    V::splat(0.010869510762828565),
+                                    t52,
+                                    V::splat(0.00216405205209813) * t57,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t91 = V::neg_mul_add(
+        t90,
+        s4,
+        V::mul_add(
+            t89,
+            c4,
+            V::neg_mul_add(
+                V::splat(0.008248333140675744),
+                c3,
+                V::neg_mul_add(
+                    V::splat(0.214708623208),
+                    t50,
+                    V::splat(0.05649492601407083) * s3,
+                ),
+            ),
+        ),
+    );
+    let t92 = V::mul_add(
+        V::splat(1.225946),
+        t58,
+        V::mul_add(V::splat(0.014653732538), t57, V::splat(0.05034347249) * t56),
+    ) + V::mul_add(t85, c6, t84 * s6);
+    let t93 = V::neg_mul_add(t87, s5, t86 * c5);
+    let t94 = V::mul_add(
+        V::splat(0.374644408005),
+        c3,
+        V::neg_mul_add(V::splat(0.09850206933), t52, V::splat(3.587895) * t59),
+    ) + t93;
+    let t95 = V::mul_add(
+        V::splat(0.19076837715),
+        c3,
+        V::neg_mul_add(V::splat(0.09850206933), t51, V::splat(3.587895) * t55),
+    ) + t92;
+    let t96 = V::neg_mul_add(
+        V::splat(p.a4),
+        V::mul_add(t95, c4, t94 * s4),
+        V::neg_mul_add(
+            V::splat(0.008248333140675744),
+            s3,
+            V::neg_mul_add(
+                V::splat(0.214708623208),
+                t53,
+                V::splat(0.052878381999606115) * c3,
+            ),
+        )
+            - V::neg_mul_add(
+                V::splat(p.d5),
+                t93,
+                V::neg_mul_add(
+                    t83,
+                    c5,
+                    V::neg_mul_add(
+                        t81,
+                        s5,
+                        V::neg_mul_add(
+                            V::splat(p.a4),
+                            t92,
+                            V::neg_mul_add(
+                                V::splat(0.07758614905253959),
+                                c3,
+                                V::neg_mul_add(
+                                    V::splat(0.19076837715),
+                                    t55,
+                                    V::neg_mul_add(
+                                        V::splat(0.374644408005),
+                                        t59,
+                                        V::mul_add(
+                                            V::splat(0.00164448757736927),
+                                            t52,
+                                            V::splat(0.0039053550262761) * t51,
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t97 = V::neg_mul_add(V::splat(0.214708623208), c3, V::splat(3.228604) * t53)
+        + V::neg_mul_add(t95, s4, t94 * c4);
+    let t98 = V::neg_mul_add(
+        V::splat(0.19076837715),
+        t52,
+        V::mul_add(V::splat(0.374644408005), t51, V::splat(3.587895) * t50),
+    ) + t88;
+    let t99 = V::neg_mul_add(V::splat(3.228604), t50, V::splat(0.214708623208) * s3)
+        - t98;
+    let t100 = V::neg_mul_add(
+        V::splat(0.0007689361029464)
+            - V::mul_add(
+                t90,
+                c4,
+                V::mul_add(
+                    t89,
+                    s4,
+                    V::neg_mul_add(
+                        V::splat(p.a4),
+                        t98,
+                        V::neg_mul_add(
+                            V::splat(0.005487648106562256),
+                            s3,
+                            V::neg_mul_add(
+                                V::splat(0.004377257121839584),
+                                c3,
+                                V::neg_mul_add(
+                                    V::splat(0.088844724872),
+                                    t50,
+                                    -V::splat(0.126729164208) * t53,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        c2,
+        -V::neg_mul_add(
+            V::splat(p.d3),
+            V::mul_add(t99, c3, t97 * s3),
+            V::neg_mul_add(t96, s3, V::mul_add(t91, c3, V::splat(0.01026110182100817))),
+        ) * s2,
+    );
+    let t101 = s4 * s5;
+    let t102 = V::mul_add(V::splat(p.d5), s4, V::splat(p.a4) * (c4 - V::splat(1.0)));
+    let t103 = t102 * s5;
+    let t104 = s4 * c5;
+    let t105 = V::neg_mul_add(t104, s6, c4 * c6);
+    let t106 = t103 * c6;
+    let t107 = V::mul_add(c4, s6, t104 * c6);
+    let t108 = V::neg_mul_add(t107, s7, t101 * c7);
+    let t109 = t102 * c5;
+    let t110 = V::neg_mul_add(V::splat(p.a7), t105, t109);
+    let t111 = V::neg_mul_add(t106, c7, t110 * s7);
+    let t112 = V::mul_add(
+        V::splat(0.735522),
+        t111,
+        V::neg_mul_add(V::splat(0.003127439544), t105, V::splat(0.045305948634) * t108),
+    );
+    let t113 = V::mul_add(t110, c7, t106 * s7);
+    let t114 = V::mul_add(t107, c7, t101 * s7);
+    let t115 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t114,
+        V::neg_mul_add(V::splat(0.007735484874), t105, V::splat(0.735522) * t113),
+    );
+    let t116 = V::neg_mul_add(
+        V::splat(1.666555),
+        t106,
+        V::neg_mul_add(V::splat(0.017527158935), t105, V::splat(0.023526756935) * t101),
+    ) + V::neg_mul_add(t115, s7, t112 * c7);
+    let t117 = t103 * s6;
+    let t118 = V::mul_add(V::splat(p.a7), t101, t117);
+    let t119 = V::neg_mul_add(
+        V::splat(0.735522),
+        t118,
+        V::neg_mul_add(V::splat(0.007735484874), t108, -V::splat(0.003127439544) * t114),
+    );
+    let t120 = V::mul_add(
+        V::splat(1.666555),
+        t117,
+        V::mul_add(V::splat(0.017527158935), t107, V::splat(0.100241616695) * t101),
+    ) - t119;
+    let t121 = V::neg_mul_add(
+        V::splat(0.05034347249),
+        c4,
+        V::neg_mul_add(V::splat(1.225946), t103, V::splat(0.047121686402) * t101),
+    ) + V::neg_mul_add(t120, s6, t116 * c6);
+    let t122 = V::mul_add(t115, c7, t112 * s7);
+    let t123 = V::neg_mul_add(
+        V::splat(0.014653732538),
+        c4,
+        V::neg_mul_add(V::splat(1.225946), t109, V::splat(0.047121686402) * t104),
+    )
+        - (V::neg_mul_add(
+            V::splat(0.100241616695),
+            t105,
+            V::neg_mul_add(V::splat(0.023526756935), t107, V::splat(1.666555) * t109),
+        ) + t122);
+    let t124 = V::neg_mul_add(t123, c5, -t121 * s5);
+    let t125 = V::mul_add(
+        V::splat(0.374644408005),
+        s4,
+        V::neg_mul_add(V::splat(3.587895), V::splat(p.a4), V::splat(0.19076837715) * c4),
+    ) + t124;
+    let t126 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t113,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t118,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t108,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t114,
+                    V::splat(0.001672482661783778) * t105,
+                ),
+            ),
+        ),
+    );
+    let t127 = V::mul_add(
+        V::splat(0.045305948634),
+        t111,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t118,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t108,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t114,
+                    V::splat(0.000548359106408232) * t105,
+                ),
+            ),
+        ),
+    );
+    let t128 = V::neg_mul_add(
+        t127,
+        s7,
+        V::mul_add(
+            t126,
+            c7,
+            V::mul_add(
+                V::splat(0.017527158935),
+                t117,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t105,
+                    V::neg_mul_add(
+                        V::splat(0.023526756935),
+                        t109,
+                        V::neg_mul_add(
+                            V::splat(0.000103758917218685),
+                            t101,
+                            V::splat(0.00248046035817079) * t107,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t129 = V::neg_mul_add(
+        V::splat(p.a7),
+        t122,
+        V::mul_add(
+            V::splat(0.017527158935),
+            t106,
+            V::mul_add(
+                V::splat(0.01056776613310695),
+                t105,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t107,
+                    V::neg_mul_add(
+                        V::splat(0.100241616695),
+                        t109,
+                        V::splat(9.3569097314605e-5) * t101,
+                    ),
+                ),
+            ),
+        )
+            - V::mul_add(
+                V::splat(0.007735484874),
+                t113,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t108,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t114,
+                        V::neg_mul_add(
+                            V::splat(0.004909651967360946),
+                            t105,
+                            V::splat(0.003127439544) * t111,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t130 = V::neg_mul_add(
+        t129,
+        s6,
+        V::mul_add(
+            t128,
+            c6,
+            V::neg_mul_add(
+                V::splat(0.004600245517563106),
+                c4,
+                V::neg_mul_add(
+                    V::splat(0.047121686402),
+                    t109,
+                    V::mul_add(
+                        V::splat(0.00151524447332703),
+                        t101,
+                        V::splat(0.03942757095803552) * t104,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t131 = V::mul_add(
+        V::splat(0.00216405205209813),
+        c4,
+        V::neg_mul_add(
+            V::splat(0.03146037232526039),
+            t101,
+            V::neg_mul_add(
+                V::splat(0.00151524447332703),
+                t104,
+                V::splat(0.047121686402) * t103,
+            ),
+        ),
+    )
+        - V::mul_add(
+            t127,
+            c7,
+            V::mul_add(
+                t126,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t119,
+                    V::mul_add(
+                        V::splat(0.100241616695),
+                        t117,
+                        V::neg_mul_add(
+                            V::splat(0.023526756935),
+                            t106,
+                            V::mul_add(
+                                V::splat(9.3569097314605e-5),
+                                t105,
+                                V::neg_mul_add(
+                                    V::splat(0.000103758917218685),
+                                    t107,
+                                    V::splat(0.01179456023023895) * t101,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t132 = V::mul_add(
+        V::splat(p.d5),
+        t124,
+        V::neg_mul_add(
+            t131,
+            s5,
+            V::mul_add(
+                t130,
+                c5,
+                V::mul_add(
+                    V::splat(0.06767727025085991),
+                    s4,
+                    V::neg_mul_add(
+                        V::splat(0.374644408005),
+                        V::splat(p.a4),
+                        V::splat(0.02771584317362585) * c4,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t133 = V::mul_add(
+        V::splat(p.a4),
+        t124,
+        V::mul_add(
+            V::splat(0.02771584317362585),
+            s4,
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                V::splat(p.a4),
+                V::splat(0.03239943042445132) * c4,
+            ),
+        )
+            + V::mul_add(
+                t129,
+                c6,
+                V::mul_add(
+                    t128,
+                    s6,
+                    V::mul_add(
+                        V::splat(0.010869510762828565),
+                        c4,
+                        V::mul_add(
+                            V::splat(0.014653732538),
+                            t109,
+                            V::neg_mul_add(
+                                V::splat(0.00216405205209813),
+                                t101,
+                                V::neg_mul_add(
+                                    V::splat(0.004600245517563106),
+                                    t104,
+                                    V::splat(0.05034347249) * t103,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t134 = V::mul_add(
+        t133,
+        c4,
+        V::mul_add(
+            t132,
+            s4,
+            V::neg_mul_add(V::splat(p.a4), t125, V::splat(0.01824920229252011)),
+        ),
+    );
+    let t135 = V::neg_mul_add(
+        t133,
+        s4,
+        V::mul_add(t132, c4, -V::splat(0.005487648106562256)),
+    );
+    let t136 = V::neg_mul_add(
+        V::splat(0.014653732538),
+        t101,
+        V::splat(0.05034347249) * t104,
+    ) + V::mul_add(t120, c6, t116 * s6);
+    let t137 = V::neg_mul_add(t123, s5, t121 * c5);
+    let t138 = V::mul_add(V::splat(0.09850206933), c4, t137);
+    let t139 = V::neg_mul_add(V::splat(0.09850206933), s4, t136);
+    let t140 = V::neg_mul_add(
+        V::splat(p.a4),
+        V::mul_add(t139, c4, t138 * s4),
+        -(V::neg_mul_add(
+            V::splat(p.d5),
+            t137,
+            V::neg_mul_add(
+                t131,
+                c5,
+                V::neg_mul_add(
+                    t130,
+                    s5,
+                    V::neg_mul_add(
+                        V::splat(p.a4),
+                        t136,
+                        V::neg_mul_add(
+                            V::splat(0.00164448757736927),
+                            c4,
+                            V::splat(0.0039053550262761) * s4,
+                        ),
+                    ),
+                ),
+            ),
+        )),
+    ) - V::splat(0.004377257121839584);
+    let t141 = V::neg_mul_add(t139, s4, t138 * c4) - V::splat(0.126729164208);
+    let t142 = V::splat(0.088844724872) - t125;
+    let t143 = V::neg_mul_add(
+        V::neg_mul_add(
+            V::splat(p.d3),
+            V::mul_add(t142, c3, t141 * s3),
+            V::neg_mul_add(t140, s3, t135 * c3),
+        ),
+        s2,
+        t134 * c2,
+    );
+    let t144 = V::splat(p.d5) * s5;
+    let t145 = s5 * c6;
+    let t146 = s5 * s6;
+    let t147 = V::splat(p.d5) * c5;
+    let t148 = V::neg_mul_add(V::splat(p.a4), c6, t147 * s6);
+    let t149 = V::neg_mul_add(t145, c7, c5 * s7);
+    let t150 = V::mul_add(c5, c7, t145 * s7);
+    let t151 = V::mul_add(V::splat(p.a7), c5, t148);
+    let t152 = V::neg_mul_add(V::splat(p.a7), t146, -t144);
+    let t153 = V::neg_mul_add(V::splat(p.a4), s6, -t147 * c6);
+    let t154 = V::neg_mul_add(t153, s7, t152 * c7);
+    let t155 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t154,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t151,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t150,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t149,
+                    V::splat(0.001672482661783778) * t146,
+                ),
+            ),
+        ),
+    );
+    let t156 = V::mul_add(t152, s7, t153 * c7);
+    let t157 = V::mul_add(
+        V::splat(0.045305948634),
+        t156,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t151,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t150,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t149,
+                    V::splat(0.000548359106408232) * t146,
+                ),
+            ),
+        ),
+    );
+    let t158 = V::neg_mul_add(
+        t157,
+        s7,
+        V::mul_add(
+            t155,
+            c7,
+            V::neg_mul_add(
+                V::splat(0.000103758917218685),
+                c5,
+                V::mul_add(
+                    V::splat(0.017527158935),
+                    t148,
+                    V::mul_add(
+                        V::splat(0.001524110902883315),
+                        t146,
+                        V::neg_mul_add(
+                            V::splat(0.00248046035817079),
+                            t145,
+                            V::splat(0.023526756935) * t144,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t159 = V::mul_add(
+        V::splat(0.735522),
+        t156,
+        V::neg_mul_add(V::splat(0.003127439544), t146, V::splat(0.045305948634) * t150),
+    );
+    let t160 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t149,
+        V::neg_mul_add(V::splat(0.007735484874), t146, V::splat(0.735522) * t154),
+    );
+    let t161 = V::mul_add(t160, c7, t159 * s7);
+    let t162 = V::neg_mul_add(
+        V::splat(p.a7),
+        t161,
+        V::mul_add(
+            V::splat(9.3569097314605e-5),
+            c5,
+            V::neg_mul_add(
+                V::splat(0.017527158935),
+                t153,
+                V::mul_add(
+                    V::splat(0.01056776613310695),
+                    t146,
+                    V::neg_mul_add(
+                        V::splat(0.001524110902883315),
+                        t145,
+                        V::splat(0.100241616695) * t144,
+                    ),
+                ),
+            ),
+        )
+            - V::mul_add(
+                V::splat(0.007735484874),
+                t154,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t150,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t149,
+                        V::neg_mul_add(
+                            V::splat(0.004909651967360946),
+                            t146,
+                            V::splat(0.003127439544) * t156,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t163 = V::neg_mul_add(
+        t162,
+        s6,
+        V::mul_add(
+            t158,
+            c6,
+            V::neg_mul_add(
+                V::splat(0.03942757095803552),
+                s5,
+                V::mul_add(
+                    V::splat(0.00151524447332703),
+                    c5,
+                    V::neg_mul_add(
+                        V::splat(0.05034347249),
+                        V::splat(p.a4),
+                        V::splat(0.047121686402) * t144,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t164 = V::neg_mul_add(
+        V::splat(0.735522),
+        t151,
+        V::neg_mul_add(V::splat(0.007735484874), t150, -V::splat(0.003127439544) * t149),
+    );
+    let t165 = V::mul_add(
+        V::splat(0.00151524447332703),
+        s5,
+        V::neg_mul_add(
+            V::splat(0.03146037232526039),
+            c5,
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                V::splat(p.a4),
+                V::splat(0.047121686402) * t147,
+            ),
+        ),
+    )
+        - V::mul_add(
+            t157,
+            c7,
+            V::mul_add(
+                t155,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t164,
+                    V::mul_add(
+                        V::splat(0.01179456023023895),
+                        c5,
+                        V::mul_add(
+                            V::splat(0.100241616695),
+                            t148,
+                            V::mul_add(
+                                V::splat(0.023526756935),
+                                t153,
+                                V::mul_add(
+                                    V::splat(9.3569097314605e-5),
+                                    t146,
+                                    V::splat(0.000103758917218685) * t145,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t166 = V::mul_add(
+        V::splat(0.023526756935),
+        c5,
+        V::neg_mul_add(V::splat(0.017527158935), t146, V::splat(1.666555) * t153),
+    ) + V::neg_mul_add(t160, s7, t159 * c7);
+    let t167 = V::mul_add(
+        V::splat(0.100241616695),
+        c5,
+        V::neg_mul_add(V::splat(0.017527158935), t145, V::splat(1.666555) * t148),
+    ) - t164;
+    let t168 = V::neg_mul_add(V::splat(1.225946), t147, V::splat(0.047121686402) * c5)
+        + V::neg_mul_add(t167, s6, t166 * c6);
+    let t169 = V::neg_mul_add(V::splat(0.047121686402), s5, V::splat(1.225946) * t144)
+        - (V::neg_mul_add(
+            V::splat(0.100241616695),
+            t146,
+            V::neg_mul_add(V::splat(1.666555), t144, V::splat(0.023526756935) * t145),
+        ) + t161);
+    let t170 = V::neg_mul_add(t169, c5, -t168 * s5);
+    let t171 = V::mul_add(
+        V::splat(p.d5),
+        t170,
+        V::neg_mul_add(t165, s5, V::mul_add(t163, c5, V::splat(0.0039053550262761))),
+    );
+    let t172 = V::mul_add(
+        V::splat(p.a4),
+        t170,
+        V::mul_add(
+            t162,
+            c6,
+            V::mul_add(
+                t158,
+                s6,
+                V::mul_add(
+                    V::splat(0.004600245517563106),
+                    s5,
+                    V::neg_mul_add(
+                        V::splat(0.00216405205209813),
+                        c5,
+                        V::neg_mul_add(
+                            V::splat(0.014653732538),
+                            t144,
+                            V::splat(0.05034347249) * t147,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    ) - V::splat(0.00164448757736927);
+    let t173 = V::mul_add(t172, c4, V::neg_mul_add(V::splat(p.a4), t170, t171 * s4));
+    let t174 = V::neg_mul_add(t172, s4, t171 * c4);
+    let t175 = V::neg_mul_add(
+        V::splat(0.05034347249),
+        s5,
+        V::neg_mul_add(
+            V::splat(0.014653732538),
+            c5,
+            -V::splat(1.225946) * V::splat(p.a4),
+        ),
+    ) + V::mul_add(t167, c6, t166 * s6);
+    let t176 = V::neg_mul_add(t169, s5, t168 * c5);
+    let t177 = V::neg_mul_add(
+        V::splat(p.d5),
+        t176,
+        V::neg_mul_add(
+            t165,
+            c5,
+            V::neg_mul_add(
+                t163,
+                s5,
+                V::neg_mul_add(V::splat(p.a4), t175, V::splat(0.07758614905253959)),
+            ),
+        ),
+    );
+    let t178 = t176 - V::splat(0.374644408005);
+    let t179 = t175 - V::splat(0.19076837715);
+    let t180 = V::neg_mul_add(V::splat(p.a4), V::mul_add(t179, c4, t178 * s4), -t177);
+    let t181 = V::neg_mul_add(t179, s4, t178 * c4);
+    let t182 = V::neg_mul_add(
+        V::neg_mul_add(
+            V::splat(p.d3),
+            V::neg_mul_add(t170, c3, t181 * s3),
+            V::neg_mul_add(t180, s3, t174 * c3),
+        ),
+        s2,
+        t173 * c2,
+    );
+    let t183 = s6 * c7;
+    let t184 = s6 * s7;
+    let t185 = V::splat(p.a7) * c6;
+    let t186 = t185 * c7;
+    let t187 = V::mul_add(
+        V::splat(0.001672482661783778),
+        c6,
+        V::mul_add(
+            V::splat(0.045305948634),
+            t186,
+            V::mul_add(
+                V::splat(0.000395108718315752),
+                t184,
+                V::splat(0.015320008390949586) * t183,
+            ),
+        ),
+    );
+    let t188 = t185 * s7;
+    let t189 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t188,
+        V::neg_mul_add(
+            V::splat(0.012899064612428356),
+            t184,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t183,
+                V::splat(0.000548359106408232) * c6,
+            ),
+        ),
+    );
+    let t190 = V::neg_mul_add(
+        t189,
+        s7,
+        V::mul_add(
+            t187,
+            c7,
+            V::mul_add(
+                V::splat(0.00248046035817079),
+                s6,
+                V::splat(0.001524110902883315) * c6,
+            ),
+        ),
+    );
+    let t191 = V::neg_mul_add(
+        V::splat(0.003127439544),
+        c6,
+        V::neg_mul_add(V::splat(0.735522), t188, -V::splat(0.045305948634) * t184),
+    );
+    let t192 = V::neg_mul_add(
+        V::splat(0.007735484874),
+        c6,
+        V::neg_mul_add(V::splat(0.735522), t186, -V::splat(0.045305948634) * t183),
+    );
+    let t193 = V::mul_add(t192, c7, t191 * s7);
+    let t194 = V::neg_mul_add(
+        V::splat(p.a7),
+        t193,
+        V::mul_add(
+            V::splat(0.001524110902883315),
+            s6,
+            V::splat(0.01056776613310695) * c6,
+        )
+            - V::neg_mul_add(
+                V::splat(0.004909651967360946),
+                c6,
+                V::neg_mul_add(
+                    V::splat(0.007735484874),
+                    t186,
+                    V::neg_mul_add(
+                        V::splat(0.003127439544),
+                        t188,
+                        V::neg_mul_add(
+                            V::splat(0.001672482661783778),
+                            t183,
+                            V::splat(0.000548359106408232) * t184,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t195 = V::neg_mul_add(
+        t194,
+        s6,
+        V::mul_add(t190, c6, -V::splat(0.004600245517563106)),
+    );
+    let t196 = V::neg_mul_add(
+        V::splat(0.003127439544),
+        t183,
+        V::splat(0.007735484874) * t184,
+    );
+    let t197 = V::splat(0.00216405205209813)
+        - V::mul_add(
+            t189,
+            c7,
+            V::mul_add(
+                t187,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t196,
+                    V::neg_mul_add(
+                        V::splat(0.000103758917218685),
+                        s6,
+                        V::splat(9.3569097314605e-5) * c6,
+                    ),
+                ),
+            ),
+        );
+    let t198 = V::neg_mul_add(
+        V::splat(0.017527158935),
+        c6,
+        V::neg_mul_add(t192, s7, t191 * c7),
+    );
+    let t199 = V::mul_add(V::splat(0.017527158935), s6, -t196);
+    let t200 = V::neg_mul_add(t199, s6, t198 * c6) - V::splat(0.05034347249);
+    let t201 = -(V::neg_mul_add(
+        V::splat(0.023526756935),
+        s6,
+        -V::splat(0.100241616695) * c6,
+    ) + t193) - V::splat(0.014653732538);
+    let t202 = V::neg_mul_add(t201, c5, -t200 * s5);
+    let t203 = V::mul_add(V::splat(p.d5), t202, V::neg_mul_add(t197, s5, t195 * c5));
+    let t204 = V::mul_add(
+        t194,
+        c6,
+        V::mul_add(t190, s6, V::splat(0.010869510762828565)),
+    );
+    let t205 = V::mul_add(V::splat(p.a4), t202, t204);
+    let t206 = V::mul_add(t205, c4, V::neg_mul_add(V::splat(p.a4), t202, t203 * s4));
+    let t207 = V::neg_mul_add(t205, s4, t203 * c4);
+    let t208 = V::mul_add(t199, c6, t198 * s6);
+    let t209 = V::neg_mul_add(t201, s5, t200 * c5);
+    let t210 = V::neg_mul_add(
+        V::splat(p.d5),
+        t209,
+        V::neg_mul_add(t197, c5, V::neg_mul_add(t195, s5, -V::splat(p.a4) * t208)),
+    );
+    let t211 = V::neg_mul_add(V::splat(p.a4), V::mul_add(t209, s4, t208 * c4), -t210);
+    let t212 = V::neg_mul_add(t208, s4, t209 * c4);
+    let t213 = V::neg_mul_add(
+        V::neg_mul_add(
+            V::splat(p.d3),
+            V::neg_mul_add(t202, c3, t212 * s3),
+            V::neg_mul_add(t211, s3, t207 * c3),
+        ),
+        s2,
+        t206 * c2,
+    );
+    let t214 = V::mul_add(
+        V::splat(0.045305948634) * s7,
+        s7,
+        V::splat(0.045305948634) * c7 * c7,
+    ) + V::splat(0.023526756935);
+    let t215 = V::neg_mul_add(
+        V::splat(0.003127439544),
+        s7,
+        V::neg_mul_add(
+            V::splat(0.007735484874),
+            c7,
+            -V::splat(0.735522) * V::splat(p.a7),
+        ),
+    );
+    let t216 = V::splat(0.100241616695) - t215;
+    let t217 = V::neg_mul_add(t216, s6, t214 * c6);
+    let t218 = t217 * s5;
+    let t219 = V::splat(p.a4) * t218;
+    let t220 = V::mul_add(
+        V::splat(0.015320008390949586),
+        s7,
+        V::neg_mul_add(
+            V::splat(0.000395108718315752),
+            c7,
+            V::splat(0.003127439544) * V::splat(p.a7),
+        ),
+    );
+    let t221 = V::neg_mul_add(
+        V::splat(0.000395108718315752),
+        s7,
+        V::mul_add(
+            V::splat(0.012899064612428356),
+            c7,
+            V::splat(0.007735484874) * V::splat(p.a7),
+        ),
+    );
+    let t222 = V::mul_add(
+        t221,
+        c7,
+        V::mul_add(
+            t220,
+            s7,
+            V::neg_mul_add(V::splat(p.a7), t215, V::splat(0.01179456023023895)),
+        ),
+    );
+    let t223 = V::neg_mul_add(
+        t221,
+        s7,
+        V::mul_add(t220, c7, -V::splat(0.000103758917218685)),
+    );
+    let t224 = V::neg_mul_add(
+        V::splat(0.001672482661783778),
+        s7,
+        -V::splat(0.000548359106408232) * c7,
+    );
+    let t225 = V::splat(9.3569097314605e-5) - t224;
+    let t226 = V::neg_mul_add(t225, s6, t223 * c6);
+    let t227 = V::neg_mul_add(V::splat(p.d5), t218, V::mul_add(t226, c5, t222 * s5));
+    let t228 = V::mul_add(t225, c6, t223 * s6);
+    let t229 = t228 - t219;
+    let t230 = V::mul_add(t229, c4, V::mul_add(t227, s4, t219));
+    let t231 = V::neg_mul_add(t229, s4, t227 * c4);
+    let t232 = V::mul_add(t216, c6, t214 * s6);
+    let t233 = t217 * c5;
+    let t234 = V::neg_mul_add(
+        V::splat(p.d5),
+        t233,
+        V::neg_mul_add(t226, s5, V::neg_mul_add(V::splat(p.a4), t232, t222 * c5)),
+    );
+    let t235 = V::neg_mul_add(V::splat(p.a4), V::mul_add(t233, s4, t232 * c4), -t234);
+    let t236 = V::neg_mul_add(t232, s4, t233 * c4);
+    let t237 = V::neg_mul_add(
+        V::neg_mul_add(
+            V::splat(p.d3),
+            V::mul_add(t236, s3, t218 * c3),
+            V::neg_mul_add(t235, s3, t231 * c3),
+        ),
+        s2,
+        t230 * c2,
+    );
+    let t238 = V::neg_mul_add(
+        V::splat(0.001672482661783778),
+        c7,
+        V::splat(0.000548359106408232) * s7,
+    );
+    let t239 = V::splat(0.007735484874) * c7;
+    let t240 = V::mul_add(V::splat(0.003127439544), s7, t239);
+    let t241 = V::neg_mul_add(V::splat(p.a7), t240, -V::splat(0.004909651967360946));
+    let t242 = V::neg_mul_add(t241, s6, t238 * c6);
+    let t243 = V::neg_mul_add(
+        V::splat(0.007735484874),
+        s7,
+        V::splat(0.003127439544) * c7,
+    );
+    let t244 = t243 * c6;
+    let t245 = V::neg_mul_add(t244, s5, t240 * c5);
+    let t246 = V::mul_add(V::splat(p.d5), t245, V::mul_add(t242, c5, t224 * s5));
+    let t247 = V::mul_add(t241, c6, t238 * s6);
+    let t248 = V::mul_add(V::splat(p.a4), t245, t247);
+    let t249 = V::mul_add(t248, c4, V::neg_mul_add(V::splat(p.a4), t245, t246 * s4));
+    let t250 = V::neg_mul_add(t248, s4, t246 * c4);
+    let t251 = t243 * s6;
+    let t252 = V::mul_add(t244, c5, t240 * s5);
+    let t253 = V::neg_mul_add(
+        V::splat(p.d5),
+        t252,
+        V::neg_mul_add(t242, s5, V::neg_mul_add(V::splat(p.a4), t251, t224 * c5)),
+    );
+    let t254 = V::neg_mul_add(V::splat(p.a4), V::mul_add(t252, s4, t251 * c4), -t253);
+    let t255 = V::neg_mul_add(t251, s4, t252 * c4);
+    let t256 = V::neg_mul_add(
+        V::neg_mul_add(
+            V::splat(p.d3),
+            V::neg_mul_add(t245, c3, t255 * s3),
+            V::neg_mul_add(t254, s3, t250 * c3),
+        ),
+        s2,
+        t249 * c2,
+    );
+    let t257 = V::mul_add(
+        V::splat(p.d3),
+        V::neg_mul_add(t142, s3, t141 * c3),
+        V::mul_add(t140, c3, t135 * s3),
+    );
+    let t258 = V::mul_add(
+        V::splat(p.d3),
+        V::mul_add(t181, c3, t170 * s3),
+        V::mul_add(t180, c3, t174 * s3),
+    );
+    let t259 = V::mul_add(
+        V::splat(p.d3),
+        V::mul_add(t212, c3, t202 * s3),
+        V::mul_add(t211, c3, t207 * s3),
+    );
+    let t260 = V::mul_add(
+        V::splat(p.d3),
+        V::neg_mul_add(t218, s3, t236 * c3),
+        V::mul_add(t235, c3, t231 * s3),
+    );
+    let t261 = V::mul_add(
+        V::splat(p.d3),
+        V::mul_add(t255, c3, t245 * s3),
+        V::mul_add(t254, c3, t250 * s3),
+    );
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(
+                V::neg_mul_add(
+                    V::splat(0.028124284712194955),
+                    c2,
+                    V::splat(0.00398335888393552) * s2,
+                )
+                    - V::mul_add(
+                        t44,
+                        c4,
+                        V::mul_add(
+                            t43,
+                            s4,
+                            V::neg_mul_add(
+                                V::splat(p.a4),
+                                t49,
+                                V::mul_add(
+                                    V::splat(0.01824920229252011),
+                                    c2,
+                                    V::mul_add(
+                                        V::splat(0.088844724872),
+                                        t1,
+                                        V::neg_mul_add(
+                                            V::splat(0.126729164208),
+                                            t7,
+                                            V::neg_mul_add(
+                                                V::splat(0.004377257121839584),
+                                                t3,
+                                                V::splat(0.005487648106562256) * t2,
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                c2,
+                V::neg_mul_add(
+                    V::neg_mul_add(
+                        V::splat(p.d3),
+                        V::mul_add(
+                            V::mul_add(
+                                V::splat(0.088844724872),
+                                c2,
+                                V::neg_mul_add(
+                                    V::splat(0.214708623208),
+                                    t2,
+                                    V::splat(3.228604) * t1,
+                                ),
+                            ) - t49,
+                            c3,
+                            (V::neg_mul_add(
+                                V::splat(0.126729164208),
+                                c2,
+                                V::neg_mul_add(
+                                    V::splat(0.214708623208),
+                                    t3,
+                                    V::splat(3.228604) * t7,
+                                ),
+                            ) + V::neg_mul_add(t48, s4, t47 * c4)) * s3,
+                        ),
+                        V::neg_mul_add(
+                            V::neg_mul_add(
+                                V::splat(p.a4),
+                                V::mul_add(t48, c4, t47 * s4),
+                                V::neg_mul_add(
+                                    V::splat(0.004377257121839584),
+                                    c2,
+                                    V::neg_mul_add(
+                                        V::splat(0.214708623208),
+                                        t7,
+                                        V::mul_add(
+                                            V::splat(0.052878381999606115),
+                                            t3,
+                                            V::splat(0.008248333140675744) * t2,
+                                        ),
+                                    ),
+                                )
+                                    - V::neg_mul_add(
+                                        V::splat(p.d5),
+                                        t46,
+                                        V::neg_mul_add(
+                                            t37,
+                                            c5,
+                                            V::neg_mul_add(
+                                                t35,
+                                                s5,
+                                                V::neg_mul_add(
+                                                    V::splat(p.a4),
+                                                    t45,
+                                                    V::neg_mul_add(
+                                                        V::splat(0.19076837715),
+                                                        t9,
+                                                        V::neg_mul_add(
+                                                            V::splat(0.374644408005),
+                                                            t13,
+                                                            V::neg_mul_add(
+                                                                V::splat(0.00164448757736927),
+                                                                t5,
+                                                                V::neg_mul_add(
+                                                                    V::splat(0.07758614905253959),
+                                                                    t3,
+                                                                    V::splat(0.0039053550262761) * t4,
+                                                                ),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                            ),
+                            s3,
+                            V::mul_add(
+                                V::neg_mul_add(
+                                    t44,
+                                    s4,
+                                    V::mul_add(
+                                        t43,
+                                        c4,
+                                        V::neg_mul_add(
+                                            V::splat(0.005487648106562256),
+                                            c2,
+                                            V::neg_mul_add(
+                                                V::splat(0.008248333140675744),
+                                                t3,
+                                                V::neg_mul_add(
+                                                    V::splat(0.05649492601407083),
+                                                    t2,
+                                                    V::splat(0.214708623208) * t1,
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                                c3,
+                                V::neg_mul_add(
+                                    V::splat(0.00850351162402155),
+                                    s2,
+                                    V::splat(0.00398335888393552) * c2,
+                                ),
+                            ),
+                        ),
+                    ),
+                    s2,
+                    V::splat(0.009213163777211224),
+                ),
+            ),
+            t100,
+            t143,
+            t182,
+        ],
+        o,
+        49,
+        0,
+    );
+    V::write4([t213, t237, t256, t100], o, 49, 4);
+    V::write4(
+        [
+            V::mul_add(
+                V::splat(p.d3),
+                V::neg_mul_add(t99, s3, t97 * c3),
+                V::mul_add(t96, c3, V::mul_add(t91, s3, V::splat(0.026534991901690206))),
+            ),
+            t257,
+            t258,
+            t259,
+        ],
+        o,
+        49,
+        8,
+    );
+    V::write4([t260, t261, t143, t257], o, 49, 12);
+    V::write4([t134, t173, t206, t230], o, 49, 16);
+    V::write4([t249, t182, t258, t173], o, 49, 20);
+    V::write4([t177, t210, t234, t253], o, 49, 24);
+    V::write4([t213, t259, t206, t210], o, 49, 28);
+    V::write4([t204, t228, t247, t237], o, 49, 32);
+    V::write4([t260, t230, t234, t228], o, 49, 36);
+    V::write4([t222, t224, t256, t261], o, 49, 40);
+    V::write4([t249, t253, t247, t224], o, 49, 44);
+    for l in 0..LANES {
+        o[l * 49 + 48..][..1].copy_from_slice(&[0.004909651967360946]);
+    }
+}
+
+/// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn mass_matrix_many(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { mass_matrix_many_avx2(q, out) };
+    }
+    mass_matrix_many_portable(q, out)
+}
+
+/// [`mass_matrix_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn mass_matrix_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`mass_matrix_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn mass_matrix_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn mass_matrix_with_many(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { mass_matrix_with_many_avx2(q, p, out) };
+    }
+    mass_matrix_with_many_portable(q, p, out)
+}
+
+/// [`mass_matrix_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn mass_matrix_with_many_portable(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, p, o));
+}
+
+/// [`mass_matrix_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn mass_matrix_with_many_avx2(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, p, o));
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -4783,6 +8077,9 @@ pub mod support {
         fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
         /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
         fn small(self) -> bool;
+        /// `sign(x)` of every lane: 1, -1, or 0 at 0 and NaN (the direction of a Coulomb
+        /// friction).
+        fn sign(self) -> Self;
         /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
         /// its rounding), for lanes that are [`Lane::small`].
         fn sin_cos(self) -> (Self, Self);
@@ -4839,6 +8136,12 @@ pub mod support {
             self.0.iter().all(|x| x.abs() < 100000.0)
         }
         #[inline(always)]
+        fn sign(self) -> Self {
+            Self(
+                self.0.map(|x| if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }),
+            )
+        }
+        #[inline(always)]
         fn sin_cos(self) -> (Self, Self) {
             let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
             for l in 0..4 {
@@ -4863,40 +8166,35 @@ pub mod support {
         type Output = Self;
         #[inline(always)]
         fn neg(self) -> Self {
-            Self(self.0.map(|x| -x))
+            let a = self.0;
+            Self([-a[0], -a[1], -a[2], -a[3]])
         }
     }
 
     impl core::ops::Add for Portable {
         type Output = Self;
         #[inline(always)]
-        fn add(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Add::add(self.0[l], rhs.0[l]);
-            }
-            self
+        fn add(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]])
         }
     }
 
     impl core::ops::Sub for Portable {
         type Output = Self;
         #[inline(always)]
-        fn sub(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Sub::sub(self.0[l], rhs.0[l]);
-            }
-            self
+        fn sub(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]])
         }
     }
 
     impl core::ops::Mul for Portable {
         type Output = Self;
         #[inline(always)]
-        fn mul(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Mul::mul(self.0[l], rhs.0[l]);
-            }
-            self
+        fn mul(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
         }
     }
 
@@ -4932,6 +8230,41 @@ pub mod support {
             let mut o = [filler; L];
             f(&group, &mut o);
             rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// Runs `f` on each group of `L` states, a state's parts (`q`, `q̇`, ...) in the same place
+    /// of each input, and the group of `out` it fills. The last group, if shorter, is padded
+    /// with copies of its last state, and only its own outputs are kept.
+    ///
+    /// # Panics
+    /// If an input and `out` differ in length.
+    #[inline(always)]
+    pub fn batch_states<I: Copy, O: Copy, const K: usize, const L: usize>(
+        inputs: [&[I]; K],
+        out: &mut [O],
+        f: impl Fn([&[I; L]; K], &mut [O; L]),
+    ) {
+        for input in inputs {
+            assert_eq!(
+                input.len(), out.len(), "a batch function takes one output a state"
+            );
+        }
+        let groups = inputs.map(|input| input.as_chunks::<L>());
+        let (outs, rest_out) = out.as_chunks_mut::<L>();
+        for (g, o) in outs.iter_mut().enumerate() {
+            f(core::array::from_fn(|k| &groups[k].0[g]), o);
+        }
+        if let Some(&filler) = rest_out.first() {
+            let padded: [[I; L]; K] = core::array::from_fn(|k| {
+                let rest = groups[k].1;
+                let mut group = [rest[rest.len() - 1]; L];
+                group[..rest.len()].copy_from_slice(rest);
+                group
+            });
+            let mut o = [filler; L];
+            f(core::array::from_fn(|k| &padded[k]), &mut o);
+            rest_out.copy_from_slice(&o[..rest_out.len()]);
         }
     }
 
@@ -5039,6 +8372,21 @@ pub mod support {
                             _mm256_set1_pd(100000.0),
                         ),
                     ) == 15
+                }
+            }
+            #[inline(always)]
+            fn sign(self) -> Self {
+                unsafe {
+                    let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
+                    let above = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, zero),
+                        one,
+                    );
+                    let below = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, zero),
+                        one,
+                    );
+                    Self(_mm256_sub_pd(above, below))
                 }
             }
             #[inline(always)]

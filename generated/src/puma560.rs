@@ -2436,6 +2436,1500 @@ pub fn jacobian_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 
     batch(q, out, |q, o| jacobian_lanes::<Avx>(q, p, o));
 }
 
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn inverse_dynamics_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    qd: &[[f64; DOF]; LANES],
+    qdd: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[f64; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let qd1: V = column(qd, 0);
+    let qd2: V = column(qd, 1);
+    let qd3: V = column(qd, 2);
+    let qd4: V = column(qd, 3);
+    let qd5: V = column(qd, 4);
+    let qd6: V = column(qd, 5);
+    let qdd1: V = column(qdd, 0);
+    let qdd2: V = column(qdd, 1);
+    let qdd3: V = column(qdd, 2);
+    let qdd4: V = column(qdd, 3);
+    let qdd5: V = column(qdd, 4);
+    let qdd6: V = column(qdd, 5);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = c2 * qd1;
+    let t1 = s2 * qd1;
+    let t2 = V::mul_add(
+        V::splat(2.842524056),
+        qd2,
+        V::neg_mul_add(V::splat(0.023751), t0, V::splat(1.4401023) * t1),
+    );
+    let t3 = t0 * qd2;
+    let t4 = V::mul_add(s2, qdd1, t3);
+    let t5 = t1 * qd2;
+    let t6 = V::mul_add(c2, qdd1, -t5);
+    let t7 = V::mul_add(t1, t0, qdd2);
+    let t8 = V::mul_add(V::splat(9.81), c2, V::splat(p.a2) * t7);
+    let t9 = t5 - t6;
+    let t10 = V::splat(p.a2) * t9;
+    let t11 = V::neg_mul_add(
+        V::splat(0.023751),
+        qd2,
+        V::mul_add(V::splat(3.727456406), t0, V::splat(0.03798072) * t1),
+    );
+    let t12 = -qd2 - qd3;
+    let t13 = V::mul_add(t0, s3, t1 * c3);
+    let t14 = V::neg_mul_add(t1, s3, t0 * c3);
+    let t15 = V::mul_add(
+        V::splat(0.02293232),
+        t14,
+        V::mul_add(V::splat(0.0047376), t12, V::splat(0.0068208) * t13),
+    );
+    let t16 = V::mul_add(
+        V::splat(0.0047376),
+        t14,
+        V::neg_mul_add(V::splat(0.001373904), t13, V::splat(0.111498032) * t12),
+    );
+    let t17 = V::mul_add(t0, qd3, t4);
+    let t18 = V::mul_add(t1, qd3, -t6);
+    let t19 = V::neg_mul_add(s3, t18, c3 * t17);
+    let t20 = -qdd2 - qdd3;
+    let t21 = V::neg_mul_add(s3, t17, -c3 * t18);
+    let t22 = V::mul_add(t13, t12, t21);
+    let t23 = V::neg_mul_add(t14, t14, -t13 * t13);
+    let t24 = V::neg_mul_add(V::splat(p.d3), t23, V::mul_add(V::splat(p.a3), t22, -t10));
+    let t25 = V::mul_add(
+        V::splat(9.81),
+        s2,
+        V::splat(p.a2) * V::neg_mul_add(qd2, qd2, -t0 * t0),
+    );
+    let t26 = V::mul_add(t13, t14, -t20);
+    let t27 = V::mul_add(t12, t14, t19);
+    let t28 = V::neg_mul_add(
+        V::splat(p.d3),
+        t27,
+        V::mul_add(V::splat(p.a3), t26, V::neg_mul_add(t25, s3, t8 * c3)),
+    );
+    let t29 = t14 + qd4;
+    let t30 = V::splat(0.00079602) * t29;
+    let t31 = V::neg_mul_add(t12, c4, t13 * s4);
+    let t32 = V::mul_add(t12, qd4, t19);
+    let t33 = V::mul_add(t13, qd4, -t20);
+    let t34 = V::neg_mul_add(s4, t33, c4 * t32);
+    let t35 = V::neg_mul_add(t14, t14, -t12 * t12);
+    let t36 = V::mul_add(t13, t12, -t21);
+    let t37 = V::neg_mul_add(
+        V::splat(p.d3),
+        t36,
+        V::mul_add(V::splat(p.a3), t35, V::mul_add(t8, s3, t25 * c3)),
+    );
+    let t38 = V::mul_add(t29, t31, t34);
+    let t39 = V::mul_add(V::splat(p.d4), t38, V::neg_mul_add(t24, c4, t37 * s4));
+    let t40 = V::mul_add(t29, qd5, t34);
+    let t41 = t21 + qdd4;
+    let t42 = V::mul_add(t12, s4, t13 * c4);
+    let t43 = V::mul_add(t42, qd5, -t41);
+    let t44 = V::neg_mul_add(s5, t43, c5 * t40);
+    let t45 = -t31 - qd5;
+    let t46 = V::splat(0.0001) * t45;
+    let t47 = V::neg_mul_add(t42, s5, t29 * c5);
+    let t48 = V::mul_add(t45, qd6, t44);
+    let t49 = V::mul_add(s4, t32, c4 * t33);
+    let t50 = -t49 - qdd5;
+    let t51 = V::mul_add(t29, s5, t42 * c5);
+    let t52 = V::mul_add(t51, qd6, -t50);
+    let t53 = V::neg_mul_add(s6, t52, c6 * t48);
+    let t54 = t47 + qd6;
+    let t55 = V::splat(0.00020216) * t54;
+    let t56 = V::neg_mul_add(t51, s6, t45 * c6);
+    let t57 = V::mul_add(t42, t29, -t49);
+    let t58 = V::mul_add(V::splat(p.d4), t57, V::mul_add(t24, s4, t37 * c4));
+    let t59 = V::neg_mul_add(t31, t31, -t42 * t42);
+    let t60 = V::mul_add(V::splat(p.d4), t59, t28);
+    let t61 = V::mul_add(t60, s5, t58 * c5);
+    let t62 = V::neg_mul_add(t61, s6, -t39 * c6);
+    let t63 = V::neg_mul_add(
+        V::splat(0.00288),
+        t62,
+        V::neg_mul_add(t55, t56, V::splat(0.00024216) * t53),
+    );
+    let t64 = V::mul_add(t45, s6, t51 * c6);
+    let t65 = V::neg_mul_add(s6, t48, -c6 * t52);
+    let t66 = V::neg_mul_add(t39, s6, t61 * c6);
+    let t67 = V::mul_add(
+        V::splat(0.00288),
+        t66,
+        V::mul_add(V::splat(0.00024216), t65, t55 * t64),
+    );
+    let t68 = V::neg_mul_add(
+        t67,
+        s6,
+        V::mul_add(t63, c6, V::neg_mul_add(t46, t47, V::splat(0.0003) * t44)),
+    );
+    let t69 = V::neg_mul_add(s5, t40, -c5 * t43);
+    let t70 = V::mul_add(
+        V::splat(4e-5),
+        t69 + qdd6,
+        V::mul_add(V::splat(0.0003), t69, t46 * t51),
+    );
+    let t71 = V::neg_mul_add(
+        t70,
+        s5,
+        V::mul_add(
+            t68,
+            c5,
+            V::mul_add(
+                V::splat(0.01558),
+                t39,
+                V::mul_add(V::splat(0.00209602), t34, t30 * t31),
+            ),
+        ),
+    );
+    let t72 = V::neg_mul_add(
+        V::splat(0.01558),
+        t58,
+        V::neg_mul_add(t30, t42, V::splat(0.00209602) * t49),
+    ) - V::mul_add(t67, c6, V::mul_add(t63, s6, V::splat(0.0004) * t50));
+    let t73 = V::mul_add(
+        V::splat(0.09),
+        t66,
+        V::splat(0.00288) * V::mul_add(t64, t54, t65),
+    );
+    let t74 = V::mul_add(
+        V::splat(0.09),
+        t62,
+        V::splat(0.00288) * V::mul_add(t56, t54, -t53),
+    );
+    let t75 = V::mul_add(V::splat(0.34), t61, V::neg_mul_add(t74, s6, t73 * c6));
+    let t76 = V::neg_mul_add(t58, s5, t60 * c5);
+    let t77 = V::mul_add(
+        V::splat(0.34),
+        t76,
+        V::mul_add(
+            V::splat(0.00288),
+            V::neg_mul_add(t56, t56, -t64 * t64),
+            V::splat(0.09) * t76,
+        ),
+    );
+    let t78 = V::mul_add(V::splat(0.82), t58, V::splat(0.01558) * t57)
+        + V::neg_mul_add(t77, s5, t75 * c5);
+    let t79 = V::mul_add(V::splat(0.82), t39, V::splat(0.01558) * t38)
+        - V::neg_mul_add(V::splat(0.34), t39, V::mul_add(t74, c6, t73 * s6));
+    let t80 = V::neg_mul_add(t79, c4, t78 * s4);
+    let t81 = V::neg_mul_add(
+        V::splat(p.d4),
+        t80,
+        V::mul_add(
+            t72,
+            s4,
+            V::mul_add(
+                t71,
+                c4,
+                V::neg_mul_add(
+                    V::splat(0.06768),
+                    t28,
+                    V::neg_mul_add(
+                        V::splat(0.336),
+                        t24,
+                        V::mul_add(
+                            V::splat(0.0068208),
+                            t21,
+                            V::neg_mul_add(
+                                V::splat(0.001373904),
+                                t20,
+                                V::mul_add(
+                                    V::splat(0.090474288),
+                                    t19,
+                                    V::neg_mul_add(t14, t16, t12 * t15),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t82 = V::mul_add(t79, s4, t78 * c4);
+    let t83 = V::mul_add(
+        V::splat(4.8),
+        t37,
+        V::neg_mul_add(
+            V::splat(0.06768),
+            t36,
+            V::neg_mul_add(
+                V::splat(0.09744),
+                t35,
+                V::splat(0.336) * V::mul_add(t13, t14, t20),
+            ),
+        ),
+    ) + t82;
+    let t84 = V::mul_add(
+        V::splat(4.8),
+        t28,
+        V::neg_mul_add(
+            V::splat(0.06768),
+            t27,
+            V::neg_mul_add(
+                V::splat(0.09744),
+                t26,
+                V::splat(0.336) * V::neg_mul_add(t12, t12, -t13 * t13),
+            ),
+        ),
+    )
+        + (V::mul_add(V::splat(0.82), t60, V::splat(0.01558) * t59)
+            + V::mul_add(t77, c5, t75 * s5));
+    let t85 = V::mul_add(t84, c3, t83 * s3);
+    let t86 = V::mul_add(
+        V::splat(0.0068208),
+        t14,
+        V::neg_mul_add(V::splat(0.001373904), t12, V::splat(0.090474288) * t13),
+    );
+    let t87 = V::mul_add(t70, c5, V::mul_add(t68, s5, V::splat(0.0013) * t41));
+    let t88 = V::mul_add(
+        V::splat(4.8),
+        t24,
+        V::neg_mul_add(
+            V::splat(0.06768),
+            t23,
+            V::neg_mul_add(
+                V::splat(0.09744),
+                t22,
+                V::splat(0.336) * V::mul_add(t12, t14, -t19),
+            ),
+        ),
+    ) + t80;
+    let t89 = V::mul_add(
+        V::splat(p.a3),
+        t88,
+        V::neg_mul_add(
+            V::splat(0.09744),
+            t24,
+            V::mul_add(
+                V::splat(0.06768),
+                t37,
+                V::mul_add(
+                    V::splat(0.02293232),
+                    t21,
+                    V::mul_add(
+                        V::splat(0.0047376),
+                        t20,
+                        V::mul_add(
+                            V::splat(0.0068208),
+                            t19,
+                            V::neg_mul_add(t12, t86, t13 * t16),
+                        ),
+                    ),
+                ),
+            ),
+        ) + t87,
+    );
+    let t90 = V::mul_add(
+        V::splat(1.4401023),
+        qd2,
+        V::mul_add(V::splat(0.03798072), t0, V::splat(1.03118515) * t1),
+    );
+    let t91 = V::neg_mul_add(t84, s3, t83 * c3);
+    let t92 = V::splat(4e-5) * (t69 + qdd6);
+    let o = out.as_flattened_mut();
+    V::write4(
+        [
+            V::mul_add(
+                V::splat(25.9836),
+                qd1.sign(),
+                V::mul_add(
+                    V::splat(0.78403),
+                    qdd1,
+                    V::mul_add(
+                        V::splat(5.80182),
+                        qd1,
+                        V::mul_add(
+                            V::splat(0.35),
+                            qdd1,
+                            V::neg_mul_add(
+                                c2,
+                                V::mul_add(
+                                    V::splat(p.a2),
+                                    V::mul_add(
+                                        V::splat(17.4),
+                                        t10,
+                                        V::mul_add(
+                                            V::splat(3.9585),
+                                            V::neg_mul_add(t0, t0, -t1 * t1),
+                                            V::neg_mul_add(
+                                                V::splat(6.33012),
+                                                t9,
+                                                V::splat(0.1044) * (t3 + t4),
+                                            ),
+                                        ),
+                                    ) - t88,
+                                    -(V::mul_add(
+                                        c3,
+                                        t89,
+                                        V::mul_add(
+                                            V::splat(p.d3),
+                                            t91,
+                                            V::mul_add(
+                                                t81,
+                                                s3,
+                                                V::neg_mul_add(
+                                                    V::splat(0.023751),
+                                                    qdd2,
+                                                    V::mul_add(
+                                                        t90,
+                                                        qd2,
+                                                        V::mul_add(
+                                                            V::splat(6.33012),
+                                                            t10,
+                                                            V::mul_add(
+                                                                V::splat(3.9585),
+                                                                t25,
+                                                                V::mul_add(
+                                                                    V::splat(3.727456406),
+                                                                    t6,
+                                                                    V::neg_mul_add(t1, t2, V::splat(0.03798072) * t4),
+                                                                ),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    )),
+                                ),
+                                V::neg_mul_add(
+                                    s3,
+                                    t89,
+                                    V::neg_mul_add(
+                                        V::splat(p.d3),
+                                        t85,
+                                        V::mul_add(
+                                            t81,
+                                            c3,
+                                            V::mul_add(
+                                                V::splat(1.4401023),
+                                                qdd2,
+                                                V::neg_mul_add(
+                                                    t11,
+                                                    qd2,
+                                                    V::mul_add(
+                                                        V::splat(0.1044),
+                                                        t10,
+                                                        V::neg_mul_add(
+                                                            V::splat(3.9585),
+                                                            t8,
+                                                            V::mul_add(
+                                                                V::splat(0.03798072),
+                                                                t6,
+                                                                V::mul_add(V::splat(1.03118515), t4, t0 * t2),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ) * s2,
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+            V::mul_add(
+                V::splat(10.6198),
+                qd2.sign(),
+                V::mul_add(
+                    V::splat(2.32481),
+                    qdd2,
+                    V::mul_add(
+                        V::splat(9.49687),
+                        qd2,
+                        V::mul_add(
+                            V::splat(p.a2),
+                            V::mul_add(
+                                V::splat(17.4),
+                                t8,
+                                V::mul_add(
+                                    V::splat(3.9585),
+                                    t3 - t4,
+                                    V::neg_mul_add(
+                                        V::splat(6.33012),
+                                        t7,
+                                        V::splat(0.1044) * V::neg_mul_add(qd2, qd2, -t1 * t1),
+                                    ),
+                                ),
+                            ) + t85,
+                            V::neg_mul_add(
+                                V::splat(p.a3),
+                                V::neg_mul_add(t85, c3, t91 * s3),
+                                V::mul_add(
+                                    V::splat(2.842524056),
+                                    qdd2,
+                                    V::neg_mul_add(
+                                        V::splat(6.33012),
+                                        t8,
+                                        V::neg_mul_add(
+                                            V::splat(0.1044),
+                                            t25,
+                                            V::neg_mul_add(
+                                                V::splat(0.023751),
+                                                t6,
+                                                V::mul_add(
+                                                    V::splat(1.4401023),
+                                                    t4,
+                                                    V::neg_mul_add(t0, t90, t1 * t11),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                )
+                                    - V::mul_add(
+                                        V::splat(p.d4),
+                                        t82,
+                                        V::neg_mul_add(
+                                            t72,
+                                            c4,
+                                            V::mul_add(
+                                                t71,
+                                                s4,
+                                                V::mul_add(
+                                                    V::splat(0.09744),
+                                                    t28,
+                                                    V::mul_add(
+                                                        V::splat(0.336),
+                                                        t37,
+                                                        V::mul_add(
+                                                            V::splat(0.0047376),
+                                                            t21,
+                                                            V::mul_add(
+                                                                V::splat(0.111498032),
+                                                                t20,
+                                                                V::neg_mul_add(
+                                                                    V::splat(0.001373904),
+                                                                    t19,
+                                                                    V::neg_mul_add(t13, t15, t14 * t86),
+                                                                ),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+            V::mul_add(
+                V::splat(6.3642),
+                qd3.sign(),
+                V::mul_add(
+                    V::splat(0.576873),
+                    qdd3,
+                    V::mul_add(
+                        V::splat(3.98043),
+                        qd3,
+                        V::mul_add(
+                            V::splat(p.a3),
+                            t84,
+                            -(V::mul_add(
+                                V::splat(p.d4),
+                                t82,
+                                V::neg_mul_add(
+                                    t72,
+                                    c4,
+                                    V::mul_add(
+                                        t71,
+                                        s4,
+                                        V::mul_add(
+                                            V::splat(0.09744),
+                                            t28,
+                                            V::mul_add(
+                                                V::splat(0.336),
+                                                t37,
+                                                V::mul_add(
+                                                    V::splat(0.0047376),
+                                                    t21,
+                                                    V::mul_add(
+                                                        V::splat(0.111498032),
+                                                        t20,
+                                                        V::neg_mul_add(
+                                                            V::splat(0.001373904),
+                                                            t19,
+                                                            V::neg_mul_add(t13, t15, t14 * t86),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            )),
+                        ),
+                    ),
+                ),
+            ),
+            V::mul_add(
+                V::splat(1.06831),
+                qd4.sign(),
+                V::mul_add(
+                    V::splat(0.190791),
+                    qdd4,
+                    V::mul_add(V::splat(0.411645), qd4, t87),
+                ),
+            ),
+        ],
+        o,
+        6,
+        0,
+    );
+    let e = [
+        V::store(
+            V::mul_add(
+                V::splat(0.854445),
+                qd5.sign(),
+                V::mul_add(
+                    V::splat(0.170706),
+                    qdd5,
+                    V::mul_add(
+                        V::splat(0.427283),
+                        qd5,
+                        -(V::mul_add(
+                            t67,
+                            c6,
+                            V::mul_add(t63, s6, V::splat(0.0004) * t50),
+                        )),
+                    ),
+                ),
+            ),
+        ),
+        V::store(
+            V::mul_add(
+                V::splat(0.55444),
+                qd6.sign(),
+                V::mul_add(
+                    V::splat(0.194065),
+                    qdd6,
+                    V::mul_add(V::splat(0.215823), qd6, t92),
+                ),
+            ),
+        ),
+    ];
+    for l in 0..LANES {
+        o[l * 6 + 4] = e[0][l];
+        o[l * 6 + 5] = e[1][l];
+    }
+}
+
+/// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` and `out` differ in length.
+#[inline]
+pub fn inverse_dynamics_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { inverse_dynamics_many_avx2(q, qd, qdd, out) };
+    }
+    inverse_dynamics_many_portable(q, qd, qdd, out)
+}
+
+/// [`inverse_dynamics_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn inverse_dynamics_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<
+            Portable,
+        >(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// [`inverse_dynamics_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn inverse_dynamics_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` and `out` differ in length.
+#[inline]
+pub fn inverse_dynamics_with_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { inverse_dynamics_with_many_avx2(q, qd, qdd, p, out) };
+    }
+    inverse_dynamics_with_many_portable(q, qd, qdd, p, out)
+}
+
+/// [`inverse_dynamics_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn inverse_dynamics_with_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Portable>(q, qd, qdd, p, o),
+    );
+}
+
+/// [`inverse_dynamics_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn inverse_dynamics_with_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, p, o),
+    );
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn gravity_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[f64; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = V::splat(9.81) * c2;
+    let t1 = V::splat(9.81) * s2;
+    let t2 = V::mul_add(t1, c3, t0 * s3);
+    let t3 = t2 * s4;
+    let t4 = V::splat(0.00288) * s6;
+    let t5 = V::neg_mul_add(t1, s3, t0 * c3);
+    let t6 = t2 * c4;
+    let t7 = V::mul_add(t6, c5, t5 * s5);
+    let t8 = V::neg_mul_add(t3, s6, t7 * c6);
+    let t9 = V::splat(0.00288) * c6;
+    let t10 = V::neg_mul_add(t7, s6, -t3 * c6);
+    let t11 = V::neg_mul_add(t9, t10, -t4 * t8);
+    let t12 = V::mul_add(t11, c5, V::splat(0.01558) * t3);
+    let t13 = V::neg_mul_add(V::splat(0.01558), t6, -(V::neg_mul_add(t4, t10, t9 * t8)));
+    let t14 = V::splat(0.09) * c6;
+    let t15 = V::splat(0.09) * s6;
+    let t16 = V::mul_add(V::splat(0.34), t7, V::neg_mul_add(t15, t10, t14 * t8));
+    let t17 = V::splat(0.43) * V::neg_mul_add(t6, s5, t5 * c5);
+    let t18 = V::mul_add(V::splat(0.82), t6, V::neg_mul_add(t17, s5, t16 * c5));
+    let t19 = V::mul_add(
+        V::splat(0.82),
+        t3,
+        -(V::neg_mul_add(V::splat(0.34), t3, V::mul_add(t14, t10, t15 * t8))),
+    );
+    let t20 = V::neg_mul_add(t19, c4, t18 * s4);
+    let t21 = V::neg_mul_add(
+        V::splat(p.d4),
+        t20,
+        V::mul_add(t13, s4, V::neg_mul_add(V::splat(0.06768), t5, t12 * c4)),
+    );
+    let t22 = V::mul_add(t19, s4, t18 * c4);
+    let t23 = V::mul_add(V::splat(4.8), t2, t22);
+    let t24 = V::mul_add(
+        V::splat(4.8),
+        t5,
+        V::mul_add(V::splat(0.82), t5, V::mul_add(t16, s5, t17 * c5)),
+    );
+    let t25 = V::mul_add(t24, c3, t23 * s3);
+    let t26 = V::mul_add(
+        V::splat(p.a3),
+        t20,
+        V::mul_add(t11, s5, V::splat(0.06768) * t2),
+    );
+    let t27 = V::neg_mul_add(t24, s3, t23 * c3);
+    let t28 = t11 * s5;
+    let o = out.as_flattened_mut();
+    V::write4(
+        [
+            V::mul_add(
+                c2,
+                V::mul_add(
+                    V::splat(p.a2),
+                    t20,
+                    V::mul_add(
+                        c3,
+                        t26,
+                        V::mul_add(
+                            V::splat(38.832885),
+                            s2,
+                            V::mul_add(V::splat(p.d3), t27, t21 * s3),
+                        ),
+                    ),
+                ),
+                V::neg_mul_add(
+                    s3,
+                    t26,
+                    V::neg_mul_add(
+                        V::splat(38.832885),
+                        c2,
+                        V::neg_mul_add(V::splat(p.d3), t25, t21 * c3),
+                    ),
+                ) * s2,
+            ),
+            V::mul_add(
+                V::splat(p.a2),
+                V::mul_add(V::splat(170.694), c2, t25),
+                V::neg_mul_add(
+                    V::splat(p.a3),
+                    V::neg_mul_add(t25, c3, t27 * s3),
+                    V::neg_mul_add(V::splat(1.024164), s2, -V::splat(62.0984772) * c2)
+                        - V::mul_add(
+                            V::splat(p.d4),
+                            t22,
+                            V::neg_mul_add(
+                                t13,
+                                c4,
+                                V::mul_add(
+                                    t12,
+                                    s4,
+                                    V::mul_add(V::splat(0.09744), t5, V::splat(0.336) * t2),
+                                ),
+                            ),
+                        ),
+                ),
+            ),
+            V::mul_add(
+                V::splat(p.a3),
+                t24,
+                -(V::mul_add(
+                    V::splat(p.d4),
+                    t22,
+                    V::neg_mul_add(
+                        t13,
+                        c4,
+                        V::mul_add(
+                            t12,
+                            s4,
+                            V::mul_add(V::splat(0.09744), t5, V::splat(0.336) * t2),
+                        ),
+                    ),
+                )),
+            ),
+            t28,
+        ],
+        o,
+        6,
+        0,
+    );
+    let e = [V::store(-(V::neg_mul_add(t4, t10, t9 * t8)))];
+    for l in 0..LANES {
+        o[l * 6 + 4] = e[0][l];
+        o[l * 6 + 5] = 0.0;
+    }
+}
+
+/// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn gravity_many(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { gravity_many_avx2(q, out) };
+    }
+    gravity_many_portable(q, out)
+}
+
+/// [`gravity_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn gravity_many_portable(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`gravity_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn gravity_many_avx2(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn gravity_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { gravity_with_many_avx2(q, p, out) };
+    }
+    gravity_with_many_portable(q, p, out)
+}
+
+/// [`gravity_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn gravity_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Portable>(q, p, o));
+}
+
+/// [`gravity_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn gravity_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx>(q, p, o));
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn mass_matrix_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = V::splat(p.a2) * c2;
+    let t1 = V::mul_add(s2, c3, c2 * s3);
+    let t2 = V::neg_mul_add(s2, s3, c2 * c3);
+    let t3 = V::mul_add(V::splat(p.a3), t2, t0);
+    let t4 = V::splat(p.d3) * t1;
+    let t5 = t1 * c4;
+    let t6 = V::splat(p.d3) * t2;
+    let t7 = V::mul_add(V::splat(p.d4), t5, V::neg_mul_add(t3, c4, t6 * s4));
+    let t8 = V::splat(0.00034) * s5;
+    let t9 = V::neg_mul_add(t5, s5, t2 * c5);
+    let t10 = V::mul_add(t5, c5, t2 * s5);
+    let t11 = t1 * s4;
+    let t12 = V::neg_mul_add(t11, s6, t10 * c6);
+    let t13 = V::neg_mul_add(V::splat(p.d4), t11, V::mul_add(t3, s4, t6 * c4));
+    let t14 = V::neg_mul_add(t4, s5, t13 * c5);
+    let t15 = V::neg_mul_add(t14, s6, -t7 * c6);
+    let t16 = V::neg_mul_add(V::splat(0.00288), t15, V::splat(0.00024216) * t12);
+    let t17 = V::neg_mul_add(t10, s6, -t11 * c6);
+    let t18 = V::neg_mul_add(t7, s6, t14 * c6);
+    let t19 = V::mul_add(V::splat(0.00288), t18, V::splat(0.00024216) * t17);
+    let t20 = V::neg_mul_add(t19, s6, V::mul_add(t16, c6, V::splat(0.0003) * t10));
+    let t21 = V::mul_add(V::splat(0.09), t18, V::splat(0.00288) * t17);
+    let t22 = V::neg_mul_add(V::splat(0.00288), t12, V::splat(0.09) * t15);
+    let t23 = V::mul_add(V::splat(0.34), t14, V::neg_mul_add(t22, s6, t21 * c6));
+    let t24 = V::splat(0.43) * s5;
+    let t25 = V::neg_mul_add(t13, s5, -t4 * c5);
+    let t26 = V::neg_mul_add(V::splat(0.01558), t11, V::splat(0.82) * t13)
+        + V::neg_mul_add(t24, t25, t23 * c5);
+    let t27 = V::mul_add(V::splat(0.82), t7, V::splat(0.01558) * t5)
+        - V::neg_mul_add(V::splat(0.34), t7, V::mul_add(t22, c6, t21 * s6));
+    let t28 = V::neg_mul_add(t27, c4, t26 * s4);
+    let t29 = V::neg_mul_add(
+        V::splat(p.d4),
+        t28,
+        V::mul_add(
+            V::neg_mul_add(V::splat(0.01558), t13, V::splat(0.00209602) * t11)
+                - V::mul_add(t19, c6, V::neg_mul_add(V::splat(0.0004), t11, t16 * s6)),
+            s4,
+            V::mul_add(
+                V::mul_add(
+                    t20,
+                    c5,
+                    V::neg_mul_add(
+                        t8,
+                        t9,
+                        V::mul_add(V::splat(0.01558), t7, V::splat(0.00209602) * t5),
+                    ),
+                ),
+                c4,
+                V::mul_add(
+                    V::splat(0.06768),
+                    t4,
+                    V::neg_mul_add(
+                        V::splat(0.336),
+                        t3,
+                        V::mul_add(V::splat(0.0068208), t2, V::splat(0.090474288) * t1),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t30 = V::mul_add(V::splat(4.8), t6, V::splat(0.06768) * t2)
+        + V::mul_add(t27, s4, t26 * c4);
+    let t31 = V::splat(0.43) * c5;
+    let t32 = V::neg_mul_add(V::splat(4.8), t4, -V::splat(0.06768) * t1)
+        + V::neg_mul_add(V::splat(0.82), t4, V::mul_add(t23, s5, t31 * t25));
+    let t33 = V::splat(0.00034) * c5;
+    let t34 = V::neg_mul_add(
+        V::splat(0.09744),
+        t2,
+        V::neg_mul_add(V::splat(0.336), t1, V::splat(4.8) * t3),
+    ) + t28;
+    let t35 = V::mul_add(
+        V::splat(p.a3),
+        t34,
+        V::neg_mul_add(
+            V::splat(0.09744),
+            t3,
+            V::mul_add(
+                V::splat(0.06768),
+                t6,
+                V::mul_add(V::splat(0.02293232), t2, V::splat(0.0068208) * t1),
+            ),
+        ) + V::mul_add(t20, s5, V::mul_add(t33, t9, V::splat(0.0013) * t2)),
+    );
+    let t36 = V::mul_add(V::splat(p.a2), c3, V::splat(p.a3));
+    let t37 = V::neg_mul_add(V::splat(p.a2), s3, V::splat(p.d4));
+    let t38 = s4 * t37;
+    let t39 = s4 * s5;
+    let t40 = s4 * c5;
+    let t41 = V::neg_mul_add(c4, s6, -t40 * c6);
+    let t42 = V::splat(0.00024216) * t41;
+    let t43 = c4 * t37;
+    let t44 = V::neg_mul_add(t43, c5, t36 * s5);
+    let t45 = V::neg_mul_add(t44, s6, t38 * c6);
+    let t46 = V::neg_mul_add(V::splat(0.00288), t45, t42);
+    let t47 = V::neg_mul_add(c4, c6, t40 * s6);
+    let t48 = V::splat(0.00024216) * t47;
+    let t49 = V::mul_add(t44, c6, t38 * s6);
+    let t50 = V::mul_add(V::splat(0.00288), t49, t48);
+    let t51 = V::neg_mul_add(t50, s6, V::neg_mul_add(V::splat(0.0003), t40, t46 * c6));
+    let t52 = V::mul_add(
+        t51,
+        c5,
+        V::neg_mul_add(
+            t8,
+            t39,
+            V::neg_mul_add(V::splat(0.00209602), s4, -V::splat(0.01558) * t38),
+        ),
+    );
+    let t53 = V::mul_add(V::splat(0.00209602), c4, V::splat(0.01558) * t43)
+        - V::neg_mul_add(V::splat(0.0004), c4, V::mul_add(t50, c6, t46 * s6));
+    let t54 = V::splat(0.00288) * t47;
+    let t55 = V::mul_add(V::splat(0.09), t49, t54);
+    let t56 = V::neg_mul_add(V::splat(0.00288), t41, V::splat(0.09) * t45);
+    let t57 = V::mul_add(V::splat(0.34), t44, V::neg_mul_add(t56, s6, t55 * c6));
+    let t58 = V::mul_add(t43, s5, t36 * c5);
+    let t59 = V::neg_mul_add(V::splat(0.01558), c4, -V::splat(0.82) * t43)
+        + V::neg_mul_add(t24, t58, t57 * c5);
+    let t60 = V::neg_mul_add(V::splat(0.01558), s4, -V::splat(0.82) * t38)
+        - V::mul_add(V::splat(0.34), t38, V::mul_add(t56, c6, t55 * s6));
+    let t61 = V::neg_mul_add(t60, c4, t59 * s4);
+    let t62 = V::neg_mul_add(
+        V::splat(p.d4),
+        t61,
+        V::mul_add(
+            t53,
+            s4,
+            V::mul_add(
+                t52,
+                c4,
+                V::neg_mul_add(V::splat(0.06768), t36, V::splat(0.001373904)),
+            ),
+        ),
+    );
+    let t63 = V::splat(p.a2) * s3;
+    let t64 = V::mul_add(t60, s4, t59 * c4);
+    let t65 = V::mul_add(V::splat(4.8), t63, -V::splat(0.336)) + t64;
+    let t66 = V::mul_add(V::splat(4.8), t36, -V::splat(0.09744))
+        + V::mul_add(V::splat(0.82), t36, V::mul_add(t57, s5, t31 * t58));
+    let t67 = V::mul_add(t66, c3, t65 * s3);
+    let t68 = t33 * t39;
+    let t69 = V::mul_add(
+        V::splat(p.a3),
+        t61,
+        V::mul_add(V::splat(0.06768), t63, -V::splat(0.0047376))
+            + V::mul_add(t51, s5, t68),
+    );
+    let t70 = V::neg_mul_add(t66, s3, t65 * c3);
+    let t71 = V::mul_add(
+        c2,
+        V::mul_add(
+            V::splat(p.a2),
+            t61,
+            V::mul_add(
+                c3,
+                t69,
+                V::mul_add(V::splat(p.d3), t70, V::mul_add(t62, s3, -V::splat(0.023751))),
+            ),
+        ),
+        V::neg_mul_add(
+            s3,
+            t69,
+            V::neg_mul_add(
+                V::splat(p.d3),
+                t67,
+                V::mul_add(
+                    t62,
+                    c3,
+                    V::neg_mul_add(V::splat(3.9585), V::splat(p.a2), V::splat(1.4401023)),
+                ),
+            ),
+        ) * s2,
+    );
+    let t72 = V::splat(p.d4) * s4;
+    let t73 = V::splat(p.d4) * c4;
+    let t74 = V::neg_mul_add(t73, c5, V::splat(p.a3) * s5);
+    let t75 = V::neg_mul_add(t74, s6, t72 * c6);
+    let t76 = V::neg_mul_add(V::splat(0.00288), t75, t42);
+    let t77 = V::mul_add(t74, c6, t72 * s6);
+    let t78 = V::mul_add(V::splat(0.00288), t77, t48);
+    let t79 = V::neg_mul_add(t78, s6, V::neg_mul_add(V::splat(0.0003), t40, t76 * c6));
+    let t80 = V::mul_add(
+        t79,
+        c5,
+        V::neg_mul_add(
+            t8,
+            t39,
+            V::neg_mul_add(V::splat(0.00209602), s4, -V::splat(0.01558) * t72),
+        ),
+    );
+    let t81 = V::mul_add(V::splat(0.00209602), c4, V::splat(0.01558) * t73)
+        - V::neg_mul_add(V::splat(0.0004), c4, V::mul_add(t78, c6, t76 * s6));
+    let t82 = V::mul_add(V::splat(0.09), t77, t54);
+    let t83 = V::neg_mul_add(V::splat(0.00288), t41, V::splat(0.09) * t75);
+    let t84 = V::mul_add(V::splat(0.34), t74, V::neg_mul_add(t83, s6, t82 * c6));
+    let t85 = V::mul_add(V::splat(p.a3), c5, t73 * s5);
+    let t86 = V::neg_mul_add(V::splat(0.01558), c4, -V::splat(0.82) * t73)
+        + V::neg_mul_add(t24, t85, t84 * c5);
+    let t87 = V::neg_mul_add(V::splat(0.01558), s4, -V::splat(0.82) * t72)
+        - V::mul_add(V::splat(0.34), t72, V::mul_add(t83, c6, t82 * s6));
+    let t88 = V::neg_mul_add(t87, c4, t86 * s4);
+    let t89 = V::neg_mul_add(
+        V::splat(p.d4),
+        t88,
+        V::mul_add(
+            t81,
+            s4,
+            V::mul_add(
+                t80,
+                c4,
+                V::neg_mul_add(V::splat(0.06768), V::splat(p.a3), V::splat(0.001373904)),
+            ),
+        ),
+    );
+    let t90 = V::mul_add(t87, s4, t86 * c4);
+    let t91 = t90 - V::splat(0.336);
+    let t92 = V::mul_add(V::splat(4.8), V::splat(p.a3), -V::splat(0.09744))
+        + V::mul_add(V::splat(0.82), V::splat(p.a3), V::mul_add(t84, s5, t31 * t85));
+    let t93 = V::mul_add(t92, c3, t91 * s3);
+    let t94 = V::mul_add(
+        V::splat(p.a3),
+        t88,
+        V::mul_add(t79, s5, t68) - V::splat(0.0047376),
+    );
+    let t95 = V::neg_mul_add(t92, s3, t91 * c3);
+    let t96 = V::mul_add(
+        c2,
+        V::mul_add(
+            V::splat(p.a2),
+            t88,
+            V::mul_add(c3, t94, V::mul_add(V::splat(p.d3), t95, t89 * s3)),
+        ),
+        V::neg_mul_add(s3, t94, V::neg_mul_add(V::splat(p.d3), t93, t89 * c3)) * s2,
+    );
+    let t97 = V::splat(0.00024216) * c6;
+    let t98 = s5 * c6;
+    let t99 = V::splat(0.00024216) * s6;
+    let t100 = s5 * s6;
+    let t101 = V::mul_add(V::splat(0.0003), s5, V::mul_add(t99, t100, t97 * t98));
+    let t102 = c5 * (t101 - t8);
+    let t103 = V::neg_mul_add(t97, t100, t99 * t98);
+    let t104 = V::splat(0.00288) * c6;
+    let t105 = V::splat(0.00288) * s6;
+    let t106 = V::neg_mul_add(t105, t100, -t104 * t98);
+    let t107 = V::neg_mul_add(t104, t100, t105 * t98);
+    let t108 = t107 * c5;
+    let t109 = V::mul_add(t108, s4, t106 * c4);
+    let t110 = V::neg_mul_add(V::splat(p.d4), t109, V::neg_mul_add(t103, s4, t102 * c4));
+    let t111 = t107 * s5;
+    let t112 = V::neg_mul_add(t106, s4, t108 * c4);
+    let t113 = V::mul_add(t112, s3, t111 * c3);
+    let t114 = V::mul_add(t33, c5, V::mul_add(t101, s5, V::splat(0.0013)));
+    let t115 = V::mul_add(V::splat(p.a3), t109, t114);
+    let t116 = V::neg_mul_add(t111, s3, t112 * c3);
+    let t117 = V::mul_add(
+        c2,
+        V::mul_add(
+            V::splat(p.a2),
+            t109,
+            V::mul_add(c3, t115, V::mul_add(V::splat(p.d3), t116, t110 * s3)),
+        ),
+        V::neg_mul_add(s3, t115, V::neg_mul_add(V::splat(p.d3), t113, t110 * c3)) * s2,
+    );
+    let t118 = V::neg_mul_add(t99, s6, V::neg_mul_add(t97, c6, -V::splat(0.0004)));
+    let t119 = V::neg_mul_add(t105, s6, -t104 * c6);
+    let t120 = t119 * c5;
+    let t121 = t120 * s4;
+    let t122 = V::neg_mul_add(V::splat(p.d4), t121, -t118 * s4);
+    let t123 = V::splat(p.a3) * t121;
+    let t124 = t119 * s5;
+    let t125 = t120 * c4;
+    let t126 = V::mul_add(t125, s3, t124 * c3);
+    let t127 = V::neg_mul_add(t124, s3, t125 * c3);
+    let t128 = V::mul_add(
+        c2,
+        V::mul_add(
+            V::splat(p.a2),
+            t121,
+            V::mul_add(V::splat(p.d3), t127, V::mul_add(t122, s3, t123 * c3)),
+        ),
+        V::neg_mul_add(V::splat(p.d3), t126, V::neg_mul_add(t123, s3, t122 * c3)) * s2,
+    );
+    let t129 = V::splat(4e-5) * c4 * s5;
+    let t130 = V::splat(4e-5) * c5;
+    let t131 = V::mul_add(
+        V::neg_mul_add(t129, s3, t130 * c3),
+        c2,
+        V::neg_mul_add(t130, s3, -t129 * c3) * s2,
+    );
+    let t132 = V::mul_add(
+        V::splat(p.a2),
+        t93,
+        V::neg_mul_add(
+            V::splat(p.a3),
+            V::neg_mul_add(t93, c3, t95 * s3),
+            -(V::mul_add(
+                V::splat(p.d4),
+                t90,
+                V::neg_mul_add(
+                    t81,
+                    c4,
+                    V::mul_add(
+                        t80,
+                        s4,
+                        V::mul_add(
+                            V::splat(0.09744),
+                            V::splat(p.a3),
+                            -V::splat(0.111498032),
+                        ),
+                    ),
+                ),
+            )),
+        ),
+    );
+    let t133 = V::mul_add(
+        V::splat(p.a2),
+        t113,
+        V::neg_mul_add(
+            V::splat(p.a3),
+            V::neg_mul_add(t113, c3, t116 * s3),
+            -(V::mul_add(V::splat(p.d4), t112, V::mul_add(t102, s4, t103 * c4))),
+        ),
+    );
+    let t134 = V::mul_add(
+        V::splat(p.a2),
+        t126,
+        V::neg_mul_add(
+            V::splat(p.a3),
+            V::neg_mul_add(t126, c3, t127 * s3),
+            -(V::mul_add(V::splat(p.d4), t125, t118 * c4)),
+        ),
+    );
+    let t135 = V::splat(4e-5) * t39;
+    let t136 = V::mul_add(
+        V::splat(p.a3),
+        t111,
+        -(V::mul_add(V::splat(p.d4), t112, V::mul_add(t102, s4, t103 * c4))),
+    );
+    let t137 = V::mul_add(
+        V::splat(p.a3),
+        t124,
+        -(V::mul_add(V::splat(p.d4), t125, t118 * c4)),
+    );
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(
+                c2,
+                V::mul_add(
+                    V::splat(p.a2),
+                    V::mul_add(
+                        V::splat(0.1044),
+                        s2,
+                        V::neg_mul_add(V::splat(17.4), t0, V::splat(6.33012) * c2),
+                    ) - t34,
+                    -(V::mul_add(
+                        c3,
+                        t35,
+                        V::mul_add(
+                            V::splat(p.d3),
+                            V::neg_mul_add(t32, s3, t30 * c3),
+                            V::mul_add(
+                                t29,
+                                s3,
+                                V::mul_add(
+                                    V::splat(0.03798072),
+                                    s2,
+                                    V::neg_mul_add(
+                                        V::splat(6.33012),
+                                        t0,
+                                        V::splat(3.727456406) * c2,
+                                    ),
+                                ),
+                            ),
+                        ),
+                    )),
+                ),
+                V::mul_add(
+                    V::neg_mul_add(
+                        s3,
+                        t35,
+                        V::neg_mul_add(
+                            V::splat(p.d3),
+                            V::mul_add(t32, c3, t30 * s3),
+                            V::mul_add(
+                                t29,
+                                c3,
+                                V::mul_add(
+                                    V::splat(1.03118515),
+                                    s2,
+                                    V::neg_mul_add(
+                                        V::splat(0.1044),
+                                        t0,
+                                        V::splat(0.03798072) * c2,
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                    s2,
+                    V::splat(0.35),
+                ),
+            ) + V::splat(0.78403),
+            t71,
+            t96,
+            t117,
+        ],
+        o,
+        36,
+        0,
+    );
+    V::write4(
+        [
+            t128,
+            t131,
+            t71,
+            V::mul_add(
+                V::splat(p.a2),
+                V::mul_add(V::splat(17.4), V::splat(p.a2), -V::splat(6.33012)) + t67,
+                V::neg_mul_add(
+                    V::splat(p.a3),
+                    V::neg_mul_add(t67, c3, t70 * s3),
+                    V::neg_mul_add(
+                        V::splat(6.33012),
+                        V::splat(p.a2),
+                        V::splat(2.842524056),
+                    )
+                        - V::mul_add(
+                            V::splat(p.d4),
+                            t64,
+                            V::neg_mul_add(
+                                t53,
+                                c4,
+                                V::mul_add(
+                                    t52,
+                                    s4,
+                                    V::mul_add(
+                                        V::splat(0.09744),
+                                        t36,
+                                        V::mul_add(V::splat(0.336), t63, -V::splat(0.111498032)),
+                                    ),
+                                ),
+                            ),
+                        ),
+                ),
+            ) + V::splat(2.32481),
+        ],
+        o,
+        36,
+        4,
+    );
+    V::write4([t132, t133, t134, t135], o, 36, 8);
+    V::write4(
+        [
+            t96,
+            t132,
+            V::mul_add(V::splat(p.a3), t92, V::splat(0.576873))
+                - V::mul_add(
+                    V::splat(p.d4),
+                    t90,
+                    V::neg_mul_add(
+                        t81,
+                        c4,
+                        V::mul_add(
+                            t80,
+                            s4,
+                            V::mul_add(
+                                V::splat(0.09744),
+                                V::splat(p.a3),
+                                -V::splat(0.111498032),
+                            ),
+                        ),
+                    ),
+                ),
+            t136,
+        ],
+        o,
+        36,
+        12,
+    );
+    V::write4([t137, t135, t117, t133], o, 36, 16);
+    V::write4([t136, t114 + V::splat(0.190791), V::splat(0.0), t130], o, 36, 20);
+    V::write4([t128, t134, t137, V::splat(0.0)], o, 36, 24);
+    V::write4([V::splat(0.170706) - t118, V::splat(0.0), t131, t135], o, 36, 28);
+    V::write4([t135, t130, V::splat(0.0), V::splat(0.194105)], o, 36, 32);
+}
+
+/// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn mass_matrix_many(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { mass_matrix_many_avx2(q, out) };
+    }
+    mass_matrix_many_portable(q, out)
+}
+
+/// [`mass_matrix_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn mass_matrix_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`mass_matrix_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn mass_matrix_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn mass_matrix_with_many(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { mass_matrix_with_many_avx2(q, p, out) };
+    }
+    mass_matrix_with_many_portable(q, p, out)
+}
+
+/// [`mass_matrix_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn mass_matrix_with_many_portable(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, p, o));
+}
+
+/// [`mass_matrix_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn mass_matrix_with_many_avx2(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, p, o));
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -2922,6 +4416,9 @@ pub mod support {
         fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
         /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
         fn small(self) -> bool;
+        /// `sign(x)` of every lane: 1, -1, or 0 at 0 and NaN (the direction of a Coulomb
+        /// friction).
+        fn sign(self) -> Self;
         /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
         /// its rounding), for lanes that are [`Lane::small`].
         fn sin_cos(self) -> (Self, Self);
@@ -2978,6 +4475,12 @@ pub mod support {
             self.0.iter().all(|x| x.abs() < 100000.0)
         }
         #[inline(always)]
+        fn sign(self) -> Self {
+            Self(
+                self.0.map(|x| if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }),
+            )
+        }
+        #[inline(always)]
         fn sin_cos(self) -> (Self, Self) {
             let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
             for l in 0..4 {
@@ -3002,40 +4505,35 @@ pub mod support {
         type Output = Self;
         #[inline(always)]
         fn neg(self) -> Self {
-            Self(self.0.map(|x| -x))
+            let a = self.0;
+            Self([-a[0], -a[1], -a[2], -a[3]])
         }
     }
 
     impl core::ops::Add for Portable {
         type Output = Self;
         #[inline(always)]
-        fn add(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Add::add(self.0[l], rhs.0[l]);
-            }
-            self
+        fn add(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]])
         }
     }
 
     impl core::ops::Sub for Portable {
         type Output = Self;
         #[inline(always)]
-        fn sub(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Sub::sub(self.0[l], rhs.0[l]);
-            }
-            self
+        fn sub(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]])
         }
     }
 
     impl core::ops::Mul for Portable {
         type Output = Self;
         #[inline(always)]
-        fn mul(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Mul::mul(self.0[l], rhs.0[l]);
-            }
-            self
+        fn mul(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
         }
     }
 
@@ -3071,6 +4569,41 @@ pub mod support {
             let mut o = [filler; L];
             f(&group, &mut o);
             rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// Runs `f` on each group of `L` states, a state's parts (`q`, `q̇`, ...) in the same place
+    /// of each input, and the group of `out` it fills. The last group, if shorter, is padded
+    /// with copies of its last state, and only its own outputs are kept.
+    ///
+    /// # Panics
+    /// If an input and `out` differ in length.
+    #[inline(always)]
+    pub fn batch_states<I: Copy, O: Copy, const K: usize, const L: usize>(
+        inputs: [&[I]; K],
+        out: &mut [O],
+        f: impl Fn([&[I; L]; K], &mut [O; L]),
+    ) {
+        for input in inputs {
+            assert_eq!(
+                input.len(), out.len(), "a batch function takes one output a state"
+            );
+        }
+        let groups = inputs.map(|input| input.as_chunks::<L>());
+        let (outs, rest_out) = out.as_chunks_mut::<L>();
+        for (g, o) in outs.iter_mut().enumerate() {
+            f(core::array::from_fn(|k| &groups[k].0[g]), o);
+        }
+        if let Some(&filler) = rest_out.first() {
+            let padded: [[I; L]; K] = core::array::from_fn(|k| {
+                let rest = groups[k].1;
+                let mut group = [rest[rest.len() - 1]; L];
+                group[..rest.len()].copy_from_slice(rest);
+                group
+            });
+            let mut o = [filler; L];
+            f(core::array::from_fn(|k| &padded[k]), &mut o);
+            rest_out.copy_from_slice(&o[..rest_out.len()]);
         }
     }
 
@@ -3178,6 +4711,21 @@ pub mod support {
                             _mm256_set1_pd(100000.0),
                         ),
                     ) == 15
+                }
+            }
+            #[inline(always)]
+            fn sign(self) -> Self {
+                unsafe {
+                    let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
+                    let above = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, zero),
+                        one,
+                    );
+                    let below = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, zero),
+                        one,
+                    );
+                    Self(_mm256_sub_pd(above, below))
                 }
             }
             #[inline(always)]

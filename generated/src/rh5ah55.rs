@@ -1306,6 +1306,389 @@ pub fn points_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 3];
     batch(q, out, |q, o| points_lanes::<Avx>(q, p, o));
 }
 
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn inverse_dynamics_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    qd: &[[f64; DOF]; LANES],
+    qdd: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[f64; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q4: V = column(q, 3);
+    let qd1: V = column(qd, 0);
+    let qd2: V = column(qd, 1);
+    let qdd1: V = column(qdd, 0);
+    let qdd2: V = column(qdd, 1);
+    let qdd3: V = column(qdd, 2);
+    let qdd4: V = column(qdd, 3);
+    let ([s2, s4], [c2, c4]) = V::sin_cos_all([q2, q4]);
+    let t0 = qdd1 + qdd2;
+    let t1 = V::splat(p.a1) * (qd1 * qd1);
+    let t2 = V::splat(p.a1) * qdd1;
+    let t3 = V::mul_add(t2, c2, t1 * s2);
+    let t4 = V::mul_add(V::splat(p.a2), t0, t3);
+    let t5 = V::splat(0.5) * s4;
+    let t6 = V::neg_mul_add(t1, c2, t2 * s2);
+    let t7 = qd1 + qd2;
+    let t8 = t7 * t7;
+    let t9 = V::neg_mul_add(V::splat(p.a2), t8, t6);
+    let t10 = V::mul_add(t4, s4, t9 * c4);
+    let t11 = V::splat(0.5) * c4;
+    let t12 = V::neg_mul_add(t9, s4, t4 * c4);
+    let t13 = t4 + V::mul_add(t11, t12, t5 * t10);
+    let t14 = V::mul_add(
+        V::splat(p.a2),
+        t13,
+        V::mul_add(V::splat(0.3375), t3, V::splat(0.05296875) * t0),
+    ) + V::mul_add(V::splat(0.0002), t0 + qdd4, V::splat(0.0005) * t0);
+    let t15 = V::splat(0.0002) * (t0 + qdd4);
+    let o = out.as_flattened_mut();
+    V::write4(
+        [
+            V::mul_add(
+                V::splat(0.18203125),
+                qdd1,
+                V::mul_add(
+                    V::splat(p.a1),
+                    V::mul_add(
+                        V::mul_add(V::splat(3.0), t3, V::splat(0.3375) * t0) + t13,
+                        c2,
+                        (V::neg_mul_add(V::splat(0.3375), t8, V::splat(3.0) * t6)
+                            + (t9 + V::neg_mul_add(t5, t12, t11 * t10))) * s2,
+                    ),
+                    t14,
+                ),
+            ),
+            t14,
+            V::splat(1.5) * (qdd3 + V::splat(9.81)),
+            t15,
+        ],
+        o,
+        4,
+        0,
+    );
+}
+
+/// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` and `out` differ in length.
+#[inline]
+pub fn inverse_dynamics_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { inverse_dynamics_many_avx2(q, qd, qdd, out) };
+    }
+    inverse_dynamics_many_portable(q, qd, qdd, out)
+}
+
+/// [`inverse_dynamics_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn inverse_dynamics_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<
+            Portable,
+        >(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// [`inverse_dynamics_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn inverse_dynamics_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` and `out` differ in length.
+#[inline]
+pub fn inverse_dynamics_with_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { inverse_dynamics_with_many_avx2(q, qd, qdd, p, out) };
+    }
+    inverse_dynamics_with_many_portable(q, qd, qdd, p, out)
+}
+
+/// [`inverse_dynamics_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn inverse_dynamics_with_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Portable>(q, qd, qdd, p, o),
+    );
+}
+
+/// [`inverse_dynamics_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn inverse_dynamics_with_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, p, o),
+    );
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant, clippy::extra_unused_type_parameters)]
+fn gravity_lanes<V: Lane>(
+    _q: &[[f64; DOF]; LANES],
+    _p: &Params,
+    out: &mut [[f64; DOF]; LANES],
+) {
+    let o = out.as_flattened_mut();
+    for l in 0..LANES {
+        o[l * 4..][..4].copy_from_slice(&[0.0, 0.0, 14.715, 0.0]);
+    }
+}
+
+/// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn gravity_many(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { gravity_many_avx2(q, out) };
+    }
+    gravity_many_portable(q, out)
+}
+
+/// [`gravity_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn gravity_many_portable(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`gravity_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn gravity_many_avx2(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn gravity_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { gravity_with_many_avx2(q, p, out) };
+    }
+    gravity_with_many_portable(q, p, out)
+}
+
+/// [`gravity_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn gravity_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Portable>(q, p, o));
+}
+
+/// [`gravity_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn gravity_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx>(q, p, o));
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn mass_matrix_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q4: V = column(q, 3);
+    let ([s2, s4], [c2, c4]) = V::sin_cos_all([q2, q4]);
+    let t0 = V::splat(p.a1) * c2;
+    let t1 = V::splat(p.a2) + t0;
+    let t2 = V::splat(0.5) * s4;
+    let t3 = V::splat(p.a1) * s2;
+    let t4 = V::mul_add(t1, s4, t3 * c4);
+    let t5 = V::splat(0.5) * c4;
+    let t6 = V::neg_mul_add(t3, s4, t1 * c4);
+    let t7 = t1 + V::mul_add(t5, t6, t2 * t4);
+    let t8 = V::splat(p.a2) * s4;
+    let t9 = V::splat(p.a2) * c4;
+    let t10 = V::splat(p.a2) + V::mul_add(t5, t9, t2 * t8);
+    let t11 = V::mul_add(V::splat(p.a2), t10, V::splat(0.05366875));
+    let t12 = V::mul_add(
+        V::splat(p.a1),
+        V::mul_add(t10 + V::splat(0.3375), c2, V::neg_mul_add(t2, t9, t5 * t8) * s2),
+        t11,
+    );
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::mul_add(
+                V::splat(p.a1),
+                V::mul_add(
+                    V::mul_add(V::splat(3.0), t0, V::splat(0.3375)) + t7,
+                    c2,
+                    V::mul_add(V::splat(3.0), t3, t3 + V::neg_mul_add(t2, t6, t5 * t4))
+                        * s2,
+                ),
+                V::mul_add(
+                    V::splat(p.a2),
+                    t7,
+                    V::mul_add(V::splat(0.3375), t0, V::splat(0.05296875)),
+                ) + V::splat(0.0007),
+            ) + V::splat(0.18203125),
+            t12,
+            V::splat(0.0),
+            V::splat(0.0002),
+        ],
+        o,
+        16,
+        0,
+    );
+    V::write4([t12, t11, V::splat(0.0), V::splat(0.0002)], o, 16, 4);
+    for l in 0..LANES {
+        o[l * 16 + 8..][..4].copy_from_slice(&[0.0, 0.0, 1.5, 0.0]);
+        o[l * 16 + 12..][..4].copy_from_slice(&[0.0002, 0.0002, 0.0, 0.0002]);
+    }
+}
+
+/// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn mass_matrix_many(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { mass_matrix_many_avx2(q, out) };
+    }
+    mass_matrix_many_portable(q, out)
+}
+
+/// [`mass_matrix_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn mass_matrix_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`mass_matrix_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn mass_matrix_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn mass_matrix_with_many(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { mass_matrix_with_many_avx2(q, p, out) };
+    }
+    mass_matrix_with_many_portable(q, p, out)
+}
+
+/// [`mass_matrix_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn mass_matrix_with_many_portable(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, p, o));
+}
+
+/// [`mass_matrix_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn mass_matrix_with_many_avx2(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, p, o));
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -1792,6 +2175,9 @@ pub mod support {
         fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
         /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
         fn small(self) -> bool;
+        /// `sign(x)` of every lane: 1, -1, or 0 at 0 and NaN (the direction of a Coulomb
+        /// friction).
+        fn sign(self) -> Self;
         /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
         /// its rounding), for lanes that are [`Lane::small`].
         fn sin_cos(self) -> (Self, Self);
@@ -1848,6 +2234,12 @@ pub mod support {
             self.0.iter().all(|x| x.abs() < 100000.0)
         }
         #[inline(always)]
+        fn sign(self) -> Self {
+            Self(
+                self.0.map(|x| if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }),
+            )
+        }
+        #[inline(always)]
         fn sin_cos(self) -> (Self, Self) {
             let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
             for l in 0..4 {
@@ -1872,40 +2264,35 @@ pub mod support {
         type Output = Self;
         #[inline(always)]
         fn neg(self) -> Self {
-            Self(self.0.map(|x| -x))
+            let a = self.0;
+            Self([-a[0], -a[1], -a[2], -a[3]])
         }
     }
 
     impl core::ops::Add for Portable {
         type Output = Self;
         #[inline(always)]
-        fn add(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Add::add(self.0[l], rhs.0[l]);
-            }
-            self
+        fn add(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]])
         }
     }
 
     impl core::ops::Sub for Portable {
         type Output = Self;
         #[inline(always)]
-        fn sub(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Sub::sub(self.0[l], rhs.0[l]);
-            }
-            self
+        fn sub(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]])
         }
     }
 
     impl core::ops::Mul for Portable {
         type Output = Self;
         #[inline(always)]
-        fn mul(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Mul::mul(self.0[l], rhs.0[l]);
-            }
-            self
+        fn mul(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
         }
     }
 
@@ -1941,6 +2328,41 @@ pub mod support {
             let mut o = [filler; L];
             f(&group, &mut o);
             rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// Runs `f` on each group of `L` states, a state's parts (`q`, `q̇`, ...) in the same place
+    /// of each input, and the group of `out` it fills. The last group, if shorter, is padded
+    /// with copies of its last state, and only its own outputs are kept.
+    ///
+    /// # Panics
+    /// If an input and `out` differ in length.
+    #[inline(always)]
+    pub fn batch_states<I: Copy, O: Copy, const K: usize, const L: usize>(
+        inputs: [&[I]; K],
+        out: &mut [O],
+        f: impl Fn([&[I; L]; K], &mut [O; L]),
+    ) {
+        for input in inputs {
+            assert_eq!(
+                input.len(), out.len(), "a batch function takes one output a state"
+            );
+        }
+        let groups = inputs.map(|input| input.as_chunks::<L>());
+        let (outs, rest_out) = out.as_chunks_mut::<L>();
+        for (g, o) in outs.iter_mut().enumerate() {
+            f(core::array::from_fn(|k| &groups[k].0[g]), o);
+        }
+        if let Some(&filler) = rest_out.first() {
+            let padded: [[I; L]; K] = core::array::from_fn(|k| {
+                let rest = groups[k].1;
+                let mut group = [rest[rest.len() - 1]; L];
+                group[..rest.len()].copy_from_slice(rest);
+                group
+            });
+            let mut o = [filler; L];
+            f(core::array::from_fn(|k| &padded[k]), &mut o);
+            rest_out.copy_from_slice(&o[..rest_out.len()]);
         }
     }
 
@@ -2048,6 +2470,21 @@ pub mod support {
                             _mm256_set1_pd(100000.0),
                         ),
                     ) == 15
+                }
+            }
+            #[inline(always)]
+            fn sign(self) -> Self {
+                unsafe {
+                    let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
+                    let above = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, zero),
+                        one,
+                    );
+                    let below = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, zero),
+                        one,
+                    );
+                    Self(_mm256_sub_pd(above, below))
                 }
             }
             #[inline(always)]

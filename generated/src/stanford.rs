@@ -1471,6 +1471,9 @@ pub mod support {
         fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
         /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
         fn small(self) -> bool;
+        /// `sign(x)` of every lane: 1, -1, or 0 at 0 and NaN (the direction of a Coulomb
+        /// friction).
+        fn sign(self) -> Self;
         /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
         /// its rounding), for lanes that are [`Lane::small`].
         fn sin_cos(self) -> (Self, Self);
@@ -1527,6 +1530,12 @@ pub mod support {
             self.0.iter().all(|x| x.abs() < 100000.0)
         }
         #[inline(always)]
+        fn sign(self) -> Self {
+            Self(
+                self.0.map(|x| if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }),
+            )
+        }
+        #[inline(always)]
         fn sin_cos(self) -> (Self, Self) {
             let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
             for l in 0..4 {
@@ -1551,40 +1560,35 @@ pub mod support {
         type Output = Self;
         #[inline(always)]
         fn neg(self) -> Self {
-            Self(self.0.map(|x| -x))
+            let a = self.0;
+            Self([-a[0], -a[1], -a[2], -a[3]])
         }
     }
 
     impl core::ops::Add for Portable {
         type Output = Self;
         #[inline(always)]
-        fn add(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Add::add(self.0[l], rhs.0[l]);
-            }
-            self
+        fn add(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]])
         }
     }
 
     impl core::ops::Sub for Portable {
         type Output = Self;
         #[inline(always)]
-        fn sub(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Sub::sub(self.0[l], rhs.0[l]);
-            }
-            self
+        fn sub(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]])
         }
     }
 
     impl core::ops::Mul for Portable {
         type Output = Self;
         #[inline(always)]
-        fn mul(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Mul::mul(self.0[l], rhs.0[l]);
-            }
-            self
+        fn mul(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
         }
     }
 
@@ -1620,6 +1624,41 @@ pub mod support {
             let mut o = [filler; L];
             f(&group, &mut o);
             rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// Runs `f` on each group of `L` states, a state's parts (`q`, `q̇`, ...) in the same place
+    /// of each input, and the group of `out` it fills. The last group, if shorter, is padded
+    /// with copies of its last state, and only its own outputs are kept.
+    ///
+    /// # Panics
+    /// If an input and `out` differ in length.
+    #[inline(always)]
+    pub fn batch_states<I: Copy, O: Copy, const K: usize, const L: usize>(
+        inputs: [&[I]; K],
+        out: &mut [O],
+        f: impl Fn([&[I; L]; K], &mut [O; L]),
+    ) {
+        for input in inputs {
+            assert_eq!(
+                input.len(), out.len(), "a batch function takes one output a state"
+            );
+        }
+        let groups = inputs.map(|input| input.as_chunks::<L>());
+        let (outs, rest_out) = out.as_chunks_mut::<L>();
+        for (g, o) in outs.iter_mut().enumerate() {
+            f(core::array::from_fn(|k| &groups[k].0[g]), o);
+        }
+        if let Some(&filler) = rest_out.first() {
+            let padded: [[I; L]; K] = core::array::from_fn(|k| {
+                let rest = groups[k].1;
+                let mut group = [rest[rest.len() - 1]; L];
+                group[..rest.len()].copy_from_slice(rest);
+                group
+            });
+            let mut o = [filler; L];
+            f(core::array::from_fn(|k| &padded[k]), &mut o);
+            rest_out.copy_from_slice(&o[..rest_out.len()]);
         }
     }
 
@@ -1727,6 +1766,21 @@ pub mod support {
                             _mm256_set1_pd(100000.0),
                         ),
                     ) == 15
+                }
+            }
+            #[inline(always)]
+            fn sign(self) -> Self {
+                unsafe {
+                    let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
+                    let above = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, zero),
+                        one,
+                    );
+                    let below = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, zero),
+                        one,
+                    );
+                    Self(_mm256_sub_pd(above, below))
                 }
             }
             #[inline(always)]

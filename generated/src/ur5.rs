@@ -2682,6 +2682,1606 @@ pub fn jacobian_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 
     batch(q, out, |q, o| jacobian_lanes::<Avx>(q, p, o));
 }
 
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn inverse_dynamics_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    qd: &[[f64; DOF]; LANES],
+    qdd: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[f64; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let qd1: V = column(qd, 0);
+    let qd2: V = column(qd, 1);
+    let qd3: V = column(qd, 2);
+    let qd4: V = column(qd, 3);
+    let qd5: V = column(qd, 4);
+    let qd6: V = column(qd, 5);
+    let qdd1: V = column(qdd, 0);
+    let qdd2: V = column(qdd, 1);
+    let qdd3: V = column(qdd, 2);
+    let qdd4: V = column(qdd, 3);
+    let qdd5: V = column(qdd, 4);
+    let qdd6: V = column(qdd, 5);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = c2 * qd1;
+    let t1 = s2 * qd1;
+    let t2 = V::neg_mul_add(V::splat(0.202178977), t1, V::splat(0.51288240625) * qd2);
+    let t3 = t0 * qd2;
+    let t4 = V::mul_add(s2, qdd1, t3);
+    let t5 = V::mul_add(t1, t0, qdd2);
+    let t6 = V::mul_add(V::splat(9.81), c2, V::splat(p.a2) * t5);
+    let t7 = V::mul_add(t0, qd3, t4);
+    let t8 = t1 * qd2;
+    let t9 = V::mul_add(c2, qdd1, -t8);
+    let t10 = V::mul_add(t1, qd3, -t9);
+    let t11 = V::neg_mul_add(s3, t10, c3 * t7);
+    let t12 = V::neg_mul_add(t1, s3, t0 * c3);
+    let t13 = qd2 + qd3;
+    let t14 = V::mul_add(t0, s3, t1 * c3);
+    let t15 = V::neg_mul_add(V::splat(0.00926175), t14, V::splat(0.0843965) * t13);
+    let t16 = qdd2 + qdd3;
+    let t17 = V::mul_add(
+        V::splat(9.81),
+        s2,
+        V::splat(p.a2) * V::neg_mul_add(qd2, qd2, -t0 * t0),
+    );
+    let t18 = V::mul_add(t14, t12, t16);
+    let t19 = V::mul_add(V::splat(p.a3), t18, V::neg_mul_add(t17, s3, t6 * c3));
+    let t20 = t13 + qd4;
+    let t21 = V::neg_mul_add(t12, c4, t14 * s4);
+    let t22 = V::mul_add(V::splat(0.00208386956), t21, V::splat(3.5853228e-5) * t20);
+    let t23 = V::mul_add(V::splat(3.5853228e-5), t21, V::splat(0.0015597076364) * t20);
+    let t24 = V::mul_add(t12, qd4, t11);
+    let t25 = V::neg_mul_add(s3, t7, -c3 * t10);
+    let t26 = V::mul_add(t14, qd4, -t25);
+    let t27 = V::neg_mul_add(s4, t26, c4 * t24);
+    let t28 = t8 - t9;
+    let t29 = V::splat(p.a2) * t28;
+    let t30 = V::mul_add(t14, t13, -t25);
+    let t31 = V::mul_add(V::splat(p.a3), t30, t29);
+    let t32 = V::mul_add(t12, s4, t14 * c4);
+    let t33 = V::neg_mul_add(t21, t21, -t32 * t32);
+    let t34 = V::mul_add(V::splat(p.d4), t33, t31);
+    let t35 = V::neg_mul_add(t13, t13, -t12 * t12);
+    let t36 = V::mul_add(V::splat(p.a3), t35, V::mul_add(t6, s3, t17 * c3));
+    let t37 = V::mul_add(t20, t21, t27);
+    let t38 = V::mul_add(V::splat(p.d4), t37, V::neg_mul_add(t19, c4, t36 * s4));
+    let t39 = -t21 - qd5;
+    let t40 = V::neg_mul_add(t32, s5, t20 * c5);
+    let t41 = V::neg_mul_add(V::splat(3.5853228e-5), t39, V::splat(0.00208386956) * t40);
+    let t42 = V::neg_mul_add(
+        V::splat(3.5853228e-5),
+        t40,
+        V::splat(0.0015597076364) * t39,
+    );
+    let t43 = V::mul_add(t20, qd5, t27);
+    let t44 = t16 + qdd4;
+    let t45 = V::mul_add(t32, qd5, -t44);
+    let t46 = V::neg_mul_add(s5, t45, c5 * t43);
+    let t47 = V::mul_add(t20, s5, t32 * c5);
+    let t48 = V::neg_mul_add(t40, t40, -t47 * t47);
+    let t49 = V::neg_mul_add(V::splat(p.d5), t48, -t38);
+    let t50 = V::mul_add(s4, t24, c4 * t26);
+    let t51 = V::mul_add(t32, t20, -t50);
+    let t52 = V::mul_add(V::splat(p.d4), t51, V::mul_add(t19, s4, t36 * c4));
+    let t53 = V::mul_add(t39, t40, t46);
+    let t54 = V::neg_mul_add(V::splat(p.d5), t53, V::neg_mul_add(t52, s5, t34 * c5));
+    let t55 = t40 + qd6;
+    let t56 = V::splat(8.07795975001e-5) * t55;
+    let t57 = V::neg_mul_add(t47, s6, t39 * c6);
+    let t58 = V::mul_add(t39, qd6, t46);
+    let t59 = -t50 - qdd5;
+    let t60 = V::mul_add(t47, qd6, -t59);
+    let t61 = V::neg_mul_add(s6, t60, c6 * t58);
+    let t62 = V::neg_mul_add(s5, t43, -c5 * t45);
+    let t63 = V::mul_add(t47, t39, -t62);
+    let t64 = V::neg_mul_add(V::splat(p.d5), t63, V::mul_add(t34, s5, t52 * c5));
+    let t65 = V::mul_add(t57, t55, -t61);
+    let t66 = V::mul_add(V::splat(p.d6), t65, V::neg_mul_add(t64, s6, t49 * c6));
+    let t67 = V::mul_add(
+        V::splat(0.0002177761),
+        t66,
+        V::mul_add(V::splat(0.0001094694024999), t61, t56 * t57),
+    );
+    let t68 = V::neg_mul_add(s6, t58, -c6 * t60);
+    let t69 = V::mul_add(t39, s6, t47 * c6);
+    let t70 = V::mul_add(t69, t55, t68);
+    let t71 = V::mul_add(V::splat(p.d6), t70, V::mul_add(t49, s6, t64 * c6));
+    let t72 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t71,
+        V::neg_mul_add(t56, t69, V::splat(0.0001094694024999) * t68),
+    );
+    let t73 = V::neg_mul_add(V::splat(0.0002177761), t70, V::splat(0.1879) * t71);
+    let t74 = V::neg_mul_add(V::splat(0.0002177761), t65, V::splat(0.1879) * t66);
+    let t75 = V::mul_add(t74, c6, t73 * s6);
+    let t76 = V::neg_mul_add(
+        V::splat(p.d6),
+        t75,
+        V::neg_mul_add(
+            t72,
+            s6,
+            V::mul_add(
+                t67,
+                c6,
+                V::mul_add(
+                    V::splat(0.0021942),
+                    t54,
+                    V::neg_mul_add(
+                        V::splat(0.01991846),
+                        t49,
+                        V::mul_add(
+                            V::splat(0.0024093371964),
+                            t46,
+                            V::neg_mul_add(t40, t42, t39 * t41),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t77 = V::mul_add(
+        V::splat(0.000190249),
+        t62 + qdd6,
+        V::neg_mul_add(
+            V::splat(0.0021942),
+            t64,
+            V::neg_mul_add(
+                V::splat(3.5853228e-5),
+                t59,
+                V::neg_mul_add(
+                    t47,
+                    V::mul_add(V::splat(0.0024093371964), t39, -t42),
+                    V::splat(0.00208386956) * t62,
+                ),
+            ),
+        ),
+    );
+    let t78 = V::neg_mul_add(t74, s6, t73 * c6);
+    let t79 = V::mul_add(
+        V::splat(1.219),
+        t64,
+        V::mul_add(
+            V::splat(0.01991846),
+            V::mul_add(t47, t40, t59),
+            V::splat(0.0021942) * t63,
+        ),
+    ) + t78;
+    let t80 = V::neg_mul_add(t57, t57, -t69 * t69);
+    let t81 = V::mul_add(
+        V::splat(1.219),
+        t54,
+        V::mul_add(
+            V::splat(0.01991846),
+            V::neg_mul_add(t39, t39, -t47 * t47),
+            V::splat(0.0021942) * t53,
+        ),
+    )
+        + V::neg_mul_add(
+            V::splat(0.0002177761),
+            t80,
+            V::splat(0.1879) * V::mul_add(V::splat(p.d6), t80, t54),
+        );
+    let t82 = V::mul_add(t81, c5, t79 * s5);
+    let t83 = V::neg_mul_add(
+        V::splat(p.d5),
+        t82,
+        V::neg_mul_add(
+            t77,
+            s5,
+            V::mul_add(
+                t76,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.0021942),
+                    t38,
+                    V::neg_mul_add(
+                        V::splat(0.01991846),
+                        t34,
+                        V::mul_add(
+                            V::splat(0.0024093371964),
+                            t27,
+                            V::neg_mul_add(t21, t23, t20 * t22),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t84 = V::mul_add(
+        V::splat(0.0021942),
+        t52,
+        V::mul_add(
+            V::splat(0.00208386956),
+            t50,
+            V::neg_mul_add(
+                t32,
+                V::mul_add(V::splat(0.0024093371964), t20, -t23),
+                V::splat(3.5853228e-5) * t44,
+            ),
+        ),
+    )
+        - V::mul_add(
+            V::splat(p.d6),
+            t78,
+            V::mul_add(
+                t72,
+                c6,
+                V::mul_add(
+                    t67,
+                    s6,
+                    V::mul_add(
+                        V::splat(0.01991846),
+                        t64,
+                        V::neg_mul_add(
+                            V::splat(3.5853228e-5),
+                            t62,
+                            V::mul_add(
+                                V::splat(0.0015597076364),
+                                t59,
+                                t47 * V::mul_add(V::splat(0.0024093371964), t40, -t41),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t85 = V::neg_mul_add(t81, s5, t79 * c5);
+    let t86 = V::mul_add(
+        V::splat(1.219),
+        t52,
+        V::neg_mul_add(
+            V::splat(0.0021942),
+            t51,
+            V::splat(0.01991846) * V::mul_add(t32, t21, t44),
+        ),
+    ) + t85;
+    let t87 = V::mul_add(
+        V::splat(1.219),
+        t38,
+        V::neg_mul_add(
+            V::splat(0.0021942),
+            t37,
+            V::splat(0.01991846) * V::neg_mul_add(t20, t20, -t32 * t32),
+        ),
+    )
+        - (V::mul_add(
+            V::splat(1.219),
+            t49,
+            V::mul_add(
+                V::splat(0.01991846),
+                V::mul_add(t39, t40, -t46),
+                V::splat(0.0021942) * t48,
+            ),
+        ) + t75);
+    let t88 = V::neg_mul_add(t87, c4, t86 * s4);
+    let t89 = V::neg_mul_add(
+        V::splat(p.d4),
+        t88,
+        V::mul_add(
+            t84,
+            s4,
+            V::mul_add(
+                t83,
+                c4,
+                V::neg_mul_add(
+                    V::splat(0.061745),
+                    t19,
+                    V::neg_mul_add(
+                        V::splat(0.00926175),
+                        t16,
+                        V::neg_mul_add(
+                            t12,
+                            V::mul_add(V::splat(0.0860327425), t13, -t15),
+                            V::splat(0.0058302425) * t11,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t90 = V::neg_mul_add(V::splat(0.00926175), t13, V::splat(0.0058302425) * t14);
+    let t91 = V::mul_add(t87, s4, t86 * c4);
+    let t92 = V::mul_add(
+        V::splat(2.33),
+        t31,
+        V::mul_add(
+            V::splat(0.061745),
+            V::neg_mul_add(t12, t12, -t14 * t14),
+            V::splat(0.3495) * t30,
+        ),
+    )
+        + (V::mul_add(
+            V::splat(1.219),
+            t34,
+            V::neg_mul_add(
+                V::splat(0.0021942),
+                t33,
+                V::splat(0.01991846) * V::mul_add(t20, t21, -t27),
+            ),
+        ) + t82);
+    let t93 = V::mul_add(
+        V::splat(p.a3),
+        t92,
+        -(V::mul_add(
+            V::splat(p.d4),
+            t91,
+            V::neg_mul_add(
+                t84,
+                c4,
+                V::mul_add(
+                    t83,
+                    s4,
+                    V::neg_mul_add(
+                        V::splat(0.3495),
+                        t31,
+                        V::mul_add(
+                            V::splat(0.061745),
+                            t36,
+                            V::mul_add(
+                                V::splat(0.0860327425),
+                                t25,
+                                V::neg_mul_add(t14, t15, t13 * t90),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        )),
+    );
+    let t94 = V::neg_mul_add(V::splat(0.202178977), qd2, V::splat(0.1229615592128) * t1);
+    let t95 = V::mul_add(
+        V::splat(p.d5),
+        t85,
+        V::mul_add(
+            t77,
+            c5,
+            V::mul_add(
+                t76,
+                s5,
+                V::mul_add(
+                    V::splat(0.01991846),
+                    t52,
+                    V::mul_add(
+                        V::splat(3.5853228e-5),
+                        t50,
+                        V::mul_add(
+                            V::splat(0.0015597076364),
+                            t44,
+                            t32 * V::mul_add(V::splat(0.0024093371964), t21, -t22),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t96 = V::mul_add(
+        V::splat(0.3495),
+        t19,
+        V::mul_add(
+            V::splat(0.0843965),
+            t16,
+            V::neg_mul_add(
+                V::splat(0.00926175),
+                t11,
+                t12 * V::mul_add(V::splat(0.0860327425), t14, -t90),
+            ),
+        ),
+    ) + t95;
+    let t97 = V::mul_add(
+        V::splat(2.33),
+        t36,
+        V::mul_add(V::splat(0.061745), V::mul_add(t14, t13, t25), V::splat(0.3495) * t35),
+    ) + t91;
+    let t98 = V::mul_add(
+        V::splat(2.33),
+        t19,
+        V::mul_add(
+            V::splat(0.061745),
+            V::mul_add(t12, t13, -t11),
+            V::splat(0.3495) * t18,
+        ),
+    ) + t88;
+    let t99 = V::mul_add(t98, c3, t97 * s3);
+    let t100 = V::splat(0.000190249) * (t62 + qdd6);
+    let o = out.as_flattened_mut();
+    V::write4(
+        [
+            V::mul_add(
+                V::splat(0.00667378213),
+                qdd1,
+                V::neg_mul_add(
+                    c2,
+                    V::mul_add(
+                        V::splat(p.a2),
+                        V::mul_add(
+                            V::splat(8.393),
+                            t29,
+                            V::mul_add(
+                                V::splat(0.95143048),
+                                V::neg_mul_add(t0, t0, -t1 * t1),
+                                V::splat(1.7835125) * t28,
+                            ),
+                        ) + t92,
+                        -(V::neg_mul_add(
+                            c3,
+                            t93,
+                            V::mul_add(
+                                t89,
+                                s3,
+                                V::mul_add(
+                                    t94,
+                                    qd2,
+                                    V::neg_mul_add(
+                                        V::splat(1.7835125),
+                                        t29,
+                                        V::mul_add(
+                                            V::splat(0.95143048),
+                                            t17,
+                                            V::neg_mul_add(t1, t2, V::splat(0.6207365654628) * t9),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        )),
+                    ),
+                    V::mul_add(
+                        s3,
+                        t93,
+                        V::mul_add(
+                            t89,
+                            c3,
+                            V::neg_mul_add(
+                                V::splat(0.202178977),
+                                qdd2,
+                                V::neg_mul_add(
+                                    V::splat(0.95143048),
+                                    t6,
+                                    V::mul_add(
+                                        V::splat(0.1229615592128),
+                                        t4,
+                                        t0 * V::neg_mul_add(V::splat(0.6207365654628), qd2, t2),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ) * s2,
+                ),
+            ),
+            V::mul_add(
+                V::splat(p.a2),
+                V::mul_add(
+                    V::splat(8.393),
+                    t6,
+                    V::mul_add(V::splat(0.95143048), t3 - t4, V::splat(1.7835125) * t5),
+                ) + t99,
+                V::neg_mul_add(
+                    V::splat(p.a3),
+                    V::neg_mul_add(t99, c3, V::neg_mul_add(t98, s3, t97 * c3) * s3),
+                    V::mul_add(
+                        V::splat(0.51288240625),
+                        qdd2,
+                        V::mul_add(
+                            V::splat(1.7835125),
+                            t6,
+                            V::neg_mul_add(
+                                V::splat(0.202178977),
+                                t4,
+                                t0 * V::mul_add(V::splat(0.6207365654628), t1, -t94),
+                            ),
+                        ),
+                    ) + t96,
+                ),
+            ),
+            V::mul_add(V::splat(p.a3), t98, t96),
+            t95,
+        ],
+        o,
+        6,
+        0,
+    );
+    let e = [
+        V::store(
+            -(V::mul_add(
+                V::splat(p.d6),
+                t78,
+                V::mul_add(
+                    t72,
+                    c6,
+                    V::mul_add(
+                        t67,
+                        s6,
+                        V::mul_add(
+                            V::splat(0.01991846),
+                            t64,
+                            V::neg_mul_add(
+                                V::splat(3.5853228e-5),
+                                t62,
+                                V::mul_add(
+                                    V::splat(0.0015597076364),
+                                    t59,
+                                    t47 * V::mul_add(V::splat(0.0024093371964), t40, -t41),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            )),
+        ),
+        V::store(t100),
+    ];
+    for l in 0..LANES {
+        o[l * 6 + 4] = e[0][l];
+        o[l * 6 + 5] = e[1][l];
+    }
+}
+
+/// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` and `out` differ in length.
+#[inline]
+pub fn inverse_dynamics_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { inverse_dynamics_many_avx2(q, qd, qdd, out) };
+    }
+    inverse_dynamics_many_portable(q, qd, qdd, out)
+}
+
+/// [`inverse_dynamics_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn inverse_dynamics_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<
+            Portable,
+        >(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// [`inverse_dynamics_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn inverse_dynamics_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` and `out` differ in length.
+#[inline]
+pub fn inverse_dynamics_with_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { inverse_dynamics_with_many_avx2(q, qd, qdd, p, out) };
+    }
+    inverse_dynamics_with_many_portable(q, qd, qdd, p, out)
+}
+
+/// [`inverse_dynamics_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn inverse_dynamics_with_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Portable>(q, qd, qdd, p, o),
+    );
+}
+
+/// [`inverse_dynamics_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn inverse_dynamics_with_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, p, o),
+    );
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn gravity_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[f64; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = V::splat(9.81) * c2;
+    let t1 = V::splat(9.81) * s2;
+    let t2 = V::mul_add(t1, c3, t0 * s3);
+    let t3 = V::neg_mul_add(t1, s3, t0 * c3);
+    let t4 = V::mul_add(t3, s4, t2 * c4);
+    let t5 = t4 * c5;
+    let t6 = V::splat(0.0021942) * t5;
+    let t7 = V::neg_mul_add(t3, c4, t2 * s4);
+    let t8 = t4 * s5;
+    let t9 = V::splat(0.0002177761) * s6;
+    let t10 = V::neg_mul_add(t7, s6, t5 * c6);
+    let t11 = V::splat(0.0002177761) * c6;
+    let t12 = V::neg_mul_add(t5, s6, -t7 * c6);
+    let t13 = V::splat(0.1879) * s6;
+    let t14 = V::splat(0.1879) * c6;
+    let t15 = V::mul_add(t14, t12, t13 * t10);
+    let t16 = V::neg_mul_add(
+        V::splat(p.d6),
+        t15,
+        V::mul_add(
+            t11,
+            t12,
+            V::mul_add(
+                t9,
+                t10,
+                V::neg_mul_add(V::splat(0.0021942), t8, V::splat(0.01991846) * t7),
+            ),
+        ),
+    );
+    let t17 = V::neg_mul_add(t13, t12, t14 * t10);
+    let t18 = V::mul_add(V::splat(1.219), t5, t17);
+    let t19 = V::splat(1.4069) * t8;
+    let t20 = V::neg_mul_add(t19, c5, t18 * s5);
+    let t21 = V::neg_mul_add(
+        V::splat(p.d5),
+        t20,
+        V::mul_add(t16, c5, V::neg_mul_add(V::splat(0.0021942), t7, t6 * s5)),
+    );
+    let t22 = V::mul_add(
+        V::splat(0.0021942),
+        t4,
+        -(V::mul_add(
+            V::splat(p.d6),
+            t17,
+            V::mul_add(t9, t12, V::neg_mul_add(t11, t10, V::splat(0.01991846) * t5)),
+        )),
+    );
+    let t23 = V::mul_add(t18, c5, t19 * s5);
+    let t24 = V::mul_add(V::splat(1.219), t4, t23);
+    let t25 = V::mul_add(
+        V::splat(1.219),
+        t7,
+        -(V::neg_mul_add(V::splat(1.219), t7, t15)),
+    );
+    let t26 = V::neg_mul_add(t25, c4, t24 * s4);
+    let t27 = V::neg_mul_add(
+        V::splat(p.d4),
+        t26,
+        V::mul_add(t22, s4, V::neg_mul_add(V::splat(0.061745), t3, t21 * c4)),
+    );
+    let t28 = V::mul_add(t25, s4, t24 * c4);
+    let t29 = V::mul_add(
+        V::splat(p.a3),
+        t20,
+        -(V::mul_add(
+            V::splat(p.d4),
+            t28,
+            V::neg_mul_add(t22, c4, V::mul_add(t21, s4, V::splat(0.061745) * t2)),
+        )),
+    );
+    let t30 = V::mul_add(
+        V::splat(p.d5),
+        t23,
+        V::mul_add(t16, s5, V::neg_mul_add(t6, c5, V::splat(0.01991846) * t4)),
+    );
+    let t31 = V::mul_add(V::splat(0.3495), t3, t30);
+    let t32 = V::mul_add(V::splat(2.33), t2, t28);
+    let t33 = V::mul_add(V::splat(2.33), t3, t26);
+    let t34 = V::mul_add(t33, c3, t32 * s3);
+    let o = out.as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(
+                c2,
+                V::mul_add(
+                    V::splat(p.a2),
+                    t20,
+                    -(V::neg_mul_add(
+                        c3,
+                        t29,
+                        V::mul_add(V::splat(9.3335330088), s2, t27 * s3),
+                    )),
+                ),
+                V::mul_add(s3, t29, V::neg_mul_add(V::splat(9.3335330088), c2, t27 * c3))
+                    * s2,
+            ),
+            V::mul_add(
+                V::splat(p.a2),
+                V::mul_add(V::splat(82.33533), c2, t34),
+                V::mul_add(
+                    V::splat(17.496257625),
+                    c2,
+                    V::neg_mul_add(
+                        V::splat(p.a3),
+                        V::neg_mul_add(t34, c3, V::neg_mul_add(t33, s3, t32 * c3) * s3),
+                        t31,
+                    ),
+                ),
+            ),
+            V::mul_add(V::splat(p.a3), t33, t31),
+            t30,
+        ],
+        o,
+        6,
+        0,
+    );
+    let e = [
+        V::store(
+            -(V::mul_add(
+                V::splat(p.d6),
+                t17,
+                V::mul_add(t9, t12, V::neg_mul_add(t11, t10, V::splat(0.01991846) * t5)),
+            )),
+        ),
+    ];
+    for l in 0..LANES {
+        o[l * 6 + 4] = e[0][l];
+        o[l * 6 + 5] = 0.0;
+    }
+}
+
+/// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn gravity_many(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { gravity_many_avx2(q, out) };
+    }
+    gravity_many_portable(q, out)
+}
+
+/// [`gravity_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn gravity_many_portable(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`gravity_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn gravity_many_avx2(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn gravity_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { gravity_with_many_avx2(q, p, out) };
+    }
+    gravity_with_many_portable(q, p, out)
+}
+
+/// [`gravity_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn gravity_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Portable>(q, p, o));
+}
+
+/// [`gravity_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn gravity_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx>(q, p, o));
+}
+
+/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn mass_matrix_lanes<V: Lane>(
+    q: &[[f64; DOF]; LANES],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]; LANES],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = V::mul_add(s2, c3, c2 * s3);
+    let t1 = V::neg_mul_add(s2, s3, c2 * c3);
+    let t2 = V::mul_add(t1, s4, t0 * c4);
+    let t3 = V::splat(p.a2) * c2;
+    let t4 = V::neg_mul_add(V::splat(p.a3), t1, -t3);
+    let t5 = V::splat(p.d4) * t2;
+    let t6 = t2 * c5;
+    let t7 = V::neg_mul_add(t1, c4, t0 * s4);
+    let t8 = V::splat(p.d4) * t7;
+    let t9 = V::neg_mul_add(V::splat(p.d5), t6, V::mul_add(t8, s5, t4 * c5));
+    let t10 = V::neg_mul_add(t7, s6, t6 * c6);
+    let t11 = t2 * s5;
+    let t12 = V::neg_mul_add(V::splat(p.d5), t11, V::neg_mul_add(t8, c5, t4 * s5));
+    let t13 = V::neg_mul_add(V::splat(p.d6), t10, V::neg_mul_add(t12, s6, -t5 * c6));
+    let t14 = V::mul_add(
+        V::splat(0.0002177761),
+        t13,
+        V::splat(0.0001094694024999) * t10,
+    );
+    let t15 = V::neg_mul_add(t6, s6, -t7 * c6);
+    let t16 = V::mul_add(V::splat(p.d6), t15, V::neg_mul_add(t5, s6, t12 * c6));
+    let t17 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t16,
+        V::splat(0.0001094694024999) * t15,
+    );
+    let t18 = V::neg_mul_add(V::splat(0.0002177761), t15, V::splat(0.1879) * t16);
+    let t19 = V::mul_add(V::splat(0.1879), t13, V::splat(0.0002177761) * t10);
+    let t20 = V::mul_add(t19, c6, t18 * s6);
+    let t21 = V::neg_mul_add(t19, s6, t18 * c6);
+    let t22 = V::mul_add(
+        V::splat(1.219),
+        t12,
+        V::neg_mul_add(V::splat(0.01991846), t7, V::splat(0.0021942) * t11),
+    ) + t21;
+    let t23 = V::mul_add(
+        V::splat(0.1879),
+        t9,
+        V::mul_add(V::splat(1.219), t9, V::splat(0.0021942) * t6),
+    );
+    let t24 = V::mul_add(t23, c5, t22 * s5);
+    let t25 = V::neg_mul_add(
+        V::splat(p.d5),
+        t24,
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(0.000190249),
+                t11,
+                V::neg_mul_add(
+                    V::splat(0.0021942),
+                    t12,
+                    V::neg_mul_add(
+                        V::splat(0.00208386956),
+                        t11,
+                        V::splat(3.5853228e-5) * t7,
+                    ),
+                ),
+            ),
+            s5,
+            V::mul_add(
+                V::neg_mul_add(
+                    V::splat(p.d6),
+                    t20,
+                    V::neg_mul_add(
+                        t17,
+                        s6,
+                        V::mul_add(
+                            t14,
+                            c6,
+                            V::mul_add(
+                                V::splat(0.0021942),
+                                t9,
+                                V::mul_add(
+                                    V::splat(0.0024093371964),
+                                    t6,
+                                    V::splat(0.01991846) * t5,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.0021942),
+                    t5,
+                    V::neg_mul_add(
+                        V::splat(0.01991846),
+                        t4,
+                        V::splat(0.0024093371964) * t2,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t26 = V::neg_mul_add(V::splat(0.0021942), t8, V::splat(0.00208386956) * t7)
+        - V::mul_add(
+            V::splat(p.d6),
+            t21,
+            V::mul_add(
+                t17,
+                c6,
+                V::mul_add(
+                    t14,
+                    s6,
+                    V::mul_add(
+                        V::splat(0.01991846),
+                        t12,
+                        V::neg_mul_add(
+                            V::splat(0.0015597076364),
+                            t7,
+                            V::splat(3.5853228e-5) * t11,
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t27 = V::neg_mul_add(V::splat(1.219), t8, V::splat(0.0021942) * t7)
+        + V::neg_mul_add(t23, s5, t22 * c5);
+    let t28 = V::splat(1.219) * t5;
+    let t29 = V::neg_mul_add(V::splat(0.0021942), t2, t28)
+        - (V::neg_mul_add(V::splat(0.01991846), t6, -t28) + t20);
+    let t30 = V::neg_mul_add(
+        V::splat(p.d4),
+        V::neg_mul_add(t29, c4, t27 * s4),
+        V::mul_add(t26, s4, V::mul_add(t25, c4, V::splat(0.0058302425) * t0)),
+    );
+    let t31 = V::neg_mul_add(V::splat(0.3495), t1, V::splat(2.33) * t4)
+        + (V::neg_mul_add(V::splat(0.01991846), t2, V::splat(1.219) * t4) + t24);
+    let t32 = V::mul_add(
+        V::splat(p.a3),
+        t31,
+        -(V::mul_add(
+            V::splat(p.d4),
+            V::mul_add(t29, s4, t27 * c4),
+            V::neg_mul_add(
+                t26,
+                c4,
+                V::mul_add(
+                    t25,
+                    s4,
+                    V::neg_mul_add(V::splat(0.3495), t4, V::splat(0.0860327425) * t1),
+                ),
+            ),
+        )),
+    );
+    let t33 = V::mul_add(V::splat(p.a2), c3, V::splat(p.a3));
+    let t34 = V::splat(p.a2) * s3;
+    let t35 = V::neg_mul_add(t33, c4, t34 * s4);
+    let t36 = V::mul_add(t33, s4, t34 * c4);
+    let t37 = V::splat(p.d5) + t36;
+    let t38 = s5 * t37;
+    let t39 = s5 * c6;
+    let t40 = V::splat(0.0001094694024999) * t39;
+    let t41 = c5 * t37;
+    let t42 = V::neg_mul_add(V::splat(p.d6), t39, V::neg_mul_add(t41, s6, -t35 * c6));
+    let t43 = V::mul_add(V::splat(0.0002177761), t42, t40);
+    let t44 = s5 * s6;
+    let t45 = V::neg_mul_add(V::splat(p.d6), t44, V::neg_mul_add(t35, s6, t41 * c6));
+    let t46 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t45,
+        -V::splat(0.0001094694024999) * t44,
+    );
+    let t47 = V::splat(0.0002177761) * t44;
+    let t48 = V::mul_add(V::splat(0.1879), t45, t47);
+    let t49 = V::splat(0.0002177761) * t39;
+    let t50 = V::mul_add(V::splat(0.1879), t42, t49);
+    let t51 = V::mul_add(t50, c6, t48 * s6);
+    let t52 = V::neg_mul_add(
+        V::splat(p.d6),
+        t51,
+        V::neg_mul_add(
+            t46,
+            s6,
+            V::mul_add(
+                t43,
+                c6,
+                V::mul_add(
+                    V::splat(0.0024093371964),
+                    s5,
+                    V::neg_mul_add(V::splat(0.0021942), t38, V::splat(0.01991846) * t35),
+                ),
+            ),
+        ),
+    );
+    let t53 = V::splat(0.00208386956) * c5;
+    let t54 = V::mul_add(
+        V::splat(0.000190249),
+        c5,
+        V::neg_mul_add(V::splat(0.0021942), t41, t53),
+    );
+    let t55 = V::neg_mul_add(t50, s6, t48 * c6);
+    let t56 = V::neg_mul_add(V::splat(0.0021942), c5, V::splat(1.219) * t41) + t55;
+    let t57 = V::splat(0.0021942) * s5;
+    let t58 = V::neg_mul_add(
+        V::splat(0.1879),
+        t38,
+        V::neg_mul_add(V::splat(1.219), t38, t57),
+    );
+    let t59 = V::mul_add(t58, c5, t56 * s5);
+    let t60 = V::neg_mul_add(
+        V::splat(p.d5),
+        t59,
+        V::neg_mul_add(t54, s5, V::neg_mul_add(V::splat(0.0021942), t35, t52 * c5)),
+    );
+    let t61 = V::mul_add(V::splat(0.0021942), t36, V::splat(3.5853228e-5))
+        - V::mul_add(
+            V::splat(p.d6),
+            t55,
+            V::mul_add(
+                t46,
+                c6,
+                V::mul_add(
+                    t43,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(3.5853228e-5),
+                        c5,
+                        V::splat(0.01991846) * t41,
+                    ),
+                ),
+            ),
+        );
+    let t62 = V::neg_mul_add(t58, s5, t56 * c5);
+    let t63 = V::mul_add(V::splat(1.219), t36, V::splat(0.01991846)) + t62;
+    let t64 = V::splat(1.219) * t35;
+    let t65 = -(V::neg_mul_add(V::splat(0.01991846), s5, -t64) + t51) + t64;
+    let t66 = V::neg_mul_add(t65, c4, t63 * s4);
+    let t67 = V::neg_mul_add(
+        V::splat(p.d4),
+        t66,
+        V::mul_add(
+            t61,
+            s4,
+            V::mul_add(
+                t60,
+                c4,
+                V::neg_mul_add(V::splat(0.061745), t33, -V::splat(0.00926175)),
+            ),
+        ),
+    );
+    let t68 = V::mul_add(t65, s4, t63 * c4);
+    let t69 = V::mul_add(
+        V::splat(p.a3),
+        t59,
+        -(V::mul_add(
+            V::splat(p.d4),
+            t68,
+            V::neg_mul_add(t61, c4, V::mul_add(t60, s4, V::splat(0.061745) * t34)),
+        )),
+    );
+    let t70 = V::neg_mul_add(
+        c2,
+        V::mul_add(V::splat(p.a2), t59, -(V::neg_mul_add(c3, t69, t67 * s3))),
+        V::mul_add(
+            s3,
+            t69,
+            V::mul_add(
+                t67,
+                c3,
+                V::neg_mul_add(
+                    V::splat(0.95143048),
+                    V::splat(p.a2),
+                    -V::splat(0.202178977),
+                ),
+            ),
+        ) * s2,
+    );
+    let t71 = V::splat(p.a3) * c4;
+    let t72 = V::splat(0.0024093371964) * s5;
+    let t73 = V::mul_add(V::splat(p.a3), s4, V::splat(p.d5));
+    let t74 = s5 * t73;
+    let t75 = c5 * t73;
+    let t76 = V::neg_mul_add(t75, s6, V::neg_mul_add(V::splat(p.d6), t39, t71 * c6));
+    let t77 = V::mul_add(V::splat(0.0002177761), t76, t40);
+    let t78 = V::mul_add(t75, c6, V::neg_mul_add(V::splat(p.d6), t44, t71 * s6));
+    let t79 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t78,
+        -V::splat(0.0001094694024999) * t44,
+    );
+    let t80 = V::mul_add(V::splat(0.1879), t78, t47);
+    let t81 = V::mul_add(V::splat(0.1879), t76, t49);
+    let t82 = V::mul_add(t81, c6, t80 * s6);
+    let t83 = V::neg_mul_add(
+        V::splat(p.d6),
+        t82,
+        V::neg_mul_add(
+            t79,
+            s6,
+            V::mul_add(
+                t77,
+                c6,
+                V::neg_mul_add(
+                    V::splat(0.0021942),
+                    t74,
+                    V::neg_mul_add(V::splat(0.01991846), t71, t72),
+                ),
+            ),
+        ),
+    );
+    let t84 = V::mul_add(
+        V::splat(0.000190249),
+        c5,
+        V::neg_mul_add(V::splat(0.0021942), t75, t53),
+    );
+    let t85 = V::neg_mul_add(t81, s6, t80 * c6);
+    let t86 = V::neg_mul_add(V::splat(0.0021942), c5, V::splat(1.219) * t75) + t85;
+    let t87 = V::neg_mul_add(
+        V::splat(0.1879),
+        t74,
+        V::neg_mul_add(V::splat(1.219), t74, t57),
+    );
+    let t88 = V::mul_add(t87, c5, t86 * s5);
+    let t89 = V::neg_mul_add(
+        V::splat(p.d5),
+        t88,
+        V::neg_mul_add(t84, s5, V::mul_add(t83, c5, V::splat(0.0021942) * t71)),
+    );
+    let t90 = V::splat(p.a3) * s4;
+    let t91 = V::mul_add(V::splat(0.0021942), t90, V::splat(3.5853228e-5))
+        - V::mul_add(
+            V::splat(p.d6),
+            t85,
+            V::mul_add(
+                t79,
+                c6,
+                V::mul_add(
+                    t77,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(3.5853228e-5),
+                        c5,
+                        V::splat(0.01991846) * t75,
+                    ),
+                ),
+            ),
+        );
+    let t92 = V::neg_mul_add(t87, s5, t86 * c5);
+    let t93 = V::mul_add(V::splat(1.219), t90, V::splat(0.01991846)) + t92;
+    let t94 = V::splat(1.219) * t71;
+    let t95 = -(V::neg_mul_add(V::splat(0.01991846), s5, t94) + t82) - t94;
+    let t96 = V::neg_mul_add(t95, c4, t93 * s4);
+    let t97 = V::neg_mul_add(
+        V::splat(p.d4),
+        t96,
+        V::mul_add(
+            t91,
+            s4,
+            V::mul_add(
+                t89,
+                c4,
+                V::neg_mul_add(V::splat(0.061745), V::splat(p.a3), -V::splat(0.00926175)),
+            ),
+        ),
+    );
+    let t98 = V::mul_add(t95, s4, t93 * c4);
+    let t99 = V::mul_add(
+        V::splat(p.a3),
+        t88,
+        -(V::mul_add(V::splat(p.d4), t98, V::neg_mul_add(t91, c4, t89 * s4))),
+    );
+    let t100 = V::neg_mul_add(
+        c2,
+        V::mul_add(V::splat(p.a2), t88, -(V::neg_mul_add(c3, t99, t97 * s3))),
+        V::mul_add(s3, t99, t97 * c3) * s2,
+    );
+    let t101 = V::splat(p.d5) * s5;
+    let t102 = V::splat(p.d5) * c5;
+    let t103 = V::neg_mul_add(t102, s6, -V::splat(p.d6) * t39);
+    let t104 = V::mul_add(V::splat(0.0002177761), t103, t40);
+    let t105 = V::neg_mul_add(V::splat(p.d6), t44, t102 * c6);
+    let t106 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t105,
+        -V::splat(0.0001094694024999) * t44,
+    );
+    let t107 = V::mul_add(V::splat(0.1879), t105, t47);
+    let t108 = V::mul_add(V::splat(0.1879), t103, t49);
+    let t109 = V::mul_add(t108, c6, t107 * s6);
+    let t110 = V::neg_mul_add(
+        V::splat(p.d6),
+        t109,
+        V::neg_mul_add(
+            t106,
+            s6,
+            V::mul_add(t104, c6, V::neg_mul_add(V::splat(0.0021942), t101, t72)),
+        ),
+    );
+    let t111 = V::mul_add(
+        V::splat(0.000190249),
+        c5,
+        V::neg_mul_add(V::splat(0.0021942), t102, t53),
+    );
+    let t112 = V::neg_mul_add(t108, s6, t107 * c6);
+    let t113 = V::neg_mul_add(V::splat(0.0021942), c5, V::splat(1.219) * t102) + t112;
+    let t114 = V::neg_mul_add(
+        V::splat(0.1879),
+        t101,
+        V::neg_mul_add(V::splat(1.219), t101, t57),
+    );
+    let t115 = V::mul_add(t114, c5, t113 * s5);
+    let t116 = V::neg_mul_add(V::splat(p.d5), t115, V::neg_mul_add(t111, s5, t110 * c5));
+    let t117 = V::splat(3.5853228e-5)
+        - V::mul_add(
+            V::splat(p.d6),
+            t112,
+            V::mul_add(
+                t106,
+                c6,
+                V::mul_add(
+                    t104,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(3.5853228e-5),
+                        c5,
+                        V::splat(0.01991846) * t102,
+                    ),
+                ),
+            ),
+        );
+    let t118 = V::neg_mul_add(V::splat(0.01991846), s5, t109);
+    let t119 = V::neg_mul_add(t114, s5, t113 * c5);
+    let t120 = t119 + V::splat(0.01991846);
+    let t121 = V::mul_add(t120, s4, t118 * c4);
+    let t122 = V::neg_mul_add(V::splat(p.d4), t121, V::mul_add(t117, s4, t116 * c4));
+    let t123 = V::neg_mul_add(t118, s4, t120 * c4);
+    let t124 = V::mul_add(
+        V::splat(p.a3),
+        t115,
+        -(V::mul_add(V::splat(p.d4), t123, V::neg_mul_add(t117, c4, t116 * s4))),
+    );
+    let t125 = V::neg_mul_add(
+        c2,
+        V::mul_add(V::splat(p.a2), t115, -(V::neg_mul_add(c3, t124, t122 * s3))),
+        V::mul_add(s3, t124, t122 * c3) * s2,
+    );
+    let t126 = V::splat(p.d6) * s6;
+    let t127 = V::neg_mul_add(
+        V::splat(0.0001094694024999),
+        s6,
+        V::splat(0.0002177761) * t126,
+    );
+    let t128 = V::splat(p.d6) * c6;
+    let t129 = V::neg_mul_add(
+        V::splat(0.0001094694024999),
+        c6,
+        V::splat(0.0002177761) * t128,
+    );
+    let t130 = V::neg_mul_add(V::splat(0.1879), t128, V::splat(0.0002177761) * c6);
+    let t131 = V::neg_mul_add(V::splat(0.0002177761), s6, V::splat(0.1879) * t126);
+    let t132 = V::mul_add(t131, c6, t130 * s6);
+    let t133 = V::neg_mul_add(V::splat(p.d6), t132, V::neg_mul_add(t129, s6, t127 * c6));
+    let t134 = V::neg_mul_add(t131, s6, t130 * c6);
+    let t135 = t134 - V::splat(0.01991846);
+    let t136 = t135 * s5;
+    let t137 = V::neg_mul_add(
+        V::splat(3.5853228e-5),
+        s5,
+        V::neg_mul_add(V::splat(p.d5), t136, t133 * c5),
+    );
+    let t138 = V::mul_add(
+        V::splat(p.d6),
+        t134,
+        V::mul_add(t129, c6, V::mul_add(t127, s6, -V::splat(0.0015597076364))),
+    );
+    let t139 = t135 * c5;
+    let t140 = V::mul_add(t139, s4, t132 * c4);
+    let t141 = V::neg_mul_add(V::splat(p.d4), t140, V::neg_mul_add(t138, s4, t137 * c4));
+    let t142 = V::neg_mul_add(t132, s4, t139 * c4);
+    let t143 = V::mul_add(
+        V::splat(p.a3),
+        t136,
+        -(V::mul_add(V::splat(p.d4), t142, V::mul_add(t137, s4, t138 * c4))),
+    );
+    let t144 = V::neg_mul_add(
+        c2,
+        V::mul_add(V::splat(p.a2), t136, -(V::neg_mul_add(c3, t143, t141 * s3))),
+        V::mul_add(s3, t143, t141 * c3) * s2,
+    );
+    let t145 = V::splat(0.000190249) * s5;
+    let t146 = t145 * s4;
+    let t147 = t145 * c4;
+    let t148 = V::mul_add(
+        V::neg_mul_add(t146, c3, -t147 * s3),
+        c2,
+        V::neg_mul_add(t147, c3, t146 * s3) * s2,
+    );
+    let t149 = V::mul_add(V::splat(2.33), t34, t68);
+    let t150 = V::mul_add(V::splat(2.33), t33, V::splat(0.3495)) + t66;
+    let t151 = V::mul_add(t150, c3, t149 * s3);
+    let t152 = V::mul_add(V::splat(0.3495), V::splat(p.a3), V::splat(0.0843965))
+        + V::mul_add(
+            V::splat(p.d5),
+            t92,
+            V::mul_add(
+                t84,
+                c5,
+                V::mul_add(
+                    t83,
+                    s5,
+                    V::mul_add(V::splat(0.01991846), t90, V::splat(0.0015597076364)),
+                ),
+            ),
+        );
+    let t153 = V::mul_add(V::splat(2.33), V::splat(p.a3), V::splat(0.3495)) + t96;
+    let t154 = V::mul_add(t153, c3, t98 * s3);
+    let t155 = V::mul_add(
+        V::splat(p.a2),
+        t154,
+        V::neg_mul_add(
+            V::splat(p.a3),
+            V::neg_mul_add(t154, c3, V::neg_mul_add(t153, s3, t98 * c3) * s3),
+            t152,
+        ),
+    );
+    let t156 = V::mul_add(
+        V::splat(p.d5),
+        t119,
+        V::mul_add(t111, c5, V::mul_add(t110, s5, V::splat(0.0015597076364))),
+    );
+    let t157 = V::mul_add(t121, c3, t123 * s3);
+    let t158 = V::mul_add(
+        V::splat(p.a2),
+        t157,
+        V::neg_mul_add(
+            V::splat(p.a3),
+            V::neg_mul_add(t157, c3, V::neg_mul_add(t121, s3, t123 * c3) * s3),
+            t156,
+        ),
+    );
+    let t159 = V::mul_add(
+        V::splat(3.5853228e-5),
+        c5,
+        V::mul_add(V::splat(p.d5), t139, t133 * s5),
+    );
+    let t160 = V::mul_add(t140, c3, t142 * s3);
+    let t161 = V::mul_add(
+        V::splat(p.a2),
+        t160,
+        V::neg_mul_add(
+            V::splat(p.a3),
+            V::neg_mul_add(t160, c3, V::neg_mul_add(t140, s3, t142 * c3) * s3),
+            t159,
+        ),
+    );
+    let t162 = V::splat(0.000190249) * c5;
+    let t163 = V::mul_add(V::splat(p.a3), t121, t156);
+    let t164 = V::mul_add(V::splat(p.a3), t140, t159);
+    let o = out.as_flattened_mut().as_flattened_mut();
+    V::write4(
+        [
+            V::neg_mul_add(
+                c2,
+                V::mul_add(
+                    V::splat(p.a2),
+                    V::neg_mul_add(V::splat(1.7835125), c2, -V::splat(8.393) * t3) + t31,
+                    -(V::neg_mul_add(
+                        c3,
+                        t32,
+                        V::mul_add(
+                            t30,
+                            s3,
+                            V::mul_add(
+                                V::splat(0.6207365654628),
+                                c2,
+                                V::splat(1.7835125) * t3,
+                            ),
+                        ),
+                    )),
+                ),
+                V::mul_add(
+                    V::mul_add(
+                        s3,
+                        t32,
+                        V::mul_add(V::splat(0.1229615592128), s2, t30 * c3),
+                    ),
+                    s2,
+                    V::splat(0.00667378213),
+                ),
+            ),
+            t70,
+            t100,
+            t125,
+        ],
+        o,
+        36,
+        0,
+    );
+    V::write4(
+        [
+            t144,
+            t148,
+            t70,
+            V::mul_add(
+                V::splat(p.a2),
+                V::mul_add(V::splat(8.393), V::splat(p.a2), V::splat(1.7835125)) + t151,
+                V::neg_mul_add(
+                    V::splat(p.a3),
+                    V::neg_mul_add(t151, c3, V::neg_mul_add(t150, s3, t149 * c3) * s3),
+                    V::mul_add(
+                        V::splat(1.7835125),
+                        V::splat(p.a2),
+                        V::splat(0.51288240625),
+                    )
+                        + (V::mul_add(V::splat(0.3495), t33, V::splat(0.0843965))
+                            + V::mul_add(
+                                V::splat(p.d5),
+                                t62,
+                                V::mul_add(
+                                    t54,
+                                    c5,
+                                    V::mul_add(
+                                        t52,
+                                        s5,
+                                        V::mul_add(
+                                            V::splat(0.01991846),
+                                            t36,
+                                            V::splat(0.0015597076364),
+                                        ),
+                                    ),
+                                ),
+                            )),
+                ),
+            ),
+        ],
+        o,
+        36,
+        4,
+    );
+    V::write4([t155, t158, t161, t162], o, 36, 8);
+    V::write4([t100, t155, V::mul_add(V::splat(p.a3), t153, t152), t163], o, 36, 12);
+    V::write4([t164, t162, t125, t158], o, 36, 16);
+    V::write4([t163, t156, t159, t162], o, 36, 20);
+    V::write4([t144, t161, t164, t159], o, 36, 24);
+    V::write4([-t138, V::splat(0.0), t148, t162], o, 36, 28);
+    V::write4([t162, t162, V::splat(0.0), V::splat(0.000190249)], o, 36, 32);
+}
+
+/// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn mass_matrix_many(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { mass_matrix_many_avx2(q, out) };
+    }
+    mass_matrix_many_portable(q, out)
+}
+
+/// [`mass_matrix_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn mass_matrix_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, &Params::DEFAULT, o));
+}
+
+/// [`mass_matrix_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn mass_matrix_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, &Params::DEFAULT, o));
+}
+
+/// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them.
+///
+/// # Panics
+/// If `q` and `out` differ in length (as `copy_from_slice`).
+#[inline]
+pub fn mass_matrix_with_many(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return unsafe { mass_matrix_with_many_avx2(q, p, out) };
+    }
+    mass_matrix_with_many_portable(q, p, out)
+}
+
+/// [`mass_matrix_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn mass_matrix_with_many_portable(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, p, o));
+}
+
+/// [`mass_matrix_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn mass_matrix_with_many_avx2(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, p, o));
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -3168,6 +4768,9 @@ pub mod support {
         fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
         /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
         fn small(self) -> bool;
+        /// `sign(x)` of every lane: 1, -1, or 0 at 0 and NaN (the direction of a Coulomb
+        /// friction).
+        fn sign(self) -> Self;
         /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
         /// its rounding), for lanes that are [`Lane::small`].
         fn sin_cos(self) -> (Self, Self);
@@ -3224,6 +4827,12 @@ pub mod support {
             self.0.iter().all(|x| x.abs() < 100000.0)
         }
         #[inline(always)]
+        fn sign(self) -> Self {
+            Self(
+                self.0.map(|x| if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }),
+            )
+        }
+        #[inline(always)]
         fn sin_cos(self) -> (Self, Self) {
             let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
             for l in 0..4 {
@@ -3248,40 +4857,35 @@ pub mod support {
         type Output = Self;
         #[inline(always)]
         fn neg(self) -> Self {
-            Self(self.0.map(|x| -x))
+            let a = self.0;
+            Self([-a[0], -a[1], -a[2], -a[3]])
         }
     }
 
     impl core::ops::Add for Portable {
         type Output = Self;
         #[inline(always)]
-        fn add(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Add::add(self.0[l], rhs.0[l]);
-            }
-            self
+        fn add(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]])
         }
     }
 
     impl core::ops::Sub for Portable {
         type Output = Self;
         #[inline(always)]
-        fn sub(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Sub::sub(self.0[l], rhs.0[l]);
-            }
-            self
+        fn sub(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]])
         }
     }
 
     impl core::ops::Mul for Portable {
         type Output = Self;
         #[inline(always)]
-        fn mul(mut self, rhs: Self) -> Self {
-            for l in 0..4 {
-                self.0[l] = core::ops::Mul::mul(self.0[l], rhs.0[l]);
-            }
-            self
+        fn mul(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
         }
     }
 
@@ -3317,6 +4921,41 @@ pub mod support {
             let mut o = [filler; L];
             f(&group, &mut o);
             rest_out.copy_from_slice(&o[..rest.len()]);
+        }
+    }
+
+    /// Runs `f` on each group of `L` states, a state's parts (`q`, `q̇`, ...) in the same place
+    /// of each input, and the group of `out` it fills. The last group, if shorter, is padded
+    /// with copies of its last state, and only its own outputs are kept.
+    ///
+    /// # Panics
+    /// If an input and `out` differ in length.
+    #[inline(always)]
+    pub fn batch_states<I: Copy, O: Copy, const K: usize, const L: usize>(
+        inputs: [&[I]; K],
+        out: &mut [O],
+        f: impl Fn([&[I; L]; K], &mut [O; L]),
+    ) {
+        for input in inputs {
+            assert_eq!(
+                input.len(), out.len(), "a batch function takes one output a state"
+            );
+        }
+        let groups = inputs.map(|input| input.as_chunks::<L>());
+        let (outs, rest_out) = out.as_chunks_mut::<L>();
+        for (g, o) in outs.iter_mut().enumerate() {
+            f(core::array::from_fn(|k| &groups[k].0[g]), o);
+        }
+        if let Some(&filler) = rest_out.first() {
+            let padded: [[I; L]; K] = core::array::from_fn(|k| {
+                let rest = groups[k].1;
+                let mut group = [rest[rest.len() - 1]; L];
+                group[..rest.len()].copy_from_slice(rest);
+                group
+            });
+            let mut o = [filler; L];
+            f(core::array::from_fn(|k| &padded[k]), &mut o);
+            rest_out.copy_from_slice(&o[..rest_out.len()]);
         }
     }
 
@@ -3424,6 +5063,21 @@ pub mod support {
                             _mm256_set1_pd(100000.0),
                         ),
                     ) == 15
+                }
+            }
+            #[inline(always)]
+            fn sign(self) -> Self {
+                unsafe {
+                    let (zero, one) = (_mm256_set1_pd(0.0), _mm256_set1_pd(1.0));
+                    let above = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, zero),
+                        one,
+                    );
+                    let below = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, zero),
+                        one,
+                    );
+                    Self(_mm256_sub_pd(above, below))
                 }
             }
             #[inline(always)]

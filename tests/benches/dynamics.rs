@@ -5,9 +5,11 @@
 //! robots of `robots/` with inertial data): `inverse_dynamics` (`τ` at a state where every
 //! velocity and acceleration is non-zero), and `mass_matrix` (the generated one runs one
 //! customized recursion a column, each specialized to `q̇ = 0`, `q̈ = eₖ`; the oracle runs its
-//! whole recursion `n + 1` times).
+//! whole recursion `n + 1` times). And the batch functions: `inverse_dynamics_many` and
+//! `mass_matrix_many` on 1024 states against the scalar functions in a loop over the same
+//! states (criterion's throughput: time per state).
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dhgen::Robot;
 use dhgen::dynamics::Dynamics;
 use std::hint::black_box;
@@ -50,6 +52,52 @@ macro_rules! mass_matrix {
     }};
 }
 
+/// The number of states of a batch.
+const BATCH: usize = 1024;
+
+/// A batch's joint values, rates or accelerations, one row a state.
+type Column<const N: usize> = Vec<[f64; N]>;
+
+/// `BATCH` states `(q, q̇, q̈)`, all different.
+fn states<const N: usize>() -> (Column<N>, Column<N>, Column<N>) {
+    let at = |k: usize, i: usize, w: f64| ((k * 7 + i * 13) % 97) as f64 * w - 48.0 * w;
+    (
+        (0..BATCH).map(|k| std::array::from_fn(|i| at(k, i, 0.065))).collect(),
+        (0..BATCH).map(|k| std::array::from_fn(|i| at(k + 3, i, 0.02))).collect(),
+        (0..BATCH).map(|k| std::array::from_fn(|i| at(k + 5, i, 0.04))).collect(),
+    )
+}
+
+macro_rules! batch {
+    ($g:expr, $m:ident, $n:literal) => {{
+        use generated::$m as m;
+        let (q, qd, qdd) = states::<$n>();
+        let mut tau = vec![[0.0; $n]; BATCH];
+        let mut mass = vec![[[0.0; $n]; $n]; BATCH];
+        $g.bench_function(concat!(stringify!($m), "_tau_many"), |b| {
+            b.iter(|| m::inverse_dynamics_many(black_box(&q), black_box(&qd), black_box(&qdd), &mut tau))
+        });
+        $g.bench_function(concat!(stringify!($m), "_tau_scalar"), |b| {
+            b.iter(|| {
+                for (k, t) in tau.iter_mut().enumerate() {
+                    *t = m::inverse_dynamics(black_box(&q[k]), black_box(&qd[k]), black_box(&qdd[k]));
+                }
+            })
+        });
+        $g.bench_function(concat!(stringify!($m), "_mass_many"), |b| {
+            b.iter(|| m::mass_matrix_many(black_box(&q), &mut mass))
+        });
+        $g.bench_function(concat!(stringify!($m), "_mass_scalar"), |b| {
+            b.iter(|| {
+                for (k, x) in mass.iter_mut().enumerate() {
+                    *x = m::mass_matrix(black_box(&q[k]));
+                }
+            })
+        });
+        black_box((&tau, &mass));
+    }};
+}
+
 fn dynamics(c: &mut Criterion) {
     let mut g = c.benchmark_group("dynamics/inverse_dynamics");
     inverse_dynamics!(g, panda, 7);
@@ -60,6 +108,12 @@ fn dynamics(c: &mut Criterion) {
     mass_matrix!(g, panda, 7);
     mass_matrix!(g, puma560, 6);
     mass_matrix!(g, ur5, 6);
+    g.finish();
+    let mut g = c.benchmark_group("dynamics/batch");
+    g.throughput(Throughput::Elements(BATCH as u64));
+    batch!(g, panda, 7);
+    batch!(g, puma560, 6);
+    batch!(g, ur5, 6);
     g.finish();
 }
 

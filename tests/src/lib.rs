@@ -17,12 +17,14 @@ pub mod plain;
 /// (`library::ROBOTS`), and the PUMA 560 with a wrist that turns more than once
 /// (`wide::ROBOTS`), and the URDF fixtures (`urdf::ROBOTS`), and robots with inertial data
 /// beyond `robots/` (`dynamics::ROBOTS`), and the robots of `robots/` in `f32` (`single`,
-/// modules only), and the Panda with 59 points (`spheres::ROBOTS`, and in `f32`
+/// modules only, without their dynamic model; the PUMA 560 and the SCARA with it in
+/// `single_dynamics`), and the Panda with 59 points (`spheres::ROBOTS`, and in `f32`
 /// `spheres_single`).
 pub mod generated {
     include!(concat!(env!("OUT_DIR"), "/chains_mod.rs"));
     include!(concat!(env!("OUT_DIR"), "/library_mod.rs"));
     include!(concat!(env!("OUT_DIR"), "/single_mod.rs"));
+    include!(concat!(env!("OUT_DIR"), "/single_dynamics_mod.rs"));
     include!(concat!(env!("OUT_DIR"), "/wide_mod.rs"));
     include!(concat!(env!("OUT_DIR"), "/urdf_mod.rs"));
     include!(concat!(env!("OUT_DIR"), "/dynamics_mod.rs"));

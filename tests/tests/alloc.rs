@@ -2,7 +2,8 @@
 //! since a global allocator is per binary) sees no allocation during any call of `fk`,
 //! `fk_with`, `fk_all`, `jacobian`, `jacobian_end`, `ik`, `ik_free` or of a frame or point
 //! function, on every generated robot, and the batch functions (`fk_many`, `fk_with_many`,
-//! `jacobian_many`, `points_many`, `points_with_many`, each body, in `f64` and `f32`).
+//! `jacobian_many`, `points_many`, `points_with_many`, each body, in `f64` and `f32`), and the
+//! dynamic model's, scalar and batch.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -202,6 +203,40 @@ fn generated_functions_do_not_allocate() {
         )*};
     }
     points!(panda, rh5ah55);
+    // The dynamic model of the robots with inertial data, scalar and batch, each body.
+    macro_rules! dynamics {
+        ($($name:ident),*) => {$(
+            {
+                use generated::$name as m;
+                let name = stringify!($name);
+                let (q, p) = ([0.2; m::DOF], m::Params::DEFAULT);
+                no_alloc!(name, "inverse_dynamics", m::inverse_dynamics(black_box(&q), black_box(&q), black_box(&q)));
+                no_alloc!(name, "gravity", m::gravity(black_box(&q)));
+                no_alloc!(name, "coriolis", m::coriolis(black_box(&q), black_box(&q)));
+                no_alloc!(name, "mass_matrix", m::mass_matrix(black_box(&q)));
+                no_alloc!(name, "regressor", m::regressor(black_box(&q), black_box(&q), black_box(&q)));
+                let qs = [q; 2 * m::LANES + 3];
+                let mut tau = [[0.0; m::DOF]; 2 * m::LANES + 3];
+                let mut mass = [[[0.0; m::DOF]; m::DOF]; 2 * m::LANES + 3];
+                no_alloc!(name, "inverse_dynamics_many", m::inverse_dynamics_many(black_box(&qs), &qs, &qs, &mut tau));
+                no_alloc!(name, "inverse_dynamics_with_many_portable", m::inverse_dynamics_with_many_portable(black_box(&qs), &qs, &qs, &p, &mut tau));
+                no_alloc!(name, "gravity_with_many", m::gravity_with_many(black_box(&qs), &p, &mut tau));
+                no_alloc!(name, "mass_matrix_many", m::mass_matrix_many(black_box(&qs), &mut mass));
+                no_alloc!(name, "mass_matrix_with_many_portable", m::mass_matrix_with_many_portable(black_box(&qs), &p, &mut mass));
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                    // SAFETY: the CPU has AVX2 and FMA.
+                    no_alloc!(name, "inverse_dynamics_with_many_avx2", unsafe {
+                        m::inverse_dynamics_with_many_avx2(black_box(&qs), &qs, &qs, &p, &mut tau)
+                    });
+                    // SAFETY: as above.
+                    no_alloc!(name, "mass_matrix_with_many_avx2", unsafe { m::mass_matrix_with_many_avx2(black_box(&qs), &p, &mut mass) });
+                }
+                black_box((&tau, &mass));
+            }
+        )*};
+    }
+    dynamics!(panda, puma560, rh5ah55, ur5);
     macro_rules! single {
         ($($name:ident),*) => {$(
             {

@@ -4,13 +4,15 @@
 //! configurations and parameters. Each body runs explicitly: the portable one, and the AVX2 and
 //! FMA one where the CPU has them, as well as the dispatched function. Batches of 0, 1, `LANES
 //! − 1`, `LANES + 1` and 1000 configurations (with a tail shorter than a group), and a length
-//! mismatch panics.
+//! mismatch panics. The dynamic model's batch functions (`inverse_dynamics_many`,
+//! `gravity_many`, `mass_matrix_many` and their `_with_many` forms) likewise, against the
+//! numeric RNEA and the scalar functions, on every robot with inertial data.
 
 use dhgen::robot::FrameRef;
 use dhgen_tests::generated::single;
 use dhgen_tests::{derive, inputs, oracle, root, stroke};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, TestCaseError, TestRunner};
 
 /// Whether the bodies compiled for AVX2 and FMA can run here.
 fn avx2() -> bool {
@@ -189,6 +191,182 @@ robot_test!(ur5_batches_match_the_oracle, ur5);
 robot_test!(panda_batches_match_the_oracle, panda, points);
 robot_test!(planar3r_batches_match_the_oracle, planar3r);
 robot_test!(irb2400_batches_match_the_oracle, irb2400);
+
+macro_rules! dynamics_test {
+    ($test:ident, $name:ident $(, $single:ident)?) => {
+        #[test]
+        fn $test() {
+            use generated::$name as g;
+            const DOF: usize = g::DOF;
+            type Tau = fn(&[[f64; DOF]], &[[f64; DOF]], &[[f64; DOF]], &g::Params, &mut [[f64; DOF]]);
+            type Gravity = fn(&[[f64; DOF]], &g::Params, &mut [[f64; DOF]]);
+            type Mass = fn(&[[f64; DOF]], &g::Params, &mut [[[f64; DOF]; DOF]]);
+            let robot = derive(&root().join(concat!("robots/", stringify!($name), ".toml"))).robot;
+            let rates = proptest::collection::vec(-2.0..2.0f64, 2 * DOF);
+            let states = proptest::collection::vec((inputs(&robot), rates), 1000);
+            let mut runner = TestRunner::new(Config { cases: 2, failure_persistence: None, ..Config::default() });
+            runner
+                .run(&states, |states| {
+                    // Masses and lengths keep their sign.
+                    let p: Vec<f64> = states[0]
+                        .0
+                        .1
+                        .iter()
+                        .zip(robot.defaults())
+                        .map(|(p, d)| if d > 0.0 { p.abs() } else { *p })
+                        .collect();
+                    let params = g::Params::from_array(p.clone().try_into().unwrap());
+                    let oracle = dhgen::dynamics::Dynamics::new(&robot, &p).unwrap();
+                    let q: Vec<[f64; DOF]> = states.iter().map(|((q, _), _)| q.clone().try_into().unwrap()).collect();
+                    let qd: Vec<[f64; DOF]> = states.iter().map(|(_, r)| r[..DOF].try_into().unwrap()).collect();
+                    let qdd: Vec<[f64; DOF]> = states.iter().map(|(_, r)| r[DOF..].try_into().unwrap()).collect();
+                    let mut taus: Vec<(&str, Tau)> = vec![
+                        ("dispatched", g::inverse_dynamics_with_many),
+                        ("portable", g::inverse_dynamics_with_many_portable),
+                    ];
+                    let mut gravities: Vec<(&str, Gravity)> =
+                        vec![("dispatched", g::gravity_with_many), ("portable", g::gravity_with_many_portable)];
+                    let mut masses: Vec<(&str, Mass)> =
+                        vec![("dispatched", g::mass_matrix_with_many), ("portable", g::mass_matrix_with_many_portable)];
+                    #[cfg(target_arch = "x86_64")]
+                    if avx2() {
+                        // SAFETY: the CPU has AVX2 and FMA.
+                        taus.push(("avx2", |q, qd, qdd, p, o| unsafe {
+                            g::inverse_dynamics_with_many_avx2(q, qd, qdd, p, o)
+                        }));
+                        // SAFETY: as above.
+                        gravities.push(("avx2", |q, p, o| unsafe { g::gravity_with_many_avx2(q, p, o) }));
+                        // SAFETY: as above.
+                        masses.push(("avx2", |q, p, o| unsafe { g::mass_matrix_with_many_avx2(q, p, o) }));
+                    }
+                    // Within `tol` of the largest entry (and 1 N m), the oracle and the scalar function.
+                    let check = |what: &str,
+                                 got: &[f64],
+                                 oracle: &[f64],
+                                 scalar: &[f64]|
+                     -> Result<(), TestCaseError> {
+                        let scale = 1.0 + oracle.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                        prop_assert!(close(got, oracle, 1e-10 * scale), "{what}: {got:?} vs the oracle's {oracle:?}");
+                        prop_assert!(close(got, scalar, 1e-13 * scale), "{what}: {got:?} vs the scalar {scalar:?}");
+                        Ok(())
+                    };
+                    for n in lengths(g::LANES) {
+                        let (q, qd, qdd) = (&q[..n], &qd[..n], &qdd[..n]);
+                        for (body, f) in &taus {
+                            let mut out = vec![[f64::NAN; DOF]; n];
+                            f(q, qd, qdd, &params, &mut out);
+                            for i in 0..n {
+                                let want = oracle.inverse_dynamics(&q[i], &qd[i], &qdd[i]);
+                                let scalar = g::inverse_dynamics_with(&q[i], &qd[i], &qdd[i], &params);
+                                check(&format!("τ {body} n={n} #{i}"), &out[i], &want, &scalar)?;
+                            }
+                        }
+                        for (body, f) in &gravities {
+                            let mut out = vec![[f64::NAN; DOF]; n];
+                            f(q, &params, &mut out);
+                            for i in 0..n {
+                                check(
+                                    &format!("g {body} n={n} #{i}"),
+                                    &out[i],
+                                    &oracle.gravity_torques(&q[i]),
+                                    &g::gravity_with(&q[i], &params),
+                                )?;
+                            }
+                        }
+                        for (body, f) in &masses {
+                            let mut out = vec![[[f64::NAN; DOF]; DOF]; n];
+                            f(q, &params, &mut out);
+                            for i in 0..n {
+                                let want = oracle.mass_matrix(&q[i]).concat();
+                                check(
+                                    &format!("M {body} n={n} #{i}"),
+                                    &flat(&out[i]),
+                                    &want,
+                                    &flat(&g::mass_matrix_with(&q[i], &params)),
+                                )?;
+                            }
+                        }
+                        // At the default parameters.
+                        let (mut tau, mut grav, mut mass) =
+                            (vec![[0.0; DOF]; n], vec![[0.0; DOF]; n], vec![[[0.0; DOF]; DOF]; n]);
+                        g::inverse_dynamics_many(q, qd, qdd, &mut tau);
+                        g::gravity_many(q, &mut grav);
+                        g::mass_matrix_many(q, &mut mass);
+                        for i in 0..n {
+                            let scale = 1.0
+                                + flat(&g::mass_matrix(&q[i]))
+                                    .iter()
+                                    .chain(&g::inverse_dynamics(&q[i], &qd[i], &qdd[i]))
+                                    .fold(0.0f64, |a, x| a.max(x.abs()));
+                            prop_assert!(
+                                close(&tau[i], &g::inverse_dynamics(&q[i], &qd[i], &qdd[i]), 1e-13 * scale),
+                                "inverse_dynamics_many n={n} #{i}"
+                            );
+                            prop_assert!(close(&grav[i], &g::gravity(&q[i]), 1e-13 * scale), "gravity_many n={n} #{i}");
+                            prop_assert!(
+                                close(&flat(&mass[i]), &flat(&g::mass_matrix(&q[i])), 1e-13 * scale),
+                                "mass_matrix_many n={n} #{i}"
+                            );
+                        }
+                    }
+
+                    // f32, eight lanes (the PUMA 560 and the SCARA): against the scalar f32
+                    // functions and the oracle.
+                    $(
+                    use dhgen_tests::generated::single_dynamics::$single as s;
+                    let p32: Vec<f32> = p.iter().map(|x| *x as f32).collect();
+                    let params32 = s::Params::from_array(p32.try_into().unwrap());
+                    let to32 =
+                        |v: &[[f64; DOF]]| -> Vec<[f32; DOF]> { v.iter().map(|x| x.map(|x| x as f32)).collect() };
+                    let (q32, qd32, qdd32) = (to32(&q), to32(&qd), to32(&qdd));
+                    for n in lengths(s::LANES) {
+                        let mut tau = vec![[f32::NAN; DOF]; n];
+                        s::inverse_dynamics_with_many(&q32[..n], &qd32[..n], &qdd32[..n], &params32, &mut tau);
+                        let mut mass = vec![[[f32::NAN; DOF]; DOF]; n];
+                        s::mass_matrix_with_many(&q32[..n], &params32, &mut mass);
+                        for i in 0..n {
+                            let want = oracle.inverse_dynamics(&q[i], &qd[i], &qdd[i]);
+                            let scale = 1.0 + want.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                            let scalar = s::inverse_dynamics_with(&q32[i], &qd32[i], &qdd32[i], &params32);
+                            for k in 0..DOF {
+                                let x = f64::from(tau[i][k]);
+                                prop_assert!(
+                                    (x - want[k]).abs() <= 1e-3 * scale,
+                                    "f32 τ n={n} #{i} [{k}] {x} vs {}",
+                                    want[k]
+                                );
+                                prop_assert!(
+                                    (x - f64::from(scalar[k])).abs() <= 1e-4 * scale,
+                                    "f32 τ n={n} #{i} [{k}] vs the scalar"
+                                );
+                            }
+                            let want = oracle.mass_matrix(&q[i]).concat();
+                            let scale = 1.0 + want.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                            for (x, w) in mass[i].as_flattened().iter().zip(&want) {
+                                prop_assert!((f64::from(*x) - w).abs() <= 1e-3 * scale, "f32 M n={n} #{i} {x} vs {w}");
+                            }
+                        }
+                    }
+                    )?
+                    Ok(())
+                })
+                .unwrap_or_else(|e| panic!("{}: {e}", stringify!($name)));
+        }
+    };
+}
+
+dynamics_test!(panda_dynamics_batches_match_the_oracle, panda);
+dynamics_test!(puma560_dynamics_batches_match_the_oracle, puma560, puma560);
+dynamics_test!(rh5ah55_dynamics_batches_match_the_oracle, rh5ah55, rh5ah55);
+dynamics_test!(ur5_dynamics_batches_match_the_oracle, ur5);
+
+#[test]
+#[should_panic(expected = "a batch function takes one output a state")]
+fn states_of_lengths_that_differ_panic() {
+    let (q, qd, qdd) = ([[0.0; 6]; 3], [[0.0; 6]; 2], [[0.0; 6]; 3]);
+    let mut out = [[0.0; 6]; 3];
+    generated::puma560::inverse_dynamics_many(&q, &qd, &qdd, &mut out);
+}
 
 /// The Panda with 59 points (the test crate's `spheres` set): `points_many`, each body, against
 /// the scalar functions (`tcp_in_0`, and `fk_all`'s link frame applied to each sphere's

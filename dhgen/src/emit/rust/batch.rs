@@ -48,19 +48,33 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
     };
     let doc_fk = format!(" {what} (as [`fk`]), for each configuration of `q`, into `out`.");
     let doc_fk_with = format!(" {what} (as [`fk_with`]), for each configuration of `q`, into `out`.");
-    items.extend(lanes_fn(kin, opts, &format_ident!("fk_lanes"), Shape::Matrix(model.fk())));
+    items.extend(lanes_fn(kin, opts, &format_ident!("fk_lanes"), Shape::Matrix(model.fk()), (false, false)));
     let matrix = quote!([[#ty; 4]; 4]);
-    items.extend(entry(opts, "fk_many", &doc_fk, &matrix, "fk_lanes", false));
+    items.extend(entry(opts, "fk_many", &doc_fk, &matrix, "fk_lanes", false, (false, false)));
     if !opts.fold_params {
-        items.extend(entry(opts, "fk_with_many", &doc_fk_with, &matrix, "fk_lanes", true));
+        items.extend(entry(opts, "fk_with_many", &doc_fk_with, &matrix, "fk_lanes", true, (false, false)));
     }
     if opts.jacobian || opts.ik {
         let end = model.robot().end_frame().name();
         let doc = format!(
             " The geometric Jacobian of frame {end} in the base frame 0 (as [`jacobian`]), for each configuration of `q`, into `out`."
         );
-        items.extend(lanes_fn(kin, opts, &format_ident!("jacobian_lanes"), Shape::Jacobian(model.jacobian())));
-        items.extend(entry(opts, "jacobian_many", &doc, &quote!([[#ty; DOF]; 6]), "jacobian_lanes", !opts.fold_params));
+        items.extend(lanes_fn(
+            kin,
+            opts,
+            &format_ident!("jacobian_lanes"),
+            Shape::Jacobian(model.jacobian()),
+            (false, false),
+        ));
+        items.extend(entry(
+            opts,
+            "jacobian_many",
+            &doc,
+            &quote!([[#ty; DOF]; 6]),
+            "jacobian_lanes",
+            !opts.fold_params,
+            (false, false),
+        ));
     }
     let points: Vec<(&str, &[crate::sym::Poly; 3])> = model
         .points()
@@ -90,14 +104,72 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
                 (link, local)
             })
             .collect();
-        items.extend(lanes_fn(kin, opts, &format_ident!("points_lanes"), Shape::Points(srcs)));
+        items.extend(lanes_fn(kin, opts, &format_ident!("points_lanes"), Shape::Points(srcs), (false, false)));
         let out = quote!([[#ty; 3]; #n]);
         let doc = " The position of every point of [`POINTS`] in frame 0, for each configuration of `q`, into `out`";
         let doc_default = format!("{doc}, at the default parameters.");
-        items.extend(entry(opts, "points_many", &doc_default, &out, "points_lanes", false));
+        items.extend(entry(opts, "points_many", &doc_default, &out, "points_lanes", false, (false, false)));
         if !opts.fold_params {
             let doc_with = format!("{doc}, with the given parameters.");
-            items.extend(entry(opts, "points_with_many", &doc_with, &out, "points_lanes", true));
+            items.extend(entry(opts, "points_with_many", &doc_with, &out, "points_lanes", true, (false, false)));
+        }
+    }
+    if let Some(dm) = model.dynamics().filter(|_| opts.dynamics) {
+        items.extend(dynamics_many(kin, dm, opts));
+    }
+    items
+}
+
+/// The batch functions of the dynamic model: `inverse_dynamics_many`, `gravity_many` and
+/// `mass_matrix_many` (and their `_with_many` forms), each state's inputs in their own slices.
+fn dynamics_many(kin: &Kinematics, dm: &crate::dynamics::DynamicModel, opts: &RustOptions) -> TokenStream {
+    let ty = opts.ty();
+    let vector = quote!([#ty; DOF]);
+    let matrix = quote!([[#ty; DOF]; DOF]);
+    // No `coriolis_many`: `c = τ(q, q̇, 0) - g(q)` is two of these, and its body costs as much
+    // to compile as the inverse dynamics'.
+    let functions = [
+        (
+            "inverse_dynamics",
+            "The inverse dynamics `τ` (as [`inverse_dynamics`])",
+            (true, true),
+            dm.tau.iter().collect::<Vec<&Poly>>(),
+            &vector,
+        ),
+        (
+            "gravity",
+            "The gravity torques `g(q)` (as [`gravity`])",
+            (false, false),
+            dm.gravity.iter().collect::<Vec<&Poly>>(),
+            &vector,
+        ),
+        (
+            "mass_matrix",
+            "The mass matrix `M(q)` (as [`mass_matrix`])",
+            (false, false),
+            dm.mass.iter().flatten().collect::<Vec<&Poly>>(),
+            &matrix,
+        ),
+    ];
+    let mut items = TokenStream::new();
+    for (name, what, rates, entries, out) in functions {
+        let body = format!("{name}_lanes");
+        items.extend(lanes_fn(
+            kin,
+            opts,
+            &format_ident!("{body}"),
+            Shape::Flat(entries, out.clone(), name == "mass_matrix"),
+            rates,
+        ));
+        let inputs = match rates {
+            (true, true) => "each state `(q[i], qd[i], qdd[i])`",
+            _ => "each configuration of `q`",
+        };
+        let doc = format!(" {what}, for {inputs}, into `out`, at the default parameters.");
+        items.extend(entry(opts, &format!("{name}_many"), &doc, out, &body, false, rates));
+        if !opts.fold_params {
+            let doc = format!(" {what}, for {inputs}, into `out`, with the given parameters.");
+            items.extend(entry(opts, &format!("{name}_with_many"), &doc, out, &body, true, rates));
         }
     }
     items
@@ -109,6 +181,9 @@ enum Shape<'m> {
     Matrix(&'m crate::kinematics::Transform),
     /// The Jacobian, given by its columns, written row-major.
     Jacobian(&'m [[Poly; 6]]),
+    /// Entries written in order into an output of this type (a vector or a row-major matrix of
+    /// the dynamic model), and whether that output is a matrix.
+    Flat(Vec<&'m Poly>, TokenStream, bool),
     /// Points in frame 0, each given by a link and its position in that link's frame: the link
     /// frames multiplied out on lanes, `T0i = T0(i-1)·T(i-1,i)` (each once for all its points),
     /// then `T0i·p`.
@@ -256,13 +331,14 @@ fn bind(lets: &mut Vec<TokenStream>, v: Value, id: &Ident) -> Value {
 /// The lanes body of a batch function: a group of `LANES` configurations in, their outputs out,
 /// four entries at a time through `Lane::write4` (each configuration's output is a flat run
 /// of entries).
-fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>) -> TokenStream {
+fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>, rates: (bool, bool)) -> TokenStream {
     let dof = kin.dof();
     let ty = opts.ty();
     let (z, o) = (opts.float(0.0), opts.float(1.0));
     let groups: Vec<Vec<&Poly>> = match &shape {
         Shape::Matrix(t) => vec![t.entries().collect()],
         Shape::Jacobian(cols) => vec![(0..6).flat_map(|r| cols.iter().map(move |c| &c[r])).collect()],
+        Shape::Flat(entries, _, _) => vec![entries.clone()],
         Shape::Points(points) => {
             // The entries of the links' transforms that the points need and that are not
             // constants, then the points' positions that are not.
@@ -274,7 +350,7 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
             vec![links.chain(points.iter().flat_map(|(_, l)| l.iter())).filter(|e| e.as_constant().is_none()).collect()]
         }
     };
-    let (stmts, entries, used, constants) = body_lanes(kin, opts, &groups);
+    let (stmts, entries, used, constants, vars) = body_lanes(kin, opts, &groups);
     let cell = |g: usize, k: usize| match &constants[g][k] {
         Some(c) => Cell::Constant(c.clone()),
         None => Cell::Lanes(entries[g][k].clone()),
@@ -291,6 +367,7 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
             (quote!([[#ty; 4]; 4]), cells)
         }
         Shape::Jacobian(_) => (quote!([[#ty; DOF]; 6]), (0..6 * dof).map(|k| cell(0, k)).collect()),
+        Shape::Flat(entries, ret, _) => (ret.clone(), (0..entries.len()).map(|k| cell(0, k)).collect()),
         Shape::Points(points) => {
             // Each entry that is not a constant is the next root of the one group, bound once.
             let plan = Plan::of(kin, points);
@@ -422,31 +499,59 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
             }
         }
     };
-    let loads: Vec<TokenStream> = (0..dof)
-        .filter(|&i| used[i])
-        .map(|i| {
-            let q = format_ident!("q{}", i + 1);
-            let j = proc_macro2::Literal::usize_unsuffixed(i);
-            quote!(let #q: V = column(q, #j);)
-        })
-        .collect();
-    let q_in = if loads.is_empty() { quote!(let _ = q;) } else { quote!(#(#loads)*) };
+    // Each joint's columns the body reads: q, and q̇ (the friction's direction too) and q̈.
+    let reads = |name: &str, input: bool, read: &dyn Fn(usize) -> bool| -> (TokenStream, TokenStream) {
+        let id = format_ident!("{name}");
+        if !input {
+            return (TokenStream::new(), TokenStream::new());
+        }
+        let loads: Vec<TokenStream> = (0..dof)
+            .filter(|&i| read(i))
+            .map(|i| {
+                let v = format_ident!("{name}{}", i + 1);
+                let j = proc_macro2::Literal::usize_unsuffixed(i);
+                quote!(let #v: V = column(#id, #j);)
+            })
+            .collect();
+        let arg = if loads.is_empty() { format_ident!("_{name}") } else { id };
+        (quote!(#arg: &[[#ty; DOF]; LANES],), quote!(#(#loads)*))
+    };
+    let has = |v: crate::sym::Var| vars.contains(&v);
+    let (q_arg, q_in) = reads("q", true, &|i| used[i]);
+    let (qd_arg, qd_in) = reads("qd", rates.0, &|i| {
+        has(crate::symbols::velocity(i)) || has(crate::sym::Var::Of(crate::sym::Family::DIRECTION, i, 0))
+    });
+    let (qdd_arg, qdd_in) = reads("qdd", rates.1, &|i| has(crate::symbols::acceleration(i)));
+    let inputs = quote!(#q_arg #qd_arg #qdd_arg);
+    let loads = quote!(#q_in #qd_in #qdd_in);
     let args = if opts.fold_params {
-        quote!(q: &[[#ty; DOF]; LANES], out: &mut [#ret; LANES])
+        quote!(#inputs out: &mut [#ret; LANES])
     } else {
         let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
-        quote!(q: &[[#ty; DOF]; LANES], #p: &Params, out: &mut [#ret; LANES])
+        quote!(#inputs #p: &Params, out: &mut [#ret; LANES])
+    };
+    // Each configuration's output as one run of entries: a vector is flattened once, a matrix twice.
+    let flatten = match &shape {
+        Shape::Flat(_, _, false) => quote!(.as_flattened_mut()),
+        _ => quote!(.as_flattened_mut().as_flattened_mut()),
     };
     let doc = " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.";
+    // A body whose every entry is a constant (the SCARA's gravity torques) computes nothing on lanes.
+    let constant = groups.iter().flatten().all(|e| e.as_constant().is_some());
+    let allow = if constant {
+        quote!(#[allow(clippy::approx_constant, clippy::extra_unused_type_parameters)])
+    } else {
+        quote!(#[allow(clippy::approx_constant)])
+    };
     quote! {
         #[doc = #doc]
         #[inline(always)]
-        #[allow(clippy::approx_constant)]
+        #allow
         fn #name<V: Lane>(#args) {
-            #q_in
+            #loads
             #stmts
             #(#lets)*
-            let o = out.as_flattened_mut().as_flattened_mut();
+            let o = out #flatten;
             #(#blocks)*
             #e
             #fill
@@ -456,20 +561,52 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
 
 /// A batch function `name(q, [p,] out)` over the lanes body `body`, with its portable and AVX2
 /// bodies and the run-time choice between them (`std` on x86-64), or the portable body alone.
-fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &str, with_params: bool) -> TokenStream {
+fn entry(
+    opts: &RustOptions,
+    name: &str,
+    doc: &str,
+    out: &TokenStream,
+    body: &str,
+    with_params: bool,
+    rates: (bool, bool),
+) -> TokenStream {
     let ty = opts.ty();
     let name = format_ident!("{name}");
     let body = format_ident!("{body}");
+    // The inputs: q alone, or q with q̇ (and q̈), a state's in the same place of each slice.
+    let names: Vec<Ident> = [Some("q"), rates.0.then_some("qd"), rates.1.then_some("qdd")]
+        .into_iter()
+        .flatten()
+        .map(|n| format_ident!("{n}"))
+        .collect();
+    let inputs = quote!(#(#names: &[[#ty; DOF]],)*);
     let (args, pass) = match (opts.fold_params, with_params) {
-        (false, true) => (quote!(q: &[[#ty; DOF]], p: &Params, out: &mut [#out]), quote!(q, p, out)),
-        _ => (quote!(q: &[[#ty; DOF]], out: &mut [#out]), quote!(q, out)),
+        (false, true) => (quote!(#inputs p: &Params, out: &mut [#out]), quote!(#(#names,)* p, out)),
+        _ => (quote!(#inputs out: &mut [#out]), quote!(#(#names,)* out)),
     };
-    let call = |lane: TokenStream| match (opts.fold_params, with_params) {
-        (true, _) => quote!(#body::<#lane>),
-        (false, true) => quote!(|q, o| #body::<#lane>(q, p, o)),
-        (false, false) => quote!(|q, o| #body::<#lane>(q, &Params::DEFAULT, o)),
+    let states = names.len() > 1;
+    let params = match (opts.fold_params, with_params) {
+        (true, _) => quote!(),
+        (false, true) => quote!(p,),
+        (false, false) => quote!(&Params::DEFAULT,),
     };
-    let (portable_call, avx_call) = (call(quote!(Portable)), call(quote!(Avx)));
+    let call = |lane: TokenStream| match (states, opts.fold_params) {
+        (false, true) => quote!(#body::<#lane>),
+        (false, false) => quote!(|q, o| #body::<#lane>(q, #params o)),
+        (true, _) => quote!(|[#(#names),*], o| #body::<#lane>(#(#names,)* #params o)),
+    };
+    let run = |call: TokenStream| {
+        if states { quote!(batch_states([#(#names),*], out, #call);) } else { quote!(batch(q, out, #call);) }
+    };
+    let (portable_run, avx_run) = (run(call(quote!(Portable))), run(call(quote!(Avx))));
+    let panics = if states {
+        format!(
+            " If {} and `out` differ in length.",
+            names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+        )
+    } else {
+        " If `q` and `out` differ in length (as `copy_from_slice`).".to_string()
+    };
     let docs = quote! {
         #[doc = #doc]
         ///
@@ -477,13 +614,13 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         /// compiled for AVX2 and FMA runs when the CPU has them.
         ///
         /// # Panics
-        /// If `q` and `out` differ in length (as `copy_from_slice`).
+        #[doc = #panics]
     };
     if opts.no_std {
         return quote! {
             #docs
             pub fn #name(#args) {
-                batch(q, out, #portable_call);
+                #portable_run
             }
         };
     }
@@ -507,7 +644,7 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         #[doc = #doc_portable]
         #[doc(hidden)]
         pub fn #portable(#args) {
-            batch(q, out, #portable_call);
+            #portable_run
         }
 
         #[doc = #doc_avx2]
@@ -515,7 +652,7 @@ fn entry(opts: &RustOptions, name: &str, doc: &str, out: &TokenStream, body: &st
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2,fma")]
         pub fn #avx2(#args) {
-            batch(q, out, #avx_call);
+            #avx_run
         }
     }
 }
@@ -532,7 +669,8 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     let f32 = opts.scalar == Scalar::F32;
     let width = lanes(opts);
     let w = proc_macro2::Literal::usize_unsuffixed(width);
-    let zero = opts.float(0.0);
+    let (zero, one) = (opts.float(0.0), opts.float(1.0));
+    let lane: Vec<proc_macro2::Literal> = (0..width).map(proc_macro2::Literal::usize_unsuffixed).collect();
     let limit_value = if f32 { trig::LIMIT_F32 } else { trig::LIMIT };
     let limit = opts.float(limit_value);
     let lane_doc = format!(
@@ -565,6 +703,9 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             fn neg_mul_add(a: Self, b: Self, c: Self) -> Self;
             /// Whether every lane is of magnitude below the kernel's limit (not infinite nor NaN).
             fn small(self) -> bool;
+            /// `sign(x)` of every lane: 1, -1, or 0 at 0 and NaN (the direction of a Coulomb
+            /// friction).
+            fn sign(self) -> Self;
             /// The sine and cosine of every lane by the module's kernel (as `sin_cos_one`, within
             /// its rounding), for lanes that are [`Lane::small`].
             fn sin_cos(self) -> (Self, Self);
@@ -627,6 +768,11 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             }
 
             #[inline(always)]
+            fn sign(self) -> Self {
+                Self(self.0.map(|x| if x > #zero { #one } else if x < #zero { -#one } else { #zero }))
+            }
+
+            #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
                 let (mut s, mut c) = ([#zero; #w], [#zero; #w]);
                 for l in 0..#w {
@@ -653,11 +799,14 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
 
             #[inline(always)]
             fn neg(self) -> Self {
-                Self(self.0.map(|x| -x))
+                let a = self.0;
+                Self([#(-a[#lane]),*])
             }
         }
     };
-    for (tr, method) in [("Add", "add"), ("Sub", "sub"), ("Mul", "mul")] {
+    // Lane by lane, written out: a loop or a `map` per operation, inlined into a body of
+    // thousands, takes the compiler several times as long (the Panda's mass matrix, 50 s).
+    for (tr, method, op) in [("Add", "add", quote!(+)), ("Sub", "sub", quote!(-)), ("Mul", "mul", quote!(*))] {
         let tr = format_ident!("{tr}");
         let method = format_ident!("{method}");
         out.extend(quote! {
@@ -665,11 +814,9 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
                 type Output = Self;
 
                 #[inline(always)]
-                fn #method(mut self, rhs: Self) -> Self {
-                    for l in 0..#w {
-                        self.0[l] = core::ops::#tr::#method(self.0[l], rhs.0[l]);
-                    }
-                    self
+                fn #method(self, rhs: Self) -> Self {
+                    let (a, b) = (self.0, rhs.0);
+                    Self([#(a[#lane] #op b[#lane]),*])
                 }
             }
         });
@@ -701,6 +848,39 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
                 let mut o = [filler; L];
                 f(&group, &mut o);
                 rest_out.copy_from_slice(&o[..rest.len()]);
+            }
+        }
+
+        /// Runs `f` on each group of `L` states, a state's parts (`q`, `q̇`, ...) in the same place
+        /// of each input, and the group of `out` it fills. The last group, if shorter, is padded
+        /// with copies of its last state, and only its own outputs are kept.
+        ///
+        /// # Panics
+        /// If an input and `out` differ in length.
+        #[inline(always)]
+        pub fn batch_states<I: Copy, O: Copy, const K: usize, const L: usize>(
+            inputs: [&[I]; K],
+            out: &mut [O],
+            f: impl Fn([&[I; L]; K], &mut [O; L]),
+        ) {
+            for input in inputs {
+                assert_eq!(input.len(), out.len(), "a batch function takes one output a state");
+            }
+            let groups = inputs.map(|input| input.as_chunks::<L>());
+            let (outs, rest_out) = out.as_chunks_mut::<L>();
+            for (g, o) in outs.iter_mut().enumerate() {
+                f(core::array::from_fn(|k| &groups[k].0[g]), o);
+            }
+            if let Some(&filler) = rest_out.first() {
+                let padded: [[I; L]; K] = core::array::from_fn(|k| {
+                    let rest = groups[k].1;
+                    let mut group = [rest[rest.len() - 1]; L];
+                    group[..rest.len()].copy_from_slice(rest);
+                    group
+                });
+                let mut o = [filler; L];
+                f(core::array::from_fn(|k| &padded[k]), &mut o);
+                rest_out.copy_from_slice(&o[..rest_out.len()]);
             }
         }
     });
@@ -757,6 +937,7 @@ fn avx(opts: &RustOptions) -> TokenStream {
     let all = proc_macro2::Literal::i32_unsuffixed((1 << width) - 1);
     let sign_shift = proc_macro2::Literal::i32_unsuffixed(if f32 { 30 } else { 62 });
     let zero = f(0.0);
+    let and = op("and");
     let limit = f(if f32 { trig::LIMIT_F32 } else { trig::LIMIT });
     let c = |x: f64| {
         let v = f(x.abs());
@@ -869,6 +1050,17 @@ fn avx(opts: &RustOptions) -> TokenStream {
                 fn small(self) -> bool {
                     // SAFETY: as for the arithmetic.
                     unsafe { #movemask(#cmp::<_CMP_LT_OQ>(#andnot(#minus_zero, self.0), #set1(#limit))) == #all }
+                }
+
+                #[inline(always)]
+                fn sign(self) -> Self {
+                    // SAFETY: as for the arithmetic.
+                    unsafe {
+                        let (zero, one) = (#set1(#zero), #one);
+                        let above = #and(#cmp::<_CMP_GT_OQ>(self.0, zero), one);
+                        let below = #and(#cmp::<_CMP_LT_OQ>(self.0, zero), one);
+                        Self(#sub(above, below))
+                    }
                 }
 
                 #[inline(always)]

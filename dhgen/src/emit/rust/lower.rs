@@ -130,7 +130,10 @@ impl Body<'_> {
     /// (`V::mul_add(a, b, acc)`, `V::neg_mul_add(a, b, acc)` for `acc - a b`), starting from a
     /// term that is not a product where there is one.
     fn fused_sum(&mut self, mut terms: Vec<usize>) -> TokenStream {
-        let unbound_mul = |b: &Self, t: usize| !b.bound.contains_key(&t) && matches!(b.dag.nodes[t], Node::Mul(_));
+        // A product of two factors or more (a lone factor is no product to fuse).
+        let unbound_mul = |b: &Self, t: usize| {
+            !b.bound.contains_key(&t) && matches!(&b.dag.nodes[t], Node::Mul(factors) if factors.len() >= 2)
+        };
         let product = |b: &Self, t: usize| match b.dag.nodes[t] {
             Node::Neg(inner) if !b.bound.contains_key(&t) && unbound_mul(b, inner) => Some((inner, true)),
             _ if unbound_mul(b, t) => Some((t, false)),
@@ -213,7 +216,15 @@ impl Body<'_> {
 
     fn atom(&self, id: AtomId) -> TokenStream {
         match self.kin.ctx.atom(id) {
-            Atom::Sym(Var::Joint(_)) | Atom::Cos(_) | Atom::Sin(_) => self.atom_scalar(id),
+            // The joints' values, rates and friction directions differ from lane to lane.
+            Atom::Sym(
+                Var::Joint(_)
+                | Var::Of(Family::VELOCITY, _, 0)
+                | Var::Of(Family::ACCELERATION, _, 0)
+                | Var::Of(Family::DIRECTION, _, 0),
+            )
+            | Atom::Cos(_)
+            | Atom::Sin(_) => self.atom_scalar(id),
             _ => self.splat(self.atom_scalar(id)),
         }
     }
@@ -270,7 +281,10 @@ impl Body<'_> {
             }
             Atom::Sym(Var::Of(Family::DIRECTION, i, 0)) => {
                 let v = format_ident!("qd{}", i + 1);
-                quote!(sign(#v))
+                match self.mode {
+                    Mode::Scalar => quote!(sign(#v)),
+                    Mode::Lanes => quote!(#v.sign()),
+                }
             }
             Atom::Sym(Var::Of(Family::STANDARD, k, 0)) => {
                 let k = proc_macro2::Literal::usize_unsuffixed(*k);
@@ -549,14 +563,15 @@ pub(super) fn body_entries_vars(
 }
 
 /// A body's statements, its entries (in groups), which joints (then whether the parameters) it
-/// reads, and each entry that is a constant, as a scalar.
-pub(super) type LaneBody = (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<Option<TokenStream>>>);
+/// reads, each entry that is a constant, as a scalar, and every variable it reads.
+pub(super) type LaneBody = (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>, Vec<Vec<Option<TokenStream>>>, Vec<Var>);
 
 /// [`body_entries`] in [`Mode::Lanes`] (every value lanes of type `V`, the constants too), with
 /// the entries that are constants as scalars.
 pub(super) fn body_lanes(kin: &Kinematics, opts: &RustOptions, groups: &[Vec<&crate::sym::Poly>]) -> LaneBody {
     let (stmts, entries, vars, per_entry) = body(kin, opts, groups, Mode::Lanes);
-    (stmts, entries, used_of(kin, opts, &vars), per_entry)
+    let used = used_of(kin, opts, &vars);
+    (stmts, entries, used, per_entry, vars)
 }
 
 /// A body's statements, entries, variables and constant entries, in either mode.

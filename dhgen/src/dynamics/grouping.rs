@@ -26,6 +26,7 @@
 //! ([`super::newton_euler::BaseParameters`]) finds whatever the rules leave and is checked
 //! against them.
 
+use super::newton_euler::{cross, dot, mat_vec, transpose};
 use crate::kinematics::{Transform, dh_transform};
 use crate::robot::{Convention, JointKind, Robot};
 use crate::sym::{Ctx, Family, Poly, Var, num};
@@ -49,8 +50,7 @@ impl Body {
     /// `MS' = c + M p`, `M' = M`.
     fn moved(&self, t: &Transform) -> Body {
         let (r, p) = (&t.r, &t.p);
-        let c: [Poly; 3] = std::array::from_fn(|i| (0..3).fold(Poly::zero(), |a, k| a.add(&r[i][k].mul(&self.ms[k]))));
-        let dot = |a: &[Poly; 3], b: &[Poly; 3]| (0..3).fold(Poly::zero(), |acc, k| acc.add(&a[k].mul(&b[k])));
+        let c = mat_vec(r, &self.ms);
         let (pp, pc) = (dot(p, p), dot(p, &c));
         let j = std::array::from_fn(|a| {
             std::array::from_fn(|b| {
@@ -118,14 +118,6 @@ enum Turning {
     Free,
 }
 
-fn cross(a: &[Poly; 3], b: &[Poly; 3]) -> [Poly; 3] {
-    std::array::from_fn(|i| a[(i + 1) % 3].mul(&b[(i + 2) % 3]).sub(&a[(i + 2) % 3].mul(&b[(i + 1) % 3])))
-}
-
-fn dot(a: &[Poly; 3], b: &[Poly; 3]) -> Poly {
-    (0..3).fold(Poly::zero(), |acc, k| acc.add(&a[k].mul(&b[k])))
-}
-
 fn parallel(a: &[Poly; 3], b: &[Poly; 3]) -> bool {
     cross(a, b).iter().all(Poly::is_zero)
 }
@@ -179,9 +171,7 @@ pub fn relations(ctx: &mut Ctx, robot: &Robot) -> Vec<Relation> {
         turning.push(match (robot.joints[j].kind, prev) {
             (JointKind::Revolute, Turning::Not) => Turning::About(axis_in_j(j)),
             (JointKind::Revolute, Turning::About(u)) if parallel(&u, &axis_in_prev(j)) => Turning::About(axis_in_j(j)),
-            (JointKind::Prismatic, Turning::About(u)) => Turning::About(std::array::from_fn(|i| {
-                (0..3).fold(Poly::zero(), |a, k| a.add(&x[j].r[k][i].mul(&u[k])))
-            })),
+            (JointKind::Prismatic, Turning::About(u)) => Turning::About(mat_vec(&transpose(&x[j].r), &u)),
             (JointKind::Prismatic, Turning::Not) => Turning::Not,
             _ => Turning::Free,
         });

@@ -135,7 +135,7 @@ fn add3(a: &V3, b: &V3) -> V3 {
     std::array::from_fn(|i| a[i].add(&b[i]))
 }
 
-fn cross(a: &V3, b: &V3) -> V3 {
+pub(super) fn cross(a: &V3, b: &V3) -> V3 {
     [
         a[1].mul(&b[2]).sub(&a[2].mul(&b[1])),
         a[2].mul(&b[0]).sub(&a[0].mul(&b[2])),
@@ -143,15 +143,15 @@ fn cross(a: &V3, b: &V3) -> V3 {
     ]
 }
 
-fn mat_vec(m: &[[Poly; 3]; 3], v: &V3) -> V3 {
+pub(super) fn mat_vec(m: &[[Poly; 3]; 3], v: &V3) -> V3 {
     std::array::from_fn(|i| (0..3).fold(Poly::zero(), |acc, k| acc.add(&m[i][k].mul(&v[k]))))
 }
 
-fn transpose(m: &[[Poly; 3]; 3]) -> [[Poly; 3]; 3] {
+pub(super) fn transpose(m: &[[Poly; 3]; 3]) -> [[Poly; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| m[j][i].clone()))
 }
 
-fn dot(a: &V3, b: &V3) -> Poly {
+pub(super) fn dot(a: &V3, b: &V3) -> Poly {
     (0..3).fold(Poly::zero(), |acc, k| acc.add(&a[k].mul(&b[k])))
 }
 

@@ -4895,9 +4895,9 @@ pub mod support {
         V::load(core::array::from_fn(|l| q[l][j]))
     }
 
-    /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills.
-    /// The last group, if shorter, is padded with copies of its last configuration, and only
-    /// its own outputs are kept.
+    /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills
+    /// ([`batch_states`] with one input). The last group, if shorter, is padded with copies
+    /// of its last configuration, and only its own outputs are kept.
     ///
     /// # Panics
     /// If `q` and `out` differ in length.
@@ -4910,18 +4910,7 @@ pub mod support {
         assert_eq!(
             q.len(), out.len(), "a batch function takes one output a configuration"
         );
-        let (groups, rest) = q.as_chunks::<L>();
-        let (outs, rest_out) = out.as_chunks_mut::<L>();
-        for (q, o) in groups.iter().zip(outs) {
-            f(q, o);
-        }
-        if let (Some(&last), Some(&filler)) = (rest.last(), rest_out.first()) {
-            let mut group = [last; L];
-            group[..rest.len()].copy_from_slice(rest);
-            let mut o = [filler; L];
-            f(&group, &mut o);
-            rest_out.copy_from_slice(&o[..rest.len()]);
-        }
+        batch_states([q], out, |[q], o| f(q, o));
     }
 
     /// Runs `f` on each group of `L` states, a state's parts (`q`, `q̇`, ...) in the same place

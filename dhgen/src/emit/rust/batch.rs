@@ -48,24 +48,18 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
     };
     let doc_fk = format!(" {what} (as [`fk`]), for each configuration of `q`, into `out`.");
     let doc_fk_with = format!(" {what} (as [`fk_with`]), for each configuration of `q`, into `out`.");
-    items.extend(lanes_fn(kin, opts, &format_ident!("fk_lanes"), Shape::Matrix(model.fk()), (false, false)));
+    items.extend(lanes_fn(kin, opts, &format_ident!("fk_lanes"), Shape::Matrix(model.fk()), false));
     let matrix = quote!([[#ty; 4]; 4]);
-    items.extend(entry(opts, "fk_many", &doc_fk, &matrix, "fk_lanes", false, (false, false)));
+    items.extend(entry(opts, "fk_many", &doc_fk, &matrix, "fk_lanes", false, false));
     if !opts.fold_params {
-        items.extend(entry(opts, "fk_with_many", &doc_fk_with, &matrix, "fk_lanes", true, (false, false)));
+        items.extend(entry(opts, "fk_with_many", &doc_fk_with, &matrix, "fk_lanes", true, false));
     }
     if opts.jacobian || opts.ik {
         let end = model.robot().end_frame().name();
         let doc = format!(
             " The geometric Jacobian of frame {end} in the base frame 0 (as [`jacobian`]), for each configuration of `q`, into `out`."
         );
-        items.extend(lanes_fn(
-            kin,
-            opts,
-            &format_ident!("jacobian_lanes"),
-            Shape::Jacobian(model.jacobian()),
-            (false, false),
-        ));
+        items.extend(lanes_fn(kin, opts, &format_ident!("jacobian_lanes"), Shape::Jacobian(model.jacobian()), false));
         items.extend(entry(
             opts,
             "jacobian_many",
@@ -73,7 +67,7 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
             &quote!([[#ty; DOF]; 6]),
             "jacobian_lanes",
             !opts.fold_params,
-            (false, false),
+            false,
         ));
     }
     let points: Vec<(&str, &[crate::sym::Poly; 3])> = model
@@ -104,14 +98,14 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
                 (link, local)
             })
             .collect();
-        items.extend(lanes_fn(kin, opts, &format_ident!("points_lanes"), Shape::Points(srcs), (false, false)));
+        items.extend(lanes_fn(kin, opts, &format_ident!("points_lanes"), Shape::Points(srcs), false));
         let out = quote!([[#ty; 3]; #n]);
         let doc = " The position of every point of [`POINTS`] in frame 0, for each configuration of `q`, into `out`";
         let doc_default = format!("{doc}, at the default parameters.");
-        items.extend(entry(opts, "points_many", &doc_default, &out, "points_lanes", false, (false, false)));
+        items.extend(entry(opts, "points_many", &doc_default, &out, "points_lanes", false, false));
         if !opts.fold_params {
             let doc_with = format!("{doc}, with the given parameters.");
-            items.extend(entry(opts, "points_with_many", &doc_with, &out, "points_lanes", true, (false, false)));
+            items.extend(entry(opts, "points_with_many", &doc_with, &out, "points_lanes", true, false));
         }
     }
     if let Some(dm) = model.dynamics().filter(|_| opts.dynamics) {
@@ -125,51 +119,33 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
 fn dynamics_many(kin: &Kinematics, dm: &crate::dynamics::DynamicModel, opts: &RustOptions) -> TokenStream {
     let ty = opts.ty();
     let vector = quote!([#ty; DOF]);
-    let matrix = quote!([[#ty; DOF]; DOF]);
+    let matrix_ty = quote!([[#ty; DOF]; DOF]);
     // No `coriolis_many`: `c = τ(q, q̇, 0) - g(q)` is two of these, and its body costs as much
     // to compile as the inverse dynamics'.
     let functions = [
         (
             "inverse_dynamics",
             "The inverse dynamics `τ` (as [`inverse_dynamics`])",
-            (true, true),
+            true,
             dm.tau.iter().collect::<Vec<&Poly>>(),
-            &vector,
+            false,
         ),
-        (
-            "gravity",
-            "The gravity torques `g(q)` (as [`gravity`])",
-            (false, false),
-            dm.gravity.iter().collect::<Vec<&Poly>>(),
-            &vector,
-        ),
-        (
-            "mass_matrix",
-            "The mass matrix `M(q)` (as [`mass_matrix`])",
-            (false, false),
-            dm.mass.iter().flatten().collect::<Vec<&Poly>>(),
-            &matrix,
-        ),
+        ("gravity", "The gravity torques `g(q)` (as [`gravity`])", false, dm.gravity.iter().collect(), false),
+        ("mass_matrix", "The mass matrix `M(q)` (as [`mass_matrix`])", false, dm.mass.iter().flatten().collect(), true),
     ];
     let mut items = TokenStream::new();
-    for (name, what, rates, entries, out) in functions {
+    // Each function: whether it takes states (q, q̇, q̈) rather than configurations, and whether
+    // its entries fill a matrix rather than a vector.
+    for (name, what, states, entries, matrix) in functions {
         let body = format!("{name}_lanes");
-        items.extend(lanes_fn(
-            kin,
-            opts,
-            &format_ident!("{body}"),
-            Shape::Flat(entries, out.clone(), name == "mass_matrix"),
-            rates,
-        ));
-        let inputs = match rates {
-            (true, true) => "each state `(q[i], qd[i], qdd[i])`",
-            _ => "each configuration of `q`",
-        };
+        let out = if matrix { &matrix_ty } else { &vector };
+        items.extend(lanes_fn(kin, opts, &format_ident!("{body}"), Shape::Flat(entries, out.clone(), matrix), states));
+        let inputs = if states { "each state `(q[i], qd[i], qdd[i])`" } else { "each configuration of `q`" };
         let doc = format!(" {what}, for {inputs}, into `out`, at the default parameters.");
-        items.extend(entry(opts, &format!("{name}_many"), &doc, out, &body, false, rates));
+        items.extend(entry(opts, &format!("{name}_many"), &doc, out, &body, false, states));
         if !opts.fold_params {
             let doc = format!(" {what}, for {inputs}, into `out`, with the given parameters.");
-            items.extend(entry(opts, &format!("{name}_with_many"), &doc, out, &body, true, rates));
+            items.extend(entry(opts, &format!("{name}_with_many"), &doc, out, &body, true, states));
         }
     }
     items
@@ -331,7 +307,7 @@ fn bind(lets: &mut Vec<TokenStream>, v: Value, id: &Ident) -> Value {
 /// The lanes body of a batch function: a group of `LANES` configurations in, their outputs out,
 /// four entries at a time through `Lane::write4` (each configuration's output is a flat run
 /// of entries).
-fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>, rates: (bool, bool)) -> TokenStream {
+fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>, states: bool) -> TokenStream {
     let dof = kin.dof();
     let ty = opts.ty();
     let (z, o) = (opts.float(0.0), opts.float(1.0));
@@ -518,10 +494,10 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
     };
     let has = |v: crate::sym::Var| vars.contains(&v);
     let (q_arg, q_in) = reads("q", true, &|i| used[i]);
-    let (qd_arg, qd_in) = reads("qd", rates.0, &|i| {
+    let (qd_arg, qd_in) = reads("qd", states, &|i| {
         has(crate::symbols::velocity(i)) || has(crate::sym::Var::Of(crate::sym::Family::DIRECTION, i, 0))
     });
-    let (qdd_arg, qdd_in) = reads("qdd", rates.1, &|i| has(crate::symbols::acceleration(i)));
+    let (qdd_arg, qdd_in) = reads("qdd", states, &|i| has(crate::symbols::acceleration(i)));
     let inputs = quote!(#q_arg #qd_arg #qdd_arg);
     let loads = quote!(#q_in #qd_in #qdd_in);
     let args = if opts.fold_params {
@@ -568,23 +544,19 @@ fn entry(
     out: &TokenStream,
     body: &str,
     with_params: bool,
-    rates: (bool, bool),
+    states: bool,
 ) -> TokenStream {
     let ty = opts.ty();
     let name = format_ident!("{name}");
     let body = format_ident!("{body}");
-    // The inputs: q alone, or q with q̇ (and q̈), a state's in the same place of each slice.
-    let names: Vec<Ident> = [Some("q"), rates.0.then_some("qd"), rates.1.then_some("qdd")]
-        .into_iter()
-        .flatten()
-        .map(|n| format_ident!("{n}"))
-        .collect();
+    // The inputs: q alone, or q, q̇ and q̈, a state's in the same place of each slice.
+    let names: Vec<Ident> =
+        if states { ["q", "qd", "qdd"].map(|n| format_ident!("{n}")).to_vec() } else { vec![format_ident!("q")] };
     let inputs = quote!(#(#names: &[[#ty; DOF]],)*);
     let (args, pass) = match (opts.fold_params, with_params) {
         (false, true) => (quote!(#inputs p: &Params, out: &mut [#out]), quote!(#(#names,)* p, out)),
         _ => (quote!(#inputs out: &mut [#out]), quote!(#(#names,)* out)),
     };
-    let states = names.len() > 1;
     let params = match (opts.fold_params, with_params) {
         (true, _) => quote!(),
         (false, true) => quote!(p,),
@@ -828,27 +800,16 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             V::load(core::array::from_fn(|l| q[l][j]))
         }
 
-        /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills.
-        /// The last group, if shorter, is padded with copies of its last configuration, and only
-        /// its own outputs are kept.
+        /// Runs `f` on each group of `L` configurations of `q` and the group of `out` it fills
+        /// ([`batch_states`] with one input). The last group, if shorter, is padded with copies
+        /// of its last configuration, and only its own outputs are kept.
         ///
         /// # Panics
         /// If `q` and `out` differ in length.
         #[inline(always)]
         pub fn batch<I: Copy, O: Copy, const L: usize>(q: &[I], out: &mut [O], f: impl Fn(&[I; L], &mut [O; L])) {
             assert_eq!(q.len(), out.len(), "a batch function takes one output a configuration");
-            let (groups, rest) = q.as_chunks::<L>();
-            let (outs, rest_out) = out.as_chunks_mut::<L>();
-            for (q, o) in groups.iter().zip(outs) {
-                f(q, o);
-            }
-            if let (Some(&last), Some(&filler)) = (rest.last(), rest_out.first()) {
-                let mut group = [last; L];
-                group[..rest.len()].copy_from_slice(rest);
-                let mut o = [filler; L];
-                f(&group, &mut o);
-                rest_out.copy_from_slice(&o[..rest.len()]);
-            }
+            batch_states([q], out, |[q], o| f(q, o));
         }
 
         /// Runs `f` on each group of `L` states, a state's parts (`q`, `q̇`, ...) in the same place

@@ -326,17 +326,22 @@ pub fn dynamics_text(model: &Model) -> String {
     out
 }
 
+/// How the base parameters were regrouped: by Khalil's rules alone, or then numerically too.
+pub(crate) fn regrouped(b: &crate::dynamics::newton_euler::BaseParameters) -> &'static str {
+    if b.by_rules {
+        "by Khalil's rules"
+    } else {
+        "by Khalil's rules, then numerically at the default parameters where they do not reach"
+    }
+}
+
 /// The base inertial parameters: how many, and what each regroups.
 pub fn base_text(robot: &Robot, ctx: &Ctx, dm: &crate::dynamics::DynamicModel) -> String {
     use crate::dynamics::newton_euler::{is_friction, standard_name};
     let b = &dm.base;
     let total = dm.standard_values.len();
     let friction = b.columns.iter().filter(|&&k| is_friction(k)).count();
-    let how = if b.by_rules {
-        "by Khalil's rules"
-    } else {
-        "by Khalil's rules, then numerically at the default parameters where they do not reach"
-    };
+    let how = regrouped(b);
     let mut out = format!(
         "Base inertial parameters: {} of the {} standard ones ({} of {} without the friction), regrouped {how}:\n",
         b.columns.len(),

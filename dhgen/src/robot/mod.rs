@@ -223,6 +223,10 @@ pub struct Point {
     pub span: Range<usize>,
 }
 
+/// The magnitude of gravity a robot file without `gravity` gets (along −z of frame 0), in
+/// m/s², as a ratio: 981/100.
+pub const STANDARD_GRAVITY: (i64, i64) = (981, 100);
+
 /// A validated robot.
 #[derive(Clone, Debug)]
 pub struct Robot {
@@ -244,7 +248,8 @@ pub struct Robot {
     pub points: Vec<Point>,
     /// The pose of the base frame 0 in the world (`[base]`), applied by `fk`.
     pub base: Option<Pose>,
-    /// `gravity`: the acceleration of gravity in frame 0 (default `[0, 0, -9.81]`).
+    /// `gravity`: the acceleration of gravity in frame 0 (default `[0, 0, -9.81]`,
+    /// [`STANDARD_GRAVITY`] along −z).
     pub gravity: [Formula; 3],
     /// The file's path as given, for messages and `@generated` headers.
     pub path: String,

@@ -480,8 +480,8 @@ fn lump(bodies: impl Iterator<Item = Inertial>) -> Option<Inertial> {
     })
 }
 
-/// The standard acceleration of gravity, as robot files write it by default.
-const GRAVITY: f64 = 9.81;
+/// The magnitude of gravity a robot file gets by default.
+const GRAVITY: f64 = crate::robot::STANDARD_GRAVITY.0 as f64 / crate::robot::STANDARD_GRAVITY.1 as f64;
 
 /// The URDF's root link above `link`, and `link`'s pose in it (through the joints between them,
 /// the moving ones at zero).

@@ -91,12 +91,11 @@ pub(super) fn dynamics_tokens(kin: &Kinematics, dm: &DynamicModel, opts: &RustOp
     let base = &dm.base.names;
     let base_len = proc_macro2::Literal::usize_unsuffixed(base.len());
     let base_values = dm.base.values.iter().map(|x| opts.float(*x));
-    let how =
-        if dm.base.by_rules { "" } else { ", then numerically at the default parameters where they do not reach" };
+    let how = crate::emit::text::regrouped(&dm.base);
     let mut doc_base = vec![
         format!(
             " The base inertial parameters ({} of the {} standard ones): each standard parameter kept, \
-             with `R` when it absorbs others, regrouped by Khalil's rules{how}:",
+             with `R` when it absorbs others, regrouped {how}:",
             base.len(),
             standard.len()
         ),

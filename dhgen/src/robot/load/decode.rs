@@ -7,7 +7,7 @@ use crate::diag::{self, Diagnostic};
 use crate::robot::exact::{Exact, ExactPose};
 use crate::robot::{
     Configuration, Convention, FixedFrame, Formula, FormulaKind, FrameRef, Friction, Joint, JointKind, LinkInertia,
-    Param, Point, Pose, Robot, Scope,
+    Param, Point, Pose, Robot, STANDARD_GRAVITY, Scope,
 };
 use crate::sym::num::{self, Rat};
 use num_bigint::BigInt;
@@ -127,7 +127,7 @@ impl<'s> Loader<'s> {
         self.check_inertia(&params, &joints);
         let gravity = gravity.unwrap_or_else(|| {
             let g = |k: Rat| Formula::num(k, whole.clone());
-            [g(num::zero()), g(num::zero()), g(num::ratio(-981, 100))]
+            [g(num::zero()), g(num::zero()), g(num::ratio(-STANDARD_GRAVITY.0, STANDARD_GRAVITY.1))]
         });
         self.check_gravity(&gravity, &params, &joints);
         let configurations = match configs_value {

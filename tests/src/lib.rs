@@ -1,5 +1,5 @@
-//! Shared helpers of the integration tests: the robots of `robots/`, loaded and derived, and
-//! comparisons against the numeric oracle.
+//! Shared helpers of the integration tests: the robots of `robots/`, loaded and derived,
+//! comparisons against the numeric oracle, and the dynamic model's variables at a state.
 
 use dhgen::numeric::Chain;
 use dhgen::robot::JointKind;
@@ -114,4 +114,30 @@ pub fn same_q(robot: &Robot, a: &[f64], b: &[f64], tol: f64) -> bool {
         JointKind::Revolute => (x - y).sin().atan2((x - y).cos()).abs() < tol,
         JointKind::Prismatic => (x - y).abs() < tol,
     })
+}
+
+/// `sign(x)`: 1, -1, or 0 at 0 (the direction of a Coulomb friction).
+pub fn sign(x: f64) -> f64 {
+    f64::from(i8::from(x > 0.0) - i8::from(x < 0.0))
+}
+
+/// The values of the dynamic model's variables at the state `(q, q̇, q̈)`, with these parameters
+/// and standard inertial parameters (none expected when `standard` is empty).
+pub fn state<'a>(
+    q: &'a [f64],
+    qd: &'a [f64],
+    qdd: &'a [f64],
+    params: &'a [f64],
+    standard: &'a [f64],
+) -> impl Fn(dhgen::sym::Var) -> f64 + 'a {
+    use dhgen::sym::{Family, Var};
+    move |v| match v {
+        Var::Joint(i) => q[i],
+        Var::Param(k) => params[k],
+        Var::Of(Family::VELOCITY, i, 0) => qd[i],
+        Var::Of(Family::ACCELERATION, i, 0) => qdd[i],
+        Var::Of(Family::DIRECTION, i, 0) => sign(qd[i]),
+        Var::Of(Family::STANDARD, k, 0) if k < standard.len() => standard[k],
+        other => panic!("{other:?} in the dynamic model"),
+    }
 }

@@ -9,9 +9,8 @@
 use dhgen::Robot;
 use dhgen::dynamics::Dynamics;
 use dhgen::robot::{FrameRef, JointKind};
-use dhgen::sym::Family;
 use dhgen::urdf::UrdfOptions;
-use dhgen_tests::root;
+use dhgen_tests::{root, sign, state};
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRng, TestRunner};
@@ -62,32 +61,6 @@ fn states(robot: &Robot) -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> + use<> 
         .map(|j| if j.kind == JointKind::Revolute { (-3.0..3.0f64).boxed() } else { (-0.05..0.05f64).boxed() })
         .collect();
     (q, proptest::collection::vec(-2.0..2.0f64, n))
-}
-
-/// `sign(x)`: 1, -1, or 0 at 0 (the direction of a Coulomb friction).
-fn sign(x: f64) -> f64 {
-    f64::from(i8::from(x > 0.0) - i8::from(x < 0.0))
-}
-
-/// The values of the dynamic model's variables at the state `(q, q̇, q̈)`, with these parameters
-/// and standard inertial parameters (none expected when `standard` is empty).
-fn state<'a>(
-    q: &'a [f64],
-    qd: &'a [f64],
-    qdd: &'a [f64],
-    params: &'a [f64],
-    standard: &'a [f64],
-) -> impl Fn(dhgen::sym::Var) -> f64 + 'a {
-    use dhgen::sym::Var;
-    move |v| match v {
-        Var::Joint(i) => q[i],
-        Var::Param(k) => params[k],
-        Var::Of(Family::VELOCITY, i, 0) => qd[i],
-        Var::Of(Family::ACCELERATION, i, 0) => qdd[i],
-        Var::Of(Family::DIRECTION, i, 0) => sign(qd[i]),
-        Var::Of(Family::STANDARD, k, 0) if k < standard.len() => standard[k],
-        other => panic!("{other:?} in the dynamic model"),
-    }
 }
 
 fn runner() -> TestRunner {

@@ -12,9 +12,8 @@
 use dhgen::Robot;
 use dhgen::dynamics::Dynamics;
 use dhgen::robot::{Convention, JointKind};
-use dhgen::sym::{Family, Var};
 use dhgen::urdf::UrdfOptions;
-use dhgen_tests::root;
+use dhgen_tests::{root, state};
 use serde_json::{Value, json};
 use std::io::Write;
 use std::process::{Command, Stdio};
@@ -133,10 +132,6 @@ fn states(robot: &Robot, numbers: &mut Numbers, count: usize) -> Vec<[Vec<f64>; 
         .collect()
 }
 
-fn sign(x: f64) -> f64 {
-    f64::from(i8::from(x > 0.0) - i8::from(x < 0.0))
-}
-
 /// Runs the script on the request; `None` when this Python has no Pinocchio.
 fn pinocchio(request: &Value) -> Option<Value> {
     let python = std::env::var("DHGEN_PYTHON").unwrap_or_else(|_| "python3".into());
@@ -192,14 +187,7 @@ fn the_dynamics_agree_with_pinocchio() {
         let ctx = &model.kinematics().ctx;
         let n = robot.dof();
         for ([q, qd, qdd], theirs) in states.iter().zip(theirs.as_array().unwrap()) {
-            let env = |v: Var| match v {
-                Var::Joint(i) => q[i],
-                Var::Param(k) => params[k],
-                Var::Of(Family::VELOCITY, i, 0) => qd[i],
-                Var::Of(Family::ACCELERATION, i, 0) => qdd[i],
-                Var::Of(Family::DIRECTION, i, 0) => sign(qd[i]),
-                other => panic!("{other:?} in the dynamic model"),
-            };
+            let env = state(q, qd, qdd, &params, &[]);
             let tau = numbers(&theirs["tau"]);
             let g = numbers(&theirs["gravity"]);
             let m: Vec<Vec<f64>> = theirs["mass_matrix"].as_array().unwrap().iter().map(numbers).collect();

@@ -25,8 +25,8 @@ pub fn chain_name(n: usize, general: bool) -> String {
 }
 
 /// A deterministic random chain as a robot file: modified DH, one prismatic joint in five,
-/// random lengths and offsets, one length in four the symbolic parameter `l`; α in
-/// {0, ±π/2} (the arms of practice) or an arbitrary real (`general`).
+/// random lengths and offsets, one length in four (and at least one) the symbolic parameter
+/// `l`; α in {0, ±π/2} (the arms of practice) or an arbitrary real (`general`).
 pub fn chain(n: usize, general: bool) -> String {
     let mut s = 42 + n as u64 + if general { 1000 } else { 0 };
     let mut r = || {
@@ -44,7 +44,12 @@ pub fn chain(n: usize, general: bool) -> String {
             ["0", "pi/2", "-pi/2"][(r() * 3.0) as usize % 3].to_string()
         };
         let kind = if i > 0 && r() < 0.2 { "prismatic" } else { "revolute" };
-        let a = if r() < 0.25 { "l".to_string() } else { format!("{:.3}", r() * 0.5) };
+        // The last joint's `a` is `l` if no other is (a parameter no joint uses is a warning).
+        let a = if r() < 0.25 || (i == n - 1 && !t.contains("a = \"l\"")) {
+            "l".to_string()
+        } else {
+            format!("{:.3}", r() * 0.5)
+        };
         let offset = if kind == "revolute" {
             format!("d = \"{:.3}\"\ntheta = \"{:.3}\"", r() * 0.3, r() - 0.5)
         } else {

@@ -3985,7 +3985,45 @@ pub mod support {
     /// `atan2(y, x)`.
     #[inline]
     pub(super) fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat {
-        y.atan2(x)
+        atan2(y, x)
+    }
+
+    /// `atan2(y, x)` as this module's inverse kinematics computes it: within 2 units in the last place of the standard library's, branch-free; zeros, magnitudes outside `[1e-300, 1e300]`, infinities and NaN go to `f64::atan2`.
+    ///
+    /// `atan(lo/hi)` of the smaller and larger of `|x|` and `|y|` by a degree-23 odd
+    /// polynomial on `[0, tan(π/8)]` (reduced from above it by `π/4 + atan((lo - hi)/(lo +
+    /// hi))`), then the octant by selects.
+    #[inline(never)]
+    pub fn atan2(y: f64, x: f64) -> f64 {
+        let (ax, ay) = (x.abs(), y.abs());
+        let swap = ay > ax;
+        let (lo, hi) = if swap { (ax, ay) } else { (ay, ax) };
+        if !(hi > 1e-300 && hi < 1e300) {
+            return y.atan2(x);
+        }
+        let reduced = lo > 0.41421356237309503 * hi;
+        let (n, d) = if reduced { (lo - hi, lo + hi) } else { (lo, hi) };
+        let t = n / d;
+        let z = t * t;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let p = ((0.1999999999999552 * z - 0.3333333333333333)
+            + (0.11111111015256361 * z - 0.14285714284666542) * z2)
+            + z4
+                * ((0.07692183190826087 * z - 0.09090904578123903)
+                    + (0.0585814891280221 * z - 0.06664511447381948) * z2)
+            + z4 * z4
+                * ((0.03923165829558719 * z - 0.0508544973794026)
+                    - 0.01917688711906226 * z2);
+        let a = t + t * z * p;
+        let a = if reduced {
+            core::f64::consts::FRAC_PI_4 + (a + 3.061616997868383e-17)
+        } else {
+            a
+        };
+        let a = if swap { core::f64::consts::FRAC_PI_2 - a } else { a };
+        let a = if x.is_sign_negative() { core::f64::consts::PI - a } else { a };
+        f64::from_bits(a.to_bits() | (y.to_bits() & (1 << 63)))
     }
 
     /// `(sin x, cos x)`.
@@ -4026,10 +4064,17 @@ pub mod support {
         let r = ik_sqrt(d.max(0.0));
         let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
         let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-        Some((
-            [(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)],
-            d < IK_NEAR * rho2,
-        ))
+        let u1 = ik_atan2(s1, c1);
+        let u2 = if x == 0.0 {
+            -u1
+        } else if y == 0.0 {
+            if s1.is_sign_negative() { -IK_PI - u1 } else { IK_PI - u1 }
+        } else if w == 0.0 {
+            if s1.is_sign_negative() { u1 + IK_PI } else { u1 - IK_PI }
+        } else {
+            ik_atan2(s2, c2)
+        };
+        Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
     }
 
     /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
@@ -4372,11 +4417,10 @@ pub mod support {
             ((1.0 - 0.5 * z) + z2 * pc).to_bits(),
         );
         let odd = (quadrant & 1).wrapping_neg();
+        let sin_sign = (quadrant & 2) << 62;
         (
-            f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62)),
-            f64::from_bits(
-                ((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62),
-            ),
+            f64::from_bits(((rs & !odd) | (rc & odd)) ^ sin_sign),
+            f64::from_bits(((rc & !odd) | (rs & odd)) ^ sin_sign ^ (quadrant << 63)),
         )
     }
 
@@ -4424,17 +4468,16 @@ pub mod support {
         fn sin_cos(self) -> (Self, Self);
         /// The sine and cosine of every lane by the library.
         fn sin_cos_library(self) -> (Self, Self);
-        /// The sine and cosine of every lane of every angle, by the kernel; if a lane is of magnitude 1e5 or more, infinite or NaN, every angle goes to the library's `sin` and `cos` (one test for all, outside the arithmetic).
+        /// The sine and cosine of every lane of every angle, by the kernel; an angle with a lane of magnitude 1e5 or more, infinite or NaN goes to the library's `sin` and `cos` (tested after the kernel's arithmetic of all angles, out of line: the results stay in registers).
         #[inline(always)]
         fn sin_cos_all<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
             let (mut s, mut c) = (x, x);
-            if x.iter().all(|v| v.small()) {
-                for k in 0..N {
-                    (s[k], c[k]) = x[k].sin_cos();
-                }
-            } else {
-                for k in 0..N {
-                    (s[k], c[k]) = x[k].sin_cos_library();
+            for k in 0..N {
+                (s[k], c[k]) = x[k].sin_cos();
+            }
+            for k in 0..N {
+                if !x[k].small() {
+                    (s[k], c[k]) = sin_cos_cold(x[k]);
                 }
             }
             (s, c)
@@ -4443,6 +4486,14 @@ pub mod support {
         /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
         /// `stride` entries from `l * stride`).
         fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize);
+    }
+
+    /// [`Lane::sin_cos_library`] out of line, for the rare angles beyond the kernel's limit:
+    /// inlined, its calls made the kernel's results of every angle go through memory.
+    #[cold]
+    #[inline(never)]
+    pub fn sin_cos_cold<V: Lane>(x: V) -> (V, V) {
+        x.sin_cos_library()
     }
 
     /// Lanes as an array, whose arithmetic is the scalar one lane by lane (any target).
@@ -4793,18 +4844,13 @@ pub mod support {
                         _mm256_fnmadd_pd(_mm256_set1_pd(0.5), z, _mm256_set1_pd(1.0)),
                     );
                     let quadrant = _mm256_castpd_si256(shifted);
-                    let (bit0, bit1) = (_mm256_set1_epi64x(1), _mm256_set1_epi64x(2));
-                    let odd = _mm256_castsi256_pd(
-                        _mm256_cmpeq_epi64(_mm256_and_si256(quadrant, bit0), bit0),
-                    );
+                    let odd = _mm256_castsi256_pd(_mm256_slli_epi64::<63>(quadrant));
                     let sin_sign = _mm256_castsi256_pd(
-                        _mm256_slli_epi64::<62>(_mm256_and_si256(quadrant, bit1)),
-                    );
-                    let cos_sign = _mm256_castsi256_pd(
                         _mm256_slli_epi64::<
                             62,
-                        >(_mm256_and_si256(_mm256_add_epi64(quadrant, bit0), bit1)),
+                        >(_mm256_and_si256(quadrant, _mm256_set1_epi64x(2))),
                     );
+                    let cos_sign = _mm256_xor_pd(sin_sign, odd);
                     (
                         Self(_mm256_xor_pd(_mm256_blendv_pd(rs, rc, odd), sin_sign)),
                         Self(_mm256_xor_pd(_mm256_blendv_pd(rc, rs, odd), cos_sign)),

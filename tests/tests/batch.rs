@@ -6,7 +6,8 @@
 //! − 1`, `LANES + 1` and 1000 configurations (with a tail shorter than a group), and a length
 //! mismatch panics. The dynamic model's batch functions (`inverse_dynamics_many`,
 //! `gravity_many`, `mass_matrix_many` and their `_with_many` forms) likewise, against the
-//! numeric RNEA and the scalar functions, on every robot with inertial data.
+//! numeric RNEA and the scalar functions, on every robot with inertial data. Angles beyond the
+//! kernel's limit go to the library, configuration by configuration.
 
 use dhgen::robot::FrameRef;
 use dhgen_tests::generated::single;
@@ -421,18 +422,42 @@ fn lengths_that_differ_panic() {
     generated::puma560::fk_many(&q, &mut out);
 }
 
+/// Angles beyond the kernel's limit (1e5), infinite or NaN go to the library, angle by angle:
+/// a configuration with one gets what the scalar `fk` gives it (which sends all its angles to
+/// the library), within the two trigonometries' rounding, and leaves the other configurations of
+/// its group as they were, whichever lane it is in and whichever body runs.
 #[test]
-fn angles_past_the_kernel_go_to_the_library() {
-    // One lane of 1e6 rad sends its whole group to the library; the others are still right.
+fn angles_beyond_the_kernel_go_to_the_library_lane_by_lane() {
     use generated::puma560 as g;
-    let mut q = [[0.3, -0.2, 0.1, 0.5, -0.7, 1.1]; 5];
-    q[2][5] = 1e6;
-    q[4][0] = f64::NAN;
-    let mut out = [[[0.0; 4]; 4]; 5];
-    g::fk_many(&q, &mut out);
-    for (qi, got) in q.iter().zip(&out).take(4) {
-        let want = g::fk(qi);
-        assert!(close(&flat(got.as_slice()), &flat(&want), 1e-15), "{got:?} vs {want:?}");
+    type Body = fn(&[[f64; 6]], &mut [[[f64; 4]; 4]]);
+    let mut bodies: Vec<(&str, Body)> = vec![("dispatched", g::fk_many), ("portable", g::fk_many_portable)];
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        // SAFETY: the CPU has AVX2 and FMA.
+        bodies.push(("avx2", |q, o| unsafe { g::fk_many_avx2(q, o) }));
     }
-    assert!(out[4][0][0].is_nan());
+    let base: Vec<[f64; 6]> =
+        (0..2 * g::LANES + 1).map(|i| std::array::from_fn(|j| 0.37 * (i as f64 + 1.0) - 0.61 * j as f64)).collect();
+    for (name, body) in &bodies {
+        for odd in [2.5e5, -1.0e5, 3.0e7, f64::INFINITY, f64::NAN] {
+            for at in [0, 1, g::LANES - 1, g::LANES, 2 * g::LANES] {
+                let mut q = base.clone();
+                q[at][2] = odd;
+                let mut out = vec![[[0.0; 4]; 4]; q.len()];
+                body(&q, &mut out);
+                for (i, (q, m)) in q.iter().zip(&out).enumerate() {
+                    let expected = flat(&g::fk(q));
+                    let got = flat(m);
+                    if odd.is_finite() || i != at {
+                        assert!(
+                            close(&got, &expected, 1e-15),
+                            "{name}: q3 = {odd} at {at}, configuration {i}: {got:?} against {expected:?}"
+                        );
+                    } else {
+                        assert!(got[..12].iter().any(|x| x.is_nan()), "{name}: q3 = {odd} at {at}: {got:?}");
+                    }
+                }
+            }
+        }
+    }
 }

@@ -1,6 +1,7 @@
-//! The generated modules' own sine and cosine (`sin_cos`, `Trig::Inline`, the default) against
-//! the standard library's, and the modules built with the library's trigonometry
-//! (`Trig::Library`, by the build script) against the default modules and the oracle.
+//! The generated modules' own sine and cosine (`sin_cos`, `Trig::Inline`, the default) and the
+//! inverse kinematics' `atan2` against the standard library's, and the modules built with the
+//! library's trigonometry (`Trig::Library`, by the build script) against the default modules
+//! and the oracle.
 
 use dhgen::ik::pose_error;
 use dhgen_tests::generated::library;
@@ -183,6 +184,102 @@ fn edges_quadrant_boundaries_and_the_fallback() {
     }
     let (es, ec) = errors(1e5f64.next_down());
     assert!(es <= ABS && ec <= ABS, "just below the limit: {es:e} {ec:e}");
+}
+
+/// The inverse kinematics' `atan2` kernel's error at `(y, x)`, in units in the last place of the
+/// standard library's result (the distance from it to the next `f64` away from zero).
+fn atan2_ulps(y: f64, x: f64) -> f64 {
+    let (a, b) = (generated::puma560::support::atan2(y, x), y.atan2(x));
+    if a == b { 0.0 } else { (a - b).abs() / (f64::from_bits(b.abs().to_bits() + 1) - b.abs()) }
+}
+
+/// Two million pairs, deterministic: uniform on the square `[-1, 1]²`, then every direction at
+/// magnitudes from 1e-10 to 1e10, then ratios `|y/x|` log-uniform from 1e-20 to 1e20 (near the
+/// axes, where one of the two is far smaller), all signs.
+fn pairs() -> impl Iterator<Item = (f64, f64)> {
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..2_000_000).map(move |i| match i % 3 {
+        0 => (2.0 * next() - 1.0, 2.0 * next() - 1.0),
+        1 => {
+            let (m, a) = (10f64.powf(-10.0 + 20.0 * next()), std::f64::consts::TAU * next());
+            (m * a.sin(), m * a.cos())
+        }
+        _ => {
+            let r = 10f64.powf(-20.0 + 40.0 * next());
+            let (sy, sx) = (if next() < 0.5 { -1.0 } else { 1.0 }, if next() < 0.5 { -1.0 } else { 1.0 });
+            (sy * r, sx)
+        }
+    })
+}
+
+#[test]
+fn the_atan2_kernel_is_within_two_ulps_of_the_standard_library() {
+    let mut worst = (0.0, (0.0, 0.0));
+    for (y, x) in pairs() {
+        let u = atan2_ulps(y, x);
+        if u > worst.0 {
+            worst = (u, (y, x));
+        }
+    }
+    assert!(worst.0 <= 2.0, "{} ulps at {:?}", worst.0, worst.1);
+    // And it is not the library's under another name.
+    let differ = pairs().take(10_000).filter(|&(y, x)| atan2_ulps(y, x) > 0.0).count();
+    assert!(differ > 0, "the kernel gives the library's values bit for bit");
+}
+
+#[test]
+fn atan2_edges_octant_boundaries_and_the_fallback() {
+    use generated::puma560::support::atan2;
+    // Where the reduction changes (|y/x| = tan(π/8)), where the octant changes (|y| = |x|), on
+    // the axes and near them, a few units in the last place either side, every sign.
+    let t8 = std::f64::consts::SQRT_2 - 1.0;
+    for (y0, x0) in [(t8, 1.0), (1.0, t8), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0), (1e-300, 1.0), (1.0, 1e-300)] {
+        for (sy, sx) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+            let mut y = sy * y0;
+            for _ in 0..4 {
+                y = y.next_up();
+            }
+            for _ in 0..8 {
+                let x = sx * x0;
+                assert!(atan2_ulps(y, x) <= 2.0, "atan2({y:e}, {x:e}): {} ulps", atan2_ulps(y, x));
+                y = y.next_down();
+            }
+        }
+    }
+    // Signed zeros, the range's ends, subnormals, infinities and NaN: the standard library's
+    // values, bit for bit.
+    let special = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        1e300,
+        -1e300,
+        1e-300,
+        5e-324,
+        -5e-324,
+        f64::MAX,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ];
+    for y in special {
+        for x in special {
+            let (a, a0) = (atan2(y, x), y.atan2(x));
+            let fallback = !(x.abs().max(y.abs()) > 1e-300 && x.abs().max(y.abs()) < 1e300);
+            if fallback || a0.is_nan() || a0 == 0.0 || a0.abs() == std::f64::consts::PI {
+                assert!(a.to_bits() == a0.to_bits() || (a.is_nan() && a0.is_nan()), "atan2({y:e}, {x:e}): {a} {a0}");
+            } else {
+                assert!(atan2_ulps(y, x) <= 2.0, "atan2({y:e}, {x:e}): {a} {a0}");
+            }
+        }
+    }
 }
 
 #[test]

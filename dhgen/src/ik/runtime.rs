@@ -2,7 +2,9 @@
 //! behind `dhgen ik` calls them from here, and every generated module carries the items below
 //! the marker `// Emitted:` verbatim (made private), after a prelude that sets the scalar
 //! [`IkFloat`], the thresholds for it, and `ik_abs`, `ik_sqrt` and `ik_atan2` (through `libm`
-//! under `no_std`). So the two can never drift apart.
+//! under `no_std`; `ik_atan2` is the module's own branch-free kernel with the default
+//! trigonometry, as `sin_cos` is, within 2 units in the last place of the library's). So the two
+//! can never drift apart.
 //!
 //! A root comes with its sine and cosine ([`IkRoot`]): later steps read them instead of calling
 //! `sin_cos` again. Each solver also returns a flag that says the root was taken where rounding
@@ -74,7 +76,20 @@ pub fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2
     let r = ik_sqrt(d.max(0.0));
     let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
     let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    Some(([(ik_atan2(s1, c1), s1, c1), (ik_atan2(s2, c2), s2, c2)], d < IK_NEAR * rho2))
+    let u1 = ik_atan2(s1, c1);
+    // Where `x`, `y` or `w` is 0 the second root mirrors the first (`s2 = -s1, c2 = c1`,
+    // `s2 = s1, c2 = -c1`, or both opposite), exactly as computed above: one `atan2` instead of
+    // two, and no test where the generated code has the 0 as a constant.
+    let u2 = if x == 0.0 {
+        -u1
+    } else if y == 0.0 {
+        if s1.is_sign_negative() { -IK_PI - u1 } else { IK_PI - u1 }
+    } else if w == 0.0 {
+        if s1.is_sign_negative() { u1 + IK_PI } else { u1 - IK_PI }
+    } else {
+        ik_atan2(s2, c2)
+    };
+    Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
 }
 
 /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
@@ -526,6 +541,45 @@ pub fn ik_free_search(
 
 #[cfg(test)]
 mod tests {
+    /// The second root of `x sin u + y cos u = w` where `x`, `y` or `w` is 0 (taken from the
+    /// first) is `atan2` of its sine and cosine, within rounding.
+    #[test]
+    fn mirrored_roots_are_their_own_atan2() {
+        use super::ik_sincos_roots;
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let mut checked = [0; 3];
+        for i in 0..30_000 {
+            let (mut x, mut y, mut w) = (next(), next(), next());
+            match i % 3 {
+                0 => x = 0.0,
+                1 => y = 0.0,
+                _ => w = 0.0,
+            }
+            if i % 7 == 0 {
+                w = 0.0;
+            }
+            let Some((roots, _)) = ik_sincos_roots(x, y, w) else { continue };
+            checked[i % 3] += 1;
+            for (u, s, c) in roots {
+                let d = (u - s.atan2(c)).abs();
+                assert!(
+                    d < 1e-15 || (d - std::f64::consts::TAU).abs() < 1e-15,
+                    "{x} {y} {w}: {u} against {}",
+                    s.atan2(c)
+                );
+                assert!(u.abs() <= std::f64::consts::PI, "{x} {y} {w}: {u}");
+                assert!((u.sin() - s).abs() < 1e-15 && (u.cos() - c).abs() < 1e-15, "{x} {y} {w}: {u} {s} {c}");
+            }
+        }
+        assert!(checked.iter().all(|&n| n > 1000), "{checked:?}");
+    }
+
     /// Every turn of a joint inside wide limits, and none for a joint outside them.
     #[test]
     fn every_turn_within_wide_limits() {

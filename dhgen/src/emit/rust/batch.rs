@@ -646,7 +646,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     let limit_value = if f32 { trig::LIMIT_F32 } else { trig::LIMIT };
     let limit = opts.float(limit_value);
     let lane_doc = format!(
-        " The sine and cosine of every lane of every angle, by the kernel; if a lane is of magnitude {limit_value:e} or more, infinite or NaN, every angle goes to the library's `sin` and `cos` (one test for all, outside the arithmetic)."
+        " The sine and cosine of every lane of every angle, by the kernel; an angle with a lane of magnitude {limit_value:e} or more, infinite or NaN goes to the library's `sin` and `cos` (tested after the kernel's arithmetic of all angles, out of line: the results stay in registers)."
     );
     let (sin, cos) = match (opts.no_std, f32) {
         (true, true) => (quote!(libm::sinf), quote!(libm::cosf)),
@@ -687,13 +687,12 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             #[inline(always)]
             fn sin_cos_all<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
                 let (mut s, mut c) = (x, x);
-                if x.iter().all(|v| v.small()) {
-                    for k in 0..N {
-                        (s[k], c[k]) = x[k].sin_cos();
-                    }
-                } else {
-                    for k in 0..N {
-                        (s[k], c[k]) = x[k].sin_cos_library();
+                for k in 0..N {
+                    (s[k], c[k]) = x[k].sin_cos();
+                }
+                for k in 0..N {
+                    if !x[k].small() {
+                        (s[k], c[k]) = sin_cos_cold(x[k]);
                     }
                 }
                 (s, c)
@@ -702,6 +701,14 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
             /// `stride` entries from `l * stride`).
             fn write4(x: [Self; 4], out: &mut [#ty], stride: usize, at: usize);
+        }
+
+        /// [`Lane::sin_cos_library`] out of line, for the rare angles beyond the kernel's limit:
+        /// inlined, its calls made the kernel's results of every angle go through memory.
+        #[cold]
+        #[inline(never)]
+        pub fn sin_cos_cold<V: Lane>(x: V) -> (V, V) {
+            x.sin_cos_library()
         }
 
         /// Lanes as an array, whose arithmetic is the scalar one lane by lane (any target).
@@ -891,12 +898,13 @@ fn avx(opts: &RustOptions) -> TokenStream {
     } else {
         (format_ident!("_mm256_castpd_si256"), format_ident!("_mm256_castsi256_pd"))
     };
-    let (cmpeq, slli, addi) = (iop("cmpeq"), iop("slli"), iop("add"));
+    let slli = iop("slli");
     let set1i = if f32 { format_ident!("_mm256_set1_epi32") } else { format_ident!("_mm256_set1_epi64x") };
     let width = lanes(opts);
     let w = proc_macro2::Literal::usize_unsuffixed(width);
     let all = proc_macro2::Literal::i32_unsuffixed((1 << width) - 1);
     let sign_shift = proc_macro2::Literal::i32_unsuffixed(if f32 { 30 } else { 62 });
+    let odd_shift = proc_macro2::Literal::i32_unsuffixed(if f32 { 31 } else { 63 });
     let zero = f(0.0);
     let and = op("and");
     let limit = f(if f32 { trig::LIMIT_F32 } else { trig::LIMIT });
@@ -1046,12 +1054,13 @@ fn avx(opts: &RustOptions) -> TokenStream {
                         let rc = #fmadd(z2, pc, #fnmadd(#half, z, #one));
                         // Odd quadrants swap the two; quadrants 2, 3 negate the sine and 1, 2 the
                         // cosine.
+                        // Bit 0 of `k` to the sign bit is the mask (`blendv` reads only that bit),
+                        // bit 1 the sine's sign, and the cosine's is bit 1 of `k + 1`: the two
+                        // bits' exclusive or.
                         let quadrant = #cast_i(shifted);
-                        let (bit0, bit1) = (#set1i(1), #set1i(2));
-                        let odd = #cast_f(#cmpeq(_mm256_and_si256(quadrant, bit0), bit0));
-                        let sin_sign = #cast_f(#slli::<#sign_shift>(_mm256_and_si256(quadrant, bit1)));
-                        let cos_sign =
-                            #cast_f(#slli::<#sign_shift>(_mm256_and_si256(#addi(quadrant, bit0), bit1)));
+                        let odd = #cast_f(#slli::<#odd_shift>(quadrant));
+                        let sin_sign = #cast_f(#slli::<#sign_shift>(_mm256_and_si256(quadrant, #set1i(2))));
+                        let cos_sign = #xor(sin_sign, odd);
                         (
                             Self(#xor(#blendv(rs, rc, odd), sin_sign)),
                             Self(#xor(#blendv(rc, rs, odd), cos_sign)),

@@ -682,6 +682,7 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         (true, true) => (quote!(libm::sqrtf(x)), quote!(libm::atan2f(y, x)), quote!(libm::sincosf(x))),
     };
     let sincos = if opts.inline_trig() { quote!(let ([s], [c]) = sin_cos([x]); (s, c)) } else { sincos };
+    let atan2 = if opts.inline_trig() { quote!(atan2(y, x)) } else { atan2 };
     // The thresholds of `ik::runtime` (for f64 as there; looser for f32).
     let consts: [(&str, f64, f64); 8] = [
         ("IK_SLACK", crate::ik::runtime::IK_SLACK, 1e-5),
@@ -788,6 +789,10 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     if names("ik_atan2") {
         prelude.extend(quote!(/// `atan2(y, x)`.
             #allow #[inline] pub(super) fn ik_atan2(y: IkFloat, x: IkFloat) -> IkFloat { #atan2 }));
+        if opts.inline_trig() {
+            let kernel = trig::atan2_kernel(opts);
+            prelude.extend(if opts.shared_support { quote!(#[allow(dead_code)] #kernel) } else { kernel });
+        }
     }
     if used.contains("pair") {
         prelude.extend(quote! {

@@ -24,6 +24,20 @@
 //! library, the results are within 2.3e-16 (absolute), and within 2 units in the last place of
 //! `|x| ≤ π/4`; `tests/tests/trig.rs` checks that on a million angles and at the edges.
 //! Larger angles, infinities and NaN go to the standard library (or `libm`) unchanged.
+//!
+//! With the same setting, the inverse kinematics' `atan2` is the module's own `atan2`
+//! kernel too (about half the root solvers' time was the library's `atan2`):
+//! with `lo`, `hi` the smaller and larger of `|x|` and `|y|`,
+//! - `atan(lo/hi)` on `[0, 1]`, as `atan t = t + t³·A(t²)` on `[0, tan(π/8)]` and, above it,
+//!   `π/4 + atan((lo − hi)/(lo + hi))` (one division either way), with the degree-10 polynomial
+//!   [`ATAN`] (a Chebyshev fit as above, of `(atan √z / √z − 1)/z` on `[0, tan²(π/8)]`: its
+//!   error, 6e-18 relative, is below the rounding of the result);
+//! - then `π/2 −` it where `|y| > |x|`, `π −` it where `x` is negative, and `y`'s sign, all by
+//!   selects (no branch the compiler keeps).
+//!
+//! Measured against the standard library, within 2 units in the last place
+//! (`tests/tests/trig.rs`, on two million pairs and at the edges). Zeros, subnormal and huge
+//! magnitudes (`hi` outside `[1e-300, 1e300]`), infinities and NaN go to the library.
 
 use super::{RustOptions, Scalar};
 use proc_macro2::{Ident, TokenStream};
@@ -33,11 +47,12 @@ use quote::{format_ident, quote};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Trig {
     /// The module's own vectorizable kernel, `sin_cos`, for `f64`: every angle of a function in
-    /// one call (the default). `f32` modules use [`Trig::Library`] whatever this says.
+    /// one call (the default); the inverse kinematics' `atan2` is the module's own too. `f32`
+    /// modules use [`Trig::Library`] whatever this says.
     #[default]
     Inline,
     /// One call of `sin_cos` (or `sin`, `cos`) of the standard library, or of `libm` under
-    /// `no_std`, for each angle.
+    /// `no_std`, for each angle, and the library's `atan2`.
     Library,
 }
 
@@ -66,6 +81,31 @@ pub const COS: [f64; 6] = [
     -0.0013888888888887398,
     0.041666666666666664,
 ];
+
+/// `A(z)`, highest degree first: `atan t = t + t³·A(t²)` on `[−tan(π/8), tan(π/8)]`.
+pub const ATAN: [f64; 11] = [
+    -0.01917688711906226,
+    0.03923165829558719,
+    -0.0508544973794026,
+    0.0585814891280221,
+    -0.06664511447381948,
+    0.07692183190826087,
+    -0.09090904578123903,
+    0.11111111015256361,
+    -0.14285714284666542,
+    0.1999999999999552,
+    -0.3333333333333333,
+];
+
+/// `tan(π/8) = √2 − 1`: above it, `atan(lo/hi)` is `π/4 + atan((lo − hi)/(lo + hi))`.
+pub const TAN_PI_8: f64 = 0.41421356237309503;
+
+/// `π/4 = PIO4[0] + PIO4[1]` (to 2⁻¹⁰⁸).
+pub const PIO4: [f64; 2] = [core::f64::consts::FRAC_PI_4, 3.061616997868383e-17];
+
+/// The magnitudes (of the larger of `|x|`, `|y|`) outside `[1/ATAN_RANGE, ATAN_RANGE]` go to
+/// the library's `atan2`: `lo + hi` cannot overflow, nor `lo/hi` lose digits to subnormals.
+pub const ATAN_RANGE: f64 = 1e300;
 
 /// `1.5·2⁵²`: adding then subtracting it rounds to an integer, left in the low mantissa bits.
 pub(super) const SHIFT: f64 = 6755399441055744.0;
@@ -232,10 +272,13 @@ fn one_f64(opts: &RustOptions) -> TokenStream {
             let ps = (#s01) * z4 + ((#s23) * z2 + (#s45));
             let pc = (#c01) * z4 + ((#c23) * z2 + (#c45));
             let (rs, rc) = ((r + r * z * ps).to_bits(), ((1.0 - 0.5 * z) + z2 * pc).to_bits());
+            // Odd quadrants swap the two; the sine's sign is bit 1 of `k`, the cosine's bit 1
+            // of `k + 1` (bits 1 and 0 of `k`, exclusive or).
             let odd = (quadrant & 1).wrapping_neg();
+            let sin_sign = (quadrant & 2) << 62;
             (
-                f64::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 62)),
-                f64::from_bits(((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 62)),
+                f64::from_bits(((rs & !odd) | (rc & odd)) ^ sin_sign),
+                f64::from_bits(((rc & !odd) | (rs & odd)) ^ sin_sign ^ (quadrant << 63)),
             )
         }
     }
@@ -271,11 +314,68 @@ fn one_f32(opts: &RustOptions) -> TokenStream {
             let ps = (#s0 * z #s1) * z #s2;
             let pc = (#c0 * z #c1) * z #c2;
             let (rs, rc) = ((r + r * z * ps).to_bits(), ((1.0 - 0.5 * z) + z * z * pc).to_bits());
+            // As in `f64`: the cosine's sign is bits 1 and 0 of `k`, exclusive or.
             let odd = (quadrant & 1).wrapping_neg();
+            let sin_sign = (quadrant & 2) << 30;
             (
-                f32::from_bits(((rs & !odd) | (rc & odd)) ^ ((quadrant & 2) << 30)),
-                f32::from_bits(((rc & !odd) | (rs & odd)) ^ ((quadrant.wrapping_add(1) & 2) << 30)),
+                f32::from_bits(((rs & !odd) | (rc & odd)) ^ sin_sign),
+                f32::from_bits(((rc & !odd) | (rs & odd)) ^ sin_sign ^ (quadrant << 31)),
             )
+        }
+    }
+}
+
+/// The module's `atan2(y, x)` in `f64` ([`ATAN`], [`TAN_PI_8`], [`PIO4`], [`ATAN_RANGE`]), for
+/// the root solvers of the inverse kinematics (`ik_atan2`): see the module's documentation.
+pub(super) fn atan2_kernel(opts: &RustOptions) -> TokenStream {
+    let f = |x: f64| opts.float(x);
+    let library = if opts.no_std { quote!(libm::atan2(y, x)) } else { quote!(y.atan2(x)) };
+    let lib = if opts.no_std { "libm::atan2" } else { "f64::atan2" };
+    // `a·z + b`, for the coefficient pairs of Estrin's scheme, signs outside the literals.
+    let pair = |a: f64, b: f64| {
+        let (fa, fb) = (f(a.abs()), f(b.abs()));
+        let lead = if a < 0.0 { quote!(-#fa * z) } else { quote!(#fa * z) };
+        if b < 0.0 { quote!(#lead - #fb) } else { quote!(#lead + #fb) }
+    };
+    // A(z) = a10 + a9 z + ... + a0 z¹⁰ = (p0 + p1 z²) + z⁴ (p2 + p3 z²) + z⁸ (p4 + a0 z²).
+    let [p4, p3, p2, p1, p0] = [1, 3, 5, 7, 9].map(|i| pair(ATAN[i], ATAN[i + 1]));
+    // `p4 + a0·z²`, the sign outside the literal.
+    let top = {
+        let v = f(ATAN[0].abs());
+        if ATAN[0] < 0.0 { quote!((#p4) - #v * z2) } else { quote!((#p4) + #v * z2) }
+    };
+    let (range, tiny, tan, pio4_lo) = (f(ATAN_RANGE), f(1.0 / ATAN_RANGE), f(TAN_PI_8), f(PIO4[1]));
+    // `PIO4[0]`, named (its digits are the standard constant's).
+    let pio4 = quote!(core::f64::consts::FRAC_PI_4);
+    let doc = format!(
+        " `atan2(y, x)` as this module's inverse kinematics computes it: within 2 units in the last place of the standard library's, branch-free; zeros, magnitudes outside `[1e-300, 1e300]`, infinities and NaN go to `{lib}`."
+    );
+    quote! {
+        #[doc = #doc]
+        ///
+        /// `atan(lo/hi)` of the smaller and larger of `|x|` and `|y|` by a degree-23 odd
+        /// polynomial on `[0, tan(π/8)]` (reduced from above it by `π/4 + atan((lo - hi)/(lo +
+        /// hi))`), then the octant by selects.
+        #[inline(never)]
+        pub fn atan2(y: f64, x: f64) -> f64 {
+            let (ax, ay) = (x.abs(), y.abs());
+            let swap = ay > ax;
+            let (lo, hi) = if swap { (ax, ay) } else { (ay, ax) };
+            if !(hi > #tiny && hi < #range) {
+                return #library;
+            }
+            let reduced = lo > #tan * hi;
+            let (n, d) = if reduced { (lo - hi, lo + hi) } else { (lo, hi) };
+            let t = n / d;
+            let z = t * t;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let p = ((#p0) + (#p1) * z2) + z4 * ((#p2) + (#p3) * z2) + z4 * z4 * (#top);
+            let a = t + t * z * p;
+            let a = if reduced { #pio4 + (a + #pio4_lo) } else { a };
+            let a = if swap { core::f64::consts::FRAC_PI_2 - a } else { a };
+            let a = if x.is_sign_negative() { core::f64::consts::PI - a } else { a };
+            f64::from_bits(a.to_bits() | (y.to_bits() & (1 << 63)))
         }
     }
 }

@@ -37,6 +37,7 @@ pub fn chain(n: usize, general: bool) -> String {
         "name = \"{}\"\nconvention = \"modified\"\n\n[parameters]\nl = 0.25\n\n",
         chain_name(n, general)
     );
+    let mut uses_l = false;
     for i in 0..n {
         let alpha = if general {
             format!("{:.3}", r() * 3.0 - 1.5)
@@ -45,7 +46,8 @@ pub fn chain(n: usize, general: bool) -> String {
         };
         let kind = if i > 0 && r() < 0.2 { "prismatic" } else { "revolute" };
         // The last joint's `a` is `l` if no other is (a parameter no joint uses is a warning).
-        let a = if r() < 0.25 || (i == n - 1 && !t.contains("a = \"l\"")) {
+        let a = if r() < 0.25 || (i == n - 1 && !uses_l) {
+            uses_l = true;
             "l".to_string()
         } else {
             format!("{:.3}", r() * 0.5)

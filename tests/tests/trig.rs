@@ -31,16 +31,21 @@ fn ulps(a: f64, b: f64) -> f64 {
     if a == b { 0.0 } else { (a - b).abs() / (b.abs() * f64::EPSILON / 2.0).max(f64::MIN_POSITIVE) }
 }
 
-/// A million angles, deterministic: uniform on [-8, 8] (every quadrant of the joint ranges),
-/// then log-uniform magnitudes from 1e-12 to the kernel's limit, both signs.
-fn angles() -> impl Iterator<Item = f64> {
-    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut next = move || {
+/// Deterministic draws, uniform on `[0, 1)` (xorshift from `seed`).
+fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
         state ^= state << 13;
         state ^= state >> 7;
         state ^= state << 17;
         (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    }
+}
+
+/// A million angles, deterministic: uniform on [-8, 8] (every quadrant of the joint ranges),
+/// then log-uniform magnitudes from 1e-12 to the kernel's limit, both signs.
+fn angles() -> impl Iterator<Item = f64> {
+    let mut next = uniform(0x9e37_79b9_7f4a_7c15);
     (0..1_000_000).map(move |i| {
         let u = next();
         if i % 2 == 0 {
@@ -197,13 +202,7 @@ fn atan2_ulps(y: f64, x: f64) -> f64 {
 /// magnitudes from 1e-10 to 1e10, then ratios `|y/x|` log-uniform from 1e-20 to 1e20 (near the
 /// axes, where one of the two is far smaller), all signs.
 fn pairs() -> impl Iterator<Item = (f64, f64)> {
-    let mut state = 0x2545_f491_4f6c_dd1d_u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(0x2545_f491_4f6c_dd1d);
     (0..2_000_000).map(move |i| match i % 3 {
         0 => (2.0 * next() - 1.0, 2.0 * next() - 1.0),
         1 => {

@@ -1052,11 +1052,9 @@ fn avx(opts: &RustOptions) -> TokenStream {
                         #polys
                         let rs = #fmadd(#mul(r, z), ps, r);
                         let rc = #fmadd(z2, pc, #fnmadd(#half, z, #one));
-                        // Odd quadrants swap the two; quadrants 2, 3 negate the sine and 1, 2 the
-                        // cosine.
-                        // Bit 0 of `k` to the sign bit is the mask (`blendv` reads only that bit),
-                        // bit 1 the sine's sign, and the cosine's is bit 1 of `k + 1`: the two
-                        // bits' exclusive or.
+                        // Odd quadrants swap the two (the mask: bit 0 of `k` moved to the sign
+                        // bit, all `blendv` reads); quadrants 2, 3 negate the sine (bit 1) and
+                        // 1, 2 the cosine (bit 1 of `k + 1`: the two bits' exclusive or).
                         let quadrant = #cast_i(shifted);
                         let odd = #cast_f(#slli::<#odd_shift>(quadrant));
                         let sin_sign = #cast_f(#slli::<#sign_shift>(_mm256_and_si256(quadrant, #set1i(2))));

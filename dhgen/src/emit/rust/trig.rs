@@ -26,7 +26,7 @@
 //! Larger angles, infinities and NaN go to the standard library (or `libm`) unchanged.
 //!
 //! With the same setting, the inverse kinematics' `atan2` is the module's own `atan2`
-//! kernel too (about half the root solvers' time was the library's `atan2`):
+//! kernel too (the library's `atan2` was about half the instructions of an `ik`):
 //! with `lo`, `hi` the smaller and larger of `|x|` and `|y|`,
 //! - `atan(lo/hi)` on `[0, 1]`, as `atan t = t + t³·A(t²)` on `[0, tan(π/8)]` and, above it,
 //!   `π/4 + atan((lo − hi)/(lo + hi))` (one division either way), with the degree-10 polynomial
@@ -243,17 +243,19 @@ pub(super) fn kernel(opts: &RustOptions) -> TokenStream {
     out
 }
 
+/// `a·z + b`, a coefficient pair of Estrin's scheme, the signs outside the literals.
+fn estrin_pair(opts: &RustOptions, a: f64, b: f64) -> TokenStream {
+    let (fa, fb) = (opts.float(a.abs()), opts.float(b.abs()));
+    let lead = if a < 0.0 { quote!(-#fa * z) } else { quote!(#fa * z) };
+    if b < 0.0 { quote!(#lead - #fb) } else { quote!(#lead + #fb) }
+}
+
 /// `sin_cos_one` in `f64`: the kernel of [`LIMIT`], [`PIO2`], [`SIN`] and [`COS`].
 fn one_f64(opts: &RustOptions) -> TokenStream {
     let f = |x: f64| opts.float(x);
     let shift = f(SHIFT);
     let [p0, p1, p2] = PIO2.map(f);
-    // `a·z + b`, for the coefficient pairs of Estrin's scheme, signs outside the literals.
-    let pair = |a: f64, b: f64| {
-        let (fa, fb) = (f(a.abs()), f(b.abs()));
-        let lead = if a < 0.0 { quote!(-#fa * z) } else { quote!(#fa * z) };
-        if b < 0.0 { quote!(#lead - #fb) } else { quote!(#lead + #fb) }
-    };
+    let pair = |a: f64, b: f64| estrin_pair(opts, a, b);
     let [s01, s23, s45] = [0, 2, 4].map(|i| pair(SIN[i], SIN[i + 1]));
     let [c01, c23, c45] = [0, 2, 4].map(|i| pair(COS[i], COS[i + 1]));
     quote! {
@@ -331,12 +333,7 @@ pub(super) fn atan2_kernel(opts: &RustOptions) -> TokenStream {
     let f = |x: f64| opts.float(x);
     let library = if opts.no_std { quote!(libm::atan2(y, x)) } else { quote!(y.atan2(x)) };
     let lib = if opts.no_std { "libm::atan2" } else { "f64::atan2" };
-    // `a·z + b`, for the coefficient pairs of Estrin's scheme, signs outside the literals.
-    let pair = |a: f64, b: f64| {
-        let (fa, fb) = (f(a.abs()), f(b.abs()));
-        let lead = if a < 0.0 { quote!(-#fa * z) } else { quote!(#fa * z) };
-        if b < 0.0 { quote!(#lead - #fb) } else { quote!(#lead + #fb) }
-    };
+    let pair = |a: f64, b: f64| estrin_pair(opts, a, b);
     // A(z) = a10 + a9 z + ... + a0 z¹⁰ = (p0 + p1 z²) + z⁴ (p2 + p3 z²) + z⁸ (p4 + a0 z²).
     let [p4, p3, p2, p1, p0] = [1, 3, 5, 7, 9].map(|i| pair(ATAN[i], ATAN[i + 1]));
     // `p4 + a0·z²`, the sign outside the literal.

@@ -7,6 +7,9 @@ pub mod iiwa;
 #[path = "irb2400.rs"]
 pub mod irb2400;
 
+#[path = "jaco.rs"]
+pub mod jaco;
+
 #[path = "panda.rs"]
 pub mod panda;
 
@@ -97,7 +100,7 @@ pub struct Robot {
     pub jacobian_end: JacobianFn,
     /// `ik_with`.
     pub ik: IkFn,
-    /// `IK_METHOD`: `"analytic"` or `"numeric"`.
+    /// `IK_METHOD`: `"analytic"`, `"elimination"` or `"numeric"`.
     pub ik_method: &'static str,
     /// Each fixed frame's `ik_<frame>_with`, its pose in frame 0: `(frame, ik)`.
     pub frame_iks: &'static [(&'static str, IkFn)],
@@ -210,6 +213,59 @@ pub static ROBOTS: &[Robot] = &[
             Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
         },
         ik_method: irb2400::IK_METHOD,
+        frame_iks: &[],
+        dynamics: None,
+    },
+    Robot {
+        name: "jaco",
+        dof: jaco::DOF,
+        params: &jaco::Params::NAMES,
+        defaults: || jaco::Params::DEFAULT.to_array().to_vec(),
+        fk: |q, p| Some(
+            jaco::fk_with(
+                q.try_into().ok()?,
+                &jaco::Params::from_array(p.try_into().ok()?),
+            ),
+        ),
+        fk_all: |q, p| Some(
+            jaco::fk_all(
+                    q.try_into().ok()?,
+                    &jaco::Params::from_array(p.try_into().ok()?),
+                )
+                .to_vec(),
+        ),
+        transforms: &[],
+        points: &[],
+        jacobian: |q, p| Some(
+            jaco::jacobian(
+                    q.try_into().ok()?,
+                    &jaco::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
+        jacobian_end: |q, p| Some(
+            jaco::jacobian_end(
+                    q.try_into().ok()?,
+                    &jaco::Params::from_array(p.try_into().ok()?),
+                )
+                .concat(),
+        ),
+        ik: |t, q0, p| {
+            let t: [f64; 16] = t.try_into().ok()?;
+            let t = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+                [t[12], t[13], t[14], t[15]],
+            ];
+            let s = jaco::ik_with(
+                &t,
+                q0.try_into().ok()?,
+                &jaco::Params::from_array(p.try_into().ok()?),
+            );
+            Some(s.iter().map(|(q, b)| (q.to_vec(), b)).collect())
+        },
+        ik_method: jaco::IK_METHOD,
         frame_iks: &[],
         dynamics: None,
     },

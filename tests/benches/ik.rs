@@ -1,6 +1,7 @@
 //! Generated inverse kinematics, every branch, against `rs-opw-kinematics` on an arm both solve
-//! (the ABB IRB 2400, an OPW arm), the numeric solver of the Panda from a nearby seed, and the
-//! redundant arms' closed forms (`ik_free` at a given free joint, `ik` searching it).
+//! (the ABB IRB 2400, an OPW arm), the general 6R elimination of the Jaco (every real solution),
+//! the numeric solver of the Panda from a nearby seed, and the redundant arms' closed forms
+//! (`ik_free` at a given free joint, `ik` searching it).
 //!
 //! `cargo bench -p dhgen-tests --bench ik`. Each solver is given the pose its own forward model
 //! computes at the same joint vector (the two libraries place the zero configuration and the
@@ -41,6 +42,20 @@ fn ik(c: &mut Criterion) {
     let opw = OPWKinematics::new(Parameters::irb2400_10());
     let pose = opw.forward(&q);
     g.bench_function("irb2400_rs_opw_kinematics", |b| b.iter(|| opw.inverse(black_box(&pose))));
+    g.finish();
+
+    // A general 6R arm (the Jaco): every real solution by Raghavan and Roth's elimination, each
+    // checked against `fk` (polished where rounding left it short); against the numeric solver's
+    // 48 restarts, which find some of them.
+    let mut g = c.benchmark_group("ik/general_6r");
+    let pose = generated::jaco::fk(&q);
+    g.bench_function("jaco_elimination_every_solution", |b| {
+        b.iter(|| generated::jaco::ik(black_box(&pose), &[0.0; 6]))
+    });
+    g.bench_function("jaco_numeric_from_a_seed_0.1_away", |b| {
+        let seed: [f64; 6] = std::array::from_fn(|i| q[i] + 0.1);
+        b.iter(|| generated::jaco::ik_numeric(black_box(&pose), &seed))
+    });
     g.finish();
 
     let mut g = c.benchmark_group("ik/numeric");

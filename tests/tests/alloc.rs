@@ -139,7 +139,7 @@ macro_rules! robots {
 #[test]
 fn generated_functions_do_not_allocate() {
     let mut checked = Vec::new();
-    robots!(checked: iiwa, irb2400, panda, planar3r, puma560, rh5ah55, stanford, ur5);
+    robots!(checked: iiwa, irb2400, jaco, panda, planar3r, puma560, rh5ah55, stanford, ur5);
     // The redundant arms' ik_free: every branch at given free values (`ik` above searched them).
     let q = [0.3, 0.3, 0.3, -1.0, 0.3, 1.0, 0.3];
     let (s, n) = allocations(|| generated::iiwa::ik_free(black_box(&generated::iiwa::fk(&q)), &[0.3], &q));

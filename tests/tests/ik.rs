@@ -24,6 +24,10 @@ const ANALYTIC: &[(&str, usize)] = &[
     ("ur5", 8),
 ];
 
+/// The robots without a closed form whose every real solution the elimination gives (general
+/// 6R arms).
+const ELIMINATION: &[&str] = &["jaco"];
+
 /// How many of those fit the joint limits at the pose of
 /// `the_closed_forms_give_every_branch_of_a_generic_pose`: the Stanford arm's stroke
 /// (`0.3048 ≤ d3 ≤ 1.27`) keeps the four branches with `d3 > 0`.
@@ -89,7 +93,14 @@ fn closed_forms_where_expected() {
             }
             (Method::Numeric(why), Some(_)) => panic!("{name}: numeric ({why}), expected analytic"),
         }
-        assert_eq!(generated(&name).ik_method, if ik.is_analytic() { "analytic" } else { "numeric" }, "{name}");
+        // The general 6R arms: every real solution by the elimination.
+        assert_eq!(ik.elimination.is_some(), ELIMINATION.contains(&name.as_str()), "{name}");
+        let method = match (ik.is_analytic(), ik.elimination.is_some()) {
+            (true, _) => "analytic",
+            (false, true) => "elimination",
+            (false, false) => "numeric",
+        };
+        assert_eq!(generated(&name).ik_method, method, "{name}");
     }
 }
 
@@ -103,7 +114,7 @@ fn every_solution_reproduces_the_pose_and_q_is_among_them() {
         let chain = oracle(&robot, &params);
         let plain = Plain::new(&robot, &params);
         let g = generated(&robot.name);
-        let cases = if ik.is_analytic() { 300 } else { 60 };
+        let cases = if ik.is_analytic() || ik.elimination.is_some() { 300 } else { 60 };
         // Deterministic, so that a failure names a reproducible case.
         let config = Config { cases, failure_persistence: None, ..Config::default() };
         let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
@@ -126,7 +137,7 @@ fn every_solution_reproduces_the_pose_and_q_is_among_them() {
                 for s in &lib.solutions {
                     prop_assert!(plain_error(&plain, &s.q, &target) <= 1e-9, "library {s:?}");
                 }
-                if ik.is_analytic() {
+                if ik.is_analytic() || ik.elimination.is_some() {
                     prop_assert!(gen_solutions.iter().any(|(s, _)| same(&robot, s, &q)), "generated lost q = {q:?}");
                     prop_assert!(lib.solutions.iter().any(|s| same(&robot, &s.q, &q)), "library lost q = {q:?}");
                     prop_assert_eq!(gen_solutions.len(), lib.solutions.len());

@@ -198,6 +198,28 @@ fn tables() -> Vec<Table> {
                 ],
             )
         },
+        // Kinova Jaco 2 (j2n6s300), standard DH: Kinova's "DH parameters" (D1 = 0.2755,
+        // D2 = 0.41, D3 = 0.2073, D4 = D5 = 0.0741, D6 = 0.16, e2 = 0.0098; alpha = pi/2, pi,
+        // pi/2, pi/3, pi/3, pi), with d4b = D3 + D4/sqrt(3), d5b = (D4 + D5)/sqrt(3) and
+        // d6b = D5/sqrt(3) + D6 (0.25008165, 0.08556331, 0.20278165) to 7 decimals.
+        Table {
+            configurations: vec![
+                ("home", vec![0.0, PI, FRAC_PI_2, 0.0, PI, 0.0]),
+                ("reach", vec![PI / 4.0, 5.0 * PI / 6.0, PI / 3.0, PI / 5.0, 2.0 * PI / 3.0, -PI / 7.0]),
+            ],
+            ..Table::new(
+                "jaco",
+                Convention::Standard,
+                vec![
+                    rev(0.0, FRAC_PI_2, 0.2755, 0.0),
+                    rev(0.41, PI, 0.0, 0.0),
+                    rev(0.0, FRAC_PI_2, -0.0098, 0.0),
+                    rev(0.0, PI / 3.0, -0.2500817, 0.0),
+                    rev(0.0, PI / 3.0, -0.0855633, 0.0),
+                    rev(0.0, PI, -0.2027817, 0.0),
+                ],
+            )
+        },
         // Universal Robots UR5, standard DH: the vendor's "DH parameters for calculations of
         // kinematics and dynamics" (d1 = 0.089159, a2 = -0.425, a3 = -0.39225, d4 = 0.10915,
         // d5 = 0.09465, d6 = 0.0823; alpha = pi/2, 0, 0, pi/2, -pi/2, 0).

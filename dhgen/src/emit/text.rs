@@ -569,6 +569,18 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
     let given = if ik.world { "in the world" } else { "in frame 0" };
     let frame = ik.frame.name();
     match &ik.method {
+        Method::Numeric(why) if ik.elimination.is_some() => {
+            let _ = writeln!(
+                out,
+                "Inverse model of frame {frame} (pose given {given}): every real solution (up to 16) by Raghavan and \
+                 Roth's elimination, no closed form ({why}).\n  T06 = B0 Rz(q1) B1 Rz(q2) ... Rz(q6) B6: the point and \
+                 axis of joint 6 give 14 equations, linear in the products of sines and cosines of q4, q5 and of q1, \
+                 q2. Eliminating the 8 products of q1, q2 leaves 6 equations; with x = tan(q/2), multiplied by x4, \
+                 12 equations in 12 monomials x4^i x5^j: a matrix A x3^2 + B x3 + C, singular at the solutions. \
+                 The real eigenvalues of its 24 x 24 companion are the x3; each gives q4, q5 (the null vector), \
+                 q1, q2 (the eliminated products) and q6 (the pose), checked against the forward model."
+            );
+        }
         Method::Numeric(why) => {
             let _ = writeln!(
                 out,

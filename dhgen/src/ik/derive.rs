@@ -57,7 +57,7 @@ impl Ik {
 }
 
 /// A small deterministic generator (splitmix64), so derivations do not depend on a seed source.
-struct Rng(u64);
+pub(super) struct Rng(pub(super) u64);
 
 impl Rng {
     fn next(&mut self) -> f64 {
@@ -75,7 +75,7 @@ impl Rng {
 }
 
 /// A random joint vector within the limits (revolute: a full turn; prismatic: ±0.5).
-fn random_q(robot: &Robot, rng: &mut Rng) -> Vec<f64> {
+pub(super) fn random_q(robot: &Robot, rng: &mut Rng) -> Vec<f64> {
     robot
         .joints
         .iter()

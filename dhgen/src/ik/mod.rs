@@ -357,6 +357,9 @@ pub enum NoClosedForm {
     },
     /// The parameters do not evaluate to a numeric table.
     Unevaluable,
+    /// Six revolute joints, no three consecutive axes meeting in a point or parallel (Pieper's
+    /// condition, which every arm Paul's method solves meets): a general 6R arm.
+    NotPieper,
     /// A redundant arm for which no choice of free joints tried leaves a closed form.
     NoFreeJoints {
         /// How many joints move the frame.
@@ -382,6 +385,9 @@ impl std::fmt::Display for NoClosedForm {
                 write!(f, "the closed form missed the original joint values in {misses} of {of} random poses")
             }
             NoClosedForm::Unevaluable => write!(f, "the parameters do not evaluate"),
+            NoClosedForm::NotPieper => {
+                write!(f, "six revolute joints, and no three consecutive axes meet in a point or are parallel")
+            }
             NoClosedForm::NoFreeJoints { joints, tried } => write!(
                 f,
                 "{joints} joints move this frame, and no free joint tried ({}) leaves the others a closed form",
@@ -406,6 +412,109 @@ pub struct Ik {
     pub target: Transform,
     /// Closed form or numeric.
     pub method: Method,
+    /// Raghavan and Roth's elimination, for six revolute joints without a closed form: every
+    /// real solution, before the numeric solver's restarts (which then only run where it
+    /// degenerates).
+    pub elimination: Option<Elimination>,
+}
+
+/// The general 6R inverse kinematics by Raghavan and Roth's elimination
+/// ([`runtime::ik_general_6r`], the same source in `dhgen ik` and the generated modules): every
+/// real solution (up to 16), each candidate checked against the forward model. It needs the arm
+/// as `T(0,6) = B0 Rz(q1) B1 Rz(q2) ... Rz(q6) B6`: each joint's turn about the `z` axis of a
+/// frame, between constant factors.
+#[derive(Clone, Debug)]
+pub struct Elimination {
+    /// `B0 ... B6`, in terms of the parameters: the standard convention's `B0 = I`,
+    /// `Bi = Rz(θi) Tz(di) Tx(ai) Rx(αi)` (the joint's constant offset `θi` in it); the modified
+    /// convention's `B0 = Rx(α0) Tx(a0) Rz(θ1)`, `Bi = Tz(di) Rx(αi) Tx(ai) Rz(θi+1)`, `B6 = Tz(d6)`.
+    pub factors: Vec<Transform>,
+}
+
+impl Elimination {
+    /// The elimination of the six revolute joints `0..6` that move a frame on link 6, or `None`
+    /// for another arm, or when it misses the joint values of random poses (a geometry where
+    /// the elimination degenerates).
+    fn derive(kin: &mut Kinematics, ik: &Ik) -> Option<Elimination> {
+        use crate::robot::{Convention, JointKind};
+        if ik.link != 6 || kin.robot.joints[..6].iter().any(|j| j.kind != JointKind::Revolute) {
+            return None;
+        }
+        let (zero, none) = (Poly::zero(), Angle::zero());
+        let rows: Vec<_> = kin.rows[..6].to_vec();
+        let theta = |i: usize| rows[i].theta.sub(&Angle::joint(i));
+        let conv = kin.robot.convention;
+        let dh = |ctx: &mut Ctx, a: &Poly, alpha: &Angle, d: &Poly, theta: &Angle| {
+            crate::kinematics::dh_transform(ctx, conv, a, alpha, d, theta)
+        };
+        let mut factors = Vec::with_capacity(7);
+        match conv {
+            Convention::Standard => {
+                factors.push(Transform::identity());
+                for (i, r) in rows.iter().enumerate() {
+                    factors.push(dh(&mut kin.ctx, &r.a, &r.alpha, &r.d, &theta(i)));
+                }
+            }
+            Convention::Modified => {
+                let r0 = &rows[0];
+                factors.push(dh(&mut kin.ctx, &r0.a, &r0.alpha, &zero, &theta(0)));
+                for i in 0..6 {
+                    let tz = dh(&mut kin.ctx, &zero, &none, &rows[i].d, &none);
+                    factors.push(match rows.get(i + 1) {
+                        Some(next) => tz.mul(&dh(&mut kin.ctx, &next.a, &next.alpha, &zero, &theta(i + 1))),
+                        None => tz,
+                    });
+                }
+            }
+        }
+        let factors = factors.iter().map(|t| kin.simplify(t)).collect();
+        let e = Elimination { factors };
+        e.finds_random_poses(kin).then_some(e)
+    }
+
+    /// The factors at the parameters `params`.
+    pub fn factors_at(&self, ctx: &Ctx, params: &[f64]) -> [[[f64; 4]; 4]; 7] {
+        let env = |v: Var| match v {
+            Var::Param(k) => params[k],
+            _ => f64::NAN,
+        };
+        std::array::from_fn(|i| self.factors[i].eval(ctx, &env))
+    }
+
+    /// The candidates ([`runtime::ik_general_6r`]) for the pose `link_pose` of link frame 6 in
+    /// frame 0, or `None` where the elimination degenerates.
+    pub fn candidates(
+        &self,
+        ctx: &Ctx,
+        params: &[f64],
+        link_pose: &[[f64; 4]; 4],
+        scale: f64,
+    ) -> Option<Vec<[f64; 6]>> {
+        let mut out = [[0.0; 6]; 24];
+        let n = runtime::ik_general_6r(&self.factors_at(ctx, params), link_pose, scale, &mut out)?;
+        Some(out[..n].to_vec())
+    }
+
+    /// Whether the candidates of the poses of random joint vectors hold those joint values (a
+    /// random `q` near a singularity may be missed by rounding: two misses are not chance).
+    fn finds_random_poses(&self, kin: &Kinematics) -> bool {
+        let robot = &kin.robot;
+        let params = robot.defaults();
+        let Ok(chain) = Chain::new(robot, &params) else { return false };
+        let (scale, revolute) = (chain.scale(), robot.revolute_mask());
+        let mut rng = derive::Rng(0x6e11_4a7c_90d2_33b1);
+        let mut misses = 0;
+        for _ in 0..8 {
+            let q = derive::random_q(robot, &mut rng);
+            let pose = chain.frame(&q, &FrameRef::Link(6)).expect("link frame 6");
+            let link_pose: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| pose[(i, j)]));
+            let hit = self
+                .candidates(&kin.ctx, &params, &link_pose, scale)
+                .is_some_and(|c| c.iter().any(|s| runtime::ik_same(s, &q[..6], &revolute[..6], scale)));
+            misses += usize::from(!hit);
+        }
+        misses <= 1
+    }
 }
 
 /// The target pose as symbols, one an entry of its 3×4 upper part (`r11 ... pz`, [`Family::POSE`]).
@@ -559,7 +668,8 @@ pub struct Solutions {
     /// The solutions that reproduce the pose but break the joint limits at every turn (empty
     /// with [`Limits::Ignore`]).
     pub outside_limits: Vec<Solution>,
-    /// `"analytic"` or `"numeric"`.
+    /// `"analytic"`, `"elimination"` (every real solution of a general 6R arm, [`Elimination`])
+    /// or `"numeric"`.
     pub method: &'static str,
 }
 
@@ -662,6 +772,9 @@ impl Ik {
             Method::Numeric(NoClosedForm::NoJoint)
         } else if link - free.len() > 6 {
             Method::Numeric(NoClosedForm::Redundant { joints: link })
+        } else if link == 6 && free.is_empty() && !pieper(&kin.robot, link, free) {
+            // Not worth a derivation (with irrational angles, minutes of it).
+            Method::Numeric(NoClosedForm::NotPieper)
         } else {
             // Paul's method on the forward equations; where it finds no single unknown, again
             // with the positions of the origins in the frames further out too.
@@ -671,8 +784,14 @@ impl Ik {
             };
             match derived {
                 Ok(a) => {
-                    let mut ik =
-                        Ik { frame: frame.clone(), world, link, target: target.clone(), method: Method::Analytic(a) };
+                    let mut ik = Ik {
+                        frame: frame.clone(),
+                        world,
+                        link,
+                        target: target.clone(),
+                        method: Method::Analytic(a),
+                        elimination: None,
+                    };
                     match ik.validate(kin) {
                         Ok(exact) => {
                             if let Method::Analytic(a) = &mut ik.method {
@@ -686,11 +805,15 @@ impl Ik {
                 Err(why) => Method::Numeric(why),
             }
         };
-        Ik { frame: frame.clone(), world, link, target, method }
+        let mut ik = Ik { frame: frame.clone(), world, link, target, method, elimination: None };
+        if free.is_empty() && matches!(ik.method, Method::Numeric(_)) {
+            ik.elimination = Elimination::derive(kin, &ik);
+        }
+        ik
     }
 
     /// A solution's branch in words: the root taken at each branching step (`q1+ q3- q5+`), or
-    /// `unique` or `numeric` ([`Ik::unbranched_label`]). Made of [`Ik::branch_unknowns`], as the
+    /// `unique`, `elimination` or `numeric` ([`Ik::unbranched_label`]). Made of [`Ik::branch_unknowns`], as the
     /// generated `branch_label` is.
     pub fn branch_label(&self, robot: &Robot, branch: u32) -> String {
         let unknowns = self.branch_unknowns(robot);
@@ -718,11 +841,12 @@ impl Ik {
         }
     }
 
-    /// The label of every branch when there is no branching step: `unique` (closed form) or
-    /// `numeric`.
+    /// The label of every branch when there is no branching step: `unique` (closed form),
+    /// `elimination` (a general 6R arm's, [`Elimination`]) or `numeric`.
     pub fn unbranched_label(&self) -> &'static str {
         match &self.method {
             Method::Analytic(_) => "unique",
+            Method::Numeric(_) if self.elimination.is_some() => "elimination",
             Method::Numeric(_) => "numeric",
         }
     }

@@ -539,6 +539,697 @@ pub fn ik_free_search(
     }
 }
 
+/// A rigid transform, row-major, as the general 6R elimination reads and writes it.
+pub type IkPose = [[IkFloat; 4]; 4];
+
+/// `a · b` of two rigid transforms (the bottom row `0 0 0 1` is taken as read).
+pub fn ik_pose_mul(a: &IkPose, b: &IkPose) -> IkPose {
+    let mut m = [[0.0; 4]; 4];
+    for i in 0..3 {
+        for j in 0..4 {
+            m[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+        }
+        m[i][3] += a[i][3];
+    }
+    m[3][3] = 1.0;
+    m
+}
+
+/// The inverse of a rigid transform: `[Rᵀ, -Rᵀ p]`.
+pub fn ik_pose_inverse(a: &IkPose) -> IkPose {
+    let mut m = [[0.0; 4]; 4];
+    for i in 0..3 {
+        for j in 0..3 {
+            m[i][j] = a[j][i];
+        }
+        m[i][3] = -(a[0][i] * a[0][3] + a[1][i] * a[1][3] + a[2][i] * a[2][3]);
+    }
+    m[3][3] = 1.0;
+    m
+}
+
+/// `a · Rz(u)`, with `sin u` and `cos u` given.
+pub fn ik_pose_rz(a: &IkPose, s: IkFloat, c: IkFloat) -> IkPose {
+    let mut m = *a;
+    for row in m.iter_mut().take(3) {
+        let (x, y) = (row[0], row[1]);
+        row[0] = c * x + s * y;
+        row[1] = c * y - s * x;
+    }
+    m
+}
+
+/// The fourteen quantities of Raghavan and Roth for a transform whose last joint's axis is the
+/// `z` axis of its end: the point `p` (its origin) and the direction `l` (its `z`), then
+/// `p·p`, `p·l`, `p × l` and `(p·p) l - 2 (p·l) p`. They do not change when the last joint
+/// turns.
+pub fn ik_rr_quantities(w: &IkPose) -> [IkFloat; 14] {
+    let p = [w[0][3], w[1][3], w[2][3]];
+    let l = [w[0][2], w[1][2], w[2][2]];
+    let pp = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+    let pl = p[0] * l[0] + p[1] * l[1] + p[2] * l[2];
+    let x = [p[1] * l[2] - p[2] * l[1], p[2] * l[0] - p[0] * l[2], p[0] * l[1] - p[1] * l[0]];
+    let mut e = [0.0; 14];
+    for k in 0..3 {
+        e[k] = p[k];
+        e[3 + k] = l[k];
+        e[8 + k] = x[k];
+        e[11 + k] = pp * l[k] - 2.0 * pl * p[k];
+    }
+    e[6] = pp;
+    e[7] = pl;
+    e
+}
+
+/// The coefficients, in the basis `g_a(u) g_b(v)` (`g = 1, sin, cos`, index `3a + b`), of the
+/// fourteen quantities ([`ik_rr_quantities`]) of `x0 · Rz(σu) · x1 · Rz(σv) · x2`, which lie in
+/// that span: from the samples at `u, v ∈ {0, 2π/3, 4π/3}`.
+pub fn ik_rr_coefficients(x: [&IkPose; 3], sign: IkFloat) -> [[IkFloat; 14]; 9] {
+    // The sines and cosines of 0, 2π/3 and 4π/3: a function in the span of 1, sin u, cos u has
+    // its three coefficients from its values there, exactly.
+    let h = 0.5 * ik_sqrt(3.0);
+    let thirds = [(0.0, 1.0), (h, -0.5), (-h, -0.5)];
+    let mut samples = [[[0.0; 14]; 3]; 3];
+    for (i, &(su, cu)) in thirds.iter().enumerate() {
+        let a = ik_pose_mul(&ik_pose_rz(x[0], sign * su, cu), x[1]);
+        for (j, &(sv, cv)) in thirds.iter().enumerate() {
+            samples[i][j] = ik_rr_quantities(&ik_pose_mul(&ik_pose_rz(&a, sign * sv, cv), x[2]));
+        }
+    }
+    // The coefficients of 1, sin, cos from samples f0, f1, f2.
+    let fit =
+        |f: [IkFloat; 3]| [(f[0] + f[1] + f[2]) / 3.0, (f[1] - f[2]) / (2.0 * h), (2.0 * f[0] - f[1] - f[2]) / 3.0];
+    let mut out = [[0.0; 14]; 9];
+    for r in 0..14 {
+        let mut by_u = [[0.0; 3]; 3];
+        for (j, column) in by_u.iter_mut().enumerate() {
+            *column = fit([samples[0][j][r], samples[1][j][r], samples[2][j][r]]);
+        }
+        for a in 0..3 {
+            let b = fit([by_u[0][a], by_u[1][a], by_u[2][a]]);
+            for (k, v) in b.iter().enumerate() {
+                out[3 * a + k][r] = *v;
+            }
+        }
+    }
+    out
+}
+
+/// `(1 + x²) g(φ + t)` for `g = 1, sin, cos` and `x = tan(t / 2)`, as coefficients of `1, x, x²`,
+/// with `(sin φ, cos φ)` given.
+fn ik_half_angle(s: IkFloat, c: IkFloat) -> [[IkFloat; 3]; 3] {
+    [[1.0, 0.0, 1.0], [s, 2.0 * c, -s], [c, -2.0 * s, -c]]
+}
+
+/// The offsets `(sin φ, cos φ)` of the half-angle variables `x = tan((q - φ) / 2)` of joints 3
+/// (three, tried in turn when the leading matrix is singular), 4 and 5: a solution at `q = φ + π`
+/// would be at `x = ∞`. Pythagorean triples, so their sines and cosines are exact.
+pub const IK_OFFSETS: [(IkFloat, IkFloat); 5] = [
+    (3.0 / 5.0, 4.0 / 5.0),
+    (-7.0 / 25.0, 24.0 / 25.0),
+    (21.0 / 29.0, -20.0 / 29.0),
+    (5.0 / 13.0, 12.0 / 13.0),
+    (8.0 / 17.0, 15.0 / 17.0),
+];
+
+/// The eigenvalues `(re, im)` of the real `n × n` matrix `a` (destroyed), `n ≤ 24`: balanced,
+/// reduced to Hessenberg form by elimination, then Francis' double-shift QR. `false` when it does
+/// not converge.
+#[allow(clippy::needless_range_loop)] // matrix code, read by index
+pub fn ik_eigenvalues(a: &mut [[IkFloat; 24]; 24], n: usize, out: &mut [(IkFloat, IkFloat); 24]) -> bool {
+    // Balance: scale rows and columns by powers of 2 until their norms are alike.
+    let mut done = false;
+    while !done {
+        done = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += ik_abs(a[j][i]);
+                    r += ik_abs(a[i][j]);
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let mut g = r / 2.0;
+            while c < g {
+                f *= 2.0;
+                c *= 4.0;
+            }
+            g = r * 2.0;
+            while c > g {
+                f /= 2.0;
+                c /= 4.0;
+            }
+            if (c + r) / f < 0.95 * s {
+                done = false;
+                for j in 0..n {
+                    a[i][j] /= f;
+                    a[j][i] *= f;
+                }
+            }
+        }
+    }
+    // Hessenberg form by Gaussian elimination with pivoting.
+    for m in 1..n.saturating_sub(1) {
+        let mut x: IkFloat = 0.0;
+        let mut p = m;
+        for j in m..n {
+            if ik_abs(a[j][m - 1]) > ik_abs(x) {
+                x = a[j][m - 1];
+                p = j;
+            }
+        }
+        if p != m {
+            a.swap(p, m);
+            for row in a.iter_mut().take(n) {
+                row.swap(p, m);
+            }
+        }
+        if x != 0.0 {
+            for i in m + 1..n {
+                let y = a[i][m - 1] / x;
+                a[i][m - 1] = 0.0;
+                if y != 0.0 {
+                    for j in m..n {
+                        a[i][j] -= y * a[m][j];
+                    }
+                    for row in a.iter_mut().take(n) {
+                        row[m] += y * row[i];
+                    }
+                }
+            }
+        }
+    }
+    let mut norm: IkFloat = 0.0;
+    for i in 0..n {
+        for j in i.saturating_sub(1)..n {
+            norm += ik_abs(a[i][j]);
+        }
+    }
+    let eps = IkFloat::EPSILON;
+    let mut nn = n as isize - 1;
+    let mut shift: IkFloat = 0.0;
+    while nn >= 0 {
+        let mut its = 0;
+        loop {
+            let e = nn as usize;
+            // A negligible subdiagonal entry splits the matrix at l.
+            let mut l = e;
+            while l >= 1 {
+                let mut s = ik_abs(a[l - 1][l - 1]) + ik_abs(a[l][l]);
+                if s == 0.0 {
+                    s = norm;
+                }
+                if ik_abs(a[l][l - 1]) <= eps * s {
+                    a[l][l - 1] = 0.0;
+                    break;
+                }
+                l -= 1;
+            }
+            let mut x = a[e][e];
+            if l == e {
+                out[e] = (x + shift, 0.0);
+                nn -= 1;
+                break;
+            }
+            let mut y = a[e - 1][e - 1];
+            let mut w = a[e][e - 1] * a[e - 1][e];
+            if l == e - 1 {
+                let p = 0.5 * (y - x);
+                let q = p * p + w;
+                let z = ik_sqrt(ik_abs(q));
+                x += shift;
+                if q >= 0.0 {
+                    let z = p + if p < 0.0 { -z } else { z };
+                    let second = if z != 0.0 { x - w / z } else { x + z };
+                    out[e - 1] = (x + z, 0.0);
+                    out[e] = (second, 0.0);
+                } else {
+                    out[e - 1] = (x + p, z);
+                    out[e] = (x + p, -z);
+                }
+                nn -= 2;
+                break;
+            }
+            if its == 60 {
+                return false;
+            }
+            if its % 10 == 0 && its > 0 {
+                // An exceptional shift.
+                shift += x;
+                for (i, row) in a.iter_mut().enumerate().take(e + 1) {
+                    row[i] -= x;
+                }
+                let s = ik_abs(a[e][e - 1]) + ik_abs(a[e - 1][e - 2]);
+                x = 0.75 * s;
+                y = x;
+                w = -0.4375 * s * s;
+            }
+            its += 1;
+            // Two consecutive small subdiagonal entries: the double shift starts at m.
+            let mut m = e - 2;
+            let (mut p, mut q, mut r);
+            loop {
+                let z = a[m][m];
+                let (rr, ss) = (x - z, y - z);
+                p = (rr * ss - w) / a[m + 1][m] + a[m][m + 1];
+                q = a[m + 1][m + 1] - z - rr - ss;
+                r = a[m + 2][m + 1];
+                let s = ik_abs(p) + ik_abs(q) + ik_abs(r);
+                p /= s;
+                q /= s;
+                r /= s;
+                if m == l {
+                    break;
+                }
+                let u = ik_abs(a[m][m - 1]) * (ik_abs(q) + ik_abs(r));
+                let v = ik_abs(p) * (ik_abs(a[m - 1][m - 1]) + ik_abs(z) + ik_abs(a[m + 1][m + 1]));
+                if u <= eps * v {
+                    break;
+                }
+                m -= 1;
+            }
+            for i in m + 2..=e {
+                a[i][i - 2] = 0.0;
+                if i != m + 2 {
+                    a[i][i - 3] = 0.0;
+                }
+            }
+            let mut xk: IkFloat = 0.0;
+            for k in m..e {
+                if k != m {
+                    p = a[k][k - 1];
+                    q = a[k + 1][k - 1];
+                    r = if k != e - 1 { a[k + 2][k - 1] } else { 0.0 };
+                    xk = ik_abs(p) + ik_abs(q) + ik_abs(r);
+                    if xk != 0.0 {
+                        p /= xk;
+                        q /= xk;
+                        r /= xk;
+                    }
+                }
+                let norm3 = ik_sqrt(p * p + q * q + r * r);
+                let s = if p < 0.0 { -norm3 } else { norm3 };
+                if s == 0.0 {
+                    continue;
+                }
+                if k == m {
+                    if l != m {
+                        a[k][k - 1] = -a[k][k - 1];
+                    }
+                } else {
+                    a[k][k - 1] = -s * xk;
+                }
+                p += s;
+                let (x1, y1, z1) = (p / s, q / s, r / s);
+                q /= p;
+                r /= p;
+                for j in k..=e {
+                    let mut t = a[k][j] + q * a[k + 1][j];
+                    if k != e - 1 {
+                        t += r * a[k + 2][j];
+                        a[k + 2][j] -= t * z1;
+                    }
+                    a[k + 1][j] -= t * y1;
+                    a[k][j] -= t * x1;
+                }
+                let last = if e < k + 3 { e } else { k + 3 };
+                for row in a.iter_mut().take(last + 1).skip(l) {
+                    let mut t = x1 * row[k] + y1 * row[k + 1];
+                    if k != e - 1 {
+                        t += z1 * row[k + 2];
+                        row[k + 2] -= t * r;
+                    }
+                    row[k + 1] -= t * q;
+                    row[k] -= t;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// LU factors of the `12 × 12` matrix `a` in place, with partial pivoting (`perm[k]`: the row
+/// swapped into place `k`); the smallest pivot over the largest, in magnitude.
+#[allow(clippy::needless_range_loop)] // matrix code, read by index
+fn ik_lu12(a: &mut [[IkFloat; 12]; 12], perm: &mut [usize; 12]) -> IkFloat {
+    let (mut small, mut large): (IkFloat, IkFloat) = (IkFloat::INFINITY, 0.0);
+    for k in 0..12 {
+        let mut p = k;
+        for r in k + 1..12 {
+            if ik_abs(a[r][k]) > ik_abs(a[p][k]) {
+                p = r;
+            }
+        }
+        perm[k] = p;
+        a.swap(k, p);
+        let pivot = a[k][k];
+        small = small.min(ik_abs(pivot));
+        large = large.max(ik_abs(pivot));
+        if pivot == 0.0 {
+            return 0.0;
+        }
+        for r in k + 1..12 {
+            let f = a[r][k] / pivot;
+            a[r][k] = f;
+            for c in k + 1..12 {
+                a[r][c] -= f * a[k][c];
+            }
+        }
+    }
+    if large == 0.0 { 0.0 } else { small / large }
+}
+
+/// Solves `a x = b` in place from [`ik_lu12`]'s factors.
+#[allow(clippy::needless_range_loop)] // matrix code, read by index
+fn ik_lu12_solve(lu: &[[IkFloat; 12]; 12], perm: &[usize; 12], b: &mut [IkFloat; 12]) {
+    // The rows were swapped whole (the multipliers with them): every swap first.
+    for k in 0..12 {
+        b.swap(k, perm[k]);
+    }
+    for k in 0..12 {
+        for r in k + 1..12 {
+            b[r] -= lu[r][k] * b[k];
+        }
+    }
+    for k in (0..12).rev() {
+        let mut s = b[k];
+        for c in k + 1..12 {
+            s -= lu[k][c] * b[c];
+        }
+        b[k] = s / lu[k][k];
+    }
+}
+
+/// A vector `v` with `a v ≈ 0` for the nearly singular `12 × 12` matrix `a` (destroyed): Gaussian
+/// elimination with complete pivoting, the last unknown set to 1; scaled to a largest entry of 1.
+#[allow(clippy::needless_range_loop)] // matrix code, read by index
+fn ik_null_vector(a: &mut [[IkFloat; 12]; 12]) -> [IkFloat; 12] {
+    let mut cols: [usize; 12] = core::array::from_fn(|k| k);
+    for k in 0..11 {
+        let (mut pr, mut pc) = (k, k);
+        for r in k..12 {
+            for c in k..12 {
+                if ik_abs(a[r][c]) > ik_abs(a[pr][pc]) {
+                    (pr, pc) = (r, c);
+                }
+            }
+        }
+        a.swap(k, pr);
+        for row in a.iter_mut() {
+            row.swap(k, pc);
+        }
+        cols.swap(k, pc);
+        let pivot = a[k][k];
+        if pivot == 0.0 {
+            continue;
+        }
+        for r in k + 1..12 {
+            let f = a[r][k] / pivot;
+            for c in k..12 {
+                a[r][c] -= f * a[k][c];
+            }
+        }
+    }
+    let mut y = [0.0; 12];
+    y[11] = 1.0;
+    for k in (0..11).rev() {
+        let mut s = 0.0;
+        for c in k + 1..12 {
+            s -= a[k][c] * y[c];
+        }
+        y[k] = if a[k][k] != 0.0 { s / a[k][k] } else { 0.0 };
+    }
+    let big = y.iter().fold(0.0, |m: IkFloat, v| m.max(ik_abs(*v)));
+    let mut v = [0.0; 12];
+    for k in 0..12 {
+        v[cols[k]] = y[k] / big;
+    }
+    v
+}
+
+/// `(sin(φ + t), cos(φ + t))` for `t = 2 atan2(num, den)`, `den ≥ 0`, with `(sin φ, cos φ)`
+/// given: no trigonometry.
+fn ik_offset_half_angle((s, c): (IkFloat, IkFloat), num: IkFloat, den: IkFloat) -> (IkFloat, IkFloat) {
+    let n2 = num * num + den * den;
+    let (st, ct) = (2.0 * num * den / n2, (den * den - num * num) / n2);
+    (s * ct + c * st, c * ct - s * st)
+}
+
+/// `(sin, cos)` of the direction `(s, c)`, normalized (`(0, 1)` for a zero vector).
+fn ik_unit(s: IkFloat, c: IkFloat) -> (IkFloat, IkFloat) {
+    let r = ik_sqrt(s * s + c * c);
+    if r == 0.0 { (0.0, 1.0) } else { (s / r, c / r) }
+}
+
+/// The general 6R inverse kinematics by Raghavan and Roth's elimination, the same in `dhgen ik`
+/// and the generated modules: for an arm `T = B0 Rz(q1) B1 Rz(q2) ... Rz(q6) B6` (the factors
+/// `b`, the arm's size `scale`) and the pose `target`, every real solution as a candidate into
+/// `out`, unpolished (each is then checked against the forward model, and polished by Newton's
+/// method where rounding left it short); how many, or `None` when the elimination degenerates
+/// for this arm and pose (its leading matrix singular at every offset tried, with the joints
+/// taken in each cyclic order).
+///
+/// `Rz(q3) B3 Rz(q4) B4 Rz(q5) B5 = B2⁻¹ Rz(-q2) B1⁻¹ Rz(-q1) B0⁻¹ T B6⁻¹ Rz(-q6)`: the point and
+/// axis of joint 6 on both sides give fourteen equations ([`ik_rr_quantities`]), linear in the
+/// products of `1, sin, cos` of `q4`, `q5` on the left (coefficients in `sin q3`, `cos q3`) and of
+/// `q1`, `q2` on the right. Eliminating the eight products of `q1`, `q2` leaves six equations in
+/// `q3`, `q4`, `q5`; with `x = tan((q - φ) / 2)` for each and the six multiplied by `x4`, twelve
+/// equations in twelve monomials `x4^i x5^j`, a matrix `A x3² + B x3 + C` singular at the
+/// solutions: the eigenvalues of its `24 × 24` companion are the `x3` (16 of them, and 8 at `±i`).
+/// Each real one (or nearly: a double root splits into a close complex pair) gives `q4`, `q5`
+/// from the null vector, `q1`, `q2` from the eliminated products, and `q6` from the pose.
+///
+/// Where the elimination degenerates (an arm whose axes make the twelve equations dependent,
+/// as the Jaco's parallel second and third axes do), the loop `T⁻¹ B0 Rz(q1) ... B6 = I` is
+/// taken from the next joint on: `B1 Rz(q2) ... Rz(q6) (B6 T⁻¹ B0) Rz(q1) = I`, and so on.
+pub fn ik_general_6r(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [[IkFloat; 6]; 24]) -> Option<usize> {
+    let one = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    let closing = ik_pose_mul(&ik_pose_mul(&b[6], &ik_pose_inverse(target)), &b[0]);
+    for shift in 0..6 {
+        let (factors, pose) = if shift == 0 {
+            (*b, *target)
+        } else {
+            // B_s, ..., B5, B6 T⁻¹ B0, B1, ..., B_(s-1), I: joints s+1, ..., 6, 1, ..., s.
+            let f: [IkPose; 7] = core::array::from_fn(|i| match shift + i {
+                k if k < 6 => b[k],
+                6 => closing,
+                k if i < 6 => b[k - 6],
+                _ => one,
+            });
+            (f, one)
+        };
+        if let Some(n) = ik_rr_eliminate(&factors, &pose, scale, out) {
+            for c in out.iter_mut().take(n) {
+                let shifted = *c;
+                for (i, v) in shifted.iter().enumerate() {
+                    c[(shift + i) % 6] = *v;
+                }
+            }
+            return Some(n);
+        }
+    }
+    None
+}
+
+/// [`ik_general_6r`] with the joints in the given order: `None` where it degenerates.
+#[allow(clippy::needless_range_loop)] // matrix code, read by index
+fn ik_rr_eliminate(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [[IkFloat; 6]; 24]) -> Option<usize> {
+    let unit = |m: &IkPose| {
+        let mut m = *m;
+        for row in m.iter_mut().take(3) {
+            row[3] /= scale;
+        }
+        m
+    };
+    let bs: [IkPose; 7] = core::array::from_fn(|i| unit(&b[i]));
+    let y = ik_pose_mul(&ik_pose_mul(&ik_pose_inverse(&bs[0]), &unit(target)), &ik_pose_inverse(&bs[6]));
+    let left = ik_rr_coefficients([&bs[3], &bs[4], &bs[5]], 1.0);
+    let (b2i, b1i) = (ik_pose_inverse(&bs[2]), ik_pose_inverse(&bs[1]));
+    let right = ik_rr_coefficients([&b2i, &b1i, &y], -1.0);
+    // The left side's coefficients P_c (rows: the equations; c: 1, sin q3, cos q3), `Rz(q3)`
+    // turning the vectors; the right side's constant moved over.
+    let mut p = [[[0.0; 9]; 14]; 3];
+    for (k, v) in left.iter().enumerate() {
+        for r in 0..14 {
+            let g = match r {
+                0..=2 => 0,
+                3..=5 => 3,
+                8..=10 => 8,
+                11..=13 => 11,
+                _ => {
+                    p[0][r][k] = v[r];
+                    continue;
+                }
+            };
+            match r - g {
+                0 => {
+                    p[1][r][k] = -v[g + 1];
+                    p[2][r][k] = v[g];
+                }
+                1 => {
+                    p[1][r][k] = v[g];
+                    p[2][r][k] = v[g + 1];
+                }
+                _ => p[0][r][k] = v[r],
+            }
+        }
+    }
+    for r in 0..14 {
+        p[0][r][0] -= right[0][r];
+    }
+    // Householder QR of the right side's 14 × 8 products: the last six rows of Qᵀ annihilate it.
+    let mut q = [[0.0; 8]; 14];
+    for r in 0..14 {
+        for j in 0..8 {
+            q[r][j] = right[j + 1][r];
+        }
+    }
+    let mut reflect = [([0.0; 14], 0.0); 8];
+    for k in 0..8 {
+        let norm = ik_sqrt((k..14).map(|r| q[r][k] * q[r][k]).sum::<IkFloat>());
+        let alpha = if q[k][k] > 0.0 { -norm } else { norm };
+        let mut v = [0.0; 14];
+        for r in k..14 {
+            v[r] = q[r][k];
+        }
+        v[k] -= alpha;
+        let vv: IkFloat = v.iter().map(|x| x * x).sum();
+        let beta = if vv > 0.0 { 2.0 / vv } else { 0.0 };
+        for j in k..8 {
+            let d: IkFloat = (k..14).map(|r| v[r] * q[r][j]).sum();
+            for r in k..14 {
+                q[r][j] -= beta * d * v[r];
+            }
+        }
+        reflect[k] = (v, beta);
+    }
+    let apply = |x: &mut [IkFloat; 14]| {
+        for (v, beta) in &reflect {
+            let d: IkFloat = v.iter().zip(x.iter()).map(|(a, b)| a * b).sum();
+            for r in 0..14 {
+                x[r] -= beta * d * v[r];
+            }
+        }
+    };
+    // The six equations in q3, q4, q5, each over x4, x5 (monomial 3i + j: x4^i x5^j), then
+    // multiplied by x4: M_c, 12 × 12.
+    let (h4, h5) = (ik_half_angle(IK_OFFSETS[3].0, IK_OFFSETS[3].1), ik_half_angle(IK_OFFSETS[4].0, IK_OFFSETS[4].1));
+    let mut m = [[[0.0; 12]; 12]; 3];
+    for c in 0..3 {
+        for k in 0..9 {
+            let mut col: [IkFloat; 14] = core::array::from_fn(|r| p[c][r][k]);
+            apply(&mut col);
+            let (a4, a5) = (k / 3, k % 3);
+            for i in 0..6 {
+                let s = col[8 + i];
+                for e4 in 0..3 {
+                    for e5 in 0..3 {
+                        let t = s * h4[a4][e4] * h5[a5][e5];
+                        m[c][i][3 * e4 + e5] += t;
+                        m[c][i + 6][3 * (e4 + 1) + e5] += t;
+                    }
+                }
+            }
+        }
+    }
+    let r_max = (0..8).fold(0.0, |x: IkFloat, k| x.max(ik_abs(q[k][k])));
+    for &(sf, cf) in IK_OFFSETS.iter().take(3) {
+        let h3 = ik_half_angle(sf, cf);
+        let coef = |d: usize| -> [[IkFloat; 12]; 12] {
+            core::array::from_fn(|i| {
+                core::array::from_fn(|j| h3[0][d] * m[0][i][j] + h3[1][d] * m[1][i][j] + h3[2][d] * m[2][i][j])
+            })
+        };
+        let mut lead = coef(2);
+        let mut perm = [0; 12];
+        if ik_lu12(&mut lead, &mut perm) < 1e-10 {
+            continue;
+        }
+        let (mid, low) = (coef(1), coef(0));
+        let mut k = [[0.0; 24]; 24];
+        for j in 0..12 {
+            k[j][12 + j] = 1.0;
+            let mut bc: [IkFloat; 12] = core::array::from_fn(|i| low[i][j]);
+            let mut bb: [IkFloat; 12] = core::array::from_fn(|i| mid[i][j]);
+            ik_lu12_solve(&lead, &perm, &mut bc);
+            ik_lu12_solve(&lead, &perm, &mut bb);
+            for i in 0..12 {
+                k[12 + i][j] = -bc[i];
+                k[12 + i][12 + j] = -bb[i];
+            }
+        }
+        let mut roots = [(0.0, 0.0); 24];
+        if !ik_eigenvalues(&mut k, 24, &mut roots) {
+            return None;
+        }
+        let mut count = 0;
+        for &(x3, im) in &roots {
+            // The angle's imaginary part is about 2 im / (1 + x3²).
+            if !x3.is_finite() || ik_abs(im) > 0.01 * (1.0 + x3 * x3) || im < 0.0 {
+                continue;
+            }
+            let (s3, c3) = ik_offset_half_angle((sf, cf), x3, 1.0);
+            let mut mq: [[IkFloat; 12]; 12] =
+                core::array::from_fn(|i| core::array::from_fn(|j| m[0][i][j] + s3 * m[1][i][j] + c3 * m[2][i][j]));
+            let v = ik_null_vector(&mut mq);
+            let (mut n4, mut d4, mut n5, mut d5) = (0.0, 0.0, 0.0, 0.0);
+            for e4 in 0..4 {
+                for e5 in 0..3 {
+                    let x = v[3 * e4 + e5];
+                    if e4 < 3 {
+                        n4 += v[3 * (e4 + 1) + e5] * x;
+                        d4 += x * x;
+                    }
+                    if e5 < 2 {
+                        n5 += v[3 * e4 + e5 + 1] * x;
+                        d5 += x * x;
+                    }
+                }
+            }
+            let (s4, c4) = ik_offset_half_angle(IK_OFFSETS[3], n4, d4);
+            let (s5, c5) = ik_offset_half_angle(IK_OFFSETS[4], n5, d5);
+            // The eliminated products of q1, q2, in least squares.
+            let one = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+            let w345 = ik_pose_mul(&ik_pose_rz(&ik_pose_mul(&ik_pose_rz(&bs[3], s4, c4), &bs[4]), s5, c5), &bs[5]);
+            let w = ik_pose_mul(&ik_pose_rz(&one, s3, c3), &w345);
+            let e = ik_rr_quantities(&w);
+            let mut rhs: [IkFloat; 14] = core::array::from_fn(|r| e[r] - right[0][r]);
+            apply(&mut rhs);
+            let mut n = [0.0; 8];
+            for j in (0..8).rev() {
+                let mut s = rhs[j];
+                for c in j + 1..8 {
+                    s -= q[j][c] * n[c];
+                }
+                n[j] = if ik_abs(q[j][j]) > 1e-10 * r_max { s / q[j][j] } else { 0.0 };
+            }
+            // n: g_a(q2) g_b(q1) at 3a + b - 1.
+            let (s1e, c1e) = ik_unit(n[0], n[1]);
+            let (s2e, c2e) = ik_unit(n[2], n[5]);
+            let (s1, c1) = ik_unit(n[0] + s2e * n[3] + c2e * n[6], n[1] + s2e * n[4] + c2e * n[7]);
+            let (s2, c2) = ik_unit(n[2] + s1e * n[3] + c1e * n[4], n[5] + s1e * n[6] + c1e * n[7]);
+            let g = ik_pose_mul(&ik_pose_rz(&ik_pose_mul(&ik_pose_rz(&one, s1, c1), &bs[1]), s2, c2), &bs[2]);
+            let z = ik_pose_mul(&ik_pose_inverse(&ik_pose_mul(&g, &w)), &y);
+            out[count] = [
+                ik_atan2(s1, c1),
+                ik_atan2(s2, c2),
+                ik_atan2(s3, c3),
+                ik_atan2(s4, c4),
+                ik_atan2(s5, c5),
+                ik_atan2(z[1][0], z[0][0]),
+            ];
+            count += 1;
+        }
+        return Some(count);
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     /// The second root of `x sin u + y cos u = w` where `x`, `y` or `w` is 0 (taken from the
@@ -750,5 +1441,61 @@ mod tests {
         assert!(ik_quadratic_roots(1.0, 0.0, 1.0).is_none());
         assert!((ik_wrap(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
         assert!(ik_wrap(f64::INFINITY).is_infinite());
+    }
+
+    /// Raghavan and Roth's elimination finds the joint values of random poses of random general
+    /// 6R arms among its candidates, before any polishing.
+    #[test]
+    fn the_elimination_finds_every_pose_s_joint_values() {
+        use super::{IkPose, ik_general_6r, ik_pose_mul};
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let dh = |a: f64, alpha: f64, d: f64| -> IkPose {
+            let (sa, ca) = alpha.sin_cos();
+            [[1.0, 0.0, 0.0, a], [0.0, ca, -sa, 0.0], [0.0, sa, ca, d], [0.0, 0.0, 0.0, 1.0]]
+        };
+        let rz = |q: f64| -> IkPose {
+            let (s, c) = q.sin_cos();
+            [[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
+        };
+        let (mut worst, mut total, mut max_count) = (0.0_f64, 0, 0);
+        for _arm in 0..20 {
+            let mut b = [[[0.0; 4]; 4]; 7];
+            b[0] = dh(0.0, 0.0, 0.0);
+            for f in b.iter_mut().skip(1) {
+                *f = dh(next() * 0.5 + 0.6, next() * 3.0, next() * 0.4);
+            }
+            for _pose in 0..10 {
+                let q: [f64; 6] = core::array::from_fn(|_| next() * 3.1);
+                let mut t = b[0];
+                for k in 0..6 {
+                    t = ik_pose_mul(&ik_pose_mul(&t, &rz(q[k])), &b[k + 1]);
+                }
+                let mut out = [[0.0; 6]; 24];
+                let n = ik_general_6r(&b, &t, 3.0, &mut out).expect("not degenerate");
+                max_count = max_count.max(n);
+                let d = out[..n]
+                    .iter()
+                    .map(|c| {
+                        c.iter()
+                            .zip(&q)
+                            .map(|(x, y)| {
+                                let d = (x - y).rem_euclid(std::f64::consts::TAU);
+                                d.min(std::f64::consts::TAU - d)
+                            })
+                            .fold(0.0, f64::max)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(d);
+                total += 1;
+            }
+        }
+        eprintln!("{total} poses, worst {worst:e}, most candidates {max_count}");
+        assert!(worst < 1e-6, "{worst}");
     }
 }

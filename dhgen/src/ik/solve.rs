@@ -66,6 +66,20 @@ impl Ik {
                 }
                 "analytic"
             }
+            Method::Numeric(_) if let Some(c) = self.eliminated(kin, target, params, scale) => {
+                // Every real solution, each checked (and polished where rounding left it short).
+                let free = vec![None; robot.dof()];
+                for c in c {
+                    let mut q = q0.to_vec();
+                    q[..6].copy_from_slice(&c);
+                    if pose_error(&fk(&q), target, scale) <= TOLERANCE {
+                        push(&mut found, q, 0);
+                    } else if let Some(q) = levenberg_marquardt(&fk, &jac, target, &q, &free, scale, 30) {
+                        push(&mut found, q, 0);
+                    }
+                }
+                "elimination"
+            }
             Method::Numeric(_) => {
                 // q0 first, then every restart's seed: each distinct solution, until there are
                 // NUMERIC_MAX.
@@ -91,10 +105,19 @@ impl Ik {
             }
             out.solutions.extend(turns.into_iter().map(|q| Solution { q, branch }));
         }
-        if method == "numeric" {
+        if method != "analytic" {
             nearest_first(&mut out.solutions, q0);
         }
         out
+    }
+
+    /// The candidates of the elimination ([`super::Elimination`]) for the pose `target`, or
+    /// `None` without one, or where it degenerates.
+    fn eliminated(&self, kin: &Kinematics, target: &Matrix4<f64>, params: &[f64], scale: f64) -> Option<Vec<[f64; 6]>> {
+        let e = self.elimination.as_ref()?;
+        let pose: [f64; 12] = std::array::from_fn(|k| target[(k / 4, k % 4)]);
+        let link_pose = self.target.eval(&kin.ctx, &env(&pose, params, &[], &[]));
+        e.candidates(&kin.ctx, params, &link_pose, scale)
     }
 
     /// The free joints of the closed form (empty for six joints or fewer, or a numeric solver).

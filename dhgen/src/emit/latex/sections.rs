@@ -163,6 +163,10 @@ pub(super) fn inverse_model(
     use crate::ik::{JointValue, Method, Solve, Textbook};
     let mut out = format!("\\section{{{}}}\n", w.ik);
     let a = match &ik.method {
+        Method::Numeric(why) if ik.elimination.is_some() => {
+            let _ = writeln!(out, "{} ({}).\n\n{}", w.ik_elimination[0], escape(&(w.ik_why)(why)), w.ik_elimination[1]);
+            return out;
+        }
         Method::Numeric(why) => {
             let _ = writeln!(out, "{} {}.", w.ik_numeric, escape(&(w.ik_why)(why)));
             return out;

@@ -68,6 +68,9 @@ pub(super) struct Words {
     pub(super) ik: &'static str,
     pub(super) ik_intro: &'static str,
     pub(super) ik_numeric: &'static str,
+    /// A general 6R arm's inverse model: the method (before the reason in parentheses), then
+    /// how the elimination goes.
+    pub(super) ik_elimination: [&'static str; 2],
     pub(super) ik_at_most: &'static str,
     pub(super) ik_identify: &'static str,
     pub(super) ik_solutions: &'static str,
@@ -153,6 +156,10 @@ pub(super) const EN: Words = Words {
     ik: "The inverse model",
     ik_intro: "The target pose $U$ has the entries $r_{ij}$ and $p_x, p_y, p_z$. Paul's method identifies $T_{0j}^{-1}\\,U\\,T_{kL}^{-1}$ with $T_{jk}$ (and the squared distances $|O_jO_k|^2$ on both sides), then solves, one at a time, the equations with a single unknown $u_m$: a joint variable, or a sum of joint angles where parallel axes merge them. The pose is that of frame",
     ik_numeric: "No closed form is derived, so the inverse model is solved numerically (Levenberg--Marquardt on the forward model and the Jacobian, from a seed):",
+    ik_elimination: [
+        "No closed form is derived, and the inverse model gives every real solution (up to 16) by Raghavan and Roth's elimination",
+        "With $T_{06} = B_0\\,R_z(q_1)\\,B_1\\,R_z(q_2) \\cdots R_z(q_6)\\,B_6$, the point and the axis of joint 6 in\n\\[ R_z(q_3)\\,B_3\\,R_z(q_4)\\,B_4\\,R_z(q_5)\\,B_5 = B_2^{-1}\\,R_z(-q_2)\\,B_1^{-1}\\,R_z(-q_1)\\,B_0^{-1}\\,U\\,B_6^{-1}\\,R_z(-q_6) \\]\ngive fourteen equations, linear in the products of the sines and cosines of $q_4, q_5$ on the left (with coefficients in $\\sin q_3$, $\\cos q_3$) and of $q_1, q_2$ on the right. Eliminating the eight products of $q_1, q_2$ leaves six equations; with $x_i = \\tan(q_i/2)$, and multiplied by $x_4$, they are twelve equations in the twelve monomials $x_4^i x_5^j$, a matrix $A x_3^2 + B x_3 + C$ that is singular at the solutions. The real eigenvalues of its $24 \\times 24$ companion matrix are the values of $x_3$; each gives $q_4, q_5$ (its null vector), $q_1, q_2$ (the eliminated products) and $q_6$ (the pose), and every candidate is checked against the forward model.",
+    ],
     ik_at_most: "at most",
     ik_identify: "The forward model identified with the target, as the equations below read it:",
     ik_solutions: "solutions",
@@ -245,6 +252,10 @@ pub(super) const FR: Words = Words {
     ik: "Le modèle géométrique inverse (MGI)",
     ik_intro: "La situation visée $U$ a pour termes $r_{ij}$ et $p_x, p_y, p_z$. La méthode de Paul identifie $T_{0j}^{-1}\\,U\\,T_{kL}^{-1}$ à $T_{jk}$ (ainsi que les distances $|O_jO_k|^2$ des deux membres), puis résout une à une les équations à une seule inconnue $u_m$ : une variable articulaire, ou une somme d'angles quand des axes parallèles les réunissent. La situation est celle du repère",
     ik_numeric: "Aucune forme explicite n'est obtenue : le MGI est résolu numériquement (Levenberg--Marquardt sur le MGD et la jacobienne, depuis une estimée) :",
+    ik_elimination: [
+        "Aucune forme explicite n'est obtenue : le MGI donne toutes les solutions réelles (au plus 16) par l'élimination de Raghavan et Roth",
+        "Avec $T_{06} = B_0\\,R_z(q_1)\\,B_1\\,R_z(q_2) \\cdots R_z(q_6)\\,B_6$, le point et l'axe de l'articulation 6 dans\n\\[ R_z(q_3)\\,B_3\\,R_z(q_4)\\,B_4\\,R_z(q_5)\\,B_5 = B_2^{-1}\\,R_z(-q_2)\\,B_1^{-1}\\,R_z(-q_1)\\,B_0^{-1}\\,U\\,B_6^{-1}\\,R_z(-q_6) \\]\ndonnent quatorze équations, linéaires en les produits des sinus et cosinus de $q_4, q_5$ à gauche (de coefficients en $\\sin q_3$, $\\cos q_3$) et de $q_1, q_2$ à droite. L'élimination des huit produits de $q_1, q_2$ laisse six équations ; avec $x_i = \\tan(q_i/2)$, et multipliées par $x_4$, ce sont douze équations en les douze monômes $x_4^i x_5^j$, une matrice $A x_3^2 + B x_3 + C$ singulière aux solutions. Les valeurs propres réelles de sa matrice compagnon $24 \\times 24$ sont les valeurs de $x_3$ ; chacune donne $q_4, q_5$ (son vecteur nul), $q_1, q_2$ (les produits éliminés) et $q_6$ (la situation), et chaque candidat est vérifié sur le MGD.",
+    ],
     ik_at_most: "au plus",
     ik_identify: "Le modèle géométrique direct identifié à la situation visée, dont les équations ci-dessous sont tirées :",
     ik_solutions: "solutions",
@@ -270,6 +281,10 @@ pub(super) const FR: Words = Words {
                 )
             }
             N::Unevaluable => "les paramètres ne s'évaluent pas".into(),
+            N::NotPieper => {
+                "six articulations rotoïdes, dont trois axes consécutifs ne sont jamais concourants ni parallèles"
+                    .into()
+            }
             N::NoFreeJoints { joints, tried } => format!(
                 "{joints} articulations déplacent ce repère, et aucune articulation libre essayée ({}) ne laisse aux autres une forme close",
                 tried.join(", ")

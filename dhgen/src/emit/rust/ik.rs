@@ -121,10 +121,9 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
             let restarts = proc_macro2::Literal::usize_unsuffixed(crate::ik::RESTARTS);
             let iterations = proc_macro2::Literal::usize_unsuffixed(crate::ik::RESTART_ITERATIONS);
             used.insert("restarts");
-            let body = quote! {
+            let search = quote! {
                 // q0 first, then every restart's seed (a Halton sequence over the limits): each
-                // distinct solution, until there is no room for more; nearest to q0 first.
-                let mut out = IkSolutions::EMPTY;
+                // distinct solution, until there is no room for more.
                 let mut seed = *q0;
                 let budget = (#restarts, 200, #iterations);
                 ik_search(q0, (&IK_LIMITS, &IK_REVOLUTE, IK_SCALE), budget, &mut seed, |s, iterations| {
@@ -134,10 +133,21 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
                     }
                     out.len >= IK_MAX
                 });
+            };
+            let (label, search) = match &ik.elimination {
+                Some(e) => {
+                    used.insert("general6r");
+                    ("elimination", elimination_body(kin, ik, e, opts, &search))
+                }
+                None => ("numeric", search),
+            };
+            let body = quote! {
+                let mut out = IkSolutions::EMPTY;
+                #search
                 ik_nearest_first(&mut out, q0);
                 out
             };
-            ("numeric", crate::ik::NUMERIC_MAX, Vec::new(), body)
+            (label, crate::ik::NUMERIC_MAX, Vec::new(), body)
         }
     };
     // A revolute joint whose limits span more than a turn gives a solution a turn inside them.
@@ -165,6 +175,11 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
     let why = match &ik.method {
         Method::Analytic(_) => format!(
             " `\"analytic\"`: every branch in closed form (Paul's method), for the frame `fk` returns; at most {max} solutions."
+        ),
+        Method::Numeric(why) if ik.elimination.is_some() => format!(
+            " `\"elimination\"`: every real solution (up to {}) by Raghavan and Roth's elimination (the eigenvalues of a 24 × 24 companion matrix), each checked against `fk` and polished by Levenberg-Marquardt where rounding left it short, nearest to `q0` first; where the elimination degenerates, the numeric solver from {} seeds (no closed form: {why}).",
+            crate::ik::NUMERIC_MAX,
+            crate::ik::RESTARTS
         ),
         Method::Numeric(why) => format!(
             " `\"numeric\"`: Levenberg-Marquardt on `fk` and `jacobian_end` from `q0`, then from {} seeds spread over the joint limits, every distinct solution found (up to {}), nearest to `q0` first (no closed form: {why}).",
@@ -421,6 +436,58 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
         }
     };
     (items, support)
+}
+
+/// The general 6R arm's candidates ([`crate::ik::Elimination`]): the pose of link frame 6 and
+/// the factors `B0 ... B6` (constants, or in terms of the parameters), the runtime's
+/// `ik_general_6r`, each candidate accepted as `dhgen ik` does; `search` (the numeric solver)
+/// where the elimination degenerates.
+fn elimination_body(
+    kin: &Kinematics,
+    ik: &Ik,
+    e: &crate::ik::Elimination,
+    opts: &RustOptions,
+    search: &TokenStream,
+) -> TokenStream {
+    let pass = if opts.fold_params { quote!() } else { quote!(, p) };
+    let entries = |t: &crate::kinematics::Transform| -> Vec<Poly> {
+        (0..3).flat_map(|i| t.r[i].iter().chain([&t.p[i]]).cloned().collect::<Vec<_>>()).collect()
+    };
+    let mut polys = entries(&ik.target);
+    for f in &e.factors {
+        polys.extend(entries(f));
+    }
+    let refs: Vec<&Poly> = polys.iter().collect();
+    let spelling = Spelling { seeds: true, ..Spelling::default() };
+    let mut scope = Scope::new(spelling, format_ident!("ik_accept"));
+    let (stmts, exprs) = expressions(kin, opts, &refs, &mut scope);
+    let exprs: Vec<TokenStream> = exprs.iter().map(strip_parens).collect();
+    let pose = |k: usize| {
+        let e = &exprs[12 * k..12 * k + 12];
+        let (e0, e1, e2) = (&e[0..4], &e[4..8], &e[8..12]);
+        quote!([[#(#e0),*], [#(#e1),*], [#(#e2),*], [0.0, 0.0, 0.0, 1.0]])
+    };
+    let link = pose(0);
+    let factors: Vec<TokenStream> = (1..8).map(pose).collect();
+    let destructure = destructure_pose(&scope.pose);
+    quote! {
+        #destructure
+        #stmts
+        // Every real solution of the general 6R arm, each checked (and polished where rounding
+        // left it short).
+        let link = #link;
+        let factors = [#(#factors),*];
+        let mut candidates = [[0.0; 6]; 24];
+        if let Some(n) = ik_general_6r(&factors, &link, IK_SCALE, &mut candidates) {
+            for c in &candidates[..n] {
+                let mut q = *q0;
+                q[..6].copy_from_slice(c);
+                ik_accept(&mut out, q, 0, true, target #pass);
+            }
+        } else {
+            #search
+        }
+    }
 }
 
 /// The fixed frames that get an `ik_<frame>`: every one a joint moves but the end frame, through
@@ -704,6 +771,22 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         ("restarts", "ik_halton"),
         ("restarts", "ik_prime"),
         ("free", "ik_free_search"),
+        ("general6r", "IK_OFFSETS"),
+        ("general6r", "IkPose"),
+        ("general6r", "ik_pose_mul"),
+        ("general6r", "ik_pose_inverse"),
+        ("general6r", "ik_pose_rz"),
+        ("general6r", "ik_rr_quantities"),
+        ("general6r", "ik_rr_coefficients"),
+        ("general6r", "ik_half_angle"),
+        ("general6r", "ik_eigenvalues"),
+        ("general6r", "ik_lu12"),
+        ("general6r", "ik_lu12_solve"),
+        ("general6r", "ik_null_vector"),
+        ("general6r", "ik_offset_half_angle"),
+        ("general6r", "ik_unit"),
+        ("general6r", "ik_general_6r"),
+        ("general6r", "ik_rr_eliminate"),
         ("turns", "ik_next_turn"),
     ]
     .iter()
@@ -744,8 +827,13 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
                     f.attrs.push(syn::parse_quote!(#[inline]));
                     (&mut f.vis, &mut f.attrs)
                 }
-                // `IkRoot`, for the root solvers.
-                syn::Item::Type(t) if roots => (&mut t.vis, &mut t.attrs),
+                // `IkRoot`, for the root solvers; `IkPose`, for the general 6R elimination.
+                syn::Item::Type(t)
+                    if (roots && t.ident == "IkRoot") || wanted.contains(&t.ident.to_string().as_str()) =>
+                {
+                    (&mut t.vis, &mut t.attrs)
+                }
+                syn::Item::Const(c) if wanted.contains(&c.ident.to_string().as_str()) => (&mut c.vis, &mut c.attrs),
                 // The runtime's own tests.
                 _ => return None,
             };

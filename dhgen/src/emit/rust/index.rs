@@ -135,7 +135,7 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
             pub jacobian_end: JacobianFn,
             /// `ik_with`.
             pub ik: IkFn,
-            /// `IK_METHOD`: `"analytic"` or `"numeric"`.
+            /// `IK_METHOD`: `"analytic"`, `"elimination"` or `"numeric"`.
             pub ik_method: &'static str,
             /// Each fixed frame's `ik_<frame>_with`, its pose in frame 0: `(frame, ik)`.
             pub frame_iks: &'static [(&'static str, IkFn)],

@@ -728,7 +728,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
         ],
     ];
     let mut candidates = [[0.0; 6]; 24];
-    if let Some(n) = ik_general_6r(&factors, &link, IK_SCALE, &mut candidates) {
+    if let Some((n, _)) = ik_general_6r(&factors, &link, IK_SCALE, 5, &mut candidates) {
         for c in &candidates[..n] {
             let mut q = *q0;
             q[..6].copy_from_slice(c);
@@ -2198,13 +2198,17 @@ pub mod support {
     /// Where the elimination degenerates (an arm whose axes make the twelve equations dependent,
     /// as the Jaco's parallel second and third axes do), the loop `T⁻¹ B0 Rz(q1) ... B6 = I` is
     /// taken from the next joint on: `B1 Rz(q2) ... Rz(q6) (B6 T⁻¹ B0) Rz(q1) = I`, and so on.
+    /// `order` is the joint to start from (0: joint 1), the one the arm's derivation found to work
+    /// (so that the Jaco does not degenerate first at every pose); with the number of candidates
+    /// comes the order that gave them.
     #[inline]
     pub(super) fn ik_general_6r(
         b: &[IkPose; 7],
         target: &IkPose,
         scale: IkFloat,
+        order: usize,
         out: &mut [[IkFloat; 6]; 24],
-    ) -> Option<usize> {
+    ) -> Option<(usize, usize)> {
         let one = [
             [1.0, 0.0, 0.0, 0.0],
             [0.0, 1.0, 0.0, 0.0],
@@ -2212,7 +2216,8 @@ pub mod support {
             [0.0, 0.0, 0.0, 1.0],
         ];
         let closing = ik_pose_mul(&ik_pose_mul(&b[6], &ik_pose_inverse(target)), &b[0]);
-        for shift in 0..6 {
+        for k in 0..6 {
+            let shift = (order + k) % 6;
             let (factors, pose) = if shift == 0 {
                 (*b, *target)
             } else {
@@ -2231,7 +2236,7 @@ pub mod support {
                         c[(shift + i) % 6] = *v;
                     }
                 }
-                return Some(n);
+                return Some((n, shift));
             }
         }
         None
@@ -2380,7 +2385,7 @@ pub mod support {
             }
             let mut count = 0;
             for &(x3, im) in &roots {
-                if !x3.is_finite() || ik_abs(im) > 0.01 * (1.0 + x3 * x3) || im < 0.0 {
+                if !x3.is_finite() || ik_abs(im) > 1e-5 * (1.0 + x3 * x3) || im < 0.0 {
                     continue;
                 }
                 let (s3, c3) = ik_offset_half_angle((sf, cf), x3, 1.0);

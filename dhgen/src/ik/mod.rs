@@ -429,6 +429,10 @@ pub struct Elimination {
     /// `Bi = Rz(θi) Tz(di) Tx(ai) Rx(αi)` (the joint's constant offset `θi` in it); the modified
     /// convention's `B0 = Rx(α0) Tx(a0) Rz(θ1)`, `Bi = Tz(di) Rx(αi) Tx(ai) Rz(θi+1)`, `B6 = Tz(d6)`.
     pub factors: Vec<Transform>,
+    /// The joint the elimination starts from (0: joint 1): the first whose order does not
+    /// degenerate at a random pose (the Jaco's second and third axes are parallel, and its
+    /// equations from joint 1 are dependent; from joint 2 they are not).
+    pub order: usize,
 }
 
 impl Elimination {
@@ -468,7 +472,14 @@ impl Elimination {
             }
         }
         let factors = factors.iter().map(|t| kin.simplify(t)).collect();
-        let e = Elimination { factors };
+        let mut e = Elimination { factors, order: 0 };
+        // The first order that does not degenerate at a random pose.
+        let (_, link_pose) = e.random_pose(kin, &mut derive::Rng(0x0de7_a11e_d000_0006))?;
+        let params = kin.robot.defaults();
+        let scale = Chain::new(&kin.robot, &params).ok()?.scale();
+        let mut out = [[0.0; 6]; 24];
+        let (_, order) = runtime::ik_general_6r(&e.factors_at(&kin.ctx, &params), &link_pose, scale, 0, &mut out)?;
+        e.order = order;
         e.finds_random_poses(kin).then_some(e)
     }
 
@@ -491,8 +502,17 @@ impl Elimination {
         scale: f64,
     ) -> Option<Vec<[f64; 6]>> {
         let mut out = [[0.0; 6]; 24];
-        let n = runtime::ik_general_6r(&self.factors_at(ctx, params), link_pose, scale, &mut out)?;
+        let (n, _) = runtime::ik_general_6r(&self.factors_at(ctx, params), link_pose, scale, self.order, &mut out)?;
         Some(out[..n].to_vec())
+    }
+
+    /// A random joint vector (within the limits) and the pose of link frame 6 there, at the
+    /// default parameters.
+    fn random_pose(&self, kin: &Kinematics, rng: &mut derive::Rng) -> Option<(Vec<f64>, [[f64; 4]; 4])> {
+        let chain = Chain::new(&kin.robot, &kin.robot.defaults()).ok()?;
+        let q = derive::random_q(&kin.robot, rng);
+        let pose = chain.frame(&q, &FrameRef::Link(6))?;
+        Some((q, std::array::from_fn(|i| std::array::from_fn(|j| pose[(i, j)]))))
     }
 
     /// Whether the candidates of the poses of random joint vectors hold those joint values (a
@@ -505,9 +525,7 @@ impl Elimination {
         let mut rng = derive::Rng(0x6e11_4a7c_90d2_33b1);
         let mut misses = 0;
         for _ in 0..8 {
-            let q = derive::random_q(robot, &mut rng);
-            let pose = chain.frame(&q, &FrameRef::Link(6)).expect("link frame 6");
-            let link_pose: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| pose[(i, j)]));
+            let Some((q, link_pose)) = self.random_pose(kin, &mut rng) else { return false };
             let hit = self
                 .candidates(&kin.ctx, &params, &link_pose, scale)
                 .is_some_and(|c| c.iter().any(|s| runtime::ik_same(s, &q[..6], &revolute[..6], scale)));

@@ -1007,10 +1007,20 @@ fn ik_unit(s: IkFloat, c: IkFloat) -> (IkFloat, IkFloat) {
 /// Where the elimination degenerates (an arm whose axes make the twelve equations dependent,
 /// as the Jaco's parallel second and third axes do), the loop `T⁻¹ B0 Rz(q1) ... B6 = I` is
 /// taken from the next joint on: `B1 Rz(q2) ... Rz(q6) (B6 T⁻¹ B0) Rz(q1) = I`, and so on.
-pub fn ik_general_6r(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [[IkFloat; 6]; 24]) -> Option<usize> {
+/// `order` is the joint to start from (0: joint 1), the one the arm's derivation found to work
+/// (so that the Jaco does not degenerate first at every pose); with the number of candidates
+/// comes the order that gave them.
+pub fn ik_general_6r(
+    b: &[IkPose; 7],
+    target: &IkPose,
+    scale: IkFloat,
+    order: usize,
+    out: &mut [[IkFloat; 6]; 24],
+) -> Option<(usize, usize)> {
     let one = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
     let closing = ik_pose_mul(&ik_pose_mul(&b[6], &ik_pose_inverse(target)), &b[0]);
-    for shift in 0..6 {
+    for k in 0..6 {
+        let shift = (order + k) % 6;
         let (factors, pose) = if shift == 0 {
             (*b, *target)
         } else {
@@ -1030,7 +1040,7 @@ pub fn ik_general_6r(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut
                     c[(shift + i) % 6] = *v;
                 }
             }
-            return Some(n);
+            return Some((n, shift));
         }
     }
     None
@@ -1169,8 +1179,9 @@ fn ik_rr_eliminate(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [
         }
         let mut count = 0;
         for &(x3, im) in &roots {
-            // The angle's imaginary part is about 2 im / (1 + x3²).
-            if !x3.is_finite() || ik_abs(im) > 0.01 * (1.0 + x3 * x3) || im < 0.0 {
+            // The angle's imaginary part is about 2 im / (1 + x3²): a double root that rounding
+            // split is within 1e-8 of the real axis, a complex pair further.
+            if !x3.is_finite() || ik_abs(im) > 1e-5 * (1.0 + x3 * x3) || im < 0.0 {
                 continue;
             }
             let (s3, c3) = ik_offset_half_angle((sf, cf), x3, 1.0);
@@ -1477,7 +1488,7 @@ mod tests {
                     t = ik_pose_mul(&ik_pose_mul(&t, &rz(q[k])), &b[k + 1]);
                 }
                 let mut out = [[0.0; 6]; 24];
-                let n = ik_general_6r(&b, &t, 3.0, &mut out).expect("not degenerate");
+                let (n, _) = ik_general_6r(&b, &t, 3.0, 0, &mut out).expect("not degenerate");
                 max_count = max_count.max(n);
                 let d = out[..n]
                     .iter()

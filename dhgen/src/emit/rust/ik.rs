@@ -470,6 +470,7 @@ fn elimination_body(
     let link = pose(0);
     let factors: Vec<TokenStream> = (1..8).map(pose).collect();
     let destructure = destructure_pose(&scope.pose);
+    let order = proc_macro2::Literal::usize_unsuffixed(e.order);
     quote! {
         #destructure
         #stmts
@@ -478,7 +479,7 @@ fn elimination_body(
         let link = #link;
         let factors = [#(#factors),*];
         let mut candidates = [[0.0; 6]; 24];
-        if let Some(n) = ik_general_6r(&factors, &link, IK_SCALE, &mut candidates) {
+        if let Some((n, _)) = ik_general_6r(&factors, &link, IK_SCALE, #order, &mut candidates) {
             for c in &candidates[..n] {
                 let mut q = *q0;
                 q[..6].copy_from_slice(c);

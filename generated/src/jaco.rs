@@ -1282,6 +1282,12 @@ pub mod support {
     /// The threshold `IK_SAME` of the root solvers (see dhgen's `ik::runtime`).
     pub(super) const IK_SAME: IkFloat = 1e-6;
 
+    /// The threshold `IK_REAL` of the root solvers (see dhgen's `ik::runtime`).
+    pub(super) const IK_REAL: IkFloat = 1e-5;
+
+    /// The threshold `IK_LEAD` of the root solvers (see dhgen's `ik::runtime`).
+    pub(super) const IK_LEAD: IkFloat = 1e-10;
+
     /// π.
     pub(super) const IK_PI: IkFloat = core::f64::consts::PI;
 
@@ -2363,7 +2369,7 @@ pub mod support {
             };
             let mut lead = coef(2);
             let mut perm = [0; 12];
-            if ik_lu12(&mut lead, &mut perm) < 1e-10 {
+            if ik_lu12(&mut lead, &mut perm) < IK_LEAD {
                 continue;
             }
             let (mid, low) = (coef(1), coef(0));
@@ -2385,7 +2391,8 @@ pub mod support {
             }
             let mut count = 0;
             for &(x3, im) in &roots {
-                if !x3.is_finite() || ik_abs(im) > 1e-5 * (1.0 + x3 * x3) || im < 0.0 {
+                if !x3.is_finite() || ik_abs(im) > IK_REAL * (1.0 + x3 * x3) || im < 0.0
+                {
                     continue;
                 }
                 let (s3, c3) = ik_offset_half_angle((sf, cf), x3, 1.0);

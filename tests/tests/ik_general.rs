@@ -135,3 +135,28 @@ fn unreachable_poses_of_a_general_6r_arm_give_nothing() {
     let found = ik.solve_with(&kin, &target, &params, &[0.0; 6], Limits::Ignore);
     assert!(found.solutions.is_empty(), "{:?}", found.solutions);
 }
+
+/// The Jaco's `f32` module (the test crate's build, `Builder::f32`) runs the elimination in
+/// `f64` and finds q at random poses as the `f64` module does; so does the module with the
+/// library's trigonometry.
+#[test]
+fn the_f32_and_library_trig_jaco_modules_find_q() {
+    use dhgen_tests::generated::{library, single};
+    let mut rng = Rng(0x7a5c_0f32_6e6e_0001);
+    let near = |a: f64, b: f64, tol: f64| {
+        let d = (a - b).rem_euclid(std::f64::consts::TAU);
+        d.min(std::f64::consts::TAU - d) < tol
+    };
+    let (mut wide, mut lib) = (0, 0);
+    for _ in 0..100 {
+        let q: [f64; 6] = std::array::from_fn(|_| 6.2 * rng.uniform() - 3.1);
+        let q32: [f32; 6] = q.map(|x| x as f32);
+        let s = single::jaco::ik(&single::jaco::fk(&q32), &[0.0; 6]);
+        wide += usize::from(
+            s.solutions().iter().any(|x| x.iter().zip(&q32).all(|(a, b)| near(*a as f64, *b as f64, 1e-3))),
+        );
+        let s = library::jaco::ik(&library::jaco::fk(&q), &[0.0; 6]);
+        lib += usize::from(s.solutions().iter().any(|x| x.iter().zip(&q).all(|(a, b)| near(*a, *b, 1e-6))));
+    }
+    assert_eq!((wide, lib), (100, 100), "q found at 100 poses (f32, library trig)");
+}

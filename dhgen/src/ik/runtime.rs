@@ -30,6 +30,14 @@ pub const IK_SINGULAR: IkFloat = 1e-24;
 /// value is under 0.5% of its largest.
 pub const IK_COND: IkFloat = 2.5e-5;
 
+/// How close to the real axis (relative to `1 + x²`) an eigenvalue `x` of the general 6R
+/// elimination must be to give a candidate: a double root that rounding splits into a complex
+/// pair is within about the square root of the precision (1e-8), a genuine pair further.
+pub const IK_REAL: IkFloat = 1e-5;
+/// The general 6R elimination's leading matrix is singular (its smallest LU pivot over its
+/// largest under this): another offset, or another joint order, is tried.
+pub const IK_LEAD: IkFloat = 1e-10;
+
 /// How far past a joint limit a value may be and still be inside it, relative to the limit's
 /// size (`1 + |limit|`): rounding.
 pub const IK_SLACK: IkFloat = 1e-9;
@@ -1157,7 +1165,7 @@ fn ik_rr_eliminate(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [
         };
         let mut lead = coef(2);
         let mut perm = [0; 12];
-        if ik_lu12(&mut lead, &mut perm) < 1e-10 {
+        if ik_lu12(&mut lead, &mut perm) < IK_LEAD {
             continue;
         }
         let (mid, low) = (coef(1), coef(0));
@@ -1179,9 +1187,8 @@ fn ik_rr_eliminate(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [
         }
         let mut count = 0;
         for &(x3, im) in &roots {
-            // The angle's imaginary part is about 2 im / (1 + x3²): a double root that rounding
-            // split is within 1e-8 of the real axis, a complex pair further.
-            if !x3.is_finite() || ik_abs(im) > 1e-5 * (1.0 + x3 * x3) || im < 0.0 {
+            // The angle's imaginary part is about 2 im / (1 + x3²) (IK_REAL).
+            if !x3.is_finite() || ik_abs(im) > IK_REAL * (1.0 + x3 * x3) || im < 0.0 {
                 continue;
             }
             let (s3, c3) = ik_offset_half_angle((sf, cf), x3, 1.0);

@@ -471,6 +471,35 @@ fn elimination_body(
     let factors: Vec<TokenStream> = (1..8).map(pose).collect();
     let destructure = destructure_pose(&scope.pose);
     let order = proc_macro2::Literal::usize_unsuffixed(e.order);
+    let call = if opts.scalar == Scalar::F32 {
+        quote! {
+            let mut candidates = [[0.0; 6]; 24];
+            if let Some((n, _)) = ik_general_6r_wide(&factors, &link, IK_SCALE, #order, &mut candidates) {
+                for c in &candidates[..n] {
+                    let mut q = *q0;
+                    for (x, y) in q.iter_mut().zip(c) {
+                        *x = *y as f32;
+                    }
+                    ik_accept(&mut out, q, 0, true, target #pass);
+                }
+            } else {
+                #search
+            }
+        }
+    } else {
+        quote! {
+            let mut candidates = [[0.0; 6]; 24];
+            if let Some((n, _)) = ik_general_6r(&factors, &link, IK_SCALE, #order, &mut candidates) {
+                for c in &candidates[..n] {
+                    let mut q = *q0;
+                    q[..6].copy_from_slice(c);
+                    ik_accept(&mut out, q, 0, true, target #pass);
+                }
+            } else {
+                #search
+            }
+        }
+    };
     quote! {
         #destructure
         #stmts
@@ -478,16 +507,7 @@ fn elimination_body(
         // left it short).
         let link = #link;
         let factors = [#(#factors),*];
-        let mut candidates = [[0.0; 6]; 24];
-        if let Some((n, _)) = ik_general_6r(&factors, &link, IK_SCALE, #order, &mut candidates) {
-            for c in &candidates[..n] {
-                let mut q = *q0;
-                q[..6].copy_from_slice(c);
-                ik_accept(&mut out, q, 0, true, target #pass);
-            }
-        } else {
-            #search
-        }
+        #call
     }
 }
 
@@ -740,6 +760,44 @@ const RUNTIME: &str = include_str!("../../ik/runtime.rs");
 /// functions (through `libm` for `no_std`, and the module's `sin_cos` kernel where it applies),
 /// then the root solvers the body uses, from [`crate::ik::runtime`] as written there.
 fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
+    if opts.scalar != Scalar::F32 || !used.contains("general6r") {
+        return support_items(opts, used, true);
+    }
+    // An `f32` module runs the general 6R elimination in `f64` (in `f32`, the 24 × 24
+    // eigenvalues lose one pose in fifteen): the same items, in a module of their own.
+    let mut rest = used.clone();
+    rest.remove("general6r");
+    let outer = support_items(opts, &rest, true);
+    let mut wide = opts.clone();
+    wide.scalar = Scalar::F64;
+    let inner = support_items(&wide, &BTreeSet::from(["general6r"]), false);
+    quote! {
+        #outer
+
+        /// The general 6R elimination in `f64`, for this `f32` module's `ik`.
+        mod rr64 {
+            #inner
+        }
+
+        /// The general 6R elimination's candidates in `f64` (see `rr64::ik_general_6r`), for the
+        /// factors and the pose in `f32`.
+        #[inline]
+        pub(super) fn ik_general_6r_wide(
+            b: &[[[f32; 4]; 4]; 7],
+            target: &[[f32; 4]; 4],
+            scale: f32,
+            order: usize,
+            out: &mut [[f64; 6]; 24],
+        ) -> Option<(usize, usize)> {
+            let wide = |m: &[[f32; 4]; 4]| m.map(|row| row.map(f64::from));
+            rr64::ik_general_6r(&b.map(|f| wide(&f)), &wide(target), f64::from(scale), order, out)
+        }
+    }
+}
+
+/// The support items of `used` (and, with `numeric`, Levenberg-Marquardt and the acceptance of
+/// candidates), after a prelude in the scalar of `opts`.
+fn support_items(opts: &RustOptions, used: &BTreeSet<&'static str>, numeric: bool) -> TokenStream {
     let ty = opts.ty();
     let f32 = opts.scalar == Scalar::F32;
     // In a file that every module shares, a module need not use every helper.
@@ -752,7 +810,7 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     let sincos = if opts.inline_trig() { quote!(let ([s], [c]) = sin_cos([x]); (s, c)) } else { sincos };
     let atan2 = if opts.inline_trig() { quote!(atan2(y, x)) } else { atan2 };
     // The thresholds of `ik::runtime` (for f64 as there; looser for f32).
-    let consts: [(&str, f64, f64); 8] = [
+    let consts: [(&str, f64, f64); 10] = [
         ("IK_SLACK", crate::ik::runtime::IK_SLACK, 1e-5),
         ("IK_SAME", crate::ik::runtime::IK_SAME, 1e-4),
         ("IK_TINY", crate::ik::runtime::IK_TINY, 1e-12),
@@ -761,6 +819,8 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
         ("IK_WEAK", crate::ik::runtime::IK_WEAK, 1e-3),
         ("IK_SINGULAR", crate::ik::runtime::IK_SINGULAR, 1e-12),
         ("IK_COND", crate::ik::runtime::IK_COND, crate::ik::runtime::IK_COND),
+        ("IK_REAL", crate::ik::runtime::IK_REAL, 2e-2),
+        ("IK_LEAD", crate::ik::runtime::IK_LEAD, 1e-5),
     ];
     let wanted: Vec<&str> = [
         ("roots", "ik_sincos_roots"),
@@ -796,18 +856,22 @@ fn helpers(opts: &RustOptions, used: &BTreeSet<&'static str>) -> TokenStream {
     .collect();
     // Levenberg-Marquardt, which every `ik` may call.
     // and the acceptance of its candidates.
-    let numeric = [
-        "ik_pose_error",
-        "ik_twist",
-        "ik_solve",
-        "ik_work",
-        "ik_levenberg_marquardt",
-        "ik_same",
-        "ik_bound",
-        "ik_bounds",
-        "ik_into_limits",
-        "ik_wrap",
-    ];
+    let numeric: &[&str] = if !numeric {
+        &[]
+    } else {
+        &[
+            "ik_pose_error",
+            "ik_twist",
+            "ik_solve",
+            "ik_work",
+            "ik_levenberg_marquardt",
+            "ik_same",
+            "ik_bound",
+            "ik_bounds",
+            "ik_into_limits",
+            "ik_wrap",
+        ]
+    };
     let roots = wanted.iter().any(|f| ["ik_sincos_roots", "ik_sincos_system", "ik_quadratic_roots"].contains(f));
     let (_, emitted) = RUNTIME.split_once("\n// Emitted:\n").expect("the runtime has its marker");
     let file = syn::parse_file(emitted).expect("the runtime parses");

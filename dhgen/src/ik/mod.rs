@@ -430,8 +430,8 @@ pub struct Elimination {
     /// convention's `B0 = Rx(α0) Tx(a0) Rz(θ1)`, `Bi = Tz(di) Rx(αi) Tx(ai) Rz(θi+1)`, `B6 = Tz(d6)`.
     pub factors: Vec<Transform>,
     /// The joint the elimination starts from (0: joint 1): the first whose order does not
-    /// degenerate at a random pose (the Jaco's second and third axes are parallel, and its
-    /// equations from joint 1 are dependent; from joint 2 they are not).
+    /// degenerate at a random pose. The Jaco's second and third axes are parallel, and its
+    /// equations taken from joints 1 to 5 are dependent; from joint 6 (`order = 5`) they are not.
     pub order: usize,
 }
 

@@ -480,6 +480,29 @@ fn ik_json_solutions_reproduce_a_generic_pose() {
 }
 
 #[test]
+fn ik_of_a_general_6r_arm_gives_every_real_solution_by_elimination() {
+    // The Jaco has no closed form: `dhgen ik` takes Raghavan and Roth's elimination, says so,
+    // finds q among the solutions, and each puts the arm at the pose (`dhgen fk` of it).
+    let fk = |q: &[f64]| {
+        let q: Vec<String> = q.iter().map(|x| format!("{x:?}")).collect();
+        json_matrix(&run_json(&["fk", "robots/jaco.toml", "--q", &q.join(","), "--json"]))
+    };
+    let q = [0.3, 0.5, -0.4, 0.2, 0.7, -0.1];
+    let target = fk(&q);
+    let v = run_json(&["ik", "robots/jaco.toml", "--pose", &pose_arg(&target, 12), "--json"]);
+    assert_eq!(v["method"], "elimination", "{v}");
+    let sols = json_solutions(&v, 6);
+    assert!(sols.len() >= 2 && sols.len() <= 16, "{v}");
+    for s in &sols {
+        let d = max_diff(&fk(s), &target);
+        assert!(d < 1e-9, "Jaco solution {s:?} is {d:e} off the pose");
+    }
+    assert!(sols.iter().any(|s| s.iter().zip(&q).all(|(a, b)| same_angle(*a, *b))), "{q:?} not among {sols:?}");
+    let text = stdout(&dhgen(&["ik", "robots/jaco.toml", "--pose", &pose_arg(&target, 12)]));
+    assert!(text.contains("(elimination)"), "{text}");
+}
+
+#[test]
 fn ik_text_output_lists_the_json_solutions() {
     let pose = pose_arg(&scara(&SCARA_Q, 4), 12);
     let v = run_json(&["ik", "robots/rh5ah55.toml", "--pose", &pose, "--json"]);

@@ -1707,6 +1707,14 @@ pub mod support {
     /// A rigid transform, row-major, as the general 6R elimination reads and writes it.
     pub(super) type IkPose = [[IkFloat; 4]; 4];
 
+    /// The identity transform.
+    pub(super) const IK_IDENTITY: IkPose = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+
     /// `a · b` of two rigid transforms (the bottom row `0 0 0 1` is taken as read).
     #[inline]
     pub(super) fn ik_pose_mul(a: &IkPose, b: &IkPose) -> IkPose {
@@ -2215,25 +2223,22 @@ pub mod support {
         order: usize,
         out: &mut [[IkFloat; 6]; 24],
     ) -> Option<(usize, usize)> {
-        let one = [
-            [1.0, 0.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0, 0.0],
-            [0.0, 0.0, 1.0, 0.0],
-            [0.0, 0.0, 0.0, 1.0],
-        ];
-        let closing = ik_pose_mul(&ik_pose_mul(&b[6], &ik_pose_inverse(target)), &b[0]);
         for k in 0..6 {
             let shift = (order + k) % 6;
             let (factors, pose) = if shift == 0 {
                 (*b, *target)
             } else {
+                let closing = ik_pose_mul(
+                    &ik_pose_mul(&b[6], &ik_pose_inverse(target)),
+                    &b[0],
+                );
                 let f: [IkPose; 7] = core::array::from_fn(|i| match shift + i {
                     k if k < 6 => b[k],
                     6 => closing,
                     k if i < 6 => b[k - 6],
-                    _ => one,
+                    _ => IK_IDENTITY,
                 });
-                (f, one)
+                (f, IK_IDENTITY)
             };
             if let Some(n) = ik_rr_eliminate(&factors, &pose, scale, out) {
                 for c in out.iter_mut().take(n) {
@@ -2416,12 +2421,6 @@ pub mod support {
                 }
                 let (s4, c4) = ik_offset_half_angle(IK_OFFSETS[3], n4, d4);
                 let (s5, c5) = ik_offset_half_angle(IK_OFFSETS[4], n5, d5);
-                let one = [
-                    [1.0, 0.0, 0.0, 0.0],
-                    [0.0, 1.0, 0.0, 0.0],
-                    [0.0, 0.0, 1.0, 0.0],
-                    [0.0, 0.0, 0.0, 1.0],
-                ];
                 let w345 = ik_pose_mul(
                     &ik_pose_rz(
                         &ik_pose_mul(&ik_pose_rz(&bs[3], s4, c4), &bs[4]),
@@ -2430,7 +2429,7 @@ pub mod support {
                     ),
                     &bs[5],
                 );
-                let w = ik_pose_mul(&ik_pose_rz(&one, s3, c3), &w345);
+                let w = ik_pose_mul(&ik_pose_rz(&IK_IDENTITY, s3, c3), &w345);
                 let e = ik_rr_quantities(&w);
                 let mut rhs: [IkFloat; 14] = core::array::from_fn(|r| {
                     e[r] - right[0][r]
@@ -2459,7 +2458,11 @@ pub mod support {
                     n[5] + s1e * n[6] + c1e * n[7],
                 );
                 let g = ik_pose_mul(
-                    &ik_pose_rz(&ik_pose_mul(&ik_pose_rz(&one, s1, c1), &bs[1]), s2, c2),
+                    &ik_pose_rz(
+                        &ik_pose_mul(&ik_pose_rz(&IK_IDENTITY, s1, c1), &bs[1]),
+                        s2,
+                        c2,
+                    ),
                     &bs[2],
                 );
                 let z = ik_pose_mul(&ik_pose_inverse(&ik_pose_mul(&g, &w)), &y);

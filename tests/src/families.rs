@@ -58,6 +58,24 @@ fn num(x: f64) -> String {
     format!("{x:.4}")
 }
 
+/// A random general 6R arm (no closed form), named `g{i}`, standard DH for even `i` and modified
+/// for odd: every α at least 0.2 rad from 0 and π, every a at least 0.05, d in ±0.4, offsets in
+/// ±0.3.
+pub fn general_6r(rng: &mut Rng, i: usize) -> String {
+    let convention = if i.is_multiple_of(2) { "standard" } else { "modified" };
+    let rows: Vec<Row> = (0..6)
+        .map(|_| {
+            let sign = if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+            let alpha = (0.2 + (std::f64::consts::PI - 0.4) * rng.uniform()) * sign;
+            let a = 0.05 + 0.5 * rng.uniform();
+            let d = 0.8 * rng.uniform() - 0.4;
+            let theta = 0.6 * rng.uniform() - 0.3;
+            ("revolute", num(a), num(alpha), num(d), num(theta))
+        })
+        .collect();
+    toml(&format!("g{i}"), convention, &rows)
+}
+
 /// The number of families.
 pub const FAMILIES: usize = 7;
 

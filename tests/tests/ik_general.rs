@@ -8,25 +8,9 @@ use dhgen::ik::{Ik, Limits, Method};
 use dhgen::numeric::Chain;
 use dhgen::robot::Robot;
 use dhgen::{Kinematics, ik::NoClosedForm};
-use dhgen_tests::families::Rng;
+use dhgen_tests::families::{Rng, general_6r};
 use dhgen_tests::plain::Plain;
 use nalgebra::Matrix4;
-
-/// A random general 6R arm: every α at least 0.2 rad from 0 and π, every a at least 0.05.
-fn general_arm(rng: &mut Rng, i: usize) -> String {
-    let convention = if i.is_multiple_of(2) { "standard" } else { "modified" };
-    let mut s = format!("name = \"g{i}\"\nconvention = \"{convention}\"\n");
-    for _ in 0..6 {
-        let alpha = (0.2 + (std::f64::consts::PI - 0.4) * rng.uniform()) * if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
-        let a = 0.05 + 0.5 * rng.uniform();
-        let d = 0.8 * rng.uniform() - 0.4;
-        let theta = 0.6 * rng.uniform() - 0.3;
-        s += &format!(
-            "\n[[joints]]\ntype = \"revolute\"\na = \"{a:.4}\"\nalpha = \"{alpha:.4}\"\nd = \"{d:.4}\"\ntheta = \"{theta:.4}\"\n"
-        );
-    }
-    s
-}
 
 fn random_q(rng: &mut Rng) -> Vec<f64> {
     (0..6).map(|_| 6.2 * rng.uniform() - 3.1).collect()
@@ -69,7 +53,7 @@ fn every_real_solution_of_random_general_6r_arms() {
     let mut rng = Rng(0x6e6e_7261_6c36_5221);
     let (mut poses, mut singular, mut counts) = (0, 0, [0usize; 17]);
     for i in 0..20 {
-        let text = general_arm(&mut rng, i);
+        let text = general_6r(&mut rng, i);
         let robot = Robot::from_toml(&text, "general.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
         let mut kin = Kinematics::derive(&robot).unwrap_or_else(|e| panic!("{e}"));
         let ik = Ik::derive(&mut kin);
@@ -122,7 +106,7 @@ fn every_real_solution_of_random_general_6r_arms() {
 #[test]
 fn unreachable_poses_of_a_general_6r_arm_give_nothing() {
     let mut rng = Rng(0x0bad_cafe_0000_0001);
-    let text = general_arm(&mut rng, 0);
+    let text = general_6r(&mut rng, 0);
     let robot = Robot::from_toml(&text, "general.toml").expect("a robot");
     let mut kin = Kinematics::derive(&robot).expect("kinematics");
     let ik = Ik::derive(&mut kin);

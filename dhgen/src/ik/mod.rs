@@ -473,14 +473,14 @@ impl Elimination {
         }
         let factors = factors.iter().map(|t| kin.simplify(t)).collect();
         let mut e = Elimination { factors, order: 0 };
-        // The first order that does not degenerate at a random pose.
-        let (_, link_pose) = e.random_pose(kin, &mut derive::Rng(0x0de7_a11e_d000_0006))?;
         let params = kin.robot.defaults();
-        let scale = Chain::new(&kin.robot, &params).ok()?.scale();
+        let chain = Chain::new(&kin.robot, &params).ok()?;
+        let b = e.factors_at(&kin.ctx, &params);
+        // The first order that does not degenerate at a random pose, then the check.
         let mut out = [[0.0; 6]; 24];
-        let (_, order) = runtime::ik_general_6r(&e.factors_at(&kin.ctx, &params), &link_pose, scale, 0, &mut out)?;
-        e.order = order;
-        e.finds_random_poses(kin).then_some(e)
+        let (_, link_pose) = random_pose(&chain, &kin.robot, &mut derive::Rng(0x0de7_a11e_d000_0006))?;
+        (_, e.order) = runtime::ik_general_6r(&b, &link_pose, chain.scale(), 0, &mut out)?;
+        e.finds_random_poses(&chain, &kin.robot, &b).then_some(e)
     }
 
     /// The factors at the parameters `params`.
@@ -506,33 +506,29 @@ impl Elimination {
         Some(out[..n].to_vec())
     }
 
-    /// A random joint vector (within the limits) and the pose of link frame 6 there, at the
-    /// default parameters.
-    fn random_pose(&self, kin: &Kinematics, rng: &mut derive::Rng) -> Option<(Vec<f64>, [[f64; 4]; 4])> {
-        let chain = Chain::new(&kin.robot, &kin.robot.defaults()).ok()?;
-        let q = derive::random_q(&kin.robot, rng);
-        let pose = chain.frame(&q, &FrameRef::Link(6))?;
-        Some((q, std::array::from_fn(|i| std::array::from_fn(|j| pose[(i, j)]))))
-    }
-
-    /// Whether the candidates of the poses of random joint vectors hold those joint values (a
-    /// random `q` near a singularity may be missed by rounding: two misses are not chance).
-    fn finds_random_poses(&self, kin: &Kinematics) -> bool {
-        let robot = &kin.robot;
-        let params = robot.defaults();
-        let Ok(chain) = Chain::new(robot, &params) else { return false };
+    /// Whether the candidates of the poses of random joint vectors hold those joint values, for
+    /// the factors `b` of `chain` (a random `q` near a singularity may be missed by rounding: two
+    /// misses are not chance).
+    fn finds_random_poses(&self, chain: &Chain, robot: &Robot, b: &[[[f64; 4]; 4]; 7]) -> bool {
         let (scale, revolute) = (chain.scale(), robot.revolute_mask());
         let mut rng = derive::Rng(0x6e11_4a7c_90d2_33b1);
+        let mut out = [[0.0; 6]; 24];
         let mut misses = 0;
         for _ in 0..8 {
-            let Some((q, link_pose)) = self.random_pose(kin, &mut rng) else { return false };
-            let hit = self
-                .candidates(&kin.ctx, &params, &link_pose, scale)
-                .is_some_and(|c| c.iter().any(|s| runtime::ik_same(s, &q[..6], &revolute[..6], scale)));
+            let Some((q, link_pose)) = random_pose(chain, robot, &mut rng) else { return false };
+            let hit = runtime::ik_general_6r(b, &link_pose, scale, self.order, &mut out)
+                .is_some_and(|(n, _)| out[..n].iter().any(|s| runtime::ik_same(s, &q[..6], &revolute[..6], scale)));
             misses += usize::from(!hit);
         }
         misses <= 1
     }
+}
+
+/// A random joint vector of `robot` (within the limits) and the pose of link frame 6 there.
+fn random_pose(chain: &Chain, robot: &Robot, rng: &mut derive::Rng) -> Option<(Vec<f64>, [[f64; 4]; 4])> {
+    let q = derive::random_q(robot, rng);
+    let pose = chain.frame(&q, &FrameRef::Link(6))?;
+    Some((q, std::array::from_fn(|i| std::array::from_fn(|j| pose[(i, j)]))))
 }
 
 /// The target pose as symbols, one an entry of its 3×4 upper part (`r11 ... pz`, [`Family::POSE`]).

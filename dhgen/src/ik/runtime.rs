@@ -550,6 +550,10 @@ pub fn ik_free_search(
 /// A rigid transform, row-major, as the general 6R elimination reads and writes it.
 pub type IkPose = [[IkFloat; 4]; 4];
 
+/// The identity transform.
+pub const IK_IDENTITY: IkPose =
+    [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+
 /// `a · b` of two rigid transforms (the bottom row `0 0 0 1` is taken as read).
 pub fn ik_pose_mul(a: &IkPose, b: &IkPose) -> IkPose {
     let mut m = [[0.0; 4]; 4];
@@ -1025,21 +1029,20 @@ pub fn ik_general_6r(
     order: usize,
     out: &mut [[IkFloat; 6]; 24],
 ) -> Option<(usize, usize)> {
-    let one = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
-    let closing = ik_pose_mul(&ik_pose_mul(&b[6], &ik_pose_inverse(target)), &b[0]);
     for k in 0..6 {
         let shift = (order + k) % 6;
         let (factors, pose) = if shift == 0 {
             (*b, *target)
         } else {
             // B_s, ..., B5, B6 T⁻¹ B0, B1, ..., B_(s-1), I: joints s+1, ..., 6, 1, ..., s.
+            let closing = ik_pose_mul(&ik_pose_mul(&b[6], &ik_pose_inverse(target)), &b[0]);
             let f: [IkPose; 7] = core::array::from_fn(|i| match shift + i {
                 k if k < 6 => b[k],
                 6 => closing,
                 k if i < 6 => b[k - 6],
-                _ => one,
+                _ => IK_IDENTITY,
             });
-            (f, one)
+            (f, IK_IDENTITY)
         };
         if let Some(n) = ik_rr_eliminate(&factors, &pose, scale, out) {
             for c in out.iter_mut().take(n) {
@@ -1212,9 +1215,8 @@ fn ik_rr_eliminate(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [
             let (s4, c4) = ik_offset_half_angle(IK_OFFSETS[3], n4, d4);
             let (s5, c5) = ik_offset_half_angle(IK_OFFSETS[4], n5, d5);
             // The eliminated products of q1, q2, in least squares.
-            let one = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
             let w345 = ik_pose_mul(&ik_pose_rz(&ik_pose_mul(&ik_pose_rz(&bs[3], s4, c4), &bs[4]), s5, c5), &bs[5]);
-            let w = ik_pose_mul(&ik_pose_rz(&one, s3, c3), &w345);
+            let w = ik_pose_mul(&ik_pose_rz(&IK_IDENTITY, s3, c3), &w345);
             let e = ik_rr_quantities(&w);
             let mut rhs: [IkFloat; 14] = core::array::from_fn(|r| e[r] - right[0][r]);
             apply(&mut rhs);
@@ -1231,7 +1233,7 @@ fn ik_rr_eliminate(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [
             let (s2e, c2e) = ik_unit(n[2], n[5]);
             let (s1, c1) = ik_unit(n[0] + s2e * n[3] + c2e * n[6], n[1] + s2e * n[4] + c2e * n[7]);
             let (s2, c2) = ik_unit(n[2] + s1e * n[3] + c1e * n[4], n[5] + s1e * n[6] + c1e * n[7]);
-            let g = ik_pose_mul(&ik_pose_rz(&ik_pose_mul(&ik_pose_rz(&one, s1, c1), &bs[1]), s2, c2), &bs[2]);
+            let g = ik_pose_mul(&ik_pose_rz(&ik_pose_mul(&ik_pose_rz(&IK_IDENTITY, s1, c1), &bs[1]), s2, c2), &bs[2]);
             let z = ik_pose_mul(&ik_pose_inverse(&ik_pose_mul(&g, &w)), &y);
             out[count] = [
                 ik_atan2(s1, c1),
@@ -1250,18 +1252,23 @@ fn ik_rr_eliminate(b: &[IkPose; 7], target: &IkPose, scale: IkFloat, out: &mut [
 
 #[cfg(test)]
 mod tests {
+    /// A deterministic draw (xorshift) uniform in `[-h, h)`.
+    fn uniform(seed: u64, h: f64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * h
+        }
+    }
+
     /// The second root of `x sin u + y cos u = w` where `x`, `y` or `w` is 0 (taken from the
     /// first) is `atan2` of its sine and cosine, within rounding.
     #[test]
     fn mirrored_roots_are_their_own_atan2() {
         use super::ik_sincos_roots;
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-        };
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15, 2.0);
         let mut checked = [0; 3];
         for i in 0..30_000 {
             let (mut x, mut y, mut w) = (next(), next(), next());
@@ -1466,13 +1473,7 @@ mod tests {
     #[test]
     fn the_elimination_finds_every_pose_s_joint_values() {
         use super::{IkPose, ik_general_6r, ik_pose_mul};
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = uniform(0x2545_f491_4f6c_dd1d, 1.0);
         let dh = |a: f64, alpha: f64, d: f64| -> IkPose {
             let (sa, ca) = alpha.sin_cos();
             [[1.0, 0.0, 0.0, a], [0.0, ca, -sa, 0.0], [0.0, sa, ca, d], [0.0, 0.0, 0.0, 1.0]]

@@ -53,30 +53,30 @@ impl Ik {
                 found.push(Solution { q, branch });
             }
         };
+        // A candidate of the closed form or of the elimination: kept if it reproduces the pose,
+        // else polished (without limits: they are applied below) where rounding left it short.
+        let unbounded = vec![None; robot.dof()];
+        let accept = |found: &mut Vec<Solution>, q: Vec<f64>, branch: u32| {
+            if pose_error(&fk(&q), target, scale) <= TOLERANCE {
+                push(found, q, branch);
+            } else if let Some(q) = levenberg_marquardt(&fk, &jac, target, &q, &unbounded, scale, 30) {
+                push(found, q, branch);
+            }
+        };
         let method = match &self.method {
             Method::Analytic(a) => {
                 let pose: [f64; 12] = std::array::from_fn(|k| target[(k / 4, k % 4)]);
-                let free = vec![None; robot.dof()];
                 for (q, branch) in a.candidates(&kin.ctx, &pose, params, q0, scale) {
-                    if pose_error(&fk(&q), target, scale) <= TOLERANCE {
-                        push(&mut found, q, branch);
-                    } else if let Some(q) = levenberg_marquardt(&fk, &jac, target, &q, &free, scale, 30) {
-                        push(&mut found, q, branch);
-                    }
+                    accept(&mut found, q, branch);
                 }
                 "analytic"
             }
             Method::Numeric(_) if let Some(c) = self.eliminated(kin, target, params, scale) => {
-                // Every real solution, each checked (and polished where rounding left it short).
-                let free = vec![None; robot.dof()];
+                // Every real solution of the general 6R arm.
                 for c in c {
                     let mut q = q0.to_vec();
                     q[..6].copy_from_slice(&c);
-                    if pose_error(&fk(&q), target, scale) <= TOLERANCE {
-                        push(&mut found, q, 0);
-                    } else if let Some(q) = levenberg_marquardt(&fk, &jac, target, &q, &free, scale, 30) {
-                        push(&mut found, q, 0);
-                    }
+                    accept(&mut found, q, 0);
                 }
                 "elimination"
             }

@@ -450,55 +450,26 @@ fn elimination_body(
     search: &TokenStream,
 ) -> TokenStream {
     let pass = if opts.fold_params { quote!() } else { quote!(, p) };
-    let entries = |t: &crate::kinematics::Transform| -> Vec<Poly> {
-        (0..3).flat_map(|i| t.r[i].iter().chain([&t.p[i]]).cloned().collect::<Vec<_>>()).collect()
-    };
-    let mut polys = entries(&ik.target);
-    for f in &e.factors {
-        polys.extend(entries(f));
-    }
-    let refs: Vec<&Poly> = polys.iter().collect();
+    let polys: Vec<&Poly> = ik.target.entries().chain(e.factors.iter().flat_map(|f| f.entries())).collect();
     let spelling = Spelling { seeds: true, ..Spelling::default() };
     let mut scope = Scope::new(spelling, format_ident!("ik_accept"));
-    let (stmts, exprs) = expressions(kin, opts, &refs, &mut scope);
+    let (stmts, exprs) = expressions(kin, opts, &polys, &mut scope);
     let exprs: Vec<TokenStream> = exprs.iter().map(strip_parens).collect();
-    let pose = |k: usize| {
-        let e = &exprs[12 * k..12 * k + 12];
-        let (e0, e1, e2) = (&e[0..4], &e[4..8], &e[8..12]);
-        quote!([[#(#e0),*], [#(#e1),*], [#(#e2),*], [0.0, 0.0, 0.0, 1.0]])
-    };
-    let link = pose(0);
-    let factors: Vec<TokenStream> = (1..8).map(pose).collect();
+    let mut poses = exprs.chunks_exact(12).map(pose_tokens);
+    let link = poses.next().expect("the link frame's pose");
+    let factors: Vec<TokenStream> = poses.collect();
     let destructure = destructure_pose(&scope.pose);
     let order = proc_macro2::Literal::usize_unsuffixed(e.order);
-    let call = if opts.scalar == Scalar::F32 {
-        quote! {
-            let mut candidates = [[0.0; 6]; 24];
-            if let Some((n, _)) = ik_general_6r_wide(&factors, &link, IK_SCALE, #order, &mut candidates) {
-                for c in &candidates[..n] {
-                    let mut q = *q0;
-                    for (x, y) in q.iter_mut().zip(c) {
-                        *x = *y as f32;
-                    }
-                    ik_accept(&mut out, q, 0, true, target #pass);
-                }
-            } else {
-                #search
-            }
-        }
+    // An `f32` module's elimination runs in `f64` (`helpers`): its candidates are narrowed.
+    let (solve, copy) = if opts.scalar == Scalar::F32 {
+        (
+            quote!(ik_general_6r_wide),
+            quote!(for (x, y) in q.iter_mut().zip(c) {
+                *x = *y as f32;
+            }),
+        )
     } else {
-        quote! {
-            let mut candidates = [[0.0; 6]; 24];
-            if let Some((n, _)) = ik_general_6r(&factors, &link, IK_SCALE, #order, &mut candidates) {
-                for c in &candidates[..n] {
-                    let mut q = *q0;
-                    q[..6].copy_from_slice(c);
-                    ik_accept(&mut out, q, 0, true, target #pass);
-                }
-            } else {
-                #search
-            }
-        }
+        (quote!(ik_general_6r), quote!(q[..6].copy_from_slice(c);))
     };
     quote! {
         #destructure
@@ -507,8 +478,23 @@ fn elimination_body(
         // left it short).
         let link = #link;
         let factors = [#(#factors),*];
-        #call
+        let mut candidates = [[0.0; 6]; 24];
+        if let Some((n, _)) = #solve(&factors, &link, IK_SCALE, #order, &mut candidates) {
+            for c in &candidates[..n] {
+                let mut q = *q0;
+                #copy
+                ik_accept(&mut out, q, 0, true, target #pass);
+            }
+        } else {
+            #search
+        }
     }
+}
+
+/// A pose's expression, `[[..], [..], [..], [0, 0, 0, 1]]`, from its twelve entries row-major.
+fn pose_tokens(e: &[TokenStream]) -> TokenStream {
+    let (e0, e1, e2) = (&e[0..4], &e[4..8], &e[8..12]);
+    quote!([[#(#e0),*], [#(#e1),*], [#(#e2),*], [0.0, 0.0, 0.0, 1.0]])
 }
 
 /// The fixed frames that get an `ik_<frame>`: every one a joint moves but the end frame, through
@@ -580,18 +566,18 @@ fn frame_entries(
         };
         let (what, body) = match how {
             FrameIk::End(t) => {
-                let polys: Vec<&Poly> = (0..3).flat_map(|i| t.r[i].iter().chain([&t.p[i]])).collect();
+                let polys: Vec<&Poly> = t.entries().collect();
                 let spelling = Spelling { seeds: true, ..Spelling::default() };
                 let mut scope = Scope::new(spelling, format_ident!("ik_accept"));
                 let (stmts, exprs) = expressions(kin, opts, &polys, &mut scope);
                 let exprs: Vec<TokenStream> = exprs.iter().map(strip_parens).collect();
-                let (e0, e1, e2) = (&exprs[0..4], &exprs[4..8], &exprs[8..12]);
+                let end = pose_tokens(&exprs);
                 let destructure = destructure_pose(&scope.pose);
                 let ik = if opts.fold_params { quote!(ik) } else { quote!(ik_with) };
                 let body = quote! {
                     #destructure
                     #stmts
-                    let end = [[#(#e0),*], [#(#e1),*], [#(#e2),*], [0.0, 0.0, 0.0, 1.0]];
+                    let end = #end;
                     #ik(&end, q0 #pass)
                 };
                 let search = if model.ik().free_joints().is_empty() { "" } else { ", its free joints searched" };
@@ -834,6 +820,7 @@ fn support_items(opts: &RustOptions, used: &BTreeSet<&'static str>, numeric: boo
         ("free", "ik_free_search"),
         ("general6r", "IK_OFFSETS"),
         ("general6r", "IkPose"),
+        ("general6r", "IK_IDENTITY"),
         ("general6r", "ik_pose_mul"),
         ("general6r", "ik_pose_inverse"),
         ("general6r", "ik_pose_rz"),

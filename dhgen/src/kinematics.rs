@@ -627,7 +627,7 @@ impl Kinematics {
                         Ok(if matches!(ctx.atom(id), Atom::Cos(_)) { ctx.cos(&x) } else { ctx.sin(&x) })
                     }
                 },
-                Atom::Sym(_) | Atom::Sqrt2 => Ok(value.clone()),
+                Atom::Sym(_) | Atom::Sqrt(_) => Ok(value.clone()),
             };
             image.map_err(|d| failure = Some(d)).ok()
         });

@@ -61,8 +61,9 @@ struct UrdfArgs {
     /// URDF input: the chain's tip link (default: the only leaf under the base).
     #[arg(long, global = true, value_name = "LINK")]
     tip: Option<String>,
-    /// URDF input: rpy angles and axis components within TOL of a multiple of pi/4 (of 0,
-    /// +-1, +-sqrt(2)/2) are taken as exactly that [default: 1e-6; 0: keep every value].
+    /// URDF input: rpy angles and axis components within TOL of a multiple of pi/4 or pi/6 (of
+    /// 0, +-1, +-sqrt(2)/2, +-1/2, +-sqrt(3)/2) are taken as exactly that [default: 1e-6; 0: keep
+    /// every value].
     #[arg(long, global = true, value_name = "TOL")]
     snap: Option<String>,
     /// URDF input: the convention of the DH table dhgen derives from it [default: modified].

@@ -90,54 +90,49 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         q6,
     ]);
     let t0 = c4 * c5;
-    let t1 = c5 * 0.5000000000000001 * 0.5000000000000001
-        - 0.8660254037844386 * 0.8660254037844386;
+    let t1 = 0.25 * c5 - 0.75;
     let t2 = s4 * t1;
-    let t3 = s5 * 0.5000000000000001;
-    let t4 = t0 * c6 - t2 * s6 - s46 * t3;
-    let t5 = s2m3 * 0.8660254037844386;
-    let t6 = 0.5000000000000001 * (c5 + 1.0);
-    let t7 = s5 * c6 + s6 * t6;
-    let t8 = c2m3 * t4 - t5 * t7;
+    let t3 = 0.5 * s5;
+    let t4 = t0 * c6 - t2 * s6 - t3 * s46;
+    let t5 = 0.8660254037844386 * s5;
+    let t6 = 0.4330127018922193 * (c5 + 1.0);
+    let t7 = t5 * c6 + t6 * s6;
+    let t8 = c2m3 * t4 - s2m3 * t7;
     let t9 = c4 * t1;
     let t10 = s4 * c5;
-    let t11 = c46 * t3;
+    let t11 = t3 * c46;
     let t12 = t9 * s6 + t10 * c6 + t11;
     let t13 = t0 * s6 + t2 * c6 + t11;
-    let t14 = s5 * s6 - c6 * t6;
-    let t15 = c2m3 * t13 - t5 * t14;
-    let t16 = t9 * c6 - t10 * s6 - s46 * t3;
-    let t17 = s2m3 * 0.5000000000000001;
-    let t18 = t17 * 0.5000000000000001;
-    let t19 = c4 * s5 + s4 * t6;
-    let t20 = c2m3 * t19 + t5 * c5;
-    let t21 = c4 * t6 - s4 * s5;
-    let t22 = c2m3 * 0.8660254037844386;
-    let t23 = p.d2 * c2 - p.d5b * (t22 * s4 - t17) + p.d4b * s2m3
-        + p.d6b * (t18 - 0.8660254037844386 * t20);
-    let t24 = p.e2 - 0.8660254037844386 * (p.d5b * c4 + p.d6b * t21);
-    let t25 = 0.8660254037844386 * (t22 * c5 - s2m3 * t19);
-    let t26 = c2m3 * 0.5000000000000001;
-    let t27 = t26 * 0.5000000000000001;
+    let t14 = t5 * s6 - t6 * c6;
+    let t15 = c2m3 * t13 - s2m3 * t14;
+    let t16 = t9 * c6 - t10 * s6 - t3 * s46;
+    let t17 = t5 * c4 + t6 * s4;
+    let t18 = 0.75 * c5 - 0.25;
+    let t19 = c2m3 * t17 + s2m3 * t18;
+    let t20 = t6 * c4 - t5 * s4;
+    let t21 = 0.8660254037844386 * s4;
+    let t22 = p.d2 * c2 - p.d6b * t19 - p.d5b * (t21 * c2m3 - 0.5 * s2m3) + p.d4b * s2m3;
+    let t23 = p.e2 - 0.8660254037844386 * p.d5b * c4 - p.d6b * t20;
+    let t24 = c2m3 * t18 - s2m3 * t17;
     [
         [
             c1 * t8 - s1 * t12,
             c1 * t15 + s1 * t16,
-            c1 * t18 - 0.8660254037844386 * (c1 * t20 + s1 * t21),
-            c1 * t23 + s1 * t24,
+            -c1 * t19 - s1 * t20,
+            c1 * t22 + s1 * t23,
         ],
         [
             c1 * t12 + s1 * t8,
             s1 * t15 - c1 * t16,
-            s1 * t18 + 0.8660254037844386 * (c1 * t21 - s1 * t20),
-            s1 * t23 - c1 * t24,
+            c1 * t20 - s1 * t19,
+            s1 * t22 - c1 * t23,
         ],
         [
-            t22 * t7 + s2m3 * t4,
-            t22 * t14 + s2m3 * t13,
-            t25 - t27,
-            p.d1 + p.d2 * s2 - p.d4b * c2m3 - p.d5b * (t26 + t5 * s4)
-                - p.d6b * (t27 - t25),
+            c2m3 * t7 + s2m3 * t4,
+            c2m3 * t14 + s2m3 * t13,
+            t24,
+            p.d1 + p.d2 * s2 - p.d4b * c2m3 - p.d5b * (0.5 * c2m3 + t21 * s2m3)
+                + p.d6b * t24,
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -161,62 +156,55 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
     let t2 = t0 * s1;
     let t3 = p.d2 * s2;
     let t4 = p.d1 + t3;
-    let t5 = c1 * c2m3;
-    let t6 = p.e2 * s1;
-    let t7 = s1 * c2m3;
-    let t8 = s4 * 0.5000000000000001;
-    let t9 = s2m3 * 0.8660254037844386;
-    let t10 = c2m3 * t8 + t9;
-    let t11 = c4 * 0.5000000000000001;
-    let t12 = c2m3 * 0.8660254037844386;
-    let t13 = s2m3 * 0.5000000000000001;
-    let t14 = t12 * s4 - t13;
-    let t15 = c4 * 0.8660254037844386;
-    let t16 = p.d4b * s2m3;
-    let t17 = t0 + t16;
-    let t18 = c2m3 * 0.5000000000000001;
-    let t19 = t9 * s4;
-    let t20 = t18 + t19;
-    let t21 = c4 * c5;
-    let t22 = t21 - t8 * s5;
-    let t23 = c2m3 * t22 - t9 * s5;
-    let t24 = s4 * c5;
-    let t25 = t11 * s5 + t24;
-    let t26 = c4 * s5;
-    let t27 = t26 + t8 * c5;
-    let t28 = c5 + 1.0;
-    let t29 = c2m3 * t27 + t9 * t28;
-    let t30 = t11 * c5 - s4 * s5;
-    let t31 = t26 + t8 * t28;
-    let t32 = c2m3 * t31 + t9 * c5;
-    let t33 = t11 * t28 - s4 * s5;
-    let t34 = 0.8660254037844386 * (c1 * t32 + s1 * t33);
-    let t35 = t13 * 0.5000000000000001;
-    let t36 = c1 * t35;
-    let t37 = t0 - p.d5b * t14 + t16;
-    let t38 = p.e2 - p.d5b * t15;
-    let t39 = s1 * t35;
-    let t40 = 0.8660254037844386 * (c1 * t33 - s1 * t32);
-    let t41 = t18 * 0.5000000000000001;
-    let t42 = 0.8660254037844386 * (t12 * c5 - s2m3 * t31);
-    let t43 = t41 - t42;
-    let t44 = c5 * 0.5000000000000001 * 0.5000000000000001
-        - 0.8660254037844386 * 0.8660254037844386;
-    let t45 = s4 * t44;
-    let t46 = s5 * 0.5000000000000001;
-    let t47 = t21 * c6 - t45 * s6 - s46 * t46;
-    let t48 = 0.5000000000000001 * t28;
-    let t49 = s5 * c6 + s6 * t48;
-    let t50 = c2m3 * t47 - t9 * t49;
-    let t51 = c4 * t44;
-    let t52 = c46 * t46;
-    let t53 = t51 * s6 + t24 * c6 + t52;
-    let t54 = t21 * s6 + t45 * c6 + t52;
-    let t55 = s5 * s6 - c6 * t48;
-    let t56 = c2m3 * t54 - t9 * t55;
-    let t57 = t51 * c6 - t24 * s6 - s46 * t46;
-    let t58 = t0 - p.d5b * t14 + t16 + p.d6b * (t35 - 0.8660254037844386 * t32);
-    let t59 = p.e2 - 0.8660254037844386 * (p.d5b * c4 + p.d6b * t33);
+    let t5 = p.e2 * s1;
+    let t6 = c1 * c4;
+    let t7 = c2m3 * s4;
+    let t8 = 0.5 * t7 + 0.8660254037844386 * s2m3;
+    let t9 = s1 * c4;
+    let t10 = 0.8660254037844386 * t7 - 0.5 * s2m3;
+    let t11 = p.d4b * s2m3;
+    let t12 = t0 + t11;
+    let t13 = s2m3 * s4;
+    let t14 = 0.5 * c2m3 + 0.8660254037844386 * t13;
+    let t15 = c4 * c5;
+    let t16 = 0.5 * s5;
+    let t17 = t15 - t16 * s4;
+    let t18 = 0.8660254037844386 * s5;
+    let t19 = c2m3 * t17 - t18 * s2m3;
+    let t20 = t16 * c4;
+    let t21 = s4 * c5;
+    let t22 = t20 + t21;
+    let t23 = 0.25 * c5 - 0.75;
+    let t24 = s4 * t23;
+    let t25 = t20 + t24;
+    let t26 = 0.4330127018922193 * (c5 + 1.0);
+    let t27 = c2m3 * t25 + t26 * s2m3;
+    let t28 = c4 * t23;
+    let t29 = t28 - t16 * s4;
+    let t30 = t18 * c4 + t26 * s4;
+    let t31 = 0.75 * c5 - 0.25;
+    let t32 = c2m3 * t30 + s2m3 * t31;
+    let t33 = c1 * t32;
+    let t34 = t26 * c4 - t18 * s4;
+    let t35 = s1 * t34;
+    let t36 = t0 - p.d5b * t10 + t11;
+    let t37 = p.e2 - 0.8660254037844386 * p.d5b * c4;
+    let t38 = s1 * t32;
+    let t39 = c1 * t34;
+    let t40 = s2m3 * t30;
+    let t41 = c2m3 * t31;
+    let t42 = t15 * c6 - t24 * s6 - t16 * s46;
+    let t43 = t18 * c6 + t26 * s6;
+    let t44 = c2m3 * t42 - s2m3 * t43;
+    let t45 = t16 * c46;
+    let t46 = t28 * s6 + t21 * c6 + t45;
+    let t47 = t15 * s6 + t24 * c6 + t45;
+    let t48 = t18 * s6 - t26 * c6;
+    let t49 = c2m3 * t47 - s2m3 * t48;
+    let t50 = t28 * c6 - t21 * s6 - t16 * s46;
+    let t51 = t0 - p.d6b * t32 - p.d5b * t10 + t11;
+    let t52 = p.e2 - 0.8660254037844386 * p.d5b * c4 - p.d6b * t34;
+    let t53 = t41 - t40;
     [
         [
             [c1, 0.0, s1, 0.0],
@@ -231,58 +219,51 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [t5, -s1, -c1 * s2m3, t1 + t6],
-            [t7, c1, -s1 * s2m3, t2 - p.e2 * c1],
+            [c1 * c2m3, -s1, -c1 * s2m3, t1 + t5],
+            [s1 * c2m3, c1, -s1 * s2m3, t2 - p.e2 * c1],
             [s2m3, 0.0, c2m3, t4],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
             [
-                t5 * c4 - s1 * s4,
-                -c1 * t10 - s1 * t11,
-                c1 * t14 + s1 * t15,
-                c1 * t17 + t6,
+                t6 * c2m3 - s1 * s4,
+                -c1 * t8 - 0.5 * t9,
+                c1 * t10 + 0.8660254037844386 * t9,
+                c1 * t12 + t5,
             ],
             [
-                c1 * s4 + t7 * c4,
-                c1 * t11 - s1 * t10,
-                s1 * t14 - c1 * t15,
-                s1 * t17 - p.e2 * c1,
-            ],
-            [s2m3 * c4, t12 - t13 * s4, t20, p.d1 + t3 - p.d4b * c2m3],
-            [0.0, 0.0, 0.0, 1.0],
-        ],
-        [
-            [
-                c1 * t23 - s1 * t25,
-                0.8660254037844386 * 0.8660254037844386 * (t5 * s4 + s1 * c4)
-                    - 0.5000000000000001 * (c1 * t29 + s1 * t30),
-                t34 - t36,
-                c1 * t37 + s1 * t38,
+                c1 * s4 + t9 * c2m3,
+                0.5 * t6 - s1 * t8,
+                s1 * t10 - 0.8660254037844386 * t6,
+                s1 * t12 - p.e2 * c1,
             ],
             [
-                c1 * t25 + s1 * t23,
-                0.5000000000000001 * (c1 * t30 - s1 * t29)
-                    - 0.8660254037844386 * 0.8660254037844386 * (c1 * c4 - t7 * s4),
-                -t39 - t40,
-                s1 * t37 - c1 * t38,
-            ],
-            [
-                t12 * s5 + s2m3 * t22,
-                t19 * 0.8660254037844386 + 0.5000000000000001 * (t12 * t28 - s2m3 * t27),
-                t43,
-                p.d1 + t3 - p.d4b * c2m3 - p.d5b * t20,
+                s2m3 * c4,
+                0.8660254037844386 * c2m3 - 0.5 * t13,
+                t14,
+                p.d1 + t3 - p.d4b * c2m3,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
-            [c1 * t50 - s1 * t53, c1 * t56 + s1 * t57, t36 - t34, c1 * t58 + s1 * t59],
-            [c1 * t53 + s1 * t50, s1 * t56 - c1 * t57, t39 + t40, s1 * t58 - c1 * t59],
+            [c1 * t19 - s1 * t22, -c1 * t27 - s1 * t29, t33 + t35, c1 * t36 + s1 * t37],
+            [c1 * t22 + s1 * t19, c1 * t29 - s1 * t27, t38 - t39, s1 * t36 - c1 * t37],
             [
-                t12 * t49 + s2m3 * t47,
-                t12 * t55 + s2m3 * t54,
-                t42 - t41,
-                p.d1 + t3 - p.d4b * c2m3 - p.d5b * t20 - p.d6b * t43,
+                t18 * c2m3 + s2m3 * t17,
+                t26 * c2m3 - s2m3 * t25,
+                t40 - t41,
+                p.d1 + t3 - p.d4b * c2m3 - p.d5b * t14,
+            ],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+        [
+            [c1 * t44 - s1 * t46, c1 * t49 + s1 * t50, -t33 - t35, c1 * t51 + s1 * t52],
+            [c1 * t46 + s1 * t44, s1 * t49 - c1 * t50, t39 - t38, s1 * t51 - c1 * t52],
+            [
+                c2m3 * t43 + s2m3 * t42,
+                c2m3 * t48 + s2m3 * t47,
+                t53,
+                p.d1 + t3 - p.d4b * c2m3 - p.d5b * t14 + p.d6b * t53,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ],
@@ -300,83 +281,67 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         q4,
         q5,
     ]);
-    let t0 = c4 * 0.5000000000000001;
-    let t1 = c5 + 1.0;
-    let t2 = t0 * t1 - s4 * s5;
-    let t3 = p.d5b * c4 + p.d6b * t2;
-    let t4 = p.e2 - 0.8660254037844386 * t3;
-    let t5 = c2m3 * 0.8660254037844386;
-    let t6 = s2m3 * 0.5000000000000001;
-    let t7 = t5 * s4 - t6;
-    let t8 = p.d5b * t7;
-    let t9 = p.d4b * s2m3;
-    let t10 = t6 * 0.5000000000000001;
-    let t11 = s4 * 0.5000000000000001;
-    let t12 = c4 * s5 + t11 * t1;
-    let t13 = s2m3 * 0.8660254037844386;
-    let t14 = c2m3 * t12 + t13 * c5;
-    let t15 = p.d6b * (t10 - 0.8660254037844386 * t14);
-    let t16 = p.d2 * c2 - t8 + t9 + t15;
-    let t17 = p.d4b * c2m3;
-    let t18 = c2m3 * 0.5000000000000001;
-    let t19 = t18 + t13 * s4;
-    let t20 = p.d5b * t19;
-    let t21 = t18 * 0.5000000000000001 - 0.8660254037844386 * (t5 * c5 - s2m3 * t12);
-    let t22 = p.d6b * t21;
-    let t23 = p.d2 * s2 - t17 - t20 - t22;
-    let t24 = t17 + t20 + t22;
-    let t25 = c1 * c4;
-    let t26 = s1 * s4;
-    let t27 = c1 * s4;
-    let t28 = s1 * c4;
-    let t29 = c2m3 * t1;
-    let t30 = p.d6b * 0.8660254037844386;
-    let t31 = c4 * c5 - t11 * s5;
-    let t32 = c2m3 * t31 - t13 * s5;
-    let t33 = t0 * s5 + s4 * c5;
+    let t0 = 0.8660254037844386 * c4;
+    let t1 = t0 * p.d5b;
+    let t2 = 0.4330127018922193 * (c5 + 1.0);
+    let t3 = 0.8660254037844386 * s4;
+    let t4 = t2 * c4 - t3 * s5;
+    let t5 = p.d6b * t4;
+    let t6 = p.e2 - t1 - t5;
+    let t7 = t0 * s5 + t2 * s4;
+    let t8 = 0.75 * c5 - 0.25;
+    let t9 = c2m3 * t7 + s2m3 * t8;
+    let t10 = p.d6b * t9;
+    let t11 = t3 * c2m3 - 0.5 * s2m3;
+    let t12 = p.d5b * t11;
+    let t13 = p.d4b * s2m3;
+    let t14 = p.d2 * c2 - t10 - t12 + t13;
+    let t15 = p.d4b * c2m3;
+    let t16 = 0.5 * c2m3 + t3 * s2m3;
+    let t17 = p.d5b * t16;
+    let t18 = c2m3 * t8;
+    let t19 = s2m3 * t7;
+    let t20 = p.d6b * (t18 - t19);
+    let t21 = p.d2 * s2 - t15 - t17 + t20;
+    let t22 = t15 + t17 - t20;
+    let t23 = 0.8660254037844386 * p.d5b;
+    let t24 = c2m3 * c4;
+    let t25 = c1 * t4;
+    let t26 = 0.5 * c5;
+    let t27 = 0.25 * s5;
+    let t28 = 1.7320508075688772 * (t26 * c4 - t27 * s4);
+    let t29 = 0.75 * s5;
+    let t30 = t28 * c2m3 - t29 * s2m3;
+    let t31 = 1.7320508075688772 * (t27 * c4 + t26 * s4);
+    let t32 = s1 * t4;
     [
         [
-            c1 * t4 - s1 * t16,
-            -c1 * t23,
-            -c1 * t24,
-            -0.8660254037844386
-                * (p.d5b * (t25 * c2m3 - t26)
-                    - p.d6b
-                        * (s5 * (t27 * c2m3 + t28)
-                            - 0.5000000000000001 * (t25 * t29 - t26 * t1))),
-            -t30 * (c1 * t32 - s1 * t33),
+            c1 * t6 - s1 * t14,
+            -c1 * t21,
+            -c1 * t22,
+            -t23 * (c1 * t24 - s1 * s4) - p.d6b * (t25 * c2m3 - s1 * t7),
+            -p.d6b * (c1 * t30 - t31 * s1),
             0.0,
         ],
         [
-            c1 * t16 + s1 * t4,
-            -s1 * t23,
-            -s1 * t24,
-            -0.8660254037844386
-                * (p.d5b * (t27 + t28 * c2m3)
-                    + p.d6b
-                        * (s5 * (t25 - t26 * c2m3)
-                            + 0.5000000000000001 * (t27 * t1 + t28 * t29))),
-            -t30 * (c1 * t33 + s1 * t32),
+            c1 * t14 + s1 * t6,
+            -s1 * t21,
+            -s1 * t22,
+            -p.d6b * (c1 * t7 + t32 * c2m3) - t23 * (c1 * s4 + s1 * t24),
+            -p.d6b * (t31 * c1 + s1 * t30),
             0.0,
-        ],
-        [0.0, t16, t8 - t9 - t15, -t13 * t3, -t30 * (t5 * s5 + s2m3 * t31), 0.0],
-        [
-            0.0,
-            s1,
-            -s1,
-            -c1 * s2m3,
-            c1 * t7 + t28 * 0.8660254037844386,
-            0.8660254037844386 * (c1 * t14 + s1 * t2) - c1 * t10,
         ],
         [
             0.0,
-            -c1,
-            c1,
-            -s1 * s2m3,
-            s1 * t7 - t25 * 0.8660254037844386,
-            -s1 * t10 - 0.8660254037844386 * (c1 * t2 - s1 * t14),
+            t14,
+            t10 + t12 - t13,
+            -s2m3 * (t1 + t5),
+            -p.d6b * (t29 * c2m3 + t28 * s2m3),
+            0.0,
         ],
-        [1.0, 0.0, 0.0, c2m3, t19, t21],
+        [0.0, s1, -s1, -c1 * s2m3, c1 * t11 + t0 * s1, c1 * t9 + t32],
+        [0.0, -c1, c1, -s1 * s2m3, s1 * t11 - t0 * c1, s1 * t9 - t25],
+        [1.0, 0.0, 0.0, c2m3, t16, t19 - t18],
     ]
 }
 
@@ -393,174 +358,112 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         q5,
         q6,
     ]);
-    let t0 = c5 * c6;
-    let t1 = p.e2 * c2m3;
-    let t2 = p.d2 * c2;
-    let t3 = p.d4b * s2m3;
-    let t4 = s4 * (t2 + t3);
-    let t5 = t1 * c4 + t4;
-    let t6 = c4 * 0.5000000000000001;
-    let t7 = c5 * s6;
-    let t8 = c46 * s5;
-    let t9 = s4 * 0.5000000000000001;
-    let t10 = s46 * s5;
-    let t11 = s5 * s6;
-    let t12 = p.d5b * t11;
-    let t13 = p.d6b * c6;
-    let t14 = c5 + 1.0;
-    let t15 = p.d5b * 0.5000000000000001;
-    let t16 = p.d4b + p.d6b + t15;
-    let t17 = t8 * t16;
-    let t18 = p.d5b * s46;
-    let t19 = 0.5000000000000001 * 0.5000000000000001;
-    let t20 = t19 + 2.0 * 0.8660254037844386 * 0.8660254037844386;
-    let t21 = p.d6b * t20;
-    let t22 = t6 * (p.d4b + t21) - p.e2 * 0.8660254037844386;
-    let t23 = s6 * 0.8660254037844386;
-    let t24 = p.d6b * s6;
-    let t25 = p.e2 * s2m3;
-    let t26 = s5 * c6;
-    let t27 = p.d5b * t26;
-    let t28 = c5 * 0.8660254037844386;
-    let t29 = t28 * 0.8660254037844386;
-    let t30 = p.d4b - p.d6b * t29;
-    let t31 = t27 - s6 * t30;
-    let t32 = t2 * c4 - t1 * s4;
-    let t33 = c4 * t0;
-    let t34 = p.d2 * s3;
-    let t35 = p.d4b - t34;
-    let t36 = p.d2 * c3;
-    let t37 = p.d4b + p.d6b - t34 + t15;
-    let t38 = p.d5b * c46;
-    let t39 = t36 * 0.8660254037844386 - t9 * (p.d4b - t34 + t21);
-    let t40 = t13 * c4;
-    let t41 = p.d4b - t34 - p.d6b * t29;
-    let t42 = t10 * t16;
-    let t43 = c4 * c6;
-    let t44 = s4 * s6;
-    let t45 = 0.5000000000000001 * t14;
-    let t46 = t11 - c6 * t45;
-    let t47 = c6 * 0.8660254037844386;
-    let t48 = t12 + c6 * t30;
-    let t49 = c4 * t7;
-    let t50 = t24 * c4;
-    let t51 = c4 * s6;
-    let t52 = s4 * c6;
-    let t53 = t26 + s6 * t45;
-    let t54 = p.d5b * s5;
-    let t55 = c4 * s5;
-    let t56 = t55 + t9 * t14;
-    let t57 = c2m3 * 0.8660254037844386;
-    let t58 = c5 * 0.5000000000000001 * 0.5000000000000001
-        - 0.8660254037844386 * 0.8660254037844386;
-    let t59 = t10 * 0.5000000000000001;
-    let t60 = t51 * t58;
-    let t61 = s4 * t0;
-    let t62 = t8 * 0.5000000000000001;
-    let t63 = t43 * t58;
-    let t64 = s4 * t7;
-    let t65 = 0.8660254037844386 * (t6 * t14 - s4 * s5);
+    let t0 = p.d2 * c2;
+    let t1 = c4 * s6;
+    let t2 = 0.25 * c5 - 0.75;
+    let t3 = t1 * t2;
+    let t4 = s4 * c6;
+    let t5 = t4 * c5;
+    let t6 = 0.5 * c46;
+    let t7 = t6 * s5;
+    let t8 = t3 + t5 + t7;
+    let t9 = c4 * c6;
+    let t10 = s4 * s6;
+    let t11 = 0.5 * s46;
+    let t12 = t11 * s5;
+    let t13 = t9 * c5 - t10 * t2 - t12;
+    let t14 = 1.7320508075688772 * p.d5b;
+    let t15 = 0.5 * c5;
+    let t16 = 0.25 * s5;
+    let t17 = 0.8660254037844386 * s5;
+    let t18 = 0.4330127018922193 * (c5 + 1.0);
+    let t19 = t17 * s6 - t18 * c6;
+    let t20 = p.d6b * t19;
+    let t21 = 0.75 * s4;
+    let t22 = t21 * c6;
+    let t23 = 0.25 * p.d6b;
+    let t24 = p.d4b + t23;
+    let t25 = t11 * p.d5b;
+    let t26 = 0.4330127018922193 * p.e2;
+    let t27 = 0.25 * p.d4b;
+    let t28 = t26 - c4 * (t27 + p.d6b);
+    let t29 = 0.5 * p.d4b;
+    let t30 = 0.25 * p.d5b;
+    let t31 = 0.5 * p.d6b;
+    let t32 = t29 + t30 + t31;
+    let t33 = c46 * t32;
+    let t34 = 0.75 * c4;
+    let t35 = 0.8660254037844386 * p.e2 - t34 * p.d5b;
+    let t36 = t26 + t34 * p.d4b;
+    let t37 = p.d2 * s3;
+    let t38 = p.d4b + t23 - t37;
+    let t39 = t6 * p.d5b;
+    let t40 = p.d2 * c3;
+    let t41 = 0.4330127018922193 * t40 - s4 * (t27 + p.d6b - 0.25 * t37);
+    let t42 = 0.75 * p.d6b;
+    let t43 = t42 * t9;
+    let t44 = t29 + t30 + t31 - 0.5 * t37;
+    let t45 = 0.8660254037844386 * t40 - t21 * p.d5b;
+    let t46 = p.d2 * (0.4330127018922193 * c3 - t21 * s3) + t21 * p.d4b;
+    let t47 = t21 * s6;
+    let t48 = s46 * t32;
+    let t49 = 0.8660254037844386 * c6;
+    let t50 = t1 * c5 + t4 * t2 + t7;
+    let t51 = t17 * c6 + t18 * s6;
+    let t52 = t9 * t2;
+    let t53 = t10 * c5;
+    let t54 = t52 - t53 - t12;
+    let t55 = t42 * t1;
+    let t56 = 0.8660254037844386 * s6;
+    let t57 = t18 * c4;
+    let t58 = t17 * s4;
+    let t59 = t57 - t58;
+    let t60 = t17 * c4 + t18 * s4;
+    let t61 = 0.75 * p.d5b * s5;
+    let t62 = 0.75 * c5 - 0.25;
+    let t63 = p.d4b * t60;
+    let t64 = t14 * (t16 * c4 + t15 * s4);
     [
         [
-            t0 * t5
-                + 0.5000000000000001
-                    * (t2 * (t6 * t7 + t8)
-                        - c2m3
-                            * (p.e2 * (t9 * t7 + t10)
-                                - 0.8660254037844386 * (t12 - t13 * t14))
-                        + s2m3 * (t17 + c5 * (t13 * t9 + t18 + s6 * t22) - p.e2 * t23))
-                - 0.8660254037844386
-                    * (c2m3 * (p.d5b * t0 - t24 * s5) + t25 * t26
-                        - 0.8660254037844386
-                            * (s2m3 * (c4 * t31 - t13 * s4) - s6 * t32)),
-            t33 * t35
-                + 0.5000000000000001
-                    * (t36 * t23 - t10 * t37 + c5 * (t13 * t6 + t38 + s6 * t39))
-                + 0.8660254037844386
-                    * (t36 * t26 - 0.8660254037844386 * (t40 + s4 * (t27 - s6 * t41))),
-            0.5000000000000001
-                * (t42
-                    - c5
-                        * (t38
-                            + 0.5000000000000001
-                                * (p.d6b * (t43 - t44 * t20) - p.d4b * t44))) - p.d4b * t33
-                + 0.8660254037844386 * 0.8660254037844386 * (t40 + s4 * t31),
-            -0.8660254037844386
-                * (p.d5b * (t0 - t11 * 0.5000000000000001) - p.d6b * t46),
-            -t13 * 0.8660254037844386,
+            t0 * t8 + c2m3 * (p.e2 * t13 - t14 * (t15 * c6 - t16 * s6) + t20)
+                - s2m3
+                    * (t22 * p.d6b - c5 * (t4 * t24 + t25 - s6 * t28)
+                        - s5 * (t33 - c6 * t35) + s6 * t36),
+            c5 * (t9 * t38 + t39 + s6 * t41) - t43 - s5 * (s46 * t44 - c6 * t45)
+                + s6 * t46,
+            t43 - t47 * p.d4b
+                - c5 * (p.d4b * (t9 - 0.25 * t10) + p.d6b * (0.25 * t9 - t10) + t39)
+                + s5 * (t22 * p.d5b + t48),
+            t20 - t14 * (t15 * c6 - t16 * s6),
+            -t49 * p.d6b,
             0.0,
         ],
         [
-            t7 * t5
-                - 0.5000000000000001
-                    * (t2 * (t6 * t0 - t10)
-                        - c2m3
-                            * (p.e2 * (t9 * t0 + t8)
-                                - 0.8660254037844386 * (t27 + t24 * t14))
-                        - s2m3 * (t42 + c5 * (t24 * t9 - t38 - c6 * t22) + p.e2 * t47))
-                - 0.8660254037844386
-                    * (c2m3 * (p.d5b * t7 + t13 * s5) + t25 * t11
-                        - 0.8660254037844386
-                            * (s2m3 * (c4 * t48 - t24 * s4) + c6 * t32)),
-            t49 * t35
-                - 0.5000000000000001
-                    * (t36 * t47 - t8 * t37 - c5 * (t24 * t6 + t18 - c6 * t39))
-                + 0.8660254037844386
-                    * (t36 * t11 - 0.8660254037844386 * (t50 + s4 * (t12 + c6 * t41))),
-            0.8660254037844386 * 0.8660254037844386 * (t50 + s4 * t48) - p.d4b * t49
-                - 0.5000000000000001
-                    * (t17
-                        + c5
-                            * (t18
-                                + 0.5000000000000001
-                                    * (p.d6b * (t51 + t52 * t20) + p.d4b * t52))),
-            -0.8660254037844386
-                * (p.d5b * (t7 + t26 * 0.5000000000000001) + p.d6b * t53),
-            -t24 * 0.8660254037844386,
+            c2m3 * (p.e2 * t50 - t14 * (t15 * s6 + t16 * c6) - p.d6b * t51) - t0 * t54
+                - s2m3
+                    * (t47 * p.d6b - c5 * (t10 * t24 - t39 + c6 * t28)
+                        - s5 * (t48 - s6 * t35) - c6 * t36),
+            c5 * (t1 * t38 + t25 - c6 * t41) - t55 + s5 * (c46 * t44 + s6 * t45)
+                - c6 * t46,
+            t55 + t22 * p.d4b
+                - c5 * (p.d4b * (t1 + 0.25 * t4) + p.d6b * (0.25 * t1 + t4) + t25)
+                + s5 * (t47 * p.d5b - t33),
+            -t14 * (t15 * s6 + t16 * c6) - p.d6b * t51,
+            -t56 * p.d6b,
             0.0,
         ],
         [
-            t25 * 0.5000000000000001 * 0.5000000000000001
-                + 0.8660254037844386
-                    * (s2m3 * c5 * (p.d5b * c4 - p.e2 * 0.8660254037844386)
-                        - s5 * (c2m3 * (p.e2 * c4 - p.d5b * 0.8660254037844386) + t4)
-                        + 0.5000000000000001
-                            * (c4 * (t2 * t14 + t3 * t14)
-                                - s4 * (t1 * t14 + t54 * s2m3))),
-            0.8660254037844386
-                * (t36 * t28 - t55 * (p.d4b - t34 + t15)
-                    - s4 * (p.d5b * c5 - 0.5000000000000001 * (t34 * t14 - p.d4b * t14)))
-                - t36 * 0.5000000000000001 * 0.5000000000000001,
-            0.8660254037844386 * (p.d4b * t56 + p.d5b * (t6 * s5 + s4 * c5)),
-            t54 * 0.8660254037844386 * 0.8660254037844386,
+            t0 * t59 - c2m3 * (p.e2 * t60 - t61)
+                + s2m3 * (p.d4b * t59 + t14 * (t15 * c4 - t16 * s4) - p.e2 * t62),
+            p.d2 * (c3 * t62 + s3 * t60) - t63 - t64,
+            t63 + t64,
+            t61,
             0.0,
             0.0,
         ],
-        [
-            t57 * t53 + s2m3 * (t33 - t44 * t58 - t59),
-            -t60 - t61 - t62,
-            t60 + t61 + t62,
-            0.8660254037844386 * t53,
-            t23,
-            0.0,
-        ],
-        [
-            t57 * t46 + s2m3 * (t49 + t52 * t58 + t62),
-            t63 - t64 - t59,
-            t64 - t63 + t59,
-            0.8660254037844386 * t46,
-            -t47,
-            0.0,
-        ],
-        [
-            0.8660254037844386 * (c2m3 * t28 - s2m3 * t56)
-                - c2m3 * 0.5000000000000001 * 0.5000000000000001,
-            -t65,
-            t65,
-            t29 - t19,
-            -0.5000000000000001,
-            -1.0,
-        ],
+        [c2m3 * t51 + s2m3 * t13, -t3 - t5 - t7, t8, t51, t56, 0.0],
+        [c2m3 * t19 + s2m3 * t50, t54, t53 - t52 + t12, t19, -t49, 0.0],
+        [c2m3 * t62 - s2m3 * t60, t58 - t57, t59, t62, -0.5, -1.0],
     ]
 }
 
@@ -710,14 +613,14 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
         ],
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, 0.5000000000000001, -0.8660254037844386, 0.0],
-            [0.0, 0.8660254037844386, 0.5000000000000001, -p.d4b],
+            [0.0, 0.5, -0.8660254037844386, 0.0],
+            [0.0, 0.8660254037844386, 0.5, -p.d4b],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, 0.5000000000000001, -0.8660254037844386, 0.0],
-            [0.0, 0.8660254037844386, 0.5000000000000001, -p.d5b],
+            [0.0, 0.5, -0.8660254037844386, 0.0],
+            [0.0, 0.8660254037844386, 0.5, -p.d5b],
             [0.0, 0.0, 0.0, 1.0],
         ],
         [
@@ -888,62 +791,52 @@ fn fk_lanes<V: Lane>(
         q6,
     ]);
     let t0 = c4 * c5;
-    let t1 = V::neg_mul_add(
-        V::splat(0.8660254037844386),
-        V::splat(0.8660254037844386),
-        c5 * V::splat(0.5000000000000001) * V::splat(0.5000000000000001),
-    );
+    let t1 = V::mul_add(V::splat(0.25), c5, -V::splat(0.75));
     let t2 = s4 * t1;
-    let t3 = s5 * V::splat(0.5000000000000001);
-    let t4 = V::neg_mul_add(s46, t3, V::neg_mul_add(t2, s6, t0 * c6));
-    let t5 = s2m3 * V::splat(0.8660254037844386);
-    let t6 = V::splat(0.5000000000000001) * (c5 + V::splat(1.0));
-    let t7 = V::mul_add(s6, t6, s5 * c6);
-    let t8 = V::neg_mul_add(t5, t7, c2m3 * t4);
+    let t3 = V::splat(0.5) * s5;
+    let t4 = V::neg_mul_add(t3, s46, V::neg_mul_add(t2, s6, t0 * c6));
+    let t5 = V::splat(0.8660254037844386) * s5;
+    let t6 = V::splat(0.4330127018922193) * (c5 + V::splat(1.0));
+    let t7 = V::mul_add(t6, s6, t5 * c6);
+    let t8 = V::neg_mul_add(s2m3, t7, c2m3 * t4);
     let t9 = c4 * t1;
     let t10 = s4 * c5;
-    let t11 = V::mul_add(c46, t3, V::mul_add(t10, c6, t9 * s6));
-    let t12 = V::mul_add(c46, t3, V::mul_add(t2, c6, t0 * s6));
-    let t13 = V::neg_mul_add(c6, t6, s5 * s6);
-    let t14 = V::neg_mul_add(t5, t13, c2m3 * t12);
-    let t15 = V::neg_mul_add(s46, t3, V::neg_mul_add(t10, s6, t9 * c6));
-    let t16 = s2m3 * V::splat(0.5000000000000001);
-    let t17 = t16 * V::splat(0.5000000000000001);
-    let t18 = V::mul_add(s4, t6, c4 * s5);
-    let t19 = V::mul_add(t5, c5, c2m3 * t18);
-    let t20 = V::neg_mul_add(s4, s5, c4 * t6);
-    let t21 = c2m3 * V::splat(0.8660254037844386);
-    let t22 = V::mul_add(
-        V::splat(p.d6b),
-        V::neg_mul_add(V::splat(0.8660254037844386), t19, t17),
-        V::mul_add(
-            V::splat(p.d4b),
-            s2m3,
-            V::neg_mul_add(
-                V::splat(p.d5b),
-                V::mul_add(t21, s4, -t16),
-                V::splat(p.d2) * c2,
-            ),
+    let t11 = V::mul_add(t3, c46, V::mul_add(t10, c6, t9 * s6));
+    let t12 = V::mul_add(t3, c46, V::mul_add(t2, c6, t0 * s6));
+    let t13 = V::neg_mul_add(t6, c6, t5 * s6);
+    let t14 = V::neg_mul_add(s2m3, t13, c2m3 * t12);
+    let t15 = V::neg_mul_add(t3, s46, V::neg_mul_add(t10, s6, t9 * c6));
+    let t16 = V::mul_add(t6, s4, t5 * c4);
+    let t17 = V::mul_add(V::splat(0.75), c5, -V::splat(0.25));
+    let t18 = V::mul_add(s2m3, t17, c2m3 * t16);
+    let t19 = V::neg_mul_add(t5, s4, t6 * c4);
+    let t20 = V::splat(0.8660254037844386) * s4;
+    let t21 = V::mul_add(
+        V::splat(p.d4b),
+        s2m3,
+        V::neg_mul_add(
+            V::splat(p.d5b),
+            V::neg_mul_add(V::splat(0.5), s2m3, t20 * c2m3),
+            V::neg_mul_add(V::splat(p.d6b), t18, V::splat(p.d2) * c2),
         ),
     );
-    let t23 = V::neg_mul_add(
-        V::splat(0.8660254037844386),
-        V::mul_add(V::splat(p.d6b), t20, V::splat(p.d5b) * c4),
-        V::splat(p.e2),
+    let t22 = V::neg_mul_add(
+        V::splat(p.d6b),
+        t19,
+        V::neg_mul_add(
+            V::splat(0.8660254037844386) * V::splat(p.d5b),
+            c4,
+            V::splat(p.e2),
+        ),
     );
-    let t24 = V::splat(0.8660254037844386) * V::neg_mul_add(s2m3, t18, t21 * c5);
-    let t25 = c2m3 * V::splat(0.5000000000000001);
+    let t23 = V::neg_mul_add(s2m3, t16, c2m3 * t17);
     let o = out.as_flattened_mut().as_flattened_mut();
     V::write4(
         [
             V::neg_mul_add(s1, t11, c1 * t8),
             V::mul_add(s1, t15, c1 * t14),
-            V::neg_mul_add(
-                V::splat(0.8660254037844386),
-                V::mul_add(s1, t20, c1 * t19),
-                c1 * t17,
-            ),
-            V::mul_add(s1, t23, c1 * t22),
+            V::neg_mul_add(s1, t19, -c1 * t18),
+            V::mul_add(s1, t22, c1 * t21),
         ],
         o,
         16,
@@ -953,12 +846,8 @@ fn fk_lanes<V: Lane>(
         [
             V::mul_add(s1, t8, c1 * t11),
             V::neg_mul_add(c1, t15, s1 * t14),
-            V::mul_add(
-                V::splat(0.8660254037844386),
-                V::neg_mul_add(s1, t19, c1 * t20),
-                s1 * t17,
-            ),
-            V::neg_mul_add(c1, t23, s1 * t22),
+            V::neg_mul_add(s1, t18, c1 * t19),
+            V::neg_mul_add(c1, t22, s1 * t21),
         ],
         o,
         16,
@@ -966,15 +855,15 @@ fn fk_lanes<V: Lane>(
     );
     V::write4(
         [
-            V::mul_add(s2m3, t4, t21 * t7),
-            V::mul_add(s2m3, t12, t21 * t13),
-            V::neg_mul_add(t25, V::splat(0.5000000000000001), t24),
-            V::neg_mul_add(
+            V::mul_add(s2m3, t4, c2m3 * t7),
+            V::mul_add(s2m3, t12, c2m3 * t13),
+            t23,
+            V::mul_add(
                 V::splat(p.d6b),
-                V::mul_add(t25, V::splat(0.5000000000000001), -t24),
+                t23,
                 V::neg_mul_add(
                     V::splat(p.d5b),
-                    V::mul_add(t5, s4, t25),
+                    V::mul_add(t20, s2m3, V::splat(0.5) * c2m3),
                     V::neg_mul_add(
                         V::splat(p.d4b),
                         c2m3,
@@ -1072,72 +961,68 @@ fn jacobian_lanes<V: Lane>(
         q4,
         q5,
     ]);
-    let t0 = c4 * V::splat(0.5000000000000001);
-    let t1 = c5 + V::splat(1.0);
-    let t2 = V::neg_mul_add(s4, s5, t0 * t1);
-    let t3 = V::mul_add(V::splat(p.d6b), t2, V::splat(p.d5b) * c4);
-    let t4 = V::neg_mul_add(V::splat(0.8660254037844386), t3, V::splat(p.e2));
-    let t5 = c2m3 * V::splat(0.8660254037844386);
-    let t6 = V::neg_mul_add(s2m3, V::splat(0.5000000000000001), t5 * s4);
-    let t7 = s2m3 * V::splat(0.5000000000000001);
-    let t8 = t7 * V::splat(0.5000000000000001);
-    let t9 = s4 * V::splat(0.5000000000000001);
-    let t10 = V::mul_add(t9, t1, c4 * s5);
-    let t11 = s2m3 * V::splat(0.8660254037844386);
-    let t12 = V::mul_add(t11, c5, c2m3 * t10);
-    let t13 = V::mul_add(
+    let t0 = V::splat(0.8660254037844386) * c4;
+    let t1 = V::splat(0.4330127018922193) * (c5 + V::splat(1.0));
+    let t2 = V::splat(0.8660254037844386) * s4;
+    let t3 = V::neg_mul_add(t2, s5, t1 * c4);
+    let t4 = V::neg_mul_add(
         V::splat(p.d6b),
-        V::neg_mul_add(V::splat(0.8660254037844386), t12, t8),
-        V::mul_add(
-            V::splat(p.d4b),
-            s2m3,
-            V::neg_mul_add(V::splat(p.d5b), t6, V::splat(p.d2) * c2),
-        ),
+        t3,
+        V::neg_mul_add(t0, V::splat(p.d5b), V::splat(p.e2)),
     );
-    let t14 = c2m3 * V::splat(0.5000000000000001);
-    let t15 = V::mul_add(t11, s4, t14);
-    let t16 = V::neg_mul_add(
-        V::splat(0.8660254037844386),
-        V::neg_mul_add(s2m3, t10, t5 * c5),
-        t14 * V::splat(0.5000000000000001),
-    );
-    let t17 = V::neg_mul_add(
-        V::splat(p.d6b),
-        t16,
+    let t5 = V::mul_add(t1, s4, t0 * s5);
+    let t6 = V::mul_add(V::splat(0.75), c5, -V::splat(0.25));
+    let t7 = V::mul_add(s2m3, t6, c2m3 * t5);
+    let t8 = V::neg_mul_add(V::splat(0.5), s2m3, t2 * c2m3);
+    let t9 = V::mul_add(
+        V::splat(p.d4b),
+        s2m3,
         V::neg_mul_add(
             V::splat(p.d5b),
-            t15,
+            t8,
+            V::neg_mul_add(V::splat(p.d6b), t7, V::splat(p.d2) * c2),
+        ),
+    );
+    let t10 = V::mul_add(t2, s2m3, V::splat(0.5) * c2m3);
+    let t11 = c2m3 * t6;
+    let t12 = V::mul_add(
+        V::splat(p.d6b),
+        V::neg_mul_add(s2m3, t5, t11),
+        V::neg_mul_add(
+            V::splat(p.d5b),
+            t10,
             V::neg_mul_add(V::splat(p.d4b), c2m3, V::splat(p.d2) * s2),
         ),
     );
-    let t18 = V::splat(p.d4b) * c2m3;
-    let t19 = V::mul_add(V::splat(p.d6b), t16, V::mul_add(V::splat(p.d5b), t15, t18));
-    let t20 = c1 * c4;
-    let t21 = c1 * s4;
-    let t22 = c2m3 * t1;
-    let t23 = s1 * s4;
-    let t24 = V::splat(p.d6b) * V::splat(0.8660254037844386);
-    let t25 = V::neg_mul_add(t9, s5, c4 * c5);
-    let t26 = V::neg_mul_add(t11, s5, c2m3 * t25);
-    let t27 = V::mul_add(s4, c5, t0 * s5);
-    let t28 = s1 * c4;
-    let t29 = V::splat(p.d5b) * t6;
+    let t13 = V::splat(p.d4b) * c2m3;
+    let t14 = V::neg_mul_add(
+        V::splat(p.d6b),
+        V::neg_mul_add(s2m3, t5, t11),
+        V::mul_add(V::splat(p.d5b), t10, t13),
+    );
+    let t15 = V::splat(0.8660254037844386) * V::splat(p.d5b);
+    let t16 = c2m3 * c4;
+    let t17 = c1 * t3;
+    let t18 = V::splat(0.5) * c5;
+    let t19 = V::splat(0.25) * s5;
+    let t20 = V::splat(1.7320508075688772) * V::neg_mul_add(t19, s4, t18 * c4);
+    let t21 = V::splat(0.75) * s5;
+    let t22 = V::neg_mul_add(t21, s2m3, t20 * c2m3);
+    let t23 = V::splat(1.7320508075688772) * V::mul_add(t18, s4, t19 * c4);
+    let t24 = s1 * t3;
+    let t25 = V::splat(p.d6b) * t7;
+    let t26 = t0 * V::splat(p.d5b);
     let o = out.as_flattened_mut().as_flattened_mut();
     V::write4(
         [
-            V::neg_mul_add(s1, t13, c1 * t4),
-            -c1 * t17,
-            -c1 * t19,
-            -V::splat(0.8660254037844386)
-                * V::neg_mul_add(
-                    V::splat(p.d6b),
-                    V::neg_mul_add(
-                        V::splat(0.5000000000000001),
-                        V::neg_mul_add(t23, t1, t20 * t22),
-                        s5 * V::mul_add(s1, c4, t21 * c2m3),
-                    ),
-                    V::splat(p.d5b) * V::neg_mul_add(s1, s4, t20 * c2m3),
-                ),
+            V::neg_mul_add(s1, t9, c1 * t4),
+            -c1 * t12,
+            -c1 * t14,
+            V::neg_mul_add(
+                V::splat(p.d6b),
+                V::neg_mul_add(s1, t5, t17 * c2m3),
+                -t15 * V::neg_mul_add(s1, s4, c1 * t16),
+            ),
         ],
         o,
         36,
@@ -1145,10 +1030,10 @@ fn jacobian_lanes<V: Lane>(
     );
     V::write4(
         [
-            -t24 * V::neg_mul_add(s1, t27, c1 * t26),
+            -V::splat(p.d6b) * V::neg_mul_add(t23, s1, c1 * t22),
             V::splat(0.0),
-            V::mul_add(s1, t4, c1 * t13),
-            -s1 * t17,
+            V::mul_add(s1, t4, c1 * t9),
+            -s1 * t12,
         ],
         o,
         36,
@@ -1156,18 +1041,13 @@ fn jacobian_lanes<V: Lane>(
     );
     V::write4(
         [
-            -s1 * t19,
-            -V::splat(0.8660254037844386)
-                * V::mul_add(
-                    V::splat(p.d6b),
-                    V::mul_add(
-                        V::splat(0.5000000000000001),
-                        V::mul_add(t28, t22, t21 * t1),
-                        s5 * V::neg_mul_add(t23, c2m3, t20),
-                    ),
-                    V::splat(p.d5b) * V::mul_add(t28, c2m3, t21),
-                ),
-            -t24 * V::mul_add(s1, t26, c1 * t27),
+            -s1 * t14,
+            V::neg_mul_add(
+                t15,
+                V::mul_add(s1, t16, c1 * s4),
+                -V::splat(p.d6b) * V::mul_add(t24, c2m3, c1 * t5),
+            ),
+            -V::splat(p.d6b) * V::mul_add(s1, t22, t23 * c1),
             V::splat(0.0),
         ],
         o,
@@ -1177,35 +1057,27 @@ fn jacobian_lanes<V: Lane>(
     V::write4(
         [
             V::splat(0.0),
-            t13,
-            V::neg_mul_add(
-                V::splat(p.d6b),
-                V::neg_mul_add(V::splat(0.8660254037844386), t12, t8),
-                V::neg_mul_add(V::splat(p.d4b), s2m3, t29),
-            ),
-            -t11 * t3,
+            t9,
+            V::neg_mul_add(V::splat(p.d4b), s2m3, V::mul_add(V::splat(p.d5b), t8, t25)),
+            -s2m3 * V::mul_add(V::splat(p.d6b), t3, t26),
         ],
         o,
         36,
         12,
     );
     V::write4(
-        [-t24 * V::mul_add(s2m3, t25, t5 * s5), V::splat(0.0), V::splat(0.0), s1],
+        [
+            -V::splat(p.d6b) * V::mul_add(t20, s2m3, t21 * c2m3),
+            V::splat(0.0),
+            V::splat(0.0),
+            s1,
+        ],
         o,
         36,
         16,
     );
     V::write4(
-        [
-            -s1,
-            -c1 * s2m3,
-            V::mul_add(t28, V::splat(0.8660254037844386), c1 * t6),
-            V::neg_mul_add(
-                c1,
-                t8,
-                V::splat(0.8660254037844386) * V::mul_add(s1, t2, c1 * t12),
-            ),
-        ],
+        [-s1, -c1 * s2m3, V::mul_add(t0, s1, c1 * t8), V::mul_add(c1, t7, t24)],
         o,
         36,
         20,
@@ -1213,12 +1085,8 @@ fn jacobian_lanes<V: Lane>(
     V::write4([V::splat(0.0), -c1, c1, -s1 * s2m3], o, 36, 24);
     V::write4(
         [
-            V::neg_mul_add(t20, V::splat(0.8660254037844386), s1 * t6),
-            V::neg_mul_add(
-                V::splat(0.8660254037844386),
-                V::neg_mul_add(s1, t12, c1 * t2),
-                -s1 * t8,
-            ),
+            V::neg_mul_add(t0, c1, s1 * t8),
+            V::mul_add(s1, t7, -t17),
             V::splat(1.0),
             V::splat(0.0),
         ],
@@ -1226,7 +1094,7 @@ fn jacobian_lanes<V: Lane>(
         36,
         28,
     );
-    V::write4([V::splat(0.0), c2m3, t15, t16], o, 36, 32);
+    V::write4([V::splat(0.0), c2m3, t10, V::mul_add(s2m3, t5, -t11)], o, 36, 32);
 }
 
 /// The geometric Jacobian of frame 6 in the base frame 0 (as [`jacobian`]), for each configuration of `q`, into `out`.

@@ -337,6 +337,43 @@ fn the_pandas_hand_is_exact() {
     assert!(!show.contains("cos(pi/4)") && !show.contains("sin(pi/4)"), "{show}");
 }
 
+/// A wrist of Kinova's kind, its axes turned by π/3, π/6 and −2π/3 (`1.0471975511965976`,
+/// `0.5235987756` and `-2.0943951023931953`), is exact: the table says `pi/3`, the transforms
+/// hold `sqrt(3)/2` and `0.5`, not `cos(pi/3)`, and the snapped chain is the literal one within
+/// what the snaps moved.
+#[test]
+fn thirds_and_sixths_of_a_turn_are_exact() {
+    let joint = |i: usize, xyz: &str, rpy: &str| {
+        format!(
+            "<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/>\
+             <origin xyz=\"{xyz}\" rpy=\"{rpy}\"/><axis xyz=\"0 0 1\"/></joint>\n",
+            i - 1
+        )
+    };
+    let text = format!(
+        "<robot name=\"wrist\">\n<link name=\"l0\"/><link name=\"l1\"/><link name=\"l2\"/><link name=\"l3\"/>\n{}{}{}</robot>\n",
+        joint(1, "0 0 0.2", "0 0 0"),
+        joint(2, "0.1 0 0", "1.0471975511965976 0 0"),
+        joint(3, "0 -0.0866 0.05", "0.5235987756 0 -2.0943951023931953"),
+    );
+    let robot = Robot::from_urdf(&text, "wrist.urdf", &UrdfOptions::new()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(robot.source.contains("\"pi/3\""), "{}", robot.source);
+    let show = dhgen::emit::text::show(&dhgen::Model::derive(&robot).unwrap());
+    assert!(show.contains("sqrt(3)/2"), "{show}");
+    assert!(!show.contains("(pi/3)") && !show.contains("(pi/6)"), "{show}");
+    let literal = Robot::from_urdf(&text, "wrist.urdf", &UrdfOptions::new().with_snap(0.0)).unwrap();
+    let (a, b) = (Chain::new(&robot, &robot.defaults()).unwrap(), Chain::new(&literal, &literal.defaults()).unwrap());
+    let deviation: f64 = robot.urdf.as_ref().unwrap().snaps.iter().map(|s| s.deviation.abs()).sum();
+    assert!(deviation > 0.0, "0.5235987756 is not pi/6 as written");
+    runner(64)
+        .run(&joints(&robot), |q| {
+            let err = (a.fk_end(&q) - b.fk_end(&q)).abs().max();
+            prop_assert!(err <= 1e-12 + 2.0 * deviation, "error {err:e} at q = {q:?}");
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+}
+
 /// The mass, first moment and inertia about the base link's origin of every moving link, in the
 /// base link: from the URDF's own `<inertial>`s placed by k, or from the robot file's
 /// `mass`/`com`/`inertia` (the links each joint moves, lumped in its DH frame) placed by dhgen.

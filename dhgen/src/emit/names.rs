@@ -14,7 +14,7 @@
 
 use crate::robot::Robot;
 use crate::sym::num::{self, Decimal};
-use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Family, Identity, Var};
+use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Expr, Family, Identity, Var};
 use num_traits::{One, Signed};
 
 /// How an angle of unit joint coefficients is named: `Some((written, ident))`.
@@ -136,18 +136,33 @@ pub fn atom_text(robot: &Robot, ctx: &Ctx, id: AtomId) -> String {
         Atom::Sym(v) => var_name(robot, *v),
         Atom::Cos(a) => trig_text(robot, 'c', a),
         Atom::Sin(a) => trig_text(robot, 's', a),
-        Atom::Sqrt2 => "sqrt(2)".into(),
+        Atom::Sqrt(n) => format!("sqrt({n})"),
     }
 }
 
-/// Writes `k √2` for `k > 0`: `sqrt(2)`, `sqrt(2)/2`, `0.3*sqrt(2)`.
-pub fn sqrt2_text(k: &num::Rat) -> String {
+/// The roots (`√2`, `√3`) a product's factors start with, as the one root `√n` they multiply
+/// to (`n` is 1 without them), and the factors after them. The roots are written first (see
+/// [`AtomKey`](crate::sym::AtomKey)), with the coefficient.
+pub fn leading_root(factors: &[Expr]) -> (u32, &[Expr]) {
+    let k = factors.iter().take_while(|f| matches!(f, Expr::Pow(id, 1) if id.is_root())).count();
+    let n = factors[..k]
+        .iter()
+        .map(|f| match f {
+            Expr::Pow(id, _) => id.square(),
+            _ => 1,
+        })
+        .product();
+    (n, &factors[k..])
+}
+
+/// Writes `k √n` for `k > 0`: `sqrt(2)`, `sqrt(3)/2`, `0.3*sqrt(2)`.
+pub fn root_text(k: &num::Rat, n: u32) -> String {
     if k.is_one() {
-        "sqrt(2)".into()
+        format!("sqrt({n})")
     } else if k.numer().is_one() {
-        format!("sqrt(2)/{}", k.denom())
+        format!("sqrt({n})/{}", k.denom())
     } else {
-        format!("{}*sqrt(2)", number_text(k))
+        format!("{}*sqrt({n})", number_text(k))
     }
 }
 
@@ -182,7 +197,7 @@ pub fn trig_ident(ctx: &Ctx, id: AtomId) -> Option<String> {
     match ctx.atom(id) {
         Atom::Cos(a) => unit_angle(a).map(|(_, i)| format!("c{i}")),
         Atom::Sin(a) => unit_angle(a).map(|(_, i)| format!("s{i}")),
-        Atom::Sym(_) | Atom::Sqrt2 => None,
+        Atom::Sym(_) | Atom::Sqrt(_) => None,
     }
 }
 
@@ -197,7 +212,7 @@ pub fn legend(robot: &Robot, ctx: &Ctx, ids: &[AtomId]) -> Vec<String> {
             let (f, a) = match ctx.atom(*id) {
                 Atom::Cos(a) => ("cos", a),
                 Atom::Sin(a) => ("sin", a),
-                Atom::Sym(_) | Atom::Sqrt2 => return None,
+                Atom::Sym(_) | Atom::Sqrt(_) => return None,
             };
             let full = format!("{f}({})", angle_text(robot, a));
             (written != full).then(|| format!("{written} = {full}"))

@@ -4,7 +4,7 @@ use super::names;
 use crate::kinematics::Transform;
 use crate::model::Model;
 use crate::robot::{Convention, FrameRef, JointKind, Robot};
-use crate::sym::{AtomId, Ctx, Expr, Family, Poly, Var};
+use crate::sym::{Ctx, Expr, Family, Poly, Var};
 use num_traits::{One, Signed};
 use std::fmt::Write as _;
 
@@ -47,10 +47,10 @@ fn write_expr(robot: &Robot, ctx: &Ctx, e: &Expr, out: &mut String) {
             }
             let mag = k.abs();
             let mut first = true;
-            // `√2` is written first (see `AtomKey`), with the coefficient: `sqrt(2)/2*c1`.
-            let factors = match factors.split_first() {
-                Some((Expr::Pow(AtomId::SQRT2, 1), rest)) => {
-                    out.push_str(&names::sqrt2_text(&mag));
+            // The roots are written first (see `AtomKey`), with the coefficient: `sqrt(2)/2*c1`.
+            let factors = match names::leading_root(factors) {
+                (n, rest) if n > 1 => {
+                    out.push_str(&names::root_text(&mag, n));
                     first = false;
                     rest
                 }

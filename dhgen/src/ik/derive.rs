@@ -421,7 +421,7 @@ impl<'k> Deriver<'k> {
         match self.kin.ctx.atom(id) {
             Atom::Sym(Var::Joint(i)) if self.prismatic.contains_key(i) || self.free.contains(i) => Sig::Known,
             Atom::Sym(Var::Joint(i)) => Sig::Pris(*i),
-            Atom::Sym(_) | Atom::Sqrt2 => Sig::Known,
+            Atom::Sym(_) | Atom::Sqrt(_) => Sig::Known,
             Atom::Cos(a) | Atom::Sin(a) => {
                 let (res, _) = self.basis.reduce(a);
                 if res.is_zero() {
@@ -693,7 +693,7 @@ fn rewrite_atom(
             None if *sig == Sig::Pris(i) || basis.free.contains(&i) => Some(Poly::atom(id)),
             None => None,
         },
-        Atom::Sym(_) | Atom::Sqrt2 => Some(Poly::atom(id)),
+        Atom::Sym(_) | Atom::Sqrt(_) => Some(Poly::atom(id)),
         atom @ (Atom::Cos(_) | Atom::Sin(_)) => {
             let is_cos = matches!(atom, Atom::Cos(_));
             let a = atom.angle().expect("trig").clone();
@@ -728,7 +728,7 @@ fn mentions_joint(ctx: &Ctx, p: &Poly, free: &BTreeSet<usize>) -> bool {
         Atom::Cos(a) | Atom::Sin(a) => {
             a.terms().iter().any(|(t, _)| matches!(t, AngleTerm::Var(Var::Joint(i)) if !free.contains(i)))
         }
-        Atom::Sqrt2 => false,
+        Atom::Sqrt(_) => false,
     })
 }
 

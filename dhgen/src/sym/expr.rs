@@ -77,8 +77,8 @@ impl Ctx {
             }
             _ => {}
         }
-        // The atom in most terms; ties to the atom written first. `√2` is a number, part of the
-        // coefficients: it is pulled out only when no other atom can be
+        // The atom in most terms; ties to the atom written first. A root (`√2`, `√3`) is a
+        // number, part of the coefficients: it is pulled out only when no other atom can be
         // (`c1*(sqrt(2)/2*c2 - s2)`, not `sqrt(2)/2*c1*c2 - c1*s2` grouped around it).
         let mut count: HashMap<AtomId, usize> = HashMap::new();
         for (m, _) in &terms {
@@ -90,8 +90,8 @@ impl Ctx {
             .iter()
             .filter(|(_, n)| **n >= 2)
             .max_by(|(a, na), (b, nb)| {
-                (**a != AtomId::SQRT2)
-                    .cmp(&(**b != AtomId::SQRT2))
+                (!a.is_root())
+                    .cmp(&!b.is_root())
                     .then_with(|| na.cmp(nb))
                     .then_with(|| self.key(**b).cmp(&self.key(**a)))
             })
@@ -104,7 +104,7 @@ impl Ctx {
         let (with, without): (Vec<_>, Vec<_>) = terms.into_iter().partition(|(m, _)| m.exponent(best) > 0);
         let inner: Vec<(Monomial, Rat)> =
             with.into_iter().map(|(m, k)| (m.div_atom(best, 1).expect("contains best"), k)).collect();
-        let inner = if best == AtomId::SQRT2 { self.factor_common(inner) } else { self.factor_terms(inner) };
+        let inner = if best.is_root() { self.factor_common(inner) } else { self.factor_terms(inner) };
         let head = self.product(Expr::Pow(best, 1), inner);
         if without.is_empty() {
             return head;
@@ -186,11 +186,11 @@ impl Ctx {
         Expr::Add(items)
     }
 
-    /// The keys of the atoms `e` is written with, but `√2`'s (a number, sorted as one).
+    /// The keys of the atoms `e` is written with, but the roots' (numbers, sorted as ones).
     fn collect_keys(&self, e: &Expr, out: &mut Vec<AtomKey>) {
         match e {
             Expr::Num(_) => {}
-            Expr::Pow(id, _) if *id == AtomId::SQRT2 => {}
+            Expr::Pow(id, _) if id.is_root() => {}
             Expr::Pow(id, _) => out.push(self.key(*id)),
             Expr::Mul(_, f) => f.iter().for_each(|x| self.collect_keys(x, out)),
             Expr::Add(t) => {
@@ -241,7 +241,7 @@ impl Ctx {
                     }
                 }
             }
-            super::poly::Atom::Sqrt2 => {}
+            super::poly::Atom::Sqrt(_) => {}
         }
     }
 }

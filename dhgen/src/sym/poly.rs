@@ -1,14 +1,16 @@
 //! Atoms and polynomials: the canonical, expanded form of every matrix entry.
 //!
 //! An entry is a polynomial with exact rational coefficients in *atoms*: parameters, prismatic
-//! joint variables, `cos`/`sin` of [`Angle`]s, and the one algebraic number `√2`. Atoms are
+//! joint variables, `cos`/`sin` of [`Angle`]s, and the two algebraic numbers `√2` and `√3`. Atoms are
 //! interned in a [`Ctx`] (one arena per derivation, as in egg), so a monomial is a short sorted
 //! list of `(AtomId, exponent)`.
 //!
-//! `√2` is the value of `cos` and `sin` at the odd multiples of π/4 (`cos(π/4) = √2/2`). It is
-//! the atom [`AtomId::SQRT2`], the first of every context, and [`Poly`] keeps its exponent below
-//! 2 (`√2² = 2` moves into the coefficient), so that the canonical form of a polynomial in it is
-//! `a + b√2` with `a`, `b` free of it, and `(√2/2)² = 1/2` is exact.
+//! `√2` is the value of `cos` and `sin` at the odd multiples of π/4 (`cos(π/4) = √2/2`), `√3`
+//! at the multiples of π/6 that are not of π/2 (`sin(π/3) = √3/2`, and `cos(π/3) = 1/2` is a
+//! rational). They are the atoms [`AtomId::SQRT2`] and [`AtomId::SQRT3`], the first two of every
+//! context, and [`Poly`] keeps their exponents below 2 (`√2² = 2` moves into the coefficient),
+//! so that the canonical form of a polynomial in them is `a + b√2 + c√3 + d√2√3` with `a`..`d`
+//! free of them, and `(√2/2)² = 1/2` and `(√3/2)² + (1/2)² = 1` are exact.
 
 use super::angle::{Angle, Place, Var};
 use super::num::{self, Rat};
@@ -24,15 +26,16 @@ pub enum Atom {
     Cos(Angle),
     /// `sin(angle)`, likewise.
     Sin(Angle),
-    /// The number `√2`, always [`AtomId::SQRT2`]; a [`Poly`] never holds its square.
-    Sqrt2,
+    /// The number `√n`, for `n` 2 ([`AtomId::SQRT2`]) or 3 ([`AtomId::SQRT3`]); a [`Poly`]
+    /// never holds its square.
+    Sqrt(u8),
 }
 
 impl Atom {
     /// The angle of a trigonometric atom.
     pub fn angle(&self) -> Option<&Angle> {
         match self {
-            Atom::Sym(_) | Atom::Sqrt2 => None,
+            Atom::Sym(_) | Atom::Sqrt(_) => None,
             Atom::Cos(a) | Atom::Sin(a) => Some(a),
         }
     }
@@ -43,9 +46,22 @@ impl Atom {
 pub struct AtomId(u32);
 
 impl AtomId {
-    /// The atom [`Atom::Sqrt2`], interned first in every [`Ctx`], so that [`Poly`] knows it
+    /// The atom `Atom::Sqrt(2)`, interned first in every [`Ctx`], so that [`Poly`] knows it
     /// without a context.
     pub const SQRT2: AtomId = AtomId(0);
+
+    /// The atom `Atom::Sqrt(3)`, interned second in every [`Ctx`].
+    pub const SQRT3: AtomId = AtomId(1);
+
+    /// Whether this is one of the square roots (`√2`, `√3`): a number, not a variable.
+    pub fn is_root(self) -> bool {
+        self.0 <= Self::SQRT3.0
+    }
+
+    /// The square of a [root](Self::is_root): 2 or 3.
+    pub fn square(self) -> u32 {
+        self.0 + 2
+    }
 
     /// The index, for tables kept beside the context.
     pub fn index(self) -> usize {
@@ -53,12 +69,12 @@ impl AtomId {
     }
 }
 
-/// The order in which atoms are written: `√2` (with the coefficient), parameters, then joint
+/// The order in which atoms are written: `√2` and `√3` (with the coefficient), parameters, then joint
 /// symbols, then `cos`/`sin` by angle (so `c1 c23 c4` and `a2 c1`, as the textbooks write them).
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum AtomKey {
-    /// `√2`, a number: written next to the coefficient, `sqrt(2)/2*c1`.
-    Sqrt2,
+    /// `√2` or `√3`, a number: written next to the coefficient, `sqrt(2)/2*c1`.
+    Sqrt(u8),
     /// A parameter.
     Param(usize),
     /// A symbol of a family written with the parameters ([`Place::WithParams`]): its family's
@@ -204,25 +220,27 @@ impl Poly {
         p
     }
 
-    /// Adds `k · m`, with `√2²` in `m` reduced to 2 (every term enters through here, so no
-    /// term holds `√2` to a power above 1).
+    /// Adds `k · m`, with `√2²` in `m` reduced to 2 and `√3²` to 3 (every term enters through
+    /// here, so no term holds a root to a power above 1).
     pub fn add_term(&mut self, m: Monomial, k: Rat) {
         if k.is_zero() {
             return;
         }
-        let (m, k) = match m.0.first() {
-            // `√2` has the lowest id, so it is the first factor when present.
-            Some(&(AtomId::SQRT2, e)) if e >= 2 => {
-                let mut factors = m.0;
-                let k = k * num::int(2).pow(i32::try_from(e / 2).expect("a small exponent"));
-                if e % 2 == 0 {
-                    factors.remove(0);
-                } else {
-                    factors[0].1 = 1;
+        // The roots have the lowest ids, so they are the first factors when present.
+        let (m, k) = if m.0.iter().take_while(|(id, _)| id.is_root()).any(|&(_, e)| e >= 2) {
+            let mut k = k;
+            let mut factors = m.0;
+            factors.retain_mut(|(id, e)| {
+                if !id.is_root() || *e < 2 {
+                    return true;
                 }
-                (Monomial(factors), k)
-            }
-            _ => (m, k),
+                k *= num::int(i64::from(id.square())).pow(i32::try_from(*e / 2).expect("a small exponent"));
+                *e %= 2;
+                *e == 1
+            });
+            (Monomial(factors), k)
+        } else {
+            (m, k)
         };
         match self.terms.entry(m) {
             std::collections::btree_map::Entry::Vacant(e) => {
@@ -337,7 +355,7 @@ impl Poly {
 }
 
 impl Default for Ctx {
-    /// A context that holds only `√2`, as [`AtomId::SQRT2`].
+    /// A context that holds only `√2` and `√3`, as [`AtomId::SQRT2`] and [`AtomId::SQRT3`].
     fn default() -> Self {
         let mut ctx = Ctx {
             atoms: Vec::new(),
@@ -346,14 +364,16 @@ impl Default for Ctx {
             defs: Vec::new(),
             def_index: HashMap::new(),
         };
-        let id = ctx.intern(Atom::Sqrt2);
+        let id = ctx.intern(Atom::Sqrt(2));
         debug_assert_eq!(id, AtomId::SQRT2);
+        let id = ctx.intern(Atom::Sqrt(3));
+        debug_assert_eq!(id, AtomId::SQRT3);
         ctx
     }
 }
 
 impl Ctx {
-    /// A new context, holding only `√2`.
+    /// A new context, holding only `√2` and `√3`.
     pub fn new() -> Self {
         Self::default()
     }
@@ -390,7 +410,7 @@ impl Ctx {
             },
             Atom::Cos(a) => AtomKey::Trig(a.clone(), 0),
             Atom::Sin(a) => AtomKey::Trig(a.clone(), 1),
-            Atom::Sqrt2 => AtomKey::Sqrt2,
+            Atom::Sqrt(n) => AtomKey::Sqrt(*n),
         }
     }
 
@@ -514,8 +534,13 @@ impl Ctx {
         Poly::atom(AtomId::SQRT2)
     }
 
+    /// `√3`.
+    pub fn sqrt3(&self) -> Poly {
+        Poly::atom(AtomId::SQRT3)
+    }
+
     /// `cos(angle)`, exact: multiples of π/2 fold to 0 and ±1, odd multiples of π/4 to ±√2/2,
-    /// and `cos(-x) = cos(x)`.
+    /// the other multiples of π/6 to ±1/2 and ±√3/2, and `cos(-x) = cos(x)`.
     ///
     /// Only constant angles fold: `cos(q1 + π/4)` stays one atom (expanded, it would be
     /// `√2/2 (c1 - s1)`, two terms where the textbooks write one, and the simplifier would not
@@ -530,7 +555,8 @@ impl Ctx {
         }
     }
 
-    /// `sin(angle)`, exact: multiples of π/2 and odd multiples of π/4 fold (as in [`Ctx::cos`]),
+    /// `sin(angle)`, exact: multiples of π/2, odd multiples of π/4 and multiples of π/6 fold (as
+    /// in [`Ctx::cos`]),
     /// and `sin(-x) = -sin(x)`.
     pub fn sin(&mut self, angle: &Angle) -> Poly {
         let (quarter, rest) = angle.split_quarter_turns();
@@ -542,17 +568,23 @@ impl Ctx {
         }
     }
 
-    /// Whether a reduced angle (π part in `[0, π/2)`) is π/4 exactly, where `cos = sin = √2/2`.
-    fn is_eighth_turn(x: &Angle) -> bool {
-        *x == Angle::pi(num::ratio(1, 4))
+    /// `(cos x, sin x)` of a reduced angle (π part in `[0, π/2)`) that is π/4, π/6 or π/3
+    /// exactly.
+    fn exact(&self, x: &Angle) -> Option<(Poly, Poly)> {
+        let half = num::ratio(1, 2);
+        let (root2, root3) = (self.sqrt2().scale(&half), self.sqrt3().scale(&half));
+        [(4, root2.clone(), root2), (6, root3.clone(), Poly::constant(half.clone())), (3, Poly::constant(half), root3)]
+            .into_iter()
+            .find(|(n, _, _)| *x == Angle::pi(num::ratio(1, *n)))
+            .map(|(_, c, s)| (c, s))
     }
 
     fn cos_reduced(&mut self, x: &Angle) -> Poly {
         if x.is_zero() {
             return Poly::one();
         }
-        if Self::is_eighth_turn(x) {
-            return self.sqrt2().scale(&num::ratio(1, 2));
+        if let Some((c, _)) = self.exact(x) {
+            return c;
         }
         let x = if x.leads_negative() { x.neg() } else { x.clone() };
         Poly::atom(self.intern(Atom::Cos(x)))
@@ -562,8 +594,8 @@ impl Ctx {
         if x.is_zero() {
             return Poly::zero();
         }
-        if Self::is_eighth_turn(x) {
-            return self.sqrt2().scale(&num::ratio(1, 2));
+        if let Some((_, s)) = self.exact(x) {
+            return s;
         }
         if x.leads_negative() {
             Poly::atom(self.intern(Atom::Sin(x.neg()))).neg()
@@ -592,7 +624,7 @@ impl Ctx {
             },
             Atom::Cos(a) => a.eval(env).cos(),
             Atom::Sin(a) => a.eval(env).sin(),
-            Atom::Sqrt2 => std::f64::consts::SQRT_2,
+            Atom::Sqrt(n) => f64::from(*n).sqrt(),
         }
     }
 
@@ -656,7 +688,7 @@ impl Ctx {
                     None => {
                         let d = match self.atom(*id).clone() {
                             Atom::Sym(w) if w == v => Poly::one(),
-                            Atom::Sym(_) | Atom::Sqrt2 => Poly::zero(),
+                            Atom::Sym(_) | Atom::Sqrt(_) => Poly::zero(),
                             Atom::Cos(a) => {
                                 let c = a.coeff(super::angle::AngleTerm::Var(v));
                                 self.sin(&a).scale(&-c)
@@ -751,6 +783,40 @@ mod tests {
         let c = ctx.cos(&q);
         assert_eq!(ctx.cos(&q.neg()), c);
         assert_eq!(ctx.sin(&q.neg()), s.neg());
+    }
+
+    #[test]
+    fn twelfth_turns_are_exact() {
+        let mut ctx = Ctx::new();
+        let pi = |n, d| Angle::pi(num::ratio(n, d));
+        let half = Poly::constant(num::ratio(1, 2));
+        let half_sqrt3 = ctx.sqrt3().scale(&num::ratio(1, 2));
+        // Every multiple of π/6 that is not one of π/2, modulo 2π, with its signs.
+        for (n, cos, sin) in [
+            (1, half_sqrt3.clone(), half.clone()),
+            (2, half.clone(), half_sqrt3.clone()),
+            (4, half.neg(), half_sqrt3.clone()),
+            (5, half_sqrt3.neg(), half.clone()),
+            (7, half_sqrt3.neg(), half.neg()),
+            (8, half.neg(), half_sqrt3.neg()),
+            (10, half.clone(), half_sqrt3.neg()),
+            (11, half_sqrt3.clone(), half.neg()),
+            (-2, half.clone(), half_sqrt3.neg()),
+            (13, half_sqrt3.clone(), half.clone()),
+        ] {
+            assert_eq!(ctx.cos(&pi(n, 6)), cos, "cos({n}π/6)");
+            assert_eq!(ctx.sin(&pi(n, 6)), sin, "sin({n}π/6)");
+        }
+        // cos²(π/3) + sin²(π/3) = 1; √3 never squared, and √2 √3 stays a product of the two.
+        let (c, s) = (ctx.cos(&pi(1, 3)), ctx.sin(&pi(1, 3)));
+        assert!(c.mul(&c).add(&s.mul(&s)).is_one());
+        assert_eq!(ctx.sqrt3().pow(3), ctx.sqrt3().scale(&num::int(3)));
+        let six = ctx.sqrt2().mul(&ctx.sqrt3());
+        assert_eq!(six.pow(2), Poly::constant(num::int(6)));
+        assert_eq!(six.mul(&ctx.sqrt2()), ctx.sqrt3().scale(&num::int(2)));
+        // sin(π/12) is not a multiple of π/6: it stays an atom.
+        assert_eq!(ctx.sin(&pi(1, 12)).atoms().len(), 1);
+        assert!(!ctx.sin(&pi(1, 12)).atoms()[0].is_root());
     }
 
     #[test]

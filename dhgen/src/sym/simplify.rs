@@ -91,7 +91,7 @@ impl Ctx {
                 let (sin, angle) = match self.atom(fa) {
                     Atom::Cos(a) => (false, a.clone()),
                     Atom::Sin(a) => (true, a.clone()),
-                    Atom::Sym(_) | Atom::Sqrt2 => unreachable!("filtered above"),
+                    Atom::Sym(_) | Atom::Sqrt(_) => unreachable!("filtered above"),
                 };
                 let other = if sin { Atom::Cos(angle.clone()) } else { Atom::Sin(angle.clone()) };
                 if let Some(ob) = self.lookup(&other) {
@@ -132,7 +132,7 @@ impl Ctx {
                 let (sin, angle) = match self.atom(fa) {
                     Atom::Cos(a) => (false, a.clone()),
                     Atom::Sin(a) => (true, a.clone()),
-                    Atom::Sym(_) | Atom::Sqrt2 => unreachable!("filtered above"),
+                    Atom::Sym(_) | Atom::Sqrt(_) => unreachable!("filtered above"),
                 };
                 let other = if sin { Atom::Cos(angle.clone()) } else { Atom::Sin(angle.clone()) };
                 if let Some(ob) = self.lookup(&other) {

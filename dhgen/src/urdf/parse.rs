@@ -4,7 +4,7 @@
 use super::{Snap, UrdfOptions};
 use crate::diag::Diagnostic;
 use roxmltree::{Document, Node};
-use std::f64::consts::FRAC_PI_4;
+use std::f64::consts::PI;
 use std::ops::Range;
 
 /// The kind of a URDF joint.
@@ -388,23 +388,26 @@ impl Reader<'_> {
     }
 }
 
-/// The multiple of π/4 within `tolerance` of `x`, and how it is written (`pi/2`, `-3*pi/4`).
+/// The multiple of π/4 or of π/6 within `tolerance` of `x` (the angles whose cosine and sine
+/// the engine keeps exact), and how it is written (`pi/2`, `-3*pi/4`, `pi/3`).
 pub fn snap_angle(x: f64, tolerance: f64) -> Option<(f64, String)> {
     if tolerance <= 0.0 {
         return None;
     }
-    let k = (x / FRAC_PI_4).round();
-    let snapped = k * FRAC_PI_4;
-    ((x - snapped).abs() <= tolerance && k.abs() <= 64.0).then(|| (snapped, quarter_text(k as i64)))
+    [4, 6].into_iter().find_map(|d| {
+        let k = (x / (PI / f64::from(d))).round();
+        let snapped = k * PI / f64::from(d);
+        ((x - snapped).abs() <= tolerance && k.abs() <= 64.0).then(|| (snapped, pi_text(k as i64, d.into())))
+    })
 }
 
-/// `k·π/4`, written as an exact expression.
-pub fn quarter_text(k: i64) -> String {
+/// `k·π/d`, written as an exact expression in lowest terms.
+pub fn pi_text(k: i64, d: i64) -> String {
     if k == 0 {
         return "0".into();
     }
-    let g = num_integer::gcd(k.abs(), 4);
-    let (n, d) = (k / g, 4 / g);
+    let g = num_integer::gcd(k.abs(), d);
+    let (n, d) = (k / g, d / g);
     let num = match n {
         1 => "pi".to_string(),
         -1 => "-pi".to_string(),
@@ -413,16 +416,27 @@ pub fn quarter_text(k: i64) -> String {
     if d == 1 { num } else { format!("{num}/{d}") }
 }
 
-/// A component of a unit vector within `tolerance` of 0, ±1 or ±√2/2.
+/// A component of a unit vector within `tolerance` of 0, ±1, ±√2/2, ±1/2 or ±√3/2 (the
+/// cosines of the angles [`snap_angle`] takes).
 fn snap_unit(x: f64, tolerance: f64) -> Option<(f64, String)> {
     if tolerance <= 0.0 {
         return None;
     }
-    let h = std::f64::consts::FRAC_1_SQRT_2;
-    [(0.0, "0"), (1.0, "1"), (-1.0, "-1"), (h, "sqrt(2)/2"), (-h, "-sqrt(2)/2")]
-        .into_iter()
-        .find(|(v, _)| (x - v).abs() <= tolerance)
-        .map(|(v, s)| (v, s.to_string()))
+    let (h2, h3) = (std::f64::consts::FRAC_1_SQRT_2, 3f64.sqrt() / 2.0);
+    [
+        (0.0, "0"),
+        (1.0, "1"),
+        (-1.0, "-1"),
+        (h2, "sqrt(2)/2"),
+        (-h2, "-sqrt(2)/2"),
+        (0.5, "1/2"),
+        (-0.5, "-1/2"),
+        (h3, "sqrt(3)/2"),
+        (-h3, "-sqrt(3)/2"),
+    ]
+    .into_iter()
+    .find(|(v, _)| (x - v).abs() <= tolerance)
+    .map(|(v, s)| (v, s.to_string()))
 }
 
 fn quoted(s: &str) -> String {

@@ -134,19 +134,19 @@ fn atom(robot: &Robot, ctx: &Ctx, id: AtomId) -> String {
         Atom::Sym(v) => var(robot, *v),
         Atom::Cos(a) => trig(robot, true, a),
         Atom::Sin(a) => trig(robot, false, a),
-        Atom::Sqrt2 => "\\sqrt{2}".into(),
+        Atom::Sqrt(n) => format!("\\sqrt{{{n}}}"),
     }
 }
 
-/// `k √2` for `k > 0`, as [`names::sqrt2_text`] writes it: `\sqrt{2}`, `\frac{\sqrt{2}}{2}`,
+/// `k √n` for `k > 0`, as [`names::root_text`] writes it: `\sqrt{2}`, `\frac{\sqrt{3}}{2}`,
 /// `0.3 \,\sqrt{2}`.
-fn sqrt2(k: &Rat) -> String {
+fn root(k: &Rat, n: u32) -> String {
     if k.is_one() {
-        "\\sqrt{2}".into()
+        format!("\\sqrt{{{n}}}")
     } else if k.numer().is_one() {
-        format!("\\frac{{\\sqrt{{2}}}}{{{}}}", k.denom())
+        format!("\\frac{{\\sqrt{{{n}}}}}{{{}}}", k.denom())
     } else {
-        format!("{} \\,\\sqrt{{2}}", number(k))
+        format!("{} \\,\\sqrt{{{n}}}", number(k))
     }
 }
 
@@ -179,10 +179,11 @@ fn pieces(robot: &Robot, ctx: &Ctx, e: &Expr, out: &mut Vec<Piece>) {
                 push(out, "-", 1, false);
             }
             let mag = k.abs();
-            // `√2` is written first (see `AtomKey`), with the coefficient: `\frac{\sqrt{2}}{2} \, c_{1}`.
-            let (factors, lead) = match factors.split_first() {
-                Some((Expr::Pow(AtomId::SQRT2, 1), rest)) => {
-                    push(out, sqrt2(&mag), names::sqrt2_text(&mag).len(), false);
+            // The roots are written first (see `AtomKey`), with the coefficient:
+            // `\frac{\sqrt{2}}{2} \, c_{1}`.
+            let (factors, lead) = match names::leading_root(factors) {
+                (n, rest) if n > 1 => {
+                    push(out, root(&mag, n), names::root_text(&mag, n).len(), false);
                     (rest, true)
                 }
                 _ => {
@@ -368,7 +369,7 @@ pub(super) fn legend(robot: &Robot, ctx: &Ctx, ts: &[&Transform]) -> String {
             let (cos, a) = match ctx.atom(*id) {
                 Atom::Cos(a) => (true, a),
                 Atom::Sin(a) => (false, a),
-                Atom::Sym(_) | Atom::Sqrt2 => return None,
+                Atom::Sym(_) | Atom::Sqrt(_) => return None,
             };
             a.unit_joint_combination()?;
             Some(format!("${} = \\{}({})$", trig(robot, cos, a), if cos { "cos" } else { "sin" }, angle(robot, a)))

@@ -158,12 +158,12 @@ impl Dag {
         self.add(Node::Atom(id))
     }
 
-    /// The node of `e`. `√2` is a number, not a value to compute: its factor joins the
-    /// coefficient into one constant (`0.5 √2 c1` is `FRAC_1_SQRT_2 * c1`).
+    /// The node of `e`. `√2` and `√3` are numbers, not values to compute: their factors join
+    /// the coefficient into one constant (`0.5 √2 c1` is `FRAC_1_SQRT_2 * c1`).
     pub(super) fn expr(&mut self, ctx: &crate::sym::Ctx, e: &Expr) -> usize {
         match e {
             Expr::Num(k) => self.num(num::to_f64(k)),
-            Expr::Pow(AtomId::SQRT2, n) => self.num(sqrt2_pow(*n)),
+            Expr::Pow(id, n) if id.is_root() => self.num(root_pow(*id, *n)),
             Expr::Pow(id, n) => {
                 let a = self.atom(ctx, *id);
                 if *n == 1 { a } else { self.product(vec![a; *n as usize], false) }
@@ -171,21 +171,22 @@ impl Dag {
             Expr::Mul(k, factors) => {
                 let mut ids = Vec::with_capacity(factors.len() + 1);
                 let mag = k.abs();
-                let roots: u32 = factors
+                let roots: Vec<(AtomId, u32)> = factors
                     .iter()
-                    .map(|f| match f {
-                        Expr::Pow(AtomId::SQRT2, n) => *n,
-                        _ => 0,
+                    .filter_map(|f| match f {
+                        Expr::Pow(id, n) if id.is_root() => Some((*id, *n)),
+                        _ => None,
                     })
-                    .sum();
-                if roots > 0 {
-                    ids.push(self.num(num::to_f64(&mag) * sqrt2_pow(roots)));
+                    .collect();
+                if !roots.is_empty() {
+                    let value = roots.iter().fold(num::to_f64(&mag), |x, &(id, n)| x * root_pow(id, n));
+                    ids.push(self.num(value));
                 } else if !mag.is_one() {
                     ids.push(self.num(num::to_f64(&mag)));
                 }
                 for f in factors {
                     match f {
-                        Expr::Pow(AtomId::SQRT2, _) => {}
+                        Expr::Pow(id, _) if id.is_root() => {}
                         Expr::Pow(id, n) => {
                             let a = self.atom(ctx, *id);
                             ids.extend(std::iter::repeat_n(a, *n as usize));
@@ -203,8 +204,9 @@ impl Dag {
     }
 }
 
-/// `√2ⁿ`.
-fn sqrt2_pow(n: u32) -> f64 {
-    let even = (0..n / 2).fold(1.0, |x, _| 2.0 * x);
-    if n % 2 == 1 { even * std::f64::consts::SQRT_2 } else { even }
+/// `rootⁿ`, for a root (`√2`, `√3`).
+fn root_pow(root: AtomId, n: u32) -> f64 {
+    let square = f64::from(root.square());
+    let even = (0..n / 2).fold(1.0, |x, _| square * x);
+    if n % 2 == 1 { even * square.sqrt() } else { even }
 }

@@ -293,7 +293,7 @@ impl Body<'_> {
             Atom::Sym(Var::Of(Family::ENTRY, ..) | Var::Of(Family::TEMP, _, 0)) => {
                 unreachable!("a named symbol is built from its definition")
             }
-            Atom::Sqrt2 => self.opts.constant(std::f64::consts::SQRT_2),
+            Atom::Sqrt(n) => self.opts.constant(f64::from(*n).sqrt()),
             _ => {
                 let name = &self.trig[&id];
                 quote!(#name)

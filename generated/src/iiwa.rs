@@ -667,12 +667,20 @@ pub fn ik_free_with(
         - px * px - py * py - pz * pz;
     if let Some((roots, singular1)) = ik_sincos_roots(0.0, y1, w1) {
         for (root1, (q4, s4, c4)) in roots.into_iter().enumerate() {
+            if !(singular1 || ik_fits(q4, IK_BOUNDS[3], IK_REVOLUTE[3])) {
+                continue;
+            }
             let br1 = root1 as u8;
             let x2 = p.d7 * r13 - px;
             let y2 = py - p.d7 * r23;
             let w2 = -p.d5 * s3 * s4;
             if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
                 for (root2, (q1, s1, c1)) in roots.into_iter().enumerate() {
+                    if !(singular1 || singular2
+                        || ik_fits(q1, IK_BOUNDS[0], IK_REVOLUTE[0]))
+                    {
+                        continue;
+                    }
                     let br2 = br1 | (root2 as u8) << 1u32;
                     let t0 = p.d5 * c4;
                     let t1 = p.d3 + t0;
@@ -697,12 +705,22 @@ pub fn ik_free_with(
                             (u, s, c, true)
                         }
                     };
+                    if !(singular1 || singular2 || singular3
+                        || ik_fits(q2, IK_BOUNDS[1], IK_REVOLUTE[1]))
+                    {
+                        continue;
+                    }
                     let t6 = c1 * r13 + s1 * r23;
                     let w4 = s4
                         * (c3 * (c2 * t6 - s2 * r33) + s3 * (c1 * r23 - s1 * r13))
                         - c4 * (c2 * r33 + s2 * t6);
                     if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
                         for (root4, (q6, s6, c6)) in roots.into_iter().enumerate() {
+                            if !(singular1 || singular2 || singular3 || singular4
+                                || ik_fits(q6, IK_BOUNDS[5], IK_REVOLUTE[5]))
+                            {
+                                continue;
+                            }
                             let br4 = br2 | (root4 as u8) << 2u32;
                             let t7 = c3 * s6;
                             let t8 = s3 * s6;
@@ -738,6 +756,11 @@ pub fn ik_free_with(
                                     (u, s, c, true)
                                 }
                             };
+                            if !(singular1 || singular2 || singular3 || singular4
+                                || singular5 || ik_fits(q5, IK_BOUNDS[4], IK_REVOLUTE[4]))
+                            {
+                                continue;
+                            }
                             let t12 = s6 * r12;
                             let t13 = s6 * r11;
                             let t14 = c1 * s2;
@@ -1556,29 +1579,47 @@ pub mod support {
         bounds: &[(IkFloat, IkFloat)],
         revolute: &[bool],
     ) -> bool {
+        (0..q.len()).all(|k| ik_into_bound(&mut q[k], bounds[k], revolute[k]))
+    }
+
+    /// Whether one joint's value fits its `bound` (an [`ik_bound`]) at some whole turn, as
+    /// [`ik_into_limits`] asks of each joint: a closed form asks it of a joint as soon as a step
+    /// solves it, and solves no branch under a value that fits no turn.
+    #[inline]
+    pub(super) fn ik_fits(
+        x: IkFloat,
+        bound: (IkFloat, IkFloat),
+        revolute: bool,
+    ) -> bool {
+        let mut x = x;
+        ik_into_bound(&mut x, bound, revolute)
+    }
+
+    /// [`ik_into_limits`] of one joint.
+    #[inline]
+    pub(super) fn ik_into_bound(
+        x: &mut IkFloat,
+        bound: (IkFloat, IkFloat),
+        revolute: bool,
+    ) -> bool {
         let tau = 2.0 * IK_PI;
-        for k in 0..q.len() {
-            let (lo, hi) = bounds[k];
-            if !q[k].is_finite() {
-                return false;
+        let (lo, hi) = bound;
+        if !x.is_finite() {
+            return false;
+        }
+        if revolute {
+            if lo == IkFloat::NEG_INFINITY {
+                *x = ik_wrap(*x);
+                return true;
             }
-            if revolute[k] {
-                if lo == IkFloat::NEG_INFINITY {
-                    q[k] = ik_wrap(q[k]);
-                    continue;
-                }
-                while q[k] < lo {
-                    q[k] += tau;
-                }
-                while q[k] - tau >= lo {
-                    q[k] -= tau;
-                }
+            while *x < lo {
+                *x += tau;
             }
-            if q[k] < lo || q[k] > hi {
-                return false;
+            while *x - tau >= lo {
+                *x -= tau;
             }
         }
-        true
+        *x >= lo && *x <= hi
     }
 
     /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a

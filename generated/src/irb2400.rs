@@ -1245,29 +1245,34 @@ pub mod support {
         bounds: &[(IkFloat, IkFloat)],
         revolute: &[bool],
     ) -> bool {
+        (0..q.len()).all(|k| ik_into_bound(&mut q[k], bounds[k], revolute[k]))
+    }
+
+    /// [`ik_into_limits`] of one joint.
+    #[inline]
+    pub(super) fn ik_into_bound(
+        x: &mut IkFloat,
+        bound: (IkFloat, IkFloat),
+        revolute: bool,
+    ) -> bool {
         let tau = 2.0 * IK_PI;
-        for k in 0..q.len() {
-            let (lo, hi) = bounds[k];
-            if !q[k].is_finite() {
-                return false;
+        let (lo, hi) = bound;
+        if !x.is_finite() {
+            return false;
+        }
+        if revolute {
+            if lo == IkFloat::NEG_INFINITY {
+                *x = ik_wrap(*x);
+                return true;
             }
-            if revolute[k] {
-                if lo == IkFloat::NEG_INFINITY {
-                    q[k] = ik_wrap(q[k]);
-                    continue;
-                }
-                while q[k] < lo {
-                    q[k] += tau;
-                }
-                while q[k] - tau >= lo {
-                    q[k] -= tau;
-                }
+            while *x < lo {
+                *x += tau;
             }
-            if q[k] < lo || q[k] > hi {
-                return false;
+            while *x - tau >= lo {
+                *x -= tau;
             }
         }
-        true
+        *x >= lo && *x <= hi
     }
 
     /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a

@@ -691,6 +691,9 @@ pub fn ik_free_with(
                 + s7 * (t2 * r12 + t3 * r22 - r32 * t4)) - px * px - py * py - pz * pz;
     if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
         for (root1, (q4, s4, c4)) in roots.into_iter().enumerate() {
+            if !(singular1 || ik_fits(q4, IK_BOUNDS[3], IK_REVOLUTE[3])) {
+                continue;
+            }
             let br1 = root1 as u8;
             let t5 = p.d1 - pz;
             let x2 = -p.a4 * (c4 - 1.0) - p.d3 * s4;
@@ -698,6 +701,11 @@ pub fn ik_free_with(
                 - s7 * (r11 * px + r21 * py - r31 * t5);
             if let Some((roots, singular2)) = ik_sincos_roots(x2, 0.0, w2) {
                 for (root2, (q5, s5, c5)) in roots.into_iter().enumerate() {
+                    if !(singular1 || singular2
+                        || ik_fits(q5, IK_BOUNDS[4], IK_REVOLUTE[4]))
+                    {
+                        continue;
+                    }
                     let br2 = br1 | (root2 as u8) << 1u32;
                     let t6 = p.a4 * (c4 - 1.0) + p.d3 * s4;
                     let t7 = c5 * t6;
@@ -734,11 +742,21 @@ pub fn ik_free_with(
                             (u, s, c, true)
                         }
                     };
+                    if !(singular1 || singular2 || singular3
+                        || ik_fits(q6, IK_BOUNDS[5], IK_REVOLUTE[5]))
+                    {
+                        continue;
+                    }
                     let t15 = c7 * r31 - s7 * r32;
                     let w4 = c4 * (c6 * r33 - s6 * t15)
                         - s4 * (c5 * (c6 * t15 + s6 * r33) + s5 * (c7 * r32 + s7 * r31));
                     if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
                         for (root4, (q2, s2, c2)) in roots.into_iter().enumerate() {
+                            if !(singular1 || singular2 || singular3 || singular4
+                                || ik_fits(q2, IK_BOUNDS[1], IK_REVOLUTE[1]))
+                            {
+                                continue;
+                            }
                             let br4 = br2 | (root4 as u8) << 2u32;
                             let t16 = c7 * r31 - s7 * r32;
                             let t17 = c4 * s2;
@@ -764,6 +782,11 @@ pub fn ik_free_with(
                                     (u, s, c, true)
                                 }
                             };
+                            if !(singular1 || singular2 || singular3 || singular4
+                                || singular5 || ik_fits(q3, IK_BOUNDS[2], IK_REVOLUTE[2]))
+                            {
+                                continue;
+                            }
                             let t23 = s4 * s3;
                             let t24 = s4 * c2 * c3 - c4 * s2;
                             let rows6 = [
@@ -7819,29 +7842,47 @@ pub mod support {
         bounds: &[(IkFloat, IkFloat)],
         revolute: &[bool],
     ) -> bool {
+        (0..q.len()).all(|k| ik_into_bound(&mut q[k], bounds[k], revolute[k]))
+    }
+
+    /// Whether one joint's value fits its `bound` (an [`ik_bound`]) at some whole turn, as
+    /// [`ik_into_limits`] asks of each joint: a closed form asks it of a joint as soon as a step
+    /// solves it, and solves no branch under a value that fits no turn.
+    #[inline]
+    pub(super) fn ik_fits(
+        x: IkFloat,
+        bound: (IkFloat, IkFloat),
+        revolute: bool,
+    ) -> bool {
+        let mut x = x;
+        ik_into_bound(&mut x, bound, revolute)
+    }
+
+    /// [`ik_into_limits`] of one joint.
+    #[inline]
+    pub(super) fn ik_into_bound(
+        x: &mut IkFloat,
+        bound: (IkFloat, IkFloat),
+        revolute: bool,
+    ) -> bool {
         let tau = 2.0 * IK_PI;
-        for k in 0..q.len() {
-            let (lo, hi) = bounds[k];
-            if !q[k].is_finite() {
-                return false;
+        let (lo, hi) = bound;
+        if !x.is_finite() {
+            return false;
+        }
+        if revolute {
+            if lo == IkFloat::NEG_INFINITY {
+                *x = ik_wrap(*x);
+                return true;
             }
-            if revolute[k] {
-                if lo == IkFloat::NEG_INFINITY {
-                    q[k] = ik_wrap(q[k]);
-                    continue;
-                }
-                while q[k] < lo {
-                    q[k] += tau;
-                }
-                while q[k] - tau >= lo {
-                    q[k] -= tau;
-                }
+            while *x < lo {
+                *x += tau;
             }
-            if q[k] < lo || q[k] > hi {
-                return false;
+            while *x - tau >= lo {
+                *x -= tau;
             }
         }
-        true
+        *x >= lo && *x <= hi
     }
 
     /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a

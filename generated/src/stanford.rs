@@ -421,6 +421,11 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                     } else {
                         (seed3, true)
                     };
+                    if !(singular1 || singular2 || singular3
+                        || ik_fits(q3, IK_BOUNDS[2], IK_REVOLUTE[2]))
+                    {
+                        continue;
+                    }
                     let w4 = -c2 * r33 - s2 * (c1 * r13 + s1 * r23);
                     if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
                         for (root4, (q5, s5, c5)) in roots.into_iter().enumerate() {
@@ -1257,29 +1262,47 @@ pub mod support {
         bounds: &[(IkFloat, IkFloat)],
         revolute: &[bool],
     ) -> bool {
+        (0..q.len()).all(|k| ik_into_bound(&mut q[k], bounds[k], revolute[k]))
+    }
+
+    /// Whether one joint's value fits its `bound` (an [`ik_bound`]) at some whole turn, as
+    /// [`ik_into_limits`] asks of each joint: a closed form asks it of a joint as soon as a step
+    /// solves it, and solves no branch under a value that fits no turn.
+    #[inline]
+    pub(super) fn ik_fits(
+        x: IkFloat,
+        bound: (IkFloat, IkFloat),
+        revolute: bool,
+    ) -> bool {
+        let mut x = x;
+        ik_into_bound(&mut x, bound, revolute)
+    }
+
+    /// [`ik_into_limits`] of one joint.
+    #[inline]
+    pub(super) fn ik_into_bound(
+        x: &mut IkFloat,
+        bound: (IkFloat, IkFloat),
+        revolute: bool,
+    ) -> bool {
         let tau = 2.0 * IK_PI;
-        for k in 0..q.len() {
-            let (lo, hi) = bounds[k];
-            if !q[k].is_finite() {
-                return false;
+        let (lo, hi) = bound;
+        if !x.is_finite() {
+            return false;
+        }
+        if revolute {
+            if lo == IkFloat::NEG_INFINITY {
+                *x = ik_wrap(*x);
+                return true;
             }
-            if revolute[k] {
-                if lo == IkFloat::NEG_INFINITY {
-                    q[k] = ik_wrap(q[k]);
-                    continue;
-                }
-                while q[k] < lo {
-                    q[k] += tau;
-                }
-                while q[k] - tau >= lo {
-                    q[k] -= tau;
-                }
+            while *x < lo {
+                *x += tau;
             }
-            if q[k] < lo || q[k] > hi {
-                return false;
+            while *x - tau >= lo {
+                *x -= tau;
             }
         }
-        true
+        *x >= lo && *x <= hi
     }
 
     /// The pose error of `m` against `t`: the largest difference of a rotation entry, or of a

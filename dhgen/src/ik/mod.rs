@@ -40,7 +40,7 @@ pub use crate::numeric::pose_error;
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, Robot};
-use crate::sym::{Angle, Ctx, Family, Poly, Rat, Var, num};
+use crate::sym::{Angle, AngleTerm, Ctx, Family, Poly, Rat, Var, num};
 use derive::Deriver;
 use nalgebra::Matrix4;
 
@@ -313,6 +313,17 @@ impl Analytic {
     /// The number of solutions at most (the product of the branches).
     pub fn max_solutions(&self) -> usize {
         self.steps.iter().map(|s| s.solve.branches()).product()
+    }
+
+    /// The joint whose value the unknown `u` is by itself (`q4 = u4`, or a prismatic joint's
+    /// `u_m`), not within a sum (`q4 = u124 - u1 - u2`).
+    pub fn joint_of(&self, u: usize) -> Option<usize> {
+        let alone = Angle::term(AngleTerm::Var(Var::Of(Family::SOLVED, u, 0)), num::one());
+        self.joints.iter().position(|j| match j {
+            JointValue::Angle(x) => *x == alone,
+            JointValue::Prismatic(m) => *m == u,
+            JointValue::Free | JointValue::Given => false,
+        })
     }
 
     /// The steps that branch, in order: bit `b` of a solution's branch number is the choice

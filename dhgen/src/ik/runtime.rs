@@ -224,29 +224,37 @@ pub const fn ik_bounds<const N: usize>(limits: [(IkFloat, IkFloat); N]) -> [(IkF
 /// `false` when some joint fits no turn (or is not finite). `ik_next_turn` then gives the other
 /// turns that fit.
 pub fn ik_into_limits(q: &mut [IkFloat], bounds: &[(IkFloat, IkFloat)], revolute: &[bool]) -> bool {
+    (0..q.len()).all(|k| ik_into_bound(&mut q[k], bounds[k], revolute[k]))
+}
+
+/// Whether one joint's value fits its `bound` (an [`ik_bound`]) at some whole turn, as
+/// [`ik_into_limits`] asks of each joint: a closed form asks it of a joint as soon as a step
+/// solves it, and solves no branch under a value that fits no turn.
+pub fn ik_fits(x: IkFloat, bound: (IkFloat, IkFloat), revolute: bool) -> bool {
+    let mut x = x;
+    ik_into_bound(&mut x, bound, revolute)
+}
+
+/// [`ik_into_limits`] of one joint.
+fn ik_into_bound(x: &mut IkFloat, bound: (IkFloat, IkFloat), revolute: bool) -> bool {
     let tau = 2.0 * IK_PI;
-    for k in 0..q.len() {
-        let (lo, hi) = bounds[k];
-        if !q[k].is_finite() {
-            return false;
+    let (lo, hi) = bound;
+    if !x.is_finite() {
+        return false;
+    }
+    if revolute {
+        if lo == IkFloat::NEG_INFINITY {
+            *x = ik_wrap(*x);
+            return true;
         }
-        if revolute[k] {
-            if lo == IkFloat::NEG_INFINITY {
-                q[k] = ik_wrap(q[k]);
-                continue;
-            }
-            while q[k] < lo {
-                q[k] += tau;
-            }
-            while q[k] - tau >= lo {
-                q[k] -= tau;
-            }
+        while *x < lo {
+            *x += tau;
         }
-        if q[k] < lo || q[k] > hi {
-            return false;
+        while *x - tau >= lo {
+            *x -= tau;
         }
     }
-    true
+    *x >= lo && *x <= hi
 }
 
 /// The next copy of `q` (from [`ik_into_limits`]) by whole turns inside the `bounds`, counting

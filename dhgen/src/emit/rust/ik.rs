@@ -836,6 +836,9 @@ fn support_items(opts: &RustOptions, used: &BTreeSet<&'static str>, numeric: boo
         ("general6r", "ik_general_6r"),
         ("general6r", "ik_rr_eliminate"),
         ("turns", "ik_next_turn"),
+        ("fits", "ik_fits"),
+        ("fits", "ik_into_bound"),
+        ("fits", "ik_wrap"),
     ]
     .iter()
     .filter(|(u, _)| used.contains(u))
@@ -856,6 +859,7 @@ fn support_items(opts: &RustOptions, used: &BTreeSet<&'static str>, numeric: boo
             "ik_bound",
             "ik_bounds",
             "ik_into_limits",
+            "ik_into_bound",
             "ik_wrap",
         ]
     };
@@ -1129,6 +1133,27 @@ fn steps(
     let bound = |scope: &Scope, k: usize, name: &Ident| -> TokenStream {
         if ids[k].is_some_and(|id| scope.read.contains(&id)) { quote!(#name) } else { quote!(_) }
     };
+    // A joint with limits, solved by itself, that fits none of its turns within them ends its
+    // branch there (`ik_keep` would drop every solution under it), unless a root on the way was
+    // taken at a singularity (polishing may move it): on to the next root, or to the end when no
+    // loop encloses the step. Only in exact closed forms, whose flags say which roots were
+    // singular, and not at the last step, where `ik_keep` asks the same.
+    let prune = |scope: &mut Scope, in_loop: bool| -> TokenStream {
+        let limited = |i: &usize| kin.robot.joints[*i].limits.is_some();
+        let Some(i) = a.joint_of(s.unknown).filter(limited).filter(|_| a.exact && n < a.steps.len()) else {
+            return quote!();
+        };
+        scope.used.insert("fits");
+        let flags: Vec<Ident> = scope.singular.iter().map(|n| format_ident!("singular{n}")).collect();
+        let i = proc_macro2::Literal::usize_unsuffixed(i);
+        let leave = if in_loop { quote!(continue;) } else { quote!(return out;) };
+        // `!(singular1 || ... || fits)`: no singular root and no turn that fits.
+        quote! {
+            if !(#(#flags ||)* ik_fits(#u, IK_BOUNDS[#i], IK_REVOLUTE[#i])) {
+                #leave
+            }
+        }
+    };
     match &s.solve {
         Solve::SinCos { .. } | Solve::Quadratic { .. } => {
             // The index of the root taken (0: `+√`, 1: `-√`), not named like a cosine.
@@ -1143,6 +1168,7 @@ fn steps(
             if a.exact {
                 scope.singular.push(n);
             }
+            let fits = prune(scope, true);
             let inner = steps(kin, a, opts, k + 1, bit + 1, Some(br.clone()), scope);
             if a.exact {
                 scope.singular.pop();
@@ -1170,6 +1196,7 @@ fn steps(
                 #(#lets)*
                 if let Some((roots, #f)) = #call {
                     for (#c, #pattern) in roots.into_iter().enumerate() {
+                        #fits
                         let #br = #value;
                         #inner
                     }
@@ -1195,6 +1222,9 @@ fn steps(
             if a.exact {
                 scope.singular.push(n);
             }
+            let in_loop =
+                a.steps[..k].iter().any(|s| matches!(s.solve, Solve::SinCos { .. } | Solve::Quadratic { .. }));
+            let fits = prune(scope, in_loop);
             let inner = steps(kin, a, opts, k + 1, bit, branch, scope);
             if a.exact {
                 scope.singular.pop();
@@ -1245,6 +1275,7 @@ fn steps(
                 #stmts
                 #(#lets)*
                 let #pattern = #value;
+                #fits
                 #inner
             }
         }

@@ -2263,7 +2263,7 @@ fn fk_lanes<V: Lane>(
 #[inline]
 pub fn fk_many(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { fk_many_avx2(q, out) };
     }
     fk_many_portable(q, out)
@@ -2293,7 +2293,7 @@ pub fn fk_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
 #[inline]
 pub fn fk_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { fk_with_many_avx2(q, p, out) };
     }
     fk_with_many_portable(q, p, out)
@@ -2412,7 +2412,7 @@ fn jacobian_lanes<V: Lane>(
 #[inline]
 pub fn jacobian_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { jacobian_many_avx2(q, p, out) };
     }
     jacobian_many_portable(q, p, out)
@@ -3049,7 +3049,7 @@ pub fn inverse_dynamics_many(
     out: &mut [[f64; DOF]],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { inverse_dynamics_many_avx2(q, qd, qdd, out) };
     }
     inverse_dynamics_many_portable(q, qd, qdd, out)
@@ -3105,7 +3105,7 @@ pub fn inverse_dynamics_with_many(
     out: &mut [[f64; DOF]],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { inverse_dynamics_with_many_avx2(q, qd, qdd, p, out) };
     }
     inverse_dynamics_with_many_portable(q, qd, qdd, p, out)
@@ -3300,7 +3300,7 @@ fn gravity_lanes<V: Lane>(
 #[inline]
 pub fn gravity_many(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { gravity_many_avx2(q, out) };
     }
     gravity_many_portable(q, out)
@@ -3330,7 +3330,7 @@ pub fn gravity_many_avx2(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
 #[inline]
 pub fn gravity_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { gravity_with_many_avx2(q, p, out) };
     }
     gravity_with_many_portable(q, p, out)
@@ -3868,7 +3868,7 @@ fn mass_matrix_lanes<V: Lane>(
 #[inline]
 pub fn mass_matrix_many(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { mass_matrix_many_avx2(q, out) };
     }
     mass_matrix_many_portable(q, out)
@@ -3902,7 +3902,7 @@ pub fn mass_matrix_with_many(
     out: &mut [[[f64; DOF]; DOF]],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
+    if simd() != Simd::Portable {
         return unsafe { mass_matrix_with_many_avx2(q, p, out) };
     }
     mass_matrix_with_many_portable(q, p, out)
@@ -4865,20 +4865,42 @@ pub mod support {
         }
     }
 
-    /// Whether the CPU has AVX2 and FMA, detected on the first call and remembered.
+    /// What the CPU has for the batch bodies, widest first.
+    #[cfg(target_arch = "x86_64")]
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Simd {
+        /// Neither AVX2 nor FMA: the `_portable` bodies (SSE2).
+        Portable,
+        /// AVX2 and FMA: the `_avx2` bodies.
+        Avx2,
+        /// AVX2, FMA, AVX-512F and AVX-512VL: the `_avx512` bodies of an `f32` module,
+        /// the `_avx2` ones of an `f64` module (which has no other).
+        Avx512,
+    }
+
+    /// The bodies this CPU runs, detected on the first call and remembered.
     #[cfg(target_arch = "x86_64")]
     #[inline]
-    pub fn avx2_fma() -> bool {
+    pub fn simd() -> Simd {
         use core::sync::atomic::{AtomicU8, Ordering};
         static DETECTED: AtomicU8 = AtomicU8::new(0);
         match DETECTED.load(Ordering::Relaxed) {
             0 => {
-                let yes = std::arch::is_x86_feature_detected!("avx2")
+                let avx2 = std::arch::is_x86_feature_detected!("avx2")
                     && std::arch::is_x86_feature_detected!("fma");
-                DETECTED.store(if yes { 2 } else { 1 }, Ordering::Relaxed);
-                yes
+                let avx512 = avx2 && std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl");
+                let level = match (avx2, avx512) {
+                    (_, true) => Simd::Avx512,
+                    (true, false) => Simd::Avx2,
+                    (false, false) => Simd::Portable,
+                };
+                DETECTED.store(level as u8 + 1, Ordering::Relaxed);
+                level
             }
-            state => state == 2,
+            1 => Simd::Portable,
+            2 => Simd::Avx2,
+            _ => Simd::Avx512,
         }
     }
 }

@@ -246,6 +246,15 @@ fn generated_functions_do_not_allocate() {
                 let mut jac = [[[0.0f32; m::DOF]; 6]; 2 * m::LANES + 3];
                 no_alloc!(stringify!($name), "fk_many (f32)", m::fk_many(black_box(&qs), &mut out));
                 no_alloc!(stringify!($name), "jacobian_many (f32)", m::jacobian_many(black_box(&qs), black_box(&m::Params::DEFAULT), &mut jac));
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                    && std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                    no_alloc!(stringify!($name), "fk_many_avx512 (f32)", unsafe { m::fk_many_avx512(black_box(&qs), &mut out) });
+                }
             }
         )*};
     }

@@ -27,6 +27,18 @@ fn avx2() -> bool {
     }
 }
 
+/// Whether the bodies compiled for AVX-512 (F and VL, beside AVX2 and FMA) can run here.
+fn avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        avx2() && std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// The batch lengths checked for a lane width.
 fn lengths(lanes: usize) -> [usize; 6] {
     [0, 1, lanes - 1, lanes + 1, 2 * lanes + 3, 1000]
@@ -148,6 +160,11 @@ macro_rules! robot_test {
                     if avx2() {
                         // SAFETY: the CPU has AVX2 and FMA.
                         bodies32.push(("avx2", |q, p, o| unsafe { s::fk_with_many_avx2(q, p, o) }));
+                    }
+                    #[cfg(target_arch = "x86_64")]
+                    if avx512() {
+                        // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                        bodies32.push(("avx512", |q, p, o| unsafe { s::fk_with_many_avx512(q, p, o) }));
                     }
                     assert_eq!(s::LANES, 8);
                     for n in lengths(s::LANES) {
@@ -392,22 +409,57 @@ fn fifty_nine_points_match_the_scalar_functions() {
         (1 + k * 7 / 58, [0.01 * j as f64 - 0.04, 0.02 * ((3 * j) % 5) as f64 - 0.04, 0.03 * j as f64 - 0.12])
     };
     let scale = 1.0 + 0.333 + 0.316 + 0.384 + 0.0825 * 2.0 + 0.088 + 0.107 + 0.1034;
+    // Every point at `q`, by the scalar functions.
+    let want = |q: &[f64; 7]| -> Vec<[f64; 3]> {
+        let frames = g::fk_all(q, &g::Params::DEFAULT);
+        g::POINTS
+            .iter()
+            .map(|name| match name.strip_prefix('s') {
+                Some(s) => {
+                    let (link, p) = sphere(s.parse().expect("s and a number"));
+                    let t = frames[link - 1];
+                    std::array::from_fn(|r| t[r][0] * p[0] + t[r][1] * p[1] + t[r][2] * p[2] + t[r][3])
+                }
+                None => g::tcp_in_0(q),
+            })
+            .collect()
+    };
     for n in lengths(g::LANES) {
         for (body, f) in &bodies {
             let mut out = vec![[[f64::NAN; 3]; 59]; n];
             f(&q[..n], &mut out);
             for (i, got) in out.iter().enumerate() {
-                let frames = g::fk_all(&q[i], &g::Params::DEFAULT);
-                for (k, name) in g::POINTS.iter().enumerate() {
-                    let want = match name.strip_prefix('s') {
-                        Some(s) => {
-                            let (link, p) = sphere(s.parse().expect("s and a number"));
-                            let t = frames[link - 1];
-                            std::array::from_fn(|r| t[r][0] * p[0] + t[r][1] * p[1] + t[r][2] * p[2] + t[r][3])
-                        }
-                        None => g::tcp_in_0(&q[i]),
-                    };
+                for (k, (name, want)) in g::POINTS.iter().zip(want(&q[i])).enumerate() {
                     assert!(close(&got[k], &want, 1e-15 * scale), "{body} n={n} #{i} {name}: {:?} vs {want:?}", got[k]);
+                }
+            }
+        }
+    }
+    // f32 (eight lanes), each body, at the same configurations rounded to f32: within f32's
+    // rounding of the scalar f64 points there.
+    use dhgen_tests::generated::spheres_single::panda_spheres as s;
+    type PointsMany32 = fn(&[[f32; 7]], &mut [[[f32; 3]; 59]]);
+    let mut bodies32: Vec<(&str, PointsMany32)> =
+        vec![("dispatched", s::points_many), ("portable", s::points_many_portable)];
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        // SAFETY: the CPU has AVX2 and FMA.
+        bodies32.push(("avx2", |q, o| unsafe { s::points_many_avx2(q, o) }));
+    }
+    #[cfg(target_arch = "x86_64")]
+    if avx512() {
+        // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+        bodies32.push(("avx512", |q, o| unsafe { s::points_many_avx512(q, o) }));
+    }
+    let q32: Vec<[f32; 7]> = q.iter().map(|q| q.map(|x| x as f32)).collect();
+    for n in lengths(s::LANES) {
+        for (body, f) in &bodies32 {
+            let mut out = vec![[[f32::NAN; 3]; 59]; n];
+            f(&q32[..n], &mut out);
+            for (i, got) in out.iter().enumerate() {
+                for (k, (name, want)) in s::POINTS.iter().zip(want(&q32[i].map(f64::from))).enumerate() {
+                    let got = got[k].map(f64::from);
+                    assert!(close(&got, &want, 2e-6 * scale), "f32 {body} n={n} #{i} {name}: {got:?} vs {want:?}");
                 }
             }
         }

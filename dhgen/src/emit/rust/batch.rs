@@ -579,11 +579,26 @@ fn entry(
     } else {
         " If `q` and `out` differ in length (as `copy_from_slice`).".to_string()
     };
+    // `f32` modules have a third body, the AVX2 one compiled for AVX-512F and VL too: measured,
+    // its thirty-two registers made the Panda's `f32` `fk_many` 18% and its 59 points 40%
+    // faster, where in `f64` they gained 4-9% on the PUMA and the UR5 and lost 12% on the points.
+    let wide = opts.scalar == Scalar::F32;
+    let lanes_doc: &[&str] = if wide {
+        &[
+            " The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body",
+            " compiled for AVX2 and FMA runs when the CPU has them (in AVX-512's thirty-two registers",
+            " when it has AVX-512F and VL too).",
+        ]
+    } else {
+        &[
+            " The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body",
+            " compiled for AVX2 and FMA runs when the CPU has them.",
+        ]
+    };
     let docs = quote! {
         #[doc = #doc]
         ///
-        /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-        /// compiled for AVX2 and FMA runs when the CPU has them.
+        #(#[doc = #lanes_doc])*
         ///
         /// # Panics
         #[doc = #panics]
@@ -598,18 +613,47 @@ fn entry(
     }
     let portable = format_ident!("{name}_portable");
     let avx2 = format_ident!("{name}_avx2");
+    let avx512 = format_ident!("{name}_avx512");
     let doc_portable = format!(" [`{name}`] with its portable body (SSE2 on x86-64), whatever the CPU.");
     let doc_avx2 = format!(
         " [`{name}`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`)."
     );
+    let doc_avx512 = format!(
+        " [`{name}`] with its AVX2 body compiled for AVX-512F and VL too (the same 256-bit lanes, in thirty-two registers where AVX2 has sixteen): call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`)."
+    );
+    let dispatch = if wide {
+        quote! {
+            #[cfg(target_arch = "x86_64")]
+            match simd() {
+                Simd::Avx512 => return unsafe { #avx512(#pass) },
+                Simd::Avx2 => return unsafe { #avx2(#pass) },
+                Simd::Portable => {}
+            }
+        }
+    } else {
+        quote! {
+            #[cfg(target_arch = "x86_64")]
+            if simd() != Simd::Portable {
+                return unsafe { #avx2(#pass) };
+            }
+        }
+    };
+    let wide_body = wide.then(|| {
+        quote! {
+            #[doc = #doc_avx512]
+            #[doc(hidden)]
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+            pub fn #avx512(#args) {
+                #avx_run
+            }
+        }
+    });
     quote! {
         #docs
         #[inline]
         pub fn #name(#args) {
-            #[cfg(target_arch = "x86_64")]
-            if avx2_fma() {
-                return unsafe { #avx2(#pass) };
-            }
+            #dispatch
             #portable(#pass)
         }
 
@@ -626,6 +670,8 @@ fn entry(
         pub fn #avx2(#args) {
             #avx_run
         }
+
+        #wide_body
     }
 }
 
@@ -855,21 +901,44 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     if !opts.no_std {
         out.extend(avx(opts));
         out.extend(quote! {
-            /// Whether the CPU has AVX2 and FMA, detected on the first call and remembered.
+            /// What the CPU has for the batch bodies, widest first.
+            #[cfg(target_arch = "x86_64")]
+            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+            pub enum Simd {
+                /// Neither AVX2 nor FMA: the `_portable` bodies (SSE2).
+                Portable,
+                /// AVX2 and FMA: the `_avx2` bodies.
+                Avx2,
+                /// AVX2, FMA, AVX-512F and AVX-512VL: the `_avx512` bodies of an `f32` module,
+                /// the `_avx2` ones of an `f64` module (which has no other).
+                Avx512,
+            }
+
+            /// The bodies this CPU runs, detected on the first call and remembered.
             #[cfg(target_arch = "x86_64")]
             #[inline]
-            pub fn avx2_fma() -> bool {
+            pub fn simd() -> Simd {
                 use core::sync::atomic::{AtomicU8, Ordering};
-                // 0: not detected yet; 1: no; 2: yes.
+                // 0: not detected yet; then 1 + the level.
                 static DETECTED: AtomicU8 = AtomicU8::new(0);
                 match DETECTED.load(Ordering::Relaxed) {
                     0 => {
-                        let yes = std::arch::is_x86_feature_detected!("avx2")
+                        let avx2 = std::arch::is_x86_feature_detected!("avx2")
                             && std::arch::is_x86_feature_detected!("fma");
-                        DETECTED.store(if yes { 2 } else { 1 }, Ordering::Relaxed);
-                        yes
+                        let avx512 = avx2
+                            && std::arch::is_x86_feature_detected!("avx512f")
+                            && std::arch::is_x86_feature_detected!("avx512vl");
+                        let level = match (avx2, avx512) {
+                            (_, true) => Simd::Avx512,
+                            (true, false) => Simd::Avx2,
+                            (false, false) => Simd::Portable,
+                        };
+                        DETECTED.store(level as u8 + 1, Ordering::Relaxed);
+                        level
                     }
-                    state => state == 2,
+                    1 => Simd::Portable,
+                    2 => Simd::Avx2,
+                    _ => Simd::Avx512,
                 }
             }
         });

@@ -80,7 +80,10 @@ fn main() {
     );
     let path = dir.join("puma560_wide.toml");
     write(&path, &wide);
-    compile_set(dhgen::Builder::new().batch(false), &out, "wide", &[path]);
+    // And a Cartesian gantry with a spherical wrist, every joint limited: its closed form solves
+    // the strokes first, each outside the main loop, so a stroke out of its limits ends the
+    // whole solve (`tests/ik.rs`).
+    compile_set(dhgen::Builder::new().batch(false), &out, "wide", &[path, PathBuf::from("robots_extra/gantry.toml")]);
     write(&out.join("const_tables.rs"), &const_tables(&robots));
 
     // The URDF fixtures, each read from base_link to tool0: `tests/urdf.rs` checks the

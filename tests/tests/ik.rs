@@ -424,6 +424,50 @@ fn wide_limits_list_every_turn() {
     assert!(three >= 5, "three turns fitted at {three} poses only");
 }
 
+/// A closed form ends a branch at its first joint outside the limits, and loses no solution by
+/// it: the gantry of `tests/robots_extra/gantry.toml` (PPP and a spherical wrist, every joint
+/// limited, its strokes solved first and outside any loop) finds q at random configurations
+/// within its limits, as many solutions as the interpreter (which solves every branch and drops
+/// them after), each within the limits and on the pose; a stroke out of its limits gives none,
+/// where without the limits there are solutions.
+#[test]
+fn limits_end_branches_and_lose_no_solution() {
+    let gantry = dhgen_tests::generated::wide::ROBOTS.iter().find(|r| r.name == "gantry").expect("built");
+    let mut kin = derive(&dhgen_tests::root().join("tests/robots_extra/gantry.toml"));
+    let ik = Ik::derive(&mut kin);
+    assert!(matches!(ik.method, Method::Analytic(_)), "the gantry has a closed form");
+    let params = kin.robot.defaults();
+    let chain = oracle(&kin.robot, &params);
+    let plain = Plain::new(&kin.robot, &params);
+    let limits: Vec<[f64; 2]> = kin.robot.joints.iter().map(|j| j.limits.expect("every joint limited")).collect();
+    let mut rng = 0x9a47_u64;
+    let mut draw = |lo: f64, hi: f64| {
+        rng = rng.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        lo + (hi - lo) * ((rng >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    for _ in 0..200 {
+        let mut q: Vec<f64> = limits.iter().map(|[lo, hi]| draw(*lo + 0.01, *hi - 0.01)).collect();
+        if q[4].abs() < 0.2 {
+            q[4] = 0.2_f64.copysign(q[4]);
+        }
+        let target = chain.fk_end(&q);
+        let got = (gantry.ik)(&flat(&target), &q, &params).expect("slices");
+        assert!(got.iter().any(|(s, _)| same(&kin.robot, s, &q)), "q = {q:?} not among {got:?}");
+        for (s, _) in &got {
+            assert!(s.iter().zip(&limits).all(|(x, [lo, hi])| *x >= lo - 1e-9 && *x <= hi + 1e-9), "{s:?}");
+            assert!(plain_error(&plain, s, &target) <= 1e-9, "{s:?}");
+        }
+        let lib = ik.solve(&kin, &target, &params, &q);
+        assert_eq!(got.len(), lib.solutions.len(), "at q = {q:?}: {got:?} against {:?}", lib.solutions);
+    }
+    // The first stroke past its upper limit (1.0): no solution within the limits, some without.
+    let q = [1.2, 0.4, 0.3, 0.5, 0.7, -0.2];
+    let target = chain.fk_end(&q);
+    assert!((gantry.ik)(&flat(&target), &q, &params).expect("slices").is_empty());
+    let lib = ik.solve(&kin, &target, &params, &q);
+    assert!(lib.solutions.is_empty() && !lib.outside_limits.is_empty(), "{lib:?}");
+}
+
 /// The numeric solver finds every reachable pose of the 7-joint Panda from the default seed
 /// (zeros): q0 first, then its restarts. Before them, one run from zeros failed most poses. (The
 /// Panda has a closed form in `q7` now: the interpreter's is set aside for the numeric solver;

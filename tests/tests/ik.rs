@@ -440,13 +440,9 @@ fn limits_end_branches_and_lose_no_solution() {
     let chain = oracle(&kin.robot, &params);
     let plain = Plain::new(&kin.robot, &params);
     let limits: Vec<[f64; 2]> = kin.robot.joints.iter().map(|j| j.limits.expect("every joint limited")).collect();
-    let mut rng = 0x9a47_u64;
-    let mut draw = |lo: f64, hi: f64| {
-        rng = rng.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        lo + (hi - lo) * ((rng >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut rng = dhgen_tests::families::Rng(0x9a47);
     for _ in 0..200 {
-        let mut q: Vec<f64> = limits.iter().map(|[lo, hi]| draw(*lo + 0.01, *hi - 0.01)).collect();
+        let mut q: Vec<f64> = limits.iter().map(|[lo, hi]| lo + 0.01 + (hi - lo - 0.02) * rng.uniform()).collect();
         if q[4].abs() < 0.2 {
             q[4] = 0.2_f64.copysign(q[4]);
         }

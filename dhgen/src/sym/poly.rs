@@ -569,14 +569,20 @@ impl Ctx {
     }
 
     /// `(cos x, sin x)` of a reduced angle (π part in `[0, π/2)`) that is π/4, π/6 or π/3
-    /// exactly.
+    /// exactly (only a constant angle can be; the values are built for it alone).
     fn exact(&self, x: &Angle) -> Option<(Poly, Poly)> {
+        let [(super::angle::AngleTerm::Pi, k)] = x.terms() else { return None };
         let half = num::ratio(1, 2);
-        let (root2, root3) = (self.sqrt2().scale(&half), self.sqrt3().scale(&half));
-        [(4, root2.clone(), root2), (6, root3.clone(), Poly::constant(half.clone())), (3, Poly::constant(half), root3)]
-            .into_iter()
-            .find(|(n, _, _)| *x == Angle::pi(num::ratio(1, *n)))
-            .map(|(_, c, s)| (c, s))
+        let root = |r: Poly| r.scale(&half);
+        if *k == num::ratio(1, 4) {
+            Some((root(self.sqrt2()), root(self.sqrt2())))
+        } else if *k == num::ratio(1, 6) {
+            Some((root(self.sqrt3()), Poly::constant(half.clone())))
+        } else if *k == num::ratio(1, 3) {
+            Some((Poly::constant(half.clone()), root(self.sqrt3())))
+        } else {
+            None
+        }
     }
 
     fn cos_reduced(&mut self, x: &Angle) -> Poly {

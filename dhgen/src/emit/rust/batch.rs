@@ -580,8 +580,9 @@ fn entry(
         " If `q` and `out` differ in length (as `copy_from_slice`).".to_string()
     };
     // `f32` modules have a third body, the AVX2 one compiled for AVX-512F and VL too: measured,
-    // its thirty-two registers made the Panda's `f32` `fk_many` 18% and its 59 points 40%
-    // faster, where in `f64` they gained 4-9% on the PUMA and the UR5 and lost 12% on the points.
+    // its thirty-two registers made the Panda's `f32` 59 points 25-40% faster in every run (its
+    // `fk_many` gains were within the noise), where in `f64` they gained 4-9% on the PUMA and the
+    // UR5 and lost 12% on the points.
     let wide = opts.scalar == Scalar::F32;
     let lanes_doc: &[&str] = if wide {
         &[

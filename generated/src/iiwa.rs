@@ -714,91 +714,115 @@ pub fn ik_free_with(
                     let w4 = s4
                         * (c3 * (c2 * t6 - s2 * r33) + s3 * (c1 * r23 - s1 * r13))
                         - c4 * (c2 * r33 + s2 * t6);
-                    if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
-                        for (root4, (q6, s6, c6)) in roots.into_iter().enumerate() {
-                            if !(singular1 || singular2 || singular3 || singular4
-                                || ik_fits(q6, IK_BOUNDS[5], IK_REVOLUTE[5]))
-                            {
-                                continue;
-                            }
-                            let br4 = br2 | (root4 as u8) << 2u32;
-                            let t7 = c3 * s6;
-                            let t8 = s3 * s6;
-                            let t9 = t8 * c4;
-                            let t10 = s3 * s4;
-                            let t11 = c3 * s2;
-                            let rows5 = [
-                                [-t7, -t9, s1 * r13 - t10 * c6 - c1 * r23],
-                                [
-                                    0.0,
-                                    -s4 * s6,
-                                    c4 * c6 - c2 * r33 - s2 * (c1 * r13 + s1 * r23),
-                                ],
-                                [
-                                    -t8 * s2,
-                                    s6 * (t11 * c4 - s4 * c2),
-                                    c6 * (t11 * s4 + c4 * c2) - r33,
-                                ],
-                                [
-                                    -p.d7 * t7,
-                                    -p.d7 * t9,
-                                    s1 * px - t10 * (p.d5 + p.d7 * c6) - c1 * py,
-                                ],
-                            ];
-                            let (q5, s5, c5, singular5) = match ik_sincos_system(
-                                &rows5,
-                                &[0, 0, 0, 1],
-                                IK_SCALE,
-                            ) {
-                                Some(((u, s, c), weak)) => (u, s, c, weak),
-                                None => {
-                                    let (u, s, c) = ik_angle(seed5);
-                                    (u, s, c, true)
-                                }
-                            };
-                            if !(singular1 || singular2 || singular3 || singular4
-                                || singular5 || ik_fits(q5, IK_BOUNDS[4], IK_REVOLUTE[4]))
-                            {
-                                continue;
-                            }
-                            let t12 = s6 * r12;
-                            let t13 = s6 * r11;
-                            let t14 = c1 * s2;
-                            let rows6 = [
-                                [s6 * r32, -s6 * r31, c3 * s4 * s2 + c4 * c2 - c6 * r33],
-                                [r31, r32, s2 * (c3 * c4 * s5 + s3 * c5) - s4 * c2 * s5],
-                                [
-                                    t12,
-                                    -t13,
-                                    c4 * t14 - s4 * (c3 * c1 * c2 - s3 * s1) - c6 * r13,
-                                ],
-                                [
-                                    -p.d5 * t12,
-                                    p.d5 * t13,
-                                    p.d3 * t14 + r13 * (p.d7 + p.d5 * c6) - px,
-                                ],
-                            ];
-                            let (q7, _, _, singular6) = match ik_sincos_system(
-                                &rows6,
-                                &[0, 0, 0, 1],
-                                IK_SCALE,
-                            ) {
-                                Some(((u, s, c), weak)) => (u, s, c, weak),
-                                None => {
-                                    let (u, s, c) = ik_angle(seed7);
-                                    (u, s, c, true)
-                                }
-                            };
-                            ik_accept(
-                                &mut out,
-                                [q1, q2, q3, q4, q5, q6, q7],
-                                br4,
-                                singular1 || singular2 || singular3 || singular4
-                                    || singular5 || singular6,
-                                target,
-                                p,
-                            );
+                    if let Some(([(q6, s6, c6), _], singular4)) = ik_sincos_roots(
+                        0.0,
+                        -1.0,
+                        w4,
+                    ) {
+                        if !(singular1 || singular2 || singular3 || singular4
+                            || ik_fits(q6, IK_BOUNDS[5], IK_REVOLUTE[5])
+                            || ik_fits(-q6, IK_BOUNDS[5], IK_REVOLUTE[5]))
+                        {
+                            continue;
                         }
+                        let t7 = c3 * s6;
+                        let t8 = s3 * s6;
+                        let t9 = t8 * c4;
+                        let t10 = s3 * s4;
+                        let t11 = c3 * s2;
+                        let rows5 = [
+                            [-t7, -t9, s1 * r13 - t10 * c6 - c1 * r23],
+                            [
+                                0.0,
+                                -s4 * s6,
+                                c4 * c6 - c2 * r33 - s2 * (c1 * r13 + s1 * r23),
+                            ],
+                            [
+                                -t8 * s2,
+                                s6 * (t11 * c4 - s4 * c2),
+                                c6 * (t11 * s4 + c4 * c2) - r33,
+                            ],
+                            [
+                                -p.d7 * t7,
+                                -p.d7 * t9,
+                                s1 * px - t10 * (p.d5 + p.d7 * c6) - c1 * py,
+                            ],
+                        ];
+                        let (q5, s5, c5, singular5) = match ik_sincos_system(
+                            &rows5,
+                            &[0, 0, 0, 1],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed5);
+                                (u, s, c, true)
+                            }
+                        };
+                        if !(singular1 || singular2 || singular3 || singular4
+                            || singular5 || ik_fits(q5, IK_BOUNDS[4], IK_REVOLUTE[4])
+                            || ik_fits(
+                                q5 + core::f64::consts::PI,
+                                IK_BOUNDS[4],
+                                IK_REVOLUTE[4],
+                            ))
+                        {
+                            continue;
+                        }
+                        let t12 = s6 * r12;
+                        let t13 = s6 * r11;
+                        let t14 = c1 * s2;
+                        let rows6 = [
+                            [s6 * r32, -s6 * r31, c3 * s4 * s2 + c4 * c2 - c6 * r33],
+                            [r31, r32, s2 * (c3 * c4 * s5 + s3 * c5) - s4 * c2 * s5],
+                            [
+                                t12,
+                                -t13,
+                                c4 * t14 - s4 * (c3 * c1 * c2 - s3 * s1) - c6 * r13,
+                            ],
+                            [
+                                -p.d5 * t12,
+                                p.d5 * t13,
+                                p.d3 * t14 + r13 * (p.d7 + p.d5 * c6) - px,
+                            ],
+                        ];
+                        let (q7, _, _, singular6) = match ik_sincos_system(
+                            &rows6,
+                            &[0, 0, 0, 1],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed7);
+                                (u, s, c, true)
+                            }
+                        };
+                        ik_accept(
+                            &mut out,
+                            [q1, q2, q3, q4, q5, q6, q7],
+                            br2,
+                            singular1 || singular2 || singular3 || singular4 || singular5
+                                || singular6,
+                            target,
+                            p,
+                        );
+                        ik_accept(
+                            &mut out,
+                            [
+                                q1,
+                                q2,
+                                q3,
+                                q4,
+                                ik_wrap(q5 + core::f64::consts::PI),
+                                ik_wrap(-q6),
+                                ik_wrap(q7 + core::f64::consts::PI),
+                            ],
+                            br2 | 4,
+                            singular1 || singular2 || singular3 || singular4 || singular5
+                                || singular6,
+                            target,
+                            p,
+                        );
                     }
                 }
             }
@@ -824,7 +848,9 @@ pub fn ik_numeric_with(
 }
 
 /// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
-/// rounding left it short).
+/// rounding left it short). Inlined at its few call sites (a closed form's leaves), where
+/// `q` stays in registers: passed through memory, its reload waited on the stores.
+#[inline(always)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -1439,9 +1465,11 @@ pub mod support {
             return None;
         }
         let r = ik_sqrt(d.max(0.0));
-        let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-        let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-        let u1 = ik_atan2(s1, c1);
+        let (sn1, cn1) = (w * x - r * y, r * x + w * y);
+        let inv = 1.0 / rho2;
+        let (s1, c1) = (sn1 * inv, cn1 * inv);
+        let (s2, c2) = ((w * x + r * y) * inv, (w * y - r * x) * inv);
+        let u1 = ik_atan2(sn1, cn1);
         let u2 = if x == 0.0 {
             -u1
         } else if y == 0.0 {
@@ -1486,13 +1514,14 @@ pub mod support {
         if det.is_nan() || det <= IK_SINGULAR * trace * trace {
             return None;
         }
-        let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+        let (s, c) = (a22 * b1 - a12 * b2, a11 * b2 - a12 * b1);
         let n = ik_sqrt(s * s + c * c);
         if n == 0.0 {
             return None;
         }
-        let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
-        Some(((ik_atan2(s, c), s / n, c / n), weak))
+        let weak = det < IK_COND * trace * trace || ik_abs(n - det) > IK_WEAK * det;
+        let inv = 1.0 / n;
+        Some(((ik_atan2(s, c), s * inv, c * inv), weak))
     }
 
     /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.

@@ -675,7 +675,9 @@ pub fn ik_numeric_with(
 }
 
 /// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
-/// rounding left it short).
+/// rounding left it short). Inlined at its few call sites (a closed form's leaves), where
+/// `q` stays in registers: passed through memory, its reload waited on the stores.
+#[inline(always)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],

@@ -750,72 +750,96 @@ pub fn ik_free_with(
                     let t15 = c7 * r31 - s7 * r32;
                     let w4 = c4 * (c6 * r33 - s6 * t15)
                         - s4 * (c5 * (c6 * t15 + s6 * r33) + s5 * (c7 * r32 + s7 * r31));
-                    if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
-                        for (root4, (q2, s2, c2)) in roots.into_iter().enumerate() {
-                            if !(singular1 || singular2 || singular3 || singular4
-                                || ik_fits(q2, IK_BOUNDS[1], IK_REVOLUTE[1]))
-                            {
-                                continue;
-                            }
-                            let br4 = br2 | (root4 as u8) << 2u32;
-                            let t16 = c7 * r31 - s7 * r32;
-                            let t17 = c4 * s2;
-                            let t18 = c7 * r32;
-                            let t19 = s7 * r31;
-                            let t20 = s4 * c2;
-                            let t21 = c6 * t16;
-                            let t22 = s6 * r33;
-                            let rows5 = [
-                                [0.0, -s4 * s2, c4 * c2 + c6 * r33 - s6 * t16],
-                                [-c5 * s2, -t17 * s5, t18 + t19 - t20 * s5],
-                                [-s2, 0.0, c5 * (t18 + t19) - s5 * (t21 + t22)],
-                                [-s5 * s2, t17 * c5, t20 * c5 - t21 - t22],
-                            ];
-                            let (q3, s3, c3, singular5) = match ik_sincos_system(
-                                &rows5,
-                                &[0, 0, 0, 0],
-                                IK_SCALE,
-                            ) {
-                                Some(((u, s, c), weak)) => (u, s, c, weak),
-                                None => {
-                                    let (u, s, c) = ik_angle(seed3);
-                                    (u, s, c, true)
-                                }
-                            };
-                            if !(singular1 || singular2 || singular3 || singular4
-                                || singular5 || ik_fits(q3, IK_BOUNDS[2], IK_REVOLUTE[2]))
-                            {
-                                continue;
-                            }
-                            let t23 = s4 * s3;
-                            let t24 = s4 * c2 * c3 - c4 * s2;
-                            let rows6 = [
-                                [r13, -r23, -t23 * c6 - s6 * (c4 * c5 * s3 + s5 * c3)],
-                                [s2 * r23, s2 * r13, s4 * c5 * s6 - c4 * c6 - c2 * r33],
-                                [-t23, t24, c6 * r13 - s6 * (c7 * r11 - s7 * r12)],
-                                [t24, t23, c6 * r23 - s6 * (c7 * r21 - s7 * r22)],
-                            ];
-                            let (q1, _, _, singular6) = match ik_sincos_system(
-                                &rows6,
-                                &[0, 0, 0, 0],
-                                IK_SCALE,
-                            ) {
-                                Some(((u, s, c), weak)) => (u, s, c, weak),
-                                None => {
-                                    let (u, s, c) = ik_angle(seed1);
-                                    (u, s, c, true)
-                                }
-                            };
-                            ik_accept(
-                                &mut out,
-                                [q1, q2, q3, q4, q5, q6, q7],
-                                br4,
-                                singular1 || singular2 || singular3 || singular4
-                                    || singular5 || singular6,
-                                target,
-                                p,
-                            );
+                    if let Some(([(q2, s2, c2), _], singular4)) = ik_sincos_roots(
+                        0.0,
+                        -1.0,
+                        w4,
+                    ) {
+                        if !(singular1 || singular2 || singular3 || singular4
+                            || ik_fits(q2, IK_BOUNDS[1], IK_REVOLUTE[1])
+                            || ik_fits(-q2, IK_BOUNDS[1], IK_REVOLUTE[1]))
+                        {
+                            continue;
                         }
+                        let t16 = c7 * r31 - s7 * r32;
+                        let t17 = c4 * s2;
+                        let t18 = c7 * r32;
+                        let t19 = s7 * r31;
+                        let t20 = s4 * c2;
+                        let t21 = c6 * t16;
+                        let t22 = s6 * r33;
+                        let rows5 = [
+                            [0.0, -s4 * s2, c4 * c2 + c6 * r33 - s6 * t16],
+                            [-c5 * s2, -t17 * s5, t18 + t19 - t20 * s5],
+                            [-s2, 0.0, c5 * (t18 + t19) - s5 * (t21 + t22)],
+                            [-s5 * s2, t17 * c5, t20 * c5 - t21 - t22],
+                        ];
+                        let (q3, s3, c3, singular5) = match ik_sincos_system(
+                            &rows5,
+                            &[0, 0, 0, 0],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed3);
+                                (u, s, c, true)
+                            }
+                        };
+                        if !(singular1 || singular2 || singular3 || singular4
+                            || singular5 || ik_fits(q3, IK_BOUNDS[2], IK_REVOLUTE[2])
+                            || ik_fits(
+                                q3 + core::f64::consts::PI,
+                                IK_BOUNDS[2],
+                                IK_REVOLUTE[2],
+                            ))
+                        {
+                            continue;
+                        }
+                        let t23 = s4 * s3;
+                        let t24 = s4 * c2 * c3 - c4 * s2;
+                        let rows6 = [
+                            [r13, -r23, -t23 * c6 - s6 * (c4 * c5 * s3 + s5 * c3)],
+                            [s2 * r23, s2 * r13, s4 * c5 * s6 - c4 * c6 - c2 * r33],
+                            [-t23, t24, c6 * r13 - s6 * (c7 * r11 - s7 * r12)],
+                            [t24, t23, c6 * r23 - s6 * (c7 * r21 - s7 * r22)],
+                        ];
+                        let (q1, _, _, singular6) = match ik_sincos_system(
+                            &rows6,
+                            &[0, 0, 0, 0],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed1);
+                                (u, s, c, true)
+                            }
+                        };
+                        ik_accept(
+                            &mut out,
+                            [q1, q2, q3, q4, q5, q6, q7],
+                            br2,
+                            singular1 || singular2 || singular3 || singular4 || singular5
+                                || singular6,
+                            target,
+                            p,
+                        );
+                        ik_accept(
+                            &mut out,
+                            [
+                                ik_wrap(q1 + core::f64::consts::PI),
+                                ik_wrap(-q2),
+                                ik_wrap(q3 + core::f64::consts::PI),
+                                q4,
+                                q5,
+                                q6,
+                                q7,
+                            ],
+                            br2 | 4,
+                            singular1 || singular2 || singular3 || singular4 || singular5
+                                || singular6,
+                            target,
+                            p,
+                        );
                     }
                 }
             }
@@ -900,7 +924,9 @@ pub fn ik_numeric_with(
 }
 
 /// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
-/// rounding left it short).
+/// rounding left it short). Inlined at its few call sites (a closed form's leaves), where
+/// `q` stays in registers: passed through memory, its reload waited on the stores.
+#[inline(always)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -1184,7 +1210,7 @@ pub fn t0_hand_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         q4,
         q5,
         q6,
-        q7 + 0.7853981633974483,
+        q7 + core::f64::consts::FRAC_PI_4,
     ]);
     let t0 = c5 * c6;
     let t1 = t0 * s_1 - s5 * c_1;
@@ -1259,7 +1285,7 @@ pub fn t_hand_0_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         q4,
         q5,
         q6,
-        q7 + 0.7853981633974483,
+        q7 + core::f64::consts::FRAC_PI_4,
     ]);
     let t0 = c5 * c6;
     let t1 = t0 * s_1 - s5 * c_1;
@@ -7702,9 +7728,11 @@ pub mod support {
             return None;
         }
         let r = ik_sqrt(d.max(0.0));
-        let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-        let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-        let u1 = ik_atan2(s1, c1);
+        let (sn1, cn1) = (w * x - r * y, r * x + w * y);
+        let inv = 1.0 / rho2;
+        let (s1, c1) = (sn1 * inv, cn1 * inv);
+        let (s2, c2) = ((w * x + r * y) * inv, (w * y - r * x) * inv);
+        let u1 = ik_atan2(sn1, cn1);
         let u2 = if x == 0.0 {
             -u1
         } else if y == 0.0 {
@@ -7749,13 +7777,14 @@ pub mod support {
         if det.is_nan() || det <= IK_SINGULAR * trace * trace {
             return None;
         }
-        let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+        let (s, c) = (a22 * b1 - a12 * b2, a11 * b2 - a12 * b1);
         let n = ik_sqrt(s * s + c * c);
         if n == 0.0 {
             return None;
         }
-        let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
-        Some(((ik_atan2(s, c), s / n, c / n), weak))
+        let weak = det < IK_COND * trace * trace || ik_abs(n - det) > IK_WEAK * det;
+        let inv = 1.0 / n;
+        Some(((ik_atan2(s, c), s * inv, c * inv), weak))
     }
 
     /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.

@@ -431,7 +431,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                         [t7 - p.a2 - t6, -t3 - t4, -pz],
                         [c1 * t5, -c1 * t8, p.d3 * s1 - px],
                     ];
-                    let (q2, _, _, singular3) = match ik_sincos_system(
+                    let (q2, s2, c2, singular3) = match ik_sincos_system(
                         &rows3,
                         &[1, 1, 1, 1],
                         IK_SCALE,
@@ -442,57 +442,75 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                             (u, s, c, true)
                         }
                     };
-                    let ([s23], [c23]) = sin_cos([q3 + q2]);
+                    let s23 = s3 * c2 + c3 * s2;
+                    let c23 = c3 * c2 - s3 * s2;
                     let w4 = s23 * (c1 * r13 + s1 * r23) - c23 * r33;
-                    if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
-                        for (root4, (q5, s5, c5)) in roots.into_iter().enumerate() {
-                            let br4 = br2 | (root4 as u8) << 2u32;
-                            let t9 = c23 * s5;
-                            let t10 = s23 * c5;
-                            let rows5 = [
-                                [0.0, s23 * s5, c23 * c5 - r33],
-                                [-s5, 0.0, c1 * r23 - s1 * r13],
-                                [-s1 * s5, c1 * t9, -c1 * t10 - r13],
-                                [c1 * s5, s1 * t9, -s1 * t10 - r23],
-                            ];
-                            let (q4, s4, _, singular5) = match ik_sincos_system(
-                                &rows5,
-                                &[0, 0, 0, 0],
-                                IK_SCALE,
-                            ) {
-                                Some(((u, s, c), weak)) => (u, s, c, weak),
-                                None => {
-                                    let (u, s, c) = ik_angle(seed4);
-                                    (u, s, c, true)
-                                }
-                            };
-                            let rows6 = [
-                                [-r31, -r32, s23 * s4],
-                                [-s5 * r12, s5 * r11, -c1 * s23 - c5 * r13],
-                                [-s5 * r22, s5 * r21, -s1 * s23 - c5 * r23],
-                                [-s5 * r32, s5 * r31, c23 - c5 * r33],
-                            ];
-                            let (q6, _, _, singular6) = match ik_sincos_system(
-                                &rows6,
-                                &[0, 0, 0, 0],
-                                IK_SCALE,
-                            ) {
-                                Some(((u, s, c), weak)) => (u, s, c, weak),
-                                None => {
-                                    let (u, s, c) = ik_angle(seed6);
-                                    (u, s, c, true)
-                                }
-                            };
-                            ik_accept(
-                                &mut out,
-                                [q1, q2, q3, q4, q5, q6],
-                                br4,
-                                singular1 || singular2 || singular3 || singular4
-                                    || singular5 || singular6,
-                                target,
-                                p,
-                            );
-                        }
+                    if let Some(([(q5, s5, c5), _], singular4)) = ik_sincos_roots(
+                        0.0,
+                        -1.0,
+                        w4,
+                    ) {
+                        let t9 = c23 * s5;
+                        let t10 = s23 * c5;
+                        let rows5 = [
+                            [0.0, s23 * s5, c23 * c5 - r33],
+                            [-s5, 0.0, c1 * r23 - s1 * r13],
+                            [-s1 * s5, c1 * t9, -c1 * t10 - r13],
+                            [c1 * s5, s1 * t9, -s1 * t10 - r23],
+                        ];
+                        let (q4, s4, _, singular5) = match ik_sincos_system(
+                            &rows5,
+                            &[0, 0, 0, 0],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed4);
+                                (u, s, c, true)
+                            }
+                        };
+                        let rows6 = [
+                            [-r31, -r32, s23 * s4],
+                            [-s5 * r12, s5 * r11, -c1 * s23 - c5 * r13],
+                            [-s5 * r22, s5 * r21, -s1 * s23 - c5 * r23],
+                            [-s5 * r32, s5 * r31, c23 - c5 * r33],
+                        ];
+                        let (q6, _, _, singular6) = match ik_sincos_system(
+                            &rows6,
+                            &[0, 0, 0, 0],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed6);
+                                (u, s, c, true)
+                            }
+                        };
+                        ik_accept(
+                            &mut out,
+                            [q1, q2, q3, q4, q5, q6],
+                            br2,
+                            singular1 || singular2 || singular3 || singular4 || singular5
+                                || singular6,
+                            target,
+                            p,
+                        );
+                        ik_accept(
+                            &mut out,
+                            [
+                                q1,
+                                q2,
+                                q3,
+                                ik_wrap(q4 + core::f64::consts::PI),
+                                ik_wrap(-q5),
+                                ik_wrap(q6 + core::f64::consts::PI),
+                            ],
+                            br2 | 4,
+                            singular1 || singular2 || singular3 || singular4 || singular5
+                                || singular6,
+                            target,
+                            p,
+                        );
                     }
                 }
             }
@@ -518,7 +536,9 @@ pub fn ik_numeric_with(
 }
 
 /// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
-/// rounding left it short).
+/// rounding left it short). Inlined at its few call sites (a closed form's leaves), where
+/// `q` stays in registers: passed through memory, its reload waited on the stores.
+#[inline(always)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -4062,9 +4082,11 @@ pub mod support {
             return None;
         }
         let r = ik_sqrt(d.max(0.0));
-        let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-        let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-        let u1 = ik_atan2(s1, c1);
+        let (sn1, cn1) = (w * x - r * y, r * x + w * y);
+        let inv = 1.0 / rho2;
+        let (s1, c1) = (sn1 * inv, cn1 * inv);
+        let (s2, c2) = ((w * x + r * y) * inv, (w * y - r * x) * inv);
+        let u1 = ik_atan2(sn1, cn1);
         let u2 = if x == 0.0 {
             -u1
         } else if y == 0.0 {
@@ -4109,13 +4131,14 @@ pub mod support {
         if det.is_nan() || det <= IK_SINGULAR * trace * trace {
             return None;
         }
-        let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+        let (s, c) = (a22 * b1 - a12 * b2, a11 * b2 - a12 * b1);
         let n = ik_sqrt(s * s + c * c);
         if n == 0.0 {
             return None;
         }
-        let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
-        Some(((ik_atan2(s, c), s / n, c / n), weak))
+        let weak = det < IK_COND * trace * trace || ik_abs(n - det) > IK_WEAK * det;
+        let inv = 1.0 / n;
+        Some(((ik_atan2(s, c), s * inv, c * inv), weak))
     }
 
     /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.

@@ -427,55 +427,72 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                         continue;
                     }
                     let w4 = -c2 * r33 - s2 * (c1 * r13 + s1 * r23);
-                    if let Some((roots, singular4)) = ik_sincos_roots(0.0, -1.0, w4) {
-                        for (root4, (q5, s5, c5)) in roots.into_iter().enumerate() {
-                            let br4 = br2 | (root4 as u8) << 2u32;
-                            let t0 = c2 * s5;
-                            let t1 = s2 * c5;
-                            let rows5 = [
-                                [s2 * s5, 0.0, c2 * c5 - r33],
-                                [0.0, s5, s1 * r13 - c1 * r23],
-                                [-c1 * t0, -s1 * s5, c1 * t1 - r13],
-                                [-s1 * t0, c1 * s5, s1 * t1 - r23],
-                            ];
-                            let (q4, _, c4, singular5) = match ik_sincos_system(
-                                &rows5,
-                                &[0, 0, 0, 0],
-                                IK_SCALE,
-                            ) {
-                                Some(((u, s, c), weak)) => (u, s, c, weak),
-                                None => {
-                                    let (u, s, c) = ik_angle(seed4);
-                                    (u, s, c, true)
-                                }
-                            };
-                            let rows6 = [
-                                [r31, r32, -s2 * c4],
-                                [s5 * r12, -s5 * r11, c1 * s2 - c5 * r13],
-                                [s5 * r22, -s5 * r21, s1 * s2 - c5 * r23],
-                                [s5 * r32, -s5 * r31, c2 - c5 * r33],
-                            ];
-                            let (q6, _, _, singular6) = match ik_sincos_system(
-                                &rows6,
-                                &[0, 0, 0, 0],
-                                IK_SCALE,
-                            ) {
-                                Some(((u, s, c), weak)) => (u, s, c, weak),
-                                None => {
-                                    let (u, s, c) = ik_angle(seed6);
-                                    (u, s, c, true)
-                                }
-                            };
-                            ik_accept(
-                                &mut out,
-                                [q1, q2, q3, q4, q5, q6],
-                                br4,
-                                singular1 || singular2 || singular3 || singular4
-                                    || singular5 || singular6,
-                                target,
-                                p,
-                            );
-                        }
+                    if let Some(([(q5, s5, c5), _], singular4)) = ik_sincos_roots(
+                        0.0,
+                        -1.0,
+                        w4,
+                    ) {
+                        let t0 = c2 * s5;
+                        let t1 = s2 * c5;
+                        let rows5 = [
+                            [s2 * s5, 0.0, c2 * c5 - r33],
+                            [0.0, s5, s1 * r13 - c1 * r23],
+                            [-c1 * t0, -s1 * s5, c1 * t1 - r13],
+                            [-s1 * t0, c1 * s5, s1 * t1 - r23],
+                        ];
+                        let (q4, _, c4, singular5) = match ik_sincos_system(
+                            &rows5,
+                            &[0, 0, 0, 0],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed4);
+                                (u, s, c, true)
+                            }
+                        };
+                        let rows6 = [
+                            [r31, r32, -s2 * c4],
+                            [s5 * r12, -s5 * r11, c1 * s2 - c5 * r13],
+                            [s5 * r22, -s5 * r21, s1 * s2 - c5 * r23],
+                            [s5 * r32, -s5 * r31, c2 - c5 * r33],
+                        ];
+                        let (q6, _, _, singular6) = match ik_sincos_system(
+                            &rows6,
+                            &[0, 0, 0, 0],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed6);
+                                (u, s, c, true)
+                            }
+                        };
+                        ik_accept(
+                            &mut out,
+                            [q1, q2, q3, q4, q5, q6],
+                            br2,
+                            singular1 || singular2 || singular3 || singular4 || singular5
+                                || singular6,
+                            target,
+                            p,
+                        );
+                        ik_accept(
+                            &mut out,
+                            [
+                                q1,
+                                q2,
+                                q3,
+                                ik_wrap(q4 + core::f64::consts::PI),
+                                ik_wrap(-q5),
+                                ik_wrap(q6 + core::f64::consts::PI),
+                            ],
+                            br2 | 4,
+                            singular1 || singular2 || singular3 || singular4 || singular5
+                                || singular6,
+                            target,
+                            p,
+                        );
                     }
                 }
             }
@@ -485,6 +502,7 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
 }
 
 /// [`ik_keep`]s `q` if (when `check`ed) [`t0_boom`] at `q` is `target` (frame `boom`'s closed form).
+#[inline(always)]
 fn ik_accept_boom(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -556,7 +574,9 @@ pub fn ik_numeric_with(
 }
 
 /// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
-/// rounding left it short).
+/// rounding left it short). Inlined at its few call sites (a closed form's leaves), where
+/// `q` stays in registers: passed through memory, its reload waited on the stores.
+#[inline(always)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -1122,9 +1142,11 @@ pub mod support {
             return None;
         }
         let r = ik_sqrt(d.max(0.0));
-        let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-        let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-        let u1 = ik_atan2(s1, c1);
+        let (sn1, cn1) = (w * x - r * y, r * x + w * y);
+        let inv = 1.0 / rho2;
+        let (s1, c1) = (sn1 * inv, cn1 * inv);
+        let (s2, c2) = ((w * x + r * y) * inv, (w * y - r * x) * inv);
+        let u1 = ik_atan2(sn1, cn1);
         let u2 = if x == 0.0 {
             -u1
         } else if y == 0.0 {
@@ -1169,13 +1191,14 @@ pub mod support {
         if det.is_nan() || det <= IK_SINGULAR * trace * trace {
             return None;
         }
-        let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+        let (s, c) = (a22 * b1 - a12 * b2, a11 * b2 - a12 * b1);
         let n = ik_sqrt(s * s + c * c);
         if n == 0.0 {
             return None;
         }
-        let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
-        Some(((ik_atan2(s, c), s / n, c / n), weak))
+        let weak = det < IK_COND * trace * trace || ik_abs(n - det) > IK_WEAK * det;
+        let inv = 1.0 / n;
+        Some(((ik_atan2(s, c), s * inv, c * inv), weak))
     }
 
     /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.

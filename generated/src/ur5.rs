@@ -549,7 +549,9 @@ pub fn ik_numeric_with(
 }
 
 /// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
-/// rounding left it short).
+/// rounding left it short). Inlined at its few call sites (a closed form's leaves), where
+/// `q` stays in registers: passed through memory, its reload waited on the stores.
+#[inline(always)]
 fn ik_accept(
     out: &mut IkSolutions,
     q: [f64; DOF],
@@ -4414,9 +4416,11 @@ pub mod support {
             return None;
         }
         let r = ik_sqrt(d.max(0.0));
-        let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-        let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-        let u1 = ik_atan2(s1, c1);
+        let (sn1, cn1) = (w * x - r * y, r * x + w * y);
+        let inv = 1.0 / rho2;
+        let (s1, c1) = (sn1 * inv, cn1 * inv);
+        let (s2, c2) = ((w * x + r * y) * inv, (w * y - r * x) * inv);
+        let u1 = ik_atan2(sn1, cn1);
         let u2 = if x == 0.0 {
             -u1
         } else if y == 0.0 {
@@ -4461,13 +4465,14 @@ pub mod support {
         if det.is_nan() || det <= IK_SINGULAR * trace * trace {
             return None;
         }
-        let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+        let (s, c) = (a22 * b1 - a12 * b2, a11 * b2 - a12 * b1);
         let n = ik_sqrt(s * s + c * c);
         if n == 0.0 {
             return None;
         }
-        let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
-        Some(((ik_atan2(s, c), s / n, c / n), weak))
+        let weak = det < IK_COND * trace * trace || ik_abs(n - det) > IK_WEAK * det;
+        let inv = 1.0 / n;
+        Some(((ik_atan2(s, c), s * inv, c * inv), weak))
     }
 
     /// `x` in `(-π, π]`, by whole turns (sums of roots span a few); not finite, as it is.

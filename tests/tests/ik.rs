@@ -24,6 +24,10 @@ const ANALYTIC: &[(&str, usize)] = &[
     ("ur5", 8),
 ];
 
+/// The closed forms whose last branching step is a [`dhgen::ik::Mirror`]: a spherical wrist, the
+/// second root of its middle joint (`-u`) giving the other two (`u + π`) without solving.
+const MIRRORED: &[&str] = &["iiwa", "irb2400", "panda", "puma560", "stanford"];
+
 /// The robots without a closed form whose every real solution the elimination gives (general
 /// 6R arms).
 const ELIMINATION: &[&str] = &["jaco"];
@@ -86,7 +90,26 @@ fn closed_forms_where_expected() {
         let ik = Ik::derive(&mut kin);
         let expected = ANALYTIC.iter().find(|(n, _)| *n == name);
         match (&ik.method, expected) {
-            (Method::Analytic(a), Some((_, max))) => assert_eq!(a.max_solutions(), *max, "{name}"),
+            (Method::Analytic(a), Some((_, max))) => {
+                assert_eq!(a.max_solutions(), *max, "{name}");
+                assert_eq!(a.mirror.is_some(), MIRRORED.contains(&name.as_str()), "{name}");
+                if let Some(m) = &a.mirror {
+                    // The wrist's middle joint, then the two about it: -u, u + π, u + π.
+                    let unknown = |u: usize| {
+                        dhgen::sym::Angle::term(
+                            dhgen::sym::AngleTerm::Var(dhgen::sym::Var::Of(dhgen::sym::Family::SOLVED, u, 0)),
+                            dhgen::sym::num::one(),
+                        )
+                    };
+                    let pi = dhgen::sym::Angle::pi(dhgen::sym::num::one());
+                    let images: Vec<_> = m.images.iter().map(|(u, x)| x.sub(&unknown(*u))).collect();
+                    assert_eq!(
+                        images,
+                        [unknown(m.images[0].0).scale(&dhgen::sym::num::int(-2)), pi.clone(), pi],
+                        "{name}"
+                    );
+                }
+            }
             (Method::Numeric(_), None) => {}
             (Method::Analytic(a), None) => {
                 panic!("{name}: analytic ({} solutions), expected numeric", a.max_solutions())
@@ -141,6 +164,14 @@ fn every_solution_reproduces_the_pose_and_q_is_among_them() {
                     prop_assert!(gen_solutions.iter().any(|(s, _)| same(&robot, s, &q)), "generated lost q = {q:?}");
                     prop_assert!(lib.solutions.iter().any(|s| same(&robot, &s.q, &q)), "library lost q = {q:?}");
                     prop_assert_eq!(gen_solutions.len(), lib.solutions.len());
+                    // Branch by branch: the generated code writes a mirror's second root from the
+                    // first's (images), the interpreter solves it.
+                    for (s, b) in &gen_solutions {
+                        prop_assert!(
+                            lib.solutions.iter().any(|l| l.branch == u32::from(*b) && same(&robot, &l.q, s)),
+                            "generated branch {b} {s:?}, not the interpreter's"
+                        );
+                    }
                 } else {
                     // From a nearby seed, q itself comes first (nearest to the seed).
                     prop_assert!(gen_solutions.first().is_some_and(|(s, _)| same(&robot, s, &q)), "generated");
@@ -545,6 +576,14 @@ fn every_frame_ik_finds_q_again() {
                     }
                     prop_assert!(lib.solutions.iter().any(|s| same(&robot, &s.q, &q)), "library lost q = {q:?}");
                     prop_assert_eq!(gen_solutions.len(), lib.solutions.len());
+                    // Branch by branch: the generated code writes a mirror's second root from the
+                    // first's (images), the interpreter solves it.
+                    for (s, b) in &gen_solutions {
+                        prop_assert!(
+                            lib.solutions.iter().any(|l| l.branch == u32::from(*b) && same(&robot, &l.q, s)),
+                            "generated branch {b} {s:?}, not the interpreter's"
+                        );
+                    }
                     Ok(())
                 })
                 .unwrap_or_else(|e| panic!("{}, frame {frame}: {e}", robot.name));

@@ -692,6 +692,20 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
                     JointValue::Given => format!("{} given (free joint)", j.name),
                 })
                 .collect();
+            if let Some(m) = &a.mirror {
+                let prime = |(u, image): &(usize, crate::sym::Angle)| {
+                    format!("u{}' = {}", u + 1, names::angle_text(robot, image))
+                };
+                let (root, rest) = m.images.split_first().expect("a mirror has its step's root");
+                let rest: Vec<String> = rest.iter().map(prime).collect();
+                let _ = writeln!(
+                    out,
+                    "\n  The second root {} carries the steps after it: their equations hold again with {},\n  \
+                     so that branch is written from the first, not solved again.",
+                    prime(root),
+                    rest.join(", ")
+                );
+            }
             let _ = writeln!(out, "\n  {}", joints.join(", "));
         }
     }

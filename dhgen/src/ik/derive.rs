@@ -3,7 +3,8 @@
 
 use super::runtime::ik_same;
 use super::{
-    Analytic, Equation, Ik, JointValue, Method, NoClosedForm, SinCosEq, Solve, Source, Step, TOLERANCE, pose_error,
+    Analytic, Equation, Ik, JointValue, Method, Mirror, NoClosedForm, SinCosEq, Solve, Source, Step, TOLERANCE,
+    pose_error,
 };
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
@@ -54,6 +55,59 @@ impl Ik {
         }
         Ok(all_exact && misses == 0)
     }
+}
+
+/// The [`Mirror`] of the last branching step, if it has one: its roots are `u` and `-u` (`X = 0`)
+/// or `u` and `π - u` (`Y = 0`), and each later step (one solution each) has an image of its
+/// unknown (`u`, `u + π`, `-u`, `π - u`; a prismatic one only `u`) under which, with the images
+/// before it, each of its equations `X sin u + Y cos u - W` (`X u - W`) becomes itself or its
+/// negation, term by term. Works on a copy of the arena (the images intern atoms no output reads).
+fn mirror(ctx: &Ctx, steps: &[Step]) -> Option<Mirror> {
+    let j = steps.iter().rposition(|s| s.solve.branches() == 2)?;
+    let Solve::SinCos { x, y, .. } = &steps[j].solve else { return None };
+    let unknown = |m: usize| Angle::term(AngleTerm::Var(Var::Of(Family::SOLVED, m, 0)), num::one());
+    let pi = Angle::pi(num::one());
+    let u = unknown(steps[j].unknown);
+    let own = match (x.is_zero(), y.is_zero()) {
+        (true, false) => u.neg(),
+        (false, true) => pi.sub(&u),
+        _ => return None,
+    };
+    let mut ctx = ctx.clone();
+    let mut images = vec![(steps[j].unknown, own)];
+    for step in &steps[j + 1..] {
+        let m = step.unknown;
+        let var = Var::Of(Family::SOLVED, m, 0);
+        let u = unknown(m);
+        let residuals: Vec<Poly> = match &step.solve {
+            Solve::SinCosSystem { eqs } => {
+                let (s, c) = (ctx.sin(&u), ctx.cos(&u));
+                eqs.iter().map(|e| e.x.mul(&s).add(&e.y.mul(&c)).sub(&e.w)).collect()
+            }
+            Solve::Linear { x, w, .. } => {
+                let v = ctx.var(var);
+                vec![x.mul(&v).sub(w)]
+            }
+            Solve::SinCos { .. } | Solve::Quadratic { .. } => return None,
+        };
+        let choices = if step.prismatic { vec![u.clone()] } else { vec![u.clone(), u.add(&pi), u.neg(), pi.sub(&u)] };
+        let image = choices.into_iter().find(|image| {
+            let mut sigma = images.clone();
+            sigma.push((m, image.clone()));
+            residuals.iter().all(|f| {
+                let mut g = Some(f.clone());
+                for (k, a) in &sigma {
+                    if *a != unknown(*k) {
+                        let value = Poly::zero();
+                        g = g.and_then(|g| ctx.subst(&g, Var::Of(Family::SOLVED, *k, 0), &value, Some(a)));
+                    }
+                }
+                g.is_some_and(|g| g == *f || g == f.neg())
+            })
+        })?;
+        images.push((m, image));
+    }
+    Some(Mirror { step: j, images })
 }
 
 /// A small deterministic generator (splitmix64), so derivations do not depend on a seed source.
@@ -392,6 +446,7 @@ impl<'k> Deriver<'k> {
                 }
             })
             .collect();
+        let mirror = mirror(&self.kin.ctx, &self.steps);
         Ok(Analytic {
             equations: self.equations,
             steps: self.steps,
@@ -399,6 +454,7 @@ impl<'k> Deriver<'k> {
             exact: false,
             free: self.free,
             chosen: false,
+            mirror,
         })
     }
 

@@ -307,6 +307,32 @@ pub struct Analytic {
     /// Whether dhgen chose [`Analytic::free`] (the file has no `[ik] free`): the first choice
     /// in [`free_choices`]' order whose other joints have a closed form.
     pub chosen: bool,
+    /// The second root of the last branching step, when it gives every later unknown from the
+    /// first root's without solving them (a spherical wrist's `q5' = -q5`, `q4' = q4 + π`,
+    /// `q6' = q6 + π`).
+    pub mirror: Option<Mirror>,
+}
+
+/// A branching step whose second root carries the steps after it along: their equations at the
+/// second root are those at the first (each up to its sign), with every unknown replaced by an
+/// image of itself (`u`, `u + π`, `-u` or `π - u`), so the second branch is the first's images.
+/// Proven on the equations, symbolically ([`Analytic::mirror`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mirror {
+    /// The branching step, by index in [`Analytic::steps`]: `X sin u + Y cos u = W` with `X = 0`
+    /// (roots `u` and `-u`) or `Y = 0` (roots `u` and `π - u`); every later step has one solution.
+    pub step: usize,
+    /// The unknowns of that step and of the later ones, in step order, each with its value at the
+    /// second root as an angle of its value at the first (`(5, -u5)`, `(4, u4 + π)`).
+    pub images: Vec<(usize, Angle)>,
+}
+
+impl Mirror {
+    /// `angle` (of the unknowns) at the second root: each unknown replaced by its image.
+    pub fn image(&self, angle: &Angle) -> Angle {
+        // Every image is of its own unknown only, so the replacements commute.
+        self.images.iter().fold(angle.clone(), |a, (m, image)| a.subst(Var::Of(Family::SOLVED, *m, 0), image))
+    }
 }
 
 impl Analytic {
@@ -553,6 +579,7 @@ fn pose_symbols(kin: &mut Kinematics) -> Transform {
 /// How the pose of a fixed frame in frame 0 gives the joints, for a frame other than the one
 /// [`Ik::derive`] solves ([`FrameIk::derive`]).
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant, reason = "one a fixed frame, built once a model")]
 pub enum FrameIk {
     /// The frame is fixed to the last link, as the end frame is: its pose gives the end frame's,
     /// which the model's [`Ik`] solves. This is the end frame's pose as that solver takes it (in

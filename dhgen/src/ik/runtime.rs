@@ -82,9 +82,12 @@ pub fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2
         return None;
     }
     let r = ik_sqrt(d.max(0.0));
-    let (s1, c1) = ((w * x - r * y) / rho2, (r * x + w * y) / rho2);
-    let (s2, c2) = ((w * x + r * y) / rho2, (w * y - r * x) / rho2);
-    let u1 = ik_atan2(s1, c1);
+    // `atan2` of the numerators (`ρ²` is positive), one division for the four quotients.
+    let (sn1, cn1) = (w * x - r * y, r * x + w * y);
+    let inv = 1.0 / rho2;
+    let (s1, c1) = (sn1 * inv, cn1 * inv);
+    let (s2, c2) = ((w * x + r * y) * inv, (w * y - r * x) * inv);
+    let u1 = ik_atan2(sn1, cn1);
     // Where `x`, `y` or `w` is 0 the second root mirrors the first (`s2 = -s1, c2 = c1`,
     // `s2 = s1, c2 = -c1`, or both opposite), exactly as computed above: one `atan2` instead of
     // two, and no test where the generated code has the 0 as a constant.
@@ -127,13 +130,16 @@ pub fn ik_sincos_system(rows: &[[IkFloat; 3]], dims: &[u8], scale: IkFloat) -> O
     if det.is_nan() || det <= IK_SINGULAR * trace * trace {
         return None;
     }
-    let (s, c) = ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det);
+    // `(sin u, cos u)` times `det` (positive): their `atan2`, and the quotients by their
+    // length, without dividing by `det` first.
+    let (s, c) = (a22 * b1 - a12 * b2, a11 * b2 - a12 * b1);
     let n = ik_sqrt(s * s + c * c);
     if n == 0.0 {
         return None;
     }
-    let weak = det < IK_COND * trace * trace || ik_abs(n - 1.0) > IK_WEAK;
-    Some(((ik_atan2(s, c), s / n, c / n), weak))
+    let weak = det < IK_COND * trace * trace || ik_abs(n - det) > IK_WEAK * det;
+    let inv = 1.0 / n;
+    Some(((ik_atan2(s, c), s * inv, c * inv), weak))
 }
 
 /// The real roots of `a u² + b u + c = 0` (one root twice when `a` vanishes), or `None`; the

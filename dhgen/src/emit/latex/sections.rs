@@ -302,6 +302,12 @@ pub(super) fn inverse_model(
             JointValue::Given => format!("${}$ {}", math_name(&j.name), w.ik_given),
         })
         .collect();
+    if let Some(m) = &a.mirror {
+        let prime = |(u, image): &(usize, crate::sym::Angle)| format!("u_{{{}}}' = {}", u + 1, angle(robot, image));
+        let (root, rest) = m.images.split_first().expect("a mirror has its step's root");
+        let rest: Vec<String> = rest.iter().map(prime).collect();
+        let _ = writeln!(out, "{}\n", (w.ik_mirror)(&prime(root), &rest.join(",\\ ")));
+    }
     let _ = writeln!(out, "\\paragraph{{{}}} {}.\n", w.ik_joints, joints.join(", "));
     out
 }

@@ -89,6 +89,9 @@ pub(super) struct Words {
     /// The free joints of a redundant arm (their names in math mode), and whether dhgen chose
     /// them.
     pub(super) ik_free_joints: fn(&str, bool) -> String,
+    /// A mirror: the second root of a branching step (`u_4' = -u_4`, math) and the images of the
+    /// later unknowns (`u_5' = u_5 + \pi, ...`, math).
+    pub(super) ik_mirror: fn(&str, &str) -> String,
 }
 
 pub(super) const EN: Words = Words {
@@ -170,6 +173,11 @@ pub(super) const EN: Words = Words {
     ik_more_equations: |n, u, sources| {
         format!(
             "With these, {n} more equations of ${u}$ ({sources}) are solved together for $\\sin {u}$ and $\\cos {u}$ in least squares, so that a pose where the pair degenerates (a tool pointing down, say) keeps its root."
+        )
+    },
+    ik_mirror: |root, images| {
+        format!(
+            "The second root ${root}$ carries the steps after it along: their equations hold again with ${images}$, so that branch is written from the first, not solved again."
         )
     },
     ik_joints: "Hence the joints",
@@ -294,6 +302,11 @@ pub(super) const FR: Words = Words {
     ik_more_equations: |n, u, sources| {
         format!(
             "Avec elles, {n} autres équations en ${u}$ ({sources}) sont résolues ensemble en $\\sin {u}$ et $\\cos {u}$ au sens des moindres carrés, pour qu'une situation où la paire dégénère (un outil pointé vers le bas, par exemple) garde sa racine."
+        )
+    },
+    ik_mirror: |root, images| {
+        format!(
+            "La seconde racine ${root}$ entraîne les étapes suivantes : leurs équations restent vraies avec ${images}$, si bien que cette branche s'écrit à partir de la première, sans être résolue de nouveau."
         )
     },
     ik_joints: "D'où les articulations",

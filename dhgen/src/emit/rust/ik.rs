@@ -38,6 +38,14 @@ struct Scope {
     spelling: Spelling,
     /// The function each candidate goes to (`ik_accept`, or a frame's `ik_accept_camera`).
     accept: Ident,
+    /// Inside the first root of a [`crate::ik::Mirror`]'s step: the branch bit of its second root,
+    /// whose candidate each leaf accepts too, from the images.
+    mirror: Option<u32>,
+    /// The names of the sine and cosine of each revolute unknown solved so far, which its step
+    /// binds (the solvers return them with the root).
+    roots: BTreeMap<usize, (Ident, Ident)>,
+    /// The unknowns whose sine (`false`) or cosine (`true`) the sine or cosine of a sum read.
+    roots_read: BTreeSet<(usize, bool)>,
 }
 
 impl Scope {
@@ -53,6 +61,9 @@ impl Scope {
             singular: Vec::new(),
             spelling,
             accept,
+            mirror: None,
+            roots: BTreeMap::new(),
+            roots_read: BTreeSet::new(),
         }
     }
 }
@@ -381,7 +392,9 @@ pub(super) fn ik_tokens(model: &Model, opts: &RustOptions) -> (TokenStream, Toke
         #numeric_entry
 
         /// [`ik_keep`]s `q` if it reproduces `target` (when `check`ed; after polishing, if
-        /// rounding left it short).
+        /// rounding left it short). Inlined at its few call sites (a closed form's leaves), where
+        /// `q` stays in registers: passed through memory, its reload waited on the stores.
+        #[inline(always)]
         fn ik_accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, check: bool, target: &[[#ty; 4]; 4] #pdecl) {
             let mut q = q;
             if check && ik_pose_error(&#fk_call, target, IK_SCALE) > IK_TOLERANCE {
@@ -596,6 +609,7 @@ fn frame_entries(
                 );
                 out.extend(quote! {
                     #[doc = #doc]
+                    #[inline(always)]
                     fn #accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, check: bool, target: &[[#ty; 4]; 4] #pdecl) {
                         if !check || ik_pose_error(&#t0_call, target, IK_SCALE) <= IK_TOLERANCE {
                             ik_keep(out, q, branch);
@@ -1030,53 +1044,26 @@ fn steps(
     branch: Option<Ident>,
     scope: &mut Scope,
 ) -> TokenStream {
-    let pass = if opts.fold_params { quote!() } else { quote!(, p) };
     if k == a.steps.len() {
-        let q: Vec<TokenStream> = a
-            .joints
-            .iter()
-            .enumerate()
-            .map(|(i, j)| match j {
-                JointValue::Angle(x) => {
-                    let simple = x.terms().len() == 1 && num_traits::One::is_one(&x.terms()[0].1);
-                    let t = angle_tokens(kin, opts, &scope.spelling, x);
-                    if simple {
-                        t
-                    } else {
-                        scope.used.insert("wrap");
-                        quote!(ik_wrap(#t))
-                    }
-                }
-                JointValue::Prismatic(m) => {
-                    let u = scope.spelling.solved(*m);
-                    quote!(#u)
-                }
-                JointValue::Given => {
-                    let q = scope.spelling.joint(i);
-                    quote!(#q)
-                }
-                JointValue::Free => {
-                    scope.q0.insert(i);
-                    let q = scope.spelling.joint(i);
-                    quote!(#q)
-                }
-            })
-            .collect();
-        let b = branch.map_or_else(|| quote!(0), |b| quote!(#b));
-        // A closed form whose every branch reproduces its pose skips the check, unless a root was
-        // taken at a singularity on the way.
-        let check = if a.exact {
-            let flags: Vec<Ident> = scope.singular.iter().map(|n| format_ident!("singular{n}")).collect();
-            if flags.is_empty() { quote!(false) } else { quote!(#(#flags)||*) }
-        } else {
-            quote!(true)
+        let mirrored = a.mirror.as_ref().filter(|_| scope.mirror.is_some());
+        let accept = leaf(kin, a, opts, branch.as_ref().map_or_else(|| quote!(0), |b| quote!(#b)), None, scope);
+        let Some((m, bit)) = mirrored.zip(scope.mirror) else { return accept };
+        let second = proc_macro2::Literal::u8_unsuffixed(1 << bit);
+        let b = match &branch {
+            Some(b) => quote!(#b | #second),
+            None => quote!(#second),
         };
-        let accept = &scope.accept;
-        return quote!(#accept(&mut out, [#(#q),*], #b, #check, target #pass););
+        let second = leaf(kin, a, opts, b, Some(m), scope);
+        return quote!(#accept #second);
     }
     let s = &a.steps[k];
     let u = scope.spelling.solved(s.unknown);
     let n = k + 1;
+    let mirror_here = a.mirror.as_ref().is_some_and(|m| m.step == k);
+    // The branching steps that are loops: all but a mirror's, whose second root is written from
+    // its first.
+    let looping = |i: usize| a.mirror.as_ref().is_none_or(|m| m.step != i);
+    let in_loop = a.steps[..k].iter().enumerate().any(|(i, s)| s.solve.branches() == 2 && looping(i));
     let polys: Vec<&Poly> = match &s.solve {
         Solve::SinCos { x, y, w, .. } => vec![x, y, w],
         Solve::SinCosSystem { eqs } => eqs.iter().flat_map(|e| [&e.x, &e.y, &e.w]).collect(),
@@ -1129,9 +1116,11 @@ fn steps(
                 scope.trig.insert(*id, name.clone());
             }
         }
+        scope.roots.insert(s.unknown, (su.clone(), cu.clone()));
     }
     let bound = |scope: &Scope, k: usize, name: &Ident| -> TokenStream {
-        if ids[k].is_some_and(|id| scope.read.contains(&id)) { quote!(#name) } else { quote!(_) }
+        let read = ids[k].is_some_and(|id| scope.read.contains(&id)) || scope.roots_read.contains(&(s.unknown, k == 1));
+        if read { quote!(#name) } else { quote!(_) }
     };
     // A joint with limits, solved by itself, that fits none of its turns within them ends its
     // branch there (`ik_keep` would drop every solution under it), unless a root on the way was
@@ -1147,9 +1136,22 @@ fn steps(
         let flags: Vec<Ident> = scope.singular.iter().map(|n| format_ident!("singular{n}")).collect();
         let i = proc_macro2::Literal::usize_unsuffixed(i);
         let leave = if in_loop { quote!(continue;) } else { quote!(return out;) };
+        // Below a mirror's first root, the value at its second root may fit instead.
+        let unknown =
+            crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Of(Family::SOLVED, s.unknown, 0)), num::one());
+        let image = a
+            .mirror
+            .as_ref()
+            .filter(|_| scope.mirror.is_some())
+            .map(|m| m.image(&unknown))
+            .filter(|x| *x != unknown)
+            .map(|x| {
+                let x = angle_tokens(kin, opts, &scope.spelling, &x);
+                quote!(|| ik_fits(#x, IK_BOUNDS[#i], IK_REVOLUTE[#i]))
+            });
         // `!(singular1 || ... || fits)`: no singular root and no turn that fits.
         quote! {
-            if !(#(#flags ||)* ik_fits(#u, IK_BOUNDS[#i], IK_REVOLUTE[#i])) {
+            if !(#(#flags ||)* ik_fits(#u, IK_BOUNDS[#i], IK_REVOLUTE[#i]) #image) {
                 #leave
             }
         }
@@ -1168,8 +1170,15 @@ fn steps(
             if a.exact {
                 scope.singular.push(n);
             }
-            let fits = prune(scope, true);
-            let inner = steps(kin, a, opts, k + 1, bit + 1, Some(br.clone()), scope);
+            // A mirror's step: its first root only, each leaf under it accepting the second's
+            // candidate too (the branch bit stays 0 for the first).
+            if mirror_here {
+                scope.mirror = Some(bit);
+            }
+            let fits = prune(scope, !mirror_here || in_loop);
+            let below = if mirror_here { branch.clone() } else { Some(br.clone()) };
+            let inner = steps(kin, a, opts, k + 1, bit + 1, below, scope);
+            scope.mirror = None;
             if a.exact {
                 scope.singular.pop();
             }
@@ -1191,6 +1200,16 @@ fn steps(
                 let (bs, bc) = (bound(scope, 0, &su), bound(scope, 1, &cu));
                 quote!((#u, #bs, #bc))
             };
+            if mirror_here {
+                return quote! {
+                    #stmts
+                    #(#lets)*
+                    if let Some(([#pattern, _], #f)) = #call {
+                        #fits
+                        #inner
+                    }
+                };
+            }
             quote! {
                 #stmts
                 #(#lets)*
@@ -1222,8 +1241,6 @@ fn steps(
             if a.exact {
                 scope.singular.push(n);
             }
-            let in_loop =
-                a.steps[..k].iter().any(|s| matches!(s.solve, Solve::SinCos { .. } | Solve::Quadratic { .. }));
             let fits = prune(scope, in_loop);
             let inner = steps(kin, a, opts, k + 1, bit, branch, scope);
             if a.exact {
@@ -1282,6 +1299,62 @@ fn steps(
     }
 }
 
+/// The accepting call of one leaf: the joints from the unknowns (from their images at a
+/// [`crate::ik::Mirror`]'s second root), the branch number `b`, whether to check.
+fn leaf(
+    kin: &Kinematics,
+    a: &Analytic,
+    opts: &RustOptions,
+    b: TokenStream,
+    mirror: Option<&crate::ik::Mirror>,
+    scope: &mut Scope,
+) -> TokenStream {
+    let pass = if opts.fold_params { quote!() } else { quote!(, p) };
+    {
+        let q: Vec<TokenStream> = a
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| match j {
+                JointValue::Angle(x) => {
+                    let x = mirror.map_or_else(|| x.clone(), |m| m.image(x));
+                    let simple = x.terms().len() == 1 && num_traits::One::is_one(&x.terms()[0].1);
+                    let t = angle_tokens(kin, opts, &scope.spelling, &x);
+                    if simple {
+                        t
+                    } else {
+                        scope.used.insert("wrap");
+                        quote!(ik_wrap(#t))
+                    }
+                }
+                JointValue::Prismatic(m) => {
+                    let u = scope.spelling.solved(*m);
+                    quote!(#u)
+                }
+                JointValue::Given => {
+                    let q = scope.spelling.joint(i);
+                    quote!(#q)
+                }
+                JointValue::Free => {
+                    scope.q0.insert(i);
+                    let q = scope.spelling.joint(i);
+                    quote!(#q)
+                }
+            })
+            .collect();
+        // A closed form whose every branch reproduces its pose skips the check, unless a root was
+        // taken at a singularity on the way.
+        let check = if a.exact {
+            let flags: Vec<Ident> = scope.singular.iter().map(|n| format_ident!("singular{n}")).collect();
+            if flags.is_empty() { quote!(false) } else { quote!(#(#flags)||*) }
+        } else {
+            quote!(true)
+        };
+        let accept = &scope.accept;
+        quote!(#accept(&mut out, [#(#q),*], #b, #check, target #pass);)
+    }
+}
+
 /// The statements binding the new trigonometric atoms and shared subexpressions of `polys`,
 /// and their expressions.
 fn expressions(
@@ -1320,6 +1393,7 @@ fn expressions(
         })
         .collect();
     let mut bound = Vec::new();
+    let mut sums = Vec::new();
     for (angle, (c, s)) in angles_of(kin, opts, fresh) {
         let base = match angle.terms() {
             [(crate::sym::AngleTerm::Var(Var::Of(Family::SOLVED, m, 0)), k)] if num_traits::One::is_one(k) => {
@@ -1337,9 +1411,16 @@ fn expressions(
             },
         };
         let (sname, cname) = trig_names(&base);
+        // The sine and cosine of a sum or difference of two roots, from theirs: four products
+        // where the kernel would be called.
+        if let Some(sum) = root_sum(&angle, (c, s), (&cname, &sname), scope) {
+            sums.push(sum);
+            continue;
+        }
         bound.push(bind_angle(kin, opts, &scope.spelling, &angle, (c, s), (cname, sname), &mut scope.trig));
     }
     let stmts = trig::bind(opts, &bound);
+    let stmts = quote!(#stmts #(#sums)*);
     let trig = scope.trig.clone();
     let spelling = &scope.spelling;
     let mut b = Body {
@@ -1359,6 +1440,53 @@ fn expressions(
     scope.temps = b.temps;
     let body = b.stmts;
     (quote!(#stmts #(#body)*), exprs)
+}
+
+/// `let s23 = s2 * c3 + c2 * s3; let c23 = ...` for an angle `u ± v` of two revolute unknowns
+/// already solved, whose sine and cosine the solvers returned: the atoms present (`(c, s)`) named
+/// `(cname, sname)` in the scope, the roots' sines and cosines read.
+fn root_sum(
+    angle: &crate::sym::Angle,
+    (c, s): (Option<AtomId>, Option<AtomId>),
+    (cname, sname): (&Ident, &Ident),
+    scope: &mut Scope,
+) -> Option<TokenStream> {
+    use crate::sym::AngleTerm;
+    let [(AngleTerm::Var(Var::Of(Family::SOLVED, u, 0)), ku), (AngleTerm::Var(Var::Of(Family::SOLVED, v, 0)), kv)] =
+        angle.terms()
+    else {
+        return None;
+    };
+    let one = num::one();
+    let (plus, minus) = (*ku == one && *kv == one, *ku == one && *kv == -one.clone());
+    if !(plus || minus) {
+        return None;
+    }
+    let ((su, cu), (sv, cv)) = (scope.roots.get(u)?.clone(), scope.roots.get(v)?.clone());
+    let mut out = TokenStream::new();
+    if let Some(id) = s {
+        // sin(u ± v) = su cv ± cu sv
+        out.extend(if plus {
+            quote!(let #sname = #su * #cv + #cu * #sv;)
+        } else {
+            quote!(let #sname = #su * #cv - #cu * #sv;)
+        });
+        scope.trig.insert(id, sname.clone());
+    }
+    if let Some(id) = c {
+        // cos(u ± v) = cu cv ∓ su sv
+        out.extend(if plus {
+            quote!(let #cname = #cu * #cv - #su * #sv;)
+        } else {
+            quote!(let #cname = #cu * #cv + #su * #sv;)
+        });
+        scope.trig.insert(id, cname.clone());
+    }
+    for w in [*u, *v] {
+        scope.roots_read.insert((w, false));
+        scope.roots_read.insert((w, true));
+    }
+    Some(out)
 }
 
 /// The name of each unknown, after the joints it stands for: `q1` for `q1`, `q23` for `q2 + q3`

@@ -1,7 +1,7 @@
 //! Lowering a function's DAG to tokens: its trigonometric setup, its `let`s and its entries.
 
 use super::dag::{Dag, Node};
-use super::{RustOptions, Spelling, trig};
+use super::{RustOptions, Scalar, Spelling, trig};
 use crate::emit::names;
 use crate::kinematics::Kinematics;
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Expr, Family, Var, num};
@@ -376,10 +376,33 @@ pub(super) fn angle_tokens(kin: &Kinematics, opts: &RustOptions, spelling: &Spel
         first = false;
     }
     if constant != 0.0 {
-        let c = opts.float(constant.abs());
-        if constant < 0.0 { out.extend(quote!(- #c)) } else { out.extend(quote!(+ #c)) }
+        let c = pi_name(opts, constant.abs()).unwrap_or_else(|| opts.float(constant.abs()));
+        match (first, constant < 0.0) {
+            (true, true) => out.extend(quote!(-#c)),
+            (true, false) => out.extend(c),
+            (false, true) => out.extend(quote!(- #c)),
+            (false, false) => out.extend(quote!(+ #c)),
+        }
     }
     out
+}
+
+/// `core::f64::consts::PI` (`FRAC_PI_2`, ...; `f32` in `f32` modules) for `x`, a multiple of π that
+/// is one of them exactly.
+fn pi_name(opts: &RustOptions, x: f64) -> Option<TokenStream> {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, FRAC_PI_6, PI};
+    let name = [
+        (PI, "PI"),
+        (FRAC_PI_2, "FRAC_PI_2"),
+        (FRAC_PI_3, "FRAC_PI_3"),
+        (FRAC_PI_4, "FRAC_PI_4"),
+        (FRAC_PI_6, "FRAC_PI_6"),
+    ]
+    .into_iter()
+    .find(|(v, _)| *v == x)?
+    .1;
+    let name = format_ident!("{name}");
+    Some(if opts.scalar == Scalar::F32 { quote!(core::f32::consts::#name) } else { quote!(core::f64::consts::#name) })
 }
 
 /// Statements that define every trigonometric atom used in `roots`, and their identifiers; in

@@ -127,3 +127,111 @@ fn random_robots_compile_and_match_the_oracle() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Unseen arms of the closed-form families (`families::family`, as `tests/ik_families.rs` solves
+/// them with the interpreter) through the generated code, compiled: at random q, the generated
+/// `ik` finds q again, as many solutions as the interpreter, each on the pose. The spherical
+/// wrists among them write their second wrist branch from the first ([`dhgen::ik::Mirror`]), of
+/// both kinds (a root pair `u, -u` and a pair `u, π - u`), which the test requires to occur.
+#[test]
+fn unseen_closed_form_arms_compile_and_find_q_again() {
+    use dhgen::ik::{Ik, Method};
+    use dhgen_tests::families::{FAMILIES, Rng, family};
+    let dir = std::env::temp_dir().join(format!("dhgen-families-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut rng = Rng(0x0fa3_11e5_c0de_0001);
+    let mut main = String::from("#![allow(dead_code, clippy::all)]\n");
+    let mut body = String::from("fn main() {\n");
+    let mut cases = Vec::new();
+    let (mut negated, mut supplementary) = (0, 0);
+    for f in 0..FAMILIES {
+        for trial in 0..3 {
+            let (what, text) = family(f, &mut rng);
+            let mut robot = Robot::from_toml(&text, "random.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+            robot.name = format!("arm{}", cases.len());
+            let model = Model::derive(&robot).unwrap_or_else(|e| panic!("{what}: {e}\n{text}"));
+            let mut kin = dhgen::Kinematics::derive(&robot).expect("derives");
+            let ik = Ik::derive(&mut kin);
+            let Method::Analytic(a) = &ik.method else { panic!("{what} #{trial}: no closed form\n{text}") };
+            if let Some(m) = &a.mirror {
+                let (u, image) = &m.images[0];
+                let unknown = dhgen::sym::Angle::term(
+                    dhgen::sym::AngleTerm::Var(dhgen::sym::Var::Of(dhgen::sym::Family::SOLVED, *u, 0)),
+                    dhgen::sym::num::one(),
+                );
+                if *image == unknown.neg() {
+                    negated += 1;
+                } else {
+                    supplementary += 1;
+                }
+            }
+            let name = robot.name.clone();
+            std::fs::write(dir.join(format!("{name}.rs")), dhgen::emit::rust::module(&model)).unwrap();
+            let _ = writeln!(main, "mod {name} {{ include!(\"{name}.rs\"); }}");
+            let qs: Vec<Vec<f64>> = (0..4)
+                .map(|_| {
+                    robot
+                        .joints
+                        .iter()
+                        .map(|j| match j.kind {
+                            dhgen::robot::JointKind::Revolute => 6.2 * rng.uniform() - 3.1,
+                            dhgen::robot::JointKind::Prismatic => rng.uniform() - 0.5,
+                        })
+                        .collect()
+                })
+                .collect();
+            for q in &qs {
+                let q: Vec<String> = q.iter().map(|x| format!("{x:?}")).collect();
+                let _ = writeln!(
+                    body,
+                    "    let s = {name}::ik(&{name}::fk(&[{}]), &[0.0; {}]);\n    println!(\"{{}}\", s.len());\n    for (q, _) in s.iter() {{ println!(\"{{:?}}\", q); }}",
+                    q.join(", "),
+                    q.len()
+                );
+            }
+            cases.push((what, text, robot, kin, ik, qs));
+        }
+    }
+    assert!(negated > 0 && supplementary > 0, "mirrors of both kinds: {negated} and {supplementary}");
+    body.push_str("}\n");
+    main.push_str(&body);
+    std::fs::write(dir.join("main.rs"), &main).unwrap();
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let out = Command::new(rustc)
+        .args(["--edition", "2024", "-D", "warnings", "main.rs", "-o", "main"])
+        .current_dir(&dir)
+        .output()
+        .expect("rustc runs");
+    assert!(out.status.success(), "the generated modules compile:\n{}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(dir.join("main")).output().expect("the batch runs");
+    assert!(run.status.success());
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    let mut lines = stdout.lines();
+    let numbers_of = |line: &str| -> Vec<f64> {
+        line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+            .filter(|t| !t.is_empty())
+            .map(|t| t.parse().unwrap())
+            .collect()
+    };
+    for (what, text, robot, kin, ik, qs) in &cases {
+        let params = robot.defaults();
+        let chain = Chain::new(robot, &params).unwrap();
+        for q in qs {
+            let want = chain.fk_end(q);
+            let count: usize = lines.next().expect("an ik count").parse().expect("a count");
+            let solutions: Vec<Vec<f64>> = (0..count).map(|_| numbers_of(lines.next().expect("a solution"))).collect();
+            for s in &solutions {
+                let err = dhgen::ik::pose_error(&chain.fk_end(s), &want, chain.scale());
+                assert!(err <= 1e-9, "{what}: generated {s:?} misses the pose by {err}\n{text}");
+            }
+            assert!(
+                solutions.iter().any(|s| dhgen_tests::same_q(robot, s, q, 1e-6)),
+                "{what}: generated ik lost q = {q:?} among {solutions:?}\n{text}"
+            );
+            let lib = ik.solve(kin, &want, &params, &vec![0.0; q.len()]);
+            assert_eq!(count, lib.solutions.len(), "{what}: q = {q:?}\n{text}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,6 +1,7 @@
 //! The generated inverse kinematics: the derivation's steps as straight-line code, one nested
-//! loop a branching step, every candidate checked against `fk` (and polished by
-//! Levenberg-Marquardt when rounding left it short), into a fixed-capacity array.
+//! loop a branching step (but a [`crate::ik::Mirror`]'s, whose second branch is written from the
+//! first), every candidate checked against `fk` (and polished by Levenberg-Marquardt when
+//! rounding left it short), into a fixed-capacity array.
 
 use super::dag::Dag;
 use super::items::at_defaults;
@@ -1045,16 +1046,13 @@ fn steps(
     scope: &mut Scope,
 ) -> TokenStream {
     if k == a.steps.len() {
-        let mirrored = a.mirror.as_ref().filter(|_| scope.mirror.is_some());
-        let accept = leaf(kin, a, opts, branch.as_ref().map_or_else(|| quote!(0), |b| quote!(#b)), None, scope);
-        let Some((m, bit)) = mirrored.zip(scope.mirror) else { return accept };
-        let second = proc_macro2::Literal::u8_unsuffixed(1 << bit);
-        let b = match &branch {
-            Some(b) => quote!(#b | #second),
-            None => quote!(#second),
-        };
+        let first = leaf(kin, a, opts, branch.as_ref().map_or_else(|| quote!(0), |b| quote!(#b)), None, scope);
+        // Under a mirror's first root, its second root's candidate too.
+        let (Some(m), Some(bit)) = (&a.mirror, scope.mirror) else { return first };
+        let bit = proc_macro2::Literal::u8_unsuffixed(1 << bit);
+        let b = branch.map_or_else(|| quote!(#bit), |b| quote!(#b | #bit));
         let second = leaf(kin, a, opts, b, Some(m), scope);
-        return quote!(#accept #second);
+        return quote!(#first #second);
     }
     let s = &a.steps[k];
     let u = scope.spelling.solved(s.unknown);
@@ -1310,49 +1308,47 @@ fn leaf(
     scope: &mut Scope,
 ) -> TokenStream {
     let pass = if opts.fold_params { quote!() } else { quote!(, p) };
-    {
-        let q: Vec<TokenStream> = a
-            .joints
-            .iter()
-            .enumerate()
-            .map(|(i, j)| match j {
-                JointValue::Angle(x) => {
-                    let x = mirror.map_or_else(|| x.clone(), |m| m.image(x));
-                    let simple = x.terms().len() == 1 && num_traits::One::is_one(&x.terms()[0].1);
-                    let t = angle_tokens(kin, opts, &scope.spelling, &x);
-                    if simple {
-                        t
-                    } else {
-                        scope.used.insert("wrap");
-                        quote!(ik_wrap(#t))
-                    }
+    let q: Vec<TokenStream> = a
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| match j {
+            JointValue::Angle(x) => {
+                let x = mirror.map_or_else(|| x.clone(), |m| m.image(x));
+                let simple = x.terms().len() == 1 && num_traits::One::is_one(&x.terms()[0].1);
+                let t = angle_tokens(kin, opts, &scope.spelling, &x);
+                if simple {
+                    t
+                } else {
+                    scope.used.insert("wrap");
+                    quote!(ik_wrap(#t))
                 }
-                JointValue::Prismatic(m) => {
-                    let u = scope.spelling.solved(*m);
-                    quote!(#u)
-                }
-                JointValue::Given => {
-                    let q = scope.spelling.joint(i);
-                    quote!(#q)
-                }
-                JointValue::Free => {
-                    scope.q0.insert(i);
-                    let q = scope.spelling.joint(i);
-                    quote!(#q)
-                }
-            })
-            .collect();
-        // A closed form whose every branch reproduces its pose skips the check, unless a root was
-        // taken at a singularity on the way.
-        let check = if a.exact {
-            let flags: Vec<Ident> = scope.singular.iter().map(|n| format_ident!("singular{n}")).collect();
-            if flags.is_empty() { quote!(false) } else { quote!(#(#flags)||*) }
-        } else {
-            quote!(true)
-        };
-        let accept = &scope.accept;
-        quote!(#accept(&mut out, [#(#q),*], #b, #check, target #pass);)
-    }
+            }
+            JointValue::Prismatic(m) => {
+                let u = scope.spelling.solved(*m);
+                quote!(#u)
+            }
+            JointValue::Given => {
+                let q = scope.spelling.joint(i);
+                quote!(#q)
+            }
+            JointValue::Free => {
+                scope.q0.insert(i);
+                let q = scope.spelling.joint(i);
+                quote!(#q)
+            }
+        })
+        .collect();
+    // A closed form whose every branch reproduces its pose skips the check, unless a root was
+    // taken at a singularity on the way.
+    let check = if a.exact {
+        let flags: Vec<Ident> = scope.singular.iter().map(|n| format_ident!("singular{n}")).collect();
+        if flags.is_empty() { quote!(false) } else { quote!(#(#flags)||*) }
+    } else {
+        quote!(true)
+    };
+    let accept = &scope.accept;
+    quote!(#accept(&mut out, [#(#q),*], #b, #check, target #pass);)
 }
 
 /// The statements binding the new trigonometric atoms and shared subexpressions of `polys`,

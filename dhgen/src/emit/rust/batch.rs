@@ -305,8 +305,8 @@ fn bind(lets: &mut Vec<TokenStream>, v: Value, id: &Ident) -> Value {
 }
 
 /// The lanes body of a batch function: a group of `LANES` configurations in, their outputs out,
-/// four entries at a time through `Lane::write4` (each configuration's output is a flat run
-/// of entries).
+/// four entries at a time through `Lane::write4`, eight through `Lane::write8` in `f32` (each
+/// configuration's output is a flat run of entries).
 fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>, states: bool) -> TokenStream {
     let dof = kin.dof();
     let ty = opts.ty();
@@ -425,41 +425,71 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
         if k.to_string() == "0" { quote!(l * #stride) } else { quote!(l * #stride + #k) }
     };
     let mut tail = Vec::new();
-    // The blocks in the order of the frames they read (the points of a link after its frame).
+    // Blocks of four entries in the order of the frames they read (the points of a link after
+    // its frame); in `f32`, two neighbouring blocks that read the same frames go out together
+    // (`Lane::write8`, one 8 × 8 transpose where the lanes are eight).
     let needs = |b: usize| reads_frame.iter().skip(4 * b).take(4).max().copied().unwrap_or(0);
-    let mut order: Vec<usize> = (0..cells.len().div_ceil(4)).collect();
-    order.sort_by_key(|&b| needs(b));
+    let count = cells.len().div_ceil(4);
+    let all_constant =
+        |b: usize| cells[4 * b..(4 * b + 4).min(cells.len())].iter().all(|c| matches!(c, Cell::Constant(_)));
+    let mut units: Vec<(usize, usize)> = Vec::new();
+    let mut b = 0;
+    while b < count {
+        let pair = opts.scalar == Scalar::F32
+            && 4 * b + 8 <= cells.len()
+            && needs(b) == needs(b + 1)
+            && !(all_constant(b) && all_constant(b + 1));
+        let n = if pair { 2 } else { 1 };
+        units.push((b, n));
+        b += n;
+    }
+    units.sort_by_key(|&(b, _)| needs(b));
     let mut frames_done = 0usize;
-    for b in order {
-        let chunk = &cells[4 * b..(4 * b + 4).min(cells.len())];
-        let a = proc_macro2::Literal::usize_unsuffixed(4 * b);
+    for (b, n) in units {
         let needs = needs(b);
         while frames_done < needs {
             blocks.append(&mut frame_lets[frames_done]);
             frames_done += 1;
         }
-        let n = proc_macro2::Literal::usize_unsuffixed(chunk.len());
-        if chunk.iter().all(|c| matches!(c, Cell::Constant(_))) {
-            let cs = chunk.iter().map(|c| match c {
-                Cell::Constant(c) | Cell::Lanes(c) => c,
-            });
-            let at = index(4 * b);
-            writes.push(quote!(o[#at..][..#n].copy_from_slice(&[#(#cs),*]);));
-        } else if chunk.len() == 4 {
-            let xs = chunk.iter().map(|c| match c {
-                Cell::Constant(c) => quote!(V::splat(#c)),
-                Cell::Lanes(x) => x.clone(),
-            });
-            blocks.push(quote!(V::write4([#(#xs),*], o, #stride, #a);));
-        } else {
-            for (m, c) in chunk.iter().enumerate() {
-                let at = index(4 * b + m);
-                match c {
-                    Cell::Constant(c) => writes.push(quote!(o[#at] = #c;)),
-                    Cell::Lanes(x) => {
-                        let i = proc_macro2::Literal::usize_unsuffixed(tail.len());
-                        tail.push(quote!(V::store(#x)));
-                        writes.push(quote!(o[#at] = e[#i][l];));
+        let block = &cells[4 * b..(4 * b + 4 * n).min(cells.len())];
+        let lanes = |chunk: &[Cell]| -> Vec<TokenStream> {
+            chunk
+                .iter()
+                .map(|c| match c {
+                    Cell::Constant(c) => quote!(V::splat(#c)),
+                    Cell::Lanes(x) => x.clone(),
+                })
+                .collect()
+        };
+        if block.len() == 8 && !block.iter().all(|c| matches!(c, Cell::Constant(_))) {
+            let a = proc_macro2::Literal::usize_unsuffixed(4 * b);
+            let xs = lanes(block);
+            blocks.push(quote!(V::write8([#(#xs),*], o, #stride, #a);));
+            continue;
+        }
+        for (m, chunk) in block.chunks(4).enumerate() {
+            let first = 4 * (b + m);
+            let a = proc_macro2::Literal::usize_unsuffixed(first);
+            let n = proc_macro2::Literal::usize_unsuffixed(chunk.len());
+            if chunk.iter().all(|c| matches!(c, Cell::Constant(_))) {
+                let cs = chunk.iter().map(|c| match c {
+                    Cell::Constant(c) | Cell::Lanes(c) => c,
+                });
+                let at = index(first);
+                writes.push(quote!(o[#at..][..#n].copy_from_slice(&[#(#cs),*]);));
+            } else if chunk.len() == 4 {
+                let xs = lanes(chunk);
+                blocks.push(quote!(V::write4([#(#xs),*], o, #stride, #a);));
+            } else {
+                for (k, c) in chunk.iter().enumerate() {
+                    let at = index(first + k);
+                    match c {
+                        Cell::Constant(c) => writes.push(quote!(o[#at] = #c;)),
+                        Cell::Lanes(x) => {
+                            let i = proc_macro2::Literal::usize_unsuffixed(tail.len());
+                            tail.push(quote!(V::store(#x)));
+                            writes.push(quote!(o[#at] = e[#i][l];));
+                        }
                     }
                 }
             }
@@ -511,7 +541,11 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
         Shape::Flat(_, _, false) => quote!(.as_flattened_mut()),
         _ => quote!(.as_flattened_mut().as_flattened_mut()),
     };
-    let doc = " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.";
+    let doc = if opts.scalar == Scalar::F32 {
+        " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out eight at a time."
+    } else {
+        " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time."
+    };
     // A body whose every entry is a constant (the SCARA's gravity torques) computes nothing on lanes.
     let constant = groups.iter().flatten().all(|e| e.as_constant().is_some());
     let allow = if constant {
@@ -748,6 +782,13 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
             /// `stride` entries from `l * stride`).
             fn write4(x: [Self; 4], out: &mut [#ty], stride: usize, at: usize);
+            /// [`Lane::write4`] of eight entries, `x[0..4]` at `at` and `x[4..8]` at `at + 4`.
+            #[inline(always)]
+            fn write8(x: [Self; 8], out: &mut [#ty], stride: usize, at: usize) {
+                let [a, b, c, d, e, f, g, h] = x;
+                Self::write4([a, b, c, d], out, stride, at);
+                Self::write4([e, f, g, h], out, stride, at + 4);
+            }
         }
 
         /// [`Lane::sin_cos_library`] out of line, for the rare angles beyond the kernel's limit:
@@ -1173,6 +1214,42 @@ const F32_TRANSPOSE: &str = r#"
                         for (l, r) in rows.into_iter().enumerate() {
                             _mm_storeu_ps(out[l * stride + at..][..4].as_mut_ptr(), _mm256_castps256_ps128(r));
                             _mm_storeu_ps(out[(l + 4) * stride + at..][..4].as_mut_ptr(), _mm256_extractf128_ps::<1>(r));
+                        }
+                    }
+                }
+
+                #[inline(always)]
+                fn write8(x: [Self; 8], out: &mut [f32], stride: usize, at: usize) {
+                    // SAFETY: as for the arithmetic; each store writes the eight entries of a slice.
+                    // The 8 × 8 transpose: pairs unpacked, fours shuffled (lanes l and l + 4 in the
+                    // halves of one register), halves swapped; one 256-bit store a lane, where two
+                    // `write4` take two 128-bit stores a lane.
+                    unsafe {
+                        let t = [
+                            _mm256_unpacklo_ps(x[0].0, x[1].0),
+                            _mm256_unpackhi_ps(x[0].0, x[1].0),
+                            _mm256_unpacklo_ps(x[2].0, x[3].0),
+                            _mm256_unpackhi_ps(x[2].0, x[3].0),
+                            _mm256_unpacklo_ps(x[4].0, x[5].0),
+                            _mm256_unpackhi_ps(x[4].0, x[5].0),
+                            _mm256_unpacklo_ps(x[6].0, x[7].0),
+                            _mm256_unpackhi_ps(x[6].0, x[7].0),
+                        ];
+                        let lo = [
+                            _mm256_shuffle_ps::<0x44>(t[0], t[2]),
+                            _mm256_shuffle_ps::<0xEE>(t[0], t[2]),
+                            _mm256_shuffle_ps::<0x44>(t[1], t[3]),
+                            _mm256_shuffle_ps::<0xEE>(t[1], t[3]),
+                        ];
+                        let hi = [
+                            _mm256_shuffle_ps::<0x44>(t[4], t[6]),
+                            _mm256_shuffle_ps::<0xEE>(t[4], t[6]),
+                            _mm256_shuffle_ps::<0x44>(t[5], t[7]),
+                            _mm256_shuffle_ps::<0xEE>(t[5], t[7]),
+                        ];
+                        for l in 0..4 {
+                            _mm256_storeu_ps(out[l * stride + at..][..8].as_mut_ptr(), _mm256_permute2f128_ps::<0x20>(lo[l], hi[l]));
+                            _mm256_storeu_ps(out[(l + 4) * stride + at..][..8].as_mut_ptr(), _mm256_permute2f128_ps::<0x31>(lo[l], hi[l]));
                         }
                     }
                 }

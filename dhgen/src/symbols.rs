@@ -2,7 +2,7 @@
 //! ([`Var::Of`]): what each means, and where it is written in a product. The engine
 //! ([`crate::sym`]) only orders them.
 
-use crate::sym::{Family, Place, Var};
+use crate::sym::{Angle, AngleTerm, Family, Place, Var, num};
 
 impl Family {
     /// The `k`-th standard inertial parameter of the dynamic model (Khalil's `XX1 ... FS1`,
@@ -31,6 +31,16 @@ impl Family {
     /// The value of the `m`-th unknown solved by an inverse-kinematics derivation (a joint
     /// variable, or a combination of joint angles such as `q2 + q3 + q4`).
     pub const SOLVED: Family = Family::new(Place::AfterTrig, 4);
+}
+
+/// `u_m`, the `m`-th unknown of an inverse-kinematics derivation ([`Family::SOLVED`]).
+pub fn solved(m: usize) -> Var {
+    Var::Of(Family::SOLVED, m, 0)
+}
+
+/// [`solved`] `u_m` as an angle, by itself.
+pub fn solved_angle(m: usize) -> Angle {
+    Angle::term(AngleTerm::Var(solved(m)), num::one())
 }
 
 /// `q̇_i`.

@@ -4848,13 +4848,6 @@ pub mod support {
         /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
         /// `stride` entries from `l * stride`).
         fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize);
-        /// [`Lane::write4`] of eight entries, `x[0..4]` at `at` and `x[4..8]` at `at + 4`.
-        #[inline(always)]
-        fn write8(x: [Self; 8], out: &mut [f64], stride: usize, at: usize) {
-            let [a, b, c, d, e, f, g, h] = x;
-            Self::write4([a, b, c, d], out, stride, at);
-            Self::write4([e, f, g, h], out, stride, at + 4);
-        }
     }
 
     /// [`Lane::sin_cos_library`] out of line, for the rare angles beyond the kernel's limit:

@@ -78,6 +78,16 @@ fn same(robot: &Robot, a: &[f64], b: &[f64]) -> bool {
     dhgen_tests::same_q(robot, a, b, 1e-6)
 }
 
+/// The first generated solution `(q, branch)` that no interpreted solution of the same branch
+/// number is.
+fn unmatched_branch<'a>(
+    robot: &Robot,
+    generated: &'a [(Vec<f64>, u8)],
+    interpreted: &[dhgen::ik::Solution],
+) -> Option<&'a (Vec<f64>, u8)> {
+    generated.iter().find(|(s, b)| !interpreted.iter().any(|l| l.branch == u32::from(*b) && same(robot, &l.q, s)))
+}
+
 fn generated(name: &str) -> &'static generated::Robot {
     generated::ROBOTS.iter().find(|r| r.name == name).expect("a generated module")
 }
@@ -95,12 +105,7 @@ fn closed_forms_where_expected() {
                 assert_eq!(a.mirror.is_some(), MIRRORED.contains(&name.as_str()), "{name}");
                 if let Some(m) = &a.mirror {
                     // The wrist's middle joint, then the two about it: -u, u + π, u + π.
-                    let unknown = |u: usize| {
-                        dhgen::sym::Angle::term(
-                            dhgen::sym::AngleTerm::Var(dhgen::sym::Var::Of(dhgen::sym::Family::SOLVED, u, 0)),
-                            dhgen::sym::num::one(),
-                        )
-                    };
+                    let unknown = dhgen::symbols::solved_angle;
                     let pi = dhgen::sym::Angle::pi(dhgen::sym::num::one());
                     let images: Vec<_> = m.images.iter().map(|(u, x)| x.sub(&unknown(*u))).collect();
                     assert_eq!(
@@ -166,12 +171,8 @@ fn every_solution_reproduces_the_pose_and_q_is_among_them() {
                     prop_assert_eq!(gen_solutions.len(), lib.solutions.len());
                     // Branch by branch: the generated code writes a mirror's second root from the
                     // first's (images), the interpreter solves it.
-                    for (s, b) in &gen_solutions {
-                        prop_assert!(
-                            lib.solutions.iter().any(|l| l.branch == u32::from(*b) && same(&robot, &l.q, s)),
-                            "generated branch {b} {s:?}, not the interpreter's"
-                        );
-                    }
+                    let unmatched = unmatched_branch(&robot, &gen_solutions, &lib.solutions);
+                    prop_assert!(unmatched.is_none(), "generated {unmatched:?}, not the interpreter's");
                 } else {
                     // From a nearby seed, q itself comes first (nearest to the seed).
                     prop_assert!(gen_solutions.first().is_some_and(|(s, _)| same(&robot, s, &q)), "generated");
@@ -578,12 +579,8 @@ fn every_frame_ik_finds_q_again() {
                     prop_assert_eq!(gen_solutions.len(), lib.solutions.len());
                     // Branch by branch: the generated code writes a mirror's second root from the
                     // first's (images), the interpreter solves it.
-                    for (s, b) in &gen_solutions {
-                        prop_assert!(
-                            lib.solutions.iter().any(|l| l.branch == u32::from(*b) && same(&robot, &l.q, s)),
-                            "generated branch {b} {s:?}, not the interpreter's"
-                        );
-                    }
+                    let unmatched = unmatched_branch(&robot, &gen_solutions, &lib.solutions);
+                    prop_assert!(unmatched.is_none(), "generated {unmatched:?}, not the interpreter's");
                     Ok(())
                 })
                 .unwrap_or_else(|e| panic!("{}, frame {frame}: {e}", robot.name));

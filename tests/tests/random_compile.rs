@@ -47,6 +47,30 @@ fn robot_file(index: usize) -> impl Strategy<Value = String> {
     })
 }
 
+/// Writes `main` as `dir/main.rs` beside the modules it includes, compiles it with rustc (`-D
+/// warnings`), runs it and returns what it printed.
+fn compile_and_run(dir: &std::path::Path, main: &str) -> String {
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let out = Command::new(rustc)
+        .args(["--edition", "2024", "-D", "warnings", "main.rs", "-o", "main"])
+        .current_dir(dir)
+        .output()
+        .expect("rustc runs");
+    assert!(out.status.success(), "the generated modules compile:\n{}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(dir.join("main")).output().expect("the batch runs");
+    assert!(run.status.success());
+    String::from_utf8(run.stdout).unwrap()
+}
+
+/// The numbers of a printed line (`[[1.0, -2e-3], ...]`, `[0.5, 1.5]`), in order.
+fn numbers_of(line: &str) -> Vec<f64> {
+    line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+        .filter(|t| !t.is_empty())
+        .map(|t| t.parse().unwrap())
+        .collect()
+}
+
 #[test]
 fn random_robots_compile_and_match_the_oracle() {
     let mut runner = TestRunner::deterministic();
@@ -86,23 +110,8 @@ fn random_robots_compile_and_match_the_oracle() {
         );
     }
     main.push_str("}\n");
-    std::fs::write(dir.join("main.rs"), &main).unwrap();
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    let out = Command::new(rustc)
-        .args(["--edition", "2024", "-D", "warnings", "main.rs", "-o", "main"])
-        .current_dir(&dir)
-        .output()
-        .expect("rustc runs");
-    assert!(out.status.success(), "the generated modules compile:\n{}", String::from_utf8_lossy(&out.stderr));
-    let run = Command::new(dir.join("main")).output().expect("the batch runs");
-    assert!(run.status.success());
-    let lines: Vec<String> = String::from_utf8(run.stdout).unwrap().lines().map(String::from).collect();
-    let numbers_of = |line: &str| -> Vec<f64> {
-        line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
-            .filter(|t| !t.is_empty())
-            .map(|t| t.parse().unwrap())
-            .collect()
-    };
+    let stdout = compile_and_run(&dir, &main);
+    let lines: Vec<&str> = stdout.lines().collect();
     let mut lines = lines.iter();
     for (text, robot, q) in &cases {
         let line = lines.next().expect("one fk line a robot");
@@ -135,7 +144,7 @@ fn random_robots_compile_and_match_the_oracle() {
 /// both kinds (a root pair `u, -u` and a pair `u, π - u`), which the test requires to occur.
 #[test]
 fn unseen_closed_form_arms_compile_and_find_q_again() {
-    use dhgen::ik::{Ik, Method};
+    use dhgen::ik::Method;
     use dhgen_tests::families::{FAMILIES, Rng, family};
     let dir = std::env::temp_dir().join(format!("dhgen-families-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -151,16 +160,10 @@ fn unseen_closed_form_arms_compile_and_find_q_again() {
             let mut robot = Robot::from_toml(&text, "random.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
             robot.name = format!("arm{}", cases.len());
             let model = Model::derive(&robot).unwrap_or_else(|e| panic!("{what}: {e}\n{text}"));
-            let mut kin = dhgen::Kinematics::derive(&robot).expect("derives");
-            let ik = Ik::derive(&mut kin);
-            let Method::Analytic(a) = &ik.method else { panic!("{what} #{trial}: no closed form\n{text}") };
+            let Method::Analytic(a) = &model.ik().method else { panic!("{what} #{trial}: no closed form\n{text}") };
             if let Some(m) = &a.mirror {
                 let (u, image) = &m.images[0];
-                let unknown = dhgen::sym::Angle::term(
-                    dhgen::sym::AngleTerm::Var(dhgen::sym::Var::Of(dhgen::sym::Family::SOLVED, *u, 0)),
-                    dhgen::sym::num::one(),
-                );
-                if *image == unknown.neg() {
+                if *image == dhgen::symbols::solved_angle(*u).neg() {
                     negated += 1;
                 } else {
                     supplementary += 1;
@@ -190,31 +193,15 @@ fn unseen_closed_form_arms_compile_and_find_q_again() {
                     q.len()
                 );
             }
-            cases.push((what, text, robot, kin, ik, qs));
+            cases.push((what, text, robot, model, qs));
         }
     }
     assert!(negated > 0 && supplementary > 0, "mirrors of both kinds: {negated} and {supplementary}");
     body.push_str("}\n");
     main.push_str(&body);
-    std::fs::write(dir.join("main.rs"), &main).unwrap();
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    let out = Command::new(rustc)
-        .args(["--edition", "2024", "-D", "warnings", "main.rs", "-o", "main"])
-        .current_dir(&dir)
-        .output()
-        .expect("rustc runs");
-    assert!(out.status.success(), "the generated modules compile:\n{}", String::from_utf8_lossy(&out.stderr));
-    let run = Command::new(dir.join("main")).output().expect("the batch runs");
-    assert!(run.status.success());
-    let stdout = String::from_utf8(run.stdout).unwrap();
+    let stdout = compile_and_run(&dir, &main);
     let mut lines = stdout.lines();
-    let numbers_of = |line: &str| -> Vec<f64> {
-        line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
-            .filter(|t| !t.is_empty())
-            .map(|t| t.parse().unwrap())
-            .collect()
-    };
-    for (what, text, robot, kin, ik, qs) in &cases {
+    for (what, text, robot, model, qs) in &cases {
         let params = robot.defaults();
         let chain = Chain::new(robot, &params).unwrap();
         for q in qs {
@@ -229,7 +216,7 @@ fn unseen_closed_form_arms_compile_and_find_q_again() {
                 solutions.iter().any(|s| dhgen_tests::same_q(robot, s, q, 1e-6)),
                 "{what}: generated ik lost q = {q:?} among {solutions:?}\n{text}"
             );
-            let lib = ik.solve(kin, &want, &params, &vec![0.0; q.len()]);
+            let lib = model.ik().solve(model.kinematics(), &want, &params, &vec![0.0; q.len()]);
             assert_eq!(count, lib.solutions.len(), "{what}: q = {q:?}\n{text}");
         }
     }

@@ -10,6 +10,7 @@ use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, JointKind, Robot};
 use crate::sym::{Angle, AngleTerm, Atom, AtomId, Ctx, Family, Poly, Var, num};
+use crate::symbols::{solved, solved_angle};
 use nalgebra::{DMatrix, DVector, Matrix4};
 use num_traits::{One, Signed, Zero};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -65,45 +66,45 @@ impl Ik {
 fn mirror(ctx: &Ctx, steps: &[Step]) -> Option<Mirror> {
     let j = steps.iter().rposition(|s| s.solve.branches() == 2)?;
     let Solve::SinCos { x, y, .. } = &steps[j].solve else { return None };
-    let unknown = |m: usize| Angle::term(AngleTerm::Var(Var::Of(Family::SOLVED, m, 0)), num::one());
     let pi = Angle::pi(num::one());
-    let u = unknown(steps[j].unknown);
+    let u = solved_angle(steps[j].unknown);
     let own = match (x.is_zero(), y.is_zero()) {
         (true, false) => u.neg(),
         (false, true) => pi.sub(&u),
         _ => return None,
     };
     let mut ctx = ctx.clone();
+    // `p` with each unknown replaced by its image (a prismatic one's is itself: no replacement).
+    let apply = |ctx: &mut Ctx, p: &Poly, images: &[(usize, Angle)]| -> Option<Poly> {
+        images
+            .iter()
+            .filter(|(k, a)| *a != solved_angle(*k))
+            .try_fold(p.clone(), |p, (k, a)| ctx.subst(&p, solved(*k), &Poly::zero(), Some(a)))
+    };
     let mut images = vec![(steps[j].unknown, own)];
     for step in &steps[j + 1..] {
         let m = step.unknown;
-        let var = Var::Of(Family::SOLVED, m, 0);
-        let u = unknown(m);
+        let u = solved_angle(m);
         let residuals: Vec<Poly> = match &step.solve {
             Solve::SinCosSystem { eqs } => {
                 let (s, c) = (ctx.sin(&u), ctx.cos(&u));
                 eqs.iter().map(|e| e.x.mul(&s).add(&e.y.mul(&c)).sub(&e.w)).collect()
             }
             Solve::Linear { x, w, .. } => {
-                let v = ctx.var(var);
+                let v = ctx.var(solved(m));
                 vec![x.mul(&v).sub(w)]
             }
             Solve::SinCos { .. } | Solve::Quadratic { .. } => return None,
         };
+        // The images so far, once; then each choice for this step's unknown.
+        let mapped: Vec<Poly> = residuals.iter().map(|f| apply(&mut ctx, f, &images)).collect::<Option<_>>()?;
         let choices = if step.prismatic { vec![u.clone()] } else { vec![u.clone(), u.add(&pi), u.neg(), pi.sub(&u)] };
         let image = choices.into_iter().find(|image| {
-            let mut sigma = images.clone();
-            sigma.push((m, image.clone()));
-            residuals.iter().all(|f| {
-                let mut g = Some(f.clone());
-                for (k, a) in &sigma {
-                    if *a != unknown(*k) {
-                        let value = Poly::zero();
-                        g = g.and_then(|g| ctx.subst(&g, Var::Of(Family::SOLVED, *k, 0), &value, Some(a)));
-                    }
-                }
-                g.is_some_and(|g| g == *f || g == f.neg())
-            })
+            let own = [(m, image.clone())];
+            residuals
+                .iter()
+                .zip(&mapped)
+                .all(|(f, g)| apply(&mut ctx, g, &own).is_some_and(|g| g == *f || g == f.neg()))
         })?;
         images.push((m, image));
     }
@@ -721,7 +722,7 @@ impl<'k> Deriver<'k> {
         let m = self.solved.len();
         let (form, prismatic) = match &c.sig {
             Sig::Rev(r) => {
-                self.basis.add(r, &Angle::term(AngleTerm::Var(Var::Of(Family::SOLVED, m, 0)), num::one()));
+                self.basis.add(r, &solved_angle(m));
                 (r.clone(), false)
             }
             Sig::Pris(i) => {

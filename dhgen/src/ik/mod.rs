@@ -40,7 +40,7 @@ pub use crate::numeric::pose_error;
 use crate::kinematics::{Kinematics, Transform};
 use crate::numeric::Chain;
 use crate::robot::{FrameRef, Robot};
-use crate::sym::{Angle, AngleTerm, Ctx, Family, Poly, Rat, Var, num};
+use crate::sym::{Angle, Ctx, Family, Poly, Rat, Var, num};
 use derive::Deriver;
 use nalgebra::Matrix4;
 
@@ -331,7 +331,7 @@ impl Mirror {
     /// `angle` (of the unknowns) at the second root: each unknown replaced by its image.
     pub fn image(&self, angle: &Angle) -> Angle {
         // Every image is of its own unknown only, so the replacements commute.
-        self.images.iter().fold(angle.clone(), |a, (m, image)| a.subst(Var::Of(Family::SOLVED, *m, 0), image))
+        self.images.iter().fold(angle.clone(), |a, (m, image)| a.subst(crate::symbols::solved(*m), image))
     }
 }
 
@@ -344,7 +344,7 @@ impl Analytic {
     /// The joint whose value the unknown `u` is by itself (`q4 = u4`, or a prismatic joint's
     /// `u_m`), not within a sum (`q4 = u124 - u1 - u2`).
     pub fn joint_of(&self, u: usize) -> Option<usize> {
-        let alone = Angle::term(AngleTerm::Var(Var::Of(Family::SOLVED, u, 0)), num::one());
+        let alone = crate::symbols::solved_angle(u);
         self.joints.iter().position(|j| match j {
             JointValue::Angle(x) => *x == alone,
             JointValue::Prismatic(m) => *m == u,

@@ -172,6 +172,11 @@ enum Cell {
     Lanes(TokenStream),
 }
 
+/// Whether every cell of a run is a constant (written as it is, not from lanes).
+fn all_constant(cells: &[Cell]) -> bool {
+    cells.iter().all(|c| matches!(c, Cell::Constant(_)))
+}
+
 /// A value of the points' arithmetic: a number known when generating, or lanes.
 #[derive(Clone)]
 enum Value {
@@ -430,15 +435,13 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
     // (`Lane::write8`, one 8 × 8 transpose where the lanes are eight).
     let needs = |b: usize| reads_frame.iter().skip(4 * b).take(4).max().copied().unwrap_or(0);
     let count = cells.len().div_ceil(4);
-    let all_constant =
-        |b: usize| cells[4 * b..(4 * b + 4).min(cells.len())].iter().all(|c| matches!(c, Cell::Constant(_)));
     let mut units: Vec<(usize, usize)> = Vec::new();
     let mut b = 0;
     while b < count {
         let pair = opts.scalar == Scalar::F32
             && 4 * b + 8 <= cells.len()
             && needs(b) == needs(b + 1)
-            && !(all_constant(b) && all_constant(b + 1));
+            && !all_constant(&cells[4 * b..4 * b + 8]);
         let n = if pair { 2 } else { 1 };
         units.push((b, n));
         b += n;
@@ -461,7 +464,8 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
                 })
                 .collect()
         };
-        if block.len() == 8 && !block.iter().all(|c| matches!(c, Cell::Constant(_))) {
+        // A pair (never all constants): one write of eight.
+        if n == 2 {
             let a = proc_macro2::Literal::usize_unsuffixed(4 * b);
             let xs = lanes(block);
             blocks.push(quote!(V::write8([#(#xs),*], o, #stride, #a);));
@@ -471,7 +475,7 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
             let first = 4 * (b + m);
             let a = proc_macro2::Literal::usize_unsuffixed(first);
             let n = proc_macro2::Literal::usize_unsuffixed(chunk.len());
-            if chunk.iter().all(|c| matches!(c, Cell::Constant(_))) {
+            if all_constant(chunk) {
                 let cs = chunk.iter().map(|c| match c {
                     Cell::Constant(c) | Cell::Lanes(c) => c,
                 });
@@ -541,11 +545,10 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
         Shape::Flat(_, _, false) => quote!(.as_flattened_mut()),
         _ => quote!(.as_flattened_mut().as_flattened_mut()),
     };
-    let doc = if opts.scalar == Scalar::F32 {
-        " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out eight at a time."
-    } else {
-        " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time."
-    };
+    let doc = format!(
+        " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out {} at a time.",
+        if opts.scalar == Scalar::F32 { "eight" } else { "four" }
+    );
     // A body whose every entry is a constant (the SCARA's gravity torques) computes nothing on lanes.
     let constant = groups.iter().flatten().all(|e| e.as_constant().is_some());
     let allow = if constant {
@@ -734,6 +737,20 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
         (true, false) => (quote!(libm::sin), quote!(libm::cos)),
         (false, _) => (quote!(#ty::sin), quote!(#ty::cos)),
     };
+    // Eight entries at a time, in `f32` only (the lanes bodies of `f64` write four).
+    let write8 = if f32 {
+        quote! {
+            /// [`Lane::write4`] of eight entries, `x[0..4]` at `at` and `x[4..8]` at `at + 4`.
+            #[inline(always)]
+            fn write8(x: [Self; 8], out: &mut [#ty], stride: usize, at: usize) {
+                let [a, b, c, d, e, f, g, h] = x;
+                Self::write4([a, b, c, d], out, stride, at);
+                Self::write4([e, f, g, h], out, stride, at + 4);
+            }
+        }
+    } else {
+        TokenStream::new()
+    };
     let mut out = quote! {
         /// A group of configurations side by side, one value a configuration (a lane): the
         /// arithmetic of the batch functions' lanes bodies.
@@ -782,13 +799,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             /// `out[l * stride + at..][..4]` for each lane `l` (lane `l`'s output is the run of
             /// `stride` entries from `l * stride`).
             fn write4(x: [Self; 4], out: &mut [#ty], stride: usize, at: usize);
-            /// [`Lane::write4`] of eight entries, `x[0..4]` at `at` and `x[4..8]` at `at + 4`.
-            #[inline(always)]
-            fn write8(x: [Self; 8], out: &mut [#ty], stride: usize, at: usize) {
-                let [a, b, c, d, e, f, g, h] = x;
-                Self::write4([a, b, c, d], out, stride, at);
-                Self::write4([e, f, g, h], out, stride, at + 4);
-            }
+            #write8
         }
 
         /// [`Lane::sin_cos_library`] out of line, for the rare angles beyond the kernel's limit:

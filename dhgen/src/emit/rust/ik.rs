@@ -45,8 +45,8 @@ struct Scope {
     /// The names of the sine and cosine of each revolute unknown solved so far, which its step
     /// binds (the solvers return them with the root).
     roots: BTreeMap<usize, (Ident, Ident)>,
-    /// The unknowns whose sine (`false`) or cosine (`true`) the sine or cosine of a sum read.
-    roots_read: BTreeSet<(usize, bool)>,
+    /// The unknowns whose sine and cosine the sine or cosine of a sum read.
+    roots_read: BTreeSet<usize>,
 }
 
 impl Scope {
@@ -1104,10 +1104,9 @@ fn steps(
         .collect();
     // The roots come with their sine and cosine: later steps read them as `s_u3`, `c_u3`
     // instead of calling `sin_cos` again.
-    let unknown_angle =
-        crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Of(Family::SOLVED, s.unknown, 0)), num::one());
+    let unknown_angle = crate::symbols::solved_angle(s.unknown);
     let (su, cu) = trig_names(&u.to_string());
-    let ids = [kin.ctx.lookup(&Atom::Sin(unknown_angle.clone())), kin.ctx.lookup(&Atom::Cos(unknown_angle))];
+    let ids = [kin.ctx.lookup(&Atom::Sin(unknown_angle.clone())), kin.ctx.lookup(&Atom::Cos(unknown_angle.clone()))];
     if !s.prismatic {
         for (id, name) in ids.iter().zip([&su, &cu]) {
             if let Some(id) = id {
@@ -1117,7 +1116,7 @@ fn steps(
         scope.roots.insert(s.unknown, (su.clone(), cu.clone()));
     }
     let bound = |scope: &Scope, k: usize, name: &Ident| -> TokenStream {
-        let read = ids[k].is_some_and(|id| scope.read.contains(&id)) || scope.roots_read.contains(&(s.unknown, k == 1));
+        let read = ids[k].is_some_and(|id| scope.read.contains(&id)) || scope.roots_read.contains(&s.unknown);
         if read { quote!(#name) } else { quote!(_) }
     };
     // A joint with limits, solved by itself, that fits none of its turns within them ends its
@@ -1135,14 +1134,12 @@ fn steps(
         let i = proc_macro2::Literal::usize_unsuffixed(i);
         let leave = if in_loop { quote!(continue;) } else { quote!(return out;) };
         // Below a mirror's first root, the value at its second root may fit instead.
-        let unknown =
-            crate::sym::Angle::term(crate::sym::AngleTerm::Var(Var::Of(Family::SOLVED, s.unknown, 0)), num::one());
         let image = a
             .mirror
             .as_ref()
             .filter(|_| scope.mirror.is_some())
-            .map(|m| m.image(&unknown))
-            .filter(|x| *x != unknown)
+            .map(|m| m.image(&unknown_angle))
+            .filter(|x| *x != unknown_angle)
             .map(|x| {
                 let x = angle_tokens(kin, opts, &scope.spelling, &x);
                 quote!(|| ik_fits(#x, IK_BOUNDS[#i], IK_REVOLUTE[#i]))
@@ -1478,10 +1475,7 @@ fn root_sum(
         });
         scope.trig.insert(id, cname.clone());
     }
-    for w in [*u, *v] {
-        scope.roots_read.insert((w, false));
-        scope.roots_read.insert((w, true));
-    }
+    scope.roots_read.extend([*u, *v]);
     Some(out)
 }
 

@@ -274,14 +274,18 @@ fn stats_counts_the_generated_functions() {
     assert_eq!(v["robot"], "puma560");
     let functions = v["functions"].as_array().unwrap();
     let names: Vec<&str> = functions.iter().map(|f| f["name"].as_str().unwrap()).collect();
-    assert_eq!(names[..5], ["fk", "fk_with", "fk_all", "jacobian", "jacobian_end"]);
+    assert_eq!(names[..7], ["fk", "fk_with", "fk_with_portable", "fk_with_avx2", "fk_with_body", "fk_all", "jacobian"]);
     assert!(names.contains(&"ik_with") && names.contains(&"ik_sincos_roots"), "{names:?}");
     assert_eq!(functions[0]["calls"], serde_json::json!(["fk_with"]));
     // Only the module's own functions, each once: no `iter`, `zip` or `Some`.
     let refine = functions.iter().find(|f| f["name"] == "ik_refine").expect("ik_refine");
     assert_eq!(refine["calls"], serde_json::json!(["ik_work", "fk_with", "jacobian_end", "ik_levenberg_marquardt"]));
-    let fk = &functions[1];
+    // `fk_with` runs one of its bodies, which share `fk_with_body`.
+    assert_eq!(functions[1]["calls"], serde_json::json!(["simd", "fk_with_avx2", "fk_with_portable"]));
+    assert_eq!(functions[1]["ops"], 0);
+    let fk = &functions[4];
     assert_eq!(fk["sin_cos"], 6);
+    assert_eq!((fk["mul"].as_u64(), fk["add"].as_u64(), fk["sub"].as_u64()), (Some(47), Some(10), Some(13)));
     let n = |k: &str| fk[k].as_u64().unwrap();
     let arithmetic = n("add") + n("sub") + n("neg") + n("mul") + n("div");
     assert_eq!(n("ops"), arithmetic + n("sqrt") + n("mul_add") + n("trig"));

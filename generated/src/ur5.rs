@@ -77,10 +77,34 @@ pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 
 /// `T06`: the pose of link frame 6 in the base frame 0, with the given parameters.
 #[inline]
-#[allow(clippy::approx_constant)]
 pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    #[cfg(target_arch = "x86_64")]
+    if simd() != Simd::Portable {
+        return unsafe { fk_with_avx2(q, p) };
+    }
+    fk_with_portable(q, p)
+}
+
+/// [`fk_with`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+pub fn fk_with_portable(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    fk_with_body::<Portable>(q, p)
+}
+
+/// [`fk_with`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn fk_with_avx2(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    fk_with_body::<Avx>(q, p)
+}
+
+/// The body of [`fk_with`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart) or `Avx`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn fk_with_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     let [q1, q2, q3, q4, q5, q6] = *q;
-    let ([s1, s2, s23, s234, s5, s6], [c1, c2, c23, c234, c5, c6]) = sin_cos([
+    let ([s1, s2, s23, s234, s5, s6], [c1, c2, c23, c234, c5, c6]) = K::sin_cos([
         q1,
         q2,
         q2 + q3,
@@ -89,22 +113,44 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
         q6,
     ]);
     let t0 = c234 * c5;
-    let t1 = t0 * c6 - s234 * s6;
+    let t1 = K::neg_mul_add(s234, s6, t0 * c6);
     let t2 = s1 * s5;
-    let t3 = t0 * s6 + s234 * c6;
+    let t3 = K::mul_add(s234, c6, t0 * s6);
     let t4 = c1 * s5;
-    let t5 = p.a2 * c2 + p.a3 * c23 - p.d6 * c234 * s5 + p.d5 * s234;
-    let t6 = p.d4 + p.d6 * c5;
+    let t5 = K::mul_add(
+        p.d5,
+        s234,
+        K::neg_mul_add(p.d6 * c234, s5, K::mul_add(p.a3, c23, p.a2 * c2)),
+    );
+    let t6 = K::mul_add(p.d6, c5, p.d4);
     let t7 = s234 * c5;
     let t8 = s234 * s5;
     [
-        [c1 * t1 + t2 * c6, -c1 * t3 - t2 * s6, s1 * c5 - t4 * c234, c1 * t5 + s1 * t6],
-        [s1 * t1 - t4 * c6, t4 * s6 - s1 * t3, -c1 * c5 - t2 * c234, s1 * t5 - c1 * t6],
         [
-            c234 * s6 + t7 * c6,
-            c234 * c6 - t7 * s6,
+            K::mul_add(t2, c6, c1 * t1),
+            K::neg_mul_add(t2, s6, -c1 * t3),
+            K::neg_mul_add(t4, c234, s1 * c5),
+            K::mul_add(s1, t6, c1 * t5),
+        ],
+        [
+            K::neg_mul_add(t4, c6, s1 * t1),
+            K::neg_mul_add(s1, t3, t4 * s6),
+            K::neg_mul_add(t2, c234, -c1 * c5),
+            K::neg_mul_add(c1, t6, s1 * t5),
+        ],
+        [
+            K::mul_add(t7, c6, c234 * s6),
+            K::neg_mul_add(t7, s6, c234 * c6),
             -t8,
-            p.d1 + p.a2 * s2 + p.a3 * s23 - p.d5 * c234 - p.d6 * t8,
+            K::neg_mul_add(
+                p.d6,
+                t8,
+                K::neg_mul_add(
+                    p.d5,
+                    c234,
+                    K::mul_add(p.a3, s23, K::mul_add(p.a2, s2, p.d1)),
+                ),
+            ),
         ],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -2396,16 +2442,16 @@ fn sign(x: f64) -> f64 {
 }
 
 /// The configurations a batch function (`fk_many`, ...) computes side by side, one a
-/// SIMD lane: a group of `LANES` at a time.
+/// SIMD lane: a group of `LANES` at a time (`2 * LANES` in its AVX-512 body).
 pub const LANES: usize = 4;
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+/// The body of a batch function on one group of `L` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn fk_lanes<V: Lane>(
-    q: &[[f64; DOF]; LANES],
+fn fk_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
     p: &Params,
-    out: &mut [[[f64; 4]; 4]; LANES],
+    out: &mut [[[f64; 4]; 4]; L],
 ) {
     let q1: V = column(q, 0);
     let q2: V = column(q, 1);
@@ -2484,7 +2530,7 @@ fn fk_lanes<V: Lane>(
         16,
         8,
     );
-    for l in 0..LANES {
+    for l in 0..L {
         o[l * 16 + 12..][..4].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
     }
 }
@@ -2492,15 +2538,18 @@ fn fk_lanes<V: Lane>(
 /// `T06`: the pose of link frame 6 in the base frame 0 (as [`fk`]), for each configuration of `q`, into `out`.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q` and `out` differ in length (as `copy_from_slice`).
 #[inline]
 pub fn fk_many(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { fk_many_avx2(q, out) };
+    match simd() {
+        Simd::Avx512 => return unsafe { fk_many_avx512(q, out) },
+        Simd::Avx2 => return unsafe { fk_many_avx2(q, out) },
+        Simd::Portable => {}
     }
     fk_many_portable(q, out)
 }
@@ -2508,7 +2557,7 @@ pub fn fk_many(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
 /// [`fk_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn fk_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes::<Portable>(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| fk_lanes::<Portable, 4>(q, &Params::DEFAULT, o));
 }
 
 /// [`fk_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -2516,21 +2565,32 @@ pub fn fk_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn fk_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes::<Avx>(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| fk_lanes::<Avx, 4>(q, &Params::DEFAULT, o));
+}
+
+/// [`fk_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn fk_many_avx512(q: &[[f64; DOF]], out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes::<Avx512, 8>(q, &Params::DEFAULT, o));
 }
 
 /// `T06`: the pose of link frame 6 in the base frame 0 (as [`fk_with`]), for each configuration of `q`, into `out`.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q` and `out` differ in length (as `copy_from_slice`).
 #[inline]
 pub fn fk_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { fk_with_many_avx2(q, p, out) };
+    match simd() {
+        Simd::Avx512 => return unsafe { fk_with_many_avx512(q, p, out) },
+        Simd::Avx2 => return unsafe { fk_with_many_avx2(q, p, out) },
+        Simd::Portable => {}
     }
     fk_with_many_portable(q, p, out)
 }
@@ -2538,7 +2598,7 @@ pub fn fk_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
 /// [`fk_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn fk_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes::<Portable>(q, p, o));
+    batch(q, out, |q, o| fk_lanes::<Portable, 4>(q, p, o));
 }
 
 /// [`fk_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -2546,16 +2606,24 @@ pub fn fk_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4];
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn fk_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
-    batch(q, out, |q, o| fk_lanes::<Avx>(q, p, o));
+    batch(q, out, |q, o| fk_lanes::<Avx, 4>(q, p, o));
 }
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+/// [`fk_with_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn fk_with_many_avx512(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; 4]; 4]]) {
+    batch(q, out, |q, o| fk_lanes::<Avx512, 8>(q, p, o));
+}
+
+/// The body of a batch function on one group of `L` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn jacobian_lanes<V: Lane>(
-    q: &[[f64; DOF]; LANES],
+fn jacobian_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
     p: &Params,
-    out: &mut [[[f64; DOF]; 6]; LANES],
+    out: &mut [[[f64; DOF]; 6]; L],
 ) {
     let q1: V = column(q, 0);
     let q2: V = column(q, 1);
@@ -2653,15 +2721,18 @@ fn jacobian_lanes<V: Lane>(
 /// The geometric Jacobian of frame 6 in the base frame 0 (as [`jacobian`]), for each configuration of `q`, into `out`.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q` and `out` differ in length (as `copy_from_slice`).
 #[inline]
 pub fn jacobian_many(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { jacobian_many_avx2(q, p, out) };
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_many_avx512(q, p, out) },
+        Simd::Avx2 => return unsafe { jacobian_many_avx2(q, p, out) },
+        Simd::Portable => {}
     }
     jacobian_many_portable(q, p, out)
 }
@@ -2673,7 +2744,7 @@ pub fn jacobian_many_portable(
     p: &Params,
     out: &mut [[[f64; DOF]; 6]],
 ) {
-    batch(q, out, |q, o| jacobian_lanes::<Portable>(q, p, o));
+    batch(q, out, |q, o| jacobian_lanes::<Portable, 4>(q, p, o));
 }
 
 /// [`jacobian_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -2681,18 +2752,26 @@ pub fn jacobian_many_portable(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn jacobian_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
-    batch(q, out, |q, o| jacobian_lanes::<Avx>(q, p, o));
+    batch(q, out, |q, o| jacobian_lanes::<Avx, 4>(q, p, o));
 }
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+/// [`jacobian_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_many_avx512(q: &[[f64; DOF]], p: &Params, out: &mut [[[f64; DOF]; 6]]) {
+    batch(q, out, |q, o| jacobian_lanes::<Avx512, 8>(q, p, o));
+}
+
+/// The body of a batch function on one group of `L` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn inverse_dynamics_lanes<V: Lane>(
-    q: &[[f64; DOF]; LANES],
-    qd: &[[f64; DOF]; LANES],
-    qdd: &[[f64; DOF]; LANES],
+fn inverse_dynamics_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
+    qd: &[[f64; DOF]; L],
+    qdd: &[[f64; DOF]; L],
     p: &Params,
-    out: &mut [[f64; DOF]; LANES],
+    out: &mut [[f64; DOF]; L],
 ) {
     let q2: V = column(q, 1);
     let q3: V = column(q, 2);
@@ -3225,7 +3304,7 @@ fn inverse_dynamics_lanes<V: Lane>(
         ),
         V::store(t100),
     ];
-    for l in 0..LANES {
+    for l in 0..L {
         o[l * 6 + 4] = e[0][l];
         o[l * 6 + 5] = e[1][l];
     }
@@ -3234,7 +3313,8 @@ fn inverse_dynamics_lanes<V: Lane>(
 /// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, at the default parameters.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q`, `qd`, `qdd` and `out` differ in length.
@@ -3246,8 +3326,10 @@ pub fn inverse_dynamics_many(
     out: &mut [[f64; DOF]],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { inverse_dynamics_many_avx2(q, qd, qdd, out) };
+    match simd() {
+        Simd::Avx512 => return unsafe { inverse_dynamics_many_avx512(q, qd, qdd, out) },
+        Simd::Avx2 => return unsafe { inverse_dynamics_many_avx2(q, qd, qdd, out) },
+        Simd::Portable => {}
     }
     inverse_dynamics_many_portable(q, qd, qdd, out)
 }
@@ -3265,6 +3347,7 @@ pub fn inverse_dynamics_many_portable(
         out,
         |[q, qd, qdd], o| inverse_dynamics_lanes::<
             Portable,
+            4,
         >(q, qd, qdd, &Params::DEFAULT, o),
     );
 }
@@ -3282,14 +3365,38 @@ pub fn inverse_dynamics_many_avx2(
     batch_states(
         [q, qd, qdd],
         out,
-        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, &Params::DEFAULT, o),
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<
+            Avx,
+            4,
+        >(q, qd, qdd, &Params::DEFAULT, o),
+    );
+}
+
+/// [`inverse_dynamics_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn inverse_dynamics_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<
+            Avx512,
+            8,
+        >(q, qd, qdd, &Params::DEFAULT, o),
     );
 }
 
 /// The inverse dynamics `τ` (as [`inverse_dynamics`]), for each state `(q[i], qd[i], qdd[i])`, into `out`, with the given parameters.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q`, `qd`, `qdd` and `out` differ in length.
@@ -3302,8 +3409,14 @@ pub fn inverse_dynamics_with_many(
     out: &mut [[f64; DOF]],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { inverse_dynamics_with_many_avx2(q, qd, qdd, p, out) };
+    match simd() {
+        Simd::Avx512 => {
+            return unsafe { inverse_dynamics_with_many_avx512(q, qd, qdd, p, out) };
+        }
+        Simd::Avx2 => {
+            return unsafe { inverse_dynamics_with_many_avx2(q, qd, qdd, p, out) };
+        }
+        Simd::Portable => {}
     }
     inverse_dynamics_with_many_portable(q, qd, qdd, p, out)
 }
@@ -3320,7 +3433,7 @@ pub fn inverse_dynamics_with_many_portable(
     batch_states(
         [q, qd, qdd],
         out,
-        |[q, qd, qdd], o| inverse_dynamics_lanes::<Portable>(q, qd, qdd, p, o),
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Portable, 4>(q, qd, qdd, p, o),
     );
 }
 
@@ -3338,17 +3451,35 @@ pub fn inverse_dynamics_with_many_avx2(
     batch_states(
         [q, qd, qdd],
         out,
-        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx>(q, qd, qdd, p, o),
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx, 4>(q, qd, qdd, p, o),
     );
 }
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+/// [`inverse_dynamics_with_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn inverse_dynamics_with_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, qdd],
+        out,
+        |[q, qd, qdd], o| inverse_dynamics_lanes::<Avx512, 8>(q, qd, qdd, p, o),
+    );
+}
+
+/// The body of a batch function on one group of `L` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn gravity_lanes<V: Lane>(
-    q: &[[f64; DOF]; LANES],
+fn gravity_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
     p: &Params,
-    out: &mut [[f64; DOF]; LANES],
+    out: &mut [[f64; DOF]; L],
 ) {
     let q2: V = column(q, 1);
     let q3: V = column(q, 2);
@@ -3487,7 +3618,7 @@ fn gravity_lanes<V: Lane>(
             )),
         ),
     ];
-    for l in 0..LANES {
+    for l in 0..L {
         o[l * 6 + 4] = e[0][l];
         o[l * 6 + 5] = 0.0;
     }
@@ -3496,15 +3627,18 @@ fn gravity_lanes<V: Lane>(
 /// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, at the default parameters.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q` and `out` differ in length (as `copy_from_slice`).
 #[inline]
 pub fn gravity_many(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { gravity_many_avx2(q, out) };
+    match simd() {
+        Simd::Avx512 => return unsafe { gravity_many_avx512(q, out) },
+        Simd::Avx2 => return unsafe { gravity_many_avx2(q, out) },
+        Simd::Portable => {}
     }
     gravity_many_portable(q, out)
 }
@@ -3512,7 +3646,7 @@ pub fn gravity_many(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
 /// [`gravity_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn gravity_many_portable(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
-    batch(q, out, |q, o| gravity_lanes::<Portable>(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| gravity_lanes::<Portable, 4>(q, &Params::DEFAULT, o));
 }
 
 /// [`gravity_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -3520,21 +3654,32 @@ pub fn gravity_many_portable(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn gravity_many_avx2(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
-    batch(q, out, |q, o| gravity_lanes::<Avx>(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| gravity_lanes::<Avx, 4>(q, &Params::DEFAULT, o));
+}
+
+/// [`gravity_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn gravity_many_avx512(q: &[[f64; DOF]], out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx512, 8>(q, &Params::DEFAULT, o));
 }
 
 /// The gravity torques `g(q)` (as [`gravity`]), for each configuration of `q`, into `out`, with the given parameters.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q` and `out` differ in length (as `copy_from_slice`).
 #[inline]
 pub fn gravity_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { gravity_with_many_avx2(q, p, out) };
+    match simd() {
+        Simd::Avx512 => return unsafe { gravity_with_many_avx512(q, p, out) },
+        Simd::Avx2 => return unsafe { gravity_with_many_avx2(q, p, out) },
+        Simd::Portable => {}
     }
     gravity_with_many_portable(q, p, out)
 }
@@ -3542,7 +3687,7 @@ pub fn gravity_with_many(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
 /// [`gravity_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn gravity_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
-    batch(q, out, |q, o| gravity_lanes::<Portable>(q, p, o));
+    batch(q, out, |q, o| gravity_lanes::<Portable, 4>(q, p, o));
 }
 
 /// [`gravity_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -3550,16 +3695,24 @@ pub fn gravity_with_many_portable(q: &[[f64; DOF]], p: &Params, out: &mut [[f64;
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn gravity_with_many_avx2(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
-    batch(q, out, |q, o| gravity_lanes::<Avx>(q, p, o));
+    batch(q, out, |q, o| gravity_lanes::<Avx, 4>(q, p, o));
 }
 
-/// The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out four at a time.
+/// [`gravity_with_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn gravity_with_many_avx512(q: &[[f64; DOF]], p: &Params, out: &mut [[f64; DOF]]) {
+    batch(q, out, |q, o| gravity_lanes::<Avx512, 8>(q, p, o));
+}
+
+/// The body of a batch function on one group of `L` configurations: every entry computed on lanes, then written out four at a time.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
-fn mass_matrix_lanes<V: Lane>(
-    q: &[[f64; DOF]; LANES],
+fn mass_matrix_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
     p: &Params,
-    out: &mut [[[f64; DOF]; DOF]; LANES],
+    out: &mut [[[f64; DOF]; DOF]; L],
 ) {
     let q2: V = column(q, 1);
     let q3: V = column(q, 2);
@@ -4215,15 +4368,18 @@ fn mass_matrix_lanes<V: Lane>(
 /// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, at the default parameters.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q` and `out` differ in length (as `copy_from_slice`).
 #[inline]
 pub fn mass_matrix_many(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { mass_matrix_many_avx2(q, out) };
+    match simd() {
+        Simd::Avx512 => return unsafe { mass_matrix_many_avx512(q, out) },
+        Simd::Avx2 => return unsafe { mass_matrix_many_avx2(q, out) },
+        Simd::Portable => {}
     }
     mass_matrix_many_portable(q, out)
 }
@@ -4231,7 +4387,7 @@ pub fn mass_matrix_many(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
 /// [`mass_matrix_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
 #[doc(hidden)]
 pub fn mass_matrix_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
-    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable, 4>(q, &Params::DEFAULT, o));
 }
 
 /// [`mass_matrix_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -4239,13 +4395,22 @@ pub fn mass_matrix_many_portable(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 pub fn mass_matrix_many_avx2(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
-    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, &Params::DEFAULT, o));
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx, 4>(q, &Params::DEFAULT, o));
+}
+
+/// [`mass_matrix_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn mass_matrix_many_avx512(q: &[[f64; DOF]], out: &mut [[[f64; DOF]; DOF]]) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx512, 8>(q, &Params::DEFAULT, o));
 }
 
 /// The mass matrix `M(q)` (as [`mass_matrix`]), for each configuration of `q`, into `out`, with the given parameters.
 ///
 /// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
-/// compiled for AVX2 and FMA runs when the CPU has them.
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
 ///
 /// # Panics
 /// If `q` and `out` differ in length (as `copy_from_slice`).
@@ -4256,8 +4421,10 @@ pub fn mass_matrix_with_many(
     out: &mut [[[f64; DOF]; DOF]],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { mass_matrix_with_many_avx2(q, p, out) };
+    match simd() {
+        Simd::Avx512 => return unsafe { mass_matrix_with_many_avx512(q, p, out) },
+        Simd::Avx2 => return unsafe { mass_matrix_with_many_avx2(q, p, out) },
+        Simd::Portable => {}
     }
     mass_matrix_with_many_portable(q, p, out)
 }
@@ -4269,7 +4436,7 @@ pub fn mass_matrix_with_many_portable(
     p: &Params,
     out: &mut [[[f64; DOF]; DOF]],
 ) {
-    batch(q, out, |q, o| mass_matrix_lanes::<Portable>(q, p, o));
+    batch(q, out, |q, o| mass_matrix_lanes::<Portable, 4>(q, p, o));
 }
 
 /// [`mass_matrix_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
@@ -4281,7 +4448,19 @@ pub fn mass_matrix_with_many_avx2(
     p: &Params,
     out: &mut [[[f64; DOF]; DOF]],
 ) {
-    batch(q, out, |q, o| mass_matrix_lanes::<Avx>(q, p, o));
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx, 4>(q, p, o));
+}
+
+/// [`mass_matrix_with_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn mass_matrix_with_many_avx512(
+    q: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[[f64; DOF]; DOF]],
+) {
+    batch(q, out, |q, o| mass_matrix_lanes::<Avx512, 8>(q, p, o));
 }
 
 #[allow(unused_imports)]
@@ -4805,7 +4984,9 @@ pub mod support {
 
     /// A group of configurations side by side, one value a configuration (a lane): the
     /// arithmetic of the batch functions' lanes bodies.
-    pub trait Lane: Copy + core::ops::Add<
+    pub trait Lane<
+        const L: usize,
+    >: Copy + core::ops::Add<
             Output = Self,
         > + core::ops::Sub<
             Output = Self,
@@ -4813,9 +4994,9 @@ pub mod support {
         /// The same value in every lane.
         fn splat(x: f64) -> Self;
         /// The lanes of an array.
-        fn load(x: [f64; 4]) -> Self;
+        fn load(x: [f64; L]) -> Self;
         /// The lanes as an array.
-        fn store(self) -> [f64; 4];
+        fn store(self) -> [f64; L];
         /// `a·b + c`, fused where the lanes are vector registers (FMA).
         fn mul_add(a: Self, b: Self, c: Self) -> Self;
         /// `c − a·b`, fused where the lanes are vector registers (FMA).
@@ -4854,7 +5035,7 @@ pub mod support {
     /// inlined, its calls made the kernel's results of every angle go through memory.
     #[cold]
     #[inline(never)]
-    pub fn sin_cos_cold<V: Lane>(x: V) -> (V, V) {
+    pub fn sin_cos_cold<V: Lane<L>, const L: usize>(x: V) -> (V, V) {
         x.sin_cos_library()
     }
 
@@ -4862,7 +5043,7 @@ pub mod support {
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Portable(pub [f64; 4]);
 
-    impl Lane for Portable {
+    impl Lane<4> for Portable {
         #[inline(always)]
         fn splat(x: f64) -> Self {
             Self([x; 4])
@@ -4952,7 +5133,10 @@ pub mod support {
 
     /// Joint `j` of a group of configurations, as lanes.
     #[inline(always)]
-    pub fn column<V: Lane, const D: usize>(q: &[[f64; D]; 4], j: usize) -> V {
+    pub fn column<V: Lane<L>, const D: usize, const L: usize>(
+        q: &[[f64; D]; L],
+        j: usize,
+    ) -> V {
         V::load(core::array::from_fn(|l| q[l][j]))
     }
 
@@ -5009,6 +5193,67 @@ pub mod support {
         }
     }
 
+    /// The kernel a scalar function's body (`fk_with_body::<K>`) computes its sines and
+    /// cosines with, all its angles in one call, and its products added to sums.
+    pub trait Kernel {
+        /// The sine and cosine of each angle.
+        fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]);
+        /// `a·b + c`.
+        fn mul_add(a: f64, b: f64, c: f64) -> f64;
+        /// `c − a·b`.
+        fn neg_mul_add(a: f64, b: f64, c: f64) -> f64;
+    }
+
+    /// The module's `sin_cos`, on the scalar unit (vectorised by the compiler as it can);
+    /// products and sums apart.
+    impl Kernel for Portable {
+        #[inline(always)]
+        fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+            sin_cos(x)
+        }
+        #[inline(always)]
+        fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+            a * b + c
+        }
+        #[inline(always)]
+        fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
+            c - a * b
+        }
+    }
+
+    /// The `Avx` lanes' kernel, four angles a register (the last one padded with
+    /// zeros); a register with an angle beyond the kernel's limit goes to the library.
+    /// Measured on the PUMA 560's `fk`, 41 against 24 ns: the compiler packs the
+    /// portable kernel two angles a register, with a copy for each destructive SSE2
+    /// operation.
+    #[cfg(target_arch = "x86_64")]
+    impl Kernel for Avx {
+        #[inline(always)]
+        fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+            let (mut s, mut c) = ([0.0; N], [0.0; N]);
+            for k in (0..N).step_by(4) {
+                let n = (N - k).min(4);
+                let mut lanes = [0.0; 4];
+                lanes[..n].copy_from_slice(&x[k..k + n]);
+                let v = Avx::load(lanes);
+                let (vs, vc) = if v.small() { v.sin_cos() } else { sin_cos_cold(v) };
+                s[k..k + n].copy_from_slice(&vs.store()[..n]);
+                c[k..k + n].copy_from_slice(&vc.store()[..n]);
+            }
+            (s, c)
+        }
+        /// Fused (one FMA instruction in the AVX2 bodies).
+        #[inline(always)]
+        fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+            a.mul_add(b, c)
+        }
+        /// Fused.
+        #[inline(always)]
+        fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
+            (-a).mul_add(b, c)
+        }
+    }
+
     /// The lane type of the bodies compiled for AVX2 and FMA (x86-64): one AVX register.
     #[cfg(target_arch = "x86_64")]
     pub use avx::Avx;
@@ -5018,8 +5263,9 @@ pub mod support {
     mod avx {
         use super::Lane;
         use core::arch::x86_64::*;
-        /// Lanes in one AVX register. Its methods run AVX2 and FMA instructions: make one
-        /// only in a function compiled for them, on a CPU that has them (the `_avx2` bodies).
+        /// Lanes in one AVX register. Its methods run AVX2 and FMA instructions: make one only in a function compiled for them, on a CPU that has them (the `_avx2` bodies).
+        ///
+        /// SAFETY of every method: a `Avx` is made only where the CPU has AVX2 and FMA.
         #[derive(Clone, Copy, Debug)]
         pub struct Avx(__m256d);
         impl core::ops::Add for Avx {
@@ -5050,7 +5296,7 @@ pub mod support {
                 unsafe { Self(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
             }
         }
-        impl Lane for Avx {
+        impl Lane<4> for Avx {
             #[inline(always)]
             fn splat(x: f64) -> Self {
                 unsafe { Self(_mm256_set1_pd(x)) }
@@ -5147,63 +5393,63 @@ pub mod support {
                     let k = _mm256_sub_pd(shifted, _mm256_set1_pd(6755399441055744.0));
                     let r = _mm256_fnmadd_pd(
                         k,
-                        _mm256_set1_pd(2.0222662487959506e-21),
+                        _mm256_set1_pd(6.123233995736766e-17),
                         _mm256_fnmadd_pd(
                             k,
-                            _mm256_set1_pd(6.077100506303966e-11),
-                            _mm256_fnmadd_pd(k, _mm256_set1_pd(1.5707963267341256), x),
+                            _mm256_set1_pd(core::f64::consts::FRAC_PI_2),
+                            x,
                         ),
                     );
                     let z = _mm256_mul_pd(r, r);
-                    let z2 = _mm256_mul_pd(z, z);
-                    let z4 = _mm256_mul_pd(z2, z2);
-                    let ps = _mm256_fmadd_pd(
-                        _mm256_fmadd_pd(
-                            _mm256_set1_pd(1.5918115263265974e-10),
-                            z,
-                            _mm256_set1_pd(-2.505113165023518e-8),
-                        ),
-                        z4,
+                    let (ps, pc) = (
                         _mm256_fmadd_pd(
                             _mm256_fmadd_pd(
-                                _mm256_set1_pd(2.7557316101617874e-6),
+                                _mm256_fmadd_pd(
+                                    _mm256_fmadd_pd(
+                                        _mm256_fmadd_pd(
+                                            _mm256_set1_pd(1.5918115263265974e-10),
+                                            z,
+                                            _mm256_set1_pd(-2.505113165023518e-8),
+                                        ),
+                                        z,
+                                        _mm256_set1_pd(2.7557316101617874e-6),
+                                    ),
+                                    z,
+                                    _mm256_set1_pd(-0.00019841269836756774),
+                                ),
                                 z,
-                                _mm256_set1_pd(-0.00019841269836756774),
-                            ),
-                            z2,
-                            _mm256_fmadd_pd(
                                 _mm256_set1_pd(0.008333333333330948),
-                                z,
-                                _mm256_set1_pd(-0.16666666666666666),
                             ),
-                        ),
-                    );
-                    let pc = _mm256_fmadd_pd(
-                        _mm256_fmadd_pd(
-                            _mm256_set1_pd(-1.1382623647474604e-11),
                             z,
-                            _mm256_set1_pd(2.087614614655861e-9),
+                            _mm256_set1_pd(-0.16666666666666666),
                         ),
-                        z4,
                         _mm256_fmadd_pd(
                             _mm256_fmadd_pd(
-                                _mm256_set1_pd(-2.7557317271145144e-7),
+                                _mm256_fmadd_pd(
+                                    _mm256_fmadd_pd(
+                                        _mm256_fmadd_pd(
+                                            _mm256_set1_pd(-1.1382623647474604e-11),
+                                            z,
+                                            _mm256_set1_pd(2.087614614655861e-9),
+                                        ),
+                                        z,
+                                        _mm256_set1_pd(-2.7557317271145144e-7),
+                                    ),
+                                    z,
+                                    _mm256_set1_pd(2.480158729876456e-5),
+                                ),
                                 z,
-                                _mm256_set1_pd(2.480158729876456e-5),
-                            ),
-                            z2,
-                            _mm256_fmadd_pd(
                                 _mm256_set1_pd(-0.0013888888888887398),
-                                z,
-                                _mm256_set1_pd(0.041666666666666664),
                             ),
+                            z,
+                            _mm256_set1_pd(0.041666666666666664),
                         ),
                     );
                     let rs = _mm256_fmadd_pd(_mm256_mul_pd(r, z), ps, r);
                     let rc = _mm256_fmadd_pd(
-                        z2,
-                        pc,
-                        _mm256_fnmadd_pd(_mm256_set1_pd(0.5), z, _mm256_set1_pd(1.0)),
+                        z,
+                        _mm256_fmadd_pd(z, pc, _mm256_set1_pd(-0.5)),
+                        _mm256_set1_pd(1.0),
                     );
                     let quadrant = _mm256_castpd_si256(shifted);
                     let odd = _mm256_castsi256_pd(_mm256_slli_epi64::<63>(quadrant));
@@ -5222,6 +5468,231 @@ pub mod support {
         }
     }
 
+    /// The lane type of the bodies compiled for AVX-512F, AVX2 and FMA (x86-64): one AVX-512 register.
+    #[cfg(target_arch = "x86_64")]
+    pub use avx512::Avx512;
+
+    /// The `Avx512` lanes: their arithmetic by `core::arch` intrinsics.
+    #[cfg(target_arch = "x86_64")]
+    mod avx512 {
+        use super::Lane;
+        use core::arch::x86_64::*;
+        /// Lanes in one AVX-512 register, 8 configurations. Its methods run AVX-512F, AVX2 and FMA instructions: make one only in a function compiled for them, on a CPU that has them (the `_avx512` bodies).
+        ///
+        /// SAFETY of every method: a `Avx512` is made only where the CPU has AVX-512F, AVX2 and FMA.
+        #[derive(Clone, Copy, Debug)]
+        pub struct Avx512(__m512d);
+        /// The bitwise exclusive or of two registers of floats (AVX-512F's is on integers).
+        #[inline(always)]
+        unsafe fn xor(a: __m512d, b: __m512d) -> __m512d {
+            unsafe {
+                _mm512_castsi512_pd(
+                    _mm512_xor_si512(_mm512_castpd_si512(a), _mm512_castpd_si512(b)),
+                )
+            }
+        }
+        impl core::ops::Add for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, rhs: Self) -> Self {
+                unsafe { Self(_mm512_add_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Sub for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, rhs: Self) -> Self {
+                unsafe { Self(_mm512_sub_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Mul for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, rhs: Self) -> Self {
+                unsafe { Self(_mm512_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Neg for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                unsafe { Self(xor(self.0, _mm512_set1_pd(-0.0))) }
+            }
+        }
+        impl Lane<8> for Avx512 {
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                unsafe { Self(_mm512_set1_pd(x)) }
+            }
+            #[inline(always)]
+            fn load(x: [f64; 8]) -> Self {
+                unsafe { Self(_mm512_loadu_pd(x.as_ptr())) }
+            }
+            #[inline(always)]
+            fn store(self) -> [f64; 8] {
+                let mut out = [0.0; 8];
+                unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) };
+                out
+            }
+            #[inline(always)]
+            fn mul_add(a: Self, b: Self, c: Self) -> Self {
+                unsafe { Self(_mm512_fmadd_pd(a.0, b.0, c.0)) }
+            }
+            #[inline(always)]
+            fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
+                unsafe { Self(_mm512_fnmadd_pd(a.0, b.0, c.0)) }
+            }
+            #[inline(always)]
+            fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+                unsafe {
+                    let (t0, t1) = (
+                        _mm512_unpacklo_pd(x[0].0, x[1].0),
+                        _mm512_unpackhi_pd(x[0].0, x[1].0),
+                    );
+                    let (t2, t3) = (
+                        _mm512_unpacklo_pd(x[2].0, x[3].0),
+                        _mm512_unpackhi_pd(x[2].0, x[3].0),
+                    );
+                    let (low, high) = (
+                        _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13),
+                        _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15),
+                    );
+                    let rows = [
+                        _mm512_permutex2var_pd(t0, low, t2),
+                        _mm512_permutex2var_pd(t0, high, t2),
+                        _mm512_permutex2var_pd(t1, low, t3),
+                        _mm512_permutex2var_pd(t1, high, t3),
+                    ];
+                    for (r, l) in rows.into_iter().zip([0, 2, 1, 3]) {
+                        _mm256_storeu_pd(
+                            out[l * stride + at..][..4].as_mut_ptr(),
+                            _mm512_castpd512_pd256(r),
+                        );
+                        _mm256_storeu_pd(
+                            out[(l + 4) * stride + at..][..4].as_mut_ptr(),
+                            _mm512_extractf64x4_pd::<1>(r),
+                        );
+                    }
+                }
+            }
+            #[inline(always)]
+            fn small(self) -> bool {
+                unsafe {
+                    _mm512_cmp_pd_mask::<
+                        _CMP_LT_OQ,
+                    >(_mm512_abs_pd(self.0), _mm512_set1_pd(100000.0)) == 255
+                }
+            }
+            #[inline(always)]
+            fn sign(self) -> Self {
+                unsafe {
+                    let (zero, one) = (_mm512_set1_pd(0.0), _mm512_set1_pd(1.0));
+                    let above = _mm512_maskz_mov_pd(
+                        _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, zero),
+                        one,
+                    );
+                    let below = _mm512_maskz_mov_pd(
+                        _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, zero),
+                        one,
+                    );
+                    Self(_mm512_sub_pd(above, below))
+                }
+            }
+            #[inline(always)]
+            fn sin_cos_library(self) -> (Self, Self) {
+                let x = self.store();
+                (Self::load(x.map(f64::sin)), Self::load(x.map(f64::cos)))
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                unsafe {
+                    let x = self.0;
+                    let shifted = _mm512_fmadd_pd(
+                        x,
+                        _mm512_set1_pd(core::f64::consts::FRAC_2_PI),
+                        _mm512_set1_pd(6755399441055744.0),
+                    );
+                    let k = _mm512_sub_pd(shifted, _mm512_set1_pd(6755399441055744.0));
+                    let r = _mm512_fnmadd_pd(
+                        k,
+                        _mm512_set1_pd(6.123233995736766e-17),
+                        _mm512_fnmadd_pd(
+                            k,
+                            _mm512_set1_pd(core::f64::consts::FRAC_PI_2),
+                            x,
+                        ),
+                    );
+                    let z = _mm512_mul_pd(r, r);
+                    let (ps, pc) = (
+                        _mm512_fmadd_pd(
+                            _mm512_fmadd_pd(
+                                _mm512_fmadd_pd(
+                                    _mm512_fmadd_pd(
+                                        _mm512_fmadd_pd(
+                                            _mm512_set1_pd(1.5918115263265974e-10),
+                                            z,
+                                            _mm512_set1_pd(-2.505113165023518e-8),
+                                        ),
+                                        z,
+                                        _mm512_set1_pd(2.7557316101617874e-6),
+                                    ),
+                                    z,
+                                    _mm512_set1_pd(-0.00019841269836756774),
+                                ),
+                                z,
+                                _mm512_set1_pd(0.008333333333330948),
+                            ),
+                            z,
+                            _mm512_set1_pd(-0.16666666666666666),
+                        ),
+                        _mm512_fmadd_pd(
+                            _mm512_fmadd_pd(
+                                _mm512_fmadd_pd(
+                                    _mm512_fmadd_pd(
+                                        _mm512_fmadd_pd(
+                                            _mm512_set1_pd(-1.1382623647474604e-11),
+                                            z,
+                                            _mm512_set1_pd(2.087614614655861e-9),
+                                        ),
+                                        z,
+                                        _mm512_set1_pd(-2.7557317271145144e-7),
+                                    ),
+                                    z,
+                                    _mm512_set1_pd(2.480158729876456e-5),
+                                ),
+                                z,
+                                _mm512_set1_pd(-0.0013888888888887398),
+                            ),
+                            z,
+                            _mm512_set1_pd(0.041666666666666664),
+                        ),
+                    );
+                    let rs = _mm512_fmadd_pd(_mm512_mul_pd(r, z), ps, r);
+                    let rc = _mm512_fmadd_pd(
+                        z,
+                        _mm512_fmadd_pd(z, pc, _mm512_set1_pd(-0.5)),
+                        _mm512_set1_pd(1.0),
+                    );
+                    let quadrant = _mm512_castpd_si512(shifted);
+                    let odd = _mm512_test_epi64_mask(quadrant, _mm512_set1_epi64(1));
+                    let sin_sign = _mm512_castsi512_pd(
+                        _mm512_slli_epi64::<
+                            62,
+                        >(_mm512_and_si512(quadrant, _mm512_set1_epi64(2))),
+                    );
+                    let cos_sign = xor(
+                        sin_sign,
+                        _mm512_castsi512_pd(_mm512_slli_epi64::<63>(quadrant)),
+                    );
+                    (
+                        Self(xor(_mm512_mask_blend_pd(odd, rs, rc), sin_sign)),
+                        Self(xor(_mm512_mask_blend_pd(odd, rc, rs), cos_sign)),
+                    )
+                }
+            }
+        }
+    }
+
     /// What the CPU has for the batch bodies, widest first.
     #[cfg(target_arch = "x86_64")]
     #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -5230,8 +5701,7 @@ pub mod support {
         Portable,
         /// AVX2 and FMA: the `_avx2` bodies.
         Avx2,
-        /// AVX2, FMA, AVX-512F and AVX-512VL: the `_avx512` bodies of an `f32` module,
-        /// the `_avx2` ones of an `f64` module (which has no other).
+        /// AVX2, FMA, AVX-512F and AVX-512VL: the `_avx512` bodies.
         Avx512,
     }
 

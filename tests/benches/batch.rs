@@ -8,14 +8,14 @@
 //!
 //! - `generated_fk`: the scalar `fk`, one configuration a call, over the same 1024;
 //! - `fk_many_f64`, `fk_many_f64_portable`, `fk_many_f64_avx2`: `fk_many` as dispatched at run
-//!   time, and each of its bodies;
-//! - `fk_many_f32`, `fk_many_f32_portable`, `fk_many_f32_avx2`: the same in `f32` (eight
-//!   lanes), from the test crate's `build.rs` (dispatched, the AVX-512 body where the CPU has
-//!   AVX-512F and VL);
+//!   time (the AVX-512 body, eight lanes, where the CPU has AVX-512F and VL), and its portable
+//!   and AVX2 (four lanes) bodies;
+//! - `fk_many_f32`, `fk_many_f32_portable`, `fk_many_f32_avx2`: the same in `f32` (sixteen
+//!   lanes dispatched on AVX-512, eight in the AVX2 body), from the test crate's `build.rs`;
 //! - `const_table_loop`: `peers::fk_const`, the DH loop over a `const` table, one a call;
 //! - `k`: a `k::SerialChain`, setting the joints and taking `end_transform`, one a call;
 //! - `batch/panda_spheres`: the Panda with 59 points (the test crate's `spheres` sets),
-//!   `points_many` in `f64` and `f32`, and the `f32` one's AVX2 body.
+//!   `points_many` in `f64` and `f32`, and each one's AVX2 body.
 
 #[path = "../peers/mod.rs"]
 mod peers;
@@ -93,8 +93,8 @@ macro_rules! robots {
 }
 
 /// The Panda with 59 points (VAMP's count of collision spheres): `points_many` in `f64` (as
-/// dispatched, and its portable body) and in `f32` (as dispatched, and its AVX2 body), per
-/// configuration.
+/// dispatched, its portable and its AVX2 body) and in `f32` (as dispatched, and its AVX2 body),
+/// per configuration.
 fn spheres(c: &mut Criterion) {
     use dhgen_tests::generated::{spheres::panda_spheres as g, spheres_single::panda_spheres as s};
     let q: Vec<[f64; 7]> =
@@ -109,6 +109,10 @@ fn spheres(c: &mut Criterion) {
     group.bench_function("points_many_f64_portable", |b| b.iter(|| g::points_many_portable(black_box(&q), &mut out)));
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: the CPU has AVX2 and FMA.
+        group.bench_function("points_many_f64_avx2", |b| {
+            b.iter(|| unsafe { g::points_many_avx2(black_box(&q), &mut out) })
+        });
+        // SAFETY: as above.
         group.bench_function("points_many_f32_avx2", |b| {
             b.iter(|| unsafe { s::points_many_avx2(black_box(&q32), &mut out32) })
         });

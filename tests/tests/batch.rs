@@ -2,13 +2,13 @@
 //! `points_with_many`) of every robot of `robots/`, in `f64` (`generated/`) and `f32` (the test
 //! crate's `single` set), against the numeric oracle and against the scalar functions, at random
 //! configurations and parameters. Each body runs explicitly: the portable one, and the AVX2 and
-//! FMA one where the CPU has them, as well as the dispatched function. Batches of 0, 1, `LANES
-//! − 1`, `LANES + 1` and 1000 configurations (with a tail shorter than a group), and a length
-//! mismatch panics. The dynamic model's batch functions (`inverse_dynamics_many`,
+//! FMA one and the AVX-512 one (`2 * LANES` lanes) where the CPU has them, as well as the
+//! dispatched function; the scalar `fk_with`'s two bodies too (portable, AVX2). Batches of 0,
+//! 1, `LANES ± 1`, `2 * LANES ± 1` and 1000 configurations (with a tail shorter than a group),
+//! and a length mismatch panics. The dynamic model's batch functions (`inverse_dynamics_many`,
 //! `gravity_many`, `mass_matrix_many` and their `_with_many` forms) likewise, against the
 //! numeric RNEA and the scalar functions, on every robot with inertial data. Angles beyond the
 //! kernel's limit go to the library, configuration by configuration.
-
 use dhgen::robot::FrameRef;
 use dhgen_tests::generated::single;
 use dhgen_tests::{derive, inputs, oracle, root, stroke};
@@ -39,9 +39,10 @@ fn avx512() -> bool {
     }
 }
 
-/// The batch lengths checked for a lane width.
-fn lengths(lanes: usize) -> [usize; 6] {
-    [0, 1, lanes - 1, lanes + 1, 2 * lanes + 3, 1000]
+/// The batch lengths checked for a module's `LANES`: a group's width less one and plus one for
+/// the portable and AVX2 bodies (`LANES`) and for the AVX-512 one (`2 * LANES`).
+fn lengths(lanes: usize) -> [usize; 8] {
+    [0, 1, lanes - 1, lanes + 1, 2 * lanes - 1, 2 * lanes + 1, 4 * lanes + 3, 1000]
 }
 
 /// The entries of a matrix given by its rows, one after the other.
@@ -73,6 +74,22 @@ macro_rules! robot_test {
                     let params = g::Params::from_array(p.clone().try_into().unwrap());
                     let tols: Vec<f64> = q.iter().map(|q| chain.scale() + stroke(&robot, q)).collect();
 
+                    // The scalar `fk_with`'s bodies: portable, and AVX2 (its angles in vector
+                    // registers, its products fused) where the CPU has it, against the oracle and
+                    // each other.
+                    for (i, qi) in q.iter().enumerate().take(200) {
+                        let want: Vec<f64> = chain.fk_end(qi).transpose().iter().copied().collect();
+                        let portable = flat(&g::fk_with_portable(qi, &params));
+                        prop_assert!(close(&portable, &want, 1e-12 * tols[i]), "fk_with_portable #{i}: {portable:?} vs {want:?}");
+                        #[cfg(target_arch = "x86_64")]
+                        if avx2() {
+                            // SAFETY: the CPU has AVX2 and FMA.
+                            let avx = flat(&unsafe { g::fk_with_avx2(qi, &params) });
+                            prop_assert!(close(&avx, &want, 1e-12 * tols[i]), "fk_with_avx2 #{i}: {avx:?} vs {want:?}");
+                            prop_assert!(close(&avx, &portable, 1e-15 * tols[i]), "fk_with_avx2 #{i} vs portable");
+                        }
+                    }
+
                     // f64: every body, every length, against the oracle and the scalar functions.
                     let mut bodies: Vec<(&str, fn(&[[f64; DOF]], &g::Params, &mut [[[f64; 4]; 4]]))> =
                         vec![("dispatched", g::fk_with_many), ("portable", g::fk_with_many_portable)];
@@ -84,6 +101,13 @@ macro_rules! robot_test {
                         bodies.push(("avx2", |q, p, o| unsafe { g::fk_with_many_avx2(q, p, o) }));
                         // SAFETY: as above.
                         jacobians.push(("avx2", |q, p, o| unsafe { g::jacobian_many_avx2(q, p, o) }));
+                    }
+                    #[cfg(target_arch = "x86_64")]
+                    if avx512() {
+                        // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                        bodies.push(("avx512", |q, p, o| unsafe { g::fk_with_many_avx512(q, p, o) }));
+                        // SAFETY: as above.
+                        jacobians.push(("avx512", |q, p, o| unsafe { g::jacobian_many_avx512(q, p, o) }));
                     }
                     for n in lengths(g::LANES) {
                         let q = &q[..n];
@@ -129,6 +153,11 @@ macro_rules! robot_test {
                             if avx2() {
                                 // SAFETY: the CPU has AVX2 and FMA.
                                 points.push(("avx2", |q, p, o| unsafe { g::points_with_many_avx2(q, p, o) }));
+                            }
+                            #[cfg(target_arch = "x86_64")]
+                            if avx512() {
+                                // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                                points.push(("avx512", |q, p, o| unsafe { g::points_with_many_avx512(q, p, o) }));
                             }
                             let mut portable = vec![[[f64::NAN; 3]; g::POINTS.len()]; n];
                             g::points_with_many_portable(q, &params, &mut portable);
@@ -256,6 +285,17 @@ macro_rules! dynamics_test {
                         gravities.push(("avx2", |q, p, o| unsafe { g::gravity_with_many_avx2(q, p, o) }));
                         // SAFETY: as above.
                         masses.push(("avx2", |q, p, o| unsafe { g::mass_matrix_with_many_avx2(q, p, o) }));
+                    }
+                    #[cfg(target_arch = "x86_64")]
+                    if avx512() {
+                        // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                        taus.push(("avx512", |q, qd, qdd, p, o| unsafe {
+                            g::inverse_dynamics_with_many_avx512(q, qd, qdd, p, o)
+                        }));
+                        // SAFETY: as above.
+                        gravities.push(("avx512", |q, p, o| unsafe { g::gravity_with_many_avx512(q, p, o) }));
+                        // SAFETY: as above.
+                        masses.push(("avx512", |q, p, o| unsafe { g::mass_matrix_with_many_avx512(q, p, o) }));
                     }
                     // Within `tol` of the largest entry (and 1 N m), the oracle and the scalar function.
                     let check = |what: &str,
@@ -401,6 +441,11 @@ fn fifty_nine_points_match_the_scalar_functions() {
         // SAFETY: the CPU has AVX2 and FMA.
         bodies.push(("avx2", |q, o| unsafe { g::points_many_avx2(q, o) }));
     }
+    #[cfg(target_arch = "x86_64")]
+    if avx512() {
+        // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+        bodies.push(("avx512", |q, o| unsafe { g::points_many_avx512(q, o) }));
+    }
     let q: Vec<[f64; 7]> =
         (0..1000).map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1)).collect();
     // The sphere `s{k}`: on link `1 + 7k/58`, at the position `build.rs` gives it.
@@ -488,11 +533,17 @@ fn angles_beyond_the_kernel_go_to_the_library_lane_by_lane() {
         // SAFETY: the CPU has AVX2 and FMA.
         bodies.push(("avx2", |q, o| unsafe { g::fk_many_avx2(q, o) }));
     }
+    #[cfg(target_arch = "x86_64")]
+    if avx512() {
+        // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+        bodies.push(("avx512", |q, o| unsafe { g::fk_many_avx512(q, o) }));
+    }
+    // Two groups of the AVX-512 body (four of the others) and a tail.
     let base: Vec<[f64; 6]> =
-        (0..2 * g::LANES + 1).map(|i| std::array::from_fn(|j| 0.37 * (i as f64 + 1.0) - 0.61 * j as f64)).collect();
+        (0..4 * g::LANES + 1).map(|i| std::array::from_fn(|j| 0.37 * (i as f64 + 1.0) - 0.61 * j as f64)).collect();
     for (name, body) in &bodies {
         for odd in [2.5e5, -1.0e5, 3.0e7, f64::INFINITY, f64::NAN] {
-            for at in [0, 1, g::LANES - 1, g::LANES, 2 * g::LANES] {
+            for at in [0, 1, g::LANES - 1, g::LANES, 2 * g::LANES - 1, 2 * g::LANES, 4 * g::LANES] {
                 let mut q = base.clone();
                 q[at][2] = odd;
                 let mut out = vec![[[0.0; 4]; 4]; q.len()];

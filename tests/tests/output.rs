@@ -37,8 +37,9 @@ fn fk_operation_counts_stay_at_or_below_sympy() {
     use dhgen::emit::stats;
     for (name, sympy) in [("puma560", 92), ("ur5", 84), ("rh5ah55", 15), ("panda", 139)] {
         let all = stats::module_stats(&model(&root().join(format!("robots/{name}.toml"))));
-        let fk = all.iter().find(|f| f.name == "fk_with").expect("fk_with is generated");
-        assert!(fk.ops() <= sympy, "{name}: fk_with has {} operations, SymPy {sympy}", fk.ops());
+        // The body both of `fk_with`'s bodies (portable, AVX2) share.
+        let fk = all.iter().find(|f| f.name == "fk_with_body").expect("fk_with_body is generated");
+        assert!(fk.ops() <= sympy, "{name}: fk_with_body has {} operations, SymPy {sympy}", fk.ops());
     }
 }
 

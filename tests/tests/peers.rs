@@ -97,12 +97,12 @@ fn k_jacobian_matches_the_oracle_and_the_generated_jacobian() {
 fn the_puma_trig_floor_makes_the_generated_fk_calls() {
     let model = dhgen_tests::model(&dhgen_tests::root().join("robots/puma560.toml"));
     let stats = dhgen::emit::stats::module_stats(&model);
-    let fk = stats.iter().find(|s| s.name == "fk_with").expect("fk_with is emitted");
+    let fk = stats.iter().find(|s| s.name == "fk_with_body").expect("fk_with_body is emitted");
     assert_eq!(fk.sin_cos, 6, "{fk:?}");
     assert_eq!(fk.trig_calls(), 6, "{fk:?}");
     assert!(fk.trig_args.iter().map(String::as_str).eq(["q1", "q2", "q2 + q3", "q4", "q5", "q6"]), "{fk:?}");
     let body = dhgen::emit::rust::module(&model);
-    let body = &body[body.find("pub fn fk_with").expect("fk_with")..];
+    let body = &body[body.find("fn fk_with_body").expect("fk_with_body")..];
     let body = &body[..body.find("\n}\n").expect("its end")];
     assert_eq!(body.matches("sin_cos(").count(), 1, "one call of the kernel: {body}");
 }

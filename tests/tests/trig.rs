@@ -360,3 +360,82 @@ fn library_trigonometry_modules_agree_with_the_kernel_modules_and_the_oracle() {
             .unwrap();
     }
 }
+
+/// The sines and cosines of `xs` by the vector lanes of width `L` (`Avx` or `Avx512`), in a
+/// function compiled for their instructions.
+macro_rules! vector_sin_cos {
+    ($name:ident, $module:path, $lane:ident, $ty:ty, $l:literal, $features:literal) => {
+        /// # Safety
+        /// The CPU has the instructions of the lane type.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name(xs: &[$ty]) -> Vec<($ty, $ty)> {
+            use $module::{Lane, $lane};
+            let mut out = Vec::with_capacity(xs.len());
+            for chunk in xs.chunks_exact($l) {
+                let (s, c) = <$lane as Lane<$l>>::load(chunk.try_into().unwrap()).sin_cos();
+                out.extend(s.store().into_iter().zip(c.store()));
+            }
+            out
+        }
+    };
+}
+vector_sin_cos!(avx_f64, generated::puma560::support, Avx, f64, 4, "avx2,fma");
+vector_sin_cos!(avx512_f64, generated::puma560::support, Avx512, f64, 8, "avx2,fma,avx512f,avx512vl");
+vector_sin_cos!(avx_f32, dhgen_tests::generated::single::puma560::support, Avx, f32, 8, "avx2,fma");
+vector_sin_cos!(
+    avx512_f32,
+    dhgen_tests::generated::single::puma560::support,
+    Avx512,
+    f32,
+    16,
+    "avx2,fma,avx512f,avx512vl"
+);
+
+/// The batch functions' vector lanes (AVX2 and AVX-512, `f64` and `f32`), whose kernel reduces
+/// by fused multiply-adds in two parts and evaluates its polynomials by Horner's rule, against
+/// the standard library on the million angles (the `f32` ones on those below its limit): within
+/// the scalar kernel's bound in `f64` (measured: 1.1e-16), within a unit of `f32`'s last place
+/// of 1 in `f32` (6.9e-8).
+#[test]
+#[cfg(target_arch = "x86_64")]
+fn vector_lanes_are_within_the_kernels_bound_of_the_standard_library() {
+    let has = |f: &[&str]| {
+        f.iter().all(|f| match *f {
+            "avx2" => std::arch::is_x86_feature_detected!("avx2"),
+            "fma" => std::arch::is_x86_feature_detected!("fma"),
+            "avx512f" => std::arch::is_x86_feature_detected!("avx512f"),
+            _ => std::arch::is_x86_feature_detected!("avx512vl"),
+        })
+    };
+    let xs: Vec<f64> = angles().collect();
+    let xs32: Vec<f32> = xs.iter().map(|&x| x as f32).filter(|x| x.abs() < 8192.0).collect();
+    let mut bodies: Vec<(&str, Vec<(f64, f64)>)> = Vec::new();
+    let mut bodies32: Vec<(&str, Vec<(f32, f32)>)> = Vec::new();
+    if has(&["avx2", "fma"]) {
+        // SAFETY: the CPU has AVX2 and FMA.
+        bodies.push(("avx f64", unsafe { avx_f64(&xs) }));
+        // SAFETY: as above.
+        bodies32.push(("avx f32", unsafe { avx_f32(&xs32) }));
+    }
+    if has(&["avx2", "fma", "avx512f", "avx512vl"]) {
+        // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+        bodies.push(("avx512 f64", unsafe { avx512_f64(&xs) }));
+        // SAFETY: as above.
+        bodies32.push(("avx512 f32", unsafe { avx512_f32(&xs32) }));
+    }
+    for (body, got) in &bodies {
+        assert!(got.len() + 8 > xs.len());
+        let worst =
+            xs.iter().zip(got).fold(0.0f64, |w, (x, (s, c))| w.max((s - x.sin()).abs()).max((c - x.cos()).abs()));
+        assert!(worst <= ABS, "{body}: {worst:e}");
+    }
+    for (body, got) in &bodies32 {
+        assert!(got.len() + 16 > xs32.len());
+        let worst = xs32.iter().zip(got).fold(0.0f64, |w, (&x, &(s, c))| {
+            let x = f64::from(x);
+            w.max((f64::from(s) - x.sin()).abs()).max((f64::from(c) - x.cos()).abs())
+        });
+        assert!(worst <= f64::from(f32::EPSILON), "{body}: {worst:e}");
+    }
+}

@@ -9,6 +9,9 @@
 //!   negative literal (`-1.0`) or named constant (`-core::f64::consts::FRAC_1_SQRT_2`) is a
 //!   constant, not an operation, and is not counted;
 //! - `mul`, `div`: binary `*` and `/` (and `*=`, `/=`), by constants too;
+//! - the fused forms of the kernel and the lanes, `K::mul_add(a, b, c)` and
+//!   `V::neg_mul_add(a, b, c)` (`a·b + c`, `c − a·b`): the product and the sum they compute, one
+//!   `mul` and one `add` or `sub` (fused in the AVX2 bodies, apart in the portable ones);
 //! - `sqrt`, `mul_add` and the trigonometric calls `sin`, `cos`, `sin_cos`, `atan2`, `acos`,
 //!   `asin`, as methods (`x.sin_cos()`) or functions (`libm::sincos(x)`, `f64::sin(x)`); one
 //!   `sin_cos` is one call, and one call of the module's own kernel on an array of angles
@@ -216,7 +219,20 @@ impl<'ast> Visit<'ast> for Counter {
 
     fn visit_expr_call(&mut self, e: &'ast syn::ExprCall) {
         let name = callee(&e.func).unwrap_or_else(|| e.func.to_token_stream().to_string());
-        self.call(name, e.args.first());
+        // The kernel's and the lanes' `K::mul_add(a, b, c)` and `V::neg_mul_add(a, b, c)`: the
+        // product and the sum they compute, fused or not.
+        let unit = match &*e.func {
+            Expr::Path(p) if p.path.segments.len() == 2 => {
+                let first = p.path.segments[0].ident.to_string();
+                first == "K" || first == "V"
+            }
+            _ => false,
+        };
+        match name.as_str() {
+            "mul_add" if unit => (self.stats.mul, self.stats.add) = (self.stats.mul + 1, self.stats.add + 1),
+            "neg_mul_add" if unit => (self.stats.mul, self.stats.sub) = (self.stats.mul + 1, self.stats.sub + 1),
+            _ => self.call(name, e.args.first()),
+        }
         visit::visit_expr_call(self, e);
     }
 

@@ -7,12 +7,14 @@
 //! statements of the scalar function on lanes, each product added to a sum fused into it by
 //! `Lane::mul_add`, the trigonometry by `Lane::sin_cos`), and the entries transposed back out.
 //! The support module's `batch` runs it on every group, padding the last one with copies of
-//! its last configuration. Two lane types implement `Lane`: `Portable`, an array whose
-//! arithmetic is the scalar one lane by lane, and, on x86-64 `std` modules, `Avx`, one AVX
-//! register (`__m256d`, or `__m256` in `f32`) whose arithmetic, fused multiply-adds and
-//! branch-free `sin_cos` are written with `core::arch` intrinsics. The body over `Avx` is
-//! compiled for AVX2 and FMA and chosen at run time when the CPU has them (detected once);
-//! `no_std` modules and other targets have the portable body only.
+//! its last configuration. Three lane types implement `Lane<L>` (`L` lanes): `Portable`, an
+//! array whose arithmetic is the scalar one lane by lane, and, on x86-64 `std` modules, `Avx`,
+//! one AVX register (`__m256d`, or `__m256` in `f32`: `LANES` lanes), and `Avx512`, one
+//! AVX-512 register of twice as many (`__m512d`, `__m512`), whose arithmetic, fused
+//! multiply-adds and branch-free `sin_cos` are written with `core::arch` intrinsics. The body
+//! over `Avx` is compiled for AVX2 and FMA, the one over `Avx512` for AVX-512F too, and the
+//! widest the CPU has is chosen at run time (detected once); `no_std` modules and other
+//! targets have the portable body only.
 //!
 //! [`Mode::Lanes`]: super::lower::Mode::Lanes
 
@@ -26,7 +28,8 @@ use crate::sym::Poly;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-/// The lane width: four `f64` or eight `f32` fill one AVX2 register.
+/// The lane width of the portable and AVX2 bodies (`LANES`): four `f64` or eight `f32` fill one
+/// AVX2 register. The AVX-512 bodies take twice as many.
 fn lanes(opts: &RustOptions) -> usize {
     match opts.scalar {
         Scalar::F64 => 4,
@@ -43,7 +46,7 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
     let width = proc_macro2::Literal::usize_unsuffixed(lanes(opts));
     let mut items = quote! {
         /// The configurations a batch function (`fk_many`, ...) computes side by side, one a
-        /// SIMD lane: a group of `LANES` at a time.
+        /// SIMD lane: a group of `LANES` at a time (`2 * LANES` in its AVX-512 body).
         pub const LANES: usize = #width;
     };
     let doc_fk = format!(" {what} (as [`fk`]), for each configuration of `q`, into `out`.");
@@ -504,7 +507,7 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
         quote!()
     } else {
         quote! {
-            for l in 0..LANES {
+            for l in 0..L {
                 #(#writes)*
             }
         }
@@ -524,7 +527,7 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
             })
             .collect();
         let arg = if loads.is_empty() { format_ident!("_{name}") } else { id };
-        (quote!(#arg: &[[#ty; DOF]; LANES],), quote!(#(#loads)*))
+        (quote!(#arg: &[[#ty; DOF]; L],), quote!(#(#loads)*))
     };
     let has = |v: crate::sym::Var| vars.contains(&v);
     let (q_arg, q_in) = reads("q", true, &|i| used[i]);
@@ -535,10 +538,10 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
     let inputs = quote!(#q_arg #qd_arg #qdd_arg);
     let loads = quote!(#q_in #qd_in #qdd_in);
     let args = if opts.fold_params {
-        quote!(#inputs out: &mut [#ret; LANES])
+        quote!(#inputs out: &mut [#ret; L])
     } else {
         let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
-        quote!(#inputs #p: &Params, out: &mut [#ret; LANES])
+        quote!(#inputs #p: &Params, out: &mut [#ret; L])
     };
     // Each configuration's output as one run of entries: a vector is flattened once, a matrix twice.
     let flatten = match &shape {
@@ -546,7 +549,7 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
         _ => quote!(.as_flattened_mut().as_flattened_mut()),
     };
     let doc = format!(
-        " The body of a batch function on one group of `LANES` configurations: every entry computed on lanes, then written out {} at a time.",
+        " The body of a batch function on one group of `L` configurations: every entry computed on lanes, then written out {} at a time.",
         if opts.scalar == Scalar::F32 { "eight" } else { "four" }
     );
     // A body whose every entry is a constant (the SCARA's gravity torques) computes nothing on lanes.
@@ -560,7 +563,7 @@ fn lanes_fn(kin: &Kinematics, opts: &RustOptions, name: &Ident, shape: Shape<'_>
         #[doc = #doc]
         #[inline(always)]
         #allow
-        fn #name<V: Lane>(#args) {
+        fn #name<V: Lane<L>, const L: usize>(#args) {
             #loads
             #stmts
             #(#lets)*
@@ -599,6 +602,7 @@ fn entry(
         (false, true) => quote!(p,),
         (false, false) => quote!(&Params::DEFAULT,),
     };
+    // The lanes body on a lane type and its width.
     let call = |lane: TokenStream| match (states, opts.fold_params) {
         (false, true) => quote!(#body::<#lane>),
         (false, false) => quote!(|q, o| #body::<#lane>(q, #params o)),
@@ -607,7 +611,10 @@ fn entry(
     let run = |call: TokenStream| {
         if states { quote!(batch_states([#(#names),*], out, #call);) } else { quote!(batch(q, out, #call);) }
     };
-    let (portable_run, avx_run) = (run(call(quote!(Portable))), run(call(quote!(Avx))));
+    let (narrow, wide) =
+        (proc_macro2::Literal::usize_unsuffixed(lanes(opts)), proc_macro2::Literal::usize_unsuffixed(2 * lanes(opts)));
+    let (portable_run, avx_run, avx512_run) =
+        (run(call(quote!(Portable, #narrow))), run(call(quote!(Avx, #narrow))), run(call(quote!(Avx512, #wide))));
     let panics = if states {
         format!(
             " If {} and `out` differ in length.",
@@ -616,21 +623,13 @@ fn entry(
     } else {
         " If `q` and `out` differ in length (as `copy_from_slice`).".to_string()
     };
-    // `f32` modules have a third body, the AVX2 one compiled for AVX-512F and VL too: measured,
-    // its thirty-two registers made the Panda's `f32` 59 points 25-40% faster in every run (its
-    // `fk_many` gains were within the noise), where in `f64` they gained 4-9% on the PUMA and the
-    // UR5 and lost 12% on the points.
-    let wide = opts.scalar == Scalar::F32;
-    let lanes_doc: &[&str] = if wide {
-        &[
-            " The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body",
-            " compiled for AVX2 and FMA runs when the CPU has them (in AVX-512's thirty-two registers",
-            " when it has AVX-512F and VL too).",
-        ]
+    let lanes_doc: &[&str] = if opts.no_std {
+        &[" The configurations go `LANES` at a time, side by side in lanes."]
     } else {
         &[
             " The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body",
-            " compiled for AVX2 and FMA runs when the CPU has them.",
+            " compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time",
+            " in AVX-512 registers when it has AVX-512F and VL too.",
         ]
     };
     let docs = quote! {
@@ -657,41 +656,18 @@ fn entry(
         " [`{name}`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`)."
     );
     let doc_avx512 = format!(
-        " [`{name}`] with its AVX2 body compiled for AVX-512F and VL too (the same 256-bit lanes, in thirty-two registers where AVX2 has sixteen): call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`)."
+        " [`{name}`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`)."
     );
-    let dispatch = if wide {
-        quote! {
+    quote! {
+        #docs
+        #[inline]
+        pub fn #name(#args) {
             #[cfg(target_arch = "x86_64")]
             match simd() {
                 Simd::Avx512 => return unsafe { #avx512(#pass) },
                 Simd::Avx2 => return unsafe { #avx2(#pass) },
                 Simd::Portable => {}
             }
-        }
-    } else {
-        quote! {
-            #[cfg(target_arch = "x86_64")]
-            if simd() != Simd::Portable {
-                return unsafe { #avx2(#pass) };
-            }
-        }
-    };
-    let wide_body = wide.then(|| {
-        quote! {
-            #[doc = #doc_avx512]
-            #[doc(hidden)]
-            #[cfg(target_arch = "x86_64")]
-            #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-            pub fn #avx512(#args) {
-                #avx_run
-            }
-        }
-    });
-    quote! {
-        #docs
-        #[inline]
-        pub fn #name(#args) {
-            #dispatch
             #portable(#pass)
         }
 
@@ -709,16 +685,22 @@ fn entry(
             #avx_run
         }
 
-        #wide_body
+        #[doc = #doc_avx512]
+        #[doc(hidden)]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+        pub fn #avx512(#args) {
+            #avx512_run
+        }
     }
 }
 
 /// The support of the batch functions: the `Lane` trait, its `Portable` and (x86-64, `std`)
-/// `Avx` lane types, `column`, the `batch` driver and the detection of AVX2 and FMA (nothing
-/// unless the batch functions are emitted). The portable lanes' `sin_cos` is the kernel's
+/// `Avx` and `Avx512` lane types, `column`, the `batch` driver and the detection of AVX2, FMA
+/// and AVX-512 (nothing unless the batch functions are emitted). The portable lanes' `sin_cos` is the kernel's
 /// `sin_cos_one`, lane by lane.
 pub(super) fn support(opts: &RustOptions) -> TokenStream {
-    if !opts.batch {
+    if !opts.batch && !opts.vector_trig() {
         return TokenStream::new();
     }
     let ty = opts.ty();
@@ -754,7 +736,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     let mut out = quote! {
         /// A group of configurations side by side, one value a configuration (a lane): the
         /// arithmetic of the batch functions' lanes bodies.
-        pub trait Lane:
+        pub trait Lane<const L: usize>:
             Copy
             + core::ops::Add<Output = Self>
             + core::ops::Sub<Output = Self>
@@ -764,9 +746,9 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             /// The same value in every lane.
             fn splat(x: #ty) -> Self;
             /// The lanes of an array.
-            fn load(x: [#ty; #w]) -> Self;
+            fn load(x: [#ty; L]) -> Self;
             /// The lanes as an array.
-            fn store(self) -> [#ty; #w];
+            fn store(self) -> [#ty; L];
             /// `a·b + c`, fused where the lanes are vector registers (FMA).
             fn mul_add(a: Self, b: Self, c: Self) -> Self;
             /// `c − a·b`, fused where the lanes are vector registers (FMA).
@@ -806,7 +788,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
         /// inlined, its calls made the kernel's results of every angle go through memory.
         #[cold]
         #[inline(never)]
-        pub fn sin_cos_cold<V: Lane>(x: V) -> (V, V) {
+        pub fn sin_cos_cold<V: Lane<L>, const L: usize>(x: V) -> (V, V) {
             x.sin_cos_library()
         }
 
@@ -814,7 +796,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct Portable(pub [#ty; #w]);
 
-        impl Lane for Portable {
+        impl Lane<#w> for Portable {
             #[inline(always)]
             fn splat(x: #ty) -> Self {
                 Self([x; #w])
@@ -902,7 +884,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     out.extend(quote! {
         /// Joint `j` of a group of configurations, as lanes.
         #[inline(always)]
-        pub fn column<V: Lane, const D: usize>(q: &[[#ty; D]; #w], j: usize) -> V {
+        pub fn column<V: Lane<L>, const D: usize, const L: usize>(q: &[[#ty; D]; L], j: usize) -> V {
             V::load(core::array::from_fn(|l| q[l][j]))
         }
 
@@ -951,8 +933,77 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             }
         }
     });
+    if opts.vector_trig() {
+        out.extend(quote! {
+            /// The kernel a scalar function's body (`fk_with_body::<K>`) computes its sines and
+            /// cosines with, all its angles in one call, and its products added to sums.
+            pub trait Kernel {
+                /// The sine and cosine of each angle.
+                fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]);
+                /// `a·b + c`.
+                fn mul_add(a: f64, b: f64, c: f64) -> f64;
+                /// `c − a·b`.
+                fn neg_mul_add(a: f64, b: f64, c: f64) -> f64;
+            }
+
+            /// The module's `sin_cos`, on the scalar unit (vectorised by the compiler as it can);
+            /// products and sums apart.
+            impl Kernel for Portable {
+                #[inline(always)]
+                fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+                    sin_cos(x)
+                }
+
+                #[inline(always)]
+                fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+                    a * b + c
+                }
+
+                #[inline(always)]
+                fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
+                    c - a * b
+                }
+            }
+
+            /// The `Avx` lanes' kernel, four angles a register (the last one padded with
+            /// zeros); a register with an angle beyond the kernel's limit goes to the library.
+            /// Measured on the PUMA 560's `fk`, 41 against 24 ns: the compiler packs the
+            /// portable kernel two angles a register, with a copy for each destructive SSE2
+            /// operation.
+            #[cfg(target_arch = "x86_64")]
+            impl Kernel for Avx {
+                #[inline(always)]
+                fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+                    let (mut s, mut c) = ([0.0; N], [0.0; N]);
+                    for k in (0..N).step_by(4) {
+                        let n = (N - k).min(4);
+                        let mut lanes = [0.0; 4];
+                        lanes[..n].copy_from_slice(&x[k..k + n]);
+                        let v = Avx::load(lanes);
+                        let (vs, vc) = if v.small() { v.sin_cos() } else { sin_cos_cold(v) };
+                        s[k..k + n].copy_from_slice(&vs.store()[..n]);
+                        c[k..k + n].copy_from_slice(&vc.store()[..n]);
+                    }
+                    (s, c)
+                }
+
+                /// Fused (one FMA instruction in the AVX2 bodies).
+                #[inline(always)]
+                fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+                    a.mul_add(b, c)
+                }
+
+                /// Fused.
+                #[inline(always)]
+                fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
+                    (-a).mul_add(b, c)
+                }
+            }
+        });
+    }
     if !opts.no_std {
-        out.extend(avx(opts));
+        out.extend(vector(opts, false));
+        out.extend(vector(opts, true));
         out.extend(quote! {
             /// What the CPU has for the batch bodies, widest first.
             #[cfg(target_arch = "x86_64")]
@@ -962,8 +1013,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
                 Portable,
                 /// AVX2 and FMA: the `_avx2` bodies.
                 Avx2,
-                /// AVX2, FMA, AVX-512F and AVX-512VL: the `_avx512` bodies of an `f32` module,
-                /// the `_avx2` ones of an `f64` module (which has no other).
+                /// AVX2, FMA, AVX-512F and AVX-512VL: the `_avx512` bodies.
                 Avx512,
             }
 
@@ -999,139 +1049,264 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     out
 }
 
-/// The `Avx` lane type: one AVX register of lanes (`__m256d`, or `__m256` in `f32`), its
-/// arithmetic by intrinsics, and a branch-free `sin_cos`: the kernel's reduction with rounding
-/// by the shift constant, its polynomials by fused multiply-adds, the quadrant's swap by a
-/// blend on a mask and its signs by an exclusive or.
-fn avx(opts: &RustOptions) -> TokenStream {
+/// A vector lane type and its module: `Avx`, one AVX register of lanes (`__m256d`, or `__m256`
+/// in `f32`), or, `wide`, `Avx512`, one AVX-512 register of twice as many (`__m512d`,
+/// `__m512`). Its arithmetic by intrinsics, and a branch-free `sin_cos`: the kernel's reduction
+/// with rounding by the shift constant, in two fused parts, its polynomials by Horner's rule in
+/// fused multiply-adds, the quadrant's swap by a blend on a mask and its signs by an exclusive or.
+fn vector(opts: &RustOptions, wide: bool) -> TokenStream {
     let ty = opts.ty();
     let f32 = opts.scalar == Scalar::F32;
     let f = |x: f64| opts.float(x);
-    let (vt, sx, ix) = if f32 { ("__m256", "ps", "epi32") } else { ("__m256d", "pd", "epi64") };
+    let bits = if wide { 512 } else { 256 };
+    let (vt, sx, ix) = match (f32, wide) {
+        (true, false) => ("__m256", "ps", "epi32"),
+        (false, false) => ("__m256d", "pd", "epi64"),
+        (true, true) => ("__m512", "ps", "epi32"),
+        (false, true) => ("__m512d", "pd", "epi64"),
+    };
     let vt = format_ident!("{vt}");
-    let op = |name: &str| format_ident!("_mm256_{name}_{sx}");
-    let iop = |name: &str| format_ident!("_mm256_{name}_{ix}");
-    let (add, sub, mul, xor, set1, loadu, storeu) =
-        (op("add"), op("sub"), op("mul"), op("xor"), op("set1"), op("loadu"), op("storeu"));
-    let (fmadd, fnmadd, blendv, andnot, cmp, movemask) =
-        (op("fmadd"), op("fnmadd"), op("blendv"), op("andnot"), op("cmp"), op("movemask"));
-    let (cast_i, cast_f) = if f32 {
-        (format_ident!("_mm256_castps_si256"), format_ident!("_mm256_castsi256_ps"))
+    let op = |name: &str| format_ident!("_mm{bits}_{name}_{sx}");
+    let iop = |name: &str| format_ident!("_mm{bits}_{name}_{ix}");
+    let (add, sub, mul, set1, loadu, storeu) = (op("add"), op("sub"), op("mul"), op("set1"), op("loadu"), op("storeu"));
+    let (fmadd, fnmadd) = (op("fmadd"), op("fnmadd"));
+    let (cast_i, cast_f) = (format_ident!("_mm{bits}_cast{sx}_si{bits}"), format_ident!("_mm{bits}_castsi{bits}_{sx}"));
+    // The bitwise operations on floats: AVX's own (`_mm256_xor_pd`); AVX-512F has only the
+    // integer ones (`_mm512_xor_si512`), so its module defines `xor` on floats from them.
+    let (xor, and_i) = if wide {
+        (format_ident!("xor"), format_ident!("_mm512_and_si512"))
     } else {
-        (format_ident!("_mm256_castpd_si256"), format_ident!("_mm256_castsi256_pd"))
+        (op("xor"), format_ident!("_mm256_and_si256"))
     };
     let slli = iop("slli");
-    let set1i = if f32 { format_ident!("_mm256_set1_epi32") } else { format_ident!("_mm256_set1_epi64x") };
-    let width = lanes(opts);
+    let set1i = match (f32, wide) {
+        (true, _) => format_ident!("_mm{bits}_set1_epi32"),
+        (false, false) => format_ident!("_mm256_set1_epi64x"),
+        (false, true) => format_ident!("_mm512_set1_epi64"),
+    };
+    let width = lanes(opts) * if wide { 2 } else { 1 };
     let w = proc_macro2::Literal::usize_unsuffixed(width);
-    let all = proc_macro2::Literal::i32_unsuffixed((1 << width) - 1);
     let sign_shift = proc_macro2::Literal::i32_unsuffixed(if f32 { 30 } else { 62 });
     let odd_shift = proc_macro2::Literal::i32_unsuffixed(if f32 { 31 } else { 63 });
     let zero = f(0.0);
-    let and = op("and");
     let limit = f(if f32 { trig::LIMIT_F32 } else { trig::LIMIT });
     let c = |x: f64| {
         let v = f(x.abs());
         if x < 0.0 { quote!(#set1(-#v)) } else { quote!(#set1(#v)) }
     };
     let frac_2_pi = if f32 { quote!(core::f32::consts::FRAC_2_PI) } else { quote!(core::f64::consts::FRAC_2_PI) };
-    let (shift, pio2) = if f32 { (12582912.0, trig::PIO2_F32) } else { (trig::SHIFT, trig::PIO2) };
+    let (shift, pio2) = if f32 { (12582912.0, trig::PIO2_F32_FMA) } else { (trig::SHIFT, trig::PIO2_FMA) };
     let shift = c(shift);
-    let [p0, p1, p2] = pio2.map(c);
-    let polys = if f32 {
-        let [s0, s1, s2] = trig::SIN_F32.map(c);
-        let [c0, c1, c2] = trig::COS_F32.map(c);
-        quote! {
-            let z2 = #mul(z, z);
-            let ps = #fmadd(#fmadd(#s0, z, #s1), z, #s2);
-            let pc = #fmadd(#fmadd(#c0, z, #c1), z, #c2);
-        }
-    } else {
-        let [s0, s1, s2, s3, s4, s5] = trig::SIN.map(c);
-        let [c0, c1, c2, c3, c4, c5] = trig::COS.map(c);
-        quote! {
-            let z2 = #mul(z, z);
-            let z4 = #mul(z2, z2);
-            let ps = #fmadd(#fmadd(#s0, z, #s1), z4, #fmadd(#fmadd(#s2, z, #s3), z2, #fmadd(#s4, z, #s5)));
-            let pc = #fmadd(#fmadd(#c0, z, #c1), z4, #fmadd(#fmadd(#c2, z, #c3), z2, #fmadd(#c4, z, #c5)));
-        }
+    // π/2 rounded, by its name (the literal fails clippy's `approx_constant`).
+    debug_assert!(pio2[0] == if f32 { f64::from(core::f32::consts::FRAC_PI_2) } else { core::f64::consts::FRAC_PI_2 });
+    let p0 =
+        if f32 { quote!(#set1(core::f32::consts::FRAC_PI_2)) } else { quote!(#set1(core::f64::consts::FRAC_PI_2)) };
+    let p1 = c(pio2[1]);
+    // The polynomials by Horner's rule: on lanes the work counts, not the chain's length (the
+    // scalar kernel's Estrin scheme takes two more products an angle; Horner's made the PUMA's
+    // AVX-512 `fk_many` 8% faster, its AVX2 one alike).
+    let (sin, cos): (&[f64], &[f64]) = if f32 { (&trig::SIN_F32, &trig::COS_F32) } else { (&trig::SIN, &trig::COS) };
+    let horner = |coefficients: &[f64]| {
+        let mut terms = coefficients.iter().map(|&x| c(x));
+        let first = terms.next().expect("a polynomial has coefficients");
+        terms.fold(first, |acc, t| quote!(#fmadd(#acc, z, #t)))
     };
-    let (half, one, minus_zero) = (c(0.5), c(1.0), quote!(#set1(-#zero)));
-    let transpose: TokenStream = if f32 { F32_TRANSPOSE } else { F64_TRANSPOSE }.parse().expect("Rust tokens");
+    let (ps, pc) = (horner(sin), horner(cos));
+    let (half, one, minus_zero) = (c(-0.5), c(1.0), quote!(#set1(-#zero)));
+    let transpose: TokenStream = match (f32, wide) {
+        (false, false) => F64_TRANSPOSE,
+        (true, false) => F32_TRANSPOSE,
+        (false, true) => F64_TRANSPOSE_512,
+        (true, true) => F32_TRANSPOSE_512,
+    }
+    .parse()
+    .expect("Rust tokens");
+    let name = format_ident!("{}", if wide { "Avx512" } else { "Avx" });
+    let module = format_ident!("{}", if wide { "avx512" } else { "avx" });
     let mut impls = TokenStream::new();
     for (tr, method, intr) in [("Add", "add", &add), ("Sub", "sub", &sub), ("Mul", "mul", &mul)] {
         let tr = format_ident!("{tr}");
         let method = format_ident!("{method}");
         impls.extend(quote! {
-            impl core::ops::#tr for Avx {
+            impl core::ops::#tr for #name {
                 type Output = Self;
 
                 #[inline(always)]
                 fn #method(self, rhs: Self) -> Self {
-                    // SAFETY: an `Avx` is made only where the CPU has AVX2 and FMA.
+                    // SAFETY: see the type's documentation.
                     unsafe { Self(#intr(self.0, rhs.0)) }
                 }
             }
         });
     }
+    // What differs between the widths: the type's documentation and its features, the float
+    // `xor` AVX-512F lacks, the test of every lane (a mask of the sign bits, or a mask
+    // register), the sign's selections and the quadrant's blend (on a mask of sign bits, or
+    // a mask register).
+    let (doc, features) = if wide {
+        (
+            format!(
+                " Lanes in one AVX-512 register, {width} configurations. Its methods run AVX-512F, AVX2 and FMA instructions: make one only in a function compiled for them, on a CPU that has them (the `_avx512` bodies)."
+            ),
+            "AVX-512F, AVX2 and FMA",
+        )
+    } else {
+        (
+            " Lanes in one AVX register. Its methods run AVX2 and FMA instructions: make one only in a function compiled for them, on a CPU that has them (the `_avx2` bodies).".to_string(),
+            "AVX2 and FMA",
+        )
+    };
+    let all = proc_macro2::Literal::u32_unsuffixed((1u32 << width) - 1);
+    let mut helpers = TokenStream::new();
+    if wide {
+        helpers.extend(quote! {
+            /// The bitwise exclusive or of two registers of floats (AVX-512F's is on integers).
+            #[inline(always)]
+            unsafe fn xor(a: #vt, b: #vt) -> #vt {
+                // SAFETY: see `Avx512`.
+                unsafe { #cast_f(_mm512_xor_si512(#cast_i(a), #cast_i(b))) }
+            }
+        });
+    }
+    if wide && f32 {
+        helpers.extend(quote! {
+            /// Four entries of sixteen lanes transposed in each 128-bit block: block `k` of row
+            /// `r` holds the four entries of lane `r + 4k`.
+            #[inline(always)]
+            unsafe fn rows(x: [Avx512; 4]) -> [__m512; 4] {
+                // SAFETY: see `Avx512`.
+                unsafe {
+                    let (t0, t1) = (_mm512_unpacklo_ps(x[0].0, x[1].0), _mm512_unpackhi_ps(x[0].0, x[1].0));
+                    let (t2, t3) = (_mm512_unpacklo_ps(x[2].0, x[3].0), _mm512_unpackhi_ps(x[2].0, x[3].0));
+                    [
+                        _mm512_shuffle_ps::<0x44>(t0, t2),
+                        _mm512_shuffle_ps::<0xEE>(t0, t2),
+                        _mm512_shuffle_ps::<0x44>(t1, t3),
+                        _mm512_shuffle_ps::<0xEE>(t1, t3),
+                    ]
+                }
+            }
+        });
+    }
+    let (small, sign, blend) = if wide {
+        let (cmp, abs, maskz_mov, test, blend) = (op("cmp"), op("abs"), op("maskz_mov"), iop("test"), op("mask_blend"));
+        let cmp_mask = format_ident!("{cmp}_mask");
+        let test_mask = format_ident!("{test}_mask");
+        (
+            quote!(#cmp_mask::<_CMP_LT_OQ>(#abs(self.0), #set1(#limit)) == #all),
+            quote! {
+                let (zero, one) = (#set1(#zero), #one);
+                let above = #maskz_mov(#cmp_mask::<_CMP_GT_OQ>(self.0, zero), one);
+                let below = #maskz_mov(#cmp_mask::<_CMP_LT_OQ>(self.0, zero), one);
+                Self(#sub(above, below))
+            },
+            quote! {
+                // Odd quadrants swap the two (the mask: bit 0 of `k`); quadrants 2, 3 negate
+                // the sine (bit 1) and 1, 2 the cosine (bit 1 of `k + 1`: the two bits'
+                // exclusive or).
+                let quadrant = #cast_i(shifted);
+                let odd = #test_mask(quadrant, #set1i(1));
+                let sin_sign = #cast_f(#slli::<#sign_shift>(#and_i(quadrant, #set1i(2))));
+                let cos_sign = xor(sin_sign, #cast_f(#slli::<#odd_shift>(quadrant)));
+                (
+                    Self(xor(#blend(odd, rs, rc), sin_sign)),
+                    Self(xor(#blend(odd, rc, rs), cos_sign)),
+                )
+            },
+        )
+    } else {
+        let (cmp, andnot, movemask, and, blendv) = (op("cmp"), op("andnot"), op("movemask"), op("and"), op("blendv"));
+        (
+            quote!(#movemask(#cmp::<_CMP_LT_OQ>(#andnot(#minus_zero, self.0), #set1(#limit))) == #all),
+            quote! {
+                let (zero, one) = (#set1(#zero), #one);
+                let above = #and(#cmp::<_CMP_GT_OQ>(self.0, zero), one);
+                let below = #and(#cmp::<_CMP_LT_OQ>(self.0, zero), one);
+                Self(#sub(above, below))
+            },
+            quote! {
+                // Odd quadrants swap the two (the mask: bit 0 of `k` moved to the sign bit,
+                // all `blendv` reads); quadrants 2, 3 negate the sine (bit 1) and 1, 2 the
+                // cosine (bit 1 of `k + 1`: the two bits' exclusive or).
+                let quadrant = #cast_i(shifted);
+                let odd = #cast_f(#slli::<#odd_shift>(quadrant));
+                let sin_sign = #cast_f(#slli::<#sign_shift>(#and_i(quadrant, #set1i(2))));
+                let cos_sign = #xor(sin_sign, odd);
+                (
+                    Self(#xor(#blendv(rs, rc, odd), sin_sign)),
+                    Self(#xor(#blendv(rc, rs, odd), cos_sign)),
+                )
+            },
+        )
+    };
+    let reexport_doc = if wide {
+        " The lane type of the bodies compiled for AVX-512F, AVX2 and FMA (x86-64): one AVX-512 register."
+    } else {
+        " The lane type of the bodies compiled for AVX2 and FMA (x86-64): one AVX register."
+    };
+    let module_doc = format!(" The `{name}` lanes: their arithmetic by `core::arch` intrinsics.");
+    let safety = format!(" SAFETY of every method: a `{name}` is made only where the CPU has {features}.");
     quote! {
-        /// The lane type of the bodies compiled for AVX2 and FMA (x86-64): one AVX register.
+        #[doc = #reexport_doc]
         #[cfg(target_arch = "x86_64")]
-        pub use avx::Avx;
+        pub use #module::#name;
 
-        /// The `Avx` lanes: their arithmetic by `core::arch` intrinsics.
+        #[doc = #module_doc]
         #[cfg(target_arch = "x86_64")]
-        mod avx {
+        mod #module {
             use super::Lane;
             use core::arch::x86_64::*;
 
-            /// Lanes in one AVX register. Its methods run AVX2 and FMA instructions: make one
-            /// only in a function compiled for them, on a CPU that has them (the `_avx2` bodies).
+            #[doc = #doc]
+            #[doc = ""]
+            #[doc = #safety]
             #[derive(Clone, Copy, Debug)]
-            pub struct Avx(#vt);
+            pub struct #name(#vt);
+
+            #helpers
 
             #impls
 
-            impl core::ops::Neg for Avx {
+            impl core::ops::Neg for #name {
                 type Output = Self;
 
                 #[inline(always)]
                 fn neg(self) -> Self {
-                    // SAFETY: as for the arithmetic.
+                    // SAFETY: see the type's documentation.
                     unsafe { Self(#xor(self.0, #minus_zero)) }
                 }
             }
 
-            impl Lane for Avx {
+            impl Lane<#w> for #name {
                 #[inline(always)]
                 fn splat(x: #ty) -> Self {
-                    // SAFETY: as for the arithmetic.
+                    // SAFETY: see the type's documentation.
                     unsafe { Self(#set1(x)) }
                 }
 
                 #[inline(always)]
                 fn load(x: [#ty; #w]) -> Self {
-                    // SAFETY: as for the arithmetic; `x` holds a register's lanes.
+                    // SAFETY: see the type's documentation; `x` holds a register's lanes.
                     unsafe { Self(#loadu(x.as_ptr())) }
                 }
 
                 #[inline(always)]
                 fn store(self) -> [#ty; #w] {
                     let mut out = [#zero; #w];
-                    // SAFETY: as for the arithmetic; `out` holds a register's lanes.
+                    // SAFETY: see the type's documentation; `out` holds a register's lanes.
                     unsafe { #storeu(out.as_mut_ptr(), self.0) };
                     out
                 }
 
                 #[inline(always)]
                 fn mul_add(a: Self, b: Self, c: Self) -> Self {
-                    // SAFETY: as for the arithmetic.
+                    // SAFETY: see the type's documentation.
                     unsafe { Self(#fmadd(a.0, b.0, c.0)) }
                 }
 
                 #[inline(always)]
                 fn neg_mul_add(a: Self, b: Self, c: Self) -> Self {
-                    // SAFETY: as for the arithmetic.
+                    // SAFETY: see the type's documentation.
                     unsafe { Self(#fnmadd(a.0, b.0, c.0)) }
                 }
 
@@ -1139,19 +1314,14 @@ fn avx(opts: &RustOptions) -> TokenStream {
 
                 #[inline(always)]
                 fn small(self) -> bool {
-                    // SAFETY: as for the arithmetic.
-                    unsafe { #movemask(#cmp::<_CMP_LT_OQ>(#andnot(#minus_zero, self.0), #set1(#limit))) == #all }
+                    // SAFETY: see the type's documentation.
+                    unsafe { #small }
                 }
 
                 #[inline(always)]
                 fn sign(self) -> Self {
-                    // SAFETY: as for the arithmetic.
-                    unsafe {
-                        let (zero, one) = (#set1(#zero), #one);
-                        let above = #and(#cmp::<_CMP_GT_OQ>(self.0, zero), one);
-                        let below = #and(#cmp::<_CMP_LT_OQ>(self.0, zero), one);
-                        Self(#sub(above, below))
-                    }
+                    // SAFETY: see the type's documentation.
+                    unsafe { #sign }
                 }
 
                 #[inline(always)]
@@ -1162,29 +1332,20 @@ fn avx(opts: &RustOptions) -> TokenStream {
 
                 #[inline(always)]
                 fn sin_cos(self) -> (Self, Self) {
-                    // SAFETY: as for the arithmetic.
+                    // SAFETY: see the type's documentation.
                     unsafe {
                         let x = self.0;
                         // `k` = `x·2/π` rounded (the quadrant in the low bits of `shifted`),
-                        // `r = x − k·π/2` in three parts.
+                        // `r = x − k·π/2` in two parts.
                         let shifted = #fmadd(x, #set1(#frac_2_pi), #shift);
                         let k = #sub(shifted, #shift);
-                        let r = #fnmadd(k, #p2, #fnmadd(k, #p1, #fnmadd(k, #p0, x)));
+                        let r = #fnmadd(k, #p1, #fnmadd(k, #p0, x));
                         let z = #mul(r, r);
-                        #polys
+                        let (ps, pc) = (#ps, #pc);
+                        // `r + r³·S(z)` and `1 + z·(−1/2 + z·C(z))`.
                         let rs = #fmadd(#mul(r, z), ps, r);
-                        let rc = #fmadd(z2, pc, #fnmadd(#half, z, #one));
-                        // Odd quadrants swap the two (the mask: bit 0 of `k` moved to the sign
-                        // bit, all `blendv` reads); quadrants 2, 3 negate the sine (bit 1) and
-                        // 1, 2 the cosine (bit 1 of `k + 1`: the two bits' exclusive or).
-                        let quadrant = #cast_i(shifted);
-                        let odd = #cast_f(#slli::<#odd_shift>(quadrant));
-                        let sin_sign = #cast_f(#slli::<#sign_shift>(_mm256_and_si256(quadrant, #set1i(2))));
-                        let cos_sign = #xor(sin_sign, odd);
-                        (
-                            Self(#xor(#blendv(rs, rc, odd), sin_sign)),
-                            Self(#xor(#blendv(rc, rs, odd), cos_sign)),
-                        )
+                        let rc = #fmadd(z, #fmadd(z, pc, #half), #one);
+                        #blend
                     }
                 }
             }
@@ -1196,7 +1357,7 @@ fn avx(opts: &RustOptions) -> TokenStream {
 const F64_TRANSPOSE: &str = r#"
                 #[inline(always)]
                 fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
-                    // SAFETY: as for the arithmetic; each store writes the four entries of a slice.
+                    // SAFETY: see the type's documentation; each store writes the four entries of a slice.
                     unsafe {
                         let (t0, t1) = (_mm256_unpacklo_pd(x[0].0, x[1].0), _mm256_unpackhi_pd(x[0].0, x[1].0));
                         let (t2, t3) = (_mm256_unpacklo_pd(x[2].0, x[3].0), _mm256_unpackhi_pd(x[2].0, x[3].0));
@@ -1212,7 +1373,7 @@ const F64_TRANSPOSE: &str = r#"
 const F32_TRANSPOSE: &str = r#"
                 #[inline(always)]
                 fn write4(x: [Self; 4], out: &mut [f32], stride: usize, at: usize) {
-                    // SAFETY: as for the arithmetic; each store writes the four entries of a slice.
+                    // SAFETY: see the type's documentation; each store writes the four entries of a slice.
                     unsafe {
                         let (t0, t1) = (_mm256_unpacklo_ps(x[0].0, x[1].0), _mm256_unpackhi_ps(x[0].0, x[1].0));
                         let (t2, t3) = (_mm256_unpacklo_ps(x[2].0, x[3].0), _mm256_unpackhi_ps(x[2].0, x[3].0));
@@ -1231,7 +1392,7 @@ const F32_TRANSPOSE: &str = r#"
 
                 #[inline(always)]
                 fn write8(x: [Self; 8], out: &mut [f32], stride: usize, at: usize) {
-                    // SAFETY: as for the arithmetic; each store writes the eight entries of a slice.
+                    // SAFETY: see the type's documentation; each store writes the eight entries of a slice.
                     // The 8 × 8 transpose: pairs unpacked, fours shuffled (lanes l and l + 4 in the
                     // halves of one register), halves swapped; one 256-bit store a lane, where two
                     // `write4` take two 128-bit stores a lane.
@@ -1261,6 +1422,70 @@ const F32_TRANSPOSE: &str = r#"
                         for l in 0..4 {
                             _mm256_storeu_ps(out[l * stride + at..][..8].as_mut_ptr(), _mm256_permute2f128_ps::<0x20>(lo[l], hi[l]));
                             _mm256_storeu_ps(out[(l + 4) * stride + at..][..8].as_mut_ptr(), _mm256_permute2f128_ps::<0x31>(lo[l], hi[l]));
+                        }
+                    }
+                }
+"#;
+
+/// `Avx512::write4` in `f64`: pairs unpacked, then one two-register permutation puts lane `l`'s
+/// four entries in the low half and lane `l + 4`'s in the high half; a 256-bit store a lane.
+const F64_TRANSPOSE_512: &str = r#"
+                #[inline(always)]
+                fn write4(x: [Self; 4], out: &mut [f64], stride: usize, at: usize) {
+                    // SAFETY: see the type's documentation; each store writes the four entries of a slice.
+                    unsafe {
+                        // In each 128-bit block b of `t0`: entries 0 and 1 of lane 2b (`t1`: of lane 2b + 1).
+                        let (t0, t1) = (_mm512_unpacklo_pd(x[0].0, x[1].0), _mm512_unpackhi_pd(x[0].0, x[1].0));
+                        let (t2, t3) = (_mm512_unpacklo_pd(x[2].0, x[3].0), _mm512_unpackhi_pd(x[2].0, x[3].0));
+                        let (low, high) = (_mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15));
+                        // Lanes (0, 4), (2, 6), (1, 5) and (3, 7).
+                        let rows = [
+                            _mm512_permutex2var_pd(t0, low, t2),
+                            _mm512_permutex2var_pd(t0, high, t2),
+                            _mm512_permutex2var_pd(t1, low, t3),
+                            _mm512_permutex2var_pd(t1, high, t3),
+                        ];
+                        for (r, l) in rows.into_iter().zip([0, 2, 1, 3]) {
+                            _mm256_storeu_pd(out[l * stride + at..][..4].as_mut_ptr(), _mm512_castpd512_pd256(r));
+                            _mm256_storeu_pd(out[(l + 4) * stride + at..][..4].as_mut_ptr(), _mm512_extractf64x4_pd::<1>(r));
+                        }
+                    }
+                }
+"#;
+
+/// `Avx512::write4` and `write8` in `f32`: the 256-bit transposes in each 128-bit block (lane
+/// `r + 4k` in block `k` of row `r`); `write8` then pairs the blocks of the two halves by one
+/// two-register permutation, a 256-bit store a lane.
+const F32_TRANSPOSE_512: &str = r#"
+                #[inline(always)]
+                fn write4(x: [Self; 4], out: &mut [f32], stride: usize, at: usize) {
+                    // SAFETY: see the type's documentation; each store writes the four entries of a slice.
+                    unsafe {
+                        for (r, row) in rows(x).into_iter().enumerate() {
+                            _mm_storeu_ps(out[r * stride + at..][..4].as_mut_ptr(), _mm512_castps512_ps128(row));
+                            _mm_storeu_ps(out[(r + 4) * stride + at..][..4].as_mut_ptr(), _mm512_extractf32x4_ps::<1>(row));
+                            _mm_storeu_ps(out[(r + 8) * stride + at..][..4].as_mut_ptr(), _mm512_extractf32x4_ps::<2>(row));
+                            _mm_storeu_ps(out[(r + 12) * stride + at..][..4].as_mut_ptr(), _mm512_extractf32x4_ps::<3>(row));
+                        }
+                    }
+                }
+
+                #[inline(always)]
+                fn write8(x: [Self; 8], out: &mut [f32], stride: usize, at: usize) {
+                    // SAFETY: see the type's documentation; each store writes the eight entries of a slice.
+                    unsafe {
+                        let [a, b, c, d, e, f, g, h] = x;
+                        let (lo, hi) = (rows([a, b, c, d]), rows([e, f, g, h]));
+                        // Blocks k of `lo` and `hi` side by side: lanes r + 4k (low half) and r + 4k + 4.
+                        let first = _mm512_setr_epi32(0, 1, 2, 3, 16, 17, 18, 19, 4, 5, 6, 7, 20, 21, 22, 23);
+                        let second = _mm512_setr_epi32(8, 9, 10, 11, 24, 25, 26, 27, 12, 13, 14, 15, 28, 29, 30, 31);
+                        for r in 0..4 {
+                            for (k, idx) in [(0, first), (8, second)] {
+                                let v = _mm512_permutex2var_ps(lo[r], idx, hi[r]);
+                                let upper = _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v)));
+                                _mm256_storeu_ps(out[(r + k) * stride + at..][..8].as_mut_ptr(), _mm512_castps512_ps256(v));
+                                _mm256_storeu_ps(out[(r + k + 4) * stride + at..][..8].as_mut_ptr(), upper);
+                            }
                         }
                     }
                 }

@@ -2,7 +2,7 @@
 //! its `Params`, and the support module that holds the helpers.
 
 use super::RustOptions;
-use super::lower::body_entries;
+use super::lower::{Mode, body_entries};
 use crate::kinematics::{Kinematics, Transform};
 use crate::model::Model;
 use proc_macro2::{Ident, TokenStream};
@@ -41,17 +41,112 @@ pub(super) fn function_with(
     attrs: TokenStream,
     out: Output<'_>,
 ) -> TokenStream {
+    let Parts { args, ret, body, .. } = parts(kin, opts, &out, Mode::Scalar);
+    quote! {
+        #[doc = #doc]
+        #attrs
+        #[allow(clippy::approx_constant)]
+        pub fn #name(#args) -> #ret {
+            #body
+        }
+    }
+}
+
+/// [`function_with`], with an AVX2 body chosen at run time where the settings have one
+/// ([`RustOptions::vector_trig`]) and the function computes sines, cosines or sums: `name`
+/// calls `name_avx2` (compiled for AVX2 and FMA, its angles in the `Avx` lanes' kernel, its
+/// products fused into its sums) where the CPU has them, else `name_portable`; both are one
+/// body generic over the kernel (`name_body::<K>`).
+pub(super) fn function_dispatched(
+    kin: &Kinematics,
+    opts: &RustOptions,
+    name: &Ident,
+    doc: &str,
+    attrs: TokenStream,
+    out: Output<'_>,
+) -> TokenStream {
+    if !opts.vector_trig() {
+        return function_with(kin, opts, name, doc, attrs, out);
+    }
+    let Parts { args, pass, ret, body } = parts(kin, opts, &out, Mode::Kernel);
+    // Nothing for a kernel to do (no angle, no sum): one body.
+    if !mentions(&body, "K") {
+        return function_with(kin, opts, name, doc, attrs, out);
+    }
+    let (portable, avx2, generic) =
+        (format_ident!("{name}_portable"), format_ident!("{name}_avx2"), format_ident!("{name}_body"));
+    let doc_portable = format!(" [`{name}`] with its portable body, whatever the CPU.");
+    let doc_avx2 = format!(
+        " [`{name}`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`)."
+    );
+    let doc_body = format!(
+        " The body of [`{name}`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart) or `Avx`."
+    );
+    quote! {
+        #[doc = #doc]
+        #attrs
+        pub fn #name(#args) -> #ret {
+            #[cfg(target_arch = "x86_64")]
+            if simd() != Simd::Portable {
+                return unsafe { #avx2(#pass) };
+            }
+            #portable(#pass)
+        }
+
+        #[doc = #doc_portable]
+        #[doc(hidden)]
+        pub fn #portable(#args) -> #ret {
+            #generic::<Portable>(#pass)
+        }
+
+        #[doc = #doc_avx2]
+        #[doc(hidden)]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        pub fn #avx2(#args) -> #ret {
+            #generic::<Avx>(#pass)
+        }
+
+        #[doc = #doc_body]
+        #[inline(always)]
+        #[allow(clippy::approx_constant)]
+        fn #generic<K: Kernel>(#args) -> #ret {
+            #body
+        }
+    }
+}
+
+/// Whether `tokens` (at any depth) hold the identifier `name`.
+fn mentions(tokens: &TokenStream, name: &str) -> bool {
+    tokens.clone().into_iter().any(|t| match t {
+        proc_macro2::TokenTree::Ident(i) => i == name,
+        proc_macro2::TokenTree::Group(g) => mentions(&g.stream(), name),
+        _ => false,
+    })
+}
+
+/// A function's signature and body: its arguments, the same passed on, its return type, and
+/// its statements and value.
+struct Parts {
+    args: TokenStream,
+    pass: TokenStream,
+    ret: TokenStream,
+    body: TokenStream,
+}
+
+/// The [`Parts`] of a function returning `out`, lowered in `mode`.
+fn parts(kin: &Kinematics, opts: &RustOptions, out: &Output<'_>, mode: Mode) -> Parts {
     let dof = kin.dof();
     let ty = opts.ty();
-    let groups: Vec<Vec<&crate::sym::Poly>> = match &out {
+    let groups: Vec<Vec<&crate::sym::Poly>> = match out {
         Output::Matrix(t) => vec![t.entries().collect()],
         Output::Matrices(ts) => ts.iter().map(|t| t.entries().collect()).collect(),
         Output::Point(v) => vec![v.iter().collect()],
         Output::Jacobian(cols) => vec![(0..6).flat_map(|r| cols.iter().map(move |c| &c[r])).collect()],
     };
-    let (stmts, entries, used) = body_entries(kin, opts, &groups);
+    let (stmts, entries, used) = body_entries(kin, opts, &groups, mode);
     let q = destructure(dof, "q", &|i| used[i]);
-    let (ret, value) = match &out {
+    let (ret, value) = match out {
         Output::Matrix(_) => (quote!([[#ty; 4]; 4]), matrix_tokens(&entries[0], opts)),
         Output::Matrices(_) => {
             let ms = entries.iter().map(|e| matrix_tokens(e, opts));
@@ -66,22 +161,13 @@ pub(super) fn function_with(
             (quote!([[#ty; DOF]; 6]), quote!([#(#rows),*]))
         }
     };
-    let args = if opts.fold_params {
-        quote!(q: &[#ty; DOF])
+    let (args, pass) = if opts.fold_params {
+        (quote!(q: &[#ty; DOF]), quote!(q))
     } else {
         let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
-        quote!(q: &[#ty; DOF], #p: &Params)
+        (quote!(q: &[#ty; DOF], #p: &Params), quote!(q, #p))
     };
-    quote! {
-        #[doc = #doc]
-        #attrs
-        #[allow(clippy::approx_constant)]
-        pub fn #name(#args) -> #ret {
-            #q
-            #stmts
-            #value
-        }
-    }
+    Parts { args, pass, ret, body: quote!(#q #stmts #value) }
 }
 
 /// The transform functions of the fixed frames (`t0_c`, `t_c_0`, `t_4_c`, `t_c_4`):

@@ -80,7 +80,7 @@ impl Body<'_> {
                     .collect();
                 join(&parts, quote!(*))
             }
-            Node::Add(terms) if self.mode == Mode::Lanes => self.fused_sum(terms),
+            Node::Add(terms) if self.mode != Mode::Scalar => self.fused_sum(terms),
             Node::Add(mut terms) => {
                 // A term that is not negated first: `c - a b`, not `-a b + c` (one negation
                 // fewer).
@@ -126,10 +126,11 @@ impl Body<'_> {
         ts
     }
 
-    /// A sum on lanes: each product term fused into the sum of the terms before it
-    /// (`V::mul_add(a, b, acc)`, `V::neg_mul_add(a, b, acc)` for `acc - a b`), starting from a
-    /// term that is not a product where there is one.
+    /// A sum on lanes, or by a kernel: each product term fused into the sum of the terms before
+    /// it (`V::mul_add(a, b, acc)`, `V::neg_mul_add(a, b, acc)` for `acc - a b`; `K::` by a
+    /// kernel), starting from a term that is not a product where there is one.
     fn fused_sum(&mut self, mut terms: Vec<usize>) -> TokenStream {
+        let unit = if self.mode == Mode::Kernel { quote!(K) } else { quote!(V) };
         // A product of two factors or more (a lone factor is no product to fuse).
         let unbound_mul = |b: &Self, t: usize| {
             !b.bound.contains_key(&t) && matches!(&b.dag.nodes[t], Node::Mul(factors) if factors.len() >= 2)
@@ -158,11 +159,12 @@ impl Body<'_> {
                         [one] => self.tokens(*one),
                         _ => self.tokens_of_product(head),
                     };
-                    let last = self.tokens(*last);
+                    let (head, last) = (unparenthesized(head), unparenthesized(self.tokens(*last)));
+                    let acc_arg = unparenthesized(acc.clone());
                     acc = if negated {
-                        quote!(V::neg_mul_add(#head, #last, #acc))
+                        quote!(#unit::neg_mul_add(#head, #last, #acc_arg))
                     } else {
-                        quote!(V::mul_add(#head, #last, #acc))
+                        quote!(#unit::mul_add(#head, #last, #acc_arg))
                     };
                 }
                 None => {
@@ -197,7 +199,7 @@ impl Body<'_> {
     /// A value that is the same in every lane (a constant, a parameter): `V::splat(x)` on lanes.
     fn splat(&self, x: TokenStream) -> TokenStream {
         match self.mode {
-            Mode::Scalar => x,
+            Mode::Scalar | Mode::Kernel => x,
             Mode::Lanes => {
                 // `(-0.5)` is an argument: no parentheses.
                 let mut trees = x.clone().into_iter();
@@ -282,7 +284,7 @@ impl Body<'_> {
             Atom::Sym(Var::Of(Family::DIRECTION, i, 0)) => {
                 let v = format_ident!("qd{}", i + 1);
                 match self.mode {
-                    Mode::Scalar => quote!(sign(#v)),
+                    Mode::Scalar | Mode::Kernel => quote!(sign(#v)),
                     Mode::Lanes => quote!(#v.sign()),
                 }
             }
@@ -304,6 +306,18 @@ impl Body<'_> {
 
 /// Whether tokens are an operation written with an operator at their top level (`a + b`, `-a`),
 /// not one name, literal or call.
+/// `x` for `(x)`: function arguments need no parentheses (a negative constant, written `(-c)`
+/// as a factor).
+fn unparenthesized(ts: TokenStream) -> TokenStream {
+    let mut tokens = ts.clone().into_iter();
+    match (tokens.next(), tokens.next()) {
+        (Some(proc_macro2::TokenTree::Group(g)), None) if g.delimiter() == proc_macro2::Delimiter::Parenthesis => {
+            g.stream()
+        }
+        _ => ts,
+    }
+}
+
 fn infix(ts: &TokenStream) -> bool {
     ts.clone()
         .into_iter()
@@ -452,6 +466,7 @@ fn trig_setup(
     }
     let stmts = match mode {
         Mode::Scalar => trig::bind(opts, &bound),
+        Mode::Kernel => trig::bind_kernel(&bound),
         Mode::Lanes => trig::bind_lanes(&bound),
     };
     (stmts, names)
@@ -552,6 +567,11 @@ fn is_simple(angle: &Angle) -> bool {
 pub(super) enum Mode {
     /// One configuration.
     Scalar,
+    /// One configuration, by a type `K` of the support's `Kernel` trait: its sines and cosines
+    /// by `K::sin_cos`, each product added to a sum fused into it by `K::mul_add` or
+    /// `K::neg_mul_add` (as on lanes). The body shared by a scalar function's portable and AVX2
+    /// forms.
+    Kernel,
     /// A group of configurations, one a lane.
     Lanes,
 }
@@ -559,12 +579,15 @@ pub(super) enum Mode {
 /// The statements and the entry expressions of a function computing these groups of entries,
 /// with one DAG for all (shared subexpressions across groups), and which joints (then whether
 /// the parameters) it reads.
+///
+/// In a scalar mode: [`Mode::Scalar`], or [`Mode::Kernel`].
 pub(super) fn body_entries(
     kin: &Kinematics,
     opts: &RustOptions,
     groups: &[Vec<&crate::sym::Poly>],
+    mode: Mode,
 ) -> (TokenStream, Vec<Vec<TokenStream>>, Vec<bool>) {
-    let (stmts, entries, vars) = body_entries_vars(kin, opts, groups);
+    let (stmts, entries, vars, _) = body(kin, opts, groups, mode);
     (stmts, entries, used_of(kin, opts, &vars))
 }
 

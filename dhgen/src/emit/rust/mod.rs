@@ -26,7 +26,7 @@ use crate::Settings;
 use crate::kinematics::Transform;
 use crate::model::Model;
 use index::{index_file, index_modules, index_table, support_decl};
-use items::{Output, comment_text, file_name, frame_fns, function, function_with, params_tokens, support_tokens};
+use items::{Output, comment_text, file_name, frame_fns, function, function_dispatched, params_tokens, support_tokens};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 
@@ -147,7 +147,14 @@ pub fn module_tokens(model: &Model, opts: &Settings) -> TokenStream {
     let doc_all = format!(" `T01`, `T02`, ..., `T0{dof}`: every link frame in the base frame.");
     if opts.fold_params {
         let doc = format!(" {what}, with the robot file's parameter values folded in.");
-        items.extend(function(kin, opts, &format_ident!("fk"), &doc, Output::Matrix(end)));
+        items.extend(function_dispatched(
+            kin,
+            opts,
+            &format_ident!("fk"),
+            &doc,
+            TokenStream::new(),
+            Output::Matrix(end),
+        ));
         if opts.fk_all {
             items.extend(function(kin, opts, &format_ident!("fk_all"), &doc_all, Output::Matrices(all)));
         }
@@ -168,7 +175,14 @@ pub fn module_tokens(model: &Model, opts: &Settings) -> TokenStream {
             &ret,
         ));
         let doc = format!(" {what}, with the given parameters.");
-        items.extend(function_with(kin, opts, &format_ident!("fk_with"), &doc, quote!(#[inline]), Output::Matrix(end)));
+        items.extend(function_dispatched(
+            kin,
+            opts,
+            &format_ident!("fk_with"),
+            &doc,
+            quote!(#[inline]),
+            Output::Matrix(end),
+        ));
         if opts.fk_all {
             items.extend(function(kin, opts, &format_ident!("fk_all"), &doc_all, Output::Matrices(all)));
         }

@@ -25,6 +25,11 @@
 //! `|x| ≤ π/4`; `tests/tests/trig.rs` checks that on a million angles and at the edges.
 //! Larger angles, infinities and NaN go to the standard library (or `libm`) unchanged.
 //!
+//! The batch functions' lanes (`Avx`, `Avx512`) run the same kernel with fused multiply-adds:
+//! `r` in the two parts of [`PIO2_FMA`] (each fused step rounds once, so the first part needs
+//! no spare bits), and the polynomials by Horner's rule, which takes two products an angle fewer
+//! than Estrin's scheme where the lanes' many independent angles hide its longer chain.
+//!
 //! With the same setting, the inverse kinematics' `atan2` is the module's own `atan2`
 //! kernel too (the library's `atan2` was about half the instructions of an `ik`):
 //! with `lo`, `hi` the smaller and larger of `|x|` and `|y|`,
@@ -61,6 +66,10 @@ pub const LIMIT: f64 = 1.0e5;
 
 /// `π/2 = PIO2[0] + PIO2[1] + PIO2[2]` (to 2⁻¹²²); the first two have 33 significant bits.
 pub const PIO2: [f64; 3] = [1.5707963267341256, 6.077100506303966e-11, 2.0222662487959506e-21];
+
+/// `π/2 = PIO2_FMA[0] + PIO2_FMA[1]` (to 2⁻¹⁰⁹): the lanes' reduction, whose fused
+/// multiply-adds round `x − k·PIO2_FMA[0]` once, so the first part needs no spare bits.
+pub const PIO2_FMA: [f64; 2] = [core::f64::consts::FRAC_PI_2, 6.123233995736766e-17];
 
 /// `S(z)`, highest degree first: `sin r = r + r³·S(r²)` on `[−π/4, π/4]`.
 pub const SIN: [f64; 6] = [
@@ -115,6 +124,13 @@ impl RustOptions {
     pub(super) fn inline_trig(&self) -> bool {
         self.trig == Trig::Inline && self.scalar == Scalar::F64
     }
+
+    /// Whether `fk_with` (`fk` with the parameters folded) has an AVX2 body beside its portable
+    /// one, chosen at run time: its angles in the vector kernel of the `Avx` lanes, four a
+    /// register (the module's own kernel, and `std` for the detection).
+    pub(super) fn vector_trig(&self) -> bool {
+        self.inline_trig() && !self.no_std
+    }
 }
 
 /// One angle a function reads: its expression, whether it is a single variable, and the names
@@ -129,23 +145,28 @@ pub(super) struct Binding {
 /// The statements binding the sines and cosines of `angles`: one call of the kernel for all,
 /// or one library call each.
 pub(super) fn bind(opts: &RustOptions, angles: &[Binding]) -> TokenStream {
-    if angles.is_empty() {
-        return TokenStream::new();
-    }
     if opts.inline_trig() {
-        let pat = |name: &Option<Ident>| name.as_ref().map_or(quote!(_), |n| quote!(#n));
-        let sins = angles.iter().map(|a| pat(&a.sin));
-        let coss = angles.iter().map(|a| pat(&a.cos));
-        let xs = angles.iter().map(|a| &a.x);
-        return quote!(let ([#(#sins),*], [#(#coss),*]) = sin_cos([#(#xs),*]););
+        return one_call(angles, quote!(sin_cos));
     }
     let calls = angles.iter().map(|a| library(opts, a));
     quote!(#(#calls)*)
 }
 
+/// The statement binding the sines and cosines of `angles`: one call of the kernel of the
+/// body's type `K` (the support's `Kernel`) on all.
+pub(super) fn bind_kernel(angles: &[Binding]) -> TokenStream {
+    one_call(angles, quote!(K::sin_cos))
+}
+
 /// The statement binding the sines and cosines of `angles`, each lanes of angles: one call of
 /// the lane type's kernel on all (`Lane::sin_cos_all`), whatever the settings' trigonometry.
 pub(super) fn bind_lanes(angles: &[Binding]) -> TokenStream {
+    one_call(angles, quote!(V::sin_cos_all))
+}
+
+/// `let ([s1, ...], [c1, ...]) = call([x1, ...]);`, `_` for the sines and cosines not read
+/// (nothing for no angle).
+fn one_call(angles: &[Binding], call: TokenStream) -> TokenStream {
     if angles.is_empty() {
         return TokenStream::new();
     }
@@ -153,7 +174,7 @@ pub(super) fn bind_lanes(angles: &[Binding]) -> TokenStream {
     let sins = angles.iter().map(|a| pat(&a.sin));
     let coss = angles.iter().map(|a| pat(&a.cos));
     let xs = angles.iter().map(|a| &a.x);
-    quote!(let ([#(#sins),*], [#(#coss),*]) = V::sin_cos_all([#(#xs),*]);)
+    quote!(let ([#(#sins),*], [#(#coss),*]) = #call([#(#xs),*]);)
 }
 
 /// `let (s, c) = x.sin_cos();` and its one-sided forms, through `libm` for `no_std`.
@@ -179,6 +200,10 @@ fn library(opts: &RustOptions, a: &Binding) -> TokenStream {
 /// `π/2 = PIO2_F32[0] + PIO2_F32[1] + PIO2_F32[2]`, Cephes' `sinf` split (of `π/4`, doubled):
 /// the first has 8 significant bits, so `k·PIO2_F32[0]` is exact while `|k| < 2¹⁶`.
 pub const PIO2_F32: [f64; 3] = [1.5703125, 4.837512969970703e-4, 7.549789954891882e-8];
+
+/// `π/2 = PIO2_F32_FMA[0] + PIO2_F32_FMA[1]` (to 2⁻⁴⁸), both `f32`: the reduction of the `f32`
+/// lanes, by fused multiply-adds.
+pub const PIO2_F32_FMA: [f64; 2] = [1.5707963705062866, -4.371138828673793e-8];
 
 /// `sin r = r + r³·S(r²)` in `f32` (Cephes' `sinf`), highest degree first.
 pub const SIN_F32: [f64; 3] = [-1.9515295891e-4, 8.3321608736e-3, -1.6666654611e-1];

@@ -79,6 +79,7 @@ pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
 
 /// [`fk_with`] with its portable body, whatever the CPU.
 #[doc(hidden)]
+#[inline]
 pub fn fk_with_portable(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     fk_with_body::<Portable>(q, p)
 }

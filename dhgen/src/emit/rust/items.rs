@@ -95,6 +95,7 @@ pub(super) fn function_dispatched(
 
         #[doc = #doc_portable]
         #[doc(hidden)]
+        #[inline]
         pub fn #portable(#args) -> #ret {
             #generic::<Portable>(#pass)
         }

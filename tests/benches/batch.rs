@@ -56,7 +56,7 @@ macro_rules! robots {
             g.bench_function("fk_many_f64_portable", |b| {
                 b.iter(|| generated::$name::fk_many_portable(black_box(&q), &mut out))
             });
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            if dhgen_tests::avx2() {
                 g.bench_function("fk_many_f64_avx2", |b| {
                     // SAFETY: the CPU has AVX2 and FMA.
                     b.iter(|| unsafe { generated::$name::fk_many_avx2(black_box(&q), &mut out) })
@@ -107,7 +107,7 @@ fn spheres(c: &mut Criterion) {
     group.bench_function("points_many_f64", |b| b.iter(|| g::points_many(black_box(&q), &mut out)));
     group.bench_function("points_many_f32", |b| b.iter(|| s::points_many(black_box(&q32), &mut out32)));
     group.bench_function("points_many_f64_portable", |b| b.iter(|| g::points_many_portable(black_box(&q), &mut out)));
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+    if dhgen_tests::avx2() {
         // SAFETY: the CPU has AVX2 and FMA.
         group.bench_function("points_many_f64_avx2", |b| {
             b.iter(|| unsafe { g::points_many_avx2(black_box(&q), &mut out) })

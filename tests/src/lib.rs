@@ -32,6 +32,32 @@ pub mod generated {
     include!(concat!(env!("OUT_DIR"), "/spheres_single_mod.rs"));
 }
 
+/// Whether the bodies compiled for AVX2 and FMA (the generated `_avx2` ones) can run here,
+/// detected independently of the generated modules' own `simd()`.
+pub fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Whether the bodies compiled for AVX-512 (F and VL, beside AVX2 and FMA: the generated
+/// `_avx512` ones) can run here.
+pub fn avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        avx2() && std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// The workspace root.
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ is in the workspace").to_path_buf()

@@ -59,15 +59,6 @@ fn allocations<R>(f: impl FnOnce() -> R) -> (R, usize) {
     (r, after - before)
 }
 
-/// Whether the bodies compiled for AVX-512 (F and VL, beside AVX2 and FMA) can run here.
-#[cfg(target_arch = "x86_64")]
-fn avx512() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma")
-        && std::arch::is_x86_feature_detected!("avx512f")
-        && std::arch::is_x86_feature_detected!("avx512vl")
-}
-
 #[test]
 fn the_counter_counts() {
     let (v, n) = allocations(|| vec![1.0f64; 8]);
@@ -106,7 +97,7 @@ macro_rules! kinematics_no_alloc {
         no_alloc!($name, "jacobian_many", $m::jacobian_many(black_box(&qs), black_box($p), &mut jac));
         no_alloc!($name, "jacobian_many_portable", $m::jacobian_many_portable(black_box(&qs), black_box($p), &mut jac));
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        if dhgen_tests::avx2() {
             // SAFETY: the CPU has AVX2 and FMA.
             no_alloc!($name, "fk_with_many_avx2", unsafe {
                 $m::fk_with_many_avx2(black_box(&qs), black_box($p), &mut out)
@@ -117,7 +108,7 @@ macro_rules! kinematics_no_alloc {
             });
         }
         #[cfg(target_arch = "x86_64")]
-        if avx512() {
+        if dhgen_tests::avx512() {
             // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
             no_alloc!($name, "fk_with_many_avx512", unsafe {
                 $m::fk_with_many_avx512(black_box(&qs), black_box($p), &mut out)
@@ -244,7 +235,7 @@ fn generated_functions_do_not_allocate() {
                 no_alloc!(name, "mass_matrix_many", m::mass_matrix_many(black_box(&qs), &mut mass));
                 no_alloc!(name, "mass_matrix_with_many_portable", m::mass_matrix_with_many_portable(black_box(&qs), &p, &mut mass));
                 #[cfg(target_arch = "x86_64")]
-                if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                if dhgen_tests::avx2() {
                     // SAFETY: the CPU has AVX2 and FMA.
                     no_alloc!(name, "inverse_dynamics_with_many_avx2", unsafe {
                         m::inverse_dynamics_with_many_avx2(black_box(&qs), &qs, &qs, &p, &mut tau)
@@ -253,7 +244,7 @@ fn generated_functions_do_not_allocate() {
                     no_alloc!(name, "mass_matrix_with_many_avx2", unsafe { m::mass_matrix_with_many_avx2(black_box(&qs), &p, &mut mass) });
                 }
                 #[cfg(target_arch = "x86_64")]
-                if avx512() {
+                if dhgen_tests::avx512() {
                     // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
                     no_alloc!(name, "inverse_dynamics_with_many_avx512", unsafe {
                         m::inverse_dynamics_with_many_avx512(black_box(&qs), &qs, &qs, &p, &mut tau)
@@ -274,7 +265,7 @@ fn generated_functions_do_not_allocate() {
                 no_alloc!(stringify!($name), "fk_many (f32)", m::fk_many(black_box(&qs), &mut out));
                 no_alloc!(stringify!($name), "jacobian_many (f32)", m::jacobian_many(black_box(&qs), black_box(&m::Params::DEFAULT), &mut jac));
                 #[cfg(target_arch = "x86_64")]
-                if avx512() {
+                if dhgen_tests::avx512() {
                     // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
                     no_alloc!(stringify!($name), "fk_many_avx512 (f32)", unsafe { m::fk_many_avx512(black_box(&qs), &mut out) });
                 }

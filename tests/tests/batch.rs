@@ -11,33 +11,9 @@
 //! kernel's limit go to the library, configuration by configuration.
 use dhgen::robot::FrameRef;
 use dhgen_tests::generated::single;
-use dhgen_tests::{derive, inputs, oracle, root, stroke};
+use dhgen_tests::{avx2, avx512, derive, inputs, oracle, root, stroke};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
-
-/// Whether the bodies compiled for AVX2 and FMA can run here.
-fn avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
-/// Whether the bodies compiled for AVX-512 (F and VL, beside AVX2 and FMA) can run here.
-fn avx512() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        avx2() && std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
 
 /// The batch lengths checked for a module's `LANES`: a group's width less one and plus one for
 /// the portable and AVX2 bodies (`LANES`) and for the AVX-512 one (`2 * LANES`).

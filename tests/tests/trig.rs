@@ -400,25 +400,17 @@ vector_sin_cos!(
 #[test]
 #[cfg(target_arch = "x86_64")]
 fn vector_lanes_are_within_the_kernels_bound_of_the_standard_library() {
-    let has = |f: &[&str]| {
-        f.iter().all(|f| match *f {
-            "avx2" => std::arch::is_x86_feature_detected!("avx2"),
-            "fma" => std::arch::is_x86_feature_detected!("fma"),
-            "avx512f" => std::arch::is_x86_feature_detected!("avx512f"),
-            _ => std::arch::is_x86_feature_detected!("avx512vl"),
-        })
-    };
     let xs: Vec<f64> = angles().collect();
     let xs32: Vec<f32> = xs.iter().map(|&x| x as f32).filter(|x| x.abs() < 8192.0).collect();
     let mut bodies: Vec<(&str, Vec<(f64, f64)>)> = Vec::new();
     let mut bodies32: Vec<(&str, Vec<(f32, f32)>)> = Vec::new();
-    if has(&["avx2", "fma"]) {
+    if dhgen_tests::avx2() {
         // SAFETY: the CPU has AVX2 and FMA.
         bodies.push(("avx f64", unsafe { avx_f64(&xs) }));
         // SAFETY: as above.
         bodies32.push(("avx f32", unsafe { avx_f32(&xs32) }));
     }
-    if has(&["avx2", "fma", "avx512f", "avx512vl"]) {
+    if dhgen_tests::avx512() {
         // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
         bodies.push(("avx512 f64", unsafe { avx512_f64(&xs) }));
         // SAFETY: as above.

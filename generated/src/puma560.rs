@@ -4867,10 +4867,8 @@ pub mod support {
     }
 
     /// The `Avx` lanes' kernel, four angles a register (the last one padded with
-    /// zeros); a register with an angle beyond the kernel's limit goes to the library.
-    /// Measured on the PUMA 560's `fk`, 41 against 24 ns: the compiler packs the
-    /// portable kernel two angles a register, with a copy for each destructive SSE2
-    /// operation.
+    /// zeros), as [`Lane::sin_cos_all`]: a register with an angle beyond the kernel's
+    /// limit goes to the library.
     #[cfg(target_arch = "x86_64")]
     impl Kernel for Avx {
         #[inline(always)]
@@ -4880,8 +4878,7 @@ pub mod support {
                 let n = (N - k).min(4);
                 let mut lanes = [0.0; 4];
                 lanes[..n].copy_from_slice(&x[k..k + n]);
-                let v = Avx::load(lanes);
-                let (vs, vc) = if v.small() { v.sin_cos() } else { sin_cos_cold(v) };
+                let ([vs], [vc]) = Avx::sin_cos_all([Avx::load(lanes)]);
                 s[k..k + n].copy_from_slice(&vs.store()[..n]);
                 c[k..k + n].copy_from_slice(&vc.store()[..n]);
             }

@@ -696,8 +696,9 @@ fn entry(
 }
 
 /// The support of the batch functions: the `Lane` trait, its `Portable` and (x86-64, `std`)
-/// `Avx` and `Avx512` lane types, `column`, the `batch` driver and the detection of AVX2, FMA
-/// and AVX-512 (nothing unless the batch functions are emitted). The portable lanes' `sin_cos` is the kernel's
+/// `Avx` and `Avx512` lane types, `column`, the `batch` driver, the detection of AVX2, FMA
+/// and AVX-512, and the scalar bodies' `Kernel` (nothing unless the batch functions or a
+/// scalar AVX2 body are emitted). The portable lanes' `sin_cos` is the kernel's
 /// `sin_cos_one`, lane by lane.
 pub(super) fn support(opts: &RustOptions) -> TokenStream {
     if !opts.batch && !opts.vector_trig() {
@@ -934,6 +935,9 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
         }
     });
     if opts.vector_trig() {
+        // `Kernel for Avx`: measured on the PUMA 560's `fk`, 41 against 24 ns; the compiler packs
+        // the portable kernel two angles an SSE2 register, with a copy before each destructive
+        // operation.
         out.extend(quote! {
             /// The kernel a scalar function's body (`fk_with_body::<K>`) computes its sines and
             /// cosines with, all its angles in one call, and its products added to sums.
@@ -966,10 +970,8 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             }
 
             /// The `Avx` lanes' kernel, four angles a register (the last one padded with
-            /// zeros); a register with an angle beyond the kernel's limit goes to the library.
-            /// Measured on the PUMA 560's `fk`, 41 against 24 ns: the compiler packs the
-            /// portable kernel two angles a register, with a copy for each destructive SSE2
-            /// operation.
+            /// zeros), as [`Lane::sin_cos_all`]: a register with an angle beyond the kernel's
+            /// limit goes to the library.
             #[cfg(target_arch = "x86_64")]
             impl Kernel for Avx {
                 #[inline(always)]
@@ -979,8 +981,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
                         let n = (N - k).min(4);
                         let mut lanes = [0.0; 4];
                         lanes[..n].copy_from_slice(&x[k..k + n]);
-                        let v = Avx::load(lanes);
-                        let (vs, vc) = if v.small() { v.sin_cos() } else { sin_cos_cold(v) };
+                        let ([vs], [vc]) = Avx::sin_cos_all([Avx::load(lanes)]);
                         s[k..k + n].copy_from_slice(&vs.store()[..n]);
                         c[k..k + n].copy_from_slice(&vc.store()[..n]);
                     }

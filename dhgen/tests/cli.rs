@@ -274,16 +274,22 @@ fn stats_counts_the_generated_functions() {
     assert_eq!(v["robot"], "puma560");
     let functions = v["functions"].as_array().unwrap();
     let names: Vec<&str> = functions.iter().map(|f| f["name"].as_str().unwrap()).collect();
-    assert_eq!(names[..7], ["fk", "fk_with", "fk_with_portable", "fk_with_avx2", "fk_with_body", "fk_all", "jacobian"]);
+    assert_eq!(
+        names[..8],
+        ["fk", "fk_with", "fk_with_portable", "fk_with_avx2", "fk_with_avx512", "fk_with_body", "fk_all", "jacobian"]
+    );
     assert!(names.contains(&"ik_with") && names.contains(&"ik_sincos_roots"), "{names:?}");
     assert_eq!(functions[0]["calls"], serde_json::json!(["fk_with"]));
     // Only the module's own functions, each once: no `iter`, `zip` or `Some`.
     let refine = functions.iter().find(|f| f["name"] == "ik_refine").expect("ik_refine");
     assert_eq!(refine["calls"], serde_json::json!(["ik_work", "fk_with", "jacobian_end", "ik_levenberg_marquardt"]));
     // `fk_with` runs one of its bodies, which share `fk_with_body`.
-    assert_eq!(functions[1]["calls"], serde_json::json!(["simd", "fk_with_avx2", "fk_with_portable"]));
+    assert_eq!(
+        functions[1]["calls"],
+        serde_json::json!(["simd", "fk_with_avx512", "fk_with_avx2", "fk_with_portable"])
+    );
     assert_eq!(functions[1]["ops"], 0);
-    let fk = &functions[4];
+    let fk = &functions[5];
     assert_eq!(fk["sin_cos"], 6);
     assert_eq!((fk["mul"].as_u64(), fk["add"].as_u64(), fk["sub"].as_u64()), (Some(47), Some(10), Some(13)));
     let n = |k: &str| fk[k].as_u64().unwrap();

@@ -71,8 +71,10 @@ pub fn fk(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[inline]
 pub fn fk_with(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     #[cfg(target_arch = "x86_64")]
-    if simd() != Simd::Portable {
-        return unsafe { fk_with_avx2(q, p) };
+    match simd() {
+        Simd::Avx512 => return unsafe { fk_with_avx512(q, p) },
+        Simd::Avx2 => return unsafe { fk_with_avx2(q, p) },
+        Simd::Portable => {}
     }
     fk_with_portable(q, p)
 }
@@ -92,7 +94,15 @@ pub fn fk_with_avx2(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
     fk_with_body::<Avx>(q, p)
 }
 
-/// The body of [`fk_with`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart) or `Avx`.
+/// [`fk_with`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn fk_with_avx512(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
+    fk_with_body::<Avx512>(q, p)
+}
+
+/// The body of [`fk_with`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
 #[inline(always)]
 #[allow(clippy::approx_constant)]
 fn fk_with_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; 4]; 4] {
@@ -2630,30 +2640,54 @@ pub mod support {
         }
     }
 
-    /// The `Avx` lanes' kernel, four angles a register (the last one padded with
-    /// zeros), as [`Lane::sin_cos_all`]: a register with an angle beyond the kernel's
-    /// limit goes to the library.
+    /// The lanes' kernel on all the angles, `L` a register of `V` (the last one padded
+    /// with zeros), as [`Lane::sin_cos_all`]: a register with an angle beyond the
+    /// kernel's limit goes to the library.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn sin_cos_in<V: Lane<L>, const L: usize, const N: usize>(
+        x: [f64; N],
+    ) -> ([f64; N], [f64; N]) {
+        let (mut s, mut c) = ([0.0; N], [0.0; N]);
+        for k in (0..N).step_by(L) {
+            let n = (N - k).min(L);
+            let mut lanes = [0.0; L];
+            lanes[..n].copy_from_slice(&x[k..k + n]);
+            let ([vs], [vc]) = V::sin_cos_all([V::load(lanes)]);
+            s[k..k + n].copy_from_slice(&vs.store()[..n]);
+            c[k..k + n].copy_from_slice(&vc.store()[..n]);
+        }
+        (s, c)
+    }
+
+    /// Four angles a register; products fused (one FMA instruction in the AVX2 bodies).
     #[cfg(target_arch = "x86_64")]
     impl Kernel for Avx {
         #[inline(always)]
         fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-            let (mut s, mut c) = ([0.0; N], [0.0; N]);
-            for k in (0..N).step_by(4) {
-                let n = (N - k).min(4);
-                let mut lanes = [0.0; 4];
-                lanes[..n].copy_from_slice(&x[k..k + n]);
-                let ([vs], [vc]) = Avx::sin_cos_all([Avx::load(lanes)]);
-                s[k..k + n].copy_from_slice(&vs.store()[..n]);
-                c[k..k + n].copy_from_slice(&vc.store()[..n]);
-            }
-            (s, c)
+            sin_cos_in::<Avx, 4, N>(x)
         }
-        /// Fused (one FMA instruction in the AVX2 bodies).
         #[inline(always)]
         fn mul_add(a: f64, b: f64, c: f64) -> f64 {
             a.mul_add(b, c)
         }
-        /// Fused.
+        #[inline(always)]
+        fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
+            (-a).mul_add(b, c)
+        }
+    }
+
+    /// Eight angles a register; products fused.
+    #[cfg(target_arch = "x86_64")]
+    impl Kernel for Avx512 {
+        #[inline(always)]
+        fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+            sin_cos_in::<Avx512, 8, N>(x)
+        }
+        #[inline(always)]
+        fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+            a.mul_add(b, c)
+        }
         #[inline(always)]
         fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
             (-a).mul_add(b, c)

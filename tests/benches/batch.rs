@@ -15,17 +15,20 @@
 //! - `const_table_loop`: `peers::fk_const`, the DH loop over a `const` table, one a call;
 //! - `k`: a `k::SerialChain`, setting the joints and taking `end_transform`, one a call;
 //! - `batch/panda_spheres`: the Panda with 59 points (the test crate's `spheres` sets),
-//!   `points_many` in `f64` and `f32`, and each one's AVX2 body.
+//!   `points_many` in `f64` and `f32`, and each one's AVX2 body;
+//! - then, side by side (`batch/side_by_side`, not a criterion group): the const-table loop,
+//!   the scalar `fk` and `fk_many` in `f64` and `f32`, taking turns for 31 rounds of 10 ms a
+//!   row, with the median, least and greatest ratio against the loop over the rounds.
 
 #[path = "../peers/mod.rs"]
 mod peers;
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group};
 use dhgen_tests::generated::single;
 use dhgen_tests::{derive, root};
 use peers::{fk_const, k_chain, tables};
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// The batch size.
 const N: usize = 1024;
@@ -126,9 +129,101 @@ fn batch(c: &mut Criterion) {
     spheres(c);
 }
 
+/// Rounds of the side-by-side comparison, and how long each row runs in a round.
+const ROUNDS: usize = 31;
+const ROUND: Duration = Duration::from_millis(10);
+
+/// The time of one configuration of `run` (which does `N`), over as many runs as fill `ROUND`.
+fn per_config(run: &mut dyn FnMut()) -> f64 {
+    let start = Instant::now();
+    let mut runs = 0u32;
+    while start.elapsed() < ROUND {
+        run();
+        runs += 1;
+    }
+    start.elapsed().as_secs_f64() * 1e9 / f64::from(runs) / N as f64
+}
+
+/// The median, least and greatest of `x`.
+fn spread(mut x: Vec<f64>) -> (f64, f64, f64) {
+    x.sort_by(f64::total_cmp);
+    (x[x.len() / 2], x[0], x[x.len() - 1])
+}
+
+/// The ratios against the const-table loop side by side: the const-table loop, the scalar `fk`
+/// and `fk_many` in `f64` and `f32` (as dispatched) take turns, round after round, so that
+/// each ratio is of two rows timed within milliseconds of each other, on the same state of a
+/// noisy machine (criterion's groups above time each row over seconds, one after the other).
+/// Prints each row's median time a configuration, and the median, least and greatest of the
+/// rounds' ratios.
+macro_rules! side_by_side {
+    ($($name:ident),*) => {$(
+        {
+            const DOF: usize = generated::$name::DOF;
+            let q: Vec<[f64; DOF]> = (0..N)
+                .map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1))
+                .collect();
+            let q32: Vec<[f32; DOF]> = q.iter().map(|q| q.map(|x| x as f32)).collect();
+            let (mut loop_out, mut fk_out, mut many_out) =
+                (vec![[[0.0; 4]; 4]; N], vec![[[0.0; 4]; 4]; N], vec![[[0.0; 4]; 4]; N]);
+            let mut out32 = vec![[[0.0f32; 4]; 4]; N];
+            let mut times = [const { Vec::new() }; 4];
+            for _ in 0..ROUNDS {
+                let rows: [&mut dyn FnMut(); 4] = [
+                    &mut || {
+                        for (q, o) in black_box(&q).iter().zip(loop_out.iter_mut()) {
+                            *o = fk_const(&tables::$name::TABLE, q);
+                        }
+                    },
+                    &mut || {
+                        for (q, o) in black_box(&q).iter().zip(fk_out.iter_mut()) {
+                            *o = generated::$name::fk(q);
+                        }
+                    },
+                    &mut || generated::$name::fk_many(black_box(&q), &mut many_out),
+                    &mut || single::$name::fk_many(black_box(&q32), &mut out32),
+                ];
+                for (row, run) in rows.into_iter().enumerate() {
+                    times[row].push(per_config(run));
+                }
+            }
+            black_box((&loop_out, &fk_out, &many_out, &out32));
+            let names = ["const-table loop", "scalar fk", "fk_many f64", "fk_many f32"];
+            for (row, name) in names.iter().enumerate() {
+                let (t, lo, hi) = spread(times[row].clone());
+                let ratios = times[0].iter().zip(&times[row]).map(|(c, x)| c / x).collect();
+                let (r, rlo, rhi) = spread(ratios);
+                println!(
+                    "side by side {:<8} {name:<16} {t:7.2} ns ({lo:.2}-{hi:.2})  const / this {r:5.2}x ({rlo:.2}-{rhi:.2})",
+                    stringify!($name)
+                );
+            }
+        }
+    )*};
+}
+
+/// Whether this run times `name`: no filter among the arguments, or one that `name` contains
+/// (as criterion filters its benchmarks); never in `cargo test`'s quick run (`--test`).
+fn selected(name: &str) -> bool {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--test" || a == "--list") {
+        return false;
+    }
+    let filters: Vec<&String> = args.iter().filter(|a| !a.starts_with('-')).collect();
+    filters.is_empty() || filters.iter().any(|f| name.contains(f.as_str()))
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
     targets = batch
 }
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    if selected("batch/side_by_side") {
+        println!("\nSide by side: {ROUNDS} rounds of {} ms a row, per configuration (batch of {N})", ROUND.as_millis());
+        side_by_side!(puma560, ur5, panda);
+    }
+    Criterion::default().configure_from_args().final_summary();
+}

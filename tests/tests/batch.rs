@@ -3,9 +3,9 @@
 //! crate's `single` set), against the numeric oracle and against the scalar functions, at random
 //! configurations and parameters. Each body runs explicitly: the portable one, and the AVX2 and
 //! FMA one and the AVX-512 one (`2 * LANES` lanes) where the CPU has them, as well as the
-//! dispatched function; the scalar `fk_with`'s two bodies too (portable, AVX2). Batches of 0,
-//! 1, `LANES ± 1`, `2 * LANES ± 1` and 1000 configurations (with a tail shorter than a group),
-//! and a length mismatch panics. The dynamic model's batch functions (`inverse_dynamics_many`,
+//! dispatched function; the scalar `fk_with`'s three bodies too (portable, AVX2, AVX-512).
+//! Batches of 0, 1, `LANES ± 1`, `2 * LANES ± 1` and 1000 configurations (with a tail shorter
+//! than a group), and a length mismatch panics. The dynamic model's batch functions (`inverse_dynamics_many`,
 //! `gravity_many`, `mass_matrix_many` and their `_with_many` forms) likewise, against the
 //! numeric RNEA and the scalar functions, on every robot with inertial data. Angles beyond the
 //! kernel's limit go to the library, configuration by configuration.
@@ -50,9 +50,9 @@ macro_rules! robot_test {
                     let params = g::Params::from_array(p.clone().try_into().unwrap());
                     let tols: Vec<f64> = q.iter().map(|q| chain.scale() + stroke(&robot, q)).collect();
 
-                    // The scalar `fk_with`'s bodies: portable, and AVX2 (its angles in vector
-                    // registers, its products fused) where the CPU has it, against the oracle and
-                    // each other.
+                    // The scalar `fk_with`'s bodies: portable, and AVX2 and AVX-512 (its angles in
+                    // vector registers, its products fused) where the CPU has them, against the
+                    // oracle and each other.
                     for (i, qi) in q.iter().enumerate().take(200) {
                         let want: Vec<f64> = chain.fk_end(qi).transpose().iter().copied().collect();
                         let portable = flat(&g::fk_with_portable(qi, &params));
@@ -63,6 +63,13 @@ macro_rules! robot_test {
                             let avx = flat(&unsafe { g::fk_with_avx2(qi, &params) });
                             prop_assert!(close(&avx, &want, 1e-12 * tols[i]), "fk_with_avx2 #{i}: {avx:?} vs {want:?}");
                             prop_assert!(close(&avx, &portable, 1e-15 * tols[i]), "fk_with_avx2 #{i} vs portable");
+                        }
+                        #[cfg(target_arch = "x86_64")]
+                        if avx512() {
+                            // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                            let wide = flat(&unsafe { g::fk_with_avx512(qi, &params) });
+                            prop_assert!(close(&wide, &want, 1e-12 * tols[i]), "fk_with_avx512 #{i}: {wide:?} vs {want:?}");
+                            prop_assert!(close(&wide, &portable, 1e-15 * tols[i]), "fk_with_avx512 #{i} vs portable");
                         }
                     }
 

@@ -937,7 +937,8 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     if opts.vector_trig() {
         // `Kernel for Avx`: measured on the PUMA 560's `fk`, 41 against 24 ns; the compiler packs
         // the portable kernel two angles an SSE2 register, with a copy before each destructive
-        // operation.
+        // operation. `Kernel for Avx512` (its six angles in one register, not two): the same
+        // 23.3 ns where the machine was quiet, 24.5 against 29.6 ns where it was loaded.
         out.extend(quote! {
             /// The kernel a scalar function's body (`fk_with_body::<K>`) computes its sines and
             /// cosines with, all its angles in one call, and its products added to sums.
@@ -969,32 +970,56 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
                 }
             }
 
-            /// The `Avx` lanes' kernel, four angles a register (the last one padded with
-            /// zeros), as [`Lane::sin_cos_all`]: a register with an angle beyond the kernel's
-            /// limit goes to the library.
+            /// The lanes' kernel on all the angles, `L` a register of `V` (the last one padded
+            /// with zeros), as [`Lane::sin_cos_all`]: a register with an angle beyond the
+            /// kernel's limit goes to the library.
+            #[cfg(target_arch = "x86_64")]
+            #[inline(always)]
+            fn sin_cos_in<V: Lane<L>, const L: usize, const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+                let (mut s, mut c) = ([0.0; N], [0.0; N]);
+                for k in (0..N).step_by(L) {
+                    let n = (N - k).min(L);
+                    let mut lanes = [0.0; L];
+                    lanes[..n].copy_from_slice(&x[k..k + n]);
+                    let ([vs], [vc]) = V::sin_cos_all([V::load(lanes)]);
+                    s[k..k + n].copy_from_slice(&vs.store()[..n]);
+                    c[k..k + n].copy_from_slice(&vc.store()[..n]);
+                }
+                (s, c)
+            }
+
+            /// Four angles a register; products fused (one FMA instruction in the AVX2 bodies).
             #[cfg(target_arch = "x86_64")]
             impl Kernel for Avx {
                 #[inline(always)]
                 fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-                    let (mut s, mut c) = ([0.0; N], [0.0; N]);
-                    for k in (0..N).step_by(4) {
-                        let n = (N - k).min(4);
-                        let mut lanes = [0.0; 4];
-                        lanes[..n].copy_from_slice(&x[k..k + n]);
-                        let ([vs], [vc]) = Avx::sin_cos_all([Avx::load(lanes)]);
-                        s[k..k + n].copy_from_slice(&vs.store()[..n]);
-                        c[k..k + n].copy_from_slice(&vc.store()[..n]);
-                    }
-                    (s, c)
+                    sin_cos_in::<Avx, 4, N>(x)
                 }
 
-                /// Fused (one FMA instruction in the AVX2 bodies).
                 #[inline(always)]
                 fn mul_add(a: f64, b: f64, c: f64) -> f64 {
                     a.mul_add(b, c)
                 }
 
-                /// Fused.
+                #[inline(always)]
+                fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
+                    (-a).mul_add(b, c)
+                }
+            }
+
+            /// Eight angles a register; products fused.
+            #[cfg(target_arch = "x86_64")]
+            impl Kernel for Avx512 {
+                #[inline(always)]
+                fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+                    sin_cos_in::<Avx512, 8, N>(x)
+                }
+
+                #[inline(always)]
+                fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+                    a.mul_add(b, c)
+                }
+
                 #[inline(always)]
                 fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
                     (-a).mul_add(b, c)

@@ -52,11 +52,12 @@ pub(super) fn function_with(
     }
 }
 
-/// [`function_with`], with an AVX2 body chosen at run time where the settings have one
+/// [`function_with`], with vector bodies chosen at run time where the settings have them
 /// ([`RustOptions::vector_trig`]) and the function computes sines, cosines or sums: `name`
-/// calls `name_avx2` (compiled for AVX2 and FMA, its angles in the `Avx` lanes' kernel, its
-/// products fused into its sums) where the CPU has them, else `name_portable`; both are one
-/// body generic over the kernel (`name_body::<K>`).
+/// calls `name_avx512` (compiled for AVX-512F, AVX2 and FMA, its angles in the `Avx512` lanes'
+/// kernel, eight a register) or `name_avx2` (AVX2 and FMA, the `Avx` lanes' kernel, four a
+/// register), their products fused into their sums, where the CPU has them, else
+/// `name_portable`; all are one body generic over the kernel (`name_body::<K>`).
 pub(super) fn function_dispatched(
     kin: &Kinematics,
     opts: &RustOptions,
@@ -73,22 +74,31 @@ pub(super) fn function_dispatched(
     if !mentions(&body, "K") {
         return function_with(kin, opts, name, doc, attrs, out);
     }
-    let (portable, avx2, generic) =
-        (format_ident!("{name}_portable"), format_ident!("{name}_avx2"), format_ident!("{name}_body"));
+    let (portable, avx2, avx512, generic) = (
+        format_ident!("{name}_portable"),
+        format_ident!("{name}_avx2"),
+        format_ident!("{name}_avx512"),
+        format_ident!("{name}_body"),
+    );
     let doc_portable = format!(" [`{name}`] with its portable body, whatever the CPU.");
     let doc_avx2 = format!(
         " [`{name}`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`)."
     );
+    let doc_avx512 = format!(
+        " [`{name}`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`)."
+    );
     let doc_body = format!(
-        " The body of [`{name}`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart) or `Avx`."
+        " The body of [`{name}`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`."
     );
     quote! {
         #[doc = #doc]
         #attrs
         pub fn #name(#args) -> #ret {
             #[cfg(target_arch = "x86_64")]
-            if simd() != Simd::Portable {
-                return unsafe { #avx2(#pass) };
+            match simd() {
+                Simd::Avx512 => return unsafe { #avx512(#pass) },
+                Simd::Avx2 => return unsafe { #avx2(#pass) },
+                Simd::Portable => {}
             }
             #portable(#pass)
         }
@@ -106,6 +116,14 @@ pub(super) fn function_dispatched(
         #[target_feature(enable = "avx2,fma")]
         pub fn #avx2(#args) -> #ret {
             #generic::<Avx>(#pass)
+        }
+
+        #[doc = #doc_avx512]
+        #[doc(hidden)]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+        pub fn #avx512(#args) -> #ret {
+            #generic::<Avx512>(#pass)
         }
 
         #[doc = #doc_body]

@@ -125,9 +125,10 @@ impl RustOptions {
         self.trig == Trig::Inline && self.scalar == Scalar::F64
     }
 
-    /// Whether `fk_with` (`fk` with the parameters folded) has an AVX2 body beside its portable
-    /// one, chosen at run time: its angles in the vector kernel of the `Avx` lanes, four a
-    /// register (the module's own kernel, and `std` for the detection).
+    /// Whether `fk_with` (`fk` with the parameters folded) has AVX2 and AVX-512 bodies beside
+    /// its portable one, chosen at run time: its angles in the vector kernel of the `Avx` lanes
+    /// (four a register) or the `Avx512` ones (eight), with the module's own kernel and `std`
+    /// for the detection.
     pub(super) fn vector_trig(&self) -> bool {
         self.inline_trig() && !self.no_std
     }

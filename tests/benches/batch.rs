@@ -16,6 +16,8 @@
 //! - `k`: a `k::SerialChain`, setting the joints and taking `end_transform`, one a call;
 //! - `batch/panda_spheres`: the Panda with 59 points (the test crate's `spheres` sets),
 //!   `points_many` in `f64` and `f32`, and each one's AVX2 body;
+//! - `batch/scaling`: `fk_many` and the scalar `fk` of the random chains of 8, 16 and 32 joints
+//!   (both families of `tests/src/chains.rs`), per configuration: the scaling line;
 //! - then, side by side (`batch/side_by_side`, not a criterion group): the const-table loop,
 //!   the scalar `fk` and `fk_many` in `f64` and `f32`, taking turns for 31 rounds of 10 ms a
 //!   row, with the median, least and greatest ratio against the loop over the rounds.
@@ -124,9 +126,43 @@ fn spheres(c: &mut Criterion) {
     black_box((&out, &out32));
 }
 
+/// The scaling line: `fk_many` (dispatched) of the random chains of 8, 16 and 32 joints
+/// (`tests/src/chains.rs`, both families), per configuration, beside their scalar `fk` one a
+/// call.
+fn scaling(c: &mut Criterion) {
+    use dhgen_tests::generated::chains;
+    let mut g = c.benchmark_group("batch/scaling");
+    g.throughput(Throughput::Elements(N as u64));
+    macro_rules! chains {
+        ($($m:ident),*) => {$(
+            {
+                const DOF: usize = chains::$m::DOF;
+                let q: Vec<[f64; DOF]> = (0..N)
+                    .map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1))
+                    .collect();
+                let mut out = vec![[[0.0; 4]; 4]; N];
+                g.bench_function(concat!("fk_many/", stringify!($m)), |b| {
+                    b.iter(|| chains::$m::fk_many(black_box(&q), &mut out))
+                });
+                g.bench_function(concat!("fk/", stringify!($m)), |b| {
+                    b.iter(|| {
+                        for (q, o) in black_box(&q).iter().zip(out.iter_mut()) {
+                            *o = chains::$m::fk(q);
+                        }
+                    })
+                });
+                black_box(&out);
+            }
+        )*};
+    }
+    chains!(chain8, chain16, chain32, chain8g, chain16g, chain32g);
+    g.finish();
+}
+
 fn batch(c: &mut Criterion) {
     robots!(c, puma560, ur5, panda);
     spheres(c);
+    scaling(c);
 }
 
 /// Rounds of the side-by-side comparison, and how long each row runs in a round.

@@ -336,10 +336,45 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 }
 
 /// The geometric Jacobian of frame 7 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
-#[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_portable(q, p)
+}
+
+/// [`jacobian`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Portable>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, q6, _] = *q;
-    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = sin_cos([
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = K::sin_cos([
         q1,
         q2,
         q3,
@@ -350,91 +385,165 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let t0 = c1 * s3;
     let t1 = t0 * s4;
     let t2 = c2 * c3;
-    let t3 = t2 * s4 - s2 * c4;
-    let t4 = s1 * t3;
-    let t5 = c3 * s5;
-    let t6 = c4 * c5;
-    let t7 = s4 * c6;
-    let t8 = t6 * s6 - t7;
-    let t9 = t5 * s6 + s3 * t8;
-    let t10 = s3 * s5;
-    let t11 = c3 * t8 - t10 * s6;
-    let t12 = s4 * s6;
-    let t13 = c4 * c6 + t12 * c5;
-    let t14 = c2 * t11 + s2 * t13;
-    let t15 = c1 * t9 + s1 * t14;
-    let t16 = p.d3 * s2;
-    let t17 = s2 * c3;
-    let t18 = c2 * c4 + t17 * s4;
-    let t19 = c2 * t13 - s2 * t11;
-    let t20 = p.d3 * c2 + p.d5 * t18 + p.d7 * t19;
-    let t21 = p.d5 * s4;
-    let t22 = t0 * c2 + s1 * c3;
-    let t23 = c2 * (t5 + s3 * t6);
-    let t24 = c3 * t6 - t10;
-    let t25 = t2 * c4 + s2 * s4;
-    let t26 = s1 * s3;
-    let t27 = t2 * t13 - s2 * t8;
-    let t28 = p.d7 * s6;
-    let t29 = t5 * c4 + s3 * c5;
-    let t30 = s4 * s5;
-    let t31 = c2 * t29 + s2 * t30;
-    let t32 = c1 * t31;
-    let t33 = c3 * c5 - t10 * c4;
-    let t34 = s1 * t33;
-    let t35 = t6 * c6 + t12;
-    let t36 = c3 * t35 - t10 * c6;
-    let t37 = c4 * s6 - t7 * c5;
-    let t38 = c2 * t36 - s2 * t37;
-    let t39 = t5 * c6 + s3 * t35;
-    let t40 = c1 * t14 - s1 * t9;
-    let t41 = c1 * t3;
-    let t42 = t26 * s4;
-    let t43 = c1 * c3;
-    let t44 = t26 * c2;
-    let t45 = t43 - t44;
-    let t46 = c1 * t33 - s1 * t31;
-    let t47 = c2 * t30;
-    let t48 = s2 * t29;
+    let t3 = K::neg_mul_add(s2, c4, t2 * s4);
+    let t4 = c3 * s5;
+    let t5 = c4 * c5;
+    let t6 = K::neg_mul_add(s4, c6, t5 * s6);
+    let t7 = K::mul_add(s3, t6, t4 * s6);
+    let t8 = s3 * s5;
+    let t9 = K::neg_mul_add(t8, s6, c3 * t6);
+    let t10 = s4 * s6;
+    let t11 = K::mul_add(t10, c5, c4 * c6);
+    let t12 = K::mul_add(s2, t11, c2 * t9);
+    let t13 = K::mul_add(s1, t12, c1 * t7);
+    let t14 = p.d3 * s2;
+    let t15 = s2 * c3;
+    let t16 = K::mul_add(t15, s4, c2 * c4);
+    let t17 = K::neg_mul_add(s2, t9, c2 * t11);
+    let t18 = K::mul_add(p.d7, t17, K::mul_add(p.d5, t16, p.d3 * c2));
+    let t19 = p.d5 * s4;
+    let t20 = K::mul_add(s1, c3, t0 * c2);
+    let t21 = s4 * c6;
+    let t22 = c2 * (K::mul_add(s3, t5, t4));
+    let t23 = K::mul_add(c3, t5, -t8);
+    let t24 = K::mul_add(s2, s4, t2 * c4);
+    let t25 = s1 * s3;
+    let t26 = K::neg_mul_add(s2, t6, t2 * t11);
+    let t27 = p.d7 * s6;
+    let t28 = K::mul_add(s3, c5, t4 * c4);
+    let t29 = s4 * s5;
+    let t30 = K::mul_add(s2, t29, c2 * t28);
+    let t31 = c1 * t30;
+    let t32 = K::neg_mul_add(t8, c4, c3 * c5);
+    let t33 = K::mul_add(t5, c6, t10);
+    let t34 = K::neg_mul_add(t8, c6, c3 * t33);
+    let t35 = K::neg_mul_add(t21, c5, c4 * s6);
+    let t36 = K::neg_mul_add(s2, t35, c2 * t34);
+    let t37 = K::mul_add(s3, t33, t4 * c6);
+    let t38 = K::neg_mul_add(s1, t7, c1 * t12);
+    let t39 = c1 * t3;
+    let t40 = c1 * c3;
+    let t41 = K::neg_mul_add(t25, c2, t40);
+    let t42 = K::neg_mul_add(s1, t30, c1 * t32);
+    let t43 = c2 * t29;
     [
         [
-            p.d5 * (t1 + t4) - p.d7 * t15 - t16 * s1,
-            c1 * t20,
-            t21 * t22 + p.d7 * (t7 * t22 - s6 * (c1 * t23 + s1 * t24)),
-            -p.d5 * (c1 * t25 - t26 * c4) - p.d7 * (c1 * t27 - t26 * t13),
-            -t28 * (t32 + t34),
-            p.d7 * (c1 * t38 - s1 * t39),
+            K::neg_mul_add(
+                t14,
+                s1,
+                K::neg_mul_add(p.d7, t13, p.d5 * (K::mul_add(s1, t3, t1))),
+            ),
+            c1 * t18,
+            K::mul_add(
+                p.d7,
+                K::neg_mul_add(s6, K::mul_add(s1, t23, c1 * t22), t21 * t20),
+                t19 * t20,
+            ),
+            K::neg_mul_add(
+                p.d7,
+                K::neg_mul_add(t25, t11, c1 * t26),
+                -p.d5 * (K::neg_mul_add(t25, c4, c1 * t24)),
+            ),
+            -t27 * (K::mul_add(s1, t32, t31)),
+            p.d7 * (K::neg_mul_add(s1, t37, c1 * t36)),
             0.0,
         ],
         [
-            p.d7 * t40 - p.d5 * (t41 - t42) + t16 * c1,
-            s1 * t20,
-            -t21 * t45 - p.d7 * (t7 * t45 - s6 * (c1 * t24 - s1 * t23)),
-            -p.d5 * (t0 * c4 + s1 * t25) - p.d7 * (t0 * t13 + s1 * t27),
-            t28 * t46,
-            p.d7 * (c1 * t39 + s1 * t38),
+            K::mul_add(
+                t14,
+                c1,
+                K::neg_mul_add(p.d5, K::neg_mul_add(t25, s4, t39), p.d7 * t38),
+            ),
+            s1 * t18,
+            K::neg_mul_add(
+                p.d7,
+                K::neg_mul_add(s6, K::neg_mul_add(s1, t22, c1 * t23), t21 * t41),
+                -t19 * t41,
+            ),
+            K::neg_mul_add(
+                p.d7,
+                K::mul_add(s1, t26, t0 * t11),
+                -p.d5 * (K::mul_add(s1, t24, t0 * c4)),
+            ),
+            t27 * t42,
+            p.d7 * (K::mul_add(s1, t36, c1 * t37)),
             0.0,
         ],
         [
             0.0,
-            p.d5 * t3 - p.d7 * t14 - t16,
-            s2 * (p.d7 * t9 - t21 * s3),
-            p.d7 * (c2 * t8 + t17 * t13) - p.d5 * (c2 * s4 - t17 * c4),
-            -t28 * (t47 - t48),
-            -p.d7 * (c2 * t37 + s2 * t36),
+            K::mul_add(p.d5, t3, K::neg_mul_add(p.d7, t12, -t14)),
+            s2 * (K::neg_mul_add(t19, s3, p.d7 * t7)),
+            K::neg_mul_add(
+                p.d5,
+                K::neg_mul_add(t15, c4, c2 * s4),
+                p.d7 * (K::mul_add(t15, t11, c2 * t6)),
+            ),
+            -t27 * (K::neg_mul_add(s2, t28, t43)),
+            -p.d7 * (K::mul_add(s2, t34, c2 * t35)),
             0.0,
         ],
-        [0.0, -s1, c1 * s2, t22, t42 - t41, -t32 - t34, t40],
-        [0.0, c1, s1 * s2, t44 - t43, -t1 - t4, t46, t15],
-        [1.0, 0.0, c2, -s2 * s3, t18, t48 - t47, t19],
+        [
+            0.0,
+            -s1,
+            c1 * s2,
+            t20,
+            K::mul_add(t25, s4, -t39),
+            K::neg_mul_add(s1, t32, -t31),
+            t38,
+        ],
+        [
+            0.0,
+            c1,
+            s1 * s2,
+            K::mul_add(t25, c2, -t40),
+            K::neg_mul_add(s1, t3, -t1),
+            t42,
+            t13,
+        ],
+        [1.0, 0.0, c2, -s2 * s3, t16, K::mul_add(s2, t28, -t43), t17],
     ]
 }
 
 /// The geometric Jacobian of frame 7, expressed in frame 7.
-#[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_end_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_end_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_end_portable(q, p)
+}
+
+/// [`jacobian_end`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_end_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Portable>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_end_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_end_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian_end`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_end_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6, q7] = *q;
-    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = sin_cos([
+    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = K::sin_cos([
         q2,
         q3,
         q4,
@@ -445,97 +554,117 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let t0 = p.d7 * s7;
     let t1 = c4 * s6;
     let t2 = c5 * s7;
-    let t3 = s5 * c7;
-    let t4 = t2 * c6 + t3;
-    let t5 = t3 * c6;
-    let t6 = t2 + t5;
-    let t7 = p.d7 * t4 + p.d5 * t6;
-    let t8 = t0 * t1 - s4 * t7;
-    let t9 = s4 * s6;
-    let t10 = c4 * t7 + t0 * t9 + p.d3 * t6;
-    let t11 = s5 * s7;
-    let t12 = p.d3 * c4;
-    let t13 = p.d5 + t12 + p.d7 * c6;
-    let t14 = p.d3 * t9 + c5 * (p.d7 + c6 * (p.d5 + t12));
-    let t15 = t11 * t13 - c7 * t14;
-    let t16 = c5 * c7;
-    let t17 = t16 * c6 - t11;
-    let t18 = t11 * c6;
-    let t19 = t16 - t18;
-    let t20 = p.d7 * c7;
-    let t21 = p.d7 * t17 + p.d5 * t19;
-    let t22 = t20 * t1 - s4 * t21;
-    let t23 = c4 * t21 + t20 * t9 + p.d3 * t19;
-    let t24 = t3 * t13 + s7 * t14;
-    let t25 = p.d5 * s5 * t9;
-    let t26 = s4 * c6;
-    let t27 = p.d3 * t26;
-    let t28 = c4 * s5;
-    let t29 = c4 * c5;
-    let t30 = t1 * c7;
-    let t31 = s4 * t17;
-    let t32 = c4 * t17 + t9 * c7;
-    let t33 = t1 * s7 - s4 * t4;
-    let t34 = c4 * t4 + t9 * s7;
-    let t35 = c4 * c6 + t9 * c5;
-    let t36 = t1 * c5 - t26;
-    let t37 = s5 * s6;
+    let t3 = K::mul_add(s5, c7, t2 * c6);
+    let t4 = s5 * c7;
+    let t5 = K::mul_add(t4, c6, t2);
+    let t6 = K::mul_add(p.d5, t5, p.d7 * t3);
+    let t7 = K::neg_mul_add(s4, t6, t0 * t1);
+    let t8 = s4 * s6;
+    let t9 = K::mul_add(p.d3, t5, K::mul_add(t0, t8, c4 * t6));
+    let t10 = s5 * s7;
+    let t11 = K::mul_add(p.d7, c6, K::mul_add(p.d3, c4, p.d5));
+    let t12 = K::mul_add(
+        c5,
+        K::mul_add(c6, K::mul_add(p.d3, c4, p.d5), p.d7),
+        p.d3 * t8,
+    );
+    let t13 = K::neg_mul_add(c7, t12, t10 * t11);
+    let t14 = c5 * c7;
+    let t15 = K::mul_add(t14, c6, -t10);
+    let t16 = K::neg_mul_add(t10, c6, t14);
+    let t17 = p.d7 * c7;
+    let t18 = K::mul_add(p.d5, t16, p.d7 * t15);
+    let t19 = K::neg_mul_add(s4, t18, t17 * t1);
+    let t20 = K::mul_add(p.d3, t16, K::mul_add(t17, t8, c4 * t18));
+    let t21 = K::mul_add(s7, t12, t4 * t11);
+    let t22 = p.d5 * s5 * t8;
+    let t23 = s4 * c6;
+    let t24 = p.d3 * t23;
+    let t25 = c4 * s5;
+    let t26 = c4 * c5;
+    let t27 = t1 * c7;
+    let t28 = K::mul_add(t8, c7, c4 * t15);
+    let t29 = K::neg_mul_add(s4, t3, t1 * s7);
+    let t30 = K::mul_add(t8, s7, c4 * t3);
+    let t31 = K::mul_add(t8, c5, c4 * c6);
+    let t32 = K::mul_add(t1, c5, -t23);
+    let t33 = s5 * s6;
     [
         [
-            c2 * t8 + s2 * (c3 * t10 - s3 * t15),
-            -c3 * t15 - s3 * t10,
-            t8,
-            -p.d5 * t17 - p.d7 * t19,
+            K::mul_add(s2, K::neg_mul_add(s3, t13, c3 * t9), c2 * t7),
+            K::neg_mul_add(s3, t9, -c3 * t13),
+            t7,
+            K::neg_mul_add(p.d7, t16, -p.d5 * t15),
             t0 * s6,
-            t20,
+            t17,
             0.0,
         ],
         [
-            c2 * t22 + s2 * (c3 * t23 - s3 * t24),
-            -c3 * t24 - s3 * t23,
-            t22,
-            p.d5 * t4 + p.d7 * t6,
-            t20 * s6,
+            K::mul_add(s2, K::neg_mul_add(s3, t21, c3 * t20), c2 * t19),
+            K::neg_mul_add(s3, t20, -c3 * t21),
+            t19,
+            K::mul_add(p.d7, t5, p.d5 * t3),
+            t17 * s6,
             -t0,
             0.0,
         ],
         [
-            -t25 * c2
-                - s2
-                    * (t27 * s3
-                        - s6
-                            * (p.d5 * (c3 * t28 + s3 * c5)
-                                + p.d3 * (c3 * s5 + s3 * t29))),
-            s6 * (p.d3 * (c3 * t29 - s3 * s5) + p.d5 * (c3 * c5 - s3 * t28)) - t27 * c3,
-            -t25,
+            K::neg_mul_add(
+                s2,
+                K::neg_mul_add(
+                    s6,
+                    K::mul_add(
+                        p.d3,
+                        K::mul_add(s3, t26, c3 * s5),
+                        p.d5 * (K::mul_add(s3, c5, c3 * t25)),
+                    ),
+                    t24 * s3,
+                ),
+                -t22 * c2,
+            ),
+            K::neg_mul_add(
+                t24,
+                c3,
+                s6
+                    * (K::mul_add(
+                        p.d5,
+                        K::neg_mul_add(s3, t25, c3 * c5),
+                        p.d3 * (K::neg_mul_add(s3, s5, c3 * t26)),
+                    )),
+            ),
+            -t22,
             -p.d5 * c5 * s6,
             0.0,
             0.0,
             0.0,
         ],
         [
-            -c2 * (t30 - t31) - s2 * (c3 * t32 - s3 * t6),
-            c3 * t6 + s3 * t32,
-            t31 - t30,
-            -t2 - t5,
+            K::neg_mul_add(
+                s2,
+                K::neg_mul_add(s3, t5, c3 * t28),
+                -c2 * (K::neg_mul_add(s4, t15, t27)),
+            ),
+            K::mul_add(s3, t28, c3 * t5),
+            K::mul_add(s4, t15, -t27),
+            K::neg_mul_add(t4, c6, -t2),
             -s6 * c7,
             s7,
             0.0,
         ],
         [
-            c2 * t33 + s2 * (c3 * t34 + s3 * t19),
-            c3 * t19 - s3 * t34,
-            t33,
-            t18 - t16,
+            K::mul_add(s2, K::mul_add(s3, t16, c3 * t30), c2 * t29),
+            K::neg_mul_add(s3, t30, c3 * t16),
+            t29,
+            K::mul_add(t10, c6, -t14),
             s6 * s7,
             c7,
             0.0,
         ],
         [
-            c2 * t35 - s2 * (c3 * t36 - s3 * t37),
-            c3 * t37 + s3 * t36,
-            t35,
-            -t37,
+            K::neg_mul_add(s2, K::neg_mul_add(s3, t33, c3 * t32), c2 * t31),
+            K::mul_add(s3, t32, c3 * t33),
+            t31,
+            -t33,
             c6,
             0.0,
             1.0,

@@ -275,10 +275,45 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 }
 
 /// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
-#[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_portable(q, p)
+}
+
+/// [`jacobian`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Portable>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, _] = *q;
-    let ([s1, s2, s23, s4, s5], [c1, c2, c23, c4, c5]) = sin_cos([
+    let ([s1, s2, s23, s4, s5], [c1, c2, c23, c4, c5]) = K::sin_cos([
         q1,
         q2,
         q2 + q3,
@@ -287,54 +322,110 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     ]);
     let t0 = p.d6 * s5;
     let t1 = c1 * s4;
-    let t2 = p.a2 * s2;
-    let t3 = p.d4 * c23;
-    let t4 = c23 * c5;
-    let t5 = s23 * s5;
-    let t6 = t4 - t5 * c4;
-    let t7 = p.d6 * t6;
-    let t8 = p.a3 * s23;
-    let t9 = p.a1 + t2 + t3 + t7 + t8;
-    let t10 = p.a3 * c23;
-    let t11 = c23 * s5;
-    let t12 = t11 * c4;
-    let t13 = s23 * c5;
-    let t14 = p.a2 * c2 + t10 - p.d6 * (t12 + t13) - p.d4 * s23;
-    let t15 = t10 - p.d6 * (t12 + t13) - p.d4 * s23;
-    let t16 = t1 * s23 - s1 * c4;
-    let t17 = t11 + t13 * c4;
-    let t18 = s1 * s4;
-    let t19 = c1 * c4 + t18 * s23;
-    let t20 = c23 * s4;
+    let t2 = c23 * c5;
+    let t3 = s23 * s5;
+    let t4 = K::neg_mul_add(t3, c4, t2);
+    let t5 = K::mul_add(
+        p.a3,
+        s23,
+        K::mul_add(p.d6, t4, K::mul_add(p.d4, c23, K::mul_add(p.a2, s2, p.a1))),
+    );
+    let t6 = c23 * s5;
+    let t7 = t6 * c4;
+    let t8 = K::neg_mul_add(
+        p.d4,
+        s23,
+        K::neg_mul_add(p.d6, K::mul_add(s23, c5, t7), K::mul_add(p.a3, c23, p.a2 * c2)),
+    );
+    let t9 = p.a3 * c23;
+    let t10 = K::neg_mul_add(
+        p.d4,
+        s23,
+        K::neg_mul_add(p.d6, K::mul_add(s23, c5, t7), t9),
+    );
+    let t11 = K::neg_mul_add(s1, c4, t1 * s23);
+    let t12 = s23 * c5;
+    let t13 = K::mul_add(t12, c4, t6);
+    let t14 = s1 * s4;
+    let t15 = K::mul_add(t14, s23, c1 * c4);
+    let t16 = p.a2 * s2;
+    let t17 = p.d4 * c23;
+    let t18 = c23 * s4;
     [
         [
-            -t0 * t1 - s1 * t9,
-            c1 * t14,
-            c1 * t15,
-            t0 * t16,
-            -p.d6 * (c1 * t17 + t18 * c5),
+            K::neg_mul_add(s1, t5, -t0 * t1),
+            c1 * t8,
+            c1 * t10,
+            t0 * t11,
+            -p.d6 * (K::mul_add(t14, c5, c1 * t13)),
             0.0,
         ],
         [
-            c1 * t9 - t0 * t18,
-            s1 * t14,
-            s1 * t15,
-            t0 * t19,
-            p.d6 * (t1 * c5 - s1 * t17),
+            K::neg_mul_add(t0, t14, c1 * t5),
+            s1 * t8,
+            s1 * t10,
+            t0 * t15,
+            p.d6 * (K::neg_mul_add(s1, t13, t1 * c5)),
             0.0,
         ],
-        [0.0, -t2 - t3 - t7 - t8, -t3 - t7 - t8, t0 * t20, -p.d6 * (t4 * c4 - t5), 0.0],
-        [0.0, -s1, -s1, c1 * c23, t16, c1 * t6 - t18 * s5],
-        [0.0, c1, c1, s1 * c23, t19, t1 * s5 + s1 * t6],
-        [1.0, 0.0, 0.0, -s23, t20, -t12 - t13],
+        [
+            0.0,
+            K::neg_mul_add(
+                p.a3,
+                s23,
+                K::neg_mul_add(p.d6, t4, K::neg_mul_add(p.d4, c23, -t16)),
+            ),
+            K::neg_mul_add(p.a3, s23, K::neg_mul_add(p.d6, t4, -t17)),
+            t0 * t18,
+            -p.d6 * (K::mul_add(t2, c4, -t3)),
+            0.0,
+        ],
+        [0.0, -s1, -s1, c1 * c23, t11, K::neg_mul_add(t14, s5, c1 * t4)],
+        [0.0, c1, c1, s1 * c23, t15, K::mul_add(s1, t4, t1 * s5)],
+        [1.0, 0.0, 0.0, -s23, t18, -t7 - t12],
     ]
 }
 
 /// The geometric Jacobian of frame 6, expressed in frame 6.
-#[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_end_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_end_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_end_portable(q, p)
+}
+
+/// [`jacobian_end`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_end_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Portable>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_end_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_end_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian_end`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_end_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6] = *q;
-    let ([s2, s23, s3, s4, s5, s6], [_, c23, c3, c4, c5, c6]) = sin_cos([
+    let ([s2, s23, s3, s4, s5, s6], [_, c23, c3, c4, c5, c6]) = K::sin_cos([
         q2,
         q2 + q3,
         q3,
@@ -342,49 +433,78 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         q5,
         q6,
     ]);
-    let t0 = p.a2 * s2;
-    let t1 = p.d6 * c5;
-    let t2 = p.d4 + t1;
-    let t3 = p.a3 * s23;
-    let t4 = p.d6 * s23 * s5 - c4 * (p.a1 + t0 + c23 * t2 + t3);
-    let t5 = s4 * c6;
-    let t6 = p.a1 + t0 + p.d4 * c23 + t3;
-    let t7 = p.d6 * c23 + c5 * t6;
-    let t8 = s4 * s6;
-    let t9 = p.d4 - p.a2 * s3 + t1;
-    let t10 = c4 * (p.d6 + c5 * (p.d4 - p.a2 * s3)) - s5 * (p.a3 + p.a2 * c3);
-    let t11 = c4 * (p.d6 + p.d4 * c5) - p.a3 * s5;
-    let t12 = s5 * s6;
-    let t13 = s5 * c6;
-    let t14 = s4 * s5;
-    let t15 = c4 * s5;
-    let t16 = p.d4 * t15;
-    let t17 = p.a3 * c5;
-    let t18 = c4 * c6;
-    let t19 = c4 * s6;
-    let t20 = -t19 - t5 * c5;
-    let t21 = t8 * c5 - t18;
+    let t0 = K::mul_add(p.d6, c5, p.d4);
+    let t1 = K::neg_mul_add(
+        c4,
+        K::mul_add(p.a3, s23, K::mul_add(c23, t0, K::mul_add(p.a2, s2, p.a1))),
+        p.d6 * s23 * s5,
+    );
+    let t2 = s4 * c6;
+    let t3 = K::mul_add(p.a3, s23, K::mul_add(p.d4, c23, K::mul_add(p.a2, s2, p.a1)));
+    let t4 = K::mul_add(c5, t3, p.d6 * c23);
+    let t5 = s4 * s6;
+    let t6 = K::mul_add(p.d6, c5, K::neg_mul_add(p.a2, s3, p.d4));
+    let t7 = K::neg_mul_add(
+        s5,
+        K::mul_add(p.a2, c3, p.a3),
+        c4 * (K::mul_add(c5, K::neg_mul_add(p.a2, s3, p.d4), p.d6)),
+    );
+    let t8 = K::neg_mul_add(p.a3, s5, c4 * (K::mul_add(p.d4, c5, p.d6)));
+    let t9 = s5 * s6;
+    let t10 = s5 * c6;
+    let t11 = s4 * s5;
+    let t12 = c4 * s5;
+    let t13 = p.d4 * t12;
+    let t14 = c4 * c6;
+    let t15 = c4 * s6;
+    let t16 = K::neg_mul_add(t2, c5, -t15);
+    let t17 = K::mul_add(t5, c5, -t14);
     [
         [
-            s6 * t4 - t5 * t7,
-            t8 * t9 - c6 * t10,
-            t8 * t2 - c6 * t11,
-            -p.d6 * t12,
+            K::neg_mul_add(t2, t4, s6 * t1),
+            K::neg_mul_add(c6, t7, t5 * t6),
+            K::neg_mul_add(c6, t8, t5 * t0),
+            -p.d6 * t9,
             -p.d6 * c6,
             0.0,
         ],
         [
-            t8 * t7 + c6 * t4,
-            t5 * t9 + s6 * t10,
-            t5 * t2 + s6 * t11,
-            -p.d6 * t13,
+            K::mul_add(c6, t1, t5 * t4),
+            K::mul_add(s6, t7, t2 * t6),
+            K::mul_add(s6, t8, t2 * t0),
+            -p.d6 * t10,
             p.d6 * s6,
             0.0,
         ],
-        [t14 * t6, p.a2 * (c3 * c5 - s3 * t15) + t16 + t17, t16 + t17, 0.0, 0.0, 0.0],
-        [c23 * (t18 * c5 - t8) - s23 * t13, t20, t20, t13, -s6, 0.0],
-        [s23 * t12 - c23 * (t19 * c5 + t5), t21, t21, -t12, -c6, 0.0],
-        [-c23 * t15 - s23 * c5, t14, t14, c5, 0.0, 1.0],
+        [
+            t11 * t3,
+            K::mul_add(
+                p.a3,
+                c5,
+                K::mul_add(p.d4, t12, p.a2 * (K::neg_mul_add(s3, t12, c3 * c5))),
+            ),
+            K::mul_add(p.a3, c5, t13),
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            K::neg_mul_add(s23, t10, c23 * (K::mul_add(t14, c5, -t5))),
+            t16,
+            t16,
+            t10,
+            -s6,
+            0.0,
+        ],
+        [
+            K::neg_mul_add(c23, K::mul_add(t15, c5, t2), s23 * t9),
+            t17,
+            t17,
+            -t9,
+            -c6,
+            0.0,
+        ],
+        [K::neg_mul_add(s23, c5, -c23 * t12), t11, t11, c5, 0.0, 1.0],
     ]
 }
 

@@ -324,10 +324,45 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 }
 
 /// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
-#[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_portable(q, p)
+}
+
+/// [`jacobian`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Portable>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, _] = *q;
-    let ([s1, s2, s2m3, s4, s5], [c1, c2, c2m3, c4, c5]) = sin_cos([
+    let ([s1, s2, s2m3, s4, s5], [c1, c2, c2m3, c4, c5]) = K::sin_cos([
         q1,
         q2,
         q2 - q3,
@@ -335,74 +370,130 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         q5,
     ]);
     let t0 = 0.8660254037844386 * c4;
-    let t1 = t0 * p.d5b;
-    let t2 = 0.4330127018922193 * (c5 + 1.0);
-    let t3 = 0.8660254037844386 * s4;
-    let t4 = t2 * c4 - t3 * s5;
-    let t5 = p.d6b * t4;
-    let t6 = p.e2 - t1 - t5;
-    let t7 = t0 * s5 + t2 * s4;
-    let t8 = 0.75 * c5 - 0.25;
-    let t9 = c2m3 * t7 + s2m3 * t8;
-    let t10 = p.d6b * t9;
-    let t11 = t3 * c2m3 - 0.5 * s2m3;
-    let t12 = p.d5b * t11;
-    let t13 = p.d4b * s2m3;
-    let t14 = p.d2 * c2 - t10 - t12 + t13;
-    let t15 = p.d4b * c2m3;
-    let t16 = 0.5 * c2m3 + t3 * s2m3;
-    let t17 = p.d5b * t16;
-    let t18 = c2m3 * t8;
-    let t19 = s2m3 * t7;
-    let t20 = p.d6b * (t18 - t19);
-    let t21 = p.d2 * s2 - t15 - t17 + t20;
-    let t22 = t15 + t17 - t20;
-    let t23 = 0.8660254037844386 * p.d5b;
-    let t24 = c2m3 * c4;
-    let t25 = c1 * t4;
-    let t26 = 0.5 * c5;
-    let t27 = 0.25 * s5;
-    let t28 = 1.7320508075688772 * (t26 * c4 - t27 * s4);
-    let t29 = 0.75 * s5;
-    let t30 = t28 * c2m3 - t29 * s2m3;
-    let t31 = 1.7320508075688772 * (t27 * c4 + t26 * s4);
-    let t32 = s1 * t4;
+    let t1 = 0.4330127018922193 * (c5 + 1.0);
+    let t2 = 0.8660254037844386 * s4;
+    let t3 = K::neg_mul_add(t2, s5, t1 * c4);
+    let t4 = K::neg_mul_add(p.d6b, t3, K::neg_mul_add(t0, p.d5b, p.e2));
+    let t5 = K::mul_add(t1, s4, t0 * s5);
+    let t6 = K::mul_add(0.75, c5, -0.25);
+    let t7 = K::mul_add(s2m3, t6, c2m3 * t5);
+    let t8 = K::neg_mul_add(0.5, s2m3, t2 * c2m3);
+    let t9 = K::mul_add(
+        p.d4b,
+        s2m3,
+        K::neg_mul_add(p.d5b, t8, K::neg_mul_add(p.d6b, t7, p.d2 * c2)),
+    );
+    let t10 = K::mul_add(t2, s2m3, 0.5 * c2m3);
+    let t11 = c2m3 * t6;
+    let t12 = K::mul_add(
+        p.d6b,
+        K::neg_mul_add(s2m3, t5, t11),
+        K::neg_mul_add(p.d5b, t10, K::neg_mul_add(p.d4b, c2m3, p.d2 * s2)),
+    );
+    let t13 = p.d4b * c2m3;
+    let t14 = K::neg_mul_add(
+        p.d6b,
+        K::neg_mul_add(s2m3, t5, t11),
+        K::mul_add(p.d5b, t10, t13),
+    );
+    let t15 = 0.8660254037844386 * p.d5b;
+    let t16 = c2m3 * c4;
+    let t17 = c1 * t3;
+    let t18 = 0.5 * c5;
+    let t19 = 0.25 * s5;
+    let t20 = 1.7320508075688772 * (K::neg_mul_add(t19, s4, t18 * c4));
+    let t21 = 0.75 * s5;
+    let t22 = K::neg_mul_add(t21, s2m3, t20 * c2m3);
+    let t23 = 1.7320508075688772 * (K::mul_add(t18, s4, t19 * c4));
+    let t24 = s1 * t3;
+    let t25 = p.d6b * t7;
+    let t26 = t0 * p.d5b;
     [
         [
-            c1 * t6 - s1 * t14,
-            -c1 * t21,
-            -c1 * t22,
-            -t23 * (c1 * t24 - s1 * s4) - p.d6b * (t25 * c2m3 - s1 * t7),
-            -p.d6b * (c1 * t30 - t31 * s1),
+            K::neg_mul_add(s1, t9, c1 * t4),
+            -c1 * t12,
+            -c1 * t14,
+            K::neg_mul_add(
+                p.d6b,
+                K::neg_mul_add(s1, t5, t17 * c2m3),
+                -t15 * (K::neg_mul_add(s1, s4, c1 * t16)),
+            ),
+            -p.d6b * (K::neg_mul_add(t23, s1, c1 * t22)),
             0.0,
         ],
         [
-            c1 * t14 + s1 * t6,
-            -s1 * t21,
-            -s1 * t22,
-            -p.d6b * (c1 * t7 + t32 * c2m3) - t23 * (c1 * s4 + s1 * t24),
-            -p.d6b * (t31 * c1 + s1 * t30),
+            K::mul_add(s1, t4, c1 * t9),
+            -s1 * t12,
+            -s1 * t14,
+            K::neg_mul_add(
+                t15,
+                K::mul_add(s1, t16, c1 * s4),
+                -p.d6b * (K::mul_add(t24, c2m3, c1 * t5)),
+            ),
+            -p.d6b * (K::mul_add(s1, t22, t23 * c1)),
             0.0,
         ],
         [
             0.0,
-            t14,
-            t10 + t12 - t13,
-            -s2m3 * (t1 + t5),
-            -p.d6b * (t29 * c2m3 + t28 * s2m3),
+            t9,
+            K::neg_mul_add(p.d4b, s2m3, K::mul_add(p.d5b, t8, t25)),
+            -s2m3 * (K::mul_add(p.d6b, t3, t26)),
+            -p.d6b * (K::mul_add(t20, s2m3, t21 * c2m3)),
             0.0,
         ],
-        [0.0, s1, -s1, -c1 * s2m3, c1 * t11 + t0 * s1, c1 * t9 + t32],
-        [0.0, -c1, c1, -s1 * s2m3, s1 * t11 - t0 * c1, s1 * t9 - t25],
-        [1.0, 0.0, 0.0, c2m3, t16, t19 - t18],
+        [0.0, s1, -s1, -c1 * s2m3, K::mul_add(t0, s1, c1 * t8), K::mul_add(c1, t7, t24)],
+        [
+            0.0,
+            -c1,
+            c1,
+            -s1 * s2m3,
+            K::neg_mul_add(t0, c1, s1 * t8),
+            K::mul_add(s1, t7, -t17),
+        ],
+        [1.0, 0.0, 0.0, c2m3, t10, K::mul_add(s2m3, t5, -t11)],
     ]
 }
 
 /// The geometric Jacobian of frame 6, expressed in frame 6.
-#[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_end_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_end_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_end_portable(q, p)
+}
+
+/// [`jacobian_end`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_end_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Portable>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_end_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_end_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian_end`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_end_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6] = *q;
-    let ([_, s2m3, s3, s4, s46, s5, s6], [c2, c2m3, c3, c4, c46, c5, c6]) = sin_cos([
+    let ([_, s2m3, s3, s4, s46, s5, s6], [c2, c2m3, c3, c4, c46, c5, c6]) = K::sin_cos([
         q2,
         q2 - q3,
         q3,
@@ -413,110 +504,247 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     ]);
     let t0 = p.d2 * c2;
     let t1 = c4 * s6;
-    let t2 = 0.25 * c5 - 0.75;
+    let t2 = K::mul_add(0.25, c5, -0.75);
     let t3 = t1 * t2;
     let t4 = s4 * c6;
-    let t5 = t4 * c5;
-    let t6 = 0.5 * c46;
-    let t7 = t6 * s5;
-    let t8 = t3 + t5 + t7;
-    let t9 = c4 * c6;
-    let t10 = s4 * s6;
-    let t11 = 0.5 * s46;
-    let t12 = t11 * s5;
-    let t13 = t9 * c5 - t10 * t2 - t12;
-    let t14 = 1.7320508075688772 * p.d5b;
-    let t15 = 0.5 * c5;
-    let t16 = 0.25 * s5;
-    let t17 = 0.8660254037844386 * s5;
-    let t18 = 0.4330127018922193 * (c5 + 1.0);
-    let t19 = t17 * s6 - t18 * c6;
-    let t20 = p.d6b * t19;
-    let t21 = 0.75 * s4;
-    let t22 = t21 * c6;
-    let t23 = 0.25 * p.d6b;
-    let t24 = p.d4b + t23;
-    let t25 = t11 * p.d5b;
-    let t26 = 0.4330127018922193 * p.e2;
-    let t27 = 0.25 * p.d4b;
-    let t28 = t26 - c4 * (t27 + p.d6b);
-    let t29 = 0.5 * p.d4b;
-    let t30 = 0.25 * p.d5b;
-    let t31 = 0.5 * p.d6b;
-    let t32 = t29 + t30 + t31;
-    let t33 = c46 * t32;
-    let t34 = 0.75 * c4;
-    let t35 = 0.8660254037844386 * p.e2 - t34 * p.d5b;
-    let t36 = t26 + t34 * p.d4b;
-    let t37 = p.d2 * s3;
-    let t38 = p.d4b + t23 - t37;
-    let t39 = t6 * p.d5b;
-    let t40 = p.d2 * c3;
-    let t41 = 0.4330127018922193 * t40 - s4 * (t27 + p.d6b - 0.25 * t37);
-    let t42 = 0.75 * p.d6b;
-    let t43 = t42 * t9;
-    let t44 = t29 + t30 + t31 - 0.5 * t37;
-    let t45 = 0.8660254037844386 * t40 - t21 * p.d5b;
-    let t46 = p.d2 * (0.4330127018922193 * c3 - t21 * s3) + t21 * p.d4b;
-    let t47 = t21 * s6;
-    let t48 = s46 * t32;
-    let t49 = 0.8660254037844386 * c6;
-    let t50 = t1 * c5 + t4 * t2 + t7;
-    let t51 = t17 * c6 + t18 * s6;
-    let t52 = t9 * t2;
-    let t53 = t10 * c5;
-    let t54 = t52 - t53 - t12;
-    let t55 = t42 * t1;
-    let t56 = 0.8660254037844386 * s6;
-    let t57 = t18 * c4;
-    let t58 = t17 * s4;
-    let t59 = t57 - t58;
-    let t60 = t17 * c4 + t18 * s4;
-    let t61 = 0.75 * p.d5b * s5;
-    let t62 = 0.75 * c5 - 0.25;
-    let t63 = p.d4b * t60;
-    let t64 = t14 * (t16 * c4 + t15 * s4);
+    let t5 = 0.5 * c46;
+    let t6 = K::mul_add(t5, s5, K::mul_add(t4, c5, t3));
+    let t7 = c4 * c6;
+    let t8 = s4 * s6;
+    let t9 = 0.5 * s46;
+    let t10 = K::neg_mul_add(t9, s5, K::neg_mul_add(t8, t2, t7 * c5));
+    let t11 = 1.7320508075688772 * p.d5b;
+    let t12 = 0.5 * c5;
+    let t13 = 0.25 * s5;
+    let t14 = 0.8660254037844386 * s5;
+    let t15 = 0.4330127018922193 * (c5 + 1.0);
+    let t16 = K::neg_mul_add(t15, c6, t14 * s6);
+    let t17 = 0.75 * s4;
+    let t18 = t17 * c6;
+    let t19 = K::mul_add(0.25, p.d6b, p.d4b);
+    let t20 = 0.4330127018922193 * p.e2;
+    let t21 = K::neg_mul_add(c4, K::mul_add(0.25, p.d4b, p.d6b), t20);
+    let t22 = 0.5 * p.d4b;
+    let t23 = K::mul_add(0.5, p.d6b, K::mul_add(0.25, p.d5b, t22));
+    let t24 = c46 * t23;
+    let t25 = 0.75 * c4;
+    let t26 = K::neg_mul_add(t25, p.d5b, 0.8660254037844386 * p.e2);
+    let t27 = K::mul_add(t25, p.d4b, t20);
+    let t28 = K::neg_mul_add(p.d2, s3, K::mul_add(0.25, p.d6b, p.d4b));
+    let t29 = p.d2 * c3;
+    let t30 = p.d2 * s3;
+    let t31 = K::neg_mul_add(
+        s4,
+        K::neg_mul_add(0.25, t30, K::mul_add(0.25, p.d4b, p.d6b)),
+        0.4330127018922193 * t29,
+    );
+    let t32 = 0.75 * p.d6b;
+    let t33 = K::neg_mul_add(
+        0.5,
+        t30,
+        K::mul_add(0.5, p.d6b, K::mul_add(0.25, p.d5b, t22)),
+    );
+    let t34 = K::neg_mul_add(t17, p.d5b, 0.8660254037844386 * t29);
+    let t35 = K::mul_add(
+        t17,
+        p.d4b,
+        p.d2 * (K::neg_mul_add(t17, s3, 0.4330127018922193 * c3)),
+    );
+    let t36 = t32 * t7;
+    let t37 = t17 * s6;
+    let t38 = p.d6b * t16;
+    let t39 = 0.8660254037844386 * c6;
+    let t40 = K::mul_add(t5, s5, K::mul_add(t4, t2, t1 * c5));
+    let t41 = K::mul_add(t15, s6, t14 * c6);
+    let t42 = t7 * t2;
+    let t43 = K::neg_mul_add(t9, s5, K::neg_mul_add(t8, c5, t42));
+    let t44 = s46 * t23;
+    let t45 = t32 * t1;
+    let t46 = 0.8660254037844386 * s6;
+    let t47 = t15 * c4;
+    let t48 = K::neg_mul_add(t14, s4, t47);
+    let t49 = K::mul_add(t15, s4, t14 * c4);
+    let t50 = K::mul_add(0.75, c5, -0.25);
+    let t51 = p.d4b * t49;
+    let t52 = 0.75 * p.d5b * s5;
     [
         [
-            t0 * t8 + c2m3 * (p.e2 * t13 - t14 * (t15 * c6 - t16 * s6) + t20)
-                - s2m3
-                    * (t22 * p.d6b - c5 * (t4 * t24 + t25 - s6 * t28)
-                        - s5 * (t33 - c6 * t35) + s6 * t36),
-            c5 * (t9 * t38 + t39 + s6 * t41) - t43 - s5 * (s46 * t44 - c6 * t45)
-                + s6 * t46,
-            t43 - t47 * p.d4b
-                - c5 * (p.d4b * (t9 - 0.25 * t10) + p.d6b * (0.25 * t9 - t10) + t39)
-                + s5 * (t22 * p.d5b + t48),
-            t20 - t14 * (t15 * c6 - t16 * s6),
-            -t49 * p.d6b,
+            K::neg_mul_add(
+                s2m3,
+                K::mul_add(
+                    s6,
+                    t27,
+                    K::neg_mul_add(
+                        s5,
+                        K::neg_mul_add(c6, t26, t24),
+                        K::neg_mul_add(
+                            c5,
+                            K::neg_mul_add(s6, t21, K::mul_add(t9, p.d5b, t4 * t19)),
+                            t18 * p.d6b,
+                        ),
+                    ),
+                ),
+                K::mul_add(
+                    c2m3,
+                    K::mul_add(
+                        p.d6b,
+                        t16,
+                        K::neg_mul_add(
+                            t11,
+                            K::neg_mul_add(t13, s6, t12 * c6),
+                            p.e2 * t10,
+                        ),
+                    ),
+                    t0 * t6,
+                ),
+            ),
+            K::mul_add(
+                s6,
+                t35,
+                K::neg_mul_add(
+                    s5,
+                    K::neg_mul_add(c6, t34, s46 * t33),
+                    K::neg_mul_add(
+                        t32,
+                        t7,
+                        c5 * (K::mul_add(s6, t31, K::mul_add(t5, p.d5b, t7 * t28))),
+                    ),
+                ),
+            ),
+            K::mul_add(
+                s5,
+                K::mul_add(s46, t23, t18 * p.d5b),
+                K::neg_mul_add(
+                    c5,
+                    K::mul_add(
+                        t5,
+                        p.d5b,
+                        K::mul_add(
+                            p.d6b,
+                            K::mul_add(0.25, t7, -t8),
+                            p.d4b * (K::neg_mul_add(0.25, t8, t7)),
+                        ),
+                    ),
+                    K::neg_mul_add(t37, p.d4b, t36),
+                ),
+            ),
+            K::neg_mul_add(t11, K::neg_mul_add(t13, s6, t12 * c6), t38),
+            -t39 * p.d6b,
             0.0,
         ],
         [
-            c2m3 * (p.e2 * t50 - t14 * (t15 * s6 + t16 * c6) - p.d6b * t51) - t0 * t54
-                - s2m3
-                    * (t47 * p.d6b - c5 * (t10 * t24 - t39 + c6 * t28)
-                        - s5 * (t48 - s6 * t35) - c6 * t36),
-            c5 * (t1 * t38 + t25 - c6 * t41) - t55 + s5 * (c46 * t44 + s6 * t45)
-                - c6 * t46,
-            t55 + t22 * p.d4b
-                - c5 * (p.d4b * (t1 + 0.25 * t4) + p.d6b * (0.25 * t1 + t4) + t25)
-                + s5 * (t47 * p.d5b - t33),
-            -t14 * (t15 * s6 + t16 * c6) - p.d6b * t51,
-            -t56 * p.d6b,
+            K::neg_mul_add(
+                s2m3,
+                K::neg_mul_add(
+                    c6,
+                    t27,
+                    K::neg_mul_add(
+                        s5,
+                        K::neg_mul_add(s6, t26, t44),
+                        K::neg_mul_add(
+                            c5,
+                            K::mul_add(c6, t21, K::neg_mul_add(t5, p.d5b, t8 * t19)),
+                            t37 * p.d6b,
+                        ),
+                    ),
+                ),
+                K::neg_mul_add(
+                    t0,
+                    t43,
+                    c2m3
+                        * (K::neg_mul_add(
+                            p.d6b,
+                            t41,
+                            K::neg_mul_add(
+                                t11,
+                                K::mul_add(t13, c6, t12 * s6),
+                                p.e2 * t40,
+                            ),
+                        )),
+                ),
+            ),
+            K::neg_mul_add(
+                c6,
+                t35,
+                K::mul_add(
+                    s5,
+                    K::mul_add(s6, t34, c46 * t33),
+                    K::neg_mul_add(
+                        t32,
+                        t1,
+                        c5 * (K::neg_mul_add(c6, t31, K::mul_add(t9, p.d5b, t1 * t28))),
+                    ),
+                ),
+            ),
+            K::mul_add(
+                s5,
+                K::mul_add(t37, p.d5b, -t24),
+                K::neg_mul_add(
+                    c5,
+                    K::mul_add(
+                        t9,
+                        p.d5b,
+                        K::mul_add(
+                            p.d6b,
+                            K::mul_add(0.25, t1, t4),
+                            p.d4b * (K::mul_add(0.25, t4, t1)),
+                        ),
+                    ),
+                    K::mul_add(t18, p.d4b, t45),
+                ),
+            ),
+            K::neg_mul_add(p.d6b, t41, -t11 * (K::mul_add(t13, c6, t12 * s6))),
+            -t46 * p.d6b,
             0.0,
         ],
         [
-            t0 * t59 - c2m3 * (p.e2 * t60 - t61)
-                + s2m3 * (p.d4b * t59 + t14 * (t15 * c4 - t16 * s4) - p.e2 * t62),
-            p.d2 * (c3 * t62 + s3 * t60) - t63 - t64,
-            t63 + t64,
-            t61,
+            K::mul_add(
+                s2m3,
+                K::neg_mul_add(
+                    p.e2,
+                    t50,
+                    K::mul_add(t11, K::neg_mul_add(t13, s4, t12 * c4), p.d4b * t48),
+                ),
+                K::neg_mul_add(
+                    c2m3,
+                    K::neg_mul_add(0.75 * p.d5b, s5, p.e2 * t49),
+                    t0 * t48,
+                ),
+            ),
+            K::neg_mul_add(
+                t11,
+                K::mul_add(t12, s4, t13 * c4),
+                K::neg_mul_add(p.d4b, t49, p.d2 * (K::mul_add(s3, t49, c3 * t50))),
+            ),
+            K::mul_add(t11, K::mul_add(t12, s4, t13 * c4), t51),
+            t52,
             0.0,
             0.0,
         ],
-        [c2m3 * t51 + s2m3 * t13, -t3 - t5 - t7, t8, t51, t56, 0.0],
-        [c2m3 * t19 + s2m3 * t50, t54, t53 - t52 + t12, t19, -t49, 0.0],
-        [c2m3 * t62 - s2m3 * t60, t58 - t57, t59, t62, -0.5, -1.0],
+        [
+            K::mul_add(s2m3, t10, c2m3 * t41),
+            K::neg_mul_add(t5, s5, K::neg_mul_add(t4, c5, -t3)),
+            t6,
+            t41,
+            t46,
+            0.0,
+        ],
+        [
+            K::mul_add(s2m3, t40, c2m3 * t16),
+            t43,
+            K::mul_add(t9, s5, K::mul_add(t8, c5, -t42)),
+            t16,
+            -t39,
+            0.0,
+        ],
+        [
+            K::neg_mul_add(s2m3, t49, c2m3 * t50),
+            K::mul_add(t14, s4, -t47),
+            t48,
+            t50,
+            -0.5,
+            -1.0,
+        ],
     ]
 }
 

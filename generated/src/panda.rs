@@ -335,10 +335,45 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 }
 
 /// The geometric Jacobian of frame 7 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
-#[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_portable(q, p)
+}
+
+/// [`jacobian`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Portable>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, q6, _] = *q;
-    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = sin_cos([
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = K::sin_cos([
         q1,
         q2,
         q3,
@@ -348,96 +383,153 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     ]);
     let t0 = c4 - 1.0;
     let t1 = c4 * c5;
-    let t2 = s4 * s6;
-    let t3 = t1 * c6 - t2;
-    let t4 = p.d5 * s4;
-    let t5 = p.a4 * t0 - p.a7 * t3 + t4;
-    let t6 = p.a7 * c6;
-    let t7 = s3 * s5;
-    let t8 = c3 * t5 + t6 * t7;
-    let t9 = p.d5 * c4;
-    let t10 = s4 * c6;
-    let t11 = c4 * s6 + t10 * c5;
-    let t12 = p.a7 * t11;
-    let t13 = p.d3 + t9 + t12 - p.a4 * s4;
-    let t14 = c2 * t8 - s2 * t13;
-    let t15 = c3 * s5;
-    let t16 = t6 * t15 - s3 * t5;
-    let t17 = c2 * t13 + s2 * t8;
-    let t18 = c1 * s3;
-    let t19 = c2 * t0;
-    let t20 = s1 * c3;
-    let t21 = t18 * c2 + t20;
-    let t22 = c2 * (t15 + s3 * t1);
-    let t23 = c3 * t1 - t7;
-    let t24 = s1 * s3;
-    let t25 = t9 + t12 - p.a4 * s4;
-    let t26 = c2 * c3;
-    let t27 = t26 * s4 - s2 * c4;
-    let t28 = p.d5 * (t26 * c4 + s2 * s4) + p.a7 * (t26 * t11 - s2 * t3) - p.a4 * t27;
-    let t29 = t15 * c4 + s3 * c5;
-    let t30 = s4 * s5;
-    let t31 = c2 * t29 + s2 * t30;
-    let t32 = c3 * c5 - t7 * c4;
-    let t33 = c1 * t31 + s1 * t32;
-    let t34 = t1 * s6 + t10;
-    let t35 = c3 * t34 - t7 * s6;
-    let t36 = c4 * c6 - t2 * c5;
-    let t37 = c2 * t35 - s2 * t36;
-    let t38 = t15 * s6 + s3 * t34;
-    let t39 = c1 * t37 - s1 * t38;
-    let t40 = c1 * c3;
-    let t41 = t24 * c2;
-    let t42 = t40 - t41;
-    let t43 = c1 * t32;
-    let t44 = s1 * t31;
-    let t45 = c1 * t38 + s1 * t37;
-    let t46 = s2 * c3;
-    let t47 = c2 * c4 + t46 * s4;
-    let t48 = c2 * t30 - s2 * t29;
-    let t49 = c2 * t36;
-    let t50 = s2 * t35;
+    let t2 = K::neg_mul_add(s4, s6, t1 * c6);
+    let t3 = K::mul_add(p.d5, s4, K::neg_mul_add(p.a7, t2, p.a4 * t0));
+    let t4 = p.a7 * c6;
+    let t5 = s3 * s5;
+    let t6 = K::mul_add(t4, t5, c3 * t3);
+    let t7 = s4 * c6;
+    let t8 = K::mul_add(t7, c5, c4 * s6);
+    let t9 = K::neg_mul_add(p.a4, s4, K::mul_add(p.a7, t8, K::mul_add(p.d5, c4, p.d3)));
+    let t10 = K::neg_mul_add(s2, t9, c2 * t6);
+    let t11 = c3 * s5;
+    let t12 = K::neg_mul_add(s3, t3, t4 * t11);
+    let t13 = K::mul_add(s2, t6, c2 * t9);
+    let t14 = c1 * s3;
+    let t15 = c2 * t0;
+    let t16 = s1 * c3;
+    let t17 = p.d5 * s4;
+    let t18 = K::mul_add(t14, c2, t16);
+    let t19 = s4 * s6;
+    let t20 = c2 * (K::mul_add(s3, t1, t11));
+    let t21 = K::mul_add(c3, t1, -t5);
+    let t22 = s1 * s3;
+    let t23 = p.d5 * c4;
+    let t24 = K::neg_mul_add(p.a4, s4, K::mul_add(p.a7, t8, t23));
+    let t25 = c2 * c3;
+    let t26 = K::neg_mul_add(s2, c4, t25 * s4);
+    let t27 = K::neg_mul_add(
+        p.a4,
+        t26,
+        K::mul_add(
+            p.a7,
+            K::neg_mul_add(s2, t2, t25 * t8),
+            p.d5 * (K::mul_add(s2, s4, t25 * c4)),
+        ),
+    );
+    let t28 = K::mul_add(s3, c5, t11 * c4);
+    let t29 = s4 * s5;
+    let t30 = K::mul_add(s2, t29, c2 * t28);
+    let t31 = K::neg_mul_add(t5, c4, c3 * c5);
+    let t32 = K::mul_add(s1, t31, c1 * t30);
+    let t33 = K::mul_add(t1, s6, t7);
+    let t34 = K::neg_mul_add(t5, s6, c3 * t33);
+    let t35 = K::neg_mul_add(t19, c5, c4 * c6);
+    let t36 = K::neg_mul_add(s2, t35, c2 * t34);
+    let t37 = K::mul_add(s3, t33, t11 * s6);
+    let t38 = K::neg_mul_add(s1, t37, c1 * t36);
+    let t39 = c1 * c3;
+    let t40 = K::neg_mul_add(t22, c2, t39);
+    let t41 = c1 * t31;
+    let t42 = K::mul_add(s1, t36, c1 * t37);
+    let t43 = s2 * c3;
+    let t44 = K::mul_add(t43, s4, c2 * c4);
+    let t45 = K::neg_mul_add(s2, t28, c2 * t29);
+    let t46 = c2 * t35;
     [
         [
-            s1 * t14 - c1 * t16,
-            c1 * t17,
-            p.a4 * (t18 * t19 + t20 * t0) + t4 * t21
-                + p.a7 * (t2 * t21 - c6 * (c1 * t22 + s1 * t23)),
-            t24 * t25 - c1 * t28,
-            -t6 * t33,
-            -p.a7 * t39,
+            K::neg_mul_add(c1, t12, s1 * t10),
+            c1 * t13,
+            K::mul_add(
+                p.a7,
+                K::neg_mul_add(c6, K::mul_add(s1, t21, c1 * t20), t19 * t18),
+                K::mul_add(t17, t18, p.a4 * (K::mul_add(t16, t0, t14 * t15))),
+            ),
+            K::neg_mul_add(c1, t27, t22 * t24),
+            -t4 * t32,
+            -p.a7 * t38,
             0.0,
         ],
         [
-            -c1 * t14 - s1 * t16,
-            s1 * t17,
-            -p.a4 * (t40 * t0 - t24 * t19) - t4 * t42
-                - p.a7 * (t2 * t42 - c6 * (c1 * t23 - s1 * t22)),
-            -t18 * t25 - s1 * t28,
-            t6 * (t43 - t44),
-            -p.a7 * t45,
+            K::neg_mul_add(s1, t12, -c1 * t10),
+            s1 * t13,
+            K::neg_mul_add(
+                p.a7,
+                K::neg_mul_add(c6, K::neg_mul_add(s1, t20, c1 * t21), t19 * t40),
+                K::neg_mul_add(t17, t40, -p.a4 * (K::neg_mul_add(t22, t15, t39 * t0))),
+            ),
+            K::neg_mul_add(s1, t27, -t14 * t24),
+            t4 * (K::neg_mul_add(s1, t30, t41)),
+            -p.a7 * t42,
             0.0,
         ],
         [
             0.0,
-            t14,
-            s2 * t16,
-            p.a7 * (c2 * t3 + t46 * t11) - p.a4 * t47 - p.d5 * (c2 * s4 - t46 * c4),
-            -t6 * t48,
-            p.a7 * (t49 + t50),
+            t10,
+            s2 * t12,
+            K::neg_mul_add(
+                p.d5,
+                K::neg_mul_add(t43, c4, c2 * s4),
+                K::neg_mul_add(p.a4, t44, p.a7 * (K::mul_add(t43, t8, c2 * t2))),
+            ),
+            -t4 * t45,
+            p.a7 * (K::mul_add(s2, t34, t46)),
             0.0,
         ],
-        [0.0, -s1, c1 * s2, t21, t24 * s4 - c1 * t27, t33, t39],
-        [0.0, c1, s1 * s2, t41 - t40, -t18 * s4 - s1 * t27, t44 - t43, t45],
-        [1.0, 0.0, c2, -s2 * s3, t47, t48, -t49 - t50],
+        [0.0, -s1, c1 * s2, t18, K::neg_mul_add(c1, t26, t22 * s4), t32, t38],
+        [
+            0.0,
+            c1,
+            s1 * s2,
+            K::mul_add(t22, c2, -t39),
+            K::neg_mul_add(s1, t26, -t14 * s4),
+            K::mul_add(s1, t30, -t41),
+            t42,
+        ],
+        [1.0, 0.0, c2, -s2 * s3, t44, t45, K::neg_mul_add(s2, t34, -t46)],
     ]
 }
 
 /// The geometric Jacobian of frame 7, expressed in frame 7.
-#[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_end_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_end_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_end_portable(q, p)
+}
+
+/// [`jacobian_end`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_end_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Portable>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_end_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_end_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian_end`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_end_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6, q7] = *q;
-    let ([s2, s3, s35, s4, s5, s6, s7], [c2, c3, c35, c4, c5, c6, c7]) = sin_cos([
+    let ([s2, s3, s35, s4, s5, s6, s7], [c2, c3, c35, c4, c5, c6, c7]) = K::sin_cos([
         q2,
         q3,
         q3 + q5,
@@ -448,103 +540,135 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     ]);
     let t0 = c6 * c7;
     let t1 = s5 * t0;
-    let t2 = p.d3 + p.d5 * c4;
+    let t2 = K::mul_add(p.d5, c4, p.d3);
     let t3 = s4 * c6;
-    let t4 = p.a7 * s6;
-    let t5 = p.d5 + t4;
-    let t6 = p.a7 * t3 + c5 * (p.d3 + c4 * t5);
-    let t7 = t1 * t2 - s7 * t6;
-    let t8 = s5 * s7;
-    let t9 = p.d3 * c4;
-    let t10 = p.d5 + t9 + t4;
-    let t11 = p.d5 + t9;
-    let t12 = p.a4 * (c4 - 1.0);
-    let t13 = t12 + p.d3 * s4;
-    let t14 = c5 * c6 * t11 - s6 * t13;
-    let t15 = t8 * t10 + c7 * t14;
-    let t16 = p.a4 * s4;
-    let t17 = t12 + p.d5 * s4;
-    let t18 = t1 * t17;
-    let t19 = c4 * c6;
-    let t20 = p.a7 * t19 - c5 * (t12 + s4 * t5);
-    let t21 = s7 * t20;
-    let t22 = c5 * t0 + t8;
-    let t23 = c6 * s7;
-    let t24 = s5 * t23;
-    let t25 = t24 * t17 - c7 * t20;
-    let t26 = t24 * t2 + c7 * t6;
-    let t27 = s5 * c7;
-    let t28 = t27 * t10 - s7 * t14;
-    let t29 = c5 * t23 - t27;
-    let t30 = p.a7 + p.d5 * s6;
-    let t31 = s5 * (c4 * t30 + p.d3 * s6);
-    let t32 = c5 * (p.a7 + s6 * t11) + c6 * t13;
-    let t33 = t16 * s6;
-    let t34 = s5 * (p.a7 * s4 + s6 * t17);
-    let t35 = s6 * c7;
-    let t36 = c4 * t35 + s4 * t22;
-    let t37 = c4 * t22 - s4 * t35;
-    let t38 = c5 * s7 - t1;
-    let t39 = s6 * s7;
-    let t40 = c4 * t29 - s4 * t39;
-    let t41 = c5 * c7 + t24;
-    let t42 = c4 * t39;
-    let t43 = s4 * t29;
-    let t44 = c5 * s6;
-    let t45 = s4 * t44;
-    let t46 = c4 * t44 + t3;
-    let t47 = s5 * s6;
+    let t4 = K::mul_add(p.a7, s6, p.d5);
+    let t5 = K::mul_add(c5, K::mul_add(c4, t4, p.d3), p.a7 * t3);
+    let t6 = K::neg_mul_add(s7, t5, t1 * t2);
+    let t7 = s5 * s7;
+    let t8 = K::mul_add(p.a7, s6, K::mul_add(p.d3, c4, p.d5));
+    let t9 = K::mul_add(p.d3, c4, p.d5);
+    let t10 = p.a4 * (c4 - 1.0);
+    let t11 = K::mul_add(p.d3, s4, t10);
+    let t12 = K::neg_mul_add(s6, t11, c5 * c6 * t9);
+    let t13 = K::mul_add(c7, t12, t7 * t8);
+    let t14 = p.a4 * s4;
+    let t15 = K::mul_add(p.d5, s4, t10);
+    let t16 = t1 * t15;
+    let t17 = c4 * c6;
+    let t18 = K::neg_mul_add(c5, K::mul_add(s4, t4, t10), p.a7 * t17);
+    let t19 = K::mul_add(c5, t0, t7);
+    let t20 = c6 * s7;
+    let t21 = s5 * t20;
+    let t22 = K::neg_mul_add(c7, t18, t21 * t15);
+    let t23 = K::mul_add(c7, t5, t21 * t2);
+    let t24 = s5 * c7;
+    let t25 = K::neg_mul_add(s7, t12, t24 * t8);
+    let t26 = K::mul_add(c5, t20, -t24);
+    let t27 = K::mul_add(p.d5, s6, p.a7);
+    let t28 = s5 * (K::mul_add(p.d3, s6, c4 * t27));
+    let t29 = K::mul_add(c6, t11, c5 * (K::mul_add(s6, t9, p.a7)));
+    let t30 = t14 * s6;
+    let t31 = s5 * (K::mul_add(s6, t15, p.a7 * s4));
+    let t32 = s6 * c7;
+    let t33 = K::mul_add(s4, t19, c4 * t32);
+    let t34 = K::neg_mul_add(s4, t32, c4 * t19);
+    let t35 = K::mul_add(c5, s7, -t1);
+    let t36 = s6 * s7;
+    let t37 = K::neg_mul_add(s4, t36, c4 * t26);
+    let t38 = K::mul_add(c5, c7, t21);
+    let t39 = c4 * t36;
+    let t40 = c5 * s6;
+    let t41 = K::mul_add(c4, t40, t3);
+    let t42 = s5 * s6;
     [
         [
-            s2 * (c3 * t7 + s3 * t15 + t16 * (c35 * s7 - s35 * t0)) - c2 * (t18 + t21),
-            c3 * t15 - s3 * t7 - t16 * (c35 * t0 + s35 * s7),
-            -t18 - t21,
-            -p.d5 * t22 - s6 * (p.a7 * t8 + p.a4 * c7),
-            -p.a7 * t23,
+            K::neg_mul_add(
+                c2,
+                K::mul_add(s7, t18, t16),
+                s2
+                    * (K::mul_add(
+                        t14,
+                        K::neg_mul_add(s35, t0, c35 * s7),
+                        K::mul_add(s3, t13, c3 * t6),
+                    )),
+            ),
+            K::neg_mul_add(
+                t14,
+                K::mul_add(s35, s7, c35 * t0),
+                K::neg_mul_add(s3, t6, c3 * t13),
+            ),
+            K::neg_mul_add(s7, t18, -t16),
+            K::neg_mul_add(s6, K::mul_add(p.a4, c7, p.a7 * t7), -p.d5 * t19),
+            -p.a7 * t20,
             0.0,
             0.0,
         ],
         [
-            c2 * t25 - s2 * (c3 * t26 - s3 * t28 - t16 * (c35 * c7 + s35 * t23)),
-            c3 * t28 + s3 * t26 + t16 * (c35 * t23 - s35 * c7),
-            t25,
-            p.d5 * t29 - s6 * (p.a7 * t27 - p.a4 * s7),
+            K::neg_mul_add(
+                s2,
+                K::neg_mul_add(
+                    t14,
+                    K::mul_add(s35, t20, c35 * c7),
+                    K::neg_mul_add(s3, t25, c3 * t23),
+                ),
+                c2 * t22,
+            ),
+            K::mul_add(
+                t14,
+                K::neg_mul_add(s35, c7, c35 * t20),
+                K::mul_add(s3, t23, c3 * t25),
+            ),
+            t22,
+            K::neg_mul_add(s6, K::neg_mul_add(p.a4, s7, p.a7 * t24), p.d5 * t26),
             -p.a7 * t0,
             0.0,
             0.0,
         ],
         [
-            s2 * (c3 * t31 + s3 * t32 - t33 * s35) - c2 * t34,
-            c3 * t32 - s3 * t31 - t33 * c35,
-            -t34,
-            p.a4 * c6 - c5 * t30,
+            K::neg_mul_add(
+                c2,
+                t31,
+                s2 * (K::neg_mul_add(t30, s35, K::mul_add(s3, t29, c3 * t28))),
+            ),
+            K::neg_mul_add(t30, c35, K::neg_mul_add(s3, t28, c3 * t29)),
+            -t31,
+            K::neg_mul_add(c5, t27, p.a4 * c6),
             0.0,
             -p.a7,
             0.0,
         ],
         [
-            c2 * t36 - s2 * (c3 * t37 + s3 * t38),
-            s3 * t37 - c3 * t38,
-            t36,
-            t38,
+            K::neg_mul_add(s2, K::mul_add(s3, t35, c3 * t34), c2 * t33),
+            K::neg_mul_add(c3, t35, s3 * t34),
+            t33,
             t35,
+            t32,
             s7,
             0.0,
         ],
         [
-            s2 * (c3 * t40 - s3 * t41) - c2 * (t42 + t43),
-            -c3 * t41 - s3 * t40,
-            -t42 - t43,
-            t41,
-            -t39,
+            K::neg_mul_add(
+                c2,
+                K::mul_add(s4, t26, t39),
+                s2 * (K::neg_mul_add(s3, t38, c3 * t37)),
+            ),
+            K::neg_mul_add(s3, t37, -c3 * t38),
+            K::neg_mul_add(s4, t26, -t39),
+            t38,
+            -t36,
             c7,
             0.0,
         ],
         [
-            -c2 * (t19 - t45) - s2 * (c3 * t46 - s3 * t47),
-            c3 * t47 + s3 * t46,
-            t45 - t19,
-            -t47,
+            K::neg_mul_add(
+                s2,
+                K::neg_mul_add(s3, t42, c3 * t41),
+                -c2 * (K::neg_mul_add(s4, t40, t17)),
+            ),
+            K::mul_add(s3, t41, c3 * t42),
+            K::mul_add(s4, t40, -t17),
+            -t42,
             -c6,
             0.0,
             1.0,

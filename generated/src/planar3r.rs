@@ -163,16 +163,59 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 }
 
 /// The geometric Jacobian of frame tool in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
-#[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_portable(q, p)
+}
+
+/// [`jacobian`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Portable>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3] = *q;
-    let ([s1, s12, s123], [c1, c12, c123]) = sin_cos([q1, q1 + q2, q1 + q2 + q3]);
+    let ([s1, s12, s123], [c1, c12, c123]) = K::sin_cos([q1, q1 + q2, q1 + q2 + q3]);
     let t0 = p.l3 + p.lt;
     let t1 = p.l2 * c12;
     let t2 = c123 * t0;
     [
-        [-p.l1 * s1 - p.l2 * s12 - s123 * t0, -p.l2 * s12 - s123 * t0, -s123 * t0],
-        [p.l1 * c1 + t1 + t2, t1 + t2, t2],
+        [
+            K::neg_mul_add(s123, t0, K::neg_mul_add(p.l2, s12, -p.l1 * s1)),
+            K::neg_mul_add(s123, t0, -p.l2 * s12),
+            -s123 * t0,
+        ],
+        [
+            K::mul_add(c123, t0, K::mul_add(p.l2, c12, p.l1 * c1)),
+            K::mul_add(c123, t0, t1),
+            t2,
+        ],
         [0.0, 0.0, 0.0],
         [0.0, 0.0, 0.0],
         [0.0, 0.0, 0.0],
@@ -181,15 +224,53 @@ pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
 }
 
 /// The geometric Jacobian of frame tool, expressed in frame tool.
-#[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_end_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_end_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_end_portable(q, p)
+}
+
+/// [`jacobian_end`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_end_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Portable>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_end_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_end_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian_end`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_end_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3] = *q;
-    let ([s23, s3], [c23, c3]) = sin_cos([q2 + q3, q3]);
+    let ([s23, s3], [c23, c3]) = K::sin_cos([q2 + q3, q3]);
     let t0 = p.l2 * s3;
-    let t1 = p.l2 * c3;
     [
-        [p.l1 * s23 + t0, t0, 0.0],
-        [p.l3 + p.lt + p.l1 * c23 + t1, p.l3 + p.lt + t1, p.l3 + p.lt],
+        [K::mul_add(p.l2, s3, p.l1 * s23), t0, 0.0],
+        [
+            K::mul_add(p.l2, c3, K::mul_add(p.l1, c23, p.l3 + p.lt)),
+            K::mul_add(p.l2, c3, p.l3 + p.lt),
+            p.l3 + p.lt,
+        ],
         [0.0, 0.0, 0.0],
         [0.0, 0.0, 0.0],
         [0.0, 0.0, 0.0],

@@ -237,41 +237,124 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 }
 
 /// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
-#[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_portable(q, p)
+}
+
+/// [`jacobian`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Portable>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, _] = *q;
-    let ([s1, s2, s23, s4, s5], [c1, c2, c23, c4, c5]) = sin_cos([
+    let ([s1, s2, s23, s4, s5], [c1, c2, c23, c4, c5]) = K::sin_cos([
         q1,
         q2,
         q2 + q3,
         q4,
         q5,
     ]);
-    let t0 = p.a3 * c23;
-    let t1 = p.a2 * c2 + t0 - p.d4 * s23;
+    let t0 = K::neg_mul_add(p.d4, s23, K::mul_add(p.a3, c23, p.a2 * c2));
+    let t1 = K::mul_add(p.a3, s23, K::mul_add(p.d4, c23, p.a2 * s2));
     let t2 = p.d4 * c23;
-    let t3 = p.a3 * s23;
-    let t4 = p.a2 * s2 + t2 + t3;
-    let t5 = t2 + t3;
-    let t6 = c1 * s4;
-    let t7 = s1 * s4;
-    let t8 = c4 * s5;
-    let t9 = c23 * t8 + s23 * c5;
+    let t3 = K::mul_add(p.a3, s23, t2);
+    let t4 = p.a3 * c23;
+    let t5 = c1 * s4;
+    let t6 = s1 * s4;
+    let t7 = c4 * s5;
+    let t8 = K::mul_add(s23, c5, c23 * t7);
     [
-        [p.d3 * c1 - s1 * t1, -c1 * t4, -c1 * t5, 0.0, 0.0, 0.0],
-        [c1 * t1 + p.d3 * s1, -s1 * t4, -s1 * t5, 0.0, 0.0, 0.0],
-        [0.0, t1, t0 - p.d4 * s23, 0.0, 0.0, 0.0],
-        [0.0, s1, s1, -c1 * s23, t6 * c23 + s1 * c4, t7 * s5 - c1 * t9],
-        [0.0, -c1, -c1, -s1 * s23, t7 * c23 - c1 * c4, -t6 * s5 - s1 * t9],
-        [1.0, 0.0, 0.0, c23, s23 * s4, c23 * c5 - s23 * t8],
+        [K::neg_mul_add(s1, t0, p.d3 * c1), -c1 * t1, -c1 * t3, 0.0, 0.0, 0.0],
+        [K::mul_add(p.d3, s1, c1 * t0), -s1 * t1, -s1 * t3, 0.0, 0.0, 0.0],
+        [0.0, t0, K::neg_mul_add(p.d4, s23, t4), 0.0, 0.0, 0.0],
+        [
+            0.0,
+            s1,
+            s1,
+            -c1 * s23,
+            K::mul_add(s1, c4, t5 * c23),
+            K::neg_mul_add(c1, t8, t6 * s5),
+        ],
+        [
+            0.0,
+            -c1,
+            -c1,
+            -s1 * s23,
+            K::neg_mul_add(c1, c4, t6 * c23),
+            K::neg_mul_add(s1, t8, -t5 * s5),
+        ],
+        [1.0, 0.0, 0.0, c23, s23 * s4, K::neg_mul_add(s23, t7, c23 * c5)],
     ]
 }
 
 /// The geometric Jacobian of frame 6, expressed in frame 6.
-#[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_end_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_end_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_end_portable(q, p)
+}
+
+/// [`jacobian_end`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_end_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Portable>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_end_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_end_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian_end`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_end_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6] = *q;
-    let ([_, s23, s3, s4, s5, s6], [c2, c23, c3, c4, c5, c6]) = sin_cos([
+    let ([_, s23, s3, s4, s5, s6], [c2, c23, c3, c4, c5, c6]) = K::sin_cos([
         q2,
         q2 + q3,
         q3,
@@ -281,39 +364,60 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     ]);
     let t0 = p.d3 * s23;
     let t1 = p.d3 * c23;
-    let t2 = p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
-    let t3 = t1 * c4 + s4 * t2;
-    let t4 = t0 * s5 - c5 * t3;
-    let t5 = t1 * s4 - c4 * t2;
+    let t2 = K::neg_mul_add(p.d4, s23, K::mul_add(p.a3, c23, p.a2 * c2));
+    let t3 = K::mul_add(s4, t2, t1 * c4);
+    let t4 = K::neg_mul_add(c5, t3, t0 * s5);
+    let t5 = K::neg_mul_add(c4, t2, t1 * s4);
     let t6 = s4 * s6;
-    let t7 = p.d4 - p.a2 * s3;
+    let t7 = K::neg_mul_add(p.a2, s3, p.d4);
     let t8 = c4 * c5;
-    let t9 = p.a2 * (c3 * s5 + s3 * t8) - p.d4 * t8 + p.a3 * s5;
+    let t9 = K::mul_add(
+        p.a3,
+        s5,
+        K::neg_mul_add(p.d4, t8, p.a2 * (K::mul_add(s3, t8, c3 * s5))),
+    );
     let t10 = s5 * c6;
-    let t11 = t8 * c6 - t6;
+    let t11 = K::mul_add(t8, c6, -t6);
     let t12 = s4 * c6;
-    let t13 = t8 * s6 + t12;
+    let t13 = K::mul_add(t8, s6, t12);
     let t14 = s5 * s6;
     let t15 = c4 * s5;
     let t16 = p.d4 * t15;
-    let t17 = p.a3 * c5;
-    let t18 = -c4 * s6 - t12 * c5;
-    let t19 = t6 * c5 - c4 * c6;
-    let t20 = s4 * s5;
+    let t17 = K::neg_mul_add(t12, c5, -c4 * s6);
+    let t18 = K::neg_mul_add(c4, c6, t6 * c5);
+    let t19 = s4 * s5;
     [
-        [-c6 * t4 - s6 * t5, t6 * t7 + c6 * t9, p.a3 * t10 - p.d4 * t11, 0.0, 0.0, 0.0],
-        [s6 * t4 - c6 * t5, t12 * t7 - s6 * t9, p.d4 * t13 - p.a3 * t14, 0.0, 0.0, 0.0],
         [
-            -t0 * c5 - s5 * t3,
-            p.a2 * (c3 * c5 - s3 * t15) + t16 + t17,
-            t16 + t17,
+            K::neg_mul_add(s6, t5, -c6 * t4),
+            K::mul_add(c6, t9, t6 * t7),
+            K::neg_mul_add(p.d4, t11, p.a3 * t10),
             0.0,
             0.0,
             0.0,
         ],
-        [c23 * t10 + s23 * t11, t18, t18, t10, -s6, 0.0],
-        [-c23 * t14 - s23 * t13, t19, t19, -t14, -c6, 0.0],
-        [c23 * c5 - s23 * t15, t20, t20, c5, 0.0, 1.0],
+        [
+            K::neg_mul_add(c6, t5, s6 * t4),
+            K::neg_mul_add(s6, t9, t12 * t7),
+            K::neg_mul_add(p.a3, t14, p.d4 * t13),
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            K::neg_mul_add(s5, t3, -t0 * c5),
+            K::mul_add(
+                p.a3,
+                c5,
+                K::mul_add(p.d4, t15, p.a2 * (K::neg_mul_add(s3, t15, c3 * c5))),
+            ),
+            K::mul_add(p.a3, c5, t16),
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [K::mul_add(s23, t11, c23 * t10), t17, t17, t10, -s6, 0.0],
+        [K::neg_mul_add(s23, t13, -c23 * t14), t18, t18, -t14, -c6, 0.0],
+        [K::neg_mul_add(s23, t15, c23 * c5), t19, t19, c5, 0.0, 1.0],
     ]
 }
 

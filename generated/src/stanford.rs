@@ -234,99 +234,200 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 }
 
 /// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
-#[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_portable(q, p)
+}
+
+/// [`jacobian`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Portable>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, _] = *q;
-    let ([s1, s2, s4, s5], [c1, c2, c4, c5]) = sin_cos([q1, q2, q4, q5]);
+    let ([s1, s2, s4, s5], [c1, c2, c4, c5]) = K::sin_cos([q1, q2, q4, q5]);
     let t0 = c1 * c4;
     let t1 = t0 * s5;
     let t2 = c2 * s5;
-    let t3 = s2 * c5;
-    let t4 = t2 * s4 + t3;
-    let t5 = s1 * t4;
-    let t6 = q3 * s2;
-    let t7 = p.d2 - p.a3;
-    let t8 = c2 * c5;
-    let t9 = s2 * s5;
-    let t10 = t8 - t9 * s4;
-    let t11 = q3 * c2 + p.d6 * t10;
-    let t12 = c1 * s2;
-    let t13 = p.d6 * s5;
-    let t14 = t0 * c2 - s1 * s4;
-    let t15 = t8 * s4 - t9;
-    let t16 = s1 * c4;
-    let t17 = c1 * t4 + t16 * s5;
-    let t18 = s1 * s2;
-    let t19 = c1 * s4 + t16 * c2;
+    let t3 = K::mul_add(s2, c5, t2 * s4);
+    let t4 = q3 * s2;
+    let t5 = p.d2 - p.a3;
+    let t6 = c2 * c5;
+    let t7 = s2 * s5;
+    let t8 = K::neg_mul_add(t7, s4, t6);
+    let t9 = K::mul_add(p.d6, t8, q3 * c2);
+    let t10 = c1 * s2;
+    let t11 = p.d6 * s5;
+    let t12 = K::neg_mul_add(s1, s4, t0 * c2);
+    let t13 = K::mul_add(t6, s4, -t7);
+    let t14 = s1 * c4;
+    let t15 = K::mul_add(t14, s5, c1 * t3);
+    let t16 = s1 * s2;
+    let t17 = K::mul_add(t14, c2, c1 * s4);
+    let t18 = s2 * c5;
     [
         [
-            p.d6 * (t1 - t5) - t6 * s1 - c1 * t7,
-            c1 * t11,
-            t12,
-            t13 * t14,
-            p.d6 * (c1 * t15 + t16 * c5),
+            K::neg_mul_add(
+                c1,
+                t5,
+                K::neg_mul_add(t4, s1, p.d6 * (K::neg_mul_add(s1, t3, t1))),
+            ),
+            c1 * t9,
+            t10,
+            t11 * t12,
+            p.d6 * (K::mul_add(t14, c5, c1 * t13)),
             0.0,
         ],
         [
-            t6 * c1 + p.d6 * t17 - s1 * t7,
-            s1 * t11,
-            t18,
-            t13 * t19,
-            -p.d6 * (t0 * c5 - s1 * t15),
+            K::neg_mul_add(s1, t5, K::mul_add(p.d6, t15, t4 * c1)),
+            s1 * t9,
+            t16,
+            t11 * t17,
+            -p.d6 * (K::neg_mul_add(s1, t13, t0 * c5)),
             0.0,
         ],
-        [0.0, -t6 - p.d6 * t4, c2, -p.d6 * t9 * c4, -p.d6 * (t2 + t3 * s4), 0.0],
-        [0.0, -s1, 0.0, t12, t14, t17],
-        [0.0, c1, 0.0, t18, t19, t5 - t1],
-        [1.0, 0.0, 0.0, c2, -s2 * c4, t10],
+        [
+            0.0,
+            K::neg_mul_add(p.d6, t3, -t4),
+            c2,
+            -p.d6 * t7 * c4,
+            -p.d6 * (K::mul_add(t18, s4, t2)),
+            0.0,
+        ],
+        [0.0, -s1, 0.0, t10, t12, t15],
+        [0.0, c1, 0.0, t16, t17, K::mul_add(s1, t3, -t1)],
+        [1.0, 0.0, 0.0, c2, -s2 * c4, t8],
     ]
 }
 
 /// The geometric Jacobian of frame 6, expressed in frame 6.
-#[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_end_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_end_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_end_portable(q, p)
+}
+
+/// [`jacobian_end`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_end_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Portable>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_end_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_end_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian_end`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_end_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6] = *q;
-    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = sin_cos([q2, q4, q5, q6]);
+    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = K::sin_cos([q2, q4, q5, q6]);
     let t0 = s4 * s6;
-    let t1 = q3 + p.d6 * c5;
+    let t1 = K::mul_add(p.d6, c5, q3);
     let t2 = p.d2 - p.a3;
-    let t3 = c4 * (p.d6 + q3 * c5) - s5 * t2;
+    let t3 = K::neg_mul_add(s5, t2, c4 * (K::mul_add(q3, c5, p.d6)));
     let t4 = s4 * c5;
     let t5 = t4 * c6;
-    let t6 = p.d6 * s5;
-    let t7 = c4 * t2 - t6;
-    let t8 = c4 * s6 + t5;
-    let t9 = c4 * c5;
-    let t10 = s4 * c6;
-    let t11 = t9 * s6 + t10;
-    let t12 = t4 * s6;
-    let t13 = c4 * c6 - t12;
-    let t14 = t9 * c6;
-    let t15 = s5 * s6;
-    let t16 = c2 * s5;
-    let t17 = c4 * s5;
-    let t18 = s4 * s5;
+    let t6 = K::neg_mul_add(p.d6, s5, c4 * t2);
+    let t7 = K::mul_add(c4, s6, t5);
+    let t8 = c4 * c5;
+    let t9 = K::mul_add(s4, c6, t8 * s6);
+    let t10 = p.d6 * s5;
+    let t11 = t4 * s6;
+    let t12 = s4 * c6;
+    let t13 = K::mul_add(c4, c6, -t11);
+    let t14 = s5 * s6;
+    let t15 = c2 * s5;
+    let t16 = c4 * s5;
+    let t17 = s4 * s5;
     [
         [
-            s2 * (t0 * t1 - c6 * t3) - c2 * (t5 * t2 + s6 * t7),
-            q3 * t8 + p.d6 * t11,
+            K::neg_mul_add(
+                c2,
+                K::mul_add(s6, t6, t5 * t2),
+                s2 * (K::neg_mul_add(c6, t3, t0 * t1)),
+            ),
+            K::mul_add(p.d6, t9, q3 * t7),
             -s5 * c6,
-            t6 * s6,
+            t10 * s6,
             p.d6 * c6,
             0.0,
         ],
         [
-            c2 * (t12 * t2 - c6 * t7) + s2 * (t10 * t1 + s6 * t3),
-            q3 * t13 + p.d6 * (t14 - t0),
-            t15,
-            t6 * c6,
+            K::mul_add(
+                s2,
+                K::mul_add(s6, t3, t12 * t1),
+                c2 * (K::neg_mul_add(c6, t6, t11 * t2)),
+            ),
+            K::mul_add(p.d6, K::mul_add(t8, c6, -t0), q3 * t13),
+            t14,
+            t10 * c6,
             -p.d6 * s6,
             0.0,
         ],
-        [-t16 * s4 * t2 - s2 * (q3 * t17 + c5 * t2), q3 * t18, c5, 0.0, 0.0, 0.0],
-        [-t16 * c6 - s2 * t8, t0 - t14, 0.0, -s5 * c6, s6, 0.0],
-        [t16 * s6 - s2 * t13, t11, 0.0, t15, c6, 0.0],
-        [c2 * c5 - s2 * t18, -t17, 0.0, c5, 0.0, 1.0],
+        [
+            K::neg_mul_add(s2, K::mul_add(c5, t2, q3 * t16), -t15 * s4 * t2),
+            q3 * t17,
+            c5,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            K::neg_mul_add(s2, t7, -t15 * c6),
+            K::neg_mul_add(t8, c6, t0),
+            0.0,
+            -s5 * c6,
+            s6,
+            0.0,
+        ],
+        [K::neg_mul_add(s2, t13, t15 * s6), t9, 0.0, t14, c6, 0.0],
+        [K::neg_mul_add(s2, t17, c2 * c5), -t16, 0.0, c5, 0.0, 1.0],
     ]
 }
 

@@ -249,60 +249,144 @@ pub fn fk_all(q: &[f64; DOF], p: &Params) -> [[[f64; 4]; 4]; DOF] {
 }
 
 /// The geometric Jacobian of frame 6 in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint.
-#[allow(clippy::approx_constant)]
 pub fn jacobian(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_portable(q, p)
+}
+
+/// [`jacobian`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Portable>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx>(q, p)
+}
+
+/// [`jacobian`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [q1, q2, q3, q4, q5, _] = *q;
-    let ([s1, s2, s23, s234, s5], [c1, c2, c23, c234, c5]) = sin_cos([
+    let ([s1, s2, s23, s234, s5], [c1, c2, c23, c234, c5]) = K::sin_cos([
         q1,
         q2,
         q2 + q3,
         q2 + q3 + q4,
         q5,
     ]);
-    let t0 = p.d6 * c5;
-    let t1 = p.d4 + t0;
-    let t2 = p.a3 * c23;
-    let t3 = c234 * s5;
-    let t4 = p.d5 * s234;
-    let t5 = p.a2 * c2 + t2 - p.d6 * t3 + t4;
-    let t6 = p.a3 * s23;
+    let t0 = K::mul_add(p.d6, c5, p.d4);
+    let t1 = c234 * s5;
+    let t2 = K::mul_add(
+        p.d5,
+        s234,
+        K::neg_mul_add(p.d6, t1, K::mul_add(p.a3, c23, p.a2 * c2)),
+    );
+    let t3 = s234 * s5;
+    let t4 = K::neg_mul_add(
+        p.d6,
+        t3,
+        K::neg_mul_add(p.d5, c234, K::mul_add(p.a3, s23, p.a2 * s2)),
+    );
+    let t5 = p.a3 * s23;
+    let t6 = K::neg_mul_add(p.d6, t3, K::neg_mul_add(p.d5, c234, t5));
     let t7 = p.d5 * c234;
-    let t8 = s234 * s5;
-    let t9 = p.d6 * t8;
-    let t10 = p.a2 * s2 + t6 - t7 - t9;
-    let t11 = t6 - t7 - t9;
-    let t12 = t7 + t9;
-    let t13 = c1 * c5;
-    let t14 = s1 * c5;
+    let t8 = K::mul_add(p.d6, t3, t7);
+    let t9 = c1 * c5;
+    let t10 = s1 * c5;
+    let t11 = p.a3 * c23;
+    let t12 = p.d5 * s234;
+    let t13 = p.d6 * c5;
     [
         [
-            c1 * t1 - s1 * t5,
-            -c1 * t10,
-            -c1 * t11,
-            c1 * t12,
-            -p.d6 * (t13 * c234 + s1 * s5),
+            K::neg_mul_add(s1, t2, c1 * t0),
+            -c1 * t4,
+            -c1 * t6,
+            c1 * t8,
+            -p.d6 * (K::mul_add(s1, s5, t9 * c234)),
             0.0,
         ],
         [
-            c1 * t5 + s1 * t1,
-            -s1 * t10,
-            -s1 * t11,
-            s1 * t12,
-            p.d6 * (c1 * s5 - t14 * c234),
+            K::mul_add(s1, t0, c1 * t2),
+            -s1 * t4,
+            -s1 * t6,
+            s1 * t8,
+            p.d6 * (K::neg_mul_add(t10, c234, c1 * s5)),
             0.0,
         ],
-        [0.0, t5, t2 - p.d6 * t3 + t4, t4 - p.d6 * t3, -t0 * s234, 0.0],
-        [0.0, s1, s1, s1, c1 * s234, t14 - c1 * t3],
-        [0.0, -c1, -c1, -c1, s1 * s234, -t13 - s1 * t3],
-        [1.0, 0.0, 0.0, 0.0, -c234, -t8],
+        [
+            0.0,
+            t2,
+            K::mul_add(p.d5, s234, K::neg_mul_add(p.d6, t1, t11)),
+            K::neg_mul_add(p.d6, t1, t12),
+            -t13 * s234,
+            0.0,
+        ],
+        [0.0, s1, s1, s1, c1 * s234, K::neg_mul_add(c1, t1, t10)],
+        [0.0, -c1, -c1, -c1, s1 * s234, K::neg_mul_add(s1, t1, -t9)],
+        [1.0, 0.0, 0.0, 0.0, -c234, -t3],
     ]
 }
 
 /// The geometric Jacobian of frame 6, expressed in frame 6.
-#[allow(clippy::approx_constant)]
 pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { jacobian_end_avx512(q, p) },
+        Simd::Avx2 => return unsafe { jacobian_end_avx2(q, p) },
+        Simd::Portable => {}
+    }
+    jacobian_end_portable(q, p)
+}
+
+/// [`jacobian_end`] with its portable body, whatever the CPU.
+#[doc(hidden)]
+#[inline]
+pub fn jacobian_end_portable(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Portable>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX2 and FMA, its sines and cosines four angles a register: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn jacobian_end_avx2(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx>(q, p)
+}
+
+/// [`jacobian_end`] with its body compiled for AVX-512F, AVX2 and FMA, its sines and cosines eight angles a register: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn jacobian_end_avx512(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
+    jacobian_end_body::<Avx512>(q, p)
+}
+
+/// The body of [`jacobian_end`], its sines, cosines and fused products by the kernel of `K`: `Portable` (the module's `sin_cos`, products and sums apart), `Avx` or `Avx512`.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn jacobian_end_body<K: Kernel>(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
     let [_, q2, q3, q4, q5, q6] = *q;
-    let ([_, _, s234, s34, s4, s5, s6], [c2, c23, c234, c34, c4, c5, c6]) = sin_cos([
+    let ([_, _, s234, s34, s4, s5, s6], [c2, c23, c234, c34, c4, c5, c6]) = K::sin_cos([
         q2,
         q2 + q3,
         q2 + q3 + q4,
@@ -311,37 +395,51 @@ pub fn jacobian_end(q: &[f64; DOF], p: &Params) -> [[f64; DOF]; 6] {
         q5,
         q6,
     ]);
-    let t0 = p.a2 * c2 + p.a3 * c23 + p.d5 * s234;
-    let t1 = c234 * (p.d6 + p.d4 * c5) - s5 * t0;
-    let t2 = s234 * (p.d4 + p.d6 * c5);
+    let t0 = K::mul_add(p.d5, s234, K::mul_add(p.a3, c23, p.a2 * c2));
+    let t1 = K::neg_mul_add(s5, t0, c234 * (K::mul_add(p.d4, c5, p.d6)));
+    let t2 = s234 * (K::mul_add(p.d6, c5, p.d4));
     let t3 = c5 * c6;
-    let t4 = p.a3 * s4;
-    let t5 = p.d5 + p.a2 * s34 + t4;
+    let t4 = K::mul_add(p.a3, s4, K::mul_add(p.a2, s34, p.d5));
+    let t5 = K::neg_mul_add(p.d6, s5, K::mul_add(p.a3, c4, p.a2 * c34));
     let t6 = p.d6 * s5;
-    let t7 = p.a2 * c34 + p.a3 * c4 - t6;
-    let t8 = p.d5 * t3;
-    let t9 = c5 * s6;
-    let t10 = s5 * c6;
+    let t7 = p.d5 * t3;
+    let t8 = c5 * s6;
+    let t9 = s5 * c6;
     [
         [
-            c6 * t1 - t2 * s6,
-            t3 * t5 + s6 * t7,
-            p.a3 * (c4 * s6 + s4 * t3) + t8 - t6 * s6,
-            t8 - t6 * s6,
+            K::neg_mul_add(t2, s6, c6 * t1),
+            K::mul_add(s6, t5, t3 * t4),
+            K::neg_mul_add(
+                t6,
+                s6,
+                K::mul_add(p.d5, t3, p.a3 * (K::mul_add(s4, t3, c4 * s6))),
+            ),
+            K::neg_mul_add(t6, s6, t7),
             -p.d6 * c6,
             0.0,
         ],
         [
-            -t2 * c6 - s6 * t1,
-            c6 * t7 - t9 * t5,
-            p.a3 * (c4 * c6 - s4 * t9) - p.d5 * t9 - t6 * c6,
-            -p.d5 * t9 - t6 * c6,
+            K::neg_mul_add(s6, t1, -t2 * c6),
+            K::neg_mul_add(t8, t4, c6 * t5),
+            K::neg_mul_add(
+                t6,
+                c6,
+                K::neg_mul_add(p.d5, t8, p.a3 * (K::neg_mul_add(s4, t8, c4 * c6))),
+            ),
+            K::neg_mul_add(t6, c6, -p.d5 * t8),
             p.d6 * s6,
             0.0,
         ],
-        [-p.d4 * c234 * s5 - c5 * t0, -s5 * t5, -s5 * (p.d5 + t4), -p.d5 * s5, 0.0, 0.0],
-        [c234 * s6 + s234 * t3, t10, t10, t10, -s6, 0.0],
-        [c234 * c6 - s234 * t9, -s5 * s6, -s5 * s6, -s5 * s6, -c6, 0.0],
+        [
+            K::neg_mul_add(c5, t0, -p.d4 * c234 * s5),
+            -s5 * t4,
+            -s5 * (K::mul_add(p.a3, s4, p.d5)),
+            -p.d5 * s5,
+            0.0,
+            0.0,
+        ],
+        [K::mul_add(s234, t3, c234 * s6), t9, t9, t9, -s6, 0.0],
+        [K::neg_mul_add(s234, t8, c234 * c6), -s5 * s6, -s5 * s6, -s5 * s6, -c6, 0.0],
         [-s234 * s5, c5, c5, c5, 0.0, 1.0],
     ]
 }

@@ -3,7 +3,8 @@
 //! crate's `single` set), against the numeric oracle and against the scalar functions, at random
 //! configurations and parameters. Each body runs explicitly: the portable one, and the AVX2 and
 //! FMA one and the AVX-512 one (`2 * LANES` lanes) where the CPU has them, as well as the
-//! dispatched function; the scalar `fk_with`'s three bodies too (portable, AVX2, AVX-512).
+//! dispatched function; the three bodies (portable, AVX2, AVX-512) of the scalar `fk_with`,
+//! `jacobian` and `jacobian_end` too.
 //! Batches of 0, 1, `LANES ± 1`, `2 * LANES ± 1` and 1000 configurations (with a tail shorter
 //! than a group), and a length mismatch panics. The dynamic model's batch functions (`inverse_dynamics_many`,
 //! `gravity_many`, `mass_matrix_many` and their `_with_many` forms) likewise, against the
@@ -70,6 +71,37 @@ macro_rules! robot_test {
                             let wide = flat(&unsafe { g::fk_with_avx512(qi, &params) });
                             prop_assert!(close(&wide, &want, 1e-12 * tols[i]), "fk_with_avx512 #{i}: {wide:?} vs {want:?}");
                             prop_assert!(close(&wide, &portable, 1e-15 * tols[i]), "fk_with_avx512 #{i} vs portable");
+                        }
+                        // The scalar Jacobians' bodies likewise: the portable one against the
+                        // oracle (`jacobian`) and the dispatched one (`jacobian_end`, which
+                        // `tests/oracle.rs` checks against the oracle), every body against it.
+                        type Jac = fn(&[f64; DOF], &g::Params) -> [[f64; DOF]; 6];
+                        let mut jacobians: Vec<(&str, Jac, Jac)> =
+                            vec![("portable", g::jacobian_portable, g::jacobian_end_portable)];
+                        #[cfg(target_arch = "x86_64")]
+                        if avx2() {
+                            // SAFETY: the CPU has AVX2 and FMA.
+                            jacobians.push(("avx2", |q, p| unsafe { g::jacobian_avx2(q, p) }, |q, p| unsafe {
+                                g::jacobian_end_avx2(q, p)
+                            }));
+                        }
+                        #[cfg(target_arch = "x86_64")]
+                        if avx512() {
+                            // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                            jacobians.push(("avx512", |q, p| unsafe { g::jacobian_avx512(q, p) }, |q, p| unsafe {
+                                g::jacobian_end_avx512(q, p)
+                            }));
+                        }
+                        let want: Vec<f64> = {
+                            let columns = chain.jacobian(qi);
+                            (0..6).flat_map(|r| columns.iter().map(move |c| c[r])).collect()
+                        };
+                        let (base, end) = (flat(&g::jacobian_portable(qi, &params)), flat(&g::jacobian_end_portable(qi, &params)));
+                        prop_assert!(close(&base, &want, 1e-12 * tols[i]), "jacobian_portable #{i}: {base:?} vs {want:?}");
+                        prop_assert!(close(&end, &flat(&g::jacobian_end(qi, &params)), 1e-15 * tols[i]), "jacobian_end_portable #{i}");
+                        for (body, j, je) in &jacobians {
+                            prop_assert!(close(&flat(&j(qi, &params)), &base, 1e-15 * tols[i]), "jacobian_{body} #{i} vs portable");
+                            prop_assert!(close(&flat(&je(qi, &params)), &end, 1e-15 * tols[i]), "jacobian_end_{body} #{i} vs portable");
                         }
                     }
 

@@ -194,8 +194,10 @@ pub fn module_tokens(model: &Model, opts: &Settings) -> TokenStream {
             " The geometric Jacobian of frame {end} in the base frame 0: rows `vx, vy, vz, wx, wy, wz`, one column a joint."
         );
         let doce = format!(" The geometric Jacobian of frame {end}, expressed in frame {end}.");
-        items.extend(function(kin, opts, &format_ident!("jacobian"), &doc0, Output::Jacobian(j0)));
-        items.extend(function(kin, opts, &format_ident!("jacobian_end"), &doce, Output::Jacobian(je)));
+        for (name, doc, j) in [("jacobian", doc0, j0), ("jacobian_end", doce, je)] {
+            let name = format_ident!("{name}");
+            items.extend(function_dispatched(kin, opts, &name, &doc, TokenStream::new(), Output::Jacobian(j)));
+        }
     }
     let mut support = TokenStream::new();
     if opts.ik {

@@ -1940,10 +1940,16 @@ pub mod support {
     pub trait Kernel {
         /// The sine and cosine of each angle.
         fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]);
-        /// `a·b + c`.
-        fn mul_add(a: f64, b: f64, c: f64) -> f64;
-        /// `c − a·b`.
-        fn neg_mul_add(a: f64, b: f64, c: f64) -> f64;
+        /// `a·b + c`, fused (one FMA instruction in the bodies compiled for FMA).
+        #[inline(always)]
+        fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+            a.mul_add(b, c)
+        }
+        /// `c − a·b`, fused.
+        #[inline(always)]
+        fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
+            (-a).mul_add(b, c)
+        }
     }
 
     /// The module's `sin_cos`, on the scalar unit (vectorised by the compiler as it can);
@@ -1983,20 +1989,12 @@ pub mod support {
         (s, c)
     }
 
-    /// Four angles a register; products fused (one FMA instruction in the AVX2 bodies).
+    /// Four angles a register; products fused.
     #[cfg(target_arch = "x86_64")]
     impl Kernel for Avx {
         #[inline(always)]
         fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
             sin_cos_in::<Avx, 4, N>(x)
-        }
-        #[inline(always)]
-        fn mul_add(a: f64, b: f64, c: f64) -> f64 {
-            a.mul_add(b, c)
-        }
-        #[inline(always)]
-        fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
-            (-a).mul_add(b, c)
         }
     }
 
@@ -2006,14 +2004,6 @@ pub mod support {
         #[inline(always)]
         fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
             sin_cos_in::<Avx512, 8, N>(x)
-        }
-        #[inline(always)]
-        fn mul_add(a: f64, b: f64, c: f64) -> f64 {
-            a.mul_add(b, c)
-        }
-        #[inline(always)]
-        fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
-            (-a).mul_add(b, c)
         }
     }
 

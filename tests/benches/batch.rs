@@ -35,6 +35,12 @@ use std::time::{Duration, Instant};
 /// The batch size.
 const N: usize = 1024;
 
+/// The `N` configurations every row times: each joint through [-3.1, 3.2], in a pattern the
+/// compiler cannot fold.
+fn configs<const D: usize>() -> Vec<[f64; D]> {
+    (0..N).map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1)).collect()
+}
+
 macro_rules! robots {
     ($c:expr, $($name:ident),*) => {$(
         {
@@ -42,9 +48,7 @@ macro_rules! robots {
             let params = kin.robot.defaults();
             let kc = k_chain(&kin.robot, &params, true);
             const DOF: usize = generated::$name::DOF;
-            let q: Vec<[f64; DOF]> = (0..N)
-                .map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1))
-                .collect();
+            let q: Vec<[f64; DOF]> = configs();
             let q32: Vec<[f32; DOF]> = q.iter().map(|q| q.map(|x| x as f32)).collect();
             let mut out = vec![[[0.0; 4]; 4]; N];
             let mut out32 = vec![[[0.0f32; 4]; 4]; N];
@@ -102,8 +106,7 @@ macro_rules! robots {
 /// per configuration.
 fn spheres(c: &mut Criterion) {
     use dhgen_tests::generated::{spheres::panda_spheres as g, spheres_single::panda_spheres as s};
-    let q: Vec<[f64; 7]> =
-        (0..N).map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1)).collect();
+    let q: Vec<[f64; 7]> = configs();
     let q32: Vec<[f32; 7]> = q.iter().map(|q| q.map(|x| x as f32)).collect();
     let mut out = vec![[[0.0; 3]; 59]; N];
     let mut out32 = vec![[[0.0f32; 3]; 59]; N];
@@ -137,9 +140,7 @@ fn scaling(c: &mut Criterion) {
         ($($m:ident),*) => {$(
             {
                 const DOF: usize = chains::$m::DOF;
-                let q: Vec<[f64; DOF]> = (0..N)
-                    .map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1))
-                    .collect();
+                let q: Vec<[f64; DOF]> = configs();
                 let mut out = vec![[[0.0; 4]; 4]; N];
                 g.bench_function(concat!("fk_many/", stringify!($m)), |b| {
                     b.iter(|| chains::$m::fk_many(black_box(&q), &mut out))
@@ -196,9 +197,7 @@ macro_rules! side_by_side {
     ($($name:ident),*) => {$(
         {
             const DOF: usize = generated::$name::DOF;
-            let q: Vec<[f64; DOF]> = (0..N)
-                .map(|k| std::array::from_fn(|i| ((k * 7 + i * 13) % 97) as f64 * 0.065 - 3.1))
-                .collect();
+            let q: Vec<[f64; DOF]> = configs();
             let q32: Vec<[f32; DOF]> = q.iter().map(|q| q.map(|x| x as f32)).collect();
             let (mut loop_out, mut fk_out, mut many_out) =
                 (vec![[[0.0; 4]; 4]; N], vec![[[0.0; 4]; 4]; N], vec![[[0.0; 4]; 4]; N]);

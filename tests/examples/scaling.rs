@@ -42,19 +42,22 @@ struct Measured {
     many: f64,
 }
 
-/// The best per-call time of `f` over a few batches.
-fn time_per_call(mut f: impl FnMut()) -> Duration {
-    let calls = 20_000u32;
+/// The best time a call of `f`, in seconds, over 7 runs of `calls` calls.
+fn seconds_per_call(calls: u32, mut f: impl FnMut()) -> f64 {
     (0..7)
         .map(|_| {
             let t = Instant::now();
             for _ in 0..calls {
                 f();
             }
-            t.elapsed() / calls
+            t.elapsed().as_secs_f64() / f64::from(calls)
         })
-        .min()
-        .expect("batches")
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The best per-call time of `f` over a few batches of calls.
+fn time_per_call(f: impl FnMut()) -> Duration {
+    Duration::from_secs_f64(seconds_per_call(20_000, f))
 }
 
 /// The batch of `fk_many`.
@@ -68,17 +71,10 @@ type FkMany<const D: usize> = fn(&[[f64; D]], &mut [[[f64; 4]; 4]]);
 fn time_per_config<const D: usize>(q: &[f64], fk_many: FkMany<D>) -> f64 {
     let qs: Vec<[f64; D]> = (0..BATCH).map(|k| std::array::from_fn(|i| q[i] + 1e-3 * k as f64)).collect();
     let mut out = vec![[[0.0; 4]; 4]; BATCH];
-    let runs = 200u32;
-    (0..7)
-        .map(|_| {
-            let t = Instant::now();
-            for _ in 0..runs {
-                fk_many(black_box(&qs), &mut out);
-                black_box(&out);
-            }
-            t.elapsed().as_secs_f64() / f64::from(runs) / BATCH as f64
-        })
-        .fold(f64::INFINITY, f64::min)
+    seconds_per_call(200, || {
+        fk_many(black_box(&qs), &mut out);
+        black_box(&out);
+    }) / BATCH as f64
 }
 
 /// `time_per_config` of the chain `name`'s `fk_many` (each module has its own `DOF`: one arm a

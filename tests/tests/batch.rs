@@ -4,12 +4,12 @@
 //! configurations and parameters. Each body runs explicitly: the portable one, and the AVX2 and
 //! FMA one and the AVX-512 one (`2 * LANES` lanes) where the CPU has them, as well as the
 //! dispatched function; the three bodies (portable, AVX2, AVX-512) of the scalar `fk_with`,
-//! `jacobian` and `jacobian_end` too.
-//! Batches of 0, 1, `LANES ± 1`, `2 * LANES ± 1` and 1000 configurations (with a tail shorter
-//! than a group), and a length mismatch panics. The dynamic model's batch functions (`inverse_dynamics_many`,
-//! `gravity_many`, `mass_matrix_many` and their `_with_many` forms) likewise, against the
-//! numeric RNEA and the scalar functions, on every robot with inertial data. Angles beyond the
-//! kernel's limit go to the library, configuration by configuration.
+//! `jacobian` and `jacobian_end` too. Batches of 0, 1, `LANES ± 1`, `2 * LANES ± 1` and 1000
+//! configurations (with a tail shorter than a group), and a length mismatch panics. The dynamic
+//! model's batch functions (`inverse_dynamics_many`, `gravity_many`, `mass_matrix_many` and
+//! their `_with_many` forms) likewise, against the numeric RNEA and the scalar functions, on
+//! every robot with inertial data. Angles beyond the kernel's limit go to the library,
+//! configuration by configuration.
 use dhgen::robot::FrameRef;
 use dhgen_tests::generated::single;
 use dhgen_tests::{avx2, avx512, derive, inputs, oracle, root, stroke};
@@ -51,55 +51,50 @@ macro_rules! robot_test {
                     let params = g::Params::from_array(p.clone().try_into().unwrap());
                     let tols: Vec<f64> = q.iter().map(|q| chain.scale() + stroke(&robot, q)).collect();
 
-                    // The scalar `fk_with`'s bodies: portable, and AVX2 and AVX-512 (its angles in
-                    // vector registers, its products fused) where the CPU has them, against the
-                    // oracle and each other.
+                    // The scalar bodies of `fk_with`, `jacobian` and `jacobian_end`: portable, and
+                    // AVX2 and AVX-512 (their angles in vector registers, their products fused)
+                    // where the CPU has them. The portable `fk_with` and `jacobian` against the
+                    // oracle, the portable `jacobian_end` against the dispatched one (which
+                    // `tests/oracle.rs` checks against the oracle), and every other body against
+                    // the oracle (`fk_with`) and the portable one.
+                    type Fk = fn(&[f64; DOF], &g::Params) -> [[f64; 4]; 4];
+                    type Jac = fn(&[f64; DOF], &g::Params) -> [[f64; DOF]; 6];
+                    let mut scalar_bodies: Vec<(&str, Fk, Jac, Jac)> = Vec::new();
+                    #[cfg(target_arch = "x86_64")]
+                    if avx2() {
+                        // SAFETY (each): the CPU has AVX2 and FMA.
+                        scalar_bodies.push((
+                            "avx2",
+                            |q, p| unsafe { g::fk_with_avx2(q, p) },
+                            |q, p| unsafe { g::jacobian_avx2(q, p) },
+                            |q, p| unsafe { g::jacobian_end_avx2(q, p) },
+                        ));
+                    }
+                    #[cfg(target_arch = "x86_64")]
+                    if avx512() {
+                        // SAFETY (each): the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                        scalar_bodies.push((
+                            "avx512",
+                            |q, p| unsafe { g::fk_with_avx512(q, p) },
+                            |q, p| unsafe { g::jacobian_avx512(q, p) },
+                            |q, p| unsafe { g::jacobian_end_avx512(q, p) },
+                        ));
+                    }
                     for (i, qi) in q.iter().enumerate().take(200) {
                         let want: Vec<f64> = chain.fk_end(qi).transpose().iter().copied().collect();
                         let portable = flat(&g::fk_with_portable(qi, &params));
                         prop_assert!(close(&portable, &want, 1e-12 * tols[i]), "fk_with_portable #{i}: {portable:?} vs {want:?}");
-                        #[cfg(target_arch = "x86_64")]
-                        if avx2() {
-                            // SAFETY: the CPU has AVX2 and FMA.
-                            let avx = flat(&unsafe { g::fk_with_avx2(qi, &params) });
-                            prop_assert!(close(&avx, &want, 1e-12 * tols[i]), "fk_with_avx2 #{i}: {avx:?} vs {want:?}");
-                            prop_assert!(close(&avx, &portable, 1e-15 * tols[i]), "fk_with_avx2 #{i} vs portable");
-                        }
-                        #[cfg(target_arch = "x86_64")]
-                        if avx512() {
-                            // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
-                            let wide = flat(&unsafe { g::fk_with_avx512(qi, &params) });
-                            prop_assert!(close(&wide, &want, 1e-12 * tols[i]), "fk_with_avx512 #{i}: {wide:?} vs {want:?}");
-                            prop_assert!(close(&wide, &portable, 1e-15 * tols[i]), "fk_with_avx512 #{i} vs portable");
-                        }
-                        // The scalar Jacobians' bodies likewise: the portable one against the
-                        // oracle (`jacobian`) and the dispatched one (`jacobian_end`, which
-                        // `tests/oracle.rs` checks against the oracle), every body against it.
-                        type Jac = fn(&[f64; DOF], &g::Params) -> [[f64; DOF]; 6];
-                        let mut jacobians: Vec<(&str, Jac, Jac)> =
-                            vec![("portable", g::jacobian_portable, g::jacobian_end_portable)];
-                        #[cfg(target_arch = "x86_64")]
-                        if avx2() {
-                            // SAFETY: the CPU has AVX2 and FMA.
-                            jacobians.push(("avx2", |q, p| unsafe { g::jacobian_avx2(q, p) }, |q, p| unsafe {
-                                g::jacobian_end_avx2(q, p)
-                            }));
-                        }
-                        #[cfg(target_arch = "x86_64")]
-                        if avx512() {
-                            // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
-                            jacobians.push(("avx512", |q, p| unsafe { g::jacobian_avx512(q, p) }, |q, p| unsafe {
-                                g::jacobian_end_avx512(q, p)
-                            }));
-                        }
-                        let want: Vec<f64> = {
+                        let want_jacobian: Vec<f64> = {
                             let columns = chain.jacobian(qi);
                             (0..6).flat_map(|r| columns.iter().map(move |c| c[r])).collect()
                         };
                         let (base, end) = (flat(&g::jacobian_portable(qi, &params)), flat(&g::jacobian_end_portable(qi, &params)));
-                        prop_assert!(close(&base, &want, 1e-12 * tols[i]), "jacobian_portable #{i}: {base:?} vs {want:?}");
+                        prop_assert!(close(&base, &want_jacobian, 1e-12 * tols[i]), "jacobian_portable #{i}: {base:?} vs {want_jacobian:?}");
                         prop_assert!(close(&end, &flat(&g::jacobian_end(qi, &params)), 1e-15 * tols[i]), "jacobian_end_portable #{i}");
-                        for (body, j, je) in &jacobians {
+                        for (body, fk, j, je) in &scalar_bodies {
+                            let got = flat(&fk(qi, &params));
+                            prop_assert!(close(&got, &want, 1e-12 * tols[i]), "fk_with_{body} #{i}: {got:?} vs {want:?}");
+                            prop_assert!(close(&got, &portable, 1e-15 * tols[i]), "fk_with_{body} #{i} vs portable");
                             prop_assert!(close(&flat(&j(qi, &params)), &base, 1e-15 * tols[i]), "jacobian_{body} #{i} vs portable");
                             prop_assert!(close(&flat(&je(qi, &params)), &end, 1e-15 * tols[i]), "jacobian_end_{body} #{i} vs portable");
                         }

@@ -2913,18 +2913,31 @@ pub mod support {
         }
         let groups = inputs.map(|input| input.as_chunks::<L>());
         let (outs, rest_out) = out.as_chunks_mut::<L>();
-        for (g, o) in outs.iter_mut().enumerate() {
-            f(core::array::from_fn(|k| &groups[k].0[g]), o);
-        }
-        if let Some(&filler) = rest_out.first() {
-            let padded: [[I; L]; K] = core::array::from_fn(|k| {
-                let rest = groups[k].1;
-                let mut group = [rest[rest.len() - 1]; L];
-                group[..rest.len()].copy_from_slice(rest);
-                group
+        let mut tail = rest_out
+            .first()
+            .map(|&filler| {
+                let padded: [[I; L]; K] = core::array::from_fn(|k| {
+                    let rest = groups[k].1;
+                    let mut group = [rest[rest.len() - 1]; L];
+                    group[..rest.len()].copy_from_slice(rest);
+                    group
+                });
+                (padded, [filler; L])
             });
-            let mut o = [filler; L];
-            f(core::array::from_fn(|k| &padded[k]), &mut o);
+        let whole = outs
+            .iter_mut()
+            .enumerate()
+            .map(|(g, o)| (core::array::from_fn(|k| &groups[k].0[g]), o));
+        let padded = tail
+            .as_mut()
+            .map(|(i, o)| {
+                let i = &*i;
+                (core::array::from_fn(move |k| &i[k]), o)
+            });
+        for (i, o) in whole.chain(padded) {
+            f(i, o);
+        }
+        if let Some((_, o)) = tail {
             rest_out.copy_from_slice(&o[..rest_out.len()]);
         }
     }

@@ -882,6 +882,11 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             }
         });
     }
+    // `batch_states` calls `f` at one place, for the whole groups and the padded last one
+    // alike: called at two, the lanes body (hundreds of instructions) stayed out of line, a call
+    // and a stack frame a group. Measured on the PUMA 560's AVX-512 `fk_many`: 4.3% faster at
+    // the median of 41 interleaved rounds, three runs (1.3-8.8% from the sixth-lowest round to
+    // the sixth-highest).
     out.extend(quote! {
         /// Joint `j` of a group of configurations, as lanes.
         #[inline(always)]
@@ -918,18 +923,27 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             }
             let groups = inputs.map(|input| input.as_chunks::<L>());
             let (outs, rest_out) = out.as_chunks_mut::<L>();
-            for (g, o) in outs.iter_mut().enumerate() {
-                f(core::array::from_fn(|k| &groups[k].0[g]), o);
-            }
-            if let Some(&filler) = rest_out.first() {
+            let mut tail = rest_out.first().map(|&filler| {
                 let padded: [[I; L]; K] = core::array::from_fn(|k| {
                     let rest = groups[k].1;
                     let mut group = [rest[rest.len() - 1]; L];
                     group[..rest.len()].copy_from_slice(rest);
                     group
                 });
-                let mut o = [filler; L];
-                f(core::array::from_fn(|k| &padded[k]), &mut o);
+                (padded, [filler; L])
+            });
+            let whole = outs
+                .iter_mut()
+                .enumerate()
+                .map(|(g, o)| (core::array::from_fn(|k| &groups[k].0[g]), o));
+            let padded = tail.as_mut().map(|(i, o)| {
+                let i = &*i;
+                (core::array::from_fn(move |k| &i[k]), o)
+            });
+            for (i, o) in whole.chain(padded) {
+                f(i, o);
+            }
+            if let Some((_, o)) = tail {
                 rest_out.copy_from_slice(&o[..rest_out.len()]);
             }
         }

@@ -2747,16 +2747,22 @@ pub mod support {
         fn sin_cos(self) -> (Self, Self);
         /// The sine and cosine of every lane by the library.
         fn sin_cos_library(self) -> (Self, Self);
-        /// The sine and cosine of every lane of every angle, by the kernel; an angle with a lane of magnitude 1e5 or more, infinite or NaN goes to the library's `sin` and `cos` (tested after the kernel's arithmetic of all angles, out of line: the results stay in registers).
+        /// The sine and cosine of every lane of every angle, by the kernel; an angle with a lane of magnitude 1e5 or more, infinite or NaN goes to the library's `sin` and `cos` (tested after the kernel's arithmetic of all angles, all at once, then out of line: the results stay in registers).
         #[inline(always)]
         fn sin_cos_all<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
             let (mut s, mut c) = (x, x);
             for k in 0..N {
                 (s[k], c[k]) = x[k].sin_cos();
             }
-            for k in 0..N {
-                if !x[k].small() {
-                    (s[k], c[k]) = sin_cos_cold(x[k]);
+            let mut small = true;
+            for v in &x {
+                small &= v.small();
+            }
+            if !small {
+                for k in 0..N {
+                    if !x[k].small() {
+                        (s[k], c[k]) = sin_cos_cold(x[k]);
+                    }
                 }
             }
             (s, c)

@@ -713,8 +713,11 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     let limit_value = if f32 { trig::LIMIT_F32 } else { trig::LIMIT };
     let limit = opts.float(limit_value);
     let lane_doc = format!(
-        " The sine and cosine of every lane of every angle, by the kernel; an angle with a lane of magnitude {limit_value:e} or more, infinite or NaN goes to the library's `sin` and `cos` (tested after the kernel's arithmetic of all angles, out of line: the results stay in registers)."
+        " The sine and cosine of every lane of every angle, by the kernel; an angle with a lane of magnitude {limit_value:e} or more, infinite or NaN goes to the library's `sin` and `cos` (tested after the kernel's arithmetic of all angles, all at once, then out of line: the results stay in registers)."
     );
+    // `sin_cos_all` tests its angles' lanes together, one branch (`&`, not `&&`): a branch an
+    // angle made the PUMA 560's AVX-512 `fk_many` 4% slower (the median of 41 interleaved rounds,
+    // seven runs: 1.3-7.2%).
     let (sin, cos) = match (opts.no_std, f32) {
         (true, true) => (quote!(libm::sinf), quote!(libm::cosf)),
         (true, false) => (quote!(libm::sin), quote!(libm::cos)),
@@ -771,9 +774,15 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
                 for k in 0..N {
                     (s[k], c[k]) = x[k].sin_cos();
                 }
-                for k in 0..N {
-                    if !x[k].small() {
-                        (s[k], c[k]) = sin_cos_cold(x[k]);
+                let mut small = true;
+                for v in &x {
+                    small &= v.small();
+                }
+                if !small {
+                    for k in 0..N {
+                        if !x[k].small() {
+                            (s[k], c[k]) = sin_cos_cold(x[k]);
+                        }
                     }
                 }
                 (s, c)

@@ -1909,8 +1909,8 @@ pub mod support {
     }
 
     /// The lanes' kernel on all the angles, `L` a register of `V` (the last one padded
-    /// with zeros), as [`Lane::sin_cos_all`]: a register with an angle beyond the
-    /// kernel's limit goes to the library.
+    /// with zeros): a register with an angle beyond the kernel's limit goes to the
+    /// library, after its kernel.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn sin_cos_in<V: Lane<L>, const L: usize, const N: usize>(
@@ -1921,7 +1921,11 @@ pub mod support {
             let n = (N - k).min(L);
             let mut lanes = [0.0; L];
             lanes[..n].copy_from_slice(&x[k..k + n]);
-            let ([vs], [vc]) = V::sin_cos_all([V::load(lanes)]);
+            let v = V::load(lanes);
+            let (mut vs, mut vc) = v.sin_cos();
+            if !v.small() {
+                (vs, vc) = sin_cos_cold(v);
+            }
             s[k..k + n].copy_from_slice(&vs.store()[..n]);
             c[k..k + n].copy_from_slice(&vc.store()[..n]);
         }

@@ -717,7 +717,9 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     );
     // `sin_cos_all` tests its angles' lanes together, one branch (`&`, not `&&`): a branch an
     // angle made the PUMA 560's AVX-512 `fk_many` 4% slower (the median of 41 interleaved rounds,
-    // seven runs: 1.3-7.2%).
+    // seven runs: 1.3-7.2%). The scalar bodies' `sin_cos_in` tests each register after its
+    // kernel, not through `sin_cos_all`: through it, the PUMA's scalar `fk` took 34-36 against
+    // 26-32 ns (the same instructions, the test moved ahead of the kernel).
     let (sin, cos) = match (opts.no_std, f32) {
         (true, true) => (quote!(libm::sinf), quote!(libm::cosf)),
         (true, false) => (quote!(libm::sin), quote!(libm::cos)),
@@ -1002,8 +1004,8 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             }
 
             /// The lanes' kernel on all the angles, `L` a register of `V` (the last one padded
-            /// with zeros), as [`Lane::sin_cos_all`]: a register with an angle beyond the
-            /// kernel's limit goes to the library.
+            /// with zeros): a register with an angle beyond the kernel's limit goes to the
+            /// library, after its kernel.
             #[cfg(target_arch = "x86_64")]
             #[inline(always)]
             fn sin_cos_in<V: Lane<L>, const L: usize, const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
@@ -1012,7 +1014,11 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
                     let n = (N - k).min(L);
                     let mut lanes = [0.0; L];
                     lanes[..n].copy_from_slice(&x[k..k + n]);
-                    let ([vs], [vc]) = V::sin_cos_all([V::load(lanes)]);
+                    let v = V::load(lanes);
+                    let (mut vs, mut vc) = v.sin_cos();
+                    if !v.small() {
+                        (vs, vc) = sin_cos_cold(v);
+                    }
                     s[k..k + n].copy_from_slice(&vs.store()[..n]);
                     c[k..k + n].copy_from_slice(&vc.store()[..n]);
                 }

@@ -63,7 +63,15 @@ fn main() {
     for path in &robots {
         println!("cargo:rerun-if-changed={}", path.display());
     }
-    compile_set(dhgen::Builder::new().trig(dhgen::emit::rust::Trig::Library).batch(false), &out, "library", &robots);
+    // Without their dynamic model (the library's trigonometry is what this set tests, and the
+    // dynamics read no sine the kinematics do not): most of a module with inertial data, and of
+    // the build's time.
+    compile_set(
+        dhgen::Builder::new().trig(dhgen::emit::rust::Trig::Library).batch(false).dynamics(false),
+        &out,
+        "library",
+        &robots,
+    );
     // In `f32` the dynamic model (most of a module with inertial data, and of the build's time)
     // of two robots only: the 6R arm and the SCARA.
     compile_set(dhgen::Builder::new().f32(true).dynamics(false), &out, "single", &robots);
@@ -87,7 +95,12 @@ fn main() {
     // And a Cartesian gantry with a spherical wrist, every joint limited: its closed form solves
     // the strokes first, each outside the main loop, so a stroke out of its limits ends the
     // whole solve (`tests/ik.rs`).
-    compile_set(dhgen::Builder::new().batch(false), &out, "wide", &[path, PathBuf::from("robots_extra/gantry.toml")]);
+    compile_set(
+        dhgen::Builder::new().batch(false).dynamics(false),
+        &out,
+        "wide",
+        &[path, PathBuf::from("robots_extra/gantry.toml")],
+    );
     write(&out.join("const_tables.rs"), &const_tables(&robots));
 
     // The URDF fixtures, each read from base_link to tool0: `tests/urdf.rs` checks the
@@ -99,7 +112,8 @@ fn main() {
         .chain([PathBuf::from("urdf/kr6r900.urdf")])
         .collect();
     urdfs.sort();
-    compile_set(dhgen::Builder::new().tip("tool0").batch(false), &out, "urdf", &urdfs);
+    // Their kinematics (their <inertial>s are the held-out check's, read by the interpreter).
+    compile_set(dhgen::Builder::new().tip("tool0").batch(false).dynamics(false), &out, "urdf", &urdfs);
     // Arms with fewer than six joints, from their vendors' URDFs: `tests/ik_few.rs` checks their
     // full-pose `ik` (the position reached, the nearest rotation) against the `k` crate.
     let few: Vec<PathBuf> =

@@ -286,8 +286,9 @@ enum Command {
         #[arg(long, value_name = "T1,T2,...", allow_hyphen_values = true, conflicts_with = "qdd")]
         tau: Option<String>,
         /// Print JSON: {"robot", "q", "qd", "qdd", "tau", "gravity", "mass_matrix", "d_tau_dq",
-        /// "d_tau_dqd", "coriolis_matrix"} (with --tau, "qdd" is what the torques give; the
-        /// derivatives of tau and C(q, qd) are rows by joint, from the symbolic model).
+        /// "d_tau_dqd", "coriolis_matrix"} (with --tau, "qdd" is what the torques give, and the
+        /// derivatives of the forward dynamics "d_qdd_dq", "d_qdd_dqd", "d_qdd_dtau" are added;
+        /// the derivatives and C(q, qd) are rows by joint, from the symbolic model).
         #[arg(long)]
         json: bool,
     },
@@ -879,10 +880,24 @@ fn dynamics(file: &RobotInput, at: &At, qd: Option<&str>, rates: Rates<'_>, json
         None => [Vec::new(), Vec::new(), Vec::new()],
     };
     if json {
-        let out = serde_json::json!({
+        let mut out = serde_json::json!({
             "robot": robot.name, "q": q, "qd": qd, "qdd": qdd, "tau": tau, "gravity": g, "mass_matrix": m,
             "d_tau_dq": dq, "d_tau_dqd": dqd, "coriolis_matrix": coriolis,
         });
+        if rates.tau.is_some() {
+            // ∂q̈/∂τ = M⁻¹ and ∂q̈/∂x = −M⁻¹ ∂τ/∂x at the q̈ the torques give.
+            let n = robot.dof();
+            let matrix = |rows: &[Vec<f64>]| nalgebra::DMatrix::from_fn(n, n, |i, j| rows[i][j]);
+            let minv = matrix(&m).cholesky().map(|c| c.inverse());
+            let rows = |x: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+                (0..n).map(|i| (0..n).map(|j| x[(i, j)]).collect()).collect()
+            };
+            if let (Some(minv), false) = (minv, dq.is_empty()) {
+                out["d_qdd_dq"] = serde_json::json!(rows(&(-&minv * matrix(&dq))));
+                out["d_qdd_dqd"] = serde_json::json!(rows(&(-&minv * matrix(&dqd))));
+                out["d_qdd_dtau"] = serde_json::json!(rows(&minv));
+            }
+        }
         println!("{out}");
         return Ok(());
     }

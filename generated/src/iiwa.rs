@@ -2264,7 +2264,9 @@ pub mod support {
             Output = Self,
         > + core::ops::Sub<
             Output = Self,
-        > + core::ops::Mul<Output = Self> + core::ops::Neg<Output = Self> {
+        > + core::ops::Mul<
+            Output = Self,
+        > + core::ops::Div<Output = Self> + core::ops::Neg<Output = Self> {
         /// The same value in every lane.
         fn splat(x: f64) -> Self;
         /// The lanes of an array.
@@ -2408,6 +2410,15 @@ pub mod support {
         fn mul(self, rhs: Self) -> Self {
             let (a, b) = (self.0, rhs.0);
             Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
+        }
+    }
+
+    impl core::ops::Div for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] / b[0], a[1] / b[1], a[2] / b[2], a[3] / b[3]])
         }
     }
 
@@ -2595,6 +2606,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm256_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx {
@@ -2818,6 +2836,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm512_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm512_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx512 {

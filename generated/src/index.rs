@@ -50,7 +50,8 @@ pub type IkFn = fn(&[f64], &[f64], &[f64]) -> Option<Vec<(Vec<f64>, u8)>>;
 /// over `(q, qd, tau, p)`.
 pub type InverseDynamicsFn = fn(&[f64], &[f64], &[f64], &[f64]) -> Option<Vec<f64>>;
 
-/// `inverse_dynamics_standard_with` over slices `(q, qd, qdd, beta, p)`.
+/// `inverse_dynamics_standard_with` over slices `(q, qd, qdd, beta, p)`; also
+/// `slotine_li_regressor_with` over `(q, qd, qdr, qddr, p)`.
 pub type StandardFn = fn(&[f64], &[f64], &[f64], &[f64], &[f64]) -> Option<Vec<f64>>;
 
 /// `coriolis_with` over slices `(q, qd, p)`.
@@ -75,8 +76,13 @@ pub struct Dynamics {
     pub coriolis_matrix: CoriolisFn,
     /// `forward_dynamics_with(q, qd, tau, p)`.
     pub forward_dynamics: InverseDynamicsFn,
+    /// `forward_dynamics_derivatives_with(q, qd, tau, p)`: `∂q̈/∂q`, `∂q̈/∂q̇` then
+    /// `∂q̈/∂τ = M⁻¹`, each row-major.
+    pub forward_dynamics_derivatives: InverseDynamicsFn,
     /// `regressor_with(q, qd, qdd, p)`, row-major (a row a joint, a column a base parameter).
     pub regressor: InverseDynamicsFn,
+    /// `slotine_li_regressor_with(q, qd, qdr, qddr, p)`, row-major.
+    pub slotine_li_regressor: StandardFn,
     /// `inverse_dynamics_standard_with(q, qd, qdd, beta, p)`.
     pub inverse_dynamics_standard: StandardFn,
     /// `BASE_VALUES`.
@@ -525,11 +531,30 @@ pub static ROBOTS: &[Robot] = &[
                     )
                     .to_vec(),
             ),
+            forward_dynamics_derivatives: |q, qd, tau, p| {
+                let [dq, dqd, minv] = panda::forward_dynamics_derivatives_with(
+                    q.try_into().ok()?,
+                    qd.try_into().ok()?,
+                    tau.try_into().ok()?,
+                    &panda::Params::from_array(p.try_into().ok()?),
+                );
+                Some([dq.concat(), dqd.concat(), minv.concat()].concat())
+            },
             regressor: |q, qd, qdd, p| Some(
                 panda::regressor_with(
                         q.try_into().ok()?,
                         qd.try_into().ok()?,
                         qdd.try_into().ok()?,
+                        &panda::Params::from_array(p.try_into().ok()?),
+                    )
+                    .concat(),
+            ),
+            slotine_li_regressor: |q, qd, qdr, qddr, p| Some(
+                panda::slotine_li_regressor_with(
+                        q.try_into().ok()?,
+                        qd.try_into().ok()?,
+                        qdr.try_into().ok()?,
+                        qddr.try_into().ok()?,
                         &panda::Params::from_array(p.try_into().ok()?),
                     )
                     .concat(),
@@ -867,11 +892,30 @@ pub static ROBOTS: &[Robot] = &[
                     )
                     .to_vec(),
             ),
+            forward_dynamics_derivatives: |q, qd, tau, p| {
+                let [dq, dqd, minv] = puma560::forward_dynamics_derivatives_with(
+                    q.try_into().ok()?,
+                    qd.try_into().ok()?,
+                    tau.try_into().ok()?,
+                    &puma560::Params::from_array(p.try_into().ok()?),
+                );
+                Some([dq.concat(), dqd.concat(), minv.concat()].concat())
+            },
             regressor: |q, qd, qdd, p| Some(
                 puma560::regressor_with(
                         q.try_into().ok()?,
                         qd.try_into().ok()?,
                         qdd.try_into().ok()?,
+                        &puma560::Params::from_array(p.try_into().ok()?),
+                    )
+                    .concat(),
+            ),
+            slotine_li_regressor: |q, qd, qdr, qddr, p| Some(
+                puma560::slotine_li_regressor_with(
+                        q.try_into().ok()?,
+                        qd.try_into().ok()?,
+                        qdr.try_into().ok()?,
+                        qddr.try_into().ok()?,
                         &puma560::Params::from_array(p.try_into().ok()?),
                     )
                     .concat(),
@@ -1079,11 +1123,30 @@ pub static ROBOTS: &[Robot] = &[
                     )
                     .to_vec(),
             ),
+            forward_dynamics_derivatives: |q, qd, tau, p| {
+                let [dq, dqd, minv] = rh5ah55::forward_dynamics_derivatives_with(
+                    q.try_into().ok()?,
+                    qd.try_into().ok()?,
+                    tau.try_into().ok()?,
+                    &rh5ah55::Params::from_array(p.try_into().ok()?),
+                );
+                Some([dq.concat(), dqd.concat(), minv.concat()].concat())
+            },
             regressor: |q, qd, qdd, p| Some(
                 rh5ah55::regressor_with(
                         q.try_into().ok()?,
                         qd.try_into().ok()?,
                         qdd.try_into().ok()?,
+                        &rh5ah55::Params::from_array(p.try_into().ok()?),
+                    )
+                    .concat(),
+            ),
+            slotine_li_regressor: |q, qd, qdr, qddr, p| Some(
+                rh5ah55::slotine_li_regressor_with(
+                        q.try_into().ok()?,
+                        qd.try_into().ok()?,
+                        qdr.try_into().ok()?,
+                        qddr.try_into().ok()?,
                         &rh5ah55::Params::from_array(p.try_into().ok()?),
                     )
                     .concat(),
@@ -1383,11 +1446,30 @@ pub static ROBOTS: &[Robot] = &[
                     )
                     .to_vec(),
             ),
+            forward_dynamics_derivatives: |q, qd, tau, p| {
+                let [dq, dqd, minv] = ur5::forward_dynamics_derivatives_with(
+                    q.try_into().ok()?,
+                    qd.try_into().ok()?,
+                    tau.try_into().ok()?,
+                    &ur5::Params::from_array(p.try_into().ok()?),
+                );
+                Some([dq.concat(), dqd.concat(), minv.concat()].concat())
+            },
             regressor: |q, qd, qdd, p| Some(
                 ur5::regressor_with(
                         q.try_into().ok()?,
                         qd.try_into().ok()?,
                         qdd.try_into().ok()?,
+                        &ur5::Params::from_array(p.try_into().ok()?),
+                    )
+                    .concat(),
+            ),
+            slotine_li_regressor: |q, qd, qdr, qddr, p| Some(
+                ur5::slotine_li_regressor_with(
+                        q.try_into().ok()?,
+                        qd.try_into().ok()?,
+                        qdr.try_into().ok()?,
+                        qddr.try_into().ok()?,
                         &ur5::Params::from_array(p.try_into().ok()?),
                     )
                     .concat(),

@@ -8526,6 +8526,147 @@ pub fn forward_dynamics_with(
     [x1, x2, x3, x4, x5, x6, x7]
 }
 
+/// The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and [`mass_matrix`], `M` factored as `L D Lᵀ`. At the default parameters.
+#[inline]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> [[[f64; DOF]; DOF]; 3] {
+    forward_dynamics_derivatives_with(q, qd, tau, &Params::DEFAULT)
+}
+
+/// The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and [`mass_matrix`], `M` factored as `L D Lᵀ`. With the given parameters.
+#[allow(clippy::approx_constant, clippy::too_many_lines)]
+pub fn forward_dynamics_derivatives_with(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+    p: &Params,
+) -> [[[f64; DOF]; DOF]; 3] {
+    let qdd = forward_dynamics_with(q, qd, tau, p);
+    let (dq, dqd) = inverse_dynamics_derivatives_with(q, qd, &qdd, p);
+    let m = mass_matrix_with(q, p);
+    let minv = inverse_ldlt(&m);
+    [neg_product(&minv, &dq), neg_product(&minv, &dqd), minv]
+}
+
+/// The inverse of a symmetric positive definite `m`, by `m = L D Lᵀ` (`L` unit lower
+/// triangular), then `L z = e_c` and `Lᵀ x = D⁻¹ z` for each column `c`.
+#[allow(clippy::needless_range_loop)]
+fn inverse_ldlt(m: &[[f64; DOF]; DOF]) -> [[f64; DOF]; DOF] {
+    let mut l = *m;
+    let mut d = [0.0; DOF];
+    for j in 0..DOF {
+        let mut dj = m[j][j];
+        for k in 0..j {
+            dj -= l[j][k] * l[j][k] * d[k];
+        }
+        d[j] = dj;
+        for i in j + 1..DOF {
+            let mut u = m[i][j];
+            for k in 0..j {
+                u -= l[i][k] * l[j][k] * d[k];
+            }
+            l[i][j] = u / dj;
+        }
+    }
+    let mut minv = [[0.0; DOF]; DOF];
+    for c in 0..DOF {
+        let mut x = [0.0; DOF];
+        for i in 0..DOF {
+            let mut z = if i == c { 1.0 } else { 0.0 };
+            for k in 0..i {
+                z -= l[i][k] * x[k];
+            }
+            x[i] = z;
+        }
+        for i in (0..DOF).rev() {
+            let mut v = x[i] / d[i];
+            for k in i + 1..DOF {
+                v -= l[k][i] * x[k];
+            }
+            x[i] = v;
+        }
+        for i in 0..DOF {
+            minv[i][c] = x[i];
+        }
+    }
+    minv
+}
+
+/// `−a b`.
+#[allow(clippy::needless_range_loop)]
+fn neg_product(a: &[[f64; DOF]; DOF], b: &[[f64; DOF]; DOF]) -> [[f64; DOF]; DOF] {
+    let mut out = [[0.0; DOF]; DOF];
+    for i in 0..DOF {
+        for j in 0..DOF {
+            let mut x = 0.0;
+            for k in 0..DOF {
+                x -= a[i][k] * b[k][j];
+            }
+            out[i][j] = x;
+        }
+    }
+    out
+}
+
+/// The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two velocities). At the default parameters.
+#[inline]
+pub fn slotine_li_regressor(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdr: &[f64; DOF],
+    qddr: &[f64; DOF],
+) -> [[f64; BASE]; DOF] {
+    slotine_li_regressor_with(q, qd, qdr, qddr, &Params::DEFAULT)
+}
+
+/// The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two velocities). With the given parameters.
+#[allow(clippy::approx_constant, clippy::too_many_lines)]
+pub fn slotine_li_regressor_with(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdr: &[f64; DOF],
+    qddr: &[f64; DOF],
+    p: &Params,
+) -> [[f64; BASE]; DOF] {
+    let zero = [0.0; DOF];
+    let plus: [f64; DOF] = core::array::from_fn(|i| qd[i] + qdr[i]);
+    let minus: [f64; DOF] = core::array::from_fn(|i| qd[i] - qdr[i]);
+    let mut y = regressor_with(q, &zero, qddr, p);
+    let (up, down) = (
+        regressor_with(q, &plus, &zero, p),
+        regressor_with(q, &minus, &zero, p),
+    );
+    for ((row, up), down) in y.iter_mut().zip(&up).zip(&down) {
+        for ((x, a), b) in row.iter_mut().zip(up).zip(down) {
+            *x += 0.25 * (a - b);
+        }
+    }
+
+    const FRICTION: [(usize, usize, bool); 14] = [
+        (0, 1, false),
+        (0, 2, true),
+        (1, 10, false),
+        (1, 11, true),
+        (2, 20, false),
+        (2, 21, true),
+        (3, 30, false),
+        (3, 31, true),
+        (4, 40, false),
+        (4, 41, true),
+        (5, 50, false),
+        (5, 51, true),
+        (6, 60, false),
+        (6, 61, true),
+    ];
+    for (joint, column, coulomb) in FRICTION {
+        y[joint][column] = if coulomb { sign(qd[joint]) } else { qd[joint] };
+    }
+    y
+}
+
 /// `sign(x)`: 1, -1, or 0 at 0 (the direction of a Coulomb friction).
 fn sign(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
@@ -12552,6 +12693,3055 @@ pub fn mass_matrix_with_many_avx512(
     batch(q, out, |q, o| mass_matrix_lanes::<Avx512, 8>(q, p, o));
 }
 
+/// The body of `forward_dynamics_many` on one group of `L` states: `M`, `c + g` and the `L D Lᵀ` solve on lanes.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn forward_dynamics_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
+    qd: &[[f64; DOF]; L],
+    tau: &[[f64; DOF]; L],
+    p: &Params,
+    out: &mut [[f64; DOF]; L],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let q7: V = column(q, 6);
+    let qd1: V = column(qd, 0);
+    let qd2: V = column(qd, 1);
+    let qd3: V = column(qd, 2);
+    let qd4: V = column(qd, 3);
+    let qd5: V = column(qd, 4);
+    let qd6: V = column(qd, 5);
+    let qd7: V = column(qd, 6);
+    let tau1: V = column(tau, 0);
+    let tau2: V = column(tau, 1);
+    let tau3: V = column(tau, 2);
+    let tau4: V = column(tau, 3);
+    let tau5: V = column(tau, 4);
+    let tau6: V = column(tau, 5);
+    let tau7: V = column(tau, 6);
+    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+        q7,
+    ]);
+    let t0 = V::splat(p.d3) * s2;
+    let t1 = t0 * c3;
+    let t2 = s2 * c3;
+    let t3 = s2 * s3;
+    let t4 = V::neg_mul_add(t2, c4, c2 * s4);
+    let t5 = V::mul_add(c2, c4, t2 * s4);
+    let t6 = V::mul_add(V::splat(p.a4), c2, t1);
+    let t7 = t0 * s3;
+    let t8 = V::splat(p.a4) * t3;
+    let t9 = V::neg_mul_add(t8, c4, -t7 * s4);
+    let t10 = V::mul_add(t4, c5, t3 * s5);
+    let t11 = V::neg_mul_add(t4, s5, t3 * c5);
+    let t12 = t8 + t9;
+    let t13 = V::neg_mul_add(t8, s4, t7 * c4);
+    let t14 = V::mul_add(V::splat(p.d5), t3, t13);
+    let t15 = V::mul_add(V::splat(p.a4), t5, V::mul_add(V::splat(p.d5), t4, -t6));
+    let t16 = V::neg_mul_add(t15, c5, -t14 * s5);
+    let t17 = V::mul_add(t10, c6, t5 * s6);
+    let t18 = V::neg_mul_add(t10, s6, t5 * c6);
+    let t19 = V::neg_mul_add(t15, s5, t14 * c5);
+    let t20 = V::neg_mul_add(t19, s6, t12 * c6);
+    let t21 = V::neg_mul_add(t11, s7, t17 * c7);
+    let t22 = V::neg_mul_add(t17, s7, -t11 * c7);
+    let t23 = V::neg_mul_add(V::splat(p.a7), t11, t20);
+    let t24 = V::neg_mul_add(V::splat(p.a7), t18, -t16);
+    let t25 = V::mul_add(t19, c6, t12 * s6);
+    let t26 = V::neg_mul_add(t25, s7, t24 * c7);
+    let t27 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t26,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t23,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t22,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t21,
+                    V::splat(0.001672482661783778) * t18,
+                ),
+            ),
+        ),
+    );
+    let t28 = V::mul_add(t24, s7, t25 * c7);
+    let t29 = V::mul_add(
+        V::splat(0.045305948634),
+        t28,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t23,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t22,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t21,
+                    V::splat(0.000548359106408232) * t18,
+                ),
+            ),
+        ),
+    );
+    let t30 = V::neg_mul_add(
+        t29,
+        s7,
+        V::mul_add(
+            t27,
+            c7,
+            V::mul_add(
+                V::splat(0.017527158935),
+                t20,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t18,
+                    V::mul_add(
+                        V::splat(0.00248046035817079),
+                        t17,
+                        V::mul_add(
+                            V::splat(0.023526756935),
+                            t16,
+                            V::splat(0.000103758917218685) * t11,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t31 = V::mul_add(
+        V::splat(0.735522),
+        t28,
+        V::neg_mul_add(V::splat(0.003127439544), t18, V::splat(0.045305948634) * t22),
+    );
+    let t32 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t21,
+        V::neg_mul_add(V::splat(0.007735484874), t18, V::splat(0.735522) * t26),
+    );
+    let t33 = V::mul_add(t32, c7, t31 * s7);
+    let t34 = V::neg_mul_add(
+        V::splat(p.a7),
+        t33,
+        V::neg_mul_add(
+            V::splat(0.017527158935),
+            t25,
+            V::mul_add(
+                V::splat(0.01056776613310695),
+                t18,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t17,
+                    V::neg_mul_add(
+                        V::splat(9.3569097314605e-5),
+                        t11,
+                        V::splat(0.100241616695) * t16,
+                    ),
+                ),
+            ),
+        )
+            - V::mul_add(
+                V::splat(0.007735484874),
+                t26,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t22,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t21,
+                        V::neg_mul_add(
+                            V::splat(0.004909651967360946),
+                            t18,
+                            V::splat(0.003127439544) * t28,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t35 = V::neg_mul_add(
+        t34,
+        s6,
+        V::mul_add(
+            t30,
+            c6,
+            V::mul_add(
+                V::splat(0.047121686402),
+                t16,
+                V::mul_add(
+                    V::splat(0.05034347249),
+                    t12,
+                    V::neg_mul_add(
+                        V::splat(0.00151524447332703),
+                        t11,
+                        V::neg_mul_add(
+                            V::splat(0.004600245517563106),
+                            t5,
+                            V::splat(0.03942757095803552) * t10,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t36 = V::neg_mul_add(
+        V::splat(0.735522),
+        t23,
+        V::neg_mul_add(V::splat(0.007735484874), t22, -V::splat(0.003127439544) * t21),
+    );
+    let t37 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        t19,
+        V::mul_add(
+            V::splat(0.014653732538),
+            t12,
+            V::mul_add(
+                V::splat(0.03146037232526039),
+                t11,
+                V::neg_mul_add(
+                    V::splat(0.00151524447332703),
+                    t10,
+                    V::splat(0.00216405205209813) * t5,
+                ),
+            ),
+        ),
+    )
+        - V::mul_add(
+            t29,
+            c7,
+            V::mul_add(
+                t27,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t36,
+                    V::mul_add(
+                        V::splat(0.100241616695),
+                        t20,
+                        V::mul_add(
+                            V::splat(0.023526756935),
+                            t25,
+                            V::neg_mul_add(
+                                V::splat(0.000103758917218685),
+                                t17,
+                                V::neg_mul_add(
+                                    V::splat(0.01179456023023895),
+                                    t11,
+                                    V::splat(9.3569097314605e-5) * t18,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t38 = V::neg_mul_add(
+        V::splat(0.017527158935),
+        t18,
+        V::neg_mul_add(V::splat(0.023526756935), t11, V::splat(1.666555) * t25),
+    ) + V::neg_mul_add(t32, s7, t31 * c7);
+    let t39 = V::mul_add(
+        V::splat(1.666555),
+        t20,
+        V::neg_mul_add(V::splat(0.100241616695), t11, V::splat(0.017527158935) * t17),
+    ) - t36;
+    let t40 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        t11,
+        V::neg_mul_add(V::splat(0.05034347249), t5, V::splat(1.225946) * t19),
+    ) + V::neg_mul_add(t39, s6, t38 * c6);
+    let t41 = V::mul_add(
+        V::splat(1.225946),
+        t16,
+        V::neg_mul_add(V::splat(0.014653732538), t5, V::splat(0.047121686402) * t10),
+    )
+        - (V::neg_mul_add(
+            V::splat(0.100241616695),
+            t18,
+            V::neg_mul_add(V::splat(0.023526756935), t17, -V::splat(1.666555) * t16),
+        ) + t33);
+    let t42 = V::neg_mul_add(t41, c5, -t40 * s5);
+    let t43 = V::mul_add(
+        V::splat(p.d5),
+        t42,
+        V::neg_mul_add(
+            t37,
+            s5,
+            V::mul_add(
+                t35,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.09850206933),
+                    t9,
+                    V::neg_mul_add(
+                        V::splat(0.374644408005),
+                        t6,
+                        V::mul_add(
+                            V::splat(0.02771584317362585),
+                            t5,
+                            V::neg_mul_add(
+                                V::splat(0.0039053550262761),
+                                t3,
+                                V::splat(0.06767727025085991) * t4,
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t44 = V::mul_add(
+        V::splat(p.a4),
+        t42,
+        V::mul_add(
+            V::splat(0.09850206933),
+            t13,
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                t6,
+                V::mul_add(
+                    V::splat(0.03239943042445132),
+                    t5,
+                    V::mul_add(
+                        V::splat(0.02771584317362585),
+                        t4,
+                        V::splat(0.00164448757736927) * t3,
+                    ),
+                ),
+            ),
+        )
+            + V::mul_add(
+                t34,
+                c6,
+                V::mul_add(
+                    t30,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(0.014653732538),
+                        t16,
+                        V::neg_mul_add(
+                            V::splat(0.05034347249),
+                            t19,
+                            V::mul_add(
+                                V::splat(0.00216405205209813),
+                                t11,
+                                V::neg_mul_add(
+                                    V::splat(0.004600245517563106),
+                                    t10,
+                                    V::splat(0.010869510762828565) * t5,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t45 = V::mul_add(
+        V::splat(1.225946),
+        t12,
+        V::mul_add(V::splat(0.014653732538), t11, V::splat(0.05034347249) * t10),
+    ) + V::mul_add(t39, c6, t38 * s6);
+    let t46 = V::neg_mul_add(t41, s5, t40 * c5);
+    let t47 = V::mul_add(
+        V::splat(3.587895),
+        t13,
+        V::mul_add(V::splat(0.09850206933), t5, V::splat(0.374644408005) * t3),
+    ) + t46;
+    let t48 = V::mul_add(
+        V::splat(3.587895),
+        t9,
+        V::neg_mul_add(V::splat(0.09850206933), t4, V::splat(0.19076837715) * t3),
+    ) + t45;
+    let t49 = V::neg_mul_add(
+        V::splat(3.587895),
+        t6,
+        V::mul_add(V::splat(0.19076837715), t5, V::splat(0.374644408005) * t4),
+    ) + t42;
+    let t50 = V::splat(p.d3) * s3;
+    let t51 = s3 * c4;
+    let t52 = s3 * s4;
+    let t53 = V::splat(p.d3) * c3;
+    let t54 = V::splat(p.a4) * c3;
+    let t55 = V::neg_mul_add(t54, c4, -t53 * s4);
+    let t56 = V::mul_add(c3, s5, t51 * c5);
+    let t57 = V::neg_mul_add(t51, s5, c3 * c5);
+    let t58 = t55 + t54;
+    let t59 = V::neg_mul_add(t54, s4, t53 * c4);
+    let t60 = V::mul_add(V::splat(p.d5), c3, t59);
+    let t61 = V::neg_mul_add(V::splat(p.a4), t52, V::mul_add(V::splat(p.d5), t51, t50));
+    let t62 = V::neg_mul_add(t61, c5, -t60 * s5);
+    let t63 = V::neg_mul_add(t52, s6, t56 * c6);
+    let t64 = V::neg_mul_add(t56, s6, -t52 * c6);
+    let t65 = V::neg_mul_add(t61, s5, t60 * c5);
+    let t66 = V::neg_mul_add(t65, s6, t58 * c6);
+    let t67 = V::neg_mul_add(t57, s7, t63 * c7);
+    let t68 = V::neg_mul_add(t63, s7, -t57 * c7);
+    let t69 = V::neg_mul_add(V::splat(p.a7), t57, t66);
+    let t70 = V::neg_mul_add(V::splat(p.a7), t64, -t62);
+    let t71 = V::mul_add(t65, c6, t58 * s6);
+    let t72 = V::neg_mul_add(t71, s7, t70 * c7);
+    let t73 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t72,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t69,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t68,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t67,
+                    V::splat(0.001672482661783778) * t64,
+                ),
+            ),
+        ),
+    );
+    let t74 = V::mul_add(t70, s7, t71 * c7);
+    let t75 = V::mul_add(
+        V::splat(0.045305948634),
+        t74,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t69,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t68,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t67,
+                    V::splat(0.000548359106408232) * t64,
+                ),
+            ),
+        ),
+    );
+    let t76 = V::neg_mul_add(
+        t75,
+        s7,
+        V::mul_add(
+            t73,
+            c7,
+            V::mul_add(
+                V::splat(0.017527158935),
+                t66,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t64,
+                    V::mul_add(
+                        V::splat(0.00248046035817079),
+                        t63,
+                        V::mul_add(
+                            V::splat(0.023526756935),
+                            t62,
+                            V::splat(0.000103758917218685) * t57,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t77 = V::mul_add(
+        V::splat(0.735522),
+        t74,
+        V::neg_mul_add(V::splat(0.003127439544), t64, V::splat(0.045305948634) * t68),
+    );
+    let t78 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t67,
+        V::neg_mul_add(V::splat(0.007735484874), t64, V::splat(0.735522) * t72),
+    );
+    let t79 = V::mul_add(t78, c7, t77 * s7);
+    let t80 = V::neg_mul_add(
+        V::splat(p.a7),
+        t79,
+        V::neg_mul_add(
+            V::splat(0.017527158935),
+            t71,
+            V::mul_add(
+                V::splat(0.01056776613310695),
+                t64,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t63,
+                    V::neg_mul_add(
+                        V::splat(9.3569097314605e-5),
+                        t57,
+                        V::splat(0.100241616695) * t62,
+                    ),
+                ),
+            ),
+        )
+            - V::mul_add(
+                V::splat(0.007735484874),
+                t72,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t68,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t67,
+                        V::neg_mul_add(
+                            V::splat(0.004909651967360946),
+                            t64,
+                            V::splat(0.003127439544) * t74,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t81 = V::neg_mul_add(
+        t80,
+        s6,
+        V::mul_add(
+            t76,
+            c6,
+            V::mul_add(
+                V::splat(0.047121686402),
+                t62,
+                V::mul_add(
+                    V::splat(0.05034347249),
+                    t58,
+                    V::neg_mul_add(
+                        V::splat(0.00151524447332703),
+                        t57,
+                        V::mul_add(
+                            V::splat(0.03942757095803552),
+                            t56,
+                            V::splat(0.004600245517563106) * t52,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t82 = V::neg_mul_add(
+        V::splat(0.735522),
+        t69,
+        V::neg_mul_add(V::splat(0.007735484874), t68, -V::splat(0.003127439544) * t67),
+    );
+    let t83 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        t65,
+        V::mul_add(
+            V::splat(0.014653732538),
+            t58,
+            V::neg_mul_add(
+                V::splat(0.00151524447332703),
+                t56,
+                V::neg_mul_add(
+                    V::splat(0.00216405205209813),
+                    t52,
+                    V::splat(0.03146037232526039) * t57,
+                ),
+            ),
+        ),
+    )
+        - V::mul_add(
+            t75,
+            c7,
+            V::mul_add(
+                t73,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t82,
+                    V::mul_add(
+                        V::splat(0.100241616695),
+                        t66,
+                        V::mul_add(
+                            V::splat(0.023526756935),
+                            t71,
+                            V::neg_mul_add(
+                                V::splat(0.000103758917218685),
+                                t63,
+                                V::neg_mul_add(
+                                    V::splat(0.01179456023023895),
+                                    t57,
+                                    V::splat(9.3569097314605e-5) * t64,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t84 = V::neg_mul_add(
+        V::splat(0.017527158935),
+        t64,
+        V::neg_mul_add(V::splat(0.023526756935), t57, V::splat(1.666555) * t71),
+    ) + V::neg_mul_add(t78, s7, t77 * c7);
+    let t85 = V::mul_add(
+        V::splat(1.666555),
+        t66,
+        V::neg_mul_add(V::splat(0.100241616695), t57, V::splat(0.017527158935) * t63),
+    ) - t82;
+    let t86 = V::mul_add(
+        V::splat(1.225946),
+        t65,
+        V::neg_mul_add(V::splat(0.047121686402), t57, V::splat(0.05034347249) * t52),
+    ) + V::neg_mul_add(t85, s6, t84 * c6);
+    let t87 = V::mul_add(
+        V::splat(1.225946),
+        t62,
+        V::mul_add(V::splat(0.047121686402), t56, V::splat(0.014653732538) * t52),
+    )
+        - (V::neg_mul_add(
+            V::splat(0.100241616695),
+            t64,
+            V::neg_mul_add(V::splat(0.023526756935), t63, -V::splat(1.666555) * t62),
+        ) + t79);
+    let t88 = V::neg_mul_add(t87, c5, -t86 * s5);
+    let t89 = V::mul_add(
+        V::splat(p.d5),
+        t88,
+        V::neg_mul_add(
+            t83,
+            s5,
+            V::mul_add(
+                t81,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.0039053550262761),
+                    c3,
+                    V::neg_mul_add(
+                        V::splat(0.09850206933),
+                        t55,
+                        V::neg_mul_add(
+                            V::splat(0.02771584317362585),
+                            t52,
+                            V::mul_add(
+                                V::splat(0.06767727025085991),
+                                t51,
+                                V::splat(0.374644408005) * t50,
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t90 = V::mul_add(
+        V::splat(p.a4),
+        t88,
+        V::mul_add(
+            V::splat(0.00164448757736927),
+            c3,
+            V::mul_add(
+                V::splat(0.09850206933),
+                t59,
+                V::neg_mul_add(
+                    V::splat(0.03239943042445132),
+                    t52,
+                    V::mul_add(
+                        V::splat(0.02771584317362585),
+                        t51,
+                        V::splat(0.19076837715) * t50,
+                    ),
+                ),
+            ),
+        )
+            + V::mul_add(
+                t80,
+                c6,
+                V::mul_add(
+                    t76,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(0.014653732538),
+                        t62,
+                        V::neg_mul_add(
+                            V::splat(0.05034347249),
+                            t65,
+                            V::neg_mul_add(
+                                V::splat(0.004600245517563106),
+                                t56,
+                                V::neg_mul_add(
+                                    V::splat(0.010869510762828565),
+                                    t52,
+                                    V::splat(0.00216405205209813) * t57,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t91 = V::neg_mul_add(
+        t90,
+        s4,
+        V::mul_add(
+            t89,
+            c4,
+            V::neg_mul_add(
+                V::splat(0.008248333140675744),
+                c3,
+                V::neg_mul_add(
+                    V::splat(0.214708623208),
+                    t50,
+                    V::splat(0.05649492601407083) * s3,
+                ),
+            ),
+        ),
+    );
+    let t92 = V::mul_add(
+        V::splat(1.225946),
+        t58,
+        V::mul_add(V::splat(0.014653732538), t57, V::splat(0.05034347249) * t56),
+    ) + V::mul_add(t85, c6, t84 * s6);
+    let t93 = V::neg_mul_add(t87, s5, t86 * c5);
+    let t94 = V::mul_add(
+        V::splat(0.374644408005),
+        c3,
+        V::neg_mul_add(V::splat(0.09850206933), t52, V::splat(3.587895) * t59),
+    ) + t93;
+    let t95 = V::mul_add(
+        V::splat(0.19076837715),
+        c3,
+        V::neg_mul_add(V::splat(0.09850206933), t51, V::splat(3.587895) * t55),
+    ) + t92;
+    let t96 = V::neg_mul_add(
+        V::splat(p.a4),
+        V::mul_add(t95, c4, t94 * s4),
+        V::neg_mul_add(
+            V::splat(0.008248333140675744),
+            s3,
+            V::neg_mul_add(
+                V::splat(0.214708623208),
+                t53,
+                V::splat(0.052878381999606115) * c3,
+            ),
+        )
+            - V::neg_mul_add(
+                V::splat(p.d5),
+                t93,
+                V::neg_mul_add(
+                    t83,
+                    c5,
+                    V::neg_mul_add(
+                        t81,
+                        s5,
+                        V::neg_mul_add(
+                            V::splat(p.a4),
+                            t92,
+                            V::neg_mul_add(
+                                V::splat(0.07758614905253959),
+                                c3,
+                                V::neg_mul_add(
+                                    V::splat(0.19076837715),
+                                    t55,
+                                    V::neg_mul_add(
+                                        V::splat(0.374644408005),
+                                        t59,
+                                        V::mul_add(
+                                            V::splat(0.00164448757736927),
+                                            t52,
+                                            V::splat(0.0039053550262761) * t51,
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t97 = V::neg_mul_add(V::splat(0.214708623208), c3, V::splat(3.228604) * t53)
+        + V::neg_mul_add(t95, s4, t94 * c4);
+    let t98 = V::neg_mul_add(
+        V::splat(0.19076837715),
+        t52,
+        V::mul_add(V::splat(0.374644408005), t51, V::splat(3.587895) * t50),
+    ) + t88;
+    let t99 = V::neg_mul_add(V::splat(3.228604), t50, V::splat(0.214708623208) * s3)
+        - t98;
+    let t100 = s4 * s5;
+    let t101 = V::mul_add(V::splat(p.d5), s4, V::splat(p.a4) * (c4 - V::splat(1.0)));
+    let t102 = t101 * s5;
+    let t103 = s4 * c5;
+    let t104 = V::neg_mul_add(t103, s6, c4 * c6);
+    let t105 = t102 * c6;
+    let t106 = V::mul_add(c4, s6, t103 * c6);
+    let t107 = V::neg_mul_add(t106, s7, t100 * c7);
+    let t108 = t101 * c5;
+    let t109 = V::neg_mul_add(V::splat(p.a7), t104, t108);
+    let t110 = V::neg_mul_add(t105, c7, t109 * s7);
+    let t111 = V::mul_add(
+        V::splat(0.735522),
+        t110,
+        V::neg_mul_add(V::splat(0.003127439544), t104, V::splat(0.045305948634) * t107),
+    );
+    let t112 = V::mul_add(t109, c7, t105 * s7);
+    let t113 = V::mul_add(t106, c7, t100 * s7);
+    let t114 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t113,
+        V::neg_mul_add(V::splat(0.007735484874), t104, V::splat(0.735522) * t112),
+    );
+    let t115 = V::neg_mul_add(
+        V::splat(1.666555),
+        t105,
+        V::neg_mul_add(V::splat(0.017527158935), t104, V::splat(0.023526756935) * t100),
+    ) + V::neg_mul_add(t114, s7, t111 * c7);
+    let t116 = t102 * s6;
+    let t117 = V::mul_add(V::splat(p.a7), t100, t116);
+    let t118 = V::neg_mul_add(
+        V::splat(0.735522),
+        t117,
+        V::neg_mul_add(V::splat(0.007735484874), t107, -V::splat(0.003127439544) * t113),
+    );
+    let t119 = V::mul_add(
+        V::splat(1.666555),
+        t116,
+        V::mul_add(V::splat(0.017527158935), t106, V::splat(0.100241616695) * t100),
+    ) - t118;
+    let t120 = V::neg_mul_add(
+        V::splat(0.05034347249),
+        c4,
+        V::neg_mul_add(V::splat(1.225946), t102, V::splat(0.047121686402) * t100),
+    ) + V::neg_mul_add(t119, s6, t115 * c6);
+    let t121 = V::mul_add(t114, c7, t111 * s7);
+    let t122 = V::neg_mul_add(
+        V::splat(0.014653732538),
+        c4,
+        V::neg_mul_add(V::splat(1.225946), t108, V::splat(0.047121686402) * t103),
+    )
+        - (V::neg_mul_add(
+            V::splat(0.100241616695),
+            t104,
+            V::neg_mul_add(V::splat(0.023526756935), t106, V::splat(1.666555) * t108),
+        ) + t121);
+    let t123 = V::neg_mul_add(t122, c5, -t120 * s5);
+    let t124 = V::mul_add(
+        V::splat(0.374644408005),
+        s4,
+        V::neg_mul_add(V::splat(3.587895), V::splat(p.a4), V::splat(0.19076837715) * c4),
+    ) + t123;
+    let t125 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t112,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t117,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t107,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t113,
+                    V::splat(0.001672482661783778) * t104,
+                ),
+            ),
+        ),
+    );
+    let t126 = V::mul_add(
+        V::splat(0.045305948634),
+        t110,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t117,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t107,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t113,
+                    V::splat(0.000548359106408232) * t104,
+                ),
+            ),
+        ),
+    );
+    let t127 = V::neg_mul_add(
+        t126,
+        s7,
+        V::mul_add(
+            t125,
+            c7,
+            V::mul_add(
+                V::splat(0.017527158935),
+                t116,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t104,
+                    V::neg_mul_add(
+                        V::splat(0.023526756935),
+                        t108,
+                        V::neg_mul_add(
+                            V::splat(0.000103758917218685),
+                            t100,
+                            V::splat(0.00248046035817079) * t106,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t128 = V::neg_mul_add(
+        V::splat(p.a7),
+        t121,
+        V::mul_add(
+            V::splat(0.017527158935),
+            t105,
+            V::mul_add(
+                V::splat(0.01056776613310695),
+                t104,
+                V::mul_add(
+                    V::splat(0.001524110902883315),
+                    t106,
+                    V::neg_mul_add(
+                        V::splat(0.100241616695),
+                        t108,
+                        V::splat(9.3569097314605e-5) * t100,
+                    ),
+                ),
+            ),
+        )
+            - V::mul_add(
+                V::splat(0.007735484874),
+                t112,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t107,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t113,
+                        V::neg_mul_add(
+                            V::splat(0.004909651967360946),
+                            t104,
+                            V::splat(0.003127439544) * t110,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t129 = V::neg_mul_add(
+        t128,
+        s6,
+        V::mul_add(
+            t127,
+            c6,
+            V::neg_mul_add(
+                V::splat(0.004600245517563106),
+                c4,
+                V::neg_mul_add(
+                    V::splat(0.047121686402),
+                    t108,
+                    V::mul_add(
+                        V::splat(0.00151524447332703),
+                        t100,
+                        V::splat(0.03942757095803552) * t103,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t130 = V::mul_add(
+        V::splat(0.00216405205209813),
+        c4,
+        V::neg_mul_add(
+            V::splat(0.03146037232526039),
+            t100,
+            V::neg_mul_add(
+                V::splat(0.00151524447332703),
+                t103,
+                V::splat(0.047121686402) * t102,
+            ),
+        ),
+    )
+        - V::mul_add(
+            t126,
+            c7,
+            V::mul_add(
+                t125,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t118,
+                    V::mul_add(
+                        V::splat(0.100241616695),
+                        t116,
+                        V::neg_mul_add(
+                            V::splat(0.023526756935),
+                            t105,
+                            V::mul_add(
+                                V::splat(9.3569097314605e-5),
+                                t104,
+                                V::neg_mul_add(
+                                    V::splat(0.000103758917218685),
+                                    t106,
+                                    V::splat(0.01179456023023895) * t100,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t131 = V::mul_add(
+        V::splat(p.d5),
+        t123,
+        V::neg_mul_add(
+            t130,
+            s5,
+            V::mul_add(
+                t129,
+                c5,
+                V::mul_add(
+                    V::splat(0.06767727025085991),
+                    s4,
+                    V::neg_mul_add(
+                        V::splat(0.374644408005),
+                        V::splat(p.a4),
+                        V::splat(0.02771584317362585) * c4,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t132 = V::mul_add(
+        V::splat(p.a4),
+        t123,
+        V::mul_add(
+            V::splat(0.02771584317362585),
+            s4,
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                V::splat(p.a4),
+                V::splat(0.03239943042445132) * c4,
+            ),
+        )
+            + V::mul_add(
+                t128,
+                c6,
+                V::mul_add(
+                    t127,
+                    s6,
+                    V::mul_add(
+                        V::splat(0.010869510762828565),
+                        c4,
+                        V::mul_add(
+                            V::splat(0.014653732538),
+                            t108,
+                            V::neg_mul_add(
+                                V::splat(0.00216405205209813),
+                                t100,
+                                V::neg_mul_add(
+                                    V::splat(0.004600245517563106),
+                                    t103,
+                                    V::splat(0.05034347249) * t102,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t133 = V::mul_add(
+        t132,
+        c4,
+        V::mul_add(
+            t131,
+            s4,
+            V::neg_mul_add(V::splat(p.a4), t124, V::splat(0.01824920229252011)),
+        ),
+    );
+    let t134 = V::neg_mul_add(
+        t132,
+        s4,
+        V::mul_add(t131, c4, -V::splat(0.005487648106562256)),
+    );
+    let t135 = V::neg_mul_add(
+        V::splat(0.014653732538),
+        t100,
+        V::splat(0.05034347249) * t103,
+    ) + V::mul_add(t119, c6, t115 * s6);
+    let t136 = V::neg_mul_add(t122, s5, t120 * c5);
+    let t137 = V::mul_add(V::splat(0.09850206933), c4, t136);
+    let t138 = V::neg_mul_add(V::splat(0.09850206933), s4, t135);
+    let t139 = V::neg_mul_add(
+        V::splat(p.a4),
+        V::mul_add(t138, c4, t137 * s4),
+        -(V::neg_mul_add(
+            V::splat(p.d5),
+            t136,
+            V::neg_mul_add(
+                t130,
+                c5,
+                V::neg_mul_add(
+                    t129,
+                    s5,
+                    V::neg_mul_add(
+                        V::splat(p.a4),
+                        t135,
+                        V::neg_mul_add(
+                            V::splat(0.00164448757736927),
+                            c4,
+                            V::splat(0.0039053550262761) * s4,
+                        ),
+                    ),
+                ),
+            ),
+        )),
+    ) - V::splat(0.004377257121839584);
+    let t140 = V::neg_mul_add(t138, s4, t137 * c4) - V::splat(0.126729164208);
+    let t141 = V::splat(0.088844724872) - t124;
+    let t142 = V::splat(p.d5) * s5;
+    let t143 = s5 * c6;
+    let t144 = s5 * s6;
+    let t145 = V::splat(p.d5) * c5;
+    let t146 = V::neg_mul_add(V::splat(p.a4), c6, t145 * s6);
+    let t147 = V::neg_mul_add(t143, c7, c5 * s7);
+    let t148 = V::mul_add(c5, c7, t143 * s7);
+    let t149 = V::mul_add(V::splat(p.a7), c5, t146);
+    let t150 = V::neg_mul_add(V::splat(p.a7), t144, -t142);
+    let t151 = V::neg_mul_add(V::splat(p.a4), s6, -t145 * c6);
+    let t152 = V::neg_mul_add(t151, s7, t150 * c7);
+    let t153 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t152,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t149,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t148,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t147,
+                    V::splat(0.001672482661783778) * t144,
+                ),
+            ),
+        ),
+    );
+    let t154 = V::mul_add(t150, s7, t151 * c7);
+    let t155 = V::mul_add(
+        V::splat(0.045305948634),
+        t154,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t149,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t148,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t147,
+                    V::splat(0.000548359106408232) * t144,
+                ),
+            ),
+        ),
+    );
+    let t156 = V::neg_mul_add(
+        t155,
+        s7,
+        V::mul_add(
+            t153,
+            c7,
+            V::neg_mul_add(
+                V::splat(0.000103758917218685),
+                c5,
+                V::mul_add(
+                    V::splat(0.017527158935),
+                    t146,
+                    V::mul_add(
+                        V::splat(0.001524110902883315),
+                        t144,
+                        V::neg_mul_add(
+                            V::splat(0.00248046035817079),
+                            t143,
+                            V::splat(0.023526756935) * t142,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t157 = V::mul_add(
+        V::splat(0.735522),
+        t154,
+        V::neg_mul_add(V::splat(0.003127439544), t144, V::splat(0.045305948634) * t148),
+    );
+    let t158 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t147,
+        V::neg_mul_add(V::splat(0.007735484874), t144, V::splat(0.735522) * t152),
+    );
+    let t159 = V::mul_add(t158, c7, t157 * s7);
+    let t160 = V::neg_mul_add(
+        V::splat(p.a7),
+        t159,
+        V::mul_add(
+            V::splat(9.3569097314605e-5),
+            c5,
+            V::neg_mul_add(
+                V::splat(0.017527158935),
+                t151,
+                V::mul_add(
+                    V::splat(0.01056776613310695),
+                    t144,
+                    V::neg_mul_add(
+                        V::splat(0.001524110902883315),
+                        t143,
+                        V::splat(0.100241616695) * t142,
+                    ),
+                ),
+            ),
+        )
+            - V::mul_add(
+                V::splat(0.007735484874),
+                t152,
+                V::neg_mul_add(
+                    V::splat(0.000548359106408232),
+                    t148,
+                    V::neg_mul_add(
+                        V::splat(0.001672482661783778),
+                        t147,
+                        V::neg_mul_add(
+                            V::splat(0.004909651967360946),
+                            t144,
+                            V::splat(0.003127439544) * t154,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t161 = V::neg_mul_add(
+        t160,
+        s6,
+        V::mul_add(
+            t156,
+            c6,
+            V::neg_mul_add(
+                V::splat(0.03942757095803552),
+                s5,
+                V::mul_add(
+                    V::splat(0.00151524447332703),
+                    c5,
+                    V::neg_mul_add(
+                        V::splat(0.05034347249),
+                        V::splat(p.a4),
+                        V::splat(0.047121686402) * t142,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t162 = V::neg_mul_add(
+        V::splat(0.735522),
+        t149,
+        V::neg_mul_add(V::splat(0.007735484874), t148, -V::splat(0.003127439544) * t147),
+    );
+    let t163 = V::mul_add(
+        V::splat(0.00151524447332703),
+        s5,
+        V::neg_mul_add(
+            V::splat(0.03146037232526039),
+            c5,
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                V::splat(p.a4),
+                V::splat(0.047121686402) * t145,
+            ),
+        ),
+    )
+        - V::mul_add(
+            t155,
+            c7,
+            V::mul_add(
+                t153,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t162,
+                    V::mul_add(
+                        V::splat(0.01179456023023895),
+                        c5,
+                        V::mul_add(
+                            V::splat(0.100241616695),
+                            t146,
+                            V::mul_add(
+                                V::splat(0.023526756935),
+                                t151,
+                                V::mul_add(
+                                    V::splat(9.3569097314605e-5),
+                                    t144,
+                                    V::splat(0.000103758917218685) * t143,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t164 = V::mul_add(
+        V::splat(0.023526756935),
+        c5,
+        V::neg_mul_add(V::splat(0.017527158935), t144, V::splat(1.666555) * t151),
+    ) + V::neg_mul_add(t158, s7, t157 * c7);
+    let t165 = V::mul_add(
+        V::splat(0.100241616695),
+        c5,
+        V::neg_mul_add(V::splat(0.017527158935), t143, V::splat(1.666555) * t146),
+    ) - t162;
+    let t166 = V::neg_mul_add(V::splat(1.225946), t145, V::splat(0.047121686402) * c5)
+        + V::neg_mul_add(t165, s6, t164 * c6);
+    let t167 = V::neg_mul_add(V::splat(0.047121686402), s5, V::splat(1.225946) * t142)
+        - (V::neg_mul_add(
+            V::splat(0.100241616695),
+            t144,
+            V::neg_mul_add(V::splat(1.666555), t142, V::splat(0.023526756935) * t143),
+        ) + t159);
+    let t168 = V::neg_mul_add(t167, c5, -t166 * s5);
+    let t169 = V::mul_add(
+        V::splat(p.d5),
+        t168,
+        V::neg_mul_add(t163, s5, V::mul_add(t161, c5, V::splat(0.0039053550262761))),
+    );
+    let t170 = V::mul_add(
+        V::splat(p.a4),
+        t168,
+        V::mul_add(
+            t160,
+            c6,
+            V::mul_add(
+                t156,
+                s6,
+                V::mul_add(
+                    V::splat(0.004600245517563106),
+                    s5,
+                    V::neg_mul_add(
+                        V::splat(0.00216405205209813),
+                        c5,
+                        V::neg_mul_add(
+                            V::splat(0.014653732538),
+                            t142,
+                            V::splat(0.05034347249) * t145,
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    ) - V::splat(0.00164448757736927);
+    let t171 = V::mul_add(t170, c4, V::neg_mul_add(V::splat(p.a4), t168, t169 * s4));
+    let t172 = V::neg_mul_add(t170, s4, t169 * c4);
+    let t173 = V::neg_mul_add(
+        V::splat(0.05034347249),
+        s5,
+        V::neg_mul_add(
+            V::splat(0.014653732538),
+            c5,
+            -V::splat(1.225946) * V::splat(p.a4),
+        ),
+    ) + V::mul_add(t165, c6, t164 * s6);
+    let t174 = V::neg_mul_add(t167, s5, t166 * c5);
+    let t175 = V::neg_mul_add(
+        V::splat(p.d5),
+        t174,
+        V::neg_mul_add(
+            t163,
+            c5,
+            V::neg_mul_add(
+                t161,
+                s5,
+                V::neg_mul_add(V::splat(p.a4), t173, V::splat(0.07758614905253959)),
+            ),
+        ),
+    );
+    let t176 = t174 - V::splat(0.374644408005);
+    let t177 = t173 - V::splat(0.19076837715);
+    let t178 = V::neg_mul_add(V::splat(p.a4), V::mul_add(t177, c4, t176 * s4), -t175);
+    let t179 = V::neg_mul_add(t177, s4, t176 * c4);
+    let t180 = s6 * c7;
+    let t181 = s6 * s7;
+    let t182 = V::splat(p.a7) * c6;
+    let t183 = t182 * c7;
+    let t184 = V::mul_add(
+        V::splat(0.001672482661783778),
+        c6,
+        V::mul_add(
+            V::splat(0.045305948634),
+            t183,
+            V::mul_add(
+                V::splat(0.000395108718315752),
+                t181,
+                V::splat(0.015320008390949586) * t180,
+            ),
+        ),
+    );
+    let t185 = t182 * s7;
+    let t186 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t185,
+        V::neg_mul_add(
+            V::splat(0.012899064612428356),
+            t181,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t180,
+                V::splat(0.000548359106408232) * c6,
+            ),
+        ),
+    );
+    let t187 = V::neg_mul_add(
+        t186,
+        s7,
+        V::mul_add(
+            t184,
+            c7,
+            V::mul_add(
+                V::splat(0.00248046035817079),
+                s6,
+                V::splat(0.001524110902883315) * c6,
+            ),
+        ),
+    );
+    let t188 = V::neg_mul_add(
+        V::splat(0.003127439544),
+        c6,
+        V::neg_mul_add(V::splat(0.735522), t185, -V::splat(0.045305948634) * t181),
+    );
+    let t189 = V::neg_mul_add(
+        V::splat(0.007735484874),
+        c6,
+        V::neg_mul_add(V::splat(0.735522), t183, -V::splat(0.045305948634) * t180),
+    );
+    let t190 = V::mul_add(t189, c7, t188 * s7);
+    let t191 = V::neg_mul_add(
+        V::splat(p.a7),
+        t190,
+        V::mul_add(
+            V::splat(0.001524110902883315),
+            s6,
+            V::splat(0.01056776613310695) * c6,
+        )
+            - V::neg_mul_add(
+                V::splat(0.004909651967360946),
+                c6,
+                V::neg_mul_add(
+                    V::splat(0.007735484874),
+                    t183,
+                    V::neg_mul_add(
+                        V::splat(0.003127439544),
+                        t185,
+                        V::neg_mul_add(
+                            V::splat(0.001672482661783778),
+                            t180,
+                            V::splat(0.000548359106408232) * t181,
+                        ),
+                    ),
+                ),
+            ),
+    );
+    let t192 = V::neg_mul_add(
+        t191,
+        s6,
+        V::mul_add(t187, c6, -V::splat(0.004600245517563106)),
+    );
+    let t193 = V::neg_mul_add(
+        V::splat(0.003127439544),
+        t180,
+        V::splat(0.007735484874) * t181,
+    );
+    let t194 = V::splat(0.00216405205209813)
+        - V::mul_add(
+            t186,
+            c7,
+            V::mul_add(
+                t184,
+                s7,
+                V::neg_mul_add(
+                    V::splat(p.a7),
+                    t193,
+                    V::neg_mul_add(
+                        V::splat(0.000103758917218685),
+                        s6,
+                        V::splat(9.3569097314605e-5) * c6,
+                    ),
+                ),
+            ),
+        );
+    let t195 = V::neg_mul_add(
+        V::splat(0.017527158935),
+        c6,
+        V::neg_mul_add(t189, s7, t188 * c7),
+    );
+    let t196 = V::mul_add(V::splat(0.017527158935), s6, -t193);
+    let t197 = V::neg_mul_add(t196, s6, t195 * c6) - V::splat(0.05034347249);
+    let t198 = -(V::neg_mul_add(
+        V::splat(0.023526756935),
+        s6,
+        -V::splat(0.100241616695) * c6,
+    ) + t190) - V::splat(0.014653732538);
+    let t199 = V::neg_mul_add(t198, c5, -t197 * s5);
+    let t200 = V::mul_add(V::splat(p.d5), t199, V::neg_mul_add(t194, s5, t192 * c5));
+    let t201 = V::mul_add(
+        t191,
+        c6,
+        V::mul_add(t187, s6, V::splat(0.010869510762828565)),
+    );
+    let t202 = V::mul_add(V::splat(p.a4), t199, t201);
+    let t203 = V::mul_add(t202, c4, V::neg_mul_add(V::splat(p.a4), t199, t200 * s4));
+    let t204 = V::neg_mul_add(t202, s4, t200 * c4);
+    let t205 = V::mul_add(t196, c6, t195 * s6);
+    let t206 = V::neg_mul_add(t198, s5, t197 * c5);
+    let t207 = V::neg_mul_add(
+        V::splat(p.d5),
+        t206,
+        V::neg_mul_add(t194, c5, V::neg_mul_add(t192, s5, -V::splat(p.a4) * t205)),
+    );
+    let t208 = V::neg_mul_add(V::splat(p.a4), V::mul_add(t206, s4, t205 * c4), -t207);
+    let t209 = V::neg_mul_add(t205, s4, t206 * c4);
+    let t210 = V::mul_add(
+        V::splat(0.045305948634) * s7,
+        s7,
+        V::splat(0.045305948634) * c7 * c7,
+    ) + V::splat(0.023526756935);
+    let t211 = V::neg_mul_add(
+        V::splat(0.003127439544),
+        s7,
+        V::neg_mul_add(
+            V::splat(0.007735484874),
+            c7,
+            -V::splat(0.735522) * V::splat(p.a7),
+        ),
+    );
+    let t212 = V::splat(0.100241616695) - t211;
+    let t213 = V::neg_mul_add(t212, s6, t210 * c6);
+    let t214 = t213 * s5;
+    let t215 = V::splat(p.a4) * t214;
+    let t216 = V::mul_add(
+        V::splat(0.015320008390949586),
+        s7,
+        V::neg_mul_add(
+            V::splat(0.000395108718315752),
+            c7,
+            V::splat(0.003127439544) * V::splat(p.a7),
+        ),
+    );
+    let t217 = V::neg_mul_add(
+        V::splat(0.000395108718315752),
+        s7,
+        V::mul_add(
+            V::splat(0.012899064612428356),
+            c7,
+            V::splat(0.007735484874) * V::splat(p.a7),
+        ),
+    );
+    let t218 = V::mul_add(
+        t217,
+        c7,
+        V::mul_add(
+            t216,
+            s7,
+            V::neg_mul_add(V::splat(p.a7), t211, V::splat(0.01179456023023895)),
+        ),
+    );
+    let t219 = V::neg_mul_add(
+        t217,
+        s7,
+        V::mul_add(t216, c7, -V::splat(0.000103758917218685)),
+    );
+    let t220 = V::neg_mul_add(
+        V::splat(0.001672482661783778),
+        s7,
+        -V::splat(0.000548359106408232) * c7,
+    );
+    let t221 = V::splat(9.3569097314605e-5) - t220;
+    let t222 = V::neg_mul_add(t221, s6, t219 * c6);
+    let t223 = V::neg_mul_add(V::splat(p.d5), t214, V::mul_add(t222, c5, t218 * s5));
+    let t224 = V::mul_add(t221, c6, t219 * s6);
+    let t225 = t224 - t215;
+    let t226 = V::mul_add(t225, c4, V::mul_add(t223, s4, t215));
+    let t227 = V::neg_mul_add(t225, s4, t223 * c4);
+    let t228 = V::mul_add(t212, c6, t210 * s6);
+    let t229 = t213 * c5;
+    let t230 = V::neg_mul_add(
+        V::splat(p.d5),
+        t229,
+        V::neg_mul_add(t222, s5, V::neg_mul_add(V::splat(p.a4), t228, t218 * c5)),
+    );
+    let t231 = V::neg_mul_add(V::splat(p.a4), V::mul_add(t229, s4, t228 * c4), -t230);
+    let t232 = V::neg_mul_add(t228, s4, t229 * c4);
+    let t233 = V::neg_mul_add(
+        V::splat(0.001672482661783778),
+        c7,
+        V::splat(0.000548359106408232) * s7,
+    );
+    let t234 = V::splat(0.007735484874) * c7;
+    let t235 = V::mul_add(V::splat(0.003127439544), s7, t234);
+    let t236 = V::neg_mul_add(V::splat(p.a7), t235, -V::splat(0.004909651967360946));
+    let t237 = V::neg_mul_add(t236, s6, t233 * c6);
+    let t238 = V::neg_mul_add(
+        V::splat(0.007735484874),
+        s7,
+        V::splat(0.003127439544) * c7,
+    );
+    let t239 = t238 * c6;
+    let t240 = V::neg_mul_add(t239, s5, t235 * c5);
+    let t241 = V::mul_add(V::splat(p.d5), t240, V::mul_add(t237, c5, t220 * s5));
+    let t242 = V::mul_add(t236, c6, t233 * s6);
+    let t243 = V::mul_add(V::splat(p.a4), t240, t242);
+    let t244 = V::mul_add(t243, c4, V::neg_mul_add(V::splat(p.a4), t240, t241 * s4));
+    let t245 = V::neg_mul_add(t243, s4, t241 * c4);
+    let t246 = t238 * s6;
+    let t247 = V::mul_add(t239, c5, t235 * s5);
+    let t248 = V::neg_mul_add(
+        V::splat(p.d5),
+        t247,
+        V::neg_mul_add(t237, s5, V::neg_mul_add(V::splat(p.a4), t246, t220 * c5)),
+    );
+    let t249 = V::neg_mul_add(V::splat(p.a4), V::mul_add(t247, s4, t246 * c4), -t248);
+    let t250 = V::neg_mul_add(t246, s4, t247 * c4);
+    let t251 = c2 * qd1;
+    let t252 = s2 * qd1;
+    let t253 = V::neg_mul_add(
+        V::splat(0.0007689361029464),
+        t251,
+        V::neg_mul_add(
+            V::splat(0.01026110182100817),
+            t252,
+            V::splat(0.026534991901690206) * qd2,
+        ),
+    );
+    let t254 = V::mul_add(
+        V::splat(0.0007689361029464),
+        qd2,
+        V::neg_mul_add(
+            V::splat(0.028124284712194955),
+            t251,
+            V::splat(0.00398335888393552) * t252,
+        ),
+    );
+    let t255 = t251 * qd2;
+    let t256 = t252 * qd2;
+    let t257 = V::mul_add(c3, qd2, t252 * s3);
+    let t258 = t251 + qd3;
+    let t259 = V::neg_mul_add(t252, c3, s3 * qd2);
+    let t260 = V::neg_mul_add(
+        V::splat(0.004377257121839584),
+        t257,
+        V::neg_mul_add(
+            V::splat(0.005487648106562256),
+            t259,
+            V::splat(0.01824920229252011) * t258,
+        ),
+    );
+    let t261 = V::neg_mul_add(
+        V::splat(0.004377257121839584),
+        t258,
+        V::neg_mul_add(
+            V::splat(0.008248333140675744),
+            t259,
+            V::splat(0.052878381999606115) * t257,
+        ),
+    );
+    let t262 = V::neg_mul_add(
+        V::splat(9.81),
+        c2,
+        -V::splat(p.d3) * V::neg_mul_add(qd2, qd2, -t252 * t252),
+    );
+    let t263 = V::neg_mul_add(t255, c3, t257 * qd3);
+    let t264 = V::neg_mul_add(t259, qd3, t255 * s3);
+    let t265 = V::splat(p.d3) * (-t255 - t255);
+    let t266 = V::neg_mul_add(V::splat(9.81), s2, -V::splat(p.d3) * (t252 * t251));
+    let t267 = V::neg_mul_add(t266, s3, -t265 * c3);
+    let t268 = V::neg_mul_add(t259, s4, t258 * c4);
+    let t269 = V::mul_add(t258, s4, t259 * c4);
+    let t270 = qd4 - t257;
+    let t271 = V::mul_add(
+        V::splat(0.07758614905253959),
+        t270,
+        V::neg_mul_add(
+            V::splat(0.00164448757736927),
+            t268,
+            V::splat(0.0039053550262761) * t269,
+        ),
+    );
+    let t272 = V::neg_mul_add(
+        V::splat(0.00164448757736927),
+        t270,
+        V::mul_add(
+            V::splat(0.03239943042445132),
+            t268,
+            V::splat(0.02771584317362585) * t269,
+        ),
+    );
+    let t273 = V::mul_add(t263, c4, V::neg_mul_add(t256, s4, t268 * qd4));
+    let t274 = V::neg_mul_add(t263, s4, V::neg_mul_add(t256, c4, -t269 * qd4));
+    let t275 = V::mul_add(t259, t257, -t256);
+    let t276 = V::mul_add(V::splat(p.a4), t275, t267);
+    let t277 = V::mul_add(V::splat(p.a4), V::mul_add(t259, t258, -t264), -t262);
+    let t278 = V::neg_mul_add(t265, s3, t266 * c3);
+    let t279 = V::neg_mul_add(t258, t258, -t257 * t257);
+    let t280 = V::mul_add(V::splat(p.a4), t279, t278);
+    let t281 = V::neg_mul_add(t280, s4, t277 * c4);
+    let t282 = V::neg_mul_add(t270, c5, -t269 * s5);
+    let t283 = V::neg_mul_add(t270, s5, t269 * c5);
+    let t284 = t268 + qd5;
+    let t285 = V::mul_add(
+        V::splat(0.010869510762828565),
+        t284,
+        V::neg_mul_add(
+            V::splat(0.004600245517563106),
+            t283,
+            V::splat(0.00216405205209813) * t282,
+        ),
+    );
+    let t286 = V::mul_add(
+        V::splat(0.00216405205209813),
+        t284,
+        V::neg_mul_add(
+            V::splat(0.00151524447332703),
+            t283,
+            V::splat(0.03146037232526039) * t282,
+        ),
+    );
+    let t287 = V::mul_add(t273, c5, V::mul_add(t264, s5, t282 * qd5));
+    let t288 = V::neg_mul_add(t273, s5, V::neg_mul_add(t283, qd5, t264 * c5));
+    let t289 = V::neg_mul_add(t270, t270, -t269 * t269);
+    let t290 = V::mul_add(t269, t268, -t264);
+    let t291 = V::neg_mul_add(
+        V::splat(p.a4),
+        t290,
+        V::mul_add(V::splat(p.d5), t289, t281),
+    );
+    let t292 = V::mul_add(t277, s4, t280 * c4);
+    let t293 = V::neg_mul_add(t270, t270, -t268 * t268);
+    let t294 = V::mul_add(t269, t268, t264);
+    let t295 = V::mul_add(
+        V::splat(p.d5),
+        t294,
+        V::neg_mul_add(V::splat(p.a4), t293, t292),
+    );
+    let t296 = V::mul_add(t269, t270, -t274);
+    let t297 = V::mul_add(t268, t270, t273);
+    let t298 = V::mul_add(
+        V::splat(p.d5),
+        t297,
+        V::neg_mul_add(V::splat(p.a4), t296, -t276),
+    );
+    let t299 = V::neg_mul_add(t298, c5, -t295 * s5);
+    let t300 = V::neg_mul_add(t283, s6, t284 * c6);
+    let t301 = V::mul_add(t284, s6, t283 * c6);
+    let t302 = qd6 - t282;
+    let t303 = V::mul_add(
+        V::splat(0.01179456023023895),
+        t302,
+        V::neg_mul_add(
+            V::splat(0.000103758917218685),
+            t301,
+            V::splat(9.3569097314605e-5) * t300,
+        ),
+    );
+    let t304 = V::mul_add(
+        V::splat(9.3569097314605e-5),
+        t302,
+        V::mul_add(
+            V::splat(0.01056776613310695),
+            t300,
+            V::splat(0.001524110902883315) * t301,
+        ),
+    );
+    let t305 = V::mul_add(t287, c6, V::mul_add(t274, s6, t300 * qd6));
+    let t306 = V::neg_mul_add(t287, s6, V::neg_mul_add(t301, qd6, t274 * c6));
+    let t307 = V::neg_mul_add(t298, s5, t295 * c5);
+    let t308 = V::neg_mul_add(t307, s6, t291 * c6);
+    let t309 = V::neg_mul_add(t301, s7, t302 * c7);
+    let t310 = qd7 - t300;
+    let t311 = V::mul_add(t302, s7, t301 * c7);
+    let t312 = V::neg_mul_add(
+        V::splat(0.000548359106408232),
+        t309,
+        V::neg_mul_add(
+            V::splat(0.001672482661783778),
+            t311,
+            V::splat(0.004909651967360946) * t310,
+        ),
+    );
+    let t313 = V::neg_mul_add(
+        V::splat(0.000548359106408232),
+        t310,
+        V::neg_mul_add(
+            V::splat(0.000395108718315752),
+            t311,
+            V::splat(0.012899064612428356) * t309,
+        ),
+    );
+    let t314 = V::mul_add(t305, c7, V::neg_mul_add(t288, s7, t309 * qd7));
+    let t315 = V::neg_mul_add(t305, s7, V::neg_mul_add(t288, c7, -t311 * qd7));
+    let t316 = V::mul_add(t301, t300, -t288);
+    let t317 = V::mul_add(V::splat(p.a7), t316, t308);
+    let t318 = V::mul_add(t301, t302, -t306);
+    let t319 = V::mul_add(V::splat(p.a7), t318, -t299);
+    let t320 = V::mul_add(t307, c6, t291 * s6);
+    let t321 = V::neg_mul_add(t302, t302, -t300 * t300);
+    let t322 = V::mul_add(V::splat(p.a7), t321, t320);
+    let t323 = V::neg_mul_add(t322, s7, t319 * c7);
+    let t324 = V::neg_mul_add(
+        V::splat(0.045305948634),
+        t323,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t317,
+            V::neg_mul_add(
+                V::splat(0.000395108718315752),
+                t315,
+                V::mul_add(
+                    V::splat(0.015320008390949586),
+                    t314,
+                    V::mul_add(
+                        V::splat(0.001672482661783778),
+                        t306,
+                        V::neg_mul_add(t310, t313, t309 * t312),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t325 = V::neg_mul_add(
+        V::splat(0.001672482661783778),
+        t310,
+        V::neg_mul_add(
+            V::splat(0.000395108718315752),
+            t309,
+            V::splat(0.015320008390949586) * t311,
+        ),
+    );
+    let t326 = V::mul_add(t319, s7, t322 * c7);
+    let t327 = V::mul_add(
+        V::splat(0.045305948634),
+        t326,
+        V::mul_add(
+            V::splat(0.007735484874),
+            t317,
+            V::mul_add(
+                V::splat(0.012899064612428356),
+                t315,
+                V::neg_mul_add(
+                    V::splat(0.000395108718315752),
+                    t314,
+                    V::mul_add(
+                        V::splat(0.000548359106408232),
+                        t306,
+                        V::neg_mul_add(t311, t312, t310 * t325),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t328 = V::neg_mul_add(
+        t327,
+        s7,
+        V::mul_add(
+            t324,
+            c7,
+            V::mul_add(
+                V::splat(0.017527158935),
+                t308,
+                V::mul_add(
+                    V::splat(0.023526756935),
+                    t299,
+                    V::mul_add(
+                        V::splat(0.001524110902883315),
+                        t306,
+                        V::mul_add(
+                            V::splat(0.00248046035817079),
+                            t305,
+                            V::mul_add(
+                                V::splat(0.000103758917218685),
+                                t288,
+                                V::neg_mul_add(t302, t304, t300 * t303),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t329 = V::neg_mul_add(
+        V::splat(0.000103758917218685),
+        t302,
+        V::mul_add(
+            V::splat(0.001524110902883315),
+            t300,
+            V::splat(0.00248046035817079) * t301,
+        ),
+    );
+    let t330 = V::mul_add(
+        V::splat(0.007735484874),
+        t323,
+        V::mul_add(
+            V::splat(0.003127439544),
+            t326,
+            V::neg_mul_add(
+                V::splat(0.000548359106408232),
+                t315,
+                V::neg_mul_add(
+                    V::splat(0.001672482661783778),
+                    t314,
+                    V::neg_mul_add(
+                        V::splat(0.004909651967360946),
+                        t306,
+                        V::neg_mul_add(t309, t325, t311 * t313),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t331 = V::mul_add(
+        V::splat(0.735522),
+        t326,
+        V::mul_add(
+            V::splat(0.045305948634),
+            V::mul_add(t311, t310, t315),
+            V::neg_mul_add(
+                V::splat(0.003127439544),
+                V::mul_add(t311, t309, t306),
+                V::splat(0.007735484874) * V::neg_mul_add(t310, t310, -t309 * t309),
+            ),
+        ),
+    );
+    let t332 = V::mul_add(
+        V::splat(0.735522),
+        t323,
+        V::mul_add(
+            V::splat(0.045305948634),
+            V::mul_add(t309, t310, -t314),
+            V::neg_mul_add(
+                V::splat(0.003127439544),
+                V::neg_mul_add(t310, t310, -t311 * t311),
+                V::splat(0.007735484874) * V::mul_add(t311, t309, -t306),
+            ),
+        ),
+    );
+    let t333 = V::mul_add(t332, c7, t331 * s7);
+    let t334 = V::neg_mul_add(
+        V::splat(p.a7),
+        t333,
+        V::neg_mul_add(
+            V::splat(0.017527158935),
+            t320,
+            V::mul_add(
+                V::splat(0.100241616695),
+                t299,
+                V::mul_add(
+                    V::splat(0.01056776613310695),
+                    t306,
+                    V::mul_add(
+                        V::splat(0.001524110902883315),
+                        t305,
+                        V::neg_mul_add(
+                            V::splat(9.3569097314605e-5),
+                            t288,
+                            V::neg_mul_add(t301, t303, t302 * t329),
+                        ),
+                    ),
+                ),
+            ),
+        ) - t330,
+    );
+    let t335 = V::neg_mul_add(
+        t334,
+        s6,
+        V::mul_add(
+            t328,
+            c6,
+            V::mul_add(
+                V::splat(0.047121686402),
+                t299,
+                V::mul_add(
+                    V::splat(0.05034347249),
+                    t291,
+                    V::neg_mul_add(
+                        V::splat(0.00151524447332703),
+                        t288,
+                        V::mul_add(
+                            V::splat(0.03942757095803552),
+                            t287,
+                            V::neg_mul_add(
+                                V::splat(0.004600245517563106),
+                                t274,
+                                V::neg_mul_add(t284, t286, t282 * t285),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t336 = V::neg_mul_add(
+        V::splat(0.004600245517563106),
+        t284,
+        V::neg_mul_add(
+            V::splat(0.00151524447332703),
+            t282,
+            V::splat(0.03942757095803552) * t283,
+        ),
+    );
+    let t337 = V::neg_mul_add(
+        V::splat(0.735522),
+        t317,
+        V::neg_mul_add(
+            V::splat(0.003127439544),
+            V::mul_add(t309, t310, t314),
+            V::mul_add(
+                V::splat(0.007735484874),
+                V::mul_add(t311, t310, -t315),
+                V::splat(0.045305948634) * V::neg_mul_add(t309, t309, -t311 * t311),
+            ),
+        ),
+    );
+    let t338 = V::mul_add(
+        t327,
+        c7,
+        V::mul_add(
+            t324,
+            s7,
+            V::neg_mul_add(
+                V::splat(p.a7),
+                t337,
+                V::mul_add(
+                    V::splat(0.100241616695),
+                    t308,
+                    V::mul_add(
+                        V::splat(0.023526756935),
+                        t320,
+                        V::mul_add(
+                            V::splat(9.3569097314605e-5),
+                            t306,
+                            V::neg_mul_add(
+                                V::splat(0.000103758917218685),
+                                t305,
+                                V::neg_mul_add(
+                                    V::splat(0.01179456023023895),
+                                    t288,
+                                    V::neg_mul_add(t300, t329, t301 * t304),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t339 = V::neg_mul_add(
+        V::splat(0.047121686402),
+        t307,
+        V::mul_add(
+            V::splat(0.014653732538),
+            t291,
+            V::mul_add(
+                V::splat(0.03146037232526039),
+                t288,
+                V::neg_mul_add(
+                    V::splat(0.00151524447332703),
+                    t287,
+                    V::mul_add(
+                        V::splat(0.00216405205209813),
+                        t274,
+                        V::neg_mul_add(t283, t285, t284 * t336),
+                    ),
+                ),
+            ),
+        ),
+    ) - t338;
+    let t340 = V::mul_add(
+        V::splat(1.666555),
+        t320,
+        V::neg_mul_add(
+            V::splat(0.017527158935),
+            V::mul_add(t301, t302, t306),
+            V::neg_mul_add(
+                V::splat(0.023526756935),
+                V::mul_add(t301, t300, t288),
+                V::splat(0.100241616695) * t321,
+            ),
+        ),
+    ) + V::neg_mul_add(t332, s7, t331 * c7);
+    let t341 = V::mul_add(
+        V::splat(1.666555),
+        t308,
+        V::neg_mul_add(
+            V::splat(0.017527158935),
+            V::mul_add(t300, t302, -t305),
+            V::neg_mul_add(
+                V::splat(0.023526756935),
+                V::neg_mul_add(t302, t302, -t301 * t301),
+                V::splat(0.100241616695) * t316,
+            ),
+        ),
+    ) - t337;
+    let t342 = V::mul_add(
+        V::splat(1.225946),
+        t307,
+        V::neg_mul_add(
+            V::splat(0.047121686402),
+            V::mul_add(t283, t284, t288),
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                V::neg_mul_add(t284, t284, -t282 * t282),
+                V::splat(0.05034347249) * V::mul_add(t283, t282, -t274),
+            ),
+        ),
+    ) + V::neg_mul_add(t341, s6, t340 * c6);
+    let t343 = V::mul_add(
+        V::splat(1.225946),
+        t299,
+        V::neg_mul_add(
+            V::splat(0.047121686402),
+            V::mul_add(t282, t284, -t287),
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                V::mul_add(t283, t282, t274),
+                V::splat(0.05034347249) * V::neg_mul_add(t284, t284, -t283 * t283),
+            ),
+        ),
+    )
+        - (V::neg_mul_add(
+            V::splat(1.666555),
+            t299,
+            V::neg_mul_add(
+                V::splat(0.023526756935),
+                V::mul_add(t300, t302, t305),
+                V::neg_mul_add(
+                    V::splat(0.017527158935),
+                    V::neg_mul_add(t300, t300, -t301 * t301),
+                    V::splat(0.100241616695) * t318,
+                ),
+            ),
+        ) + t333);
+    let t344 = V::neg_mul_add(t343, c5, -t342 * s5);
+    let t345 = V::mul_add(
+        V::splat(p.d5),
+        t344,
+        V::neg_mul_add(
+            t339,
+            s5,
+            V::mul_add(
+                t335,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.09850206933),
+                    t281,
+                    V::neg_mul_add(
+                        V::splat(0.374644408005),
+                        t276,
+                        V::mul_add(
+                            V::splat(0.02771584317362585),
+                            t274,
+                            V::mul_add(
+                                V::splat(0.06767727025085991),
+                                t273,
+                                V::neg_mul_add(
+                                    V::splat(0.0039053550262761),
+                                    t264,
+                                    V::neg_mul_add(t270, t272, t268 * t271),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t346 = V::mul_add(
+        V::splat(0.0039053550262761),
+        t270,
+        V::mul_add(
+            V::splat(0.02771584317362585),
+            t268,
+            V::splat(0.06767727025085991) * t269,
+        ),
+    );
+    let t347 = V::mul_add(
+        t334,
+        c6,
+        V::mul_add(
+            t328,
+            s6,
+            V::neg_mul_add(
+                V::splat(0.014653732538),
+                t299,
+                V::neg_mul_add(
+                    V::splat(0.05034347249),
+                    t307,
+                    V::mul_add(
+                        V::splat(0.00216405205209813),
+                        t288,
+                        V::neg_mul_add(
+                            V::splat(0.004600245517563106),
+                            t287,
+                            V::mul_add(
+                                V::splat(0.010869510762828565),
+                                t274,
+                                V::neg_mul_add(t282, t336, t283 * t286),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t348 = V::mul_add(
+        V::splat(p.a4),
+        t344,
+        V::mul_add(
+            V::splat(0.09850206933),
+            t292,
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                t276,
+                V::mul_add(
+                    V::splat(0.03239943042445132),
+                    t274,
+                    V::mul_add(
+                        V::splat(0.02771584317362585),
+                        t273,
+                        V::mul_add(
+                            V::splat(0.00164448757736927),
+                            t264,
+                            V::neg_mul_add(t269, t271, t270 * t346),
+                        ),
+                    ),
+                ),
+            ),
+        ) + t347,
+    );
+    let t349 = V::neg_mul_add(
+        t348,
+        s4,
+        V::mul_add(
+            t345,
+            c4,
+            V::mul_add(
+                V::splat(0.214708623208),
+                t267,
+                V::neg_mul_add(
+                    V::splat(0.008248333140675744),
+                    t264,
+                    V::mul_add(
+                        V::splat(0.05649492601407083),
+                        t263,
+                        V::mul_add(
+                            V::splat(0.005487648106562256),
+                            t256,
+                            V::neg_mul_add(
+                                V::splat(0.126729164208),
+                                t262,
+                                V::neg_mul_add(t258, t261, t257 * t260),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t350 = V::neg_mul_add(
+        V::splat(0.005487648106562256),
+        t258,
+        V::neg_mul_add(
+            V::splat(0.008248333140675744),
+            t257,
+            V::splat(0.05649492601407083) * t259,
+        ),
+    );
+    let t351 = V::mul_add(
+        V::splat(1.225946),
+        t291,
+        V::neg_mul_add(
+            V::splat(0.014653732538),
+            V::mul_add(t283, t284, -t288),
+            V::neg_mul_add(
+                V::splat(0.047121686402),
+                V::neg_mul_add(t282, t282, -t283 * t283),
+                V::splat(0.05034347249) * V::mul_add(t282, t284, t287),
+            ),
+        ),
+    ) + V::mul_add(t341, c6, t340 * s6);
+    let t352 = V::neg_mul_add(t343, s5, t342 * c5);
+    let t353 = V::neg_mul_add(
+        V::splat(p.d5),
+        t352,
+        V::neg_mul_add(
+            t339,
+            c5,
+            V::neg_mul_add(
+                t335,
+                s5,
+                V::neg_mul_add(
+                    V::splat(p.a4),
+                    t351,
+                    V::neg_mul_add(
+                        V::splat(0.19076837715),
+                        t281,
+                        V::neg_mul_add(
+                            V::splat(0.374644408005),
+                            t292,
+                            V::neg_mul_add(
+                                V::splat(0.00164448757736927),
+                                t274,
+                                V::mul_add(
+                                    V::splat(0.0039053550262761),
+                                    t273,
+                                    V::neg_mul_add(
+                                        V::splat(0.07758614905253959),
+                                        t264,
+                                        V::neg_mul_add(t268, t346, t269 * t272),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t354 = V::mul_add(
+        V::splat(3.587895),
+        t292,
+        V::mul_add(
+            V::splat(0.09850206933),
+            V::mul_add(t269, t270, t274),
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                t293,
+                V::splat(0.374644408005) * t294,
+            ),
+        ),
+    ) + t352;
+    let t355 = V::mul_add(
+        V::splat(3.587895),
+        t281,
+        V::mul_add(
+            V::splat(0.09850206933),
+            V::mul_add(t268, t270, -t273),
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                t290,
+                V::splat(0.374644408005) * t289,
+            ),
+        ),
+    ) + t351;
+    let t356 = V::neg_mul_add(
+        V::splat(p.a4),
+        V::mul_add(t355, c4, t354 * s4),
+        V::neg_mul_add(
+            V::splat(0.214708623208),
+            t278,
+            V::mul_add(
+                V::splat(0.052878381999606115),
+                t264,
+                V::neg_mul_add(
+                    V::splat(0.008248333140675744),
+                    t263,
+                    V::mul_add(
+                        V::splat(0.004377257121839584),
+                        t256,
+                        V::mul_add(
+                            V::splat(0.088844724872),
+                            t262,
+                            V::neg_mul_add(t259, t260, t258 * t350),
+                        ),
+                    ),
+                ),
+            ),
+        ) - t353,
+    );
+    let t357 = V::mul_add(
+        V::splat(3.228604),
+        t278,
+        V::neg_mul_add(
+            V::splat(0.214708623208),
+            V::mul_add(t259, t258, t264),
+            V::mul_add(
+                V::splat(0.126729164208),
+                V::mul_add(t259, t257, t256),
+                V::splat(0.088844724872) * t279,
+            ),
+        ),
+    ) + V::neg_mul_add(t355, s4, t354 * c4);
+    let t358 = V::neg_mul_add(
+        V::splat(3.587895),
+        t276,
+        V::mul_add(
+            V::splat(0.374644408005),
+            t297,
+            V::neg_mul_add(
+                V::splat(0.19076837715),
+                t296,
+                V::splat(0.09850206933) * V::neg_mul_add(t268, t268, -t269 * t269),
+            ),
+        ),
+    ) + t344;
+    let t359 = V::mul_add(
+        V::splat(3.228604),
+        t267,
+        V::neg_mul_add(
+            V::splat(0.214708623208),
+            V::mul_add(t257, t258, -t263),
+            V::mul_add(
+                V::splat(0.088844724872),
+                t275,
+                V::splat(0.126729164208) * V::neg_mul_add(t258, t258, -t259 * t259),
+            ),
+        ),
+    ) - t358;
+    let t360 = V::mul_add(
+        V::splat(0.01026110182100817),
+        qd2,
+        V::neg_mul_add(
+            V::splat(0.00850351162402155),
+            t252,
+            V::splat(0.00398335888393552) * t251,
+        ),
+    );
+    let t361 = V::mul_add(
+        t348,
+        c4,
+        V::mul_add(
+            t345,
+            s4,
+            V::neg_mul_add(
+                V::splat(p.a4),
+                t358,
+                V::mul_add(
+                    V::splat(0.088844724872),
+                    t267,
+                    V::neg_mul_add(
+                        V::splat(0.126729164208),
+                        t278,
+                        V::neg_mul_add(
+                            V::splat(0.004377257121839584),
+                            t264,
+                            V::neg_mul_add(
+                                V::splat(0.005487648106562256),
+                                t263,
+                                V::neg_mul_add(
+                                    V::splat(0.01824920229252011),
+                                    t256,
+                                    V::neg_mul_add(t257, t350, t259 * t261),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let [m1_1, m2_1, m2_2, m3_1, m3_2, m3_3, m4_1, m4_2, m4_3, m4_4, m5_1, m5_2, m5_3,
+    m5_4, m5_5, m6_1, m6_2, m6_3, m6_4, m6_5, m6_6, m7_1, m7_2, m7_3, m7_4, m7_5, m7_6,
+    m7_7] = [
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(0.028124284712194955),
+                c2,
+                V::splat(0.00398335888393552) * s2,
+            )
+                - V::mul_add(
+                    t44,
+                    c4,
+                    V::mul_add(
+                        t43,
+                        s4,
+                        V::neg_mul_add(
+                            V::splat(p.a4),
+                            t49,
+                            V::mul_add(
+                                V::splat(0.01824920229252011),
+                                c2,
+                                V::mul_add(
+                                    V::splat(0.088844724872),
+                                    t1,
+                                    V::neg_mul_add(
+                                        V::splat(0.126729164208),
+                                        t7,
+                                        V::neg_mul_add(
+                                            V::splat(0.004377257121839584),
+                                            t3,
+                                            V::splat(0.005487648106562256) * t2,
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            c2,
+            V::neg_mul_add(
+                V::neg_mul_add(
+                    V::splat(p.d3),
+                    V::mul_add(
+                        V::mul_add(
+                            V::splat(0.088844724872),
+                            c2,
+                            V::neg_mul_add(
+                                V::splat(0.214708623208),
+                                t2,
+                                V::splat(3.228604) * t1,
+                            ),
+                        ) - t49,
+                        c3,
+                        (V::neg_mul_add(
+                            V::splat(0.126729164208),
+                            c2,
+                            V::neg_mul_add(
+                                V::splat(0.214708623208),
+                                t3,
+                                V::splat(3.228604) * t7,
+                            ),
+                        ) + V::neg_mul_add(t48, s4, t47 * c4)) * s3,
+                    ),
+                    V::neg_mul_add(
+                        V::neg_mul_add(
+                            V::splat(p.a4),
+                            V::mul_add(t48, c4, t47 * s4),
+                            V::neg_mul_add(
+                                V::splat(0.004377257121839584),
+                                c2,
+                                V::neg_mul_add(
+                                    V::splat(0.214708623208),
+                                    t7,
+                                    V::mul_add(
+                                        V::splat(0.052878381999606115),
+                                        t3,
+                                        V::splat(0.008248333140675744) * t2,
+                                    ),
+                                ),
+                            )
+                                - V::neg_mul_add(
+                                    V::splat(p.d5),
+                                    t46,
+                                    V::neg_mul_add(
+                                        t37,
+                                        c5,
+                                        V::neg_mul_add(
+                                            t35,
+                                            s5,
+                                            V::neg_mul_add(
+                                                V::splat(p.a4),
+                                                t45,
+                                                V::neg_mul_add(
+                                                    V::splat(0.19076837715),
+                                                    t9,
+                                                    V::neg_mul_add(
+                                                        V::splat(0.374644408005),
+                                                        t13,
+                                                        V::neg_mul_add(
+                                                            V::splat(0.00164448757736927),
+                                                            t5,
+                                                            V::neg_mul_add(
+                                                                V::splat(0.07758614905253959),
+                                                                t3,
+                                                                V::splat(0.0039053550262761) * t4,
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                        ),
+                        s3,
+                        V::mul_add(
+                            V::neg_mul_add(
+                                t44,
+                                s4,
+                                V::mul_add(
+                                    t43,
+                                    c4,
+                                    V::neg_mul_add(
+                                        V::splat(0.005487648106562256),
+                                        c2,
+                                        V::neg_mul_add(
+                                            V::splat(0.008248333140675744),
+                                            t3,
+                                            V::neg_mul_add(
+                                                V::splat(0.05649492601407083),
+                                                t2,
+                                                V::splat(0.214708623208) * t1,
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                            c3,
+                            V::neg_mul_add(
+                                V::splat(0.00850351162402155),
+                                s2,
+                                V::splat(0.00398335888393552) * c2,
+                            ),
+                        ),
+                    ),
+                ),
+                s2,
+                V::splat(0.009213163777211224),
+            ),
+        ),
+        V::neg_mul_add(
+            V::splat(0.0007689361029464)
+                - V::mul_add(
+                    t90,
+                    c4,
+                    V::mul_add(
+                        t89,
+                        s4,
+                        V::neg_mul_add(
+                            V::splat(p.a4),
+                            t98,
+                            V::neg_mul_add(
+                                V::splat(0.005487648106562256),
+                                s3,
+                                V::neg_mul_add(
+                                    V::splat(0.004377257121839584),
+                                    c3,
+                                    V::neg_mul_add(
+                                        V::splat(0.088844724872),
+                                        t50,
+                                        -V::splat(0.126729164208) * t53,
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            c2,
+            -V::neg_mul_add(
+                V::splat(p.d3),
+                V::mul_add(t99, c3, t97 * s3),
+                V::neg_mul_add(
+                    t96,
+                    s3,
+                    V::mul_add(t91, c3, V::splat(0.01026110182100817)),
+                ),
+            ) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.d3),
+            V::neg_mul_add(t99, s3, t97 * c3),
+            V::mul_add(t96, c3, V::mul_add(t91, s3, V::splat(0.026534991901690206))),
+        ),
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(p.d3),
+                V::mul_add(t141, c3, t140 * s3),
+                V::neg_mul_add(t139, s3, t134 * c3),
+            ),
+            s2,
+            t133 * c2,
+        ),
+        V::mul_add(
+            V::splat(p.d3),
+            V::neg_mul_add(t141, s3, t140 * c3),
+            V::mul_add(t139, c3, t134 * s3),
+        ),
+        t133,
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(p.d3),
+                V::neg_mul_add(t168, c3, t179 * s3),
+                V::neg_mul_add(t178, s3, t172 * c3),
+            ),
+            s2,
+            t171 * c2,
+        ),
+        V::mul_add(
+            V::splat(p.d3),
+            V::mul_add(t179, c3, t168 * s3),
+            V::mul_add(t178, c3, t172 * s3),
+        ),
+        t171,
+        t175,
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(p.d3),
+                V::neg_mul_add(t199, c3, t209 * s3),
+                V::neg_mul_add(t208, s3, t204 * c3),
+            ),
+            s2,
+            t203 * c2,
+        ),
+        V::mul_add(
+            V::splat(p.d3),
+            V::mul_add(t209, c3, t199 * s3),
+            V::mul_add(t208, c3, t204 * s3),
+        ),
+        t203,
+        t207,
+        t201,
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(p.d3),
+                V::mul_add(t232, s3, t214 * c3),
+                V::neg_mul_add(t231, s3, t227 * c3),
+            ),
+            s2,
+            t226 * c2,
+        ),
+        V::mul_add(
+            V::splat(p.d3),
+            V::neg_mul_add(t214, s3, t232 * c3),
+            V::mul_add(t231, c3, t227 * s3),
+        ),
+        t226,
+        t230,
+        t224,
+        t218,
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(p.d3),
+                V::neg_mul_add(t240, c3, t250 * s3),
+                V::neg_mul_add(t249, s3, t245 * c3),
+            ),
+            s2,
+            t244 * c2,
+        ),
+        V::mul_add(
+            V::splat(p.d3),
+            V::mul_add(t250, c3, t240 * s3),
+            V::mul_add(t249, c3, t245 * s3),
+        ),
+        t244,
+        t248,
+        t242,
+        t220,
+        V::splat(0.004909651967360946),
+    ];
+    let [h1, h2, h3, h4, h5, h6, h7] = [
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(0.0221804724897),
+                s2,
+                V::mul_add(
+                    V::splat(0.028124284712194955),
+                    t256,
+                    V::mul_add(
+                        V::splat(0.00398335888393552),
+                        t255,
+                        V::mul_add(t360, qd2, t252 * t253),
+                    ),
+                ),
+            ) - t361,
+            c2,
+            -V::neg_mul_add(
+                V::splat(p.d3),
+                V::mul_add(t359, c3, t357 * s3),
+                V::neg_mul_add(
+                    t356,
+                    s3,
+                    V::mul_add(
+                        t349,
+                        c3,
+                        V::neg_mul_add(
+                            V::splat(0.00398335888393552),
+                            t256,
+                            V::neg_mul_add(
+                                V::splat(0.00850351162402155),
+                                t255,
+                                V::neg_mul_add(
+                                    t254,
+                                    qd2,
+                                    V::neg_mul_add(t251, t253, V::splat(0.0221804724897) * c2),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.d3),
+            V::neg_mul_add(t359, s3, t357 * c3),
+            V::mul_add(
+                t356,
+                c3,
+                V::mul_add(
+                    t349,
+                    s3,
+                    V::neg_mul_add(
+                        V::splat(0.1822670014032),
+                        s2,
+                        V::mul_add(
+                            V::splat(0.01993386669246),
+                            c2,
+                            V::mul_add(
+                                V::splat(0.0007689361029464),
+                                t256,
+                                V::neg_mul_add(
+                                    V::splat(0.01026110182100817),
+                                    t255,
+                                    V::neg_mul_add(t252, t254, t251 * t360),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+        t361,
+        t353,
+        t347,
+        t338,
+        t330,
+    ];
+    let d1 = m1_1;
+    let r1 = V::splat(1.0) / d1;
+    let u2_1 = m2_1;
+    let l2_1 = u2_1 * r1;
+    let u3_1 = m3_1;
+    let l3_1 = u3_1 * r1;
+    let u4_1 = m4_1;
+    let l4_1 = u4_1 * r1;
+    let u5_1 = m5_1;
+    let l5_1 = u5_1 * r1;
+    let u6_1 = m6_1;
+    let l6_1 = u6_1 * r1;
+    let u7_1 = m7_1;
+    let l7_1 = u7_1 * r1;
+    let d2 = m2_2 - u2_1 * l2_1;
+    let r2 = V::splat(1.0) / d2;
+    let u3_2 = m3_2 - u3_1 * l2_1;
+    let l3_2 = u3_2 * r2;
+    let u4_2 = m4_2 - u4_1 * l2_1;
+    let l4_2 = u4_2 * r2;
+    let u5_2 = m5_2 - u5_1 * l2_1;
+    let l5_2 = u5_2 * r2;
+    let u6_2 = m6_2 - u6_1 * l2_1;
+    let l6_2 = u6_2 * r2;
+    let u7_2 = m7_2 - u7_1 * l2_1;
+    let l7_2 = u7_2 * r2;
+    let d3 = m3_3 - u3_1 * l3_1 - u3_2 * l3_2;
+    let r3 = V::splat(1.0) / d3;
+    let u4_3 = m4_3 - u4_1 * l3_1 - u4_2 * l3_2;
+    let l4_3 = u4_3 * r3;
+    let u5_3 = m5_3 - u5_1 * l3_1 - u5_2 * l3_2;
+    let l5_3 = u5_3 * r3;
+    let u6_3 = m6_3 - u6_1 * l3_1 - u6_2 * l3_2;
+    let l6_3 = u6_3 * r3;
+    let u7_3 = m7_3 - u7_1 * l3_1 - u7_2 * l3_2;
+    let l7_3 = u7_3 * r3;
+    let d4 = m4_4 - u4_1 * l4_1 - u4_2 * l4_2 - u4_3 * l4_3;
+    let r4 = V::splat(1.0) / d4;
+    let u5_4 = m5_4 - u5_1 * l4_1 - u5_2 * l4_2 - u5_3 * l4_3;
+    let l5_4 = u5_4 * r4;
+    let u6_4 = m6_4 - u6_1 * l4_1 - u6_2 * l4_2 - u6_3 * l4_3;
+    let l6_4 = u6_4 * r4;
+    let u7_4 = m7_4 - u7_1 * l4_1 - u7_2 * l4_2 - u7_3 * l4_3;
+    let l7_4 = u7_4 * r4;
+    let d5 = m5_5 - u5_1 * l5_1 - u5_2 * l5_2 - u5_3 * l5_3 - u5_4 * l5_4;
+    let r5 = V::splat(1.0) / d5;
+    let u6_5 = m6_5 - u6_1 * l5_1 - u6_2 * l5_2 - u6_3 * l5_3 - u6_4 * l5_4;
+    let l6_5 = u6_5 * r5;
+    let u7_5 = m7_5 - u7_1 * l5_1 - u7_2 * l5_2 - u7_3 * l5_3 - u7_4 * l5_4;
+    let l7_5 = u7_5 * r5;
+    let d6 = m6_6 - u6_1 * l6_1 - u6_2 * l6_2 - u6_3 * l6_3 - u6_4 * l6_4 - u6_5 * l6_5;
+    let r6 = V::splat(1.0) / d6;
+    let u7_6 = m7_6 - u7_1 * l6_1 - u7_2 * l6_2 - u7_3 * l6_3 - u7_4 * l6_4
+        - u7_5 * l6_5;
+    let l7_6 = u7_6 * r6;
+    let d7 = m7_7 - u7_1 * l7_1 - u7_2 * l7_2 - u7_3 * l7_3 - u7_4 * l7_4 - u7_5 * l7_5
+        - u7_6 * l7_6;
+    let r7 = V::splat(1.0) / d7;
+    let z1 = tau1 - h1;
+    let z2 = tau2 - h2 - l2_1 * z1;
+    let z3 = tau3 - h3 - l3_1 * z1 - l3_2 * z2;
+    let z4 = tau4 - h4 - l4_1 * z1 - l4_2 * z2 - l4_3 * z3;
+    let z5 = tau5 - h5 - l5_1 * z1 - l5_2 * z2 - l5_3 * z3 - l5_4 * z4;
+    let z6 = tau6 - h6 - l6_1 * z1 - l6_2 * z2 - l6_3 * z3 - l6_4 * z4 - l6_5 * z5;
+    let z7 = tau7 - h7 - l7_1 * z1 - l7_2 * z2 - l7_3 * z3 - l7_4 * z4 - l7_5 * z5
+        - l7_6 * z6;
+    let x7 = z7 * r7;
+    let x6 = z6 * r6 - l7_6 * x7;
+    let x5 = z5 * r5 - l6_5 * x6 - l7_5 * x7;
+    let x4 = z4 * r4 - l5_4 * x5 - l6_4 * x6 - l7_4 * x7;
+    let x3 = z3 * r3 - l4_3 * x4 - l5_3 * x5 - l6_3 * x6 - l7_3 * x7;
+    let x2 = z2 * r2 - l3_2 * x3 - l4_2 * x4 - l5_2 * x5 - l6_2 * x6 - l7_2 * x7;
+    let x1 = z1 * r1 - l2_1 * x2 - l3_1 * x3 - l4_1 * x4 - l5_1 * x5 - l6_1 * x6
+        - l7_1 * x7;
+    let e = [
+        V::store(x1),
+        V::store(x2),
+        V::store(x3),
+        V::store(x4),
+        V::store(x5),
+        V::store(x6),
+        V::store(x7),
+    ];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = core::array::from_fn(|i| e[i][l]);
+    }
+}
+
+/// The forward dynamics `q̈` (as [`forward_dynamics`]), for each state `(q[i], qd[i], tau[i])`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
+///
+/// # Panics
+/// If `q`, `qd`, `tau` and `out` differ in length.
+#[inline]
+pub fn forward_dynamics_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { forward_dynamics_many_avx512(q, qd, tau, out) },
+        Simd::Avx2 => return unsafe { forward_dynamics_many_avx2(q, qd, tau, out) },
+        Simd::Portable => {}
+    }
+    forward_dynamics_many_portable(q, qd, tau, out)
+}
+
+/// [`forward_dynamics_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn forward_dynamics_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Portable,
+            4,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// [`forward_dynamics_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn forward_dynamics_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Avx,
+            4,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// [`forward_dynamics_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn forward_dynamics_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Avx512,
+            8,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// The forward dynamics `q̈` (as [`forward_dynamics`]), for each state `(q[i], qd[i], tau[i])`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
+///
+/// # Panics
+/// If `q`, `qd`, `tau` and `out` differ in length.
+#[inline]
+pub fn forward_dynamics_with_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => {
+            return unsafe { forward_dynamics_with_many_avx512(q, qd, tau, p, out) };
+        }
+        Simd::Avx2 => {
+            return unsafe { forward_dynamics_with_many_avx2(q, qd, tau, p, out) };
+        }
+        Simd::Portable => {}
+    }
+    forward_dynamics_with_many_portable(q, qd, tau, p, out)
+}
+
+/// [`forward_dynamics_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn forward_dynamics_with_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Portable, 4>(q, qd, tau, p, o),
+    );
+}
+
+/// [`forward_dynamics_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn forward_dynamics_with_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Avx, 4>(q, qd, tau, p, o),
+    );
+}
+
+/// [`forward_dynamics_with_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn forward_dynamics_with_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Avx512, 8>(q, qd, tau, p, o),
+    );
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -13216,7 +16406,9 @@ pub mod support {
             Output = Self,
         > + core::ops::Sub<
             Output = Self,
-        > + core::ops::Mul<Output = Self> + core::ops::Neg<Output = Self> {
+        > + core::ops::Mul<
+            Output = Self,
+        > + core::ops::Div<Output = Self> + core::ops::Neg<Output = Self> {
         /// The same value in every lane.
         fn splat(x: f64) -> Self;
         /// The lanes of an array.
@@ -13360,6 +16552,15 @@ pub mod support {
         fn mul(self, rhs: Self) -> Self {
             let (a, b) = (self.0, rhs.0);
             Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
+        }
+    }
+
+    impl core::ops::Div for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] / b[0], a[1] / b[1], a[2] / b[2], a[3] / b[3]])
         }
     }
 
@@ -13547,6 +16748,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm256_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx {
@@ -13770,6 +16978,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm512_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm512_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx512 {

@@ -4498,6 +4498,145 @@ pub fn forward_dynamics_with(
     [x1, x2, x3, x4, x5, x6]
 }
 
+/// The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and [`mass_matrix`], `M` factored as `L D Lᵀ`. At the default parameters.
+#[inline]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> [[[f64; DOF]; DOF]; 3] {
+    forward_dynamics_derivatives_with(q, qd, tau, &Params::DEFAULT)
+}
+
+/// The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and [`mass_matrix`], `M` factored as `L D Lᵀ`. With the given parameters.
+#[allow(clippy::approx_constant, clippy::too_many_lines)]
+pub fn forward_dynamics_derivatives_with(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+    p: &Params,
+) -> [[[f64; DOF]; DOF]; 3] {
+    let qdd = forward_dynamics_with(q, qd, tau, p);
+    let (dq, dqd) = inverse_dynamics_derivatives_with(q, qd, &qdd, p);
+    let m = mass_matrix_with(q, p);
+    let minv = inverse_ldlt(&m);
+    [neg_product(&minv, &dq), neg_product(&minv, &dqd), minv]
+}
+
+/// The inverse of a symmetric positive definite `m`, by `m = L D Lᵀ` (`L` unit lower
+/// triangular), then `L z = e_c` and `Lᵀ x = D⁻¹ z` for each column `c`.
+#[allow(clippy::needless_range_loop)]
+fn inverse_ldlt(m: &[[f64; DOF]; DOF]) -> [[f64; DOF]; DOF] {
+    let mut l = *m;
+    let mut d = [0.0; DOF];
+    for j in 0..DOF {
+        let mut dj = m[j][j];
+        for k in 0..j {
+            dj -= l[j][k] * l[j][k] * d[k];
+        }
+        d[j] = dj;
+        for i in j + 1..DOF {
+            let mut u = m[i][j];
+            for k in 0..j {
+                u -= l[i][k] * l[j][k] * d[k];
+            }
+            l[i][j] = u / dj;
+        }
+    }
+    let mut minv = [[0.0; DOF]; DOF];
+    for c in 0..DOF {
+        let mut x = [0.0; DOF];
+        for i in 0..DOF {
+            let mut z = if i == c { 1.0 } else { 0.0 };
+            for k in 0..i {
+                z -= l[i][k] * x[k];
+            }
+            x[i] = z;
+        }
+        for i in (0..DOF).rev() {
+            let mut v = x[i] / d[i];
+            for k in i + 1..DOF {
+                v -= l[k][i] * x[k];
+            }
+            x[i] = v;
+        }
+        for i in 0..DOF {
+            minv[i][c] = x[i];
+        }
+    }
+    minv
+}
+
+/// `−a b`.
+#[allow(clippy::needless_range_loop)]
+fn neg_product(a: &[[f64; DOF]; DOF], b: &[[f64; DOF]; DOF]) -> [[f64; DOF]; DOF] {
+    let mut out = [[0.0; DOF]; DOF];
+    for i in 0..DOF {
+        for j in 0..DOF {
+            let mut x = 0.0;
+            for k in 0..DOF {
+                x -= a[i][k] * b[k][j];
+            }
+            out[i][j] = x;
+        }
+    }
+    out
+}
+
+/// The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two velocities). At the default parameters.
+#[inline]
+pub fn slotine_li_regressor(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdr: &[f64; DOF],
+    qddr: &[f64; DOF],
+) -> [[f64; BASE]; DOF] {
+    slotine_li_regressor_with(q, qd, qdr, qddr, &Params::DEFAULT)
+}
+
+/// The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two velocities). With the given parameters.
+#[allow(clippy::approx_constant, clippy::too_many_lines)]
+pub fn slotine_li_regressor_with(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdr: &[f64; DOF],
+    qddr: &[f64; DOF],
+    p: &Params,
+) -> [[f64; BASE]; DOF] {
+    let zero = [0.0; DOF];
+    let plus: [f64; DOF] = core::array::from_fn(|i| qd[i] + qdr[i]);
+    let minus: [f64; DOF] = core::array::from_fn(|i| qd[i] - qdr[i]);
+    let mut y = regressor_with(q, &zero, qddr, p);
+    let (up, down) = (
+        regressor_with(q, &plus, &zero, p),
+        regressor_with(q, &minus, &zero, p),
+    );
+    for ((row, up), down) in y.iter_mut().zip(&up).zip(&down) {
+        for ((x, a), b) in row.iter_mut().zip(up).zip(down) {
+            *x += 0.25 * (a - b);
+        }
+    }
+
+    const FRICTION: [(usize, usize, bool); 12] = [
+        (0, 1, false),
+        (0, 2, true),
+        (1, 10, false),
+        (1, 11, true),
+        (2, 20, false),
+        (2, 21, true),
+        (3, 30, false),
+        (3, 31, true),
+        (4, 40, false),
+        (4, 41, true),
+        (5, 50, false),
+        (5, 51, true),
+    ];
+    for (joint, column, coulomb) in FRICTION {
+        y[joint][column] = if coulomb { sign(qd[joint]) } else { qd[joint] };
+    }
+    y
+}
+
 /// `sign(x)`: 1, -1, or 0 at 0 (the direction of a Coulomb friction).
 fn sign(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
@@ -6399,6 +6538,1223 @@ pub fn mass_matrix_with_many_avx512(
     batch(q, out, |q, o| mass_matrix_lanes::<Avx512, 8>(q, p, o));
 }
 
+/// The body of `forward_dynamics_many` on one group of `L` states: `M`, `c + g` and the `L D Lᵀ` solve on lanes.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn forward_dynamics_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
+    qd: &[[f64; DOF]; L],
+    tau: &[[f64; DOF]; L],
+    p: &Params,
+    out: &mut [[f64; DOF]; L],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let qd1: V = column(qd, 0);
+    let qd2: V = column(qd, 1);
+    let qd3: V = column(qd, 2);
+    let qd4: V = column(qd, 3);
+    let qd5: V = column(qd, 4);
+    let qd6: V = column(qd, 5);
+    let tau1: V = column(tau, 0);
+    let tau2: V = column(tau, 1);
+    let tau3: V = column(tau, 2);
+    let tau4: V = column(tau, 3);
+    let tau5: V = column(tau, 4);
+    let tau6: V = column(tau, 5);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = V::splat(p.a2) * c2;
+    let t1 = V::mul_add(s2, c3, c2 * s3);
+    let t2 = V::neg_mul_add(s2, s3, c2 * c3);
+    let t3 = V::mul_add(V::splat(p.a3), t2, t0);
+    let t4 = V::splat(p.d3) * t1;
+    let t5 = t1 * c4;
+    let t6 = V::splat(p.d3) * t2;
+    let t7 = V::mul_add(V::splat(p.d4), t5, V::neg_mul_add(t3, c4, t6 * s4));
+    let t8 = V::splat(0.00034) * s5;
+    let t9 = V::neg_mul_add(t5, s5, t2 * c5);
+    let t10 = V::mul_add(t5, c5, t2 * s5);
+    let t11 = t1 * s4;
+    let t12 = V::neg_mul_add(t11, s6, t10 * c6);
+    let t13 = V::neg_mul_add(V::splat(p.d4), t11, V::mul_add(t3, s4, t6 * c4));
+    let t14 = V::neg_mul_add(t4, s5, t13 * c5);
+    let t15 = V::neg_mul_add(t14, s6, -t7 * c6);
+    let t16 = V::neg_mul_add(V::splat(0.00288), t15, V::splat(0.00024216) * t12);
+    let t17 = V::neg_mul_add(t10, s6, -t11 * c6);
+    let t18 = V::neg_mul_add(t7, s6, t14 * c6);
+    let t19 = V::mul_add(V::splat(0.00288), t18, V::splat(0.00024216) * t17);
+    let t20 = V::neg_mul_add(t19, s6, V::mul_add(t16, c6, V::splat(0.0003) * t10));
+    let t21 = V::mul_add(V::splat(0.09), t18, V::splat(0.00288) * t17);
+    let t22 = V::neg_mul_add(V::splat(0.00288), t12, V::splat(0.09) * t15);
+    let t23 = V::mul_add(V::splat(0.34), t14, V::neg_mul_add(t22, s6, t21 * c6));
+    let t24 = V::splat(0.43) * s5;
+    let t25 = V::neg_mul_add(t13, s5, -t4 * c5);
+    let t26 = V::neg_mul_add(V::splat(0.01558), t11, V::splat(0.82) * t13)
+        + V::neg_mul_add(t24, t25, t23 * c5);
+    let t27 = V::mul_add(V::splat(0.82), t7, V::splat(0.01558) * t5)
+        - V::neg_mul_add(V::splat(0.34), t7, V::mul_add(t22, c6, t21 * s6));
+    let t28 = V::neg_mul_add(t27, c4, t26 * s4);
+    let t29 = V::neg_mul_add(
+        V::splat(p.d4),
+        t28,
+        V::mul_add(
+            V::neg_mul_add(V::splat(0.01558), t13, V::splat(0.00209602) * t11)
+                - V::mul_add(t19, c6, V::neg_mul_add(V::splat(0.0004), t11, t16 * s6)),
+            s4,
+            V::mul_add(
+                V::mul_add(
+                    t20,
+                    c5,
+                    V::neg_mul_add(
+                        t8,
+                        t9,
+                        V::mul_add(V::splat(0.01558), t7, V::splat(0.00209602) * t5),
+                    ),
+                ),
+                c4,
+                V::mul_add(
+                    V::splat(0.06768),
+                    t4,
+                    V::neg_mul_add(
+                        V::splat(0.336),
+                        t3,
+                        V::mul_add(V::splat(0.0068208), t2, V::splat(0.090474288) * t1),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t30 = V::mul_add(V::splat(4.8), t6, V::splat(0.06768) * t2)
+        + V::mul_add(t27, s4, t26 * c4);
+    let t31 = V::splat(0.43) * c5;
+    let t32 = V::neg_mul_add(V::splat(4.8), t4, -V::splat(0.06768) * t1)
+        + V::neg_mul_add(V::splat(0.82), t4, V::mul_add(t23, s5, t31 * t25));
+    let t33 = V::splat(0.00034) * c5;
+    let t34 = V::neg_mul_add(
+        V::splat(0.09744),
+        t2,
+        V::neg_mul_add(V::splat(0.336), t1, V::splat(4.8) * t3),
+    ) + t28;
+    let t35 = V::mul_add(
+        V::splat(p.a3),
+        t34,
+        V::neg_mul_add(
+            V::splat(0.09744),
+            t3,
+            V::mul_add(
+                V::splat(0.06768),
+                t6,
+                V::mul_add(V::splat(0.02293232), t2, V::splat(0.0068208) * t1),
+            ),
+        ) + V::mul_add(t20, s5, V::mul_add(t33, t9, V::splat(0.0013) * t2)),
+    );
+    let t36 = V::mul_add(V::splat(p.a2), c3, V::splat(p.a3));
+    let t37 = V::neg_mul_add(V::splat(p.a2), s3, V::splat(p.d4));
+    let t38 = s4 * t37;
+    let t39 = s4 * s5;
+    let t40 = s4 * c5;
+    let t41 = V::neg_mul_add(c4, s6, -t40 * c6);
+    let t42 = V::splat(0.00024216) * t41;
+    let t43 = c4 * t37;
+    let t44 = V::neg_mul_add(t43, c5, t36 * s5);
+    let t45 = V::neg_mul_add(t44, s6, t38 * c6);
+    let t46 = V::neg_mul_add(V::splat(0.00288), t45, t42);
+    let t47 = V::neg_mul_add(c4, c6, t40 * s6);
+    let t48 = V::splat(0.00024216) * t47;
+    let t49 = V::mul_add(t44, c6, t38 * s6);
+    let t50 = V::mul_add(V::splat(0.00288), t49, t48);
+    let t51 = V::neg_mul_add(t50, s6, V::neg_mul_add(V::splat(0.0003), t40, t46 * c6));
+    let t52 = V::mul_add(
+        t51,
+        c5,
+        V::neg_mul_add(
+            t8,
+            t39,
+            V::neg_mul_add(V::splat(0.00209602), s4, -V::splat(0.01558) * t38),
+        ),
+    );
+    let t53 = V::mul_add(V::splat(0.00209602), c4, V::splat(0.01558) * t43)
+        - V::neg_mul_add(V::splat(0.0004), c4, V::mul_add(t50, c6, t46 * s6));
+    let t54 = V::splat(0.00288) * t47;
+    let t55 = V::mul_add(V::splat(0.09), t49, t54);
+    let t56 = V::neg_mul_add(V::splat(0.00288), t41, V::splat(0.09) * t45);
+    let t57 = V::mul_add(V::splat(0.34), t44, V::neg_mul_add(t56, s6, t55 * c6));
+    let t58 = V::mul_add(t43, s5, t36 * c5);
+    let t59 = V::neg_mul_add(V::splat(0.01558), c4, -V::splat(0.82) * t43)
+        + V::neg_mul_add(t24, t58, t57 * c5);
+    let t60 = V::neg_mul_add(V::splat(0.01558), s4, -V::splat(0.82) * t38)
+        - V::mul_add(V::splat(0.34), t38, V::mul_add(t56, c6, t55 * s6));
+    let t61 = V::neg_mul_add(t60, c4, t59 * s4);
+    let t62 = V::neg_mul_add(
+        V::splat(p.d4),
+        t61,
+        V::mul_add(
+            t53,
+            s4,
+            V::mul_add(
+                t52,
+                c4,
+                V::neg_mul_add(V::splat(0.06768), t36, V::splat(0.001373904)),
+            ),
+        ),
+    );
+    let t63 = V::splat(p.a2) * s3;
+    let t64 = V::mul_add(t60, s4, t59 * c4);
+    let t65 = V::mul_add(V::splat(4.8), t63, -V::splat(0.336)) + t64;
+    let t66 = V::mul_add(V::splat(4.8), t36, -V::splat(0.09744))
+        + V::mul_add(V::splat(0.82), t36, V::mul_add(t57, s5, t31 * t58));
+    let t67 = V::mul_add(t66, c3, t65 * s3);
+    let t68 = t33 * t39;
+    let t69 = V::mul_add(
+        V::splat(p.a3),
+        t61,
+        V::mul_add(V::splat(0.06768), t63, -V::splat(0.0047376))
+            + V::mul_add(t51, s5, t68),
+    );
+    let t70 = V::neg_mul_add(t66, s3, t65 * c3);
+    let t71 = V::splat(p.d4) * s4;
+    let t72 = V::splat(p.d4) * c4;
+    let t73 = V::neg_mul_add(t72, c5, V::splat(p.a3) * s5);
+    let t74 = V::neg_mul_add(t73, s6, t71 * c6);
+    let t75 = V::neg_mul_add(V::splat(0.00288), t74, t42);
+    let t76 = V::mul_add(t73, c6, t71 * s6);
+    let t77 = V::mul_add(V::splat(0.00288), t76, t48);
+    let t78 = V::neg_mul_add(t77, s6, V::neg_mul_add(V::splat(0.0003), t40, t75 * c6));
+    let t79 = V::mul_add(
+        t78,
+        c5,
+        V::neg_mul_add(
+            t8,
+            t39,
+            V::neg_mul_add(V::splat(0.00209602), s4, -V::splat(0.01558) * t71),
+        ),
+    );
+    let t80 = V::mul_add(V::splat(0.00209602), c4, V::splat(0.01558) * t72)
+        - V::neg_mul_add(V::splat(0.0004), c4, V::mul_add(t77, c6, t75 * s6));
+    let t81 = V::mul_add(V::splat(0.09), t76, t54);
+    let t82 = V::neg_mul_add(V::splat(0.00288), t41, V::splat(0.09) * t74);
+    let t83 = V::mul_add(V::splat(0.34), t73, V::neg_mul_add(t82, s6, t81 * c6));
+    let t84 = V::mul_add(V::splat(p.a3), c5, t72 * s5);
+    let t85 = V::neg_mul_add(V::splat(0.01558), c4, -V::splat(0.82) * t72)
+        + V::neg_mul_add(t24, t84, t83 * c5);
+    let t86 = V::neg_mul_add(V::splat(0.01558), s4, -V::splat(0.82) * t71)
+        - V::mul_add(V::splat(0.34), t71, V::mul_add(t82, c6, t81 * s6));
+    let t87 = V::neg_mul_add(t86, c4, t85 * s4);
+    let t88 = V::neg_mul_add(
+        V::splat(p.d4),
+        t87,
+        V::mul_add(
+            t80,
+            s4,
+            V::mul_add(
+                t79,
+                c4,
+                V::neg_mul_add(V::splat(0.06768), V::splat(p.a3), V::splat(0.001373904)),
+            ),
+        ),
+    );
+    let t89 = V::mul_add(t86, s4, t85 * c4);
+    let t90 = t89 - V::splat(0.336);
+    let t91 = V::mul_add(V::splat(4.8), V::splat(p.a3), -V::splat(0.09744))
+        + V::mul_add(V::splat(0.82), V::splat(p.a3), V::mul_add(t83, s5, t31 * t84));
+    let t92 = V::mul_add(t91, c3, t90 * s3);
+    let t93 = V::mul_add(
+        V::splat(p.a3),
+        t87,
+        V::mul_add(t78, s5, t68) - V::splat(0.0047376),
+    );
+    let t94 = V::neg_mul_add(t91, s3, t90 * c3);
+    let t95 = V::splat(0.00024216) * c6;
+    let t96 = s5 * c6;
+    let t97 = V::splat(0.00024216) * s6;
+    let t98 = s5 * s6;
+    let t99 = V::mul_add(V::splat(0.0003), s5, V::mul_add(t97, t98, t95 * t96));
+    let t100 = c5 * (t99 - t8);
+    let t101 = V::neg_mul_add(t95, t98, t97 * t96);
+    let t102 = V::splat(0.00288) * c6;
+    let t103 = V::splat(0.00288) * s6;
+    let t104 = V::neg_mul_add(t103, t98, -t102 * t96);
+    let t105 = V::neg_mul_add(t102, t98, t103 * t96);
+    let t106 = t105 * c5;
+    let t107 = V::mul_add(t106, s4, t104 * c4);
+    let t108 = V::neg_mul_add(V::splat(p.d4), t107, V::neg_mul_add(t101, s4, t100 * c4));
+    let t109 = t105 * s5;
+    let t110 = V::neg_mul_add(t104, s4, t106 * c4);
+    let t111 = V::mul_add(t110, s3, t109 * c3);
+    let t112 = V::mul_add(t33, c5, V::mul_add(t99, s5, V::splat(0.0013)));
+    let t113 = V::mul_add(V::splat(p.a3), t107, t112);
+    let t114 = V::neg_mul_add(t109, s3, t110 * c3);
+    let t115 = V::neg_mul_add(t97, s6, V::neg_mul_add(t95, c6, -V::splat(0.0004)));
+    let t116 = V::neg_mul_add(t103, s6, -t102 * c6);
+    let t117 = t116 * c5;
+    let t118 = t117 * s4;
+    let t119 = V::neg_mul_add(V::splat(p.d4), t118, -t115 * s4);
+    let t120 = V::splat(p.a3) * t118;
+    let t121 = t116 * s5;
+    let t122 = t117 * c4;
+    let t123 = V::mul_add(t122, s3, t121 * c3);
+    let t124 = V::neg_mul_add(t121, s3, t122 * c3);
+    let t125 = V::splat(4e-5) * c4 * s5;
+    let t126 = V::splat(4e-5) * c5;
+    let t127 = V::splat(4e-5) * t39;
+    let t128 = c2 * qd1;
+    let t129 = s2 * qd1;
+    let t130 = V::mul_add(
+        V::splat(2.842524056),
+        qd2,
+        V::neg_mul_add(V::splat(0.023751), t128, V::splat(1.4401023) * t129),
+    );
+    let t131 = V::neg_mul_add(
+        V::splat(0.023751),
+        qd2,
+        V::mul_add(V::splat(3.727456406), t128, V::splat(0.03798072) * t129),
+    );
+    let t132 = t128 * qd2;
+    let t133 = t132;
+    let t134 = t129 * qd2;
+    let t135 = t134;
+    let t136 = t134 + t135;
+    let t137 = V::splat(p.a2) * t136;
+    let t138 = t129 * t128;
+    let t139 = V::mul_add(V::splat(9.81), c2, V::splat(p.a2) * t138);
+    let t140 = -qd2 - qd3;
+    let t141 = V::mul_add(t128, s3, t129 * c3);
+    let t142 = V::neg_mul_add(t129, s3, t128 * c3);
+    let t143 = V::mul_add(
+        V::splat(0.02293232),
+        t142,
+        V::mul_add(V::splat(0.0047376), t140, V::splat(0.0068208) * t141),
+    );
+    let t144 = V::mul_add(
+        V::splat(0.0047376),
+        t142,
+        V::neg_mul_add(V::splat(0.001373904), t141, V::splat(0.111498032) * t140),
+    );
+    let t145 = V::mul_add(t128, qd3, t133);
+    let t146 = V::mul_add(t129, qd3, t135);
+    let t147 = V::neg_mul_add(s3, t146, c3 * t145);
+    let t148 = V::neg_mul_add(s3, t145, -c3 * t146);
+    let t149 = V::neg_mul_add(t142, t142, -t141 * t141);
+    let t150 = V::mul_add(t141, t140, t148);
+    let t151 = V::mul_add(
+        V::splat(p.a3),
+        t150,
+        V::neg_mul_add(V::splat(p.d3), t149, -t137),
+    );
+    let t152 = t141 * t142;
+    let t153 = V::mul_add(
+        V::splat(9.81),
+        s2,
+        V::splat(p.a2) * V::neg_mul_add(qd2, qd2, -t128 * t128),
+    );
+    let t154 = V::mul_add(t140, t142, t147);
+    let t155 = V::mul_add(
+        t139,
+        c3,
+        V::neg_mul_add(
+            V::splat(p.d3),
+            t154,
+            V::neg_mul_add(t153, s3, V::splat(p.a3) * t152),
+        ),
+    );
+    let t156 = t142 + qd4;
+    let t157 = t141 * s4;
+    let t158 = V::neg_mul_add(t140, c4, t157);
+    let t159 = t156 * t158;
+    let t160 = V::mul_add(t140, qd4, t147);
+    let t161 = V::neg_mul_add(t157, qd4, c4 * t160);
+    let t162 = t159 + t161;
+    let t163 = V::neg_mul_add(t142, t142, -t140 * t140);
+    let t164 = V::mul_add(t141, t140, -t148);
+    let t165 = V::mul_add(
+        t139,
+        s3,
+        V::neg_mul_add(V::splat(p.d3), t164, V::mul_add(V::splat(p.a3), t163, t153 * c3)),
+    );
+    let t166 = V::mul_add(t165, s4, V::neg_mul_add(t151, c4, V::splat(p.d4) * t162));
+    let t167 = -t158 - qd5;
+    let t168 = V::splat(0.0001) * t167;
+    let t169 = t141 * c4;
+    let t170 = V::mul_add(t140, s4, t169);
+    let t171 = V::mul_add(t156, s5, t170 * c5);
+    let t172 = V::mul_add(t170, qd5, -t148);
+    let t173 = V::mul_add(t156, qd5, t161);
+    let t174 = V::neg_mul_add(s5, t173, -c5 * t172);
+    let t175 = V::mul_add(
+        V::splat(4e-5),
+        t174,
+        V::mul_add(V::splat(0.0003), t174, t168 * t171),
+    );
+    let t176 = V::neg_mul_add(s5, t172, c5 * t173);
+    let t177 = V::neg_mul_add(t170, s5, t156 * c5);
+    let t178 = V::mul_add(t167, qd6, t176);
+    let t179 = V::mul_add(s4, t160, t169 * qd4);
+    let t180 = V::mul_add(t171, qd6, t179);
+    let t181 = V::neg_mul_add(s6, t180, c6 * t178);
+    let t182 = t177 + qd6;
+    let t183 = V::splat(0.00020216) * t182;
+    let t184 = V::neg_mul_add(t171, s6, t167 * c6);
+    let t185 = V::mul_add(t170, t156, -t179);
+    let t186 = V::mul_add(t165, c4, V::mul_add(V::splat(p.d4), t185, t151 * s4));
+    let t187 = V::neg_mul_add(t158, t158, -t170 * t170);
+    let t188 = V::mul_add(V::splat(p.d4), t187, t155);
+    let t189 = V::mul_add(t188, s5, t186 * c5);
+    let t190 = V::neg_mul_add(t189, s6, -t166 * c6);
+    let t191 = V::neg_mul_add(
+        V::splat(0.00288),
+        t190,
+        V::neg_mul_add(t183, t184, V::splat(0.00024216) * t181),
+    );
+    let t192 = V::mul_add(t167, s6, t171 * c6);
+    let t193 = V::neg_mul_add(s6, t178, -c6 * t180);
+    let t194 = V::neg_mul_add(t166, s6, t189 * c6);
+    let t195 = V::mul_add(
+        V::splat(0.00288),
+        t194,
+        V::mul_add(V::splat(0.00024216), t193, t183 * t192),
+    );
+    let t196 = V::neg_mul_add(
+        t195,
+        s6,
+        V::mul_add(t191, c6, V::neg_mul_add(t168, t177, V::splat(0.0003) * t176)),
+    );
+    let t197 = V::mul_add(
+        t196,
+        c5,
+        V::neg_mul_add(
+            t175,
+            s5,
+            V::mul_add(
+                V::splat(0.01558),
+                t166,
+                V::mul_add(V::splat(0.00209602), t161, V::splat(0.00079602) * t159),
+            ),
+        ),
+    );
+    let t198 = t170 * t156;
+    let t199 = V::neg_mul_add(
+        V::splat(0.01558),
+        t186,
+        V::neg_mul_add(V::splat(0.00079602), t198, V::splat(0.00209602) * t179),
+    ) - V::mul_add(t195, c6, V::neg_mul_add(V::splat(0.0004), t179, t191 * s6));
+    let t200 = V::mul_add(
+        V::splat(0.09),
+        t194,
+        V::splat(0.00288) * V::mul_add(t192, t182, t193),
+    );
+    let t201 = V::mul_add(
+        V::splat(0.09),
+        t190,
+        V::splat(0.00288) * V::mul_add(t184, t182, -t181),
+    );
+    let t202 = V::mul_add(V::splat(0.34), t189, V::neg_mul_add(t201, s6, t200 * c6));
+    let t203 = V::neg_mul_add(t186, s5, t188 * c5);
+    let t204 = V::mul_add(
+        V::splat(0.34),
+        t203,
+        V::mul_add(
+            V::splat(0.09),
+            t203,
+            V::splat(0.00288) * V::neg_mul_add(t184, t184, -t192 * t192),
+        ),
+    );
+    let t205 = V::mul_add(V::splat(0.82), t186, V::splat(0.01558) * t185)
+        + V::neg_mul_add(t204, s5, t202 * c5);
+    let t206 = V::mul_add(V::splat(0.82), t166, V::splat(0.01558) * t162)
+        - V::neg_mul_add(V::splat(0.34), t166, V::mul_add(t201, c6, t200 * s6));
+    let t207 = V::neg_mul_add(t206, c4, t205 * s4);
+    let t208 = V::neg_mul_add(
+        V::splat(p.d4),
+        t207,
+        V::mul_add(
+            t199,
+            s4,
+            V::mul_add(
+                t197,
+                c4,
+                V::neg_mul_add(
+                    V::splat(0.06768),
+                    t155,
+                    V::neg_mul_add(
+                        V::splat(0.336),
+                        t151,
+                        V::mul_add(
+                            V::splat(0.0068208),
+                            t148,
+                            V::mul_add(
+                                V::splat(0.090474288),
+                                t147,
+                                V::neg_mul_add(t142, t144, t140 * t143),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t209 = V::mul_add(t206, s4, t205 * c4);
+    let t210 = V::mul_add(
+        V::splat(4.8),
+        t165,
+        V::neg_mul_add(
+            V::splat(0.06768),
+            t164,
+            V::neg_mul_add(V::splat(0.09744), t163, V::splat(0.336) * t152),
+        ),
+    ) + t209;
+    let t211 = V::mul_add(
+        V::splat(4.8),
+        t155,
+        V::neg_mul_add(
+            V::splat(0.06768),
+            t154,
+            V::neg_mul_add(
+                V::splat(0.09744),
+                t152,
+                V::splat(0.336) * V::neg_mul_add(t140, t140, -t141 * t141),
+            ),
+        ),
+    )
+        + (V::mul_add(V::splat(0.82), t188, V::splat(0.01558) * t187)
+            + V::mul_add(t204, c5, t202 * s5));
+    let t212 = V::mul_add(t211, c3, t210 * s3);
+    let t213 = V::mul_add(
+        V::splat(0.0068208),
+        t142,
+        V::neg_mul_add(V::splat(0.001373904), t140, V::splat(0.090474288) * t141),
+    );
+    let t214 = V::mul_add(t196, s5, V::mul_add(t175, c5, V::splat(0.0013) * t148));
+    let t215 = V::mul_add(
+        V::splat(4.8),
+        t151,
+        V::neg_mul_add(
+            V::splat(0.09744),
+            t150,
+            V::neg_mul_add(
+                V::splat(0.06768),
+                t149,
+                V::splat(0.336) * V::mul_add(t140, t142, -t147),
+            ),
+        ),
+    ) + t207;
+    let t216 = V::mul_add(
+        V::splat(p.a3),
+        t215,
+        V::mul_add(
+            V::splat(0.06768),
+            t165,
+            V::neg_mul_add(
+                V::splat(0.09744),
+                t151,
+                V::mul_add(
+                    V::splat(0.02293232),
+                    t148,
+                    V::mul_add(
+                        V::splat(0.0068208),
+                        t147,
+                        V::neg_mul_add(t140, t213, t141 * t144),
+                    ),
+                ),
+            ),
+        ) + t214,
+    );
+    let t217 = V::mul_add(
+        V::splat(1.4401023),
+        qd2,
+        V::mul_add(V::splat(0.03798072), t128, V::splat(1.03118515) * t129),
+    );
+    let t218 = V::neg_mul_add(t211, s3, t210 * c3);
+    let t219 = V::splat(4e-5) * t174;
+    let [m1_1, m2_1, m2_2, m3_1, m3_2, m3_3, m4_1, m4_2, m4_3, m4_4, m5_1, m5_2, m5_3,
+    m5_5, m6_1, m6_2, m6_3, m6_4, m6_6] = [
+        V::neg_mul_add(
+            c2,
+            V::mul_add(
+                V::splat(p.a2),
+                V::mul_add(
+                    V::splat(0.1044),
+                    s2,
+                    V::neg_mul_add(V::splat(17.4), t0, V::splat(6.33012) * c2),
+                ) - t34,
+                -(V::mul_add(
+                    c3,
+                    t35,
+                    V::mul_add(
+                        V::splat(p.d3),
+                        V::neg_mul_add(t32, s3, t30 * c3),
+                        V::mul_add(
+                            t29,
+                            s3,
+                            V::mul_add(
+                                V::splat(0.03798072),
+                                s2,
+                                V::neg_mul_add(
+                                    V::splat(6.33012),
+                                    t0,
+                                    V::splat(3.727456406) * c2,
+                                ),
+                            ),
+                        ),
+                    ),
+                )),
+            ),
+            V::mul_add(
+                V::neg_mul_add(
+                    s3,
+                    t35,
+                    V::neg_mul_add(
+                        V::splat(p.d3),
+                        V::mul_add(t32, c3, t30 * s3),
+                        V::mul_add(
+                            t29,
+                            c3,
+                            V::mul_add(
+                                V::splat(1.03118515),
+                                s2,
+                                V::neg_mul_add(
+                                    V::splat(0.1044),
+                                    t0,
+                                    V::splat(0.03798072) * c2,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+                s2,
+                V::splat(0.35),
+            ),
+        ) + V::splat(0.78403),
+        V::mul_add(
+            c2,
+            V::mul_add(
+                V::splat(p.a2),
+                t61,
+                V::mul_add(
+                    c3,
+                    t69,
+                    V::mul_add(
+                        V::splat(p.d3),
+                        t70,
+                        V::mul_add(t62, s3, -V::splat(0.023751)),
+                    ),
+                ),
+            ),
+            V::neg_mul_add(
+                s3,
+                t69,
+                V::neg_mul_add(
+                    V::splat(p.d3),
+                    t67,
+                    V::mul_add(
+                        t62,
+                        c3,
+                        V::neg_mul_add(
+                            V::splat(3.9585),
+                            V::splat(p.a2),
+                            V::splat(1.4401023),
+                        ),
+                    ),
+                ),
+            ) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            V::mul_add(V::splat(17.4), V::splat(p.a2), -V::splat(6.33012)) + t67,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t67, c3, t70 * s3),
+                V::neg_mul_add(V::splat(6.33012), V::splat(p.a2), V::splat(2.842524056))
+                    - V::mul_add(
+                        V::splat(p.d4),
+                        t64,
+                        V::neg_mul_add(
+                            t53,
+                            c4,
+                            V::mul_add(
+                                t52,
+                                s4,
+                                V::mul_add(
+                                    V::splat(0.09744),
+                                    t36,
+                                    V::mul_add(V::splat(0.336), t63, -V::splat(0.111498032)),
+                                ),
+                            ),
+                        ),
+                    ),
+            ),
+        ) + V::splat(2.32481),
+        V::mul_add(
+            c2,
+            V::mul_add(
+                V::splat(p.a2),
+                t87,
+                V::mul_add(c3, t93, V::mul_add(V::splat(p.d3), t94, t88 * s3)),
+            ),
+            V::neg_mul_add(s3, t93, V::neg_mul_add(V::splat(p.d3), t92, t88 * c3)) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            t92,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t92, c3, t94 * s3),
+                -(V::mul_add(
+                    V::splat(p.d4),
+                    t89,
+                    V::neg_mul_add(
+                        t80,
+                        c4,
+                        V::mul_add(
+                            t79,
+                            s4,
+                            V::mul_add(
+                                V::splat(0.09744),
+                                V::splat(p.a3),
+                                -V::splat(0.111498032),
+                            ),
+                        ),
+                    ),
+                )),
+            ),
+        ),
+        V::mul_add(V::splat(p.a3), t91, V::splat(0.576873))
+            - V::mul_add(
+                V::splat(p.d4),
+                t89,
+                V::neg_mul_add(
+                    t80,
+                    c4,
+                    V::mul_add(
+                        t79,
+                        s4,
+                        V::mul_add(
+                            V::splat(0.09744),
+                            V::splat(p.a3),
+                            -V::splat(0.111498032),
+                        ),
+                    ),
+                ),
+            ),
+        V::mul_add(
+            c2,
+            V::mul_add(
+                V::splat(p.a2),
+                t107,
+                V::mul_add(c3, t113, V::mul_add(V::splat(p.d3), t114, t108 * s3)),
+            ),
+            V::neg_mul_add(s3, t113, V::neg_mul_add(V::splat(p.d3), t111, t108 * c3))
+                * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            t111,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t111, c3, t114 * s3),
+                -(V::mul_add(V::splat(p.d4), t110, V::mul_add(t100, s4, t101 * c4))),
+            ),
+        ),
+        V::mul_add(
+            V::splat(p.a3),
+            t109,
+            -(V::mul_add(V::splat(p.d4), t110, V::mul_add(t100, s4, t101 * c4))),
+        ),
+        t112 + V::splat(0.190791),
+        V::mul_add(
+            c2,
+            V::mul_add(
+                V::splat(p.a2),
+                t118,
+                V::mul_add(V::splat(p.d3), t124, V::mul_add(t119, s3, t120 * c3)),
+            ),
+            V::neg_mul_add(V::splat(p.d3), t123, V::neg_mul_add(t120, s3, t119 * c3))
+                * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            t123,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t123, c3, t124 * s3),
+                -(V::mul_add(V::splat(p.d4), t122, t115 * c4)),
+            ),
+        ),
+        V::mul_add(V::splat(p.a3), t121, -(V::mul_add(V::splat(p.d4), t122, t115 * c4))),
+        V::splat(0.170706) - t115,
+        V::mul_add(
+            V::neg_mul_add(t125, s3, t126 * c3),
+            c2,
+            V::neg_mul_add(t126, s3, -t125 * c3) * s2,
+        ),
+        t127,
+        t127,
+        t126,
+        V::splat(0.194105),
+    ];
+    let [h1, h2, h3, h4, h5, h6] = [
+        V::mul_add(
+            V::splat(25.9836),
+            qd1.sign(),
+            V::mul_add(
+                V::splat(5.80182),
+                qd1,
+                V::neg_mul_add(
+                    c2,
+                    V::mul_add(
+                        V::splat(p.a2),
+                        V::mul_add(
+                            V::splat(17.4),
+                            t137,
+                            V::mul_add(
+                                V::splat(0.1044),
+                                t132 + t133,
+                                V::neg_mul_add(
+                                    V::splat(6.33012),
+                                    t136,
+                                    V::splat(3.9585) * V::neg_mul_add(t128, t128, -t129 * t129),
+                                ),
+                            ),
+                        ) - t215,
+                        -(V::mul_add(
+                            c3,
+                            t216,
+                            V::mul_add(
+                                V::splat(p.d3),
+                                t218,
+                                V::mul_add(
+                                    t208,
+                                    s3,
+                                    V::mul_add(
+                                        V::splat(6.33012),
+                                        t137,
+                                        V::neg_mul_add(
+                                            V::splat(3.727456406),
+                                            t135,
+                                            V::mul_add(
+                                                V::splat(0.03798072),
+                                                t133,
+                                                V::mul_add(
+                                                    t217,
+                                                    qd2,
+                                                    V::neg_mul_add(t129, t130, V::splat(3.9585) * t153),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        )),
+                    ),
+                    V::neg_mul_add(
+                        s3,
+                        t216,
+                        V::neg_mul_add(
+                            V::splat(p.d3),
+                            t212,
+                            V::mul_add(
+                                t208,
+                                c3,
+                                V::neg_mul_add(
+                                    V::splat(3.9585),
+                                    t139,
+                                    V::mul_add(
+                                        V::splat(0.1044),
+                                        t137,
+                                        V::neg_mul_add(
+                                            V::splat(0.03798072),
+                                            t135,
+                                            V::mul_add(
+                                                V::splat(1.03118515),
+                                                t133,
+                                                V::neg_mul_add(t131, qd2, t128 * t130),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ) * s2,
+                ),
+            ),
+        ),
+        V::mul_add(
+            V::splat(10.6198),
+            qd2.sign(),
+            V::mul_add(
+                V::splat(9.49687),
+                qd2,
+                V::mul_add(
+                    V::splat(p.a2),
+                    V::mul_add(
+                        V::splat(17.4),
+                        t139,
+                        V::mul_add(
+                            V::splat(3.9585),
+                            t132 - t133,
+                            V::neg_mul_add(
+                                V::splat(6.33012),
+                                t138,
+                                V::splat(0.1044) * V::neg_mul_add(qd2, qd2, -t129 * t129),
+                            ),
+                        ),
+                    ) + t212,
+                    V::neg_mul_add(
+                        V::splat(p.a3),
+                        V::neg_mul_add(t212, c3, t218 * s3),
+                        V::neg_mul_add(
+                            V::splat(6.33012),
+                            t139,
+                            V::mul_add(
+                                V::splat(0.023751),
+                                t135,
+                                V::mul_add(
+                                    V::splat(1.4401023),
+                                    t133,
+                                    V::neg_mul_add(
+                                        V::splat(0.1044),
+                                        t153,
+                                        V::neg_mul_add(t128, t217, t129 * t131),
+                                    ),
+                                ),
+                            ),
+                        )
+                            - V::mul_add(
+                                V::splat(p.d4),
+                                t209,
+                                V::neg_mul_add(
+                                    t199,
+                                    c4,
+                                    V::mul_add(
+                                        t197,
+                                        s4,
+                                        V::mul_add(
+                                            V::splat(0.09744),
+                                            t155,
+                                            V::mul_add(
+                                                V::splat(0.336),
+                                                t165,
+                                                V::mul_add(
+                                                    V::splat(0.0047376),
+                                                    t148,
+                                                    V::neg_mul_add(
+                                                        V::splat(0.001373904),
+                                                        t147,
+                                                        V::neg_mul_add(t141, t143, t142 * t213),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                    ),
+                ),
+            ),
+        ),
+        V::mul_add(
+            V::splat(6.3642),
+            qd3.sign(),
+            V::mul_add(
+                V::splat(3.98043),
+                qd3,
+                V::mul_add(
+                    V::splat(p.a3),
+                    t211,
+                    -(V::mul_add(
+                        V::splat(p.d4),
+                        t209,
+                        V::neg_mul_add(
+                            t199,
+                            c4,
+                            V::mul_add(
+                                t197,
+                                s4,
+                                V::mul_add(
+                                    V::splat(0.09744),
+                                    t155,
+                                    V::mul_add(
+                                        V::splat(0.336),
+                                        t165,
+                                        V::mul_add(
+                                            V::splat(0.0047376),
+                                            t148,
+                                            V::neg_mul_add(
+                                                V::splat(0.001373904),
+                                                t147,
+                                                V::neg_mul_add(t141, t143, t142 * t213),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    )),
+                ),
+            ),
+        ),
+        V::mul_add(
+            V::splat(1.06831),
+            qd4.sign(),
+            V::mul_add(V::splat(0.411645), qd4, t214),
+        ),
+        V::mul_add(
+            V::splat(0.854445),
+            qd5.sign(),
+            V::mul_add(
+                V::splat(0.427283),
+                qd5,
+                -(V::mul_add(
+                    t195,
+                    c6,
+                    V::neg_mul_add(V::splat(0.0004), t179, t191 * s6),
+                )),
+            ),
+        ),
+        V::mul_add(
+            V::splat(0.55444),
+            qd6.sign(),
+            V::mul_add(V::splat(0.215823), qd6, t219),
+        ),
+    ];
+    let d1 = m1_1;
+    let r1 = V::splat(1.0) / d1;
+    let u2_1 = m2_1;
+    let l2_1 = u2_1 * r1;
+    let u3_1 = m3_1;
+    let l3_1 = u3_1 * r1;
+    let u4_1 = m4_1;
+    let l4_1 = u4_1 * r1;
+    let u5_1 = m5_1;
+    let l5_1 = u5_1 * r1;
+    let u6_1 = m6_1;
+    let l6_1 = u6_1 * r1;
+    let d2 = m2_2 - u2_1 * l2_1;
+    let r2 = V::splat(1.0) / d2;
+    let u3_2 = m3_2 - u3_1 * l2_1;
+    let l3_2 = u3_2 * r2;
+    let u4_2 = m4_2 - u4_1 * l2_1;
+    let l4_2 = u4_2 * r2;
+    let u5_2 = m5_2 - u5_1 * l2_1;
+    let l5_2 = u5_2 * r2;
+    let u6_2 = m6_2 - u6_1 * l2_1;
+    let l6_2 = u6_2 * r2;
+    let d3 = m3_3 - u3_1 * l3_1 - u3_2 * l3_2;
+    let r3 = V::splat(1.0) / d3;
+    let u4_3 = m4_3 - u4_1 * l3_1 - u4_2 * l3_2;
+    let l4_3 = u4_3 * r3;
+    let u5_3 = m5_3 - u5_1 * l3_1 - u5_2 * l3_2;
+    let l5_3 = u5_3 * r3;
+    let u6_3 = m6_3 - u6_1 * l3_1 - u6_2 * l3_2;
+    let l6_3 = u6_3 * r3;
+    let d4 = m4_4 - u4_1 * l4_1 - u4_2 * l4_2 - u4_3 * l4_3;
+    let r4 = V::splat(1.0) / d4;
+    let u5_4 = -(u5_1 * l4_1) - u5_2 * l4_2 - u5_3 * l4_3;
+    let l5_4 = u5_4 * r4;
+    let u6_4 = m6_4 - u6_1 * l4_1 - u6_2 * l4_2 - u6_3 * l4_3;
+    let l6_4 = u6_4 * r4;
+    let d5 = m5_5 - u5_1 * l5_1 - u5_2 * l5_2 - u5_3 * l5_3 - u5_4 * l5_4;
+    let r5 = V::splat(1.0) / d5;
+    let u6_5 = -(u6_1 * l5_1) - u6_2 * l5_2 - u6_3 * l5_3 - u6_4 * l5_4;
+    let l6_5 = u6_5 * r5;
+    let d6 = m6_6 - u6_1 * l6_1 - u6_2 * l6_2 - u6_3 * l6_3 - u6_4 * l6_4 - u6_5 * l6_5;
+    let r6 = V::splat(1.0) / d6;
+    let z1 = tau1 - h1;
+    let z2 = tau2 - h2 - l2_1 * z1;
+    let z3 = tau3 - h3 - l3_1 * z1 - l3_2 * z2;
+    let z4 = tau4 - h4 - l4_1 * z1 - l4_2 * z2 - l4_3 * z3;
+    let z5 = tau5 - h5 - l5_1 * z1 - l5_2 * z2 - l5_3 * z3 - l5_4 * z4;
+    let z6 = tau6 - h6 - l6_1 * z1 - l6_2 * z2 - l6_3 * z3 - l6_4 * z4 - l6_5 * z5;
+    let x6 = z6 * r6;
+    let x5 = z5 * r5 - l6_5 * x6;
+    let x4 = z4 * r4 - l5_4 * x5 - l6_4 * x6;
+    let x3 = z3 * r3 - l4_3 * x4 - l5_3 * x5 - l6_3 * x6;
+    let x2 = z2 * r2 - l3_2 * x3 - l4_2 * x4 - l5_2 * x5 - l6_2 * x6;
+    let x1 = z1 * r1 - l2_1 * x2 - l3_1 * x3 - l4_1 * x4 - l5_1 * x5 - l6_1 * x6;
+    let e = [
+        V::store(x1),
+        V::store(x2),
+        V::store(x3),
+        V::store(x4),
+        V::store(x5),
+        V::store(x6),
+    ];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = core::array::from_fn(|i| e[i][l]);
+    }
+}
+
+/// The forward dynamics `q̈` (as [`forward_dynamics`]), for each state `(q[i], qd[i], tau[i])`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
+///
+/// # Panics
+/// If `q`, `qd`, `tau` and `out` differ in length.
+#[inline]
+pub fn forward_dynamics_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { forward_dynamics_many_avx512(q, qd, tau, out) },
+        Simd::Avx2 => return unsafe { forward_dynamics_many_avx2(q, qd, tau, out) },
+        Simd::Portable => {}
+    }
+    forward_dynamics_many_portable(q, qd, tau, out)
+}
+
+/// [`forward_dynamics_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn forward_dynamics_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Portable,
+            4,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// [`forward_dynamics_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn forward_dynamics_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Avx,
+            4,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// [`forward_dynamics_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn forward_dynamics_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Avx512,
+            8,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// The forward dynamics `q̈` (as [`forward_dynamics`]), for each state `(q[i], qd[i], tau[i])`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
+///
+/// # Panics
+/// If `q`, `qd`, `tau` and `out` differ in length.
+#[inline]
+pub fn forward_dynamics_with_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => {
+            return unsafe { forward_dynamics_with_many_avx512(q, qd, tau, p, out) };
+        }
+        Simd::Avx2 => {
+            return unsafe { forward_dynamics_with_many_avx2(q, qd, tau, p, out) };
+        }
+        Simd::Portable => {}
+    }
+    forward_dynamics_with_many_portable(q, qd, tau, p, out)
+}
+
+/// [`forward_dynamics_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn forward_dynamics_with_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Portable, 4>(q, qd, tau, p, o),
+    );
+}
+
+/// [`forward_dynamics_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn forward_dynamics_with_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Avx, 4>(q, qd, tau, p, o),
+    );
+}
+
+/// [`forward_dynamics_with_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn forward_dynamics_with_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Avx512, 8>(q, qd, tau, p, o),
+    );
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -7178,7 +8534,9 @@ pub mod support {
             Output = Self,
         > + core::ops::Sub<
             Output = Self,
-        > + core::ops::Mul<Output = Self> + core::ops::Neg<Output = Self> {
+        > + core::ops::Mul<
+            Output = Self,
+        > + core::ops::Div<Output = Self> + core::ops::Neg<Output = Self> {
         /// The same value in every lane.
         fn splat(x: f64) -> Self;
         /// The lanes of an array.
@@ -7322,6 +8680,15 @@ pub mod support {
         fn mul(self, rhs: Self) -> Self {
             let (a, b) = (self.0, rhs.0);
             Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
+        }
+    }
+
+    impl core::ops::Div for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] / b[0], a[1] / b[1], a[2] / b[2], a[3] / b[3]])
         }
     }
 
@@ -7509,6 +8876,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm256_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx {
@@ -7732,6 +9106,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm512_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm512_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx512 {

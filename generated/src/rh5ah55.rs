@@ -1516,6 +1516,141 @@ pub fn forward_dynamics_with(
     [x1, x2, x3, x4]
 }
 
+/// The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and [`mass_matrix`], `M` factored as `L D Lᵀ`. At the default parameters.
+#[inline]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> [[[f64; DOF]; DOF]; 3] {
+    forward_dynamics_derivatives_with(q, qd, tau, &Params::DEFAULT)
+}
+
+/// The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and [`mass_matrix`], `M` factored as `L D Lᵀ`. With the given parameters.
+#[allow(clippy::approx_constant, clippy::too_many_lines)]
+pub fn forward_dynamics_derivatives_with(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+    p: &Params,
+) -> [[[f64; DOF]; DOF]; 3] {
+    let qdd = forward_dynamics_with(q, qd, tau, p);
+    let (dq, dqd) = inverse_dynamics_derivatives_with(q, qd, &qdd, p);
+    let m = mass_matrix_with(q, p);
+    let minv = inverse_ldlt(&m);
+    [neg_product(&minv, &dq), neg_product(&minv, &dqd), minv]
+}
+
+/// The inverse of a symmetric positive definite `m`, by `m = L D Lᵀ` (`L` unit lower
+/// triangular), then `L z = e_c` and `Lᵀ x = D⁻¹ z` for each column `c`.
+#[allow(clippy::needless_range_loop)]
+fn inverse_ldlt(m: &[[f64; DOF]; DOF]) -> [[f64; DOF]; DOF] {
+    let mut l = *m;
+    let mut d = [0.0; DOF];
+    for j in 0..DOF {
+        let mut dj = m[j][j];
+        for k in 0..j {
+            dj -= l[j][k] * l[j][k] * d[k];
+        }
+        d[j] = dj;
+        for i in j + 1..DOF {
+            let mut u = m[i][j];
+            for k in 0..j {
+                u -= l[i][k] * l[j][k] * d[k];
+            }
+            l[i][j] = u / dj;
+        }
+    }
+    let mut minv = [[0.0; DOF]; DOF];
+    for c in 0..DOF {
+        let mut x = [0.0; DOF];
+        for i in 0..DOF {
+            let mut z = if i == c { 1.0 } else { 0.0 };
+            for k in 0..i {
+                z -= l[i][k] * x[k];
+            }
+            x[i] = z;
+        }
+        for i in (0..DOF).rev() {
+            let mut v = x[i] / d[i];
+            for k in i + 1..DOF {
+                v -= l[k][i] * x[k];
+            }
+            x[i] = v;
+        }
+        for i in 0..DOF {
+            minv[i][c] = x[i];
+        }
+    }
+    minv
+}
+
+/// `−a b`.
+#[allow(clippy::needless_range_loop)]
+fn neg_product(a: &[[f64; DOF]; DOF], b: &[[f64; DOF]; DOF]) -> [[f64; DOF]; DOF] {
+    let mut out = [[0.0; DOF]; DOF];
+    for i in 0..DOF {
+        for j in 0..DOF {
+            let mut x = 0.0;
+            for k in 0..DOF {
+                x -= a[i][k] * b[k][j];
+            }
+            out[i][j] = x;
+        }
+    }
+    out
+}
+
+/// The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two velocities). At the default parameters.
+#[inline]
+pub fn slotine_li_regressor(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdr: &[f64; DOF],
+    qddr: &[f64; DOF],
+) -> [[f64; BASE]; DOF] {
+    slotine_li_regressor_with(q, qd, qdr, qddr, &Params::DEFAULT)
+}
+
+/// The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two velocities). With the given parameters.
+#[allow(clippy::approx_constant, clippy::too_many_lines)]
+pub fn slotine_li_regressor_with(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdr: &[f64; DOF],
+    qddr: &[f64; DOF],
+    p: &Params,
+) -> [[f64; BASE]; DOF] {
+    let zero = [0.0; DOF];
+    let plus: [f64; DOF] = core::array::from_fn(|i| qd[i] + qdr[i]);
+    let minus: [f64; DOF] = core::array::from_fn(|i| qd[i] - qdr[i]);
+    let mut y = regressor_with(q, &zero, qddr, p);
+    let (up, down) = (
+        regressor_with(q, &plus, &zero, p),
+        regressor_with(q, &minus, &zero, p),
+    );
+    for ((row, up), down) in y.iter_mut().zip(&up).zip(&down) {
+        for ((x, a), b) in row.iter_mut().zip(up).zip(down) {
+            *x += 0.25 * (a - b);
+        }
+    }
+
+    const FRICTION: [(usize, usize, bool); 8] = [
+        (0, 1, false),
+        (0, 2, true),
+        (1, 7, false),
+        (1, 8, true),
+        (2, 11, false),
+        (2, 12, true),
+        (3, 17, false),
+        (3, 18, true),
+    ];
+    for (joint, column, coulomb) in FRICTION {
+        y[joint][column] = if coulomb { sign(qd[joint]) } else { qd[joint] };
+    }
+    y
+}
+
 /// `sign(x)`: 1, -1, or 0 at 0 (the direction of a Coulomb friction).
 fn sign(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
@@ -2350,6 +2485,278 @@ pub fn mass_matrix_with_many_avx512(
     batch(q, out, |q, o| mass_matrix_lanes::<Avx512, 8>(q, p, o));
 }
 
+/// The body of `forward_dynamics_many` on one group of `L` states: `M`, `c + g` and the `L D Lᵀ` solve on lanes.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn forward_dynamics_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
+    qd: &[[f64; DOF]; L],
+    tau: &[[f64; DOF]; L],
+    p: &Params,
+    out: &mut [[f64; DOF]; L],
+) {
+    let q2: V = column(q, 1);
+    let q4: V = column(q, 3);
+    let qd1: V = column(qd, 0);
+    let qd2: V = column(qd, 1);
+    let tau1: V = column(tau, 0);
+    let tau2: V = column(tau, 1);
+    let tau3: V = column(tau, 2);
+    let tau4: V = column(tau, 3);
+    let ([s2, s4], [c2, c4]) = V::sin_cos_all([q2, q4]);
+    let t0 = V::splat(p.a1) * c2;
+    let t1 = V::splat(p.a2) + t0;
+    let t2 = V::splat(0.5) * s4;
+    let t3 = V::splat(p.a1) * s2;
+    let t4 = V::mul_add(t1, s4, t3 * c4);
+    let t5 = V::splat(0.5) * c4;
+    let t6 = V::neg_mul_add(t3, s4, t1 * c4);
+    let t7 = t1 + V::mul_add(t5, t6, t2 * t4);
+    let t8 = V::splat(p.a2) * s4;
+    let t9 = V::splat(p.a2) * c4;
+    let t10 = V::splat(p.a2) + V::mul_add(t5, t9, t2 * t8);
+    let t11 = V::mul_add(V::splat(p.a2), t10, V::splat(0.05366875));
+    let t12 = V::splat(p.a1) * (qd1 * qd1);
+    let t13 = t12 * s2;
+    let t14 = qd1 + qd2;
+    let t15 = t14 * t14;
+    let t16 = V::neg_mul_add(t12, c2, -V::splat(p.a2) * t15);
+    let t17 = V::mul_add(t16, c4, t13 * s4);
+    let t18 = V::neg_mul_add(t16, s4, t13 * c4);
+    let t19 = t13 + V::mul_add(t5, t18, t2 * t17);
+    let t20 = V::mul_add(V::splat(p.a2), t19, V::splat(0.3375) * t13);
+    let t21 = t12 * c2;
+    let [m1_1, m2_1, m2_2, m3_3, m4_1, m4_2, m4_4] = [
+        V::mul_add(
+            V::splat(p.a1),
+            V::mul_add(
+                V::mul_add(V::splat(3.0), t0, V::splat(0.3375)) + t7,
+                c2,
+                V::mul_add(V::splat(3.0), t3, t3 + V::neg_mul_add(t2, t6, t5 * t4)) * s2,
+            ),
+            V::mul_add(
+                V::splat(p.a2),
+                t7,
+                V::mul_add(V::splat(0.3375), t0, V::splat(0.05296875)),
+            ) + V::splat(0.0007),
+        ) + V::splat(0.18203125),
+        V::mul_add(
+            V::splat(p.a1),
+            V::mul_add(t10 + V::splat(0.3375), c2, V::neg_mul_add(t2, t9, t5 * t8) * s2),
+            t11,
+        ),
+        t11,
+        V::splat(1.5),
+        V::splat(0.0002),
+        V::splat(0.0002),
+        V::splat(0.0002),
+    ];
+    let [h1, h2, h3, h4] = [
+        V::mul_add(
+            V::splat(p.a1),
+            V::mul_add(
+                V::mul_add(V::splat(3.0), t13, t19),
+                c2,
+                (V::neg_mul_add(V::splat(3.0), t21, -V::splat(0.3375) * t15)
+                    + (t16 + V::neg_mul_add(t2, t18, t5 * t17))) * s2,
+            ),
+            t20,
+        ),
+        t20,
+        V::splat(14.715),
+        V::splat(0.0),
+    ];
+    let d1 = m1_1;
+    let r1 = V::splat(1.0) / d1;
+    let u2_1 = m2_1;
+    let l2_1 = u2_1 * r1;
+    let u4_1 = m4_1;
+    let l4_1 = u4_1 * r1;
+    let d2 = m2_2 - u2_1 * l2_1;
+    let r2 = V::splat(1.0) / d2;
+    let u4_2 = m4_2 - u4_1 * l2_1;
+    let l4_2 = u4_2 * r2;
+    let d3 = m3_3;
+    let r3 = V::splat(1.0) / d3;
+    let d4 = m4_4 - u4_1 * l4_1 - u4_2 * l4_2;
+    let r4 = V::splat(1.0) / d4;
+    let z1 = tau1 - h1;
+    let z2 = tau2 - h2 - l2_1 * z1;
+    let z3 = tau3 - h3;
+    let z4 = tau4 - h4 - l4_1 * z1 - l4_2 * z2;
+    let x4 = z4 * r4;
+    let x3 = z3 * r3;
+    let x2 = z2 * r2 - l4_2 * x4;
+    let x1 = z1 * r1 - l2_1 * x2 - l4_1 * x4;
+    let e = [V::store(x1), V::store(x2), V::store(x3), V::store(x4)];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = core::array::from_fn(|i| e[i][l]);
+    }
+}
+
+/// The forward dynamics `q̈` (as [`forward_dynamics`]), for each state `(q[i], qd[i], tau[i])`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
+///
+/// # Panics
+/// If `q`, `qd`, `tau` and `out` differ in length.
+#[inline]
+pub fn forward_dynamics_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { forward_dynamics_many_avx512(q, qd, tau, out) },
+        Simd::Avx2 => return unsafe { forward_dynamics_many_avx2(q, qd, tau, out) },
+        Simd::Portable => {}
+    }
+    forward_dynamics_many_portable(q, qd, tau, out)
+}
+
+/// [`forward_dynamics_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn forward_dynamics_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Portable,
+            4,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// [`forward_dynamics_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn forward_dynamics_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Avx,
+            4,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// [`forward_dynamics_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn forward_dynamics_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Avx512,
+            8,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// The forward dynamics `q̈` (as [`forward_dynamics`]), for each state `(q[i], qd[i], tau[i])`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
+///
+/// # Panics
+/// If `q`, `qd`, `tau` and `out` differ in length.
+#[inline]
+pub fn forward_dynamics_with_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => {
+            return unsafe { forward_dynamics_with_many_avx512(q, qd, tau, p, out) };
+        }
+        Simd::Avx2 => {
+            return unsafe { forward_dynamics_with_many_avx2(q, qd, tau, p, out) };
+        }
+        Simd::Portable => {}
+    }
+    forward_dynamics_with_many_portable(q, qd, tau, p, out)
+}
+
+/// [`forward_dynamics_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn forward_dynamics_with_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Portable, 4>(q, qd, tau, p, o),
+    );
+}
+
+/// [`forward_dynamics_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn forward_dynamics_with_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Avx, 4>(q, qd, tau, p, o),
+    );
+}
+
+/// [`forward_dynamics_with_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn forward_dynamics_with_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Avx512, 8>(q, qd, tau, p, o),
+    );
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -3127,7 +3534,9 @@ pub mod support {
             Output = Self,
         > + core::ops::Sub<
             Output = Self,
-        > + core::ops::Mul<Output = Self> + core::ops::Neg<Output = Self> {
+        > + core::ops::Mul<
+            Output = Self,
+        > + core::ops::Div<Output = Self> + core::ops::Neg<Output = Self> {
         /// The same value in every lane.
         fn splat(x: f64) -> Self;
         /// The lanes of an array.
@@ -3271,6 +3680,15 @@ pub mod support {
         fn mul(self, rhs: Self) -> Self {
             let (a, b) = (self.0, rhs.0);
             Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
+        }
+    }
+
+    impl core::ops::Div for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] / b[0], a[1] / b[1], a[2] / b[2], a[3] / b[3]])
         }
     }
 
@@ -3458,6 +3876,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm256_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx {
@@ -3681,6 +4106,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm512_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm512_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx512 {

@@ -4545,6 +4545,145 @@ pub fn forward_dynamics_with(
     [x1, x2, x3, x4, x5, x6]
 }
 
+/// The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and [`mass_matrix`], `M` factored as `L D Lᵀ`. At the default parameters.
+#[inline]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> [[[f64; DOF]; DOF]; 3] {
+    forward_dynamics_derivatives_with(q, qd, tau, &Params::DEFAULT)
+}
+
+/// The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and [`mass_matrix`], `M` factored as `L D Lᵀ`. With the given parameters.
+#[allow(clippy::approx_constant, clippy::too_many_lines)]
+pub fn forward_dynamics_derivatives_with(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+    p: &Params,
+) -> [[[f64; DOF]; DOF]; 3] {
+    let qdd = forward_dynamics_with(q, qd, tau, p);
+    let (dq, dqd) = inverse_dynamics_derivatives_with(q, qd, &qdd, p);
+    let m = mass_matrix_with(q, p);
+    let minv = inverse_ldlt(&m);
+    [neg_product(&minv, &dq), neg_product(&minv, &dqd), minv]
+}
+
+/// The inverse of a symmetric positive definite `m`, by `m = L D Lᵀ` (`L` unit lower
+/// triangular), then `L z = e_c` and `Lᵀ x = D⁻¹ z` for each column `c`.
+#[allow(clippy::needless_range_loop)]
+fn inverse_ldlt(m: &[[f64; DOF]; DOF]) -> [[f64; DOF]; DOF] {
+    let mut l = *m;
+    let mut d = [0.0; DOF];
+    for j in 0..DOF {
+        let mut dj = m[j][j];
+        for k in 0..j {
+            dj -= l[j][k] * l[j][k] * d[k];
+        }
+        d[j] = dj;
+        for i in j + 1..DOF {
+            let mut u = m[i][j];
+            for k in 0..j {
+                u -= l[i][k] * l[j][k] * d[k];
+            }
+            l[i][j] = u / dj;
+        }
+    }
+    let mut minv = [[0.0; DOF]; DOF];
+    for c in 0..DOF {
+        let mut x = [0.0; DOF];
+        for i in 0..DOF {
+            let mut z = if i == c { 1.0 } else { 0.0 };
+            for k in 0..i {
+                z -= l[i][k] * x[k];
+            }
+            x[i] = z;
+        }
+        for i in (0..DOF).rev() {
+            let mut v = x[i] / d[i];
+            for k in i + 1..DOF {
+                v -= l[k][i] * x[k];
+            }
+            x[i] = v;
+        }
+        for i in 0..DOF {
+            minv[i][c] = x[i];
+        }
+    }
+    minv
+}
+
+/// `−a b`.
+#[allow(clippy::needless_range_loop)]
+fn neg_product(a: &[[f64; DOF]; DOF], b: &[[f64; DOF]; DOF]) -> [[f64; DOF]; DOF] {
+    let mut out = [[0.0; DOF]; DOF];
+    for i in 0..DOF {
+        for j in 0..DOF {
+            let mut x = 0.0;
+            for k in 0..DOF {
+                x -= a[i][k] * b[k][j];
+            }
+            out[i][j] = x;
+        }
+    }
+    out
+}
+
+/// The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two velocities). At the default parameters.
+#[inline]
+pub fn slotine_li_regressor(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdr: &[f64; DOF],
+    qddr: &[f64; DOF],
+) -> [[f64; BASE]; DOF] {
+    slotine_li_regressor_with(q, qd, qdr, qddr, &Params::DEFAULT)
+}
+
+/// The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two velocities). With the given parameters.
+#[allow(clippy::approx_constant, clippy::too_many_lines)]
+pub fn slotine_li_regressor_with(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdr: &[f64; DOF],
+    qddr: &[f64; DOF],
+    p: &Params,
+) -> [[f64; BASE]; DOF] {
+    let zero = [0.0; DOF];
+    let plus: [f64; DOF] = core::array::from_fn(|i| qd[i] + qdr[i]);
+    let minus: [f64; DOF] = core::array::from_fn(|i| qd[i] - qdr[i]);
+    let mut y = regressor_with(q, &zero, qddr, p);
+    let (up, down) = (
+        regressor_with(q, &plus, &zero, p),
+        regressor_with(q, &minus, &zero, p),
+    );
+    for ((row, up), down) in y.iter_mut().zip(&up).zip(&down) {
+        for ((x, a), b) in row.iter_mut().zip(up).zip(down) {
+            *x += 0.25 * (a - b);
+        }
+    }
+
+    const FRICTION: [(usize, usize, bool); 12] = [
+        (0, 1, false),
+        (0, 2, true),
+        (1, 10, false),
+        (1, 11, true),
+        (2, 20, false),
+        (2, 21, true),
+        (3, 30, false),
+        (3, 31, true),
+        (4, 40, false),
+        (4, 41, true),
+        (5, 50, false),
+        (5, 51, true),
+    ];
+    for (joint, column, coulomb) in FRICTION {
+        y[joint][column] = if coulomb { sign(qd[joint]) } else { qd[joint] };
+    }
+    y
+}
+
 /// `sign(x)`: 1, -1, or 0 at 0 (the direction of a Coulomb friction).
 fn sign(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
@@ -6572,6 +6711,1366 @@ pub fn mass_matrix_with_many_avx512(
     batch(q, out, |q, o| mass_matrix_lanes::<Avx512, 8>(q, p, o));
 }
 
+/// The body of `forward_dynamics_many` on one group of `L` states: `M`, `c + g` and the `L D Lᵀ` solve on lanes.
+#[inline(always)]
+#[allow(clippy::approx_constant)]
+fn forward_dynamics_lanes<V: Lane<L>, const L: usize>(
+    q: &[[f64; DOF]; L],
+    qd: &[[f64; DOF]; L],
+    tau: &[[f64; DOF]; L],
+    p: &Params,
+    out: &mut [[f64; DOF]; L],
+) {
+    let q2: V = column(q, 1);
+    let q3: V = column(q, 2);
+    let q4: V = column(q, 3);
+    let q5: V = column(q, 4);
+    let q6: V = column(q, 5);
+    let qd1: V = column(qd, 0);
+    let qd2: V = column(qd, 1);
+    let qd3: V = column(qd, 2);
+    let qd4: V = column(qd, 3);
+    let qd5: V = column(qd, 4);
+    let qd6: V = column(qd, 5);
+    let tau1: V = column(tau, 0);
+    let tau2: V = column(tau, 1);
+    let tau3: V = column(tau, 2);
+    let tau4: V = column(tau, 3);
+    let tau5: V = column(tau, 4);
+    let tau6: V = column(tau, 5);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = V::sin_cos_all([
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
+    let t0 = V::mul_add(s2, c3, c2 * s3);
+    let t1 = V::neg_mul_add(s2, s3, c2 * c3);
+    let t2 = V::mul_add(t1, s4, t0 * c4);
+    let t3 = V::splat(p.a2) * c2;
+    let t4 = V::neg_mul_add(V::splat(p.a3), t1, -t3);
+    let t5 = V::splat(p.d4) * t2;
+    let t6 = t2 * c5;
+    let t7 = V::neg_mul_add(t1, c4, t0 * s4);
+    let t8 = V::splat(p.d4) * t7;
+    let t9 = V::neg_mul_add(V::splat(p.d5), t6, V::mul_add(t8, s5, t4 * c5));
+    let t10 = V::neg_mul_add(t7, s6, t6 * c6);
+    let t11 = t2 * s5;
+    let t12 = V::neg_mul_add(V::splat(p.d5), t11, V::neg_mul_add(t8, c5, t4 * s5));
+    let t13 = V::neg_mul_add(V::splat(p.d6), t10, V::neg_mul_add(t12, s6, -t5 * c6));
+    let t14 = V::mul_add(
+        V::splat(0.0002177761),
+        t13,
+        V::splat(0.0001094694024999) * t10,
+    );
+    let t15 = V::neg_mul_add(t6, s6, -t7 * c6);
+    let t16 = V::mul_add(V::splat(p.d6), t15, V::neg_mul_add(t5, s6, t12 * c6));
+    let t17 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t16,
+        V::splat(0.0001094694024999) * t15,
+    );
+    let t18 = V::neg_mul_add(V::splat(0.0002177761), t15, V::splat(0.1879) * t16);
+    let t19 = V::mul_add(V::splat(0.1879), t13, V::splat(0.0002177761) * t10);
+    let t20 = V::mul_add(t19, c6, t18 * s6);
+    let t21 = V::neg_mul_add(t19, s6, t18 * c6);
+    let t22 = V::mul_add(
+        V::splat(1.219),
+        t12,
+        V::neg_mul_add(V::splat(0.01991846), t7, V::splat(0.0021942) * t11),
+    ) + t21;
+    let t23 = V::mul_add(
+        V::splat(0.1879),
+        t9,
+        V::mul_add(V::splat(1.219), t9, V::splat(0.0021942) * t6),
+    );
+    let t24 = V::mul_add(t23, c5, t22 * s5);
+    let t25 = V::neg_mul_add(
+        V::splat(p.d5),
+        t24,
+        V::neg_mul_add(
+            V::neg_mul_add(
+                V::splat(0.000190249),
+                t11,
+                V::neg_mul_add(
+                    V::splat(0.0021942),
+                    t12,
+                    V::neg_mul_add(
+                        V::splat(0.00208386956),
+                        t11,
+                        V::splat(3.5853228e-5) * t7,
+                    ),
+                ),
+            ),
+            s5,
+            V::mul_add(
+                V::neg_mul_add(
+                    V::splat(p.d6),
+                    t20,
+                    V::neg_mul_add(
+                        t17,
+                        s6,
+                        V::mul_add(
+                            t14,
+                            c6,
+                            V::mul_add(
+                                V::splat(0.0021942),
+                                t9,
+                                V::mul_add(
+                                    V::splat(0.0024093371964),
+                                    t6,
+                                    V::splat(0.01991846) * t5,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.0021942),
+                    t5,
+                    V::neg_mul_add(
+                        V::splat(0.01991846),
+                        t4,
+                        V::splat(0.0024093371964) * t2,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t26 = V::neg_mul_add(V::splat(0.0021942), t8, V::splat(0.00208386956) * t7)
+        - V::mul_add(
+            V::splat(p.d6),
+            t21,
+            V::mul_add(
+                t17,
+                c6,
+                V::mul_add(
+                    t14,
+                    s6,
+                    V::mul_add(
+                        V::splat(0.01991846),
+                        t12,
+                        V::neg_mul_add(
+                            V::splat(0.0015597076364),
+                            t7,
+                            V::splat(3.5853228e-5) * t11,
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t27 = V::neg_mul_add(V::splat(1.219), t8, V::splat(0.0021942) * t7)
+        + V::neg_mul_add(t23, s5, t22 * c5);
+    let t28 = V::splat(1.219) * t5;
+    let t29 = V::neg_mul_add(V::splat(0.0021942), t2, t28)
+        - (V::neg_mul_add(V::splat(0.01991846), t6, -t28) + t20);
+    let t30 = V::neg_mul_add(
+        V::splat(p.d4),
+        V::neg_mul_add(t29, c4, t27 * s4),
+        V::mul_add(t26, s4, V::mul_add(t25, c4, V::splat(0.0058302425) * t0)),
+    );
+    let t31 = V::neg_mul_add(V::splat(0.3495), t1, V::splat(2.33) * t4)
+        + (V::neg_mul_add(V::splat(0.01991846), t2, V::splat(1.219) * t4) + t24);
+    let t32 = V::mul_add(
+        V::splat(p.a3),
+        t31,
+        -(V::mul_add(
+            V::splat(p.d4),
+            V::mul_add(t29, s4, t27 * c4),
+            V::neg_mul_add(
+                t26,
+                c4,
+                V::mul_add(
+                    t25,
+                    s4,
+                    V::neg_mul_add(V::splat(0.3495), t4, V::splat(0.0860327425) * t1),
+                ),
+            ),
+        )),
+    );
+    let t33 = V::mul_add(V::splat(p.a2), c3, V::splat(p.a3));
+    let t34 = V::splat(p.a2) * s3;
+    let t35 = V::neg_mul_add(t33, c4, t34 * s4);
+    let t36 = V::mul_add(t33, s4, t34 * c4);
+    let t37 = V::splat(p.d5) + t36;
+    let t38 = s5 * t37;
+    let t39 = s5 * c6;
+    let t40 = V::splat(0.0001094694024999) * t39;
+    let t41 = c5 * t37;
+    let t42 = V::neg_mul_add(V::splat(p.d6), t39, V::neg_mul_add(t41, s6, -t35 * c6));
+    let t43 = V::mul_add(V::splat(0.0002177761), t42, t40);
+    let t44 = s5 * s6;
+    let t45 = V::neg_mul_add(V::splat(p.d6), t44, V::neg_mul_add(t35, s6, t41 * c6));
+    let t46 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t45,
+        -V::splat(0.0001094694024999) * t44,
+    );
+    let t47 = V::splat(0.0002177761) * t44;
+    let t48 = V::mul_add(V::splat(0.1879), t45, t47);
+    let t49 = V::splat(0.0002177761) * t39;
+    let t50 = V::mul_add(V::splat(0.1879), t42, t49);
+    let t51 = V::mul_add(t50, c6, t48 * s6);
+    let t52 = V::neg_mul_add(
+        V::splat(p.d6),
+        t51,
+        V::neg_mul_add(
+            t46,
+            s6,
+            V::mul_add(
+                t43,
+                c6,
+                V::mul_add(
+                    V::splat(0.0024093371964),
+                    s5,
+                    V::neg_mul_add(V::splat(0.0021942), t38, V::splat(0.01991846) * t35),
+                ),
+            ),
+        ),
+    );
+    let t53 = V::splat(0.00208386956) * c5;
+    let t54 = V::mul_add(
+        V::splat(0.000190249),
+        c5,
+        V::neg_mul_add(V::splat(0.0021942), t41, t53),
+    );
+    let t55 = V::neg_mul_add(t50, s6, t48 * c6);
+    let t56 = V::neg_mul_add(V::splat(0.0021942), c5, V::splat(1.219) * t41) + t55;
+    let t57 = V::splat(0.0021942) * s5;
+    let t58 = V::neg_mul_add(
+        V::splat(0.1879),
+        t38,
+        V::neg_mul_add(V::splat(1.219), t38, t57),
+    );
+    let t59 = V::mul_add(t58, c5, t56 * s5);
+    let t60 = V::neg_mul_add(
+        V::splat(p.d5),
+        t59,
+        V::neg_mul_add(t54, s5, V::neg_mul_add(V::splat(0.0021942), t35, t52 * c5)),
+    );
+    let t61 = V::mul_add(V::splat(0.0021942), t36, V::splat(3.5853228e-5))
+        - V::mul_add(
+            V::splat(p.d6),
+            t55,
+            V::mul_add(
+                t46,
+                c6,
+                V::mul_add(
+                    t43,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(3.5853228e-5),
+                        c5,
+                        V::splat(0.01991846) * t41,
+                    ),
+                ),
+            ),
+        );
+    let t62 = V::neg_mul_add(t58, s5, t56 * c5);
+    let t63 = V::mul_add(V::splat(1.219), t36, V::splat(0.01991846)) + t62;
+    let t64 = V::splat(1.219) * t35;
+    let t65 = -(V::neg_mul_add(V::splat(0.01991846), s5, -t64) + t51) + t64;
+    let t66 = V::neg_mul_add(t65, c4, t63 * s4);
+    let t67 = V::neg_mul_add(
+        V::splat(p.d4),
+        t66,
+        V::mul_add(
+            t61,
+            s4,
+            V::mul_add(
+                t60,
+                c4,
+                V::neg_mul_add(V::splat(0.061745), t33, -V::splat(0.00926175)),
+            ),
+        ),
+    );
+    let t68 = V::mul_add(t65, s4, t63 * c4);
+    let t69 = V::mul_add(
+        V::splat(p.a3),
+        t59,
+        -(V::mul_add(
+            V::splat(p.d4),
+            t68,
+            V::neg_mul_add(t61, c4, V::mul_add(t60, s4, V::splat(0.061745) * t34)),
+        )),
+    );
+    let t70 = V::mul_add(V::splat(2.33), t34, t68);
+    let t71 = V::mul_add(V::splat(2.33), t33, V::splat(0.3495)) + t66;
+    let t72 = V::mul_add(t71, c3, t70 * s3);
+    let t73 = V::splat(p.a3) * c4;
+    let t74 = V::splat(0.0024093371964) * s5;
+    let t75 = V::mul_add(V::splat(p.a3), s4, V::splat(p.d5));
+    let t76 = s5 * t75;
+    let t77 = c5 * t75;
+    let t78 = V::neg_mul_add(t77, s6, V::neg_mul_add(V::splat(p.d6), t39, t73 * c6));
+    let t79 = V::mul_add(V::splat(0.0002177761), t78, t40);
+    let t80 = V::mul_add(t77, c6, V::neg_mul_add(V::splat(p.d6), t44, t73 * s6));
+    let t81 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t80,
+        -V::splat(0.0001094694024999) * t44,
+    );
+    let t82 = V::mul_add(V::splat(0.1879), t80, t47);
+    let t83 = V::mul_add(V::splat(0.1879), t78, t49);
+    let t84 = V::mul_add(t83, c6, t82 * s6);
+    let t85 = V::neg_mul_add(
+        V::splat(p.d6),
+        t84,
+        V::neg_mul_add(
+            t81,
+            s6,
+            V::mul_add(
+                t79,
+                c6,
+                V::neg_mul_add(
+                    V::splat(0.0021942),
+                    t76,
+                    V::neg_mul_add(V::splat(0.01991846), t73, t74),
+                ),
+            ),
+        ),
+    );
+    let t86 = V::mul_add(
+        V::splat(0.000190249),
+        c5,
+        V::neg_mul_add(V::splat(0.0021942), t77, t53),
+    );
+    let t87 = V::neg_mul_add(t83, s6, t82 * c6);
+    let t88 = V::neg_mul_add(V::splat(0.0021942), c5, V::splat(1.219) * t77) + t87;
+    let t89 = V::neg_mul_add(
+        V::splat(0.1879),
+        t76,
+        V::neg_mul_add(V::splat(1.219), t76, t57),
+    );
+    let t90 = V::mul_add(t89, c5, t88 * s5);
+    let t91 = V::neg_mul_add(
+        V::splat(p.d5),
+        t90,
+        V::neg_mul_add(t86, s5, V::mul_add(t85, c5, V::splat(0.0021942) * t73)),
+    );
+    let t92 = V::splat(p.a3) * s4;
+    let t93 = V::mul_add(V::splat(0.0021942), t92, V::splat(3.5853228e-5))
+        - V::mul_add(
+            V::splat(p.d6),
+            t87,
+            V::mul_add(
+                t81,
+                c6,
+                V::mul_add(
+                    t79,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(3.5853228e-5),
+                        c5,
+                        V::splat(0.01991846) * t77,
+                    ),
+                ),
+            ),
+        );
+    let t94 = V::neg_mul_add(t89, s5, t88 * c5);
+    let t95 = V::mul_add(V::splat(1.219), t92, V::splat(0.01991846)) + t94;
+    let t96 = V::splat(1.219) * t73;
+    let t97 = -(V::neg_mul_add(V::splat(0.01991846), s5, t96) + t84) - t96;
+    let t98 = V::neg_mul_add(t97, c4, t95 * s4);
+    let t99 = V::neg_mul_add(
+        V::splat(p.d4),
+        t98,
+        V::mul_add(
+            t93,
+            s4,
+            V::mul_add(
+                t91,
+                c4,
+                V::neg_mul_add(V::splat(0.061745), V::splat(p.a3), -V::splat(0.00926175)),
+            ),
+        ),
+    );
+    let t100 = V::mul_add(t97, s4, t95 * c4);
+    let t101 = V::mul_add(
+        V::splat(p.a3),
+        t90,
+        -(V::mul_add(V::splat(p.d4), t100, V::neg_mul_add(t93, c4, t91 * s4))),
+    );
+    let t102 = V::mul_add(V::splat(0.3495), V::splat(p.a3), V::splat(0.0843965))
+        + V::mul_add(
+            V::splat(p.d5),
+            t94,
+            V::mul_add(
+                t86,
+                c5,
+                V::mul_add(
+                    t85,
+                    s5,
+                    V::mul_add(V::splat(0.01991846), t92, V::splat(0.0015597076364)),
+                ),
+            ),
+        );
+    let t103 = V::mul_add(V::splat(2.33), V::splat(p.a3), V::splat(0.3495)) + t98;
+    let t104 = V::mul_add(t103, c3, t100 * s3);
+    let t105 = V::splat(p.d5) * s5;
+    let t106 = V::splat(p.d5) * c5;
+    let t107 = V::neg_mul_add(t106, s6, -V::splat(p.d6) * t39);
+    let t108 = V::mul_add(V::splat(0.0002177761), t107, t40);
+    let t109 = V::neg_mul_add(V::splat(p.d6), t44, t106 * c6);
+    let t110 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t109,
+        -V::splat(0.0001094694024999) * t44,
+    );
+    let t111 = V::mul_add(V::splat(0.1879), t109, t47);
+    let t112 = V::mul_add(V::splat(0.1879), t107, t49);
+    let t113 = V::mul_add(t112, c6, t111 * s6);
+    let t114 = V::neg_mul_add(
+        V::splat(p.d6),
+        t113,
+        V::neg_mul_add(
+            t110,
+            s6,
+            V::mul_add(t108, c6, V::neg_mul_add(V::splat(0.0021942), t105, t74)),
+        ),
+    );
+    let t115 = V::mul_add(
+        V::splat(0.000190249),
+        c5,
+        V::neg_mul_add(V::splat(0.0021942), t106, t53),
+    );
+    let t116 = V::neg_mul_add(t112, s6, t111 * c6);
+    let t117 = V::neg_mul_add(V::splat(0.0021942), c5, V::splat(1.219) * t106) + t116;
+    let t118 = V::neg_mul_add(
+        V::splat(0.1879),
+        t105,
+        V::neg_mul_add(V::splat(1.219), t105, t57),
+    );
+    let t119 = V::mul_add(t118, c5, t117 * s5);
+    let t120 = V::neg_mul_add(V::splat(p.d5), t119, V::neg_mul_add(t115, s5, t114 * c5));
+    let t121 = V::splat(3.5853228e-5)
+        - V::mul_add(
+            V::splat(p.d6),
+            t116,
+            V::mul_add(
+                t110,
+                c6,
+                V::mul_add(
+                    t108,
+                    s6,
+                    V::neg_mul_add(
+                        V::splat(3.5853228e-5),
+                        c5,
+                        V::splat(0.01991846) * t106,
+                    ),
+                ),
+            ),
+        );
+    let t122 = V::neg_mul_add(V::splat(0.01991846), s5, t113);
+    let t123 = V::neg_mul_add(t118, s5, t117 * c5);
+    let t124 = t123 + V::splat(0.01991846);
+    let t125 = V::mul_add(t124, s4, t122 * c4);
+    let t126 = V::neg_mul_add(V::splat(p.d4), t125, V::mul_add(t121, s4, t120 * c4));
+    let t127 = V::neg_mul_add(t122, s4, t124 * c4);
+    let t128 = V::mul_add(
+        V::splat(p.a3),
+        t119,
+        -(V::mul_add(V::splat(p.d4), t127, V::neg_mul_add(t121, c4, t120 * s4))),
+    );
+    let t129 = V::mul_add(
+        V::splat(p.d5),
+        t123,
+        V::mul_add(t115, c5, V::mul_add(t114, s5, V::splat(0.0015597076364))),
+    );
+    let t130 = V::mul_add(t125, c3, t127 * s3);
+    let t131 = V::splat(p.d6) * s6;
+    let t132 = V::neg_mul_add(
+        V::splat(0.0001094694024999),
+        s6,
+        V::splat(0.0002177761) * t131,
+    );
+    let t133 = V::splat(p.d6) * c6;
+    let t134 = V::neg_mul_add(
+        V::splat(0.0001094694024999),
+        c6,
+        V::splat(0.0002177761) * t133,
+    );
+    let t135 = V::neg_mul_add(V::splat(0.1879), t133, V::splat(0.0002177761) * c6);
+    let t136 = V::neg_mul_add(V::splat(0.0002177761), s6, V::splat(0.1879) * t131);
+    let t137 = V::mul_add(t136, c6, t135 * s6);
+    let t138 = V::neg_mul_add(V::splat(p.d6), t137, V::neg_mul_add(t134, s6, t132 * c6));
+    let t139 = V::neg_mul_add(t136, s6, t135 * c6);
+    let t140 = t139 - V::splat(0.01991846);
+    let t141 = t140 * s5;
+    let t142 = V::neg_mul_add(
+        V::splat(3.5853228e-5),
+        s5,
+        V::neg_mul_add(V::splat(p.d5), t141, t138 * c5),
+    );
+    let t143 = V::mul_add(
+        V::splat(p.d6),
+        t139,
+        V::mul_add(t134, c6, V::mul_add(t132, s6, -V::splat(0.0015597076364))),
+    );
+    let t144 = t140 * c5;
+    let t145 = V::mul_add(t144, s4, t137 * c4);
+    let t146 = V::neg_mul_add(V::splat(p.d4), t145, V::neg_mul_add(t143, s4, t142 * c4));
+    let t147 = V::neg_mul_add(t137, s4, t144 * c4);
+    let t148 = V::mul_add(
+        V::splat(p.a3),
+        t141,
+        -(V::mul_add(V::splat(p.d4), t147, V::mul_add(t142, s4, t143 * c4))),
+    );
+    let t149 = V::mul_add(
+        V::splat(3.5853228e-5),
+        c5,
+        V::mul_add(V::splat(p.d5), t144, t138 * s5),
+    );
+    let t150 = V::mul_add(t145, c3, t147 * s3);
+    let t151 = V::splat(0.000190249) * s5;
+    let t152 = t151 * s4;
+    let t153 = t151 * c4;
+    let t154 = V::splat(0.000190249) * c5;
+    let t155 = c2 * qd1;
+    let t156 = s2 * qd1;
+    let t157 = V::neg_mul_add(
+        V::splat(0.202178977),
+        t156,
+        V::splat(0.51288240625) * qd2,
+    );
+    let t158 = t155 * qd2;
+    let t159 = t158;
+    let t160 = t156 * t155;
+    let t161 = V::mul_add(V::splat(9.81), c2, V::splat(p.a2) * t160);
+    let t162 = V::mul_add(t155, qd3, t159);
+    let t163 = t156 * qd2;
+    let t164 = t163;
+    let t165 = V::mul_add(t156, qd3, t164);
+    let t166 = V::neg_mul_add(s3, t165, c3 * t162);
+    let t167 = V::neg_mul_add(t156, s3, t155 * c3);
+    let t168 = qd2 + qd3;
+    let t169 = V::mul_add(t155, s3, t156 * c3);
+    let t170 = V::neg_mul_add(V::splat(0.00926175), t169, V::splat(0.0843965) * t168);
+    let t171 = t169 * t167;
+    let t172 = V::mul_add(
+        V::splat(9.81),
+        s2,
+        V::splat(p.a2) * V::neg_mul_add(qd2, qd2, -t155 * t155),
+    );
+    let t173 = V::mul_add(t161, c3, V::neg_mul_add(t172, s3, V::splat(p.a3) * t171));
+    let t174 = t168 + qd4;
+    let t175 = V::neg_mul_add(t167, c4, t169 * s4);
+    let t176 = V::mul_add(V::splat(0.00208386956), t175, V::splat(3.5853228e-5) * t174);
+    let t177 = V::mul_add(
+        V::splat(3.5853228e-5),
+        t175,
+        V::splat(0.0015597076364) * t174,
+    );
+    let t178 = V::mul_add(t167, qd4, t166);
+    let t179 = V::neg_mul_add(s3, t162, -c3 * t165);
+    let t180 = V::mul_add(t169, qd4, -t179);
+    let t181 = V::neg_mul_add(s4, t180, c4 * t178);
+    let t182 = t163 + t164;
+    let t183 = V::splat(p.a2) * t182;
+    let t184 = V::mul_add(t169, t168, -t179);
+    let t185 = V::mul_add(V::splat(p.a3), t184, t183);
+    let t186 = V::mul_add(t167, s4, t169 * c4);
+    let t187 = V::neg_mul_add(t175, t175, -t186 * t186);
+    let t188 = V::mul_add(V::splat(p.d4), t187, t185);
+    let t189 = V::mul_add(t174, t175, t181);
+    let t190 = V::neg_mul_add(t168, t168, -t167 * t167);
+    let t191 = V::mul_add(t161, s3, V::mul_add(V::splat(p.a3), t190, t172 * c3));
+    let t192 = V::neg_mul_add(t173, c4, V::mul_add(t191, s4, V::splat(p.d4) * t189));
+    let t193 = -t175 - qd5;
+    let t194 = V::neg_mul_add(t186, s5, t174 * c5);
+    let t195 = V::neg_mul_add(
+        V::splat(3.5853228e-5),
+        t193,
+        V::splat(0.00208386956) * t194,
+    );
+    let t196 = V::neg_mul_add(
+        V::splat(3.5853228e-5),
+        t194,
+        V::splat(0.0015597076364) * t193,
+    );
+    let t197 = V::mul_add(t174, qd5, t181);
+    let t198 = t186 * s5;
+    let t199 = V::neg_mul_add(t198, qd5, c5 * t197);
+    let t200 = t186 * c5;
+    let t201 = V::mul_add(t174, s5, t200);
+    let t202 = V::neg_mul_add(t194, t194, -t201 * t201);
+    let t203 = V::neg_mul_add(V::splat(p.d5), t202, -t192);
+    let t204 = V::mul_add(t193, t194, t199);
+    let t205 = V::mul_add(s4, t178, c4 * t180);
+    let t206 = V::mul_add(t186, t174, -t205);
+    let t207 = V::mul_add(t173, s4, V::mul_add(t191, c4, V::splat(p.d4) * t206));
+    let t208 = V::neg_mul_add(t207, s5, V::neg_mul_add(V::splat(p.d5), t204, t188 * c5));
+    let t209 = t194 + qd6;
+    let t210 = V::splat(8.07795975001e-5) * t209;
+    let t211 = V::neg_mul_add(t201, s6, t193 * c6);
+    let t212 = V::mul_add(t193, qd6, t199);
+    let t213 = V::mul_add(t201, qd6, t205);
+    let t214 = V::neg_mul_add(s6, t213, c6 * t212);
+    let t215 = V::mul_add(t211, t209, -t214);
+    let t216 = V::neg_mul_add(s5, t197, -t200 * qd5);
+    let t217 = V::mul_add(t201, t193, -t216);
+    let t218 = V::mul_add(t207, c5, V::neg_mul_add(V::splat(p.d5), t217, t188 * s5));
+    let t219 = V::mul_add(t203, c6, V::neg_mul_add(t218, s6, V::splat(p.d6) * t215));
+    let t220 = V::mul_add(
+        V::splat(0.0002177761),
+        t219,
+        V::mul_add(V::splat(0.0001094694024999), t214, t210 * t211),
+    );
+    let t221 = V::neg_mul_add(s6, t212, -c6 * t213);
+    let t222 = V::mul_add(t193, s6, t201 * c6);
+    let t223 = V::mul_add(t222, t209, t221);
+    let t224 = V::mul_add(t203, s6, V::mul_add(t218, c6, V::splat(p.d6) * t223));
+    let t225 = V::neg_mul_add(
+        V::splat(0.0002177761),
+        t224,
+        V::neg_mul_add(t210, t222, V::splat(0.0001094694024999) * t221),
+    );
+    let t226 = V::neg_mul_add(V::splat(0.0002177761), t223, V::splat(0.1879) * t224);
+    let t227 = V::neg_mul_add(V::splat(0.0002177761), t215, V::splat(0.1879) * t219);
+    let t228 = V::mul_add(t227, c6, t226 * s6);
+    let t229 = V::neg_mul_add(
+        V::splat(p.d6),
+        t228,
+        V::neg_mul_add(
+            t225,
+            s6,
+            V::mul_add(
+                t220,
+                c6,
+                V::mul_add(
+                    V::splat(0.0021942),
+                    t208,
+                    V::neg_mul_add(
+                        V::splat(0.01991846),
+                        t203,
+                        V::mul_add(
+                            V::splat(0.0024093371964),
+                            t199,
+                            V::neg_mul_add(t194, t196, t193 * t195),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t230 = V::splat(3.5853228e-5) * t205;
+    let t231 = V::mul_add(
+        V::splat(0.000190249),
+        t216,
+        V::neg_mul_add(
+            V::splat(0.0021942),
+            t218,
+            V::mul_add(
+                V::splat(0.00208386956),
+                t216,
+                V::neg_mul_add(
+                    t201,
+                    V::mul_add(V::splat(0.0024093371964), t193, -t196),
+                    t230,
+                ),
+            ),
+        ),
+    );
+    let t232 = V::neg_mul_add(t227, s6, t226 * c6);
+    let t233 = V::mul_add(
+        V::splat(1.219),
+        t218,
+        V::mul_add(
+            V::splat(0.01991846),
+            V::mul_add(t201, t194, -t205),
+            V::splat(0.0021942) * t217,
+        ),
+    ) + t232;
+    let t234 = V::neg_mul_add(t211, t211, -t222 * t222);
+    let t235 = V::mul_add(
+        V::splat(1.219),
+        t208,
+        V::mul_add(
+            V::splat(0.0021942),
+            t204,
+            V::splat(0.01991846) * V::neg_mul_add(t193, t193, -t201 * t201),
+        ),
+    )
+        + V::neg_mul_add(
+            V::splat(0.0002177761),
+            t234,
+            V::splat(0.1879) * V::mul_add(V::splat(p.d6), t234, t208),
+        );
+    let t236 = V::mul_add(t235, c5, t233 * s5);
+    let t237 = V::neg_mul_add(
+        V::splat(p.d5),
+        t236,
+        V::neg_mul_add(
+            t231,
+            s5,
+            V::mul_add(
+                t229,
+                c5,
+                V::neg_mul_add(
+                    V::splat(0.0021942),
+                    t192,
+                    V::neg_mul_add(
+                        V::splat(0.01991846),
+                        t188,
+                        V::mul_add(
+                            V::splat(0.0024093371964),
+                            t181,
+                            V::neg_mul_add(t175, t177, t174 * t176),
+                        ),
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t238 = V::mul_add(
+        V::splat(0.0021942),
+        t207,
+        V::neg_mul_add(
+            t186,
+            V::mul_add(V::splat(0.0024093371964), t174, -t177),
+            V::splat(0.00208386956) * t205,
+        ),
+    )
+        - V::mul_add(
+            V::splat(p.d6),
+            t232,
+            V::mul_add(
+                t225,
+                c6,
+                V::mul_add(
+                    t220,
+                    s6,
+                    V::mul_add(
+                        V::splat(0.01991846),
+                        t218,
+                        V::neg_mul_add(
+                            V::splat(3.5853228e-5),
+                            t216,
+                            V::neg_mul_add(
+                                V::splat(0.0015597076364),
+                                t205,
+                                t201 * V::mul_add(V::splat(0.0024093371964), t194, -t195),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+    let t239 = V::neg_mul_add(t235, s5, t233 * c5);
+    let t240 = V::mul_add(
+        V::splat(1.219),
+        t207,
+        V::neg_mul_add(V::splat(0.0021942), t206, V::splat(0.01991846) * (t186 * t175)),
+    ) + t239;
+    let t241 = V::mul_add(
+        V::splat(1.219),
+        t192,
+        V::neg_mul_add(
+            V::splat(0.0021942),
+            t189,
+            V::splat(0.01991846) * V::neg_mul_add(t174, t174, -t186 * t186),
+        ),
+    )
+        - (V::mul_add(
+            V::splat(1.219),
+            t203,
+            V::mul_add(
+                V::splat(0.01991846),
+                V::mul_add(t193, t194, -t199),
+                V::splat(0.0021942) * t202,
+            ),
+        ) + t228);
+    let t242 = V::neg_mul_add(t241, c4, t240 * s4);
+    let t243 = V::neg_mul_add(
+        V::splat(p.d4),
+        t242,
+        V::mul_add(
+            t238,
+            s4,
+            V::mul_add(
+                t237,
+                c4,
+                V::neg_mul_add(
+                    V::splat(0.061745),
+                    t173,
+                    V::neg_mul_add(
+                        t167,
+                        V::mul_add(V::splat(0.0860327425), t168, -t170),
+                        V::splat(0.0058302425) * t166,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t244 = V::neg_mul_add(V::splat(0.00926175), t168, V::splat(0.0058302425) * t169);
+    let t245 = V::mul_add(t241, s4, t240 * c4);
+    let t246 = V::mul_add(
+        V::splat(2.33),
+        t185,
+        V::mul_add(
+            V::splat(0.3495),
+            t184,
+            V::splat(0.061745) * V::neg_mul_add(t167, t167, -t169 * t169),
+        ),
+    )
+        + (V::mul_add(
+            V::splat(1.219),
+            t188,
+            V::neg_mul_add(
+                V::splat(0.0021942),
+                t187,
+                V::splat(0.01991846) * V::mul_add(t174, t175, -t181),
+            ),
+        ) + t236);
+    let t247 = V::mul_add(
+        V::splat(p.a3),
+        t246,
+        -(V::mul_add(
+            V::splat(p.d4),
+            t245,
+            V::neg_mul_add(
+                t238,
+                c4,
+                V::mul_add(
+                    t237,
+                    s4,
+                    V::mul_add(
+                        V::splat(0.061745),
+                        t191,
+                        V::neg_mul_add(
+                            V::splat(0.3495),
+                            t185,
+                            V::mul_add(
+                                V::splat(0.0860327425),
+                                t179,
+                                V::neg_mul_add(t169, t170, t168 * t244),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        )),
+    );
+    let t248 = V::neg_mul_add(
+        V::splat(0.202178977),
+        qd2,
+        V::splat(0.1229615592128) * t156,
+    );
+    let t249 = V::mul_add(
+        V::splat(p.d5),
+        t239,
+        V::mul_add(
+            t231,
+            c5,
+            V::mul_add(
+                t229,
+                s5,
+                V::mul_add(
+                    V::splat(0.01991846),
+                    t207,
+                    V::mul_add(
+                        t186,
+                        V::mul_add(V::splat(0.0024093371964), t175, -t176),
+                        t230,
+                    ),
+                ),
+            ),
+        ),
+    );
+    let t250 = V::mul_add(
+        V::splat(0.3495),
+        t173,
+        V::neg_mul_add(
+            V::splat(0.00926175),
+            t166,
+            t167 * V::mul_add(V::splat(0.0860327425), t169, -t244),
+        ),
+    ) + t249;
+    let t251 = V::mul_add(
+        V::splat(2.33),
+        t191,
+        V::mul_add(
+            V::splat(0.061745),
+            V::mul_add(t169, t168, t179),
+            V::splat(0.3495) * t190,
+        ),
+    ) + t245;
+    let t252 = V::mul_add(
+        V::splat(2.33),
+        t173,
+        V::mul_add(
+            V::splat(0.061745),
+            V::mul_add(t167, t168, -t166),
+            V::splat(0.3495) * t171,
+        ),
+    ) + t242;
+    let t253 = V::mul_add(t252, c3, t251 * s3);
+    let t254 = V::splat(0.000190249) * t216;
+    let [m1_1, m2_1, m2_2, m3_1, m3_2, m3_3, m4_1, m4_2, m4_3, m4_4, m5_1, m5_2, m5_3,
+    m5_4, m5_5, m6_1, m6_2, m6_3, m6_4, m6_6] = [
+        V::neg_mul_add(
+            c2,
+            V::mul_add(
+                V::splat(p.a2),
+                V::neg_mul_add(V::splat(1.7835125), c2, -V::splat(8.393) * t3) + t31,
+                -(V::neg_mul_add(
+                    c3,
+                    t32,
+                    V::mul_add(
+                        t30,
+                        s3,
+                        V::mul_add(
+                            V::splat(0.6207365654628),
+                            c2,
+                            V::splat(1.7835125) * t3,
+                        ),
+                    ),
+                )),
+            ),
+            V::mul_add(
+                V::mul_add(s3, t32, V::mul_add(V::splat(0.1229615592128), s2, t30 * c3)),
+                s2,
+                V::splat(0.00667378213),
+            ),
+        ),
+        V::neg_mul_add(
+            c2,
+            V::mul_add(V::splat(p.a2), t59, -(V::neg_mul_add(c3, t69, t67 * s3))),
+            V::mul_add(
+                s3,
+                t69,
+                V::mul_add(
+                    t67,
+                    c3,
+                    V::neg_mul_add(
+                        V::splat(0.95143048),
+                        V::splat(p.a2),
+                        -V::splat(0.202178977),
+                    ),
+                ),
+            ) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            V::mul_add(V::splat(8.393), V::splat(p.a2), V::splat(1.7835125)) + t72,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t72, c3, V::neg_mul_add(t71, s3, t70 * c3) * s3),
+                V::mul_add(V::splat(1.7835125), V::splat(p.a2), V::splat(0.51288240625))
+                    + (V::mul_add(V::splat(0.3495), t33, V::splat(0.0843965))
+                        + V::mul_add(
+                            V::splat(p.d5),
+                            t62,
+                            V::mul_add(
+                                t54,
+                                c5,
+                                V::mul_add(
+                                    t52,
+                                    s5,
+                                    V::mul_add(
+                                        V::splat(0.01991846),
+                                        t36,
+                                        V::splat(0.0015597076364),
+                                    ),
+                                ),
+                            ),
+                        )),
+            ),
+        ),
+        V::neg_mul_add(
+            c2,
+            V::mul_add(V::splat(p.a2), t90, -(V::neg_mul_add(c3, t101, t99 * s3))),
+            V::mul_add(s3, t101, t99 * c3) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            t104,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t104, c3, V::neg_mul_add(t103, s3, t100 * c3) * s3),
+                t102,
+            ),
+        ),
+        V::mul_add(V::splat(p.a3), t103, t102),
+        V::neg_mul_add(
+            c2,
+            V::mul_add(V::splat(p.a2), t119, -(V::neg_mul_add(c3, t128, t126 * s3))),
+            V::mul_add(s3, t128, t126 * c3) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            t130,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t130, c3, V::neg_mul_add(t125, s3, t127 * c3) * s3),
+                t129,
+            ),
+        ),
+        V::mul_add(V::splat(p.a3), t125, t129),
+        t129,
+        V::neg_mul_add(
+            c2,
+            V::mul_add(V::splat(p.a2), t141, -(V::neg_mul_add(c3, t148, t146 * s3))),
+            V::mul_add(s3, t148, t146 * c3) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            t150,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t150, c3, V::neg_mul_add(t145, s3, t147 * c3) * s3),
+                t149,
+            ),
+        ),
+        V::mul_add(V::splat(p.a3), t145, t149),
+        t149,
+        -t143,
+        V::mul_add(
+            V::neg_mul_add(t152, c3, -t153 * s3),
+            c2,
+            V::neg_mul_add(t153, c3, t152 * s3) * s2,
+        ),
+        t154,
+        t154,
+        t154,
+        V::splat(0.000190249),
+    ];
+    let [h1, h2, h3, h4, h5, h6] = [
+        V::neg_mul_add(
+            c2,
+            V::mul_add(
+                V::splat(p.a2),
+                V::mul_add(
+                    V::splat(8.393),
+                    t183,
+                    V::mul_add(
+                        V::splat(1.7835125),
+                        t182,
+                        V::splat(0.95143048) * V::neg_mul_add(t155, t155, -t156 * t156),
+                    ),
+                ) + t246,
+                -(V::neg_mul_add(
+                    c3,
+                    t247,
+                    V::mul_add(
+                        t243,
+                        s3,
+                        V::neg_mul_add(
+                            V::splat(1.7835125),
+                            t183,
+                            V::neg_mul_add(
+                                V::splat(0.6207365654628),
+                                t164,
+                                V::mul_add(
+                                    t248,
+                                    qd2,
+                                    V::neg_mul_add(t156, t157, V::splat(0.95143048) * t172),
+                                ),
+                            ),
+                        ),
+                    ),
+                )),
+            ),
+            V::mul_add(
+                s3,
+                t247,
+                V::mul_add(
+                    t243,
+                    c3,
+                    V::neg_mul_add(
+                        V::splat(0.95143048),
+                        t161,
+                        V::mul_add(
+                            V::splat(0.1229615592128),
+                            t159,
+                            t155 * V::neg_mul_add(V::splat(0.6207365654628), qd2, t157),
+                        ),
+                    ),
+                ),
+            ) * s2,
+        ),
+        V::mul_add(
+            V::splat(p.a2),
+            V::mul_add(
+                V::splat(8.393),
+                t161,
+                V::mul_add(V::splat(0.95143048), t158 - t159, V::splat(1.7835125) * t160),
+            ) + t253,
+            V::neg_mul_add(
+                V::splat(p.a3),
+                V::neg_mul_add(t253, c3, V::neg_mul_add(t252, s3, t251 * c3) * s3),
+                V::mul_add(
+                    V::splat(1.7835125),
+                    t161,
+                    V::neg_mul_add(
+                        V::splat(0.202178977),
+                        t159,
+                        t155 * V::mul_add(V::splat(0.6207365654628), t156, -t248),
+                    ),
+                ) + t250,
+            ),
+        ),
+        V::mul_add(V::splat(p.a3), t252, t250),
+        t249,
+        -(V::mul_add(
+            V::splat(p.d6),
+            t232,
+            V::mul_add(
+                t225,
+                c6,
+                V::mul_add(
+                    t220,
+                    s6,
+                    V::mul_add(
+                        V::splat(0.01991846),
+                        t218,
+                        V::neg_mul_add(
+                            V::splat(3.5853228e-5),
+                            t216,
+                            V::neg_mul_add(
+                                V::splat(0.0015597076364),
+                                t205,
+                                t201 * V::mul_add(V::splat(0.0024093371964), t194, -t195),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        )),
+        t254,
+    ];
+    let d1 = m1_1;
+    let r1 = V::splat(1.0) / d1;
+    let u2_1 = m2_1;
+    let l2_1 = u2_1 * r1;
+    let u3_1 = m3_1;
+    let l3_1 = u3_1 * r1;
+    let u4_1 = m4_1;
+    let l4_1 = u4_1 * r1;
+    let u5_1 = m5_1;
+    let l5_1 = u5_1 * r1;
+    let u6_1 = m6_1;
+    let l6_1 = u6_1 * r1;
+    let d2 = m2_2 - u2_1 * l2_1;
+    let r2 = V::splat(1.0) / d2;
+    let u3_2 = m3_2 - u3_1 * l2_1;
+    let l3_2 = u3_2 * r2;
+    let u4_2 = m4_2 - u4_1 * l2_1;
+    let l4_2 = u4_2 * r2;
+    let u5_2 = m5_2 - u5_1 * l2_1;
+    let l5_2 = u5_2 * r2;
+    let u6_2 = m6_2 - u6_1 * l2_1;
+    let l6_2 = u6_2 * r2;
+    let d3 = m3_3 - u3_1 * l3_1 - u3_2 * l3_2;
+    let r3 = V::splat(1.0) / d3;
+    let u4_3 = m4_3 - u4_1 * l3_1 - u4_2 * l3_2;
+    let l4_3 = u4_3 * r3;
+    let u5_3 = m5_3 - u5_1 * l3_1 - u5_2 * l3_2;
+    let l5_3 = u5_3 * r3;
+    let u6_3 = m6_3 - u6_1 * l3_1 - u6_2 * l3_2;
+    let l6_3 = u6_3 * r3;
+    let d4 = m4_4 - u4_1 * l4_1 - u4_2 * l4_2 - u4_3 * l4_3;
+    let r4 = V::splat(1.0) / d4;
+    let u5_4 = m5_4 - u5_1 * l4_1 - u5_2 * l4_2 - u5_3 * l4_3;
+    let l5_4 = u5_4 * r4;
+    let u6_4 = m6_4 - u6_1 * l4_1 - u6_2 * l4_2 - u6_3 * l4_3;
+    let l6_4 = u6_4 * r4;
+    let d5 = m5_5 - u5_1 * l5_1 - u5_2 * l5_2 - u5_3 * l5_3 - u5_4 * l5_4;
+    let r5 = V::splat(1.0) / d5;
+    let u6_5 = -(u6_1 * l5_1) - u6_2 * l5_2 - u6_3 * l5_3 - u6_4 * l5_4;
+    let l6_5 = u6_5 * r5;
+    let d6 = m6_6 - u6_1 * l6_1 - u6_2 * l6_2 - u6_3 * l6_3 - u6_4 * l6_4 - u6_5 * l6_5;
+    let r6 = V::splat(1.0) / d6;
+    let z1 = tau1 - h1;
+    let z2 = tau2 - h2 - l2_1 * z1;
+    let z3 = tau3 - h3 - l3_1 * z1 - l3_2 * z2;
+    let z4 = tau4 - h4 - l4_1 * z1 - l4_2 * z2 - l4_3 * z3;
+    let z5 = tau5 - h5 - l5_1 * z1 - l5_2 * z2 - l5_3 * z3 - l5_4 * z4;
+    let z6 = tau6 - h6 - l6_1 * z1 - l6_2 * z2 - l6_3 * z3 - l6_4 * z4 - l6_5 * z5;
+    let x6 = z6 * r6;
+    let x5 = z5 * r5 - l6_5 * x6;
+    let x4 = z4 * r4 - l5_4 * x5 - l6_4 * x6;
+    let x3 = z3 * r3 - l4_3 * x4 - l5_3 * x5 - l6_3 * x6;
+    let x2 = z2 * r2 - l3_2 * x3 - l4_2 * x4 - l5_2 * x5 - l6_2 * x6;
+    let x1 = z1 * r1 - l2_1 * x2 - l3_1 * x3 - l4_1 * x4 - l5_1 * x5 - l6_1 * x6;
+    let e = [
+        V::store(x1),
+        V::store(x2),
+        V::store(x3),
+        V::store(x4),
+        V::store(x5),
+        V::store(x6),
+    ];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = core::array::from_fn(|i| e[i][l]);
+    }
+}
+
+/// The forward dynamics `q̈` (as [`forward_dynamics`]), for each state `(q[i], qd[i], tau[i])`, into `out`, at the default parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
+///
+/// # Panics
+/// If `q`, `qd`, `tau` and `out` differ in length.
+#[inline]
+pub fn forward_dynamics_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => return unsafe { forward_dynamics_many_avx512(q, qd, tau, out) },
+        Simd::Avx2 => return unsafe { forward_dynamics_many_avx2(q, qd, tau, out) },
+        Simd::Portable => {}
+    }
+    forward_dynamics_many_portable(q, qd, tau, out)
+}
+
+/// [`forward_dynamics_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn forward_dynamics_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Portable,
+            4,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// [`forward_dynamics_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn forward_dynamics_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Avx,
+            4,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// [`forward_dynamics_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn forward_dynamics_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<
+            Avx512,
+            8,
+        >(q, qd, tau, &Params::DEFAULT, o),
+    );
+}
+
+/// The forward dynamics `q̈` (as [`forward_dynamics`]), for each state `(q[i], qd[i], tau[i])`, into `out`, with the given parameters.
+///
+/// The configurations go `LANES` at a time, side by side in SIMD lanes; on x86-64 a body
+/// compiled for AVX2 and FMA runs when the CPU has them, and one on `2 * LANES` at a time
+/// in AVX-512 registers when it has AVX-512F and VL too.
+///
+/// # Panics
+/// If `q`, `qd`, `tau` and `out` differ in length.
+#[inline]
+pub fn forward_dynamics_with_many(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    #[cfg(target_arch = "x86_64")]
+    match simd() {
+        Simd::Avx512 => {
+            return unsafe { forward_dynamics_with_many_avx512(q, qd, tau, p, out) };
+        }
+        Simd::Avx2 => {
+            return unsafe { forward_dynamics_with_many_avx2(q, qd, tau, p, out) };
+        }
+        Simd::Portable => {}
+    }
+    forward_dynamics_with_many_portable(q, qd, tau, p, out)
+}
+
+/// [`forward_dynamics_with_many`] with its portable body (SSE2 on x86-64), whatever the CPU.
+#[doc(hidden)]
+pub fn forward_dynamics_with_many_portable(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Portable, 4>(q, qd, tau, p, o),
+    );
+}
+
+/// [`forward_dynamics_with_many`] with its body compiled for AVX2 and FMA: call it only where the CPU has both (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+pub fn forward_dynamics_with_many_avx2(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Avx, 4>(q, qd, tau, p, o),
+    );
+}
+
+/// [`forward_dynamics_with_many`] with its body on 512-bit lanes (`2 * LANES` configurations at a time), compiled for AVX-512F, AVX2 and FMA: call it only where the CPU has AVX2, FMA, AVX-512F and AVX-512VL (`is_x86_feature_detected!`).
+#[doc(hidden)]
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
+pub fn forward_dynamics_with_many_avx512(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    p: &Params,
+    out: &mut [[f64; DOF]],
+) {
+    batch_states(
+        [q, qd, tau],
+        out,
+        |[q, qd, tau], o| forward_dynamics_lanes::<Avx512, 8>(q, qd, tau, p, o),
+    );
+}
+
 #[allow(unused_imports)]
 pub use self::support::sin_cos;
 
@@ -7179,7 +8678,9 @@ pub mod support {
             Output = Self,
         > + core::ops::Sub<
             Output = Self,
-        > + core::ops::Mul<Output = Self> + core::ops::Neg<Output = Self> {
+        > + core::ops::Mul<
+            Output = Self,
+        > + core::ops::Div<Output = Self> + core::ops::Neg<Output = Self> {
         /// The same value in every lane.
         fn splat(x: f64) -> Self;
         /// The lanes of an array.
@@ -7323,6 +8824,15 @@ pub mod support {
         fn mul(self, rhs: Self) -> Self {
             let (a, b) = (self.0, rhs.0);
             Self([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
+        }
+    }
+
+    impl core::ops::Div for Portable {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, rhs: Self) -> Self {
+            let (a, b) = (self.0, rhs.0);
+            Self([a[0] / b[0], a[1] / b[1], a[2] / b[2], a[3] / b[3]])
         }
     }
 
@@ -7510,6 +9020,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm256_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm256_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx {
@@ -7733,6 +9250,13 @@ pub mod support {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 unsafe { Self(_mm512_mul_pd(self.0, rhs.0)) }
+            }
+        }
+        impl core::ops::Div for Avx512 {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                unsafe { Self(_mm512_div_pd(self.0, rhs.0)) }
             }
         }
         impl core::ops::Neg for Avx512 {

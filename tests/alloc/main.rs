@@ -235,7 +235,12 @@ fn generated_functions_do_not_allocate() {
                 no_alloc!(name, "mass_matrix", m::mass_matrix(black_box(&q)));
                 no_alloc!(name, "forward_dynamics", m::forward_dynamics(black_box(&q), black_box(&q), black_box(&q)));
                 no_alloc!(name, "forward_dynamics_with", m::forward_dynamics_with(black_box(&q), &q, &q, &p));
+                no_alloc!(name, "inverse_dynamics_derivatives", m::inverse_dynamics_derivatives(black_box(&q), &q, &q));
+                no_alloc!(name, "coriolis_matrix", m::coriolis_matrix(black_box(&q), &q));
+                no_alloc!(name, "forward_dynamics_derivatives", m::forward_dynamics_derivatives(black_box(&q), &q, &q));
+                no_alloc!(name, "forward_dynamics_derivatives_with", m::forward_dynamics_derivatives_with(black_box(&q), &q, &q, &p));
                 no_alloc!(name, "regressor", m::regressor(black_box(&q), black_box(&q), black_box(&q)));
+                no_alloc!(name, "slotine_li_regressor", m::slotine_li_regressor(black_box(&q), &q, &q, &q));
                 let qs = [q; 2 * m::LANES + 3];
                 let mut tau = [[0.0; m::DOF]; 2 * m::LANES + 3];
                 let mut mass = [[[0.0; m::DOF]; m::DOF]; 2 * m::LANES + 3];
@@ -243,6 +248,7 @@ fn generated_functions_do_not_allocate() {
                 no_alloc!(name, "inverse_dynamics_with_many_portable", m::inverse_dynamics_with_many_portable(black_box(&qs), &qs, &qs, &p, &mut tau));
                 no_alloc!(name, "gravity_with_many", m::gravity_with_many(black_box(&qs), &p, &mut tau));
                 no_alloc!(name, "mass_matrix_many", m::mass_matrix_many(black_box(&qs), &mut mass));
+                no_alloc!(name, "forward_dynamics_many", m::forward_dynamics_many(black_box(&qs), &qs, &qs, &mut tau));
                 no_alloc!(name, "mass_matrix_with_many_portable", m::mass_matrix_with_many_portable(black_box(&qs), &p, &mut mass));
                 #[cfg(target_arch = "x86_64")]
                 if dhgen_tests::avx2() {

@@ -5,11 +5,11 @@
 //! robots of `robots/` with inertial data): `inverse_dynamics` (`τ` at a state where every
 //! velocity and acceleration is non-zero), and `mass_matrix` (the generated one runs one
 //! customized recursion a column, each specialized to `q̇ = 0`, `q̈ = eₖ`; the oracle runs its
-//! whole recursion `n + 1` times). And the batch functions: `inverse_dynamics_many` and
-//! `mass_matrix_many` on 1024 states against the scalar functions in a loop over the same
+//! whole recursion `n + 1` times). And the batch functions: `inverse_dynamics_many`,
+//! `mass_matrix_many` and `forward_dynamics_many` on 1024 states against the scalar functions in a loop over the same
 //! states (criterion's throughput: time per state). And `forward_dynamics` against the oracle's
 //! articulated-body algorithm and against the generated `M` and `c + g` with nalgebra's
-//! Cholesky; `inverse_dynamics_derivatives` and `coriolis_matrix` beside τ (the oracle's
+//! Cholesky; `inverse_dynamics_derivatives`, `forward_dynamics_derivatives` and `coriolis_matrix` beside τ (the oracle's
 //! central differences of `∂τ/∂q` too). `tests/peers/pinocchio/run.sh` times Pinocchio's
 //! RNEA, CRBA, ABA and `computeRNEADerivatives` for the Panda at the states of the batch
 //! group, to read beside these.
@@ -89,6 +89,9 @@ macro_rules! derivatives {
         $g.bench_function(concat!(stringify!($m), "_tau"), |b| {
             b.iter(|| m::inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd)))
         });
+        $g.bench_function(concat!(stringify!($m), "_forward_dynamics_derivatives"), |b| {
+            b.iter(|| m::forward_dynamics_derivatives(black_box(&q), black_box(&qd), black_box(&qdd)))
+        });
         $g.bench_function(concat!(stringify!($m), "_coriolis_matrix"), |b| {
             b.iter(|| m::coriolis_matrix(black_box(&q), black_box(&qd)))
         });
@@ -164,7 +167,19 @@ macro_rules! batch {
                 }
             })
         });
-        black_box((&tau, &mass));
+        // The forward dynamics, the states' q̈ taken as torques.
+        let mut qdd_out = vec![[0.0; $n]; BATCH];
+        $g.bench_function(concat!(stringify!($m), "_forward_many"), |b| {
+            b.iter(|| m::forward_dynamics_many(black_box(&q), black_box(&qd), black_box(&qdd), &mut qdd_out))
+        });
+        $g.bench_function(concat!(stringify!($m), "_forward_scalar"), |b| {
+            b.iter(|| {
+                for (k, x) in qdd_out.iter_mut().enumerate() {
+                    *x = m::forward_dynamics(black_box(&q[k]), black_box(&qd[k]), black_box(&qdd[k]));
+                }
+            })
+        });
+        black_box((&tau, &mass, &qdd_out));
     }};
 }
 

@@ -1,4 +1,5 @@
-"""The held-out check of dhgen's dynamics: Pinocchio's RNEA, CRBA and gravity torques.
+"""The held-out check of dhgen's dynamics: Pinocchio's RNEA, CRBA, gravity torques, and the
+derivatives of its RNEA and ABA.
 
 Reads a JSON request on stdin and prints one JSON answer on stdout. Called by
 `tests/it/held_out.rs`; nothing in dhgen is used here, only numbers.
@@ -15,7 +16,11 @@ A request lists robots. Each is either
   itself; the named joints take the state, every other joint stays at its neutral value.
 
 Each state is `{"q", "qd", "qdd"}`. The answer holds, for each robot and state, `tau`,
-`gravity` and `mass_matrix`.
+`gravity`, `mass_matrix`, `d_tau_dq` and `d_tau_dqd` (`computeRNEADerivatives`, with the
+friction's: viscous on the diagonal of the second, Coulomb's constant), and, where the model's
+joints are the chain's (no joint left at rest), the forward dynamics' derivatives at the torque
+that gives `qdd`: `d_qdd_dq`, `d_qdd_dqd` and `d_qdd_dtau` (`computeABADerivatives`, the
+viscous friction's `-Minv diag(viscous)` added to the second).
 """
 
 import json
@@ -121,13 +126,28 @@ def answer(robot):
         gravity = pin.computeGeneralizedGravity(model, data, q).copy()
         mass = pin.crba(model, data, q).copy()
         mass = np.triu(mass) + np.triu(mass, 1).T
-        results.append(
-            {
-                "tau": tau[iv].tolist(),
-                "gravity": gravity[iv].tolist(),
-                "mass_matrix": mass[np.ix_(iv, iv)].tolist(),
-            }
-        )
+        dtau_dq, dtau_dv, _ = pin.computeRNEADerivatives(model, data, q, qd, qdd)
+        dtau_dq, dtau_dv = dtau_dq.copy(), dtau_dv.copy()
+        if viscous is not None:
+            dtau_dv += np.diag(viscous)
+        result = {
+            "tau": tau[iv].tolist(),
+            "gravity": gravity[iv].tolist(),
+            "mass_matrix": mass[np.ix_(iv, iv)].tolist(),
+            "d_tau_dq": dtau_dq[np.ix_(iv, iv)].tolist(),
+            "d_tau_dqd": dtau_dv[np.ix_(iv, iv)].tolist(),
+        }
+        if model.nv == len(iv):
+            # Pinocchio's ABA has no friction: at the torque without it, qdd is the state's.
+            free = pin.rnea(model, data, q, qd, qdd).copy()
+            ddq_dq, ddq_dv, minv = (x.copy() for x in pin.computeABADerivatives(model, data, q, qd, free))
+            minv = np.triu(minv) + np.triu(minv, 1).T
+            if viscous is not None:
+                ddq_dv -= minv @ np.diag(viscous)
+            result["d_qdd_dq"] = ddq_dq[np.ix_(iv, iv)].tolist()
+            result["d_qdd_dqd"] = ddq_dv[np.ix_(iv, iv)].tolist()
+            result["d_qdd_dtau"] = minv[np.ix_(iv, iv)].tolist()
+        results.append(result)
     return results
 
 

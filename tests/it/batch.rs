@@ -6,8 +6,9 @@
 //! dispatched function; the three bodies (portable, AVX2, AVX-512) of the scalar `fk_with`,
 //! `jacobian` and `jacobian_end` too. Batches of 0, 1, `LANES ± 1`, `2 * LANES ± 1` and 1000
 //! configurations (with a tail shorter than a group), and a length mismatch panics. The dynamic
-//! model's batch functions (`inverse_dynamics_many`, `gravity_many`, `mass_matrix_many` and
-//! their `_with_many` forms) likewise, against the numeric RNEA and the scalar functions, on
+//! model's batch functions (`inverse_dynamics_many`, `gravity_many`, `mass_matrix_many`,
+//! `forward_dynamics_many` and their `_with_many` forms) likewise, against the numeric RNEA (the
+//! articulated-body algorithm for `q̈`) and the scalar functions, on
 //! every robot with inertial data. Angles beyond the kernel's limit go to the library,
 //! configuration by configuration.
 use dhgen::robot::FrameRef;
@@ -285,6 +286,24 @@ macro_rules! dynamics_test {
                         vec![("dispatched", g::gravity_with_many), ("portable", g::gravity_with_many_portable)];
                     let mut masses: Vec<(&str, Mass)> =
                         vec![("dispatched", g::mass_matrix_with_many), ("portable", g::mass_matrix_with_many_portable)];
+                    let mut forwards: Vec<(&str, Tau)> = vec![
+                        ("dispatched", g::forward_dynamics_with_many),
+                        ("portable", g::forward_dynamics_with_many_portable),
+                    ];
+                    #[cfg(target_arch = "x86_64")]
+                    if avx2() {
+                        // SAFETY: the CPU has AVX2 and FMA.
+                        forwards.push(("avx2", |q, qd, tau, p, o| unsafe {
+                            g::forward_dynamics_with_many_avx2(q, qd, tau, p, o)
+                        }));
+                    }
+                    #[cfg(target_arch = "x86_64")]
+                    if avx512() {
+                        // SAFETY: the CPU has AVX2, FMA, AVX-512F and AVX-512VL.
+                        forwards.push(("avx512", |q, qd, tau, p, o| unsafe {
+                            g::forward_dynamics_with_many_avx512(q, qd, tau, p, o)
+                        }));
+                    }
                     #[cfg(target_arch = "x86_64")]
                     if avx2() {
                         // SAFETY: the CPU has AVX2 and FMA.
@@ -353,6 +372,37 @@ macro_rules! dynamics_test {
                                     &flat(&g::mass_matrix_with(&q[i], &params)),
                                 )?;
                             }
+                        }
+                        // The forward dynamics, the states' q̈ taken as torques: M's conditioning
+                        // scales the differences, so 1e-9 of the largest acceleration (and 1).
+                        for (body, f) in &forwards {
+                            let tau = qdd;
+                            let mut out = vec![[f64::NAN; DOF]; n];
+                            f(q, qd, tau, &params, &mut out);
+                            for i in 0..n {
+                                let want = oracle.forward_dynamics(&q[i], &qd[i], &tau[i]);
+                                let scalar = g::forward_dynamics_with(&q[i], &qd[i], &tau[i], &params);
+                                let scale = 1.0 + want.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                                prop_assert!(
+                                    close(&out[i], &want, 1e-9 * scale),
+                                    "q̈ {body} n={n} #{i}: {:?} vs the oracle's {want:?}",
+                                    out[i]
+                                );
+                                prop_assert!(
+                                    close(&out[i], &scalar, 1e-11 * scale),
+                                    "q̈ {body} n={n} #{i}: {:?} vs the scalar {scalar:?}",
+                                    out[i]
+                                );
+                            }
+                        }
+                        let mut forward = vec![[0.0; DOF]; n];
+                        g::forward_dynamics_many(q, qd, qdd, &mut forward);
+                        for i in 0..n {
+                            prop_assert!(
+                                forward[i].iter().zip(g::forward_dynamics(&q[i], &qd[i], &qdd[i])).all(|(a, b)| (a - b).abs()
+                                    <= 1e-11 * (1.0 + b.abs())),
+                                "forward_dynamics_many n={n} #{i}"
+                            );
                         }
                         // At the default parameters.
                         let (mut tau, mut grav, mut mass) =

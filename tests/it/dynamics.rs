@@ -546,6 +546,92 @@ fn generated_derivatives_of_tau_equal_central_differences_of_the_oracle() {
     }
 }
 
+/// The generated `forward_dynamics_derivatives_with` of every robot with inertial data against
+/// central differences of the oracle's articulated-body algorithm in `q`, `q̇` and `τ` (step
+/// 1e-6: within 1e-6 of the largest derivative), at random states and parameters, at the
+/// torques that give random accelerations.
+#[test]
+fn generated_derivatives_of_the_forward_dynamics_equal_central_differences_of_the_oracle() {
+    macro_rules! derivatives {
+        ($table:expr) => {
+            $table.iter().filter_map(|r| {
+                let d = r.dynamics?;
+                let f: Four = Box::new(move |q, qd, tau, p| (d.forward_dynamics_derivatives)(q, qd, tau, p));
+                Some((r.name, f))
+            })
+        };
+    }
+    let all: Vec<(&str, Four)> =
+        derivatives!(generated::ROBOTS).chain(derivatives!(dhgen_tests::generated::dynamics::ROBOTS)).collect();
+    assert_eq!(all.len(), 7, "the robots with inertial data");
+    for (name, derivatives) in all {
+        let robot = source(name);
+        let n = robot.dof();
+        let strategy = (
+            dhgen_tests::inputs(&robot),
+            proptest::collection::vec(-2.0..2.0f64, n),
+            proptest::collection::vec(-2.0..2.0f64, n),
+        );
+        runner()
+            .run(&strategy, |((q, params), qd, qdd)| {
+                let params: Vec<f64> =
+                    params.iter().zip(robot.defaults()).map(|(p, d)| if d > 0.0 { p.abs() } else { *p }).collect();
+                // Away from q̇ = 0, where the Coulomb friction jumps.
+                prop_assume!(qd.iter().all(|x| x.abs() > 1e-3));
+                let d = Dynamics::new(&robot, &params).unwrap();
+                // Torques that give moderate accelerations, so that the differences' rounding
+                // stays small (random torques on the SCARA's light tool give q̈ ~ 1e5).
+                let tau = d.inverse_dynamics(&q, &qd, &qdd);
+                let got = derivatives(&q, &qd, &tau, &params).unwrap();
+                prop_assert_eq!(got.len(), 3 * n * n);
+                let h = 1e-6;
+                let mut want = vec![0.0; 3 * n * n];
+                let difference = |up: Vec<f64>, down: Vec<f64>| -> Vec<f64> {
+                    up.iter().zip(&down).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+                };
+                for j in 0..n {
+                    let shift = |x: &[f64], by: f64| {
+                        let mut x = x.to_vec();
+                        x[j] += by;
+                        x
+                    };
+                    let columns = [
+                        difference(
+                            d.forward_dynamics(&shift(&q, h), &qd, &tau),
+                            d.forward_dynamics(&shift(&q, -h), &qd, &tau),
+                        ),
+                        difference(
+                            d.forward_dynamics(&q, &shift(&qd, h), &tau),
+                            d.forward_dynamics(&q, &shift(&qd, -h), &tau),
+                        ),
+                        difference(
+                            d.forward_dynamics(&q, &qd, &shift(&tau, h)),
+                            d.forward_dynamics(&q, &qd, &shift(&tau, -h)),
+                        ),
+                    ];
+                    for (m, column) in columns.iter().enumerate() {
+                        for i in 0..n {
+                            want[m * n * n + i * n + j] = column[i];
+                        }
+                    }
+                }
+                let scale = 1.0 + want.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+                    let what = ["∂q̈/∂q", "∂q̈/∂q̇", "∂q̈/∂τ"][k / (n * n)];
+                    let (i, j) = ((k % (n * n)) / n, k % n);
+                    prop_assert!(
+                        (a - b).abs() <= 1e-6 * scale,
+                        "{name}: {what}[{}][{}] = {a} vs {b} (differences)",
+                        i + 1,
+                        j + 1
+                    );
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
 /// The generated `coriolis_matrix_with` of every robot with inertial data: `C q̇` is the
 /// oracle's Coriolis and centrifugal torques without the friction (the even part in `q̇` of
 /// `τ(q, q̇, 0) − g(q)`: `(c(q, q̇) + c(q, −q̇)) / 2`, the friction being odd), and `Ṁ − 2C` is
@@ -658,6 +744,81 @@ fn the_regressor_times_the_base_parameters_is_tau() {
                         i + 1,
                         tau[i]
                     );
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+/// The Slotine–Li regressor times the base parameters is `M q̈r + C(q, q̇) q̇r + g` plus the
+/// friction at `q̇`, every term from the oracle: `M` and `g` its own, `C(q, q̇) q̇r` by polarizing
+/// its Coriolis torques `E(v)` (the even part in `v` of `τ(q, v, 0) − g`, bilinear and symmetric
+/// in the Christoffel symbols), `¼ (E(q̇ + q̇r) − E(q̇ − q̇r))`, and `g` plus the friction as
+/// `τ(q, q̇, 0) − E(q̇)`; and at `q̇r = q̇`, `q̈r = q̈` it is `τ`. Generated, at random states, on
+/// every robot with inertial data.
+#[test]
+fn the_slotine_li_regressor_times_the_base_parameters_is_the_reference_torque() {
+    type Row = (&'static str, Box<dyn Fn(&[f64], &[f64], &[f64], &[f64], &[f64]) -> [Vec<f64>; 2]>);
+    macro_rules! rows {
+        ($table:expr) => {
+            $table.iter().filter_map(|r| {
+                let d = r.dynamics?;
+                let f: Row = (
+                    r.name,
+                    Box::new(move |q, qd, qdr, qddr, p| {
+                        [(d.slotine_li_regressor)(q, qd, qdr, qddr, p).unwrap(), d.base_values.to_vec()]
+                    }),
+                );
+                Some(f)
+            })
+        };
+    }
+    let rows: Vec<Row> = rows!(generated::ROBOTS).chain(rows!(dhgen_tests::generated::dynamics::ROBOTS)).collect();
+    assert_eq!(rows.len(), 7);
+    for (name, f) in rows {
+        let robot = source(name);
+        let n = robot.dof();
+        let params = robot.defaults();
+        let d = Dynamics::new(&robot, &params).unwrap();
+        let vector = || proptest::collection::vec(-2.0..2.0f64, n);
+        let strategy = (dhgen_tests::inputs(&robot), vector(), vector(), vector());
+        runner()
+            .run(&strategy, |((q, _), qd, qdr, qddr)| {
+                let zero = vec![0.0; n];
+                let g = d.gravity_torques(&q);
+                let even = |v: &[f64]| -> Vec<f64> {
+                    let back: Vec<f64> = v.iter().map(|x| -x).collect();
+                    let (up, down) = (d.inverse_dynamics(&q, v, &zero), d.inverse_dynamics(&q, &back, &zero));
+                    (0..n).map(|i| (up[i] + down[i]) / 2.0 - g[i]).collect()
+                };
+                let plus: Vec<f64> = qd.iter().zip(&qdr).map(|(a, b)| a + b).collect();
+                let minus: Vec<f64> = qd.iter().zip(&qdr).map(|(a, b)| a - b).collect();
+                let (e_plus, e_minus, e) = (even(&plus), even(&minus), even(&qd));
+                let rest = d.inverse_dynamics(&q, &qd, &zero);
+                let m = d.mass_matrix(&q);
+                let want: Vec<f64> = (0..n)
+                    .map(|i| {
+                        let mq: f64 = (0..n).map(|j| m[i][j] * qddr[j]).sum();
+                        mq + (e_plus[i] - e_minus[i]) / 4.0 + rest[i] - e[i]
+                    })
+                    .collect();
+                let tau = d.inverse_dynamics(&q, &qd, &qddr);
+                for (what, (qdr, want)) in
+                    [("M q̈r + C q̇r + g + friction", (&qdr, &want)), ("τ (at q̇r = q̇)", (&qd, &tau))]
+                {
+                    let [y, beta] = f(&q, &qd, qdr, &qddr, &params);
+                    let b = beta.len();
+                    let scale = 1.0 + want.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                    for i in 0..n {
+                        let yb: f64 = (0..b).map(|k| y[i * b + k] * beta[k]).sum();
+                        prop_assert!(
+                            (yb - want[i]).abs() <= 1e-9 * scale,
+                            "{name}: (Y β){} = {yb} vs {what} = {}",
+                            i + 1,
+                            want[i]
+                        );
+                    }
                 }
                 Ok(())
             })

@@ -1,6 +1,10 @@
 //! The held-out check of the dynamics: τ(q, q̇, q̈), g(q) and M(q) of every robot with inertial
 //! data, by dhgen's numeric oracle and by its symbolic model, against Pinocchio (an independent
-//! library: its own RNEA and CRBA, from PyPI), at deterministic random states.
+//! library: its own RNEA and CRBA, from PyPI), at deterministic random states; and the
+//! derivatives of τ (the symbolic model's, those the generated `inverse_dynamics_derivatives`
+//! computes) against Pinocchio's `computeRNEADerivatives`, and those of the forward dynamics
+//! (`−M⁻¹ ∂τ/∂x` and `M⁻¹`, as the generated `forward_dynamics_derivatives` forms them) against
+//! its `computeABADerivatives`.
 //!
 //! `tests/held_out/pinocchio_dynamics.py` builds Pinocchio's models: from the DH table at
 //! numbers for a robot file (written there, not by dhgen), and by Pinocchio's own URDF reader for
@@ -178,6 +182,8 @@ fn the_dynamics_agree_with_pinocchio() {
         .collect();
     let Some(answer) = pinocchio(&json!({ "robots": robots })) else { return };
     eprintln!("Pinocchio {}", answer["pinocchio"]);
+    // The states whose forward dynamics' derivatives were compared (every joint on the chain).
+    let mut forward = 0;
     for ((case, states), theirs) in cases.iter().zip(&all_states).zip(answer["robots"].as_array().unwrap()) {
         let robot = &case.robot;
         let params = robot.defaults();
@@ -199,6 +205,34 @@ fn the_dynamics_agree_with_pinocchio() {
                     case.label
                 );
             };
+            // The derivatives, relative to the largest entry of Pinocchio's matrix.
+            let [dq, dqd, _] = dm.derivatives_at(ctx, q, qd, qdd, &params);
+            let matrix = |v: &Value| -> Vec<Vec<f64>> { v.as_array().unwrap().iter().map(numbers).collect() };
+            let compare = |what: &str, ours: &[Vec<f64>], theirs: &[Vec<f64>]| {
+                let scale = theirs.iter().map(|row| size(row)).fold(1.0, f64::max);
+                for i in 0..n {
+                    for j in 0..n {
+                        check(&format!("{what}[{}][{}]", i + 1, j + 1), ours[i][j], theirs[i][j], scale);
+                    }
+                }
+            };
+            compare("∂τ/∂q (symbolic)", &dq, &matrix(&theirs["d_tau_dq"]));
+            compare("∂τ/∂q̇ (symbolic)", &dqd, &matrix(&theirs["d_tau_dqd"]));
+            if !theirs["d_qdd_dq"].is_null() {
+                let minv = nalgebra::DMatrix::from_fn(n, n, |i, j| oracle.mass_matrix(q)[i][j])
+                    .try_inverse()
+                    .expect("M is invertible");
+                let times = |d: &[Vec<f64>]| -> Vec<Vec<f64>> {
+                    (0..n)
+                        .map(|i| (0..n).map(|j| -(0..n).map(|k| minv[(i, k)] * d[k][j]).sum::<f64>()).collect())
+                        .collect()
+                };
+                let minv_rows: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| minv[(i, j)]).collect()).collect();
+                compare("∂q̈/∂q (symbolic)", &times(&dq), &matrix(&theirs["d_qdd_dq"]));
+                compare("∂q̈/∂q̇ (symbolic)", &times(&dqd), &matrix(&theirs["d_qdd_dqd"]));
+                compare("∂q̈/∂τ (oracle)", &minv_rows, &matrix(&theirs["d_qdd_dtau"]));
+                forward += 1;
+            }
             let oracle_tau = oracle.inverse_dynamics(q, qd, qdd);
             let oracle_g = oracle.gravity_torques(q);
             let oracle_m = oracle.mass_matrix(q);
@@ -215,4 +249,5 @@ fn the_dynamics_agree_with_pinocchio() {
             }
         }
     }
+    assert!(forward >= 25 * 8, "the forward dynamics' derivatives compared at {forward} states");
 }

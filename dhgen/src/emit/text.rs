@@ -311,6 +311,7 @@ pub fn dynamics_text(model: &Model) -> String {
         dm.steps.len()
     );
     out.push_str(&base_text(robot, ctx, dm));
+    out.push_str(&forward_text(dm));
     let Some(e) = &dm.expanded else {
         let _ = writeln!(
             out,
@@ -334,6 +335,34 @@ pub fn dynamics_text(model: &Model) -> String {
     out.push_str("g(q), gravity:\n");
     for (i, g) in e.gravity.iter().enumerate() {
         let _ = writeln!(out, "  g{} = {}", i + 1, poly_text(robot, ctx, g));
+    }
+    out
+}
+
+/// The forward dynamics and the structure of `M` that its factorization uses: which entries are
+/// zero whatever `q`, and which entries of `L` are therefore skipped.
+pub fn forward_text(dm: &crate::dynamics::DynamicModel) -> String {
+    let n = dm.mass.len();
+    let lower = dm.factor_structure();
+    let mut out = String::from(
+        "Forward dynamics: qdd = M(q)^-1 (tau - c(q, qd) - g(q)), M factored as L D L^T.\n  \
+         The structure of M and of L below its diagonal (x: depends on q or not zero; 0: zero whatever q):\n",
+    );
+    for (i, (row, below)) in dm.mass.iter().zip(&lower).enumerate() {
+        let m: Vec<&str> = row.iter().map(|x| if x.is_zero() { "0" } else { "x" }).collect();
+        let l: Vec<&str> = below[..i].iter().map(|&x| if x { "x" } else { "0" }).collect();
+        let _ =
+            writeln!(out, "    M: {}    L: {}", m.join(" "), if l.is_empty() { "-".to_string() } else { l.join(" ") });
+    }
+    let zeros = (0..n).map(|i| (0..i).filter(|&k| !lower[i][k]).count()).sum::<usize>();
+    if zeros == 0 {
+        out.push_str("  No entry of L below its diagonal is zero whatever q: L is computed whole.\n");
+    } else {
+        let _ = writeln!(
+            out,
+            "  {zeros} of the {} entries of L below its diagonal are zero whatever q: neither computed nor read.",
+            n * (n - 1) / 2
+        );
     }
     out
 }

@@ -1310,6 +1310,24 @@ fn measured_inertias_load_with_a_warning() {
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let got: Vec<f64> = v["qdd"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     assert!(got.iter().zip(&qdd).all(|(a, b)| (a - b).abs() < 1e-9), "{got:?} vs {qdd:?}");
+    // And its derivatives, against central differences of the oracle's articulated-body algorithm.
+    for (key, which) in [("d_qdd_dq", 0), ("d_qdd_dqd", 1), ("d_qdd_dtau", 2)] {
+        let rows = v[key].as_array().unwrap_or_else(|| panic!("{key} in {v}"));
+        assert_eq!(rows.len(), 6);
+        for j in 0..6 {
+            let at = |by: f64| {
+                let (mut q, mut qd, mut tau) = (q, qd, tau.clone());
+                [&mut q[..], &mut qd[..], &mut tau[..]][which][j] += by;
+                d.forward_dynamics(&q, &qd, &tau)
+            };
+            let (up, down) = (at(h), at(-h));
+            for i in 0..6 {
+                let want = (up[i] - down[i]) / (2.0 * h);
+                let got = rows[i][j].as_f64().unwrap();
+                assert!((got - want).abs() < 1e-5 * (1.0 + want.abs()), "{key}[{i}][{j}] = {got} vs {want}");
+            }
+        }
+    }
     let o = dhgen(&["dynamics", file, "--q", &list(&q), "--qdd", &list(&qdd), "--tau", &list(&tau)]);
     assert_eq!(o.status.code(), Some(2), "--qdd and --tau: one or the other");
 }

@@ -31,6 +31,7 @@
 #include <pinocchio/multibody/data.hpp>
 #include <pinocchio/multibody/model.hpp>
 #endif
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
@@ -233,6 +234,10 @@ int main(int argc, char** argv) {
   lines.push_back({"computeRNEADerivatives", "dtau/dq, dtau/dqd (and M)", time_it(N, [&](int k) {
                      pin::computeRNEADerivatives(model, data, q[k], qd[k], qdd[k]);
                      sink = sink + data.dtau_dq(0, 6) + data.dtau_dv(0, 6);
+                   })});
+  lines.push_back({"computeABADerivatives", "dqdd/dq, dqdd/dqd, Minv", time_it(N, [&](int k) {
+                     pin::computeABADerivatives(model, data, q[k], qd[k], tau[k]);
+                     sink = sink + data.ddq_dq(0, 6) + data.ddq_dv(0, 6) + data.Minv(0, 6);
                    })});
   lines.push_back({"computeGeneralizedGravity", "g(q)", time_it(N, [&](int k) {
                      sink = sink + pin::computeGeneralizedGravity(model, data, q[k])[6];

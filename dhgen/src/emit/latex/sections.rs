@@ -354,6 +354,7 @@ pub(super) fn dynamics(robot: &Robot, ctx: &Ctx, dm: &crate::dynamics::DynamicMo
     let Some(e) = &dm.expanded else {
         out.push_str(w.dynamics_too_long);
         out.push('\n');
+        out.push_str(&forward(dm, w));
         out.push_str(&base_parameters(robot, ctx, dm, w));
         return out;
     };
@@ -381,8 +382,37 @@ pub(super) fn dynamics(robot: &Robot, ctx: &Ctx, dm: &crate::dynamics::DynamicMo
     }
     out.push_str(&rows.join(" \\\\\n"));
     out.push_str("\n\\end{align*}\n");
+    out.push_str(&forward(dm, w));
     out.push_str(&base_parameters(robot, ctx, dm, w));
     out
+}
+
+/// The forward dynamics: how they are solved, and the structure of `M` and `L` that the
+/// factorization uses.
+fn forward(dm: &crate::dynamics::DynamicModel, w: &Words) -> String {
+    let n = dm.mass.len();
+    let lower = dm.factor_structure();
+    let matrix = |cell: &dyn Fn(usize, usize) -> &'static str| {
+        let rows: Vec<String> = (0..n).map(|i| (0..n).map(|k| cell(i, k)).collect::<Vec<_>>().join(" & ")).collect();
+        format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", rows.join(" \\\\ "))
+    };
+    let m = matrix(&|i, k| if dm.mass[i][k].is_zero() { "0" } else { "\\times" });
+    let l = matrix(&|i, k| match k.cmp(&i) {
+        std::cmp::Ordering::Less if lower[i][k] => "\\times",
+        std::cmp::Ordering::Less => "0",
+        std::cmp::Ordering::Equal => "1",
+        std::cmp::Ordering::Greater => "",
+    });
+    let zeros = (0..n).map(|i| (0..i).filter(|&k| !lower[i][k]).count()).sum::<usize>();
+    let skipped = if zeros == 0 {
+        w.forward_none.to_string()
+    } else {
+        format!("{zeros} {} {} {}", w.forward_of, n * (n - 1) / 2, w.forward_skipped)
+    };
+    format!(
+        "\\paragraph{{{}}} {}\n\\[ M: {m} \\qquad L: {l} \\]\n{skipped} {}\n\n",
+        w.forward, w.forward_text, w.forward_derivatives
+    )
 }
 
 /// The base inertial parameters: how many, and each that regroups others, in the lengths.

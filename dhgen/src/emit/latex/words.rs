@@ -59,6 +59,12 @@ pub(super) struct Words {
     pub(super) dynamics_named: &'static str,
     pub(super) dynamics_written: &'static str,
     pub(super) dynamics_too_long: &'static str,
+    pub(super) forward: &'static str,
+    pub(super) forward_text: &'static str,
+    pub(super) forward_of: &'static str,
+    pub(super) forward_skipped: &'static str,
+    pub(super) forward_none: &'static str,
+    pub(super) forward_derivatives: &'static str,
     /// The base parameters: the paragraph's title, the sentence before their number, between
     /// it and the standard ones' number, after it; how they are regrouped (by the rules alone,
     /// or then numerically); the sentence before those kept as they are.
@@ -158,6 +164,12 @@ pub(super) const EN: Words = Words {
     dynamics_named: "quantities are named for this robot",
     dynamics_written: "Written out, with the robot file's inertial data:",
     dynamics_too_long: "Written out, $M$, $c$ and $g$ are too long to print here; the generated \\texttt{inverse\\_dynamics}, \\texttt{gravity}, \\texttt{coriolis} and \\texttt{mass\\_matrix} compute them through the named quantities.",
+    forward: "Forward dynamics",
+    forward_text: "The accelerations that torques $\\tau$ give solve $M(q)\\,\\ddot q = \\tau - c(q, \\dot q) - g(q)$: the generated \\texttt{forward\\_dynamics} computes $M$ and $c + g$ in one pass, then factors $M = L D L^\\top$ ($L$ unit lower triangular, $D$ diagonal), unrolled over the structure of $M$ ($\\times$: an entry that depends on $q$ or is not zero, $0$: zero whatever $q$) and of $L$ below its diagonal:",
+    forward_of: "of the",
+    forward_skipped: "entries of $L$ below its diagonal are zero whatever $q$, neither computed nor read.",
+    forward_none: "No entry of $L$ below its diagonal is zero whatever $q$: $L$ is computed whole.",
+    forward_derivatives: "\\texttt{forward\\_\\allowbreak dynamics\\_\\allowbreak derivatives} gives $\\partial \\ddot q / \\partial q = -M^{-1} \\partial \\tau / \\partial q$, $\\partial \\ddot q / \\partial \\dot q = -M^{-1} \\partial \\tau / \\partial \\dot q$ and $\\partial \\ddot q / \\partial \\tau = M^{-1}$.",
     base_title: "Base inertial parameters.",
     base_count: [
         "The torques are linear in the",
@@ -274,6 +286,12 @@ pub(super) const FR: Words = Words {
     dynamics_named: "grandeurs sont nommées pour ce robot",
     dynamics_written: "Développés, avec les données inertielles du fichier du robot :",
     dynamics_too_long: "Développés, $M$, $c$ et $g$ sont trop longs pour être imprimés ici ; les fonctions générées \\texttt{inverse\\_dynamics}, \\texttt{gravity}, \\texttt{coriolis} et \\texttt{mass\\_matrix} les calculent à travers les grandeurs nommées.",
+    forward: "Le modèle dynamique direct (MDD)",
+    forward_text: "Les accélérations que donnent les couples $\\tau$ résolvent $M(q)\\,\\ddot q = \\tau - c(q, \\dot q) - g(q)$ : la fonction générée \\texttt{forward\\_dynamics} calcule $M$ et $c + g$ en une passe, puis factorise $M = L D L^\\top$ ($L$ triangulaire inférieure à diagonale unité, $D$ diagonale), déroulée sur la structure de $M$ ($\\times$ : un terme qui dépend de $q$ ou n'est pas nul, $0$ : nul quel que soit $q$) et de $L$ sous sa diagonale :",
+    forward_of: "des",
+    forward_skipped: "termes de $L$ sous sa diagonale sont nuls quel que soit $q$, ni calculés ni lus.",
+    forward_none: "Aucun terme de $L$ sous sa diagonale n'est nul quel que soit $q$ : $L$ est calculée entière.",
+    forward_derivatives: "\\texttt{forward\\_\\allowbreak dynamics\\_\\allowbreak derivatives} donne $\\partial \\ddot q / \\partial q = -M^{-1} \\partial \\tau / \\partial q$, $\\partial \\ddot q / \\partial \\dot q = -M^{-1} \\partial \\tau / \\partial \\dot q$ et $\\partial \\ddot q / \\partial \\tau = M^{-1}$.",
     base_title: "Paramètres inertiels de base.",
     base_count: [
         "Les couples sont linéaires en les",

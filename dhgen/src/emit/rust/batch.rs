@@ -53,9 +53,9 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
     let doc_fk_with = format!(" {what} (as [`fk_with`]), for each configuration of `q`, into `out`.");
     items.extend(lanes_fn(kin, opts, &format_ident!("fk_lanes"), Shape::Matrix(model.fk()), false));
     let matrix = quote!([[#ty; 4]; 4]);
-    items.extend(entry(opts, "fk_many", &doc_fk, &matrix, "fk_lanes", false, false));
+    items.extend(entry(opts, "fk_many", &doc_fk, &matrix, "fk_lanes", false, &["q"]));
     if !opts.fold_params {
-        items.extend(entry(opts, "fk_with_many", &doc_fk_with, &matrix, "fk_lanes", true, false));
+        items.extend(entry(opts, "fk_with_many", &doc_fk_with, &matrix, "fk_lanes", true, &["q"]));
     }
     if opts.jacobian || opts.ik {
         let end = model.robot().end_frame().name();
@@ -70,7 +70,7 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
             &quote!([[#ty; DOF]; 6]),
             "jacobian_lanes",
             !opts.fold_params,
-            false,
+            &["q"],
         ));
     }
     let points: Vec<(&str, &[crate::sym::Poly; 3])> = model
@@ -105,10 +105,10 @@ pub(super) fn batch_fns(model: &Model, opts: &RustOptions, what: &str) -> TokenS
         let out = quote!([[#ty; 3]; #n]);
         let doc = " The position of every point of [`POINTS`] in frame 0, for each configuration of `q`, into `out`";
         let doc_default = format!("{doc}, at the default parameters.");
-        items.extend(entry(opts, "points_many", &doc_default, &out, "points_lanes", false, false));
+        items.extend(entry(opts, "points_many", &doc_default, &out, "points_lanes", false, &["q"]));
         if !opts.fold_params {
             let doc_with = format!("{doc}, with the given parameters.");
-            items.extend(entry(opts, "points_with_many", &doc_with, &out, "points_lanes", true, false));
+            items.extend(entry(opts, "points_with_many", &doc_with, &out, "points_lanes", true, &["q"]));
         }
     }
     if let Some(dm) = model.dynamics().filter(|_| opts.dynamics) {
@@ -145,13 +145,94 @@ fn dynamics_many(kin: &Kinematics, dm: &crate::dynamics::DynamicModel, opts: &Ru
         items.extend(lanes_fn(kin, opts, &format_ident!("{body}"), Shape::Flat(entries, out.clone(), matrix), states));
         let inputs = if states { "each state `(q[i], qd[i], qdd[i])`" } else { "each configuration of `q`" };
         let doc = format!(" {what}, for {inputs}, into `out`, at the default parameters.");
-        items.extend(entry(opts, &format!("{name}_many"), &doc, out, &body, false, states));
+        let names: &[&str] = if states { &["q", "qd", "qdd"] } else { &["q"] };
+        items.extend(entry(opts, &format!("{name}_many"), &doc, out, &body, false, names));
         if !opts.fold_params {
             let doc = format!(" {what}, for {inputs}, into `out`, with the given parameters.");
-            items.extend(entry(opts, &format!("{name}_with_many"), &doc, out, &body, true, states));
+            items.extend(entry(opts, &format!("{name}_with_many"), &doc, out, &body, true, names));
         }
     }
+    items.extend(forward_lanes(kin, dm, opts));
+    let what = "The forward dynamics `q̈` (as [`forward_dynamics`])";
+    let inputs = "each state `(q[i], qd[i], tau[i])`";
+    let doc = format!(" {what}, for {inputs}, into `out`, at the default parameters.");
+    let states = ["q", "qd", "tau"];
+    items.extend(entry(opts, "forward_dynamics_many", &doc, &vector, "forward_dynamics_lanes", false, &states));
+    if !opts.fold_params {
+        let doc = format!(" {what}, for {inputs}, into `out`, with the given parameters.");
+        items.extend(entry(opts, "forward_dynamics_with_many", &doc, &vector, "forward_dynamics_lanes", true, &states));
+    }
     items
+}
+
+/// The lanes body of `forward_dynamics_many`: `M`'s entries that the factorization reads and
+/// the bias `h = c + g` on lanes from one body (as the scalar `forward_dynamics`), then the same
+/// unrolled `L D Lᵀ` ([`super::dynamics::ldlt_steps`]) on lanes.
+fn forward_lanes(kin: &Kinematics, dm: &crate::dynamics::DynamicModel, opts: &RustOptions) -> TokenStream {
+    use super::dynamics::{factor_names, factor_reads, ldlt_steps};
+    let dof = kin.dof();
+    let ty = opts.ty();
+    let kept = factor_reads(dm);
+    let groups = vec![kept.iter().map(|&(i, k)| &dm.mass[i][k]).collect::<Vec<_>>(), dm.bias.iter().collect()];
+    let (stmts, entries, used, constants, vars) = body_lanes(kin, opts, &groups);
+    let value = |g: usize, k: usize| match &constants[g][k] {
+        Some(c) => quote!(V::splat(#c)),
+        None => entries[g][k].clone(),
+    };
+    let m_values: Vec<TokenStream> = (0..kept.len()).map(|k| value(0, k)).collect();
+    let h_values: Vec<TokenStream> = (0..dof).map(|k| value(1, k)).collect();
+    let (m_names, h_names) = factor_names(dm);
+    let (one, zero) = (opts.float(1.0), opts.float(0.0));
+    let (steps, xs) = ldlt_steps(dm, &quote!(V::splat(#one)), &quote!(V::splat(#zero)), &|i| {
+        let t = format_ident!("tau{}", i + 1);
+        quote!(#t)
+    });
+    let load = |name: &str, read: &dyn Fn(usize) -> bool| -> TokenStream {
+        let id = format_ident!("{name}");
+        let loads = (0..dof).filter(|&i| read(i)).map(|i| {
+            let v = format_ident!("{name}{}", i + 1);
+            let j = proc_macro2::Literal::usize_unsuffixed(i);
+            quote!(let #v: V = column(#id, #j);)
+        });
+        quote!(#(#loads)*)
+    };
+    let has = |v: crate::sym::Var| vars.contains(&v);
+    let loads_q = load("q", &|i| used[i]);
+    let loads_qd = load("qd", &|i| {
+        has(crate::symbols::velocity(i)) || has(crate::sym::Var::Of(crate::sym::Family::DIRECTION, i, 0))
+    });
+    let loads_tau = load("tau", &|_| true);
+    let arg = |name: &str, loads: &TokenStream| {
+        let id = if loads.is_empty() { format_ident!("_{name}") } else { format_ident!("{name}") };
+        quote!(#id: &[[#ty; DOF]; L])
+    };
+    let (q_arg, qd_arg) = (arg("q", &loads_q), arg("qd", &loads_qd));
+    let args = if opts.fold_params {
+        quote!(#q_arg, #qd_arg, tau: &[[#ty; DOF]; L], out: &mut [[#ty; DOF]; L])
+    } else {
+        let p = if used[dof] { format_ident!("p") } else { format_ident!("_p") };
+        quote!(#q_arg, #qd_arg, tau: &[[#ty; DOF]; L], #p: &Params, out: &mut [[#ty; DOF]; L])
+    };
+    let doc = " The body of `forward_dynamics_many` on one group of `L` states: `M`, `c + g` and the \
+               `L D Lᵀ` solve on lanes.";
+    quote! {
+        #[doc = #doc]
+        #[inline(always)]
+        #[allow(clippy::approx_constant)]
+        fn forward_dynamics_lanes<V: Lane<L>, const L: usize>(#args) {
+            #loads_q
+            #loads_qd
+            #loads_tau
+            #stmts
+            let [#(#m_names),*] = [#(#m_values),*];
+            let [#(#h_names),*] = [#(#h_values),*];
+            #steps
+            let e = [#(V::store(#xs)),*];
+            for (l, o) in out.iter_mut().enumerate() {
+                *o = core::array::from_fn(|i| e[i][l]);
+            }
+        }
+    }
 }
 
 /// What a lanes body computes.
@@ -584,14 +665,14 @@ fn entry(
     out: &TokenStream,
     body: &str,
     with_params: bool,
-    states: bool,
+    inputs: &[&str],
 ) -> TokenStream {
     let ty = opts.ty();
     let name = format_ident!("{name}");
     let body = format_ident!("{body}");
-    // The inputs: q alone, or q, q̇ and q̈, a state's in the same place of each slice.
-    let names: Vec<Ident> =
-        if states { ["q", "qd", "qdd"].map(|n| format_ident!("{n}")).to_vec() } else { vec![format_ident!("q")] };
+    // The inputs: q alone, or a state's (q, q̇ and q̈, or q, q̇ and τ) in the same place of each slice.
+    let states = inputs.len() > 1;
+    let names: Vec<Ident> = inputs.iter().map(|n| format_ident!("{n}")).collect();
     let inputs = quote!(#(#names: &[[#ty; DOF]],)*);
     let (args, pass) = match (opts.fold_params, with_params) {
         (false, true) => (quote!(#inputs p: &Params, out: &mut [#out]), quote!(#(#names,)* p, out)),
@@ -747,6 +828,7 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
             + core::ops::Add<Output = Self>
             + core::ops::Sub<Output = Self>
             + core::ops::Mul<Output = Self>
+            + core::ops::Div<Output = Self>
             + core::ops::Neg<Output = Self>
         {
             /// The same value in every lane.
@@ -878,7 +960,9 @@ pub(super) fn support(opts: &RustOptions) -> TokenStream {
     };
     // Lane by lane, written out: a loop or a `map` per operation, inlined into a body of
     // thousands, takes the compiler several times as long (the Panda's mass matrix, 50 s).
-    for (tr, method, op) in [("Add", "add", quote!(+)), ("Sub", "sub", quote!(-)), ("Mul", "mul", quote!(*))] {
+    for (tr, method, op) in
+        [("Add", "add", quote!(+)), ("Sub", "sub", quote!(-)), ("Mul", "mul", quote!(*)), ("Div", "div", quote!(/))]
+    {
         let tr = format_ident!("{tr}");
         let method = format_ident!("{method}");
         out.extend(quote! {
@@ -1111,7 +1195,8 @@ fn vector(opts: &RustOptions, wide: bool) -> TokenStream {
     let vt = format_ident!("{vt}");
     let op = |name: &str| format_ident!("_mm{bits}_{name}_{sx}");
     let iop = |name: &str| format_ident!("_mm{bits}_{name}_{ix}");
-    let (add, sub, mul, set1, loadu, storeu) = (op("add"), op("sub"), op("mul"), op("set1"), op("loadu"), op("storeu"));
+    let (add, sub, mul, div) = (op("add"), op("sub"), op("mul"), op("div"));
+    let (set1, loadu, storeu) = (op("set1"), op("loadu"), op("storeu"));
     let (fmadd, fnmadd) = (op("fmadd"), op("fnmadd"));
     let (cast_i, cast_f) = (format_ident!("_mm{bits}_cast{sx}_si{bits}"), format_ident!("_mm{bits}_castsi{bits}_{sx}"));
     // The bitwise operations on floats: AVX's own (`_mm256_xor_pd`); AVX-512F has only the
@@ -1167,7 +1252,7 @@ fn vector(opts: &RustOptions, wide: bool) -> TokenStream {
     let name = format_ident!("{}", if wide { "Avx512" } else { "Avx" });
     let module = format_ident!("{}", if wide { "avx512" } else { "avx" });
     let mut impls = TokenStream::new();
-    for (tr, method, intr) in [("Add", "add", &add), ("Sub", "sub", &sub), ("Mul", "mul", &mul)] {
+    for (tr, method, intr) in [("Add", "add", &add), ("Sub", "sub", &sub), ("Mul", "mul", &mul), ("Div", "div", &div)] {
         let tr = format_ident!("{tr}");
         let method = format_ident!("{method}");
         impls.extend(quote! {

@@ -158,6 +158,8 @@ pub(super) fn dynamics_tokens(kin: &Kinematics, dm: &DynamicModel, opts: &RustOp
         items.extend(function(kin, opts, f));
     }
     items.extend(forward_dynamics(kin, dm, opts));
+    items.extend(forward_dynamics_derivatives(opts));
+    items.extend(slotine_li_regressor(dm, opts));
     // The standard model and the regressor read sign(q̇) (FS), whatever the file's friction.
     items.extend(quote! {
         /// `sign(x)`: 1, -1, or 0 at 0 (the direction of a Coulomb friction).
@@ -218,18 +220,23 @@ fn function(kin: &Kinematics, opts: &RustOptions, f: &Function<'_>) -> TokenStre
         #stmts
         #value
     };
-    with_and_defaults(opts, &format_ident!("{}", f.name), &f.doc, (&args, &names, &ret), &vars, &body)
+    with_and_defaults(opts, &format_ident!("{}", f.name), &f.doc, (&args, &names, &ret), reads_params(&vars), &body)
+}
+
+/// Whether a body that reads `vars` reads a parameter (its `_with` form names its `p`).
+fn reads_params(vars: &[Var]) -> bool {
+    vars.iter().any(|v| matches!(v, Var::Param(_)))
 }
 
 /// `name(args) -> ret` with `body`: with folded parameters that one function, else `name`
-/// at the default parameters calling `name_with(args, p)`, whose `p` is `_p` when `vars` (what
-/// the body reads) has no parameter.
+/// at the default parameters calling `name_with(args, p)`, whose `p` is `_p` unless `uses_p`
+/// (the body reads a parameter).
 fn with_and_defaults(
     opts: &RustOptions,
     name: &Ident,
     doc: &str,
     (args, names, ret): (&[TokenStream], &[Ident], &TokenStream),
-    vars: &[Var],
+    uses_p: bool,
     body: &TokenStream,
 ) -> TokenStream {
     let lint = quote!(#[allow(clippy::approx_constant, clippy::too_many_lines)]);
@@ -243,7 +250,7 @@ fn with_and_defaults(
         };
     }
     let with = with_params(name);
-    let p = if vars.iter().any(|v| matches!(v, Var::Param(_))) { format_ident!("p") } else { format_ident!("_p") };
+    let p = if uses_p { format_ident!("p") } else { format_ident!("_p") };
     let defaults = at_defaults(name, &[&format!("{doc} At the default parameters.")], args, names, ret);
     let doc_with = format!("{doc} With the given parameters.");
     quote! {
@@ -264,22 +271,77 @@ fn with_and_defaults(
 fn forward_dynamics(kin: &Kinematics, dm: &DynamicModel, opts: &RustOptions) -> TokenStream {
     let ty = opts.ty();
     let n = kin.dof();
-    let lower = dm.factor_structure();
-    // M's entries on and below the diagonal that the factorization reads, row by row.
-    let kept: Vec<(usize, usize)> = (0..n)
-        .flat_map(|i| (0..=i).map(move |k| (i, k)))
-        .filter(|&(i, k)| i == k || !dm.mass[i][k].is_zero())
-        .collect();
+    let kept = factor_reads(dm);
     let groups = vec![kept.iter().map(|&(i, k)| &dm.mass[i][k]).collect::<Vec<_>>(), dm.bias.iter().collect()];
     let (stmts, entries, vars) = body_entries_vars(kin, opts, &groups);
+    let (m_names, h_names) = factor_names(dm);
+    let (m_values, h_values) = (&entries[0], &entries[1]);
+    let (steps, xs) = ldlt_steps(dm, &opts.float(1.0), &opts.float(0.0), &|i| {
+        let at = proc_macro2::Literal::usize_unsuffixed(i);
+        quote!(tau[#at])
+    });
+    let lower = dm.factor_structure();
+    let read = |v: fn(usize) -> Var, name: &str| destructure(n, name, &|i| vars.contains(&v(i)));
+    let (read_q, read_qd) = (read(Var::Joint, "q"), read(crate::symbols::velocity, "qd"));
+    let skipped = (0..n).map(|i| (0..i).filter(|&k| !lower[i][k]).count()).sum::<usize>();
+    let structure = match skipped {
+        0 => String::new(),
+        1 => " One entry of `L` is zero whatever `q` (the structure of `M`) and is skipped.".into(),
+        k => format!(" {k} entries of `L` are zero whatever `q` (the structure of `M`) and are skipped."),
+    };
+    let doc = format!(
+        " The forward dynamics: the accelerations `q̈` that the torques `tau` (forces, for prismatic \
+         joints) give at `q` and `qd`, with the rotors' inertia and the friction: `M(q) q̈ = τ − c(q, q̇) − g(q)`, \
+         `M` and `c + g` computed together, `M` factored as `L D Lᵀ`.{structure} Not finite where `M` is \
+         singular (a joint that moves no inertia)."
+    );
+    let args = [quote!(q: &[#ty; DOF]), quote!(qd: &[#ty; DOF]), quote!(tau: &[#ty; DOF])];
+    let names = [format_ident!("q"), format_ident!("qd"), format_ident!("tau")];
+    let ret = quote!([#ty; DOF]);
+    let body = quote! {
+        #read_q
+        #read_qd
+        #stmts
+        let [#(#m_names),*] = [#(#m_values),*];
+        let [#(#h_names),*] = [#(#h_values),*];
+        #steps
+        [#(#xs),*]
+    };
+    with_and_defaults(opts, &format_ident!("forward_dynamics"), &doc, (&args, &names, &ret), reads_params(&vars), &body)
+}
+
+/// The entries of `M` that the forward dynamics' factorization reads: on and below the
+/// diagonal, and not zero whatever `q`, row by row.
+pub(super) fn factor_reads(dm: &DynamicModel) -> Vec<(usize, usize)> {
+    let n = dm.mass.len();
+    (0..n).flat_map(|i| (0..=i).map(move |k| (i, k))).filter(|&(i, k)| i == k || !dm.mass[i][k].is_zero()).collect()
+}
+
+/// The names [`ldlt_steps`] reads: `m{i}_{k}` for each of [`factor_reads`], `h{i}` for the bias.
+pub(super) fn factor_names(dm: &DynamicModel) -> (Vec<Ident>, Vec<Ident>) {
+    let m = factor_reads(dm).iter().map(|&(i, k)| format_ident!("m{}_{}", i + 1, k + 1)).collect();
+    let h = (0..dm.mass.len()).map(|i| format_ident!("h{}", i + 1)).collect();
+    (m, h)
+}
+
+/// The statements of `M q̈ = τ − h` by `M = L D Lᵀ` unrolled over the model's
+/// [`DynamicModel::factor_structure`] (an entry of `L` that is zero is neither computed nor
+/// read), on values named as [`factor_names`] says, `tau(i)` the expression of torque `i`,
+/// `one` and `zero` the constants; and the names of the accelerations. The operations are `+`,
+/// `−`, `*` and `/` only, so that scalars and lanes alike run them.
+pub(super) fn ldlt_steps(
+    dm: &DynamicModel,
+    one: &TokenStream,
+    zero: &TokenStream,
+    tau: &dyn Fn(usize) -> TokenStream,
+) -> (TokenStream, Vec<Ident>) {
+    let n = dm.mass.len();
+    let lower = dm.factor_structure();
+    let kept = factor_reads(dm);
     let id = |prefix: &str, i: usize, k: Option<usize>| match k {
         Some(k) => format_ident!("{prefix}{}_{}", i + 1, k + 1),
         None => format_ident!("{prefix}{}", i + 1),
     };
-    let m_names: Vec<Ident> = kept.iter().map(|&(i, k)| id("m", i, Some(k))).collect();
-    let m_values = &entries[0];
-    let h_names: Vec<Ident> = (0..n).map(|i| id("h", i, None)).collect();
-    let h_values = &entries[1];
     let mut steps = TokenStream::new();
     // Column by column: the pivot `d_j = m_jj − Σ u_jk l_jk`, its reciprocal, then each
     // `u_ij = L_ij d_j = m_ij − Σ u_ik l_jk` below it and `l_ij = u_ij / d_j`.
@@ -289,7 +351,7 @@ fn forward_dynamics(kin: &Kinematics, dm: &DynamicModel, opts: &RustOptions) -> 
         for t in terms {
             e = if e.is_empty() { quote!(-(#t)) } else { quote!(#e - #t) };
         }
-        if e.is_empty() { opts.float(0.0) } else { e }
+        if e.is_empty() { zero.clone() } else { e }
     };
     for j in 0..n {
         let (d, r) = (id("d", j, None), id("r", j, None));
@@ -299,7 +361,6 @@ fn forward_dynamics(kin: &Kinematics, dm: &DynamicModel, opts: &RustOptions) -> 
         });
         let m = id("m", j, Some(j));
         let value = less(quote!(#m), terms.collect());
-        let one = opts.float(1.0);
         steps.extend(quote! {
             let #d = #value;
             let #r = #one / #d;
@@ -333,8 +394,8 @@ fn forward_dynamics(kin: &Kinematics, dm: &DynamicModel, opts: &RustOptions) -> 
             let (l, z) = (id("l", i, Some(k)), id("z", k, None));
             quote!(#l * #z)
         });
-        let at = proc_macro2::Literal::usize_unsuffixed(i);
-        let value = less(quote!(tau[#at] - #h), terms.collect());
+        let t = tau(i);
+        let value = less(quote!(#t - #h), terms.collect());
         steps.extend(quote!(let #z = #value;));
     }
     for i in (0..n).rev() {
@@ -346,32 +407,178 @@ fn forward_dynamics(kin: &Kinematics, dm: &DynamicModel, opts: &RustOptions) -> 
         let value = less(quote!(#z * #r), terms.collect());
         steps.extend(quote!(let #x = #value;));
     }
-    let xs = (0..n).map(|i| id("x", i, None));
-    let read = |v: fn(usize) -> Var, name: &str| destructure(n, name, &|i| vars.contains(&v(i)));
-    let (read_q, read_qd) = (read(Var::Joint, "q"), read(crate::symbols::velocity, "qd"));
-    let skipped = (0..n).map(|i| (0..i).filter(|&k| !lower[i][k]).count()).sum::<usize>();
-    let structure = match skipped {
-        0 => String::new(),
-        1 => " One entry of `L` is zero whatever `q` (the structure of `M`) and is skipped.".into(),
-        k => format!(" {k} entries of `L` are zero whatever `q` (the structure of `M`) and are skipped."),
+    (steps, (0..n).map(|i| id("x", i, None)).collect())
+}
+
+/// `forward_dynamics_derivatives` (and `_with`): `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]` at `(q, q̇, τ)`, from
+/// the generated `forward_dynamics`, `inverse_dynamics_derivatives` and `mass_matrix`:
+/// `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)`, `M⁻¹` by an
+/// `L D Lᵀ` factorization in loops over `DOF`.
+fn forward_dynamics_derivatives(opts: &RustOptions) -> TokenStream {
+    let ty = opts.ty();
+    let call = |name: &str, args: TokenStream| {
+        if opts.fold_params {
+            let name = format_ident!("{name}");
+            quote!(#name(#args))
+        } else {
+            let name = format_ident!("{name}_with");
+            quote!(#name(#args, p))
+        }
     };
-    let doc = format!(
-        " The forward dynamics: the accelerations `q̈` that the torques `tau` (forces, for prismatic \
-         joints) give at `q` and `qd`, with the rotors' inertia and the friction: `M(q) q̈ = τ − c(q, q̇) − g(q)`, \
-         `M` and `c + g` computed together, `M` factored as `L D Lᵀ`.{structure} Not finite where `M` is \
-         singular (a joint that moves no inertia)."
+    let (fd, derivatives, mass) = (
+        call("forward_dynamics", quote!(q, qd, tau)),
+        call("inverse_dynamics_derivatives", quote!(q, qd, &qdd)),
+        call("mass_matrix", quote!(q)),
     );
+    let doc = " The derivatives of the forward dynamics at `(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]`, row `i` \
+               the acceleration of joint `i`, column `j` the joint `j`: `∂q̈/∂τ = M⁻¹` and \
+               `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (the Coulomb friction's \
+               `sign(q̇)` counted constant), from [`inverse_dynamics_derivatives`] and \
+               [`mass_matrix`], `M` factored as `L D Lᵀ`.";
+    let zero = opts.float(0.0);
+    let one = opts.float(1.0);
     let args = [quote!(q: &[#ty; DOF]), quote!(qd: &[#ty; DOF]), quote!(tau: &[#ty; DOF])];
     let names = [format_ident!("q"), format_ident!("qd"), format_ident!("tau")];
-    let ret = quote!([#ty; DOF]);
+    let matrix = quote!([[#ty; DOF]; DOF]);
+    let ret = quote!([#matrix; 3]);
     let body = quote! {
-        #read_q
-        #read_qd
-        #stmts
-        let [#(#m_names),*] = [#(#m_values),*];
-        let [#(#h_names),*] = [#(#h_values),*];
-        #steps
-        [#(#xs),*]
+        let qdd = #fd;
+        let (dq, dqd) = #derivatives;
+        let m = #mass;
+        let minv = inverse_ldlt(&m);
+        [neg_product(&minv, &dq), neg_product(&minv, &dqd), minv]
     };
-    with_and_defaults(opts, &format_ident!("forward_dynamics"), &doc, (&args, &names, &ret), &vars, &body)
+    let mut items = with_and_defaults(
+        opts,
+        &format_ident!("forward_dynamics_derivatives"),
+        doc,
+        (&args, &names, &ret),
+        true,
+        &body,
+    );
+    items.extend(quote! {
+        /// The inverse of a symmetric positive definite `m`, by `m = L D Lᵀ` (`L` unit lower
+        /// triangular), then `L z = e_c` and `Lᵀ x = D⁻¹ z` for each column `c`.
+        #[allow(clippy::needless_range_loop)]
+        fn inverse_ldlt(m: &#matrix) -> #matrix {
+            let mut l = *m;
+            let mut d = [#zero; DOF];
+            for j in 0..DOF {
+                let mut dj = m[j][j];
+                for k in 0..j {
+                    dj -= l[j][k] * l[j][k] * d[k];
+                }
+                d[j] = dj;
+                for i in j + 1..DOF {
+                    let mut u = m[i][j];
+                    for k in 0..j {
+                        u -= l[i][k] * l[j][k] * d[k];
+                    }
+                    l[i][j] = u / dj;
+                }
+            }
+            let mut minv = [[#zero; DOF]; DOF];
+            for c in 0..DOF {
+                let mut x = [#zero; DOF];
+                for i in 0..DOF {
+                    let mut z = if i == c { #one } else { #zero };
+                    for k in 0..i {
+                        z -= l[i][k] * x[k];
+                    }
+                    x[i] = z;
+                }
+                for i in (0..DOF).rev() {
+                    let mut v = x[i] / d[i];
+                    for k in i + 1..DOF {
+                        v -= l[k][i] * x[k];
+                    }
+                    x[i] = v;
+                }
+                for i in 0..DOF {
+                    minv[i][c] = x[i];
+                }
+            }
+            minv
+        }
+
+        /// `−a b`.
+        #[allow(clippy::needless_range_loop)]
+        fn neg_product(a: &#matrix, b: &#matrix) -> #matrix {
+            let mut out = [[#zero; DOF]; DOF];
+            for i in 0..DOF {
+                for j in 0..DOF {
+                    let mut x = #zero;
+                    for k in 0..DOF {
+                        x -= a[i][k] * b[k][j];
+                    }
+                    out[i][j] = x;
+                }
+            }
+            out
+        }
+    });
+    items
+}
+
+/// `slotine_li_regressor` (and `_with`): `Y(q, q̇, q̇r, q̈r)` with `Y β = M(q) q̈r + C(q, q̇) q̇r +
+/// g(q)` plus the friction at `q̇`, `C` the Christoffel matrix of `coriolis_matrix`, from three
+/// calls of the generated `regressor`: `C(q, v) w` is bilinear and symmetric in `(v, w)` (its
+/// symbols `Γ_ijk` are symmetric in `j, k`), so `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))` with
+/// `c(v) = C(q, v) v`, the regressor's part quadratic in the velocities. The friction columns
+/// (each its own base parameter: no other parameter acts as they do) are then set to `q̇` and
+/// `sign(q̇)`.
+fn slotine_li_regressor(dm: &DynamicModel, opts: &RustOptions) -> TokenStream {
+    let ty = opts.ty();
+    let call = |args: TokenStream| {
+        if opts.fold_params { quote!(regressor(#args)) } else { quote!(regressor_with(#args, p)) }
+    };
+    let (accelerations, up, down) =
+        (call(quote!(q, &zero, qddr)), call(quote!(q, &plus, &zero)), call(quote!(q, &minus, &zero)));
+    let zero = opts.float(0.0);
+    let quarter = opts.float(0.25);
+    // The friction columns: the joint, the column, whether Coulomb's (else viscous). Each is
+    // zero but in its joint's row.
+    let friction: Vec<TokenStream> = dm
+        .base
+        .columns
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| crate::dynamics::newton_euler::is_friction(**k))
+        .map(|(b, &k)| {
+            let (joint, b) =
+                (proc_macro2::Literal::usize_unsuffixed(k / 13), proc_macro2::Literal::usize_unsuffixed(b));
+            let coulomb = crate::dynamics::newton_euler::STANDARD[k % 13] == "FS";
+            quote!((#joint, #b, #coulomb))
+        })
+        .collect();
+    let count = proc_macro2::Literal::usize_unsuffixed(friction.len());
+    let doc = " The Slotine–Li regressor of the base parameters, for adaptive control: `Y(q, q̇, q̇r, q̈r) β = \
+               M(q) q̈r + C(q, q̇) q̇r + g(q)` plus the friction at `q̇`, with `β` the [`BASE_PARAMETERS`] \
+               and `C` the Christoffel matrix of [`coriolis_matrix`] (so that `Ṁ − 2C` is skew-symmetric); \
+               at `q̇r = q̇`, `q̈r = q̈` it is [`regressor`]. From three calls of [`regressor`], by \
+               `C(q, q̇) q̇r = ¼ (c(q̇ + q̇r) − c(q̇ − q̇r))`, `c(v) = C(q, v) v` (symmetric in its two \
+               velocities).";
+    let args = [quote!(q: &[#ty; DOF]), quote!(qd: &[#ty; DOF]), quote!(qdr: &[#ty; DOF]), quote!(qddr: &[#ty; DOF])];
+    let names = [format_ident!("q"), format_ident!("qd"), format_ident!("qdr"), format_ident!("qddr")];
+    let ret = quote!([[#ty; BASE]; DOF]);
+    let body = quote! {
+        let zero = [#zero; DOF];
+        let plus: [#ty; DOF] = core::array::from_fn(|i| qd[i] + qdr[i]);
+        let minus: [#ty; DOF] = core::array::from_fn(|i| qd[i] - qdr[i]);
+        let mut y = #accelerations;
+        let (up, down) = (#up, #down);
+        for ((row, up), down) in y.iter_mut().zip(&up).zip(&down) {
+            for ((x, a), b) in row.iter_mut().zip(up).zip(down) {
+                *x += #quarter * (a - b);
+            }
+        }
+        // The friction at q̇ (the polarization gave it at q̇r), in its columns: (joint, column,
+        // Coulomb's).
+        const FRICTION: [(usize, usize, bool); #count] = [#(#friction),*];
+        for (joint, column, coulomb) in FRICTION {
+            y[joint][column] = if coulomb { sign(qd[joint]) } else { qd[joint] };
+        }
+        y
+    };
+    with_and_defaults(opts, &format_ident!("slotine_li_regressor"), doc, (&args, &names, &ret), true, &body)
 }

@@ -65,7 +65,12 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
                 },
                 coriolis_matrix: |q, qd, p| Some(#m::coriolis_matrix_with(q.try_into().ok()?, qd.try_into().ok()?, #p).concat()),
                 forward_dynamics: |q, qd, tau, p| Some(#m::forward_dynamics_with(q.try_into().ok()?, qd.try_into().ok()?, tau.try_into().ok()?, #p).to_vec()),
+                forward_dynamics_derivatives: |q, qd, tau, p| {
+                    let [dq, dqd, minv] = #m::forward_dynamics_derivatives_with(q.try_into().ok()?, qd.try_into().ok()?, tau.try_into().ok()?, #p);
+                    Some([dq.concat(), dqd.concat(), minv.concat()].concat())
+                },
                 regressor: |q, qd, qdd, p| Some(#m::regressor_with(q.try_into().ok()?, qd.try_into().ok()?, qdd.try_into().ok()?, #p).concat()),
+                slotine_li_regressor: |q, qd, qdr, qddr, p| Some(#m::slotine_li_regressor_with(q.try_into().ok()?, qd.try_into().ok()?, qdr.try_into().ok()?, qddr.try_into().ok()?, #p).concat()),
                 inverse_dynamics_standard: |q, qd, qdd, beta, p| Some(#m::inverse_dynamics_standard_with(q.try_into().ok()?, qd.try_into().ok()?, qdd.try_into().ok()?, beta.try_into().ok()?, #p).to_vec()),
                 base_values: &#m::BASE_VALUES,
             }))
@@ -92,7 +97,8 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
         /// `inverse_dynamics_with` over slices `(q, qd, qdd, p)`; also `forward_dynamics_with`
         /// over `(q, qd, tau, p)`.
         pub type InverseDynamicsFn = fn(&[f64], &[f64], &[f64], &[f64]) -> Option<Vec<f64>>;
-        /// `inverse_dynamics_standard_with` over slices `(q, qd, qdd, beta, p)`.
+        /// `inverse_dynamics_standard_with` over slices `(q, qd, qdd, beta, p)`; also
+        /// `slotine_li_regressor_with` over `(q, qd, qdr, qddr, p)`.
         pub type StandardFn = fn(&[f64], &[f64], &[f64], &[f64], &[f64]) -> Option<Vec<f64>>;
         /// `coriolis_with` over slices `(q, qd, p)`.
         pub type CoriolisFn = fn(&[f64], &[f64], &[f64]) -> Option<Vec<f64>>;
@@ -116,8 +122,13 @@ pub(super) fn index_table(models: &[&Model], settings: &Settings) -> String {
             pub coriolis_matrix: CoriolisFn,
             /// `forward_dynamics_with(q, qd, tau, p)`.
             pub forward_dynamics: InverseDynamicsFn,
+            /// `forward_dynamics_derivatives_with(q, qd, tau, p)`: `∂q̈/∂q`, `∂q̈/∂q̇` then
+            /// `∂q̈/∂τ = M⁻¹`, each row-major.
+            pub forward_dynamics_derivatives: InverseDynamicsFn,
             /// `regressor_with(q, qd, qdd, p)`, row-major (a row a joint, a column a base parameter).
             pub regressor: InverseDynamicsFn,
+            /// `slotine_li_regressor_with(q, qd, qdr, qddr, p)`, row-major.
+            pub slotine_li_regressor: StandardFn,
             /// `inverse_dynamics_standard_with(q, qd, qdd, beta, p)`.
             pub inverse_dynamics_standard: StandardFn,
             /// `BASE_VALUES`.

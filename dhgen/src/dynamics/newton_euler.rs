@@ -122,6 +122,12 @@ impl DynamicModel {
         }
         lower
     }
+
+    /// How many entries of `L` below its diagonal are zero whatever `q`
+    /// ([`DynamicModel::factor_structure`]): those the factorization skips.
+    pub fn factor_zeros(&self) -> usize {
+        self.factor_structure().iter().enumerate().map(|(i, row)| row[..i].iter().filter(|x| !**x).count()).sum()
+    }
 }
 
 /// The standard inertial parameters of a link, in Khalil's order and names.

@@ -354,7 +354,7 @@ pub fn forward_text(dm: &crate::dynamics::DynamicModel) -> String {
         let _ =
             writeln!(out, "    M: {}    L: {}", m.join(" "), if l.is_empty() { "-".to_string() } else { l.join(" ") });
     }
-    let zeros = (0..n).map(|i| (0..i).filter(|&k| !lower[i][k]).count()).sum::<usize>();
+    let zeros = dm.factor_zeros();
     if zeros == 0 {
         out.push_str("  No entry of L below its diagonal is zero whatever q: L is computed whole.\n");
     } else {

@@ -403,7 +403,7 @@ fn forward(dm: &crate::dynamics::DynamicModel, w: &Words) -> String {
         std::cmp::Ordering::Equal => "1",
         std::cmp::Ordering::Greater => "",
     });
-    let zeros = (0..n).map(|i| (0..i).filter(|&k| !lower[i][k]).count()).sum::<usize>();
+    let zeros = dm.factor_zeros();
     let skipped = if zeros == 0 {
         w.forward_none.to_string()
     } else {

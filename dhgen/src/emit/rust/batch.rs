@@ -169,17 +169,16 @@ fn dynamics_many(kin: &Kinematics, dm: &crate::dynamics::DynamicModel, opts: &Ru
 /// the bias `h = c + g` on lanes from one body (as the scalar `forward_dynamics`), then the same
 /// unrolled `L D Lᵀ` ([`super::dynamics::ldlt_steps`]) on lanes.
 fn forward_lanes(kin: &Kinematics, dm: &crate::dynamics::DynamicModel, opts: &RustOptions) -> TokenStream {
-    use super::dynamics::{factor_names, factor_reads, ldlt_steps};
+    use super::dynamics::{factor_inputs, factor_names, ldlt_steps};
     let dof = kin.dof();
     let ty = opts.ty();
-    let kept = factor_reads(dm);
-    let groups = vec![kept.iter().map(|&(i, k)| &dm.mass[i][k]).collect::<Vec<_>>(), dm.bias.iter().collect()];
+    let groups = factor_inputs(dm);
     let (stmts, entries, used, constants, vars) = body_lanes(kin, opts, &groups);
     let value = |g: usize, k: usize| match &constants[g][k] {
         Some(c) => quote!(V::splat(#c)),
         None => entries[g][k].clone(),
     };
-    let m_values: Vec<TokenStream> = (0..kept.len()).map(|k| value(0, k)).collect();
+    let m_values: Vec<TokenStream> = (0..groups[0].len()).map(|k| value(0, k)).collect();
     let h_values: Vec<TokenStream> = (0..dof).map(|k| value(1, k)).collect();
     let (m_names, h_names) = factor_names(dm);
     let (one, zero) = (opts.float(1.0), opts.float(0.0));

@@ -271,20 +271,16 @@ fn with_and_defaults(
 fn forward_dynamics(kin: &Kinematics, dm: &DynamicModel, opts: &RustOptions) -> TokenStream {
     let ty = opts.ty();
     let n = kin.dof();
-    let kept = factor_reads(dm);
-    let groups = vec![kept.iter().map(|&(i, k)| &dm.mass[i][k]).collect::<Vec<_>>(), dm.bias.iter().collect()];
-    let (stmts, entries, vars) = body_entries_vars(kin, opts, &groups);
+    let (stmts, entries, vars) = body_entries_vars(kin, opts, &factor_inputs(dm));
     let (m_names, h_names) = factor_names(dm);
     let (m_values, h_values) = (&entries[0], &entries[1]);
     let (steps, xs) = ldlt_steps(dm, &opts.float(1.0), &opts.float(0.0), &|i| {
         let at = proc_macro2::Literal::usize_unsuffixed(i);
         quote!(tau[#at])
     });
-    let lower = dm.factor_structure();
     let read = |v: fn(usize) -> Var, name: &str| destructure(n, name, &|i| vars.contains(&v(i)));
     let (read_q, read_qd) = (read(Var::Joint, "q"), read(crate::symbols::velocity, "qd"));
-    let skipped = (0..n).map(|i| (0..i).filter(|&k| !lower[i][k]).count()).sum::<usize>();
-    let structure = match skipped {
+    let structure = match dm.factor_zeros() {
         0 => String::new(),
         1 => " One entry of `L` is zero whatever `q` (the structure of `M`) and is skipped.".into(),
         k => format!(" {k} entries of `L` are zero whatever `q` (the structure of `M`) and are skipped."),
@@ -315,6 +311,12 @@ fn forward_dynamics(kin: &Kinematics, dm: &DynamicModel, opts: &RustOptions) -> 
 pub(super) fn factor_reads(dm: &DynamicModel) -> Vec<(usize, usize)> {
     let n = dm.mass.len();
     (0..n).flat_map(|i| (0..=i).map(move |k| (i, k))).filter(|&(i, k)| i == k || !dm.mass[i][k].is_zero()).collect()
+}
+
+/// What the forward dynamics compute before they factor: the entries of [`factor_reads`], then
+/// the bias `h = c + g`, as two groups of one body (they share their subexpressions).
+pub(super) fn factor_inputs(dm: &DynamicModel) -> Vec<Vec<&Poly>> {
+    vec![factor_reads(dm).into_iter().map(|(i, k)| &dm.mass[i][k]).collect(), dm.bias.iter().collect()]
 }
 
 /// The names [`ldlt_steps`] reads: `m{i}_{k}` for each of [`factor_reads`], `h{i}` for the bias.
@@ -410,21 +412,25 @@ pub(super) fn ldlt_steps(
     (steps, (0..n).map(|i| id("x", i, None)).collect())
 }
 
+/// A call, from a function of the module with its parameters `p` in scope, of the generated
+/// `name` on `args`: `name_with(args, p)`, or `name(args)` where the parameters are folded in.
+fn call_generated(opts: &RustOptions, name: &str, args: TokenStream) -> TokenStream {
+    if opts.fold_params {
+        let name = format_ident!("{name}");
+        quote!(#name(#args))
+    } else {
+        let name = with_params(&format_ident!("{name}"));
+        quote!(#name(#args, p))
+    }
+}
+
 /// `forward_dynamics_derivatives` (and `_with`): `[∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ]` at `(q, q̇, τ)`, from
 /// the generated `forward_dynamics`, `inverse_dynamics_derivatives` and `mass_matrix`:
 /// `∂q̈/∂τ = M⁻¹` and `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)`, `M⁻¹` by an
 /// `L D Lᵀ` factorization in loops over `DOF`.
 fn forward_dynamics_derivatives(opts: &RustOptions) -> TokenStream {
     let ty = opts.ty();
-    let call = |name: &str, args: TokenStream| {
-        if opts.fold_params {
-            let name = format_ident!("{name}");
-            quote!(#name(#args))
-        } else {
-            let name = format_ident!("{name}_with");
-            quote!(#name(#args, p))
-        }
-    };
+    let call = |name: &str, args: TokenStream| call_generated(opts, name, args);
     let (fd, derivatives, mass) = (
         call("forward_dynamics", quote!(q, qd, tau)),
         call("inverse_dynamics_derivatives", quote!(q, qd, &qdd)),
@@ -529,9 +535,7 @@ fn forward_dynamics_derivatives(opts: &RustOptions) -> TokenStream {
 /// `sign(q̇)`.
 fn slotine_li_regressor(dm: &DynamicModel, opts: &RustOptions) -> TokenStream {
     let ty = opts.ty();
-    let call = |args: TokenStream| {
-        if opts.fold_params { quote!(regressor(#args)) } else { quote!(regressor_with(#args, p)) }
-    };
+    let call = |args: TokenStream| call_generated(opts, "regressor", args);
     let (accelerations, up, down) =
         (call(quote!(q, &zero, qddr)), call(quote!(q, &plus, &zero)), call(quote!(q, &minus, &zero)));
     let zero = opts.float(0.0);

@@ -68,7 +68,8 @@ struct UrdfArgs {
     /// URDF input: rpy angles and axis components within TOL of a multiple of pi/4, pi/6 or pi/12 (of
     /// 0, +-1, +-sqrt(2)/2, +-1/2, +-sqrt(3)/2), or within the rounding of their digits written
     /// with 4 or more significant digits (1.5708 is pi/2), are taken as exactly that [default:
-    /// 1e-6; 0: keep every value].
+    /// 1e-6; 0: keep every value]. On a robot file, 0 keeps its numbers as written (its angles
+    /// are otherwise exact by their digits alone).
     #[arg(long, global = true, value_name = "TOL")]
     snap: Option<String>,
     /// URDF input: the convention of the DH table dhgen derives from it [default: modified].
@@ -99,7 +100,8 @@ impl UrdfArgs {
                     .map_err(|e| arg_error(format!("--{}: {e}", name.replace('_', "-")), e.help()))?;
             }
         }
-        Ok((o, given.iter().any(|(_, v)| v.is_some())))
+        // `--snap` reads robot files too (0: every number as written); the others only URDFs.
+        Ok((o, given.iter().any(|(name, v)| *name != "snap" && v.is_some())))
     }
 }
 
@@ -107,20 +109,29 @@ impl UrdfArgs {
 struct RobotInput {
     path: PathBuf,
     urdf: UrdfOptions,
-    /// Whether a URDF option was given (refused for a TOML file, where it means nothing).
+    /// Whether a URDF option other than `--snap` was given (refused for a TOML file, where it
+    /// means nothing).
     urdf_given: bool,
 }
 
 impl RobotInput {
     fn robot(&self) -> Result<Robot, Failure> {
-        if self.urdf_given && !Robot::is_urdf_path(&self.path) {
-            return Err(arg_error(
-                format!(
-                    "--base, --tip, --snap, --snap-length and --convention read URDF files; {} is a robot file",
-                    self.path.display()
-                ),
-                Some("a TOML robot file gives its chain and convention itself".into()),
-            ));
+        if !Robot::is_urdf_path(&self.path) {
+            if self.urdf_given {
+                return Err(arg_error(
+                    format!(
+                        "--base, --tip, --snap-length and --convention read URDF files; {} is a robot file",
+                        self.path.display()
+                    ),
+                    Some("a TOML robot file gives its chain and convention itself".into()),
+                ));
+            }
+            if self.urdf.snap != UrdfOptions::new().snap && self.urdf.snap != 0.0 {
+                return Err(arg_error(
+                    format!("--snap {}: a robot file takes 0 only (every number as written)", self.urdf.snap),
+                    Some("a robot file's angles are exact by their digits alone (-1.5708 is -pi/2); --snap 0 keeps them as written".into()),
+                ));
+            }
         }
         Ok(Robot::open(&self.path, &self.urdf)?)
     }

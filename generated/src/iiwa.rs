@@ -885,13 +885,21 @@ pub fn ik_free_with(
     let [[r11, r12, r13, px], [_, _, r23, py], [r31, r32, r33, pz], _] = *target;
     let [q3] = *free;
     let ([s3], [c3]) = sin_cos([q3]);
-    let [_, seed2, _, _, seed5, _, seed7] = *q0;
+    let [seed1, seed2, _, seed4, seed5, _, seed7] = *q0;
     let mut out = IkSolutions::EMPTY;
     let y1 = -2.0 * p.d3 * p.d5;
     let w1 = p.d3 * p.d3 - p.d1 * (p.d1 - 2.0 * pz) + p.d5 * p.d5
         - p.d7 * (p.d7 - 2.0 * r13 * px - 2.0 * r23 * py + r33 * (2.0 * p.d1 - 2.0 * pz))
         - px * px - py * py - pz * pz;
-    if let Some((roots, singular1)) = ik_sincos_roots(0.0, y1, w1) {
+    if let Some((roots, singular1)) = ik_sincos_roots(0.0, y1, w1)
+        .or_else(|| {
+            ik_says_nothing(0.0, y1, w1)
+                .then(|| {
+                    let r = ik_angle(seed4);
+                    ([r, r], true)
+                })
+        })
+    {
         for (root1, (q4, s4, c4)) in roots.into_iter().enumerate() {
             if !(singular1 || ik_fits(q4, IK_BOUNDS[3], IK_REVOLUTE[3])) {
                 continue;
@@ -900,7 +908,15 @@ pub fn ik_free_with(
             let x2 = p.d7 * r13 - px;
             let y2 = py - p.d7 * r23;
             let w2 = -p.d5 * s3 * s4;
-            if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
+            if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2)
+                .or_else(|| {
+                    ik_says_nothing(x2, y2, w2)
+                        .then(|| {
+                            let r = ik_angle(seed1);
+                            ([r, r], true)
+                        })
+                })
+            {
                 for (root2, (q1, s1, c1)) in roots.into_iter().enumerate() {
                     if !(singular1 || singular2
                         || ik_fits(q1, IK_BOUNDS[0], IK_REVOLUTE[0]))
@@ -1749,6 +1765,14 @@ pub mod support {
         Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
     }
 
+    /// Whether `x sin u + y cos u = w` says nothing of `u` (all three vanish: `0 = 0`, a pose
+    /// where the unknown is free, as a wrist's first axis when the tool points along it): the
+    /// unknown then takes its value in `q0`, as where a system degenerates.
+    #[inline]
+    pub(super) fn ik_says_nothing(x: IkFloat, y: IkFloat, w: IkFloat) -> bool {
+        x * x + y * y <= IK_TINY && w * w <= IK_TINY
+    }
+
     /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
     /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
     /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
@@ -2028,6 +2052,7 @@ pub mod support {
         let (g, rest) = rest.split_at_mut(n);
         let (dq, trial) = rest.split_at_mut(n);
         let trial = &mut trial[..n];
+        ik_hold(q, limits);
         let mut m = fk(q);
         let mut e = ik_twist(&m, target, scale);
         let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -2037,6 +2062,7 @@ pub mod support {
                 return true;
             }
             jacobian_end(q, j);
+            ik_hold_columns(j, limits);
             jtj.fill(0.0);
             g.fill(0.0);
             for r in 0..6 {
@@ -2082,6 +2108,30 @@ pub mod support {
             }
         }
         ik_pose_error(&m, target, scale) <= converged
+    }
+
+    /// The joints whose limits are one value (held: a joint given to a numeric solver) set to it.
+    #[inline]
+    pub(super) fn ik_hold(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        for (x, &(lo, hi)) in q.iter_mut().zip(limits) {
+            if lo == hi {
+                *x = lo;
+            }
+        }
+    }
+
+    /// The Jacobian's columns (`j`: rows of `limits.len()` entries) of the held joints zeroed: the
+    /// steps leave them where they are, and the other joints move as the goal needs without them.
+    #[inline]
+    pub(super) fn ik_hold_columns(j: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        let n = limits.len();
+        for (c, &(lo, hi)) in limits.iter().enumerate() {
+            if lo == hi {
+                for row in j.chunks_exact_mut(n) {
+                    row[c] = 0.0;
+                }
+            }
+        }
     }
 
     /// How far the pose `m` is from `t`: the distance between their origins (in the pose's unit)

@@ -1809,6 +1809,7 @@ pub mod support {
         let (g, rest) = rest.split_at_mut(n);
         let (dq, trial) = rest.split_at_mut(n);
         let trial = &mut trial[..n];
+        ik_hold(q, limits);
         let mut m = fk(q);
         let mut e = ik_twist(&m, target, scale);
         let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -1818,6 +1819,7 @@ pub mod support {
                 return true;
             }
             jacobian_end(q, j);
+            ik_hold_columns(j, limits);
             jtj.fill(0.0);
             g.fill(0.0);
             for r in 0..6 {
@@ -1863,6 +1865,30 @@ pub mod support {
             }
         }
         ik_pose_error(&m, target, scale) <= converged
+    }
+
+    /// The joints whose limits are one value (held: a joint given to a numeric solver) set to it.
+    #[inline]
+    pub(super) fn ik_hold(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        for (x, &(lo, hi)) in q.iter_mut().zip(limits) {
+            if lo == hi {
+                *x = lo;
+            }
+        }
+    }
+
+    /// The Jacobian's columns (`j`: rows of `limits.len()` entries) of the held joints zeroed: the
+    /// steps leave them where they are, and the other joints move as the goal needs without them.
+    #[inline]
+    pub(super) fn ik_hold_columns(j: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        let n = limits.len();
+        for (c, &(lo, hi)) in limits.iter().enumerate() {
+            if lo == hi {
+                for row in j.chunks_exact_mut(n) {
+                    row[c] = 0.0;
+                }
+            }
+        }
     }
 
     /// How far the pose `m` is from `t`: the distance between their origins (in the pose's unit)

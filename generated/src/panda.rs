@@ -889,7 +889,7 @@ pub fn ik_free_with(
     let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
     let [q7] = *free;
     let ([s7], [c7]) = sin_cos([q7]);
-    let [seed1, _, seed3, _, _, seed6, _] = *q0;
+    let [seed1, _, seed3, seed4, seed5, seed6, _] = *q0;
     let mut out = IkSolutions::EMPTY;
     let t0 = 2.0 * p.d3;
     let t1 = 2.0 * p.a4 * p.a4;
@@ -902,7 +902,15 @@ pub fn ik_free_with(
         - p.a7
             * (p.a7 - c7 * (t2 * r11 + t3 * r21 - r31 * t4)
                 + s7 * (t2 * r12 + t3 * r22 - r32 * t4)) - px * px - py * py - pz * pz;
-    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
+    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1)
+        .or_else(|| {
+            ik_says_nothing(x1, y1, w1)
+                .then(|| {
+                    let r = ik_angle(seed4);
+                    ([r, r], true)
+                })
+        })
+    {
         for (root1, (q4, s4, c4)) in roots.into_iter().enumerate() {
             if !(singular1 || ik_fits(q4, IK_BOUNDS[3], IK_REVOLUTE[3])) {
                 continue;
@@ -912,7 +920,15 @@ pub fn ik_free_with(
             let x2 = -p.a4 * (c4 - 1.0) - p.d3 * s4;
             let w2 = -c7 * (r12 * px + r22 * py - r32 * t5)
                 - s7 * (r11 * px + r21 * py - r31 * t5);
-            if let Some((roots, singular2)) = ik_sincos_roots(x2, 0.0, w2) {
+            if let Some((roots, singular2)) = ik_sincos_roots(x2, 0.0, w2)
+                .or_else(|| {
+                    ik_says_nothing(x2, 0.0, w2)
+                        .then(|| {
+                            let r = ik_angle(seed5);
+                            ([r, r], true)
+                        })
+                })
+            {
                 for (root2, (q5, s5, c5)) in roots.into_iter().enumerate() {
                     if !(singular1 || singular2
                         || ik_fits(q5, IK_BOUNDS[4], IK_REVOLUTE[4]))
@@ -15891,6 +15907,14 @@ pub mod support {
         Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
     }
 
+    /// Whether `x sin u + y cos u = w` says nothing of `u` (all three vanish: `0 = 0`, a pose
+    /// where the unknown is free, as a wrist's first axis when the tool points along it): the
+    /// unknown then takes its value in `q0`, as where a system degenerates.
+    #[inline]
+    pub(super) fn ik_says_nothing(x: IkFloat, y: IkFloat, w: IkFloat) -> bool {
+        x * x + y * y <= IK_TINY && w * w <= IK_TINY
+    }
+
     /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
     /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
     /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
@@ -16170,6 +16194,7 @@ pub mod support {
         let (g, rest) = rest.split_at_mut(n);
         let (dq, trial) = rest.split_at_mut(n);
         let trial = &mut trial[..n];
+        ik_hold(q, limits);
         let mut m = fk(q);
         let mut e = ik_twist(&m, target, scale);
         let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -16179,6 +16204,7 @@ pub mod support {
                 return true;
             }
             jacobian_end(q, j);
+            ik_hold_columns(j, limits);
             jtj.fill(0.0);
             g.fill(0.0);
             for r in 0..6 {
@@ -16224,6 +16250,30 @@ pub mod support {
             }
         }
         ik_pose_error(&m, target, scale) <= converged
+    }
+
+    /// The joints whose limits are one value (held: a joint given to a numeric solver) set to it.
+    #[inline]
+    pub(super) fn ik_hold(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        for (x, &(lo, hi)) in q.iter_mut().zip(limits) {
+            if lo == hi {
+                *x = lo;
+            }
+        }
+    }
+
+    /// The Jacobian's columns (`j`: rows of `limits.len()` entries) of the held joints zeroed: the
+    /// steps leave them where they are, and the other joints move as the goal needs without them.
+    #[inline]
+    pub(super) fn ik_hold_columns(j: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        let n = limits.len();
+        for (c, &(lo, hi)) in limits.iter().enumerate() {
+            if lo == hi {
+                for row in j.chunks_exact_mut(n) {
+                    row[c] = 0.0;
+                }
+            }
+        }
     }
 
     /// How far the pose `m` is from `t`: the distance between their origins (in the pose's unit)

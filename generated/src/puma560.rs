@@ -586,12 +586,20 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     }
     let target = &projected;
     let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
-    let [_, seed2, _, seed4, _, seed6] = *q0;
+    let [seed1, seed2, seed3, seed4, _, seed6] = *q0;
     let mut out = IkSolutions::EMPTY;
     let x1 = px;
     let y1 = -py;
     let w1 = p.d3;
-    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
+    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1)
+        .or_else(|| {
+            ik_says_nothing(x1, y1, w1)
+                .then(|| {
+                    let r = ik_angle(seed1);
+                    ([r, r], true)
+                })
+        })
+    {
         for (root1, (q1, s1, c1)) in roots.into_iter().enumerate() {
             let br1 = root1 as u8;
             let t0 = 2.0 * p.a2;
@@ -599,7 +607,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
             let y2 = -t0 * p.a3;
             let w2 = p.a2 * p.a2 + p.a3 * p.a3 + p.d3 * p.d3 + p.d4 * p.d4 - px * px
                 - py * py - pz * pz;
-            if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2) {
+            if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, w2)
+                .or_else(|| {
+                    ik_says_nothing(x2, y2, w2)
+                        .then(|| {
+                            let r = ik_angle(seed3);
+                            ([r, r], true)
+                        })
+                })
+            {
                 for (root2, (q3, s3, c3)) in roots.into_iter().enumerate() {
                     let br2 = br1 | (root2 as u8) << 1u32;
                     let t1 = c1 * px;
@@ -736,21 +752,8 @@ fn ik_task_refine(
     )
 }
 
-/// The joints (0-based) the task's closed form takes from `q0`.
-pub const IK_POSITION_FREE: [usize; 3] = [3, 4, 5];
-
-/// Inverse kinematics of the `position` task: every joint vector whose `fk` puts the frame's origin at `position`, within `IK_TOLERANCE`. No allocation.
-///
-/// The joints the task leaves free (`q4`, `q5`, `q6`, [`IK_POSITION_FREE`]) take their values in `q0`.
-///
-/// `"analytic"`: every branch in closed form (Paul's method over the task's equations), at most 4 solutions, each checked against `fk`.
-///
-/// With the given parameters.
-pub fn ik_position_with(
-    position: &[f64; 3],
-    q0: &[f64; DOF],
-    p: &Params,
-) -> IkSolutions {
+/// The task's closed form with the joints it leaves free at their values in `q0`.
+fn ik_position_at(position: &[f64; 3], q0: &[f64; DOF], p: &Params) -> IkSolutions {
     let target = &[
         [f64::NAN, f64::NAN, f64::NAN, position[0]],
         [f64::NAN, f64::NAN, f64::NAN, position[1]],
@@ -761,12 +764,20 @@ pub fn ik_position_with(
     let mut out = {
         let [[_, _, _, px], [_, _, _, py], [_, _, _, pz], _] = *target;
         let [q4, q5, q6] = *free;
-        let [_, seed2, _, _, _, _] = *q0;
+        let [seed1, seed2, seed3, _, _, _] = *q0;
         let mut out = IkSolutions::EMPTY;
         let x1 = px;
         let y1 = -py;
         let w1 = p.d3;
-        if let Some((roots, _)) = ik_sincos_roots(x1, y1, w1) {
+        if let Some((roots, _)) = ik_sincos_roots(x1, y1, w1)
+            .or_else(|| {
+                ik_says_nothing(x1, y1, w1)
+                    .then(|| {
+                        let r = ik_angle(seed1);
+                        ([r, r], true)
+                    })
+            })
+        {
             for (root1, (q1, s1, c1)) in roots.into_iter().enumerate() {
                 let br1 = root1 as u8;
                 let t0 = 2.0 * p.a2;
@@ -774,7 +785,15 @@ pub fn ik_position_with(
                 let y2 = -t0 * p.a3;
                 let w2 = p.a2 * p.a2 + p.a3 * p.a3 + p.d3 * p.d3 + p.d4 * p.d4 - px * px
                     - py * py - pz * pz;
-                if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2) {
+                if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2)
+                    .or_else(|| {
+                        ik_says_nothing(x2, y2, w2)
+                            .then(|| {
+                                let r = ik_angle(seed3);
+                                ([r, r], true)
+                            })
+                    })
+                {
                     for (root2, (q3, s3, c3)) in roots.into_iter().enumerate() {
                         let br2 = br1 | (root2 as u8) << 1u32;
                         let t1 = c1 * px;
@@ -820,6 +839,41 @@ pub fn ik_position_with(
     out
 }
 
+/// The joints (0-based) the task leaves free, searched outward from their values in `q0`.
+pub const IK_POSITION_FREE: [usize; 3] = [3, 4, 5];
+
+/// Inverse kinematics of the `position` task: every joint vector whose `fk` puts the frame's origin at `position`, within `IK_TOLERANCE`. No allocation.
+///
+/// The joints the task leaves free (`q4`, `q5`, `q6`, [`IK_POSITION_FREE`]) are searched outward from their values in `q0` (moved into the limits): steps of the limits' span divided by 64 (2π for a revolute joint without limits), `q0`'s value, then one step above, one below, two above..., at most 129 closed forms; every solution at the first values that give one within the limits, nearest to those values first.
+///
+/// `"analytic"`: every branch in closed form (Paul's method over the task's equations), at most 4 solutions, each checked against `fk`.
+///
+/// With the given parameters.
+pub fn ik_position_with(
+    position: &[f64; 3],
+    q0: &[f64; DOF],
+    p: &Params,
+) -> IkSolutions {
+    let mut out = IkSolutions::EMPTY;
+    let mut values = [0.0; 3];
+    ik_free_search(
+        q0,
+        &IK_POSITION_FREE,
+        (&LIMITS, &IK_REVOLUTE, IK_SCALE),
+        64,
+        &mut values,
+        |v| {
+            let mut at = *q0;
+            for (&j, x) in IK_POSITION_FREE.iter().zip(v) {
+                at[j] = *x;
+            }
+            out = ik_position_at(position, &at, p);
+            !out.is_empty()
+        },
+    );
+    out
+}
+
 /// Keeps `q` if it is on the goal the target's entries give (polished, the free joints
 /// held, where rounding left it short).
 #[inline(always)]
@@ -854,17 +908,8 @@ pub fn ik_position(position: &[f64; 3], q0: &[f64; DOF]) -> IkSolutions {
     ik_position_with(position, q0, &Params::DEFAULT)
 }
 
-/// The joints (0-based) the task's closed form takes from `q0`.
-pub const IK_POSITION_DIRECTION_FREE: [usize; 1] = [5];
-
-/// Inverse kinematics of the `position_direction` task: every joint vector whose `fk` puts the frame's origin at `position` and its `z` axis along `direction` (any length but zero), within `IK_TOLERANCE`. No allocation.
-///
-/// The joints the task leaves free (`q6`, [`IK_POSITION_DIRECTION_FREE`]) take their values in `q0`.
-///
-/// `"analytic"`: every branch in closed form (Paul's method over the task's equations), at most 8 solutions, each checked against `fk`.
-///
-/// With the given parameters.
-pub fn ik_position_direction_with(
+/// The task's closed form with the joints it leaves free at their values in `q0`.
+fn ik_position_direction_at(
     position: &[f64; 3],
     direction: &[f64; 3],
     q0: &[f64; DOF],
@@ -888,12 +933,20 @@ pub fn ik_position_direction_with(
     let mut out = {
         let [[_, _, r13, px], [_, _, r23, py], [_, _, r33, pz], _] = *target;
         let [q6] = *free;
-        let [_, seed2, _, seed4, _, _] = *q0;
+        let [seed1, seed2, seed3, seed4, _, _] = *q0;
         let mut out = IkSolutions::EMPTY;
         let x1 = px;
         let y1 = -py;
         let w1 = p.d3;
-        if let Some((roots, _)) = ik_sincos_roots(x1, y1, w1) {
+        if let Some((roots, _)) = ik_sincos_roots(x1, y1, w1)
+            .or_else(|| {
+                ik_says_nothing(x1, y1, w1)
+                    .then(|| {
+                        let r = ik_angle(seed1);
+                        ([r, r], true)
+                    })
+            })
+        {
             for (root1, (q1, s1, c1)) in roots.into_iter().enumerate() {
                 let br1 = root1 as u8;
                 let t0 = 2.0 * p.a2;
@@ -901,7 +954,15 @@ pub fn ik_position_direction_with(
                 let y2 = -t0 * p.a3;
                 let w2 = p.a2 * p.a2 + p.a3 * p.a3 + p.d3 * p.d3 + p.d4 * p.d4 - px * px
                     - py * py - pz * pz;
-                if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2) {
+                if let Some((roots, _)) = ik_sincos_roots(x2, y2, w2)
+                    .or_else(|| {
+                        ik_says_nothing(x2, y2, w2)
+                            .then(|| {
+                                let r = ik_angle(seed3);
+                                ([r, r], true)
+                            })
+                    })
+                {
                     for (root2, (q3, s3, c3)) in roots.into_iter().enumerate() {
                         let br2 = br1 | (root2 as u8) << 1u32;
                         let t1 = c1 * px;
@@ -987,6 +1048,42 @@ pub fn ik_position_direction_with(
         out
     };
     ik_nearest_first(&mut out, q0);
+    out
+}
+
+/// The joints (0-based) the task leaves free, searched outward from their values in `q0`.
+pub const IK_POSITION_DIRECTION_FREE: [usize; 1] = [5];
+
+/// Inverse kinematics of the `position_direction` task: every joint vector whose `fk` puts the frame's origin at `position` and its `z` axis along `direction` (any length but zero), within `IK_TOLERANCE`. No allocation.
+///
+/// The joints the task leaves free (`q6`, [`IK_POSITION_DIRECTION_FREE`]) are searched outward from their values in `q0` (moved into the limits): steps of the limits' span divided by 64 (2π for a revolute joint without limits), `q0`'s value, then one step above, one below, two above..., at most 129 closed forms; every solution at the first values that give one within the limits, nearest to those values first.
+///
+/// `"analytic"`: every branch in closed form (Paul's method over the task's equations), at most 8 solutions, each checked against `fk`.
+///
+/// With the given parameters.
+pub fn ik_position_direction_with(
+    position: &[f64; 3],
+    direction: &[f64; 3],
+    q0: &[f64; DOF],
+    p: &Params,
+) -> IkSolutions {
+    let mut out = IkSolutions::EMPTY;
+    let mut values = [0.0; 1];
+    ik_free_search(
+        q0,
+        &IK_POSITION_DIRECTION_FREE,
+        (&LIMITS, &IK_REVOLUTE, IK_SCALE),
+        64,
+        &mut values,
+        |v| {
+            let mut at = *q0;
+            for (&j, x) in IK_POSITION_DIRECTION_FREE.iter().zip(v) {
+                at[j] = *x;
+            }
+            out = ik_position_direction_at(position, direction, &at, p);
+            !out.is_empty()
+        },
+    );
     out
 }
 
@@ -7904,6 +8001,14 @@ pub mod support {
         Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
     }
 
+    /// Whether `x sin u + y cos u = w` says nothing of `u` (all three vanish: `0 = 0`, a pose
+    /// where the unknown is free, as a wrist's first axis when the tool points along it): the
+    /// unknown then takes its value in `q0`, as where a system degenerates.
+    #[inline]
+    pub(super) fn ik_says_nothing(x: IkFloat, y: IkFloat, w: IkFloat) -> bool {
+        x * x + y * y <= IK_TINY && w * w <= IK_TINY
+    }
+
     /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
     /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
     /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
@@ -8170,6 +8275,7 @@ pub mod support {
         let (g, rest) = rest.split_at_mut(n);
         let (dq, trial) = rest.split_at_mut(n);
         let trial = &mut trial[..n];
+        ik_hold(q, limits);
         let mut m = fk(q);
         let mut e = ik_twist(&m, target, scale);
         let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -8179,6 +8285,7 @@ pub mod support {
                 return true;
             }
             jacobian_end(q, j);
+            ik_hold_columns(j, limits);
             jtj.fill(0.0);
             g.fill(0.0);
             for r in 0..6 {
@@ -8224,6 +8331,30 @@ pub mod support {
             }
         }
         ik_pose_error(&m, target, scale) <= converged
+    }
+
+    /// The joints whose limits are one value (held: a joint given to a numeric solver) set to it.
+    #[inline]
+    pub(super) fn ik_hold(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        for (x, &(lo, hi)) in q.iter_mut().zip(limits) {
+            if lo == hi {
+                *x = lo;
+            }
+        }
+    }
+
+    /// The Jacobian's columns (`j`: rows of `limits.len()` entries) of the held joints zeroed: the
+    /// steps leave them where they are, and the other joints move as the goal needs without them.
+    #[inline]
+    pub(super) fn ik_hold_columns(j: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        let n = limits.len();
+        for (c, &(lo, hi)) in limits.iter().enumerate() {
+            if lo == hi {
+                for row in j.chunks_exact_mut(n) {
+                    row[c] = 0.0;
+                }
+            }
+        }
     }
 
     /// How far the pose `m` is from `t`: the distance between their origins (in the pose's unit)
@@ -8404,6 +8535,7 @@ pub mod support {
             }
             e
         };
+        ik_hold(q, limits);
         let mut m = fk(q);
         let mut e = residual(&m);
         let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -8433,6 +8565,7 @@ pub mod support {
                     };
                 }
             }
+            ik_hold_columns(j, limits);
             jtj.fill(0.0);
             grad.fill(0.0);
             for r in 0..6 {
@@ -8476,6 +8609,50 @@ pub mod support {
             }
         }
         ik_task_error(g, &m, scale) <= converged
+    }
+
+    /// The free joints' search of a redundant arm's closed form, the same in `dhgen ik` and the
+    /// generated modules: at step `k = 0, 1, 2, ...` each free joint `free[i]` takes
+    /// `c + o_k h` (`o_k = 0, 1, -1, 2, -2, ...`), outward from its value `c` in `q0` (moved into
+    /// its limits), where `h` is its limits' span divided by `sweep` (2π for a revolute joint
+    /// without limits, twice the arm's size `scale` for a prismatic one). A value past a limit is
+    /// skipped; the search ends when `solve` (the closed form at those values, into `values`: one a
+    /// free joint) returns `true`, or after `2 sweep + 1` steps.
+    #[inline]
+    pub(super) fn ik_free_search(
+        q0: &[IkFloat],
+        free: &[usize],
+        (limits, revolute, scale): (&[(IkFloat, IkFloat)], &[bool], IkFloat),
+        sweep: usize,
+        values: &mut [IkFloat],
+        mut solve: impl FnMut(&[IkFloat]) -> bool,
+    ) {
+        for k in 0..=2 * sweep {
+            let o = if k % 2 == 1 {
+                (k / 2 + 1) as IkFloat
+            } else {
+                -((k / 2) as IkFloat)
+            };
+            let mut inside = true;
+            for (i, &j) in free.iter().enumerate() {
+                let (lo, hi) = limits[j];
+                let bounded = lo > IkFloat::NEG_INFINITY && hi < IkFloat::INFINITY;
+                let span = if bounded {
+                    hi - lo
+                } else if revolute[j] {
+                    2.0 * IK_PI
+                } else {
+                    2.0 * scale
+                };
+                let c = if q0[j] < lo { lo } else if q0[j] > hi { hi } else { q0[j] };
+                let v = c + o * span / sweep as IkFloat;
+                inside &= !bounded || (lo..=hi).contains(&v);
+                values[i] = v;
+            }
+            if inside && solve(values) {
+                return;
+            }
+        }
     }
 
     /// The sine and cosine of one angle of magnitude below 1e5: `x mod π/2` by Cody and

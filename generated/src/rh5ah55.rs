@@ -509,7 +509,8 @@ pub fn ik_c_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolut
     out
 }
 
-/// The frame's rotation at `q = 0`, which `ik_position_yaw` turns about the base's `z`.
+/// The frame's rotation at `q = 0` (at the default parameters), which `ik_position_yaw`
+/// turns about the base's `z`.
 pub const IK_YAW_HOME: [[f64; 3]; 3] = [
     [1.0, 0.0, 0.0],
     [0.0, 1.0, 0.0],
@@ -517,8 +518,8 @@ pub const IK_YAW_HOME: [[f64; 3]; 3] = [
 ];
 
 /// Inverse kinematics of the `position_yaw` task: the frame's origin at `position`, its
-/// rotation `Rz(yaw)` times its rotation at `q = 0` ([`IK_YAW_HOME`]); the pose's
-/// [`ik`]. No allocation.
+/// rotation `Rz(yaw)` times its rotation at `q = 0` (with the parameters given;
+/// [`IK_YAW_HOME`] at the default ones); the pose's [`ik`]. No allocation.
 pub fn ik_position_yaw_with(
     position: &[f64; 3],
     yaw: f64,
@@ -526,7 +527,12 @@ pub fn ik_position_yaw_with(
     p: &Params,
 ) -> IkSolutions {
     let (s, c) = ik_sin_cos(yaw);
-    let h = IK_YAW_HOME;
+    let m = fk_with(&[0.0; DOF], p);
+    let h = [
+        [m[0][0], m[0][1], m[0][2]],
+        [m[1][0], m[1][1], m[1][2]],
+        [m[2][0], m[2][1], m[2][2]],
+    ];
     let mut target = [[0.0; 4]; 4];
     for j in 0..3 {
         target[0][j] = c * h[0][j] - s * h[1][j];
@@ -639,7 +645,15 @@ fn ik_branches(
     };
     let y3 = -2.0 * p.a1 * p.a2;
     let w3 = p.a1 * p.a1 + p.a2 * p.a2 - px * px - py * py - pz * pz + q3 * q3;
-    if let Some((roots, _)) = ik_sincos_roots(0.0, y3, w3) {
+    if let Some((roots, _)) = ik_sincos_roots(0.0, y3, w3)
+        .or_else(|| {
+            ik_says_nothing(0.0, y3, w3)
+                .then(|| {
+                    let r = ik_angle(seed2);
+                    ([r, r], true)
+                })
+        })
+    {
         for (root3, (q2, s2, c2)) in roots.into_iter().enumerate() {
             let br3 = root3 as u8;
             let t0 = p.a2 * s2;
@@ -2906,6 +2920,14 @@ pub mod support {
         Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
     }
 
+    /// Whether `x sin u + y cos u = w` says nothing of `u` (all three vanish: `0 = 0`, a pose
+    /// where the unknown is free, as a wrist's first axis when the tool points along it): the
+    /// unknown then takes its value in `q0`, as where a system degenerates.
+    #[inline]
+    pub(super) fn ik_says_nothing(x: IkFloat, y: IkFloat, w: IkFloat) -> bool {
+        x * x + y * y <= IK_TINY && w * w <= IK_TINY
+    }
+
     /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
     /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
     /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
@@ -3172,6 +3194,7 @@ pub mod support {
         let (g, rest) = rest.split_at_mut(n);
         let (dq, trial) = rest.split_at_mut(n);
         let trial = &mut trial[..n];
+        ik_hold(q, limits);
         let mut m = fk(q);
         let mut e = ik_twist(&m, target, scale);
         let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -3181,6 +3204,7 @@ pub mod support {
                 return true;
             }
             jacobian_end(q, j);
+            ik_hold_columns(j, limits);
             jtj.fill(0.0);
             g.fill(0.0);
             for r in 0..6 {
@@ -3226,6 +3250,30 @@ pub mod support {
             }
         }
         ik_pose_error(&m, target, scale) <= converged
+    }
+
+    /// The joints whose limits are one value (held: a joint given to a numeric solver) set to it.
+    #[inline]
+    pub(super) fn ik_hold(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        for (x, &(lo, hi)) in q.iter_mut().zip(limits) {
+            if lo == hi {
+                *x = lo;
+            }
+        }
+    }
+
+    /// The Jacobian's columns (`j`: rows of `limits.len()` entries) of the held joints zeroed: the
+    /// steps leave them where they are, and the other joints move as the goal needs without them.
+    #[inline]
+    pub(super) fn ik_hold_columns(j: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        let n = limits.len();
+        for (c, &(lo, hi)) in limits.iter().enumerate() {
+            if lo == hi {
+                for row in j.chunks_exact_mut(n) {
+                    row[c] = 0.0;
+                }
+            }
+        }
     }
 
     /// How far the pose `m` is from `t`: the distance between their origins (in the pose's unit)

@@ -596,17 +596,33 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     }
     let target = &projected;
     let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
-    let [_, _, seed3, seed4, _, seed6] = *q0;
+    let [seed1, seed2, seed3, seed4, _, seed6] = *q0;
     let mut out = IkSolutions::EMPTY;
     let x1 = p.d6 * r13 - px;
     let y1 = py - p.d6 * r23;
     let w1 = p.d2 - p.a3;
-    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
+    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1)
+        .or_else(|| {
+            ik_says_nothing(x1, y1, w1)
+                .then(|| {
+                    let r = ik_angle(seed1);
+                    ([r, r], true)
+                })
+        })
+    {
         for (root1, (q1, s1, c1)) in roots.into_iter().enumerate() {
             let br1 = root1 as u8;
             let x2 = p.d1 + p.d6 * r33 - pz;
             let y2 = c1 * px - p.d6 * (c1 * r13 + s1 * r23) + s1 * py;
-            if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, 0.0) {
+            if let Some((roots, singular2)) = ik_sincos_roots(x2, y2, 0.0)
+                .or_else(|| {
+                    ik_says_nothing(x2, y2, 0.0)
+                        .then(|| {
+                            let r = ik_angle(seed2);
+                            ([r, r], true)
+                        })
+                })
+            {
                 for (root2, (q2, s2, c2)) in roots.into_iter().enumerate() {
                     let br2 = br1 | (root2 as u8) << 1u32;
                     let x3 = -c2;
@@ -1395,6 +1411,14 @@ pub mod support {
         Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
     }
 
+    /// Whether `x sin u + y cos u = w` says nothing of `u` (all three vanish: `0 = 0`, a pose
+    /// where the unknown is free, as a wrist's first axis when the tool points along it): the
+    /// unknown then takes its value in `q0`, as where a system degenerates.
+    #[inline]
+    pub(super) fn ik_says_nothing(x: IkFloat, y: IkFloat, w: IkFloat) -> bool {
+        x * x + y * y <= IK_TINY && w * w <= IK_TINY
+    }
+
     /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
     /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
     /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
@@ -1674,6 +1698,7 @@ pub mod support {
         let (g, rest) = rest.split_at_mut(n);
         let (dq, trial) = rest.split_at_mut(n);
         let trial = &mut trial[..n];
+        ik_hold(q, limits);
         let mut m = fk(q);
         let mut e = ik_twist(&m, target, scale);
         let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -1683,6 +1708,7 @@ pub mod support {
                 return true;
             }
             jacobian_end(q, j);
+            ik_hold_columns(j, limits);
             jtj.fill(0.0);
             g.fill(0.0);
             for r in 0..6 {
@@ -1728,6 +1754,30 @@ pub mod support {
             }
         }
         ik_pose_error(&m, target, scale) <= converged
+    }
+
+    /// The joints whose limits are one value (held: a joint given to a numeric solver) set to it.
+    #[inline]
+    pub(super) fn ik_hold(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        for (x, &(lo, hi)) in q.iter_mut().zip(limits) {
+            if lo == hi {
+                *x = lo;
+            }
+        }
+    }
+
+    /// The Jacobian's columns (`j`: rows of `limits.len()` entries) of the held joints zeroed: the
+    /// steps leave them where they are, and the other joints move as the goal needs without them.
+    #[inline]
+    pub(super) fn ik_hold_columns(j: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        let n = limits.len();
+        for (c, &(lo, hi)) in limits.iter().enumerate() {
+            if lo == hi {
+                for row in j.chunks_exact_mut(n) {
+                    row[c] = 0.0;
+                }
+            }
+        }
     }
 
     /// How far the pose `m` is from `t`: the distance between their origins (in the pose's unit)

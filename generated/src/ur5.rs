@@ -609,12 +609,20 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
     }
     let target = &projected;
     let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
-    let [_, seed2, seed3, seed4, _, seed6] = *q0;
+    let [seed1, seed2, seed3, seed4, _, seed6] = *q0;
     let mut out = IkSolutions::EMPTY;
     let x1 = px - p.d6 * r13;
     let y1 = p.d6 * r23 - py;
     let w1 = p.d4;
-    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1) {
+    if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1)
+        .or_else(|| {
+            ik_says_nothing(x1, y1, w1)
+                .then(|| {
+                    let r = ik_angle(seed1);
+                    ([r, r], true)
+                })
+        })
+    {
         for (root1, (q1, s1, c1)) in roots.into_iter().enumerate() {
             let br1 = root1 as u8;
             let w2 = c1 * r23 - s1 * r13;
@@ -666,7 +674,15 @@ pub fn ik_with(target: &[[f64; 4]; 4], q0: &[f64; DOF], p: &Params) -> IkSolutio
                                 + s6 * (t0 * r11 + t1 * r21 - r31 * t2))
                         - p.d6 * (p.d6 - t0 * r13 - t1 * r23 + r33 * t2) - px * px
                         - py * py - pz * pz;
-                    if let Some((roots, singular5)) = ik_sincos_roots(0.0, y5, w5) {
+                    if let Some((roots, singular5)) = ik_sincos_roots(0.0, y5, w5)
+                        .or_else(|| {
+                            ik_says_nothing(0.0, y5, w5)
+                                .then(|| {
+                                    let r = ik_angle(seed3);
+                                    ([r, r], true)
+                                })
+                        })
+                    {
                         for (root5, (q3, s3, c3)) in roots.into_iter().enumerate() {
                             let br5 = br2 | (root5 as u8) << 2u32;
                             let t3 = p.a3 * s3;
@@ -733,6 +749,222 @@ pub fn ik_camera_with(
     ik_with(&end, q0, p)
 }
 
+/// Keeps `q` if it reproduces the completed pose `target` (when `check`ed;
+/// after polishing, if rounding left it short), whatever the limits.
+#[inline(always)]
+fn ik_accept_position_direction_pose(
+    out: &mut IkSolutions,
+    q: [f64; DOF],
+    branch: u8,
+    check: bool,
+    target: &[[f64; 4]; 4],
+    p: &Params,
+) {
+    let mut q = q;
+    if check && ik_pose_error(&fk_with(&q, p), target, IK_SCALE) > IK_TOLERANCE {
+        match ik_refine(target, &q, p, 30) {
+            Some(r) => q = r,
+            None => return,
+        }
+    }
+    if out.len < IK_MAX {
+        out.q[out.len] = q;
+        out.branch[out.len] = branch;
+        out.len += 1;
+    }
+}
+
+/// The task's closed form with the joints it leaves free at their values in `q0`.
+fn ik_position_direction_at(
+    position: &[f64; 3],
+    direction: &[f64; 3],
+    q0: &[f64; DOF],
+    p: &Params,
+) -> IkSolutions {
+    let n = ik_sqrt(
+        direction[0] * direction[0] + direction[1] * direction[1]
+            + direction[2] * direction[2],
+    );
+    if !n.is_finite() || n <= 0.0 {
+        return IkSolutions::EMPTY;
+    }
+    let d = [direction[0] / n, direction[1] / n, direction[2] / n];
+    let target = &ik_complete_pose(position, 2, &d);
+    let full = {
+        let [[r11, r12, r13, px], [r21, r22, r23, py], [r31, r32, r33, pz], _] = *target;
+        let [seed1, seed2, seed3, seed4, _, seed6] = *q0;
+        let mut out = IkSolutions::EMPTY;
+        let x1 = px - p.d6 * r13;
+        let y1 = p.d6 * r23 - py;
+        let w1 = p.d4;
+        if let Some((roots, singular1)) = ik_sincos_roots(x1, y1, w1)
+            .or_else(|| {
+                ik_says_nothing(x1, y1, w1)
+                    .then(|| {
+                        let r = ik_angle(seed1);
+                        ([r, r], true)
+                    })
+            })
+        {
+            for (root1, (q1, s1, c1)) in roots.into_iter().enumerate() {
+                let br1 = root1 as u8;
+                let w2 = c1 * r23 - s1 * r13;
+                if let Some((roots, singular2)) = ik_sincos_roots(0.0, -1.0, w2) {
+                    for (root2, (q5, s5, c5)) in roots.into_iter().enumerate() {
+                        let br2 = br1 | (root2 as u8) << 1u32;
+                        let rows3 = [
+                            [s5, 0.0, -r33],
+                            [0.0, c1 * s5, s1 * c5 - r13],
+                            [0.0, s1 * s5, -c1 * c5 - r23],
+                            [0.0, s5, -c1 * r13 - s1 * r23],
+                        ];
+                        let (q234, s234, c234, singular3) = match ik_sincos_system(
+                            &rows3,
+                            &[0, 0, 0, 0],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed2 + seed3 + seed4);
+                                (u, s, c, true)
+                            }
+                        };
+                        let rows4 = [
+                            [-s5 * r32, s5 * r31, -c5 * r33],
+                            [-r11, -r12, c1 * s234],
+                            [-r21, -r22, s1 * s234],
+                            [-r31, -r32, -c234],
+                        ];
+                        let (q6, s6, c6, singular4) = match ik_sincos_system(
+                            &rows4,
+                            &[0, 0, 0, 0],
+                            IK_SCALE,
+                        ) {
+                            Some(((u, s, c), weak)) => (u, s, c, weak),
+                            None => {
+                                let (u, s, c) = ik_angle(seed6);
+                                (u, s, c, true)
+                            }
+                        };
+                        let t0 = 2.0 * px;
+                        let t1 = 2.0 * py;
+                        let t2 = 2.0 * p.d1 - 2.0 * pz;
+                        let y5 = -2.0 * p.a2 * p.a3;
+                        let w5 = p.a2 * p.a2 - p.d1 * (p.d1 - 2.0 * pz) + p.a3 * p.a3
+                            + p.d4 * p.d4
+                            - p.d5
+                                * (p.d5 + c6 * (t0 * r12 + t1 * r22 - r32 * t2)
+                                    + s6 * (t0 * r11 + t1 * r21 - r31 * t2))
+                            - p.d6 * (p.d6 - t0 * r13 - t1 * r23 + r33 * t2) - px * px
+                            - py * py - pz * pz;
+                        if let Some((roots, singular5)) = ik_sincos_roots(0.0, y5, w5)
+                            .or_else(|| {
+                                ik_says_nothing(0.0, y5, w5)
+                                    .then(|| {
+                                        let r = ik_angle(seed3);
+                                        ([r, r], true)
+                                    })
+                            })
+                        {
+                            for (root5, (q3, s3, c3)) in roots.into_iter().enumerate() {
+                                let br5 = br2 | (root5 as u8) << 2u32;
+                                let t3 = p.a3 * s3;
+                                let t4 = p.a3 * c3;
+                                let t5 = p.a2 + t4;
+                                let t6 = p.d5 * s234;
+                                let t7 = -p.a2 - t4;
+                                let rows6 = [
+                                    [t3 * c1, -c1 * t5, t6 * c1 + p.d4 * s1 + p.d6 * r13 - px],
+                                    [t7, -t3, p.d1 - p.d5 * c234 + p.d6 * r33 - pz],
+                                    [t3 * s1, -s1 * t5, t6 * s1 - p.d4 * c1 + p.d6 * r23 - py],
+                                    [t7, -t3, p.d1 - p.d6 * s5 * s234 - p.d5 * c234 - pz],
+                                ];
+                                let (q2, _, _, singular6) = match ik_sincos_system(
+                                    &rows6,
+                                    &[1, 1, 1, 1],
+                                    IK_SCALE,
+                                ) {
+                                    Some(((u, s, c), weak)) => (u, s, c, weak),
+                                    None => {
+                                        let (u, s, c) = ik_angle(seed2);
+                                        (u, s, c, true)
+                                    }
+                                };
+                                ik_accept_position_direction_pose(
+                                    &mut out,
+                                    [q1, q2, q3, ik_wrap(q234 - q3 - q2), q5, q6],
+                                    br5,
+                                    singular1 || singular2 || singular3 || singular4
+                                        || singular5 || singular6,
+                                    target,
+                                    p,
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        out
+    };
+    let goal: IkGoal = (Some(*position), Some((2, d)));
+    let mut out = IkSolutions::EMPTY;
+    for k in 0..full.len {
+        let mut q = full.q[k];
+        q[5] = q0[5];
+        let residual = ik_task_residual(&goal, &fk_with(&q, p));
+        ik_keep(&mut out, q, full.branch[k], residual);
+    }
+    ik_nearest_first(&mut out, q0);
+    out
+}
+
+/// The joints (0-based) the task leaves free, searched outward from their values in `q0`.
+pub const IK_POSITION_DIRECTION_FREE: [usize; 1] = [5];
+
+/// Inverse kinematics of the `position_direction` task: every joint vector whose `fk` puts the frame's origin at `position` and its `z` axis along `direction` (any length but zero), within `IK_TOLERANCE`. No allocation.
+///
+/// The joints the task leaves free (`q6`, [`IK_POSITION_DIRECTION_FREE`]) are searched outward from their values in `q0` (moved into the limits): steps of the limits' span divided by 64 (2π for a revolute joint without limits), `q0`'s value, then one step above, one below, two above..., at most 129 closed forms; every solution at the first values that give one within the limits, nearest to those values first.
+///
+/// `"analytic"`: every branch of the pose's closed form (`ik`) at the direction completed to a rotation (`ik_complete_pose`; `q6` turns the frame about the axis and absorbs the choice), at most 8 solutions, each checked against `fk`.
+///
+/// With the given parameters.
+pub fn ik_position_direction_with(
+    position: &[f64; 3],
+    direction: &[f64; 3],
+    q0: &[f64; DOF],
+    p: &Params,
+) -> IkSolutions {
+    let mut out = IkSolutions::EMPTY;
+    let mut values = [0.0; 1];
+    ik_free_search(
+        q0,
+        &IK_POSITION_DIRECTION_FREE,
+        (&LIMITS, &IK_REVOLUTE, IK_SCALE),
+        64,
+        &mut values,
+        |v| {
+            let mut at = *q0;
+            for (&j, x) in IK_POSITION_DIRECTION_FREE.iter().zip(v) {
+                at[j] = *x;
+            }
+            out = ik_position_direction_at(position, direction, &at, p);
+            !out.is_empty()
+        },
+    );
+    out
+}
+
+/// [`ik_position_direction_with`] at the default parameters.
+#[inline]
+pub fn ik_position_direction(
+    position: &[f64; 3],
+    direction: &[f64; 3],
+    q0: &[f64; DOF],
+) -> IkSolutions {
+    ik_position_direction_with(position, direction, q0, &Params::DEFAULT)
+}
+
 /// Numeric inverse kinematics from the seed `q0` (Levenberg-Marquardt on [`fk_with`]
 /// and [`jacobian_end`]): `Some(q)` once the pose error is below the convergence
 /// threshold, else `None`.
@@ -793,6 +1025,23 @@ fn ik_keep(out: &mut IkSolutions, q: [f64; DOF], branch: u8, residual: (f64, f64
         out.q[out.len] = q;
         out.branch[out.len] = branch;
         out.len += 1;
+    }
+}
+
+/// Sorts the solutions by their squared distance to `q0` in joint space, nearest first
+/// (an insertion sort, stable, as `dhgen ik` sorts them: a few solutions, no
+/// allocation).
+fn ik_nearest_first(out: &mut IkSolutions, q0: &[f64; DOF]) {
+    let d = |q: &[f64; DOF]| {
+        q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()
+    };
+    for i in 1..out.len {
+        let mut j = i;
+        while j > 0 && d(&out.q[j]) < d(&out.q[j - 1]) {
+            out.q.swap(j, j - 1);
+            out.branch.swap(j, j - 1);
+            j -= 1;
+        }
     }
 }
 
@@ -8220,6 +8469,14 @@ pub mod support {
         Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
     }
 
+    /// Whether `x sin u + y cos u = w` says nothing of `u` (all three vanish: `0 = 0`, a pose
+    /// where the unknown is free, as a wrist's first axis when the tool points along it): the
+    /// unknown then takes its value in `q0`, as where a system degenerates.
+    #[inline]
+    pub(super) fn ik_says_nothing(x: IkFloat, y: IkFloat, w: IkFloat) -> bool {
+        x * x + y * y <= IK_TINY && w * w <= IK_TINY
+    }
+
     /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
     /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
     /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
@@ -8486,6 +8743,7 @@ pub mod support {
         let (g, rest) = rest.split_at_mut(n);
         let (dq, trial) = rest.split_at_mut(n);
         let trial = &mut trial[..n];
+        ik_hold(q, limits);
         let mut m = fk(q);
         let mut e = ik_twist(&m, target, scale);
         let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -8495,6 +8753,7 @@ pub mod support {
                 return true;
             }
             jacobian_end(q, j);
+            ik_hold_columns(j, limits);
             jtj.fill(0.0);
             g.fill(0.0);
             for r in 0..6 {
@@ -8540,6 +8799,30 @@ pub mod support {
             }
         }
         ik_pose_error(&m, target, scale) <= converged
+    }
+
+    /// The joints whose limits are one value (held: a joint given to a numeric solver) set to it.
+    #[inline]
+    pub(super) fn ik_hold(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        for (x, &(lo, hi)) in q.iter_mut().zip(limits) {
+            if lo == hi {
+                *x = lo;
+            }
+        }
+    }
+
+    /// The Jacobian's columns (`j`: rows of `limits.len()` entries) of the held joints zeroed: the
+    /// steps leave them where they are, and the other joints move as the goal needs without them.
+    #[inline]
+    pub(super) fn ik_hold_columns(j: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+        let n = limits.len();
+        for (c, &(lo, hi)) in limits.iter().enumerate() {
+            if lo == hi {
+                for row in j.chunks_exact_mut(n) {
+                    row[c] = 0.0;
+                }
+            }
+        }
     }
 
     /// How far the pose `m` is from `t`: the distance between their origins (in the pose's unit)
@@ -8620,6 +8903,123 @@ pub mod support {
             }
         }
         first
+    }
+
+    /// A task that gives less than a pose: the frame's origin at a point (`.0`), one of its axes
+    /// (0: `x`, 1: `y`, 2: `z`) along a unit direction (`.1`), or both.
+    pub(super) type IkGoal = (Option<[IkFloat; 3]>, Option<(usize, [IkFloat; 3])>);
+
+    /// A pose with its origin at `p` and its axis `axis` (0: `x`, 1: `y`, 2: `z`) along the unit
+    /// direction `d`, the two other axes completing it to a rotation (the next axis from the base
+    /// axis least aligned with `d`, taken perpendicular). The completion of a position and a
+    /// direction where a joint turns the frame about that axis alone: any rotation about it is
+    /// reached, that joint absorbing the choice.
+    #[inline]
+    pub(super) fn ik_complete_pose(
+        p: &[IkFloat; 3],
+        axis: usize,
+        d: &[IkFloat; 3],
+    ) -> [[IkFloat; 4]; 4] {
+        let (a0, a1, a2) = (ik_abs(d[0]), ik_abs(d[1]), ik_abs(d[2]));
+        let k = if a0 <= a1 && a0 <= a2 { 0 } else if a1 <= a2 { 1 } else { 2 };
+        let mut u = [0.0; 3];
+        for r in 0..3 {
+            u[r] = -d[k] * d[r];
+        }
+        u[k] += 1.0;
+        let n = ik_sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        for x in u.iter_mut() {
+            *x /= n;
+        }
+        let v = [
+            d[1] * u[2] - d[2] * u[1],
+            d[2] * u[0] - d[0] * u[2],
+            d[0] * u[1] - d[1] * u[0],
+        ];
+        let mut m = [[0.0; 4]; 4];
+        for r in 0..3 {
+            m[r][axis] = d[r];
+            m[r][(axis + 1) % 3] = u[r];
+            m[r][(axis + 2) % 3] = v[r];
+            m[r][3] = p[r];
+        }
+        m[3][3] = 1.0;
+        m
+    }
+
+    /// How far the pose `m` is from the goal `g`: the distance between the origins (0 when `g`
+    /// gives none) and the angle between the axis and the direction (radians; 0 when `g` gives none).
+    #[inline]
+    pub(super) fn ik_task_residual(
+        g: &IkGoal,
+        m: &[[IkFloat; 4]; 4],
+    ) -> (IkFloat, IkFloat) {
+        let mut position = 0.0;
+        if let Some(p) = g.0 {
+            let mut d2 = 0.0;
+            for r in 0..3 {
+                d2 += (m[r][3] - p[r]) * (m[r][3] - p[r]);
+            }
+            position = ik_sqrt(d2);
+        }
+        let mut orientation = 0.0;
+        if let Some((a, d)) = g.1 {
+            let (mut dot, mut cross) = (0.0, [0.0; 3]);
+            for r in 0..3 {
+                dot += m[r][a] * d[r];
+                let (i, j) = ((r + 1) % 3, (r + 2) % 3);
+                cross[r] = m[i][a] * d[j] - m[j][a] * d[i];
+            }
+            let s = ik_sqrt(
+                cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2],
+            );
+            orientation = ik_atan2(s, dot);
+        }
+        (position, orientation)
+    }
+
+    /// The free joints' search of a redundant arm's closed form, the same in `dhgen ik` and the
+    /// generated modules: at step `k = 0, 1, 2, ...` each free joint `free[i]` takes
+    /// `c + o_k h` (`o_k = 0, 1, -1, 2, -2, ...`), outward from its value `c` in `q0` (moved into
+    /// its limits), where `h` is its limits' span divided by `sweep` (2π for a revolute joint
+    /// without limits, twice the arm's size `scale` for a prismatic one). A value past a limit is
+    /// skipped; the search ends when `solve` (the closed form at those values, into `values`: one a
+    /// free joint) returns `true`, or after `2 sweep + 1` steps.
+    #[inline]
+    pub(super) fn ik_free_search(
+        q0: &[IkFloat],
+        free: &[usize],
+        (limits, revolute, scale): (&[(IkFloat, IkFloat)], &[bool], IkFloat),
+        sweep: usize,
+        values: &mut [IkFloat],
+        mut solve: impl FnMut(&[IkFloat]) -> bool,
+    ) {
+        for k in 0..=2 * sweep {
+            let o = if k % 2 == 1 {
+                (k / 2 + 1) as IkFloat
+            } else {
+                -((k / 2) as IkFloat)
+            };
+            let mut inside = true;
+            for (i, &j) in free.iter().enumerate() {
+                let (lo, hi) = limits[j];
+                let bounded = lo > IkFloat::NEG_INFINITY && hi < IkFloat::INFINITY;
+                let span = if bounded {
+                    hi - lo
+                } else if revolute[j] {
+                    2.0 * IK_PI
+                } else {
+                    2.0 * scale
+                };
+                let c = if q0[j] < lo { lo } else if q0[j] > hi { hi } else { q0[j] };
+                let v = c + o * span / sweep as IkFloat;
+                inside &= !bounded || (lo..=hi).contains(&v);
+                values[i] = v;
+            }
+            if inside && solve(values) {
+                return;
+            }
+        }
     }
 
     /// The sine and cosine of one angle of magnitude below 1e5: `x mod π/2` by Cody and

@@ -331,6 +331,11 @@ fn rounded_and_closest_poses_do_not_allocate() {
     assert!(n == 0 && !s.is_empty(), "puma560::ik_position: {n} allocations, {} solutions", s.len());
     let (s, n) = allocations(|| generated::puma560::ik_position_direction(black_box(&p), black_box(&z), &q));
     assert!(n == 0 && !s.is_empty(), "puma560::ik_position_direction: {n} allocations, {} solutions", s.len());
+    // The UR5's, solved as the pose completed about the axis.
+    let m = generated::ur5::fk(&q);
+    let (p, z) = ([m[0][3], m[1][3], m[2][3]], [m[0][2], m[1][2], m[2][2]]);
+    let (s, n) = allocations(|| generated::ur5::ik_position_direction(black_box(&p), black_box(&z), &q));
+    assert!(n == 0 && s.len() == 8, "ur5::ik_position_direction: {n} allocations, {} solutions", s.len());
     let qs = [0.4, 1.1, -0.2, -0.7];
     let m = generated::rh5ah55::fk(&qs);
     let yaw = m[1][0].atan2(m[0][0]);

@@ -160,15 +160,15 @@ fn unreachable_poses_give_no_solution() {
     }
 }
 
-/// The iiwa stretched straight up (q2 = q4 = q6 = 0: the axes of q1, q3, q5 and q7 on one line)
-/// is a gap of its closed form, pinned here until it is closed: at q = 0, and with q1, q5 and q7
-/// turned (the same line), the interpreter, the generated `ik_free` at q3's value and `ik` give
-/// no solution at all at that reachable pose, where a redundant arm has infinitely many. A hair
-/// away (every joint 1e-9 to 1e-5 rad from 0, or q1, q2, q4, q6 alone), each finds q again, every
-/// solution on the pose. (With q1, q5, q7 turned, 1e-7 away, `ik_free` still gives none and the
-/// interpreter's four miss q.)
+/// The iiwa stretched straight up (q2 = q4 = q6 = 0: the axes of q1, q3, q5 and q7 on one line),
+/// where a redundant arm has infinitely many solutions and an equation of the closed form says
+/// nothing of its unknown (`0 = 0`): that unknown takes its value in q0 (`ik_says_nothing`;
+/// before it, no solution at all), and the interpreter,
+/// the generated `ik_free` at q3's value and `ik` each give solutions, every one on the pose (at
+/// q = 0, q itself; with q1, q5 and q7 turned, the same line, the turn shared among them). A hair
+/// away (every joint 1e-9 to 1e-5 rad from 0, or q1, q2, q4, q6 alone), each finds q again.
 #[test]
-fn the_stretched_iiwa_gives_no_solution_yet() {
+fn the_stretched_iiwa_is_solved_on_its_line() {
     let mut kin = derive(&dhgen_tests::root().join("robots/iiwa.toml"));
     let robot = kin.robot.clone();
     let ik = Ik::derive(&mut kin);
@@ -190,8 +190,16 @@ fn the_stretched_iiwa_gives_no_solution_yet() {
         (t, [lib, free, searched])
     };
     for q in [[0.0; 7], [0.3, 0.0, 0.0, 0.0, 0.2, 0.0, -0.4]] {
-        let (_, found) = solve(&q);
-        assert!(found.iter().all(Vec::is_empty), "q = {q:?}: {found:?} (the gap is closed: update this test)");
+        let (t, found) = solve(&q);
+        for (what, solutions) in ["interpreter", "ik_free", "ik"].iter().zip(&found) {
+            assert!(!solutions.is_empty(), "{what}: no solution at q = {q:?}");
+            for s in solutions {
+                assert!(plain.error(&plain.fk(s), &t) <= 1e-9, "{what}: {s:?} at q = {q:?}");
+            }
+            if q == [0.0; 7] {
+                assert!(solutions.iter().any(|s| dhgen_tests::same_q(&robot, s, &q, 1e-9)), "{what}: {solutions:?}");
+            }
+        }
     }
     for eps in [1e-9, 1e-7, 1e-5] {
         for q in [[eps; 7], [eps, -eps, 0.0, eps, 0.0, -eps, 0.0]] {

@@ -159,12 +159,16 @@ fn six_joint_arms_reach_a_position_and_a_direction() {
         let params = robot.defaults();
         let plain = Plain::new(&robot, &params);
         let ik = solver(&mut kin, Task::PositionDirection(Axis::Z), None);
-        // A spherical wrist's arm gets a closed form (the wrist centre from the position and the
-        // axis); the UR5's and the Jaco's offset wrists, the numeric solver for now.
-        let spherical = ["puma560", "irb2400", "stanford"].contains(&file);
-        assert_eq!(ik.is_analytic(), spherical, "{file}: {:?}", ik.method);
-        if spherical {
-            assert_eq!(ik.free_joints().len(), 1, "{file}: the roll about the tool's axis is free");
+        let whole = Ik::derive(&mut kin);
+        // A spherical wrist's arm gets a closed form of the task's equations (the wrist centre
+        // from the position and the axis); the UR5's offset wrist the pose's closed form at the
+        // direction completed to a rotation (q6 turns the tool about its z axis alone); the
+        // Jaco, whose pose has no closed form (a general 6R arm), the numeric solver.
+        let closed = file != "jaco";
+        assert_eq!(ik.is_analytic(), closed, "{file}: {:?}", ik.method);
+        assert_eq!(ik.completion.is_some(), file == "ur5", "{file}: {:?}", ik.completion);
+        if closed {
+            assert_eq!(ik.free_joints(), &[5], "{file}: the roll about the tool's axis is free");
         }
         for q in configurations(&robot, 12, 0x7a5c_0003) {
             let goal = goal_at(Task::PositionDirection(Axis::Z), &plain.fk(&q));
@@ -173,8 +177,16 @@ fn six_joint_arms_reach_a_position_and_a_direction() {
                 q0[j] = q[j];
             }
             let found = ik.solve_goal(&kin, &goal, &params, &q0, Limits::Ignore);
-            if spherical {
+            if closed {
                 assert!(found.solutions.iter().any(|s| same_q(&robot, &s.q, &q, 1e-6)), "{file} {q:?}: {found:?}");
+                // Every branch: as many as the pose's closed form gives at the same pose.
+                let m = plain.fk(&q);
+                let pose =
+                    whole.solve_with(&kin, &nalgebra::Matrix4::from_fn(|i, j| m[i][j]), &params, &q, Limits::Ignore);
+                assert!(
+                    found.solutions.len() >= pose.solutions.len(),
+                    "{file} {q:?}: {found:?} vs the pose's {pose:?}"
+                );
             }
             assert!(!found.solutions.is_empty(), "{file} {q:?}: no solution");
             for s in &found.solutions {
@@ -266,6 +278,37 @@ fn the_generated_task_functions_agree_with_the_interpreter() {
             assert!(g.solutions().iter().any(|s| same_q(&robot, s, &q, tol)), "{q:?}: {g:?}");
             for s in g.solutions() {
                 assert!(miss(&goal, &plain.fk(s), 1.0) < 1e-9, "{s:?} off the goal");
+            }
+        }
+    }
+    // The UR5's position and direction: the pose completed about the axis, every branch.
+    let robot = Robot::from_file(root().join("robots/ur5.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let model = dhgen::Model::derive(&robot).unwrap_or_else(|e| panic!("{e}"));
+    let params = robot.defaults();
+    let plain = Plain::new(&robot, &params);
+    let [position_direction] = model.task_iks() else { panic!("one task in ur5.toml") };
+    assert!(position_direction.completion.is_some(), "{:?}", position_direction.method);
+    assert_eq!(position_direction.free_joints(), &generated::ur5::IK_POSITION_DIRECTION_FREE);
+    for q in configurations(&robot, 20, 0x7a5c_0007) {
+        let qa: [f64; 6] = q.clone().try_into().expect("six joints");
+        let m = plain.fk(&q);
+        // 6 decimals: within 1e-4 of q (near the elbow's stretch, q3 = -0.069 here, the rounding
+        // of 5e-7 moves the elbow by 1.5e-5); each solution on the rounded goal within 1e-9.
+        for (decimals, tol) in [(None, 1e-6), (Some(6), 1e-4)] {
+            let round = |v: [f64; 3]| v.map(|x| decimals.map_or(x, |d| (x * 10f64.powi(d)).round() / 10f64.powi(d)));
+            let (p, z) = (round(column(&m, 3)), round(column(&m, 2)));
+            let g = generated::ur5::ik_position_direction(&p, &z, &qa);
+            let goal = Goal::PositionDirection(p, Axis::Z, z);
+            let i = position_direction.solve_goal(model.kinematics(), &goal, &params, &q, Limits::Keep);
+            assert_eq!(g.len(), i.solutions.len(), "{q:?}: {g:?} vs {i:?}");
+            let interpreted: Vec<[f64; 6]> = i.solutions.iter().map(|s| s.q.clone().try_into().unwrap()).collect();
+            for (a, b) in sorted(g.solutions()).iter().zip(sorted(&interpreted)) {
+                assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-9), "{a:?} vs {b:?}");
+            }
+            assert!(g.solutions().iter().any(|s| same_q(&robot, s, &q, tol)), "{q:?}: {g:?}");
+            for s in g.solutions() {
+                assert!(miss(&goal, &plain.fk(s), 1.0) < 1e-9, "{s:?} off the goal");
+                assert_eq!(s[5], q[5], "q6 is q0's");
             }
         }
     }

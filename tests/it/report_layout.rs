@@ -2,7 +2,8 @@
 //! 4-decimal angles, values of 1e-32 for 0, joint 1's axis down in the base link, six frames
 //! at the wrist): names typeset as names, the snap table on the page, the arm drawn with the
 //! base's z up and its labels apart; compiled with pdflatex when it is on the PATH, no box
-//! overfull by more than 20pt (as `.ci/reports` requires of the generated reports).
+//! overfull by more than 20pt (as `.ci/reports` requires of the generated reports), with the
+//! reports of two vendor files as shipped (a Kinova Gen3, a Fanuc LR Mate 200iD).
 
 use dhgen::Robot;
 use dhgen::emit::latex::{Lang, report};
@@ -15,6 +16,41 @@ fn reports() -> Vec<(Lang, String)> {
         .expect("the fixture");
     let model = dhgen::Model::derive(&robot).expect("derived");
     [Lang::En, Lang::Fr].into_iter().map(|l| (l, report(&model, l))).collect()
+}
+
+/// The reports of the vendor files as shipped, at the default options: a Kinova Gen3
+/// (4-decimal angles, a sub-millimetre offset at the wrist), a Fanuc LR Mate 200iD (leaves
+/// `base` and `tool0`), with the fixture above; by name and language.
+fn vendor_reports() -> Vec<(String, Lang, String)> {
+    let mut out: Vec<(String, Lang, String)> =
+        reports().into_iter().map(|(l, tex)| (format!("underscores_{l:?}"), l, tex)).collect();
+    for file in ["gen3", "lrmate200id"] {
+        let robot =
+            Robot::open(root().join(format!("tests/urdf/{file}.urdf")), &UrdfOptions::new()).expect("the fixture");
+        let model = dhgen::Model::derive(&robot).expect("derived");
+        for l in [Lang::En, Lang::Fr] {
+            out.push((format!("{file}_{l:?}"), l, report(&model, l)));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_vendor_files_reports_name_their_names_and_the_offset_in_the_way() {
+    for (name, lang, tex) in vendor_reports() {
+        for bad in ["\\_}_", "\\_}^", "\\__"] {
+            assert!(!tex.contains(bad), "{name}: `{bad}`");
+        }
+        // The Gen3's 0.35 mm at joint 6 keeps its wrist from meeting: the inverse model says so,
+        // with the `--snap-length` that takes it as 0.
+        if name.starts_with("gen3") {
+            let said = match lang {
+                Lang::En => "$d_{6} = -0.0003501$ keeps axes 5, 6, 7 from meeting",
+                _ => "$d_{6} = -0.0003501$ empêche les axes 5, 6, 7 de se couper",
+            };
+            assert!(tex.contains(said) && tex.contains("\\texttt{--snap-length 5e-4}"), "{name}: {tex}");
+        }
+    }
 }
 
 /// The points the picture draws (`\fill (x,y) circle`), in drawing order: frame 0 first.
@@ -82,8 +118,7 @@ fn the_reports_compile_with_no_box_overfull_by_more_than_20pt() {
     }
     let dir = std::env::temp_dir().join(format!("dhgen-report-layout-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (lang, tex) in reports() {
-        let name = format!("underscores_{lang:?}");
+    for (name, _, tex) in vendor_reports() {
         std::fs::write(dir.join(format!("{name}.tex")), &tex).unwrap();
         let out = Command::new("pdflatex")
             .args(["-interaction=nonstopmode", "-halt-on-error", &format!("{name}.tex")])

@@ -201,21 +201,19 @@ pub(crate) fn ik(
         }
         let mut k = kin.clone();
         let chosen = (!given.is_empty()).then_some(given.as_slice());
-        let ik = dhgen::ik::Ik::derive_task(&mut k, &target_frame, frame.is_none(), task, chosen);
+        let mut ik = dhgen::ik::Ik::derive_task(&mut k, &target_frame, frame.is_none(), task, chosen);
         if !given.is_empty() && !ik.is_analytic() {
-            let why = match &ik.method {
-                dhgen::ik::Method::Numeric(why) => why.to_string(),
-                dhgen::ik::Method::Analytic(_) => "no closed form".into(),
-            };
-            return Err(arg_error(
-                format!(
-                    "--free {}: with it given, the other joints of {} have no closed form for the {} task ({why})",
+            // No closed form with them given: the numeric solver, those joints held.
+            if let dhgen::ik::Method::Numeric(why) = &ik.method {
+                eprintln!(
+                    "note: with {} given, the other joints of {} have no closed form for the {} task ({why}): solved numerically from --q0, {} held",
                     names(&given),
                     robot.name,
-                    task.name()
-                ),
-                Some("without --free, dhgen ik solves the task numerically from --q0".into()),
-            ));
+                    task.name(),
+                    names(&given)
+                );
+            }
+            ik.held = given.clone();
         }
         derived = (k, ik);
         (&derived.0, &derived.1)
@@ -257,20 +255,20 @@ pub(crate) fn ik(
             ));
         }
         let mut k = kin.clone();
-        let ik = dhgen::ik::Ik::derive_with(&mut k, &solver.frame, solver.world, &given);
+        let mut ik = dhgen::ik::Ik::derive_with(&mut k, &solver.frame, solver.world, &given);
         if ik.free_joints() != given.as_slice() {
-            let why = match &ik.method {
-                dhgen::ik::Method::Numeric(why) => why.to_string(),
-                dhgen::ik::Method::Analytic(_) => "no closed form".into(),
-            };
-            return Err(arg_error(
-                format!(
-                    "--free {}: with it given, the other joints of {} have neither a closed form nor an elimination ({why})",
+            // Neither a closed form nor an elimination with them given: the numeric solver,
+            // those joints held.
+            if let dhgen::ik::Method::Numeric(why) = &ik.method {
+                eprintln!(
+                    "note: with {} given, the other joints of {} have neither a closed form nor an elimination ({why}): solved numerically from --q0, {} held",
                     names(&given),
-                    robot.name
-                ),
-                Some("without --free, dhgen ik solves the pose numerically from --q0".into()),
-            ));
+                    robot.name,
+                    names(&given)
+                );
+            }
+            ik.elimination = None;
+            ik.held = given.clone();
         }
         derived = (k, ik);
         (&derived.0, &derived.1)

@@ -521,13 +521,23 @@ pub fn ik_summary(ik: &crate::ik::Ik, robot: &Robot) -> String {
 /// dhgen: ...)`; `None` without free joints.
 pub fn free_text(ik: &crate::ik::Ik, robot: &Robot) -> Option<String> {
     let crate::ik::Method::Analytic(a) = &ik.method else { return None };
+    if let Some(c) = &ik.completion {
+        let names: Vec<&str> = c.free.iter().map(|&i| robot.joints[i].name.as_str()).collect();
+        return Some(format!(
+            "the pose's closed form at the direction completed to a rotation ({} turns the frame about the axis), \
+             the joints the task leaves free ({}) searched outward from q0, at most {} solutions",
+            robot.joints[c.joint].name,
+            names.join(", "),
+            a.max_solutions()
+        ));
+    }
     if a.free.is_empty() {
         return None;
     }
     let names: Vec<&str> = a.free.iter().map(|&i| robot.joints[i].name.as_str()).collect();
     if ik.task.known().is_some() {
         return Some(format!(
-            "closed form with the joints the task leaves free ({}) given, from q0, at most {} solutions",
+            "closed form with the joints the task leaves free ({}) searched outward from q0, at most {} solutions",
             names.join(", "),
             a.max_solutions()
         ));
@@ -652,6 +662,20 @@ pub fn main_job(model: &Model) -> String {
         out.push('\n');
         out.push_str(&ik_text(robot, &kin.ctx, task));
     }
+    if model.tasks().contains(&crate::ik::Task::PositionYaw) {
+        let rows: Vec<String> = model
+            .yaw_home()
+            .iter()
+            .map(|r| r.iter().map(|x| format_number(*x)).collect::<Vec<_>>().join(", "))
+            .collect();
+        let _ = writeln!(
+            out,
+            "\nInverse model of the position and yaw task of frame {}: the pose with origin p and rotation Rz(yaw) R0, \
+             R0 = [{}] the frame's rotation at q = 0, solved by the inverse model above, every branch.",
+            robot.frame_title(&model.ik().frame),
+            rows.join("; ")
+        );
+    }
     grasp(model, &mut out);
     out.push_str(&dynamics_text(model));
     out
@@ -677,6 +701,23 @@ pub fn ik_text(robot: &Robot, ctx: &Ctx, ik: &crate::ik::Ik) -> String {
     let mut out = String::new();
     let given = if ik.world { "in the world" } else { "in frame 0" };
     let frame = robot.frame_title(&ik.frame);
+    if let (Some(c), Method::Analytic(a), crate::ik::Task::PositionDirection(axis)) =
+        (&ik.completion, &ik.method, ik.task)
+    {
+        let joint = &robot.joints[c.joint].name;
+        let _ = writeln!(
+            out,
+            "Inverse model of the {} task of frame {frame} (its origin and {} axis given {given}): {joint} turns the \
+             frame about that axis without moving its origin, so the direction completed to any rotation is a pose the \
+             arm reaches whenever it reaches the task; the pose's closed form above gives every branch there, at most {} \
+             solutions, and {joint} then takes its value from q0 (searched outward from it where that gives none within \
+             the limits).",
+            ik.task.name().replace('_', " and "),
+            axis.name(),
+            a.max_solutions()
+        );
+        return out;
+    }
     match &ik.method {
         Method::Numeric(why) if ik.elimination.is_some() => {
             let _ = writeln!(

@@ -461,6 +461,26 @@ pub struct Ik {
     /// What of the frame's pose this solves for ([`Ik::derive_task`]): [`Task::Pose`] but for a
     /// task's own derivation.
     pub task: Task,
+    /// A position and a direction solved as a pose ([`Completion`]), where a joint turns the
+    /// frame about that axis alone.
+    pub completion: Option<Completion>,
+    /// The joints a numeric solver keeps at their values in `q0`: those given (`dhgen ik
+    /// --free`) where neither a closed form nor an elimination is left in the others.
+    pub held: Vec<usize>,
+}
+
+/// How a position and a direction are solved where one joint turns the frame about the
+/// direction's axis without moving its origin (a wrist's roll about the tool's axis, an offset
+/// wrist's as a spherical one's): the direction completed to a rotation
+/// ([`runtime::ik_complete_pose`]) is a pose the arm reaches whenever it reaches the task (that
+/// joint absorbs the choice), so the pose's closed form ([`Ik::method`]) gives every branch, and
+/// that joint then takes its given value.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Completion {
+    /// The joint (0-based) that turns the frame about the axis.
+    pub joint: usize,
+    /// The joints the task leaves free: the pose's own and [`Completion::joint`], increasing.
+    pub free: Vec<usize>,
 }
 
 /// The general 6R inverse kinematics by Raghavan and Roth's elimination
@@ -735,6 +755,11 @@ pub fn free_choices(link: usize) -> Vec<Vec<usize>> {
 /// (`d6 = 0.00035 keeps axes 5, 6, 7 from meeting`). `None` when there is no such window, or one
 /// meets.
 pub fn pieper_obstacle(robot: &Robot, link: usize, free: &[usize]) -> Option<String> {
+    obstacle_sized(robot, link, free).map(|(_, text)| text)
+}
+
+/// [`pieper_obstacle`] with the sum of the lengths it names.
+fn obstacle_sized(robot: &Robot, link: usize, free: &[usize]) -> Option<(f64, String)> {
     use crate::robot::JointKind;
     if pieper(robot, link, free) {
         return None;
@@ -775,7 +800,7 @@ pub fn pieper_obstacle(robot: &Robot, link: usize, free: &[usize]) -> Option<Str
             best = Some((size, text));
         }
     }
-    best.map(|(_, t)| t)
+    best
 }
 
 /// Whether the joints `0..link` but `free`, all revolute, have three consecutive axes that meet
@@ -964,8 +989,13 @@ impl Ik {
                 }
             }
         }
-        let free = ik.elimination.as_ref().map_or_else(|| choices[0].clone(), |e| e.free.clone());
-        ik.obstacle = pieper_obstacle(&kin.robot, link, &free);
+        // What keeps the closed form away: the smallest lengths in the way over every choice
+        // (a vendor's sub-millimetre offset at the wrist, not the shoulder's real one).
+        ik.obstacle = choices
+            .iter()
+            .filter_map(|f| obstacle_sized(&kin.robot, link, f))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, text)| text);
         ik
     }
 
@@ -1019,6 +1049,8 @@ impl Ik {
                         elimination: None,
                         obstacle: None,
                         task: Task::Pose,
+                        completion: None,
+                        held: Vec::new(),
                     };
                     match ik.validate(kin) {
                         Ok(exact) => {
@@ -1037,8 +1069,18 @@ impl Ik {
             Method::Numeric(NoClosedForm::NotPieper) => pieper_obstacle(&kin.robot, link, free),
             _ => None,
         };
-        let mut ik =
-            Ik { frame: frame.clone(), world, link, target, method, elimination: None, obstacle, task: Task::Pose };
+        let mut ik = Ik {
+            frame: frame.clone(),
+            world,
+            link,
+            target,
+            method,
+            elimination: None,
+            obstacle,
+            task: Task::Pose,
+            completion: None,
+            held: Vec::new(),
+        };
         if matches!(ik.method, Method::Numeric(_)) {
             ik.elimination = Elimination::derive(kin, link, free);
         }
@@ -1080,6 +1122,8 @@ impl Ik {
             elimination: None,
             obstacle: None,
             task: Task::Position,
+            completion: None,
+            held: Vec::new(),
         };
         if ik.is_analytic() {
             match ik.validate(kin) {

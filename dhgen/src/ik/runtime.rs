@@ -103,6 +103,13 @@ pub fn ik_sincos_roots(x: IkFloat, y: IkFloat, w: IkFloat) -> Option<([IkRoot; 2
     Some(([(u1, s1, c1), (u2, s2, c2)], d < IK_NEAR * rho2))
 }
 
+/// Whether `x sin u + y cos u = w` says nothing of `u` (all three vanish: `0 = 0`, a pose
+/// where the unknown is free, as a wrist's first axis when the tool points along it): the
+/// unknown then takes its value in `q0`, as where a system degenerates.
+pub fn ik_says_nothing(x: IkFloat, y: IkFloat, w: IkFloat) -> bool {
+    x * x + y * y <= IK_TINY && w * w <= IK_TINY
+}
+
 /// The root `(u, sin u, cos u)` of the equations `x_i sin u + y_i cos u = w_i` (rows
 /// `[x_i, y_i, w_i]`, of length dimension `dims[i]`, divided by the arm's size `scale` to that
 /// power so that every row weighs alike), in least squares for `(sin u, cos u)`; `None` when
@@ -382,6 +389,7 @@ pub fn ik_levenberg_marquardt(
     let (g, rest) = rest.split_at_mut(n);
     let (dq, trial) = rest.split_at_mut(n);
     let trial = &mut trial[..n];
+    ik_hold(q, limits);
     let mut m = fk(q);
     let mut e = ik_twist(&m, target, scale);
     let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -391,6 +399,7 @@ pub fn ik_levenberg_marquardt(
             return true;
         }
         jacobian_end(q, j);
+        ik_hold_columns(j, limits);
         jtj.fill(0.0);
         g.fill(0.0);
         for r in 0..6 {
@@ -436,6 +445,28 @@ pub fn ik_levenberg_marquardt(
         }
     }
     ik_pose_error(&m, target, scale) <= converged
+}
+
+/// The joints whose limits are one value (held: a joint given to a numeric solver) set to it.
+pub fn ik_hold(q: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+    for (x, &(lo, hi)) in q.iter_mut().zip(limits) {
+        if lo == hi {
+            *x = lo;
+        }
+    }
+}
+
+/// The Jacobian's columns (`j`: rows of `limits.len()` entries) of the held joints zeroed: the
+/// steps leave them where they are, and the other joints move as the goal needs without them.
+pub fn ik_hold_columns(j: &mut [IkFloat], limits: &[(IkFloat, IkFloat)]) {
+    let n = limits.len();
+    for (c, &(lo, hi)) in limits.iter().enumerate() {
+        if lo == hi {
+            for row in j.chunks_exact_mut(n) {
+                row[c] = 0.0;
+            }
+        }
+    }
 }
 
 /// How far the pose `m` is from `t`: the distance between their origins (in the pose's unit)
@@ -585,6 +616,42 @@ pub fn ik_closest(
 /// (0: `x`, 1: `y`, 2: `z`) along a unit direction (`.1`), or both.
 pub type IkGoal = (Option<[IkFloat; 3]>, Option<(usize, [IkFloat; 3])>);
 
+/// A pose with its origin at `p` and its axis `axis` (0: `x`, 1: `y`, 2: `z`) along the unit
+/// direction `d`, the two other axes completing it to a rotation (the next axis from the base
+/// axis least aligned with `d`, taken perpendicular). The completion of a position and a
+/// direction where a joint turns the frame about that axis alone: any rotation about it is
+/// reached, that joint absorbing the choice.
+pub fn ik_complete_pose(p: &[IkFloat; 3], axis: usize, d: &[IkFloat; 3]) -> [[IkFloat; 4]; 4] {
+    let (a0, a1, a2) = (ik_abs(d[0]), ik_abs(d[1]), ik_abs(d[2]));
+    let k = if a0 <= a1 && a0 <= a2 {
+        0
+    } else if a1 <= a2 {
+        1
+    } else {
+        2
+    };
+    // u = e_k - (e_k . d) d, made a unit vector; v = d x u.
+    let mut u = [0.0; 3];
+    for r in 0..3 {
+        u[r] = -d[k] * d[r];
+    }
+    u[k] += 1.0;
+    let n = ik_sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    for x in u.iter_mut() {
+        *x /= n;
+    }
+    let v = [d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0]];
+    let mut m = [[0.0; 4]; 4];
+    for r in 0..3 {
+        m[r][axis] = d[r];
+        m[r][(axis + 1) % 3] = u[r];
+        m[r][(axis + 2) % 3] = v[r];
+        m[r][3] = p[r];
+    }
+    m[3][3] = 1.0;
+    m
+}
+
 /// How far the pose `m` is from the goal `g`: the distance between the origins (0 when `g`
 /// gives none) and the angle between the axis and the direction (radians; 0 when `g` gives none).
 pub fn ik_task_residual(g: &IkGoal, m: &[[IkFloat; 4]; 4]) -> (IkFloat, IkFloat) {
@@ -668,6 +735,7 @@ pub fn ik_task_lm(
         }
         e
     };
+    ik_hold(q, limits);
     let mut m = fk(q);
     let mut e = residual(&m);
     let mut cost: IkFloat = e.iter().map(|x| x * x).sum();
@@ -698,6 +766,7 @@ pub fn ik_task_lm(
                 };
             }
         }
+        ik_hold_columns(j, limits);
         jtj.fill(0.0);
         grad.fill(0.0);
         for r in 0..6 {

@@ -3,7 +3,9 @@
 //! candidate checked against the numeric chain and polished where rounding left it short; or
 //! the numeric solver. Then the joint limits.
 
-use super::runtime::{ik_orthonormalize, ik_quadratic_roots, ik_same, ik_sincos_roots, ik_sincos_system, ik_wrap};
+use super::runtime::{
+    ik_orthonormalize, ik_quadratic_roots, ik_same, ik_says_nothing, ik_sincos_roots, ik_sincos_system, ik_wrap,
+};
 use super::{Analytic, Ik, JointValue, Limits, Method, ORTHONORMAL, Residual, Solution, Solutions, Solve, TOLERANCE};
 use crate::kinematics::Kinematics;
 use crate::numeric::{Chain, levenberg_marquardt, pose_error};
@@ -78,7 +80,7 @@ impl Ik {
         // the joints allow.
         // The given free joints held at their values (the polish moves only the solved joints).
         let mut unbounded = vec![None; robot.dof()];
-        for &j in self.free_joints() {
+        for &j in self.own_free() {
             unbounded[j] = Some([q0[j], q0[j]]);
         }
         let accept = |out: &mut Solutions, q: Vec<f64>, branch: u32| {
@@ -137,6 +139,11 @@ impl Ik {
                 let budget = (super::RESTARTS, 200, super::RESTART_ITERATIONS, super::NUMERIC_MAX);
                 let mut seed = q0.to_vec();
                 let mut distinct: Vec<Vec<f64>> = Vec::new();
+                // The joints given to the numeric solver held at their values.
+                let mut bounds = bounds.clone();
+                for &j in &self.held {
+                    bounds[j] = Some([q0[j], q0[j]]);
+                }
                 super::runtime::ik_search(q0, (&flat, &revolute, scale), budget, &mut seed, |s, iterations| {
                     if let Some(q) = levenberg_marquardt(&fk, &jac, target, s, &bounds, scale, iterations)
                         && !distinct.iter().any(|d| ik_same(d, &q, &revolute, scale))
@@ -172,12 +179,22 @@ impl Ik {
     }
 
     /// The free joints, given values, of the closed form or of a 7R arm's elimination (empty for
-    /// six joints or fewer, or a numeric solver).
+    /// six joints or fewer, or a numeric solver), and for a task solved as a pose
+    /// ([`super::Completion`]) the joint that turns the frame about the axis.
     pub fn free_joints(&self) -> &[usize] {
+        match &self.completion {
+            Some(c) => &c.free,
+            None => self.own_free(),
+        }
+    }
+
+    /// The free joints of the pose's closed form or elimination (a task's
+    /// [`super::Completion`] adds the joint that turns the frame about the axis).
+    fn own_free(&self) -> &[usize] {
         match (&self.method, &self.elimination) {
             (Method::Analytic(a), _) => &a.free,
             (Method::Numeric(_), Some(e)) => &e.free,
-            (Method::Numeric(_), None) => &[],
+            (Method::Numeric(_), None) => &self.held,
         }
     }
 
@@ -303,7 +320,13 @@ impl Analytic {
             let free = || s.form.eval(&crate::sym::values(q0, params));
             match &s.solve {
                 Solve::SinCos { x, y, w, .. } => {
-                    ik_sincos_roots(ev(x), ev(y), ev(w)).map(|(r, _)| r.iter().map(|root| root.0).collect())
+                    let (x, y, w) = (ev(x), ev(y), ev(w));
+                    match ik_sincos_roots(x, y, w) {
+                        Some((r, _)) => Some(r.iter().map(|root| root.0).collect()),
+                        // `0 = 0`: the unknown is free, at its value in q0 (both roots).
+                        None if ik_says_nothing(x, y, w) => Some(vec![free(); 2]),
+                        None => None,
+                    }
                 }
                 Solve::SinCosSystem { eqs } => {
                     let rows: Vec<[f64; 3]> = eqs.iter().map(|e| [ev(&e.x), ev(&e.y), ev(&e.w)]).collect();

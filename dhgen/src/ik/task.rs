@@ -15,10 +15,11 @@
 //! ([`runtime::ik_task_lm`]).
 
 use super::runtime::{self, IkGoal};
-use super::{Ik, JointValue, Limits, Method, Residual, Solutions, TOLERANCE};
+use super::{Completion, Ik, JointValue, Limits, Method, Residual, Solutions, TOLERANCE};
 use crate::kinematics::Kinematics;
 use crate::numeric::Chain;
 use crate::robot::FrameRef;
+use crate::robot::JointKind;
 use nalgebra::{Matrix4, Vector3};
 
 /// An axis of a frame.
@@ -195,12 +196,22 @@ impl Ik {
             ik.task = task;
             ik
         };
-        if let Some(f) = free {
-            return derive(kin, f);
-        }
         // The joints that move neither the origin nor the axis the task gives (a wrist's roll
         // about the tool's axis) are free whatever the count says; the others are chosen.
         let idle = idle_joints(kin, frame, task, link);
+        if let Some(f) = free {
+            let ik = derive(kin, f);
+            if ik.is_analytic() {
+                return ik;
+            }
+            let mut f = f.to_vec();
+            f.sort_unstable();
+            f.dedup();
+            return match Ik::derive_completion(kin, frame, world, task, &idle) {
+                Some(c) if c.free_joints() == f.as_slice() => c,
+                _ => ik,
+            };
+        }
         let movers: Vec<usize> = (0..link).filter(|i| !idle.contains(i)).collect();
         let left = link.saturating_sub(task.dof()).saturating_sub(idle.len());
         let mut first = None;
@@ -213,12 +224,40 @@ impl Ik {
             }
             first.get_or_insert(ik);
         }
+        if let Some(c) = Ik::derive_completion(kin, frame, world, task, &idle) {
+            return c;
+        }
         let mut ik = first.unwrap_or_else(|| derive(kin, &[]));
         // No closed form: the numeric solver moves every joint from q0.
         if let Method::Numeric(_) = ik.method {
             ik.elimination = None;
         }
         ik
+    }
+
+    /// A position and a direction solved as the pose ([`Completion`]): where a revolute joint
+    /// among `idle` (the one nearest the tip) turns the frame about the task's axis and the pose
+    /// has a closed form that does not take that joint as given.
+    fn derive_completion(
+        kin: &mut Kinematics,
+        frame: &FrameRef,
+        world: bool,
+        task: Task,
+        idle: &[usize],
+    ) -> Option<Ik> {
+        let Task::PositionDirection(_) = task else { return None };
+        let &joint = idle.iter().rev().find(|&&j| kin.robot.joints[j].kind == JointKind::Revolute)?;
+        let mut ik = Ik::derive_for(kin, frame, world);
+        let Method::Analytic(a) = &ik.method else { return None };
+        if a.free.contains(&joint) {
+            return None;
+        }
+        let mut free = a.free.clone();
+        free.push(joint);
+        free.sort_unstable();
+        ik.task = task;
+        ik.completion = Some(Completion { joint, free });
+        Some(ik)
     }
 
     /// Every solution of `goal` ([`Goal`]), with the parameters `params` (the file's order): the
@@ -283,6 +322,20 @@ impl Ik {
             let r = residual(&q);
             super::solve::keep_solution(out, q, branch, r, (&revolute, &flat, scale));
         };
+        if let Some(c) = &self.completion {
+            // The pose the direction completes to, every branch without the limits; then the
+            // joint that turns the frame about the axis at its given value, and the limits.
+            let (Some(p), Some((axis, d))) = g else { return out };
+            let pose = runtime::ik_complete_pose(&p, axis, &d);
+            let full = self.solve_with(kin, &Matrix4::from_fn(|i, j| pose[i][j]), params, q0, Limits::Ignore);
+            for s in full.solutions {
+                let mut q = s.q;
+                q[c.joint] = q0[c.joint];
+                keep(&mut out, q, s.branch);
+            }
+            super::solve::nearest_first(&mut out.solutions, q0);
+            return out;
+        }
         let mut polish = |q: &mut Vec<f64>, limits: &[(f64, f64)], iterations: usize| {
             runtime::ik_task_lm(&g, q, fk, jacobian_end, limits, (scale, 1e-12, iterations), &mut work)
         };
@@ -305,9 +358,14 @@ impl Ik {
             Method::Numeric(_) => {
                 let budget = (super::RESTARTS, 200, super::RESTART_ITERATIONS, 1);
                 let mut seed = q0.to_vec();
+                // The joints given to the numeric solver held at their values.
+                let mut bounded = flat.clone();
+                for &j in &self.held {
+                    bounded[j] = (q0[j], q0[j]);
+                }
                 runtime::ik_search(q0, (&flat, &revolute, scale), budget, &mut seed, |s, iterations| {
                     let mut q = s.to_vec();
-                    let found = polish(&mut q, &flat, iterations);
+                    let found = polish(&mut q, &bounded, iterations);
                     if found {
                         keep(&mut out, q, 0);
                     }

@@ -1030,6 +1030,34 @@ fn ik_free_messages_are_true() {
     );
 }
 
+/// `--free` takes any joint: where the others have neither a closed form nor an elimination with
+/// it given (the Panda with q5 given), a note says so and the numeric solver runs from `--q0`
+/// with it held: the pose's joint vector is found, q5 exactly at its value.
+#[test]
+fn ik_free_takes_any_joint_with_the_numeric_solver_where_no_closed_form_is_left() {
+    let q = [0.3, -0.5, 0.2, -1.9, 0.1, 1.6, 0.4];
+    let qs: Vec<String> = q.iter().map(f64::to_string).collect();
+    let m = run_json(&["fk", "robots/panda.toml", "--q", &qs.join(","), "--json"]);
+    let pose: Vec<String> =
+        (0..3).flat_map(|i| (0..4).map(move |j| (i, j))).map(|(i, j)| m["matrix"][i][j].to_string()).collect();
+    let seed: Vec<String> = q.iter().map(|x| (x - 0.1).to_string()).collect();
+    let args = ["ik", "robots/panda.toml", "--pose", &pose.join(","), "--free", "q5=0.1", "--q0", &seed.join(",")];
+    let o = dhgen(&[&args[..], &["--json"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o)
+            .contains("note: with q5 given, the other joints of panda have neither a closed form nor an elimination"),
+        "{}",
+        stderr(&o)
+    );
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
+    assert_eq!(v["method"], "numeric", "{v}");
+    assert_eq!(v["free"][0]["joint"], "q5", "{v}");
+    let sols = json_solutions(&v, 7);
+    assert!(sols.iter().any(|s| s.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-7)), "{v}");
+    assert!(sols.iter().all(|s| s[4] == 0.1), "q5 held: {v}");
+}
+
 /// A Kinova Gen3 whose sixth offset is not zero (d6 = 0.35 mm, as a shipped file has it): its
 /// file's `[ik] free = ["joint_3"]` is honoured by the elimination, `--free joint_3` gives every
 /// solution there, and `show` says which IK the arm gets and the offset that rules out the
@@ -1100,7 +1128,8 @@ fn rounded_angles_of_a_robot_file_are_exact() {
     assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
     insta::assert_snapshot!("rounded_angles", err);
-    assert_eq!(err.matches("rounded to the digits written").count(), 2, "{err}");
+    assert_eq!(err.matches("rounded to the digits written").count(), 3, "{err}");
+    assert!(err.contains("`tool`: `rpy` pitch: `1.0472` is taken as pi/3"), "{err}");
     // True: the table reads -pi/2 and pi where the warnings say, and keeps the others.
     let out = stdout(&o);
     let row =
@@ -1112,6 +1141,24 @@ fn rounded_angles_of_a_robot_file_are_exact() {
     let t12 = block("T12 =", "T23 =");
     assert!(!t12.contains("1.5708") && !t12.contains("cos(") && t12.contains("-c2"), "{t12}");
     assert!(block("T34 =", "T04").contains("1.5708"), "{out}");
+    // The tool's rotation in exact entries: sin(pi/3) = sqrt(3)/2, no cos(1.0472).
+    assert!(!out.contains("1.0472") && out.contains("sqrt(3)"), "{out}");
+    // `--snap 0` keeps every number as written, without a warning; another tolerance is refused.
+    let o = dhgen(&["show", file, "--snap", "0"]);
+    assert!(o.status.success() && !stderr(&o).contains("rounded to the digits written"), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("1.0472") && block_of(&stdout(&o), "T12 =", "T23 =").contains("1.5708"),
+        "{}",
+        stdout(&o)
+    );
+    let o = dhgen(&["show", file, "--snap", "1e-5"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("a robot file takes 0 only"), "{}", stderr(&o));
+}
+
+/// The text of `out` between `from` and `to`.
+fn block_of(out: &str, from: &str, to: &str) -> String {
+    out.split(from).nth(1).and_then(|b| b.split(to).next()).unwrap_or_default().to_string()
 }
 
 /// What `show` says of vendor files as shipped, each line checked true: the tip `tool0` by

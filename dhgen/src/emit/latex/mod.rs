@@ -296,6 +296,10 @@ pub fn report(model: &Model, lang: Lang) -> String {
     for task in model.task_iks() {
         inverse.push_str(&inverse_model(robot, &kin.ctx, task, None, w));
     }
+    if model.tasks().contains(&crate::ik::Task::PositionYaw) {
+        let rows: Vec<String> = model.yaw_home().iter().map(|r| r.map(written).join(" & ")).collect();
+        inverse.push_str(&(w.ik_yaw)(&format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", rows.join(" \\\\ "))));
+    }
     ctx.push(("ik", inverse));
     // 9. The dynamic model.
     ctx.push(("dynamics", model.dynamics().map_or_else(String::new, |dm| dynamics(robot, &kin.ctx, dm, w))));

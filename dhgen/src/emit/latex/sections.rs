@@ -177,6 +177,12 @@ pub(super) fn inverse_model(
     w: &Words,
 ) -> String {
     use crate::ik::{JointValue, Method, Solve, Textbook};
+    if let (Some(c), Method::Analytic(a), crate::ik::Task::PositionDirection(axis)) =
+        (&ik.completion, &ik.method, ik.task)
+    {
+        let task = format!("\\texttt{{{}}}", escape(ik.task.name()));
+        return (w.ik_completed)(&task, axis.name(), &math_name(&robot.joints[c.joint].name), a.max_solutions());
+    }
     let mut out = match ik.task.known() {
         None => format!("\\section{{{}}}\n", w.ik),
         Some(known) => {
@@ -188,13 +194,31 @@ pub(super) fn inverse_model(
             (w.ik_task)(&format!("\\texttt{{{}}}", escape(ik.task.name())), &entries.join(", "))
         }
     };
+    // The sub-millimetre lengths of a vendor file that keep a closed form away, and the
+    // `--snap-length` that takes them as 0.
+    let near_misses = || -> String {
+        let mut text = String::new();
+        for m in robot.urdf.iter().flat_map(|u| &u.near_misses) {
+            let lengths: Vec<String> =
+                m.lengths.iter().map(|(n, v)| format!("${} = {}$", math_name(n), super::written(*v))).collect();
+            let [i, j, k] = m.axes;
+            let _ = writeln!(
+                text,
+                "\n{}",
+                (w.ik_near_miss)(&lengths.join(", "), m.lengths.len(), [i, j, k], &format!("{:e}", m.snap_length))
+            );
+        }
+        text
+    };
     let a = match &ik.method {
         Method::Numeric(why) if ik.elimination.is_some() => {
             let _ = writeln!(out, "{} ({}).\n\n{}", w.ik_elimination[0], escape(&(w.ik_why)(why)), w.ik_elimination[1]);
+            out.push_str(&near_misses());
             return out;
         }
         Method::Numeric(why) => {
             let _ = writeln!(out, "{} {}.", w.ik_numeric, escape(&(w.ik_why)(why)));
+            out.push_str(&near_misses());
             return out;
         }
         Method::Analytic(a) => a,

@@ -81,6 +81,15 @@ pub(super) struct Words {
     /// A task's inverse model (`[ik] tasks`): its title (the task's name, the entries it gives,
     /// math), and the sentence on its equations.
     pub(super) ik_task: fn(&str, &str) -> String,
+    /// A vendor file's sub-millimetre lengths that keep three axes from meeting (math, each
+    /// `$d_{6} = ...$`), how many, the axes, the `--snap-length` that takes them as 0.
+    pub(super) ik_near_miss: fn(&str, usize, [usize; 3], &str) -> String,
+    /// The position-and-yaw task, solved as a pose: its subsection, given the frame's rotation
+    /// at `q = 0` (math, a matrix).
+    pub(super) ik_yaw: fn(&str) -> String,
+    /// A position and a direction solved as the pose (`ik::Completion`): the task, the axis,
+    /// the joint that turns the frame about it, the most solutions.
+    pub(super) ik_completed: fn(&str, &str, &str, usize) -> String,
     /// "The frame is" (before the frame's name, for a task).
     pub(super) ik_task_frame: &'static str,
     pub(super) ik_numeric: &'static str,
@@ -186,6 +195,22 @@ pub(super) const EN: Words = Words {
     ik: "The inverse model",
     legend_where: "where",
     ik_task_frame: "The frame is",
+    ik_yaw: |r0| {
+        format!(
+            "\\subsection{{The \\texttt{{position\\_yaw}} task}}\nThe origin $p$ and a yaw $\\psi$ about the base's $z$ axis are given. The target is the pose $U = \\begin{{pmatrix}} R_z(\\psi)\\,R_0 & p \\\\ 0 & 1 \\end{{pmatrix}}$, where $R_0 = {r0}$ is the frame's rotation at $q = 0$; the inverse model above solves it, every branch.\n"
+        )
+    },
+    ik_near_miss: |lengths, n, [i, j, k], snap| {
+        let (verb, it) = if n == 1 { ("keeps", "it") } else { ("keep", "them") };
+        format!(
+            "In the file as written, {lengths} {verb} axes {i}, {j}, {k} from meeting in a point, and with them a closed form away: \\texttt{{--snap-length {snap}}} takes {it} as 0."
+        )
+    },
+    ik_completed: |task, axis, joint, n| {
+        format!(
+            "\\subsection{{The {task} task}}\nOnly the origin $p$ and the ${axis}$ axis of the target are given. The joint ${joint}$ turns the frame about that axis without moving its origin, so the direction completed to any rotation (the two other axes taken perpendicular to it) is a pose the arm reaches whenever it reaches the task. The inverse model of the pose above gives every branch there, at most {n} solutions; ${joint}$ then takes its given value.\n"
+        )
+    },
     ik_task: |task, entries| {
         format!(
             "\\subsection{{The {task} task}}\nOnly ${entries}$ of the target $U$ are given. The equations are those whose target side holds only them, with the frame's offset from its link on the other side; the joints the task leaves free are given values, and each candidate is checked against the forward model.\n"
@@ -229,7 +254,7 @@ pub(super) const EN: Words = Words {
     },
     ik_task_free_joints: |joints| {
         format!(
-            "The task fixes fewer quantities than the arm has joints: the joints it leaves free, {joints}, are given values (the generated function takes them from its \\texttt{{q0}}), known quantities of the derivation like the parameters, and the other joints are solved in closed form, every branch. dhgen chose them from the tip: the first whose other joints have a closed form."
+            "The task fixes fewer quantities than the arm has joints: the joints it leaves free, {joints}, are given values (the generated function searches them outward from their values in its \\texttt{{q0}} until the closed form gives a solution within the limits), known quantities of the derivation like the parameters, and the other joints are solved in closed form, every branch. dhgen chose them from the tip: the first whose other joints have a closed form."
         )
     },
 };
@@ -308,6 +333,22 @@ pub(super) const FR: Words = Words {
     ik: "Le modèle géométrique inverse (MGI)",
     legend_where: "où",
     ik_task_frame: "Le repère est",
+    ik_yaw: |r0| {
+        format!(
+            "\\subsection{{La tâche \\texttt{{position\\_yaw}}}}\nL'origine $p$ et un lacet $\\psi$ autour de l'axe $z$ de la base sont donnés. La situation visée est $U = \\begin{{pmatrix}} R_z(\\psi)\\,R_0 & p \\\\ 0 & 1 \\end{{pmatrix}}$, où $R_0 = {r0}$ est la rotation du repère en $q = 0$ ; le MGI ci-dessus la résout, toutes les branches.\n"
+        )
+    },
+    ik_near_miss: |lengths, n, [i, j, k], snap| {
+        let (verb, it) = if n == 1 { ("empêche", "l'annule") } else { ("empêchent", "les annule") };
+        format!(
+            "Dans le fichier tel qu'il est écrit, {lengths} {verb} les axes {i}, {j}, {k} de se couper en un point, et avec eux une forme close : \\texttt{{--snap-length {snap}}} {it}."
+        )
+    },
+    ik_completed: |task, axis, joint, n| {
+        format!(
+            "\\subsection{{La tâche {task}}}\nSeuls l'origine $p$ et l'axe ${axis}$ de la cible sont donnés. L'articulation ${joint}$ tourne le repère autour de cet axe sans déplacer son origine : la direction complétée en une rotation quelconque (les deux autres axes pris perpendiculaires) est une situation que le bras atteint dès qu'il atteint la tâche. Le MGI de la situation ci-dessus en donne toutes les branches, au plus {n} solutions ; ${joint}$ prend ensuite sa valeur donnée.\n"
+        )
+    },
     ik_task: |task, entries| {
         format!(
             "\\subsection{{La tâche {task}}}\nSeuls ${entries}$ de la situation visée $U$ sont donnés. Les équations sont celles dont le membre de la cible ne contient qu'eux, le décalage du repère sur son corps passant de l'autre côté ; les articulations que la tâche laisse libres reçoivent des valeurs, et chaque candidat est vérifié sur le modèle direct.\n"
@@ -381,7 +422,7 @@ pub(super) const FR: Words = Words {
     },
     ik_task_free_joints: |joints| {
         format!(
-            "La tâche fixe moins de grandeurs que le robot n'a d'articulations : celles qu'elle laisse libres, {joints}, reçoivent des valeurs données (la fonction générée les prend dans son \\texttt{{q0}}), grandeurs connues de la dérivation comme les paramètres, et les autres articulations sont résolues en forme close, toutes les branches. dhgen les a choisies depuis l'extrémité : les premières dont les autres articulations ont une forme close."
+            "La tâche fixe moins de grandeurs que le robot n'a d'articulations : celles qu'elle laisse libres, {joints}, reçoivent des valeurs données (la fonction générée les cherche autour de leurs valeurs dans son \\texttt{{q0}}, jusqu'à ce que la forme close donne une solution dans les butées), grandeurs connues de la dérivation comme les paramètres, et les autres articulations sont résolues en forme close, toutes les branches. dhgen les a choisies depuis l'extrémité : les premières dont les autres articulations ont une forme close."
         )
     },
 };

@@ -909,7 +909,20 @@ fn signed(opts: &RustOptions, x: f64) -> TokenStream {
 
 /// Every root solver and its prelude, for a file of helpers that modules share.
 pub(super) fn all_helpers(opts: &RustOptions) -> TokenStream {
-    let all = ["roots", "pair", "quadratic", "wrap", "restarts", "free", "turns", "closest", "task"];
+    let all = [
+        "roots",
+        "pair",
+        "quadratic",
+        "wrap",
+        "restarts",
+        "free",
+        "turns",
+        "closest",
+        "task",
+        "task_lm",
+        "complete",
+        "says_nothing",
+    ];
     helpers(opts, &all.into_iter().collect())
 }
 
@@ -985,6 +998,7 @@ fn support_items(opts: &RustOptions, used: &BTreeSet<&'static str>, numeric: boo
     ];
     let wanted: Vec<&str> = [
         ("roots", "ik_sincos_roots"),
+        ("says_nothing", "ik_says_nothing"),
         ("pair", "ik_sincos_system"),
         ("quadratic", "ik_quadratic_roots"),
         ("wrap", "ik_wrap"),
@@ -1015,10 +1029,13 @@ fn support_items(opts: &RustOptions, used: &BTreeSet<&'static str>, numeric: boo
         ("closest", "ik_closest"),
         ("closest", "ik_closest_work"),
         ("task", "IkGoal"),
+        ("complete", "ik_complete_pose"),
         ("task", "ik_task_residual"),
-        ("task", "ik_task_error"),
-        ("task", "ik_task_work"),
-        ("task", "ik_task_lm"),
+        ("task_lm", "ik_task_error"),
+        ("task_lm", "ik_task_work"),
+        ("task_lm", "ik_task_lm"),
+        ("task_lm", "ik_hold"),
+        ("task_lm", "ik_hold_columns"),
         ("fits", "ik_fits"),
         ("fits", "ik_into_bound"),
         ("fits", "ik_wrap"),
@@ -1040,6 +1057,8 @@ fn support_items(opts: &RustOptions, used: &BTreeSet<&'static str>, numeric: boo
             "ik_solve",
             "ik_work",
             "ik_levenberg_marquardt",
+            "ik_hold",
+            "ik_hold_columns",
             "ik_same",
             "ik_bound",
             "ik_bounds",
@@ -1365,6 +1384,28 @@ fn steps(
             let f = if a.exact { quote!(#flag) } else { quote!(_) };
             scope.used.insert(if matches!(s.solve, Solve::SinCos { .. }) { "roots" } else { "quadratic" });
             let call = match &s.solve {
+                // Where x or y is a constant other than 0 the equation always says something;
+                // elsewhere `0 = 0` (a free unknown at a singular pose) takes q0's value.
+                Solve::SinCos { .. }
+                    if !polys[..2]
+                        .iter()
+                        .any(|p| p.as_constant().is_some_and(|c| crate::sym::num::to_f64(&c) != 0.0)) =>
+                {
+                    let [x, y, w] = [&args[0], &args[1], &args[2]];
+                    for (t, _) in s.form.terms() {
+                        if let crate::sym::AngleTerm::Var(Var::Joint(i)) = t {
+                            scope.q0.insert(*i);
+                        }
+                    }
+                    let fallback = angle_tokens(kin, opts, &scope.spelling, &s.form);
+                    scope.used.insert("says_nothing");
+                    quote!(ik_sincos_roots(#x, #y, #w).or_else(|| {
+                        ik_says_nothing(#x, #y, #w).then(|| {
+                            let r = ik_angle(#fallback);
+                            ([r, r], true)
+                        })
+                    }))
+                }
                 Solve::SinCos { .. } => {
                     let [x, y, w] = [&args[0], &args[1], &args[2]];
                     quote!(ik_sincos_roots(#x, #y, #w))

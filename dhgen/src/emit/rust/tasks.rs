@@ -34,6 +34,10 @@ pub(super) fn task_entries(
     let partial: Vec<&Ik> = model.task_iks().iter().collect();
     if !partial.is_empty() {
         used.insert("task");
+    }
+    // The numeric polish of the task's equations, but for a task solved as the pose.
+    if partial.iter().any(|ik| ik.completion.is_none()) {
+        used.insert("task_lm");
         out.extend(quote! {
             /// The runtime's `ik_task_lm` from `q` (as `dhgen ik` runs it): the goal's equations,
             /// each joint within `limits` (a joint held at a value has both at it).
@@ -108,6 +112,69 @@ pub(super) fn task_entries(
             _ => unreachable!("tasks of some entries"),
         };
         let (body, how, task_max) = match &ik.method {
+            Method::Analytic(a) if let Some(c) = &ik.completion => {
+                // The pose the direction completes to, every branch of its closed form kept
+                // without the limits; then the joint that turns the frame about the axis at its
+                // value in q0, and the limits.
+                used.insert("complete");
+                let Task::PositionDirection(axis) = task else {
+                    unreachable!("a completion is of a position and a direction")
+                };
+                let axis = Literal::usize_unsuffixed(axis.index());
+                let joint = Literal::usize_unsuffixed(c.joint);
+                let pose_accept = format_ident!("ik_accept_{name}_pose");
+                let body = analytic_body(kin, a, opts, used, &pose_accept, false);
+                let own: Vec<TokenStream> = a
+                    .free
+                    .iter()
+                    .map(|&i| {
+                        let i = Literal::usize_unsuffixed(i);
+                        quote!(q0[#i])
+                    })
+                    .collect();
+                let free_binding = if own.is_empty() { quote!() } else { quote!(let free = &[#(#own),*];) };
+                let body = quote! {
+                    #unit
+                    let target = &ik_complete_pose(position, #axis, &d);
+                    #free_binding
+                    let full = { #body };
+                    let goal: IkGoal = (Some(*position), Some((#axis, d)));
+                    let mut out = IkSolutions::EMPTY;
+                    for k in 0..full.len {
+                        let mut q = full.q[k];
+                        q[#joint] = q0[#joint];
+                        let residual = ik_task_residual(&goal, &#fk_call);
+                        ik_keep(&mut out, q, full.branch[k], residual);
+                    }
+                    ik_nearest_first(&mut out, q0);
+                    out
+                };
+                out.extend(quote! {
+                    /// Keeps `q` if it reproduces the completed pose `target` (when `check`ed;
+                    /// after polishing, if rounding left it short), whatever the limits.
+                    #[inline(always)]
+                    fn #pose_accept(out: &mut IkSolutions, q: [#ty; DOF], branch: u8, check: bool, target: &[[#ty; 4]; 4] #pdecl) {
+                        let mut q = q;
+                        if check && ik_pose_error(&#fk_call, target, IK_SCALE) > IK_TOLERANCE {
+                            match ik_refine(target, &q #pass, 30) {
+                                Some(r) => q = r,
+                                None => return,
+                            }
+                        }
+                        if out.len < IK_MAX {
+                            out.q[out.len] = q;
+                            out.branch[out.len] = branch;
+                            out.len += 1;
+                        }
+                    }
+                });
+                let how = format!(
+                    " `\"analytic\"`: every branch of the pose's closed form (`ik`) at the direction completed to a rotation (`ik_complete_pose`; `{}` turns the frame about the axis and absorbs the choice), at most {} solutions, each checked against `fk`.",
+                    robot.joints[c.joint].name,
+                    a.max_solutions()
+                );
+                (body, how, a.max_solutions())
+            }
             Method::Analytic(a) => {
                 let body = analytic_body(kin, a, opts, used, &accept, false);
                 // The target's entries the closed form reads: the task's; the others are NaN.
@@ -174,13 +241,49 @@ pub(super) fn task_entries(
             }
         };
         max = max.max(task_max);
+        // A closed form with free joints searches them outward from q0, as `dhgen ik` does
+        // (`Ik::solve_goal_search`): the body is the closed form at given values.
+        let search = ik.is_analytic() && !free.is_empty();
         let free_doc = if free.is_empty() {
             " The task leaves no joint free; `q0` seeds the numeric solver.".to_string()
         } else {
             format!(
-                " The joints the task leaves free ({}, [`{free_const}`]) take their values in `q0`.",
-                free_names.join(", ")
+                " The joints the task leaves free ({}, [`{free_const}`]) are searched outward from their values in `q0` (moved into the limits): steps of the limits' span divided by {sweep} (2π for a revolute joint without limits), `q0`'s value, then one step above, one below, two above..., at most {} closed forms; every solution at the first values that give one within the limits, nearest to those values first.",
+                free_names.join(", "),
+                2 * crate::ik::SWEEP + 1,
+                sweep = crate::ik::SWEEP,
             )
+        };
+        let arg_names: Vec<TokenStream> = match task {
+            Task::Position => vec![quote!(position)],
+            Task::Direction(_) => vec![quote!(direction)],
+            _ => vec![quote!(position), quote!(direction)],
+        };
+        let body = if search {
+            used.insert("free");
+            let at = format_ident!("ik_{name}_at");
+            let sweep = Literal::usize_unsuffixed(crate::ik::SWEEP);
+            out.extend(quote! {
+                /// The task's closed form with the joints it leaves free at their values in `q0`.
+                fn #at(#(#args,)* q0: &[#ty; DOF] #pdecl) -> IkSolutions {
+                    #body
+                }
+            });
+            quote! {
+                let mut out = IkSolutions::EMPTY;
+                let mut values = [0.0; #nfree];
+                ik_free_search(q0, &#free_const, (&LIMITS, &IK_REVOLUTE, IK_SCALE), #sweep, &mut values, |v| {
+                    let mut at = *q0;
+                    for (&j, x) in #free_const.iter().zip(v) {
+                        at[j] = *x;
+                    }
+                    out = #at(#(#arg_names,)* &at #pass);
+                    !out.is_empty()
+                });
+                out
+            }
+        } else {
+            body
         };
         let doc = format!(
             " Inverse kinematics of the `{name}` task: every joint vector whose `fk` {what}, within `IK_TOLERANCE`. No allocation."
@@ -188,7 +291,7 @@ pub(super) fn task_entries(
         let with_doc =
             if opts.fold_params { quote!() } else { quote!(#[doc = ""] #[doc = " With the given parameters."]) };
         out.extend(quote! {
-            /// The joints (0-based) the task's closed form takes from `q0`.
+            /// The joints (0-based) the task leaves free, searched outward from their values in `q0`.
             pub const #free_const: [usize; #nfree] = [#(#indices),*];
 
             #[doc = #doc]
@@ -200,7 +303,10 @@ pub(super) fn task_entries(
             pub fn #func(#(#args,)* q0: &[#ty; DOF] #pdecl) -> IkSolutions {
                 #body
             }
-
+        });
+        // A completion's candidates are the pose's, kept by its own accept.
+        if ik.completion.is_none() {
+            out.extend(quote! {
             /// Keeps `q` if it is on the goal the target's entries give (polished, the free joints
             /// held, where rounding left it short).
             #[inline(always)]
@@ -221,14 +327,11 @@ pub(super) fn task_entries(
                 let residual = ik_task_residual(&goal, &#fk_call);
                 ik_keep(out, q, branch, residual);
             }
-        });
+            });
+        }
         if !opts.fold_params {
             let plain = format_ident!("ik_{name}");
-            let names: Vec<TokenStream> = match task {
-                Task::Position => vec![quote!(position)],
-                Task::Direction(_) => vec![quote!(direction)],
-                _ => vec![quote!(position), quote!(direction)],
-            };
+            let names = &arg_names;
             let doc2 = format!(" [`{func}`] at the default parameters.");
             out.extend(quote! {
                 #[doc = #doc2]
@@ -240,25 +343,34 @@ pub(super) fn task_entries(
         }
     }
     if model.tasks().contains(&Task::PositionYaw) {
-        let (func, call) = if opts.fold_params {
-            (format_ident!("ik_position_yaw"), quote!(ik(&target, q0)))
+        // The rotation at q = 0: the constant at the default parameters, else at `p`'s.
+        let (func, call, home_of) = if opts.fold_params {
+            (format_ident!("ik_position_yaw"), quote!(ik(&target, q0)), quote!(let h = IK_YAW_HOME;))
         } else {
-            (format_ident!("ik_position_yaw_with"), quote!(ik_with(&target, q0, p)))
+            (
+                format_ident!("ik_position_yaw_with"),
+                quote!(ik_with(&target, q0, p)),
+                quote! {
+                    let m = fk_with(&[0.0; DOF], p);
+                    let h = [[m[0][0], m[0][1], m[0][2]], [m[1][0], m[1][1], m[1][2]], [m[2][0], m[2][1], m[2][2]]];
+                },
+            )
         };
         used.insert("pair");
         let home = model.yaw_home();
         let h: Vec<TokenStream> = home.iter().flatten().map(|&x| opts.float(x)).collect();
         let (h0, h1, h2) = (&h[0..3], &h[3..6], &h[6..9]);
         out.extend(quote! {
-            /// The frame's rotation at `q = 0`, which `ik_position_yaw` turns about the base's `z`.
+            /// The frame's rotation at `q = 0` (at the default parameters), which `ik_position_yaw`
+            /// turns about the base's `z`.
             pub const IK_YAW_HOME: [[#ty; 3]; 3] = [[#(#h0),*], [#(#h1),*], [#(#h2),*]];
 
             /// Inverse kinematics of the `position_yaw` task: the frame's origin at `position`, its
-            /// rotation `Rz(yaw)` times its rotation at `q = 0` ([`IK_YAW_HOME`]); the pose's
-            /// [`ik`]. No allocation.
+            /// rotation `Rz(yaw)` times its rotation at `q = 0` (with the parameters given;
+            /// [`IK_YAW_HOME`] at the default ones); the pose's [`ik`]. No allocation.
             pub fn #func(position: &[#ty; 3], yaw: #ty, q0: &[#ty; DOF] #pdecl) -> IkSolutions {
                 let (s, c) = ik_sin_cos(yaw);
-                let h = IK_YAW_HOME;
+                #home_of
                 let mut target = [[0.0; 4]; 4];
                 for j in 0..3 {
                     target[0][j] = c * h[0][j] - s * h[1][j];

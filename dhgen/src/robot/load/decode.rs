@@ -801,10 +801,14 @@ impl Loader<'_> {
                     Some(x) => self.formulas::<3>(x, &format!("{what}: `xyz`"))?,
                     None => zero(),
                 };
-                let rpy = match r {
+                let mut rpy = match r {
                     Some(r) => self.formulas::<3>(r, &format!("{what}: `rpy`"))?,
                     None => zero(),
                 };
+                // Vendor-rounded angles (`1.0472` for pi/3) as in the joints' `alpha`.
+                for (f, name) in rpy.iter_mut().zip(["roll", "pitch", "yaw"]) {
+                    self.round_to_exact(f, &format!("{what}: `rpy` {name}"));
+                }
                 Some(Pose::XyzRpy { xyz: Box::new(xyz), rpy: Box::new(rpy) })
             }
             (None, None, None) => {

@@ -101,7 +101,7 @@ impl Robot {
     }
 
     /// Reads a robot file from disk, a URDF with `urdf`'s chain, snapping and convention (a TOML
-    /// robot file ignores them).
+    /// robot file reads `snap` alone: 0 keeps its numbers as written).
     ///
     /// # Errors
     /// When the file cannot be read, is not UTF-8, or is not a valid robot file.
@@ -128,12 +128,18 @@ impl Robot {
     }
 
     /// Reads a robot file from its text, as its path says: a URDF ([`Robot::is_urdf_path`]) with
-    /// `urdf`'s options, else a TOML robot file.
+    /// `urdf`'s options, else a TOML robot file (which reads `snap` alone: 0 keeps its numbers as
+    /// written, `1.5708` not taken as π/2).
     ///
     /// # Errors
     /// Every error of the file, located.
     pub fn from_text(text: &str, path: &str, urdf: &crate::urdf::UrdfOptions) -> Result<Robot, Diagnostics> {
-        if Robot::is_urdf_path(path) { Robot::from_urdf(text, path, urdf) } else { Robot::from_toml(text, path) }
+        if Robot::is_urdf_path(path) {
+            Robot::from_urdf(text, path, urdf)
+        } else {
+            // `snap` 0 keeps a robot file's numbers as written, as a URDF's.
+            Robot::load_toml(text, path, urdf.snap > 0.0)
+        }
     }
 }
 

@@ -85,3 +85,28 @@ fn frame_functions_both_ways_and_with_default_parameters() {
     let t = r.transforms.iter().find(|(a, b, _)| (*a, *b) == ("C", "4")).expect("T(C,4) in the index").2;
     assert_eq!(t(&q, &p.to_array()), Some(rh5ah55::t_c_4(&q)));
 }
+
+/// The module's API at the default parameters (#37): `LIMITS` are the robot file's limits
+/// (infinite where it gives none), public, in joint order; `jacobian(q)` and `fk_all(q)` are
+/// their `_with` forms at `Params::DEFAULT`, entry for entry.
+#[test]
+fn limits_jacobian_and_fk_all_at_the_default_parameters() {
+    let check = |name: &str, limits: &[(f64, f64)]| {
+        let m = model(&root().join(format!("robots/{name}.toml")));
+        assert_eq!(m.robot().joints.len(), limits.len(), "{name}");
+        for (j, l) in m.robot().joints.iter().zip(limits) {
+            let want = j.limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |[lo, hi]| (lo, hi));
+            assert_eq!(*l, want, "{name}: {}", j.name);
+        }
+    };
+    check("panda", &panda::LIMITS);
+    check("puma560", &puma560::LIMITS);
+    check("rh5ah55", &rh5ah55::LIMITS);
+    assert!(panda::LIMITS.iter().all(|(lo, hi)| lo.is_finite() && hi.is_finite() && lo < hi));
+    let q = [0.3, -0.5, 0.2, -1.9, 0.1, 1.6, 0.4];
+    assert_eq!(panda::jacobian(&q), panda::jacobian_with(&q, &panda::Params::DEFAULT));
+    assert_eq!(panda::fk_all(&q), panda::fk_all_with(&q, &panda::Params::DEFAULT));
+    let q = [0.3, -0.5, 0.2, 0.7, 0.1, 1.6];
+    assert_eq!(puma560::jacobian(&q), puma560::jacobian_with(&q, &puma560::Params::DEFAULT));
+    assert_eq!(puma560::fk_all(&q), puma560::fk_all_with(&q, &puma560::Params::DEFAULT));
+}

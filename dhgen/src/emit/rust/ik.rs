@@ -1392,11 +1392,7 @@ fn steps(
                         .any(|p| p.as_constant().is_some_and(|c| crate::sym::num::to_f64(&c) != 0.0)) =>
                 {
                     let [x, y, w] = [&args[0], &args[1], &args[2]];
-                    for (t, _) in s.form.terms() {
-                        if let crate::sym::AngleTerm::Var(Var::Joint(i)) = t {
-                            scope.q0.insert(*i);
-                        }
-                    }
+                    read_seeds(scope, &s.form);
                     let fallback = angle_tokens(kin, opts, &scope.spelling, &s.form);
                     scope.used.insert("says_nothing");
                     quote!(ik_sincos_roots(#x, #y, #w).or_else(|| {
@@ -1451,11 +1447,7 @@ fn steps(
             };
             let constant = divisor.is_some_and(|c| c.abs() > 1e-12);
             if !constant {
-                for (t, _) in s.form.terms() {
-                    if let crate::sym::AngleTerm::Var(Var::Joint(i)) = t {
-                        scope.q0.insert(*i);
-                    }
-                }
+                read_seeds(scope, &s.form);
             }
             let fallback = angle_tokens(kin, opts, &scope.spelling, &s.form);
             let flag = format_ident!("singular{n}");
@@ -1772,5 +1764,15 @@ fn strip_parens(ts: &TokenStream) -> TokenStream {
             g.stream()
         }
         _ => ts.clone(),
+    }
+}
+
+/// Records that the body reads `q0`'s value of each joint of `form` (a step's fallback where its
+/// equations say nothing of the unknown): those `seedN` are bound.
+fn read_seeds(scope: &mut Scope, form: &crate::sym::Angle) {
+    for (t, _) in form.terms() {
+        if let crate::sym::AngleTerm::Var(Var::Joint(i)) = t {
+            scope.q0.insert(*i);
+        }
     }
 }
